@@ -1,0 +1,3 @@
+//! The eframe editor.
+pub mod camera;
+pub mod render;

@@ -1,0 +1,128 @@
+//! Notifications: short messages (a file that would not open, a refused value, a saved file)
+//! shown as toasts in the bottom-right corner until they expire or are dismissed.
+
+use egui::{Align2, Color32, RichText};
+
+/// How serious a notification is; decides its color and how long it stays.
+#[derive(Copy, Clone, Debug, PartialEq, Eq)]
+pub enum Level {
+    /// Something happened as asked (saved, recovered).
+    Info,
+    /// Something was refused or adjusted (a NaN typed into a field).
+    Warning,
+    /// Something failed (a file that would not open or save).
+    Error,
+}
+
+impl Level {
+    /// Seconds the notification stays on screen.
+    pub fn lifetime(self) -> f64 {
+        match self {
+            Level::Info => 5.0,
+            Level::Warning => 10.0,
+            Level::Error => 30.0,
+        }
+    }
+
+    fn color(self) -> Color32 {
+        match self {
+            Level::Info => Color32::from_rgb(120, 190, 255),
+            Level::Warning => Color32::from_rgb(240, 190, 60),
+            Level::Error => Color32::from_rgb(255, 100, 90),
+        }
+    }
+
+    fn title(self) -> &'static str {
+        match self {
+            Level::Info => "Info",
+            Level::Warning => "Warning",
+            Level::Error => "Error",
+        }
+    }
+}
+
+/// One message.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Notice {
+    /// How serious it is.
+    pub level: Level,
+    /// The message (for file errors: `file: what is wrong where`).
+    pub text: String,
+    /// egui time (seconds) when it was posted.
+    pub posted: f64,
+}
+
+/// The messages currently shown, oldest first.
+#[derive(Clone, Debug, Default)]
+pub struct Notifications {
+    items: Vec<Notice>,
+}
+
+/// Most messages kept on screen at once (older ones are dropped).
+const MAX_SHOWN: usize = 6;
+
+impl Notifications {
+    /// Posts a message at egui time `now`.
+    pub fn push(&mut self, level: Level, text: impl Into<String>, now: f64) {
+        self.items.push(Notice { level, text: text.into(), posted: now });
+        if self.items.len() > MAX_SHOWN {
+            self.items.remove(0);
+        }
+    }
+
+    /// The messages on screen, oldest first.
+    pub fn items(&self) -> &[Notice] {
+        &self.items
+    }
+
+    /// Draws the toasts and drops expired or dismissed ones.
+    pub fn show(&mut self, ctx: &egui::Context) {
+        let now = ctx.input(|i| i.time);
+        self.items.retain(|n| now - n.posted < n.level.lifetime());
+        let Some(next_expiry) = self.items.iter().map(|n| n.posted + n.level.lifetime() - now).reduce(f64::min) else {
+            return;
+        };
+        ctx.request_repaint_after(std::time::Duration::from_secs_f64(next_expiry.max(0.0)));
+        let mut dismissed = None;
+        egui::Area::new(egui::Id::new("ossa.notifications"))
+            .anchor(Align2::RIGHT_BOTTOM, egui::vec2(-12.0, -36.0))
+            .order(egui::Order::Foreground)
+            .interactable(true)
+            .show(ctx, |ui| {
+                ui.set_max_width(420.0);
+                for (i, n) in self.items.iter().enumerate() {
+                    egui::Frame::popup(ui.style()).stroke(egui::Stroke::new(1.0, n.level.color())).show(ui, |ui| {
+                        ui.horizontal(|ui| {
+                            ui.label(RichText::new(n.level.title()).strong().color(n.level.color()));
+                            ui.with_layout(egui::Layout::right_to_left(egui::Align::Center), |ui| {
+                                if ui.small_button("✕").on_hover_text("Dismiss").clicked() {
+                                    dismissed = Some(i);
+                                }
+                            });
+                        });
+                        ui.add(egui::Label::new(&n.text).wrap());
+                    });
+                    ui.add_space(4.0);
+                }
+            });
+        if let Some(i) = dismissed {
+            self.items.remove(i);
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn keeps_the_newest_messages() {
+        let mut n = Notifications::default();
+        for i in 0..10 {
+            n.push(Level::Info, format!("m{i}"), 0.0);
+        }
+        assert_eq!(n.items().len(), MAX_SHOWN);
+        assert_eq!(n.items()[0].text, "m4");
+        assert_eq!(n.items().last().map(|m| m.text.as_str()), Some("m9"));
+    }
+}

@@ -1,0 +1,133 @@
+//! Helpers for tests that need a GPU: one place decides whether to skip or fail without one.
+
+use std::future::Future;
+use std::pin::pin;
+use std::sync::Arc;
+use std::task::{Context, Poll, Wake, Waker};
+use std::time::Duration;
+
+use eframe::egui_wgpu;
+use eframe::wgpu;
+
+/// Environment variable that turns a missing adapter from a skip into a failure.
+pub const REQUIRE_GPU_ENV: &str = "OSSA_REQUIRE_GPU";
+
+/// How long a test waits for the GPU before giving up.
+const WAIT_TIMEOUT: Duration = Duration::from_secs(30);
+
+/// A fresh egui render state on a software adapter if there is one (lavapipe), else any adapter.
+///
+/// Returns `None` after printing "skipped: no wgpu adapter" when no adapter exists, unless
+/// `OSSA_REQUIRE_GPU=1`, in which case it panics so the test fails. The state is unused, so it
+/// can be handed to `egui_kittest::wgpu::WgpuTestRenderer::from_render_state`.
+pub fn test_gpu() -> Option<egui_wgpu::RenderState> {
+    match create_render_state() {
+        Ok(state) => Some(state),
+        Err(error) => {
+            if std::env::var(REQUIRE_GPU_ENV).is_ok_and(|value| value == "1") {
+                panic!("{REQUIRE_GPU_ENV}=1 but no wgpu adapter is usable: {error}");
+            }
+            println!("skipped: no wgpu adapter ({error})");
+            None
+        }
+    }
+}
+
+/// The render state, or why it could not be made.
+fn create_render_state() -> Result<egui_wgpu::RenderState, String> {
+    let mut setup = egui_wgpu::WgpuSetupCreateNew::without_display_handle();
+    setup.instance_descriptor.backends.remove(wgpu::Backends::BROWSER_WEBGPU);
+    setup.native_adapter_selector = Some(Arc::new(|adapters, _surface| {
+        let rank = |adapter: &wgpu::Adapter| {
+            let info = adapter.get_info();
+            let device_rank = match info.device_type {
+                wgpu::DeviceType::Cpu => 0,
+                wgpu::DeviceType::DiscreteGpu => 1,
+                _ => 2,
+            };
+            let backend_rank = match info.backend {
+                wgpu::Backend::Vulkan | wgpu::Backend::Metal | wgpu::Backend::Dx12 => 0,
+                wgpu::Backend::Gl => 1,
+                _ => 2,
+            };
+            (device_rank, backend_rank)
+        };
+        adapters
+            .iter()
+            .filter(|adapter| adapter.get_info().backend != wgpu::Backend::Noop)
+            .min_by_key(|adapter| rank(adapter))
+            .cloned()
+            .ok_or_else(|| "no adapter found".to_owned())
+    }));
+    let setup = egui_wgpu::WgpuSetup::CreateNew(setup);
+    let instance = block_on(setup.new_instance());
+    let config = egui_wgpu::WgpuConfiguration { wgpu_setup: setup, ..Default::default() };
+    block_on(egui_wgpu::RenderState::create(&config, &instance, None, egui_wgpu::RendererOptions::PREDICTABLE))
+        .map_err(|error| error.to_string())
+}
+
+/// Copies a whole `Rgba8Unorm`-sized (4 bytes per texel) texture into tightly packed rows.
+pub fn read_texture_rgba8(device: &wgpu::Device, queue: &wgpu::Queue, texture: &wgpu::Texture) -> Result<Vec<[u8; 4]>, String> {
+    let (width, height) = (texture.width(), texture.height());
+    let unpadded = width * 4;
+    let padded = unpadded.div_ceil(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT) * wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
+    let buffer = device.create_buffer(&wgpu::BufferDescriptor {
+        label: Some("ossa read-back"),
+        size: u64::from(padded) * u64::from(height),
+        usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
+        mapped_at_creation: false,
+    });
+    let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("ossa read-back") });
+    encoder.copy_texture_to_buffer(
+        texture.as_image_copy(),
+        wgpu::TexelCopyBufferInfo {
+            buffer: &buffer,
+            layout: wgpu::TexelCopyBufferLayout { offset: 0, bytes_per_row: Some(padded), rows_per_image: None },
+        },
+        wgpu::Extent3d { width, height, depth_or_array_layers: 1 },
+    );
+    let submission = queue.submit(std::iter::once(encoder.finish()));
+    let (sender, receiver) = std::sync::mpsc::channel();
+    buffer.slice(..).map_async(wgpu::MapMode::Read, move |result| drop(sender.send(result)));
+    device
+        .poll(wgpu::PollType::Wait { submission_index: Some(submission), timeout: Some(WAIT_TIMEOUT) })
+        .map_err(|error| format!("poll: {error}"))?;
+    receiver
+        .recv_timeout(WAIT_TIMEOUT)
+        .map_err(|error| format!("map: {error}"))?
+        .map_err(|error| format!("map: {error}"))?;
+    let mapped = buffer.slice(..).get_mapped_range().map_err(|error| format!("mapped range: {error}"))?;
+    let pixels = mapped
+        .chunks_exact(padded as usize)
+        .flat_map(|row| row[..unpadded as usize].chunks_exact(4).map(|texel| [texel[0], texel[1], texel[2], texel[3]]))
+        .collect();
+    Ok(pixels)
+}
+
+/// Waits for the device to finish all submitted work.
+pub fn wait_idle(device: &wgpu::Device) -> Result<(), String> {
+    device
+        .poll(wgpu::PollType::Wait { submission_index: None, timeout: Some(WAIT_TIMEOUT) })
+        .map(drop)
+        .map_err(|error| format!("poll: {error}"))
+}
+
+/// Runs a future to completion on this thread (wgpu's native futures resolve promptly).
+fn block_on<F: Future>(future: F) -> F::Output {
+    /// Wakes the blocked thread.
+    struct ThreadWaker(std::thread::Thread);
+    impl Wake for ThreadWaker {
+        fn wake(self: Arc<Self>) {
+            self.0.unpark();
+        }
+    }
+    let waker = Waker::from(Arc::new(ThreadWaker(std::thread::current())));
+    let mut context = Context::from_waker(&waker);
+    let mut future = pin!(future);
+    loop {
+        match future.as_mut().poll(&mut context) {
+            Poll::Ready(output) => return output,
+            Poll::Pending => std::thread::park(),
+        }
+    }
+}

@@ -1,0 +1,78 @@
+//! The headless command line (`../shared/docs/cli.md`): every subcommand runs on the same `model`
+//! and `io` code as the editor and prints JSON with `--json`.
+
+pub mod args;
+pub mod rot;
+pub mod fk;
+pub mod inspect;
+
+use std::io::{BufRead, Write};
+
+/// A command-line failure: usage and input errors exit with status 2, everything else with 1.
+#[derive(Debug, thiserror::Error)]
+pub enum CliError {
+    /// The arguments are malformed (unknown flag, missing value).
+    #[error("{0}")]
+    Usage(String),
+    /// The input (a file, a value) is bad; the message names the file and the place.
+    #[error("{0}")]
+    Input(String),
+    /// Anything else (an I/O failure writing output).
+    #[error("{0}")]
+    Other(String),
+}
+
+impl CliError {
+    /// The process exit status for this error.
+    pub fn exit_code(&self) -> i32 {
+        match self {
+            CliError::Usage(_) | CliError::Input(_) => 2,
+            CliError::Other(_) => 1,
+        }
+    }
+}
+
+impl From<std::io::Error> for CliError {
+    fn from(e: std::io::Error) -> Self {
+        CliError::Other(format!("i/o error: {e}"))
+    }
+}
+
+/// Runs the subcommand named by `args[0]` (`args` excludes the program name).
+/// Output goes to `out`; batch input (for `rot`) comes from `input`.
+pub fn run(args: &[String], input: &mut dyn BufRead, out: &mut dyn Write) -> Result<(), CliError> {
+    let Some((command, rest)) = args.split_first() else {
+        return Err(CliError::Usage("usage: ossa <inspect|fk|skin|ik|rot|convert> ...".into()));
+    };
+    match command.as_str() {
+        // Subcommands register here, one arm each.
+        "inspect" => inspect::run(rest, input, out),
+        "fk" => fk::run(rest, input, out),
+        "rot" => rot::run(rest, input, out),
+        _ => Err(CliError::Usage(format!("unknown subcommand '{command}'"))),
+    }
+}
+
+/// The subcommands this CLI knows; anything else on the command line is a file for the editor.
+pub const SUBCOMMANDS: &[&str] = &["inspect", "fk", "skin", "ik", "rot", "convert"];
+
+/// Flags that choose the pose a subcommand evaluates (`--pose`, `--anim`, `--time`, `--frame`).
+pub const POSE_FLAGS: [&str; 4] = ["--pose", "--anim", "--time", "--frame"];
+
+/// Loads FILE (or `builtin:NAME`) as a document; failures are input errors (exit status 2).
+pub fn load(spec: &str) -> Result<crate::model::document::Document, CliError> {
+    crate::io::load_document(spec).map_err(|e| CliError::Input(e.to_string()))
+}
+
+/// The pose q that `--pose` (and, where the file has animations, `--anim/--time/--frame`) select.
+pub fn posed(doc: &crate::model::document::Document, a: &args::Args) -> Result<Vec<f64>, CliError> {
+    let mut q = doc.pose.clone();
+    if a.value("--anim").is_some() || a.value("--frame").is_some() {
+        return Err(CliError::Input("this file has no animations".into()));
+    }
+    if let Some(path) = a.value("--pose") {
+        let text = std::fs::read_to_string(path).map_err(|e| CliError::Input(format!("{path}: cannot read: {e}")))?;
+        crate::io::pose::apply_text(&doc.skeleton, &text, &mut q).map_err(|m| CliError::Input(format!("{path}: {m}")))?;
+    }
+    Ok(q)
+}

@@ -1,0 +1,353 @@
+//! `ossa rot FROM VALUES... --to TO [--json] [--radians]`: converts a rotation between Euler
+//! angles (24 orders), quaternion, axis–angle, rotation vector and matrix. Without VALUES it reads
+//! one set of values per stdin line and prints one JSON document per line.
+
+use std::io::{BufRead, Write};
+
+use glam::{DMat3, DQuat, DVec3};
+use serde::Serialize;
+
+use super::CliError;
+use super::args::{Args, parse_number};
+use crate::model::rotation::{
+    EulerOrder, axis_angle_to_quat, euler_to_quat, orthonormalize_polar, quat_to_axis_angle, quat_to_euler,
+    quat_to_rotvec, rotation_defect, rotvec_to_quat,
+};
+
+/// The largest `‖RᵀR − I‖_F` a `matrix` input may have; smaller errors are repaired by polar
+/// decomposition (values typed with 4 decimals are off by ~1e-4).
+pub const MATRIX_TOLERANCE: f64 = 1e-3;
+
+const USAGE: &str = "usage: ossa rot FROM VALUES... --to TO [--json] [--radians] \
+                     (FROM/TO: euler-ORDER, quat, axis-angle, rotvec, matrix)";
+
+/// A rotation representation named on the command line.
+#[derive(Copy, Clone, Debug, PartialEq)]
+enum Representation {
+    Euler(EulerOrder),
+    Quat,
+    AxisAngle,
+    Rotvec,
+    Matrix,
+}
+
+impl Representation {
+    fn parse(name: &str) -> Result<Representation, CliError> {
+        let parsed = match name {
+            "quat" => Some(Representation::Quat),
+            "axis-angle" => Some(Representation::AxisAngle),
+            "rotvec" => Some(Representation::Rotvec),
+            "matrix" => Some(Representation::Matrix),
+            _ => name.strip_prefix("euler-").and_then(EulerOrder::parse).map(Representation::Euler),
+        };
+        parsed.ok_or_else(|| {
+            CliError::Input(format!(
+                "rot: unknown representation '{name}' (expected euler-ORDER such as euler-ZYX or euler-zxz, \
+                 quat, axis-angle, rotvec or matrix)"
+            ))
+        })
+    }
+
+    fn name(self) -> String {
+        match self {
+            Representation::Euler(order) => format!("euler-{order}"),
+            Representation::Quat => "quat".into(),
+            Representation::AxisAngle => "axis-angle".into(),
+            Representation::Rotvec => "rotvec".into(),
+            Representation::Matrix => "matrix".into(),
+        }
+    }
+
+    fn value_count(self) -> usize {
+        match self {
+            Representation::Euler(_) | Representation::Rotvec => 3,
+            Representation::Quat | Representation::AxisAngle => 4,
+            Representation::Matrix => 9,
+        }
+    }
+
+    /// The unit of angles in this representation, for the human-readable header.
+    fn unit(self, radians: bool) -> &'static str {
+        match self {
+            Representation::Euler(_) | Representation::AxisAngle if !radians => " (deg)",
+            Representation::Euler(_) | Representation::AxisAngle | Representation::Rotvec => " (rad)",
+            Representation::Quat => " (w x y z)",
+            Representation::Matrix => " (rows)",
+        }
+    }
+}
+
+/// Angle units on the command line: degrees unless `--radians`.
+#[derive(Copy, Clone, Debug)]
+struct Units {
+    radians: bool,
+}
+
+impl Units {
+    fn to_internal(self, angle: f64) -> f64 {
+        if self.radians { angle } else { angle.to_radians() }
+    }
+    fn to_external(self, angle: f64) -> f64 {
+        if self.radians { angle } else { angle.to_degrees() }
+    }
+}
+
+/// One conversion's output, as printed with `--json`.
+#[derive(Debug, Serialize)]
+struct Conversion {
+    quat: [f64; 4],
+    matrix: [[f64; 3]; 3],
+    to: Vec<f64>,
+    gimbal_lock: bool,
+}
+
+/// Runs `ossa rot` with `args` (after the subcommand name).
+pub fn run(args: &[String], input: &mut dyn BufRead, out: &mut dyn Write) -> Result<(), CliError> {
+    let parsed = Args::parse(args, &["--to"], &["--json", "--radians"])?;
+    let Some((from_name, values)) = parsed.positional.split_first() else {
+        return Err(CliError::Usage(format!("rot: missing FROM; {USAGE}")));
+    };
+    let to_name = parsed.value("--to").ok_or_else(|| CliError::Usage(format!("rot: missing --to TO; {USAGE}")))?;
+    let from = Representation::parse(from_name)?;
+    let to = Representation::parse(to_name)?;
+    let units = Units { radians: parsed.has("--radians") };
+
+    if values.is_empty() {
+        return run_batch(from, to, units, input, out);
+    }
+    let tokens: Vec<&str> = values.iter().flat_map(|v| tokens(v)).collect();
+    let conversion = convert(from, to, units, &tokens).map_err(|m| CliError::Input(format!("rot: {m}")))?;
+    if parsed.has("--json") {
+        write_json_line(out, &conversion)
+    } else {
+        write_table(out, to, units, &conversion)
+    }
+}
+
+/// Splits a value argument or stdin line on whitespace and commas.
+fn tokens(text: &str) -> impl Iterator<Item = &str> {
+    text.split(|c: char| c.is_whitespace() || c == ',').filter(|t| !t.is_empty())
+}
+
+fn run_batch(
+    from: Representation,
+    to: Representation,
+    units: Units,
+    input: &mut dyn BufRead,
+    out: &mut dyn Write,
+) -> Result<(), CliError> {
+    for (index, line) in input.lines().enumerate() {
+        let line = line?;
+        let text = line.trim();
+        if text.is_empty() || text.starts_with('#') {
+            continue;
+        }
+        let values: Vec<&str> = tokens(text).collect();
+        let conversion = convert(from, to, units, &values)
+            .map_err(|m| CliError::Input(format!("rot: stdin line {}: {m}", index + 1)))?;
+        write_json_line(out, &conversion)?;
+    }
+    Ok(())
+}
+
+/// Converts one set of values; the error is a message without the `rot:` prefix.
+fn convert(from: Representation, to: Representation, units: Units, values: &[&str]) -> Result<Conversion, String> {
+    let numbers = parse_values(from, values)?;
+    let q = to_quat(from, units, &numbers)?;
+    let m = DMat3::from_quat(q);
+    let (to_values, gimbal_lock) = from_quat(to, units, q, m);
+    let clean = |x: f64| x + 0.0; // turns -0.0 into 0.0
+    let rows = [m.row(0), m.row(1), m.row(2)].map(|r| r.to_array().map(clean));
+    Ok(Conversion {
+        quat: [q.w, q.x, q.y, q.z].map(clean),
+        matrix: rows,
+        to: to_values.into_iter().map(clean).collect(),
+        gimbal_lock,
+    })
+}
+
+fn parse_values(from: Representation, values: &[&str]) -> Result<Vec<f64>, String> {
+    let name = from.name();
+    if values.len() != from.value_count() {
+        return Err(format!("{name} needs {} values, got {}", from.value_count(), values.len()));
+    }
+    values
+        .iter()
+        .enumerate()
+        .map(|(n, text)| parse_number(&format!("{name} value {}", n + 1), text).map_err(|e| e.to_string()))
+        .collect()
+}
+
+fn to_quat(from: Representation, units: Units, v: &[f64]) -> Result<DQuat, String> {
+    match from {
+        Representation::Euler(order) => {
+            Ok(euler_to_quat(order, [units.to_internal(v[0]), units.to_internal(v[1]), units.to_internal(v[2])]))
+        }
+        Representation::Quat => {
+            let q = DQuat::from_xyzw(v[1], v[2], v[3], v[0]);
+            let length = q.length();
+            if !(length > 0.0 && length.is_finite()) {
+                return Err("quat has zero length; cannot normalize".into());
+            }
+            Ok(q * (1.0 / length))
+        }
+        Representation::AxisAngle => {
+            let axis = DVec3::new(v[0], v[1], v[2]);
+            if axis.length() == 0.0 && v[3] != 0.0 {
+                return Err("axis-angle has a zero axis with a non-zero angle".into());
+            }
+            Ok(axis_angle_to_quat(axis, units.to_internal(v[3])))
+        }
+        Representation::Rotvec => Ok(rotvec_to_quat(DVec3::new(v[0], v[1], v[2]))),
+        Representation::Matrix => matrix_to_quat(v),
+    }
+}
+
+fn matrix_to_quat(row_major: &[f64]) -> Result<DQuat, String> {
+    let mut cols = [0.0; 9];
+    cols.copy_from_slice(row_major);
+    let m = DMat3::from_cols_array(&cols).transpose();
+    let defect = rotation_defect(m);
+    if !(defect.determinant > 0.0) {
+        return Err(format!(
+            "matrix has determinant {:.6} <= 0: a reflection or singular, not a rotation",
+            defect.determinant
+        ));
+    }
+    if !(defect.orthogonality_error <= MATRIX_TOLERANCE) {
+        return Err(format!(
+            "matrix is not a rotation: |R^T R - I|_F = {:.3e} exceeds the tolerance {MATRIX_TOLERANCE:e} (det {:.6})",
+            defect.orthogonality_error, defect.determinant
+        ));
+    }
+    let rotation = orthonormalize_polar(m).ok_or_else(|| "matrix cannot be orthonormalized".to_string())?;
+    Ok(DQuat::from_mat3(&rotation))
+}
+
+/// The TO values and whether they are in gimbal lock.
+fn from_quat(to: Representation, units: Units, q: DQuat, m: DMat3) -> (Vec<f64>, bool) {
+    match to {
+        Representation::Euler(order) => {
+            let e = quat_to_euler(order, q);
+            (e.angles.iter().map(|&a| units.to_external(a)).collect(), e.gimbal_lock)
+        }
+        Representation::Quat => (vec![q.w, q.x, q.y, q.z], false),
+        Representation::AxisAngle => {
+            let (axis, angle) = quat_to_axis_angle(q);
+            (vec![axis.x, axis.y, axis.z, units.to_external(angle)], false)
+        }
+        Representation::Rotvec => (quat_to_rotvec(q).to_array().to_vec(), false),
+        Representation::Matrix => (m.transpose().to_cols_array().to_vec(), false),
+    }
+}
+
+fn write_json_line(out: &mut dyn Write, conversion: &Conversion) -> Result<(), CliError> {
+    let text = serde_json::to_string(conversion).map_err(|e| CliError::Other(format!("rot: {e}")))?;
+    writeln!(out, "{text}")?;
+    Ok(())
+}
+
+fn write_table(out: &mut dyn Write, to: Representation, units: Units, c: &Conversion) -> Result<(), CliError> {
+    let row = |values: &[f64]| values.iter().map(|v| format!("{v:>13.8}")).collect::<String>();
+    writeln!(out, "{:<20}{}", "quat (w x y z)", row(&c.quat))?;
+    for (n, r) in c.matrix.iter().enumerate() {
+        writeln!(out, "{:<20}{}", if n == 0 { "matrix (rows)" } else { "" }, row(r))?;
+    }
+    let label = format!("{}{}", to.name(), to.unit(units.radians));
+    for (n, chunk) in c.to.chunks(4).enumerate() {
+        writeln!(out, "{:<20}{}", if n == 0 { label.as_str() } else { "" }, row(chunk))?;
+    }
+    if let Representation::Euler(_) = to {
+        let lock = if c.gimbal_lock { "yes (third angle set to 0)" } else { "no" };
+        writeln!(out, "{:<20}{lock}", "gimbal lock")?;
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn run_strs(args: &[&str], stdin: &str) -> Result<String, CliError> {
+        let args: Vec<String> = args.iter().map(|s| s.to_string()).collect();
+        let mut out = Vec::new();
+        run(&args, &mut stdin.as_bytes(), &mut out)?;
+        Ok(String::from_utf8_lossy(&out).into_owned())
+    }
+
+    fn json(args: &[&str]) -> serde_json::Value {
+        serde_json::from_str(&run_strs(args, "").unwrap()).unwrap()
+    }
+
+    fn numbers(v: &serde_json::Value) -> Vec<f64> {
+        v.as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect()
+    }
+
+    #[test]
+    fn every_representation_round_trips_through_every_other() {
+        let names = ["euler-ZYX", "euler-xzx", "quat", "axis-angle", "rotvec", "matrix"];
+        let start = json(&["euler-XYZ", "10", "-40", "75", "--to", "quat", "--json"]);
+        let q0 = numbers(&start["quat"]);
+        for to in names {
+            let there = json(&["euler-XYZ", "10", "-40", "75", "--to", to, "--json"]);
+            let values: Vec<String> = numbers(&there["to"]).iter().map(|v| format!("{v:e}")).collect();
+            let mut args = vec![to];
+            args.extend(values.iter().map(String::as_str));
+            args.extend(["--to", "quat", "--json"]);
+            let back = numbers(&json(&args)["quat"]);
+            let dot: f64 = back.iter().zip(&q0).map(|(a, b)| a * b).sum();
+            assert!((dot.abs() - 1.0).abs() < 1e-12, "{to}: {back:?} vs {q0:?}");
+        }
+    }
+
+    #[test]
+    fn radians_flag_and_rotvec_units() {
+        let deg = json(&["axis-angle", "0", "0", "1", "90", "--to", "rotvec", "--json"]);
+        let rad = json(&["axis-angle", "0", "0", "1", "1.5707963267948966", "--to", "rotvec", "--json", "--radians"]);
+        assert!((numbers(&deg["to"])[2] - std::f64::consts::FRAC_PI_2).abs() < 1e-15);
+        assert_eq!(deg["to"], rad["to"]);
+    }
+
+    #[test]
+    fn nearly_orthogonal_matrices_are_repaired_and_bad_ones_refused() {
+        let ok = json(&["matrix", "1", "0", "0", "0", "0.0001", "-1", "0", "1", "0", "--to", "euler-XYZ", "--json"]);
+        assert!((numbers(&ok["to"])[0] - 90.0).abs() < 1e-2);
+        let skew = run_strs(&["matrix", "1", "0.5", "0", "0", "1", "0", "0", "0", "1", "--to", "quat"], "");
+        assert!(matches!(skew, Err(CliError::Input(ref m)) if m.contains("not a rotation") && m.contains("5.0")), "{skew:?}");
+        let mirror = run_strs(&["matrix", "1", "0", "0", "0", "1", "0", "0", "0", "-1", "--to", "quat"], "");
+        assert!(matches!(mirror, Err(CliError::Input(ref m)) if m.contains("determinant")), "{mirror:?}");
+    }
+
+    #[test]
+    fn errors_name_what_is_wrong() {
+        let count = run_strs(&["euler-ZYX", "10", "20", "--to", "quat"], "");
+        assert!(matches!(count, Err(CliError::Input(ref m)) if m == "rot: euler-ZYX needs 3 values, got 2"), "{count:?}");
+        assert!(matches!(run_strs(&["euler-ZYX", "1", "NaN", "3", "--to", "quat"], ""), Err(CliError::Input(_))));
+        assert!(matches!(run_strs(&["euler-ZZX", "1", "2", "3", "--to", "quat"], ""), Err(CliError::Input(_))));
+        assert!(matches!(run_strs(&["quat", "0", "0", "0", "0", "--to", "matrix"], ""), Err(CliError::Input(_))));
+        assert!(matches!(run_strs(&["quat", "1", "0", "0", "0"], ""), Err(CliError::Usage(_))));
+        assert!(matches!(run_strs(&["quat", "1", "0", "0", "0", "--to", "rotvec", "--bogus"], ""), Err(CliError::Usage(_))));
+        assert!(matches!(run_strs(&[], ""), Err(CliError::Usage(_))));
+        let line = run_strs(&["rotvec", "--to", "quat"], "0 0 1\n\n1 2\n");
+        assert!(matches!(line, Err(CliError::Input(ref m)) if m.starts_with("rot: stdin line 3:")), "{line:?}");
+    }
+
+    #[test]
+    fn batch_mode_prints_one_document_per_line() {
+        let text = run_strs(&["euler-zyx", "--to", "quat"], "0 0 0\n# comment\n90,0,0\n\n").unwrap();
+        let lines: Vec<&str> = text.lines().collect();
+        assert_eq!(lines.len(), 2);
+        let second: serde_json::Value = serde_json::from_str(lines[1]).unwrap();
+        let q = numbers(&second["quat"]);
+        let h = std::f64::consts::FRAC_1_SQRT_2;
+        assert!((q[0] - h).abs() < 1e-15 && (q[3] - h).abs() < 1e-15, "{q:?}");
+    }
+
+    #[test]
+    fn human_readable_table() {
+        let text = run_strs(&["euler-ZYX", "10", "90", "30", "--to", "euler-ZYX"], "").unwrap();
+        assert!(text.contains("euler-ZYX (deg)"), "{text}");
+        assert!(text.contains("gimbal lock         yes"), "{text}");
+        assert!(text.contains("  -20.00000000"), "{text}");
+    }
+}

@@ -1,0 +1,52 @@
+//! File formats: ossa project files, pose files, glTF and BVH. Every error names the file and
+//! the place.
+
+pub mod pose;
+pub mod project;
+
+use crate::model::document::Document;
+use crate::model::rigs;
+
+/// A file that could not be read or written: which file, and what is wrong where.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("{file}: {message}")]
+pub struct IoError {
+    /// The file (or `builtin:NAME`) as the user named it.
+    pub file: String,
+    /// What is wrong, and where in the file.
+    pub message: String,
+}
+
+impl IoError {
+    /// An error about `file`.
+    pub fn new(file: impl Into<String>, message: impl Into<String>) -> IoError {
+        IoError { file: file.into(), message: message.into() }
+    }
+}
+
+/// Opens `spec`: `builtin:NAME`, a project file (`.ossa`, `.json`), or another supported format.
+pub fn load_document(spec: &str) -> Result<Document, IoError> {
+    if let Some(name) = spec.strip_prefix("builtin:") {
+        return builtin_document(name).ok_or_else(|| {
+            IoError::new(spec, format!("no such built-in rig (known: {})", rigs::BUILTIN_RIGS.join(", ")))
+        });
+    }
+    let path = std::path::Path::new(spec);
+    let ext = path.extension().and_then(|e| e.to_str()).map(|e| e.to_ascii_lowercase()).unwrap_or_default();
+    match ext.as_str() {
+        "ossa" | "json" => project::load(path),
+        _ => Err(IoError::new(spec, format!("unsupported file type '.{ext}' (supported: .ossa, builtin:NAME)"))),
+    }
+}
+
+/// The built-in rig `name` as a document, read from its project file under `assets/`.
+pub fn builtin_document(name: &str) -> Option<Document> {
+    let text = match name {
+        "humanoid" => include_str!("../../assets/humanoid.ossa"),
+        "arm" => include_str!("../../assets/arm.ossa"),
+        "gimbal" => include_str!("../../assets/gimbal.ossa"),
+        "tentacle" => include_str!("../../assets/tentacle.ossa"),
+        _ => return None,
+    };
+    project::parse(text, &format!("builtin:{name}")).ok()
+}

@@ -1,0 +1,10 @@
+//! ossa: a skeletal rig editor built on hierarchical transforms, joints, generalized coordinates,
+//! forward and inverse kinematics, and skinning.
+//!
+//! Layers: [`model`] is pure (no UI), [`io`] turns files into model values and back, [`app`] is the
+//! egui editor, [`cli`] the headless command line. The app and the CLI call the same model code.
+
+pub mod app;
+pub mod cli;
+pub mod io;
+pub mod model;

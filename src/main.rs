@@ -1,0 +1,27 @@
+//! `ossa`: with a subcommand it runs headless (see `ossa::cli`); otherwise it opens the editor.
+
+fn main() {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    if args.first().is_some_and(|a| ossa::cli::SUBCOMMANDS.contains(&a.as_str())) {
+        let stdin = std::io::stdin();
+        let mut input = stdin.lock();
+        // Output is collected first so that a failure never leaves a partial JSON document.
+        let mut out = Vec::new();
+        let result = ossa::cli::run(&args, &mut input, &mut out);
+        use std::io::Write;
+        let flushed = result.is_ok().then(|| std::io::stdout().write_all(&out)).transpose();
+        match (result, flushed) {
+            (Ok(()), Ok(_)) => {}
+            (Err(e), _) => {
+                eprintln!("ossa: {e}");
+                std::process::exit(e.exit_code());
+            }
+            (Ok(()), Err(e)) => {
+                eprintln!("ossa: cannot write output: {e}");
+                std::process::exit(1);
+            }
+        }
+    } else {
+        eprintln!("the editor is not built yet");
+    }
+}

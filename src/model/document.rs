@@ -1,0 +1,31 @@
+//! The document the editor and the CLI work on: a skeleton, its current pose q, and what the
+//! user attached to it (pinned bones). Files turn into documents in `io`.
+
+use super::skeleton::Skeleton;
+
+/// A rig being edited: the skeleton, the current pose, and per-document editing state.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Document {
+    /// Display name (the file stem or the built-in rig's name).
+    pub name: String,
+    /// The skeleton and its coordinate layout.
+    pub skeleton: Skeleton,
+    /// The current pose q (`skeleton.layout().len()` values).
+    pub pose: Vec<f64>,
+    /// Bones whose world position IK holds fixed.
+    pub pins: Vec<usize>,
+    /// Meshes bound to the skeleton (imported, or a built-in rig's body).
+    pub meshes: Vec<super::mesh::SkinnedMesh>,
+    /// Animations imported with the file (glTF), sampled by `--anim`/`--time`.
+    pub animations: Vec<super::imported_animation::ImportedAnimation>,
+    /// What the importer skipped or repaired (unsupported features), one line each.
+    pub warnings: Vec<String>,
+}
+
+impl Document {
+    /// A document showing `skeleton` in its rest pose.
+    pub fn new(name: &str, skeleton: Skeleton) -> Document {
+        let pose = skeleton.rest_pose();
+        Document { name: name.to_string(), skeleton, pose, pins: Vec::new(), meshes: Vec::new(), animations: Vec::new(), warnings: Vec::new() }
+    }
+}

@@ -1,0 +1,44 @@
+//! Forward kinematics: q → `parent_from_bone` for every bone → `world_from_bone`, one forward
+//! pass over the flat skeleton without allocation.
+
+use glam::Affine3A;
+
+use super::skeleton::Skeleton;
+
+/// Computes `world_from_bone` for every bone from the pose `q` (`world_from_bone.len()` must be
+/// the bone count, `q.len()` the layout length). Roots are placed by `world_from_root`.
+///
+/// # Panics
+/// If the slice lengths do not match the skeleton.
+pub fn forward(skeleton: &Skeleton, q: &[f64], world_from_root: Affine3A, world_from_bone: &mut [Affine3A]) {
+    forward_range(skeleton, q, world_from_root, world_from_bone, 0..skeleton.len());
+}
+
+/// Recomputes `world_from_bone` for the subtree of `bone` only (its ancestors' transforms must
+/// already be current in `world_from_bone`).
+pub fn forward_subtree(skeleton: &Skeleton, q: &[f64], world_from_root: Affine3A, world_from_bone: &mut [Affine3A], bone: usize) {
+    forward_range(skeleton, q, world_from_root, world_from_bone, skeleton.subtree(bone));
+}
+
+fn forward_range(skeleton: &Skeleton, q: &[f64], world_from_root: Affine3A, world_from_bone: &mut [Affine3A], bones: std::ops::Range<usize>) {
+    assert_eq!(world_from_bone.len(), skeleton.len(), "world_from_bone must have one entry per bone");
+    assert_eq!(q.len(), skeleton.layout().len(), "q must match the skeleton's layout");
+    let all = skeleton.bones();
+    let layout = skeleton.layout();
+    for i in bones {
+        let bone = &all[i];
+        let parent_from_bone = bone.parent_from_bone(&q[layout.bone_dofs(i)]);
+        let world_from_parent = match bone.parent {
+            Some(p) => world_from_bone[p],
+            None => world_from_root,
+        };
+        world_from_bone[i] = world_from_parent * parent_from_bone;
+    }
+}
+
+/// Convenience: `world_from_bone` for every bone in a new vector (allocates; not for hot paths).
+pub fn world_transforms(skeleton: &Skeleton, q: &[f64]) -> Vec<Affine3A> {
+    let mut out = vec![Affine3A::IDENTITY; skeleton.len()];
+    forward(skeleton, q, Affine3A::IDENTITY, &mut out);
+    out
+}

@@ -1,0 +1,246 @@
+//! Animations as imported from a file (glTF): per-bone channels of keyframes for translation,
+//! rotation or scale, with STEP, LINEAR (slerp for rotations) or CUBICSPLINE (Hermite, rotations
+//! renormalized) interpolation. Sampling at a time writes the animated joints' coordinates into
+//! a pose q; bones without a channel keep their value. A plain data type: turning it into an
+//! editable clip is the animation module's business.
+
+use glam::{DQuat, DVec4, Vec4};
+
+use super::joint::{Chart, Joint};
+use super::rotation;
+use super::skeleton::Skeleton;
+
+/// Which part of a bone's transform a channel drives.
+#[derive(Copy, Clone, Debug, PartialEq, Eq)]
+pub enum ChannelTarget {
+    /// The translation (x, y, z in the parent frame).
+    Translation,
+    /// The rotation, a unit quaternion stored x, y, z, w.
+    Rotation,
+    /// The scale (x, y, z).
+    Scale,
+}
+
+impl ChannelTarget {
+    /// The glTF path name (`translation`, `rotation`, `scale`).
+    pub fn name(self) -> &'static str {
+        match self {
+            ChannelTarget::Translation => "translation",
+            ChannelTarget::Rotation => "rotation",
+            ChannelTarget::Scale => "scale",
+        }
+    }
+}
+
+/// How values between keyframes are found.
+#[derive(Copy, Clone, Debug, PartialEq, Eq)]
+pub enum Interpolation {
+    /// Hold the previous keyframe's value.
+    Step,
+    /// Straight line (slerp for rotations).
+    Linear,
+    /// Cubic Hermite spline with per-key in and out tangents.
+    CubicSpline,
+}
+
+/// One animated property of one bone.
+#[derive(Clone, Debug, PartialEq)]
+pub struct AnimationChannel {
+    /// The bone the channel drives.
+    pub bone: usize,
+    /// Which property.
+    pub target: ChannelTarget,
+    /// Interpolation between keyframes.
+    pub interpolation: Interpolation,
+    times: Vec<f32>,
+    values: Vec<Vec4>,
+}
+
+impl AnimationChannel {
+    /// A channel with keyframe `times` (seconds, strictly increasing, finite) and `values`: one
+    /// per time, or for CUBICSPLINE three per time (in-tangent, value, out-tangent). Vectors use
+    /// x, y, z (w ignored); rotations x, y, z, w. The error says what is wrong.
+    pub fn new(bone: usize, target: ChannelTarget, interpolation: Interpolation, times: Vec<f32>, values: Vec<Vec4>) -> Result<AnimationChannel, String> {
+        if times.is_empty() {
+            return Err("no keyframes".into());
+        }
+        if let Some(i) = times.iter().position(|t| !t.is_finite()) {
+            return Err(format!("keyframe time {i} is not finite"));
+        }
+        if let Some(i) = times.windows(2).position(|w| w[1] <= w[0]) {
+            return Err(format!("keyframe times are not increasing (time {} is {} after {})", i + 1, times[i + 1], times[i]));
+        }
+        let per_key = if interpolation == Interpolation::CubicSpline { 3 } else { 1 };
+        if values.len() != times.len() * per_key {
+            return Err(format!("{} values for {} keyframes (expected {})", values.len(), times.len(), times.len() * per_key));
+        }
+        if let Some(i) = values.iter().position(|v| !v.is_finite()) {
+            return Err(format!("value {i} is not finite"));
+        }
+        Ok(AnimationChannel { bone, target, interpolation, times, values })
+    }
+
+    /// Keyframe times, seconds.
+    pub fn times(&self) -> &[f32] {
+        &self.times
+    }
+
+    /// Keyframe values (three per key for CUBICSPLINE: in-tangent, value, out-tangent).
+    pub fn values(&self) -> &[Vec4] {
+        &self.values
+    }
+
+    /// The channel's value at `time` (held constant before the first and after the last key);
+    /// rotations come out as unit quaternions (x, y, z, w).
+    pub fn sample(&self, time: f64) -> DVec4 {
+        let per_key = if self.interpolation == Interpolation::CubicSpline { 3 } else { 1 };
+        let value = |k: usize| self.values[k * per_key + per_key / 2].as_dvec4();
+        let next = self.times.partition_point(|&t| f64::from(t) <= time);
+        let out = if next == 0 {
+            value(0)
+        } else if next == self.times.len() {
+            value(next - 1)
+        } else {
+            let (k, t0, t1) = (next - 1, f64::from(self.times[next - 1]), f64::from(self.times[next]));
+            let u = ((time - t0) / (t1 - t0)).clamp(0.0, 1.0);
+            match self.interpolation {
+                Interpolation::Step => value(k),
+                Interpolation::Linear if self.target == ChannelTarget::Rotation => {
+                    let (a, b) = (value(k), value(k + 1));
+                    let q = rotation::slerp(quat(a).normalize(), quat(b).normalize(), u, true);
+                    DVec4::new(q.x, q.y, q.z, q.w)
+                }
+                Interpolation::Linear => value(k).lerp(value(k + 1), u),
+                Interpolation::CubicSpline => {
+                    let dt = t1 - t0;
+                    let out_tangent = self.values[3 * k + 2].as_dvec4();
+                    let in_tangent = self.values[3 * (k + 1)].as_dvec4();
+                    let (u2, u3) = (u * u, u * u * u);
+                    value(k) * (2.0 * u3 - 3.0 * u2 + 1.0)
+                        + out_tangent * (dt * (u3 - 2.0 * u2 + u))
+                        + value(k + 1) * (-2.0 * u3 + 3.0 * u2)
+                        + in_tangent * (dt * (u3 - u2))
+                }
+            }
+        };
+        if self.target == ChannelTarget::Rotation {
+            let n = out.length();
+            if n > 1e-12 { out / n } else { DVec4::W }
+        } else {
+            out
+        }
+    }
+}
+
+fn quat(v: DVec4) -> DQuat {
+    DQuat::from_xyzw(v.x, v.y, v.z, v.w)
+}
+
+/// A named set of channels.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ImportedAnimation {
+    /// Name (the file's, or `animation<INDEX>`).
+    pub name: String,
+    /// The channels, in file order.
+    pub channels: Vec<AnimationChannel>,
+}
+
+impl ImportedAnimation {
+    /// Time of the last keyframe of any channel, seconds (0 with no channels).
+    pub fn duration(&self) -> f64 {
+        self.channels.iter().filter_map(|c| c.times.last()).map(|&t| f64::from(t)).fold(0.0, f64::max)
+    }
+
+    /// Writes the coordinates the channels animate at `time` into `q` (layout of `skeleton`):
+    /// rotations into ball and free joints (in whatever chart the joint uses, nearest to the
+    /// current values), translations into free joints. Channels whose bone cannot take the
+    /// property (a scale channel, or a joint without the coordinates) are skipped.
+    pub fn sample_into(&self, skeleton: &Skeleton, time: f64, q: &mut [f64]) {
+        let layout = skeleton.layout();
+        for channel in &self.channels {
+            let Some(bone) = skeleton.bones().get(channel.bone) else { continue };
+            let coords = &mut q[layout.bone_dofs(channel.bone)];
+            let value = channel.sample(time);
+            match (channel.target, &bone.joint) {
+                (ChannelTarget::Rotation, Joint::Ball { chart, .. }) => write_rotation(*chart, bone.pre_rotation.as_dquat(), value, coords),
+                (ChannelTarget::Rotation, Joint::Free { chart }) => write_rotation(*chart, bone.pre_rotation.as_dquat(), value, &mut coords[3..]),
+                (ChannelTarget::Translation, Joint::Free { .. }) => coords[..3].copy_from_slice(&value.truncate().to_array()),
+                _ => {}
+            }
+        }
+    }
+
+    /// The pose at `time`: the skeleton's rest pose with the animated coordinates set.
+    pub fn sample(&self, skeleton: &Skeleton, time: f64) -> Vec<f64> {
+        let mut q = skeleton.rest_pose();
+        self.sample_into(skeleton, time, &mut q);
+        q
+    }
+}
+
+/// Writes the rotation `value` (x, y, z, w; the bone's full rotation `R_pre · R(joint)`) as
+/// `chart` coordinates into `coords`, nearest to their current values.
+fn write_rotation(chart: Chart, pre_rotation: DQuat, value: DVec4, coords: &mut [f64]) {
+    let joint_rotation = pre_rotation.inverse() * quat(value);
+    let mut reference = [0.0; 4];
+    reference[..chart.len()].copy_from_slice(&coords[..chart.len()]);
+    chart.from_quat_nearest(joint_rotation, &reference, coords);
+}
+
+/// The animation `spec` names: an exact name first, then an index.
+pub fn find_animation(animations: &[ImportedAnimation], spec: &str) -> Option<usize> {
+    animations.iter().position(|a| a.name == spec).or_else(|| spec.trim().parse::<usize>().ok().filter(|&i| i < animations.len()))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn channel(target: ChannelTarget, interpolation: Interpolation, times: &[f32], values: &[[f32; 4]]) -> AnimationChannel {
+        AnimationChannel::new(0, target, interpolation, times.to_vec(), values.iter().map(|v| Vec4::from_array(*v)).collect()).unwrap()
+    }
+
+    #[test]
+    fn linear_step_and_clamping() {
+        let c = channel(ChannelTarget::Translation, Interpolation::Linear, &[1.0, 3.0], &[[0.0, 0.0, 0.0, 0.0], [4.0, 2.0, -2.0, 0.0]]);
+        assert_eq!(c.sample(2.0).truncate().to_array(), [2.0, 1.0, -1.0]);
+        assert_eq!(c.sample(0.0).x, 0.0);
+        assert_eq!(c.sample(9.0).x, 4.0);
+        let s = channel(ChannelTarget::Translation, Interpolation::Step, &[1.0, 3.0], &[[1.0, 0.0, 0.0, 0.0], [4.0, 0.0, 0.0, 0.0]]);
+        assert_eq!(s.sample(2.9).x, 1.0);
+        assert_eq!(s.sample(3.0).x, 4.0);
+    }
+
+    #[test]
+    fn rotations_slerp_along_the_short_arc() {
+        let h = std::f32::consts::FRAC_1_SQRT_2;
+        // Identity to 90° about Z, with the second key given in the far hemisphere.
+        let c = channel(ChannelTarget::Rotation, Interpolation::Linear, &[0.0, 1.0], &[[0.0, 0.0, 0.0, 1.0], [0.0, 0.0, -h, -h]]);
+        let q = c.sample(0.5);
+        let angle = 2.0 * q.z.atan2(q.w);
+        assert!((angle.abs() - std::f64::consts::FRAC_PI_4).abs() < 1e-6, "{q:?}");
+    }
+
+    #[test]
+    fn cubic_spline_matches_hermite_and_hits_keys() {
+        // x(t) = t³ on [0, 1]: values 0, 1; tangents (derivatives) 0 and 3.
+        let c = channel(
+            ChannelTarget::Translation,
+            Interpolation::CubicSpline,
+            &[0.0, 1.0],
+            &[[9.0, 0.0, 0.0, 0.0], [0.0, 0.0, 0.0, 0.0], [0.0, 0.0, 0.0, 0.0], [3.0, 0.0, 0.0, 0.0], [1.0, 0.0, 0.0, 0.0], [9.0, 0.0, 0.0, 0.0]],
+        );
+        for t in [0.0, 0.25, 0.5, 0.9, 1.0] {
+            assert!((c.sample(t).x - t * t * t).abs() < 1e-9, "t = {t}");
+        }
+    }
+
+    #[test]
+    fn bad_channels_are_refused() {
+        let v = vec![Vec4::ZERO; 2];
+        assert!(AnimationChannel::new(0, ChannelTarget::Scale, Interpolation::Linear, vec![1.0, 1.0], v.clone()).is_err());
+        assert!(AnimationChannel::new(0, ChannelTarget::Scale, Interpolation::CubicSpline, vec![0.0, 1.0], v.clone()).is_err());
+        assert!(AnimationChannel::new(0, ChannelTarget::Scale, Interpolation::Linear, vec![0.0, f32::NAN], v).is_err());
+        assert!(AnimationChannel::new(0, ChannelTarget::Scale, Interpolation::Linear, vec![], vec![]).is_err());
+    }
+}

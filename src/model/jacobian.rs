@@ -1,0 +1,95 @@
+//! Analytic Jacobians of a bone point's world position and of a bone's world orientation with
+//! respect to every coordinate of q.
+
+use glam::{Affine3A, DMat3, DVec3, Vec3};
+
+use super::joint::{DofMotion, MAX_JOINT_DOFS};
+use super::skeleton::Skeleton;
+
+/// Writes `∂p/∂q_k` for every coordinate `k` into `columns` (length = layout length), where `p`
+/// is `point` (in `bone`'s frame) in world space. Coordinates that do not move `bone` get zero.
+/// `world_from_bone` must be the FK result for `q` (with the same `world_from_root`).
+///
+/// For a rotational coordinate with angular axis `ω` in its joint frame `J` the column is
+/// `J_lin (ω × J_lin⁻¹ (p − o_J))`, which is `(J_lin ω) × (p − o_J)` when `J` is rigid; for a
+/// translational coordinate with direction `a` in the parent frame it is `P_lin a`.
+pub fn position_jacobian(
+    skeleton: &Skeleton,
+    q: &[f64],
+    world_from_root: Affine3A,
+    world_from_bone: &[Affine3A],
+    bone: usize,
+    point: Vec3,
+    columns: &mut [DVec3],
+) {
+    let p = world_from_bone[bone].transform_point3(point).as_dvec3();
+    fill(skeleton, q, world_from_root, world_from_bone, bone, columns, |motion, world_from_joint, world_from_parent| match motion {
+        DofMotion::Rotation(w) => {
+            let l = mat3(world_from_joint);
+            let o = world_from_joint.translation.as_dvec3();
+            let r = p - o;
+            if is_rigid(&l) { (l * w).cross(r) } else { l * w.cross(l.inverse() * r) }
+        }
+        DofMotion::Translation(a) => mat3(world_from_parent) * a,
+    });
+}
+
+/// Writes the world angular velocity of `bone` per unit change of each coordinate into
+/// `columns` (zero for translations and for coordinates that do not move it). Exact for rigid
+/// parent chains; with scaled parents the axis is mapped by the parent's linear part.
+pub fn orientation_jacobian(
+    skeleton: &Skeleton,
+    q: &[f64],
+    world_from_root: Affine3A,
+    world_from_bone: &[Affine3A],
+    bone: usize,
+    columns: &mut [DVec3],
+) {
+    fill(skeleton, q, world_from_root, world_from_bone, bone, columns, |motion, world_from_joint, _| match motion {
+        DofMotion::Rotation(w) => mat3(world_from_joint) * w,
+        DofMotion::Translation(_) => DVec3::ZERO,
+    });
+}
+
+fn fill(
+    skeleton: &Skeleton,
+    q: &[f64],
+    world_from_root: Affine3A,
+    world_from_bone: &[Affine3A],
+    bone: usize,
+    columns: &mut [DVec3],
+    column: impl Fn(DofMotion, &Affine3A, &Affine3A) -> DVec3,
+) {
+    let layout = skeleton.layout();
+    assert_eq!(columns.len(), layout.len(), "one column per coordinate");
+    columns.fill(DVec3::ZERO);
+    let bones = skeleton.bones();
+    let mut motions = [DofMotion::Translation(DVec3::ZERO); MAX_JOINT_DOFS];
+    for j in skeleton.ancestors(bone) {
+        let range = layout.bone_dofs(j);
+        if range.is_empty() {
+            continue;
+        }
+        let b = &bones[j];
+        let coords = &q[range.clone()];
+        let world_from_parent = match b.parent {
+            Some(p) => world_from_bone[p],
+            None => world_from_root,
+        };
+        let world_from_joint = world_from_parent * b.parent_from_joint(coords);
+        b.joint.motions(coords, &mut motions);
+        for (k, motion) in motions[..range.len()].iter().enumerate() {
+            columns[range.start + k] = column(*motion, &world_from_joint, &world_from_parent);
+        }
+    }
+}
+
+fn mat3(a: &Affine3A) -> DMat3 {
+    DMat3::from_cols(a.matrix3.x_axis.as_dvec3(), a.matrix3.y_axis.as_dvec3(), a.matrix3.z_axis.as_dvec3())
+}
+
+fn is_rigid(m: &DMat3) -> bool {
+    let g = m.transpose() * *m;
+    let d = g - DMat3::IDENTITY;
+    d.x_axis.abs().max_element().max(d.y_axis.abs().max_element()).max(d.z_axis.abs().max_element()) < 1e-5
+}

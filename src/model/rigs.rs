@@ -1,0 +1,169 @@
+//! Built-in rigs, made by code. Their serialized form lives under `assets/` (a test keeps the two
+//! equal) and `builtin:NAME` loads them.
+
+use std::f64::consts::PI;
+
+use glam::Vec3;
+
+use super::joint::{BallLimits, Chart, Joint, Limit};
+use super::rotation::EulerOrder;
+use super::skeleton::{Bone, Skeleton};
+
+/// The names of the built-in rigs.
+pub const BUILTIN_RIGS: &[&str] = &["humanoid", "arm", "gimbal", "tentacle"];
+
+/// The built-in rig called `name`, if there is one.
+pub fn builtin(name: &str) -> Option<Skeleton> {
+    match name {
+        "humanoid" => Some(humanoid()),
+        "arm" => Some(arm()),
+        "gimbal" => Some(gimbal()),
+        "tentacle" => Some(tentacle()),
+        _ => None,
+    }
+}
+
+fn deg(d: f64) -> f64 {
+    d * PI / 180.0
+}
+
+fn range_deg(min: f64, max: f64) -> Option<Limit> {
+    Some(Limit::new(deg(min), deg(max)))
+}
+
+/// A ball joint on an Euler chart with per-angle ranges in degrees.
+fn euler_ball(order: &str, ranges: [(f64, f64); 3]) -> Joint {
+    let order = EulerOrder::parse(order).unwrap_or_else(|| unreachable!("built-in orders are valid"));
+    Joint::Ball { chart: Chart::Euler { order }, limits: BallLimits::Euler { ranges: ranges.map(|(a, b)| range_deg(a, b)) } }
+}
+
+/// Mirror image (across the body's YZ plane) of a left-side joint: rotations about Y and Z
+/// change sign, rotations about X keep it; hinge axes are mirrored.
+fn mirror(joint: &Joint) -> Joint {
+    let flip = |r: Option<Limit>| r.map(|l| Limit::new(-l.max, -l.min));
+    match joint {
+        Joint::Ball { chart: Chart::Euler { order }, limits: BallLimits::Euler { ranges } } => {
+            let mut mirrored = *ranges;
+            for (i, axis) in order.axes.iter().enumerate() {
+                if *axis != 0 {
+                    mirrored[i] = flip(ranges[i]);
+                }
+            }
+            Joint::Ball { chart: Chart::Euler { order: *order }, limits: BallLimits::Euler { ranges: mirrored } }
+        }
+        // A rotation about axis a mirrors to one about M·a by the opposite angle: about −(M·a)
+        // by the same angle. M·a flips x, so the stored axis becomes (x, −y, −z).
+        Joint::Hinge { axis, limit } => Joint::Hinge { axis: [axis[0], -axis[1], -axis[2]], limit: *limit },
+        other => other.clone(),
+    }
+}
+
+fn mirror_x(v: Vec3) -> Vec3 {
+    Vec3::new(-v.x, v.y, v.z)
+}
+
+struct RigBuilder {
+    bones: Vec<Bone>,
+}
+
+impl RigBuilder {
+    fn add(&mut self, name: &str, parent: Option<&str>, offset: Vec3, tail: Vec3, joint: Joint) -> usize {
+        let parent = parent.map(|p| self.index(p));
+        self.bones.push(Bone::new(name, parent, offset, joint).with_tail(tail));
+        self.bones.len() - 1
+    }
+
+    fn index(&self, name: &str) -> usize {
+        self.bones.iter().position(|b| b.name == name).unwrap_or_else(|| unreachable!("built-in parent '{name}' exists"))
+    }
+
+    fn build(self, effectors: &[&str]) -> Skeleton {
+        let names: Vec<String> = effectors.iter().map(|s| s.to_string()).collect();
+        Skeleton::with_effectors(self.bones, &names).unwrap_or_else(|e| unreachable!("built-in rig is valid: {e}"))
+    }
+
+    /// Appends the mirror image of the left-side bones `names` (in order) as `_r` bones; called
+    /// right after the left side so that the bones stay in depth-first order.
+    fn mirror_side(&mut self, names: &[&str]) {
+        for name in names {
+            let left = self.bones[self.index(name)].clone();
+            let parent_name = left.parent.map(|p| self.bones[p].name.replace("_l", "_r"));
+            let right_name = name.replace("_l", "_r");
+            self.add(&right_name, parent_name.as_deref(), mirror_x(left.offset), mirror_x(left.tail), mirror(&left.joint));
+        }
+    }
+}
+
+/// A 22-bone humanoid in T-pose (meters, +Y up, facing +Z, its left at +X): free root, ball
+/// spine, neck, head, clavicles, shoulders, wrists, hips and ankles with anatomical Euler ranges,
+/// hinge elbows, knees and toes. End effectors: hands, feet, head.
+pub fn humanoid() -> Skeleton {
+    let root_order = EulerOrder::parse("YXZ").unwrap_or_else(|| unreachable!());
+    let mut r = RigBuilder { bones: Vec::new() };
+    r.add("hip", None, Vec3::new(0.0, 0.95, 0.0), Vec3::new(0.0, 0.1, 0.0), Joint::Free { chart: Chart::Euler { order: root_order } });
+    let trunk = [(-30.0, 45.0), (-30.0, 30.0), (-35.0, 35.0)];
+    r.add("spine", Some("hip"), Vec3::new(0.0, 0.1, 0.0), Vec3::new(0.0, 0.17, 0.0), euler_ball("XZY", trunk));
+    r.add("chest", Some("spine"), Vec3::new(0.0, 0.17, 0.0), Vec3::new(0.0, 0.2, 0.0), euler_ball("XZY", trunk));
+    r.add("neck", Some("chest"), Vec3::new(0.0, 0.2, 0.0), Vec3::new(0.0, 0.1, 0.0), euler_ball("XZY", [(-40.0, 50.0), (-35.0, 35.0), (-50.0, 50.0)]));
+    r.add("head", Some("neck"), Vec3::new(0.0, 0.1, 0.0), Vec3::new(0.0, 0.22, 0.0), euler_ball("XZY", [(-40.0, 40.0), (-30.0, 30.0), (-60.0, 60.0)]));
+    // Left arm along +X. Raising the arm is +z, swinging it forward is −y, twist is x.
+    r.add("clavicle_l", Some("chest"), Vec3::new(0.03, 0.16, 0.0), Vec3::new(0.14, 0.0, 0.0), euler_ball("XYZ", [(-10.0, 10.0), (-20.0, 15.0), (-10.0, 30.0)]));
+    r.add("shoulder_l", Some("clavicle_l"), Vec3::new(0.14, 0.0, 0.0), Vec3::new(0.28, 0.0, 0.0), euler_ball("XYZ", [(-90.0, 90.0), (-135.0, 45.0), (-85.0, 135.0)]));
+    // Elbow flexion brings the forearm forward (+Z): a rotation about −Y for the left arm.
+    r.add("elbow_l", Some("shoulder_l"), Vec3::new(0.28, 0.0, 0.0), Vec3::new(0.25, 0.0, 0.0), Joint::Hinge { axis: [0.0, -1.0, 0.0], limit: range_deg(0.0, 150.0) });
+    r.add("hand_l", Some("elbow_l"), Vec3::new(0.25, 0.0, 0.0), Vec3::new(0.09, 0.0, 0.0), euler_ball("XYZ", [(-80.0, 80.0), (-30.0, 30.0), (-70.0, 80.0)]));
+    r.mirror_side(&["clavicle_l", "shoulder_l", "elbow_l", "hand_l"]);
+    // Left leg along −Y. Flexing the hip forward is −x, abduction is +z, twist is y.
+    r.add("thigh_l", Some("hip"), Vec3::new(0.1, -0.05, 0.0), Vec3::new(0.0, -0.45, 0.0), euler_ball("XZY", [(-120.0, 30.0), (-30.0, 60.0), (-45.0, 45.0)]));
+    // Knee flexion brings the shin backward (−Z): a rotation about +X.
+    r.add("knee_l", Some("thigh_l"), Vec3::new(0.0, -0.45, 0.0), Vec3::new(0.0, -0.43, 0.0), Joint::Hinge { axis: [1.0, 0.0, 0.0], limit: range_deg(0.0, 150.0) });
+    r.add("foot_l", Some("knee_l"), Vec3::new(0.0, -0.43, 0.0), Vec3::new(0.0, -0.05, 0.14), euler_ball("XZY", [(-45.0, 30.0), (-20.0, 20.0), (-25.0, 25.0)]));
+    r.add("toe_l", Some("foot_l"), Vec3::new(0.0, -0.05, 0.14), Vec3::new(0.0, 0.0, 0.06), Joint::Hinge { axis: [1.0, 0.0, 0.0], limit: range_deg(-60.0, 30.0) });
+    r.mirror_side(&["thigh_l", "knee_l", "foot_l", "toe_l"]);
+    r.build(&["hand_l", "hand_r", "foot_l", "foot_r", "head"])
+}
+
+/// An industrial arm: a fixed base, a slider carriage on a rail, a turret, and hinges for
+/// shoulder, elbow, wrist and tool roll, all with ranges. End effector: `tool`.
+pub fn arm() -> Skeleton {
+    let mut r = RigBuilder { bones: Vec::new() };
+    r.add("base", None, Vec3::ZERO, Vec3::new(0.0, 0.1, 0.0), Joint::Fixed);
+    r.add("carriage", Some("base"), Vec3::new(0.0, 0.1, 0.0), Vec3::new(0.0, 0.15, 0.0), Joint::Slider { axis: [1.0, 0.0, 0.0], limit: Some(Limit::new(-1.0, 1.0)) });
+    r.add("turret", Some("carriage"), Vec3::new(0.0, 0.15, 0.0), Vec3::new(0.0, 0.3, 0.0), Joint::Hinge { axis: [0.0, 1.0, 0.0], limit: range_deg(-170.0, 170.0) });
+    r.add("shoulder", Some("turret"), Vec3::new(0.0, 0.3, 0.0), Vec3::new(0.0, 0.6, 0.0), Joint::Hinge { axis: [0.0, 0.0, 1.0], limit: range_deg(-100.0, 100.0) });
+    r.add("elbow", Some("shoulder"), Vec3::new(0.0, 0.6, 0.0), Vec3::new(0.5, 0.0, 0.0), Joint::Hinge { axis: [0.0, 0.0, 1.0], limit: range_deg(-145.0, 145.0) });
+    r.add("wrist", Some("elbow"), Vec3::new(0.5, 0.0, 0.0), Vec3::new(0.15, 0.0, 0.0), Joint::Hinge { axis: [0.0, 0.0, 1.0], limit: range_deg(-120.0, 120.0) });
+    r.add("tool", Some("wrist"), Vec3::new(0.15, 0.0, 0.0), Vec3::new(0.1, 0.0, 0.0), Joint::Hinge { axis: [1.0, 0.0, 0.0], limit: range_deg(-180.0, 180.0) });
+    r.build(&["tool"])
+}
+
+/// One ball joint on the Euler chart ZYX (intrinsic) carrying a long bone with a fin, for
+/// showing gimbal lock: at `gimbal.y = ±90°` the `z` and `x` angles turn about the same axis.
+pub fn gimbal() -> Skeleton {
+    let order = EulerOrder::parse("ZYX").unwrap_or_else(|| unreachable!());
+    let mut r = RigBuilder { bones: Vec::new() };
+    r.add("gimbal", None, Vec3::ZERO, Vec3::new(1.0, 0.0, 0.0), Joint::Ball { chart: Chart::Euler { order }, limits: BallLimits::None });
+    r.add("fin", Some("gimbal"), Vec3::new(0.8, 0.0, 0.0), Vec3::new(0.0, 0.25, 0.0), Joint::Fixed);
+    r.build(&["gimbal"])
+}
+
+/// A 12-segment ball-joint chain (quaternion charts, 50° swing cones, ±30° twist) standing up
+/// along +Y, with a fixed `tip` bone at its end as the end effector.
+pub fn tentacle() -> Skeleton {
+    let mut r = RigBuilder { bones: Vec::new() };
+    let mut parent: Option<String> = None;
+    let mut offset = Vec3::ZERO;
+    for i in 0..12 {
+        let length = 0.2 - 0.008 * i as f32;
+        let name = format!("seg{i:02}");
+        let joint = Joint::Ball {
+            chart: Chart::Quaternion,
+            limits: BallLimits::Cone { twist_axis: [0.0, 1.0, 0.0], max_swing: deg(50.0), twist: Limit::new(deg(-30.0), deg(30.0)) },
+        };
+        r.add(&name, parent.as_deref(), offset, Vec3::new(0.0, length, 0.0), joint);
+        offset = Vec3::new(0.0, length, 0.0);
+        parent = Some(name);
+    }
+    r.add("tip", parent.as_deref(), offset, Vec3::new(0.0, 0.05, 0.0), Joint::Fixed);
+    r.build(&["tip"])
+}

@@ -1,0 +1,333 @@
+//! Skinning: bind-pose mesh → posed world-space positions and normals.
+//!
+//! Per frame, a palette `world_from_mesh[j] = world_from_bone[bone(j)] · bone_from_mesh[j]` is
+//! computed once per skin joint; then every vertex blends its joints' palette entries:
+//! - **LBS** (linear blend skinning) averages the matrices: `v' = (Σ wᵢ Mᵢ) v`; normals use the
+//!   cofactor of the blended linear part (exact for any invertible blend, including scale).
+//! - **DQS** (dual-quaternion skinning, Kavan et al. 2007) averages unit dual quaternions, each
+//!   flipped into the hemisphere of the vertex's first (heaviest) influence, and normalizes, so a
+//!   blend of rotations stays a rotation (no candy-wrapper collapse). A palette entry that is not
+//!   rigid is split as `M = T·R·U` (Gram–Schmidt: `R` a rotation, `U` upper-triangular scale and
+//!   shear in mesh space); `U` is blended linearly first (`v_s = Σ wᵢ Uᵢ v`), then the rigid parts
+//!   as dual quaternions. When every entry is rigid (the usual case) that step is skipped.
+//!
+//! [`Skinner`] owns the output buffers and the palette; after the first frame it allocates
+//! nothing. Above [`PARALLEL_MIN_VERTICES`] the vertices are split into chunks run by rayon.
+
+use glam::{Affine3A, Mat3A, Quat, Vec3, Vec3A, Vec4};
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+
+use super::mesh::SkinnedMesh;
+
+/// Meshes with at least this many vertices are skinned in parallel chunks.
+pub const PARALLEL_MIN_VERTICES: usize = 16_384;
+
+/// Vertices per parallel work item.
+const CHUNK_VERTICES: usize = 4096;
+
+/// Palette entries whose scale/shear part differs from identity by less than this are rigid.
+const RIGID_TOLERANCE: f32 = 1e-4;
+
+/// How skinned vertices blend their joints.
+#[derive(Copy, Clone, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum SkinningMethod {
+    /// Linear blend skinning.
+    #[default]
+    Lbs,
+    /// Dual-quaternion skinning.
+    Dqs,
+}
+
+impl SkinningMethod {
+    /// Parses `lbs` or `dqs` (any case).
+    pub fn parse(text: &str) -> Option<SkinningMethod> {
+        match text.to_ascii_lowercase().as_str() {
+            "lbs" => Some(SkinningMethod::Lbs),
+            "dqs" => Some(SkinningMethod::Dqs),
+            _ => None,
+        }
+    }
+
+    /// `lbs` or `dqs`.
+    pub fn name(self) -> &'static str {
+        match self {
+            SkinningMethod::Lbs => "lbs",
+            SkinningMethod::Dqs => "dqs",
+        }
+    }
+}
+
+/// Why a mesh cannot be skinned with the given bone transforms.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum SkinningError {
+    /// `world_from_bone` is shorter than the mesh's bone indices require.
+    #[error("mesh '{mesh}' uses bone {bone}, but only {bones} bone transforms were given")]
+    MissingBone {
+        /// The mesh.
+        mesh: String,
+        /// The largest bone index the mesh uses.
+        bone: usize,
+        /// Transforms given.
+        bones: usize,
+    },
+}
+
+/// A rigid transform as a unit dual quaternion (`real` = rotation, `dual` = ½ t ⊗ real), both
+/// stored as `Vec4` (x, y, z, w) so that blending is plain SIMD arithmetic.
+#[derive(Copy, Clone, Debug, PartialEq)]
+struct DualQuat {
+    real: Vec4,
+    dual: Vec4,
+}
+
+impl DualQuat {
+    fn from_rotation_translation(rotation: Quat, translation: Vec3A) -> DualQuat {
+        let t = Quat::from_xyzw(translation.x, translation.y, translation.z, 0.0);
+        DualQuat { real: Vec4::from(rotation), dual: Vec4::from(t * rotation) * 0.5 }
+    }
+}
+
+/// `M = T·R·U`: the rotation `R` (a proper rotation, Gram–Schmidt on the first two columns) and
+/// `U = Rᵀ L` (upper triangular) of an affine transform's linear part `L`. A singular `L` gives
+/// `R = I`, `U = L`, which is still exact.
+fn split_rigid(linear: Mat3A) -> (Quat, Mat3A) {
+    let c0 = linear.x_axis;
+    let c1 = linear.y_axis;
+    let q0 = c0.normalize_or_zero();
+    let q1 = (c1 - q0 * c1.dot(q0)).normalize_or_zero();
+    if q0 == Vec3A::ZERO || q1 == Vec3A::ZERO || linear.determinant().abs() < 1e-12 {
+        return (Quat::IDENTITY, linear);
+    }
+    let r = Mat3A::from_cols(q0, q1, q0.cross(q1));
+    (Quat::from_mat3a(&r).normalize(), r.transpose() * linear)
+}
+
+/// The cofactor matrix `det(L)·L⁻ᵀ` of `L`: it maps normals the way `L` maps surfaces.
+#[inline(always)]
+fn cofactor(x: Vec3A, y: Vec3A, z: Vec3A) -> Mat3A {
+    Mat3A::from_cols(y.cross(z), z.cross(x), x.cross(y))
+}
+
+/// Reusable skinning state: output buffers (`positions`, `normals`, world space, in the mesh's
+/// vertex order) and per-joint scratch. One per displayed mesh; reuse it every frame.
+#[derive(Clone, Debug, Default)]
+pub struct Skinner {
+    /// Skinned vertex positions, world space.
+    pub positions: Vec<Vec3>,
+    /// Skinned unit normals, world space.
+    pub normals: Vec<Vec3>,
+    palette: Vec<Affine3A>,
+    dual: Vec<DualQuat>,
+    shear: Vec<Mat3A>,
+    shear_cofactor: Vec<Mat3A>,
+}
+
+impl Skinner {
+    /// An empty skinner (buffers grow on the first update).
+    pub fn new() -> Skinner {
+        Skinner::default()
+    }
+
+    /// Skins `mesh` with its own method (see [`Skinner::update`]).
+    pub fn update_mesh(&mut self, mesh: &SkinnedMesh, world_from_bone: &[Affine3A]) -> Result<(), SkinningError> {
+        self.update(mesh, world_from_bone, mesh.method)
+    }
+
+    /// Skins `mesh` for the bone transforms `world_from_bone` (from FK) with `method`, writing
+    /// `self.positions` and `self.normals`. Allocates only when the mesh grew since last time.
+    pub fn update(&mut self, mesh: &SkinnedMesh, world_from_bone: &[Affine3A], method: SkinningMethod) -> Result<(), SkinningError> {
+        let bone = mesh.max_bone();
+        if bone >= world_from_bone.len() {
+            return Err(SkinningError::MissingBone { mesh: mesh.name.clone(), bone, bones: world_from_bone.len() });
+        }
+        let skin = mesh.skin();
+        self.palette.clear();
+        self.palette.extend(skin.bones.iter().zip(&skin.bone_from_mesh).map(|(&b, m)| world_from_bone[b] * *m));
+        let n = mesh.vertex_count();
+        self.positions.resize(n, Vec3::ZERO);
+        self.normals.resize(n, Vec3::ZERO);
+        let input = Input {
+            positions: mesh.positions(),
+            normals: mesh.normals(),
+            joints: mesh.influences().joints(),
+            weights: mesh.influences().weights(),
+            k: mesh.influences().per_vertex(),
+        };
+        match method {
+            SkinningMethod::Lbs => {
+                let palette = &self.palette[..];
+                run_chunks(&mut self.positions, &mut self.normals, |start, p, nrm| by_k(input.k, |k| lbs(k, &input, palette, start, p, nrm)));
+            }
+            SkinningMethod::Dqs => {
+                self.dual.clear();
+                self.shear.clear();
+                self.shear_cofactor.clear();
+                let mut rigid = true;
+                for m in &self.palette {
+                    let (rotation, shear) = split_rigid(m.matrix3);
+                    rigid &= shear.abs_diff_eq(Mat3A::IDENTITY, RIGID_TOLERANCE);
+                    self.dual.push(DualQuat::from_rotation_translation(rotation, m.translation));
+                    self.shear.push(shear);
+                    self.shear_cofactor.push(cofactor(shear.x_axis, shear.y_axis, shear.z_axis));
+                }
+                let dual = &self.dual[..];
+                if rigid {
+                    run_chunks(&mut self.positions, &mut self.normals, |start, p, nrm| by_k(input.k, |k| dqs::<false>(k, &input, dual, &[], &[], start, p, nrm)));
+                } else {
+                    let (shear, cof) = (&self.shear[..], &self.shear_cofactor[..]);
+                    run_chunks(&mut self.positions, &mut self.normals, |start, p, nrm| by_k(input.k, |k| dqs::<true>(k, &input, dual, shear, cof, start, p, nrm)));
+                }
+            }
+        }
+        Ok(())
+    }
+}
+
+/// The mesh arrays a kernel reads.
+#[derive(Clone, Copy)]
+struct Input<'a> {
+    positions: &'a [Vec3],
+    normals: &'a [Vec3],
+    joints: &'a [u16],
+    weights: &'a [f32],
+    k: usize,
+}
+
+/// Calls `f` with the influence count as a literal for the common counts so that the inlined
+/// kernel's inner loop is unrolled; other counts run the same kernel with a variable count.
+#[inline(always)]
+fn by_k(k: usize, f: impl FnOnce(usize)) {
+    match k {
+        1 => f(1),
+        2 => f(2),
+        3 => f(3),
+        4 => f(4),
+        8 => f(8),
+        _ => f(k),
+    }
+}
+
+/// Runs `kernel(first_vertex, positions_chunk, normals_chunk)` over the whole output, in parallel
+/// chunks for large meshes.
+fn run_chunks(positions: &mut [Vec3], normals: &mut [Vec3], kernel: impl Fn(usize, &mut [Vec3], &mut [Vec3]) + Sync) {
+    if positions.len() >= PARALLEL_MIN_VERTICES && rayon::current_num_threads() > 1 {
+        positions
+            .par_chunks_mut(CHUNK_VERTICES)
+            .zip(normals.par_chunks_mut(CHUNK_VERTICES))
+            .enumerate()
+            .for_each(|(c, (p, n))| kernel(c * CHUNK_VERTICES, p, n));
+    } else {
+        kernel(0, positions, normals);
+    }
+}
+
+/// Linear blend skinning of the vertices `start..start + out_p.len()`.
+#[inline(always)]
+fn lbs(k: usize, input: &Input, palette: &[Affine3A], start: usize, out_p: &mut [Vec3], out_n: &mut [Vec3]) {
+    let end = start + out_p.len();
+    let joints = input.joints[start * k..end * k].chunks_exact(k);
+    let weights = input.weights[start * k..end * k].chunks_exact(k);
+    let vertices = input.positions[start..end].iter().zip(&input.normals[start..end]);
+    for ((((p, n), (js, ws)), op), on) in vertices.zip(joints.zip(weights)).zip(out_p.iter_mut()).zip(out_n.iter_mut()) {
+        let (mut x, mut y, mut z, mut t) = (Vec3A::ZERO, Vec3A::ZERO, Vec3A::ZERO, Vec3A::ZERO);
+        for s in 0..k {
+            let m = &palette[usize::from(js[s])];
+            let w = ws[s];
+            x += m.matrix3.x_axis * w;
+            y += m.matrix3.y_axis * w;
+            z += m.matrix3.z_axis * w;
+            t += m.translation * w;
+        }
+        *op = Vec3::from(x * p.x + y * p.y + z * p.z + t);
+        let c = cofactor(x, y, z);
+        *on = Vec3::from((c.x_axis * n.x + c.y_axis * n.y + c.z_axis * n.z).normalize_or_zero());
+    }
+}
+
+/// Dual-quaternion skinning of the vertices `start..start + out_p.len()`; with `SHEAR`, the
+/// per-joint scale/shear matrices are blended first.
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+fn dqs<const SHEAR: bool>(k: usize, input: &Input, dual: &[DualQuat], shear: &[Mat3A], shear_cofactor: &[Mat3A], start: usize, out_p: &mut [Vec3], out_n: &mut [Vec3]) {
+    let end = start + out_p.len();
+    let joints = input.joints[start * k..end * k].chunks_exact(k);
+    let weights = input.weights[start * k..end * k].chunks_exact(k);
+    let vertices = input.positions[start..end].iter().zip(&input.normals[start..end]);
+    for ((((p, n), (js, ws)), op), on) in vertices.zip(joints.zip(weights)).zip(out_p.iter_mut()).zip(out_n.iter_mut()) {
+        let pivot = dual[usize::from(js[0])].real;
+        let (mut real, mut du) = (Vec4::ZERO, Vec4::ZERO);
+        let mut p = Vec3A::from(*p);
+        let mut n = Vec3A::from(*n);
+        if SHEAR {
+            let (mut sp, mut sn) = (Vec3A::ZERO, Vec3A::ZERO);
+            for s in 0..k {
+                let j = usize::from(js[s]);
+                sp += shear[j].mul_vec3a(p) * ws[s];
+                sn += shear_cofactor[j].mul_vec3a(n) * ws[s];
+            }
+            p = sp;
+            n = sn;
+        }
+        for s in 0..k {
+            let d = &dual[usize::from(js[s])];
+            let w = if d.real.dot(pivot) < 0.0 { -ws[s] } else { ws[s] };
+            real += d.real * w;
+            du += d.dual * w;
+        }
+        let len = real.length();
+        // Weights are positive and sum to 1 and all reals sit in one hemisphere, so |real| ≥
+        // the largest weight ≥ 1/k: the division is safe.
+        let inv = 1.0 / len;
+        let (real, du) = (real * inv, du * inv);
+        let rotation = Quat::from_vec4(real);
+        let rv = Vec3A::from(real.truncate());
+        let dv = Vec3A::from(du.truncate());
+        let translation = (dv * real.w - rv * du.w + rv.cross(dv)) * 2.0;
+        *op = Vec3::from(rotation.mul_vec3a(p) + translation);
+        *on = Vec3::from(rotation.mul_vec3a(n).normalize_or_zero());
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn split_rigid_reproduces_the_matrix() {
+        let r = Quat::from_euler(glam::EulerRot::ZYX, 0.3, -1.1, 2.0);
+        for l in [
+            Mat3A::from_quat(r),
+            Mat3A::from_quat(r) * Mat3A::from_diagonal(Vec3::new(2.0, 0.5, 3.0)),
+            Mat3A::from_quat(r) * Mat3A::from_diagonal(Vec3::new(-1.0, 1.0, 1.0)),
+            Mat3A::from_cols(Vec3A::X, Vec3A::new(0.4, 1.0, 0.0), Vec3A::Z),
+            Mat3A::ZERO,
+        ] {
+            let (q, u) = split_rigid(l);
+            assert!((Mat3A::from_quat(q) * u).abs_diff_eq(l, 1e-5), "{l:?}");
+            assert!(Mat3A::from_quat(q).determinant() > 0.0);
+        }
+        let (q, u) = split_rigid(Mat3A::from_quat(r));
+        assert!(q.abs_diff_eq(r, 1e-6) || q.abs_diff_eq(-r, 1e-6));
+        assert!(u.abs_diff_eq(Mat3A::IDENTITY, 1e-6));
+    }
+
+    #[test]
+    fn dual_quaternion_moves_points_like_the_matrix() {
+        let r = Quat::from_axis_angle(Vec3::new(1.0, 2.0, 3.0).normalize(), 1.3);
+        let t = Vec3A::new(0.5, -2.0, 4.0);
+        let dq = DualQuat::from_rotation_translation(r, t);
+        let rv = Vec3A::from(dq.real.truncate());
+        let dv = Vec3A::from(dq.dual.truncate());
+        let back = (dv * dq.real.w - rv * dq.dual.w + rv.cross(dv)) * 2.0;
+        assert!((back - t).length() < 1e-5, "{back:?}");
+    }
+
+    #[test]
+    fn methods_parse() {
+        assert_eq!(SkinningMethod::parse("DQS"), Some(SkinningMethod::Dqs));
+        assert_eq!(SkinningMethod::parse("lbs").map(SkinningMethod::name), Some("lbs"));
+        assert_eq!(SkinningMethod::parse("linear"), None);
+    }
+}

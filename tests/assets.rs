@@ -1,0 +1,59 @@
+//! The built-in rigs under `assets/` are exactly what the code in `model::rigs` makes.
+//! Run with `OSSA_REGENERATE=1` to rewrite them after changing a rig.
+
+use ossa::io::{builtin_document, project};
+use ossa::model::document::Document;
+use ossa::model::rigs;
+
+#[test]
+fn assets_match_the_rig_code() {
+    let regenerate = std::env::var("OSSA_REGENERATE").is_ok_and(|v| v == "1");
+    for name in rigs::BUILTIN_RIGS {
+        let made = Document::new(name, rigs::builtin(name).expect("listed rig exists"));
+        let text = project::to_string(&made) + "\n";
+        let path = format!("{}/assets/{name}.ossa", env!("CARGO_MANIFEST_DIR"));
+        if regenerate {
+            std::fs::write(&path, &text).expect("write asset");
+            continue;
+        }
+        let stored = std::fs::read_to_string(&path).expect("asset exists");
+        assert_eq!(stored, text, "assets/{name}.ossa is stale: run OSSA_REGENERATE=1 cargo test --test assets");
+        let loaded = builtin_document(name).expect("builtin parses");
+        assert_eq!(loaded, made, "builtin:{name} loads to the same document");
+    }
+}
+
+#[test]
+fn project_round_trip_is_exact() {
+    for name in rigs::BUILTIN_RIGS {
+        let mut doc = builtin_document(name).expect("builtin");
+        // A non-rest pose and a pin must survive too.
+        for (i, v) in doc.pose.iter_mut().enumerate() {
+            *v += 0.01 * (i as f64 % 3.0);
+        }
+        ossa::model::dofs::enforce_limits(doc.skeleton.layout(), doc.skeleton.bones(), &mut doc.pose);
+        doc.pins.push(doc.skeleton.len() - 1);
+        let text = project::to_string(&doc);
+        let again = project::parse(&text, "memory").expect("parses");
+        assert_eq!(again, doc);
+        assert_eq!(project::to_string(&again), text, "load → save is byte-identical");
+    }
+}
+
+#[test]
+fn unknown_fields_are_tolerated_and_errors_name_the_place() {
+    let doc = builtin_document("arm").unwrap();
+    let mut value: serde_json::Value = serde_json::from_str(&project::to_string(&doc)).unwrap();
+    value["future_feature"] = serde_json::json!({"anything": [1, 2, 3]});
+    value["skeleton"]["bones"][1]["future_bone_field"] = serde_json::json!(true);
+    let loaded = project::parse(&value.to_string(), "future.ossa").expect("unknown fields ignored");
+    assert_eq!(loaded.skeleton, doc.skeleton);
+
+    let err = project::parse("{\"format\": \"ossa\", \"version\": 1,", "broken.ossa").unwrap_err();
+    assert_eq!(err.file, "broken.ossa");
+    assert!(err.message.contains("line 1"), "{}", err.message);
+
+    value["skeleton"]["bones"][2]["parent"] = serde_json::json!(5);
+    let err = project::parse(&value.to_string(), "cycle.ossa").unwrap_err();
+    assert!(err.to_string().starts_with("cycle.ossa: skeleton: bone 2"), "{err}");
+}
