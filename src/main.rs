@@ -22,6 +22,31 @@ fn main() {
             }
         }
     } else {
-        eprintln!("the editor is not built yet");
+        run_editor(&args);
+    }
+}
+
+/// The editor branch: `ossa` opens the built-in humanoid, `ossa FILE` opens FILE.
+fn run_editor(args: &[String]) {
+    let open = match args {
+        [] => None,
+        [flag] if flag == "--help" || flag == "-h" => {
+            println!("usage: ossa [FILE | builtin:NAME]    open the editor");
+            println!("       ossa <{}> ...    run headless (see docs/cli.md)", ossa::cli::SUBCOMMANDS.join("|"));
+            return;
+        }
+        [flag] if flag.starts_with('-') => {
+            eprintln!("ossa: unknown option '{flag}' (try --help)");
+            std::process::exit(2);
+        }
+        [file] => Some(file.clone()),
+        _ => {
+            eprintln!("ossa: the editor opens one file at a time (try --help)");
+            std::process::exit(2);
+        }
+    };
+    if let Err(e) = ossa::app::run(open) {
+        eprintln!("ossa: cannot start the editor: {e}");
+        std::process::exit(1);
     }
 }

@@ -25,7 +25,9 @@ const NEAR_PER_DISTANCE: f32 = 1e-3;
 /// Smallest perspective near plane in meters.
 const MIN_NEAR: f32 = 1e-5;
 /// Smallest half depth of the orthographic view volume in meters (it is centered on the eye).
-const MIN_ORTHO_HALF_DEPTH: f32 = 1000.0;
+const MIN_ORTHO_HALF_DEPTH: f32 = 100.0;
+/// Orthographic half depth as a multiple of the orbit distance.
+const ORTHO_HALF_DEPTH_PER_DISTANCE: f32 = 20.0;
 /// Below this clip-space w a point counts as behind a perspective camera.
 const MIN_CLIP_W: f32 = 1e-6;
 
@@ -41,7 +43,10 @@ pub struct ViewportRect {
 impl ViewportRect {
     /// A viewport at the origin with the given size.
     pub fn from_size(size: Vec2) -> Self {
-        Self { min: Vec2::ZERO, size }
+        Self {
+            min: Vec2::ZERO,
+            size,
+        }
     }
 
     /// Width divided by height, 1 for a degenerate rectangle.
@@ -132,6 +137,28 @@ impl Default for Camera {
 }
 
 impl Camera {
+    /// A copy with every field made usable: finite, pitch within ±π/2, distance within
+    /// [`MIN_DISTANCE`]..[`MAX_DISTANCE`], field of view within 0.01..3 rad. Apply it to cameras
+    /// read from files; the renderer applies it to every camera it is given.
+    pub fn sanitized(&self) -> Self {
+        use std::f32::consts::FRAC_PI_2;
+        let default = Self::default();
+        let finite_or =
+            |value: f32, fallback: f32| if value.is_finite() { value } else { fallback };
+        Self {
+            target: if self.target.is_finite() {
+                self.target
+            } else {
+                default.target
+            },
+            yaw: finite_or(self.yaw, default.yaw),
+            pitch: finite_or(self.pitch, default.pitch).clamp(-FRAC_PI_2, FRAC_PI_2),
+            distance: finite_or(self.distance, default.distance).clamp(MIN_DISTANCE, MAX_DISTANCE),
+            orthographic: self.orthographic,
+            fov_y: finite_or(self.fov_y, default.fov_y).clamp(0.01, 3.0),
+        }
+    }
+
     /// Unit vector from the target toward the eye.
     pub fn back(&self) -> Vec3 {
         let (sin_yaw, cos_yaw) = self.yaw.sin_cos();
@@ -177,7 +204,7 @@ impl Camera {
 
     /// Half depth of the orthographic view volume, which is centered on the eye.
     fn ortho_half_depth(&self) -> f32 {
-        (self.distance * 100.0).max(MIN_ORTHO_HALF_DEPTH)
+        (self.distance * ORTHO_HALF_DEPTH_PER_DISTANCE).max(MIN_ORTHO_HALF_DEPTH)
     }
 
     /// The projection (reversed Z, depth in 0..1, NDC y up) for a viewport of the given aspect.
@@ -234,6 +261,17 @@ impl Camera {
         }
     }
 
+    /// The point of the plane through the target (facing the camera) that is under `screen`;
+    /// the same formula holds for both projections since the visible half height at the target
+    /// depth is `distance · tan(fov_y / 2)` in each.
+    pub fn point_on_target_plane(&self, screen: Vec2, viewport: ViewportRect) -> Vec3 {
+        let ndc = viewport.ndc_from_screen(screen);
+        let half_height = self.half_height_at_target();
+        self.target
+            + self.right() * (ndc.x * half_height * viewport.aspect())
+            + self.up() * (ndc.y * half_height)
+    }
+
     /// World meters covered by one screen pixel at the depth of `point` (for constant-size gizmos).
     pub fn world_per_pixel(&self, point: Vec3, viewport_height_px: f32) -> f32 {
         let depth = if self.orthographic {
@@ -249,13 +287,15 @@ impl Camera {
     pub fn orbit(&mut self, dx_pixels: f32, dy_pixels: f32) {
         use std::f32::consts::{FRAC_PI_2, TAU};
         self.yaw = (self.yaw - dx_pixels * ORBIT_RADIANS_PER_PIXEL).rem_euclid(TAU);
-        self.pitch = (self.pitch + dy_pixels * ORBIT_RADIANS_PER_PIXEL).clamp(-FRAC_PI_2, FRAC_PI_2);
+        self.pitch =
+            (self.pitch + dy_pixels * ORBIT_RADIANS_PER_PIXEL).clamp(-FRAC_PI_2, FRAC_PI_2);
     }
 
     /// Pan so the point at the target's depth follows the cursor by `delta_pixels`.
     pub fn pan(&mut self, delta_pixels: Vec2, viewport_size: Vec2) {
         let meters_per_pixel = 2.0 * self.half_height_at_target() / viewport_size.y.max(1.0);
-        self.target += meters_per_pixel * (self.up() * delta_pixels.y - self.right() * delta_pixels.x);
+        self.target +=
+            meters_per_pixel * (self.up() * delta_pixels.y - self.right() * delta_pixels.x);
     }
 
     /// Zoom by `wheel` notches (positive zooms in) toward the point under `cursor`.
@@ -270,18 +310,19 @@ impl Camera {
         let new_distance =
             (self.distance * ZOOM_FACTOR_PER_NOTCH.powf(-wheel)).clamp(MIN_DISTANCE, MAX_DISTANCE);
         let scale = new_distance / self.distance;
-        let viewport = ViewportRect::from_size(viewport_size);
-        let (origin, direction) = self.ray(cursor, viewport);
-        let forward = self.forward();
-        let along = (self.target - origin).dot(forward) / direction.dot(forward);
-        let fixed_point = origin + along * direction;
+        let fixed_point =
+            self.point_on_target_plane(cursor, ViewportRect::from_size(viewport_size));
         self.target = fixed_point + (self.target - fixed_point) * scale;
         self.distance = new_distance;
     }
 
     /// Center on a bounding sphere and set the distance so it fits the viewport with a margin.
     pub fn frame(&mut self, center: Vec3, radius: f32, aspect: f32) {
-        let radius = if radius.is_finite() && radius > 0.0 { radius } else { 1.0 };
+        let radius = if radius.is_finite() && radius > 0.0 {
+            radius
+        } else {
+            1.0
+        };
         let aspect = sanitize_aspect(aspect);
         let tan_half_y = (0.5 * self.fov_y).tan();
         let tan_half_x = tan_half_y * aspect;
@@ -311,5 +352,9 @@ fn aspect_of(size: Vec2) -> f32 {
 
 /// A finite positive aspect ratio (1 for anything else).
 fn sanitize_aspect(aspect: f32) -> f32 {
-    if aspect.is_finite() && aspect > 0.0 { aspect } else { 1.0 }
+    if aspect.is_finite() && aspect > 0.0 {
+        aspect
+    } else {
+        1.0
+    }
 }

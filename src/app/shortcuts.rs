@@ -9,7 +9,9 @@
 //! egui reports numpad digits as the plain digit keys, so "Numpad 1" and the row key `1` are the
 //! same shortcut here (the table lists the numpad as the intended key).
 
-use egui::{Key, KeyboardShortcut, Modifiers};
+use eframe::egui;
+
+use eframe::egui::{Key, KeyboardShortcut, Modifiers};
 
 /// What a shortcut does.
 #[derive(Copy, Clone, Debug, PartialEq, Eq, Hash)]
@@ -74,6 +76,16 @@ pub enum Command {
     InsertKey,
     /// Viewport / timeline: delete the key of the selected bone at the current time.
     DeleteKey,
+    /// Timeline: play or pause.
+    PlayPause,
+    /// Timeline: one frame forward.
+    NextFrame,
+    /// Timeline: one frame back.
+    PreviousFrame,
+    /// Timeline: jump to the next key.
+    NextKey,
+    /// Timeline: jump to the previous key.
+    PreviousKey,
 }
 
 /// Which part of the editor reacts to a shortcut.
@@ -83,6 +95,8 @@ pub enum Handler {
     App,
     /// The 3D viewport (camera, picking, pins, keys).
     Viewport,
+    /// The timeline and curve editor (playback, keys).
+    Timeline,
 }
 
 /// One key binding.
@@ -160,8 +174,13 @@ pub const SHORTCUTS: &[Shortcut] = &[
     sc(Command::FrameSelected, NONE, Key::F, Handler::Viewport, "Frame the selected bone"),
     sc(Command::FrameAll, NONE, Key::Home, Handler::Viewport, "Frame the whole rig"),
     sc(Command::TogglePin, NONE, Key::P, Handler::Viewport, "Pin or unpin the selected bone"),
-    sc(Command::InsertKey, NONE, Key::I, Handler::Viewport, "Insert a key for the selected bone"),
-    sc(Command::DeleteKey, Modifiers::ALT, Key::I, Handler::Viewport, "Delete the selected bone's key"),
+    sc(Command::InsertKey, NONE, Key::I, Handler::Timeline, "Insert a key for the selected bone (all bones when none is selected)"),
+    sc(Command::DeleteKey, Modifiers::ALT, Key::I, Handler::Timeline, "Delete the selected bone's key at the current time"),
+    sc(Command::PlayPause, NONE, Key::Space, Handler::Timeline, "Play / pause the animation"),
+    sc(Command::NextFrame, NONE, Key::ArrowRight, Handler::Timeline, "Next frame"),
+    sc(Command::PreviousFrame, NONE, Key::ArrowLeft, Handler::Timeline, "Previous frame"),
+    sc(Command::NextKey, NONE, Key::ArrowUp, Handler::Timeline, "Jump to the next key"),
+    sc(Command::PreviousKey, NONE, Key::ArrowDown, Handler::Timeline, "Jump to the previous key"),
 ];
 
 /// The first shortcut bound to `command`.

@@ -94,6 +94,8 @@ pub struct Session {
     pub paste_text: Option<String>,
     /// CPU time per frame.
     pub frame_timer: FrameTimer,
+    /// The window title last sent to the window.
+    pub window_title: String,
 }
 
 #[cfg(test)]

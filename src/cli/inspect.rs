@@ -39,7 +39,19 @@ pub fn report(doc: &Document) -> Value {
         })
         .collect();
     let effectors: Vec<&str> = s.effectors().iter().map(|&e| s.bones()[e].name.as_str()).collect();
-    json!({"name": doc.name, "bones": bones, "dofs": dofs, "effectors": effectors, "meshes": [], "animations": []})
+    let meshes: Vec<Value> = doc
+        .meshes
+        .iter()
+        .map(|m| {
+            json!({"name": m.name, "primitive": m.primitive, "vertices": m.vertex_count(), "triangles": m.triangle_count(),
+                   "skinned": m.is_skinned(), "joints": m.skin().bones.len(), "influences": m.influences().per_vertex(),
+                   "node": s.bones().get(m.node).map(|b| b.name.as_str()), "method": m.method.name()})
+        })
+        .collect();
+    let animations: Vec<Value> =
+        doc.animations.iter().map(|a| json!({"name": a.name, "duration": a.duration(), "channels": a.channels.len()})).collect();
+    json!({"name": doc.name, "bones": bones, "dofs": dofs, "effectors": effectors, "meshes": meshes, "animations": animations,
+           "warnings": doc.warnings})
 }
 
 fn write_table(report: &Value, out: &mut dyn Write) -> std::io::Result<()> {

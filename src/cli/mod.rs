@@ -2,9 +2,12 @@
 //! and `io` code as the editor and prints JSON with `--json`.
 
 pub mod args;
+pub mod convert;
+pub mod ik;
 pub mod rot;
 pub mod fk;
 pub mod inspect;
+pub mod skin;
 
 use std::io::{BufRead, Write};
 
@@ -48,7 +51,10 @@ pub fn run(args: &[String], input: &mut dyn BufRead, out: &mut dyn Write) -> Res
         // Subcommands register here, one arm each.
         "inspect" => inspect::run(rest, input, out),
         "fk" => fk::run(rest, input, out),
+        "skin" => skin::run(rest, input, out),
         "rot" => rot::run(rest, input, out),
+        "ik" => ik::run(rest, input, out),
+        "convert" => convert::run(rest, input, out),
         _ => Err(CliError::Usage(format!("unknown subcommand '{command}'"))),
     }
 }
@@ -61,14 +67,42 @@ pub const POSE_FLAGS: [&str; 4] = ["--pose", "--anim", "--time", "--frame"];
 
 /// Loads FILE (or `builtin:NAME`) as a document; failures are input errors (exit status 2).
 pub fn load(spec: &str) -> Result<crate::model::document::Document, CliError> {
-    crate::io::load_document(spec).map_err(|e| CliError::Input(e.to_string()))
+    let doc = crate::io::load_document(spec).map_err(|e| CliError::Input(e.to_string()))?;
+    for warning in &doc.warnings {
+        eprintln!("ossa: warning: {spec}: {warning}");
+    }
+    Ok(doc)
 }
 
 /// The pose q that `--pose` (and, where the file has animations, `--anim/--time/--frame`) select.
 pub fn posed(doc: &crate::model::document::Document, a: &args::Args) -> Result<Vec<f64>, CliError> {
     let mut q = doc.pose.clone();
-    if a.value("--anim").is_some() || a.value("--frame").is_some() {
-        return Err(CliError::Input("this file has no animations".into()));
+    let own_clip = a.value("--anim").and_then(|spec| {
+        let imported = crate::model::imported_animation::find_animation(&doc.animations, spec);
+        doc.clip.as_ref().filter(|c| imported.is_none() && (c.name == spec || spec.trim() == "0"))
+    });
+    if let Some(clip) = own_clip {
+        let time = a.number("--time")?.unwrap_or(0.0);
+        clip.sample_into(time, &mut q);
+    } else if let Some(spec) = a.value("--anim") {
+        let found = crate::model::imported_animation::find_animation(&doc.animations, spec).ok_or_else(|| {
+            let names: Vec<&str> = doc.animations.iter().map(|x| x.name.as_str()).collect();
+            CliError::Input(match names.is_empty() {
+                true => "this file has no animations".to_string(),
+                false => format!("--anim: no animation '{spec}' (the file has: {})", names.join(", ")),
+            })
+        })?;
+        let time = a.number("--time")?.unwrap_or(0.0);
+        doc.animations[found].sample_into(&doc.skeleton, time, &mut q);
+    }
+    if let Some(text) = a.value("--frame") {
+        let Some(clip) = &doc.clip else {
+            return Err(CliError::Input("this file has no frames (--frame is for BVH files)".into()));
+        };
+        let frames = (clip.duration * clip.frame_rate).round() as i64 + 1;
+        let frame = text.trim().parse::<i64>().ok().filter(|k| (0..frames).contains(k));
+        let frame = frame.ok_or_else(|| CliError::Input(format!("--frame: '{text}' is not a frame index from 0 to {}", frames - 1)))?;
+        clip.sample_into(clip.time_of_frame(frame), &mut q);
     }
     if let Some(path) = a.value("--pose") {
         let text = std::fs::read_to_string(path).map_err(|e| CliError::Input(format!("{path}: cannot read: {e}")))?;

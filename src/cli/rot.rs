@@ -10,8 +10,8 @@ use serde::Serialize;
 use super::CliError;
 use super::args::{Args, parse_number};
 use crate::model::rotation::{
-    EulerOrder, axis_angle_to_quat, euler_to_quat, orthonormalize_polar, quat_to_axis_angle, quat_to_euler,
-    quat_to_rotvec, rotation_defect, rotvec_to_quat,
+    EulerOrder, axis_angle_to_quat, euler_to_quat, orthonormalize_polar, quat_to_axis_angle,
+    quat_to_euler, quat_to_rotvec, rotation_defect, rotvec_to_quat,
 };
 
 /// The largest `‖RᵀR − I‖_F` a `matrix` input may have; smaller errors are repaired by polar
@@ -38,7 +38,10 @@ impl Representation {
             "axis-angle" => Some(Representation::AxisAngle),
             "rotvec" => Some(Representation::Rotvec),
             "matrix" => Some(Representation::Matrix),
-            _ => name.strip_prefix("euler-").and_then(EulerOrder::parse).map(Representation::Euler),
+            _ => name
+                .strip_prefix("euler-")
+                .and_then(EulerOrder::parse)
+                .map(Representation::Euler),
         };
         parsed.ok_or_else(|| {
             CliError::Input(format!(
@@ -70,7 +73,9 @@ impl Representation {
     fn unit(self, radians: bool) -> &'static str {
         match self {
             Representation::Euler(_) | Representation::AxisAngle if !radians => " (deg)",
-            Representation::Euler(_) | Representation::AxisAngle | Representation::Rotvec => " (rad)",
+            Representation::Euler(_) | Representation::AxisAngle | Representation::Rotvec => {
+                " (rad)"
+            }
             Representation::Quat => " (w x y z)",
             Representation::Matrix => " (rows)",
         }
@@ -85,10 +90,18 @@ struct Units {
 
 impl Units {
     fn to_internal(self, angle: f64) -> f64 {
-        if self.radians { angle } else { angle.to_radians() }
+        if self.radians {
+            angle
+        } else {
+            angle.to_radians()
+        }
     }
     fn to_external(self, angle: f64) -> f64 {
-        if self.radians { angle } else { angle.to_degrees() }
+        if self.radians {
+            angle
+        } else {
+            angle.to_degrees()
+        }
     }
 }
 
@@ -107,16 +120,21 @@ pub fn run(args: &[String], input: &mut dyn BufRead, out: &mut dyn Write) -> Res
     let Some((from_name, values)) = parsed.positional.split_first() else {
         return Err(CliError::Usage(format!("rot: missing FROM; {USAGE}")));
     };
-    let to_name = parsed.value("--to").ok_or_else(|| CliError::Usage(format!("rot: missing --to TO; {USAGE}")))?;
+    let to_name = parsed
+        .value("--to")
+        .ok_or_else(|| CliError::Usage(format!("rot: missing --to TO; {USAGE}")))?;
     let from = Representation::parse(from_name)?;
     let to = Representation::parse(to_name)?;
-    let units = Units { radians: parsed.has("--radians") };
+    let units = Units {
+        radians: parsed.has("--radians"),
+    };
 
     if values.is_empty() {
         return run_batch(from, to, units, input, out);
     }
     let tokens: Vec<&str> = values.iter().flat_map(|v| tokens(v)).collect();
-    let conversion = convert(from, to, units, &tokens).map_err(|m| CliError::Input(format!("rot: {m}")))?;
+    let conversion =
+        convert(from, to, units, &tokens).map_err(|m| CliError::Input(format!("rot: {m}")))?;
     if parsed.has("--json") {
         write_json_line(out, &conversion)
     } else {
@@ -126,7 +144,8 @@ pub fn run(args: &[String], input: &mut dyn BufRead, out: &mut dyn Write) -> Res
 
 /// Splits a value argument or stdin line on whitespace and commas.
 fn tokens(text: &str) -> impl Iterator<Item = &str> {
-    text.split(|c: char| c.is_whitespace() || c == ',').filter(|t| !t.is_empty())
+    text.split(|c: char| c.is_whitespace() || c == ',')
+        .filter(|t| !t.is_empty())
 }
 
 fn run_batch(
@@ -151,7 +170,12 @@ fn run_batch(
 }
 
 /// Converts one set of values; the error is a message without the `rot:` prefix.
-fn convert(from: Representation, to: Representation, units: Units, values: &[&str]) -> Result<Conversion, String> {
+fn convert(
+    from: Representation,
+    to: Representation,
+    units: Units,
+    values: &[&str],
+) -> Result<Conversion, String> {
     let numbers = parse_values(from, values)?;
     let q = to_quat(from, units, &numbers)?;
     let m = DMat3::from_quat(q);
@@ -169,20 +193,31 @@ fn convert(from: Representation, to: Representation, units: Units, values: &[&st
 fn parse_values(from: Representation, values: &[&str]) -> Result<Vec<f64>, String> {
     let name = from.name();
     if values.len() != from.value_count() {
-        return Err(format!("{name} needs {} values, got {}", from.value_count(), values.len()));
+        return Err(format!(
+            "{name} needs {} values, got {}",
+            from.value_count(),
+            values.len()
+        ));
     }
     values
         .iter()
         .enumerate()
-        .map(|(n, text)| parse_number(&format!("{name} value {}", n + 1), text).map_err(|e| e.to_string()))
+        .map(|(n, text)| {
+            parse_number(&format!("{name} value {}", n + 1), text).map_err(|e| e.to_string())
+        })
         .collect()
 }
 
 fn to_quat(from: Representation, units: Units, v: &[f64]) -> Result<DQuat, String> {
     match from {
-        Representation::Euler(order) => {
-            Ok(euler_to_quat(order, [units.to_internal(v[0]), units.to_internal(v[1]), units.to_internal(v[2])]))
-        }
+        Representation::Euler(order) => Ok(euler_to_quat(
+            order,
+            [
+                units.to_internal(v[0]),
+                units.to_internal(v[1]),
+                units.to_internal(v[2]),
+            ],
+        )),
         Representation::Quat => {
             let q = DQuat::from_xyzw(v[1], v[2], v[3], v[0]);
             let length = q.length();
@@ -208,19 +243,20 @@ fn matrix_to_quat(row_major: &[f64]) -> Result<DQuat, String> {
     cols.copy_from_slice(row_major);
     let m = DMat3::from_cols_array(&cols).transpose();
     let defect = rotation_defect(m);
-    if !(defect.determinant > 0.0) {
+    if defect.determinant.is_nan() || defect.determinant <= 0.0 {
         return Err(format!(
             "matrix has determinant {:.6} <= 0: a reflection or singular, not a rotation",
             defect.determinant
         ));
     }
-    if !(defect.orthogonality_error <= MATRIX_TOLERANCE) {
+    if defect.orthogonality_error.is_nan() || defect.orthogonality_error > MATRIX_TOLERANCE {
         return Err(format!(
             "matrix is not a rotation: |R^T R - I|_F = {:.3e} exceeds the tolerance {MATRIX_TOLERANCE:e} (det {:.6})",
             defect.orthogonality_error, defect.determinant
         ));
     }
-    let rotation = orthonormalize_polar(m).ok_or_else(|| "matrix cannot be orthonormalized".to_string())?;
+    let rotation =
+        orthonormalize_polar(m).ok_or_else(|| "matrix cannot be orthonormalized".to_string())?;
     Ok(DQuat::from_mat3(&rotation))
 }
 
@@ -229,12 +265,18 @@ fn from_quat(to: Representation, units: Units, q: DQuat, m: DMat3) -> (Vec<f64>,
     match to {
         Representation::Euler(order) => {
             let e = quat_to_euler(order, q);
-            (e.angles.iter().map(|&a| units.to_external(a)).collect(), e.gimbal_lock)
+            (
+                e.angles.iter().map(|&a| units.to_external(a)).collect(),
+                e.gimbal_lock,
+            )
         }
         Representation::Quat => (vec![q.w, q.x, q.y, q.z], false),
         Representation::AxisAngle => {
             let (axis, angle) = quat_to_axis_angle(q);
-            (vec![axis.x, axis.y, axis.z, units.to_external(angle)], false)
+            (
+                vec![axis.x, axis.y, axis.z, units.to_external(angle)],
+                false,
+            )
         }
         Representation::Rotvec => (quat_to_rotvec(q).to_array().to_vec(), false),
         Representation::Matrix => (m.transpose().to_cols_array().to_vec(), false),
@@ -242,23 +284,48 @@ fn from_quat(to: Representation, units: Units, q: DQuat, m: DMat3) -> (Vec<f64>,
 }
 
 fn write_json_line(out: &mut dyn Write, conversion: &Conversion) -> Result<(), CliError> {
-    let text = serde_json::to_string(conversion).map_err(|e| CliError::Other(format!("rot: {e}")))?;
+    let text =
+        serde_json::to_string(conversion).map_err(|e| CliError::Other(format!("rot: {e}")))?;
     writeln!(out, "{text}")?;
     Ok(())
 }
 
-fn write_table(out: &mut dyn Write, to: Representation, units: Units, c: &Conversion) -> Result<(), CliError> {
-    let row = |values: &[f64]| values.iter().map(|v| format!("{v:>13.8}")).collect::<String>();
+fn write_table(
+    out: &mut dyn Write,
+    to: Representation,
+    units: Units,
+    c: &Conversion,
+) -> Result<(), CliError> {
+    let row = |values: &[f64]| {
+        values
+            .iter()
+            .map(|v| format!("{v:>13.8}"))
+            .collect::<String>()
+    };
     writeln!(out, "{:<20}{}", "quat (w x y z)", row(&c.quat))?;
     for (n, r) in c.matrix.iter().enumerate() {
-        writeln!(out, "{:<20}{}", if n == 0 { "matrix (rows)" } else { "" }, row(r))?;
+        writeln!(
+            out,
+            "{:<20}{}",
+            if n == 0 { "matrix (rows)" } else { "" },
+            row(r)
+        )?;
     }
     let label = format!("{}{}", to.name(), to.unit(units.radians));
     for (n, chunk) in c.to.chunks(4).enumerate() {
-        writeln!(out, "{:<20}{}", if n == 0 { label.as_str() } else { "" }, row(chunk))?;
+        writeln!(
+            out,
+            "{:<20}{}",
+            if n == 0 { label.as_str() } else { "" },
+            row(chunk)
+        )?;
     }
     if let Representation::Euler(_) = to {
-        let lock = if c.gimbal_lock { "yes (third angle set to 0)" } else { "no" };
+        let lock = if c.gimbal_lock {
+            "yes (third angle set to 0)"
+        } else {
+            "no"
+        };
         writeln!(out, "{:<20}{lock}", "gimbal lock")?;
     }
     Ok(())
@@ -280,17 +347,31 @@ mod tests {
     }
 
     fn numbers(v: &serde_json::Value) -> Vec<f64> {
-        v.as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect()
+        v.as_array()
+            .unwrap()
+            .iter()
+            .map(|x| x.as_f64().unwrap())
+            .collect()
     }
 
     #[test]
     fn every_representation_round_trips_through_every_other() {
-        let names = ["euler-ZYX", "euler-xzx", "quat", "axis-angle", "rotvec", "matrix"];
+        let names = [
+            "euler-ZYX",
+            "euler-xzx",
+            "quat",
+            "axis-angle",
+            "rotvec",
+            "matrix",
+        ];
         let start = json(&["euler-XYZ", "10", "-40", "75", "--to", "quat", "--json"]);
         let q0 = numbers(&start["quat"]);
         for to in names {
             let there = json(&["euler-XYZ", "10", "-40", "75", "--to", to, "--json"]);
-            let values: Vec<String> = numbers(&there["to"]).iter().map(|v| format!("{v:e}")).collect();
+            let values: Vec<String> = numbers(&there["to"])
+                .iter()
+                .map(|v| format!("{v:e}"))
+                .collect();
             let mut args = vec![to];
             args.extend(values.iter().map(String::as_str));
             args.extend(["--to", "quat", "--json"]);
@@ -302,45 +383,125 @@ mod tests {
 
     #[test]
     fn radians_flag_and_rotvec_units() {
-        let deg = json(&["axis-angle", "0", "0", "1", "90", "--to", "rotvec", "--json"]);
-        let rad = json(&["axis-angle", "0", "0", "1", "1.5707963267948966", "--to", "rotvec", "--json", "--radians"]);
+        let deg = json(&[
+            "axis-angle",
+            "0",
+            "0",
+            "1",
+            "90",
+            "--to",
+            "rotvec",
+            "--json",
+        ]);
+        let rad = json(&[
+            "axis-angle",
+            "0",
+            "0",
+            "1",
+            "1.5707963267948966",
+            "--to",
+            "rotvec",
+            "--json",
+            "--radians",
+        ]);
         assert!((numbers(&deg["to"])[2] - std::f64::consts::FRAC_PI_2).abs() < 1e-15);
         assert_eq!(deg["to"], rad["to"]);
     }
 
     #[test]
     fn nearly_orthogonal_matrices_are_repaired_and_bad_ones_refused() {
-        let ok = json(&["matrix", "1", "0", "0", "0", "0.0001", "-1", "0", "1", "0", "--to", "euler-XYZ", "--json"]);
+        let ok = json(&[
+            "matrix",
+            "1",
+            "0",
+            "0",
+            "0",
+            "0.0001",
+            "-1",
+            "0",
+            "1",
+            "0",
+            "--to",
+            "euler-XYZ",
+            "--json",
+        ]);
         assert!((numbers(&ok["to"])[0] - 90.0).abs() < 1e-2);
-        let skew = run_strs(&["matrix", "1", "0.5", "0", "0", "1", "0", "0", "0", "1", "--to", "quat"], "");
-        assert!(matches!(skew, Err(CliError::Input(ref m)) if m.contains("not a rotation") && m.contains("5.0")), "{skew:?}");
-        let mirror = run_strs(&["matrix", "1", "0", "0", "0", "1", "0", "0", "0", "-1", "--to", "quat"], "");
-        assert!(matches!(mirror, Err(CliError::Input(ref m)) if m.contains("determinant")), "{mirror:?}");
+        let skew = run_strs(
+            &[
+                "matrix", "1", "0.5", "0", "0", "1", "0", "0", "0", "1", "--to", "quat",
+            ],
+            "",
+        );
+        assert!(
+            matches!(skew, Err(CliError::Input(ref m)) if m.contains("not a rotation") && m.contains("= 7.500e-1")),
+            "{skew:?}"
+        );
+        let mirror = run_strs(
+            &[
+                "matrix", "1", "0", "0", "0", "1", "0", "0", "0", "-1", "--to", "quat",
+            ],
+            "",
+        );
+        assert!(
+            matches!(mirror, Err(CliError::Input(ref m)) if m.contains("determinant")),
+            "{mirror:?}"
+        );
     }
 
     #[test]
     fn errors_name_what_is_wrong() {
         let count = run_strs(&["euler-ZYX", "10", "20", "--to", "quat"], "");
-        assert!(matches!(count, Err(CliError::Input(ref m)) if m == "rot: euler-ZYX needs 3 values, got 2"), "{count:?}");
-        assert!(matches!(run_strs(&["euler-ZYX", "1", "NaN", "3", "--to", "quat"], ""), Err(CliError::Input(_))));
-        assert!(matches!(run_strs(&["euler-ZZX", "1", "2", "3", "--to", "quat"], ""), Err(CliError::Input(_))));
-        assert!(matches!(run_strs(&["quat", "0", "0", "0", "0", "--to", "matrix"], ""), Err(CliError::Input(_))));
-        assert!(matches!(run_strs(&["quat", "1", "0", "0", "0"], ""), Err(CliError::Usage(_))));
-        assert!(matches!(run_strs(&["quat", "1", "0", "0", "0", "--to", "rotvec", "--bogus"], ""), Err(CliError::Usage(_))));
+        assert!(
+            matches!(count, Err(CliError::Input(ref m)) if m == "rot: euler-ZYX needs 3 values, got 2"),
+            "{count:?}"
+        );
+        assert!(matches!(
+            run_strs(&["euler-ZYX", "1", "NaN", "3", "--to", "quat"], ""),
+            Err(CliError::Input(_))
+        ));
+        assert!(matches!(
+            run_strs(&["euler-ZZX", "1", "2", "3", "--to", "quat"], ""),
+            Err(CliError::Input(_))
+        ));
+        assert!(matches!(
+            run_strs(&["quat", "0", "0", "0", "0", "--to", "matrix"], ""),
+            Err(CliError::Input(_))
+        ));
+        assert!(matches!(
+            run_strs(&["quat", "1", "0", "0", "0"], ""),
+            Err(CliError::Usage(_))
+        ));
+        assert!(matches!(
+            run_strs(
+                &["quat", "1", "0", "0", "0", "--to", "rotvec", "--bogus"],
+                ""
+            ),
+            Err(CliError::Usage(_))
+        ));
         assert!(matches!(run_strs(&[], ""), Err(CliError::Usage(_))));
         let line = run_strs(&["rotvec", "--to", "quat"], "0 0 1\n\n1 2\n");
-        assert!(matches!(line, Err(CliError::Input(ref m)) if m.starts_with("rot: stdin line 3:")), "{line:?}");
+        assert!(
+            matches!(line, Err(CliError::Input(ref m)) if m.starts_with("rot: stdin line 3:")),
+            "{line:?}"
+        );
     }
 
     #[test]
     fn batch_mode_prints_one_document_per_line() {
-        let text = run_strs(&["euler-zyx", "--to", "quat"], "0 0 0\n# comment\n90,0,0\n\n").unwrap();
+        let text = run_strs(
+            &["euler-zyx", "--to", "quat"],
+            "0 0 0\n# comment\n90,0,0\n\n",
+        )
+        .unwrap();
         let lines: Vec<&str> = text.lines().collect();
         assert_eq!(lines.len(), 2);
         let second: serde_json::Value = serde_json::from_str(lines[1]).unwrap();
         let q = numbers(&second["quat"]);
         let h = std::f64::consts::FRAC_1_SQRT_2;
-        assert!((q[0] - h).abs() < 1e-15 && (q[3] - h).abs() < 1e-15, "{q:?}");
+        assert!(
+            (q[0] - h).abs() < 1e-15 && (q[3] - h).abs() < 1e-15,
+            "{q:?}"
+        );
     }
 
     #[test]

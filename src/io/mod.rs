@@ -1,6 +1,9 @@
 //! File formats: ossa project files, pose files, glTF and BVH. Every error names the file and
 //! the place.
 
+pub mod bvh;
+pub mod gltf;
+pub mod gltf_export;
 pub mod pose;
 pub mod project;
 
@@ -27,7 +30,12 @@ impl IoError {
 /// Opens `spec`: `builtin:NAME`, a project file (`.ossa`, `.json`), or another supported format.
 pub fn load_document(spec: &str) -> Result<Document, IoError> {
     if let Some(name) = spec.strip_prefix("builtin:") {
-        return builtin_document(name).ok_or_else(|| {
+        // The built-in bodies are regenerated from the rig (see `model::body`), not stored.
+        let with_body = |mut doc: Document| {
+            doc.meshes = crate::model::body::for_rig(name, &doc.skeleton);
+            doc
+        };
+        return builtin_document(name).map(with_body).ok_or_else(|| {
             IoError::new(spec, format!("no such built-in rig (known: {})", rigs::BUILTIN_RIGS.join(", ")))
         });
     }
@@ -35,7 +43,9 @@ pub fn load_document(spec: &str) -> Result<Document, IoError> {
     let ext = path.extension().and_then(|e| e.to_str()).map(|e| e.to_ascii_lowercase()).unwrap_or_default();
     match ext.as_str() {
         "ossa" | "json" => project::load(path),
-        _ => Err(IoError::new(spec, format!("unsupported file type '.{ext}' (supported: .ossa, builtin:NAME)"))),
+        "gltf" | "glb" => self::gltf::load(path),
+        "bvh" => bvh::load(path),
+        _ => Err(IoError::new(spec, format!("unsupported file type '.{ext}' (supported: .ossa, .gltf, .glb, .bvh, builtin:NAME)"))),
     }
 }
 
@@ -46,6 +56,7 @@ pub fn builtin_document(name: &str) -> Option<Document> {
         "arm" => include_str!("../../assets/arm.ossa"),
         "gimbal" => include_str!("../../assets/gimbal.ossa"),
         "tentacle" => include_str!("../../assets/tentacle.ossa"),
+        "twist" => include_str!("../../assets/twist.ossa"),
         _ => return None,
     };
     project::parse(text, &format!("builtin:{name}")).ok()

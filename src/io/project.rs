@@ -30,6 +30,9 @@ pub struct ProjectFile {
     /// Names of pinned bones.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub pins: Vec<String>,
+    /// The animation clip (keyframes), if any.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub clip: Option<crate::model::animation::ClipFile>,
 }
 
 /// The skeleton as stored: bones in depth-first order and the names of the end effectors.
@@ -56,6 +59,7 @@ pub fn to_file(doc: &Document) -> ProjectFile {
         },
         pose: (doc.pose != rest).then(|| super::pose::to_json(s.layout(), &doc.pose)),
         pins: doc.pins.iter().map(|&p| s.bones()[p].name.clone()).collect(),
+        clip: doc.clip.as_ref().map(|c| crate::model::animation::ClipFile::from_clip(c, s)),
     }
 }
 
@@ -80,6 +84,9 @@ pub fn parse(text: &str, source: &str) -> Result<Document, IoError> {
     for name in &file.pins {
         let bone = doc.skeleton.bone_index(name).ok_or_else(|| err(format!("pins: no bone '{name}'")))?;
         doc.pins.push(bone);
+    }
+    if let Some(clip) = &file.clip {
+        doc.clip = Some(clip.to_clip(&doc.skeleton).map_err(|m| err(format!("clip: {m}")))?);
     }
     Ok(doc)
 }

@@ -20,12 +20,16 @@ pub struct Document {
     pub animations: Vec<super::imported_animation::ImportedAnimation>,
     /// What the importer skipped or repaired (unsupported features), one line each.
     pub warnings: Vec<String>,
+    /// The authored animation t ↦ q (keyframes), if any; saved in the project file.
+    pub clip: Option<super::animation::Clip>,
+    /// The current time on the clip's timeline, seconds (not saved).
+    pub time: f64,
 }
 
 impl Document {
     /// A document showing `skeleton` in its rest pose.
     pub fn new(name: &str, skeleton: Skeleton) -> Document {
         let pose = skeleton.rest_pose();
-        Document { name: name.to_string(), skeleton, pose, pins: Vec::new(), meshes: Vec::new(), animations: Vec::new(), warnings: Vec::new() }
+        Document { name: name.to_string(), skeleton, pose, pins: Vec::new(), meshes: Vec::new(), animations: Vec::new(), warnings: Vec::new(), clip: None, time: 0.0 }
     }
 }

@@ -16,6 +16,7 @@
 use std::collections::VecDeque;
 use std::path::PathBuf;
 
+use super::animation::{self, AnimationEdit, Clip};
 use super::document::Document;
 use super::dofs;
 use super::joint::{Chart, MAX_JOINT_DOFS};
@@ -70,6 +71,8 @@ pub enum EditCommand {
         /// Where it is saved, if anywhere.
         file: Option<PathBuf>,
     },
+    /// Changes the animation clip or the current time ([`AnimationEdit`]).
+    Animation(AnimationEdit),
 }
 
 /// Why a command was refused; the document is unchanged.
@@ -100,6 +103,9 @@ pub enum EditError {
     /// The bone's joint has no rotational chart.
     #[error("bone '{0}' has no ball or free joint, so it has no chart")]
     NoChart(String),
+    /// An animation edit was refused.
+    #[error("animation: {0}")]
+    Animation(String),
 }
 
 /// Which parts of the document a command may change (what undo must snapshot).
@@ -113,6 +119,10 @@ pub enum Scope {
     Rig,
     /// Everything, including the file the document belongs to.
     Document,
+    /// The animation clip, the current time and the pose.
+    Animation,
+    /// Nothing the history keeps (the current time): applied without an undo step.
+    Transient,
 }
 
 impl EditCommand {
@@ -126,6 +136,8 @@ impl EditCommand {
             EditCommand::SetChart { .. } => Scope::Rig,
             EditCommand::TogglePin { .. } => Scope::Pins,
             EditCommand::ReplaceDocument { .. } => Scope::Document,
+            EditCommand::Animation(edit) if edit.is_transient() => Scope::Transient,
+            EditCommand::Animation(_) => Scope::Animation,
         }
     }
 
@@ -143,6 +155,7 @@ impl EditCommand {
             EditCommand::SetChart { bone, chart } => format!("{} chart: {}", bone_name(*bone), chart_name(*chart)),
             EditCommand::TogglePin { bone } => format!("Pin {}", bone_name(*bone)),
             EditCommand::ReplaceDocument { document, .. } => format!("Open {}", document.name),
+            EditCommand::Animation(edit) => edit.label(),
         }
     }
 }
@@ -211,6 +224,9 @@ pub fn apply(doc: &mut Document, file: &mut Option<PathBuf>, command: EditComman
                 .skeleton
                 .with_chart(bone, chart, &doc.pose)
                 .ok_or_else(|| EditError::NoChart(doc.skeleton.bones()[bone].name.clone()))?;
+            if let Some(clip) = &doc.clip {
+                doc.clip = Some(clip.remap(&doc.skeleton, &skeleton));
+            }
             doc.skeleton = skeleton;
             doc.pose = pose;
             Ok(true)
@@ -230,6 +246,7 @@ pub fn apply(doc: &mut Document, file: &mut Option<PathBuf>, command: EditComman
             *file = new_file;
             Ok(true)
         }
+        EditCommand::Animation(edit) => animation::apply(doc, edit).map_err(EditError::Animation),
     }
 }
 
@@ -239,6 +256,8 @@ struct Snapshot {
     pose: Option<Vec<f64>>,
     skeleton: Option<Skeleton>,
     pins: Option<Vec<usize>>,
+    /// The clip and the current time.
+    animation: Option<(Option<Clip>, f64)>,
     document: Option<Box<(Document, Option<PathBuf>)>>,
 }
 
@@ -260,14 +279,18 @@ impl Snapshot {
                     self.pins = Some(doc.pins.clone());
                 }
             }
-            Scope::Rig => {
-                if self.skeleton.is_none() {
+            Scope::Rig | Scope::Animation => {
+                if scope == Scope::Rig && self.skeleton.is_none() {
                     self.skeleton = Some(doc.skeleton.clone());
                 }
                 if self.pose.is_none() {
                     self.pose = Some(doc.pose.clone());
                 }
+                if self.animation.is_none() && (scope == Scope::Animation || doc.clip.is_some()) {
+                    self.animation = Some((doc.clip.clone(), doc.time));
+                }
             }
+            Scope::Transient => {}
             Scope::Document => {
                 // The parts recorded earlier in this step hold older values than `doc`: fold them
                 // in so that the whole-document snapshot is the state from before the step.
@@ -287,6 +310,7 @@ impl Snapshot {
             pose: self.pose.as_ref().map(|_| doc.pose.clone()),
             skeleton: self.skeleton.as_ref().map(|_| doc.skeleton.clone()),
             pins: self.pins.as_ref().map(|_| doc.pins.clone()),
+            animation: self.animation.as_ref().map(|_| (doc.clip.clone(), doc.time)),
             document: None,
         }
     }
@@ -300,6 +324,10 @@ impl Snapshot {
         }
         if let Some(pins) = &self.pins {
             doc.pins.clone_from(pins);
+        }
+        if let Some((clip, time)) = &self.animation {
+            doc.clip.clone_from(clip);
+            doc.time = *time;
         }
     }
 
@@ -320,6 +348,7 @@ impl Snapshot {
         f64s(&self.pose)
             + self.skeleton.as_ref().map_or(0, skeleton_bytes)
             + self.pins.as_ref().map_or(0, |p| p.len() * 8)
+            + self.animation.as_ref().and_then(|a| a.0.as_ref()).map_or(0, Clip::heap_bytes)
             + self.document.as_ref().map_or(0, |d| document_bytes(&d.0))
     }
 }
@@ -339,6 +368,7 @@ pub fn skeleton_bytes(skeleton: &Skeleton) -> usize {
 /// (meshes, animations) adds its size here, so that the undo history stays within its budget.
 pub fn document_bytes(doc: &Document) -> usize {
     std::mem::size_of::<Document>() + doc.name.len() + skeleton_bytes(&doc.skeleton) + doc.pose.len() * 8 + doc.pins.len() * 8
+        + doc.clip.as_ref().map_or(0, Clip::heap_bytes)
 }
 
 /// One undo step: what its parts were before and after, and the id of the state it leads to.
@@ -435,6 +465,11 @@ impl Editor {
     /// the gesture's step. Returns whether anything changed; on error nothing changed.
     pub fn apply(&mut self, command: EditCommand) -> Result<bool, EditError> {
         let scope = command.scope();
+        if scope == Scope::Transient {
+            let changed = apply(&mut self.document, &mut self.file, command)?;
+            self.revision += u64::from(changed);
+            return Ok(changed);
+        }
         if let Some(gesture) = &mut self.gesture {
             gesture.before.capture(&self.document, &self.file, scope);
             let changed = apply(&mut self.document, &mut self.file, command)?;

@@ -1,7 +1,10 @@
 //! Forward kinematics: q → `parent_from_bone` for every bone → `world_from_bone`, one forward
 //! pass over the flat skeleton without allocation.
 
-use glam::Affine3A;
+use glam::{Affine3A, Mat3A, Quat, Vec3A};
+
+use super::joint::{hinge_quat_f32, quat_f32};
+use super::skeleton::Kernel;
 
 use super::skeleton::Skeleton;
 
@@ -24,16 +27,27 @@ fn forward_range(skeleton: &Skeleton, q: &[f64], world_from_root: Affine3A, worl
     assert_eq!(world_from_bone.len(), skeleton.len(), "world_from_bone must have one entry per bone");
     assert_eq!(q.len(), skeleton.layout().len(), "q must match the skeleton's layout");
     let all = skeleton.bones();
-    let layout = skeleton.layout();
+    let runtime = skeleton.runtime();
     for i in bones {
-        let bone = &all[i];
-        let parent_from_bone = bone.parent_from_bone(&q[layout.bone_dofs(i)]);
-        let world_from_parent = match bone.parent {
+        let rt = &runtime[i];
+        let coords = &q[rt.dof_start as usize..rt.dof_end as usize];
+        let parent_from_bone = match rt.kernel {
+            Kernel::Fixed => Affine3A { matrix3: Mat3A::IDENTITY, translation: rt.offset },
+            Kernel::Hinge(axis) => rotation_at(hinge_quat_f32(axis, coords[0]), rt.offset),
+            Kernel::BallQuaternion => rotation_at(quat_f32(coords), rt.offset),
+            Kernel::General => all[i].parent_from_bone(coords),
+        };
+        let world_from_parent = match all[i].parent {
             Some(p) => world_from_bone[p],
             None => world_from_root,
         };
         world_from_bone[i] = world_from_parent * parent_from_bone;
     }
+}
+
+#[inline(always)]
+fn rotation_at(r: Quat, t: Vec3A) -> Affine3A {
+    Affine3A { matrix3: Mat3A::from_quat(r), translation: t }
 }
 
 /// Convenience: `world_from_bone` for every bone in a new vector (allocates; not for hot paths).

@@ -60,7 +60,13 @@ impl AnimationChannel {
     /// A channel with keyframe `times` (seconds, strictly increasing, finite) and `values`: one
     /// per time, or for CUBICSPLINE three per time (in-tangent, value, out-tangent). Vectors use
     /// x, y, z (w ignored); rotations x, y, z, w. The error says what is wrong.
-    pub fn new(bone: usize, target: ChannelTarget, interpolation: Interpolation, times: Vec<f32>, values: Vec<Vec4>) -> Result<AnimationChannel, String> {
+    pub fn new(
+        bone: usize,
+        target: ChannelTarget,
+        interpolation: Interpolation,
+        times: Vec<f32>,
+        values: Vec<Vec4>,
+    ) -> Result<AnimationChannel, String> {
         if times.is_empty() {
             return Err("no keyframes".into());
         }
@@ -68,16 +74,36 @@ impl AnimationChannel {
             return Err(format!("keyframe time {i} is not finite"));
         }
         if let Some(i) = times.windows(2).position(|w| w[1] <= w[0]) {
-            return Err(format!("keyframe times are not increasing (time {} is {} after {})", i + 1, times[i + 1], times[i]));
+            return Err(format!(
+                "keyframe times are not increasing (time {} is {} after {})",
+                i + 1,
+                times[i + 1],
+                times[i]
+            ));
         }
-        let per_key = if interpolation == Interpolation::CubicSpline { 3 } else { 1 };
+        let per_key = if interpolation == Interpolation::CubicSpline {
+            3
+        } else {
+            1
+        };
         if values.len() != times.len() * per_key {
-            return Err(format!("{} values for {} keyframes (expected {})", values.len(), times.len(), times.len() * per_key));
+            return Err(format!(
+                "{} values for {} keyframes (expected {})",
+                values.len(),
+                times.len(),
+                times.len() * per_key
+            ));
         }
         if let Some(i) = values.iter().position(|v| !v.is_finite()) {
             return Err(format!("value {i} is not finite"));
         }
-        Ok(AnimationChannel { bone, target, interpolation, times, values })
+        Ok(AnimationChannel {
+            bone,
+            target,
+            interpolation,
+            times,
+            values,
+        })
     }
 
     /// Keyframe times, seconds.
@@ -93,7 +119,11 @@ impl AnimationChannel {
     /// The channel's value at `time` (held constant before the first and after the last key);
     /// rotations come out as unit quaternions (x, y, z, w).
     pub fn sample(&self, time: f64) -> DVec4 {
-        let per_key = if self.interpolation == Interpolation::CubicSpline { 3 } else { 1 };
+        let per_key = if self.interpolation == Interpolation::CubicSpline {
+            3
+        } else {
+            1
+        };
         let value = |k: usize| self.values[k * per_key + per_key / 2].as_dvec4();
         let next = self.times.partition_point(|&t| f64::from(t) <= time);
         let out = if next == 0 {
@@ -101,7 +131,11 @@ impl AnimationChannel {
         } else if next == self.times.len() {
             value(next - 1)
         } else {
-            let (k, t0, t1) = (next - 1, f64::from(self.times[next - 1]), f64::from(self.times[next]));
+            let (k, t0, t1) = (
+                next - 1,
+                f64::from(self.times[next - 1]),
+                f64::from(self.times[next]),
+            );
             let u = ((time - t0) / (t1 - t0)).clamp(0.0, 1.0);
             match self.interpolation {
                 Interpolation::Step => value(k),
@@ -148,7 +182,11 @@ pub struct ImportedAnimation {
 impl ImportedAnimation {
     /// Time of the last keyframe of any channel, seconds (0 with no channels).
     pub fn duration(&self) -> f64 {
-        self.channels.iter().filter_map(|c| c.times.last()).map(|&t| f64::from(t)).fold(0.0, f64::max)
+        self.channels
+            .iter()
+            .filter_map(|c| c.times.last())
+            .map(|&t| f64::from(t))
+            .fold(0.0, f64::max)
     }
 
     /// Writes the coordinates the channels animate at `time` into `q` (layout of `skeleton`):
@@ -158,13 +196,24 @@ impl ImportedAnimation {
     pub fn sample_into(&self, skeleton: &Skeleton, time: f64, q: &mut [f64]) {
         let layout = skeleton.layout();
         for channel in &self.channels {
-            let Some(bone) = skeleton.bones().get(channel.bone) else { continue };
+            let Some(bone) = skeleton.bones().get(channel.bone) else {
+                continue;
+            };
             let coords = &mut q[layout.bone_dofs(channel.bone)];
             let value = channel.sample(time);
             match (channel.target, &bone.joint) {
-                (ChannelTarget::Rotation, Joint::Ball { chart, .. }) => write_rotation(*chart, bone.pre_rotation.as_dquat(), value, coords),
-                (ChannelTarget::Rotation, Joint::Free { chart }) => write_rotation(*chart, bone.pre_rotation.as_dquat(), value, &mut coords[3..]),
-                (ChannelTarget::Translation, Joint::Free { .. }) => coords[..3].copy_from_slice(&value.truncate().to_array()),
+                (ChannelTarget::Rotation, Joint::Ball { chart, .. }) => {
+                    write_rotation(*chart, bone.pre_rotation.as_dquat(), value, coords)
+                }
+                (ChannelTarget::Rotation, Joint::Free { chart }) => write_rotation(
+                    *chart,
+                    bone.pre_rotation.as_dquat(),
+                    value,
+                    &mut coords[3..],
+                ),
+                (ChannelTarget::Translation, Joint::Free { .. }) => {
+                    coords[..3].copy_from_slice(&value.truncate().to_array())
+                }
                 _ => {}
             }
         }
@@ -189,24 +238,51 @@ fn write_rotation(chart: Chart, pre_rotation: DQuat, value: DVec4, coords: &mut 
 
 /// The animation `spec` names: an exact name first, then an index.
 pub fn find_animation(animations: &[ImportedAnimation], spec: &str) -> Option<usize> {
-    animations.iter().position(|a| a.name == spec).or_else(|| spec.trim().parse::<usize>().ok().filter(|&i| i < animations.len()))
+    animations.iter().position(|a| a.name == spec).or_else(|| {
+        spec.trim()
+            .parse::<usize>()
+            .ok()
+            .filter(|&i| i < animations.len())
+    })
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
 
-    fn channel(target: ChannelTarget, interpolation: Interpolation, times: &[f32], values: &[[f32; 4]]) -> AnimationChannel {
-        AnimationChannel::new(0, target, interpolation, times.to_vec(), values.iter().map(|v| Vec4::from_array(*v)).collect()).unwrap()
+    fn channel(
+        target: ChannelTarget,
+        interpolation: Interpolation,
+        times: &[f32],
+        values: &[[f32; 4]],
+    ) -> AnimationChannel {
+        AnimationChannel::new(
+            0,
+            target,
+            interpolation,
+            times.to_vec(),
+            values.iter().map(|v| Vec4::from_array(*v)).collect(),
+        )
+        .unwrap()
     }
 
     #[test]
     fn linear_step_and_clamping() {
-        let c = channel(ChannelTarget::Translation, Interpolation::Linear, &[1.0, 3.0], &[[0.0, 0.0, 0.0, 0.0], [4.0, 2.0, -2.0, 0.0]]);
+        let c = channel(
+            ChannelTarget::Translation,
+            Interpolation::Linear,
+            &[1.0, 3.0],
+            &[[0.0, 0.0, 0.0, 0.0], [4.0, 2.0, -2.0, 0.0]],
+        );
         assert_eq!(c.sample(2.0).truncate().to_array(), [2.0, 1.0, -1.0]);
         assert_eq!(c.sample(0.0).x, 0.0);
         assert_eq!(c.sample(9.0).x, 4.0);
-        let s = channel(ChannelTarget::Translation, Interpolation::Step, &[1.0, 3.0], &[[1.0, 0.0, 0.0, 0.0], [4.0, 0.0, 0.0, 0.0]]);
+        let s = channel(
+            ChannelTarget::Translation,
+            Interpolation::Step,
+            &[1.0, 3.0],
+            &[[1.0, 0.0, 0.0, 0.0], [4.0, 0.0, 0.0, 0.0]],
+        );
         assert_eq!(s.sample(2.9).x, 1.0);
         assert_eq!(s.sample(3.0).x, 4.0);
     }
@@ -215,10 +291,18 @@ mod tests {
     fn rotations_slerp_along_the_short_arc() {
         let h = std::f32::consts::FRAC_1_SQRT_2;
         // Identity to 90° about Z, with the second key given in the far hemisphere.
-        let c = channel(ChannelTarget::Rotation, Interpolation::Linear, &[0.0, 1.0], &[[0.0, 0.0, 0.0, 1.0], [0.0, 0.0, -h, -h]]);
+        let c = channel(
+            ChannelTarget::Rotation,
+            Interpolation::Linear,
+            &[0.0, 1.0],
+            &[[0.0, 0.0, 0.0, 1.0], [0.0, 0.0, -h, -h]],
+        );
         let q = c.sample(0.5);
         let angle = 2.0 * q.z.atan2(q.w);
-        assert!((angle.abs() - std::f64::consts::FRAC_PI_4).abs() < 1e-6, "{q:?}");
+        assert!(
+            (angle.abs() - std::f64::consts::FRAC_PI_4).abs() < 1e-6,
+            "{q:?}"
+        );
     }
 
     #[test]
@@ -228,7 +312,14 @@ mod tests {
             ChannelTarget::Translation,
             Interpolation::CubicSpline,
             &[0.0, 1.0],
-            &[[9.0, 0.0, 0.0, 0.0], [0.0, 0.0, 0.0, 0.0], [0.0, 0.0, 0.0, 0.0], [3.0, 0.0, 0.0, 0.0], [1.0, 0.0, 0.0, 0.0], [9.0, 0.0, 0.0, 0.0]],
+            &[
+                [9.0, 0.0, 0.0, 0.0],
+                [0.0, 0.0, 0.0, 0.0],
+                [0.0, 0.0, 0.0, 0.0],
+                [3.0, 0.0, 0.0, 0.0],
+                [1.0, 0.0, 0.0, 0.0],
+                [9.0, 0.0, 0.0, 0.0],
+            ],
         );
         for t in [0.0, 0.25, 0.5, 0.9, 1.0] {
             assert!((c.sample(t).x - t * t * t).abs() < 1e-9, "t = {t}");
@@ -238,9 +329,45 @@ mod tests {
     #[test]
     fn bad_channels_are_refused() {
         let v = vec![Vec4::ZERO; 2];
-        assert!(AnimationChannel::new(0, ChannelTarget::Scale, Interpolation::Linear, vec![1.0, 1.0], v.clone()).is_err());
-        assert!(AnimationChannel::new(0, ChannelTarget::Scale, Interpolation::CubicSpline, vec![0.0, 1.0], v.clone()).is_err());
-        assert!(AnimationChannel::new(0, ChannelTarget::Scale, Interpolation::Linear, vec![0.0, f32::NAN], v).is_err());
-        assert!(AnimationChannel::new(0, ChannelTarget::Scale, Interpolation::Linear, vec![], vec![]).is_err());
+        assert!(
+            AnimationChannel::new(
+                0,
+                ChannelTarget::Scale,
+                Interpolation::Linear,
+                vec![1.0, 1.0],
+                v.clone()
+            )
+            .is_err()
+        );
+        assert!(
+            AnimationChannel::new(
+                0,
+                ChannelTarget::Scale,
+                Interpolation::CubicSpline,
+                vec![0.0, 1.0],
+                v.clone()
+            )
+            .is_err()
+        );
+        assert!(
+            AnimationChannel::new(
+                0,
+                ChannelTarget::Scale,
+                Interpolation::Linear,
+                vec![0.0, f32::NAN],
+                v
+            )
+            .is_err()
+        );
+        assert!(
+            AnimationChannel::new(
+                0,
+                ChannelTarget::Scale,
+                Interpolation::Linear,
+                vec![],
+                vec![]
+            )
+            .is_err()
+        );
     }
 }

@@ -23,12 +23,14 @@ pub fn position_jacobian(
     columns: &mut [DVec3],
 ) {
     let p = world_from_bone[bone].transform_point3(point).as_dvec3();
+    // Without scale anywhere on the chain every joint frame is rigid and the cheap form holds.
+    let rigid = skeleton.is_unscaled() && is_rigid(&mat3(&world_from_root));
     fill(skeleton, q, world_from_root, world_from_bone, bone, columns, |motion, world_from_joint, world_from_parent| match motion {
         DofMotion::Rotation(w) => {
             let l = mat3(world_from_joint);
             let o = world_from_joint.translation.as_dvec3();
             let r = p - o;
-            if is_rigid(&l) { (l * w).cross(r) } else { l * w.cross(l.inverse() * r) }
+            if rigid || is_rigid(&l) { (l * w).cross(r) } else { l * w.cross(l.inverse() * r) }
         }
         DofMotion::Translation(a) => mat3(world_from_parent) * a,
     });

@@ -172,6 +172,22 @@ impl Chart {
     }
 }
 
+/// The unit quaternion of `[w, x, y, z]` chart coordinates in single precision (identity when
+/// degenerate), the same rule as [`Chart::to_quat`].
+#[inline]
+pub(crate) fn quat_f32(coords: &[f64]) -> Quat {
+    let q = Quat::from_xyzw(coords[1] as f32, coords[2] as f32, coords[3] as f32, coords[0] as f32);
+    let n2 = q.length_squared();
+    if n2 > 1e-20 && n2.is_finite() { q * n2.sqrt().recip() } else { Quat::IDENTITY }
+}
+
+/// `R(θ, a)` for a unit axis `a` as a single-precision quaternion `(cos θ/2, a sin θ/2)`.
+#[inline]
+pub(crate) fn hinge_quat_f32(axis: Vec3, theta: f64) -> Quat {
+    let (s, c) = (0.5 * theta as f32).sin_cos();
+    Quat::from_xyzw(axis.x * s, axis.y * s, axis.z * s, c)
+}
+
 /// The left Jacobian of SO(3) at rotation vector `r`: `exp(r + δ) ≈ exp(J_l δ) exp(r)`.
 fn left_jacobian_so3(r: DVec3) -> DMat3 {
     let theta2 = r.length_squared();
@@ -373,11 +389,9 @@ impl Joint {
     pub fn rotation_f32(&self, coords: &[f64]) -> Quat {
         match self {
             Joint::Fixed | Joint::Slider { .. } => Quat::IDENTITY,
-            Joint::Hinge { axis, .. } => {
-                let (s, c) = (0.5 * coords[0] as f32).sin_cos();
-                let a = Vec3::new(axis[0] as f32, axis[1] as f32, axis[2] as f32) * s;
-                Quat::from_xyzw(a.x, a.y, a.z, c)
-            }
+            Joint::Hinge { axis, .. } => hinge_quat_f32(Vec3::new(axis[0] as f32, axis[1] as f32, axis[2] as f32), coords[0]),
+            Joint::Ball { chart: Chart::Quaternion, .. } => quat_f32(coords),
+            Joint::Free { chart: Chart::Quaternion } => quat_f32(&coords[3..]),
             _ => self.rotation(coords).as_quat(),
         }
     }

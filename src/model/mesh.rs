@@ -59,7 +59,9 @@ pub enum MeshError {
         vertices: usize,
     },
     /// The skin has no joints, or joints and inverse bind matrices differ in number.
-    #[error("a skin needs at least one joint and one bone_from_mesh per joint ({joints} joints, {matrices} matrices)")]
+    #[error(
+        "a skin needs at least one joint and one bone_from_mesh per joint ({joints} joints, {matrices} matrices)"
+    )]
     BadSkin {
         /// Joints given.
         joints: usize,
@@ -86,7 +88,10 @@ pub struct Skin {
 impl Skin {
     /// A one-joint skin that makes a mesh follow `bone` rigidly (mesh space = bone space).
     pub fn rigid(bone: usize) -> Skin {
-        Skin { bones: vec![bone], bone_from_mesh: vec![Affine3A::IDENTITY] }
+        Skin {
+            bones: vec![bone],
+            bone_from_mesh: vec![Affine3A::IDENTITY],
+        }
     }
 }
 
@@ -113,14 +118,21 @@ pub struct InfluenceRepairs {
 impl Influences {
     /// Every vertex fully bound to joint 0 (the influences of a rigid mesh).
     pub fn rigid(vertex_count: usize) -> Influences {
-        Influences { per_vertex: 1, joints: vec![0; vertex_count], weights: vec![1.0; vertex_count] }
+        Influences {
+            per_vertex: 1,
+            joints: vec![0; vertex_count],
+            weights: vec![1.0; vertex_count],
+        }
     }
 
     /// Packs per-vertex `(joint, weight)` lists: duplicate joints are merged, non-positive and
     /// non-finite weights dropped, at most `max` (≥ 1) heaviest kept, weights renormalized to
     /// sum 1; a vertex left without weight is bound to joint 0. The slot count is the largest
     /// influence count that remains.
-    pub fn from_lists<L: AsRef<[(u16, f32)]>>(lists: &[L], max: usize) -> (Influences, InfluenceRepairs) {
+    pub fn from_lists<L: AsRef<[(u16, f32)]>>(
+        lists: &[L],
+        max: usize,
+    ) -> (Influences, InfluenceRepairs) {
         let max = max.max(1);
         let mut repairs = InfluenceRepairs::default();
         let mut cleaned: Vec<Vec<(u16, f32)>> = Vec::with_capacity(lists.len());
@@ -165,7 +177,14 @@ impl Influences {
                 weights.push(w);
             }
         }
-        (Influences { per_vertex, joints, weights }, repairs)
+        (
+            Influences {
+                per_vertex,
+                joints,
+                weights,
+            },
+            repairs,
+        )
     }
 
     /// Number of `(joint, weight)` slots per vertex.
@@ -191,7 +210,10 @@ impl Influences {
     /// The influences of `vertex` as `(joint, weight)` pairs (zero-weight padding included).
     pub fn of_vertex(&self, vertex: usize) -> impl Iterator<Item = (u16, f32)> + '_ {
         let r = vertex * self.per_vertex..(vertex + 1) * self.per_vertex;
-        self.joints[r.clone()].iter().copied().zip(self.weights[r].iter().copied())
+        self.joints[r.clone()]
+            .iter()
+            .copied()
+            .zip(self.weights[r].iter().copied())
     }
 }
 
@@ -229,30 +251,74 @@ pub struct SkinnedMesh {
 impl SkinnedMesh {
     /// A mesh deformed by `skin` with `influences` (validated: finite geometry, indices and joint
     /// slots in range, one influence set per vertex). Normals are computed when absent.
-    pub fn skinned(name: &str, primitive: usize, node: usize, geometry: Geometry, skin: Skin, influences: Influences) -> Result<SkinnedMesh, MeshError> {
+    pub fn skinned(
+        name: &str,
+        primitive: usize,
+        node: usize,
+        geometry: Geometry,
+        skin: Skin,
+        influences: Influences,
+    ) -> Result<SkinnedMesh, MeshError> {
         Self::build(name, primitive, node, geometry, skin, influences, true)
     }
 
     /// A mesh that follows bone `node` rigidly (its vertices are in that bone's frame).
-    pub fn rigid(name: &str, primitive: usize, node: usize, geometry: Geometry) -> Result<SkinnedMesh, MeshError> {
+    pub fn rigid(
+        name: &str,
+        primitive: usize,
+        node: usize,
+        geometry: Geometry,
+    ) -> Result<SkinnedMesh, MeshError> {
         let influences = Influences::rigid(geometry.positions.len());
-        Self::build(name, primitive, node, geometry, Skin::rigid(node), influences, false)
+        Self::build(
+            name,
+            primitive,
+            node,
+            geometry,
+            Skin::rigid(node),
+            influences,
+            false,
+        )
     }
 
-    fn build(name: &str, primitive: usize, node: usize, geometry: Geometry, skin: Skin, influences: Influences, skinned: bool) -> Result<SkinnedMesh, MeshError> {
-        let Geometry { positions, normals, indices } = geometry;
+    fn build(
+        name: &str,
+        primitive: usize,
+        node: usize,
+        geometry: Geometry,
+        skin: Skin,
+        influences: Influences,
+        skinned: bool,
+    ) -> Result<SkinnedMesh, MeshError> {
+        let Geometry {
+            positions,
+            normals,
+            indices,
+        } = geometry;
         let n = positions.len();
         if let Some(vertex) = positions.iter().position(|p| !p.is_finite()) {
-            return Err(MeshError::NotFinite { what: "position", vertex });
+            return Err(MeshError::NotFinite {
+                what: "position",
+                vertex,
+            });
         }
         if indices.len() % 3 != 0 {
             return Err(MeshError::PartialTriangle(indices.len()));
         }
-        if let Some((position, &index)) = indices.iter().enumerate().find(|(_, i)| **i as usize >= n) {
-            return Err(MeshError::IndexOutOfRange { position, index, vertices: n });
+        if let Some((position, &index)) =
+            indices.iter().enumerate().find(|(_, i)| **i as usize >= n)
+        {
+            return Err(MeshError::IndexOutOfRange {
+                position,
+                index,
+                vertices: n,
+            });
         }
         if skin.bones.is_empty() || skin.bones.len() != skin.bone_from_mesh.len() {
-            return Err(MeshError::BadSkin { joints: skin.bones.len(), matrices: skin.bone_from_mesh.len() });
+            return Err(MeshError::BadSkin {
+                joints: skin.bones.len(),
+                matrices: skin.bone_from_mesh.len(),
+            });
         }
         if skin.bones.len() > usize::from(u16::MAX) + 1 {
             return Err(MeshError::TooManyJoints(skin.bones.len()));
@@ -261,20 +327,37 @@ impl SkinnedMesh {
             return Err(MeshError::MatrixNotFinite(j));
         }
         if influences.vertex_count() != n || influences.joints.len() != n * influences.per_vertex {
-            return Err(MeshError::InfluenceCount { found: influences.vertex_count(), vertices: n });
+            return Err(MeshError::InfluenceCount {
+                found: influences.vertex_count(),
+                vertices: n,
+            });
         }
         let joints = skin.bones.len();
-        if let Some(i) = influences.joints.iter().position(|&j| usize::from(j) >= joints) {
-            return Err(MeshError::JointOutOfRange { vertex: i / influences.per_vertex, joint: usize::from(influences.joints[i]), joints });
+        if let Some(i) = influences
+            .joints
+            .iter()
+            .position(|&j| usize::from(j) >= joints)
+        {
+            return Err(MeshError::JointOutOfRange {
+                vertex: i / influences.per_vertex,
+                joint: usize::from(influences.joints[i]),
+                joints,
+            });
         }
         let computed_normals = normals.is_none();
         let normals = match normals {
             Some(given) => {
                 if given.len() != n {
-                    return Err(MeshError::NormalCount { normals: given.len(), vertices: n });
+                    return Err(MeshError::NormalCount {
+                        normals: given.len(),
+                        vertices: n,
+                    });
                 }
                 if let Some(vertex) = given.iter().position(|v| !v.is_finite()) {
-                    return Err(MeshError::NotFinite { what: "normal", vertex });
+                    return Err(MeshError::NotFinite {
+                        what: "normal",
+                        vertex,
+                    });
                 }
                 given.into_iter().map(Vec3::normalize_or_zero).collect()
             }
@@ -348,7 +431,11 @@ impl SkinnedMesh {
 
     /// The weight with which `bone` moves `vertex` (0 when it does not).
     pub fn weight_of_bone(&self, vertex: usize, bone: usize) -> f32 {
-        self.influences.of_vertex(vertex).filter(|(j, _)| self.skin.bones[usize::from(*j)] == bone).map(|(_, w)| w).sum()
+        self.influences
+            .of_vertex(vertex)
+            .filter(|(j, _)| self.skin.bones[usize::from(*j)] == bone)
+            .map(|(_, w)| w)
+            .sum()
     }
 
     /// Writes the weight of `bone` for every vertex into `out` (one entry per vertex; a weight
@@ -385,7 +472,8 @@ pub fn area_weighted_normals(positions: &[Vec3], indices: &[u32]) -> Vec<Vec3> {
     let mut sum = vec![Vec3::ZERO; positions.len()];
     for t in indices.chunks_exact(3) {
         let [a, b, c] = [t[0] as usize, t[1] as usize, t[2] as usize];
-        let (Some(pa), Some(pb), Some(pc)) = (positions.get(a), positions.get(b), positions.get(c)) else {
+        let (Some(pa), Some(pb), Some(pc)) = (positions.get(a), positions.get(b), positions.get(c))
+        else {
             continue;
         };
         // |cross| is twice the area, so summing cross products weights by area.
@@ -403,15 +491,39 @@ mod tests {
 
     #[test]
     fn influences_are_merged_sorted_and_normalized() {
-        let lists = vec![vec![(2u16, 0.2f32), (1, 0.6), (2, 0.2)], vec![], vec![(3, 0.5), (4, f32::NAN), (5, -1.0)]];
+        let lists = vec![
+            vec![(2u16, 0.2f32), (1, 0.6), (2, 0.2)],
+            vec![],
+            vec![(3, 0.5), (4, f32::NAN), (5, -1.0)],
+        ];
         let (inf, repairs) = Influences::from_lists(&lists, 4);
         assert_eq!(inf.per_vertex(), 2);
-        assert_eq!(inf.of_vertex(0).collect::<Vec<_>>(), vec![(1, 0.6), (2, 0.4)]);
-        assert_eq!(inf.of_vertex(1).collect::<Vec<_>>(), vec![(0, 1.0), (0, 0.0)]);
-        assert_eq!(inf.of_vertex(2).collect::<Vec<_>>(), vec![(3, 1.0), (3, 0.0)]);
-        assert_eq!(repairs, InfluenceRepairs { renormalized: 1, unweighted: 1, truncated: 0 });
-        let (inf, repairs) = Influences::from_lists(&[vec![(0u16, 0.1f32), (1, 0.2), (2, 0.3), (3, 0.4)]], 2);
-        assert_eq!(inf.of_vertex(0).collect::<Vec<_>>(), vec![(3, 0.4 / 0.7), (2, 0.3 / 0.7)]);
+        assert_eq!(
+            inf.of_vertex(0).collect::<Vec<_>>(),
+            vec![(1, 0.6), (2, 0.4)]
+        );
+        assert_eq!(
+            inf.of_vertex(1).collect::<Vec<_>>(),
+            vec![(0, 1.0), (0, 0.0)]
+        );
+        assert_eq!(
+            inf.of_vertex(2).collect::<Vec<_>>(),
+            vec![(3, 1.0), (3, 0.0)]
+        );
+        assert_eq!(
+            repairs,
+            InfluenceRepairs {
+                renormalized: 1,
+                unweighted: 1,
+                truncated: 0
+            }
+        );
+        let (inf, repairs) =
+            Influences::from_lists(&[vec![(0u16, 0.1f32), (1, 0.2), (2, 0.3), (3, 0.4)]], 2);
+        assert_eq!(
+            inf.of_vertex(0).collect::<Vec<_>>(),
+            vec![(3, 0.4 / 0.7), (2, 0.3 / 0.7)]
+        );
         assert_eq!(repairs.truncated, 1);
     }
 
@@ -431,11 +543,32 @@ mod tests {
 
     #[test]
     fn validation_and_weight_queries() {
-        let g = Geometry { positions: vec![Vec3::ZERO, Vec3::X, Vec3::Y], normals: None, indices: vec![0, 1, 3] };
-        assert!(matches!(SkinnedMesh::rigid("m", 0, 0, g), Err(MeshError::IndexOutOfRange { position: 2, .. })));
-        let g = Geometry { positions: vec![Vec3::ZERO, Vec3::X, Vec3::Y], normals: None, indices: vec![0, 1, 2] };
-        let skin = Skin { bones: vec![4, 7], bone_from_mesh: vec![Affine3A::IDENTITY; 2] };
-        let (inf, _) = Influences::from_lists(&[vec![(0u16, 1.0f32)], vec![(0, 0.25), (1, 0.75)], vec![(1, 1.0)]], 4);
+        let g = Geometry {
+            positions: vec![Vec3::ZERO, Vec3::X, Vec3::Y],
+            normals: None,
+            indices: vec![0, 1, 3],
+        };
+        assert!(matches!(
+            SkinnedMesh::rigid("m", 0, 0, g),
+            Err(MeshError::IndexOutOfRange { position: 2, .. })
+        ));
+        let g = Geometry {
+            positions: vec![Vec3::ZERO, Vec3::X, Vec3::Y],
+            normals: None,
+            indices: vec![0, 1, 2],
+        };
+        let skin = Skin {
+            bones: vec![4, 7],
+            bone_from_mesh: vec![Affine3A::IDENTITY; 2],
+        };
+        let (inf, _) = Influences::from_lists(
+            &[
+                vec![(0u16, 1.0f32)],
+                vec![(0, 0.25), (1, 0.75)],
+                vec![(1, 1.0)],
+            ],
+            4,
+        );
         let mesh = SkinnedMesh::skinned("m", 0, 0, g.clone(), skin.clone(), inf).unwrap();
         assert_eq!(mesh.weight_of_bone(1, 7), 0.75);
         assert_eq!(mesh.weight_of_bone(1, 4), 0.25);
@@ -445,6 +578,13 @@ mod tests {
         assert_eq!(out, [0.0, 0.75, 1.0]);
         assert_eq!(mesh.max_bone(), 7);
         let (bad, _) = Influences::from_lists(&[vec![(2u16, 1.0f32)], vec![], vec![]], 4);
-        assert!(matches!(SkinnedMesh::skinned("m", 0, 0, g, skin, bad), Err(MeshError::JointOutOfRange { vertex: 0, joint: 2, joints: 2 })));
+        assert!(matches!(
+            SkinnedMesh::skinned("m", 0, 0, g, skin, bad),
+            Err(MeshError::JointOutOfRange {
+                vertex: 0,
+                joint: 2,
+                joints: 2
+            })
+        ));
     }
 }

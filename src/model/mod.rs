@@ -13,3 +13,6 @@ pub mod edit;
 pub mod mesh;
 pub mod skinning;
 pub mod imported_animation;
+pub mod ik;
+pub mod body;
+pub mod animation;

@@ -10,7 +10,7 @@ use super::rotation::EulerOrder;
 use super::skeleton::{Bone, Skeleton};
 
 /// The names of the built-in rigs.
-pub const BUILTIN_RIGS: &[&str] = &["humanoid", "arm", "gimbal", "tentacle"];
+pub const BUILTIN_RIGS: &[&str] = &["humanoid", "arm", "gimbal", "tentacle", "twist"];
 
 /// The built-in rig called `name`, if there is one.
 pub fn builtin(name: &str) -> Option<Skeleton> {
@@ -19,6 +19,7 @@ pub fn builtin(name: &str) -> Option<Skeleton> {
         "arm" => Some(arm()),
         "gimbal" => Some(gimbal()),
         "tentacle" => Some(tentacle()),
+        "twist" => Some(twist()),
         _ => None,
     }
 }
@@ -166,4 +167,16 @@ pub fn tentacle() -> Skeleton {
     }
     r.add("tip", parent.as_deref(), offset, Vec3::new(0.0, 0.05, 0.0), Joint::Fixed);
     r.build(&["tip"])
+}
+
+/// Three unit-length bones along +X: a fixed `base`, then `twist` and `end`, hinges about their
+/// own X axis (±180°). Its body is a tube around them: twisting shows the candy-wrapper collapse
+/// of linear blend skinning, which dual-quaternion skinning avoids. End effector: `end`.
+pub fn twist() -> Skeleton {
+    let mut r = RigBuilder { bones: Vec::new() };
+    let twist = || Joint::Hinge { axis: [1.0, 0.0, 0.0], limit: range_deg(-180.0, 180.0) };
+    r.add("base", None, Vec3::ZERO, Vec3::X, Joint::Fixed);
+    r.add("twist", Some("base"), Vec3::X, Vec3::X, twist());
+    r.add("end", Some("twist"), Vec3::X, Vec3::X, twist());
+    r.build(&["end"])
 }

@@ -4,7 +4,7 @@
 use std::collections::HashMap;
 use std::ops::Range;
 
-use glam::{Affine3A, Quat, Vec3};
+use glam::{Affine3A, Quat, Vec3, Vec3A};
 use serde::{Deserialize, Serialize};
 
 use super::dofs::DofLayout;
@@ -98,6 +98,11 @@ impl Bone {
         Affine3A::from_rotation_translation(self.pre_rotation, self.joint.translation(self.offset, coords))
     }
 
+    /// Whether the pre-rotation is the identity and the scale is one.
+    fn is_plain(&self) -> bool {
+        self.pre_rotation == Quat::IDENTITY && self.scale == Vec3::ONE
+    }
+
     /// `parent_from_bone` at rest.
     pub fn rest_parent_from_bone(&self) -> Affine3A {
         self.parent_from_bone(&self.rest)
@@ -183,10 +188,53 @@ pub enum SkeletonError {
     UnknownEffector(String),
 }
 
+/// What the FK loop needs of one bone, packed so that the loop touches no `Bone`: where its
+/// coordinates are, and a kernel for the common joints (identity pre-rotation, unit scale).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct BoneRuntime {
+    /// First coordinate of the bone in q.
+    pub dof_start: u32,
+    /// One past its last coordinate.
+    pub dof_end: u32,
+    /// Joint center `c` in parent coordinates.
+    pub offset: Vec3A,
+    /// How to build `parent_from_bone`.
+    pub kernel: Kernel,
+}
+
+/// The FK kernel of one bone. All but `General` assume identity pre-rotation and unit scale.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) enum Kernel {
+    /// `T(c)`.
+    Fixed,
+    /// `T(c) R(θ, a)`.
+    Hinge(Vec3),
+    /// `T(c) R(q)`, quaternion chart.
+    BallQuaternion,
+    /// Anything else: [`Bone::parent_from_bone`].
+    General,
+}
+
+impl Kernel {
+    fn of(bone: &Bone) -> Kernel {
+        if !bone.is_plain() {
+            return Kernel::General;
+        }
+        match &bone.joint {
+            Joint::Fixed => Kernel::Fixed,
+            Joint::Hinge { axis, .. } => Kernel::Hinge(glam::DVec3::from(*axis).as_vec3()),
+            Joint::Ball { chart: Chart::Quaternion, .. } => Kernel::BallQuaternion,
+            _ => Kernel::General,
+        }
+    }
+}
+
 /// A validated skeleton with its generalized-coordinate layout.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Skeleton {
     bones: Vec<Bone>,
+    runtime: Vec<BoneRuntime>,
+    unscaled: bool,
     layout: DofLayout,
     subtree_end: Vec<usize>,
     by_name: HashMap<String, usize>,
@@ -218,7 +266,16 @@ impl Skeleton {
             .map(|e| by_name.get(e).copied().ok_or_else(|| SkeletonError::UnknownEffector(e.clone())))
             .collect::<Result<Vec<_>, _>>()?;
         let layout = DofLayout::new(&bones);
-        Ok(Skeleton { bones, layout, subtree_end, by_name, effectors })
+        let runtime = bones
+            .iter()
+            .enumerate()
+            .map(|(i, b)| {
+                let r = layout.bone_dofs(i);
+                BoneRuntime { dof_start: r.start as u32, dof_end: r.end as u32, offset: b.offset.into(), kernel: Kernel::of(b) }
+            })
+            .collect();
+        let unscaled = bones.iter().all(|b| b.scale == Vec3::ONE);
+        Ok(Skeleton { bones, runtime, unscaled, layout, subtree_end, by_name, effectors })
     }
 
     /// Reorders bones given in any parent-consistent order (parents may follow children, no
@@ -275,6 +332,16 @@ impl Skeleton {
     /// Always false: a skeleton has at least one bone.
     pub fn is_empty(&self) -> bool {
         self.bones.is_empty()
+    }
+
+    /// Whether no bone has a scale other than one (every joint frame is then rigid).
+    pub fn is_unscaled(&self) -> bool {
+        self.unscaled
+    }
+
+    /// The packed per-bone records of the FK loop.
+    pub(crate) fn runtime(&self) -> &[BoneRuntime] {
+        &self.runtime
     }
 
     /// The layout of the generalized coordinates q.

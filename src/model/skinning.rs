@@ -85,7 +85,10 @@ struct DualQuat {
 impl DualQuat {
     fn from_rotation_translation(rotation: Quat, translation: Vec3A) -> DualQuat {
         let t = Quat::from_xyzw(translation.x, translation.y, translation.z, 0.0);
-        DualQuat { real: Vec4::from(rotation), dual: Vec4::from(t * rotation) * 0.5 }
+        DualQuat {
+            real: Vec4::from(rotation),
+            dual: Vec4::from(t * rotation) * 0.5,
+        }
     }
 }
 
@@ -131,20 +134,38 @@ impl Skinner {
     }
 
     /// Skins `mesh` with its own method (see [`Skinner::update`]).
-    pub fn update_mesh(&mut self, mesh: &SkinnedMesh, world_from_bone: &[Affine3A]) -> Result<(), SkinningError> {
+    pub fn update_mesh(
+        &mut self,
+        mesh: &SkinnedMesh,
+        world_from_bone: &[Affine3A],
+    ) -> Result<(), SkinningError> {
         self.update(mesh, world_from_bone, mesh.method)
     }
 
     /// Skins `mesh` for the bone transforms `world_from_bone` (from FK) with `method`, writing
     /// `self.positions` and `self.normals`. Allocates only when the mesh grew since last time.
-    pub fn update(&mut self, mesh: &SkinnedMesh, world_from_bone: &[Affine3A], method: SkinningMethod) -> Result<(), SkinningError> {
+    pub fn update(
+        &mut self,
+        mesh: &SkinnedMesh,
+        world_from_bone: &[Affine3A],
+        method: SkinningMethod,
+    ) -> Result<(), SkinningError> {
         let bone = mesh.max_bone();
         if bone >= world_from_bone.len() {
-            return Err(SkinningError::MissingBone { mesh: mesh.name.clone(), bone, bones: world_from_bone.len() });
+            return Err(SkinningError::MissingBone {
+                mesh: mesh.name.clone(),
+                bone,
+                bones: world_from_bone.len(),
+            });
         }
         let skin = mesh.skin();
         self.palette.clear();
-        self.palette.extend(skin.bones.iter().zip(&skin.bone_from_mesh).map(|(&b, m)| world_from_bone[b] * *m));
+        self.palette.extend(
+            skin.bones
+                .iter()
+                .zip(&skin.bone_from_mesh)
+                .map(|(&b, m)| world_from_bone[b] * *m),
+        );
         let n = mesh.vertex_count();
         self.positions.resize(n, Vec3::ZERO);
         self.normals.resize(n, Vec3::ZERO);
@@ -158,7 +179,9 @@ impl Skinner {
         match method {
             SkinningMethod::Lbs => {
                 let palette = &self.palette[..];
-                run_chunks(&mut self.positions, &mut self.normals, |start, p, nrm| by_k(input.k, |k| lbs(k, &input, palette, start, p, nrm)));
+                run_chunks(&mut self.positions, &mut self.normals, |start, p, nrm| {
+                    by_k(input.k, |k| lbs(k, &input, palette, start, p, nrm))
+                });
             }
             SkinningMethod::Dqs => {
                 self.dual.clear();
@@ -168,16 +191,26 @@ impl Skinner {
                 for m in &self.palette {
                     let (rotation, shear) = split_rigid(m.matrix3);
                     rigid &= shear.abs_diff_eq(Mat3A::IDENTITY, RIGID_TOLERANCE);
-                    self.dual.push(DualQuat::from_rotation_translation(rotation, m.translation));
+                    self.dual
+                        .push(DualQuat::from_rotation_translation(rotation, m.translation));
                     self.shear.push(shear);
-                    self.shear_cofactor.push(cofactor(shear.x_axis, shear.y_axis, shear.z_axis));
+                    self.shear_cofactor
+                        .push(cofactor(shear.x_axis, shear.y_axis, shear.z_axis));
                 }
                 let dual = &self.dual[..];
                 if rigid {
-                    run_chunks(&mut self.positions, &mut self.normals, |start, p, nrm| by_k(input.k, |k| dqs::<false>(k, &input, dual, &[], &[], start, p, nrm)));
+                    run_chunks(&mut self.positions, &mut self.normals, |start, p, nrm| {
+                        by_k(input.k, |k| {
+                            dqs::<false>(k, &input, dual, &[], &[], start, p, nrm)
+                        })
+                    });
                 } else {
                     let (shear, cof) = (&self.shear[..], &self.shear_cofactor[..]);
-                    run_chunks(&mut self.positions, &mut self.normals, |start, p, nrm| by_k(input.k, |k| dqs::<true>(k, &input, dual, shear, cof, start, p, nrm)));
+                    run_chunks(&mut self.positions, &mut self.normals, |start, p, nrm| {
+                        by_k(input.k, |k| {
+                            dqs::<true>(k, &input, dual, shear, cof, start, p, nrm)
+                        })
+                    });
                 }
             }
         }
@@ -211,7 +244,11 @@ fn by_k(k: usize, f: impl FnOnce(usize)) {
 
 /// Runs `kernel(first_vertex, positions_chunk, normals_chunk)` over the whole output, in parallel
 /// chunks for large meshes.
-fn run_chunks(positions: &mut [Vec3], normals: &mut [Vec3], kernel: impl Fn(usize, &mut [Vec3], &mut [Vec3]) + Sync) {
+fn run_chunks(
+    positions: &mut [Vec3],
+    normals: &mut [Vec3],
+    kernel: impl Fn(usize, &mut [Vec3], &mut [Vec3]) + Sync,
+) {
     if positions.len() >= PARALLEL_MIN_VERTICES && rayon::current_num_threads() > 1 {
         positions
             .par_chunks_mut(CHUNK_VERTICES)
@@ -225,12 +262,25 @@ fn run_chunks(positions: &mut [Vec3], normals: &mut [Vec3], kernel: impl Fn(usiz
 
 /// Linear blend skinning of the vertices `start..start + out_p.len()`.
 #[inline(always)]
-fn lbs(k: usize, input: &Input, palette: &[Affine3A], start: usize, out_p: &mut [Vec3], out_n: &mut [Vec3]) {
+fn lbs(
+    k: usize,
+    input: &Input,
+    palette: &[Affine3A],
+    start: usize,
+    out_p: &mut [Vec3],
+    out_n: &mut [Vec3],
+) {
     let end = start + out_p.len();
     let joints = input.joints[start * k..end * k].chunks_exact(k);
     let weights = input.weights[start * k..end * k].chunks_exact(k);
-    let vertices = input.positions[start..end].iter().zip(&input.normals[start..end]);
-    for ((((p, n), (js, ws)), op), on) in vertices.zip(joints.zip(weights)).zip(out_p.iter_mut()).zip(out_n.iter_mut()) {
+    let vertices = input.positions[start..end]
+        .iter()
+        .zip(&input.normals[start..end]);
+    for ((((p, n), (js, ws)), op), on) in vertices
+        .zip(joints.zip(weights))
+        .zip(out_p.iter_mut())
+        .zip(out_n.iter_mut())
+    {
         let (mut x, mut y, mut z, mut t) = (Vec3A::ZERO, Vec3A::ZERO, Vec3A::ZERO, Vec3A::ZERO);
         for s in 0..k {
             let m = &palette[usize::from(js[s])];
@@ -241,8 +291,7 @@ fn lbs(k: usize, input: &Input, palette: &[Affine3A], start: usize, out_p: &mut 
             t += m.translation * w;
         }
         *op = Vec3::from(x * p.x + y * p.y + z * p.z + t);
-        let c = cofactor(x, y, z);
-        *on = Vec3::from((c.x_axis * n.x + c.y_axis * n.y + c.z_axis * n.z).normalize_or_zero());
+        *on = Vec3::from((x * n.x + y * n.y + z * n.z).normalize_or_zero());
     }
 }
 
@@ -250,12 +299,27 @@ fn lbs(k: usize, input: &Input, palette: &[Affine3A], start: usize, out_p: &mut 
 /// per-joint scale/shear matrices are blended first.
 #[allow(clippy::too_many_arguments)]
 #[inline(always)]
-fn dqs<const SHEAR: bool>(k: usize, input: &Input, dual: &[DualQuat], shear: &[Mat3A], shear_cofactor: &[Mat3A], start: usize, out_p: &mut [Vec3], out_n: &mut [Vec3]) {
+fn dqs<const SHEAR: bool>(
+    k: usize,
+    input: &Input,
+    dual: &[DualQuat],
+    shear: &[Mat3A],
+    shear_cofactor: &[Mat3A],
+    start: usize,
+    out_p: &mut [Vec3],
+    out_n: &mut [Vec3],
+) {
     let end = start + out_p.len();
     let joints = input.joints[start * k..end * k].chunks_exact(k);
     let weights = input.weights[start * k..end * k].chunks_exact(k);
-    let vertices = input.positions[start..end].iter().zip(&input.normals[start..end]);
-    for ((((p, n), (js, ws)), op), on) in vertices.zip(joints.zip(weights)).zip(out_p.iter_mut()).zip(out_n.iter_mut()) {
+    let vertices = input.positions[start..end]
+        .iter()
+        .zip(&input.normals[start..end]);
+    for ((((p, n), (js, ws)), op), on) in vertices
+        .zip(joints.zip(weights))
+        .zip(out_p.iter_mut())
+        .zip(out_n.iter_mut())
+    {
         let pivot = dual[usize::from(js[0])].real;
         let (mut real, mut du) = (Vec4::ZERO, Vec4::ZERO);
         let mut p = Vec3A::from(*p);
@@ -272,7 +336,11 @@ fn dqs<const SHEAR: bool>(k: usize, input: &Input, dual: &[DualQuat], shear: &[M
         }
         for s in 0..k {
             let d = &dual[usize::from(js[s])];
-            let w = if d.real.dot(pivot) < 0.0 { -ws[s] } else { ws[s] };
+            let w = if d.real.dot(pivot) < 0.0 {
+                -ws[s]
+            } else {
+                ws[s]
+            };
             real += d.real * w;
             du += d.dual * w;
         }
@@ -327,7 +395,10 @@ mod tests {
     #[test]
     fn methods_parse() {
         assert_eq!(SkinningMethod::parse("DQS"), Some(SkinningMethod::Dqs));
-        assert_eq!(SkinningMethod::parse("lbs").map(SkinningMethod::name), Some("lbs"));
+        assert_eq!(
+            SkinningMethod::parse("lbs").map(SkinningMethod::name),
+            Some("lbs")
+        );
         assert_eq!(SkinningMethod::parse("linear"), None);
     }
 }

@@ -1,7 +1,9 @@
 //! Notifications: short messages (a file that would not open, a refused value, a saved file)
 //! shown as toasts in the bottom-right corner until they expire or are dismissed.
 
-use egui::{Align2, Color32, RichText};
+use eframe::egui;
+
+use eframe::egui::{Align2, Color32, RichText};
 
 /// How serious a notification is; decides its color and how long it stays.
 #[derive(Copy, Clone, Debug, PartialEq, Eq)]
@@ -84,7 +86,7 @@ impl Notifications {
         };
         ctx.request_repaint_after(std::time::Duration::from_secs_f64(next_expiry.max(0.0)));
         let mut dismissed = None;
-        egui::Area::new(egui::Id::new("ossa.notifications"))
+        egui::Area::new(egui::Id::unique("ossa.notifications"))
             .anchor(Align2::RIGHT_BOTTOM, egui::vec2(-12.0, -36.0))
             .order(egui::Order::Foreground)
             .interactable(true)
@@ -95,7 +97,7 @@ impl Notifications {
                         ui.horizontal(|ui| {
                             ui.label(RichText::new(n.level.title()).strong().color(n.level.color()));
                             ui.with_layout(egui::Layout::right_to_left(egui::Align::Center), |ui| {
-                                if ui.small_button("✕").on_hover_text("Dismiss").clicked() {
+                                if ui.small_button("×").on_hover_text("Dismiss").clicked() {
                                     dismissed = Some(i);
                                 }
                             });

@@ -54,7 +54,11 @@ impl OctahedronCorners {
 /// and Z axes (as in Blender, whose bones point along their local Y) after those axes are made
 /// perpendicular to the head→tail direction. The size is uniform in world space whatever the
 /// bone's scale. Returns `None` for a zero-length or non-finite bone.
-pub fn octahedron_corners(world_from_bone: &Mat4, head: Vec3, tail: Vec3) -> Option<OctahedronCorners> {
+pub fn octahedron_corners(
+    world_from_bone: &Mat4,
+    head: Vec3,
+    tail: Vec3,
+) -> Option<OctahedronCorners> {
     let head = world_from_bone.transform_point3(head);
     let tail = world_from_bone.transform_point3(tail);
     let axis = tail - head;
@@ -77,7 +81,12 @@ pub fn octahedron_corners(world_from_bone: &Mat4, head: Vec3, tail: Vec3) -> Opt
     let (a, b) = (side * half, other * half);
     Some(OctahedronCorners {
         head,
-        waist: [center + a + b, center + a - b, center - a - b, center - a + b],
+        waist: [
+            center + a + b,
+            center + a - b,
+            center - a - b,
+            center - a + b,
+        ],
         tail,
     })
 }

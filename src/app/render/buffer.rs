@@ -20,33 +20,60 @@ pub struct GrowableBuffer {
 
 impl GrowableBuffer {
     /// An empty buffer with room for `initial_capacity` bytes (at least 64 KiB).
-    pub fn new(device: &wgpu::Device, label: &'static str, usage: wgpu::BufferUsages, initial_capacity: u64) -> Self {
+    pub fn new(
+        device: &wgpu::Device,
+        label: &'static str,
+        usage: wgpu::BufferUsages,
+        initial_capacity: u64,
+    ) -> Self {
         let usage = usage | wgpu::BufferUsages::COPY_DST;
         let buffer = create(device, label, usage, initial_capacity.max(MIN_CAPACITY));
-        Self { label, usage, buffer, len: 0 }
+        Self {
+            label,
+            usage,
+            buffer,
+            len: 0,
+        }
     }
 
-    /// Replaces the contents with `bytes` (a multiple of 4 long), growing to the next power of two
-    /// if needed. Returns true when the buffer was reallocated.
-    pub fn write(&mut self, device: &wgpu::Device, queue: &wgpu::Queue, bytes: &[u8]) -> bool {
-        let needed = bytes.len() as u64;
-        debug_assert_eq!(needed % wgpu::COPY_BUFFER_ALIGNMENT, 0, "writes must be 4-byte multiples");
-        let grown = needed > self.buffer.size();
-        if grown {
-            let capacity = needed.next_power_of_two().max(MIN_CAPACITY);
-            self.buffer = create(device, self.label, self.usage, capacity);
+    /// Replaces the contents with whole elements of `bytes` (`element_size` bytes each, a multiple
+    /// of 4), growing to the next power of two if needed but never past the device's buffer size
+    /// limit: what does not fit is dropped. Returns the number of elements written.
+    pub fn write(
+        &mut self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        bytes: &[u8],
+        element_size: u64,
+    ) -> u64 {
+        debug_assert!(
+            element_size > 0 && element_size % wgpu::COPY_BUFFER_ALIGNMENT == 0,
+            "elements must be 4-byte multiples"
+        );
+        let element_size = element_size.max(wgpu::COPY_BUFFER_ALIGNMENT);
+        let needed = bytes.len() as u64 / element_size * element_size;
+        if needed > self.buffer.size() {
+            let limit = device.limits().max_buffer_size / element_size * element_size;
+            let capacity = needed
+                .next_power_of_two()
+                .max(MIN_CAPACITY)
+                .min(limit.max(MIN_CAPACITY));
+            if capacity > self.buffer.size() {
+                self.buffer = create(device, self.label, self.usage, capacity);
+            }
         }
-        let aligned = needed - needed % wgpu::COPY_BUFFER_ALIGNMENT;
-        if aligned > 0 {
-            queue.write_buffer(&self.buffer, 0, &bytes[..aligned as usize]);
+        let written = needed.min(self.buffer.size() / element_size * element_size);
+        if written > 0 {
+            queue.write_buffer(&self.buffer, 0, &bytes[..written as usize]);
         }
-        self.len = aligned;
-        grown
+        self.len = written;
+        written / element_size
     }
 
     /// The bytes written last, as a slice to bind.
     pub fn written(&self) -> wgpu::BufferSlice<'_> {
-        self.buffer.slice(..self.len.max(wgpu::COPY_BUFFER_ALIGNMENT))
+        self.buffer
+            .slice(..self.len.max(wgpu::COPY_BUFFER_ALIGNMENT))
     }
 
     /// Capacity in bytes.
@@ -56,6 +83,16 @@ impl GrowableBuffer {
 }
 
 /// A buffer of `capacity` bytes.
-fn create(device: &wgpu::Device, label: &'static str, usage: wgpu::BufferUsages, capacity: u64) -> wgpu::Buffer {
-    device.create_buffer(&wgpu::BufferDescriptor { label: Some(label), size: capacity, usage, mapped_at_creation: false })
+fn create(
+    device: &wgpu::Device,
+    label: &'static str,
+    usage: wgpu::BufferUsages,
+    capacity: u64,
+) -> wgpu::Buffer {
+    device.create_buffer(&wgpu::BufferDescriptor {
+        label: Some(label),
+        size: capacity,
+        usage,
+        mapped_at_creation: false,
+    })
 }

@@ -13,7 +13,12 @@ use crate::app::camera::{Camera, StandardView, ViewportRect, ZOOM_FACTOR_PER_NOT
 const POINTS_PER_NOTCH: f32 = 40.0;
 
 /// Applies navigation input for this frame to `camera`; returns true when it changed.
-pub fn camera_controls(ui: &egui::Ui, response: &egui::Response, camera: &mut Camera, viewport: ViewportRect) -> bool {
+pub fn camera_controls(
+    ui: &egui::Ui,
+    response: &egui::Response,
+    camera: &mut Camera,
+    viewport: ViewportRect,
+) -> bool {
     let before = *camera;
     let modifiers = ui.input(|input| input.modifiers);
     let navigating_drag = response.dragged_by(egui::PointerButton::Middle)
@@ -27,8 +32,13 @@ pub fn camera_controls(ui: &egui::Ui, response: &egui::Response, camera: &mut Ca
         }
     }
     if response.hovered() {
-        let (scroll, zoom, pointer) =
-            ui.input(|input| (input.smooth_scroll_delta.y, input.zoom_delta(), input.pointer.hover_pos()));
+        let (scroll, zoom, pointer) = ui.input(|input| {
+            (
+                input.smooth_scroll_delta.y,
+                input.zoom_delta(),
+                input.pointer.hover_pos(),
+            )
+        });
         let notches = scroll / POINTS_PER_NOTCH + zoom.ln() / ZOOM_FACTOR_PER_NOTCH.ln();
         if notches != 0.0 && notches.is_finite() {
             let cursor = pointer.map_or(viewport.center(), |p| Vec2::new(p.x, p.y));

@@ -83,14 +83,30 @@ impl LineList {
 
     /// A segment `width` points wide (logical pixels), constant on screen.
     pub fn wide_line(&mut self, a: Vec3, b: Vec3, color: Rgba, width: f32) {
-        self.vertices.push(LineVertex { pos: a.to_array(), width, color });
-        self.vertices.push(LineVertex { pos: b.to_array(), width, color });
+        self.vertices.push(LineVertex {
+            pos: a.to_array(),
+            width,
+            color,
+        });
+        self.vertices.push(LineVertex {
+            pos: b.to_array(),
+            width,
+            color,
+        });
     }
 
     /// A segment whose color changes from `color_a` to `color_b` (used for fades).
     pub fn gradient_line(&mut self, a: Vec3, b: Vec3, color_a: Rgba, color_b: Rgba, width: f32) {
-        self.vertices.push(LineVertex { pos: a.to_array(), width, color: color_a });
-        self.vertices.push(LineVertex { pos: b.to_array(), width, color: color_b });
+        self.vertices.push(LineVertex {
+            pos: a.to_array(),
+            width,
+            color: color_a,
+        });
+        self.vertices.push(LineVertex {
+            pos: b.to_array(),
+            width,
+            color: color_b,
+        });
     }
 
     /// An arc as a polyline with up to 64 segments per turn.
@@ -101,7 +117,8 @@ impl LineList {
             return;
         }
         let turns = sweep.abs() / std::f32::consts::TAU;
-        let segments = ((turns * SEGMENTS_PER_TURN).ceil() as usize).clamp(2, 4 * SEGMENTS_PER_TURN as usize);
+        let segments =
+            ((turns * SEGMENTS_PER_TURN).ceil() as usize).clamp(2, 4 * SEGMENTS_PER_TURN as usize);
         let mut previous = arc.point_in_basis(u, v, arc.from);
         for step in 1..=segments {
             let next = arc.point_in_basis(u, v, arc.from + sweep * step as f32 / segments as f32);
@@ -132,7 +149,9 @@ impl LineList {
         color: Rgba,
         width: f32,
     ) {
-        let Some(corners) = octahedron_corners(world_from_bone, head, tail) else { return };
+        let Some(corners) = octahedron_corners(world_from_bone, head, tail) else {
+            return;
+        };
         for [a, b] in corners.edges() {
             self.wide_line(a, b, color, width);
         }
@@ -140,7 +159,11 @@ impl LineList {
 
     /// The world axes from `origin`: X red, Y green, Z blue, each `length` meters long.
     pub fn axes(&mut self, origin: Vec3, length: f32, width: f32) {
-        for (axis, color) in [(Vec3::X, palette::AXIS_X), (Vec3::Y, palette::AXIS_Y), (Vec3::Z, palette::AXIS_Z)] {
+        for (axis, color) in [
+            (Vec3::X, palette::AXIS_X),
+            (Vec3::Y, palette::AXIS_Y),
+            (Vec3::Z, palette::AXIS_Z),
+        ] {
             self.wide_line(origin, origin + axis * length, color, width);
         }
     }
@@ -165,14 +188,36 @@ impl LineList {
             };
             let width = if index == 0 { 1.5 } else { 1.0 };
             // Along X at z = offset, and along Z at x = offset.
-            self.faded_grid_line(Vec3::new(-extent, 0.0, offset), Vec3::X, extent, pieces, color_along_x, width);
-            self.faded_grid_line(Vec3::new(offset, 0.0, -extent), Vec3::Z, extent, pieces, color_along_z, width);
+            self.faded_grid_line(
+                Vec3::new(-extent, 0.0, offset),
+                Vec3::X,
+                extent,
+                pieces,
+                color_along_x,
+                width,
+            );
+            self.faded_grid_line(
+                Vec3::new(offset, 0.0, -extent),
+                Vec3::Z,
+                extent,
+                pieces,
+                color_along_z,
+                width,
+            );
         }
     }
 
     /// One grid line from `start` along `direction` for `2 · extent`, cut into `pieces` whose
     /// alpha falls off with the distance from the origin.
-    fn faded_grid_line(&mut self, start: Vec3, direction: Vec3, extent: f32, pieces: usize, color: Rgba, width: f32) {
+    fn faded_grid_line(
+        &mut self,
+        start: Vec3,
+        direction: Vec3,
+        extent: f32,
+        pieces: usize,
+        color: Rgba,
+        width: f32,
+    ) {
         let length = 2.0 * extent;
         let faded = |point: Vec3| {
             let radius = point.length() / extent;
@@ -188,5 +233,116 @@ impl LineList {
             }
             previous = next;
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::f32::consts::{FRAC_PI_2, TAU};
+
+    #[test]
+    fn arc_runs_counterclockwise_from_the_zero_direction() {
+        let arc = ArcShape {
+            center: Vec3::new(1.0, 2.0, 3.0),
+            normal: Vec3::Y,
+            zero_direction: Vec3::new(1.0, 0.5, 0.0), // projected into the plane: +X
+            radius: 2.0,
+            from: 0.0,
+            to: FRAC_PI_2,
+        };
+        let mut lines = LineList::default();
+        lines.arc(&arc, [1.0; 4], 1.0);
+        let first = Vec3::from(lines.vertices[0].pos);
+        let last = Vec3::from(lines.vertices[lines.vertices.len() - 1].pos);
+        assert!(first.abs_diff_eq(Vec3::new(3.0, 2.0, 3.0), 1e-5), "{first}");
+        // Counterclockwise about +Y takes +X to −Z.
+        assert!(last.abs_diff_eq(Vec3::new(1.0, 2.0, 1.0), 1e-5), "{last}");
+        assert_eq!(
+            lines.segment_count(),
+            16,
+            "a quarter turn uses 64 / 4 segments"
+        );
+        for vertex in &lines.vertices {
+            assert!((Vec3::from(vertex.pos).distance(arc.center) - 2.0).abs() < 1e-5);
+        }
+    }
+
+    #[test]
+    fn circle_is_closed_and_degenerate_planes_draw_nothing() {
+        let mut lines = LineList::default();
+        lines.circle(Vec3::ZERO, Vec3::Z, 1.0, [1.0; 4], 2.0);
+        let first = Vec3::from(lines.vertices[0].pos);
+        let last = Vec3::from(lines.vertices[lines.vertices.len() - 1].pos);
+        assert!(first.abs_diff_eq(last, 1e-5));
+        assert_eq!(lines.segment_count(), 64);
+        let mut empty = LineList::default();
+        empty.circle(Vec3::ZERO, Vec3::ZERO, 1.0, [1.0; 4], 2.0);
+        assert!(empty.is_empty());
+        let spiral = ArcShape {
+            center: Vec3::ZERO,
+            normal: Vec3::X,
+            zero_direction: Vec3::Y,
+            radius: 1.0,
+            from: 0.0,
+            to: 10.0 * TAU,
+        };
+        empty.arc(&spiral, [1.0; 4], 1.0);
+        assert_eq!(
+            empty.segment_count(),
+            256,
+            "capped at four turns' worth of segments"
+        );
+    }
+
+    #[test]
+    fn grid_is_symmetric_fades_out_and_marks_the_axes() {
+        let mut lines = LineList::default();
+        lines.grid(2.0, 0.5);
+        let mut saw_x_axis = false;
+        for vertex in &lines.vertices {
+            let p = Vec3::from(vertex.pos);
+            assert_eq!(p.y, 0.0);
+            assert!(p.x.abs() <= 2.0 + 1e-6 && p.z.abs() <= 2.0 + 1e-6);
+            let radius = p.length() / 2.0;
+            let expected_fade = (1.0 - radius * radius).max(0.0).powi(2);
+            let base_alpha = if vertex.color[..3] == palette::AXIS_X[..3] {
+                saw_x_axis = true;
+                palette::AXIS_X[3]
+            } else if vertex.color[..3] == palette::AXIS_Z[..3] {
+                palette::AXIS_Z[3]
+            } else {
+                palette::GRID_MINOR[3]
+            };
+            assert!(
+                (vertex.color[3] - base_alpha * expected_fade).abs() < 1e-5,
+                "{p}"
+            );
+        }
+        assert!(saw_x_axis);
+        // Every line through the center exists: 9 lines per direction.
+        let centers = lines
+            .vertices
+            .iter()
+            .filter(|v| v.pos[0] == 0.0 && v.pos[2] == 0.0)
+            .count();
+        assert!(centers >= 2);
+        lines.clear();
+        lines.grid(1.0, 0.0);
+        lines.grid(f32::NAN, 1.0);
+        assert!(lines.is_empty(), "bad parameters draw nothing");
+    }
+
+    #[test]
+    fn bone_outline_has_twelve_edges() {
+        let mut lines = LineList::default();
+        lines.octahedral_bone_outline(
+            &Mat4::from_rotation_x(0.3),
+            Vec3::ZERO,
+            Vec3::Y,
+            [0.0, 0.0, 0.0, 1.0],
+            1.0,
+        );
+        assert_eq!(lines.segment_count(), 12);
     }
 }

@@ -8,6 +8,21 @@ use super::palette;
 use super::pipelines::Pipelines;
 use super::vertex::{Rgba, SolidVertex};
 
+/// Why a mesh could not be put on the GPU.
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+pub enum MeshGpuError {
+    /// A buffer would exceed the device's `max_buffer_size`.
+    #[error("mesh too large for the GPU: {what} needs {bytes} bytes, the device allows {limit}")]
+    TooLarge {
+        /// Which buffer.
+        what: &'static str,
+        /// Bytes it needs.
+        bytes: u64,
+        /// The device limit.
+        limit: u64,
+    },
+}
+
 /// How a mesh is drawn.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub enum MeshDisplay {
@@ -59,7 +74,15 @@ pub struct MeshGpu {
 impl MeshGpu {
     /// Uploads the topology of a mesh with `vertex_count` vertices; triangles referring to a
     /// vertex past the end are dropped. Vertices start zeroed: call [`Self::write_vertices`].
-    pub fn new(device: &wgpu::Device, pipelines: &Pipelines, triangle_indices: &[u32], vertex_count: u32) -> Self {
+    ///
+    /// # Errors
+    /// [`MeshGpuError::TooLarge`] when a buffer would exceed the device limit.
+    pub fn new(
+        device: &wgpu::Device,
+        pipelines: &Pipelines,
+        triangle_indices: &[u32],
+        vertex_count: u32,
+    ) -> Result<Self, MeshGpuError> {
         let triangles: Vec<u32> = triangle_indices
             .chunks_exact(3)
             .filter(|triangle| triangle.iter().all(|&index| index < vertex_count))
@@ -67,6 +90,17 @@ impl MeshGpu {
             .copied()
             .collect();
         let edges = unique_edges(&triangles);
+        let limit = device.limits().max_buffer_size;
+        let vertex_bytes = u64::from(vertex_count.max(1)) * size_of::<SolidVertex>() as u64;
+        for (what, bytes) in [
+            ("the vertex buffer", vertex_bytes),
+            ("the triangle indices", 4 * triangles.len() as u64),
+            ("the edge indices", 4 * edges.len() as u64),
+        ] {
+            if bytes > limit {
+                return Err(MeshGpuError::TooLarge { what, bytes, limit });
+            }
+        }
         let index_buffer = |label, indices: &[u32]| {
             // A zero-sized buffer cannot be bound; keep one dummy element.
             let contents: &[u32] = if indices.is_empty() { &[0] } else { indices };
@@ -78,7 +112,7 @@ impl MeshGpu {
         };
         let vertices = device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("ossa mesh vertices"),
-            size: (u64::from(vertex_count.max(1))) * size_of::<SolidVertex>() as u64,
+            size: vertex_bytes,
             usage: wgpu::BufferUsages::VERTEX | wgpu::BufferUsages::COPY_DST,
             mapped_at_creation: false,
         });
@@ -90,9 +124,12 @@ impl MeshGpu {
         let wire_bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
             label: Some("ossa mesh wire color"),
             layout: &pipelines.wire_layout,
-            entries: &[wgpu::BindGroupEntry { binding: 0, resource: wire_uniform.as_entire_binding() }],
+            entries: &[wgpu::BindGroupEntry {
+                binding: 0,
+                resource: wire_uniform.as_entire_binding(),
+            }],
         });
-        Self {
+        Ok(Self {
             display: MeshDisplay::default(),
             vertices,
             vertex_capacity: vertex_count,
@@ -102,7 +139,7 @@ impl MeshGpu {
             edge_index_count: edges.len() as u32,
             wire_uniform,
             wire_bind_group,
-        }
+        })
     }
 
     /// Number of vertices the mesh holds.
@@ -124,7 +161,11 @@ impl MeshGpu {
     /// beyond [`Self::vertex_count`] are ignored; missing ones keep their previous value.
     pub fn write_vertices(&self, queue: &wgpu::Queue, vertices: &[SolidVertex]) {
         let count = vertices.len().min(self.vertex_capacity as usize);
-        debug_assert_eq!(vertices.len(), self.vertex_capacity as usize, "vertex count mismatch");
+        debug_assert_eq!(
+            vertices.len(),
+            self.vertex_capacity as usize,
+            "vertex count mismatch"
+        );
         if count > 0 {
             queue.write_buffer(&self.vertices, 0, bytemuck::cast_slice(&vertices[..count]));
         }

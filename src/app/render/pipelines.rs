@@ -13,7 +13,11 @@ const COMMON_WGSL: &str = include_str!("shaders/common.wgsl");
 
 /// Solid triangles are pushed this far back (reversed Z: negative) so lines drawn on their
 /// surface, such as bone outlines and mesh wireframes, win the depth test.
-const SOLID_DEPTH_BIAS: wgpu::DepthBiasState = wgpu::DepthBiasState { constant: -4, slope_scale: -1.5, clamp: 0.0 };
+const SOLID_DEPTH_BIAS: wgpu::DepthBiasState = wgpu::DepthBiasState {
+    constant: -4,
+    slope_scale: -1.5,
+    clamp: 0.0,
+};
 
 /// All pipelines plus the layouts their bind groups are made from.
 pub struct Pipelines {
@@ -34,7 +38,11 @@ pub struct Pipelines {
 impl Pipelines {
     /// Compiles the shaders and builds the pipelines for `formats`.
     pub fn new(device: &wgpu::Device, formats: TargetFormats) -> Self {
-        let frame_layout = uniform_layout(device, "ossa frame uniforms", size_of::<FrameUniforms>() as u64);
+        let frame_layout = uniform_layout(
+            device,
+            "ossa frame uniforms",
+            size_of::<FrameUniforms>() as u64,
+        );
         let wire_layout = uniform_layout(device, "ossa mesh wire uniforms", 16);
         let frame_only = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
             label: Some("ossa viewport (frame)"),
@@ -54,7 +62,11 @@ impl Pipelines {
             layout: &frame_only,
             buffers: &[],
             topology: wgpu::PrimitiveTopology::TriangleList,
-            depth: (false, wgpu::CompareFunction::Always, wgpu::DepthBiasState::default()),
+            depth: (
+                false,
+                wgpu::CompareFunction::Always,
+                wgpu::DepthBiasState::default(),
+            ),
             blend: None,
         });
         let solid = builder.build(&PipelineSpec {
@@ -62,7 +74,7 @@ impl Pipelines {
             source: include_str!("shaders/solids.wgsl"),
             entry: ("vs_solid", "fs_solid"),
             layout: &frame_only,
-            buffers: &[SolidVertex::LAYOUT],
+            buffers: &[Some(SolidVertex::LAYOUT)],
             topology: wgpu::PrimitiveTopology::TriangleList,
             depth: (true, wgpu::CompareFunction::Greater, SOLID_DEPTH_BIAS),
             blend: None,
@@ -72,9 +84,13 @@ impl Pipelines {
             source: include_str!("shaders/lines.wgsl"),
             entry: ("vs_line", "fs_line"),
             layout: &frame_only,
-            buffers: &[LineVertex::SEGMENT_LAYOUT],
+            buffers: &[Some(LineVertex::SEGMENT_LAYOUT)],
             topology: wgpu::PrimitiveTopology::TriangleList,
-            depth: (false, wgpu::CompareFunction::GreaterEqual, wgpu::DepthBiasState::default()),
+            depth: (
+                false,
+                wgpu::CompareFunction::GreaterEqual,
+                wgpu::DepthBiasState::default(),
+            ),
             blend: Some(wgpu::BlendState::ALPHA_BLENDING),
         });
         let mesh_wire = builder.build(&PipelineSpec {
@@ -82,12 +98,23 @@ impl Pipelines {
             source: include_str!("shaders/mesh_wire.wgsl"),
             entry: ("vs_wire", "fs_wire"),
             layout: &frame_and_wire,
-            buffers: &[SolidVertex::LAYOUT],
+            buffers: &[Some(SolidVertex::LAYOUT)],
             topology: wgpu::PrimitiveTopology::LineList,
-            depth: (false, wgpu::CompareFunction::GreaterEqual, wgpu::DepthBiasState::default()),
+            depth: (
+                false,
+                wgpu::CompareFunction::GreaterEqual,
+                wgpu::DepthBiasState::default(),
+            ),
             blend: None,
         });
-        Self { frame_layout, wire_layout, background, solid, line, mesh_wire }
+        Self {
+            frame_layout,
+            wire_layout,
+            background,
+            solid,
+            line,
+            mesh_wire,
+        }
     }
 }
 
@@ -119,7 +146,7 @@ struct PipelineSpec<'a> {
     /// Pipeline layout.
     layout: &'a wgpu::PipelineLayout,
     /// Vertex buffer layouts.
-    buffers: &'a [wgpu::VertexBufferLayout<'a>],
+    buffers: &'a [Option<wgpu::VertexBufferLayout<'a>>],
     /// Primitive topology.
     topology: wgpu::PrimitiveTopology,
     /// Depth write, depth compare and depth bias.
@@ -140,41 +167,50 @@ impl PipelineBuilder<'_> {
     /// Compiles `spec.source` (with the common prelude) and builds its pipeline.
     fn build(&self, spec: &PipelineSpec<'_>) -> wgpu::RenderPipeline {
         let source = format!("{COMMON_WGSL}\n{}", spec.source);
-        let module = self.device.create_shader_module(wgpu::ShaderModuleDescriptor {
-            label: Some(spec.label),
-            source: wgpu::ShaderSource::Wgsl(source.into()),
-        });
+        let module = self
+            .device
+            .create_shader_module(wgpu::ShaderModuleDescriptor {
+                label: Some(spec.label),
+                source: wgpu::ShaderSource::Wgsl(source.into()),
+            });
         let (depth_write, depth_compare, bias) = spec.depth;
-        self.device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-            label: Some(spec.label),
-            layout: Some(spec.layout),
-            vertex: wgpu::VertexState {
-                module: &module,
-                entry_point: Some(spec.entry.0),
-                compilation_options: Default::default(),
-                buffers: spec.buffers,
-            },
-            primitive: wgpu::PrimitiveState { topology: spec.topology, ..Default::default() },
-            depth_stencil: Some(wgpu::DepthStencilState {
-                format: DEPTH_FORMAT,
-                depth_write_enabled: Some(depth_write),
-                depth_compare: Some(depth_compare),
-                stencil: wgpu::StencilState::default(),
-                bias,
-            }),
-            multisample: wgpu::MultisampleState { count: self.formats.sample_count, ..Default::default() },
-            fragment: Some(wgpu::FragmentState {
-                module: &module,
-                entry_point: Some(spec.entry.1),
-                compilation_options: Default::default(),
-                targets: &[Some(wgpu::ColorTargetState {
-                    format: self.formats.render_format,
-                    blend: spec.blend,
-                    write_mask: wgpu::ColorWrites::ALL,
-                })],
-            }),
-            multiview_mask: None,
-            cache: None,
-        })
+        self.device
+            .create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+                label: Some(spec.label),
+                layout: Some(spec.layout),
+                vertex: wgpu::VertexState {
+                    module: &module,
+                    entry_point: Some(spec.entry.0),
+                    compilation_options: Default::default(),
+                    buffers: spec.buffers,
+                },
+                primitive: wgpu::PrimitiveState {
+                    topology: spec.topology,
+                    ..Default::default()
+                },
+                depth_stencil: Some(wgpu::DepthStencilState {
+                    format: DEPTH_FORMAT,
+                    depth_write_enabled: Some(depth_write),
+                    depth_compare: Some(depth_compare),
+                    stencil: wgpu::StencilState::default(),
+                    bias,
+                }),
+                multisample: wgpu::MultisampleState {
+                    count: self.formats.sample_count,
+                    ..Default::default()
+                },
+                fragment: Some(wgpu::FragmentState {
+                    module: &module,
+                    entry_point: Some(spec.entry.1),
+                    compilation_options: Default::default(),
+                    targets: &[Some(wgpu::ColorTargetState {
+                        format: self.formats.render_format,
+                        blend: spec.blend,
+                        write_mask: wgpu::ColorWrites::ALL,
+                    })],
+                }),
+                multiview_mask: None,
+                cache: None,
+            })
     }
 }

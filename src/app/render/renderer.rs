@@ -14,6 +14,7 @@ use super::scene::SceneDraw;
 use super::solids::SolidList;
 use super::target::{OffscreenTarget, TargetFormats};
 use super::uniforms::{FLAG_ENCODE_SRGB, FrameUniforms, ViewportStyle};
+use super::vertex::{LineVertex, SolidVertex};
 
 /// Initial room for line segments (each 64 bytes).
 const INITIAL_LINE_BYTES: u64 = 4096 * 64;
@@ -31,21 +32,24 @@ struct UploadedList {
 impl UploadedList {
     /// An empty list with `initial_bytes` of room.
     fn new(device: &wgpu::Device, label: &'static str, initial_bytes: u64) -> Self {
-        Self { buffer: GrowableBuffer::new(device, label, wgpu::BufferUsages::VERTEX, initial_bytes), count: 0 }
+        Self {
+            buffer: GrowableBuffer::new(device, label, wgpu::BufferUsages::VERTEX, initial_bytes),
+            count: 0,
+        }
     }
 
     /// Uploads a line list (one instance per segment).
     fn upload_lines(&mut self, device: &wgpu::Device, queue: &wgpu::Queue, lines: &LineList) {
-        let segments = lines.segment_count();
-        self.buffer.write(device, queue, bytemuck::cast_slice(&lines.vertices[..2 * segments]));
-        self.count = segments as u32;
+        let bytes = bytemuck::cast_slice(&lines.vertices);
+        let segment_size = 2 * size_of::<LineVertex>() as u64;
+        self.count = self.buffer.write(device, queue, bytes, segment_size) as u32;
     }
 
     /// Uploads a solid list (whole triangles only).
     fn upload_solids(&mut self, device: &wgpu::Device, queue: &wgpu::Queue, solids: &SolidList) {
-        let vertices = solids.vertices.len() / 3 * 3;
-        self.buffer.write(device, queue, bytemuck::cast_slice(&solids.vertices[..vertices]));
-        self.count = vertices as u32;
+        let bytes = bytemuck::cast_slice(&solids.vertices);
+        let triangle_size = 3 * size_of::<SolidVertex>() as u64;
+        self.count = 3 * self.buffer.write(device, queue, bytes, triangle_size) as u32;
     }
 
     /// Draws the list as segments (line pipeline set).
@@ -104,13 +108,22 @@ impl ViewportRenderer {
         let pipelines = Pipelines::new(device, formats);
         let frame_uniforms = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
             label: Some("ossa frame uniforms"),
-            contents: bytemuck::bytes_of(&FrameUniforms::new(&Camera::default(), &ViewportStyle::default(), [1, 1], 1.0, 0)),
+            contents: bytemuck::bytes_of(&FrameUniforms::new(
+                &Camera::default(),
+                &ViewportStyle::default(),
+                [1, 1],
+                1.0,
+                0,
+            )),
             usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
         });
         let frame_bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
             label: Some("ossa frame uniforms"),
             layout: &pipelines.frame_layout,
-            entries: &[wgpu::BindGroupEntry { binding: 0, resource: frame_uniforms.as_entire_binding() }],
+            entries: &[wgpu::BindGroupEntry {
+                binding: 0,
+                resource: frame_uniforms.as_entire_binding(),
+            }],
         });
         Self {
             style: ViewportStyle::default(),
@@ -118,7 +131,11 @@ impl ViewportRenderer {
             lines: UploadedList::new(device, "ossa lines", INITIAL_LINE_BYTES),
             overlay_lines: UploadedList::new(device, "ossa overlay lines", INITIAL_LINE_BYTES / 4),
             solids: UploadedList::new(device, "ossa solids", INITIAL_SOLID_BYTES),
-            overlay_solids: UploadedList::new(device, "ossa overlay solids", INITIAL_SOLID_BYTES / 4),
+            overlay_solids: UploadedList::new(
+                device,
+                "ossa overlay solids",
+                INITIAL_SOLID_BYTES / 4,
+            ),
             pipelines,
             frame_uniforms,
             frame_bind_group,
@@ -148,6 +165,19 @@ impl ViewportRenderer {
         self.target.as_ref().map(OffscreenTarget::egui_view)
     }
 
+    /// GPU bytes held by the per-frame vertex buffers (they grow, never shrink).
+    pub fn dynamic_buffer_bytes(&self) -> u64 {
+        [
+            &self.lines,
+            &self.overlay_lines,
+            &self.solids,
+            &self.overlay_solids,
+        ]
+        .iter()
+        .map(|list| list.buffer.capacity())
+        .sum()
+    }
+
     /// Counts target recreations; changes whenever [`Self::color_view`] is a new view.
     pub fn target_generation(&self) -> u64 {
         self.target_generation
@@ -167,16 +197,24 @@ impl ViewportRenderer {
         meshes: &[&MeshGpu],
     ) -> wgpu::SubmissionIndex {
         self.ensure_target(device, size_px);
-        let flags = if self.formats.shader_encodes_srgb() { FLAG_ENCODE_SRGB } else { 0 };
+        let flags = if self.formats.shader_encodes_srgb() {
+            FLAG_ENCODE_SRGB
+        } else {
+            0
+        };
         let size_px = self.target.as_ref().map_or(size_px, OffscreenTarget::size);
         let uniforms = FrameUniforms::new(camera, &self.style, size_px, pixels_per_point, flags);
         queue.write_buffer(&self.frame_uniforms, 0, bytemuck::bytes_of(&uniforms));
         self.lines.upload_lines(device, queue, &scene.lines);
-        self.overlay_lines.upload_lines(device, queue, &scene.overlay_lines);
+        self.overlay_lines
+            .upload_lines(device, queue, &scene.overlay_lines);
         self.solids.upload_solids(device, queue, &scene.solids);
-        self.overlay_solids.upload_solids(device, queue, &scene.overlay_solids);
+        self.overlay_solids
+            .upload_solids(device, queue, &scene.overlay_solids);
 
-        let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("ossa viewport") });
+        let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
+            label: Some("ossa viewport"),
+        });
         if let Some(target) = &self.target {
             let has_overlay = self.overlay_lines.count > 0 || self.overlay_solids.count > 0;
             self.encode_scene_pass(&mut encoder, target, meshes, !has_overlay);
@@ -191,17 +229,29 @@ impl ViewportRenderer {
     fn ensure_target(&mut self, device: &wgpu::Device, size_px: [u32; 2]) {
         let max_side = device.limits().max_texture_dimension_2d;
         let wanted = size_px.map(|side| side.clamp(1, max_side));
-        if self.target.as_ref().is_none_or(|target| target.size() != wanted) {
+        if self
+            .target
+            .as_ref()
+            .is_none_or(|target| target.size() != wanted)
+        {
             self.target = Some(OffscreenTarget::new(device, self.formats, wanted));
             self.target_generation += 1;
         }
     }
 
     /// Background, solids, meshes and lines, all depth-tested.
-    fn encode_scene_pass(&self, encoder: &mut wgpu::CommandEncoder, target: &OffscreenTarget, meshes: &[&MeshGpu], last: bool) {
+    fn encode_scene_pass(
+        &self,
+        encoder: &mut wgpu::CommandEncoder,
+        target: &OffscreenTarget,
+        meshes: &[&MeshGpu],
+        last: bool,
+    ) {
         let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
             label: Some("ossa viewport scene"),
-            color_attachments: &[Some(target.color_attachment(wgpu::LoadOp::Clear(wgpu::Color::BLACK), last))],
+            color_attachments: &[Some(
+                target.color_attachment(wgpu::LoadOp::Clear(wgpu::Color::BLACK), last),
+            )],
             depth_stencil_attachment: Some(target.depth_attachment()),
             ..Default::default()
         });

@@ -41,14 +41,20 @@ impl SolidList {
         let [a, b, c] = corners;
         let normal = (b - a).cross(c - a).normalize_or_zero().to_array();
         for corner in corners {
-            self.vertices.push(SolidVertex { pos: corner.to_array(), normal, color });
+            self.vertices.push(SolidVertex {
+                pos: corner.to_array(),
+                normal,
+                color,
+            });
         }
     }
 
     /// Blender's octahedral bone from `head` to `tail` (in bone coordinates): a square-based
     /// double pyramid whose waist sits at 10 % of the length and is 20 % of it wide.
     pub fn octahedral_bone(&mut self, world_from_bone: &Mat4, head: Vec3, tail: Vec3, color: Rgba) {
-        let Some(corners) = octahedron_corners(world_from_bone, head, tail) else { return };
+        let Some(corners) = octahedron_corners(world_from_bone, head, tail) else {
+            return;
+        };
         for triangle in corners.triangles() {
             self.triangle(triangle, color);
         }
@@ -70,7 +76,9 @@ impl SolidList {
 
     /// A closed cone from a disc of `radius` around `base` to the apex `tip` (gizmo arrow heads).
     pub fn cone(&mut self, base: Vec3, tip: Vec3, radius: f32, color: Rgba) {
-        let Some(axis) = (tip - base).try_normalize() else { return };
+        let Some(axis) = (tip - base).try_normalize() else {
+            return;
+        };
         let (u, v) = axis.any_orthonormal_pair();
         let rim = |side: usize| {
             let (sin, cos) = (std::f32::consts::TAU * side as f32 / CONE_SIDES as f32).sin_cos();
@@ -86,12 +94,17 @@ impl SolidList {
     /// A box with the given half extents in its own frame, placed by `world_from_box`
     /// (gizmo scale handles).
     pub fn cuboid(&mut self, world_from_box: &Mat4, half_extents: Vec3, color: Rgba) {
-        let corner = |x: f32, y: f32, z: f32| world_from_box.transform_point3(half_extents * Vec3::new(x, y, z));
+        let corner = |x: f32, y: f32, z: f32| {
+            world_from_box.transform_point3(half_extents * Vec3::new(x, y, z))
+        };
         for axis in 0..3 {
             for sign in [-1.0f32, 1.0] {
                 // The face whose normal is ±axis, its four corners in a loop.
                 let mut quad = [Vec3::ZERO; 4];
-                for (slot, (s, t)) in [(-1.0, -1.0), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)].into_iter().enumerate() {
+                for (slot, (s, t)) in [(-1.0, -1.0), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)]
+                    .into_iter()
+                    .enumerate()
+                {
                     let mut p = [0.0f32; 3];
                     p[axis] = sign;
                     p[(axis + 1) % 3] = s;
@@ -150,7 +163,11 @@ fn icosphere_triangles(subdivisions: u32) -> Vec<Vec3> {
         triangles = triangles
             .iter()
             .flat_map(|&[a, b, c]| {
-                let (ab, bc, ca) = ((a + b).normalize(), (b + c).normalize(), (c + a).normalize());
+                let (ab, bc, ca) = (
+                    (a + b).normalize(),
+                    (b + c).normalize(),
+                    (c + a).normalize(),
+                );
                 [[a, ab, ca], [ab, b, bc], [ca, bc, c], [ab, bc, ca]]
             })
             .collect();
@@ -174,7 +191,12 @@ mod tests {
     fn octahedral_bone_matches_blender_proportions() {
         let mut solids = SolidList::default();
         let world_from_bone = Mat4::from_translation(Vec3::new(1.0, 2.0, 3.0));
-        solids.octahedral_bone(&world_from_bone, Vec3::ZERO, Vec3::new(0.0, 2.0, 0.0), [1.0; 4]);
+        solids.octahedral_bone(
+            &world_from_bone,
+            Vec3::ZERO,
+            Vec3::new(0.0, 2.0, 0.0),
+            [1.0; 4],
+        );
         assert_eq!(solids.vertex_count(), 24);
         let head = Vec3::new(1.0, 2.0, 3.0);
         let waist: Vec<Vec3> = solids
@@ -195,7 +217,11 @@ mod tests {
     fn triangle_normals_are_unit_and_perpendicular() {
         let mut solids = SolidList::default();
         solids.cone(Vec3::ZERO, Vec3::Y, 0.3, [1.0; 4]);
-        solids.cuboid(&Mat4::from_rotation_z(0.4), Vec3::new(0.1, 0.2, 0.3), [1.0; 4]);
+        solids.cuboid(
+            &Mat4::from_rotation_z(0.4),
+            Vec3::new(0.1, 0.2, 0.3),
+            [1.0; 4],
+        );
         for triangle in solids.vertices.chunks_exact(3) {
             let n = Vec3::from(triangle[0].normal);
             let a = Vec3::from(triangle[0].pos);

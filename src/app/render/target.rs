@@ -27,13 +27,28 @@ impl TargetFormats {
             .get_downlevel_capabilities()
             .flags
             .contains(wgpu::DownlevelFlags::VIEW_FORMATS);
-        let render_format = if view_formats { RESOLVED_FORMAT.add_srgb_suffix() } else { RESOLVED_FORMAT };
+        let render_format = if view_formats {
+            RESOLVED_FORMAT.add_srgb_suffix()
+        } else {
+            RESOLVED_FORMAT
+        };
         let color = adapter.get_texture_format_features(render_format).flags;
         let depth = adapter.get_texture_format_features(DEPTH_FORMAT).flags;
         let msaa = color.sample_count_supported(PREFERRED_SAMPLES)
             && color.contains(wgpu::TextureFormatFeatureFlags::MULTISAMPLE_RESOLVE)
             && depth.sample_count_supported(PREFERRED_SAMPLES);
-        Self { render_format, sample_count: if msaa { PREFERRED_SAMPLES } else { 1 } }
+        Self {
+            render_format,
+            sample_count: if msaa { PREFERRED_SAMPLES } else { 1 },
+        }
+    }
+
+    /// The same formats without multisampling (cheaper on software rasterizers, e.g. in tests).
+    pub fn single_sampled(self) -> Self {
+        Self {
+            sample_count: 1,
+            ..self
+        }
     }
 
     /// True when the shaders must encode sRGB (the render format is not sRGB-aware).
@@ -63,9 +78,16 @@ impl OffscreenTarget {
     pub fn new(device: &wgpu::Device, formats: TargetFormats, size: [u32; 2]) -> Self {
         let max_side = device.limits().max_texture_dimension_2d;
         let size = size.map(|side| side.clamp(1, max_side));
-        let extent = wgpu::Extent3d { width: size[0], height: size[1], depth_or_array_layers: 1 };
-        let view_formats: &[wgpu::TextureFormat] =
-            if formats.render_format == RESOLVED_FORMAT { &[] } else { &[formats.render_format] };
+        let extent = wgpu::Extent3d {
+            width: size[0],
+            height: size[1],
+            depth_or_array_layers: 1,
+        };
+        let view_formats: &[wgpu::TextureFormat] = if formats.render_format == RESOLVED_FORMAT {
+            &[]
+        } else {
+            &[formats.render_format]
+        };
         let resolved = device.create_texture(&wgpu::TextureDescriptor {
             label: Some("ossa viewport color"),
             size: extent,
@@ -105,7 +127,14 @@ impl OffscreenTarget {
         let multisampled_view = (formats.sample_count > 1)
             .then(|| attachment("ossa viewport color (multisampled)", formats.render_format));
         let depth_view = attachment("ossa viewport depth", DEPTH_FORMAT);
-        Self { size, resolved, resolved_render_view, resolved_egui_view, multisampled_view, depth_view }
+        Self {
+            size,
+            resolved,
+            resolved_render_view,
+            resolved_egui_view,
+            multisampled_view,
+            depth_view,
+        }
     }
 
     /// Size in physical pixels.
@@ -125,9 +154,17 @@ impl OffscreenTarget {
 
     /// The color attachment for a pass and its resolve target (if multisampled); `last` passes
     /// resolve and drop the multisampled contents, earlier ones keep them for the next pass.
-    pub fn color_attachment(&self, load: wgpu::LoadOp<wgpu::Color>, last: bool) -> wgpu::RenderPassColorAttachment<'_> {
+    pub fn color_attachment(
+        &self,
+        load: wgpu::LoadOp<wgpu::Color>,
+        last: bool,
+    ) -> wgpu::RenderPassColorAttachment<'_> {
         let (view, resolve_target, store) = match &self.multisampled_view {
-            Some(multisampled) if last => (multisampled, Some(&self.resolved_render_view), wgpu::StoreOp::Discard),
+            Some(multisampled) if last => (
+                multisampled,
+                Some(&self.resolved_render_view),
+                wgpu::StoreOp::Discard,
+            ),
             Some(multisampled) => (multisampled, None, wgpu::StoreOp::Store),
             None => (&self.resolved_render_view, None, wgpu::StoreOp::Store),
         };
@@ -143,7 +180,10 @@ impl OffscreenTarget {
     pub fn depth_attachment(&self) -> wgpu::RenderPassDepthStencilAttachment<'_> {
         wgpu::RenderPassDepthStencilAttachment {
             view: &self.depth_view,
-            depth_ops: Some(wgpu::Operations { load: wgpu::LoadOp::Clear(0.0), store: wgpu::StoreOp::Discard }),
+            depth_ops: Some(wgpu::Operations {
+                load: wgpu::LoadOp::Clear(0.0),
+                store: wgpu::StoreOp::Discard,
+            }),
             stencil_ops: None,
         }
     }

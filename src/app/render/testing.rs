@@ -8,6 +8,10 @@ use std::time::Duration;
 
 use eframe::egui_wgpu;
 use eframe::wgpu;
+use glam::{Vec3, Vec4Swizzles};
+
+use super::uniforms::{FLAG_ENCODE_SRGB, FrameUniforms, linear_from_srgb, srgb_from_linear};
+use super::vertex::Rgba;
 
 /// Environment variable that turns a missing adapter from a skip into a failure.
 pub const REQUIRE_GPU_ENV: &str = "OSSA_REQUIRE_GPU";
@@ -36,7 +40,10 @@ pub fn test_gpu() -> Option<egui_wgpu::RenderState> {
 /// The render state, or why it could not be made.
 fn create_render_state() -> Result<egui_wgpu::RenderState, String> {
     let mut setup = egui_wgpu::WgpuSetupCreateNew::without_display_handle();
-    setup.instance_descriptor.backends.remove(wgpu::Backends::BROWSER_WEBGPU);
+    setup
+        .instance_descriptor
+        .backends
+        .remove(wgpu::Backends::BROWSER_WEBGPU);
     setup.native_adapter_selector = Some(Arc::new(|adapters, _surface| {
         let rank = |adapter: &wgpu::Adapter| {
             let info = adapter.get_info();
@@ -61,45 +68,80 @@ fn create_render_state() -> Result<egui_wgpu::RenderState, String> {
     }));
     let setup = egui_wgpu::WgpuSetup::CreateNew(setup);
     let instance = block_on(setup.new_instance());
-    let config = egui_wgpu::WgpuConfiguration { wgpu_setup: setup, ..Default::default() };
-    block_on(egui_wgpu::RenderState::create(&config, &instance, None, egui_wgpu::RendererOptions::PREDICTABLE))
-        .map_err(|error| error.to_string())
+    let config = egui_wgpu::WgpuConfiguration {
+        wgpu_setup: setup,
+        ..Default::default()
+    };
+    block_on(egui_wgpu::RenderState::create(
+        &config,
+        &instance,
+        None,
+        egui_wgpu::RendererOptions::PREDICTABLE,
+    ))
+    .map_err(|error| error.to_string())
 }
 
 /// Copies a whole `Rgba8Unorm`-sized (4 bytes per texel) texture into tightly packed rows.
-pub fn read_texture_rgba8(device: &wgpu::Device, queue: &wgpu::Queue, texture: &wgpu::Texture) -> Result<Vec<[u8; 4]>, String> {
+pub fn read_texture_rgba8(
+    device: &wgpu::Device,
+    queue: &wgpu::Queue,
+    texture: &wgpu::Texture,
+) -> Result<Vec<[u8; 4]>, String> {
     let (width, height) = (texture.width(), texture.height());
     let unpadded = width * 4;
-    let padded = unpadded.div_ceil(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT) * wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
+    let padded =
+        unpadded.div_ceil(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT) * wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
     let buffer = device.create_buffer(&wgpu::BufferDescriptor {
         label: Some("ossa read-back"),
         size: u64::from(padded) * u64::from(height),
         usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
         mapped_at_creation: false,
     });
-    let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("ossa read-back") });
+    let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
+        label: Some("ossa read-back"),
+    });
     encoder.copy_texture_to_buffer(
         texture.as_image_copy(),
         wgpu::TexelCopyBufferInfo {
             buffer: &buffer,
-            layout: wgpu::TexelCopyBufferLayout { offset: 0, bytes_per_row: Some(padded), rows_per_image: None },
+            layout: wgpu::TexelCopyBufferLayout {
+                offset: 0,
+                bytes_per_row: Some(padded),
+                rows_per_image: None,
+            },
         },
-        wgpu::Extent3d { width, height, depth_or_array_layers: 1 },
+        wgpu::Extent3d {
+            width,
+            height,
+            depth_or_array_layers: 1,
+        },
     );
     let submission = queue.submit(std::iter::once(encoder.finish()));
     let (sender, receiver) = std::sync::mpsc::channel();
-    buffer.slice(..).map_async(wgpu::MapMode::Read, move |result| drop(sender.send(result)));
+    buffer
+        .slice(..)
+        .map_async(wgpu::MapMode::Read, move |result| drop(sender.send(result)));
     device
-        .poll(wgpu::PollType::Wait { submission_index: Some(submission), timeout: Some(WAIT_TIMEOUT) })
+        .poll(wgpu::PollType::Wait {
+            submission_index: Some(submission),
+            timeout: Some(WAIT_TIMEOUT),
+        })
         .map_err(|error| format!("poll: {error}"))?;
     receiver
         .recv_timeout(WAIT_TIMEOUT)
         .map_err(|error| format!("map: {error}"))?
         .map_err(|error| format!("map: {error}"))?;
-    let mapped = buffer.slice(..).get_mapped_range().map_err(|error| format!("mapped range: {error}"))?;
+    let mapped = buffer
+        .slice(..)
+        .get_mapped_range()
+        .map_err(|error| format!("mapped range: {error}"))?;
     let pixels = mapped
         .chunks_exact(padded as usize)
-        .flat_map(|row| row[..unpadded as usize].chunks_exact(4).map(|texel| [texel[0], texel[1], texel[2], texel[3]]))
+        .flat_map(|row| {
+            row[..unpadded as usize]
+                .chunks_exact(4)
+                .map(|texel| [texel[0], texel[1], texel[2], texel[3]])
+        })
         .collect();
     Ok(pixels)
 }
@@ -107,9 +149,60 @@ pub fn read_texture_rgba8(device: &wgpu::Device, queue: &wgpu::Queue, texture: &
 /// Waits for the device to finish all submitted work.
 pub fn wait_idle(device: &wgpu::Device) -> Result<(), String> {
     device
-        .poll(wgpu::PollType::Wait { submission_index: None, timeout: Some(WAIT_TIMEOUT) })
+        .poll(wgpu::PollType::Wait {
+            submission_index: None,
+            timeout: Some(WAIT_TIMEOUT),
+        })
         .map(drop)
         .map_err(|error| format!("poll: {error}"))
+}
+
+/// What `fs_solid` (shaders/solids.wgsl) writes for a surface point: a CPU reference for tests.
+pub fn expected_solid_rgba(
+    uniforms: &FrameUniforms,
+    world: Vec3,
+    normal: Vec3,
+    color: Rgba,
+) -> [u8; 4] {
+    let eye = glam::Vec4::from(uniforms.eye);
+    let to_eye = (eye.xyz() - world * eye.w).normalize();
+    let mut normal = normal.normalize();
+    if normal.dot(to_eye) < 0.0 {
+        normal = -normal;
+    }
+    let light = glam::Vec4::from(uniforms.light);
+    let sky = Vec3::from_slice(&uniforms.sky);
+    let ground = Vec3::from_slice(&uniforms.ground);
+    let ambient = ground.lerp(sky, 0.5 + 0.5 * normal.y);
+    let diffuse = normal.dot(light.xyz()).max(0.0) * light.w;
+    let halfway = (light.xyz() + to_eye).normalize();
+    let specular = 0.12 * normal.dot(halfway).max(0.0).powf(48.0);
+    let base = Vec3::new(
+        linear_from_srgb(color[0]),
+        linear_from_srgb(color[1]),
+        linear_from_srgb(color[2]),
+    );
+    let lit = base * (ambient + Vec3::splat(diffuse)) + Vec3::splat(specular);
+    let byte = |linear: f32| (srgb_from_linear(linear) * 255.0).round() as u8;
+    [byte(lit.x), byte(lit.y), byte(lit.z), 255]
+}
+
+/// What `fs_background` writes on pixel row `row` of `height` (before its ±½-level dither).
+pub fn expected_background_rgba(uniforms: &FrameUniforms, row: u32, height: u32) -> [u8; 4] {
+    let t = (1.0 - (row as f32 + 0.5) / height.max(1) as f32).clamp(0.0, 1.0);
+    let bottom = Vec3::from_slice(&uniforms.background_bottom);
+    let top = Vec3::from_slice(&uniforms.background_top);
+    let encode = |linear: Vec3| linear.to_array().map(srgb_from_linear);
+    let encoded = if uniforms.flags & FLAG_ENCODE_SRGB != 0 {
+        // The gradient runs in sRGB space when the shader encodes.
+        Vec3::from(encode(bottom))
+            .lerp(Vec3::from(encode(top)), t)
+            .to_array()
+    } else {
+        encode(bottom.lerp(top, t))
+    };
+    let [r, g, b] = encoded.map(|channel| (channel * 255.0).round() as u8);
+    [r, g, b, 255]
 }
 
 /// Runs a future to completion on this thread (wgpu's native futures resolve promptly).

@@ -74,11 +74,24 @@ pub struct FrameUniforms {
 
 impl FrameUniforms {
     /// The uniforms for one frame of `camera` at `size_px`.
-    pub fn new(camera: &Camera, style: &ViewportStyle, size_px: [u32; 2], pixels_per_point: f32, flags: u32) -> Self {
+    pub fn new(
+        camera: &Camera,
+        style: &ViewportStyle,
+        size_px: [u32; 2],
+        pixels_per_point: f32,
+        flags: u32,
+    ) -> Self {
+        let camera = &camera.sanitized();
         let [width, height] = size_px.map(|v| v.max(1) as f32);
-        let eye = if camera.orthographic { camera.back().extend(0.0) } else { camera.eye().extend(1.0) };
+        let eye = if camera.orthographic {
+            camera.back().extend(0.0)
+        } else {
+            camera.eye().extend(1.0)
+        };
         let light_view = style.headlight_in_view.try_normalize().unwrap_or(Vec3::Z);
-        let light_world = camera.right() * light_view.x + camera.up() * light_view.y + camera.back() * light_view.z;
+        let light_world = camera.right() * light_view.x
+            + camera.up() * light_view.y
+            + camera.back() * light_view.z;
         Self {
             clip_from_world: camera.clip_from_world(width / height).to_cols_array(),
             eye: eye.to_array(),
@@ -88,8 +101,16 @@ impl FrameUniforms {
             background_top: linear_rgba(style.background_top),
             background_bottom: linear_rgba(style.background_bottom),
             viewport_px: [width, height],
-            near_w: if camera.orthographic { 0.0 } else { camera.near() },
-            pixels_per_point: if pixels_per_point.is_finite() && pixels_per_point > 0.0 { pixels_per_point } else { 1.0 },
+            near_w: if camera.orthographic {
+                0.0
+            } else {
+                camera.near()
+            },
+            pixels_per_point: if pixels_per_point.is_finite() && pixels_per_point > 0.0 {
+                pixels_per_point
+            } else {
+                1.0
+            },
             flags,
             padding: [0; 3],
         }
@@ -98,19 +119,33 @@ impl FrameUniforms {
 
 /// The linear value of one sRGB-encoded channel in 0..1 (the exact sRGB transfer function).
 pub fn linear_from_srgb(encoded: f32) -> f32 {
-    if encoded <= 0.04045 { encoded / 12.92 } else { ((encoded + 0.055) / 1.055).powf(2.4) }
+    if encoded <= 0.04045 {
+        encoded / 12.92
+    } else {
+        ((encoded + 0.055) / 1.055).powf(2.4)
+    }
 }
 
 /// The sRGB encoding of one linear channel in 0..1 (inverse of [`linear_from_srgb`]).
 pub fn srgb_from_linear(linear: f32) -> f32 {
     let linear = linear.clamp(0.0, 1.0);
-    if linear <= 0.003_130_8 { linear * 12.92 } else { 1.055 * linear.powf(1.0 / 2.4) - 0.055 }
+    if linear <= 0.003_130_8 {
+        linear * 12.92
+    } else {
+        1.055 * linear.powf(1.0 / 2.4) - 0.055
+    }
 }
 
 /// A color with its rgb decoded to linear light, alpha unchanged.
 fn linear_rgba(color: Rgba) -> [f32; 4] {
     let [r, g, b, a] = color;
-    Vec4::new(linear_from_srgb(r), linear_from_srgb(g), linear_from_srgb(b), a).to_array()
+    Vec4::new(
+        linear_from_srgb(r),
+        linear_from_srgb(g),
+        linear_from_srgb(b),
+        a,
+    )
+    .to_array()
 }
 
 #[cfg(test)]
@@ -129,7 +164,10 @@ mod tests {
         assert!((linear_from_srgb(1.0) - 1.0).abs() < 1e-6);
         for i in 0..=100 {
             let v = i as f32 / 100.0;
-            assert!((srgb_from_linear(linear_from_srgb(v)) - v).abs() < 1e-5, "{v}");
+            assert!(
+                (srgb_from_linear(linear_from_srgb(v)) - v).abs() < 1e-5,
+                "{v}"
+            );
         }
     }
 }

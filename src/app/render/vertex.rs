@@ -15,8 +15,8 @@ pub type Rgba = [f32; 4];
 pub struct LineVertex {
     /// Position in world meters.
     pub pos: [f32; 3],
-    /// Screen-space width in physical pixels at this end.
-    pub width_px: f32,
+    /// Screen-space width in points (logical pixels) at this end.
+    pub width: f32,
     /// sRGB-encoded color.
     pub color: Rgba,
 }

@@ -24,39 +24,65 @@ pub fn show(
     scene: &SceneDraw,
     meshes: &[&MeshGpu],
 ) -> egui::Response {
-    let (rect, response) = ui.allocate_exact_size(ui.available_size(), egui::Sense::click_and_drag());
+    let (rect, response) =
+        ui.allocate_exact_size(ui.available_size(), egui::Sense::click_and_drag());
     let pixels_per_point = ui.pixels_per_point();
-    let size_px = [rect.width(), rect.height()].map(|side| (side * pixels_per_point).round().max(0.0) as u32);
+    let size_px =
+        [rect.width(), rect.height()].map(|side| (side * pixels_per_point).round().max(0.0) as u32);
     if size_px.contains(&0) || !ui.is_rect_visible(rect) {
         return response;
     }
-    renderer.render(&render_state.device, &render_state.queue, size_px, pixels_per_point, camera, scene, meshes);
+    renderer.render(
+        &render_state.device,
+        &render_state.queue,
+        size_px,
+        pixels_per_point,
+        camera,
+        scene,
+        meshes,
+    );
     if let Some(texture_id) = renderer.egui_texture_id(render_state) {
         let uv = egui::Rect::from_min_max(egui::pos2(0.0, 0.0), egui::pos2(1.0, 1.0));
-        ui.painter().image(texture_id, rect, uv, egui::Color32::WHITE);
+        ui.painter()
+            .image(texture_id, rect, uv, egui::Color32::WHITE);
     }
     response
 }
 
 /// The camera's viewport for an egui rectangle (points).
 pub fn viewport_rect(rect: egui::Rect) -> ViewportRect {
-    ViewportRect { min: Vec2::new(rect.min.x, rect.min.y), size: Vec2::new(rect.width(), rect.height()) }
+    ViewportRect {
+        min: Vec2::new(rect.min.x, rect.min.y),
+        size: Vec2::new(rect.width(), rect.height()),
+    }
 }
 
 impl ViewportRenderer {
     /// The egui texture id showing the current target, registered on first use and re-pointed
     /// at the new view after a resize. `None` before the first frame.
-    pub fn egui_texture_id(&mut self, render_state: &egui_wgpu::RenderState) -> Option<egui::TextureId> {
+    pub fn egui_texture_id(
+        &mut self,
+        render_state: &egui_wgpu::RenderState,
+    ) -> Option<egui::TextureId> {
         let generation = self.target_generation();
         let view = self.color_view()?;
         let mut egui_renderer = render_state.renderer.write();
         let id = match self.egui_texture {
             Some((id, bound)) if bound == generation => id,
             Some((id, _)) => {
-                egui_renderer.update_egui_texture_from_wgpu_texture(&render_state.device, view, wgpu::FilterMode::Nearest, id);
+                egui_renderer.update_egui_texture_from_wgpu_texture(
+                    &render_state.device,
+                    view,
+                    wgpu::FilterMode::Nearest,
+                    id,
+                );
                 id
             }
-            None => egui_renderer.register_native_texture(&render_state.device, view, wgpu::FilterMode::Nearest),
+            None => egui_renderer.register_native_texture(
+                &render_state.device,
+                view,
+                wgpu::FilterMode::Nearest,
+            ),
         };
         self.egui_texture = Some((id, generation));
         Some(id)

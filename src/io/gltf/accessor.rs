@@ -4,9 +4,9 @@
 //! used: they panic on quantized positions (gltf-rs issue #400) and reject accessors without a
 //! buffer view.
 
+use gltf::json::Root;
 use gltf::json::accessor::{ComponentType, Type};
 use gltf::json::validation::Checked;
-use gltf::json::Root;
 
 /// Why an accessor could not be read.
 #[derive(Debug, Clone, PartialEq)]
@@ -97,8 +97,12 @@ fn decode(bytes: &[u8], t: ComponentType, normalized: bool) -> f64 {
         ComponentType::U8 => f64::from(bytes[0]),
         ComponentType::I16 => f64::from(i16::from_le_bytes([bytes[0], bytes[1]])),
         ComponentType::U16 => f64::from(u16::from_le_bytes([bytes[0], bytes[1]])),
-        ComponentType::U32 => f64::from(u32::from_le_bytes([bytes[0], bytes[1], bytes[2], bytes[3]])),
-        ComponentType::F32 => return f64::from(f32::from_le_bytes([bytes[0], bytes[1], bytes[2], bytes[3]])),
+        ComponentType::U32 => {
+            f64::from(u32::from_le_bytes([bytes[0], bytes[1], bytes[2], bytes[3]]))
+        }
+        ComponentType::F32 => {
+            return f64::from(f32::from_le_bytes([bytes[0], bytes[1], bytes[2], bytes[3]]));
+        }
     };
     if !normalized {
         return v;
@@ -122,40 +126,73 @@ impl<'a> Reader<'a> {
     /// The bytes of buffer view `view`, checked against its buffer; errors name the view.
     fn view_bytes(&self, view: usize) -> Result<(&'a [u8], Option<usize>), ReadError> {
         let broken = |m: String| ReadError::Broken(format!("bufferView {view}: {m}"));
-        let v = self.root.buffer_views.get(view).ok_or_else(|| ReadError::Broken(format!("bufferView {view} does not exist (the file has {})", self.root.buffer_views.len())))?;
-        if v.extensions.as_ref().is_some_and(|e| e.others.contains_key("EXT_meshopt_compression")) {
-            return Err(ReadError::Unsupported(format!("bufferView {view} is compressed with EXT_meshopt_compression (not supported)")));
+        let v = self.root.buffer_views.get(view).ok_or_else(|| {
+            ReadError::Broken(format!(
+                "bufferView {view} does not exist (the file has {})",
+                self.root.buffer_views.len()
+            ))
+        })?;
+        if v.extensions
+            .as_ref()
+            .is_some_and(|e| e.others.contains_key("EXT_meshopt_compression"))
+        {
+            return Err(ReadError::Unsupported(format!(
+                "bufferView {view} is compressed with EXT_meshopt_compression (not supported)"
+            )));
         }
         let buffer = v.buffer.value();
-        let data = self.buffers.get(buffer).ok_or_else(|| broken(format!("buffer {buffer} does not exist")))?;
+        let data = self
+            .buffers
+            .get(buffer)
+            .ok_or_else(|| broken(format!("buffer {buffer} does not exist")))?;
         let offset = v.byte_offset.map_or(0, |o| o.0);
         let length = v.byte_length.0;
-        let end = offset.checked_add(length).ok_or_else(|| broken("byte range overflows".into()))?;
+        let end = offset
+            .checked_add(length)
+            .ok_or_else(|| broken("byte range overflows".into()))?;
         if end > data.len() as u64 {
-            return Err(broken(format!("bytes {offset}..{end} exceed buffer {buffer} ({} bytes; truncated?)", data.len())));
+            return Err(broken(format!(
+                "bytes {offset}..{end} exceed buffer {buffer} ({} bytes; truncated?)",
+                data.len()
+            )));
         }
-        Ok((&data[offset as usize..end as usize], v.byte_stride.map(|s| s.0)))
+        Ok((
+            &data[offset as usize..end as usize],
+            v.byte_stride.map(|s| s.0),
+        ))
     }
 
     /// Reads accessor `index` and decodes every value. Errors name the accessor.
     pub fn read(&self, index: usize) -> Result<Values, ReadError> {
         let broken = |m: String| ReadError::Broken(format!("accessor {index}: {m}"));
-        let a = self
-            .root
-            .accessors
-            .get(index)
-            .ok_or_else(|| ReadError::Broken(format!("accessor {index} does not exist (the file has {})", self.root.accessors.len())))?;
-        let Checked::Valid(component) = a.component_type else { return Err(broken("invalid componentType".into())) };
+        let a = self.root.accessors.get(index).ok_or_else(|| {
+            ReadError::Broken(format!(
+                "accessor {index} does not exist (the file has {})",
+                self.root.accessors.len()
+            ))
+        })?;
+        let Checked::Valid(component) = a.component_type else {
+            return Err(broken("invalid componentType".into()));
+        };
         let component_type = component.0;
-        let Checked::Valid(kind) = a.type_ else { return Err(broken("invalid type".into())) };
+        let Checked::Valid(kind) = a.type_ else {
+            return Err(broken("invalid type".into()));
+        };
         let normalized = a.normalized && component_type != ComponentType::F32;
         let count = usize::try_from(a.count.0).map_err(|_| broken("count is too large".into()))?;
         let (rows, cols) = dims(kind);
         let components = rows * cols;
-        let total = count.checked_mul(components).filter(|&t| t <= MAX_VALUES).ok_or_else(|| broken(format!("count {count} is too large")))?;
+        let total = count
+            .checked_mul(components)
+            .filter(|&t| t <= MAX_VALUES)
+            .ok_or_else(|| broken(format!("count {count} is too large")))?;
         let size = size_of(component_type);
         // Matrix columns start on 4-byte boundaries (MAT2/MAT3 of bytes or shorts are padded).
-        let column_stride = if cols > 1 { (rows * size).next_multiple_of(4) } else { rows * size };
+        let column_stride = if cols > 1 {
+            (rows * size).next_multiple_of(4)
+        } else {
+            rows * size
+        };
         let element_size = column_stride * (cols - 1) + rows * size;
         let mut data = vec![0.0; total];
         if let Some(view) = a.buffer_view {
@@ -165,15 +202,21 @@ impl<'a> Reader<'a> {
             })?;
             let stride = stride.unwrap_or(column_stride * cols);
             if stride < element_size {
-                return Err(broken(format!("byteStride {stride} is smaller than an element ({element_size} bytes)")));
+                return Err(broken(format!(
+                    "byteStride {stride} is smaller than an element ({element_size} bytes)"
+                )));
             }
             let offset = a.byte_offset.map_or(0, |o| o.0) as usize;
             if count > 0 {
-                let needed = (count - 1).checked_mul(stride).and_then(|b| b.checked_add(offset + element_size));
+                let needed = (count - 1)
+                    .checked_mul(stride)
+                    .and_then(|b| b.checked_add(offset + element_size));
                 if needed.is_none_or(|n| n > bytes.len()) {
                     return Err(broken(format!(
                         "count {count} needs {} bytes from offset {offset} but bufferView {} has {} (truncated?)",
-                        (count - 1).saturating_mul(stride).saturating_add(element_size),
+                        (count - 1)
+                            .saturating_mul(stride)
+                            .saturating_add(element_size),
                         view.value(),
                         bytes.len()
                     )));
@@ -184,15 +227,30 @@ impl<'a> Reader<'a> {
                 for c in 0..cols {
                     for r in 0..rows {
                         let at = base + c * column_stride + r * size;
-                        data[i * components + c * rows + r] = decode(&bytes[at..at + size], component_type, normalized);
+                        data[i * components + c * rows + r] =
+                            decode(&bytes[at..at + size], component_type, normalized);
                     }
                 }
             }
         }
         if let Some(sparse) = &a.sparse {
-            self.apply_sparse(index, sparse, count, components, component_type, normalized, &mut data)?;
+            self.apply_sparse(
+                index,
+                sparse,
+                count,
+                components,
+                component_type,
+                normalized,
+                &mut data,
+            )?;
         }
-        Ok(Values { count, components, data, component_type, normalized })
+        Ok(Values {
+            count,
+            components,
+            data,
+            component_type,
+            normalized,
+        })
     }
 
     #[allow(clippy::too_many_arguments)]
@@ -208,7 +266,9 @@ impl<'a> Reader<'a> {
     ) -> Result<(), ReadError> {
         let broken = |m: String| ReadError::Broken(format!("accessor {index}: sparse: {m}"));
         let n = usize::try_from(sparse.count.0).map_err(|_| broken("count is too large".into()))?;
-        let Checked::Valid(index_type) = sparse.indices.component_type else { return Err(broken("invalid indices componentType".into())) };
+        let Checked::Valid(index_type) = sparse.indices.component_type else {
+            return Err(broken("invalid indices componentType".into()));
+        };
         let index_type = index_type.0;
         let index_size = size_of(index_type);
         let (index_bytes, _) = self.view_bytes(sparse.indices.buffer_view.value())?;
@@ -216,22 +276,35 @@ impl<'a> Reader<'a> {
         let index_offset = sparse.indices.byte_offset.0 as usize;
         let value_offset = sparse.values.byte_offset.0 as usize;
         let size = size_of(component_type);
-        let fits = |offset: usize, per: usize, bytes: &[u8]| n.checked_mul(per).and_then(|b| b.checked_add(offset)).is_some_and(|e| e <= bytes.len());
+        let fits = |offset: usize, per: usize, bytes: &[u8]| {
+            n.checked_mul(per)
+                .and_then(|b| b.checked_add(offset))
+                .is_some_and(|e| e <= bytes.len())
+        };
         if !fits(index_offset, index_size, index_bytes) {
-            return Err(broken(format!("{n} indices exceed bufferView {} (truncated?)", sparse.indices.buffer_view.value())));
+            return Err(broken(format!(
+                "{n} indices exceed bufferView {} (truncated?)",
+                sparse.indices.buffer_view.value()
+            )));
         }
         if !fits(value_offset, components * size, value_bytes) {
-            return Err(broken(format!("{n} values exceed bufferView {} (truncated?)", sparse.values.buffer_view.value())));
+            return Err(broken(format!(
+                "{n} values exceed bufferView {} (truncated?)",
+                sparse.values.buffer_view.value()
+            )));
         }
         for k in 0..n {
             let at = index_offset + k * index_size;
             let target = decode(&index_bytes[at..at + index_size], index_type, false) as usize;
             if target >= count {
-                return Err(broken(format!("index {k} is {target}, but the accessor has {count} elements")));
+                return Err(broken(format!(
+                    "index {k} is {target}, but the accessor has {count} elements"
+                )));
             }
             for c in 0..components {
                 let at = value_offset + (k * components + c) * size;
-                data[target * components + c] = decode(&value_bytes[at..at + size], component_type, normalized);
+                data[target * components + c] =
+                    decode(&value_bytes[at..at + size], component_type, normalized);
             }
         }
         Ok(())
@@ -239,18 +312,35 @@ impl<'a> Reader<'a> {
 
     /// Reads accessor `index` and checks its type is one of `types` and its component type one
     /// of `components` (`what` names the use in errors, e.g. `JOINTS_0`).
-    pub fn read_as(&self, index: usize, what: &str, types: &[Type], components: &[ComponentType]) -> Result<Values, ReadError> {
-        let a = self.root.accessors.get(index).ok_or_else(|| ReadError::Broken(format!("{what}: accessor {index} does not exist (the file has {})", self.root.accessors.len())))?;
+    pub fn read_as(
+        &self,
+        index: usize,
+        what: &str,
+        types: &[Type],
+        components: &[ComponentType],
+    ) -> Result<Values, ReadError> {
+        let a = self.root.accessors.get(index).ok_or_else(|| {
+            ReadError::Broken(format!(
+                "{what}: accessor {index} does not exist (the file has {})",
+                self.root.accessors.len()
+            ))
+        })?;
         if let Checked::Valid(t) = a.type_
             && !types.contains(&t)
         {
-            return Err(ReadError::Broken(format!("accessor {index}: {what} must be {types:?}, not {t:?}")));
+            return Err(ReadError::Broken(format!(
+                "accessor {index}: {what} must be {types:?}, not {t:?}"
+            )));
         }
         if let Checked::Valid(c) = a.component_type
             && !components.contains(&c.0)
         {
             let allowed: Vec<&str> = components.iter().map(|&c| type_name(c)).collect();
-            return Err(ReadError::Broken(format!("accessor {index}: {what} must have componentType {}, not {}", allowed.join(" or "), type_name(c.0))));
+            return Err(ReadError::Broken(format!(
+                "accessor {index}: {what} must have componentType {}, not {}",
+                allowed.join(" or "),
+                type_name(c.0)
+            )));
         }
         self.read(index)
     }

@@ -8,17 +8,28 @@ use gltf::json::Root;
 
 /// The bytes of every buffer of `root`, in order. `bin` is the GLB binary chunk; `base` the
 /// directory relative URIs resolve against (`None`: external files are refused).
-pub(super) fn load(root: &Root, bin: Option<&[u8]>, base: Option<&Path>) -> Result<Vec<Vec<u8>>, String> {
+pub(super) fn load(
+    root: &Root,
+    bin: Option<&[u8]>,
+    base: Option<&Path>,
+) -> Result<Vec<Vec<u8>>, String> {
     let mut bin = bin;
     let mut out = Vec::with_capacity(root.buffers.len());
     for (index, buffer) in root.buffers.iter().enumerate() {
-        let declared = usize::try_from(buffer.byte_length.0).map_err(|_| format!("buffer {index}: byteLength is too large"))?;
+        let declared = usize::try_from(buffer.byte_length.0)
+            .map_err(|_| format!("buffer {index}: byteLength is too large"))?;
         let mut data = match buffer.uri.as_deref() {
-            None => bin.take().map(<[u8]>::to_vec).ok_or_else(|| format!("buffer {index}: no uri and no GLB binary chunk"))?,
+            None => bin
+                .take()
+                .map(<[u8]>::to_vec)
+                .ok_or_else(|| format!("buffer {index}: no uri and no GLB binary chunk"))?,
             Some(uri) => read_uri(uri, base).map_err(|e| format!("buffer {index}: {e}"))?,
         };
         if data.len() < declared {
-            return Err(format!("buffer {index}: byteLength is {declared} but only {} bytes are there (truncated)", data.len()));
+            return Err(format!(
+                "buffer {index}: byteLength is {declared} but only {} bytes are there (truncated)",
+                data.len()
+            ));
         }
         data.truncate(declared);
         out.push(data);
@@ -28,7 +39,9 @@ pub(super) fn load(root: &Root, bin: Option<&[u8]>, base: Option<&Path>) -> Resu
 
 fn read_uri(uri: &str, base: Option<&Path>) -> Result<Vec<u8>, String> {
     if let Some(rest) = uri.strip_prefix("data:") {
-        let (header, payload) = rest.split_once(',').ok_or_else(|| "data URI without ','".to_string())?;
+        let (header, payload) = rest
+            .split_once(',')
+            .ok_or_else(|| "data URI without ','".to_string())?;
         return if header.ends_with(";base64") {
             decode_base64(payload)
         } else {
@@ -39,8 +52,11 @@ fn read_uri(uri: &str, base: Option<&Path>) -> Result<Vec<u8>, String> {
         return Err(format!("URI '{uri}' is not a data URI or a relative file"));
     }
     let relative = percent_decode(uri)?;
-    let relative = String::from_utf8(relative).map_err(|_| format!("URI '{uri}' is not UTF-8 after percent-decoding"))?;
-    let base = base.ok_or_else(|| format!("external file '{relative}' cannot be resolved (no base directory)"))?;
+    let relative = String::from_utf8(relative)
+        .map_err(|_| format!("URI '{uri}' is not UTF-8 after percent-decoding"))?;
+    let base = base.ok_or_else(|| {
+        format!("external file '{relative}' cannot be resolved (no base directory)")
+    })?;
     let path = base.join(&relative);
     std::fs::read(&path).map_err(|e| format!("cannot read '{}': {e}", path.display()))
 }
@@ -66,7 +82,8 @@ pub(super) fn decode_base64(text: &str) -> Result<Vec<u8>, String> {
         if c.is_ascii_whitespace() {
             continue;
         }
-        let v = value(c).ok_or_else(|| format!("invalid base64 character '{}' at {i}", char::from(c)))?;
+        let v = value(c)
+            .ok_or_else(|| format!("invalid base64 character '{}' at {i}", char::from(c)))?;
         acc = (acc << 6) | v;
         bits += 6;
         if bits >= 8 {
@@ -85,7 +102,10 @@ fn percent_decode(text: &str) -> Result<Vec<u8>, String> {
     let mut i = 0;
     while i < bytes.len() {
         if bytes[i] == b'%' {
-            let hex = bytes.get(i + 1..i + 3).and_then(|h| std::str::from_utf8(h).ok()).and_then(|h| u8::from_str_radix(h, 16).ok());
+            let hex = bytes
+                .get(i + 1..i + 3)
+                .and_then(|h| std::str::from_utf8(h).ok())
+                .and_then(|h| u8::from_str_radix(h, 16).ok());
             out.push(hex.ok_or_else(|| format!("bad percent escape at {i} in '{text}'"))?);
             i += 3;
         } else {

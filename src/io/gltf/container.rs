@@ -22,16 +22,25 @@ fn u32_at(bytes: &[u8], at: usize) -> Option<u32> {
 /// Splits `bytes` into JSON and binary chunk; anything not starting with `glTF` is JSON.
 pub(super) fn split(bytes: &[u8]) -> Result<Container<'_>, String> {
     if !bytes.starts_with(GLB_MAGIC) {
-        return Ok(Container { json: bytes, bin: None });
+        return Ok(Container {
+            json: bytes,
+            bin: None,
+        });
     }
     let header = |what: &str| format!("GLB header: {what}");
     let version = u32_at(bytes, 4).ok_or_else(|| header("truncated (fewer than 12 bytes)"))?;
     if version != 2 {
-        return Err(header(&format!("version {version} is not supported (only glTF 2.0)")));
+        return Err(header(&format!(
+            "version {version} is not supported (only glTF 2.0)"
+        )));
     }
-    let length = u32_at(bytes, 8).ok_or_else(|| header("truncated (fewer than 12 bytes)"))? as usize;
+    let length =
+        u32_at(bytes, 8).ok_or_else(|| header("truncated (fewer than 12 bytes)"))? as usize;
     if length > bytes.len() {
-        return Err(header(&format!("declares {length} bytes but the file has {} (truncated)", bytes.len())));
+        return Err(header(&format!(
+            "declares {length} bytes but the file has {} (truncated)",
+            bytes.len()
+        )));
     }
     let body = &bytes[..length];
     let mut at = 12;

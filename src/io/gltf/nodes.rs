@@ -40,7 +40,11 @@ struct Trs {
     scale: Vec3,
 }
 
-fn node_trs(index: usize, node: &gltf::json::Node, warnings: &mut Vec<String>) -> Result<Trs, String> {
+fn node_trs(
+    index: usize,
+    node: &gltf::json::Node,
+    warnings: &mut Vec<String>,
+) -> Result<Trs, String> {
     let err = |m: &str| format!("node {index}: {m}");
     if let Some(m) = node.matrix {
         if m.iter().any(|v| !v.is_finite()) {
@@ -50,11 +54,20 @@ fn node_trs(index: usize, node: &gltf::json::Node, warnings: &mut Vec<String>) -
         if matrix.row(3).abs_diff_eq(glam::Vec4::W, 1e-6) {
             let (scale, rotation, translation) = matrix.to_scale_rotation_translation();
             let rebuilt = Mat4::from_scale_rotation_translation(scale, rotation, translation);
-            let size = matrix.to_cols_array().iter().fold(1.0f32, |a, v| a.max(v.abs()));
+            let size = matrix
+                .to_cols_array()
+                .iter()
+                .fold(1.0f32, |a, v| a.max(v.abs()));
             if !rebuilt.abs_diff_eq(matrix, 1e-5 * size) {
-                warnings.push(err("matrix has shear; imported as the nearest translation, rotation and scale"));
+                warnings.push(err(
+                    "matrix has shear; imported as the nearest translation, rotation and scale",
+                ));
             }
-            return Ok(Trs { translation, rotation: rotation.normalize(), scale });
+            return Ok(Trs {
+                translation,
+                rotation: rotation.normalize(),
+                scale,
+            });
         }
         return Err(err("matrix is not affine (last row is not 0 0 0 1)"));
     }
@@ -74,7 +87,11 @@ fn node_trs(index: usize, node: &gltf::json::Node, warnings: &mut Vec<String>) -
     if (rotation.length() - 1.0).abs() > 1e-3 {
         warnings.push(err("rotation is not a unit quaternion; normalized"));
     }
-    Ok(Trs { translation, rotation: rotation.normalize(), scale })
+    Ok(Trs {
+        translation,
+        rotation: rotation.normalize(),
+        scale,
+    })
 }
 
 /// Parent of each node, checking that no node has two parents or is its own child.
@@ -85,7 +102,9 @@ fn parents(root: &Root) -> Result<Vec<Option<usize>>, String> {
         for child in node.children.iter().flatten() {
             let c = child.value();
             if c >= n {
-                return Err(format!("node {p}: child {c} does not exist (the file has {n} nodes)"));
+                return Err(format!(
+                    "node {p}: child {c} does not exist (the file has {n} nodes)"
+                ));
             }
             if c == p {
                 return Err(format!("node {p}: is its own child"));
@@ -101,25 +120,45 @@ fn parents(root: &Root) -> Result<Vec<Option<usize>>, String> {
 
 /// The root nodes of the default scene (`scene`, else the first scene, else every node without a
 /// parent).
-fn scene_roots(root: &Root, parent: &[Option<usize>], warnings: &mut Vec<String>) -> Result<Vec<usize>, String> {
+fn scene_roots(
+    root: &Root,
+    parent: &[Option<usize>],
+    warnings: &mut Vec<String>,
+) -> Result<Vec<usize>, String> {
     let scene = match root.scene {
-        Some(s) => Some(root.scenes.get(s.value()).ok_or_else(|| format!("scene {} does not exist (the file has {})", s.value(), root.scenes.len()))?),
+        Some(s) => Some(root.scenes.get(s.value()).ok_or_else(|| {
+            format!(
+                "scene {} does not exist (the file has {})",
+                s.value(),
+                root.scenes.len()
+            )
+        })?),
         None => root.scenes.first(),
     };
     let Some(scene) = scene else {
-        return Ok((0..root.nodes.len()).filter(|&i| parent[i].is_none()).collect());
+        return Ok((0..root.nodes.len())
+            .filter(|&i| parent[i].is_none())
+            .collect());
     };
     if root.scenes.len() > 1 {
-        warnings.push(format!("the file has {} scenes; only the default scene is imported", root.scenes.len()));
+        warnings.push(format!(
+            "the file has {} scenes; only the default scene is imported",
+            root.scenes.len()
+        ));
     }
     let mut roots = Vec::with_capacity(scene.nodes.len());
     for node in &scene.nodes {
         let i = node.value();
         if i >= root.nodes.len() {
-            return Err(format!("scene: node {i} does not exist (the file has {} nodes)", root.nodes.len()));
+            return Err(format!(
+                "scene: node {i} does not exist (the file has {} nodes)",
+                root.nodes.len()
+            ));
         }
         if let Some(p) = parent[i] {
-            return Err(format!("scene: node {i} is listed as a root but is a child of node {p}"));
+            return Err(format!(
+                "scene: node {i} is listed as a root but is a child of node {p}"
+            ));
         }
         if roots.contains(&i) {
             return Err(format!("scene: node {i} is listed twice"));
@@ -131,11 +170,19 @@ fn scene_roots(root: &Root, parent: &[Option<usize>], warnings: &mut Vec<String>
 
 /// A unique bone name for node `index`.
 fn unique_name(index: usize, node: &gltf::json::Node, used: &mut HashSet<String>) -> String {
-    let base = node.name.as_deref().filter(|n| !n.is_empty()).map_or_else(|| format!("node{index}"), str::to_string);
+    let base = node
+        .name
+        .as_deref()
+        .filter(|n| !n.is_empty())
+        .map_or_else(|| format!("node{index}"), str::to_string);
     let mut name = base.clone();
     let mut k = 1;
     while used.contains(&name) {
-        name = if k == 1 { format!("{base}_{index}") } else { format!("{base}_{index}_{k}") };
+        name = if k == 1 {
+            format!("{base}_{index}")
+        } else {
+            format!("{base}_{index}_{k}")
+        };
         k += 1;
     }
     used.insert(name.clone());
@@ -144,7 +191,12 @@ fn unique_name(index: usize, node: &gltf::json::Node, used: &mut HashSet<String>
 
 /// Builds the skeleton of the default scene. `animated[node]` says which properties are
 /// animated; `skin_joints` holds every node that is a joint of some skin.
-pub(super) fn build(root: &Root, animated: &[Animated], skin_joints: &HashSet<usize>, warnings: &mut Vec<String>) -> Result<SceneGraph, String> {
+pub(super) fn build(
+    root: &Root,
+    animated: &[Animated],
+    skin_joints: &HashSet<usize>,
+    warnings: &mut Vec<String>,
+) -> Result<SceneGraph, String> {
     if root.nodes.is_empty() {
         return Err("the file has no nodes".into());
     }
@@ -159,15 +211,26 @@ pub(super) fn build(root: &Root, animated: &[Animated], skin_joints: &HashSet<us
     let mut stack: Vec<usize> = roots.iter().rev().copied().collect();
     while let Some(i) = stack.pop() {
         if bone_of_node[i].is_some() {
-            return Err(format!("node {i}: reached twice (the node hierarchy has a cycle)"));
+            return Err(format!(
+                "node {i}: reached twice (the node hierarchy has a cycle)"
+            ));
         }
         bone_of_node[i] = Some(order.len());
         order.push(i);
-        stack.extend(root.nodes[i].children.iter().flatten().rev().map(|c| c.value()));
+        stack.extend(
+            root.nodes[i]
+                .children
+                .iter()
+                .flatten()
+                .rev()
+                .map(|c| c.value()),
+        );
     }
     let outside = root.nodes.len() - order.len();
     if outside > 0 {
-        warnings.push(format!("{outside} node(s) outside the default scene are not imported"));
+        warnings.push(format!(
+            "{outside} node(s) outside the default scene are not imported"
+        ));
     }
     let mut used = HashSet::with_capacity(order.len());
     let mut trs = Vec::with_capacity(order.len());
@@ -182,22 +245,42 @@ pub(super) fn build(root: &Root, animated: &[Animated], skin_joints: &HashSet<us
         let a = animated.get(i).copied().unwrap_or_default();
         let r = t.rotation.as_dquat();
         let joint = if parent_bone.is_none() || a.translation {
-            Joint::Free { chart: Chart::Quaternion }
+            Joint::Free {
+                chart: Chart::Quaternion,
+            }
         } else if skin_joints.contains(&i) || a.rotation || t.rotation != Quat::IDENTITY {
-            Joint::Ball { chart: Chart::Quaternion, limits: Default::default() }
+            Joint::Ball {
+                chart: Chart::Quaternion,
+                limits: Default::default(),
+            }
         } else {
             Joint::Fixed
         };
         let rest = match &joint {
-            Joint::Free { .. } => vec![f64::from(t.translation.x), f64::from(t.translation.y), f64::from(t.translation.z), r.w, r.x, r.y, r.z],
+            Joint::Free { .. } => vec![
+                f64::from(t.translation.x),
+                f64::from(t.translation.y),
+                f64::from(t.translation.z),
+                r.w,
+                r.x,
+                r.y,
+                r.z,
+            ],
             Joint::Ball { .. } => vec![r.w, r.x, r.y, r.z],
             _ => Vec::new(),
         };
-        let first_child = node.children.iter().flatten().next().and_then(|c| bone_of_node[c.value()]);
+        let first_child = node
+            .children
+            .iter()
+            .flatten()
+            .next()
+            .and_then(|c| bone_of_node[c.value()]);
         let tail = match (first_child, parent_bone) {
             (Some(c), _) => trs[c].translation,
             // A leaf continues its parent's direction at half the length.
-            (None, Some(p)) if bones[p].tail != Vec3::ZERO && t.scale.min_element().abs() > 1e-12 => {
+            (None, Some(p))
+                if bones[p].tail != Vec3::ZERO && t.scale.min_element().abs() > 1e-12 =>
+            {
                 t.rotation.inverse() * bones[p].tail * 0.5 / t.scale
             }
             _ => Vec3::ZERO,
@@ -217,9 +300,15 @@ pub(super) fn build(root: &Root, animated: &[Animated], skin_joints: &HashSet<us
     let effectors: Vec<String> = order
         .iter()
         .enumerate()
-        .filter(|(_, i)| skin_joints.contains(i) && root.nodes[**i].children.as_ref().is_none_or(Vec::is_empty))
+        .filter(|(_, i)| {
+            skin_joints.contains(i) && root.nodes[**i].children.as_ref().is_none_or(Vec::is_empty)
+        })
         .map(|(b, _)| bones[b].name.clone())
         .collect();
-    let skeleton = Skeleton::with_effectors(bones, &effectors).map_err(|e| format!("skeleton: {e}"))?;
-    Ok(SceneGraph { skeleton, bone_of_node })
+    let skeleton =
+        Skeleton::with_effectors(bones, &effectors).map_err(|e| format!("skeleton: {e}"))?;
+    Ok(SceneGraph {
+        skeleton,
+        bone_of_node,
+    })
 }

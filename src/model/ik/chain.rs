@@ -7,7 +7,7 @@ use crate::model::skeleton::Skeleton;
 
 /// Whether the joint of bone `joint_bone` can move a point at `local` on bone `point_bone`
 /// (a rotation about a bone's own origin does not move that origin).
-fn moves_point(skeleton: &Skeleton, joint_bone: usize, point_bone: usize, local: Vec3, lock_root: bool) -> bool {
+pub(crate) fn moves_point(skeleton: &Skeleton, joint_bone: usize, point_bone: usize, local: Vec3, lock_root: bool) -> bool {
     let joint = &skeleton.bones()[joint_bone].joint;
     match joint {
         Joint::Fixed => false,

@@ -16,15 +16,14 @@
 //! leave the point still to first order and pull it in to second order) are tried, and the best
 //! one that lowers the error is kept.
 
-use glam::Affine3A;
+use glam::{Affine3A, DVec3};
 
 use super::linalg::{cholesky_in_place, cholesky_solve};
 use super::solver::Scratch;
 use super::task::Task;
-use super::vars::Vars;
+use super::vars::{Motion, Vars};
 use super::IkSettings;
 use crate::model::fk;
-use crate::model::jacobian::position_jacobian;
 use crate::model::joint::MAX_JOINT_DOFS;
 use crate::model::skeleton::Skeleton;
 
@@ -38,6 +37,8 @@ const STALL: f64 = 1e-7;
 /// DLS buffers (Jacobian, normal matrix, steps), reused between solves.
 #[derive(Debug, Default)]
 pub(crate) struct Buffers {
+    /// How each unknown moves points at the current pose.
+    motions: Vec<Motion>,
     /// Weighted Jacobian, one column of `m` rows per unknown.
     jacobian: Vec<f64>,
     /// Weighted clamped error, `m` rows.
@@ -56,10 +57,13 @@ pub(crate) struct Buffers {
     free: Vec<bool>,
     /// A null-space direction (escape).
     direction: Vec<f64>,
+    /// Whether an unknown sits against a limit (escape).
+    saturated: Vec<bool>,
 }
 
 impl Buffers {
     fn resize(&mut self, rows: usize, unknowns: usize) {
+        self.motions.resize(unknowns, Motion::default());
         self.jacobian.resize(rows * unknowns, 0.0);
         self.error.resize(rows, 0.0);
         self.rhs.resize(rows, 0.0);
@@ -69,6 +73,7 @@ impl Buffers {
         self.checked.resize(unknowns, 0.0);
         self.free.resize(unknowns, true);
         self.direction.resize(unknowns, 0.0);
+        self.saturated.resize(unknowns, false);
     }
 }
 
@@ -93,6 +98,7 @@ pub(crate) fn solve(
     let mut f = task.objective(&s.world);
     history.push(task.rms(f));
     let mut nu = 1.0;
+    let mut weak = 0;
     let mut iterations = 0;
     while iterations < settings.max_iterations && n > 0 && !task.reached(&s.world) {
         iterations += 1;
@@ -115,15 +121,26 @@ pub(crate) fn solve(
             }
             nu = (nu * 4.0).min(NU_MAX);
         }
-        let stalled = improved.is_none_or(|trial| f - trial <= STALL * f);
+        // A weak step (tiny improvement) may only mean the damping grew too large: reset it and
+        // call the pose settled after two weak steps in a row, or when no trial step helps.
+        match improved {
+            Some(trial) if f - trial > STALL * f => weak = 0,
+            Some(_) => {
+                weak += 1;
+                nu = 1.0;
+            }
+            None => weak = 2,
+        }
         if let Some(trial) = improved {
             f = trial;
         }
+        let stalled = weak >= 2;
         if stalled && !task.reached(&s.world) {
             match escape(skeleton, root, task, vars, s, b, q, f, bias2) {
                 Some(better) => {
                     f = better;
                     nu = 1.0;
+                    weak = 0;
                 }
                 None => {
                     history.push(task.rms(f));
@@ -139,14 +156,16 @@ pub(crate) fn solve(
 /// Fills the weighted Jacobian of the active unknowns and the weighted clamped error at `q`.
 fn linearize(skeleton: &Skeleton, root: Affine3A, task: &Task, vars: &Vars, s: &mut Scratch, b: &mut Buffers, q: &[f64]) {
     let rows = 3 * task.points.len();
+    vars.motions(skeleton, root, &s.world, q, &mut b.motions);
     for (i, p) in task.points.iter().enumerate() {
-        position_jacobian(skeleton, q, root, &s.world, p.bone, p.local, &mut s.q_columns);
         let sw = p.weight.sqrt();
+        let position = task.point_world(i, &s.world);
         for v in 0..vars.len() {
-            let c = vars.column(v, q, &s.q_columns) * sw;
+            let moves = skeleton.subtree(vars.vars[v].bone).contains(&p.bone);
+            let c = if moves { b.motions[v].velocity(position) * sw } else { DVec3::ZERO };
             b.jacobian[v * rows + 3 * i..v * rows + 3 * i + 3].copy_from_slice(&c.to_array());
         }
-        let mut e = p.target - task.point_world(i, &s.world);
+        let mut e = p.target - position;
         let len = e.length();
         if len > task.max_step {
             e *= task.max_step / len;
@@ -228,28 +247,34 @@ fn clamped_step(skeleton: &Skeleton, vars: &Vars, q: &[f64], b: &mut Buffers, ro
     true
 }
 
-/// Tries steps along null-space directions `(I − J⁺J) e_k` of every unknown `k` (both signs,
-/// sized so the largest unknown moves by about `√(2 r / L)` radians) and keeps the best that
-/// lowers the error. Returns the new objective, or `None` if nothing helped (the pose settled).
+/// Tries steps along null-space directions of every unknown `k`: `e_k` minus its least-squares
+/// image through the unknowns that are not pressed against a limit, so the free joints
+/// compensate `k`'s first-order motion of the points. Both signs are tried, sized so the largest
+/// unknown moves by about `√(2 r / L)` radians; the best step that lowers the error is kept.
+/// Returns the new objective, or `None` if nothing helped (the pose settled).
 #[allow(clippy::too_many_arguments)]
 fn escape(skeleton: &Skeleton, root: Affine3A, task: &Task, vars: &Vars, s: &mut Scratch, b: &mut Buffers, q: &mut [f64], f: f64, bias2: f64) -> Option<f64> {
     let rows = 3 * task.points.len();
     let n = vars.len();
     linearize(skeleton, root, task, vars, s, b, q);
+    mark_saturated(skeleton, vars, q, b);
     let projection_damping = bias2 + (1e-3 * task.length).powi(2);
-    if !factor_normal(b, rows, projection_damping, false) {
-        return None;
-    }
     let angle = (2.0 * task.rms(f) / task.length).sqrt().clamp(0.02, 0.5);
     let mut best = f * (1.0 - 1e-9);
     let mut found = false;
     for k in 0..n {
+        for v in 0..n {
+            b.free[v] = v == k || !b.saturated[v];
+        }
+        if !factor_normal(b, rows, projection_damping, true) {
+            continue;
+        }
         b.rhs.copy_from_slice(&b.jacobian[k * rows..(k + 1) * rows]);
         cholesky_solve(&b.normal, rows, &mut b.rhs);
         let mut largest: f64 = 0.0;
         for v in 0..n {
             let unit = if v == k { 1.0 } else { 0.0 };
-            b.direction[v] = unit - dot(&b.jacobian[v * rows..(v + 1) * rows], &b.rhs);
+            b.direction[v] = if b.free[v] { unit - dot(&b.jacobian[v * rows..(v + 1) * rows], &b.rhs) } else { 0.0 };
             largest = largest.max(b.direction[v].abs());
         }
         if largest < 1e-6 {
@@ -275,4 +300,24 @@ fn escape(skeleton: &Skeleton, root: Affine3A, task: &Task, vars: &Vars, s: &mut
     q.copy_from_slice(&s.q_best);
     fk::forward(skeleton, q, root, &mut s.world);
     Some(best)
+}
+
+/// Marks in `b.saturated` the unknowns that a small step in either direction cannot move.
+fn mark_saturated(skeleton: &Skeleton, vars: &Vars, q: &[f64], b: &mut Buffers) {
+    const PROBE: f64 = 1e-6;
+    let mut coords = [0.0; MAX_JOINT_DOFS];
+    b.delta.fill(0.0);
+    for (g, group) in vars.groups.iter().enumerate() {
+        for v in group.start..group.end {
+            b.saturated[v] = false;
+            for sign in [1.0, -1.0] {
+                b.delta[v] = sign * PROBE;
+                vars.step_group(skeleton, g, q, &b.delta, &mut coords, Some(&mut b.checked));
+                if (b.checked[v] - b.delta[v]).abs() > 0.5 * PROBE {
+                    b.saturated[v] = true;
+                }
+            }
+            b.delta[v] = 0.0;
+        }
+    }
 }

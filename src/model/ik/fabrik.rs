@@ -17,6 +17,9 @@ use super::IkSettings;
 use crate::model::fk;
 use crate::model::skeleton::Skeleton;
 
+/// Weight of the end point (against 1 for each joint node) when a joint maps FABRIK's positions back.
+const END_WEIGHT: f64 = 4.0;
+
 /// Iterations without a new best pose after which the solve stops.
 const PATIENCE: usize = 12;
 
@@ -74,8 +77,8 @@ fn reach(skeleton: &Skeleton, root: Affine3A, task: &Task, s: &mut Scratch, q: &
         let j = chain[count - 1 - k];
         s.pairs.clear();
         for m in k + 1..=count {
-            let to = if m == count { target } else { s.positions[m] };
-            s.pairs.push(Pair { from: node(m, &s.world), to, weight: 1.0 });
+            let (to, weight) = if m == count { (target, END_WEIGHT) } else { (s.positions[m], 1.0) };
+            s.pairs.push(Pair { from: node(m, &s.world), to, weight });
         }
         let bone = &skeleton.bones()[j];
         let range = skeleton.layout().bone_dofs(j);

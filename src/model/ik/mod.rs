@@ -25,6 +25,7 @@ mod dls;
 mod fabrik;
 pub mod linalg;
 mod motion;
+mod restart;
 mod solver;
 mod task;
 pub mod two_bone;
@@ -97,6 +98,11 @@ pub struct IkSettings {
     /// Two-bone soft reach: the fraction of the full reach from which the limb eases towards
     /// straight instead of snapping (`None` = off; 0.9–0.99 is typical).
     pub soft_reach: Option<f64>,
+    /// Extra attempts when a solve settles short of its targets: from the rest pose, from the
+    /// middle of every limited range, then from pseudo-random poses within limits (only the
+    /// active joints change); the best result wins. 0 (the default) keeps results continuous
+    /// from frame to frame for interactive dragging; one-shot solves (the CLI) use a few.
+    pub restarts: usize,
 }
 
 impl Default for IkSettings {
@@ -111,6 +117,7 @@ impl Default for IkSettings {
             max_step: None,
             pin_weight: 10.0,
             soft_reach: None,
+            restarts: 0,
         }
     }
 }

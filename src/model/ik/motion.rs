@@ -2,10 +2,13 @@
 //! closest (weighted least squares) to where they should go, written in the joint's chart and
 //! limited. CCD, the FABRIK map-back and two-bone IK all move joints through here.
 
+use std::f64::consts::TAU;
+
 use glam::{Affine3A, DAffine3, DQuat, DVec3};
 
 use super::linalg::symmetric_eigen4;
-use crate::model::joint::{Joint, MAX_JOINT_DOFS};
+use crate::model::joint::{Joint, Limit, MAX_JOINT_DOFS};
+use crate::model::rotation::wrap_to_pi;
 use crate::model::skeleton::Bone;
 
 /// A point (world) and where it should go (world), with a weight.
@@ -59,7 +62,7 @@ pub(crate) fn best_motion(bone: &Bone, coords: &mut [f64], world_from_parent: Af
     let local = |p: DVec3| joint_from_world.transform_point3(p);
     match &bone.joint {
         Joint::Fixed => return false,
-        Joint::Hinge { axis, .. } => {
+        Joint::Hinge { axis, limit } => {
             let a = DVec3::from(*axis);
             let (mut sin, mut cos) = (0.0, 0.0);
             for p in pairs {
@@ -71,7 +74,8 @@ pub(crate) fn best_motion(bone: &Bone, coords: &mut [f64], world_from_parent: Af
             if sin.abs() + cos.abs() < 1e-300 {
                 return false;
             }
-            coords[0] += sin.atan2(cos);
+            let wanted = coords[0] + sin.atan2(cos);
+            coords[0] = limit.map_or(wanted, |l| best_in_range(wanted, l));
         }
         Joint::Slider { axis, .. } => {
             // The axis lives in the parent frame; the joint frame is the parent frame turned by R_pre.
@@ -103,6 +107,15 @@ pub(crate) fn best_motion(bone: &Bone, coords: &mut [f64], world_from_parent: Af
     }
     bone.joint.enforce_limits(coords);
     true
+}
+
+/// The angle in `limit` that is closest to `angle` on the circle (the least-squares hinge error
+/// grows with the angular distance from its optimum, so a plain clamp can pick the wrong end).
+fn best_in_range(angle: f64, limit: Limit) -> f64 {
+    if let Some(inside) = [angle, angle - TAU, angle + TAU].into_iter().find(|&a| limit.contains(a, 0.0)) {
+        return inside;
+    }
+    if wrap_to_pi(angle - limit.min).abs() <= wrap_to_pi(angle - limit.max).abs() { limit.min } else { limit.max }
 }
 
 /// The rotation `R` (about the origin) minimizing `Σ w |R u − v|²` over `(u, v, w)` triples:
@@ -183,6 +196,19 @@ mod tests {
         // Two pairs on the same line leave the twist free: the closest-to-identity pick is the arc.
         let got = best_rotation([(u, v, 1.0), (u * 2.0, v * 2.0, 0.5)].into_iter());
         assert!(got.dot(arc).abs() > 1.0 - 1e-9, "{got:?}");
+    }
+
+    #[test]
+    fn range_pick_goes_round_the_circle() {
+        let l = Limit::new(-3.0, 3.0);
+        assert_eq!(best_in_range(1.0, l), 1.0);
+        assert!((best_in_range(1.0 + TAU, l) - 1.0).abs() < 1e-12);
+        // 3.1 is 0.1 past the max but 0.18 short of the min going round: the max wins.
+        assert_eq!(best_in_range(3.1, l), 3.0);
+        assert_eq!(best_in_range(-3.1, l), -3.0);
+        let knee = Limit::new(0.0, 2.6);
+        assert_eq!(best_in_range(-0.5, knee), 0.0);
+        assert_eq!(best_in_range(3.0, knee), 2.6);
     }
 
     #[test]

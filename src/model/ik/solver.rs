@@ -8,7 +8,7 @@ use glam::{Affine3A, DVec3};
 use super::motion::Pair;
 use super::task::{Task, validate};
 use super::vars::Vars;
-use super::{Effector, IkError, IkReport, IkSettings, Solver, ccd, dls, fabrik, two_bone};
+use super::{Effector, IkError, IkReport, IkSettings, Solver, ccd, dls, fabrik, restart, two_bone};
 use crate::model::{dofs, fk};
 use crate::model::skeleton::Skeleton;
 
@@ -21,10 +21,12 @@ pub(crate) struct Scratch {
     pub trial_world: Vec<Affine3A>,
     /// A trial pose.
     pub q_trial: Vec<f64>,
-    /// The best pose seen.
+    /// The best pose seen (within one attempt).
     pub q_best: Vec<f64>,
-    /// One Jacobian column per coordinate of q.
-    pub q_columns: Vec<DVec3>,
+    /// The pose a solve started from (restarts begin from it).
+    pub q_start: Vec<f64>,
+    /// The best result over attempts.
+    pub q_keep: Vec<f64>,
     /// Point pairs for a joint's best motion.
     pub pairs: Vec<Pair>,
     /// FABRIK node positions.
@@ -40,7 +42,8 @@ impl Scratch {
         self.trial_world.resize(bones, Affine3A::IDENTITY);
         self.q_trial.resize(n, 0.0);
         self.q_best.resize(n, 0.0);
-        self.q_columns.resize(n, DVec3::ZERO);
+        self.q_start.resize(n, 0.0);
+        self.q_keep.resize(n, 0.0);
         if self.positions.capacity() < bones + 1 {
             self.positions.reserve(bones + 1);
             self.lengths.reserve(bones + 1);
@@ -106,14 +109,39 @@ impl IkSolver {
         self.vars.build(skeleton, &self.task.active_bones, self.task.length);
         let history = &mut self.report.residual_history;
         history.clear();
-        history.reserve(settings.max_iterations + 2);
+        history.reserve((settings.max_iterations + 3) * (settings.restarts + 1));
         let (task, vars, s) = (&mut self.task, &self.vars, &mut self.scratch);
-        let iterations = match settings.solver {
-            Solver::Dls => dls::solve(skeleton, world_from_root, task, vars, s, &mut self.dls, q, settings, history),
-            Solver::Ccd => ccd::solve(skeleton, world_from_root, task, s, q, settings, history),
-            Solver::Fabrik => fabrik::solve(skeleton, world_from_root, task, s, q, settings, history),
-            Solver::TwoBone => two_bone::solve(skeleton, world_from_root, task, vars, s, &mut self.dls, q, effectors, settings, history),
-        };
+        s.q_start.copy_from_slice(q);
+        let mut iterations = 0;
+        let mut kept = f64::INFINITY;
+        for attempt in 0..=settings.restarts {
+            if attempt > 0 {
+                if !restart::start_pose(skeleton, &task.active_bones, &s.q_start, attempt, &mut s.q_trial) {
+                    continue;
+                }
+                q.copy_from_slice(&s.q_trial);
+                fk::forward(skeleton, q, world_from_root, &mut s.world);
+            }
+            iterations += match settings.solver {
+                Solver::Dls => dls::solve(skeleton, world_from_root, task, vars, s, &mut self.dls, q, settings, history),
+                Solver::Ccd => ccd::solve(skeleton, world_from_root, task, s, q, settings, history),
+                Solver::Fabrik => fabrik::solve(skeleton, world_from_root, task, s, q, settings, history),
+                Solver::TwoBone => two_bone::solve(skeleton, world_from_root, task, vars, s, &mut self.dls, q, effectors, settings, history),
+            };
+            if task.reached(&s.world) {
+                kept = f64::INFINITY;
+                break;
+            }
+            let objective = task.objective(&s.world);
+            if objective < kept {
+                kept = objective;
+                s.q_keep.copy_from_slice(q);
+            }
+        }
+        if kept.is_finite() && task.objective(&s.world) > kept {
+            q.copy_from_slice(&s.q_keep);
+            fk::forward(skeleton, q, world_from_root, &mut s.world);
+        }
         self.task.fill_report(&self.scratch.world, effectors, &mut self.report);
         self.report.solver = settings.solver;
         self.report.iterations = iterations;

@@ -152,7 +152,7 @@ impl Task {
             }
         }
         for (i, &bone) in pins.iter().enumerate() {
-            let target = DVec3::from(world_from_bone[bone].translation.as_dvec3());
+            let target = world_from_bone[bone].translation.as_dvec3();
             self.push(skeleton, bone, Vec3::ZERO, target, settings.pin_weight, Source::Pin(i), chain_length, lock_root);
         }
         self.active.clear();
@@ -207,14 +207,14 @@ impl Task {
         report.residuals.clear();
         report.orientation_residuals.clear();
         report.pin_residuals.clear();
-        for (i, e) in effectors.iter().enumerate() {
+        for e in effectors {
             let p = world_from_bone[e.bone].transform_point3(e.point).as_dvec3();
             report.residuals.push((p - e.target.as_dvec3()).length());
             let angle = e.orientation.map_or(0.0, |o| axis_angle_error(world_from_bone[e.bone], o.normalize().as_dquat()));
             report.orientation_residuals.push(angle);
         }
         for (i, p) in self.points.iter().enumerate() {
-            if let super::task::Source::Pin(_) = p.source {
+            if let Source::Pin(_) = p.source {
                 report.pin_residuals.push((p.target - self.point_world(i, world_from_bone)).length());
             }
         }

@@ -1,10 +1,16 @@
 //! The unknowns of a DLS step: one per coordinate of the active joints, except that a quaternion
 //! chart (4 redundant numbers) gets 3 tangent unknowns, an angular velocity in the joint frame.
 //! Translations are scaled by the chain length so that every unknown is dimensionless.
+//!
+//! The Jacobian columns of the unknowns come from each joint's [`DofMotion`]s and its frame,
+//! `L (ω × L⁻¹ (p − o))` for a rotation (exact for scaled and mirrored frames, where
+//! `(L ω) × (p − o)` has the wrong sign) and `P a` for a translation; frames are computed once
+//! per joint and reused for every target point.
 
-use glam::{DQuat, DVec3};
+use glam::{Affine3A, DMat3, DQuat, DVec3};
 
-use crate::model::joint::{Chart, Joint, MAX_JOINT_DOFS};
+use super::motion::world_from_joint;
+use crate::model::joint::{Chart, DofMotion, Joint, MAX_JOINT_DOFS};
 use crate::model::rotation::quat_to_rotvec;
 use crate::model::skeleton::Skeleton;
 
@@ -30,6 +36,8 @@ pub(crate) enum VarKind {
 pub(crate) struct Var {
     /// What it changes.
     pub kind: VarKind,
+    /// The bone whose joint it belongs to.
+    pub bone: usize,
     /// Coordinate change per unit of the unknown (chain length for translations, else 1).
     pub scale: f64,
 }
@@ -47,6 +55,40 @@ pub(crate) struct Group {
     pub dofs_start: usize,
     /// End of the joint's coordinates in q.
     pub dofs_end: usize,
+}
+
+/// How one unknown moves a world point `p`, per unit of the unknown.
+#[derive(Copy, Clone, Debug, PartialEq)]
+pub(crate) enum Motion {
+    /// `∂p = linear (p − origin)`: a rotation about a joint center (`L [ω]× L⁻¹`).
+    Rotation {
+        /// `L [ω]× L⁻¹` in world space.
+        linear: DMat3,
+        /// The joint center in world space.
+        origin: DVec3,
+    },
+    /// `∂p = direction`: a translation.
+    Translation(DVec3),
+}
+
+impl Motion {
+    /// The velocity of the world point `p`.
+    pub fn velocity(&self, p: DVec3) -> DVec3 {
+        match self {
+            Motion::Rotation { linear, origin } => *linear * (p - *origin),
+            Motion::Translation(d) => *d,
+        }
+    }
+}
+
+impl Default for Motion {
+    fn default() -> Self {
+        Motion::Translation(DVec3::ZERO)
+    }
+}
+
+fn skew(v: DVec3) -> DMat3 {
+    DMat3::from_cols(DVec3::new(0.0, v.z, -v.y), DVec3::new(-v.z, 0.0, v.x), DVec3::new(v.y, -v.x, 0.0))
 }
 
 /// Every unknown of the active joints, grouped by joint.
@@ -67,10 +109,10 @@ impl Vars {
         for &b in active_bones {
             let range = layout.bone_dofs(b);
             let start = self.vars.len();
-            let coord = |dof: usize, scale: f64| Var { kind: VarKind::Coord { dof }, scale };
-            let mut push_chart = |vars: &mut Vec<Var>, chart: Chart, first: usize| {
+            let coord = |dof: usize, scale: f64| Var { kind: VarKind::Coord { dof }, bone: b, scale };
+            let push_chart = |vars: &mut Vec<Var>, chart: Chart, first: usize| {
                 if chart == Chart::Quaternion {
-                    vars.extend((0..3).map(|axis| Var { kind: VarKind::Tangent { chart: first, axis }, scale: 1.0 }));
+                    vars.extend((0..3).map(|axis| Var { kind: VarKind::Tangent { chart: first, axis }, bone: b, scale: 1.0 }));
                 } else {
                     vars.extend((first..first + chart.len()).map(|d| coord(d, 1.0)));
                 }
@@ -96,17 +138,28 @@ impl Vars {
         self.vars.len()
     }
 
-    /// The Jacobian column of unknown `v` from the per-coordinate columns `q_columns` at `q`.
-    pub fn column(&self, v: usize, q: &[f64], q_columns: &[DVec3]) -> DVec3 {
-        let var = self.vars[v];
-        match var.kind {
-            VarKind::Coord { dof } => q_columns[dof] * var.scale,
-            VarKind::Tangent { chart, axis } => {
-                // dq = ½ (0, e) ⊗ q moves the quaternion by angular velocity e (joint frame).
-                let (w, u) = (q[chart], DVec3::new(q[chart + 1], q[chart + 2], q[chart + 3]));
-                let e = DVec3::AXES[axis];
-                let c = w * e + e.cross(u);
-                0.5 * (-e.dot(u) * q_columns[chart] + c.x * q_columns[chart + 1] + c.y * q_columns[chart + 2] + c.z * q_columns[chart + 3])
+    /// Writes how each unknown moves points at pose `q` (`world_from_bone` its FK) into
+    /// `motions` (one per unknown).
+    pub fn motions(&self, skeleton: &Skeleton, root: Affine3A, world_from_bone: &[Affine3A], q: &[f64], motions: &mut [Motion]) {
+        let mut joint_motions = [DofMotion::Translation(DVec3::ZERO); MAX_JOINT_DOFS];
+        for group in &self.groups {
+            let bone = &skeleton.bones()[group.bone];
+            let coords = &q[group.dofs_start..group.dofs_end];
+            let world_from_parent = bone.parent.map_or(root, |p| world_from_bone[p]);
+            let world_from_joint = world_from_joint(bone, coords, world_from_parent);
+            let (linear, origin) = (world_from_joint.matrix3, world_from_joint.translation);
+            let inverse = linear.inverse();
+            let rotation = |w: DVec3| Motion::Rotation { linear: linear * skew(w) * inverse, origin };
+            bone.joint.motions(coords, &mut joint_motions);
+            for v in group.start..group.end {
+                let var = self.vars[v];
+                motions[v] = match var.kind {
+                    VarKind::Tangent { axis, .. } => rotation(DVec3::AXES[axis] * var.scale),
+                    VarKind::Coord { dof } => match joint_motions[dof - group.dofs_start] {
+                        DofMotion::Rotation(w) => rotation(w * var.scale),
+                        DofMotion::Translation(a) => Motion::Translation(world_from_parent.matrix3.as_dmat3() * a * var.scale),
+                    },
+                };
             }
         }
     }
@@ -167,39 +220,74 @@ impl Vars {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::model::jacobian::position_jacobian;
     use crate::model::{fk, rigs};
-    use glam::{Affine3A, Vec3};
+    use glam::Vec3;
+
+    /// Finite differences of the world point under each unknown, under a plain, a scaled and a
+    /// mirrored root.
+    fn check_columns(s: &Skeleton, q: &[f64], bone: usize, point: Vec3) {
+        let active: Vec<usize> = (0..s.len()).collect();
+        let mut vars = Vars::default();
+        vars.build(s, &active, 1.0);
+        let roots = [Affine3A::IDENTITY, Affine3A::from_scale(Vec3::splat(2.5)), Affine3A::from_scale(Vec3::new(-1.0, 1.0, 1.0))];
+        for root in roots {
+            let mut world = vec![Affine3A::IDENTITY; s.len()];
+            fk::forward(s, q, root, &mut world);
+            let mut motions = vec![Motion::default(); vars.len()];
+            vars.motions(s, root, &world, q, &mut motions);
+            let p0 = world[bone].transform_point3(point).as_dvec3();
+            let h = 1e-3;
+            let mut delta = vec![0.0; vars.len()];
+            let mut moved = q.to_vec();
+            let mut moved_world = world.clone();
+            let mut checked = 0;
+            for v in 0..vars.len() {
+                if !s.subtree(vars.vars[v].bone).contains(&bone) {
+                    continue;
+                }
+                let mut numeric = DVec3::ZERO;
+                let mut clamped = false;
+                for sign in [1.0, -1.0] {
+                    delta.fill(0.0);
+                    delta[v] = sign * h;
+                    let g = vars.groups.iter().position(|g| (g.start..g.end).contains(&v)).unwrap();
+                    let mut coords = [0.0; MAX_JOINT_DOFS];
+                    let mut achieved = vec![0.0; vars.len()];
+                    vars.step_group(s, g, q, &delta, &mut coords, Some(&mut achieved));
+                    clamped |= (achieved[v] - delta[v]).abs() > 1e-9;
+                    vars.apply(s, q, &delta, &mut moved);
+                    fk::forward(s, &moved, root, &mut moved_world);
+                    numeric += sign * moved_world[bone].transform_point3(point).as_dvec3() / (2.0 * h);
+                }
+                if clamped {
+                    continue;
+                }
+                let analytic = motions[v].velocity(p0);
+                assert!((numeric - analytic).length() < 2e-3 * analytic.length().max(1.0), "unknown {v} root {root:?}: {numeric} vs {analytic}");
+                checked += 1;
+            }
+            assert!(checked >= 4, "only {checked} unknowns checked");
+        }
+    }
 
     #[test]
-    fn tangent_columns_match_finite_differences_of_the_step() {
+    fn columns_match_finite_differences_for_every_chart_and_root() {
         let s = rigs::tentacle();
         let mut q = s.rest_pose();
         for (i, v) in q.iter_mut().enumerate() {
             *v += 0.05 * ((i * 7 % 5) as f64 - 2.0);
         }
         crate::model::dofs::enforce_limits(s.layout(), s.bones(), &mut q);
-        let active: Vec<usize> = (0..s.len()).collect();
-        let mut vars = Vars::default();
-        vars.build(&s, &active, 1.0);
-        assert_eq!(vars.len(), 36);
-        let tip = s.bone_index("tip").unwrap();
-        let world = fk::world_transforms(&s, &q);
-        let mut cols = vec![DVec3::ZERO; q.len()];
-        position_jacobian(&s, &q, Affine3A::IDENTITY, &world, tip, Vec3::ZERO, &mut cols);
-        let p0 = world[tip].translation.as_dvec3();
-        let h = 1e-3;
-        let mut delta = vec![0.0; vars.len()];
-        let mut moved = q.clone();
-        for v in [0, 4, 17, 35] {
-            delta.fill(0.0);
-            delta[v] = h;
-            vars.apply(&s, &q, &delta, &mut moved);
-            let p1 = fk::world_transforms(&s, &moved)[tip].translation.as_dvec3();
-            let numeric = (p1 - p0) / h;
-            let analytic = vars.column(v, &q, &cols);
-            assert!((numeric - analytic).length() < 2e-3, "unknown {v}: {numeric} vs {analytic}");
+        check_columns(&s, &q, s.bone_index("tip").unwrap(), Vec3::ZERO);
+        let h = rigs::humanoid();
+        let mut q = h.rest_pose();
+        for (i, v) in q.iter_mut().enumerate() {
+            *v += 0.1 * ((i * 5 % 7) as f64 - 3.0);
         }
+        crate::model::dofs::enforce_limits(h.layout(), h.bones(), &mut q);
+        check_columns(&h, &q, h.bone_index("hand_l").unwrap(), Vec3::new(0.09, 0.0, 0.0));
+        let a = rigs::arm();
+        check_columns(&a, &a.rest_pose(), a.bone_index("tool").unwrap(), Vec3::ZERO);
     }
 
     #[test]

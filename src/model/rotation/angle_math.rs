@@ -39,7 +39,19 @@ mod tests {
 
     #[test]
     fn wrapping_lands_in_range_and_keeps_the_angle() {
-        for &a in &[0.0, 1.0, -1.0, PI, -PI, 3.5, -3.5, 10.0, -10.0, 7.0 * PI, 1e6] {
+        for &a in &[
+            0.0,
+            1.0,
+            -1.0,
+            PI,
+            -PI,
+            3.5,
+            -3.5,
+            10.0,
+            -10.0,
+            7.0 * PI,
+            1e6,
+        ] {
             let w = wrap_to_pi(a);
             assert!((-PI..=PI).contains(&w), "{a} -> {w}");
             let turns = (a - w) / TAU;

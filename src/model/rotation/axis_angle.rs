@@ -21,7 +21,11 @@ pub fn axis_angle_to_quat(axis: DVec3, angle: f64) -> DQuat {
 pub fn quat_to_axis_angle(q: DQuat) -> (DVec3, f64) {
     let v = quat_to_rotvec(q);
     let angle = v.length();
-    if angle > 0.0 { (v / angle, angle) } else { (DVec3::X, 0.0) }
+    if angle > 0.0 {
+        (v / angle, angle)
+    } else {
+        (DVec3::X, 0.0)
+    }
 }
 
 /// The exponential map: rotation vector `v` (axis × angle, radians) to a unit quaternion.
@@ -42,7 +46,10 @@ fn is_canonical(q: DQuat) -> bool {
     if q.w != 0.0 {
         return q.w > 0.0;
     }
-    [q.x, q.y, q.z].into_iter().find(|c| *c != 0.0).is_none_or(|c| c > 0.0)
+    [q.x, q.y, q.z]
+        .into_iter()
+        .find(|c| *c != 0.0)
+        .is_none_or(|c| c > 0.0)
 }
 
 /// The logarithm map: the rotation vector of `q` (any non-zero length) with angle in [0, π].
@@ -103,7 +110,10 @@ mod tests {
             let v = DVec3::new(0.6, -0.8, 0.0) * angle;
             let q = rotvec_to_quat(v);
             assert!((q.length() - 1.0).abs() < 1e-15);
-            assert!((q.xyz() - v * 0.5).length() <= 1e-16 * angle + angle.powi(3), "{angle}");
+            assert!(
+                (q.xyz() - v * 0.5).length() <= 1e-16 * angle + angle.powi(3),
+                "{angle}"
+            );
             let back = quat_to_rotvec(q);
             assert!((back - v).length() <= 1e-15 * angle, "{angle}: {back:?}");
         }
@@ -136,8 +146,16 @@ mod tests {
         assert!((quat_to_rotvec(q_past) - axis * (3.5 - TAU)).length() < 1e-14);
         assert!((rotvec_nearest(q_past, axis * 3.0) - axis * 3.5).length() < 1e-14);
         assert!((rotvec_nearest(q, axis * 10.0) - axis * (3.0 + TAU)).length() < 1e-13);
-        assert!((rotvec_nearest(DQuat::IDENTITY, DVec3::new(0.0, 7.0, 0.0)) - DVec3::new(0.0, TAU, 0.0)).length() < 1e-14);
-        assert_eq!(rotvec_nearest(DQuat::IDENTITY, DVec3::new(0.0, 1.0, 0.0)), DVec3::ZERO);
+        assert!(
+            (rotvec_nearest(DQuat::IDENTITY, DVec3::new(0.0, 7.0, 0.0))
+                - DVec3::new(0.0, TAU, 0.0))
+            .length()
+                < 1e-14
+        );
+        assert_eq!(
+            rotvec_nearest(DQuat::IDENTITY, DVec3::new(0.0, 1.0, 0.0)),
+            DVec3::ZERO
+        );
     }
 
     proptest! {

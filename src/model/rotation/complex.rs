@@ -41,7 +41,10 @@ impl Complex {
 
     /// The conjugate `re - i·im` (the inverse rotation for unit numbers).
     pub fn conjugate(self) -> Complex {
-        Complex { re: self.re, im: -self.im }
+        Complex {
+            re: self.re,
+            im: -self.im,
+        }
     }
 
     /// The modulus `sqrt(re² + im²)`.
@@ -64,7 +67,10 @@ impl Mul for Complex {
     type Output = Complex;
     /// `(a + ib)(c + id) = (ac - bd) + i(ad + bc)`.
     fn mul(self, rhs: Complex) -> Complex {
-        Complex { re: self.re * rhs.re - self.im * rhs.im, im: self.re * rhs.im + self.im * rhs.re }
+        Complex {
+            re: self.re * rhs.re - self.im * rhs.im,
+            im: self.re * rhs.im + self.im * rhs.re,
+        }
     }
 }
 

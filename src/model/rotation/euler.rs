@@ -26,11 +26,49 @@ pub fn axis_quat(axis: usize, angle: f64) -> DQuat {
     }
 }
 
-/// The unit quaternion of Euler `angles` (radians, letter order) in `order`.
+/// `q * axis_quat(axis, angle)` without the zero terms of the single-axis factor.
+fn mul_axis(q: DQuat, axis: usize, angle: f64) -> DQuat {
+    let (s, c) = (0.5 * angle).sin_cos();
+    // (w, v)(c, s e) = (w c − s v·e, w s e + c v + s v × e).
+    match axis % 3 {
+        0 => DQuat::from_xyzw(
+            q.x * c + q.w * s,
+            q.y * c + q.z * s,
+            q.z * c - q.y * s,
+            q.w * c - q.x * s,
+        ),
+        1 => DQuat::from_xyzw(
+            q.x * c - q.z * s,
+            q.y * c + q.w * s,
+            q.z * c + q.x * s,
+            q.w * c - q.y * s,
+        ),
+        _ => DQuat::from_xyzw(
+            q.x * c + q.y * s,
+            q.y * c - q.x * s,
+            q.z * c + q.w * s,
+            q.w * c - q.z * s,
+        ),
+    }
+}
+
+/// The unit quaternion of Euler `angles` (radians, letter order) in `order`: intrinsic
+/// `q_a q_b q_c`, extrinsic `q_c q_b q_a`.
 pub fn euler_to_quat(order: EulerOrder, angles: [f64; 3]) -> DQuat {
     let [a, b, c] = order.axes;
-    let (qa, qb, qc) = (axis_quat(a, angles[0]), axis_quat(b, angles[1]), axis_quat(c, angles[2]));
-    if order.intrinsic { qa * qb * qc } else { qc * qb * qa }
+    if order.intrinsic {
+        mul_axis(
+            mul_axis(axis_quat(a, angles[0]), b, angles[1]),
+            c,
+            angles[2],
+        )
+    } else {
+        mul_axis(
+            mul_axis(axis_quat(c, angles[2]), b, angles[1]),
+            a,
+            angles[0],
+        )
+    }
 }
 
 /// The rotation matrix of Euler `angles` (radians, letter order) in `order`.
@@ -54,7 +92,7 @@ pub fn quat_to_euler(order: EulerOrder, q: DQuat) -> EulerAngles {
         (Lock::Difference, false) => (-2.0 * d.half_diff, 0.0),
     };
     EulerAngles {
-        angles: chart.to_user(wrap_to_pi(alpha), d.beta, wrap_to_pi(gamma)),
+        angles: chart.user_angles(wrap_to_pi(alpha), d.beta, wrap_to_pi(gamma)),
         gimbal_lock: d.lock != Lock::None,
     }
 }
@@ -83,23 +121,42 @@ mod tests {
     /// The convention written out with glam's own single-axis matrices.
     fn reference_matrix(order: EulerOrder, angles: [f64; 3]) -> DMat3 {
         let [a, b, c] = order.axes;
-        let (ma, mb, mc) =
-            (single_axis_mat(a, angles[0]), single_axis_mat(b, angles[1]), single_axis_mat(c, angles[2]));
-        if order.intrinsic { ma * mb * mc } else { mc * mb * ma }
+        let (ma, mb, mc) = (
+            single_axis_mat(a, angles[0]),
+            single_axis_mat(b, angles[1]),
+            single_axis_mat(c, angles[2]),
+        );
+        if order.intrinsic {
+            ma * mb * mc
+        } else {
+            mc * mb * ma
+        }
     }
 
     fn lock_middle(order: EulerOrder) -> [f64; 2] {
-        if order.is_proper() { [0.0, PI] } else { [FRAC_PI_2, -FRAC_PI_2] }
+        if order.is_proper() {
+            [0.0, PI]
+        } else {
+            [FRAC_PI_2, -FRAC_PI_2]
+        }
     }
 
     fn in_principal_range(order: EulerOrder, angles: [f64; 3]) -> bool {
-        let (lo, hi) = if order.is_proper() { (0.0, PI) } else { (-FRAC_PI_2, FRAC_PI_2) };
+        let (lo, hi) = if order.is_proper() {
+            (0.0, PI)
+        } else {
+            (-FRAC_PI_2, FRAC_PI_2)
+        };
         angles[0].abs() <= PI && angles[2].abs() <= PI && (lo..=hi).contains(&angles[1])
     }
 
     /// Maps (u, v, w) in [0,1)^3 to principal angles at least `margin` from lock.
     fn principal_angles(order: EulerOrder, u: [f64; 3], margin: f64) -> [f64; 3] {
-        let (lo, hi) = if order.is_proper() { (0.0, PI) } else { (-FRAC_PI_2, FRAC_PI_2) };
+        let (lo, hi) = if order.is_proper() {
+            (0.0, PI)
+        } else {
+            (-FRAC_PI_2, FRAC_PI_2)
+        };
         let middle = lo + margin + u[1] * (hi - lo - 2.0 * margin);
         [-PI + 2.0 * PI * u[0], middle, -PI + 2.0 * PI * u[2]]
     }
@@ -108,7 +165,10 @@ mod tests {
     fn scipy_reference_value() {
         // scipy: Rotation.from_euler("ZYX", [10, 20, 30], degrees=True).as_quat() (scalar last)
         // = [0.23929834, 0.18930786, 0.03813458, 0.95154852].
-        let q = euler_to_quat(EulerOrder::parse("ZYX").unwrap(), [10f64.to_radians(), 20f64.to_radians(), 30f64.to_radians()]);
+        let q = euler_to_quat(
+            EulerOrder::parse("ZYX").unwrap(),
+            [10f64.to_radians(), 20f64.to_radians(), 30f64.to_radians()],
+        );
         let expected = DQuat::from_xyzw(0.23929834, 0.18930786, 0.03813458, 0.95154852);
         assert!((q - expected).length() < 1e-8, "{q:?}");
     }
@@ -119,8 +179,19 @@ mod tests {
         for order in EulerOrder::ALL {
             let m = euler_to_mat3(order, angles);
             let expected = reference_matrix(order, angles);
-            let diff = (m - expected).to_cols_array().iter().map(|x| x.abs()).fold(0.0, f64::max);
+            let diff = (m - expected)
+                .to_cols_array()
+                .iter()
+                .map(|x| x.abs())
+                .fold(0.0, f64::max);
             assert!(diff < 1e-14, "{order}: {diff}");
+        }
+    }
+
+    proptest! {
+        #[test]
+        fn sparse_axis_product_equals_the_full_product(q in unit_quat(), axis in 0usize..3, angle in -7.0f64..7.0) {
+            prop_assert!((mul_axis(q, axis, angle) - q * axis_quat(axis, angle)).length() < 1e-15);
         }
     }
 
@@ -148,7 +219,10 @@ mod tests {
                 let e = quat_to_euler(order, q);
                 assert!(e.gimbal_lock, "{order} at {middle}");
                 assert_eq!(e.angles[2], 0.0, "{order}");
-                assert!((e.angles[1] - middle).abs() < 1e-7 || (e.angles[1] + middle).abs() < 1e-7, "{order}");
+                assert!(
+                    (e.angles[1] - middle).abs() < 1e-7 || (e.angles[1] + middle).abs() < 1e-7,
+                    "{order}"
+                );
                 assert_same_rotation(euler_to_quat(order, e.angles), q, 1e-12);
                 let from_matrix = mat3_to_euler(order, DMat3::from_quat(q));
                 assert!(from_matrix.gimbal_lock, "{order}");

@@ -72,11 +72,22 @@ impl Chart {
     /// The chart of `order`; axis indices are taken modulo 3 so that no input can panic.
     pub fn new(order: EulerOrder) -> Chart {
         let [a, b, c] = order.axes.map(|x| x % 3);
-        let (i, j, last) = if order.intrinsic { (c, b, a) } else { (a, b, c) };
+        let (i, j, last) = if order.intrinsic {
+            (c, b, a)
+        } else {
+            (a, b, c)
+        };
         let proper = i == last;
         let k = if proper { other_axis(i, j) } else { last };
         let sign = if j == (i + 1) % 3 { 1.0 } else { -1.0 };
-        Chart { i, j, k, sign, proper, intrinsic: order.intrinsic }
+        Chart {
+            i,
+            j,
+            k,
+            sign,
+            proper,
+            intrinsic: order.intrinsic,
+        }
     }
 
     /// Whether the order's angles are listed in reverse of the fixed-axis application order.
@@ -86,7 +97,11 @@ impl Chart {
 
     /// Decomposes `q` (any non-zero scale) into the proper chart.
     pub fn decompose(&self, q: DQuat) -> Decomposition {
-        let (qi, qj, qk) = (component(q, self.i), component(q, self.j), component(q, self.k) * self.sign);
+        let (qi, qj, qk) = (
+            component(q, self.i),
+            component(q, self.j),
+            component(q, self.k) * self.sign,
+        );
         let (a, b, c, d) = if self.proper {
             (q.w, qi, qj, qk)
         } else {
@@ -102,20 +117,40 @@ impl Chart {
         } else {
             Lock::None
         };
-        Decomposition { half_sum, half_diff, beta, lock }
+        Decomposition {
+            half_sum,
+            half_diff,
+            beta,
+            lock,
+        }
     }
 
     /// Proper-chart angles (α, β', γ') to the order's angles in letter order.
-    pub fn to_user(&self, alpha: f64, beta: f64, gamma: f64) -> [f64; 3] {
-        let (beta, gamma) = if self.proper { (beta, gamma) } else { (beta - FRAC_PI_2, gamma * self.sign) };
-        if self.intrinsic { [gamma, beta, alpha] } else { [alpha, beta, gamma] }
+    pub fn user_angles(&self, alpha: f64, beta: f64, gamma: f64) -> [f64; 3] {
+        let (beta, gamma) = if self.proper {
+            (beta, gamma)
+        } else {
+            (beta - FRAC_PI_2, gamma * self.sign)
+        };
+        if self.intrinsic {
+            [gamma, beta, alpha]
+        } else {
+            [alpha, beta, gamma]
+        }
     }
 
-    /// The order's angles in letter order to proper-chart angles (α, β', γ'); inverse of `to_user`.
-    pub fn from_user(&self, angles: [f64; 3]) -> (f64, f64, f64) {
-        let (alpha, beta, gamma) =
-            if self.intrinsic { (angles[2], angles[1], angles[0]) } else { (angles[0], angles[1], angles[2]) };
-        if self.proper { (alpha, beta, gamma) } else { (alpha, beta + FRAC_PI_2, gamma * self.sign) }
+    /// The order's angles in letter order to proper-chart angles (α, β', γ'); inverse of `user_angles`.
+    pub fn chart_angles(&self, angles: [f64; 3]) -> (f64, f64, f64) {
+        let (alpha, beta, gamma) = if self.intrinsic {
+            (angles[2], angles[1], angles[0])
+        } else {
+            (angles[0], angles[1], angles[2])
+        };
+        if self.proper {
+            (alpha, beta, gamma)
+        } else {
+            (alpha, beta + FRAC_PI_2, gamma * self.sign)
+        }
     }
 }
 
@@ -127,8 +162,8 @@ mod tests {
     fn user_and_chart_angles_are_inverse_for_every_order() {
         for order in EulerOrder::ALL {
             let chart = Chart::new(order);
-            let (a, b, c) = chart.from_user([0.1, -0.7, 2.3]);
-            let back = chart.to_user(a, b, c);
+            let (a, b, c) = chart.chart_angles([0.1, -0.7, 2.3]);
+            let back = chart.user_angles(a, b, c);
             for (x, y) in back.iter().zip([0.1, -0.7, 2.3]) {
                 assert!((x - y).abs() < 1e-15, "{order}");
             }
@@ -147,7 +182,10 @@ mod tests {
 
     #[test]
     fn invalid_axes_do_not_panic() {
-        let chart = Chart::new(EulerOrder { axes: [7, 7, 9], intrinsic: true });
+        let chart = Chart::new(EulerOrder {
+            axes: [7, 7, 9],
+            intrinsic: true,
+        });
         let d = chart.decompose(DQuat::IDENTITY);
         assert!(d.beta.is_finite());
     }

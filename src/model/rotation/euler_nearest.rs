@@ -22,21 +22,33 @@ fn squared_distance(a: (f64, f64, f64), b: (f64, f64, f64)) -> f64 {
 pub fn quat_to_euler_nearest(order: EulerOrder, q: DQuat, reference: [f64; 3]) -> EulerAngles {
     let chart = Chart::new(order);
     let d = chart.decompose(q);
-    let r = chart.from_user(reference);
+    let r = chart.chart_angles(reference);
     let nearest_beta = || {
         let plus = nearest_equivalent_angle(d.beta, r.1);
         let minus = nearest_equivalent_angle(-d.beta, r.1);
-        if (plus - r.1).abs() <= (minus - r.1).abs() { plus } else { minus }
+        if (plus - r.1).abs() <= (minus - r.1).abs() {
+            plus
+        } else {
+            minus
+        }
     };
     let (alpha, beta, gamma) = match d.lock {
         Lock::None => {
             let near = |(a, b, c): (f64, f64, f64)| {
-                (nearest_equivalent_angle(a, r.0), nearest_equivalent_angle(b, r.1), nearest_equivalent_angle(c, r.2))
+                (
+                    nearest_equivalent_angle(a, r.0),
+                    nearest_equivalent_angle(b, r.1),
+                    nearest_equivalent_angle(c, r.2),
+                )
             };
             let (alpha, gamma) = (d.half_sum - d.half_diff, d.half_sum + d.half_diff);
             let first = near((alpha, d.beta, gamma));
             let second = near((alpha + PI, -d.beta, gamma + PI));
-            if squared_distance(first, r) <= squared_distance(second, r) { first } else { second }
+            if squared_distance(first, r) <= squared_distance(second, r) {
+                first
+            } else {
+                second
+            }
         }
         Lock::Sum => {
             // α + γ' ≡ 2·half_sum: move both equally from the reference onto that line.
@@ -49,7 +61,10 @@ pub fn quat_to_euler_nearest(order: EulerOrder, q: DQuat, reference: [f64; 3]) -
             (r.0 - 0.5 * t, nearest_beta(), r.2 + 0.5 * t)
         }
     };
-    EulerAngles { angles: chart.to_user(alpha, beta, gamma), gimbal_lock: d.lock != Lock::None }
+    EulerAngles {
+        angles: chart.user_angles(alpha, beta, gamma),
+        gimbal_lock: d.lock != Lock::None,
+    }
 }
 
 #[cfg(test)]
@@ -61,12 +76,19 @@ mod tests {
     use std::f64::consts::FRAC_PI_2;
 
     fn max_step(a: [f64; 3], b: [f64; 3]) -> f64 {
-        a.iter().zip(b).map(|(x, y)| (x - y).abs()).fold(0.0, f64::max)
+        a.iter()
+            .zip(b)
+            .map(|(x, y)| (x - y).abs())
+            .fold(0.0, f64::max)
     }
 
     /// Follows `path(t)` with `quat_to_euler_nearest`, starting from the exact angles at t = 0;
     /// returns the largest per-sample jump and the largest reproduction error.
-    fn follow(order: EulerOrder, samples: usize, path: impl Fn(f64) -> [f64; 3]) -> (f64, f64, usize) {
+    fn follow(
+        order: EulerOrder,
+        samples: usize,
+        path: impl Fn(f64) -> [f64; 3],
+    ) -> (f64, f64, usize) {
         let mut previous = path(0.0);
         let (mut jump, mut error, mut locked) = (0.0f64, 0.0f64, 0);
         for n in 1..=samples {
@@ -104,12 +126,20 @@ mod tests {
             for n in 1..=100 {
                 let truth = path(n as f64 / 100.0);
                 let e = quat_to_euler_nearest(order, euler_to_quat(order, truth), previous);
-                assert!(max_step(e.angles, truth) < 1e-9, "{order}: {:?} vs {truth:?}", e.angles);
+                assert!(
+                    max_step(e.angles, truth) < 1e-9,
+                    "{order}: {:?} vs {truth:?}",
+                    e.angles
+                );
                 previous = e.angles;
             }
             // The principal angles, by contrast, wrap around.
             let end = quat_to_euler(order, euler_to_quat(order, path(1.0)));
-            assert!(end.angles[0] < 0.0 && end.angles[2] > 0.0, "{order}: {:?}", end.angles);
+            assert!(
+                end.angles[0] < 0.0 && end.angles[2] > 0.0,
+                "{order}: {:?}",
+                end.angles
+            );
         }
     }
 
@@ -120,7 +150,11 @@ mod tests {
         let q = euler_to_quat(zyx, [0.7, FRAC_PI_2, 0.2]);
         let e = quat_to_euler_nearest(zyx, q, [1.7, FRAC_PI_2, 1.2]);
         assert!(e.gimbal_lock);
-        assert!(max_step(e.angles, [1.7, FRAC_PI_2, 1.2]) < 1e-12, "{:?}", e.angles);
+        assert!(
+            max_step(e.angles, [1.7, FRAC_PI_2, 1.2]) < 1e-12,
+            "{:?}",
+            e.angles
+        );
     }
 
     proptest! {

@@ -97,7 +97,11 @@ impl EulerOrder {
             .iter()
             .map(|&a| {
                 let letter = LETTERS[a % 3];
-                if self.intrinsic { letter.to_ascii_uppercase() } else { letter }
+                if self.intrinsic {
+                    letter.to_ascii_uppercase()
+                } else {
+                    letter
+                }
             })
             .collect()
     }
@@ -118,7 +122,9 @@ impl fmt::Display for EulerOrder {
 
 /// The error for a string that is not an Euler order.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
-#[error("'{0}' is not an Euler order (three letters from xyz, neighbours different; upper case intrinsic, lower case extrinsic)")]
+#[error(
+    "'{0}' is not an Euler order (three letters from xyz, neighbours different; upper case intrinsic, lower case extrinsic)"
+)]
 pub struct ParseEulerOrderError(pub String);
 
 impl std::str::FromStr for EulerOrder {
@@ -163,8 +169,14 @@ mod tests {
         for bad in ["", "XY", "XYZX", "XXY", "XyZ", "abc", "XYY", "ZYZ "] {
             assert_eq!(EulerOrder::parse(bad), None, "{bad:?}");
         }
-        assert_eq!(EulerOrder::parse("ZYX"), Some(EulerOrder::intrinsic(2, 1, 0)));
-        assert_eq!(EulerOrder::parse("zxz"), Some(EulerOrder::extrinsic(2, 0, 2)));
+        assert_eq!(
+            EulerOrder::parse("ZYX"),
+            Some(EulerOrder::intrinsic(2, 1, 0))
+        );
+        assert_eq!(
+            EulerOrder::parse("zxz"),
+            Some(EulerOrder::extrinsic(2, 0, 2))
+        );
     }
 
     #[test]

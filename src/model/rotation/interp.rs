@@ -6,7 +6,11 @@ use super::angle_math::sin_ratio;
 
 /// Flips `q1` to `q0`'s hemisphere when `shortest` and `q0 · q1 < 0`.
 fn align(q0: DQuat, q1: DQuat, shortest: bool) -> DQuat {
-    if shortest && q0.dot(q1) < 0.0 { -q1 } else { q1 }
+    if shortest && q0.dot(q1) < 0.0 {
+        -q1
+    } else {
+        q1
+    }
 }
 
 /// A unit quaternion orthogonal (as a 4-vector) to `q`: the great circle to use when `q1 = -q0`.
@@ -55,7 +59,11 @@ pub fn nlerp(q0: DQuat, q1: DQuat, t: f64, shortest: bool) -> DQuat {
     let q1 = align(q0, q1, shortest);
     let sum = q0 * (1.0 - t) + q1 * t;
     let length = sum.length();
-    if length > 1e-9 { sum * (1.0 / length) } else { slerp(q0, q1, t, false) }
+    if length > 1e-9 {
+        sum * (1.0 / length)
+    } else {
+        slerp(q0, q1, t, false)
+    }
 }
 
 #[cfg(test)]
@@ -73,7 +81,11 @@ mod tests {
         assert_same_rotation(mid_short, DQuat::from_rotation_z(0.2), 1e-15);
         // The long way round turns by the other 2π - 0.4 (half of it at t = ½).
         let mid_long = slerp(q0, q1, 0.5, false);
-        assert_same_rotation(mid_long, DQuat::from_rotation_z(0.2 - std::f64::consts::PI), 1e-14);
+        assert_same_rotation(
+            mid_long,
+            DQuat::from_rotation_z(0.2 - std::f64::consts::PI),
+            1e-14,
+        );
         assert_same_rotation(slerp_power(q0, q1, 0.5, false), mid_long, 1e-14);
         assert_same_rotation(nlerp(q0, q1, 0.5, true), mid_short, 1e-15);
     }
@@ -85,7 +97,11 @@ mod tests {
             let q1 = DQuat::from_rotation_x(0.3 + tiny);
             for &t in &[0.0, 0.25, 1.0] {
                 let expected = DQuat::from_rotation_x(0.3 + tiny * t);
-                for q in [slerp(q0, q1, t, true), slerp_power(q0, q1, t, true), nlerp(q0, q1, t, true)] {
+                for q in [
+                    slerp(q0, q1, t, true),
+                    slerp_power(q0, q1, t, true),
+                    nlerp(q0, q1, t, true),
+                ] {
                     assert!(q.is_finite() && (q.length() - 1.0).abs() < 1e-15);
                     assert_same_rotation(q, expected, 1e-15);
                 }
@@ -96,7 +112,11 @@ mod tests {
     #[test]
     fn antipodal_inputs_do_not_break() {
         let q0 = DQuat::from_rotation_y(0.7);
-        for q in [slerp(q0, -q0, 0.5, false), slerp_power(q0, -q0, 0.5, false), nlerp(q0, -q0, 0.5, false)] {
+        for q in [
+            slerp(q0, -q0, 0.5, false),
+            slerp_power(q0, -q0, 0.5, false),
+            nlerp(q0, -q0, 0.5, false),
+        ] {
             assert!(q.is_finite() && (q.length() - 1.0).abs() < 1e-14, "{q:?}");
         }
         assert_same_rotation(slerp(q0, -q0, 0.5, true), q0, 1e-15);
@@ -124,11 +144,17 @@ mod tests {
         for n in 0..steps {
             let (t0, t1) = (n as f64 / steps as f64, (n + 1) as f64 / steps as f64);
             let step = rotation_distance(slerp(q0, q1, t0, true), slerp(q0, q1, t1, true));
-            assert!((step - total / steps as f64).abs() < 1e-12, "step {n}: {step}");
+            assert!(
+                (step - total / steps as f64).abs() < 1e-12,
+                "step {n}: {step}"
+            );
         }
         // nlerp does not: its steps differ across the arc.
         let first = rotation_distance(nlerp(q0, q1, 0.0, true), nlerp(q0, q1, 1.0 / 64.0, true));
-        let middle = rotation_distance(nlerp(q0, q1, 0.5, true), nlerp(q0, q1, 0.5 + 1.0 / 64.0, true));
+        let middle = rotation_distance(
+            nlerp(q0, q1, 0.5, true),
+            nlerp(q0, q1, 0.5 + 1.0 / 64.0, true),
+        );
         assert!((first - middle).abs() > 1e-4);
     }
 

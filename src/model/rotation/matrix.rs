@@ -40,7 +40,10 @@ impl RotationDefect {
 /// The orthogonality error and determinant of `m`; for the lecture's `½(R1 + R2)` both show that
 /// the average of two rotations is not a rotation.
 pub fn rotation_defect(m: DMat3) -> RotationDefect {
-    RotationDefect { orthogonality_error: orthogonality_error(m), determinant: determinant(m) }
+    RotationDefect {
+        orthogonality_error: orthogonality_error(m),
+        determinant: determinant(m),
+    }
 }
 
 /// The rotation closest to `m` in the Frobenius norm: the orthogonal factor of the polar
@@ -73,7 +76,8 @@ pub fn orthonormalize_polar(m: DMat3) -> Option<DMat3> {
 /// Gram–Schmidt on the columns in order x, y, z: keeps the direction of the first column and the
 /// plane of the first two. `None` when the columns are (nearly) dependent or `det ≤ 0`.
 pub fn orthonormalize_gram_schmidt(m: DMat3) -> Option<DMat3> {
-    if !(m.determinant() > 0.0) {
+    let det = m.determinant();
+    if det.is_nan() || det <= 0.0 {
         return None;
     }
     let x = m.x_axis.try_normalize()?;
@@ -105,7 +109,10 @@ mod tests {
         // Hand computation: the average is [[½,-½,0],[½,0,-½],[0,½,½]] with det = ¼; its columns
         // have squared length ½ and mutual dots -¼, -¼, ¼, so ‖AᵀA − I‖_F² = 3·¼ + 6·(1/16) = 9/8.
         assert!((defect.determinant - 0.25).abs() < 1e-15, "{defect:?}");
-        assert!((defect.orthogonality_error - (9.0f64 / 8.0).sqrt()).abs() < 1e-15, "{defect:?}");
+        assert!(
+            (defect.orthogonality_error - (9.0f64 / 8.0).sqrt()).abs() < 1e-15,
+            "{defect:?}"
+        );
         assert!(!defect.is_rotation(1e-3));
         // Both repairs give rotations, and the polar one is the closer of the two.
         let polar = orthonormalize_polar(average).unwrap();
@@ -130,7 +137,10 @@ mod tests {
         assert_eq!(orthonormalize_gram_schmidt(reflection), None);
         assert_eq!(orthonormalize_polar(DMat3::ZERO), None);
         assert_eq!(orthonormalize_gram_schmidt(DMat3::ZERO), None);
-        assert_eq!(orthonormalize_polar(DMat3::from_cols_array(&[f64::NAN; 9])), None);
+        assert_eq!(
+            orthonormalize_polar(DMat3::from_cols_array(&[f64::NAN; 9])),
+            None
+        );
         assert_eq!(rotation_defect(reflection).determinant, -1.0);
     }
 

@@ -24,16 +24,20 @@ mod swing_twist;
 mod test_support;
 
 pub use angle_math::{nearest_equivalent_angle, wrap_to_pi};
-pub use axis_angle::{axis_angle_to_quat, quat_to_axis_angle, quat_to_rotvec, rotvec_nearest, rotvec_to_quat};
+pub use axis_angle::{
+    axis_angle_to_quat, quat_to_axis_angle, quat_to_rotvec, rotvec_nearest, rotvec_to_quat,
+};
 pub use complex::Complex;
-pub use euler::{EulerAngles, axis_quat, euler_to_mat3, euler_to_quat, mat3_to_euler, quat_to_euler};
+pub use euler::{
+    EulerAngles, axis_quat, euler_to_mat3, euler_to_quat, mat3_to_euler, quat_to_euler,
+};
 pub use euler_chart::GIMBAL_LOCK_TOLERANCE;
 pub use euler_nearest::quat_to_euler_nearest;
 pub use euler_order::{EulerOrder, ParseEulerOrderError};
 pub use interp::{nlerp, slerp, slerp_power};
 pub use matrix::{
-    RotationDefect, determinant, orthogonality_error, orthonormalize_gram_schmidt, orthonormalize_polar,
-    rotation_defect,
+    RotationDefect, determinant, orthogonality_error, orthonormalize_gram_schmidt,
+    orthonormalize_polar, rotation_defect,
 };
 pub use naive_lerp::{euler_lerp, matrix_lerp};
 pub use quaternion::Quaternion;

@@ -23,11 +23,19 @@ mod tests {
 
     #[test]
     fn lerps_hit_their_ends() {
-        assert_eq!(euler_lerp([0.0, 1.0, 2.0], [2.0, 3.0, -2.0], 0.5), [1.0, 2.0, 0.0]);
+        assert_eq!(
+            euler_lerp([0.0, 1.0, 2.0], [2.0, 3.0, -2.0], 0.5),
+            [1.0, 2.0, 0.0]
+        );
         let m0 = DMat3::from_rotation_x(0.3);
         let m1 = DMat3::from_rotation_y(-1.0);
         assert_eq!(matrix_lerp(m0, m1, 0.0), m0);
-        assert!((matrix_lerp(m0, m1, 1.0) - m1).to_cols_array().iter().all(|x| x.abs() < 1e-16));
+        assert!(
+            (matrix_lerp(m0, m1, 1.0) - m1)
+                .to_cols_array()
+                .iter()
+                .all(|x| x.abs() < 1e-16)
+        );
     }
 
     #[test]

@@ -120,7 +120,12 @@ impl Add for Quaternion {
     type Output = Quaternion;
     /// Component-wise sum.
     fn add(self, rhs: Quaternion) -> Quaternion {
-        Quaternion::new(self.w + rhs.w, self.x + rhs.x, self.y + rhs.y, self.z + rhs.z)
+        Quaternion::new(
+            self.w + rhs.w,
+            self.x + rhs.x,
+            self.y + rhs.y,
+            self.z + rhs.z,
+        )
     }
 }
 
@@ -128,7 +133,12 @@ impl Sub for Quaternion {
     type Output = Quaternion;
     /// Component-wise difference.
     fn sub(self, rhs: Quaternion) -> Quaternion {
-        Quaternion::new(self.w - rhs.w, self.x - rhs.x, self.y - rhs.y, self.z - rhs.z)
+        Quaternion::new(
+            self.w - rhs.w,
+            self.x - rhs.x,
+            self.y - rhs.y,
+            self.z - rhs.z,
+        )
     }
 }
 
@@ -167,7 +177,12 @@ mod tests {
     fn the_full_multiplication_table() {
         let units = [ONE, I, J, K];
         // Row × column, as printed in the lecture.
-        let table = [[ONE, I, J, K], [I, -ONE, K, -J], [J, -K, -ONE, I], [K, J, -I, -ONE]];
+        let table = [
+            [ONE, I, J, K],
+            [I, -ONE, K, -J],
+            [J, -K, -ONE, I],
+            [K, J, -I, -ONE],
+        ];
         for (r, row) in table.iter().enumerate() {
             for (c, expected) in row.iter().enumerate() {
                 assert_eq!(units[r] * units[c], *expected, "row {r} col {c}");

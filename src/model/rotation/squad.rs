@@ -86,7 +86,10 @@ mod tests {
             let left = angular_velocity(squad(k[n - 1], a[n - 1], a[n], k[n], 1.0 - h), k[n], h);
             let right = angular_velocity(k[n], squad(k[n], a[n], a[n + 1], k[n + 1], h), h);
             assert!(left.length() > 0.1);
-            assert!((left - right).length() < 1e-4 * left.length(), "key {n}: {left:?} vs {right:?}");
+            assert!(
+                (left - right).length() < 1e-4 * left.length(),
+                "key {n}: {left:?} vs {right:?}"
+            );
         }
         // Plain slerp between the same keys has a kink there: the check above can fail.
         let left = angular_velocity(slerp(k[0], k[1], 1.0 - h, false), k[1], h);
@@ -105,7 +108,11 @@ mod tests {
 
     #[test]
     fn align_hemispheres_keeps_rotations() {
-        let mut k = [DQuat::IDENTITY, -DQuat::from_rotation_x(0.1), DQuat::from_rotation_x(0.2)];
+        let mut k = [
+            DQuat::IDENTITY,
+            -DQuat::from_rotation_x(0.1),
+            DQuat::from_rotation_x(0.2),
+        ];
         let before = k;
         align_hemispheres(&mut k);
         for (a, b) in k.iter().zip(before) {

@@ -14,14 +14,19 @@ pub fn rotation_distance(a: DQuat, b: DQuat) -> f64 {
 #[track_caller]
 pub fn assert_same_rotation(actual: DQuat, expected: DQuat, tolerance: f64) {
     let d = rotation_distance(actual, expected);
-    assert!(d <= tolerance, "rotations differ by {d:e} rad: {actual:?} vs {expected:?}");
+    assert!(
+        d <= tolerance,
+        "rotations differ by {d:e} rad: {actual:?} vs {expected:?}"
+    );
 }
 
 /// Random unit quaternions, roughly uniform over rotations (normalized 4-vectors from a cube,
 /// short ones rejected).
 pub fn unit_quat() -> impl Strategy<Value = DQuat> {
     prop::array::uniform4(-1.0f64..1.0)
-        .prop_filter("too short to normalize", |a| a.iter().map(|x| x * x).sum::<f64>() > 0.01)
+        .prop_filter("too short to normalize", |a| {
+            a.iter().map(|x| x * x).sum::<f64>() > 0.01
+        })
         .prop_map(|[x, y, z, w]| DQuat::from_xyzw(x, y, z, w).normalize())
 }
 

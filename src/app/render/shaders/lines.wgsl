@@ -18,8 +18,8 @@ struct LineOut {
     @location(2) half_width_px: f32,
 };
 
-// Extra pixels around the line for its smoothed edge.
-const EDGE_PAD_PX: f32 = 1.0;
+// Extra pixels beside the line for its smoothed edge (coverage reaches 0 half a pixel out).
+const EDGE_PAD_PX: f32 = 0.5;
 
 @vertex
 fn vs_line(in: SegmentIn, @builtin(vertex_index) index: u32) -> LineOut {
@@ -59,8 +59,9 @@ fn vs_line(in: SegmentIn, @builtin(vertex_index) index: u32) -> LineOut {
     let width_px = mix(in.a_width, in.b_width, corner.x) * frame.pixels_per_point;
     let half_width_px = 0.5 * max(width_px, 1.0);
     let extent_px = half_width_px + EDGE_PAD_PX;
-    let end_sign = select(-1.0, 1.0, at_b);
-    let offset_px = across * (corner.y * extent_px) + along * (end_sign * extent_px);
+    // Butt ends: consecutive segments of a polyline meet without overlapping, so translucent
+    // arcs and faded grid lines blend evenly (the gaps outside bends are sub-pixel for arcs).
+    let offset_px = across * (corner.y * extent_px);
 
     var clip = select(clip_a, clip_b, at_b);
     clip = vec4<f32>(clip.xy + offset_px / half_viewport * clip.w, clip.zw);

@@ -1,0 +1,362 @@
+//! The timeline: transport (play/pause with Space, frame steps with ←/→, previous/next key with
+//! ↓/↑, start/end, loop, speed), the current time and frame, a scrubber with the keys of the
+//! selected bone, keying (I: the selected bone, all bones when none is selected, or the hovered
+//! coordinate only; Alt+I deletes; the record button keys every change), the clip's frame rate
+//! and range, the Euler filter, mirroring the pose, and making a clip from an imported animation.
+//!
+//! Self-contained: [`show`] draws from `&Document` and returns [`EditCommand`]s for the app to
+//! apply. Moving away from a time whose pose has unkeyed changes on animated coordinates asks
+//! first (key them, discard them, or stay) instead of losing them silently.
+
+use eframe::egui;
+use eframe::egui::{Color32, Pos2, Rect, Sense, Stroke, Ui, Vec2};
+
+use super::shortcuts::{self, Command, Handler};
+use crate::model::animation::{AnimationEdit, Clip, KeyMode, bone_dofs, clip_from_imported, mirror_pose, unkeyed_changes};
+use crate::model::document::Document;
+use crate::model::edit::EditCommand;
+
+/// The timeline's state (owned by the app, `Default`).
+#[derive(Clone, Debug)]
+pub struct TimelineState {
+    /// Whether playback runs.
+    pub playing: bool,
+    /// Playback speed (1 = real time).
+    pub speed: f64,
+    /// Record: every change of an animated or keyed pose is keyed at once.
+    pub autokey: bool,
+    /// How keys take the pose's values.
+    pub key_mode: KeyMode,
+    /// Set by the coordinates panel while a slider is hovered: I keys only that coordinate.
+    pub hovered_dof: Option<usize>,
+    /// Ghost poses on each side for onion skinning (0: off); the viewport reads it.
+    pub onion_count: usize,
+    /// Commands queued by other parts of the editor (menus), handled at the next frame.
+    pub pending: Vec<Command>,
+    /// A time change waiting for the answer about unkeyed changes.
+    pub pending_time: Option<f64>,
+    /// Playback started at (ui time, clip time).
+    play_anchor: Option<(f64, f64)>,
+    /// The pose last seen at this time (autokey compares against it).
+    autokey_reference: Option<(f64, Vec<f64>)>,
+}
+
+impl Default for TimelineState {
+    fn default() -> Self {
+        TimelineState {
+            playing: false,
+            speed: 1.0,
+            autokey: false,
+            key_mode: KeyMode::Nearest,
+            hovered_dof: None,
+            onion_count: 0,
+            pending: Vec::new(),
+            pending_time: None,
+            play_anchor: None,
+            autokey_reference: None,
+        }
+    }
+}
+
+/// The coordinates I keys: the hovered one, else the selected bone's, else every coordinate.
+pub fn keyed_dofs(doc: &Document, selection: Option<usize>, hovered_dof: Option<usize>) -> Vec<usize> {
+    if let Some(d) = hovered_dof.filter(|&d| d < doc.pose.len()) {
+        return vec![d];
+    }
+    match selection.filter(|&b| b < doc.skeleton.len()) {
+        Some(b) => bone_dofs(&doc.skeleton, &[b]),
+        None => (0..doc.pose.len()).collect(),
+    }
+}
+
+/// The timeline's commands for the shortcuts it handles.
+fn handles(command: Command) -> bool {
+    matches!(command, Command::PlayPause | Command::NextFrame | Command::PreviousFrame | Command::NextKey | Command::PreviousKey | Command::InsertKey | Command::DeleteKey)
+}
+
+/// Asks for the current time to become `time` (clamped to the clip's range when there is one):
+/// immediately, or after the user answers about unkeyed changes.
+fn request_time(state: &mut TimelineState, doc: &Document, time: f64, out: &mut Vec<EditCommand>) {
+    let time = doc.clip.as_ref().map_or(time.max(0.0), |c| time.clamp(0.0, c.duration.max(0.0)));
+    let unkeyed = doc.clip.as_ref().is_some_and(|c| !unkeyed_changes(c, &doc.pose, doc.time).is_empty());
+    if unkeyed && !state.autokey && (time - doc.time).abs() > 1e-12 {
+        state.pending_time = Some(time);
+        state.playing = false;
+        return;
+    }
+    out.push(EditCommand::Animation(AnimationEdit::SetTime { time }));
+}
+
+fn key_command(doc: &Document, dofs: Vec<usize>, mode: KeyMode) -> EditCommand {
+    EditCommand::Animation(AnimationEdit::InsertKeys { time: doc.time, dofs, mode })
+}
+
+/// Runs one timeline command.
+fn run(command: Command, state: &mut TimelineState, doc: &Document, selection: Option<usize>, now: f64, out: &mut Vec<EditCommand>) {
+    let clip = doc.clip.as_ref();
+    let frame_rate = clip.map_or(crate::model::animation::DEFAULT_FRAME_RATE, |c| c.frame_rate);
+    let frame = (doc.time * frame_rate).round();
+    let selected_dofs = selection.map(|b| bone_dofs(&doc.skeleton, &[b]));
+    match command {
+        Command::PlayPause => {
+            if state.playing {
+                state.playing = false;
+            } else if clip.is_some_and(|c| c.duration > 0.0) {
+                let unkeyed = clip.is_some_and(|c| !unkeyed_changes(c, &doc.pose, doc.time).is_empty());
+                if unkeyed && !state.autokey {
+                    state.pending_time = Some(doc.time);
+                } else {
+                    state.playing = true;
+                    let start = if clip.is_some_and(|c| doc.time >= c.duration - 1e-9 && !c.looping) { 0.0 } else { doc.time };
+                    state.play_anchor = Some((now, start));
+                }
+            }
+        }
+        Command::NextFrame => request_time(state, doc, (frame + 1.0) / frame_rate, out),
+        Command::PreviousFrame => request_time(state, doc, (frame - 1.0) / frame_rate, out),
+        Command::NextKey => {
+            if let Some(t) = clip.and_then(|c| c.next_key_time(doc.time, selected_dofs.as_deref())) {
+                request_time(state, doc, t, out);
+            }
+        }
+        Command::PreviousKey => {
+            if let Some(t) = clip.and_then(|c| c.previous_key_time(doc.time, selected_dofs.as_deref())) {
+                request_time(state, doc, t, out);
+            }
+        }
+        Command::InsertKey => out.push(key_command(doc, keyed_dofs(doc, selection, state.hovered_dof), state.key_mode)),
+        Command::DeleteKey => {
+            out.push(EditCommand::Animation(AnimationEdit::DeleteKeysAt { time: doc.time, dofs: keyed_dofs(doc, selection, state.hovered_dof) }));
+        }
+        _ => {}
+    }
+}
+
+/// Advances playback: the clip time for the ui time `now`.
+fn playback(state: &mut TimelineState, clip: &Clip, now: f64, out: &mut Vec<EditCommand>) {
+    let Some((start_now, start_time)) = state.play_anchor else {
+        state.playing = false;
+        return;
+    };
+    let raw = start_time + (now - start_now) * state.speed;
+    if !clip.looping && (raw >= clip.duration || raw < 0.0) {
+        state.playing = false;
+        out.push(EditCommand::Animation(AnimationEdit::SetTime { time: raw.clamp(0.0, clip.duration) }));
+        return;
+    }
+    out.push(EditCommand::Animation(AnimationEdit::SetTime { time: clip.wrap_time(raw) }));
+}
+
+/// Autokey: keys the coordinates that changed since last frame at the same time.
+fn autokey(state: &mut TimelineState, doc: &Document, out: &mut Vec<EditCommand>) {
+    if !state.autokey || state.playing {
+        state.autokey_reference = None;
+        return;
+    }
+    if let Some((time, pose)) = &state.autokey_reference
+        && *time == doc.time
+        && pose.len() == doc.pose.len()
+    {
+        let changed: Vec<usize> = pose.iter().zip(&doc.pose).enumerate().filter(|(_, (a, b))| a != b).map(|(d, _)| d).collect();
+        if !changed.is_empty() {
+            out.push(key_command(doc, changed, state.key_mode));
+        }
+    }
+    state.autokey_reference = Some((doc.time, doc.pose.clone()));
+}
+
+fn labelled(ui: &Ui, response: &egui::Response, label: &str) {
+    ui.ctx().accesskit_node_builder(response.id, |node| node.set_label(label));
+}
+
+/// Draws the timeline and returns the edits it asks for.
+pub fn show(ui: &mut Ui, state: &mut TimelineState, doc: &Document, selection: Option<usize>) -> Vec<EditCommand> {
+    let mut out = Vec::new();
+    let now = ui.ctx().input(|i| i.time);
+    let mut commands = std::mem::take(&mut state.pending);
+    commands.extend(shortcuts::take_pressed(ui.ctx(), Handler::Timeline));
+    for command in commands.into_iter().filter(|c| handles(*c)) {
+        run(command, state, doc, selection, now, &mut out);
+    }
+    let clip = doc.clip.as_ref();
+    let frame_rate = clip.map_or(crate::model::animation::DEFAULT_FRAME_RATE, |c| c.frame_rate);
+    ui.horizontal_wrapped(|ui| {
+        let button = |ui: &mut Ui, text: &str, label: &str, hover: &str| {
+            let r = ui.button(text).on_hover_text(hover);
+            labelled(ui, &r, label);
+            r.clicked()
+        };
+        if button(ui, "⏮", "start", "Go to the start") {
+            request_time(state, doc, 0.0, &mut out);
+        }
+        if button(ui, "◆⏴", "previous key", "Previous key (↓)") {
+            run(Command::PreviousKey, state, doc, selection, now, &mut out);
+        }
+        if button(ui, "⏴", "previous frame", "Previous frame (←)") {
+            run(Command::PreviousFrame, state, doc, selection, now, &mut out);
+        }
+        let (play_text, play_label) = if state.playing { ("⏸", "pause") } else { ("⏵", "play") };
+        if button(ui, play_text, play_label, "Play / pause (Space)") {
+            run(Command::PlayPause, state, doc, selection, now, &mut out);
+        }
+        if button(ui, "⏵", "next frame", "Next frame (→)") {
+            run(Command::NextFrame, state, doc, selection, now, &mut out);
+        }
+        if button(ui, "⏵◆", "next key", "Next key (↑)") {
+            run(Command::NextKey, state, doc, selection, now, &mut out);
+        }
+        if button(ui, "⏭", "end", "Go to the end") {
+            request_time(state, doc, clip.map_or(0.0, |c| c.duration), &mut out);
+        }
+        ui.separator();
+        let frame = (doc.time * frame_rate).round() as i64;
+        ui.label(format!("frame {frame}  {:.3} s", doc.time));
+        if let Some(c) = clip {
+            let mut looping = c.looping;
+            let r = ui.toggle_value(&mut looping, "🔁").on_hover_text("Loop playback");
+            labelled(ui, &r, "loop");
+            if looping != c.looping {
+                out.push(EditCommand::Animation(AnimationEdit::SetSettings { frame_rate: c.frame_rate, duration: c.duration, looping }));
+            }
+        }
+        let r = ui.add(egui::DragValue::new(&mut state.speed).range(0.05..=8.0).speed(0.01).prefix("speed ×"));
+        labelled(ui, &r, "playback speed");
+        ui.separator();
+        let r = ui.toggle_value(&mut state.autokey, egui::RichText::new("⏺").color(if state.autokey { Color32::RED } else { Color32::GRAY }));
+        labelled(ui, &r.clone().on_hover_text("Record: key every change (autokey)"), "autokey");
+        let what = if state.hovered_dof.is_some() { "the hovered coordinate" } else if selection.is_some() { "the selected bone" } else { "all bones" };
+        if button(ui, "◆ Key", "insert key", &format!("Key {what} at the current time (I)")) {
+            run(Command::InsertKey, state, doc, selection, now, &mut out);
+        }
+        if button(ui, "◇ Delete", "delete key", &format!("Delete the keys of {what} at the current time (Alt+I)")) {
+            run(Command::DeleteKey, state, doc, selection, now, &mut out);
+        }
+        let mut exact = state.key_mode == KeyMode::Exact;
+        ui.checkbox(&mut exact, "exact").on_hover_text("Key the values as they are (to key a spin past 180° on purpose)");
+        state.key_mode = if exact { KeyMode::Exact } else { KeyMode::Nearest };
+        ui.separator();
+        ui.add(egui::DragValue::new(&mut state.onion_count).range(0..=5).prefix("onion ")).on_hover_text("Ghost poses at the neighbouring keys");
+        if ui.button("Mirror pose").on_hover_text("Swap left and right (_l/_r, Left/Right, .L/.R)").clicked() {
+            out.push(EditCommand::SetPose { pose: mirror_pose(&doc.skeleton, &doc.pose), label: "Mirror pose".into() });
+        }
+        settings(ui, doc, &mut out);
+    });
+    if let Some(c) = clip {
+        scrubber(ui, state, doc, c, selection, &mut out);
+    } else {
+        ui.label(egui::RichText::new("No clip yet: press I (or ◆ Key) to key the pose at the current time.").weak());
+    }
+    warning(ui, state, doc, &mut out);
+    if state.playing
+        && let Some(c) = clip
+    {
+        playback(state, c, now, &mut out);
+        ui.ctx().request_repaint();
+    }
+    autokey(state, doc, &mut out);
+    out
+}
+
+/// Frame rate, range, Euler filter, and clips from imported animations.
+fn settings(ui: &mut Ui, doc: &Document, out: &mut Vec<EditCommand>) {
+    if let Some(c) = &doc.clip {
+        let (mut fps, mut duration) = (c.frame_rate, c.duration);
+        let r = ui.add(egui::DragValue::new(&mut fps).range(1.0..=240.0).speed(0.1).suffix(" fps"));
+        labelled(ui, &r, "frame rate");
+        let r2 = ui.add(egui::DragValue::new(&mut duration).range(0.0..=3600.0).speed(0.01).suffix(" s"));
+        labelled(ui, &r2, "duration");
+        if (fps != c.frame_rate || duration != c.duration) && (r.changed() || r2.changed()) {
+            out.push(EditCommand::Animation(AnimationEdit::SetSettings { frame_rate: fps, duration, looping: c.looping }));
+        }
+        if ui.button("Euler filter").on_hover_text("Unwrap angles and fix Euler flips in every curve (keeps the rotations)").clicked() {
+            out.push(EditCommand::Animation(AnimationEdit::EulerFilter { bones: Vec::new() }));
+        }
+        if ui.button("Delete clip").clicked() {
+            out.push(EditCommand::Animation(AnimationEdit::SetClip { clip: None, label: "Delete clip".into() }));
+        }
+    }
+    if !doc.animations.is_empty() {
+        egui::ComboBox::from_id_salt("ossa.timeline.imported").selected_text("Edit imported…").show_ui(ui, |ui| {
+            for a in &doc.animations {
+                if ui.selectable_label(false, &a.name).clicked() {
+                    let clip = clip_from_imported(&doc.skeleton, a);
+                    out.push(EditCommand::Animation(AnimationEdit::SetClip { clip: Some(Box::new(clip)), label: format!("Edit animation {}", a.name) }));
+                }
+            }
+        });
+    }
+}
+
+/// The scrubber: frame ticks, the keys of the selected bone (all keys without a selection), the
+/// current time; click or drag to move the time.
+fn scrubber(ui: &mut Ui, state: &mut TimelineState, doc: &Document, clip: &Clip, selection: Option<usize>, out: &mut Vec<EditCommand>) {
+    let (rect, response) = ui.allocate_exact_size(Vec2::new(ui.available_width(), 30.0), Sense::click_and_drag());
+    labelled(ui, &response, "scrubber");
+    let span = clip.duration.max(1.0 / clip.frame_rate);
+    let x_of = |t: f64| rect.left() + (t / span) as f32 * rect.width();
+    let painter = ui.painter_at(rect);
+    painter.rect_filled(rect, 2.0, ui.visuals().extreme_bg_color);
+    let frames = (span * clip.frame_rate).round() as i64;
+    let step = ((frames as f32 * 4.0 / rect.width()).ceil() as i64).max(1);
+    for f in (0..=frames).step_by(step as usize) {
+        let x = x_of(f as f64 / clip.frame_rate);
+        let h = if f % (step * 10) == 0 { 10.0 } else { 4.0 };
+        painter.line_segment([Pos2::new(x, rect.top()), Pos2::new(x, rect.top() + h)], Stroke::new(1.0, Color32::from_gray(90)));
+    }
+    let dofs = selection.map(|b| bone_dofs(&doc.skeleton, &[b]));
+    let keys = clip.key_times(dofs.as_deref());
+    let mut last_x = f32::NEG_INFINITY;
+    for t in keys {
+        let x = x_of(t);
+        if x - last_x < 2.0 {
+            continue;
+        }
+        last_x = x;
+        let c = Pos2::new(x, rect.center().y + 4.0);
+        let d = 4.0;
+        painter.add(egui::Shape::convex_polygon(vec![c + Vec2::new(0.0, -d), c + Vec2::new(d, 0.0), c + Vec2::new(0.0, d), c + Vec2::new(-d, 0.0)], Color32::from_rgb(230, 200, 60), Stroke::NONE));
+    }
+    let x = x_of(doc.time);
+    painter.line_segment([Pos2::new(x, rect.top()), Pos2::new(x, rect.bottom())], Stroke::new(2.0, Color32::from_rgb(80, 160, 255)));
+    if (response.clicked() || response.dragged())
+        && let Some(p) = response.interact_pointer_pos()
+    {
+        let t = ((p.x - rect.left()) / rect.width()).clamp(0.0, 1.0) as f64 * span;
+        let snapped = (t * clip.frame_rate).round() / clip.frame_rate;
+        if (snapped - doc.time).abs() > 1e-12 {
+            state.playing = false;
+            request_time(state, doc, snapped, out);
+        }
+    }
+    let _ = Rect::NOTHING;
+}
+
+/// The question about unkeyed changes before the time moves.
+fn warning(ui: &mut Ui, state: &mut TimelineState, doc: &Document, out: &mut Vec<EditCommand>) {
+    let Some(target) = state.pending_time else { return };
+    let Some(clip) = &doc.clip else {
+        state.pending_time = None;
+        return;
+    };
+    let changed = unkeyed_changes(clip, &doc.pose, doc.time);
+    if changed.is_empty() {
+        state.pending_time = None;
+        out.push(EditCommand::Animation(AnimationEdit::SetTime { time: target }));
+        return;
+    }
+    ui.horizontal_wrapped(|ui| {
+        ui.colored_label(Color32::from_rgb(255, 170, 60), format!("⚠ {} coordinate(s) changed without a key; moving the time loses them.", changed.len()));
+        if ui.button("Key them").clicked() {
+            out.push(key_command(doc, changed.clone(), state.key_mode));
+            out.push(EditCommand::Animation(AnimationEdit::SetTime { time: target }));
+            state.pending_time = None;
+        }
+        if ui.button("Discard").clicked() {
+            out.push(EditCommand::Animation(AnimationEdit::SetTime { time: target }));
+            state.pending_time = None;
+        }
+        if ui.button("Stay").clicked() {
+            state.pending_time = None;
+        }
+    });
+}

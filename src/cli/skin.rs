@@ -1,0 +1,201 @@
+//! `ossa skin FILE [--anim A --time T | --frame K] [--pose POSE.json] [--method lbs|dqs]
+//! [--json | --obj OUT.obj]`: every mesh primitive skinned into world space.
+
+use std::fmt::Write as _;
+use std::io::{BufRead, Write};
+
+use super::CliError;
+use super::args::Args;
+use crate::model::document::Document;
+use crate::model::fk;
+use crate::model::mesh::SkinnedMesh;
+use crate::model::skinning::{Skinner, SkinningMethod};
+
+const USAGE: &str = "usage: ossa skin FILE [--anim A --time T | --frame K] [--pose POSE.json] [--method lbs|dqs] [--json | --obj OUT.obj]";
+
+/// Runs `ossa skin`.
+pub fn run(args: &[String], _input: &mut dyn BufRead, out: &mut dyn Write) -> Result<(), CliError> {
+    let mut flags = super::POSE_FLAGS.to_vec();
+    flags.extend(["--method", "--obj"]);
+    let a = Args::parse(args, &flags, &["--json"])?;
+    let [file] = a.positional.as_slice() else {
+        return Err(CliError::Usage(USAGE.into()));
+    };
+    let method = match a.value("--method") {
+        None => SkinningMethod::Lbs,
+        Some(m) => SkinningMethod::parse(m)
+            .ok_or_else(|| CliError::Usage(format!("--method: '{m}' is not lbs or dqs")))?,
+    };
+    let obj = a.value("--obj");
+    if obj.is_some() && a.has("--json") {
+        return Err(CliError::Usage(format!(
+            "--json and --obj exclude each other; {USAGE}"
+        )));
+    }
+    let doc = super::load(file)?;
+    let q = super::posed(&doc, &a)?;
+    let skinned = skin_all(&doc, &q, method)?;
+    if let Some(path) = obj {
+        let text = obj_text(doc.meshes.iter().zip(&skinned));
+        crate::io::project::write_atomic(std::path::Path::new(path), text.as_bytes())
+            .map_err(|e| CliError::Other(e.to_string()))?;
+        let vertices: usize = doc.meshes.iter().map(SkinnedMesh::vertex_count).sum();
+        writeln!(
+            out,
+            "wrote {path}: {} mesh primitives, {vertices} vertices ({})",
+            doc.meshes.len(),
+            method.name()
+        )?;
+    } else if a.has("--json") {
+        write_json(&doc, &skinned, method, out)?;
+    } else {
+        write_table(&doc, &skinned, method, out)?;
+    }
+    Ok(())
+}
+
+/// Skins every mesh of `doc` at pose `q` with `method`.
+pub fn skin_all(
+    doc: &Document,
+    q: &[f64],
+    method: SkinningMethod,
+) -> Result<Vec<Skinner>, CliError> {
+    let world_from_bone = fk::world_transforms(&doc.skeleton, q);
+    doc.meshes
+        .iter()
+        .map(|mesh| {
+            let mut skinner = Skinner::new();
+            skinner
+                .update(mesh, &world_from_bone, method)
+                .map_err(|e| CliError::Input(e.to_string()))?;
+            Ok(skinner)
+        })
+        .collect()
+}
+
+/// A number for JSON/OBJ output: the shortest text that reads back as the same f32.
+fn number(out: &mut String, x: f32) {
+    if x.is_finite() {
+        let _ = write!(out, "{x}");
+    } else {
+        out.push_str("null");
+    }
+}
+
+fn write_json(
+    doc: &Document,
+    skinned: &[Skinner],
+    method: SkinningMethod,
+    out: &mut dyn Write,
+) -> std::io::Result<()> {
+    let mut text = String::from("{\"method\":");
+    text.push_str(&serde_json::Value::from(method.name()).to_string());
+    text.push_str(",\"meshes\":[");
+    for (m, (mesh, skinner)) in doc.meshes.iter().zip(skinned).enumerate() {
+        if m > 0 {
+            text.push(',');
+        }
+        let node = doc
+            .skeleton
+            .bones()
+            .get(mesh.node)
+            .map_or("", |b| b.name.as_str());
+        let _ = write!(
+            text,
+            "{{\"name\":{},\"primitive\":{},\"node\":{},\"skinned\":{},\"positions\":[",
+            serde_json::Value::from(mesh.name.as_str()),
+            mesh.primitive,
+            serde_json::Value::from(node),
+            mesh.is_skinned()
+        );
+        for (i, p) in skinner.positions.iter().enumerate() {
+            text.push_str(if i == 0 { "[" } else { ",[" });
+            number(&mut text, p.x);
+            text.push(',');
+            number(&mut text, p.y);
+            text.push(',');
+            number(&mut text, p.z);
+            text.push(']');
+        }
+        text.push_str("]}");
+    }
+    text.push_str("]}\n");
+    out.write_all(text.as_bytes())
+}
+
+fn write_table(
+    doc: &Document,
+    skinned: &[Skinner],
+    method: SkinningMethod,
+    out: &mut dyn Write,
+) -> std::io::Result<()> {
+    writeln!(
+        out,
+        "{}: {} mesh primitives ({})",
+        doc.name,
+        doc.meshes.len(),
+        method.name()
+    )?;
+    writeln!(
+        out,
+        "{:<20} {:>4} {:>8} {:>8}  {:<32} {:<32}",
+        "mesh", "prim", "vertices", "skinned", "min", "max"
+    )?;
+    for (mesh, skinner) in doc.meshes.iter().zip(skinned) {
+        let min = skinner
+            .positions
+            .iter()
+            .fold(glam::Vec3::splat(f32::INFINITY), |a, p| a.min(*p));
+        let max = skinner
+            .positions
+            .iter()
+            .fold(glam::Vec3::splat(f32::NEG_INFINITY), |a, p| a.max(*p));
+        let show = |v: glam::Vec3| format!("({:.4}, {:.4}, {:.4})", v.x, v.y, v.z);
+        writeln!(
+            out,
+            "{:<20} {:>4} {:>8} {:>8}  {:<32} {:<32}",
+            mesh.name,
+            mesh.primitive,
+            mesh.vertex_count(),
+            mesh.is_skinned(),
+            show(min),
+            show(max)
+        )?;
+    }
+    Ok(())
+}
+
+/// Wavefront OBJ text of skinned meshes: one object per primitive (`o NAME_PRIMITIVE`),
+/// positions, normals and triangles (1-based, shared position/normal indices).
+pub fn obj_text<'a>(meshes: impl Iterator<Item = (&'a SkinnedMesh, &'a Skinner)>) -> String {
+    let mut text = String::from("# written by ossa\n");
+    let mut base = 1usize;
+    for (mesh, skinner) in meshes {
+        let _ = writeln!(
+            text,
+            "o {}_{}",
+            mesh.name.replace(char::is_whitespace, "_"),
+            mesh.primitive
+        );
+        for (prefix, values) in [("v", &skinner.positions), ("vn", &skinner.normals)] {
+            for p in values {
+                text.push_str(prefix);
+                for c in [p.x, p.y, p.z] {
+                    text.push(' ');
+                    number(&mut text, c);
+                }
+                text.push('\n');
+            }
+        }
+        for t in mesh.indices().chunks_exact(3) {
+            let [a, b, c] = [
+                t[0] as usize + base,
+                t[1] as usize + base,
+                t[2] as usize + base,
+            ];
+            let _ = writeln!(text, "f {a}//{a} {b}//{b} {c}//{c}");
+        }
+        base += mesh.vertex_count();
+    }
+    text
+}

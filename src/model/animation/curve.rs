@@ -1,0 +1,330 @@
+//! A scalar animation curve: keys sorted by time, sampled by binary search over a packed time
+//! array (no allocation), held constant before the first and after the last key.
+
+use serde::{Deserialize, Serialize};
+
+use super::bezier::Segment;
+use super::handles::{aligned_partner, update_handles};
+use super::key::{Handle, HandleType, Interpolation, Key, Side};
+
+/// Two keys closer than this (seconds) are at the same time.
+pub const TIME_EPSILON: f64 = 1e-9;
+
+/// A curve of one generalized coordinate over time.
+#[derive(Clone, Debug, PartialEq, Default, Serialize, Deserialize)]
+#[serde(try_from = "Vec<Key>", into = "Vec<Key>")]
+pub struct Curve {
+    keys: Vec<Key>,
+    /// `keys[i].time`, packed for the binary search.
+    times: Vec<f64>,
+}
+
+impl TryFrom<Vec<Key>> for Curve {
+    type Error = String;
+
+    fn try_from(keys: Vec<Key>) -> Result<Curve, String> {
+        Curve::from_keys(keys)
+    }
+}
+
+impl From<Curve> for Vec<Key> {
+    fn from(curve: Curve) -> Vec<Key> {
+        curve.keys
+    }
+}
+
+impl Curve {
+    /// An empty curve (the coordinate is not animated).
+    pub fn new() -> Curve {
+        Curve::default()
+    }
+
+    /// A curve of `keys` (strictly increasing, finite times and values); computed handles are
+    /// recomputed, stored ones kept.
+    pub fn from_keys(mut keys: Vec<Key>) -> Result<Curve, String> {
+        if let Some(i) = keys.iter().position(|k| !k.is_finite()) {
+            return Err(format!("key {i} is not finite"));
+        }
+        if let Some(i) = keys.windows(2).position(|w| w[1].time <= w[0].time) {
+            return Err(format!("key times are not increasing (key {} at {} s after {} s)", i + 1, keys[i + 1].time, keys[i].time));
+        }
+        update_handles(&mut keys);
+        let times = keys.iter().map(|k| k.time).collect();
+        Ok(Curve { keys, times })
+    }
+
+    /// The keys, by time.
+    pub fn keys(&self) -> &[Key] {
+        &self.keys
+    }
+
+    /// Key times, seconds.
+    pub fn times(&self) -> &[f64] {
+        &self.times
+    }
+
+    /// Number of keys.
+    pub fn len(&self) -> usize {
+        self.keys.len()
+    }
+
+    /// Whether the curve has no keys.
+    pub fn is_empty(&self) -> bool {
+        self.keys.is_empty()
+    }
+
+    /// The index of the key at `time` (within [`TIME_EPSILON`]).
+    pub fn key_at(&self, time: f64) -> Option<usize> {
+        let i = self.times.partition_point(|&t| t < time - TIME_EPSILON);
+        (i < self.times.len() && (self.times[i] - time).abs() <= TIME_EPSILON).then_some(i)
+    }
+
+    /// The Bézier segment from key `k` to key `k + 1` (also for other interpolations, for drawing).
+    pub fn segment(&self, k: usize) -> Segment {
+        let (a, b) = (&self.keys[k], &self.keys[k + 1]);
+        Segment::new(a.time, a.value, (a.right.dt, a.right.dv), (b.left.dt, b.left.dv), b.time, b.value)
+    }
+
+    /// The value at `time`, `None` for an empty curve. Exactly the key's value at a key's time.
+    #[inline]
+    pub fn sample(&self, time: f64) -> Option<f64> {
+        let n = self.times.len();
+        if n == 0 {
+            return None;
+        }
+        let next = self.times.partition_point(|&t| t <= time);
+        if next == 0 {
+            return Some(self.keys[0].value);
+        }
+        if next == n {
+            return Some(self.keys[n - 1].value);
+        }
+        let (a, b) = (&self.keys[next - 1], &self.keys[next]);
+        Some(match a.interpolation {
+            Interpolation::Constant => a.value,
+            Interpolation::Linear => {
+                let u = (time - a.time) / (b.time - a.time);
+                a.value + (b.value - a.value) * u
+            }
+            Interpolation::Bezier => self.segment(next - 1).value_at(time),
+        })
+    }
+
+    /// Inserts a key at `time` with `value`, or sets the value of the key already there; a new key
+    /// takes the interpolation of the key before it (Bézier when it is first). Returns its index.
+    pub fn insert(&mut self, time: f64, value: f64) -> usize {
+        if let Some(i) = self.key_at(time) {
+            self.keys[i].value = value;
+            update_handles(&mut self.keys);
+            return i;
+        }
+        let i = self.times.partition_point(|&t| t < time);
+        let interpolation = if i > 0 { self.keys[i - 1].interpolation } else { self.keys.first().map_or(Interpolation::default(), |k| k.interpolation) };
+        let mut key = Key::new(time, value).with_interpolation(interpolation);
+        if let Some(neighbour) = self.keys.get(i.saturating_sub(1))
+            && neighbour.handle_type.is_computed()
+        {
+            key.handle_type = neighbour.handle_type;
+        }
+        self.keys.insert(i, key);
+        self.times.insert(i, time);
+        update_handles(&mut self.keys);
+        i
+    }
+
+    /// Inserts a complete key (its handles are kept if stored, recomputed if computed); a key at
+    /// the same time is replaced. Returns its index.
+    pub fn insert_key(&mut self, key: Key) -> usize {
+        let i = match self.key_at(key.time) {
+            Some(i) => {
+                self.keys[i] = key;
+                self.times[i] = key.time;
+                i
+            }
+            None => {
+                let i = self.times.partition_point(|&t| t < key.time);
+                self.keys.insert(i, key);
+                self.times.insert(i, key.time);
+                i
+            }
+        };
+        update_handles(&mut self.keys);
+        i
+    }
+
+    /// Removes key `index`; returns it.
+    pub fn remove(&mut self, index: usize) -> Option<Key> {
+        if index >= self.keys.len() {
+            return None;
+        }
+        self.times.remove(index);
+        let key = self.keys.remove(index);
+        update_handles(&mut self.keys);
+        Some(key)
+    }
+
+    /// Removes every key for which `remove(index, key)` is true; returns how many.
+    pub fn remove_where(&mut self, mut remove: impl FnMut(usize, &Key) -> bool) -> usize {
+        let before = self.keys.len();
+        let mut i = 0;
+        self.keys.retain(|k| {
+            let drop = remove(i, k);
+            i += 1;
+            !drop
+        });
+        self.times.clear();
+        self.times.extend(self.keys.iter().map(|k| k.time));
+        update_handles(&mut self.keys);
+        before - self.keys.len()
+    }
+
+    /// Replaces the keys by `keys` (sorted by time on the way; of keys at the same time the
+    /// last one wins), recomputing computed handles.
+    pub fn set_keys(&mut self, mut keys: Vec<Key>) {
+        keys.retain(Key::is_finite);
+        keys.sort_by(|a, b| a.time.total_cmp(&b.time));
+        let mut merged: Vec<Key> = Vec::with_capacity(keys.len());
+        for k in keys {
+            match merged.last_mut() {
+                Some(last) if (k.time - last.time).abs() <= TIME_EPSILON => *last = k,
+                _ => merged.push(k),
+            }
+        }
+        update_handles(&mut merged);
+        self.times = merged.iter().map(|k| k.time).collect();
+        self.keys = merged;
+    }
+
+    /// Sets the interpolation of the segment after key `index`.
+    pub fn set_interpolation(&mut self, index: usize, interpolation: Interpolation) {
+        if let Some(k) = self.keys.get_mut(index) {
+            k.interpolation = interpolation;
+        }
+    }
+
+    /// Sets the handle type of key `index` (computed types recompute the handles).
+    pub fn set_handle_type(&mut self, index: usize, handle_type: HandleType) {
+        if let Some(k) = self.keys.get_mut(index) {
+            k.handle_type = handle_type;
+            update_handles(&mut self.keys);
+        }
+    }
+
+    /// Sets a handle of key `index` (offset from the key). A computed handle becomes aligned (as
+    /// in other animation editors), an aligned key turns its other handle to stay on the line.
+    /// The time offset is kept on its side of the key.
+    pub fn set_handle(&mut self, index: usize, side: Side, handle: Handle) {
+        let Some(k) = self.keys.get_mut(index) else { return };
+        if !handle.is_finite() {
+            return;
+        }
+        let handle = match side {
+            Side::Left => Handle { dt: handle.dt.min(0.0), dv: handle.dv },
+            Side::Right => Handle { dt: handle.dt.max(0.0), dv: handle.dv },
+        };
+        if k.handle_type.is_computed() {
+            k.handle_type = HandleType::Aligned;
+        }
+        match side {
+            Side::Left => k.left = handle,
+            Side::Right => k.right = handle,
+        }
+        if k.handle_type == HandleType::Aligned {
+            match side {
+                Side::Left => k.right = aligned_partner(handle, k.right),
+                Side::Right => k.left = aligned_partner(handle, k.left),
+            }
+        }
+    }
+
+    /// Adds `delta` to the value of key `index` (its handles move along).
+    pub fn shift_value(&mut self, index: usize, delta: f64) {
+        if let Some(k) = self.keys.get_mut(index) {
+            k.value += delta;
+            update_handles(&mut self.keys);
+        }
+    }
+
+    /// Multiplies every value and handle value offset by `factor` (a change of length unit).
+    pub fn scale_values(&mut self, factor: f64) {
+        for k in &mut self.keys {
+            k.value *= factor;
+            k.left.dv *= factor;
+            k.right.dv *= factor;
+        }
+        update_handles(&mut self.keys);
+    }
+
+    /// Smallest and largest key value (`None` when empty).
+    pub fn value_range(&self) -> Option<(f64, f64)> {
+        let first = self.keys.first()?.value;
+        Some(self.keys.iter().fold((first, first), |(lo, hi), k| (lo.min(k.value), hi.max(k.value))))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn curve(points: &[(f64, f64)]) -> Curve {
+        let mut c = Curve::new();
+        for &(t, v) in points {
+            c.insert(t, v);
+        }
+        c
+    }
+
+    #[test]
+    fn keys_are_hit_exactly_and_held_outside() {
+        let c = curve(&[(0.0, 1.0), (0.7, -2.5), (1.3, 0.25), (2.0, 3.0)]);
+        for k in c.keys() {
+            assert_eq!(c.sample(k.time), Some(k.value));
+        }
+        assert_eq!(c.sample(-5.0), Some(1.0));
+        assert_eq!(c.sample(9.0), Some(3.0));
+        assert_eq!(Curve::new().sample(0.0), None);
+    }
+
+    #[test]
+    fn insert_keeps_order_and_replaces_at_same_time() {
+        let mut c = curve(&[(1.0, 1.0), (0.0, 0.0), (2.0, 2.0)]);
+        assert_eq!(c.times(), &[0.0, 1.0, 2.0]);
+        assert_eq!(c.insert(1.0 + 1e-12, 5.0), 1);
+        assert_eq!(c.len(), 3);
+        assert_eq!(c.sample(1.0), Some(5.0));
+        assert_eq!(c.remove(0).map(|k| k.value), Some(0.0));
+        assert_eq!(c.times(), &[1.0, 2.0]);
+    }
+
+    #[test]
+    fn linear_and_constant_segments() {
+        let mut c = curve(&[(0.0, 0.0), (2.0, 4.0)]);
+        c.set_interpolation(0, Interpolation::Linear);
+        assert_eq!(c.sample(0.5), Some(1.0));
+        c.set_interpolation(0, Interpolation::Constant);
+        assert_eq!(c.sample(1.99), Some(0.0));
+        assert_eq!(c.sample(2.0), Some(4.0));
+    }
+
+    #[test]
+    fn aligned_handles_stay_collinear() {
+        let mut c = curve(&[(0.0, 0.0), (1.0, 1.0), (2.0, 0.0)]);
+        c.set_handle(1, Side::Right, Handle { dt: 0.3, dv: 0.6 });
+        let k = c.keys()[1];
+        assert_eq!(k.handle_type, HandleType::Aligned);
+        let cross = k.left.dt * k.right.dv - k.left.dv * k.right.dt;
+        assert!(cross.abs() < 1e-12 && k.left.dt < 0.0);
+        c.set_handle_type(1, HandleType::Free);
+        c.set_handle(1, Side::Left, Handle { dt: -0.2, dv: 0.0 });
+        assert_eq!(c.keys()[1].right, Handle { dt: 0.3, dv: 0.6 });
+    }
+
+    #[test]
+    fn bad_key_lists_are_refused() {
+        assert!(Curve::from_keys(vec![Key::new(1.0, 0.0), Key::new(1.0, 1.0)]).is_err());
+        assert!(Curve::from_keys(vec![Key::new(f64::NAN, 0.0)]).is_err());
+        let json = serde_json::to_string(&curve(&[(0.0, 1.0), (1.0, 2.0)])).unwrap_or_default();
+        let back: Curve = serde_json::from_str(&json).unwrap_or_default();
+        assert_eq!(back.sample(0.5), curve(&[(0.0, 1.0), (1.0, 2.0)]).sample(0.5));
+    }
+}

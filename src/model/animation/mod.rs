@@ -1,0 +1,40 @@
+//! Keyframe animation: an authored t ↦ q. A [`Clip`] holds one scalar [`Curve`] per generalized
+//! coordinate (constant, linear or Bézier segments with auto, auto-clamped, free, aligned or
+//! vector handles) and a [`RotationTrack`] of quaternion keys per joint on a quaternion chart
+//! (slerp, squad, or glTF's cubic Hermite). Sampling writes q(t) into a caller's buffer without
+//! allocating.
+//!
+//! Continuity by construction: keying a pose picks the equivalent angles nearest to the clip
+//! ([`KeyMode::Nearest`]); [`Clip::euler_filter`] repairs imported curves; a spin past 180° is
+//! keyed on purpose with [`KeyMode::Exact`] or [`RotationTrack::flip`]. Imported glTF animations
+//! become clips with the same sampled values ([`clip_from_imported`]). Poses mirror left ↔ right
+//! by bone name ([`mirror_pose`]). The editor changes a clip only through [`AnimationEdit`]s.
+
+mod bezier;
+mod clip;
+mod clip_file;
+mod commands;
+mod continuity;
+mod curve;
+mod editing;
+mod handles;
+mod imported;
+mod key;
+mod key_state;
+mod keying;
+mod mirror;
+mod rotation_track;
+
+pub use bezier::Segment;
+pub use clip::{BoneTrack, Channel, Clip, DEFAULT_FRAME_RATE, KeyRef, rotation_lead, wraps, write_quaternion};
+pub use clip_file::ClipFile;
+pub use commands::{AnimationEdit, apply};
+pub use continuity::unwrap_angles;
+pub use curve::{Curve, TIME_EPSILON};
+pub use handles::computed_handles;
+pub use imported::clip_from_imported;
+pub use key::{Handle, HandleType, Interpolation, Key, Side};
+pub use key_state::{KeyState, OnionPose, OnionSpacing, key_state, onion_poses, unkeyed_changes};
+pub use keying::{KeyMode, bone_dofs};
+pub use mirror::{mirror_map, mirror_name, mirror_pose};
+pub use rotation_track::{RotationInterpolation, RotationKey, RotationTrack, quat_from_wxyz, wxyz};

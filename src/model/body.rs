@@ -1,0 +1,281 @@
+//! Procedural skinned bodies for the built-in rigs, made from the skeleton's rest pose:
+//! - the humanoid gets one closed capsule around every bone (radius per bone), about 5,000
+//!   vertices;
+//! - the `twist` rig gets one closed tube along its three bones, for showing the candy-wrapper
+//!   collapse of LBS under twist and how DQS avoids it.
+//!
+//! Weights are computed automatically ([`auto_weights`]): every vertex belongs to the bone whose
+//! surface made it and blends with that bone's parent and children with a smooth falloff in the
+//! distance to their bone segments; at most four influences, normalized.
+//!
+//! The bodies are regenerated when a built-in rig is loaded rather than stored in `assets/`:
+//! they are a pure function of the rig (deterministic, a few milliseconds), so storing them
+//! would only add megabytes of numbers to the project files that could go stale.
+
+use glam::{Affine3A, Vec3};
+
+use super::fk;
+use super::mesh::{Geometry, Influences, Skin, SkinnedMesh};
+use super::skeleton::Skeleton;
+
+/// Vertices around every capsule or tube.
+const SEGMENTS: usize = 16;
+
+/// The bodies of the built-in rig `name` (empty for rigs without one).
+pub fn for_rig(name: &str, skeleton: &Skeleton) -> Vec<SkinnedMesh> {
+    let body = match name {
+        "humanoid" => humanoid_body(skeleton),
+        "twist" => twist_body(skeleton),
+        _ => None,
+    };
+    body.into_iter().collect()
+}
+
+/// Capsule radius of each humanoid bone, meters.
+fn humanoid_radius(bone: &str) -> f32 {
+    let base = bone.trim_end_matches("_l").trim_end_matches("_r");
+    match base {
+        "hip" => 0.13,
+        "spine" => 0.12,
+        "chest" => 0.14,
+        "neck" => 0.05,
+        "head" => 0.1,
+        "clavicle" => 0.05,
+        "shoulder" => 0.05,
+        "elbow" => 0.04,
+        "hand" => 0.035,
+        "thigh" => 0.075,
+        "knee" => 0.055,
+        "foot" => 0.045,
+        "toe" => 0.03,
+        _ => 0.04,
+    }
+}
+
+/// A bone segment in world rest coordinates.
+#[derive(Clone, Copy, Debug)]
+struct Segment {
+    head: Vec3,
+    tail: Vec3,
+}
+
+impl Segment {
+    fn distance(&self, p: Vec3) -> f32 {
+        let d = self.tail - self.head;
+        let t = if d.length_squared() > 0.0 {
+            ((p - self.head).dot(d) / d.length_squared()).clamp(0.0, 1.0)
+        } else {
+            0.0
+        };
+        (p - (self.head + d * t)).length()
+    }
+}
+
+fn segments(skeleton: &Skeleton, world_from_bone: &[Affine3A]) -> Vec<Segment> {
+    skeleton
+        .bones()
+        .iter()
+        .zip(world_from_bone)
+        .map(|(b, m)| Segment {
+            head: m.translation.into(),
+            tail: m.transform_point3(b.tail),
+        })
+        .collect()
+}
+
+/// Smooth weights for vertices `positions` owned by bones `owners`: candidates are the owner,
+/// its parent and its children; candidate `c` gets `1 − smoothstep((d_c − d_min) / width)`
+/// where `d` is the distance to the bone segment and `width` the smaller blend width of the
+/// owner and `c` (a thin limb does not reach far into the trunk). At most
+/// four influences, normalized. Joint slot = bone index.
+pub fn auto_weights(
+    skeleton: &Skeleton,
+    positions: &[Vec3],
+    owners: &[usize],
+    blend_width: impl Fn(usize) -> f32,
+) -> Influences {
+    let world_from_bone = fk::world_transforms(skeleton, &skeleton.rest_pose());
+    let segs = segments(skeleton, &world_from_bone);
+    let bones = skeleton.bones();
+    let mut children = vec![Vec::new(); bones.len()];
+    for (i, b) in bones.iter().enumerate() {
+        if let Some(p) = b.parent {
+            children[p].push(i);
+        }
+    }
+    let lists: Vec<Vec<(u16, f32)>> = positions
+        .iter()
+        .zip(owners)
+        .map(|(&p, &owner)| {
+            let candidates: Vec<usize> = std::iter::once(owner)
+                .chain(bones[owner].parent)
+                .chain(children[owner].iter().copied())
+                .collect();
+            let d: Vec<f32> = candidates.iter().map(|&c| segs[c].distance(p)).collect();
+            let d_min = d.iter().copied().fold(f32::INFINITY, f32::min);
+            candidates
+                .iter()
+                .zip(&d)
+                .map(|(&c, &dc)| {
+                    let width = blend_width(owner).min(blend_width(c)).max(1e-6);
+                    let s = ((dc - d_min) / width).clamp(0.0, 1.0);
+                    (c as u16, 1.0 - s * s * (3.0 - 2.0 * s))
+                })
+                .collect()
+        })
+        .collect();
+    Influences::from_lists(&lists, 4).0
+}
+
+/// Appends a closed surface of revolution about the segment `head → tail`: `profile` lists
+/// (position along the axis from `head`, radius) from pole to pole (radius 0 at both ends).
+fn revolve(
+    head: Vec3,
+    tail: Vec3,
+    profile: &[(f32, f32)],
+    positions: &mut Vec<Vec3>,
+    indices: &mut Vec<u32>,
+) {
+    let axis = (tail - head).try_normalize().unwrap_or(Vec3::Y);
+    let side = axis.any_orthonormal_vector();
+    let up = axis.cross(side);
+    let first = positions.len() as u32;
+    // Pole, rings, pole.
+    let last = profile.len() - 1;
+    positions.push(head + axis * profile[0].0);
+    for &(along, radius) in &profile[1..last] {
+        for s in 0..SEGMENTS {
+            let a = std::f32::consts::TAU * s as f32 / SEGMENTS as f32;
+            positions.push(head + axis * along + (side * a.cos() + up * a.sin()) * radius);
+        }
+    }
+    positions.push(head + axis * profile[last].0);
+    let rings = (last - 1) as u32;
+    let seg = SEGMENTS as u32;
+    let ring = |r: u32, s: u32| first + 1 + r * seg + s % seg;
+    let end_pole = first + 1 + rings * seg;
+    for s in 0..seg {
+        indices.extend([first, ring(0, s + 1), ring(0, s)]);
+        for r in 0..rings.saturating_sub(1) {
+            let (a, b, c, d) = (
+                ring(r, s),
+                ring(r, s + 1),
+                ring(r + 1, s),
+                ring(r + 1, s + 1),
+            );
+            indices.extend([a, b, d, a, d, c]);
+        }
+        indices.extend([end_pole, ring(rings - 1, s), ring(rings - 1, s + 1)]);
+    }
+}
+
+/// Profile of a capsule of `radius` around a segment of `length`.
+fn capsule_profile(length: f32, radius: f32) -> Vec<(f32, f32)> {
+    const CAP_RINGS: usize = 4;
+    let mut p = Vec::new();
+    for i in 0..=CAP_RINGS {
+        let a = std::f32::consts::FRAC_PI_2 * i as f32 / CAP_RINGS as f32;
+        p.push((-radius * a.cos(), radius * a.sin()));
+    }
+    let steps = ((length / 0.03).ceil() as usize).max(1);
+    for i in 1..steps {
+        p.push((length * i as f32 / steps as f32, radius));
+    }
+    for i in (0..=CAP_RINGS).rev() {
+        let a = std::f32::consts::FRAC_PI_2 * i as f32 / CAP_RINGS as f32;
+        p.push((length + radius * a.cos(), radius * a.sin()));
+    }
+    p
+}
+
+/// A skinned mesh over all bones of `skeleton`, with vertices given in world rest space.
+fn bind(
+    name: &str,
+    skeleton: &Skeleton,
+    positions: Vec<Vec3>,
+    indices: Vec<u32>,
+    influences: Influences,
+) -> Option<SkinnedMesh> {
+    let world_from_bone = fk::world_transforms(skeleton, &skeleton.rest_pose());
+    let skin = Skin {
+        bones: (0..skeleton.len()).collect(),
+        bone_from_mesh: world_from_bone.iter().map(Affine3A::inverse).collect(),
+    };
+    SkinnedMesh::skinned(
+        name,
+        0,
+        0,
+        Geometry {
+            positions,
+            normals: None,
+            indices,
+        },
+        skin,
+        influences,
+    )
+    .ok()
+}
+
+/// The humanoid's body: a capsule around every bone with a tail (see the module notes).
+pub fn humanoid_body(skeleton: &Skeleton) -> Option<SkinnedMesh> {
+    let world_from_bone = fk::world_transforms(skeleton, &skeleton.rest_pose());
+    let segs = segments(skeleton, &world_from_bone);
+    let radius: Vec<f32> = skeleton
+        .bones()
+        .iter()
+        .map(|b| humanoid_radius(&b.name))
+        .collect();
+    let mut positions = Vec::new();
+    let mut indices = Vec::new();
+    let mut owners = Vec::new();
+    for (b, seg) in segs.iter().enumerate() {
+        let length = (seg.tail - seg.head).length();
+        if length < 1e-6 {
+            continue;
+        }
+        let before = positions.len();
+        revolve(
+            seg.head,
+            seg.tail,
+            &capsule_profile(length, radius[b]),
+            &mut positions,
+            &mut indices,
+        );
+        owners.resize(owners.len() + positions.len() - before, b);
+    }
+    let influences = auto_weights(skeleton, &positions, &owners, |b| radius[b]);
+    bind("body", skeleton, positions, indices, influences)
+}
+
+/// Radius of the twist rig's tube.
+pub const TWIST_RADIUS: f32 = 0.25;
+
+/// Rings of the twist tube per unit length.
+const TWIST_RINGS_PER_UNIT: f32 = 20.0;
+
+/// The twist rig's body: one closed tube of radius [`TWIST_RADIUS`] from the first bone's head to
+/// the last bone's tail, flat caps; each vertex owned by the nearest bone segment.
+pub fn twist_body(skeleton: &Skeleton) -> Option<SkinnedMesh> {
+    let world_from_bone = fk::world_transforms(skeleton, &skeleton.rest_pose());
+    let segs = segments(skeleton, &world_from_bone);
+    let (start, end) = (segs.first()?.head, segs.last()?.tail);
+    let length = (end - start).length();
+    let steps = (length * TWIST_RINGS_PER_UNIT).round().max(1.0) as usize;
+    let mut profile = vec![(0.0, 0.0)];
+    profile.extend((0..=steps).map(|i| (length * i as f32 / steps as f32, TWIST_RADIUS)));
+    profile.push((length, 0.0));
+    let mut positions = Vec::new();
+    let mut indices = Vec::new();
+    revolve(start, end, &profile, &mut positions, &mut indices);
+    let owners: Vec<usize> = positions
+        .iter()
+        .map(|&p| {
+            // Nearest bone by distance to the axis segment; ties go to the earlier bone.
+            (0..segs.len())
+                .min_by(|&a, &b| segs[a].distance(p).total_cmp(&segs[b].distance(p)))
+                .unwrap_or(0)
+        })
+        .collect();
+    let influences = auto_weights(skeleton, &positions, &owners, |_| TWIST_RADIUS);
+    bind("tube", skeleton, positions, indices, influences)
+}

@@ -1,0 +1,172 @@
+//! The coordinates panel driven through the real editor: dragging a slider, typing values,
+//! refusing NaN, undo/redo as one step per gesture.
+
+mod ui_support;
+
+use eframe::egui;
+use egui_kittest::kittest::{NodeT, Queryable};
+use ossa::model::fk::world_transforms;
+use ui_support::{bone, dof, humanoid, notices};
+
+#[test]
+fn dragging_the_knee_slider_bends_the_knee_moves_the_foot_and_undo_restores_exactly() {
+    let mut h = humanoid();
+    let knee = dof(h.state(), "knee_l.angle");
+    let foot = bone(h.state(), "foot_l");
+    let rest_pose = h.state().editor().document().pose.clone();
+    let rest_world = world_transforms(&h.state().editor().document().skeleton, &rest_pose);
+
+    let slider = h.get_by_label("knee_l.angle");
+    slider.scroll_to_me();
+    h.run();
+    let rect = h.get_by_label("knee_l.angle").rect();
+    let start = egui::pos2(rect.left() + 0.25 * rect.width(), rect.center().y);
+    let end = egui::pos2(rect.left() + 0.6 * rect.width(), rect.center().y);
+    h.hover_at(start);
+    h.drag_at(start);
+    for i in 1..=8 {
+        h.hover_at(start + (end - start) * (i as f32 / 8.0));
+    }
+    h.drop_at(end);
+    h.run();
+
+    let app = h.state();
+    let doc = app.editor().document();
+    let bent = doc.pose[knee];
+    assert!(bent > 0.3 && bent < 2.62, "knee angle after the drag: {bent}");
+    assert!(doc.pose.iter().zip(&rest_pose).enumerate().all(|(i, (a, b))| i == knee || a == b), "only the knee moved");
+    assert_eq!(app.editor().undo_len(), 1, "one drag is one undo step");
+    let world = app.world_from_bone();
+    let moved = (world[foot].translation - rest_world[foot].translation).length();
+    assert!(moved > 0.05, "the foot moved by {moved}");
+    // FK of the app matches FK of the model for the same pose.
+    let expected = world_transforms(&doc.skeleton, &doc.pose);
+    assert!(world[foot].abs_diff_eq(expected[foot], 1e-6));
+
+    h.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::Z);
+    h.run();
+    let doc = h.state().editor().document();
+    assert_eq!(doc.pose, rest_pose, "undo restores q exactly");
+    assert_eq!(h.state().world_from_bone()[foot], rest_world[foot], "and the foot exactly");
+    assert!(!h.state().editor().is_modified());
+
+    h.key_press_modifiers(egui::Modifiers::COMMAND | egui::Modifiers::SHIFT, egui::Key::Z);
+    h.run();
+    assert_eq!(h.state().editor().document().pose[knee], bent, "redo with Ctrl+Shift+Z");
+    h.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::Z);
+    h.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::Y);
+    h.run();
+    assert_eq!(h.state().editor().document().pose[knee], bent, "redo with Ctrl+Y");
+}
+
+fn type_into(h: &mut egui_kittest::Harness<'static, ossa::app::OssaApp>, label: &str, text: &str) {
+    h.get_by_label(label).scroll_to_me();
+    h.run();
+    h.get_by_label(label).click();
+    h.run();
+    h.get_by_label(label).type_text(text);
+    h.run();
+    h.key_press(egui::Key::Enter);
+    h.run();
+}
+
+#[test]
+fn a_typed_value_is_applied_in_degrees_and_nan_is_refused_with_a_message() {
+    let mut h = humanoid();
+    let knee = dof(h.state(), "knee_l.angle");
+    type_into(&mut h, "knee_l.angle value", "45");
+    let v = h.state().editor().document().pose[knee];
+    assert!((v - 45f64.to_radians()).abs() < 1e-9, "typed 45° became {v} rad");
+
+    let before = h.state().editor().document().pose.clone();
+    let steps = h.state().editor().undo_len();
+    type_into(&mut h, "knee_l.angle value", "NaN");
+    assert_eq!(h.state().editor().document().pose, before, "NaN is never applied");
+    assert_eq!(h.state().editor().undo_len(), steps);
+    let messages = notices(h.state());
+    assert!(messages.iter().any(|m| m.contains("knee_l.angle") && m.contains("not a finite number")), "{messages:?}");
+    assert!(h.query_by_label_contains("not a finite number").is_some(), "the message is on screen");
+}
+
+#[test]
+fn limits_clamp_typed_values_and_reset_returns_to_rest() {
+    let mut h = humanoid();
+    let knee = dof(h.state(), "knee_l.angle");
+    type_into(&mut h, "knee_l.angle value", "200");
+    let v = h.state().editor().document().pose[knee];
+    assert!((v - 150f64.to_radians()).abs() < 1e-9, "clamped to the 150° limit, got {}", v.to_degrees());
+    eprintln!("reset rect {:?}", h.get_by_label("reset knee_l.angle").rect());
+    h.get_by_label("reset knee_l.angle").click();
+    h.run();
+    eprintln!("undo {:?} focus {:?}", h.state().editor().undo_label(), h.ctx.memory(|m| m.focused()));
+    assert_eq!(h.state().editor().document().pose[knee], 0.0);
+}
+
+#[test]
+fn every_coordinate_has_a_slider_labelled_with_its_name_in_layout_order() {
+    let h = humanoid();
+    let layout = h.state().editor().document().skeleton.layout().clone();
+    let mut last_y = f32::NEG_INFINITY;
+    for d in layout.dofs() {
+        let node = h.get_by_label(&d.name);
+        assert_eq!(node.accesskit_node().role(), egui::accesskit::Role::Slider, "{}", d.name);
+        let y = node.rect().top();
+        assert!(y >= last_y, "{} is out of layout order", d.name);
+        last_y = y;
+    }
+}
+
+#[test]
+fn selecting_a_bone_in_the_tree_highlights_and_scrolls_to_its_coordinates() {
+    let mut h = humanoid();
+    let toe = bone(h.state(), "toe_r");
+    h.get_by_label("toe_r").click();
+    h.run();
+    assert_eq!(h.state().selection(), Some(toe));
+    let header = h.get_by_label("toe_r coordinates").rect();
+    let slider = h.get_by_label("toe_r.angle").rect();
+    assert!(header.top() >= 0.0 && slider.bottom() <= ui_support::SIZE.y, "scrolled into view: {header:?} {slider:?}");
+}
+
+#[test]
+fn the_filter_shows_only_matching_bones() {
+    let mut h = humanoid();
+    h.get_by_label("filter").click();
+    h.run();
+    h.get_by_label("filter").type_text("elbow");
+    h.run();
+    assert!(h.query_by_label("elbow_l.angle").is_some());
+    assert!(h.query_by_label("elbow_r.angle").is_some());
+    assert!(h.query_by_label("knee_l.angle").is_none(), "filtered out");
+}
+
+#[test]
+fn debug_typing() {
+    let mut h = humanoid();
+    let label = "knee_l.angle value";
+    h.get_by_label(label).scroll_to_me();
+    h.run();
+    h.get_by_label(label).click();
+    h.run();
+    h.get_by_label(label).type_text("30");
+    h.run();
+    h.key_press(egui::Key::Enter);
+    h.run();
+    for n in h.get_all_by_label(label) { eprintln!("match0: {:?} {:?} {:?}", n.accesskit_node().role(), n.rect(), n.value()); }
+    h.run();
+    let r = h.get_by_label(label).rect();
+    eprintln!("rect {r:?}");
+    h.get_by_label(label).click();
+    h.step(); 
+    eprintln!("after steps: focus {:?} sel {:?}", h.ctx.memory(|m| m.focused()), h.state().selection());
+    h.run();
+    eprintln!("after run: focus {:?} sel {:?} gesture {}", h.ctx.memory(|m| m.focused()), h.state().selection(), h.state().editor().in_gesture());
+    eprintln!("focused after click: {:?} role {:?} value {:?}", h.get_by_label(label).is_focused(), h.get_by_label(label).accesskit_node().role(), h.get_by_label(label).value());
+    h.get_by_label(label).type_text("45");
+    h.run();
+    eprintln!("after typing: {:?} value {:?}", h.get_by_label(label).is_focused(), h.get_by_label(label).value());
+    h.key_press(egui::Key::Enter);
+    h.run();
+    for n in h.get_all_by_label(label) { eprintln!("match: {:?} {:?} {:?}", n.accesskit_node().role(), n.rect(), n.value()); }
+    eprintln!("after enter: {:?} value {:?} pose {}", h.get_by_label(label).is_focused(), h.get_by_label(label).value(), h.state().editor().document().pose[dof(h.state(), "knee_l.angle")]);
+}

@@ -1,0 +1,44 @@
+//! Shared helpers of the `ui_*` tests: a kittest harness driving the real editor.
+#![allow(dead_code)]
+
+use std::path::PathBuf;
+
+use eframe::egui;
+use egui_kittest::Harness;
+use ossa::app::{AppConfig, OssaApp};
+
+/// The window size the UI tests use (big enough for every panel to show its contents).
+pub const SIZE: egui::Vec2 = egui::vec2(1600.0, 1000.0);
+
+/// A harness running the editor with `config` (no native dialogs, no autosave unless given).
+pub fn harness(config: AppConfig) -> Harness<'static, OssaApp> {
+    Harness::builder().with_size(SIZE).build_eframe(move |cc| OssaApp::from_creation_context(cc, config))
+}
+
+/// A harness on the built-in humanoid with default settings.
+pub fn humanoid() -> Harness<'static, OssaApp> {
+    harness(AppConfig::default())
+}
+
+/// A fresh temporary directory for one test.
+pub fn temp_dir(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("ossa-ui-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap_or_else(|e| panic!("cannot create {}: {e}", dir.display()));
+    dir
+}
+
+/// Index of coordinate `name` in the editor's document.
+pub fn dof(app: &OssaApp, name: &str) -> usize {
+    app.editor().document().skeleton.layout().index(name).unwrap_or_else(|| panic!("no coordinate {name}"))
+}
+
+/// Index of bone `name` in the editor's document.
+pub fn bone(app: &OssaApp, name: &str) -> usize {
+    app.editor().document().skeleton.bone_index(name).unwrap_or_else(|| panic!("no bone {name}"))
+}
+
+/// The texts of the notifications on screen.
+pub fn notices(app: &OssaApp) -> Vec<String> {
+    app.notifications().items().iter().map(|n| n.text.clone()).collect()
+}
