@@ -2,7 +2,7 @@
 //! differences on random poses of every built-in rig, scaled and mirrored parents.
 
 use glam::{Affine3A, DVec3, Quat, Vec3};
-use ossa::model::dofs;
+use ossa::model::random::Rng;
 use ossa::model::fk;
 use ossa::model::jacobian::{orientation_jacobian, position_jacobian};
 use ossa::model::joint::{Chart, Joint};
@@ -10,37 +10,8 @@ use ossa::model::rigs;
 use ossa::model::rotation::EulerOrder;
 use ossa::model::skeleton::{Bone, Skeleton};
 
-/// A tiny deterministic generator (xorshift) so tests are reproducible without extra crates.
-struct Rng(u64);
-impl Rng {
-    fn next(&mut self) -> f64 {
-        self.0 ^= self.0 << 13;
-        self.0 ^= self.0 >> 7;
-        self.0 ^= self.0 << 17;
-        (self.0 >> 11) as f64 / (1u64 << 53) as f64
-    }
-    fn range(&mut self, a: f64, b: f64) -> f64 {
-        a + (b - a) * self.next()
-    }
-}
-
-/// A random pose within limits (unlimited angles in ±π, translations ±0.5 around rest).
 fn random_pose(s: &Skeleton, rng: &mut Rng) -> Vec<f64> {
-    let mut q: Vec<f64> = s
-        .layout()
-        .dofs()
-        .iter()
-        .map(|d| match (d.min, d.max) {
-            (Some(a), Some(b)) => rng.range(a, b),
-            _ => match d.kind {
-                ossa::model::joint::DofKind::Translation => d.rest + rng.range(-0.5, 0.5),
-                ossa::model::joint::DofKind::QuaternionComponent => rng.range(-1.0, 1.0),
-                _ => rng.range(-3.0, 3.0),
-            },
-        })
-        .collect();
-    dofs::enforce_limits(s.layout(), s.bones(), &mut q);
-    q
+    ossa::model::random::random_pose(s, rng, false)
 }
 
 fn assert_close(a: Vec3, b: Vec3, tol: f32, what: &str) {
@@ -110,7 +81,7 @@ fn ball_joint_in_every_chart_gives_the_same_rotation() {
 #[test]
 fn fk_under_scaled_and_mirrored_parents() {
     let s = rigs::humanoid();
-    let mut rng = Rng(7);
+    let mut rng = Rng::new(7);
     let q = random_pose(&s, &mut rng);
     let base = fk::world_transforms(&s, &q);
     let parents = [
@@ -130,7 +101,7 @@ fn fk_under_scaled_and_mirrored_parents() {
 #[test]
 fn subtree_update_matches_full_pass() {
     let s = rigs::humanoid();
-    let mut rng = Rng(11);
+    let mut rng = Rng::new(11);
     let mut q = random_pose(&s, &mut rng);
     let mut world = fk::world_transforms(&s, &q);
     let shoulder = s.bone_index("shoulder_l").unwrap();
@@ -160,7 +131,7 @@ fn finite_difference(s: &Skeleton, q: &[f64], bone: usize, point: Vec3, h: f64) 
 
 #[test]
 fn position_jacobian_matches_finite_differences_on_every_rig() {
-    let mut rng = Rng(42);
+    let mut rng = Rng::new(42);
     for name in rigs::BUILTIN_RIGS {
         let s = rigs::builtin(name).unwrap();
         for trial in 0..5 {
@@ -181,7 +152,7 @@ fn position_jacobian_matches_finite_differences_on_every_rig() {
 
 #[test]
 fn orientation_jacobian_matches_finite_differences() {
-    let mut rng = Rng(5);
+    let mut rng = Rng::new(5);
     for name in rigs::BUILTIN_RIGS {
         let s = rigs::builtin(name).unwrap();
         let q = random_pose(&s, &mut rng);
@@ -209,7 +180,7 @@ fn orientation_jacobian_matches_finite_differences() {
 #[test]
 fn chart_switch_keeps_world_transforms() {
     let s = rigs::humanoid();
-    let mut rng = Rng(3);
+    let mut rng = Rng::new(3);
     let q = random_pose(&s, &mut rng);
     let before = fk::world_transforms(&s, &q);
     let shoulder = s.bone_index("shoulder_l").unwrap();

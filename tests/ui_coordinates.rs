@@ -95,10 +95,8 @@ fn limits_clamp_typed_values_and_reset_returns_to_rest() {
     type_into(&mut h, "knee_l.angle value", "200");
     let v = h.state().editor().document().pose[knee];
     assert!((v - 150f64.to_radians()).abs() < 1e-9, "clamped to the 150° limit, got {}", v.to_degrees());
-    eprintln!("reset rect {:?}", h.get_by_label("reset knee_l.angle").rect());
     h.get_by_label("reset knee_l.angle").click();
     h.run();
-    eprintln!("undo {:?} focus {:?}", h.state().editor().undo_label(), h.ctx.memory(|m| m.focused()));
     assert_eq!(h.state().editor().document().pose[knee], 0.0);
 }
 
@@ -140,33 +138,3 @@ fn the_filter_shows_only_matching_bones() {
     assert!(h.query_by_label("knee_l.angle").is_none(), "filtered out");
 }
 
-#[test]
-fn debug_typing() {
-    let mut h = humanoid();
-    let label = "knee_l.angle value";
-    h.get_by_label(label).scroll_to_me();
-    h.run();
-    h.get_by_label(label).click();
-    h.run();
-    h.get_by_label(label).type_text("30");
-    h.run();
-    h.key_press(egui::Key::Enter);
-    h.run();
-    for n in h.get_all_by_label(label) { eprintln!("match0: {:?} {:?} {:?}", n.accesskit_node().role(), n.rect(), n.value()); }
-    h.run();
-    let r = h.get_by_label(label).rect();
-    eprintln!("rect {r:?}");
-    h.get_by_label(label).click();
-    h.step(); 
-    eprintln!("after steps: focus {:?} sel {:?}", h.ctx.memory(|m| m.focused()), h.state().selection());
-    h.run();
-    eprintln!("after run: focus {:?} sel {:?} gesture {}", h.ctx.memory(|m| m.focused()), h.state().selection(), h.state().editor().in_gesture());
-    eprintln!("focused after click: {:?} role {:?} value {:?}", h.get_by_label(label).is_focused(), h.get_by_label(label).accesskit_node().role(), h.get_by_label(label).value());
-    h.get_by_label(label).type_text("45");
-    h.run();
-    eprintln!("after typing: {:?} value {:?}", h.get_by_label(label).is_focused(), h.get_by_label(label).value());
-    h.key_press(egui::Key::Enter);
-    h.run();
-    for n in h.get_all_by_label(label) { eprintln!("match: {:?} {:?} {:?}", n.accesskit_node().role(), n.rect(), n.value()); }
-    eprintln!("after enter: {:?} value {:?} pose {}", h.get_by_label(label).is_focused(), h.get_by_label(label).value(), h.state().editor().document().pose[dof(h.state(), "knee_l.angle")]);
-}

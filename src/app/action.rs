@@ -18,6 +18,9 @@ pub enum Action {
     EndGesture,
     /// Select a bone (`None`: deselect). Scrolls the coordinates panel to it.
     Select(Option<usize>),
+    /// Select a bone from inside the coordinates panel: highlights it without scrolling (the
+    /// user is already looking at it, maybe dragging one of its sliders).
+    SelectInPlace(Option<usize>),
     /// Undo the last step.
     Undo,
     /// Redo the last undone step.

@@ -77,6 +77,7 @@ pub struct OssaApp {
     rig_size: f64,
     actions: Vec<Action>,
     now: f64,
+    animation: super::timeline::AnimationPanels,
 }
 
 impl OssaApp {
@@ -122,6 +123,7 @@ impl OssaApp {
             rig_size: 1.0,
             actions: Vec::new(),
             now: 0.0,
+            animation: Default::default(),
         }
     }
 
@@ -152,6 +154,11 @@ impl OssaApp {
     /// The selected bone.
     pub fn selection(&self) -> Option<usize> {
         self.session.selection
+    }
+
+    /// The timeline, curve editor and dope sheet states.
+    pub fn animation_panels(&self) -> &super::timeline::AnimationPanels {
+        &self.animation
     }
 
     /// The messages on screen.
@@ -344,6 +351,9 @@ impl OssaApp {
             };
             egui::Panel::bottom("ossa.status").show(ui, |ui| status_bar(ui, &view, &info));
         }
+        egui::Panel::bottom("ossa.animation").resizable(true).default_size(280.0).min_size(120.0).show(ui, |ui| {
+            super::timeline::bottom_panel(ui, &mut self.animation, view.doc, view.selection, &mut self.actions);
+        });
         let scroll = self.session.scroll_to_selection;
         egui::Panel::left("ossa.bone_tree").default_size(210.0).min_size(140.0).show_collapsible(ui, &mut self.prefs.show_bone_tree, |ui| {
             bone_tree(ui, &view, scroll, &mut self.actions);
@@ -423,6 +433,9 @@ impl OssaApp {
             Action::Select(bone) => {
                 self.session.selection = bone.filter(|&b| b < self.editor.document().skeleton.len());
                 self.session.scroll_to_selection = self.session.selection.is_some();
+            }
+            Action::SelectInPlace(bone) => {
+                self.session.selection = bone.filter(|&b| b < self.editor.document().skeleton.len());
             }
             Action::Undo => {
                 if !self.editor.undo() {

@@ -27,11 +27,14 @@ pub enum DialogOutcome {
     Unavailable(PathPurpose),
 }
 
+/// What the dialog thread sends back: the picked path (if any) and how long the dialog was open.
+type DialogAnswer = (Option<PathBuf>, Duration);
+
 /// Native file dialogs run on a worker thread, one at a time.
 #[derive(Debug)]
 pub struct FileDialogs {
     native: bool,
-    pending: Option<(PathPurpose, Receiver<(Option<PathBuf>, Duration)>)>,
+    pending: Option<(PathPurpose, Receiver<DialogAnswer>)>,
 }
 
 /// Whether native dialogs can plausibly be shown: a display server is there and

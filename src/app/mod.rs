@@ -25,12 +25,16 @@ pub mod camera;
 pub mod render;
 
 pub mod action;
+pub mod curve_editor;
+pub mod dope_sheet;
+pub mod timeline;
 #[allow(clippy::module_inception)]
 pub mod app;
 pub mod files;
 pub mod panels;
 pub mod shortcuts;
 pub mod state;
+pub mod viewport;
 
 pub use app::{AppConfig, OssaApp};
 

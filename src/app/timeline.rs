@@ -12,7 +12,7 @@ use eframe::egui;
 use eframe::egui::{Color32, Pos2, Rect, Sense, Stroke, Ui, Vec2};
 
 use super::shortcuts::{self, Command, Handler};
-use crate::model::animation::{AnimationEdit, Clip, KeyMode, bone_dofs, clip_from_imported, mirror_pose, unkeyed_changes};
+use crate::model::animation::{AnimationEdit, Clip, KeyMode, KeyState, bone_dofs, clip_from_imported, key_state, mirror_pose, unkeyed_changes};
 use crate::model::document::Document;
 use crate::model::edit::EditCommand;
 
@@ -55,6 +55,26 @@ impl Default for TimelineState {
             play_anchor: None,
             autokey_reference: None,
         }
+    }
+}
+
+/// The color of a coordinate's key state (none when not animated): yellow on a key, green
+/// animated, orange changed without a key.
+pub fn key_state_color(state: KeyState) -> Option<Color32> {
+    match state {
+        KeyState::NotAnimated => None,
+        KeyState::OnKey => Some(Color32::from_rgb(235, 200, 60)),
+        KeyState::Animated => Some(Color32::from_rgb(110, 200, 110)),
+        KeyState::Changed => Some(Color32::from_rgb(255, 140, 40)),
+    }
+}
+
+/// A coordinate slider's label colored by its key state at the document's time.
+pub fn key_state_label(doc: &Document, dof: usize, text: &str) -> egui::RichText {
+    let state = doc.clip.as_ref().map_or(KeyState::NotAnimated, |c| key_state(c, dof, doc.time, doc.pose.get(dof).copied().unwrap_or(0.0)));
+    match key_state_color(state) {
+        Some(color) => egui::RichText::new(text).color(color).strong(),
+        None => egui::RichText::new(text),
     }
 }
 
@@ -186,26 +206,26 @@ pub fn show(ui: &mut Ui, state: &mut TimelineState, doc: &Document, selection: O
             labelled(ui, &r, label);
             r.clicked()
         };
-        if button(ui, "⏮", "start", "Go to the start") {
+        if button(ui, "|<", "start", "Go to the start") {
             request_time(state, doc, 0.0, &mut out);
         }
-        if button(ui, "◆⏴", "previous key", "Previous key (↓)") {
+        if button(ui, "<key", "previous key", "Previous key (Down)") {
             run(Command::PreviousKey, state, doc, selection, now, &mut out);
         }
-        if button(ui, "⏴", "previous frame", "Previous frame (←)") {
+        if button(ui, "<", "previous frame", "Previous frame (Left)") {
             run(Command::PreviousFrame, state, doc, selection, now, &mut out);
         }
-        let (play_text, play_label) = if state.playing { ("⏸", "pause") } else { ("⏵", "play") };
+        let (play_text, play_label) = if state.playing { ("Pause", "pause") } else { ("Play", "play") };
         if button(ui, play_text, play_label, "Play / pause (Space)") {
             run(Command::PlayPause, state, doc, selection, now, &mut out);
         }
-        if button(ui, "⏵", "next frame", "Next frame (→)") {
+        if button(ui, ">", "next frame", "Next frame (Right)") {
             run(Command::NextFrame, state, doc, selection, now, &mut out);
         }
-        if button(ui, "⏵◆", "next key", "Next key (↑)") {
+        if button(ui, "key>", "next key", "Next key (Up)") {
             run(Command::NextKey, state, doc, selection, now, &mut out);
         }
-        if button(ui, "⏭", "end", "Go to the end") {
+        if button(ui, ">|", "end", "Go to the end") {
             request_time(state, doc, clip.map_or(0.0, |c| c.duration), &mut out);
         }
         ui.separator();
@@ -213,7 +233,7 @@ pub fn show(ui: &mut Ui, state: &mut TimelineState, doc: &Document, selection: O
         ui.label(format!("frame {frame}  {:.3} s", doc.time));
         if let Some(c) = clip {
             let mut looping = c.looping;
-            let r = ui.toggle_value(&mut looping, "🔁").on_hover_text("Loop playback");
+            let r = ui.toggle_value(&mut looping, "Loop").on_hover_text("Loop playback");
             labelled(ui, &r, "loop");
             if looping != c.looping {
                 out.push(EditCommand::Animation(AnimationEdit::SetSettings { frame_rate: c.frame_rate, duration: c.duration, looping }));
@@ -222,13 +242,14 @@ pub fn show(ui: &mut Ui, state: &mut TimelineState, doc: &Document, selection: O
         let r = ui.add(egui::DragValue::new(&mut state.speed).range(0.05..=8.0).speed(0.01).prefix("speed ×"));
         labelled(ui, &r, "playback speed");
         ui.separator();
-        let r = ui.toggle_value(&mut state.autokey, egui::RichText::new("⏺").color(if state.autokey { Color32::RED } else { Color32::GRAY }));
+        let record_color = if state.autokey { Color32::RED } else { Color32::GRAY };
+        let r = ui.toggle_value(&mut state.autokey, egui::RichText::new("Rec").color(record_color));
         labelled(ui, &r.clone().on_hover_text("Record: key every change (autokey)"), "autokey");
         let what = if state.hovered_dof.is_some() { "the hovered coordinate" } else if selection.is_some() { "the selected bone" } else { "all bones" };
-        if button(ui, "◆ Key", "insert key", &format!("Key {what} at the current time (I)")) {
+        if button(ui, "Key", "insert key", &format!("Key {what} at the current time (I)")) {
             run(Command::InsertKey, state, doc, selection, now, &mut out);
         }
-        if button(ui, "◇ Delete", "delete key", &format!("Delete the keys of {what} at the current time (Alt+I)")) {
+        if button(ui, "Unkey", "delete key", &format!("Delete the keys of {what} at the current time (Alt+I)")) {
             run(Command::DeleteKey, state, doc, selection, now, &mut out);
         }
         let mut exact = state.key_mode == KeyMode::Exact;
@@ -244,7 +265,7 @@ pub fn show(ui: &mut Ui, state: &mut TimelineState, doc: &Document, selection: O
     if let Some(c) = clip {
         scrubber(ui, state, doc, c, selection, &mut out);
     } else {
-        ui.label(egui::RichText::new("No clip yet: press I (or ◆ Key) to key the pose at the current time.").weak());
+        ui.label(egui::RichText::new("No clip yet: press I (or Key) to key the pose at the current time.").weak());
     }
     warning(ui, state, doc, &mut out);
     if state.playing
@@ -276,7 +297,7 @@ fn settings(ui: &mut Ui, doc: &Document, out: &mut Vec<EditCommand>) {
         }
     }
     if !doc.animations.is_empty() {
-        egui::ComboBox::from_id_salt("ossa.timeline.imported").selected_text("Edit imported…").show_ui(ui, |ui| {
+        let combo = egui::ComboBox::from_id_salt("ossa.timeline.imported").selected_text("Edit imported…").show_ui(ui, |ui| {
             for a in &doc.animations {
                 if ui.selectable_label(false, &a.name).clicked() {
                     let clip = clip_from_imported(&doc.skeleton, a);
@@ -284,6 +305,7 @@ fn settings(ui: &mut Ui, doc: &Document, out: &mut Vec<EditCommand>) {
                 }
             }
         });
+        labelled(ui, &combo.response, "edit imported animation");
     }
 }
 
@@ -345,7 +367,7 @@ fn warning(ui: &mut Ui, state: &mut TimelineState, doc: &Document, out: &mut Vec
         return;
     }
     ui.horizontal_wrapped(|ui| {
-        ui.colored_label(Color32::from_rgb(255, 170, 60), format!("⚠ {} coordinate(s) changed without a key; moving the time loses them.", changed.len()));
+        ui.colored_label(Color32::from_rgb(255, 170, 60), format!("{} coordinate(s) changed without a key; moving the time loses them.", changed.len()));
         if ui.button("Key them").clicked() {
             out.push(key_command(doc, changed.clone(), state.key_mode));
             out.push(EditCommand::Animation(AnimationEdit::SetTime { time: target }));
@@ -359,4 +381,37 @@ fn warning(ui: &mut Ui, state: &mut TimelineState, doc: &Document, out: &mut Vec
             state.pending_time = None;
         }
     });
+}
+
+/// The animation editors' states: timeline, curve editor, dope sheet (owned by the app).
+#[derive(Clone, Debug, Default)]
+pub struct AnimationPanels {
+    /// The timeline.
+    pub timeline: TimelineState,
+    /// The curve editor.
+    pub curves: super::curve_editor::CurveEditorState,
+    /// The dope sheet.
+    pub dope_sheet: super::dope_sheet::DopeSheetState,
+    /// Whether the dope sheet is shown instead of the curve editor.
+    pub show_dope_sheet: bool,
+}
+
+/// The bottom panel's contents: the timeline, then the curve editor or the dope sheet. Edits go
+/// into `actions`; a dope-sheet row click selects its bone.
+pub fn bottom_panel(ui: &mut Ui, panels: &mut AnimationPanels, doc: &Document, selection: Option<usize>, actions: &mut Vec<super::action::Action>) {
+    use super::action::Action;
+    let mut commands = show(ui, &mut panels.timeline, doc, selection);
+    ui.horizontal(|ui| {
+        ui.selectable_value(&mut panels.show_dope_sheet, false, "Curves");
+        ui.selectable_value(&mut panels.show_dope_sheet, true, "Dope sheet");
+    });
+    if panels.show_dope_sheet {
+        commands.extend(super::dope_sheet::show(ui, &mut panels.dope_sheet, doc, selection));
+        if let Some(bone) = panels.dope_sheet.clicked_bone {
+            actions.push(Action::Select(Some(bone)));
+        }
+    } else {
+        commands.extend(super::curve_editor::show(ui, &mut panels.curves, doc, selection));
+    }
+    actions.extend(commands.into_iter().map(Action::Edit));
 }

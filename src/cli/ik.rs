@@ -1,6 +1,9 @@
 //! `ossa ik FILE --target BONE=X,Y,Z [--target ...] [--pin BONE ...] [--solver dls|ccd|fabrik|two-bone]
-//! [--pose START.json] [--tolerance T] [--max-iterations N] [--chain-length N] [--free-root] [--json]`:
+//! [--pose START.json] [--tolerance T] [--max-iterations N] [--chain-length N] [--restarts N] [--free-root] [--json]`:
 //! moves the origin of each targeted bone to its world-space target and prints the pose.
+//!
+//! A one-shot solve may restart from other poses when it settles short (default 4 restarts,
+//! `--restarts 0` for the plain local solve the editor uses while dragging).
 
 use std::io::{BufRead, Write};
 
@@ -13,12 +16,15 @@ use crate::model::document::Document;
 use crate::model::ik::{Effector, IkSettings, IkSolver, Solver};
 
 const USAGE: &str = "usage: ossa ik FILE --target BONE=X,Y,Z [--target ...] [--pin BONE ...] [--solver dls|ccd|fabrik|two-bone] \
-                     [--pose START.json] [--tolerance T] [--max-iterations N] [--chain-length N] [--free-root] [--json]";
+                     [--pose START.json] [--tolerance T] [--max-iterations N] [--chain-length N] [--restarts N] [--free-root] [--json]";
+
+/// Restarts of a one-shot solve that settles short of its targets.
+const DEFAULT_RESTARTS: usize = 4;
 
 /// Runs `ossa ik`.
 pub fn run(args: &[String], _input: &mut dyn BufRead, out: &mut dyn Write) -> Result<(), CliError> {
     let mut flags = super::POSE_FLAGS.to_vec();
-    flags.extend(["--target", "--pin", "--solver", "--tolerance", "--max-iterations", "--chain-length"]);
+    flags.extend(["--target", "--pin", "--solver", "--tolerance", "--max-iterations", "--chain-length", "--restarts"]);
     let a = Args::parse(args, &flags, &["--json", "--free-root"])?;
     let [file] = a.positional.as_slice() else {
         return Err(CliError::Usage(USAGE.into()));
@@ -80,7 +86,7 @@ pub fn run(args: &[String], _input: &mut dyn BufRead, out: &mut dyn Write) -> Re
 
 /// The solver settings the flags ask for.
 fn settings(a: &Args) -> Result<IkSettings, CliError> {
-    let mut settings = IkSettings::default();
+    let mut settings = IkSettings { restarts: DEFAULT_RESTARTS, ..IkSettings::default() };
     if let Some(name) = a.value("--solver") {
         settings.solver = Solver::parse(name).ok_or_else(|| CliError::Usage(format!("--solver: '{name}' is not dls, ccd, fabrik or two-bone")))?;
     }
@@ -98,6 +104,9 @@ fn settings(a: &Args) -> Result<IkSettings, CliError> {
     }
     if let Some(n) = a.value("--chain-length") {
         settings.chain_length = count("--chain-length", n)?;
+    }
+    if let Some(n) = a.value("--restarts") {
+        settings.restarts = count("--restarts", n)?;
     }
     settings.lock_root = !a.has("--free-root");
     Ok(settings)

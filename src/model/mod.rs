@@ -16,3 +16,4 @@ pub mod imported_animation;
 pub mod ik;
 pub mod body;
 pub mod animation;
+pub mod random;

@@ -113,6 +113,21 @@ fn cofactor(x: Vec3A, y: Vec3A, z: Vec3A) -> Mat3A {
     Mat3A::from_cols(y.cross(z), z.cross(x), x.cross(y))
 }
 
+/// Calls `$kernel::<$flag, K>(args)` with the influence count as the const `K` for the common
+/// counts, so that the inner loop is unrolled; other counts pass `K = 0` (count read at run time).
+macro_rules! with_k {
+    ($k:expr, $kernel:ident, [$flag:expr], ($($arg:expr),*)) => {
+        match $k {
+            1 => $kernel::<$flag, 1>(1, $($arg),*),
+            2 => $kernel::<$flag, 2>(2, $($arg),*),
+            3 => $kernel::<$flag, 3>(3, $($arg),*),
+            4 => $kernel::<$flag, 4>(4, $($arg),*),
+            8 => $kernel::<$flag, 8>(8, $($arg),*),
+            k => $kernel::<$flag, 0>(k, $($arg),*),
+        }
+    };
+}
+
 /// Reusable skinning state: output buffers (`positions`, `normals`, world space, in the mesh's
 /// vertex order) and per-joint scratch. One per displayed mesh; reuse it every frame.
 #[derive(Clone, Debug, Default)]
@@ -122,6 +137,7 @@ pub struct Skinner {
     /// Skinned unit normals, world space.
     pub normals: Vec<Vec3>,
     palette: Vec<Affine3A>,
+    normal_palette: Vec<Mat3A>,
     dual: Vec<DualQuat>,
     shear: Vec<Mat3A>,
     shear_cofactor: Vec<Mat3A>,
@@ -178,10 +194,31 @@ impl Skinner {
         };
         match method {
             SkinningMethod::Lbs => {
+                // Normals follow the blended linear part when every entry is a rotation times a
+                // uniform scale (the usual case); otherwise each entry's cofactor is blended.
+                let conformal = self.palette.iter().all(|m| is_conformal(m.matrix3));
                 let palette = &self.palette[..];
-                run_chunks(&mut self.positions, &mut self.normals, |start, p, nrm| {
-                    by_k(input.k, |k| lbs(k, &input, palette, start, p, nrm))
-                });
+                if conformal {
+                    run_chunks(&mut self.positions, &mut self.normals, |start, p, nrm| {
+                        with_k!(input.k, lbs, [false], (&input, palette, &[], start, p, nrm))
+                    });
+                } else {
+                    self.normal_palette.clear();
+                    self.normal_palette.extend(
+                        self.palette.iter().map(|m| {
+                            cofactor(m.matrix3.x_axis, m.matrix3.y_axis, m.matrix3.z_axis)
+                        }),
+                    );
+                    let normal_palette = &self.normal_palette[..];
+                    run_chunks(&mut self.positions, &mut self.normals, |start, p, nrm| {
+                        with_k!(
+                            input.k,
+                            lbs,
+                            [true],
+                            (&input, palette, normal_palette, start, p, nrm)
+                        )
+                    });
+                }
             }
             SkinningMethod::Dqs => {
                 self.dual.clear();
@@ -200,16 +237,22 @@ impl Skinner {
                 let dual = &self.dual[..];
                 if rigid {
                     run_chunks(&mut self.positions, &mut self.normals, |start, p, nrm| {
-                        by_k(input.k, |k| {
-                            dqs::<false>(k, &input, dual, &[], &[], start, p, nrm)
-                        })
+                        with_k!(
+                            input.k,
+                            dqs,
+                            [false],
+                            (&input, dual, &[], &[], start, p, nrm)
+                        )
                     });
                 } else {
                     let (shear, cof) = (&self.shear[..], &self.shear_cofactor[..]);
                     run_chunks(&mut self.positions, &mut self.normals, |start, p, nrm| {
-                        by_k(input.k, |k| {
-                            dqs::<true>(k, &input, dual, shear, cof, start, p, nrm)
-                        })
+                        with_k!(
+                            input.k,
+                            dqs,
+                            [true],
+                            (&input, dual, shear, cof, start, p, nrm)
+                        )
                     });
                 }
             }
@@ -226,20 +269,6 @@ struct Input<'a> {
     joints: &'a [u16],
     weights: &'a [f32],
     k: usize,
-}
-
-/// Calls `f` with the influence count as a literal for the common counts so that the inlined
-/// kernel's inner loop is unrolled; other counts run the same kernel with a variable count.
-#[inline(always)]
-fn by_k(k: usize, f: impl FnOnce(usize)) {
-    match k {
-        1 => f(1),
-        2 => f(2),
-        3 => f(3),
-        4 => f(4),
-        8 => f(8),
-        _ => f(k),
-    }
 }
 
 /// Runs `kernel(first_vertex, positions_chunk, normals_chunk)` over the whole output, in parallel
@@ -260,16 +289,56 @@ fn run_chunks(
     }
 }
 
-/// Linear blend skinning of the vertices `start..start + out_p.len()`.
+/// Whether `l` is a rotation times a uniform scale (columns orthogonal and of equal length), so
+/// that it maps normals like surfaces up to length.
+fn is_conformal(l: Mat3A) -> bool {
+    let (x, y, z) = (l.x_axis, l.y_axis, l.z_axis);
+    let s = x.length_squared();
+    let tol = RIGID_TOLERANCE * s;
+    (y.length_squared() - s).abs() <= tol
+        && (z.length_squared() - s).abs() <= tol
+        && x.dot(y).abs() <= tol
+        && y.dot(z).abs() <= tol
+        && z.dot(x).abs() <= tol
+}
+
+/// `1/√x` for `x > 0` to about 1e-7 relative: the SSE estimate refined by one Newton step
+/// (several times cheaper than a square root and a division).
 #[inline(always)]
-fn lbs(
+fn inverse_sqrt(x: f32) -> f32 {
+    #[cfg(target_arch = "x86_64")]
+    {
+        use std::arch::x86_64::{_mm_cvtss_f32, _mm_rsqrt_ss, _mm_set_ss};
+        // SAFETY: SSE is part of the x86_64 baseline, so these intrinsics are always available.
+        let y = unsafe { _mm_cvtss_f32(_mm_rsqrt_ss(_mm_set_ss(x))) };
+        y * (1.5 - 0.5 * x * y * y)
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        1.0 / x.sqrt()
+    }
+}
+
+/// `v / |v|`, and zero for a zero vector.
+#[inline(always)]
+fn normalize_fast(v: Vec3A) -> Vec3A {
+    v * inverse_sqrt(v.length_squared().max(1e-30))
+}
+
+/// Linear blend skinning of the vertices `start..start + out_p.len()`; with `COFACTOR`, normals
+/// blend `normal_palette` (per-entry cofactors) instead of using the blended matrix.
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+fn lbs<const COFACTOR: bool, const K: usize>(
     k: usize,
     input: &Input,
     palette: &[Affine3A],
+    normal_palette: &[Mat3A],
     start: usize,
     out_p: &mut [Vec3],
     out_n: &mut [Vec3],
 ) {
+    let k = if K == 0 { k } else { K };
     let end = start + out_p.len();
     let joints = input.joints[start * k..end * k].chunks_exact(k);
     let weights = input.weights[start * k..end * k].chunks_exact(k);
@@ -282,24 +351,46 @@ fn lbs(
         .zip(out_n.iter_mut())
     {
         let (mut x, mut y, mut z, mut t) = (Vec3A::ZERO, Vec3A::ZERO, Vec3A::ZERO, Vec3A::ZERO);
+        let (mut nx, mut ny, mut nz) = (Vec3A::ZERO, Vec3A::ZERO, Vec3A::ZERO);
         for s in 0..k {
-            let m = &palette[usize::from(js[s])];
+            let j = usize::from(js[s]);
+            let m = &palette[j];
             let w = ws[s];
             x += m.matrix3.x_axis * w;
             y += m.matrix3.y_axis * w;
             z += m.matrix3.z_axis * w;
             t += m.translation * w;
+            if COFACTOR {
+                let c = &normal_palette[j];
+                nx += c.x_axis * w;
+                ny += c.y_axis * w;
+                nz += c.z_axis * w;
+            }
         }
         *op = Vec3::from(x * p.x + y * p.y + z * p.z + t);
-        *on = Vec3::from((x * n.x + y * n.y + z * n.z).normalize_or_zero());
+        let normal = if COFACTOR {
+            nx * n.x + ny * n.y + nz * n.z
+        } else {
+            x * n.x + y * n.y + z * n.z
+        };
+        *on = Vec3::from(normalize_fast(normal));
     }
+}
+
+/// `|q|² · R(q) v` for a quaternion `q` (x, y, z, w) of any length: with the blended, not yet
+/// normalized real part this avoids a square root (divide by `|q|²` afterwards).
+#[inline(always)]
+fn rotate_scaled(q: Vec4, v: Vec3A) -> Vec3A {
+    let u = Vec3A::from(q.truncate());
+    let w = q.w;
+    v * (w * w - u.dot(u)) + u * (2.0 * u.dot(v)) + u.cross(v) * (2.0 * w)
 }
 
 /// Dual-quaternion skinning of the vertices `start..start + out_p.len()`; with `SHEAR`, the
 /// per-joint scale/shear matrices are blended first.
 #[allow(clippy::too_many_arguments)]
 #[inline(always)]
-fn dqs<const SHEAR: bool>(
+fn dqs<const SHEAR: bool, const K: usize>(
     k: usize,
     input: &Input,
     dual: &[DualQuat],
@@ -309,6 +400,7 @@ fn dqs<const SHEAR: bool>(
     out_p: &mut [Vec3],
     out_n: &mut [Vec3],
 ) {
+    let k = if K == 0 { k } else { K };
     let end = start + out_p.len();
     let joints = input.joints[start * k..end * k].chunks_exact(k);
     let weights = input.weights[start * k..end * k].chunks_exact(k);
@@ -336,25 +428,25 @@ fn dqs<const SHEAR: bool>(
         }
         for s in 0..k {
             let d = &dual[usize::from(js[s])];
-            let w = if d.real.dot(pivot) < 0.0 {
-                -ws[s]
-            } else {
-                ws[s]
-            };
+            // Into the pivot's hemisphere, without a branch.
+            let w = ws[s].copysign(d.real.dot(pivot));
             real += d.real * w;
             du += d.dual * w;
         }
-        let len = real.length();
-        // Weights are positive and sum to 1 and all reals sit in one hemisphere, so |real| ≥
-        // the largest weight ≥ 1/k: the division is safe.
-        let inv = 1.0 / len;
-        let (real, du) = (real * inv, du * inv);
-        let rotation = Quat::from_vec4(real);
+        // Weights are positive and sum to 1 and every real part sits in one hemisphere, so
+        // |real| ≥ the largest weight ≥ 1/k: the division is safe.
+        let inv_len2 = 1.0 / real.length_squared();
         let rv = Vec3A::from(real.truncate());
         let dv = Vec3A::from(du.truncate());
-        let translation = (dv * real.w - rv * du.w + rv.cross(dv)) * 2.0;
-        *op = Vec3::from(rotation.mul_vec3a(p) + translation);
-        *on = Vec3::from(rotation.mul_vec3a(n).normalize_or_zero());
+        let translation = (dv * real.w - rv * du.w + rv.cross(dv)) * (2.0 * inv_len2);
+        *op = Vec3::from(rotate_scaled(real, p) * inv_len2 + translation);
+        let normal = rotate_scaled(real, n) * inv_len2;
+        // A rotation keeps unit normals unit; after a shear they need normalizing.
+        *on = Vec3::from(if SHEAR {
+            normalize_fast(normal)
+        } else {
+            normal
+        });
     }
 }
 

@@ -40,7 +40,7 @@ pub fn bone_group(ui: &mut Ui, view: &View, bone: usize, rows: Rows, scroll_here
             let label = ui.selectable_label(selected, title);
             ui.ctx().accesskit_node_builder(label.id, |node| node.set_label(format!("{} coordinates", b.name)));
             if label.clicked() {
-                actions.push(Action::Select(Some(bone)));
+                actions.push(Action::SelectInPlace(Some(bone)));
             }
             ui.label(RichText::new(joint_summary(&b.joint)).weak());
             if doc.pins.contains(&bone) {
@@ -106,11 +106,9 @@ fn group_body(ui: &mut Ui, view: &View, bone: usize, rows: Rows, actions: &mut V
         let suffix = info.name.rsplit_once('.').map_or(info.name.as_str(), |(_, s)| s);
         let value = doc.pose[dof];
         let dof_view = dof_view(info, value, view.rig_size);
-        let out = dof_row(ui, &info.name, suffix, value, &dof_view, true);
-        if out.clicked || out.began_drag {
-            if view.selection != Some(bone) {
-                actions.push(Action::Select(Some(bone)));
-            }
+        let out = dof_row(ui, &info.name, crate::app::timeline::key_state_label(doc, dof, suffix), value, &dof_view, true);
+        if (out.clicked || out.began_drag) && view.selection != Some(bone) {
+            actions.push(Action::SelectInPlace(Some(bone)));
         }
         if out.began_drag {
             actions.push(Action::BeginGesture(format!("Drag {}", info.name)));

@@ -103,7 +103,7 @@ const BUTTON_WIDTH: f32 = 22.0;
 /// Draws the row for coordinate `name` (its accessible label) with current model value `value`.
 /// The short `label` is shown; the row takes exactly the available width, the slider what is
 /// left after the label, the field and the button.
-pub fn dof_row(ui: &mut Ui, name: &str, label: &str, value: f64, view: &DofView, enabled: bool) -> RowOutput {
+pub fn dof_row(ui: &mut Ui, name: &str, label: impl Into<egui::WidgetText>, value: f64, view: &DofView, enabled: bool) -> RowOutput {
     let mut out = RowOutput::default();
     let shown = value * view.scale;
     let height = ui.spacing().interact_size.y;

@@ -8,6 +8,7 @@ pub mod coordinates;
 pub mod dialogs;
 pub mod dof_slider;
 pub mod gimbal;
+pub mod ik_panel;
 pub mod menu_bar;
 pub mod notifications;
 pub mod paste_pose;

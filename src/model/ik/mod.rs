@@ -79,8 +79,8 @@ pub struct IkSettings {
     /// Largest accepted distance from each target (world units); `None` = 1e-4 × the longest
     /// effector chain (the summed joint-to-joint distances of the chain taking part).
     pub tolerance: Option<f64>,
-    /// Most iterations per solve (an iteration is one Jacobian step, one CCD sweep or one FABRIK
-    /// pass over every chain).
+    /// Most iterations per attempt (an iteration is one Jacobian step, one CCD sweep or one
+    /// FABRIK pass over every chain; see `restarts`).
     pub max_iterations: usize,
     /// Smallest DLS damping, as a fraction of the chain length (the damping also grows with the
     /// remaining error and when a step fails).

@@ -97,6 +97,13 @@ impl Chart {
 
     /// Decomposes `q` (any non-zero scale) into the proper chart.
     pub fn decompose(&self, q: DQuat) -> Decomposition {
+        // The sums of squares below need |q| far from under/overflow; rescale extreme inputs.
+        let length_squared = q.length_squared();
+        let q = if (1e-100..=1e100).contains(&length_squared) {
+            q
+        } else {
+            q.normalize()
+        };
         let (qi, qj, qk) = (
             component(q, self.i),
             component(q, self.j),
@@ -107,7 +114,8 @@ impl Chart {
         } else {
             (q.w - qj, qi + qk, qj + q.w, qk - qi)
         };
-        let beta = 2.0 * c.hypot(d).atan2(a.hypot(b));
+        // sqrt instead of hypot (slow): the terms are at most 2|q|, a moderate size here.
+        let beta = 2.0 * (c * c + d * d).sqrt().atan2((a * a + b * b).sqrt());
         let half_sum = b.atan2(a);
         let half_diff = d.atan2(c);
         let lock = if beta <= GIMBAL_LOCK_TOLERANCE {
@@ -177,6 +185,27 @@ mod tests {
             let mut axes = [chart.i, chart.j, chart.k];
             axes.sort();
             assert_eq!(axes, [0, 1, 2], "{order}");
+        }
+    }
+
+    #[test]
+    fn scale_of_the_quaternion_does_not_matter() {
+        let q = DQuat::from_xyzw(0.1, -0.5, 0.3, 0.8).normalize();
+        for order in EulerOrder::ALL {
+            let chart = Chart::new(order);
+            let unit = chart.decompose(q);
+            for scale in [1e-200, 1e-20, 3.0, 1e150] {
+                let scaled = chart.decompose(q * scale);
+                assert!((scaled.beta - unit.beta).abs() < 1e-15, "{order} {scale}");
+                assert!(
+                    (scaled.half_sum - unit.half_sum).abs() < 1e-15,
+                    "{order} {scale}"
+                );
+                assert!(
+                    (scaled.half_diff - unit.half_diff).abs() < 1e-15,
+                    "{order} {scale}"
+                );
+            }
         }
     }
 

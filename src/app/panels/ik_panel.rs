@@ -1,0 +1,108 @@
+//! The IK panel: solver, tolerance, iterations, damping, chain length and root lock for viewport
+//! drags, a pin button for the selected bone, and the live read-out of the solve.
+
+use eframe::egui::{self, RichText, Ui};
+
+use super::View;
+use crate::app::action::Action;
+use crate::app::viewport::ik_drag::{IkOptions, IkReadout};
+use crate::model::edit::EditCommand;
+use crate::model::ik::Solver;
+
+/// Draws the panel. `dragging` is the bone being dragged by IK, `chain_total` the joints its whole
+/// chain has; a click on the pin button pushes `TogglePin` for the selection.
+pub fn ik_panel(ui: &mut Ui, options: &mut IkOptions, readout: Option<&IkReadout>, dragging: Option<usize>, chain_total: usize, view: &View, actions: &mut Vec<Action>) {
+    egui::CollapsingHeader::new(RichText::new("IK").strong()).id_salt("ossa.ik_panel").default_open(true).show(ui, |ui| {
+        egui::Grid::new("ossa.ik_grid").num_columns(2).spacing([8.0, 4.0]).show(ui, |ui| {
+            ui.label("Solver");
+            let mut solver = options.solver();
+            egui::ComboBox::from_id_salt("ossa.ik_solver").selected_text(solver_label(solver)).show_ui(ui, |ui| {
+                for s in Solver::ALL {
+                    ui.selectable_value(&mut solver, s, solver_label(s));
+                }
+            });
+            if solver != options.solver() {
+                options.solver = solver.name().to_string();
+            }
+            ui.end_row();
+
+            let tolerance_label = ui.label("Tolerance");
+            ui.horizontal(|ui| {
+                let mut auto = options.tolerance.is_none();
+                if ui.checkbox(&mut auto, "auto").on_hover_text("1e-4 × the chain length").changed() {
+                    options.tolerance = if auto { None } else { Some(1e-4) };
+                }
+                if let Some(t) = &mut options.tolerance {
+                    let mut mm = *t * 1e3;
+                    let r = ui.add(egui::DragValue::new(&mut mm).range(0.001..=100.0).speed(0.01).suffix(" mm")).labelled_by(tolerance_label.id);
+                    if r.changed() {
+                        *t = mm * 1e-3;
+                    }
+                }
+            });
+            ui.end_row();
+
+            let label = ui.label("Max iterations");
+            ui.add(egui::DragValue::new(&mut options.max_iterations).range(1..=1000)).labelled_by(label.id);
+            ui.end_row();
+
+            let label = ui.label("Damping");
+            ui.add(egui::DragValue::new(&mut options.damping).range(0.0..=1.0).speed(0.001).max_decimals(4)).labelled_by(label.id).on_hover_text("Smallest DLS damping, as a fraction of the chain length");
+            ui.end_row();
+
+            let label = ui.label("Chain length");
+            ui.horizontal(|ui| {
+                ui.add(egui::DragValue::new(&mut options.chain_length).range(0..=64)).labelled_by(label.id).on_hover_text("Joints taking part (0 = up to the root); the mouse wheel changes it while dragging");
+                if options.chain_length == 0 {
+                    ui.label(RichText::new("whole chain").weak());
+                }
+            });
+            ui.end_row();
+
+            ui.label("");
+            ui.checkbox(&mut options.lock_root, "Lock root").on_hover_text("Keep the root's position and orientation out of the solve");
+            ui.end_row();
+        });
+        ui.horizontal(|ui| {
+            let selected = view.selection.filter(|&b| b < view.doc.skeleton.len());
+            let pinned = selected.is_some_and(|b| view.doc.pins.contains(&b));
+            let text = if pinned { "Unpin selected" } else { "Pin selected" };
+            if ui.add_enabled(selected.is_some(), egui::Button::new(text)).on_hover_text("IK holds pinned bones in place (P)").clicked()
+                && let Some(bone) = selected
+            {
+                actions.push(Action::Edit(EditCommand::TogglePin { bone }));
+            }
+            ui.label(RichText::new(format!("{} pinned", view.doc.pins.len())).weak());
+        });
+        if ui.button("Reset IK settings").clicked() {
+            *options = IkOptions::default();
+        }
+        readout_rows(ui, readout, dragging, chain_total, view);
+    });
+}
+
+/// The read-out of the last solve.
+fn readout_rows(ui: &mut Ui, readout: Option<&IkReadout>, dragging: Option<usize>, chain_total: usize, view: &View) {
+    let Some(r) = readout else {
+        ui.label(RichText::new("Drag a bone in the viewport to solve IK").weak());
+        return;
+    };
+    let name = view.doc.skeleton.bones().get(r.bone).map_or("?", |b| b.name.as_str());
+    let state = if dragging.is_some() { "dragging" } else { "last drag" };
+    ui.label(format!("{state}: {name}, {} of {chain_total} joints", r.chain_joints.min(chain_total)));
+    let status = if r.reached { "reached" } else { "not reached" };
+    ui.label(format!("{} iterations · residual {:.3} mm · {:.2} ms · {status}", r.iterations, r.residual * 1e3, r.elapsed.as_secs_f64() * 1e3));
+    if r.pin_residual > 0.0 {
+        ui.label(RichText::new(format!("pins moved by at most {:.3} mm", r.pin_residual * 1e3)).weak());
+    }
+}
+
+/// The solver's name in the UI.
+fn solver_label(solver: Solver) -> &'static str {
+    match solver {
+        Solver::Dls => "Damped least squares",
+        Solver::Ccd => "CCD",
+        Solver::Fabrik => "FABRIK",
+        Solver::TwoBone => "Two-bone",
+    }
+}

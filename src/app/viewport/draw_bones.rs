@@ -1,0 +1,138 @@
+//! Fills the scene with the skeleton: solid octahedral bones with outlines (point bones as
+//! spheres), joint spheres, pin markers, the IK chain, and for the selected bone its hinge axis and
+//! range arc or its slider rail.
+
+use glam::{Affine3A, Mat4, Vec3};
+
+use super::frames::{any_perpendicular, world_from_joint, world_from_parent};
+use super::pick::{is_point_bone, joint_radius};
+use crate::app::render::{ArcShape, LineList, SceneDraw, SolidList, palette};
+use crate::app::render::vertex::Rgba;
+use crate::model::document::Document;
+use crate::model::joint::Joint;
+
+/// A hovered bone body.
+pub const BONE_HOVERED: Rgba = [0.78, 0.78, 0.8, 1.0];
+/// A bone of the chain being solved.
+pub const BONE_CHAIN: Rgba = [0.95, 0.62, 0.25, 1.0];
+/// A pin marker.
+pub const PIN: Rgba = [1.0, 0.45, 0.15, 1.0];
+/// Hinge axis and slider rail of the selected bone.
+pub const JOINT_AXIS: Rgba = [1.0, 0.85, 0.3, 1.0];
+/// A hinge's allowed range.
+pub const JOINT_RANGE: Rgba = [1.0, 0.8, 0.2, 0.9];
+/// A light ghost (onion skin).
+pub const GHOST: Rgba = [0.55, 0.75, 1.0, 0.35];
+
+/// What the bones are drawn with this frame.
+#[derive(Copy, Clone, Debug)]
+pub struct BoneStyle<'a> {
+    /// The selected bone.
+    pub selection: Option<usize>,
+    /// The bone under the cursor.
+    pub hover: Option<usize>,
+    /// Bones of the IK chain being solved (highlighted).
+    pub chain: &'a [usize],
+    /// Draw the bones on top of meshes (x-ray).
+    pub xray: bool,
+}
+
+/// Appends the skeleton of `doc` at `world_from_bone` to `scene`.
+pub fn draw_skeleton(scene: &mut SceneDraw, doc: &Document, world_from_bone: &[Affine3A], style: &BoneStyle) {
+    let bones = doc.skeleton.bones();
+    if world_from_bone.len() != bones.len() {
+        return;
+    }
+    let (lines, solids) = if style.xray { (&mut scene.overlay_lines, &mut scene.overlay_solids) } else { (&mut scene.lines, &mut scene.solids) };
+    for (b, (bone, world)) in bones.iter().zip(world_from_bone).enumerate() {
+        let color = if style.selection == Some(b) {
+            palette::BONE_ACTIVE
+        } else if style.chain.contains(&b) {
+            BONE_CHAIN
+        } else if style.hover == Some(b) {
+            BONE_HOVERED
+        } else {
+            palette::BONE
+        };
+        let head = Vec3::from(world.translation);
+        let length = world.transform_vector3(bone.tail).length();
+        if is_point_bone(bone) {
+            solids.sphere(head, joint_radius(0.3) * 1.3, color);
+        } else {
+            let matrix = Mat4::from(*world);
+            solids.octahedral_bone(&matrix, Vec3::ZERO, bone.tail, color);
+            let outline = if style.selection == Some(b) { palette::BONE_SELECTED } else { palette::BONE_OUTLINE };
+            lines.octahedral_bone_outline(&matrix, Vec3::ZERO, bone.tail, outline, 1.2);
+            solids.sphere(head, joint_radius(length), palette::JOINT);
+        }
+        if doc.pins.contains(&b) {
+            draw_pin(lines, solids, head, length.max(0.1));
+        }
+    }
+    if let Some(b) = style.selection.filter(|&b| b < bones.len()) {
+        draw_joint_guides(&mut scene.overlay_lines, doc, world_from_bone, b);
+    }
+}
+
+/// A pin: an orange ball with a ring around the bone's head.
+fn draw_pin(lines: &mut LineList, solids: &mut SolidList, head: Vec3, length: f32) {
+    let radius = joint_radius(length) * 1.6;
+    solids.sphere(head, radius, PIN);
+    lines.circle(head, Vec3::Y, radius * 2.2, PIN, 2.0);
+}
+
+/// The hinge axis and range arc, or the slider rail, of bone `b`.
+fn draw_joint_guides(lines: &mut LineList, doc: &Document, world_from_bone: &[Affine3A], b: usize) {
+    let skeleton = &doc.skeleton;
+    let bone = &skeleton.bones()[b];
+    let world = world_from_bone[b];
+    let head = Vec3::from(world.translation);
+    let size = world.transform_vector3(bone.tail).length().max(0.08);
+    match &bone.joint {
+        Joint::Hinge { axis, limit } => {
+            let joint = world_from_joint(skeleton, world_from_bone, &doc.pose, b);
+            let axis_world = joint.transform_vector3(Vec3::from(axis.map(|a| a as f32))).normalize_or(Vec3::Y);
+            lines.wide_line(head - axis_world * size * 0.5, head + axis_world * size * 0.5, JOINT_AXIS, 2.0);
+            // Angle 0 is where the tail points at θ = 0 (its direction in the joint frame).
+            let tail_at_zero = joint.transform_vector3(bone.scale * bone.tail);
+            let zero = tail_at_zero - axis_world * tail_at_zero.dot(axis_world);
+            let zero = if zero.length() > 1e-6 { zero.normalize() } else { any_perpendicular(axis_world) };
+            let radius = size * 0.45;
+            if let Some(l) = limit {
+                let arc = ArcShape { center: head, normal: axis_world, zero_direction: zero, radius, from: l.min as f32, to: l.max as f32 };
+                lines.arc(&arc, JOINT_RANGE, 2.0);
+                for end in [l.min as f32, l.max as f32] {
+                    if let Some(p) = arc.point_at(end) {
+                        lines.line(head, p, JOINT_RANGE);
+                    }
+                }
+            } else {
+                lines.circle(head, axis_world, radius, JOINT_RANGE, 1.5);
+            }
+        }
+        Joint::Slider { axis, limit } => {
+            let parent = world_from_parent(skeleton, world_from_bone, b);
+            let axis_parent = Vec3::from(axis.map(|a| a as f32));
+            let center = parent.transform_point3(bone.offset);
+            let (from, to) = limit.map_or((-1.0, 1.0), |l| (l.min as f32, l.max as f32));
+            let a = center + parent.transform_vector3(axis_parent * from);
+            let c = center + parent.transform_vector3(axis_parent * to);
+            lines.wide_line(a, c, JOINT_AXIS, 2.5);
+            let tick = any_perpendicular(parent.transform_vector3(axis_parent).normalize_or(Vec3::X)) * size * 0.08;
+            for end in [a, c] {
+                lines.wide_line(end - tick, end + tick, JOINT_AXIS, 2.0);
+            }
+        }
+        _ => {}
+    }
+}
+
+/// Appends a light ghost of the skeleton (onion skin) at `world_from_bone`: outlines only.
+pub fn draw_ghost(lines: &mut LineList, doc: &Document, world_from_bone: &[Affine3A], color: Rgba) {
+    for (bone, world) in doc.skeleton.bones().iter().zip(world_from_bone) {
+        if is_point_bone(bone) {
+            continue;
+        }
+        lines.octahedral_bone_outline(&Mat4::from(*world), Vec3::ZERO, bone.tail, color, 1.0);
+    }
+}

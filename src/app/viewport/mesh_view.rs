@@ -1,0 +1,315 @@
+//! The document's skinned meshes in the viewport: one persistent [`MeshGpu`] per mesh (and one
+//! for the DQS copy of the side-by-side comparison), vertices from a [`Skinner`] refreshed only
+//! when the pose, the view options or the selection change, into buffers that are reused (no
+//! allocation per frame once the sizes are known).
+
+use eframe::egui_wgpu::RenderState;
+use glam::{Affine3A, Vec3};
+use serde::{Deserialize, Serialize};
+
+use crate::app::render::vertex::Rgba;
+use crate::app::render::{MeshDisplay, MeshGpu, SolidVertex, ViewportRenderer, palette};
+use crate::model::mesh::SkinnedMesh;
+use crate::model::skinning::{Skinner, SkinningMethod};
+
+/// How the mesh surface is drawn.
+#[derive(Copy, Clone, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub enum MeshMode {
+    /// Lit surface.
+    #[default]
+    Solid,
+    /// Edges only.
+    Wireframe,
+    /// Surface with its edges.
+    SolidAndWireframe,
+    /// Not drawn.
+    Hidden,
+}
+
+impl MeshMode {
+    /// The renderer's display mode.
+    pub fn display(self) -> MeshDisplay {
+        match self {
+            MeshMode::Solid => MeshDisplay::Solid,
+            MeshMode::Wireframe => MeshDisplay::Wireframe,
+            MeshMode::SolidAndWireframe => MeshDisplay::SolidAndWireframe,
+            MeshMode::Hidden => MeshDisplay::Hidden,
+        }
+    }
+}
+
+/// What the vertex colors show.
+#[derive(Copy, Clone, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub enum WeightView {
+    /// Plain surface color.
+    #[default]
+    Off,
+    /// The selected bone's weight (blue 0 → red 1).
+    SelectedBone,
+    /// How many bones move each vertex (1 blue, 2 green, 3 yellow, 4+ red).
+    Influences,
+}
+
+/// The mesh options of the View menu.
+#[derive(Copy, Clone, Debug, PartialEq, Eq)]
+pub struct MeshOptions {
+    /// Surface / wireframe / both.
+    pub mode: MeshMode,
+    /// Skinning method of the main copy.
+    pub method: SkinningMethod,
+    /// Draw an LBS copy and a DQS copy side by side (DQS offset along +X).
+    pub compare: bool,
+    /// What the colors show.
+    pub weights: WeightView,
+    /// The selected bone (for the weight view).
+    pub selection: Option<usize>,
+}
+
+/// Weight `w` (0..1) as a blue → green → red heat color.
+pub fn heat_color(w: f32) -> Rgba {
+    let w = if w.is_finite() { w.clamp(0.0, 1.0) } else { 0.0 };
+    let (r, g, b) = if w < 0.5 { (0.0, 2.0 * w, 1.0 - 2.0 * w) } else { (2.0 * w - 1.0, 2.0 - 2.0 * w, 0.0) };
+    [0.1 + 0.9 * r, 0.1 + 0.8 * g, 0.15 + 0.85 * b, 1.0]
+}
+
+/// The color of a vertex moved by `count` bones.
+pub fn influence_color(count: u8) -> Rgba {
+    match count {
+        0 | 1 => [0.2, 0.4, 1.0, 1.0],
+        2 => [0.2, 0.85, 0.3, 1.0],
+        3 => [1.0, 0.9, 0.2, 1.0],
+        _ => [1.0, 0.25, 0.2, 1.0],
+    }
+}
+
+/// The number of bones with positive weight at each vertex.
+pub fn influence_counts(mesh: &SkinnedMesh) -> Vec<u8> {
+    (0..mesh.vertex_count()).map(|v| mesh.influences().of_vertex(v).filter(|(_, w)| *w > 0.0).count().min(255) as u8).collect()
+}
+
+/// The width of the bind-pose mesh along X (the comparison copy's offset), meters.
+fn width_along_x(mesh: &SkinnedMesh) -> f32 {
+    let (lo, hi) = mesh.positions().iter().fold((f32::INFINITY, f32::NEG_INFINITY), |(lo, hi), p| (lo.min(p.x), hi.max(p.x)));
+    if hi > lo { hi - lo } else { 1.0 }
+}
+
+/// CPU side of one displayed mesh copy: the skinner and the vertex buffer it fills.
+#[derive(Clone, Debug, Default)]
+pub struct SkinnedCopy {
+    /// Skinning output (world positions and normals).
+    pub skinner: Skinner,
+    /// The vertices handed to the GPU.
+    pub vertices: Vec<SolidVertex>,
+}
+
+impl SkinnedCopy {
+    /// Skins `mesh` with `method` and writes vertices offset by `offset`, colored per `colors`.
+    /// Returns false when the mesh cannot be skinned with these transforms.
+    pub fn update(&mut self, mesh: &SkinnedMesh, world_from_bone: &[Affine3A], method: SkinningMethod, offset: Vec3, colors: &VertexColors) -> bool {
+        if self.skinner.update(mesh, world_from_bone, method).is_err() {
+            return false;
+        }
+        self.vertices.clear();
+        let s = &self.skinner;
+        self.vertices.extend(s.positions.iter().zip(&s.normals).enumerate().map(|(v, (p, n))| SolidVertex {
+            pos: (*p + offset).to_array(),
+            normal: n.to_array(),
+            color: colors.color(v),
+        }));
+        true
+    }
+}
+
+/// Where vertex colors come from.
+#[derive(Copy, Clone, Debug)]
+pub enum VertexColors<'a> {
+    /// One color for all.
+    Plain(Rgba),
+    /// A weight per vertex.
+    Weights(&'a [f32]),
+    /// An influence count per vertex.
+    Counts(&'a [u8]),
+}
+
+impl VertexColors<'_> {
+    /// The color of vertex `v`.
+    pub fn color(&self, v: usize) -> Rgba {
+        match self {
+            VertexColors::Plain(c) => *c,
+            VertexColors::Weights(w) => heat_color(w.get(v).copied().unwrap_or(0.0)),
+            VertexColors::Counts(c) => influence_color(c.get(v).copied().unwrap_or(1)),
+        }
+    }
+}
+
+/// One document mesh on the GPU.
+struct MeshEntry {
+    /// The main copy.
+    gpu: MeshGpu,
+    /// The DQS copy of the comparison (made on first use).
+    compare_gpu: Option<MeshGpu>,
+    /// CPU side of the main copy.
+    main: SkinnedCopy,
+    /// CPU side of the comparison copy.
+    compare: SkinnedCopy,
+    /// Bones per vertex (for the influences view).
+    counts: Vec<u8>,
+    /// The comparison copy's offset along +X.
+    width: f32,
+}
+
+/// Identifies the document's meshes (so they are uploaded again only when replaced).
+type MeshKey = Vec<(usize, usize, usize)>;
+
+/// All meshes of the document on the GPU, refreshed when something they show changed.
+#[derive(Default)]
+pub struct MeshView {
+    key: MeshKey,
+    entries: Vec<MeshEntry>,
+    weights: Vec<f32>,
+    shown: Option<(u64, MeshOptions)>,
+    /// Why the meshes could not be shown (reported once).
+    pub error: Option<String>,
+}
+
+impl MeshView {
+    /// Brings the GPU meshes up to date with `meshes` at `world_from_bone` (document revision
+    /// `revision`); allocates only when the meshes were replaced.
+    pub fn update(&mut self, render_state: &RenderState, renderer: &ViewportRenderer, meshes: &[SkinnedMesh], world_from_bone: &[Affine3A], revision: u64, options: MeshOptions) {
+        let same = self.key.len() == meshes.len() && self.key.iter().zip(meshes).all(|(k, m)| *k == mesh_key(m));
+        if !same {
+            self.rebuild(render_state, renderer, meshes);
+        }
+        if self.entries.len() != meshes.len() || self.shown == Some((revision, options)) {
+            return;
+        }
+        for (entry, mesh) in self.entries.iter_mut().zip(meshes) {
+            let display = options.mode.display();
+            entry.gpu.display = display;
+            let colors = match (options.weights, options.selection) {
+                (WeightView::SelectedBone, Some(bone)) => {
+                    self.weights.resize(mesh.vertex_count(), 0.0);
+                    mesh.bone_weights(bone, &mut self.weights);
+                    VertexColors::Weights(&self.weights)
+                }
+                (WeightView::Influences, _) => VertexColors::Counts(&entry.counts),
+                _ => VertexColors::Plain(palette::MESH_SURFACE),
+            };
+            let wire = if matches!(colors, VertexColors::Plain(_)) { palette::MESH_WIRE } else { [0.0; 4] };
+            let method = if options.compare { SkinningMethod::Lbs } else { options.method };
+            if entry.main.update(mesh, world_from_bone, method, Vec3::ZERO, &colors) {
+                entry.gpu.write_vertices(&render_state.queue, &entry.main.vertices);
+                entry.gpu.set_wire_color(&render_state.queue, wire);
+            }
+            if options.compare {
+                if entry.compare_gpu.is_none() {
+                    entry.compare_gpu = MeshGpu::new(&render_state.device, renderer.pipelines(), mesh.indices(), mesh.vertex_count() as u32).ok();
+                }
+                if let Some(gpu) = &mut entry.compare_gpu {
+                    gpu.display = display;
+                    let offset = Vec3::X * entry.width * 1.15;
+                    if entry.compare.update(mesh, world_from_bone, SkinningMethod::Dqs, offset, &colors) {
+                        gpu.write_vertices(&render_state.queue, &entry.compare.vertices);
+                        gpu.set_wire_color(&render_state.queue, wire);
+                    }
+                }
+            }
+        }
+        self.shown = Some((revision, options));
+    }
+
+    /// Uploads the topology of every mesh anew.
+    fn rebuild(&mut self, render_state: &RenderState, renderer: &ViewportRenderer, meshes: &[SkinnedMesh]) {
+        self.entries.clear();
+        self.shown = None;
+        self.error = None;
+        self.key = meshes.iter().map(mesh_key).collect();
+        for mesh in meshes {
+            match MeshGpu::new(&render_state.device, renderer.pipelines(), mesh.indices(), mesh.vertex_count() as u32) {
+                Ok(gpu) => self.entries.push(MeshEntry {
+                    gpu,
+                    compare_gpu: None,
+                    main: SkinnedCopy::default(),
+                    compare: SkinnedCopy::default(),
+                    counts: influence_counts(mesh),
+                    width: width_along_x(mesh),
+                }),
+                Err(e) => {
+                    self.error = Some(format!("mesh '{}' cannot be shown: {e}", mesh.name));
+                    self.entries.clear();
+                    return;
+                }
+            }
+        }
+    }
+
+    /// Calls `f` with the GPU meshes to draw (main copies, then comparison copies when on).
+    pub fn with_gpu_meshes<R>(&self, compare: bool, f: impl FnOnce(&[&MeshGpu]) -> R) -> R {
+        const INLINE: usize = 16;
+        let Some(first) = self.entries.first() else { return f(&[]) };
+        let copies = self.entries.iter().map(|e| &e.gpu).chain(self.entries.iter().filter(|_| compare).filter_map(|e| e.compare_gpu.as_ref()));
+        let count = self.entries.len() * if compare { 2 } else { 1 };
+        if count <= INLINE {
+            let mut inline = [&first.gpu; INLINE];
+            let mut n = 0;
+            for (slot, mesh) in inline.iter_mut().zip(copies) {
+                *slot = mesh;
+                n += 1;
+            }
+            f(&inline[..n])
+        } else {
+            let all: Vec<&MeshGpu> = copies.collect();
+            f(&all)
+        }
+    }
+}
+
+/// A mesh's identity: where its data lives and how big it is.
+fn mesh_key(mesh: &SkinnedMesh) -> (usize, usize, usize) {
+    (mesh.positions().as_ptr() as usize, mesh.vertex_count(), mesh.indices().len())
+}
+
+/// Total vertices and triangles of `meshes` (for the status bar).
+pub fn mesh_counts(meshes: &[SkinnedMesh]) -> (usize, usize) {
+    meshes.iter().fold((0, 0), |(v, t), m| (v + m.vertex_count(), t + m.triangle_count()))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::{body, fk, rigs};
+
+    #[test]
+    fn heat_and_influence_colors_are_distinct_and_bounded() {
+        assert_eq!(heat_color(0.0)[0], 0.1);
+        assert!(heat_color(1.0)[0] > 0.99 && heat_color(1.0)[2] < 0.2);
+        assert!(heat_color(0.5)[1] > 0.85);
+        assert_eq!(heat_color(f32::NAN), heat_color(0.0));
+        let colors: Vec<Rgba> = (1..=4).map(influence_color).collect();
+        for i in 0..4 {
+            for j in i + 1..4 {
+                assert_ne!(colors[i], colors[j]);
+            }
+        }
+    }
+
+    #[test]
+    fn a_skinned_copy_at_rest_is_the_bind_pose_offset() {
+        let skeleton = rigs::humanoid();
+        let meshes = body::for_rig("humanoid", &skeleton);
+        let mesh = meshes.first().expect("the humanoid has a body");
+        let world = fk::world_transforms(&skeleton, &skeleton.rest_pose());
+        let mut copy = SkinnedCopy::default();
+        let offset = Vec3::new(2.0, 0.0, 0.0);
+        assert!(copy.update(mesh, &world, SkinningMethod::Dqs, offset, &VertexColors::Plain(palette::MESH_SURFACE)));
+        assert_eq!(copy.vertices.len(), mesh.vertex_count());
+        let capacity = copy.vertices.capacity();
+        assert!(copy.update(mesh, &world, SkinningMethod::Lbs, offset, &VertexColors::Plain(palette::MESH_SURFACE)));
+        assert_eq!(copy.vertices.capacity(), capacity, "the vertex buffer is reused");
+        let counts = influence_counts(mesh);
+        assert!(counts.iter().all(|&c| (1..=4).contains(&c)));
+        // The body's bind pose is the rest pose: skinned positions are the bind positions + offset.
+        let worst = copy.vertices.iter().zip(mesh.positions()).map(|(v, p)| (Vec3::from(v.pos) - offset - *p).length()).fold(0.0f32, f32::max);
+        assert!(worst < 1e-4, "{worst}");
+    }
+}

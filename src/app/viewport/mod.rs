@@ -1,0 +1,367 @@
+//! The editor's 3D viewport: the skeleton (solid octahedral bones, joints, pins, hinge ranges and
+//! slider rails of the selection), the skinned meshes, a ground grid, the joint gizmo, IK
+//! dragging, and Blender-style navigation.
+//!
+//! [`show`] is the contract the app calls every frame (see [`crate::app`]): it fills the reused
+//! [`SceneDraw`], renders it through [`crate::app::render`] (or paints a 2D fallback when there
+//! is no wgpu render state), turns input into [`Action`]s and paints the egui overlays. All
+//! kinematics come from the model (FK from the app, IK from [`crate::model::ik`]).
+
+pub mod draw_bones;
+pub mod frames;
+pub mod gizmo;
+pub mod ik_drag;
+mod input;
+pub mod mesh_view;
+pub mod onion;
+pub mod overlays;
+pub mod pick;
+pub mod toolbar;
+
+use std::time::Instant;
+
+use eframe::egui;
+use glam::Vec3;
+use serde::{Deserialize, Serialize};
+
+use self::draw_bones::BoneStyle;
+use self::gizmo::{Gizmo, GizmoDrag, Handle};
+use self::ik_drag::{IkBuffers, IkDrag, IkOptions, IkReadout};
+use self::mesh_view::{MeshMode, MeshOptions, MeshView, WeightView};
+use super::ViewContext;
+use super::action::Action;
+use super::camera::{Camera, ViewportRect};
+use super::render::{self, SceneDraw, TargetFormats, ViewportRenderer};
+use crate::model::skinning::SkinningMethod;
+
+/// The key under which [`ViewOptions`] live in eframe's storage.
+pub const VIEW_OPTIONS_KEY: &str = "ossa.viewport";
+
+/// The viewport's persisted options (camera, View menu, IK settings).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct ViewOptions {
+    /// The camera.
+    pub camera: Camera,
+    /// Draw bones on top of meshes.
+    pub xray: bool,
+    /// Show the hovered bone's name next to the cursor.
+    pub names_on_hover: bool,
+    /// Draw the ground grid.
+    pub grid: bool,
+    /// How meshes are drawn.
+    pub mesh_mode: MeshMode,
+    /// Skinning method of the meshes.
+    pub skinning: SkinningMethod,
+    /// LBS and DQS side by side.
+    pub compare: bool,
+    /// What mesh colors show.
+    pub weights: WeightView,
+    /// Draw onion-skin ghosts of the animation.
+    pub onion: bool,
+    /// Ghosts on each side.
+    pub onion_count: usize,
+    /// IK drag settings.
+    pub ik: IkOptions,
+}
+
+impl Default for ViewOptions {
+    fn default() -> Self {
+        ViewOptions {
+            camera: Camera::default(),
+            xray: false,
+            names_on_hover: true,
+            grid: true,
+            mesh_mode: MeshMode::Solid,
+            skinning: SkinningMethod::Lbs,
+            compare: false,
+            weights: WeightView::Off,
+            onion: false,
+            onion_count: 2,
+            ik: IkOptions::default(),
+        }
+    }
+}
+
+/// Smoothed CPU time of the viewport's own work per frame.
+#[derive(Copy, Clone, Debug, Default, PartialEq)]
+pub struct FrameTimings {
+    /// Filling the draw lists and skinning, milliseconds.
+    pub fill_ms: f32,
+    /// Uploading and encoding the render passes, milliseconds.
+    pub render_ms: f32,
+    /// Frames measured.
+    pub frames: u64,
+}
+
+impl FrameTimings {
+    fn add(&mut self, fill_ms: f32, render_ms: f32) {
+        let k = if self.frames == 0 { 1.0 } else { 0.05 };
+        self.fill_ms += (fill_ms - self.fill_ms) * k;
+        self.render_ms += (render_ms - self.render_ms) * k;
+        self.frames += 1;
+    }
+}
+
+/// A drag in progress.
+#[derive(Clone, Debug, PartialEq)]
+enum Drag {
+    /// Moving a joint with its gizmo.
+    Gizmo(GizmoDrag),
+    /// Dragging a bone end by IK.
+    Ik(IkDrag),
+}
+
+/// Everything the viewport keeps between frames (owned by the app).
+#[derive(Default)]
+pub struct ViewportState {
+    /// Persisted options.
+    pub options: ViewOptions,
+    /// Use a single-sampled target (tests on software rasterizers set this for speed).
+    pub single_sampled: bool,
+    renderer: Option<ViewportRenderer>,
+    scene: SceneDraw,
+    viewport: Option<ViewportRect>,
+    hover: Option<usize>,
+    hover_handle: Option<Handle>,
+    gizmo: Option<Gizmo>,
+    drag: Option<Drag>,
+    ik: IkBuffers,
+    chain: Vec<usize>,
+    chain_total: usize,
+    readout: Option<IkReadout>,
+    meshes: MeshView,
+    mesh_error_reported: bool,
+    framed: Option<(String, usize)>,
+    timings: FrameTimings,
+    onion: onion::OnionCache,
+    pose: Vec<f64>,
+}
+
+impl ViewportState {
+    /// A viewport with the options saved in `storage` (defaults when absent or unreadable).
+    pub fn load(storage: Option<&dyn eframe::Storage>) -> ViewportState {
+        let options = storage.and_then(|s| eframe::get_value::<ViewOptions>(s, VIEW_OPTIONS_KEY)).unwrap_or_default();
+        ViewportState { options: ViewOptions { camera: options.camera.sanitized(), ..options }, ..ViewportState::default() }
+    }
+
+    /// Saves the options into `storage`.
+    pub fn save(&self, storage: &mut dyn eframe::Storage) {
+        eframe::set_value(storage, VIEW_OPTIONS_KEY, &self.options);
+    }
+
+    /// The camera.
+    pub fn camera(&self) -> &Camera {
+        &self.options.camera
+    }
+
+    /// The viewport rectangle of the last frame (screen points), once drawn.
+    pub fn viewport(&self) -> Option<ViewportRect> {
+        self.viewport
+    }
+
+    /// The bone under the cursor.
+    pub fn hovered(&self) -> Option<usize> {
+        self.hover
+    }
+
+    /// The bones of the IK chain being dragged (nearest first; empty when not dragging).
+    pub fn ik_chain(&self) -> &[usize] {
+        &self.chain
+    }
+
+    /// The IK target of the drag in progress, world meters.
+    pub fn ik_target(&self) -> Option<Vec3> {
+        match &self.drag {
+            Some(Drag::Ik(d)) => Some(d.target),
+            _ => None,
+        }
+    }
+
+    /// What the last IK solve did (live during a drag).
+    pub fn ik_readout(&self) -> Option<&IkReadout> {
+        self.readout.as_ref()
+    }
+
+    /// The gizmo of the selection as drawn in the last frame.
+    pub fn gizmo(&self) -> Option<&Gizmo> {
+        self.gizmo.as_ref()
+    }
+
+    /// Whether a gizmo or IK drag is in progress.
+    pub fn dragging(&self) -> bool {
+        self.drag.is_some()
+    }
+
+    /// Smoothed CPU time of the viewport per frame.
+    pub fn timings(&self) -> FrameTimings {
+        self.timings
+    }
+
+    /// Total vertices and triangles of the document's meshes shown (for the status bar).
+    pub fn mesh_counts(doc: &crate::model::document::Document) -> (usize, usize) {
+        mesh_view::mesh_counts(&doc.meshes)
+    }
+
+    /// Draws the IK panel (settings, pin button, live read-out) into `ui`.
+    pub fn ik_panel(&mut self, ui: &mut egui::Ui, view: &super::panels::View, actions: &mut Vec<Action>) {
+        let dragging = match &self.drag {
+            Some(Drag::Ik(d)) => Some(d.bone),
+            _ => None,
+        };
+        super::panels::ik_panel::ik_panel(ui, &mut self.options.ik, self.readout.as_ref(), dragging, self.chain_total, view, actions);
+    }
+}
+
+/// Draws the viewport into the rest of `ui` and returns what the user asked for.
+///
+/// `frame` supplies the wgpu render state; without one (headless tests, a GL backend) the bones
+/// are painted as lines and everything else (picking, gizmo, IK) works the same.
+pub fn show(ui: &mut egui::Ui, frame: Option<&eframe::Frame>, state: &mut ViewportState, ctx: &ViewContext) -> Vec<Action> {
+    let mut actions = Vec::new();
+    toolbar::toolbar(ui, &mut state.options, ctx.document);
+    let rect = ui.available_rect_before_wrap();
+    let viewport = render::viewport_rect(rect);
+    state.viewport = Some(viewport);
+    frame_new_document(state, ctx, viewport);
+    input::keys(ui.ctx(), state, ctx, viewport, &mut actions);
+
+    let started = Instant::now();
+    fill(state, ctx, viewport);
+    let render_state = frame.and_then(eframe::Frame::wgpu_render_state);
+    let mesh_options = MeshOptions {
+        mode: state.options.mesh_mode,
+        method: state.options.skinning,
+        compare: state.options.compare,
+        weights: state.options.weights,
+        selection: ctx.selection,
+    };
+    let filled = Instant::now();
+    let response = match render_state {
+        Some(rs) => {
+            let single = state.single_sampled;
+            let renderer = state.renderer.get_or_insert_with(|| {
+                let formats = TargetFormats::for_adapter(&rs.adapter);
+                ViewportRenderer::with_formats(&rs.device, if single { formats.single_sampled() } else { formats })
+            });
+            state.meshes.update(rs, renderer, &ctx.document.meshes, ctx.world_from_bone, ctx.revision, mesh_options);
+            let camera = state.options.camera;
+            let (scene, meshes) = (&state.scene, &state.meshes);
+            meshes.with_gpu_meshes(mesh_options.compare, |gpu| render::show(ui, rs, renderer, &camera, scene, gpu))
+        }
+        None => {
+            let (rect, response) = ui.allocate_exact_size(rect.size(), egui::Sense::click_and_drag());
+            let painter = ui.painter_at(rect);
+            overlays::fallback_bones(&painter, viewport, &state.options.camera, ctx.document, ctx.world_from_bone, ctx.selection, state.hover);
+            response
+        }
+    };
+    let rendered = Instant::now();
+    state.timings.add((filled - started).as_secs_f32() * 1e3, (rendered - filled).as_secs_f32() * 1e3);
+    if let Some(e) = &state.meshes.error
+        && !state.mesh_error_reported
+    {
+        state.mesh_error_reported = true;
+        actions.push(Action::Notify(super::panels::notifications::Level::Warning, e.clone()));
+    }
+
+    input::pointer(ui, &response, state, ctx, viewport, &mut actions);
+
+    let painter = ui.painter_at(response.rect);
+    let pins = if ctx.document.pins.is_empty() { "" } else { " · pinned bones hold during IK" };
+    overlays::view_label(&painter, response.rect, &state.options.camera, pins);
+    overlays::orientation_gizmo(&painter, response.rect, &state.options.camera);
+    if state.options.names_on_hover
+        && state.drag.is_none()
+        && let (Some(b), Some(cursor)) = (state.hover, response.hover_pos())
+        && let Some(bone) = ctx.document.skeleton.bones().get(b)
+    {
+        overlays::bone_name(&painter, cursor, &bone.name);
+    }
+    actions
+}
+
+/// Frames the whole rig when a different document shows up.
+fn frame_new_document(state: &mut ViewportState, ctx: &ViewContext, viewport: ViewportRect) {
+    let doc = ctx.document;
+    let same = state.framed.as_ref().is_some_and(|(name, n)| *name == doc.name && *n == doc.skeleton.len());
+    if same || ctx.world_from_bone.len() != doc.skeleton.len() {
+        return;
+    }
+    state.framed = Some((doc.name.clone(), doc.skeleton.len()));
+    state.drag = None;
+    state.readout = None;
+    frame_all(&mut state.options.camera, ctx, viewport);
+}
+
+/// Fits the camera to every bone.
+fn frame_all(camera: &mut Camera, ctx: &ViewContext, viewport: ViewportRect) {
+    let mut lo = Vec3::splat(f32::INFINITY);
+    let mut hi = Vec3::splat(f32::NEG_INFINITY);
+    for (world, bone) in ctx.world_from_bone.iter().zip(ctx.document.skeleton.bones()) {
+        let (head, tail) = pick::bone_segment(world, bone);
+        lo = lo.min(head).min(tail);
+        hi = hi.max(head).max(tail);
+    }
+    if lo.is_finite() && hi.is_finite() {
+        camera.frame((lo + hi) * 0.5, ((hi - lo).length() * 0.5).max(0.05), viewport.aspect());
+    }
+}
+
+/// Fits the camera to the selected bone.
+fn frame_selected(camera: &mut Camera, ctx: &ViewContext, viewport: ViewportRect) {
+    let Some((world, bone)) = ctx.selection.and_then(|b| Some((ctx.world_from_bone.get(b)?, ctx.document.skeleton.bones().get(b)?))) else {
+        frame_all(camera, ctx, viewport);
+        return;
+    };
+    let (head, tail) = pick::bone_segment(world, bone);
+    camera.frame((head + tail) * 0.5, (head.distance(tail) * 0.75).max(0.08), viewport.aspect());
+}
+
+/// Fills the draw lists for this frame (no allocation once the lists have grown).
+fn fill(state: &mut ViewportState, ctx: &ViewContext, viewport: ViewportRect) {
+    let doc = ctx.document;
+    let camera = state.options.camera;
+    state.scene.clear();
+    if state.options.grid {
+        let step = 10f32.powf(camera.distance.max(1e-3).log10().floor()) * 0.25;
+        state.scene.lines.grid(step * 40.0, step);
+    }
+    if ctx.world_from_bone.len() != doc.skeleton.len() {
+        state.gizmo = None;
+        return;
+    }
+    if state.options.onion {
+        state.onion.update(doc, ctx.revision, state.options.onion_count);
+        state.onion.draw(&mut state.scene.lines, doc);
+    }
+    match &state.drag {
+        Some(Drag::Ik(d)) => {
+            state.chain_total = ik_drag::chain_bones(&doc.skeleton, d.bone, d.point, state.options.ik.chain_length, state.options.ik.lock_root, &mut state.chain);
+        }
+        _ => state.chain.clear(),
+    }
+    let style = BoneStyle { selection: ctx.selection, hover: state.hover, chain: &state.chain, xray: state.options.xray };
+    draw_bones::draw_skeleton(&mut state.scene, doc, ctx.world_from_bone, &style);
+    state.gizmo = match &state.drag {
+        Some(Drag::Ik(_)) => None,
+        _ => ctx.selection.and_then(|b| gizmo::layout(&doc.skeleton, ctx.world_from_bone, &doc.pose, b, &camera, viewport)),
+    };
+    if let Some(g) = &state.gizmo {
+        let active = match &state.drag {
+            Some(Drag::Gizmo(d)) => Some(d.handle),
+            _ => state.hover_handle,
+        };
+        g.draw(&mut state.scene, &camera, active);
+    }
+    if let Some(Drag::Ik(d)) = &state.drag {
+        let effector = ctx.world_from_bone[d.bone].transform_point3(d.point);
+        let size = camera.world_per_pixel(d.target, viewport.size.y) * 7.0;
+        let lines = &mut state.scene.overlay_lines;
+        lines.wide_line(effector, d.target, draw_bones::PIN, 1.5);
+        for axis in [camera.right() + camera.up(), camera.right() - camera.up()] {
+            lines.wide_line(d.target - axis * size, d.target + axis * size, [1.0, 1.0, 0.3, 1.0], 2.0);
+        }
+        lines.circle(d.target, camera.back(), size * 1.2, [1.0, 1.0, 0.3, 1.0], 1.5);
+    }
+}

@@ -1,0 +1,190 @@
+//! The animation editors in the real app (kittest): I keys the selected bone and the key shows
+//! in the curve plot; dragging a key in the plot changes the pose at that time; Space plays and
+//! the time advances; the curve editor with 20 curves × 2,000 keys stays above 60 fps.
+
+mod ui_support;
+
+use eframe::egui;
+use egui_kittest::Harness;
+use ossa::app::action::Action;
+use ossa::app::curve_editor::{CurveEditorState, show as show_curves};
+use ossa::model::animation::{AnimationEdit, Channel, Clip, Curve, Key};
+use ossa::model::document::Document;
+use ossa::model::edit::EditCommand;
+use ossa::model::joint::{Chart, Joint};
+use ossa::model::rotation::EulerOrder;
+use ossa::model::skeleton::{Bone, Skeleton};
+
+fn doc_of<'h>(h: &'h Harness<'static, ossa::app::OssaApp>) -> &'h Document {
+    h.state().editor().document()
+}
+
+/// The humanoid with `knee_l` selected, keyed at 0 s (0.5 rad) and 1 s (1.0 rad) by pressing I.
+fn keyed_knee() -> (Harness<'static, ossa::app::OssaApp>, usize) {
+    let mut h = ui_support::humanoid();
+    h.run();
+    let knee_bone = ui_support::bone(h.state(), "knee_l");
+    let knee = ui_support::dof(h.state(), "knee_l.angle");
+    h.state_mut().queue(Action::Select(Some(knee_bone)));
+    h.state_mut().queue(Action::Edit(EditCommand::SetCoordinate { dof: knee, value: 0.5, clamp: true }));
+    h.run();
+    h.key_press(egui::Key::I);
+    h.run();
+    h.state_mut().queue(Action::Edit(EditCommand::Animation(AnimationEdit::SetTime { time: 1.0 })));
+    h.state_mut().queue(Action::Edit(EditCommand::SetCoordinate { dof: knee, value: 1.0, clamp: true }));
+    h.run();
+    h.key_press(egui::Key::I);
+    h.run();
+    (h, knee)
+}
+
+#[test]
+fn pressing_i_keys_the_selected_bone_and_the_key_shows_in_the_plot() {
+    let mut h = ui_support::humanoid();
+    h.run();
+    let knee_bone = ui_support::bone(h.state(), "knee_l");
+    let knee = ui_support::dof(h.state(), "knee_l.angle");
+    h.state_mut().queue(Action::Select(Some(knee_bone)));
+    h.state_mut().queue(Action::Edit(EditCommand::SetCoordinate { dof: knee, value: 0.5, clamp: true }));
+    h.run();
+    assert!(doc_of(&h).clip.is_none());
+    assert!(h.state().animation_panels().curves.drawn_keys.is_empty());
+    h.key_press(egui::Key::I);
+    h.run();
+    let clip = doc_of(&h).clip.as_ref().unwrap_or_else(|| panic!("I made a clip"));
+    assert_eq!(clip.curve(knee).map(Curve::len), Some(1));
+    // Only the selected bone was keyed.
+    assert_eq!(clip.key_count(), 1);
+    let drawn = &h.state().animation_panels().curves.drawn_keys;
+    let knee_key = drawn.iter().find(|k| k.key.channel == Channel::Curve(knee)).unwrap_or_else(|| panic!("the key is drawn: {drawn:?}"));
+    assert_eq!(knee_key.at[0], 0.0);
+    assert!((knee_key.at[1] - 0.5f64.to_degrees()).abs() < 1e-9, "degrees in the plot");
+    // Alt+I deletes it again.
+    h.key_press_modifiers(egui::Modifiers::ALT, egui::Key::I);
+    h.run();
+    assert_eq!(doc_of(&h).clip.as_ref().map(Clip::key_count), Some(0));
+}
+
+#[test]
+fn dragging_a_key_in_the_plot_changes_the_pose_at_that_time() {
+    let (mut h, knee) = keyed_knee();
+    h.state_mut().queue(Action::Edit(EditCommand::Animation(AnimationEdit::SetTime { time: 0.0 })));
+    h.run();
+    assert_eq!(doc_of(&h).pose[knee], 0.5);
+    let key = *h
+        .state()
+        .animation_panels()
+        .curves
+        .drawn_keys
+        .iter()
+        .find(|k| k.key.channel == Channel::Curve(knee) && k.at[0] == 0.0)
+        .unwrap_or_else(|| panic!("the key at 0 s is drawn"));
+    let start = key.screen;
+    h.hover_at(start);
+    h.run();
+    h.drag_at(start);
+    h.step();
+    for i in 1..=6 {
+        h.hover_at(start + egui::vec2(0.0, -8.0 * i as f32));
+        h.step();
+    }
+    h.drop_at(start + egui::vec2(0.0, -48.0));
+    h.run();
+    let doc = doc_of(&h);
+    let value = doc.pose[knee];
+    assert!(value > 0.5 + 1e-3, "dragging the key up raised the knee at 0 s: {value}");
+    let clip = doc.clip.as_ref().unwrap_or_else(|| unreachable!());
+    assert_eq!(clip.curve(knee).map(|c| c.keys()[0].value), Some(value));
+    assert_eq!(clip.curve(knee).map(|c| c.keys()[0].time), Some(0.0), "time unchanged for a vertical drag");
+    // One undo step puts it back.
+    let before_undo = h.state().editor().undo_len();
+    h.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::Z);
+    h.run();
+    assert_eq!(h.state().editor().undo_len(), before_undo - 1);
+    assert_eq!(doc_of(&h).pose[knee], 0.5);
+}
+
+#[test]
+fn space_plays_and_the_time_advances() {
+    let (mut h, knee) = keyed_knee();
+    h.state_mut().queue(Action::Edit(EditCommand::Animation(AnimationEdit::SetTime { time: 0.0 })));
+    h.run();
+    h.key_press(egui::Key::Space);
+    h.step();
+    assert!(h.state().animation_panels().timeline.playing);
+    for _ in 0..20 {
+        h.step();
+    }
+    let t = doc_of(&h).time;
+    assert!(t > 0.1 && t < 1.0, "about 20 frames at 60 Hz: {t}");
+    let expected = doc_of(&h).clip.as_ref().and_then(|c| c.curve(knee)).and_then(|c| c.sample(t)).unwrap_or(f64::NAN);
+    assert_eq!(doc_of(&h).pose[knee], expected, "the pose follows the clip");
+    h.key_press(egui::Key::Space);
+    h.step();
+    let paused = doc_of(&h).time;
+    h.run_steps(5);
+    assert_eq!(doc_of(&h).time, paused, "paused");
+    // → steps one frame.
+    h.key_press(egui::Key::ArrowRight);
+    h.step();
+    let frame = (paused * 30.0).round();
+    assert!((doc_of(&h).time - (frame + 1.0) / 30.0).abs() < 1e-9);
+}
+
+/// A document with 20 animated coordinates of 2,000 keys each.
+fn big_document() -> Document {
+    let chart = Chart::Euler { order: EulerOrder::parse("XYZ").unwrap_or(EulerOrder::ALL[0]) };
+    let bones: Vec<Bone> = (0..7usize).map(|i| Bone::new(&format!("b{i}"), i.checked_sub(1), glam::Vec3::Y, Joint::Ball { chart, limits: Default::default() })).collect();
+    let skeleton = Skeleton::new(bones).unwrap_or_else(|e| panic!("{e}"));
+    let mut doc = Document::new("big", skeleton);
+    let mut clip = Clip::new("big", &doc.skeleton);
+    for d in 0..20 {
+        let keys: Vec<Key> = (0..2000).map(|k| Key::new(k as f64 / 30.0, ((k as f64) * 0.05 + d as f64).sin())).collect();
+        if let (Some(c), Ok(curve)) = (clip.curve_mut(d), Curve::from_keys(keys)) {
+            *c = curve;
+        }
+    }
+    clip.extend_to_keys();
+    doc.clip = Some(clip);
+    doc
+}
+
+#[test]
+fn the_curve_editor_draws_20_curves_of_2000_keys_at_60_fps() {
+    let doc = big_document();
+    let state = (CurveEditorState::default(), Vec::<std::time::Duration>::new());
+    let mut h = Harness::builder().with_size(egui::vec2(1280.0, 600.0)).build_ui_state(
+        move |ui, (editor, times): &mut (CurveEditorState, Vec<std::time::Duration>)| {
+            let started = std::time::Instant::now();
+            let _ = show_curves(ui, editor, &doc, None);
+            times.push(started.elapsed());
+            ui.ctx().request_repaint();
+        },
+        state,
+    );
+    h.run_steps(10);
+    h.state_mut().1.clear();
+    // Whole frames (layout, plot, tessellation), the pointer moving over the plot.
+    let mut frames = Vec::new();
+    for i in 0..120 {
+        h.hover_at(egui::pos2(600.0 + (i % 20) as f32, 300.0));
+        let started = std::time::Instant::now();
+        h.step();
+        frames.push(started.elapsed());
+    }
+    let (editor, panel_times) = h.state();
+    let panel_median = {
+        let mut p: Vec<f64> = panel_times.iter().map(|d| d.as_secs_f64() * 1e3).collect();
+        p.sort_by(f64::total_cmp);
+        p[p.len() / 2]
+    };
+    println!("curve editor panel alone: median {panel_median:.2} ms");
+    let times = &frames;
+    assert_eq!(editor.lines.len(), 20);
+    assert!(!editor.drawn_keys.is_empty());
+    let mut sorted: Vec<f64> = times.iter().map(|d| d.as_secs_f64() * 1e3).collect();
+    sorted.sort_by(f64::total_cmp);
+    let median = sorted[sorted.len() / 2];
+    println!("curve editor, 20 curves x 2000 keys: median {median:.2} ms, max {:.2} ms over {} frames ({} samples, {} key markers drawn)", sorted[sorted.len() - 1], sorted.len(), editor.samples_drawn, editor.drawn_keys.len());
+    assert!(median <= 16.0, "median frame {median} ms");
+}

@@ -1,0 +1,73 @@
+//! Proof that a warm `IkSolver::solve` does not allocate: a counting global allocator wraps the
+//! system one, and every solver runs one warm-up solve, then a counted one with the same sizes.
+
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+
+use glam::{Affine3A, Vec3};
+use ossa::model::fk;
+use ossa::model::ik::{Effector, IkSettings, IkSolver, Solver};
+use ossa::model::rigs;
+
+struct Counting;
+
+static COUNTING: AtomicBool = AtomicBool::new(false);
+static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
+
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        if COUNTING.load(Ordering::Relaxed) {
+            ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
+        }
+        unsafe { System.alloc(layout) }
+    }
+
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        unsafe { System.dealloc(ptr, layout) }
+    }
+
+    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
+        if COUNTING.load(Ordering::Relaxed) {
+            ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
+        }
+        unsafe { System.realloc(ptr, layout, new_size) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+/// Allocations made while running `f`.
+fn allocations(f: impl FnOnce()) -> usize {
+    ALLOCATIONS.store(0, Ordering::SeqCst);
+    COUNTING.store(true, Ordering::SeqCst);
+    f();
+    COUNTING.store(false, Ordering::SeqCst);
+    ALLOCATIONS.load(Ordering::SeqCst)
+}
+
+#[test]
+fn warm_solves_do_not_allocate() {
+    let rig = rigs::humanoid();
+    let names = ["hand_l", "hand_r", "foot_r"];
+    let [hand_l, hand_r, foot_r] = names.map(|n| rig.bone_index(n).unwrap());
+    let rest = rig.rest_pose();
+    let world = fk::world_transforms(&rig, &rest);
+    let at = |b: usize| Vec3::from(world[b].translation);
+    // Hands pulled in (elbows must bend, so the saddle escape runs too), one far out of reach.
+    let effectors = [Effector::new(hand_l, at(hand_l) + Vec3::new(-0.2, 0.1, 0.15)), Effector::new(hand_r, at(hand_r) + Vec3::new(2.0, 0.0, 0.0))];
+    let limbs = [Effector::new(hand_l, at(hand_l) + Vec3::new(-0.2, -0.1, 0.15)), Effector::new(foot_r, at(foot_r) + Vec3::new(0.0, 0.2, 0.1))];
+    let mut ik = IkSolver::new(&rig);
+    for solver in Solver::ALL {
+        let settings = IkSettings { solver, max_iterations: 60, restarts: 2, ..IkSettings::default() };
+        let (effectors, pins): (&[Effector], &[usize]) = if solver == Solver::TwoBone { (&limbs, &[]) } else { (&effectors, &[foot_r]) };
+        let mut q = rest.clone();
+        ik.solve(&rig, Affine3A::IDENTITY, &mut q, effectors, pins, &settings).unwrap();
+        let mut q = rest.clone();
+        let count = allocations(|| {
+            ik.solve(&rig, Affine3A::IDENTITY, &mut q, effectors, pins, &settings).unwrap();
+        });
+        assert_eq!(count, 0, "{solver:?}: {count} allocations in a warm solve");
+        assert!(ik.report().iterations > 0, "{solver:?} did some work");
+    }
+}

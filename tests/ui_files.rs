@@ -1,0 +1,185 @@
+//! Files through the editor's command path (no native dialog): broken files, save and reopen,
+//! the path-field fallback, autosave recovery and the unsaved-changes question on close.
+
+mod ui_support;
+
+use eframe::egui;
+use egui_kittest::kittest::Queryable;
+use ossa::app::AppConfig;
+use ossa::app::action::Action;
+use ossa::model::edit::EditCommand;
+use ui_support::{dof, harness, humanoid, notices, temp_dir};
+
+#[test]
+fn opening_a_broken_file_shows_what_is_wrong_and_where_and_keeps_the_document() {
+    let dir = temp_dir("broken");
+    let broken = dir.join("broken.ossa");
+    std::fs::write(&broken, "{\n  \"format\": \"ossa\",\n  \"version\": 1,\n  \"skeleton\": {\"bones\": [oops]}\n}\n").unwrap_or_default();
+    let mut h = humanoid();
+    let knee = dof(h.state(), "knee_l.angle");
+    h.state_mut().queue(Action::Edit(EditCommand::SetCoordinate { dof: knee, value: 0.5, clamp: true }));
+    h.run();
+    let before = h.state().editor().document().clone();
+
+    h.state_mut().queue(Action::Open(broken.display().to_string()));
+    h.run();
+    assert_eq!(h.state().editor().document(), &before, "the document is unchanged");
+    let messages = notices(h.state());
+    let message = messages.iter().find(|m| m.contains("broken.ossa")).unwrap_or_else(|| panic!("no error notification: {messages:?}"));
+    assert!(message.contains("line 4"), "says where: {message}");
+    assert!(h.query_by_label_contains("broken.ossa").is_some(), "the notification is on screen");
+
+    h.state_mut().queue(Action::Open(dir.join("missing.ossa").display().to_string()));
+    h.run();
+    assert!(notices(h.state()).iter().any(|m| m.contains("missing.ossa") && m.contains("cannot read")));
+    assert_eq!(h.state().editor().document(), &before);
+    let _ = std::fs::remove_dir_all(dir);
+}
+
+#[test]
+fn save_then_reopen_gives_the_same_pose() {
+    let dir = temp_dir("save");
+    let path = dir.join("posed.ossa");
+    let mut h = humanoid();
+    for (name, v) in [("knee_l.angle", 0.9), ("shoulder_r.z", -0.6), ("hip.ty", 0.8), ("hip.y", 0.25)] {
+        let d = dof(h.state(), name);
+        h.state_mut().queue(Action::Edit(EditCommand::SetCoordinate { dof: d, value: v, clamp: true }));
+    }
+    h.run();
+    let saved = h.state().editor().document().clone();
+    assert!(h.state().editor().is_modified());
+    h.state_mut().queue(Action::SaveAs(path.clone()));
+    h.run();
+    assert!(!h.state().editor().is_modified(), "saved");
+    assert_eq!(h.state().editor().file(), Some(&path));
+    assert_eq!(h.state().preferences().recent_files.first(), Some(&path.display().to_string()));
+
+    let mut reopened = harness(AppConfig { open: Some(path.display().to_string()), ..Default::default() });
+    reopened.run();
+    assert_eq!(reopened.state().editor().document().pose, saved.pose, "the same q, bit for bit");
+    assert_eq!(reopened.state().editor().document().skeleton, saved.skeleton);
+    assert!(!reopened.state().editor().is_modified());
+    let _ = std::fs::remove_dir_all(dir);
+}
+
+#[test]
+fn without_a_dialog_open_falls_back_to_a_path_field() {
+    let dir = temp_dir("prompt");
+    let path = dir.join("arm.ossa");
+    let arm = ossa::io::builtin_document("arm").unwrap_or_else(|| panic!("arm"));
+    ossa::io::project::save(&arm, &path).unwrap_or_else(|e| panic!("{e}"));
+    let mut h = humanoid();
+    h.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::O);
+    h.run();
+    h.get_by_label("file path").click();
+    h.run();
+    h.get_by_label("file path").type_text(&path.display().to_string());
+    h.run();
+    h.get_by_label("Open").click();
+    h.run();
+    assert_eq!(h.state().editor().document().name, "arm");
+    assert_eq!(h.state().editor().file(), Some(&path));
+    // Undo brings the humanoid back (opening is an undoable step).
+    h.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::Z);
+    h.run();
+    assert_eq!(h.state().editor().document().name, "humanoid");
+    let _ = std::fs::remove_dir_all(dir);
+}
+
+#[test]
+fn autosaved_work_is_offered_for_recovery_after_a_crash() {
+    let dir = temp_dir("autosave");
+    let autosave = dir.join("autosave.ossa");
+    let config = AppConfig { autosave_path: Some(autosave.clone()), ..Default::default() };
+    let mut h = harness(config.clone());
+    let knee = dof(h.state(), "knee_r.angle");
+    h.state_mut().queue(Action::Edit(EditCommand::SetCoordinate { dof: knee, value: 1.1, clamp: true }));
+    h.run();
+    let edited = h.state().editor().document().clone();
+    // A minute of egui time passes: the autosave is written.
+    let t = h.ctx.input(|i| i.time);
+    h.input_mut().time = Some(t + 61.0);
+    h.step();
+    h.input_mut().time = Some(t + 122.0);
+    h.step();
+    assert!(autosave.exists(), "autosave written after a minute");
+    drop(h); // the session "crashes": no clean exit
+
+    let mut h = harness(config.clone());
+    h.run();
+    assert!(h.state().recovery_pending());
+    assert_eq!(h.state().editor().document().pose, h.state().editor().document().skeleton.rest_pose(), "not yet recovered");
+    h.get_by_label("Recover").click();
+    h.run();
+    assert_eq!(h.state().editor().document().pose, edited.pose, "the work is back");
+    assert!(h.state().editor().is_modified(), "recovered work is unsaved");
+    assert!(!h.state().recovery_pending());
+
+    // Discarding deletes the autosave.
+    drop(h);
+    let mut h = harness(config);
+    h.run();
+    h.get_by_label("Discard").click();
+    h.run();
+    assert!(!autosave.exists());
+    let _ = std::fs::remove_dir_all(dir);
+}
+
+#[test]
+fn closing_with_unsaved_changes_asks_first() {
+    let mut h = humanoid();
+    let close = |h: &mut egui_kittest::Harness<'static, ossa::app::OssaApp>| {
+        h.input_mut().viewports.entry(egui::ViewportId::ROOT).or_default().events.push(egui::ViewportEvent::Close);
+        h.step();
+    };
+    let sent = |h: &egui_kittest::Harness<'static, ossa::app::OssaApp>, wanted: egui::ViewportCommand| {
+        h.output().viewport_output.get(&egui::ViewportId::ROOT).is_some_and(|v| v.commands.contains(&wanted))
+    };
+    close(&mut h);
+    assert!(!sent(&h, egui::ViewportCommand::CancelClose), "nothing to save: the window may close");
+
+    let knee = dof(h.state(), "knee_l.angle");
+    h.state_mut().queue(Action::Edit(EditCommand::SetCoordinate { dof: knee, value: 0.4, clamp: true }));
+    h.run();
+    close(&mut h);
+    assert!(sent(&h, egui::ViewportCommand::CancelClose), "unsaved changes: the close is held back");
+    h.run();
+    assert!(h.query_by_label("Unsaved changes").is_some(), "and the question is asked");
+    h.get_by_label("Cancel").click();
+    h.run();
+    assert!(h.query_by_label("Unsaved changes").is_none());
+    close(&mut h);
+    h.run();
+    h.get_by_label("Don't save").click();
+    h.step();
+    assert!(sent(&h, egui::ViewportCommand::Close), "the window closes without saving");
+}
+
+/// A file dropped onto the window, as the windowing backend hands it to egui.
+#[derive(Debug)]
+struct Dropped(std::path::PathBuf);
+
+impl egui::DroppedFile for Dropped {
+    fn path(&self) -> &std::path::Path {
+        &self.0
+    }
+
+    fn bytes(&self) -> Result<Vec<u8>, String> {
+        std::fs::read(&self.0).map_err(|e| e.to_string())
+    }
+}
+
+#[test]
+fn dropping_a_file_on_the_window_opens_it() {
+    let dir = temp_dir("drop");
+    let path = dir.join("tentacle.ossa");
+    let tentacle = ossa::io::builtin_document("tentacle").unwrap_or_else(|| panic!("tentacle"));
+    ossa::io::project::save(&tentacle, &path).unwrap_or_else(|e| panic!("{e}"));
+    let mut h = humanoid();
+    h.input_mut().dropped_files.push(std::sync::Arc::new(Dropped(path.clone())));
+    h.run();
+    assert_eq!(h.state().editor().document().name, "tentacle");
+    assert_eq!(h.state().editor().file(), Some(&path));
+    assert!(h.query_by_label("seg03.qw").is_some(), "the tentacle's quaternion coordinates are shown");
+    let _ = std::fs::remove_dir_all(dir);
+}
