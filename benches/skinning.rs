@@ -11,7 +11,7 @@ use ossa::model::mesh::{Geometry, Influences, Skin, SkinnedMesh};
 use ossa::model::rigs;
 use ossa::model::skinning::{Skinner, SkinningMethod};
 
-const VERTICES: usize = 10_000;
+const VERTICES: usize = 100_000;
 
 struct Rng(u64);
 impl Rng {

@@ -9,14 +9,22 @@ use ossa::model::{dofs, fk, rigs};
 use serde_json::Value;
 
 fn ossa(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_ossa")).args(args).output().expect("run ossa");
-    (out.status.code().unwrap_or(-1), String::from_utf8_lossy(&out.stdout).into_owned(), String::from_utf8_lossy(&out.stderr).into_owned())
+    let out = Command::new(env!("CARGO_BIN_EXE_ossa"))
+        .args(args)
+        .output()
+        .expect("run ossa");
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
 }
 
 fn json(args: &[&str]) -> Value {
     let (code, stdout, stderr) = ossa(args);
     assert_eq!(code, 0, "ossa {args:?} failed: {stderr}");
-    serde_json::from_str(&stdout).unwrap_or_else(|e| panic!("ossa {args:?}: not one JSON document ({e}): {stdout}"))
+    serde_json::from_str(&stdout)
+        .unwrap_or_else(|e| panic!("ossa {args:?}: not one JSON document ({e}): {stdout}"))
 }
 
 fn temp_file(name: &str, text: &str) -> PathBuf {
@@ -29,7 +37,14 @@ fn temp_file(name: &str, text: &str) -> PathBuf {
 fn known_target(bone: &str) -> (Vec<f64>, [f32; 3]) {
     let rig = rigs::humanoid();
     let mut q = rig.rest_pose();
-    for (name, value) in [("shoulder_l.y", -0.6), ("shoulder_l.z", 0.3), ("elbow_l.angle", 1.1), ("chest.x", 0.15), ("shoulder_r.y", 0.4), ("elbow_r.angle", 0.7)] {
+    for (name, value) in [
+        ("shoulder_l.y", -0.6),
+        ("shoulder_l.z", 0.3),
+        ("elbow_l.angle", 1.1),
+        ("chest.x", 0.15),
+        ("shoulder_r.y", 0.4),
+        ("elbow_r.angle", 0.7),
+    ] {
         q[rig.layout().index(name).unwrap()] = value;
     }
     assert!(dofs::within_limits(rig.layout(), rig.bones(), &q, 0.0));
@@ -51,25 +66,46 @@ fn fk_position(fk_json: &Value, bone: &str) -> [f64; 3] {
 }
 
 fn distance(a: [f64; 3], b: [f32; 3]) -> f64 {
-    (0..3).map(|i| (a[i] - b[i] as f64).powi(2)).sum::<f64>().sqrt()
+    (0..3)
+        .map(|i| (a[i] - b[i] as f64).powi(2))
+        .sum::<f64>()
+        .sqrt()
 }
 
 #[test]
 fn reached_pose_round_trips_through_fk() {
     let (_, target) = known_target("hand_l");
-    let out = json(&["ik", "builtin:humanoid", "--target", &target_arg("hand_l", target), "--json"]);
+    let out = json(&[
+        "ik",
+        "builtin:humanoid",
+        "--target",
+        &target_arg("hand_l", target),
+        "--json",
+    ]);
     assert_eq!(out["reached"], true, "{out}");
     assert!(out["iterations"].as_u64().unwrap() > 0);
     let residual = out["residuals"]["hand_l"].as_f64().unwrap();
     let tolerance = out["tolerance"].as_f64().unwrap();
-    assert!(residual <= tolerance && tolerance < 1e-3, "{residual} vs {tolerance}");
+    assert!(
+        residual <= tolerance && tolerance < 1e-3,
+        "{residual} vs {tolerance}"
+    );
     let rig = rigs::humanoid();
     let dofs = out["pose"]["dofs"].as_object().unwrap();
     assert_eq!(dofs.len(), rig.layout().len());
     let pose_file = temp_file("pose.json", &out["pose"].to_string());
-    let fk_out = json(&["fk", "builtin:humanoid", "--pose", pose_file.to_str().unwrap(), "--json"]);
+    let fk_out = json(&[
+        "fk",
+        "builtin:humanoid",
+        "--pose",
+        pose_file.to_str().unwrap(),
+        "--json",
+    ]);
     let hand = fk_position(&fk_out, "hand_l");
-    assert!(distance(hand, target) <= tolerance + 1e-6, "hand at {hand:?}, target {target:?}");
+    assert!(
+        distance(hand, target) <= tolerance + 1e-6,
+        "hand at {hand:?}, target {target:?}"
+    );
     std::fs::remove_file(pose_file).ok();
 }
 
@@ -78,19 +114,46 @@ fn pins_solvers_start_pose_tolerance_and_iterations() {
     let (truth, target) = known_target("hand_l");
     let target = target_arg("hand_l", target);
     // A pinned right hand stays where it was.
-    let out = json(&["ik", "builtin:humanoid", "--target", &target, "--pin", "hand_r", "--json"]);
+    let out = json(&[
+        "ik",
+        "builtin:humanoid",
+        "--target",
+        &target,
+        "--pin",
+        "hand_r",
+        "--json",
+    ]);
     assert_eq!(out["reached"], true, "{out}");
     let pin = out["pins"]["hand_r"].as_f64().unwrap();
     assert!(pin <= out["tolerance"].as_f64().unwrap());
     let pose_file = temp_file("pinned.json", &out["pose"].to_string());
-    let fk_out = json(&["fk", "builtin:humanoid", "--pose", pose_file.to_str().unwrap(), "--json"]);
+    let fk_out = json(&[
+        "fk",
+        "builtin:humanoid",
+        "--pose",
+        pose_file.to_str().unwrap(),
+        "--json",
+    ]);
     let rest = fk::world_transforms(&rigs::humanoid(), &rigs::humanoid().rest_pose());
     let hand_r_rest = rest[rigs::humanoid().bone_index("hand_r").unwrap()].translation;
-    assert!(distance(fk_position(&fk_out, "hand_r"), [hand_r_rest.x, hand_r_rest.y, hand_r_rest.z]) < 1e-3);
+    assert!(
+        distance(
+            fk_position(&fk_out, "hand_r"),
+            [hand_r_rest.x, hand_r_rest.y, hand_r_rest.z]
+        ) < 1e-3
+    );
     std::fs::remove_file(pose_file).ok();
     // Every solver runs and names itself; the analytic limb solver reaches a limb target.
     for solver in ["dls", "ccd", "fabrik", "two-bone"] {
-        let out = json(&["ik", "builtin:humanoid", "--target", &target, "--solver", solver, "--json"]);
+        let out = json(&[
+            "ik",
+            "builtin:humanoid",
+            "--target",
+            &target,
+            "--solver",
+            solver,
+            "--json",
+        ]);
         assert_eq!(out["solver"], solver);
         assert!(out["residuals"]["hand_l"].as_f64().unwrap().is_finite());
         if solver == "dls" || solver == "two-bone" {
@@ -99,17 +162,46 @@ fn pins_solvers_start_pose_tolerance_and_iterations() {
     }
     // Starting from the known pose: already there, no iterations.
     let rig = rigs::humanoid();
-    let start = temp_file("start.json", &ossa::io::pose::to_json(rig.layout(), &truth).to_string());
-    let out = json(&["ik", "builtin:humanoid", "--target", &target, "--pose", start.to_str().unwrap(), "--json"]);
+    let start = temp_file(
+        "start.json",
+        &ossa::io::pose::to_json(rig.layout(), &truth).to_string(),
+    );
+    let out = json(&[
+        "ik",
+        "builtin:humanoid",
+        "--target",
+        &target,
+        "--pose",
+        start.to_str().unwrap(),
+        "--json",
+    ]);
     assert_eq!(out["iterations"], 0);
     assert_eq!(out["reached"], true);
     std::fs::remove_file(start).ok();
     // A loose tolerance is met sooner; one iteration towards a far target is not enough.
-    let loose = json(&["ik", "builtin:humanoid", "--target", &target, "--tolerance", "0.05", "--json"]);
+    let loose = json(&[
+        "ik",
+        "builtin:humanoid",
+        "--target",
+        &target,
+        "--tolerance",
+        "0.05",
+        "--json",
+    ]);
     let tight = json(&["ik", "builtin:humanoid", "--target", &target, "--json"]);
     assert!(loose["iterations"].as_u64() < tight["iterations"].as_u64());
     assert_eq!(loose["tolerance"], 0.05);
-    let (code, stdout, _) = ossa(&["ik", "builtin:humanoid", "--target", "hand_l=3,1,0", "--max-iterations", "1", "--restarts", "0", "--json"]);
+    let (code, stdout, _) = ossa(&[
+        "ik",
+        "builtin:humanoid",
+        "--target",
+        "hand_l=3,1,0",
+        "--max-iterations",
+        "1",
+        "--restarts",
+        "0",
+        "--json",
+    ]);
     assert_eq!(code, 0, "unreached still exits 0");
     let out: Value = serde_json::from_str(&stdout).unwrap();
     assert_eq!(out["reached"], false);
@@ -138,29 +230,115 @@ fn free_root_lets_the_hip_move() {
 #[test]
 fn table_output_without_json() {
     let (_, target) = known_target("hand_l");
-    let (code, stdout, _) = ossa(&["ik", "builtin:humanoid", "--target", &target_arg("hand_l", target)]);
+    let (code, stdout, _) = ossa(&[
+        "ik",
+        "builtin:humanoid",
+        "--target",
+        &target_arg("hand_l", target),
+    ]);
     assert_eq!(code, 0);
-    assert!(stdout.contains("reached after") && stdout.contains("hand_l"), "{stdout}");
+    assert!(
+        stdout.contains("reached after") && stdout.contains("hand_l"),
+        "{stdout}"
+    );
 }
 
 #[test]
 fn bad_input_exits_2_with_one_line_and_no_output() {
     let cases: &[&[&str]] = &[
         &["ik", "builtin:humanoid", "--target", "nose=0,1,0", "--json"],
-        &["ik", "builtin:humanoid", "--target", "hand_l=NaN,1,0", "--json"],
-        &["ik", "builtin:humanoid", "--target", "hand_l=inf,1,0", "--json"],
-        &["ik", "builtin:humanoid", "--target", "hand_l=1e39,1,0", "--json"],
+        &[
+            "ik",
+            "builtin:humanoid",
+            "--target",
+            "hand_l=NaN,1,0",
+            "--json",
+        ],
+        &[
+            "ik",
+            "builtin:humanoid",
+            "--target",
+            "hand_l=inf,1,0",
+            "--json",
+        ],
+        &[
+            "ik",
+            "builtin:humanoid",
+            "--target",
+            "hand_l=1e39,1,0",
+            "--json",
+        ],
         &["ik", "builtin:humanoid", "--target", "hand_l=0,1", "--json"],
         &["ik", "builtin:humanoid", "--target", "hand_l", "--json"],
         &["ik", "builtin:humanoid", "--json"],
-        &["ik", "builtin:humanoid", "--target", "hand_l=0,1,0", "--pin", "tail", "--json"],
-        &["ik", "builtin:humanoid", "--target", "hand_l=0,1,0", "--solver", "magic", "--json"],
-        &["ik", "builtin:humanoid", "--target", "head=0,1,0", "--solver", "two-bone", "--json"],
-        &["ik", "builtin:humanoid", "--target", "hand_l=0,1,0", "--tolerance", "-1", "--json"],
-        &["ik", "builtin:humanoid", "--target", "hand_l=0,1,0", "--max-iterations", "many", "--json"],
-        &["ik", "builtin:nothing", "--target", "hand_l=0,1,0", "--json"],
-        &["ik", "builtin:humanoid", "--target", "hand_l=0,1,0", "--pose", "/nonexistent/pose.json", "--json"],
-        &["ik", "builtin:humanoid", "--target", "hand_l=0,1,0", "--bogus"],
+        &[
+            "ik",
+            "builtin:humanoid",
+            "--target",
+            "hand_l=0,1,0",
+            "--pin",
+            "tail",
+            "--json",
+        ],
+        &[
+            "ik",
+            "builtin:humanoid",
+            "--target",
+            "hand_l=0,1,0",
+            "--solver",
+            "magic",
+            "--json",
+        ],
+        &[
+            "ik",
+            "builtin:humanoid",
+            "--target",
+            "head=0,1,0",
+            "--solver",
+            "two-bone",
+            "--json",
+        ],
+        &[
+            "ik",
+            "builtin:humanoid",
+            "--target",
+            "hand_l=0,1,0",
+            "--tolerance",
+            "-1",
+            "--json",
+        ],
+        &[
+            "ik",
+            "builtin:humanoid",
+            "--target",
+            "hand_l=0,1,0",
+            "--max-iterations",
+            "many",
+            "--json",
+        ],
+        &[
+            "ik",
+            "builtin:nothing",
+            "--target",
+            "hand_l=0,1,0",
+            "--json",
+        ],
+        &[
+            "ik",
+            "builtin:humanoid",
+            "--target",
+            "hand_l=0,1,0",
+            "--pose",
+            "/nonexistent/pose.json",
+            "--json",
+        ],
+        &[
+            "ik",
+            "builtin:humanoid",
+            "--target",
+            "hand_l=0,1,0",
+            "--bogus",
+        ],
     ];
     for args in cases {
         let (code, stdout, stderr) = ossa(args);

@@ -55,8 +55,14 @@ fn random_pose(s: &Skeleton, rng: &mut Rng) -> Vec<f64> {
 
 /// The point each effector bone drags: its origin, or its tail when no joint moves the origin.
 fn effector_point(s: &Skeleton, bone: usize) -> Vec3 {
-    let moved = s.ancestors(bone).skip(1).any(|j| s.layout().bone_dofs(j).len() > 0 && !matches!(s.bones()[j].joint, Joint::Free { .. }));
-    if moved { Vec3::ZERO } else { s.bones()[bone].tail }
+    let moved = s.ancestors(bone).skip(1).any(|j| {
+        !s.layout().bone_dofs(j).is_empty() && !matches!(s.bones()[j].joint, Joint::Free { .. })
+    });
+    if moved {
+        Vec3::ZERO
+    } else {
+        s.bones()[bone].tail
+    }
 }
 
 fn world_point(s: &Skeleton, root: Affine3A, q: &[f64], bone: usize, point: Vec3) -> Vec3 {
@@ -66,22 +72,46 @@ fn world_point(s: &Skeleton, root: Affine3A, q: &[f64], bone: usize, point: Vec3
 }
 
 fn settings(solver: Solver) -> IkSettings {
-    IkSettings { solver, max_iterations: if solver == Solver::Dls { 100 } else { 400 }, ..IkSettings::default() }
+    IkSettings {
+        solver,
+        max_iterations: if solver == Solver::Dls { 100 } else { 400 },
+        ..IkSettings::default()
+    }
 }
 
 fn with_restarts(solver: Solver, restarts: usize) -> IkSettings {
-    IkSettings { restarts, ..settings(solver) }
+    IkSettings {
+        restarts,
+        ..settings(solver)
+    }
 }
 
 const ROOTS: [Affine3A; 3] = [
     Affine3A::IDENTITY,
-    Affine3A::from_cols(glam::Vec3A::new(2.5, 0.0, 0.0), glam::Vec3A::new(0.0, 2.5, 0.0), glam::Vec3A::new(0.0, 0.0, 2.5), glam::Vec3A::new(1.0, -2.0, 0.5)),
-    Affine3A::from_cols(glam::Vec3A::new(-1.0, 0.0, 0.0), glam::Vec3A::new(0.0, 1.0, 0.0), glam::Vec3A::new(0.0, 0.0, 1.0), glam::Vec3A::ZERO),
+    Affine3A::from_cols(
+        glam::Vec3A::new(2.5, 0.0, 0.0),
+        glam::Vec3A::new(0.0, 2.5, 0.0),
+        glam::Vec3A::new(0.0, 0.0, 2.5),
+        glam::Vec3A::new(1.0, -2.0, 0.5),
+    ),
+    Affine3A::from_cols(
+        glam::Vec3A::new(-1.0, 0.0, 0.0),
+        glam::Vec3A::new(0.0, 1.0, 0.0),
+        glam::Vec3A::new(0.0, 0.0, 1.0),
+        glam::Vec3A::ZERO,
+    ),
 ];
 
 /// Success rate of `solver` on random reachable single-effector targets of `rig`, from rest
 /// (`warm = false`) or from random poses; every result must respect every limit.
-fn success_rate(rig: &Skeleton, settings: IkSettings, root: Affine3A, warm: bool, trials: usize, seed: u64) -> f64 {
+fn success_rate(
+    rig: &Skeleton,
+    settings: IkSettings,
+    root: Affine3A,
+    warm: bool,
+    trials: usize,
+    seed: u64,
+) -> f64 {
     let solver = settings.solver;
     let mut rng = Rng(seed);
     let mut ik = IkSolver::new(rig);
@@ -92,16 +122,29 @@ fn success_rate(rig: &Skeleton, settings: IkSettings, root: Affine3A, warm: bool
             let point = effector_point(rig, bone);
             let truth = random_pose(rig, &mut rng);
             let target = world_point(rig, root, &truth, bone, point);
-            let mut q = if warm { random_pose(rig, &mut rng) } else { rig.rest_pose() };
+            let mut q = if warm {
+                random_pose(rig, &mut rng)
+            } else {
+                rig.rest_pose()
+            };
             let effector = Effector::new(bone, target).with_point(point);
-            let report = ik.solve(rig, root, &mut q, &[effector], &[], &settings).unwrap();
-            assert!(q.iter().all(|v| v.is_finite()), "{solver:?}: non-finite pose");
-            assert!(dofs::within_limits(rig.layout(), rig.bones(), &q, 1e-9), "{solver:?}: limits violated");
+            let report = ik
+                .solve(rig, root, &mut q, &[effector], &[], &settings)
+                .unwrap();
+            assert!(
+                q.iter().all(|v| v.is_finite()),
+                "{solver:?}: non-finite pose"
+            );
+            assert!(
+                dofs::within_limits(rig.layout(), rig.bones(), &q, 1e-9),
+                "{solver:?}: limits violated"
+            );
             let residual = (world_point(rig, root, &q, bone, point) - target).length() as f64;
-            assert!((residual - report.residuals[0]).abs() < 1e-5, "report residual {} vs {residual}", report.residuals[0]);
-            if !report.reached && std::env::var("IK_DEBUG").is_ok() {
-                println!("  miss {} iters {} residual {:.2e} tol {:.1e} hist {:?}", rig.bones()[bone].name, report.iterations, residual, report.tolerance, &report.residual_history[report.residual_history.len().saturating_sub(4)..]);
-            }
+            assert!(
+                (residual - report.residuals[0]).abs() < 1e-5,
+                "report residual {} vs {residual}",
+                report.residuals[0]
+            );
             if report.reached {
                 assert!(residual <= report.tolerance * 1.0001 + 1e-6);
                 reached += 1;
@@ -135,9 +178,24 @@ fn every_solver_reaches_random_targets_on_every_rig() {
         for solver in [Solver::Dls, Solver::Ccd, Solver::Fabrik] {
             for warm in [false, true] {
                 for restarts in [0, 6] {
-                    let rate = success_rate(&rig, with_restarts(solver, restarts), Affine3A::IDENTITY, warm, 40, 17);
-                    println!("{name:>9} {:>6} from {:>4} restarts {restarts}: {:5.1}%", solver.name(), if warm { "warm" } else { "rest" }, rate * 100.0);
-                    assert!(rate >= floor(solver, warm, restarts), "{name} {solver:?} warm={warm} restarts={restarts}: {rate}");
+                    let rate = success_rate(
+                        &rig,
+                        with_restarts(solver, restarts),
+                        Affine3A::IDENTITY,
+                        warm,
+                        40,
+                        17,
+                    );
+                    println!(
+                        "{name:>9} {:>6} from {:>4} restarts {restarts}: {:5.1}%",
+                        solver.name(),
+                        if warm { "warm" } else { "rest" },
+                        rate * 100.0
+                    );
+                    assert!(
+                        rate >= floor(solver, warm, restarts),
+                        "{name} {solver:?} warm={warm} restarts={restarts}: {rate}"
+                    );
                 }
             }
         }
@@ -152,7 +210,10 @@ fn scaled_and_mirrored_roots_change_nothing() {
             for solver in [Solver::Dls, Solver::Ccd, Solver::Fabrik] {
                 for warm in [false, true] {
                     let rate = success_rate(&rig, with_restarts(solver, 6), root, warm, 10, 99);
-                    assert!(rate >= floor(solver, warm, 6) - 0.05, "{name} {solver:?} root {root:?}: {rate}");
+                    assert!(
+                        rate >= floor(solver, warm, 6) - 0.05,
+                        "{name} {solver:?} root {root:?}: {rate}"
+                    );
                 }
             }
         }
@@ -173,7 +234,8 @@ fn perturbed(rig: &Skeleton, truth: &[f64], bones: &[&str], rng: &mut Rng) -> Ve
 #[test]
 fn two_effectors_and_a_pin_hold_together() {
     let rig = rigs::humanoid();
-    let [hand_l, foot_r, hand_r] = ["hand_l", "foot_r", "hand_r"].map(|n| rig.bone_index(n).unwrap());
+    let [hand_l, foot_r, hand_r] =
+        ["hand_l", "foot_r", "hand_r"].map(|n| rig.bone_index(n).unwrap());
     let mut ik = IkSolver::new(&rig);
     let mut rng = Rng(23);
     for root in ROOTS {
@@ -181,19 +243,44 @@ fn two_effectors_and_a_pin_hold_together() {
         let trials = 30;
         for _ in 0..trials {
             let truth = random_pose(&rig, &mut rng);
-            let mut q = perturbed(&rig, &truth, &["clavicle_l", "shoulder_l", "elbow_l", "thigh_r", "knee_r"], &mut rng);
+            let mut q = perturbed(
+                &rig,
+                &truth,
+                &["clavicle_l", "shoulder_l", "elbow_l", "thigh_r", "knee_r"],
+                &mut rng,
+            );
             let pinned_at = world_point(&rig, root, &q, hand_r, Vec3::ZERO);
-            let effectors = [hand_l, foot_r].map(|b| Effector::new(b, world_point(&rig, root, &truth, b, Vec3::ZERO)));
-            let report = ik.solve(&rig, root, &mut q, &effectors, &[hand_r], &with_restarts(Solver::Dls, 4)).unwrap();
+            let effectors = [hand_l, foot_r]
+                .map(|b| Effector::new(b, world_point(&rig, root, &truth, b, Vec3::ZERO)));
+            let report = ik
+                .solve(
+                    &rig,
+                    root,
+                    &mut q,
+                    &effectors,
+                    &[hand_r],
+                    &with_restarts(Solver::Dls, 4),
+                )
+                .unwrap();
             assert!(dofs::within_limits(rig.layout(), rig.bones(), &q, 1e-9));
-            let pin_moved = (world_point(&rig, root, &q, hand_r, Vec3::ZERO) - pinned_at).length() as f64;
+            let pin_moved =
+                (world_point(&rig, root, &q, hand_r, Vec3::ZERO) - pinned_at).length() as f64;
             assert!((pin_moved - report.pin_residuals[0]).abs() < 1e-5);
             if report.reached {
-                assert!(report.residuals.iter().chain(&report.pin_residuals).all(|&r| r <= report.tolerance));
+                assert!(
+                    report
+                        .residuals
+                        .iter()
+                        .chain(&report.pin_residuals)
+                        .all(|&r| r <= report.tolerance)
+                );
                 reached += 1;
             }
         }
-        assert!(reached as f64 >= 0.95 * trials as f64, "root {root:?}: {reached}/{trials}");
+        assert!(
+            reached as f64 >= 0.95 * trials as f64,
+            "root {root:?}: {reached}/{trials}"
+        );
     }
 }
 
@@ -203,21 +290,49 @@ fn pins_hold_the_feet_while_a_free_root_crouches() {
     let [head, foot_l, foot_r] = ["head", "foot_l", "foot_r"].map(|n| rig.bone_index(n).unwrap());
     let mut ik = IkSolver::new(&rig);
     let rest = rig.rest_pose();
-    let feet = [foot_l, foot_r].map(|b| world_point(&rig, Affine3A::IDENTITY, &rest, b, Vec3::ZERO));
+    let feet =
+        [foot_l, foot_r].map(|b| world_point(&rig, Affine3A::IDENTITY, &rest, b, Vec3::ZERO));
     let head_at = world_point(&rig, Affine3A::IDENTITY, &rest, head, Vec3::ZERO);
     let target = head_at - Vec3::new(0.0, 0.25, -0.05);
     let mut q = rest.clone();
-    let settings = IkSettings { lock_root: false, ..IkSettings::default() };
-    let report = ik.solve(&rig, Affine3A::IDENTITY, &mut q, &[Effector::new(head, target)], &[foot_l, foot_r], &settings).unwrap();
+    let settings = IkSettings {
+        lock_root: false,
+        ..IkSettings::default()
+    };
+    let report = ik
+        .solve(
+            &rig,
+            Affine3A::IDENTITY,
+            &mut q,
+            &[Effector::new(head, target)],
+            &[foot_l, foot_r],
+            &settings,
+        )
+        .unwrap();
     assert!(report.reached, "{report:?}");
     for (b, at) in [foot_l, foot_r].iter().zip(feet) {
-        assert!((world_point(&rig, Affine3A::IDENTITY, &q, *b, Vec3::ZERO) - at).length() <= report.tolerance as f32 * 1.01);
+        assert!(
+            (world_point(&rig, Affine3A::IDENTITY, &q, *b, Vec3::ZERO) - at).length()
+                <= report.tolerance as f32 * 1.01
+        );
     }
     let hip = rig.layout().bone_dofs(0);
-    assert!((q[hip.start + 1] - rest[hip.start + 1]).abs() > 0.01, "the hip moved down: {}", q[hip.start + 1]);
+    assert!(
+        (q[hip.start + 1] - rest[hip.start + 1]).abs() > 0.01,
+        "the hip moved down: {}",
+        q[hip.start + 1]
+    );
     // The same drag with the root locked leaves the root's coordinates exactly alone.
     let mut locked = rest.clone();
-    ik.solve(&rig, Affine3A::IDENTITY, &mut locked, &[Effector::new(head, target)], &[foot_l, foot_r], &IkSettings::default()).unwrap();
+    ik.solve(
+        &rig,
+        Affine3A::IDENTITY,
+        &mut locked,
+        &[Effector::new(head, target)],
+        &[foot_l, foot_r],
+        &IkSettings::default(),
+    )
+    .unwrap();
     assert_eq!(locked[hip.clone()], rest[hip]);
 }
 
@@ -225,7 +340,10 @@ fn pins_hold_the_feet_while_a_free_root_crouches() {
 fn chain_length_limits_the_joints_that_move() {
     let rig = rigs::humanoid();
     let hand = rig.bone_index("hand_l").unwrap();
-    let allowed: Vec<usize> = ["elbow_l", "shoulder_l"].iter().flat_map(|n| rig.layout().bone_dofs(rig.bone_index(n).unwrap())).collect();
+    let allowed: Vec<usize> = ["elbow_l", "shoulder_l"]
+        .iter()
+        .flat_map(|n| rig.layout().bone_dofs(rig.bone_index(n).unwrap()))
+        .collect();
     let mut rng = Rng(8);
     let mut ik = IkSolver::new(&rig);
     for _ in 0..20 {
@@ -233,11 +351,28 @@ fn chain_length_limits_the_joints_that_move() {
         let mut q = perturbed(&rig, &truth, &["shoulder_l", "elbow_l"], &mut rng);
         let start = q.clone();
         let target = world_point(&rig, Affine3A::IDENTITY, &truth, hand, Vec3::ZERO);
-        let settings = IkSettings { chain_length: 2, restarts: 4, ..IkSettings::default() };
-        let report = ik.solve(&rig, Affine3A::IDENTITY, &mut q, &[Effector::new(hand, target)], &[], &settings).unwrap();
+        let settings = IkSettings {
+            chain_length: 2,
+            restarts: 4,
+            ..IkSettings::default()
+        };
+        let report = ik
+            .solve(
+                &rig,
+                Affine3A::IDENTITY,
+                &mut q,
+                &[Effector::new(hand, target)],
+                &[],
+                &settings,
+            )
+            .unwrap();
         assert!(report.reached, "{:?}", report.residuals);
         for (k, (a, b)) in q.iter().zip(&start).enumerate() {
-            assert!(allowed.contains(&k) || a == b, "{} changed", rig.layout().dofs()[k].name);
+            assert!(
+                allowed.contains(&k) || a == b,
+                "{} changed",
+                rig.layout().dofs()[k].name
+            );
         }
     }
 }
@@ -255,18 +390,43 @@ fn orientation_targets_and_tail_points() {
         let (_, rotation, position) = world[hand].to_scale_rotation_translation();
         let mut q = rig.rest_pose();
         let effector = Effector::new(hand, position).with_orientation(rotation);
-        let report = ik.solve(&rig, Affine3A::IDENTITY, &mut q, &[effector], &[], &with_restarts(Solver::Dls, 6)).unwrap();
+        let report = ik
+            .solve(
+                &rig,
+                Affine3A::IDENTITY,
+                &mut q,
+                &[effector],
+                &[],
+                &with_restarts(Solver::Dls, 6),
+            )
+            .unwrap();
         if report.reached {
             reached += 1;
-            assert!(report.orientation_residuals[0] < 1e-3, "{:?}", report.orientation_residuals);
+            assert!(
+                report.orientation_residuals[0] < 1e-3,
+                "{:?}",
+                report.orientation_residuals
+            );
         }
         // The editor drags a bone's tail: an effector point in bone coordinates.
         let tail = rig.bones()[hand].tail;
         let target = world[hand].transform_point3(tail);
         let mut q = rig.rest_pose();
-        let report = ik.solve(&rig, Affine3A::IDENTITY, &mut q, &[Effector::new(hand, target).with_point(tail)], &[], &with_restarts(Solver::Dls, 6)).unwrap();
+        let report = ik
+            .solve(
+                &rig,
+                Affine3A::IDENTITY,
+                &mut q,
+                &[Effector::new(hand, target).with_point(tail)],
+                &[],
+                &with_restarts(Solver::Dls, 6),
+            )
+            .unwrap();
         assert!(report.reached);
-        assert!((world_point(&rig, Affine3A::IDENTITY, &q, hand, tail) - target).length() as f64 <= report.tolerance * 1.01);
+        assert!(
+            (world_point(&rig, Affine3A::IDENTITY, &q, hand, tail) - target).length() as f64
+                <= report.tolerance * 1.01
+        );
     }
     assert!(reached >= 19, "{reached}/20 orientation targets");
 }
@@ -277,23 +437,52 @@ fn settles(rig: &Skeleton, bone: usize, target: Vec3, solver: Solver, root: Affi
     let mut ik = IkSolver::new(rig);
     let mut q = rig.rest_pose();
     let s = settings(solver);
-    let report = ik.solve(rig, root, &mut q, &[Effector::new(bone, target)], &[], &s).unwrap().clone();
+    let report = ik
+        .solve(rig, root, &mut q, &[Effector::new(bone, target)], &[], &s)
+        .unwrap()
+        .clone();
     assert!(!report.reached);
     assert!(q.iter().all(|v| v.is_finite()));
     assert!(dofs::within_limits(rig.layout(), rig.bones(), &q, 1e-9));
     let history = &report.residual_history;
     if solver != Solver::Fabrik {
         for w in history.windows(2) {
-            assert!(w[1] <= w[0] + 1e-12, "{solver:?}: error grew {} -> {}", w[0], w[1]);
+            assert!(
+                w[1] <= w[0] + 1e-12,
+                "{solver:?}: error grew {} -> {}",
+                w[0],
+                w[1]
+            );
         }
     }
     assert!(report.residuals[0] <= history[0] + 1e-12);
-    assert!(report.iterations < s.max_iterations, "{solver:?} settled before the iteration cap");
+    assert!(
+        report.iterations < s.max_iterations,
+        "{solver:?} settled before the iteration cap"
+    );
     let settled = q.clone();
-    let again = ik.solve(rig, root, &mut q, &[Effector::new(bone, target)], &[], &s).unwrap();
-    assert!((again.residuals[0] - report.residuals[0]).abs() < 1e-6, "{solver:?} {}: no drift {} -> {} ({} iterations, then {}; history {:?})", rig.bones()[bone].name, report.residuals[0], again.residuals[0], report.iterations, again.iterations, &report.residual_history[report.residual_history.len().saturating_sub(5)..]);
-    let moved = q.iter().zip(&settled).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
-    assert!(moved < 1e-3, "{solver:?}: the settled pose moved by {moved}");
+    let again = ik
+        .solve(rig, root, &mut q, &[Effector::new(bone, target)], &[], &s)
+        .unwrap();
+    assert!(
+        (again.residuals[0] - report.residuals[0]).abs() < 1e-6,
+        "{solver:?} {}: no drift {} -> {} ({} iterations, then {}; history {:?})",
+        rig.bones()[bone].name,
+        report.residuals[0],
+        again.residuals[0],
+        report.iterations,
+        again.iterations,
+        &report.residual_history[report.residual_history.len().saturating_sub(5)..]
+    );
+    let moved = q
+        .iter()
+        .zip(&settled)
+        .map(|(a, b)| (a - b).abs())
+        .fold(0.0, f64::max);
+    assert!(
+        moved < 1e-3,
+        "{solver:?}: the settled pose moved by {moved}"
+    );
 }
 
 #[test]
@@ -304,11 +493,35 @@ fn unreachable_targets_stretch_and_settle() {
     for root in ROOTS {
         for solver in [Solver::Dls, Solver::Ccd, Solver::Fabrik] {
             let far = |v: Vec3| root.transform_point3(v);
-            settles(&humanoid, humanoid.bone_index("hand_l").unwrap(), far(Vec3::new(3.0, 1.2, 0.5)), solver, root);
+            settles(
+                &humanoid,
+                humanoid.bone_index("hand_l").unwrap(),
+                far(Vec3::new(3.0, 1.2, 0.5)),
+                solver,
+                root,
+            );
             // Behind a locked root: the foot cannot rise above the head.
-            settles(&humanoid, humanoid.bone_index("foot_l").unwrap(), far(Vec3::new(0.1, 3.0, 0.0)), solver, root);
-            settles(&arm, arm.bone_index("tool").unwrap(), far(Vec3::new(4.0, 3.0, -2.0)), solver, root);
-            settles(&tentacle, tentacle.bone_index("tip").unwrap(), far(Vec3::new(1.0, -3.0, 2.0)), solver, root);
+            settles(
+                &humanoid,
+                humanoid.bone_index("foot_l").unwrap(),
+                far(Vec3::new(0.1, 3.0, 0.0)),
+                solver,
+                root,
+            );
+            settles(
+                &arm,
+                arm.bone_index("tool").unwrap(),
+                far(Vec3::new(4.0, 3.0, -2.0)),
+                solver,
+                root,
+            );
+            settles(
+                &tentacle,
+                tentacle.bone_index("tip").unwrap(),
+                far(Vec3::new(1.0, -3.0, 2.0)),
+                solver,
+                root,
+            );
         }
     }
 }
@@ -319,34 +532,66 @@ fn a_thousand_drag_steps_out_of_reach_and_back_never_jump() {
     let hand = rig.bone_index("hand_l").unwrap();
     let mut ik = IkSolver::new(&rig);
     let mut q = rig.rest_pose();
-    let start = world_point(&rig, Affine3A::IDENTITY, &q, hand, Vec3::ZERO) + Vec3::new(-0.1, 0.0, 0.1);
+    let start =
+        world_point(&rig, Affine3A::IDENTITY, &q, hand, Vec3::ZERO) + Vec3::new(-0.1, 0.0, 0.1);
     let steps = 1000;
     let path = |k: usize| {
         let t = k as f32 / steps as f32;
         let out = 1.0 - (2.0 * t - 1.0).abs(); // 0 → 1 → 0
-        start + Vec3::new(0.9 * out, 0.15 * (std::f32::consts::TAU * t).sin(), 0.2 * (std::f32::consts::TAU * 2.0 * t).sin())
+        start
+            + Vec3::new(
+                0.9 * out,
+                0.15 * (std::f32::consts::TAU * t).sin(),
+                0.2 * (std::f32::consts::TAU * 2.0 * t).sin(),
+            )
     };
     let mut previous_hand = world_point(&rig, Affine3A::IDENTITY, &q, hand, Vec3::ZERO);
     let (mut max_dq, mut max_jump, mut max_step, mut reached) = (0.0f64, 0.0f32, 0.0f32, 0);
     for k in 0..=steps {
         let before = q.clone();
-        let report = ik.solve(&rig, Affine3A::IDENTITY, &mut q, &[Effector::new(hand, path(k))], &[], &IkSettings::default()).unwrap();
+        let report = ik
+            .solve(
+                &rig,
+                Affine3A::IDENTITY,
+                &mut q,
+                &[Effector::new(hand, path(k))],
+                &[],
+                &IkSettings::default(),
+            )
+            .unwrap();
         reached += report.reached as usize;
-        assert!(q.iter().all(|v| v.is_finite()) && dofs::within_limits(rig.layout(), rig.bones(), &q, 1e-9));
+        assert!(
+            q.iter().all(|v| v.is_finite())
+                && dofs::within_limits(rig.layout(), rig.bones(), &q, 1e-9)
+        );
         let now = world_point(&rig, Affine3A::IDENTITY, &q, hand, Vec3::ZERO);
         if k > 0 {
-            max_dq = max_dq.max(q.iter().zip(&before).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max));
+            max_dq = max_dq.max(
+                q.iter()
+                    .zip(&before)
+                    .map(|(a, b)| (a - b).abs())
+                    .fold(0.0, f64::max),
+            );
             max_jump = max_jump.max((now - previous_hand).length());
             max_step = max_step.max((path(k) - path(k - 1)).length());
         }
         previous_hand = now;
     }
-    println!("drag: max |dq| {max_dq:.4} rad, max hand jump {max_jump:.4} m, max target step {max_step:.4} m, reached {reached}/{}", steps + 1);
+    println!(
+        "drag: max |dq| {max_dq:.4} rad, max hand jump {max_jump:.4} m, max target step {max_step:.4} m, reached {reached}/{}",
+        steps + 1
+    );
     // Near the edge of reach a joint may need to move fast to keep the hand on the target
     // (measured 0.166 rad in one frame at a 3 mm target step); nothing flips.
     assert!(max_dq < 0.25, "a joint jumped by {max_dq} rad in one frame");
-    assert!(max_jump < 3.0 * max_step, "the hand jumped {max_jump} m (target steps {max_step} m)");
-    assert!(reached > steps / 3, "reachable part of the path was reached: {reached}");
+    assert!(
+        max_jump < 3.0 * max_step,
+        "the hand jumped {max_jump} m (target steps {max_step} m)"
+    );
+    assert!(
+        reached > steps / 3,
+        "reachable part of the path was reached: {reached}"
+    );
 }
 
 #[test]
@@ -357,43 +602,150 @@ fn bad_input_is_refused_and_leaves_the_pose() {
     let rest = rig.rest_pose();
     let ok = Effector::new(hand, Vec3::new(0.5, 1.2, 0.3));
     let cases: Vec<(Vec<Effector>, Vec<usize>, IkSettings)> = vec![
-        (vec![Effector::new(hand, Vec3::new(f32::NAN, 0.0, 0.0))], vec![], IkSettings::default()),
-        (vec![Effector::new(hand, Vec3::new(0.0, f32::INFINITY, 0.0))], vec![], IkSettings::default()),
-        (vec![ok.with_point(Vec3::splat(f32::NAN))], vec![], IkSettings::default()),
-        (vec![ok.with_orientation(Quat::from_xyzw(f32::NAN, 0.0, 0.0, 1.0))], vec![], IkSettings::default()),
-        (vec![ok.with_orientation(Quat::from_xyzw(0.0, 0.0, 0.0, 0.0))], vec![], IkSettings::default()),
+        (
+            vec![Effector::new(hand, Vec3::new(f32::NAN, 0.0, 0.0))],
+            vec![],
+            IkSettings::default(),
+        ),
+        (
+            vec![Effector::new(hand, Vec3::new(0.0, f32::INFINITY, 0.0))],
+            vec![],
+            IkSettings::default(),
+        ),
+        (
+            vec![ok.with_point(Vec3::splat(f32::NAN))],
+            vec![],
+            IkSettings::default(),
+        ),
+        (
+            vec![ok.with_orientation(Quat::from_xyzw(f32::NAN, 0.0, 0.0, 1.0))],
+            vec![],
+            IkSettings::default(),
+        ),
+        (
+            vec![ok.with_orientation(Quat::from_xyzw(0.0, 0.0, 0.0, 0.0))],
+            vec![],
+            IkSettings::default(),
+        ),
         (vec![ok.with_weight(0.0)], vec![], IkSettings::default()),
-        (vec![ok.with_weight(f64::NAN)], vec![], IkSettings::default()),
+        (
+            vec![ok.with_weight(f64::NAN)],
+            vec![],
+            IkSettings::default(),
+        ),
         (vec![ok.with_pole(Vec3::NAN)], vec![], IkSettings::default()),
-        (vec![Effector::new(99, Vec3::ZERO)], vec![], IkSettings::default()),
+        (
+            vec![Effector::new(99, Vec3::ZERO)],
+            vec![],
+            IkSettings::default(),
+        ),
         (vec![ok], vec![99], IkSettings::default()),
-        (vec![ok], vec![], IkSettings { tolerance: Some(f64::NAN), ..IkSettings::default() }),
-        (vec![ok], vec![], IkSettings { max_step: Some(0.0), ..IkSettings::default() }),
-        (vec![Effector::new(rig.bone_index("head").unwrap(), Vec3::ZERO)], vec![], IkSettings { solver: Solver::TwoBone, ..IkSettings::default() }),
+        (
+            vec![ok],
+            vec![],
+            IkSettings {
+                tolerance: Some(f64::NAN),
+                ..IkSettings::default()
+            },
+        ),
+        (
+            vec![ok],
+            vec![],
+            IkSettings {
+                max_step: Some(0.0),
+                ..IkSettings::default()
+            },
+        ),
+        (
+            vec![Effector::new(rig.bone_index("head").unwrap(), Vec3::ZERO)],
+            vec![],
+            IkSettings {
+                solver: Solver::TwoBone,
+                ..IkSettings::default()
+            },
+        ),
     ];
     for (effectors, pins, settings) in cases {
         let mut q = rest.clone();
-        let result = ik.solve(&rig, Affine3A::IDENTITY, &mut q, &effectors, &pins, &settings);
+        let result = ik.solve(
+            &rig,
+            Affine3A::IDENTITY,
+            &mut q,
+            &effectors,
+            &pins,
+            &settings,
+        );
         assert!(result.is_err(), "{effectors:?} {pins:?} was accepted");
         assert_eq!(q, rest);
     }
     let mut q = rest.clone();
     q[3] = f64::NAN;
-    assert_eq!(ik.solve(&rig, Affine3A::IDENTITY, &mut q, &[ok], &[], &IkSettings::default()).unwrap_err(), IkError::PoseNotFinite { dof: 3 });
+    assert_eq!(
+        ik.solve(
+            &rig,
+            Affine3A::IDENTITY,
+            &mut q,
+            &[ok],
+            &[],
+            &IkSettings::default()
+        )
+        .unwrap_err(),
+        IkError::PoseNotFinite { dof: 3 }
+    );
     let mut short = vec![0.0; 3];
-    assert!(matches!(ik.solve(&rig, Affine3A::IDENTITY, &mut short, &[ok], &[], &IkSettings::default()), Err(IkError::PoseLength { .. })));
+    assert!(matches!(
+        ik.solve(
+            &rig,
+            Affine3A::IDENTITY,
+            &mut short,
+            &[ok],
+            &[],
+            &IkSettings::default()
+        ),
+        Err(IkError::PoseLength { .. })
+    ));
     let mut q = rest.clone();
-    assert_eq!(ik.solve(&rig, Affine3A::from_scale(Vec3::ZERO), &mut q, &[ok], &[], &IkSettings::default()).unwrap_err(), IkError::BadRoot);
+    assert_eq!(
+        ik.solve(
+            &rig,
+            Affine3A::from_scale(Vec3::ZERO),
+            &mut q,
+            &[ok],
+            &[],
+            &IkSettings::default()
+        )
+        .unwrap_err(),
+        IkError::BadRoot
+    );
     // One solver serves skeletons of any size.
     let arm = rigs::arm();
     let mut q = arm.rest_pose();
-    assert!(ik.solve(&arm, Affine3A::IDENTITY, &mut q, &[Effector::new(arm.bone_index("tool").unwrap(), Vec3::new(0.4, 0.8, 0.2))], &[], &IkSettings::default()).is_ok());
+    assert!(
+        ik.solve(
+            &arm,
+            Affine3A::IDENTITY,
+            &mut q,
+            &[Effector::new(
+                arm.bone_index("tool").unwrap(),
+                Vec3::new(0.4, 0.8, 0.2)
+            )],
+            &[],
+            &IkSettings::default()
+        )
+        .is_ok()
+    );
 }
 
 /// An upper ball (quaternion chart, no limits) + hinge about Z + fixed end, lengths `l1`, `l2`.
 fn limb_rig(l1: f32, l2: f32) -> Skeleton {
-    let ball = Joint::Ball { chart: ossa::model::joint::Chart::Quaternion, limits: Default::default() };
-    let hinge = Joint::Hinge { axis: [0.0, 0.0, 1.0], limit: None };
+    let ball = Joint::Ball {
+        chart: ossa::model::joint::Chart::Quaternion,
+        limits: Default::default(),
+    };
+    let hinge = Joint::Hinge {
+        axis: [0.0, 0.0, 1.0],
+        limit: None,
+    };
     Skeleton::new(vec![
         Bone::new("upper", None, Vec3::ZERO, ball),
         Bone::new("lower", Some(0), Vec3::X * l1, hinge),
@@ -408,17 +760,34 @@ fn two_bone_matches_the_law_of_cosines() {
     let rig = limb_rig(l1, l2);
     let mut ik = IkSolver::new(&rig);
     let mut rng = Rng(5);
-    let settings = IkSettings { solver: Solver::TwoBone, ..IkSettings::default() };
+    let settings = IkSettings {
+        solver: Solver::TwoBone,
+        ..IkSettings::default()
+    };
     for root in ROOTS {
         let scale = root.matrix3.x_axis.length() as f64;
         for _ in 0..50 {
-            let direction = Vec3::new(rng.range(-1.0, 1.0) as f32, rng.range(-1.0, 1.0) as f32, rng.range(-1.0, 1.0) as f32).normalize();
+            let direction = Vec3::new(
+                rng.range(-1.0, 1.0) as f32,
+                rng.range(-1.0, 1.0) as f32,
+                rng.range(-1.0, 1.0) as f32,
+            )
+            .normalize();
             let d = rng.range(0.25, 0.99) as f32;
             let target = root.transform_point3(direction * d);
             let mut q = rig.rest_pose();
             // A slight bend picks the bend plane (a straight limb's plane is the hinge's).
             q[4] = 0.3;
-            let report = ik.solve(&rig, root, &mut q, &[Effector::new(2, target)], &[], &settings).unwrap();
+            let report = ik
+                .solve(
+                    &rig,
+                    root,
+                    &mut q,
+                    &[Effector::new(2, target)],
+                    &[],
+                    &settings,
+                )
+                .unwrap();
             assert!(report.reached, "{:?}", report.residuals);
             assert_eq!(report.iterations, 1, "closed form, no refinement");
             let world = {
@@ -429,7 +798,10 @@ fn two_bone_matches_the_law_of_cosines() {
             let [a, b, c] = [0, 1, 2].map(|i| world[i].translation.as_dvec3());
             let interior = (a - b).angle_between(c - b);
             let expected = two_bone::interior_angle(l1 as f64, l2 as f64, d as f64);
-            assert!((interior - expected).abs() < 1e-4, "interior {interior} vs law of cosines {expected}");
+            assert!(
+                (interior - expected).abs() < 1e-4,
+                "interior {interior} vs law of cosines {expected}"
+            );
             assert!(((a - b).length() / scale - l1 as f64).abs() < 1e-5);
         }
     }
@@ -439,46 +811,107 @@ fn two_bone_matches_the_law_of_cosines() {
 fn two_bone_pole_soft_reach_and_degenerate_inputs() {
     let rig = limb_rig(0.6, 0.4);
     let mut ik = IkSolver::new(&rig);
-    let two_bone = IkSettings { solver: Solver::TwoBone, ..IkSettings::default() };
+    let two_bone = IkSettings {
+        solver: Solver::TwoBone,
+        ..IkSettings::default()
+    };
     let bent = |q: &mut Vec<f64>| q[4] = 0.3;
     // Pole: the middle joint lies in the plane of start, target and pole, on the pole's side.
     let target = Vec3::new(0.3, 0.5, 0.2);
     let pole = Vec3::new(0.0, 0.0, 1.0);
     let mut q = rig.rest_pose();
     bent(&mut q);
-    let report = ik.solve(&rig, Affine3A::IDENTITY, &mut q, &[Effector::new(2, target).with_pole(pole)], &[], &two_bone).unwrap();
+    let report = ik
+        .solve(
+            &rig,
+            Affine3A::IDENTITY,
+            &mut q,
+            &[Effector::new(2, target).with_pole(pole)],
+            &[],
+            &two_bone,
+        )
+        .unwrap();
     assert!(report.reached);
     let world = fk::world_transforms(&rig, &q);
     let b = world[1].translation.as_dvec3();
     let axis = target.as_dvec3().normalize();
-    let (b_perp, p_perp) = (b - axis * axis.dot(b), pole.as_dvec3() - axis * axis.dot(pole.as_dvec3()));
-    assert!(b_perp.normalize().dot(p_perp.normalize()) > 1.0 - 1e-6, "elbow towards the pole");
+    let (b_perp, p_perp) = (
+        b - axis * axis.dot(b),
+        pole.as_dvec3() - axis * axis.dot(pole.as_dvec3()),
+    );
+    assert!(
+        b_perp.normalize().dot(p_perp.normalize()) > 1.0 - 1e-6,
+        "elbow towards the pole"
+    );
     // Soft reach: beyond the soft start the limb stays bent and the end lies on the target line.
     for d in [0.95f32, 1.0, 1.2] {
         let target = Vec3::new(0.0, d, 0.0);
         let mut q = rig.rest_pose();
         bent(&mut q);
-        let soft = IkSettings { soft_reach: Some(0.9), ..two_bone };
-        let report = ik.solve(&rig, Affine3A::IDENTITY, &mut q, &[Effector::new(2, target)], &[], &soft).unwrap();
+        let soft = IkSettings {
+            soft_reach: Some(0.9),
+            ..two_bone
+        };
+        let report = ik
+            .solve(
+                &rig,
+                Affine3A::IDENTITY,
+                &mut q,
+                &[Effector::new(2, target)],
+                &[],
+                &soft,
+            )
+            .unwrap();
         let end = fk::world_transforms(&rig, &q)[2].translation.as_dvec3();
         let expected = two_bone::soft_distance(d as f64, 1.0, 0.9);
-        assert!((end.length() - expected).abs() < 1e-5 && end.x.abs() < 1e-5, "d {d}: end {end}");
-        assert!(end.length() < 1.0 && report.residuals[0] > 0.0, "d {d}: end {end} residual {}", report.residuals[0]);
+        assert!(
+            (end.length() - expected).abs() < 1e-5 && end.x.abs() < 1e-5,
+            "d {d}: end {end}"
+        );
+        assert!(
+            end.length() < 1.0 && report.residuals[0] > 0.0,
+            "d {d}: end {end} residual {}",
+            report.residuals[0]
+        );
     }
     // Degenerate: target at the start (folds), a zero-length lower bone, a pole on the target line.
-    let cases = [(limb_rig(0.6, 0.4), Vec3::ZERO, None), (limb_rig(0.6, 0.0), Vec3::new(0.1, 0.5, 0.0), None), (limb_rig(0.6, 0.4), Vec3::new(0.0, 0.7, 0.0), Some(Vec3::new(0.0, 2.0, 0.0)))];
+    let cases = [
+        (limb_rig(0.6, 0.4), Vec3::ZERO, None),
+        (limb_rig(0.6, 0.0), Vec3::new(0.1, 0.5, 0.0), None),
+        (
+            limb_rig(0.6, 0.4),
+            Vec3::new(0.0, 0.7, 0.0),
+            Some(Vec3::new(0.0, 2.0, 0.0)),
+        ),
+    ];
     for (rig, target, pole) in cases {
         let mut q = rig.rest_pose();
         let mut e = Effector::new(2, target);
         e.pole = pole;
-        let report = ik.solve(&rig, Affine3A::IDENTITY, &mut q, &[e], &[], &two_bone).unwrap();
-        assert!(q.iter().all(|v| v.is_finite()) && report.residuals[0].is_finite(), "{q:?}");
+        let report = ik
+            .solve(&rig, Affine3A::IDENTITY, &mut q, &[e], &[], &two_bone)
+            .unwrap();
+        assert!(
+            q.iter().all(|v| v.is_finite()) && report.residuals[0].is_finite(),
+            "{q:?}"
+        );
     }
     // The folded case ends |l1 − l2| from the start.
     let rig = limb_rig(0.6, 0.4);
     let mut q = rig.rest_pose();
     bent(&mut q);
-    ik.solve(&rig, Affine3A::IDENTITY, &mut q, &[Effector::new(2, Vec3::ZERO)], &[], &IkSettings { max_iterations: 1, ..two_bone }).unwrap();
+    ik.solve(
+        &rig,
+        Affine3A::IDENTITY,
+        &mut q,
+        &[Effector::new(2, Vec3::ZERO)],
+        &[],
+        &IkSettings {
+            max_iterations: 1,
+            ..two_bone
+        },
+    )
+    .unwrap();
     let end = fk::world_transforms(&rig, &q)[2].translation;
     assert!((end.length() - 0.2).abs() < 1e-5, "{end}");
 }
@@ -488,7 +921,12 @@ fn two_bone_reaches_humanoid_limb_targets() {
     let rig = rigs::humanoid();
     let mut ik = IkSolver::new(&rig);
     let mut rng = Rng(77);
-    let limbs = [("hand_l", ["shoulder_l", "elbow_l"]), ("hand_r", ["shoulder_r", "elbow_r"]), ("foot_l", ["thigh_l", "knee_l"]), ("foot_r", ["thigh_r", "knee_r"])];
+    let limbs = [
+        ("hand_l", ["shoulder_l", "elbow_l"]),
+        ("hand_r", ["shoulder_r", "elbow_r"]),
+        ("foot_l", ["thigh_l", "knee_l"]),
+        ("foot_r", ["thigh_r", "knee_r"]),
+    ];
     for root in ROOTS {
         let (mut reached, mut analytic, mut total) = (0, 0, 0);
         for _ in 0..25 {
@@ -497,16 +935,34 @@ fn two_bone_reaches_humanoid_limb_targets() {
                 let truth = perturbed(&rig, &rig.rest_pose(), &joints, &mut rng);
                 let target = world_point(&rig, root, &truth, bone, Vec3::ZERO);
                 let mut q = rig.rest_pose();
-                let settings = IkSettings { solver: Solver::TwoBone, ..IkSettings::default() };
-                let report = ik.solve(&rig, root, &mut q, &[Effector::new(bone, target)], &[], &settings).unwrap();
+                let settings = IkSettings {
+                    solver: Solver::TwoBone,
+                    ..IkSettings::default()
+                };
+                let report = ik
+                    .solve(
+                        &rig,
+                        root,
+                        &mut q,
+                        &[Effector::new(bone, target)],
+                        &[],
+                        &settings,
+                    )
+                    .unwrap();
                 assert!(dofs::within_limits(rig.layout(), rig.bones(), &q, 1e-9));
                 reached += report.reached as usize;
                 analytic += (report.iterations == 1) as usize;
                 total += 1;
             }
         }
-        println!("two-bone humanoid limbs, root {:?}: reached {reached}/{total}, closed form alone {analytic}/{total}", root.matrix3.x_axis.x);
-        assert!(reached as f64 >= floor(Solver::TwoBone, false, 0) * total as f64, "{reached}/{total}");
+        println!(
+            "two-bone humanoid limbs, root {:?}: reached {reached}/{total}, closed form alone {analytic}/{total}",
+            root.matrix3.x_axis.x
+        );
+        assert!(
+            reached as f64 >= floor(Solver::TwoBone, false, 0) * total as f64,
+            "{reached}/{total}"
+        );
     }
 }
 
@@ -519,74 +975,39 @@ fn reports_say_what_happened() {
     let target = world_point(&rig, Affine3A::IDENTITY, &truth, tip, Vec3::ZERO);
     let mut ik = IkSolver::new(&rig);
     let mut q = rig.rest_pose();
-    let report = ik.solve(&rig, Affine3A::IDENTITY, &mut q, &[Effector::new(tip, target)], &[], &IkSettings::default()).unwrap();
+    let report = ik
+        .solve(
+            &rig,
+            Affine3A::IDENTITY,
+            &mut q,
+            &[Effector::new(tip, target)],
+            &[],
+            &IkSettings::default(),
+        )
+        .unwrap();
     assert!(report.reached && report.iterations > 0);
     assert_eq!(report.residual_history.len(), report.iterations + 1);
-    assert!(report.residual_history[0] > 0.1 && *report.residual_history.last().unwrap() <= report.tolerance);
-    assert!((report.chain_length - 2.0 * (0.2 * 12.0 - 0.008 * 66.0) / 2.0).abs() < 1e-5, "{}", report.chain_length);
+    assert!(
+        report.residual_history[0] > 0.1
+            && *report.residual_history.last().unwrap() <= report.tolerance
+    );
+    assert!(
+        (report.chain_length - 2.0 * (0.2 * 12.0 - 0.008 * 66.0) / 2.0).abs() < 1e-5,
+        "{}",
+        report.chain_length
+    );
     assert!((report.tolerance - 1e-4 * report.chain_length).abs() < 1e-15);
     assert!(report.elapsed.as_nanos() > 0);
     // Already there: zero iterations.
-    let again = ik.solve(&rig, Affine3A::IDENTITY, &mut q, &[Effector::new(tip, target)], &[], &IkSettings::default()).unwrap();
+    let again = ik
+        .solve(
+            &rig,
+            Affine3A::IDENTITY,
+            &mut q,
+            &[Effector::new(tip, target)],
+            &[],
+            &IkSettings::default(),
+        )
+        .unwrap();
     assert_eq!(again.iterations, 0);
-}
-
-#[test]
-#[ignore]
-fn debug_drag() {
-    let rig = rigs::humanoid();
-    let hand = rig.bone_index("hand_l").unwrap();
-    let mut ik = IkSolver::new(&rig);
-    let mut q = rig.rest_pose();
-    let start = world_point(&rig, Affine3A::IDENTITY, &q, hand, Vec3::ZERO) + Vec3::new(-0.1, 0.0, 0.1);
-    let steps = 1000;
-    let path = |k: usize| {
-        let t = k as f32 / steps as f32;
-        let out = 1.0 - (2.0 * t - 1.0).abs();
-        start + Vec3::new(0.9 * out, 0.15 * (std::f32::consts::TAU * t).sin(), 0.2 * (std::f32::consts::TAU * 2.0 * t).sin())
-    };
-    let damping: f64 = std::env::var("DAMP").ok().and_then(|d| d.parse().ok()).unwrap_or(0.01);
-    let mut total = 0;
-    let mut worst = 0.0f64;
-    let mut reached = 0;
-    for k in 0..=steps {
-        let before = q.clone();
-        let report = ik.solve(&rig, Affine3A::IDENTITY, &mut q, &[Effector::new(hand, path(k))], &[], &IkSettings { damping, ..IkSettings::default() }).unwrap().clone();
-        total += report.iterations;
-        reached += report.reached as usize;
-        if k > 0 { worst = worst.max(q.iter().zip(&before).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max)); }
-        let (dof, dq) = q.iter().zip(&before).map(|(a, b)| (a - b).abs()).enumerate().fold((0, 0.0), |m, (i, d)| if d > m.1 { (i, d) } else { m });
-        if dq > 0.1 {
-            println!("frame {k}: dq {dq:.3} on {} ({:.3} -> {:.3}) reached {} iters {} res {:.4} hist {:?}", rig.layout().dofs()[dof].name, before[dof], q[dof], report.reached, report.iterations, report.residuals[0], &report.residual_history);
-        }
-    }
-    println!("damping {damping}: worst dq {worst:.3}, iterations {total}, reached {reached}");
-}
-
-#[test]
-#[ignore]
-fn debug_two_bone() {
-    let rig = rigs::humanoid();
-    let mut ik = IkSolver::new(&rig);
-    let mut rng = Rng(77);
-    let limbs = [("hand_l", ["shoulder_l", "elbow_l"]), ("hand_r", ["shoulder_r", "elbow_r"]), ("foot_l", ["thigh_l", "knee_l"]), ("foot_r", ["thigh_r", "knee_r"])];
-    for _ in 0..25 {
-        for (effector, joints) in limbs {
-            let bone = rig.bone_index(effector).unwrap();
-            let truth = perturbed(&rig, &rig.rest_pose(), &joints, &mut rng);
-            let target = world_point(&rig, Affine3A::IDENTITY, &truth, bone, Vec3::ZERO);
-            let mut q = rig.rest_pose();
-            let settings = IkSettings { solver: Solver::TwoBone, ..IkSettings::default() };
-            let report = ik.solve(&rig, Affine3A::IDENTITY, &mut q, &[Effector::new(bone, target)], &[], &settings).unwrap().clone();
-            if !report.reached {
-                println!("miss {effector} iters {} res {:.4} hist {:?}", report.iterations, report.residuals[0], &report.residual_history);
-                for name in joints {
-                    let r = rig.layout().bone_dofs(rig.bone_index(name).unwrap());
-                    println!("   {name}: truth {:?} got {:?}", &truth[r.clone()], &q[r.clone()]);
-                    for d in r { let i = &rig.layout().dofs()[d]; print!(" [{:.2},{:.2}]", i.min.unwrap_or(0.0), i.max.unwrap_or(0.0)); }
-                    println!();
-                }
-            }
-        }
-    }
 }

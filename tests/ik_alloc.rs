@@ -55,17 +55,34 @@ fn warm_solves_do_not_allocate() {
     let world = fk::world_transforms(&rig, &rest);
     let at = |b: usize| Vec3::from(world[b].translation);
     // Hands pulled in (elbows must bend, so the saddle escape runs too), one far out of reach.
-    let effectors = [Effector::new(hand_l, at(hand_l) + Vec3::new(-0.2, 0.1, 0.15)), Effector::new(hand_r, at(hand_r) + Vec3::new(2.0, 0.0, 0.0))];
-    let limbs = [Effector::new(hand_l, at(hand_l) + Vec3::new(-0.2, -0.1, 0.15)), Effector::new(foot_r, at(foot_r) + Vec3::new(0.0, 0.2, 0.1))];
+    let effectors = [
+        Effector::new(hand_l, at(hand_l) + Vec3::new(-0.2, 0.1, 0.15)),
+        Effector::new(hand_r, at(hand_r) + Vec3::new(2.0, 0.0, 0.0)),
+    ];
+    let limbs = [
+        Effector::new(hand_l, at(hand_l) + Vec3::new(-0.2, -0.1, 0.15)),
+        Effector::new(foot_r, at(foot_r) + Vec3::new(0.0, 0.2, 0.1)),
+    ];
     let mut ik = IkSolver::new(&rig);
     for solver in Solver::ALL {
-        let settings = IkSettings { solver, max_iterations: 60, restarts: 2, ..IkSettings::default() };
-        let (effectors, pins): (&[Effector], &[usize]) = if solver == Solver::TwoBone { (&limbs, &[]) } else { (&effectors, &[foot_r]) };
+        let settings = IkSettings {
+            solver,
+            max_iterations: 60,
+            restarts: 2,
+            ..IkSettings::default()
+        };
+        let (effectors, pins): (&[Effector], &[usize]) = if solver == Solver::TwoBone {
+            (&limbs, &[])
+        } else {
+            (&effectors, &[foot_r])
+        };
         let mut q = rest.clone();
-        ik.solve(&rig, Affine3A::IDENTITY, &mut q, effectors, pins, &settings).unwrap();
+        ik.solve(&rig, Affine3A::IDENTITY, &mut q, effectors, pins, &settings)
+            .unwrap();
         let mut q = rest.clone();
         let count = allocations(|| {
-            ik.solve(&rig, Affine3A::IDENTITY, &mut q, effectors, pins, &settings).unwrap();
+            ik.solve(&rig, Affine3A::IDENTITY, &mut q, effectors, pins, &settings)
+                .unwrap();
         });
         assert_eq!(count, 0, "{solver:?}: {count} allocations in a warm solve");
         assert!(ik.report().iterations > 0, "{solver:?} did some work");

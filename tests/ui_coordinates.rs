@@ -85,7 +85,7 @@ fn a_typed_value_is_applied_in_degrees_and_nan_is_refused_with_a_message() {
     assert_eq!(h.state().editor().undo_len(), steps);
     let messages = notices(h.state());
     assert!(messages.iter().any(|m| m.contains("knee_l.angle") && m.contains("not a finite number")), "{messages:?}");
-    assert!(h.query_by_label_contains("not a finite number").is_some(), "the message is on screen");
+    assert!(h.query_all_by_label_contains("not a finite number").next().is_some(), "the message is on screen");
 }
 
 #[test]
@@ -137,4 +137,3 @@ fn the_filter_shows_only_matching_bones() {
     assert!(h.query_by_label("elbow_r.angle").is_some());
     assert!(h.query_by_label("knee_l.angle").is_none(), "filtered out");
 }
-

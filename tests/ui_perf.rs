@@ -36,7 +36,10 @@ fn a_frame_of_the_editor_on_the_humanoid_takes_at_most_4_ms() {
     let median = times_ms[frames / 2];
     let p90 = times_ms[frames * 9 / 10];
     let optimized = !cfg!(debug_assertions);
-    println!("editor frame (humanoid, {frames} frames, {}): median {median:.3} ms, p90 {p90:.3} ms", if optimized { "optimized" } else { "debug" });
+    println!(
+        "editor frame (humanoid, {frames} frames, {}): median {median:.3} ms, p90 {p90:.3} ms",
+        if optimized { "optimized" } else { "debug" }
+    );
     assert_eq!(h.state().editor().undo_len(), 256, "history stays bounded while editing every frame");
     if optimized {
         assert!(median <= 4.0, "median frame {median:.3} ms > 4 ms");

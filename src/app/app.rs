@@ -21,7 +21,6 @@ use super::panels::paste_pose::paste_pose_window;
 use super::panels::path_prompt::{PathPrompt, PathPurpose, path_prompt_window};
 use super::panels::shortcuts_help::shortcuts_window;
 use super::panels::status_bar::{StatusInfo, status_bar};
-use super::panels::viewport_placeholder::placeholder_viewport;
 use super::panels::{View, children};
 use super::shortcuts::{self, Command, Handler};
 use super::state::{PREFERENCES_KEY, Preferences, Session};
@@ -78,6 +77,8 @@ pub struct OssaApp {
     actions: Vec<Action>,
     now: f64,
     animation: super::timeline::AnimationPanels,
+    /// The 3D viewport's state (camera, renderer, drags; owned by `app::viewport`).
+    viewport: super::viewport::ViewportState,
 }
 
 impl OssaApp {
@@ -124,6 +125,7 @@ impl OssaApp {
             actions: Vec::new(),
             now: 0.0,
             animation: Default::default(),
+            viewport: Default::default(),
         }
     }
 
@@ -138,6 +140,7 @@ impl OssaApp {
             }
         }
         cc.egui_ctx.set_theme(egui::Theme::Dark);
+        app.viewport = super::viewport::ViewportState::load(cc.storage);
         app
     }
 
@@ -169,6 +172,16 @@ impl OssaApp {
     /// World transforms of the bones for the current pose (as of the last frame).
     pub fn world_from_bone(&self) -> &[Affine3A] {
         &self.world_from_bone
+    }
+
+    /// The 3D viewport's state (camera, last viewport rectangle, drags).
+    pub fn viewport(&self) -> &super::viewport::ViewportState {
+        &self.viewport
+    }
+
+    /// The 3D viewport's state, mutable (options; tests switch to a single-sampled target).
+    pub fn viewport_mut(&mut self) -> &mut super::viewport::ViewportState {
+        &mut self.viewport
     }
 
     /// Whether the recovery question is pending.
@@ -333,7 +346,6 @@ impl OssaApp {
     }
 
     fn draw(&mut self, ui: &mut egui::Ui, ctx: &egui::Context, frame: Option<&eframe::Frame>) {
-        let _ = frame; // handed to the viewport once it exists (it needs `wgpu_render_state`)
         let view = View {
             doc: self.editor.document(),
             selection: self.session.selection,
@@ -356,6 +368,7 @@ impl OssaApp {
         });
         let scroll = self.session.scroll_to_selection;
         egui::Panel::left("ossa.bone_tree").default_size(210.0).min_size(140.0).show_collapsible(ui, &mut self.prefs.show_bone_tree, |ui| {
+            self.viewport.ik_panel(ui, &view, &mut self.actions);
             bone_tree(ui, &view, scroll, &mut self.actions);
         });
         let mut show_coordinates = self.prefs.show_coordinates;
@@ -364,22 +377,21 @@ impl OssaApp {
         });
         self.prefs.show_coordinates = show_coordinates;
         egui::CentralPanel::no_frame().show(ui, |ui| {
-            // The viewport contract (see `crate::app` docs): once `app::viewport` exists this is
-            // `self.actions.extend(viewport::show(ui, frame, &mut self.viewport, &view_context))`.
-            placeholder_viewport(ui, &view, &self.world_from_bone, &mut self.actions);
+            // The viewport contract (see `crate::app` docs); `app::viewport` owns the drawing.
+            let view_context = super::ViewContext {
+                document: view.doc,
+                world_from_bone: &self.world_from_bone,
+                selection: view.selection,
+                revision: self.editor.revision(),
+                enforce_limits: view.enforce_limits,
+            };
+            self.actions.extend(super::viewport::show(ui, frame, &mut self.viewport, &view_context));
             if files::files_hovering(ctx) {
                 let rect = ui.max_rect();
                 ui.painter().rect_filled(rect, 0.0, Color32::from_black_alpha(160));
                 ui.painter().text(rect.center(), egui::Align2::CENTER_CENTER, "Drop to open", egui::FontId::proportional(28.0), Color32::WHITE);
             }
         });
-        for command in shortcuts::take_pressed(ctx, Handler::Viewport) {
-            if command == Command::TogglePin
-                && let Some(bone) = self.session.selection
-            {
-                self.actions.push(Action::Edit(EditCommand::TogglePin { bone }));
-            }
-        }
         shortcuts_window(ctx, &mut self.session.show_shortcuts);
         if let Some(action) = path_prompt_window(ctx, &mut self.path_prompt, &self.prefs.recent_files) {
             self.actions.push(action);
@@ -601,6 +613,7 @@ impl eframe::App for OssaApp {
 
     fn save(&mut self, storage: &mut dyn eframe::Storage) {
         eframe::set_value(storage, PREFERENCES_KEY, &self.prefs);
+        self.viewport.save(storage);
     }
 
     fn on_exit(&mut self) {

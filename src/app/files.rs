@@ -57,7 +57,13 @@ impl FileDialogs {
 
     /// Opens a dialog for `purpose` starting in `directory`; returns `Unavailable` at once when
     /// native dialogs are off. `ctx` is repainted when the dialog answers.
-    pub fn request(&mut self, purpose: PathPurpose, directory: Option<PathBuf>, file_name: &str, ctx: &egui::Context) -> Option<DialogOutcome> {
+    pub fn request(
+        &mut self,
+        purpose: PathPurpose,
+        directory: Option<PathBuf>,
+        file_name: &str,
+        ctx: &egui::Context,
+    ) -> Option<DialogOutcome> {
         if !self.native {
             return Some(DialogOutcome::Unavailable(purpose));
         }
@@ -215,7 +221,8 @@ impl Autosave {
             return None;
         }
         let written = std::fs::metadata(path).and_then(|m| m.modified()).ok();
-        let file = std::fs::read_to_string(source_path(path)).ok().map(|s| s.trim().to_string()).filter(|s| !s.is_empty()).map(PathBuf::from);
+        let file =
+            std::fs::read_to_string(source_path(path)).ok().map(|s| s.trim().to_string()).filter(|s| !s.is_empty()).map(PathBuf::from);
         Some(io::project::load(path).map(|document| Recovery { document, file, written }))
     }
 }

@@ -16,8 +16,7 @@
 //! state; owned by the app, `Default`), and [`ViewContext`] below. The viewport returns
 //! [`action::Action`]s: `Select`, `BeginGesture` + `Edit(SetPose / SetCoordinate)` for gizmo or IK
 //! drags (the app ends the gesture when no pointer button is down), `Edit(TogglePin)` for `P`.
-//! It reads its keys with `shortcuts::take_pressed(ctx, Handler::Viewport)`. Until
-//! `app::viewport` exists the central panel shows `panels::viewport_placeholder`.
+//! It reads its keys with `shortcuts::take_pressed(ctx, Handler::Viewport)`.
 
 use eframe::egui;
 

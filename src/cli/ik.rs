@@ -24,17 +24,30 @@ const DEFAULT_RESTARTS: usize = 4;
 /// Runs `ossa ik`.
 pub fn run(args: &[String], _input: &mut dyn BufRead, out: &mut dyn Write) -> Result<(), CliError> {
     let mut flags = super::POSE_FLAGS.to_vec();
-    flags.extend(["--target", "--pin", "--solver", "--tolerance", "--max-iterations", "--chain-length", "--restarts"]);
+    flags.extend([
+        "--target",
+        "--pin",
+        "--solver",
+        "--tolerance",
+        "--max-iterations",
+        "--chain-length",
+        "--restarts",
+    ]);
     let a = Args::parse(args, &flags, &["--json", "--free-root"])?;
     let [file] = a.positional.as_slice() else {
         return Err(CliError::Usage(USAGE.into()));
     };
     if a.values("--target").next().is_none() {
-        return Err(CliError::Usage(format!("ossa ik needs at least one --target; {USAGE}")));
+        return Err(CliError::Usage(format!(
+            "ossa ik needs at least one --target; {USAGE}"
+        )));
     }
     let settings = settings(&a)?;
     let doc = super::load(file)?;
-    let effectors = a.values("--target").map(|t| target(&doc, t)).collect::<Result<Vec<_>, _>>()?;
+    let effectors = a
+        .values("--target")
+        .map(|t| target(&doc, t))
+        .collect::<Result<Vec<_>, _>>()?;
     let mut pins = doc.pins.clone();
     for name in a.values("--pin") {
         pins.push(bone(&doc, "--pin", name)?);
@@ -42,15 +55,35 @@ pub fn run(args: &[String], _input: &mut dyn BufRead, out: &mut dyn Write) -> Re
     let mut q = super::posed(&doc, &a)?;
     let mut solver = IkSolver::new(&doc.skeleton);
     let report = solver
-        .solve(&doc.skeleton, Affine3A::IDENTITY, &mut q, &effectors, &pins, &settings)
+        .solve(
+            &doc.skeleton,
+            Affine3A::IDENTITY,
+            &mut q,
+            &effectors,
+            &pins,
+            &settings,
+        )
         .map_err(|e| CliError::Input(format!("{file}: {e}")))?;
     let bones = doc.skeleton.bones();
     if a.has("--json") {
         let named = |list: &mut dyn Iterator<Item = (usize, f64)>| -> Value {
-            Value::Object(list.map(|(b, r)| (bones[b].name.clone(), json!(r))).collect::<Map<_, _>>())
+            Value::Object(
+                list.map(|(b, r)| (bones[b].name.clone(), json!(r)))
+                    .collect::<Map<_, _>>(),
+            )
         };
-        let residuals = named(&mut effectors.iter().map(|e| e.bone).zip(report.residuals.iter().copied()));
-        let pin_residuals = named(&mut pins.iter().copied().zip(report.pin_residuals.iter().copied()));
+        let residuals = named(
+            &mut effectors
+                .iter()
+                .map(|e| e.bone)
+                .zip(report.residuals.iter().copied()),
+        );
+        let pin_residuals = named(
+            &mut pins
+                .iter()
+                .copied()
+                .zip(report.pin_residuals.iter().copied()),
+        );
         let document = json!({
             "reached": report.reached,
             "iterations": report.iterations,
@@ -63,7 +96,11 @@ pub fn run(args: &[String], _input: &mut dyn BufRead, out: &mut dyn Write) -> Re
         });
         writeln!(out, "{document}")?;
     } else {
-        let verdict = if report.reached { "reached" } else { "not reached" };
+        let verdict = if report.reached {
+            "reached"
+        } else {
+            "not reached"
+        };
         writeln!(
             out,
             "{}: {verdict} after {} iterations (tolerance {:.3e}, {:.0} µs)",
@@ -77,18 +114,34 @@ pub fn run(args: &[String], _input: &mut dyn BufRead, out: &mut dyn Write) -> Re
             writeln!(out, "{:<24} {:>12.3e}", bones[e.bone].name, r)?;
         }
         for (&p, r) in pins.iter().zip(&report.pin_residuals) {
-            writeln!(out, "{:<24} {:>12.3e}", format!("{} (pin)", bones[p].name), r)?;
+            writeln!(
+                out,
+                "{:<24} {:>12.3e}",
+                format!("{} (pin)", bones[p].name),
+                r
+            )?;
         }
-        writeln!(out, "{}", crate::io::pose::to_json(doc.skeleton.layout(), &q))?;
+        writeln!(
+            out,
+            "{}",
+            crate::io::pose::to_json(doc.skeleton.layout(), &q)
+        )?;
     }
     Ok(())
 }
 
 /// The solver settings the flags ask for.
 fn settings(a: &Args) -> Result<IkSettings, CliError> {
-    let mut settings = IkSettings { restarts: DEFAULT_RESTARTS, ..IkSettings::default() };
+    let mut settings = IkSettings {
+        restarts: DEFAULT_RESTARTS,
+        ..IkSettings::default()
+    };
     if let Some(name) = a.value("--solver") {
-        settings.solver = Solver::parse(name).ok_or_else(|| CliError::Usage(format!("--solver: '{name}' is not dls, ccd, fabrik or two-bone")))?;
+        settings.solver = Solver::parse(name).ok_or_else(|| {
+            CliError::Usage(format!(
+                "--solver: '{name}' is not dls, ccd, fabrik or two-bone"
+            ))
+        })?;
     }
     if settings.solver != Solver::Dls {
         settings.max_iterations = 500;
@@ -113,20 +166,32 @@ fn settings(a: &Args) -> Result<IkSettings, CliError> {
 }
 
 fn count(flag: &str, text: &str) -> Result<usize, CliError> {
-    text.trim().parse::<usize>().map_err(|_| CliError::Input(format!("{flag}: '{text}' is not a whole number")))
+    text.trim()
+        .parse::<usize>()
+        .map_err(|_| CliError::Input(format!("{flag}: '{text}' is not a whole number")))
 }
 
 fn bone(doc: &Document, flag: &str, name: &str) -> Result<usize, CliError> {
-    doc.skeleton.bone_index(name).ok_or_else(|| CliError::Input(format!("{flag}: no bone named '{name}' in {}", doc.name)))
+    doc.skeleton
+        .bone_index(name)
+        .ok_or_else(|| CliError::Input(format!("{flag}: no bone named '{name}' in {}", doc.name)))
 }
 
 /// Parses `BONE=X,Y,Z` into an effector on the bone's origin.
 fn target(doc: &Document, text: &str) -> Result<Effector, CliError> {
-    let (name, coords) = text.split_once('=').ok_or_else(|| CliError::Input(format!("--target: '{text}' is not BONE=X,Y,Z")))?;
+    let (name, coords) = text
+        .split_once('=')
+        .ok_or_else(|| CliError::Input(format!("--target: '{text}' is not BONE=X,Y,Z")))?;
     let b = bone(doc, "--target", name)?;
-    let values = coords.split(',').map(|c| parse_number(&format!("--target {name}"), c)).collect::<Result<Vec<_>, _>>()?;
+    let values = coords
+        .split(',')
+        .map(|c| parse_number(&format!("--target {name}"), c))
+        .collect::<Result<Vec<_>, _>>()?;
     let [x, y, z] = values[..] else {
-        return Err(CliError::Input(format!("--target {name}: expected three numbers X,Y,Z, got {}", values.len())));
+        return Err(CliError::Input(format!(
+            "--target {name}: expected three numbers X,Y,Z, got {}",
+            values.len()
+        )));
     };
     Ok(Effector::new(b, Vec3::new(x as f32, y as f32, z as f32)))
 }

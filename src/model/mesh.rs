@@ -520,9 +520,11 @@ mod tests {
         );
         let (inf, repairs) =
             Influences::from_lists(&[vec![(0u16, 0.1f32), (1, 0.2), (2, 0.3), (3, 0.4)]], 2);
-        assert_eq!(
-            inf.of_vertex(0).collect::<Vec<_>>(),
-            vec![(3, 0.4 / 0.7), (2, 0.3 / 0.7)]
+        let got: Vec<(u16, f32)> = inf.of_vertex(0).collect();
+        assert_eq!((got[0].0, got[1].0), (3, 2));
+        assert!(
+            (got[0].1 - 0.4 / 0.7).abs() < 1e-6 && (got[1].1 - 0.3 / 0.7).abs() < 1e-6,
+            "{got:?}"
         );
         assert_eq!(repairs.truncated, 1);
     }

@@ -42,7 +42,12 @@ pub fn bone_group(ui: &mut Ui, view: &View, bone: usize, rows: Rows, scroll_here
             if label.clicked() {
                 actions.push(Action::SelectInPlace(Some(bone)));
             }
-            ui.label(RichText::new(joint_summary(&b.joint)).weak());
+            ui.label(RichText::new(b.joint.kind_name()).weak()).on_hover_text(joint_summary(&b.joint));
+            if let Some(chart) = b.joint.chart()
+                && let Some(new_chart) = chart_combo(ui, &b.name, chart)
+            {
+                actions.push(Action::Edit(EditCommand::SetChart { bone, chart: new_chart }));
+            }
             if doc.pins.contains(&bone) {
                 ui.label(RichText::new("◆ pinned").monospace().small().color(Color32::from_rgb(240, 160, 60)));
             }
@@ -66,23 +71,11 @@ fn group_body(ui: &mut Ui, view: &View, bone: usize, rows: Rows, actions: &mut V
     let doc = view.doc;
     let b = &doc.skeleton.bones()[bone];
     let range = doc.skeleton.layout().bone_dofs(bone);
-    if let Some(chart) = b.joint.chart() {
-        ui.horizontal(|ui| {
-            ui.label("Chart");
-            if let Some(new_chart) = chart_combo(ui, &b.name, chart) {
-                actions.push(Action::Edit(EditCommand::SetChart { bone, chart: new_chart }));
-            }
-            if let Chart::Euler { order } = chart {
-                ui.label(RichText::new(if order.intrinsic { "intrinsic" } else { "extrinsic" }).weak());
-            }
-        });
-        if let Chart::Euler { order } = chart {
-            let lead = if matches!(b.joint, Joint::Free { .. }) { 3 } else { 0 };
-            let angles = &doc.pose[range.start + lead..range.start + lead + 3];
-            let state = gimbal_state(order, [angles[0], angles[1], angles[2]]);
-            let names = chart.coordinate_names();
-            gimbal_note(ui, order, &names, state);
-        }
+    if let Some(chart @ Chart::Euler { order }) = b.joint.chart() {
+        let lead = if matches!(b.joint, Joint::Free { .. }) { 3 } else { 0 };
+        let angles = &doc.pose[range.start + lead..range.start + lead + 3];
+        let state = gimbal_state(order, [angles[0], angles[1], angles[2]]);
+        gimbal_note(ui, order, &chart.coordinate_names(), state);
     }
     if let Joint::Ball { limits: BallLimits::Cone { max_swing, twist, .. }, .. } = &b.joint {
         ui.label(

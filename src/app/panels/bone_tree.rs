@@ -31,13 +31,11 @@ fn node(ui: &mut Ui, view: &View, bone: usize, scroll_to: bool, actions: &mut Ve
         state.set_open(true);
     }
     if has_children {
-        state
-            .show_header(ui, |ui| label(ui, view, bone, scroll_to, actions))
-            .body(|ui| {
-                for child in children(doc, bone) {
-                    node(ui, view, child, scroll_to, actions);
-                }
-            });
+        state.show_header(ui, |ui| label(ui, view, bone, scroll_to, actions)).body(|ui| {
+            for child in children(doc, bone) {
+                node(ui, view, child, scroll_to, actions);
+            }
+        });
     } else {
         ui.horizontal(|ui| {
             ui.add_space(ui.spacing().indent);

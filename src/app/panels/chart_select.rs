@@ -31,6 +31,7 @@ pub fn chart_combo(ui: &mut Ui, bone_name: &str, current: Chart) -> Option<Chart
     let mut picked = None;
     let response = egui::ComboBox::from_id_salt(("ossa.chart", bone_name))
         .selected_text(chart_name(current))
+        .width(118.0)
         .height(420.0)
         .show_ui(ui, |ui| {
             let mut last_group = 0;
@@ -50,7 +51,8 @@ pub fn chart_combo(ui: &mut Ui, bone_name: &str, current: Chart) -> Option<Chart
                 }
             }
         })
-        .response;
+        .response
+        .on_hover_text(format!("{}: how this joint's rotation is written as coordinates", chart_title(current)));
     ui.ctx().accesskit_node_builder(response.id, |node| node.set_label(format!("{bone_name}.chart")));
     picked.filter(|c| *c != current)
 }

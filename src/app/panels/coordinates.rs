@@ -37,7 +37,8 @@ pub fn coordinates_panel(ui: &mut Ui, view: &View, session: &mut Session, prefs:
         }
     });
     ui.horizontal_wrapped(|ui| {
-        if ui.button("Reset pose").on_hover_text(format!("All coordinates to rest ({})", keys_text(ui.ctx(), Command::ResetPose))).clicked() {
+        if ui.button("Reset pose").on_hover_text(format!("All coordinates to rest ({})", keys_text(ui.ctx(), Command::ResetPose))).clicked()
+        {
             actions.push(Action::Edit(EditCommand::ResetPose));
         }
         if ui.button("Copy q").on_hover_text("Copy the pose as JSON {\"dofs\": {...}}").clicked() {

@@ -83,13 +83,8 @@ pub struct RowOutput {
 }
 
 fn parse_number(text: &str) -> Option<f64> {
-    let cleaned: String = text
-        .trim()
-        .trim_end_matches(['°', 'm'])
-        .chars()
-        .filter(|c| !c.is_whitespace())
-        .map(|c| if c == '−' { '-' } else { c })
-        .collect();
+    let cleaned: String =
+        text.trim().trim_end_matches(['°', 'm']).chars().filter(|c| !c.is_whitespace()).map(|c| if c == '−' { '-' } else { c }).collect();
     cleaned.parse::<f64>().ok()
 }
 

@@ -29,11 +29,7 @@ pub fn gimbal_state(order: EulerOrder, angles: [f64; 3]) -> GimbalState {
         return GimbalState::Locked;
     }
     let middle = principal.angles[1];
-    let margin = if order.is_proper() {
-        middle.min(std::f64::consts::PI - middle)
-    } else {
-        std::f64::consts::FRAC_PI_2 - middle.abs()
-    };
+    let margin = if order.is_proper() { middle.min(std::f64::consts::PI - middle) } else { std::f64::consts::FRAC_PI_2 - middle.abs() };
     let margin_deg = margin.to_degrees();
     if margin_deg <= NEAR_LOCK_DEGREES { GimbalState::Near(margin_deg) } else { GimbalState::Free }
 }
@@ -62,8 +58,7 @@ pub fn gimbal_note(ui: &mut Ui, order: EulerOrder, names: &[String; 4], state: G
         }
         GimbalState::Locked => {
             let color = Color32::from_rgb(255, 110, 90);
-            ui.label(RichText::new(format!("Gimbal lock: {middle} = {}", lock_value(order))).strong().color(color))
-                .on_hover_text(&explain);
+            ui.label(RichText::new(format!("Gimbal lock: {middle} = {}", lock_value(order))).strong().color(color)).on_hover_text(&explain);
             ui.add(egui::Label::new(RichText::new(explain).small().weak()).wrap());
         }
     }

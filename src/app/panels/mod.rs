@@ -15,7 +15,6 @@ pub mod paste_pose;
 pub mod path_prompt;
 pub mod shortcuts_help;
 pub mod status_bar;
-pub mod viewport_placeholder;
 
 use crate::model::document::Document;
 

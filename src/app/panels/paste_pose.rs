@@ -14,7 +14,11 @@ pub fn paste_pose_window(ctx: &egui::Context, text: &mut Option<String>) -> Opti
     egui::Window::new("Paste pose").open(&mut open).collapsible(false).default_width(420.0).show(ctx, |ui| {
         ui.label("Paste pose JSON (Ctrl+V) and apply it. Angles in radians.");
         let field = ui.add(
-            egui::TextEdit::multiline(buffer).code_editor().desired_rows(8).desired_width(400.0).hint_text("{\"dofs\": {\"knee_l.angle\": 0.5}}"),
+            egui::TextEdit::multiline(buffer)
+                .code_editor()
+                .desired_rows(8)
+                .desired_width(400.0)
+                .hint_text("{\"dofs\": {\"knee_l.angle\": 0.5}}"),
         );
         ui.ctx().accesskit_node_builder(field.id, |node| node.set_label("pose json"));
         ui.horizontal(|ui| {

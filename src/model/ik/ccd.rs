@@ -5,10 +5,10 @@
 
 use glam::Affine3A;
 
+use super::IkSettings;
 use super::motion::{Pair, best_motion, save};
 use super::solver::Scratch;
 use super::task::Task;
-use super::IkSettings;
 use crate::model::fk;
 use crate::model::skeleton::Skeleton;
 
@@ -16,11 +16,22 @@ use crate::model::skeleton::Skeleton;
 const SETTLED: f64 = 1e-10;
 
 /// Runs CCD from `q` (FK in `s.world`); returns the sweeps used.
-pub(crate) fn solve(skeleton: &Skeleton, root: Affine3A, task: &Task, s: &mut Scratch, q: &mut [f64], settings: &IkSettings, history: &mut Vec<f64>) -> usize {
+pub(crate) fn solve(
+    skeleton: &Skeleton,
+    root: Affine3A,
+    task: &Task,
+    s: &mut Scratch,
+    q: &mut [f64],
+    settings: &IkSettings,
+    history: &mut Vec<f64>,
+) -> usize {
     let mut f = task.objective(&s.world);
     history.push(task.rms(f));
     let mut iterations = 0;
-    while iterations < settings.max_iterations && !task.active_bones.is_empty() && !task.reached(&s.world) {
+    while iterations < settings.max_iterations
+        && !task.active_bones.is_empty()
+        && !task.reached(&s.world)
+    {
         iterations += 1;
         for &j in task.active_bones.iter().rev() {
             move_joint(skeleton, root, task, s, q, j);
@@ -37,7 +48,13 @@ pub(crate) fn solve(skeleton: &Skeleton, root: Affine3A, task: &Task, s: &mut Sc
 }
 
 /// Weighted squared error of the target points below joint `j`, gathering their pairs.
-fn gather(skeleton: &Skeleton, task: &Task, world: &[Affine3A], j: usize, pairs: &mut Vec<Pair>) -> f64 {
+fn gather(
+    skeleton: &Skeleton,
+    task: &Task,
+    world: &[Affine3A],
+    j: usize,
+    pairs: &mut Vec<Pair>,
+) -> f64 {
     pairs.clear();
     let below = skeleton.subtree(j);
     let mut error = 0.0;
@@ -45,14 +62,25 @@ fn gather(skeleton: &Skeleton, task: &Task, world: &[Affine3A], j: usize, pairs:
         if below.contains(&p.bone) {
             let from = task.point_world(i, world);
             error += p.weight * (p.target - from).length_squared();
-            pairs.push(Pair { from, to: p.target, weight: p.weight });
+            pairs.push(Pair {
+                from,
+                to: p.target,
+                weight: p.weight,
+            });
         }
     }
     error
 }
 
 /// Gives joint `j` its best limited move, undone if it makes the points below it worse.
-fn move_joint(skeleton: &Skeleton, root: Affine3A, task: &Task, s: &mut Scratch, q: &mut [f64], j: usize) {
+fn move_joint(
+    skeleton: &Skeleton,
+    root: Affine3A,
+    task: &Task,
+    s: &mut Scratch,
+    q: &mut [f64],
+    j: usize,
+) {
     let before = gather(skeleton, task, &s.world, j, &mut s.pairs);
     if s.pairs.is_empty() {
         return;

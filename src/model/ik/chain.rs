@@ -7,20 +7,35 @@ use crate::model::skeleton::Skeleton;
 
 /// Whether the joint of bone `joint_bone` can move a point at `local` on bone `point_bone`
 /// (a rotation about a bone's own origin does not move that origin).
-pub(crate) fn moves_point(skeleton: &Skeleton, joint_bone: usize, point_bone: usize, local: Vec3, lock_root: bool) -> bool {
+pub(crate) fn moves_point(
+    skeleton: &Skeleton,
+    joint_bone: usize,
+    point_bone: usize,
+    local: Vec3,
+    lock_root: bool,
+) -> bool {
     let joint = &skeleton.bones()[joint_bone].joint;
     match joint {
         Joint::Fixed => false,
         Joint::Free { .. } => !lock_root,
         Joint::Slider { .. } => true,
-        Joint::Hinge { .. } | Joint::Ball { .. } => joint_bone != point_bone || local.length_squared() > 1e-20,
+        Joint::Hinge { .. } | Joint::Ball { .. } => {
+            joint_bone != point_bone || local.length_squared() > 1e-20
+        }
     }
 }
 
 /// Appends to `out` the bones whose joints take part in moving `local` on `bone`, nearest first:
 /// joints with coordinates that move the point, at most `chain_length` of them (0 = all up to the
 /// root); `free` joints only when `lock_root` is false.
-pub(crate) fn push_chain(skeleton: &Skeleton, bone: usize, local: Vec3, chain_length: usize, lock_root: bool, out: &mut Vec<usize>) {
+pub(crate) fn push_chain(
+    skeleton: &Skeleton,
+    bone: usize,
+    local: Vec3,
+    chain_length: usize,
+    lock_root: bool,
+    out: &mut Vec<usize>,
+) {
     let mut count = 0;
     for j in skeleton.ancestors(bone) {
         if chain_length > 0 && count == chain_length {
@@ -35,7 +50,11 @@ pub(crate) fn push_chain(skeleton: &Skeleton, bone: usize, local: Vec3, chain_le
 
 /// World length of a chain (nearest-first bones of `chain`): the distances from the point to the
 /// nearest joint and between consecutive joint centers.
-pub(crate) fn chain_world_length(world_from_bone: &[Affine3A], chain: &[usize], point_world: Vec3) -> f64 {
+pub(crate) fn chain_world_length(
+    world_from_bone: &[Affine3A],
+    chain: &[usize],
+    point_world: Vec3,
+) -> f64 {
     let mut length = 0.0;
     let mut previous = point_world;
     for &j in chain {
@@ -55,7 +74,11 @@ mod tests {
     fn hand_chain_counts_only_joints_that_move_the_origin() {
         let s = rigs::humanoid();
         let hand = s.bone_index("hand_l").unwrap();
-        let name = |v: &[usize]| v.iter().map(|&b| s.bones()[b].name.clone()).collect::<Vec<_>>();
+        let name = |v: &[usize]| {
+            v.iter()
+                .map(|&b| s.bones()[b].name.clone())
+                .collect::<Vec<_>>()
+        };
         let mut out = Vec::new();
         push_chain(&s, hand, Vec3::ZERO, 2, true, &mut out);
         assert_eq!(name(&out), ["elbow_l", "shoulder_l"]);
@@ -64,7 +87,10 @@ mod tests {
         assert_eq!(name(&out), ["hand_l", "elbow_l"]);
         out.clear();
         push_chain(&s, hand, Vec3::ZERO, 0, true, &mut out);
-        assert_eq!(name(&out), ["elbow_l", "shoulder_l", "clavicle_l", "chest", "spine"]);
+        assert_eq!(
+            name(&out),
+            ["elbow_l", "shoulder_l", "clavicle_l", "chest", "spine"]
+        );
         out.clear();
         push_chain(&s, hand, Vec3::ZERO, 0, false, &mut out);
         assert_eq!(out.last(), Some(&0));

@@ -18,11 +18,11 @@
 
 use glam::{Affine3A, DVec3};
 
+use super::IkSettings;
 use super::linalg::{cholesky_in_place, cholesky_solve};
 use super::solver::Scratch;
 use super::task::Task;
 use super::vars::{Motion, Vars};
-use super::IkSettings;
 use crate::model::fk;
 use crate::model::joint::MAX_JOINT_DOFS;
 use crate::model::skeleton::Skeleton;
@@ -154,7 +154,15 @@ pub(crate) fn solve(
 }
 
 /// Fills the weighted Jacobian of the active unknowns and the weighted clamped error at `q`.
-fn linearize(skeleton: &Skeleton, root: Affine3A, task: &Task, vars: &Vars, s: &mut Scratch, b: &mut Buffers, q: &[f64]) {
+fn linearize(
+    skeleton: &Skeleton,
+    root: Affine3A,
+    task: &Task,
+    vars: &Vars,
+    s: &mut Scratch,
+    b: &mut Buffers,
+    q: &[f64],
+) {
     let rows = 3 * task.points.len();
     vars.motions(skeleton, root, &s.world, q, &mut b.motions);
     for (i, p) in task.points.iter().enumerate() {
@@ -162,7 +170,11 @@ fn linearize(skeleton: &Skeleton, root: Affine3A, task: &Task, vars: &Vars, s: &
         let position = task.point_world(i, &s.world);
         for v in 0..vars.len() {
             let moves = skeleton.subtree(vars.vars[v].bone).contains(&p.bone);
-            let c = if moves { b.motions[v].velocity(position) * sw } else { DVec3::ZERO };
+            let c = if moves {
+                b.motions[v].velocity(position) * sw
+            } else {
+                DVec3::ZERO
+            };
             b.jacobian[v * rows + 3 * i..v * rows + 3 * i + 3].copy_from_slice(&c.to_array());
         }
         let mut e = p.target - position;
@@ -204,7 +216,14 @@ fn dot(a: &[f64], b: &[f64]) -> f64 {
 
 /// Solves the damped step into `b.delta`, locking unknowns at their limits and re-solving the
 /// rest; false if the normal matrix could not be factored.
-fn clamped_step(skeleton: &Skeleton, vars: &Vars, q: &[f64], b: &mut Buffers, rows: usize, lambda2: f64) -> bool {
+fn clamped_step(
+    skeleton: &Skeleton,
+    vars: &Vars,
+    q: &[f64],
+    b: &mut Buffers,
+    rows: usize,
+    lambda2: f64,
+) -> bool {
     let n = vars.len();
     b.free.fill(true);
     b.achieved.fill(0.0);
@@ -216,7 +235,11 @@ fn clamped_step(skeleton: &Skeleton, vars: &Vars, q: &[f64], b: &mut Buffers, ro
         }
         cholesky_solve(&b.normal, rows, &mut b.rhs);
         for v in 0..n {
-            b.delta[v] = if b.free[v] { dot(&b.jacobian[v * rows..(v + 1) * rows], &b.rhs) } else { b.achieved[v] };
+            b.delta[v] = if b.free[v] {
+                dot(&b.jacobian[v * rows..(v + 1) * rows], &b.rhs)
+            } else {
+                b.achieved[v]
+            };
         }
         let mut locked_any = false;
         for g in 0..vars.groups.len() {
@@ -253,7 +276,17 @@ fn clamped_step(skeleton: &Skeleton, vars: &Vars, q: &[f64], b: &mut Buffers, ro
 /// unknown moves by about `√(2 r / L)` radians; the best step that lowers the error is kept.
 /// Returns the new objective, or `None` if nothing helped (the pose settled).
 #[allow(clippy::too_many_arguments)]
-fn escape(skeleton: &Skeleton, root: Affine3A, task: &Task, vars: &Vars, s: &mut Scratch, b: &mut Buffers, q: &mut [f64], f: f64, bias2: f64) -> Option<f64> {
+fn escape(
+    skeleton: &Skeleton,
+    root: Affine3A,
+    task: &Task,
+    vars: &Vars,
+    s: &mut Scratch,
+    b: &mut Buffers,
+    q: &mut [f64],
+    f: f64,
+    bias2: f64,
+) -> Option<f64> {
     let rows = 3 * task.points.len();
     let n = vars.len();
     linearize(skeleton, root, task, vars, s, b, q);
@@ -274,7 +307,11 @@ fn escape(skeleton: &Skeleton, root: Affine3A, task: &Task, vars: &Vars, s: &mut
         let mut largest: f64 = 0.0;
         for v in 0..n {
             let unit = if v == k { 1.0 } else { 0.0 };
-            b.direction[v] = if b.free[v] { unit - dot(&b.jacobian[v * rows..(v + 1) * rows], &b.rhs) } else { 0.0 };
+            b.direction[v] = if b.free[v] {
+                unit - dot(&b.jacobian[v * rows..(v + 1) * rows], &b.rhs)
+            } else {
+                0.0
+            };
             largest = largest.max(b.direction[v].abs());
         }
         if largest < 1e-6 {

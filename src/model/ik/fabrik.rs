@@ -10,10 +10,10 @@
 
 use glam::{Affine3A, DVec3};
 
+use super::IkSettings;
 use super::motion::{Pair, best_motion};
 use super::solver::Scratch;
 use super::task::Task;
-use super::IkSettings;
 use crate::model::fk;
 use crate::model::skeleton::Skeleton;
 
@@ -25,13 +25,24 @@ const PATIENCE: usize = 12;
 
 /// Runs FABRIK from `q` (FK in `s.world`); returns the iterations used. `q` ends at the best
 /// pose seen.
-pub(crate) fn solve(skeleton: &Skeleton, root: Affine3A, task: &Task, s: &mut Scratch, q: &mut [f64], settings: &IkSettings, history: &mut Vec<f64>) -> usize {
+pub(crate) fn solve(
+    skeleton: &Skeleton,
+    root: Affine3A,
+    task: &Task,
+    s: &mut Scratch,
+    q: &mut [f64],
+    settings: &IkSettings,
+    history: &mut Vec<f64>,
+) -> usize {
     let mut best = task.objective(&s.world);
     history.push(task.rms(best));
     s.q_best.copy_from_slice(q);
     let mut iterations = 0;
     let mut since_best = 0;
-    while iterations < settings.max_iterations && !task.active_bones.is_empty() && !task.reached(&s.world) {
+    while iterations < settings.max_iterations
+        && !task.active_bones.is_empty()
+        && !task.reached(&s.world)
+    {
         iterations += 1;
         for i in 0..task.points.len() {
             reach(skeleton, root, task, s, q, i);
@@ -57,7 +68,14 @@ pub(crate) fn solve(skeleton: &Skeleton, root: Affine3A, task: &Task, s: &mut Sc
 }
 
 /// One FABRIK pass for target point `i` and the map-back onto its chain's joints.
-fn reach(skeleton: &Skeleton, root: Affine3A, task: &Task, s: &mut Scratch, q: &mut [f64], i: usize) {
+fn reach(
+    skeleton: &Skeleton,
+    root: Affine3A,
+    task: &Task,
+    s: &mut Scratch,
+    q: &mut [f64],
+    i: usize,
+) {
     let chain = task.chain(i);
     let count = chain.len();
     if count == 0 {
@@ -66,19 +84,32 @@ fn reach(skeleton: &Skeleton, root: Affine3A, task: &Task, s: &mut Scratch, q: &
     let target = task.points[i].target;
     // Nodes top-down: the chain's joint centers, then the point.
     let node = |k: usize, world: &[Affine3A]| -> DVec3 {
-        if k < count { world[chain[count - 1 - k]].translation.as_dvec3() } else { task.point_world(i, world) }
+        if k < count {
+            world[chain[count - 1 - k]].translation.as_dvec3()
+        } else {
+            task.point_world(i, world)
+        }
     };
     s.positions.clear();
     s.positions.extend((0..=count).map(|k| node(k, &s.world)));
     s.lengths.clear();
-    s.lengths.extend(s.positions.windows(2).map(|w| (w[1] - w[0]).length()));
+    s.lengths
+        .extend(s.positions.windows(2).map(|w| (w[1] - w[0]).length()));
     passes(&mut s.positions, &s.lengths, target);
     for k in 0..count {
         let j = chain[count - 1 - k];
         s.pairs.clear();
         for m in k + 1..=count {
-            let (to, weight) = if m == count { (target, END_WEIGHT) } else { (s.positions[m], 1.0) };
-            s.pairs.push(Pair { from: node(m, &s.world), to, weight });
+            let (to, weight) = if m == count {
+                (target, END_WEIGHT)
+            } else {
+                (s.positions[m], 1.0)
+            };
+            s.pairs.push(Pair {
+                from: node(m, &s.world),
+                to,
+                weight,
+            });
         }
         let bone = &skeleton.bones()[j];
         let range = skeleton.layout().bone_dofs(j);
@@ -97,7 +128,11 @@ fn passes(nodes: &mut [DVec3], lengths: &[f64], target: DVec3) {
     let toward = |from: DVec3, to: DVec3, length: f64, fallback: DVec3| -> DVec3 {
         let d = to - from;
         let l = d.length();
-        if l > 1e-12 { from + d * (length / l) } else { from + fallback * length }
+        if l > 1e-12 {
+            from + d * (length / l)
+        } else {
+            from + fallback * length
+        }
     };
     if (target - base).length() >= reach {
         let direction = (target - base).normalize_or_zero();
@@ -124,7 +159,12 @@ mod tests {
 
     #[test]
     fn passes_keep_lengths_and_reach_a_reachable_target() {
-        let mut nodes = vec![DVec3::ZERO, DVec3::new(1.0, 0.0, 0.0), DVec3::new(2.0, 0.0, 0.0), DVec3::new(3.0, 0.0, 0.0)];
+        let mut nodes = vec![
+            DVec3::ZERO,
+            DVec3::new(1.0, 0.0, 0.0),
+            DVec3::new(2.0, 0.0, 0.0),
+            DVec3::new(3.0, 0.0, 0.0),
+        ];
         let lengths = [1.0, 1.0, 1.0];
         let target = DVec3::new(1.0, 1.5, 0.5);
         for _ in 0..50 {
@@ -139,7 +179,11 @@ mod tests {
 
     #[test]
     fn unreachable_target_gives_a_straight_chain() {
-        let mut nodes = vec![DVec3::ZERO, DVec3::new(0.0, 1.0, 0.0), DVec3::new(1.0, 1.0, 0.0)];
+        let mut nodes = vec![
+            DVec3::ZERO,
+            DVec3::new(0.0, 1.0, 0.0),
+            DVec3::new(1.0, 1.0, 0.0),
+        ];
         passes(&mut nodes, &[1.0, 1.0], DVec3::new(10.0, 0.0, 0.0));
         assert!((nodes[2] - DVec3::new(2.0, 0.0, 0.0)).length() < 1e-12);
     }

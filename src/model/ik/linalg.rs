@@ -16,7 +16,7 @@ pub fn cholesky_in_place(a: &mut [f64], n: usize) -> bool {
         for k in 0..j {
             diagonal -= a[j * n + k] * a[j * n + k];
         }
-        if !(diagonal > 0.0) || !diagonal.is_finite() {
+        if diagonal <= 0.0 || !diagonal.is_finite() {
             return false;
         }
         let pivot = diagonal.sqrt();
@@ -65,7 +65,10 @@ pub fn symmetric_eigen4(m: [[f64; 4]; 4]) -> ([f64; 4], [[f64; 4]; 4]) {
         row[i] = 1.0;
     }
     for _sweep in 0..32 {
-        let off: f64 = (0..4).flat_map(|i| (0..4).filter(move |&j| j != i).map(move |j| (i, j))).map(|(i, j)| a[i][j] * a[i][j]).sum();
+        let off: f64 = (0..4)
+            .flat_map(|i| (0..4).filter(move |&j| j != i).map(move |j| (i, j)))
+            .map(|(i, j)| a[i][j] * a[i][j])
+            .sum();
         let scale: f64 = (0..4).map(|i| a[i][i] * a[i][i]).sum::<f64>() + off;
         if off <= 1e-30 * scale.max(1e-300) {
             break;
@@ -80,16 +83,14 @@ pub fn symmetric_eigen4(m: [[f64; 4]; 4]) -> ([f64; 4], [[f64; 4]; 4]) {
                 let t = if theta == 0.0 { 1.0 } else { t };
                 let c = 1.0 / (t * t + 1.0).sqrt();
                 let s = t * c;
-                for k in 0..4 {
-                    let (akp, akq) = (a[k][p], a[k][q]);
-                    a[k][p] = c * akp - s * akq;
-                    a[k][q] = s * akp + c * akq;
+                for row in a.iter_mut() {
+                    let (akp, akq) = (row[p], row[q]);
+                    row[p] = c * akp - s * akq;
+                    row[q] = s * akp + c * akq;
                 }
-                for k in 0..4 {
-                    let (apk, aqk) = (a[p][k], a[q][k]);
-                    a[p][k] = c * apk - s * aqk;
-                    a[q][k] = s * apk + c * aqk;
-                }
+                let (rp, rq) = (a[p], a[q]);
+                a[p] = std::array::from_fn(|k| c * rp[k] - s * rq[k]);
+                a[q] = std::array::from_fn(|k| s * rp[k] + c * rq[k]);
                 for row in v.iter_mut() {
                     let (vp, vq) = (row[p], row[q]);
                     row[p] = c * vp - s * vq;
@@ -114,7 +115,9 @@ mod tests {
         // A = [[4, 2, 0], [2, 5, 3], [0, 3, 6]], x = [1, -2, 3] → b = A x.
         let a0 = [4.0, 2.0, 0.0, 2.0, 5.0, 3.0, 0.0, 3.0, 6.0];
         let x = [1.0, -2.0, 3.0];
-        let mut b: Vec<f64> = (0..3).map(|i| (0..3).map(|j| a0[i * 3 + j] * x[j]).sum()).collect();
+        let mut b: Vec<f64> = (0..3)
+            .map(|i| (0..3).map(|j| a0[i * 3 + j] * x[j]).sum())
+            .collect();
         let mut a = a0;
         assert!(cholesky_in_place(&mut a, 3));
         assert_eq!(a[0], 2.0);
@@ -134,13 +137,24 @@ mod tests {
 
     #[test]
     fn eigen4_reconstructs_the_matrix() {
-        let m = [[4.0, 1.0, -2.0, 0.5], [1.0, 3.0, 0.0, 1.0], [-2.0, 0.0, -1.0, 2.0], [0.5, 1.0, 2.0, 0.0]];
+        let m = [
+            [4.0, 1.0, -2.0, 0.5],
+            [1.0, 3.0, 0.0, 1.0],
+            [-2.0, 0.0, -1.0, 2.0],
+            [0.5, 1.0, 2.0, 0.0],
+        ];
         let (values, vectors) = symmetric_eigen4(m);
         assert!(values.windows(2).all(|w| w[0] >= w[1]));
         for i in 0..4 {
             for j in 0..4 {
-                let r: f64 = (0..4).map(|k| values[k] * vectors[k][i] * vectors[k][j]).sum();
-                assert!((r - m[i][j]).abs() < 1e-10, "entry {i},{j}: {r} vs {}", m[i][j]);
+                let r: f64 = (0..4)
+                    .map(|k| values[k] * vectors[k][i] * vectors[k][j])
+                    .sum();
+                assert!(
+                    (r - m[i][j]).abs() < 1e-10,
+                    "entry {i},{j}: {r} vs {}",
+                    m[i][j]
+                );
             }
         }
         let trace: f64 = values.iter().sum();

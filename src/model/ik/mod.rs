@@ -16,6 +16,17 @@
 //! Spaces: targets, poles and residuals are in world space (`world_from_root` places the roots);
 //! an effector point is in its bone's own frame (zero = the bone's origin).
 //!
+//! What moves: for each effector (and each pinned bone) the `chain_length` nearest joints above
+//! its point that can move it (0 = all up to the root; two-bone always uses its two); `free`
+//! joints only with `lock_root` off. Every other coordinate of q is left exactly as it was.
+//!
+//! Every frame of a drag in the editor:
+//! ```text
+//! let report = solver.solve(&doc.skeleton, Affine3A::IDENTITY, &mut doc.pose, &effectors, &[], &settings)?;
+//! ```
+//! with `effectors` = the dragged point plus [`Effector::hold`] for each pin captured when the drag
+//! began, and `settings.chain_length` changed by the mouse wheel.
+//!
 //! [`IkSolver`] owns every buffer: keep one per skeleton (the editor keeps it across frames) and
 //! `solve` does not allocate after the first call with the same sizes.
 
@@ -33,7 +44,7 @@ mod vars;
 
 use std::time::Duration;
 
-use glam::{Quat, Vec3};
+use glam::{Affine3A, Quat, Vec3};
 
 pub use solver::IkSolver;
 
@@ -143,7 +154,14 @@ pub struct Effector {
 impl Effector {
     /// Moves the origin of `bone` to `target` (weight 1, no orientation, no pole).
     pub fn new(bone: usize, target: Vec3) -> Effector {
-        Effector { bone, point: Vec3::ZERO, target, orientation: None, weight: 1.0, pole: None }
+        Effector {
+            bone,
+            point: Vec3::ZERO,
+            target,
+            orientation: None,
+            weight: 1.0,
+            pole: None,
+        }
     }
 
     /// The same effector acting on `point` (bone coordinates) instead of the origin.
@@ -168,6 +186,14 @@ impl Effector {
     pub fn with_pole(mut self, pole: Vec3) -> Effector {
         self.pole = Some(pole);
         self
+    }
+
+    /// Holds `bone`'s origin where `world_from_bone` puts it, with `weight` (e.g.
+    /// [`IkSettings::pin_weight`]). The `pins` of [`IkSolver::solve`] are re-read at every solve,
+    /// so over a many-frame drag they may creep by up to the tolerance per frame; an editor
+    /// captures these at the start of the drag (FK of the pose then) and passes them every frame.
+    pub fn hold(bone: usize, world_from_bone: &[Affine3A], weight: f64) -> Effector {
+        Effector::new(bone, world_from_bone[bone].translation.into()).with_weight(weight)
     }
 }
 
@@ -194,7 +220,7 @@ pub struct IkReport {
     /// Wall-clock time of the solve.
     pub elapsed: Duration,
     /// Weighted RMS distance of all targets (effectors, orientation points, pins) at the start
-    /// and after each iteration.
+    /// and after each iteration (restarts append theirs).
     pub residual_history: Vec<f64>,
 }
 

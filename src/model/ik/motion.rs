@@ -23,7 +23,11 @@ pub(crate) struct Pair {
 }
 
 /// `world_from_joint` of `bone` (`world_from_parent · T(translation) · R_pre`) in f64.
-pub(crate) fn world_from_joint(bone: &Bone, coords: &[f64], world_from_parent: Affine3A) -> DAffine3 {
+pub(crate) fn world_from_joint(
+    bone: &Bone,
+    coords: &[f64],
+    world_from_parent: Affine3A,
+) -> DAffine3 {
     (world_from_parent * bone.parent_from_joint(coords)).as_daffine3()
 }
 
@@ -50,7 +54,12 @@ pub(crate) fn rotate_joint(joint: &Joint, coords: &mut [f64], delta: DQuat) {
 
 /// Moves `coords` of `bone`'s joint so that the `pairs` (world space) match best, then
 /// enforces the joint's limits. Returns false (coordinates unchanged) when nothing can be done.
-pub(crate) fn best_motion(bone: &Bone, coords: &mut [f64], world_from_parent: Affine3A, pairs: &[Pair]) -> bool {
+pub(crate) fn best_motion(
+    bone: &Bone,
+    coords: &mut [f64],
+    world_from_parent: Affine3A,
+    pairs: &[Pair],
+) -> bool {
     if pairs.is_empty() || matches!(bone.joint, Joint::Fixed) {
         return false;
     }
@@ -93,9 +102,17 @@ pub(crate) fn best_motion(bone: &Bone, coords: &mut [f64], world_from_parent: Af
         }
         Joint::Free { .. } => {
             let total: f64 = pairs.iter().map(|p| p.weight).sum();
-            let from_mean = pairs.iter().map(|p| local(p.from) * p.weight).sum::<DVec3>() / total;
+            let from_mean = pairs
+                .iter()
+                .map(|p| local(p.from) * p.weight)
+                .sum::<DVec3>()
+                / total;
             let to_mean = pairs.iter().map(|p| local(p.to) * p.weight).sum::<DVec3>() / total;
-            let delta = best_rotation(pairs.iter().map(|p| (local(p.from) - from_mean, local(p.to) - to_mean, p.weight)));
+            let delta = best_rotation(
+                pairs
+                    .iter()
+                    .map(|p| (local(p.from) - from_mean, local(p.to) - to_mean, p.weight)),
+            );
             // New point = delta · u + shift (joint coordinates); the shift moves the joint origin.
             let shift = to_mean - delta * from_mean;
             let shift_in_parent = bone.pre_rotation.as_dquat() * shift;
@@ -112,10 +129,17 @@ pub(crate) fn best_motion(bone: &Bone, coords: &mut [f64], world_from_parent: Af
 /// The angle in `limit` that is closest to `angle` on the circle (the least-squares hinge error
 /// grows with the angular distance from its optimum, so a plain clamp can pick the wrong end).
 fn best_in_range(angle: f64, limit: Limit) -> f64 {
-    if let Some(inside) = [angle, angle - TAU, angle + TAU].into_iter().find(|&a| limit.contains(a, 0.0)) {
+    if let Some(inside) = [angle, angle - TAU, angle + TAU]
+        .into_iter()
+        .find(|&a| limit.contains(a, 0.0))
+    {
         return inside;
     }
-    if wrap_to_pi(angle - limit.min).abs() <= wrap_to_pi(angle - limit.max).abs() { limit.min } else { limit.max }
+    if wrap_to_pi(angle - limit.min).abs() <= wrap_to_pi(angle - limit.max).abs() {
+        limit.min
+    } else {
+        limit.max
+    }
 }
 
 /// The rotation `R` (about the origin) minimizing `Σ w |R u − v|²` over `(u, v, w)` triples:
@@ -164,9 +188,17 @@ pub(crate) fn best_rotation(pairs: impl Iterator<Item = (DVec3, DVec3, f64)> + C
         }
     }
     let norm = best.iter().map(|x| x * x).sum::<f64>().sqrt();
-    let [w, x, y, z] = if norm > 1e-9 { best.map(|c| c / norm) } else { vectors[0] };
+    let [w, x, y, z] = if norm > 1e-9 {
+        best.map(|c| c / norm)
+    } else {
+        vectors[0]
+    };
     let q = DQuat::from_xyzw(x, y, z, w);
-    if q.is_finite() { q.normalize() } else { DQuat::IDENTITY }
+    if q.is_finite() {
+        q.normalize()
+    } else {
+        DQuat::IDENTITY
+    }
 }
 
 /// Saves the joint's coordinates (at most [`MAX_JOINT_DOFS`]) so that a move can be undone.
@@ -183,7 +215,11 @@ mod tests {
     #[test]
     fn horn_recovers_a_known_rotation() {
         let r = DQuat::from_euler(glam::EulerRot::YXZ, 0.7, -0.4, 1.1);
-        let points = [DVec3::new(1.0, 0.0, 0.0), DVec3::new(0.0, 2.0, 0.5), DVec3::new(-0.3, 0.2, 1.0)];
+        let points = [
+            DVec3::new(1.0, 0.0, 0.0),
+            DVec3::new(0.0, 2.0, 0.5),
+            DVec3::new(-0.3, 0.2, 1.0),
+        ];
         let got = best_rotation(points.iter().map(|&u| (u, r * u, 1.0)));
         assert!(got.dot(r).abs() > 1.0 - 1e-10, "{got:?} vs {r:?}");
     }
@@ -213,11 +249,28 @@ mod tests {
 
     #[test]
     fn hinge_turns_by_the_least_squares_angle() {
-        let bone = Bone::new("h", None, glam::Vec3::ZERO, Joint::Hinge { axis: [0.0, 0.0, 1.0], limit: None });
+        let bone = Bone::new(
+            "h",
+            None,
+            glam::Vec3::ZERO,
+            Joint::Hinge {
+                axis: [0.0, 0.0, 1.0],
+                limit: None,
+            },
+        );
         let mut coords = [0.2];
         let from = DVec3::new(0.2f64.cos(), 0.2f64.sin(), 0.3);
         let to = DVec3::new(1.0f64.cos(), 1.0f64.sin(), -0.4) * 2.0;
-        assert!(best_motion(&bone, &mut coords, Affine3A::IDENTITY, &[Pair { from, to, weight: 1.0 }]));
+        assert!(best_motion(
+            &bone,
+            &mut coords,
+            Affine3A::IDENTITY,
+            &[Pair {
+                from,
+                to,
+                weight: 1.0
+            }]
+        ));
         assert!((coords[0] - 1.0).abs() < 1e-6, "{}", coords[0]);
     }
 }

@@ -24,7 +24,13 @@ impl Rng {
 /// Writes start pose number `attempt` (1 = rest, 2 = mid-range, 3… = pseudo-random) into `q`:
 /// `base` with the coordinates of `active_bones` replaced, then limits enforced. Returns false
 /// when the pose equals `base` (nothing new to try).
-pub(crate) fn start_pose(skeleton: &Skeleton, active_bones: &[usize], base: &[f64], attempt: usize, q: &mut [f64]) -> bool {
+pub(crate) fn start_pose(
+    skeleton: &Skeleton,
+    active_bones: &[usize],
+    base: &[f64],
+    attempt: usize,
+    q: &mut [f64],
+) -> bool {
     q.copy_from_slice(base);
     let layout = skeleton.layout();
     let mut rng = Rng(0x9E37_79B9_7F4A_7C15 ^ (attempt as u64).wrapping_mul(0xD1B5_4A32_D192_ED03));
@@ -36,9 +42,18 @@ pub(crate) fn start_pose(skeleton: &Skeleton, active_bones: &[usize], base: &[f6
         let range = layout.bone_dofs(b);
         if attempt >= 3 && bone.joint.chart() == Some(Chart::Quaternion) {
             // A uniformly random unit quaternion (Shoemake), then the limits below.
-            let (u1, u2, u3) = (rng.unit(), rng.unit() * std::f64::consts::TAU, rng.unit() * std::f64::consts::TAU);
+            let (u1, u2, u3) = (
+                rng.unit(),
+                rng.unit() * std::f64::consts::TAU,
+                rng.unit() * std::f64::consts::TAU,
+            );
             let (a, c) = ((1.0 - u1).sqrt(), u1.sqrt());
-            q[range.clone()].copy_from_slice(&[a * u2.sin(), a * u2.cos(), c * u3.sin(), c * u3.cos()]);
+            q[range.clone()].copy_from_slice(&[
+                a * u2.sin(),
+                a * u2.cos(),
+                c * u3.sin(),
+                c * u3.cos(),
+            ]);
         } else {
             for dof in range.clone() {
                 let info = &layout.dofs()[dof];
@@ -74,8 +89,15 @@ mod tests {
             let mut q = base.clone();
             for attempt in 1..6 {
                 start_pose(&s, &active, &base, attempt, &mut q);
-                assert!(dofs::within_limits(s.layout(), s.bones(), &q, 1e-9), "{name} attempt {attempt}");
-                assert_eq!(q[s.layout().bone_dofs(0)], base[s.layout().bone_dofs(0)], "{name}: bone 0 is not active");
+                assert!(
+                    dofs::within_limits(s.layout(), s.bones(), &q, 1e-9),
+                    "{name} attempt {attempt}"
+                );
+                assert_eq!(
+                    q[s.layout().bone_dofs(0)],
+                    base[s.layout().bone_dofs(0)],
+                    "{name}: bone 0 is not active"
+                );
             }
         }
         let s = rigs::humanoid();
@@ -83,6 +105,9 @@ mod tests {
         let mut q = s.rest_pose();
         assert!(start_pose(&s, &[elbow], &s.rest_pose(), 2, &mut q));
         assert!((q[s.layout().bone_dofs(elbow).start] - 75f64.to_radians()).abs() < 1e-12);
-        assert!(!start_pose(&s, &[elbow], &s.rest_pose(), 1, &mut q), "rest from rest is nothing new");
+        assert!(
+            !start_pose(&s, &[elbow], &s.rest_pose(), 1, &mut q),
+            "rest from rest is nothing new"
+        );
     }
 }

@@ -9,8 +9,8 @@ use super::motion::Pair;
 use super::task::{Task, validate};
 use super::vars::Vars;
 use super::{Effector, IkError, IkReport, IkSettings, Solver, ccd, dls, fabrik, restart, two_bone};
-use crate::model::{dofs, fk};
 use crate::model::skeleton::Skeleton;
+use crate::model::{dofs, fk};
 
 /// Buffers shared by the algorithms.
 #[derive(Debug, Default)]
@@ -105,8 +105,15 @@ impl IkSolver {
         if settings.solver == Solver::TwoBone {
             task_settings.chain_length = 2;
         }
-        self.task.build(skeleton, &self.scratch.world, effectors, pins, &task_settings);
-        self.vars.build(skeleton, &self.task.active_bones, self.task.length);
+        self.task.build(
+            skeleton,
+            &self.scratch.world,
+            effectors,
+            pins,
+            &task_settings,
+        );
+        self.vars
+            .build(skeleton, &self.task.active_bones, self.task.length);
         let history = &mut self.report.residual_history;
         history.clear();
         history.reserve((settings.max_iterations + 3) * (settings.restarts + 1));
@@ -116,17 +123,46 @@ impl IkSolver {
         let mut kept = f64::INFINITY;
         for attempt in 0..=settings.restarts {
             if attempt > 0 {
-                if !restart::start_pose(skeleton, &task.active_bones, &s.q_start, attempt, &mut s.q_trial) {
+                if !restart::start_pose(
+                    skeleton,
+                    &task.active_bones,
+                    &s.q_start,
+                    attempt,
+                    &mut s.q_trial,
+                ) {
                     continue;
                 }
                 q.copy_from_slice(&s.q_trial);
                 fk::forward(skeleton, q, world_from_root, &mut s.world);
             }
             iterations += match settings.solver {
-                Solver::Dls => dls::solve(skeleton, world_from_root, task, vars, s, &mut self.dls, q, settings, history),
+                Solver::Dls => dls::solve(
+                    skeleton,
+                    world_from_root,
+                    task,
+                    vars,
+                    s,
+                    &mut self.dls,
+                    q,
+                    settings,
+                    history,
+                ),
                 Solver::Ccd => ccd::solve(skeleton, world_from_root, task, s, q, settings, history),
-                Solver::Fabrik => fabrik::solve(skeleton, world_from_root, task, s, q, settings, history),
-                Solver::TwoBone => two_bone::solve(skeleton, world_from_root, task, vars, s, &mut self.dls, q, effectors, settings, history),
+                Solver::Fabrik => {
+                    fabrik::solve(skeleton, world_from_root, task, s, q, settings, history)
+                }
+                Solver::TwoBone => two_bone::solve(
+                    skeleton,
+                    world_from_root,
+                    task,
+                    vars,
+                    s,
+                    &mut self.dls,
+                    q,
+                    effectors,
+                    settings,
+                    history,
+                ),
             };
             if task.reached(&s.world) {
                 kept = f64::INFINITY;
@@ -142,7 +178,8 @@ impl IkSolver {
             q.copy_from_slice(&s.q_keep);
             fk::forward(skeleton, q, world_from_root, &mut s.world);
         }
-        self.task.fill_report(&self.scratch.world, effectors, &mut self.report);
+        self.task
+            .fill_report(&self.scratch.world, effectors, &mut self.report);
         self.report.solver = settings.solver;
         self.report.iterations = iterations;
         self.report.elapsed = started.elapsed();

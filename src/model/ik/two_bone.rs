@@ -29,10 +29,12 @@ use crate::model::skeleton::Skeleton;
 /// give a straight limb (π), targets too close a folded one, and zero lengths a finite answer.
 pub fn interior_angle(l1: f64, l2: f64, d: f64) -> f64 {
     let denominator = 2.0 * l1 * l2;
-    if !(denominator > 1e-300) || !denominator.is_finite() {
+    if denominator <= 1e-300 || !denominator.is_finite() {
         return PI;
     }
-    ((l1 * l1 + l2 * l2 - d * d) / denominator).clamp(-1.0, 1.0).acos()
+    ((l1 * l1 + l2 * l2 - d * d) / denominator)
+        .clamp(-1.0, 1.0)
+        .acos()
 }
 
 /// Soft reach: how far apart a limb of full `reach` should put its ends for a target `d` away.
@@ -41,11 +43,19 @@ pub fn interior_angle(l1: f64, l2: f64, d: f64) -> f64 {
 pub fn soft_distance(d: f64, reach: f64, soften: f64) -> f64 {
     let start = reach * soften.clamp(0.0, 1.0);
     let span = reach - start;
-    if span > 1e-12 && d > start { start + span * (1.0 - (-(d - start) / span).exp()) } else { d }
+    if span > 1e-12 && d > start {
+        start + span * (1.0 - (-(d - start) / span).exp())
+    } else {
+        d
+    }
 }
 
 /// The hinge and upper joint above an effector point: the two nearest joints that move it.
-fn limb(skeleton: &Skeleton, effector: &Effector, lock_root: bool) -> Result<(usize, usize), &'static str> {
+fn limb(
+    skeleton: &Skeleton,
+    effector: &Effector,
+    lock_root: bool,
+) -> Result<(usize, usize), &'static str> {
     let mut found = [usize::MAX; 2];
     let mut count = 0;
     for j in skeleton.ancestors(effector.bone) {
@@ -64,16 +74,26 @@ fn limb(skeleton: &Skeleton, effector: &Effector, lock_root: bool) -> Result<(us
     if !matches!(bones[found[0]].joint, Joint::Hinge { .. }) {
         return Err("the joint above the point is not a hinge");
     }
-    if !matches!(bones[found[1]].joint, Joint::Ball { .. } | Joint::Free { .. }) {
+    if !matches!(
+        bones[found[1]].joint,
+        Joint::Ball { .. } | Joint::Free { .. }
+    ) {
         return Err("the joint above the hinge is not a ball joint");
     }
     Ok((found[0], found[1]))
 }
 
 /// Refuses effectors that do not sit below a hinge below a ball joint.
-pub(crate) fn check_limbs(skeleton: &Skeleton, effectors: &[Effector], lock_root: bool) -> Result<(), IkError> {
+pub(crate) fn check_limbs(
+    skeleton: &Skeleton,
+    effectors: &[Effector],
+    lock_root: bool,
+) -> Result<(), IkError> {
     for e in effectors {
-        limb(skeleton, e, lock_root).map_err(|reason| IkError::NotTwoBone { bone: skeleton.bones()[e.bone].name.clone(), reason })?;
+        limb(skeleton, e, lock_root).map_err(|reason| IkError::NotTwoBone {
+            bone: skeleton.bones()[e.bone].name.clone(),
+            reason,
+        })?;
     }
     Ok(())
 }
@@ -97,10 +117,23 @@ pub(crate) fn solve(
         return 0;
     }
     for i in 0..task.points.len() {
-        let Source::Effector(e) = task.points[i].source else { continue };
+        let Source::Effector(e) = task.points[i].source else {
+            continue;
+        };
         let chain = task.chain(i);
         let (mid, upper) = (chain[0], chain[1]);
-        let aim = solve_limb(skeleton, root, task, s, q, i, mid, upper, &effectors[e], settings.soft_reach);
+        let aim = solve_limb(
+            skeleton,
+            root,
+            task,
+            s,
+            q,
+            i,
+            mid,
+            upper,
+            &effectors[e],
+            settings.soft_reach,
+        );
         task.points[i].target = aim;
         orient(skeleton, root, task, s, q, e, effectors[e].bone);
     }
@@ -121,7 +154,18 @@ pub(crate) fn solve(
 
 /// Places one limb; returns the point it aimed at (the target, pulled in by soft reach).
 #[allow(clippy::too_many_arguments)]
-fn solve_limb(skeleton: &Skeleton, root: Affine3A, task: &Task, s: &mut Scratch, q: &mut [f64], i: usize, mid: usize, upper: usize, effector: &Effector, soft: Option<f64>) -> DVec3 {
+fn solve_limb(
+    skeleton: &Skeleton,
+    root: Affine3A,
+    task: &Task,
+    s: &mut Scratch,
+    q: &mut [f64],
+    i: usize,
+    mid: usize,
+    upper: usize,
+    effector: &Effector,
+    soft: Option<f64>,
+) -> DVec3 {
     let bones = skeleton.bones();
     let layout = skeleton.layout();
     let start = s.world[upper].translation.as_dvec3();
@@ -131,7 +175,11 @@ fn solve_limb(skeleton: &Skeleton, root: Affine3A, task: &Task, s: &mut Scratch,
     let (l1, l2) = ((middle - start).length(), (end - middle).length());
     let distance = (target - start).length();
     let reach_distance = soft.map_or(distance, |soften| soft_distance(distance, l1 + l2, soften));
-    let aim = if distance > 1e-12 { start + (target - start) * (reach_distance / distance) } else { target };
+    let aim = if distance > 1e-12 {
+        start + (target - start) * (reach_distance / distance)
+    } else {
+        target
+    };
 
     // 1. The hinge: |start − end| must become reach_distance.
     let hinge = &bones[mid];
@@ -146,7 +194,9 @@ fn solve_limb(skeleton: &Skeleton, root: Affine3A, task: &Task, s: &mut Scratch,
         let to_end = joint_from_world.transform_point3(end);
         let wanted = reach_distance / scale;
         let current = q[range.start];
-        if let Some(delta) = hinge_delta(a, to_start, to_end, wanted, |d| limit.is_none_or(|l| l.contains(current + d, 1e-9))) {
+        if let Some(delta) = hinge_delta(a, to_start, to_end, wanted, |d| {
+            limit.is_none_or(|l| l.contains(current + d, 1e-9))
+        }) {
             q[range.start] = current + delta;
             hinge.joint.enforce_limits(&mut q[range.clone()]);
             fk::forward_subtree(skeleton, q, root, &mut s.world, mid);
@@ -159,9 +209,17 @@ fn solve_limb(skeleton: &Skeleton, root: Affine3A, task: &Task, s: &mut Scratch,
     let world_from_parent = ball.parent.map_or(root, |p| s.world[p]);
     let joint_from_world = world_from_joint(ball, &q[range.clone()], world_from_parent).inverse();
     let end = task.point_world(i, &s.world);
-    let u = joint_from_world.transform_vector3(end - start).normalize_or_zero();
-    let v = joint_from_world.transform_vector3(aim - start).normalize_or_zero();
-    let mut delta = if u == DVec3::ZERO || v == DVec3::ZERO { DQuat::IDENTITY } else { DQuat::from_rotation_arc(u, v) };
+    let u = joint_from_world
+        .transform_vector3(end - start)
+        .normalize_or_zero();
+    let v = joint_from_world
+        .transform_vector3(aim - start)
+        .normalize_or_zero();
+    let mut delta = if u == DVec3::ZERO || v == DVec3::ZERO {
+        DQuat::IDENTITY
+    } else {
+        DQuat::from_rotation_arc(u, v)
+    };
     if let Some(pole) = effector.pole {
         let bend = delta * joint_from_world.transform_vector3(middle - start);
         let toward = joint_from_world.transform_vector3(pole.as_dvec3() - start);
@@ -171,7 +229,10 @@ fn solve_limb(skeleton: &Skeleton, root: Affine3A, task: &Task, s: &mut Scratch,
             delta = DQuat::from_axis_angle(v, twist) * delta;
         }
     } else if v != DVec3::ZERO {
-        delta = DQuat::from_axis_angle(v, swivel_within_limits(&ball.joint, &q[range.clone()], v, delta)) * delta;
+        delta = DQuat::from_axis_angle(
+            v,
+            swivel_within_limits(&ball.joint, &q[range.clone()], v, delta),
+        ) * delta;
     }
     rotate_joint(&ball.joint, &mut q[range.clone()], delta);
     ball.joint.enforce_limits(&mut q[range]);
@@ -186,10 +247,18 @@ fn swivel_within_limits(joint: &Joint, coords: &[f64], axis: DVec3, delta: DQuat
     let violation = |swivel: f64| {
         let mut moved = [0.0; MAX_JOINT_DOFS];
         moved[..coords.len()].copy_from_slice(coords);
-        rotate_joint(joint, &mut moved[..coords.len()], DQuat::from_axis_angle(axis, swivel) * delta);
+        rotate_joint(
+            joint,
+            &mut moved[..coords.len()],
+            DQuat::from_axis_angle(axis, swivel) * delta,
+        );
         let wanted = joint.rotation(&moved[..coords.len()]);
         joint.enforce_limits(&mut moved[..coords.len()]);
-        wanted.dot(joint.rotation(&moved[..coords.len()])).abs().min(1.0).acos()
+        wanted
+            .dot(joint.rotation(&moved[..coords.len()]))
+            .abs()
+            .min(1.0)
+            .acos()
     };
     if violation(0.0) < 1e-9 {
         return 0.0;
@@ -206,29 +275,56 @@ fn swivel_within_limits(joint: &Joint, coords: &[f64], axis: DVec3, delta: DQuat
 /// `to_end` (rotating with the hinge) at distance `distance` from `to_start` (fixed): of the two
 /// solutions, the smaller one that `allowed` accepts, else the smaller. `None` when the hinge
 /// cannot change the distance (an end on the axis, a zero-length bone).
-pub fn hinge_delta(a: DVec3, to_start: DVec3, to_end: DVec3, distance: f64, allowed: impl Fn(f64) -> bool) -> Option<f64> {
+pub fn hinge_delta(
+    a: DVec3,
+    to_start: DVec3,
+    to_end: DVec3,
+    distance: f64,
+    allowed: impl Fn(f64) -> bool,
+) -> Option<f64> {
     let (sa, ea) = (to_start.dot(a), to_end.dot(a));
     let (sp, ep) = (to_start - a * sa, to_end - a * ea);
     let rho = sp.length() * ep.length();
-    if !(rho > 1e-12) {
+    if rho.is_nan() || rho <= 1e-12 {
         return None;
     }
     // |s − R(Δ) e|² = |s|² + |e|² − 2 (sa ea + ρ cos(φ0 − Δ)), φ0 the angle from e⊥ to s⊥.
-    let wanted_dot = 0.5 * (to_start.length_squared() + to_end.length_squared() - distance * distance);
+    let wanted_dot =
+        0.5 * (to_start.length_squared() + to_end.length_squared() - distance * distance);
     let cos = ((wanted_dot - sa * ea) / rho).clamp(-1.0, 1.0);
     let phi0 = a.dot(ep.cross(sp)).atan2(ep.dot(sp));
     let alpha = cos.acos();
     let (d1, d2) = (wrap_to_pi(phi0 - alpha), wrap_to_pi(phi0 + alpha));
-    let (small, large) = if d1.abs() <= d2.abs() { (d1, d2) } else { (d2, d1) };
-    Some(if allowed(small) || !allowed(large) { small } else { large })
+    let (small, large) = if d1.abs() <= d2.abs() {
+        (d1, d2)
+    } else {
+        (d2, d1)
+    };
+    Some(if allowed(small) || !allowed(large) {
+        small
+    } else {
+        large
+    })
 }
 
 /// Turns effector `e`'s own joint (`bone`) towards its orientation target, if it has one.
-fn orient(skeleton: &Skeleton, root: Affine3A, task: &Task, s: &mut Scratch, q: &mut [f64], e: usize, bone: usize) {
+fn orient(
+    skeleton: &Skeleton,
+    root: Affine3A,
+    task: &Task,
+    s: &mut Scratch,
+    q: &mut [f64],
+    e: usize,
+    bone: usize,
+) {
     s.pairs.clear();
     for (i, p) in task.points.iter().enumerate() {
         if p.source == Source::Orientation(e) {
-            s.pairs.push(Pair { from: task.point_world(i, &s.world), to: p.target, weight: p.weight });
+            s.pairs.push(Pair {
+                from: task.point_world(i, &s.world),
+                to: p.target,
+                weight: p.weight,
+            });
         }
     }
     if s.pairs.is_empty() {

@@ -88,7 +88,11 @@ impl Default for Motion {
 }
 
 fn skew(v: DVec3) -> DMat3 {
-    DMat3::from_cols(DVec3::new(0.0, v.z, -v.y), DVec3::new(-v.z, 0.0, v.x), DVec3::new(v.y, -v.x, 0.0))
+    DMat3::from_cols(
+        DVec3::new(0.0, v.z, -v.y),
+        DVec3::new(-v.z, 0.0, v.x),
+        DVec3::new(v.y, -v.x, 0.0),
+    )
 }
 
 /// Every unknown of the active joints, grouped by joint.
@@ -109,10 +113,18 @@ impl Vars {
         for &b in active_bones {
             let range = layout.bone_dofs(b);
             let start = self.vars.len();
-            let coord = |dof: usize, scale: f64| Var { kind: VarKind::Coord { dof }, bone: b, scale };
+            let coord = |dof: usize, scale: f64| Var {
+                kind: VarKind::Coord { dof },
+                bone: b,
+                scale,
+            };
             let push_chart = |vars: &mut Vec<Var>, chart: Chart, first: usize| {
                 if chart == Chart::Quaternion {
-                    vars.extend((0..3).map(|axis| Var { kind: VarKind::Tangent { chart: first, axis }, bone: b, scale: 1.0 }));
+                    vars.extend((0..3).map(|axis| Var {
+                        kind: VarKind::Tangent { chart: first, axis },
+                        bone: b,
+                        scale: 1.0,
+                    }));
                 } else {
                     vars.extend((first..first + chart.len()).map(|d| coord(d, 1.0)));
                 }
@@ -123,12 +135,19 @@ impl Vars {
                 Joint::Hinge { .. } => self.vars.push(coord(range.start, 1.0)),
                 Joint::Ball { chart, .. } => push_chart(&mut self.vars, *chart, range.start),
                 Joint::Free { chart } => {
-                    self.vars.extend((range.start..range.start + 3).map(|d| coord(d, length)));
+                    self.vars
+                        .extend((range.start..range.start + 3).map(|d| coord(d, length)));
                     push_chart(&mut self.vars, *chart, range.start + 3);
                 }
             }
             if self.vars.len() > start {
-                self.groups.push(Group { bone: b, start, end: self.vars.len(), dofs_start: range.start, dofs_end: range.end });
+                self.groups.push(Group {
+                    bone: b,
+                    start,
+                    end: self.vars.len(),
+                    dofs_start: range.start,
+                    dofs_end: range.end,
+                });
             }
         }
     }
@@ -140,7 +159,14 @@ impl Vars {
 
     /// Writes how each unknown moves points at pose `q` (`world_from_bone` its FK) into
     /// `motions` (one per unknown).
-    pub fn motions(&self, skeleton: &Skeleton, root: Affine3A, world_from_bone: &[Affine3A], q: &[f64], motions: &mut [Motion]) {
+    pub fn motions(
+        &self,
+        skeleton: &Skeleton,
+        root: Affine3A,
+        world_from_bone: &[Affine3A],
+        q: &[f64],
+        motions: &mut [Motion],
+    ) {
         let mut joint_motions = [DofMotion::Translation(DVec3::ZERO); MAX_JOINT_DOFS];
         for group in &self.groups {
             let bone = &skeleton.bones()[group.bone];
@@ -149,15 +175,20 @@ impl Vars {
             let world_from_joint = world_from_joint(bone, coords, world_from_parent);
             let (linear, origin) = (world_from_joint.matrix3, world_from_joint.translation);
             let inverse = linear.inverse();
-            let rotation = |w: DVec3| Motion::Rotation { linear: linear * skew(w) * inverse, origin };
+            let rotation = |w: DVec3| Motion::Rotation {
+                linear: linear * skew(w) * inverse,
+                origin,
+            };
             bone.joint.motions(coords, &mut joint_motions);
-            for v in group.start..group.end {
-                let var = self.vars[v];
-                motions[v] = match var.kind {
+            let range = group.start..group.end;
+            for (var, motion) in self.vars[range.clone()].iter().zip(&mut motions[range]) {
+                *motion = match var.kind {
                     VarKind::Tangent { axis, .. } => rotation(DVec3::AXES[axis] * var.scale),
                     VarKind::Coord { dof } => match joint_motions[dof - group.dofs_start] {
                         DofMotion::Rotation(w) => rotation(w * var.scale),
-                        DofMotion::Translation(a) => Motion::Translation(world_from_parent.matrix3.as_dmat3() * a * var.scale),
+                        DofMotion::Translation(a) => Motion::Translation(
+                            world_from_parent.matrix3.as_dmat3() * a * var.scale,
+                        ),
                     },
                 };
             }
@@ -167,29 +198,45 @@ impl Vars {
     /// Moves joint `g` by `delta` (one value per unknown, indexed like `self.vars`) from `q`,
     /// enforces its limits and writes its new coordinates into `out`; when `achieved` is given,
     /// writes there the change of each unknown that the limits let through.
-    pub fn step_group(&self, skeleton: &Skeleton, g: usize, q: &[f64], delta: &[f64], out: &mut [f64; MAX_JOINT_DOFS], achieved: Option<&mut [f64]>) {
+    pub fn step_group(
+        &self,
+        skeleton: &Skeleton,
+        g: usize,
+        q: &[f64],
+        delta: &[f64],
+        out: &mut [f64; MAX_JOINT_DOFS],
+        achieved: Option<&mut [f64]>,
+    ) {
         let group = self.groups[g];
         let old = &q[group.dofs_start..group.dofs_end];
         let n = old.len();
         out[..n].copy_from_slice(old);
         let mut omega = DVec3::ZERO;
         let mut tangent_at = None;
-        for v in group.start..group.end {
-            match self.vars[v].kind {
-                VarKind::Coord { dof } => out[dof - group.dofs_start] += delta[v] * self.vars[v].scale,
+        let range = group.start..group.end;
+        for (var, &d) in self.vars[range.clone()].iter().zip(&delta[range.clone()]) {
+            match var.kind {
+                VarKind::Coord { dof } => out[dof - group.dofs_start] += d * var.scale,
                 VarKind::Tangent { chart, axis } => {
-                    omega[axis] = delta[v];
+                    omega[axis] = d;
                     tangent_at = Some(chart - group.dofs_start);
                 }
             }
         }
-        let old_quat = tangent_at.map(|k| DQuat::from_xyzw(old[k + 1], old[k + 2], old[k + 3], old[k]).normalize());
+        let old_quat = tangent_at
+            .map(|k| DQuat::from_xyzw(old[k + 1], old[k + 2], old[k + 3], old[k]).normalize());
         if let (Some(k), Some(q0)) = (tangent_at, old_quat) {
             let turned = DQuat::from_scaled_axis(omega) * q0;
-            let turned = if turned.dot(q0) < 0.0 { -turned } else { turned };
+            let turned = if turned.dot(q0) < 0.0 {
+                -turned
+            } else {
+                turned
+            };
             out[k..k + 4].copy_from_slice(&[turned.w, turned.x, turned.y, turned.z]);
         }
-        skeleton.bones()[group.bone].joint.enforce_limits(&mut out[..n]);
+        skeleton.bones()[group.bone]
+            .joint
+            .enforce_limits(&mut out[..n]);
         let Some(achieved) = achieved else { return };
         let achieved_omega = match (tangent_at, old_quat) {
             (Some(k), Some(q0)) => {
@@ -198,9 +245,9 @@ impl Vars {
             }
             _ => DVec3::ZERO,
         };
-        for v in group.start..group.end {
-            achieved[v] = match self.vars[v].kind {
-                VarKind::Coord { dof } => (out[dof - group.dofs_start] - q[dof]) / self.vars[v].scale,
+        for (var, a) in self.vars[range.clone()].iter().zip(&mut achieved[range]) {
+            *a = match var.kind {
+                VarKind::Coord { dof } => (out[dof - group.dofs_start] - q[dof]) / var.scale,
                 VarKind::Tangent { axis, .. } => achieved_omega[axis],
             };
         }
@@ -212,7 +259,8 @@ impl Vars {
         let mut coords = [0.0; MAX_JOINT_DOFS];
         for (g, group) in self.groups.iter().enumerate() {
             self.step_group(skeleton, g, q, delta, &mut coords, None);
-            q_out[group.dofs_start..group.dofs_end].copy_from_slice(&coords[..group.dofs_end - group.dofs_start]);
+            q_out[group.dofs_start..group.dofs_end]
+                .copy_from_slice(&coords[..group.dofs_end - group.dofs_start]);
         }
     }
 }
@@ -229,7 +277,11 @@ mod tests {
         let active: Vec<usize> = (0..s.len()).collect();
         let mut vars = Vars::default();
         vars.build(s, &active, 1.0);
-        let roots = [Affine3A::IDENTITY, Affine3A::from_scale(Vec3::splat(2.5)), Affine3A::from_scale(Vec3::new(-1.0, 1.0, 1.0))];
+        let roots = [
+            Affine3A::IDENTITY,
+            Affine3A::from_scale(Vec3::splat(2.5)),
+            Affine3A::from_scale(Vec3::new(-1.0, 1.0, 1.0)),
+        ];
         for root in roots {
             let mut world = vec![Affine3A::IDENTITY; s.len()];
             fk::forward(s, q, root, &mut world);
@@ -250,20 +302,28 @@ mod tests {
                 for sign in [1.0, -1.0] {
                     delta.fill(0.0);
                     delta[v] = sign * h;
-                    let g = vars.groups.iter().position(|g| (g.start..g.end).contains(&v)).unwrap();
+                    let g = vars
+                        .groups
+                        .iter()
+                        .position(|g| (g.start..g.end).contains(&v))
+                        .unwrap();
                     let mut coords = [0.0; MAX_JOINT_DOFS];
                     let mut achieved = vec![0.0; vars.len()];
                     vars.step_group(s, g, q, &delta, &mut coords, Some(&mut achieved));
                     clamped |= (achieved[v] - delta[v]).abs() > 1e-9;
                     vars.apply(s, q, &delta, &mut moved);
                     fk::forward(s, &moved, root, &mut moved_world);
-                    numeric += sign * moved_world[bone].transform_point3(point).as_dvec3() / (2.0 * h);
+                    numeric +=
+                        sign * moved_world[bone].transform_point3(point).as_dvec3() / (2.0 * h);
                 }
                 if clamped {
                     continue;
                 }
                 let analytic = motions[v].velocity(p0);
-                assert!((numeric - analytic).length() < 2e-3 * analytic.length().max(1.0), "unknown {v} root {root:?}: {numeric} vs {analytic}");
+                assert!(
+                    (numeric - analytic).length() < 2e-3 * analytic.length().max(1.0),
+                    "unknown {v} root {root:?}: {numeric} vs {analytic}"
+                );
                 checked += 1;
             }
             assert!(checked >= 4, "only {checked} unknowns checked");
@@ -285,9 +345,19 @@ mod tests {
             *v += 0.1 * ((i * 5 % 7) as f64 - 3.0);
         }
         crate::model::dofs::enforce_limits(h.layout(), h.bones(), &mut q);
-        check_columns(&h, &q, h.bone_index("hand_l").unwrap(), Vec3::new(0.09, 0.0, 0.0));
+        check_columns(
+            &h,
+            &q,
+            h.bone_index("hand_l").unwrap(),
+            Vec3::new(0.09, 0.0, 0.0),
+        );
         let a = rigs::arm();
-        check_columns(&a, &a.rest_pose(), a.bone_index("tool").unwrap(), Vec3::ZERO);
+        check_columns(
+            &a,
+            &a.rest_pose(),
+            a.bone_index("tool").unwrap(),
+            Vec3::ZERO,
+        );
     }
 
     #[test]

@@ -102,7 +102,12 @@ impl Chart {
         let q = if (1e-100..=1e100).contains(&length_squared) {
             q
         } else {
-            q.normalize()
+            let largest = q.x.abs().max(q.y.abs()).max(q.z.abs()).max(q.w.abs());
+            if largest > 0.0 && largest.is_finite() {
+                q / largest
+            } else {
+                q
+            }
         };
         let (qi, qj, qk) = (
             component(q, self.i),
