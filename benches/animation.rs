@@ -6,7 +6,7 @@ use std::hint::black_box;
 use criterion::{Criterion, criterion_group, criterion_main};
 use glam::{DQuat, DVec3, Vec3};
 use ossa::model::animation::{Clip, Curve, Interpolation, Key, RotationInterpolation, RotationKey, RotationTrack};
-use ossa::model::joint::{Chart, Joint, Limit};
+use ossa::model::joint::{Chart, Joint};
 use ossa::model::rigs;
 use ossa::model::rotation::EulerOrder;
 use ossa::model::skeleton::{Bone, Skeleton};
@@ -27,11 +27,10 @@ impl Rng {
 fn skeleton_60() -> Skeleton {
     let chart = Chart::Euler { order: EulerOrder::parse("XYZ").unwrap() };
     let mut bones = Vec::new();
-    for i in 0..20 {
+    for i in 0..20usize {
         let parent = i.checked_sub(1);
         bones.push(Bone::new(&format!("b{i}"), parent, Vec3::Y, Joint::Ball { chart, limits: Default::default() }));
     }
-    let _ = Limit::new(0.0, 1.0);
     Skeleton::new(bones).unwrap()
 }
 

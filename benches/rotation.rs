@@ -58,6 +58,17 @@ fn bench_rotation(c: &mut Criterion) {
             })
         });
     }
+    // Reference floor: the three libm sin_cos calls every Euler → quaternion conversion needs.
+    group.bench_function("reference_three_sin_cos", |b| {
+        b.iter(|| {
+            for (out, angles) in quat_out.iter_mut().zip(&triples) {
+                let [(s0, c0), (s1, c1), (s2, c2)] =
+                    black_box(*angles).map(|a| (0.5 * a).sin_cos());
+                *out = DQuat::from_xyzw(s0 + c1, s1 + c2, s2 + c0, c0);
+            }
+            black_box(&quat_out);
+        })
+    });
     for (name, order) in [("quat_to_euler_ZYX", zyx), ("quat_to_euler_zxz", zxz)] {
         group.bench_function(name, |b| {
             b.iter(|| {

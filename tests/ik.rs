@@ -533,7 +533,7 @@ fn a_thousand_drag_steps_out_of_reach_and_back_never_jump() {
     let mut ik = IkSolver::new(&rig);
     let mut q = rig.rest_pose();
     let start =
-        world_point(&rig, Affine3A::IDENTITY, &q, hand, Vec3::ZERO) + Vec3::new(-0.1, 0.0, 0.1);
+        world_point(&rig, Affine3A::IDENTITY, &q, hand, Vec3::ZERO) + Vec3::new(-0.25, -0.05, 0.15);
     let steps = 1000;
     let path = |k: usize| {
         let t = k as f32 / steps as f32;
@@ -546,7 +546,16 @@ fn a_thousand_drag_steps_out_of_reach_and_back_never_jump() {
             )
     };
     let mut previous_hand = world_point(&rig, Affine3A::IDENTITY, &q, hand, Vec3::ZERO);
+    // Targets this close to the resting shoulder are surely within the arm's reach (0.53 m).
+    let shoulder = world_point(
+        &rig,
+        Affine3A::IDENTITY,
+        &q,
+        rig.bone_index("shoulder_l").unwrap(),
+        Vec3::ZERO,
+    );
     let (mut max_dq, mut max_jump, mut max_step, mut reached) = (0.0f64, 0.0f32, 0.0f32, 0);
+    let mut sure_frames = 0;
     for k in 0..=steps {
         let before = q.clone();
         let report = ik
@@ -560,6 +569,11 @@ fn a_thousand_drag_steps_out_of_reach_and_back_never_jump() {
             )
             .unwrap();
         reached += report.reached as usize;
+        let sure = (path(k) - shoulder).length() < 0.45;
+        assert!(
+            report.reached || !sure,
+            "frame {k}: a reachable target was missed"
+        );
         assert!(
             q.iter().all(|v| v.is_finite())
                 && dofs::within_limits(rig.layout(), rig.bones(), &q, 1e-9)
@@ -589,8 +603,8 @@ fn a_thousand_drag_steps_out_of_reach_and_back_never_jump() {
         "the hand jumped {max_jump} m (target steps {max_step} m)"
     );
     assert!(
-        reached > steps / 3,
-        "reachable part of the path was reached: {reached}"
+        reached > steps / 5,
+        "the reachable part of the path: {reached}"
     );
 }
 

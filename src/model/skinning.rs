@@ -350,9 +350,20 @@ fn lbs<const COFACTOR: bool, const K: usize>(
         .zip(out_p.iter_mut())
         .zip(out_n.iter_mut())
     {
-        let (mut x, mut y, mut z, mut t) = (Vec3A::ZERO, Vec3A::ZERO, Vec3A::ZERO, Vec3A::ZERO);
+        // The first influence initializes the sums (adding to zero would cost an add each).
+        let (m, w) = (&palette[usize::from(js[0])], ws[0]);
+        let (mut x, mut y, mut z) = (
+            m.matrix3.x_axis * w,
+            m.matrix3.y_axis * w,
+            m.matrix3.z_axis * w,
+        );
+        let mut t = m.translation * w;
         let (mut nx, mut ny, mut nz) = (Vec3A::ZERO, Vec3A::ZERO, Vec3A::ZERO);
-        for s in 0..k {
+        if COFACTOR {
+            let c = &normal_palette[usize::from(js[0])];
+            (nx, ny, nz) = (c.x_axis * w, c.y_axis * w, c.z_axis * w);
+        }
+        for s in 1..k {
             let j = usize::from(js[s]);
             let m = &palette[j];
             let w = ws[s];
@@ -412,8 +423,9 @@ fn dqs<const SHEAR: bool, const K: usize>(
         .zip(out_p.iter_mut())
         .zip(out_n.iter_mut())
     {
-        let pivot = dual[usize::from(js[0])].real;
-        let (mut real, mut du) = (Vec4::ZERO, Vec4::ZERO);
+        let first = &dual[usize::from(js[0])];
+        let pivot = first.real;
+        let (mut real, mut du) = (first.real * ws[0], first.dual * ws[0]);
         let mut p = Vec3A::from(*p);
         let mut n = Vec3A::from(*n);
         if SHEAR {
@@ -426,7 +438,7 @@ fn dqs<const SHEAR: bool, const K: usize>(
             p = sp;
             n = sn;
         }
-        for s in 0..k {
+        for s in 1..k {
             let d = &dual[usize::from(js[s])];
             // Into the pivot's hemisphere, without a branch.
             let w = ws[s].copysign(d.real.dot(pivot));

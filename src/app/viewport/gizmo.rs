@@ -288,12 +288,25 @@ impl GizmoDrag {
         }
     }
 
-    /// World meters an arrow drag to `cursor` moves along the arrow (`None` for rotations).
+    /// World meters an arrow drag to `cursor` moves along the arrow (`None` for rotations): the
+    /// change of the point of the arrow's line nearest to the cursor's ray since the press, or,
+    /// when the arrow points along the view, the drag projected on its screen direction.
     pub fn translation(&self, camera: &Camera, viewport: ViewportRect, cursor: Vec2) -> Option<f32> {
         let Handle::Arrow(i) = self.handle else { return None };
         let g = &self.gizmo;
+        let axis = g.arrows[i];
+        let along = |screen: Vec2| {
+            let (origin, dir) = camera.ray(screen, viewport);
+            let b = axis.dot(dir);
+            let denom = 1.0 - b * b;
+            let w = self.grab_point - origin;
+            (denom > 1e-3).then(|| (b * dir.dot(w) - axis.dot(w)) / denom)
+        };
+        if let (Some(now), Some(start)) = (along(cursor), along(self.start_cursor)) {
+            return Some(now - start);
+        }
         let a = camera.world_to_screen(g.center, viewport)?;
-        let b = camera.world_to_screen(g.center + g.arrows[i] * g.radius, viewport)?;
+        let b = camera.world_to_screen(g.center + axis * g.radius, viewport)?;
         let s = b - a;
         let len2 = s.length_squared();
         (len2 > 1e-6).then(|| (cursor - self.start_cursor).dot(s) / len2 * g.radius)
@@ -361,9 +374,12 @@ mod tests {
         let g = layout(&skeleton, &world, &q, shoulder, &camera, vp).expect("ball joint has a gizmo");
         assert_eq!((g.ring_count, g.arrow_count, g.free_rotation), (3, 0, true));
         for ring in 0..3 {
-            // Grab the ring where it faces the camera most and drag along its tangent.
+            // Grab the ring halfway between the other two rings, on the side facing the camera,
+            // and drag along its tangent.
             let axis = g.rings[ring];
-            let grab = g.center + g.radius * axis.cross(camera.right()).normalize_or(axis.cross(camera.up()).normalize());
+            let between = (g.rings[(ring + 1) % 3] + g.rings[(ring + 2) % 3]).normalize();
+            let between = if between.dot(camera.back()) < 0.0 { -between } else { between };
+            let grab = g.center + g.radius * between;
             let grab_px = camera.world_to_screen(grab, vp).unwrap_or(Vec2::ZERO);
             let (handle, point) = g.hit(&camera, vp, grab_px).expect("grabbed");
             assert_eq!(handle, Handle::Ring(ring));
@@ -399,10 +415,10 @@ mod tests {
         let r = skeleton.layout().bone_dofs(0);
         let drag = GizmoDrag::new(g.clone(), handle, point, mid, &q[r.clone()]);
         // Move the cursor to where the point 0.1 m higher projects: the root rises 0.1 m.
-        let target = camera.world_to_screen(point + Vec3::Y * 0.1, vp).unwrap_or(Vec2::ZERO);
+        let target = camera.world_to_screen(a.lerp(b, 0.5) + Vec3::Y * 0.1, vp).unwrap_or(Vec2::ZERO);
         let mut coords = q[r.clone()].to_vec();
         assert!(drag.apply(&skeleton.bones()[0].joint, &camera, vp, target, true, &mut coords));
-        assert!((coords[1] - q[r.start + 1] - 0.1).abs() < 2e-3, "{coords:?}");
+        assert!((coords[1] - q[r.start + 1] - 0.1).abs() < 1e-4, "{coords:?}");
         assert!((coords[0] - q[r.start]).abs() < 1e-9 && (coords[2] - q[r.start + 2]).abs() < 1e-9);
     }
 

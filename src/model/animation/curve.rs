@@ -17,6 +17,11 @@ pub struct Curve {
     keys: Vec<Key>,
     /// `keys[i].time`, packed for the binary search.
     times: Vec<f64>,
+    /// Segment `k` as a cubic in `u = (t − t_k)/(t_{k+1} − t_k)`: `c0 + c1 u + c2 u² + c3 u³`
+    /// (constant, linear and Bézier segments whose handles sit at thirds); packed for sampling.
+    poly: Vec<[f64; 4]>,
+    /// Whether every segment is in `poly` (otherwise Bézier segments are solved for u).
+    poly_exact: bool,
 }
 
 impl TryFrom<Vec<Key>> for Curve {
@@ -41,16 +46,39 @@ impl Curve {
 
     /// A curve of `keys` (strictly increasing, finite times and values); computed handles are
     /// recomputed, stored ones kept.
-    pub fn from_keys(mut keys: Vec<Key>) -> Result<Curve, String> {
+    pub fn from_keys(keys: Vec<Key>) -> Result<Curve, String> {
         if let Some(i) = keys.iter().position(|k| !k.is_finite()) {
             return Err(format!("key {i} is not finite"));
         }
         if let Some(i) = keys.windows(2).position(|w| w[1].time <= w[0].time) {
             return Err(format!("key times are not increasing (key {} at {} s after {} s)", i + 1, keys[i + 1].time, keys[i].time));
         }
-        update_handles(&mut keys);
-        let times = keys.iter().map(|k| k.time).collect();
-        Ok(Curve { keys, times })
+        let mut curve = Curve { keys, times: Vec::new(), poly: Vec::new(), poly_exact: true };
+        curve.refresh();
+        Ok(curve)
+    }
+
+    /// Recomputes what is derived from the keys: computed handles, packed times, polynomials.
+    fn refresh(&mut self) {
+        update_handles(&mut self.keys);
+        self.times.clear();
+        self.times.extend(self.keys.iter().map(|k| k.time));
+        self.poly.clear();
+        self.poly_exact = true;
+        for k in 0..self.keys.len().saturating_sub(1) {
+            let (a, b) = (&self.keys[k], &self.keys[k + 1]);
+            let c = match a.interpolation {
+                Interpolation::Constant => [a.value, 0.0, 0.0, 0.0],
+                Interpolation::Linear => [a.value, b.value - a.value, 0.0, 0.0],
+                Interpolation::Bezier => {
+                    let s = self.segment(k);
+                    self.poly_exact &= s.has_uniform_time();
+                    let v = s.v;
+                    [v[0], 3.0 * (v[1] - v[0]), 3.0 * (v[0] - 2.0 * v[1] + v[2]), v[3] - v[0] + 3.0 * (v[1] - v[2])]
+                }
+            };
+            self.poly.push(c);
+        }
     }
 
     /// The keys, by time.
@@ -99,6 +127,13 @@ impl Curve {
         if next == n {
             return Some(self.keys[n - 1].value);
         }
+        if self.poly_exact {
+            let k = next - 1;
+            let (t0, t1) = (self.times[k], self.times[next]);
+            let u = (time - t0) / (t1 - t0);
+            let c = &self.poly[k];
+            return Some(c[0] + u * (c[1] + u * (c[2] + u * c[3])));
+        }
         let (a, b) = (&self.keys[next - 1], &self.keys[next]);
         Some(match a.interpolation {
             Interpolation::Constant => a.value,
@@ -115,7 +150,7 @@ impl Curve {
     pub fn insert(&mut self, time: f64, value: f64) -> usize {
         if let Some(i) = self.key_at(time) {
             self.keys[i].value = value;
-            update_handles(&mut self.keys);
+            self.refresh();
             return i;
         }
         let i = self.times.partition_point(|&t| t < time);
@@ -127,8 +162,7 @@ impl Curve {
             key.handle_type = neighbour.handle_type;
         }
         self.keys.insert(i, key);
-        self.times.insert(i, time);
-        update_handles(&mut self.keys);
+        self.refresh();
         i
     }
 
@@ -138,17 +172,15 @@ impl Curve {
         let i = match self.key_at(key.time) {
             Some(i) => {
                 self.keys[i] = key;
-                self.times[i] = key.time;
                 i
             }
             None => {
                 let i = self.times.partition_point(|&t| t < key.time);
                 self.keys.insert(i, key);
-                self.times.insert(i, key.time);
                 i
             }
         };
-        update_handles(&mut self.keys);
+        self.refresh();
         i
     }
 
@@ -157,9 +189,8 @@ impl Curve {
         if index >= self.keys.len() {
             return None;
         }
-        self.times.remove(index);
         let key = self.keys.remove(index);
-        update_handles(&mut self.keys);
+        self.refresh();
         Some(key)
     }
 
@@ -172,9 +203,7 @@ impl Curve {
             i += 1;
             !drop
         });
-        self.times.clear();
-        self.times.extend(self.keys.iter().map(|k| k.time));
-        update_handles(&mut self.keys);
+        self.refresh();
         before - self.keys.len()
     }
 
@@ -190,15 +219,15 @@ impl Curve {
                 _ => merged.push(k),
             }
         }
-        update_handles(&mut merged);
-        self.times = merged.iter().map(|k| k.time).collect();
         self.keys = merged;
+        self.refresh();
     }
 
     /// Sets the interpolation of the segment after key `index`.
     pub fn set_interpolation(&mut self, index: usize, interpolation: Interpolation) {
         if let Some(k) = self.keys.get_mut(index) {
             k.interpolation = interpolation;
+            self.refresh();
         }
     }
 
@@ -206,7 +235,7 @@ impl Curve {
     pub fn set_handle_type(&mut self, index: usize, handle_type: HandleType) {
         if let Some(k) = self.keys.get_mut(index) {
             k.handle_type = handle_type;
-            update_handles(&mut self.keys);
+            self.refresh();
         }
     }
 
@@ -235,13 +264,14 @@ impl Curve {
                 Side::Right => k.left = aligned_partner(handle, k.left),
             }
         }
+        self.refresh();
     }
 
     /// Adds `delta` to the value of key `index` (its handles move along).
     pub fn shift_value(&mut self, index: usize, delta: f64) {
         if let Some(k) = self.keys.get_mut(index) {
             k.value += delta;
-            update_handles(&mut self.keys);
+            self.refresh();
         }
     }
 
@@ -252,7 +282,7 @@ impl Curve {
             k.left.dv *= factor;
             k.right.dv *= factor;
         }
-        update_handles(&mut self.keys);
+        self.refresh();
     }
 
     /// Smallest and largest key value (`None` when empty).

@@ -5,7 +5,6 @@ use glam::{DMat3, DQuat};
 use super::angle_math::wrap_to_pi;
 use super::euler_chart::{Chart, Lock};
 use super::euler_order::EulerOrder;
-use super::fast_trig;
 
 /// Three Euler angles (radians, in the order's letter order) and whether they are in gimbal lock.
 #[derive(Copy, Clone, Debug, PartialEq)]
@@ -19,7 +18,7 @@ pub struct EulerAngles {
 
 /// The quaternion of a rotation by `angle` (radians) about coordinate axis `axis` (0 = x, 1 = y, 2 = z).
 pub fn axis_quat(axis: usize, angle: f64) -> DQuat {
-    let (s, c) = fast_trig::sin_cos(0.5 * angle);
+    let (s, c) = (0.5 * angle).sin_cos();
     match axis % 3 {
         0 => DQuat::from_xyzw(s, 0.0, 0.0, c),
         1 => DQuat::from_xyzw(0.0, s, 0.0, c),
@@ -29,7 +28,7 @@ pub fn axis_quat(axis: usize, angle: f64) -> DQuat {
 
 /// `q * axis_quat(axis, angle)` without the zero terms of the single-axis factor.
 fn mul_axis(q: DQuat, axis: usize, angle: f64) -> DQuat {
-    let (s, c) = fast_trig::sin_cos(0.5 * angle);
+    let (s, c) = (0.5 * angle).sin_cos();
     // (w, v)(c, s e) = (w c − s v·e, w s e + c v + s v × e).
     match axis % 3 {
         0 => DQuat::from_xyzw(

@@ -14,7 +14,6 @@ mod euler;
 mod euler_chart;
 mod euler_nearest;
 mod euler_order;
-mod fast_trig;
 mod interp;
 mod matrix;
 mod naive_lerp;
