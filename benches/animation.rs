@@ -5,7 +5,9 @@ use std::hint::black_box;
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use glam::{DQuat, DVec3, Vec3};
-use ossa::model::animation::{Clip, Curve, Interpolation, Key, RotationInterpolation, RotationKey, RotationTrack};
+use ossa::model::animation::{
+    Clip, Curve, Interpolation, Key, RotationInterpolation, RotationKey, RotationTrack,
+};
 use ossa::model::joint::{Chart, Joint};
 use ossa::model::rigs;
 use ossa::model::rotation::EulerOrder;
@@ -25,11 +27,21 @@ impl Rng {
 
 /// 20 ball joints on an Euler chart: 60 coordinates.
 fn skeleton_60() -> Skeleton {
-    let chart = Chart::Euler { order: EulerOrder::parse("XYZ").unwrap() };
+    let chart = Chart::Euler {
+        order: EulerOrder::parse("XYZ").unwrap(),
+    };
     let mut bones = Vec::new();
     for i in 0..20usize {
         let parent = i.checked_sub(1);
-        bones.push(Bone::new(&format!("b{i}"), parent, Vec3::Y, Joint::Ball { chart, limits: Default::default() }));
+        bones.push(Bone::new(
+            &format!("b{i}"),
+            parent,
+            Vec3::Y,
+            Joint::Ball {
+                chart,
+                limits: Default::default(),
+            },
+        ));
     }
     Skeleton::new(bones).unwrap()
 }
@@ -53,29 +65,39 @@ fn clip_60(interpolation: Interpolation, rng: &mut Rng) -> (Skeleton, Clip) {
 
 fn bench_sampling(c: &mut Criterion) {
     let mut rng = Rng(0x1234_5678);
-    for (name, interpolation) in [("bezier", Interpolation::Bezier), ("linear", Interpolation::Linear)] {
+    for (name, interpolation) in [
+        ("bezier", Interpolation::Bezier),
+        ("linear", Interpolation::Linear),
+    ] {
         let (skeleton, clip) = clip_60(interpolation, &mut rng);
         let times: Vec<f64> = (0..4096).map(|_| rng.next() * clip.duration).collect();
         let mut q = skeleton.rest_pose();
         let mut i = 0;
-        c.bench_function(&format!("sample q(t): 60 curves x 1000 {name} keys, random t"), |b| {
-            b.iter(|| {
-                i = (i + 1) & 4095;
-                clip.sample_into(black_box(times[i]), &mut q);
-                black_box(&q);
-            })
-        });
+        c.bench_function(
+            &format!("sample q(t): 60 curves x 1000 {name} keys, random t"),
+            |b| {
+                b.iter(|| {
+                    i = (i + 1) & 4095;
+                    clip.sample_into(black_box(times[i]), &mut q);
+                    black_box(&q);
+                })
+            },
+        );
     }
     // Quaternion tracks: the tentacle with 1000 keys per joint.
     let skeleton = rigs::tentacle();
     let mut clip = Clip::new("tracks", &skeleton);
-    for (n, interpolation) in [(0usize, RotationInterpolation::Squad), (1, RotationInterpolation::Linear)] {
+    for (n, interpolation) in [
+        (0usize, RotationInterpolation::Squad),
+        (1, RotationInterpolation::Linear),
+    ] {
         for t in 0..clip.tracks().len() {
             let mut time = 0.0;
             let keys: Vec<RotationKey> = (0..1000)
                 .map(|_| {
                     time += 0.02 + 0.02 * rng.next();
-                    let axis = DVec3::new(rng.next() - 0.5, rng.next() - 0.5, rng.next() - 0.5).normalize_or(DVec3::Z);
+                    let axis = DVec3::new(rng.next() - 0.5, rng.next() - 0.5, rng.next() - 0.5)
+                        .normalize_or(DVec3::Z);
                     let mut k = RotationKey::new(time, DQuat::from_axis_angle(axis, rng.next()));
                     k.interpolation = interpolation;
                     k
@@ -88,13 +110,16 @@ fn bench_sampling(c: &mut Criterion) {
         let mut q = skeleton.rest_pose();
         let mut i = 0;
         let name = if n == 0 { "squad" } else { "slerp" };
-        c.bench_function(&format!("sample q(t): 12 quaternion tracks x 1000 {name} keys, random t"), |b| {
-            b.iter(|| {
-                i = (i + 1) & 4095;
-                clip.sample_into(black_box(times[i]), &mut q);
-                black_box(&q);
-            })
-        });
+        c.bench_function(
+            &format!("sample q(t): 12 quaternion tracks x 1000 {name} keys, random t"),
+            |b| {
+                b.iter(|| {
+                    i = (i + 1) & 4095;
+                    clip.sample_into(black_box(times[i]), &mut q);
+                    black_box(&q);
+                })
+            },
+        );
     }
 }
 

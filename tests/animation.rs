@@ -1,12 +1,13 @@
 //! Keyframe animation: sampling, handles, continuity, editing through the undo history, imported
 //! glTF animations as clips, mirroring, project round trips.
 
-use std::f64::consts::{PI, TAU};
+use std::f64::consts::PI;
 
 use glam::{DQuat, DVec3, Vec3};
 use ossa::model::animation::{
-    AnimationEdit, Channel, Clip, HandleType, Interpolation, KeyMode, KeyRef, KeyState, OnionSpacing, RotationInterpolation, clip_from_imported, key_state,
-    mirror_pose, onion_poses, unkeyed_changes,
+    AnimationEdit, Channel, Clip, HandleType, Interpolation, KeyMode, KeyRef, KeyState,
+    OnionSpacing, RotationInterpolation, clip_from_imported, key_state, mirror_pose, onion_poses,
+    unkeyed_changes,
 };
 use ossa::model::document::Document;
 use ossa::model::edit::{EditCommand, Editor};
@@ -48,7 +49,14 @@ fn random_curve_clip(rng: &mut Rng, n: usize) -> (ossa::model::skeleton::Skeleto
         curve.set_interpolation(i, Interpolation::ALL[(rng.next() * 3.0) as usize % 3]);
         curve.set_handle_type(i, HandleType::ALL[(rng.next() * 5.0) as usize % 5]);
         if rng.next() < 0.3 {
-            curve.set_handle(i, ossa::model::animation::Side::Right, ossa::model::animation::Handle { dt: rng.range(0.0, 0.8), dv: rng.range(-2.0, 2.0) });
+            curve.set_handle(
+                i,
+                ossa::model::animation::Side::Right,
+                ossa::model::animation::Handle {
+                    dt: rng.range(0.0, 0.8),
+                    dv: rng.range(-2.0, 2.0),
+                },
+            );
         }
     }
     (skeleton, clip, dof)
@@ -71,7 +79,13 @@ fn sampling_at_key_times_returns_key_values_exactly() {
     let mut clip = Clip::new("r", &skeleton);
     let track = clip.track_mut(3).unwrap_or_else(|| unreachable!());
     for (i, interpolation) in RotationInterpolation::ALL.iter().enumerate() {
-        let k = track.insert(i as f64 * 0.4, DQuat::from_axis_angle(DVec3::new(1.0, i as f64, 0.3).normalize(), 0.7 * i as f64 + 0.2));
+        let k = track.insert(
+            i as f64 * 0.4,
+            DQuat::from_axis_angle(
+                DVec3::new(1.0, i as f64, 0.3).normalize(),
+                0.7 * i as f64 + 0.2,
+            ),
+        );
         track.set_interpolation(k, *interpolation);
     }
     for key in clip.tracks()[3].track.keys() {
@@ -98,7 +112,10 @@ fn auto_clamped_bezier_never_overshoots_its_keys() {
             for s in 0..=200 {
                 let time = w[0].time + (w[1].time - w[0].time) * s as f64 / 200.0;
                 let v = curve.sample(time).unwrap_or(f64::NAN);
-                assert!(v >= lo - 1e-12 && v <= hi + 1e-12, "{v} outside [{lo}, {hi}] at {time}");
+                assert!(
+                    v >= lo - 1e-12 && v <= hi + 1e-12,
+                    "{v} outside [{lo}, {hi}] at {time}"
+                );
             }
         }
     }
@@ -111,8 +128,13 @@ fn auto_clamped_bezier_never_overshoots_its_keys() {
         let i = curve.insert(t, v);
         curve.set_handle_type(i, HandleType::Auto);
     }
-    let overshoot = (0..=100).map(|s| curve.sample(1.0 + 0.1 * s as f64 / 100.0).unwrap_or(0.0)).fold(f64::MIN, f64::max);
-    assert!(overshoot > 1.0 + 1e-6, "auto handles overshoot: {overshoot}");
+    let overshoot = (0..=100)
+        .map(|s| curve.sample(1.0 + 0.1 * s as f64 / 100.0).unwrap_or(0.0))
+        .fold(f64::MIN, f64::max);
+    assert!(
+        overshoot > 1.0 + 1e-6,
+        "auto handles overshoot: {overshoot}"
+    );
 }
 
 #[test]
@@ -122,7 +144,12 @@ fn slerp_tracks_turn_at_constant_angular_speed() {
     for _ in 0..20 {
         let mut clip = Clip::new("s", &skeleton);
         let track = clip.track_mut(0).unwrap_or_else(|| unreachable!());
-        let axis = DVec3::new(rng.range(-1.0, 1.0), rng.range(-1.0, 1.0), rng.range(-1.0, 1.0)).normalize_or(DVec3::Z);
+        let axis = DVec3::new(
+            rng.range(-1.0, 1.0),
+            rng.range(-1.0, 1.0),
+            rng.range(-1.0, 1.0),
+        )
+        .normalize_or(DVec3::Z);
         let a = DQuat::from_axis_angle(axis, rng.range(0.0, 1.0));
         let b = DQuat::from_axis_angle(axis.any_orthonormal_vector(), rng.range(0.5, 2.5)) * a;
         let (t0, t1) = (rng.range(0.0, 1.0), rng.range(1.5, 3.0));
@@ -130,7 +157,13 @@ fn slerp_tracks_turn_at_constant_angular_speed() {
         track.insert(t1, b);
         track.set_interpolation(0, RotationInterpolation::Linear);
         let n = 50;
-        let samples: Vec<DQuat> = (0..=n).map(|i| track.sample(t0 + (t1 - t0) * i as f64 / n as f64).unwrap_or_default()).collect();
+        let samples: Vec<DQuat> = (0..=n)
+            .map(|i| {
+                track
+                    .sample(t0 + (t1 - t0) * i as f64 / n as f64)
+                    .unwrap_or_default()
+            })
+            .collect();
         let total = angle_between(a, b);
         for w in samples.windows(2) {
             assert!((angle_between(w[0], w[1]) - total / n as f64).abs() < 1e-9);
@@ -147,7 +180,10 @@ fn keys_along_a_540_degree_sweep_make_a_curve_without_jumps() {
     let steps = 54;
     // Euler chart (gimbal: intrinsic ZYX, no limits) and quaternion chart (tentacle segment).
     for (skeleton, bone) in [(rigs::gimbal(), 0usize), (rigs::tentacle(), 0usize)] {
-        let chart = skeleton.bones()[bone].joint.chart().unwrap_or(Chart::Quaternion);
+        let chart = skeleton.bones()[bone]
+            .joint
+            .chart()
+            .unwrap_or(Chart::Quaternion);
         let range = skeleton.layout().bone_dofs(bone);
         let dofs: Vec<usize> = range.clone().collect();
         let mut clip = Clip::new("sweep", &skeleton);
@@ -161,12 +197,16 @@ fn keys_along_a_540_degree_sweep_make_a_curve_without_jumps() {
             pose[range.clone()].copy_from_slice(&coords[..dofs.len()]);
             let principal = coords[..dofs.len()].to_vec();
             if let Some(p) = &last_principal {
-                principal_jumps += usize::from(p.iter().zip(&principal).any(|(a, b)| (a - b).abs() > 0.5));
+                principal_jumps +=
+                    usize::from(p.iter().zip(&principal).any(|(a, b)| (a - b).abs() > 0.5));
             }
             last_principal = Some(principal);
             clip.key_pose(&skeleton, &pose, i as f64 * 0.1, &dofs, KeyMode::Nearest);
         }
-        assert!(principal_jumps > 0, "{chart:?}: the input itself must jump for the test to mean something");
+        assert!(
+            principal_jumps > 0,
+            "{chart:?}: the input itself must jump for the test to mean something"
+        );
         // Dense sampling: consecutive samples are close as coordinates and turn as the sweep does.
         let mut q = skeleton.rest_pose();
         let mut previous: Option<(Vec<f64>, DQuat)> = None;
@@ -176,9 +216,19 @@ fn keys_along_a_540_degree_sweep_make_a_curve_without_jumps() {
             let coords = q[range.clone()].to_vec();
             let rotation = chart.to_quat(&coords);
             if let Some((pc, pr)) = &previous {
-                let jump = pc.iter().zip(&coords).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
-                assert!(jump < 0.2, "{chart:?}: coordinates jump by {jump} at t = {t}");
-                assert!(angle_between(*pr, rotation) < 2.0 * step / 10.0, "{chart:?}: rotation jumps at t = {t}");
+                let jump = pc
+                    .iter()
+                    .zip(&coords)
+                    .map(|(a, b)| (a - b).abs())
+                    .fold(0.0, f64::max);
+                assert!(
+                    jump < 0.2,
+                    "{chart:?}: coordinates jump by {jump} at t = {t}"
+                );
+                assert!(
+                    angle_between(*pr, rotation) < 2.0 * step / 10.0,
+                    "{chart:?}: rotation jumps at t = {t}"
+                );
             }
             previous = Some((coords, rotation));
         }
@@ -203,13 +253,29 @@ fn the_euler_filter_repairs_imported_jumps_and_exact_keys_spin_on_purpose() {
     let axis = DVec3::new(0.2, 0.4, 1.0).normalize();
     let mut pose = skeleton.rest_pose();
     for i in 0..=40 {
-        let e = ossa::model::rotation::quat_to_euler(order, DQuat::from_axis_angle(axis, 0.15 * i as f64));
+        let e = ossa::model::rotation::quat_to_euler(
+            order,
+            DQuat::from_axis_angle(axis, 0.15 * i as f64),
+        );
         pose[..3].copy_from_slice(&e.angles);
         clip.key_pose(&skeleton, &pose, i as f64 / 10.0, &dofs, KeyMode::Exact);
     }
-    let jumps = |clip: &Clip| (0..3).map(|d| clip.curve(d).map_or(0, |c| c.keys().windows(2).filter(|w| (w[1].value - w[0].value).abs() > PI).count())).sum::<usize>();
+    let jumps = |clip: &Clip| {
+        (0..3)
+            .map(|d| {
+                clip.curve(d).map_or(0, |c| {
+                    c.keys()
+                        .windows(2)
+                        .filter(|w| (w[1].value - w[0].value).abs() > PI)
+                        .count()
+                })
+            })
+            .sum::<usize>()
+    };
     assert!(jumps(&clip) > 0, "principal angles of a 6 rad turn wrap");
-    let before: Vec<DQuat> = (0..=40).map(|i| order_quat(&clip, &skeleton, i as f64 / 10.0)).collect();
+    let before: Vec<DQuat> = (0..=40)
+        .map(|i| order_quat(&clip, &skeleton, i as f64 / 10.0))
+        .collect();
     assert!(clip.euler_filter(&skeleton, &[]) > 0);
     assert_eq!(jumps(&clip), 0);
     for (i, q) in before.iter().enumerate() {
@@ -239,26 +305,85 @@ fn order_quat(clip: &Clip, skeleton: &ossa::model::skeleton::Skeleton, t: f64) -
 #[test]
 fn edits_go_through_the_undo_history_and_show_in_the_pose() {
     let mut e = Editor::new(Document::new("humanoid", rigs::humanoid()), None);
-    let knee = e.document().skeleton.layout().index("knee_l.angle").unwrap_or(0);
-    e.apply(EditCommand::SetCoordinate { dof: knee, value: 0.5, clamp: true }).ok();
-    assert_eq!(e.apply(EditCommand::Animation(AnimationEdit::InsertKeys { time: 0.0, dofs: vec![knee], mode: KeyMode::Nearest })), Ok(true));
-    e.apply(EditCommand::SetCoordinate { dof: knee, value: 1.5, clamp: true }).ok();
-    assert_eq!(key_state(e.document().clip.as_ref().unwrap_or_else(|| unreachable!()), knee, 0.0, 1.5), KeyState::Changed);
-    e.apply(EditCommand::Animation(AnimationEdit::InsertKeys { time: 1.0, dofs: vec![knee], mode: KeyMode::Nearest })).ok();
+    let knee = e
+        .document()
+        .skeleton
+        .layout()
+        .index("knee_l.angle")
+        .unwrap_or(0);
+    e.apply(EditCommand::SetCoordinate {
+        dof: knee,
+        value: 0.5,
+        clamp: true,
+    })
+    .ok();
+    assert_eq!(
+        e.apply(EditCommand::Animation(AnimationEdit::InsertKeys {
+            time: 0.0,
+            dofs: vec![knee],
+            mode: KeyMode::Nearest
+        })),
+        Ok(true)
+    );
+    e.apply(EditCommand::SetCoordinate {
+        dof: knee,
+        value: 1.5,
+        clamp: true,
+    })
+    .ok();
+    assert_eq!(
+        key_state(
+            e.document().clip.as_ref().unwrap_or_else(|| unreachable!()),
+            knee,
+            0.0,
+            1.5
+        ),
+        KeyState::Changed
+    );
+    e.apply(EditCommand::Animation(AnimationEdit::InsertKeys {
+        time: 1.0,
+        dofs: vec![knee],
+        mode: KeyMode::Nearest,
+    }))
+    .ok();
     let steps = e.undo_len();
     // Scrubbing is not an undo step, and shows the clip.
-    e.apply(EditCommand::Animation(AnimationEdit::SetTime { time: 0.0 })).ok();
+    e.apply(EditCommand::Animation(AnimationEdit::SetTime { time: 0.0 }))
+        .ok();
     assert_eq!(e.undo_len(), steps);
     assert_eq!(e.document().pose[knee], 0.5);
     let clip = e.document().clip.clone().unwrap_or_else(|| unreachable!());
     assert_eq!(key_state(&clip, knee, 0.0, 0.5), KeyState::OnKey);
-    assert_eq!(key_state(&clip, knee, 0.5, clip.curve(knee).and_then(|c| c.sample(0.5)).unwrap_or(0.0)), KeyState::Animated);
+    assert_eq!(
+        key_state(
+            &clip,
+            knee,
+            0.5,
+            clip.curve(knee).and_then(|c| c.sample(0.5)).unwrap_or(0.0)
+        ),
+        KeyState::Animated
+    );
     assert_eq!(key_state(&clip, 0, 0.0, 0.0), KeyState::NotAnimated);
     // Moving the key at 0 s changes the pose shown at 0 s.
-    let key = KeyRef { channel: Channel::Curve(knee), index: 0 };
-    e.apply(EditCommand::Animation(AnimationEdit::MoveKeys { keys: vec![key], dt: 0.0, dv: 0.25 })).ok();
+    let key = KeyRef {
+        channel: Channel::Curve(knee),
+        index: 0,
+    };
+    e.apply(EditCommand::Animation(AnimationEdit::MoveKeys {
+        keys: vec![key],
+        dt: 0.0,
+        dv: 0.25,
+    }))
+    .ok();
     assert_eq!(e.document().pose[knee], 0.75);
-    assert!(unkeyed_changes(e.document().clip.as_ref().unwrap_or_else(|| unreachable!()), &e.document().pose, 0.0).is_empty());
+    assert!(
+        unkeyed_changes(
+            e.document().clip.as_ref().unwrap_or_else(|| unreachable!()),
+            &e.document().pose,
+            0.0
+        )
+        .is_empty()
+    );
     // Undo all the way back: no clip, rest pose.
     e.undo();
     assert_eq!(e.document().pose[knee], 0.5);
@@ -272,16 +397,33 @@ fn a_chart_switch_keeps_the_animated_rotations() {
     let mut e = Editor::new(Document::new("humanoid", rigs::humanoid()), None);
     let shoulder = e.document().skeleton.bone_index("shoulder_l").unwrap_or(0);
     let dofs: Vec<usize> = e.document().skeleton.layout().bone_dofs(shoulder).collect();
-    for (i, values) in [[0.2, -0.4, 0.9], [0.5, 0.3, -0.2], [-0.3, 0.1, 1.1]].iter().enumerate() {
+    for (i, values) in [[0.2, -0.4, 0.9], [0.5, 0.3, -0.2], [-0.3, 0.1, 1.1]]
+        .iter()
+        .enumerate()
+    {
         for (d, v) in dofs.iter().zip(values) {
-            e.apply(EditCommand::SetCoordinate { dof: *d, value: *v, clamp: false }).ok();
+            e.apply(EditCommand::SetCoordinate {
+                dof: *d,
+                value: *v,
+                clamp: false,
+            })
+            .ok();
         }
-        e.apply(EditCommand::Animation(AnimationEdit::InsertKeys { time: i as f64 * 0.5, dofs: dofs.clone(), mode: KeyMode::Nearest })).ok();
+        e.apply(EditCommand::Animation(AnimationEdit::InsertKeys {
+            time: i as f64 * 0.5,
+            dofs: dofs.clone(),
+            mode: KeyMode::Nearest,
+        }))
+        .ok();
     }
     let before = e.document().clone();
     let clip = before.clip.clone().unwrap_or_else(|| unreachable!());
     for chart in [Chart::Quaternion, Chart::RotationVector] {
-        e.apply(EditCommand::SetChart { bone: shoulder, chart }).ok();
+        e.apply(EditCommand::SetChart {
+            bone: shoulder,
+            chart,
+        })
+        .ok();
         let doc = e.document();
         let new_clip = doc.clip.as_ref().unwrap_or_else(|| unreachable!());
         assert!(new_clip.fits(&doc.skeleton));
@@ -315,7 +457,12 @@ fn imported_gltf_animations_become_clips_with_the_same_samples() {
                 q.copy_from_slice(&rest);
                 clip.sample_into(t, &mut q);
                 for (d, (a, b)) in q.iter().zip(&expected).enumerate() {
-                    assert!((a - b).abs() < 1e-6, "{file} {}: {} at {t}: {a} vs {b}", animation.name, doc.skeleton.layout().dofs()[d].name);
+                    assert!(
+                        (a - b).abs() < 1e-6,
+                        "{file} {}: {} at {t}: {a} vs {b}",
+                        animation.name,
+                        doc.skeleton.layout().dofs()[d].name
+                    );
                 }
             }
         }
@@ -338,10 +485,21 @@ fn mirroring_reflects_the_world_pose() {
     let b = world_transforms(&skeleton, &mirrored);
     let m = |v: Vec3| Vec3::new(-v.x, v.y, v.z);
     for (i, bone) in skeleton.bones().iter().enumerate() {
-        let partner = ossa::model::animation::mirror_name(&bone.name).and_then(|n| skeleton.bone_index(&n)).unwrap_or(i);
+        let partner = ossa::model::animation::mirror_name(&bone.name)
+            .and_then(|n| skeleton.bone_index(&n))
+            .unwrap_or(i);
         let tail = |w: &glam::Affine3A, b: usize| w.transform_point3(skeleton.bones()[b].tail);
-        assert!(b[i].translation.abs_diff_eq(m(a[partner].translation.into()).into(), 1e-5), "{}", bone.name);
-        assert!(tail(&b[i], i).abs_diff_eq(m(tail(&a[partner], partner)), 1e-5), "{} tail", bone.name);
+        assert!(
+            b[i].translation
+                .abs_diff_eq(m(a[partner].translation.into()).into(), 1e-5),
+            "{}",
+            bone.name
+        );
+        assert!(
+            tail(&b[i], i).abs_diff_eq(m(tail(&a[partner], partner)), 1e-5),
+            "{} tail",
+            bone.name
+        );
     }
     // Mirroring twice gives the pose back.
     let twice = mirror_pose(&skeleton, &mirrored);
@@ -361,14 +519,29 @@ fn clips_are_saved_and_loaded_with_the_project() {
             let mut pose = doc.pose.clone();
             let q = DQuat::from_rotation_z(0.2 * (i as f64 + b as f64 * 0.3).sin());
             pose[range].copy_from_slice(&[q.w, q.x, q.y, q.z]);
-            clip.key_pose(&doc.skeleton, &pose, i as f64 * 0.25, &dofs, KeyMode::Nearest);
+            clip.key_pose(
+                &doc.skeleton,
+                &pose,
+                i as f64 * 0.25,
+                &dofs,
+                KeyMode::Nearest,
+            );
         }
     }
-    clip.set_interpolation(&[KeyRef { channel: Channel::Rotation(2), index: 1 }], Interpolation::Constant);
+    clip.set_interpolation(
+        &[KeyRef {
+            channel: Channel::Rotation(2),
+            index: 1,
+        }],
+        Interpolation::Constant,
+    );
     doc.clip = Some(clip);
     let text = ossa::io::project::to_string(&doc);
     let back = ossa::io::project::parse(&text, "wave.ossa").unwrap_or_else(|e| panic!("{e}"));
-    assert!(back.clip == doc.clip, "tentacle clip changed on the round trip");
+    assert!(
+        back.clip == doc.clip,
+        "tentacle clip changed on the round trip"
+    );
     // The humanoid with scalar curves of every kind of handle.
     let mut doc = Document::new("humanoid", rigs::humanoid());
     let mut rng = Rng(3);
@@ -381,13 +554,26 @@ fn clips_are_saved_and_loaded_with_the_project() {
         let all: Vec<usize> = (0..pose.len()).collect();
         clip.key_pose(&doc.skeleton, &pose, i as f64 * 0.3, &all, KeyMode::Nearest);
     }
-    clip.set_handle_type(&[KeyRef { channel: Channel::Curve(5), index: 2 }], HandleType::Free);
+    clip.set_handle_type(
+        &[KeyRef {
+            channel: Channel::Curve(5),
+            index: 2,
+        }],
+        HandleType::Free,
+    );
     doc.clip = Some(clip);
-    let back = ossa::io::project::parse(&ossa::io::project::to_string(&doc), "walk.ossa").unwrap_or_else(|e| panic!("{e}"));
-    assert!(back.clip == doc.clip, "humanoid clip changed on the round trip");
+    let back = ossa::io::project::parse(&ossa::io::project::to_string(&doc), "walk.ossa")
+        .unwrap_or_else(|e| panic!("{e}"));
+    assert!(
+        back.clip == doc.clip,
+        "humanoid clip changed on the round trip"
+    );
     // A clip naming a coordinate the rig lacks is refused with the name.
     let broken = ossa::io::project::to_string(&doc).replace("\"knee_l.angle\"", "\"knee_x.angle\"");
-    let err = ossa::io::project::parse(&broken, "walk.ossa").err().map(|e| e.to_string()).unwrap_or_default();
+    let err = ossa::io::project::parse(&broken, "walk.ossa")
+        .err()
+        .map(|e| e.to_string())
+        .unwrap_or_default();
     assert!(err.contains("knee_x.angle"), "{err}");
 }
 
@@ -406,7 +592,10 @@ fn onion_poses_are_the_neighbouring_keys_and_frames() {
     assert_eq!(ghosts[1].pose[0], 0.3);
     let frames = onion_poses(&clip, &skeleton.rest_pose(), 0.5, 1, OnionSpacing::Frames);
     assert_eq!(frames.len(), 2);
-    assert!((frames[0].time - 14.0 / 30.0).abs() < 1e-12 && (frames[1].time - 16.0 / 30.0).abs() < 1e-12);
+    assert!(
+        (frames[0].time - 14.0 / 30.0).abs() < 1e-12
+            && (frames[1].time - 16.0 / 30.0).abs() < 1e-12
+    );
 }
 
 #[test]
@@ -419,8 +608,10 @@ fn scaling_a_time_range_retimes_keys() {
         clip.key_pose(&skeleton, &pose, *t, &[0], KeyMode::Exact);
     }
     clip.scale_time_range(1.0, 3.0, 1.0, 2.0);
-    assert_eq!(clip.curve(0).map(|c| c.times().to_vec()), Some(vec![0.0, 1.0, 3.0, 5.0]));
+    assert_eq!(
+        clip.curve(0).map(|c| c.times().to_vec()),
+        Some(vec![0.0, 1.0, 3.0, 5.0])
+    );
     assert!(clip.duration >= 5.0);
     assert_eq!(clip.sample(&pose, 5.0)[0], 3.0);
-    assert!(TAU > 0.0);
 }

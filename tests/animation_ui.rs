@@ -15,6 +15,11 @@ use ossa::model::joint::{Chart, Joint};
 use ossa::model::rotation::EulerOrder;
 use ossa::model::skeleton::{Bone, Skeleton};
 
+/// Runs frames until the editor is idle (a fixed number: the app may keep repainting briefly).
+fn settle(h: &mut Harness<'static, ossa::app::OssaApp>) {
+    h.run_steps(8);
+}
+
 fn doc_of<'h>(h: &'h Harness<'static, ossa::app::OssaApp>) -> &'h Document {
     h.state().editor().document()
 }
@@ -22,54 +27,82 @@ fn doc_of<'h>(h: &'h Harness<'static, ossa::app::OssaApp>) -> &'h Document {
 /// The humanoid with `knee_l` selected, keyed at 0 s (0.5 rad) and 1 s (1.0 rad) by pressing I.
 fn keyed_knee() -> (Harness<'static, ossa::app::OssaApp>, usize) {
     let mut h = ui_support::humanoid();
-    h.run();
+    settle(&mut h);
     let knee_bone = ui_support::bone(h.state(), "knee_l");
     let knee = ui_support::dof(h.state(), "knee_l.angle");
     h.state_mut().queue(Action::Select(Some(knee_bone)));
-    h.state_mut().queue(Action::Edit(EditCommand::SetCoordinate { dof: knee, value: 0.5, clamp: true }));
-    h.run();
+    h.state_mut()
+        .queue(Action::Edit(EditCommand::SetCoordinate {
+            dof: knee,
+            value: 0.5,
+            clamp: true,
+        }));
+    settle(&mut h);
     h.key_press(egui::Key::I);
-    h.run();
-    h.state_mut().queue(Action::Edit(EditCommand::Animation(AnimationEdit::SetTime { time: 1.0 })));
-    h.state_mut().queue(Action::Edit(EditCommand::SetCoordinate { dof: knee, value: 1.0, clamp: true }));
-    h.run();
+    settle(&mut h);
+    h.state_mut().queue(Action::Edit(EditCommand::Animation(
+        AnimationEdit::SetTime { time: 1.0 },
+    )));
+    h.state_mut()
+        .queue(Action::Edit(EditCommand::SetCoordinate {
+            dof: knee,
+            value: 1.0,
+            clamp: true,
+        }));
+    settle(&mut h);
     h.key_press(egui::Key::I);
-    h.run();
+    settle(&mut h);
     (h, knee)
 }
 
 #[test]
 fn pressing_i_keys_the_selected_bone_and_the_key_shows_in_the_plot() {
     let mut h = ui_support::humanoid();
-    h.run();
+    settle(&mut h);
     let knee_bone = ui_support::bone(h.state(), "knee_l");
     let knee = ui_support::dof(h.state(), "knee_l.angle");
     h.state_mut().queue(Action::Select(Some(knee_bone)));
-    h.state_mut().queue(Action::Edit(EditCommand::SetCoordinate { dof: knee, value: 0.5, clamp: true }));
-    h.run();
+    h.state_mut()
+        .queue(Action::Edit(EditCommand::SetCoordinate {
+            dof: knee,
+            value: 0.5,
+            clamp: true,
+        }));
+    settle(&mut h);
     assert!(doc_of(&h).clip.is_none());
     assert!(h.state().animation_panels().curves.drawn_keys.is_empty());
     h.key_press(egui::Key::I);
-    h.run();
-    let clip = doc_of(&h).clip.as_ref().unwrap_or_else(|| panic!("I made a clip"));
+    settle(&mut h);
+    let clip = doc_of(&h)
+        .clip
+        .as_ref()
+        .unwrap_or_else(|| panic!("I made a clip"));
     assert_eq!(clip.curve(knee).map(Curve::len), Some(1));
     // Only the selected bone was keyed.
     assert_eq!(clip.key_count(), 1);
     let drawn = &h.state().animation_panels().curves.drawn_keys;
-    let knee_key = drawn.iter().find(|k| k.key.channel == Channel::Curve(knee)).unwrap_or_else(|| panic!("the key is drawn: {drawn:?}"));
+    let knee_key = drawn
+        .iter()
+        .find(|k| k.key.channel == Channel::Curve(knee))
+        .unwrap_or_else(|| panic!("the key is drawn: {drawn:?}"));
     assert_eq!(knee_key.at[0], 0.0);
-    assert!((knee_key.at[1] - 0.5f64.to_degrees()).abs() < 1e-9, "degrees in the plot");
+    assert!(
+        (knee_key.at[1] - 0.5f64.to_degrees()).abs() < 1e-9,
+        "degrees in the plot"
+    );
     // Alt+I deletes it again.
     h.key_press_modifiers(egui::Modifiers::ALT, egui::Key::I);
-    h.run();
+    settle(&mut h);
     assert_eq!(doc_of(&h).clip.as_ref().map(Clip::key_count), Some(0));
 }
 
 #[test]
 fn dragging_a_key_in_the_plot_changes_the_pose_at_that_time() {
     let (mut h, knee) = keyed_knee();
-    h.state_mut().queue(Action::Edit(EditCommand::Animation(AnimationEdit::SetTime { time: 0.0 })));
-    h.run();
+    h.state_mut().queue(Action::Edit(EditCommand::Animation(
+        AnimationEdit::SetTime { time: 0.0 },
+    )));
+    settle(&mut h);
     assert_eq!(doc_of(&h).pose[knee], 0.5);
     let key = *h
         .state()
@@ -81,7 +114,7 @@ fn dragging_a_key_in_the_plot_changes_the_pose_at_that_time() {
         .unwrap_or_else(|| panic!("the key at 0 s is drawn"));
     let start = key.screen;
     h.hover_at(start);
-    h.run();
+    settle(&mut h);
     h.drag_at(start);
     h.step();
     for i in 1..=6 {
@@ -89,17 +122,24 @@ fn dragging_a_key_in_the_plot_changes_the_pose_at_that_time() {
         h.step();
     }
     h.drop_at(start + egui::vec2(0.0, -48.0));
-    h.run();
+    settle(&mut h);
     let doc = doc_of(&h);
     let value = doc.pose[knee];
-    assert!(value > 0.5 + 1e-3, "dragging the key up raised the knee at 0 s: {value}");
+    assert!(
+        value > 0.5 + 1e-3,
+        "dragging the key up raised the knee at 0 s: {value}"
+    );
     let clip = doc.clip.as_ref().unwrap_or_else(|| unreachable!());
     assert_eq!(clip.curve(knee).map(|c| c.keys()[0].value), Some(value));
-    assert_eq!(clip.curve(knee).map(|c| c.keys()[0].time), Some(0.0), "time unchanged for a vertical drag");
+    assert_eq!(
+        clip.curve(knee).map(|c| c.keys()[0].time),
+        Some(0.0),
+        "time unchanged for a vertical drag"
+    );
     // One undo step puts it back.
     let before_undo = h.state().editor().undo_len();
     h.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::Z);
-    h.run();
+    settle(&mut h);
     assert_eq!(h.state().editor().undo_len(), before_undo - 1);
     assert_eq!(doc_of(&h).pose[knee], 0.5);
 }
@@ -107,8 +147,10 @@ fn dragging_a_key_in_the_plot_changes_the_pose_at_that_time() {
 #[test]
 fn space_plays_and_the_time_advances() {
     let (mut h, knee) = keyed_knee();
-    h.state_mut().queue(Action::Edit(EditCommand::Animation(AnimationEdit::SetTime { time: 0.0 })));
-    h.run();
+    h.state_mut().queue(Action::Edit(EditCommand::Animation(
+        AnimationEdit::SetTime { time: 0.0 },
+    )));
+    settle(&mut h);
     h.key_press(egui::Key::Space);
     h.step();
     assert!(h.state().animation_panels().timeline.playing);
@@ -117,7 +159,12 @@ fn space_plays_and_the_time_advances() {
     }
     let t = doc_of(&h).time;
     assert!(t > 0.1 && t < 1.0, "about 20 frames at 60 Hz: {t}");
-    let expected = doc_of(&h).clip.as_ref().and_then(|c| c.curve(knee)).and_then(|c| c.sample(t)).unwrap_or(f64::NAN);
+    let expected = doc_of(&h)
+        .clip
+        .as_ref()
+        .and_then(|c| c.curve(knee))
+        .and_then(|c| c.sample(t))
+        .unwrap_or(f64::NAN);
     assert_eq!(doc_of(&h).pose[knee], expected, "the pose follows the clip");
     h.key_press(egui::Key::Space);
     h.step();
@@ -133,13 +180,29 @@ fn space_plays_and_the_time_advances() {
 
 /// A document with 20 animated coordinates of 2,000 keys each.
 fn big_document() -> Document {
-    let chart = Chart::Euler { order: EulerOrder::parse("XYZ").unwrap_or(EulerOrder::ALL[0]) };
-    let bones: Vec<Bone> = (0..7usize).map(|i| Bone::new(&format!("b{i}"), i.checked_sub(1), glam::Vec3::Y, Joint::Ball { chart, limits: Default::default() })).collect();
+    let chart = Chart::Euler {
+        order: EulerOrder::parse("XYZ").unwrap_or(EulerOrder::ALL[0]),
+    };
+    let bones: Vec<Bone> = (0..7usize)
+        .map(|i| {
+            Bone::new(
+                &format!("b{i}"),
+                i.checked_sub(1),
+                glam::Vec3::Y,
+                Joint::Ball {
+                    chart,
+                    limits: Default::default(),
+                },
+            )
+        })
+        .collect();
     let skeleton = Skeleton::new(bones).unwrap_or_else(|e| panic!("{e}"));
     let mut doc = Document::new("big", skeleton);
     let mut clip = Clip::new("big", &doc.skeleton);
     for d in 0..20 {
-        let keys: Vec<Key> = (0..2000).map(|k| Key::new(k as f64 / 30.0, ((k as f64) * 0.05 + d as f64).sin())).collect();
+        let keys: Vec<Key> = (0..2000)
+            .map(|k| Key::new(k as f64 / 30.0, ((k as f64) * 0.05 + d as f64).sin()))
+            .collect();
         if let (Some(c), Ok(curve)) = (clip.curve_mut(d), Curve::from_keys(keys)) {
             *c = curve;
         }
@@ -152,16 +215,21 @@ fn big_document() -> Document {
 #[test]
 fn the_curve_editor_draws_20_curves_of_2000_keys_at_60_fps() {
     let doc = big_document();
-    let state = (CurveEditorState::default(), Vec::<std::time::Duration>::new());
-    let mut h = Harness::builder().with_size(egui::vec2(1280.0, 600.0)).build_ui_state(
-        move |ui, (editor, times): &mut (CurveEditorState, Vec<std::time::Duration>)| {
-            let started = std::time::Instant::now();
-            let _ = show_curves(ui, editor, &doc, None);
-            times.push(started.elapsed());
-            ui.ctx().request_repaint();
-        },
-        state,
+    let state = (
+        CurveEditorState::default(),
+        Vec::<std::time::Duration>::new(),
     );
+    let mut h = Harness::builder()
+        .with_size(egui::vec2(1280.0, 600.0))
+        .build_ui_state(
+            move |ui, (editor, times): &mut (CurveEditorState, Vec<std::time::Duration>)| {
+                let started = std::time::Instant::now();
+                let _ = show_curves(ui, editor, &doc, None);
+                times.push(started.elapsed());
+                ui.ctx().request_repaint();
+            },
+            state,
+        );
     h.run_steps(10);
     h.state_mut().1.clear();
     // Whole frames (layout, plot, tessellation), the pointer moving over the plot.
@@ -185,6 +253,12 @@ fn the_curve_editor_draws_20_curves_of_2000_keys_at_60_fps() {
     let mut sorted: Vec<f64> = times.iter().map(|d| d.as_secs_f64() * 1e3).collect();
     sorted.sort_by(f64::total_cmp);
     let median = sorted[sorted.len() / 2];
-    println!("curve editor, 20 curves x 2000 keys: median {median:.2} ms, max {:.2} ms over {} frames ({} samples, {} key markers drawn)", sorted[sorted.len() - 1], sorted.len(), editor.samples_drawn, editor.drawn_keys.len());
+    println!(
+        "curve editor, 20 curves x 2000 keys: median {median:.2} ms, max {:.2} ms over {} frames ({} samples, {} key markers drawn)",
+        sorted[sorted.len() - 1],
+        sorted.len(),
+        editor.samples_drawn,
+        editor.drawn_keys.len()
+    );
     assert!(median <= 16.0, "median frame {median} ms");
 }

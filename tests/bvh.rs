@@ -7,7 +7,10 @@ use ossa::model::fk::world_transforms;
 use ossa::model::joint::{Chart, Joint};
 
 fn path() -> String {
-    format!("{}/../shared/data/bvh/test_simple.bvh", env!("CARGO_MANIFEST_DIR"))
+    format!(
+        "{}/../shared/data/bvh/test_simple.bvh",
+        env!("CARGO_MANIFEST_DIR")
+    )
 }
 
 fn text() -> String {
@@ -21,15 +24,28 @@ fn test_simple_imports_two_joints_and_two_frames() {
     let names: Vec<&str> = s.bones().iter().map(|b| b.name.as_str()).collect();
     assert_eq!(names, ["Base", "End"]);
     let zxy = ossa::model::rotation::EulerOrder::parse("ZXY").unwrap_or_else(|| unreachable!());
-    assert_eq!(s.bones()[0].joint, Joint::Free { chart: Chart::Euler { order: zxy } });
-    assert!(matches!(s.bones()[1].joint, Joint::Ball { chart: Chart::Euler { order }, .. } if order == zxy));
+    assert_eq!(
+        s.bones()[0].joint,
+        Joint::Free {
+            chart: Chart::Euler { order: zxy }
+        }
+    );
+    assert!(
+        matches!(s.bones()[1].joint, Joint::Ball { chart: Chart::Euler { order }, .. } if order == zxy)
+    );
     assert_eq!(s.bones()[1].parent, Some(0));
     assert_eq!(s.bones()[1].offset, Vec3::new(0.0, 0.0, 15.0));
     assert_eq!(s.bones()[1].tail, Vec3::new(0.0, 0.0, 30.0), "End Site");
     assert_eq!(s.bones()[0].tail, Vec3::new(0.0, 0.0, 15.0), "first child");
     assert_eq!(s.effectors(), &[1]);
     let dof_names: Vec<&str> = s.layout().dofs().iter().map(|d| d.name.as_str()).collect();
-    assert_eq!(dof_names, ["Base.tx", "Base.ty", "Base.tz", "Base.z", "Base.x", "Base.y", "End.z", "End.x", "End.y"]);
+    assert_eq!(
+        dof_names,
+        [
+            "Base.tx", "Base.ty", "Base.tz", "Base.z", "Base.x", "Base.y", "End.z", "End.x",
+            "End.y"
+        ]
+    );
     let clip = doc.clip.as_ref().unwrap_or_else(|| panic!("a clip"));
     assert!((clip.frame_rate - 30.0).abs() < 1e-6);
     assert!((clip.duration - 0.033333333).abs() < 1e-12);
@@ -56,9 +72,17 @@ fn fk_of_frame_1_matches_a_hand_computation() {
     let base = Vec3::new(1.0, 1.0, 1.0);
     let end = base + r * Vec3::new(0.0, 0.0, 15.0);
     let tip = end + r * r * Vec3::new(0.0, 0.0, 30.0);
-    assert!(world[0].translation.abs_diff_eq(base.into(), 1e-5), "{:?}", world[0].translation);
+    assert!(
+        world[0].translation.abs_diff_eq(base.into(), 1e-5),
+        "{:?}",
+        world[0].translation
+    );
     assert!(Mat3::from(world[0].matrix3).abs_diff_eq(r, 1e-6));
-    assert!(world[1].translation.abs_diff_eq(end.into(), 1e-5), "{:?} vs {end:?}", world[1].translation);
+    assert!(
+        world[1].translation.abs_diff_eq(end.into(), 1e-5),
+        "{:?} vs {end:?}",
+        world[1].translation
+    );
     let tip_fk = world[1].transform_point3(doc.skeleton.bones()[1].tail);
     assert!(tip_fk.abs_diff_eq(tip, 1e-4), "{tip_fk:?} vs {tip:?}");
     // Frame 0 is the rest pose: everything along +Z.
@@ -78,10 +102,17 @@ fn run_cli(args: &[&str]) -> Result<String, ossa::cli::CliError> {
 fn the_cli_samples_frames() {
     let p = path();
     let text = run_cli(&["fk", &p, "--frame", "1", "--json"]).unwrap_or_else(|e| panic!("{e}"));
-    let json: serde_json::Value = serde_json::from_str(&text).unwrap_or_else(|e| panic!("{e}: {text}"));
+    let json: serde_json::Value =
+        serde_json::from_str(&text).unwrap_or_else(|e| panic!("{e}: {text}"));
     let world = &json["bones"][0]["world"];
-    assert_eq!([world[12].as_f64(), world[13].as_f64(), world[14].as_f64()], [Some(1.0), Some(1.0), Some(1.0)]);
-    let err = run_cli(&["fk", &p, "--frame", "2"]).err().map(|e| e.to_string()).unwrap_or_default();
+    assert_eq!(
+        [world[12].as_f64(), world[13].as_f64(), world[14].as_f64()],
+        [Some(1.0), Some(1.0), Some(1.0)]
+    );
+    let err = run_cli(&["fk", &p, "--frame", "2"])
+        .err()
+        .map(|e| e.to_string())
+        .unwrap_or_default();
     assert!(err.contains("--frame") && err.contains("0 to 1"), "{err}");
 }
 
@@ -96,9 +127,17 @@ fn error_of(text: &str) -> String {
 fn broken_files_name_the_line() {
     let good = text();
     // Truncated in the last frame (line 20 holds frame 2).
-    let cut = good.trim_end().rsplit_once(' ').map(|(head, _)| head.rsplit_once(' ').map_or(head, |h| h.0)).unwrap_or("").to_string();
+    let cut = good
+        .trim_end()
+        .rsplit_once(' ')
+        .map(|(head, _)| head.rsplit_once(' ').map_or(head, |h| h.0))
+        .unwrap_or("")
+        .to_string();
     let e = error_of(&cut);
-    assert!(e.starts_with("broken.bvh: line 20:") && e.contains("frame 2 of 2"), "{e}");
+    assert!(
+        e.starts_with("broken.bvh: line 20:") && e.contains("frame 2 of 2"),
+        "{e}"
+    );
     // Truncated inside the hierarchy.
     let head: String = good.lines().take(9).collect::<Vec<_>>().join("\n");
     let e = error_of(&head);

@@ -94,7 +94,8 @@ fn skinned_mesh_node_transform_is_ignored_but_rigid_meshes_follow_their_node() {
     rigid.mesh(json!({"primitives": [{"attributes": {"POSITION": position}}]}));
     let parent = rigid.node(json!({"translation": [1.0, 2.0, 3.0], "children": [1]}));
     rigid.root(parent);
-    rigid.node(json!({"mesh": 0, "rotation": [0.0, 0.0, 0.70710678, 0.70710678]}));
+    let h = std::f32::consts::FRAC_1_SQRT_2;
+    rigid.node(json!({"mesh": 0, "rotation": [0.0, 0.0, h, h]}));
     let doc = import(&rigid.gltf()).expect("imports");
     assert!(!doc.meshes[0].is_skinned());
     let p = skin(&doc, 0, SkinningMethod::Lbs);
@@ -561,13 +562,53 @@ fn several_skins_and_meshes_in_one_file() {
     let joints = b.u8s(&[0; 12], "VEC4", false);
     let weights = b.floats(&[1.0, 0.0, 0.0, 0.0].repeat(3), "VEC4");
     b.mesh(json!({"name": "second", "primitives": [{"attributes": {"POSITION": position, "JOINTS_0": joints, "WEIGHTS_0": weights}}]}));
-    let ibm = b.floats(&[1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, -1.0, 0.0, 1.0], "MAT4");
+    let ibm = b.floats(
+        &[
+            1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, -1.0, 0.0, 1.0,
+        ],
+        "MAT4",
+    );
     b.skin(json!({"joints": [2], "inverseBindMatrices": ibm}));
     let n = b.node(json!({"mesh": 1, "skin": 1}));
     b.root(n);
     let doc = import(&b.glb()).expect("imports");
     let names: Vec<&str> = doc.meshes.iter().map(|m| m.name.as_str()).collect();
     assert_eq!(names, ["tri", "second"]);
-    assert_eq!(doc.meshes[1].skin().bones, vec![doc.skeleton.bone_index("j1").expect("j1")]);
-    assert_eq!(skin(&doc, 1, SkinningMethod::Lbs), TRIANGLE.chunks(3).map(Vec3::from_slice).collect::<Vec<_>>());
+    assert_eq!(
+        doc.meshes[1].skin().bones,
+        vec![doc.skeleton.bone_index("j1").expect("j1")]
+    );
+    assert_eq!(
+        skin(&doc, 1, SkinningMethod::Lbs),
+        TRIANGLE.chunks(3).map(Vec3::from_slice).collect::<Vec<_>>()
+    );
+}
+
+#[test]
+fn only_the_default_scene_is_imported() {
+    let mut b = Builder::new();
+    let a = b.node(json!({"name": "in_scene_0"}));
+    b.root(a);
+    b.node(json!({"name": "in_scene_1", "children": [2]}));
+    b.node(json!({"name": "child", "translation": [0.0, 3.0, 0.0]}));
+    b.json["scenes"] = json!([{"nodes": [0]}, {"nodes": [1]}]);
+    b.json["scene"] = json!(1);
+    let doc = import(&b.gltf()).expect("imports");
+    let names: Vec<&str> = doc
+        .skeleton
+        .bones()
+        .iter()
+        .map(|b| b.name.as_str())
+        .collect();
+    assert_eq!(names, ["in_scene_1", "child"]);
+    assert!(
+        doc.warnings.iter().any(|w| w.contains("2 scenes")),
+        "{:?}",
+        doc.warnings
+    );
+    // Without "scene", the first scene is the default.
+    b.json.as_object_mut().expect("object").remove("scene");
+    let doc = import(&b.gltf()).expect("imports");
+    assert_eq!(doc.skeleton.bones()[0].name, "in_scene_0");
+    assert_eq!(doc.skeleton.len(), 1);
 }

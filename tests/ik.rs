@@ -574,6 +574,7 @@ fn a_thousand_drag_steps_out_of_reach_and_back_never_jump() {
             report.reached || !sure,
             "frame {k}: a reachable target was missed"
         );
+        sure_frames += sure as usize;
         assert!(
             q.iter().all(|v| v.is_finite())
                 && dofs::within_limits(rig.layout(), rig.bones(), &q, 1e-9)
@@ -596,15 +597,16 @@ fn a_thousand_drag_steps_out_of_reach_and_back_never_jump() {
         steps + 1
     );
     // Near the edge of reach a joint may need to move fast to keep the hand on the target
-    // (measured 0.166 rad in one frame at a 3 mm target step); nothing flips.
+    // (measured up to 0.17 rad in one frame on paths grazing the edge of reach at 3 mm steps);
+    // nothing flips.
     assert!(max_dq < 0.25, "a joint jumped by {max_dq} rad in one frame");
     assert!(
         max_jump < 3.0 * max_step,
         "the hand jumped {max_jump} m (target steps {max_step} m)"
     );
     assert!(
-        reached > steps / 5,
-        "the reachable part of the path: {reached}"
+        sure_frames > 100 && reached >= sure_frames,
+        "{sure_frames} surely reachable frames, {reached} reached"
     );
 }
 

@@ -151,6 +151,31 @@ fn position_jacobian_matches_finite_differences_on_every_rig() {
 }
 
 #[test]
+fn position_jacobian_under_scaled_and_mirrored_roots() {
+    let s = rigs::humanoid();
+    let q = random_pose(&s, &mut Rng::new(21));
+    let hand = s.bone_index("hand_l").unwrap();
+    for root in [Affine3A::from_scale(Vec3::new(-1.0, 1.0, 1.0)), Affine3A::from_scale(Vec3::new(2.0, 0.5, 1.0))] {
+        let mut world = vec![Affine3A::IDENTITY; s.len()];
+        fk::forward(&s, &q, root, &mut world);
+        let mut analytic = vec![DVec3::ZERO; q.len()];
+        position_jacobian(&s, &q, root, &world, hand, Vec3::ZERO, &mut analytic);
+        let h = 1e-3;
+        for k in 0..q.len() {
+            let at = |d: f64| {
+                let mut p = q.clone();
+                p[k] += d;
+                let mut w = vec![Affine3A::IDENTITY; s.len()];
+                fk::forward(&s, &p, root, &mut w);
+                w[hand].translation.as_dvec3()
+            };
+            let numeric = (at(h) - at(-h)) / (2.0 * h);
+            assert!((numeric - analytic[k]).length() < 1e-3 * numeric.length().max(0.1), "dof {k}: {numeric} vs {}", analytic[k]);
+        }
+    }
+}
+
+#[test]
 fn orientation_jacobian_matches_finite_differences() {
     let mut rng = Rng::new(5);
     for name in rigs::BUILTIN_RIGS {

@@ -292,9 +292,18 @@ fn scaled_bones_skin_exactly_for_single_influences_with_both_methods() {
     );
     let q = [0.8];
     let world = fk::world_transforms(&s, &q);
-    let expected = (world[1] * mesh.skin().bone_from_mesh[1]).transform_point3(mesh.positions()[1]);
+    let palette = world[1] * mesh.skin().bone_from_mesh[1];
+    let expected = palette.transform_point3(mesh.positions()[1]);
+    // Normals map by the inverse transpose under non-uniform scale.
+    let inverse_transpose = glam::Mat3::from(palette.matrix3).inverse().transpose();
+    let expected_normal = (inverse_transpose * mesh.normals()[1]).normalize();
     for method in METHODS {
         let out = skin_with(&mesh, &s, &q, Affine3A::IDENTITY, method);
+        let normal = out.normals[1];
+        assert!(
+            (normal - expected_normal).length() < 1e-5,
+            "{method:?}: {normal} vs {expected_normal}"
+        );
         assert!(
             (out.positions[1] - expected).length() < 1e-5,
             "{method:?}: {} vs {expected}",

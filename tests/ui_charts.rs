@@ -8,7 +8,7 @@ use ossa::app::action::Action;
 use ossa::model::edit::EditCommand;
 use ossa::model::fk::world_transforms;
 use ossa::model::joint::Chart;
-use ui_support::{bone, dof, humanoid};
+use ui_support::{bone, dof, humanoid, reveal};
 
 fn posed_humanoid() -> egui_kittest::Harness<'static, ossa::app::OssaApp> {
     let mut h = humanoid();
@@ -28,8 +28,7 @@ fn switching_a_ball_joint_to_quaternion_in_the_panel_keeps_every_world_transform
     let doc = h.state().editor().document();
     let before = world_transforms(&doc.skeleton, &doc.pose);
 
-    h.get_by_label("shoulder_l.chart").scroll_to_me();
-    h.run();
+    reveal(&mut h, "shoulder_l");
     h.get_by_label("shoulder_l.chart").click();
     h.run();
     h.get_by_label("Quaternion").click();

@@ -6,7 +6,7 @@ mod ui_support;
 use eframe::egui;
 use egui_kittest::kittest::{NodeT, Queryable};
 use ossa::model::fk::world_transforms;
-use ui_support::{bone, dof, humanoid, notices};
+use ui_support::{bone, dof, humanoid, notices, reveal};
 
 #[test]
 fn dragging_the_knee_slider_bends_the_knee_moves_the_foot_and_undo_restores_exactly() {
@@ -16,9 +16,8 @@ fn dragging_the_knee_slider_bends_the_knee_moves_the_foot_and_undo_restores_exac
     let rest_pose = h.state().editor().document().pose.clone();
     let rest_world = world_transforms(&h.state().editor().document().skeleton, &rest_pose);
 
-    let slider = h.get_by_label("knee_l.angle");
-    slider.scroll_to_me();
-    h.run();
+    reveal(&mut h, "knee_l");
+    assert_eq!(h.state().selection(), Some(bone(h.state(), "knee_l")));
     let rect = h.get_by_label("knee_l.angle").rect();
     let start = egui::pos2(rect.left() + 0.25 * rect.width(), rect.center().y);
     let end = egui::pos2(rect.left() + 0.6 * rect.width(), rect.center().y);
@@ -59,9 +58,14 @@ fn dragging_the_knee_slider_bends_the_knee_moves_the_foot_and_undo_restores_exac
     assert_eq!(h.state().editor().document().pose[knee], bent, "redo with Ctrl+Y");
 }
 
-fn type_into(h: &mut egui_kittest::Harness<'static, ossa::app::OssaApp>, label: &str, text: &str) {
-    h.get_by_label(label).scroll_to_me();
+/// Types `text` and Enter into the numeric field of coordinate `dof` (its label is `DOF value`).
+/// Rows scrolled out of view show only their slider, so the slider is scrolled into view first.
+fn type_into(h: &mut egui_kittest::Harness<'static, ossa::app::OssaApp>, dof: &str, text: &str) {
+    let bone = dof.split_once('.').map_or(dof, |(b, _)| b);
+    reveal(h, bone);
+    h.get_by_label(dof).scroll_to_me();
     h.run();
+    let label = &format!("{dof} value");
     h.get_by_label(label).click();
     h.run();
     h.get_by_label(label).type_text(text);
@@ -74,13 +78,13 @@ fn type_into(h: &mut egui_kittest::Harness<'static, ossa::app::OssaApp>, label: 
 fn a_typed_value_is_applied_in_degrees_and_nan_is_refused_with_a_message() {
     let mut h = humanoid();
     let knee = dof(h.state(), "knee_l.angle");
-    type_into(&mut h, "knee_l.angle value", "45");
+    type_into(&mut h, "knee_l.angle", "45");
     let v = h.state().editor().document().pose[knee];
     assert!((v - 45f64.to_radians()).abs() < 1e-9, "typed 45° became {v} rad");
 
     let before = h.state().editor().document().pose.clone();
     let steps = h.state().editor().undo_len();
-    type_into(&mut h, "knee_l.angle value", "NaN");
+    type_into(&mut h, "knee_l.angle", "NaN");
     assert_eq!(h.state().editor().document().pose, before, "NaN is never applied");
     assert_eq!(h.state().editor().undo_len(), steps);
     let messages = notices(h.state());
@@ -92,7 +96,7 @@ fn a_typed_value_is_applied_in_degrees_and_nan_is_refused_with_a_message() {
 fn limits_clamp_typed_values_and_reset_returns_to_rest() {
     let mut h = humanoid();
     let knee = dof(h.state(), "knee_l.angle");
-    type_into(&mut h, "knee_l.angle value", "200");
+    type_into(&mut h, "knee_l.angle", "200");
     let v = h.state().editor().document().pose[knee];
     assert!((v - 150f64.to_radians()).abs() < 1e-9, "clamped to the 150° limit, got {}", v.to_degrees());
     h.get_by_label("reset knee_l.angle").click();
@@ -102,16 +106,36 @@ fn limits_clamp_typed_values_and_reset_returns_to_rest() {
 
 #[test]
 fn every_coordinate_has_a_slider_labelled_with_its_name_in_layout_order() {
-    let h = humanoid();
+    let mut h = humanoid();
     let layout = h.state().editor().document().skeleton.layout().clone();
-    let mut last_y = f32::NEG_INFINITY;
-    for d in layout.dofs() {
-        let node = h.get_by_label(&d.name);
-        assert_eq!(node.accesskit_node().role(), egui::accesskit::Role::Slider, "{}", d.name);
-        let y = node.rect().top();
-        assert!(y >= last_y, "{} is out of layout order", d.name);
-        last_y = y;
+    let names: Vec<String> = h.state().editor().document().skeleton.bones().iter().map(|b| b.name.clone()).collect();
+    let mut seen = 0;
+    for (b, name) in names.iter().enumerate() {
+        let range = layout.bone_dofs(b);
+        if range.is_empty() {
+            continue;
+        }
+        reveal(&mut h, name);
+        let mut last_y = h.get_by_label(&format!("{name} coordinates")).rect().bottom();
+        for d in &layout.dofs()[range] {
+            let node = h.get_by_label(&d.name);
+            assert_eq!(node.accesskit_node().role(), egui::accesskit::Role::Slider, "{}", d.name);
+            let y = node.rect().top();
+            assert!(y >= last_y, "{} is out of layout order", d.name);
+            last_y = y;
+            seen += 1;
+        }
     }
+    assert_eq!(seen, layout.len(), "every coordinate of q has its slider");
+}
+
+#[test]
+fn groups_out_of_view_are_not_drawn_but_come_back_when_scrolled_to() {
+    let mut h = humanoid();
+    assert!(h.query_by_label("hip.tx").is_some(), "the first group is on screen");
+    assert!(h.query_by_label("toe_r.angle").is_none(), "the last group is far below: skipped");
+    reveal(&mut h, "toe_r");
+    assert!(h.query_by_label("toe_r.angle").is_some());
 }
 
 #[test]

@@ -55,6 +55,7 @@ fn f1_lists_every_shortcut_from_the_table() {
 fn panel_keys_toggle_the_panels() {
     let mut h = ui_support::humanoid();
     assert!(h.state().preferences().show_bone_tree);
+    assert!(h.query_by_label("hip.tx").is_some());
     h.key_press(egui::Key::T);
     h.run();
     assert!(!h.state().preferences().show_bone_tree);
@@ -63,5 +64,5 @@ fn panel_keys_toggle_the_panels() {
     h.key_press(egui::Key::N);
     h.run();
     assert!(h.state().preferences().show_bone_tree && !h.state().preferences().show_coordinates);
-    assert!(h.query_by_label("knee_l.angle").is_none(), "the coordinates are hidden");
+    assert!(h.query_by_label("hip.tx").is_none(), "the coordinates are hidden");
 }

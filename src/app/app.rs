@@ -339,6 +339,7 @@ impl OssaApp {
         if key != self.rig_key {
             self.rig_key = key;
             self.rig_size = rig_size(&self.world_from_bone);
+            self.session.group_heights.clear();
         }
         if self.session.selection.is_some_and(|b| b >= doc.skeleton.len()) {
             self.session.selection = None;
@@ -363,9 +364,11 @@ impl OssaApp {
             };
             egui::Panel::bottom("ossa.status").show(ui, |ui| status_bar(ui, &view, &info));
         }
-        egui::Panel::bottom("ossa.animation").resizable(true).default_size(280.0).min_size(120.0).show(ui, |ui| {
-            super::timeline::bottom_panel(ui, &mut self.animation, view.doc, view.selection, &mut self.actions);
-        });
+        egui::Panel::bottom("ossa.animation").resizable(true).default_size(280.0).min_size(120.0).show_collapsible(
+            ui,
+            &mut self.prefs.show_timeline,
+            |ui| super::timeline::bottom_panel(ui, &mut self.animation, view.doc, view.selection, &mut self.actions),
+        );
         let scroll = self.session.scroll_to_selection;
         egui::Panel::left("ossa.bone_tree").default_size(210.0).min_size(140.0).show_collapsible(ui, &mut self.prefs.show_bone_tree, |ui| {
             self.viewport.ik_panel(ui, &view, &mut self.actions);

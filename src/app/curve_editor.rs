@@ -12,10 +12,14 @@
 
 use eframe::egui;
 use eframe::egui::{Color32, Pos2, Ui};
-use egui_plot::{Legend, Line, MarkerShape, Plot, PlotBounds, PlotPoint, PlotPoints, Points, VLine};
+use egui_plot::{
+    Legend, Line, MarkerShape, Plot, PlotBounds, PlotPoint, PlotPoints, Points, VLine,
+};
 
 use super::shortcuts::{Command, shortcut_for};
-use crate::model::animation::{AnimationEdit, Channel, Clip, Handle, HandleType, Interpolation, KeyRef, Side, bone_dofs};
+use crate::model::animation::{
+    AnimationEdit, Channel, Clip, Handle, HandleType, Interpolation, KeyRef, Side, bone_dofs,
+};
 use crate::model::document::Document;
 use crate::model::edit::EditCommand;
 use crate::model::rotation::{EulerOrder, quat_to_euler_nearest};
@@ -67,15 +71,31 @@ pub struct DrawnKey {
 #[derive(Copy, Clone, Debug, PartialEq)]
 enum Hit {
     Key(usize),
-    Handle { line: usize, key: KeyRef, side: Side },
+    Handle {
+        line: usize,
+        key: KeyRef,
+        side: Side,
+    },
 }
 
 /// A gesture in progress.
 #[derive(Copy, Clone, Debug, PartialEq)]
 enum Drag {
-    Keys { start: PlotPoint, current: PlotPoint, vertical: bool },
-    Handle { line: usize, key: KeyRef, side: Side, current: PlotPoint },
-    Box { start: PlotPoint, current: PlotPoint },
+    Keys {
+        start: PlotPoint,
+        current: PlotPoint,
+        vertical: bool,
+    },
+    Handle {
+        line: usize,
+        key: KeyRef,
+        side: Side,
+        current: PlotPoint,
+    },
+    Box {
+        start: PlotPoint,
+        current: PlotPoint,
+    },
 }
 
 /// The curve editor's state (owned by the app, `Default`).
@@ -114,7 +134,9 @@ impl Default for CurveEditorState {
     fn default() -> Self {
         CurveEditorState {
             selected: Vec::new(),
-            quaternion_view: QuaternionView::Euler(EulerOrder::parse("XYZ").unwrap_or(EulerOrder::ALL[0])),
+            quaternion_view: QuaternionView::Euler(
+                EulerOrder::parse("XYZ").unwrap_or(EulerOrder::ALL[0]),
+            ),
             normalize: false,
             snap_to_frames: true,
             frame_all: true,
@@ -136,7 +158,12 @@ impl Default for CurveEditorState {
 }
 
 /// The lines to plot: the selected bone's channels, or every animated channel.
-pub fn plotted_lines(doc: &Document, clip: &Clip, selection: Option<usize>, view: QuaternionView) -> Vec<(Plotted, String)> {
+pub fn plotted_lines(
+    doc: &Document,
+    clip: &Clip,
+    selection: Option<usize>,
+    view: QuaternionView,
+) -> Vec<(Plotted, String)> {
     let layout = doc.skeleton.layout();
     let dofs: Vec<usize> = match selection.filter(|&b| b < doc.skeleton.len()) {
         Some(b) => bone_dofs(&doc.skeleton, &[b]),
@@ -158,7 +185,10 @@ pub fn plotted_lines(doc: &Document, clip: &Clip, selection: Option<usize>, view
                     QuaternionView::Euler(order) => {
                         let letters = order.name();
                         for (axis, letter) in letters.chars().enumerate().take(3) {
-                            out.push((Plotted::Euler(t, axis), format!("{bone} {letters}.{letter} (°)")));
+                            out.push((
+                                Plotted::Euler(t, axis),
+                                format!("{bone} {letters}.{letter} (°)"),
+                            ));
                         }
                     }
                     QuaternionView::Components => {
@@ -177,14 +207,23 @@ pub fn plotted_lines(doc: &Document, clip: &Clip, selection: Option<usize>, view
 /// Display factor of a line (degrees for angles).
 fn unit_factor(doc: &Document, line: Plotted) -> f64 {
     match line {
-        Plotted::Scalar(d) if doc.skeleton.layout().dofs()[d].kind.is_angle() => 180.0 / std::f64::consts::PI,
+        Plotted::Scalar(d) if doc.skeleton.layout().dofs()[d].kind.is_angle() => {
+            180.0 / std::f64::consts::PI
+        }
         Plotted::Euler(..) => 180.0 / std::f64::consts::PI,
         _ => 1.0,
     }
 }
 
 /// The line's value at each of `times` (display units), continuous for Euler views.
-fn values_at(doc: &Document, clip: &Clip, line: Plotted, order: EulerOrder, times: impl Iterator<Item = f64>, mut emit: impl FnMut(f64, f64)) {
+fn values_at(
+    doc: &Document,
+    clip: &Clip,
+    line: Plotted,
+    order: EulerOrder,
+    times: impl Iterator<Item = f64>,
+    mut emit: impl FnMut(f64, f64),
+) {
     let factor = unit_factor(doc, line);
     match line {
         Plotted::Scalar(d) => {
@@ -217,13 +256,24 @@ fn values_at(doc: &Document, clip: &Clip, line: Plotted, order: EulerOrder, time
 }
 
 /// The keys of a line: (index, time, display value).
-fn line_keys(doc: &Document, clip: &Clip, line: Plotted, order: EulerOrder, out: &mut Vec<(usize, f64, f64)>) {
+fn line_keys(
+    doc: &Document,
+    clip: &Clip,
+    line: Plotted,
+    order: EulerOrder,
+    out: &mut Vec<(usize, f64, f64)>,
+) {
     out.clear();
     match line {
         Plotted::Scalar(d) => {
             let factor = unit_factor(doc, line);
             if let Some(c) = clip.curve(d) {
-                out.extend(c.keys().iter().enumerate().map(|(i, k)| (i, k.time, k.value * factor)));
+                out.extend(
+                    c.keys()
+                        .iter()
+                        .enumerate()
+                        .map(|(i, k)| (i, k.time, k.value * factor)),
+                );
             }
         }
         Plotted::Euler(track, _) | Plotted::Component(track, _) => {
@@ -242,7 +292,9 @@ fn is_selected(state: &CurveEditorState, channel: Channel, time: f64) -> bool {
 }
 
 fn selection_contains(selected: &[(Channel, f64)], channel: Channel, time: f64) -> bool {
-    selected.iter().any(|(c, t)| *c == channel && (t - time).abs() <= 1e-9)
+    selected
+        .iter()
+        .any(|(c, t)| *c == channel && (t - time).abs() <= 1e-9)
 }
 
 /// Display-space normalization of a line: (offset, scale) so that shown = (v − offset)·scale.
@@ -250,13 +302,22 @@ fn normalization(keys: &[(usize, f64, f64)], on: bool) -> (f64, f64) {
     if !on || keys.is_empty() {
         return (0.0, 1.0);
     }
-    let (lo, hi) = keys.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), k| (lo.min(k.2), hi.max(k.2)));
+    let (lo, hi) = keys
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), k| {
+            (lo.min(k.2), hi.max(k.2))
+        });
     let half = 0.5 * (hi - lo);
     (0.5 * (hi + lo), if half > 1e-12 { 1.0 / half } else { 1.0 })
 }
 
 /// Draws the curve editor; returns the edits it asks for.
-pub fn show(ui: &mut Ui, state: &mut CurveEditorState, doc: &Document, selection: Option<usize>) -> Vec<EditCommand> {
+pub fn show(
+    ui: &mut Ui,
+    state: &mut CurveEditorState,
+    doc: &Document,
+    selection: Option<usize>,
+) -> Vec<EditCommand> {
     let mut out = Vec::new();
     let Some(clip) = doc.clip.as_ref() else {
         state.lines.clear();
@@ -264,7 +325,7 @@ pub fn show(ui: &mut Ui, state: &mut CurveEditorState, doc: &Document, selection
         ui.label(egui::RichText::new("No clip: key a pose (I) to start an animation.").weak());
         return out;
     };
-    toolbar(ui, state, doc, clip, &mut out);
+    toolbar(ui, state, clip, &mut out);
     let order = match state.quaternion_view {
         QuaternionView::Euler(o) => o,
         QuaternionView::Components => EulerOrder::ALL[0],
@@ -272,14 +333,21 @@ pub fn show(ui: &mut Ui, state: &mut CurveEditorState, doc: &Document, selection
     state.lines = plotted_lines(doc, clip, selection, state.quaternion_view);
     let plotted: Vec<Plotted> = state.lines.iter().map(|l| l.0).collect();
     let spans = clip.key_count() > 1;
-    if state.framed.as_ref().is_none_or(|(p, s)| *p != plotted || (*s != spans && spans)) {
+    if state
+        .framed
+        .as_ref()
+        .is_none_or(|(p, s)| *p != plotted || (*s != spans && spans))
+    {
         state.frame_all = true;
         state.framed = Some((plotted, spans));
     }
     // Sample every line at one point per pixel over the visible time range (last frame's bounds).
     let (x0, x1) = match state.bounds {
         Some(b) if !state.frame_all => (b.min()[0], b.max()[0]),
-        _ => (-0.05 * clip.duration.max(0.1), clip.duration.max(0.1) * 1.05),
+        _ => (
+            -0.05 * clip.duration.max(0.1),
+            clip.duration.max(0.1) * 1.05,
+        ),
     };
     let n = (state.width_px.max(50.0) as usize).min(4000);
     let n_lines = state.lines.len();
@@ -291,9 +359,20 @@ pub fn show(ui: &mut Ui, state: &mut CurveEditorState, doc: &Document, selection
     state.drawn_keys.clear();
     state.samples_drawn = 0;
     let drag_offset = match state.drag {
-        Some(Drag::Keys { start, current, vertical }) => {
+        Some(Drag::Keys {
+            start,
+            current,
+            vertical,
+        }) => {
             let dt = snap(current.x - start.x, clip.frame_rate, state.snap_to_frames);
-            (dt, if vertical && !state.normalize { current.y - start.y } else { 0.0 })
+            (
+                dt,
+                if vertical && !state.normalize {
+                    current.y - start.y
+                } else {
+                    0.0
+                },
+            )
         }
         _ => (0.0, 0.0),
     };
@@ -304,7 +383,14 @@ pub fn show(ui: &mut Ui, state: &mut CurveEditorState, doc: &Document, selection
         let (offset, scale) = normalization(&keys, state.normalize);
         let buffer = &mut state.buffers[l];
         buffer.clear();
-        values_at(doc, clip, line, order, (0..=n).map(|i| x0 + (x1 - x0) * i as f64 / n as f64), |t, v| buffer.push(PlotPoint::new(t, (v - offset) * scale)));
+        values_at(
+            doc,
+            clip,
+            line,
+            order,
+            (0..=n).map(|i| x0 + (x1 - x0) * i as f64 / n as f64),
+            |t, v| buffer.push(PlotPoint::new(t, (v - offset) * scale)),
+        );
         state.samples_drawn += buffer.len();
         let kb = &mut state.key_buffers[l];
         kb.clear();
@@ -326,13 +412,22 @@ pub fn show(ui: &mut Ui, state: &mut CurveEditorState, doc: &Document, selection
                 continue;
             }
             let at = if selected {
-                let dv = if matches!(line, Plotted::Scalar(_)) { drag_offset.1 } else { 0.0 };
+                let dv = if matches!(line, Plotted::Scalar(_)) {
+                    drag_offset.1
+                } else {
+                    0.0
+                };
                 [t + drag_offset.0, shown + dv]
             } else {
                 [t, shown]
             };
             last_t = t;
-            state.drawn_keys.push(DrawnKey { key: KeyRef { channel, index }, line: l, at, screen: Pos2::ZERO });
+            state.drawn_keys.push(DrawnKey {
+                key: KeyRef { channel, index },
+                line: l,
+                at,
+                screen: Pos2::ZERO,
+            });
             if selected {
                 state.selected_buffer.push(PlotPoint::new(at[0], at[1]));
                 if let (Plotted::Scalar(d), false) = (line, state.normalize)
@@ -378,21 +473,49 @@ pub fn show(ui: &mut Ui, state: &mut CurveEditorState, doc: &Document, selection
         }
         for (l, (_, name)) in lines.iter().enumerate() {
             let color = line_color(l);
-            plot_ui.line(Line::new(name.clone(), PlotPoints::Borrowed(&buffers[l])).color(color).width(1.5));
+            plot_ui.line(
+                Line::new(name.clone(), PlotPoints::Borrowed(&buffers[l]))
+                    .color(color)
+                    .width(1.5),
+            );
             if !key_buffers[l].is_empty() {
-                plot_ui.points(Points::new(name.clone(), PlotPoints::Borrowed(&key_buffers[l])).color(color).radius(3.0).shape(MarkerShape::Diamond).filled(true));
+                plot_ui.points(
+                    Points::new(name.clone(), PlotPoints::Borrowed(&key_buffers[l]))
+                        .color(color)
+                        .radius(3.0)
+                        .shape(MarkerShape::Diamond)
+                        .filled(true),
+                );
             }
             if !handle_buffers[l].is_empty() {
-                plot_ui.points(Points::new(name.clone(), PlotPoints::Borrowed(&handle_buffers[l])).color(Color32::LIGHT_GRAY).radius(2.5).shape(MarkerShape::Circle));
+                plot_ui.points(
+                    Points::new(name.clone(), PlotPoints::Borrowed(&handle_buffers[l]))
+                        .color(Color32::LIGHT_GRAY)
+                        .radius(2.5)
+                        .shape(MarkerShape::Circle),
+                );
             }
         }
         if !selected_buffer.is_empty() {
-            plot_ui.points(Points::new("selected", PlotPoints::Borrowed(selected_buffer)).color(Color32::WHITE).radius(4.5).shape(MarkerShape::Diamond).filled(true));
+            plot_ui.points(
+                Points::new("selected", PlotPoints::Borrowed(selected_buffer))
+                    .color(Color32::WHITE)
+                    .radius(4.5)
+                    .shape(MarkerShape::Diamond)
+                    .filled(true),
+            );
         }
-        plot_ui.vline(VLine::new("time", time).color(Color32::from_rgb(80, 160, 255)).width(1.5));
+        plot_ui.vline(
+            VLine::new("time", time)
+                .color(Color32::from_rgb(80, 160, 255))
+                .width(1.5),
+        );
         // Hit testing in screen space.
         let pointer = plot_ui.pointer_coordinate();
-        let screens: Vec<Pos2> = drawn.iter().map(|k| plot_ui.screen_from_plot(PlotPoint::new(k.at[0], k.at[1]))).collect();
+        let screens: Vec<Pos2> = drawn
+            .iter()
+            .map(|k| plot_ui.screen_from_plot(PlotPoint::new(k.at[0], k.at[1])))
+            .collect();
         let mut hit: Option<(f32, Hit)> = None;
         if let Some(p) = pointer {
             let ps = plot_ui.screen_from_plot(p);
@@ -420,7 +543,16 @@ pub fn show(ui: &mut Ui, state: &mut CurveEditorState, doc: &Document, selection
     state.bounds = Some(bounds);
     state.width_px = response.response.rect.width();
     state.hovered = hit;
-    interact(ui, state, doc, clip, &response.response, hit, pointer, &mut out);
+    interact(
+        ui,
+        state,
+        doc,
+        clip,
+        &response.response,
+        hit,
+        pointer,
+        &mut out,
+    );
     if response.response.hovered() && take_frame_all(ui.ctx()) {
         state.frame_all = true;
         ui.ctx().request_repaint();
@@ -430,11 +562,21 @@ pub fn show(ui: &mut Ui, state: &mut CurveEditorState, doc: &Document, selection
 
 /// Takes the "Frame all" shortcut (from the single table) out of this frame's input.
 fn take_frame_all(ctx: &egui::Context) -> bool {
-    let Some(shortcut) = shortcut_for(Command::FrameAll) else { return false };
+    let Some(shortcut) = shortcut_for(Command::FrameAll) else {
+        return false;
+    };
     let mut hit = false;
     ctx.input_mut(|input| {
         input.events.retain(|e| {
-            let egui::Event::Key { key, pressed: true, modifiers, .. } = e else { return true };
+            let egui::Event::Key {
+                key,
+                pressed: true,
+                modifiers,
+                ..
+            } = e
+            else {
+                return true;
+            };
             let m = shortcut.matches(*modifiers, *key);
             hit |= m;
             !m
@@ -444,7 +586,11 @@ fn take_frame_all(ctx: &egui::Context) -> bool {
 }
 
 fn snap(dt: f64, frame_rate: f64, on: bool) -> f64 {
-    if on { (dt * frame_rate).round() / frame_rate } else { dt }
+    if on {
+        (dt * frame_rate).round() / frame_rate
+    } else {
+        dt
+    }
 }
 
 fn line_color(i: usize) -> Color32 {
@@ -463,7 +609,16 @@ fn line_color(i: usize) -> Color32 {
 
 /// Presses, drags and releases on the plot.
 #[allow(clippy::too_many_arguments)]
-fn interact(ui: &Ui, state: &mut CurveEditorState, doc: &Document, clip: &Clip, response: &egui::Response, hit: Option<Hit>, pointer: Option<PlotPoint>, out: &mut Vec<EditCommand>) {
+fn interact(
+    ui: &Ui,
+    state: &mut CurveEditorState,
+    doc: &Document,
+    clip: &Clip,
+    response: &egui::Response,
+    hit: Option<Hit>,
+    pointer: Option<PlotPoint>,
+    out: &mut Vec<EditCommand>,
+) {
     let shift = ui.input(|i| i.modifiers.shift);
     let command = ui.input(|i| i.modifiers.command);
     let drawn = state.drawn_keys.clone();
@@ -473,23 +628,41 @@ fn interact(ui: &Ui, state: &mut CurveEditorState, doc: &Document, clip: &Clip, 
     {
         state.drag = match hit {
             Some(Hit::Key(i)) => key_of(i).map(|k| {
-                let time = clip.channel_times(k.key.channel).get(k.key.index).copied().unwrap_or(k.at[0]);
+                let time = clip
+                    .channel_times(k.key.channel)
+                    .get(k.key.index)
+                    .copied()
+                    .unwrap_or(k.at[0]);
                 if !is_selected(state, k.key.channel, time) {
                     if !shift {
                         state.selected.clear();
                     }
                     state.selected.push((k.key.channel, time));
                 }
-                Drag::Keys { start: p, current: p, vertical: matches!(state.lines.get(k.line), Some((Plotted::Scalar(_), _))) }
+                Drag::Keys {
+                    start: p,
+                    current: p,
+                    vertical: matches!(state.lines.get(k.line), Some((Plotted::Scalar(_), _))),
+                }
             }),
-            Some(Hit::Handle { line, key, side }) => Some(Drag::Handle { line, key, side, current: p }),
-            None if command => Some(Drag::Box { start: p, current: p }),
+            Some(Hit::Handle { line, key, side }) => Some(Drag::Handle {
+                line,
+                key,
+                side,
+                current: p,
+            }),
+            None if command => Some(Drag::Box {
+                start: p,
+                current: p,
+            }),
             None => None,
         };
     }
     if let (Some(p), Some(drag)) = (pointer, state.drag.as_mut()) {
         match drag {
-            Drag::Keys { current, .. } | Drag::Handle { current, .. } | Drag::Box { current, .. } => *current = p,
+            Drag::Keys { current, .. }
+            | Drag::Handle { current, .. }
+            | Drag::Box { current, .. } => *current = p,
         }
     }
     if response.drag_stopped()
@@ -500,9 +673,17 @@ fn interact(ui: &Ui, state: &mut CurveEditorState, doc: &Document, clip: &Clip, 
     if response.clicked() {
         match hit.and_then(|h| if let Hit::Key(i) = h { key_of(i) } else { None }) {
             Some(k) => {
-                let time = clip.channel_times(k.key.channel).get(k.key.index).copied().unwrap_or(k.at[0]);
+                let time = clip
+                    .channel_times(k.key.channel)
+                    .get(k.key.index)
+                    .copied()
+                    .unwrap_or(k.at[0]);
                 if shift {
-                    if let Some(pos) = state.selected.iter().position(|(c, t)| *c == k.key.channel && (t - time).abs() < 1e-9) {
+                    if let Some(pos) = state
+                        .selected
+                        .iter()
+                        .position(|(c, t)| *c == k.key.channel && (t - time).abs() < 1e-9)
+                    {
                         state.selected.remove(pos);
                     } else {
                         state.selected.push((k.key.channel, time));
@@ -522,39 +703,83 @@ fn interact(ui: &Ui, state: &mut CurveEditorState, doc: &Document, clip: &Clip, 
 
 /// The key references of the selection (those that still exist).
 pub fn selected_refs(state: &CurveEditorState, clip: &Clip) -> Vec<KeyRef> {
-    state.selected.iter().filter_map(|&(c, t)| clip.key_ref_at(c, t)).collect()
+    state
+        .selected
+        .iter()
+        .filter_map(|&(c, t)| clip.key_ref_at(c, t))
+        .collect()
 }
 
-fn finish_drag(state: &mut CurveEditorState, doc: &Document, clip: &Clip, drag: Drag, shift: bool, out: &mut Vec<EditCommand>) {
+fn finish_drag(
+    state: &mut CurveEditorState,
+    doc: &Document,
+    clip: &Clip,
+    drag: Drag,
+    shift: bool,
+    out: &mut Vec<EditCommand>,
+) {
     match drag {
-        Drag::Keys { start, current, vertical } => {
+        Drag::Keys {
+            start,
+            current,
+            vertical,
+        } => {
             let dt = snap(current.x - start.x, clip.frame_rate, state.snap_to_frames);
-            let dv_display = if vertical && !state.normalize { current.y - start.y } else { 0.0 };
+            let dv_display = if vertical && !state.normalize {
+                current.y - start.y
+            } else {
+                0.0
+            };
             if dt == 0.0 && dv_display == 0.0 {
                 return;
             }
             // One command per unit: angle curves move by radians, others by their own unit.
             let refs = selected_refs(state, clip);
-            let (angles, others): (Vec<KeyRef>, Vec<KeyRef>) = refs.iter().partition(|k| match k.channel {
-                Channel::Curve(d) => doc.skeleton.layout().dofs()[d].kind.is_angle(),
-                Channel::Rotation(_) => false,
-            });
+            let (angles, others): (Vec<KeyRef>, Vec<KeyRef>) =
+                refs.iter().partition(|k| match k.channel {
+                    Channel::Curve(d) => doc.skeleton.layout().dofs()[d].kind.is_angle(),
+                    Channel::Rotation(_) => false,
+                });
             if !angles.is_empty() {
-                out.push(EditCommand::Animation(AnimationEdit::MoveKeys { keys: angles, dt, dv: dv_display.to_radians() }));
+                out.push(EditCommand::Animation(AnimationEdit::MoveKeys {
+                    keys: angles,
+                    dt,
+                    dv: dv_display.to_radians(),
+                }));
             }
             if !others.is_empty() {
-                out.push(EditCommand::Animation(AnimationEdit::MoveKeys { keys: others, dt, dv: dv_display }));
+                out.push(EditCommand::Animation(AnimationEdit::MoveKeys {
+                    keys: others,
+                    dt,
+                    dv: dv_display,
+                }));
             }
             for (_, t) in &mut state.selected {
                 *t += dt;
             }
         }
-        Drag::Handle { line, key, side, current } => {
-            let Some(&(Plotted::Scalar(d), _)) = state.lines.get(line) else { return };
-            let Some(k) = clip.curve(d).and_then(|c| c.keys().get(key.index)) else { return };
+        Drag::Handle {
+            line,
+            key,
+            side,
+            current,
+        } => {
+            let Some(&(Plotted::Scalar(d), _)) = state.lines.get(line) else {
+                return;
+            };
+            let Some(k) = clip.curve(d).and_then(|c| c.keys().get(key.index)) else {
+                return;
+            };
             let factor = unit_factor(doc, Plotted::Scalar(d));
-            let handle = Handle { dt: current.x - k.time, dv: (current.y / factor) - k.value };
-            out.push(EditCommand::Animation(AnimationEdit::SetHandle { key, side, handle }));
+            let handle = Handle {
+                dt: current.x - k.time,
+                dv: (current.y / factor) - k.value,
+            };
+            out.push(EditCommand::Animation(AnimationEdit::SetHandle {
+                key,
+                side,
+                handle,
+            }));
         }
         Drag::Box { start, current } => {
             if !shift {
@@ -564,7 +789,11 @@ fn finish_drag(state: &mut CurveEditorState, doc: &Document, clip: &Clip, drag: 
             let (vy0, vy1) = (start.y.min(current.y), start.y.max(current.y));
             for k in &state.drawn_keys {
                 if (tx0..=tx1).contains(&k.at[0]) && (vy0..=vy1).contains(&k.at[1]) {
-                    let time = clip.channel_times(k.key.channel).get(k.key.index).copied().unwrap_or(k.at[0]);
+                    let time = clip
+                        .channel_times(k.key.channel)
+                        .get(k.key.index)
+                        .copied()
+                        .unwrap_or(k.at[0]);
                     if !is_selected(state, k.key.channel, time) {
                         state.selected.push((k.key.channel, time));
                     }
@@ -575,37 +804,69 @@ fn finish_drag(state: &mut CurveEditorState, doc: &Document, clip: &Clip, drag: 
 }
 
 /// Interpolation, handle types, delete, flip, framing and view switches.
-fn toolbar(ui: &mut Ui, state: &mut CurveEditorState, doc: &Document, clip: &Clip, out: &mut Vec<EditCommand>) {
+fn toolbar(ui: &mut Ui, state: &mut CurveEditorState, clip: &Clip, out: &mut Vec<EditCommand>) {
     let refs = selected_refs(state, clip);
     ui.horizontal_wrapped(|ui| {
         ui.label(format!("{} selected", refs.len()));
         ui.add_enabled_ui(!refs.is_empty(), |ui| {
             for i in Interpolation::ALL {
-                if ui.button(i.name()).on_hover_text("Interpolation after the selected keys").clicked() {
-                    out.push(EditCommand::Animation(AnimationEdit::SetInterpolation { keys: refs.clone(), interpolation: i }));
+                if ui
+                    .button(i.name())
+                    .on_hover_text("Interpolation after the selected keys")
+                    .clicked()
+                {
+                    out.push(EditCommand::Animation(AnimationEdit::SetInterpolation {
+                        keys: refs.clone(),
+                        interpolation: i,
+                    }));
                 }
             }
-            let combo = egui::ComboBox::from_id_salt("ossa.curves.handles").selected_text("Handles").show_ui(ui, |ui| {
-                for h in HandleType::ALL {
-                    if ui.selectable_label(false, h.name()).clicked() {
-                        out.push(EditCommand::Animation(AnimationEdit::SetHandleType { keys: refs.clone(), handle_type: h }));
+            let combo = egui::ComboBox::from_id_salt("ossa.curves.handles")
+                .selected_text("Handles")
+                .show_ui(ui, |ui| {
+                    for h in HandleType::ALL {
+                        if ui.selectable_label(false, h.name()).clicked() {
+                            out.push(EditCommand::Animation(AnimationEdit::SetHandleType {
+                                keys: refs.clone(),
+                                handle_type: h,
+                            }));
+                        }
                     }
-                }
-            });
-            ui.ctx().accesskit_node_builder(combo.response.id, |node| node.set_label("handle type"));
+                });
+            ui.ctx()
+                .accesskit_node_builder(combo.response.id, |node| node.set_label("handle type"));
             if ui.button("Delete keys").clicked() {
-                out.push(EditCommand::Animation(AnimationEdit::DeleteKeys { keys: refs.clone() }));
+                out.push(EditCommand::Animation(AnimationEdit::DeleteKeys {
+                    keys: refs.clone(),
+                }));
                 state.selected.clear();
             }
-            let rotation: Vec<KeyRef> = refs.iter().copied().filter(|k| matches!(k.channel, Channel::Rotation(_))).collect();
-            if !rotation.is_empty() && ui.button("Flip").on_hover_text("Negate the rotation key: the path to its neighbours turns the other way").clicked() {
+            let rotation: Vec<KeyRef> = refs
+                .iter()
+                .copied()
+                .filter(|k| matches!(k.channel, Channel::Rotation(_)))
+                .collect();
+            if !rotation.is_empty()
+                && ui
+                    .button("Flip")
+                    .on_hover_text(
+                        "Negate the rotation key: the path to its neighbours turns the other way",
+                    )
+                    .clicked()
+            {
                 for key in rotation {
-                    out.push(EditCommand::Animation(AnimationEdit::FlipRotationKey { key }));
+                    out.push(EditCommand::Animation(AnimationEdit::FlipRotationKey {
+                        key,
+                    }));
                 }
             }
         });
         ui.separator();
-        if ui.button("Frame all").on_hover_text("Fit every curve (Home over the plot)").clicked() {
+        if ui
+            .button("Frame all")
+            .on_hover_text("Fit every curve (Home over the plot)")
+            .clicked()
+        {
             state.frame_all = true;
         }
         if ui.toggle_value(&mut state.normalize, "Normalize").changed() {
@@ -616,13 +877,23 @@ fn toolbar(ui: &mut Ui, state: &mut CurveEditorState, doc: &Document, clip: &Cli
             QuaternionView::Euler(o) => format!("Quaternions as Euler {o}"),
             QuaternionView::Components => "Quaternions as w x y z".into(),
         };
-        let combo = egui::ComboBox::from_id_salt("ossa.curves.quat_view").selected_text(text).show_ui(ui, |ui| {
-            ui.selectable_value(&mut state.quaternion_view, QuaternionView::Components, "components w x y z");
-            for o in EulerOrder::ALL.iter().take(12) {
-                ui.selectable_value(&mut state.quaternion_view, QuaternionView::Euler(*o), format!("Euler {o}"));
-            }
-        });
-        ui.ctx().accesskit_node_builder(combo.response.id, |node| node.set_label("quaternion view"));
-        let _ = doc;
+        let combo = egui::ComboBox::from_id_salt("ossa.curves.quat_view")
+            .selected_text(text)
+            .show_ui(ui, |ui| {
+                ui.selectable_value(
+                    &mut state.quaternion_view,
+                    QuaternionView::Components,
+                    "components w x y z",
+                );
+                for o in EulerOrder::ALL.iter().take(12) {
+                    ui.selectable_value(
+                        &mut state.quaternion_view,
+                        QuaternionView::Euler(*o),
+                        format!("Euler {o}"),
+                    );
+                }
+            });
+        ui.ctx()
+            .accesskit_node_builder(combo.response.id, |node| node.set_label("quaternion view"));
     });
 }

@@ -37,11 +37,18 @@ pub struct FileDialogs {
     pending: Option<(PathPurpose, Receiver<DialogAnswer>)>,
 }
 
-/// Whether native dialogs can plausibly be shown: a display server is there and
-/// `OSSA_NO_NATIVE_DIALOGS` is not set.
+/// Whether native dialogs can plausibly be shown: a display server is there, a desktop portal
+/// (a D-Bus session) or zenity can draw the dialog, and `OSSA_NO_NATIVE_DIALOGS` is not set.
 pub fn native_dialogs_available() -> bool {
-    let has_display = std::env::var_os("WAYLAND_DISPLAY").is_some() || std::env::var_os("DISPLAY").is_some();
-    has_display && std::env::var_os("OSSA_NO_NATIVE_DIALOGS").is_none()
+    let env = |name: &str| std::env::var_os(name).is_some_and(|v| !v.is_empty());
+    let has_display = env("WAYLAND_DISPLAY") || env("DISPLAY");
+    let has_backend = env("DBUS_SESSION_BUS_ADDRESS") || on_path("zenity");
+    has_display && has_backend && !env("OSSA_NO_NATIVE_DIALOGS")
+}
+
+/// Whether an executable called `program` is on `PATH`.
+fn on_path(program: &str) -> bool {
+    std::env::var_os("PATH").is_some_and(|paths| std::env::split_paths(&paths).any(|dir| dir.join(program).is_file()))
 }
 
 impl FileDialogs {

@@ -20,6 +20,8 @@ pub struct Preferences {
     pub show_coordinates: bool,
     /// Whether the status bar is shown.
     pub show_status_bar: bool,
+    /// Whether the timeline / curve editor (bottom panel) is shown.
+    pub show_timeline: bool,
     /// Whether sliders and fields clamp coordinates to the joint limits.
     pub enforce_limits: bool,
     /// Whether the coordinates panel shows only the selected bone.
@@ -36,6 +38,7 @@ impl Default for Preferences {
             show_bone_tree: true,
             show_coordinates: true,
             show_status_bar: true,
+            show_timeline: true,
             enforce_limits: true,
             only_selected: false,
             autosave: true,
@@ -96,6 +99,9 @@ pub struct Session {
     pub frame_timer: FrameTimer,
     /// The window title last sent to the window.
     pub window_title: String,
+    /// Last measured height of each bone's group in the coordinates panel (NaN: not measured),
+    /// so that groups out of view can be skipped.
+    pub group_heights: Vec<f32>,
 }
 
 #[cfg(test)]

@@ -9,10 +9,13 @@
 //! first (key them, discard them, or stay) instead of losing them silently.
 
 use eframe::egui;
-use eframe::egui::{Color32, Pos2, Rect, Sense, Stroke, Ui, Vec2};
+use eframe::egui::{Color32, Pos2, Sense, Stroke, Ui, Vec2};
 
 use super::shortcuts::{self, Command, Handler};
-use crate::model::animation::{AnimationEdit, Clip, KeyMode, KeyState, bone_dofs, clip_from_imported, key_state, mirror_pose, unkeyed_changes};
+use crate::model::animation::{
+    AnimationEdit, Clip, KeyMode, KeyState, bone_dofs, clip_from_imported, key_state, mirror_pose,
+    unkeyed_changes,
+};
 use crate::model::document::Document;
 use crate::model::edit::EditCommand;
 
@@ -71,7 +74,9 @@ pub fn key_state_color(state: KeyState) -> Option<Color32> {
 
 /// A coordinate slider's label colored by its key state at the document's time.
 pub fn key_state_label(doc: &Document, dof: usize, text: &str) -> egui::RichText {
-    let state = doc.clip.as_ref().map_or(KeyState::NotAnimated, |c| key_state(c, dof, doc.time, doc.pose.get(dof).copied().unwrap_or(0.0)));
+    let state = doc.clip.as_ref().map_or(KeyState::NotAnimated, |c| {
+        key_state(c, dof, doc.time, doc.pose.get(dof).copied().unwrap_or(0.0))
+    });
     match key_state_color(state) {
         Some(color) => egui::RichText::new(text).color(color).strong(),
         None => egui::RichText::new(text),
@@ -79,7 +84,11 @@ pub fn key_state_label(doc: &Document, dof: usize, text: &str) -> egui::RichText
 }
 
 /// The coordinates I keys: the hovered one, else the selected bone's, else every coordinate.
-pub fn keyed_dofs(doc: &Document, selection: Option<usize>, hovered_dof: Option<usize>) -> Vec<usize> {
+pub fn keyed_dofs(
+    doc: &Document,
+    selection: Option<usize>,
+    hovered_dof: Option<usize>,
+) -> Vec<usize> {
     if let Some(d) = hovered_dof.filter(|&d| d < doc.pose.len()) {
         return vec![d];
     }
@@ -91,14 +100,29 @@ pub fn keyed_dofs(doc: &Document, selection: Option<usize>, hovered_dof: Option<
 
 /// The timeline's commands for the shortcuts it handles.
 fn handles(command: Command) -> bool {
-    matches!(command, Command::PlayPause | Command::NextFrame | Command::PreviousFrame | Command::NextKey | Command::PreviousKey | Command::InsertKey | Command::DeleteKey)
+    matches!(
+        command,
+        Command::PlayPause
+            | Command::NextFrame
+            | Command::PreviousFrame
+            | Command::NextKey
+            | Command::PreviousKey
+            | Command::InsertKey
+            | Command::DeleteKey
+    )
 }
 
 /// Asks for the current time to become `time` (clamped to the clip's range when there is one):
 /// immediately, or after the user answers about unkeyed changes.
 fn request_time(state: &mut TimelineState, doc: &Document, time: f64, out: &mut Vec<EditCommand>) {
-    let time = doc.clip.as_ref().map_or(time.max(0.0), |c| time.clamp(0.0, c.duration.max(0.0)));
-    let unkeyed = doc.clip.as_ref().is_some_and(|c| !unkeyed_changes(c, &doc.pose, doc.time).is_empty());
+    let time = doc
+        .clip
+        .as_ref()
+        .map_or(time.max(0.0), |c| time.clamp(0.0, c.duration.max(0.0)));
+    let unkeyed = doc
+        .clip
+        .as_ref()
+        .is_some_and(|c| !unkeyed_changes(c, &doc.pose, doc.time).is_empty());
     if unkeyed && !state.autokey && (time - doc.time).abs() > 1e-12 {
         state.pending_time = Some(time);
         state.playing = false;
@@ -108,13 +132,26 @@ fn request_time(state: &mut TimelineState, doc: &Document, time: f64, out: &mut 
 }
 
 fn key_command(doc: &Document, dofs: Vec<usize>, mode: KeyMode) -> EditCommand {
-    EditCommand::Animation(AnimationEdit::InsertKeys { time: doc.time, dofs, mode })
+    EditCommand::Animation(AnimationEdit::InsertKeys {
+        time: doc.time,
+        dofs,
+        mode,
+    })
 }
 
 /// Runs one timeline command.
-fn run(command: Command, state: &mut TimelineState, doc: &Document, selection: Option<usize>, now: f64, out: &mut Vec<EditCommand>) {
+fn run(
+    command: Command,
+    state: &mut TimelineState,
+    doc: &Document,
+    selection: Option<usize>,
+    now: f64,
+    out: &mut Vec<EditCommand>,
+) {
     let clip = doc.clip.as_ref();
-    let frame_rate = clip.map_or(crate::model::animation::DEFAULT_FRAME_RATE, |c| c.frame_rate);
+    let frame_rate = clip.map_or(crate::model::animation::DEFAULT_FRAME_RATE, |c| {
+        c.frame_rate
+    });
     let frame = (doc.time * frame_rate).round();
     let selected_dofs = selection.map(|b| bone_dofs(&doc.skeleton, &[b]));
     match command {
@@ -122,12 +159,18 @@ fn run(command: Command, state: &mut TimelineState, doc: &Document, selection: O
             if state.playing {
                 state.playing = false;
             } else if clip.is_some_and(|c| c.duration > 0.0) {
-                let unkeyed = clip.is_some_and(|c| !unkeyed_changes(c, &doc.pose, doc.time).is_empty());
+                let unkeyed =
+                    clip.is_some_and(|c| !unkeyed_changes(c, &doc.pose, doc.time).is_empty());
                 if unkeyed && !state.autokey {
                     state.pending_time = Some(doc.time);
                 } else {
                     state.playing = true;
-                    let start = if clip.is_some_and(|c| doc.time >= c.duration - 1e-9 && !c.looping) { 0.0 } else { doc.time };
+                    let start = if clip.is_some_and(|c| doc.time >= c.duration - 1e-9 && !c.looping)
+                    {
+                        0.0
+                    } else {
+                        doc.time
+                    };
                     state.play_anchor = Some((now, start));
                 }
             }
@@ -135,18 +178,28 @@ fn run(command: Command, state: &mut TimelineState, doc: &Document, selection: O
         Command::NextFrame => request_time(state, doc, (frame + 1.0) / frame_rate, out),
         Command::PreviousFrame => request_time(state, doc, (frame - 1.0) / frame_rate, out),
         Command::NextKey => {
-            if let Some(t) = clip.and_then(|c| c.next_key_time(doc.time, selected_dofs.as_deref())) {
+            if let Some(t) = clip.and_then(|c| c.next_key_time(doc.time, selected_dofs.as_deref()))
+            {
                 request_time(state, doc, t, out);
             }
         }
         Command::PreviousKey => {
-            if let Some(t) = clip.and_then(|c| c.previous_key_time(doc.time, selected_dofs.as_deref())) {
+            if let Some(t) =
+                clip.and_then(|c| c.previous_key_time(doc.time, selected_dofs.as_deref()))
+            {
                 request_time(state, doc, t, out);
             }
         }
-        Command::InsertKey => out.push(key_command(doc, keyed_dofs(doc, selection, state.hovered_dof), state.key_mode)),
+        Command::InsertKey => out.push(key_command(
+            doc,
+            keyed_dofs(doc, selection, state.hovered_dof),
+            state.key_mode,
+        )),
         Command::DeleteKey => {
-            out.push(EditCommand::Animation(AnimationEdit::DeleteKeysAt { time: doc.time, dofs: keyed_dofs(doc, selection, state.hovered_dof) }));
+            out.push(EditCommand::Animation(AnimationEdit::DeleteKeysAt {
+                time: doc.time,
+                dofs: keyed_dofs(doc, selection, state.hovered_dof),
+            }));
         }
         _ => {}
     }
@@ -161,10 +214,14 @@ fn playback(state: &mut TimelineState, clip: &Clip, now: f64, out: &mut Vec<Edit
     let raw = start_time + (now - start_now) * state.speed;
     if !clip.looping && (raw >= clip.duration || raw < 0.0) {
         state.playing = false;
-        out.push(EditCommand::Animation(AnimationEdit::SetTime { time: raw.clamp(0.0, clip.duration) }));
+        out.push(EditCommand::Animation(AnimationEdit::SetTime {
+            time: raw.clamp(0.0, clip.duration),
+        }));
         return;
     }
-    out.push(EditCommand::Animation(AnimationEdit::SetTime { time: clip.wrap_time(raw) }));
+    out.push(EditCommand::Animation(AnimationEdit::SetTime {
+        time: clip.wrap_time(raw),
+    }));
 }
 
 /// Autokey: keys the coordinates that changed since last frame at the same time.
@@ -177,7 +234,13 @@ fn autokey(state: &mut TimelineState, doc: &Document, out: &mut Vec<EditCommand>
         && *time == doc.time
         && pose.len() == doc.pose.len()
     {
-        let changed: Vec<usize> = pose.iter().zip(&doc.pose).enumerate().filter(|(_, (a, b))| a != b).map(|(d, _)| d).collect();
+        let changed: Vec<usize> = pose
+            .iter()
+            .zip(&doc.pose)
+            .enumerate()
+            .filter(|(_, (a, b))| a != b)
+            .map(|(d, _)| d)
+            .collect();
         if !changed.is_empty() {
             out.push(key_command(doc, changed, state.key_mode));
         }
@@ -186,11 +249,17 @@ fn autokey(state: &mut TimelineState, doc: &Document, out: &mut Vec<EditCommand>
 }
 
 fn labelled(ui: &Ui, response: &egui::Response, label: &str) {
-    ui.ctx().accesskit_node_builder(response.id, |node| node.set_label(label));
+    ui.ctx()
+        .accesskit_node_builder(response.id, |node| node.set_label(label));
 }
 
 /// Draws the timeline and returns the edits it asks for.
-pub fn show(ui: &mut Ui, state: &mut TimelineState, doc: &Document, selection: Option<usize>) -> Vec<EditCommand> {
+pub fn show(
+    ui: &mut Ui,
+    state: &mut TimelineState,
+    doc: &Document,
+    selection: Option<usize>,
+) -> Vec<EditCommand> {
     let mut out = Vec::new();
     let now = ui.ctx().input(|i| i.time);
     let mut commands = std::mem::take(&mut state.pending);
@@ -199,7 +268,9 @@ pub fn show(ui: &mut Ui, state: &mut TimelineState, doc: &Document, selection: O
         run(command, state, doc, selection, now, &mut out);
     }
     let clip = doc.clip.as_ref();
-    let frame_rate = clip.map_or(crate::model::animation::DEFAULT_FRAME_RATE, |c| c.frame_rate);
+    let frame_rate = clip.map_or(crate::model::animation::DEFAULT_FRAME_RATE, |c| {
+        c.frame_rate
+    });
     ui.horizontal_wrapped(|ui| {
         let button = |ui: &mut Ui, text: &str, label: &str, hover: &str| {
             let r = ui.button(text).on_hover_text(hover);
@@ -215,7 +286,11 @@ pub fn show(ui: &mut Ui, state: &mut TimelineState, doc: &Document, selection: O
         if button(ui, "<", "previous frame", "Previous frame (Left)") {
             run(Command::PreviousFrame, state, doc, selection, now, &mut out);
         }
-        let (play_text, play_label) = if state.playing { ("Pause", "pause") } else { ("Play", "play") };
+        let (play_text, play_label) = if state.playing {
+            ("Pause", "pause")
+        } else {
+            ("Play", "play")
+        };
         if button(ui, play_text, play_label, "Play / pause (Space)") {
             run(Command::PlayPause, state, doc, selection, now, &mut out);
         }
@@ -233,39 +308,100 @@ pub fn show(ui: &mut Ui, state: &mut TimelineState, doc: &Document, selection: O
         ui.label(format!("frame {frame}  {:.3} s", doc.time));
         if let Some(c) = clip {
             let mut looping = c.looping;
-            let r = ui.toggle_value(&mut looping, "Loop").on_hover_text("Loop playback");
+            let r = ui
+                .toggle_value(&mut looping, "Loop")
+                .on_hover_text("Loop playback");
             labelled(ui, &r, "loop");
             if looping != c.looping {
-                out.push(EditCommand::Animation(AnimationEdit::SetSettings { frame_rate: c.frame_rate, duration: c.duration, looping }));
+                out.push(EditCommand::Animation(AnimationEdit::SetSettings {
+                    frame_rate: c.frame_rate,
+                    duration: c.duration,
+                    looping,
+                }));
             }
         }
-        let r = ui.add(egui::DragValue::new(&mut state.speed).range(0.05..=8.0).speed(0.01).prefix("speed ×"));
+        let r = ui.add(
+            egui::DragValue::new(&mut state.speed)
+                .range(0.05..=8.0)
+                .speed(0.01)
+                .prefix("speed ×"),
+        );
         labelled(ui, &r, "playback speed");
         ui.separator();
-        let record_color = if state.autokey { Color32::RED } else { Color32::GRAY };
-        let r = ui.toggle_value(&mut state.autokey, egui::RichText::new("Rec").color(record_color));
-        labelled(ui, &r.clone().on_hover_text("Record: key every change (autokey)"), "autokey");
-        let what = if state.hovered_dof.is_some() { "the hovered coordinate" } else if selection.is_some() { "the selected bone" } else { "all bones" };
-        if button(ui, "Key", "insert key", &format!("Key {what} at the current time (I)")) {
+        let record_color = if state.autokey {
+            Color32::RED
+        } else {
+            Color32::GRAY
+        };
+        let r = ui.toggle_value(
+            &mut state.autokey,
+            egui::RichText::new("Rec").color(record_color),
+        );
+        labelled(
+            ui,
+            &r.clone()
+                .on_hover_text("Record: key every change (autokey)"),
+            "autokey",
+        );
+        let what = if state.hovered_dof.is_some() {
+            "the hovered coordinate"
+        } else if selection.is_some() {
+            "the selected bone"
+        } else {
+            "all bones"
+        };
+        if button(
+            ui,
+            "Key",
+            "insert key",
+            &format!("Key {what} at the current time (I)"),
+        ) {
             run(Command::InsertKey, state, doc, selection, now, &mut out);
         }
-        if button(ui, "Unkey", "delete key", &format!("Delete the keys of {what} at the current time (Alt+I)")) {
+        if button(
+            ui,
+            "Unkey",
+            "delete key",
+            &format!("Delete the keys of {what} at the current time (Alt+I)"),
+        ) {
             run(Command::DeleteKey, state, doc, selection, now, &mut out);
         }
         let mut exact = state.key_mode == KeyMode::Exact;
-        ui.checkbox(&mut exact, "exact").on_hover_text("Key the values as they are (to key a spin past 180° on purpose)");
-        state.key_mode = if exact { KeyMode::Exact } else { KeyMode::Nearest };
+        ui.checkbox(&mut exact, "exact")
+            .on_hover_text("Key the values as they are (to key a spin past 180° on purpose)");
+        state.key_mode = if exact {
+            KeyMode::Exact
+        } else {
+            KeyMode::Nearest
+        };
         ui.separator();
-        ui.add(egui::DragValue::new(&mut state.onion_count).range(0..=5).prefix("onion ")).on_hover_text("Ghost poses at the neighbouring keys");
-        if ui.button("Mirror pose").on_hover_text("Swap left and right (_l/_r, Left/Right, .L/.R)").clicked() {
-            out.push(EditCommand::SetPose { pose: mirror_pose(&doc.skeleton, &doc.pose), label: "Mirror pose".into() });
+        ui.add(
+            egui::DragValue::new(&mut state.onion_count)
+                .range(0..=5)
+                .prefix("onion "),
+        )
+        .on_hover_text("Ghost poses at the neighbouring keys");
+        if ui
+            .button("Mirror pose")
+            .on_hover_text("Swap left and right (_l/_r, Left/Right, .L/.R)")
+            .clicked()
+        {
+            out.push(EditCommand::SetPose {
+                pose: mirror_pose(&doc.skeleton, &doc.pose),
+                label: "Mirror pose".into(),
+            });
         }
         settings(ui, doc, &mut out);
     });
     if let Some(c) = clip {
         scrubber(ui, state, doc, c, selection, &mut out);
     } else {
-        ui.label(egui::RichText::new("No clip yet: press I (or Key) to key the pose at the current time.").weak());
+        ui.label(
+            egui::RichText::new(
+                "No clip yet: press I (or Key) to key the pose at the current time.",
+            )
+            .weak(),
+        );
     }
     warning(ui, state, doc, &mut out);
     if state.playing
@@ -282,37 +418,75 @@ pub fn show(ui: &mut Ui, state: &mut TimelineState, doc: &Document, selection: O
 fn settings(ui: &mut Ui, doc: &Document, out: &mut Vec<EditCommand>) {
     if let Some(c) = &doc.clip {
         let (mut fps, mut duration) = (c.frame_rate, c.duration);
-        let r = ui.add(egui::DragValue::new(&mut fps).range(1.0..=240.0).speed(0.1).suffix(" fps"));
+        let r = ui.add(
+            egui::DragValue::new(&mut fps)
+                .range(1.0..=240.0)
+                .speed(0.1)
+                .suffix(" fps"),
+        );
         labelled(ui, &r, "frame rate");
-        let r2 = ui.add(egui::DragValue::new(&mut duration).range(0.0..=3600.0).speed(0.01).suffix(" s"));
+        let r2 = ui.add(
+            egui::DragValue::new(&mut duration)
+                .range(0.0..=3600.0)
+                .speed(0.01)
+                .suffix(" s"),
+        );
         labelled(ui, &r2, "duration");
         if (fps != c.frame_rate || duration != c.duration) && (r.changed() || r2.changed()) {
-            out.push(EditCommand::Animation(AnimationEdit::SetSettings { frame_rate: fps, duration, looping: c.looping }));
+            out.push(EditCommand::Animation(AnimationEdit::SetSettings {
+                frame_rate: fps,
+                duration,
+                looping: c.looping,
+            }));
         }
-        if ui.button("Euler filter").on_hover_text("Unwrap angles and fix Euler flips in every curve (keeps the rotations)").clicked() {
-            out.push(EditCommand::Animation(AnimationEdit::EulerFilter { bones: Vec::new() }));
+        if ui
+            .button("Euler filter")
+            .on_hover_text("Unwrap angles and fix Euler flips in every curve (keeps the rotations)")
+            .clicked()
+        {
+            out.push(EditCommand::Animation(AnimationEdit::EulerFilter {
+                bones: Vec::new(),
+            }));
         }
         if ui.button("Delete clip").clicked() {
-            out.push(EditCommand::Animation(AnimationEdit::SetClip { clip: None, label: "Delete clip".into() }));
+            out.push(EditCommand::Animation(AnimationEdit::SetClip {
+                clip: None,
+                label: "Delete clip".into(),
+            }));
         }
     }
     if !doc.animations.is_empty() {
-        let combo = egui::ComboBox::from_id_salt("ossa.timeline.imported").selected_text("Edit imported…").show_ui(ui, |ui| {
-            for a in &doc.animations {
-                if ui.selectable_label(false, &a.name).clicked() {
-                    let clip = clip_from_imported(&doc.skeleton, a);
-                    out.push(EditCommand::Animation(AnimationEdit::SetClip { clip: Some(Box::new(clip)), label: format!("Edit animation {}", a.name) }));
+        let combo = egui::ComboBox::from_id_salt("ossa.timeline.imported")
+            .selected_text("Edit imported…")
+            .show_ui(ui, |ui| {
+                for a in &doc.animations {
+                    if ui.selectable_label(false, &a.name).clicked() {
+                        let clip = clip_from_imported(&doc.skeleton, a);
+                        out.push(EditCommand::Animation(AnimationEdit::SetClip {
+                            clip: Some(Box::new(clip)),
+                            label: format!("Edit animation {}", a.name),
+                        }));
+                    }
                 }
-            }
-        });
+            });
         labelled(ui, &combo.response, "edit imported animation");
     }
 }
 
 /// The scrubber: frame ticks, the keys of the selected bone (all keys without a selection), the
 /// current time; click or drag to move the time.
-fn scrubber(ui: &mut Ui, state: &mut TimelineState, doc: &Document, clip: &Clip, selection: Option<usize>, out: &mut Vec<EditCommand>) {
-    let (rect, response) = ui.allocate_exact_size(Vec2::new(ui.available_width(), 30.0), Sense::click_and_drag());
+fn scrubber(
+    ui: &mut Ui,
+    state: &mut TimelineState,
+    doc: &Document,
+    clip: &Clip,
+    selection: Option<usize>,
+    out: &mut Vec<EditCommand>,
+) {
+    let (rect, response) = ui.allocate_exact_size(
+        Vec2::new(ui.available_width(), 30.0),
+        Sense::click_and_drag(),
+    );
     labelled(ui, &response, "scrubber");
     let span = clip.duration.max(1.0 / clip.frame_rate);
     let x_of = |t: f64| rect.left() + (t / span) as f32 * rect.width();
@@ -323,7 +497,10 @@ fn scrubber(ui: &mut Ui, state: &mut TimelineState, doc: &Document, clip: &Clip,
     for f in (0..=frames).step_by(step as usize) {
         let x = x_of(f as f64 / clip.frame_rate);
         let h = if f % (step * 10) == 0 { 10.0 } else { 4.0 };
-        painter.line_segment([Pos2::new(x, rect.top()), Pos2::new(x, rect.top() + h)], Stroke::new(1.0, Color32::from_gray(90)));
+        painter.line_segment(
+            [Pos2::new(x, rect.top()), Pos2::new(x, rect.top() + h)],
+            Stroke::new(1.0, Color32::from_gray(90)),
+        );
     }
     let dofs = selection.map(|b| bone_dofs(&doc.skeleton, &[b]));
     let keys = clip.key_times(dofs.as_deref());
@@ -336,10 +513,22 @@ fn scrubber(ui: &mut Ui, state: &mut TimelineState, doc: &Document, clip: &Clip,
         last_x = x;
         let c = Pos2::new(x, rect.center().y + 4.0);
         let d = 4.0;
-        painter.add(egui::Shape::convex_polygon(vec![c + Vec2::new(0.0, -d), c + Vec2::new(d, 0.0), c + Vec2::new(0.0, d), c + Vec2::new(-d, 0.0)], Color32::from_rgb(230, 200, 60), Stroke::NONE));
+        painter.add(egui::Shape::convex_polygon(
+            vec![
+                c + Vec2::new(0.0, -d),
+                c + Vec2::new(d, 0.0),
+                c + Vec2::new(0.0, d),
+                c + Vec2::new(-d, 0.0),
+            ],
+            Color32::from_rgb(230, 200, 60),
+            Stroke::NONE,
+        ));
     }
     let x = x_of(doc.time);
-    painter.line_segment([Pos2::new(x, rect.top()), Pos2::new(x, rect.bottom())], Stroke::new(2.0, Color32::from_rgb(80, 160, 255)));
+    painter.line_segment(
+        [Pos2::new(x, rect.top()), Pos2::new(x, rect.bottom())],
+        Stroke::new(2.0, Color32::from_rgb(80, 160, 255)),
+    );
     if (response.clicked() || response.dragged())
         && let Some(p) = response.interact_pointer_pos()
     {
@@ -350,12 +539,13 @@ fn scrubber(ui: &mut Ui, state: &mut TimelineState, doc: &Document, clip: &Clip,
             request_time(state, doc, snapped, out);
         }
     }
-    let _ = Rect::NOTHING;
 }
 
 /// The question about unkeyed changes before the time moves.
 fn warning(ui: &mut Ui, state: &mut TimelineState, doc: &Document, out: &mut Vec<EditCommand>) {
-    let Some(target) = state.pending_time else { return };
+    let Some(target) = state.pending_time else {
+        return;
+    };
     let Some(clip) = &doc.clip else {
         state.pending_time = None;
         return;
@@ -363,18 +553,30 @@ fn warning(ui: &mut Ui, state: &mut TimelineState, doc: &Document, out: &mut Vec
     let changed = unkeyed_changes(clip, &doc.pose, doc.time);
     if changed.is_empty() {
         state.pending_time = None;
-        out.push(EditCommand::Animation(AnimationEdit::SetTime { time: target }));
+        out.push(EditCommand::Animation(AnimationEdit::SetTime {
+            time: target,
+        }));
         return;
     }
     ui.horizontal_wrapped(|ui| {
-        ui.colored_label(Color32::from_rgb(255, 170, 60), format!("{} coordinate(s) changed without a key; moving the time loses them.", changed.len()));
+        ui.colored_label(
+            Color32::from_rgb(255, 170, 60),
+            format!(
+                "{} coordinate(s) changed without a key; moving the time loses them.",
+                changed.len()
+            ),
+        );
         if ui.button("Key them").clicked() {
             out.push(key_command(doc, changed.clone(), state.key_mode));
-            out.push(EditCommand::Animation(AnimationEdit::SetTime { time: target }));
+            out.push(EditCommand::Animation(AnimationEdit::SetTime {
+                time: target,
+            }));
             state.pending_time = None;
         }
         if ui.button("Discard").clicked() {
-            out.push(EditCommand::Animation(AnimationEdit::SetTime { time: target }));
+            out.push(EditCommand::Animation(AnimationEdit::SetTime {
+                time: target,
+            }));
             state.pending_time = None;
         }
         if ui.button("Stay").clicked() {
@@ -398,7 +600,13 @@ pub struct AnimationPanels {
 
 /// The bottom panel's contents: the timeline, then the curve editor or the dope sheet. Edits go
 /// into `actions`; a dope-sheet row click selects its bone.
-pub fn bottom_panel(ui: &mut Ui, panels: &mut AnimationPanels, doc: &Document, selection: Option<usize>, actions: &mut Vec<super::action::Action>) {
+pub fn bottom_panel(
+    ui: &mut Ui,
+    panels: &mut AnimationPanels,
+    doc: &Document,
+    selection: Option<usize>,
+    actions: &mut Vec<super::action::Action>,
+) {
     use super::action::Action;
     let mut commands = show(ui, &mut panels.timeline, doc, selection);
     ui.horizontal(|ui| {
@@ -406,12 +614,22 @@ pub fn bottom_panel(ui: &mut Ui, panels: &mut AnimationPanels, doc: &Document, s
         ui.selectable_value(&mut panels.show_dope_sheet, true, "Dope sheet");
     });
     if panels.show_dope_sheet {
-        commands.extend(super::dope_sheet::show(ui, &mut panels.dope_sheet, doc, selection));
+        commands.extend(super::dope_sheet::show(
+            ui,
+            &mut panels.dope_sheet,
+            doc,
+            selection,
+        ));
         if let Some(bone) = panels.dope_sheet.clicked_bone {
             actions.push(Action::Select(Some(bone)));
         }
     } else {
-        commands.extend(super::curve_editor::show(ui, &mut panels.curves, doc, selection));
+        commands.extend(super::curve_editor::show(
+            ui,
+            &mut panels.curves,
+            doc,
+            selection,
+        ));
     }
     actions.extend(commands.into_iter().map(Action::Edit));
 }

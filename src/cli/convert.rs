@@ -21,7 +21,11 @@ const USAGE: &str = "usage: ossa convert IN OUT [--anim A] [--scale S] [--time T
 
 /// Runs `ossa convert`.
 pub fn run(args: &[String], _input: &mut dyn BufRead, out: &mut dyn Write) -> Result<(), CliError> {
-    let a = Args::parse(args, &["--anim", "--scale", "--time", "--frame", "--pose"], &["--json"])?;
+    let a = Args::parse(
+        args,
+        &["--anim", "--scale", "--time", "--frame", "--pose"],
+        &["--json"],
+    )?;
     let [input, output] = a.positional.as_slice() else {
         return Err(CliError::Usage(USAGE.into()));
     };
@@ -29,7 +33,9 @@ pub fn run(args: &[String], _input: &mut dyn BufRead, out: &mut dyn Write) -> Re
         Some(s) => {
             let v = parse_number("--scale", s)?;
             if !(v > 0.0 && v.is_finite()) {
-                return Err(CliError::Usage(format!("--scale: {s} is not a positive number")));
+                return Err(CliError::Usage(format!(
+                    "--scale: {s} is not a positive number"
+                )));
             }
             v
         }
@@ -42,12 +48,21 @@ pub fn run(args: &[String], _input: &mut dyn BufRead, out: &mut dyn Write) -> Re
         doc = scaled(&doc, scale).map_err(|m| CliError::Input(format!("{input}: --scale: {m}")))?;
     }
     let path = Path::new(output);
-    let ext = path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase).unwrap_or_default();
+    let ext = path
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(str::to_ascii_lowercase)
+        .unwrap_or_default();
     let written = match ext.as_str() {
         "glb" | "gltf" => {
-            crate::io::gltf_export::save(&doc, doc.clip.as_ref(), path, 1.0).map_err(|e| CliError::Other(e.to_string()))?;
+            crate::io::gltf_export::save(&doc, doc.clip.as_ref(), path, 1.0)
+                .map_err(|e| CliError::Other(e.to_string()))?;
             let keys = doc.clip.as_ref().map_or(0, Clip::key_count);
-            format!("{} bones, {} mesh primitives, {keys} keys", doc.skeleton.len(), doc.meshes.len())
+            format!(
+                "{} bones, {} mesh primitives, {keys} keys",
+                doc.skeleton.len(),
+                doc.meshes.len()
+            )
         }
         "ossa" | "json" => {
             crate::io::project::save(&doc, path).map_err(|e| CliError::Other(e.to_string()))?;
@@ -57,12 +72,18 @@ pub fn run(args: &[String], _input: &mut dyn BufRead, out: &mut dyn Write) -> Re
         "obj" => {
             let pose_args = pose_only(&a);
             let q = super::posed(&doc, &pose_args)?;
-            let skinned = super::skin::skin_all(&doc, &q, crate::model::skinning::SkinningMethod::Lbs)?;
+            let skinned =
+                super::skin::skin_all(&doc, &q, crate::model::skinning::SkinningMethod::Lbs)?;
             let text = super::skin::obj_text(doc.meshes.iter().zip(&skinned));
-            crate::io::project::write_atomic(path, text.as_bytes()).map_err(|e| CliError::Other(e.to_string()))?;
+            crate::io::project::write_atomic(path, text.as_bytes())
+                .map_err(|e| CliError::Other(e.to_string()))?;
             format!("{} mesh primitives", doc.meshes.len())
         }
-        _ => return Err(CliError::Usage(format!("{output}: unsupported output type '.{ext}' (supported: .ossa, .json, .glb, .gltf, .obj)"))),
+        _ => {
+            return Err(CliError::Usage(format!(
+                "{output}: unsupported output type '.{ext}' (supported: .ossa, .json, .glb, .gltf, .obj)"
+            )));
+        }
     };
     writeln!(out, "wrote {output}: {written}")?;
     Ok(())
@@ -88,17 +109,28 @@ fn chosen_clip(doc: &Document, anim: Option<&str>) -> Result<Option<Clip>, CliEr
             if let Some(i) = find_animation(&doc.animations, spec) {
                 return Ok(Some(clip_from_imported(&doc.skeleton, &doc.animations[i])));
             }
-            if let Some(c) = doc.clip.as_ref().filter(|c| c.name == spec || spec.trim() == "0") {
+            if let Some(c) = doc
+                .clip
+                .as_ref()
+                .filter(|c| c.name == spec || spec.trim() == "0")
+            {
                 return Ok(Some(c.clone()));
             }
             let mut names: Vec<&str> = doc.animations.iter().map(|x| x.name.as_str()).collect();
             names.extend(doc.clip.as_ref().map(|c| c.name.as_str()));
             Err(CliError::Input(match names.is_empty() {
                 true => "--anim: this file has no animations".to_string(),
-                false => format!("--anim: no animation '{spec}' (the file has: {})", names.join(", ")),
+                false => format!(
+                    "--anim: no animation '{spec}' (the file has: {})",
+                    names.join(", ")
+                ),
             }))
         }
-        None => Ok(doc.clip.clone().or_else(|| doc.animations.first().map(|a| clip_from_imported(&doc.skeleton, a)))),
+        None => Ok(doc.clip.clone().or_else(|| {
+            doc.animations
+                .first()
+                .map(|a| clip_from_imported(&doc.skeleton, a))
+        })),
     }
 }
 
@@ -130,10 +162,20 @@ pub fn scaled(doc: &Document, factor: f64) -> Result<Document, String> {
             bone
         })
         .collect();
-    let effectors: Vec<String> = doc.skeleton.effectors().iter().map(|&e| doc.skeleton.bones()[e].name.clone()).collect();
+    let effectors: Vec<String> = doc
+        .skeleton
+        .effectors()
+        .iter()
+        .map(|&e| doc.skeleton.bones()[e].name.clone())
+        .collect();
     let skeleton = Skeleton::with_effectors(bones, &effectors).map_err(|e| e.to_string())?;
     let mut out = Document::new(&doc.name, skeleton);
-    out.pose = doc.pose.iter().enumerate().map(|(d, &v)| if is_length(d) { v * factor } else { v }).collect();
+    out.pose = doc
+        .pose
+        .iter()
+        .enumerate()
+        .map(|(d, &v)| if is_length(d) { v * factor } else { v })
+        .collect();
     out.pins.clone_from(&doc.pins);
     out.warnings.clone_from(&doc.warnings);
     out.time = doc.time;
@@ -152,7 +194,14 @@ pub fn scaled(doc: &Document, factor: f64) -> Result<Document, String> {
             for ibm in &mut skin.bone_from_mesh {
                 ibm.translation *= f;
             }
-            SkinnedMesh::skinned(&mesh.name, mesh.primitive, mesh.node, geometry, skin, mesh.influences().clone())
+            SkinnedMesh::skinned(
+                &mesh.name,
+                mesh.primitive,
+                mesh.node,
+                geometry,
+                skin,
+                mesh.influences().clone(),
+            )
         } else {
             SkinnedMesh::rigid(&mesh.name, mesh.primitive, mesh.node, geometry)
         }

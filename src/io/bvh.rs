@@ -20,7 +20,8 @@ use crate::model::skeleton::{Bone, Skeleton};
 /// Loads a `.bvh` file.
 pub fn load(path: &Path) -> Result<Document, IoError> {
     let source = path.display().to_string();
-    let text = std::fs::read_to_string(path).map_err(|e| IoError::new(&source, format!("cannot read: {e}")))?;
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| IoError::new(&source, format!("cannot read: {e}")))?;
     let name = path.file_stem().and_then(|s| s.to_str()).unwrap_or("bvh");
     parse(&text, &source, name)
 }
@@ -49,13 +50,20 @@ impl<'a> Tokens<'a> {
                 while !rest.is_empty() {
                     let cut = rest.find(['{', '}']).unwrap_or(rest.len());
                     let (head, tail) = rest.split_at(if cut == 0 { 1 } else { cut });
-                    words.push(Token { text: head, line: i + 1 });
+                    words.push(Token {
+                        text: head,
+                        line: i + 1,
+                    });
                     rest = tail;
                 }
             }
         }
         let last_line = text.lines().count().max(1);
-        Tokens { words, next: 0, last_line }
+        Tokens {
+            words,
+            next: 0,
+            last_line,
+        }
     }
 
     fn peek(&self) -> Option<Token<'a>> {
@@ -68,26 +76,45 @@ impl<'a> Tokens<'a> {
     }
 
     fn take(&mut self, what: &str) -> Result<Token<'a>, String> {
-        let t = self.peek().ok_or_else(|| format!("line {}: the file ends where {what} was expected", self.last_line))?;
+        let t = self.peek().ok_or_else(|| {
+            format!(
+                "line {}: the file ends where {what} was expected",
+                self.last_line
+            )
+        })?;
         self.next += 1;
         Ok(t)
     }
 
     fn expect(&mut self, word: &str) -> Result<Token<'a>, String> {
         let t = self.take(&format!("'{word}'"))?;
-        if t.text.eq_ignore_ascii_case(word) { Ok(t) } else { Err(format!("line {}: expected '{word}', found '{}'", t.line, t.text)) }
+        if t.text.eq_ignore_ascii_case(word) {
+            Ok(t)
+        } else {
+            Err(format!(
+                "line {}: expected '{word}', found '{}'",
+                t.line, t.text
+            ))
+        }
     }
 
     fn number(&mut self, what: &str) -> Result<f64, String> {
         let t = self.take(what)?;
-        t.text.parse::<f64>().ok().filter(|v| v.is_finite()).ok_or_else(|| format!("line {}: {what}: '{}' is not a number", t.line, t.text))
+        t.text
+            .parse::<f64>()
+            .ok()
+            .filter(|v| v.is_finite())
+            .ok_or_else(|| format!("line {}: {what}: '{}' is not a number", t.line, t.text))
     }
 
     /// The rest of the words on the current word's line (a joint name may contain spaces).
     fn rest_of_line(&mut self, what: &str) -> Result<String, String> {
         let first = self.take(what)?;
         let mut name = first.text.to_string();
-        while let Some(t) = self.peek().filter(|t| t.line == first.line && t.text != "{") {
+        while let Some(t) = self
+            .peek()
+            .filter(|t| t.line == first.line && t.text != "{")
+        {
             name.push(' ');
             name.push_str(t.text);
             self.next += 1;
@@ -115,11 +142,22 @@ struct JointSpec {
     end_site: Option<Vec3>,
 }
 
-fn parse_joint(tokens: &mut Tokens, parent: Option<usize>, joints: &mut Vec<JointSpec>) -> Result<(), String> {
+fn parse_joint(
+    tokens: &mut Tokens,
+    parent: Option<usize>,
+    joints: &mut Vec<JointSpec>,
+) -> Result<(), String> {
     let name = tokens.rest_of_line("a joint name")?;
     tokens.expect("{")?;
     let index = joints.len();
-    joints.push(JointSpec { name, parent, offset: Vec3::ZERO, channels: Vec::new(), channels_line: tokens.line(), end_site: None });
+    joints.push(JointSpec {
+        name,
+        parent,
+        offset: Vec3::ZERO,
+        channels: Vec::new(),
+        channels_line: tokens.line(),
+        end_site: None,
+    });
     loop {
         let t = tokens.take("'}' closing joint")?;
         match t.text.to_ascii_uppercase().as_str() {
@@ -128,7 +166,10 @@ fn parse_joint(tokens: &mut Tokens, parent: Option<usize>, joints: &mut Vec<Join
                 joints[index].channels_line = t.line;
                 let count = tokens.number("CHANNELS count")?;
                 if count < 0.0 || count.fract() != 0.0 || count > 6.0 {
-                    return Err(format!("line {}: CHANNELS count {count} is not 0 to 6", t.line));
+                    return Err(format!(
+                        "line {}: CHANNELS count {count} is not 0 to 6",
+                        t.line
+                    ));
                 }
                 let mut channels = Vec::with_capacity(count as usize);
                 for _ in 0..count as usize {
@@ -145,7 +186,10 @@ fn parse_joint(tokens: &mut Tokens, parent: Option<usize>, joints: &mut Vec<Join
                         _ => return Err(format!("line {}: unknown channel '{}'", c.line, c.text)),
                     };
                     if channels.contains(&kind) {
-                        return Err(format!("line {}: channel '{}' is listed twice", c.line, c.text));
+                        return Err(format!(
+                            "line {}: channel '{}' is listed twice",
+                            c.line, c.text
+                        ));
                     }
                     channels.push(kind);
                 }
@@ -160,7 +204,12 @@ fn parse_joint(tokens: &mut Tokens, parent: Option<usize>, joints: &mut Vec<Join
                 tokens.expect("}")?;
             }
             "}" => return Ok(()),
-            other => return Err(format!("line {}: unexpected '{other}' in joint '{}'", t.line, joints[index].name)),
+            other => {
+                return Err(format!(
+                    "line {}: unexpected '{other}' in joint '{}'",
+                    t.line, joints[index].name
+                ));
+            }
         }
     }
 }
@@ -175,28 +224,52 @@ fn read_vec3(tokens: &mut Tokens, what: &str) -> Result<Vec3, String> {
 /// The joint for a channel list, and for each channel the index of its coordinate in the joint.
 fn joint_for(spec: &JointSpec) -> Result<(Joint, Vec<usize>), String> {
     let line = spec.channels_line;
-    let rotations: Vec<usize> = spec.channels.iter().filter_map(|c| if let ChannelKind::Rotation(a) = c { Some(*a) } else { None }).collect();
-    let has_position = spec.channels.iter().any(|c| matches!(c, ChannelKind::Position(_)));
+    let rotations: Vec<usize> = spec
+        .channels
+        .iter()
+        .filter_map(|c| {
+            if let ChannelKind::Rotation(a) = c {
+                Some(*a)
+            } else {
+                None
+            }
+        })
+        .collect();
+    let has_position = spec
+        .channels
+        .iter()
+        .any(|c| matches!(c, ChannelKind::Position(_)));
     let mut axes = rotations.clone();
     if !has_position && axes.len() == 1 {
         let mut axis = [0.0; 3];
         axis[axes[0]] = 1.0;
-        return Ok((Joint::Hinge { axis, limit: None }, vec![0; spec.channels.len()]));
+        return Ok((
+            Joint::Hinge { axis, limit: None },
+            vec![0; spec.channels.len()],
+        ));
     }
     for a in 0..3 {
         if axes.len() < 3 && !axes.contains(&a) {
             axes.push(a);
         }
     }
-    let order = EulerOrder { axes: [axes[0], axes[1], axes[2]], intrinsic: true };
+    let order = EulerOrder {
+        axes: [axes[0], axes[1], axes[2]],
+        intrinsic: true,
+    };
     if axes.len() != 3 || !order.is_valid() {
-        return Err(format!("line {line}: rotation channels {rotations:?} are not an Euler order"));
+        return Err(format!(
+            "line {line}: rotation channels {rotations:?} are not an Euler order"
+        ));
     }
     let chart = Chart::Euler { order };
     let joint = match (has_position, rotations.is_empty()) {
         (true, _) => Joint::Free { chart },
         (false, true) => Joint::Fixed,
-        (false, false) => Joint::Ball { chart, limits: Default::default() },
+        (false, false) => Joint::Ball {
+            chart,
+            limits: Default::default(),
+        },
     };
     let lead = if has_position { 3 } else { 0 };
     let mut rotation_index = 0;
@@ -223,7 +296,10 @@ fn parse_inner(text: &str, name: &str) -> Result<Document, String> {
     let mut tokens = Tokens::new(text);
     tokens.expect("HIERARCHY")?;
     let mut joints = Vec::new();
-    while tokens.peek().is_some_and(|t| t.text.eq_ignore_ascii_case("ROOT")) {
+    while tokens
+        .peek()
+        .is_some_and(|t| t.text.eq_ignore_ascii_case("ROOT"))
+    {
         tokens.next += 1;
         parse_joint(&mut tokens, None, &mut joints)?;
     }
@@ -243,12 +319,21 @@ fn parse_inner(text: &str, name: &str) -> Result<Document, String> {
             k += 1;
         }
         let first_child = joints.iter().skip(i + 1).find(|c| c.parent == Some(i));
-        let tail = j.end_site.or(first_child.map(|c| c.offset)).unwrap_or(Vec3::ZERO);
+        let tail = j
+            .end_site
+            .or(first_child.map(|c| c.offset))
+            .unwrap_or(Vec3::ZERO);
         bones.push(Bone::new(&unique, j.parent, j.offset, joint).with_tail(tail));
         slots.push(joint_slots);
     }
-    let effectors: Vec<String> = joints.iter().zip(&bones).filter(|(j, _)| j.end_site.is_some()).map(|(_, b)| b.name.clone()).collect();
-    let skeleton = Skeleton::with_effectors(bones, &effectors).map_err(|e| format!("skeleton: {e}"))?;
+    let effectors: Vec<String> = joints
+        .iter()
+        .zip(&bones)
+        .filter(|(j, _)| j.end_site.is_some())
+        .map(|(_, b)| b.name.clone())
+        .collect();
+    let skeleton =
+        Skeleton::with_effectors(bones, &effectors).map_err(|e| format!("skeleton: {e}"))?;
     let layout = skeleton.layout();
     // (coordinate in q, rest value, is a rotation in degrees) for every channel, in file order.
     let mut channel_dofs = Vec::new();
@@ -257,18 +342,30 @@ fn parse_inner(text: &str, name: &str) -> Result<Document, String> {
         for (c, &slot) in j.channels.iter().zip(joint_slots) {
             let dof = start + slot;
             let rotation = matches!(c, ChannelKind::Rotation(_));
-            let base = if rotation { 0.0 } else { skeleton.bones()[b].rest[slot] };
+            let base = if rotation {
+                0.0
+            } else {
+                skeleton.bones()[b].rest[slot]
+            };
             channel_dofs.push((dof, base, rotation));
         }
     }
 
     let motion_line = tokens.line();
-    tokens.expect("MOTION").map_err(|e| if tokens.peek().is_none() { format!("line {motion_line}: the file ends before MOTION") } else { e })?;
+    tokens.expect("MOTION").map_err(|e| {
+        if tokens.peek().is_none() {
+            format!("line {motion_line}: the file ends before MOTION")
+        } else {
+            e
+        }
+    })?;
     tokens.expect("Frames:")?;
     let frames_line = tokens.line();
     let frames = tokens.number("Frames")?;
     if frames < 0.0 || frames.fract() != 0.0 || frames > 1e7 {
-        return Err(format!("line {frames_line}: Frames {frames} is not a frame count"));
+        return Err(format!(
+            "line {frames_line}: Frames {frames} is not a frame count"
+        ));
     }
     let frames = frames as usize;
     tokens.expect("Frame")?;
@@ -276,7 +373,9 @@ fn parse_inner(text: &str, name: &str) -> Result<Document, String> {
     let time_line = tokens.line();
     let frame_time = tokens.number("Frame Time")?;
     if !(frame_time > 0.0) {
-        return Err(format!("line {time_line}: Frame Time {frame_time} is not positive"));
+        return Err(format!(
+            "line {time_line}: Frame Time {frame_time} is not positive"
+        ));
     }
     let per_frame = channel_dofs.len();
     let frame_rate = 1.0 / frame_time;
@@ -293,12 +392,19 @@ fn parse_inner(text: &str, name: &str) -> Result<Document, String> {
                     e
                 }
             })?;
-            let v = if rotation { value.to_radians() } else { base + value };
+            let v = if rotation {
+                value.to_radians()
+            } else {
+                base + value
+            };
             keys[dof].push(Key::new(time, v).with_interpolation(Interpolation::Linear));
         }
     }
     if let Some(t) = tokens.peek() {
-        return Err(format!("line {}: more values than {frames} frames of {per_frame} channels", t.line));
+        return Err(format!(
+            "line {}: more values than {frames} frames of {per_frame} channels",
+            t.line
+        ));
     }
     let mut doc = Document::new(name, skeleton);
     if frames > 0 {

@@ -31,25 +31,42 @@ pub struct ExportOptions {
 
 impl Default for ExportOptions {
     fn default() -> Self {
-        ExportOptions { scale: 1.0, binary: true }
+        ExportOptions {
+            scale: 1.0,
+            binary: true,
+        }
     }
 }
 
 /// Writes `doc` (skeleton, meshes and `clip`) to `path`; `.glb` is binary, `.gltf` JSON.
 pub fn save(doc: &Document, clip: Option<&Clip>, path: &Path, scale: f32) -> Result<(), IoError> {
     let source = path.display().to_string();
-    let ext = path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase).unwrap_or_default();
+    let ext = path
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(str::to_ascii_lowercase)
+        .unwrap_or_default();
     let binary = match ext.as_str() {
         "glb" => true,
         "gltf" => false,
-        _ => return Err(IoError::new(&source, format!("not a glTF file name (.glb or .gltf): '.{ext}'"))),
+        _ => {
+            return Err(IoError::new(
+                &source,
+                format!("not a glTF file name (.glb or .gltf): '.{ext}'"),
+            ));
+        }
     };
-    let bytes = export(doc, clip, ExportOptions { scale, binary }).map_err(|m| IoError::new(&source, m))?;
+    let bytes =
+        export(doc, clip, ExportOptions { scale, binary }).map_err(|m| IoError::new(&source, m))?;
     super::project::write_atomic(path, &bytes)
 }
 
 /// The bytes of a glTF file holding `doc` and `clip`.
-pub fn export(doc: &Document, clip: Option<&Clip>, options: ExportOptions) -> Result<Vec<u8>, String> {
+pub fn export(
+    doc: &Document,
+    clip: Option<&Clip>,
+    options: ExportOptions,
+) -> Result<Vec<u8>, String> {
     if !(options.scale.is_finite() && options.scale > 0.0) {
         return Err(format!("scale {} is not a positive number", options.scale));
     }
@@ -58,9 +75,16 @@ pub fn export(doc: &Document, clip: Option<&Clip>, options: ExportOptions) -> Re
     {
         return Err("the clip was made for another skeleton".into());
     }
-    let mut w = Writer { bin: Vec::new(), views: Vec::new(), accessors: Vec::new(), scale: options.scale };
+    let mut w = Writer {
+        bin: Vec::new(),
+        views: Vec::new(),
+        accessors: Vec::new(),
+        scale: options.scale,
+    };
     let mut nodes = skeleton_nodes(&doc.skeleton, options.scale);
-    let mut roots: Vec<usize> = (0..doc.skeleton.len()).filter(|&b| doc.skeleton.bones()[b].parent.is_none()).collect();
+    let mut roots: Vec<usize> = (0..doc.skeleton.len())
+        .filter(|&b| doc.skeleton.bones()[b].parent.is_none())
+        .collect();
     let (meshes, skins) = write_meshes(&mut w, doc, &mut nodes, &mut roots)?;
     let mut animations = Vec::new();
     if let Some(clip) = clip.filter(|c| c.has_keys()) {
@@ -75,7 +99,9 @@ pub fn export(doc: &Document, clip: Option<&Clip>, options: ExportOptions) -> Re
         "scenes": [{"name": doc.name, "nodes": roots}],
         "nodes": nodes,
     });
-    let object = root.as_object_mut().ok_or("internal: glTF root is not an object")?;
+    let object = root
+        .as_object_mut()
+        .ok_or("internal: glTF root is not an object")?;
     let mut put = |key: &str, list: Vec<Value>| {
         if !list.is_empty() {
             object.insert(key.to_string(), Value::Array(list));
@@ -99,7 +125,11 @@ pub fn export(doc: &Document, clip: Option<&Clip>, options: ExportOptions) -> Re
         object.insert("buffers".into(), json!([buffer]));
     }
     let text = serde_json::to_string(&root).map_err(|e| format!("internal: {e}"))?;
-    Ok(if options.binary { glb(text.into_bytes(), w.bin) } else { text.into_bytes() })
+    Ok(if options.binary {
+        glb(text.into_bytes(), w.bin)
+    } else {
+        text.into_bytes()
+    })
 }
 
 /// The buffer and the accessor and view lists being written.
@@ -132,7 +162,14 @@ impl Writer {
     }
 
     /// A float accessor of `components`-wide elements; `bounds` adds min and max.
-    fn floats(&mut self, data: &[f32], ty: &str, components: usize, bounds: bool, target: Option<u32>) -> usize {
+    fn floats(
+        &mut self,
+        data: &[f32],
+        ty: &str,
+        components: usize,
+        bounds: bool,
+        target: Option<u32>,
+    ) -> usize {
         let view = self.view(bytemuck::cast_slice(data), target);
         let count = data.len() / components;
         let mut a = json!({"bufferView": view, "componentType": FLOAT, "count": count, "type": ty});
@@ -152,7 +189,14 @@ impl Writer {
         self.accessors.len() - 1
     }
 
-    fn integers(&mut self, bytes: &[u8], component_type: u32, count: usize, ty: &str, target: u32) -> usize {
+    fn integers(
+        &mut self,
+        bytes: &[u8],
+        component_type: u32,
+        count: usize,
+        ty: &str,
+        target: u32,
+    ) -> usize {
         let view = self.view(bytes, Some(target));
         self.accessors.push(json!({"bufferView": view, "componentType": component_type, "count": count, "type": ty}));
         self.accessors.len() - 1
@@ -163,7 +207,10 @@ impl Writer {
 fn rest_trs(skeleton: &Skeleton, bone: usize, coords: &[f64], scale: f32) -> (Vec3, Quat, Vec3) {
     let b = &skeleton.bones()[bone];
     let t = b.joint.translation(b.offset, coords) * scale;
-    let r = (b.pre_rotation.as_dquat() * b.joint.rotation(coords)).normalize().as_quat().normalize();
+    let r = (b.pre_rotation.as_dquat() * b.joint.rotation(coords))
+        .normalize()
+        .as_quat()
+        .normalize();
     (t, r, b.scale)
 }
 
@@ -181,7 +228,9 @@ fn skeleton_nodes(skeleton: &Skeleton, scale: f32) -> Vec<Value> {
         if s != Vec3::ONE {
             node["scale"] = json!(s.to_array());
         }
-        let children: Vec<usize> = (i + 1..skeleton.len()).filter(|&c| skeleton.bones()[c].parent == Some(i)).collect();
+        let children: Vec<usize> = (i + 1..skeleton.len())
+            .filter(|&c| skeleton.bones()[c].parent == Some(i))
+            .collect();
         if !children.is_empty() {
             node["children"] = json!(children);
         }
@@ -192,7 +241,12 @@ fn skeleton_nodes(skeleton: &Skeleton, scale: f32) -> Vec<Value> {
 
 /// Writes every mesh primitive as its own glTF mesh: skinned ones on a new root node with their
 /// skin, rigid ones on a new child node of their bone.
-fn write_meshes(w: &mut Writer, doc: &Document, nodes: &mut Vec<Value>, roots: &mut Vec<usize>) -> Result<(Vec<Value>, Vec<Value>), String> {
+fn write_meshes(
+    w: &mut Writer,
+    doc: &Document,
+    nodes: &mut Vec<Value>,
+    roots: &mut Vec<usize>,
+) -> Result<(Vec<Value>, Vec<Value>), String> {
     let mut meshes = Vec::new();
     let mut skins = Vec::new();
     for (m, mesh) in doc.meshes.iter().enumerate() {
@@ -200,29 +254,52 @@ fn write_meshes(w: &mut Writer, doc: &Document, nodes: &mut Vec<Value>, roots: &
             continue;
         }
         let mut attributes = serde_json::Map::new();
-        let positions: Vec<f32> = mesh.positions().iter().flat_map(|p| (*p * w.scale).to_array()).collect();
-        attributes.insert("POSITION".into(), json!(w.floats(&positions, "VEC3", 3, true, Some(ARRAY_BUFFER))));
+        let positions: Vec<f32> = mesh
+            .positions()
+            .iter()
+            .flat_map(|p| (*p * w.scale).to_array())
+            .collect();
+        attributes.insert(
+            "POSITION".into(),
+            json!(w.floats(&positions, "VEC3", 3, true, Some(ARRAY_BUFFER))),
+        );
         let normals: Vec<f32> = mesh
             .normals()
             .iter()
             .flat_map(|n| {
                 let n = n.normalize_or_zero();
-                if (n.length() - 1.0).abs() < 1e-4 { n.to_array() } else { [0.0, 1.0, 0.0] }
+                if (n.length() - 1.0).abs() < 1e-4 {
+                    n.to_array()
+                } else {
+                    [0.0, 1.0, 0.0]
+                }
             })
             .collect();
-        attributes.insert("NORMAL".into(), json!(w.floats(&normals, "VEC3", 3, false, Some(ARRAY_BUFFER))));
+        attributes.insert(
+            "NORMAL".into(),
+            json!(w.floats(&normals, "VEC3", 3, false, Some(ARRAY_BUFFER))),
+        );
         if mesh.is_skinned() {
             write_influences(w, mesh, &mut attributes);
         }
         let max_index = mesh.indices().iter().copied().max().unwrap_or(0);
         let indices = if max_index < u32::from(u16::MAX) {
             let short: Vec<u16> = mesh.indices().iter().map(|&i| i as u16).collect();
-            let mut bytes: Vec<u8> = bytemuck::cast_slice(&short).to_vec();
-            bytes.resize(bytes.len().next_multiple_of(4), 0);
-            let a = w.integers(&bytes[..short.len() * 2], UNSIGNED_SHORT, short.len(), "SCALAR", ELEMENT_ARRAY_BUFFER);
-            a
+            w.integers(
+                bytemuck::cast_slice(&short),
+                UNSIGNED_SHORT,
+                short.len(),
+                "SCALAR",
+                ELEMENT_ARRAY_BUFFER,
+            )
         } else {
-            w.integers(bytemuck::cast_slice(mesh.indices()), UNSIGNED_INT, mesh.indices().len(), "SCALAR", ELEMENT_ARRAY_BUFFER)
+            w.integers(
+                bytemuck::cast_slice(mesh.indices()),
+                UNSIGNED_INT,
+                mesh.indices().len(),
+                "SCALAR",
+                ELEMENT_ARRAY_BUFFER,
+            )
         };
         meshes.push(json!({"name": mesh.name, "primitives": [{"attributes": attributes, "indices": indices, "mode": 4}]}));
         let mesh_index = meshes.len() - 1;
@@ -230,7 +307,10 @@ fn write_meshes(w: &mut Writer, doc: &Document, nodes: &mut Vec<Value>, roots: &
         if mesh.is_skinned() {
             let skin = mesh.skin();
             if skin.bones.iter().any(|&b| b >= doc.skeleton.len()) {
-                return Err(format!("mesh {m} '{}': its skin names a bone the skeleton does not have", mesh.name));
+                return Err(format!(
+                    "mesh {m} '{}': its skin names a bone the skeleton does not have",
+                    mesh.name
+                ));
             }
             let matrices: Vec<f32> = skin
                 .bone_from_mesh
@@ -248,7 +328,11 @@ fn write_meshes(w: &mut Writer, doc: &Document, nodes: &mut Vec<Value>, roots: &
         } else {
             let parent = mesh.node.min(doc.skeleton.len().saturating_sub(1));
             nodes.push(json!({"name": mesh.name, "mesh": mesh_index}));
-            let children = nodes[parent].as_object_mut().ok_or("internal: node is not an object")?.entry("children").or_insert_with(|| json!([]));
+            let children = nodes[parent]
+                .as_object_mut()
+                .ok_or("internal: node is not an object")?
+                .entry("children")
+                .or_insert_with(|| json!([]));
             if let Some(list) = children.as_array_mut() {
                 list.push(json!(node));
             }
@@ -259,7 +343,11 @@ fn write_meshes(w: &mut Writer, doc: &Document, nodes: &mut Vec<Value>, roots: &
 
 /// JOINTS_n / WEIGHTS_n sets of four slots; unused slots are joint 0 with weight 0 (what the
 /// validator expects), weights renormalized in f32.
-fn write_influences(w: &mut Writer, mesh: &SkinnedMesh, attributes: &mut serde_json::Map<String, Value>) {
+fn write_influences(
+    w: &mut Writer,
+    mesh: &SkinnedMesh,
+    attributes: &mut serde_json::Map<String, Value>,
+) {
     let influences = mesh.influences();
     let n = mesh.vertex_count();
     let per = influences.per_vertex().max(1);
@@ -267,7 +355,10 @@ fn write_influences(w: &mut Writer, mesh: &SkinnedMesh, attributes: &mut serde_j
     let mut joints = vec![vec![0u16; n * 4]; sets];
     let mut weights = vec![vec![0f32; n * 4]; sets];
     for v in 0..n {
-        let list: Vec<(u16, f32)> = influences.of_vertex(v).filter(|(_, wt)| *wt > 0.0).collect();
+        let list: Vec<(u16, f32)> = influences
+            .of_vertex(v)
+            .filter(|(_, wt)| *wt > 0.0)
+            .collect();
         let total: f32 = list.iter().map(|(_, wt)| wt).sum();
         for (slot, (j, wt)) in list.iter().enumerate().take(sets * 4) {
             joints[slot / 4][v * 4 + slot % 4] = *j;
@@ -278,7 +369,13 @@ fn write_influences(w: &mut Writer, mesh: &SkinnedMesh, attributes: &mut serde_j
         }
     }
     for s in 0..sets {
-        let a = w.integers(bytemuck::cast_slice(&joints[s]), UNSIGNED_SHORT, n, "VEC4", ARRAY_BUFFER);
+        let a = w.integers(
+            bytemuck::cast_slice(&joints[s]),
+            UNSIGNED_SHORT,
+            n,
+            "VEC4",
+            ARRAY_BUFFER,
+        );
         attributes.insert(format!("JOINTS_{s}"), json!(a));
         let a = w.floats(&weights[s], "VEC4", 4, false, Some(ARRAY_BUFFER));
         attributes.insert(format!("WEIGHTS_{s}"), json!(a));
@@ -294,7 +391,12 @@ struct Sampler {
     values: Vec<f32>,
 }
 
-fn write_animation(w: &mut Writer, skeleton: &Skeleton, base: &[f64], clip: &Clip) -> Result<Value, String> {
+fn write_animation(
+    w: &mut Writer,
+    skeleton: &Skeleton,
+    base: &[f64],
+    clip: &Clip,
+) -> Result<Value, String> {
     let layout = skeleton.layout();
     let mut samplers: Vec<Sampler> = Vec::new();
     let mut baked_bones: Vec<(usize, bool, bool)> = Vec::new(); // (bone, translation, rotation)
@@ -333,9 +435,19 @@ fn write_animation(w: &mut Writer, skeleton: &Skeleton, base: &[f64], clip: &Cli
     let mut inputs: Vec<(Vec<f32>, usize)> = Vec::new();
     for s in samplers {
         let components = if s.path == "rotation" { 4 } else { 3 };
-        let per_key = if s.interpolation == "CUBICSPLINE" { 3 } else { 1 };
+        let per_key = if s.interpolation == "CUBICSPLINE" {
+            3
+        } else {
+            1
+        };
         if s.times.is_empty() || s.values.len() != s.times.len() * components * per_key {
-            return Err(format!("internal: sampler for node {} {} has {} values for {} times", s.node, s.path, s.values.len(), s.times.len()));
+            return Err(format!(
+                "internal: sampler for node {} {} has {} values for {} times",
+                s.node,
+                s.path,
+                s.values.len(),
+                s.times.len()
+            ));
         }
         let input = match inputs.iter().find(|(t, _)| *t == s.times) {
             Some((_, a)) => *a,
@@ -345,11 +457,24 @@ fn write_animation(w: &mut Writer, skeleton: &Skeleton, base: &[f64], clip: &Cli
                 a
             }
         };
-        let output = w.floats(&s.values, if components == 4 { "VEC4" } else { "VEC3" }, components, false, None);
-        gltf_samplers.push(json!({"input": input, "output": output, "interpolation": s.interpolation}));
-        channels.push(json!({"sampler": gltf_samplers.len() - 1, "target": {"node": s.node, "path": s.path}}));
+        let output = w.floats(
+            &s.values,
+            if components == 4 { "VEC4" } else { "VEC3" },
+            components,
+            false,
+            None,
+        );
+        gltf_samplers
+            .push(json!({"input": input, "output": output, "interpolation": s.interpolation}));
+        channels.push(
+            json!({"sampler": gltf_samplers.len() - 1, "target": {"node": s.node, "path": s.path}}),
+        );
     }
-    let name = if clip.name.is_empty() { "Action" } else { clip.name.as_str() };
+    let name = if clip.name.is_empty() {
+        "Action"
+    } else {
+        clip.name.as_str()
+    };
     Ok(json!({"name": name, "samplers": gltf_samplers, "channels": channels}))
 }
 
@@ -367,7 +492,12 @@ fn uniform_scalar_interpolation(clip: &Clip, dofs: &[usize]) -> Option<&'static 
     let mut found: Option<Interpolation> = None;
     for &d in dofs {
         let curve = clip.curve(d)?;
-        for (k, key) in curve.keys().iter().enumerate().take(curve.len().saturating_sub(1)) {
+        for (k, key) in curve
+            .keys()
+            .iter()
+            .enumerate()
+            .take(curve.len().saturating_sub(1))
+        {
             match found {
                 None => found = Some(key.interpolation),
                 Some(f) if f != key.interpolation => return None,
@@ -386,15 +516,26 @@ fn uniform_scalar_interpolation(clip: &Clip, dofs: &[usize]) -> Option<&'static 
 }
 
 /// A free joint's translation written exactly: its animated curves share their key times.
-fn exact_translation(skeleton: &Skeleton, bone: usize, clip: &Clip, base: &[f64], scale: f32) -> Option<Sampler> {
+fn exact_translation(
+    skeleton: &Skeleton,
+    bone: usize,
+    clip: &Clip,
+    base: &[f64],
+    scale: f32,
+) -> Option<Sampler> {
     let b = &skeleton.bones()[bone];
     if !matches!(b.joint, Joint::Free { .. }) {
         return None;
     }
     let start = skeleton.layout().bone_dofs(bone).start;
-    let dofs: Vec<usize> = (start..start + 3).filter(|&d| clip.is_animated(d)).collect();
+    let dofs: Vec<usize> = (start..start + 3)
+        .filter(|&d| clip.is_animated(d))
+        .collect();
     let times = clip.channel_times(Channel::Curve(dofs[0])).to_vec();
-    if dofs.iter().any(|&d| clip.channel_times(Channel::Curve(d)) != times.as_slice()) {
+    if dofs
+        .iter()
+        .any(|&d| clip.channel_times(Channel::Curve(d)) != times.as_slice())
+    {
         return None;
     }
     let interpolation = uniform_scalar_interpolation(clip, &dofs)?;
@@ -414,11 +555,13 @@ fn exact_translation(skeleton: &Skeleton, bone: usize, clip: &Clip, base: &[f64]
                     if cubic {
                         if k + 1 < n {
                             let s = curve.segment(k);
-                            out_t[axis] = (3.0 * (s.v[1] - s.v[0]) / (s.t[3] - s.t[0])) as f32 * scale;
+                            out_t[axis] =
+                                (3.0 * (s.v[1] - s.v[0]) / (s.t[3] - s.t[0])) as f32 * scale;
                         }
                         if k > 0 {
                             let s = curve.segment(k - 1);
-                            in_t[axis] = (3.0 * (s.v[3] - s.v[2]) / (s.t[3] - s.t[0])) as f32 * scale;
+                            in_t[axis] =
+                                (3.0 * (s.v[3] - s.v[2]) / (s.t[3] - s.t[0])) as f32 * scale;
                         }
                     }
                 }
@@ -433,7 +576,13 @@ fn exact_translation(skeleton: &Skeleton, bone: usize, clip: &Clip, base: &[f64]
             values.extend_from_slice(&out_t);
         }
     }
-    Some(Sampler { node: bone, path: "translation", interpolation, times: times_f32, values })
+    Some(Sampler {
+        node: bone,
+        path: "translation",
+        interpolation,
+        times: times_f32,
+        values,
+    })
 }
 
 /// A quaternion track written exactly: one interpolation throughout, slerp keys in consecutive
@@ -468,7 +617,10 @@ fn exact_rotation(skeleton: &Skeleton, bone: usize, clip: &Clip) -> Option<Sampl
         [q.x as f32, q.y as f32, q.z as f32, q.w as f32]
     };
     let unit = |c: [f64; 4]| {
-        let q = (pre * DQuat::from_xyzw(c[1], c[2], c[3], c[0])).normalize().as_quat().normalize();
+        let q = (pre * DQuat::from_xyzw(c[1], c[2], c[3], c[0]))
+            .normalize()
+            .as_quat()
+            .normalize();
         q.to_array()
     };
     let mut values = Vec::new();
@@ -481,12 +633,25 @@ fn exact_rotation(skeleton: &Skeleton, bone: usize, clip: &Clip) -> Option<Sampl
             values.extend_from_slice(&unit(k.rotation));
         }
     }
-    Some(Sampler { node: bone, path: "rotation", interpolation, times: times_f32, values })
+    Some(Sampler {
+        node: bone,
+        path: "rotation",
+        interpolation,
+        times: times_f32,
+        values,
+    })
 }
 
 /// Bakes the given bones: the clip sampled at every frame of its range and every key time, as
 /// LINEAR keys (quaternions kept in consecutive hemispheres).
-fn bake(skeleton: &Skeleton, base: &[f64], clip: &Clip, bones: &[(usize, bool, bool)], scale: f32, samplers: &mut Vec<Sampler>) {
+fn bake(
+    skeleton: &Skeleton,
+    base: &[f64],
+    clip: &Clip,
+    bones: &[(usize, bool, bool)],
+    scale: f32,
+    samplers: &mut Vec<Sampler>,
+) {
     let frames = (clip.duration * clip.frame_rate).round().max(0.0) as i64;
     let mut times: Vec<f64> = (0..=frames).map(|f| clip.time_of_frame(f)).collect();
     times.extend(clip.key_times(None).into_iter().filter(|&t| t >= 0.0));
@@ -525,10 +690,22 @@ fn bake(skeleton: &Skeleton, base: &[f64], clip: &Clip, bones: &[(usize, bool, b
     }
     for (i, &(bone, bake_t, bake_r)) in bones.iter().enumerate() {
         if bake_t {
-            samplers.push(Sampler { node: bone, path: "translation", interpolation: "LINEAR", times: times_f32.clone(), values: std::mem::take(&mut translations[i]) });
+            samplers.push(Sampler {
+                node: bone,
+                path: "translation",
+                interpolation: "LINEAR",
+                times: times_f32.clone(),
+                values: std::mem::take(&mut translations[i]),
+            });
         }
         if bake_r {
-            samplers.push(Sampler { node: bone, path: "rotation", interpolation: "LINEAR", times: times_f32.clone(), values: std::mem::take(&mut rotations[i]) });
+            samplers.push(Sampler {
+                node: bone,
+                path: "rotation",
+                interpolation: "LINEAR",
+                times: times_f32.clone(),
+                values: std::mem::take(&mut rotations[i]),
+            });
         }
     }
 }
@@ -560,7 +737,11 @@ fn base64(bytes: &[u8]) -> String {
     const ALPHABET: &[u8; 64] = b"ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
     let mut out = String::with_capacity(bytes.len().div_ceil(3) * 4);
     for chunk in bytes.chunks(3) {
-        let b = [chunk[0], chunk.get(1).copied().unwrap_or(0), chunk.get(2).copied().unwrap_or(0)];
+        let b = [
+            chunk[0],
+            chunk.get(1).copied().unwrap_or(0),
+            chunk.get(2).copied().unwrap_or(0),
+        ];
         let n = (u32::from(b[0]) << 16) | (u32::from(b[1]) << 8) | u32::from(b[2]);
         for k in 0..4 {
             if k <= chunk.len() {

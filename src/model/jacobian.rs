@@ -90,7 +90,12 @@ fn mat3(a: &Affine3A) -> DMat3 {
     DMat3::from_cols(a.matrix3.x_axis.as_dvec3(), a.matrix3.y_axis.as_dvec3(), a.matrix3.z_axis.as_dvec3())
 }
 
+/// Whether `m` is a proper rotation (orthonormal with determinant +1); mirrors are not rigid here
+/// because `(L ω) × r` flips sign under them.
 fn is_rigid(m: &DMat3) -> bool {
+    if m.determinant() <= 0.0 {
+        return false;
+    }
     let g = m.transpose() * *m;
     let d = g - DMat3::IDENTITY;
     d.x_axis.abs().max_element().max(d.y_axis.abs().max_element()).max(d.z_axis.abs().max_element()) < 1e-5

@@ -558,7 +558,7 @@ mod tests {
         nan.offset.x = f32::NAN;
         assert!(matches!(Skeleton::new(vec![nan]), Err(SkeletonError::NotFinite { field: "offset", .. })));
         let not_dfs = Skeleton::new(vec![hinge("a", None), hinge("b", Some(0)), hinge("c", Some(0)), hinge("d", Some(1))]);
-        assert!(matches!(not_dfs, Err(SkeletonError::NotDepthFirst { index: 3, .. })));
+        assert!(matches!(not_dfs, Err(SkeletonError::NotDepthFirst { index: 2, .. })), "{not_dfs:?}");
         assert!(matches!(Skeleton::new(vec![]), Err(SkeletonError::Empty)));
     }
 

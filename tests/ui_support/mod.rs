@@ -12,7 +12,9 @@ pub const SIZE: egui::Vec2 = egui::vec2(1600.0, 1000.0);
 
 /// A harness running the editor with `config` (no native dialogs, no autosave unless given).
 pub fn harness(config: AppConfig) -> Harness<'static, OssaApp> {
-    Harness::builder().with_size(SIZE).build_eframe(move |cc| OssaApp::from_creation_context(cc, config))
+    Harness::builder()
+        .with_size(SIZE)
+        .build_eframe(move |cc| OssaApp::from_creation_context(cc, config))
 }
 
 /// A harness on the built-in humanoid with default settings.
@@ -24,21 +26,43 @@ pub fn humanoid() -> Harness<'static, OssaApp> {
 pub fn temp_dir(name: &str) -> PathBuf {
     let dir = std::env::temp_dir().join(format!("ossa-ui-{name}-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap_or_else(|e| panic!("cannot create {}: {e}", dir.display()));
+    std::fs::create_dir_all(&dir)
+        .unwrap_or_else(|e| panic!("cannot create {}: {e}", dir.display()));
     dir
 }
 
 /// Index of coordinate `name` in the editor's document.
 pub fn dof(app: &OssaApp, name: &str) -> usize {
-    app.editor().document().skeleton.layout().index(name).unwrap_or_else(|| panic!("no coordinate {name}"))
+    app.editor()
+        .document()
+        .skeleton
+        .layout()
+        .index(name)
+        .unwrap_or_else(|| panic!("no coordinate {name}"))
 }
 
 /// Index of bone `name` in the editor's document.
 pub fn bone(app: &OssaApp, name: &str) -> usize {
-    app.editor().document().skeleton.bone_index(name).unwrap_or_else(|| panic!("no bone {name}"))
+    app.editor()
+        .document()
+        .skeleton
+        .bone_index(name)
+        .unwrap_or_else(|| panic!("no bone {name}"))
 }
 
 /// The texts of the notifications on screen.
 pub fn notices(app: &OssaApp) -> Vec<String> {
-    app.notifications().items().iter().map(|n| n.text.clone()).collect()
+    app.notifications()
+        .items()
+        .iter()
+        .map(|n| n.text.clone())
+        .collect()
+}
+
+/// Selects `bone` by clicking it in the bone tree, which scrolls the coordinates panel to its
+/// group (groups out of view are not drawn, so their sliders exist only once revealed).
+pub fn reveal(h: &mut Harness<'static, OssaApp>, bone: &str) {
+    use egui_kittest::kittest::Queryable;
+    h.get_by_label(bone).click();
+    h.run();
 }

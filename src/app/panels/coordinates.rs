@@ -57,7 +57,14 @@ pub fn coordinates_panel(ui: &mut Ui, view: &View, session: &mut Session, prefs:
 
     let scroll_target = if std::mem::take(&mut session.scroll_to_selection) { view.selection } else { None };
     let filter = session.filter.trim();
-    egui::ScrollArea::vertical().auto_shrink([false, false]).show(ui, |ui| {
+    let heights = &mut session.group_heights;
+    heights.resize(doc.skeleton.len(), f32::NAN);
+    let typing = ui.memory(|m| m.focused().is_some());
+    egui::ScrollArea::vertical().auto_shrink([false, false]).show_viewport(ui, |ui, visible| {
+        // Groups scrolled out of view are replaced by empty space of their last measured height:
+        // the panel costs what is on screen, not what the rig has. A group is always drawn the
+        // first time (to measure it), while something is being typed, and when scrolled to.
+        let origin = ui.max_rect().top();
         let mut shown = 0;
         for bone in 0..doc.skeleton.len() {
             let range = layout.bone_dofs(bone);
@@ -73,7 +80,16 @@ pub fn coordinates_panel(ui: &mut Ui, view: &View, session: &mut Session, prefs:
                 continue;
             };
             shown += 1;
-            bone_group(ui, view, bone, rows, scroll_target == Some(bone), actions);
+            let top = ui.cursor().top() - origin;
+            let known = heights[bone];
+            let on_screen = known.is_nan() || (top < visible.max.y && top + known > visible.min.y);
+            if on_screen || typing || scroll_target == Some(bone) {
+                let scope = egui::UiBuilder::new().scope_id(ui.make_persistent_id(("ossa.coordinates.group", name)));
+                let group = ui.scope_builder(scope, |ui| bone_group(ui, view, bone, rows, scroll_target == Some(bone), actions));
+                heights[bone] = group.response.rect.height();
+            } else {
+                ui.allocate_space(egui::vec2(ui.available_width(), known));
+            }
         }
         if shown == 0 {
             let message = if prefs.only_selected && view.selection.is_none() {

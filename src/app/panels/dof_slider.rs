@@ -110,8 +110,15 @@ pub fn dof_row(ui: &mut Ui, name: &str, label: impl Into<egui::WidgetText>, valu
     let slider_rect = cell(label_rect.right() + gap, slider_width);
     let field_rect = cell(slider_rect.right() + gap, FIELD_WIDTH);
     let button_rect = cell(field_rect.right() + gap, BUTTON_WIDTH);
+    // Rows scrolled out of view keep only their slider (so that it stays reachable by its
+    // accessible name) unless a widget is being typed into; the field and button cost the most.
+    let full = ui.is_rect_visible(row) || ui.memory(|m| m.focused().is_some());
+    let cell_id = |part: &str| ui.make_persistent_id(("ossa.dof_row", name, part));
+    let (label_id, field_id, button_id) = (cell_id("label"), cell_id("field"), cell_id("reset"));
     ui.add_enabled_ui(enabled, |ui| {
-        put(ui, label_rect, egui::Label::new(label).truncate());
+        if full {
+            put(ui, label_rect, label_id, egui::Label::new(label).truncate());
+        }
         let slider = limit_slider(ui, name, shown, view, slider_rect);
         if slider.is_pointer_button_down_on() && (slider.drag_started() || ui.input(|i| i.pointer.any_pressed())) {
             out.began_drag = true;
@@ -122,12 +129,16 @@ pub fn dof_row(ui: &mut Ui, name: &str, label: impl Into<egui::WidgetText>, valu
             out.value = Some(v / view.scale);
         }
         out.clicked |= slider.clicked();
+        if !full {
+            return;
+        }
 
         let refused: RefCell<Option<String>> = RefCell::new(None);
         let mut field_value = shown;
         let field = put(
             ui,
             field_rect,
+            field_id,
             egui::DragValue::new(&mut field_value)
                 .speed(view.speed)
                 .suffix(view.unit)
@@ -150,8 +161,9 @@ pub fn dof_row(ui: &mut Ui, name: &str, label: impl Into<egui::WidgetText>, valu
         }
         out.refused = refused.into_inner();
 
-        let reset = put(ui, button_rect, egui::Button::new(egui::RichText::new("↺").monospace()))
-            .on_hover_text(format!("Reset {name} to rest ({:.*}{})", view.decimals, view.rest, view.unit));
+        let reset = put(ui, button_rect, button_id, egui::Button::new(egui::RichText::new("↺").monospace())).on_hover_ui(|ui| {
+            ui.label(format!("Reset {name} to rest ({:.*}{})", view.decimals, view.rest, view.unit));
+        });
         ui.ctx().accesskit_node_builder(reset.id, |node| node.set_label(format!("reset {name}")));
         out.reset |= reset.clicked();
     });
@@ -160,9 +172,10 @@ pub fn dof_row(ui: &mut Ui, name: &str, label: impl Into<egui::WidgetText>, valu
 
 /// Adds `widget` filling `rect` in a child ui that never grows its parent (a widget wider than
 /// its cell is clipped instead of widening the panel row after row).
-fn put(ui: &mut Ui, rect: Rect, widget: impl egui::Widget) -> Response {
+/// The cell's `id` is explicit so that widget ids do not depend on which rows were drawn.
+fn put(ui: &mut Ui, rect: Rect, id: egui::Id, widget: impl egui::Widget) -> Response {
     let layout = egui::Layout::centered_and_justified(egui::Direction::LeftToRight);
-    let mut cell = ui.new_child(egui::UiBuilder::new().max_rect(rect).layout(layout));
+    let mut cell = ui.new_child(egui::UiBuilder::new().scope_id(id).max_rect(rect).layout(layout));
     cell.shrink_clip_rect(rect);
     cell.add(widget)
 }

@@ -11,16 +11,28 @@ use crate::model::ik::Solver;
 
 /// Draws the panel. `dragging` is the bone being dragged by IK, `chain_total` the joints its whole
 /// chain has; a click on the pin button pushes `TogglePin` for the selection.
-pub fn ik_panel(ui: &mut Ui, options: &mut IkOptions, readout: Option<&IkReadout>, dragging: Option<usize>, chain_total: usize, view: &View, actions: &mut Vec<Action>) {
+pub fn ik_panel(
+    ui: &mut Ui,
+    options: &mut IkOptions,
+    readout: Option<&IkReadout>,
+    dragging: Option<usize>,
+    chain_total: usize,
+    view: &View,
+    actions: &mut Vec<Action>,
+) {
     egui::CollapsingHeader::new(RichText::new("IK").strong()).id_salt("ossa.ik_panel").default_open(true).show(ui, |ui| {
         egui::Grid::new("ossa.ik_grid").num_columns(2).spacing([8.0, 4.0]).show(ui, |ui| {
             ui.label("Solver");
             let mut solver = options.solver();
-            egui::ComboBox::from_id_salt("ossa.ik_solver").selected_text(solver_label(solver)).show_ui(ui, |ui| {
-                for s in Solver::ALL {
-                    ui.selectable_value(&mut solver, s, solver_label(s));
-                }
-            });
+            let combo = egui::ComboBox::from_id_salt("ossa.ik_solver")
+                .selected_text(solver_label(solver))
+                .show_ui(ui, |ui| {
+                    for s in Solver::ALL {
+                        ui.selectable_value(&mut solver, s, solver_label(s));
+                    }
+                })
+                .response;
+            ui.ctx().accesskit_node_builder(combo.id, |node| node.set_label("IK solver"));
             if solver != options.solver() {
                 options.solver = solver.name().to_string();
             }
@@ -82,19 +94,61 @@ pub fn ik_panel(ui: &mut Ui, options: &mut IkOptions, readout: Option<&IkReadout
 }
 
 /// The read-out of the last solve.
-fn readout_rows(ui: &mut Ui, readout: Option<&IkReadout>, dragging: Option<usize>, chain_total: usize, view: &View) {
+fn readout_rows(
+    ui: &mut Ui,
+    readout: Option<&IkReadout>,
+    dragging: Option<usize>,
+    chain_total: usize,
+    view: &View,
+) {
     let Some(r) = readout else {
-        ui.label(RichText::new("Drag a bone in the viewport to solve IK").weak());
+        ui.add(
+            egui::Label::new(RichText::new("Drag a bone in the viewport to solve IK").weak())
+                .wrap(),
+        );
         return;
     };
-    let name = view.doc.skeleton.bones().get(r.bone).map_or("?", |b| b.name.as_str());
-    let state = if dragging.is_some() { "dragging" } else { "last drag" };
-    ui.label(format!("{state}: {name}, {} of {chain_total} joints", r.chain_joints.min(chain_total)));
-    let status = if r.reached { "reached" } else { "not reached" };
-    ui.label(format!("{} iterations · residual {:.3} mm · {:.2} ms · {status}", r.iterations, r.residual * 1e3, r.elapsed.as_secs_f64() * 1e3));
-    if r.pin_residual > 0.0 {
-        ui.label(RichText::new(format!("pins moved by at most {:.3} mm", r.pin_residual * 1e3)).weak());
-    }
+    let name = view
+        .doc
+        .skeleton
+        .bones()
+        .get(r.bone)
+        .map_or("?", |b| b.name.as_str());
+    let heading = if dragging.is_some() {
+        "Dragging"
+    } else {
+        "Last drag"
+    };
+    egui::Grid::new("ossa.ik_readout")
+        .num_columns(2)
+        .spacing([8.0, 2.0])
+        .show(ui, |ui| {
+            ui.label(heading);
+            ui.add(egui::Label::new(name).truncate());
+            ui.end_row();
+            ui.label("Chain");
+            ui.label(format!(
+                "{} of {chain_total} joints",
+                r.chain_joints.min(chain_total)
+            ));
+            ui.end_row();
+            ui.label("Iterations");
+            ui.label(format!(
+                "{}{}",
+                r.iterations,
+                if r.reached { "" } else { " (not reached)" }
+            ));
+            ui.end_row();
+            ui.label("Residual");
+            ui.label(format!("{:.3} mm", r.residual * 1e3));
+            ui.end_row();
+            ui.label("Pins moved");
+            ui.label(format!("{:.3} mm", r.pin_residual * 1e3));
+            ui.end_row();
+            ui.label("Solve time");
+            ui.label(format!("{:.2} ms", r.elapsed.as_secs_f64() * 1e3));
+            ui.end_row();
+        });
 }
 
 /// The solver's name in the UI.

@@ -90,6 +90,7 @@ pub fn menu_bar(ui: &mut Ui, view: &View, info: &MenuInfo, prefs: &mut Preferenc
         ui.menu_button("View", |ui| {
             ui.checkbox(&mut prefs.show_bone_tree, format!("Bone tree ({})", keys_text(ui.ctx(), Command::ToggleBoneTree)));
             ui.checkbox(&mut prefs.show_coordinates, format!("Coordinates ({})", keys_text(ui.ctx(), Command::ToggleCoordinates)));
+            ui.checkbox(&mut prefs.show_timeline, "Timeline and curves");
             ui.checkbox(&mut prefs.show_status_bar, "Status bar");
             ui.checkbox(&mut prefs.only_selected, "Coordinates of the selected bone only");
         });

@@ -6,8 +6,8 @@ use glam::{Affine3A, Mat4, Vec3};
 
 use super::frames::{any_perpendicular, world_from_joint, world_from_parent};
 use super::pick::{is_point_bone, joint_radius};
-use crate::app::render::{ArcShape, LineList, SceneDraw, SolidList, palette};
 use crate::app::render::vertex::Rgba;
+use crate::app::render::{ArcShape, LineList, SceneDraw, SolidList, palette};
 use crate::model::document::Document;
 use crate::model::joint::Joint;
 
@@ -38,12 +38,21 @@ pub struct BoneStyle<'a> {
 }
 
 /// Appends the skeleton of `doc` at `world_from_bone` to `scene`.
-pub fn draw_skeleton(scene: &mut SceneDraw, doc: &Document, world_from_bone: &[Affine3A], style: &BoneStyle) {
+pub fn draw_skeleton(
+    scene: &mut SceneDraw,
+    doc: &Document,
+    world_from_bone: &[Affine3A],
+    style: &BoneStyle,
+) {
     let bones = doc.skeleton.bones();
     if world_from_bone.len() != bones.len() {
         return;
     }
-    let (lines, solids) = if style.xray { (&mut scene.overlay_lines, &mut scene.overlay_solids) } else { (&mut scene.lines, &mut scene.solids) };
+    let (lines, solids) = if style.xray {
+        (&mut scene.overlay_lines, &mut scene.overlay_solids)
+    } else {
+        (&mut scene.lines, &mut scene.solids)
+    };
     for (b, (bone, world)) in bones.iter().zip(world_from_bone).enumerate() {
         let color = if style.selection == Some(b) {
             palette::BONE_ACTIVE
@@ -61,7 +70,11 @@ pub fn draw_skeleton(scene: &mut SceneDraw, doc: &Document, world_from_bone: &[A
         } else {
             let matrix = Mat4::from(*world);
             solids.octahedral_bone(&matrix, Vec3::ZERO, bone.tail, color);
-            let outline = if style.selection == Some(b) { palette::BONE_SELECTED } else { palette::BONE_OUTLINE };
+            let outline = if style.selection == Some(b) {
+                palette::BONE_SELECTED
+            } else {
+                palette::BONE_OUTLINE
+            };
             lines.octahedral_bone_outline(&matrix, Vec3::ZERO, bone.tail, outline, 1.2);
             solids.sphere(head, joint_radius(length), palette::JOINT);
         }
@@ -91,15 +104,33 @@ fn draw_joint_guides(lines: &mut LineList, doc: &Document, world_from_bone: &[Af
     match &bone.joint {
         Joint::Hinge { axis, limit } => {
             let joint = world_from_joint(skeleton, world_from_bone, &doc.pose, b);
-            let axis_world = joint.transform_vector3(Vec3::from(axis.map(|a| a as f32))).normalize_or(Vec3::Y);
-            lines.wide_line(head - axis_world * size * 0.5, head + axis_world * size * 0.5, JOINT_AXIS, 2.0);
+            let axis_world = joint
+                .transform_vector3(Vec3::from(axis.map(|a| a as f32)))
+                .normalize_or(Vec3::Y);
+            lines.wide_line(
+                head - axis_world * size * 0.5,
+                head + axis_world * size * 0.5,
+                JOINT_AXIS,
+                2.0,
+            );
             // Angle 0 is where the tail points at θ = 0 (its direction in the joint frame).
             let tail_at_zero = joint.transform_vector3(bone.scale * bone.tail);
             let zero = tail_at_zero - axis_world * tail_at_zero.dot(axis_world);
-            let zero = if zero.length() > 1e-6 { zero.normalize() } else { any_perpendicular(axis_world) };
+            let zero = if zero.length() > 1e-6 {
+                zero.normalize()
+            } else {
+                any_perpendicular(axis_world)
+            };
             let radius = size * 0.45;
             if let Some(l) = limit {
-                let arc = ArcShape { center: head, normal: axis_world, zero_direction: zero, radius, from: l.min as f32, to: l.max as f32 };
+                let arc = ArcShape {
+                    center: head,
+                    normal: axis_world,
+                    zero_direction: zero,
+                    radius,
+                    from: l.min as f32,
+                    to: l.max as f32,
+                };
                 lines.arc(&arc, JOINT_RANGE, 2.0);
                 for end in [l.min as f32, l.max as f32] {
                     if let Some(p) = arc.point_at(end) {
@@ -118,7 +149,10 @@ fn draw_joint_guides(lines: &mut LineList, doc: &Document, world_from_bone: &[Af
             let a = center + parent.transform_vector3(axis_parent * from);
             let c = center + parent.transform_vector3(axis_parent * to);
             lines.wide_line(a, c, JOINT_AXIS, 2.5);
-            let tick = any_perpendicular(parent.transform_vector3(axis_parent).normalize_or(Vec3::X)) * size * 0.08;
+            let tick =
+                any_perpendicular(parent.transform_vector3(axis_parent).normalize_or(Vec3::X))
+                    * size
+                    * 0.08;
             for end in [a, c] {
                 lines.wide_line(end - tick, end + tick, JOINT_AXIS, 2.0);
             }

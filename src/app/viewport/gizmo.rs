@@ -87,7 +87,14 @@ pub struct GizmoDrag {
 }
 
 /// The gizmo of `bone` at the pose `q`, or `None` for a fixed joint.
-pub fn layout(skeleton: &Skeleton, world_from_bone: &[Affine3A], q: &[f64], bone: usize, camera: &Camera, viewport: ViewportRect) -> Option<Gizmo> {
+pub fn layout(
+    skeleton: &Skeleton,
+    world_from_bone: &[Affine3A],
+    q: &[f64],
+    bone: usize,
+    camera: &Camera,
+    viewport: ViewportRect,
+) -> Option<Gizmo> {
     let b = skeleton.bones().get(bone)?;
     let joint_frame = world_from_joint(skeleton, world_from_bone, q, bone);
     let (_, joint_rotation, center) = joint_frame.to_scale_rotation_translation();
@@ -123,7 +130,8 @@ pub fn layout(skeleton: &Skeleton, world_from_bone: &[Affine3A], q: &[f64], bone
         }
         Joint::Hinge { axis, .. } => {
             g.ring_count = 1;
-            g.rings[0] = (joint_rotation * Vec3::from(axis.map(|a| a as f32))).normalize_or(Vec3::Y);
+            g.rings[0] =
+                (joint_rotation * Vec3::from(axis.map(|a| a as f32))).normalize_or(Vec3::Y);
         }
         Joint::Slider { axis, .. } => {
             let w = parent.transform_vector3(Vec3::from(axis.map(|a| a as f32)));
@@ -146,11 +154,19 @@ impl Gizmo {
     /// Start and end of arrow `i`, world.
     fn arrow_ends(&self, i: usize) -> (Vec3, Vec3) {
         let d = self.arrows[i];
-        (self.center + d * self.radius * ARROW_SPAN.0, self.center + d * self.radius * ARROW_SPAN.1)
+        (
+            self.center + d * self.radius * ARROW_SPAN.0,
+            self.center + d * self.radius * ARROW_SPAN.1,
+        )
     }
 
     /// The handle under `cursor` and the grabbed world point, if any.
-    pub fn hit(&self, camera: &Camera, viewport: ViewportRect, cursor: Vec2) -> Option<(Handle, Vec3)> {
+    pub fn hit(
+        &self,
+        camera: &Camera,
+        viewport: ViewportRect,
+        cursor: Vec2,
+    ) -> Option<(Handle, Vec3)> {
         let mut best: Option<(f32, Handle, Vec3)> = None;
         let mut consider = |cost: f32, handle: Handle, point: Vec3| {
             if cost <= HANDLE_TOLERANCE_PX && best.is_none_or(|(c, _, _)| cost < c) {
@@ -159,38 +175,69 @@ impl Gizmo {
         };
         let center_depth = (self.center - camera.eye()).dot(camera.forward());
         for i in 0..self.ring_count {
-            if let Some((d, p)) = self.ring_distance(camera, viewport, self.rings[i], self.radius, cursor) {
+            if let Some((d, p)) =
+                self.ring_distance(camera, viewport, self.rings[i], self.radius, cursor)
+            {
                 // Prefer the front half of a ring where rings cross.
-                let behind = (p - camera.eye()).dot(camera.forward()) > center_depth + 1e-4 * self.radius;
+                let behind =
+                    (p - camera.eye()).dot(camera.forward()) > center_depth + 1e-4 * self.radius;
                 consider(d + if behind { 3.0 } else { 0.0 }, Handle::Ring(i), p);
             }
         }
         if self.free_rotation
-            && let Some((d, p)) = self.ring_distance(camera, viewport, camera.back(), self.radius * VIEW_RING_SCALE, cursor)
+            && let Some((d, p)) = self.ring_distance(
+                camera,
+                viewport,
+                camera.back(),
+                self.radius * VIEW_RING_SCALE,
+                cursor,
+            )
         {
             consider(d, Handle::ViewRing, p);
         }
         for i in 0..self.arrow_count {
             let (a, b) = self.arrow_ends(i);
-            if let (Some(pa), Some(pb)) = (camera.world_to_screen(a, viewport), camera.world_to_screen(b, viewport)) {
+            if let (Some(pa), Some(pb)) = (
+                camera.world_to_screen(a, viewport),
+                camera.world_to_screen(b, viewport),
+            ) {
                 let t = super::pick::closest_fraction(pa, pb, cursor);
-                consider(cursor.distance(pa.lerp(pb, t)), Handle::Arrow(i), a.lerp(b, t));
+                consider(
+                    cursor.distance(pa.lerp(pb, t)),
+                    Handle::Arrow(i),
+                    a.lerp(b, t),
+                );
             }
         }
         if let Some((_, handle, point)) = best {
             return Some((handle, point));
         }
         let center_px = camera.world_to_screen(self.center, viewport)?;
-        let radius_px = self.radius / camera.world_per_pixel(self.center, viewport.size.y).max(f32::MIN_POSITIVE);
-        (self.free_rotation && cursor.distance(center_px) < radius_px).then_some((Handle::Trackball, self.center))
+        let radius_px = self.radius
+            / camera
+                .world_per_pixel(self.center, viewport.size.y)
+                .max(f32::MIN_POSITIVE);
+        (self.free_rotation && cursor.distance(center_px) < radius_px)
+            .then_some((Handle::Trackball, self.center))
     }
 
     /// Screen distance from `cursor` to the ring about `axis` and the nearest ring point.
-    fn ring_distance(&self, camera: &Camera, viewport: ViewportRect, axis: Vec3, radius: f32, cursor: Vec2) -> Option<(f32, Vec3)> {
+    fn ring_distance(
+        &self,
+        camera: &Camera,
+        viewport: ViewportRect,
+        axis: Vec3,
+        radius: f32,
+        cursor: Vec2,
+    ) -> Option<(f32, Vec3)> {
         let mut best: Option<(f32, Vec3)> = None;
         let mut previous: Option<(Vec2, Vec3)> = None;
         for k in 0..=RING_SAMPLES {
-            let p = self.ring_point(axis, radius, k as f32 / RING_SAMPLES as f32 * std::f32::consts::TAU);
+            let p = self.ring_point(
+                axis,
+                radius,
+                k as f32 / RING_SAMPLES as f32 * std::f32::consts::TAU,
+            );
             let Some(s) = camera.world_to_screen(p, viewport) else {
                 previous = None;
                 continue;
@@ -211,24 +258,54 @@ impl Gizmo {
     pub fn draw(&self, scene: &mut SceneDraw, camera: &Camera, active: Option<Handle>) {
         let colors = [palette::AXIS_X, palette::AXIS_Y, palette::AXIS_Z];
         let lines = &mut scene.overlay_lines;
-        let pick_color = |handle: Handle, base: Rgba| if active == Some(handle) { ACTIVE } else { base };
+        let pick_color =
+            |handle: Handle, base: Rgba| if active == Some(handle) { ACTIVE } else { base };
         let width = |handle: Handle| if active == Some(handle) { 4.0 } else { 2.5 };
         for i in 0..self.ring_count {
-            let base = if self.ring_count == 1 { hinge_color(self.rings[0], self.joint_rotation) } else { colors[i] };
-            lines.circle(self.center, self.rings[i], self.radius, pick_color(Handle::Ring(i), base), width(Handle::Ring(i)));
+            let base = if self.ring_count == 1 {
+                hinge_color(self.rings[0], self.joint_rotation)
+            } else {
+                colors[i]
+            };
+            lines.circle(
+                self.center,
+                self.rings[i],
+                self.radius,
+                pick_color(Handle::Ring(i), base),
+                width(Handle::Ring(i)),
+            );
         }
         if self.free_rotation {
             let view = camera.back();
-            lines.circle(self.center, view, self.radius * VIEW_RING_SCALE, pick_color(Handle::ViewRing, VIEW_RING), width(Handle::ViewRing));
-            let trackball = if active == Some(Handle::Trackball) { [1.0, 1.0, 1.0, 0.35] } else { [1.0, 1.0, 1.0, 0.12] };
+            lines.circle(
+                self.center,
+                view,
+                self.radius * VIEW_RING_SCALE,
+                pick_color(Handle::ViewRing, VIEW_RING),
+                width(Handle::ViewRing),
+            );
+            let trackball = if active == Some(Handle::Trackball) {
+                [1.0, 1.0, 1.0, 0.35]
+            } else {
+                [1.0, 1.0, 1.0, 0.12]
+            };
             lines.circle(self.center, view, self.radius, trackball, 1.0);
         }
         for i in 0..self.arrow_count {
             let (a, b) = self.arrow_ends(i);
-            let base = if self.arrow_count == 1 { super::draw_bones::JOINT_AXIS } else { colors[i] };
+            let base = if self.arrow_count == 1 {
+                super::draw_bones::JOINT_AXIS
+            } else {
+                colors[i]
+            };
             let color = pick_color(Handle::Arrow(i), base);
             lines.wide_line(a, b, color, width(Handle::Arrow(i)));
-            scene.overlay_solids.cone(b, b + self.arrows[i] * self.radius * 0.22, self.radius * 0.07, color);
+            scene.overlay_solids.cone(
+                b,
+                b + self.arrows[i] * self.radius * 0.22,
+                self.radius * 0.07,
+                color,
+            );
         }
     }
 }
@@ -247,30 +324,58 @@ fn hinge_color(axis_world: Vec3, joint_rotation: Quat) -> Rgba {
 
 impl GizmoDrag {
     /// Starts dragging `handle` grabbed at `grab_point` with the joint at `coords`.
-    pub fn new(gizmo: Gizmo, handle: Handle, grab_point: Vec3, start_cursor: Vec2, coords: &[f64]) -> GizmoDrag {
+    pub fn new(
+        gizmo: Gizmo,
+        handle: Handle,
+        grab_point: Vec3,
+        start_cursor: Vec2,
+        coords: &[f64],
+    ) -> GizmoDrag {
         let mut start_coords = [0.0; MAX_JOINT_DOFS];
         let n = coords.len().min(MAX_JOINT_DOFS);
         start_coords[..n].copy_from_slice(&coords[..n]);
-        GizmoDrag { gizmo, handle, start_cursor, grab_point, start_coords }
+        GizmoDrag {
+            gizmo,
+            handle,
+            start_cursor,
+            grab_point,
+            start_coords,
+        }
     }
 
     /// The world rotation (axis, angle) a ring, view ring or trackball drag to `cursor` asks for,
     /// or `None` for an arrow.
-    pub fn world_rotation(&self, camera: &Camera, viewport: ViewportRect, cursor: Vec2) -> Option<(Vec3, f32)> {
+    pub fn world_rotation(
+        &self,
+        camera: &Camera,
+        viewport: ViewportRect,
+        cursor: Vec2,
+    ) -> Option<(Vec3, f32)> {
         let drag = cursor - self.start_cursor;
         let g = &self.gizmo;
-        let radius_px = (g.radius / camera.world_per_pixel(g.center, viewport.size.y).max(f32::MIN_POSITIVE)).max(1.0);
+        let radius_px = (g.radius
+            / camera
+                .world_per_pixel(g.center, viewport.size.y)
+                .max(f32::MIN_POSITIVE))
+        .max(1.0);
         let ring = |axis: Vec3| {
-            let tangent_world = axis.cross(self.grab_point - g.center).normalize_or_zero() * g.radius * 0.05;
+            let tangent_world =
+                axis.cross(self.grab_point - g.center).normalize_or_zero() * g.radius * 0.05;
             let a = camera.world_to_screen(self.grab_point, viewport);
             let b = camera.world_to_screen(self.grab_point + tangent_world, viewport);
             let tangent = match (a, b) {
                 (Some(a), Some(b)) if (b - a).length() > 1e-3 => (b - a).normalize(),
                 _ => {
                     // Edge-on at the grab point: turn like a wheel seen from the front.
-                    let c = camera.world_to_screen(g.center, viewport).unwrap_or(self.start_cursor);
+                    let c = camera
+                        .world_to_screen(g.center, viewport)
+                        .unwrap_or(self.start_cursor);
                     let r = (self.start_cursor - c).normalize_or(Vec2::X);
-                    let facing = if axis.dot(camera.back()) >= 0.0 { 1.0 } else { -1.0 };
+                    let facing = if axis.dot(camera.back()) >= 0.0 {
+                        1.0
+                    } else {
+                        -1.0
+                    };
                     Vec2::new(r.y, -r.x) * facing
                 }
             };
@@ -291,8 +396,15 @@ impl GizmoDrag {
     /// World meters an arrow drag to `cursor` moves along the arrow (`None` for rotations): the
     /// change of the point of the arrow's line nearest to the cursor's ray since the press, or,
     /// when the arrow points along the view, the drag projected on its screen direction.
-    pub fn translation(&self, camera: &Camera, viewport: ViewportRect, cursor: Vec2) -> Option<f32> {
-        let Handle::Arrow(i) = self.handle else { return None };
+    pub fn translation(
+        &self,
+        camera: &Camera,
+        viewport: ViewportRect,
+        cursor: Vec2,
+    ) -> Option<f32> {
+        let Handle::Arrow(i) = self.handle else {
+            return None;
+        };
         let g = &self.gizmo;
         let axis = g.arrows[i];
         let along = |screen: Vec2| {
@@ -315,27 +427,45 @@ impl GizmoDrag {
     /// Writes the joint coordinates for the cursor at `cursor` into `coords` (the bone's slice of
     /// the pose, holding the current values, which are the reference for the chart); limits are
     /// applied when `enforce_limits`. Returns false when the drag asks for nothing.
-    pub fn apply(&self, joint: &Joint, camera: &Camera, viewport: ViewportRect, cursor: Vec2, enforce_limits: bool, coords: &mut [f64]) -> bool {
+    pub fn apply(
+        &self,
+        joint: &Joint,
+        camera: &Camera,
+        viewport: ViewportRect,
+        cursor: Vec2,
+        enforce_limits: bool,
+        coords: &mut [f64],
+    ) -> bool {
         let n = coords.len().min(MAX_JOINT_DOFS);
         let start = &self.start_coords[..n];
         let mut reference = [0.0; MAX_JOINT_DOFS];
         reference[..n].copy_from_slice(&coords[..n]);
         if let Some((axis_world, angle)) = self.world_rotation(camera, viewport, cursor) {
-            let axis_joint = (self.gizmo.joint_rotation.inverse() * axis_world).as_dvec3().normalize_or(DVec3::X);
+            let axis_joint = (self.gizmo.joint_rotation.inverse() * axis_world)
+                .as_dvec3()
+                .normalize_or(DVec3::X);
             let turn = DQuat::from_axis_angle(axis_joint, f64::from(angle));
             match joint {
                 Joint::Hinge { axis, .. } => {
                     let along = axis_joint.dot(DVec3::from(*axis));
                     coords[0] = start[0] + f64::from(angle) * along.signum();
                 }
-                Joint::Ball { chart, .. } => chart.from_quat_nearest(turn * chart.to_quat(start), &reference[..n], coords),
+                Joint::Ball { chart, .. } => {
+                    chart.from_quat_nearest(turn * chart.to_quat(start), &reference[..n], coords)
+                }
                 Joint::Free { chart } => {
                     coords[..3].copy_from_slice(&start[..3]);
-                    chart.from_quat_nearest(turn * chart.to_quat(&start[3..]), &reference[3..n], &mut coords[3..]);
+                    chart.from_quat_nearest(
+                        turn * chart.to_quat(&start[3..]),
+                        &reference[3..n],
+                        &mut coords[3..],
+                    );
                 }
                 _ => return false,
             }
-        } else if let (Some(meters), Handle::Arrow(i)) = (self.translation(camera, viewport, cursor), self.handle) {
+        } else if let (Some(meters), Handle::Arrow(i)) =
+            (self.translation(camera, viewport, cursor), self.handle)
+        {
             let amount = f64::from(meters / self.gizmo.arrow_scale[i]);
             coords[..n].copy_from_slice(start);
             match joint {
@@ -363,22 +493,39 @@ mod tests {
         let skeleton = rigs::humanoid();
         let q = skeleton.rest_pose();
         let world = world_transforms(&skeleton, &q);
-        let camera = Camera { target: Vec3::new(0.0, 1.2, 0.0), yaw: 0.4, pitch: 0.3, distance: 3.0, ..Camera::default() };
-        (skeleton, q, world, camera, ViewportRect::from_size(Vec2::new(900.0, 700.0)))
+        let camera = Camera {
+            target: Vec3::new(0.0, 1.2, 0.0),
+            yaw: 0.4,
+            pitch: 0.3,
+            distance: 3.0,
+            ..Camera::default()
+        };
+        (
+            skeleton,
+            q,
+            world,
+            camera,
+            ViewportRect::from_size(Vec2::new(900.0, 700.0)),
+        )
     }
 
     #[test]
     fn a_ring_drag_turns_the_joint_about_that_ring_axis() {
         let (skeleton, q, world, camera, vp) = setup();
         let shoulder = skeleton.bone_index("shoulder_l").unwrap_or(0);
-        let g = layout(&skeleton, &world, &q, shoulder, &camera, vp).expect("ball joint has a gizmo");
+        let g =
+            layout(&skeleton, &world, &q, shoulder, &camera, vp).expect("ball joint has a gizmo");
         assert_eq!((g.ring_count, g.arrow_count, g.free_rotation), (3, 0, true));
         for ring in 0..3 {
             // Grab the ring halfway between the other two rings, on the side facing the camera,
             // and drag along its tangent.
             let axis = g.rings[ring];
             let between = (g.rings[(ring + 1) % 3] + g.rings[(ring + 2) % 3]).normalize();
-            let between = if between.dot(camera.back()) < 0.0 { -between } else { between };
+            let between = if between.dot(camera.back()) < 0.0 {
+                -between
+            } else {
+                between
+            };
             let grab = g.center + g.radius * between;
             let grab_px = camera.world_to_screen(grab, vp).unwrap_or(Vec2::ZERO);
             let (handle, point) = g.hit(&camera, vp, grab_px).expect("grabbed");
@@ -394,11 +541,24 @@ mod tests {
             let after = joint.rotation(&coords);
             let (turn_axis, angle) = (after * before.inverse()).to_axis_angle();
             let expected = 20.0 / RING_RADIUS_PX;
-            assert!((angle as f32 - expected).abs() < 0.02, "ring {ring}: angle {angle} vs {expected}");
+            assert!(
+                (angle as f32 - expected).abs() < 0.02,
+                "ring {ring}: angle {angle} vs {expected}"
+            );
             let local = g.joint_rotation.inverse() * axis;
-            assert!(turn_axis.as_vec3().dot(local) > 0.999, "ring {ring}: axis {turn_axis:?} vs {local:?}");
+            assert!(
+                turn_axis.as_vec3().dot(local) > 0.999,
+                "ring {ring}: axis {turn_axis:?} vs {local:?}"
+            );
             // A long drag stays within the joint's limits.
-            assert!(drag.apply(joint, &camera, vp, grab_px + dir * 2000.0, true, &mut coords));
+            assert!(drag.apply(
+                joint,
+                &camera,
+                vp,
+                grab_px + dir * 2000.0,
+                true,
+                &mut coords
+            ));
             assert!(joint.within_limits(&coords, 1e-9), "{coords:?}");
         }
     }
@@ -409,16 +569,30 @@ mod tests {
         let g = layout(&skeleton, &world, &q, 0, &camera, vp).expect("root gizmo");
         assert_eq!(g.arrow_count, 3);
         let (a, b) = g.arrow_ends(1);
-        let mid = camera.world_to_screen(a.lerp(b, 0.5), vp).unwrap_or(Vec2::ZERO);
+        let mid = camera
+            .world_to_screen(a.lerp(b, 0.5), vp)
+            .unwrap_or(Vec2::ZERO);
         let (handle, point) = g.hit(&camera, vp, mid).expect("arrow grabbed");
         assert_eq!(handle, Handle::Arrow(1));
         let r = skeleton.layout().bone_dofs(0);
         let drag = GizmoDrag::new(g.clone(), handle, point, mid, &q[r.clone()]);
         // Move the cursor to where the point 0.1 m higher projects: the root rises 0.1 m.
-        let target = camera.world_to_screen(a.lerp(b, 0.5) + Vec3::Y * 0.1, vp).unwrap_or(Vec2::ZERO);
+        let target = camera
+            .world_to_screen(a.lerp(b, 0.5) + Vec3::Y * 0.1, vp)
+            .unwrap_or(Vec2::ZERO);
         let mut coords = q[r.clone()].to_vec();
-        assert!(drag.apply(&skeleton.bones()[0].joint, &camera, vp, target, true, &mut coords));
-        assert!((coords[1] - q[r.start + 1] - 0.1).abs() < 1e-4, "{coords:?}");
+        assert!(drag.apply(
+            &skeleton.bones()[0].joint,
+            &camera,
+            vp,
+            target,
+            true,
+            &mut coords
+        ));
+        assert!(
+            (coords[1] - q[r.start + 1] - 0.1).abs() < 1e-4,
+            "{coords:?}"
+        );
         assert!((coords[0] - q[r.start]).abs() < 1e-9 && (coords[2] - q[r.start + 2]).abs() < 1e-9);
     }
 
@@ -437,8 +611,18 @@ mod tests {
         let joint = &skeleton.bones()[knee].joint;
         for far in [-3000.0, 3000.0] {
             let mut coords = q[r.clone()].to_vec();
-            drag.apply(joint, &camera, vp, grab_px + Vec2::new(far, far * 0.5), true, &mut coords);
-            assert!(coords[0] >= -1e-12 && coords[0] <= 150f64.to_radians() + 1e-12, "{coords:?}");
+            drag.apply(
+                joint,
+                &camera,
+                vp,
+                grab_px + Vec2::new(far, far * 0.5),
+                true,
+                &mut coords,
+            );
+            assert!(
+                coords[0] >= -1e-12 && coords[0] <= 150f64.to_radians() + 1e-12,
+                "{coords:?}"
+            );
         }
     }
 }

@@ -60,7 +60,11 @@ impl IkOptions {
             solver: self.solver(),
             tolerance: self.tolerance.filter(|t| t.is_finite() && *t > 0.0),
             max_iterations: self.max_iterations.max(1),
-            damping: if self.damping.is_finite() { self.damping.max(0.0) } else { IkSettings::default().damping },
+            damping: if self.damping.is_finite() {
+                self.damping.max(0.0)
+            } else {
+                IkSettings::default().damping
+            },
             chain_length: self.chain_length,
             lock_root: self.lock_root,
             ..IkSettings::default()
@@ -105,7 +109,12 @@ pub struct IkDrag {
 }
 
 /// The point on the plane through `plane_point` facing the camera that is under `cursor`.
-pub fn view_plane_point(camera: &Camera, viewport: ViewportRect, plane_point: Vec3, cursor: Vec2) -> Vec3 {
+pub fn view_plane_point(
+    camera: &Camera,
+    viewport: ViewportRect,
+    plane_point: Vec3,
+    cursor: Vec2,
+) -> Vec3 {
     let (origin, dir) = camera.ray(cursor, viewport);
     let normal = camera.forward();
     let denom = dir.dot(normal);
@@ -123,11 +132,25 @@ pub fn effector_point(skeleton: &Skeleton, bone: usize) -> Vec3 {
 
 impl IkDrag {
     /// Starts a drag of `bone` grabbed with the cursor at `press` (screen points).
-    pub fn new(skeleton: &Skeleton, world_from_bone: &[Affine3A], bone: usize, camera: &Camera, viewport: ViewportRect, press: Vec2) -> IkDrag {
+    pub fn new(
+        skeleton: &Skeleton,
+        world_from_bone: &[Affine3A],
+        bone: usize,
+        camera: &Camera,
+        viewport: ViewportRect,
+        press: Vec2,
+    ) -> IkDrag {
         let point = effector_point(skeleton, bone);
         let effector = world_from_bone[bone].transform_point3(point);
         let offset = effector - view_plane_point(camera, viewport, effector, press);
-        IkDrag { bone, point, offset, target: effector, wheel: 0.0, dirty: false }
+        IkDrag {
+            bone,
+            point,
+            offset,
+            target: effector,
+            wheel: 0.0,
+            dirty: false,
+        }
     }
 
     /// Moves the target for the cursor at `cursor`.
@@ -145,7 +168,14 @@ impl IkDrag {
 /// as the solver chooses them: joints with coordinates that move the point, at most
 /// `chain_length` (0 = all), free joints only without `lock_root`. Returns how many joints the
 /// whole chain up to the root has.
-pub fn chain_bones(skeleton: &Skeleton, bone: usize, point: Vec3, chain_length: usize, lock_root: bool, out: &mut Vec<usize>) -> usize {
+pub fn chain_bones(
+    skeleton: &Skeleton,
+    bone: usize,
+    point: Vec3,
+    chain_length: usize,
+    lock_root: bool,
+    out: &mut Vec<usize>,
+) -> usize {
     out.clear();
     let mut total = 0;
     for j in skeleton.ancestors(bone) {
@@ -179,14 +209,35 @@ pub struct IkBuffers {
 impl IkBuffers {
     /// Solves `drag` from the document's current pose; on success `self.pose` holds the new pose
     /// and the read-out is returned. Errors leave the pose untouched and return `None`.
-    pub fn solve(&mut self, doc: &Document, drag: &mut IkDrag, options: &IkOptions, chain_joints: usize) -> Option<IkReadout> {
+    pub fn solve(
+        &mut self,
+        doc: &Document,
+        drag: &mut IkDrag,
+        options: &IkOptions,
+        chain_joints: usize,
+    ) -> Option<IkReadout> {
         self.pose.clear();
         self.pose.extend_from_slice(&doc.pose);
         self.pins.clear();
-        self.pins.extend(doc.pins.iter().copied().filter(|&p| p != drag.bone && p < doc.skeleton.len()));
+        self.pins.extend(
+            doc.pins
+                .iter()
+                .copied()
+                .filter(|&p| p != drag.bone && p < doc.skeleton.len()),
+        );
         let effector = Effector::new(drag.bone, drag.target).with_point(drag.point);
         let settings = options.settings();
-        let report = self.solver.solve(&doc.skeleton, Affine3A::IDENTITY, &mut self.pose, &[effector], &self.pins, &settings).ok()?;
+        let report = self
+            .solver
+            .solve(
+                &doc.skeleton,
+                Affine3A::IDENTITY,
+                &mut self.pose,
+                &[effector],
+                &self.pins,
+                &settings,
+            )
+            .ok()?;
         drag.dirty = false;
         Some(IkReadout {
             iterations: report.iterations,
@@ -210,7 +261,11 @@ mod tests {
     fn the_target_follows_the_cursor_on_the_view_plane() {
         let skeleton = rigs::humanoid();
         let world = world_transforms(&skeleton, &skeleton.rest_pose());
-        let camera = Camera { yaw: 0.3, pitch: 0.2, ..Camera::default() };
+        let camera = Camera {
+            yaw: 0.3,
+            pitch: 0.2,
+            ..Camera::default()
+        };
         let vp = ViewportRect::from_size(Vec2::new(1000.0, 700.0));
         let hand = skeleton.bone_index("hand_l").unwrap_or(0);
         let tail = world[hand].transform_point3(skeleton.bones()[hand].tail);
@@ -219,10 +274,18 @@ mod tests {
         let mut drag = IkDrag::new(&skeleton, &world, hand, &camera, vp, press);
         assert!(drag.target.distance(tail) < 1e-6);
         drag.follow(&camera, vp, press + Vec2::new(40.0, -25.0));
-        let moved_px = camera.world_to_screen(drag.target, vp).unwrap_or(Vec2::ZERO);
-        assert!(moved_px.distance(tail_px + Vec2::new(40.0, -25.0)) < 0.05, "{moved_px} vs {tail_px}");
+        let moved_px = camera
+            .world_to_screen(drag.target, vp)
+            .unwrap_or(Vec2::ZERO);
+        assert!(
+            moved_px.distance(tail_px + Vec2::new(40.0, -25.0)) < 0.05,
+            "{moved_px} vs {tail_px}"
+        );
         let depth = |p: Vec3| (p - camera.eye()).dot(camera.forward());
-        assert!((depth(drag.target) - depth(tail)).abs() < 1e-4, "stays in the view plane");
+        assert!(
+            (depth(drag.target) - depth(tail)).abs() < 1e-4,
+            "stays in the view plane"
+        );
     }
 
     #[test]
@@ -231,7 +294,10 @@ mod tests {
         let hand = skeleton.bone_index("hand_l").unwrap_or(0);
         let mut out = Vec::new();
         let total = chain_bones(&skeleton, hand, Vec3::ZERO, 2, true, &mut out);
-        let names: Vec<&str> = out.iter().map(|&b| skeleton.bones()[b].name.as_str()).collect();
+        let names: Vec<&str> = out
+            .iter()
+            .map(|&b| skeleton.bones()[b].name.as_str())
+            .collect();
         assert_eq!(names, ["elbow_l", "shoulder_l"]);
         assert_eq!(total, 5, "elbow, shoulder, clavicle, chest, spine");
         let total = chain_bones(&skeleton, hand, Vec3::X * 0.09, 0, false, &mut out);
@@ -250,14 +316,31 @@ mod tests {
         let hand = doc.skeleton.bone_index("hand_l").unwrap_or(0);
         let camera = Camera::default();
         let vp = ViewportRect::from_size(Vec2::new(800.0, 600.0));
-        let mut drag = IkDrag::new(&doc.skeleton, &world, hand, &camera, vp, Vec2::new(400.0, 300.0));
+        let mut drag = IkDrag::new(
+            &doc.skeleton,
+            &world,
+            hand,
+            &camera,
+            vp,
+            Vec2::new(400.0, 300.0),
+        );
         drag.target += Vec3::new(-0.1, 0.15, 0.1);
-        let options = IkOptions { lock_root: false, ..IkOptions::default() };
+        let options = IkOptions {
+            lock_root: false,
+            ..IkOptions::default()
+        };
         let mut buffers = IkBuffers::default();
         let readout = buffers.solve(&doc, &mut drag, &options, 7).expect("solves");
         let after = world_transforms(&doc.skeleton, &buffers.pose);
         let reached = after[hand].transform_point3(drag.point);
-        assert!(reached.distance(drag.target) < 1e-3, "residual {}", readout.residual);
-        assert!(Vec3::from(after[foot].translation).distance(Vec3::from(world[foot].translation)) < 2e-3);
+        assert!(
+            reached.distance(drag.target) < 1e-3,
+            "residual {}",
+            readout.residual
+        );
+        assert!(
+            Vec3::from(after[foot].translation).distance(Vec3::from(world[foot].translation))
+                < 2e-3
+        );
     }
 }

@@ -17,7 +17,13 @@ use crate::model::edit::EditCommand;
 const POINTS_PER_NOTCH: f32 = 40.0;
 
 /// Applies this frame's viewport shortcuts (views, projection, framing, pins).
-pub(super) fn keys(egui_ctx: &egui::Context, state: &mut ViewportState, ctx: &ViewContext, viewport: ViewportRect, actions: &mut Vec<Action>) {
+pub(super) fn keys(
+    egui_ctx: &egui::Context,
+    state: &mut ViewportState,
+    ctx: &ViewContext,
+    viewport: ViewportRect,
+    actions: &mut Vec<Action>,
+) {
     let camera = &mut state.options.camera;
     for command in shortcuts::take_pressed(egui_ctx, Handler::Viewport) {
         match command {
@@ -41,18 +47,31 @@ pub(super) fn keys(egui_ctx: &egui::Context, state: &mut ViewportState, ctx: &Vi
 }
 
 /// Navigation, hover, selection and drags on the viewport's `response`.
-pub(super) fn pointer(ui: &egui::Ui, response: &egui::Response, state: &mut ViewportState, ctx: &ViewContext, viewport: ViewportRect, actions: &mut Vec<Action>) {
+pub(super) fn pointer(
+    ui: &egui::Ui,
+    response: &egui::Response,
+    state: &mut ViewportState,
+    ctx: &ViewContext,
+    viewport: ViewportRect,
+    actions: &mut Vec<Action>,
+) {
     let modifiers = ui.input(|i| i.modifiers);
     if let Some(Drag::Ik(drag)) = &mut state.drag {
         // The wheel sets the chain length while dragging (and does not zoom).
-        let scroll = ui.ctx().input_mut(|i| std::mem::take(&mut i.smooth_scroll_delta).y);
+        let scroll = ui
+            .ctx()
+            .input_mut(|i| std::mem::take(&mut i.smooth_scroll_delta).y);
         drag.wheel += scroll / POINTS_PER_NOTCH;
         let steps = drag.wheel.trunc();
         if steps != 0.0 {
             drag.wheel -= steps;
             let ik = &mut state.options.ik;
             let total = state.chain_total.max(1);
-            let current = if ik.chain_length == 0 { total } else { ik.chain_length.min(total) };
+            let current = if ik.chain_length == 0 {
+                total
+            } else {
+                ik.chain_length.min(total)
+            };
             let wanted = (current as i64 + steps as i64).clamp(1, total as i64) as usize;
             ik.chain_length = if wanted >= total { 0 } else { wanted };
             drag.dirty = true;
@@ -72,19 +91,32 @@ pub(super) fn pointer(ui: &egui::Ui, response: &egui::Response, state: &mut View
     let doc = ctx.document;
     let bones = doc.skeleton.bones();
     let consistent = ctx.world_from_bone.len() == bones.len();
-    let cursor = response.hover_pos().or_else(|| response.interact_pointer_pos()).map(|p| Vec2::new(p.x, p.y));
+    let cursor = response
+        .hover_pos()
+        .or_else(|| response.interact_pointer_pos())
+        .map(|p| Vec2::new(p.x, p.y));
 
     if state.drag.is_none() {
-        let hit = cursor.and_then(|c| state.gizmo.as_ref().and_then(|g| g.hit(&camera, viewport, c)));
+        let hit = cursor.and_then(|c| {
+            state
+                .gizmo
+                .as_ref()
+                .and_then(|g| g.hit(&camera, viewport, c))
+        });
         state.hover_handle = hit.map(|(h, _)| h);
         state.hover = match (cursor, hit, consistent) {
-            (Some(c), None, true) => pick::pick_bone(&camera, viewport, ctx.world_from_bone, bones, c).map(|p| p.bone),
+            (Some(c), None, true) => {
+                pick::pick_bone(&camera, viewport, ctx.world_from_bone, bones, c).map(|p| p.bone)
+            }
             _ => None,
         };
     }
 
     if response.drag_started_by(PointerButton::Primary) && !modifiers.alt && consistent {
-        let press = ui.input(|i| i.pointer.press_origin()).map(|p| Vec2::new(p.x, p.y)).or(cursor);
+        let press = ui
+            .input(|i| i.pointer.press_origin())
+            .map(|p| Vec2::new(p.x, p.y))
+            .or(cursor);
         if let Some(press) = press {
             start_drag(state, ctx, viewport, press, actions);
         }
@@ -92,56 +124,126 @@ pub(super) fn pointer(ui: &egui::Ui, response: &egui::Response, state: &mut View
     if let (Some(c), true) = (cursor, response.dragged_by(PointerButton::Primary)) {
         continue_drag(state, ctx, viewport, c, actions);
     }
-    if state.drag.is_some() && (response.drag_stopped() || !ui.input(|i| i.pointer.primary_down())) {
+    if state.drag.is_some() && (response.drag_stopped() || !ui.input(|i| i.pointer.primary_down()))
+    {
         state.drag = None;
         actions.push(Action::EndGesture);
     }
     if response.clicked_by(PointerButton::Primary) && !modifiers.alt && consistent {
-        let on_gizmo = cursor.is_some_and(|c| state.gizmo.as_ref().is_some_and(|g| g.hit(&camera, viewport, c).is_some()));
+        let on_gizmo = cursor.is_some_and(|c| {
+            state
+                .gizmo
+                .as_ref()
+                .is_some_and(|g| g.hit(&camera, viewport, c).is_some())
+        });
         if !on_gizmo {
-            let picked = cursor.and_then(|c| pick::pick_bone(&camera, viewport, ctx.world_from_bone, bones, c));
+            let picked = cursor
+                .and_then(|c| pick::pick_bone(&camera, viewport, ctx.world_from_bone, bones, c));
             actions.push(Action::Select(picked.map(|p| p.bone)));
         }
     }
 }
 
 /// Begins a gizmo drag (on a handle of the selection's gizmo) or an IK drag (on a bone).
-fn start_drag(state: &mut ViewportState, ctx: &ViewContext, viewport: ViewportRect, press: Vec2, actions: &mut Vec<Action>) {
+fn start_drag(
+    state: &mut ViewportState,
+    ctx: &ViewContext,
+    viewport: ViewportRect,
+    press: Vec2,
+    actions: &mut Vec<Action>,
+) {
     let camera = state.options.camera;
     let doc = ctx.document;
     if let Some(g) = &state.gizmo
         && let Some((handle, point)) = g.hit(&camera, viewport, press)
     {
         let range = doc.skeleton.layout().bone_dofs(g.bone);
-        let verb = if matches!(handle, Handle::Arrow(_)) { "Move" } else { "Rotate" };
-        actions.push(Action::BeginGesture(format!("{verb} {}", doc.skeleton.bones()[g.bone].name)));
-        state.drag = Some(Drag::Gizmo(GizmoDrag::new(g.clone(), handle, point, press, &doc.pose[range])));
+        let verb = if matches!(handle, Handle::Arrow(_)) {
+            "Move"
+        } else {
+            "Rotate"
+        };
+        actions.push(Action::BeginGesture(format!(
+            "{verb} {}",
+            doc.skeleton.bones()[g.bone].name
+        )));
+        state.drag = Some(Drag::Gizmo(GizmoDrag::new(
+            g.clone(),
+            handle,
+            point,
+            press,
+            &doc.pose[range],
+        )));
         return;
     }
-    let Some(picked) = pick::pick_bone(&camera, viewport, ctx.world_from_bone, doc.skeleton.bones(), press) else { return };
+    let Some(picked) = pick::pick_bone(
+        &camera,
+        viewport,
+        ctx.world_from_bone,
+        doc.skeleton.bones(),
+        press,
+    ) else {
+        return;
+    };
     if ctx.selection != Some(picked.bone) {
         actions.push(Action::Select(Some(picked.bone)));
     }
-    actions.push(Action::BeginGesture(format!("IK drag {}", doc.skeleton.bones()[picked.bone].name)));
-    let drag = IkDrag::new(&doc.skeleton, ctx.world_from_bone, picked.bone, &camera, viewport, press);
-    state.chain_total = super::ik_drag::chain_bones(&doc.skeleton, drag.bone, drag.point, state.options.ik.chain_length, state.options.ik.lock_root, &mut state.chain);
+    actions.push(Action::BeginGesture(format!(
+        "IK drag {}",
+        doc.skeleton.bones()[picked.bone].name
+    )));
+    let drag = IkDrag::new(
+        &doc.skeleton,
+        ctx.world_from_bone,
+        picked.bone,
+        &camera,
+        viewport,
+        press,
+    );
+    state.chain_total = super::ik_drag::chain_bones(
+        &doc.skeleton,
+        drag.bone,
+        drag.point,
+        state.options.ik.chain_length,
+        state.options.ik.lock_root,
+        &mut state.chain,
+    );
     state.drag = Some(Drag::Ik(drag));
     state.readout = None;
 }
 
 /// Updates the drag in progress for the cursor at `cursor` and emits the new pose.
-fn continue_drag(state: &mut ViewportState, ctx: &ViewContext, viewport: ViewportRect, cursor: Vec2, actions: &mut Vec<Action>) {
+fn continue_drag(
+    state: &mut ViewportState,
+    ctx: &ViewContext,
+    viewport: ViewportRect,
+    cursor: Vec2,
+    actions: &mut Vec<Action>,
+) {
     let camera = state.options.camera;
     let doc = ctx.document;
     match &mut state.drag {
         Some(Drag::Gizmo(drag)) => {
             let bone = drag.gizmo.bone;
-            let Some(joint) = doc.skeleton.bones().get(bone).map(|b| &b.joint) else { return };
+            let Some(joint) = doc.skeleton.bones().get(bone).map(|b| &b.joint) else {
+                return;
+            };
             state.pose.clear();
             state.pose.extend_from_slice(&doc.pose);
             let range = doc.skeleton.layout().bone_dofs(bone);
-            if drag.apply(joint, &camera, viewport, cursor, ctx.enforce_limits, &mut state.pose[range]) && state.pose != doc.pose {
-                actions.push(Action::Edit(EditCommand::SetPose { pose: state.pose.clone(), label: "Gizmo".into() }));
+            if drag.apply(
+                joint,
+                &camera,
+                viewport,
+                cursor,
+                ctx.enforce_limits,
+                &mut state.pose[range],
+            ) && state.pose != doc.pose
+            {
+                actions.push(Action::Edit(EditCommand::SetPose {
+                    pose: state.pose.clone(),
+                    label: "Gizmo".into(),
+                }));
             }
         }
         Some(Drag::Ik(drag)) => {
@@ -150,10 +252,16 @@ fn continue_drag(state: &mut ViewportState, ctx: &ViewContext, viewport: Viewpor
             if settled {
                 return;
             }
-            if let Some(readout) = state.ik.solve(doc, drag, &state.options.ik, state.chain.len()) {
+            if let Some(readout) = state
+                .ik
+                .solve(doc, drag, &state.options.ik, state.chain.len())
+            {
                 state.readout = Some(readout);
                 if state.ik.pose != doc.pose {
-                    actions.push(Action::Edit(EditCommand::SetPose { pose: state.ik.pose.clone(), label: "IK".into() }));
+                    actions.push(Action::Edit(EditCommand::SetPose {
+                        pose: state.ik.pose.clone(),
+                        label: "IK".into(),
+                    }));
                 }
             }
         }

@@ -67,8 +67,16 @@ pub struct MeshOptions {
 
 /// Weight `w` (0..1) as a blue → green → red heat color.
 pub fn heat_color(w: f32) -> Rgba {
-    let w = if w.is_finite() { w.clamp(0.0, 1.0) } else { 0.0 };
-    let (r, g, b) = if w < 0.5 { (0.0, 2.0 * w, 1.0 - 2.0 * w) } else { (2.0 * w - 1.0, 2.0 - 2.0 * w, 0.0) };
+    let w = if w.is_finite() {
+        w.clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    let (r, g, b) = if w < 0.5 {
+        (0.0, 2.0 * w, 1.0 - 2.0 * w)
+    } else {
+        (2.0 * w - 1.0, 2.0 - 2.0 * w, 0.0)
+    };
     [0.1 + 0.9 * r, 0.1 + 0.8 * g, 0.15 + 0.85 * b, 1.0]
 }
 
@@ -84,12 +92,25 @@ pub fn influence_color(count: u8) -> Rgba {
 
 /// The number of bones with positive weight at each vertex.
 pub fn influence_counts(mesh: &SkinnedMesh) -> Vec<u8> {
-    (0..mesh.vertex_count()).map(|v| mesh.influences().of_vertex(v).filter(|(_, w)| *w > 0.0).count().min(255) as u8).collect()
+    (0..mesh.vertex_count())
+        .map(|v| {
+            mesh.influences()
+                .of_vertex(v)
+                .filter(|(_, w)| *w > 0.0)
+                .count()
+                .min(255) as u8
+        })
+        .collect()
 }
 
 /// The width of the bind-pose mesh along X (the comparison copy's offset), meters.
 fn width_along_x(mesh: &SkinnedMesh) -> f32 {
-    let (lo, hi) = mesh.positions().iter().fold((f32::INFINITY, f32::NEG_INFINITY), |(lo, hi), p| (lo.min(p.x), hi.max(p.x)));
+    let (lo, hi) = mesh
+        .positions()
+        .iter()
+        .fold((f32::INFINITY, f32::NEG_INFINITY), |(lo, hi), p| {
+            (lo.min(p.x), hi.max(p.x))
+        });
     if hi > lo { hi - lo } else { 1.0 }
 }
 
@@ -105,17 +126,30 @@ pub struct SkinnedCopy {
 impl SkinnedCopy {
     /// Skins `mesh` with `method` and writes vertices offset by `offset`, colored per `colors`.
     /// Returns false when the mesh cannot be skinned with these transforms.
-    pub fn update(&mut self, mesh: &SkinnedMesh, world_from_bone: &[Affine3A], method: SkinningMethod, offset: Vec3, colors: &VertexColors) -> bool {
+    pub fn update(
+        &mut self,
+        mesh: &SkinnedMesh,
+        world_from_bone: &[Affine3A],
+        method: SkinningMethod,
+        offset: Vec3,
+        colors: &VertexColors,
+    ) -> bool {
         if self.skinner.update(mesh, world_from_bone, method).is_err() {
             return false;
         }
         self.vertices.clear();
         let s = &self.skinner;
-        self.vertices.extend(s.positions.iter().zip(&s.normals).enumerate().map(|(v, (p, n))| SolidVertex {
-            pos: (*p + offset).to_array(),
-            normal: n.to_array(),
-            color: colors.color(v),
-        }));
+        self.vertices.extend(
+            s.positions
+                .iter()
+                .zip(&s.normals)
+                .enumerate()
+                .map(|(v, (p, n))| SolidVertex {
+                    pos: (*p + offset).to_array(),
+                    normal: n.to_array(),
+                    color: colors.color(v),
+                }),
+        );
         true
     }
 }
@@ -175,8 +209,17 @@ pub struct MeshView {
 impl MeshView {
     /// Brings the GPU meshes up to date with `meshes` at `world_from_bone` (document revision
     /// `revision`); allocates only when the meshes were replaced.
-    pub fn update(&mut self, render_state: &RenderState, renderer: &ViewportRenderer, meshes: &[SkinnedMesh], world_from_bone: &[Affine3A], revision: u64, options: MeshOptions) {
-        let same = self.key.len() == meshes.len() && self.key.iter().zip(meshes).all(|(k, m)| *k == mesh_key(m));
+    pub fn update(
+        &mut self,
+        render_state: &RenderState,
+        renderer: &ViewportRenderer,
+        meshes: &[SkinnedMesh],
+        world_from_bone: &[Affine3A],
+        revision: u64,
+        options: MeshOptions,
+    ) {
+        let same = self.key.len() == meshes.len()
+            && self.key.iter().zip(meshes).all(|(k, m)| *k == mesh_key(m));
         if !same {
             self.rebuild(render_state, renderer, meshes);
         }
@@ -195,20 +238,45 @@ impl MeshView {
                 (WeightView::Influences, _) => VertexColors::Counts(&entry.counts),
                 _ => VertexColors::Plain(palette::MESH_SURFACE),
             };
-            let wire = if matches!(colors, VertexColors::Plain(_)) { palette::MESH_WIRE } else { [0.0; 4] };
-            let method = if options.compare { SkinningMethod::Lbs } else { options.method };
-            if entry.main.update(mesh, world_from_bone, method, Vec3::ZERO, &colors) {
-                entry.gpu.write_vertices(&render_state.queue, &entry.main.vertices);
+            let wire = if matches!(colors, VertexColors::Plain(_)) {
+                palette::MESH_WIRE
+            } else {
+                [0.0; 4]
+            };
+            let method = if options.compare {
+                SkinningMethod::Lbs
+            } else {
+                options.method
+            };
+            if entry
+                .main
+                .update(mesh, world_from_bone, method, Vec3::ZERO, &colors)
+            {
+                entry
+                    .gpu
+                    .write_vertices(&render_state.queue, &entry.main.vertices);
                 entry.gpu.set_wire_color(&render_state.queue, wire);
             }
             if options.compare {
                 if entry.compare_gpu.is_none() {
-                    entry.compare_gpu = MeshGpu::new(&render_state.device, renderer.pipelines(), mesh.indices(), mesh.vertex_count() as u32).ok();
+                    entry.compare_gpu = MeshGpu::new(
+                        &render_state.device,
+                        renderer.pipelines(),
+                        mesh.indices(),
+                        mesh.vertex_count() as u32,
+                    )
+                    .ok();
                 }
                 if let Some(gpu) = &mut entry.compare_gpu {
                     gpu.display = display;
                     let offset = Vec3::X * entry.width * 1.15;
-                    if entry.compare.update(mesh, world_from_bone, SkinningMethod::Dqs, offset, &colors) {
+                    if entry.compare.update(
+                        mesh,
+                        world_from_bone,
+                        SkinningMethod::Dqs,
+                        offset,
+                        &colors,
+                    ) {
                         gpu.write_vertices(&render_state.queue, &entry.compare.vertices);
                         gpu.set_wire_color(&render_state.queue, wire);
                     }
@@ -219,13 +287,23 @@ impl MeshView {
     }
 
     /// Uploads the topology of every mesh anew.
-    fn rebuild(&mut self, render_state: &RenderState, renderer: &ViewportRenderer, meshes: &[SkinnedMesh]) {
+    fn rebuild(
+        &mut self,
+        render_state: &RenderState,
+        renderer: &ViewportRenderer,
+        meshes: &[SkinnedMesh],
+    ) {
         self.entries.clear();
         self.shown = None;
         self.error = None;
         self.key = meshes.iter().map(mesh_key).collect();
         for mesh in meshes {
-            match MeshGpu::new(&render_state.device, renderer.pipelines(), mesh.indices(), mesh.vertex_count() as u32) {
+            match MeshGpu::new(
+                &render_state.device,
+                renderer.pipelines(),
+                mesh.indices(),
+                mesh.vertex_count() as u32,
+            ) {
                 Ok(gpu) => self.entries.push(MeshEntry {
                     gpu,
                     compare_gpu: None,
@@ -246,8 +324,15 @@ impl MeshView {
     /// Calls `f` with the GPU meshes to draw (main copies, then comparison copies when on).
     pub fn with_gpu_meshes<R>(&self, compare: bool, f: impl FnOnce(&[&MeshGpu]) -> R) -> R {
         const INLINE: usize = 16;
-        let Some(first) = self.entries.first() else { return f(&[]) };
-        let copies = self.entries.iter().map(|e| &e.gpu).chain(self.entries.iter().filter(|_| compare).filter_map(|e| e.compare_gpu.as_ref()));
+        let Some(first) = self.entries.first() else {
+            return f(&[]);
+        };
+        let copies = self.entries.iter().map(|e| &e.gpu).chain(
+            self.entries
+                .iter()
+                .filter(|_| compare)
+                .filter_map(|e| e.compare_gpu.as_ref()),
+        );
         let count = self.entries.len() * if compare { 2 } else { 1 };
         if count <= INLINE {
             let mut inline = [&first.gpu; INLINE];
@@ -266,12 +351,18 @@ impl MeshView {
 
 /// A mesh's identity: where its data lives and how big it is.
 fn mesh_key(mesh: &SkinnedMesh) -> (usize, usize, usize) {
-    (mesh.positions().as_ptr() as usize, mesh.vertex_count(), mesh.indices().len())
+    (
+        mesh.positions().as_ptr() as usize,
+        mesh.vertex_count(),
+        mesh.indices().len(),
+    )
 }
 
 /// Total vertices and triangles of `meshes` (for the status bar).
 pub fn mesh_counts(meshes: &[SkinnedMesh]) -> (usize, usize) {
-    meshes.iter().fold((0, 0), |(v, t), m| (v + m.vertex_count(), t + m.triangle_count()))
+    meshes.iter().fold((0, 0), |(v, t), m| {
+        (v + m.vertex_count(), t + m.triangle_count())
+    })
 }
 
 #[cfg(test)]
@@ -301,15 +392,36 @@ mod tests {
         let world = fk::world_transforms(&skeleton, &skeleton.rest_pose());
         let mut copy = SkinnedCopy::default();
         let offset = Vec3::new(2.0, 0.0, 0.0);
-        assert!(copy.update(mesh, &world, SkinningMethod::Dqs, offset, &VertexColors::Plain(palette::MESH_SURFACE)));
+        assert!(copy.update(
+            mesh,
+            &world,
+            SkinningMethod::Dqs,
+            offset,
+            &VertexColors::Plain(palette::MESH_SURFACE)
+        ));
         assert_eq!(copy.vertices.len(), mesh.vertex_count());
         let capacity = copy.vertices.capacity();
-        assert!(copy.update(mesh, &world, SkinningMethod::Lbs, offset, &VertexColors::Plain(palette::MESH_SURFACE)));
-        assert_eq!(copy.vertices.capacity(), capacity, "the vertex buffer is reused");
+        assert!(copy.update(
+            mesh,
+            &world,
+            SkinningMethod::Lbs,
+            offset,
+            &VertexColors::Plain(palette::MESH_SURFACE)
+        ));
+        assert_eq!(
+            copy.vertices.capacity(),
+            capacity,
+            "the vertex buffer is reused"
+        );
         let counts = influence_counts(mesh);
         assert!(counts.iter().all(|&c| (1..=4).contains(&c)));
         // The body's bind pose is the rest pose: skinned positions are the bind positions + offset.
-        let worst = copy.vertices.iter().zip(mesh.positions()).map(|(v, p)| (Vec3::from(v.pos) - offset - *p).length()).fold(0.0f32, f32::max);
+        let worst = copy
+            .vertices
+            .iter()
+            .zip(mesh.positions())
+            .map(|(v, p)| (Vec3::from(v.pos) - offset - *p).length())
+            .fold(0.0f32, f32::max);
         assert!(worst < 1e-4, "{worst}");
     }
 }

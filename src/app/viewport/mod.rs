@@ -88,16 +88,20 @@ impl Default for ViewOptions {
 pub struct FrameTimings {
     /// Filling the draw lists and skinning, milliseconds.
     pub fill_ms: f32,
-    /// Uploading and encoding the render passes, milliseconds.
+    /// Skinning the meshes and writing their vertices, milliseconds.
+    pub skin_ms: f32,
+    /// Uploading, encoding and submitting the render passes, milliseconds (on a software
+    /// rasterizer this includes rendering).
     pub render_ms: f32,
     /// Frames measured.
     pub frames: u64,
 }
 
 impl FrameTimings {
-    fn add(&mut self, fill_ms: f32, render_ms: f32) {
+    fn add(&mut self, fill_ms: f32, skin_ms: f32, render_ms: f32) {
         let k = if self.frames == 0 { 1.0 } else { 0.05 };
         self.fill_ms += (fill_ms - self.fill_ms) * k;
+        self.skin_ms += (skin_ms - self.skin_ms) * k;
         self.render_ms += (render_ms - self.render_ms) * k;
         self.frames += 1;
     }
@@ -141,8 +145,16 @@ pub struct ViewportState {
 impl ViewportState {
     /// A viewport with the options saved in `storage` (defaults when absent or unreadable).
     pub fn load(storage: Option<&dyn eframe::Storage>) -> ViewportState {
-        let options = storage.and_then(|s| eframe::get_value::<ViewOptions>(s, VIEW_OPTIONS_KEY)).unwrap_or_default();
-        ViewportState { options: ViewOptions { camera: options.camera.sanitized(), ..options }, ..ViewportState::default() }
+        let options = storage
+            .and_then(|s| eframe::get_value::<ViewOptions>(s, VIEW_OPTIONS_KEY))
+            .unwrap_or_default();
+        ViewportState {
+            options: ViewOptions {
+                camera: options.camera.sanitized(),
+                ..options
+            },
+            ..ViewportState::default()
+        }
     }
 
     /// Saves the options into `storage`.
@@ -204,12 +216,25 @@ impl ViewportState {
     }
 
     /// Draws the IK panel (settings, pin button, live read-out) into `ui`.
-    pub fn ik_panel(&mut self, ui: &mut egui::Ui, view: &super::panels::View, actions: &mut Vec<Action>) {
+    pub fn ik_panel(
+        &mut self,
+        ui: &mut egui::Ui,
+        view: &super::panels::View,
+        actions: &mut Vec<Action>,
+    ) {
         let dragging = match &self.drag {
             Some(Drag::Ik(d)) => Some(d.bone),
             _ => None,
         };
-        super::panels::ik_panel::ik_panel(ui, &mut self.options.ik, self.readout.as_ref(), dragging, self.chain_total, view, actions);
+        super::panels::ik_panel::ik_panel(
+            ui,
+            &mut self.options.ik,
+            self.readout.as_ref(),
+            dragging,
+            self.chain_total,
+            view,
+            actions,
+        );
     }
 }
 
@@ -217,7 +242,12 @@ impl ViewportState {
 ///
 /// `frame` supplies the wgpu render state; without one (headless tests, a GL backend) the bones
 /// are painted as lines and everything else (picking, gizmo, IK) works the same.
-pub fn show(ui: &mut egui::Ui, frame: Option<&eframe::Frame>, state: &mut ViewportState, ctx: &ViewContext) -> Vec<Action> {
+pub fn show(
+    ui: &mut egui::Ui,
+    frame: Option<&eframe::Frame>,
+    state: &mut ViewportState,
+    ctx: &ViewContext,
+) -> Vec<Action> {
     let mut actions = Vec::new();
     toolbar::toolbar(ui, &mut state.options, ctx.document);
     let rect = ui.available_rect_before_wrap();
@@ -237,38 +267,77 @@ pub fn show(ui: &mut egui::Ui, frame: Option<&eframe::Frame>, state: &mut Viewpo
         selection: ctx.selection,
     };
     let filled = Instant::now();
+    let mut skinned = filled;
     let response = match render_state {
         Some(rs) => {
             let single = state.single_sampled;
             let renderer = state.renderer.get_or_insert_with(|| {
                 let formats = TargetFormats::for_adapter(&rs.adapter);
-                ViewportRenderer::with_formats(&rs.device, if single { formats.single_sampled() } else { formats })
+                ViewportRenderer::with_formats(
+                    &rs.device,
+                    if single {
+                        formats.single_sampled()
+                    } else {
+                        formats
+                    },
+                )
             });
-            state.meshes.update(rs, renderer, &ctx.document.meshes, ctx.world_from_bone, ctx.revision, mesh_options);
+            state.meshes.update(
+                rs,
+                renderer,
+                &ctx.document.meshes,
+                ctx.world_from_bone,
+                ctx.revision,
+                mesh_options,
+            );
+            skinned = Instant::now();
             let camera = state.options.camera;
             let (scene, meshes) = (&state.scene, &state.meshes);
-            meshes.with_gpu_meshes(mesh_options.compare, |gpu| render::show(ui, rs, renderer, &camera, scene, gpu))
+            meshes.with_gpu_meshes(mesh_options.compare, |gpu| {
+                render::show(ui, rs, renderer, &camera, scene, gpu)
+            })
         }
         None => {
-            let (rect, response) = ui.allocate_exact_size(rect.size(), egui::Sense::click_and_drag());
+            let (rect, response) =
+                ui.allocate_exact_size(rect.size(), egui::Sense::click_and_drag());
             let painter = ui.painter_at(rect);
-            overlays::fallback_bones(&painter, viewport, &state.options.camera, ctx.document, ctx.world_from_bone, ctx.selection, state.hover);
+            overlays::fallback_bones(
+                &painter,
+                viewport,
+                &state.options.camera,
+                ctx.document,
+                ctx.world_from_bone,
+                ctx.selection,
+                state.hover,
+            );
             response
         }
     };
     let rendered = Instant::now();
-    state.timings.add((filled - started).as_secs_f32() * 1e3, (rendered - filled).as_secs_f32() * 1e3);
+    let ms = |from: Instant, to: Instant| (to - from).as_secs_f32() * 1e3;
+    state.timings.add(
+        ms(started, filled),
+        ms(filled, skinned),
+        ms(skinned, rendered),
+    );
     if let Some(e) = &state.meshes.error
         && !state.mesh_error_reported
     {
         state.mesh_error_reported = true;
-        actions.push(Action::Notify(super::panels::notifications::Level::Warning, e.clone()));
+        actions.push(Action::Notify(
+            super::panels::notifications::Level::Warning,
+            e.clone(),
+        ));
     }
 
     input::pointer(ui, &response, state, ctx, viewport, &mut actions);
 
     let painter = ui.painter_at(response.rect);
-    let pins = if ctx.document.pins.is_empty() { "" } else { " · pinned bones hold during IK" };
+    let pins = if ctx.document.pins.is_empty() {
+        ""
+    } else {
+        " · pinned bones hold during IK"
+    };
     overlays::view_label(&painter, response.rect, &state.options.camera, pins);
     overlays::orientation_gizmo(&painter, response.rect, &state.options.camera);
     if state.options.names_on_hover
@@ -284,7 +353,10 @@ pub fn show(ui: &mut egui::Ui, frame: Option<&eframe::Frame>, state: &mut Viewpo
 /// Frames the whole rig when a different document shows up.
 fn frame_new_document(state: &mut ViewportState, ctx: &ViewContext, viewport: ViewportRect) {
     let doc = ctx.document;
-    let same = state.framed.as_ref().is_some_and(|(name, n)| *name == doc.name && *n == doc.skeleton.len());
+    let same = state
+        .framed
+        .as_ref()
+        .is_some_and(|(name, n)| *name == doc.name && *n == doc.skeleton.len());
     if same || ctx.world_from_bone.len() != doc.skeleton.len() {
         return;
     }
@@ -298,24 +370,41 @@ fn frame_new_document(state: &mut ViewportState, ctx: &ViewContext, viewport: Vi
 fn frame_all(camera: &mut Camera, ctx: &ViewContext, viewport: ViewportRect) {
     let mut lo = Vec3::splat(f32::INFINITY);
     let mut hi = Vec3::splat(f32::NEG_INFINITY);
-    for (world, bone) in ctx.world_from_bone.iter().zip(ctx.document.skeleton.bones()) {
+    for (world, bone) in ctx
+        .world_from_bone
+        .iter()
+        .zip(ctx.document.skeleton.bones())
+    {
         let (head, tail) = pick::bone_segment(world, bone);
         lo = lo.min(head).min(tail);
         hi = hi.max(head).max(tail);
     }
     if lo.is_finite() && hi.is_finite() {
-        camera.frame((lo + hi) * 0.5, ((hi - lo).length() * 0.5).max(0.05), viewport.aspect());
+        camera.frame(
+            (lo + hi) * 0.5,
+            ((hi - lo).length() * 0.5).max(0.05),
+            viewport.aspect(),
+        );
     }
 }
 
 /// Fits the camera to the selected bone.
 fn frame_selected(camera: &mut Camera, ctx: &ViewContext, viewport: ViewportRect) {
-    let Some((world, bone)) = ctx.selection.and_then(|b| Some((ctx.world_from_bone.get(b)?, ctx.document.skeleton.bones().get(b)?))) else {
+    let Some((world, bone)) = ctx.selection.and_then(|b| {
+        Some((
+            ctx.world_from_bone.get(b)?,
+            ctx.document.skeleton.bones().get(b)?,
+        ))
+    }) else {
         frame_all(camera, ctx, viewport);
         return;
     };
     let (head, tail) = pick::bone_segment(world, bone);
-    camera.frame((head + tail) * 0.5, (head.distance(tail) * 0.75).max(0.08), viewport.aspect());
+    camera.frame(
+        (head + tail) * 0.5,
+        (head.distance(tail) * 0.75).max(0.08),
+        viewport.aspect(),
+    );
 }
 
 /// Fills the draw lists for this frame (no allocation once the lists have grown).
@@ -332,20 +421,43 @@ fn fill(state: &mut ViewportState, ctx: &ViewContext, viewport: ViewportRect) {
         return;
     }
     if state.options.onion {
-        state.onion.update(doc, ctx.revision, state.options.onion_count);
+        state
+            .onion
+            .update(doc, ctx.revision, state.options.onion_count);
         state.onion.draw(&mut state.scene.lines, doc);
     }
     match &state.drag {
         Some(Drag::Ik(d)) => {
-            state.chain_total = ik_drag::chain_bones(&doc.skeleton, d.bone, d.point, state.options.ik.chain_length, state.options.ik.lock_root, &mut state.chain);
+            state.chain_total = ik_drag::chain_bones(
+                &doc.skeleton,
+                d.bone,
+                d.point,
+                state.options.ik.chain_length,
+                state.options.ik.lock_root,
+                &mut state.chain,
+            );
         }
         _ => state.chain.clear(),
     }
-    let style = BoneStyle { selection: ctx.selection, hover: state.hover, chain: &state.chain, xray: state.options.xray };
+    let style = BoneStyle {
+        selection: ctx.selection,
+        hover: state.hover,
+        chain: &state.chain,
+        xray: state.options.xray,
+    };
     draw_bones::draw_skeleton(&mut state.scene, doc, ctx.world_from_bone, &style);
     state.gizmo = match &state.drag {
         Some(Drag::Ik(_)) => None,
-        _ => ctx.selection.and_then(|b| gizmo::layout(&doc.skeleton, ctx.world_from_bone, &doc.pose, b, &camera, viewport)),
+        _ => ctx.selection.and_then(|b| {
+            gizmo::layout(
+                &doc.skeleton,
+                ctx.world_from_bone,
+                &doc.pose,
+                b,
+                &camera,
+                viewport,
+            )
+        }),
     };
     if let Some(g) = &state.gizmo {
         let active = match &state.drag {
@@ -360,8 +472,19 @@ fn fill(state: &mut ViewportState, ctx: &ViewContext, viewport: ViewportRect) {
         let lines = &mut state.scene.overlay_lines;
         lines.wide_line(effector, d.target, draw_bones::PIN, 1.5);
         for axis in [camera.right() + camera.up(), camera.right() - camera.up()] {
-            lines.wide_line(d.target - axis * size, d.target + axis * size, [1.0, 1.0, 0.3, 1.0], 2.0);
+            lines.wide_line(
+                d.target - axis * size,
+                d.target + axis * size,
+                [1.0, 1.0, 0.3, 1.0],
+                2.0,
+            );
         }
-        lines.circle(d.target, camera.back(), size * 1.2, [1.0, 1.0, 0.3, 1.0], 1.5);
+        lines.circle(
+            d.target,
+            camera.back(),
+            size * 1.2,
+            [1.0, 1.0, 0.3, 1.0],
+            1.5,
+        );
     }
 }

@@ -49,7 +49,11 @@ impl OnionCache {
     pub fn draw(&self, lines: &mut LineList, doc: &Document) {
         for (offset, world) in &self.ghosts {
             let alpha = 0.45 / offset.unsigned_abs().max(1) as f32;
-            let color = if *offset < 0 { [1.0, 0.55, 0.45, alpha] } else { [0.45, 0.75, 1.0, alpha] };
+            let color = if *offset < 0 {
+                [1.0, 0.55, 0.45, alpha]
+            } else {
+                [0.45, 0.75, 1.0, alpha]
+            };
             draw_ghost(lines, doc, world, color);
         }
     }

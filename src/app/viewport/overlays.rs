@@ -24,9 +24,20 @@ pub fn bone_name(painter: &Painter, cursor: Pos2, name: &str) {
 
 /// The world axes as seen by `camera`, drawn in the top right corner of `rect` (back axes first).
 pub fn orientation_gizmo(painter: &Painter, rect: Rect, camera: &Camera) {
-    let center = pos2(rect.right() - ORIENTATION_RADIUS - 14.0, rect.top() + ORIENTATION_RADIUS + 14.0);
-    painter.circle_filled(center, ORIENTATION_RADIUS + 8.0, Color32::from_white_alpha(10));
-    let axes = [(Vec3::X, "X", Color32::from_rgb(255, 51, 82)), (Vec3::Y, "Y", Color32::from_rgb(139, 220, 0)), (Vec3::Z, "Z", Color32::from_rgb(40, 144, 255))];
+    let center = pos2(
+        rect.right() - ORIENTATION_RADIUS - 14.0,
+        rect.top() + ORIENTATION_RADIUS + 14.0,
+    );
+    painter.circle_filled(
+        center,
+        ORIENTATION_RADIUS + 8.0,
+        Color32::from_white_alpha(10),
+    );
+    let axes = [
+        (Vec3::X, "X", Color32::from_rgb(255, 51, 82)),
+        (Vec3::Y, "Y", Color32::from_rgb(139, 220, 0)),
+        (Vec3::Z, "Z", Color32::from_rgb(40, 144, 255)),
+    ];
     let (right, up, back) = (camera.right(), camera.up(), camera.back());
     let mut order = [0usize, 1, 2];
     order.sort_by(|&a, &b| axes[a].0.dot(back).total_cmp(&axes[b].0.dot(back)));
@@ -34,18 +45,32 @@ pub fn orientation_gizmo(painter: &Painter, rect: Rect, camera: &Camera) {
         let (axis, label, color) = axes[i];
         let tip = center + vec2(axis.dot(right), -axis.dot(up)) * ORIENTATION_RADIUS;
         let front = axis.dot(back) >= -1e-3;
-        let color = if front { color } else { color.gamma_multiply(0.55) };
+        let color = if front {
+            color
+        } else {
+            color.gamma_multiply(0.55)
+        };
         painter.line_segment([center, tip], Stroke::new(2.0, color));
         painter.circle_filled(tip, 8.0, color);
         if front {
-            painter.text(tip, Align2::CENTER_CENTER, label, FontId::proportional(11.0), Color32::BLACK);
+            painter.text(
+                tip,
+                Align2::CENTER_CENTER,
+                label,
+                FontId::proportional(11.0),
+                Color32::BLACK,
+            );
         }
     }
 }
 
 /// "User Perspective" / "Front Orthographic" … in the top left corner, as Blender labels views.
 pub fn view_label(painter: &Painter, rect: Rect, camera: &Camera, extra: &str) {
-    let projection = if camera.orthographic { "Orthographic" } else { "Perspective" };
+    let projection = if camera.orthographic {
+        "Orthographic"
+    } else {
+        "Perspective"
+    };
     use std::f32::consts::{FRAC_PI_2, PI, TAU};
     let yaw_is = |yaw: f32| ((camera.yaw - yaw + PI).rem_euclid(TAU) - PI).abs() < 1e-3;
     let name = if (camera.pitch - FRAC_PI_2).abs() < 1e-3 {
@@ -66,17 +91,36 @@ pub fn view_label(painter: &Painter, rect: Rect, camera: &Camera, extra: &str) {
         "User"
     };
     let text = format!("{name} {projection}{extra}");
-    painter.text(rect.left_top() + vec2(10.0, 8.0), Align2::LEFT_TOP, text, FontId::proportional(13.0), Color32::from_gray(210));
+    painter.text(
+        rect.left_top() + vec2(10.0, 8.0),
+        Align2::LEFT_TOP,
+        text,
+        FontId::proportional(13.0),
+        Color32::from_gray(210),
+    );
 }
 
 /// Bones as lines through the camera (when no GPU renderer exists: tests without an adapter,
 /// or a backend without wgpu).
-pub fn fallback_bones(painter: &Painter, viewport: ViewportRect, camera: &Camera, doc: &Document, world_from_bone: &[Affine3A], selection: Option<usize>, hover: Option<usize>) {
+pub fn fallback_bones(
+    painter: &Painter,
+    viewport: ViewportRect,
+    camera: &Camera,
+    doc: &Document,
+    world_from_bone: &[Affine3A],
+    selection: Option<usize>,
+    hover: Option<usize>,
+) {
     painter.rect_filled(painter.clip_rect(), 0.0, Color32::from_rgb(48, 50, 56));
     let to_pos = |v: Vec2| pos2(v.x, v.y);
     for (b, (world, bone)) in world_from_bone.iter().zip(doc.skeleton.bones()).enumerate() {
         let (head, tail) = bone_segment(world, bone);
-        let (Some(h), Some(t)) = (camera.world_to_screen(head, viewport), camera.world_to_screen(tail, viewport)) else { continue };
+        let (Some(h), Some(t)) = (
+            camera.world_to_screen(head, viewport),
+            camera.world_to_screen(tail, viewport),
+        ) else {
+            continue;
+        };
         let color = if selection == Some(b) {
             Color32::from_rgb(158, 217, 255)
         } else if hover == Some(b) {
@@ -86,11 +130,22 @@ pub fn fallback_bones(painter: &Painter, viewport: ViewportRect, camera: &Camera
         };
         painter.line_segment([to_pos(h), to_pos(t)], Stroke::new(3.0, color));
         let pinned = doc.pins.contains(&b);
-        painter.circle_filled(to_pos(h), if pinned { 5.0 } else { 3.0 }, if pinned { Color32::from_rgb(255, 115, 40) } else { color });
+        painter.circle_filled(
+            to_pos(h),
+            if pinned { 5.0 } else { 3.0 },
+            if pinned {
+                Color32::from_rgb(255, 115, 40)
+            } else {
+                color
+            },
+        );
     }
 }
 
 /// The egui rectangle of a viewport.
 pub fn egui_rect(viewport: ViewportRect) -> Rect {
-    Rect::from_min_size(pos2(viewport.min.x, viewport.min.y), egui::vec2(viewport.size.x, viewport.size.y))
+    Rect::from_min_size(
+        pos2(viewport.min.x, viewport.min.y),
+        egui::vec2(viewport.size.x, viewport.size.y),
+    )
 }

@@ -45,15 +45,27 @@ pub fn is_point_bone(bone: &Bone) -> bool {
 pub fn closest_fraction(a: Vec2, b: Vec2, p: Vec2) -> f32 {
     let ab = b - a;
     let len2 = ab.length_squared();
-    if len2 <= f32::EPSILON { 0.0 } else { ((p - a).dot(ab) / len2).clamp(0.0, 1.0) }
+    if len2 <= f32::EPSILON {
+        0.0
+    } else {
+        ((p - a).dot(ab) / len2).clamp(0.0, 1.0)
+    }
 }
 
 /// The bone under `cursor` (screen points), or `None` when no bone is within its tolerance.
 /// `world_from_bone` and `bones` are parallel; bones behind a perspective camera are skipped.
-pub fn pick_bone(camera: &Camera, viewport: ViewportRect, world_from_bone: &[Affine3A], bones: &[Bone], cursor: Vec2) -> Option<Pick> {
+pub fn pick_bone(
+    camera: &Camera,
+    viewport: ViewportRect,
+    world_from_bone: &[Affine3A],
+    bones: &[Bone],
+    cursor: Vec2,
+) -> Option<Pick> {
     let mut best: Option<(f32, Pick)> = None;
     for (index, (world, bone)) in world_from_bone.iter().zip(bones).enumerate() {
-        let Some(pick) = pick_one(camera, viewport, world, bone, index, cursor) else { continue };
+        let Some(pick) = pick_one(camera, viewport, world, bone, index, cursor) else {
+            continue;
+        };
         let meters_per_px = camera.world_per_pixel(pick.point, viewport.size.y);
         let cost = pick.depth + pick.distance_px * meters_per_px;
         if best.is_none_or(|(c, _)| cost < c) {
@@ -64,7 +76,14 @@ pub fn pick_bone(camera: &Camera, viewport: ViewportRect, world_from_bone: &[Aff
 }
 
 /// How far from `cursor` one bone is, if within its tolerance.
-fn pick_one(camera: &Camera, viewport: ViewportRect, world: &Affine3A, bone: &Bone, index: usize, cursor: Vec2) -> Option<Pick> {
+fn pick_one(
+    camera: &Camera,
+    viewport: ViewportRect,
+    world: &Affine3A,
+    bone: &Bone,
+    index: usize,
+    cursor: Vec2,
+) -> Option<Pick> {
     let (head, tail) = bone_segment(world, bone);
     let head_px = camera.world_to_screen(head, viewport)?;
     let (tail_px, tolerance) = if is_point_bone(bone) {
@@ -72,7 +91,10 @@ fn pick_one(camera: &Camera, viewport: ViewportRect, world: &Affine3A, bone: &Bo
         (head_px, radius.max(PICK_RADIUS_PX))
     } else {
         let tail_px = camera.world_to_screen(tail, viewport)?;
-        (tail_px, (WAIST_FRACTION * 1.2 * head_px.distance(tail_px)).max(PICK_RADIUS_PX))
+        (
+            tail_px,
+            (WAIST_FRACTION * 1.2 * head_px.distance(tail_px)).max(PICK_RADIUS_PX),
+        )
     };
     let along = closest_fraction(head_px, tail_px, cursor);
     let distance_px = cursor.distance(head_px.lerp(tail_px, along));
@@ -81,13 +103,26 @@ fn pick_one(camera: &Camera, viewport: ViewportRect, world: &Affine3A, bone: &Bo
     }
     let point = head.lerp(tail, along);
     let depth = (point - camera.eye()).dot(camera.forward());
-    Some(Pick { bone: index, along, point, distance_px, depth })
+    Some(Pick {
+        bone: index,
+        along,
+        point,
+        distance_px,
+        depth,
+    })
 }
 
 /// On-screen radius (points) of a joint sphere at `center`: a fraction of the bone length when
 /// given, else a fixed size.
-pub fn joint_radius_px(camera: &Camera, viewport: ViewportRect, center: Vec3, length: Option<f32>) -> f32 {
-    let meters_per_px = camera.world_per_pixel(center, viewport.size.y).max(f32::MIN_POSITIVE);
+pub fn joint_radius_px(
+    camera: &Camera,
+    viewport: ViewportRect,
+    center: Vec3,
+    length: Option<f32>,
+) -> f32 {
+    let meters_per_px = camera
+        .world_per_pixel(center, viewport.size.y)
+        .max(f32::MIN_POSITIVE);
     match length {
         Some(l) => (joint_radius(l) / meters_per_px).max(3.0),
         None => 6.0,
@@ -106,7 +141,13 @@ mod tests {
     use crate::model::rigs;
 
     fn front_camera() -> (Camera, ViewportRect) {
-        let camera = Camera { target: Vec3::new(0.0, 0.9, 0.0), yaw: 0.0, pitch: 0.0, distance: 4.0, ..Camera::default() };
+        let camera = Camera {
+            target: Vec3::new(0.0, 0.9, 0.0),
+            yaw: 0.0,
+            pitch: 0.0,
+            distance: 4.0,
+            ..Camera::default()
+        };
         (camera, ViewportRect::from_size(Vec2::new(800.0, 600.0)))
     }
 
@@ -117,32 +158,62 @@ mod tests {
         let (camera, vp) = front_camera();
         let thigh = skeleton.bone_index("thigh_l").unwrap_or(0);
         let (head, tail) = bone_segment(&world[thigh], &skeleton.bones()[thigh]);
-        let middle = camera.world_to_screen(head.lerp(tail, 0.5), vp).unwrap_or(Vec2::ZERO);
-        let pick = pick_bone(&camera, vp, &world, skeleton.bones(), middle + Vec2::new(3.0, 0.0));
+        let middle = camera
+            .world_to_screen(head.lerp(tail, 0.5), vp)
+            .unwrap_or(Vec2::ZERO);
+        let pick = pick_bone(
+            &camera,
+            vp,
+            &world,
+            skeleton.bones(),
+            middle + Vec2::new(3.0, 0.0),
+        );
         assert_eq!(pick.map(|p| p.bone), Some(thigh));
         let along = pick.map_or(0.0, |p| p.along);
         assert!((along - 0.5).abs() < 0.02, "{along}");
         // Far from every bone: nothing.
-        assert_eq!(pick_bone(&camera, vp, &world, skeleton.bones(), Vec2::new(5.0, 5.0)), None);
+        assert_eq!(
+            pick_bone(&camera, vp, &world, skeleton.bones(), Vec2::new(5.0, 5.0)),
+            None
+        );
     }
 
     #[test]
     fn the_bone_nearer_to_the_camera_wins() {
         // Two parallel bones, one 1 m behind the other, drawn over each other from the front.
-        let bones = vec![Bone::new("back", None, Vec3::ZERO, crate::model::joint::Joint::Fixed).with_tail(Vec3::Y), Bone::new("front", None, Vec3::ZERO, crate::model::joint::Joint::Fixed).with_tail(Vec3::Y)];
-        let world = [Affine3A::from_translation(Vec3::new(0.0, 0.5, -1.0)), Affine3A::from_translation(Vec3::new(0.0, 0.5, 0.0))];
+        let bones = vec![
+            Bone::new("back", None, Vec3::ZERO, crate::model::joint::Joint::Fixed)
+                .with_tail(Vec3::Y),
+            Bone::new("front", None, Vec3::ZERO, crate::model::joint::Joint::Fixed)
+                .with_tail(Vec3::Y),
+        ];
+        let world = [
+            Affine3A::from_translation(Vec3::new(0.0, 0.5, -1.0)),
+            Affine3A::from_translation(Vec3::new(0.0, 0.5, 0.0)),
+        ];
         let (camera, vp) = front_camera();
-        let cursor = camera.world_to_screen(Vec3::new(0.0, 1.0, 0.0), vp).unwrap_or(Vec2::ZERO);
-        assert_eq!(pick_bone(&camera, vp, &world, &bones, cursor).map(|p| p.bone), Some(1));
+        let cursor = camera
+            .world_to_screen(Vec3::new(0.0, 1.0, 0.0), vp)
+            .unwrap_or(Vec2::ZERO);
+        assert_eq!(
+            pick_bone(&camera, vp, &world, &bones, cursor).map(|p| p.bone),
+            Some(1)
+        );
         let swapped = [world[1], world[0]];
-        assert_eq!(pick_bone(&camera, vp, &swapped, &bones, cursor).map(|p| p.bone), Some(0));
+        assert_eq!(
+            pick_bone(&camera, vp, &swapped, &bones, cursor).map(|p| p.bone),
+            Some(0)
+        );
     }
 
     #[test]
     fn closest_fraction_is_the_foot_of_the_perpendicular() {
         let f = closest_fraction(Vec2::ZERO, Vec2::new(10.0, 0.0), Vec2::new(3.0, 4.0));
         assert!((f - 0.3).abs() < 1e-6);
-        assert_eq!(closest_fraction(Vec2::ZERO, Vec2::new(10.0, 0.0), Vec2::new(-3.0, 4.0)), 0.0);
+        assert_eq!(
+            closest_fraction(Vec2::ZERO, Vec2::new(10.0, 0.0), Vec2::new(-3.0, 4.0)),
+            0.0
+        );
         assert_eq!(closest_fraction(Vec2::ONE, Vec2::ONE, Vec2::ZERO), 0.0);
     }
 }

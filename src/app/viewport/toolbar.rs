@@ -13,12 +13,16 @@ pub fn toolbar(ui: &mut Ui, options: &mut ViewOptions, doc: &Document) {
     ui.horizontal(|ui| {
         ui.add_space(6.0);
         ui.menu_button("View", |ui| view_menu(ui, options, !doc.meshes.is_empty()));
-        ui.toggle_value(&mut options.xray, "X-ray").on_hover_text("Draw the bones on top of the meshes");
+        ui.toggle_value(&mut options.xray, "X-ray")
+            .on_hover_text("Draw the bones on top of the meshes");
         if !doc.meshes.is_empty() {
             ui.separator();
-            ui.selectable_value(&mut options.skinning, SkinningMethod::Lbs, "LBS").on_hover_text("Linear blend skinning");
-            ui.selectable_value(&mut options.skinning, SkinningMethod::Dqs, "DQS").on_hover_text("Dual-quaternion skinning");
-            ui.toggle_value(&mut options.compare, "LBS | DQS").on_hover_text("Side by side: LBS here, DQS offset along +X");
+            ui.selectable_value(&mut options.skinning, SkinningMethod::Lbs, "LBS")
+                .on_hover_text("Linear blend skinning");
+            ui.selectable_value(&mut options.skinning, SkinningMethod::Dqs, "DQS")
+                .on_hover_text("Dual-quaternion skinning");
+            ui.toggle_value(&mut options.compare, "LBS | DQS")
+                .on_hover_text("Side by side: LBS here, DQS offset along +X");
             let (vertices, triangles) = mesh_counts(&doc.meshes);
             ui.separator();
             ui.label(RichText::new(format!("{vertices} vertices · {triangles} triangles")).weak());
@@ -35,19 +39,39 @@ fn view_menu(ui: &mut Ui, options: &mut ViewOptions, has_meshes: bool) {
     ui.add_enabled_ui(has_meshes, |ui| {
         ui.separator();
         ui.label(RichText::new("Mesh").strong());
-        for (mode, label) in [(MeshMode::Solid, "Solid"), (MeshMode::Wireframe, "Wireframe"), (MeshMode::SolidAndWireframe, "Solid + wireframe"), (MeshMode::Hidden, "Hidden")] {
+        for (mode, label) in [
+            (MeshMode::Solid, "Solid"),
+            (MeshMode::Wireframe, "Wireframe"),
+            (MeshMode::SolidAndWireframe, "Solid + wireframe"),
+            (MeshMode::Hidden, "Hidden"),
+        ] {
             ui.radio_value(&mut options.mesh_mode, mode, label);
         }
         ui.label(RichText::new("Skinning").strong());
-        ui.radio_value(&mut options.skinning, SkinningMethod::Lbs, "Linear blend (LBS)");
-        ui.radio_value(&mut options.skinning, SkinningMethod::Dqs, "Dual quaternion (DQS)");
+        ui.radio_value(
+            &mut options.skinning,
+            SkinningMethod::Lbs,
+            "Linear blend (LBS)",
+        );
+        ui.radio_value(
+            &mut options.skinning,
+            SkinningMethod::Dqs,
+            "Dual quaternion (DQS)",
+        );
         ui.checkbox(&mut options.compare, "Compare LBS | DQS side by side");
         ui.label(RichText::new("Colors").strong());
-        for (view, label) in [(WeightView::Off, "Surface"), (WeightView::SelectedBone, "Weights of the selected bone"), (WeightView::Influences, "Influences per vertex")] {
+        for (view, label) in [
+            (WeightView::Off, "Surface"),
+            (WeightView::SelectedBone, "Weights of the selected bone"),
+            (WeightView::Influences, "Influences per vertex"),
+        ] {
             ui.radio_value(&mut options.weights, view, label);
         }
     });
     ui.separator();
     ui.checkbox(&mut options.onion, "Onion skin");
-    ui.add_enabled(options.onion, egui::Slider::new(&mut options.onion_count, 1..=5).text("ghosts per side"));
+    ui.add_enabled(
+        options.onion,
+        egui::Slider::new(&mut options.onion_count, 1..=5).text("ghosts per side"),
+    );
 }

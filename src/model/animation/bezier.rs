@@ -49,7 +49,10 @@ impl Segment {
             h2 *= k;
             d2 *= k;
         }
-        Segment { t: [t0, t0 + h1, t3 - h2, t3], v: [v0, v0 + d1, v3 + d2, v3] }
+        Segment {
+            t: [t0, t0 + h1, t3 - h2, t3],
+            v: [v0, v0 + d1, v3 + d2, v3],
+        }
     }
 
     /// Whether the inner control points sit at a third and two thirds of the segment's time, so
@@ -58,7 +61,8 @@ impl Segment {
     pub fn has_uniform_time(&self) -> bool {
         let span = self.t[3] - self.t[0];
         let eps = 1e-12 * span.abs().max(1e-300);
-        (self.t[1] - (self.t[0] + span / 3.0)).abs() <= eps && (self.t[2] - (self.t[3] - span / 3.0)).abs() <= eps
+        (self.t[1] - (self.t[0] + span / 3.0)).abs() <= eps
+            && (self.t[2] - (self.t[3] - span / 3.0)).abs() <= eps
     }
 
     /// The curve parameter `u` in [0, 1] at which the segment reaches `time` (Newton steps on the
@@ -85,8 +89,16 @@ impl Segment {
                 lo = u;
             }
             let d = cubic_derivative(self.t, u);
-            let next = if d > 1e-12 * span { u - x / d } else { f64::NAN };
-            u = if next > lo && next < hi { next } else { 0.5 * (lo + hi) };
+            let next = if d > 1e-12 * span {
+                u - x / d
+            } else {
+                f64::NAN
+            };
+            u = if next > lo && next < hi {
+                next
+            } else {
+                0.5 * (lo + hi)
+            };
             if hi - lo < 1e-15 {
                 break;
             }

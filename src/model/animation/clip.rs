@@ -67,15 +67,24 @@ impl Clip {
         let mut track_of_dof = vec![None; layout.len()];
         for (bone, b) in skeleton.bones().iter().enumerate() {
             let lead = match b.joint {
-                Joint::Ball { chart: Chart::Quaternion, .. } => 0,
-                Joint::Free { chart: Chart::Quaternion } => 3,
+                Joint::Ball {
+                    chart: Chart::Quaternion,
+                    ..
+                } => 0,
+                Joint::Free {
+                    chart: Chart::Quaternion,
+                } => 3,
                 _ => continue,
             };
             let first_dof = layout.bone_dofs(bone).start + lead;
             for slot in &mut track_of_dof[first_dof..first_dof + 4] {
                 *slot = Some(tracks.len());
             }
-            tracks.push(BoneTrack { bone, first_dof, track: RotationTrack::default() });
+            tracks.push(BoneTrack {
+                bone,
+                first_dof,
+                track: RotationTrack::default(),
+            });
         }
         Clip {
             name: name.to_string(),
@@ -161,14 +170,23 @@ impl Clip {
         let curve_key = std::mem::size_of::<super::key::Key>() + 8;
         let rotation_key = std::mem::size_of::<super::rotation_track::RotationKey>() + 8;
         self.name.len()
-            + self.curves.iter().map(|c| std::mem::size_of::<Curve>() + c.len() * curve_key).sum::<usize>()
-            + self.tracks.iter().map(|t| std::mem::size_of::<BoneTrack>() + t.track.len() * rotation_key).sum::<usize>()
+            + self
+                .curves
+                .iter()
+                .map(|c| std::mem::size_of::<Curve>() + c.len() * curve_key)
+                .sum::<usize>()
+            + self
+                .tracks
+                .iter()
+                .map(|t| std::mem::size_of::<BoneTrack>() + t.track.len() * rotation_key)
+                .sum::<usize>()
             + self.track_of_dof.len() * std::mem::size_of::<Option<usize>>()
     }
 
     /// Number of keys over all channels.
     pub fn key_count(&self) -> usize {
-        self.curves.iter().map(Curve::len).sum::<usize>() + self.tracks.iter().map(|t| t.track.len()).sum::<usize>()
+        self.curves.iter().map(Curve::len).sum::<usize>()
+            + self.tracks.iter().map(|t| t.track.len()).sum::<usize>()
     }
 
     /// Writes the animated coordinates at `time` into `q` (a pose of the clip's skeleton);
@@ -203,7 +221,11 @@ impl Clip {
         if !(self.duration > 0.0) {
             return 0.0;
         }
-        if self.looping { time.rem_euclid(self.duration) } else { time.clamp(0.0, self.duration) }
+        if self.looping {
+            time.rem_euclid(self.duration)
+        } else {
+            time.clamp(0.0, self.duration)
+        }
     }
 
     /// The frame nearest to `time`.
@@ -230,7 +252,8 @@ impl Clip {
                 }
             }
             Some(dofs) => {
-                let mut channels: Vec<Channel> = dofs.iter().map(|&d| self.channel_of_dof(d)).collect();
+                let mut channels: Vec<Channel> =
+                    dofs.iter().map(|&d| self.channel_of_dof(d)).collect();
                 channels.sort();
                 channels.dedup();
                 for c in channels {
@@ -250,7 +273,10 @@ impl Clip {
 
     /// The last key time before `time` (by more than half a millisecond) among `dofs`' channels.
     pub fn previous_key_time(&self, time: f64, dofs: Option<&[usize]>) -> Option<f64> {
-        self.key_times(dofs).into_iter().rev().find(|&t| t < time - 5e-4)
+        self.key_times(dofs)
+            .into_iter()
+            .rev()
+            .find(|&t| t < time - 5e-4)
     }
 
     /// The latest key time of any channel (0 without keys).
@@ -297,11 +323,18 @@ impl Clip {
             }
         }
         for (bone, nb) in new.bones().iter().enumerate() {
-            let Some(ob) = old.bone_index(&nb.name) else { continue };
-            let (Some(old_chart), Some(new_chart)) = (old.bones()[ob].joint.chart(), nb.joint.chart()) else { continue };
+            let Some(ob) = old.bone_index(&nb.name) else {
+                continue;
+            };
+            let (Some(old_chart), Some(new_chart)) =
+                (old.bones()[ob].joint.chart(), nb.joint.chart())
+            else {
+                continue;
+            };
             let old_lead = old_layout.bone_dofs(ob).start + rotation_lead(&old.bones()[ob].joint);
             let new_lead = new_layout.bone_dofs(bone).start + rotation_lead(&nb.joint);
-            let same = old_chart == new_chart && old_layout.bone_dofs(ob).len() == new_layout.bone_dofs(bone).len();
+            let same = old_chart == new_chart
+                && old_layout.bone_dofs(ob).len() == new_layout.bone_dofs(bone).len();
             if same {
                 if let (Some(ot), Some(nt)) = (self.track_of_bone(ob), out.track_of_bone(bone)) {
                     out.tracks[nt].track = self.tracks[ot].track.clone();
@@ -317,8 +350,17 @@ impl Clip {
             let mut q_old = old.rest_pose();
             let mut coords = [0.0; 4];
             coords[..new_chart.len()].copy_from_slice(&nb.rest[nb.rest.len() - new_chart.len()..]);
-            let smooth = old_dofs.iter().any(|&d| self.curves[d].keys().iter().any(|k| k.interpolation == super::key::Interpolation::Bezier))
-                || self.track_of_dof(old_lead).is_some_and(|t| self.tracks[t].track.keys().iter().any(|k| k.interpolation == super::rotation_track::RotationInterpolation::Squad));
+            let smooth =
+                old_dofs.iter().any(|&d| {
+                    self.curves[d]
+                        .keys()
+                        .iter()
+                        .any(|k| k.interpolation == super::key::Interpolation::Bezier)
+                }) || self.track_of_dof(old_lead).is_some_and(|t| {
+                    self.tracks[t].track.keys().iter().any(|k| {
+                        k.interpolation == super::rotation_track::RotationInterpolation::Squad
+                    })
+                });
             for &t in &times {
                 self.sample_into(t, &mut q_old);
                 let rotation = old_chart.to_quat(&q_old[old_lead..old_lead + old_chart.len()]);
@@ -327,15 +369,26 @@ impl Clip {
                 match out.track_of_dof(new_lead) {
                     Some(nt) => {
                         let track = &mut out.tracks[nt].track;
-                        let i = track.insert(t, quat_from_wxyz([coords[0], coords[1], coords[2], coords[3]]));
-                        let interpolation = if smooth { super::rotation_track::RotationInterpolation::Squad } else { super::rotation_track::RotationInterpolation::Linear };
+                        let i = track.insert(
+                            t,
+                            quat_from_wxyz([coords[0], coords[1], coords[2], coords[3]]),
+                        );
+                        let interpolation = if smooth {
+                            super::rotation_track::RotationInterpolation::Squad
+                        } else {
+                            super::rotation_track::RotationInterpolation::Linear
+                        };
                         track.set_interpolation(i, interpolation);
                     }
                     None => {
                         for (k, &value) in coords[..new_chart.len()].iter().enumerate() {
                             let curve = &mut out.curves[new_lead + k];
                             let i = curve.insert(t, value);
-                            let interpolation = if smooth { super::key::Interpolation::Bezier } else { super::key::Interpolation::Linear };
+                            let interpolation = if smooth {
+                                super::key::Interpolation::Bezier
+                            } else {
+                                super::key::Interpolation::Linear
+                            };
                             curve.set_interpolation(i, interpolation);
                         }
                     }
@@ -348,14 +401,22 @@ impl Clip {
 
 /// Number of translation coordinates before a joint's rotation chart (3 for free joints).
 pub fn rotation_lead(joint: &Joint) -> usize {
-    if matches!(joint, Joint::Free { .. }) { 3 } else { 0 }
+    if matches!(joint, Joint::Free { .. }) {
+        3
+    } else {
+        0
+    }
 }
 
 /// Writes `rotation` as `[w, x, y, z]` into `coords`, in the hemisphere of their current values.
 #[inline]
 pub fn write_quaternion(rotation: DQuat, coords: &mut [f64]) {
     let current = quat_from_wxyz([coords[0], coords[1], coords[2], coords[3]]);
-    let r = if current.dot(rotation) < 0.0 { -rotation } else { rotation };
+    let r = if current.dot(rotation) < 0.0 {
+        -rotation
+    } else {
+        rotation
+    };
     coords.copy_from_slice(&wxyz(r));
 }
 

@@ -117,12 +117,20 @@ impl AnimationEdit {
     pub fn label(&self) -> String {
         match self {
             AnimationEdit::SetClip { label, .. } => label.clone(),
-            AnimationEdit::InsertKeys { dofs, .. } => format!("Insert key{}", if dofs.len() == 1 { "" } else { "s" }),
-            AnimationEdit::DeleteKeysAt { .. } | AnimationEdit::DeleteKeys { .. } => "Delete keys".into(),
+            AnimationEdit::InsertKeys { dofs, .. } => {
+                format!("Insert key{}", if dofs.len() == 1 { "" } else { "s" })
+            }
+            AnimationEdit::DeleteKeysAt { .. } | AnimationEdit::DeleteKeys { .. } => {
+                "Delete keys".into()
+            }
             AnimationEdit::MoveKeys { .. } => "Move keys".into(),
             AnimationEdit::ScaleTimeRange { .. } => "Scale time".into(),
-            AnimationEdit::SetInterpolation { interpolation, .. } => format!("Interpolation: {}", interpolation.name()),
-            AnimationEdit::SetHandleType { handle_type, .. } => format!("Handles: {}", handle_type.name()),
+            AnimationEdit::SetInterpolation { interpolation, .. } => {
+                format!("Interpolation: {}", interpolation.name())
+            }
+            AnimationEdit::SetHandleType { handle_type, .. } => {
+                format!("Handles: {}", handle_type.name())
+            }
             AnimationEdit::SetHandle { .. } => "Move handle".into(),
             AnimationEdit::FlipRotationKey { .. } => "Flip rotation key".into(),
             AnimationEdit::EulerFilter { .. } => "Euler filter".into(),
@@ -195,7 +203,9 @@ pub fn apply(doc: &mut Document, edit: AnimationEdit) -> Result<bool, String> {
         doc.clip = Some(clip);
     }
     let skeleton = &doc.skeleton;
-    let Some(clip) = doc.clip.as_mut() else { return Err("the document has no animation clip".into()) };
+    let Some(clip) = doc.clip.as_mut() else {
+        return Err("the document has no animation clip".into());
+    };
     if !clip.fits(skeleton) {
         return Err("the clip was made for another skeleton".into());
     }
@@ -222,14 +232,22 @@ pub fn apply(doc: &mut Document, edit: AnimationEdit) -> Result<bool, String> {
             clip.move_keys(&keys, dt, dv);
             Some(dofs)
         }
-        AnimationEdit::ScaleTimeRange { start, end, pivot, factor } => {
+        AnimationEdit::ScaleTimeRange {
+            start,
+            end,
+            pivot,
+            factor,
+        } => {
             if !(factor > 0.0 && factor.is_finite()) {
                 return Err(format!("time factor {factor} is not a positive number"));
             }
             clip.scale_time_range(start, end, pivot, factor);
             None
         }
-        AnimationEdit::SetInterpolation { keys, interpolation } => {
+        AnimationEdit::SetInterpolation {
+            keys,
+            interpolation,
+        } => {
             let dofs = channel_dofs(clip, keys.iter().map(|k| k.channel));
             clip.set_interpolation(&keys, interpolation);
             Some(dofs)
@@ -259,7 +277,11 @@ pub fn apply(doc: &mut Document, edit: AnimationEdit) -> Result<bool, String> {
             clip.euler_filter(skeleton, &bones);
             None
         }
-        AnimationEdit::SetSettings { frame_rate, duration, looping } => {
+        AnimationEdit::SetSettings {
+            frame_rate,
+            duration,
+            looping,
+        } => {
             if !(frame_rate > 0.0 && frame_rate.is_finite()) {
                 return Err(format!("frame rate {frame_rate} is not a positive number"));
             }
@@ -271,7 +293,9 @@ pub fn apply(doc: &mut Document, edit: AnimationEdit) -> Result<bool, String> {
             clip.looping = looping;
             Some(Vec::new())
         }
-        AnimationEdit::SetClip { .. } | AnimationEdit::SetTime { .. } => unreachable!("handled above"),
+        AnimationEdit::SetClip { .. } | AnimationEdit::SetTime { .. } => {
+            unreachable!("handled above")
+        }
     };
     let changed = *clip != before;
     if changed {

@@ -53,7 +53,8 @@ impl Clip {
                 changed += self.filter_triple(chart, lead);
             }
             for d in range {
-                let in_triple = chart.is_some_and(|c| c != Chart::Quaternion && d >= lead && d < lead + c.len());
+                let in_triple = chart
+                    .is_some_and(|c| c != Chart::Quaternion && d >= lead && d < lead + c.len());
                 if !in_triple && wraps(skeleton, d) {
                     changed += self.unwrap_curve(d);
                 }
@@ -64,7 +65,9 @@ impl Clip {
 
     /// Unwraps one curve; returns how many keys moved.
     fn unwrap_curve(&mut self, dof: usize) -> usize {
-        let Some(curve) = self.curve_mut(dof) else { return 0 };
+        let Some(curve) = self.curve_mut(dof) else {
+            return 0;
+        };
         let values: Vec<f64> = curve.keys().iter().map(|k| k.value).collect();
         let mut moved = 0;
         for (i, shift) in unwrap_angles(&values).into_iter().enumerate() {
@@ -92,7 +95,8 @@ impl Clip {
         let mut changed = 0;
         let mut previous: Option<[f64; 3]> = None;
         for i in 0..n {
-            let current: [f64; 3] = std::array::from_fn(|k| self.curves()[lead + k].keys()[i].value);
+            let current: [f64; 3] =
+                std::array::from_fn(|k| self.curves()[lead + k].keys()[i].value);
             let better = match previous {
                 None => current,
                 Some(p) => {

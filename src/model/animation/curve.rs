@@ -51,9 +51,19 @@ impl Curve {
             return Err(format!("key {i} is not finite"));
         }
         if let Some(i) = keys.windows(2).position(|w| w[1].time <= w[0].time) {
-            return Err(format!("key times are not increasing (key {} at {} s after {} s)", i + 1, keys[i + 1].time, keys[i].time));
+            return Err(format!(
+                "key times are not increasing (key {} at {} s after {} s)",
+                i + 1,
+                keys[i + 1].time,
+                keys[i].time
+            ));
         }
-        let mut curve = Curve { keys, times: Vec::new(), poly: Vec::new(), poly_exact: true };
+        let mut curve = Curve {
+            keys,
+            times: Vec::new(),
+            poly: Vec::new(),
+            poly_exact: true,
+        };
         curve.refresh();
         Ok(curve)
     }
@@ -74,7 +84,12 @@ impl Curve {
                     let s = self.segment(k);
                     self.poly_exact &= s.has_uniform_time();
                     let v = s.v;
-                    [v[0], 3.0 * (v[1] - v[0]), 3.0 * (v[0] - 2.0 * v[1] + v[2]), v[3] - v[0] + 3.0 * (v[1] - v[2])]
+                    [
+                        v[0],
+                        3.0 * (v[1] - v[0]),
+                        3.0 * (v[0] - 2.0 * v[1] + v[2]),
+                        v[3] - v[0] + 3.0 * (v[1] - v[2]),
+                    ]
                 }
             };
             self.poly.push(c);
@@ -110,7 +125,14 @@ impl Curve {
     /// The Bézier segment from key `k` to key `k + 1` (also for other interpolations, for drawing).
     pub fn segment(&self, k: usize) -> Segment {
         let (a, b) = (&self.keys[k], &self.keys[k + 1]);
-        Segment::new(a.time, a.value, (a.right.dt, a.right.dv), (b.left.dt, b.left.dv), b.time, b.value)
+        Segment::new(
+            a.time,
+            a.value,
+            (a.right.dt, a.right.dv),
+            (b.left.dt, b.left.dv),
+            b.time,
+            b.value,
+        )
     }
 
     /// The value at `time`, `None` for an empty curve. Exactly the key's value at a key's time.
@@ -154,7 +176,13 @@ impl Curve {
             return i;
         }
         let i = self.times.partition_point(|&t| t < time);
-        let interpolation = if i > 0 { self.keys[i - 1].interpolation } else { self.keys.first().map_or(Interpolation::default(), |k| k.interpolation) };
+        let interpolation = if i > 0 {
+            self.keys[i - 1].interpolation
+        } else {
+            self.keys
+                .first()
+                .map_or(Interpolation::default(), |k| k.interpolation)
+        };
         let mut key = Key::new(time, value).with_interpolation(interpolation);
         if let Some(neighbour) = self.keys.get(i.saturating_sub(1))
             && neighbour.handle_type.is_computed()
@@ -243,13 +271,21 @@ impl Curve {
     /// in other animation editors), an aligned key turns its other handle to stay on the line.
     /// The time offset is kept on its side of the key.
     pub fn set_handle(&mut self, index: usize, side: Side, handle: Handle) {
-        let Some(k) = self.keys.get_mut(index) else { return };
+        let Some(k) = self.keys.get_mut(index) else {
+            return;
+        };
         if !handle.is_finite() {
             return;
         }
         let handle = match side {
-            Side::Left => Handle { dt: handle.dt.min(0.0), dv: handle.dv },
-            Side::Right => Handle { dt: handle.dt.max(0.0), dv: handle.dv },
+            Side::Left => Handle {
+                dt: handle.dt.min(0.0),
+                dv: handle.dv,
+            },
+            Side::Right => Handle {
+                dt: handle.dt.max(0.0),
+                dv: handle.dv,
+            },
         };
         if k.handle_type.is_computed() {
             k.handle_type = HandleType::Aligned;
@@ -288,7 +324,9 @@ impl Curve {
     /// Smallest and largest key value (`None` when empty).
     pub fn value_range(&self) -> Option<(f64, f64)> {
         let first = self.keys.first()?.value;
-        Some(self.keys.iter().fold((first, first), |(lo, hi), k| (lo.min(k.value), hi.max(k.value))))
+        Some(self.keys.iter().fold((first, first), |(lo, hi), k| {
+            (lo.min(k.value), hi.max(k.value))
+        }))
     }
 }
 
@@ -355,6 +393,9 @@ mod tests {
         assert!(Curve::from_keys(vec![Key::new(f64::NAN, 0.0)]).is_err());
         let json = serde_json::to_string(&curve(&[(0.0, 1.0), (1.0, 2.0)])).unwrap_or_default();
         let back: Curve = serde_json::from_str(&json).unwrap_or_default();
-        assert_eq!(back.sample(0.5), curve(&[(0.0, 1.0), (1.0, 2.0)]).sample(0.5));
+        assert_eq!(
+            back.sample(0.5),
+            curve(&[(0.0, 1.0), (1.0, 2.0)]).sample(0.5)
+        );
     }
 }

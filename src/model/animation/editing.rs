@@ -26,12 +26,19 @@ impl Clip {
     /// `map(time, _).0` to the times of selected rotation keys; moved keys replace unmoved keys at
     /// the same time. Handles keep their offsets (scaled by `time_scale` in time). Returns the
     /// number of keys moved.
-    fn map_keys(&mut self, keys: &[KeyRef], time_scale: f64, map: impl Fn(f64, f64) -> (f64, f64)) -> usize {
+    fn map_keys(
+        &mut self,
+        keys: &[KeyRef],
+        time_scale: f64,
+        map: impl Fn(f64, f64) -> (f64, f64),
+    ) -> usize {
         let mut moved = 0;
         for (channel, indices) in group(keys) {
             match channel {
                 Channel::Curve(d) => {
-                    let Some(curve) = self.curve_mut(d) else { continue };
+                    let Some(curve) = self.curve_mut(d) else {
+                        continue;
+                    };
                     let (mut keep, mut shifted): (Vec<Key>, Vec<Key>) = (Vec::new(), Vec::new());
                     for (i, k) in curve.keys().iter().enumerate() {
                         if indices.binary_search(&i).is_ok() {
@@ -53,8 +60,11 @@ impl Clip {
                     curve.set_keys(keep);
                 }
                 Channel::Rotation(t) => {
-                    let Some(track) = self.track_mut(t) else { continue };
-                    let (mut keep, mut shifted): (Vec<RotationKey>, Vec<RotationKey>) = (Vec::new(), Vec::new());
+                    let Some(track) = self.track_mut(t) else {
+                        continue;
+                    };
+                    let (mut keep, mut shifted): (Vec<RotationKey>, Vec<RotationKey>) =
+                        (Vec::new(), Vec::new());
                     for (i, k) in track.keys().iter().enumerate() {
                         if indices.binary_search(&i).is_ok() {
                             let mut k = *k;
@@ -88,18 +98,41 @@ impl Clip {
     /// Scales the times of every key in `[start, end]` about `pivot` by `factor` (> 0): retimes
     /// a range (slower above 1, faster below). Returns how many keys moved.
     pub fn scale_time_range(&mut self, start: f64, end: f64, pivot: f64, factor: f64) -> usize {
-        if !(factor > 0.0 && factor.is_finite() && start.is_finite() && end.is_finite() && pivot.is_finite()) {
+        if !(factor > 0.0
+            && factor.is_finite()
+            && start.is_finite()
+            && end.is_finite()
+            && pivot.is_finite())
+        {
             return 0;
         }
         let (lo, hi) = (start.min(end), start.max(end));
         let mut selected = Vec::new();
         for d in 0..self.curves().len() {
             let times = self.channel_times(Channel::Curve(d));
-            selected.extend(times.iter().enumerate().filter(|(_, t)| **t >= lo - 1e-9 && **t <= hi + 1e-9).map(|(index, _)| KeyRef { channel: Channel::Curve(d), index }));
+            selected.extend(
+                times
+                    .iter()
+                    .enumerate()
+                    .filter(|(_, t)| **t >= lo - 1e-9 && **t <= hi + 1e-9)
+                    .map(|(index, _)| KeyRef {
+                        channel: Channel::Curve(d),
+                        index,
+                    }),
+            );
         }
         for tr in 0..self.tracks().len() {
             let times = self.channel_times(Channel::Rotation(tr));
-            selected.extend(times.iter().enumerate().filter(|(_, t)| **t >= lo - 1e-9 && **t <= hi + 1e-9).map(|(index, _)| KeyRef { channel: Channel::Rotation(tr), index }));
+            selected.extend(
+                times
+                    .iter()
+                    .enumerate()
+                    .filter(|(_, t)| **t >= lo - 1e-9 && **t <= hi + 1e-9)
+                    .map(|(index, _)| KeyRef {
+                        channel: Channel::Rotation(tr),
+                        index,
+                    }),
+            );
         }
         let n = self.map_keys(&selected, factor, |t, v| (pivot + (t - pivot) * factor, v));
         self.extend_to_keys();
@@ -167,8 +200,18 @@ impl Clip {
     /// rotation keys; `None` if it does not exist.
     pub fn key_position(&self, key: KeyRef) -> Option<(f64, f64)> {
         match key.channel {
-            Channel::Curve(d) => self.curve(d)?.keys().get(key.index).map(|k| (k.time, k.value)),
-            Channel::Rotation(t) => self.tracks().get(t)?.track.keys().get(key.index).map(|k| (k.time, f64::NAN)),
+            Channel::Curve(d) => self
+                .curve(d)?
+                .keys()
+                .get(key.index)
+                .map(|k| (k.time, k.value)),
+            Channel::Rotation(t) => self
+                .tracks()
+                .get(t)?
+                .track
+                .keys()
+                .get(key.index)
+                .map(|k| (k.time, f64::NAN)),
         }
     }
 

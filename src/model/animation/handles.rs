@@ -23,17 +23,40 @@ pub fn update_handles(keys: &mut [Key]) {
 
 /// The handles of a key at `cur` with neighbours `prev` and `next` (time, value) for a computed
 /// handle type. A missing side mirrors the other one (it never shapes a segment).
-pub fn computed_handles(ty: HandleType, cur: (f64, f64), prev: Option<(f64, f64)>, next: Option<(f64, f64)>) -> (Handle, Handle) {
+pub fn computed_handles(
+    ty: HandleType,
+    cur: (f64, f64),
+    prev: Option<(f64, f64)>,
+    next: Option<(f64, f64)>,
+) -> (Handle, Handle) {
     let secant = |a: (f64, f64), b: (f64, f64)| (b.1 - a.1) / (b.0 - a.0);
     let dl = prev.map(|p| cur.0 - p.0);
     let dr = next.map(|n| n.0 - cur.0);
     if ty == HandleType::Vector {
-        let left = prev.map(|p| Handle { dt: (p.0 - cur.0) / 3.0, dv: (p.1 - cur.1) / 3.0 });
-        let right = next.map(|n| Handle { dt: (n.0 - cur.0) / 3.0, dv: (n.1 - cur.1) / 3.0 });
+        let left = prev.map(|p| Handle {
+            dt: (p.0 - cur.0) / 3.0,
+            dv: (p.1 - cur.1) / 3.0,
+        });
+        let right = next.map(|n| Handle {
+            dt: (n.0 - cur.0) / 3.0,
+            dv: (n.1 - cur.1) / 3.0,
+        });
         return match (left, right) {
             (Some(l), Some(r)) => (l, r),
-            (Some(l), None) => (l, Handle { dt: -l.dt, dv: -l.dv }),
-            (None, Some(r)) => (Handle { dt: -r.dt, dv: -r.dv }, r),
+            (Some(l), None) => (
+                l,
+                Handle {
+                    dt: -l.dt,
+                    dv: -l.dv,
+                },
+            ),
+            (None, Some(r)) => (
+                Handle {
+                    dt: -r.dt,
+                    dv: -r.dv,
+                },
+                r,
+            ),
             (None, None) => (Handle::default(), Handle::default()),
         };
     }
@@ -63,7 +86,10 @@ pub fn computed_handles(ty: HandleType, cur: (f64, f64), prev: Option<(f64, f64)
         (None, Some(r)) => (r, r),
         (None, None) => (0.0, 0.0),
     };
-    (Handle::with_slope(-l / 3.0, slope), Handle::with_slope(r / 3.0, slope))
+    (
+        Handle::with_slope(-l / 3.0, slope),
+        Handle::with_slope(r / 3.0, slope),
+    )
 }
 
 /// The other handle of an aligned key after `moved` was set: opposite direction, own length kept.
@@ -74,5 +100,8 @@ pub fn aligned_partner(moved: Handle, partner: Handle) -> Handle {
         return partner;
     }
     let k = -partner_len / len;
-    Handle { dt: moved.dt * k, dv: moved.dv * k }
+    Handle {
+        dt: moved.dt * k,
+        dv: moved.dv * k,
+    }
 }

@@ -11,7 +11,9 @@ use super::clip::{Clip, rotation_lead};
 use super::curve::Curve;
 use super::key::{Handle, HandleType, Interpolation, Key};
 use super::rotation_track::{RotationInterpolation, RotationKey, RotationTrack};
-use crate::model::imported_animation::{AnimationChannel, ChannelTarget, ImportedAnimation, Interpolation as GltfInterpolation};
+use crate::model::imported_animation::{
+    AnimationChannel, ChannelTarget, ImportedAnimation, Interpolation as GltfInterpolation,
+};
 use crate::model::joint::{Chart, Joint};
 use crate::model::skeleton::Skeleton;
 
@@ -23,7 +25,9 @@ pub fn clip_from_imported(skeleton: &Skeleton, animation: &ImportedAnimation) ->
     clip.frame_rate = guess_frame_rate(animation);
     let layout = skeleton.layout();
     for channel in &animation.channels {
-        let Some(bone) = skeleton.bones().get(channel.bone) else { continue };
+        let Some(bone) = skeleton.bones().get(channel.bone) else {
+            continue;
+        };
         let start = layout.bone_dofs(channel.bone).start;
         match (channel.target, &bone.joint) {
             (ChannelTarget::Translation, Joint::Free { .. }) => {
@@ -42,7 +46,14 @@ pub fn clip_from_imported(skeleton: &Skeleton, animation: &ImportedAnimation) ->
                             *track = rotation_track(channel, pre_inverse);
                         }
                     }
-                    _ => key_rotation_in_chart(&mut clip, *chart, lead, &bone.rest[bone.rest.len() - chart.len()..], channel, pre_inverse),
+                    _ => key_rotation_in_chart(
+                        &mut clip,
+                        *chart,
+                        lead,
+                        &bone.rest[bone.rest.len() - chart.len()..],
+                        channel,
+                        pre_inverse,
+                    ),
                 }
             }
             _ => {}
@@ -61,7 +72,11 @@ fn guess_frame_rate(animation: &ImportedAnimation) -> f64 {
         .filter(|d| *d > 1e-4)
         .fold(f64::INFINITY, f64::min);
     let fps = (1.0 / dt).round();
-    if fps.is_finite() && (1.0..=1000.0).contains(&fps) { fps } else { super::clip::DEFAULT_FRAME_RATE }
+    if fps.is_finite() && (1.0..=1000.0).contains(&fps) {
+        fps
+    } else {
+        super::clip::DEFAULT_FRAME_RATE
+    }
 }
 
 fn translation_curve(channel: &AnimationChannel, axis: usize) -> Curve {
@@ -101,7 +116,14 @@ fn rotation_track(channel: &AnimationChannel, pre_inverse: DQuat) -> RotationTra
     let times = channel.times();
     let values = channel.values();
     let cubic = channel.interpolation == GltfInterpolation::CubicSpline;
-    let quat = |v: glam::Vec4| DQuat::from_xyzw(f64::from(v.x), f64::from(v.y), f64::from(v.z), f64::from(v.w));
+    let quat = |v: glam::Vec4| {
+        DQuat::from_xyzw(
+            f64::from(v.x),
+            f64::from(v.y),
+            f64::from(v.z),
+            f64::from(v.w),
+        )
+    };
     // A tangent is a 4-vector: left-multiplying by the pre-rotation's inverse is linear.
     let tangent = |v: glam::Vec4| {
         let t = pre_inverse * quat(v);
@@ -133,7 +155,14 @@ fn rotation_track(channel: &AnimationChannel, pre_inverse: DQuat) -> RotationTra
 }
 
 /// Keys a rotation channel into an Euler or rotation-vector triple at the channel's key times.
-fn key_rotation_in_chart(clip: &mut Clip, chart: Chart, lead: usize, rest: &[f64], channel: &AnimationChannel, pre_inverse: DQuat) {
+fn key_rotation_in_chart(
+    clip: &mut Clip,
+    chart: Chart,
+    lead: usize,
+    rest: &[f64],
+    channel: &AnimationChannel,
+    pre_inverse: DQuat,
+) {
     let interpolation = match channel.interpolation {
         GltfInterpolation::Step => Interpolation::Constant,
         GltfInterpolation::Linear => Interpolation::Linear,

@@ -18,7 +18,11 @@ pub enum Interpolation {
 
 impl Interpolation {
     /// Every interpolation, in menu order.
-    pub const ALL: [Interpolation; 3] = [Interpolation::Constant, Interpolation::Linear, Interpolation::Bezier];
+    pub const ALL: [Interpolation; 3] = [
+        Interpolation::Constant,
+        Interpolation::Linear,
+        Interpolation::Bezier,
+    ];
 
     /// The name shown in menus.
     pub fn name(self) -> &'static str {
@@ -51,11 +55,20 @@ pub enum HandleType {
 
 impl HandleType {
     /// Every handle type, in menu order.
-    pub const ALL: [HandleType; 5] = [HandleType::Auto, HandleType::AutoClamped, HandleType::Free, HandleType::Aligned, HandleType::Vector];
+    pub const ALL: [HandleType; 5] = [
+        HandleType::Auto,
+        HandleType::AutoClamped,
+        HandleType::Free,
+        HandleType::Aligned,
+        HandleType::Vector,
+    ];
 
     /// Whether the handles are computed from the neighbouring keys (rather than stored).
     pub fn is_computed(self) -> bool {
-        matches!(self, HandleType::Auto | HandleType::AutoClamped | HandleType::Vector)
+        matches!(
+            self,
+            HandleType::Auto | HandleType::AutoClamped | HandleType::Vector
+        )
     }
 
     /// The name shown in menus.
@@ -125,7 +138,14 @@ pub struct Key {
 impl Key {
     /// A key with the default interpolation (Bézier) and auto-clamped handles.
     pub fn new(time: f64, value: f64) -> Key {
-        Key { time, value, interpolation: Interpolation::default(), handle_type: HandleType::default(), left: Handle::default(), right: Handle::default() }
+        Key {
+            time,
+            value,
+            interpolation: Interpolation::default(),
+            handle_type: HandleType::default(),
+            left: Handle::default(),
+            right: Handle::default(),
+        }
     }
 
     /// The same key with `interpolation`.
@@ -144,6 +164,9 @@ impl Key {
 
     /// Whether every number of the key is finite.
     pub fn is_finite(&self) -> bool {
-        self.time.is_finite() && self.value.is_finite() && self.left.is_finite() && self.right.is_finite()
+        self.time.is_finite()
+            && self.value.is_finite()
+            && self.left.is_finite()
+            && self.right.is_finite()
     }
 }

@@ -36,9 +36,15 @@ pub fn key_state(clip: &Clip, dof: usize, time: f64, value: f64) -> KeyState {
         },
         Channel::Rotation(t) => {
             let bt = &clip.tracks()[t];
-            let Some(q) = bt.track.sample(time) else { return KeyState::NotAnimated };
+            let Some(q) = bt.track.sample(time) else {
+                return KeyState::NotAnimated;
+            };
             let c = [q.w, q.x, q.y, q.z][dof - bt.first_dof];
-            let c = if same(c, value) || !same(-c, value) { c } else { -c };
+            let c = if same(c, value) || !same(-c, value) {
+                c
+            } else {
+                -c
+            };
             (c, bt.track.key_at(time).is_some())
         }
     };
@@ -61,7 +67,12 @@ pub fn unkeyed_changes(clip: &Clip, pose: &[f64], time: f64) -> Vec<usize> {
         }
     }
     for bt in clip.tracks() {
-        let (Some(q), Some(c)) = (bt.track.sample(time), pose.get(bt.first_dof..bt.first_dof + 4)) else { continue };
+        let (Some(q), Some(c)) = (
+            bt.track.sample(time),
+            pose.get(bt.first_dof..bt.first_dof + 4),
+        ) else {
+            continue;
+        };
         let current = quat_from_wxyz([c[0], c[1], c[2], c[3]]).normalize();
         if 1.0 - q.dot(current).abs() > 1e-12 {
             changed.extend(bt.first_dof..bt.first_dof + 4);
@@ -93,7 +104,13 @@ pub struct OnionPose {
 }
 
 /// Up to `n` ghost poses on each side of `time` (earliest first), inside the clip's range.
-pub fn onion_poses(clip: &Clip, base: &[f64], time: f64, n: usize, spacing: OnionSpacing) -> Vec<OnionPose> {
+pub fn onion_poses(
+    clip: &Clip,
+    base: &[f64],
+    time: f64,
+    n: usize,
+    spacing: OnionSpacing,
+) -> Vec<OnionPose> {
     let mut times: Vec<(i32, f64)> = Vec::with_capacity(2 * n);
     match spacing {
         OnionSpacing::Keys => {
@@ -102,7 +119,12 @@ pub fn onion_poses(clip: &Clip, base: &[f64], time: f64, n: usize, spacing: Onio
             for (i, &t) in before.iter().rev().take(n).enumerate() {
                 times.push((-(i as i32) - 1, t));
             }
-            for (i, &t) in keys.iter().filter(|&&t| t > time + 5e-4).take(n).enumerate() {
+            for (i, &t) in keys
+                .iter()
+                .filter(|&&t| t > time + 5e-4)
+                .take(n)
+                .enumerate()
+            {
                 times.push((i as i32 + 1, t));
             }
         }
@@ -119,5 +141,12 @@ pub fn onion_poses(clip: &Clip, base: &[f64], time: f64, n: usize, spacing: Onio
         }
     }
     times.sort_by_key(|&(offset, _)| offset);
-    times.into_iter().map(|(offset, t)| OnionPose { offset, time: t, pose: clip.sample(base, t) }).collect()
+    times
+        .into_iter()
+        .map(|(offset, t)| OnionPose {
+            offset,
+            time: t,
+            pose: clip.sample(base, t),
+        })
+        .collect()
 }

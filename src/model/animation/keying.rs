@@ -41,14 +41,25 @@ fn by_bone(skeleton: &Skeleton, dofs: &[usize]) -> Vec<(usize, Vec<usize>)> {
 
 /// Every coordinate of the bones `bones` (for keying whole bones).
 pub fn bone_dofs(skeleton: &Skeleton, bones: &[usize]) -> Vec<usize> {
-    bones.iter().filter(|&&b| b < skeleton.len()).flat_map(|&b| skeleton.layout().bone_dofs(b)).collect()
+    bones
+        .iter()
+        .filter(|&&b| b < skeleton.len())
+        .flat_map(|&b| skeleton.layout().bone_dofs(b))
+        .collect()
 }
 
 impl Clip {
     /// Keys the values of `dofs` in `pose` at `time` (see the module docs for `mode`). A quaternion
     /// component keys its whole quaternion. Returns the number of keys written; the clip's range
     /// grows to cover `time`.
-    pub fn key_pose(&mut self, skeleton: &Skeleton, pose: &[f64], time: f64, dofs: &[usize], mode: KeyMode) -> usize {
+    pub fn key_pose(
+        &mut self,
+        skeleton: &Skeleton,
+        pose: &[f64],
+        time: f64,
+        dofs: &[usize],
+        mode: KeyMode,
+    ) -> usize {
         if !time.is_finite() || pose.len() != skeleton.layout().len() || !self.fits(skeleton) {
             return 0;
         }
@@ -85,7 +96,11 @@ impl Clip {
                     _ => {
                         // An Euler or rotation-vector triple: key the requested angles, as the
                         // equivalent triple nearest to the clip's current values.
-                        let wanted: Vec<usize> = list.iter().copied().filter(|&x| x >= lead && x < lead + 3).collect();
+                        let wanted: Vec<usize> = list
+                            .iter()
+                            .copied()
+                            .filter(|&x| x >= lead && x < lead + 3)
+                            .collect();
                         rotation_done = true;
                         let values = match mode {
                             KeyMode::Exact => [coords[0], coords[1], coords[2]],
@@ -119,14 +134,25 @@ impl Clip {
         let rotation = chart.to_quat(coords);
         match chart {
             Chart::Euler { order } => quat_to_euler_nearest(order, rotation, reference).angles,
-            Chart::RotationVector => rotvec_nearest(rotation, DVec3::from_array(reference)).to_array(),
+            Chart::RotationVector => {
+                rotvec_nearest(rotation, DVec3::from_array(reference)).to_array()
+            }
             Chart::Quaternion => [coords[0], coords[1], coords[2]],
         }
     }
 
-    fn key_scalar(&mut self, skeleton: &Skeleton, dof: usize, value: f64, time: f64, mode: KeyMode) -> usize {
+    fn key_scalar(
+        &mut self,
+        skeleton: &Skeleton,
+        dof: usize,
+        value: f64,
+        time: f64,
+        mode: KeyMode,
+    ) -> usize {
         let wrap = mode == KeyMode::Nearest && wraps(skeleton, dof);
-        let Some(curve) = self.curve_mut(dof) else { return 0 };
+        let Some(curve) = self.curve_mut(dof) else {
+            return 0;
+        };
         let v = match curve.sample(time) {
             Some(reference) if wrap => nearest_equivalent_angle(value, reference),
             _ => value,
@@ -138,7 +164,8 @@ impl Clip {
     /// Deletes the keys at `time` of the channels of `dofs` (a quaternion component deletes its
     /// quaternion's key). Returns how many keys were deleted.
     pub fn delete_keys_at(&mut self, time: f64, dofs: &[usize]) -> usize {
-        let mut channels: Vec<super::clip::Channel> = dofs.iter().map(|&d| self.channel_of_dof(d)).collect();
+        let mut channels: Vec<super::clip::Channel> =
+            dofs.iter().map(|&d| self.channel_of_dof(d)).collect();
         channels.sort();
         channels.dedup();
         let mut deleted = 0;

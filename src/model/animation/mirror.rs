@@ -42,7 +42,11 @@ pub fn mirror_map(skeleton: &Skeleton) -> Vec<usize> {
         .bones()
         .iter()
         .enumerate()
-        .map(|(i, b)| mirror_name(&b.name).and_then(|n| skeleton.bone_index(&n)).unwrap_or(i))
+        .map(|(i, b)| {
+            mirror_name(&b.name)
+                .and_then(|n| skeleton.bone_index(&n))
+                .unwrap_or(i)
+        })
         .collect()
 }
 
@@ -68,15 +72,26 @@ pub fn mirror_pose(skeleton: &Skeleton, pose: &[f64]) -> Vec<f64> {
             (Joint::Hinge { axis: a, .. }, Joint::Hinge { axis: b, .. }) => {
                 // M R(b, θ) M = R(−M b, θ): the same angle if the axis is −M b, the negated one if M b.
                 let mirrored_axis = DVec3::new(b[0], -b[1], -b[2]);
-                let sign = if DVec3::from(*a).dot(mirrored_axis) >= 0.0 { 1.0 } else { -1.0 };
+                let sign = if DVec3::from(*a).dot(mirrored_axis) >= 0.0 {
+                    1.0
+                } else {
+                    -1.0
+                };
                 out[dr.start] = sign * coords[0];
             }
             (Joint::Slider { axis: a, .. }, Joint::Slider { axis: b, .. }) => {
                 let mirrored_axis = DVec3::new(-b[0], b[1], b[2]);
-                let sign = if DVec3::from(*a).dot(mirrored_axis) >= 0.0 { 1.0 } else { -1.0 };
+                let sign = if DVec3::from(*a).dot(mirrored_axis) >= 0.0 {
+                    1.0
+                } else {
+                    -1.0
+                };
                 out[dr.start] = sign * coords[0];
             }
-            (Joint::Ball { chart: dc, .. } | Joint::Free { chart: dc }, Joint::Ball { chart: sc, .. } | Joint::Free { chart: sc }) => {
+            (
+                Joint::Ball { chart: dc, .. } | Joint::Free { chart: dc },
+                Joint::Ball { chart: sc, .. } | Joint::Free { chart: sc },
+            ) => {
                 let (dl, sl) = (lead(&dst.joint), lead(&src.joint));
                 if dl == 3 && sl == 3 {
                     out[dr.start] = -coords[0];
@@ -85,7 +100,8 @@ pub fn mirror_pose(skeleton: &Skeleton, pose: &[f64]) -> Vec<f64> {
                 }
                 let full = src.pre_rotation.as_dquat() * sc.to_quat(&coords[sl..]);
                 let joint = dst.pre_rotation.as_dquat().inverse() * mirror_rotation(full);
-                let reference: [f64; 4] = std::array::from_fn(|k| pose.get(dr.start + dl + k).copied().unwrap_or(0.0));
+                let reference: [f64; 4] =
+                    std::array::from_fn(|k| pose.get(dr.start + dl + k).copied().unwrap_or(0.0));
                 let mut written = [0.0; 4];
                 dc.from_quat_nearest(joint, &reference, &mut written);
                 out[dr.start + dl..dr.start + dl + dc.len()].copy_from_slice(&written[..dc.len()]);
@@ -108,7 +124,10 @@ mod tests {
     fn names_pair_up() {
         assert_eq!(mirror_name("hand_l").as_deref(), Some("hand_r"));
         assert_eq!(mirror_name("Thigh.R").as_deref(), Some("Thigh.L"));
-        assert_eq!(mirror_name("mixamorig:LeftArm").as_deref(), Some("mixamorig:RightArm"));
+        assert_eq!(
+            mirror_name("mixamorig:LeftArm").as_deref(),
+            Some("mixamorig:RightArm")
+        );
         assert_eq!(mirror_name("spine"), None);
         assert_eq!(mirror_name("b_Tail01_012"), None);
     }

@@ -26,7 +26,9 @@ mod mirror;
 mod rotation_track;
 
 pub use bezier::Segment;
-pub use clip::{BoneTrack, Channel, Clip, DEFAULT_FRAME_RATE, KeyRef, rotation_lead, wraps, write_quaternion};
+pub use clip::{
+    BoneTrack, Channel, Clip, DEFAULT_FRAME_RATE, KeyRef, rotation_lead, wraps, write_quaternion,
+};
 pub use clip_file::ClipFile;
 pub use commands::{AnimationEdit, apply};
 pub use continuity::unwrap_angles;

@@ -28,8 +28,12 @@ pub enum RotationInterpolation {
 
 impl RotationInterpolation {
     /// Every rotation interpolation, in menu order.
-    pub const ALL: [RotationInterpolation; 4] =
-        [RotationInterpolation::Constant, RotationInterpolation::Linear, RotationInterpolation::Squad, RotationInterpolation::CubicSpline];
+    pub const ALL: [RotationInterpolation; 4] = [
+        RotationInterpolation::Constant,
+        RotationInterpolation::Linear,
+        RotationInterpolation::Squad,
+        RotationInterpolation::CubicSpline,
+    ];
 
     /// The name shown in menus.
     pub fn name(self) -> &'static str {
@@ -77,7 +81,13 @@ pub fn wxyz(q: DQuat) -> [f64; 4] {
 impl RotationKey {
     /// A key holding `rotation` (normalized) with the default interpolation (squad).
     pub fn new(time: f64, rotation: DQuat) -> RotationKey {
-        RotationKey { time, rotation: wxyz(rotation.normalize()), interpolation: RotationInterpolation::default(), in_tangent: [0.0; 4], out_tangent: [0.0; 4] }
+        RotationKey {
+            time,
+            rotation: wxyz(rotation.normalize()),
+            interpolation: RotationInterpolation::default(),
+            in_tangent: [0.0; 4],
+            out_tangent: [0.0; 4],
+        }
     }
 
     /// The rotation as a quaternion.
@@ -88,7 +98,12 @@ impl RotationKey {
     fn is_valid(&self) -> bool {
         let n: f64 = self.rotation.iter().map(|c| c * c).sum();
         self.time.is_finite()
-            && self.rotation.iter().chain(&self.in_tangent).chain(&self.out_tangent).all(|c| c.is_finite())
+            && self
+                .rotation
+                .iter()
+                .chain(&self.in_tangent)
+                .chain(&self.out_tangent)
+                .all(|c| c.is_finite())
             && (n - 1.0).abs() < 1e-3
     }
 }
@@ -122,7 +137,11 @@ impl RotationTrack {
             return Err(format!("rotation key {i} is not a finite unit quaternion"));
         }
         if let Some(i) = keys.windows(2).position(|w| w[1].time <= w[0].time) {
-            return Err(format!("rotation key times are not increasing (key {} at {} s)", i + 1, keys[i + 1].time));
+            return Err(format!(
+                "rotation key times are not increasing (key {} at {} s)",
+                i + 1,
+                keys[i + 1].time
+            ));
         }
         for k in &mut keys {
             // Keys unit to round-off are kept bit for bit, so saved clips reload exactly.
@@ -182,7 +201,11 @@ impl RotationTrack {
             RotationInterpolation::Constant => a.quat(),
             RotationInterpolation::Linear => slerp(a.quat(), b.quat(), u, false),
             RotationInterpolation::Squad => {
-                let prev = if k > 0 { self.keys[k - 1].quat() } else { a.quat() };
+                let prev = if k > 0 {
+                    self.keys[k - 1].quat()
+                } else {
+                    a.quat()
+                };
                 let after = self.keys.get(next + 1).map_or(b.quat(), RotationKey::quat);
                 let c0 = squad_control(prev, a.quat(), b.quat());
                 let c1 = squad_control(a.quat(), b.quat(), after);
@@ -190,11 +213,24 @@ impl RotationTrack {
             }
             RotationInterpolation::CubicSpline => {
                 let (u2, u3) = (u * u, u * u * u);
-                let (p0, p1) = (glam::DVec4::from_array(a.rotation), glam::DVec4::from_array(b.rotation));
-                let (m0, m1) = (glam::DVec4::from_array(a.out_tangent), glam::DVec4::from_array(b.in_tangent));
-                let v = p0 * (2.0 * u3 - 3.0 * u2 + 1.0) + m0 * (dt * (u3 - 2.0 * u2 + u)) + p1 * (-2.0 * u3 + 3.0 * u2) + m1 * (dt * (u3 - u2));
+                let (p0, p1) = (
+                    glam::DVec4::from_array(a.rotation),
+                    glam::DVec4::from_array(b.rotation),
+                );
+                let (m0, m1) = (
+                    glam::DVec4::from_array(a.out_tangent),
+                    glam::DVec4::from_array(b.in_tangent),
+                );
+                let v = p0 * (2.0 * u3 - 3.0 * u2 + 1.0)
+                    + m0 * (dt * (u3 - 2.0 * u2 + u))
+                    + p1 * (-2.0 * u3 + 3.0 * u2)
+                    + m1 * (dt * (u3 - u2));
                 let n = v.length();
-                if n > 1e-12 { quat_from_wxyz((v / n).to_array()) } else { a.quat() }
+                if n > 1e-12 {
+                    quat_from_wxyz((v / n).to_array())
+                } else {
+                    a.quat()
+                }
             }
         })
     }
@@ -220,8 +256,16 @@ impl RotationTrack {
         }
         let i = self.times.partition_point(|&t| t < time);
         let mut key = RotationKey::new(time, rotation);
-        if let Some(before) = i.checked_sub(1).map(|b| self.keys[b].interpolation).or(self.keys.first().map(|k| k.interpolation)) {
-            key.interpolation = if before == RotationInterpolation::CubicSpline { RotationInterpolation::Squad } else { before };
+        if let Some(before) = i
+            .checked_sub(1)
+            .map(|b| self.keys[b].interpolation)
+            .or(self.keys.first().map(|k| k.interpolation))
+        {
+            key.interpolation = if before == RotationInterpolation::CubicSpline {
+                RotationInterpolation::Squad
+            } else {
+                before
+            };
         }
         self.keys.insert(i, key);
         self.times.insert(i, time);
@@ -291,18 +335,27 @@ mod tests {
     use glam::DVec3;
 
     fn angle_between(a: DQuat, b: DQuat) -> f64 {
-        2.0 * (a.conjugate() * b).xyz().length().atan2((a.conjugate() * b).w.abs())
+        2.0 * (a.conjugate() * b)
+            .xyz()
+            .length()
+            .atan2((a.conjugate() * b).w.abs())
     }
 
     #[test]
     fn slerp_segments_turn_at_constant_speed() {
         let mut t = RotationTrack::default();
         t.insert(0.0, DQuat::IDENTITY);
-        t.insert(2.0, DQuat::from_axis_angle(DVec3::new(1.0, 2.0, 0.5).normalize(), 2.5));
+        t.insert(
+            2.0,
+            DQuat::from_axis_angle(DVec3::new(1.0, 2.0, 0.5).normalize(), 2.5),
+        );
         t.set_interpolation(0, RotationInterpolation::Linear);
         let steps: Vec<f64> = (0..20)
             .map(|i| {
-                let (a, b) = (t.sample(i as f64 * 0.1).unwrap_or_default(), t.sample((i + 1) as f64 * 0.1).unwrap_or_default());
+                let (a, b) = (
+                    t.sample(i as f64 * 0.1).unwrap_or_default(),
+                    t.sample((i + 1) as f64 * 0.1).unwrap_or_default(),
+                );
                 angle_between(a, b)
             })
             .collect();
@@ -317,7 +370,10 @@ mod tests {
         let q1 = DQuat::from_rotation_z(1.0);
         t.insert(0.0, DQuat::IDENTITY);
         t.insert(1.0, -q1);
-        assert!(t.keys()[1].quat().dot(DQuat::IDENTITY) > 0.0, "inserted in the previous key's hemisphere");
+        assert!(
+            t.keys()[1].quat().dot(DQuat::IDENTITY) > 0.0,
+            "inserted in the previous key's hemisphere"
+        );
         assert_eq!(t.sample(1.0), Some(t.keys()[1].quat()));
         t.insert(0.5, DQuat::from_rotation_x(0.3));
         for k in t.keys() {
@@ -337,6 +393,11 @@ mod tests {
         let expected = DQuat::from_rotation_z(-(std::f64::consts::TAU - 1.0) / 2.0);
         assert!(angle_between(mid, expected) < 1e-9);
         assert_eq!(t.align_hemispheres(), 1);
-        assert!(angle_between(t.sample(0.5).unwrap_or_default(), DQuat::from_rotation_z(0.5)) < 1e-9);
+        assert!(
+            angle_between(
+                t.sample(0.5).unwrap_or_default(),
+                DQuat::from_rotation_z(0.5)
+            ) < 1e-9
+        );
     }
 }

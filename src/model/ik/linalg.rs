@@ -70,7 +70,7 @@ pub fn symmetric_eigen4(m: [[f64; 4]; 4]) -> ([f64; 4], [[f64; 4]; 4]) {
             .map(|(i, j)| a[i][j] * a[i][j])
             .sum();
         let scale: f64 = (0..4).map(|i| a[i][i] * a[i][i]).sum::<f64>() + off;
-        if off <= 1e-30 * scale.max(1e-300) {
+        if off <= 1e-24 * scale.max(1e-300) {
             break;
         }
         for p in 0..3 {

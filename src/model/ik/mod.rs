@@ -18,7 +18,12 @@
 //!
 //! What moves: for each effector (and each pinned bone) the `chain_length` nearest joints above
 //! its point that can move it (0 = all up to the root; two-bone always uses its two); `free`
-//! joints only with `lock_root` off. Every other coordinate of q is left exactly as it was.
+//! joints only with `lock_root` off. Every other coordinate of q is left exactly as it was (once
+//! the start pose has been moved into its limits).
+//!
+//! Local methods can settle in a local minimum (a limb folded the wrong way, a joint pinned at a
+//! limit); [`IkSettings::restarts`] retries from other poses for one-shot solves. The interactive
+//! default (no restarts) keeps the result continuous from frame to frame.
 //!
 //! Every frame of a drag in the editor:
 //! ```text

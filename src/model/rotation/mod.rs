@@ -36,7 +36,7 @@ pub use euler_nearest::quat_to_euler_nearest;
 pub use euler_order::{EulerOrder, ParseEulerOrderError};
 pub use interp::{nlerp, slerp, slerp_power};
 pub use matrix::{
-    RotationDefect, determinant, orthogonality_error, orthonormalize_gram_schmidt,
+    RotationDefect, determinant, frobenius_norm, orthogonality_error, orthonormalize_gram_schmidt,
     orthonormalize_polar, rotation_defect,
 };
 pub use naive_lerp::{euler_lerp, matrix_lerp};
