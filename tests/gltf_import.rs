@@ -249,8 +249,17 @@ fn animations_drive_joints_in_any_chart() {
     let neck = doc.skeleton.bone_index("b_Neck_04").expect("neck");
     let hip = doc.skeleton.bone_index("b_Hip_01").expect("hip");
     let order = ossa::model::rotation::EulerOrder::parse("XYZ").expect("order");
-    let (euler, _) = doc.skeleton.with_chart(neck, ossa::model::joint::Chart::Euler { order }, &doc.pose).expect("chart");
-    let (euler, _) = euler.with_chart(hip, ossa::model::joint::Chart::RotationVector, &euler.rest_pose()).expect("chart");
+    let (euler, _) = doc
+        .skeleton
+        .with_chart(neck, ossa::model::joint::Chart::Euler { order }, &doc.pose)
+        .expect("chart");
+    let (euler, _) = euler
+        .with_chart(
+            hip,
+            ossa::model::joint::Chart::RotationVector,
+            &euler.rest_pose(),
+        )
+        .expect("chart");
     for t in [0.0, 0.3, 0.61] {
         let a = fk::world_transforms(&doc.skeleton, &walk.sample(&doc.skeleton, t));
         let b = fk::world_transforms(&euler, &walk.sample(&euler, t));

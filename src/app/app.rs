@@ -224,7 +224,13 @@ impl OssaApp {
         }
         if self.prefs.autosave {
             let doc = self.editor.document();
-            let result = self.autosave.tick(self.now, doc, self.editor.file().map(PathBuf::as_path), self.editor.is_modified(), self.editor.revision());
+            let result = self.autosave.tick(
+                self.now,
+                doc,
+                self.editor.file().map(PathBuf::as_path),
+                self.editor.is_modified(),
+                self.editor.revision(),
+            );
             if let Err(e) = result {
                 self.notifications.push(Level::Warning, format!("autosave failed: {e}"), self.now);
             }
@@ -370,10 +376,14 @@ impl OssaApp {
             |ui| super::timeline::bottom_panel(ui, &mut self.animation, view.doc, view.selection, &mut self.actions),
         );
         let scroll = self.session.scroll_to_selection;
-        egui::Panel::left("ossa.bone_tree").default_size(210.0).min_size(140.0).show_collapsible(ui, &mut self.prefs.show_bone_tree, |ui| {
-            self.viewport.ik_panel(ui, &view, &mut self.actions);
-            bone_tree(ui, &view, scroll, &mut self.actions);
-        });
+        egui::Panel::left("ossa.bone_tree").default_size(210.0).min_size(140.0).show_collapsible(
+            ui,
+            &mut self.prefs.show_bone_tree,
+            |ui| {
+                self.viewport.ik_panel(ui, &view, &mut self.actions);
+                bone_tree(ui, &view, scroll, &mut self.actions);
+            },
+        );
         let mut show_coordinates = self.prefs.show_coordinates;
         egui::Panel::right("ossa.coordinates").default_size(380.0).min_size(280.0).show_collapsible(ui, &mut show_coordinates, |ui| {
             coordinates_panel(ui, &view, &mut self.session, &mut self.prefs, &mut self.actions);
@@ -392,7 +402,13 @@ impl OssaApp {
             if files::files_hovering(ctx) {
                 let rect = ui.max_rect();
                 ui.painter().rect_filled(rect, 0.0, Color32::from_black_alpha(160));
-                ui.painter().text(rect.center(), egui::Align2::CENTER_CENTER, "Drop to open", egui::FontId::proportional(28.0), Color32::WHITE);
+                ui.painter().text(
+                    rect.center(),
+                    egui::Align2::CENTER_CENTER,
+                    "Drop to open",
+                    egui::FontId::proportional(28.0),
+                    Color32::WHITE,
+                );
             }
         });
         shortcuts_window(ctx, &mut self.session.show_shortcuts);

@@ -223,9 +223,7 @@ pub fn take_pressed(ctx: &egui::Context, handler: Handler) -> Vec<Command> {
     ctx.input_mut(|input| {
         input.events.retain(|event| {
             let egui::Event::Key { key, pressed: true, modifiers, .. } = event else { return true };
-            let hit = SHORTCUTS
-                .iter()
-                .find(|s| s.handler == handler && (s.while_typing || !typing) && s.matches(*modifiers, *key));
+            let hit = SHORTCUTS.iter().find(|s| s.handler == handler && (s.while_typing || !typing) && s.matches(*modifiers, *key));
             match hit {
                 Some(s) => {
                     commands.push(s.command);

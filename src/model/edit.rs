@@ -129,10 +129,9 @@ impl EditCommand {
     /// The parts of the document this command may change.
     pub fn scope(&self) -> Scope {
         match self {
-            EditCommand::SetCoordinate { .. }
-            | EditCommand::SetPose { .. }
-            | EditCommand::ResetPose
-            | EditCommand::ResetBone { .. } => Scope::Pose,
+            EditCommand::SetCoordinate { .. } | EditCommand::SetPose { .. } | EditCommand::ResetPose | EditCommand::ResetBone { .. } => {
+                Scope::Pose
+            }
             EditCommand::SetChart { .. } => Scope::Rig,
             EditCommand::TogglePin { .. } => Scope::Pins,
             EditCommand::ReplaceDocument { .. } => Scope::Document,
@@ -355,11 +354,7 @@ impl Snapshot {
 
 /// An estimate of the heap memory of a skeleton (bones, names, rest values, layout, name index).
 pub fn skeleton_bytes(skeleton: &Skeleton) -> usize {
-    let per_bone: usize = skeleton
-        .bones()
-        .iter()
-        .map(|b| std::mem::size_of_val(b) + 2 * b.name.len() + b.rest.len() * 8 + 64)
-        .sum();
+    let per_bone: usize = skeleton.bones().iter().map(|b| std::mem::size_of_val(b) + 2 * b.name.len() + b.rest.len() * 8 + 64).sum();
     let per_dof = skeleton.layout().dofs().iter().map(|d| std::mem::size_of_val(d) + d.name.len()).sum::<usize>();
     per_bone + per_dof
 }
@@ -367,7 +362,11 @@ pub fn skeleton_bytes(skeleton: &Skeleton) -> usize {
 /// An estimate of the heap memory of a document. Whoever adds a large field to [`Document`]
 /// (meshes, animations) adds its size here, so that the undo history stays within its budget.
 pub fn document_bytes(doc: &Document) -> usize {
-    std::mem::size_of::<Document>() + doc.name.len() + skeleton_bytes(&doc.skeleton) + doc.pose.len() * 8 + doc.pins.len() * 8
+    std::mem::size_of::<Document>()
+        + doc.name.len()
+        + skeleton_bytes(&doc.skeleton)
+        + doc.pose.len() * 8
+        + doc.pins.len() * 8
         + doc.clip.as_ref().map_or(0, Clip::heap_bytes)
 }
 

@@ -14,6 +14,7 @@ pub const SIZE: egui::Vec2 = egui::vec2(1600.0, 1000.0);
 pub fn harness(config: AppConfig) -> Harness<'static, OssaApp> {
     Harness::builder()
         .with_size(SIZE)
+        .with_max_steps(16)
         .build_eframe(move |cc| OssaApp::from_creation_context(cc, config))
 }
 

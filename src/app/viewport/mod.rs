@@ -249,6 +249,7 @@ pub fn show(
     ctx: &ViewContext,
 ) -> Vec<Action> {
     let mut actions = Vec::new();
+    ui.spacing_mut().item_spacing.y = 0.0;
     toolbar::toolbar(ui, &mut state.options, ctx.document);
     let rect = ui.available_rect_before_wrap();
     let viewport = render::viewport_rect(rect);

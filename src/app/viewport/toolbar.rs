@@ -10,6 +10,17 @@ use crate::model::skinning::SkinningMethod;
 
 /// Draws the header row above the viewport.
 pub fn toolbar(ui: &mut Ui, options: &mut ViewOptions, doc: &Document) {
+    let frame = egui::Frame::new()
+        .fill(ui.visuals().panel_fill)
+        .inner_margin(egui::Margin::symmetric(0, 3));
+    frame.show(ui, |ui| {
+        ui.set_width(ui.available_width());
+        toolbar_row(ui, options, doc);
+    });
+}
+
+/// The row's widgets.
+fn toolbar_row(ui: &mut Ui, options: &mut ViewOptions, doc: &Document) {
     ui.horizontal(|ui| {
         ui.add_space(6.0);
         ui.menu_button("View", |ui| view_menu(ui, options, !doc.meshes.is_empty()));

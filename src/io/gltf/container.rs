@@ -99,7 +99,7 @@ mod tests {
         let err = split(&file[..file.len() - 2]).err().unwrap();
         assert!(err.contains("truncated"), "{err}");
         let mut lying = file.clone();
-        lying[20..24].copy_from_slice(&1000u32.to_le_bytes());
+        lying[12..16].copy_from_slice(&1000u32.to_le_bytes());
         assert!(split(&lying).err().unwrap().contains("chunk 0"));
         assert!(split(b"glTF\x02\x00").is_err());
         assert_eq!(split(b"{\"asset\":{}}").unwrap().bin, None);
