@@ -14,24 +14,48 @@ use ossa::model::skeleton::{Bone, Skeleton};
 /// A 128-bone tree: 8 chains of 16 under a free root; joints alternate ball (quaternion or
 /// Euler chart) and hinge.
 fn skeleton_128(euler: bool) -> Skeleton {
-    let chart = if euler { Chart::Euler { order: EulerOrder::parse("XYZ").unwrap() } } else { Chart::Quaternion };
+    let chart = if euler {
+        Chart::Euler {
+            order: EulerOrder::parse("XYZ").unwrap(),
+        }
+    } else {
+        Chart::Quaternion
+    };
     let mut bones = vec![Bone::new("root", None, Vec3::ZERO, Joint::Free { chart })];
     for c in 0..8 {
         let mut parent = 0;
         for i in 0..15 {
             let joint = if i % 2 == 0 {
-                Joint::Ball { chart, limits: BallLimits::None }
+                Joint::Ball {
+                    chart,
+                    limits: BallLimits::None,
+                }
             } else {
-                Joint::Hinge { axis: [1.0, 0.0, 0.0], limit: Some(Limit::new(-2.0, 2.0)) }
+                Joint::Hinge {
+                    axis: [1.0, 0.0, 0.0],
+                    limit: Some(Limit::new(-2.0, 2.0)),
+                }
             };
-            let offset = if i == 0 { Vec3::new(c as f32 * 0.1, 0.0, 0.0) } else { Vec3::new(0.0, 0.1, 0.0) };
+            let offset = if i == 0 {
+                Vec3::new(c as f32 * 0.1, 0.0, 0.0)
+            } else {
+                Vec3::new(0.0, 0.1, 0.0)
+            };
             bones.push(Bone::new(&format!("c{c}b{i}"), Some(parent), offset, joint));
             parent = bones.len() - 1;
         }
     }
     while bones.len() < 128 {
         let n = bones.len();
-        bones.push(Bone::new(&format!("extra{n}"), Some(0), Vec3::Y, Joint::Hinge { axis: [0.0, 0.0, 1.0], limit: None }));
+        bones.push(Bone::new(
+            &format!("extra{n}"),
+            Some(0),
+            Vec3::Y,
+            Joint::Hinge {
+                axis: [0.0, 0.0, 1.0],
+                limit: None,
+            },
+        ));
     }
     Skeleton::new(bones).unwrap()
 }
@@ -45,8 +69,14 @@ fn bench_fk(c: &mut Criterion) {
             *v += 0.01 * (i % 7) as f64;
         }
         let mut world = vec![Affine3A::IDENTITY; s.len()];
-        let name = if euler { "fk_128_bones_euler_balls" } else { "fk_128_bones_quaternion_balls" };
-        c.bench_function(name, |b| b.iter(|| fk::forward(&s, black_box(&q), Affine3A::IDENTITY, &mut world)));
+        let name = if euler {
+            "fk_128_bones_euler_balls"
+        } else {
+            "fk_128_bones_quaternion_balls"
+        };
+        c.bench_function(name, |b| {
+            b.iter(|| fk::forward(&s, black_box(&q), Affine3A::IDENTITY, &mut world))
+        });
     }
 }
 
@@ -57,13 +87,24 @@ fn bench_jacobian(c: &mut Criterion) {
         *v += 0.02 * (i % 5) as f64;
     }
     let world = fk::world_transforms(&s, &q);
-    let hands = [s.bone_index("hand_l").unwrap(), s.bone_index("hand_r").unwrap()];
+    let hands = [
+        s.bone_index("hand_l").unwrap(),
+        s.bone_index("hand_r").unwrap(),
+    ];
     let mut columns = vec![DVec3::ZERO; q.len()];
     let mut both = vec![DVec3::ZERO; 2 * q.len()];
     c.bench_function("jacobian_humanoid_two_hands", |b| {
         b.iter(|| {
             for (k, &h) in hands.iter().enumerate() {
-                position_jacobian(&s, black_box(&q), Affine3A::IDENTITY, &world, h, Vec3::ZERO, &mut columns);
+                position_jacobian(
+                    &s,
+                    black_box(&q),
+                    Affine3A::IDENTITY,
+                    &world,
+                    h,
+                    Vec3::ZERO,
+                    &mut columns,
+                );
                 both[k * q.len()..(k + 1) * q.len()].copy_from_slice(&columns);
             }
             black_box(&both);

@@ -2,14 +2,20 @@
 
 fn main() {
     let args: Vec<String> = std::env::args().skip(1).collect();
-    if args.first().is_some_and(|a| ossa::cli::SUBCOMMANDS.contains(&a.as_str())) {
+    if args
+        .first()
+        .is_some_and(|a| ossa::cli::SUBCOMMANDS.contains(&a.as_str()))
+    {
         let stdin = std::io::stdin();
         let mut input = stdin.lock();
         // Output is collected first so that a failure never leaves a partial JSON document.
         let mut out = Vec::new();
         let result = ossa::cli::run(&args, &mut input, &mut out);
         use std::io::Write;
-        let flushed = result.is_ok().then(|| std::io::stdout().write_all(&out)).transpose();
+        let flushed = result
+            .is_ok()
+            .then(|| std::io::stdout().write_all(&out))
+            .transpose();
         match (result, flushed) {
             (Ok(()), Ok(_)) => {}
             (Err(e), _) => {
@@ -32,7 +38,10 @@ fn run_editor(args: &[String]) {
         [] => None,
         [flag] if flag == "--help" || flag == "-h" => {
             println!("usage: ossa [FILE | builtin:NAME]    open the editor");
-            println!("       ossa <{}> ...    run headless (see docs/cli.md)", ossa::cli::SUBCOMMANDS.join("|"));
+            println!(
+                "       ossa <{}> ...    run headless (see docs/cli.md)",
+                ossa::cli::SUBCOMMANDS.join("|")
+            );
             return;
         }
         [flag] if flag.starts_with('-') => {

@@ -17,7 +17,10 @@ fn assets_match_the_rig_code() {
             continue;
         }
         let stored = std::fs::read_to_string(&path).expect("asset exists");
-        assert_eq!(stored, text, "assets/{name}.ossa is stale: run OSSA_REGENERATE=1 cargo test --test assets");
+        assert_eq!(
+            stored, text,
+            "assets/{name}.ossa is stale: run OSSA_REGENERATE=1 cargo test --test assets"
+        );
         let loaded = builtin_document(name).expect("builtin parses");
         assert_eq!(loaded, made, "builtin:{name} loads to the same document");
     }
@@ -31,12 +34,20 @@ fn project_round_trip_is_exact() {
         for (i, v) in doc.pose.iter_mut().enumerate() {
             *v += 0.01 * (i as f64 % 3.0);
         }
-        ossa::model::dofs::enforce_limits(doc.skeleton.layout(), doc.skeleton.bones(), &mut doc.pose);
+        ossa::model::dofs::enforce_limits(
+            doc.skeleton.layout(),
+            doc.skeleton.bones(),
+            &mut doc.pose,
+        );
         doc.pins.push(doc.skeleton.len() - 1);
         let text = project::to_string(&doc);
         let again = project::parse(&text, "memory").expect("parses");
         assert_eq!(again, doc);
-        assert_eq!(project::to_string(&again), text, "load → save is byte-identical");
+        assert_eq!(
+            project::to_string(&again),
+            text,
+            "load → save is byte-identical"
+        );
     }
 }
 
@@ -55,5 +66,8 @@ fn unknown_fields_are_tolerated_and_errors_name_the_place() {
 
     value["skeleton"]["bones"][2]["parent"] = serde_json::json!(5);
     let err = project::parse(&value.to_string(), "cycle.ossa").unwrap_err();
-    assert!(err.to_string().starts_with("cycle.ossa: skeleton: bone 2"), "{err}");
+    assert!(
+        err.to_string().starts_with("cycle.ossa: skeleton: bone 2"),
+        "{err}"
+    );
 }

@@ -2,10 +2,10 @@
 //! differences on random poses of every built-in rig, scaled and mirrored parents.
 
 use glam::{Affine3A, DVec3, Quat, Vec3};
-use ossa::model::random::Rng;
 use ossa::model::fk;
 use ossa::model::jacobian::{orientation_jacobian, position_jacobian};
 use ossa::model::joint::{Chart, Joint};
+use ossa::model::random::Rng;
 use ossa::model::rigs;
 use ossa::model::rotation::EulerOrder;
 use ossa::model::skeleton::{Bone, Skeleton};
@@ -15,13 +15,20 @@ fn random_pose(s: &Skeleton, rng: &mut Rng) -> Vec<f64> {
 }
 
 fn assert_close(a: Vec3, b: Vec3, tol: f32, what: &str) {
-    assert!((a - b).length() <= tol, "{what}: {a} vs {b} (difference {})", (a - b).length());
+    assert!(
+        (a - b).length() <= tol,
+        "{what}: {a} vs {b} (difference {})",
+        (a - b).length()
+    );
 }
 
 #[test]
 fn planar_hinge_chain_matches_closed_form() {
     let lengths = [0.5f32, 0.3, 0.2];
-    let z = Joint::Hinge { axis: [0.0, 0.0, 1.0], limit: None };
+    let z = Joint::Hinge {
+        axis: [0.0, 0.0, 1.0],
+        limit: None,
+    };
     let bones = vec![
         Bone::new("a", None, Vec3::ZERO, z.clone()),
         Bone::new("b", Some(0), Vec3::X * lengths[0], z.clone()),
@@ -45,7 +52,15 @@ fn hinge_is_the_lecture_formula() {
     // M = T(c) R(θ, a): a point p on the child lands at c + R(θ, a) p in the parent.
     let axis = Vec3::new(1.0, 2.0, -0.5).normalize();
     let c = Vec3::new(0.2, -0.4, 1.0);
-    let bones = vec![Bone::new("h", None, c, Joint::Hinge { axis: axis.as_dvec3().to_array(), limit: None })];
+    let bones = vec![Bone::new(
+        "h",
+        None,
+        c,
+        Joint::Hinge {
+            axis: axis.as_dvec3().to_array(),
+            limit: None,
+        },
+    )];
     let s = Skeleton::new(bones).unwrap();
     let world = fk::world_transforms(&s, &[0.9]);
     let p = Vec3::new(0.3, 0.1, -0.2);
@@ -55,26 +70,63 @@ fn hinge_is_the_lecture_formula() {
 
 #[test]
 fn slider_moves_along_its_axis() {
-    let bones = vec![Bone::new("s", None, Vec3::new(1.0, 0.0, 0.0), Joint::Slider { axis: [0.0, 3.0, 4.0], limit: None })];
+    let bones = vec![Bone::new(
+        "s",
+        None,
+        Vec3::new(1.0, 0.0, 0.0),
+        Joint::Slider {
+            axis: [0.0, 3.0, 4.0],
+            limit: None,
+        },
+    )];
     let s = Skeleton::new(bones).unwrap();
     let world = fk::world_transforms(&s, &[2.0]);
-    assert_close(world[0].translation.into(), Vec3::new(1.0, 1.2, 1.6), 1e-6, "slider");
+    assert_close(
+        world[0].translation.into(),
+        Vec3::new(1.0, 1.2, 1.6),
+        1e-6,
+        "slider",
+    );
 }
 
 #[test]
 fn ball_joint_in_every_chart_gives_the_same_rotation() {
     let target = glam::DQuat::from_euler(glam::EulerRot::YXZ, 0.4, -0.7, 1.2);
     let tail = Vec3::new(0.0, 1.0, 0.0);
-    let mut charts: Vec<Chart> = EulerOrder::ALL.iter().map(|&order| Chart::Euler { order }).collect();
+    let mut charts: Vec<Chart> = EulerOrder::ALL
+        .iter()
+        .map(|&order| Chart::Euler { order })
+        .collect();
     charts.push(Chart::Quaternion);
     charts.push(Chart::RotationVector);
     for chart in charts {
-        let joint = Joint::Ball { chart, limits: Default::default() };
-        let s = Skeleton::new(vec![Bone::new("b", None, Vec3::ZERO, joint), Bone::new("t", Some(0), tail, Joint::Fixed)]).unwrap();
+        let joint = Joint::Ball {
+            chart,
+            limits: Default::default(),
+        };
+        let s = Skeleton::new(vec![
+            Bone::new("b", None, Vec3::ZERO, joint),
+            Bone::new("t", Some(0), tail, Joint::Fixed),
+        ])
+        .unwrap();
         let mut coords = [0.0; 4];
-        chart.from_quat_nearest(target, &chart.identity_coords().iter().copied().chain([0.0]).collect::<Vec<_>>(), &mut coords);
+        chart.from_quat_nearest(
+            target,
+            &chart
+                .identity_coords()
+                .iter()
+                .copied()
+                .chain([0.0])
+                .collect::<Vec<_>>(),
+            &mut coords,
+        );
         let world = fk::world_transforms(&s, &coords[..chart.len()]);
-        assert_close(world[1].translation.into(), (target * tail.as_dvec3()).as_vec3(), 1e-5, &format!("{chart:?}"));
+        assert_close(
+            world[1].translation.into(),
+            (target * tail.as_dvec3()).as_vec3(),
+            1e-5,
+            &format!("{chart:?}"),
+        );
     }
 }
 
@@ -87,13 +139,22 @@ fn fk_under_scaled_and_mirrored_parents() {
     let parents = [
         Affine3A::from_scale(Vec3::splat(2.5)),
         Affine3A::from_scale(Vec3::new(-1.0, 1.0, 1.0)),
-        Affine3A::from_scale_rotation_translation(Vec3::new(1.0, 0.5, 2.0), Quat::from_rotation_y(0.8), Vec3::new(3.0, 0.0, -1.0)),
+        Affine3A::from_scale_rotation_translation(
+            Vec3::new(1.0, 0.5, 2.0),
+            Quat::from_rotation_y(0.8),
+            Vec3::new(3.0, 0.0, -1.0),
+        ),
     ];
     for root in parents {
         let mut world = vec![Affine3A::IDENTITY; s.len()];
         fk::forward(&s, &q, root, &mut world);
         for (w, b) in world.iter().zip(&base) {
-            assert_close(w.translation.into(), root.transform_point3(b.translation.into()), 1e-5, "scaled/mirrored root");
+            assert_close(
+                w.translation.into(),
+                root.transform_point3(b.translation.into()),
+                1e-5,
+                "scaled/mirrored root",
+            );
         }
     }
 }
@@ -122,8 +183,12 @@ fn finite_difference(s: &Skeleton, q: &[f64], bone: usize, point: Vec3, h: f64) 
             let mut minus = q.to_vec();
             plus[k] += h;
             minus[k] -= h;
-            let a = fk::world_transforms(s, &plus)[bone].transform_point3(point).as_dvec3();
-            let b = fk::world_transforms(s, &minus)[bone].transform_point3(point).as_dvec3();
+            let a = fk::world_transforms(s, &plus)[bone]
+                .transform_point3(point)
+                .as_dvec3();
+            let b = fk::world_transforms(s, &minus)[bone]
+                .transform_point3(point)
+                .as_dvec3();
             (a - b) / (2.0 * h)
         })
         .collect()
@@ -140,11 +205,33 @@ fn position_jacobian_matches_finite_differences_on_every_rig() {
             for bone in 0..s.len() {
                 let point = s.bones()[bone].tail;
                 let mut analytic = vec![DVec3::ZERO; q.len()];
-                position_jacobian(&s, &q, Affine3A::IDENTITY, &world, bone, point, &mut analytic);
+                position_jacobian(
+                    &s,
+                    &q,
+                    Affine3A::IDENTITY,
+                    &world,
+                    bone,
+                    point,
+                    &mut analytic,
+                );
                 let numeric = finite_difference(&s, &q, bone, point, 1e-3);
-                let diff: f64 = analytic.iter().zip(&numeric).map(|(a, n)| (*a - *n).length_squared()).sum::<f64>().sqrt();
-                let norm: f64 = numeric.iter().map(|n| n.length_squared()).sum::<f64>().sqrt();
-                assert!(diff <= 1e-3 * norm.max(1e-2), "{name} trial {trial} bone {}: relative error {}", s.bones()[bone].name, diff / norm.max(1e-2));
+                let diff: f64 = analytic
+                    .iter()
+                    .zip(&numeric)
+                    .map(|(a, n)| (*a - *n).length_squared())
+                    .sum::<f64>()
+                    .sqrt();
+                let norm: f64 = numeric
+                    .iter()
+                    .map(|n| n.length_squared())
+                    .sum::<f64>()
+                    .sqrt();
+                assert!(
+                    diff <= 1e-3 * norm.max(1e-2),
+                    "{name} trial {trial} bone {}: relative error {}",
+                    s.bones()[bone].name,
+                    diff / norm.max(1e-2)
+                );
             }
         }
     }
@@ -155,7 +242,10 @@ fn position_jacobian_under_scaled_and_mirrored_roots() {
     let s = rigs::humanoid();
     let q = random_pose(&s, &mut Rng::new(21));
     let hand = s.bone_index("hand_l").unwrap();
-    for root in [Affine3A::from_scale(Vec3::new(-1.0, 1.0, 1.0)), Affine3A::from_scale(Vec3::new(2.0, 0.5, 1.0))] {
+    for root in [
+        Affine3A::from_scale(Vec3::new(-1.0, 1.0, 1.0)),
+        Affine3A::from_scale(Vec3::new(2.0, 0.5, 1.0)),
+    ] {
         let mut world = vec![Affine3A::IDENTITY; s.len()];
         fk::forward(&s, &q, root, &mut world);
         let mut analytic = vec![DVec3::ZERO; q.len()];
@@ -170,7 +260,11 @@ fn position_jacobian_under_scaled_and_mirrored_roots() {
                 w[hand].translation.as_dvec3()
             };
             let numeric = (at(h) - at(-h)) / (2.0 * h);
-            assert!((numeric - analytic[k]).length() < 1e-3 * numeric.length().max(0.1), "dof {k}: {numeric} vs {}", analytic[k]);
+            assert!(
+                (numeric - analytic[k]).length() < 1e-3 * numeric.length().max(0.1),
+                "dof {k}: {numeric} vs {}",
+                analytic[k]
+            );
         }
     }
 }
@@ -191,13 +285,20 @@ fn orientation_jacobian_matches_finite_differences() {
             let mut minus = q.clone();
             plus[k] += h;
             minus[k] -= h;
-            let rp = glam::DQuat::from_mat3(&fk::world_transforms(&s, &plus)[bone].matrix3.as_dmat3());
-            let rm = glam::DQuat::from_mat3(&fk::world_transforms(&s, &minus)[bone].matrix3.as_dmat3());
+            let rp =
+                glam::DQuat::from_mat3(&fk::world_transforms(&s, &plus)[bone].matrix3.as_dmat3());
+            let rm =
+                glam::DQuat::from_mat3(&fk::world_transforms(&s, &minus)[bone].matrix3.as_dmat3());
             // ω ≈ log(R+ R-ᵀ) / 2h
             let delta = (rp * rm.inverse()).normalize();
             let delta = if delta.w < 0.0 { -delta } else { delta };
             let omega = ossa::model::rotation::quat_to_rotvec(delta) / (2.0 * h);
-            assert!((omega - analytic[k]).length() < 2e-3 * analytic[k].length().max(1.0), "{name} dof {}: {omega} vs {}", s.layout().dofs()[k].name, analytic[k]);
+            assert!(
+                (omega - analytic[k]).length() < 2e-3 * analytic[k].length().max(1.0),
+                "{name} dof {}: {omega} vs {}",
+                s.layout().dofs()[k].name,
+                analytic[k]
+            );
         }
     }
 }
@@ -209,7 +310,10 @@ fn chart_switch_keeps_world_transforms() {
     let q = random_pose(&s, &mut rng);
     let before = fk::world_transforms(&s, &q);
     let shoulder = s.bone_index("shoulder_l").unwrap();
-    let mut charts: Vec<Chart> = EulerOrder::ALL.iter().map(|&order| Chart::Euler { order }).collect();
+    let mut charts: Vec<Chart> = EulerOrder::ALL
+        .iter()
+        .map(|&order| Chart::Euler { order })
+        .collect();
     charts.extend([Chart::Quaternion, Chart::RotationVector]);
     for chart in charts {
         let (s2, q2) = s.with_chart(shoulder, chart, &q).expect("ball joint");
@@ -237,8 +341,14 @@ fn model_has_no_ui_dependency() {
             for (n, line) in text.lines().enumerate() {
                 let code = line.split("//").next().unwrap_or("");
                 for ui in ["egui", "eframe", "rfd", "wgpu", "winit"] {
-                    let used = code.contains(&format!("{ui}::")) || code.trim_start().starts_with(&format!("use {ui}"));
-                    assert!(!used, "{}:{}: the model must not use {ui}: {line}", path.display(), n + 1);
+                    let used = code.contains(&format!("{ui}::"))
+                        || code.trim_start().starts_with(&format!("use {ui}"));
+                    assert!(
+                        !used,
+                        "{}:{}: the model must not use {ui}: {line}",
+                        path.display(),
+                        n + 1
+                    );
                 }
             }
             checked += 1;

@@ -13,10 +13,19 @@ use ui_support::{bone, dof, humanoid, reveal};
 fn posed_humanoid() -> egui_kittest::Harness<'static, ossa::app::OssaApp> {
     let mut h = humanoid();
     let mut pose = h.state().editor().document().pose.clone();
-    for (name, v) in [("shoulder_l.x", 0.4), ("shoulder_l.y", -0.7), ("shoulder_l.z", 1.1), ("elbow_l.angle", 0.8), ("hip.y", 0.3)] {
+    for (name, v) in [
+        ("shoulder_l.x", 0.4),
+        ("shoulder_l.y", -0.7),
+        ("shoulder_l.z", 1.1),
+        ("elbow_l.angle", 0.8),
+        ("hip.y", 0.3),
+    ] {
         pose[dof(h.state(), name)] = v;
     }
-    h.state_mut().queue(Action::Edit(EditCommand::SetPose { pose, label: "test pose".into() }));
+    h.state_mut().queue(Action::Edit(EditCommand::SetPose {
+        pose,
+        label: "test pose".into(),
+    }));
     h.run();
     h
 }
@@ -35,8 +44,14 @@ fn switching_a_ball_joint_to_quaternion_in_the_panel_keeps_every_world_transform
     h.run();
 
     let doc = h.state().editor().document();
-    assert_eq!(doc.skeleton.bones()[shoulder].joint.chart(), Some(Chart::Quaternion));
-    assert!(doc.skeleton.layout().index("shoulder_l.qw").is_some(), "the sliders are now qw, qx, qy, qz");
+    assert_eq!(
+        doc.skeleton.bones()[shoulder].joint.chart(),
+        Some(Chart::Quaternion)
+    );
+    assert!(
+        doc.skeleton.layout().index("shoulder_l.qw").is_some(),
+        "the sliders are now qw, qx, qy, qz"
+    );
     let after = world_transforms(&doc.skeleton, &doc.pose);
     for (i, (a, b)) in before.iter().zip(&after).enumerate() {
         assert!(a.abs_diff_eq(*b, 1e-5), "bone {i} moved: {a:?} -> {b:?}");
@@ -48,7 +63,10 @@ fn switching_a_ball_joint_to_quaternion_in_the_panel_keeps_every_world_transform
     for (a, b) in after.iter().zip(h.state().world_from_bone()) {
         assert!(a.abs_diff_eq(*b, 1e-6));
     }
-    assert!(h.query_by_label("shoulder_l.qx").is_some(), "the panel shows the new coordinates");
+    assert!(
+        h.query_by_label("shoulder_l.qx").is_some(),
+        "the panel shows the new coordinates"
+    );
 }
 
 #[test]
@@ -59,7 +77,10 @@ fn every_chart_keeps_the_pose_and_undo_brings_the_old_chart_back() {
     let before = world_transforms(&doc.skeleton, &doc.pose);
     let charts: Vec<Chart> = ossa::app::panels::chart_select::all_charts().collect();
     for chart in &charts {
-        h.state_mut().queue(Action::Edit(EditCommand::SetChart { bone: hip, chart: *chart }));
+        h.state_mut().queue(Action::Edit(EditCommand::SetChart {
+            bone: hip,
+            chart: *chart,
+        }));
         h.run();
         let now = h.state().editor().document();
         let after = world_transforms(&now.skeleton, &now.pose);
@@ -71,19 +92,45 @@ fn every_chart_keeps_the_pose_and_undo_brings_the_old_chart_back() {
         h.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::Z);
     }
     h.run();
-    assert_eq!(h.state().editor().document(), &doc, "undo restores the original chart and q exactly");
+    assert_eq!(
+        h.state().editor().document(),
+        &doc,
+        "undo restores the original chart and q exactly"
+    );
 }
 
 #[test]
 fn the_gimbal_rig_warns_at_gimbal_lock() {
-    let mut h = ui_support::harness(ossa::app::AppConfig { open: Some("builtin:gimbal".into()), ..Default::default() });
+    let mut h = ui_support::harness(ossa::app::AppConfig {
+        open: Some("builtin:gimbal".into()),
+        ..Default::default()
+    });
     assert!(h.query_by_label_contains("Gimbal lock").is_none());
     let y = dof(h.state(), "gimbal.y");
-    h.state_mut().queue(Action::Edit(EditCommand::SetCoordinate { dof: y, value: 86f64.to_radians(), clamp: true }));
+    h.state_mut()
+        .queue(Action::Edit(EditCommand::SetCoordinate {
+            dof: y,
+            value: 86f64.to_radians(),
+            clamp: true,
+        }));
     h.run();
-    assert!(h.query_by_label_contains("Near gimbal lock").is_some(), "4° from lock is near");
-    h.state_mut().queue(Action::Edit(EditCommand::SetCoordinate { dof: y, value: std::f64::consts::FRAC_PI_2, clamp: true }));
+    assert!(
+        h.query_by_label_contains("Near gimbal lock").is_some(),
+        "4° from lock is near"
+    );
+    h.state_mut()
+        .queue(Action::Edit(EditCommand::SetCoordinate {
+            dof: y,
+            value: std::f64::consts::FRAC_PI_2,
+            clamp: true,
+        }));
     h.run();
-    assert!(h.query_by_label_contains("Gimbal lock: y").is_some(), "at 90° it is locked");
-    assert!(h.query_by_label_contains("line up").is_some(), "with the explanation");
+    assert!(
+        h.query_by_label_contains("Gimbal lock: y").is_some(),
+        "at 90° it is locked"
+    );
+    assert!(
+        h.query_by_label_contains("line up").is_some(),
+        "with the explanation"
+    );
 }

@@ -32,8 +32,18 @@ fn dragging_the_knee_slider_bends_the_knee_moves_the_foot_and_undo_restores_exac
     let app = h.state();
     let doc = app.editor().document();
     let bent = doc.pose[knee];
-    assert!(bent > 0.3 && bent < 2.62, "knee angle after the drag: {bent}");
-    assert!(doc.pose.iter().zip(&rest_pose).enumerate().all(|(i, (a, b))| i == knee || a == b), "only the knee moved");
+    assert!(
+        bent > 0.3 && bent < 2.62,
+        "knee angle after the drag: {bent}"
+    );
+    assert!(
+        doc.pose
+            .iter()
+            .zip(&rest_pose)
+            .enumerate()
+            .all(|(i, (a, b))| i == knee || a == b),
+        "only the knee moved"
+    );
     assert_eq!(app.editor().undo_len(), 1, "one drag is one undo step");
     let world = app.world_from_bone();
     let moved = (world[foot].translation - rest_world[foot].translation).length();
@@ -46,16 +56,31 @@ fn dragging_the_knee_slider_bends_the_knee_moves_the_foot_and_undo_restores_exac
     h.run();
     let doc = h.state().editor().document();
     assert_eq!(doc.pose, rest_pose, "undo restores q exactly");
-    assert_eq!(h.state().world_from_bone()[foot], rest_world[foot], "and the foot exactly");
+    assert_eq!(
+        h.state().world_from_bone()[foot],
+        rest_world[foot],
+        "and the foot exactly"
+    );
     assert!(!h.state().editor().is_modified());
 
-    h.key_press_modifiers(egui::Modifiers::COMMAND | egui::Modifiers::SHIFT, egui::Key::Z);
+    h.key_press_modifiers(
+        egui::Modifiers::COMMAND | egui::Modifiers::SHIFT,
+        egui::Key::Z,
+    );
     h.run();
-    assert_eq!(h.state().editor().document().pose[knee], bent, "redo with Ctrl+Shift+Z");
+    assert_eq!(
+        h.state().editor().document().pose[knee],
+        bent,
+        "redo with Ctrl+Shift+Z"
+    );
     h.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::Z);
     h.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::Y);
     h.run();
-    assert_eq!(h.state().editor().document().pose[knee], bent, "redo with Ctrl+Y");
+    assert_eq!(
+        h.state().editor().document().pose[knee],
+        bent,
+        "redo with Ctrl+Y"
+    );
 }
 
 /// Types `text` and Enter into the numeric field of coordinate `dof` (its label is `DOF value`).
@@ -80,16 +105,33 @@ fn a_typed_value_is_applied_in_degrees_and_nan_is_refused_with_a_message() {
     let knee = dof(h.state(), "knee_l.angle");
     type_into(&mut h, "knee_l.angle", "45");
     let v = h.state().editor().document().pose[knee];
-    assert!((v - 45f64.to_radians()).abs() < 1e-9, "typed 45° became {v} rad");
+    assert!(
+        (v - 45f64.to_radians()).abs() < 1e-9,
+        "typed 45° became {v} rad"
+    );
 
     let before = h.state().editor().document().pose.clone();
     let steps = h.state().editor().undo_len();
     type_into(&mut h, "knee_l.angle", "NaN");
-    assert_eq!(h.state().editor().document().pose, before, "NaN is never applied");
+    assert_eq!(
+        h.state().editor().document().pose,
+        before,
+        "NaN is never applied"
+    );
     assert_eq!(h.state().editor().undo_len(), steps);
     let messages = notices(h.state());
-    assert!(messages.iter().any(|m| m.contains("knee_l.angle") && m.contains("not a finite number")), "{messages:?}");
-    assert!(h.query_all_by_label_contains("not a finite number").next().is_some(), "the message is on screen");
+    assert!(
+        messages
+            .iter()
+            .any(|m| m.contains("knee_l.angle") && m.contains("not a finite number")),
+        "{messages:?}"
+    );
+    assert!(
+        h.query_all_by_label_contains("not a finite number")
+            .next()
+            .is_some(),
+        "the message is on screen"
+    );
 }
 
 #[test]
@@ -98,7 +140,11 @@ fn limits_clamp_typed_values_and_reset_returns_to_rest() {
     let knee = dof(h.state(), "knee_l.angle");
     type_into(&mut h, "knee_l.angle", "200");
     let v = h.state().editor().document().pose[knee];
-    assert!((v - 150f64.to_radians()).abs() < 1e-9, "clamped to the 150° limit, got {}", v.to_degrees());
+    assert!(
+        (v - 150f64.to_radians()).abs() < 1e-9,
+        "clamped to the 150° limit, got {}",
+        v.to_degrees()
+    );
     h.get_by_label("reset knee_l.angle").click();
     h.run();
     assert_eq!(h.state().editor().document().pose[knee], 0.0);
@@ -108,7 +154,15 @@ fn limits_clamp_typed_values_and_reset_returns_to_rest() {
 fn every_coordinate_has_a_slider_labelled_with_its_name_in_layout_order() {
     let mut h = humanoid();
     let layout = h.state().editor().document().skeleton.layout().clone();
-    let names: Vec<String> = h.state().editor().document().skeleton.bones().iter().map(|b| b.name.clone()).collect();
+    let names: Vec<String> = h
+        .state()
+        .editor()
+        .document()
+        .skeleton
+        .bones()
+        .iter()
+        .map(|b| b.name.clone())
+        .collect();
     let mut seen = 0;
     for (b, name) in names.iter().enumerate() {
         let range = layout.bone_dofs(b);
@@ -116,10 +170,18 @@ fn every_coordinate_has_a_slider_labelled_with_its_name_in_layout_order() {
             continue;
         }
         reveal(&mut h, name);
-        let mut last_y = h.get_by_label(&format!("{name} coordinates")).rect().bottom();
+        let mut last_y = h
+            .get_by_label(&format!("{name} coordinates"))
+            .rect()
+            .bottom();
         for d in &layout.dofs()[range] {
             let node = h.get_by_label(&d.name);
-            assert_eq!(node.accesskit_node().role(), egui::accesskit::Role::Slider, "{}", d.name);
+            assert_eq!(
+                node.accesskit_node().role(),
+                egui::accesskit::Role::Slider,
+                "{}",
+                d.name
+            );
             let y = node.rect().top();
             assert!(y >= last_y, "{} is out of layout order", d.name);
             last_y = y;
@@ -132,8 +194,14 @@ fn every_coordinate_has_a_slider_labelled_with_its_name_in_layout_order() {
 #[test]
 fn groups_out_of_view_are_not_drawn_but_come_back_when_scrolled_to() {
     let mut h = humanoid();
-    assert!(h.query_by_label("hip.tx").is_some(), "the first group is on screen");
-    assert!(h.query_by_label("toe_r.angle").is_none(), "the last group is far below: skipped");
+    assert!(
+        h.query_by_label("hip.tx").is_some(),
+        "the first group is on screen"
+    );
+    assert!(
+        h.query_by_label("toe_r.angle").is_none(),
+        "the last group is far below: skipped"
+    );
     reveal(&mut h, "toe_r");
     assert!(h.query_by_label("toe_r.angle").is_some());
 }
@@ -147,7 +215,10 @@ fn selecting_a_bone_in_the_tree_highlights_and_scrolls_to_its_coordinates() {
     assert_eq!(h.state().selection(), Some(toe));
     let header = h.get_by_label("toe_r coordinates").rect();
     let slider = h.get_by_label("toe_r.angle").rect();
-    assert!(header.top() >= 0.0 && slider.bottom() <= ui_support::SIZE.y, "scrolled into view: {header:?} {slider:?}");
+    assert!(
+        header.top() >= 0.0 && slider.bottom() <= ui_support::SIZE.y,
+        "scrolled into view: {header:?} {slider:?}"
+    );
 }
 
 #[test]

@@ -14,24 +14,49 @@ use ui_support::{dof, harness, humanoid, notices, temp_dir};
 fn opening_a_broken_file_shows_what_is_wrong_and_where_and_keeps_the_document() {
     let dir = temp_dir("broken");
     let broken = dir.join("broken.ossa");
-    std::fs::write(&broken, "{\n  \"format\": \"ossa\",\n  \"version\": 1,\n  \"skeleton\": {\"bones\": [oops]}\n}\n").unwrap_or_default();
+    std::fs::write(
+        &broken,
+        "{\n  \"format\": \"ossa\",\n  \"version\": 1,\n  \"skeleton\": {\"bones\": [oops]}\n}\n",
+    )
+    .unwrap_or_default();
     let mut h = humanoid();
     let knee = dof(h.state(), "knee_l.angle");
-    h.state_mut().queue(Action::Edit(EditCommand::SetCoordinate { dof: knee, value: 0.5, clamp: true }));
+    h.state_mut()
+        .queue(Action::Edit(EditCommand::SetCoordinate {
+            dof: knee,
+            value: 0.5,
+            clamp: true,
+        }));
     h.run();
     let before = h.state().editor().document().clone();
 
-    h.state_mut().queue(Action::Open(broken.display().to_string()));
+    h.state_mut()
+        .queue(Action::Open(broken.display().to_string()));
     h.run();
-    assert_eq!(h.state().editor().document(), &before, "the document is unchanged");
+    assert_eq!(
+        h.state().editor().document(),
+        &before,
+        "the document is unchanged"
+    );
     let messages = notices(h.state());
-    let message = messages.iter().find(|m| m.contains("broken.ossa")).unwrap_or_else(|| panic!("no error notification: {messages:?}"));
+    let message = messages
+        .iter()
+        .find(|m| m.contains("broken.ossa"))
+        .unwrap_or_else(|| panic!("no error notification: {messages:?}"));
     assert!(message.contains("line 4"), "says where: {message}");
-    assert!(h.query_by_label_contains("broken.ossa").is_some(), "the notification is on screen");
+    assert!(
+        h.query_by_label_contains("broken.ossa").is_some(),
+        "the notification is on screen"
+    );
 
-    h.state_mut().queue(Action::Open(dir.join("missing.ossa").display().to_string()));
+    h.state_mut()
+        .queue(Action::Open(dir.join("missing.ossa").display().to_string()));
     h.run();
-    assert!(notices(h.state()).iter().any(|m| m.contains("missing.ossa") && m.contains("cannot read")));
+    assert!(
+        notices(h.state())
+            .iter()
+            .any(|m| m.contains("missing.ossa") && m.contains("cannot read"))
+    );
     assert_eq!(h.state().editor().document(), &before);
     let _ = std::fs::remove_dir_all(dir);
 }
@@ -41,9 +66,19 @@ fn save_then_reopen_gives_the_same_pose() {
     let dir = temp_dir("save");
     let path = dir.join("posed.ossa");
     let mut h = humanoid();
-    for (name, v) in [("knee_l.angle", 0.9), ("shoulder_r.z", -0.6), ("hip.ty", 0.8), ("hip.y", 0.25)] {
+    for (name, v) in [
+        ("knee_l.angle", 0.9),
+        ("shoulder_r.z", -0.6),
+        ("hip.ty", 0.8),
+        ("hip.y", 0.25),
+    ] {
         let d = dof(h.state(), name);
-        h.state_mut().queue(Action::Edit(EditCommand::SetCoordinate { dof: d, value: v, clamp: true }));
+        h.state_mut()
+            .queue(Action::Edit(EditCommand::SetCoordinate {
+                dof: d,
+                value: v,
+                clamp: true,
+            }));
     }
     h.run();
     let saved = h.state().editor().document().clone();
@@ -52,12 +87,25 @@ fn save_then_reopen_gives_the_same_pose() {
     h.run();
     assert!(!h.state().editor().is_modified(), "saved");
     assert_eq!(h.state().editor().file(), Some(&path));
-    assert_eq!(h.state().preferences().recent_files.first(), Some(&path.display().to_string()));
+    assert_eq!(
+        h.state().preferences().recent_files.first(),
+        Some(&path.display().to_string())
+    );
 
-    let mut reopened = harness(AppConfig { open: Some(path.display().to_string()), ..Default::default() });
+    let mut reopened = harness(AppConfig {
+        open: Some(path.display().to_string()),
+        ..Default::default()
+    });
     reopened.run();
-    assert_eq!(reopened.state().editor().document().pose, saved.pose, "the same q, bit for bit");
-    assert_eq!(reopened.state().editor().document().skeleton, saved.skeleton);
+    assert_eq!(
+        reopened.state().editor().document().pose,
+        saved.pose,
+        "the same q, bit for bit"
+    );
+    assert_eq!(
+        reopened.state().editor().document().skeleton,
+        saved.skeleton
+    );
     assert!(!reopened.state().editor().is_modified());
     let _ = std::fs::remove_dir_all(dir);
 }
@@ -73,7 +121,8 @@ fn without_a_dialog_open_falls_back_to_a_path_field() {
     h.run();
     h.get_by_label("file path").click();
     h.run();
-    h.get_by_label("file path").type_text(&path.display().to_string());
+    h.get_by_label("file path")
+        .type_text(&path.display().to_string());
     h.run();
     h.get_by_label("Open").click();
     h.run();
@@ -90,10 +139,18 @@ fn without_a_dialog_open_falls_back_to_a_path_field() {
 fn autosaved_work_is_offered_for_recovery_after_a_crash() {
     let dir = temp_dir("autosave");
     let autosave = dir.join("autosave.ossa");
-    let config = AppConfig { autosave_path: Some(autosave.clone()), ..Default::default() };
+    let config = AppConfig {
+        autosave_path: Some(autosave.clone()),
+        ..Default::default()
+    };
     let mut h = harness(config.clone());
     let knee = dof(h.state(), "knee_r.angle");
-    h.state_mut().queue(Action::Edit(EditCommand::SetCoordinate { dof: knee, value: 1.1, clamp: true }));
+    h.state_mut()
+        .queue(Action::Edit(EditCommand::SetCoordinate {
+            dof: knee,
+            value: 1.1,
+            clamp: true,
+        }));
     h.run();
     let edited = h.state().editor().document().clone();
     // A minute of egui time passes: the autosave is written.
@@ -108,11 +165,22 @@ fn autosaved_work_is_offered_for_recovery_after_a_crash() {
     let mut h = harness(config.clone());
     h.run();
     assert!(h.state().recovery_pending());
-    assert_eq!(h.state().editor().document().pose, h.state().editor().document().skeleton.rest_pose(), "not yet recovered");
+    assert_eq!(
+        h.state().editor().document().pose,
+        h.state().editor().document().skeleton.rest_pose(),
+        "not yet recovered"
+    );
     h.get_by_label("Recover").click();
     h.run();
-    assert_eq!(h.state().editor().document().pose, edited.pose, "the work is back");
-    assert!(h.state().editor().is_modified(), "recovered work is unsaved");
+    assert_eq!(
+        h.state().editor().document().pose,
+        edited.pose,
+        "the work is back"
+    );
+    assert!(
+        h.state().editor().is_modified(),
+        "recovered work is unsaved"
+    );
     assert!(!h.state().recovery_pending());
 
     // Discarding deletes the autosave.
@@ -129,22 +197,45 @@ fn autosaved_work_is_offered_for_recovery_after_a_crash() {
 fn closing_with_unsaved_changes_asks_first() {
     let mut h = humanoid();
     let close = |h: &mut egui_kittest::Harness<'static, ossa::app::OssaApp>| {
-        h.input_mut().viewports.entry(egui::ViewportId::ROOT).or_default().events.push(egui::ViewportEvent::Close);
+        h.input_mut()
+            .viewports
+            .entry(egui::ViewportId::ROOT)
+            .or_default()
+            .events
+            .push(egui::ViewportEvent::Close);
         h.step();
     };
-    let sent = |h: &egui_kittest::Harness<'static, ossa::app::OssaApp>, wanted: egui::ViewportCommand| {
-        h.output().viewport_output.get(&egui::ViewportId::ROOT).is_some_and(|v| v.commands.contains(&wanted))
+    let sent = |h: &egui_kittest::Harness<'static, ossa::app::OssaApp>,
+                wanted: egui::ViewportCommand| {
+        h.output()
+            .viewport_output
+            .get(&egui::ViewportId::ROOT)
+            .is_some_and(|v| v.commands.contains(&wanted))
     };
     close(&mut h);
-    assert!(!sent(&h, egui::ViewportCommand::CancelClose), "nothing to save: the window may close");
+    assert!(
+        !sent(&h, egui::ViewportCommand::CancelClose),
+        "nothing to save: the window may close"
+    );
 
     let knee = dof(h.state(), "knee_l.angle");
-    h.state_mut().queue(Action::Edit(EditCommand::SetCoordinate { dof: knee, value: 0.4, clamp: true }));
+    h.state_mut()
+        .queue(Action::Edit(EditCommand::SetCoordinate {
+            dof: knee,
+            value: 0.4,
+            clamp: true,
+        }));
     h.run();
     close(&mut h);
-    assert!(sent(&h, egui::ViewportCommand::CancelClose), "unsaved changes: the close is held back");
+    assert!(
+        sent(&h, egui::ViewportCommand::CancelClose),
+        "unsaved changes: the close is held back"
+    );
     h.run();
-    assert!(h.query_by_label("Unsaved changes").is_some(), "and the question is asked");
+    assert!(
+        h.query_by_label("Unsaved changes").is_some(),
+        "and the question is asked"
+    );
     h.get_by_label("Cancel").click();
     h.run();
     assert!(h.query_by_label("Unsaved changes").is_none());
@@ -152,7 +243,10 @@ fn closing_with_unsaved_changes_asks_first() {
     h.run();
     h.get_by_label("Don't save").click();
     h.step();
-    assert!(sent(&h, egui::ViewportCommand::Close), "the window closes without saving");
+    assert!(
+        sent(&h, egui::ViewportCommand::Close),
+        "the window closes without saving"
+    );
 }
 
 /// A file dropped onto the window, as the windowing backend hands it to egui.
@@ -176,10 +270,15 @@ fn dropping_a_file_on_the_window_opens_it() {
     let tentacle = ossa::io::builtin_document("tentacle").unwrap_or_else(|| panic!("tentacle"));
     ossa::io::project::save(&tentacle, &path).unwrap_or_else(|e| panic!("{e}"));
     let mut h = humanoid();
-    h.input_mut().dropped_files.push(std::sync::Arc::new(Dropped(path.clone())));
+    h.input_mut()
+        .dropped_files
+        .push(std::sync::Arc::new(Dropped(path.clone())));
     h.run();
     assert_eq!(h.state().editor().document().name, "tentacle");
     assert_eq!(h.state().editor().file(), Some(&path));
-    assert!(h.query_by_label("seg03.qw").is_some(), "the tentacle's quaternion coordinates are shown");
+    assert!(
+        h.query_by_label("seg03.qw").is_some(),
+        "the tentacle's quaternion coordinates are shown"
+    );
     let _ = std::fs::remove_dir_all(dir);
 }

@@ -20,8 +20,18 @@ fn a_frame_of_the_editor_on_the_humanoid_takes_at_most_4_ms() {
     let mut times_ms = Vec::with_capacity(frames);
     for i in 0..frames + 30 {
         let t = i as f64 / 60.0;
-        h.state_mut().queue(Action::Edit(EditCommand::SetCoordinate { dof: knee, value: 0.8 + 0.6 * t.sin(), clamp: true }));
-        h.state_mut().queue(Action::Edit(EditCommand::SetCoordinate { dof: shoulder, value: 0.5 * (2.0 * t).cos(), clamp: true }));
+        h.state_mut()
+            .queue(Action::Edit(EditCommand::SetCoordinate {
+                dof: knee,
+                value: 0.8 + 0.6 * t.sin(),
+                clamp: true,
+            }));
+        h.state_mut()
+            .queue(Action::Edit(EditCommand::SetCoordinate {
+                dof: shoulder,
+                value: 0.5 * (2.0 * t).cos(),
+                clamp: true,
+            }));
         let started = Instant::now();
         h.step();
         let shapes = h.output().shapes.clone();
@@ -40,7 +50,11 @@ fn a_frame_of_the_editor_on_the_humanoid_takes_at_most_4_ms() {
         "editor frame (humanoid, {frames} frames, {}): median {median:.3} ms, p90 {p90:.3} ms",
         if optimized { "optimized" } else { "debug" }
     );
-    assert_eq!(h.state().editor().undo_len(), 256, "history stays bounded while editing every frame");
+    assert_eq!(
+        h.state().editor().undo_len(),
+        256,
+        "history stays bounded while editing every frame"
+    );
     if optimized {
         assert!(median <= 4.0, "median frame {median:.3} ms > 4 ms");
     }

@@ -44,10 +44,13 @@ fn panel_visibility_and_limit_preference_survive_a_restart() {
     drop(h);
 
     let storage: &'static MemoryStorage = Box::leak(Box::new(storage));
-    let h: Harness<'static, OssaApp> = Harness::builder().with_size(ui_support::SIZE).build_eframe(move |cc| {
-        cc.storage = Some(storage);
-        OssaApp::from_creation_context(cc, AppConfig::default())
-    });
+    let h: Harness<'static, OssaApp> =
+        Harness::builder()
+            .with_size(ui_support::SIZE)
+            .build_eframe(move |cc| {
+                cc.storage = Some(storage);
+                OssaApp::from_creation_context(cc, AppConfig::default())
+            });
     let prefs = h.state().preferences();
     assert!(!prefs.show_bone_tree, "the bone tree stays hidden");
     assert!(!prefs.enforce_limits);

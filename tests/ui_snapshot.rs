@@ -12,7 +12,9 @@ use ossa::app::{AppConfig, OssaApp};
 
 #[test]
 fn default_window() {
-    let Some(render_state) = test_gpu() else { return };
+    let Some(render_state) = test_gpu() else {
+        return;
+    };
     let mut h: Harness<'static, OssaApp> = Harness::builder()
         .with_size(ui_support::SIZE)
         .renderer(WgpuTestRenderer::from_render_state(render_state))

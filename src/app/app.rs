@@ -44,7 +44,11 @@ impl AppConfig {
     /// The configuration of a real session: autosave in the storage directory, native dialogs
     /// when a display is there.
     pub fn for_desktop(open: Option<String>) -> AppConfig {
-        AppConfig { open, autosave_path: files::default_autosave_path(), native_dialogs: files::native_dialogs_available() }
+        AppConfig {
+            open,
+            autosave_path: files::default_autosave_path(),
+            native_dialogs: files::native_dialogs_available(),
+        }
     }
 }
 
@@ -89,7 +93,11 @@ impl OssaApp {
             Some(spec) => match io::load_document(spec) {
                 Ok(doc) => (doc, project_path(spec)),
                 Err(e) => {
-                    notifications.push(Level::Error, format!("{e} (opened the built-in humanoid instead)"), 0.0);
+                    notifications.push(
+                        Level::Error,
+                        format!("{e} (opened the built-in humanoid instead)"),
+                        0.0,
+                    );
                     (default_document(), None)
                 }
             },
@@ -99,7 +107,11 @@ impl OssaApp {
         let recovery = match autosave.find() {
             Some(Ok(r)) => Some(r),
             Some(Err(e)) => {
-                notifications.push(Level::Warning, format!("autosave could not be read: {e}"), 0.0);
+                notifications.push(
+                    Level::Warning,
+                    format!("autosave could not be read: {e}"),
+                    0.0,
+                );
                 None
             }
             None => None,
@@ -132,7 +144,10 @@ impl OssaApp {
     /// The editor as eframe creates it: preferences from eframe's storage.
     pub fn from_creation_context(cc: &eframe::CreationContext<'_>, config: AppConfig) -> OssaApp {
         let mut app = OssaApp::new(config);
-        if let Some(prefs) = cc.storage.and_then(|s| eframe::get_value::<Preferences>(s, PREFERENCES_KEY)) {
+        if let Some(prefs) = cc
+            .storage
+            .and_then(|s| eframe::get_value::<Preferences>(s, PREFERENCES_KEY))
+        {
             let recent = std::mem::take(&mut app.prefs.recent_files);
             app.prefs = prefs;
             for file in recent.iter().rev() {
@@ -196,9 +211,13 @@ impl OssaApp {
 
     /// Writes the autosave file now (normally done once a minute when there are unsaved changes).
     pub fn autosave_now(&mut self) {
-        let result = self.autosave.write(self.editor.document(), self.editor.file().map(PathBuf::as_path));
+        let result = self.autosave.write(
+            self.editor.document(),
+            self.editor.file().map(PathBuf::as_path),
+        );
         if let Err(e) = result {
-            self.notifications.push(Level::Warning, format!("autosave failed: {e}"), self.now);
+            self.notifications
+                .push(Level::Warning, format!("autosave failed: {e}"), self.now);
         }
     }
 
@@ -232,9 +251,12 @@ impl OssaApp {
                 self.editor.revision(),
             );
             if let Err(e) = result {
-                self.notifications.push(Level::Warning, format!("autosave failed: {e}"), self.now);
+                self.notifications
+                    .push(Level::Warning, format!("autosave failed: {e}"), self.now);
             }
-            ctx.request_repaint_after(std::time::Duration::from_secs_f64(files::AUTOSAVE_INTERVAL_SECONDS));
+            ctx.request_repaint_after(std::time::Duration::from_secs_f64(
+                files::AUTOSAVE_INTERVAL_SECONDS,
+            ));
         }
         let title = window_title(&self.editor);
         if title != self.session.window_title {
@@ -242,7 +264,9 @@ impl OssaApp {
             self.session.window_title = title;
         }
         let own_ms = started.elapsed().as_secs_f64() * 1e3;
-        let cpu_ms = frame.and_then(|f| f.info().cpu_usage).map(|s| f64::from(s) * 1e3);
+        let cpu_ms = frame
+            .and_then(|f| f.info().cpu_usage)
+            .map(|s| f64::from(s) * 1e3);
         self.session.frame_timer.add(cpu_ms.unwrap_or(own_ms));
     }
 
@@ -271,9 +295,13 @@ impl OssaApp {
                     })
                     .collect()
             });
-            self.actions.extend(pasted.into_iter().map(Action::PastePose));
+            self.actions
+                .extend(pasted.into_iter().map(Action::PastePose));
         }
-        if ctx.input(|i| i.viewport().close_requested()) && self.editor.is_modified() && !self.closing.allowed {
+        if ctx.input(|i| i.viewport().close_requested())
+            && self.editor.is_modified()
+            && !self.closing.allowed
+        {
             ctx.send_viewport_cmd(ViewportCommand::CancelClose);
             self.closing.asking = true;
         }
@@ -338,8 +366,14 @@ impl OssaApp {
             return;
         }
         let doc = self.editor.document();
-        self.world_from_bone.resize(doc.skeleton.len(), Affine3A::IDENTITY);
-        fk::forward(&doc.skeleton, &doc.pose, Affine3A::IDENTITY, &mut self.world_from_bone);
+        self.world_from_bone
+            .resize(doc.skeleton.len(), Affine3A::IDENTITY);
+        fk::forward(
+            &doc.skeleton,
+            &doc.pose,
+            Affine3A::IDENTITY,
+            &mut self.world_from_bone,
+        );
         self.fk_revision = Some(self.editor.revision());
         let key = (doc.skeleton.bones().as_ptr() as usize, doc.skeleton.len());
         if key != self.rig_key {
@@ -347,7 +381,11 @@ impl OssaApp {
             self.rig_size = rig_size(&self.world_from_bone);
             self.session.group_heights.clear();
         }
-        if self.session.selection.is_some_and(|b| b >= doc.skeleton.len()) {
+        if self
+            .session
+            .selection
+            .is_some_and(|b| b >= doc.skeleton.len())
+        {
             self.session.selection = None;
         }
     }
@@ -359,8 +397,14 @@ impl OssaApp {
             enforce_limits: self.prefs.enforce_limits,
             rig_size: self.rig_size,
         };
-        let menu_info = MenuInfo { undo: self.editor.undo_label(), redo: self.editor.redo_label(), has_file: self.editor.file().is_some() };
-        egui::Panel::top("ossa.menu").show(ui, |ui| menu_bar(ui, &view, &menu_info, &mut self.prefs, &mut self.actions));
+        let menu_info = MenuInfo {
+            undo: self.editor.undo_label(),
+            redo: self.editor.redo_label(),
+            has_file: self.editor.file().is_some(),
+        };
+        egui::Panel::top("ossa.menu").show(ui, |ui| {
+            menu_bar(ui, &view, &menu_info, &mut self.prefs, &mut self.actions)
+        });
         if self.prefs.show_status_bar {
             let info = StatusInfo {
                 file: self.editor.file().map(PathBuf::as_path),
@@ -370,24 +414,40 @@ impl OssaApp {
             };
             egui::Panel::bottom("ossa.status").show(ui, |ui| status_bar(ui, &view, &info));
         }
-        egui::Panel::bottom("ossa.animation").resizable(true).default_size(280.0).min_size(120.0).show_collapsible(
-            ui,
-            &mut self.prefs.show_timeline,
-            |ui| super::timeline::bottom_panel(ui, &mut self.animation, view.doc, view.selection, &mut self.actions),
-        );
+        egui::Panel::bottom("ossa.animation")
+            .resizable(true)
+            .default_size(280.0)
+            .min_size(120.0)
+            .show_collapsible(ui, &mut self.prefs.show_timeline, |ui| {
+                super::timeline::bottom_panel(
+                    ui,
+                    &mut self.animation,
+                    view.doc,
+                    view.selection,
+                    &mut self.actions,
+                )
+            });
         let scroll = self.session.scroll_to_selection;
-        egui::Panel::left("ossa.bone_tree").default_size(210.0).min_size(140.0).show_collapsible(
-            ui,
-            &mut self.prefs.show_bone_tree,
-            |ui| {
+        egui::Panel::left("ossa.bone_tree")
+            .default_size(210.0)
+            .min_size(140.0)
+            .show_collapsible(ui, &mut self.prefs.show_bone_tree, |ui| {
                 self.viewport.ik_panel(ui, &view, &mut self.actions);
                 bone_tree(ui, &view, scroll, &mut self.actions);
-            },
-        );
+            });
         let mut show_coordinates = self.prefs.show_coordinates;
-        egui::Panel::right("ossa.coordinates").default_size(380.0).min_size(280.0).show_collapsible(ui, &mut show_coordinates, |ui| {
-            coordinates_panel(ui, &view, &mut self.session, &mut self.prefs, &mut self.actions);
-        });
+        egui::Panel::right("ossa.coordinates")
+            .default_size(380.0)
+            .min_size(280.0)
+            .show_collapsible(ui, &mut show_coordinates, |ui| {
+                coordinates_panel(
+                    ui,
+                    &view,
+                    &mut self.session,
+                    &mut self.prefs,
+                    &mut self.actions,
+                );
+            });
         self.prefs.show_coordinates = show_coordinates;
         egui::CentralPanel::no_frame().show(ui, |ui| {
             // The viewport contract (see `crate::app` docs); `app::viewport` owns the drawing.
@@ -398,10 +458,16 @@ impl OssaApp {
                 revision: self.editor.revision(),
                 enforce_limits: view.enforce_limits,
             };
-            self.actions.extend(super::viewport::show(ui, frame, &mut self.viewport, &view_context));
+            self.actions.extend(super::viewport::show(
+                ui,
+                frame,
+                &mut self.viewport,
+                &view_context,
+            ));
             if files::files_hovering(ctx) {
                 let rect = ui.max_rect();
-                ui.painter().rect_filled(rect, 0.0, Color32::from_black_alpha(160));
+                ui.painter()
+                    .rect_filled(rect, 0.0, Color32::from_black_alpha(160));
                 ui.painter().text(
                     rect.center(),
                     egui::Align2::CENTER_CENTER,
@@ -412,7 +478,9 @@ impl OssaApp {
             }
         });
         shortcuts_window(ctx, &mut self.session.show_shortcuts);
-        if let Some(action) = path_prompt_window(ctx, &mut self.path_prompt, &self.prefs.recent_files) {
+        if let Some(action) =
+            path_prompt_window(ctx, &mut self.path_prompt, &self.prefs.recent_files)
+        {
             self.actions.push(action);
         }
         if let Some(action) = paste_pose_window(ctx, &mut self.session.paste_text) {
@@ -427,7 +495,11 @@ impl OssaApp {
                     self.actions.push(Action::Save);
                 }
                 Some(CloseAnswer::Discard) => {
-                    self.closing = Closing { asking: false, allowed: true, after_save: false };
+                    self.closing = Closing {
+                        asking: false,
+                        allowed: true,
+                        after_save: false,
+                    };
                     self.autosave.clear();
                     ctx.send_viewport_cmd(ViewportCommand::Close);
                 }
@@ -462,11 +534,13 @@ impl OssaApp {
             Action::BeginGesture(label) => self.editor.begin_gesture(&label),
             Action::EndGesture => self.editor.end_gesture(),
             Action::Select(bone) => {
-                self.session.selection = bone.filter(|&b| b < self.editor.document().skeleton.len());
+                self.session.selection =
+                    bone.filter(|&b| b < self.editor.document().skeleton.len());
                 self.session.scroll_to_selection = self.session.selection.is_some();
             }
             Action::SelectInPlace(bone) => {
-                self.session.selection = bone.filter(|&b| b < self.editor.document().skeleton.len());
+                self.session.selection =
+                    bone.filter(|&b| b < self.editor.document().skeleton.len());
             }
             Action::Undo => {
                 if !self.editor.undo() {
@@ -484,7 +558,12 @@ impl OssaApp {
             },
             Action::ShowOpenDialog => self.request_dialog(ctx, PathPurpose::Open),
             Action::Open(spec) => self.open(&spec),
-            Action::Save => match self.editor.file().filter(|f| files::is_project_file(f)).cloned() {
+            Action::Save => match self
+                .editor
+                .file()
+                .filter(|f| files::is_project_file(f))
+                .cloned()
+            {
                 Some(path) => self.save_to(ctx, path),
                 None => self.request_dialog(ctx, PathPurpose::SaveAs),
             },
@@ -496,14 +575,20 @@ impl OssaApp {
                 let text = serde_json::to_string_pretty(&json).unwrap_or_default();
                 ctx.copy_text(text);
                 let n = doc.pose.len();
-                self.notify(Level::Info, format!("Copied the pose ({n} coordinates) as JSON"));
+                self.notify(
+                    Level::Info,
+                    format!("Copied the pose ({n} coordinates) as JSON"),
+                );
             }
             Action::ShowPastePose => self.session.paste_text = Some(String::new()),
             Action::PastePose(text) => {
                 let doc = self.editor.document();
                 let mut pose = doc.pose.clone();
                 match io::pose::apply_text(&doc.skeleton, &text, &mut pose) {
-                    Ok(()) => self.apply(EditCommand::SetPose { pose, label: "Paste pose".into() }),
+                    Ok(()) => self.apply(EditCommand::SetPose {
+                        pose,
+                        label: "Paste pose".into(),
+                    }),
                     Err(m) => self.notify(Level::Error, format!("pasted pose: {m}")),
                 }
             }
@@ -525,10 +610,16 @@ impl OssaApp {
             Action::Recover => {
                 if let Some(r) = self.recovery.take() {
                     let name = r.document.name.clone();
-                    self.apply(EditCommand::ReplaceDocument { document: Box::new(r.document), file: r.file });
+                    self.apply(EditCommand::ReplaceDocument {
+                        document: Box::new(r.document),
+                        file: r.file,
+                    });
                     self.editor.mark_unsaved();
                     self.session.selection = None;
-                    self.notify(Level::Info, format!("Recovered \"{name}\" from the autosave; save it to keep it"));
+                    self.notify(
+                        Level::Info,
+                        format!("Recovered \"{name}\" from the autosave; save it to keep it"),
+                    );
                 }
             }
             Action::DiscardRecovery => {
@@ -539,7 +630,10 @@ impl OssaApp {
     }
 
     fn replace_document(&mut self, doc: Document, file: Option<PathBuf>) {
-        self.apply(EditCommand::ReplaceDocument { document: Box::new(doc), file: file.clone() });
+        self.apply(EditCommand::ReplaceDocument {
+            document: Box::new(doc),
+            file: file.clone(),
+        });
         self.editor.mark_saved(file);
         self.session.selection = None;
     }
@@ -566,7 +660,11 @@ impl OssaApp {
                 self.autosave.clear();
                 self.notify(Level::Info, format!("Saved {}", path.display()));
                 if self.closing.after_save {
-                    self.closing = Closing { asking: false, allowed: true, after_save: false };
+                    self.closing = Closing {
+                        asking: false,
+                        allowed: true,
+                        after_save: false,
+                    };
                     ctx.send_viewport_cmd(ViewportCommand::Close);
                 }
             }
@@ -579,8 +677,18 @@ impl OssaApp {
 
     fn request_dialog(&mut self, ctx: &egui::Context, purpose: PathPurpose) {
         let current = self.editor.file().cloned();
-        let directory = current.as_deref().and_then(Path::parent).map(Path::to_path_buf);
-        let file_name = format!("{}.ossa", if self.editor.document().name.is_empty() { "untitled" } else { &self.editor.document().name });
+        let directory = current
+            .as_deref()
+            .and_then(Path::parent)
+            .map(Path::to_path_buf);
+        let file_name = format!(
+            "{}.ossa",
+            if self.editor.document().name.is_empty() {
+                "untitled"
+            } else {
+                &self.editor.document().name
+            }
+        );
         if let Some(outcome) = self.dialogs.request(purpose, directory, &file_name, ctx) {
             self.dialog_outcome(outcome);
         }
@@ -588,16 +696,26 @@ impl OssaApp {
 
     fn dialog_outcome(&mut self, outcome: DialogOutcome) {
         match outcome {
-            DialogOutcome::Picked(PathPurpose::Open, path) => self.actions.push(Action::Open(path.display().to_string())),
-            DialogOutcome::Picked(PathPurpose::SaveAs, path) => self.actions.push(Action::SaveAs(path)),
+            DialogOutcome::Picked(PathPurpose::Open, path) => {
+                self.actions.push(Action::Open(path.display().to_string()))
+            }
+            DialogOutcome::Picked(PathPurpose::SaveAs, path) => {
+                self.actions.push(Action::SaveAs(path))
+            }
             DialogOutcome::Cancelled => self.closing.after_save = false,
             DialogOutcome::Unavailable(purpose) => {
                 let start = match purpose {
                     PathPurpose::Open => String::new(),
-                    PathPurpose::SaveAs => self.editor.file().map(|f| f.display().to_string()).unwrap_or_else(|| {
-                        let dir = std::env::current_dir().unwrap_or_default();
-                        dir.join(format!("{}.ossa", self.editor.document().name)).display().to_string()
-                    }),
+                    PathPurpose::SaveAs => self
+                        .editor
+                        .file()
+                        .map(|f| f.display().to_string())
+                        .unwrap_or_else(|| {
+                            let dir = std::env::current_dir().unwrap_or_default();
+                            dir.join(format!("{}.ossa", self.editor.document().name))
+                                .display()
+                                .to_string()
+                        }),
                 };
                 let note = "No file dialog is available here; type the path.".to_string();
                 self.path_prompt = Some(PathPrompt::new(purpose, start, Some(note)));
@@ -608,7 +726,8 @@ impl OssaApp {
 
 /// The document the editor starts on: the built-in humanoid.
 fn default_document() -> Document {
-    io::builtin_document("humanoid").unwrap_or_else(|| Document::new("humanoid", crate::model::rigs::humanoid()))
+    io::builtin_document("humanoid")
+        .unwrap_or_else(|| Document::new("humanoid", crate::model::rigs::humanoid()))
 }
 
 /// The path to save back to for an opened `spec`: project files only (other formats are saved
@@ -620,8 +739,13 @@ fn project_path(spec: &str) -> Option<PathBuf> {
 
 /// The rig's extent: the largest distance of a joint from the first root (at least 0.1).
 fn rig_size(world_from_bone: &[Affine3A]) -> f64 {
-    let Some(root) = world_from_bone.first() else { return 1.0 };
-    let extent = world_from_bone.iter().map(|w| (w.translation - root.translation).length()).fold(0.0f32, f32::max);
+    let Some(root) = world_from_bone.first() else {
+        return 1.0;
+    };
+    let extent = world_from_bone
+        .iter()
+        .map(|w| (w.translation - root.translation).length())
+        .fold(0.0f32, f32::max);
     f64::from(extent).max(0.1)
 }
 

@@ -48,13 +48,17 @@ pub fn native_dialogs_available() -> bool {
 
 /// Whether an executable called `program` is on `PATH`.
 fn on_path(program: &str) -> bool {
-    std::env::var_os("PATH").is_some_and(|paths| std::env::split_paths(&paths).any(|dir| dir.join(program).is_file()))
+    std::env::var_os("PATH")
+        .is_some_and(|paths| std::env::split_paths(&paths).any(|dir| dir.join(program).is_file()))
 }
 
 impl FileDialogs {
     /// Dialogs; with `native` false every request falls back to the path field at once.
     pub fn new(native: bool) -> FileDialogs {
-        FileDialogs { native, pending: None }
+        FileDialogs {
+            native,
+            pending: None,
+        }
     }
 
     /// Whether a dialog is open.
@@ -80,19 +84,22 @@ impl FileDialogs {
         let (tx, rx) = channel();
         let ctx = ctx.clone();
         let file_name = file_name.to_string();
-        let spawned = std::thread::Builder::new().name("ossa-file-dialog".into()).spawn(move || {
-            let started = Instant::now();
-            let mut dialog = rfd::FileDialog::new().add_filter("ossa project", &["ossa", "json"]);
-            if let Some(dir) = directory {
-                dialog = dialog.set_directory(dir);
-            }
-            let picked = match purpose {
-                PathPurpose::Open => dialog.add_filter("all files", &["*"]).pick_file(),
-                PathPurpose::SaveAs => dialog.set_file_name(file_name).save_file(),
-            };
-            let _ = tx.send((picked, started.elapsed()));
-            ctx.request_repaint();
-        });
+        let spawned = std::thread::Builder::new()
+            .name("ossa-file-dialog".into())
+            .spawn(move || {
+                let started = Instant::now();
+                let mut dialog =
+                    rfd::FileDialog::new().add_filter("ossa project", &["ossa", "json"]);
+                if let Some(dir) = directory {
+                    dialog = dialog.set_directory(dir);
+                }
+                let picked = match purpose {
+                    PathPurpose::Open => dialog.add_filter("all files", &["*"]).pick_file(),
+                    PathPurpose::SaveAs => dialog.set_file_name(file_name).save_file(),
+                };
+                let _ = tx.send((picked, started.elapsed()));
+                ctx.request_repaint();
+            });
         match spawned {
             Ok(_) => {
                 self.pending = Some((purpose, rx));
@@ -123,12 +130,19 @@ impl FileDialogs {
 
 /// `path` with the `.ossa` extension when it has none (Save As).
 pub fn with_project_extension(path: &Path) -> PathBuf {
-    if path.extension().is_some() { path.to_path_buf() } else { path.with_extension("ossa") }
+    if path.extension().is_some() {
+        path.to_path_buf()
+    } else {
+        path.with_extension("ossa")
+    }
 }
 
 /// Whether `path` is a project file the editor saves back to (`.ossa`, `.json`).
 pub fn is_project_file(path: &Path) -> bool {
-    let ext = path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase);
+    let ext = path
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(str::to_ascii_lowercase);
     matches!(ext.as_deref(), Some("ossa" | "json"))
 }
 
@@ -162,7 +176,10 @@ pub struct Autosave {
 }
 
 fn source_path(autosave: &Path) -> PathBuf {
-    let mut name = autosave.file_name().map(|n| n.to_os_string()).unwrap_or_default();
+    let mut name = autosave
+        .file_name()
+        .map(|n| n.to_os_string())
+        .unwrap_or_default();
     name.push(".source");
     autosave.with_file_name(name)
 }
@@ -170,7 +187,11 @@ fn source_path(autosave: &Path) -> PathBuf {
 impl Autosave {
     /// Autosave to `path` (`None`: off).
     pub fn new(path: Option<PathBuf>) -> Autosave {
-        Autosave { path, last_tick: None, written_revision: None }
+        Autosave {
+            path,
+            last_tick: None,
+            written_revision: None,
+        }
     }
 
     /// The autosave file.
@@ -180,7 +201,14 @@ impl Autosave {
 
     /// Called every frame with egui time `now`: once per interval, writes the document when it
     /// has unsaved changes not yet autosaved, and removes the autosave when there are none.
-    pub fn tick(&mut self, now: f64, doc: &Document, file: Option<&Path>, modified: bool, revision: u64) -> Result<(), IoError> {
+    pub fn tick(
+        &mut self,
+        now: f64,
+        doc: &Document,
+        file: Option<&Path>,
+        modified: bool,
+        revision: u64,
+    ) -> Result<(), IoError> {
         let Some(last) = self.last_tick else {
             self.last_tick = Some(now);
             return Ok(());
@@ -203,9 +231,13 @@ impl Autosave {
 
     /// Writes the autosave now.
     pub fn write(&mut self, doc: &Document, file: Option<&Path>) -> Result<(), IoError> {
-        let Some(path) = &self.path else { return Ok(()) };
+        let Some(path) = &self.path else {
+            return Ok(());
+        };
         if let Some(dir) = path.parent() {
-            std::fs::create_dir_all(dir).map_err(|e| IoError::new(dir.display().to_string(), format!("cannot create: {e}")))?;
+            std::fs::create_dir_all(dir).map_err(|e| {
+                IoError::new(dir.display().to_string(), format!("cannot create: {e}"))
+            })?;
         }
         let source = file.map(|f| f.display().to_string()).unwrap_or_default();
         io::project::write_atomic(&source_path(path), source.as_bytes())?;
@@ -228,15 +260,25 @@ impl Autosave {
             return None;
         }
         let written = std::fs::metadata(path).and_then(|m| m.modified()).ok();
-        let file =
-            std::fs::read_to_string(source_path(path)).ok().map(|s| s.trim().to_string()).filter(|s| !s.is_empty()).map(PathBuf::from);
-        Some(io::project::load(path).map(|document| Recovery { document, file, written }))
+        let file = std::fs::read_to_string(source_path(path))
+            .ok()
+            .map(|s| s.trim().to_string())
+            .filter(|s| !s.is_empty())
+            .map(PathBuf::from);
+        Some(io::project::load(path).map(|document| Recovery {
+            document,
+            file,
+            written,
+        }))
     }
 }
 
 /// How long ago `time` was, in words (`"3 minutes ago"`).
 pub fn age_text(time: SystemTime) -> String {
-    let seconds = SystemTime::now().duration_since(time).map(|d| d.as_secs()).unwrap_or(0);
+    let seconds = SystemTime::now()
+        .duration_since(time)
+        .map(|d| d.as_secs())
+        .unwrap_or(0);
     match seconds {
         0..=59 => "less than a minute ago".into(),
         60..=3599 => format!("{} minutes ago", seconds / 60),
@@ -247,7 +289,14 @@ pub fn age_text(time: SystemTime) -> String {
 
 /// The paths of files dropped onto the window this frame.
 pub fn dropped_paths(ctx: &egui::Context) -> Vec<PathBuf> {
-    ctx.input(|i| i.raw.dropped_files.iter().map(|f| f.path().to_path_buf()).filter(|p| !p.as_os_str().is_empty()).collect())
+    ctx.input(|i| {
+        i.raw
+            .dropped_files
+            .iter()
+            .map(|f| f.path().to_path_buf())
+            .filter(|p| !p.as_os_str().is_empty())
+            .collect()
+    })
 }
 
 /// Whether files are being dragged over the window.
@@ -277,8 +326,15 @@ mod tests {
         assert!(!path.exists(), "the first tick only starts the clock");
         assert!(autosave.tick(30.0, &doc, None, true, 1).is_ok());
         assert!(!path.exists());
-        assert!(autosave.tick(61.0, &doc, Some(Path::new("/x/rig.ossa")), true, 1).is_ok());
-        let found = autosave.find().and_then(Result::ok).unwrap_or_else(|| panic!("autosave missing"));
+        assert!(
+            autosave
+                .tick(61.0, &doc, Some(Path::new("/x/rig.ossa")), true, 1)
+                .is_ok()
+        );
+        let found = autosave
+            .find()
+            .and_then(Result::ok)
+            .unwrap_or_else(|| panic!("autosave missing"));
         assert_eq!(found.document.pose, doc.pose);
         assert_eq!(found.file, Some(PathBuf::from("/x/rig.ossa")));
         assert!(autosave.tick(122.0, &doc, None, false, 2).is_ok());
@@ -299,8 +355,14 @@ mod tests {
 
     #[test]
     fn extensions() {
-        assert_eq!(with_project_extension(Path::new("/a/rig")), PathBuf::from("/a/rig.ossa"));
-        assert_eq!(with_project_extension(Path::new("/a/rig.json")), PathBuf::from("/a/rig.json"));
+        assert_eq!(
+            with_project_extension(Path::new("/a/rig")),
+            PathBuf::from("/a/rig.ossa")
+        );
+        assert_eq!(
+            with_project_extension(Path::new("/a/rig.json")),
+            PathBuf::from("/a/rig.json")
+        );
         assert!(is_project_file(Path::new("x.OSSA")));
         assert!(!is_project_file(Path::new("x.glb")));
     }

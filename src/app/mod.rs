@@ -24,15 +24,15 @@ pub mod camera;
 pub mod render;
 
 pub mod action;
-pub mod curve_editor;
-pub mod dope_sheet;
-pub mod timeline;
 #[allow(clippy::module_inception)]
 pub mod app;
+pub mod curve_editor;
+pub mod dope_sheet;
 pub mod files;
 pub mod panels;
 pub mod shortcuts;
 pub mod state;
+pub mod timeline;
 pub mod viewport;
 
 pub use app::{AppConfig, OssaApp};
@@ -68,5 +68,14 @@ pub fn run(open: Option<String>) -> eframe::Result {
             .with_drag_and_drop(true),
         ..Default::default()
     };
-    eframe::run_native("ossa", options, Box::new(move |cc| Ok(Box::new(OssaApp::from_creation_context(cc, AppConfig::for_desktop(open))))))
+    eframe::run_native(
+        "ossa",
+        options,
+        Box::new(move |cc| {
+            Ok(Box::new(OssaApp::from_creation_context(
+                cc,
+                AppConfig::for_desktop(open),
+            )))
+        }),
+    )
 }

@@ -117,11 +117,30 @@ pub struct Shortcut {
     pub while_typing: bool,
 }
 
-const fn sc(command: Command, modifiers: Modifiers, key: Key, handler: Handler, description: &'static str) -> Shortcut {
-    Shortcut { command, keys: KeyboardShortcut::new(modifiers, key), handler, description, key_name: None, while_typing: false }
+const fn sc(
+    command: Command,
+    modifiers: Modifiers,
+    key: Key,
+    handler: Handler,
+    description: &'static str,
+) -> Shortcut {
+    Shortcut {
+        command,
+        keys: KeyboardShortcut::new(modifiers, key),
+        handler,
+        description,
+        key_name: None,
+        while_typing: false,
+    }
 }
 
-const fn numpad(command: Command, modifiers: Modifiers, key: Key, name: &'static str, description: &'static str) -> Shortcut {
+const fn numpad(
+    command: Command,
+    modifiers: Modifiers,
+    key: Key,
+    name: &'static str,
+    description: &'static str,
+) -> Shortcut {
     Shortcut {
         command,
         keys: KeyboardShortcut::new(modifiers, key),
@@ -144,43 +163,223 @@ const NONE: Modifiers = Modifiers::NONE;
 /// The table: every shortcut of the editor. More specific modifier sets come first only for
 /// readability; matching is exact (Ctrl+Z never fires for Ctrl+Shift+Z).
 pub const SHORTCUTS: &[Shortcut] = &[
-    typing(sc(Command::New, CMD, Key::N, Handler::App, "New document from a built-in rig")),
+    typing(sc(
+        Command::New,
+        CMD,
+        Key::N,
+        Handler::App,
+        "New document from a built-in rig",
+    )),
     typing(sc(Command::Open, CMD, Key::O, Handler::App, "Open a file")),
     typing(sc(Command::Save, CMD, Key::S, Handler::App, "Save")),
-    typing(sc(Command::SaveAs, CMD_SHIFT, Key::S, Handler::App, "Save as a new file")),
+    typing(sc(
+        Command::SaveAs,
+        CMD_SHIFT,
+        Key::S,
+        Handler::App,
+        "Save as a new file",
+    )),
     typing(sc(Command::Quit, CMD, Key::Q, Handler::App, "Quit")),
     sc(Command::Undo, CMD, Key::Z, Handler::App, "Undo"),
     sc(Command::Redo, CMD_SHIFT, Key::Z, Handler::App, "Redo"),
     sc(Command::Redo, CMD, Key::Y, Handler::App, "Redo"),
-    sc(Command::CopyPose, CMD_SHIFT, Key::C, Handler::App, "Copy the pose q as JSON"),
-    sc(Command::PastePose, CMD_SHIFT, Key::V, Handler::App, "Paste a pose (JSON)"),
-    sc(Command::ResetBone, Modifiers::ALT, Key::R, Handler::App, "Reset the selected bone to rest"),
-    sc(Command::ResetPose, Modifiers::ALT.plus(Modifiers::SHIFT), Key::R, Handler::App, "Reset the whole pose to rest"),
-    typing(sc(Command::Deselect, NONE, Key::Escape, Handler::App, "Deselect / close the dialog")),
-    sc(Command::SelectParent, NONE, Key::PageUp, Handler::App, "Select the parent bone"),
-    sc(Command::SelectChild, NONE, Key::PageDown, Handler::App, "Select the first child bone"),
-    sc(Command::ToggleBoneTree, NONE, Key::T, Handler::App, "Show or hide the bone tree"),
-    sc(Command::ToggleCoordinates, NONE, Key::N, Handler::App, "Show or hide the coordinates panel"),
-    typing(sc(Command::FocusFilter, CMD, Key::F, Handler::App, "Find a bone or coordinate")),
-    typing(sc(Command::ShowShortcuts, NONE, Key::F1, Handler::App, "Show the keyboard shortcuts")),
-    numpad(Command::ViewFront, NONE, Key::Num1, "Numpad 1", "Front view"),
-    numpad(Command::ViewBack, CMD, Key::Num1, "Ctrl+Numpad 1", "Back view"),
-    numpad(Command::ViewRight, NONE, Key::Num3, "Numpad 3", "Right view"),
-    numpad(Command::ViewLeft, CMD, Key::Num3, "Ctrl+Numpad 3", "Left view"),
+    sc(
+        Command::CopyPose,
+        CMD_SHIFT,
+        Key::C,
+        Handler::App,
+        "Copy the pose q as JSON",
+    ),
+    sc(
+        Command::PastePose,
+        CMD_SHIFT,
+        Key::V,
+        Handler::App,
+        "Paste a pose (JSON)",
+    ),
+    sc(
+        Command::ResetBone,
+        Modifiers::ALT,
+        Key::R,
+        Handler::App,
+        "Reset the selected bone to rest",
+    ),
+    sc(
+        Command::ResetPose,
+        Modifiers::ALT.plus(Modifiers::SHIFT),
+        Key::R,
+        Handler::App,
+        "Reset the whole pose to rest",
+    ),
+    typing(sc(
+        Command::Deselect,
+        NONE,
+        Key::Escape,
+        Handler::App,
+        "Deselect / close the dialog",
+    )),
+    sc(
+        Command::SelectParent,
+        NONE,
+        Key::PageUp,
+        Handler::App,
+        "Select the parent bone",
+    ),
+    sc(
+        Command::SelectChild,
+        NONE,
+        Key::PageDown,
+        Handler::App,
+        "Select the first child bone",
+    ),
+    sc(
+        Command::ToggleBoneTree,
+        NONE,
+        Key::T,
+        Handler::App,
+        "Show or hide the bone tree",
+    ),
+    sc(
+        Command::ToggleCoordinates,
+        NONE,
+        Key::N,
+        Handler::App,
+        "Show or hide the coordinates panel",
+    ),
+    typing(sc(
+        Command::FocusFilter,
+        CMD,
+        Key::F,
+        Handler::App,
+        "Find a bone or coordinate",
+    )),
+    typing(sc(
+        Command::ShowShortcuts,
+        NONE,
+        Key::F1,
+        Handler::App,
+        "Show the keyboard shortcuts",
+    )),
+    numpad(
+        Command::ViewFront,
+        NONE,
+        Key::Num1,
+        "Numpad 1",
+        "Front view",
+    ),
+    numpad(
+        Command::ViewBack,
+        CMD,
+        Key::Num1,
+        "Ctrl+Numpad 1",
+        "Back view",
+    ),
+    numpad(
+        Command::ViewRight,
+        NONE,
+        Key::Num3,
+        "Numpad 3",
+        "Right view",
+    ),
+    numpad(
+        Command::ViewLeft,
+        CMD,
+        Key::Num3,
+        "Ctrl+Numpad 3",
+        "Left view",
+    ),
     numpad(Command::ViewTop, NONE, Key::Num7, "Numpad 7", "Top view"),
-    numpad(Command::ViewBottom, CMD, Key::Num7, "Ctrl+Numpad 7", "Bottom view"),
-    numpad(Command::ToggleProjection, NONE, Key::Num5, "Numpad 5", "Toggle perspective / orthographic"),
-    numpad(Command::FrameSelected, NONE, Key::Period, "Numpad .", "Frame the selected bone"),
-    sc(Command::FrameSelected, NONE, Key::F, Handler::Viewport, "Frame the selected bone"),
-    sc(Command::FrameAll, NONE, Key::Home, Handler::Viewport, "Frame the whole rig"),
-    sc(Command::TogglePin, NONE, Key::P, Handler::Viewport, "Pin or unpin the selected bone"),
-    sc(Command::InsertKey, NONE, Key::I, Handler::Timeline, "Insert a key for the selected bone (all bones when none is selected)"),
-    sc(Command::DeleteKey, Modifiers::ALT, Key::I, Handler::Timeline, "Delete the selected bone's key at the current time"),
-    sc(Command::PlayPause, NONE, Key::Space, Handler::Timeline, "Play / pause the animation"),
-    sc(Command::NextFrame, NONE, Key::ArrowRight, Handler::Timeline, "Next frame"),
-    sc(Command::PreviousFrame, NONE, Key::ArrowLeft, Handler::Timeline, "Previous frame"),
-    sc(Command::NextKey, NONE, Key::ArrowUp, Handler::Timeline, "Jump to the next key"),
-    sc(Command::PreviousKey, NONE, Key::ArrowDown, Handler::Timeline, "Jump to the previous key"),
+    numpad(
+        Command::ViewBottom,
+        CMD,
+        Key::Num7,
+        "Ctrl+Numpad 7",
+        "Bottom view",
+    ),
+    numpad(
+        Command::ToggleProjection,
+        NONE,
+        Key::Num5,
+        "Numpad 5",
+        "Toggle perspective / orthographic",
+    ),
+    numpad(
+        Command::FrameSelected,
+        NONE,
+        Key::Period,
+        "Numpad .",
+        "Frame the selected bone",
+    ),
+    sc(
+        Command::FrameSelected,
+        NONE,
+        Key::F,
+        Handler::Viewport,
+        "Frame the selected bone",
+    ),
+    sc(
+        Command::FrameAll,
+        NONE,
+        Key::Home,
+        Handler::Viewport,
+        "Frame the whole rig",
+    ),
+    sc(
+        Command::TogglePin,
+        NONE,
+        Key::P,
+        Handler::Viewport,
+        "Pin or unpin the selected bone",
+    ),
+    sc(
+        Command::InsertKey,
+        NONE,
+        Key::I,
+        Handler::Timeline,
+        "Insert a key for the selected bone (all bones when none is selected)",
+    ),
+    sc(
+        Command::DeleteKey,
+        Modifiers::ALT,
+        Key::I,
+        Handler::Timeline,
+        "Delete the selected bone's key at the current time",
+    ),
+    sc(
+        Command::PlayPause,
+        NONE,
+        Key::Space,
+        Handler::Timeline,
+        "Play / pause the animation",
+    ),
+    sc(
+        Command::NextFrame,
+        NONE,
+        Key::ArrowRight,
+        Handler::Timeline,
+        "Next frame",
+    ),
+    sc(
+        Command::PreviousFrame,
+        NONE,
+        Key::ArrowLeft,
+        Handler::Timeline,
+        "Previous frame",
+    ),
+    sc(
+        Command::NextKey,
+        NONE,
+        Key::ArrowUp,
+        Handler::Timeline,
+        "Jump to the next key",
+    ),
+    sc(
+        Command::PreviousKey,
+        NONE,
+        Key::ArrowDown,
+        Handler::Timeline,
+        "Jump to the previous key",
+    ),
 ];
 
 /// The first shortcut bound to `command`.
@@ -190,7 +389,9 @@ pub fn shortcut_for(command: Command) -> Option<&'static Shortcut> {
 
 /// The keys of `command` as menus show them (`"Ctrl+Z"`), or an empty string.
 pub fn keys_text(ctx: &egui::Context, command: Command) -> String {
-    shortcut_for(command).map(|s| s.text(ctx)).unwrap_or_default()
+    shortcut_for(command)
+        .map(|s| s.text(ctx))
+        .unwrap_or_default()
 }
 
 impl Shortcut {
@@ -222,8 +423,18 @@ pub fn take_pressed(ctx: &egui::Context, handler: Handler) -> Vec<Command> {
     let mut commands = Vec::new();
     ctx.input_mut(|input| {
         input.events.retain(|event| {
-            let egui::Event::Key { key, pressed: true, modifiers, .. } = event else { return true };
-            let hit = SHORTCUTS.iter().find(|s| s.handler == handler && (s.while_typing || !typing) && s.matches(*modifiers, *key));
+            let egui::Event::Key {
+                key,
+                pressed: true,
+                modifiers,
+                ..
+            } = event
+            else {
+                return true;
+            };
+            let hit = SHORTCUTS.iter().find(|s| {
+                s.handler == handler && (s.while_typing || !typing) && s.matches(*modifiers, *key)
+            });
             match hit {
                 Some(s) => {
                     commands.push(s.command);

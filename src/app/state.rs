@@ -118,12 +118,16 @@ mod tests {
         assert_eq!(p.recent_files.len(), MAX_RECENT_FILES);
         assert_eq!(p.recent_files[0], "f10.ossa");
         assert_eq!(p.recent_files[1], "f14.ossa");
-        assert_eq!(p.recent_files.iter().filter(|f| *f == "f10.ossa").count(), 1);
+        assert_eq!(
+            p.recent_files.iter().filter(|f| *f == "f10.ossa").count(),
+            1
+        );
     }
 
     #[test]
     fn old_preferences_load_with_defaults() {
-        let p: Preferences = serde_json::from_str(r#"{"show_bone_tree": false, "unknown": 3}"#).unwrap_or_default();
+        let p: Preferences =
+            serde_json::from_str(r#"{"show_bone_tree": false, "unknown": 3}"#).unwrap_or_default();
         assert!(!p.show_bone_tree);
         assert!(p.show_coordinates && p.enforce_limits);
     }

@@ -14,7 +14,11 @@ pub struct Args {
 impl Args {
     /// Parses `args`; `with_value` lists flags that take a value (`--pose FILE`), `switches` those
     /// that do not (`--json`). Anything else starting with `--` is a usage error.
-    pub fn parse(args: &[String], with_value: &[&str], switches: &[&str]) -> Result<Args, CliError> {
+    pub fn parse(
+        args: &[String],
+        with_value: &[&str],
+        switches: &[&str],
+    ) -> Result<Args, CliError> {
         let mut parsed = Args::default();
         let mut it = args.iter();
         while let Some(arg) = it.next() {
@@ -46,12 +50,19 @@ impl Args {
 
     /// The last value given for `flag`, if any.
     pub fn value(&self, flag: &str) -> Option<&str> {
-        self.options.iter().rev().find(|(n, _)| n == flag).map(|(_, v)| v.as_str())
+        self.options
+            .iter()
+            .rev()
+            .find(|(n, _)| n == flag)
+            .map(|(_, v)| v.as_str())
     }
 
     /// Every value given for a repeatable `flag`, in order.
     pub fn values<'a>(&'a self, flag: &'a str) -> impl Iterator<Item = &'a str> + 'a {
-        self.options.iter().filter(move |(n, _)| n == flag).map(|(_, v)| v.as_str())
+        self.options
+            .iter()
+            .filter(move |(n, _)| n == flag)
+            .map(|(_, v)| v.as_str())
     }
 
     /// Whether the switch `flag` was given.
@@ -69,7 +80,9 @@ impl Args {
 pub fn parse_number(what: &str, text: &str) -> Result<f64, CliError> {
     match text.trim().parse::<f64>() {
         Ok(v) if v.is_finite() => Ok(v),
-        Ok(_) => Err(CliError::Input(format!("{what}: '{text}' is not a finite number"))),
+        Ok(_) => Err(CliError::Input(format!(
+            "{what}: '{text}' is not a finite number"
+        ))),
         Err(_) => Err(CliError::Input(format!("{what}: '{text}' is not a number"))),
     }
 }
@@ -77,7 +90,9 @@ pub fn parse_number(what: &str, text: &str) -> Result<f64, CliError> {
 fn is_flag(arg: &str) -> bool {
     let mut chars = arg.chars();
     chars.next() == Some('-')
-        && chars.next().is_some_and(|c| !(c.is_ascii_digit() || c == '.'))
+        && chars
+            .next()
+            .is_some_and(|c| !(c.is_ascii_digit() || c == '.'))
 }
 
 #[cfg(test)]
@@ -90,7 +105,12 @@ mod tests {
 
     #[test]
     fn negative_numbers_are_positional_and_flags_take_values() {
-        let a = Args::parse(&strings(&["euler-ZYX", "-10", "20", "--to", "quat", "--json"]), &["--to"], &["--json"]).unwrap();
+        let a = Args::parse(
+            &strings(&["euler-ZYX", "-10", "20", "--to", "quat", "--json"]),
+            &["--to"],
+            &["--json"],
+        )
+        .unwrap();
         assert_eq!(a.positional, strings(&["euler-ZYX", "-10", "20"]));
         assert_eq!(a.value("--to"), Some("quat"));
         assert!(a.has("--json"));
@@ -98,10 +118,24 @@ mod tests {
 
     #[test]
     fn repeated_values_and_unknown_flags() {
-        let a = Args::parse(&strings(&["--target", "a=1,2,3", "--target=b=4,5,6"]), &["--target"], &[]).unwrap();
-        assert_eq!(a.values("--target").collect::<Vec<_>>(), vec!["a=1,2,3", "b=4,5,6"]);
-        assert!(matches!(Args::parse(&strings(&["--bogus"]), &[], &[]), Err(CliError::Usage(_))));
-        assert!(matches!(Args::parse(&strings(&["--to"]), &["--to"], &[]), Err(CliError::Usage(_))));
+        let a = Args::parse(
+            &strings(&["--target", "a=1,2,3", "--target=b=4,5,6"]),
+            &["--target"],
+            &[],
+        )
+        .unwrap();
+        assert_eq!(
+            a.values("--target").collect::<Vec<_>>(),
+            vec!["a=1,2,3", "b=4,5,6"]
+        );
+        assert!(matches!(
+            Args::parse(&strings(&["--bogus"]), &[], &[]),
+            Err(CliError::Usage(_))
+        ));
+        assert!(matches!(
+            Args::parse(&strings(&["--to"]), &["--to"], &[]),
+            Err(CliError::Usage(_))
+        ));
     }
 
     #[test]

@@ -12,7 +12,10 @@ use crate::model::fk;
 pub fn run(args: &[String], _input: &mut dyn BufRead, out: &mut dyn Write) -> Result<(), CliError> {
     let a = Args::parse(args, &super::POSE_FLAGS, &["--json"])?;
     let [file] = a.positional.as_slice() else {
-        return Err(CliError::Usage("usage: ossa fk FILE [--anim A --time T | --frame K] [--pose POSE.json] [--json]".into()));
+        return Err(CliError::Usage(
+            "usage: ossa fk FILE [--anim A --time T | --frame K] [--pose POSE.json] [--json]"
+                .into(),
+        ));
     };
     let doc = super::load(file)?;
     let q = super::posed(&doc, &a)?;
@@ -30,7 +33,11 @@ pub fn run(args: &[String], _input: &mut dyn BufRead, out: &mut dyn Write) -> Re
         writeln!(out, "{:<24} {:>10} {:>10} {:>10}", "bone", "x", "y", "z")?;
         for (b, m) in doc.skeleton.bones().iter().zip(&world_from_bone) {
             let t = m.translation;
-            writeln!(out, "{:<24} {:>10.5} {:>10.5} {:>10.5}", b.name, t.x, t.y, t.z)?;
+            writeln!(
+                out,
+                "{:<24} {:>10.5} {:>10.5} {:>10.5}",
+                b.name, t.x, t.y, t.z
+            )?;
         }
     }
     Ok(())

@@ -27,8 +27,11 @@ pub fn run(args: &[String], _input: &mut dyn BufRead, out: &mut dyn Write) -> Re
 /// The inspect report of `doc` as the JSON document the contract describes.
 pub fn report(doc: &Document) -> Value {
     let s = &doc.skeleton;
-    let bones: Vec<Value> =
-        s.bones().iter().map(|b| json!({"name": b.name, "parent": b.parent, "joint": b.joint.kind_name()})).collect();
+    let bones: Vec<Value> = s
+        .bones()
+        .iter()
+        .map(|b| json!({"name": b.name, "parent": b.parent, "joint": b.joint.kind_name()}))
+        .collect();
     let dofs: Vec<Value> = s
         .layout()
         .dofs()
@@ -38,7 +41,11 @@ pub fn report(doc: &Document) -> Value {
                    "min": d.min, "max": d.max, "rest": d.rest})
         })
         .collect();
-    let effectors: Vec<&str> = s.effectors().iter().map(|&e| s.bones()[e].name.as_str()).collect();
+    let effectors: Vec<&str> = s
+        .effectors()
+        .iter()
+        .map(|&e| s.bones()[e].name.as_str())
+        .collect();
     let meshes: Vec<Value> = doc
         .meshes
         .iter()
@@ -48,8 +55,11 @@ pub fn report(doc: &Document) -> Value {
                    "node": s.bones().get(m.node).map(|b| b.name.as_str()), "method": m.method.name()})
         })
         .collect();
-    let animations: Vec<Value> =
-        doc.animations.iter().map(|a| json!({"name": a.name, "duration": a.duration(), "channels": a.channels.len()})).collect();
+    let animations: Vec<Value> = doc
+        .animations
+        .iter()
+        .map(|a| json!({"name": a.name, "duration": a.duration(), "channels": a.channels.len()}))
+        .collect();
     json!({"name": doc.name, "bones": bones, "dofs": dofs, "effectors": effectors, "meshes": meshes, "animations": animations,
            "warnings": doc.warnings})
 }
@@ -59,13 +69,33 @@ fn write_table(report: &Value, out: &mut dyn Write) -> std::io::Result<()> {
     let list = |k: &str| report[k].as_array().unwrap_or(&empty).clone();
     let bones = list("bones");
     let dofs = list("dofs");
-    writeln!(out, "{}: {} bones, {} coordinates", report["name"].as_str().unwrap_or(""), bones.len(), dofs.len())?;
+    writeln!(
+        out,
+        "{}: {} bones, {} coordinates",
+        report["name"].as_str().unwrap_or(""),
+        bones.len(),
+        dofs.len()
+    )?;
     writeln!(out, "{:>4}  {:<20} {:<20} joint", "#", "bone", "parent")?;
     for (i, b) in bones.iter().enumerate() {
-        let parent = b["parent"].as_u64().and_then(|p| bones.get(p as usize)).and_then(|p| p["name"].as_str()).unwrap_or("-");
-        writeln!(out, "{i:>4}  {:<20} {:<20} {}", b["name"].as_str().unwrap_or(""), parent, b["joint"].as_str().unwrap_or(""))?;
+        let parent = b["parent"]
+            .as_u64()
+            .and_then(|p| bones.get(p as usize))
+            .and_then(|p| p["name"].as_str())
+            .unwrap_or("-");
+        writeln!(
+            out,
+            "{i:>4}  {:<20} {:<20} {}",
+            b["name"].as_str().unwrap_or(""),
+            parent,
+            b["joint"].as_str().unwrap_or("")
+        )?;
     }
-    writeln!(out, "{:>4}  {:<24} {:<22} {:>10} {:>10}", "#", "coordinate", "kind", "min", "max")?;
+    writeln!(
+        out,
+        "{:>4}  {:<24} {:<22} {:>10} {:>10}",
+        "#", "coordinate", "kind", "min", "max"
+    )?;
     for (i, d) in dofs.iter().enumerate() {
         let unit = d["unit"].as_str().unwrap_or("");
         let shown = |v: &Value| match (v.as_f64(), unit) {
@@ -73,13 +103,37 @@ fn write_table(report: &Value, out: &mut dyn Write) -> std::io::Result<()> {
             (Some(x), _) => format!("{x:.3}"),
             (None, _) => "-".into(),
         };
-        writeln!(out, "{i:>4}  {:<24} {:<22} {:>10} {:>10}", d["name"].as_str().unwrap_or(""), d["kind"].as_str().unwrap_or(""), shown(&d["min"]), shown(&d["max"]))?;
+        writeln!(
+            out,
+            "{i:>4}  {:<24} {:<22} {:>10} {:>10}",
+            d["name"].as_str().unwrap_or(""),
+            d["kind"].as_str().unwrap_or(""),
+            shown(&d["min"]),
+            shown(&d["max"])
+        )?;
     }
     for m in list("meshes") {
-        writeln!(out, "mesh {} primitive {}: {} vertices, {} triangles{}", m["name"], m["primitive"], m["vertices"], m["triangles"], if m["skinned"] == true { ", skinned" } else { "" })?;
+        writeln!(
+            out,
+            "mesh {} primitive {}: {} vertices, {} triangles{}",
+            m["name"],
+            m["primitive"],
+            m["vertices"],
+            m["triangles"],
+            if m["skinned"] == true {
+                ", skinned"
+            } else {
+                ""
+            }
+        )?;
     }
     for a in list("animations") {
-        writeln!(out, "animation {}: {:.4} s", a["name"], a["duration"].as_f64().unwrap_or(0.0))?;
+        writeln!(
+            out,
+            "animation {}: {:.4} s",
+            a["name"],
+            a["duration"].as_f64().unwrap_or(0.0)
+        )?;
     }
     Ok(())
 }

@@ -3,10 +3,10 @@
 
 pub mod args;
 pub mod convert;
-pub mod ik;
-pub mod rot;
 pub mod fk;
+pub mod ik;
 pub mod inspect;
+pub mod rot;
 pub mod skin;
 
 use std::io::{BufRead, Write};
@@ -45,7 +45,9 @@ impl From<std::io::Error> for CliError {
 /// Output goes to `out`; batch input (for `rot`) comes from `input`.
 pub fn run(args: &[String], input: &mut dyn BufRead, out: &mut dyn Write) -> Result<(), CliError> {
     let Some((command, rest)) = args.split_first() else {
-        return Err(CliError::Usage("usage: ossa <inspect|fk|skin|ik|rot|convert> ...".into()));
+        return Err(CliError::Usage(
+            "usage: ossa <inspect|fk|skin|ik|rot|convert> ...".into(),
+        ));
     };
     match command.as_str() {
         // Subcommands register here, one arm each.
@@ -79,34 +81,53 @@ pub fn posed(doc: &crate::model::document::Document, a: &args::Args) -> Result<V
     let mut q = doc.pose.clone();
     let own_clip = a.value("--anim").and_then(|spec| {
         let imported = crate::model::imported_animation::find_animation(&doc.animations, spec);
-        doc.clip.as_ref().filter(|c| imported.is_none() && (c.name == spec || spec.trim() == "0"))
+        doc.clip
+            .as_ref()
+            .filter(|c| imported.is_none() && (c.name == spec || spec.trim() == "0"))
     });
     if let Some(clip) = own_clip {
         let time = a.number("--time")?.unwrap_or(0.0);
         clip.sample_into(time, &mut q);
     } else if let Some(spec) = a.value("--anim") {
-        let found = crate::model::imported_animation::find_animation(&doc.animations, spec).ok_or_else(|| {
-            let names: Vec<&str> = doc.animations.iter().map(|x| x.name.as_str()).collect();
-            CliError::Input(match names.is_empty() {
-                true => "this file has no animations".to_string(),
-                false => format!("--anim: no animation '{spec}' (the file has: {})", names.join(", ")),
-            })
-        })?;
+        let found = crate::model::imported_animation::find_animation(&doc.animations, spec)
+            .ok_or_else(|| {
+                let names: Vec<&str> = doc.animations.iter().map(|x| x.name.as_str()).collect();
+                CliError::Input(match names.is_empty() {
+                    true => "this file has no animations".to_string(),
+                    false => format!(
+                        "--anim: no animation '{spec}' (the file has: {})",
+                        names.join(", ")
+                    ),
+                })
+            })?;
         let time = a.number("--time")?.unwrap_or(0.0);
         doc.animations[found].sample_into(&doc.skeleton, time, &mut q);
     }
     if let Some(text) = a.value("--frame") {
         let Some(clip) = &doc.clip else {
-            return Err(CliError::Input("this file has no frames (--frame is for BVH files)".into()));
+            return Err(CliError::Input(
+                "this file has no frames (--frame is for BVH files)".into(),
+            ));
         };
         let frames = (clip.duration * clip.frame_rate).round() as i64 + 1;
-        let frame = text.trim().parse::<i64>().ok().filter(|k| (0..frames).contains(k));
-        let frame = frame.ok_or_else(|| CliError::Input(format!("--frame: '{text}' is not a frame index from 0 to {}", frames - 1)))?;
+        let frame = text
+            .trim()
+            .parse::<i64>()
+            .ok()
+            .filter(|k| (0..frames).contains(k));
+        let frame = frame.ok_or_else(|| {
+            CliError::Input(format!(
+                "--frame: '{text}' is not a frame index from 0 to {}",
+                frames - 1
+            ))
+        })?;
         clip.sample_into(clip.time_of_frame(frame), &mut q);
     }
     if let Some(path) = a.value("--pose") {
-        let text = std::fs::read_to_string(path).map_err(|e| CliError::Input(format!("{path}: cannot read: {e}")))?;
-        crate::io::pose::apply_text(&doc.skeleton, &text, &mut q).map_err(|m| CliError::Input(format!("{path}: {m}")))?;
+        let text = std::fs::read_to_string(path)
+            .map_err(|e| CliError::Input(format!("{path}: cannot read: {e}")))?;
+        crate::io::pose::apply_text(&doc.skeleton, &text, &mut q)
+            .map_err(|m| CliError::Input(format!("{path}: {m}")))?;
     }
     Ok(q)
 }

@@ -23,7 +23,10 @@ pub struct IoError {
 impl IoError {
     /// An error about `file`.
     pub fn new(file: impl Into<String>, message: impl Into<String>) -> IoError {
-        IoError { file: file.into(), message: message.into() }
+        IoError {
+            file: file.into(),
+            message: message.into(),
+        }
     }
 }
 
@@ -36,16 +39,31 @@ pub fn load_document(spec: &str) -> Result<Document, IoError> {
             doc
         };
         return builtin_document(name).map(with_body).ok_or_else(|| {
-            IoError::new(spec, format!("no such built-in rig (known: {})", rigs::BUILTIN_RIGS.join(", ")))
+            IoError::new(
+                spec,
+                format!(
+                    "no such built-in rig (known: {})",
+                    rigs::BUILTIN_RIGS.join(", ")
+                ),
+            )
         });
     }
     let path = std::path::Path::new(spec);
-    let ext = path.extension().and_then(|e| e.to_str()).map(|e| e.to_ascii_lowercase()).unwrap_or_default();
+    let ext = path
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(|e| e.to_ascii_lowercase())
+        .unwrap_or_default();
     match ext.as_str() {
         "ossa" | "json" => project::load(path),
         "gltf" | "glb" => self::gltf::load(path),
         "bvh" => bvh::load(path),
-        _ => Err(IoError::new(spec, format!("unsupported file type '.{ext}' (supported: .ossa, .gltf, .glb, .bvh, builtin:NAME)"))),
+        _ => Err(IoError::new(
+            spec,
+            format!(
+                "unsupported file type '.{ext}' (supported: .ossa, .gltf, .glb, .bvh, builtin:NAME)"
+            ),
+        )),
     }
 }
 

@@ -7,7 +7,12 @@ use crate::model::skeleton::Skeleton;
 
 /// The pose `q` as `{"dofs": {...}}` in layout order (radians, file length units).
 pub fn to_json(layout: &DofLayout, q: &[f64]) -> Value {
-    let dofs: Map<String, Value> = layout.dofs().iter().zip(q).map(|(d, v)| (d.name.clone(), json!(v))).collect();
+    let dofs: Map<String, Value> = layout
+        .dofs()
+        .iter()
+        .zip(q)
+        .map(|(d, v)| (d.name.clone(), json!(v)))
+        .collect();
     json!({ "dofs": dofs })
 }
 
@@ -21,8 +26,13 @@ pub fn apply_json(skeleton: &Skeleton, value: &Value, q: &mut [f64]) -> Result<(
     let layout = skeleton.layout();
     let mut updated = q.to_vec();
     for (name, v) in dofs {
-        let index = layout.index(name).ok_or_else(|| format!("dofs.{name}: no such coordinate"))?;
-        let x = v.as_f64().filter(|x| x.is_finite()).ok_or_else(|| format!("dofs.{name}: {v} is not a finite number"))?;
+        let index = layout
+            .index(name)
+            .ok_or_else(|| format!("dofs.{name}: no such coordinate"))?;
+        let x = v
+            .as_f64()
+            .filter(|x| x.is_finite())
+            .ok_or_else(|| format!("dofs.{name}: {v} is not a finite number"))?;
         updated[index] = x;
     }
     // Quaternions given component by component are normalized as a whole, then limits applied.
@@ -33,6 +43,7 @@ pub fn apply_json(skeleton: &Skeleton, value: &Value, q: &mut [f64]) -> Result<(
 
 /// Parses pose JSON text and applies it to `q` (see [`apply_json`]).
 pub fn apply_text(skeleton: &Skeleton, text: &str, q: &mut [f64]) -> Result<(), String> {
-    let value: Value = serde_json::from_str(text).map_err(|e| format!("line {}, column {}: {e}", e.line(), e.column()))?;
+    let value: Value = serde_json::from_str(text)
+        .map_err(|e| format!("line {}, column {}: {e}", e.line(), e.column()))?;
     apply_json(skeleton, &value, q)
 }

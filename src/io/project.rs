@@ -55,38 +55,61 @@ pub fn to_file(doc: &Document) -> ProjectFile {
         name: doc.name.clone(),
         skeleton: SkeletonFile {
             bones: s.bones().to_vec(),
-            effectors: s.effectors().iter().map(|&e| s.bones()[e].name.clone()).collect(),
+            effectors: s
+                .effectors()
+                .iter()
+                .map(|&e| s.bones()[e].name.clone())
+                .collect(),
         },
         pose: (doc.pose != rest).then(|| super::pose::to_json(s.layout(), &doc.pose)),
-        pins: doc.pins.iter().map(|&p| s.bones()[p].name.clone()).collect(),
-        clip: doc.clip.as_ref().map(|c| crate::model::animation::ClipFile::from_clip(c, s)),
+        pins: doc
+            .pins
+            .iter()
+            .map(|&p| s.bones()[p].name.clone())
+            .collect(),
+        clip: doc
+            .clip
+            .as_ref()
+            .map(|c| crate::model::animation::ClipFile::from_clip(c, s)),
     }
 }
 
 /// `doc` as project-file text (pretty JSON).
 pub fn to_string(doc: &Document) -> String {
-    serde_json::to_string_pretty(&to_file(doc)).unwrap_or_else(|e| unreachable!("a project always serializes: {e}"))
+    serde_json::to_string_pretty(&to_file(doc))
+        .unwrap_or_else(|e| unreachable!("a project always serializes: {e}"))
 }
 
 /// Reads a project from `text`; `source` names the file in error messages.
 pub fn parse(text: &str, source: &str) -> Result<Document, IoError> {
     let err = |m: String| IoError::new(source, m);
-    let file: ProjectFile =
-        serde_json::from_str(text).map_err(|e| err(format!("line {}, column {}: {e}", e.line(), e.column())))?;
+    let file: ProjectFile = serde_json::from_str(text)
+        .map_err(|e| err(format!("line {}, column {}: {e}", e.line(), e.column())))?;
     if file.format != "ossa" {
-        return Err(err(format!("\"format\" is \"{}\", expected \"ossa\"", file.format)));
+        return Err(err(format!(
+            "\"format\" is \"{}\", expected \"ossa\"",
+            file.format
+        )));
     }
-    let skeleton = Skeleton::with_effectors(file.skeleton.bones, &file.skeleton.effectors).map_err(|e| err(format!("skeleton: {e}")))?;
+    let skeleton = Skeleton::with_effectors(file.skeleton.bones, &file.skeleton.effectors)
+        .map_err(|e| err(format!("skeleton: {e}")))?;
     let mut doc = Document::new(&file.name, skeleton);
     if let Some(pose) = &file.pose {
-        super::pose::apply_json(&doc.skeleton, pose, &mut doc.pose).map_err(|m| err(format!("pose: {m}")))?;
+        super::pose::apply_json(&doc.skeleton, pose, &mut doc.pose)
+            .map_err(|m| err(format!("pose: {m}")))?;
     }
     for name in &file.pins {
-        let bone = doc.skeleton.bone_index(name).ok_or_else(|| err(format!("pins: no bone '{name}'")))?;
+        let bone = doc
+            .skeleton
+            .bone_index(name)
+            .ok_or_else(|| err(format!("pins: no bone '{name}'")))?;
         doc.pins.push(bone);
     }
     if let Some(clip) = &file.clip {
-        doc.clip = Some(clip.to_clip(&doc.skeleton).map_err(|m| err(format!("clip: {m}")))?);
+        doc.clip = Some(
+            clip.to_clip(&doc.skeleton)
+                .map_err(|m| err(format!("clip: {m}")))?,
+        );
     }
     Ok(doc)
 }
@@ -94,10 +117,15 @@ pub fn parse(text: &str, source: &str) -> Result<Document, IoError> {
 /// Loads a project file from disk.
 pub fn load(path: &Path) -> Result<Document, IoError> {
     let source = path.display().to_string();
-    let text = std::fs::read_to_string(path).map_err(|e| IoError::new(&source, format!("cannot read: {e}")))?;
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| IoError::new(&source, format!("cannot read: {e}")))?;
     let mut doc = parse(&text, &source)?;
     if doc.name.is_empty() {
-        doc.name = path.file_stem().and_then(|s| s.to_str()).unwrap_or("untitled").to_string();
+        doc.name = path
+            .file_stem()
+            .and_then(|s| s.to_str())
+            .unwrap_or("untitled")
+            .to_string();
     }
     Ok(doc)
 }

@@ -30,6 +30,16 @@ impl Document {
     /// A document showing `skeleton` in its rest pose.
     pub fn new(name: &str, skeleton: Skeleton) -> Document {
         let pose = skeleton.rest_pose();
-        Document { name: name.to_string(), skeleton, pose, pins: Vec::new(), meshes: Vec::new(), animations: Vec::new(), warnings: Vec::new(), clip: None, time: 0.0 }
+        Document {
+            name: name.to_string(),
+            skeleton,
+            pose,
+            pins: Vec::new(),
+            meshes: Vec::new(),
+            animations: Vec::new(),
+            warnings: Vec::new(),
+            clip: None,
+            time: 0.0,
+        }
     }
 }

@@ -85,7 +85,14 @@ impl DofLayout {
 /// - other coordinates are clamped to their limits (when `clamp` is true) and set as given.
 ///
 /// Non-finite values are refused (the pose is unchanged) and `false` is returned.
-pub fn set_coordinate(layout: &DofLayout, bones: &[Bone], pose: &mut [f64], dof: usize, value: f64, clamp: bool) -> bool {
+pub fn set_coordinate(
+    layout: &DofLayout,
+    bones: &[Bone],
+    pose: &mut [f64],
+    dof: usize,
+    value: f64,
+    clamp: bool,
+) -> bool {
     if !value.is_finite() || dof >= layout.len() {
         return false;
     }
@@ -93,7 +100,11 @@ pub fn set_coordinate(layout: &DofLayout, bones: &[Bone], pose: &mut [f64], dof:
     match info.kind {
         DofKind::QuaternionComponent => {
             let range = layout.bone_dofs(info.bone);
-            let lead = if matches!(bones[info.bone].joint, Joint::Free { .. }) { 3 } else { 0 };
+            let lead = if matches!(bones[info.bone].joint, Joint::Free { .. }) {
+                3
+            } else {
+                0
+            };
             let q = &mut pose[range.start + lead..range.start + lead + 4];
             let k = dof - range.start - lead;
             set_quaternion_component(q, k, value);
@@ -150,7 +161,10 @@ pub fn enforce_limits(layout: &DofLayout, bones: &[Bone], pose: &mut [f64]) -> b
 
 /// Whether every joint of `pose` is within its limits (tolerance `eps`).
 pub fn within_limits(layout: &DofLayout, bones: &[Bone], pose: &[f64], eps: f64) -> bool {
-    bones.iter().enumerate().all(|(b, bone)| bone.joint.within_limits(&pose[layout.bone_dofs(b)], eps))
+    bones
+        .iter()
+        .enumerate()
+        .all(|(b, bone)| bone.joint.within_limits(&pose[layout.bone_dofs(b)], eps))
 }
 
 #[cfg(test)]

@@ -129,9 +129,10 @@ impl EditCommand {
     /// The parts of the document this command may change.
     pub fn scope(&self) -> Scope {
         match self {
-            EditCommand::SetCoordinate { .. } | EditCommand::SetPose { .. } | EditCommand::ResetPose | EditCommand::ResetBone { .. } => {
-                Scope::Pose
-            }
+            EditCommand::SetCoordinate { .. }
+            | EditCommand::SetPose { .. }
+            | EditCommand::ResetPose
+            | EditCommand::ResetBone { .. } => Scope::Pose,
             EditCommand::SetChart { .. } => Scope::Rig,
             EditCommand::TogglePin { .. } => Scope::Pins,
             EditCommand::ReplaceDocument { .. } => Scope::Document,
@@ -142,16 +143,29 @@ impl EditCommand {
 
     /// A short description for the undo menu (`"Set knee_l.angle"`).
     pub fn label(&self, doc: &Document) -> String {
-        let bone_name = |b: usize| doc.skeleton.bones().get(b).map_or("?", |bone| bone.name.as_str()).to_string();
+        let bone_name = |b: usize| {
+            doc.skeleton
+                .bones()
+                .get(b)
+                .map_or("?", |bone| bone.name.as_str())
+                .to_string()
+        };
         match self {
             EditCommand::SetCoordinate { dof, .. } => {
-                let name = doc.skeleton.layout().dofs().get(*dof).map_or("?", |d| d.name.as_str());
+                let name = doc
+                    .skeleton
+                    .layout()
+                    .dofs()
+                    .get(*dof)
+                    .map_or("?", |d| d.name.as_str());
                 format!("Set {name}")
             }
             EditCommand::SetPose { label, .. } => label.clone(),
             EditCommand::ResetPose => "Reset pose".into(),
             EditCommand::ResetBone { bone } => format!("Reset {}", bone_name(*bone)),
-            EditCommand::SetChart { bone, chart } => format!("{} chart: {}", bone_name(*bone), chart_name(*chart)),
+            EditCommand::SetChart { bone, chart } => {
+                format!("{} chart: {}", bone_name(*bone), chart_name(*chart))
+            }
             EditCommand::TogglePin { bone } => format!("Pin {}", bone_name(*bone)),
             EditCommand::ReplaceDocument { document, .. } => format!("Open {}", document.name),
             EditCommand::Animation(edit) => edit.label(),
@@ -170,30 +184,59 @@ pub fn chart_name(chart: Chart) -> String {
 
 /// Applies `command` to `doc` (and `file`, the path the document belongs to). Returns whether
 /// anything changed; on error nothing changed.
-pub fn apply(doc: &mut Document, file: &mut Option<PathBuf>, command: EditCommand) -> Result<bool, EditError> {
+pub fn apply(
+    doc: &mut Document,
+    file: &mut Option<PathBuf>,
+    command: EditCommand,
+) -> Result<bool, EditError> {
     let n_bones = doc.skeleton.len();
-    let check_bone = |bone: usize| if bone < n_bones { Ok(()) } else { Err(EditError::NoSuchBone(bone)) };
+    let check_bone = |bone: usize| {
+        if bone < n_bones {
+            Ok(())
+        } else {
+            Err(EditError::NoSuchBone(bone))
+        }
+    };
     match command {
         EditCommand::SetCoordinate { dof, value, clamp } => {
             let layout = doc.skeleton.layout();
-            let info = layout.dofs().get(dof).ok_or(EditError::NoSuchCoordinate(dof))?;
+            let info = layout
+                .dofs()
+                .get(dof)
+                .ok_or(EditError::NoSuchCoordinate(dof))?;
             if !value.is_finite() {
-                return Err(EditError::NotFinite { name: info.name.clone(), value });
+                return Err(EditError::NotFinite {
+                    name: info.name.clone(),
+                    value,
+                });
             }
             let range = layout.bone_dofs(info.bone);
             let mut before = [0.0; MAX_JOINT_DOFS];
             before[..range.len()].copy_from_slice(&doc.pose[range.clone()]);
-            dofs::set_coordinate(layout, doc.skeleton.bones(), &mut doc.pose, dof, value, clamp);
+            dofs::set_coordinate(
+                layout,
+                doc.skeleton.bones(),
+                &mut doc.pose,
+                dof,
+                value,
+                clamp,
+            );
             Ok(doc.pose[range.clone()] != before[..range.len()])
         }
         EditCommand::SetPose { pose, .. } => {
             let expected = doc.skeleton.layout().len();
             if pose.len() != expected {
-                return Err(EditError::PoseLength { expected, found: pose.len() });
+                return Err(EditError::PoseLength {
+                    expected,
+                    found: pose.len(),
+                });
             }
             if let Some(i) = pose.iter().position(|v| !v.is_finite()) {
                 let name = doc.skeleton.layout().dofs()[i].name.clone();
-                return Err(EditError::NotFinite { name, value: pose[i] });
+                return Err(EditError::NotFinite {
+                    name,
+                    value: pose[i],
+                });
             }
             let changed = doc.pose != pose;
             doc.pose = pose;
@@ -240,7 +283,10 @@ pub fn apply(doc: &mut Document, file: &mut Option<PathBuf>, command: EditComman
             }
             Ok(true)
         }
-        EditCommand::ReplaceDocument { document, file: new_file } => {
+        EditCommand::ReplaceDocument {
+            document,
+            file: new_file,
+        } => {
             *doc = *document;
             *file = new_file;
             Ok(true)
@@ -295,7 +341,10 @@ impl Snapshot {
                 // in so that the whole-document snapshot is the state from before the step.
                 let mut whole = Box::new((doc.clone(), file.clone()));
                 self.restore_parts(&mut whole.0);
-                *self = Snapshot { document: Some(whole), ..Snapshot::default() };
+                *self = Snapshot {
+                    document: Some(whole),
+                    ..Snapshot::default()
+                };
             }
         }
     }
@@ -303,13 +352,19 @@ impl Snapshot {
     /// The same parts as `self`, with their current values in `doc` (the "after" of a step).
     fn current_parts(&self, doc: &Document, file: &Option<PathBuf>) -> Snapshot {
         if self.document.is_some() {
-            return Snapshot { document: Some(Box::new((doc.clone(), file.clone()))), ..Snapshot::default() };
+            return Snapshot {
+                document: Some(Box::new((doc.clone(), file.clone()))),
+                ..Snapshot::default()
+            };
         }
         Snapshot {
             pose: self.pose.as_ref().map(|_| doc.pose.clone()),
             skeleton: self.skeleton.as_ref().map(|_| doc.skeleton.clone()),
             pins: self.pins.as_ref().map(|_| doc.pins.clone()),
-            animation: self.animation.as_ref().map(|_| (doc.clip.clone(), doc.time)),
+            animation: self
+                .animation
+                .as_ref()
+                .map(|_| (doc.clip.clone(), doc.time)),
             document: None,
         }
     }
@@ -347,15 +402,28 @@ impl Snapshot {
         f64s(&self.pose)
             + self.skeleton.as_ref().map_or(0, skeleton_bytes)
             + self.pins.as_ref().map_or(0, |p| p.len() * 8)
-            + self.animation.as_ref().and_then(|a| a.0.as_ref()).map_or(0, Clip::heap_bytes)
+            + self
+                .animation
+                .as_ref()
+                .and_then(|a| a.0.as_ref())
+                .map_or(0, Clip::heap_bytes)
             + self.document.as_ref().map_or(0, |d| document_bytes(&d.0))
     }
 }
 
 /// An estimate of the heap memory of a skeleton (bones, names, rest values, layout, name index).
 pub fn skeleton_bytes(skeleton: &Skeleton) -> usize {
-    let per_bone: usize = skeleton.bones().iter().map(|b| std::mem::size_of_val(b) + 2 * b.name.len() + b.rest.len() * 8 + 64).sum();
-    let per_dof = skeleton.layout().dofs().iter().map(|d| std::mem::size_of_val(d) + d.name.len()).sum::<usize>();
+    let per_bone: usize = skeleton
+        .bones()
+        .iter()
+        .map(|b| std::mem::size_of_val(b) + 2 * b.name.len() + b.rest.len() * 8 + 64)
+        .sum();
+    let per_dof = skeleton
+        .layout()
+        .dofs()
+        .iter()
+        .map(|d| std::mem::size_of_val(d) + d.name.len())
+        .sum::<usize>();
     per_bone + per_dof
 }
 
@@ -400,7 +468,10 @@ pub struct HistoryLimits {
 
 impl Default for HistoryLimits {
     fn default() -> Self {
-        HistoryLimits { max_steps: 256, max_bytes: 64 << 20 }
+        HistoryLimits {
+            max_steps: 256,
+            max_bytes: 64 << 20,
+        }
     }
 }
 
@@ -493,7 +564,11 @@ impl Editor {
     /// `label`. A gesture already in progress continues.
     pub fn begin_gesture(&mut self, label: &str) {
         if self.gesture.is_none() {
-            self.gesture = Some(Gesture { label: label.to_string(), before: Snapshot::default(), changed: false });
+            self.gesture = Some(Gesture {
+                label: label.to_string(),
+                before: Snapshot::default(),
+                changed: false,
+            });
         }
     }
 
@@ -518,11 +593,20 @@ impl Editor {
         self.state = self.next_state;
         self.next_state += 1;
         self.bytes += bytes;
-        self.undo.push_back(Step { label, before, after, state_after: self.state, state_before, bytes });
+        self.undo.push_back(Step {
+            label,
+            before,
+            after,
+            state_after: self.state,
+            state_before,
+            bytes,
+        });
         for step in self.redo.drain(..) {
             self.bytes -= step.bytes;
         }
-        while self.undo.len() > 1 && (self.undo.len() > self.limits.max_steps || self.bytes > self.limits.max_bytes) {
+        while self.undo.len() > 1
+            && (self.undo.len() > self.limits.max_steps || self.bytes > self.limits.max_bytes)
+        {
             if let Some(oldest) = self.undo.pop_front() {
                 self.bytes -= oldest.bytes;
             }
@@ -532,7 +616,9 @@ impl Editor {
     /// Undoes the last step (ending a gesture in progress first). Returns whether there was one.
     pub fn undo(&mut self) -> bool {
         self.end_gesture();
-        let Some(step) = self.undo.pop_back() else { return false };
+        let Some(step) = self.undo.pop_back() else {
+            return false;
+        };
         step.before.restore(&mut self.document, &mut self.file);
         self.state = step.state_before;
         self.revision += 1;
@@ -543,7 +629,9 @@ impl Editor {
     /// Redoes the last undone step. Returns whether there was one.
     pub fn redo(&mut self) -> bool {
         self.end_gesture();
-        let Some(step) = self.redo.pop() else { return false };
+        let Some(step) = self.redo.pop() else {
+            return false;
+        };
         step.after.restore(&mut self.document, &mut self.file);
         self.state = step.state_after;
         self.revision += 1;
@@ -605,7 +693,12 @@ mod tests {
     }
 
     fn dof(editor: &Editor, name: &str) -> usize {
-        editor.document().skeleton.layout().index(name).unwrap_or_else(|| panic!("no dof {name}"))
+        editor
+            .document()
+            .skeleton
+            .layout()
+            .index(name)
+            .unwrap_or_else(|| panic!("no dof {name}"))
     }
 
     #[test]
@@ -613,7 +706,14 @@ mod tests {
         let mut e = humanoid();
         let rest = e.document().pose.clone();
         let knee = dof(&e, "knee_l.angle");
-        assert_eq!(e.apply(EditCommand::SetCoordinate { dof: knee, value: 0.7, clamp: true }), Ok(true));
+        assert_eq!(
+            e.apply(EditCommand::SetCoordinate {
+                dof: knee,
+                value: 0.7,
+                clamp: true
+            }),
+            Ok(true)
+        );
         assert_eq!(e.document().pose[knee], 0.7);
         assert!(e.is_modified());
         let posed = e.document().pose.clone();
@@ -629,15 +729,40 @@ mod tests {
     fn clamping_respects_limits_and_nan_is_refused() {
         let mut e = humanoid();
         let knee = dof(&e, "knee_l.angle");
-        e.apply(EditCommand::SetCoordinate { dof: knee, value: -1.0, clamp: true }).ok();
+        e.apply(EditCommand::SetCoordinate {
+            dof: knee,
+            value: -1.0,
+            clamp: true,
+        })
+        .ok();
         assert_eq!(e.document().pose[knee], 0.0, "knee limit starts at 0");
-        assert_eq!(e.undo_len(), 0, "clamped to the value it had: no change, no step");
-        let err = e.apply(EditCommand::SetCoordinate { dof: knee, value: f64::NAN, clamp: true });
+        assert_eq!(
+            e.undo_len(),
+            0,
+            "clamped to the value it had: no change, no step"
+        );
+        let err = e.apply(EditCommand::SetCoordinate {
+            dof: knee,
+            value: f64::NAN,
+            clamp: true,
+        });
         assert!(matches!(err, Err(EditError::NotFinite { .. })), "{err:?}");
         assert_eq!(e.document().pose, e.document().skeleton.rest_pose());
         let bad_pose = vec![f64::INFINITY; e.document().pose.len()];
-        assert!(e.apply(EditCommand::SetPose { pose: bad_pose, label: "x".into() }).is_err());
-        assert!(e.apply(EditCommand::SetPose { pose: vec![0.0; 3], label: "x".into() }).is_err());
+        assert!(
+            e.apply(EditCommand::SetPose {
+                pose: bad_pose,
+                label: "x".into()
+            })
+            .is_err()
+        );
+        assert!(
+            e.apply(EditCommand::SetPose {
+                pose: vec![0.0; 3],
+                label: "x".into()
+            })
+            .is_err()
+        );
         assert_eq!(e.undo_len(), 0);
     }
 
@@ -648,7 +773,12 @@ mod tests {
         let knee = dof(&e, "knee_l.angle");
         e.begin_gesture("Drag knee");
         for i in 1..=60 {
-            e.apply(EditCommand::SetCoordinate { dof: knee, value: i as f64 * 0.02, clamp: true }).ok();
+            e.apply(EditCommand::SetCoordinate {
+                dof: knee,
+                value: i as f64 * 0.02,
+                clamp: true,
+            })
+            .ok();
         }
         assert_eq!(e.undo_len(), 0, "no step while the gesture is open");
         e.end_gesture();
@@ -668,14 +798,35 @@ mod tests {
     fn chart_switch_keeps_world_transforms_and_undoes_exactly() {
         let mut e = humanoid();
         let shoulder = e.document().skeleton.bone_index("shoulder_l").unwrap_or(0);
-        for (name, v) in [("shoulder_l.x", 0.3), ("shoulder_l.y", -0.5), ("shoulder_l.z", 0.9)] {
+        for (name, v) in [
+            ("shoulder_l.x", 0.3),
+            ("shoulder_l.y", -0.5),
+            ("shoulder_l.z", 0.9),
+        ] {
             let d = dof(&e, name);
-            e.apply(EditCommand::SetCoordinate { dof: d, value: v, clamp: true }).ok();
+            e.apply(EditCommand::SetCoordinate {
+                dof: d,
+                value: v,
+                clamp: true,
+            })
+            .ok();
         }
         let before_doc = e.document().clone();
         let world_before = world_transforms(&before_doc.skeleton, &before_doc.pose);
-        for chart in [Chart::Quaternion, Chart::RotationVector, Chart::Euler { order: EulerOrder::ALL[17] }] {
-            assert_eq!(e.apply(EditCommand::SetChart { bone: shoulder, chart }), Ok(true));
+        for chart in [
+            Chart::Quaternion,
+            Chart::RotationVector,
+            Chart::Euler {
+                order: EulerOrder::ALL[17],
+            },
+        ] {
+            assert_eq!(
+                e.apply(EditCommand::SetChart {
+                    bone: shoulder,
+                    chart
+                }),
+                Ok(true)
+            );
             let doc = e.document();
             assert_eq!(doc.skeleton.bones()[shoulder].joint.chart(), Some(chart));
             let world_after = world_transforms(&doc.skeleton, &doc.pose);
@@ -688,7 +839,13 @@ mod tests {
         }
         assert_eq!(e.document(), &before_doc);
         let elbow = e.document().skeleton.bone_index("elbow_l").unwrap_or(0);
-        assert!(matches!(e.apply(EditCommand::SetChart { bone: elbow, chart: Chart::Quaternion }), Err(EditError::NoChart(_))));
+        assert!(matches!(
+            e.apply(EditCommand::SetChart {
+                bone: elbow,
+                chart: Chart::Quaternion
+            }),
+            Err(EditError::NoChart(_))
+        ));
     }
 
     #[test]
@@ -697,10 +854,19 @@ mod tests {
         let start = e.document().clone();
         let knee = dof(&e, "knee_l.angle");
         e.begin_gesture("mixed");
-        e.apply(EditCommand::SetCoordinate { dof: knee, value: 0.5, clamp: true }).ok();
+        e.apply(EditCommand::SetCoordinate {
+            dof: knee,
+            value: 0.5,
+            clamp: true,
+        })
+        .ok();
         e.apply(EditCommand::TogglePin { bone: 3 }).ok();
         let other = Document::new("arm", rigs::arm());
-        e.apply(EditCommand::ReplaceDocument { document: Box::new(other.clone()), file: Some("a.ossa".into()) }).ok();
+        e.apply(EditCommand::ReplaceDocument {
+            document: Box::new(other.clone()),
+            file: Some("a.ossa".into()),
+        })
+        .ok();
         e.apply(EditCommand::ResetPose).ok();
         e.end_gesture();
         assert_eq!(e.document().name, "arm");
@@ -714,22 +880,41 @@ mod tests {
 
     #[test]
     fn history_is_bounded_by_steps_and_bytes() {
-        let limits = HistoryLimits { max_steps: 10, max_bytes: usize::MAX };
+        let limits = HistoryLimits {
+            max_steps: 10,
+            max_bytes: usize::MAX,
+        };
         let mut e = Editor::with_limits(Document::new("humanoid", rigs::humanoid()), None, limits);
         let knee = dof(&e, "knee_l.angle");
         for i in 0..50 {
-            e.apply(EditCommand::SetCoordinate { dof: knee, value: 0.01 * (i + 1) as f64, clamp: true }).ok();
+            e.apply(EditCommand::SetCoordinate {
+                dof: knee,
+                value: 0.01 * (i + 1) as f64,
+                clamp: true,
+            })
+            .ok();
         }
         assert_eq!(e.undo_len(), 10);
         while e.undo() {}
-        assert!((e.document().pose[knee] - 0.40).abs() < 1e-12, "oldest kept step starts at 0.40");
+        assert!(
+            (e.document().pose[knee] - 0.40).abs() < 1e-12,
+            "oldest kept step starts at 0.40"
+        );
         assert!(e.is_modified(), "the saved state fell off the history");
 
         let pose_bytes = e.document().pose.len() * 8;
-        let limits = HistoryLimits { max_steps: 1000, max_bytes: 5 * 2 * pose_bytes };
+        let limits = HistoryLimits {
+            max_steps: 1000,
+            max_bytes: 5 * 2 * pose_bytes,
+        };
         let mut e = Editor::with_limits(Document::new("humanoid", rigs::humanoid()), None, limits);
         for i in 0..50 {
-            e.apply(EditCommand::SetCoordinate { dof: knee, value: 0.01 * (i + 1) as f64, clamp: true }).ok();
+            e.apply(EditCommand::SetCoordinate {
+                dof: knee,
+                value: 0.01 * (i + 1) as f64,
+                clamp: true,
+            })
+            .ok();
         }
         assert_eq!(e.undo_len(), 5);
         assert!(e.history_bytes() <= limits.max_bytes);
@@ -739,17 +924,32 @@ mod tests {
     fn a_new_change_clears_redo_and_saved_state_tracks_undo() {
         let mut e = humanoid();
         let knee = dof(&e, "knee_l.angle");
-        e.apply(EditCommand::SetCoordinate { dof: knee, value: 0.3, clamp: true }).ok();
+        e.apply(EditCommand::SetCoordinate {
+            dof: knee,
+            value: 0.3,
+            clamp: true,
+        })
+        .ok();
         e.mark_saved(Some("x.ossa".into()));
         assert!(!e.is_modified());
-        e.apply(EditCommand::SetCoordinate { dof: knee, value: 0.4, clamp: true }).ok();
+        e.apply(EditCommand::SetCoordinate {
+            dof: knee,
+            value: 0.4,
+            clamp: true,
+        })
+        .ok();
         assert!(e.is_modified());
         e.undo();
         assert!(!e.is_modified(), "back at the saved state");
         e.undo();
         assert!(e.is_modified());
         e.redo();
-        e.apply(EditCommand::SetCoordinate { dof: knee, value: 0.9, clamp: true }).ok();
+        e.apply(EditCommand::SetCoordinate {
+            dof: knee,
+            value: 0.9,
+            clamp: true,
+        })
+        .ok();
         assert_eq!(e.redo_len(), 0);
         assert!(e.is_modified());
     }
@@ -758,7 +958,12 @@ mod tests {
     fn quaternion_components_stay_unit_and_pins_toggle() {
         let mut e = Editor::new(Document::new("tentacle", rigs::tentacle()), None);
         let qx = dof(&e, "seg03.qx");
-        e.apply(EditCommand::SetCoordinate { dof: qx, value: 0.3, clamp: false }).ok();
+        e.apply(EditCommand::SetCoordinate {
+            dof: qx,
+            value: 0.3,
+            clamp: false,
+        })
+        .ok();
         let r = e.document().skeleton.layout().bone_dofs(3);
         let n: f64 = e.document().pose[r].iter().map(|c| c * c).sum();
         assert!((n - 1.0).abs() < 1e-12);
@@ -768,7 +973,10 @@ mod tests {
         assert!(e.document().pins.is_empty());
         e.undo();
         assert_eq!(e.document().pins, vec![12]);
-        assert_eq!(e.apply(EditCommand::TogglePin { bone: 99 }), Err(EditError::NoSuchBone(99)));
+        assert_eq!(
+            e.apply(EditCommand::TogglePin { bone: 99 }),
+            Err(EditError::NoSuchBone(99))
+        );
         assert_eq!(e.apply(EditCommand::ResetBone { bone: 3 }), Ok(true));
         assert_eq!(e.document().pose, e.document().skeleton.rest_pose());
     }

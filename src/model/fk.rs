@@ -13,26 +13,66 @@ use super::skeleton::Skeleton;
 ///
 /// # Panics
 /// If the slice lengths do not match the skeleton.
-pub fn forward(skeleton: &Skeleton, q: &[f64], world_from_root: Affine3A, world_from_bone: &mut [Affine3A]) {
-    forward_range(skeleton, q, world_from_root, world_from_bone, 0..skeleton.len());
+pub fn forward(
+    skeleton: &Skeleton,
+    q: &[f64],
+    world_from_root: Affine3A,
+    world_from_bone: &mut [Affine3A],
+) {
+    forward_range(
+        skeleton,
+        q,
+        world_from_root,
+        world_from_bone,
+        0..skeleton.len(),
+    );
 }
 
 /// Recomputes `world_from_bone` for the subtree of `bone` only (its ancestors' transforms must
 /// already be current in `world_from_bone`).
-pub fn forward_subtree(skeleton: &Skeleton, q: &[f64], world_from_root: Affine3A, world_from_bone: &mut [Affine3A], bone: usize) {
-    forward_range(skeleton, q, world_from_root, world_from_bone, skeleton.subtree(bone));
+pub fn forward_subtree(
+    skeleton: &Skeleton,
+    q: &[f64],
+    world_from_root: Affine3A,
+    world_from_bone: &mut [Affine3A],
+    bone: usize,
+) {
+    forward_range(
+        skeleton,
+        q,
+        world_from_root,
+        world_from_bone,
+        skeleton.subtree(bone),
+    );
 }
 
-fn forward_range(skeleton: &Skeleton, q: &[f64], world_from_root: Affine3A, world_from_bone: &mut [Affine3A], bones: std::ops::Range<usize>) {
-    assert_eq!(world_from_bone.len(), skeleton.len(), "world_from_bone must have one entry per bone");
-    assert_eq!(q.len(), skeleton.layout().len(), "q must match the skeleton's layout");
+fn forward_range(
+    skeleton: &Skeleton,
+    q: &[f64],
+    world_from_root: Affine3A,
+    world_from_bone: &mut [Affine3A],
+    bones: std::ops::Range<usize>,
+) {
+    assert_eq!(
+        world_from_bone.len(),
+        skeleton.len(),
+        "world_from_bone must have one entry per bone"
+    );
+    assert_eq!(
+        q.len(),
+        skeleton.layout().len(),
+        "q must match the skeleton's layout"
+    );
     let all = skeleton.bones();
     let runtime = skeleton.runtime();
     for i in bones {
         let rt = &runtime[i];
         let coords = &q[rt.dof_start as usize..rt.dof_end as usize];
         let parent_from_bone = match rt.kernel {
-            Kernel::Fixed => Affine3A { matrix3: Mat3A::IDENTITY, translation: rt.offset },
+            Kernel::Fixed => Affine3A {
+                matrix3: Mat3A::IDENTITY,
+                translation: rt.offset,
+            },
             Kernel::Hinge(axis) => rotation_at(hinge_quat_f32(axis, coords[0]), rt.offset),
             Kernel::BallQuaternion => rotation_at(quat_f32(coords), rt.offset),
             Kernel::General => all[i].parent_from_bone(coords),
@@ -47,7 +87,10 @@ fn forward_range(skeleton: &Skeleton, q: &[f64], world_from_root: Affine3A, worl
 
 #[inline(always)]
 fn rotation_at(r: Quat, t: Vec3A) -> Affine3A {
-    Affine3A { matrix3: Mat3A::from_quat(r), translation: t }
+    Affine3A {
+        matrix3: Mat3A::from_quat(r),
+        translation: t,
+    }
 }
 
 /// Convenience: `world_from_bone` for every bone in a new vector (allocates; not for hot paths).

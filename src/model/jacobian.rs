@@ -25,15 +25,27 @@ pub fn position_jacobian(
     let p = world_from_bone[bone].transform_point3(point).as_dvec3();
     // Without scale anywhere on the chain every joint frame is rigid and the cheap form holds.
     let rigid = skeleton.is_unscaled() && is_rigid(&mat3(&world_from_root));
-    fill(skeleton, q, world_from_root, world_from_bone, bone, columns, |motion, world_from_joint, world_from_parent| match motion {
-        DofMotion::Rotation(w) => {
-            let l = mat3(world_from_joint);
-            let o = world_from_joint.translation.as_dvec3();
-            let r = p - o;
-            if rigid || is_rigid(&l) { (l * w).cross(r) } else { l * w.cross(l.inverse() * r) }
-        }
-        DofMotion::Translation(a) => mat3(world_from_parent) * a,
-    });
+    fill(
+        skeleton,
+        q,
+        world_from_root,
+        world_from_bone,
+        bone,
+        columns,
+        |motion, world_from_joint, world_from_parent| match motion {
+            DofMotion::Rotation(w) => {
+                let l = mat3(world_from_joint);
+                let o = world_from_joint.translation.as_dvec3();
+                let r = p - o;
+                if rigid || is_rigid(&l) {
+                    (l * w).cross(r)
+                } else {
+                    l * w.cross(l.inverse() * r)
+                }
+            }
+            DofMotion::Translation(a) => mat3(world_from_parent) * a,
+        },
+    );
 }
 
 /// Writes the world angular velocity of `bone` per unit change of each coordinate into
@@ -47,10 +59,18 @@ pub fn orientation_jacobian(
     bone: usize,
     columns: &mut [DVec3],
 ) {
-    fill(skeleton, q, world_from_root, world_from_bone, bone, columns, |motion, world_from_joint, _| match motion {
-        DofMotion::Rotation(w) => mat3(world_from_joint) * w,
-        DofMotion::Translation(_) => DVec3::ZERO,
-    });
+    fill(
+        skeleton,
+        q,
+        world_from_root,
+        world_from_bone,
+        bone,
+        columns,
+        |motion, world_from_joint, _| match motion {
+            DofMotion::Rotation(w) => mat3(world_from_joint) * w,
+            DofMotion::Translation(_) => DVec3::ZERO,
+        },
+    );
 }
 
 fn fill(
@@ -87,7 +107,11 @@ fn fill(
 }
 
 fn mat3(a: &Affine3A) -> DMat3 {
-    DMat3::from_cols(a.matrix3.x_axis.as_dvec3(), a.matrix3.y_axis.as_dvec3(), a.matrix3.z_axis.as_dvec3())
+    DMat3::from_cols(
+        a.matrix3.x_axis.as_dvec3(),
+        a.matrix3.y_axis.as_dvec3(),
+        a.matrix3.z_axis.as_dvec3(),
+    )
 }
 
 /// Whether `m` is a proper rotation (orthonormal with determinant +1); mirrors are not rigid here
@@ -98,5 +122,10 @@ fn is_rigid(m: &DMat3) -> bool {
     }
     let g = m.transpose() * *m;
     let d = g - DMat3::IDENTITY;
-    d.x_axis.abs().max_element().max(d.y_axis.abs().max_element()).max(d.z_axis.abs().max_element()) < 1e-5
+    d.x_axis
+        .abs()
+        .max_element()
+        .max(d.y_axis.abs().max_element())
+        .max(d.z_axis.abs().max_element())
+        < 1e-5
 }

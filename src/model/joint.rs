@@ -71,13 +71,21 @@ impl Chart {
     /// The rotation these chart coordinates describe.
     pub fn to_quat(self, coords: &[f64]) -> DQuat {
         match self {
-            Chart::Euler { order } => rotation::euler_to_quat(order, [coords[0], coords[1], coords[2]]),
+            Chart::Euler { order } => {
+                rotation::euler_to_quat(order, [coords[0], coords[1], coords[2]])
+            }
             Chart::Quaternion => {
                 let q = DQuat::from_xyzw(coords[1], coords[2], coords[3], coords[0]);
                 let n = q.length();
-                if n > 1e-12 && n.is_finite() { q / n } else { DQuat::IDENTITY }
+                if n > 1e-12 && n.is_finite() {
+                    q / n
+                } else {
+                    DQuat::IDENTITY
+                }
             }
-            Chart::RotationVector => rotation::rotvec_to_quat(DVec3::new(coords[0], coords[1], coords[2])),
+            Chart::RotationVector => {
+                rotation::rotvec_to_quat(DVec3::new(coords[0], coords[1], coords[2]))
+            }
         }
     }
 
@@ -119,9 +127,19 @@ impl Chart {
                 let letters = ['x', 'y', 'z'];
                 let l = order.axes.map(|a| letters[a]);
                 if order.is_proper() {
-                    [format!("{}1", l[0]), l[1].to_string(), format!("{}2", l[2]), String::new()]
+                    [
+                        format!("{}1", l[0]),
+                        l[1].to_string(),
+                        format!("{}2", l[2]),
+                        String::new(),
+                    ]
                 } else {
-                    [l[0].to_string(), l[1].to_string(), l[2].to_string(), String::new()]
+                    [
+                        l[0].to_string(),
+                        l[1].to_string(),
+                        l[2].to_string(),
+                        String::new(),
+                    ]
                 }
             }
             Chart::Quaternion => ["qw", "qx", "qy", "qz"].map(String::from),
@@ -176,9 +194,18 @@ impl Chart {
 /// degenerate), the same rule as [`Chart::to_quat`].
 #[inline]
 pub(crate) fn quat_f32(coords: &[f64]) -> Quat {
-    let q = Quat::from_xyzw(coords[1] as f32, coords[2] as f32, coords[3] as f32, coords[0] as f32);
+    let q = Quat::from_xyzw(
+        coords[1] as f32,
+        coords[2] as f32,
+        coords[3] as f32,
+        coords[0] as f32,
+    );
     let n2 = q.length_squared();
-    if n2 > 1e-20 && n2.is_finite() { q * n2.sqrt().recip() } else { Quat::IDENTITY }
+    if n2 > 1e-20 && n2.is_finite() {
+        q * n2.sqrt().recip()
+    } else {
+        Quat::IDENTITY
+    }
 }
 
 /// `R(θ, a)` for a unit axis `a` as a single-precision quaternion `(cos θ/2, a sin θ/2)`.
@@ -195,14 +222,21 @@ fn left_jacobian_so3(r: DVec3) -> DMat3 {
         (0.5 - theta2 / 24.0, 1.0 / 6.0 - theta2 / 120.0)
     } else {
         let theta = theta2.sqrt();
-        ((1.0 - theta.cos()) / theta2, (theta - theta.sin()) / (theta2 * theta))
+        (
+            (1.0 - theta.cos()) / theta2,
+            (theta - theta.sin()) / (theta2 * theta),
+        )
     };
     let k = skew(r);
     DMat3::IDENTITY + k * a + k * k * b
 }
 
 fn skew(v: DVec3) -> DMat3 {
-    DMat3::from_cols(DVec3::new(0.0, v.z, -v.y), DVec3::new(-v.z, 0.0, v.x), DVec3::new(v.y, -v.x, 0.0))
+    DMat3::from_cols(
+        DVec3::new(0.0, v.z, -v.y),
+        DVec3::new(-v.z, 0.0, v.x),
+        DVec3::new(v.y, -v.x, 0.0),
+    )
 }
 
 /// Limits of a ball joint's orientation.
@@ -345,7 +379,9 @@ impl Joint {
                 Chart::Quaternion => DofKind::QuaternionComponent,
                 Chart::RotationVector => DofKind::RotationVectorComponent,
             };
-            (0..chart.len()).map(move |i| (kind, names[i].clone(), ranges.get(i).copied().flatten())).collect::<Vec<_>>()
+            (0..chart.len())
+                .map(move |i| (kind, names[i].clone(), ranges.get(i).copied().flatten()))
+                .collect::<Vec<_>>()
         };
         match self {
             Joint::Fixed => Vec::new(),
@@ -359,7 +395,10 @@ impl Joint {
                 chart_dofs(*chart, ranges)
             }
             Joint::Free { chart } => {
-                let mut v: Vec<_> = ["tx", "ty", "tz"].iter().map(|n| (DofKind::Translation, n.to_string(), None)).collect();
+                let mut v: Vec<_> = ["tx", "ty", "tz"]
+                    .iter()
+                    .map(|n| (DofKind::Translation, n.to_string(), None))
+                    .collect();
                 v.extend(chart_dofs(*chart, [None; 3]));
                 v
             }
@@ -389,9 +428,17 @@ impl Joint {
     pub fn rotation_f32(&self, coords: &[f64]) -> Quat {
         match self {
             Joint::Fixed | Joint::Slider { .. } => Quat::IDENTITY,
-            Joint::Hinge { axis, .. } => hinge_quat_f32(Vec3::new(axis[0] as f32, axis[1] as f32, axis[2] as f32), coords[0]),
-            Joint::Ball { chart: Chart::Quaternion, .. } => quat_f32(coords),
-            Joint::Free { chart: Chart::Quaternion } => quat_f32(&coords[3..]),
+            Joint::Hinge { axis, .. } => hinge_quat_f32(
+                Vec3::new(axis[0] as f32, axis[1] as f32, axis[2] as f32),
+                coords[0],
+            ),
+            Joint::Ball {
+                chart: Chart::Quaternion,
+                ..
+            } => quat_f32(coords),
+            Joint::Free {
+                chart: Chart::Quaternion,
+            } => quat_f32(&coords[3..]),
             _ => self.rotation(coords).as_quat(),
         }
     }
@@ -424,7 +471,8 @@ impl Joint {
     /// Moves `coords` into the joint's limits (ranges, swing cone, twist) and renormalizes
     /// quaternion coordinates. Returns true if anything changed beyond round-off.
     pub fn enforce_limits(&self, coords: &mut [f64]) -> bool {
-        let before: [f64; MAX_JOINT_DOFS] = std::array::from_fn(|i| coords.get(i).copied().unwrap_or(0.0));
+        let before: [f64; MAX_JOINT_DOFS] =
+            std::array::from_fn(|i| coords.get(i).copied().unwrap_or(0.0));
         match self {
             Joint::Fixed => {}
             Joint::Slider { limit, .. } | Joint::Hinge { limit, .. } => {
@@ -445,10 +493,17 @@ impl Joint {
                             }
                         }
                     }
-                    BallLimits::Cone { twist_axis, max_swing, twist } => {
+                    BallLimits::Cone {
+                        twist_axis,
+                        max_swing,
+                        twist,
+                    } => {
                         let q = chart.to_quat(coords);
-                        if let Some(limited) = limit_cone(q, DVec3::from(*twist_axis), *max_swing, *twist) {
-                            let reference: [f64; 4] = std::array::from_fn(|i| coords.get(i).copied().unwrap_or(0.0));
+                        if let Some(limited) =
+                            limit_cone(q, DVec3::from(*twist_axis), *max_swing, *twist)
+                        {
+                            let reference: [f64; 4] =
+                                std::array::from_fn(|i| coords.get(i).copied().unwrap_or(0.0));
                             chart.from_quat_nearest(limited, &reference, coords);
                         }
                     }
@@ -456,7 +511,10 @@ impl Joint {
             }
             Joint::Free { chart } => normalize_chart(*chart, &mut coords[3..]),
         }
-        coords.iter().zip(before).any(|(a, b)| (a - b).abs() > 1e-12)
+        coords
+            .iter()
+            .zip(before)
+            .any(|(a, b)| (a - b).abs() > 1e-12)
     }
 
     /// Whether `coords` satisfy the joint's limits within `eps`.
@@ -465,7 +523,10 @@ impl Joint {
         let n = coords.len().min(MAX_JOINT_DOFS);
         copy[..n].copy_from_slice(&coords[..n]);
         self.enforce_limits(&mut copy[..n]);
-        copy[..n].iter().zip(coords).all(|(a, b)| (a - b).abs() <= eps)
+        copy[..n]
+            .iter()
+            .zip(coords)
+            .all(|(a, b)| (a - b).abs() <= eps)
     }
 }
 
@@ -490,6 +551,10 @@ pub fn limit_cone(q: DQuat, axis: DVec3, max_swing: f64, twist: Limit) -> Option
     if swing_angle <= max_swing && twist.contains(twist_angle, 0.0) {
         return None;
     }
-    let swing = if swing_angle > max_swing { rotation::axis_angle_to_quat(swing_axis, max_swing) } else { swing };
+    let swing = if swing_angle > max_swing {
+        rotation::axis_angle_to_quat(swing_axis, max_swing)
+    } else {
+        swing
+    };
     Some(swing * DQuat::from_axis_angle(axis, twist.clamp(twist_angle)))
 }

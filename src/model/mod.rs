@@ -1,19 +1,19 @@
 //! The pure model: rotations, skeletons, joints, generalized coordinates, FK, Jacobians, IK,
 //! skinning and animation. Nothing here depends on a UI crate.
 
-pub mod rotation;
+pub mod animation;
+pub mod body;
+pub mod document;
 pub mod dofs;
+pub mod edit;
 pub mod fk;
+pub mod ik;
+pub mod imported_animation;
 pub mod jacobian;
 pub mod joint;
-pub mod skeleton;
-pub mod rigs;
-pub mod document;
-pub mod edit;
 pub mod mesh;
-pub mod skinning;
-pub mod imported_animation;
-pub mod ik;
-pub mod body;
-pub mod animation;
 pub mod random;
+pub mod rigs;
+pub mod rotation;
+pub mod skeleton;
+pub mod skinning;

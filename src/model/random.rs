@@ -14,7 +14,11 @@ pub struct Rng(u64);
 impl Rng {
     /// A generator started from `seed` (zero is replaced by a fixed odd constant).
     pub fn new(seed: u64) -> Rng {
-        Rng(if seed == 0 { 0x9E37_79B9_7F4A_7C15 } else { seed })
+        Rng(if seed == 0 {
+            0x9E37_79B9_7F4A_7C15
+        } else {
+            seed
+        })
     }
 
     /// A uniform number in [0, 1).
@@ -70,7 +74,10 @@ mod tests {
             let a = random_pose(&s, &mut Rng::new(9), false);
             let b = random_pose(&s, &mut Rng::new(9), false);
             assert_eq!(a, b);
-            assert!(dofs::within_limits(s.layout(), s.bones(), &a, 1e-9), "{name}");
+            assert!(
+                dofs::within_limits(s.layout(), s.bones(), &a, 1e-9),
+                "{name}"
+            );
             let c = random_pose(&s, &mut Rng::new(10), true);
             assert_ne!(a, c);
         }

@@ -34,8 +34,14 @@ fn range_deg(min: f64, max: f64) -> Option<Limit> {
 
 /// A ball joint on an Euler chart with per-angle ranges in degrees.
 fn euler_ball(order: &str, ranges: [(f64, f64); 3]) -> Joint {
-    let order = EulerOrder::parse(order).unwrap_or_else(|| unreachable!("built-in orders are valid"));
-    Joint::Ball { chart: Chart::Euler { order }, limits: BallLimits::Euler { ranges: ranges.map(|(a, b)| range_deg(a, b)) } }
+    let order =
+        EulerOrder::parse(order).unwrap_or_else(|| unreachable!("built-in orders are valid"));
+    Joint::Ball {
+        chart: Chart::Euler { order },
+        limits: BallLimits::Euler {
+            ranges: ranges.map(|(a, b)| range_deg(a, b)),
+        },
+    }
 }
 
 /// Mirror image (across the body's YZ plane) of a left-side joint: rotations about Y and Z
@@ -43,18 +49,27 @@ fn euler_ball(order: &str, ranges: [(f64, f64); 3]) -> Joint {
 fn mirror(joint: &Joint) -> Joint {
     let flip = |r: Option<Limit>| r.map(|l| Limit::new(-l.max, -l.min));
     match joint {
-        Joint::Ball { chart: Chart::Euler { order }, limits: BallLimits::Euler { ranges } } => {
+        Joint::Ball {
+            chart: Chart::Euler { order },
+            limits: BallLimits::Euler { ranges },
+        } => {
             let mut mirrored = *ranges;
             for (i, axis) in order.axes.iter().enumerate() {
                 if *axis != 0 {
                     mirrored[i] = flip(ranges[i]);
                 }
             }
-            Joint::Ball { chart: Chart::Euler { order: *order }, limits: BallLimits::Euler { ranges: mirrored } }
+            Joint::Ball {
+                chart: Chart::Euler { order: *order },
+                limits: BallLimits::Euler { ranges: mirrored },
+            }
         }
         // A rotation about axis a mirrors to one about M·a by the opposite angle: about −(M·a)
         // by the same angle. M·a flips x, so the stored axis becomes (x, −y, −z).
-        Joint::Hinge { axis, limit } => Joint::Hinge { axis: [axis[0], -axis[1], -axis[2]], limit: *limit },
+        Joint::Hinge { axis, limit } => Joint::Hinge {
+            axis: [axis[0], -axis[1], -axis[2]],
+            limit: *limit,
+        },
         other => other.clone(),
     }
 }
@@ -68,19 +83,31 @@ struct RigBuilder {
 }
 
 impl RigBuilder {
-    fn add(&mut self, name: &str, parent: Option<&str>, offset: Vec3, tail: Vec3, joint: Joint) -> usize {
+    fn add(
+        &mut self,
+        name: &str,
+        parent: Option<&str>,
+        offset: Vec3,
+        tail: Vec3,
+        joint: Joint,
+    ) -> usize {
         let parent = parent.map(|p| self.index(p));
-        self.bones.push(Bone::new(name, parent, offset, joint).with_tail(tail));
+        self.bones
+            .push(Bone::new(name, parent, offset, joint).with_tail(tail));
         self.bones.len() - 1
     }
 
     fn index(&self, name: &str) -> usize {
-        self.bones.iter().position(|b| b.name == name).unwrap_or_else(|| unreachable!("built-in parent '{name}' exists"))
+        self.bones
+            .iter()
+            .position(|b| b.name == name)
+            .unwrap_or_else(|| unreachable!("built-in parent '{name}' exists"))
     }
 
     fn build(self, effectors: &[&str]) -> Skeleton {
         let names: Vec<String> = effectors.iter().map(|s| s.to_string()).collect();
-        Skeleton::with_effectors(self.bones, &names).unwrap_or_else(|e| unreachable!("built-in rig is valid: {e}"))
+        Skeleton::with_effectors(self.bones, &names)
+            .unwrap_or_else(|e| unreachable!("built-in rig is valid: {e}"))
     }
 
     /// Appends the mirror image of the left-side bones `names` (in order) as `_r` bones; called
@@ -90,7 +117,13 @@ impl RigBuilder {
             let left = self.bones[self.index(name)].clone();
             let parent_name = left.parent.map(|p| self.bones[p].name.replace("_l", "_r"));
             let right_name = name.replace("_l", "_r");
-            self.add(&right_name, parent_name.as_deref(), mirror_x(left.offset), mirror_x(left.tail), mirror(&left.joint));
+            self.add(
+                &right_name,
+                parent_name.as_deref(),
+                mirror_x(left.offset),
+                mirror_x(left.tail),
+                mirror(&left.joint),
+            );
         }
     }
 }
@@ -101,25 +134,114 @@ impl RigBuilder {
 pub fn humanoid() -> Skeleton {
     let root_order = EulerOrder::parse("YXZ").unwrap_or_else(|| unreachable!());
     let mut r = RigBuilder { bones: Vec::new() };
-    r.add("hip", None, Vec3::new(0.0, 0.95, 0.0), Vec3::new(0.0, 0.1, 0.0), Joint::Free { chart: Chart::Euler { order: root_order } });
+    r.add(
+        "hip",
+        None,
+        Vec3::new(0.0, 0.95, 0.0),
+        Vec3::new(0.0, 0.1, 0.0),
+        Joint::Free {
+            chart: Chart::Euler { order: root_order },
+        },
+    );
     let trunk = [(-30.0, 45.0), (-30.0, 30.0), (-35.0, 35.0)];
-    r.add("spine", Some("hip"), Vec3::new(0.0, 0.1, 0.0), Vec3::new(0.0, 0.17, 0.0), euler_ball("XZY", trunk));
-    r.add("chest", Some("spine"), Vec3::new(0.0, 0.17, 0.0), Vec3::new(0.0, 0.2, 0.0), euler_ball("XZY", trunk));
-    r.add("neck", Some("chest"), Vec3::new(0.0, 0.2, 0.0), Vec3::new(0.0, 0.1, 0.0), euler_ball("XZY", [(-40.0, 50.0), (-35.0, 35.0), (-50.0, 50.0)]));
-    r.add("head", Some("neck"), Vec3::new(0.0, 0.1, 0.0), Vec3::new(0.0, 0.22, 0.0), euler_ball("XZY", [(-40.0, 40.0), (-30.0, 30.0), (-60.0, 60.0)]));
+    r.add(
+        "spine",
+        Some("hip"),
+        Vec3::new(0.0, 0.1, 0.0),
+        Vec3::new(0.0, 0.17, 0.0),
+        euler_ball("XZY", trunk),
+    );
+    r.add(
+        "chest",
+        Some("spine"),
+        Vec3::new(0.0, 0.17, 0.0),
+        Vec3::new(0.0, 0.2, 0.0),
+        euler_ball("XZY", trunk),
+    );
+    r.add(
+        "neck",
+        Some("chest"),
+        Vec3::new(0.0, 0.2, 0.0),
+        Vec3::new(0.0, 0.1, 0.0),
+        euler_ball("XZY", [(-40.0, 50.0), (-35.0, 35.0), (-50.0, 50.0)]),
+    );
+    r.add(
+        "head",
+        Some("neck"),
+        Vec3::new(0.0, 0.1, 0.0),
+        Vec3::new(0.0, 0.22, 0.0),
+        euler_ball("XZY", [(-40.0, 40.0), (-30.0, 30.0), (-60.0, 60.0)]),
+    );
     // Left arm along +X. Raising the arm is +z, swinging it forward is −y, twist is x.
-    r.add("clavicle_l", Some("chest"), Vec3::new(0.03, 0.16, 0.0), Vec3::new(0.14, 0.0, 0.0), euler_ball("XYZ", [(-10.0, 10.0), (-20.0, 15.0), (-10.0, 30.0)]));
-    r.add("shoulder_l", Some("clavicle_l"), Vec3::new(0.14, 0.0, 0.0), Vec3::new(0.28, 0.0, 0.0), euler_ball("XYZ", [(-90.0, 90.0), (-135.0, 45.0), (-85.0, 135.0)]));
+    r.add(
+        "clavicle_l",
+        Some("chest"),
+        Vec3::new(0.03, 0.16, 0.0),
+        Vec3::new(0.14, 0.0, 0.0),
+        euler_ball("XYZ", [(-10.0, 10.0), (-20.0, 15.0), (-10.0, 30.0)]),
+    );
+    r.add(
+        "shoulder_l",
+        Some("clavicle_l"),
+        Vec3::new(0.14, 0.0, 0.0),
+        Vec3::new(0.28, 0.0, 0.0),
+        euler_ball("XYZ", [(-90.0, 90.0), (-135.0, 45.0), (-85.0, 135.0)]),
+    );
     // Elbow flexion brings the forearm forward (+Z): a rotation about −Y for the left arm.
-    r.add("elbow_l", Some("shoulder_l"), Vec3::new(0.28, 0.0, 0.0), Vec3::new(0.25, 0.0, 0.0), Joint::Hinge { axis: [0.0, -1.0, 0.0], limit: range_deg(0.0, 150.0) });
-    r.add("hand_l", Some("elbow_l"), Vec3::new(0.25, 0.0, 0.0), Vec3::new(0.09, 0.0, 0.0), euler_ball("XYZ", [(-80.0, 80.0), (-30.0, 30.0), (-70.0, 80.0)]));
+    r.add(
+        "elbow_l",
+        Some("shoulder_l"),
+        Vec3::new(0.28, 0.0, 0.0),
+        Vec3::new(0.25, 0.0, 0.0),
+        Joint::Hinge {
+            axis: [0.0, -1.0, 0.0],
+            limit: range_deg(0.0, 150.0),
+        },
+    );
+    r.add(
+        "hand_l",
+        Some("elbow_l"),
+        Vec3::new(0.25, 0.0, 0.0),
+        Vec3::new(0.09, 0.0, 0.0),
+        euler_ball("XYZ", [(-80.0, 80.0), (-30.0, 30.0), (-70.0, 80.0)]),
+    );
     r.mirror_side(&["clavicle_l", "shoulder_l", "elbow_l", "hand_l"]);
     // Left leg along −Y. Flexing the hip forward is −x, abduction is +z, twist is y.
-    r.add("thigh_l", Some("hip"), Vec3::new(0.1, -0.05, 0.0), Vec3::new(0.0, -0.45, 0.0), euler_ball("XZY", [(-120.0, 30.0), (-30.0, 60.0), (-45.0, 45.0)]));
+    r.add(
+        "thigh_l",
+        Some("hip"),
+        Vec3::new(0.1, -0.05, 0.0),
+        Vec3::new(0.0, -0.45, 0.0),
+        euler_ball("XZY", [(-120.0, 30.0), (-30.0, 60.0), (-45.0, 45.0)]),
+    );
     // Knee flexion brings the shin backward (−Z): a rotation about +X.
-    r.add("knee_l", Some("thigh_l"), Vec3::new(0.0, -0.45, 0.0), Vec3::new(0.0, -0.43, 0.0), Joint::Hinge { axis: [1.0, 0.0, 0.0], limit: range_deg(0.0, 150.0) });
-    r.add("foot_l", Some("knee_l"), Vec3::new(0.0, -0.43, 0.0), Vec3::new(0.0, -0.05, 0.14), euler_ball("XZY", [(-45.0, 30.0), (-20.0, 20.0), (-25.0, 25.0)]));
-    r.add("toe_l", Some("foot_l"), Vec3::new(0.0, -0.05, 0.14), Vec3::new(0.0, 0.0, 0.06), Joint::Hinge { axis: [1.0, 0.0, 0.0], limit: range_deg(-60.0, 30.0) });
+    r.add(
+        "knee_l",
+        Some("thigh_l"),
+        Vec3::new(0.0, -0.45, 0.0),
+        Vec3::new(0.0, -0.43, 0.0),
+        Joint::Hinge {
+            axis: [1.0, 0.0, 0.0],
+            limit: range_deg(0.0, 150.0),
+        },
+    );
+    r.add(
+        "foot_l",
+        Some("knee_l"),
+        Vec3::new(0.0, -0.43, 0.0),
+        Vec3::new(0.0, -0.05, 0.14),
+        euler_ball("XZY", [(-45.0, 30.0), (-20.0, 20.0), (-25.0, 25.0)]),
+    );
+    r.add(
+        "toe_l",
+        Some("foot_l"),
+        Vec3::new(0.0, -0.05, 0.14),
+        Vec3::new(0.0, 0.0, 0.06),
+        Joint::Hinge {
+            axis: [1.0, 0.0, 0.0],
+            limit: range_deg(-60.0, 30.0),
+        },
+    );
     r.mirror_side(&["thigh_l", "knee_l", "foot_l", "toe_l"]);
     r.build(&["hand_l", "hand_r", "foot_l", "foot_r", "head"])
 }
@@ -128,13 +250,73 @@ pub fn humanoid() -> Skeleton {
 /// shoulder, elbow, wrist and tool roll, all with ranges. End effector: `tool`.
 pub fn arm() -> Skeleton {
     let mut r = RigBuilder { bones: Vec::new() };
-    r.add("base", None, Vec3::ZERO, Vec3::new(0.0, 0.1, 0.0), Joint::Fixed);
-    r.add("carriage", Some("base"), Vec3::new(0.0, 0.1, 0.0), Vec3::new(0.0, 0.15, 0.0), Joint::Slider { axis: [1.0, 0.0, 0.0], limit: Some(Limit::new(-1.0, 1.0)) });
-    r.add("turret", Some("carriage"), Vec3::new(0.0, 0.15, 0.0), Vec3::new(0.0, 0.3, 0.0), Joint::Hinge { axis: [0.0, 1.0, 0.0], limit: range_deg(-170.0, 170.0) });
-    r.add("shoulder", Some("turret"), Vec3::new(0.0, 0.3, 0.0), Vec3::new(0.0, 0.6, 0.0), Joint::Hinge { axis: [0.0, 0.0, 1.0], limit: range_deg(-100.0, 100.0) });
-    r.add("elbow", Some("shoulder"), Vec3::new(0.0, 0.6, 0.0), Vec3::new(0.5, 0.0, 0.0), Joint::Hinge { axis: [0.0, 0.0, 1.0], limit: range_deg(-145.0, 145.0) });
-    r.add("wrist", Some("elbow"), Vec3::new(0.5, 0.0, 0.0), Vec3::new(0.15, 0.0, 0.0), Joint::Hinge { axis: [0.0, 0.0, 1.0], limit: range_deg(-120.0, 120.0) });
-    r.add("tool", Some("wrist"), Vec3::new(0.15, 0.0, 0.0), Vec3::new(0.1, 0.0, 0.0), Joint::Hinge { axis: [1.0, 0.0, 0.0], limit: range_deg(-180.0, 180.0) });
+    r.add(
+        "base",
+        None,
+        Vec3::ZERO,
+        Vec3::new(0.0, 0.1, 0.0),
+        Joint::Fixed,
+    );
+    r.add(
+        "carriage",
+        Some("base"),
+        Vec3::new(0.0, 0.1, 0.0),
+        Vec3::new(0.0, 0.15, 0.0),
+        Joint::Slider {
+            axis: [1.0, 0.0, 0.0],
+            limit: Some(Limit::new(-1.0, 1.0)),
+        },
+    );
+    r.add(
+        "turret",
+        Some("carriage"),
+        Vec3::new(0.0, 0.15, 0.0),
+        Vec3::new(0.0, 0.3, 0.0),
+        Joint::Hinge {
+            axis: [0.0, 1.0, 0.0],
+            limit: range_deg(-170.0, 170.0),
+        },
+    );
+    r.add(
+        "shoulder",
+        Some("turret"),
+        Vec3::new(0.0, 0.3, 0.0),
+        Vec3::new(0.0, 0.6, 0.0),
+        Joint::Hinge {
+            axis: [0.0, 0.0, 1.0],
+            limit: range_deg(-100.0, 100.0),
+        },
+    );
+    r.add(
+        "elbow",
+        Some("shoulder"),
+        Vec3::new(0.0, 0.6, 0.0),
+        Vec3::new(0.5, 0.0, 0.0),
+        Joint::Hinge {
+            axis: [0.0, 0.0, 1.0],
+            limit: range_deg(-145.0, 145.0),
+        },
+    );
+    r.add(
+        "wrist",
+        Some("elbow"),
+        Vec3::new(0.5, 0.0, 0.0),
+        Vec3::new(0.15, 0.0, 0.0),
+        Joint::Hinge {
+            axis: [0.0, 0.0, 1.0],
+            limit: range_deg(-120.0, 120.0),
+        },
+    );
+    r.add(
+        "tool",
+        Some("wrist"),
+        Vec3::new(0.15, 0.0, 0.0),
+        Vec3::new(0.1, 0.0, 0.0),
+        Joint::Hinge {
+            axis: [1.0, 0.0, 0.0],
+            limit: range_deg(-180.0, 180.0),
+        },
+    );
     r.build(&["tool"])
 }
 
@@ -143,8 +325,23 @@ pub fn arm() -> Skeleton {
 pub fn gimbal() -> Skeleton {
     let order = EulerOrder::parse("ZYX").unwrap_or_else(|| unreachable!());
     let mut r = RigBuilder { bones: Vec::new() };
-    r.add("gimbal", None, Vec3::ZERO, Vec3::new(1.0, 0.0, 0.0), Joint::Ball { chart: Chart::Euler { order }, limits: BallLimits::None });
-    r.add("fin", Some("gimbal"), Vec3::new(0.8, 0.0, 0.0), Vec3::new(0.0, 0.25, 0.0), Joint::Fixed);
+    r.add(
+        "gimbal",
+        None,
+        Vec3::ZERO,
+        Vec3::new(1.0, 0.0, 0.0),
+        Joint::Ball {
+            chart: Chart::Euler { order },
+            limits: BallLimits::None,
+        },
+    );
+    r.add(
+        "fin",
+        Some("gimbal"),
+        Vec3::new(0.8, 0.0, 0.0),
+        Vec3::new(0.0, 0.25, 0.0),
+        Joint::Fixed,
+    );
     r.build(&["gimbal"])
 }
 
@@ -159,13 +356,29 @@ pub fn tentacle() -> Skeleton {
         let name = format!("seg{i:02}");
         let joint = Joint::Ball {
             chart: Chart::Quaternion,
-            limits: BallLimits::Cone { twist_axis: [0.0, 1.0, 0.0], max_swing: deg(50.0), twist: Limit::new(deg(-30.0), deg(30.0)) },
+            limits: BallLimits::Cone {
+                twist_axis: [0.0, 1.0, 0.0],
+                max_swing: deg(50.0),
+                twist: Limit::new(deg(-30.0), deg(30.0)),
+            },
         };
-        r.add(&name, parent.as_deref(), offset, Vec3::new(0.0, length, 0.0), joint);
+        r.add(
+            &name,
+            parent.as_deref(),
+            offset,
+            Vec3::new(0.0, length, 0.0),
+            joint,
+        );
         offset = Vec3::new(0.0, length, 0.0);
         parent = Some(name);
     }
-    r.add("tip", parent.as_deref(), offset, Vec3::new(0.0, 0.05, 0.0), Joint::Fixed);
+    r.add(
+        "tip",
+        parent.as_deref(),
+        offset,
+        Vec3::new(0.0, 0.05, 0.0),
+        Joint::Fixed,
+    );
     r.build(&["tip"])
 }
 
@@ -174,7 +387,10 @@ pub fn tentacle() -> Skeleton {
 /// of linear blend skinning, which dual-quaternion skinning avoids. End effector: `end`.
 pub fn twist() -> Skeleton {
     let mut r = RigBuilder { bones: Vec::new() };
-    let twist = || Joint::Hinge { axis: [1.0, 0.0, 0.0], limit: range_deg(-180.0, 180.0) };
+    let twist = || Joint::Hinge {
+        axis: [1.0, 0.0, 0.0],
+        limit: range_deg(-180.0, 180.0),
+    };
     r.add("base", None, Vec3::ZERO, Vec3::X, Joint::Fixed);
     r.add("twist", Some("base"), Vec3::X, Vec3::X, twist());
     r.add("end", Some("twist"), Vec3::X, Vec3::X, twist());

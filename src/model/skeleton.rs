@@ -75,7 +75,16 @@ impl Bone {
             Joint::Ball { chart, .. } => chart.identity_coords().to_vec(),
             j => vec![0.0; j.dof_count()],
         };
-        Bone { name: name.into(), parent, offset, pre_rotation: Quat::IDENTITY, scale: Vec3::ONE, joint, rest, tail: Vec3::ZERO }
+        Bone {
+            name: name.into(),
+            parent,
+            offset,
+            pre_rotation: Quat::IDENTITY,
+            scale: Vec3::ONE,
+            joint,
+            rest,
+            tail: Vec3::ZERO,
+        }
     }
 
     /// The same bone with its tail (end point in its own frame) set.
@@ -95,7 +104,10 @@ impl Bone {
     /// The joint frame `parent_from_joint = T(translation) · R_pre` in which rotation axes live.
     #[inline]
     pub fn parent_from_joint(&self, coords: &[f64]) -> Affine3A {
-        Affine3A::from_rotation_translation(self.pre_rotation, self.joint.translation(self.offset, coords))
+        Affine3A::from_rotation_translation(
+            self.pre_rotation,
+            self.joint.translation(self.offset, coords),
+        )
     }
 
     /// Whether the pre-rotation is the identity and the scale is one.
@@ -130,7 +142,9 @@ pub enum SkeletonError {
         index: usize,
     },
     /// A parent index is not smaller than the bone's own (a cycle or a forward reference).
-    #[error("bone {index} '{name}': parent {parent} does not come before it (cycle or forward parent)")]
+    #[error(
+        "bone {index} '{name}': parent {parent} does not come before it (cycle or forward parent)"
+    )]
     ForwardParent {
         /// Index of the bone.
         index: usize,
@@ -140,7 +154,9 @@ pub enum SkeletonError {
         parent: usize,
     },
     /// Bones are not in depth-first order, so subtrees would not be contiguous.
-    #[error("bone {index} '{name}': not in depth-first order (its parent's subtree was already closed)")]
+    #[error(
+        "bone {index} '{name}': not in depth-first order (its parent's subtree was already closed)"
+    )]
     NotDepthFirst {
         /// Index of the bone.
         index: usize,
@@ -223,7 +239,10 @@ impl Kernel {
         match &bone.joint {
             Joint::Fixed => Kernel::Fixed,
             Joint::Hinge { axis, .. } => Kernel::Hinge(glam::DVec3::from(*axis).as_vec3()),
-            Joint::Ball { chart: Chart::Quaternion, .. } => Kernel::BallQuaternion,
+            Joint::Ball {
+                chart: Chart::Quaternion,
+                ..
+            } => Kernel::BallQuaternion,
             _ => Kernel::General,
         }
     }
@@ -249,7 +268,10 @@ impl Skeleton {
     }
 
     /// Like [`Skeleton::new`], also naming the bones meant to be dragged (hands, feet, head).
-    pub fn with_effectors(mut bones: Vec<Bone>, effectors: &[String]) -> Result<Skeleton, SkeletonError> {
+    pub fn with_effectors(
+        mut bones: Vec<Bone>,
+        effectors: &[String],
+    ) -> Result<Skeleton, SkeletonError> {
         if bones.is_empty() {
             return Err(SkeletonError::Empty);
         }
@@ -257,13 +279,21 @@ impl Skeleton {
         for (index, bone) in bones.iter_mut().enumerate() {
             validate_bone(index, bone)?;
             if by_name.insert(bone.name.clone(), index).is_some() {
-                return Err(SkeletonError::DuplicateName { index, name: bone.name.clone() });
+                return Err(SkeletonError::DuplicateName {
+                    index,
+                    name: bone.name.clone(),
+                });
             }
         }
         let subtree_end = subtree_ends(&bones)?;
         let effectors = effectors
             .iter()
-            .map(|e| by_name.get(e).copied().ok_or_else(|| SkeletonError::UnknownEffector(e.clone())))
+            .map(|e| {
+                by_name
+                    .get(e)
+                    .copied()
+                    .ok_or_else(|| SkeletonError::UnknownEffector(e.clone()))
+            })
             .collect::<Result<Vec<_>, _>>()?;
         let layout = DofLayout::new(&bones);
         let runtime = bones
@@ -271,11 +301,24 @@ impl Skeleton {
             .enumerate()
             .map(|(i, b)| {
                 let r = layout.bone_dofs(i);
-                BoneRuntime { dof_start: r.start as u32, dof_end: r.end as u32, offset: b.offset.into(), kernel: Kernel::of(b) }
+                BoneRuntime {
+                    dof_start: r.start as u32,
+                    dof_end: r.end as u32,
+                    offset: b.offset.into(),
+                    kernel: Kernel::of(b),
+                }
             })
             .collect();
         let unscaled = bones.iter().all(|b| b.scale == Vec3::ONE);
-        Ok(Skeleton { bones, runtime, unscaled, layout, subtree_end, by_name, effectors })
+        Ok(Skeleton {
+            bones,
+            runtime,
+            unscaled,
+            layout,
+            subtree_end,
+            by_name,
+            effectors,
+        })
     }
 
     /// Reorders bones given in any parent-consistent order (parents may follow children, no
@@ -288,7 +331,13 @@ impl Skeleton {
         for (i, b) in bones.iter().enumerate() {
             match b.parent {
                 Some(p) if p < n && p != i => children[p].push(i),
-                Some(p) => return Err(SkeletonError::ForwardParent { index: i, name: b.name.clone(), parent: p }),
+                Some(p) => {
+                    return Err(SkeletonError::ForwardParent {
+                        index: i,
+                        name: b.name.clone(),
+                        parent: p,
+                    });
+                }
                 None => roots.push(i),
             }
         }
@@ -301,7 +350,11 @@ impl Skeleton {
         if order.len() != n {
             let stuck = (0..n).find(|i| !order.contains(i)).unwrap_or(0);
             let parent = bones[stuck].parent.unwrap_or(stuck);
-            return Err(SkeletonError::ForwardParent { index: stuck, name: bones[stuck].name.clone(), parent });
+            return Err(SkeletonError::ForwardParent {
+                index: stuck,
+                name: bones[stuck].name.clone(),
+                parent,
+            });
         }
         let mut new_index = vec![0; n];
         for (new, &old) in order.iter().enumerate() {
@@ -311,7 +364,9 @@ impl Skeleton {
         let reordered = order
             .iter()
             .map(|&old| {
-                let mut b = slots[old].take().unwrap_or_else(|| unreachable!("each index appears once in a DFS order"));
+                let mut b = slots[old]
+                    .take()
+                    .unwrap_or_else(|| unreachable!("each index appears once in a DFS order"));
                 b.parent = b.parent.map(|p| new_index[p]);
                 b
             })
@@ -377,7 +432,12 @@ impl Skeleton {
     /// The skeleton with `bone`'s joint switched to `chart`, and `pose` converted so that every
     /// world transform is unchanged (the nearest equivalent coordinates are picked). Returns
     /// `None` when the bone has no rotational chart.
-    pub fn with_chart(&self, bone: usize, chart: Chart, pose: &[f64]) -> Option<(Skeleton, Vec<f64>)> {
+    pub fn with_chart(
+        &self,
+        bone: usize,
+        chart: Chart,
+        pose: &[f64],
+    ) -> Option<(Skeleton, Vec<f64>)> {
         let old = &self.bones[bone];
         let (old_chart, lead) = match &old.joint {
             Joint::Ball { chart, .. } => (*chart, 0),
@@ -406,14 +466,22 @@ impl Skeleton {
         b.joint = match &old.joint {
             Joint::Ball { limits, .. } => {
                 let limits = match (limits, chart) {
-                    (super::joint::BallLimits::Euler { .. }, c) if !matches!(c, Chart::Euler { .. }) => Default::default(),
+                    (super::joint::BallLimits::Euler { .. }, c)
+                        if !matches!(c, Chart::Euler { .. }) =>
+                    {
+                        Default::default()
+                    }
                     (l, _) => *l,
                 };
                 Joint::Ball { chart, limits }
             }
             _ => Joint::Free { chart },
         };
-        let names: Vec<String> = self.effectors.iter().map(|&e| self.bones[e].name.clone()).collect();
+        let names: Vec<String> = self
+            .effectors
+            .iter()
+            .map(|&e| self.bones[e].name.clone())
+            .collect();
         let skeleton = Skeleton::with_effectors(bones, &names).ok()?;
         let new_range = skeleton.layout.bone_dofs(bone);
         let mut new_pose = Vec::with_capacity(skeleton.layout.len());
@@ -434,9 +502,16 @@ fn validate_bone(index: usize, bone: &mut Bone) -> Result<(), SkeletonError> {
     if let Some(parent) = bone.parent
         && parent >= index
     {
-        return Err(SkeletonError::ForwardParent { index, name, parent });
+        return Err(SkeletonError::ForwardParent {
+            index,
+            name,
+            parent,
+        });
     }
-    let not_finite = |field| SkeletonError::NotFinite { name: name.clone(), field };
+    let not_finite = |field| SkeletonError::NotFinite {
+        name: name.clone(),
+        field,
+    };
     if !bone.offset.is_finite() {
         return Err(not_finite("offset"));
     }
@@ -455,7 +530,11 @@ fn validate_bone(index: usize, bone: &mut Bone) -> Result<(), SkeletonError> {
     }
     let expected = bone.joint.dof_count();
     if bone.rest.len() != expected {
-        return Err(SkeletonError::RestLength { name, expected, found: bone.rest.len() });
+        return Err(SkeletonError::RestLength {
+            name,
+            expected,
+            found: bone.rest.len(),
+        });
     }
     let kind = bone.joint.kind_name();
     match &mut bone.joint {
@@ -477,17 +556,36 @@ fn validate_bone(index: usize, bone: &mut Bone) -> Result<(), SkeletonError> {
                 return Err(not_finite("limit"));
             }
             if l.min > l.max {
-                return Err(SkeletonError::BadLimit { name, min: l.min, max: l.max });
+                return Err(SkeletonError::BadLimit {
+                    name,
+                    min: l.min,
+                    max: l.max,
+                });
             }
         }
     }
-    if let Joint::Ball { limits: super::joint::BallLimits::Cone { twist_axis, max_swing, twist }, .. } = &bone.joint {
-        let ok = twist_axis.iter().all(|v| v.is_finite()) && max_swing.is_finite() && twist.min.is_finite() && twist.max.is_finite();
+    if let Joint::Ball {
+        limits:
+            super::joint::BallLimits::Cone {
+                twist_axis,
+                max_swing,
+                twist,
+            },
+        ..
+    } = &bone.joint
+    {
+        let ok = twist_axis.iter().all(|v| v.is_finite())
+            && max_swing.is_finite()
+            && twist.min.is_finite()
+            && twist.max.is_finite();
         if !ok {
             return Err(not_finite("limits"));
         }
         if glam::DVec3::from(*twist_axis).length() < 1e-9 {
-            return Err(SkeletonError::ZeroAxis { name, joint: "cone twist" });
+            return Err(SkeletonError::ZeroAxis {
+                name,
+                joint: "cone twist",
+            });
         }
     }
     Ok(())
@@ -515,9 +613,17 @@ fn subtree_ends(bones: &[Bone]) -> Result<Vec<usize>, SkeletonError> {
             }
         }
         match bone.parent {
-            None if !open.is_empty() => return Err(SkeletonError::NotDepthFirst { index: i, name: bone.name.clone() }),
+            None if !open.is_empty() => {
+                return Err(SkeletonError::NotDepthFirst {
+                    index: i,
+                    name: bone.name.clone(),
+                });
+            }
             Some(p) if open.last() != Some(&p) => {
-                return Err(SkeletonError::NotDepthFirst { index: i, name: bone.name.clone() });
+                return Err(SkeletonError::NotDepthFirst {
+                    index: i,
+                    name: bone.name.clone(),
+                });
             }
             _ => {}
         }
@@ -531,12 +637,26 @@ mod tests {
     use super::*;
 
     fn hinge(name: &str, parent: Option<usize>) -> Bone {
-        Bone::new(name, parent, Vec3::X, Joint::Hinge { axis: [0.0, 0.0, 1.0], limit: None })
+        Bone::new(
+            name,
+            parent,
+            Vec3::X,
+            Joint::Hinge {
+                axis: [0.0, 0.0, 1.0],
+                limit: None,
+            },
+        )
     }
 
     #[test]
     fn subtrees_are_contiguous() {
-        let s = Skeleton::new(vec![hinge("a", None), hinge("b", Some(0)), hinge("c", Some(1)), hinge("d", Some(0))]).unwrap();
+        let s = Skeleton::new(vec![
+            hinge("a", None),
+            hinge("b", Some(0)),
+            hinge("c", Some(1)),
+            hinge("d", Some(0)),
+        ])
+        .unwrap();
         assert_eq!(s.subtree(0), 0..4);
         assert_eq!(s.subtree(1), 1..3);
         assert_eq!(s.subtree(3), 3..4);
@@ -546,26 +666,60 @@ mod tests {
     #[test]
     fn validation_names_the_problem() {
         let dup = Skeleton::new(vec![hinge("a", None), hinge("a", Some(0))]);
-        assert_eq!(dup.unwrap_err(), SkeletonError::DuplicateName { index: 1, name: "a".into() });
+        assert_eq!(
+            dup.unwrap_err(),
+            SkeletonError::DuplicateName {
+                index: 1,
+                name: "a".into()
+            }
+        );
         let fwd = Skeleton::new(vec![hinge("a", Some(1)), hinge("b", None)]);
-        assert!(matches!(fwd, Err(SkeletonError::ForwardParent { index: 0, .. })));
+        assert!(matches!(
+            fwd,
+            Err(SkeletonError::ForwardParent { index: 0, .. })
+        ));
         let cyc = Skeleton::new(vec![hinge("a", Some(0))]);
         assert!(matches!(cyc, Err(SkeletonError::ForwardParent { .. })));
         let mut zero = hinge("a", None);
-        zero.joint = Joint::Hinge { axis: [0.0; 3], limit: None };
-        assert!(matches!(Skeleton::new(vec![zero]), Err(SkeletonError::ZeroAxis { .. })));
+        zero.joint = Joint::Hinge {
+            axis: [0.0; 3],
+            limit: None,
+        };
+        assert!(matches!(
+            Skeleton::new(vec![zero]),
+            Err(SkeletonError::ZeroAxis { .. })
+        ));
         let mut nan = hinge("a", None);
         nan.offset.x = f32::NAN;
-        assert!(matches!(Skeleton::new(vec![nan]), Err(SkeletonError::NotFinite { field: "offset", .. })));
-        let not_dfs = Skeleton::new(vec![hinge("a", None), hinge("b", Some(0)), hinge("c", Some(0)), hinge("d", Some(1))]);
-        assert!(matches!(not_dfs, Err(SkeletonError::NotDepthFirst { index: 2, .. })), "{not_dfs:?}");
+        assert!(matches!(
+            Skeleton::new(vec![nan]),
+            Err(SkeletonError::NotFinite {
+                field: "offset",
+                ..
+            })
+        ));
+        let not_dfs = Skeleton::new(vec![
+            hinge("a", None),
+            hinge("b", Some(0)),
+            hinge("c", Some(0)),
+            hinge("d", Some(1)),
+        ]);
+        assert!(
+            matches!(not_dfs, Err(SkeletonError::NotDepthFirst { index: 2, .. })),
+            "{not_dfs:?}"
+        );
         assert!(matches!(Skeleton::new(vec![]), Err(SkeletonError::Empty)));
     }
 
     #[test]
     fn unordered_bones_are_sorted_depth_first() {
         // c's parent (a) comes after it; d is a child of b.
-        let bones = vec![hinge("c", Some(2)), hinge("b", Some(2)), hinge("a", None), hinge("d", Some(1))];
+        let bones = vec![
+            hinge("c", Some(2)),
+            hinge("b", Some(2)),
+            hinge("a", None),
+            hinge("d", Some(1)),
+        ];
         let (s, new_index) = Skeleton::from_unordered(bones).unwrap();
         let names: Vec<&str> = s.bones().iter().map(|b| b.name.as_str()).collect();
         assert_eq!(names, vec!["a", "c", "b", "d"]);

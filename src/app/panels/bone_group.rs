@@ -24,47 +24,81 @@ pub enum Rows<'f> {
 }
 
 /// Draws `bone`'s group; `scroll_here` scrolls the panel so the group is at the top and opens it.
-pub fn bone_group(ui: &mut Ui, view: &View, bone: usize, rows: Rows, scroll_here: bool, actions: &mut Vec<Action>) {
+pub fn bone_group(
+    ui: &mut Ui,
+    view: &View,
+    bone: usize,
+    rows: Rows,
+    scroll_here: bool,
+    actions: &mut Vec<Action>,
+) {
     let doc = view.doc;
     let b = &doc.skeleton.bones()[bone];
     let selected = view.selection == Some(bone);
-    let fill = if selected { ui.visuals().selection.bg_fill.gamma_multiply(0.22) } else { Color32::TRANSPARENT };
-    egui::Frame::new().fill(fill).corner_radius(3.0).inner_margin(egui::Margin::symmetric(2, 1)).show(ui, |ui| {
-        let id = ui.make_persistent_id(("ossa.bone_group", &b.name));
-        let mut state = egui::collapsing_header::CollapsingState::load_with_default_open(ui.ctx(), id, true);
-        if scroll_here {
-            state.set_open(true);
-        }
-        let header = state.show_header(ui, |ui| {
-            let title = RichText::new(&b.name).strong();
-            let label = ui.selectable_label(selected, title);
-            ui.ctx().accesskit_node_builder(label.id, |node| node.set_label(format!("{} coordinates", b.name)));
-            if label.clicked() {
-                actions.push(Action::SelectInPlace(Some(bone)));
+    let fill = if selected {
+        ui.visuals().selection.bg_fill.gamma_multiply(0.22)
+    } else {
+        Color32::TRANSPARENT
+    };
+    egui::Frame::new()
+        .fill(fill)
+        .corner_radius(3.0)
+        .inner_margin(egui::Margin::symmetric(2, 1))
+        .show(ui, |ui| {
+            let id = ui.make_persistent_id(("ossa.bone_group", &b.name));
+            let mut state = egui::collapsing_header::CollapsingState::load_with_default_open(
+                ui.ctx(),
+                id,
+                true,
+            );
+            if scroll_here {
+                state.set_open(true);
             }
-            ui.label(RichText::new(b.joint.kind_name()).weak()).on_hover_text(joint_summary(&b.joint));
-            if let Some(chart) = b.joint.chart()
-                && let Some(new_chart) = chart_combo(ui, &b.name, chart)
-            {
-                actions.push(Action::Edit(EditCommand::SetChart { bone, chart: new_chart }));
-            }
-            if doc.pins.contains(&bone) {
-                ui.label(RichText::new("◆ pinned").monospace().small().color(Color32::from_rgb(240, 160, 60)));
-            }
-            ui.with_layout(egui::Layout::right_to_left(Align::Center), |ui| {
-                let reset = ui.small_button(RichText::new("↺").monospace()).on_hover_text(format!("Reset {} to rest", b.name));
-                ui.ctx().accesskit_node_builder(reset.id, |node| node.set_label(format!("reset {}", b.name)));
-                if reset.clicked() {
-                    actions.push(Action::Edit(EditCommand::ResetBone { bone }));
+            let header = state.show_header(ui, |ui| {
+                let title = RichText::new(&b.name).strong();
+                let label = ui.selectable_label(selected, title);
+                ui.ctx().accesskit_node_builder(label.id, |node| {
+                    node.set_label(format!("{} coordinates", b.name))
+                });
+                if label.clicked() {
+                    actions.push(Action::SelectInPlace(Some(bone)));
                 }
+                ui.label(RichText::new(b.joint.kind_name()).weak())
+                    .on_hover_text(joint_summary(&b.joint));
+                if let Some(chart) = b.joint.chart()
+                    && let Some(new_chart) = chart_combo(ui, &b.name, chart)
+                {
+                    actions.push(Action::Edit(EditCommand::SetChart {
+                        bone,
+                        chart: new_chart,
+                    }));
+                }
+                if doc.pins.contains(&bone) {
+                    ui.label(
+                        RichText::new("◆ pinned")
+                            .monospace()
+                            .small()
+                            .color(Color32::from_rgb(240, 160, 60)),
+                    );
+                }
+                ui.with_layout(egui::Layout::right_to_left(Align::Center), |ui| {
+                    let reset = ui
+                        .small_button(RichText::new("↺").monospace())
+                        .on_hover_text(format!("Reset {} to rest", b.name));
+                    ui.ctx().accesskit_node_builder(reset.id, |node| {
+                        node.set_label(format!("reset {}", b.name))
+                    });
+                    if reset.clicked() {
+                        actions.push(Action::Edit(EditCommand::ResetBone { bone }));
+                    }
+                });
+                label
             });
-            label
+            let (_, header, _) = header.body(|ui| group_body(ui, view, bone, rows, actions));
+            if scroll_here {
+                header.response.scroll_to_me(Some(Align::TOP));
+            }
         });
-        let (_, header, _) = header.body(|ui| group_body(ui, view, bone, rows, actions));
-        if scroll_here {
-            header.response.scroll_to_me(Some(Align::TOP));
-        }
-    });
 }
 
 fn group_body(ui: &mut Ui, view: &View, bone: usize, rows: Rows, actions: &mut Vec<Action>) {
@@ -72,12 +106,22 @@ fn group_body(ui: &mut Ui, view: &View, bone: usize, rows: Rows, actions: &mut V
     let b = &doc.skeleton.bones()[bone];
     let range = doc.skeleton.layout().bone_dofs(bone);
     if let Some(chart @ Chart::Euler { order }) = b.joint.chart() {
-        let lead = if matches!(b.joint, Joint::Free { .. }) { 3 } else { 0 };
+        let lead = if matches!(b.joint, Joint::Free { .. }) {
+            3
+        } else {
+            0
+        };
         let angles = &doc.pose[range.start + lead..range.start + lead + 3];
         let state = gimbal_state(order, [angles[0], angles[1], angles[2]]);
         gimbal_note(ui, order, &chart.coordinate_names(), state);
     }
-    if let Joint::Ball { limits: BallLimits::Cone { max_swing, twist, .. }, .. } = &b.joint {
+    if let Joint::Ball {
+        limits: BallLimits::Cone {
+            max_swing, twist, ..
+        },
+        ..
+    } = &b.joint
+    {
         ui.label(
             RichText::new(format!(
                 "Limits: swing cone ≤ {:.0}°, twist {:.0}° to {:.0}°",
@@ -96,10 +140,20 @@ fn group_body(ui: &mut Ui, view: &View, bone: usize, rows: Rows, actions: &mut V
         {
             continue;
         }
-        let suffix = info.name.rsplit_once('.').map_or(info.name.as_str(), |(_, s)| s);
+        let suffix = info
+            .name
+            .rsplit_once('.')
+            .map_or(info.name.as_str(), |(_, s)| s);
         let value = doc.pose[dof];
         let dof_view = dof_view(info, value, view.rig_size);
-        let out = dof_row(ui, &info.name, crate::app::timeline::key_state_label(doc, dof, suffix), value, &dof_view, true);
+        let out = dof_row(
+            ui,
+            &info.name,
+            crate::app::timeline::key_state_label(doc, dof, suffix),
+            value,
+            &dof_view,
+            true,
+        );
         if (out.clicked || out.began_drag) && view.selection != Some(bone) {
             actions.push(Action::SelectInPlace(Some(bone)));
         }
@@ -110,16 +164,28 @@ fn group_body(ui: &mut Ui, view: &View, bone: usize, rows: Rows, actions: &mut V
             let command = if info.kind == DofKind::QuaternionComponent {
                 EditCommand::ResetBone { bone }
             } else {
-                EditCommand::SetCoordinate { dof, value: info.rest, clamp: false }
+                EditCommand::SetCoordinate {
+                    dof,
+                    value: info.rest,
+                    clamp: false,
+                }
             };
             actions.push(Action::Edit(command));
         } else if let Some(v) = out.value {
-            actions.push(Action::Edit(EditCommand::SetCoordinate { dof, value: v, clamp: view.enforce_limits }));
+            actions.push(Action::Edit(EditCommand::SetCoordinate {
+                dof,
+                value: v,
+                clamp: view.enforce_limits,
+            }));
         }
         if let Some(text) = out.refused {
             actions.push(Action::Notify(
                 Level::Warning,
-                format!("{}: \"{}\" is not a finite number; the value was not changed", info.name, text.trim()),
+                format!(
+                    "{}: \"{}\" is not a finite number; the value was not changed",
+                    info.name,
+                    text.trim()
+                ),
             ));
         }
     }
@@ -128,7 +194,11 @@ fn group_body(ui: &mut Ui, view: &View, bone: usize, rows: Rows, actions: &mut V
 /// A short description of a joint: `hinge`, `ball · Euler XZY`, `free · Quaternion`.
 pub fn joint_summary(joint: &Joint) -> String {
     match joint.chart() {
-        Some(chart) => format!("{} · {}", joint.kind_name(), crate::model::edit::chart_name(chart)),
+        Some(chart) => format!(
+            "{} · {}",
+            joint.kind_name(),
+            crate::model::edit::chart_name(chart)
+        ),
         None => joint.kind_name().to_string(),
     }
 }

@@ -13,29 +13,38 @@ pub fn bone_tree(ui: &mut Ui, view: &View, scroll_to: bool, actions: &mut Vec<Ac
     ui.heading("Bones");
     ui.label(RichText::new(format!("{} bones", view.doc.skeleton.len())).weak());
     ui.separator();
-    egui::ScrollArea::both().auto_shrink([false, false]).show(ui, |ui| {
-        for root in 0..view.doc.skeleton.len() {
-            if view.doc.skeleton.bones()[root].parent.is_none() {
-                node(ui, view, root, scroll_to, actions);
+    egui::ScrollArea::both()
+        .auto_shrink([false, false])
+        .show(ui, |ui| {
+            for root in 0..view.doc.skeleton.len() {
+                if view.doc.skeleton.bones()[root].parent.is_none() {
+                    node(ui, view, root, scroll_to, actions);
+                }
             }
-        }
-    });
+        });
 }
 
 fn node(ui: &mut Ui, view: &View, bone: usize, scroll_to: bool, actions: &mut Vec<Action>) {
     let doc = view.doc;
     let has_children = children(doc, bone).next().is_some();
     let id = ui.make_persistent_id(("ossa.bone_tree", &doc.skeleton.bones()[bone].name));
-    let mut state = egui::collapsing_header::CollapsingState::load_with_default_open(ui.ctx(), id, true);
-    if scroll_to && view.selection.is_some_and(|s| s != bone && doc.skeleton.subtree(bone).contains(&s)) {
+    let mut state =
+        egui::collapsing_header::CollapsingState::load_with_default_open(ui.ctx(), id, true);
+    if scroll_to
+        && view
+            .selection
+            .is_some_and(|s| s != bone && doc.skeleton.subtree(bone).contains(&s))
+    {
         state.set_open(true);
     }
     if has_children {
-        state.show_header(ui, |ui| label(ui, view, bone, scroll_to, actions)).body(|ui| {
-            for child in children(doc, bone) {
-                node(ui, view, child, scroll_to, actions);
-            }
-        });
+        state
+            .show_header(ui, |ui| label(ui, view, bone, scroll_to, actions))
+            .body(|ui| {
+                for child in children(doc, bone) {
+                    node(ui, view, child, scroll_to, actions);
+                }
+            });
     } else {
         ui.horizontal(|ui| {
             ui.add_space(ui.spacing().indent);
@@ -48,7 +57,9 @@ fn label(ui: &mut Ui, view: &View, bone: usize, scroll_to: bool, actions: &mut V
     let doc = view.doc;
     let b = &doc.skeleton.bones()[bone];
     let selected = view.selection == Some(bone);
-    let response = ui.selectable_label(selected, &b.name).on_hover_text(super::bone_group::joint_summary(&b.joint));
+    let response = ui
+        .selectable_label(selected, &b.name)
+        .on_hover_text(super::bone_group::joint_summary(&b.joint));
     if response.clicked() {
         actions.push(Action::Select(if selected { None } else { Some(bone) }));
     }
@@ -57,7 +68,12 @@ fn label(ui: &mut Ui, view: &View, bone: usize, scroll_to: bool, actions: &mut V
     }
     let pinned = doc.pins.contains(&bone);
     if pinned {
-        ui.label(RichText::new("◆").monospace().color(Color32::from_rgb(240, 160, 60))).on_hover_text("Pinned: IK holds it");
+        ui.label(
+            RichText::new("◆")
+                .monospace()
+                .color(Color32::from_rgb(240, 160, 60)),
+        )
+        .on_hover_text("Pinned: IK holds it");
     }
     response.context_menu(|ui| {
         if ui.button(if pinned { "Unpin" } else { "Pin" }).clicked() {

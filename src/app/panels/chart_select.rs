@@ -12,14 +12,28 @@ use crate::model::rotation::EulerOrder;
 
 /// Every chart a ball joint can use, in menu order.
 pub fn all_charts() -> impl Iterator<Item = Chart> {
-    [Chart::Quaternion, Chart::RotationVector].into_iter().chain(EulerOrder::ALL.into_iter().map(|order| Chart::Euler { order }))
+    [Chart::Quaternion, Chart::RotationVector]
+        .into_iter()
+        .chain(
+            EulerOrder::ALL
+                .into_iter()
+                .map(|order| Chart::Euler { order }),
+        )
 }
 
 /// The chart's name with its convention spelled out (`"Euler XZY (intrinsic)"`).
 pub fn chart_title(chart: Chart) -> String {
     match chart {
         Chart::Euler { order } => {
-            format!("{} ({})", chart_name(chart), if order.intrinsic { "intrinsic, rotating axes" } else { "extrinsic, fixed axes" })
+            format!(
+                "{} ({})",
+                chart_name(chart),
+                if order.intrinsic {
+                    "intrinsic, rotating axes"
+                } else {
+                    "extrinsic, fixed axes"
+                }
+            )
         }
         _ => chart_name(chart),
     }
@@ -43,17 +57,30 @@ pub fn chart_combo(ui: &mut Ui, bone_name: &str, current: Chart) -> Option<Chart
                 };
                 if group != last_group {
                     ui.separator();
-                    ui.label(if group == 1 { "Euler, intrinsic (rotating axes)" } else { "Euler, extrinsic (fixed axes)" });
+                    ui.label(if group == 1 {
+                        "Euler, intrinsic (rotating axes)"
+                    } else {
+                        "Euler, extrinsic (fixed axes)"
+                    });
                     last_group = group;
                 }
-                if ui.selectable_label(chart == current, chart_name(chart)).on_hover_text(chart_title(chart)).clicked() {
+                if ui
+                    .selectable_label(chart == current, chart_name(chart))
+                    .on_hover_text(chart_title(chart))
+                    .clicked()
+                {
                     picked = Some(chart);
                 }
             }
         })
         .response
-        .on_hover_text(format!("{}: how this joint's rotation is written as coordinates", chart_title(current)));
-    ui.ctx().accesskit_node_builder(response.id, |node| node.set_label(format!("{bone_name}.chart")));
+        .on_hover_text(format!(
+            "{}: how this joint's rotation is written as coordinates",
+            chart_title(current)
+        ));
+    ui.ctx().accesskit_node_builder(response.id, |node| {
+        node.set_label(format!("{bone_name}.chart"))
+    });
     picked.filter(|c| *c != current)
 }
 
@@ -68,6 +95,11 @@ mod tests {
         for (i, a) in charts.iter().enumerate() {
             assert!(charts[i + 1..].iter().all(|b| b != a));
         }
-        assert_eq!(chart_title(Chart::Euler { order: EulerOrder::ALL[0] }), "Euler XYZ (intrinsic, rotating axes)");
+        assert_eq!(
+            chart_title(Chart::Euler {
+                order: EulerOrder::ALL[0]
+            }),
+            "Euler XYZ (intrinsic, rotating axes)"
+        );
     }
 }

@@ -53,7 +53,12 @@ pub enum RecoverAnswer {
 }
 
 /// Offers to recover the autosaved document `name` (saved from `file`, written `age` ago).
-pub fn recover_modal(ctx: &egui::Context, name: &str, file: Option<&std::path::Path>, age: Option<&str>) -> Option<RecoverAnswer> {
+pub fn recover_modal(
+    ctx: &egui::Context,
+    name: &str,
+    file: Option<&std::path::Path>,
+    age: Option<&str>,
+) -> Option<RecoverAnswer> {
     let mut answer = None;
     let modal = egui::Modal::new(egui::Id::unique("ossa.recover")).show(ctx, |ui| {
         ui.set_width(400.0);

@@ -35,9 +35,17 @@ pub struct DofView {
 /// unlimited translations.
 pub fn dof_view(info: &DofInfo, value: f64, rig_size: f64) -> DofView {
     let (scale, unit, default_span, speed, decimals) = match info.kind {
-        DofKind::Angle | DofKind::RotationVectorComponent => (180.0 / std::f64::consts::PI, "°", 180.0, 0.5, 1),
+        DofKind::Angle | DofKind::RotationVectorComponent => {
+            (180.0 / std::f64::consts::PI, "°", 180.0, 0.5, 1)
+        }
         DofKind::QuaternionComponent => (1.0, "", 1.0, 0.005, 3),
-        DofKind::Translation => (1.0, " m", 2.0 * rig_size.max(0.01), 0.002 * rig_size.max(0.01), 3),
+        DofKind::Translation => (
+            1.0,
+            " m",
+            2.0 * rig_size.max(0.01),
+            0.002 * rig_size.max(0.01),
+            3,
+        ),
     };
     let rest = info.rest * scale;
     let limit = match (info.min, info.max) {
@@ -46,7 +54,11 @@ pub fn dof_view(info: &DofInfo, value: f64, rig_size: f64) -> DofView {
         (None, Some(hi)) => Some(f64::NEG_INFINITY..=hi * scale),
         (None, None) => None,
     };
-    let centre = if info.kind == DofKind::Translation { rest } else { 0.0 };
+    let centre = if info.kind == DofKind::Translation {
+        rest
+    } else {
+        0.0
+    };
     let (mut lo, mut hi) = (centre - default_span, centre + default_span);
     if let Some(l) = &limit {
         // Show the allowed range with a margin of forbidden range on each side.
@@ -64,7 +76,15 @@ pub fn dof_view(info: &DofInfo, value: f64, rig_size: f64) -> DofView {
         lo = lo.min(shown);
         hi = hi.max(shown);
     }
-    DofView { scale, unit, span: lo..=hi, limit, rest, speed, decimals }
+    DofView {
+        scale,
+        unit,
+        span: lo..=hi,
+        limit,
+        rest,
+        speed,
+        decimals,
+    }
 }
 
 /// What the user did to a coordinate row this frame.
@@ -83,8 +103,13 @@ pub struct RowOutput {
 }
 
 fn parse_number(text: &str) -> Option<f64> {
-    let cleaned: String =
-        text.trim().trim_end_matches(['°', 'm']).chars().filter(|c| !c.is_whitespace()).map(|c| if c == '−' { '-' } else { c }).collect();
+    let cleaned: String = text
+        .trim()
+        .trim_end_matches(['°', 'm'])
+        .chars()
+        .filter(|c| !c.is_whitespace())
+        .map(|c| if c == '−' { '-' } else { c })
+        .collect();
     cleaned.parse::<f64>().ok()
 }
 
@@ -98,14 +123,23 @@ const BUTTON_WIDTH: f32 = 22.0;
 /// Draws the row for coordinate `name` (its accessible label) with current model value `value`.
 /// The short `label` is shown; the row takes exactly the available width, the slider what is
 /// left after the label, the field and the button.
-pub fn dof_row(ui: &mut Ui, name: &str, label: impl Into<egui::WidgetText>, value: f64, view: &DofView, enabled: bool) -> RowOutput {
+pub fn dof_row(
+    ui: &mut Ui,
+    name: &str,
+    label: impl Into<egui::WidgetText>,
+    value: f64,
+    view: &DofView,
+    enabled: bool,
+) -> RowOutput {
     let mut out = RowOutput::default();
     let shown = value * view.scale;
     let height = ui.spacing().interact_size.y;
     let gap = ui.spacing().item_spacing.x;
     let (row, _) = ui.allocate_exact_size(vec2(ui.available_width(), height), Sense::hover());
-    let slider_width = (row.width() - LABEL_WIDTH - FIELD_WIDTH - BUTTON_WIDTH - 3.0 * gap).max(24.0);
-    let cell = |left: f32, width: f32| Rect::from_min_size(pos2(left, row.top()), vec2(width, height));
+    let slider_width =
+        (row.width() - LABEL_WIDTH - FIELD_WIDTH - BUTTON_WIDTH - 3.0 * gap).max(24.0);
+    let cell =
+        |left: f32, width: f32| Rect::from_min_size(pos2(left, row.top()), vec2(width, height));
     let label_rect = cell(row.left(), LABEL_WIDTH);
     let slider_rect = cell(label_rect.right() + gap, slider_width);
     let field_rect = cell(slider_rect.right() + gap, FIELD_WIDTH);
@@ -120,7 +154,9 @@ pub fn dof_row(ui: &mut Ui, name: &str, label: impl Into<egui::WidgetText>, valu
             put(ui, label_rect, label_id, egui::Label::new(label).truncate());
         }
         let slider = limit_slider(ui, name, shown, view, slider_rect);
-        if slider.is_pointer_button_down_on() && (slider.drag_started() || ui.input(|i| i.pointer.any_pressed())) {
+        if slider.is_pointer_button_down_on()
+            && (slider.drag_started() || ui.input(|i| i.pointer.any_pressed()))
+        {
             out.began_drag = true;
         }
         if slider.double_clicked() {
@@ -152,7 +188,8 @@ pub fn dof_row(ui: &mut Ui, name: &str, label: impl Into<egui::WidgetText>, valu
                     }
                 }),
         );
-        ui.ctx().accesskit_node_builder(field.id, |node| node.set_label(format!("{name} value")));
+        ui.ctx()
+            .accesskit_node_builder(field.id, |node| node.set_label(format!("{name} value")));
         if field.drag_started() {
             out.began_drag = true;
         }
@@ -161,10 +198,20 @@ pub fn dof_row(ui: &mut Ui, name: &str, label: impl Into<egui::WidgetText>, valu
         }
         out.refused = refused.into_inner();
 
-        let reset = put(ui, button_rect, button_id, egui::Button::new(egui::RichText::new("↺").monospace())).on_hover_ui(|ui| {
-            ui.label(format!("Reset {name} to rest ({:.*}{})", view.decimals, view.rest, view.unit));
+        let reset = put(
+            ui,
+            button_rect,
+            button_id,
+            egui::Button::new(egui::RichText::new("↺").monospace()),
+        )
+        .on_hover_ui(|ui| {
+            ui.label(format!(
+                "Reset {name} to rest ({:.*}{})",
+                view.decimals, view.rest, view.unit
+            ));
         });
-        ui.ctx().accesskit_node_builder(reset.id, |node| node.set_label(format!("reset {name}")));
+        ui.ctx()
+            .accesskit_node_builder(reset.id, |node| node.set_label(format!("reset {name}")));
         out.reset |= reset.clicked();
     });
     out
@@ -175,7 +222,12 @@ pub fn dof_row(ui: &mut Ui, name: &str, label: impl Into<egui::WidgetText>, valu
 /// The cell's `id` is explicit so that widget ids do not depend on which rows were drawn.
 fn put(ui: &mut Ui, rect: Rect, id: egui::Id, widget: impl egui::Widget) -> Response {
     let layout = egui::Layout::centered_and_justified(egui::Direction::LeftToRight);
-    let mut cell = ui.new_child(egui::UiBuilder::new().scope_id(id).max_rect(rect).layout(layout));
+    let mut cell = ui.new_child(
+        egui::UiBuilder::new()
+            .scope_id(id)
+            .max_rect(rect)
+            .layout(layout),
+    );
     cell.shrink_clip_rect(rect);
     cell.add(widget)
 }
@@ -192,7 +244,11 @@ fn slider_value(ui: &Ui, response: &Response, view: &DofView, shown: f64) -> Opt
         return (v != shown).then_some(v);
     }
     if response.has_focus() {
-        let step = if view.unit == "°" { 1.0 } else { view.speed * 10.0 };
+        let step = if view.unit == "°" {
+            1.0
+        } else {
+            view.speed * 10.0
+        };
         let delta = ui.input(|i| {
             (i.num_presses(Key::ArrowRight) as f64 + i.num_presses(Key::ArrowUp) as f64
                 - i.num_presses(Key::ArrowLeft) as f64
@@ -230,40 +286,73 @@ fn limit_slider(ui: &mut Ui, name: &str, shown: f64, view: &DofView, rect: Rect)
     let (lo, hi) = (*view.span.start(), *view.span.end());
     let rail = rail_rect(rect);
     let x_of = |v: f64| -> f32 {
-        let t = if hi > lo { ((v - lo) / (hi - lo)).clamp(0.0, 1.0) } else { 0.5 };
+        let t = if hi > lo {
+            ((v - lo) / (hi - lo)).clamp(0.0, 1.0)
+        } else {
+            0.5
+        };
         rail.left() + t as f32 * rail.width()
     };
     let visuals = ui.style().interact(&response);
     let painter = ui.painter_at(rect);
     let thickness = 6.0;
-    let band = Rect::from_center_size(pos2(rail.center().x, rect.center().y), vec2(rail.width(), thickness));
+    let band = Rect::from_center_size(
+        pos2(rail.center().x, rect.center().y),
+        vec2(rail.width(), thickness),
+    );
     let rounding = thickness / 2.0;
     painter.rect_filled(band, rounding, ui.visuals().widgets.inactive.bg_fill);
     if let Some(limit) = &view.limit {
         let (a, b) = (x_of(*limit.start()), x_of(*limit.end()));
-        let dim = if ui.is_enabled() { OUT_OF_LIMITS } else { OUT_OF_LIMITS.gamma_multiply(0.5) };
+        let dim = if ui.is_enabled() {
+            OUT_OF_LIMITS
+        } else {
+            OUT_OF_LIMITS.gamma_multiply(0.5)
+        };
         if a > band.left() {
-            painter.rect_filled(Rect::from_min_max(band.min, pos2(a, band.max.y)), rounding, dim);
+            painter.rect_filled(
+                Rect::from_min_max(band.min, pos2(a, band.max.y)),
+                rounding,
+                dim,
+            );
         }
         if b < band.right() {
-            painter.rect_filled(Rect::from_min_max(pos2(b, band.min.y), band.max), rounding, dim);
+            painter.rect_filled(
+                Rect::from_min_max(pos2(b, band.min.y), band.max),
+                rounding,
+                dim,
+            );
         }
     }
     // The displacement from rest, filled in the accent color.
     let (rest_x, value_x) = (x_of(view.rest), x_of(shown));
     let accent = ui.visuals().selection.bg_fill;
     painter.rect_filled(
-        Rect::from_min_max(pos2(rest_x.min(value_x), band.min.y + 1.0), pos2(rest_x.max(value_x), band.max.y - 1.0)),
+        Rect::from_min_max(
+            pos2(rest_x.min(value_x), band.min.y + 1.0),
+            pos2(rest_x.max(value_x), band.max.y - 1.0),
+        ),
         1.0,
         accent,
     );
     let tick = ui.visuals().widgets.noninteractive.fg_stroke.color;
-    painter.line_segment([pos2(rest_x, band.min.y - 3.0), pos2(rest_x, band.max.y + 3.0)], Stroke::new(1.0, tick));
+    painter.line_segment(
+        [
+            pos2(rest_x, band.min.y - 3.0),
+            pos2(rest_x, band.max.y + 3.0),
+        ],
+        Stroke::new(1.0, tick),
+    );
     let centre = Pos2::new(value_x, rect.center().y);
     let radius = height * 0.32;
     painter.circle(centre, radius, visuals.bg_fill, visuals.fg_stroke);
     if response.has_focus() {
-        painter.rect_stroke(rect.shrink(1.0), 2.0, ui.visuals().selection.stroke, egui::StrokeKind::Inside);
+        painter.rect_stroke(
+            rect.shrink(1.0),
+            2.0,
+            ui.visuals().selection.stroke,
+            egui::StrokeKind::Inside,
+        );
     }
     response
 }
@@ -273,16 +362,31 @@ mod tests {
     use super::*;
 
     fn info(kind: DofKind, min: Option<f64>, max: Option<f64>, rest: f64) -> DofInfo {
-        DofInfo { name: "b.x".into(), bone: 0, kind, min, max, rest }
+        DofInfo {
+            name: "b.x".into(),
+            bone: 0,
+            kind,
+            min,
+            max,
+            rest,
+        }
     }
 
     #[test]
     fn angle_view_is_in_degrees_and_spans_beyond_the_limits() {
-        let v = dof_view(&info(DofKind::Angle, Some(0.0), Some(150f64.to_radians()), 0.0), 0.3, 1.0);
+        let v = dof_view(
+            &info(DofKind::Angle, Some(0.0), Some(150f64.to_radians()), 0.0),
+            0.3,
+            1.0,
+        );
         assert_eq!(v.unit, "°");
         let limit = v.limit.clone().unwrap_or(0.0..=0.0);
         assert!((limit.end() - 150.0).abs() < 1e-9);
-        assert!(*v.span.start() < 0.0 && *v.span.end() > 150.0, "{:?}", v.span);
+        assert!(
+            *v.span.start() < 0.0 && *v.span.end() > 150.0,
+            "{:?}",
+            v.span
+        );
         assert!(*v.span.start() >= -180.0 && *v.span.end() <= 180.0);
     }
 
@@ -291,7 +395,11 @@ mod tests {
         let v = dof_view(&info(DofKind::Translation, None, None, 0.95), 9.0, 1.0);
         assert!(*v.span.end() >= 9.0);
         assert!((v.span.start() - (0.95 - 2.0)).abs() < 1e-12);
-        let q = dof_view(&info(DofKind::QuaternionComponent, None, None, 1.0), 1.0, 1.0);
+        let q = dof_view(
+            &info(DofKind::QuaternionComponent, None, None, 1.0),
+            1.0,
+            1.0,
+        );
         assert_eq!(q.span, -1.0..=1.0);
     }
 

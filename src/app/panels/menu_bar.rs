@@ -25,11 +25,18 @@ pub struct MenuInfo<'a> {
 
 fn item(ui: &mut Ui, text: &str, command: Option<Command>, enabled: bool) -> bool {
     let keys = command.map(|c| keys_text(ui.ctx(), c)).unwrap_or_default();
-    ui.add_enabled(enabled, Button::new(text).shortcut_text(keys)).clicked()
+    ui.add_enabled(enabled, Button::new(text).shortcut_text(keys))
+        .clicked()
 }
 
 /// Draws the menu bar.
-pub fn menu_bar(ui: &mut Ui, view: &View, info: &MenuInfo, prefs: &mut Preferences, actions: &mut Vec<Action>) {
+pub fn menu_bar(
+    ui: &mut Ui,
+    view: &View,
+    info: &MenuInfo,
+    prefs: &mut Preferences,
+    actions: &mut Vec<Action>,
+) {
     egui::MenuBar::new().ui(ui, |ui| {
         ui.menu_button("File", |ui| {
             ui.menu_button("New", |ui| {
@@ -53,7 +60,11 @@ pub fn menu_bar(ui: &mut Ui, view: &View, info: &MenuInfo, prefs: &mut Preferenc
             });
             ui.separator();
             if item(ui, "Save", Some(Command::Save), true) {
-                actions.push(if info.has_file { Action::Save } else { Action::ShowSaveDialog });
+                actions.push(if info.has_file {
+                    Action::Save
+                } else {
+                    Action::ShowSaveDialog
+                });
             }
             if item(ui, "Save as…", Some(Command::SaveAs), true) {
                 actions.push(Action::ShowSaveDialog);
@@ -64,11 +75,15 @@ pub fn menu_bar(ui: &mut Ui, view: &View, info: &MenuInfo, prefs: &mut Preferenc
             }
         });
         ui.menu_button("Edit", |ui| {
-            let undo = info.undo.map_or_else(|| "Undo".to_string(), |l| format!("Undo {l}"));
+            let undo = info
+                .undo
+                .map_or_else(|| "Undo".to_string(), |l| format!("Undo {l}"));
             if item(ui, &undo, Some(Command::Undo), info.undo.is_some()) {
                 actions.push(Action::Undo);
             }
-            let redo = info.redo.map_or_else(|| "Redo".to_string(), |l| format!("Redo {l}"));
+            let redo = info
+                .redo
+                .map_or_else(|| "Redo".to_string(), |l| format!("Redo {l}"));
             if item(ui, &redo, Some(Command::Redo), info.redo.is_some()) {
                 actions.push(Action::Redo);
             }
@@ -80,7 +95,12 @@ pub fn menu_bar(ui: &mut Ui, view: &View, info: &MenuInfo, prefs: &mut Preferenc
                 actions.push(Action::ShowPastePose);
             }
             ui.separator();
-            if item(ui, "Reset selected bone", Some(Command::ResetBone), view.selection.is_some()) {
+            if item(
+                ui,
+                "Reset selected bone",
+                Some(Command::ResetBone),
+                view.selection.is_some(),
+            ) {
                 actions.push(Action::ResetSelectedBone);
             }
             if item(ui, "Reset pose", Some(Command::ResetPose), true) {
@@ -88,31 +108,59 @@ pub fn menu_bar(ui: &mut Ui, view: &View, info: &MenuInfo, prefs: &mut Preferenc
             }
         });
         ui.menu_button("View", |ui| {
-            ui.checkbox(&mut prefs.show_bone_tree, format!("Bone tree ({})", keys_text(ui.ctx(), Command::ToggleBoneTree)));
-            ui.checkbox(&mut prefs.show_coordinates, format!("Coordinates ({})", keys_text(ui.ctx(), Command::ToggleCoordinates)));
+            ui.checkbox(
+                &mut prefs.show_bone_tree,
+                format!(
+                    "Bone tree ({})",
+                    keys_text(ui.ctx(), Command::ToggleBoneTree)
+                ),
+            );
+            ui.checkbox(
+                &mut prefs.show_coordinates,
+                format!(
+                    "Coordinates ({})",
+                    keys_text(ui.ctx(), Command::ToggleCoordinates)
+                ),
+            );
             ui.checkbox(&mut prefs.show_timeline, "Timeline and curves");
             ui.checkbox(&mut prefs.show_status_bar, "Status bar");
-            ui.checkbox(&mut prefs.only_selected, "Coordinates of the selected bone only");
+            ui.checkbox(
+                &mut prefs.only_selected,
+                "Coordinates of the selected bone only",
+            );
         });
         ui.menu_button("Rig", |ui| {
             ui.checkbox(&mut prefs.enforce_limits, "Enforce joint limits");
             ui.separator();
             let pinned = view.selection.is_some_and(|b| view.doc.pins.contains(&b));
-            let pin_text = if pinned { "Unpin selected bone" } else { "Pin selected bone" };
-            if item(ui, pin_text, Some(Command::TogglePin), view.selection.is_some())
-                && let Some(bone) = view.selection
+            let pin_text = if pinned {
+                "Unpin selected bone"
+            } else {
+                "Pin selected bone"
+            };
+            if item(
+                ui,
+                pin_text,
+                Some(Command::TogglePin),
+                view.selection.is_some(),
+            ) && let Some(bone) = view.selection
             {
                 actions.push(Action::Edit(EditCommand::TogglePin { bone }));
             }
             ui.separator();
             ui.menu_button("Select bone", |ui| {
-                egui::ScrollArea::vertical().max_height(400.0).show(ui, |ui| {
-                    for (i, bone) in view.doc.skeleton.bones().iter().enumerate() {
-                        if ui.selectable_label(view.selection == Some(i), &bone.name).clicked() {
-                            actions.push(Action::Select(Some(i)));
+                egui::ScrollArea::vertical()
+                    .max_height(400.0)
+                    .show(ui, |ui| {
+                        for (i, bone) in view.doc.skeleton.bones().iter().enumerate() {
+                            if ui
+                                .selectable_label(view.selection == Some(i), &bone.name)
+                                .clicked()
+                            {
+                                actions.push(Action::Select(Some(i)));
+                            }
                         }
-                    }
-                });
+                    });
             });
         });
         ui.menu_button("Help", |ui| {
@@ -120,7 +168,10 @@ pub fn menu_bar(ui: &mut Ui, view: &View, info: &MenuInfo, prefs: &mut Preferenc
                 actions.push(Action::ToggleShortcutsHelp);
             }
             ui.separator();
-            ui.label(format!("ossa {} — skeletal rig editor", env!("CARGO_PKG_VERSION")));
+            ui.label(format!(
+                "ossa {} — skeletal rig editor",
+                env!("CARGO_PKG_VERSION")
+            ));
         });
     });
 }

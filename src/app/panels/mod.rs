@@ -57,8 +57,15 @@ mod tests {
         let doc = Document::new("h", rigs::humanoid());
         let s = &doc.skeleton;
         for b in 0..s.len() {
-            let expected: Vec<usize> = (0..s.len()).filter(|&c| s.bones()[c].parent == Some(b)).collect();
-            assert_eq!(children(&doc, b).collect::<Vec<_>>(), expected, "{}", s.bones()[b].name);
+            let expected: Vec<usize> = (0..s.len())
+                .filter(|&c| s.bones()[c].parent == Some(b))
+                .collect();
+            assert_eq!(
+                children(&doc, b).collect::<Vec<_>>(),
+                expected,
+                "{}",
+                s.bones()[b].name
+            );
         }
     }
 

@@ -66,7 +66,11 @@ const MAX_SHOWN: usize = 6;
 impl Notifications {
     /// Posts a message at egui time `now`.
     pub fn push(&mut self, level: Level, text: impl Into<String>, now: f64) {
-        self.items.push(Notice { level, text: text.into(), posted: now });
+        self.items.push(Notice {
+            level,
+            text: text.into(),
+            posted: now,
+        });
         if self.items.len() > MAX_SHOWN {
             self.items.remove(0);
         }
@@ -81,7 +85,12 @@ impl Notifications {
     pub fn show(&mut self, ctx: &egui::Context) {
         let now = ctx.input(|i| i.time);
         self.items.retain(|n| now - n.posted < n.level.lifetime());
-        let Some(next_expiry) = self.items.iter().map(|n| n.posted + n.level.lifetime() - now).reduce(f64::min) else {
+        let Some(next_expiry) = self
+            .items
+            .iter()
+            .map(|n| n.posted + n.level.lifetime() - now)
+            .reduce(f64::min)
+        else {
             return;
         };
         ctx.request_repaint_after(std::time::Duration::from_secs_f64(next_expiry.max(0.0)));
@@ -93,17 +102,27 @@ impl Notifications {
             .show(ctx, |ui| {
                 ui.set_max_width(420.0);
                 for (i, n) in self.items.iter().enumerate() {
-                    egui::Frame::popup(ui.style()).stroke(egui::Stroke::new(1.0, n.level.color())).show(ui, |ui| {
-                        ui.horizontal(|ui| {
-                            ui.label(RichText::new(n.level.title()).strong().color(n.level.color()));
-                            ui.with_layout(egui::Layout::right_to_left(egui::Align::Center), |ui| {
-                                if ui.small_button("×").on_hover_text("Dismiss").clicked() {
-                                    dismissed = Some(i);
-                                }
+                    egui::Frame::popup(ui.style())
+                        .stroke(egui::Stroke::new(1.0, n.level.color()))
+                        .show(ui, |ui| {
+                            ui.horizontal(|ui| {
+                                ui.label(
+                                    RichText::new(n.level.title())
+                                        .strong()
+                                        .color(n.level.color()),
+                                );
+                                ui.with_layout(
+                                    egui::Layout::right_to_left(egui::Align::Center),
+                                    |ui| {
+                                        if ui.small_button("×").on_hover_text("Dismiss").clicked()
+                                        {
+                                            dismissed = Some(i);
+                                        }
+                                    },
+                                );
                             });
+                            ui.add(egui::Label::new(&n.text).wrap());
                         });
-                        ui.add(egui::Label::new(&n.text).wrap());
-                    });
                     ui.add_space(4.0);
                 }
             });

@@ -33,13 +33,21 @@ pub struct PathPrompt {
 impl PathPrompt {
     /// A prompt for `purpose`, starting with `text`.
     pub fn new(purpose: PathPurpose, text: String, note: Option<String>) -> PathPrompt {
-        PathPrompt { purpose, text, note }
+        PathPrompt {
+            purpose,
+            text,
+            note,
+        }
     }
 }
 
 /// Shows the prompt; returns the action to take once the user confirms, and clears `prompt` when
 /// the window is done.
-pub fn path_prompt_window(ctx: &egui::Context, prompt: &mut Option<PathPrompt>, recent: &[String]) -> Option<Action> {
+pub fn path_prompt_window(
+    ctx: &egui::Context,
+    prompt: &mut Option<PathPrompt>,
+    recent: &[String],
+) -> Option<Action> {
     let p = prompt.as_mut()?;
     let (title, verb) = match p.purpose {
         PathPurpose::Open => ("Open file", "Open"),
@@ -48,50 +56,60 @@ pub fn path_prompt_window(ctx: &egui::Context, prompt: &mut Option<PathPrompt>, 
     let mut action = None;
     let mut close = false;
     let mut open = true;
-    egui::Window::new(title).open(&mut open).collapsible(false).resizable(false).default_width(460.0).show(ctx, |ui| {
-        if let Some(note) = &p.note {
-            ui.label(RichText::new(note).weak());
-        }
-        let field = ui.add(egui::TextEdit::singleline(&mut p.text).hint_text("/path/to/file.ossa").desired_width(440.0));
-        ui.ctx().accesskit_node_builder(field.id, |node| node.set_label("file path"));
-        let entered = field.lost_focus() && ui.input(|i| i.key_pressed(egui::Key::Enter));
-        ui.horizontal(|ui| {
-            let valid = !p.text.trim().is_empty();
-            if ui.add_enabled(valid, egui::Button::new(verb)).clicked() || (entered && valid) {
-                let path = p.text.trim().to_string();
-                action = Some(match p.purpose {
-                    PathPurpose::Open => Action::Open(path),
-                    PathPurpose::SaveAs => Action::SaveAs(PathBuf::from(path)),
-                });
-                close = true;
+    egui::Window::new(title)
+        .open(&mut open)
+        .collapsible(false)
+        .resizable(false)
+        .default_width(460.0)
+        .show(ctx, |ui| {
+            if let Some(note) = &p.note {
+                ui.label(RichText::new(note).weak());
             }
-            if ui.button("Cancel").clicked() {
-                close = true;
-            }
-        });
-        if p.purpose == PathPurpose::Open {
-            if !recent.is_empty() {
-                ui.separator();
-                ui.label("Recent files");
-                for file in recent {
-                    if ui.selectable_label(false, file).clicked() {
-                        action = Some(Action::Open(file.clone()));
-                        close = true;
-                    }
+            let field = ui.add(
+                egui::TextEdit::singleline(&mut p.text)
+                    .hint_text("/path/to/file.ossa")
+                    .desired_width(440.0),
+            );
+            ui.ctx()
+                .accesskit_node_builder(field.id, |node| node.set_label("file path"));
+            let entered = field.lost_focus() && ui.input(|i| i.key_pressed(egui::Key::Enter));
+            ui.horizontal(|ui| {
+                let valid = !p.text.trim().is_empty();
+                if ui.add_enabled(valid, egui::Button::new(verb)).clicked() || (entered && valid) {
+                    let path = p.text.trim().to_string();
+                    action = Some(match p.purpose {
+                        PathPurpose::Open => Action::Open(path),
+                        PathPurpose::SaveAs => Action::SaveAs(PathBuf::from(path)),
+                    });
+                    close = true;
                 }
-            }
-            ui.separator();
-            ui.horizontal_wrapped(|ui| {
-                ui.label("Built-in rigs:");
-                for rig in BUILTIN_RIGS {
-                    if ui.small_button(*rig).clicked() {
-                        action = Some(Action::Open(format!("builtin:{rig}")));
-                        close = true;
-                    }
+                if ui.button("Cancel").clicked() {
+                    close = true;
                 }
             });
-        }
-    });
+            if p.purpose == PathPurpose::Open {
+                if !recent.is_empty() {
+                    ui.separator();
+                    ui.label("Recent files");
+                    for file in recent {
+                        if ui.selectable_label(false, file).clicked() {
+                            action = Some(Action::Open(file.clone()));
+                            close = true;
+                        }
+                    }
+                }
+                ui.separator();
+                ui.horizontal_wrapped(|ui| {
+                    ui.label("Built-in rigs:");
+                    for rig in BUILTIN_RIGS {
+                        if ui.small_button(*rig).clicked() {
+                            action = Some(Action::Open(format!("builtin:{rig}")));
+                            close = true;
+                        }
+                    }
+                });
+            }
+        });
     if close || !open {
         *prompt = None;
     }

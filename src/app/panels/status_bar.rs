@@ -33,14 +33,18 @@ pub fn status_bar(ui: &mut Ui, view: &View, info: &StatusInfo) {
             None => ui.label(RichText::new("nothing selected").weak()),
         };
         ui.separator();
-        let file = info.file.map_or_else(|| format!("{} (not saved)", doc.name), |p| p.display().to_string());
+        let file = info.file.map_or_else(
+            || format!("{} (not saved)", doc.name),
+            |p| p.display().to_string(),
+        );
         ui.label(RichText::new(file).weak());
         if info.modified {
             ui.label(RichText::new("modified").italics());
         }
         ui.with_layout(egui::Layout::right_to_left(egui::Align::Center), |ui| {
             if let Some(ms) = info.frame_ms {
-                ui.label(format!("{ms:.2} ms/frame CPU")).on_hover_text("Smoothed CPU time of the editor's frames");
+                ui.label(format!("{ms:.2} ms/frame CPU"))
+                    .on_hover_text("Smoothed CPU time of the editor's frames");
             }
             ui.separator();
             ui.label(RichText::new(format!("{} undo steps", info.undo_steps)).weak());
