@@ -552,7 +552,7 @@ impl OssaApp {
                     self.notify(Level::Info, "Nothing to redo");
                 }
             }
-            Action::NewDocument(rig) => match io::builtin_document(&rig) {
+            Action::NewDocument(rig) => match io::load_document(&format!("builtin:{rig}")).ok() {
                 Some(doc) => self.replace_document(doc, None),
                 None => self.notify(Level::Error, format!("builtin:{rig}: no such built-in rig")),
             },
@@ -726,8 +726,8 @@ impl OssaApp {
 
 /// The document the editor starts on: the built-in humanoid.
 fn default_document() -> Document {
-    io::builtin_document("humanoid")
-        .unwrap_or_else(|| Document::new("humanoid", crate::model::rigs::humanoid()))
+    // `load_document` attaches the built-in body, so the humanoid starts skinned.
+    io::load_document("builtin:humanoid").ok().unwrap_or_else(|| Document::new("humanoid", crate::model::rigs::humanoid()))
 }
 
 /// The path to save back to for an opened `spec`: project files only (other formats are saved
