@@ -727,7 +727,9 @@ impl OssaApp {
 /// The document the editor starts on: the built-in humanoid.
 fn default_document() -> Document {
     // `load_document` attaches the built-in body, so the humanoid starts skinned.
-    io::load_document("builtin:humanoid").ok().unwrap_or_else(|| Document::new("humanoid", crate::model::rigs::humanoid()))
+    io::load_document("builtin:humanoid")
+        .ok()
+        .unwrap_or_else(|| Document::new("humanoid", crate::model::rigs::humanoid()))
 }
 
 /// The path to save back to for an opened `spec`: project files only (other formats are saved
