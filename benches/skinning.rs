@@ -1,5 +1,6 @@
 //! Skinning throughput: a 100,000-vertex mesh, four influences per vertex, positions and
-//! normals, on the humanoid skeleton in a random pose; LBS and DQS on one and two threads.
+//! normals, on the humanoid skeleton in a random pose; LBS and DQS, portable and AVX2 + FMA
+//! kernels, on one and two threads.
 //! Run: `cargo bench --bench skinning -- --warm-up-time 1 --measurement-time 3`.
 
 use std::time::Duration;
@@ -9,7 +10,7 @@ use glam::{Affine3A, Vec3};
 use ossa::model::fk;
 use ossa::model::mesh::{Geometry, Influences, Skin, SkinnedMesh};
 use ossa::model::rigs;
-use ossa::model::skinning::{Skinner, SkinningMethod};
+use ossa::model::skinning::{Kernels, Skinner, SkinningMethod};
 
 const VERTICES: usize = 100_000;
 
@@ -76,6 +77,10 @@ fn skinning(c: &mut Criterion) {
         }
     }
     let world = fk::world_transforms(&skeleton, &q);
+    let kernels: Vec<Kernels> = [Kernels::Portable, Kernels::Avx2Fma]
+        .into_iter()
+        .filter(|k| k.available())
+        .collect();
     let mut group = c.benchmark_group("skinning_100k_4_influences");
     group.throughput(Throughput::Elements(VERTICES as u64));
     for threads in [1, 2] {
@@ -83,62 +88,74 @@ fn skinning(c: &mut Criterion) {
             .num_threads(threads)
             .build()
             .expect("thread pool");
-        for method in [SkinningMethod::Lbs, SkinningMethod::Dqs] {
-            let mut skinner = Skinner::new();
-            // Each iteration runs inside the pool (a few microseconds of hand-off per 100k vertices).
-            group.bench_function(format!("{}_{threads}_thread", method.name()), |b| {
-                b.iter(|| {
-                    pool.install(|| {
-                        skinner.update(
-                            std::hint::black_box(&mesh),
-                            std::hint::black_box(&world),
-                            method,
-                        )
+        for &kernel in &kernels {
+            for method in [SkinningMethod::Lbs, SkinningMethod::Dqs] {
+                let mut skinner = Skinner::new();
+                skinner.set_kernels(kernel);
+                let name = format!("{}_{}_{threads}_thread", method.name(), kernel.name());
+                // Each iteration runs inside the pool (microseconds of hand-off per 100k vertices).
+                group.bench_function(name, |b| {
+                    b.iter(|| {
+                        pool.install(|| {
+                            skinner.update(
+                                std::hint::black_box(&mesh),
+                                std::hint::black_box(&world),
+                                method,
+                            )
+                        })
+                        .expect("skins")
                     })
-                    .expect("skins")
-                })
-            });
-            std::hint::black_box(&skinner.positions);
+                });
+                std::hint::black_box(&skinner.positions);
+            }
         }
     }
     group.finish();
-    // The same on one thread, timed by the thread's own CPU time (/proc/thread-self/schedstat):
-    // on a shared machine wall time also counts the time other processes hold the core.
+    // The same on one thread, timed by the thread's own CPU time: on a shared machine wall time
+    // also counts the time other processes hold the core.
     let mut group = c.benchmark_group("skinning_100k_4_influences_cpu_time");
     group.throughput(Throughput::Elements(VERTICES as u64));
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(1)
         .build()
         .expect("thread pool");
-    for method in [SkinningMethod::Lbs, SkinningMethod::Dqs] {
-        let mut skinner = Skinner::new();
-        group.bench_function(format!("{}_1_thread", method.name()), |b| {
-            b.iter_custom(|iterations| {
-                pool.install(|| {
-                    let start = thread_cpu_ns();
-                    for _ in 0..iterations {
-                        skinner
-                            .update(
-                                std::hint::black_box(&mesh),
-                                std::hint::black_box(&world),
-                                method,
-                            )
-                            .expect("skins");
-                    }
-                    Duration::from_nanos(thread_cpu_ns().saturating_sub(start))
+    for &kernel in &kernels {
+        for method in [SkinningMethod::Lbs, SkinningMethod::Dqs] {
+            let mut skinner = Skinner::new();
+            skinner.set_kernels(kernel);
+            let name = format!("{}_{}_1_thread", method.name(), kernel.name());
+            group.bench_function(name, |b| {
+                b.iter_custom(|iterations| {
+                    pool.install(|| {
+                        let start = thread_cpu_ns();
+                        for _ in 0..iterations {
+                            skinner
+                                .update(
+                                    std::hint::black_box(&mesh),
+                                    std::hint::black_box(&world),
+                                    method,
+                                )
+                                .expect("skins");
+                        }
+                        Duration::from_nanos(thread_cpu_ns().saturating_sub(start))
+                    })
                 })
-            })
-        });
+            });
+        }
     }
     group.finish();
 }
 
-/// CPU time of the calling thread, nanoseconds (Linux; 0 elsewhere).
+/// CPU time of the calling thread, nanoseconds (`CLOCK_THREAD_CPUTIME_ID`).
 fn thread_cpu_ns() -> u64 {
-    std::fs::read_to_string("/proc/thread-self/schedstat")
-        .ok()
-        .and_then(|s| s.split_whitespace().next().and_then(|v| v.parse().ok()))
-        .unwrap_or(0)
+    let mut t = libc::timespec {
+        tv_sec: 0,
+        tv_nsec: 0,
+    };
+    // SAFETY: `t` is a valid timespec for the call to fill in.
+    let ok = unsafe { libc::clock_gettime(libc::CLOCK_THREAD_CPUTIME_ID, &mut t) } == 0;
+    assert!(ok, "clock_gettime(CLOCK_THREAD_CPUTIME_ID) failed");
+    t.tv_sec as u64 * 1_000_000_000 + t.tv_nsec as u64
 }
 
 criterion_group!(benches, skinning);

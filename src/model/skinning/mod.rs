@@ -13,6 +13,8 @@
 //!
 //! [`Skinner`] owns the output buffers and the palette; after the first frame it allocates
 //! nothing. Above [`PARALLEL_MIN_VERTICES`] the vertices are split into chunks run by rayon.
+//! The vertex loops exist twice: portable glam code, and AVX2 + FMA intrinsics picked at run time
+//! on CPUs that have them ([`Kernels`]); tests hold the two to the same results.
 
 use glam::{Affine3A, Mat3A, Quat, Vec3, Vec3A, Vec4};
 use rayon::prelude::*;
@@ -25,6 +27,9 @@ pub const PARALLEL_MIN_VERTICES: usize = 16_384;
 
 /// Vertices per parallel work item.
 const CHUNK_VERTICES: usize = 4096;
+
+/// Palettes up to this many entries get a table of hemisphere signs for every pair (DQS, AVX2).
+const HEMISPHERE_TABLE_MAX: usize = 128;
 
 /// Palette entries whose scale/shear part differs from identity by less than this are rigid.
 const RIGID_TOLERANCE: f32 = 1e-4;
@@ -77,6 +82,7 @@ pub enum SkinningError {
 /// A rigid transform as a unit dual quaternion (`real` = rotation, `dual` = ½ t ⊗ real), both
 /// stored as `Vec4` (x, y, z, w) so that blending is plain SIMD arithmetic.
 #[derive(Copy, Clone, Debug, PartialEq)]
+#[repr(C)]
 struct DualQuat {
     real: Vec4,
     dual: Vec4,
@@ -113,19 +119,122 @@ fn cofactor(x: Vec3A, y: Vec3A, z: Vec3A) -> Mat3A {
     Mat3A::from_cols(y.cross(z), z.cross(x), x.cross(y))
 }
 
-/// Calls `$kernel::<$flag, K>(args)` with the influence count as the const `K` for the common
-/// counts, so that the inner loop is unrolled; other counts pass `K = 0` (count read at run time).
+/// Calls `kernel::<FLAG, K>(k, args)` (or `kernel::<K>(k, args)`) with the influence count as
+/// the const `K` for the common counts, so that the inner loop is unrolled; other counts pass
+/// `K = 0` (count read at run time).
 macro_rules! with_k {
-    ($k:expr, $kernel:ident, [$flag:expr], ($($arg:expr),*)) => {
+    ($k:expr, $kernel:ident $(::<$flag:tt>)? ($($arg:expr),*)) => {
         match $k {
-            1 => $kernel::<$flag, 1>(1, $($arg),*),
-            2 => $kernel::<$flag, 2>(2, $($arg),*),
-            3 => $kernel::<$flag, 3>(3, $($arg),*),
-            4 => $kernel::<$flag, 4>(4, $($arg),*),
-            8 => $kernel::<$flag, 8>(8, $($arg),*),
-            k => $kernel::<$flag, 0>(k, $($arg),*),
+            1 => $kernel::<$($flag,)? 1>(1, $($arg),*),
+            2 => $kernel::<$($flag,)? 2>(2, $($arg),*),
+            3 => $kernel::<$($flag,)? 3>(3, $($arg),*),
+            4 => $kernel::<$($flag,)? 4>(4, $($arg),*),
+            8 => $kernel::<$($flag,)? 8>(8, $($arg),*),
+            k => $kernel::<$($flag,)? 0>(k, $($arg),*),
         }
     };
+}
+
+#[cfg(target_arch = "x86_64")]
+mod avx2;
+mod portable;
+
+/// Which implementation of the vertex loops runs.
+#[derive(Copy, Clone, Debug, PartialEq, Eq)]
+pub enum Kernels {
+    /// Plain glam (SSE2 on x86_64): runs on every CPU.
+    Portable,
+    /// AVX2 + FMA intrinsics, on x86_64 CPUs that have both.
+    Avx2Fma,
+}
+
+impl Kernels {
+    /// The fastest kernels this CPU runs.
+    pub fn detect() -> Kernels {
+        if Kernels::Avx2Fma.available() {
+            Kernels::Avx2Fma
+        } else {
+            Kernels::Portable
+        }
+    }
+
+    /// Whether this CPU runs these kernels.
+    pub fn available(self) -> bool {
+        self.resolve().is_some()
+    }
+
+    /// `portable` or `avx2+fma`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Kernels::Portable => "portable",
+            Kernels::Avx2Fma => "avx2+fma",
+        }
+    }
+
+    fn resolve(self) -> Option<Cpu> {
+        match self {
+            Kernels::Portable => Some(Cpu::Portable),
+            #[cfg(target_arch = "x86_64")]
+            Kernels::Avx2Fma => avx2::Avx2Fma::detect().map(Cpu::Avx2Fma),
+            #[cfg(not(target_arch = "x86_64"))]
+            Kernels::Avx2Fma => None,
+        }
+    }
+}
+
+impl Default for Kernels {
+    fn default() -> Kernels {
+        Kernels::detect()
+    }
+}
+
+/// [`Kernels`] checked against this CPU: what the vertex loops dispatch on.
+#[derive(Copy, Clone, Debug)]
+enum Cpu {
+    Portable,
+    #[cfg(target_arch = "x86_64")]
+    Avx2Fma(avx2::Avx2Fma),
+}
+
+impl Cpu {
+    /// LBS of one chunk; see [`portable::lbs`].
+    fn lbs(
+        self,
+        input: &Input,
+        palette: &[Affine3A],
+        normal_palette: &[Affine3A],
+        start: usize,
+        out_p: &mut [Vec3],
+        out_n: &mut [Vec3],
+    ) {
+        match self {
+            Cpu::Portable => portable::lbs(input, palette, normal_palette, start, out_p, out_n),
+            #[cfg(target_arch = "x86_64")]
+            Cpu::Avx2Fma(cpu) => cpu.lbs(input, palette, normal_palette, start, out_p, out_n),
+        }
+    }
+
+    /// DQS of one chunk; see [`portable::dqs`]. The AVX2 loop covers rigid palettes.
+    #[allow(clippy::too_many_arguments)]
+    fn dqs(
+        self,
+        input: &Input,
+        dual: &[DualQuat],
+        hemisphere: &[f32],
+        shear: &[Mat3A],
+        shear_cofactor: &[Mat3A],
+        start: usize,
+        out_p: &mut [Vec3],
+        out_n: &mut [Vec3],
+    ) {
+        match self {
+            #[cfg(target_arch = "x86_64")]
+            Cpu::Avx2Fma(cpu) if shear.is_empty() => {
+                cpu.dqs(input, dual, hemisphere, start, out_p, out_n)
+            }
+            _ => portable::dqs(input, dual, shear, shear_cofactor, start, out_p, out_n),
+        }
+    }
 }
 
 /// Reusable skinning state: output buffers (`positions`, `normals`, world space, in the mesh's
@@ -136,17 +245,33 @@ pub struct Skinner {
     pub positions: Vec<Vec3>,
     /// Skinned unit normals, world space.
     pub normals: Vec<Vec3>,
+    kernels: Kernels,
     palette: Vec<Affine3A>,
-    normal_palette: Vec<Mat3A>,
+    normal_palette: Vec<Affine3A>,
     dual: Vec<DualQuat>,
+    hemisphere: Vec<f32>,
     shear: Vec<Mat3A>,
     shear_cofactor: Vec<Mat3A>,
 }
 
 impl Skinner {
-    /// An empty skinner (buffers grow on the first update).
+    /// An empty skinner with the fastest kernels this CPU runs (buffers grow on the first update).
     pub fn new() -> Skinner {
         Skinner::default()
+    }
+
+    /// Switches to `kernels`; returns `false` (and keeps the current ones) when this CPU cannot run them.
+    pub fn set_kernels(&mut self, kernels: Kernels) -> bool {
+        let ok = kernels.available();
+        if ok {
+            self.kernels = kernels;
+        }
+        ok
+    }
+
+    /// The kernels in use.
+    pub fn kernels(&self) -> Kernels {
+        self.kernels
     }
 
     /// Skins `mesh` with its own method (see [`Skinner::update`]).
@@ -192,33 +317,22 @@ impl Skinner {
             weights: mesh.influences().weights(),
             k: mesh.influences().per_vertex(),
         };
+        let cpu = self.kernels.resolve().unwrap_or(Cpu::Portable);
         match method {
             SkinningMethod::Lbs => {
                 // Normals follow the blended linear part when every entry is a rotation times a
                 // uniform scale (the usual case); otherwise each entry's cofactor is blended.
-                let conformal = self.palette.iter().all(|m| is_conformal(m.matrix3));
-                let palette = &self.palette[..];
-                if conformal {
-                    run_chunks(&mut self.positions, &mut self.normals, |start, p, nrm| {
-                        with_k!(input.k, lbs, [false], (&input, palette, &[], start, p, nrm))
-                    });
-                } else {
-                    self.normal_palette.clear();
-                    self.normal_palette.extend(
-                        self.palette.iter().map(|m| {
-                            cofactor(m.matrix3.x_axis, m.matrix3.y_axis, m.matrix3.z_axis)
-                        }),
-                    );
-                    let normal_palette = &self.normal_palette[..];
-                    run_chunks(&mut self.positions, &mut self.normals, |start, p, nrm| {
-                        with_k!(
-                            input.k,
-                            lbs,
-                            [true],
-                            (&input, palette, normal_palette, start, p, nrm)
-                        )
-                    });
+                self.normal_palette.clear();
+                if !self.palette.iter().all(|m| is_conformal(m.matrix3)) {
+                    self.normal_palette.extend(self.palette.iter().map(|m| {
+                        let l = m.matrix3;
+                        Affine3A::from_mat3(cofactor(l.x_axis, l.y_axis, l.z_axis).into())
+                    }));
                 }
+                let (palette, normal_palette) = (&self.palette[..], &self.normal_palette[..]);
+                run_chunks(&mut self.positions, &mut self.normals, |start, p, n| {
+                    cpu.lbs(&input, palette, normal_palette, start, p, n)
+                });
             }
             SkinningMethod::Dqs => {
                 self.dual.clear();
@@ -234,27 +348,25 @@ impl Skinner {
                     self.shear_cofactor
                         .push(cofactor(shear.x_axis, shear.y_axis, shear.z_axis));
                 }
-                let dual = &self.dual[..];
                 if rigid {
-                    run_chunks(&mut self.positions, &mut self.normals, |start, p, nrm| {
-                        with_k!(
-                            input.k,
-                            dqs,
-                            [false],
-                            (&input, dual, &[], &[], start, p, nrm)
-                        )
-                    });
-                } else {
-                    let (shear, cof) = (&self.shear[..], &self.shear_cofactor[..]);
-                    run_chunks(&mut self.positions, &mut self.normals, |start, p, nrm| {
-                        with_k!(
-                            input.k,
-                            dqs,
-                            [true],
-                            (&input, dual, shear, cof, start, p, nrm)
-                        )
-                    });
+                    // Empty shear lists select the rigid loops.
+                    self.shear.clear();
+                    self.shear_cofactor.clear();
                 }
+                // (Read by the AVX2 loop; a few hundred dot products for a typical skin.)
+                self.hemisphere.clear();
+                if rigid && self.dual.len() <= HEMISPHERE_TABLE_MAX {
+                    let dual = &self.dual;
+                    self.hemisphere.extend(dual.iter().flat_map(|a| {
+                        dual.iter()
+                            .map(move |b| if a.real.dot(b.real) < 0.0 { -1.0 } else { 1.0 })
+                    }));
+                }
+                let (dual, hemisphere) = (&self.dual[..], &self.hemisphere[..]);
+                let (shear, cof) = (&self.shear[..], &self.shear_cofactor[..]);
+                run_chunks(&mut self.positions, &mut self.normals, |start, p, n| {
+                    cpu.dqs(&input, dual, hemisphere, shear, cof, start, p, n)
+                });
             }
         }
         Ok(())
@@ -300,166 +412,6 @@ fn is_conformal(l: Mat3A) -> bool {
         && x.dot(y).abs() <= tol
         && y.dot(z).abs() <= tol
         && z.dot(x).abs() <= tol
-}
-
-/// `1/√x` for `x > 0` to about 1e-7 relative: the SSE estimate refined by one Newton step
-/// (several times cheaper than a square root and a division).
-#[inline(always)]
-fn inverse_sqrt(x: f32) -> f32 {
-    #[cfg(target_arch = "x86_64")]
-    {
-        use std::arch::x86_64::{_mm_cvtss_f32, _mm_rsqrt_ss, _mm_set_ss};
-        // SAFETY: SSE is part of the x86_64 baseline, so these intrinsics are always available.
-        let y = unsafe { _mm_cvtss_f32(_mm_rsqrt_ss(_mm_set_ss(x))) };
-        y * (1.5 - 0.5 * x * y * y)
-    }
-    #[cfg(not(target_arch = "x86_64"))]
-    {
-        1.0 / x.sqrt()
-    }
-}
-
-/// `v / |v|`, and zero for a zero vector.
-#[inline(always)]
-fn normalize_fast(v: Vec3A) -> Vec3A {
-    v * inverse_sqrt(v.length_squared().max(1e-30))
-}
-
-/// Linear blend skinning of the vertices `start..start + out_p.len()`; with `COFACTOR`, normals
-/// blend `normal_palette` (per-entry cofactors) instead of using the blended matrix.
-#[allow(clippy::too_many_arguments)]
-#[inline(always)]
-fn lbs<const COFACTOR: bool, const K: usize>(
-    k: usize,
-    input: &Input,
-    palette: &[Affine3A],
-    normal_palette: &[Mat3A],
-    start: usize,
-    out_p: &mut [Vec3],
-    out_n: &mut [Vec3],
-) {
-    let k = if K == 0 { k } else { K };
-    let end = start + out_p.len();
-    let joints = input.joints[start * k..end * k].chunks_exact(k);
-    let weights = input.weights[start * k..end * k].chunks_exact(k);
-    let vertices = input.positions[start..end]
-        .iter()
-        .zip(&input.normals[start..end]);
-    for ((((p, n), (js, ws)), op), on) in vertices
-        .zip(joints.zip(weights))
-        .zip(out_p.iter_mut())
-        .zip(out_n.iter_mut())
-    {
-        // The first influence initializes the sums (adding to zero would cost an add each).
-        let (m, w) = (&palette[usize::from(js[0])], ws[0]);
-        let (mut x, mut y, mut z) = (
-            m.matrix3.x_axis * w,
-            m.matrix3.y_axis * w,
-            m.matrix3.z_axis * w,
-        );
-        let mut t = m.translation * w;
-        let (mut nx, mut ny, mut nz) = (Vec3A::ZERO, Vec3A::ZERO, Vec3A::ZERO);
-        if COFACTOR {
-            let c = &normal_palette[usize::from(js[0])];
-            (nx, ny, nz) = (c.x_axis * w, c.y_axis * w, c.z_axis * w);
-        }
-        for s in 1..k {
-            let j = usize::from(js[s]);
-            let m = &palette[j];
-            let w = ws[s];
-            x += m.matrix3.x_axis * w;
-            y += m.matrix3.y_axis * w;
-            z += m.matrix3.z_axis * w;
-            t += m.translation * w;
-            if COFACTOR {
-                let c = &normal_palette[j];
-                nx += c.x_axis * w;
-                ny += c.y_axis * w;
-                nz += c.z_axis * w;
-            }
-        }
-        *op = Vec3::from(x * p.x + y * p.y + z * p.z + t);
-        let normal = if COFACTOR {
-            nx * n.x + ny * n.y + nz * n.z
-        } else {
-            x * n.x + y * n.y + z * n.z
-        };
-        *on = Vec3::from(normalize_fast(normal));
-    }
-}
-
-/// `|q|² · R(q) v` for a quaternion `q` (x, y, z, w) of any length: with the blended, not yet
-/// normalized real part this avoids a square root (divide by `|q|²` afterwards).
-#[inline(always)]
-fn rotate_scaled(q: Vec4, v: Vec3A) -> Vec3A {
-    let u = Vec3A::from(q.truncate());
-    let w = q.w;
-    v * (w * w - u.dot(u)) + u * (2.0 * u.dot(v)) + u.cross(v) * (2.0 * w)
-}
-
-/// Dual-quaternion skinning of the vertices `start..start + out_p.len()`; with `SHEAR`, the
-/// per-joint scale/shear matrices are blended first.
-#[allow(clippy::too_many_arguments)]
-#[inline(always)]
-fn dqs<const SHEAR: bool, const K: usize>(
-    k: usize,
-    input: &Input,
-    dual: &[DualQuat],
-    shear: &[Mat3A],
-    shear_cofactor: &[Mat3A],
-    start: usize,
-    out_p: &mut [Vec3],
-    out_n: &mut [Vec3],
-) {
-    let k = if K == 0 { k } else { K };
-    let end = start + out_p.len();
-    let joints = input.joints[start * k..end * k].chunks_exact(k);
-    let weights = input.weights[start * k..end * k].chunks_exact(k);
-    let vertices = input.positions[start..end]
-        .iter()
-        .zip(&input.normals[start..end]);
-    for ((((p, n), (js, ws)), op), on) in vertices
-        .zip(joints.zip(weights))
-        .zip(out_p.iter_mut())
-        .zip(out_n.iter_mut())
-    {
-        let first = &dual[usize::from(js[0])];
-        let pivot = first.real;
-        let (mut real, mut du) = (first.real * ws[0], first.dual * ws[0]);
-        let mut p = Vec3A::from(*p);
-        let mut n = Vec3A::from(*n);
-        if SHEAR {
-            let (mut sp, mut sn) = (Vec3A::ZERO, Vec3A::ZERO);
-            for s in 0..k {
-                let j = usize::from(js[s]);
-                sp += shear[j].mul_vec3a(p) * ws[s];
-                sn += shear_cofactor[j].mul_vec3a(n) * ws[s];
-            }
-            p = sp;
-            n = sn;
-        }
-        for s in 1..k {
-            let d = &dual[usize::from(js[s])];
-            // Into the pivot's hemisphere, without a branch.
-            let w = ws[s].copysign(d.real.dot(pivot));
-            real += d.real * w;
-            du += d.dual * w;
-        }
-        // Weights are positive and sum to 1 and every real part sits in one hemisphere, so
-        // |real| ≥ the largest weight ≥ 1/k: the division is safe.
-        let inv_len2 = 1.0 / real.length_squared();
-        let rv = Vec3A::from(real.truncate());
-        let dv = Vec3A::from(du.truncate());
-        let translation = (dv * real.w - rv * du.w + rv.cross(dv)) * (2.0 * inv_len2);
-        *op = Vec3::from(rotate_scaled(real, p) * inv_len2 + translation);
-        let normal = rotate_scaled(real, n) * inv_len2;
-        // A rotation keeps unit normals unit; after a shear they need normalizing.
-        *on = Vec3::from(if SHEAR {
-            normalize_fast(normal)
-        } else {
-            normal
-        });
-    }
 }
 
 #[cfg(test)]
