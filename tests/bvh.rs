@@ -49,8 +49,8 @@ fn test_simple_imports_two_joints_and_two_frames() {
     let clip = doc.clip.as_ref().unwrap_or_else(|| panic!("a clip"));
     assert!((clip.frame_rate - 30.0).abs() < 1e-6);
     assert!((clip.duration - 0.033333333).abs() < 1e-12);
-    for d in 0..9 {
-        assert_eq!(clip.curve(d).map(|c| c.len()), Some(2), "{}", dof_names[d]);
+    for (d, name) in dof_names.iter().enumerate().take(9) {
+        assert_eq!(clip.curve(d).map(|c| c.len()), Some(2), "{name}");
     }
     // Frame 1: every channel is 1 (positions in file units, rotations 1° → radians).
     let q = clip.sample(&doc.pose, clip.time_of_frame(1));

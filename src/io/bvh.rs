@@ -372,7 +372,7 @@ fn parse_inner(text: &str, name: &str) -> Result<Document, String> {
     tokens.expect("Time:")?;
     let time_line = tokens.line();
     let frame_time = tokens.number("Frame Time")?;
-    if !(frame_time > 0.0) {
+    if frame_time.is_nan() || frame_time <= 0.0 {
         return Err(format!(
             "line {time_line}: Frame Time {frame_time} is not positive"
         ));

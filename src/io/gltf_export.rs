@@ -113,7 +113,7 @@ pub fn export(
     let binary_views = std::mem::take(&mut w.views);
     put("accessors", std::mem::take(&mut w.accessors));
     put("bufferViews", binary_views);
-    while w.bin.len() % 4 != 0 {
+    while !w.bin.len().is_multiple_of(4) {
         w.bin.push(0);
     }
     if !w.bin.is_empty() {
@@ -149,7 +149,7 @@ const UNSIGNED_INT: u32 = 5125;
 impl Writer {
     /// Appends `bytes` as a buffer view (4-byte aligned); returns its index.
     fn view(&mut self, bytes: &[u8], target: Option<u32>) -> usize {
-        while self.bin.len() % 4 != 0 {
+        while !self.bin.len().is_multiple_of(4) {
             self.bin.push(0);
         }
         let mut v = json!({"buffer": 0, "byteOffset": self.bin.len(), "byteLength": bytes.len()});
@@ -712,7 +712,7 @@ fn bake(
 
 /// A GLB container: header, JSON chunk (space padded), BIN chunk (zero padded) when not empty.
 fn glb(mut json: Vec<u8>, bin: Vec<u8>) -> Vec<u8> {
-    while json.len() % 4 != 0 {
+    while !json.len().is_multiple_of(4) {
         json.push(b' ');
     }
     let bin_chunk = if bin.is_empty() { 0 } else { 8 + bin.len() };

@@ -47,7 +47,7 @@ impl GrowableBuffer {
         element_size: u64,
     ) -> u64 {
         debug_assert!(
-            element_size > 0 && element_size % wgpu::COPY_BUFFER_ALIGNMENT == 0,
+            element_size > 0 && element_size.is_multiple_of(wgpu::COPY_BUFFER_ALIGNMENT),
             "elements must be 4-byte multiples"
         );
         let element_size = element_size.max(wgpu::COPY_BUFFER_ALIGNMENT);

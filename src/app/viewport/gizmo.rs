@@ -261,11 +261,11 @@ impl Gizmo {
         let pick_color =
             |handle: Handle, base: Rgba| if active == Some(handle) { ACTIVE } else { base };
         let width = |handle: Handle| if active == Some(handle) { 4.0 } else { 2.5 };
-        for i in 0..self.ring_count {
+        for (i, &color) in colors.iter().enumerate().take(self.ring_count) {
             let base = if self.ring_count == 1 {
                 hinge_color(self.rings[0], self.joint_rotation)
             } else {
-                colors[i]
+                color
             };
             lines.circle(
                 self.center,
@@ -291,12 +291,12 @@ impl Gizmo {
             };
             lines.circle(self.center, view, self.radius, trackball, 1.0);
         }
-        for i in 0..self.arrow_count {
+        for (i, &color) in colors.iter().enumerate().take(self.arrow_count) {
             let (a, b) = self.arrow_ends(i);
             let base = if self.arrow_count == 1 {
                 super::draw_bones::JOINT_AXIS
             } else {
-                colors[i]
+                color
             };
             let color = pick_color(Handle::Arrow(i), base);
             lines.wide_line(a, b, color, width(Handle::Arrow(i)));

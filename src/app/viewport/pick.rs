@@ -98,7 +98,7 @@ fn pick_one(
     };
     let along = closest_fraction(head_px, tail_px, cursor);
     let distance_px = cursor.distance(head_px.lerp(tail_px, along));
-    if !(distance_px <= tolerance) {
+    if distance_px.is_nan() || distance_px > tolerance {
         return None;
     }
     let point = head.lerp(tail, along);

@@ -218,7 +218,7 @@ impl Clip {
 
     /// Clip time for a playback time: wrapped into `[0, duration)` when looping, else clamped.
     pub fn wrap_time(&self, time: f64) -> f64 {
-        if !(self.duration > 0.0) {
+        if self.duration.is_nan() || self.duration <= 0.0 {
             return 0.0;
         }
         if self.looping {
