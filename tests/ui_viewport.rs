@@ -441,23 +441,29 @@ fn measure_viewport_frame_times() {
     h.step();
     button(&h, grab, true);
     h.step();
-    let mut per_frame = Vec::new();
+    let (mut per_frame, mut whole_frame) = (Vec::new(), Vec::new());
     for i in 1..=60 {
         let at = grab + egui::vec2(-(i as f32), -(i as f32) * 1.5);
         h.hover_at(at);
+        let started = std::time::Instant::now();
         h.step();
+        let step_ms = started.elapsed().as_secs_f32() * 1e3;
         let t = h.state().viewport().timings();
-        per_frame.push(t.fill_ms + t.skin_ms);
+        per_frame.push(t.last_ms.fill + t.last_ms.skin);
+        // The frame without the render submit, which on lavapipe is the software GPU's work.
+        whole_frame.push(step_ms - t.last_ms.render);
     }
     button(&h, grab, false);
     h.step();
     per_frame.sort_by(f32::total_cmp);
+    whole_frame.sort_by(f32::total_cmp);
     let t = h.state().viewport().timings();
     println!(
-        "{vertices}-vertex skinned mesh under IK drag: fill {:.3} ms, skinning + vertex upload {:.3} ms, render submit {:.3} ms (smoothed); median fill + skinning {:.3} ms",
+        "{vertices}-vertex skinned mesh under IK drag: fill {:.3} ms, skinning + vertex upload {:.3} ms, render submit {:.3} ms (smoothed); median fill + skinning {:.3} ms; median frame without the render submit (UI, IK, FK, skinning, drawing) {:.3} ms",
         t.fill_ms,
         t.skin_ms,
         t.render_ms,
-        per_frame[per_frame.len() / 2]
+        per_frame[per_frame.len() / 2],
+        whole_frame[whole_frame.len() / 2]
     );
 }

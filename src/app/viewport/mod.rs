@@ -93,8 +93,21 @@ pub struct FrameTimings {
     /// Uploading, encoding and submitting the render passes, milliseconds (on a software
     /// rasterizer this includes rendering).
     pub render_ms: f32,
+    /// The last frame's `fill_ms`, `skin_ms` and `render_ms`, unsmoothed.
+    pub last_ms: LastFrameMs,
     /// Frames measured.
     pub frames: u64,
+}
+
+/// One frame's viewport timings, milliseconds.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct LastFrameMs {
+    /// Filling the draw lists and skinning.
+    pub fill: f32,
+    /// Skinning and writing vertices.
+    pub skin: f32,
+    /// Uploading, encoding and submitting.
+    pub render: f32,
 }
 
 impl FrameTimings {
@@ -103,6 +116,11 @@ impl FrameTimings {
         self.fill_ms += (fill_ms - self.fill_ms) * k;
         self.skin_ms += (skin_ms - self.skin_ms) * k;
         self.render_ms += (render_ms - self.render_ms) * k;
+        self.last_ms = LastFrameMs {
+            fill: fill_ms,
+            skin: skin_ms,
+            render: render_ms,
+        };
         self.frames += 1;
     }
 }
