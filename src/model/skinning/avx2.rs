@@ -182,10 +182,13 @@ fn lbs_kernel<const COFACTOR: bool, const K: usize>(
 ) {
     let k = if K == 0 { k } else { K };
     let len = out_p.len();
-    let end = start + len;
-    let joints = &input.joints[start * k..end * k];
-    let weights = &input.weights[start * k..end * k];
-    let (positions, normals) = (&input.positions[start..end], &input.normals[start..end]);
+    let Input {
+        positions,
+        normals,
+        joints,
+        weights,
+        ..
+    } = input.chunk(k, start, len);
     let out_n = &mut out_n[..len];
     // Lane selector: [v.x ×4 | v.y ×4].
     let sel_xy = _mm256_setr_epi32(0, 0, 0, 0, 1, 1, 1, 1);
@@ -319,10 +322,13 @@ fn dqs_kernel<const TABLE: bool, const K: usize>(
 ) {
     let k = if K == 0 { k } else { K };
     let len = out_p.len();
-    let end = start + len;
-    let joints = &input.joints[start * k..end * k];
-    let weights = &input.weights[start * k..end * k];
-    let (positions, normals) = (&input.positions[start..end], &input.normals[start..end]);
+    let Input {
+        positions,
+        normals,
+        joints,
+        weights,
+        ..
+    } = input.chunk(k, start, len);
     let out_n = &mut out_n[..len];
     let sign_bit = _mm_set1_ps(-0.0);
     for i in 0..len {

@@ -383,6 +383,22 @@ struct Input<'a> {
     k: usize,
 }
 
+impl<'a> Input<'a> {
+    /// The arrays of the vertices `start..start + len` (`k`: the influence count, as a kernel
+    /// knows it).
+    #[inline(always)]
+    fn chunk(&self, k: usize, start: usize, len: usize) -> Input<'a> {
+        let end = start + len;
+        Input {
+            positions: &self.positions[start..end],
+            normals: &self.normals[start..end],
+            joints: &self.joints[start * k..end * k],
+            weights: &self.weights[start * k..end * k],
+            k,
+        }
+    }
+}
+
 /// Runs `kernel(first_vertex, positions_chunk, normals_chunk)` over the whole output, in parallel
 /// chunks for large meshes.
 fn run_chunks(

@@ -91,12 +91,9 @@ fn lbs_kernel<const COFACTOR: bool, const K: usize>(
     out_n: &mut [Vec3],
 ) {
     let k = if K == 0 { k } else { K };
-    let end = start + out_p.len();
-    let joints = input.joints[start * k..end * k].chunks_exact(k);
-    let weights = input.weights[start * k..end * k].chunks_exact(k);
-    let vertices = input.positions[start..end]
-        .iter()
-        .zip(&input.normals[start..end]);
+    let v = input.chunk(k, start, out_p.len());
+    let (joints, weights) = (v.joints.chunks_exact(k), v.weights.chunks_exact(k));
+    let vertices = v.positions.iter().zip(v.normals);
     for ((((p, n), (js, ws)), op), on) in vertices
         .zip(joints.zip(weights))
         .zip(out_p.iter_mut())
@@ -164,12 +161,9 @@ fn dqs_kernel<const SHEAR: bool, const K: usize>(
     out_n: &mut [Vec3],
 ) {
     let k = if K == 0 { k } else { K };
-    let end = start + out_p.len();
-    let joints = input.joints[start * k..end * k].chunks_exact(k);
-    let weights = input.weights[start * k..end * k].chunks_exact(k);
-    let vertices = input.positions[start..end]
-        .iter()
-        .zip(&input.normals[start..end]);
+    let v = input.chunk(k, start, out_p.len());
+    let (joints, weights) = (v.joints.chunks_exact(k), v.weights.chunks_exact(k));
+    let vertices = v.positions.iter().zip(v.normals);
     for ((((p, n), (js, ws)), op), on) in vertices
         .zip(joints.zip(weights))
         .zip(out_p.iter_mut())
