@@ -9,21 +9,10 @@ use ossa::model::animation::{
     Clip, Curve, Interpolation, Key, RotationInterpolation, RotationKey, RotationTrack,
 };
 use ossa::model::joint::{Chart, Joint};
+use ossa::model::random::Rng;
 use ossa::model::rigs;
 use ossa::model::rotation::EulerOrder;
 use ossa::model::skeleton::{Bone, Skeleton};
-
-/// xorshift64 in [0, 1).
-struct Rng(u64);
-
-impl Rng {
-    fn next(&mut self) -> f64 {
-        self.0 ^= self.0 << 13;
-        self.0 ^= self.0 >> 7;
-        self.0 ^= self.0 << 17;
-        (self.0 >> 11) as f64 / (1u64 << 53) as f64
-    }
-}
 
 /// 20 ball joints on an Euler chart: 60 coordinates.
 fn skeleton_60() -> Skeleton {
@@ -53,8 +42,8 @@ fn clip_60(interpolation: Interpolation, rng: &mut Rng) -> (Skeleton, Clip) {
         let mut t = 0.0;
         let keys: Vec<Key> = (0..1000)
             .map(|_| {
-                t += 0.01 + 0.05 * rng.next();
-                Key::new(t, rng.next() * 6.0 - 3.0).with_interpolation(interpolation)
+                t += 0.01 + 0.05 * rng.next_f64();
+                Key::new(t, rng.next_f64() * 6.0 - 3.0).with_interpolation(interpolation)
             })
             .collect();
         *clip.curve_mut(d).unwrap() = Curve::from_keys(keys).unwrap();
@@ -64,13 +53,13 @@ fn clip_60(interpolation: Interpolation, rng: &mut Rng) -> (Skeleton, Clip) {
 }
 
 fn bench_sampling(c: &mut Criterion) {
-    let mut rng = Rng(0x1234_5678);
+    let mut rng = Rng::new(0x1234_5678);
     for (name, interpolation) in [
         ("bezier", Interpolation::Bezier),
         ("linear", Interpolation::Linear),
     ] {
         let (skeleton, clip) = clip_60(interpolation, &mut rng);
-        let times: Vec<f64> = (0..4096).map(|_| rng.next() * clip.duration).collect();
+        let times: Vec<f64> = (0..4096).map(|_| rng.next_f64() * clip.duration).collect();
         let mut q = skeleton.rest_pose();
         let mut i = 0;
         c.bench_function(
@@ -95,10 +84,15 @@ fn bench_sampling(c: &mut Criterion) {
             let mut time = 0.0;
             let keys: Vec<RotationKey> = (0..1000)
                 .map(|_| {
-                    time += 0.02 + 0.02 * rng.next();
-                    let axis = DVec3::new(rng.next() - 0.5, rng.next() - 0.5, rng.next() - 0.5)
-                        .normalize_or(DVec3::Z);
-                    let mut k = RotationKey::new(time, DQuat::from_axis_angle(axis, rng.next()));
+                    time += 0.02 + 0.02 * rng.next_f64();
+                    let axis = DVec3::new(
+                        rng.next_f64() - 0.5,
+                        rng.next_f64() - 0.5,
+                        rng.next_f64() - 0.5,
+                    )
+                    .normalize_or(DVec3::Z);
+                    let mut k =
+                        RotationKey::new(time, DQuat::from_axis_angle(axis, rng.next_f64()));
                     k.interpolation = interpolation;
                     k
                 })
@@ -106,7 +100,7 @@ fn bench_sampling(c: &mut Criterion) {
             *clip.track_mut(t).unwrap() = RotationTrack::from_keys(keys).unwrap();
         }
         clip.duration = clip.last_key_time();
-        let times: Vec<f64> = (0..4096).map(|_| rng.next() * clip.duration).collect();
+        let times: Vec<f64> = (0..4096).map(|_| rng.next_f64() * clip.duration).collect();
         let mut q = skeleton.rest_pose();
         let mut i = 0;
         let name = if n == 0 { "squad" } else { "slerp" };

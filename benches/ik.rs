@@ -7,39 +7,15 @@ use std::time::Instant;
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use glam::{Affine3A, Vec3};
-use ossa::model::dofs;
 use ossa::model::fk;
 use ossa::model::ik::{Effector, IkSettings, IkSolver, Solver};
-use ossa::model::joint::{DofKind, Joint};
+use ossa::model::random::Rng;
 use ossa::model::rigs;
 use ossa::model::skeleton::Skeleton;
 
-/// A tiny deterministic generator (xorshift) for reproducible targets.
-struct Rng(u64);
-impl Rng {
-    fn range(&mut self, a: f64, b: f64) -> f64 {
-        self.0 ^= self.0 << 13;
-        self.0 ^= self.0 >> 7;
-        self.0 ^= self.0 << 17;
-        a + (b - a) * ((self.0 >> 11) as f64 / (1u64 << 53) as f64)
-    }
-}
-
 /// A random pose within limits with the root at rest (so a locked root can reach it).
 fn random_pose(s: &Skeleton, rng: &mut Rng) -> Vec<f64> {
-    let mut q: Vec<f64> = s
-        .layout()
-        .dofs()
-        .iter()
-        .map(|d| match (&s.bones()[d.bone].joint, d.min, d.max) {
-            (Joint::Free { .. }, _, _) => d.rest,
-            (_, Some(a), Some(b)) => rng.range(a, b),
-            _ if d.kind == DofKind::QuaternionComponent => rng.range(-1.0, 1.0),
-            _ => rng.range(-3.0, 3.0),
-        })
-        .collect();
-    dofs::enforce_limits(s.layout(), s.bones(), &mut q);
-    q
+    ossa::model::random::random_pose(s, rng, true)
 }
 
 fn origin(s: &Skeleton, q: &[f64], bone: usize) -> Vec3 {
@@ -133,7 +109,7 @@ fn bench_humanoid(c: &mut Criterion) {
     });
 
     // From the rest pose to targets made by FK of random poses.
-    let mut rng = Rng(2024);
+    let mut rng = Rng::new(2024);
     let targets: Vec<[Vec3; 2]> = (0..64)
         .map(|_| {
             let truth = random_pose(&s, &mut rng);
@@ -187,7 +163,7 @@ fn bench_humanoid(c: &mut Criterion) {
 fn bench_tentacle(c: &mut Criterion) {
     let s = rigs::tentacle();
     let tip = s.bone_index("tip").unwrap();
-    let mut rng = Rng(7);
+    let mut rng = Rng::new(7);
     let targets: Vec<Vec3> = (0..100)
         .map(|_| origin(&s, &random_pose(&s, &mut rng), tip))
         .collect();

@@ -9,37 +9,44 @@ use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use glam::{Affine3A, Vec3};
 use ossa::model::fk;
 use ossa::model::mesh::{Geometry, Influences, Skin, SkinnedMesh};
+use ossa::model::random::Rng;
 use ossa::model::rigs;
 use ossa::model::skinning::{Kernels, Skinner, SkinningMethod};
 
 const VERTICES: usize = 100_000;
 
-struct Rng(u64);
-impl Rng {
-    fn next(&mut self) -> f32 {
-        self.0 ^= self.0 << 13;
-        self.0 ^= self.0 >> 7;
-        self.0 ^= self.0 << 17;
-        (self.0 >> 40) as f32 / (1u64 << 24) as f32
-    }
-}
-
 /// A random mesh bound to `bones` bones with four distinct influences per vertex.
 fn mesh(bones: usize, world_at_rest: &[Affine3A]) -> SkinnedMesh {
-    let mut rng = Rng(0x2545_F491_4F6C_DD1D);
+    let mut rng = Rng::new(0x2545_F491_4F6C_DD1D);
     let positions: Vec<Vec3> = (0..VERTICES)
-        .map(|_| Vec3::new(rng.next() - 0.5, rng.next() * 1.8, rng.next() - 0.5))
+        .map(|_| {
+            Vec3::new(
+                (rng.next_f64() as f32) - 0.5,
+                (rng.next_f64() as f32) * 1.8,
+                (rng.next_f64() as f32) - 0.5,
+            )
+        })
         .collect();
     let normals: Vec<Vec3> = (0..VERTICES)
         .map(|_| {
-            Vec3::new(rng.next() - 0.5, rng.next() - 0.5, rng.next() - 0.5).normalize_or(Vec3::Y)
+            Vec3::new(
+                (rng.next_f64() as f32) - 0.5,
+                (rng.next_f64() as f32) - 0.5,
+                (rng.next_f64() as f32) - 0.5,
+            )
+            .normalize_or(Vec3::Y)
         })
         .collect();
     let lists: Vec<Vec<(u16, f32)>> = (0..VERTICES)
         .map(|_| {
-            let first = (rng.next() * bones as f32) as usize % bones;
+            let first = ((rng.next_f64() as f32) * bones as f32) as usize % bones;
             (0..4)
-                .map(|k| (((first + k * 3) % bones) as u16, 0.1 + rng.next()))
+                .map(|k| {
+                    (
+                        ((first + k * 3) % bones) as u16,
+                        0.1 + (rng.next_f64() as f32),
+                    )
+                })
                 .collect()
         })
         .collect();
@@ -70,10 +77,10 @@ fn skinning(c: &mut Criterion) {
     let rest = fk::world_transforms(&skeleton, &skeleton.rest_pose());
     let mesh = mesh(skeleton.len(), &rest);
     let mut q = skeleton.rest_pose();
-    let mut rng = Rng(42);
+    let mut rng = Rng::new(42);
     for (v, d) in q.iter_mut().zip(skeleton.layout().dofs()) {
         if let (Some(a), Some(b)) = (d.min, d.max) {
-            *v = a + (b - a) * f64::from(rng.next());
+            *v = a + (b - a) * rng.next_f64();
         }
     }
     let world = fk::world_transforms(&skeleton, &q);

@@ -13,23 +13,8 @@ use ossa::model::document::Document;
 use ossa::model::edit::{EditCommand, Editor};
 use ossa::model::fk::world_transforms;
 use ossa::model::joint::Chart;
+use ossa::model::random::Rng;
 use ossa::model::rigs;
-
-/// xorshift64: reproducible numbers in [0, 1).
-struct Rng(u64);
-
-impl Rng {
-    fn next(&mut self) -> f64 {
-        self.0 ^= self.0 << 13;
-        self.0 ^= self.0 >> 7;
-        self.0 ^= self.0 << 17;
-        (self.0 >> 11) as f64 / (1u64 << 53) as f64
-    }
-
-    fn range(&mut self, lo: f64, hi: f64) -> f64 {
-        lo + (hi - lo) * self.next()
-    }
-}
 
 fn angle_between(a: DQuat, b: DQuat) -> f64 {
     let d = a.conjugate() * b;
@@ -46,9 +31,9 @@ fn random_curve_clip(rng: &mut Rng, n: usize) -> (ossa::model::skeleton::Skeleto
         t += rng.range(0.05, 0.6);
         let curve = clip.curve_mut(dof).unwrap_or_else(|| unreachable!());
         let i = curve.insert(t, rng.range(-3.0, 3.0));
-        curve.set_interpolation(i, Interpolation::ALL[(rng.next() * 3.0) as usize % 3]);
-        curve.set_handle_type(i, HandleType::ALL[(rng.next() * 5.0) as usize % 5]);
-        if rng.next() < 0.3 {
+        curve.set_interpolation(i, Interpolation::ALL[(rng.next_f64() * 3.0) as usize % 3]);
+        curve.set_handle_type(i, HandleType::ALL[(rng.next_f64() * 5.0) as usize % 5]);
+        if rng.next_f64() < 0.3 {
             curve.set_handle(
                 i,
                 ossa::model::animation::Side::Right,
@@ -64,7 +49,7 @@ fn random_curve_clip(rng: &mut Rng, n: usize) -> (ossa::model::skeleton::Skeleto
 
 #[test]
 fn sampling_at_key_times_returns_key_values_exactly() {
-    let mut rng = Rng(0x5eed);
+    let mut rng = Rng::new(0x5eed);
     for _ in 0..20 {
         let (skeleton, clip, dof) = random_curve_clip(&mut rng, 40);
         let mut q = skeleton.rest_pose();
@@ -95,7 +80,7 @@ fn sampling_at_key_times_returns_key_values_exactly() {
 
 #[test]
 fn auto_clamped_bezier_never_overshoots_its_keys() {
-    let mut rng = Rng(42);
+    let mut rng = Rng::new(42);
     for _ in 0..50 {
         let skeleton = rigs::gimbal();
         let mut clip = Clip::new("c", &skeleton);
@@ -139,7 +124,7 @@ fn auto_clamped_bezier_never_overshoots_its_keys() {
 
 #[test]
 fn slerp_tracks_turn_at_constant_angular_speed() {
-    let mut rng = Rng(7);
+    let mut rng = Rng::new(7);
     let skeleton = rigs::tentacle();
     for _ in 0..20 {
         let mut clip = Clip::new("s", &skeleton);
@@ -472,7 +457,7 @@ fn imported_gltf_animations_become_clips_with_the_same_samples() {
 #[test]
 fn mirroring_reflects_the_world_pose() {
     let skeleton = rigs::humanoid();
-    let mut rng = Rng(99);
+    let mut rng = Rng::new(99);
     let mut pose = skeleton.rest_pose();
     for (d, info) in skeleton.layout().dofs().iter().enumerate() {
         pose[d] = match info.kind {
@@ -544,7 +529,7 @@ fn clips_are_saved_and_loaded_with_the_project() {
     );
     // The humanoid with scalar curves of every kind of handle.
     let mut doc = Document::new("humanoid", rigs::humanoid());
-    let mut rng = Rng(3);
+    let mut rng = Rng::new(3);
     let mut clip = Clip::new("walk", &doc.skeleton);
     for i in 0..5 {
         let mut pose = doc.pose.clone();

@@ -4,53 +4,19 @@
 //! settle without oscillation; two-bone IK matches the law of cosines; every key case repeats
 //! under scaled and mirrored root transforms.
 
-use std::f64::consts::PI;
-
 use glam::{Affine3A, Quat, Vec3};
 use ossa::model::dofs;
 use ossa::model::fk;
 use ossa::model::ik::{Effector, IkError, IkSettings, IkSolver, Solver, two_bone};
-use ossa::model::joint::{DofKind, Joint};
+use ossa::model::joint::Joint;
+use ossa::model::random::Rng;
 use ossa::model::rigs;
 use ossa::model::skeleton::{Bone, Skeleton};
-
-/// A tiny deterministic generator (xorshift) so tests are reproducible without extra crates.
-struct Rng(u64);
-impl Rng {
-    fn next(&mut self) -> f64 {
-        self.0 ^= self.0 << 13;
-        self.0 ^= self.0 >> 7;
-        self.0 ^= self.0 << 17;
-        (self.0 >> 11) as f64 / (1u64 << 53) as f64
-    }
-    fn range(&mut self, a: f64, b: f64) -> f64 {
-        a + (b - a) * self.next()
-    }
-}
 
 /// A random pose within limits; `free` joints (the root) stay at rest so that a locked root can
 /// reach it.
 fn random_pose(s: &Skeleton, rng: &mut Rng) -> Vec<f64> {
-    let mut q: Vec<f64> = s
-        .layout()
-        .dofs()
-        .iter()
-        .map(|d| {
-            if matches!(s.bones()[d.bone].joint, Joint::Free { .. }) {
-                return d.rest;
-            }
-            match (d.min, d.max) {
-                (Some(a), Some(b)) => rng.range(a, b),
-                _ => match d.kind {
-                    DofKind::Translation => d.rest + rng.range(-0.5, 0.5),
-                    DofKind::QuaternionComponent => rng.range(-1.0, 1.0),
-                    _ => rng.range(-PI, PI),
-                },
-            }
-        })
-        .collect();
-    dofs::enforce_limits(s.layout(), s.bones(), &mut q);
-    q
+    ossa::model::random::random_pose(s, rng, true)
 }
 
 /// The point each effector bone drags: its origin, or its tail when no joint moves the origin.
@@ -113,7 +79,7 @@ fn success_rate(
     seed: u64,
 ) -> f64 {
     let solver = settings.solver;
-    let mut rng = Rng(seed);
+    let mut rng = Rng::new(seed);
     let mut ik = IkSolver::new(rig);
     let mut reached = 0;
     let mut total = 0;
@@ -237,7 +203,7 @@ fn two_effectors_and_a_pin_hold_together() {
     let [hand_l, foot_r, hand_r] =
         ["hand_l", "foot_r", "hand_r"].map(|n| rig.bone_index(n).unwrap());
     let mut ik = IkSolver::new(&rig);
-    let mut rng = Rng(23);
+    let mut rng = Rng::new(23);
     for root in ROOTS {
         let mut reached = 0;
         let trials = 30;
@@ -344,7 +310,7 @@ fn chain_length_limits_the_joints_that_move() {
         .iter()
         .flat_map(|n| rig.layout().bone_dofs(rig.bone_index(n).unwrap()))
         .collect();
-    let mut rng = Rng(8);
+    let mut rng = Rng::new(8);
     let mut ik = IkSolver::new(&rig);
     for _ in 0..20 {
         let truth = random_pose(&rig, &mut rng);
@@ -381,7 +347,7 @@ fn chain_length_limits_the_joints_that_move() {
 fn orientation_targets_and_tail_points() {
     let rig = rigs::humanoid();
     let hand = rig.bone_index("hand_l").unwrap();
-    let mut rng = Rng(31);
+    let mut rng = Rng::new(31);
     let mut ik = IkSolver::new(&rig);
     let mut reached = 0;
     for _ in 0..20 {
@@ -775,7 +741,7 @@ fn two_bone_matches_the_law_of_cosines() {
     let (l1, l2) = (0.6f32, 0.4f32);
     let rig = limb_rig(l1, l2);
     let mut ik = IkSolver::new(&rig);
-    let mut rng = Rng(5);
+    let mut rng = Rng::new(5);
     let settings = IkSettings {
         solver: Solver::TwoBone,
         ..IkSettings::default()
@@ -936,7 +902,7 @@ fn two_bone_pole_soft_reach_and_degenerate_inputs() {
 fn two_bone_reaches_humanoid_limb_targets() {
     let rig = rigs::humanoid();
     let mut ik = IkSolver::new(&rig);
-    let mut rng = Rng(77);
+    let mut rng = Rng::new(77);
     let limbs = [
         ("hand_l", ["shoulder_l", "elbow_l"]),
         ("hand_r", ["shoulder_r", "elbow_r"]),
@@ -986,7 +952,7 @@ fn two_bone_reaches_humanoid_limb_targets() {
 fn reports_say_what_happened() {
     let rig = rigs::tentacle();
     let tip = rig.bone_index("tip").unwrap();
-    let mut rng = Rng(4);
+    let mut rng = Rng::new(4);
     let truth = random_pose(&rig, &mut rng);
     let target = world_point(&rig, Affine3A::IDENTITY, &truth, tip, Vec3::ZERO);
     let mut ik = IkSolver::new(&rig);

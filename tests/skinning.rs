@@ -11,8 +11,9 @@ use glam::{Affine3A, Quat, Vec3};
 use ossa::io::load_document;
 use ossa::model::document::Document;
 use ossa::model::fk;
-use ossa::model::joint::{DofKind, Joint};
+use ossa::model::joint::Joint;
 use ossa::model::mesh::{Geometry, Influences, Skin, SkinnedMesh};
+use ossa::model::random::Rng;
 use ossa::model::skeleton::{Bone, Skeleton};
 use ossa::model::skinning::{PARALLEL_MIN_VERTICES, Skinner, SkinningMethod};
 
@@ -48,40 +49,13 @@ unsafe impl GlobalAlloc for CountingAllocator {
 #[global_allocator]
 static GLOBAL: CountingAllocator = CountingAllocator;
 
-struct Rng(u64);
-impl Rng {
-    fn next(&mut self) -> f64 {
-        self.0 ^= self.0 << 13;
-        self.0 ^= self.0 >> 7;
-        self.0 ^= self.0 << 17;
-        (self.0 >> 11) as f64 / (1u64 << 53) as f64
-    }
-    fn range(&mut self, a: f64, b: f64) -> f64 {
-        a + (b - a) * self.next()
-    }
-}
-
 fn builtin(name: &str) -> Document {
     load_document(&format!("builtin:{name}")).expect("built-in rig")
 }
 
 /// A random pose within limits.
 fn random_pose(s: &Skeleton, rng: &mut Rng) -> Vec<f64> {
-    let mut q: Vec<f64> = s
-        .layout()
-        .dofs()
-        .iter()
-        .map(|d| match (d.min, d.max) {
-            (Some(a), Some(b)) => rng.range(a, b),
-            _ => match d.kind {
-                DofKind::Translation => d.rest + rng.range(-0.5, 0.5),
-                DofKind::QuaternionComponent => rng.range(-1.0, 1.0),
-                _ => rng.range(-3.0, 3.0),
-            },
-        })
-        .collect();
-    ossa::model::dofs::enforce_limits(s.layout(), s.bones(), &mut q);
-    q
+    ossa::model::random::random_pose(s, rng, false)
 }
 
 fn skin_with(
@@ -124,7 +98,7 @@ fn rest_pose_reproduces_bind_positions() {
 fn moving_the_whole_skeleton_moves_every_vertex_rigidly() {
     let doc = builtin("humanoid");
     let mesh = &doc.meshes[0];
-    let mut rng = Rng(0x9E37_79B9_7F4A_7C15);
+    let mut rng = Rng::new(0x9E37_79B9_7F4A_7C15);
     for round in 0..5 {
         let q = random_pose(&doc.skeleton, &mut rng);
         let rotation = Quat::from_euler(
@@ -166,7 +140,7 @@ fn moving_the_whole_skeleton_moves_every_vertex_rigidly() {
 fn lbs_and_dqs_agree_for_single_influence_vertices() {
     let doc = builtin("humanoid");
     let mesh = &doc.meshes[0];
-    let mut rng = Rng(7);
+    let mut rng = Rng::new(7);
     let q = random_pose(&doc.skeleton, &mut rng);
     let lbs = skin_with(
         mesh,
@@ -478,7 +452,7 @@ fn parallel_and_serial_paths_agree_bit_for_bit() {
     )
     .expect("valid");
     assert!(big.vertex_count() >= PARALLEL_MIN_VERTICES);
-    let q = random_pose(&doc.skeleton, &mut Rng(99));
+    let q = random_pose(&doc.skeleton, &mut Rng::new(99));
     let world = fk::world_transforms(&doc.skeleton, &q);
     for method in METHODS {
         let run = |threads: usize| {

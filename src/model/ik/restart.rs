@@ -3,23 +3,8 @@
 //! within limits. Only the active joints change, and never a `free` root (no teleporting).
 
 use crate::model::joint::{Chart, DofKind, Joint};
+use crate::model::random::Rng;
 use crate::model::skeleton::Skeleton;
-
-/// A small deterministic generator (xorshift64) so restarts are reproducible.
-struct Rng(u64);
-
-impl Rng {
-    fn unit(&mut self) -> f64 {
-        self.0 ^= self.0 << 13;
-        self.0 ^= self.0 >> 7;
-        self.0 ^= self.0 << 17;
-        (self.0 >> 11) as f64 / (1u64 << 53) as f64
-    }
-
-    fn range(&mut self, a: f64, b: f64) -> f64 {
-        a + (b - a) * self.unit()
-    }
-}
 
 /// Writes start pose number `attempt` (1 = rest, 2 = mid-range, 3… = pseudo-random) into `q`:
 /// `base` with the coordinates of `active_bones` replaced, then limits enforced. Returns false
@@ -33,7 +18,8 @@ pub(crate) fn start_pose(
 ) -> bool {
     q.copy_from_slice(base);
     let layout = skeleton.layout();
-    let mut rng = Rng(0x9E37_79B9_7F4A_7C15 ^ (attempt as u64).wrapping_mul(0xD1B5_4A32_D192_ED03));
+    let mut rng =
+        Rng::new(0x9E37_79B9_7F4A_7C15 ^ (attempt as u64).wrapping_mul(0xD1B5_4A32_D192_ED03));
     for &b in active_bones {
         let bone = &skeleton.bones()[b];
         if matches!(bone.joint, Joint::Free { .. }) {
@@ -43,9 +29,9 @@ pub(crate) fn start_pose(
         if attempt >= 3 && bone.joint.chart() == Some(Chart::Quaternion) {
             // A uniformly random unit quaternion (Shoemake), then the limits below.
             let (u1, u2, u3) = (
-                rng.unit(),
-                rng.unit() * std::f64::consts::TAU,
-                rng.unit() * std::f64::consts::TAU,
+                rng.next_f64(),
+                rng.next_f64() * std::f64::consts::TAU,
+                rng.next_f64() * std::f64::consts::TAU,
             );
             let (a, c) = ((1.0 - u1).sqrt(), u1.sqrt());
             q[range.clone()].copy_from_slice(&[
