@@ -6,6 +6,7 @@ use serde::{Deserialize, Serialize};
 use super::bezier::Segment;
 use super::handles::{aligned_partner, update_handles};
 use super::key::{Handle, HandleType, Interpolation, Key, Side};
+use super::key_times::{Span, key_index_at, span_of};
 
 /// Two keys closer than this (seconds) are at the same time.
 pub const TIME_EPSILON: f64 = 1e-9;
@@ -118,8 +119,7 @@ impl Curve {
 
     /// The index of the key at `time` (within [`TIME_EPSILON`]).
     pub fn key_at(&self, time: f64) -> Option<usize> {
-        let i = self.times.partition_point(|&t| t < time - TIME_EPSILON);
-        (i < self.times.len() && (self.times[i] - time).abs() <= TIME_EPSILON).then_some(i)
+        key_index_at(&self.times, time)
     }
 
     /// The Bézier segment from key `k` to key `k + 1` (also for other interpolations, for drawing).
@@ -138,19 +138,14 @@ impl Curve {
     /// The value at `time`, `None` for an empty curve. Exactly the key's value at a key's time.
     #[inline]
     pub fn sample(&self, time: f64) -> Option<f64> {
-        let n = self.times.len();
-        if n == 0 {
-            return None;
-        }
-        let next = self.times.partition_point(|&t| t <= time);
-        if next == 0 {
-            return Some(self.keys[0].value);
-        }
-        if next == n {
-            return Some(self.keys[n - 1].value);
-        }
+        let k = match span_of(&self.times, time) {
+            Span::Empty => return None,
+            Span::First => return Some(self.keys[0].value),
+            Span::Last => return self.keys.last().map(|key| key.value),
+            Span::From(k) => k,
+        };
+        let next = k + 1;
         if self.poly_exact {
-            let k = next - 1;
             let (t0, t1) = (self.times[k], self.times[next]);
             let u = (time - t0) / (t1 - t0);
             let c = &self.poly[k];

@@ -21,6 +21,7 @@ mod handles;
 mod imported;
 mod key;
 mod key_state;
+mod key_times;
 mod keying;
 mod mirror;
 mod rotation_track;

@@ -8,6 +8,7 @@ use glam::DQuat;
 use serde::{Deserialize, Serialize};
 
 use super::curve::TIME_EPSILON;
+use super::key_times::{Span, key_index_at, span_of};
 use crate::model::rotation::{slerp, squad, squad_control};
 
 /// How a rotation track goes from one key to the next.
@@ -176,24 +177,18 @@ impl RotationTrack {
 
     /// The index of the key at `time` (within [`TIME_EPSILON`]).
     pub fn key_at(&self, time: f64) -> Option<usize> {
-        let i = self.times.partition_point(|&t| t < time - TIME_EPSILON);
-        (i < self.times.len() && (self.times[i] - time).abs() <= TIME_EPSILON).then_some(i)
+        key_index_at(&self.times, time)
     }
 
     /// The rotation at `time` (unit; `None` when empty); exactly the key's rotation at a key time.
     pub fn sample(&self, time: f64) -> Option<DQuat> {
-        let n = self.times.len();
-        if n == 0 {
-            return None;
-        }
-        let next = self.times.partition_point(|&t| t <= time);
-        if next == 0 {
-            return Some(self.keys[0].quat());
-        }
-        if next == n {
-            return Some(self.keys[n - 1].quat());
-        }
-        let k = next - 1;
+        let k = match span_of(&self.times, time) {
+            Span::Empty => return None,
+            Span::First => return Some(self.keys[0].quat()),
+            Span::Last => return self.keys.last().map(RotationKey::quat),
+            Span::From(k) => k,
+        };
+        let next = k + 1;
         let (a, b) = (&self.keys[k], &self.keys[next]);
         let dt = b.time - a.time;
         let u = ((time - a.time) / dt).clamp(0.0, 1.0);
