@@ -11,8 +11,7 @@ use serde::{Deserialize, Serialize};
 use super::pick::is_point_bone;
 use crate::app::camera::{Camera, ViewportRect};
 use crate::model::document::Document;
-use crate::model::ik::{Effector, IkSettings, IkSolver, Solver};
-use crate::model::joint::Joint;
+use crate::model::ik::{Effector, IkSettings, IkSolver, Solver, push_chain};
 use crate::model::skeleton::Skeleton;
 
 /// The IK settings the editor uses for drags (persisted; the IK panel edits them).
@@ -164,10 +163,8 @@ impl IkDrag {
     }
 }
 
-/// Appends to `out` the bones whose joints take part in moving `point` on `bone` (nearest first),
-/// as the solver chooses them: joints with coordinates that move the point, at most
-/// `chain_length` (0 = all), free joints only without `lock_root`. Returns how many joints the
-/// whole chain up to the root has.
+/// `out` = the bones whose joints take part in moving `point` on `bone`, as the solver chooses
+/// them ([`push_chain`]); returns how many joints the whole chain up to the root has.
 pub fn chain_bones(
     skeleton: &Skeleton,
     bone: usize,
@@ -177,22 +174,7 @@ pub fn chain_bones(
     out: &mut Vec<usize>,
 ) -> usize {
     out.clear();
-    let mut total = 0;
-    for j in skeleton.ancestors(bone) {
-        let moves = match &skeleton.bones()[j].joint {
-            Joint::Fixed => false,
-            Joint::Free { .. } => !lock_root,
-            Joint::Slider { .. } => true,
-            Joint::Hinge { .. } | Joint::Ball { .. } => j != bone || point.length_squared() > 1e-20,
-        };
-        if moves {
-            total += 1;
-            if chain_length == 0 || out.len() < chain_length {
-                out.push(j);
-            }
-        }
-    }
-    total
+    push_chain(skeleton, bone, point, chain_length, lock_root, out)
 }
 
 /// Buffers of the per-frame solve, reused across frames.

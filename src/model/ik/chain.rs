@@ -27,25 +27,26 @@ pub(crate) fn moves_point(
 
 /// Appends to `out` the bones whose joints take part in moving `local` on `bone`, nearest first:
 /// joints with coordinates that move the point, at most `chain_length` of them (0 = all up to the
-/// root); `free` joints only when `lock_root` is false.
-pub(crate) fn push_chain(
+/// root); `free` joints only when `lock_root` is false. Returns how many such joints there are
+/// all the way up to the root (what a longer chain could use).
+pub fn push_chain(
     skeleton: &Skeleton,
     bone: usize,
     local: Vec3,
     chain_length: usize,
     lock_root: bool,
     out: &mut Vec<usize>,
-) {
-    let mut count = 0;
+) -> usize {
+    let mut total = 0;
     for j in skeleton.ancestors(bone) {
-        if chain_length > 0 && count == chain_length {
-            break;
-        }
         if moves_point(skeleton, j, bone, local, lock_root) {
-            out.push(j);
-            count += 1;
+            if chain_length == 0 || total < chain_length {
+                out.push(j);
+            }
+            total += 1;
         }
     }
+    total
 }
 
 /// World length of a chain (nearest-first bones of `chain`): the distances from the point to the

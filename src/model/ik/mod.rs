@@ -51,6 +51,7 @@ use std::time::Duration;
 
 use glam::{Affine3A, Quat, Vec3};
 
+pub use chain::push_chain;
 pub use solver::IkSolver;
 
 /// Which algorithm solves the problem.
