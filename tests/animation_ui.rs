@@ -1,4 +1,5 @@
-//! The animation editors in the real app (kittest): I keys the selected bone and the key shows
+//! The animation editors in the real app (kittest): I keys the selected bone (or only the
+//! coordinate whose slider is under the pointer) and the key shows
 //! in the curve plot; dragging a key in the plot changes the pose at that time; Space plays and
 //! the time advances; the curve editor with 20 curves × 2,000 keys stays above 60 fps.
 
@@ -261,4 +262,50 @@ fn the_curve_editor_draws_20_curves_of_2000_keys_at_60_fps() {
         editor.drawn_keys.len()
     );
     assert!(median <= 16.0, "median frame {median} ms");
+}
+
+#[test]
+fn i_over_a_slider_keys_only_that_coordinate_and_alt_i_deletes_it() {
+    use egui_kittest::kittest::Queryable;
+    let mut h = ui_support::humanoid();
+    settle(&mut h);
+    // thigh_l is selected (a ball: three coordinates), but I over one slider keys only that one.
+    ui_support::reveal(&mut h, "thigh_l");
+    settle(&mut h);
+    let thigh = ui_support::bone(h.state(), "thigh_l");
+    let dofs = ossa::model::animation::bone_dofs(&doc_of(&h).skeleton, &[thigh]);
+    assert_eq!(dofs.len(), 3);
+    let name = doc_of(&h).skeleton.layout().dofs()[dofs[1]].name.clone();
+    let slider = h.get_by_label(&name).rect().center();
+    h.hover_at(slider);
+    settle(&mut h);
+    h.key_press(egui::Key::I);
+    settle(&mut h);
+    let keyed = |h: &Harness<'static, ossa::app::OssaApp>| -> Vec<usize> {
+        let doc = doc_of(h);
+        (0..doc.pose.len())
+            .filter(|&d| {
+                doc.clip
+                    .as_ref()
+                    .is_some_and(|c| c.curve(d).is_some_and(|c| !c.is_empty()))
+            })
+            .collect()
+    };
+    assert_eq!(
+        keyed(&h),
+        [dofs[1]],
+        "only the hovered coordinate ({name}) is keyed"
+    );
+    // Away from the sliders, I keys the whole selected bone.
+    h.hover_at(egui::pos2(5.0, 5.0));
+    settle(&mut h);
+    h.key_press(egui::Key::I);
+    settle(&mut h);
+    assert_eq!(keyed(&h), dofs, "the selected bone's coordinates");
+    // Over the slider again, Alt+I deletes only that coordinate's key.
+    h.hover_at(slider);
+    settle(&mut h);
+    h.key_press_modifiers(egui::Modifiers::ALT, egui::Key::I);
+    settle(&mut h);
+    assert_eq!(keyed(&h), [dofs[0], dofs[2]]);
 }

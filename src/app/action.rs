@@ -21,6 +21,8 @@ pub enum Action {
     /// Select a bone from inside the coordinates panel: highlights it without scrolling (the
     /// user is already looking at it, maybe dragging one of its sliders).
     SelectInPlace(Option<usize>),
+    /// The pointer is over this coordinate's row this frame: I / Alt+I key only it.
+    HoverCoordinate(usize),
     /// Undo the last step.
     Undo,
     /// Redo the last undone step.

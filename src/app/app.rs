@@ -414,6 +414,8 @@ impl OssaApp {
             };
             egui::Panel::bottom("ossa.status").show(ui, |ui| status_bar(ui, &view, &info));
         }
+        // Last frame's hovered coordinate row (rows report it while drawn, below).
+        self.animation.timeline.hovered_dof = self.session.hovered_dof.take();
         egui::Panel::bottom("ossa.animation")
             .resizable(true)
             .default_size(280.0)
@@ -542,6 +544,7 @@ impl OssaApp {
                 self.session.selection =
                     bone.filter(|&b| b < self.editor.document().skeleton.len());
             }
+            Action::HoverCoordinate(dof) => self.session.hovered_dof = Some(dof),
             Action::Undo => {
                 if !self.editor.undo() {
                     self.notify(Level::Info, "Nothing to undo");

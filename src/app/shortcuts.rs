@@ -72,9 +72,9 @@ pub enum Command {
     FrameAll,
     /// Viewport: pin or unpin the selected bone (IK holds it).
     TogglePin,
-    /// Viewport / timeline: insert a key for the selected bone.
+    /// Viewport / timeline: insert a key for the hovered coordinate, else the selected bone.
     InsertKey,
-    /// Viewport / timeline: delete the key of the selected bone at the current time.
+    /// Viewport / timeline: delete the key at the current time (hovered coordinate, else bone).
     DeleteKey,
     /// Timeline: play or pause.
     PlayPause,
@@ -336,14 +336,14 @@ pub const SHORTCUTS: &[Shortcut] = &[
         NONE,
         Key::I,
         Handler::Timeline,
-        "Insert a key for the selected bone (all bones when none is selected)",
+        "Insert a key: the slider under the pointer, else the selected bone (all bones when none)",
     ),
     sc(
         Command::DeleteKey,
         Modifiers::ALT,
         Key::I,
         Handler::Timeline,
-        "Delete the selected bone's key at the current time",
+        "Delete the key at the current time: the slider under the pointer, else the selected bone",
     ),
     sc(
         Command::PlayPause,

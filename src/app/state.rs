@@ -102,6 +102,8 @@ pub struct Session {
     /// Last measured height of each bone's group in the coordinates panel (NaN: not measured),
     /// so that groups out of view can be skipped.
     pub group_heights: Vec<f32>,
+    /// The coordinate whose row the pointer was over in the last frame.
+    pub hovered_dof: Option<usize>,
 }
 
 #[cfg(test)]

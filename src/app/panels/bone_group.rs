@@ -154,6 +154,9 @@ fn group_body(ui: &mut Ui, view: &View, bone: usize, rows: Rows, actions: &mut V
             &dof_view,
             true,
         );
+        if out.hovered {
+            actions.push(Action::HoverCoordinate(dof));
+        }
         if (out.clicked || out.began_drag) && view.selection != Some(bone) {
             actions.push(Action::SelectInPlace(Some(bone)));
         }

@@ -100,6 +100,8 @@ pub struct RowOutput {
     pub refused: Option<String>,
     /// The row was clicked (selects its bone).
     pub clicked: bool,
+    /// The pointer is over the row.
+    pub hovered: bool,
 }
 
 fn parse_number(text: &str) -> Option<f64> {
@@ -136,6 +138,7 @@ pub fn dof_row(
     let height = ui.spacing().interact_size.y;
     let gap = ui.spacing().item_spacing.x;
     let (row, _) = ui.allocate_exact_size(vec2(ui.available_width(), height), Sense::hover());
+    out.hovered = ui.rect_contains_pointer(row);
     let slider_width =
         (row.width() - LABEL_WIDTH - FIELD_WIDTH - BUTTON_WIDTH - 3.0 * gap).max(24.0);
     let cell =
