@@ -32,6 +32,7 @@ use super::ViewContext;
 use super::action::Action;
 use super::camera::{Camera, ViewportRect};
 use super::render::{self, SceneDraw, TargetFormats, ViewportRenderer};
+use crate::model::animation::OnionSpacing;
 use crate::model::skinning::SkinningMethod;
 
 /// The key under which [`ViewOptions`] live in eframe's storage.
@@ -61,6 +62,8 @@ pub struct ViewOptions {
     pub onion: bool,
     /// Ghosts on each side.
     pub onion_count: usize,
+    /// Ghosts at the neighbouring keys or every frame.
+    pub onion_spacing: OnionSpacing,
     /// IK drag settings.
     pub ik: IkOptions,
 }
@@ -78,6 +81,7 @@ impl Default for ViewOptions {
             weights: WeightView::Off,
             onion: false,
             onion_count: 2,
+            onion_spacing: OnionSpacing::Keys,
             ik: IkOptions::default(),
         }
     }
@@ -440,9 +444,8 @@ fn fill(state: &mut ViewportState, ctx: &ViewContext, viewport: ViewportRect) {
         return;
     }
     if state.options.onion {
-        state
-            .onion
-            .update(doc, ctx.revision, state.options.onion_count);
+        let (count, spacing) = (state.options.onion_count, state.options.onion_spacing);
+        state.onion.update(doc, ctx.revision, count, spacing);
         state.onion.draw(&mut state.scene.lines, doc);
     }
     match &state.drag {

@@ -5,6 +5,7 @@ use eframe::egui::{self, RichText, Ui};
 
 use super::ViewOptions;
 use super::mesh_view::{MeshMode, WeightView, mesh_counts};
+use crate::model::animation::OnionSpacing;
 use crate::model::document::Document;
 use crate::model::skinning::SkinningMethod;
 
@@ -81,8 +82,15 @@ fn view_menu(ui: &mut Ui, options: &mut ViewOptions, has_meshes: bool) {
     });
     ui.separator();
     ui.checkbox(&mut options.onion, "Onion skin");
-    ui.add_enabled(
-        options.onion,
-        egui::Slider::new(&mut options.onion_count, 1..=5).text("ghosts per side"),
-    );
+    ui.add_enabled_ui(options.onion, |ui| {
+        ui.add(egui::Slider::new(&mut options.onion_count, 1..=5).text("ghosts per side"));
+        ui.radio_value(&mut options.onion_spacing, OnionSpacing::Keys, "At keys")
+            .on_hover_text("Ghosts at the neighbouring key times");
+        ui.radio_value(
+            &mut options.onion_spacing,
+            OnionSpacing::Frames,
+            "Every frame",
+        )
+        .on_hover_text("Ghosts at ± 1…N frames");
+    });
 }

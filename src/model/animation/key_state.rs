@@ -83,7 +83,8 @@ pub fn unkeyed_changes(clip: &Clip, pose: &[f64], time: f64) -> Vec<usize> {
 }
 
 /// Where onion-skin ghosts are taken.
-#[derive(Copy, Clone, Debug, PartialEq, Eq, Default)]
+#[derive(Copy, Clone, Debug, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
 pub enum OnionSpacing {
     /// At the neighbouring key times (any channel).
     #[default]
