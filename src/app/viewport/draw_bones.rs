@@ -9,7 +9,7 @@ use super::pick::{is_point_bone, joint_radius};
 use crate::app::render::vertex::Rgba;
 use crate::app::render::{ArcShape, LineList, SceneDraw, SolidList, palette};
 use crate::model::document::Document;
-use crate::model::joint::Joint;
+use crate::model::joint::{BallLimits, Joint};
 
 /// A hovered bone body.
 pub const BONE_HOVERED: Rgba = [0.78, 0.78, 0.8, 1.0];
@@ -94,7 +94,8 @@ fn draw_pin(lines: &mut LineList, solids: &mut SolidList, head: Vec3, length: f3
     lines.circle(head, Vec3::Y, radius * 2.2, PIN, 2.0);
 }
 
-/// The hinge axis and range arc, or the slider rail, of bone `b`.
+/// The hinge axis and range arc, the slider rail, or the swing cone of a cone-limited ball, of
+/// bone `b`.
 fn draw_joint_guides(lines: &mut LineList, doc: &Document, world_from_bone: &[Affine3A], b: usize) {
     let skeleton = &doc.skeleton;
     let bone = &skeleton.bones()[b];
@@ -157,7 +158,43 @@ fn draw_joint_guides(lines: &mut LineList, doc: &Document, world_from_bone: &[Af
                 lines.wide_line(end - tick, end + tick, JOINT_AXIS, 2.0);
             }
         }
+        Joint::Ball {
+            limits:
+                BallLimits::Cone {
+                    twist_axis,
+                    max_swing,
+                    ..
+                },
+            ..
+        } if *max_swing < std::f64::consts::PI => {
+            let joint = world_from_joint(skeleton, world_from_bone, &doc.pose, b);
+            let axis = joint.transform_vector3(Vec3::from(twist_axis.map(|a| a as f32)));
+            draw_swing_cone(
+                lines,
+                head,
+                axis.normalize_or(Vec3::Y),
+                *max_swing as f32,
+                size,
+            );
+        }
         _ => {}
+    }
+}
+
+/// Generator lines of a swing cone around `axis` (unit, world) with apex at `head`: the bone
+/// may point anywhere inside it. Its rim is `size` (the bone length) from the apex.
+fn draw_swing_cone(lines: &mut LineList, head: Vec3, axis: Vec3, max_swing: f32, size: f32) {
+    const GENERATORS: usize = 12;
+    let slant = size;
+    let (s, c) = max_swing.sin_cos();
+    let center = head + axis * (slant * c);
+    let u = any_perpendicular(axis);
+    let v = axis.cross(u);
+    lines.circle(center, axis, slant * s, JOINT_RANGE, 1.5);
+    for i in 0..GENERATORS {
+        let a = i as f32 * std::f32::consts::TAU / GENERATORS as f32;
+        let rim = center + (u * a.cos() + v * a.sin()) * (slant * s);
+        lines.line(head, rim, JOINT_RANGE);
     }
 }
 
@@ -168,5 +205,44 @@ pub fn draw_ghost(lines: &mut LineList, doc: &Document, world_from_bone: &[Affin
             continue;
         }
         lines.octahedral_bone_outline(&Mat4::from(*world), Vec3::ZERO, bone.tail, color, 1.0);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::fk;
+    use crate::model::rigs;
+
+    #[test]
+    fn a_cone_limited_ball_shows_its_swing_cone_around_the_twist_axis() {
+        let skeleton = rigs::tentacle();
+        let b = skeleton.bone_index("seg03").unwrap_or(0);
+        let mut doc = Document::new("t", skeleton);
+        // Bend the chain so that the cone axis is not simply +Y in the world.
+        let q = crate::model::random::random_pose(
+            &doc.skeleton,
+            &mut crate::model::random::Rng::new(4),
+            true,
+        );
+        doc.pose = q;
+        let world = fk::world_transforms(&doc.skeleton, &doc.pose);
+        let mut lines = LineList::default();
+        draw_joint_guides(&mut lines, &doc, &world, b);
+        assert!(!lines.is_empty());
+        let head = Vec3::from(world[b].translation);
+        let joint = world_from_joint(&doc.skeleton, &world, &doc.pose, b);
+        let axis = joint.transform_vector3(Vec3::Y).normalize();
+        // Every generator runs from the apex at 50° from the axis.
+        let generators: Vec<_> = lines
+            .vertices
+            .chunks_exact(2)
+            .filter(|s| (Vec3::from(s[0].pos) - head).length() < 1e-6)
+            .collect();
+        assert_eq!(generators.len(), 12);
+        for s in generators {
+            let d = (Vec3::from(s[1].pos) - head).normalize();
+            assert!((d.angle_between(axis).to_degrees() - 50.0).abs() < 0.01);
+        }
     }
 }
