@@ -8,6 +8,9 @@ use super::vertex::{LineVertex, Rgba};
 
 /// Most segments used for a full circle.
 const SEGMENTS_PER_TURN: f32 = 64.0;
+
+/// Opacity factor of the back half of a [`LineList::front_circle`].
+const BACK_HALF_ALPHA: f32 = 0.25;
 /// Most pieces a grid line is cut into for its fade.
 const GRID_PIECES_PER_LINE: usize = 40;
 /// Every this many grid lines one is drawn brighter.
@@ -111,6 +114,39 @@ impl LineList {
 
     /// An arc as a polyline with up to 64 segments per turn.
     pub fn arc(&mut self, arc: &ArcShape, color: Rgba, width: f32) {
+        self.styled_arc(arc, |_| (color, width));
+    }
+
+    /// A full circle whose half behind `center` (along the view direction `forward`) is drawn
+    /// faint and thin, as rotation gizmos show it: the front half reads as the handle.
+    pub fn front_circle(
+        &mut self,
+        circle: (Vec3, Vec3, f32),
+        color: Rgba,
+        width: f32,
+        forward: Vec3,
+    ) {
+        let (center, normal, radius) = circle;
+        let arc = ArcShape {
+            center,
+            normal,
+            zero_direction: Vec3::ZERO,
+            radius,
+            from: 0.0,
+            to: std::f32::consts::TAU,
+        };
+        let faint = [color[0], color[1], color[2], color[3] * BACK_HALF_ALPHA];
+        self.styled_arc(&arc, |middle| {
+            if (middle - center).dot(forward) > 0.0 {
+                (faint, width * 0.6)
+            } else {
+                (color, width)
+            }
+        });
+    }
+
+    /// An arc whose segments take the color and width `style(segment middle)` gives.
+    fn styled_arc(&mut self, arc: &ArcShape, style: impl Fn(Vec3) -> (Rgba, f32)) {
         let Some((u, v)) = arc.basis() else { return };
         let sweep = arc.to - arc.from;
         if !sweep.is_finite() || !arc.radius.is_finite() {
@@ -122,6 +158,7 @@ impl LineList {
         let mut previous = arc.point_in_basis(u, v, arc.from);
         for step in 1..=segments {
             let next = arc.point_in_basis(u, v, arc.from + sweep * step as f32 / segments as f32);
+            let (color, width) = style((previous + next) * 0.5);
             self.wide_line(previous, next, color, width);
             previous = next;
         }
@@ -240,6 +277,25 @@ impl LineList {
 mod tests {
     use super::*;
     use std::f32::consts::{FRAC_PI_2, TAU};
+
+    #[test]
+    fn front_circles_draw_the_far_half_faint() {
+        let mut lines = LineList::default();
+        let color = [1.0, 0.0, 0.0, 1.0];
+        // A ring in the XZ plane seen along −Z: the half with z < 0 is behind its center.
+        let forward = Vec3::NEG_Z;
+        lines.front_circle((Vec3::ONE, Vec3::Y, 2.0), color, 3.0, forward);
+        let segments: Vec<_> = lines.vertices.chunks_exact(2).collect();
+        assert_eq!(segments.len(), 64);
+        for s in &segments {
+            let middle = (Vec3::from(s[0].pos) + Vec3::from(s[1].pos)) * 0.5 - Vec3::ONE;
+            let behind = middle.dot(forward) > 0.0;
+            assert_eq!(s[0].color[3] < 1.0, behind, "segment at {middle}");
+            assert_eq!(s[0].width < 3.0, behind);
+        }
+        let faint = segments.iter().filter(|s| s[0].color[3] < 1.0).count();
+        assert_eq!(faint, 32, "half of the ring");
+    }
 
     #[test]
     fn arc_runs_counterclockwise_from_the_zero_direction() {

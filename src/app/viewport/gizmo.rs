@@ -267,12 +267,11 @@ impl Gizmo {
             } else {
                 color
             };
-            lines.circle(
-                self.center,
-                self.rings[i],
-                self.radius,
+            lines.front_circle(
+                (self.center, self.rings[i], self.radius),
                 pick_color(Handle::Ring(i), base),
                 width(Handle::Ring(i)),
+                camera.forward(),
             );
         }
         if self.free_rotation {
