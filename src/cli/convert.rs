@@ -1,6 +1,7 @@
 //! `ossa convert IN OUT [--anim A] [--scale S]`: converts between formats by extension — project
 //! file (`.ossa`/`.json`, with the clip), glTF (`.glb`/`.gltf`, skeleton + meshes + the clip as an
-//! animation), `.obj` (the meshes posed at `--time`/`--frame`). IN is anything `ossa` reads. The
+//! animation), BVH (skeleton + the clip sampled per frame), `.obj` (the meshes posed at
+//! `--time`/`--frame`). IN is anything `ossa` reads. The
 //! clip is the file's own (project, BVH) or, for glTF input, the imported animation `--anim` names
 //! (the first one by default), made an editable clip with the same sampled values. `--scale S`
 //! multiplies every length (0.01: centimeters to meters).
@@ -69,6 +70,11 @@ pub fn run(args: &[String], _input: &mut dyn BufRead, out: &mut dyn Write) -> Re
             let keys = doc.clip.as_ref().map_or(0, Clip::key_count);
             format!("{} bones, {keys} keys", doc.skeleton.len())
         }
+        "bvh" => {
+            crate::io::bvh_export::save(&doc, path).map_err(|e| CliError::Other(e.to_string()))?;
+            let (frames, _) = crate::io::bvh_export::frames(&doc);
+            format!("{} bones, {frames} frames", doc.skeleton.len())
+        }
         "obj" => {
             let pose_args = pose_only(&a);
             let q = super::posed(&doc, &pose_args)?;
@@ -81,7 +87,7 @@ pub fn run(args: &[String], _input: &mut dyn BufRead, out: &mut dyn Write) -> Re
         }
         _ => {
             return Err(CliError::Usage(format!(
-                "{output}: unsupported output type '.{ext}' (supported: .ossa, .json, .glb, .gltf, .obj)"
+                "{output}: unsupported output type '.{ext}' (supported: .ossa, .json, .glb, .gltf, .bvh, .obj)"
             )));
         }
     };

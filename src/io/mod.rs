@@ -2,6 +2,7 @@
 //! the place.
 
 pub mod bvh;
+pub mod bvh_export;
 pub mod gltf;
 pub mod gltf_export;
 pub mod pose;
