@@ -282,3 +282,59 @@ fn dropping_a_file_on_the_window_opens_it() {
     );
     let _ = std::fs::remove_dir_all(dir);
 }
+
+#[test]
+fn file_export_writes_gltf_and_bvh_through_the_path_field_and_refuses_other_types() {
+    let dir = temp_dir("export");
+    let mut h = humanoid();
+    // The menu item opens the path field (no native dialog in tests), starting with a .glb name.
+    h.get_by_label("File").click();
+    h.run_steps(3);
+    h.get_by_label("Export glTF / BVH…").click();
+    h.run();
+    let glb = dir.join("humanoid.glb");
+    h.get_by_label("file path").click();
+    h.run();
+    let suggested = h.get_by_label("file path").value().unwrap_or_default();
+    assert!(suggested.ends_with("humanoid.glb"), "{suggested}");
+    h.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::A);
+    h.get_by_label("file path")
+        .type_text(&glb.display().to_string());
+    h.run();
+    h.get_by_label("Export").click();
+    h.run();
+    let back = ossa::io::load_document(&glb.display().to_string())
+        .unwrap_or_else(|e| panic!("the exported glTF opens: {e}"));
+    let skeleton = &h.state().editor().document().skeleton;
+    assert!(
+        skeleton
+            .bones()
+            .iter()
+            .all(|b| back.skeleton.bone_index(&b.name).is_some()),
+        "every bone is in the glTF (which also has a node for the mesh)"
+    );
+    assert!(!back.meshes.is_empty(), "the body goes with it");
+    // Straight through the action: BVH, then a type that is not exported.
+    let bvh = dir.join("humanoid.bvh");
+    h.state_mut().queue(Action::Export(bvh.clone()));
+    h.run();
+    let back = ossa::io::load_document(&bvh.display().to_string())
+        .unwrap_or_else(|e| panic!("the exported BVH opens: {e}"));
+    assert_eq!(back.skeleton.len(), 21);
+    let txt = dir.join("humanoid.txt");
+    h.state_mut().queue(Action::Export(txt.clone()));
+    h.run();
+    assert!(!txt.exists());
+    let said = notices(h.state());
+    assert!(
+        said.iter()
+            .any(|n| n.contains("Exported") && n.contains("humanoid.bvh")),
+        "{said:?}"
+    );
+    assert!(
+        said.iter()
+            .any(|n| n.contains("choose .glb, .gltf or .bvh")),
+        "{said:?}"
+    );
+    let _ = std::fs::remove_dir_all(dir);
+}

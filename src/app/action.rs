@@ -39,6 +39,10 @@ pub enum Action {
     ShowSaveDialog,
     /// Save to this path and make it the document's file.
     SaveAs(PathBuf),
+    /// Show the export dialog (or the path field).
+    ShowExportDialog,
+    /// Export the skeleton, meshes and clip to this `.glb`/`.gltf`/`.bvh` path.
+    Export(PathBuf),
     /// Copy the pose q to the clipboard as pose JSON.
     CopyPose,
     /// Show the paste-pose window.

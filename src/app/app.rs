@@ -572,6 +572,8 @@ impl OssaApp {
             },
             Action::ShowSaveDialog => self.request_dialog(ctx, PathPurpose::SaveAs),
             Action::SaveAs(path) => self.save_to(ctx, files::with_project_extension(&path)),
+            Action::ShowExportDialog => self.request_dialog(ctx, PathPurpose::Export),
+            Action::Export(path) => self.export_to(&path),
             Action::CopyPose => {
                 let doc = self.editor.document();
                 let json = io::pose::to_json(doc.skeleton.layout(), &doc.pose);
@@ -678,14 +680,52 @@ impl OssaApp {
         }
     }
 
+    /// Writes the document to `path` as glTF or BVH by its extension, and says how it went.
+    fn export_to(&mut self, path: &Path) {
+        let doc = self.editor.document();
+        let ext = path
+            .extension()
+            .and_then(|e| e.to_str())
+            .map(str::to_ascii_lowercase)
+            .unwrap_or_default();
+        let written = match ext.as_str() {
+            "glb" | "gltf" => io::gltf_export::save(doc, doc.clip.as_ref(), path, 1.0),
+            "bvh" => io::bvh_export::save(doc, path),
+            _ => {
+                let message = format!(
+                    "{}: choose .glb, .gltf or .bvh to export (nothing was written)",
+                    path.display()
+                );
+                self.notify(Level::Warning, message);
+                return;
+            }
+        };
+        match written {
+            Ok(()) => {
+                let what = doc.clip.as_ref().map_or_else(
+                    || "the pose".to_string(),
+                    |c| format!("clip '{}' ({:.2} s)", c.name, c.duration),
+                );
+                let message = format!("Exported the skeleton and {what} to {}", path.display());
+                self.notify(Level::Info, message);
+            }
+            Err(e) => self.notify(Level::Error, format!("Could not export. {e}")),
+        }
+    }
+
     fn request_dialog(&mut self, ctx: &egui::Context, purpose: PathPurpose) {
         let current = self.editor.file().cloned();
         let directory = current
             .as_deref()
             .and_then(Path::parent)
             .map(Path::to_path_buf);
+        let extension = if purpose == PathPurpose::Export {
+            "glb"
+        } else {
+            "ossa"
+        };
         let file_name = format!(
-            "{}.ossa",
+            "{}.{extension}",
             if self.editor.document().name.is_empty() {
                 "untitled"
             } else {
@@ -705,10 +745,18 @@ impl OssaApp {
             DialogOutcome::Picked(PathPurpose::SaveAs, path) => {
                 self.actions.push(Action::SaveAs(path))
             }
+            DialogOutcome::Picked(PathPurpose::Export, path) => {
+                self.actions.push(Action::Export(path))
+            }
             DialogOutcome::Cancelled => self.closing.after_save = false,
             DialogOutcome::Unavailable(purpose) => {
                 let start = match purpose {
                     PathPurpose::Open => String::new(),
+                    PathPurpose::Export => std::env::current_dir()
+                        .unwrap_or_default()
+                        .join(format!("{}.glb", self.editor.document().name))
+                        .display()
+                        .to_string(),
                     PathPurpose::SaveAs => self
                         .editor
                         .file()

@@ -88,14 +88,21 @@ impl FileDialogs {
             .name("ossa-file-dialog".into())
             .spawn(move || {
                 let started = Instant::now();
-                let mut dialog =
-                    rfd::FileDialog::new().add_filter("ossa project", &["ossa", "json"]);
+                let mut dialog = match purpose {
+                    PathPurpose::Export => rfd::FileDialog::new()
+                        .add_filter("glTF binary", &["glb"])
+                        .add_filter("glTF", &["gltf"])
+                        .add_filter("BVH motion", &["bvh"]),
+                    _ => rfd::FileDialog::new().add_filter("ossa project", &["ossa", "json"]),
+                };
                 if let Some(dir) = directory {
                     dialog = dialog.set_directory(dir);
                 }
                 let picked = match purpose {
                     PathPurpose::Open => dialog.add_filter("all files", &["*"]).pick_file(),
-                    PathPurpose::SaveAs => dialog.set_file_name(file_name).save_file(),
+                    PathPurpose::SaveAs | PathPurpose::Export => {
+                        dialog.set_file_name(file_name).save_file()
+                    }
                 };
                 let _ = tx.send((picked, started.elapsed()));
                 ctx.request_repaint();

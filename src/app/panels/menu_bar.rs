@@ -24,9 +24,12 @@ pub struct MenuInfo<'a> {
 }
 
 fn item(ui: &mut Ui, text: &str, command: Option<Command>, enabled: bool) -> bool {
-    let keys = command.map(|c| keys_text(ui.ctx(), c)).unwrap_or_default();
-    ui.add_enabled(enabled, Button::new(text).shortcut_text(keys))
-        .clicked()
+    let button = match command.map(|c| keys_text(ui.ctx(), c)) {
+        // (An empty shortcut text would still add a space to the accessible label.)
+        Some(keys) if !keys.is_empty() => Button::new(text).shortcut_text(keys),
+        _ => Button::new(text),
+    };
+    ui.add_enabled(enabled, button).clicked()
 }
 
 /// Draws the menu bar.
@@ -68,6 +71,9 @@ pub fn menu_bar(
             }
             if item(ui, "Save as…", Some(Command::SaveAs), true) {
                 actions.push(Action::ShowSaveDialog);
+            }
+            if item(ui, "Export glTF / BVH…", None, true) {
+                actions.push(Action::ShowExportDialog);
             }
             ui.separator();
             if item(ui, "Quit", Some(Command::Quit), true) {

@@ -17,6 +17,8 @@ pub enum PathPurpose {
     Open,
     /// Save the document to a new file.
     SaveAs,
+    /// Export the skeleton and clip to glTF or BVH (by extension).
+    Export,
 }
 
 /// The window's state while it is open.
@@ -52,6 +54,7 @@ pub fn path_prompt_window(
     let (title, verb) = match p.purpose {
         PathPurpose::Open => ("Open file", "Open"),
         PathPurpose::SaveAs => ("Save as", "Save"),
+        PathPurpose::Export => ("Export (.glb, .gltf or .bvh)", "Export"),
     };
     let mut action = None;
     let mut close = false;
@@ -80,6 +83,7 @@ pub fn path_prompt_window(
                     action = Some(match p.purpose {
                         PathPurpose::Open => Action::Open(path),
                         PathPurpose::SaveAs => Action::SaveAs(PathBuf::from(path)),
+                        PathPurpose::Export => Action::Export(PathBuf::from(path)),
                     });
                     close = true;
                 }
