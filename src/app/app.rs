@@ -230,7 +230,10 @@ impl OssaApp {
         self.update_fk();
         self.draw(ui, &ctx, frame);
         let actions = std::mem::take(&mut self.actions);
-        let changed = !actions.is_empty();
+        // (Hover reports come every frame the pointer rests on a row: they change nothing.)
+        let changed = actions
+            .iter()
+            .any(|a| !matches!(a, Action::HoverCoordinate(_)));
         for action in actions {
             self.handle(&ctx, action);
         }
