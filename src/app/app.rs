@@ -686,24 +686,7 @@ impl OssaApp {
     /// Writes the document to `path` as glTF or BVH by its extension, and says how it went.
     fn export_to(&mut self, path: &Path) {
         let doc = self.editor.document();
-        let ext = path
-            .extension()
-            .and_then(|e| e.to_str())
-            .map(str::to_ascii_lowercase)
-            .unwrap_or_default();
-        let written = match ext.as_str() {
-            "glb" | "gltf" => io::gltf_export::save(doc, doc.clip.as_ref(), path, 1.0),
-            "bvh" => io::bvh_export::save(doc, path),
-            _ => {
-                let message = format!(
-                    "{}: choose .glb, .gltf or .bvh to export (nothing was written)",
-                    path.display()
-                );
-                self.notify(Level::Warning, message);
-                return;
-            }
-        };
-        match written {
+        match io::export(doc, path) {
             Ok(()) => {
                 let what = doc.clip.as_ref().map_or_else(
                     || "the pose".to_string(),

@@ -146,11 +146,7 @@ pub fn with_project_extension(path: &Path) -> PathBuf {
 
 /// Whether `path` is a project file the editor saves back to (`.ossa`, `.json`).
 pub fn is_project_file(path: &Path) -> bool {
-    let ext = path
-        .extension()
-        .and_then(|e| e.to_str())
-        .map(str::to_ascii_lowercase);
-    matches!(ext.as_deref(), Some("ossa" | "json"))
+    matches!(io::extension_of(path).as_str(), "ossa" | "json")
 }
 
 /// Seconds between autosaves.

@@ -49,15 +49,10 @@ pub fn run(args: &[String], _input: &mut dyn BufRead, out: &mut dyn Write) -> Re
         doc = scaled(&doc, scale).map_err(|m| CliError::Input(format!("{input}: --scale: {m}")))?;
     }
     let path = Path::new(output);
-    let ext = path
-        .extension()
-        .and_then(|e| e.to_str())
-        .map(str::to_ascii_lowercase)
-        .unwrap_or_default();
+    let ext = crate::io::extension_of(path);
     let written = match ext.as_str() {
         "glb" | "gltf" => {
-            crate::io::gltf_export::save(&doc, doc.clip.as_ref(), path, 1.0)
-                .map_err(|e| CliError::Other(e.to_string()))?;
+            crate::io::export(&doc, path).map_err(|e| CliError::Other(e.to_string()))?;
             let keys = doc.clip.as_ref().map_or(0, Clip::key_count);
             format!(
                 "{} bones, {} mesh primitives, {keys} keys",
@@ -71,7 +66,7 @@ pub fn run(args: &[String], _input: &mut dyn BufRead, out: &mut dyn Write) -> Re
             format!("{} bones, {keys} keys", doc.skeleton.len())
         }
         "bvh" => {
-            crate::io::bvh_export::save(&doc, path).map_err(|e| CliError::Other(e.to_string()))?;
+            crate::io::export(&doc, path).map_err(|e| CliError::Other(e.to_string()))?;
             let (frames, _) = crate::io::bvh_export::frames(&doc);
             format!("{} bones, {frames} frames", doc.skeleton.len())
         }

@@ -41,11 +41,7 @@ impl Default for ExportOptions {
 /// Writes `doc` (skeleton, meshes and `clip`) to `path`; `.glb` is binary, `.gltf` JSON.
 pub fn save(doc: &Document, clip: Option<&Clip>, path: &Path, scale: f32) -> Result<(), IoError> {
     let source = path.display().to_string();
-    let ext = path
-        .extension()
-        .and_then(|e| e.to_str())
-        .map(str::to_ascii_lowercase)
-        .unwrap_or_default();
+    let ext = super::extension_of(path);
     let binary = match ext.as_str() {
         "glb" => true,
         "gltf" => false,

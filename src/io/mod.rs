@@ -31,6 +31,27 @@ impl IoError {
     }
 }
 
+/// The extension of `path`, lower case (empty when it has none).
+pub fn extension_of(path: &std::path::Path) -> String {
+    path.extension()
+        .and_then(|e| e.to_str())
+        .map(str::to_ascii_lowercase)
+        .unwrap_or_default()
+}
+
+/// Exports `doc` (skeleton, meshes, clip) to `path` by its extension: `.glb`/`.gltf` or `.bvh`.
+/// Any other extension is refused and nothing is written.
+pub fn export(doc: &Document, path: &std::path::Path) -> Result<(), IoError> {
+    match extension_of(path).as_str() {
+        "glb" | "gltf" => gltf_export::save(doc, doc.clip.as_ref(), path, 1.0),
+        "bvh" => bvh_export::save(doc, path),
+        ext => Err(IoError::new(
+            path.display().to_string(),
+            format!("cannot export '.{ext}': choose .glb, .gltf or .bvh (nothing was written)"),
+        )),
+    }
+}
+
 /// Opens `spec`: `builtin:NAME`, a project file (`.ossa`, `.json`), or another supported format.
 pub fn load_document(spec: &str) -> Result<Document, IoError> {
     if let Some(name) = spec.strip_prefix("builtin:") {
@@ -50,11 +71,7 @@ pub fn load_document(spec: &str) -> Result<Document, IoError> {
         });
     }
     let path = std::path::Path::new(spec);
-    let ext = path
-        .extension()
-        .and_then(|e| e.to_str())
-        .map(|e| e.to_ascii_lowercase())
-        .unwrap_or_default();
+    let ext = extension_of(path);
     match ext.as_str() {
         "ossa" | "json" => project::load(path),
         "gltf" | "glb" => self::gltf::load(path),

@@ -197,6 +197,11 @@ enum Cpu {
 }
 
 impl Cpu {
+    /// Whether the DQS loop reads the table of hemisphere signs (only the AVX2 one does).
+    fn reads_hemisphere_table(self) -> bool {
+        !matches!(self, Cpu::Portable)
+    }
+
     /// LBS of one chunk; see [`portable::lbs`].
     fn lbs(
         self,
@@ -355,7 +360,8 @@ impl Skinner {
                 }
                 // (Read by the AVX2 loop; a few hundred dot products for a typical skin.)
                 self.hemisphere.clear();
-                if rigid && self.dual.len() <= HEMISPHERE_TABLE_MAX {
+                if rigid && cpu.reads_hemisphere_table() && self.dual.len() <= HEMISPHERE_TABLE_MAX
+                {
                     let dual = &self.dual;
                     self.hemisphere.extend(dual.iter().flat_map(|a| {
                         dual.iter()
