@@ -1,6 +1,6 @@
 //! Skinning throughput: a 100,000-vertex mesh, four influences per vertex, positions and
-//! normals, on the humanoid skeleton in a random pose; LBS and DQS, portable and AVX2 + FMA
-//! kernels, on one and two threads.
+//! normals, on the humanoid skeleton in a random pose; LBS and DQS, portable, AVX2 + FMA and
+//! AVX-512 kernels (those the CPU runs), on one and two threads.
 //! Run: `cargo bench --bench skinning -- --warm-up-time 1 --measurement-time 3`.
 
 use std::time::Duration;
@@ -84,10 +84,7 @@ fn skinning(c: &mut Criterion) {
         }
     }
     let world = fk::world_transforms(&skeleton, &q);
-    let kernels: Vec<Kernels> = [Kernels::Portable, Kernels::Avx2Fma]
-        .into_iter()
-        .filter(|k| k.available())
-        .collect();
+    let kernels: Vec<Kernels> = Kernels::ALL.into_iter().filter(|k| k.available()).collect();
     let mut group = c.benchmark_group("skinning_100k_4_influences");
     group.throughput(Throughput::Elements(VERTICES as u64));
     for threads in [1, 2] {

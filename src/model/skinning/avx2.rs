@@ -4,7 +4,9 @@
 //! (an `Affine3A`, four 16-byte columns) is two registers `[x | y]` and `[z | t]`, so blending four
 //! influences is eight fused multiply-adds, and a dual quaternion `[real | dual]` is one register.
 //! Vertices move 16 bytes at a time, except each chunk's last, which moves exactly its 12 bytes,
-//! so chunks run in parallel never touch each other's memory. The scale/shear variant of DQS (rare) stays on the portable loop.
+//! so chunks run in parallel never touch each other's memory. The scale/shear variant of DQS
+//! (rare) stays on the portable loop. The AVX-512 loops reuse the normal normalization and the
+//! aligned dual-quaternion blend from here.
 
 use std::arch::x86_64::*;
 
@@ -51,24 +53,24 @@ impl Avx2Fma {
     }
 
     /// Dual-quaternion skinning of rigid palettes for the vertices `start..start + out_p.len()`.
-    /// `hemisphere` (empty, or ±1 for every pair of entries `a·len + b`: the sign of
-    /// `real_a · real_b`) saves the per-vertex dot products.
+    /// `aligned` (empty, or row `a` of `dual.len()` entries for every entry `a`: the palette
+    /// moved into `a`'s hemisphere) saves the per-vertex dot products.
     pub(super) fn dqs(
         self,
         input: &Input,
         dual: &[DualQuat],
-        hemisphere: &[f32],
+        aligned: &[DualQuat],
         start: usize,
         out_p: &mut [Vec3],
         out_n: &mut [Vec3],
     ) {
-        let (k, h) = (input.k, hemisphere);
+        let (k, a) = (input.k, aligned);
         // SAFETY: `self` exists only when the CPU runs AVX2 and FMA (see `detect`).
         unsafe {
-            if h.is_empty() {
-                with_k!(k, dqs_kernel::<false>(input, dual, h, start, out_p, out_n))
+            if a.is_empty() {
+                with_k!(k, dqs_kernel::<false>(input, dual, a, start, out_p, out_n))
             } else {
-                with_k!(k, dqs_kernel::<true>(input, dual, h, start, out_p, out_n))
+                with_k!(k, dqs_kernel::<true>(input, dual, a, start, out_p, out_n))
             }
         }
     }
@@ -235,7 +237,7 @@ fn lbs_kernel<const COFACTOR: bool, const K: usize>(
 }
 
 /// Vertices per block of [`normalize_block`] (a multiple of 8).
-const NORMALIZE_BLOCK: usize = 256;
+pub(super) const NORMALIZE_BLOCK: usize = 256;
 
 /// Normalizes `normals` in place: eight at a time as three registers r0 r1 r2 (24 floats), the
 /// rest one by one. Float `f` of a group (lane `f % 8` of register `f / 8`) is component `f % 3`
@@ -243,7 +245,7 @@ const NORMALIZE_BLOCK: usize = 256;
 /// with vertices in the lane order (0 3 6 1 4 7 2 5); the y and z registers come out rotated by
 /// one and two lanes, and permutes take each vertex's factor back to its three floats.
 #[target_feature(enable = "avx2,fma")]
-fn normalize_block(normals: &mut [Vec3]) {
+pub(super) fn normalize_block(normals: &mut [Vec3]) {
     let mut groups = normals.chunks_exact_mut(8);
     let rotate_1 = _mm256_setr_epi32(1, 2, 3, 4, 5, 6, 7, 0);
     let rotate_2 = _mm256_setr_epi32(2, 3, 4, 5, 6, 7, 0, 1);
@@ -309,13 +311,59 @@ fn blend<const K: usize>(
     (a, b)
 }
 
+/// `Σ wₛ row[jₛ]` as `[real | dual]`, where `row` is the palette already moved into the
+/// hemisphere of the vertex's first joint (row `js[0]` of the aligned table).
+///
+/// # Safety
+/// Every joint in `js` must be below `row.len()`; `js` and `ws` must hold `k` values.
+#[inline]
+#[target_feature(enable = "avx2,fma")]
+pub(super) unsafe fn blend_aligned<const K: usize>(
+    k: usize,
+    row: &[DualQuat],
+    js: &[u16],
+    ws: &[f32],
+) -> __m256 {
+    let k = if K == 0 { k } else { K };
+    // SAFETY: the caller's contract.
+    unsafe {
+        let entry = |s: usize| load_dual(row.get_unchecked(usize::from(*js.get_unchecked(s))));
+        let weight = |s: usize| _mm256_set1_ps(*ws.get_unchecked(s));
+        let mut sum = _mm256_mul_ps(entry(0), weight(0));
+        for s in 1..k {
+            sum = _mm256_fmadd_ps(entry(s), weight(s), sum);
+        }
+        sum
+    }
+}
+
+/// `Σ wₛ dual[jₛ]` as `[real | dual]`, each entry moved into the hemisphere of the first by
+/// the sign of a dot product.
+#[inline]
+#[target_feature(enable = "avx2,fma")]
+fn blend_signed<const K: usize>(k: usize, dual: &[DualQuat], js: &[u16], ws: &[f32]) -> __m256 {
+    let k = if K == 0 { k } else { K };
+    let sign_bit = _mm_set1_ps(-0.0);
+    let first = load_dual(&dual[usize::from(js[0])]);
+    let pivot = _mm256_castps256_ps128(first);
+    let mut sum = _mm256_mul_ps(first, _mm256_set1_ps(ws[0]));
+    for s in 1..k {
+        let d = load_dual(&dual[usize::from(js[s])]);
+        // Into the pivot's hemisphere, without a branch: w · sign(real · pivot).
+        let dot = _mm_dp_ps::<0xF1>(_mm256_castps256_ps128(d), pivot);
+        let w = _mm256_broadcastss_ps(_mm_xor_ps(_mm_set_ss(ws[s]), _mm_and_ps(dot, sign_bit)));
+        sum = _mm256_fmadd_ps(d, w, sum);
+    }
+    sum
+}
+
 /// See [`Avx2Fma::dqs`].
 #[target_feature(enable = "avx2,fma")]
 fn dqs_kernel<const TABLE: bool, const K: usize>(
     k: usize,
     input: &Input,
     dual: &[DualQuat],
-    hemisphere: &[f32],
+    aligned: &[DualQuat],
     start: usize,
     out_p: &mut [Vec3],
     out_n: &mut [Vec3],
@@ -327,34 +375,23 @@ fn dqs_kernel<const TABLE: bool, const K: usize>(
         normals,
         joints,
         weights,
+        joints_below,
         ..
     } = input.chunk(k, start, len);
     let out_n = &mut out_n[..len];
-    let sign_bit = _mm_set1_ps(-0.0);
+    let entries = dual.len();
+    // What makes the unchecked reads of `blend_aligned` sound.
+    assert!(!TABLE || (joints_below <= entries && aligned.len() == entries * entries));
     for i in 0..len {
         let (js, ws) = (&joints[i * k..i * k + k], &weights[i * k..i * k + k]);
-        let j0 = usize::from(js[0]);
-        let first = load_dual(&dual[j0]);
-        let pivot = _mm256_castps256_ps128(first);
-        let signs = if TABLE {
-            &hemisphere[j0 * dual.len()..(j0 + 1) * dual.len()]
+        let sum = if TABLE {
+            let row = &aligned[usize::from(js[0]) * entries..][..entries];
+            // SAFETY: every joint is below `joints_below` (checked by `SkinnedMesh::skinned`),
+            // so below `row.len()`; `js` and `ws` hold `k` values.
+            unsafe { blend_aligned::<K>(k, row, js, ws) }
         } else {
-            &[]
+            blend_signed::<K>(k, dual, js, ws)
         };
-        let mut sum = _mm256_mul_ps(first, _mm256_set1_ps(ws[0]));
-        for s in 1..k {
-            let j = usize::from(js[s]);
-            let d = load_dual(&dual[j]);
-            // Into the pivot's hemisphere, without a branch: w · sign(real · pivot).
-            let w = if TABLE {
-                // Two broadcast loads and a multiply keep the shuffle port free.
-                _mm256_mul_ps(_mm256_broadcast_ss(&ws[s]), _mm256_broadcast_ss(&signs[j]))
-            } else {
-                let dot = _mm_dp_ps::<0xF1>(_mm256_castps256_ps128(d), pivot);
-                _mm256_broadcastss_ps(_mm_xor_ps(_mm_set_ss(ws[s]), _mm_and_ps(dot, sign_bit)))
-            };
-            sum = _mm256_fmadd_ps(d, w, sum);
-        }
         // Rotate and translate by the blended, not yet normalized dual quaternion and
         // divide by |real|² at the end, so the division runs beside the rotation.
         let (r, d) = (_mm256_castps256_ps128(sum), _mm256_extractf128_ps::<1>(sum));

@@ -13,8 +13,10 @@
 //!
 //! [`Skinner`] owns the output buffers and the palette; after the first frame it allocates
 //! nothing. Above [`PARALLEL_MIN_VERTICES`] the vertices are split into chunks run by rayon.
-//! The vertex loops exist twice: portable glam code, and AVX2 + FMA intrinsics picked at run time
-//! on CPUs that have them ([`Kernels`]); tests hold the two to the same results.
+//! The vertex loops exist three times: portable glam code, AVX2 + FMA intrinsics and AVX-512
+//! intrinsics, the widest the CPU runs picked at run time ([`Kernels`]); tests hold them to the
+//! same results. For DQS the vectorized loops read, per frame, the palette moved into each
+//! entry's hemisphere (for palettes up to 64 entries), so blending needs no dot products.
 
 use glam::{Affine3A, Mat3A, Quat, Vec3, Vec3A, Vec4};
 use rayon::prelude::*;
@@ -28,8 +30,9 @@ pub const PARALLEL_MIN_VERTICES: usize = 16_384;
 /// Vertices per parallel work item.
 const CHUNK_VERTICES: usize = 4096;
 
-/// Palettes up to this many entries get a table of hemisphere signs for every pair (DQS, AVX2).
-const HEMISPHERE_TABLE_MAX: usize = 128;
+/// Palettes up to this many entries get, for every entry, a copy of the palette moved into its
+/// hemisphere (DQS, vectorized loops; 64 entries make 128 KiB).
+const ALIGNED_TABLE_MAX: usize = 64;
 
 /// Palette entries whose scale/shear part differs from identity by less than this are rigid.
 const RIGID_TOLERANCE: f32 = 1e-4;
@@ -137,6 +140,8 @@ macro_rules! with_k {
 
 #[cfg(target_arch = "x86_64")]
 mod avx2;
+#[cfg(target_arch = "x86_64")]
+mod avx512;
 mod portable;
 
 /// Which implementation of the vertex loops runs.
@@ -146,17 +151,22 @@ pub enum Kernels {
     Portable,
     /// AVX2 + FMA intrinsics, on x86_64 CPUs that have both.
     Avx2Fma,
+    /// AVX-512 (F + VL) intrinsics for LBS, the AVX2 loop for DQS, on x86_64 CPUs that have them.
+    Avx512,
 }
 
 impl Kernels {
     /// The fastest kernels this CPU runs.
     pub fn detect() -> Kernels {
-        if Kernels::Avx2Fma.available() {
-            Kernels::Avx2Fma
-        } else {
-            Kernels::Portable
-        }
+        *Kernels::ALL
+            .iter()
+            .rev()
+            .find(|k| k.available())
+            .unwrap_or(&Kernels::Portable)
     }
+
+    /// Every implementation, slowest first.
+    pub const ALL: [Kernels; 3] = [Kernels::Portable, Kernels::Avx2Fma, Kernels::Avx512];
 
     /// Whether this CPU runs these kernels.
     pub fn available(self) -> bool {
@@ -168,6 +178,7 @@ impl Kernels {
         match self {
             Kernels::Portable => "portable",
             Kernels::Avx2Fma => "avx2+fma",
+            Kernels::Avx512 => "avx-512",
         }
     }
 
@@ -176,8 +187,10 @@ impl Kernels {
             Kernels::Portable => Some(Cpu::Portable),
             #[cfg(target_arch = "x86_64")]
             Kernels::Avx2Fma => avx2::Avx2Fma::detect().map(Cpu::Avx2Fma),
+            #[cfg(target_arch = "x86_64")]
+            Kernels::Avx512 => avx512::Avx512::detect().map(Cpu::Avx512),
             #[cfg(not(target_arch = "x86_64"))]
-            Kernels::Avx2Fma => None,
+            Kernels::Avx2Fma | Kernels::Avx512 => None,
         }
     }
 }
@@ -194,11 +207,13 @@ enum Cpu {
     Portable,
     #[cfg(target_arch = "x86_64")]
     Avx2Fma(avx2::Avx2Fma),
+    #[cfg(target_arch = "x86_64")]
+    Avx512(avx512::Avx512),
 }
 
 impl Cpu {
-    /// Whether the DQS loop reads the table of hemisphere signs (only the AVX2 one does).
-    fn reads_hemisphere_table(self) -> bool {
+    /// Whether the DQS loop reads the aligned palettes (the vectorized ones do).
+    fn reads_aligned_table(self) -> bool {
         !matches!(self, Cpu::Portable)
     }
 
@@ -216,6 +231,8 @@ impl Cpu {
             Cpu::Portable => portable::lbs(input, palette, normal_palette, start, out_p, out_n),
             #[cfg(target_arch = "x86_64")]
             Cpu::Avx2Fma(cpu) => cpu.lbs(input, palette, normal_palette, start, out_p, out_n),
+            #[cfg(target_arch = "x86_64")]
+            Cpu::Avx512(cpu) => cpu.lbs(input, palette, normal_palette, start, out_p, out_n),
         }
     }
 
@@ -225,7 +242,7 @@ impl Cpu {
         self,
         input: &Input,
         dual: &[DualQuat],
-        hemisphere: &[f32],
+        aligned: &[DualQuat],
         shear: &[Mat3A],
         shear_cofactor: &[Mat3A],
         start: usize,
@@ -235,7 +252,11 @@ impl Cpu {
         match self {
             #[cfg(target_arch = "x86_64")]
             Cpu::Avx2Fma(cpu) if shear.is_empty() => {
-                cpu.dqs(input, dual, hemisphere, start, out_p, out_n)
+                cpu.dqs(input, dual, aligned, start, out_p, out_n)
+            }
+            #[cfg(target_arch = "x86_64")]
+            Cpu::Avx512(cpu) if shear.is_empty() => {
+                cpu.dqs(input, dual, aligned, start, out_p, out_n)
             }
             _ => portable::dqs(input, dual, shear, shear_cofactor, start, out_p, out_n),
         }
@@ -254,7 +275,7 @@ pub struct Skinner {
     palette: Vec<Affine3A>,
     normal_palette: Vec<Affine3A>,
     dual: Vec<DualQuat>,
-    hemisphere: Vec<f32>,
+    aligned: Vec<DualQuat>,
     shear: Vec<Mat3A>,
     shear_cofactor: Vec<Mat3A>,
 }
@@ -321,6 +342,7 @@ impl Skinner {
             joints: mesh.influences().joints(),
             weights: mesh.influences().weights(),
             k: mesh.influences().per_vertex(),
+            joints_below: skin.bones.len(),
         };
         let cpu = self.kernels.resolve().unwrap_or(Cpu::Portable);
         match method {
@@ -358,20 +380,29 @@ impl Skinner {
                     self.shear.clear();
                     self.shear_cofactor.clear();
                 }
-                // (Read by the AVX2 loop; a few hundred dot products for a typical skin.)
-                self.hemisphere.clear();
-                if rigid && cpu.reads_hemisphere_table() && self.dual.len() <= HEMISPHERE_TABLE_MAX
-                {
+                // Row `a`: the palette moved into entry `a`'s hemisphere, so that the vertex
+                // loop blends without a dot product per influence (a few hundred dot products
+                // and at most 128 KiB for a typical skin).
+                self.aligned.clear();
+                if rigid && cpu.reads_aligned_table() && self.dual.len() <= ALIGNED_TABLE_MAX {
                     let dual = &self.dual;
-                    self.hemisphere.extend(dual.iter().flat_map(|a| {
-                        dual.iter()
-                            .map(move |b| if a.real.dot(b.real) < 0.0 { -1.0 } else { 1.0 })
+                    self.aligned.extend(dual.iter().flat_map(|a| {
+                        dual.iter().map(move |b| {
+                            if a.real.dot(b.real) < 0.0 {
+                                DualQuat {
+                                    real: -b.real,
+                                    dual: -b.dual,
+                                }
+                            } else {
+                                *b
+                            }
+                        })
                     }));
                 }
-                let (dual, hemisphere) = (&self.dual[..], &self.hemisphere[..]);
+                let (dual, aligned) = (&self.dual[..], &self.aligned[..]);
                 let (shear, cof) = (&self.shear[..], &self.shear_cofactor[..]);
                 run_chunks(&mut self.positions, &mut self.normals, |start, p, n| {
-                    cpu.dqs(&input, dual, hemisphere, shear, cof, start, p, n)
+                    cpu.dqs(&input, dual, aligned, shear, cof, start, p, n)
                 });
             }
         }
@@ -387,6 +418,8 @@ struct Input<'a> {
     joints: &'a [u16],
     weights: &'a [f32],
     k: usize,
+    /// Every joint index is below this (the skin's joint count, validated by `SkinnedMesh`).
+    joints_below: usize,
 }
 
 impl<'a> Input<'a> {
@@ -401,6 +434,7 @@ impl<'a> Input<'a> {
             joints: &self.joints[start * k..end * k],
             weights: &self.weights[start * k..end * k],
             k,
+            joints_below: self.joints_below,
         }
     }
 }
