@@ -189,27 +189,35 @@ fn lbs_kernel<const COFACTOR: bool, const K: usize>(
         normals,
         joints,
         weights,
+        joints_below,
         ..
     } = input.chunk(k, start, len);
     let out_n = &mut out_n[..len];
+    // What makes the unchecked reads of `blend` sound.
+    assert!(joints_below <= palette.len());
+    assert!(!COFACTOR || joints_below <= normal_palette.len());
+    assert!(joints.len() == len * k && weights.len() == len * k);
     // Lane selector: [v.x ×4 | v.y ×4].
     let sel_xy = _mm256_setr_epi32(0, 0, 0, 0, 1, 1, 1, 1);
     let (ones, zero) = (_mm256_set1_ps(1.0), _mm256_setzero_ps());
-    for i in 0..len {
-        // Normals are normalized a block at a time, eight at once (see `normalize_block`), which
-        // keeps that long dependency chain out of this loop.
-        if i % NORMALIZE_BLOCK == 0 && i > 0 {
-            normalize_block(&mut out_n[i - NORMALIZE_BLOCK..i]);
-        }
-        let (js, ws) = (&joints[i * k..i * k + k], &weights[i * k..i * k + k]);
-        let (xy, zt) = blend::<K>(k, palette, js, ws);
-        let (cxy, cz) = if COFACTOR {
-            blend::<K>(k, normal_palette, js, ws)
-        } else {
-            (xy, zt)
+    // Vertex `i`; `wide`: all but the chunk's last vertex move 16 bytes (see `load4`).
+    // (A closure, which LLVM inlines at both calls for the counts `with_k!` names: the split keeps
+    // the `wide` test out of the loop; `#[inline(always)]` is not allowed on `#[target_feature]`
+    // functions.)
+    let vertex = |i: usize, wide: bool, out_p: &mut [Vec3], out_n: &mut [Vec3]| {
+        // SAFETY: `i < len`; the slices hold `len · k` influences, each joint below
+        // `joints_below` (checked by `SkinnedMesh::skinned`), so below the palette length.
+        let ((xy, zt), (cxy, cz)) = unsafe {
+            let js = joints.get_unchecked(i * k..i * k + k);
+            let ws = weights.get_unchecked(i * k..i * k + k);
+            let m = blend::<K>(k, palette, js, ws);
+            let c = if COFACTOR {
+                blend::<K>(k, normal_palette, js, ws)
+            } else {
+                m
+            };
+            (m, c)
         };
-        // All but the last vertex move 16 bytes at a time (see `load4`).
-        let wide = i + 1 < len;
         let (p, n) = if wide {
             (load4(positions, i), load4(normals, i))
         } else {
@@ -231,9 +239,21 @@ fn lbs_kernel<const COFACTOR: bool, const K: usize>(
             store3(&mut out_p[i], position);
             store3(&mut out_n[i], normal);
         }
+    };
+    let mut block_start = 0;
+    while block_start < len {
+        let block_end = (block_start + NORMALIZE_BLOCK).min(len);
+        for i in block_start..block_end.min(len - 1) {
+            vertex(i, true, out_p, out_n);
+        }
+        if block_end == len {
+            vertex(len - 1, false, out_p, out_n);
+        }
+        // Normals are normalized a block at a time, eight at once (see `normalize_block`),
+        // which keeps that long dependency chain out of the vertex loop.
+        normalize_block(&mut out_n[block_start..block_end]);
+        block_start = block_end;
     }
-    let last_block = len.saturating_sub(1) / NORMALIZE_BLOCK * NORMALIZE_BLOCK;
-    normalize_block(&mut out_n[last_block..]);
 }
 
 /// Vertices per block of [`normalize_block`] (a multiple of 8).
@@ -291,24 +311,31 @@ pub(super) fn normalize_block(normals: &mut [Vec3]) {
 }
 
 /// `Σ wₛ entries[jₛ]` as `[x | y]` and `[z | t]`.
+///
+/// # Safety
+/// Every joint in `js` must be below `entries.len()`; `js` and `ws` must hold `k` values.
 #[inline]
 #[target_feature(enable = "avx2,fma")]
-fn blend<const K: usize>(
+unsafe fn blend<const K: usize>(
     k: usize,
     entries: &[Affine3A],
     js: &[u16],
     ws: &[f32],
 ) -> (__m256, __m256) {
     let k = if K == 0 { k } else { K };
-    let w = _mm256_broadcast_ss(&ws[0]);
-    let (a, b) = load_affine(&entries[usize::from(js[0])]);
-    let (mut a, mut b) = (_mm256_mul_ps(a, w), _mm256_mul_ps(b, w));
-    for s in 1..k {
-        let w = _mm256_broadcast_ss(&ws[s]);
-        let (ma, mb) = load_affine(&entries[usize::from(js[s])]);
-        (a, b) = (_mm256_fmadd_ps(ma, w, a), _mm256_fmadd_ps(mb, w, b));
+    // SAFETY: the caller's contract.
+    unsafe {
+        let entry =
+            |s: usize| load_affine(entries.get_unchecked(usize::from(*js.get_unchecked(s))));
+        let weight = |s: usize| _mm256_broadcast_ss(ws.get_unchecked(s));
+        let (w, (a, b)) = (weight(0), entry(0));
+        let (mut a, mut b) = (_mm256_mul_ps(a, w), _mm256_mul_ps(b, w));
+        for s in 1..k {
+            let (w, (ma, mb)) = (weight(s), entry(s));
+            (a, b) = (_mm256_fmadd_ps(ma, w, a), _mm256_fmadd_ps(mb, w, b));
+        }
+        (a, b)
     }
-    (a, b)
 }
 
 /// `Σ wₛ row[jₛ]` as `[real | dual]`, where `row` is the palette already moved into the
@@ -380,15 +407,24 @@ fn dqs_kernel<const TABLE: bool, const K: usize>(
     } = input.chunk(k, start, len);
     let out_n = &mut out_n[..len];
     let entries = dual.len();
-    // What makes the unchecked reads of `blend_aligned` sound.
+    // What makes the unchecked reads below sound.
     assert!(!TABLE || (joints_below <= entries && aligned.len() == entries * entries));
+    assert!(joints.len() == len * k && weights.len() == len * k);
     for i in 0..len {
-        let (js, ws) = (&joints[i * k..i * k + k], &weights[i * k..i * k + k]);
+        // SAFETY: `i < len` and the slices hold `len · k` influences.
+        let (js, ws) = unsafe {
+            (
+                joints.get_unchecked(i * k..i * k + k),
+                weights.get_unchecked(i * k..i * k + k),
+            )
+        };
         let sum = if TABLE {
-            let row = &aligned[usize::from(js[0]) * entries..][..entries];
             // SAFETY: every joint is below `joints_below` (checked by `SkinnedMesh::skinned`),
-            // so below `row.len()`; `js` and `ws` hold `k` values.
-            unsafe { blend_aligned::<K>(k, row, js, ws) }
+            // so row `js[0]` lies in the table and every joint below its length.
+            unsafe {
+                let row = aligned.get_unchecked(usize::from(js[0]) * entries..);
+                blend_aligned::<K>(k, row, js, ws)
+            }
         } else {
             blend_signed::<K>(k, dual, js, ws)
         };

@@ -2,10 +2,12 @@
 //!
 //! The arithmetic is that of [`super::portable`]. A palette entry (an `Affine3A`: columns x, y,
 //! z, t of four floats) is one 512-bit register, so four influences blend in four fused
-//! multiply-adds, each reading its weight as an embedded broadcast. Vertices are read and written
-//! with masked 12-byte loads and stores: no over-read, no special last vertex, and parallel chunks
-//! never touch each other's memory. Fewer instructions per vertex is what counts here: the loops
-//! are bound by how fast the core issues them, not by memory.
+//! multiply-adds, each reading its weight as an embedded broadcast. DQS runs two vertices per
+//! 512-bit register. LBS moves 16 bytes per vertex but a chunk's last, which moves exactly its 12;
+//! DQS moves each pair by masked loads and stores of exactly its bytes; so parallel chunks never
+//! touch each other's memory.
+//! Fewer instructions per vertex is what counts here: on a shared core the loops are bound by
+//! how fast it issues them, and only at full speed by memory.
 
 use std::arch::x86_64::*;
 
@@ -153,6 +155,9 @@ fn lbs_kernel<const COFACTOR: bool, const K: usize>(
     let (ones, zeros) = (_mm512_set1_ps(1.0), _mm512_setzero_ps());
     // Vertex `i`. `wide`: read and write 16 bytes (lane w is the next vertex's x, which is read
     // as it is and written afterwards); else exactly 12, as the chunk's last vertex must.
+    // (A closure, which LLVM inlines at both calls for the counts `with_k!` names: the split keeps
+    // the `wide` test out of the loop; `#[inline(always)]` is not allowed on `#[target_feature]`
+    // functions.)
     let vertex = |i: usize, wide: bool, out_p: &mut [Vec3], out_n: &mut [Vec3]| {
         // SAFETY: `i < len`; the slices hold `len · k` influences, each joint below
         // `joints_below` (checked by `SkinnedMesh::skinned`), so below the palette length.
