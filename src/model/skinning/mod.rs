@@ -151,7 +151,7 @@ pub enum Kernels {
     Portable,
     /// AVX2 + FMA intrinsics, on x86_64 CPUs that have both.
     Avx2Fma,
-    /// AVX-512 (F + VL) intrinsics for LBS, the AVX2 loop for DQS, on x86_64 CPUs that have them.
+    /// AVX-512 (F + VL) intrinsics, on x86_64 CPUs that have them (and AVX2 + FMA).
     Avx512,
 }
 
