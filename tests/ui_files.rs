@@ -338,3 +338,30 @@ fn file_export_writes_gltf_and_bvh_through_the_path_field_and_refuses_other_type
     );
     let _ = std::fs::remove_dir_all(dir);
 }
+
+#[test]
+fn opening_a_project_whose_meshes_are_gone_warns_and_opens_the_rig() {
+    let dir = temp_dir("meshes-gone");
+    let path = dir.join("gone.ossa");
+    let mut doc = ossa::io::load_document("builtin:humanoid").expect("built in");
+    doc.mesh_source = Some(dir.join("body.glb").display().to_string());
+    ossa::io::project::save(&doc, &path).expect("saves");
+    let mut h = humanoid();
+    h.state_mut()
+        .queue(Action::Open(path.display().to_string()));
+    h.run();
+    assert_eq!(
+        h.state().editor().document().skeleton,
+        doc.skeleton,
+        "the rig opened"
+    );
+    assert!(h.state().editor().document().meshes.is_empty());
+    let messages = notices(h.state());
+    assert!(
+        messages
+            .iter()
+            .any(|m| m.contains("body.glb") && m.contains("opened without them")),
+        "{messages:?}"
+    );
+    let _ = std::fs::remove_dir_all(dir);
+}

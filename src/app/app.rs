@@ -653,6 +653,11 @@ impl OssaApp {
                 if !spec.starts_with("builtin:") {
                     self.prefs.add_recent(spec);
                 }
+                // What the loader skipped or repaired (unsupported glTF features, meshes that
+                // could not be found) goes beside the message that the file opened.
+                for warning in &doc.warnings {
+                    self.notify(Level::Warning, format!("{spec}: {warning}"));
+                }
                 self.replace_document(doc, file);
                 self.notify(Level::Info, format!("Opened {spec}"));
             }

@@ -58,6 +58,9 @@ pub fn load_document(spec: &str) -> Result<Document, IoError> {
         // The built-in bodies are regenerated from the rig (see `model::body`), not stored.
         let with_body = |mut doc: Document| {
             doc.meshes = crate::model::body::for_rig(name, &doc.skeleton);
+            if !doc.meshes.is_empty() {
+                doc.mesh_source = Some(spec.to_string());
+            }
             doc
         };
         return builtin_document(name).map(with_body).ok_or_else(|| {
@@ -74,7 +77,16 @@ pub fn load_document(spec: &str) -> Result<Document, IoError> {
     let ext = extension_of(path);
     match ext.as_str() {
         "ossa" | "json" => project::load(path),
-        "gltf" | "glb" => self::gltf::load(path),
+        "gltf" | "glb" => self::gltf::load(path).map(|mut doc| {
+            if !doc.meshes.is_empty() || !doc.animations.is_empty() {
+                // Absolute, so that a project saved anywhere finds the file again.
+                let absolute = std::fs::canonicalize(path)
+                    .or_else(|_| std::path::absolute(path))
+                    .unwrap_or_else(|_| path.to_path_buf());
+                doc.mesh_source = Some(absolute.display().to_string());
+            }
+            doc
+        }),
         "bvh" => bvh::load(path),
         _ => Err(IoError::new(
             spec,

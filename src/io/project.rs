@@ -1,13 +1,16 @@
 //! The ossa project file (`.ossa`): human-readable, versioned JSON. Unknown fields are ignored so
-//! that files from newer versions still open; load → save → load is exact.
+//! that files from newer versions still open; load → save → load is exact. Meshes are stored as
+//! a reference to their source (a built-in body or a glTF file) and loaded from it again.
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 
 use super::IoError;
 use crate::model::document::Document;
+use crate::model::mesh::SkinnedMesh;
 use crate::model::skeleton::{Bone, Skeleton};
+use crate::model::skinning::SkinningMethod;
 
 /// The format version this build writes.
 pub const VERSION: u32 = 1;
@@ -33,6 +36,19 @@ pub struct ProjectFile {
     /// The animation clip (keyframes), if any.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub clip: Option<crate::model::animation::ClipFile>,
+    /// Where the meshes (and imported animations) come from, if the document has any.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub meshes: Option<MeshesFile>,
+}
+
+/// A reference to the document's meshes: the project stores where they come from, not them.
+#[derive(Serialize, Deserialize, Debug, Clone, PartialEq)]
+pub struct MeshesFile {
+    /// `builtin:NAME`, or a glTF file's path (relative to the project file's folder, or absolute).
+    pub source: String,
+    /// The skinning method each mesh is shown with, in order.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub methods: Vec<SkinningMethod>,
 }
 
 /// The skeleton as stored: bones in depth-first order and the names of the end effectors.
@@ -71,17 +87,34 @@ pub fn to_file(doc: &Document) -> ProjectFile {
             .clip
             .as_ref()
             .map(|c| crate::model::animation::ClipFile::from_clip(c, s)),
+        meshes: doc.mesh_source.as_ref().map(|source| MeshesFile {
+            source: source.clone(),
+            methods: doc.meshes.iter().map(|m| m.method).collect(),
+        }),
     }
 }
 
 /// `doc` as project-file text (pretty JSON).
 pub fn to_string(doc: &Document) -> String {
-    serde_json::to_string_pretty(&to_file(doc))
+    to_text(&to_file(doc))
+}
+
+/// `file` as pretty JSON.
+fn to_text(file: &ProjectFile) -> String {
+    serde_json::to_string_pretty(file)
         .unwrap_or_else(|e| unreachable!("a project always serializes: {e}"))
 }
 
-/// Reads a project from `text`; `source` names the file in error messages.
+/// Reads a project from `text`; `source` names the file in error messages. A relative mesh
+/// source is found from the working directory.
 pub fn parse(text: &str, source: &str) -> Result<Document, IoError> {
+    parse_in(text, source, None)
+}
+
+/// [`parse`] for a project file in the folder `dir`, against which a relative mesh source is
+/// resolved. Meshes that cannot be loaded leave a warning in the document, not an error: the
+/// project opens without them and keeps the reference.
+fn parse_in(text: &str, source: &str, dir: Option<&Path>) -> Result<Document, IoError> {
     let err = |m: String| IoError::new(source, m);
     let file: ProjectFile = serde_json::from_str(text)
         .map_err(|e| err(format!("line {}, column {}: {e}", e.line(), e.column())))?;
@@ -111,7 +144,104 @@ pub fn parse(text: &str, source: &str) -> Result<Document, IoError> {
                 .map_err(|m| err(format!("clip: {m}")))?,
         );
     }
+    if let Some(meshes) = &file.meshes {
+        attach_meshes(&mut doc, meshes, dir);
+    }
     Ok(doc)
+}
+
+/// Loads the meshes (and imported animations) `meshes` names into `doc`, or explains in a
+/// warning why not.
+fn attach_meshes(doc: &mut Document, meshes: &MeshesFile, dir: Option<&Path>) {
+    let spec = resolve_source(&meshes.source, dir);
+    let loaded = match spec.strip_prefix("builtin:") {
+        Some(rig) => Ok((crate::model::body::for_rig(rig, &doc.skeleton), Vec::new())),
+        None => load_meshes_from(Path::new(&spec), &doc.skeleton, &mut doc.warnings),
+    };
+    match loaded {
+        Ok((mut found, animations)) => {
+            for (mesh, &method) in found.iter_mut().zip(&meshes.methods) {
+                mesh.method = method;
+            }
+            doc.meshes = found;
+            doc.animations = animations;
+        }
+        Err(why) => doc.warnings.push(format!(
+            "meshes not loaded from '{spec}': {why}; the project opened without them"
+        )),
+    }
+    doc.mesh_source = Some(spec);
+}
+
+/// The meshes and animations of the glTF file at `path`, if its skeleton is `skeleton` (the same
+/// bones, by name, in the same order: mesh joints refer to bones by index).
+fn load_meshes_from(
+    path: &Path,
+    skeleton: &Skeleton,
+    warnings: &mut Vec<String>,
+) -> Result<
+    (
+        Vec<SkinnedMesh>,
+        Vec<crate::model::imported_animation::ImportedAnimation>,
+    ),
+    String,
+> {
+    let ext = super::extension_of(path);
+    if ext != "gltf" && ext != "glb" {
+        return Err(format!(
+            "'.{ext}' files hold no meshes (expected .gltf or .glb)"
+        ));
+    }
+    let source = super::gltf::load(path).map_err(|e| e.to_string())?;
+    let (there, here) = (source.skeleton.bones(), skeleton.bones());
+    if there.len() != here.len() {
+        return Err(format!(
+            "its skeleton has {} bones, the project's {}",
+            there.len(),
+            here.len()
+        ));
+    }
+    if let Some((a, b)) = there.iter().zip(here).find(|(a, b)| a.name != b.name) {
+        return Err(format!(
+            "its skeleton has bone '{}' where the project has '{}'",
+            a.name, b.name
+        ));
+    }
+    warnings.extend(source.warnings);
+    Ok((source.meshes, source.animations))
+}
+
+/// `source` as a spec to load: `builtin:` names as they are, relative paths from `dir`.
+fn resolve_source(source: &str, dir: Option<&Path>) -> String {
+    let path = Path::new(source);
+    if source.starts_with("builtin:") || path.is_absolute() {
+        return source.to_string();
+    }
+    let joined = dir.map_or_else(|| path.to_path_buf(), |d| d.join(path));
+    std::path::absolute(&joined)
+        .unwrap_or(joined)
+        .display()
+        .to_string()
+}
+
+/// `source` as the project file in the folder `dir` stores it: relative when it lies inside
+/// `dir`, so that the folder can move as a whole.
+fn relative_source(source: &str, dir: &Path) -> String {
+    // (`Path::new("x.ossa").parent()` is the empty path: the working directory.)
+    let dir = if dir.as_os_str().is_empty() {
+        Path::new(".")
+    } else {
+        dir
+    };
+    let Ok(dir) = std::path::absolute(dir) else {
+        return source.to_string();
+    };
+    match Path::new(source).strip_prefix(&dir) {
+        Ok(inside) if !source.starts_with("builtin:") => {
+            PathBuf::from(inside).display().to_string()
+        }
+        _ => source.to_string(),
+    }
 }
 
 /// Loads a project file from disk.
@@ -119,7 +249,7 @@ pub fn load(path: &Path) -> Result<Document, IoError> {
     let source = path.display().to_string();
     let text = std::fs::read_to_string(path)
         .map_err(|e| IoError::new(&source, format!("cannot read: {e}")))?;
-    let mut doc = parse(&text, &source)?;
+    let mut doc = parse_in(&text, &source, path.parent())?;
     if doc.name.is_empty() {
         doc.name = path
             .file_stem()
@@ -146,5 +276,9 @@ pub fn write_atomic(path: &Path, contents: &[u8]) -> Result<(), IoError> {
 
 /// Saves `doc` to `path` atomically.
 pub fn save(doc: &Document, path: &Path) -> Result<(), IoError> {
-    write_atomic(path, to_string(doc).as_bytes())
+    let mut file = to_file(doc);
+    if let (Some(meshes), Some(dir)) = (&mut file.meshes, path.parent()) {
+        meshes.source = relative_source(&meshes.source, dir);
+    }
+    write_atomic(path, to_text(&file).as_bytes())
 }

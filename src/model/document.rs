@@ -18,6 +18,9 @@ pub struct Document {
     pub meshes: Vec<super::mesh::SkinnedMesh>,
     /// Animations imported with the file (glTF), sampled by `--anim`/`--time`.
     pub animations: Vec<super::imported_animation::ImportedAnimation>,
+    /// Where `meshes` and `animations` come from (`builtin:NAME` or a glTF file's path): the
+    /// project file stores this reference, not the geometry, and loads them from it again.
+    pub mesh_source: Option<String>,
     /// What the importer skipped or repaired (unsupported features), one line each.
     pub warnings: Vec<String>,
     /// The authored animation t ↦ q (keyframes), if any; saved in the project file.
@@ -37,6 +40,7 @@ impl Document {
             pins: Vec::new(),
             meshes: Vec::new(),
             animations: Vec::new(),
+            mesh_source: None,
             warnings: Vec::new(),
             clip: None,
             time: 0.0,
