@@ -1,4 +1,5 @@
-//! FK of a 128-bone skeleton and the Jacobian of a 2-effector humanoid.
+//! FK of a 128-bone skeleton (the loop `forward` picks, and the portable one) and the Jacobian
+//! of a 2-effector humanoid.
 
 use std::hint::black_box;
 
@@ -76,6 +77,10 @@ fn bench_fk(c: &mut Criterion) {
         };
         c.bench_function(name, |b| {
             b.iter(|| fk::forward(&s, black_box(&q), Affine3A::IDENTITY, &mut world))
+        });
+        // The portable loop, for comparison on CPUs where `forward` runs the AVX2 one.
+        c.bench_function(&format!("{name}_portable"), |b| {
+            b.iter(|| fk::forward_portable(&s, black_box(&q), Affine3A::IDENTITY, &mut world))
         });
     }
 }

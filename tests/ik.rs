@@ -430,8 +430,10 @@ fn settles(rig: &Skeleton, bone: usize, target: Vec3, solver: Solver, root: Affi
     let again = ik
         .solve(rig, root, &mut q, &[Effector::new(bone, target)], &[], &s)
         .unwrap();
+    // Relative to the residual: FK runs in single precision, so a target 5 units away is
+    // known to a few 1e-7 units, and a second solve may move that much.
     assert!(
-        (again.residuals[0] - report.residuals[0]).abs() < 1e-6,
+        (again.residuals[0] - report.residuals[0]).abs() < 1e-6 * report.residuals[0].max(1.0),
         "{solver:?} {}: no drift {} -> {} ({} iterations, then {}; history {:?})",
         rig.bones()[bone].name,
         report.residuals[0],

@@ -356,3 +356,121 @@ fn model_has_no_ui_dependency() {
     }
     assert!(checked > 5, "found the model sources");
 }
+
+/// A skeleton with every FK kernel: fixed, hinge, quaternion ball, and general bones (an Euler
+/// ball, a scaled and pre-rotated bone, a slider).
+fn every_kernel() -> Skeleton {
+    let ball = || Joint::Ball {
+        chart: Chart::Quaternion,
+        limits: ossa::model::joint::BallLimits::None,
+    };
+    let mut scaled = Bone::new("scaled", Some(3), Vec3::new(0.0, 0.4, 0.1), ball());
+    scaled.scale = Vec3::new(1.5, 0.7, 1.0);
+    scaled.pre_rotation = Quat::from_rotation_z(0.6);
+    let bones = vec![
+        Bone::new(
+            "root",
+            None,
+            Vec3::ZERO,
+            Joint::Free {
+                chart: Chart::Quaternion,
+            },
+        ),
+        Bone::new("ball", Some(0), Vec3::new(0.1, 0.5, 0.0), ball()),
+        Bone::new(
+            "hinge",
+            Some(1),
+            Vec3::new(0.0, 0.3, 0.2),
+            Joint::Hinge {
+                axis: [0.0, 0.6, 0.8],
+                limit: None,
+            },
+        ),
+        Bone::new("fixed", Some(2), Vec3::new(0.2, 0.0, 0.1), Joint::Fixed),
+        scaled,
+        Bone::new("after_scale", Some(4), Vec3::new(0.0, 0.3, 0.0), ball()),
+        Bone::new(
+            "euler",
+            Some(5),
+            Vec3::new(0.0, 0.2, 0.0),
+            Joint::Ball {
+                chart: Chart::Euler {
+                    order: EulerOrder::parse("ZXY").unwrap(),
+                },
+                limits: ossa::model::joint::BallLimits::None,
+            },
+        ),
+        Bone::new("ball_2", Some(0), Vec3::new(-0.3, 0.0, 0.0), ball()),
+    ];
+    Skeleton::new(bones).unwrap()
+}
+
+#[test]
+fn vectorized_fk_matches_the_portable_loop() {
+    let mut rng = Rng::new(23);
+    let mut skeletons: Vec<Skeleton> = rigs::BUILTIN_RIGS
+        .iter()
+        .map(|name| rigs::builtin(name).unwrap())
+        .collect();
+    skeletons.push(every_kernel());
+    let fox = ossa::io::load_document(&format!(
+        "{}/../shared/data/gltf/Fox.glb",
+        env!("CARGO_MANIFEST_DIR")
+    ))
+    .unwrap();
+    skeletons.push(fox.skeleton);
+    let roots = [
+        Affine3A::IDENTITY,
+        Affine3A::from_scale_rotation_translation(
+            Vec3::new(-1.0, 2.0, 0.5),
+            Quat::from_rotation_y(0.8),
+            Vec3::new(3.0, 0.0, -1.0),
+        ),
+    ];
+    let mut worst = 0.0f32;
+    for s in &skeletons {
+        for trial in 0..20 {
+            let mut q = random_pose(s, &mut rng);
+            // Quaternion coordinates off the unit sphere, zero, NaN and infinite: the chart's rule
+            // (normalize, or the identity when degenerate) must hold in both loops.
+            for (b, bone) in s.bones().iter().enumerate() {
+                if let Joint::Ball {
+                    chart: Chart::Quaternion,
+                    ..
+                } = bone.joint
+                {
+                    let d = s.layout().bone_dofs(b);
+                    match (trial + b) % 4 {
+                        0 => q[d].iter_mut().for_each(|v| *v *= 1.7),
+                        1 if trial % 5 == 0 => q[d].iter_mut().for_each(|v| *v = 0.0),
+                        2 if trial % 7 == 0 => q[d.start] = f64::NAN,
+                        3 if trial % 3 == 0 => q[d.start + 1] = f64::INFINITY,
+                        _ => {}
+                    }
+                }
+            }
+            for root in roots {
+                let mut fast = vec![Affine3A::IDENTITY; s.len()];
+                let mut reference = vec![Affine3A::IDENTITY; s.len()];
+                fk::forward(s, &q, root, &mut fast);
+                fk::forward_portable(s, &q, root, &mut reference);
+                for (b, (f, r)) in fast.iter().zip(&reference).enumerate() {
+                    let scale = 1.0 + r.translation.length();
+                    let d = (f.translation - r.translation).length() / scale;
+                    let m = (f.matrix3 - r.matrix3).abs().to_cols_array().into_iter();
+                    let d = m.fold(d, f32::max);
+                    worst = worst.max(d);
+                    // Single precision both, rounded in another order: Fox's 26-bone chains in
+                    // centimetres drift apart by a few 1e-6 relative.
+                    assert!(
+                        d < 1e-5,
+                        "bone {} of {} bones, trial {trial}: {f:?} vs {r:?}",
+                        s.bones()[b].name,
+                        s.len()
+                    );
+                }
+            }
+        }
+    }
+    eprintln!("worst difference {worst:e}");
+}

@@ -1,5 +1,6 @@
 //! Forward kinematics: q → `parent_from_bone` for every bone → `world_from_bone`, one forward
-//! pass over the flat skeleton without allocation.
+//! pass over the flat skeleton without allocation. On CPUs with AVX2 + FMA an intrinsics loop
+//! runs (see `avx2`); the portable loop here is its reference.
 
 use glam::{Affine3A, Mat3A, Quat, Vec3A};
 
@@ -7,6 +8,9 @@ use super::joint::{hinge_quat_f32, quat_f32};
 use super::skeleton::Kernel;
 
 use super::skeleton::Skeleton;
+
+#[cfg(target_arch = "x86_64")]
+mod avx2;
 
 /// Computes `world_from_bone` for every bone from the pose `q` (`world_from_bone.len()` must be
 /// the bone count, `q.len()` the layout length). Roots are placed by `world_from_root`.
@@ -46,6 +50,23 @@ pub fn forward_subtree(
     );
 }
 
+/// [`forward`] by the portable loop, whatever the CPU (the reference for the vectorized loop).
+pub fn forward_portable(
+    skeleton: &Skeleton,
+    q: &[f64],
+    world_from_root: Affine3A,
+    world_from_bone: &mut [Affine3A],
+) {
+    check_lengths(skeleton, q, world_from_bone);
+    portable_range(
+        skeleton,
+        q,
+        world_from_root,
+        world_from_bone,
+        0..skeleton.len(),
+    );
+}
+
 fn forward_range(
     skeleton: &Skeleton,
     q: &[f64],
@@ -53,6 +74,16 @@ fn forward_range(
     world_from_bone: &mut [Affine3A],
     bones: std::ops::Range<usize>,
 ) {
+    check_lengths(skeleton, q, world_from_bone);
+    #[cfg(target_arch = "x86_64")]
+    if let Some(cpu) = avx2::Avx2Fma::detect() {
+        return cpu.forward_range(skeleton, q, world_from_root, world_from_bone, bones);
+    }
+    portable_range(skeleton, q, world_from_root, world_from_bone, bones);
+}
+
+/// The slice lengths every loop relies on.
+fn check_lengths(skeleton: &Skeleton, q: &[f64], world_from_bone: &[Affine3A]) {
     assert_eq!(
         world_from_bone.len(),
         skeleton.len(),
@@ -63,6 +94,15 @@ fn forward_range(
         skeleton.layout().len(),
         "q must match the skeleton's layout"
     );
+}
+
+fn portable_range(
+    skeleton: &Skeleton,
+    q: &[f64],
+    world_from_root: Affine3A,
+    world_from_bone: &mut [Affine3A],
+    bones: std::ops::Range<usize>,
+) {
     let all = skeleton.bones();
     let runtime = skeleton.runtime();
     for i in bones {
