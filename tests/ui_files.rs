@@ -357,11 +357,19 @@ fn opening_a_project_whose_meshes_are_gone_warns_and_opens_the_rig() {
     );
     assert!(h.state().editor().document().meshes.is_empty());
     let messages = notices(h.state());
-    assert!(
+    let warned = |messages: &[String]| {
         messages
             .iter()
-            .any(|m| m.contains("body.glb") && m.contains("opened without them")),
-        "{messages:?}"
-    );
+            .any(|m| m.contains("body.glb") && m.contains("opened without them"))
+    };
+    assert!(warned(&messages), "{messages:?}");
+    // The same when the file is given on the command line.
+    let mut started = harness(AppConfig {
+        open: Some(path.display().to_string()),
+        ..Default::default()
+    });
+    started.run();
+    let messages = notices(started.state());
+    assert!(warned(&messages), "{messages:?}");
     let _ = std::fs::remove_dir_all(dir);
 }

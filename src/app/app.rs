@@ -91,7 +91,12 @@ impl OssaApp {
         let mut notifications = Notifications::default();
         let (document, file) = match &config.open {
             Some(spec) => match io::load_document(spec) {
-                Ok(doc) => (doc, project_path(spec)),
+                Ok(doc) => {
+                    for warning in &doc.warnings {
+                        notifications.push(Level::Warning, format!("{spec}: {warning}"), 0.0);
+                    }
+                    (doc, project_path(spec))
+                }
                 Err(e) => {
                     notifications.push(
                         Level::Error,

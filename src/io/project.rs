@@ -192,7 +192,7 @@ fn load_meshes_from(
             "'.{ext}' files hold no meshes (expected .gltf or .glb)"
         ));
     }
-    let source = super::gltf::load(path).map_err(|e| e.to_string())?;
+    let source = super::gltf::load(path).map_err(|e| e.message)?;
     let (there, here) = (source.skeleton.bones(), skeleton.bones());
     if there.len() != here.len() {
         return Err(format!(
