@@ -32,18 +32,16 @@ pub fn position_jacobian(
         world_from_bone,
         bone,
         columns,
-        |motion, world_from_joint, world_from_parent| match motion {
+        |motion, frame| match motion {
             DofMotion::Rotation(w) => {
-                let l = mat3(world_from_joint);
-                let o = world_from_joint.translation.as_dvec3();
-                let r = p - o;
-                if rigid || is_rigid(&l) {
-                    (l * w).cross(r)
+                let (l, r) = (&frame.joint_linear, p - frame.joint_origin);
+                if rigid || is_rigid(l) {
+                    (*l * w).cross(r)
                 } else {
-                    l * w.cross(l.inverse() * r)
+                    *l * w.cross(l.inverse() * r)
                 }
             }
-            DofMotion::Translation(a) => mat3(world_from_parent) * a,
+            DofMotion::Translation(a) => frame.parent_linear * a,
         },
     );
 }
@@ -66,11 +64,22 @@ pub fn orientation_jacobian(
         world_from_bone,
         bone,
         columns,
-        |motion, world_from_joint, _| match motion {
-            DofMotion::Rotation(w) => mat3(world_from_joint) * w,
+        |motion, frame| match motion {
+            DofMotion::Rotation(w) => frame.joint_linear * w,
             DofMotion::Translation(_) => DVec3::ZERO,
         },
     );
+}
+
+/// A joint's frames in world space, in double precision, shared by the columns of its
+/// coordinates.
+struct Frame {
+    /// Linear part of `world_from_joint`.
+    joint_linear: DMat3,
+    /// The joint center in world space.
+    joint_origin: DVec3,
+    /// Linear part of `world_from_parent` (translations move along its axes).
+    parent_linear: DMat3,
 }
 
 fn fill(
@@ -80,7 +89,7 @@ fn fill(
     world_from_bone: &[Affine3A],
     bone: usize,
     columns: &mut [DVec3],
-    column: impl Fn(DofMotion, &Affine3A, &Affine3A) -> DVec3,
+    column: impl Fn(DofMotion, &Frame) -> DVec3,
 ) {
     let layout = skeleton.layout();
     assert_eq!(columns.len(), layout.len(), "one column per coordinate");
@@ -99,9 +108,14 @@ fn fill(
             None => world_from_root,
         };
         let world_from_joint = world_from_parent * b.parent_from_joint(coords);
+        let frame = Frame {
+            joint_linear: mat3(&world_from_joint),
+            joint_origin: world_from_joint.translation.as_dvec3(),
+            parent_linear: mat3(&world_from_parent),
+        };
         b.joint.motions(coords, &mut motions);
         for (k, motion) in motions[..range.len()].iter().enumerate() {
-            columns[range.start + k] = column(*motion, &world_from_joint, &world_from_parent);
+            columns[range.start + k] = column(*motion, &frame);
         }
     }
 }
