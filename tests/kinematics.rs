@@ -359,6 +359,37 @@ fn model_has_no_ui_dependency() {
 
 /// A skeleton with every FK kernel: fixed, hinge, quaternion ball, and general bones (an Euler
 /// ball, a scaled and pre-rotated bone, a slider).
+#[test]
+fn free_root_with_an_euler_chart_is_translation_then_rotation() {
+    let tail = Vec3::new(0.0, 1.0, 0.5);
+    let mut rng = Rng::new(7);
+    for order in EulerOrder::ALL {
+        let s = Skeleton::new(vec![
+            Bone::new(
+                "root",
+                None,
+                Vec3::ZERO,
+                Joint::Free {
+                    chart: Chart::Euler { order },
+                },
+            ),
+            Bone::new("t", Some(0), tail, Joint::Fixed),
+        ])
+        .unwrap();
+        let angles = [0; 3].map(|_| rng.range(-4.0, 4.0));
+        let q = [0.3, -1.2, 2.0, angles[0], angles[1], angles[2]];
+        let expected = DVec3::new(0.3, -1.2, 2.0)
+            + ossa::model::rotation::euler_to_quat(order, angles) * tail.as_dvec3();
+        let world = fk::world_transforms(&s, &q);
+        assert_close(
+            world[1].translation.into(),
+            expected.as_vec3(),
+            1e-5,
+            &order.name(),
+        );
+    }
+}
+
 fn every_kernel() -> Skeleton {
     let ball = || Joint::Ball {
         chart: Chart::Quaternion,

@@ -215,6 +215,22 @@ pub(crate) fn hinge_quat_f32(axis: Vec3, theta: f64) -> Quat {
     Quat::from_xyzw(axis.x * s, axis.y * s, axis.z * s, c)
 }
 
+/// An Euler chart's rotation in single precision, as [`rotation::euler_to_quat`] composes it
+/// (the first three of `coords`, radians, letter order).
+#[inline]
+pub(crate) fn euler_quat_f32(order: EulerOrder, coords: &[f64]) -> Quat {
+    let factor = |slot: usize| {
+        let mut axis = Vec3::ZERO;
+        axis[order.axes[slot] % 3] = 1.0;
+        hinge_quat_f32(axis, coords[slot])
+    };
+    if order.intrinsic {
+        factor(0) * factor(1) * factor(2)
+    } else {
+        factor(2) * factor(1) * factor(0)
+    }
+}
+
 /// The left Jacobian of SO(3) at rotation vector `r`: `exp(r + δ) ≈ exp(J_l δ) exp(r)`.
 fn left_jacobian_so3(r: DVec3) -> DMat3 {
     let theta2 = r.length_squared();
@@ -439,6 +455,13 @@ impl Joint {
             Joint::Free {
                 chart: Chart::Quaternion,
             } => quat_f32(&coords[3..]),
+            Joint::Ball {
+                chart: Chart::Euler { order },
+                ..
+            } => euler_quat_f32(*order, coords),
+            Joint::Free {
+                chart: Chart::Euler { order },
+            } => euler_quat_f32(*order, &coords[3..]),
             _ => self.rotation(coords).as_quat(),
         }
     }

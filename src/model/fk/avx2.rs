@@ -9,7 +9,7 @@
 use std::arch::x86_64::*;
 use std::ops::Range;
 
-use glam::{Affine3A, Vec3A};
+use glam::{Affine3A, Vec3, Vec3A};
 
 use crate::model::skeleton::{Kernel, Skeleton};
 
@@ -160,11 +160,21 @@ fn forward_kernel(
                 }
             }
             Kernel::General => {
-                let world_from_parent = match all[i].parent {
-                    Some(p) => world_from_bone[p],
-                    None => world_from_root,
-                };
-                load(&(world_from_parent * all[i].parent_from_bone(coords)))
+                let bone = &all[i];
+                let r = bone.pre_rotation * bone.joint.rotation_f32(coords);
+                let n2 = r.length_squared();
+                if bone.scale == Vec3::ONE && n2 > 1e-20 && n2.is_finite() {
+                    // [`Bone::parent_from_bone`] without building its matrix.
+                    let c = Vec3A::from(bone.joint.translation(bone.offset, coords));
+                    let u = [r.x, r.y, r.z, r.w].map(|v| _mm_set1_ps(v));
+                    rotate(&w, u, _mm_set1_ps(2.0 / n2), &c)
+                } else {
+                    let world_from_parent = match bone.parent {
+                        Some(p) => world_from_bone[p],
+                        None => world_from_root,
+                    };
+                    load(&(world_from_parent * bone.parent_from_bone(coords)))
+                }
             }
         };
         store(&mut world_from_bone[i], world);
