@@ -357,8 +357,6 @@ fn model_has_no_ui_dependency() {
     assert!(checked > 5, "found the model sources");
 }
 
-/// A skeleton with every FK kernel: fixed, hinge, quaternion ball, and general bones (an Euler
-/// ball, a scaled and pre-rotated bone, a slider).
 #[test]
 fn free_root_with_an_euler_chart_is_translation_then_rotation() {
     let tail = Vec3::new(0.0, 1.0, 0.5);
@@ -390,6 +388,8 @@ fn free_root_with_an_euler_chart_is_translation_then_rotation() {
     }
 }
 
+/// A skeleton with every FK kernel: fixed, hinge, quaternion ball, and general bones (an Euler
+/// ball, a scaled and pre-rotated bone, a slider).
 fn every_kernel() -> Skeleton {
     let ball = || Joint::Ball {
         chart: Chart::Quaternion,

@@ -96,9 +96,15 @@ impl Bone {
     /// `parent_from_bone` for the joint coordinates `coords` (`joint.dof_count()` values).
     #[inline]
     pub fn parent_from_bone(&self, coords: &[f64]) -> Affine3A {
-        let t = self.joint.translation(self.offset, coords);
-        let r = self.pre_rotation * self.joint.rotation_f32(coords);
+        let (r, t) = self.parent_rotation_translation(coords);
         Affine3A::from_scale_rotation_translation(self.scale, r, t)
+    }
+
+    /// The rotation (pre-rotation × joint) and translation of `parent_from_bone`, before scale.
+    #[inline]
+    pub fn parent_rotation_translation(&self, coords: &[f64]) -> (Quat, Vec3) {
+        let r = self.pre_rotation * self.joint.rotation_f32(coords);
+        (r, self.joint.translation(self.offset, coords))
     }
 
     /// The joint frame `parent_from_joint = T(translation) · R_pre` in which rotation axes live.

@@ -161,19 +161,20 @@ fn forward_kernel(
             }
             Kernel::General => {
                 let bone = &all[i];
-                let r = bone.pre_rotation * bone.joint.rotation_f32(coords);
+                let (r, t) = bone.parent_rotation_translation(coords);
                 let n2 = r.length_squared();
                 if bone.scale == Vec3::ONE && n2 > 1e-20 && n2.is_finite() {
-                    // [`Bone::parent_from_bone`] without building its matrix.
-                    let c = Vec3A::from(bone.joint.translation(bone.offset, coords));
+                    // `parent_from_bone` without building its matrix.
                     let u = [r.x, r.y, r.z, r.w].map(|v| _mm_set1_ps(v));
-                    rotate(&w, u, _mm_set1_ps(2.0 / n2), &c)
+                    rotate(&w, u, _mm_set1_ps(2.0 / n2), &Vec3A::from(t))
                 } else {
                     let world_from_parent = match bone.parent {
                         Some(p) => world_from_bone[p],
                         None => world_from_root,
                     };
-                    load(&(world_from_parent * bone.parent_from_bone(coords)))
+                    let parent_from_bone =
+                        Affine3A::from_scale_rotation_translation(bone.scale, r, t);
+                    load(&(world_from_parent * parent_from_bone))
                 }
             }
         };
