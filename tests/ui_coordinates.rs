@@ -232,3 +232,27 @@ fn the_filter_shows_only_matching_bones() {
     assert!(h.query_by_label("elbow_r.angle").is_some());
     assert!(h.query_by_label("knee_l.angle").is_none(), "filtered out");
 }
+
+#[test]
+fn the_coordinates_panel_keeps_its_width_from_frame_to_frame() {
+    for rig in ["builtin:humanoid", "builtin:twist"] {
+        let mut h = ui_support::harness(ossa::app::AppConfig {
+            open: Some(rig.to_string()),
+            ..Default::default()
+        });
+        h.run();
+        let left = |h: &egui_kittest::Harness<'static, ossa::app::OssaApp>| {
+            h.get_by_label("filter").rect().left()
+        };
+        let first = left(&h);
+        for i in 0..30 {
+            h.hover_at(egui::pos2(600.0 + i as f32, 400.0));
+            h.run();
+        }
+        let after = left(&h);
+        assert!(
+            (after - first).abs() < 0.5,
+            "{rig}: the panel's left edge moved from {first} to {after} in 30 frames"
+        );
+    }
+}

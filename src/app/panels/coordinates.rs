@@ -27,24 +27,31 @@ pub fn coordinates_panel(
         ui.heading("Coordinates");
         ui.label(RichText::new(format!("q has {} values", layout.len())).weak());
     });
-    ui.horizontal(|ui| {
-        let filter = ui.add(
-            egui::TextEdit::singleline(&mut session.filter)
-                .hint_text("Filter bones or coordinates")
-                .desired_width(ui.available_width() - 28.0),
-        );
-        ui.ctx()
-            .accesskit_node_builder(filter.id, |node| node.set_label("filter"));
-        if std::mem::take(&mut session.focus_filter) {
-            filter.request_focus();
-        }
-        let clear = ui
-            .add_enabled(!session.filter.is_empty(), egui::Button::new("×"))
-            .on_hover_text("Clear the filter");
-        if clear.clicked() {
-            session.filter.clear();
-        }
-    });
+    // Right to left: the clear button first, then the field takes exactly the width left (a
+    // guessed width would overflow and widen the panel a little more every frame).
+    let row = egui::vec2(ui.available_width(), ui.spacing().interact_size.y);
+    ui.allocate_ui_with_layout(
+        row,
+        egui::Layout::right_to_left(egui::Align::Center),
+        |ui| {
+            let clear = ui
+                .add_enabled(!session.filter.is_empty(), egui::Button::new("×"))
+                .on_hover_text("Clear the filter");
+            if clear.clicked() {
+                session.filter.clear();
+            }
+            let filter = ui.add(
+                egui::TextEdit::singleline(&mut session.filter)
+                    .hint_text("Filter bones or coordinates")
+                    .desired_width(ui.available_width()),
+            );
+            ui.ctx()
+                .accesskit_node_builder(filter.id, |node| node.set_label("filter"));
+            if std::mem::take(&mut session.focus_filter) {
+                filter.request_focus();
+            }
+        },
+    );
     ui.horizontal_wrapped(|ui| {
         if ui
             .button("Reset pose")
