@@ -313,11 +313,11 @@ fn pin_key_and_frame_keys_act_on_the_viewport() {
     assert!(after.target.distance((head + tail) * 0.5) < 1e-4);
 }
 
-#[test]
-fn the_gpu_viewport_renders_the_selected_bone_and_a_skinned_body() {
-    let Some(state) = test_gpu() else { return };
+/// The editor on `open` rendering through wgpu (`None`, and the test skips, without an adapter).
+fn gpu_harness(open: &str) -> Option<Harness<'static, OssaApp>> {
+    let state = test_gpu()?;
     let config = AppConfig {
-        open: Some("builtin:humanoid".into()),
+        open: Some(open.into()),
         ..AppConfig::default()
     };
     let mut h: Harness<'static, OssaApp> = Harness::builder()
@@ -332,6 +332,54 @@ fn the_gpu_viewport_renders_the_selected_bone_and_a_skinned_body() {
             app
         });
     h.run();
+    Some(h)
+}
+
+#[test]
+fn frame_all_fits_the_lbs_and_dqs_copies_side_by_side() {
+    let Some(mut h) = gpu_harness("builtin:twist") else {
+        return;
+    };
+    h.state_mut().viewport_mut().options.compare = true;
+    h.run();
+    let (lo, hi) = h.state().viewport().mesh_bounds().expect("meshes drawn");
+    let vp = h
+        .state()
+        .viewport()
+        .viewport()
+        .expect("the viewport was drawn");
+    h.hover_at(pos2(vp.min.x + 0.5 * vp.size.x, vp.min.y + 0.5 * vp.size.y));
+    h.key_press(egui::Key::Home);
+    h.run();
+    let vp = h
+        .state()
+        .viewport()
+        .viewport()
+        .expect("the viewport was drawn");
+    for corner in 0..8 {
+        let pick = |bit: usize, a: f32, b: f32| if corner & bit == 0 { a } else { b };
+        let p = Vec3::new(
+            pick(1, lo.x, hi.x),
+            pick(2, lo.y, hi.y),
+            pick(4, lo.z, hi.z),
+        );
+        let at = screen_of(h.state(), p);
+        let inside = at.x >= vp.min.x
+            && at.y >= vp.min.y
+            && at.x <= vp.min.x + vp.size.x
+            && at.y <= vp.min.y + vp.size.y;
+        assert!(
+            inside,
+            "corner {p} of both copies is at {at}, outside {vp:?}"
+        );
+    }
+}
+
+#[test]
+fn the_gpu_viewport_renders_the_selected_bone_and_a_skinned_body() {
+    let Some(mut h) = gpu_harness("builtin:humanoid") else {
+        return;
+    };
     assert!(
         !h.state().editor().document().meshes.is_empty(),
         "builtin:humanoid has a body"

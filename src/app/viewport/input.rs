@@ -24,6 +24,7 @@ pub(super) fn keys(
     viewport: ViewportRect,
     actions: &mut Vec<Action>,
 ) {
+    let meshes = &state.meshes;
     let camera = &mut state.options.camera;
     for command in shortcuts::take_pressed(egui_ctx, Handler::Viewport) {
         match command {
@@ -34,8 +35,8 @@ pub(super) fn keys(
             Command::ViewTop => camera.set_view(StandardView::Top),
             Command::ViewBottom => camera.set_view(StandardView::Bottom),
             Command::ToggleProjection => camera.orthographic = !camera.orthographic,
-            Command::FrameSelected => frame_selected(camera, ctx, viewport),
-            Command::FrameAll => frame_all(camera, ctx, viewport),
+            Command::FrameSelected => frame_selected(camera, ctx, viewport, meshes.bounds()),
+            Command::FrameAll => frame_all(camera, ctx, viewport, meshes.bounds()),
             Command::TogglePin => {
                 if let Some(bone) = ctx.selection {
                     actions.push(Action::Edit(EditCommand::TogglePin { bone }));

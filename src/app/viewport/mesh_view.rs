@@ -321,6 +321,26 @@ impl MeshView {
         }
     }
 
+    /// World-space bounds `(lo, hi)` of the copies last drawn (the comparison copy included when
+    /// on); `None` while nothing is shown.
+    pub fn bounds(&self) -> Option<(Vec3, Vec3)> {
+        let (_, options) = self.shown?;
+        if options.mode == MeshMode::Hidden {
+            return None;
+        }
+        let copies = self.entries.iter().flat_map(|e| {
+            let compare = options.compare.then_some(&e.compare.vertices);
+            std::iter::once(&e.main.vertices).chain(compare)
+        });
+        let (lo, hi) = copies
+            .flatten()
+            .map(|v| Vec3::from_array(v.pos))
+            .fold((Vec3::INFINITY, Vec3::NEG_INFINITY), |(lo, hi), p| {
+                (lo.min(p), hi.max(p))
+            });
+        (lo.cmple(hi).all() && lo.is_finite() && hi.is_finite()).then_some((lo, hi))
+    }
+
     /// Calls `f` with the GPU meshes to draw (main copies, then comparison copies when on).
     pub fn with_gpu_meshes<R>(&self, compare: bool, f: impl FnOnce(&[&MeshGpu]) -> R) -> R {
         const INLINE: usize = 16;

@@ -189,6 +189,11 @@ impl ViewportState {
         &self.options.camera
     }
 
+    /// World-space bounds of the meshes last drawn (both copies when comparing).
+    pub fn mesh_bounds(&self) -> Option<(Vec3, Vec3)> {
+        self.meshes.bounds()
+    }
+
     /// The viewport rectangle of the last frame (screen points), once drawn.
     pub fn viewport(&self) -> Option<ViewportRect> {
         self.viewport
@@ -386,13 +391,18 @@ fn frame_new_document(state: &mut ViewportState, ctx: &ViewContext, viewport: Vi
     state.framed = Some((doc.name.clone(), doc.skeleton.len()));
     state.drag = None;
     state.readout = None;
-    frame_all(&mut state.options.camera, ctx, viewport);
+    // Bones only: the mesh view may still hold the previous document's meshes.
+    frame_all(&mut state.options.camera, ctx, viewport, None);
 }
 
-/// Fits the camera to every bone.
-fn frame_all(camera: &mut Camera, ctx: &ViewContext, viewport: ViewportRect) {
-    let mut lo = Vec3::splat(f32::INFINITY);
-    let mut hi = Vec3::splat(f32::NEG_INFINITY);
+/// Fits the camera to every bone and to the shown meshes' bounds `meshes` (`(lo, hi)`).
+fn frame_all(
+    camera: &mut Camera,
+    ctx: &ViewContext,
+    viewport: ViewportRect,
+    meshes: Option<(Vec3, Vec3)>,
+) {
+    let (mut lo, mut hi) = meshes.unwrap_or((Vec3::INFINITY, Vec3::NEG_INFINITY));
     for (world, bone) in ctx
         .world_from_bone
         .iter()
@@ -412,14 +422,19 @@ fn frame_all(camera: &mut Camera, ctx: &ViewContext, viewport: ViewportRect) {
 }
 
 /// Fits the camera to the selected bone.
-fn frame_selected(camera: &mut Camera, ctx: &ViewContext, viewport: ViewportRect) {
+fn frame_selected(
+    camera: &mut Camera,
+    ctx: &ViewContext,
+    viewport: ViewportRect,
+    meshes: Option<(Vec3, Vec3)>,
+) {
     let Some((world, bone)) = ctx.selection.and_then(|b| {
         Some((
             ctx.world_from_bone.get(b)?,
             ctx.document.skeleton.bones().get(b)?,
         ))
     }) else {
-        frame_all(camera, ctx, viewport);
+        frame_all(camera, ctx, viewport, meshes);
         return;
     };
     let (head, tail) = pick::bone_segment(world, bone);
