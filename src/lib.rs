@@ -6,5 +6,7 @@
 
 pub mod app;
 pub mod cli;
-pub mod io;
-pub mod model;
+/// The file formats (crate `ossa-io`).
+pub use ossa_io as io;
+/// The UI-free kinematics (crate `ossa-model`).
+pub use ossa_model as model;

@@ -1,0 +1,236 @@
+//! BVH export: the skeleton as HIERARCHY, the clip (or, without one, the current pose) as MOTION
+//! sampled once per frame at the clip's frame rate. Every bone gets three rotation channels
+//! holding its whole local rotation (pre-rotation · joint rotation) as Euler angles in degrees —
+//! the bone's own order when its ball is on an intrinsic Tait–Bryan chart, else `Z X Y` — chosen
+//! nearest to the previous frame so that curves do not jump by 360°. The root and every joint
+//! that translates (free, slider) also get position channels (translation − OFFSET, as the
+//! importer reads them). Leaves end in an End Site at their tail; several roots are several ROOT
+//! blocks; whitespace in names becomes `_`. BVH has no scale: a scaled bone is refused with a
+//! message naming it.
+
+use std::fmt::Write as _;
+use std::path::Path;
+
+use glam::Vec3;
+
+use super::IoError;
+use ossa_model::document::Document;
+use ossa_model::joint::{Chart, Joint};
+use ossa_model::rotation::{EulerOrder, quat_to_euler_nearest};
+use ossa_model::skeleton::Skeleton;
+
+/// Euler order for bones whose own chart is not an intrinsic Tait–Bryan order.
+const DEFAULT_ORDER: EulerOrder = EulerOrder::intrinsic(2, 0, 1);
+
+/// Writes `doc` as a `.bvh` file at `path` (atomically).
+pub fn save(doc: &Document, path: &Path) -> Result<(), IoError> {
+    let source = path.display().to_string();
+    let text = to_bvh(doc).map_err(|m| IoError::new(&source, m))?;
+    super::project::write_atomic(path, text.as_bytes())
+}
+
+/// The BVH text of `doc`, or why the skeleton cannot be written as BVH.
+pub fn to_bvh(doc: &Document) -> Result<String, String> {
+    let skeleton = &doc.skeleton;
+    let plan = Plan::of(skeleton)?;
+    let mut out = String::from("HIERARCHY\n");
+    for &root in &plan.roots {
+        write_bone(&mut out, skeleton, &plan, root, 0);
+    }
+    let (frames, frame_time) = frames(doc);
+    let _ = writeln!(out, "MOTION\nFrames: {frames}\nFrame Time: {frame_time:.9}");
+    let mut q = doc.pose.clone();
+    let mut previous: Vec<[f64; 3]> = vec![[0.0; 3]; skeleton.len()];
+    let mut line = String::new();
+    for frame in 0..frames {
+        if let Some(clip) = &doc.clip {
+            q.copy_from_slice(&doc.pose);
+            clip.sample_into(frame as f64 * frame_time, &mut q);
+        }
+        line.clear();
+        for &b in &plan.order {
+            let bone = &skeleton.bones()[b];
+            let coords = &q[skeleton.layout().bone_dofs(b)];
+            if plan.positions[b] {
+                let t = bone.joint.translation(bone.offset, coords) - bone.offset;
+                for v in [t.x, t.y, t.z] {
+                    push_number(&mut line, f64::from(v));
+                }
+            }
+            let rotation = bone.pre_rotation.as_dquat() * bone.joint.rotation(coords);
+            let angles = quat_to_euler_nearest(plan.orders[b], rotation, previous[b]).angles;
+            previous[b] = angles;
+            for a in angles {
+                push_number(&mut line, a.to_degrees());
+            }
+        }
+        out.push_str(line.trim_end());
+        out.push('\n');
+    }
+    Ok(out)
+}
+
+/// The MOTION frame count and frame time of `doc`: its clip from 0 to its duration at its frame
+/// rate, or one frame of the current pose.
+pub fn frames(doc: &Document) -> (usize, f64) {
+    match &doc.clip {
+        Some(clip) if clip.duration > 0.0 && clip.frame_rate > 0.0 => (
+            (clip.duration * clip.frame_rate).round() as usize + 1,
+            1.0 / clip.frame_rate,
+        ),
+        _ => (1, 1.0 / ossa_model::animation::DEFAULT_FRAME_RATE),
+    }
+}
+
+/// What the writer decided per bone: the roots, the channel order of the bones (depth first, as
+/// HIERARCHY lists them), which bones have position channels, and each bone's Euler order.
+struct Plan {
+    roots: Vec<usize>,
+    children: Vec<Vec<usize>>,
+    order: Vec<usize>,
+    positions: Vec<bool>,
+    orders: Vec<EulerOrder>,
+}
+
+impl Plan {
+    fn of(skeleton: &Skeleton) -> Result<Plan, String> {
+        let bones = skeleton.bones();
+        if let Some(b) = bones.iter().find(|b| !b.scale.abs_diff_eq(Vec3::ONE, 1e-6)) {
+            return Err(format!(
+                "bone '{}' is scaled by {}; BVH has no scale",
+                b.name, b.scale
+            ));
+        }
+        let mut children = vec![Vec::new(); bones.len()];
+        for (i, b) in bones.iter().enumerate() {
+            if let Some(p) = b.parent {
+                children[p].push(i);
+            }
+        }
+        let roots: Vec<usize> = (0..bones.len())
+            .filter(|&b| bones[b].parent.is_none())
+            .collect();
+        let mut order = Vec::with_capacity(bones.len());
+        let mut stack: Vec<usize> = roots.iter().rev().copied().collect();
+        while let Some(b) = stack.pop() {
+            order.push(b);
+            stack.extend(children[b].iter().rev());
+        }
+        let positions = bones
+            .iter()
+            .map(|b| {
+                b.parent.is_none() || matches!(b.joint, Joint::Free { .. } | Joint::Slider { .. })
+            })
+            .collect();
+        let orders = bones
+            .iter()
+            .map(|b| match b.joint.chart() {
+                Some(Chart::Euler { order }) if order.intrinsic && !order.is_proper() => order,
+                _ => DEFAULT_ORDER,
+            })
+            .collect();
+        Ok(Plan {
+            roots,
+            children,
+            order,
+            positions,
+            orders,
+        })
+    }
+}
+
+/// Appends bone `b` and its subtree to the HIERARCHY text at nesting `depth`.
+fn write_bone(out: &mut String, skeleton: &Skeleton, plan: &Plan, b: usize, depth: usize) {
+    let bone = &skeleton.bones()[b];
+    let indent = "  ".repeat(depth);
+    let kind = if depth == 0 { "ROOT" } else { "JOINT" };
+    let _ = writeln!(
+        out,
+        "{indent}{kind} {}\n{indent}{{",
+        bvh_name(&bone.name, b)
+    );
+    let _ = writeln!(out, "{indent}  OFFSET {}", vector(bone.offset));
+    let axes = plan.orders[b].axes.map(|a| ["X", "Y", "Z"][a]);
+    let rotations = axes.map(|a| format!("{a}rotation")).join(" ");
+    if plan.positions[b] {
+        let _ = writeln!(
+            out,
+            "{indent}  CHANNELS 6 Xposition Yposition Zposition {rotations}"
+        );
+    } else {
+        let _ = writeln!(out, "{indent}  CHANNELS 3 {rotations}");
+    }
+    if plan.children[b].is_empty() {
+        let _ = writeln!(
+            out,
+            "{indent}  End Site\n{indent}  {{\n{indent}    OFFSET {}\n{indent}  }}",
+            vector(bone.tail)
+        );
+    }
+    for &c in &plan.children[b] {
+        write_bone(out, skeleton, plan, c, depth + 1);
+    }
+    let _ = writeln!(out, "{indent}}}");
+}
+
+/// `name` as one BVH word: whitespace becomes `_` (`bone<INDEX>` when empty).
+fn bvh_name(name: &str, index: usize) -> String {
+    let word = name.split_whitespace().collect::<Vec<_>>().join("_");
+    if word.is_empty() {
+        format!("bone{index}")
+    } else {
+        word
+    }
+}
+
+/// `x y z` with enough digits to round-trip single precision.
+fn vector(v: Vec3) -> String {
+    let v = v.as_dvec3();
+    let mut s = String::new();
+    for c in [v.x, v.y, v.z] {
+        push_number(&mut s, c);
+    }
+    s.trim_end().to_string()
+}
+
+/// Appends `v` and a space: 9 significant digits, no `-0`.
+fn push_number(out: &mut String, v: f64) {
+    let v = if v == 0.0 { 0.0 } else { v };
+    let _ = write!(out, "{} ", format_number(v));
+}
+
+/// `v` with 9 significant digits and no trailing zeros (`1.5`, `-0.000123456789`).
+fn format_number(v: f64) -> String {
+    if !v.is_finite() {
+        return "0".into();
+    }
+    let magnitude = if v == 0.0 {
+        0
+    } else {
+        v.abs().log10().floor() as i32
+    };
+    let decimals = (8 - magnitude).clamp(0, 12) as usize;
+    let text = format!("{v:.decimals$}");
+    if text.contains('.') {
+        text.trim_end_matches('0').trim_end_matches('.').to_string()
+    } else {
+        text
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn numbers_are_short_and_exact_enough() {
+        assert_eq!(format_number(1.5), "1.5");
+        assert_eq!(format_number(0.0), "0");
+        assert_eq!(format_number(-90.0), "-90");
+        assert_eq!(format_number(12.345678912345), "12.3456789");
+        assert_eq!(format_number(-0.000123456789123), "-0.000123456789");
+        let mut s = String::new();
+        push_number(&mut s, -0.0);
+        assert_eq!(s, "0 ");
+    }
+}

@@ -1,0 +1,314 @@
+//! The node hierarchy of the default scene becomes the skeleton: one bone per node, depth-first
+//! from the scene roots, named by the node's name (`node<INDEX>` when unnamed, made unique).
+//! Node TRS (or a decomposed matrix) is the rest transform; the joint is chosen by this rule:
+//! - scene roots and nodes whose translation is animated: free joint (quaternion chart);
+//! - skin joints, nodes with a non-identity rotation and nodes whose rotation is animated: ball
+//!   joint (quaternion chart), rest = the node's rotation;
+//! - every other node: fixed.
+//!
+//! So `parent_from_bone = T(t) · R(r) · S(s)`, exactly glTF's local matrix.
+
+use std::collections::HashSet;
+
+use glam::{Mat4, Quat, Vec3};
+use gltf::json::Root;
+
+use ossa_model::joint::{Chart, Joint};
+use ossa_model::skeleton::{Bone, Skeleton};
+
+/// Which properties of each node some animation drives.
+#[derive(Clone, Copy, Debug, Default)]
+pub(super) struct Animated {
+    /// Translation is animated.
+    pub translation: bool,
+    /// Rotation is animated.
+    pub rotation: bool,
+}
+
+/// The skeleton and where each node went.
+pub(super) struct SceneGraph {
+    /// The skeleton, one bone per node of the default scene.
+    pub skeleton: Skeleton,
+    /// Bone index of each node (`None` for nodes outside the default scene).
+    pub bone_of_node: Vec<Option<usize>>,
+}
+
+/// A node's local transform as translation, rotation, scale.
+struct Trs {
+    translation: Vec3,
+    rotation: Quat,
+    scale: Vec3,
+}
+
+fn node_trs(
+    index: usize,
+    node: &gltf::json::Node,
+    warnings: &mut Vec<String>,
+) -> Result<Trs, String> {
+    let err = |m: &str| format!("node {index}: {m}");
+    if let Some(m) = node.matrix {
+        if m.iter().any(|v| !v.is_finite()) {
+            return Err(err("matrix is not finite"));
+        }
+        let matrix = Mat4::from_cols_array(&m);
+        if matrix.row(3).abs_diff_eq(glam::Vec4::W, 1e-6) {
+            let (scale, rotation, translation) = matrix.to_scale_rotation_translation();
+            let rebuilt = Mat4::from_scale_rotation_translation(scale, rotation, translation);
+            let size = matrix
+                .to_cols_array()
+                .iter()
+                .fold(1.0f32, |a, v| a.max(v.abs()));
+            if !rebuilt.abs_diff_eq(matrix, 1e-5 * size) {
+                warnings.push(err(
+                    "matrix has shear; imported as the nearest translation, rotation and scale",
+                ));
+            }
+            return Ok(Trs {
+                translation,
+                rotation: rotation.normalize(),
+                scale,
+            });
+        }
+        return Err(err("matrix is not affine (last row is not 0 0 0 1)"));
+    }
+    let translation = Vec3::from(node.translation.unwrap_or([0.0; 3]));
+    let [x, y, z, w] = node.rotation.map_or([0.0, 0.0, 0.0, 1.0], |r| r.0);
+    let rotation = Quat::from_xyzw(x, y, z, w);
+    let scale = Vec3::from(node.scale.unwrap_or([1.0; 3]));
+    if !translation.is_finite() {
+        return Err(err("translation is not finite"));
+    }
+    if !scale.is_finite() {
+        return Err(err("scale is not finite"));
+    }
+    if !rotation.is_finite() || rotation.length() < 1e-6 {
+        return Err(err("rotation is not a finite, non-zero quaternion"));
+    }
+    if (rotation.length() - 1.0).abs() > 1e-3 {
+        warnings.push(err("rotation is not a unit quaternion; normalized"));
+    }
+    Ok(Trs {
+        translation,
+        rotation: rotation.normalize(),
+        scale,
+    })
+}
+
+/// Parent of each node, checking that no node has two parents or is its own child.
+fn parents(root: &Root) -> Result<Vec<Option<usize>>, String> {
+    let n = root.nodes.len();
+    let mut parent = vec![None; n];
+    for (p, node) in root.nodes.iter().enumerate() {
+        for child in node.children.iter().flatten() {
+            let c = child.value();
+            if c >= n {
+                return Err(format!(
+                    "node {p}: child {c} does not exist (the file has {n} nodes)"
+                ));
+            }
+            if c == p {
+                return Err(format!("node {p}: is its own child"));
+            }
+            if let Some(q) = parent[c] {
+                return Err(format!("node {c}: has two parents (nodes {q} and {p})"));
+            }
+            parent[c] = Some(p);
+        }
+    }
+    Ok(parent)
+}
+
+/// The root nodes of the default scene (`scene`, else the first scene, else every node without a
+/// parent).
+fn scene_roots(
+    root: &Root,
+    parent: &[Option<usize>],
+    warnings: &mut Vec<String>,
+) -> Result<Vec<usize>, String> {
+    let scene = match root.scene {
+        Some(s) => Some(root.scenes.get(s.value()).ok_or_else(|| {
+            format!(
+                "scene {} does not exist (the file has {})",
+                s.value(),
+                root.scenes.len()
+            )
+        })?),
+        None => root.scenes.first(),
+    };
+    let Some(scene) = scene else {
+        return Ok((0..root.nodes.len())
+            .filter(|&i| parent[i].is_none())
+            .collect());
+    };
+    if root.scenes.len() > 1 {
+        warnings.push(format!(
+            "the file has {} scenes; only the default scene is imported",
+            root.scenes.len()
+        ));
+    }
+    let mut roots = Vec::with_capacity(scene.nodes.len());
+    for node in &scene.nodes {
+        let i = node.value();
+        if i >= root.nodes.len() {
+            return Err(format!(
+                "scene: node {i} does not exist (the file has {} nodes)",
+                root.nodes.len()
+            ));
+        }
+        if let Some(p) = parent[i] {
+            return Err(format!(
+                "scene: node {i} is listed as a root but is a child of node {p}"
+            ));
+        }
+        if roots.contains(&i) {
+            return Err(format!("scene: node {i} is listed twice"));
+        }
+        roots.push(i);
+    }
+    Ok(roots)
+}
+
+/// A unique bone name for node `index`.
+fn unique_name(index: usize, node: &gltf::json::Node, used: &mut HashSet<String>) -> String {
+    let base = node
+        .name
+        .as_deref()
+        .filter(|n| !n.is_empty())
+        .map_or_else(|| format!("node{index}"), str::to_string);
+    let mut name = base.clone();
+    let mut k = 1;
+    while used.contains(&name) {
+        name = if k == 1 {
+            format!("{base}_{index}")
+        } else {
+            format!("{base}_{index}_{k}")
+        };
+        k += 1;
+    }
+    used.insert(name.clone());
+    name
+}
+
+/// Builds the skeleton of the default scene. `animated[node]` says which properties are
+/// animated; `skin_joints` holds every node that is a joint of some skin.
+pub(super) fn build(
+    root: &Root,
+    animated: &[Animated],
+    skin_joints: &HashSet<usize>,
+    warnings: &mut Vec<String>,
+) -> Result<SceneGraph, String> {
+    if root.nodes.is_empty() {
+        return Err("the file has no nodes".into());
+    }
+    let parent = parents(root)?;
+    let roots = scene_roots(root, &parent, warnings)?;
+    if roots.is_empty() {
+        return Err("the default scene has no nodes".into());
+    }
+    // Depth-first order from the roots; children in file order.
+    let mut order = Vec::with_capacity(root.nodes.len());
+    let mut bone_of_node = vec![None; root.nodes.len()];
+    let mut stack: Vec<usize> = roots.iter().rev().copied().collect();
+    while let Some(i) = stack.pop() {
+        if bone_of_node[i].is_some() {
+            return Err(format!(
+                "node {i}: reached twice (the node hierarchy has a cycle)"
+            ));
+        }
+        bone_of_node[i] = Some(order.len());
+        order.push(i);
+        stack.extend(
+            root.nodes[i]
+                .children
+                .iter()
+                .flatten()
+                .rev()
+                .map(|c| c.value()),
+        );
+    }
+    let outside = root.nodes.len() - order.len();
+    if outside > 0 {
+        warnings.push(format!(
+            "{outside} node(s) outside the default scene are not imported"
+        ));
+    }
+    let mut used = HashSet::with_capacity(order.len());
+    let mut trs = Vec::with_capacity(order.len());
+    for &i in &order {
+        trs.push(node_trs(i, &root.nodes[i], warnings)?);
+    }
+    let mut bones: Vec<Bone> = Vec::with_capacity(order.len());
+    for (b, &i) in order.iter().enumerate() {
+        let node = &root.nodes[i];
+        let t = &trs[b];
+        let parent_bone = parent[i].and_then(|p| bone_of_node[p]);
+        let a = animated.get(i).copied().unwrap_or_default();
+        let r = t.rotation.as_dquat();
+        let joint = if parent_bone.is_none() || a.translation {
+            Joint::Free {
+                chart: Chart::Quaternion,
+            }
+        } else if skin_joints.contains(&i) || a.rotation || t.rotation != Quat::IDENTITY {
+            Joint::Ball {
+                chart: Chart::Quaternion,
+                limits: Default::default(),
+            }
+        } else {
+            Joint::Fixed
+        };
+        let rest = match &joint {
+            Joint::Free { .. } => vec![
+                f64::from(t.translation.x),
+                f64::from(t.translation.y),
+                f64::from(t.translation.z),
+                r.w,
+                r.x,
+                r.y,
+                r.z,
+            ],
+            Joint::Ball { .. } => vec![r.w, r.x, r.y, r.z],
+            _ => Vec::new(),
+        };
+        let first_child = node
+            .children
+            .iter()
+            .flatten()
+            .next()
+            .and_then(|c| bone_of_node[c.value()]);
+        let tail = match (first_child, parent_bone) {
+            (Some(c), _) => trs[c].translation,
+            // A leaf continues its parent's direction at half the length.
+            (None, Some(p))
+                if bones[p].tail != Vec3::ZERO && t.scale.min_element().abs() > 1e-12 =>
+            {
+                t.rotation.inverse() * bones[p].tail * 0.5 / t.scale
+            }
+            _ => Vec3::ZERO,
+        };
+        bones.push(Bone {
+            name: unique_name(i, node, &mut used),
+            parent: parent_bone,
+            offset: t.translation,
+            pre_rotation: Quat::IDENTITY,
+            scale: t.scale,
+            joint,
+            rest,
+            tail,
+        });
+    }
+    // End effectors: the leaves of the skins (hands, feet, head of a character).
+    let effectors: Vec<String> = order
+        .iter()
+        .enumerate()
+        .filter(|(_, i)| {
+            skin_joints.contains(i) && root.nodes[**i].children.as_ref().is_none_or(Vec::is_empty)
+        })
+        .map(|(b, _)| bones[b].name.clone())
+        .collect();
+    let skeleton =
+        Skeleton::with_effectors(bones, &effectors).map_err(|e| format!("skeleton: {e}"))?;
+    Ok(SceneGraph {
+        skeleton,
+        bone_of_node,
+    })
+}

@@ -1,0 +1,284 @@
+//! The ossa project file (`.ossa`): human-readable, versioned JSON. Unknown fields are ignored so
+//! that files from newer versions still open; load → save → load is exact. Meshes are stored as
+//! a reference to their source (a built-in body or a glTF file) and loaded from it again.
+
+use std::path::{Path, PathBuf};
+
+use serde::{Deserialize, Serialize};
+
+use super::IoError;
+use ossa_model::document::Document;
+use ossa_model::mesh::SkinnedMesh;
+use ossa_model::skeleton::{Bone, Skeleton};
+use ossa_model::skinning::SkinningMethod;
+
+/// The format version this build writes.
+pub const VERSION: u32 = 1;
+
+/// The file's top level.
+#[derive(Serialize, Deserialize, Debug, Clone, PartialEq)]
+pub struct ProjectFile {
+    /// Always `"ossa"`.
+    pub format: String,
+    /// Format version (files with a higher version are still read, best effort).
+    pub version: u32,
+    /// Display name.
+    #[serde(default)]
+    pub name: String,
+    /// The rig.
+    pub skeleton: SkeletonFile,
+    /// The current pose, `{"dofs": {...}}` (absent: rest pose).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub pose: Option<serde_json::Value>,
+    /// Names of pinned bones.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub pins: Vec<String>,
+    /// The animation clip (keyframes), if any.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub clip: Option<ossa_model::animation::ClipFile>,
+    /// Where the meshes (and imported animations) come from, if the document has any.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub meshes: Option<MeshesFile>,
+}
+
+/// A reference to the document's meshes: the project stores where they come from, not them.
+#[derive(Serialize, Deserialize, Debug, Clone, PartialEq)]
+pub struct MeshesFile {
+    /// `builtin:NAME`, or a glTF file's path (relative to the project file's folder, or absolute).
+    pub source: String,
+    /// The skinning method each mesh is shown with, in order.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub methods: Vec<SkinningMethod>,
+}
+
+/// The skeleton as stored: bones in depth-first order and the names of the end effectors.
+#[derive(Serialize, Deserialize, Debug, Clone, PartialEq)]
+pub struct SkeletonFile {
+    /// The bones, parents before children.
+    pub bones: Vec<Bone>,
+    /// Bones meant to be dragged.
+    #[serde(default)]
+    pub effectors: Vec<String>,
+}
+
+/// The project file of `doc`.
+pub fn to_file(doc: &Document) -> ProjectFile {
+    let s = &doc.skeleton;
+    let rest = s.rest_pose();
+    ProjectFile {
+        format: "ossa".into(),
+        version: VERSION,
+        name: doc.name.clone(),
+        skeleton: SkeletonFile {
+            bones: s.bones().to_vec(),
+            effectors: s
+                .effectors()
+                .iter()
+                .map(|&e| s.bones()[e].name.clone())
+                .collect(),
+        },
+        pose: (doc.pose != rest).then(|| super::pose::to_json(s.layout(), &doc.pose)),
+        pins: doc
+            .pins
+            .iter()
+            .map(|&p| s.bones()[p].name.clone())
+            .collect(),
+        clip: doc
+            .clip
+            .as_ref()
+            .map(|c| ossa_model::animation::ClipFile::from_clip(c, s)),
+        meshes: doc.mesh_source.as_ref().map(|source| MeshesFile {
+            source: source.clone(),
+            methods: doc.meshes.iter().map(|m| m.method).collect(),
+        }),
+    }
+}
+
+/// `doc` as project-file text (pretty JSON).
+pub fn to_string(doc: &Document) -> String {
+    to_text(&to_file(doc))
+}
+
+/// `file` as pretty JSON.
+fn to_text(file: &ProjectFile) -> String {
+    serde_json::to_string_pretty(file)
+        .unwrap_or_else(|e| unreachable!("a project always serializes: {e}"))
+}
+
+/// Reads a project from `text`; `source` names the file in error messages. A relative mesh
+/// source is found from the working directory.
+pub fn parse(text: &str, source: &str) -> Result<Document, IoError> {
+    parse_in(text, source, None)
+}
+
+/// [`parse`] for a project file in the folder `dir`, against which a relative mesh source is
+/// resolved. Meshes that cannot be loaded leave a warning in the document, not an error: the
+/// project opens without them and keeps the reference.
+fn parse_in(text: &str, source: &str, dir: Option<&Path>) -> Result<Document, IoError> {
+    let err = |m: String| IoError::new(source, m);
+    let file: ProjectFile = serde_json::from_str(text)
+        .map_err(|e| err(format!("line {}, column {}: {e}", e.line(), e.column())))?;
+    if file.format != "ossa" {
+        return Err(err(format!(
+            "\"format\" is \"{}\", expected \"ossa\"",
+            file.format
+        )));
+    }
+    let skeleton = Skeleton::with_effectors(file.skeleton.bones, &file.skeleton.effectors)
+        .map_err(|e| err(format!("skeleton: {e}")))?;
+    let mut doc = Document::new(&file.name, skeleton);
+    if let Some(pose) = &file.pose {
+        super::pose::apply_json(&doc.skeleton, pose, &mut doc.pose)
+            .map_err(|m| err(format!("pose: {m}")))?;
+    }
+    for name in &file.pins {
+        let bone = doc
+            .skeleton
+            .bone_index(name)
+            .ok_or_else(|| err(format!("pins: no bone '{name}'")))?;
+        doc.pins.push(bone);
+    }
+    if let Some(clip) = &file.clip {
+        doc.clip = Some(
+            clip.to_clip(&doc.skeleton)
+                .map_err(|m| err(format!("clip: {m}")))?,
+        );
+    }
+    if let Some(meshes) = &file.meshes {
+        attach_meshes(&mut doc, meshes, dir);
+    }
+    Ok(doc)
+}
+
+/// Loads the meshes (and imported animations) `meshes` names into `doc`, or explains in a
+/// warning why not.
+fn attach_meshes(doc: &mut Document, meshes: &MeshesFile, dir: Option<&Path>) {
+    let spec = resolve_source(&meshes.source, dir);
+    let loaded = match spec.strip_prefix("builtin:") {
+        Some(rig) => Ok((ossa_model::body::for_rig(rig, &doc.skeleton), Vec::new())),
+        None => load_meshes_from(Path::new(&spec), &doc.skeleton, &mut doc.warnings),
+    };
+    match loaded {
+        Ok((mut found, animations)) => {
+            for (mesh, &method) in found.iter_mut().zip(&meshes.methods) {
+                mesh.method = method;
+            }
+            doc.meshes = found;
+            doc.animations = animations;
+        }
+        Err(why) => doc.warnings.push(format!(
+            "meshes not loaded from '{spec}': {why}; the project opened without them"
+        )),
+    }
+    doc.mesh_source = Some(spec);
+}
+
+/// The meshes and animations of the glTF file at `path`, if its skeleton is `skeleton` (the same
+/// bones, by name, in the same order: mesh joints refer to bones by index).
+fn load_meshes_from(
+    path: &Path,
+    skeleton: &Skeleton,
+    warnings: &mut Vec<String>,
+) -> Result<
+    (
+        Vec<SkinnedMesh>,
+        Vec<ossa_model::imported_animation::ImportedAnimation>,
+    ),
+    String,
+> {
+    let ext = super::extension_of(path);
+    if ext != "gltf" && ext != "glb" {
+        return Err(format!(
+            "'.{ext}' files hold no meshes (expected .gltf or .glb)"
+        ));
+    }
+    let source = super::gltf::load(path).map_err(|e| e.message)?;
+    let (there, here) = (source.skeleton.bones(), skeleton.bones());
+    if there.len() != here.len() {
+        return Err(format!(
+            "its skeleton has {} bones, the project's {}",
+            there.len(),
+            here.len()
+        ));
+    }
+    if let Some((a, b)) = there.iter().zip(here).find(|(a, b)| a.name != b.name) {
+        return Err(format!(
+            "its skeleton has bone '{}' where the project has '{}'",
+            a.name, b.name
+        ));
+    }
+    warnings.extend(source.warnings);
+    Ok((source.meshes, source.animations))
+}
+
+/// `source` as a spec to load: `builtin:` names as they are, relative paths from `dir`.
+fn resolve_source(source: &str, dir: Option<&Path>) -> String {
+    let path = Path::new(source);
+    if source.starts_with("builtin:") || path.is_absolute() {
+        return source.to_string();
+    }
+    let joined = dir.map_or_else(|| path.to_path_buf(), |d| d.join(path));
+    std::path::absolute(&joined)
+        .unwrap_or(joined)
+        .display()
+        .to_string()
+}
+
+/// `source` as the project file in the folder `dir` stores it: relative when it lies inside
+/// `dir`, so that the folder can move as a whole.
+fn relative_source(source: &str, dir: &Path) -> String {
+    // (`Path::new("x.ossa").parent()` is the empty path: the working directory.)
+    let dir = if dir.as_os_str().is_empty() {
+        Path::new(".")
+    } else {
+        dir
+    };
+    let Ok(dir) = std::path::absolute(dir) else {
+        return source.to_string();
+    };
+    match Path::new(source).strip_prefix(&dir) {
+        Ok(inside) if !source.starts_with("builtin:") => {
+            PathBuf::from(inside).display().to_string()
+        }
+        _ => source.to_string(),
+    }
+}
+
+/// Loads a project file from disk.
+pub fn load(path: &Path) -> Result<Document, IoError> {
+    let source = path.display().to_string();
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| IoError::new(&source, format!("cannot read: {e}")))?;
+    let mut doc = parse_in(&text, &source, path.parent())?;
+    if doc.name.is_empty() {
+        doc.name = path
+            .file_stem()
+            .and_then(|s| s.to_str())
+            .unwrap_or("untitled")
+            .to_string();
+    }
+    Ok(doc)
+}
+
+/// Writes `contents` to `path` atomically: a temporary file beside it, then a rename, so that a
+/// crash never leaves a half-written file.
+pub fn write_atomic(path: &Path, contents: &[u8]) -> Result<(), IoError> {
+    let source = path.display().to_string();
+    let file_name = path.file_name().and_then(|n| n.to_str()).unwrap_or("file");
+    let tmp = path.with_file_name(format!(".{file_name}.tmp{}", std::process::id()));
+    let result = std::fs::write(&tmp, contents).and_then(|()| std::fs::rename(&tmp, path));
+    if let Err(e) = result {
+        let _ = std::fs::remove_file(&tmp);
+        return Err(IoError::new(source, format!("cannot write: {e}")));
+    }
+    Ok(())
+}
+
+/// Saves `doc` to `path` atomically.
+pub fn save(doc: &Document, path: &Path) -> Result<(), IoError> {
+    let mut file = to_file(doc);
+    if let (Some(meshes), Some(dir)) = (&mut file.meshes, path.parent()) {
+        meshes.source = relative_source(&meshes.source, dir);
+    }
+    write_atomic(path, to_text(&file).as_bytes())
+}

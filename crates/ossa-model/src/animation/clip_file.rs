@@ -1,0 +1,116 @@
+//! A clip as stored in the project file: channels by coordinate and bone name (so a file stays
+//! readable and survives reordering), only channels with keys.
+
+use std::collections::BTreeMap;
+
+use serde::{Deserialize, Serialize};
+
+use super::clip::Clip;
+use super::curve::Curve;
+use super::rotation_track::RotationTrack;
+use crate::skeleton::Skeleton;
+
+/// The stored form of a [`Clip`].
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ClipFile {
+    /// Display name.
+    #[serde(default)]
+    pub name: String,
+    /// Frames per second.
+    pub frame_rate: f64,
+    /// Length, seconds.
+    pub duration: f64,
+    /// Whether playback loops.
+    #[serde(default)]
+    pub looping: bool,
+    /// Scalar curves by coordinate name (`knee_l.angle`).
+    #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
+    pub curves: BTreeMap<String, Curve>,
+    /// Rotation tracks by bone name (joints on a quaternion chart).
+    #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
+    pub rotations: BTreeMap<String, RotationTrack>,
+}
+
+impl ClipFile {
+    /// The stored form of `clip` (made for `skeleton`).
+    pub fn from_clip(clip: &Clip, skeleton: &Skeleton) -> ClipFile {
+        let layout = skeleton.layout();
+        let curves = clip
+            .curves()
+            .iter()
+            .enumerate()
+            .filter(|(_, c)| !c.is_empty())
+            .filter_map(|(d, c)| {
+                layout
+                    .dofs()
+                    .get(d)
+                    .map(|info| (info.name.clone(), c.clone()))
+            })
+            .collect();
+        let rotations = clip
+            .tracks()
+            .iter()
+            .filter(|t| !t.track.is_empty())
+            .filter_map(|t| {
+                skeleton
+                    .bones()
+                    .get(t.bone)
+                    .map(|b| (b.name.clone(), t.track.clone()))
+            })
+            .collect();
+        ClipFile {
+            name: clip.name.clone(),
+            frame_rate: clip.frame_rate,
+            duration: clip.duration,
+            looping: clip.looping,
+            curves,
+            rotations,
+        }
+    }
+
+    /// The clip for `skeleton`; errors name the coordinate or bone that does not fit.
+    pub fn to_clip(&self, skeleton: &Skeleton) -> Result<Clip, String> {
+        if !(self.frame_rate > 0.0 && self.frame_rate.is_finite()) {
+            return Err(format!(
+                "frame_rate {} is not a positive number",
+                self.frame_rate
+            ));
+        }
+        if !(self.duration >= 0.0 && self.duration.is_finite()) {
+            return Err(format!(
+                "duration {} is not a non-negative number",
+                self.duration
+            ));
+        }
+        let mut clip = Clip::new(&self.name, skeleton);
+        clip.frame_rate = self.frame_rate;
+        clip.duration = self.duration;
+        clip.looping = self.looping;
+        for (name, curve) in &self.curves {
+            let d = skeleton
+                .layout()
+                .index(name)
+                .ok_or_else(|| format!("curves.{name}: no such coordinate"))?;
+            if clip.track_of_dof(d).is_some() {
+                return Err(format!(
+                    "curves.{name}: a quaternion component is animated by its rotation track"
+                ));
+            }
+            if let Some(c) = clip.curve_mut(d) {
+                *c = curve.clone();
+            }
+        }
+        for (name, track) in &self.rotations {
+            let bone = skeleton
+                .bone_index(name)
+                .ok_or_else(|| format!("rotations.{name}: no such bone"))?;
+            let t = clip.track_of_bone(bone).ok_or_else(|| {
+                format!("rotations.{name}: the joint is not on a quaternion chart")
+            })?;
+            if let Some(slot) = clip.track_mut(t) {
+                *slot = track.clone();
+            }
+        }
+        Ok(clip)
+    }
+}

@@ -1,0 +1,305 @@
+//! The animation edits the editor sends through `EditCommand::Animation`, and how they change a
+//! document. Every edit but [`AnimationEdit::SetTime`] is undoable; after an edit, the pose shows
+//! the clip at the current time again on the channels it touched.
+
+use super::clip::{Channel, Clip, KeyRef};
+use super::key::{Handle, HandleType, Interpolation, Side};
+use super::keying::KeyMode;
+use crate::document::Document;
+
+/// One change to a document's clip or current time.
+#[derive(Clone, Debug, PartialEq)]
+pub enum AnimationEdit {
+    /// Replaces the clip (a new clip, one made from an imported animation, or none).
+    SetClip {
+        /// The new clip (made for the document's skeleton).
+        clip: Option<Box<Clip>>,
+        /// For the undo menu.
+        label: String,
+    },
+    /// Keys the pose's values of `dofs` at `time` (a new empty clip is made if there is none).
+    InsertKeys {
+        /// Time, seconds.
+        time: f64,
+        /// The coordinates to key.
+        dofs: Vec<usize>,
+        /// Nearest-equivalent (continuous) or exact values.
+        mode: KeyMode,
+    },
+    /// Deletes the keys at `time` of the channels of `dofs`.
+    DeleteKeysAt {
+        /// Time, seconds.
+        time: f64,
+        /// The coordinates whose keys go.
+        dofs: Vec<usize>,
+    },
+    /// Deletes the given keys.
+    DeleteKeys {
+        /// The keys.
+        keys: Vec<KeyRef>,
+    },
+    /// Moves keys by `dt` seconds and (scalar keys) `dv`.
+    MoveKeys {
+        /// The keys.
+        keys: Vec<KeyRef>,
+        /// Time offset, seconds.
+        dt: f64,
+        /// Value offset (radians, lengths).
+        dv: f64,
+    },
+    /// Scales the key times in `[start, end]` about `pivot` by `factor` (> 0).
+    ScaleTimeRange {
+        /// Range start, seconds.
+        start: f64,
+        /// Range end, seconds.
+        end: f64,
+        /// Fixed time, seconds.
+        pivot: f64,
+        /// Time factor.
+        factor: f64,
+    },
+    /// Sets the interpolation after the given keys.
+    SetInterpolation {
+        /// The keys.
+        keys: Vec<KeyRef>,
+        /// The interpolation.
+        interpolation: Interpolation,
+    },
+    /// Sets the handle type of the given keys.
+    SetHandleType {
+        /// The keys.
+        keys: Vec<KeyRef>,
+        /// The handle type.
+        handle_type: HandleType,
+    },
+    /// Sets one Bézier handle (offset from its key).
+    SetHandle {
+        /// The key (a scalar curve key).
+        key: KeyRef,
+        /// Which handle.
+        side: Side,
+        /// The new offset.
+        handle: Handle,
+    },
+    /// Negates a rotation key (the path to its neighbours turns the other way round).
+    FlipRotationKey {
+        /// The key (a rotation track key).
+        key: KeyRef,
+    },
+    /// Runs the unwrap / Euler filter on the channels of `bones` (all when empty).
+    EulerFilter {
+        /// The bones.
+        bones: Vec<usize>,
+    },
+    /// Sets the clip's frame rate, range and looping.
+    SetSettings {
+        /// Frames per second (> 0).
+        frame_rate: f64,
+        /// Length, seconds (≥ 0).
+        duration: f64,
+        /// Whether playback loops.
+        looping: bool,
+    },
+    /// Moves the current time and shows the clip there (not an undo step).
+    SetTime {
+        /// Time, seconds.
+        time: f64,
+    },
+}
+
+impl AnimationEdit {
+    /// Whether the edit is left out of the undo history (changing the current time).
+    pub fn is_transient(&self) -> bool {
+        matches!(self, AnimationEdit::SetTime { .. })
+    }
+
+    /// A short description for the undo menu.
+    pub fn label(&self) -> String {
+        match self {
+            AnimationEdit::SetClip { label, .. } => label.clone(),
+            AnimationEdit::InsertKeys { dofs, .. } => {
+                format!("Insert key{}", if dofs.len() == 1 { "" } else { "s" })
+            }
+            AnimationEdit::DeleteKeysAt { .. } | AnimationEdit::DeleteKeys { .. } => {
+                "Delete keys".into()
+            }
+            AnimationEdit::MoveKeys { .. } => "Move keys".into(),
+            AnimationEdit::ScaleTimeRange { .. } => "Scale time".into(),
+            AnimationEdit::SetInterpolation { interpolation, .. } => {
+                format!("Interpolation: {}", interpolation.name())
+            }
+            AnimationEdit::SetHandleType { handle_type, .. } => {
+                format!("Handles: {}", handle_type.name())
+            }
+            AnimationEdit::SetHandle { .. } => "Move handle".into(),
+            AnimationEdit::FlipRotationKey { .. } => "Flip rotation key".into(),
+            AnimationEdit::EulerFilter { .. } => "Euler filter".into(),
+            AnimationEdit::SetSettings { .. } => "Clip settings".into(),
+            AnimationEdit::SetTime { .. } => "Set time".into(),
+        }
+    }
+}
+
+/// Which coordinates an edit's channels drive.
+fn channel_dofs(clip: &Clip, channels: impl IntoIterator<Item = Channel>) -> Vec<usize> {
+    let mut dofs = Vec::new();
+    for c in channels {
+        match c {
+            Channel::Curve(d) => dofs.push(d),
+            Channel::Rotation(t) => {
+                if let Some(bt) = clip.tracks().get(t) {
+                    dofs.extend(bt.first_dof..bt.first_dof + 4);
+                }
+            }
+        }
+    }
+    dofs
+}
+
+/// Shows the clip at the document's time on `dofs` (all coordinates when `None`).
+fn resample(doc: &mut Document, dofs: Option<&[usize]>) {
+    let Some(clip) = &doc.clip else { return };
+    let sampled = clip.sample(&doc.pose, doc.time);
+    match dofs {
+        None => doc.pose = sampled,
+        Some(dofs) => {
+            for &d in dofs {
+                if let (Some(slot), Some(&v)) = (doc.pose.get_mut(d), sampled.get(d)) {
+                    *slot = v;
+                }
+            }
+        }
+    }
+}
+
+/// Applies `edit` to `doc`. Returns whether anything changed; on error nothing changed.
+pub fn apply(doc: &mut Document, edit: AnimationEdit) -> Result<bool, String> {
+    if let AnimationEdit::SetClip { clip, .. } = edit {
+        if let Some(c) = &clip
+            && !c.fits(&doc.skeleton)
+        {
+            return Err("the clip was made for another skeleton".into());
+        }
+        let clip = clip.map(|c| *c);
+        if doc.clip == clip {
+            return Ok(false);
+        }
+        doc.clip = clip;
+        resample(doc, None);
+        return Ok(true);
+    }
+    if let AnimationEdit::SetTime { time } = edit {
+        if !time.is_finite() {
+            return Err(format!("time {time} is not a finite number"));
+        }
+        let before = (doc.time, doc.pose.clone());
+        doc.time = time;
+        resample(doc, None);
+        return Ok((doc.time, &doc.pose) != (before.0, &before.1));
+    }
+    if matches!(edit, AnimationEdit::InsertKeys { .. }) && doc.clip.is_none() {
+        let mut clip = Clip::new("Action", &doc.skeleton);
+        clip.duration = clip.duration.max(doc.time);
+        doc.clip = Some(clip);
+    }
+    let skeleton = &doc.skeleton;
+    let Some(clip) = doc.clip.as_mut() else {
+        return Err("the document has no animation clip".into());
+    };
+    if !clip.fits(skeleton) {
+        return Err("the clip was made for another skeleton".into());
+    }
+    let before = clip.clone();
+    let touched: Option<Vec<usize>> = match edit {
+        AnimationEdit::InsertKeys { time, dofs, mode } => {
+            if !time.is_finite() {
+                return Err(format!("time {time} is not a finite number"));
+            }
+            clip.key_pose(skeleton, &doc.pose, time, &dofs, mode);
+            Some(dofs)
+        }
+        AnimationEdit::DeleteKeysAt { time, dofs } => {
+            clip.delete_keys_at(time, &dofs);
+            Some(dofs)
+        }
+        AnimationEdit::DeleteKeys { keys } => {
+            let dofs = channel_dofs(clip, keys.iter().map(|k| k.channel));
+            clip.delete_keys(&keys);
+            Some(dofs)
+        }
+        AnimationEdit::MoveKeys { keys, dt, dv } => {
+            let dofs = channel_dofs(clip, keys.iter().map(|k| k.channel));
+            clip.move_keys(&keys, dt, dv);
+            Some(dofs)
+        }
+        AnimationEdit::ScaleTimeRange {
+            start,
+            end,
+            pivot,
+            factor,
+        } => {
+            if !(factor > 0.0 && factor.is_finite()) {
+                return Err(format!("time factor {factor} is not a positive number"));
+            }
+            clip.scale_time_range(start, end, pivot, factor);
+            None
+        }
+        AnimationEdit::SetInterpolation {
+            keys,
+            interpolation,
+        } => {
+            let dofs = channel_dofs(clip, keys.iter().map(|k| k.channel));
+            clip.set_interpolation(&keys, interpolation);
+            Some(dofs)
+        }
+        AnimationEdit::SetHandleType { keys, handle_type } => {
+            let dofs = channel_dofs(clip, keys.iter().map(|k| k.channel));
+            clip.set_handle_type(&keys, handle_type);
+            Some(dofs)
+        }
+        AnimationEdit::SetHandle { key, side, handle } => {
+            if let Channel::Curve(d) = key.channel
+                && let Some(c) = clip.curve_mut(d)
+            {
+                c.set_handle(key.index, side, handle);
+            }
+            Some(channel_dofs(clip, [key.channel]))
+        }
+        AnimationEdit::FlipRotationKey { key } => {
+            if let Channel::Rotation(t) = key.channel
+                && let Some(track) = clip.track_mut(t)
+            {
+                track.flip(key.index);
+            }
+            Some(channel_dofs(clip, [key.channel]))
+        }
+        AnimationEdit::EulerFilter { bones } => {
+            clip.euler_filter(skeleton, &bones);
+            None
+        }
+        AnimationEdit::SetSettings {
+            frame_rate,
+            duration,
+            looping,
+        } => {
+            if !(frame_rate > 0.0 && frame_rate.is_finite()) {
+                return Err(format!("frame rate {frame_rate} is not a positive number"));
+            }
+            if !(duration >= 0.0 && duration.is_finite()) {
+                return Err(format!("duration {duration} is not a non-negative number"));
+            }
+            clip.frame_rate = frame_rate;
+            clip.duration = duration;
+            clip.looping = looping;
+            Some(Vec::new())
+        }
+        AnimationEdit::SetClip { .. } | AnimationEdit::SetTime { .. } => {
+            unreachable!("handled above")
+        }
+    };
+    let changed = *clip != before;
+    if changed {
+        resample(doc, touched.as_deref());
+    }
+    Ok(changed)
+}

@@ -1,0 +1,360 @@
+//! Damped least squares (Levenberg–Marquardt) on the analytic Jacobian.
+//!
+//! Each iteration solves `min Σ wᵢ |eᵢ − Jᵢ δ|² + λ² |δ|²` over the active unknowns, where `eᵢ`
+//! is each target's error clamped to `max_step` and `λ² = ν (E + (damping · L)²)`: `E` is the
+//! weighted squared clamped error (Sugihara's adaptive damping: heavy far from the target and
+//! near singular stretched poses, light close to a solution) and `ν` grows when a step fails to
+//! lower the true error and shrinks when it succeeds, so the error never increases.
+//!
+//! Limits: after solving, every joint is stepped and limited; an unknown that the limits held
+//! back is locked at what got through, its effect is taken out of the error, and the others are
+//! solved again ("clamp, lock, re-solve"), so a saturated joint hands its share to the rest.
+//!
+//! Saddles: a chain that is exactly straight (an elbow at its 0° limit, a tentacle at rest) with
+//! the target inside its reach has no first-order way to shorten; the gradient vanishes. When
+//! progress stops short of the target, steps along null-space directions of the Jacobian (which
+//! leave the point still to first order and pull it in to second order) are tried, and the best
+//! one that lowers the error is kept.
+
+use glam::{Affine3A, DVec3};
+
+use super::IkSettings;
+use super::linalg::{cholesky_in_place, cholesky_solve};
+use super::solver::Scratch;
+use super::task::Task;
+use super::vars::{Motion, Vars};
+use crate::fk;
+use crate::joint::MAX_JOINT_DOFS;
+use crate::skeleton::Skeleton;
+
+/// Smallest and largest damping multiplier ν, and trial steps per iteration.
+const NU_MIN: f64 = 0.05;
+const NU_MAX: f64 = 1e8;
+const MAX_TRIALS: usize = 8;
+/// An iteration that lowers the error by less than this fraction counts as no progress.
+const STALL: f64 = 1e-7;
+
+/// DLS buffers (Jacobian, normal matrix, steps), reused between solves.
+#[derive(Debug, Default)]
+pub(crate) struct Buffers {
+    /// How each unknown moves points at the current pose.
+    motions: Vec<Motion>,
+    /// Weighted Jacobian, one column of `m` rows per unknown.
+    jacobian: Vec<f64>,
+    /// Weighted clamped error, `m` rows.
+    error: Vec<f64>,
+    /// Error left for the free unknowns.
+    rhs: Vec<f64>,
+    /// `J Jᵀ + λ² I`, then its Cholesky factor (`m × m`).
+    normal: Vec<f64>,
+    /// Step per unknown.
+    delta: Vec<f64>,
+    /// What the limits let through, per unknown.
+    achieved: Vec<f64>,
+    /// What got through in the last check, per unknown.
+    checked: Vec<f64>,
+    /// Whether an unknown is still free (not locked at a limit).
+    free: Vec<bool>,
+    /// A null-space direction (escape).
+    direction: Vec<f64>,
+    /// Whether an unknown sits against a limit (escape).
+    saturated: Vec<bool>,
+}
+
+impl Buffers {
+    fn resize(&mut self, rows: usize, unknowns: usize) {
+        self.motions.resize(unknowns, Motion::default());
+        self.jacobian.resize(rows * unknowns, 0.0);
+        self.error.resize(rows, 0.0);
+        self.rhs.resize(rows, 0.0);
+        self.normal.resize(rows * rows, 0.0);
+        self.delta.resize(unknowns, 0.0);
+        self.achieved.resize(unknowns, 0.0);
+        self.checked.resize(unknowns, 0.0);
+        self.free.resize(unknowns, true);
+        self.direction.resize(unknowns, 0.0);
+        self.saturated.resize(unknowns, false);
+    }
+}
+
+/// Runs DLS from `q` (FK of `q` in `s.world`) and returns the iterations used; `q` and
+/// `s.world` hold the result. Appends the RMS error at the start and after each iteration.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn solve(
+    skeleton: &Skeleton,
+    root: Affine3A,
+    task: &Task,
+    vars: &Vars,
+    s: &mut Scratch,
+    b: &mut Buffers,
+    q: &mut [f64],
+    settings: &IkSettings,
+    history: &mut Vec<f64>,
+) -> usize {
+    let rows = 3 * task.points.len();
+    let n = vars.len();
+    b.resize(rows, n);
+    let bias2 = (settings.damping * task.length).powi(2);
+    let mut f = task.objective(&s.world);
+    history.push(task.rms(f));
+    let mut nu = 1.0;
+    let mut weak = 0;
+    let mut iterations = 0;
+    while iterations < settings.max_iterations && n > 0 && !task.reached(&s.world) {
+        iterations += 1;
+        linearize(skeleton, root, task, vars, s, b, q);
+        let e2: f64 = b.error.iter().map(|x| x * x).sum();
+        let mut improved = None;
+        for _ in 0..MAX_TRIALS {
+            let lambda2 = nu * (e2 + bias2).max(1e-24 * task.length * task.length);
+            if clamped_step(skeleton, vars, q, b, rows, lambda2) {
+                vars.apply(skeleton, q, &b.delta, &mut s.q_trial);
+                fk::forward(skeleton, &s.q_trial, root, &mut s.trial_world);
+                let trial = task.objective(&s.trial_world);
+                if trial < f {
+                    q.copy_from_slice(&s.q_trial);
+                    std::mem::swap(&mut s.world, &mut s.trial_world);
+                    improved = Some(trial);
+                    nu = (nu * 0.5).max(NU_MIN);
+                    break;
+                }
+            }
+            nu = (nu * 4.0).min(NU_MAX);
+        }
+        // A weak step (tiny improvement) may only mean the damping grew too large: reset it and
+        // call the pose settled after two weak steps in a row, or when no trial step helps.
+        match improved {
+            Some(trial) if f - trial > STALL * f => weak = 0,
+            Some(_) => {
+                weak += 1;
+                nu = 1.0;
+            }
+            None => weak = 2,
+        }
+        if let Some(trial) = improved {
+            f = trial;
+        }
+        let stalled = weak >= 2;
+        if stalled && !task.reached(&s.world) {
+            match escape(skeleton, root, task, vars, s, b, q, f, bias2) {
+                Some(better) => {
+                    f = better;
+                    nu = 1.0;
+                    weak = 0;
+                }
+                None => {
+                    history.push(task.rms(f));
+                    break;
+                }
+            }
+        }
+        history.push(task.rms(f));
+    }
+    iterations
+}
+
+/// Fills the weighted Jacobian of the active unknowns and the weighted clamped error at `q`.
+fn linearize(
+    skeleton: &Skeleton,
+    root: Affine3A,
+    task: &Task,
+    vars: &Vars,
+    s: &mut Scratch,
+    b: &mut Buffers,
+    q: &[f64],
+) {
+    let rows = 3 * task.points.len();
+    vars.motions(skeleton, root, &s.world, q, &mut b.motions);
+    for (i, p) in task.points.iter().enumerate() {
+        let sw = p.weight.sqrt();
+        let position = task.point_world(i, &s.world);
+        for v in 0..vars.len() {
+            let moves = skeleton.subtree(vars.vars[v].bone).contains(&p.bone);
+            let c = if moves {
+                b.motions[v].velocity(position) * sw
+            } else {
+                DVec3::ZERO
+            };
+            b.jacobian[v * rows + 3 * i..v * rows + 3 * i + 3].copy_from_slice(&c.to_array());
+        }
+        let mut e = p.target - position;
+        let len = e.length();
+        if len > task.max_step {
+            e *= task.max_step / len;
+        }
+        b.error[3 * i..3 * i + 3].copy_from_slice(&(e * sw).to_array());
+    }
+}
+
+/// Factors `Σ_free c cᵀ + λ² I` into `b.normal`; false if it is not positive definite.
+fn factor_normal(b: &mut Buffers, rows: usize, lambda2: f64, only_free: bool) -> bool {
+    b.normal.fill(0.0);
+    for r in 0..rows {
+        b.normal[r * rows + r] = lambda2;
+    }
+    for (v, column) in b.jacobian.chunks_exact(rows).enumerate() {
+        if only_free && !b.free[v] {
+            continue;
+        }
+        for r in 0..rows {
+            let cr = column[r];
+            if cr == 0.0 {
+                continue;
+            }
+            let row = &mut b.normal[r * rows..r * rows + r + 1];
+            for (entry, cc) in row.iter_mut().zip(column) {
+                *entry += cr * cc;
+            }
+        }
+    }
+    cholesky_in_place(&mut b.normal, rows)
+}
+
+fn dot(a: &[f64], b: &[f64]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| x * y).sum()
+}
+
+/// Solves the damped step into `b.delta`, locking unknowns at their limits and re-solving the
+/// rest; false if the normal matrix could not be factored.
+fn clamped_step(
+    skeleton: &Skeleton,
+    vars: &Vars,
+    q: &[f64],
+    b: &mut Buffers,
+    rows: usize,
+    lambda2: f64,
+) -> bool {
+    let n = vars.len();
+    b.free.fill(true);
+    b.achieved.fill(0.0);
+    b.rhs.copy_from_slice(&b.error);
+    let mut coords = [0.0; MAX_JOINT_DOFS];
+    for _pass in 0..=n {
+        if !factor_normal(b, rows, lambda2, true) {
+            return false;
+        }
+        cholesky_solve(&b.normal, rows, &mut b.rhs);
+        for v in 0..n {
+            b.delta[v] = if b.free[v] {
+                dot(&b.jacobian[v * rows..(v + 1) * rows], &b.rhs)
+            } else {
+                b.achieved[v]
+            };
+        }
+        let mut locked_any = false;
+        for g in 0..vars.groups.len() {
+            vars.step_group(skeleton, g, q, &b.delta, &mut coords, Some(&mut b.checked));
+            let group = vars.groups[g];
+            for v in group.start..group.end {
+                let wanted = b.delta[v];
+                if b.free[v] && (b.checked[v] - wanted).abs() > 1e-9 * (1.0 + wanted.abs()) {
+                    b.free[v] = false;
+                    b.achieved[v] = b.checked[v];
+                    locked_any = true;
+                }
+            }
+        }
+        if !locked_any {
+            return true;
+        }
+        b.rhs.copy_from_slice(&b.error);
+        for v in 0..n {
+            if !b.free[v] && b.achieved[v] != 0.0 {
+                let a = b.achieved[v];
+                for (r, c) in b.rhs.iter_mut().zip(&b.jacobian[v * rows..(v + 1) * rows]) {
+                    *r -= c * a;
+                }
+            }
+        }
+    }
+    true
+}
+
+/// Tries steps along null-space directions of every unknown `k`: `e_k` minus its least-squares
+/// image through the unknowns that are not pressed against a limit, so the free joints
+/// compensate `k`'s first-order motion of the points. Both signs are tried, sized so the largest
+/// unknown moves by about `√(2 r / L)` radians; the best step that lowers the error is kept.
+/// Returns the new objective, or `None` if nothing helped (the pose settled).
+#[allow(clippy::too_many_arguments)]
+fn escape(
+    skeleton: &Skeleton,
+    root: Affine3A,
+    task: &Task,
+    vars: &Vars,
+    s: &mut Scratch,
+    b: &mut Buffers,
+    q: &mut [f64],
+    f: f64,
+    bias2: f64,
+) -> Option<f64> {
+    let rows = 3 * task.points.len();
+    let n = vars.len();
+    linearize(skeleton, root, task, vars, s, b, q);
+    mark_saturated(skeleton, vars, q, b);
+    let projection_damping = bias2 + (1e-3 * task.length).powi(2);
+    let angle = (2.0 * task.rms(f) / task.length).sqrt().clamp(0.02, 0.5);
+    let mut best = f * (1.0 - 1e-9);
+    let mut found = false;
+    for k in 0..n {
+        for v in 0..n {
+            b.free[v] = v == k || !b.saturated[v];
+        }
+        if !factor_normal(b, rows, projection_damping, true) {
+            continue;
+        }
+        b.rhs.copy_from_slice(&b.jacobian[k * rows..(k + 1) * rows]);
+        cholesky_solve(&b.normal, rows, &mut b.rhs);
+        let mut largest: f64 = 0.0;
+        for v in 0..n {
+            let unit = if v == k { 1.0 } else { 0.0 };
+            b.direction[v] = if b.free[v] {
+                unit - dot(&b.jacobian[v * rows..(v + 1) * rows], &b.rhs)
+            } else {
+                0.0
+            };
+            largest = largest.max(b.direction[v].abs());
+        }
+        if largest < 1e-6 {
+            continue;
+        }
+        for sign in [1.0, -1.0] {
+            for (d, dir) in b.delta.iter_mut().zip(&b.direction) {
+                *d = sign * angle / largest * dir;
+            }
+            vars.apply(skeleton, q, &b.delta, &mut s.q_trial);
+            fk::forward(skeleton, &s.q_trial, root, &mut s.trial_world);
+            let trial = task.objective(&s.trial_world);
+            if trial < best {
+                best = trial;
+                found = true;
+                s.q_best.copy_from_slice(&s.q_trial);
+            }
+        }
+    }
+    if !found {
+        return None;
+    }
+    q.copy_from_slice(&s.q_best);
+    fk::forward(skeleton, q, root, &mut s.world);
+    Some(best)
+}
+
+/// Marks in `b.saturated` the unknowns that a small step in either direction cannot move.
+fn mark_saturated(skeleton: &Skeleton, vars: &Vars, q: &[f64], b: &mut Buffers) {
+    const PROBE: f64 = 1e-6;
+    let mut coords = [0.0; MAX_JOINT_DOFS];
+    b.delta.fill(0.0);
+    for (g, group) in vars.groups.iter().enumerate() {
+        for v in group.start..group.end {
+            b.saturated[v] = false;
+            for sign in [1.0, -1.0] {
+                b.delta[v] = sign * PROBE;
+                vars.step_group(skeleton, g, q, &b.delta, &mut coords, Some(&mut b.checked));
+                if (b.checked[v] - b.delta[v]).abs() > 0.5 * PROBE {
+                    b.saturated[v] = true;
+                }
+            }
+            b.delta[v] = 0.0;
+        }
+    }
+}

@@ -1,0 +1,188 @@
+//! [`IkSolver`]: validates a request, assembles the task, runs the chosen algorithm and reports,
+//! reusing its buffers from call to call.
+
+use std::time::Instant;
+
+use glam::{Affine3A, DVec3};
+
+use super::motion::Pair;
+use super::task::{Task, validate};
+use super::vars::Vars;
+use super::{Effector, IkError, IkReport, IkSettings, Solver, ccd, dls, fabrik, restart, two_bone};
+use crate::skeleton::Skeleton;
+use crate::{dofs, fk};
+
+/// Buffers shared by the algorithms.
+#[derive(Debug, Default)]
+pub(crate) struct Scratch {
+    /// `world_from_bone` of the current pose.
+    pub world: Vec<Affine3A>,
+    /// `world_from_bone` of a trial pose.
+    pub trial_world: Vec<Affine3A>,
+    /// A trial pose.
+    pub q_trial: Vec<f64>,
+    /// The best pose seen (within one attempt).
+    pub q_best: Vec<f64>,
+    /// The pose a solve started from (restarts begin from it).
+    pub q_start: Vec<f64>,
+    /// The best result over attempts.
+    pub q_keep: Vec<f64>,
+    /// Point pairs for a joint's best motion.
+    pub pairs: Vec<Pair>,
+    /// FABRIK node positions.
+    pub positions: Vec<DVec3>,
+    /// FABRIK segment lengths.
+    pub lengths: Vec<f64>,
+}
+
+impl Scratch {
+    fn resize(&mut self, skeleton: &Skeleton) {
+        let (bones, n) = (skeleton.len(), skeleton.layout().len());
+        self.world.resize(bones, Affine3A::IDENTITY);
+        self.trial_world.resize(bones, Affine3A::IDENTITY);
+        self.q_trial.resize(n, 0.0);
+        self.q_best.resize(n, 0.0);
+        self.q_start.resize(n, 0.0);
+        self.q_keep.resize(n, 0.0);
+        if self.positions.capacity() < bones + 1 {
+            self.positions.reserve(bones + 1);
+            self.lengths.reserve(bones + 1);
+        }
+    }
+}
+
+/// An IK solver with preallocated buffers. Keep one per skeleton (e.g. in the editor's state)
+/// and call [`IkSolver::solve`] every frame; after the first call with the same skeleton and
+/// number of effectors and pins it does not allocate.
+#[derive(Debug, Default)]
+pub struct IkSolver {
+    scratch: Scratch,
+    task: Task,
+    vars: Vars,
+    dls: dls::Buffers,
+    report: IkReport,
+}
+
+impl IkSolver {
+    /// A solver with buffers sized for `skeleton`.
+    pub fn new(skeleton: &Skeleton) -> IkSolver {
+        let mut solver = IkSolver::default();
+        solver.scratch.resize(skeleton);
+        solver
+    }
+
+    /// The report of the last successful solve.
+    pub fn report(&self) -> &IkReport {
+        &self.report
+    }
+
+    /// Moves each effector point towards its target by changing `q` (warm start in, result
+    /// out), holding `pins` (bones whose world origins at the start become targets of weight
+    /// `settings.pin_weight`) and keeping every joint within its limits. `world_from_root`
+    /// places the skeleton's roots in the world (identity for most uses).
+    ///
+    /// On an error (NaN target, bad bone index, wrong pose length, a two-bone request on a limb
+    /// that is not ball + hinge) `q` is left unchanged. A target out of reach is not an error:
+    /// the chain stretches towards it and `reached` is false.
+    pub fn solve(
+        &mut self,
+        skeleton: &Skeleton,
+        world_from_root: Affine3A,
+        q: &mut [f64],
+        effectors: &[Effector],
+        pins: &[usize],
+        settings: &IkSettings,
+    ) -> Result<&IkReport, IkError> {
+        let started = Instant::now();
+        validate(skeleton, world_from_root, q, effectors, pins, settings)?;
+        if settings.solver == Solver::TwoBone {
+            two_bone::check_limbs(skeleton, effectors, settings.lock_root)?;
+        }
+        self.scratch.resize(skeleton);
+        dofs::enforce_limits(skeleton.layout(), skeleton.bones(), q);
+        fk::forward(skeleton, q, world_from_root, &mut self.scratch.world);
+        let mut task_settings = *settings;
+        if settings.solver == Solver::TwoBone {
+            task_settings.chain_length = 2;
+        }
+        self.task.build(
+            skeleton,
+            &self.scratch.world,
+            effectors,
+            pins,
+            &task_settings,
+        );
+        self.vars
+            .build(skeleton, &self.task.active_bones, self.task.length);
+        let history = &mut self.report.residual_history;
+        history.clear();
+        history.reserve((settings.max_iterations + 3) * (settings.restarts + 1));
+        let (task, vars, s) = (&mut self.task, &self.vars, &mut self.scratch);
+        s.q_start.copy_from_slice(q);
+        let mut iterations = 0;
+        let mut kept = f64::INFINITY;
+        for attempt in 0..=settings.restarts {
+            if attempt > 0 {
+                if !restart::start_pose(
+                    skeleton,
+                    &task.active_bones,
+                    &s.q_start,
+                    attempt,
+                    &mut s.q_trial,
+                ) {
+                    continue;
+                }
+                q.copy_from_slice(&s.q_trial);
+                fk::forward(skeleton, q, world_from_root, &mut s.world);
+            }
+            iterations += match settings.solver {
+                Solver::Dls => dls::solve(
+                    skeleton,
+                    world_from_root,
+                    task,
+                    vars,
+                    s,
+                    &mut self.dls,
+                    q,
+                    settings,
+                    history,
+                ),
+                Solver::Ccd => ccd::solve(skeleton, world_from_root, task, s, q, settings, history),
+                Solver::Fabrik => {
+                    fabrik::solve(skeleton, world_from_root, task, s, q, settings, history)
+                }
+                Solver::TwoBone => two_bone::solve(
+                    skeleton,
+                    world_from_root,
+                    task,
+                    vars,
+                    s,
+                    &mut self.dls,
+                    q,
+                    effectors,
+                    settings,
+                    history,
+                ),
+            };
+            if task.reached(&s.world) {
+                kept = f64::INFINITY;
+                break;
+            }
+            let objective = task.objective(&s.world);
+            if objective < kept {
+                kept = objective;
+                s.q_keep.copy_from_slice(q);
+            }
+        }
+        if kept.is_finite() && task.objective(&s.world) > kept {
+            q.copy_from_slice(&s.q_keep);
+            fk::forward(skeleton, q, world_from_root, &mut s.world);
+        }
+        self.task
+            .fill_report(&self.scratch.world, effectors, &mut self.report);
+        self.report.solver = settings.solver;
+        self.report.iterations = iterations;
+        self.report.elapsed = started.elapsed();
+        Ok(&self.report)
+    }
+}
