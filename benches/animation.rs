@@ -1,5 +1,6 @@
 //! Sampling q(t): a 60-coordinate clip with 1,000 Bézier keys per curve at random times (target
 //! ≤ 5 µs per full q(t)), the same with linear keys, and a 12-track squad/slerp quaternion clip.
+#![allow(clippy::unwrap_used, clippy::too_many_lines)] // test code: unwrap is an assertion, a long test reads as one story
 
 use std::hint::black_box;
 

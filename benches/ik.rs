@@ -1,6 +1,7 @@
 //! IK timings: the humanoid with both hands dragged (warm-started from the previous frame, 1 cm
 //! per frame) and solved from the rest pose, and the 12-segment tentacle with DLS, CCD and
 //! FABRIK (iterations and time to tolerance, printed as a table before the timings).
+#![allow(clippy::unwrap_used, clippy::too_many_lines)] // test code: unwrap is an assertion, a long test reads as one story
 
 use std::hint::black_box;
 use std::time::Instant;

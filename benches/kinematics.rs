@@ -1,5 +1,6 @@
 //! FK of a 128-bone skeleton (the loop `forward` picks, and the portable one) and the Jacobian
 //! of a 2-effector humanoid.
+#![allow(clippy::unwrap_used, clippy::too_many_lines)] // test code: unwrap is an assertion, a long test reads as one story
 
 use std::hint::black_box;
 

@@ -1,5 +1,6 @@
 //! Rotation conversion throughput: Euler → quaternion, quaternion → Euler and slerp over a batch
 //! of 4096 random inputs (throughput is reported per element).
+#![allow(clippy::unwrap_used, clippy::too_many_lines)] // test code: unwrap is an assertion, a long test reads as one story
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use glam::DQuat;

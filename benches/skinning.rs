@@ -2,6 +2,7 @@
 //! normals, on the humanoid skeleton in a random pose; LBS and DQS, portable, AVX2 + FMA and
 //! AVX-512 kernels (those the CPU runs), on one and two threads.
 //! Run: `cargo bench --bench skinning -- --warm-up-time 1 --measurement-time 3`.
+#![allow(clippy::unwrap_used, clippy::too_many_lines)] // test code: unwrap is an assertion, a long test reads as one story
 
 use std::time::Duration;
 

@@ -156,8 +156,11 @@ impl Demo {
             palette::AXIS_Y,
             2.5,
         );
+        self.fill_tube(t);
+    }
 
-        // The tube bends with time (as a skinned mesh would).
+    /// The tube's vertices at time `t`: it bends as a skinned mesh would.
+    fn fill_tube(&mut self, t: f32) {
         self.tube_vertices.clear();
         let bend = 0.8 * (0.7 * t).sin();
         for ring in 0..=TUBE_RINGS {

@@ -1,5 +1,6 @@
 //! Keyframe animation: sampling, handles, continuity, editing through the undo history, imported
 //! glTF animations as clips, mirroring, project round trips.
+#![allow(clippy::unwrap_used, clippy::too_many_lines)] // test code: unwrap is an assertion, a long test reads as one story
 
 use std::f64::consts::PI;
 
@@ -24,7 +25,10 @@ fn angle_between(a: DQuat, b: DQuat) -> f64 {
 /// A clip on the gimbal rig whose `gimbal.z` curve has `n` random keys with mixed settings.
 fn random_curve_clip(rng: &mut Rng, n: usize) -> (ossa::model::skeleton::Skeleton, Clip, usize) {
     let skeleton = rigs::gimbal();
-    let dof = skeleton.layout().index("gimbal.z").unwrap_or(0);
+    let dof = skeleton
+        .layout()
+        .index("gimbal.z")
+        .expect("the gimbal rig has gimbal.z");
     let mut clip = Clip::new("random", &skeleton);
     let mut t = 0.0;
     for _ in 0..n {
@@ -380,7 +384,11 @@ fn edits_go_through_the_undo_history_and_show_in_the_pose() {
 #[test]
 fn a_chart_switch_keeps_the_animated_rotations() {
     let mut e = Editor::new(Document::new("humanoid", rigs::humanoid()), None);
-    let shoulder = e.document().skeleton.bone_index("shoulder_l").unwrap_or(0);
+    let shoulder = e
+        .document()
+        .skeleton
+        .bone_index("shoulder_l")
+        .expect("the humanoid has shoulder_l");
     let dofs: Vec<usize> = e.document().skeleton.layout().bone_dofs(shoulder).collect();
     for (i, values) in [[0.2, -0.4, 0.9], [0.5, 0.3, -0.2], [-0.3, 0.1, 1.1]]
         .iter()

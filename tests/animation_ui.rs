@@ -2,6 +2,7 @@
 //! coordinate whose slider is under the pointer) and the key shows
 //! in the curve plot; dragging a key in the plot changes the pose at that time; Space plays and
 //! the time advances; the curve editor with 20 curves × 2,000 keys stays above 60 fps.
+#![allow(clippy::unwrap_used, clippy::too_many_lines)] // test code: unwrap is an assertion, a long test reads as one story
 
 mod ui_support;
 

@@ -1,5 +1,6 @@
 //! The built-in rigs under `assets/` are exactly what the code in `model::rigs` makes.
 //! Run with `OSSA_REGENERATE=1` to rewrite them after changing a rig.
+#![allow(clippy::unwrap_used, clippy::too_many_lines)] // test code: unwrap is an assertion, a long test reads as one story
 
 use ossa::io::{builtin_document, project};
 use ossa::model::document::Document;

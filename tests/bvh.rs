@@ -1,5 +1,6 @@
 //! BVH import: the shared test file's hierarchy, channels and frames, FK against a hand
 //! computation, the CLI's `--frame`, and broken files refused with the line named.
+#![allow(clippy::unwrap_used, clippy::too_many_lines)] // test code: unwrap is an assertion, a long test reads as one story
 
 use glam::{Mat3, Vec3};
 use ossa::io::bvh;

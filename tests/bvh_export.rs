@@ -2,6 +2,7 @@
 //! an animated humanoid (Euler balls, hinges, a free root), the glTF Fox (quaternion balls with
 //! pre-rotations, in centimeters) and the shared BVH file; the CLI writes `.bvh`; scaled bones are
 //! refused with the bone named.
+#![allow(clippy::unwrap_used, clippy::too_many_lines)] // test code: unwrap is an assertion, a long test reads as one story
 
 use glam::{Affine3A, Vec3};
 use ossa::io::{bvh, bvh_export, load_document};

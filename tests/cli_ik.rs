@@ -1,6 +1,7 @@
 //! `ossa ik` end to end: targets made by FK of a known pose are reached, the printed pose fed
 //! back through `ossa fk --pose` puts the hand on the target, the flags do what cli.md says, and
 //! bad input exits with status 2, one line on stderr and nothing on stdout.
+#![allow(clippy::unwrap_used, clippy::too_many_lines)] // test code: unwrap is an assertion, a long test reads as one story
 
 use std::path::PathBuf;
 use std::process::Command;

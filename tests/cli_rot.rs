@@ -1,4 +1,5 @@
 //! End-to-end tests of `ossa rot`, running the built binary.
+#![allow(clippy::unwrap_used, clippy::too_many_lines)] // test code: unwrap is an assertion, a long test reads as one story
 
 use std::io::Write;
 use std::process::{Command, Output, Stdio};

@@ -1,5 +1,6 @@
 //! `ossa skin`, and the glTF side of `ossa inspect` and `ossa fk --anim`, through the real
 //! command line (library entry point and the built binary).
+#![allow(clippy::unwrap_used, clippy::too_many_lines)] // test code: unwrap is an assertion, a long test reads as one story
 
 mod gltf_common;
 

@@ -3,6 +3,7 @@
 //! accessors, non-indexed and strip/fan primitives, quantized positions, unsupported extensions
 //! and modes (warnings), and broken files (truncated buffers, indices out of range, NaN in a
 //! matrix: refused with a message that names the place, never a panic).
+#![allow(clippy::unwrap_used, clippy::too_many_lines)] // test code: unwrap is an assertion, a long test reads as one story
 
 mod gltf_common;
 

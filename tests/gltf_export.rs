@@ -2,6 +2,7 @@
 //! keyed built-in rigs re-import with the same world transforms at every frame), `ossa convert`,
 //! and the Khronos glTF-Validator (no errors, no warnings) when Node and `gltf-validator` are
 //! installed (`npm install -g gltf-validator`; the test sets NODE_PATH from `npm root -g`).
+#![allow(clippy::unwrap_used, clippy::too_many_lines)] // test code: unwrap is an assertion, a long test reads as one story
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -279,7 +280,10 @@ fn convert_writes_glb_and_projects() {
     let bytes = std::fs::read(&glb).unwrap_or_else(|e| panic!("{e}"));
     assert_valid(&bytes, "simple_m_check.glb");
     let back = reimport(&bytes, "simple_m.glb");
-    let end = back.skeleton.bone_index("End").unwrap_or(0);
+    let end = back
+        .skeleton
+        .bone_index("End")
+        .expect("the exported chain has End");
     assert!(
         (back.skeleton.bones()[end].offset.z - 0.15).abs() < 1e-6,
         "scaled to meters"

@@ -1,6 +1,7 @@
 //! Import of the shared glTF test files (see ../shared/data/CREDITS.md): node global transforms
 //! through `ossa fk` against an independent computation from the JSON, meshes, skins, animations,
 //! and hand-computed skinning of SimpleSkin.
+#![allow(clippy::unwrap_used, clippy::too_many_lines)] // test code: unwrap is an assertion, a long test reads as one story
 
 mod gltf_common;
 

@@ -3,6 +3,7 @@
 //! results stay within limits; several effectors and pins hold together; unreachable targets
 //! settle without oscillation; two-bone IK matches the law of cosines; every key case repeats
 //! under scaled and mirrored root transforms.
+#![allow(clippy::unwrap_used, clippy::too_many_lines)] // test code: unwrap is an assertion, a long test reads as one story
 
 use glam::{Affine3A, Quat, Vec3};
 use ossa::model::dofs;

@@ -1,5 +1,6 @@
 //! Proof that a warm `IkSolver::solve` does not allocate: a counting global allocator wraps the
 //! system one, and every solver runs one warm-up solve, then a counted one with the same sizes.
+#![allow(clippy::unwrap_used, clippy::too_many_lines)] // test code: unwrap is an assertion, a long test reads as one story
 
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
@@ -14,15 +15,19 @@ struct Counting;
 static COUNTING: AtomicBool = AtomicBool::new(false);
 static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
 
+// SAFETY: every method forwards to the system allocator with the caller's arguments unchanged, so
+// `Counting` upholds `GlobalAlloc`'s contract exactly as `System` does; it only counts calls.
 unsafe impl GlobalAlloc for Counting {
     unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
         if COUNTING.load(Ordering::Relaxed) {
             ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
         }
+        // SAFETY: the caller's `layout` meets `GlobalAlloc::alloc`'s contract; passed through.
         unsafe { System.alloc(layout) }
     }
 
     unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        // SAFETY: `ptr` was allocated by `System` (through `alloc`/`realloc` above) with `layout`.
         unsafe { System.dealloc(ptr, layout) }
     }
 
@@ -30,6 +35,7 @@ unsafe impl GlobalAlloc for Counting {
         if COUNTING.load(Ordering::Relaxed) {
             ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
         }
+        // SAFETY: `ptr` came from `System` with `layout`; the caller guarantees `new_size`'s contract.
         unsafe { System.realloc(ptr, layout, new_size) }
     }
 }

@@ -1,5 +1,6 @@
 //! Forward kinematics and Jacobians against known truths: closed-form chains, finite
 //! differences on random poses of every built-in rig, scaled and mirrored parents.
+#![allow(clippy::unwrap_used, clippy::too_many_lines)] // test code: unwrap is an assertion, a long test reads as one story
 
 use glam::{Affine3A, DVec3, Quat, Vec3};
 use ossa::model::fk;

@@ -1,6 +1,7 @@
 //! A project file keeps a reference to where its meshes come from (a built-in body or a glTF
 //! file), and loading it brings the meshes, their skinning methods and the imported animations
 //! back; a reference that no longer resolves opens the project with a warning, not an error.
+#![allow(clippy::unwrap_used, clippy::too_many_lines)] // test code: unwrap is an assertion, a long test reads as one story
 
 use std::path::{Path, PathBuf};
 

@@ -1,6 +1,7 @@
 //! The viewport renderer on a real wgpu device (lavapipe in CI) and the camera's projections.
 //!
 //! GPU tests skip with "skipped: no wgpu adapter" when there is none, unless `OSSA_REQUIRE_GPU=1`.
+#![allow(clippy::unwrap_used, clippy::too_many_lines)] // test code: unwrap is an assertion, a long test reads as one story
 
 use glam::{Mat4, Vec2, Vec3};
 use ossa::app::camera::{Camera, StandardView, ViewportRect};

@@ -3,6 +3,7 @@
 //! DQS agree for single-influence vertices, hand-computed blends, the candy-wrapper collapse of
 //! LBS on the twist rig measured as cross-section area and enclosed volume, the parallel path
 //! equals the serial one, and no allocation per frame.
+#![allow(clippy::unwrap_used, clippy::too_many_lines)] // test code: unwrap is an assertion, a long test reads as one story
 
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;

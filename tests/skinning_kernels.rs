@@ -1,5 +1,6 @@
 //! The AVX2 + FMA and AVX-512 skinning loops give the portable loops' results: every influence
 //! count, both methods, rigid, uniformly scaled and sheared palettes, serial and parallel.
+#![allow(clippy::unwrap_used, clippy::too_many_lines)] // test code: unwrap is an assertion, a long test reads as one story
 
 use glam::{Affine3A, Quat, Vec3};
 use ossa::model::fk;

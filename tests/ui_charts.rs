@@ -1,4 +1,5 @@
 //! Chart switching through the coordinates panel: the pose does not move, the coordinates change.
+#![allow(clippy::unwrap_used, clippy::too_many_lines)] // test code: unwrap is an assertion, a long test reads as one story
 
 mod ui_support;
 

@@ -1,5 +1,6 @@
 //! The coordinates panel driven through the real editor: dragging a slider, typing values,
 //! refusing NaN, undo/redo as one step per gesture.
+#![allow(clippy::unwrap_used, clippy::too_many_lines)] // test code: unwrap is an assertion, a long test reads as one story
 
 mod ui_support;
 

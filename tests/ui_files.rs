@@ -1,5 +1,6 @@
 //! Files through the editor's command path (no native dialog): broken files, save and reopen,
 //! the path-field fallback, autosave recovery and the unsaved-changes question on close.
+#![allow(clippy::unwrap_used, clippy::too_many_lines)] // test code: unwrap is an assertion, a long test reads as one story
 
 mod ui_support;
 

@@ -3,6 +3,7 @@
 //! Prints the median and the 90th percentile; in optimized builds the median must be ≤ 4 ms.
 //!
 //! Run: `cargo test --release --test ui_perf -- --nocapture`.
+#![allow(clippy::unwrap_used, clippy::too_many_lines)] // test code: unwrap is an assertion, a long test reads as one story
 
 mod ui_support;
 

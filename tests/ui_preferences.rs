@@ -1,4 +1,5 @@
 //! Layout and preferences persist across runs through eframe's storage.
+#![allow(clippy::unwrap_used, clippy::too_many_lines)] // test code: unwrap is an assertion, a long test reads as one story
 
 mod ui_support;
 

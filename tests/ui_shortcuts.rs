@@ -1,4 +1,5 @@
 //! The shortcut table: no clashes (editor and viewport keys together), and the keys work.
+#![allow(clippy::unwrap_used, clippy::too_many_lines)] // test code: unwrap is an assertion, a long test reads as one story
 
 mod ui_support;
 

@@ -1,6 +1,7 @@
 //! A snapshot of the default editor window (the humanoid), rendered headless with wgpu
 //! (lavapipe in CI). Skips without a wgpu adapter unless `OSSA_REQUIRE_GPU=1`. Update the image
 //! with `UPDATE_SNAPSHOTS=1 cargo test --test ui_snapshot`.
+#![allow(clippy::unwrap_used, clippy::too_many_lines)] // test code: unwrap is an assertion, a long test reads as one story
 
 mod ui_support;
 

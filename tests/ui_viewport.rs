@@ -1,6 +1,7 @@
 //! The 3D viewport driven through the real editor: picking along a bone, IK dragging a hand with
 //! pinned feet (one undo step), rotating a ball joint with its gizmo ring (about that axis, within
 //! limits), and the GPU path (skipped without a wgpu adapter unless `OSSA_REQUIRE_GPU=1`).
+#![allow(clippy::unwrap_used, clippy::too_many_lines)] // test code: unwrap is an assertion, a long test reads as one story
 
 mod ui_support;
 

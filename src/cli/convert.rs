@@ -135,9 +135,25 @@ fn chosen_clip(doc: &Document, anim: Option<&str>) -> Result<Option<Clip>, CliEr
     }
 }
 
+/// Why a document could not be scaled.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum ScaleError {
+    /// The scaled skeleton is invalid.
+    #[error("{0}")]
+    Skeleton(#[from] crate::model::skeleton::SkeletonError),
+    /// A scaled mesh is invalid.
+    #[error("mesh '{name}': {source}")]
+    Mesh {
+        /// The mesh's name.
+        name: String,
+        /// What is wrong with it.
+        source: crate::model::mesh::MeshError,
+    },
+}
+
 /// `doc` with every length multiplied by `factor`: joint centers, tails, translation coordinates
 /// (rest, pose, curves), slider limits, mesh positions and bind matrices.
-pub fn scaled(doc: &Document, factor: f64) -> Result<Document, String> {
+pub fn scaled(doc: &Document, factor: f64) -> Result<Document, ScaleError> {
     let f = factor as f32;
     let layout = doc.skeleton.layout();
     let is_length = |d: usize| layout.dofs()[d].kind == crate::model::joint::DofKind::Translation;
@@ -169,7 +185,7 @@ pub fn scaled(doc: &Document, factor: f64) -> Result<Document, String> {
         .iter()
         .map(|&e| doc.skeleton.bones()[e].name.clone())
         .collect();
-    let skeleton = Skeleton::with_effectors(bones, &effectors).map_err(|e| e.to_string())?;
+    let skeleton = Skeleton::with_effectors(bones, &effectors)?;
     let mut out = Document::new(&doc.name, skeleton);
     out.pose = doc
         .pose
@@ -206,7 +222,10 @@ pub fn scaled(doc: &Document, factor: f64) -> Result<Document, String> {
         } else {
             SkinnedMesh::rigid(&mesh.name, mesh.primitive, mesh.node, geometry)
         }
-        .map_err(|e| format!("mesh '{}': {e}", mesh.name))?;
+        .map_err(|source| ScaleError::Mesh {
+            name: mesh.name.clone(),
+            source,
+        })?;
         m.method = mesh.method;
         out.meshes.push(m);
     }

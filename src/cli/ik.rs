@@ -13,7 +13,7 @@ use serde_json::{Map, Value, json};
 use super::CliError;
 use super::args::{Args, parse_number};
 use crate::model::document::Document;
-use crate::model::ik::{Effector, IkSettings, IkSolver, Solver};
+use crate::model::ik::{Effector, IkReport, IkSettings, IkSolver, Solver};
 
 const USAGE: &str = "usage: ossa ik FILE --target BONE=X,Y,Z [--target ...] [--pin BONE ...] [--solver dls|ccd|fabrik|two-bone] \
                      [--pose START.json] [--tolerance T] [--max-iterations N] [--chain-length N] [--restarts N] [--free-root] [--json]";
@@ -64,69 +64,101 @@ pub fn run(args: &[String], _input: &mut dyn BufRead, out: &mut dyn Write) -> Re
             &settings,
         )
         .map_err(|e| CliError::Input(format!("{file}: {e}")))?;
-    let bones = doc.skeleton.bones();
+    let solved = Solved {
+        doc: &doc,
+        settings: &settings,
+        effectors: &effectors,
+        pins: &pins,
+        report: &report,
+        q: &q,
+    };
     if a.has("--json") {
-        let named = |list: &mut dyn Iterator<Item = (usize, f64)>| -> Value {
-            Value::Object(
-                list.map(|(b, r)| (bones[b].name.clone(), json!(r)))
-                    .collect::<Map<_, _>>(),
-            )
-        };
-        let residuals = named(
-            &mut effectors
-                .iter()
-                .map(|e| e.bone)
-                .zip(report.residuals.iter().copied()),
-        );
-        let pin_residuals = named(
-            &mut pins
-                .iter()
-                .copied()
-                .zip(report.pin_residuals.iter().copied()),
-        );
-        let document = json!({
-            "reached": report.reached,
-            "iterations": report.iterations,
-            "residuals": residuals,
-            "pose": crate::io::pose::to_json(doc.skeleton.layout(), &q),
-            "solver": settings.solver.name(),
-            "tolerance": report.tolerance,
-            "pins": pin_residuals,
-            "elapsed_us": report.elapsed.as_secs_f64() * 1e6,
-        });
-        writeln!(out, "{document}")?;
+        write_json(out, &solved)
     } else {
-        let verdict = if report.reached {
-            "reached"
-        } else {
-            "not reached"
-        };
+        write_table(out, &solved)
+    }
+}
+
+/// A finished solve, as the output writers read it.
+struct Solved<'a> {
+    doc: &'a Document,
+    settings: &'a IkSettings,
+    effectors: &'a [Effector],
+    pins: &'a [usize],
+    report: &'a IkReport,
+    q: &'a [f64],
+}
+
+/// The JSON document of `ossa ik --json`.
+fn write_json(out: &mut dyn Write, s: &Solved) -> Result<(), CliError> {
+    let bones = s.doc.skeleton.bones();
+    let named = |list: &mut dyn Iterator<Item = (usize, f64)>| -> Value {
+        Value::Object(
+            list.map(|(b, r)| (bones[b].name.clone(), json!(r)))
+                .collect::<Map<_, _>>(),
+        )
+    };
+    let residuals = named(
+        &mut s
+            .effectors
+            .iter()
+            .map(|e| e.bone)
+            .zip(s.report.residuals.iter().copied()),
+    );
+    let pin_residuals = named(
+        &mut s
+            .pins
+            .iter()
+            .copied()
+            .zip(s.report.pin_residuals.iter().copied()),
+    );
+    let document = json!({
+        "reached": s.report.reached,
+        "iterations": s.report.iterations,
+        "residuals": residuals,
+        "pose": crate::io::pose::to_json(s.doc.skeleton.layout(), s.q),
+        "solver": s.settings.solver.name(),
+        "tolerance": s.report.tolerance,
+        "pins": pin_residuals,
+        "elapsed_us": s.report.elapsed.as_secs_f64() * 1e6,
+    });
+    writeln!(out, "{document}")?;
+    Ok(())
+}
+
+/// The plain-text report of `ossa ik`: verdict, residual table, pose JSON.
+fn write_table(out: &mut dyn Write, s: &Solved) -> Result<(), CliError> {
+    let bones = s.doc.skeleton.bones();
+    let verdict = if s.report.reached {
+        "reached"
+    } else {
+        "not reached"
+    };
+    writeln!(
+        out,
+        "{}: {verdict} after {} iterations (tolerance {:.3e}, {:.0} µs)",
+        s.settings.solver.name(),
+        s.report.iterations,
+        s.report.tolerance,
+        s.report.elapsed.as_secs_f64() * 1e6
+    )?;
+    writeln!(out, "{:<24} {:>12}", "effector", "residual")?;
+    for (e, r) in s.effectors.iter().zip(&s.report.residuals) {
+        writeln!(out, "{:<24} {:>12.3e}", bones[e.bone].name, r)?;
+    }
+    for (&p, r) in s.pins.iter().zip(&s.report.pin_residuals) {
         writeln!(
             out,
-            "{}: {verdict} after {} iterations (tolerance {:.3e}, {:.0} µs)",
-            settings.solver.name(),
-            report.iterations,
-            report.tolerance,
-            report.elapsed.as_secs_f64() * 1e6
-        )?;
-        writeln!(out, "{:<24} {:>12}", "effector", "residual")?;
-        for (e, r) in effectors.iter().zip(&report.residuals) {
-            writeln!(out, "{:<24} {:>12.3e}", bones[e.bone].name, r)?;
-        }
-        for (&p, r) in pins.iter().zip(&report.pin_residuals) {
-            writeln!(
-                out,
-                "{:<24} {:>12.3e}",
-                format!("{} (pin)", bones[p].name),
-                r
-            )?;
-        }
-        writeln!(
-            out,
-            "{}",
-            crate::io::pose::to_json(doc.skeleton.layout(), &q)
+            "{:<24} {:>12.3e}",
+            format!("{} (pin)", bones[p].name),
+            r
         )?;
     }
+    writeln!(
+        out,
+        "{}",
+        crate::io::pose::to_json(s.doc.skeleton.layout(), s.q)
+    )?;
     Ok(())
 }
 

@@ -21,6 +21,51 @@ pub const MATRIX_TOLERANCE: f64 = 1e-3;
 const USAGE: &str = "usage: ossa rot FROM VALUES... --to TO [--json] [--radians] \
                      (FROM/TO: euler-ORDER, quat, axis-angle, rotvec, matrix)";
 
+/// Why one set of values could not be converted (printed after `rot: `).
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum RotError {
+    /// The representation takes another number of values.
+    #[error("{representation} needs {needed} values, got {got}")]
+    ValueCount {
+        /// The representation's name (`quat`, `euler-XYZ`, …).
+        representation: String,
+        /// How many values it takes.
+        needed: usize,
+        /// How many were given.
+        got: usize,
+    },
+    /// A value is not a finite number (the message names which).
+    #[error("{0}")]
+    Number(String),
+    /// A quaternion of length zero (or not finite) cannot be normalized.
+    #[error("quat has zero length; cannot normalize")]
+    ZeroQuaternion,
+    /// An axis–angle with a zero axis and a non-zero angle names no rotation.
+    #[error("axis-angle has a zero axis with a non-zero angle")]
+    ZeroAxis,
+    /// The matrix reflects or is singular.
+    #[error(
+        "matrix has determinant {determinant:.6} <= 0: a reflection or singular, not a rotation"
+    )]
+    NotProper {
+        /// Its determinant.
+        determinant: f64,
+    },
+    /// The matrix is too far from orthogonal to be a typed rotation.
+    #[error(
+        "matrix is not a rotation: |R^T R - I|_F = {orthogonality_error:.3e} exceeds the tolerance {MATRIX_TOLERANCE:e} (det {determinant:.6})"
+    )]
+    NotOrthogonal {
+        /// `‖RᵀR − I‖_F`.
+        orthogonality_error: f64,
+        /// Its determinant.
+        determinant: f64,
+    },
+    /// Polar decomposition failed (a degenerate matrix).
+    #[error("matrix cannot be orthonormalized")]
+    Degenerate,
+}
+
 /// A rotation representation named on the command line.
 #[derive(Copy, Clone, Debug, PartialEq)]
 enum Representation {
@@ -175,7 +220,7 @@ fn convert(
     to: Representation,
     units: Units,
     values: &[&str],
-) -> Result<Conversion, String> {
+) -> Result<Conversion, RotError> {
     let numbers = parse_values(from, values)?;
     let q = to_quat(from, units, &numbers)?;
     let m = DMat3::from_quat(q);
@@ -190,25 +235,26 @@ fn convert(
     })
 }
 
-fn parse_values(from: Representation, values: &[&str]) -> Result<Vec<f64>, String> {
+fn parse_values(from: Representation, values: &[&str]) -> Result<Vec<f64>, RotError> {
     let name = from.name();
     if values.len() != from.value_count() {
-        return Err(format!(
-            "{name} needs {} values, got {}",
-            from.value_count(),
-            values.len()
-        ));
+        return Err(RotError::ValueCount {
+            representation: name.to_string(),
+            needed: from.value_count(),
+            got: values.len(),
+        });
     }
     values
         .iter()
         .enumerate()
         .map(|(n, text)| {
-            parse_number(&format!("{name} value {}", n + 1), text).map_err(|e| e.to_string())
+            parse_number(&format!("{name} value {}", n + 1), text)
+                .map_err(|e| RotError::Number(e.to_string()))
         })
         .collect()
 }
 
-fn to_quat(from: Representation, units: Units, v: &[f64]) -> Result<DQuat, String> {
+fn to_quat(from: Representation, units: Units, v: &[f64]) -> Result<DQuat, RotError> {
     match from {
         Representation::Euler(order) => Ok(euler_to_quat(
             order,
@@ -222,14 +268,14 @@ fn to_quat(from: Representation, units: Units, v: &[f64]) -> Result<DQuat, Strin
             let q = DQuat::from_xyzw(v[1], v[2], v[3], v[0]);
             let length = q.length();
             if !(length > 0.0 && length.is_finite()) {
-                return Err("quat has zero length; cannot normalize".into());
+                return Err(RotError::ZeroQuaternion);
             }
             Ok(q * (1.0 / length))
         }
         Representation::AxisAngle => {
             let axis = DVec3::new(v[0], v[1], v[2]);
             if axis.length() == 0.0 && v[3] != 0.0 {
-                return Err("axis-angle has a zero axis with a non-zero angle".into());
+                return Err(RotError::ZeroAxis);
             }
             Ok(axis_angle_to_quat(axis, units.to_internal(v[3])))
         }
@@ -238,25 +284,23 @@ fn to_quat(from: Representation, units: Units, v: &[f64]) -> Result<DQuat, Strin
     }
 }
 
-fn matrix_to_quat(row_major: &[f64]) -> Result<DQuat, String> {
+fn matrix_to_quat(row_major: &[f64]) -> Result<DQuat, RotError> {
     let mut cols = [0.0; 9];
     cols.copy_from_slice(row_major);
     let m = DMat3::from_cols_array(&cols).transpose();
     let defect = rotation_defect(m);
     if defect.determinant.is_nan() || defect.determinant <= 0.0 {
-        return Err(format!(
-            "matrix has determinant {:.6} <= 0: a reflection or singular, not a rotation",
-            defect.determinant
-        ));
+        return Err(RotError::NotProper {
+            determinant: defect.determinant,
+        });
     }
     if defect.orthogonality_error.is_nan() || defect.orthogonality_error > MATRIX_TOLERANCE {
-        return Err(format!(
-            "matrix is not a rotation: |R^T R - I|_F = {:.3e} exceeds the tolerance {MATRIX_TOLERANCE:e} (det {:.6})",
-            defect.orthogonality_error, defect.determinant
-        ));
+        return Err(RotError::NotOrthogonal {
+            orthogonality_error: defect.orthogonality_error,
+            determinant: defect.determinant,
+        });
     }
-    let rotation =
-        orthonormalize_polar(m).ok_or_else(|| "matrix cannot be orthonormalized".to_string())?;
+    let rotation = orthonormalize_polar(m).ok_or(RotError::Degenerate)?;
     Ok(DQuat::from_mat3(&rotation))
 }
 
