@@ -69,7 +69,7 @@ pub fn run(args: &[String], _input: &mut dyn BufRead, out: &mut dyn Write) -> Re
         settings: &settings,
         effectors: &effectors,
         pins: &pins,
-        report: &report,
+        report,
         q: &q,
     };
     if a.has("--json") {
