@@ -17,7 +17,7 @@ use ossa::model::skeleton::{Bone, Skeleton};
 /// 20 ball joints on an Euler chart: 60 coordinates.
 fn skeleton_60() -> Skeleton {
     let chart = Chart::Euler {
-        order: EulerOrder::parse("XYZ").unwrap(),
+        order: EulerOrder::XYZ,
     };
     let mut bones = Vec::new();
     for i in 0..20usize {

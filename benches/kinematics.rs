@@ -17,7 +17,7 @@ use ossa::model::skeleton::{Bone, Skeleton};
 fn skeleton_128(euler: bool) -> Skeleton {
     let chart = if euler {
         Chart::Euler {
-            order: EulerOrder::parse("XYZ").unwrap(),
+            order: EulerOrder::XYZ,
         }
     } else {
         Chart::Quaternion

@@ -35,8 +35,8 @@ fn random_triples(rng: &mut SplitMix) -> Vec<[f64; 3]> {
 fn bench_rotation(c: &mut Criterion) {
     let mut rng = SplitMix(0x05_5A);
     let triples = random_triples(&mut rng);
-    let zyx = EulerOrder::intrinsic(2, 1, 0);
-    let zxz = EulerOrder::extrinsic(2, 0, 2);
+    let zyx = EulerOrder::ZYX;
+    let zxz = EulerOrder::zxz;
     let quats: Vec<DQuat> = triples.iter().map(|&a| euler_to_quat(zyx, a)).collect();
     let others: Vec<DQuat> = random_triples(&mut rng)
         .iter()

@@ -182,7 +182,7 @@ fn space_plays_and_the_time_advances() {
 /// A document with 20 animated coordinates of 2,000 keys each.
 fn big_document() -> Document {
     let chart = Chart::Euler {
-        order: EulerOrder::parse("XYZ").unwrap_or(EulerOrder::ALL[0]),
+        order: EulerOrder::XYZ,
     };
     let bones: Vec<Bone> = (0..7usize)
         .map(|i| {

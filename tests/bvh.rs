@@ -23,7 +23,7 @@ fn test_simple_imports_two_joints_and_two_frames() {
     let s = &doc.skeleton;
     let names: Vec<&str> = s.bones().iter().map(|b| b.name.as_str()).collect();
     assert_eq!(names, ["Base", "End"]);
-    let zxy = ossa::model::rotation::EulerOrder::parse("ZXY").unwrap_or_else(|| unreachable!());
+    let zxy = ossa::model::rotation::EulerOrder::ZXY;
     assert_eq!(
         s.bones()[0].joint,
         Joint::Free {

@@ -91,7 +91,7 @@ fn an_animated_humanoid_round_trips_frame_by_frame() {
 #[test]
 fn the_gltf_fox_round_trips_with_its_walk() {
     let mut doc = load_document(&shared("gltf/Fox.glb")).unwrap_or_else(|e| panic!("{e}"));
-    let walk = ossa::model::imported_animation::find_animation(&doc.animations, "Walk")
+    let walk = ossa::model::animation::imported::find_animation(&doc.animations, "Walk")
         .unwrap_or_else(|| panic!("Fox has Walk"));
     doc.clip = Some(ossa::model::animation::clip_from_imported(
         &doc.skeleton,

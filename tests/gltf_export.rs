@@ -112,7 +112,7 @@ fn gltf_animations_survive_import_export_import() {
     ] {
         let doc = ossa::io::load_document(&data(file)).unwrap_or_else(|e| panic!("{e}"));
         let index =
-            ossa::model::imported_animation::find_animation(&doc.animations, anim).unwrap_or(0);
+            ossa::model::animation::imported::find_animation(&doc.animations, anim).unwrap_or(0);
         let clip = clip_from_imported(&doc.skeleton, &doc.animations[index]);
         for binary in [true, false] {
             let bytes = export(&doc, Some(&clip), ExportOptions { scale: 1.0, binary })

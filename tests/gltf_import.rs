@@ -248,7 +248,7 @@ fn animations_drive_joints_in_any_chart() {
     let walk = &doc.animations[1];
     let neck = doc.skeleton.bone_index("b_Neck_04").expect("neck");
     let hip = doc.skeleton.bone_index("b_Hip_01").expect("hip");
-    let order = ossa::model::rotation::EulerOrder::parse("XYZ").expect("order");
+    let order = ossa::model::rotation::EulerOrder::XYZ;
     let (euler, _) = doc
         .skeleton
         .with_chart(neck, ossa::model::joint::Chart::Euler { order }, &doc.pose)

@@ -327,7 +327,7 @@ fn chart_switch_keeps_world_transforms() {
 
 #[test]
 fn model_has_no_ui_dependency() {
-    let root = concat!(env!("CARGO_MANIFEST_DIR"), "/src/model");
+    let root = concat!(env!("CARGO_MANIFEST_DIR"), "/crates/ossa-model/src");
     let mut stack = vec![std::path::PathBuf::from(root)];
     let mut checked = 0;
     while let Some(dir) = stack.pop() {
@@ -426,7 +426,7 @@ fn every_kernel() -> Skeleton {
             Vec3::new(0.0, 0.2, 0.0),
             Joint::Ball {
                 chart: Chart::Euler {
-                    order: EulerOrder::parse("ZXY").unwrap(),
+                    order: EulerOrder::ZXY,
                 },
                 limits: ossa::model::joint::BallLimits::None,
             },

@@ -134,9 +134,7 @@ impl Default for CurveEditorState {
     fn default() -> Self {
         CurveEditorState {
             selected: Vec::new(),
-            quaternion_view: QuaternionView::Euler(
-                EulerOrder::parse("XYZ").unwrap_or(EulerOrder::ALL[0]),
-            ),
+            quaternion_view: QuaternionView::Euler(EulerOrder::XYZ),
             normalize: false,
             snap_to_frames: true,
             frame_all: true,
@@ -328,7 +326,7 @@ pub fn show(
     toolbar(ui, state, clip, &mut out);
     let order = match state.quaternion_view {
         QuaternionView::Euler(o) => o,
-        QuaternionView::Components => EulerOrder::ALL[0],
+        QuaternionView::Components => EulerOrder::XYZ,
     };
     state.lines = plotted_lines(doc, clip, selection, state.quaternion_view);
     let plotted: Vec<Plotted> = state.lines.iter().map(|l| l.0).collect();
@@ -885,7 +883,7 @@ fn toolbar(ui: &mut Ui, state: &mut CurveEditorState, clip: &Clip, out: &mut Vec
                     QuaternionView::Components,
                     "components w x y z",
                 );
-                for o in EulerOrder::ALL.iter().take(12) {
+                for o in EulerOrder::ALL.iter().filter(|o| o.intrinsic) {
                     ui.selectable_value(
                         &mut state.quaternion_view,
                         QuaternionView::Euler(*o),

@@ -11,9 +11,9 @@ use std::path::Path;
 
 use super::CliError;
 use super::args::{Args, parse_number};
+use crate::model::animation::imported::find_animation;
 use crate::model::animation::{Clip, clip_from_imported};
 use crate::model::document::Document;
-use crate::model::imported_animation::find_animation;
 use crate::model::joint::Joint;
 use crate::model::mesh::{Geometry, SkinnedMesh};
 use crate::model::skeleton::{Bone, Skeleton};

@@ -80,7 +80,7 @@ pub fn load(spec: &str) -> Result<crate::model::document::Document, CliError> {
 pub fn posed(doc: &crate::model::document::Document, a: &args::Args) -> Result<Vec<f64>, CliError> {
     let mut q = doc.pose.clone();
     let own_clip = a.value("--anim").and_then(|spec| {
-        let imported = crate::model::imported_animation::find_animation(&doc.animations, spec);
+        let imported = crate::model::animation::imported::find_animation(&doc.animations, spec);
         doc.clip
             .as_ref()
             .filter(|c| imported.is_none() && (c.name == spec || spec.trim() == "0"))
@@ -89,7 +89,7 @@ pub fn posed(doc: &crate::model::document::Document, a: &args::Args) -> Result<V
         let time = a.number("--time")?.unwrap_or(0.0);
         clip.sample_into(time, &mut q);
     } else if let Some(spec) = a.value("--anim") {
-        let found = crate::model::imported_animation::find_animation(&doc.animations, spec)
+        let found = crate::model::animation::imported::find_animation(&doc.animations, spec)
             .ok_or_else(|| {
                 let names: Vec<&str> = doc.animations.iter().map(|x| x.name.as_str()).collect();
                 CliError::Input(match names.is_empty() {

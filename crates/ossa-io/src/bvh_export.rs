@@ -20,7 +20,7 @@ use ossa_model::rotation::{EulerOrder, quat_to_euler_nearest};
 use ossa_model::skeleton::Skeleton;
 
 /// Euler order for bones whose own chart is not an intrinsic Tait–Bryan order.
-const DEFAULT_ORDER: EulerOrder = EulerOrder::intrinsic(2, 0, 1);
+const DEFAULT_ORDER: EulerOrder = EulerOrder::ZXY;
 
 /// Writes `doc` as a `.bvh` file at `path` (atomically).
 pub fn save(doc: &Document, path: &Path) -> Result<(), IoError> {

@@ -182,7 +182,7 @@ fn load_meshes_from(
 ) -> Result<
     (
         Vec<SkinnedMesh>,
-        Vec<ossa_model::imported_animation::ImportedAnimation>,
+        Vec<ossa_model::animation::imported::ImportedAnimation>,
     ),
     String,
 > {

@@ -17,7 +17,7 @@ pub struct Document {
     /// Meshes bound to the skeleton (imported, or a built-in rig's body).
     pub meshes: Vec<super::mesh::SkinnedMesh>,
     /// Animations imported with the file (glTF), sampled by `--anim`/`--time`.
-    pub animations: Vec<super::imported_animation::ImportedAnimation>,
+    pub animations: Vec<super::animation::imported::ImportedAnimation>,
     /// Where `meshes` and `animations` come from (`builtin:NAME` or a glTF file's path): the
     /// project file stores this reference, not the geometry, and loads them from it again.
     pub mesh_source: Option<String>,

@@ -1,5 +1,4 @@
-//! The pure model: rotations, skeletons, joints, generalized coordinates, FK, Jacobians, IK,
-//! skinning and animation. Nothing here depends on a UI crate.
+#![doc = include_str!("../README.md")]
 
 pub mod animation;
 pub mod body;
@@ -8,7 +7,6 @@ pub mod dofs;
 pub mod edit;
 pub mod fk;
 pub mod ik;
-pub mod imported_animation;
 pub mod jacobian;
 pub mod joint;
 pub mod mesh;

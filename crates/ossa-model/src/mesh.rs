@@ -295,72 +295,11 @@ impl SkinnedMesh {
             normals,
             indices,
         } = geometry;
-        let n = positions.len();
-        if let Some(vertex) = positions.iter().position(|p| !p.is_finite()) {
-            return Err(MeshError::NotFinite {
-                what: "position",
-                vertex,
-            });
-        }
-        if indices.len() % 3 != 0 {
-            return Err(MeshError::PartialTriangle(indices.len()));
-        }
-        if let Some((position, &index)) =
-            indices.iter().enumerate().find(|(_, i)| **i as usize >= n)
-        {
-            return Err(MeshError::IndexOutOfRange {
-                position,
-                index,
-                vertices: n,
-            });
-        }
-        if skin.bones.is_empty() || skin.bones.len() != skin.bone_from_mesh.len() {
-            return Err(MeshError::BadSkin {
-                joints: skin.bones.len(),
-                matrices: skin.bone_from_mesh.len(),
-            });
-        }
-        if skin.bones.len() > usize::from(u16::MAX) + 1 {
-            return Err(MeshError::TooManyJoints(skin.bones.len()));
-        }
-        if let Some(j) = skin.bone_from_mesh.iter().position(|m| !m.is_finite()) {
-            return Err(MeshError::MatrixNotFinite(j));
-        }
-        if influences.vertex_count() != n || influences.joints.len() != n * influences.per_vertex {
-            return Err(MeshError::InfluenceCount {
-                found: influences.vertex_count(),
-                vertices: n,
-            });
-        }
-        let joints = skin.bones.len();
-        if let Some(i) = influences
-            .joints
-            .iter()
-            .position(|&j| usize::from(j) >= joints)
-        {
-            return Err(MeshError::JointOutOfRange {
-                vertex: i / influences.per_vertex,
-                joint: usize::from(influences.joints[i]),
-                joints,
-            });
-        }
+        check_triangles(&positions, &indices)?;
+        check_skin(&skin, &influences, positions.len())?;
         let computed_normals = normals.is_none();
         let normals = match normals {
-            Some(given) => {
-                if given.len() != n {
-                    return Err(MeshError::NormalCount {
-                        normals: given.len(),
-                        vertices: n,
-                    });
-                }
-                if let Some(vertex) = given.iter().position(|v| !v.is_finite()) {
-                    return Err(MeshError::NotFinite {
-                        what: "normal",
-                        vertex,
-                    });
-                }
-                given.into_iter().map(Vec3::normalize_or_zero).collect()
-            }
+            Some(given) => unit_normals(given, positions.len())?,
             None => area_weighted_normals(&positions, &indices),
         };
         Ok(SkinnedMesh {
@@ -453,15 +392,95 @@ impl SkinnedMesh {
         }
     }
 
-    /// The same mesh with every bone index passed through `new_index_of_old` (after the
-    /// skeleton was reordered). Returns `None` if a bone index is outside the map.
-    pub fn remap_bones(mut self, new_index_of_old: &[usize]) -> Option<SkinnedMesh> {
-        self.node = *new_index_of_old.get(self.node)?;
-        for b in &mut self.skin.bones {
-            *b = *new_index_of_old.get(*b)?;
-        }
-        Some(self)
+    /// An estimate of the heap memory the mesh holds (for the undo history's budget): the
+    /// vertex, index, skin and influence buffers and the name.
+    pub fn heap_bytes(&self) -> usize {
+        use std::mem::size_of;
+        self.name.len()
+            + (self.positions.len() + self.normals.len()) * size_of::<Vec3>()
+            + self.indices.len() * size_of::<u32>()
+            + self.skin.bones.len() * size_of::<usize>()
+            + self.skin.bone_from_mesh.len() * size_of::<Affine3A>()
+            + self.influences.joints.len() * size_of::<u16>()
+            + self.influences.weights.len() * size_of::<f32>()
     }
+}
+
+/// Checks that the positions are finite and the indices make whole triangles of existing vertices.
+fn check_triangles(positions: &[Vec3], indices: &[u32]) -> Result<(), MeshError> {
+    let n = positions.len();
+    if let Some(vertex) = positions.iter().position(|p| !p.is_finite()) {
+        return Err(MeshError::NotFinite {
+            what: "position",
+            vertex,
+        });
+    }
+    if !indices.len().is_multiple_of(3) {
+        return Err(MeshError::PartialTriangle(indices.len()));
+    }
+    if let Some((position, &index)) = indices.iter().enumerate().find(|(_, i)| **i as usize >= n) {
+        return Err(MeshError::IndexOutOfRange {
+            position,
+            index,
+            vertices: n,
+        });
+    }
+    Ok(())
+}
+
+/// Checks the skin (one finite `bone_from_mesh` per joint, at most 65536 joints) and that the
+/// influences cover `vertices` vertices with joint slots of the skin.
+fn check_skin(skin: &Skin, influences: &Influences, vertices: usize) -> Result<(), MeshError> {
+    if skin.bones.is_empty() || skin.bones.len() != skin.bone_from_mesh.len() {
+        return Err(MeshError::BadSkin {
+            joints: skin.bones.len(),
+            matrices: skin.bone_from_mesh.len(),
+        });
+    }
+    if skin.bones.len() > usize::from(u16::MAX) + 1 {
+        return Err(MeshError::TooManyJoints(skin.bones.len()));
+    }
+    if let Some(j) = skin.bone_from_mesh.iter().position(|m| !m.is_finite()) {
+        return Err(MeshError::MatrixNotFinite(j));
+    }
+    if influences.vertex_count() != vertices
+        || influences.joints.len() != vertices * influences.per_vertex
+    {
+        return Err(MeshError::InfluenceCount {
+            found: influences.vertex_count(),
+            vertices,
+        });
+    }
+    let joints = skin.bones.len();
+    if let Some(i) = influences
+        .joints
+        .iter()
+        .position(|&j| usize::from(j) >= joints)
+    {
+        return Err(MeshError::JointOutOfRange {
+            vertex: i / influences.per_vertex,
+            joint: usize::from(influences.joints[i]),
+            joints,
+        });
+    }
+    Ok(())
+}
+
+/// The given normals, one per vertex and finite, scaled to unit length.
+fn unit_normals(given: Vec<Vec3>, vertices: usize) -> Result<Vec<Vec3>, MeshError> {
+    if given.len() != vertices {
+        return Err(MeshError::NormalCount {
+            normals: given.len(),
+            vertices,
+        });
+    }
+    if let Some(vertex) = given.iter().position(|v| !v.is_finite()) {
+        return Err(MeshError::NotFinite {
+            what: "normal",
+            vertex,
+        });
+    }
+    Ok(given.into_iter().map(Vec3::normalize_or_zero).collect())
 }
 
 /// Vertex normals as the area-weighted sum of the normals of the triangles around each vertex.

@@ -33,9 +33,7 @@ fn range_deg(min: f64, max: f64) -> Option<Limit> {
 }
 
 /// A ball joint on an Euler chart with per-angle ranges in degrees.
-fn euler_ball(order: &str, ranges: [(f64, f64); 3]) -> Joint {
-    let order =
-        EulerOrder::parse(order).unwrap_or_else(|| unreachable!("built-in orders are valid"));
+fn euler_ball(order: EulerOrder, ranges: [(f64, f64); 3]) -> Joint {
     Joint::Ball {
         chart: Chart::Euler { order },
         limits: BallLimits::Euler {
@@ -132,15 +130,26 @@ impl RigBuilder {
 /// spine, neck, head, clavicles, shoulders, wrists, hips and ankles with anatomical Euler ranges,
 /// hinge elbows, knees and toes. End effectors: hands, feet, head.
 pub fn humanoid() -> Skeleton {
-    let root_order = EulerOrder::parse("YXZ").unwrap_or_else(|| unreachable!());
     let mut r = RigBuilder { bones: Vec::new() };
+    humanoid_trunk(&mut r);
+    humanoid_left_arm(&mut r);
+    r.mirror_side(&["clavicle_l", "shoulder_l", "elbow_l", "hand_l"]);
+    humanoid_left_leg(&mut r);
+    r.mirror_side(&["thigh_l", "knee_l", "foot_l", "toe_l"]);
+    r.build(&["hand_l", "hand_r", "foot_l", "foot_r", "head"])
+}
+
+/// The humanoid's free root `hip` and the ball joints up its middle to the `head`.
+fn humanoid_trunk(r: &mut RigBuilder) {
     r.add(
         "hip",
         None,
         Vec3::new(0.0, 0.95, 0.0),
         Vec3::new(0.0, 0.1, 0.0),
         Joint::Free {
-            chart: Chart::Euler { order: root_order },
+            chart: Chart::Euler {
+                order: EulerOrder::YXZ,
+            },
         },
     );
     let trunk = [(-30.0, 45.0), (-30.0, 30.0), (-35.0, 35.0)];
@@ -149,43 +158,59 @@ pub fn humanoid() -> Skeleton {
         Some("hip"),
         Vec3::new(0.0, 0.1, 0.0),
         Vec3::new(0.0, 0.17, 0.0),
-        euler_ball("XZY", trunk),
+        euler_ball(EulerOrder::XZY, trunk),
     );
     r.add(
         "chest",
         Some("spine"),
         Vec3::new(0.0, 0.17, 0.0),
         Vec3::new(0.0, 0.2, 0.0),
-        euler_ball("XZY", trunk),
+        euler_ball(EulerOrder::XZY, trunk),
     );
     r.add(
         "neck",
         Some("chest"),
         Vec3::new(0.0, 0.2, 0.0),
         Vec3::new(0.0, 0.1, 0.0),
-        euler_ball("XZY", [(-40.0, 50.0), (-35.0, 35.0), (-50.0, 50.0)]),
+        euler_ball(
+            EulerOrder::XZY,
+            [(-40.0, 50.0), (-35.0, 35.0), (-50.0, 50.0)],
+        ),
     );
     r.add(
         "head",
         Some("neck"),
         Vec3::new(0.0, 0.1, 0.0),
         Vec3::new(0.0, 0.22, 0.0),
-        euler_ball("XZY", [(-40.0, 40.0), (-30.0, 30.0), (-60.0, 60.0)]),
+        euler_ball(
+            EulerOrder::XZY,
+            [(-40.0, 40.0), (-30.0, 30.0), (-60.0, 60.0)],
+        ),
     );
+}
+
+/// The humanoid's left arm, from the clavicle to the hand.
+fn humanoid_left_arm(r: &mut RigBuilder) {
     // Left arm along +X. Raising the arm is +z, swinging it forward is −y, twist is x.
     r.add(
         "clavicle_l",
         Some("chest"),
         Vec3::new(0.03, 0.16, 0.0),
         Vec3::new(0.14, 0.0, 0.0),
-        euler_ball("XYZ", [(-10.0, 10.0), (-20.0, 15.0), (-10.0, 30.0)]),
+        euler_ball(
+            EulerOrder::XYZ,
+            [(-10.0, 10.0), (-20.0, 15.0), (-10.0, 30.0)],
+        ),
     );
     r.add(
         "shoulder_l",
         Some("clavicle_l"),
         Vec3::new(0.14, 0.0, 0.0),
         Vec3::new(0.28, 0.0, 0.0),
-        euler_ball("XYZ", [(-90.0, 90.0), (-135.0, 45.0), (-85.0, 135.0)]),
+        euler_ball(
+            EulerOrder::XYZ,
+            [(-90.0, 90.0), (-135.0, 45.0), (-85.0, 135.0)],
+        ),
     );
     // Elbow flexion brings the forearm forward (+Z): a rotation about −Y for the left arm.
     r.add(
@@ -203,16 +228,25 @@ pub fn humanoid() -> Skeleton {
         Some("elbow_l"),
         Vec3::new(0.25, 0.0, 0.0),
         Vec3::new(0.09, 0.0, 0.0),
-        euler_ball("XYZ", [(-80.0, 80.0), (-30.0, 30.0), (-70.0, 80.0)]),
+        euler_ball(
+            EulerOrder::XYZ,
+            [(-80.0, 80.0), (-30.0, 30.0), (-70.0, 80.0)],
+        ),
     );
-    r.mirror_side(&["clavicle_l", "shoulder_l", "elbow_l", "hand_l"]);
+}
+
+/// The humanoid's left leg, from the thigh to the toe.
+fn humanoid_left_leg(r: &mut RigBuilder) {
     // Left leg along −Y. Flexing the hip forward is −x, abduction is +z, twist is y.
     r.add(
         "thigh_l",
         Some("hip"),
         Vec3::new(0.1, -0.05, 0.0),
         Vec3::new(0.0, -0.45, 0.0),
-        euler_ball("XZY", [(-120.0, 30.0), (-30.0, 60.0), (-45.0, 45.0)]),
+        euler_ball(
+            EulerOrder::XZY,
+            [(-120.0, 30.0), (-30.0, 60.0), (-45.0, 45.0)],
+        ),
     );
     // Knee flexion brings the shin backward (−Z): a rotation about +X.
     r.add(
@@ -230,7 +264,10 @@ pub fn humanoid() -> Skeleton {
         Some("knee_l"),
         Vec3::new(0.0, -0.43, 0.0),
         Vec3::new(0.0, -0.05, 0.14),
-        euler_ball("XZY", [(-45.0, 30.0), (-20.0, 20.0), (-25.0, 25.0)]),
+        euler_ball(
+            EulerOrder::XZY,
+            [(-45.0, 30.0), (-20.0, 20.0), (-25.0, 25.0)],
+        ),
     );
     r.add(
         "toe_l",
@@ -242,8 +279,6 @@ pub fn humanoid() -> Skeleton {
             limit: range_deg(-60.0, 30.0),
         },
     );
-    r.mirror_side(&["thigh_l", "knee_l", "foot_l", "toe_l"]);
-    r.build(&["hand_l", "hand_r", "foot_l", "foot_r", "head"])
 }
 
 /// An industrial arm: a fixed base, a slider carriage on a rail, a turret, and hinges for
@@ -323,7 +358,6 @@ pub fn arm() -> Skeleton {
 /// One ball joint on the Euler chart ZYX (intrinsic) carrying a long bone with a fin, for
 /// showing gimbal lock: at `gimbal.y = ±90°` the `z` and `x` angles turn about the same axis.
 pub fn gimbal() -> Skeleton {
-    let order = EulerOrder::parse("ZYX").unwrap_or_else(|| unreachable!());
     let mut r = RigBuilder { bones: Vec::new() };
     r.add(
         "gimbal",
@@ -331,7 +365,9 @@ pub fn gimbal() -> Skeleton {
         Vec3::ZERO,
         Vec3::new(1.0, 0.0, 0.0),
         Joint::Ball {
-            chart: Chart::Euler { order },
+            chart: Chart::Euler {
+                order: EulerOrder::ZYX,
+            },
             limits: BallLimits::None,
         },
     );

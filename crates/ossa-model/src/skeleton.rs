@@ -120,11 +120,6 @@ impl Bone {
     fn is_plain(&self) -> bool {
         self.pre_rotation == Quat::IDENTITY && self.scale == Vec3::ONE
     }
-
-    /// `parent_from_bone` at rest.
-    pub fn rest_parent_from_bone(&self) -> Affine3A {
-        self.parent_from_bone(&self.rest)
-    }
 }
 
 /// Why a list of bones is not a valid skeleton.
@@ -514,8 +509,23 @@ fn validate_bone(index: usize, bone: &mut Bone) -> Result<(), SkeletonError> {
             parent,
         });
     }
+    validate_numbers(bone)?;
+    let expected = bone.joint.dof_count();
+    if bone.rest.len() != expected {
+        return Err(SkeletonError::RestLength {
+            name,
+            expected,
+            found: bone.rest.len(),
+        });
+    }
+    validate_joint(bone)
+}
+
+/// Checks that the bone's offset, pre-rotation, scale, tail and rest values are finite;
+/// normalizes the pre-rotation.
+fn validate_numbers(bone: &mut Bone) -> Result<(), SkeletonError> {
     let not_finite = |field| SkeletonError::NotFinite {
-        name: name.clone(),
+        name: bone.name.clone(),
         field,
     };
     if !bone.offset.is_finite() {
@@ -534,14 +544,16 @@ fn validate_bone(index: usize, bone: &mut Bone) -> Result<(), SkeletonError> {
     if bone.rest.iter().any(|v| !v.is_finite()) {
         return Err(not_finite("rest"));
     }
-    let expected = bone.joint.dof_count();
-    if bone.rest.len() != expected {
-        return Err(SkeletonError::RestLength {
-            name,
-            expected,
-            found: bone.rest.len(),
-        });
-    }
+    Ok(())
+}
+
+/// Checks the joint's axis (normalized) and its limits.
+fn validate_joint(bone: &mut Bone) -> Result<(), SkeletonError> {
+    let name = bone.name.clone();
+    let not_finite = |field| SkeletonError::NotFinite {
+        name: name.clone(),
+        field,
+    };
     let kind = bone.joint.kind_name();
     match &mut bone.joint {
         Joint::Slider { axis, .. } | Joint::Hinge { axis, .. } => {

@@ -97,7 +97,7 @@ mod tests {
         }
         assert_eq!(
             chart_title(Chart::Euler {
-                order: EulerOrder::ALL[0]
+                order: EulerOrder::XYZ
             }),
             "Euler XYZ (intrinsic, rotating axes)"
         );

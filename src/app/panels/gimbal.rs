@@ -91,13 +91,9 @@ pub fn gimbal_note(ui: &mut Ui, order: EulerOrder, names: &[String; 4], state: G
 mod tests {
     use super::*;
 
-    fn order(s: &str) -> EulerOrder {
-        EulerOrder::parse(s).unwrap_or_else(|| panic!("{s}"))
-    }
-
     #[test]
     fn tait_bryan_locks_at_ninety_degrees() {
-        let zyx = order("ZYX");
+        let zyx = EulerOrder::ZYX;
         assert_eq!(gimbal_state(zyx, [0.3, 0.2, -0.4]), GimbalState::Free);
         assert_eq!(
             gimbal_state(zyx, [0.3, std::f64::consts::FRAC_PI_2, -0.4]),
@@ -116,7 +112,7 @@ mod tests {
 
     #[test]
     fn proper_euler_locks_at_zero() {
-        let zxz = order("zxz");
+        let zxz = EulerOrder::zxz;
         assert_eq!(gimbal_state(zxz, [0.3, 0.0, 0.2]), GimbalState::Locked);
         assert!(matches!(
             gimbal_state(zxz, [0.3, 3f64.to_radians(), 0.2]),

@@ -11,7 +11,7 @@ use gltf::json::validation::Checked;
 
 use super::accessor::Reader;
 use super::nodes::{Animated, SceneGraph};
-use ossa_model::imported_animation::{
+use ossa_model::animation::imported::{
     AnimationChannel, ChannelTarget, ImportedAnimation, Interpolation,
 };
 

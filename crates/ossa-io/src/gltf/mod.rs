@@ -7,7 +7,7 @@
 //! data).
 //!
 //! [`SkinnedMesh`]: ossa_model::mesh::SkinnedMesh
-//! [`ImportedAnimation`]: ossa_model::imported_animation::ImportedAnimation
+//! [`ImportedAnimation`]: ossa_model::animation::imported::ImportedAnimation
 
 mod accessor;
 mod animations;

@@ -7,7 +7,8 @@
 use glam::DQuat;
 
 use super::curve::Curve;
-use super::rotation_track::{RotationTrack, quat_from_wxyz, wxyz};
+use super::key::Interpolation;
+use super::rotation_track::{RotationInterpolation, RotationTrack, quat_from_wxyz, wxyz};
 use crate::joint::{Chart, DofKind, Joint};
 use crate::skeleton::Skeleton;
 
@@ -323,80 +324,126 @@ impl Clip {
             }
         }
         for (bone, nb) in new.bones().iter().enumerate() {
-            let Some(ob) = old.bone_index(&nb.name) else {
-                continue;
-            };
-            let (Some(old_chart), Some(new_chart)) =
-                (old.bones()[ob].joint.chart(), nb.joint.chart())
-            else {
-                continue;
-            };
-            let old_lead = old_layout.bone_dofs(ob).start + rotation_lead(&old.bones()[ob].joint);
-            let new_lead = new_layout.bone_dofs(bone).start + rotation_lead(&nb.joint);
-            let same = old_chart == new_chart
-                && old_layout.bone_dofs(ob).len() == new_layout.bone_dofs(bone).len();
-            if same {
-                if let (Some(ot), Some(nt)) = (self.track_of_bone(ob), out.track_of_bone(bone)) {
-                    out.tracks[nt].track = self.tracks[ot].track.clone();
-                }
-                continue;
-            }
-            // Re-key the rotation in the new chart.
-            let old_dofs: Vec<usize> = (old_lead..old_lead + old_chart.len()).collect();
-            let times = self.key_times(Some(&old_dofs));
-            if times.is_empty() {
-                continue;
-            }
-            let mut q_old = old.rest_pose();
-            let mut coords = [0.0; 4];
-            coords[..new_chart.len()].copy_from_slice(&nb.rest[nb.rest.len() - new_chart.len()..]);
-            let smooth =
-                old_dofs.iter().any(|&d| {
-                    self.curves[d]
-                        .keys()
-                        .iter()
-                        .any(|k| k.interpolation == super::key::Interpolation::Bezier)
-                }) || self.track_of_dof(old_lead).is_some_and(|t| {
-                    self.tracks[t].track.keys().iter().any(|k| {
-                        k.interpolation == super::rotation_track::RotationInterpolation::Squad
-                    })
-                });
-            for &t in &times {
-                self.sample_into(t, &mut q_old);
-                let rotation = old_chart.to_quat(&q_old[old_lead..old_lead + old_chart.len()]);
-                let reference = coords;
-                new_chart.from_quat_nearest(rotation, &reference, &mut coords);
-                match out.track_of_dof(new_lead) {
-                    Some(nt) => {
-                        let track = &mut out.tracks[nt].track;
-                        let i = track.insert(
-                            t,
-                            quat_from_wxyz([coords[0], coords[1], coords[2], coords[3]]),
-                        );
-                        let interpolation = if smooth {
-                            super::rotation_track::RotationInterpolation::Squad
-                        } else {
-                            super::rotation_track::RotationInterpolation::Linear
-                        };
-                        track.set_interpolation(i, interpolation);
-                    }
-                    None => {
-                        for (k, &value) in coords[..new_chart.len()].iter().enumerate() {
-                            let curve = &mut out.curves[new_lead + k];
-                            let i = curve.insert(t, value);
-                            let interpolation = if smooth {
-                                super::key::Interpolation::Bezier
-                            } else {
-                                super::key::Interpolation::Linear
-                            };
-                            curve.set_interpolation(i, interpolation);
-                        }
-                    }
-                }
+            if let Some(ob) = old.bone_index(&nb.name) {
+                self.remap_rotation(old, ob, new, bone, &mut out);
             }
         }
         out
     }
+
+    /// Carries the rotation of bone `ob` of `old` over to bone `bone` of `new` in `out`: the
+    /// track as it is when the chart is the same, else re-keyed in the new chart.
+    fn remap_rotation(
+        &self,
+        old: &Skeleton,
+        ob: usize,
+        new: &Skeleton,
+        bone: usize,
+        out: &mut Clip,
+    ) {
+        let (old_bone, new_bone) = (&old.bones()[ob], &new.bones()[bone]);
+        let (Some(old_chart), Some(new_chart)) = (old_bone.joint.chart(), new_bone.joint.chart())
+        else {
+            return;
+        };
+        let (old_layout, new_layout) = (old.layout(), new.layout());
+        let from = RotationSlot {
+            chart: old_chart,
+            lead: old_layout.bone_dofs(ob).start + rotation_lead(&old_bone.joint),
+        };
+        let to = RotationSlot {
+            chart: new_chart,
+            lead: new_layout.bone_dofs(bone).start + rotation_lead(&new_bone.joint),
+        };
+        let same = old_chart == new_chart
+            && old_layout.bone_dofs(ob).len() == new_layout.bone_dofs(bone).len();
+        if same {
+            if let (Some(ot), Some(nt)) = (self.track_of_bone(ob), out.track_of_bone(bone)) {
+                out.tracks[nt].track = self.tracks[ot].track.clone();
+            }
+            return;
+        }
+        let rest = &new_bone.rest[new_bone.rest.len() - new_chart.len()..];
+        self.rekey_rotation(old, from, to, rest, out);
+    }
+
+    /// Re-keys the rotation in `from` (coordinates of `old`) as `to` in `out`, at the old key
+    /// times, each key the equivalent nearest to the one before (the first nearest to `rest`).
+    fn rekey_rotation(
+        &self,
+        old: &Skeleton,
+        from: RotationSlot,
+        to: RotationSlot,
+        rest: &[f64],
+        out: &mut Clip,
+    ) {
+        let old_dofs: Vec<usize> = (from.lead..from.lead + from.chart.len()).collect();
+        let times = self.key_times(Some(&old_dofs));
+        if times.is_empty() {
+            return;
+        }
+        let mut q_old = old.rest_pose();
+        let mut coords = [0.0; 4];
+        coords[..to.chart.len()].copy_from_slice(rest);
+        let smooth = old_dofs.iter().any(|&d| {
+            self.curves[d]
+                .keys()
+                .iter()
+                .any(|k| k.interpolation == Interpolation::Bezier)
+        }) || self.track_of_dof(from.lead).is_some_and(|t| {
+            self.tracks[t]
+                .track
+                .keys()
+                .iter()
+                .any(|k| k.interpolation == RotationInterpolation::Squad)
+        });
+        for &t in &times {
+            self.sample_into(t, &mut q_old);
+            let rotation = from
+                .chart
+                .to_quat(&q_old[from.lead..from.lead + from.chart.len()]);
+            let reference = coords;
+            to.chart
+                .from_quat_nearest(rotation, &reference, &mut coords);
+            out.insert_rotation_key(to, t, coords, smooth);
+        }
+    }
+
+    /// Keys the rotation `coords` (in `slot`'s chart) at time `t`: smooth (squad, Bézier) or
+    /// linear.
+    fn insert_rotation_key(&mut self, slot: RotationSlot, t: f64, coords: [f64; 4], smooth: bool) {
+        match self.track_of_dof(slot.lead) {
+            Some(nt) => {
+                let track = &mut self.tracks[nt].track;
+                let i = track.insert(t, quat_from_wxyz(coords));
+                let interpolation = if smooth {
+                    RotationInterpolation::Squad
+                } else {
+                    RotationInterpolation::Linear
+                };
+                track.set_interpolation(i, interpolation);
+            }
+            None => {
+                let interpolation = if smooth {
+                    Interpolation::Bezier
+                } else {
+                    Interpolation::Linear
+                };
+                for (k, &value) in coords[..slot.chart.len()].iter().enumerate() {
+                    let curve = &mut self.curves[slot.lead + k];
+                    let i = curve.insert(t, value);
+                    curve.set_interpolation(i, interpolation);
+                }
+            }
+        }
+    }
+}
+
+/// Where a joint's rotation lives in q: its chart and the index of its first coordinate.
+#[derive(Clone, Copy, Debug)]
+struct RotationSlot {
+    chart: Chart,
+    lead: usize,
 }
 
 /// Number of translation coordinates before a joint's rotation chart (3 for free joints).

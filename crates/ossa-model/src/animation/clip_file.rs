@@ -10,6 +10,29 @@ use super::curve::Curve;
 use super::rotation_track::RotationTrack;
 use crate::skeleton::Skeleton;
 
+/// Why a stored clip does not fit a skeleton.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum ClipFileError {
+    /// The frame rate is not a positive number.
+    #[error("frame_rate {0} is not a positive number")]
+    FrameRate(f64),
+    /// The duration is negative or not finite.
+    #[error("duration {0} is not a non-negative number")]
+    Duration(f64),
+    /// A curve names a coordinate the skeleton does not have.
+    #[error("curves.{0}: no such coordinate")]
+    NoSuchCoordinate(String),
+    /// A curve animates a quaternion component, which its rotation track animates.
+    #[error("curves.{0}: a quaternion component is animated by its rotation track")]
+    QuaternionComponent(String),
+    /// A rotation track names a bone the skeleton does not have.
+    #[error("rotations.{0}: no such bone")]
+    NoSuchBone(String),
+    /// A rotation track names a bone whose joint is not on a quaternion chart.
+    #[error("rotations.{0}: the joint is not on a quaternion chart")]
+    NotQuaternion(String),
+}
+
 /// The stored form of a [`Clip`].
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct ClipFile {
@@ -69,18 +92,12 @@ impl ClipFile {
     }
 
     /// The clip for `skeleton`; errors name the coordinate or bone that does not fit.
-    pub fn to_clip(&self, skeleton: &Skeleton) -> Result<Clip, String> {
+    pub fn to_clip(&self, skeleton: &Skeleton) -> Result<Clip, ClipFileError> {
         if !(self.frame_rate > 0.0 && self.frame_rate.is_finite()) {
-            return Err(format!(
-                "frame_rate {} is not a positive number",
-                self.frame_rate
-            ));
+            return Err(ClipFileError::FrameRate(self.frame_rate));
         }
         if !(self.duration >= 0.0 && self.duration.is_finite()) {
-            return Err(format!(
-                "duration {} is not a non-negative number",
-                self.duration
-            ));
+            return Err(ClipFileError::Duration(self.duration));
         }
         let mut clip = Clip::new(&self.name, skeleton);
         clip.frame_rate = self.frame_rate;
@@ -90,11 +107,9 @@ impl ClipFile {
             let d = skeleton
                 .layout()
                 .index(name)
-                .ok_or_else(|| format!("curves.{name}: no such coordinate"))?;
+                .ok_or_else(|| ClipFileError::NoSuchCoordinate(name.clone()))?;
             if clip.track_of_dof(d).is_some() {
-                return Err(format!(
-                    "curves.{name}: a quaternion component is animated by its rotation track"
-                ));
+                return Err(ClipFileError::QuaternionComponent(name.clone()));
             }
             if let Some(c) = clip.curve_mut(d) {
                 *c = curve.clone();
@@ -103,10 +118,10 @@ impl ClipFile {
         for (name, track) in &self.rotations {
             let bone = skeleton
                 .bone_index(name)
-                .ok_or_else(|| format!("rotations.{name}: no such bone"))?;
-            let t = clip.track_of_bone(bone).ok_or_else(|| {
-                format!("rotations.{name}: the joint is not on a quaternion chart")
-            })?;
+                .ok_or_else(|| ClipFileError::NoSuchBone(name.clone()))?;
+            let t = clip
+                .track_of_bone(bone)
+                .ok_or_else(|| ClipFileError::NotQuaternion(name.clone()))?;
             if let Some(slot) = clip.track_mut(t) {
                 *slot = track.clone();
             }

@@ -6,6 +6,30 @@ use super::clip::{Channel, Clip, KeyRef};
 use super::key::{Handle, HandleType, Interpolation, Side};
 use super::keying::KeyMode;
 use crate::document::Document;
+use crate::skeleton::Skeleton;
+
+/// Why an animation edit was refused; the document is unchanged.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum AnimationEditError {
+    /// The clip's channels do not match the document's skeleton.
+    #[error("the clip was made for another skeleton")]
+    OtherSkeleton,
+    /// The edit needs a clip and the document has none.
+    #[error("the document has no animation clip")]
+    NoClip,
+    /// A time is NaN or infinite.
+    #[error("time {0} is not a finite number")]
+    TimeNotFinite(f64),
+    /// A time scale factor is not a positive number.
+    #[error("time factor {0} is not a positive number")]
+    TimeFactor(f64),
+    /// A frame rate is not a positive number.
+    #[error("frame rate {0} is not a positive number")]
+    FrameRate(f64),
+    /// A duration is negative or not finite.
+    #[error("duration {0} is not a non-negative number")]
+    Duration(f64),
+}
 
 /// One change to a document's clip or current time.
 #[derive(Clone, Debug, PartialEq)]
@@ -173,49 +197,94 @@ fn resample(doc: &mut Document, dofs: Option<&[usize]>) {
 }
 
 /// Applies `edit` to `doc`. Returns whether anything changed; on error nothing changed.
-pub fn apply(doc: &mut Document, edit: AnimationEdit) -> Result<bool, String> {
-    if let AnimationEdit::SetClip { clip, .. } = edit {
-        if let Some(c) = &clip
-            && !c.fits(&doc.skeleton)
+pub fn apply(doc: &mut Document, edit: AnimationEdit) -> Result<bool, AnimationEditError> {
+    validate(&edit)?;
+    match edit {
+        AnimationEdit::SetClip { clip, .. } => set_clip(doc, clip.map(|c| *c)),
+        AnimationEdit::SetTime { time } => {
+            let before = (doc.time, doc.pose.clone());
+            doc.time = time;
+            resample(doc, None);
+            Ok((doc.time, &doc.pose) != (before.0, &before.1))
+        }
+        edit => edit_clip(doc, edit),
+    }
+}
+
+/// Refuses the numbers an edit cannot take (before anything changes).
+fn validate(edit: &AnimationEdit) -> Result<(), AnimationEditError> {
+    let positive = |x: f64| x > 0.0 && x.is_finite();
+    match *edit {
+        AnimationEdit::SetTime { time } | AnimationEdit::InsertKeys { time, .. }
+            if !time.is_finite() =>
         {
-            return Err("the clip was made for another skeleton".into());
+            Err(AnimationEditError::TimeNotFinite(time))
         }
-        let clip = clip.map(|c| *c);
-        if doc.clip == clip {
-            return Ok(false);
+        AnimationEdit::ScaleTimeRange { factor, .. } if !positive(factor) => {
+            Err(AnimationEditError::TimeFactor(factor))
         }
-        doc.clip = clip;
-        resample(doc, None);
-        return Ok(true);
+        AnimationEdit::SetSettings { frame_rate, .. } if !positive(frame_rate) => {
+            Err(AnimationEditError::FrameRate(frame_rate))
+        }
+        AnimationEdit::SetSettings { duration, .. }
+            if !(duration >= 0.0 && duration.is_finite()) =>
+        {
+            Err(AnimationEditError::Duration(duration))
+        }
+        _ => Ok(()),
     }
-    if let AnimationEdit::SetTime { time } = edit {
-        if !time.is_finite() {
-            return Err(format!("time {time} is not a finite number"));
-        }
-        let before = (doc.time, doc.pose.clone());
-        doc.time = time;
-        resample(doc, None);
-        return Ok((doc.time, &doc.pose) != (before.0, &before.1));
+}
+
+/// [`AnimationEdit::SetClip`].
+fn set_clip(doc: &mut Document, clip: Option<Clip>) -> Result<bool, AnimationEditError> {
+    if let Some(c) = &clip
+        && !c.fits(&doc.skeleton)
+    {
+        return Err(AnimationEditError::OtherSkeleton);
     }
+    if doc.clip == clip {
+        return Ok(false);
+    }
+    doc.clip = clip;
+    resample(doc, None);
+    Ok(true)
+}
+
+/// The edits that change the document's clip (all but `SetClip` and `SetTime`); inserting keys
+/// makes a clip when there is none.
+fn edit_clip(doc: &mut Document, edit: AnimationEdit) -> Result<bool, AnimationEditError> {
     if matches!(edit, AnimationEdit::InsertKeys { .. }) && doc.clip.is_none() {
         let mut clip = Clip::new("Action", &doc.skeleton);
         clip.duration = clip.duration.max(doc.time);
         doc.clip = Some(clip);
     }
-    let skeleton = &doc.skeleton;
     let Some(clip) = doc.clip.as_mut() else {
-        return Err("the document has no animation clip".into());
+        return Err(AnimationEditError::NoClip);
     };
-    if !clip.fits(skeleton) {
-        return Err("the clip was made for another skeleton".into());
+    if !clip.fits(&doc.skeleton) {
+        return Err(AnimationEditError::OtherSkeleton);
     }
     let before = clip.clone();
-    let touched: Option<Vec<usize>> = match edit {
+    let touched = change_clip(clip, &doc.skeleton, &doc.pose, edit);
+    let changed = *clip != before;
+    if changed {
+        resample(doc, touched.as_deref());
+    }
+    Ok(changed)
+}
+
+/// Changes `clip` (made for `skeleton`; `pose` is the document's pose) by a validated `edit`.
+/// Returns the coordinates whose pose shows the clip again afterwards (`None`: all of them).
+fn change_clip(
+    clip: &mut Clip,
+    skeleton: &Skeleton,
+    pose: &[f64],
+    edit: AnimationEdit,
+) -> Option<Vec<usize>> {
+    let dofs_of = |clip: &Clip, keys: &[KeyRef]| channel_dofs(clip, keys.iter().map(|k| k.channel));
+    match edit {
         AnimationEdit::InsertKeys { time, dofs, mode } => {
-            if !time.is_finite() {
-                return Err(format!("time {time} is not a finite number"));
-            }
-            clip.key_pose(skeleton, &doc.pose, time, &dofs, mode);
+            clip.key_pose(skeleton, pose, time, &dofs, mode);
             Some(dofs)
         }
         AnimationEdit::DeleteKeysAt { time, dofs } => {
@@ -223,12 +292,12 @@ pub fn apply(doc: &mut Document, edit: AnimationEdit) -> Result<bool, String> {
             Some(dofs)
         }
         AnimationEdit::DeleteKeys { keys } => {
-            let dofs = channel_dofs(clip, keys.iter().map(|k| k.channel));
+            let dofs = dofs_of(clip, &keys);
             clip.delete_keys(&keys);
             Some(dofs)
         }
         AnimationEdit::MoveKeys { keys, dt, dv } => {
-            let dofs = channel_dofs(clip, keys.iter().map(|k| k.channel));
+            let dofs = dofs_of(clip, &keys);
             clip.move_keys(&keys, dt, dv);
             Some(dofs)
         }
@@ -238,9 +307,6 @@ pub fn apply(doc: &mut Document, edit: AnimationEdit) -> Result<bool, String> {
             pivot,
             factor,
         } => {
-            if !(factor > 0.0 && factor.is_finite()) {
-                return Err(format!("time factor {factor} is not a positive number"));
-            }
             clip.scale_time_range(start, end, pivot, factor);
             None
         }
@@ -248,12 +314,12 @@ pub fn apply(doc: &mut Document, edit: AnimationEdit) -> Result<bool, String> {
             keys,
             interpolation,
         } => {
-            let dofs = channel_dofs(clip, keys.iter().map(|k| k.channel));
+            let dofs = dofs_of(clip, &keys);
             clip.set_interpolation(&keys, interpolation);
             Some(dofs)
         }
         AnimationEdit::SetHandleType { keys, handle_type } => {
-            let dofs = channel_dofs(clip, keys.iter().map(|k| k.channel));
+            let dofs = dofs_of(clip, &keys);
             clip.set_handle_type(&keys, handle_type);
             Some(dofs)
         }
@@ -282,24 +348,11 @@ pub fn apply(doc: &mut Document, edit: AnimationEdit) -> Result<bool, String> {
             duration,
             looping,
         } => {
-            if !(frame_rate > 0.0 && frame_rate.is_finite()) {
-                return Err(format!("frame rate {frame_rate} is not a positive number"));
-            }
-            if !(duration >= 0.0 && duration.is_finite()) {
-                return Err(format!("duration {duration} is not a non-negative number"));
-            }
             clip.frame_rate = frame_rate;
             clip.duration = duration;
             clip.looping = looping;
             Some(Vec::new())
         }
-        AnimationEdit::SetClip { .. } | AnimationEdit::SetTime { .. } => {
-            unreachable!("handled above")
-        }
-    };
-    let changed = *clip != before;
-    if changed {
-        resample(doc, touched.as_deref());
+        AnimationEdit::SetClip { .. } | AnimationEdit::SetTime { .. } => None,
     }
-    Ok(changed)
 }

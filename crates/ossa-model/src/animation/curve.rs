@@ -25,10 +25,28 @@ pub struct Curve {
     poly_exact: bool,
 }
 
-impl TryFrom<Vec<Key>> for Curve {
-    type Error = String;
+/// Why keys cannot make a [`Curve`].
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum CurveError {
+    /// A key's time, value or handle is NaN or infinite.
+    #[error("key {0} is not finite")]
+    NotFinite(usize),
+    /// A key's time is not after the one before it.
+    #[error("key times are not increasing (key {index} at {time} s after {previous} s)")]
+    TimesNotIncreasing {
+        /// Index of the offending key.
+        index: usize,
+        /// Its time, seconds.
+        time: f64,
+        /// The time of the key before it, seconds.
+        previous: f64,
+    },
+}
 
-    fn try_from(keys: Vec<Key>) -> Result<Curve, String> {
+impl TryFrom<Vec<Key>> for Curve {
+    type Error = CurveError;
+
+    fn try_from(keys: Vec<Key>) -> Result<Curve, CurveError> {
         Curve::from_keys(keys)
     }
 }
@@ -47,17 +65,16 @@ impl Curve {
 
     /// A curve of `keys` (strictly increasing, finite times and values); computed handles are
     /// recomputed, stored ones kept.
-    pub fn from_keys(keys: Vec<Key>) -> Result<Curve, String> {
+    pub fn from_keys(keys: Vec<Key>) -> Result<Curve, CurveError> {
         if let Some(i) = keys.iter().position(|k| !k.is_finite()) {
-            return Err(format!("key {i} is not finite"));
+            return Err(CurveError::NotFinite(i));
         }
         if let Some(i) = keys.windows(2).position(|w| w[1].time <= w[0].time) {
-            return Err(format!(
-                "key times are not increasing (key {} at {} s after {} s)",
-                i + 1,
-                keys[i + 1].time,
-                keys[i].time
-            ));
+            return Err(CurveError::TimesNotIncreasing {
+                index: i + 1,
+                time: keys[i + 1].time,
+                previous: keys[i].time,
+            });
         }
         let mut curve = Curve {
             keys,
@@ -189,24 +206,6 @@ impl Curve {
         i
     }
 
-    /// Inserts a complete key (its handles are kept if stored, recomputed if computed); a key at
-    /// the same time is replaced. Returns its index.
-    pub fn insert_key(&mut self, key: Key) -> usize {
-        let i = match self.key_at(key.time) {
-            Some(i) => {
-                self.keys[i] = key;
-                i
-            }
-            None => {
-                let i = self.times.partition_point(|&t| t < key.time);
-                self.keys.insert(i, key);
-                i
-            }
-        };
-        self.refresh();
-        i
-    }
-
     /// Removes key `index`; returns it.
     pub fn remove(&mut self, index: usize) -> Option<Key> {
         if index >= self.keys.len() {
@@ -315,14 +314,6 @@ impl Curve {
         }
         self.refresh();
     }
-
-    /// Smallest and largest key value (`None` when empty).
-    pub fn value_range(&self) -> Option<(f64, f64)> {
-        let first = self.keys.first()?.value;
-        Some(self.keys.iter().fold((first, first), |(lo, hi), k| {
-            (lo.min(k.value), hi.max(k.value))
-        }))
-    }
 }
 
 #[cfg(test)]
@@ -386,6 +377,11 @@ mod tests {
     fn bad_key_lists_are_refused() {
         assert!(Curve::from_keys(vec![Key::new(1.0, 0.0), Key::new(1.0, 1.0)]).is_err());
         assert!(Curve::from_keys(vec![Key::new(f64::NAN, 0.0)]).is_err());
+        assert_eq!(
+            Curve::from_keys(vec![Key::new(1.0, 0.0), Key::new(0.5, 1.0)])
+                .map_err(|e| e.to_string()),
+            Err("key times are not increasing (key 1 at 0.5 s after 1 s)".to_string())
+        );
         let json = serde_json::to_string(&curve(&[(0.0, 1.0), (1.0, 2.0)])).unwrap_or_default();
         let back: Curve = serde_json::from_str(&json).unwrap_or_default();
         assert_eq!(

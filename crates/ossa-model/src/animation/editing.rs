@@ -196,25 +196,6 @@ impl Clip {
         }
     }
 
-    /// The key a reference points at as (time, value) for scalar keys or (time, NaN) for
-    /// rotation keys; `None` if it does not exist.
-    pub fn key_position(&self, key: KeyRef) -> Option<(f64, f64)> {
-        match key.channel {
-            Channel::Curve(d) => self
-                .curve(d)?
-                .keys()
-                .get(key.index)
-                .map(|k| (k.time, k.value)),
-            Channel::Rotation(t) => self
-                .tracks()
-                .get(t)?
-                .track
-                .keys()
-                .get(key.index)
-                .map(|k| (k.time, f64::NAN)),
-        }
-    }
-
     /// The reference of the key of `channel` at `time`, if there is one.
     pub fn key_ref_at(&self, channel: Channel, time: f64) -> Option<KeyRef> {
         let index = match channel {

@@ -18,7 +18,7 @@ mod continuity;
 mod curve;
 mod editing;
 mod handles;
-mod imported;
+pub mod imported;
 mod key;
 mod key_state;
 mod key_times;
@@ -30,14 +30,16 @@ pub use bezier::Segment;
 pub use clip::{
     BoneTrack, Channel, Clip, DEFAULT_FRAME_RATE, KeyRef, rotation_lead, wraps, write_quaternion,
 };
-pub use clip_file::ClipFile;
-pub use commands::{AnimationEdit, apply};
+pub use clip_file::{ClipFile, ClipFileError};
+pub use commands::{AnimationEdit, AnimationEditError, apply};
 pub use continuity::unwrap_angles;
-pub use curve::{Curve, TIME_EPSILON};
+pub use curve::{Curve, CurveError, TIME_EPSILON};
 pub use handles::computed_handles;
 pub use imported::clip_from_imported;
 pub use key::{Handle, HandleType, Interpolation, Key, Side};
 pub use key_state::{KeyState, OnionPose, OnionSpacing, key_state, onion_poses, unkeyed_changes};
 pub use keying::{KeyMode, bone_dofs};
 pub use mirror::{mirror_map, mirror_name, mirror_pose};
-pub use rotation_track::{RotationInterpolation, RotationKey, RotationTrack, quat_from_wxyz, wxyz};
+pub use rotation_track::{
+    RotationInterpolation, RotationKey, RotationTrack, RotationTrackError, quat_from_wxyz, wxyz,
+};

@@ -117,10 +117,26 @@ pub struct RotationTrack {
     times: Vec<f64>,
 }
 
-impl TryFrom<Vec<RotationKey>> for RotationTrack {
-    type Error = String;
+/// Why keys cannot make a [`RotationTrack`].
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum RotationTrackError {
+    /// A key's time or quaternion is not finite, or the quaternion is not unit length.
+    #[error("rotation key {0} is not a finite unit quaternion")]
+    NotUnit(usize),
+    /// A key's time is not after the one before it.
+    #[error("rotation key times are not increasing (key {index} at {time} s)")]
+    TimesNotIncreasing {
+        /// Index of the offending key.
+        index: usize,
+        /// Its time, seconds.
+        time: f64,
+    },
+}
 
-    fn try_from(keys: Vec<RotationKey>) -> Result<RotationTrack, String> {
+impl TryFrom<Vec<RotationKey>> for RotationTrack {
+    type Error = RotationTrackError;
+
+    fn try_from(keys: Vec<RotationKey>) -> Result<RotationTrack, RotationTrackError> {
         RotationTrack::from_keys(keys)
     }
 }
@@ -133,16 +149,15 @@ impl From<RotationTrack> for Vec<RotationKey> {
 
 impl RotationTrack {
     /// A track of `keys` (strictly increasing finite times, unit quaternions; renormalized).
-    pub fn from_keys(mut keys: Vec<RotationKey>) -> Result<RotationTrack, String> {
+    pub fn from_keys(mut keys: Vec<RotationKey>) -> Result<RotationTrack, RotationTrackError> {
         if let Some(i) = keys.iter().position(|k| !k.is_valid()) {
-            return Err(format!("rotation key {i} is not a finite unit quaternion"));
+            return Err(RotationTrackError::NotUnit(i));
         }
         if let Some(i) = keys.windows(2).position(|w| w[1].time <= w[0].time) {
-            return Err(format!(
-                "rotation key times are not increasing (key {} at {} s)",
-                i + 1,
-                keys[i + 1].time
-            ));
+            return Err(RotationTrackError::TimesNotIncreasing {
+                index: i + 1,
+                time: keys[i + 1].time,
+            });
         }
         for k in &mut keys {
             // Keys unit to round-off are kept bit for bit, so saved clips reload exactly.

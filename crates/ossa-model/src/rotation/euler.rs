@@ -166,7 +166,7 @@ mod tests {
         // scipy: Rotation.from_euler("ZYX", [10, 20, 30], degrees=True).as_quat() (scalar last)
         // = [0.23929834, 0.18930786, 0.03813458, 0.95154852].
         let q = euler_to_quat(
-            EulerOrder::parse("ZYX").unwrap(),
+            EulerOrder::ZYX,
             [10f64.to_radians(), 20f64.to_radians(), 30f64.to_radians()],
         );
         let expected = DQuat::from_xyzw(0.23929834, 0.18930786, 0.03813458, 0.95154852);
@@ -205,8 +205,8 @@ mod tests {
             assert!(rotation_distance(q, q_rev) < 1e-15, "{order} vs {rev}");
         }
         // The example of the convention: intrinsic XYZ == extrinsic zyx with angles reversed.
-        let xyz = euler_to_quat(EulerOrder::parse("XYZ").unwrap(), [0.1, 0.2, 0.3]);
-        let zyx = euler_to_quat(EulerOrder::parse("zyx").unwrap(), [0.3, 0.2, 0.1]);
+        let xyz = euler_to_quat(EulerOrder::XYZ, [0.1, 0.2, 0.3]);
+        let zyx = euler_to_quat(EulerOrder::zyx, [0.3, 0.2, 0.1]);
         assert!(rotation_distance(xyz, zyx) < 1e-15);
     }
 
@@ -234,7 +234,7 @@ mod tests {
     #[test]
     fn gimbal_lock_zyx_matches_hand_computation() {
         // Rz(a) Ry(90°) Rx(c) = Rz(a - c) Ry(90°), and Rz(a) Ry(-90°) Rx(c) = Rz(a + c) Ry(-90°).
-        let zyx = EulerOrder::parse("ZYX").unwrap();
+        let zyx = EulerOrder::ZYX;
         let deg = |d: f64| d.to_radians();
         let up = quat_to_euler(zyx, euler_to_quat(zyx, [deg(10.0), deg(90.0), deg(30.0)]));
         let down = quat_to_euler(zyx, euler_to_quat(zyx, [deg(10.0), deg(-90.0), deg(30.0)]));

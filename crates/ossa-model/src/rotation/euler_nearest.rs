@@ -145,7 +145,7 @@ mod tests {
 
     #[test]
     fn lock_family_projection_hits_the_reference_when_it_is_on_the_family() {
-        let zyx = EulerOrder::parse("ZYX").unwrap();
+        let zyx = EulerOrder::ZYX;
         // Rz(a) Ry(90°) Rx(c) only depends on a - c: any (a + s, 90°, c + s) is the same rotation.
         let q = euler_to_quat(zyx, [0.7, FRAC_PI_2, 0.2]);
         let e = quat_to_euler_nearest(zyx, q, [1.7, FRAC_PI_2, 1.2]);

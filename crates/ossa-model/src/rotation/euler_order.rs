@@ -23,43 +23,92 @@ const fn order(axes: [usize; 3], intrinsic: bool) -> EulerOrder {
     EulerOrder { axes, intrinsic }
 }
 
+/// The intrinsic orders, named as [`EulerOrder::name`] spells them (upper case).
+impl EulerOrder {
+    /// Intrinsic `XYZ` (rotating axes): `R = Rx(a) · Ry(b) · Rz(c)`.
+    pub const XYZ: EulerOrder = order([0, 1, 2], true);
+    /// Intrinsic `XZY` (rotating axes): `R = Rx(a) · Rz(b) · Ry(c)`.
+    pub const XZY: EulerOrder = order([0, 2, 1], true);
+    /// Intrinsic `YXZ` (rotating axes): `R = Ry(a) · Rx(b) · Rz(c)`.
+    pub const YXZ: EulerOrder = order([1, 0, 2], true);
+    /// Intrinsic `YZX` (rotating axes): `R = Ry(a) · Rz(b) · Rx(c)`.
+    pub const YZX: EulerOrder = order([1, 2, 0], true);
+    /// Intrinsic `ZXY` (rotating axes): `R = Rz(a) · Rx(b) · Ry(c)`.
+    pub const ZXY: EulerOrder = order([2, 0, 1], true);
+    /// Intrinsic `ZYX` (rotating axes): `R = Rz(a) · Ry(b) · Rx(c)`.
+    pub const ZYX: EulerOrder = order([2, 1, 0], true);
+    /// Intrinsic `XYX` (rotating axes): `R = Rx(a) · Ry(b) · Rx(c)`.
+    pub const XYX: EulerOrder = order([0, 1, 0], true);
+    /// Intrinsic `XZX` (rotating axes): `R = Rx(a) · Rz(b) · Rx(c)`.
+    pub const XZX: EulerOrder = order([0, 2, 0], true);
+    /// Intrinsic `YXY` (rotating axes): `R = Ry(a) · Rx(b) · Ry(c)`.
+    pub const YXY: EulerOrder = order([1, 0, 1], true);
+    /// Intrinsic `YZY` (rotating axes): `R = Ry(a) · Rz(b) · Ry(c)`.
+    pub const YZY: EulerOrder = order([1, 2, 1], true);
+    /// Intrinsic `ZXZ` (rotating axes): `R = Rz(a) · Rx(b) · Rz(c)`.
+    pub const ZXZ: EulerOrder = order([2, 0, 2], true);
+    /// Intrinsic `ZYZ` (rotating axes): `R = Rz(a) · Ry(b) · Rz(c)`.
+    pub const ZYZ: EulerOrder = order([2, 1, 2], true);
+}
+
+/// The extrinsic orders, named as [`EulerOrder::name`] spells them: lower case, like scipy, so
+/// `EulerOrder::zyx` is `"zyx"`.
+#[allow(non_upper_case_globals)]
+impl EulerOrder {
+    /// Extrinsic `xyz` (fixed axes): `R = Rz(c) · Ry(b) · Rx(a)`.
+    pub const xyz: EulerOrder = order([0, 1, 2], false);
+    /// Extrinsic `xzy` (fixed axes): `R = Ry(c) · Rz(b) · Rx(a)`.
+    pub const xzy: EulerOrder = order([0, 2, 1], false);
+    /// Extrinsic `yxz` (fixed axes): `R = Rz(c) · Rx(b) · Ry(a)`.
+    pub const yxz: EulerOrder = order([1, 0, 2], false);
+    /// Extrinsic `yzx` (fixed axes): `R = Rx(c) · Rz(b) · Ry(a)`.
+    pub const yzx: EulerOrder = order([1, 2, 0], false);
+    /// Extrinsic `zxy` (fixed axes): `R = Ry(c) · Rx(b) · Rz(a)`.
+    pub const zxy: EulerOrder = order([2, 0, 1], false);
+    /// Extrinsic `zyx` (fixed axes): `R = Rx(c) · Ry(b) · Rz(a)`.
+    pub const zyx: EulerOrder = order([2, 1, 0], false);
+    /// Extrinsic `xyx` (fixed axes): `R = Rx(c) · Ry(b) · Rx(a)`.
+    pub const xyx: EulerOrder = order([0, 1, 0], false);
+    /// Extrinsic `xzx` (fixed axes): `R = Rx(c) · Rz(b) · Rx(a)`.
+    pub const xzx: EulerOrder = order([0, 2, 0], false);
+    /// Extrinsic `yxy` (fixed axes): `R = Ry(c) · Rx(b) · Ry(a)`.
+    pub const yxy: EulerOrder = order([1, 0, 1], false);
+    /// Extrinsic `yzy` (fixed axes): `R = Ry(c) · Rz(b) · Ry(a)`.
+    pub const yzy: EulerOrder = order([1, 2, 1], false);
+    /// Extrinsic `zxz` (fixed axes): `R = Rz(c) · Rx(b) · Rz(a)`.
+    pub const zxz: EulerOrder = order([2, 0, 2], false);
+    /// Extrinsic `zyz` (fixed axes): `R = Rz(c) · Ry(b) · Rz(a)`.
+    pub const zyz: EulerOrder = order([2, 1, 2], false);
+}
+
 impl EulerOrder {
     /// All 24 orders: the 6 Tait–Bryan and 6 proper-Euler sequences, intrinsic then extrinsic.
-    pub const ALL: [EulerOrder; 24] = {
-        const SEQUENCES: [[usize; 3]; 12] = [
-            [0, 1, 2],
-            [0, 2, 1],
-            [1, 0, 2],
-            [1, 2, 0],
-            [2, 0, 1],
-            [2, 1, 0],
-            [0, 1, 0],
-            [0, 2, 0],
-            [1, 0, 1],
-            [1, 2, 1],
-            [2, 0, 2],
-            [2, 1, 2],
-        ];
-        let mut all = [order([0, 1, 2], true); 24];
-        let mut n = 0;
-        while n < 12 {
-            all[n] = order(SEQUENCES[n], true);
-            all[n + 12] = order(SEQUENCES[n], false);
-            n += 1;
-        }
-        all
-    };
-
-    /// An intrinsic order from axis indices (0 = x, 1 = y, 2 = z); the caller passes a valid
-    /// sequence (see [`EulerOrder::is_valid`]).
-    pub const fn intrinsic(a: usize, b: usize, c: usize) -> EulerOrder {
-        order([a, b, c], true)
-    }
-
-    /// An extrinsic order from axis indices (0 = x, 1 = y, 2 = z).
-    pub const fn extrinsic(a: usize, b: usize, c: usize) -> EulerOrder {
-        order([a, b, c], false)
-    }
+    pub const ALL: [EulerOrder; 24] = [
+        EulerOrder::XYZ,
+        EulerOrder::XZY,
+        EulerOrder::YXZ,
+        EulerOrder::YZX,
+        EulerOrder::ZXY,
+        EulerOrder::ZYX,
+        EulerOrder::XYX,
+        EulerOrder::XZX,
+        EulerOrder::YXY,
+        EulerOrder::YZY,
+        EulerOrder::ZXZ,
+        EulerOrder::ZYZ,
+        EulerOrder::xyz,
+        EulerOrder::xzy,
+        EulerOrder::yxz,
+        EulerOrder::yzx,
+        EulerOrder::zxy,
+        EulerOrder::zyx,
+        EulerOrder::xyx,
+        EulerOrder::xzx,
+        EulerOrder::yxy,
+        EulerOrder::yzy,
+        EulerOrder::zxz,
+        EulerOrder::zyz,
+    ];
 
     /// Parses `"XYZ"`, `"zxz"`, ...: three letters of one case from `xyz`, neighbours different.
     pub fn parse(s: &str) -> Option<EulerOrder> {
@@ -165,32 +214,50 @@ mod tests {
     }
 
     #[test]
+    fn named_constants_are_their_names() {
+        let named = [
+            (EulerOrder::XYZ, "XYZ"),
+            (EulerOrder::ZYX, "ZYX"),
+            (EulerOrder::ZXZ, "ZXZ"),
+            (EulerOrder::xyz, "xyz"),
+            (EulerOrder::zyx, "zyx"),
+            (EulerOrder::yzy, "yzy"),
+        ];
+        for (order, name) in named {
+            assert_eq!(order.name(), name);
+        }
+        // ALL lists the sequences XYZ XZY YXZ YZX ZXY ZYX XYX XZX YXY YZY ZXZ ZYZ, intrinsic
+        // then extrinsic.
+        for (i, o) in EulerOrder::ALL.iter().enumerate() {
+            assert_eq!(o.intrinsic, i < 12);
+            assert_eq!(
+                o.name().to_ascii_uppercase(),
+                EulerOrder::ALL[i % 12].name()
+            );
+        }
+    }
+
+    #[test]
     fn parse_rejects_bad_names() {
         for bad in ["", "XY", "XYZX", "XXY", "XyZ", "abc", "XYY", "ZYZ "] {
             assert_eq!(EulerOrder::parse(bad), None, "{bad:?}");
         }
-        assert_eq!(
-            EulerOrder::parse("ZYX"),
-            Some(EulerOrder::intrinsic(2, 1, 0))
-        );
-        assert_eq!(
-            EulerOrder::parse("zxz"),
-            Some(EulerOrder::extrinsic(2, 0, 2))
-        );
+        assert_eq!(EulerOrder::parse("ZYX"), Some(EulerOrder::ZYX));
+        assert_eq!(EulerOrder::parse("zxz"), Some(EulerOrder::zxz));
     }
 
     #[test]
     fn serde_uses_the_name() {
-        let o = EulerOrder::intrinsic(2, 1, 0);
+        let o = EulerOrder::ZYX;
         assert_eq!(serde_json::to_string(&o).unwrap(), "\"ZYX\"");
         let back: EulerOrder = serde_json::from_str("\"zyx\"").unwrap();
-        assert_eq!(back, EulerOrder::extrinsic(2, 1, 0));
+        assert_eq!(back, EulerOrder::zyx);
         assert!(serde_json::from_str::<EulerOrder>("\"ZZX\"").is_err());
     }
 
     #[test]
     fn reversed_swaps_kind_and_letters() {
-        assert_eq!(EulerOrder::parse("XYZ").unwrap().reversed().name(), "zyx");
-        assert_eq!(EulerOrder::parse("zxz").unwrap().reversed().name(), "ZXZ");
+        assert_eq!(EulerOrder::XYZ.reversed(), EulerOrder::zyx);
+        assert_eq!(EulerOrder::zxz.reversed(), EulerOrder::ZXZ);
     }
 }

@@ -42,7 +42,7 @@ mod tests {
     fn euler_lerp_is_not_the_shortest_path() {
         // XYZ (0, 100°, 0) is also (π, 80°, π): two orientations 20° apart about y whose angles
         // differ by π in two slots. The per-angle midpoint is far from the geodesic one.
-        let order = EulerOrder::parse("XYZ").unwrap();
+        let order = EulerOrder::XYZ;
         let pi = std::f64::consts::PI;
         let a0 = [0.0, 80f64.to_radians(), 0.0];
         let a1 = [pi, 80f64.to_radians(), pi];

@@ -7,13 +7,13 @@
 
 use glam::{DQuat, DVec4};
 
-use super::clip::{Clip, rotation_lead};
-use super::curve::Curve;
-use super::key::{Handle, HandleType, Interpolation, Key};
-use super::rotation_track::{RotationInterpolation, RotationKey, RotationTrack};
-use crate::imported_animation::{
+use super::{
     AnimationChannel, ChannelTarget, ImportedAnimation, Interpolation as GltfInterpolation,
 };
+use crate::animation::clip::{Clip, DEFAULT_FRAME_RATE, rotation_lead};
+use crate::animation::curve::Curve;
+use crate::animation::key::{Handle, HandleType, Interpolation, Key};
+use crate::animation::rotation_track::{RotationInterpolation, RotationKey, RotationTrack};
 use crate::joint::{Chart, Joint};
 use crate::skeleton::Skeleton;
 
@@ -75,7 +75,16 @@ fn guess_frame_rate(animation: &ImportedAnimation) -> f64 {
     if fps.is_finite() && (1.0..=1000.0).contains(&fps) {
         fps
     } else {
-        super::clip::DEFAULT_FRAME_RATE
+        DEFAULT_FRAME_RATE
+    }
+}
+
+/// The scalar-curve interpolation that matches a glTF one (CUBICSPLINE ↦ Bézier).
+fn curve_interpolation(interpolation: GltfInterpolation) -> Interpolation {
+    match interpolation {
+        GltfInterpolation::Step => Interpolation::Constant,
+        GltfInterpolation::Linear => Interpolation::Linear,
+        GltfInterpolation::CubicSpline => Interpolation::Bezier,
     }
 }
 
@@ -89,11 +98,7 @@ fn translation_curve(channel: &AnimationChannel, axis: usize) -> Curve {
             let t = f64::from(times[k]);
             let at = |i: usize| f64::from(values[i][axis]);
             let mut key = Key::new(t, if cubic { at(3 * k + 1) } else { at(k) });
-            key.interpolation = match channel.interpolation {
-                GltfInterpolation::Step => Interpolation::Constant,
-                GltfInterpolation::Linear => Interpolation::Linear,
-                GltfInterpolation::CubicSpline => Interpolation::Bezier,
-            };
+            key.interpolation = curve_interpolation(channel.interpolation);
             key.handle_type = HandleType::Vector;
             if cubic {
                 // Hermite tangent m over an interval dt = Bézier handle (dt/3, m·dt/3).
@@ -163,11 +168,7 @@ fn key_rotation_in_chart(
     channel: &AnimationChannel,
     pre_inverse: DQuat,
 ) {
-    let interpolation = match channel.interpolation {
-        GltfInterpolation::Step => Interpolation::Constant,
-        GltfInterpolation::Linear => Interpolation::Linear,
-        GltfInterpolation::CubicSpline => Interpolation::Bezier,
-    };
+    let interpolation = curve_interpolation(channel.interpolation);
     let mut coords = [0.0; 4];
     coords[..rest.len().min(4)].copy_from_slice(&rest[..rest.len().min(4)]);
     let mut per_axis: [Vec<Key>; 3] = Default::default();

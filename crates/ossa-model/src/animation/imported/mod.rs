@@ -1,14 +1,18 @@
 //! Animations as imported from a file (glTF): per-bone channels of keyframes for translation,
 //! rotation or scale, with STEP, LINEAR (slerp for rotations) or CUBICSPLINE (Hermite, rotations
 //! renormalized) interpolation. Sampling at a time writes the animated joints' coordinates into
-//! a pose q; bones without a channel keep their value. A plain data type: turning it into an
-//! editable clip is the animation module's business.
+//! a pose q; bones without a channel keep their value. [`clip_from_imported`] turns one into an
+//! editable [`Clip`](crate::animation::Clip) with the same sampled values.
 
 use glam::{DQuat, DVec4, Vec4};
 
-use super::joint::{Chart, Joint};
-use super::rotation;
-use super::skeleton::Skeleton;
+use crate::joint::{Chart, Joint};
+use crate::rotation;
+use crate::skeleton::Skeleton;
+
+mod to_clip;
+
+pub use to_clip::clip_from_imported;
 
 /// Which part of a bone's transform a channel drives.
 #[derive(Copy, Clone, Debug, PartialEq, Eq)]
@@ -43,6 +47,40 @@ pub enum Interpolation {
     CubicSpline,
 }
 
+/// Why keyframes cannot make an [`AnimationChannel`].
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum ChannelError {
+    /// The channel has no keyframes.
+    #[error("no keyframes")]
+    NoKeyframes,
+    /// A keyframe time is NaN or infinite.
+    #[error("keyframe time {0} is not finite")]
+    TimeNotFinite(usize),
+    /// A keyframe time is not after the one before it.
+    #[error("keyframe times are not increasing (time {index} is {time} after {previous})")]
+    TimesNotIncreasing {
+        /// Index of the offending time.
+        index: usize,
+        /// Its value, seconds.
+        time: f32,
+        /// The time before it, seconds.
+        previous: f32,
+    },
+    /// The number of values does not match the keyframes.
+    #[error("{found} values for {keyframes} keyframes (expected {expected})")]
+    ValueCount {
+        /// Values given.
+        found: usize,
+        /// Keyframes given.
+        keyframes: usize,
+        /// Values needed (three per keyframe for CUBICSPLINE).
+        expected: usize,
+    },
+    /// A value is NaN or infinite.
+    #[error("value {0} is not finite")]
+    ValueNotFinite(usize),
+}
+
 /// One animated property of one bone.
 #[derive(Clone, Debug, PartialEq)]
 pub struct AnimationChannel {
@@ -66,20 +104,19 @@ impl AnimationChannel {
         interpolation: Interpolation,
         times: Vec<f32>,
         values: Vec<Vec4>,
-    ) -> Result<AnimationChannel, String> {
+    ) -> Result<AnimationChannel, ChannelError> {
         if times.is_empty() {
-            return Err("no keyframes".into());
+            return Err(ChannelError::NoKeyframes);
         }
         if let Some(i) = times.iter().position(|t| !t.is_finite()) {
-            return Err(format!("keyframe time {i} is not finite"));
+            return Err(ChannelError::TimeNotFinite(i));
         }
         if let Some(i) = times.windows(2).position(|w| w[1] <= w[0]) {
-            return Err(format!(
-                "keyframe times are not increasing (time {} is {} after {})",
-                i + 1,
-                times[i + 1],
-                times[i]
-            ));
+            return Err(ChannelError::TimesNotIncreasing {
+                index: i + 1,
+                time: times[i + 1],
+                previous: times[i],
+            });
         }
         let per_key = if interpolation == Interpolation::CubicSpline {
             3
@@ -87,15 +124,14 @@ impl AnimationChannel {
             1
         };
         if values.len() != times.len() * per_key {
-            return Err(format!(
-                "{} values for {} keyframes (expected {})",
-                values.len(),
-                times.len(),
-                times.len() * per_key
-            ));
+            return Err(ChannelError::ValueCount {
+                found: values.len(),
+                keyframes: times.len(),
+                expected: times.len() * per_key,
+            });
         }
         if let Some(i) = values.iter().position(|v| !v.is_finite()) {
-            return Err(format!("value {i} is not finite"));
+            return Err(ChannelError::ValueNotFinite(i));
         }
         Ok(AnimationChannel {
             bone,
@@ -187,6 +223,22 @@ impl ImportedAnimation {
             .filter_map(|c| c.times.last())
             .map(|&t| f64::from(t))
             .fold(0.0, f64::max)
+    }
+
+    /// An estimate of the heap memory the animation holds (for the undo history's budget): the
+    /// keyframe times and values of every channel, and the name.
+    pub fn heap_bytes(&self) -> usize {
+        use std::mem::size_of;
+        self.name.len()
+            + self
+                .channels
+                .iter()
+                .map(|c| {
+                    size_of::<AnimationChannel>()
+                        + c.times.len() * size_of::<f32>()
+                        + c.values.len() * size_of::<Vec4>()
+                })
+                .sum::<usize>()
     }
 
     /// Writes the coordinates the channels animate at `time` into `q` (layout of `skeleton`):
@@ -329,6 +381,17 @@ mod tests {
     #[test]
     fn bad_channels_are_refused() {
         let v = vec![Vec4::ZERO; 2];
+        let unordered = AnimationChannel::new(
+            0,
+            ChannelTarget::Scale,
+            Interpolation::Linear,
+            vec![0.5, 0.25],
+            v.clone(),
+        );
+        assert_eq!(
+            unordered.map_err(|e| e.to_string()),
+            Err("keyframe times are not increasing (time 1 is 0.25 after 0.5)".to_string())
+        );
         assert!(
             AnimationChannel::new(
                 0,

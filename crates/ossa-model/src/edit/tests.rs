@@ -1,0 +1,351 @@
+//! Tests of the edit commands and the undo history.
+
+use std::path::PathBuf;
+
+use super::*;
+use crate::document::Document;
+use crate::fk::world_transforms;
+use crate::joint::Chart;
+use crate::rigs;
+use crate::rotation::EulerOrder;
+
+fn humanoid() -> Editor {
+    Editor::new(Document::new("humanoid", rigs::humanoid()), None)
+}
+
+fn dof(editor: &Editor, name: &str) -> usize {
+    editor
+        .document()
+        .skeleton
+        .layout()
+        .index(name)
+        .unwrap_or_else(|| panic!("no dof {name}"))
+}
+
+#[test]
+fn set_coordinate_then_undo_and_redo_are_exact() {
+    let mut e = humanoid();
+    let rest = e.document().pose.clone();
+    let knee = dof(&e, "knee_l.angle");
+    assert_eq!(
+        e.apply(EditCommand::SetCoordinate {
+            dof: knee,
+            value: 0.7,
+            clamp: true
+        }),
+        Ok(true)
+    );
+    assert_eq!(e.document().pose[knee], 0.7);
+    assert!(e.is_modified());
+    let posed = e.document().pose.clone();
+    assert!(e.undo());
+    assert_eq!(e.document().pose, rest);
+    assert!(!e.is_modified());
+    assert!(e.redo());
+    assert_eq!(e.document().pose, posed);
+    assert!(!e.redo());
+}
+
+#[test]
+fn clamping_respects_limits_and_nan_is_refused() {
+    let mut e = humanoid();
+    let knee = dof(&e, "knee_l.angle");
+    e.apply(EditCommand::SetCoordinate {
+        dof: knee,
+        value: -1.0,
+        clamp: true,
+    })
+    .ok();
+    assert_eq!(e.document().pose[knee], 0.0, "knee limit starts at 0");
+    assert_eq!(
+        e.undo_len(),
+        0,
+        "clamped to the value it had: no change, no step"
+    );
+    let err = e.apply(EditCommand::SetCoordinate {
+        dof: knee,
+        value: f64::NAN,
+        clamp: true,
+    });
+    assert!(matches!(err, Err(EditError::NotFinite { .. })), "{err:?}");
+    assert_eq!(e.document().pose, e.document().skeleton.rest_pose());
+    let bad_pose = vec![f64::INFINITY; e.document().pose.len()];
+    assert!(
+        e.apply(EditCommand::SetPose {
+            pose: bad_pose,
+            label: "x".into()
+        })
+        .is_err()
+    );
+    assert!(
+        e.apply(EditCommand::SetPose {
+            pose: vec![0.0; 3],
+            label: "x".into()
+        })
+        .is_err()
+    );
+    assert_eq!(e.undo_len(), 0);
+}
+
+#[test]
+fn a_gesture_is_one_undo_step() {
+    let mut e = humanoid();
+    let rest = e.document().pose.clone();
+    let knee = dof(&e, "knee_l.angle");
+    e.begin_gesture("Drag knee");
+    for i in 1..=60 {
+        e.apply(EditCommand::SetCoordinate {
+            dof: knee,
+            value: i as f64 * 0.02,
+            clamp: true,
+        })
+        .ok();
+    }
+    assert_eq!(e.undo_len(), 0, "no step while the gesture is open");
+    e.end_gesture();
+    assert_eq!(e.undo_len(), 1);
+    assert_eq!(e.undo_label(), Some("Drag knee"));
+    assert!((e.document().pose[knee] - 1.2).abs() < 1e-12);
+    e.undo();
+    assert_eq!(e.document().pose, rest);
+    // A gesture that changes nothing leaves no step.
+    e.begin_gesture("Nothing");
+    e.end_gesture();
+    assert_eq!(e.undo_len(), 0);
+    assert_eq!(e.redo_len(), 1);
+}
+
+#[test]
+fn chart_switch_keeps_world_transforms_and_undoes_exactly() {
+    let mut e = humanoid();
+    let shoulder = e.document().skeleton.bone_index("shoulder_l").unwrap_or(0);
+    for (name, v) in [
+        ("shoulder_l.x", 0.3),
+        ("shoulder_l.y", -0.5),
+        ("shoulder_l.z", 0.9),
+    ] {
+        let d = dof(&e, name);
+        e.apply(EditCommand::SetCoordinate {
+            dof: d,
+            value: v,
+            clamp: true,
+        })
+        .ok();
+    }
+    let before_doc = e.document().clone();
+    let world_before = world_transforms(&before_doc.skeleton, &before_doc.pose);
+    for chart in [
+        Chart::Quaternion,
+        Chart::RotationVector,
+        Chart::Euler {
+            order: EulerOrder::zyx,
+        },
+    ] {
+        assert_eq!(
+            e.apply(EditCommand::SetChart {
+                bone: shoulder,
+                chart
+            }),
+            Ok(true)
+        );
+        let doc = e.document();
+        assert_eq!(doc.skeleton.bones()[shoulder].joint.chart(), Some(chart));
+        let world_after = world_transforms(&doc.skeleton, &doc.pose);
+        for (a, b) in world_before.iter().zip(&world_after) {
+            assert!(a.abs_diff_eq(*b, 1e-5), "{chart:?}: {a:?} vs {b:?}");
+        }
+    }
+    for _ in 0..3 {
+        e.undo();
+    }
+    assert_eq!(e.document(), &before_doc);
+    let elbow = e.document().skeleton.bone_index("elbow_l").unwrap_or(0);
+    assert!(matches!(
+        e.apply(EditCommand::SetChart {
+            bone: elbow,
+            chart: Chart::Quaternion
+        }),
+        Err(EditError::NoChart(_))
+    ));
+}
+
+#[test]
+fn gesture_mixing_scopes_restores_the_start_state() {
+    let mut e = humanoid();
+    let start = e.document().clone();
+    let knee = dof(&e, "knee_l.angle");
+    e.begin_gesture("mixed");
+    e.apply(EditCommand::SetCoordinate {
+        dof: knee,
+        value: 0.5,
+        clamp: true,
+    })
+    .ok();
+    e.apply(EditCommand::TogglePin { bone: 3 }).ok();
+    let other = Document::new("arm", rigs::arm());
+    e.apply(EditCommand::ReplaceDocument {
+        document: Box::new(other.clone()),
+        file: Some("a.ossa".into()),
+    })
+    .ok();
+    e.apply(EditCommand::ResetPose).ok();
+    e.end_gesture();
+    assert_eq!(e.document().name, "arm");
+    assert_eq!(e.file(), Some(&PathBuf::from("a.ossa")));
+    e.undo();
+    assert_eq!(e.document(), &start);
+    assert_eq!(e.file(), None);
+    e.redo();
+    assert_eq!(e.document(), &other);
+}
+
+#[test]
+fn history_is_bounded_by_steps_and_bytes() {
+    let limits = HistoryLimits {
+        max_steps: 10,
+        max_bytes: usize::MAX,
+    };
+    let mut e = Editor::with_limits(Document::new("humanoid", rigs::humanoid()), None, limits);
+    let knee = dof(&e, "knee_l.angle");
+    for i in 0..50 {
+        e.apply(EditCommand::SetCoordinate {
+            dof: knee,
+            value: 0.01 * (i + 1) as f64,
+            clamp: true,
+        })
+        .ok();
+    }
+    assert_eq!(e.undo_len(), 10);
+    while e.undo() {}
+    assert!(
+        (e.document().pose[knee] - 0.40).abs() < 1e-12,
+        "oldest kept step starts at 0.40"
+    );
+    assert!(e.is_modified(), "the saved state fell off the history");
+
+    let pose_bytes = e.document().pose.len() * 8;
+    let limits = HistoryLimits {
+        max_steps: 1000,
+        max_bytes: 5 * 2 * pose_bytes,
+    };
+    let mut e = Editor::with_limits(Document::new("humanoid", rigs::humanoid()), None, limits);
+    for i in 0..50 {
+        e.apply(EditCommand::SetCoordinate {
+            dof: knee,
+            value: 0.01 * (i + 1) as f64,
+            clamp: true,
+        })
+        .ok();
+    }
+    assert_eq!(e.undo_len(), 5);
+    assert!(e.history_bytes() <= limits.max_bytes);
+}
+
+#[test]
+fn a_new_change_clears_redo_and_saved_state_tracks_undo() {
+    let mut e = humanoid();
+    let knee = dof(&e, "knee_l.angle");
+    e.apply(EditCommand::SetCoordinate {
+        dof: knee,
+        value: 0.3,
+        clamp: true,
+    })
+    .ok();
+    e.mark_saved(Some("x.ossa".into()));
+    assert!(!e.is_modified());
+    e.apply(EditCommand::SetCoordinate {
+        dof: knee,
+        value: 0.4,
+        clamp: true,
+    })
+    .ok();
+    assert!(e.is_modified());
+    e.undo();
+    assert!(!e.is_modified(), "back at the saved state");
+    e.undo();
+    assert!(e.is_modified());
+    e.redo();
+    e.apply(EditCommand::SetCoordinate {
+        dof: knee,
+        value: 0.9,
+        clamp: true,
+    })
+    .ok();
+    assert_eq!(e.redo_len(), 0);
+    assert!(e.is_modified());
+}
+
+#[test]
+fn quaternion_components_stay_unit_and_pins_toggle() {
+    let mut e = Editor::new(Document::new("tentacle", rigs::tentacle()), None);
+    let qx = dof(&e, "seg03.qx");
+    e.apply(EditCommand::SetCoordinate {
+        dof: qx,
+        value: 0.3,
+        clamp: false,
+    })
+    .ok();
+    let r = e.document().skeleton.layout().bone_dofs(3);
+    let n: f64 = e.document().pose[r].iter().map(|c| c * c).sum();
+    assert!((n - 1.0).abs() < 1e-12);
+    e.apply(EditCommand::TogglePin { bone: 12 }).ok();
+    assert_eq!(e.document().pins, vec![12]);
+    e.apply(EditCommand::TogglePin { bone: 12 }).ok();
+    assert!(e.document().pins.is_empty());
+    e.undo();
+    assert_eq!(e.document().pins, vec![12]);
+    assert_eq!(
+        e.apply(EditCommand::TogglePin { bone: 99 }),
+        Err(EditError::NoSuchBone(99))
+    );
+    assert_eq!(e.apply(EditCommand::ResetBone { bone: 3 }), Ok(true));
+    assert_eq!(e.document().pose, e.document().skeleton.rest_pose());
+}
+
+#[test]
+fn document_bytes_count_meshes_and_imported_animations() {
+    use crate::animation::imported::{
+        AnimationChannel, ChannelTarget, ImportedAnimation, Interpolation,
+    };
+    use glam::{Vec3, Vec4};
+
+    let bare = Document::new("humanoid", rigs::humanoid());
+    let mut full = bare.clone();
+    full.meshes = crate::body::for_rig("humanoid", &full.skeleton);
+    assert!(!full.meshes.is_empty(), "the humanoid has a body");
+    let keys = 1000;
+    let channel = AnimationChannel::new(
+        0,
+        ChannelTarget::Translation,
+        Interpolation::Linear,
+        (0..keys).map(|k| k as f32 / 30.0).collect(),
+        vec![Vec4::ZERO; keys],
+    )
+    .unwrap();
+    full.animations = vec![ImportedAnimation {
+        name: "walk".into(),
+        channels: vec![channel],
+    }];
+    // The buffers themselves: positions and normals, indices, influences, keyframes.
+    let mesh_buffers: usize = full
+        .meshes
+        .iter()
+        .map(|m| {
+            2 * m.vertex_count() * std::mem::size_of::<Vec3>()
+                + m.indices().len() * 4
+                + m.influences().joints().len() * 2
+                + m.influences().weights().len() * 4
+        })
+        .sum();
+    let animation_buffers = keys * (4 + 16);
+    let extra = bytes::document_bytes(&full) - bytes::document_bytes(&bare);
+    let buffers = mesh_buffers + animation_buffers;
+    assert!(
+        extra >= buffers,
+        "{extra} bytes counted for {buffers} bytes of buffers"
+    );
+    assert!(
+        extra < buffers + buffers / 10,
+        "{extra} bytes counted for {buffers} bytes of buffers"
+    );
+}
