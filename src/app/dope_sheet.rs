@@ -2,21 +2,44 @@
 //! time, the current-time line, the selected bone's row highlighted. Clicking a row selects its
 //! bone (see [`DopeSheetState::clicked_bone`]) and moves the time to the click; dragging a diamond
 //! moves every key of that bone at that time (snapped to frames) on release.
+//!
+//! Each row is laid out by a pure `TrackScale` (time ↔ x, which diamonds show, which one a
+//! press grabs, the snapped drag), then drawn, then its pointer input becomes edits.
 
 use eframe::egui;
-use eframe::egui::{Color32, Pos2, Sense, Stroke, Ui, Vec2};
+use eframe::egui::{Color32, Pos2, Rect, Response, Sense, Stroke, Ui, Vec2};
 
 use crate::model::animation::{AnimationEdit, Channel, Clip, KeyRef, bone_dofs};
 use crate::model::document::Document;
 use crate::model::edit::EditCommand;
+
+/// Width of the bone names left of the key tracks, pixels.
+const NAME_WIDTH: f32 = 120.0;
+/// Height of a row, pixels.
+const ROW_HEIGHT: f32 = 18.0;
+/// How near (pixels) a press must be to a diamond to grab it.
+const GRAB_RADIUS: f32 = 6.0;
+/// Unmoved diamonds closer than this (pixels) to the last one drawn are skipped.
+const MIN_DIAMOND_GAP: f32 = 2.0;
 
 /// The dope sheet's state (owned by the app, `Default`).
 #[derive(Clone, Debug, Default)]
 pub struct DopeSheetState {
     /// The bone whose row was clicked this frame (the app selects it).
     pub clicked_bone: Option<usize>,
-    /// A key column being dragged: (bone or `None` for the summary, key time, pointer x at start).
-    drag: Option<(Option<usize>, f64, f32)>,
+    /// The key column being dragged.
+    drag: Option<ColumnDrag>,
+}
+
+/// A key column being dragged.
+#[derive(Copy, Clone, Debug, PartialEq)]
+struct ColumnDrag {
+    /// The row's bone, `None` for the summary.
+    bone: Option<usize>,
+    /// The keys' time.
+    time: f64,
+    /// The pointer's x when the drag started.
+    start_x: f32,
 }
 
 /// Rows: bones whose channels have keys, in skeleton order.
@@ -46,6 +69,95 @@ fn keys_at(doc: &Document, clip: &Clip, bone: Option<usize>, time: f64) -> Vec<K
         .collect()
 }
 
+/// `time` rounded to the nearest frame.
+fn to_frame(time: f64, frame_rate: f64) -> f64 {
+    (time * frame_rate).round() / frame_rate
+}
+
+/// Where times sit along a row's key track (pure: screen x in pixels, times in seconds).
+#[derive(Copy, Clone, Debug, PartialEq)]
+struct TrackScale {
+    /// The track's left edge (time 0).
+    left: f32,
+    /// The track's width (time `span`).
+    width: f32,
+    /// The time the track's width shows.
+    span: f64,
+}
+
+impl TrackScale {
+    /// The track of a row from `row_left` to `row_right` (right of the bone names).
+    fn of_row(row_left: f32, row_right: f32, span: f64) -> TrackScale {
+        let left = row_left + NAME_WIDTH;
+        TrackScale {
+            left,
+            width: row_right - left,
+            span,
+        }
+    }
+
+    /// The x of `time`.
+    fn x_of(self, time: f64) -> f32 {
+        self.left + (time / self.span) as f32 * self.width
+    }
+
+    /// The time at `x`, clamped to the track.
+    fn t_of(self, x: f32) -> f64 {
+        ((x - self.left) / self.width).clamp(0.0, 1.0) as f64 * self.span
+    }
+
+    /// The key time of `times` whose diamond a press at `x` grabs.
+    fn grabbed(self, times: &[f64], x: f32) -> Option<f64> {
+        let distance = |t: f64| (self.x_of(t) - x).abs();
+        let &t = times
+            .iter()
+            .min_by(|a, b| distance(**a).total_cmp(&distance(**b)))?;
+        (distance(t) < GRAB_RADIUS).then_some(t)
+    }
+
+    /// How far (seconds, whole frames) dragging the keys at `time` from `start_x` to `x` moves
+    /// them.
+    fn drag_dt(self, time: f64, start_x: f32, x: f32, frame_rate: f64) -> f64 {
+        to_frame(self.t_of(self.x_of(time) + x - start_x) - time, frame_rate)
+    }
+
+    /// Calls `emit(x, moved)` for each diamond drawn: the keys at `moved_time` shifted by
+    /// `offset` pixels (the drag), the others skipped when closer than [`MIN_DIAMOND_GAP`] to
+    /// the last one.
+    fn diamonds(
+        self,
+        times: &[f64],
+        moved_time: Option<f64>,
+        offset: f32,
+        mut emit: impl FnMut(f32, bool),
+    ) {
+        let mut last_x = f32::NEG_INFINITY;
+        for &t in times {
+            let moved = moved_time.is_some_and(|m| (m - t).abs() < 1e-9);
+            let x = self.x_of(t) + if moved { offset } else { 0.0 };
+            if !moved && x - last_x < MIN_DIAMOND_GAP {
+                continue;
+            }
+            last_x = x;
+            emit(x, moved);
+        }
+    }
+}
+
+/// A filled diamond around `center`, `half` pixels from its centre to each corner.
+pub(crate) fn diamond(center: Pos2, half: f32, color: Color32) -> egui::Shape {
+    egui::Shape::convex_polygon(
+        vec![
+            center + Vec2::new(0.0, -half),
+            center + Vec2::new(half, 0.0),
+            center + Vec2::new(0.0, half),
+            center + Vec2::new(-half, 0.0),
+        ],
+        color,
+        Stroke::NONE,
+    )
+}
+
 /// Draws the dope sheet; returns the edits it asks for.
 pub fn show(
     ui: &mut Ui,
@@ -61,115 +173,212 @@ pub fn show(
     let rows: Vec<Option<usize>> = std::iter::once(None)
         .chain(animated_bones(doc, clip).into_iter().map(Some))
         .collect();
-    let name_width = 120.0;
-    let row_height = 18.0;
     let span = clip.duration.max(1.0 / clip.frame_rate);
     egui::ScrollArea::vertical()
         .id_salt("ossa.dope_sheet")
         .max_height(ui.available_height())
         .show(ui, |ui| {
             for bone in rows {
-                let (rect, response) = ui.allocate_exact_size(
-                    Vec2::new(ui.available_width(), row_height),
-                    Sense::click_and_drag(),
-                );
-                let label = bone.map_or("summary", |b| doc.skeleton.bones()[b].name.as_str());
-                ui.ctx().accesskit_node_builder(response.id, |node| {
-                    node.set_label(format!("dope sheet {label}"))
-                });
-                let painter = ui.painter_at(rect);
-                if bone.is_some() && bone == selection {
-                    painter.rect_filled(
-                        rect,
-                        0.0,
-                        ui.visuals().selection.bg_fill.gamma_multiply(0.4),
-                    );
-                }
-                painter.text(
-                    rect.left_center() + Vec2::new(4.0, 0.0),
-                    egui::Align2::LEFT_CENTER,
-                    label,
-                    egui::FontId::proportional(12.0),
-                    ui.visuals().text_color(),
-                );
-                let track = egui::Rect::from_min_max(
-                    Pos2::new(rect.left() + name_width, rect.top()),
-                    rect.max,
-                );
-                let x_of = |t: f64| track.left() + (t / span) as f32 * track.width();
-                let t_of =
-                    |x: f32| ((x - track.left()) / track.width()).clamp(0.0, 1.0) as f64 * span;
-                let dofs = bone.map(|b| bone_dofs(&doc.skeleton, &[b]));
-                let times = clip.key_times(dofs.as_deref());
-                let dragging = state.drag.filter(|(b, _, _)| *b == bone);
-                let offset = match (dragging, response.interact_pointer_pos()) {
-                    (Some((_, _, x0)), Some(p)) => p.x - x0,
-                    _ => 0.0,
+                let row = Row {
+                    doc,
+                    clip,
+                    bone,
+                    selected: bone.is_some() && bone == selection,
+                    span,
                 };
-                let mut last_x = f32::NEG_INFINITY;
-                for &t in &times {
-                    let moved = dragging.is_some_and(|(_, dt, _)| (dt - t).abs() < 1e-9);
-                    let x = x_of(t) + if moved { offset } else { 0.0 };
-                    if !moved && x - last_x < 2.0 {
-                        continue;
-                    }
-                    last_x = x;
-                    let c = Pos2::new(x, rect.center().y);
-                    let d = if bone.is_none() { 5.0 } else { 4.0 };
-                    let color = if moved {
-                        Color32::WHITE
-                    } else {
-                        Color32::from_rgb(230, 200, 60)
-                    };
-                    painter.add(egui::Shape::convex_polygon(
-                        vec![
-                            c + Vec2::new(0.0, -d),
-                            c + Vec2::new(d, 0.0),
-                            c + Vec2::new(0.0, d),
-                            c + Vec2::new(-d, 0.0),
-                        ],
-                        color,
-                        Stroke::NONE,
-                    ));
-                }
-                let x = x_of(doc.time);
-                painter.line_segment(
-                    [Pos2::new(x, rect.top()), Pos2::new(x, rect.bottom())],
-                    Stroke::new(1.5, Color32::from_rgb(80, 160, 255)),
-                );
-                if response.drag_started()
-                    && let Some(p) = response.interact_pointer_pos()
-                    && let Some(&t) = times
-                        .iter()
-                        .min_by(|a, b| (x_of(**a) - p.x).abs().total_cmp(&(x_of(**b) - p.x).abs()))
-                    && (x_of(t) - p.x).abs() < 6.0
-                {
-                    state.drag = Some((bone, t, p.x));
-                }
-                if response.drag_stopped()
-                    && let Some((b, t, x0)) = state.drag.take()
-                    && let Some(p) = response.interact_pointer_pos()
-                {
-                    let dt = ((t_of(x_of(t) + p.x - x0) - t) * clip.frame_rate).round()
-                        / clip.frame_rate;
-                    if dt != 0.0 {
-                        out.push(EditCommand::Animation(AnimationEdit::MoveKeys {
-                            keys: keys_at(doc, clip, b, t),
-                            dt,
-                            dv: 0.0,
-                        }));
-                    }
-                }
-                if response.clicked() {
-                    state.clicked_bone = bone;
-                    if let Some(p) = response.interact_pointer_pos()
-                        && p.x >= track.left()
-                    {
-                        let t = (t_of(p.x) * clip.frame_rate).round() / clip.frame_rate;
-                        out.push(EditCommand::Animation(AnimationEdit::SetTime { time: t }));
-                    }
-                }
+                row.show(ui, state, &mut out);
             }
         });
     out
+}
+
+/// One row of the dope sheet.
+struct Row<'a> {
+    doc: &'a Document,
+    clip: &'a Clip,
+    /// The row's bone, `None` for the summary.
+    bone: Option<usize>,
+    /// Whether the bone is the selected one.
+    selected: bool,
+    /// The time the key track shows.
+    span: f64,
+}
+
+/// What a row draws.
+struct RowView<'a> {
+    rect: Rect,
+    label: &'a str,
+    times: &'a [f64],
+    scale: TrackScale,
+    /// The dragged keys' time, if this row is dragged.
+    moved_time: Option<f64>,
+    /// The drag, pixels.
+    offset: f32,
+}
+
+impl Row<'_> {
+    /// Lays out, draws and handles the row.
+    fn show(&self, ui: &mut Ui, state: &mut DopeSheetState, out: &mut Vec<EditCommand>) {
+        let (rect, response) = ui.allocate_exact_size(
+            Vec2::new(ui.available_width(), ROW_HEIGHT),
+            Sense::click_and_drag(),
+        );
+        let label = self
+            .bone
+            .map_or("summary", |b| self.doc.skeleton.bones()[b].name.as_str());
+        ui.ctx().accesskit_node_builder(response.id, |node| {
+            node.set_label(format!("dope sheet {label}"))
+        });
+        let scale = TrackScale::of_row(rect.left(), rect.right(), self.span);
+        let dofs = self.bone.map(|b| bone_dofs(&self.doc.skeleton, &[b]));
+        let times = self.clip.key_times(dofs.as_deref());
+        let dragging = state.drag.filter(|d| d.bone == self.bone);
+        let offset = match (dragging, response.interact_pointer_pos()) {
+            (Some(d), Some(p)) => p.x - d.start_x,
+            _ => 0.0,
+        };
+        let view = RowView {
+            rect,
+            label,
+            times: &times,
+            scale,
+            moved_time: dragging.map(|d| d.time),
+            offset,
+        };
+        self.draw(ui, &view);
+        self.interact(state, &response, &view, out);
+    }
+
+    /// The highlight, the name, the diamonds and the current-time line.
+    fn draw(&self, ui: &Ui, view: &RowView<'_>) {
+        let rect = view.rect;
+        let painter = ui.painter_at(rect);
+        if self.selected {
+            painter.rect_filled(
+                rect,
+                0.0,
+                ui.visuals().selection.bg_fill.gamma_multiply(0.4),
+            );
+        }
+        painter.text(
+            rect.left_center() + Vec2::new(4.0, 0.0),
+            egui::Align2::LEFT_CENTER,
+            view.label,
+            egui::FontId::proportional(12.0),
+            ui.visuals().text_color(),
+        );
+        let d = if self.bone.is_none() { 5.0 } else { 4.0 };
+        view.scale
+            .diamonds(view.times, view.moved_time, view.offset, |x, moved| {
+                let c = Pos2::new(x, rect.center().y);
+                let color = if moved {
+                    Color32::WHITE
+                } else {
+                    Color32::from_rgb(230, 200, 60)
+                };
+                painter.add(diamond(c, d, color));
+            });
+        let x = view.scale.x_of(self.doc.time);
+        painter.line_segment(
+            [Pos2::new(x, rect.top()), Pos2::new(x, rect.bottom())],
+            Stroke::new(1.5, Color32::from_rgb(80, 160, 255)),
+        );
+    }
+
+    /// A press on a diamond starts dragging its column, the release moves the keys; a click
+    /// selects the row's bone and moves the time there.
+    fn interact(
+        &self,
+        state: &mut DopeSheetState,
+        response: &Response,
+        view: &RowView<'_>,
+        out: &mut Vec<EditCommand>,
+    ) {
+        let (scale, frame_rate) = (view.scale, self.clip.frame_rate);
+        if response.drag_started()
+            && let Some(p) = response.interact_pointer_pos()
+            && let Some(time) = scale.grabbed(view.times, p.x)
+        {
+            state.drag = Some(ColumnDrag {
+                bone: self.bone,
+                time,
+                start_x: p.x,
+            });
+        }
+        if response.drag_stopped()
+            && let Some(drag) = state.drag.take()
+            && let Some(p) = response.interact_pointer_pos()
+        {
+            let dt = scale.drag_dt(drag.time, drag.start_x, p.x, frame_rate);
+            if dt != 0.0 {
+                out.push(EditCommand::Animation(AnimationEdit::MoveKeys {
+                    keys: keys_at(self.doc, self.clip, drag.bone, drag.time),
+                    dt,
+                    dv: 0.0,
+                }));
+            }
+        }
+        if response.clicked() {
+            state.clicked_bone = self.bone;
+            if let Some(p) = response.interact_pointer_pos()
+                && p.x >= scale.left
+            {
+                let time = to_frame(scale.t_of(p.x), frame_rate);
+                out.push(EditCommand::Animation(AnimationEdit::SetTime { time }));
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A 220 px row whose track (100 px, right of the names) shows 2 s.
+    fn scale() -> TrackScale {
+        TrackScale::of_row(0.0, 220.0, 2.0)
+    }
+
+    #[test]
+    fn times_map_to_the_track_right_of_the_names() {
+        let s = scale();
+        assert_eq!((s.left, s.width), (NAME_WIDTH, 100.0));
+        assert_eq!(s.x_of(0.0), 120.0);
+        assert_eq!(s.x_of(2.0), 220.0);
+        assert_eq!(s.t_of(170.0), 1.0);
+        assert_eq!(s.t_of(0.0), 0.0, "clamped to the track");
+        assert_eq!(s.t_of(500.0), 2.0);
+    }
+
+    #[test]
+    fn a_press_grabs_the_nearest_diamond_within_reach() {
+        let s = scale();
+        let times = [0.0, 1.0, 1.1];
+        assert_eq!(s.grabbed(&times, 172.0), Some(1.0));
+        assert_eq!(s.grabbed(&times, 175.0), Some(1.1));
+        assert_eq!(s.grabbed(&times, 150.0), None);
+        assert_eq!(s.grabbed(&[], 150.0), None);
+    }
+
+    #[test]
+    fn a_column_drag_moves_by_whole_frames() {
+        let s = scale();
+        // 1 px = 0.02 s; 2 px right of a key at 1 s is 0.04 s, one frame at 30 fps is 0.0333 s.
+        assert!((s.drag_dt(1.0, 170.0, 172.0, 30.0) - 1.0 / 30.0).abs() < 1e-12);
+        assert_eq!(s.drag_dt(1.0, 170.0, 170.2, 30.0), 0.0);
+        assert_eq!(to_frame(0.52, 10.0), 0.5);
+    }
+
+    #[test]
+    fn diamonds_closer_than_two_pixels_are_skipped_unless_dragged() {
+        let s = scale();
+        let times = [0.0, 0.01, 0.05, 0.06];
+        let mut drawn = Vec::new();
+        s.diamonds(&times, None, 0.0, |x, moved| drawn.push((x, moved)));
+        assert_eq!(drawn, [(120.0, false), (122.5, false)]);
+        drawn.clear();
+        s.diamonds(&times, Some(0.01), 10.0, |x, moved| drawn.push((x, moved)));
+        // The dragged diamond moves the gap's reference: the next ones are within 2 px of it.
+        assert_eq!(drawn, [(120.0, false), (130.5, true)]);
+    }
 }

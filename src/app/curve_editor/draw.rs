@@ -1,0 +1,152 @@
+//! Drawing with egui_plot: each line's samples, key markers (diamonds) and handles (circles),
+//! the selected keys on top, the current-time cursor. Hit testing happens inside `plot.show`
+//! (as in the egui_plot interaction example), where the plot's screen transform is known.
+
+use eframe::egui::{self, Color32, Ui};
+use egui_plot::{
+    Legend, Line, MarkerShape, Plot, PlotBounds, PlotPoint, PlotPoints, PlotUi, Points, VLine,
+};
+
+use super::DrawnKey;
+use super::buffers::PlotBuffers;
+use super::hit::{Hit, hit_test};
+use super::layout::Plotted;
+
+/// One frame of the plot (a job: fill the fields, then [`PlotFrame::show`]).
+#[derive(Debug)]
+pub struct PlotFrame<'a> {
+    /// The lines with their legend names.
+    pub lines: &'a [(Plotted, String)],
+    /// Their filled buffers.
+    pub buffers: &'a PlotBuffers,
+    /// The keys with markers; their `screen` positions are set here.
+    pub drawn: &'a mut [DrawnKey],
+    /// The current time.
+    pub time: f64,
+    /// Bounds `[min, max]` (each `[time, value]`) to frame the view to this frame.
+    pub frame_to: Option<[[f64; 2]; 2]>,
+    /// Whether dragging the background pans the plot.
+    pub panning: bool,
+    /// The plot's height, pixels.
+    pub height: f32,
+}
+
+/// What the plot reports back.
+#[derive(Clone, Debug)]
+pub struct PlotOutcome {
+    /// The plot's response.
+    pub response: egui::Response,
+    /// What the pointer is over.
+    pub hit: Option<Hit>,
+    /// The pointer in plot coordinates.
+    pub pointer: Option<PlotPoint>,
+    /// The bounds shown.
+    pub bounds: PlotBounds,
+}
+
+impl PlotFrame<'_> {
+    /// Draws the plot and hit-tests the pointer.
+    pub fn show(self, ui: &mut Ui) -> PlotOutcome {
+        let PlotFrame {
+            lines,
+            buffers,
+            drawn,
+            time,
+            frame_to,
+            panning,
+            height,
+        } = self;
+        let plot = Plot::new("ossa.curve_editor")
+            .legend(Legend::default())
+            .height(height)
+            .allow_drag(panning)
+            .allow_boxed_zoom(false)
+            .allow_double_click_reset(false)
+            .x_axis_label("time (s)");
+        let response = plot.show(ui, |plot_ui| {
+            if let Some([min, max]) = frame_to {
+                plot_ui.set_plot_bounds(PlotBounds::from_min_max(min, max));
+            }
+            draw_lines(plot_ui, lines, buffers);
+            draw_selected(plot_ui, &buffers.selected);
+            plot_ui.vline(
+                VLine::new("time", time)
+                    .color(Color32::from_rgb(80, 160, 255))
+                    .width(1.5),
+            );
+            let pointer = plot_ui.pointer_coordinate();
+            for k in drawn.iter_mut() {
+                k.screen = plot_ui.screen_from_plot(PlotPoint::new(k.at[0], k.at[1]));
+            }
+            let hit = pointer.and_then(|p| {
+                let screen = |p: PlotPoint| plot_ui.screen_from_plot(p);
+                hit_test(screen(p), drawn, buffers, screen)
+            });
+            (hit, pointer, plot_ui.plot_bounds())
+        });
+        let (hit, pointer, bounds) = response.inner;
+        PlotOutcome {
+            response: response.response,
+            hit,
+            pointer,
+            bounds,
+        }
+    }
+}
+
+/// Each line: its samples, unselected key markers and handles, in the line's colour.
+fn draw_lines<'a>(plot_ui: &mut PlotUi<'a>, lines: &[(Plotted, String)], buffers: &'a PlotBuffers) {
+    for (l, (_, name)) in lines.iter().enumerate() {
+        let color = line_color(l);
+        plot_ui.line(
+            Line::new(name.clone(), PlotPoints::Borrowed(&buffers.samples[l]))
+                .color(color)
+                .width(1.5),
+        );
+        if !buffers.keys[l].is_empty() {
+            plot_ui.points(
+                Points::new(name.clone(), PlotPoints::Borrowed(&buffers.keys[l]))
+                    .color(color)
+                    .radius(3.0)
+                    .shape(MarkerShape::Diamond)
+                    .filled(true),
+            );
+        }
+        if !buffers.handles[l].is_empty() {
+            plot_ui.points(
+                Points::new(name.clone(), PlotPoints::Borrowed(&buffers.handles[l]))
+                    .color(Color32::LIGHT_GRAY)
+                    .radius(2.5)
+                    .shape(MarkerShape::Circle),
+            );
+        }
+    }
+}
+
+/// The selected keys' markers, white and larger, over the lines.
+fn draw_selected<'a>(plot_ui: &mut PlotUi<'a>, selected: &'a [PlotPoint]) {
+    if !selected.is_empty() {
+        plot_ui.points(
+            Points::new("selected", PlotPoints::Borrowed(selected))
+                .color(Color32::WHITE)
+                .radius(4.5)
+                .shape(MarkerShape::Diamond)
+                .filled(true),
+        );
+    }
+}
+
+/// The colour of line `i`.
+fn line_color(i: usize) -> Color32 {
+    const COLORS: [Color32; 8] = [
+        Color32::from_rgb(230, 90, 90),
+        Color32::from_rgb(110, 200, 90),
+        Color32::from_rgb(90, 140, 240),
+        Color32::from_rgb(230, 190, 70),
+        Color32::from_rgb(190, 110, 230),
+        Color32::from_rgb(80, 200, 200),
+        Color32::from_rgb(240, 140, 60),
+        Color32::from_rgb(170, 170, 170),
+    ];
+    COLORS[i % COLORS.len()]
+}

@@ -1,0 +1,335 @@
+//! Which curves the editor shows and where the view goes (pure: plain numbers, no egui): the
+//! plotted lines and their legend names, display units, the visible time range, the number of
+//! samples per line, per-line normalization and the auto framing around every key.
+
+use crate::model::animation::{Channel, Clip, bone_dofs};
+use crate::model::document::Document;
+use crate::model::rotation::EulerOrder;
+
+/// How rotation tracks are plotted.
+#[derive(Copy, Clone, Debug, PartialEq, Eq)]
+pub enum QuaternionView {
+    /// As three Euler angles in this order (degrees).
+    Euler(EulerOrder),
+    /// As the four components w, x, y, z.
+    Components,
+}
+
+impl QuaternionView {
+    /// The Euler order rotation tracks are sampled in (the first order for components).
+    pub fn euler_order(self) -> EulerOrder {
+        match self {
+            QuaternionView::Euler(order) => order,
+            QuaternionView::Components => EulerOrder::ALL[0],
+        }
+    }
+}
+
+/// One line of the plot.
+#[derive(Copy, Clone, Debug, PartialEq)]
+pub enum Plotted {
+    /// The scalar curve of a coordinate.
+    Scalar(usize),
+    /// Euler angle `axis` (0..3) of rotation track `track`.
+    Euler(usize, usize),
+    /// Component `component` (w, x, y, z) of rotation track `track`.
+    Component(usize, usize),
+}
+
+impl Plotted {
+    /// The channel whose keys the line shows.
+    pub fn channel(self) -> Channel {
+        match self {
+            Plotted::Scalar(d) => Channel::Curve(d),
+            Plotted::Euler(t, _) | Plotted::Component(t, _) => Channel::Rotation(t),
+        }
+    }
+}
+
+/// The lines to plot: the selected bone's channels, or every animated channel.
+pub fn plotted_lines(
+    doc: &Document,
+    clip: &Clip,
+    selection: Option<usize>,
+    view: QuaternionView,
+) -> Vec<(Plotted, String)> {
+    let layout = doc.skeleton.layout();
+    let dofs: Vec<usize> = match selection.filter(|&b| b < doc.skeleton.len()) {
+        Some(b) => bone_dofs(&doc.skeleton, &[b]),
+        None => (0..layout.len()).filter(|&d| clip.is_animated(d)).collect(),
+    };
+    let mut out = Vec::new();
+    let mut tracks_done = Vec::new();
+    for d in dofs {
+        let info = &layout.dofs()[d];
+        match clip.track_of_dof(d) {
+            None => {
+                let unit = if info.kind.is_angle() { " (°)" } else { "" };
+                out.push((Plotted::Scalar(d), format!("{}{unit}", info.name)));
+            }
+            Some(t) if !tracks_done.contains(&t) => {
+                tracks_done.push(t);
+                let bone = &doc.skeleton.bones()[clip.tracks()[t].bone].name;
+                push_track_lines(&mut out, t, bone, view);
+            }
+            Some(_) => {}
+        }
+    }
+    out
+}
+
+/// The lines of rotation track `track` (of bone `bone`) as `view` shows them.
+fn push_track_lines(
+    out: &mut Vec<(Plotted, String)>,
+    track: usize,
+    bone: &str,
+    view: QuaternionView,
+) {
+    match view {
+        QuaternionView::Euler(order) => {
+            let letters = order.name();
+            for (axis, letter) in letters.chars().enumerate().take(3) {
+                out.push((
+                    Plotted::Euler(track, axis),
+                    format!("{bone} {letters}.{letter} (°)"),
+                ));
+            }
+        }
+        QuaternionView::Components => {
+            for (c, name) in ["w", "x", "y", "z"].iter().enumerate() {
+                out.push((Plotted::Component(track, c), format!("{bone}.q{name}")));
+            }
+        }
+    }
+}
+
+/// Display factor of a line (degrees for angles).
+pub fn unit_factor(doc: &Document, line: Plotted) -> f64 {
+    match line {
+        Plotted::Scalar(d) if doc.skeleton.layout().dofs()[d].kind.is_angle() => {
+            180.0 / std::f64::consts::PI
+        }
+        Plotted::Euler(..) => 180.0 / std::f64::consts::PI,
+        _ => 1.0,
+    }
+}
+
+/// Whether the view must be framed again: the lines changed, or the keys came to span a range.
+/// `framed` is what the view was last framed for (lines, keys spanning a range).
+pub fn needs_reframe(
+    framed: Option<&(Vec<Plotted>, bool)>,
+    lines: &[(Plotted, String)],
+    spans: bool,
+) -> bool {
+    framed.is_none_or(|(plotted, spanned)| {
+        !plotted.iter().copied().eq(lines.iter().map(|l| l.0)) || (*spanned != spans && spans)
+    })
+}
+
+/// A closed time interval, seconds.
+#[derive(Copy, Clone, Debug, PartialEq)]
+pub struct TimeRange {
+    /// The first time.
+    pub start: f64,
+    /// The last time.
+    pub end: f64,
+}
+
+impl TimeRange {
+    /// The time range to sample: the last frame's visible range (`shown`, if any), or the clip
+    /// with a 5 % margin each side when the view is about to be framed.
+    pub fn visible(shown: Option<TimeRange>, frame_all: bool, duration: f64) -> TimeRange {
+        match shown {
+            Some(range) if !frame_all => range,
+            _ => TimeRange {
+                start: -0.05 * duration.max(0.1),
+                end: duration.max(0.1) * 1.05,
+            },
+        }
+    }
+
+    /// Whether `time` lies in the range.
+    pub fn contains(self, time: f64) -> bool {
+        time >= self.start && time <= self.end
+    }
+
+    /// The time of sample `i` of `count` intervals (`count + 1` samples, both ends included).
+    pub fn sample_time(self, i: usize, count: usize) -> f64 {
+        self.start + (self.end - self.start) * i as f64 / count as f64
+    }
+}
+
+/// Sampling intervals per line for a plot `width_px` wide: one per pixel, 50 to 4,000.
+pub fn sample_count(width_px: f32) -> usize {
+    (width_px.max(50.0) as usize).min(4000)
+}
+
+/// Display-space normalization of a line: shown = (value − offset)·scale.
+#[derive(Copy, Clone, Debug, PartialEq)]
+pub struct Normalization {
+    /// Subtracted from each value.
+    pub offset: f64,
+    /// Multiplies the offset value.
+    pub scale: f64,
+}
+
+impl Normalization {
+    /// Values shown as they are.
+    pub const IDENTITY: Normalization = Normalization {
+        offset: 0.0,
+        scale: 1.0,
+    };
+
+    /// Scales the key values `values` to [−1, 1] when `on` (identity otherwise, or for no keys
+    /// or a flat line).
+    pub fn of(values: impl Iterator<Item = f64>, on: bool) -> Normalization {
+        if !on {
+            return Normalization::IDENTITY;
+        }
+        let (lo, hi) = values.fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
+            (lo.min(v), hi.max(v))
+        });
+        if lo > hi {
+            return Normalization::IDENTITY;
+        }
+        let half = 0.5 * (hi - lo);
+        Normalization {
+            offset: 0.5 * (hi + lo),
+            scale: if half > 1e-12 { 1.0 / half } else { 1.0 },
+        }
+    }
+
+    /// The shown value of `value`.
+    pub fn shown(self, value: f64) -> f64 {
+        (value - self.offset) * self.scale
+    }
+}
+
+/// The box around every key (time, shown value), for framing the view.
+#[derive(Copy, Clone, Debug, Default, PartialEq)]
+pub struct Framing {
+    /// `[min time, min value, max time, max value]`, `None` before the first key.
+    pub keys: Option<[f64; 4]>,
+}
+
+impl Framing {
+    /// Grows the box to contain the key at `time` shown at `value`.
+    pub fn include(&mut self, time: f64, value: f64) {
+        self.keys = Some(match self.keys {
+            None => [time, value, time, value],
+            Some([t0, v0, t1, v1]) => [t0.min(time), v0.min(value), t1.max(time), v1.max(value)],
+        });
+    }
+
+    /// The plot bounds `[min, max]` (each `[time, value]`) that frame every key with a margin,
+    /// never empty; without keys, the clip's `duration` over [−1, 1].
+    pub fn plot_bounds(self, duration: f64) -> [[f64; 2]; 2] {
+        let [t0, v0, t1, v1] = self.keys.unwrap_or([0.0, -1.0, duration.max(0.1), 1.0]);
+        let margin_t = 0.05 * (t1 - t0).max(0.1);
+        let margin_v = (0.1 * (v1 - v0))
+            .max(0.05 * v0.abs().max(v1.abs()))
+            .max(1e-3);
+        [
+            [t0 - margin_t, v0 - margin_v],
+            [t1 + margin_t, v1 + margin_v],
+        ]
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn framing_contains_every_key_with_a_margin() {
+        let keys = [(0.0, 1.0), (2.0, -3.0), (1.0, 5.0), (-0.5, 0.0)];
+        let mut framing = Framing::default();
+        for (t, v) in keys {
+            framing.include(t, v);
+        }
+        assert_eq!(framing.keys, Some([-0.5, -3.0, 2.0, 5.0]));
+        let [min, max] = framing.plot_bounds(1.0);
+        for (t, v) in keys {
+            assert!(min[0] < t && t < max[0], "time {t} inside {min:?}..{max:?}");
+            assert!(
+                min[1] < v && v < max[1],
+                "value {v} inside {min:?}..{max:?}"
+            );
+        }
+    }
+
+    #[test]
+    fn framing_a_single_key_is_not_degenerate() {
+        for value in [0.0, 1e-9, 42.0, -7.5] {
+            let mut framing = Framing::default();
+            framing.include(0.25, value);
+            let [min, max] = framing.plot_bounds(1.0);
+            assert!(max[0] - min[0] >= 0.01, "time span {min:?}..{max:?}");
+            assert!(max[1] - min[1] >= 2e-3, "value span {min:?}..{max:?}");
+            assert!(min[0] < 0.25 && 0.25 < max[0]);
+            assert!(min[1] < value && value < max[1]);
+        }
+    }
+
+    #[test]
+    fn framing_without_keys_shows_the_clip_over_minus_one_to_one() {
+        let [min, max] = Framing::default().plot_bounds(2.0);
+        assert!(min[0] < 0.0 && max[0] > 2.0);
+        assert!(min[1] < -1.0 && max[1] > 1.0);
+    }
+
+    #[test]
+    fn normalization_maps_the_key_range_to_minus_one_one() {
+        let n = Normalization::of([3.0, 7.0, 5.0].into_iter(), true);
+        assert_eq!(n.shown(3.0), -1.0);
+        assert_eq!(n.shown(7.0), 1.0);
+        assert_eq!(n.shown(5.0), 0.0);
+        assert_eq!(
+            Normalization::of([3.0, 7.0].into_iter(), false),
+            Normalization::IDENTITY
+        );
+        assert_eq!(
+            Normalization::of(std::iter::empty(), true),
+            Normalization::IDENTITY
+        );
+        // A flat line is only shifted to 0.
+        let flat = Normalization::of([2.0, 2.0].into_iter(), true);
+        assert_eq!((flat.shown(2.0), flat.scale), (0.0, 1.0));
+    }
+
+    #[test]
+    fn the_visible_range_is_last_frames_unless_framing() {
+        let shown = TimeRange {
+            start: 1.0,
+            end: 2.0,
+        };
+        assert_eq!(TimeRange::visible(Some(shown), false, 10.0), shown);
+        let framed = TimeRange::visible(Some(shown), true, 10.0);
+        assert_eq!((framed.start, framed.end), (-0.5, 10.5));
+        let empty_clip = TimeRange::visible(None, false, 0.0);
+        assert!(empty_clip.start < 0.0 && empty_clip.end > 0.1);
+        assert_eq!(framed.sample_time(0, 4), framed.start);
+        assert_eq!(framed.sample_time(4, 4), framed.end);
+        assert!(framed.contains(0.0) && !framed.contains(11.0));
+    }
+
+    #[test]
+    fn one_sample_per_pixel_within_limits() {
+        assert_eq!(sample_count(600.0), 600);
+        assert_eq!(sample_count(10.0), 50);
+        assert_eq!(sample_count(1e6), 4000);
+    }
+
+    #[test]
+    fn reframes_when_the_lines_change_or_keys_come_to_span() {
+        let lines = vec![(Plotted::Scalar(0), "a".to_string())];
+        assert!(needs_reframe(None, &lines, false));
+        let framed = (vec![Plotted::Scalar(0)], false);
+        assert!(!needs_reframe(Some(&framed), &lines, false));
+        assert!(needs_reframe(Some(&framed), &lines, true));
+        let spanning = (vec![Plotted::Scalar(0)], true);
+        assert!(!needs_reframe(Some(&spanning), &lines, false));
+        let other = (vec![Plotted::Scalar(1)], false);
+        assert!(needs_reframe(Some(&other), &lines, false));
+    }
+}

@@ -1,0 +1,189 @@
+//! The curve editor (egui_plot): the curves of the selected bone's coordinates (every animated
+//! channel when no bone is selected) over time, angles in degrees, with a legend, the current-time
+//! cursor and the keys as points. Drag keys (time snapped to frames) and Bézier handles, click or
+//! Ctrl+drag to select (Shift adds), set the interpolation or handle type of the selection, frame
+//! all (Home while hovered, or the button), normalize the view. Quaternion tracks show as Euler
+//! angles in a chosen order or as their four components.
+//!
+//! Each frame: `layout` picks the lines, the visible time range and the framing and `sampling`
+//! samples them (both pure, no egui); `buffers` fills reused point buffers, decimated to the
+//! plot's pixel width (one sample per pixel, at most one key marker per two pixels); `draw`
+//! draws them and hit-tests the pointer (`hit`) inside `plot.show`, as in the egui_plot
+//! interaction example; `interact` turns the gestures into edits after it; `toolbar` is the row
+//! above the plot. Plot panning is off while a key or handle is hovered or dragged.
+
+mod buffers;
+mod draw;
+mod hit;
+mod interact;
+mod layout;
+mod sampling;
+mod toolbar;
+
+use eframe::egui::{self, Pos2, Ui};
+use egui_plot::PlotBounds;
+
+pub use layout::{Plotted, QuaternionView, plotted_lines};
+
+use crate::model::animation::{Channel, Clip, KeyRef};
+use crate::model::document::Document;
+use crate::model::edit::EditCommand;
+use crate::model::rotation::EulerOrder;
+use layout::{Framing, TimeRange};
+
+/// A key as drawn in the last frame.
+#[derive(Copy, Clone, Debug, PartialEq)]
+pub struct DrawnKey {
+    /// The key.
+    pub key: KeyRef,
+    /// Which line (index into [`CurveEditorState::lines`]).
+    pub line: usize,
+    /// Where it was drawn (time, display value).
+    pub at: [f64; 2],
+    /// Where it was on screen.
+    pub screen: Pos2,
+}
+
+/// The curve editor's state (owned by the app, `Default`).
+#[derive(Clone, Debug)]
+pub struct CurveEditorState {
+    /// Selected keys by channel and time.
+    pub selected: Vec<(Channel, f64)>,
+    /// How rotation tracks are plotted.
+    pub quaternion_view: QuaternionView,
+    /// Show each curve scaled to [−1, 1] (values cannot be dragged then).
+    pub normalize: bool,
+    /// Snap dragged key times to frames.
+    pub snap_to_frames: bool,
+    /// Frame all curves on the next frame.
+    pub frame_all: bool,
+    /// The lines drawn in the last frame, with their legend names.
+    pub lines: Vec<(Plotted, String)>,
+    /// The keys drawn in the last frame (after decimation).
+    pub drawn_keys: Vec<DrawnKey>,
+    /// Curve samples drawn in the last frame.
+    pub samples_drawn: usize,
+    drag: Option<interact::Drag>,
+    hovered: Option<hit::Hit>,
+    bounds: Option<PlotBounds>,
+    width_px: f32,
+    buffers: buffers::PlotBuffers,
+    /// Framed for these lines, with keys spanning a range (re-frame when either changes).
+    framed: Option<(Vec<Plotted>, bool)>,
+}
+
+impl Default for CurveEditorState {
+    fn default() -> Self {
+        CurveEditorState {
+            selected: Vec::new(),
+            quaternion_view: QuaternionView::Euler(
+                EulerOrder::parse("XYZ").unwrap_or(EulerOrder::ALL[0]),
+            ),
+            normalize: false,
+            snap_to_frames: true,
+            frame_all: true,
+            lines: Vec::new(),
+            drawn_keys: Vec::new(),
+            samples_drawn: 0,
+            drag: None,
+            hovered: None,
+            bounds: None,
+            width_px: 600.0,
+            buffers: buffers::PlotBuffers::default(),
+            framed: None,
+        }
+    }
+}
+
+/// The key references of the selection (those that still exist).
+pub fn selected_refs(state: &CurveEditorState, clip: &Clip) -> Vec<KeyRef> {
+    state
+        .selected
+        .iter()
+        .filter_map(|&(c, t)| clip.key_ref_at(c, t))
+        .collect()
+}
+
+/// Draws the curve editor; returns the edits it asks for.
+pub fn show(
+    ui: &mut Ui,
+    state: &mut CurveEditorState,
+    doc: &Document,
+    selection: Option<usize>,
+) -> Vec<EditCommand> {
+    let mut out = Vec::new();
+    let Some(clip) = doc.clip.as_ref() else {
+        state.lines.clear();
+        state.drawn_keys.clear();
+        ui.label(egui::RichText::new("No clip: key a pose (I) to start an animation.").weak());
+        return out;
+    };
+    toolbar::toolbar(ui, state, clip, &mut out);
+    state.lines = plotted_lines(doc, clip, selection, state.quaternion_view);
+    let spans = clip.key_count() > 1;
+    if layout::needs_reframe(state.framed.as_ref(), &state.lines, spans) {
+        state.frame_all = true;
+        state.framed = Some((state.lines.iter().map(|l| l.0).collect(), spans));
+    }
+    let framing = fill_buffers(state, doc, clip);
+    let height = ui.available_height().max(120.0);
+    let box_mode = ui.input(|i| i.modifiers.command);
+    let plotted = draw::PlotFrame {
+        lines: &state.lines,
+        buffers: &state.buffers,
+        drawn: &mut state.drawn_keys,
+        time: doc.time,
+        frame_to: std::mem::take(&mut state.frame_all).then(|| framing.plot_bounds(clip.duration)),
+        panning: state.hovered.is_none() && state.drag.is_none() && !box_mode,
+        height,
+    }
+    .show(ui);
+    state.bounds = Some(plotted.bounds);
+    state.width_px = plotted.response.rect.width();
+    state.hovered = plotted.hit;
+    let (shift, command) = ui.input(|i| (i.modifiers.shift, i.modifiers.command));
+    let input = interact::PlotInput {
+        doc,
+        clip,
+        response: &plotted.response,
+        hit: plotted.hit,
+        pointer: plotted.pointer,
+        shift,
+        command,
+    };
+    input.run(state, &mut out);
+    if state.drag.is_some() {
+        ui.ctx().request_repaint();
+    }
+    if plotted.response.hovered() && interact::take_frame_all(ui.ctx()) {
+        state.frame_all = true;
+        ui.ctx().request_repaint();
+    }
+    out
+}
+
+/// Samples the lines over the visible time range into the plot buffers (and the drawn keys);
+/// returns the box around every key.
+fn fill_buffers(state: &mut CurveEditorState, doc: &Document, clip: &Clip) -> Framing {
+    let shown = state.bounds.map(|b| TimeRange {
+        start: b.min()[0],
+        end: b.max()[0],
+    });
+    let drag_offset = state.drag.map_or([0.0, 0.0], |drag| {
+        drag.key_offset(clip.frame_rate, state.snap_to_frames, state.normalize)
+    });
+    let filled = buffers::FillBuffers {
+        doc,
+        clip,
+        lines: &state.lines,
+        selected: &state.selected,
+        order: state.quaternion_view.euler_order(),
+        range: TimeRange::visible(shown, state.frame_all, clip.duration),
+        samples_per_line: layout::sample_count(state.width_px),
+        normalize: state.normalize,
+        drag_offset,
+    }
+    .run(&mut state.buffers, &mut state.drawn_keys);
+    state.samples_drawn = filled.samples;
+    filled.framing
+}
