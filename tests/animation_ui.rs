@@ -7,7 +7,7 @@ mod ui_support;
 
 use eframe::egui;
 use egui_kittest::Harness;
-use ossa::app::action::Action;
+use ossa::app::Command;
 use ossa::app::curve_editor::{CurveEditorState, show as show_curves};
 use ossa::model::animation::{AnimationEdit, Channel, Clip, Curve, Key};
 use ossa::model::document::Document;
@@ -31,9 +31,9 @@ fn keyed_knee() -> (Harness<'static, ossa::app::OssaApp>, usize) {
     settle(&mut h);
     let knee_bone = ui_support::bone(h.state(), "knee_l");
     let knee = ui_support::dof(h.state(), "knee_l.angle");
-    h.state_mut().queue(Action::Select(Some(knee_bone)));
+    h.state_mut().queue(Command::Select(Some(knee_bone)));
     h.state_mut()
-        .queue(Action::Edit(EditCommand::SetCoordinate {
+        .queue(Command::Edit(EditCommand::SetCoordinate {
             dof: knee,
             value: 0.5,
             clamp: true,
@@ -41,11 +41,11 @@ fn keyed_knee() -> (Harness<'static, ossa::app::OssaApp>, usize) {
     settle(&mut h);
     h.key_press(egui::Key::I);
     settle(&mut h);
-    h.state_mut().queue(Action::Edit(EditCommand::Animation(
+    h.state_mut().queue(Command::Edit(EditCommand::Animation(
         AnimationEdit::SetTime { time: 1.0 },
     )));
     h.state_mut()
-        .queue(Action::Edit(EditCommand::SetCoordinate {
+        .queue(Command::Edit(EditCommand::SetCoordinate {
             dof: knee,
             value: 1.0,
             clamp: true,
@@ -62,9 +62,9 @@ fn pressing_i_keys_the_selected_bone_and_the_key_shows_in_the_plot() {
     settle(&mut h);
     let knee_bone = ui_support::bone(h.state(), "knee_l");
     let knee = ui_support::dof(h.state(), "knee_l.angle");
-    h.state_mut().queue(Action::Select(Some(knee_bone)));
+    h.state_mut().queue(Command::Select(Some(knee_bone)));
     h.state_mut()
-        .queue(Action::Edit(EditCommand::SetCoordinate {
+        .queue(Command::Edit(EditCommand::SetCoordinate {
             dof: knee,
             value: 0.5,
             clamp: true,
@@ -100,7 +100,7 @@ fn pressing_i_keys_the_selected_bone_and_the_key_shows_in_the_plot() {
 #[test]
 fn dragging_a_key_in_the_plot_changes_the_pose_at_that_time() {
     let (mut h, knee) = keyed_knee();
-    h.state_mut().queue(Action::Edit(EditCommand::Animation(
+    h.state_mut().queue(Command::Edit(EditCommand::Animation(
         AnimationEdit::SetTime { time: 0.0 },
     )));
     settle(&mut h);
@@ -148,7 +148,7 @@ fn dragging_a_key_in_the_plot_changes_the_pose_at_that_time() {
 #[test]
 fn space_plays_and_the_time_advances() {
     let (mut h, knee) = keyed_knee();
-    h.state_mut().queue(Action::Edit(EditCommand::Animation(
+    h.state_mut().queue(Command::Edit(EditCommand::Animation(
         AnimationEdit::SetTime { time: 0.0 },
     )));
     settle(&mut h);

@@ -9,7 +9,7 @@ use ossa::app::render::testing::{
 };
 use ossa::app::render::uniforms::{FLAG_ENCODE_SRGB, FrameUniforms};
 use ossa::app::render::{
-    MeshDisplay, MeshGpu, SceneDraw, SolidVertex, TargetFormats, ViewportRenderer,
+    MeshDisplay, MeshGpu, RenderFrame, SceneDraw, SolidVertex, TargetFormats, ViewportRenderer,
 };
 
 const WIDTH: u32 = 240;
@@ -80,15 +80,14 @@ fn render_pixels(
     scene: &SceneDraw,
     meshes: &[&MeshGpu],
 ) -> Vec<[u8; 4]> {
-    renderer.render(
-        &state.device,
-        &state.queue,
-        [WIDTH, HEIGHT],
-        1.0,
+    let frame = RenderFrame {
+        size_px: [WIDTH, HEIGHT],
+        pixels_per_point: 1.0,
         camera,
         scene,
         meshes,
-    );
+    };
+    renderer.render(&state.device, &state.queue, &frame);
     let target = renderer.target().expect("a target after rendering");
     read_texture_rgba8(&state.device, &state.queue, target.color_texture()).expect("read-back")
 }
@@ -342,7 +341,14 @@ fn buffers_and_target_are_reused_between_frames() {
                     .line(Vec3::new(x, 0.0, 0.0), Vec3::new(x, 1.0, 0.0), LINE_COLOR);
             }
             add_bone(scene);
-            renderer.render(&state.device, &state.queue, size, 1.0, &camera, scene, &[]);
+            let frame = RenderFrame {
+                size_px: size,
+                pixels_per_point: 1.0,
+                camera: &camera,
+                scene,
+                meshes: &[],
+            };
+            renderer.render(&state.device, &state.queue, &frame);
             (
                 renderer.target_generation(),
                 renderer.dynamic_buffer_bytes(),
@@ -932,15 +938,14 @@ fn measure_frame_times() {
             let filled = std::time::Instant::now();
             mesh.write_vertices(&state.queue, &vertices);
             let uploaded = std::time::Instant::now();
-            renderer.render(
-                &state.device,
-                &state.queue,
-                [1280, 720],
-                1.0,
-                &camera,
-                &scene,
-                &[&mesh],
-            );
+            let render_frame = RenderFrame {
+                size_px: [1280, 720],
+                pixels_per_point: 1.0,
+                camera: &camera,
+                scene: &scene,
+                meshes: &[&mesh],
+            };
+            renderer.render(&state.device, &state.queue, &render_frame);
             let submitted = std::time::Instant::now();
             ossa::app::render::testing::wait_idle(&state.device).expect("gpu finished");
             let done = std::time::Instant::now();

@@ -4,7 +4,7 @@ mod ui_support;
 
 use eframe::egui;
 use egui_kittest::kittest::Queryable;
-use ossa::app::action::Action;
+use ossa::app::Command;
 use ossa::model::edit::EditCommand;
 use ossa::model::fk::world_transforms;
 use ossa::model::joint::Chart;
@@ -22,7 +22,7 @@ fn posed_humanoid() -> egui_kittest::Harness<'static, ossa::app::OssaApp> {
     ] {
         pose[dof(h.state(), name)] = v;
     }
-    h.state_mut().queue(Action::Edit(EditCommand::SetPose {
+    h.state_mut().queue(Command::Edit(EditCommand::SetPose {
         pose,
         label: "test pose".into(),
     }));
@@ -77,7 +77,7 @@ fn every_chart_keeps_the_pose_and_undo_brings_the_old_chart_back() {
     let before = world_transforms(&doc.skeleton, &doc.pose);
     let charts: Vec<Chart> = ossa::app::panels::chart_select::all_charts().collect();
     for chart in &charts {
-        h.state_mut().queue(Action::Edit(EditCommand::SetChart {
+        h.state_mut().queue(Command::Edit(EditCommand::SetChart {
             bone: hip,
             chart: *chart,
         }));
@@ -108,7 +108,7 @@ fn the_gimbal_rig_warns_at_gimbal_lock() {
     assert!(h.query_by_label_contains("Gimbal lock").is_none());
     let y = dof(h.state(), "gimbal.y");
     h.state_mut()
-        .queue(Action::Edit(EditCommand::SetCoordinate {
+        .queue(Command::Edit(EditCommand::SetCoordinate {
             dof: y,
             value: 86f64.to_radians(),
             clamp: true,
@@ -119,7 +119,7 @@ fn the_gimbal_rig_warns_at_gimbal_lock() {
         "4° from lock is near"
     );
     h.state_mut()
-        .queue(Action::Edit(EditCommand::SetCoordinate {
+        .queue(Command::Edit(EditCommand::SetCoordinate {
             dof: y,
             value: std::f64::consts::FRAC_PI_2,
             clamp: true,

@@ -6,7 +6,7 @@ mod ui_support;
 use eframe::egui;
 use egui_kittest::kittest::Queryable;
 use ossa::app::AppConfig;
-use ossa::app::action::Action;
+use ossa::app::Command;
 use ossa::model::edit::EditCommand;
 use ui_support::{dof, harness, humanoid, notices, temp_dir};
 
@@ -22,7 +22,7 @@ fn opening_a_broken_file_shows_what_is_wrong_and_where_and_keeps_the_document() 
     let mut h = humanoid();
     let knee = dof(h.state(), "knee_l.angle");
     h.state_mut()
-        .queue(Action::Edit(EditCommand::SetCoordinate {
+        .queue(Command::Edit(EditCommand::SetCoordinate {
             dof: knee,
             value: 0.5,
             clamp: true,
@@ -31,7 +31,7 @@ fn opening_a_broken_file_shows_what_is_wrong_and_where_and_keeps_the_document() 
     let before = h.state().editor().document().clone();
 
     h.state_mut()
-        .queue(Action::Open(broken.display().to_string()));
+        .queue(Command::Open(broken.display().to_string()));
     h.run();
     assert_eq!(
         h.state().editor().document(),
@@ -49,8 +49,9 @@ fn opening_a_broken_file_shows_what_is_wrong_and_where_and_keeps_the_document() 
         "the notification is on screen"
     );
 
-    h.state_mut()
-        .queue(Action::Open(dir.join("missing.ossa").display().to_string()));
+    h.state_mut().queue(Command::Open(
+        dir.join("missing.ossa").display().to_string(),
+    ));
     h.run();
     assert!(
         notices(h.state())
@@ -74,7 +75,7 @@ fn save_then_reopen_gives_the_same_pose() {
     ] {
         let d = dof(h.state(), name);
         h.state_mut()
-            .queue(Action::Edit(EditCommand::SetCoordinate {
+            .queue(Command::Edit(EditCommand::SetCoordinate {
                 dof: d,
                 value: v,
                 clamp: true,
@@ -83,7 +84,7 @@ fn save_then_reopen_gives_the_same_pose() {
     h.run();
     let saved = h.state().editor().document().clone();
     assert!(h.state().editor().is_modified());
-    h.state_mut().queue(Action::SaveAs(path.clone()));
+    h.state_mut().queue(Command::SaveAs(path.clone()));
     h.run();
     assert!(!h.state().editor().is_modified(), "saved");
     assert_eq!(h.state().editor().file(), Some(&path));
@@ -146,7 +147,7 @@ fn autosaved_work_is_offered_for_recovery_after_a_crash() {
     let mut h = harness(config.clone());
     let knee = dof(h.state(), "knee_r.angle");
     h.state_mut()
-        .queue(Action::Edit(EditCommand::SetCoordinate {
+        .queue(Command::Edit(EditCommand::SetCoordinate {
             dof: knee,
             value: 1.1,
             clamp: true,
@@ -220,7 +221,7 @@ fn closing_with_unsaved_changes_asks_first() {
 
     let knee = dof(h.state(), "knee_l.angle");
     h.state_mut()
-        .queue(Action::Edit(EditCommand::SetCoordinate {
+        .queue(Command::Edit(EditCommand::SetCoordinate {
             dof: knee,
             value: 0.4,
             clamp: true,
@@ -316,13 +317,13 @@ fn file_export_writes_gltf_and_bvh_through_the_path_field_and_refuses_other_type
     assert!(!back.meshes.is_empty(), "the body goes with it");
     // Straight through the action: BVH, then a type that is not exported.
     let bvh = dir.join("humanoid.bvh");
-    h.state_mut().queue(Action::Export(bvh.clone()));
+    h.state_mut().queue(Command::Export(bvh.clone()));
     h.run();
     let back = ossa::io::load_document(&bvh.display().to_string())
         .unwrap_or_else(|e| panic!("the exported BVH opens: {e}"));
     assert_eq!(back.skeleton.len(), 21);
     let txt = dir.join("humanoid.txt");
-    h.state_mut().queue(Action::Export(txt.clone()));
+    h.state_mut().queue(Command::Export(txt.clone()));
     h.run();
     assert!(!txt.exists());
     let said = notices(h.state());
@@ -348,7 +349,7 @@ fn opening_a_project_whose_meshes_are_gone_warns_and_opens_the_rig() {
     ossa::io::project::save(&doc, &path).expect("saves");
     let mut h = humanoid();
     h.state_mut()
-        .queue(Action::Open(path.display().to_string()));
+        .queue(Command::Open(path.display().to_string()));
     h.run();
     assert_eq!(
         h.state().editor().document().skeleton,

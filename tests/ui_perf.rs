@@ -8,7 +8,7 @@ mod ui_support;
 
 use std::time::Instant;
 
-use ossa::app::action::Action;
+use ossa::app::Command;
 use ossa::model::edit::EditCommand;
 
 #[test]
@@ -21,13 +21,13 @@ fn a_frame_of_the_editor_on_the_humanoid_takes_at_most_4_ms() {
     for i in 0..frames + 30 {
         let t = i as f64 / 60.0;
         h.state_mut()
-            .queue(Action::Edit(EditCommand::SetCoordinate {
+            .queue(Command::Edit(EditCommand::SetCoordinate {
                 dof: knee,
                 value: 0.8 + 0.6 * t.sin(),
                 clamp: true,
             }));
         h.state_mut()
-            .queue(Action::Edit(EditCommand::SetCoordinate {
+            .queue(Command::Edit(EditCommand::SetCoordinate {
                 dof: shoulder,
                 value: 0.5 * (2.0 * t).cos(),
                 clamp: true,

@@ -74,9 +74,9 @@ fn f1_lists_every_shortcut_from_the_table() {
     );
     for s in SHORTCUTS {
         assert!(
-            h.query_all_by_label(s.description).next().is_some(),
+            h.query_all_by_label(s.description()).next().is_some(),
             "{} is listed",
-            s.description
+            s.description()
         );
     }
     h.key_press(egui::Key::Escape);

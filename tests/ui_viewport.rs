@@ -7,7 +7,7 @@ mod ui_support;
 use eframe::egui::{self, Event, Modifiers, PointerButton, Pos2, pos2};
 use egui_kittest::Harness;
 use glam::Vec3;
-use ossa::app::action::Action;
+use ossa::app::Command;
 use ossa::app::render::testing::test_gpu;
 use ossa::app::{AppConfig, OssaApp};
 use ossa::model::edit::EditCommand;
@@ -127,9 +127,9 @@ fn dragging_a_hand_follows_the_cursor_holds_pinned_feet_and_is_one_undo_step() {
         bone(h.state(), "foot_r"),
     );
     h.state_mut()
-        .queue(Action::Edit(EditCommand::TogglePin { bone: foot_l }));
+        .queue(Command::Edit(EditCommand::TogglePin { bone: foot_l }));
     h.state_mut()
-        .queue(Action::Edit(EditCommand::TogglePin { bone: foot_r }));
+        .queue(Command::Edit(EditCommand::TogglePin { bone: foot_r }));
     h.state_mut().viewport_mut().options.ik.lock_root = false;
     h.run();
     assert_eq!(h.state().editor().document().pins, vec![foot_l, foot_r]);
@@ -181,17 +181,38 @@ fn dragging_a_hand_follows_the_cursor_holds_pinned_feet_and_is_one_undo_step() {
         app.editor().undo_label()
     );
     assert!(!app.viewport().dragging());
-    h.state_mut().queue(Action::Undo);
+    h.state_mut().queue(Command::Undo);
     h.run();
     let (_, tail_undone) = segment(h.state(), hand);
     assert!(tail_undone.distance(tail) < 1e-5, "undo restores the pose");
+}
+
+/// Where to grab ring `ring` of `gizmo` (on the side facing the camera, between the other two
+/// rings) and the screen direction along the ring there.
+fn ring_grab(
+    app: &OssaApp,
+    gizmo: &ossa::app::viewport::gizmo::Gizmo,
+    camera: &ossa::app::camera::Camera,
+    ring: usize,
+) -> (Pos2, egui::Vec2) {
+    let axis = gizmo.rings[ring];
+    let between = (gizmo.rings[(ring + 1) % 3] + gizmo.rings[(ring + 2) % 3]).normalize();
+    let between = if between.dot(camera.back()) < 0.0 {
+        -between
+    } else {
+        between
+    };
+    let grab_world = gizmo.center + gizmo.radius * between;
+    let grab = screen_of(app, grab_world);
+    let tangent_tip = screen_of(app, grab_world + axis.cross(between) * gizmo.radius * 0.05);
+    (grab, (tangent_tip - grab).normalized())
 }
 
 #[test]
 fn a_gizmo_ring_drag_rotates_the_ball_joint_about_that_axis_within_limits() {
     let mut h = started();
     let shoulder = bone(h.state(), "shoulder_l");
-    h.state_mut().queue(Action::Select(Some(shoulder)));
+    h.state_mut().queue(Command::Select(Some(shoulder)));
     h.run();
     h.run();
     let gizmo = h
@@ -214,19 +235,7 @@ fn a_gizmo_ring_drag_rotates_the_ball_joint_about_that_axis_within_limits() {
     for ring in 0..3 {
         let start_pose = h.state().editor().document().pose.clone();
         let axis = gizmo.rings[ring];
-        let between = (gizmo.rings[(ring + 1) % 3] + gizmo.rings[(ring + 2) % 3]).normalize();
-        let between = if between.dot(camera.back()) < 0.0 {
-            -between
-        } else {
-            between
-        };
-        let grab_world = gizmo.center + gizmo.radius * between;
-        let grab = screen_of(h.state(), grab_world);
-        let tangent_tip = screen_of(
-            h.state(),
-            grab_world + axis.cross(between) * gizmo.radius * 0.05,
-        );
-        let dir = (tangent_tip - grab).normalized();
+        let (grab, dir) = ring_grab(h.state(), &gizmo, &camera, ring);
         let undo_before = h.state().editor().undo_len();
         drag(&mut h, grab, grab + dir * 30.0, 6);
 
@@ -256,20 +265,7 @@ fn a_gizmo_ring_drag_rotates_the_ball_joint_about_that_axis_within_limits() {
         );
     }
     // A long drag on the first ring stops at the joint's limit.
-    let axis = gizmo.rings[0];
-    let between = (gizmo.rings[1] + gizmo.rings[2]).normalize();
-    let between = if between.dot(camera.back()) < 0.0 {
-        -between
-    } else {
-        between
-    };
-    let grab_world = gizmo.center + gizmo.radius * between;
-    let grab = screen_of(h.state(), grab_world);
-    let dir = (screen_of(
-        h.state(),
-        grab_world + axis.cross(between) * gizmo.radius * 0.05,
-    ) - grab)
-        .normalized();
+    let (grab, dir) = ring_grab(h.state(), &gizmo, &camera, 0);
     drag(&mut h, grab, grab + dir * 250.0, 20);
     let doc = h.state().editor().document();
     let coords = &doc.pose[dofs.clone()];
@@ -293,7 +289,7 @@ fn a_gizmo_ring_drag_rotates_the_ball_joint_about_that_axis_within_limits() {
 fn pin_key_and_frame_keys_act_on_the_viewport() {
     let mut h = started();
     let knee = bone(h.state(), "knee_l");
-    h.state_mut().queue(Action::Select(Some(knee)));
+    h.state_mut().queue(Command::Select(Some(knee)));
     h.run();
     h.key_press(egui::Key::P);
     h.run();
@@ -477,7 +473,7 @@ fn measure_viewport_frame_times() {
         t.fill_ms, t.render_ms
     );
     h.state_mut()
-        .queue(Action::Edit(EditCommand::ReplaceDocument {
+        .queue(Command::Edit(EditCommand::ReplaceDocument {
             document: Box::new(doc),
             file: None,
         }));

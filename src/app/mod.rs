@@ -1,60 +1,42 @@
 //! The eframe editor.
 //!
-//! [`OssaApp`] owns the [`Editor`](crate::model::edit::Editor) (the document and its undo
-//! history). Each frame the panels (menu bar, bone tree, coordinates, status bar) and the viewport
-//! draw from read-only state and return [`action::Action`]s; the app applies them after drawing in
-//! [`OssaApp::handle`], so every document change is an `EditCommand` through `Editor::apply`.
-//! Keyboard shortcuts come from one table, [`shortcuts::SHORTCUTS`].
+//! [`OssaApp`] owns the document (through [`Editor`](crate::model::edit::Editor): the document
+//! and its undo history) and the panels. Every user intent — menu item, shortcut, toolbar
+//! button, panel click, timeline or viewport action, preference toggle, dialog answer, document
+//! edit — is one value of one enum, [`command::Command`]. Each frame:
 //!
-//! # The viewport contract
-//! The central panel calls (in `app.rs`, `OssaApp::draw`)
-//! ```text
-//! self.actions.extend(viewport::show(ui, frame, &mut self.viewport, &ViewContext { .. }));
-//! ```
-//! with `frame: Option<&eframe::Frame>` (for `wgpu_render_state()`; `None` or no render state in
-//! headless tests: draw nothing or a fallback), `viewport::ViewportState` (camera, renderer, drag
-//! state; owned by the app, `Default`), and [`ViewContext`] below. The viewport returns
-//! [`action::Action`]s: `Select`, `BeginGesture` + `Edit(SetPose / SetCoordinate)` for gizmo or IK
-//! drags (the app ends the gesture when no pointer button is down), `Edit(TogglePin)` for `P`.
-//! It reads its keys with `shortcuts::take_pressed(ctx, Handler::Viewport)`.
+//! 1. [`keys::KeyReader`] (the only code that reads key presses) turns the frame's shortcuts
+//!    into commands, from one table, [`shortcuts::SHORTCUTS`];
+//! 2. every panel draws from a read-only [`ViewContext`] through the one [`panels::Panel`]
+//!    contract and pushes its commands into the same queue (`layout.rs`);
+//! 3. [`OssaApp::handle`] (`command_handling.rs`) acts on each command: every document change
+//!    is an `EditCommand` through the editor; viewport and timeline commands go to their states'
+//!    methods.
 
 use eframe::egui;
 
 pub mod camera;
 pub mod render;
 
-pub mod action;
 #[allow(clippy::module_inception)]
 pub mod app;
+pub mod command;
+mod command_handling;
 pub mod curve_editor;
-pub mod dope_sheet;
+mod documents;
 pub mod files;
+mod frame;
+pub mod keys;
+mod layout;
 pub mod panels;
 pub mod shortcuts;
 pub mod state;
-pub mod timeline;
 pub mod viewport;
+mod workspace;
 
 pub use app::{AppConfig, OssaApp};
-
-use glam::Affine3A;
-
-use crate::model::document::Document;
-
-/// What the viewport reads each frame (everything read-only; changes go back as actions).
-#[derive(Copy, Clone, Debug)]
-pub struct ViewContext<'a> {
-    /// The document.
-    pub document: &'a Document,
-    /// World transforms of the bones for the current pose (FK, computed by the app).
-    pub world_from_bone: &'a [Affine3A],
-    /// The selected bone.
-    pub selection: Option<usize>,
-    /// Grows whenever the document changes (for caches).
-    pub revision: u64,
-    /// Whether edits clamp to joint limits.
-    pub enforce_limits: bool,
-}
+pub use command::Command;
+pub use panels::ViewContext;
 
 /// Opens the editor window on `open` (a file or `builtin:NAME`; the humanoid when `None`) and
 /// runs until it is closed.

@@ -1,10 +1,9 @@
 //! Every keyboard shortcut of the editor, in one table: the single source of truth for the
-//! menus, the Help → Keyboard shortcuts window (F1) and the clash test.
+//! menus, the Help → Keyboard shortcuts window (F1), the clash test and the key reader
+//! ([`crate::app::keys`], the only code that turns key presses into [`Command`]s).
 //!
-//! **Other engineers:** the viewport's keys (standard views, framing, pinning, keyframes) live in
-//! this table too. Read them with [`take_pressed`]`(ctx, Handler::Viewport)` inside the viewport
-//! (it consumes the key events of the shortcuts it returns) and add new keys *here*, never as raw
-//! `Key` checks elsewhere; `tests/ui_shortcuts.rs` fails if two entries clash.
+//! **Other engineers:** add new keys *here*, never as raw `Key` checks elsewhere;
+//! `tests/ui_shortcuts.rs` fails if two entries clash.
 //!
 //! egui reports numpad digits as the plain digit keys, so "Numpad 1" and the row key `1` are the
 //! same shortcut here (the table lists the numpad as the intended key).
@@ -13,103 +12,30 @@ use eframe::egui;
 
 use eframe::egui::{Key, KeyboardShortcut, Modifiers};
 
-/// What a shortcut does.
-#[derive(Copy, Clone, Debug, PartialEq, Eq, Hash)]
-pub enum Command {
-    /// File → New (built-in humanoid).
-    New,
-    /// File → Open.
-    Open,
-    /// File → Save.
-    Save,
-    /// File → Save As.
-    SaveAs,
-    /// Quit the editor (asks about unsaved changes).
-    Quit,
-    /// Edit → Undo.
-    Undo,
-    /// Edit → Redo.
-    Redo,
-    /// Copy the pose q as pose JSON.
-    CopyPose,
-    /// Paste a pose JSON.
-    PastePose,
-    /// Reset the whole pose to rest.
-    ResetPose,
-    /// Reset the selected bone's coordinates to rest.
-    ResetBone,
-    /// Deselect / close the topmost dialog.
-    Deselect,
-    /// Select the parent of the selected bone.
-    SelectParent,
-    /// Select the first child of the selected bone.
-    SelectChild,
-    /// Show or hide the bone tree.
-    ToggleBoneTree,
-    /// Show or hide the coordinates panel.
-    ToggleCoordinates,
-    /// Put the keyboard focus into the coordinates filter.
-    FocusFilter,
-    /// Help → Keyboard shortcuts.
-    ShowShortcuts,
-    /// Viewport: look from the front (−Z towards +Z… the model's front).
-    ViewFront,
-    /// Viewport: look from the back.
-    ViewBack,
-    /// Viewport: look from the right side.
-    ViewRight,
-    /// Viewport: look from the left side.
-    ViewLeft,
-    /// Viewport: look from the top.
-    ViewTop,
-    /// Viewport: look from the bottom.
-    ViewBottom,
-    /// Viewport: toggle perspective / orthographic.
-    ToggleProjection,
-    /// Viewport: frame the selected bone.
-    FrameSelected,
-    /// Viewport: frame the whole rig.
-    FrameAll,
-    /// Viewport: pin or unpin the selected bone (IK holds it).
-    TogglePin,
-    /// Viewport / timeline: insert a key for the hovered coordinate, else the selected bone.
-    InsertKey,
-    /// Viewport / timeline: delete the key at the current time (hovered coordinate, else bone).
-    DeleteKey,
-    /// Timeline: play or pause.
-    PlayPause,
-    /// Timeline: one frame forward.
-    NextFrame,
-    /// Timeline: one frame back.
-    PreviousFrame,
-    /// Timeline: jump to the next key.
-    NextKey,
-    /// Timeline: jump to the previous key.
-    PreviousKey,
-}
+use super::camera::StandardView;
+pub use super::command::Command;
 
-/// Which part of the editor reacts to a shortcut.
+/// Where the help window lists a shortcut (and, for [`Section::Editor`], which keys a modal
+/// question blocks).
 #[derive(Copy, Clone, Debug, PartialEq, Eq)]
-pub enum Handler {
+pub enum Section {
     /// The application shell (menus, files, undo, panels).
-    App,
-    /// The 3D viewport (camera, picking, pins, keys).
+    Editor,
+    /// The 3D viewport (camera, pins).
     Viewport,
     /// The timeline and curve editor (playback, keys).
     Timeline,
 }
 
 /// One key binding.
-#[derive(Copy, Clone, Debug, PartialEq, Eq)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct Shortcut {
     /// What it does.
     pub command: Command,
     /// The keys.
     pub keys: KeyboardShortcut,
-    /// Which part of the editor handles it.
-    pub handler: Handler,
-    /// One line for the help window.
-    pub description: &'static str,
+    /// Where the help window lists it.
+    pub section: Section,
     /// The key as the help window names it when egui's name is not the physical key
     /// (`"Numpad 1"`); `None` uses egui's formatting.
     pub key_name: Option<&'static str>,
@@ -117,38 +43,28 @@ pub struct Shortcut {
     pub while_typing: bool,
 }
 
-const fn sc(
-    command: Command,
-    modifiers: Modifiers,
-    key: Key,
-    handler: Handler,
-    description: &'static str,
-) -> Shortcut {
+const fn sc(command: Command, modifiers: Modifiers, key: Key, section: Section) -> Shortcut {
     Shortcut {
         command,
         keys: KeyboardShortcut::new(modifiers, key),
-        handler,
-        description,
+        section,
         key_name: None,
         while_typing: false,
     }
 }
 
-const fn numpad(
-    command: Command,
-    modifiers: Modifiers,
-    key: Key,
-    name: &'static str,
-    description: &'static str,
-) -> Shortcut {
-    Shortcut {
-        command,
-        keys: KeyboardShortcut::new(modifiers, key),
-        handler: Handler::Viewport,
-        description,
-        key_name: Some(name),
-        while_typing: false,
-    }
+const fn editor(command: Command, modifiers: Modifiers, key: Key) -> Shortcut {
+    sc(command, modifiers, key, Section::Editor)
+}
+
+const fn timeline(command: Command, modifiers: Modifiers, key: Key) -> Shortcut {
+    sc(command, modifiers, key, Section::Timeline)
+}
+
+const fn numpad(command: Command, modifiers: Modifiers, key: Key, name: &'static str) -> Shortcut {
+    let mut s = sc(command, modifiers, key, Section::Viewport);
+    s.key_name = Some(name);
+    s
 }
 
 const fn typing(mut s: Shortcut) -> Shortcut {
@@ -159,239 +75,83 @@ const fn typing(mut s: Shortcut) -> Shortcut {
 const CMD: Modifiers = Modifiers::COMMAND;
 const CMD_SHIFT: Modifiers = Modifiers::COMMAND.plus(Modifiers::SHIFT);
 const NONE: Modifiers = Modifiers::NONE;
+const ALT: Modifiers = Modifiers::ALT;
 
 /// The table: every shortcut of the editor. More specific modifier sets come first only for
 /// readability; matching is exact (Ctrl+Z never fires for Ctrl+Shift+Z).
-pub const SHORTCUTS: &[Shortcut] = &[
-    typing(sc(
-        Command::New,
-        CMD,
-        Key::N,
-        Handler::App,
-        "New document from a built-in rig",
-    )),
-    typing(sc(Command::Open, CMD, Key::O, Handler::App, "Open a file")),
-    typing(sc(Command::Save, CMD, Key::S, Handler::App, "Save")),
-    typing(sc(
-        Command::SaveAs,
-        CMD_SHIFT,
-        Key::S,
-        Handler::App,
-        "Save as a new file",
-    )),
-    typing(sc(Command::Quit, CMD, Key::Q, Handler::App, "Quit")),
-    sc(Command::Undo, CMD, Key::Z, Handler::App, "Undo"),
-    sc(Command::Redo, CMD_SHIFT, Key::Z, Handler::App, "Redo"),
-    sc(Command::Redo, CMD, Key::Y, Handler::App, "Redo"),
-    sc(
-        Command::CopyPose,
-        CMD_SHIFT,
-        Key::C,
-        Handler::App,
-        "Copy the pose q as JSON",
-    ),
-    sc(
-        Command::PastePose,
-        CMD_SHIFT,
-        Key::V,
-        Handler::App,
-        "Paste a pose (JSON)",
-    ),
-    sc(
-        Command::ResetBone,
-        Modifiers::ALT,
-        Key::R,
-        Handler::App,
-        "Reset the selected bone to rest",
-    ),
-    sc(
-        Command::ResetPose,
-        Modifiers::ALT.plus(Modifiers::SHIFT),
-        Key::R,
-        Handler::App,
-        "Reset the whole pose to rest",
-    ),
-    typing(sc(
-        Command::Deselect,
-        NONE,
-        Key::Escape,
-        Handler::App,
-        "Deselect / close the dialog",
-    )),
-    sc(
-        Command::SelectParent,
-        NONE,
-        Key::PageUp,
-        Handler::App,
-        "Select the parent bone",
-    ),
-    sc(
-        Command::SelectChild,
-        NONE,
-        Key::PageDown,
-        Handler::App,
-        "Select the first child bone",
-    ),
-    sc(
-        Command::ToggleBoneTree,
-        NONE,
-        Key::T,
-        Handler::App,
-        "Show or hide the bone tree",
-    ),
-    sc(
-        Command::ToggleCoordinates,
-        NONE,
-        Key::N,
-        Handler::App,
-        "Show or hide the coordinates panel",
-    ),
-    typing(sc(
-        Command::FocusFilter,
-        CMD,
-        Key::F,
-        Handler::App,
-        "Find a bone or coordinate",
-    )),
-    typing(sc(
-        Command::ShowShortcuts,
-        NONE,
-        Key::F1,
-        Handler::App,
-        "Show the keyboard shortcuts",
-    )),
+pub static SHORTCUTS: &[Shortcut] = &[
+    typing(editor(Command::NewDocument("humanoid"), CMD, Key::N)),
+    typing(editor(Command::ShowOpenDialog, CMD, Key::O)),
+    typing(editor(Command::Save, CMD, Key::S)),
+    typing(editor(Command::ShowSaveDialog, CMD_SHIFT, Key::S)),
+    typing(editor(Command::Quit, CMD, Key::Q)),
+    editor(Command::Undo, CMD, Key::Z),
+    editor(Command::Redo, CMD_SHIFT, Key::Z),
+    editor(Command::Redo, CMD, Key::Y),
+    editor(Command::CopyPose, CMD_SHIFT, Key::C),
+    editor(Command::ShowPastePose, CMD_SHIFT, Key::V),
+    editor(Command::ResetSelectedBone, ALT, Key::R),
+    editor(Command::ResetPose, ALT.plus(Modifiers::SHIFT), Key::R),
+    typing(editor(Command::Deselect, NONE, Key::Escape)),
+    editor(Command::SelectParent, NONE, Key::PageUp),
+    editor(Command::SelectChild, NONE, Key::PageDown),
+    editor(Command::ToggleBoneTree, NONE, Key::T),
+    editor(Command::ToggleCoordinates, NONE, Key::N),
+    typing(editor(Command::FocusFilter, CMD, Key::F)),
+    typing(editor(Command::ShowShortcuts, NONE, Key::F1)),
     numpad(
-        Command::ViewFront,
+        Command::SetView(StandardView::Front),
         NONE,
         Key::Num1,
         "Numpad 1",
-        "Front view",
     ),
     numpad(
-        Command::ViewBack,
+        Command::SetView(StandardView::Back),
         CMD,
         Key::Num1,
         "Ctrl+Numpad 1",
-        "Back view",
     ),
     numpad(
-        Command::ViewRight,
+        Command::SetView(StandardView::Right),
         NONE,
         Key::Num3,
         "Numpad 3",
-        "Right view",
     ),
     numpad(
-        Command::ViewLeft,
+        Command::SetView(StandardView::Left),
         CMD,
         Key::Num3,
         "Ctrl+Numpad 3",
-        "Left view",
     ),
-    numpad(Command::ViewTop, NONE, Key::Num7, "Numpad 7", "Top view"),
     numpad(
-        Command::ViewBottom,
+        Command::SetView(StandardView::Top),
+        NONE,
+        Key::Num7,
+        "Numpad 7",
+    ),
+    numpad(
+        Command::SetView(StandardView::Bottom),
         CMD,
         Key::Num7,
         "Ctrl+Numpad 7",
-        "Bottom view",
     ),
-    numpad(
-        Command::ToggleProjection,
-        NONE,
-        Key::Num5,
-        "Numpad 5",
-        "Toggle perspective / orthographic",
-    ),
-    numpad(
-        Command::FrameSelected,
-        NONE,
-        Key::Period,
-        "Numpad .",
-        "Frame the selected bone",
-    ),
-    sc(
-        Command::FrameSelected,
-        NONE,
-        Key::F,
-        Handler::Viewport,
-        "Frame the selected bone",
-    ),
-    sc(
-        Command::FrameAll,
-        NONE,
-        Key::Home,
-        Handler::Viewport,
-        "Frame the whole rig",
-    ),
-    sc(
-        Command::TogglePin,
-        NONE,
-        Key::P,
-        Handler::Viewport,
-        "Pin or unpin the selected bone",
-    ),
-    sc(
-        Command::InsertKey,
-        NONE,
-        Key::I,
-        Handler::Timeline,
-        "Insert a key: the slider under the pointer, else the selected bone (all bones when none)",
-    ),
-    sc(
-        Command::DeleteKey,
-        Modifiers::ALT,
-        Key::I,
-        Handler::Timeline,
-        "Delete the key at the current time: the slider under the pointer, else the selected bone",
-    ),
-    sc(
-        Command::PlayPause,
-        NONE,
-        Key::Space,
-        Handler::Timeline,
-        "Play / pause the animation",
-    ),
-    sc(
-        Command::NextFrame,
-        NONE,
-        Key::ArrowRight,
-        Handler::Timeline,
-        "Next frame",
-    ),
-    sc(
-        Command::PreviousFrame,
-        NONE,
-        Key::ArrowLeft,
-        Handler::Timeline,
-        "Previous frame",
-    ),
-    sc(
-        Command::NextKey,
-        NONE,
-        Key::ArrowUp,
-        Handler::Timeline,
-        "Jump to the next key",
-    ),
-    sc(
-        Command::PreviousKey,
-        NONE,
-        Key::ArrowDown,
-        Handler::Timeline,
-        "Jump to the previous key",
-    ),
+    numpad(Command::ToggleProjection, NONE, Key::Num5, "Numpad 5"),
+    numpad(Command::FrameSelected, NONE, Key::Period, "Numpad ."),
+    sc(Command::FrameSelected, NONE, Key::F, Section::Viewport),
+    sc(Command::FrameAll, NONE, Key::Home, Section::Viewport),
+    sc(Command::TogglePin, NONE, Key::P, Section::Viewport),
+    timeline(Command::InsertKey, NONE, Key::I),
+    timeline(Command::DeleteKey, ALT, Key::I),
+    timeline(Command::PlayPause, NONE, Key::Space),
+    timeline(Command::NextFrame, NONE, Key::ArrowRight),
+    timeline(Command::PreviousFrame, NONE, Key::ArrowLeft),
+    timeline(Command::NextKey, NONE, Key::ArrowUp),
+    timeline(Command::PreviousKey, NONE, Key::ArrowDown),
 ];
 
 /// The first shortcut bound to `command`.
 pub fn shortcut_for(command: Command) -> Option<&'static Shortcut> {
     SHORTCUTS.iter().find(|s| s.command == command)
-}
-
-/// The keys of `command` as menus show them (`"Ctrl+Z"`), or an empty string.
-pub fn keys_text(ctx: &egui::Context, command: Command) -> String {
-    shortcut_for(command)
-        .map(|s| s.text(ctx))
-        .unwrap_or_default()
 }
 
 impl Shortcut {
@@ -401,6 +161,11 @@ impl Shortcut {
             Some(name) => name.to_string(),
             None => ctx.format_shortcut(&self.keys),
         }
+    }
+
+    /// The help window's line for the shortcut: its command's tooltip.
+    pub fn description(&self) -> &'static str {
+        self.command.tooltip()
     }
 
     /// Whether a key press with `modifiers` and `key` triggers this shortcut. Modifiers must match
@@ -413,36 +178,4 @@ impl Shortcut {
 /// Whether two shortcuts would fire on the same key press.
 pub fn clash(a: &Shortcut, b: &Shortcut) -> bool {
     a.keys.logical_key == b.keys.logical_key && a.keys.modifiers.matches_exact(b.keys.modifiers)
-}
-
-/// Takes the key presses of this frame that trigger shortcuts of `handler` out of the input
-/// (so that no widget sees them) and returns their commands in order. While a text field has the
-/// keyboard focus only shortcuts marked `while_typing` fire.
-pub fn take_pressed(ctx: &egui::Context, handler: Handler) -> Vec<Command> {
-    let typing = ctx.egui_wants_keyboard_input();
-    let mut commands = Vec::new();
-    ctx.input_mut(|input| {
-        input.events.retain(|event| {
-            let egui::Event::Key {
-                key,
-                pressed: true,
-                modifiers,
-                ..
-            } = event
-            else {
-                return true;
-            };
-            let hit = SHORTCUTS.iter().find(|s| {
-                s.handler == handler && (s.while_typing || !typing) && s.matches(*modifiers, *key)
-            });
-            match hit {
-                Some(s) => {
-                    commands.push(s.command);
-                    false
-                }
-                None => true,
-            }
-        });
-    });
-    commands
 }

@@ -85,23 +85,13 @@ impl FrameTimer {
 pub struct Session {
     /// The selected bone.
     pub selection: Option<usize>,
-    /// Set when the selection changed: the coordinates panel scrolls to it once and clears it.
+    /// Set when the selection changed: the bone tree and the coordinates panel scroll to it
+    /// (cleared once the coordinates panel has drawn).
     pub scroll_to_selection: bool,
-    /// Text that filters the coordinates panel by bone or coordinate name.
-    pub filter: String,
-    /// Set to put the keyboard focus into the filter box on the next frame.
-    pub focus_filter: bool,
-    /// Whether the keyboard shortcuts window is open.
-    pub show_shortcuts: bool,
-    /// The paste-pose window's text, while it is open.
-    pub paste_text: Option<String>,
     /// CPU time per frame.
     pub frame_timer: FrameTimer,
     /// The window title last sent to the window.
     pub window_title: String,
-    /// Last measured height of each bone's group in the coordinates panel (NaN: not measured),
-    /// so that groups out of view can be skipped.
-    pub group_heights: Vec<f32>,
     /// The coordinate whose row the pointer was over in the last frame.
     pub hovered_dof: Option<usize>,
 }

@@ -5,12 +5,12 @@ use eframe::egui;
 
 use eframe::egui::{Align, Color32, RichText, Ui};
 
-use super::View;
+use super::ViewContext;
 use super::chart_select::chart_combo;
-use super::dof_slider::{dof_row, dof_view};
+use super::dof_slider::{RowOutput, dof_row, dof_view};
 use super::gimbal::{gimbal_note, gimbal_state};
 use super::notifications::Level;
-use crate::app::action::Action;
+use crate::app::command::Command;
 use crate::model::edit::EditCommand;
 use crate::model::joint::{BallLimits, Chart, DofKind, Joint};
 
@@ -26,13 +26,13 @@ pub enum Rows<'f> {
 /// Draws `bone`'s group; `scroll_here` scrolls the panel so the group is at the top and opens it.
 pub fn bone_group(
     ui: &mut Ui,
-    view: &View,
+    view: &ViewContext,
     bone: usize,
     rows: Rows,
     scroll_here: bool,
-    actions: &mut Vec<Action>,
+    out: &mut Vec<Command>,
 ) {
-    let doc = view.doc;
+    let doc = view.document;
     let b = &doc.skeleton.bones()[bone];
     let selected = view.selection == Some(bone);
     let fill = if selected {
@@ -61,14 +61,14 @@ pub fn bone_group(
                     node.set_label(format!("{} coordinates", b.name))
                 });
                 if label.clicked() {
-                    actions.push(Action::SelectInPlace(Some(bone)));
+                    out.push(Command::SelectInPlace(Some(bone)));
                 }
                 ui.label(RichText::new(b.joint.kind_name()).weak())
                     .on_hover_text(joint_summary(&b.joint));
                 if let Some(chart) = b.joint.chart()
                     && let Some(new_chart) = chart_combo(ui, &b.name, chart)
                 {
-                    actions.push(Action::Edit(EditCommand::SetChart {
+                    out.push(Command::Edit(EditCommand::SetChart {
                         bone,
                         chart: new_chart,
                     }));
@@ -89,20 +89,50 @@ pub fn bone_group(
                         node.set_label(format!("reset {}", b.name))
                     });
                     if reset.clicked() {
-                        actions.push(Action::Edit(EditCommand::ResetBone { bone }));
+                        out.push(Command::Edit(EditCommand::ResetBone { bone }));
                     }
                 });
                 label
             });
-            let (_, header, _) = header.body(|ui| group_body(ui, view, bone, rows, actions));
+            let (_, header, _) = header.body(|ui| group_body(ui, view, bone, rows, out));
             if scroll_here {
                 header.response.scroll_to_me(Some(Align::TOP));
             }
         });
 }
 
-fn group_body(ui: &mut Ui, view: &View, bone: usize, rows: Rows, actions: &mut Vec<Action>) {
-    let doc = view.doc;
+fn group_body(ui: &mut Ui, view: &ViewContext, bone: usize, rows: Rows, out: &mut Vec<Command>) {
+    group_notes(ui, view, bone);
+    let doc = view.document;
+    let layout = doc.skeleton.layout();
+    for dof in layout.bone_dofs(bone) {
+        let info = &layout.dofs()[dof];
+        if let Rows::Matching(text) = rows
+            && !super::contains_ignore_case(&info.name, text)
+        {
+            continue;
+        }
+        let suffix = info
+            .name
+            .rsplit_once('.')
+            .map_or(info.name.as_str(), |(_, s)| s);
+        let value = doc.pose[dof];
+        let dof_view = dof_view(info, value, view.rig_size);
+        let row = dof_row(
+            ui,
+            &info.name,
+            super::timeline::key_state_label(doc, dof, suffix),
+            value,
+            &dof_view,
+            true,
+        );
+        row_commands(view, bone, dof, row, out);
+    }
+}
+
+/// The gimbal-lock note of an Euler chart and the cone limits of a ball joint.
+fn group_notes(ui: &mut Ui, view: &ViewContext, bone: usize) {
+    let doc = view.document;
     let b = &doc.skeleton.bones()[bone];
     let range = doc.skeleton.layout().bone_dofs(bone);
     if let Some(chart @ Chart::Euler { order }) = b.joint.chart() {
@@ -132,65 +162,53 @@ fn group_body(ui: &mut Ui, view: &View, bone: usize, rows: Rows, actions: &mut V
             .weak(),
         );
     }
-    let layout = doc.skeleton.layout();
-    for dof in range {
-        let info = &layout.dofs()[dof];
-        if let Rows::Matching(text) = rows
-            && !super::contains_ignore_case(&info.name, text)
-        {
-            continue;
-        }
-        let suffix = info
-            .name
-            .rsplit_once('.')
-            .map_or(info.name.as_str(), |(_, s)| s);
-        let value = doc.pose[dof];
-        let dof_view = dof_view(info, value, view.rig_size);
-        let out = dof_row(
-            ui,
-            &info.name,
-            crate::app::timeline::key_state_label(doc, dof, suffix),
-            value,
-            &dof_view,
-            true,
-        );
-        if out.hovered {
-            actions.push(Action::HoverCoordinate(dof));
-        }
-        if (out.clicked || out.began_drag) && view.selection != Some(bone) {
-            actions.push(Action::SelectInPlace(Some(bone)));
-        }
-        if out.began_drag {
-            actions.push(Action::BeginGesture(format!("Drag {}", info.name)));
-        }
-        if out.reset {
-            let command = if info.kind == DofKind::QuaternionComponent {
-                EditCommand::ResetBone { bone }
-            } else {
-                EditCommand::SetCoordinate {
-                    dof,
-                    value: info.rest,
-                    clamp: false,
-                }
-            };
-            actions.push(Action::Edit(command));
-        } else if let Some(v) = out.value {
-            actions.push(Action::Edit(EditCommand::SetCoordinate {
+}
+
+/// What the user did to coordinate `dof`'s row, as commands.
+fn row_commands(
+    view: &ViewContext,
+    bone: usize,
+    dof: usize,
+    row: RowOutput,
+    out: &mut Vec<Command>,
+) {
+    let info = &view.document.skeleton.layout().dofs()[dof];
+    if row.hovered {
+        out.push(Command::HoverCoordinate(dof));
+    }
+    if (row.clicked || row.began_drag) && view.selection != Some(bone) {
+        out.push(Command::SelectInPlace(Some(bone)));
+    }
+    if row.began_drag {
+        out.push(Command::BeginGesture(format!("Drag {}", info.name)));
+    }
+    if row.reset {
+        let command = if info.kind == DofKind::QuaternionComponent {
+            EditCommand::ResetBone { bone }
+        } else {
+            EditCommand::SetCoordinate {
                 dof,
-                value: v,
-                clamp: view.enforce_limits,
-            }));
-        }
-        if let Some(text) = out.refused {
-            actions.push(Action::Notify(
-                Level::Warning,
-                format!(
-                    "{}: \"{}\" is not a finite number; the value was not changed",
-                    info.name,
-                    text.trim()
-                ),
-            ));
-        }
+                value: info.rest,
+                clamp: false,
+            }
+        };
+        out.push(Command::Edit(command));
+    } else if let Some(value) = row.value {
+        out.push(Command::Edit(EditCommand::SetCoordinate {
+            dof,
+            value,
+            clamp: view.enforce_limits(),
+        }));
+    }
+    if let Some(text) = row.refused {
+        out.push(Command::Notify(
+            Level::Warning,
+            format!(
+                "{}: \"{}\" is not a finite number; the value was not changed",
+                info.name,
+                text.trim()
+            ),
+        ));
     }
 }
 

@@ -1,91 +1,104 @@
-//! Modal questions: unsaved changes when closing, and recovering autosaved work at start-up.
+//! Modal questions: unsaved changes when closing, and recovering autosaved work at start-up. The
+//! answers are commands ([`Command::SaveAndClose`], [`Command::Recover`], …).
 
 use eframe::egui;
 
-use egui::RichText;
+use egui::{RichText, Ui};
 
-/// The answer to "save changes before closing?".
-#[derive(Copy, Clone, Debug, PartialEq, Eq)]
-pub enum CloseAnswer {
-    /// Save, then close.
-    Save,
-    /// Close without saving.
-    Discard,
-    /// Keep editing.
-    Cancel,
-}
+use super::{Panel, ViewContext};
+use crate::app::command::Command;
 
-/// Asks whether to save `name`'s changes before closing; returns the answer once given.
-pub fn unsaved_changes_modal(ctx: &egui::Context, name: &str) -> Option<CloseAnswer> {
+/// A modal question `id` of `width` points: `body`, then one button per answer (its command's
+/// label); closing it otherwise (Escape, a click outside) answers `dismissed`.
+fn question(
+    ctx: &egui::Context,
+    (id, width): (&str, f32),
+    body: impl FnOnce(&mut Ui),
+    answers: [Command; 3],
+    dismissed: Command,
+) -> Option<Command> {
     let mut answer = None;
-    let modal = egui::Modal::new(egui::Id::unique("ossa.unsaved_changes")).show(ctx, |ui| {
-        ui.set_width(360.0);
-        ui.heading("Unsaved changes");
-        ui.label(format!("Save the changes to \"{name}\" before closing?"));
+    let modal = egui::Modal::new(egui::Id::unique(id)).show(ctx, |ui| {
+        ui.set_width(width);
+        body(ui);
         ui.add_space(8.0);
         ui.horizontal(|ui| {
-            if ui.button("Save").clicked() {
-                answer = Some(CloseAnswer::Save);
-            }
-            if ui.button("Don't save").clicked() {
-                answer = Some(CloseAnswer::Discard);
-            }
-            if ui.button("Cancel").clicked() {
-                answer = Some(CloseAnswer::Cancel);
+            for command in answers {
+                if ui.button(command.label()).clicked() {
+                    answer = Some(command);
+                }
             }
         });
     });
     if modal.should_close() && answer.is_none() {
-        answer = Some(CloseAnswer::Cancel);
+        answer = Some(dismissed);
     }
     answer
 }
 
-/// The answer to "recover autosaved work?".
-#[derive(Copy, Clone, Debug, PartialEq, Eq)]
-pub enum RecoverAnswer {
-    /// Load the autosaved document.
-    Recover,
-    /// Delete it.
-    Discard,
-    /// Decide later (the file stays; asked again next start).
-    Later,
+/// Asks whether to save the document's changes before closing (shown while the app asks).
+#[derive(Copy, Clone, Debug, Default)]
+pub struct UnsavedChangesModal;
+
+impl Panel for UnsavedChangesModal {
+    fn ui(&mut self, ui: &mut Ui, view: &ViewContext, out: &mut Vec<Command>) {
+        let name = &view.document.name;
+        let body = |ui: &mut Ui| {
+            ui.heading("Unsaved changes");
+            ui.label(format!("Save the changes to \"{name}\" before closing?"));
+        };
+        let answers = [
+            Command::SaveAndClose,
+            Command::CloseWithoutSaving,
+            Command::CancelClose,
+        ];
+        out.extend(question(
+            ui.ctx(),
+            ("ossa.unsaved_changes", 360.0),
+            body,
+            answers,
+            Command::CancelClose,
+        ));
+    }
 }
 
 /// Offers to recover the autosaved document `name` (saved from `file`, written `age` ago).
-pub fn recover_modal(
-    ctx: &egui::Context,
-    name: &str,
-    file: Option<&std::path::Path>,
-    age: Option<&str>,
-) -> Option<RecoverAnswer> {
-    let mut answer = None;
-    let modal = egui::Modal::new(egui::Id::unique("ossa.recover")).show(ctx, |ui| {
-        ui.set_width(400.0);
-        ui.heading("Recover unsaved work?");
-        ui.label("The last session ended without saving. An autosave of its document was found:");
-        ui.label(RichText::new(name).strong());
-        if let Some(file) = file {
-            ui.label(RichText::new(format!("from {}", file.display())).weak());
-        }
-        if let Some(age) = age {
-            ui.label(RichText::new(format!("autosaved {age}")).weak());
-        }
-        ui.add_space(8.0);
-        ui.horizontal(|ui| {
-            if ui.button("Recover").clicked() {
-                answer = Some(RecoverAnswer::Recover);
+#[derive(Clone, Debug, Default)]
+pub struct RecoverModal {
+    /// The autosaved document's name.
+    pub name: String,
+    /// The file it was being edited from, if any.
+    pub file: Option<std::path::PathBuf>,
+    /// How long ago it was written (`"3 minutes ago"`), if known.
+    pub age: Option<String>,
+}
+
+impl Panel for RecoverModal {
+    fn ui(&mut self, ui: &mut Ui, _view: &ViewContext, out: &mut Vec<Command>) {
+        let body = |ui: &mut Ui| {
+            ui.heading("Recover unsaved work?");
+            ui.label(
+                "The last session ended without saving. An autosave of its document was found:",
+            );
+            ui.label(RichText::new(&self.name).strong());
+            if let Some(file) = &self.file {
+                ui.label(RichText::new(format!("from {}", file.display())).weak());
             }
-            if ui.button("Discard").clicked() {
-                answer = Some(RecoverAnswer::Discard);
+            if let Some(age) = &self.age {
+                ui.label(RichText::new(format!("autosaved {age}")).weak());
             }
-            if ui.button("Later").clicked() {
-                answer = Some(RecoverAnswer::Later);
-            }
-        });
-    });
-    if modal.should_close() && answer.is_none() {
-        answer = Some(RecoverAnswer::Later);
+        };
+        let answers = [
+            Command::Recover,
+            Command::DiscardRecovery,
+            Command::RecoverLater,
+        ];
+        out.extend(question(
+            ui.ctx(),
+            ("ossa.recover", 400.0),
+            body,
+            answers,
+            Command::RecoverLater,
+        ));
     }
-    answer
 }

@@ -172,35 +172,7 @@ pub fn dof_row(
             return;
         }
 
-        let refused: RefCell<Option<String>> = RefCell::new(None);
-        let mut field_value = shown;
-        let field = put(
-            ui,
-            field_rect,
-            field_id,
-            egui::DragValue::new(&mut field_value)
-                .speed(view.speed)
-                .suffix(view.unit)
-                .fixed_decimals(view.decimals)
-                .update_while_editing(false)
-                .custom_parser(|text| match parse_number(text) {
-                    Some(v) if v.is_finite() => Some(v),
-                    _ => {
-                        *refused.borrow_mut() = Some(text.to_string());
-                        None
-                    }
-                }),
-        );
-        ui.ctx()
-            .accesskit_node_builder(field.id, |node| node.set_label(format!("{name} value")));
-        if field.drag_started() {
-            out.began_drag = true;
-        }
-        if field.changed() && field_value != shown && field_value.is_finite() {
-            out.value = Some(field_value / view.scale);
-        }
-        out.refused = refused.into_inner();
-
+        value_field(ui, field_rect, field_id, name, shown, view, &mut out);
         let reset = put(
             ui,
             button_rect,
@@ -218,6 +190,47 @@ pub fn dof_row(
         out.reset |= reset.clicked();
     });
     out
+}
+
+/// The numeric field of coordinate `name` in `rect` (display value `shown`); records a new value,
+/// a drag start or a refused text in `out`.
+fn value_field(
+    ui: &mut Ui,
+    rect: Rect,
+    id: egui::Id,
+    name: &str,
+    shown: f64,
+    view: &DofView,
+    out: &mut RowOutput,
+) {
+    let refused: RefCell<Option<String>> = RefCell::new(None);
+    let mut field_value = shown;
+    let field = put(
+        ui,
+        rect,
+        id,
+        egui::DragValue::new(&mut field_value)
+            .speed(view.speed)
+            .suffix(view.unit)
+            .fixed_decimals(view.decimals)
+            .update_while_editing(false)
+            .custom_parser(|text| match parse_number(text) {
+                Some(v) if v.is_finite() => Some(v),
+                _ => {
+                    *refused.borrow_mut() = Some(text.to_string());
+                    None
+                }
+            }),
+    );
+    ui.ctx()
+        .accesskit_node_builder(field.id, |node| node.set_label(format!("{name} value")));
+    if field.drag_started() {
+        out.began_drag = true;
+    }
+    if field.changed() && field_value != shown && field_value.is_finite() {
+        out.value = Some(field_value / view.scale);
+    }
+    out.refused = refused.into_inner();
 }
 
 /// Adds `widget` filling `rect` in a child ui that never grows its parent (a widget wider than
@@ -306,26 +319,17 @@ fn limit_slider(ui: &mut Ui, name: &str, shown: f64, view: &DofView, rect: Rect)
     let rounding = thickness / 2.0;
     painter.rect_filled(band, rounding, ui.visuals().widgets.inactive.bg_fill);
     if let Some(limit) = &view.limit {
-        let (a, b) = (x_of(*limit.start()), x_of(*limit.end()));
         let dim = if ui.is_enabled() {
             OUT_OF_LIMITS
         } else {
             OUT_OF_LIMITS.gamma_multiply(0.5)
         };
-        if a > band.left() {
-            painter.rect_filled(
-                Rect::from_min_max(band.min, pos2(a, band.max.y)),
-                rounding,
-                dim,
-            );
-        }
-        if b < band.right() {
-            painter.rect_filled(
-                Rect::from_min_max(pos2(b, band.min.y), band.max),
-                rounding,
-                dim,
-            );
-        }
+        paint_outside(
+            &painter,
+            band,
+            [x_of(*limit.start()), x_of(*limit.end())],
+            dim,
+        );
     }
     // The displacement from rest, filled in the accent color.
     let (rest_x, value_x) = (x_of(view.rest), x_of(shown));
@@ -358,6 +362,26 @@ fn limit_slider(ui: &mut Ui, name: &str, shown: f64, view: &DofView, rect: Rect)
         );
     }
     response
+}
+
+/// Tints the parts of the rail `band` left of `limits[0]` and right of `limits[1]` (screen x).
+fn paint_outside(painter: &egui::Painter, band: Rect, limits: [f32; 2], color: Color32) {
+    let rounding = band.height() / 2.0;
+    let [a, b] = limits;
+    if a > band.left() {
+        painter.rect_filled(
+            Rect::from_min_max(band.min, pos2(a, band.max.y)),
+            rounding,
+            color,
+        );
+    }
+    if b < band.right() {
+        painter.rect_filled(
+            Rect::from_min_max(pos2(b, band.min.y), band.max),
+            rounding,
+            color,
+        );
+    }
 }
 
 #[cfg(test)]

@@ -3,23 +3,33 @@
 
 use eframe::egui::{self, RichText, Ui};
 
-use super::View;
-use crate::app::action::Action;
+use super::{Panel, ViewContext};
+use crate::app::command::Command;
 use crate::app::viewport::ik_drag::{IkOptions, IkReadout};
-use crate::model::edit::EditCommand;
 use crate::model::ik::Solver;
 
-/// Draws the panel. `dragging` is the bone being dragged by IK, `chain_total` the joints its whole
-/// chain has; a click on the pin button pushes `TogglePin` for the selection.
-pub fn ik_panel(
-    ui: &mut Ui,
-    options: &mut IkOptions,
-    readout: Option<&IkReadout>,
-    dragging: Option<usize>,
-    chain_total: usize,
-    view: &View,
-    actions: &mut Vec<Action>,
-) {
+/// The IK panel over the viewport's IK state (made by
+/// [`ViewportState::ik_panel`](crate::app::viewport::ViewportState::ik_panel)).
+pub struct IkPanel<'a> {
+    /// The IK settings of viewport drags (persisted with the viewport's options).
+    pub options: &'a mut IkOptions,
+    /// What the last solve did.
+    pub readout: Option<&'a IkReadout>,
+    /// The bone being dragged by IK, if any.
+    pub dragging: Option<usize>,
+    /// The joints the dragged bone's whole chain has.
+    pub chain_total: usize,
+}
+
+impl Panel for IkPanel<'_> {
+    fn ui(&mut self, ui: &mut Ui, view: &ViewContext, out: &mut Vec<Command>) {
+        ik_panel(ui, self, view, out);
+    }
+}
+
+/// Draws the panel; a click on the pin button pushes [`Command::TogglePin`].
+fn ik_panel(ui: &mut Ui, panel: &mut IkPanel, view: &ViewContext, out: &mut Vec<Command>) {
+    let options = &mut *panel.options;
     egui::CollapsingHeader::new(RichText::new("IK").strong()).id_salt("ossa.ik_panel").default_open(true).show(ui, |ui| {
         egui::Grid::new("ossa.ik_grid").num_columns(2).spacing([8.0, 4.0]).show(ui, |ui| {
             ui.label("Solver");
@@ -76,20 +86,20 @@ pub fn ik_panel(
             ui.end_row();
         });
         ui.horizontal(|ui| {
-            let selected = view.selection.filter(|&b| b < view.doc.skeleton.len());
-            let pinned = selected.is_some_and(|b| view.doc.pins.contains(&b));
+            let selected = view.selection.filter(|&b| b < view.document.skeleton.len());
+            let pinned = selected.is_some_and(|b| view.document.pins.contains(&b));
             let text = if pinned { "Unpin selected" } else { "Pin selected" };
             if ui.add_enabled(selected.is_some(), egui::Button::new(text)).on_hover_text("IK holds pinned bones in place (P)").clicked()
-                && let Some(bone) = selected
+                && selected.is_some()
             {
-                actions.push(Action::Edit(EditCommand::TogglePin { bone }));
+                out.push(Command::TogglePin);
             }
-            ui.label(RichText::new(format!("{} pinned", view.doc.pins.len())).weak());
+            ui.label(RichText::new(format!("{} pinned", view.document.pins.len())).weak());
         });
         if ui.button("Reset IK settings").clicked() {
             *options = IkOptions::default();
         }
-        readout_rows(ui, readout, dragging, chain_total, view);
+        readout_rows(ui, panel.readout, panel.dragging, panel.chain_total, view);
     });
 }
 
@@ -99,7 +109,7 @@ fn readout_rows(
     readout: Option<&IkReadout>,
     dragging: Option<usize>,
     chain_total: usize,
-    view: &View,
+    view: &ViewContext,
 ) {
     let Some(r) = readout else {
         ui.add(
@@ -109,7 +119,7 @@ fn readout_rows(
         return;
     };
     let name = view
-        .doc
+        .document
         .skeleton
         .bones()
         .get(r.bone)

@@ -1,12 +1,19 @@
-//! The editor's panels, one per file. Each draws from read-only state and pushes
-//! [`Action`](super::action::Action)s; none of them changes the document.
+//! The editor's panels, one per file, all with one contract: [`Panel::ui`] draws from a read-only
+//! [`ViewContext`] and pushes [`Command`]s into one sink; a panel's own state (scroll positions,
+//! filters, open windows) lives in its struct. None of them changes the document: the app handles
+//! the commands after every panel has drawn.
+//!
+//! The viewport ([`crate::app::viewport::ViewportState`]) and the animation editors
+//! ([`animation::AnimationPanels`]: timeline, curve editor, dope sheet) follow the same contract.
 
+pub mod animation;
 pub mod bone_group;
 pub mod bone_tree;
 pub mod chart_select;
 pub mod coordinates;
 pub mod dialogs;
 pub mod dof_slider;
+pub mod dope_sheet;
 pub mod gimbal;
 pub mod ik_panel;
 pub mod menu_bar;
@@ -15,20 +22,85 @@ pub mod paste_pose;
 pub mod path_prompt;
 pub mod shortcuts_help;
 pub mod status_bar;
+pub mod timeline;
 
+use eframe::egui;
+use glam::Affine3A;
+
+use super::command::{Command, CommandContext};
+use super::state::Preferences;
 use crate::model::document::Document;
+use crate::model::edit::Editor;
 
-/// What every panel may read this frame.
-#[derive(Copy, Clone, Debug)]
-pub struct View<'a> {
-    /// The document (read-only; changes go through actions).
-    pub doc: &'a Document,
+/// The one contract of the editor's panels.
+pub trait Panel {
+    /// Draws the panel into `ui` from `view`; what the user asks for goes into `out`.
+    fn ui(&mut self, ui: &mut egui::Ui, view: &ViewContext, out: &mut Vec<Command>);
+}
+
+/// What every panel reads each frame (everything read-only; changes go back as commands).
+#[derive(Copy, Clone)]
+pub struct ViewContext<'a> {
+    /// The document, its file and its history.
+    pub editor: &'a Editor,
+    /// The document (`editor.document()`).
+    pub document: &'a Document,
+    /// World transforms of the bones for the current pose (FK, computed by the app).
+    pub world_from_bone: &'a [Affine3A],
     /// The selected bone.
     pub selection: Option<usize>,
-    /// Whether edits clamp to joint limits.
-    pub enforce_limits: bool,
+    /// Grows whenever the document changes (for caches).
+    pub revision: u64,
+    /// Grows whenever the skeleton or the meshes may have changed (for caches of those).
+    pub rig_revision: u64,
     /// A length that sets the span of unlimited translation sliders (the rig's extent).
     pub rig_size: f64,
+    /// The preferences (panel visibility, joint limits, recent files).
+    pub prefs: &'a Preferences,
+    /// Smoothed CPU milliseconds per frame, once measured.
+    pub frame_ms: Option<f64>,
+    /// The selection changed: the bone tree and the coordinates panel scroll to it.
+    pub scroll_to_selection: bool,
+    /// The GPU for the viewport (`None`: headless or another backend; a fallback is drawn).
+    pub render_state: Option<&'a eframe::egui_wgpu::RenderState>,
+}
+
+impl<'a> ViewContext<'a> {
+    /// The view of `editor`'s document at the bone transforms `world_from_bone`, nothing
+    /// selected, no GPU.
+    pub fn new(
+        editor: &'a Editor,
+        prefs: &'a Preferences,
+        world_from_bone: &'a [Affine3A],
+    ) -> ViewContext<'a> {
+        ViewContext {
+            editor,
+            document: editor.document(),
+            world_from_bone,
+            selection: None,
+            revision: editor.revision(),
+            rig_revision: 0,
+            rig_size: 1.0,
+            prefs,
+            frame_ms: None,
+            scroll_to_selection: false,
+            render_state: None,
+        }
+    }
+
+    /// Whether edits clamp to joint limits.
+    pub fn enforce_limits(&self) -> bool {
+        self.prefs.enforce_limits
+    }
+
+    /// What decides which commands are enabled.
+    pub fn commands(&self) -> CommandContext {
+        CommandContext {
+            can_undo: self.editor.undo_len() > 0,
+            can_redo: self.editor.redo_len() > 0,
+            has_selection: self.selection.is_some(),
+        }
+    }
 }
 
 /// Whether `haystack` contains `needle`, ignoring ASCII case (no allocation).

@@ -5,6 +5,9 @@ use eframe::egui;
 
 use eframe::egui::{Align2, Color32, RichText};
 
+use super::{Panel, ViewContext};
+use crate::app::command::Command;
+
 /// How serious a notification is; decides its color and how long it stays.
 #[derive(Copy, Clone, Debug, PartialEq, Eq)]
 pub enum Level {
@@ -129,6 +132,12 @@ impl Notifications {
         if let Some(i) = dismissed {
             self.items.remove(i);
         }
+    }
+}
+
+impl Panel for Notifications {
+    fn ui(&mut self, ui: &mut egui::Ui, _view: &ViewContext, _out: &mut Vec<Command>) {
+        self.show(ui.ctx());
     }
 }
 

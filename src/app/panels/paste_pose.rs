@@ -3,10 +3,24 @@
 
 use eframe::egui;
 
-use crate::app::action::Action;
+use super::{Panel, ViewContext};
+use crate::app::command::Command;
 
-/// Shows the window while `text` is `Some`; returns the paste action when the user applies it.
-pub fn paste_pose_window(ctx: &egui::Context, text: &mut Option<String>) -> Option<Action> {
+/// The paste-pose window's state: its text while it is open.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct PastePoseWindow {
+    /// The text box's contents; `None` while the window is closed.
+    pub text: Option<String>,
+}
+
+impl Panel for PastePoseWindow {
+    fn ui(&mut self, ui: &mut egui::Ui, _view: &ViewContext, out: &mut Vec<Command>) {
+        out.extend(paste_pose_window(ui.ctx(), &mut self.text));
+    }
+}
+
+/// Shows the window while `text` is `Some`; returns the paste command when the user applies it.
+fn paste_pose_window(ctx: &egui::Context, text: &mut Option<String>) -> Option<Command> {
     let buffer = text.as_mut()?;
     let mut action = None;
     let mut close = false;
@@ -31,7 +45,7 @@ pub fn paste_pose_window(ctx: &egui::Context, text: &mut Option<String>) -> Opti
                     .add_enabled(!buffer.trim().is_empty(), egui::Button::new("Apply"))
                     .clicked()
                 {
-                    action = Some(Action::PastePose(buffer.clone()));
+                    action = Some(Command::PastePose(buffer.clone()));
                     close = true;
                 }
                 if ui.button("Cancel").clicked() {

@@ -7,7 +7,8 @@ use std::path::PathBuf;
 
 use egui::RichText;
 
-use crate::app::action::Action;
+use super::{Panel, ViewContext};
+use crate::app::command::Command;
 use crate::model::rigs::BUILTIN_RIGS;
 
 /// What the path is for.
@@ -43,13 +44,30 @@ impl PathPrompt {
     }
 }
 
-/// Shows the prompt; returns the action to take once the user confirms, and clears `prompt` when
-/// the window is done.
-pub fn path_prompt_window(
+/// The path field window's state: the prompt while it is open.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct PathPromptWindow {
+    /// The open prompt, if any.
+    pub prompt: Option<PathPrompt>,
+}
+
+impl Panel for PathPromptWindow {
+    fn ui(&mut self, ui: &mut egui::Ui, view: &ViewContext, out: &mut Vec<Command>) {
+        out.extend(path_prompt_window(
+            ui.ctx(),
+            &mut self.prompt,
+            &view.prefs.recent_files,
+        ));
+    }
+}
+
+/// Shows the prompt; returns the command to run once the user confirms, and clears `prompt`
+/// when the window is done.
+fn path_prompt_window(
     ctx: &egui::Context,
     prompt: &mut Option<PathPrompt>,
     recent: &[String],
-) -> Option<Action> {
+) -> Option<Command> {
     let p = prompt.as_mut()?;
     let (title, verb) = match p.purpose {
         PathPurpose::Open => ("Open file", "Open"),
@@ -81,9 +99,9 @@ pub fn path_prompt_window(
                 if ui.add_enabled(valid, egui::Button::new(verb)).clicked() || (entered && valid) {
                     let path = p.text.trim().to_string();
                     action = Some(match p.purpose {
-                        PathPurpose::Open => Action::Open(path),
-                        PathPurpose::SaveAs => Action::SaveAs(PathBuf::from(path)),
-                        PathPurpose::Export => Action::Export(PathBuf::from(path)),
+                        PathPurpose::Open => Command::Open(path),
+                        PathPurpose::SaveAs => Command::SaveAs(PathBuf::from(path)),
+                        PathPurpose::Export => Command::Export(PathBuf::from(path)),
                     });
                     close = true;
                 }
@@ -97,7 +115,7 @@ pub fn path_prompt_window(
                     ui.label("Recent files");
                     for file in recent {
                         if ui.selectable_label(false, file).clicked() {
-                            action = Some(Action::Open(file.clone()));
+                            action = Some(Command::Open(file.clone()));
                             close = true;
                         }
                     }
@@ -107,7 +125,7 @@ pub fn path_prompt_window(
                     ui.label("Built-in rigs:");
                     for rig in BUILTIN_RIGS {
                         if ui.small_button(*rig).clicked() {
-                            action = Some(Action::Open(format!("builtin:{rig}")));
+                            action = Some(Command::Open(format!("builtin:{rig}")));
                             close = true;
                         }
                     }

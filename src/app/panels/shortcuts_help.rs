@@ -2,33 +2,44 @@
 
 use eframe::egui;
 
-use crate::app::shortcuts::{Handler, SHORTCUTS};
+use super::{Panel, ViewContext};
+use crate::app::command::Command;
+use crate::app::shortcuts::{SHORTCUTS, Section};
 
-/// Shows the window while `open` is true (its close button clears it).
-pub fn shortcuts_window(ctx: &egui::Context, open: &mut bool) {
-    egui::Window::new("Keyboard shortcuts")
-        .open(open)
-        .resizable(false)
-        .collapsible(false)
-        .show(ctx, |ui| {
-            for (handler, title) in [
-                (Handler::App, "Editor"),
-                (Handler::Viewport, "Viewport"),
-                (Handler::Timeline, "Timeline"),
-            ] {
-                ui.strong(title);
-                egui::Grid::new(("ossa.shortcuts", title))
-                    .num_columns(2)
-                    .striped(true)
-                    .spacing([24.0, 4.0])
-                    .show(ui, |ui| {
-                        for s in SHORTCUTS.iter().filter(|s| s.handler == handler) {
-                            ui.label(egui::RichText::new(s.text(ctx)).monospace());
-                            ui.label(s.description);
-                            ui.end_row();
-                        }
-                    });
-                ui.add_space(8.0);
-            }
-        });
+/// The keyboard shortcuts window's state.
+#[derive(Copy, Clone, Debug, Default, PartialEq, Eq)]
+pub struct ShortcutsHelp {
+    /// Whether the window is open (its close button clears it).
+    pub open: bool,
+}
+
+impl Panel for ShortcutsHelp {
+    fn ui(&mut self, ui: &mut egui::Ui, _view: &ViewContext, _out: &mut Vec<Command>) {
+        let ctx = ui.ctx().clone();
+        egui::Window::new("Keyboard shortcuts")
+            .open(&mut self.open)
+            .resizable(false)
+            .collapsible(false)
+            .show(&ctx, |ui| {
+                for (section, title) in [
+                    (Section::Editor, "Editor"),
+                    (Section::Viewport, "Viewport"),
+                    (Section::Timeline, "Timeline"),
+                ] {
+                    ui.strong(title);
+                    egui::Grid::new(("ossa.shortcuts", title))
+                        .num_columns(2)
+                        .striped(true)
+                        .spacing([24.0, 4.0])
+                        .show(ui, |ui| {
+                            for s in SHORTCUTS.iter().filter(|s| s.section == section) {
+                                ui.label(egui::RichText::new(s.text(&ctx)).monospace());
+                                ui.label(s.description());
+                                ui.end_row();
+                            }
+                        });
+                    ui.add_space(8.0);
+                }
+            });
+    }
 }

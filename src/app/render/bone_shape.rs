@@ -41,11 +41,6 @@ impl OctahedronCorners {
         }
         edges
     }
-
-    /// The centroid of the shape (used to orient normals outward).
-    pub fn centroid(&self) -> Vec3 {
-        (self.head + self.tail + self.waist.iter().copied().sum::<Vec3>()) / 6.0
-    }
 }
 
 /// Corners of the bone from `head` to `tail`, both given in the bone's coordinates.

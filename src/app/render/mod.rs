@@ -30,7 +30,7 @@ pub mod view;
 pub use controls::camera_controls;
 pub use lines::{ArcShape, LineList};
 pub use mesh::{MeshDisplay, MeshGpu, MeshGpuError};
-pub use renderer::ViewportRenderer;
+pub use renderer::{RenderFrame, ViewportRenderer};
 pub use scene::SceneDraw;
 pub use solids::SolidList;
 pub use target::TargetFormats;

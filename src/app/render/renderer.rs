@@ -69,6 +69,21 @@ impl UploadedList {
     }
 }
 
+/// What one frame renders, and at which size.
+#[derive(Copy, Clone)]
+pub struct RenderFrame<'a> {
+    /// The target's size in physical pixels.
+    pub size_px: [u32; 2],
+    /// Physical pixels per egui point (line widths are given in points).
+    pub pixels_per_point: f32,
+    /// The camera.
+    pub camera: &'a Camera,
+    /// The frame's draw lists.
+    pub scene: &'a SceneDraw,
+    /// The skinned meshes to draw (already uploaded).
+    pub meshes: &'a [&'a MeshGpu],
+}
+
 /// Owns the pipelines, the offscreen target and the per-frame GPU buffers of one viewport.
 pub struct ViewportRenderer {
     /// Background and lighting.
@@ -183,19 +198,21 @@ impl ViewportRenderer {
         self.target_generation
     }
 
-    /// Renders one frame of `size_px` physical pixels and submits it. Buffers grow only when a
-    /// list outgrows them; the target is recreated only when the size changes.
-    #[allow(clippy::too_many_arguments)] // each argument is a distinct input of the frame
+    /// Renders `frame` and submits it. Buffers grow only when a list outgrows them; the target
+    /// is recreated only when the size changes.
     pub fn render(
         &mut self,
         device: &wgpu::Device,
         queue: &wgpu::Queue,
-        size_px: [u32; 2],
-        pixels_per_point: f32,
-        camera: &Camera,
-        scene: &SceneDraw,
-        meshes: &[&MeshGpu],
+        frame: &RenderFrame,
     ) -> wgpu::SubmissionIndex {
+        let RenderFrame {
+            size_px,
+            pixels_per_point,
+            camera,
+            scene,
+            meshes,
+        } = *frame;
         self.ensure_target(device, size_px);
         let flags = if self.formats.shader_encodes_srgb() {
             FLAG_ENCODE_SRGB

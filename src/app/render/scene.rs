@@ -27,9 +27,4 @@ impl SceneDraw {
         self.solids.clear();
         self.overlay_solids.clear();
     }
-
-    /// True when there is no overlay to draw.
-    pub fn overlay_is_empty(&self) -> bool {
-        self.overlay_lines.is_empty() && self.overlay_solids.is_empty()
-    }
 }

@@ -16,6 +16,26 @@ use super::vertex::Rgba;
 /// Environment variable that turns a missing adapter from a skip into a failure.
 pub const REQUIRE_GPU_ENV: &str = "OSSA_REQUIRE_GPU";
 
+/// Why a GPU helper failed.
+#[derive(Debug, thiserror::Error)]
+pub enum GpuTestError {
+    /// No adapter or device could be made.
+    #[error("{0}")]
+    Setup(#[from] egui_wgpu::WgpuError),
+    /// Waiting for the GPU failed.
+    #[error("poll: {0}")]
+    Poll(#[from] wgpu::PollError),
+    /// The read-back buffer's mapping did not answer in time.
+    #[error("map: {0}")]
+    MapTimeout(#[from] std::sync::mpsc::RecvTimeoutError),
+    /// The read-back buffer could not be mapped.
+    #[error("map: {0}")]
+    Map(#[from] wgpu::BufferAsyncError),
+    /// The mapped range could not be read.
+    #[error("mapped range: {0}")]
+    MappedRange(#[from] wgpu::MapRangeError),
+}
+
 /// How long a test waits for the GPU before giving up.
 const WAIT_TIMEOUT: Duration = Duration::from_secs(30);
 
@@ -38,7 +58,7 @@ pub fn test_gpu() -> Option<egui_wgpu::RenderState> {
 }
 
 /// The render state, or why it could not be made.
-fn create_render_state() -> Result<egui_wgpu::RenderState, String> {
+fn create_render_state() -> Result<egui_wgpu::RenderState, GpuTestError> {
     let mut setup = egui_wgpu::WgpuSetupCreateNew::without_display_handle();
     setup
         .instance_descriptor
@@ -78,7 +98,7 @@ fn create_render_state() -> Result<egui_wgpu::RenderState, String> {
         None,
         egui_wgpu::RendererOptions::PREDICTABLE,
     ))
-    .map_err(|error| error.to_string())
+    .map_err(GpuTestError::from)
 }
 
 /// Copies a whole `Rgba8Unorm`-sized (4 bytes per texel) texture into tightly packed rows.
@@ -86,7 +106,7 @@ pub fn read_texture_rgba8(
     device: &wgpu::Device,
     queue: &wgpu::Queue,
     texture: &wgpu::Texture,
-) -> Result<Vec<[u8; 4]>, String> {
+) -> Result<Vec<[u8; 4]>, GpuTestError> {
     let (width, height) = (texture.width(), texture.height());
     let unpadded = width * 4;
     let padded =
@@ -121,20 +141,12 @@ pub fn read_texture_rgba8(
     buffer
         .slice(..)
         .map_async(wgpu::MapMode::Read, move |result| drop(sender.send(result)));
-    device
-        .poll(wgpu::PollType::Wait {
-            submission_index: Some(submission),
-            timeout: Some(WAIT_TIMEOUT),
-        })
-        .map_err(|error| format!("poll: {error}"))?;
-    receiver
-        .recv_timeout(WAIT_TIMEOUT)
-        .map_err(|error| format!("map: {error}"))?
-        .map_err(|error| format!("map: {error}"))?;
-    let mapped = buffer
-        .slice(..)
-        .get_mapped_range()
-        .map_err(|error| format!("mapped range: {error}"))?;
+    device.poll(wgpu::PollType::Wait {
+        submission_index: Some(submission),
+        timeout: Some(WAIT_TIMEOUT),
+    })?;
+    receiver.recv_timeout(WAIT_TIMEOUT)??;
+    let mapped = buffer.slice(..).get_mapped_range()?;
     let pixels = mapped
         .chunks_exact(padded as usize)
         .flat_map(|row| {
@@ -147,14 +159,12 @@ pub fn read_texture_rgba8(
 }
 
 /// Waits for the device to finish all submitted work.
-pub fn wait_idle(device: &wgpu::Device) -> Result<(), String> {
-    device
-        .poll(wgpu::PollType::Wait {
-            submission_index: None,
-            timeout: Some(WAIT_TIMEOUT),
-        })
-        .map(drop)
-        .map_err(|error| format!("poll: {error}"))
+pub fn wait_idle(device: &wgpu::Device) -> Result<(), GpuTestError> {
+    device.poll(wgpu::PollType::Wait {
+        submission_index: None,
+        timeout: Some(WAIT_TIMEOUT),
+    })?;
+    Ok(())
 }
 
 /// What `fs_solid` (shaders/solids.wgsl) writes for a surface point: a CPU reference for tests.

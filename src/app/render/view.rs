@@ -8,7 +8,7 @@ use glam::Vec2;
 use crate::app::camera::{Camera, ViewportRect};
 
 use super::mesh::MeshGpu;
-use super::renderer::ViewportRenderer;
+use super::renderer::{RenderFrame, ViewportRenderer};
 use super::scene::SceneDraw;
 
 /// Renders the scene at the size of the available space and paints it there.
@@ -32,15 +32,14 @@ pub fn show(
     if size_px.contains(&0) || !ui.is_rect_visible(rect) {
         return response;
     }
-    renderer.render(
-        &render_state.device,
-        &render_state.queue,
+    let frame = RenderFrame {
         size_px,
         pixels_per_point,
         camera,
         scene,
         meshes,
-    );
+    };
+    renderer.render(&render_state.device, &render_state.queue, &frame);
     if let Some(texture_id) = renderer.egui_texture_id(render_state) {
         let uv = egui::Rect::from_min_max(egui::pos2(0.0, 0.0), egui::pos2(1.0, 1.0));
         ui.painter()
@@ -86,12 +85,5 @@ impl ViewportRenderer {
         };
         self.egui_texture = Some((id, generation));
         Some(id)
-    }
-
-    /// Unregisters the egui texture (call before dropping a renderer whose egui renderer lives on).
-    pub fn release_egui_texture(&mut self, render_state: &egui_wgpu::RenderState) {
-        if let Some((id, _)) = self.egui_texture.take() {
-            render_state.renderer.write().free_texture(&id);
-        }
     }
 }

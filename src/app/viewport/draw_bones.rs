@@ -9,7 +9,8 @@ use super::pick::{is_point_bone, joint_radius};
 use crate::app::render::vertex::Rgba;
 use crate::app::render::{ArcShape, LineList, SceneDraw, SolidList, palette};
 use crate::model::document::Document;
-use crate::model::joint::{BallLimits, Joint};
+use crate::model::joint::{BallLimits, Joint, Limit};
+use crate::model::skeleton::Bone;
 
 /// A hovered bone body.
 pub const BONE_HOVERED: Rgba = [0.78, 0.78, 0.8, 1.0];
@@ -105,42 +106,7 @@ fn draw_joint_guides(lines: &mut LineList, doc: &Document, world_from_bone: &[Af
     match &bone.joint {
         Joint::Hinge { axis, limit } => {
             let joint = world_from_joint(skeleton, world_from_bone, &doc.pose, b);
-            let axis_world = joint
-                .transform_vector3(Vec3::from(axis.map(|a| a as f32)))
-                .normalize_or(Vec3::Y);
-            lines.wide_line(
-                head - axis_world * size * 0.5,
-                head + axis_world * size * 0.5,
-                JOINT_AXIS,
-                2.0,
-            );
-            // Angle 0 is where the tail points at θ = 0 (its direction in the joint frame).
-            let tail_at_zero = joint.transform_vector3(bone.scale * bone.tail);
-            let zero = tail_at_zero - axis_world * tail_at_zero.dot(axis_world);
-            let zero = if zero.length() > 1e-6 {
-                zero.normalize()
-            } else {
-                any_perpendicular(axis_world)
-            };
-            let radius = size * 0.45;
-            if let Some(l) = limit {
-                let arc = ArcShape {
-                    center: head,
-                    normal: axis_world,
-                    zero_direction: zero,
-                    radius,
-                    from: l.min as f32,
-                    to: l.max as f32,
-                };
-                lines.arc(&arc, JOINT_RANGE, 2.0);
-                for end in [l.min as f32, l.max as f32] {
-                    if let Some(p) = arc.point_at(end) {
-                        lines.line(head, p, JOINT_RANGE);
-                    }
-                }
-            } else {
-                lines.circle(head, axis_world, radius, JOINT_RANGE, 1.5);
-            }
+            draw_hinge_guide(lines, &joint, bone, head, size, (axis, limit.as_ref()));
         }
         Joint::Slider { axis, limit } => {
             let parent = world_from_parent(skeleton, world_from_bone, b);
@@ -178,6 +144,54 @@ fn draw_joint_guides(lines: &mut LineList, doc: &Document, world_from_bone: &[Af
             );
         }
         _ => {}
+    }
+}
+
+/// A hinge's axis through `head` and its range arc (a full circle when unlimited); `joint` is the
+/// world transform of the hinge's joint frame.
+fn draw_hinge_guide(
+    lines: &mut LineList,
+    joint: &Affine3A,
+    bone: &Bone,
+    head: Vec3,
+    size: f32,
+    (axis, limit): (&[f64; 3], Option<&Limit>),
+) {
+    let axis_world = joint
+        .transform_vector3(Vec3::from(axis.map(|a| a as f32)))
+        .normalize_or(Vec3::Y);
+    lines.wide_line(
+        head - axis_world * size * 0.5,
+        head + axis_world * size * 0.5,
+        JOINT_AXIS,
+        2.0,
+    );
+    // Angle 0 is where the tail points at θ = 0 (its direction in the joint frame).
+    let tail_at_zero = joint.transform_vector3(bone.scale * bone.tail);
+    let zero = tail_at_zero - axis_world * tail_at_zero.dot(axis_world);
+    let zero = if zero.length() > 1e-6 {
+        zero.normalize()
+    } else {
+        any_perpendicular(axis_world)
+    };
+    let radius = size * 0.45;
+    let Some(l) = limit else {
+        lines.circle(head, axis_world, radius, JOINT_RANGE, 1.5);
+        return;
+    };
+    let arc = ArcShape {
+        center: head,
+        normal: axis_world,
+        zero_direction: zero,
+        radius,
+        from: l.min as f32,
+        to: l.max as f32,
+    };
+    lines.arc(&arc, JOINT_RANGE, 2.0);
+    for end in [l.min as f32, l.max as f32] {
+        if let Some(p) = arc.point_at(end) {
+            lines.line(head, p, JOINT_RANGE);
+        }
     }
 }
 

@@ -1,51 +1,20 @@
-//! Viewport input: shortcut keys, navigation, hover, click to select, gizmo and IK drags.
+//! Viewport pointer input: navigation, hover, click to select, gizmo and IK drags. (The
+//! viewport's keys arrive as commands; see [`crate::app::keys`].)
 
 use eframe::egui::{self, PointerButton};
 use glam::Vec2;
 
 use super::gizmo::{GizmoDrag, Handle};
 use super::ik_drag::IkDrag;
-use super::{Drag, ViewportState, frame_all, frame_selected, pick};
-use crate::app::ViewContext;
-use crate::app::action::Action;
-use crate::app::camera::{StandardView, ViewportRect};
+use super::{Drag, ViewportState, pick};
+use crate::app::camera::ViewportRect;
+use crate::app::command::Command;
+use crate::app::panels::ViewContext;
 use crate::app::render;
-use crate::app::shortcuts::{self, Command, Handler};
 use crate::model::edit::EditCommand;
 
 /// Scroll distance in points that counts as one wheel notch (egui's line scroll step).
 const POINTS_PER_NOTCH: f32 = 40.0;
-
-/// Applies this frame's viewport shortcuts (views, projection, framing, pins).
-pub(super) fn keys(
-    egui_ctx: &egui::Context,
-    state: &mut ViewportState,
-    ctx: &ViewContext,
-    viewport: ViewportRect,
-    actions: &mut Vec<Action>,
-) {
-    let meshes = &state.meshes;
-    let camera = &mut state.options.camera;
-    for command in shortcuts::take_pressed(egui_ctx, Handler::Viewport) {
-        match command {
-            Command::ViewFront => camera.set_view(StandardView::Front),
-            Command::ViewBack => camera.set_view(StandardView::Back),
-            Command::ViewRight => camera.set_view(StandardView::Right),
-            Command::ViewLeft => camera.set_view(StandardView::Left),
-            Command::ViewTop => camera.set_view(StandardView::Top),
-            Command::ViewBottom => camera.set_view(StandardView::Bottom),
-            Command::ToggleProjection => camera.orthographic = !camera.orthographic,
-            Command::FrameSelected => frame_selected(camera, ctx, viewport, meshes.bounds()),
-            Command::FrameAll => frame_all(camera, ctx, viewport, meshes.bounds()),
-            Command::TogglePin => {
-                if let Some(bone) = ctx.selection {
-                    actions.push(Action::Edit(EditCommand::TogglePin { bone }));
-                }
-            }
-            _ => {}
-        }
-    }
-}
 
 /// Navigation, hover, selection and drags on the viewport's `response`.
 pub(super) fn pointer(
@@ -54,30 +23,10 @@ pub(super) fn pointer(
     state: &mut ViewportState,
     ctx: &ViewContext,
     viewport: ViewportRect,
-    actions: &mut Vec<Action>,
+    out: &mut Vec<Command>,
 ) {
     let modifiers = ui.input(|i| i.modifiers);
-    if let Some(Drag::Ik(drag)) = &mut state.drag {
-        // The wheel sets the chain length while dragging (and does not zoom).
-        let scroll = ui
-            .ctx()
-            .input_mut(|i| std::mem::take(&mut i.smooth_scroll_delta).y);
-        drag.wheel += scroll / POINTS_PER_NOTCH;
-        let steps = drag.wheel.trunc();
-        if steps != 0.0 {
-            drag.wheel -= steps;
-            let ik = &mut state.options.ik;
-            let total = state.chain_total.max(1);
-            let current = if ik.chain_length == 0 {
-                total
-            } else {
-                ik.chain_length.min(total)
-            };
-            let wanted = (current as i64 + steps as i64).clamp(1, total as i64) as usize;
-            ik.chain_length = if wanted >= total { 0 } else { wanted };
-            drag.dirty = true;
-        }
-    }
+    ik_wheel(ui, state);
     let camera = &mut state.options.camera;
     if response.dragged_by(PointerButton::Secondary) {
         let delta = response.drag_delta();
@@ -98,19 +47,7 @@ pub(super) fn pointer(
         .map(|p| Vec2::new(p.x, p.y));
 
     if state.drag.is_none() {
-        let hit = cursor.and_then(|c| {
-            state
-                .gizmo
-                .as_ref()
-                .and_then(|g| g.hit(&camera, viewport, c))
-        });
-        state.hover_handle = hit.map(|(h, _)| h);
-        state.hover = match (cursor, hit, consistent) {
-            (Some(c), None, true) => {
-                pick::pick_bone(&camera, viewport, ctx.world_from_bone, bones, c).map(|p| p.bone)
-            }
-            _ => None,
-        };
+        update_hover(state, ctx, viewport, cursor);
     }
 
     if response.drag_started_by(PointerButton::Primary) && !modifiers.alt && consistent {
@@ -119,16 +56,16 @@ pub(super) fn pointer(
             .map(|p| Vec2::new(p.x, p.y))
             .or(cursor);
         if let Some(press) = press {
-            start_drag(state, ctx, viewport, press, actions);
+            start_drag(state, ctx, viewport, press, out);
         }
     }
     if let (Some(c), true) = (cursor, response.dragged_by(PointerButton::Primary)) {
-        continue_drag(state, ctx, viewport, c, actions);
+        continue_drag(state, ctx, viewport, c, out);
     }
     if state.drag.is_some() && (response.drag_stopped() || !ui.input(|i| i.pointer.primary_down()))
     {
         state.drag = None;
-        actions.push(Action::EndGesture);
+        out.push(Command::EndGesture);
     }
     if response.clicked_by(PointerButton::Primary) && !modifiers.alt && consistent {
         let on_gizmo = cursor.is_some_and(|c| {
@@ -140,9 +77,59 @@ pub(super) fn pointer(
         if !on_gizmo {
             let picked = cursor
                 .and_then(|c| pick::pick_bone(&camera, viewport, ctx.world_from_bone, bones, c));
-            actions.push(Action::Select(picked.map(|p| p.bone)));
+            out.push(Command::Select(picked.map(|p| p.bone)));
         }
     }
+}
+
+/// While dragging by IK, the wheel sets the chain length (and does not zoom).
+fn ik_wheel(ui: &egui::Ui, state: &mut ViewportState) {
+    let Some(Drag::Ik(drag)) = &mut state.drag else {
+        return;
+    };
+    let scroll = ui
+        .ctx()
+        .input_mut(|i| std::mem::take(&mut i.smooth_scroll_delta).y);
+    drag.wheel += scroll / POINTS_PER_NOTCH;
+    let steps = drag.wheel.trunc();
+    if steps != 0.0 {
+        drag.wheel -= steps;
+        let ik = &mut state.options.ik;
+        let total = state.chain_total.max(1);
+        let current = if ik.chain_length == 0 {
+            total
+        } else {
+            ik.chain_length.min(total)
+        };
+        let wanted = (current as i64 + steps as i64).clamp(1, total as i64) as usize;
+        ik.chain_length = if wanted >= total { 0 } else { wanted };
+        drag.dirty = true;
+    }
+}
+
+/// The gizmo handle or bone under `cursor`.
+fn update_hover(
+    state: &mut ViewportState,
+    ctx: &ViewContext,
+    viewport: ViewportRect,
+    cursor: Option<Vec2>,
+) {
+    let camera = state.options.camera;
+    let bones = ctx.document.skeleton.bones();
+    let consistent = ctx.world_from_bone.len() == bones.len();
+    let hit = cursor.and_then(|c| {
+        state
+            .gizmo
+            .as_ref()
+            .and_then(|g| g.hit(&camera, viewport, c))
+    });
+    state.hover_handle = hit.map(|(h, _)| h);
+    state.hover = match (cursor, hit, consistent) {
+        (Some(c), None, true) => {
+            pick::pick_bone(&camera, viewport, ctx.world_from_bone, bones, c).map(|p| p.bone)
+        }
+        _ => None,
+    };
 }
 
 /// Begins a gizmo drag (on a handle of the selection's gizmo) or an IK drag (on a bone).
@@ -151,7 +138,7 @@ fn start_drag(
     ctx: &ViewContext,
     viewport: ViewportRect,
     press: Vec2,
-    actions: &mut Vec<Action>,
+    out: &mut Vec<Command>,
 ) {
     let camera = state.options.camera;
     let doc = ctx.document;
@@ -164,7 +151,7 @@ fn start_drag(
         } else {
             "Rotate"
         };
-        actions.push(Action::BeginGesture(format!(
+        out.push(Command::BeginGesture(format!(
             "{verb} {}",
             doc.skeleton.bones()[g.bone].name
         )));
@@ -187,9 +174,9 @@ fn start_drag(
         return;
     };
     if ctx.selection != Some(picked.bone) {
-        actions.push(Action::Select(Some(picked.bone)));
+        out.push(Command::Select(Some(picked.bone)));
     }
-    actions.push(Action::BeginGesture(format!(
+    out.push(Command::BeginGesture(format!(
         "IK drag {}",
         doc.skeleton.bones()[picked.bone].name
     )));
@@ -219,7 +206,7 @@ fn continue_drag(
     ctx: &ViewContext,
     viewport: ViewportRect,
     cursor: Vec2,
-    actions: &mut Vec<Action>,
+    out: &mut Vec<Command>,
 ) {
     let camera = state.options.camera;
     let doc = ctx.document;
@@ -237,11 +224,11 @@ fn continue_drag(
                 &camera,
                 viewport,
                 cursor,
-                ctx.enforce_limits,
+                ctx.enforce_limits(),
                 &mut state.pose[range],
             ) && state.pose != doc.pose
             {
-                actions.push(Action::Edit(EditCommand::SetPose {
+                out.push(Command::Edit(EditCommand::SetPose {
                     pose: state.pose.clone(),
                     label: "Gizmo".into(),
                 }));
@@ -259,7 +246,7 @@ fn continue_drag(
             {
                 state.readout = Some(readout);
                 if state.ik.pose != doc.pose {
-                    actions.push(Action::Edit(EditCommand::SetPose {
+                    out.push(Command::Edit(EditCommand::SetPose {
                         pose: state.ik.pose.clone(),
                         label: "IK".into(),
                     }));

@@ -192,13 +192,21 @@ struct MeshEntry {
     width: f32,
 }
 
-/// Identifies the document's meshes (so they are uploaded again only when replaced).
-type MeshKey = Vec<(usize, usize, usize)>;
+/// Which document state the GPU meshes show.
+#[derive(Copy, Clone, Debug, Default, PartialEq, Eq)]
+pub struct MeshRevisions {
+    /// Grows whenever the meshes may have been replaced (new document, undo, redo): the
+    /// topology is uploaded again.
+    pub meshes: u64,
+    /// Grows with every change of the document: the vertices are skinned again.
+    pub pose: u64,
+}
 
 /// All meshes of the document on the GPU, refreshed when something they show changed.
 #[derive(Default)]
 pub struct MeshView {
-    key: MeshKey,
+    /// The meshes revision whose topology is uploaded.
+    uploaded: Option<u64>,
     entries: Vec<MeshEntry>,
     weights: Vec<f32>,
     shown: Option<(u64, MeshOptions)>,
@@ -207,22 +215,22 @@ pub struct MeshView {
 }
 
 impl MeshView {
-    /// Brings the GPU meshes up to date with `meshes` at `world_from_bone` (document revision
-    /// `revision`); allocates only when the meshes were replaced.
+    /// Brings the GPU meshes up to date with `meshes` at `world_from_bone` (at `revisions` of the
+    /// document); allocates only when the meshes were replaced.
     pub fn update(
         &mut self,
         render_state: &RenderState,
         renderer: &ViewportRenderer,
         meshes: &[SkinnedMesh],
         world_from_bone: &[Affine3A],
-        revision: u64,
+        revisions: MeshRevisions,
         options: MeshOptions,
     ) {
-        let same = self.key.len() == meshes.len()
-            && self.key.iter().zip(meshes).all(|(k, m)| *k == mesh_key(m));
-        if !same {
+        if self.needs_upload(revisions.meshes) {
             self.rebuild(render_state, renderer, meshes);
+            self.uploaded = Some(revisions.meshes);
         }
+        let revision = revisions.pose;
         if self.entries.len() != meshes.len() || self.shown == Some((revision, options)) {
             return;
         }
@@ -286,6 +294,11 @@ impl MeshView {
         self.shown = Some((revision, options));
     }
 
+    /// Whether the topology must be uploaded for the meshes at revision `meshes`.
+    fn needs_upload(&self, meshes: u64) -> bool {
+        self.uploaded != Some(meshes)
+    }
+
     /// Uploads the topology of every mesh anew.
     fn rebuild(
         &mut self,
@@ -296,7 +309,6 @@ impl MeshView {
         self.entries.clear();
         self.shown = None;
         self.error = None;
-        self.key = meshes.iter().map(mesh_key).collect();
         for mesh in meshes {
             match MeshGpu::new(
                 &render_state.device,
@@ -369,15 +381,6 @@ impl MeshView {
     }
 }
 
-/// A mesh's identity: where its data lives and how big it is.
-fn mesh_key(mesh: &SkinnedMesh) -> (usize, usize, usize) {
-    (
-        mesh.positions().as_ptr() as usize,
-        mesh.vertex_count(),
-        mesh.indices().len(),
-    )
-}
-
 /// Total vertices and triangles of `meshes` (for the status bar).
 pub fn mesh_counts(meshes: &[SkinnedMesh]) -> (usize, usize) {
     meshes.iter().fold((0, 0), |(v, t), m| {
@@ -443,5 +446,16 @@ mod tests {
             .map(|(v, p)| (Vec3::from(v.pos) - offset - *p).length())
             .fold(0.0f32, f32::max);
         assert!(worst < 1e-4, "{worst}");
+    }
+
+    #[test]
+    fn the_topology_is_uploaded_again_when_the_meshes_revision_moves_on() {
+        // Keyed by a revision, not by where the mesh data lives: a replaced mesh that lands at
+        // the old one's address (same sizes) is still uploaded again.
+        let mut view = MeshView::default();
+        assert!(view.needs_upload(0), "nothing uploaded yet");
+        view.uploaded = Some(0);
+        assert!(!view.needs_upload(0), "same meshes: reuse the GPU buffers");
+        assert!(view.needs_upload(1), "replaced meshes: upload again");
     }
 }

@@ -2,10 +2,12 @@
 //! slider rails of the selection), the skinned meshes, a ground grid, the joint gizmo, IK
 //! dragging, and Blender-style navigation.
 //!
-//! [`show`] is the contract the app calls every frame (see [`crate::app`]): it fills the reused
+//! [`ViewportState`] is a [`Panel`] like every other: each frame it fills the reused
 //! [`SceneDraw`], renders it through [`crate::app::render`] (or paints a 2D fallback when there
-//! is no wgpu render state), turns input into [`Action`]s and paints the egui overlays. All
-//! kinematics come from the model (FK from the app, IK from [`crate::model::ik`]).
+//! is no wgpu render state), turns pointer input into [`Command`]s and paints the egui overlays.
+//! Its keys (views, framing, pins) arrive as commands the app hands to its methods
+//! ([`ViewportState::set_view`], [`ViewportState::frame_all`], …). All kinematics come from the
+//! model (FK from the app, IK from [`crate::model::ik`]).
 
 pub mod draw_bones;
 pub mod frames;
@@ -27,10 +29,12 @@ use serde::{Deserialize, Serialize};
 use self::draw_bones::BoneStyle;
 use self::gizmo::{Gizmo, GizmoDrag, Handle};
 use self::ik_drag::{IkBuffers, IkDrag, IkOptions, IkReadout};
-use self::mesh_view::{MeshMode, MeshOptions, MeshView, WeightView};
-use super::ViewContext;
-use super::action::Action;
-use super::camera::{Camera, ViewportRect};
+use self::mesh_view::{MeshMode, MeshOptions, MeshRevisions, MeshView, WeightView};
+use super::camera::{Camera, StandardView, ViewportRect};
+use super::command::Command;
+use super::panels::ik_panel::IkPanel;
+use super::panels::notifications::Level;
+use super::panels::{Panel, ViewContext};
 use super::render::{self, SceneDraw, TargetFormats, ViewportRenderer};
 use crate::model::animation::OnionSpacing;
 use crate::model::skinning::SkinningMethod;
@@ -204,11 +208,6 @@ impl ViewportState {
         self.hover
     }
 
-    /// The bones of the IK chain being dragged (nearest first; empty when not dragging).
-    pub fn ik_chain(&self) -> &[usize] {
-        &self.chain
-    }
-
     /// The IK target of the drag in progress, world meters.
     pub fn ik_target(&self) -> Option<Vec3> {
         match &self.drag {
@@ -242,126 +241,165 @@ impl ViewportState {
         mesh_view::mesh_counts(&doc.meshes)
     }
 
-    /// Draws the IK panel (settings, pin button, live read-out) into `ui`.
-    pub fn ik_panel(
-        &mut self,
-        ui: &mut egui::Ui,
-        view: &super::panels::View,
-        actions: &mut Vec<Action>,
-    ) {
+    /// The IK panel (settings, pin button, live read-out) over this viewport's IK state.
+    pub fn ik_panel(&mut self) -> IkPanel<'_> {
         let dragging = match &self.drag {
             Some(Drag::Ik(d)) => Some(d.bone),
             _ => None,
         };
-        super::panels::ik_panel::ik_panel(
-            ui,
-            &mut self.options.ik,
-            self.readout.as_ref(),
+        IkPanel {
+            options: &mut self.options.ik,
+            readout: self.readout.as_ref(),
             dragging,
-            self.chain_total,
-            view,
-            actions,
-        );
+            chain_total: self.chain_total,
+        }
+    }
+
+    /// Looks along one of the six axes.
+    pub fn set_view(&mut self, view: StandardView) {
+        self.options.camera.set_view(view);
+    }
+
+    /// Switches between perspective and orthographic projection.
+    pub fn toggle_projection(&mut self) {
+        let camera = &mut self.options.camera;
+        camera.orthographic = !camera.orthographic;
+    }
+
+    /// Fits the camera to the whole rig and the shown meshes (once the viewport was drawn).
+    pub fn frame_all(&mut self, view: &ViewContext) {
+        if let Some(viewport) = self.viewport {
+            let meshes = self.meshes.bounds();
+            frame_all(&mut self.options.camera, view, viewport, meshes);
+        }
+    }
+
+    /// Fits the camera to the selected bone (the whole rig when none is selected).
+    pub fn frame_selected(&mut self, view: &ViewContext) {
+        if let Some(viewport) = self.viewport {
+            let meshes = self.meshes.bounds();
+            frame_selected(&mut self.options.camera, view, viewport, meshes);
+        }
     }
 }
 
-/// Draws the viewport into the rest of `ui` and returns what the user asked for.
-///
-/// `frame` supplies the wgpu render state; without one (headless tests, a GL backend) the bones
-/// are painted as lines and everything else (picking, gizmo, IK) works the same.
-pub fn show(
-    ui: &mut egui::Ui,
-    frame: Option<&eframe::Frame>,
-    state: &mut ViewportState,
-    ctx: &ViewContext,
-) -> Vec<Action> {
-    let mut actions = Vec::new();
-    ui.spacing_mut().item_spacing.y = 0.0;
-    toolbar::toolbar(ui, &mut state.options, ctx.document);
-    let rect = ui.available_rect_before_wrap();
-    let viewport = render::viewport_rect(rect);
-    state.viewport = Some(viewport);
-    frame_new_document(state, ctx, viewport);
-    input::keys(ui.ctx(), state, ctx, viewport, &mut actions);
+impl Panel for ViewportState {
+    /// Draws the viewport into the rest of `ui` and pushes what the user asked for.
+    ///
+    /// `view.render_state` supplies the GPU; without one (headless tests, a GL backend) the bones
+    /// are painted as lines and everything else (picking, gizmo, IK) works the same.
+    fn ui(&mut self, ui: &mut egui::Ui, view: &ViewContext, out: &mut Vec<Command>) {
+        let state = self;
+        ui.spacing_mut().item_spacing.y = 0.0;
+        toolbar::toolbar(ui, &mut state.options, view.document);
+        let rect = ui.available_rect_before_wrap();
+        let viewport = render::viewport_rect(rect);
+        state.viewport = Some(viewport);
+        frame_new_document(state, view, viewport);
 
-    let started = Instant::now();
-    fill(state, ctx, viewport);
-    let render_state = frame.and_then(eframe::Frame::wgpu_render_state);
+        let started = Instant::now();
+        fill(state, view, viewport);
+        let filled = Instant::now();
+        let (response, skinned) = match view.render_state {
+            Some(rs) => render_scene(ui, rs, state, view),
+            None => (fallback(ui, state, view, rect, viewport), filled),
+        };
+        let rendered = Instant::now();
+        let ms = |from: Instant, to: Instant| (to - from).as_secs_f32() * 1e3;
+        state.timings.add(
+            ms(started, filled),
+            ms(filled, skinned),
+            ms(skinned, rendered),
+        );
+        if let Some(e) = &state.meshes.error
+            && !state.mesh_error_reported
+        {
+            state.mesh_error_reported = true;
+            out.push(Command::Notify(Level::Warning, e.clone()));
+        }
+        input::pointer(ui, &response, state, view, viewport, out);
+        paint_overlays(ui, &response, state, view);
+    }
+}
+
+/// Skins the meshes and renders the scene through wgpu; returns the viewport's response and when
+/// the skinning finished.
+fn render_scene(
+    ui: &mut egui::Ui,
+    rs: &eframe::egui_wgpu::RenderState,
+    state: &mut ViewportState,
+    view: &ViewContext,
+) -> (egui::Response, Instant) {
     let mesh_options = MeshOptions {
         mode: state.options.mesh_mode,
         method: state.options.skinning,
         compare: state.options.compare,
         weights: state.options.weights,
-        selection: ctx.selection,
+        selection: view.selection,
     };
-    let filled = Instant::now();
-    let mut skinned = filled;
-    let response = match render_state {
-        Some(rs) => {
-            let single = state.single_sampled;
-            let renderer = state.renderer.get_or_insert_with(|| {
-                let formats = TargetFormats::for_adapter(&rs.adapter);
-                ViewportRenderer::with_formats(
-                    &rs.device,
-                    if single {
-                        formats.single_sampled()
-                    } else {
-                        formats
-                    },
-                )
-            });
-            state.meshes.update(
-                rs,
-                renderer,
-                &ctx.document.meshes,
-                ctx.world_from_bone,
-                ctx.revision,
-                mesh_options,
-            );
-            skinned = Instant::now();
-            let camera = state.options.camera;
-            let (scene, meshes) = (&state.scene, &state.meshes);
-            meshes.with_gpu_meshes(mesh_options.compare, |gpu| {
-                render::show(ui, rs, renderer, &camera, scene, gpu)
-            })
-        }
-        None => {
-            let (rect, response) =
-                ui.allocate_exact_size(rect.size(), egui::Sense::click_and_drag());
-            let painter = ui.painter_at(rect);
-            overlays::fallback_bones(
-                &painter,
-                viewport,
-                &state.options.camera,
-                ctx.document,
-                ctx.world_from_bone,
-                ctx.selection,
-                state.hover,
-            );
-            response
-        }
-    };
-    let rendered = Instant::now();
-    let ms = |from: Instant, to: Instant| (to - from).as_secs_f32() * 1e3;
-    state.timings.add(
-        ms(started, filled),
-        ms(filled, skinned),
-        ms(skinned, rendered),
+    let single = state.single_sampled;
+    let renderer = state.renderer.get_or_insert_with(|| {
+        let formats = TargetFormats::for_adapter(&rs.adapter);
+        ViewportRenderer::with_formats(
+            &rs.device,
+            if single {
+                formats.single_sampled()
+            } else {
+                formats
+            },
+        )
+    });
+    state.meshes.update(
+        rs,
+        renderer,
+        &view.document.meshes,
+        view.world_from_bone,
+        MeshRevisions {
+            meshes: view.rig_revision,
+            pose: view.revision,
+        },
+        mesh_options,
     );
-    if let Some(e) = &state.meshes.error
-        && !state.mesh_error_reported
-    {
-        state.mesh_error_reported = true;
-        actions.push(Action::Notify(
-            super::panels::notifications::Level::Warning,
-            e.clone(),
-        ));
-    }
+    let skinned = Instant::now();
+    let camera = state.options.camera;
+    let (scene, meshes) = (&state.scene, &state.meshes);
+    let response = meshes.with_gpu_meshes(mesh_options.compare, |gpu| {
+        render::show(ui, rs, renderer, &camera, scene, gpu)
+    });
+    (response, skinned)
+}
 
-    input::pointer(ui, &response, state, ctx, viewport, &mut actions);
+/// Paints the bones as lines (no GPU); returns the viewport's response.
+fn fallback(
+    ui: &mut egui::Ui,
+    state: &ViewportState,
+    view: &ViewContext,
+    rect: egui::Rect,
+    viewport: ViewportRect,
+) -> egui::Response {
+    let (rect, response) = ui.allocate_exact_size(rect.size(), egui::Sense::click_and_drag());
+    let painter = ui.painter_at(rect);
+    overlays::fallback_bones(
+        &painter,
+        viewport,
+        &state.options.camera,
+        view.document,
+        view.world_from_bone,
+        view.selection,
+        state.hover,
+    );
+    response
+}
 
+/// The view's name, the orientation gizmo and the hovered bone's name over the viewport.
+fn paint_overlays(
+    ui: &egui::Ui,
+    response: &egui::Response,
+    state: &ViewportState,
+    view: &ViewContext,
+) {
     let painter = ui.painter_at(response.rect);
-    let pins = if ctx.document.pins.is_empty() {
+    let pins = if view.document.pins.is_empty() {
         ""
     } else {
         " · pinned bones hold during IK"
@@ -371,11 +409,10 @@ pub fn show(
     if state.options.names_on_hover
         && state.drag.is_none()
         && let (Some(b), Some(cursor)) = (state.hover, response.hover_pos())
-        && let Some(bone) = ctx.document.skeleton.bones().get(b)
+        && let Some(bone) = view.document.skeleton.bones().get(b)
     {
         overlays::bone_name(&painter, cursor, &bone.name);
     }
-    actions
 }
 
 /// Frames the whole rig when a different document shows up.
@@ -505,23 +542,33 @@ fn fill(state: &mut ViewportState, ctx: &ViewContext, viewport: ViewportRect) {
     }
     if let Some(Drag::Ik(d)) = &state.drag {
         let effector = ctx.world_from_bone[d.bone].transform_point3(d.point);
-        let size = camera.world_per_pixel(d.target, viewport.size.y) * 7.0;
-        let lines = &mut state.scene.overlay_lines;
-        lines.wide_line(effector, d.target, draw_bones::PIN, 1.5);
-        for axis in [camera.right() + camera.up(), camera.right() - camera.up()] {
-            lines.wide_line(
-                d.target - axis * size,
-                d.target + axis * size,
-                [1.0, 1.0, 0.3, 1.0],
-                2.0,
-            );
-        }
-        lines.circle(
+        draw_ik_target(
+            &mut state.scene.overlay_lines,
+            &camera,
+            viewport,
+            effector,
             d.target,
-            camera.back(),
-            size * 1.2,
-            [1.0, 1.0, 0.3, 1.0],
-            1.5,
         );
     }
+}
+
+/// The line from the dragged point to the IK target, and a cross in a circle at the target.
+fn draw_ik_target(
+    lines: &mut render::LineList,
+    camera: &Camera,
+    viewport: ViewportRect,
+    effector: Vec3,
+    target: Vec3,
+) {
+    let size = camera.world_per_pixel(target, viewport.size.y) * 7.0;
+    lines.wide_line(effector, target, draw_bones::PIN, 1.5);
+    for axis in [camera.right() + camera.up(), camera.right() - camera.up()] {
+        lines.wide_line(
+            target - axis * size,
+            target + axis * size,
+            [1.0, 1.0, 0.3, 1.0],
+            2.0,
+        );
+    }
+    lines.circle(target, camera.back(), size * 1.2, [1.0, 1.0, 0.3, 1.0], 1.5);
 }

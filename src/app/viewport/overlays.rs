@@ -2,7 +2,7 @@
 //! orientation gizmo in the corner, the projection label, and a 2D fallback drawing of the bones
 //! when no GPU renderer is available.
 
-use eframe::egui::{self, Align2, Color32, FontId, Painter, Pos2, Rect, Stroke, pos2, vec2};
+use eframe::egui::{Align2, Color32, FontId, Painter, Pos2, Rect, Stroke, pos2, vec2};
 use glam::{Affine3A, Vec2, Vec3};
 
 use super::pick::bone_segment;
@@ -140,12 +140,4 @@ pub fn fallback_bones(
             },
         );
     }
-}
-
-/// The egui rectangle of a viewport.
-pub fn egui_rect(viewport: ViewportRect) -> Rect {
-    Rect::from_min_size(
-        pos2(viewport.min.x, viewport.min.y),
-        egui::vec2(viewport.size.x, viewport.size.y),
-    )
 }

@@ -4,14 +4,16 @@
 //! coordinate only; Alt+I deletes; the record button keys every change), the clip's frame rate
 //! and range, the Euler filter, mirroring the pose, and making a clip from an imported animation.
 //!
-//! Self-contained: [`show`] draws from `&Document` and returns [`EditCommand`]s for the app to
-//! apply. Moving away from a time whose pose has unkeyed changes on animated coordinates asks
-//! first (key them, discard them, or stay) instead of losing them silently.
+//! The panel draws from the [`ViewContext`] and pushes [`Command`]s; the app hands the timeline's
+//! commands (keys, buttons, the scrubber) back to [`TimelineState::run`], which turns them into
+//! [`EditCommand`]s. Moving away from a time whose pose has unkeyed changes on animated
+//! coordinates asks first (key them, discard them, or stay) instead of losing them silently.
 
 use eframe::egui;
 use eframe::egui::{Color32, Pos2, Sense, Stroke, Ui, Vec2};
 
-use super::shortcuts::{self, Command, Handler};
+use super::{Panel, ViewContext};
+use crate::app::command::Command;
 use crate::model::animation::{
     AnimationEdit, Clip, KeyMode, KeyState, bone_dofs, clip_from_imported, key_state, mirror_pose,
     unkeyed_changes,
@@ -34,8 +36,6 @@ pub struct TimelineState {
     pub hovered_dof: Option<usize>,
     /// Ghost poses on each side for onion skinning (0: off); the viewport reads it.
     pub onion_count: usize,
-    /// Commands queued by other parts of the editor (menus), handled at the next frame.
-    pub pending: Vec<Command>,
     /// A time change waiting for the answer about unkeyed changes.
     pub pending_time: Option<f64>,
     /// Playback started at (ui time, clip time).
@@ -53,7 +53,6 @@ impl Default for TimelineState {
             key_mode: KeyMode::Nearest,
             hovered_dof: None,
             onion_count: 0,
-            pending: Vec::new(),
             pending_time: None,
             play_anchor: None,
             autokey_reference: None,
@@ -98,20 +97,6 @@ pub fn keyed_dofs(
     }
 }
 
-/// The timeline's commands for the shortcuts it handles.
-fn handles(command: Command) -> bool {
-    matches!(
-        command,
-        Command::PlayPause
-            | Command::NextFrame
-            | Command::PreviousFrame
-            | Command::NextKey
-            | Command::PreviousKey
-            | Command::InsertKey
-            | Command::DeleteKey
-    )
-}
-
 /// Asks for the current time to become `time` (clamped to the clip's range when there is one):
 /// immediately, or after the user answers about unkeyed changes.
 fn request_time(state: &mut TimelineState, doc: &Document, time: f64, out: &mut Vec<EditCommand>) {
@@ -139,69 +124,78 @@ fn key_command(doc: &Document, dofs: Vec<usize>, mode: KeyMode) -> EditCommand {
     })
 }
 
-/// Runs one timeline command.
-fn run(
-    command: Command,
-    state: &mut TimelineState,
-    doc: &Document,
-    selection: Option<usize>,
-    now: f64,
-    out: &mut Vec<EditCommand>,
-) {
-    let clip = doc.clip.as_ref();
-    let frame_rate = clip.map_or(crate::model::animation::DEFAULT_FRAME_RATE, |c| {
-        c.frame_rate
-    });
-    let frame = (doc.time * frame_rate).round();
-    let selected_dofs = selection.map(|b| bone_dofs(&doc.skeleton, &[b]));
-    match command {
-        Command::PlayPause => {
-            if state.playing {
-                state.playing = false;
-            } else if clip.is_some_and(|c| c.duration > 0.0) {
-                let unkeyed =
-                    clip.is_some_and(|c| !unkeyed_changes(c, &doc.pose, doc.time).is_empty());
-                if unkeyed && !state.autokey {
-                    state.pending_time = Some(doc.time);
-                } else {
-                    state.playing = true;
-                    let start = if clip.is_some_and(|c| doc.time >= c.duration - 1e-9 && !c.looping)
-                    {
-                        0.0
-                    } else {
-                        doc.time
-                    };
-                    state.play_anchor = Some((now, start));
-                }
+impl TimelineState {
+    /// Runs one of the timeline's commands ([`Command::is_timeline`]) on `doc` at ui time `now`;
+    /// returns the edits it asks for.
+    pub fn run(
+        &mut self,
+        command: &Command,
+        doc: &Document,
+        selection: Option<usize>,
+        now: f64,
+    ) -> Vec<EditCommand> {
+        let mut out = Vec::new();
+        let clip = doc.clip.as_ref();
+        let frame_rate = clip.map_or(crate::model::animation::DEFAULT_FRAME_RATE, |c| {
+            c.frame_rate
+        });
+        let frame = (doc.time * frame_rate).round();
+        let selected_dofs = selection.map(|b| bone_dofs(&doc.skeleton, &[b]));
+        let time = match command {
+            Command::PlayPause => {
+                self.play_pause(doc, now);
+                None
             }
-        }
-        Command::NextFrame => request_time(state, doc, (frame + 1.0) / frame_rate, out),
-        Command::PreviousFrame => request_time(state, doc, (frame - 1.0) / frame_rate, out),
-        Command::NextKey => {
-            if let Some(t) = clip.and_then(|c| c.next_key_time(doc.time, selected_dofs.as_deref()))
-            {
-                request_time(state, doc, t, out);
+            Command::NextFrame => Some((frame + 1.0) / frame_rate),
+            Command::PreviousFrame => Some((frame - 1.0) / frame_rate),
+            Command::NextKey => {
+                clip.and_then(|c| c.next_key_time(doc.time, selected_dofs.as_deref()))
             }
-        }
-        Command::PreviousKey => {
-            if let Some(t) =
+            Command::PreviousKey => {
                 clip.and_then(|c| c.previous_key_time(doc.time, selected_dofs.as_deref()))
-            {
-                request_time(state, doc, t, out);
+            }
+            Command::GoToStart => Some(0.0),
+            Command::GoToEnd => Some(clip.map_or(0.0, |c| c.duration)),
+            Command::SetTime(t) => Some(*t),
+            Command::InsertKey => {
+                let dofs = keyed_dofs(doc, selection, self.hovered_dof);
+                out.push(key_command(doc, dofs, self.key_mode));
+                None
+            }
+            Command::DeleteKey => {
+                out.push(EditCommand::Animation(AnimationEdit::DeleteKeysAt {
+                    time: doc.time,
+                    dofs: keyed_dofs(doc, selection, self.hovered_dof),
+                }));
+                None
+            }
+            _ => None,
+        };
+        if let Some(t) = time {
+            request_time(self, doc, t, &mut out);
+        }
+        out
+    }
+
+    /// Starts or pauses playback (asking first about unkeyed changes before it starts).
+    fn play_pause(&mut self, doc: &Document, now: f64) {
+        let clip = doc.clip.as_ref();
+        if self.playing {
+            self.playing = false;
+        } else if clip.is_some_and(|c| c.duration > 0.0) {
+            let unkeyed = clip.is_some_and(|c| !unkeyed_changes(c, &doc.pose, doc.time).is_empty());
+            if unkeyed && !self.autokey {
+                self.pending_time = Some(doc.time);
+            } else {
+                self.playing = true;
+                let start = if clip.is_some_and(|c| doc.time >= c.duration - 1e-9 && !c.looping) {
+                    0.0
+                } else {
+                    doc.time
+                };
+                self.play_anchor = Some((now, start));
             }
         }
-        Command::InsertKey => out.push(key_command(
-            doc,
-            keyed_dofs(doc, selection, state.hovered_dof),
-            state.key_mode,
-        )),
-        Command::DeleteKey => {
-            out.push(EditCommand::Animation(AnimationEdit::DeleteKeysAt {
-                time: doc.time,
-                dofs: keyed_dofs(doc, selection, state.hovered_dof),
-            }));
-        }
-        _ => {}
     }
 }
 
@@ -253,165 +247,186 @@ fn labelled(ui: &Ui, response: &egui::Response, label: &str) {
         .accesskit_node_builder(response.id, |node| node.set_label(label));
 }
 
-/// Draws the timeline and returns the edits it asks for.
-pub fn show(
+impl Panel for TimelineState {
+    fn ui(&mut self, ui: &mut Ui, view: &ViewContext, out: &mut Vec<Command>) {
+        let doc = view.document;
+        let now = ui.ctx().input(|i| i.time);
+        let mut edits = Vec::new();
+        ui.horizontal_wrapped(|ui| {
+            transport(ui, self, doc, out, &mut edits);
+            ui.separator();
+            keying(ui, self, view.selection, out);
+            ui.separator();
+            ui.add(
+                egui::DragValue::new(&mut self.onion_count)
+                    .range(0..=5)
+                    .prefix("onion "),
+            )
+            .on_hover_text("Ghosts at the neighbouring keys");
+            if ui
+                .button("Mirror pose")
+                .on_hover_text("Swap left and right (_l/_r, Left/Right, .L/.R)")
+                .clicked()
+            {
+                edits.push(EditCommand::SetPose {
+                    pose: mirror_pose(&doc.skeleton, &doc.pose),
+                    label: "Mirror pose".into(),
+                });
+            }
+            settings(ui, doc, &mut edits);
+        });
+        if let Some(c) = &doc.clip {
+            scrubber(ui, self, doc, c, view.selection, out);
+        } else {
+            ui.label(
+                egui::RichText::new(
+                    "No clip yet: press I (or Key) to key the pose at the current time.",
+                )
+                .weak(),
+            );
+        }
+        warning(ui, self, doc, &mut edits);
+        if self.playing
+            && let Some(c) = &doc.clip
+        {
+            playback(self, c, now, &mut edits);
+            ui.ctx().request_repaint();
+        }
+        autokey(self, doc, &mut edits);
+        out.extend(edits.into_iter().map(Command::Edit));
+    }
+}
+
+/// A transport button: `text` shown, `label` for accessibility, `hover` on hover; pushes
+/// `command` when clicked.
+fn button(
+    ui: &mut Ui,
+    text: &str,
+    label: &str,
+    hover: &str,
+    command: Command,
+    out: &mut Vec<Command>,
+) {
+    let r = ui.button(text).on_hover_text(hover);
+    labelled(ui, &r, label);
+    if r.clicked() {
+        out.push(command);
+    }
+}
+
+/// Start, previous key, previous frame, play, next frame, next key, end; the frame; loop and
+/// speed.
+fn transport(
     ui: &mut Ui,
     state: &mut TimelineState,
     doc: &Document,
-    selection: Option<usize>,
-) -> Vec<EditCommand> {
-    let mut out = Vec::new();
-    let now = ui.ctx().input(|i| i.time);
-    let mut commands = std::mem::take(&mut state.pending);
-    commands.extend(shortcuts::take_pressed(ui.ctx(), Handler::Timeline));
-    for command in commands.into_iter().filter(|c| handles(*c)) {
-        run(command, state, doc, selection, now, &mut out);
+    out: &mut Vec<Command>,
+    edits: &mut Vec<EditCommand>,
+) {
+    let (play_text, play_label) = if state.playing {
+        ("Pause", "pause")
+    } else {
+        ("Play", "play")
+    };
+    // (shown text, accessible label, hover text, command)
+    let buttons = [
+        ("|<", "start", "Go to the start", Command::GoToStart),
+        (
+            "<key",
+            "previous key",
+            "Previous key (Down)",
+            Command::PreviousKey,
+        ),
+        (
+            "<",
+            "previous frame",
+            "Previous frame (Left)",
+            Command::PreviousFrame,
+        ),
+        (
+            play_text,
+            play_label,
+            "Play / pause (Space)",
+            Command::PlayPause,
+        ),
+        (">", "next frame", "Next frame (Right)", Command::NextFrame),
+        ("key>", "next key", "Next key (Up)", Command::NextKey),
+        (">|", "end", "Go to the end", Command::GoToEnd),
+    ];
+    for (text, label, hover, command) in buttons {
+        button(ui, text, label, hover, command, out);
     }
+    ui.separator();
     let clip = doc.clip.as_ref();
     let frame_rate = clip.map_or(crate::model::animation::DEFAULT_FRAME_RATE, |c| {
         c.frame_rate
     });
-    ui.horizontal_wrapped(|ui| {
-        let button = |ui: &mut Ui, text: &str, label: &str, hover: &str| {
-            let r = ui.button(text).on_hover_text(hover);
-            labelled(ui, &r, label);
-            r.clicked()
-        };
-        if button(ui, "|<", "start", "Go to the start") {
-            request_time(state, doc, 0.0, &mut out);
-        }
-        if button(ui, "<key", "previous key", "Previous key (Down)") {
-            run(Command::PreviousKey, state, doc, selection, now, &mut out);
-        }
-        if button(ui, "<", "previous frame", "Previous frame (Left)") {
-            run(Command::PreviousFrame, state, doc, selection, now, &mut out);
-        }
-        let (play_text, play_label) = if state.playing {
-            ("Pause", "pause")
-        } else {
-            ("Play", "play")
-        };
-        if button(ui, play_text, play_label, "Play / pause (Space)") {
-            run(Command::PlayPause, state, doc, selection, now, &mut out);
-        }
-        if button(ui, ">", "next frame", "Next frame (Right)") {
-            run(Command::NextFrame, state, doc, selection, now, &mut out);
-        }
-        if button(ui, "key>", "next key", "Next key (Up)") {
-            run(Command::NextKey, state, doc, selection, now, &mut out);
-        }
-        if button(ui, ">|", "end", "Go to the end") {
-            request_time(state, doc, clip.map_or(0.0, |c| c.duration), &mut out);
-        }
-        ui.separator();
-        let frame = (doc.time * frame_rate).round() as i64;
-        ui.label(format!("frame {frame}  {:.3} s", doc.time));
-        if let Some(c) = clip {
-            let mut looping = c.looping;
-            let r = ui
-                .toggle_value(&mut looping, "Loop")
-                .on_hover_text("Loop playback");
-            labelled(ui, &r, "loop");
-            if looping != c.looping {
-                out.push(EditCommand::Animation(AnimationEdit::SetSettings {
-                    frame_rate: c.frame_rate,
-                    duration: c.duration,
-                    looping,
-                }));
-            }
-        }
-        let r = ui.add(
-            egui::DragValue::new(&mut state.speed)
-                .range(0.05..=8.0)
-                .speed(0.01)
-                .prefix("speed ×"),
-        );
-        labelled(ui, &r, "playback speed");
-        ui.separator();
-        let record_color = if state.autokey {
-            Color32::RED
-        } else {
-            Color32::GRAY
-        };
-        let r = ui.toggle_value(
-            &mut state.autokey,
-            egui::RichText::new("Rec").color(record_color),
-        );
-        labelled(
-            ui,
-            &r.clone()
-                .on_hover_text("Record: key every change (autokey)"),
-            "autokey",
-        );
-        let what = if state.hovered_dof.is_some() {
-            "the hovered coordinate"
-        } else if selection.is_some() {
-            "the selected bone"
-        } else {
-            "all bones"
-        };
-        if button(
-            ui,
-            "Key",
-            "insert key",
-            &format!("Key {what} at the current time (I)"),
-        ) {
-            run(Command::InsertKey, state, doc, selection, now, &mut out);
-        }
-        if button(
-            ui,
-            "Unkey",
-            "delete key",
-            &format!("Delete the keys of {what} at the current time (Alt+I)"),
-        ) {
-            run(Command::DeleteKey, state, doc, selection, now, &mut out);
-        }
-        let mut exact = state.key_mode == KeyMode::Exact;
-        ui.checkbox(&mut exact, "exact")
-            .on_hover_text("Key the values as they are (to key a spin past 180° on purpose)");
-        state.key_mode = if exact {
-            KeyMode::Exact
-        } else {
-            KeyMode::Nearest
-        };
-        ui.separator();
-        ui.add(
-            egui::DragValue::new(&mut state.onion_count)
-                .range(0..=5)
-                .prefix("onion "),
-        )
-        .on_hover_text("Ghost poses at the neighbouring keys");
-        if ui
-            .button("Mirror pose")
-            .on_hover_text("Swap left and right (_l/_r, Left/Right, .L/.R)")
-            .clicked()
-        {
-            out.push(EditCommand::SetPose {
-                pose: mirror_pose(&doc.skeleton, &doc.pose),
-                label: "Mirror pose".into(),
-            });
-        }
-        settings(ui, doc, &mut out);
-    });
+    let frame = (doc.time * frame_rate).round() as i64;
+    ui.label(format!("frame {frame}  {:.3} s", doc.time));
     if let Some(c) = clip {
-        scrubber(ui, state, doc, c, selection, &mut out);
+        let mut looping = c.looping;
+        let r = ui
+            .toggle_value(&mut looping, "Loop")
+            .on_hover_text("Loop playback");
+        labelled(ui, &r, "loop");
+        if looping != c.looping {
+            edits.push(EditCommand::Animation(AnimationEdit::SetSettings {
+                frame_rate: c.frame_rate,
+                duration: c.duration,
+                looping,
+            }));
+        }
+    }
+    let r = ui.add(
+        egui::DragValue::new(&mut state.speed)
+            .range(0.05..=8.0)
+            .speed(0.01)
+            .prefix("speed ×"),
+    );
+    labelled(ui, &r, "playback speed");
+}
+
+/// Record, key, unkey and the key mode.
+fn keying(
+    ui: &mut Ui,
+    state: &mut TimelineState,
+    selection: Option<usize>,
+    out: &mut Vec<Command>,
+) {
+    let record_color = if state.autokey {
+        Color32::RED
     } else {
-        ui.label(
-            egui::RichText::new(
-                "No clip yet: press I (or Key) to key the pose at the current time.",
-            )
-            .weak(),
-        );
-    }
-    warning(ui, state, doc, &mut out);
-    if state.playing
-        && let Some(c) = clip
-    {
-        playback(state, c, now, &mut out);
-        ui.ctx().request_repaint();
-    }
-    autokey(state, doc, &mut out);
-    out
+        Color32::GRAY
+    };
+    let r = ui.toggle_value(
+        &mut state.autokey,
+        egui::RichText::new("Rec").color(record_color),
+    );
+    labelled(
+        ui,
+        &r.clone()
+            .on_hover_text("Record: key every change (autokey)"),
+        "autokey",
+    );
+    let what = if state.hovered_dof.is_some() {
+        "the hovered coordinate"
+    } else if selection.is_some() {
+        "the selected bone"
+    } else {
+        "all bones"
+    };
+    let hover = format!("Key {what} at the current time (I)");
+    button(ui, "Key", "insert key", &hover, Command::InsertKey, out);
+    let hover = format!("Delete the keys of {what} at the current time (Alt+I)");
+    button(ui, "Unkey", "delete key", &hover, Command::DeleteKey, out);
+    let mut exact = state.key_mode == KeyMode::Exact;
+    ui.checkbox(&mut exact, "exact")
+        .on_hover_text("Key the values as they are (to key a spin past 180° on purpose)");
+    state.key_mode = if exact {
+        KeyMode::Exact
+    } else {
+        KeyMode::Nearest
+    };
 }
 
 /// Frame rate, range, Euler filter, and clips from imported animations.
@@ -481,7 +496,7 @@ fn scrubber(
     doc: &Document,
     clip: &Clip,
     selection: Option<usize>,
-    out: &mut Vec<EditCommand>,
+    out: &mut Vec<Command>,
 ) {
     let (rect, response) = ui.allocate_exact_size(
         Vec2::new(ui.available_width(), 30.0),
@@ -536,7 +551,7 @@ fn scrubber(
         let snapped = (t * clip.frame_rate).round() / clip.frame_rate;
         if (snapped - doc.time).abs() > 1e-12 {
             state.playing = false;
-            request_time(state, doc, snapped, out);
+            out.push(Command::SetTime(snapped));
         }
     }
 }
@@ -583,53 +598,4 @@ fn warning(ui: &mut Ui, state: &mut TimelineState, doc: &Document, out: &mut Vec
             state.pending_time = None;
         }
     });
-}
-
-/// The animation editors' states: timeline, curve editor, dope sheet (owned by the app).
-#[derive(Clone, Debug, Default)]
-pub struct AnimationPanels {
-    /// The timeline.
-    pub timeline: TimelineState,
-    /// The curve editor.
-    pub curves: super::curve_editor::CurveEditorState,
-    /// The dope sheet.
-    pub dope_sheet: super::dope_sheet::DopeSheetState,
-    /// Whether the dope sheet is shown instead of the curve editor.
-    pub show_dope_sheet: bool,
-}
-
-/// The bottom panel's contents: the timeline, then the curve editor or the dope sheet. Edits go
-/// into `actions`; a dope-sheet row click selects its bone.
-pub fn bottom_panel(
-    ui: &mut Ui,
-    panels: &mut AnimationPanels,
-    doc: &Document,
-    selection: Option<usize>,
-    actions: &mut Vec<super::action::Action>,
-) {
-    use super::action::Action;
-    let mut commands = show(ui, &mut panels.timeline, doc, selection);
-    ui.horizontal(|ui| {
-        ui.selectable_value(&mut panels.show_dope_sheet, false, "Curves");
-        ui.selectable_value(&mut panels.show_dope_sheet, true, "Dope sheet");
-    });
-    if panels.show_dope_sheet {
-        commands.extend(super::dope_sheet::show(
-            ui,
-            &mut panels.dope_sheet,
-            doc,
-            selection,
-        ));
-        if let Some(bone) = panels.dope_sheet.clicked_bone {
-            actions.push(Action::Select(Some(bone)));
-        }
-    } else {
-        commands.extend(super::curve_editor::show(
-            ui,
-            &mut panels.curves,
-            doc,
-            selection,
-        ));
-    }
-    actions.extend(commands.into_iter().map(Action::Edit));
 }

@@ -1,0 +1,377 @@
+//! Every user intent of the editor as one value of one enum, [`Command`] (rerun's `UICommand`):
+//! menu items, shortcuts, toolbar buttons, panel clicks, timeline and viewport actions,
+//! preference toggles, dialog answers and document edits. Menus, keys and buttons all create the
+//! same values; the app handles them in one place, `OssaApp::handle`
+//! (`src/app/command_handling.rs`), after the panels have drawn.
+//!
+//! A command knows its [`label`](Command::label) (menu or button text), its
+//! [`tooltip`](Command::tooltip) (the line the keyboard-shortcuts window shows), its
+//! [`shortcuts`](Command::shortcuts) (from the one table, [`crate::app::shortcuts::SHORTCUTS`]) and
+//! whether it [`is_enabled`](Command::is_enabled) in a [`CommandContext`].
+
+use std::path::PathBuf;
+
+use eframe::egui;
+
+use super::camera::StandardView;
+use super::panels::notifications::Level;
+use super::shortcuts::{SHORTCUTS, Shortcut};
+use crate::model::edit::EditCommand;
+
+/// One request from the user (or from a panel on the user's behalf).
+#[derive(Clone, Debug, PartialEq)]
+pub enum Command {
+    // ---- Files -------------------------------------------------------------------------------
+    /// File → New: a new document from the built-in rig of this name (Ctrl+N: the humanoid).
+    NewDocument(&'static str),
+    /// File → Open…: the open dialog (or the path field when no dialog can be shown).
+    ShowOpenDialog,
+    /// Open this file (`.ossa`, or any spec [`crate::io::load_document`] takes).
+    Open(String),
+    /// File → Save: to the document's project file (the save dialog when it has none).
+    Save,
+    /// File → Save as…: the save dialog (or the path field).
+    ShowSaveDialog,
+    /// Save to this path and make it the document's file.
+    SaveAs(PathBuf),
+    /// File → Export glTF / BVH…: the export dialog (or the path field).
+    ShowExportDialog,
+    /// Export the skeleton, meshes and clip to this `.glb`/`.gltf`/`.bvh` path.
+    Export(PathBuf),
+    /// File → Quit (asks about unsaved changes first).
+    Quit,
+    /// "Save changes before closing?" answered Save: save, then close.
+    SaveAndClose,
+    /// "Save changes before closing?" answered Don't save: close without saving.
+    CloseWithoutSaving,
+    /// "Save changes before closing?" answered Cancel: keep editing.
+    CancelClose,
+    /// Load the autosaved work found at start-up.
+    Recover,
+    /// Delete the autosaved work found at start-up.
+    DiscardRecovery,
+    /// Decide about the autosaved work at the next start (the file stays).
+    RecoverLater,
+
+    // ---- Edits -------------------------------------------------------------------------------
+    /// Edit → Undo.
+    Undo,
+    /// Edit → Redo.
+    Redo,
+    /// Edit → Copy pose: the pose q to the clipboard as pose JSON.
+    CopyPose,
+    /// Edit → Paste pose…: the paste-pose window.
+    ShowPastePose,
+    /// Apply a pose JSON text (`{"dofs": {...}}`) to the current pose.
+    PastePose(String),
+    /// Edit → Reset pose: every coordinate to rest.
+    ResetPose,
+    /// Edit → Reset selected bone: the selected bone's coordinates to rest.
+    ResetSelectedBone,
+    /// Change the document (undoable).
+    Edit(EditCommand),
+    /// A drag begins: the edits until [`Command::EndGesture`] form one undo step with this label.
+    BeginGesture(String),
+    /// The drag ended (the app also ends a gesture when no pointer button is down any more).
+    EndGesture,
+
+    // ---- Selection ---------------------------------------------------------------------------
+    /// Select a bone (`None`: deselect). Scrolls the coordinates panel to it.
+    Select(Option<usize>),
+    /// Select a bone from inside the coordinates panel: highlights it without scrolling (the
+    /// user is already looking at it, maybe dragging one of its sliders).
+    SelectInPlace(Option<usize>),
+    /// Select the parent of the selected bone.
+    SelectParent,
+    /// Select the first child of the selected bone (the first bone when none is selected).
+    SelectChild,
+    /// Escape: close the topmost window (path field, paste pose, shortcuts), else deselect.
+    Deselect,
+    /// The pointer is over this coordinate's row this frame: I / Alt+I key only it.
+    HoverCoordinate(usize),
+
+    // ---- Panels and preferences --------------------------------------------------------------
+    /// Show or hide the bone tree.
+    ToggleBoneTree,
+    /// Show or hide the coordinates panel.
+    ToggleCoordinates,
+    /// Show or hide the timeline and curves.
+    ToggleTimeline,
+    /// Show or hide the status bar.
+    ToggleStatusBar,
+    /// Show only the selected bone's coordinates, or all.
+    ToggleOnlySelected,
+    /// Clamp edits to the joint limits, or not.
+    ToggleEnforceLimits,
+    /// Put the keyboard focus into the coordinates filter (showing the panel).
+    FocusFilter,
+    /// Help → Keyboard shortcuts: show or hide the window.
+    ShowShortcuts,
+
+    // ---- Viewport ----------------------------------------------------------------------------
+    /// Look along one of the six axes (Blender's numpad).
+    SetView(StandardView),
+    /// Toggle perspective / orthographic.
+    ToggleProjection,
+    /// Frame the selected bone (the whole rig when none is selected).
+    FrameSelected,
+    /// Frame the whole rig and the shown meshes.
+    FrameAll,
+    /// Pin or unpin the selected bone (IK holds it).
+    TogglePin,
+
+    // ---- Timeline ----------------------------------------------------------------------------
+    /// Play or pause the animation.
+    PlayPause,
+    /// One frame forward.
+    NextFrame,
+    /// One frame back.
+    PreviousFrame,
+    /// Jump to the next key (of the selected bone, else of any coordinate).
+    NextKey,
+    /// Jump to the previous key.
+    PreviousKey,
+    /// Go to the start of the clip.
+    GoToStart,
+    /// Go to the end of the clip.
+    GoToEnd,
+    /// Move the current time here (asks first when the pose has unkeyed changes).
+    SetTime(f64),
+    /// Insert a key: the hovered coordinate, else the selected bone, else every bone.
+    InsertKey,
+    /// Delete the keys at the current time (hovered coordinate, else selected bone, else all).
+    DeleteKey,
+
+    // ---- Messages ----------------------------------------------------------------------------
+    /// Show a message to the user.
+    Notify(Level, String),
+}
+
+/// What decides whether a command can run now (see [`Command::is_enabled`]).
+#[derive(Copy, Clone, Debug, Default, PartialEq, Eq)]
+pub struct CommandContext {
+    /// There is a step to undo.
+    pub can_undo: bool,
+    /// There is a step to redo.
+    pub can_redo: bool,
+    /// A bone is selected.
+    pub has_selection: bool,
+}
+
+impl Command {
+    /// The text of the command's menu entry or button.
+    pub fn label(&self) -> &'static str {
+        match self {
+            Command::NewDocument(rig) => rig,
+            Command::ShowOpenDialog => "Open…",
+            Command::Open(_) => "Open",
+            Command::Save | Command::SaveAndClose => "Save",
+            Command::ShowSaveDialog => "Save as…",
+            Command::SaveAs(_) => "Save as",
+            Command::ShowExportDialog => "Export glTF / BVH…",
+            Command::Export(_) => "Export",
+            Command::Quit => "Quit",
+            Command::CloseWithoutSaving => "Don't save",
+            Command::CancelClose => "Cancel",
+            Command::Recover => "Recover",
+            Command::DiscardRecovery => "Discard",
+            Command::RecoverLater => "Later",
+            Command::Undo => "Undo",
+            Command::Redo => "Redo",
+            Command::CopyPose => "Copy pose",
+            Command::ShowPastePose => "Paste pose…",
+            Command::PastePose(_) => "Apply",
+            Command::ResetPose => "Reset pose",
+            Command::ResetSelectedBone => "Reset selected bone",
+            Command::Edit(_) => "Edit",
+            Command::BeginGesture(_) | Command::EndGesture => "Drag",
+            Command::Select(_) | Command::SelectInPlace(_) => "Select",
+            Command::SelectParent => "Select parent",
+            Command::SelectChild => "Select child",
+            Command::Deselect => "Deselect",
+            Command::HoverCoordinate(_) => "Hover",
+            Command::ToggleBoneTree => "Bone tree",
+            Command::ToggleCoordinates => "Coordinates",
+            Command::ToggleTimeline => "Timeline and curves",
+            Command::ToggleStatusBar => "Status bar",
+            Command::ToggleOnlySelected => "Coordinates of the selected bone only",
+            Command::ToggleEnforceLimits => "Enforce joint limits",
+            Command::FocusFilter => "Find",
+            Command::ShowShortcuts => "Keyboard shortcuts",
+            Command::SetView(view) => view_label(*view),
+            Command::ToggleProjection => "Orthographic",
+            Command::FrameSelected => "Frame selected",
+            Command::FrameAll => "Frame all",
+            Command::TogglePin => "Pin selected bone",
+            Command::PlayPause => "Play",
+            Command::NextFrame => ">",
+            Command::PreviousFrame => "<",
+            Command::NextKey => "key>",
+            Command::PreviousKey => "<key",
+            Command::GoToStart => "|<",
+            Command::GoToEnd => ">|",
+            Command::SetTime(_) => "Set time",
+            Command::InsertKey => "Key",
+            Command::DeleteKey => "Unkey",
+            Command::Notify(..) => "Notify",
+        }
+    }
+
+    /// One line saying what the command does (hover text; the keyboard-shortcuts window lists
+    /// it beside the keys).
+    pub fn tooltip(&self) -> &'static str {
+        match self {
+            Command::NewDocument(_) => "New document from a built-in rig",
+            Command::ShowOpenDialog => "Open a file",
+            Command::Save => "Save",
+            Command::ShowSaveDialog => "Save as a new file",
+            Command::ShowExportDialog => "Export the skeleton, meshes and clip to glTF or BVH",
+            Command::Quit => "Quit",
+            Command::Undo => "Undo",
+            Command::Redo => "Redo",
+            Command::CopyPose => "Copy the pose q as JSON",
+            Command::ShowPastePose => "Paste a pose (JSON)",
+            Command::ResetPose => "Reset the whole pose to rest",
+            Command::ResetSelectedBone => "Reset the selected bone to rest",
+            Command::SelectParent => "Select the parent bone",
+            Command::SelectChild => "Select the first child bone",
+            Command::Deselect => "Deselect / close the dialog",
+            Command::ToggleBoneTree => "Show or hide the bone tree",
+            Command::ToggleCoordinates => "Show or hide the coordinates panel",
+            Command::ToggleTimeline => "Show or hide the timeline and curves",
+            Command::ToggleStatusBar => "Show or hide the status bar",
+            Command::ToggleOnlySelected => "Show only the selected bone's coordinates",
+            Command::ToggleEnforceLimits => {
+                "Clamp edits to the joint limits (the red part of a slider is outside them)"
+            }
+            Command::FocusFilter => "Find a bone or coordinate",
+            Command::ShowShortcuts => "Show the keyboard shortcuts",
+            Command::SetView(view) => view_tooltip(*view),
+            Command::ToggleProjection => "Toggle perspective / orthographic",
+            Command::FrameSelected => "Frame the selected bone",
+            Command::FrameAll => "Frame the whole rig",
+            Command::TogglePin => "Pin or unpin the selected bone",
+            Command::PlayPause => "Play / pause the animation",
+            Command::NextFrame => "Next frame",
+            Command::PreviousFrame => "Previous frame",
+            Command::NextKey => "Jump to the next key",
+            Command::PreviousKey => "Jump to the previous key",
+            Command::GoToStart => "Go to the start",
+            Command::GoToEnd => "Go to the end",
+            Command::InsertKey => {
+                "Insert a key: the slider under the pointer, else the selected bone (all bones when none)"
+            }
+            Command::DeleteKey => {
+                "Delete the key at the current time: the slider under the pointer, else the selected bone"
+            }
+            other => other.label(),
+        }
+    }
+
+    /// The key bindings of this command, from the one table.
+    pub fn shortcuts(&self) -> impl Iterator<Item = &'static Shortcut> + '_ {
+        SHORTCUTS.iter().filter(move |s| s.command == *self)
+    }
+
+    /// The first key binding as menus show it (`"Ctrl+Z"`), or an empty string.
+    pub fn keys_text(&self, ctx: &egui::Context) -> String {
+        self.shortcuts()
+            .next()
+            .map(|s| s.text(ctx))
+            .unwrap_or_default()
+    }
+
+    /// Whether the command can run in `ctx` (menu entries and buttons are greyed out otherwise).
+    /// Keys are not filtered by it: Ctrl+Z with nothing to undo says so.
+    pub fn is_enabled(&self, ctx: &CommandContext) -> bool {
+        match self {
+            Command::Undo => ctx.can_undo,
+            Command::Redo => ctx.can_redo,
+            Command::ResetSelectedBone | Command::TogglePin => ctx.has_selection,
+            _ => true,
+        }
+    }
+
+    /// Whether handling the command may change what is drawn (hover reports, which come every
+    /// frame the pointer rests on a row, do not).
+    pub fn changes_something(&self) -> bool {
+        !matches!(self, Command::HoverCoordinate(_))
+    }
+
+    /// Whether the timeline handles the command (it acts only while the timeline is shown).
+    pub fn is_timeline(&self) -> bool {
+        matches!(
+            self,
+            Command::PlayPause
+                | Command::NextFrame
+                | Command::PreviousFrame
+                | Command::NextKey
+                | Command::PreviousKey
+                | Command::GoToStart
+                | Command::GoToEnd
+                | Command::SetTime(_)
+                | Command::InsertKey
+                | Command::DeleteKey
+        )
+    }
+}
+
+/// The menu text of a standard view.
+fn view_label(view: StandardView) -> &'static str {
+    match view {
+        StandardView::Front => "Front",
+        StandardView::Back => "Back",
+        StandardView::Right => "Right",
+        StandardView::Left => "Left",
+        StandardView::Top => "Top",
+        StandardView::Bottom => "Bottom",
+    }
+}
+
+/// The help line of a standard view.
+fn view_tooltip(view: StandardView) -> &'static str {
+    match view {
+        StandardView::Front => "Front view",
+        StandardView::Back => "Back view",
+        StandardView::Right => "Right view",
+        StandardView::Left => "Left view",
+        StandardView::Top => "Top view",
+        StandardView::Bottom => "Bottom view",
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn undo_redo_and_bone_commands_follow_the_context() {
+        let none = CommandContext::default();
+        assert!(!Command::Undo.is_enabled(&none));
+        assert!(!Command::Redo.is_enabled(&none));
+        assert!(!Command::TogglePin.is_enabled(&none));
+        assert!(Command::ResetPose.is_enabled(&none));
+        let all = CommandContext {
+            can_undo: true,
+            can_redo: true,
+            has_selection: true,
+        };
+        assert!(Command::Undo.is_enabled(&all) && Command::ResetSelectedBone.is_enabled(&all));
+    }
+
+    #[test]
+    fn every_command_with_a_key_has_its_own_help_line() {
+        for s in SHORTCUTS {
+            assert!(!s.command.tooltip().is_empty(), "{:?}", s.command);
+            assert_eq!(
+                s.command.shortcuts().next().map(|f| f.command.clone()),
+                Some(s.command.clone())
+            );
+        }
+        assert!(Command::FrameAll.shortcuts().count() == 1);
+        assert!(
+            Command::FrameSelected.shortcuts().count() == 2,
+            "Numpad . and F"
+        );
+    }
+}

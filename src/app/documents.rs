@@ -1,0 +1,185 @@
+//! What the file commands do: open, save, export and recover documents, and ask for paths (a
+//! native dialog, or the path field when none can be shown).
+
+use eframe::egui::{self, ViewportCommand};
+
+use std::path::{Path, PathBuf};
+
+use super::app::{Closing, OssaApp, project_path};
+use super::command::Command;
+use super::files::{self, DialogOutcome};
+use super::panels::notifications::Level;
+use super::panels::path_prompt::{PathPrompt, PathPurpose};
+use crate::io;
+use crate::model::document::Document;
+use crate::model::edit::EditCommand;
+
+impl OssaApp {
+    /// Makes `doc` the document, saved in `file` (New, Open).
+    pub(super) fn replace_document(&mut self, doc: Document, file: Option<PathBuf>) {
+        self.apply(EditCommand::ReplaceDocument {
+            document: Box::new(doc),
+            file: file.clone(),
+        });
+        self.workspace.mark_saved(file);
+        self.session.selection = None;
+    }
+
+    /// Opens `spec` (a file or `builtin:NAME`) and says how it went.
+    pub(super) fn open(&mut self, spec: &str) {
+        match io::load_document(spec) {
+            Ok(doc) => {
+                let file = project_path(spec);
+                if !spec.starts_with("builtin:") {
+                    self.prefs.add_recent(spec);
+                }
+                // What the loader skipped or repaired (unsupported glTF features, meshes that
+                // could not be found) goes beside the message that the file opened.
+                for warning in &doc.warnings {
+                    self.notify(Level::Warning, format!("{spec}: {warning}"));
+                }
+                self.replace_document(doc, file);
+                self.notify(Level::Info, format!("Opened {spec}"));
+            }
+            Err(e) => self.notify(Level::Error, format!("Could not open the file. {e}")),
+        }
+    }
+
+    /// Saves to the document's project file, or asks for a path when it has none.
+    pub(super) fn save(&mut self, ctx: &egui::Context) {
+        match self
+            .editor()
+            .file()
+            .filter(|f| files::is_project_file(f))
+            .cloned()
+        {
+            Some(path) => self.save_to(ctx, path),
+            None => self.request_dialog(ctx, PathPurpose::SaveAs),
+        }
+    }
+
+    /// Saves to `path` (`.ossa` added when it has no extension) and makes it the document's file.
+    pub(super) fn save_as(&mut self, ctx: &egui::Context, path: &Path) {
+        self.save_to(ctx, files::with_project_extension(path));
+    }
+
+    fn save_to(&mut self, ctx: &egui::Context, path: PathBuf) {
+        match io::project::save(self.workspace.document(), &path) {
+            Ok(()) => {
+                self.workspace.mark_saved(Some(path.clone()));
+                self.prefs.add_recent(&path.display().to_string());
+                self.autosave.clear();
+                self.notify(Level::Info, format!("Saved {}", path.display()));
+                if self.closing.after_save {
+                    self.closing = Closing::ALLOWED;
+                    ctx.send_viewport_cmd(ViewportCommand::Close);
+                }
+            }
+            Err(e) => {
+                self.closing.after_save = false;
+                self.notify(Level::Error, format!("Could not save. {e}"));
+            }
+        }
+    }
+
+    /// Writes the document to `path` as glTF or BVH by its extension, and says how it went.
+    pub(super) fn export_to(&mut self, path: &Path) {
+        let doc = self.workspace.document();
+        match io::export(doc, path) {
+            Ok(()) => {
+                let what = doc.clip.as_ref().map_or_else(
+                    || "the pose".to_string(),
+                    |c| format!("clip '{}' ({:.2} s)", c.name, c.duration),
+                );
+                let message = format!("Exported the skeleton and {what} to {}", path.display());
+                self.notify(Level::Info, message);
+            }
+            Err(e) => self.notify(Level::Error, format!("Could not export. {e}")),
+        }
+    }
+
+    /// Loads the autosaved work found at start-up (unsaved, so that the user saves it).
+    pub(super) fn recover(&mut self) {
+        let Some(r) = self.recovery.take() else {
+            return;
+        };
+        let name = r.document.name.clone();
+        self.apply(EditCommand::ReplaceDocument {
+            document: Box::new(r.document),
+            file: r.file,
+        });
+        self.workspace.mark_unsaved();
+        self.session.selection = None;
+        self.notify(
+            Level::Info,
+            format!("Recovered \"{name}\" from the autosave; save it to keep it"),
+        );
+    }
+
+    /// Asks for a path for `purpose`: a native dialog, or the path field.
+    pub(super) fn request_dialog(&mut self, ctx: &egui::Context, purpose: PathPurpose) {
+        let directory = self
+            .editor()
+            .file()
+            .and_then(|f| f.parent())
+            .map(Path::to_path_buf);
+        let extension = if purpose == PathPurpose::Export {
+            "glb"
+        } else {
+            "ossa"
+        };
+        let file_name = format!("{}.{extension}", self.document_stem());
+        if let Some(outcome) = self.dialogs.request(purpose, directory, &file_name, ctx) {
+            self.dialog_outcome(outcome);
+        }
+    }
+
+    /// The document's name for a new file (`untitled` when it has none).
+    fn document_stem(&self) -> &str {
+        let name = &self.workspace.document().name;
+        if name.is_empty() { "untitled" } else { name }
+    }
+
+    /// Acts on a dialog's answer: the picked path becomes a command for the next frame.
+    pub(super) fn dialog_outcome(&mut self, outcome: DialogOutcome) {
+        match outcome {
+            DialogOutcome::Picked(PathPurpose::Open, path) => {
+                self.commands
+                    .push(Command::Open(path.display().to_string()));
+            }
+            DialogOutcome::Picked(PathPurpose::SaveAs, path) => {
+                self.commands.push(Command::SaveAs(path));
+            }
+            DialogOutcome::Picked(PathPurpose::Export, path) => {
+                self.commands.push(Command::Export(path));
+            }
+            DialogOutcome::Cancelled => self.closing.after_save = false,
+            DialogOutcome::Unavailable(purpose) => {
+                let start = self.suggested_path(purpose);
+                let note = "No file dialog is available here; type the path.".to_string();
+                self.panels.path_prompt.prompt = Some(PathPrompt::new(purpose, start, Some(note)));
+            }
+        }
+    }
+
+    /// What the path field starts with for `purpose`.
+    fn suggested_path(&self, purpose: PathPurpose) -> String {
+        let name = &self.workspace.document().name;
+        let in_current_dir = |extension: &str| {
+            std::env::current_dir()
+                .unwrap_or_default()
+                .join(format!("{name}.{extension}"))
+                .display()
+                .to_string()
+        };
+        match purpose {
+            PathPurpose::Open => String::new(),
+            PathPurpose::Export => in_current_dir("glb"),
+            PathPurpose::SaveAs => self
+                .editor()
+                .file()
+                .map(|f| f.display().to_string())
+                .unwrap_or_else(|| in_current_dir("ossa")),
+        }
+    }
+}

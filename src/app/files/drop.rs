@@ -1,0 +1,36 @@
+//! Files dropped onto the window: their paths, and the hint painted while they hover.
+
+use eframe::egui::{self, Color32};
+
+use std::path::PathBuf;
+
+/// The paths of files dropped onto the window this frame.
+pub fn dropped_paths(ctx: &egui::Context) -> Vec<PathBuf> {
+    ctx.input(|i| {
+        i.raw
+            .dropped_files
+            .iter()
+            .map(|f| f.path().to_path_buf())
+            .filter(|p| !p.as_os_str().is_empty())
+            .collect()
+    })
+}
+
+/// Whether files are being dragged over the window.
+pub fn files_hovering(ctx: &egui::Context) -> bool {
+    ctx.input(|i| !i.raw.hovered_files.is_empty())
+}
+
+/// Darkens `ui`'s area and says "Drop to open" (while files hover over the window).
+pub fn paint_drop_hint(ui: &egui::Ui) {
+    let rect = ui.max_rect();
+    ui.painter()
+        .rect_filled(rect, 0.0, Color32::from_black_alpha(160));
+    ui.painter().text(
+        rect.center(),
+        egui::Align2::CENTER_CENTER,
+        "Drop to open",
+        egui::FontId::proportional(28.0),
+        Color32::WHITE,
+    );
+}

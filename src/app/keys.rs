@@ -1,0 +1,123 @@
+//! The one place that reads the frame's key presses (and pasted pose text) and turns them into
+//! [`Command`]s, from the table in [`crate::app::shortcuts`].
+//!
+//! At the start of a frame, [`KeyReader::take`] removes the key events of every shortcut it
+//! recognises from the input (so that no widget sees them) and returns their commands. While a
+//! text field has the keyboard focus only shortcuts marked `while_typing` fire; while a modal
+//! question is open the editor's own shortcuts are swallowed (F1 still works).
+//!
+//! One exception keeps a panel-local meaning: **Home** over the curve editor's plot frames the
+//! curves, not the viewport. The curve editor reads that key itself (inside
+//! `src/app/curve_editor.rs`), so the reader leaves a recognised Home press in the input while the
+//! panels draw and turns it into [`Command::FrameAll`] only if no panel took it
+//! ([`KeyReader::take_unclaimed`]).
+
+use eframe::egui;
+
+use super::command::Command;
+use super::shortcuts::{SHORTCUTS, Section, Shortcut};
+
+/// Reads the shortcuts of each frame (owned by the app).
+#[derive(Clone, Debug, Default)]
+pub struct KeyReader {
+    /// Shortcuts left in the input for a hovered panel to take, from the start of the frame.
+    deferred: Vec<&'static Shortcut>,
+}
+
+/// Whether a hovered panel may take `command`'s key before the viewport gets it.
+fn panel_may_claim(command: &Command) -> bool {
+    matches!(command, Command::FrameAll)
+}
+
+/// The modifiers and key of a key press (`None` for any other event, releases included).
+pub fn key_press(event: &egui::Event) -> Option<(egui::Modifiers, egui::Key)> {
+    match event {
+        egui::Event::Key {
+            key,
+            pressed: true,
+            modifiers,
+            ..
+        } => Some((*modifiers, *key)),
+        _ => None,
+    }
+}
+
+/// The shortcut a key press triggers, if any (`typing`: a text field has the keyboard focus).
+fn shortcut_of(event: &egui::Event, typing: bool) -> Option<&'static Shortcut> {
+    let (modifiers, key) = key_press(event)?;
+    SHORTCUTS
+        .iter()
+        .find(|s| (s.while_typing || !typing) && s.matches(modifiers, key))
+}
+
+impl KeyReader {
+    /// Takes this frame's shortcut key presses out of the input and returns their commands in
+    /// order. With `modal_open`, the editor's own shortcuts except F1 are dropped.
+    pub fn take(&mut self, ctx: &egui::Context, modal_open: bool) -> Vec<Command> {
+        let typing = ctx.egui_wants_keyboard_input();
+        let mut commands = Vec::new();
+        self.deferred.clear();
+        ctx.input_mut(|input| {
+            input.events.retain(|event| {
+                let Some(shortcut) = shortcut_of(event, typing) else {
+                    return true;
+                };
+                if panel_may_claim(&shortcut.command) {
+                    self.deferred.push(shortcut);
+                    return true;
+                }
+                let blocked = modal_open
+                    && shortcut.section == Section::Editor
+                    && shortcut.command != Command::ShowShortcuts;
+                if !blocked {
+                    commands.push(shortcut.command.clone());
+                }
+                false
+            });
+        });
+        commands
+    }
+
+    /// After the panels drew: the commands of deferred key presses that no panel took (and
+    /// removes those presses from the input).
+    pub fn take_unclaimed(&mut self, ctx: &egui::Context) -> Vec<Command> {
+        let mut commands = Vec::new();
+        if self.deferred.is_empty() {
+            return commands;
+        }
+        let deferred = std::mem::take(&mut self.deferred);
+        ctx.input_mut(|input| {
+            input.events.retain(|event| {
+                let Some((modifiers, key)) = key_press(event) else {
+                    return true;
+                };
+                match deferred.iter().find(|s| s.matches(modifiers, key)) {
+                    Some(s) => {
+                        commands.push(s.command.clone());
+                        false
+                    }
+                    None => true,
+                }
+            });
+        });
+        commands
+    }
+}
+
+/// Pose JSON texts pasted this frame outside text fields (`{"dofs": …}`), as commands.
+pub fn pasted_poses(ctx: &egui::Context) -> Vec<Command> {
+    if ctx.egui_wants_keyboard_input() {
+        return Vec::new();
+    }
+    ctx.input(|i| {
+        i.events
+            .iter()
+            .filter_map(|e| match e {
+                egui::Event::Paste(text) if text.contains("\"dofs\"") => {
+                    Some(Command::PastePose(text.clone()))
+                }
+                _ => None,
+            })
+            .collect()
+    })
+}

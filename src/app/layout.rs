@@ -1,0 +1,128 @@
+//! Where the panels go: menu bar, status bar, the animation editors at the bottom, the IK panel
+//! and bone tree on the left, the coordinates on the right, the viewport in the middle, then the
+//! windows and modal questions. Every panel draws from one [`ViewContext`] and pushes commands
+//! into the app's queue.
+
+use eframe::egui;
+
+use super::app::OssaApp;
+use super::files;
+use super::panels::bone_tree::BoneTree;
+use super::panels::dialogs::{RecoverModal, UnsavedChangesModal};
+use super::panels::menu_bar::MenuBar;
+use super::panels::status_bar::StatusBar;
+use super::panels::{Panel, ViewContext};
+use super::state::{Preferences, Session};
+use super::workspace::Workspace;
+
+/// The view every panel reads this frame.
+pub(super) fn view_context<'a>(
+    workspace: &'a Workspace,
+    prefs: &'a Preferences,
+    session: &Session,
+    render_state: Option<&'a eframe::egui_wgpu::RenderState>,
+) -> ViewContext<'a> {
+    ViewContext {
+        selection: session.selection,
+        rig_revision: workspace.rig_revision(),
+        rig_size: workspace.rig_size(),
+        frame_ms: session.frame_timer.ms(),
+        scroll_to_selection: session.scroll_to_selection,
+        render_state,
+        ..ViewContext::new(workspace.editor(), prefs, workspace.world_from_bone())
+    }
+}
+
+/// Which side panels are open (egui's panels may change this: drag to open or close).
+#[derive(Copy, Clone, Debug)]
+struct Shown {
+    bone_tree: bool,
+    coordinates: bool,
+    timeline: bool,
+}
+
+impl OssaApp {
+    /// Draws every panel, window and question of the frame.
+    pub(super) fn draw(&mut self, ui: &mut egui::Ui, frame: Option<&eframe::Frame>) {
+        let mut shown = Shown {
+            bone_tree: self.prefs.show_bone_tree,
+            coordinates: self.prefs.show_coordinates,
+            timeline: self.prefs.show_timeline,
+        };
+        // Last frame's hovered coordinate row (rows report it while drawn, below).
+        self.panels.animation.timeline.hovered_dof = self.session.hovered_dof.take();
+        let render_state = frame.and_then(eframe::Frame::wgpu_render_state);
+        let coordinates_drawn = self.draw_panels(ui, render_state, &mut shown);
+        self.prefs.show_bone_tree = shown.bone_tree;
+        self.prefs.show_coordinates = shown.coordinates;
+        self.prefs.show_timeline = shown.timeline;
+        if coordinates_drawn {
+            self.session.scroll_to_selection = false;
+        }
+        self.draw_windows(ui);
+    }
+
+    /// The docked panels and the viewport; returns whether the coordinates panel drew.
+    fn draw_panels(
+        &mut self,
+        ui: &mut egui::Ui,
+        render_state: Option<&eframe::egui_wgpu::RenderState>,
+        shown: &mut Shown,
+    ) -> bool {
+        let view = view_context(&self.workspace, &self.prefs, &self.session, render_state);
+        let (panels, out) = (&mut self.panels, &mut self.commands);
+        egui::Panel::top("ossa.menu").show(ui, |ui| MenuBar.ui(ui, &view, out));
+        if view.prefs.show_status_bar {
+            egui::Panel::bottom("ossa.status").show(ui, |ui| StatusBar.ui(ui, &view, out));
+        }
+        panels.timeline_drawn = egui::Panel::bottom("ossa.animation")
+            .resizable(true)
+            .default_size(280.0)
+            .min_size(120.0)
+            .show_collapsible(ui, &mut shown.timeline, |ui| {
+                panels.animation.ui(ui, &view, out);
+            })
+            .is_some();
+        egui::Panel::left("ossa.bone_tree")
+            .default_size(210.0)
+            .min_size(140.0)
+            .show_collapsible(ui, &mut shown.bone_tree, |ui| {
+                panels.viewport.ik_panel().ui(ui, &view, out);
+                BoneTree.ui(ui, &view, out);
+            });
+        let coordinates_drawn = egui::Panel::right("ossa.coordinates")
+            .default_size(380.0)
+            .min_size(280.0)
+            .show_collapsible(ui, &mut shown.coordinates, |ui| {
+                panels.coordinates.ui(ui, &view, out);
+            })
+            .is_some();
+        egui::CentralPanel::no_frame().show(ui, |ui| {
+            panels.viewport.ui(ui, &view, out);
+            if files::files_hovering(ui.ctx()) {
+                files::paint_drop_hint(ui);
+            }
+        });
+        coordinates_drawn
+    }
+
+    /// The windows (shortcuts, path field, paste pose), the notifications and the modal questions.
+    fn draw_windows(&mut self, ui: &mut egui::Ui) {
+        let view = view_context(&self.workspace, &self.prefs, &self.session, None);
+        let (panels, out) = (&mut self.panels, &mut self.commands);
+        panels.shortcuts.ui(ui, &view, out);
+        panels.path_prompt.ui(ui, &view, out);
+        panels.paste_pose.ui(ui, &view, out);
+        self.notifications.ui(ui, &view, out);
+        if self.closing.asking {
+            UnsavedChangesModal.ui(ui, &view, out);
+        } else if let Some(r) = &self.recovery {
+            let mut modal = RecoverModal {
+                name: r.document.name.clone(),
+                file: r.file.clone(),
+                age: r.written.map(files::age_text),
+            };
+            modal.ui(ui, &view, out);
+        }
+    }
+}

@@ -1,0 +1,60 @@
+//! The bottom panel's animation editors: the timeline, then the curve editor or the dope sheet,
+//! all behind the one [`Panel`] contract. The curve editor and the dope sheet keep their own
+//! `show(ui, state, doc, selection) -> Vec<EditCommand>`; the adapters here turn their results
+//! into [`Command`]s.
+
+use eframe::egui::Ui;
+
+use super::dope_sheet::DopeSheetState;
+use super::timeline::TimelineState;
+use super::{Panel, ViewContext};
+use crate::app::command::Command;
+use crate::app::curve_editor::CurveEditorState;
+
+/// The animation editors' states: timeline, curve editor, dope sheet (owned by the app).
+#[derive(Clone, Debug, Default)]
+pub struct AnimationPanels {
+    /// The timeline.
+    pub timeline: TimelineState,
+    /// The curve editor.
+    pub curves: CurveEditorState,
+    /// The dope sheet.
+    pub dope_sheet: DopeSheetState,
+    /// Whether the dope sheet is shown instead of the curve editor.
+    pub show_dope_sheet: bool,
+}
+
+impl Panel for AnimationPanels {
+    fn ui(&mut self, ui: &mut Ui, view: &ViewContext, out: &mut Vec<Command>) {
+        self.timeline.ui(ui, view, out);
+        ui.horizontal(|ui| {
+            ui.selectable_value(&mut self.show_dope_sheet, false, "Curves");
+            ui.selectable_value(&mut self.show_dope_sheet, true, "Dope sheet");
+        });
+        if self.show_dope_sheet {
+            self.dope_sheet.ui(ui, view, out);
+        } else {
+            self.curves.ui(ui, view, out);
+        }
+    }
+}
+
+impl Panel for CurveEditorState {
+    fn ui(&mut self, ui: &mut Ui, view: &ViewContext, out: &mut Vec<Command>) {
+        let edits = crate::app::curve_editor::show(ui, self, view.document, view.selection);
+        out.extend(edits.into_iter().map(Command::Edit));
+    }
+}
+
+impl Panel for DopeSheetState {
+    fn ui(&mut self, ui: &mut Ui, view: &ViewContext, out: &mut Vec<Command>) {
+        let edits = super::dope_sheet::show(ui, self, view.document, view.selection);
+        out.extend(edits.into_iter().map(Command::Edit));
+        // NOTE(issue 11): the dope sheet still reports a row click in its state (`clicked_bone`,
+        // owned by the curve-editor split); it becomes a selection command here. Once
+        // `dope_sheet::show` returns the command itself, delete the field and these lines.
+        if let Some(bone) = self.clicked_bone {
+            out.push(Command::Select(Some(bone)));
+        }
+    }
+}
