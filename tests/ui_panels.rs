@@ -87,11 +87,11 @@ fn harness(panel: Box<dyn Panel>) -> PanelHarness {
         )
 }
 
-/// Every panel, with accessible labels it must expose.
-fn panels() -> Vec<(&'static str, Box<dyn Panel>, &'static [&'static str])> {
-    let mut notifications = Notifications::default();
-    notifications.push(Level::Info, "Saved the rig", 0.0);
-    let prompt = PathPrompt::new(PathPurpose::Open, String::new(), None);
+/// A panel under a name, with accessible labels it must expose.
+type Walked = (&'static str, Box<dyn Panel>, &'static [&'static str]);
+
+/// Every docked panel and the viewport.
+fn docked_panels() -> Vec<Walked> {
     vec![
         (
             "menu bar",
@@ -134,6 +134,20 @@ fn panels() -> Vec<(&'static str, Box<dyn Panel>, &'static [&'static str])> {
             Box::<DopeSheetState>::default(),
             &["dope sheet summary", "dope sheet knee_l"],
         ),
+    ]
+}
+
+/// Every window, toast and modal question (open).
+fn windows() -> Vec<Walked> {
+    let mut notifications = Notifications::default();
+    notifications.push(Level::Info, "Saved the rig", 0.0);
+    let prompt = PathPrompt::new(PathPurpose::Open, String::new(), None);
+    let recover = RecoverModal {
+        name: "rig".into(),
+        file: None,
+        age: Some("3 minutes ago".into()),
+    };
+    vec![
         (
             "keyboard shortcuts",
             Box::new(ShortcutsHelp { open: true }),
@@ -165,11 +179,7 @@ fn panels() -> Vec<(&'static str, Box<dyn Panel>, &'static [&'static str])> {
         ),
         (
             "recover",
-            Box::new(RecoverModal {
-                name: "rig".into(),
-                file: None,
-                age: Some("3 minutes ago".into()),
-            }),
+            Box::new(recover),
             &["Recover", "Discard", "Later"],
         ),
     ]
@@ -177,7 +187,7 @@ fn panels() -> Vec<(&'static str, Box<dyn Panel>, &'static [&'static str])> {
 
 #[test]
 fn every_panel_draws_over_the_humanoid_and_exposes_its_labels() {
-    for (name, panel, labels) in panels() {
+    for (name, panel, labels) in docked_panels().into_iter().chain(windows()) {
         let mut h = harness(panel);
         h.run();
         for label in labels {

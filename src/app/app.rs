@@ -1,4 +1,4 @@
-//! The editor application: owns the [`Workspace`] (document, undo history, FK), the preferences
+//! The editor application: owns the workspace (document, undo history, FK), the preferences
 //! and the panels. Each frame (`frame.rs`) it reads the input into [`Command`]s, lets the panels
 //! draw (`layout.rs`) and push theirs, then handles every command in one place
 //! ([`OssaApp::handle`], `command_handling.rs`).

@@ -121,3 +121,81 @@ pub fn pasted_poses(ctx: &egui::Context) -> Vec<Command> {
             .collect()
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use eframe::egui::{Event, Key, Modifiers, RawInput};
+
+    fn press(modifiers: Modifiers, key: Key) -> Event {
+        Event::Key {
+            key,
+            physical_key: None,
+            pressed: true,
+            repeat: false,
+            modifiers,
+        }
+    }
+
+    /// Runs one frame with `events`: what `take` returns, what `take_unclaimed` returns after
+    /// it, and how many events were left for the widgets.
+    fn frame(events: Vec<Event>, modal_open: bool) -> (Vec<Command>, Vec<Command>, usize) {
+        let ctx = egui::Context::default();
+        let mut reader = KeyReader::default();
+        let mut result = (Vec::new(), Vec::new(), 0);
+        let input = RawInput {
+            events,
+            ..RawInput::default()
+        };
+        let output = ctx.run_pass(input, |ctx| {
+            result.0 = reader.take(ctx, modal_open);
+            result.2 = ctx.input(|i| i.events.len());
+            result.1 = reader.take_unclaimed(ctx);
+        });
+        output.drop_without_applying_deltas();
+        result
+    }
+
+    #[test]
+    fn shortcuts_become_commands_and_leave_other_keys_to_the_widgets() {
+        let (commands, unclaimed, left) = frame(
+            vec![
+                press(Modifiers::COMMAND, Key::Z),
+                press(Modifiers::NONE, Key::Q),
+                press(Modifiers::NONE, Key::Space),
+            ],
+            false,
+        );
+        assert_eq!(commands, [Command::Undo, Command::PlayPause]);
+        assert!(unclaimed.is_empty());
+        assert_eq!(left, 1, "Q is no shortcut: a widget may want it");
+    }
+
+    #[test]
+    fn home_waits_for_the_panels_then_frames_the_viewport() {
+        let (commands, unclaimed, left) = frame(vec![press(Modifiers::NONE, Key::Home)], false);
+        assert!(commands.is_empty());
+        assert_eq!(left, 1, "left in the input for the curve editor");
+        assert_eq!(unclaimed, [Command::FrameAll]);
+    }
+
+    #[test]
+    fn a_modal_question_blocks_the_editor_keys_but_not_f1() {
+        let (commands, _, left) = frame(
+            vec![
+                press(Modifiers::COMMAND, Key::Z),
+                press(Modifiers::NONE, Key::F1),
+                press(Modifiers::NONE, Key::Num1),
+            ],
+            true,
+        );
+        assert_eq!(
+            commands,
+            [
+                Command::ShowShortcuts,
+                Command::SetView(crate::app::camera::StandardView::Front)
+            ]
+        );
+        assert_eq!(left, 0, "the blocked key is swallowed, not passed on");
+    }
+}

@@ -1,6 +1,6 @@
 //! Files for the editor, one job per file: native dialogs with the path field as fallback
-//! ([`dialogs`]), autosave for crash recovery ([`autosave`]), dropped files ([`drop`]); and which
-//! paths are project files.
+//! ([`dialogs`]), autosave for crash recovery ([`autosave`]), dropped files ([`mod@drop`]); and
+//! which paths are project files.
 
 pub mod autosave;
 pub mod dialogs;
