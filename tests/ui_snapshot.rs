@@ -25,5 +25,8 @@ fn default_window() {
     if let Some(rect) = h.query_by_label_contains("ms/frame").map(|n| n.rect()) {
         h.mask(rect.expand(2.0));
     }
-    h.snapshot("default_window");
+    // Lavapipe's rasterization of the 3D view differs by a few isolated pixels between CPUs
+    // (seen: 2 of 1.6 M over the threshold on one host); a layout change flips thousands.
+    let options = egui_kittest::SnapshotOptions::new().failed_pixel_count_threshold(64);
+    h.snapshot_options("default_window", &options);
 }
