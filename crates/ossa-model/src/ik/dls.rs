@@ -77,112 +77,145 @@ impl Buffers {
     }
 }
 
-/// Runs DLS from `q` (FK of `q` in `s.world`) and returns the iterations used; `q` and
-/// `s.world` hold the result. Appends the RMS error at the start and after each iteration.
-#[allow(clippy::too_many_arguments)]
-pub(crate) fn solve(
-    skeleton: &Skeleton,
-    root: Affine3A,
-    task: &Task,
-    vars: &Vars,
-    s: &mut Scratch,
-    b: &mut Buffers,
-    q: &mut [f64],
-    settings: &IkSettings,
-    history: &mut Vec<f64>,
-) -> usize {
-    let rows = 3 * task.points.len();
-    let n = vars.len();
-    b.resize(rows, n);
-    let bias2 = (settings.damping * task.length).powi(2);
-    let mut f = task.objective(&s.world);
-    history.push(task.rms(f));
-    let mut nu = 1.0;
-    let mut weak = 0;
-    let mut iterations = 0;
-    while iterations < settings.max_iterations && n > 0 && !task.reached(&s.world) {
-        iterations += 1;
-        linearize(skeleton, root, task, vars, s, b, q);
-        let e2: f64 = b.error.iter().map(|x| x * x).sum();
-        let mut improved = None;
-        for _ in 0..MAX_TRIALS {
-            let lambda2 = nu * (e2 + bias2).max(1e-24 * task.length * task.length);
-            if clamped_step(skeleton, vars, q, b, rows, lambda2) {
-                vars.apply(skeleton, q, &b.delta, &mut s.q_trial);
-                fk::forward(skeleton, &s.q_trial, root, &mut s.trial_world);
-                let trial = task.objective(&s.trial_world);
-                if trial < f {
-                    q.copy_from_slice(&s.q_trial);
-                    std::mem::swap(&mut s.world, &mut s.trial_world);
-                    improved = Some(trial);
-                    nu = (nu * 0.5).max(NU_MIN);
-                    break;
-                }
-            }
-            nu = (nu * 4.0).min(NU_MAX);
-        }
-        // A weak step (tiny improvement) may only mean the damping grew too large: reset it and
-        // call the pose settled after two weak steps in a row, or when no trial step helps.
-        match improved {
-            Some(trial) if f - trial > STALL * f => weak = 0,
-            Some(_) => {
-                weak += 1;
-                nu = 1.0;
-            }
-            None => weak = 2,
-        }
-        if let Some(trial) = improved {
-            f = trial;
-        }
-        let stalled = weak >= 2;
-        if stalled && !task.reached(&s.world) {
-            match escape(skeleton, root, task, vars, s, b, q, f, bias2) {
-                Some(better) => {
-                    f = better;
-                    nu = 1.0;
-                    weak = 0;
-                }
-                None => {
-                    history.push(task.rms(f));
-                    break;
-                }
-            }
-        }
-        history.push(task.rms(f));
-    }
-    iterations
+/// One DLS run (an ozz-style job): the problem in, the pose out. Built by the solver (and by
+/// two-bone IK to finish a limb its limits clipped) on input that `task::validate` accepted.
+pub(crate) struct DlsJob<'a> {
+    /// The skeleton being posed.
+    pub skeleton: &'a Skeleton,
+    /// Places the skeleton's roots in the world.
+    pub world_from_root: Affine3A,
+    /// The weighted world-space target points, their chains, the tolerance (world units).
+    pub task: &'a Task,
+    /// The unknowns: the active joints' coordinates (translations in chain lengths).
+    pub vars: &'a Vars,
+    /// Iteration limit and damping.
+    pub settings: &'a IkSettings,
+    /// The pose: the start in, the result out (its FK in `scratch.world` both ways).
+    pub q: &'a mut [f64],
+    /// FK and trial-pose buffers shared by the solvers.
+    pub scratch: &'a mut Scratch,
+    /// The Jacobian, normal matrix and steps, reused between solves.
+    pub buffers: &'a mut Buffers,
+    /// The RMS error (world units) at the start and after each iteration is appended here.
+    pub history: &'a mut Vec<f64>,
 }
 
-/// Fills the weighted Jacobian of the active unknowns and the weighted clamped error at `q`.
-fn linearize(
-    skeleton: &Skeleton,
-    root: Affine3A,
-    task: &Task,
-    vars: &Vars,
-    s: &mut Scratch,
-    b: &mut Buffers,
-    q: &[f64],
-) {
-    let rows = 3 * task.points.len();
-    vars.motions(skeleton, root, &s.world, q, &mut b.motions);
-    for (i, p) in task.points.iter().enumerate() {
-        let sw = p.weight.sqrt();
-        let position = task.point_world(i, &s.world);
-        for v in 0..vars.len() {
-            let moves = skeleton.subtree(vars.vars[v].bone).contains(&p.bone);
-            let c = if moves {
-                b.motions[v].velocity(position) * sw
-            } else {
-                DVec3::ZERO
-            };
-            b.jacobian[v * rows + 3 * i..v * rows + 3 * i + 3].copy_from_slice(&c.to_array());
+impl DlsJob<'_> {
+    /// Runs DLS and returns the iterations used; `q` and `scratch.world` hold the result.
+    pub fn run(mut self) -> usize {
+        let (task, vars, settings) = (self.task, self.vars, self.settings);
+        let rows = 3 * task.points.len();
+        let n = vars.len();
+        self.buffers.resize(rows, n);
+        let bias2 = (settings.damping * task.length).powi(2);
+        let mut f = task.objective(&self.scratch.world);
+        self.history.push(task.rms(f));
+        let mut nu = 1.0;
+        let mut weak = 0;
+        let mut iterations = 0;
+        while iterations < settings.max_iterations && n > 0 && !task.reached(&self.scratch.world) {
+            iterations += 1;
+            self.linearize();
+            let e2: f64 = self.buffers.error.iter().map(|x| x * x).sum();
+            let mut improved = None;
+            for _ in 0..MAX_TRIALS {
+                let lambda2 = nu * (e2 + bias2).max(1e-24 * task.length * task.length);
+                if self.clamped_step(rows, lambda2) {
+                    let trial = self.try_delta();
+                    if trial < f {
+                        self.accept_trial();
+                        improved = Some(trial);
+                        nu = (nu * 0.5).max(NU_MIN);
+                        break;
+                    }
+                }
+                nu = (nu * 4.0).min(NU_MAX);
+            }
+            // A weak step (tiny improvement) may only mean the damping grew too large: reset it
+            // and call the pose settled after two weak steps in a row, or when no trial helps.
+            match improved {
+                Some(trial) if f - trial > STALL * f => weak = 0,
+                Some(_) => {
+                    weak += 1;
+                    nu = 1.0;
+                }
+                None => weak = 2,
+            }
+            if let Some(trial) = improved {
+                f = trial;
+            }
+            let stalled = weak >= 2;
+            if stalled && !task.reached(&self.scratch.world) {
+                match self.escape(f, bias2) {
+                    Some(better) => {
+                        f = better;
+                        nu = 1.0;
+                        weak = 0;
+                    }
+                    None => {
+                        self.history.push(task.rms(f));
+                        break;
+                    }
+                }
+            }
+            self.history.push(task.rms(f));
         }
-        let mut e = p.target - position;
-        let len = e.length();
-        if len > task.max_step {
-            e *= task.max_step / len;
+        iterations
+    }
+
+    /// Applies `buffers.delta` to `q` into `scratch.q_trial`, runs its FK into
+    /// `scratch.trial_world` and returns its objective.
+    fn try_delta(&mut self) -> f64 {
+        let s = &mut *self.scratch;
+        self.vars
+            .apply(self.skeleton, self.q, &self.buffers.delta, &mut s.q_trial);
+        fk::forward(
+            self.skeleton,
+            &s.q_trial,
+            self.world_from_root,
+            &mut s.trial_world,
+        );
+        self.task.objective(&s.trial_world)
+    }
+
+    /// Makes the trial pose of [`DlsJob::try_delta`] the current one.
+    fn accept_trial(&mut self) {
+        let s = &mut *self.scratch;
+        self.q.copy_from_slice(&s.q_trial);
+        std::mem::swap(&mut s.world, &mut s.trial_world);
+    }
+
+    /// Fills the weighted Jacobian of the active unknowns and the weighted clamped error at `q`.
+    fn linearize(&mut self) {
+        let (skeleton, task, vars) = (self.skeleton, self.task, self.vars);
+        let (s, b) = (&*self.scratch, &mut *self.buffers);
+        let rows = 3 * task.points.len();
+        vars.motions(
+            skeleton,
+            self.world_from_root,
+            &s.world,
+            self.q,
+            &mut b.motions,
+        );
+        for (i, p) in task.points.iter().enumerate() {
+            let sw = p.weight.sqrt();
+            let position = task.point_world(i, &s.world);
+            for v in 0..vars.len() {
+                let moves = skeleton.subtree(vars.vars[v].bone).contains(&p.bone);
+                let c = if moves {
+                    b.motions[v].velocity(position) * sw
+                } else {
+                    DVec3::ZERO
+                };
+                b.jacobian[v * rows + 3 * i..v * rows + 3 * i + 3].copy_from_slice(&c.to_array());
+            }
+            let mut e = p.target - position;
+            let len = e.length();
+            if len > task.max_step {
+                e *= task.max_step / len;
+            }
+            b.error[3 * i..3 * i + 3].copy_from_slice(&(e * sw).to_array());
         }
-        b.error[3 * i..3 * i + 3].copy_from_slice(&(e * sw).to_array());
     }
 }
 
@@ -214,147 +247,148 @@ fn dot(a: &[f64], b: &[f64]) -> f64 {
     a.iter().zip(b).map(|(x, y)| x * y).sum()
 }
 
-/// Solves the damped step into `b.delta`, locking unknowns at their limits and re-solving the
-/// rest; false if the normal matrix could not be factored.
-fn clamped_step(
-    skeleton: &Skeleton,
-    vars: &Vars,
-    q: &[f64],
-    b: &mut Buffers,
-    rows: usize,
-    lambda2: f64,
-) -> bool {
-    let n = vars.len();
-    b.free.fill(true);
-    b.achieved.fill(0.0);
-    b.rhs.copy_from_slice(&b.error);
-    let mut coords = [0.0; MAX_JOINT_DOFS];
-    for _pass in 0..=n {
-        if !factor_normal(b, rows, lambda2, true) {
-            return false;
-        }
-        cholesky_solve(&b.normal, rows, &mut b.rhs);
-        for v in 0..n {
-            b.delta[v] = if b.free[v] {
-                dot(&b.jacobian[v * rows..(v + 1) * rows], &b.rhs)
-            } else {
-                b.achieved[v]
-            };
-        }
-        let mut locked_any = false;
-        for g in 0..vars.groups.len() {
-            vars.step_group(skeleton, g, q, &b.delta, &mut coords, Some(&mut b.checked));
-            let group = vars.groups[g];
-            for v in group.start..group.end {
-                let wanted = b.delta[v];
-                if b.free[v] && (b.checked[v] - wanted).abs() > 1e-9 * (1.0 + wanted.abs()) {
-                    b.free[v] = false;
-                    b.achieved[v] = b.checked[v];
-                    locked_any = true;
+impl DlsJob<'_> {
+    /// Solves the damped step into `buffers.delta`, locking unknowns at their limits and
+    /// re-solving the rest; false if the normal matrix could not be factored.
+    fn clamped_step(&mut self, rows: usize, lambda2: f64) -> bool {
+        let (skeleton, vars, q) = (self.skeleton, self.vars, &*self.q);
+        let b = &mut *self.buffers;
+        let n = vars.len();
+        b.free.fill(true);
+        b.achieved.fill(0.0);
+        b.rhs.copy_from_slice(&b.error);
+        let mut coords = [0.0; MAX_JOINT_DOFS];
+        for _pass in 0..=n {
+            if !factor_normal(b, rows, lambda2, true) {
+                return false;
+            }
+            cholesky_solve(&b.normal, rows, &mut b.rhs);
+            for v in 0..n {
+                b.delta[v] = if b.free[v] {
+                    dot(&b.jacobian[v * rows..(v + 1) * rows], &b.rhs)
+                } else {
+                    b.achieved[v]
+                };
+            }
+            let mut locked_any = false;
+            for g in 0..vars.groups.len() {
+                vars.step_group(skeleton, g, q, &b.delta, &mut coords, Some(&mut b.checked));
+                let group = vars.groups[g];
+                for v in group.start..group.end {
+                    let wanted = b.delta[v];
+                    if b.free[v] && (b.checked[v] - wanted).abs() > 1e-9 * (1.0 + wanted.abs()) {
+                        b.free[v] = false;
+                        b.achieved[v] = b.checked[v];
+                        locked_any = true;
+                    }
+                }
+            }
+            if !locked_any {
+                return true;
+            }
+            b.rhs.copy_from_slice(&b.error);
+            for v in 0..n {
+                if !b.free[v] && b.achieved[v] != 0.0 {
+                    let a = b.achieved[v];
+                    for (r, c) in b.rhs.iter_mut().zip(&b.jacobian[v * rows..(v + 1) * rows]) {
+                        *r -= c * a;
+                    }
                 }
             }
         }
-        if !locked_any {
-            return true;
-        }
-        b.rhs.copy_from_slice(&b.error);
-        for v in 0..n {
-            if !b.free[v] && b.achieved[v] != 0.0 {
-                let a = b.achieved[v];
-                for (r, c) in b.rhs.iter_mut().zip(&b.jacobian[v * rows..(v + 1) * rows]) {
-                    *r -= c * a;
+        true
+    }
+
+    /// Tries steps along null-space directions of every unknown `k` (see [`null_direction`]).
+    /// Both signs are tried, sized so the largest unknown moves by about `√(2 r / L)` radians;
+    /// the best step that lowers the objective `f` is kept. Returns the new objective, or `None`
+    /// if nothing helped (the pose settled).
+    fn escape(&mut self, f: f64, bias2: f64) -> Option<f64> {
+        let task = self.task;
+        let rows = 3 * task.points.len();
+        let n = self.vars.len();
+        self.linearize();
+        self.mark_saturated();
+        let projection_damping = bias2 + (1e-3 * task.length).powi(2);
+        let angle = (2.0 * task.rms(f) / task.length).sqrt().clamp(0.02, 0.5);
+        let mut best = f * (1.0 - 1e-9);
+        let mut found = false;
+        for k in 0..n {
+            let Some(largest) = null_direction(self.buffers, rows, n, k, projection_damping) else {
+                continue;
+            };
+            for sign in [1.0, -1.0] {
+                let b = &mut *self.buffers;
+                for (d, dir) in b.delta.iter_mut().zip(&b.direction) {
+                    *d = sign * angle / largest * dir;
                 }
+                let trial = self.try_delta();
+                if trial < best {
+                    best = trial;
+                    found = true;
+                    self.scratch.q_best.copy_from_slice(&self.scratch.q_trial);
+                }
+            }
+        }
+        if !found {
+            return None;
+        }
+        self.q.copy_from_slice(&self.scratch.q_best);
+        fk::forward(
+            self.skeleton,
+            self.q,
+            self.world_from_root,
+            &mut self.scratch.world,
+        );
+        Some(best)
+    }
+
+    /// Marks in `buffers.saturated` the unknowns that a small step in either direction cannot
+    /// move.
+    fn mark_saturated(&mut self) {
+        const PROBE: f64 = 1e-6;
+        let (skeleton, vars, q) = (self.skeleton, self.vars, &*self.q);
+        let b = &mut *self.buffers;
+        let mut coords = [0.0; MAX_JOINT_DOFS];
+        b.delta.fill(0.0);
+        for (g, group) in vars.groups.iter().enumerate() {
+            for v in group.start..group.end {
+                b.saturated[v] = false;
+                for sign in [1.0, -1.0] {
+                    b.delta[v] = sign * PROBE;
+                    vars.step_group(skeleton, g, q, &b.delta, &mut coords, Some(&mut b.checked));
+                    if (b.checked[v] - b.delta[v]).abs() > 0.5 * PROBE {
+                        b.saturated[v] = true;
+                    }
+                }
+                b.delta[v] = 0.0;
             }
         }
     }
-    true
 }
 
-/// Tries steps along null-space directions of every unknown `k`: `e_k` minus its least-squares
-/// image through the unknowns that are not pressed against a limit, so the free joints
-/// compensate `k`'s first-order motion of the points. Both signs are tried, sized so the largest
-/// unknown moves by about `√(2 r / L)` radians; the best step that lowers the error is kept.
-/// Returns the new objective, or `None` if nothing helped (the pose settled).
-#[allow(clippy::too_many_arguments)]
-fn escape(
-    skeleton: &Skeleton,
-    root: Affine3A,
-    task: &Task,
-    vars: &Vars,
-    s: &mut Scratch,
-    b: &mut Buffers,
-    q: &mut [f64],
-    f: f64,
-    bias2: f64,
-) -> Option<f64> {
-    let rows = 3 * task.points.len();
-    let n = vars.len();
-    linearize(skeleton, root, task, vars, s, b, q);
-    mark_saturated(skeleton, vars, q, b);
-    let projection_damping = bias2 + (1e-3 * task.length).powi(2);
-    let angle = (2.0 * task.rms(f) / task.length).sqrt().clamp(0.02, 0.5);
-    let mut best = f * (1.0 - 1e-9);
-    let mut found = false;
-    for k in 0..n {
-        for v in 0..n {
-            b.free[v] = v == k || !b.saturated[v];
-        }
-        if !factor_normal(b, rows, projection_damping, true) {
-            continue;
-        }
-        b.rhs.copy_from_slice(&b.jacobian[k * rows..(k + 1) * rows]);
-        cholesky_solve(&b.normal, rows, &mut b.rhs);
-        let mut largest: f64 = 0.0;
-        for v in 0..n {
-            let unit = if v == k { 1.0 } else { 0.0 };
-            b.direction[v] = if b.free[v] {
-                unit - dot(&b.jacobian[v * rows..(v + 1) * rows], &b.rhs)
-            } else {
-                0.0
-            };
-            largest = largest.max(b.direction[v].abs());
-        }
-        if largest < 1e-6 {
-            continue;
-        }
-        for sign in [1.0, -1.0] {
-            for (d, dir) in b.delta.iter_mut().zip(&b.direction) {
-                *d = sign * angle / largest * dir;
-            }
-            vars.apply(skeleton, q, &b.delta, &mut s.q_trial);
-            fk::forward(skeleton, &s.q_trial, root, &mut s.trial_world);
-            let trial = task.objective(&s.trial_world);
-            if trial < best {
-                best = trial;
-                found = true;
-                s.q_best.copy_from_slice(&s.q_trial);
-            }
-        }
+/// The null-space direction of unknown `k` into `b.direction`: `e_k` minus its least-squares
+/// image (damped by `damping`) through the unknowns that are not pressed against a limit, so the
+/// free joints compensate `k`'s first-order motion of the points. Returns its largest entry, or
+/// `None` when the normal matrix cannot be factored or the direction vanishes.
+fn null_direction(b: &mut Buffers, rows: usize, n: usize, k: usize, damping: f64) -> Option<f64> {
+    for v in 0..n {
+        b.free[v] = v == k || !b.saturated[v];
     }
-    if !found {
+    if !factor_normal(b, rows, damping, true) {
         return None;
     }
-    q.copy_from_slice(&s.q_best);
-    fk::forward(skeleton, q, root, &mut s.world);
-    Some(best)
-}
-
-/// Marks in `b.saturated` the unknowns that a small step in either direction cannot move.
-fn mark_saturated(skeleton: &Skeleton, vars: &Vars, q: &[f64], b: &mut Buffers) {
-    const PROBE: f64 = 1e-6;
-    let mut coords = [0.0; MAX_JOINT_DOFS];
-    b.delta.fill(0.0);
-    for (g, group) in vars.groups.iter().enumerate() {
-        for v in group.start..group.end {
-            b.saturated[v] = false;
-            for sign in [1.0, -1.0] {
-                b.delta[v] = sign * PROBE;
-                vars.step_group(skeleton, g, q, &b.delta, &mut coords, Some(&mut b.checked));
-                if (b.checked[v] - b.delta[v]).abs() > 0.5 * PROBE {
-                    b.saturated[v] = true;
-                }
-            }
-            b.delta[v] = 0.0;
-        }
+    b.rhs.copy_from_slice(&b.jacobian[k * rows..(k + 1) * rows]);
+    cholesky_solve(&b.normal, rows, &mut b.rhs);
+    let mut largest: f64 = 0.0;
+    for v in 0..n {
+        let unit = if v == k { 1.0 } else { 0.0 };
+        b.direction[v] = if b.free[v] {
+            unit - dot(&b.jacobian[v * rows..(v + 1) * rows], &b.rhs)
+        } else {
+            0.0
+        };
+        largest = largest.max(b.direction[v].abs());
     }
+    if largest < 1e-6 { None } else { Some(largest) }
 }

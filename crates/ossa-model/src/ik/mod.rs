@@ -27,10 +27,10 @@
 //!
 //! Every frame of a drag in the editor:
 //! ```text
-//! let report = solver.solve(&doc.skeleton, Affine3A::IDENTITY, &mut doc.pose, &effectors, &[], &settings)?;
+//! let report = solver.solve(&doc.skeleton, Affine3A::IDENTITY, &mut pose, &[dragged], &pins, &settings)?;
 //! ```
-//! with `effectors` = the dragged point plus [`Effector::hold`] for each pin captured when the drag
-//! began, and `settings.chain_length` changed by the mouse wheel.
+//! with `dragged` the effector under the mouse, `pins` the document's pinned bones and
+//! `settings.chain_length` changed by the mouse wheel.
 //!
 //! [`IkSolver`] owns every buffer: keep one per skeleton (the editor keeps it across frames) and
 //! `solve` does not allocate after the first call with the same sizes.
@@ -49,7 +49,7 @@ mod vars;
 
 use std::time::Duration;
 
-use glam::{Affine3A, Quat, Vec3};
+use glam::{Quat, Vec3};
 
 pub use chain::push_chain;
 pub use solver::IkSolver;
@@ -193,14 +193,6 @@ impl Effector {
         self.pole = Some(pole);
         self
     }
-
-    /// Holds `bone`'s origin where `world_from_bone` puts it, with `weight` (e.g.
-    /// [`IkSettings::pin_weight`]). The `pins` of [`IkSolver::solve`] are re-read at every solve,
-    /// so over a many-frame drag they may creep by up to the tolerance per frame; an editor
-    /// captures these at the start of the drag (FK of the pose then) and passes them every frame.
-    pub fn hold(bone: usize, world_from_bone: &[Affine3A], weight: f64) -> Effector {
-        Effector::new(bone, world_from_bone[bone].translation.into()).with_weight(weight)
-    }
 }
 
 /// What a solve did.
@@ -289,6 +281,6 @@ pub enum IkError {
         /// The effector's bone name.
         bone: String,
         /// What is missing.
-        reason: &'static str,
+        reason: two_bone::LimbError,
     },
 }

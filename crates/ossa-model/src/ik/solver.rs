@@ -81,6 +81,10 @@ impl IkSolver {
     /// `settings.pin_weight`) and keeping every joint within its limits. `world_from_root`
     /// places the skeleton's roots in the world (identity for most uses).
     ///
+    /// Pins are re-read at every solve, so over a many-frame drag they may creep by up to the
+    /// tolerance per frame; to hold a bone exactly, capture its origin when the drag begins and
+    /// pass it every frame as an effector of weight `settings.pin_weight` instead.
+    ///
     /// On an error (NaN target, bad bone index, wrong pose length, a two-bone request on a limb
     /// that is not ball + hinge) `q` is left unchanged. A target out of reach is not an error:
     /// the chain stretches towards it and `reached` is false.
@@ -117,15 +121,35 @@ impl IkSolver {
         let history = &mut self.report.residual_history;
         history.clear();
         history.reserve((settings.max_iterations + 3) * (settings.restarts + 1));
-        let (task, vars, s) = (&mut self.task, &self.vars, &mut self.scratch);
-        s.q_start.copy_from_slice(q);
+        let iterations = self.run_attempts(skeleton, world_from_root, q, effectors, settings);
+        self.task
+            .fill_report(&self.scratch.world, effectors, &mut self.report);
+        self.report.solver = settings.solver;
+        self.report.iterations = iterations;
+        self.report.elapsed = started.elapsed();
+        Ok(&self.report)
+    }
+
+    /// Runs the algorithm from `q`, then from the restart poses while the targets are not
+    /// reached, and leaves the best result in `q` (and its FK in `scratch.world`); returns the
+    /// iterations of all attempts.
+    fn run_attempts(
+        &mut self,
+        skeleton: &Skeleton,
+        world_from_root: Affine3A,
+        q: &mut [f64],
+        effectors: &[Effector],
+        settings: &IkSettings,
+    ) -> usize {
+        self.scratch.q_start.copy_from_slice(q);
         let mut iterations = 0;
         let mut kept = f64::INFINITY;
         for attempt in 0..=settings.restarts {
+            let s = &mut self.scratch;
             if attempt > 0 {
                 if !restart::start_pose(
                     skeleton,
-                    &task.active_bones,
+                    &self.task.active_bones,
                     &s.q_start,
                     attempt,
                     &mut s.q_trial,
@@ -135,35 +159,8 @@ impl IkSolver {
                 q.copy_from_slice(&s.q_trial);
                 fk::forward(skeleton, q, world_from_root, &mut s.world);
             }
-            iterations += match settings.solver {
-                Solver::Dls => dls::solve(
-                    skeleton,
-                    world_from_root,
-                    task,
-                    vars,
-                    s,
-                    &mut self.dls,
-                    q,
-                    settings,
-                    history,
-                ),
-                Solver::Ccd => ccd::solve(skeleton, world_from_root, task, s, q, settings, history),
-                Solver::Fabrik => {
-                    fabrik::solve(skeleton, world_from_root, task, s, q, settings, history)
-                }
-                Solver::TwoBone => two_bone::solve(
-                    skeleton,
-                    world_from_root,
-                    task,
-                    vars,
-                    s,
-                    &mut self.dls,
-                    q,
-                    effectors,
-                    settings,
-                    history,
-                ),
-            };
+            iterations += self.run_algorithm(skeleton, world_from_root, q, effectors, settings);
+            let (task, s) = (&self.task, &mut self.scratch);
             if task.reached(&s.world) {
                 kept = f64::INFINITY;
                 break;
@@ -174,15 +171,56 @@ impl IkSolver {
                 s.q_keep.copy_from_slice(q);
             }
         }
+        let (task, s) = (&self.task, &mut self.scratch);
         if kept.is_finite() && task.objective(&s.world) > kept {
             q.copy_from_slice(&s.q_keep);
             fk::forward(skeleton, q, world_from_root, &mut s.world);
         }
-        self.task
-            .fill_report(&self.scratch.world, effectors, &mut self.report);
-        self.report.solver = settings.solver;
-        self.report.iterations = iterations;
-        self.report.elapsed = started.elapsed();
-        Ok(&self.report)
+        iterations
+    }
+
+    /// One attempt of `settings.solver` from `q` (its FK in `scratch.world`); returns its
+    /// iterations.
+    fn run_algorithm(
+        &mut self,
+        skeleton: &Skeleton,
+        world_from_root: Affine3A,
+        q: &mut [f64],
+        effectors: &[Effector],
+        settings: &IkSettings,
+    ) -> usize {
+        let (task, s) = (&mut self.task, &mut self.scratch);
+        let history = &mut self.report.residual_history;
+        match settings.solver {
+            Solver::Dls => dls::DlsJob {
+                skeleton,
+                world_from_root,
+                task,
+                vars: &self.vars,
+                settings,
+                q,
+                scratch: s,
+                buffers: &mut self.dls,
+                history,
+            }
+            .run(),
+            Solver::Ccd => ccd::solve(skeleton, world_from_root, task, s, q, settings, history),
+            Solver::Fabrik => {
+                fabrik::solve(skeleton, world_from_root, task, s, q, settings, history)
+            }
+            Solver::TwoBone => two_bone::TwoBoneJob {
+                skeleton,
+                world_from_root,
+                task,
+                vars: &self.vars,
+                settings,
+                effectors,
+                q,
+                scratch: s,
+                buffers: &mut self.dls,
+                history,
+            }
+            .run(),
+        }
     }
 }

@@ -149,6 +149,21 @@ pub(crate) fn validate(
     Ok(())
 }
 
+/// A target point to add to a [`Task`]: a [`TaskPoint`] before its chain is known.
+#[derive(Copy, Clone, Debug)]
+struct PointTarget {
+    /// The bone carrying the point.
+    bone: usize,
+    /// The point in the bone's frame.
+    local: Vec3,
+    /// Where it should go (world).
+    target: DVec3,
+    /// Least-squares weight.
+    weight: f64,
+    /// What it stands for.
+    source: Source,
+}
+
 impl Task {
     /// Assembles the problem from validated input; `world_from_bone` is the FK of the start pose.
     pub fn build(
@@ -161,19 +176,16 @@ impl Task {
     ) {
         self.points.clear();
         self.chains.clear();
-        let (chain_length, lock_root) = (settings.chain_length, settings.lock_root);
         let mut length: f64 = 0.0;
         for (i, e) in effectors.iter().enumerate() {
-            self.push(
-                skeleton,
-                e.bone,
-                e.point,
-                e.target.as_dvec3(),
-                e.weight,
-                Source::Effector(i),
-                chain_length,
-                lock_root,
-            );
+            let point = PointTarget {
+                bone: e.bone,
+                local: e.point,
+                target: e.target.as_dvec3(),
+                weight: e.weight,
+                source: Source::Effector(i),
+            };
+            self.push(skeleton, settings, point);
             let p = self.points[self.points.len() - 1];
             let world = world_from_bone[e.bone].transform_point3(e.point);
             length = length.max(chain_world_length(
@@ -190,40 +202,16 @@ impl Task {
                 .fold(0.0, f64::max);
         }
         self.length = if length > 1e-9 { length } else { 1.0 };
-        for (i, e) in effectors.iter().enumerate() {
-            let Some(orientation) = e.orientation else {
-                continue;
-            };
-            let orientation = orientation.normalize().as_dquat();
-            let linear = world_from_bone[e.bone].matrix3;
-            for axis in [Vec3::X, Vec3::Y] {
-                let stretch = linear.mul_vec3(axis).length().max(1e-12) as f64;
-                let local = e.point + axis * (self.length / stretch) as f32;
-                let target = e.target.as_dvec3() + orientation * axis.as_dvec3() * self.length;
-                self.push(
-                    skeleton,
-                    e.bone,
-                    local,
-                    target,
-                    e.weight,
-                    Source::Orientation(i),
-                    chain_length,
-                    lock_root,
-                );
-            }
-        }
+        self.push_orientations(skeleton, world_from_bone, effectors, settings);
         for (i, &bone) in pins.iter().enumerate() {
-            let target = world_from_bone[bone].translation.as_dvec3();
-            self.push(
-                skeleton,
+            let point = PointTarget {
                 bone,
-                Vec3::ZERO,
-                target,
-                settings.pin_weight,
-                Source::Pin(i),
-                chain_length,
-                lock_root,
-            );
+                local: Vec3::ZERO,
+                target: world_from_bone[bone].translation.as_dvec3(),
+                weight: settings.pin_weight,
+                source: Source::Pin(i),
+            };
+            self.push(skeleton, settings, point);
         }
         self.active.clear();
         self.active.resize(skeleton.len(), false);
@@ -238,25 +226,51 @@ impl Task {
         self.weight_sum = self.points.iter().map(|p| p.weight).sum();
     }
 
-    #[allow(clippy::too_many_arguments)]
-    fn push(
+    /// Adds two points per orientation target: the bone's x and y axes, one chain length out
+    /// from the effector point, aimed at the target's axes (`self.length` must be set).
+    fn push_orientations(
         &mut self,
         skeleton: &Skeleton,
-        bone: usize,
-        local: Vec3,
-        target: DVec3,
-        weight: f64,
-        source: Source,
-        chain_length: usize,
-        lock_root: bool,
+        world_from_bone: &[Affine3A],
+        effectors: &[Effector],
+        settings: &IkSettings,
     ) {
+        for (i, e) in effectors.iter().enumerate() {
+            let Some(orientation) = e.orientation else {
+                continue;
+            };
+            let orientation = orientation.normalize().as_dquat();
+            let linear = world_from_bone[e.bone].matrix3;
+            for axis in [Vec3::X, Vec3::Y] {
+                let stretch = linear.mul_vec3(axis).length().max(1e-12) as f64;
+                let point = PointTarget {
+                    bone: e.bone,
+                    local: e.point + axis * (self.length / stretch) as f32,
+                    target: e.target.as_dvec3() + orientation * axis.as_dvec3() * self.length,
+                    weight: e.weight,
+                    source: Source::Orientation(i),
+                };
+                self.push(skeleton, settings, point);
+            }
+        }
+    }
+
+    /// Adds `point` with its chain (per `settings.chain_length` and `settings.lock_root`).
+    fn push(&mut self, skeleton: &Skeleton, settings: &IkSettings, point: PointTarget) {
+        let PointTarget {
+            bone,
+            local,
+            target,
+            weight,
+            source,
+        } = point;
         let chain_start = self.chains.len();
         push_chain(
             skeleton,
             bone,
             local,
-            chain_length,
-            lock_root,
+            settings.chain_length,
+            settings.lock_root,
             &mut self.chains,
         );
         let chain_end = self.chains.len();

@@ -10,7 +10,7 @@
 
 use std::f64::consts::PI;
 
-use glam::{Affine3A, DQuat, DVec3};
+use glam::{Affine3A, DQuat, DVec3, Vec3};
 
 use super::chain::moves_point;
 use super::dls;
@@ -50,12 +50,26 @@ pub fn soft_distance(d: f64, reach: f64, soften: f64) -> f64 {
     }
 }
 
+/// Why an effector cannot be solved by two-bone IK.
+#[derive(Copy, Clone, Debug, PartialEq, Eq, thiserror::Error)]
+pub enum LimbError {
+    /// Fewer than two joints above the effector point can move it.
+    #[error("needs two joints above the point")]
+    TooFewJoints,
+    /// The nearest joint that moves the point is not a hinge.
+    #[error("the joint above the point is not a hinge")]
+    NoHinge,
+    /// The joint above the hinge is neither a ball nor a free joint.
+    #[error("the joint above the hinge is not a ball joint")]
+    NoBall,
+}
+
 /// The hinge and upper joint above an effector point: the two nearest joints that move it.
 fn limb(
     skeleton: &Skeleton,
     effector: &Effector,
     lock_root: bool,
-) -> Result<(usize, usize), &'static str> {
+) -> Result<(usize, usize), LimbError> {
     let mut found = [usize::MAX; 2];
     let mut count = 0;
     for j in skeleton.ancestors(effector.bone) {
@@ -68,17 +82,17 @@ fn limb(
         }
     }
     if count < 2 {
-        return Err("needs two joints above the point");
+        return Err(LimbError::TooFewJoints);
     }
     let bones = skeleton.bones();
     if !matches!(bones[found[0]].joint, Joint::Hinge { .. }) {
-        return Err("the joint above the point is not a hinge");
+        return Err(LimbError::NoHinge);
     }
     if !matches!(
         bones[found[1]].joint,
         Joint::Ball { .. } | Joint::Free { .. }
     ) {
-        return Err("the joint above the hinge is not a ball joint");
+        return Err(LimbError::NoBall);
     }
     Ok((found[0], found[1]))
 }
@@ -98,146 +112,223 @@ pub(crate) fn check_limbs(
     Ok(())
 }
 
-/// Solves every effector's limb analytically, then refines with DLS where limits interfered.
-#[allow(clippy::too_many_arguments)]
-pub(crate) fn solve(
-    skeleton: &Skeleton,
-    root: Affine3A,
-    task: &mut Task,
-    vars: &Vars,
-    s: &mut Scratch,
-    buffers: &mut dls::Buffers,
-    q: &mut [f64],
-    effectors: &[Effector],
-    settings: &IkSettings,
-    history: &mut Vec<f64>,
-) -> usize {
-    history.push(task.rms(task.objective(&s.world)));
-    if settings.max_iterations == 0 {
-        return 0;
-    }
-    for i in 0..task.points.len() {
-        let Source::Effector(e) = task.points[i].source else {
-            continue;
-        };
-        let chain = task.chain(i);
-        let (mid, upper) = (chain[0], chain[1]);
-        let aim = solve_limb(
-            skeleton,
-            root,
-            task,
-            s,
-            q,
-            i,
-            mid,
-            upper,
-            &effectors[e],
-            settings.soft_reach,
-        );
-        task.points[i].target = aim;
-        orient(skeleton, root, task, s, q, e, effectors[e].bone);
-    }
-    history.push(task.rms(task.objective(&s.world)));
-    let mut iterations = 1;
-    if !task.reached(&s.world) {
-        let mut refine = *settings;
-        refine.max_iterations = settings.max_iterations - 1;
-        iterations += dls::solve(skeleton, root, task, vars, s, buffers, q, &refine, history);
-    }
-    for p in task.points.iter_mut() {
-        if let Source::Effector(e) = p.source {
-            p.target = effectors[e].target.as_dvec3();
-        }
-    }
-    iterations
+/// One limb of an effector: its task point and the two joints that move it.
+#[derive(Copy, Clone, Debug)]
+struct Limb {
+    /// Index of the effector's point in `Task::points`.
+    point: usize,
+    /// The hinge (elbow, knee): the nearest joint above the point.
+    hinge: usize,
+    /// The ball joint above the hinge (shoulder, hip).
+    upper: usize,
 }
 
-/// Places one limb; returns the point it aimed at (the target, pulled in by soft reach).
-#[allow(clippy::too_many_arguments)]
-fn solve_limb(
-    skeleton: &Skeleton,
-    root: Affine3A,
-    task: &Task,
-    s: &mut Scratch,
-    q: &mut [f64],
-    i: usize,
-    mid: usize,
-    upper: usize,
-    effector: &Effector,
-    soft: Option<f64>,
-) -> DVec3 {
-    let bones = skeleton.bones();
-    let layout = skeleton.layout();
-    let start = s.world[upper].translation.as_dvec3();
-    let middle = s.world[mid].translation.as_dvec3();
-    let end = task.point_world(i, &s.world);
-    let target = effector.target.as_dvec3();
-    let (l1, l2) = ((middle - start).length(), (end - middle).length());
-    let distance = (target - start).length();
-    let reach_distance = soft.map_or(distance, |soften| soft_distance(distance, l1 + l2, soften));
-    let aim = if distance > 1e-12 {
-        start + (target - start) * (reach_distance / distance)
-    } else {
-        target
-    };
+/// Two-bone IK of every effector (an ozz-style job): the problem in, the pose out. Built by the
+/// solver on input that `task::validate` and [`check_limbs`] accepted, with a task whose chains
+/// are the two joints of each limb.
+pub(crate) struct TwoBoneJob<'a> {
+    /// The skeleton being posed.
+    pub skeleton: &'a Skeleton,
+    /// Places the skeleton's roots in the world.
+    pub world_from_root: Affine3A,
+    /// The target points; effector targets are moved to the soft-reach aim during the solve and
+    /// put back at the end.
+    pub task: &'a mut Task,
+    /// The unknowns of the limbs' joints, for the DLS refinement.
+    pub vars: &'a Vars,
+    /// Iteration limit, soft reach, and the settings of the DLS refinement.
+    pub settings: &'a IkSettings,
+    /// The effectors as given: targets and poles (world space).
+    pub effectors: &'a [Effector],
+    /// The pose: the start in, the result out (its FK in `scratch.world` both ways).
+    pub q: &'a mut [f64],
+    /// FK buffers and the point pairs of an orientation move.
+    pub scratch: &'a mut Scratch,
+    /// The DLS buffers of the refinement.
+    pub buffers: &'a mut dls::Buffers,
+    /// The RMS error (world units) at the start and after each iteration is appended here.
+    pub history: &'a mut Vec<f64>,
+}
 
-    // 1. The hinge: |start − end| must become reach_distance.
-    let hinge = &bones[mid];
-    let range = layout.bone_dofs(mid);
-    let world_from_parent = hinge.parent.map_or(root, |p| s.world[p]);
-    let frame = world_from_joint(hinge, &q[range.clone()], world_from_parent);
-    let joint_from_world = frame.inverse();
-    let scale = frame.matrix3.determinant().abs().cbrt().max(1e-300);
-    if let Joint::Hinge { axis, limit } = &hinge.joint {
-        let a = DVec3::from(*axis);
-        let to_start = joint_from_world.transform_point3(start);
-        let to_end = joint_from_world.transform_point3(end);
-        let wanted = reach_distance / scale;
-        let current = q[range.start];
-        if let Some(delta) = hinge_delta(a, to_start, to_end, wanted, |d| {
-            limit.is_none_or(|l| l.contains(current + d, 1e-9))
-        }) {
-            q[range.start] = current + delta;
-            hinge.joint.enforce_limits(&mut q[range.clone()]);
-            fk::forward_subtree(skeleton, q, root, &mut s.world, mid);
+impl TwoBoneJob<'_> {
+    /// Solves every effector's limb analytically, then refines with DLS where limits
+    /// interfered; returns the iterations used (the analytic pass counts as one).
+    pub fn run(mut self) -> usize {
+        let effectors = self.effectors;
+        self.push_history();
+        if self.settings.max_iterations == 0 {
+            return 0;
+        }
+        for i in 0..self.task.points.len() {
+            let Source::Effector(e) = self.task.points[i].source else {
+                continue;
+            };
+            let chain = self.task.chain(i);
+            let limb = Limb {
+                point: i,
+                hinge: chain[0],
+                upper: chain[1],
+            };
+            let aim = self.solve_limb(limb, &effectors[e]);
+            self.task.points[i].target = aim;
+            self.orient(e, effectors[e].bone);
+        }
+        self.push_history();
+        let mut iterations = 1;
+        if !self.task.reached(&self.scratch.world) {
+            let mut refine = *self.settings;
+            refine.max_iterations = self.settings.max_iterations - 1;
+            iterations += dls::DlsJob {
+                skeleton: self.skeleton,
+                world_from_root: self.world_from_root,
+                task: &*self.task,
+                vars: self.vars,
+                settings: &refine,
+                q: &mut *self.q,
+                scratch: &mut *self.scratch,
+                buffers: &mut *self.buffers,
+                history: &mut *self.history,
+            }
+            .run();
+        }
+        for p in self.task.points.iter_mut() {
+            if let Source::Effector(e) = p.source {
+                p.target = effectors[e].target.as_dvec3();
+            }
+        }
+        iterations
+    }
+
+    /// Appends the RMS error of the current pose to the history.
+    fn push_history(&mut self) {
+        let objective = self.task.objective(&self.scratch.world);
+        self.history.push(self.task.rms(objective));
+    }
+
+    /// Places one limb; returns the point it aimed at (the target, pulled in by soft reach).
+    fn solve_limb(&mut self, limb: Limb, effector: &Effector) -> DVec3 {
+        let world = &self.scratch.world;
+        let start = world[limb.upper].translation.as_dvec3();
+        let middle = world[limb.hinge].translation.as_dvec3();
+        let end = self.task.point_world(limb.point, world);
+        let target = effector.target.as_dvec3();
+        let (l1, l2) = ((middle - start).length(), (end - middle).length());
+        let distance = (target - start).length();
+        let reach_distance = self
+            .settings
+            .soft_reach
+            .map_or(distance, |soften| soft_distance(distance, l1 + l2, soften));
+        let aim = if distance > 1e-12 {
+            start + (target - start) * (reach_distance / distance)
+        } else {
+            target
+        };
+        self.bend_hinge(limb, start, end, reach_distance);
+        self.aim_upper(limb, start, middle, aim, effector.pole);
+        aim
+    }
+
+    /// Step 1: the hinge angle that makes `|start − end|` (world) equal `reach_distance`.
+    fn bend_hinge(&mut self, limb: Limb, start: DVec3, end: DVec3, reach_distance: f64) {
+        let (skeleton, root) = (self.skeleton, self.world_from_root);
+        let (s, q) = (&mut *self.scratch, &mut *self.q);
+        let mid = limb.hinge;
+        let hinge = &skeleton.bones()[mid];
+        let range = skeleton.layout().bone_dofs(mid);
+        let world_from_parent = hinge.parent.map_or(root, |p| s.world[p]);
+        let frame = world_from_joint(hinge, &q[range.clone()], world_from_parent);
+        let joint_from_world = frame.inverse();
+        let scale = frame.matrix3.determinant().abs().cbrt().max(1e-300);
+        if let Joint::Hinge { axis, limit } = &hinge.joint {
+            let a = DVec3::from(*axis);
+            let to_start = joint_from_world.transform_point3(start);
+            let to_end = joint_from_world.transform_point3(end);
+            let wanted = reach_distance / scale;
+            let current = q[range.start];
+            if let Some(delta) = hinge_delta(a, to_start, to_end, wanted, |d| {
+                limit.is_none_or(|l| l.contains(current + d, 1e-9))
+            }) {
+                q[range.start] = current + delta;
+                hinge.joint.enforce_limits(&mut q[range.clone()]);
+                fk::forward_subtree(skeleton, q, root, &mut s.world, mid);
+            }
         }
     }
 
-    // 2. The upper joint: the end onto the line to the aim, then the bend towards the pole.
-    let ball = &bones[upper];
-    let range = layout.bone_dofs(upper);
-    let world_from_parent = ball.parent.map_or(root, |p| s.world[p]);
-    let joint_from_world = world_from_joint(ball, &q[range.clone()], world_from_parent).inverse();
-    let end = task.point_world(i, &s.world);
-    let u = joint_from_world
-        .transform_vector3(end - start)
-        .normalize_or_zero();
-    let v = joint_from_world
-        .transform_vector3(aim - start)
-        .normalize_or_zero();
-    let mut delta = if u == DVec3::ZERO || v == DVec3::ZERO {
-        DQuat::IDENTITY
-    } else {
-        DQuat::from_rotation_arc(u, v)
-    };
-    if let Some(pole) = effector.pole {
-        let bend = delta * joint_from_world.transform_vector3(middle - start);
-        let toward = joint_from_world.transform_vector3(pole.as_dvec3() - start);
-        let (bend, toward) = (bend - v * v.dot(bend), toward - v * v.dot(toward));
-        if v != DVec3::ZERO && bend.length() > 1e-9 && toward.length() > 1e-9 {
-            let twist = v.dot(bend.cross(toward)).atan2(bend.dot(toward));
-            delta = DQuat::from_axis_angle(v, twist) * delta;
+    /// Step 2: the upper joint turns the limb's end (world) onto the line from `start` to `aim`,
+    /// then bends the hinge at `middle` towards the pole (world), or, without one, swivels the
+    /// limb into the upper joint's limits.
+    fn aim_upper(
+        &mut self,
+        limb: Limb,
+        start: DVec3,
+        middle: DVec3,
+        aim: DVec3,
+        pole: Option<Vec3>,
+    ) {
+        let (skeleton, root, task) = (self.skeleton, self.world_from_root, &*self.task);
+        let (s, q) = (&mut *self.scratch, &mut *self.q);
+        let upper = limb.upper;
+        let ball = &skeleton.bones()[upper];
+        let range = skeleton.layout().bone_dofs(upper);
+        let world_from_parent = ball.parent.map_or(root, |p| s.world[p]);
+        let joint_from_world =
+            world_from_joint(ball, &q[range.clone()], world_from_parent).inverse();
+        let end = task.point_world(limb.point, &s.world);
+        let u = joint_from_world
+            .transform_vector3(end - start)
+            .normalize_or_zero();
+        let v = joint_from_world
+            .transform_vector3(aim - start)
+            .normalize_or_zero();
+        let mut delta = if u == DVec3::ZERO || v == DVec3::ZERO {
+            DQuat::IDENTITY
+        } else {
+            DQuat::from_rotation_arc(u, v)
+        };
+        if let Some(pole) = pole {
+            let bend = delta * joint_from_world.transform_vector3(middle - start);
+            let toward = joint_from_world.transform_vector3(pole.as_dvec3() - start);
+            let (bend, toward) = (bend - v * v.dot(bend), toward - v * v.dot(toward));
+            if v != DVec3::ZERO && bend.length() > 1e-9 && toward.length() > 1e-9 {
+                let twist = v.dot(bend.cross(toward)).atan2(bend.dot(toward));
+                delta = DQuat::from_axis_angle(v, twist) * delta;
+            }
+        } else if v != DVec3::ZERO {
+            delta = DQuat::from_axis_angle(
+                v,
+                swivel_within_limits(&ball.joint, &q[range.clone()], v, delta),
+            ) * delta;
         }
-    } else if v != DVec3::ZERO {
-        delta = DQuat::from_axis_angle(
-            v,
-            swivel_within_limits(&ball.joint, &q[range.clone()], v, delta),
-        ) * delta;
+        rotate_joint(&ball.joint, &mut q[range.clone()], delta);
+        ball.joint.enforce_limits(&mut q[range]);
+        fk::forward_subtree(skeleton, q, root, &mut s.world, upper);
     }
-    rotate_joint(&ball.joint, &mut q[range.clone()], delta);
-    ball.joint.enforce_limits(&mut q[range]);
-    fk::forward_subtree(skeleton, q, root, &mut s.world, upper);
-    aim
+
+    /// Turns effector `e`'s own joint (`bone`) towards its orientation target, if it has one.
+    fn orient(&mut self, e: usize, bone: usize) {
+        let (skeleton, root, task) = (self.skeleton, self.world_from_root, &*self.task);
+        let (s, q) = (&mut *self.scratch, &mut *self.q);
+        s.pairs.clear();
+        for (i, p) in task.points.iter().enumerate() {
+            if p.source == Source::Orientation(e) {
+                s.pairs.push(Pair {
+                    from: task.point_world(i, &s.world),
+                    to: p.target,
+                    weight: p.weight,
+                });
+            }
+        }
+        if s.pairs.is_empty() {
+            return;
+        }
+        let b = &skeleton.bones()[bone];
+        let range = skeleton.layout().bone_dofs(bone);
+        let world_from_parent = b.parent.map_or(root, |p| s.world[p]);
+        if best_motion(b, &mut q[range], world_from_parent, &s.pairs) {
+            fk::forward_subtree(skeleton, q, root, &mut s.world, bone);
+        }
+    }
 }
 
 /// Without a pole the limb may swivel freely about the line to the target: the swivel angle
@@ -305,37 +396,6 @@ pub fn hinge_delta(
     } else {
         large
     })
-}
-
-/// Turns effector `e`'s own joint (`bone`) towards its orientation target, if it has one.
-fn orient(
-    skeleton: &Skeleton,
-    root: Affine3A,
-    task: &Task,
-    s: &mut Scratch,
-    q: &mut [f64],
-    e: usize,
-    bone: usize,
-) {
-    s.pairs.clear();
-    for (i, p) in task.points.iter().enumerate() {
-        if p.source == Source::Orientation(e) {
-            s.pairs.push(Pair {
-                from: task.point_world(i, &s.world),
-                to: p.target,
-                weight: p.weight,
-            });
-        }
-    }
-    if s.pairs.is_empty() {
-        return;
-    }
-    let b = &skeleton.bones()[bone];
-    let range = skeleton.layout().bone_dofs(bone);
-    let world_from_parent = b.parent.map_or(root, |p| s.world[p]);
-    if best_motion(b, &mut q[range], world_from_parent, &s.pairs) {
-        fk::forward_subtree(skeleton, q, root, &mut s.world, bone);
-    }
 }
 
 #[cfg(test)]
