@@ -4,10 +4,11 @@
 use std::collections::HashMap;
 use std::ops::Range;
 
-use glam::{Affine3A, Quat, Vec3, Vec3A};
+use glam::{Affine3A, Quat, Vec3};
 use serde::{Deserialize, Serialize};
 
 use super::dofs::DofLayout;
+use super::fk::BoneRuntime;
 use super::joint::{Chart, Joint};
 
 /// One bone: where its joint sits in the parent, how it may move, and its rest coordinates.
@@ -117,7 +118,7 @@ impl Bone {
     }
 
     /// Whether the pre-rotation is the identity and the scale is one.
-    fn is_plain(&self) -> bool {
+    pub(crate) fn is_plain(&self) -> bool {
         self.pre_rotation == Quat::IDENTITY && self.scale == Vec3::ONE
     }
 
@@ -210,50 +211,6 @@ pub enum SkeletonError {
     UnknownEffector(String),
 }
 
-/// What the FK loop needs of one bone, packed so that the loop touches no `Bone`: where its
-/// coordinates are, and a kernel for the common joints (identity pre-rotation, unit scale).
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub(crate) struct BoneRuntime {
-    /// First coordinate of the bone in q.
-    pub dof_start: u32,
-    /// One past its last coordinate.
-    pub dof_end: u32,
-    /// Joint center `c` in parent coordinates.
-    pub offset: Vec3A,
-    /// How to build `parent_from_bone`.
-    pub kernel: Kernel,
-}
-
-/// The FK kernel of one bone. All but `General` assume identity pre-rotation and unit scale.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub(crate) enum Kernel {
-    /// `T(c)`.
-    Fixed,
-    /// `T(c) R(θ, a)`.
-    Hinge(Vec3),
-    /// `T(c) R(q)`, quaternion chart.
-    BallQuaternion,
-    /// Anything else: [`Bone::parent_from_bone`].
-    General,
-}
-
-impl Kernel {
-    fn of(bone: &Bone) -> Kernel {
-        if !bone.is_plain() {
-            return Kernel::General;
-        }
-        match &bone.joint {
-            Joint::Fixed => Kernel::Fixed,
-            Joint::Hinge { axis, .. } => Kernel::Hinge(glam::DVec3::from(*axis).as_vec3()),
-            Joint::Ball {
-                chart: Chart::Quaternion,
-                ..
-            } => Kernel::BallQuaternion,
-            _ => Kernel::General,
-        }
-    }
-}
-
 /// A validated skeleton with its generalized-coordinate layout.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Skeleton {
@@ -305,15 +262,7 @@ impl Skeleton {
         let runtime = bones
             .iter()
             .enumerate()
-            .map(|(i, b)| {
-                let r = layout.bone_dofs(i);
-                BoneRuntime {
-                    dof_start: r.start as u32,
-                    dof_end: r.end as u32,
-                    offset: b.offset.into(),
-                    kernel: Kernel::of(b),
-                }
-            })
+            .map(|(i, b)| BoneRuntime::new(b, layout.bone_dofs(i)))
             .collect();
         let unscaled = bones.iter().all(|b| b.scale == Vec3::ONE);
         Ok(Skeleton {

@@ -11,7 +11,8 @@ use std::ops::Range;
 
 use glam::{Affine3A, Vec3, Vec3A};
 
-use crate::skeleton::{Kernel, Skeleton};
+use super::runtime::Kernel;
+use crate::skeleton::Skeleton;
 
 /// Proof that this CPU runs AVX2 and FMA: only [`Avx2Fma::detect`] makes one.
 #[derive(Copy, Clone, Debug)]

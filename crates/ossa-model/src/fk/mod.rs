@@ -5,12 +5,14 @@
 use glam::{Affine3A, Mat3A, Quat, Vec3A};
 
 use super::joint::{hinge_quat_f32, quat_f32};
-use super::skeleton::Kernel;
-
 use super::skeleton::Skeleton;
 
 #[cfg(target_arch = "x86_64")]
 mod avx2;
+mod runtime;
+
+pub(crate) use runtime::BoneRuntime;
+use runtime::Kernel;
 
 /// Computes `world_from_bone` for every bone from the pose `q` (`world_from_bone.len()` must be
 /// the bone count, `q.len()` the layout length). Roots are placed by `world_from_root`.
