@@ -13,14 +13,16 @@ use std::arch::x86_64::*;
 
 use glam::{Affine3A, Vec3};
 
-use super::{DualQuat, Input, avx2};
+use super::{OutputChunk, Vertices, avx2};
+use crate::skinning::dqs::DqsJob;
+use crate::skinning::lbs::LbsJob;
 
 /// `_mm512_permute_ps` selector taking lanes (y, z, x, w) of each 128-bit lane.
 const YZX: i32 = 0b11_00_10_01;
 
 /// Proof that this CPU runs AVX-512 F + VL (and so AVX2 and FMA): only [`Avx512::detect`] makes one.
 #[derive(Copy, Clone, Debug)]
-pub(super) struct Avx512(avx2::Avx2Fma);
+pub(in crate::skinning) struct Avx512(avx2::Avx2Fma);
 
 impl Avx512 {
     /// `Some` when the CPU has AVX-512 F and VL, AVX2 and FMA.
@@ -30,56 +32,28 @@ impl Avx512 {
             .then_some(Avx512(avx2))
     }
 
-    /// Linear blend skinning of the vertices `start..start + out_p.len()`; a non-empty
-    /// `normal_palette` (per-entry cofactors, zero translation) blends normals separately.
-    pub(super) fn lbs(
-        self,
-        input: &Input,
-        palette: &[Affine3A],
-        normal_palette: &[Affine3A],
-        start: usize,
-        out_p: &mut [Vec3],
-        out_n: &mut [Vec3],
-    ) {
-        let (k, n) = (input.k, normal_palette);
+    /// Linear blend skinning of the vertices of `out`; a non-empty `job.normal_palette`
+    /// (per-entry cofactors, zero translation) blends normals separately.
+    pub(in crate::skinning) fn lbs(self, job: &LbsJob, out: OutputChunk) {
+        let k = job.vertices.per_vertex;
         // SAFETY: `self` exists only when the CPU runs AVX-512 F + VL, AVX2 and FMA.
         unsafe {
-            if n.is_empty() {
-                with_k!(
-                    k,
-                    lbs_kernel::<false>(input, palette, n, start, out_p, out_n)
-                )
+            if job.normal_palette.is_empty() {
+                with_k!(k, lbs_kernel::<false>(job, out))
             } else {
-                with_k!(
-                    k,
-                    lbs_kernel::<true>(input, palette, n, start, out_p, out_n)
-                )
+                with_k!(k, lbs_kernel::<true>(job, out))
             }
         }
     }
 
-    /// Dual-quaternion skinning of rigid palettes for the vertices `start..start + out_p.len()`,
-    /// two vertices at a time. `aligned` is the table of [`avx2::Avx2Fma::dqs`]; without it
-    /// (large palettes) the AVX2 loop runs.
-    pub(super) fn dqs(
-        self,
-        input: &Input,
-        dual: &[DualQuat],
-        aligned: &[DualQuat],
-        start: usize,
-        out_p: &mut [Vec3],
-        out_n: &mut [Vec3],
-    ) {
-        if aligned.is_empty() {
-            return self.0.dqs(input, dual, aligned, start, out_p, out_n);
+    /// Dual-quaternion skinning of rigid palettes (`job.shear` empty) for the vertices of `out`,
+    /// two vertices at a time. Without `job.aligned` (large palettes) the AVX2 loop runs.
+    pub(in crate::skinning) fn dqs(self, job: &DqsJob, out: OutputChunk) {
+        if job.aligned.is_empty() {
+            return self.0.dqs(job, out);
         }
         // SAFETY: `self` exists only when the CPU runs AVX-512 F + VL, AVX2 and FMA.
-        unsafe {
-            with_k!(
-                input.k,
-                dqs_kernel(input, dual.len(), aligned, start, out_p, out_n)
-            )
-        }
+        unsafe { with_k!(job.vertices.per_vertex, dqs_kernel(job, out)) }
     }
 }
 
@@ -123,28 +97,20 @@ unsafe fn blend<const K: usize>(k: usize, entries: &[Affine3A], js: &[u16], ws: 
 }
 
 /// See [`Avx512::lbs`].
-#[allow(clippy::too_many_arguments)]
 #[target_feature(enable = "avx512f,avx512vl,avx2,fma")]
-fn lbs_kernel<const COFACTOR: bool, const K: usize>(
-    k: usize,
-    input: &Input,
-    palette: &[Affine3A],
-    normal_palette: &[Affine3A],
-    start: usize,
-    out_p: &mut [Vec3],
-    out_n: &mut [Vec3],
-) {
+fn lbs_kernel<const COFACTOR: bool, const K: usize>(k: usize, job: &LbsJob, out: OutputChunk) {
     let k = if K == 0 { k } else { K };
+    let (palette, normal_palette) = (job.palette, job.normal_palette);
+    let (vertices, out_p, out_n) = out.with_input(&job.vertices, k);
     let len = out_p.len();
-    let Input {
+    let Vertices {
         positions,
         normals,
         joints,
         weights,
         joints_below,
         ..
-    } = input.chunk(k, start, len);
-    let out_n = &mut out_n[..len];
+    } = vertices;
     // What makes the unchecked reads below sound.
     assert!(joints_below <= palette.len());
     assert!(!COFACTOR || joints_below <= normal_palette.len());
@@ -250,26 +216,20 @@ fn reciprocal(x: __m512) -> __m512 {
 
 /// See [`Avx512::dqs`]: vertices go in pairs, `[a | b]`, the last alone when the count is odd.
 #[target_feature(enable = "avx512f,avx512vl,avx2,fma")]
-fn dqs_kernel<const K: usize>(
-    k: usize,
-    input: &Input,
-    entries: usize,
-    aligned: &[DualQuat],
-    start: usize,
-    out_p: &mut [Vec3],
-    out_n: &mut [Vec3],
-) {
+fn dqs_kernel<const K: usize>(k: usize, job: &DqsJob, out: OutputChunk) {
     let k = if K == 0 { k } else { K };
+    let (dual, aligned) = (job.dual, job.aligned);
+    let entries = dual.len();
+    let (vertices, out_p, out_n) = out.with_input(&job.vertices, k);
     let len = out_p.len();
-    let Input {
+    let Vertices {
         positions,
         normals,
         joints,
         weights,
         joints_below,
         ..
-    } = input.chunk(k, start, len);
-    let out_n = &mut out_n[..len];
+    } = vertices;
     // What makes the unchecked reads below sound.
     assert!(joints_below <= entries && aligned.len() == entries * entries);
     assert!(joints.len() == len * k && weights.len() == len * k && normals.len() == len);

@@ -12,11 +12,13 @@ use std::arch::x86_64::*;
 
 use glam::{Affine3A, Vec3};
 
-use super::{DualQuat, Input};
+use super::{OutputChunk, Vertices};
+use crate::skinning::dqs::{DqsJob, DualQuat};
+use crate::skinning::lbs::LbsJob;
 
 /// Proof that this CPU runs AVX2 and FMA: only [`Avx2Fma::detect`] makes one.
 #[derive(Copy, Clone, Debug)]
-pub(super) struct Avx2Fma(());
+pub(in crate::skinning) struct Avx2Fma(());
 
 impl Avx2Fma {
     /// `Some` when the CPU has AVX2 and FMA.
@@ -24,53 +26,30 @@ impl Avx2Fma {
         (is_x86_feature_detected!("avx2") && is_x86_feature_detected!("fma")).then_some(Avx2Fma(()))
     }
 
-    /// Linear blend skinning of the vertices `start..start + out_p.len()`; a non-empty
-    /// `normal_palette` (per-entry cofactors, zero translation) blends normals separately.
-    pub(super) fn lbs(
-        self,
-        input: &Input,
-        palette: &[Affine3A],
-        normal_palette: &[Affine3A],
-        start: usize,
-        out_p: &mut [Vec3],
-        out_n: &mut [Vec3],
-    ) {
-        let (k, n) = (input.k, normal_palette);
+    /// Linear blend skinning of the vertices of `out`; a non-empty `job.normal_palette`
+    /// (per-entry cofactors, zero translation) blends normals separately.
+    pub(in crate::skinning) fn lbs(self, job: &LbsJob, out: OutputChunk) {
+        let k = job.vertices.per_vertex;
         // SAFETY: `self` exists only when the CPU runs AVX2 and FMA (see `detect`).
         unsafe {
-            if n.is_empty() {
-                with_k!(
-                    k,
-                    lbs_kernel::<false>(input, palette, n, start, out_p, out_n)
-                )
+            if job.normal_palette.is_empty() {
+                with_k!(k, lbs_kernel::<false>(job, out))
             } else {
-                with_k!(
-                    k,
-                    lbs_kernel::<true>(input, palette, n, start, out_p, out_n)
-                )
+                with_k!(k, lbs_kernel::<true>(job, out))
             }
         }
     }
 
-    /// Dual-quaternion skinning of rigid palettes for the vertices `start..start + out_p.len()`.
-    /// `aligned` (empty, or row `a` of `dual.len()` entries for every entry `a`: the palette
-    /// moved into `a`'s hemisphere) saves the per-vertex dot products.
-    pub(super) fn dqs(
-        self,
-        input: &Input,
-        dual: &[DualQuat],
-        aligned: &[DualQuat],
-        start: usize,
-        out_p: &mut [Vec3],
-        out_n: &mut [Vec3],
-    ) {
-        let (k, a) = (input.k, aligned);
+    /// Dual-quaternion skinning of rigid palettes (`job.shear` empty) for the vertices of `out`.
+    /// A non-empty `job.aligned` saves the per-vertex dot products.
+    pub(in crate::skinning) fn dqs(self, job: &DqsJob, out: OutputChunk) {
+        let k = job.vertices.per_vertex;
         // SAFETY: `self` exists only when the CPU runs AVX2 and FMA (see `detect`).
         unsafe {
-            if a.is_empty() {
-                with_k!(k, dqs_kernel::<false>(input, dual, a, start, out_p, out_n))
+            if job.aligned.is_empty() {
+                with_k!(k, dqs_kernel::<false>(job, out))
             } else {
-                with_k!(k, dqs_kernel::<true>(input, dual, a, start, out_p, out_n))
+                with_k!(k, dqs_kernel::<true>(job, out))
             }
         }
     }
@@ -171,28 +150,20 @@ fn cross(a: __m128, b: __m128) -> __m128 {
 }
 
 /// See [`Avx2Fma::lbs`].
-#[allow(clippy::too_many_arguments)]
 #[target_feature(enable = "avx2,fma")]
-fn lbs_kernel<const COFACTOR: bool, const K: usize>(
-    k: usize,
-    input: &Input,
-    palette: &[Affine3A],
-    normal_palette: &[Affine3A],
-    start: usize,
-    out_p: &mut [Vec3],
-    out_n: &mut [Vec3],
-) {
+fn lbs_kernel<const COFACTOR: bool, const K: usize>(k: usize, job: &LbsJob, out: OutputChunk) {
     let k = if K == 0 { k } else { K };
+    let (palette, normal_palette) = (job.palette, job.normal_palette);
+    let (vertices, out_p, out_n) = out.with_input(&job.vertices, k);
     let len = out_p.len();
-    let Input {
+    let Vertices {
         positions,
         normals,
         joints,
         weights,
         joints_below,
         ..
-    } = input.chunk(k, start, len);
-    let out_n = &mut out_n[..len];
+    } = vertices;
     // What makes the unchecked reads of `blend` sound.
     assert!(joints_below <= palette.len());
     assert!(!COFACTOR || joints_below <= normal_palette.len());
@@ -257,7 +228,7 @@ fn lbs_kernel<const COFACTOR: bool, const K: usize>(
 }
 
 /// Vertices per block of [`normalize_block`] (a multiple of 8).
-pub(super) const NORMALIZE_BLOCK: usize = 256;
+pub(in crate::skinning) const NORMALIZE_BLOCK: usize = 256;
 
 /// Normalizes `normals` in place: eight at a time as three registers r0 r1 r2 (24 floats), the
 /// rest one by one. Float `f` of a group (lane `f % 8` of register `f / 8`) is component `f % 3`
@@ -265,7 +236,7 @@ pub(super) const NORMALIZE_BLOCK: usize = 256;
 /// with vertices in the lane order (0 3 6 1 4 7 2 5); the y and z registers come out rotated by
 /// one and two lanes, and permutes take each vertex's factor back to its three floats.
 #[target_feature(enable = "avx2,fma")]
-pub(super) fn normalize_block(normals: &mut [Vec3]) {
+pub(in crate::skinning) fn normalize_block(normals: &mut [Vec3]) {
     let mut groups = normals.chunks_exact_mut(8);
     let rotate_1 = _mm256_setr_epi32(1, 2, 3, 4, 5, 6, 7, 0);
     let rotate_2 = _mm256_setr_epi32(2, 3, 4, 5, 6, 7, 0, 1);
@@ -345,7 +316,7 @@ unsafe fn blend<const K: usize>(
 /// Every joint in `js` must be below `row.len()`; `js` and `ws` must hold `k` values.
 #[inline]
 #[target_feature(enable = "avx2,fma")]
-pub(super) unsafe fn blend_aligned<const K: usize>(
+pub(in crate::skinning) unsafe fn blend_aligned<const K: usize>(
     k: usize,
     row: &[DualQuat],
     js: &[u16],
@@ -386,26 +357,19 @@ fn blend_signed<const K: usize>(k: usize, dual: &[DualQuat], js: &[u16], ws: &[f
 
 /// See [`Avx2Fma::dqs`].
 #[target_feature(enable = "avx2,fma")]
-fn dqs_kernel<const TABLE: bool, const K: usize>(
-    k: usize,
-    input: &Input,
-    dual: &[DualQuat],
-    aligned: &[DualQuat],
-    start: usize,
-    out_p: &mut [Vec3],
-    out_n: &mut [Vec3],
-) {
+fn dqs_kernel<const TABLE: bool, const K: usize>(k: usize, job: &DqsJob, out: OutputChunk) {
     let k = if K == 0 { k } else { K };
+    let (dual, aligned) = (job.dual, job.aligned);
+    let (vertices, out_p, out_n) = out.with_input(&job.vertices, k);
     let len = out_p.len();
-    let Input {
+    let Vertices {
         positions,
         normals,
         joints,
         weights,
         joints_below,
         ..
-    } = input.chunk(k, start, len);
-    let out_n = &mut out_n[..len];
+    } = vertices;
     let entries = dual.len();
     // What makes the unchecked reads below sound.
     assert!(!TABLE || (joints_below <= entries && aligned.len() == entries * entries));

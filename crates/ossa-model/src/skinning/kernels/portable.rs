@@ -1,56 +1,31 @@
 //! The vertex loops in plain glam: SSE2 on x86_64, scalar elsewhere. They run on every CPU and
-//! are the reference the [`super::avx2`] loops are tested against.
+//! are the reference the [`super::avx2`] and [`super::avx512`] loops are tested against.
 
-use glam::{Affine3A, Mat3A, Vec3, Vec3A, Vec4};
+use glam::{Vec3, Vec3A, Vec4};
 
-use super::{DualQuat, Input};
+use super::OutputChunk;
+use crate::skinning::dqs::DqsJob;
+use crate::skinning::lbs::LbsJob;
 
-/// Linear blend skinning of the vertices `start..start + out_p.len()`; a non-empty
-/// `normal_palette` (per-entry cofactors) blends normals separately.
-pub(super) fn lbs(
-    input: &Input,
-    palette: &[Affine3A],
-    normal_palette: &[Affine3A],
-    start: usize,
-    out_p: &mut [Vec3],
-    out_n: &mut [Vec3],
-) {
-    let (k, n) = (input.k, normal_palette);
-    if n.is_empty() {
-        with_k!(
-            k,
-            lbs_kernel::<false>(input, palette, n, start, out_p, out_n)
-        )
+/// Linear blend skinning of the vertices of `out`; a non-empty `job.normal_palette` (per-entry
+/// cofactors) blends normals separately.
+pub(in crate::skinning) fn lbs(job: &LbsJob, out: OutputChunk) {
+    let k = job.vertices.per_vertex;
+    if job.normal_palette.is_empty() {
+        with_k!(k, lbs_kernel::<false>(job, out))
     } else {
-        with_k!(
-            k,
-            lbs_kernel::<true>(input, palette, n, start, out_p, out_n)
-        )
+        with_k!(k, lbs_kernel::<true>(job, out))
     }
 }
 
-/// Dual-quaternion skinning of the vertices `start..start + out_p.len()`; non-empty `shear` and
-/// `shear_cofactor` blend the per-joint scale/shear first.
-pub(super) fn dqs(
-    input: &Input,
-    dual: &[DualQuat],
-    shear: &[Mat3A],
-    shear_cofactor: &[Mat3A],
-    start: usize,
-    out_p: &mut [Vec3],
-    out_n: &mut [Vec3],
-) {
-    let (k, c) = (input.k, shear_cofactor);
-    if shear.is_empty() {
-        with_k!(
-            k,
-            dqs_kernel::<false>(input, dual, shear, c, start, out_p, out_n)
-        )
+/// Dual-quaternion skinning of the vertices of `out`; non-empty `job.shear` and
+/// `job.shear_cofactor` blend the per-joint scale/shear first (`job.aligned` is not read).
+pub(in crate::skinning) fn dqs(job: &DqsJob, out: OutputChunk) {
+    let k = job.vertices.per_vertex;
+    if job.shear.is_empty() {
+        with_k!(k, dqs_kernel::<false>(job, out))
     } else {
-        with_k!(
-            k,
-            dqs_kernel::<true>(input, dual, shear, c, start, out_p, out_n)
-        )
+        with_k!(k, dqs_kernel::<true>(job, out))
     }
 }
 
@@ -77,21 +52,13 @@ fn normalize_fast(v: Vec3A) -> Vec3A {
     v * inverse_sqrt(v.length_squared().max(1e-30))
 }
 
-/// Linear blend skinning of the vertices `start..start + out_p.len()`; with `COFACTOR`, normals
-/// blend `normal_palette` (per-entry cofactors) instead of using the blended matrix.
-#[allow(clippy::too_many_arguments)]
+/// Linear blend skinning of the vertices of `out`; with `COFACTOR`, normals blend
+/// `job.normal_palette` (per-entry cofactors) instead of using the blended matrix.
 #[inline(always)]
-fn lbs_kernel<const COFACTOR: bool, const K: usize>(
-    k: usize,
-    input: &Input,
-    palette: &[Affine3A],
-    normal_palette: &[Affine3A],
-    start: usize,
-    out_p: &mut [Vec3],
-    out_n: &mut [Vec3],
-) {
+fn lbs_kernel<const COFACTOR: bool, const K: usize>(k: usize, job: &LbsJob, out: OutputChunk) {
     let k = if K == 0 { k } else { K };
-    let v = input.chunk(k, start, out_p.len());
+    let (palette, normal_palette) = (job.palette, job.normal_palette);
+    let (v, out_p, out_n) = out.with_input(&job.vertices, k);
     let (joints, weights) = (v.joints.chunks_exact(k), v.weights.chunks_exact(k));
     let vertices = v.positions.iter().zip(v.normals);
     for ((((p, n), (js, ws)), op), on) in vertices
@@ -146,22 +113,13 @@ fn rotate_scaled(q: Vec4, v: Vec3A) -> Vec3A {
     v * (w * w - u.dot(u)) + u * (2.0 * u.dot(v)) + u.cross(v) * (2.0 * w)
 }
 
-/// Dual-quaternion skinning of the vertices `start..start + out_p.len()`; with `SHEAR`, the
-/// per-joint scale/shear matrices are blended first.
-#[allow(clippy::too_many_arguments)]
+/// Dual-quaternion skinning of the vertices of `out`; with `SHEAR`, the per-joint scale/shear
+/// matrices are blended first.
 #[inline(always)]
-fn dqs_kernel<const SHEAR: bool, const K: usize>(
-    k: usize,
-    input: &Input,
-    dual: &[DualQuat],
-    shear: &[Mat3A],
-    shear_cofactor: &[Mat3A],
-    start: usize,
-    out_p: &mut [Vec3],
-    out_n: &mut [Vec3],
-) {
+fn dqs_kernel<const SHEAR: bool, const K: usize>(k: usize, job: &DqsJob, out: OutputChunk) {
     let k = if K == 0 { k } else { K };
-    let v = input.chunk(k, start, out_p.len());
+    let (dual, shear, shear_cofactor) = (job.dual, job.shear, job.shear_cofactor);
+    let (v, out_p, out_n) = out.with_input(&job.vertices, k);
     let (joints, weights) = (v.joints.chunks_exact(k), v.weights.chunks_exact(k));
     let vertices = v.positions.iter().zip(v.normals);
     for ((((p, n), (js, ws)), op), on) in vertices
