@@ -9,7 +9,7 @@
 ///
 /// # Panics
 /// If `a.len() < n * n`.
-pub fn cholesky_in_place(a: &mut [f64], n: usize) -> bool {
+pub(crate) fn cholesky_in_place(a: &mut [f64], n: usize) -> bool {
     assert!(a.len() >= n * n, "matrix slice too short");
     for j in 0..n {
         let mut diagonal = a[j * n + j];
@@ -36,7 +36,7 @@ pub fn cholesky_in_place(a: &mut [f64], n: usize) -> bool {
 ///
 /// # Panics
 /// If the slices are shorter than `n * n` and `n`.
-pub fn cholesky_solve(l: &[f64], n: usize, b: &mut [f64]) {
+pub(crate) fn cholesky_solve(l: &[f64], n: usize, b: &mut [f64]) {
     assert!(l.len() >= n * n && b.len() >= n, "slices too short");
     for i in 0..n {
         let mut s = b[i];
@@ -57,7 +57,7 @@ pub fn cholesky_solve(l: &[f64], n: usize, b: &mut [f64]) {
 /// Eigenvalues and eigenvectors of a symmetric 4×4 matrix by cyclic Jacobi rotations.
 /// Returns `(values, vectors)` where `vectors[k]` is the unit eigenvector of `values[k]`,
 /// sorted by decreasing eigenvalue.
-pub fn symmetric_eigen4(m: [[f64; 4]; 4]) -> ([f64; 4], [[f64; 4]; 4]) {
+pub(crate) fn symmetric_eigen4(m: [[f64; 4]; 4]) -> ([f64; 4], [[f64; 4]; 4]) {
     let mut a = m;
     // Columns of v are the eigenvectors.
     let mut v = [[0.0; 4]; 4];

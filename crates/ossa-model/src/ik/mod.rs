@@ -39,7 +39,7 @@ mod ccd;
 mod chain;
 mod dls;
 mod fabrik;
-pub mod linalg;
+mod linalg;
 mod motion;
 mod restart;
 mod solver;

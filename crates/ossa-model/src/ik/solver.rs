@@ -51,6 +51,19 @@ impl Scratch {
     }
 }
 
+/// What [`IkSolver::solve`] was asked, validated: everything but the pose.
+#[derive(Copy, Clone)]
+struct Request<'a> {
+    /// The skeleton being posed.
+    skeleton: &'a Skeleton,
+    /// Places the skeleton's roots in the world.
+    world_from_root: Affine3A,
+    /// The dragged points and their world-space targets.
+    effectors: &'a [Effector],
+    /// Algorithm, stopping rule and which coordinates take part.
+    settings: &'a IkSettings,
+}
+
 /// An IK solver with preallocated buffers. Keep one per skeleton (e.g. in the editor's state)
 /// and call [`IkSolver::solve`] every frame; after the first call with the same skeleton and
 /// number of effectors and pins it does not allocate.
@@ -121,7 +134,13 @@ impl IkSolver {
         let history = &mut self.report.residual_history;
         history.clear();
         history.reserve((settings.max_iterations + 3) * (settings.restarts + 1));
-        let iterations = self.run_attempts(skeleton, world_from_root, q, effectors, settings);
+        let request = Request {
+            skeleton,
+            world_from_root,
+            effectors,
+            settings,
+        };
+        let iterations = self.run_attempts(request, q);
         self.task
             .fill_report(&self.scratch.world, effectors, &mut self.report);
         self.report.solver = settings.solver;
@@ -133,14 +152,13 @@ impl IkSolver {
     /// Runs the algorithm from `q`, then from the restart poses while the targets are not
     /// reached, and leaves the best result in `q` (and its FK in `scratch.world`); returns the
     /// iterations of all attempts.
-    fn run_attempts(
-        &mut self,
-        skeleton: &Skeleton,
-        world_from_root: Affine3A,
-        q: &mut [f64],
-        effectors: &[Effector],
-        settings: &IkSettings,
-    ) -> usize {
+    fn run_attempts(&mut self, request: Request, q: &mut [f64]) -> usize {
+        let Request {
+            skeleton,
+            world_from_root,
+            settings,
+            ..
+        } = request;
         self.scratch.q_start.copy_from_slice(q);
         let mut iterations = 0;
         let mut kept = f64::INFINITY;
@@ -159,7 +177,7 @@ impl IkSolver {
                 q.copy_from_slice(&s.q_trial);
                 fk::forward(skeleton, q, world_from_root, &mut s.world);
             }
-            iterations += self.run_algorithm(skeleton, world_from_root, q, effectors, settings);
+            iterations += self.run_algorithm(request, q);
             let (task, s) = (&self.task, &mut self.scratch);
             if task.reached(&s.world) {
                 kept = f64::INFINITY;
@@ -181,14 +199,13 @@ impl IkSolver {
 
     /// One attempt of `settings.solver` from `q` (its FK in `scratch.world`); returns its
     /// iterations.
-    fn run_algorithm(
-        &mut self,
-        skeleton: &Skeleton,
-        world_from_root: Affine3A,
-        q: &mut [f64],
-        effectors: &[Effector],
-        settings: &IkSettings,
-    ) -> usize {
+    fn run_algorithm(&mut self, request: Request, q: &mut [f64]) -> usize {
+        let Request {
+            skeleton,
+            world_from_root,
+            effectors,
+            settings,
+        } = request;
         let (task, s) = (&mut self.task, &mut self.scratch);
         let history = &mut self.report.residual_history;
         match settings.solver {

@@ -366,7 +366,7 @@ fn swivel_within_limits(joint: &Joint, coords: &[f64], axis: DVec3, delta: DQuat
 /// `to_end` (rotating with the hinge) at distance `distance` from `to_start` (fixed): of the two
 /// solutions, the smaller one that `allowed` accepts, else the smaller. `None` when the hinge
 /// cannot change the distance (an end on the axis, a zero-length bone).
-pub fn hinge_delta(
+pub(crate) fn hinge_delta(
     a: DVec3,
     to_start: DVec3,
     to_end: DVec3,
