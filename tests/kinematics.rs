@@ -327,7 +327,7 @@ fn chart_switch_keeps_world_transforms() {
 
 #[test]
 fn model_has_no_ui_dependency() {
-    let root = concat!(env!("CARGO_MANIFEST_DIR"), "/src/model");
+    let root = concat!(env!("CARGO_MANIFEST_DIR"), "/crates/ossa-model/src");
     let mut stack = vec![std::path::PathBuf::from(root)];
     let mut checked = 0;
     while let Some(dir) = stack.pop() {
