@@ -27,6 +27,6 @@ fn default_window() {
     }
     // Lavapipe's rasterization of the 3D view differs by a few isolated pixels between CPUs
     // (seen: 2 of 1.6 M over the threshold on one host); a layout change flips thousands.
-    let options = egui_kittest::SnapshotOptions::new().failed_pixel_count_threshold(64);
+    let options = egui_kittest::SnapshotOptions::new().max_failed_pixels(64);
     h.snapshot_options("default_window", &options);
 }
