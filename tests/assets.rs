@@ -3,13 +3,14 @@
 
 use ossa::io::{builtin_document, project};
 use ossa::model::document::Document;
-use ossa::model::rigs;
+use ossa::model::rigs::Rig;
 
 #[test]
 fn assets_match_the_rig_code() {
     let regenerate = std::env::var("OSSA_REGENERATE").is_ok_and(|v| v == "1");
-    for name in rigs::BUILTIN_RIGS {
-        let made = Document::new(name, rigs::builtin(name).expect("listed rig exists"));
+    for rig in Rig::ALL {
+        let name = rig.name();
+        let made = Document::new(name, rig.skeleton());
         let text = project::to_string(&made) + "\n";
         let path = format!("{}/assets/{name}.ossa", env!("CARGO_MANIFEST_DIR"));
         if regenerate {
@@ -21,15 +22,15 @@ fn assets_match_the_rig_code() {
             stored, text,
             "assets/{name}.ossa is stale: run OSSA_REGENERATE=1 cargo test --test assets"
         );
-        let loaded = builtin_document(name).expect("builtin parses");
+        let loaded = builtin_document(rig).expect("builtin parses");
         assert_eq!(loaded, made, "builtin:{name} loads to the same document");
     }
 }
 
 #[test]
 fn project_round_trip_is_exact() {
-    for name in rigs::BUILTIN_RIGS {
-        let mut doc = builtin_document(name).expect("builtin");
+    for rig in Rig::ALL {
+        let mut doc = builtin_document(rig).expect("builtin");
         // A non-rest pose and a pin must survive too.
         for (i, v) in doc.pose.iter_mut().enumerate() {
             *v += 0.01 * (i as f64 % 3.0);
@@ -53,7 +54,7 @@ fn project_round_trip_is_exact() {
 
 #[test]
 fn unknown_fields_are_tolerated_and_errors_name_the_place() {
-    let doc = builtin_document("arm").unwrap();
+    let doc = builtin_document(Rig::Arm).unwrap();
     let mut value: serde_json::Value = serde_json::from_str(&project::to_string(&doc)).unwrap();
     value["future_feature"] = serde_json::json!({"anything": [1, 2, 3]});
     value["skeleton"]["bones"][1]["future_bone_field"] = serde_json::json!(true);

@@ -4,7 +4,7 @@
 //! refused with the bone named.
 
 use glam::{Affine3A, Vec3};
-use ossa::io::{bvh, bvh_export, load_document};
+use ossa::io::{bvh, load_document};
 use ossa::model::animation::{Clip, KeyMode};
 use ossa::model::document::Document;
 use ossa::model::fk::world_transforms;
@@ -17,7 +17,7 @@ fn shared(path: &str) -> String {
 /// The largest distance between the bone origins and between the tips of their unit axes of
 /// `a` and `b` at every exported frame, relative to `size`.
 fn worst_frame_difference(a: &Document, b: &Document, size: f32) -> f32 {
-    let (frames, frame_time) = bvh_export::frames(a);
+    let (frames, frame_time) = bvh::frames(a);
     assert_eq!(b.skeleton.len(), a.skeleton.len());
     let mut worst = 0.0f32;
     for frame in 0..frames {
@@ -47,7 +47,7 @@ fn worst_frame_difference(a: &Document, b: &Document, size: f32) -> f32 {
 }
 
 fn round_trip(doc: &Document) -> Document {
-    let text = bvh_export::to_bvh(doc).unwrap_or_else(|e| panic!("export: {e}"));
+    let text = bvh::to_bvh(doc).unwrap_or_else(|e| panic!("export: {e}"));
     bvh::parse(&text, "exported.bvh", "exported").unwrap_or_else(|e| panic!("re-import: {e}"))
 }
 
@@ -70,7 +70,7 @@ fn an_animated_humanoid_round_trips_frame_by_frame() {
     }
     doc.clip = Some(clip);
     let back = round_trip(&doc);
-    assert_eq!(bvh_export::frames(&back).0, 31, "1 s at 30 fps");
+    assert_eq!(bvh::frames(&back).0, 31, "1 s at 30 fps");
     let names: Vec<&str> = back
         .skeleton
         .bones()
@@ -106,7 +106,7 @@ fn the_gltf_fox_round_trips_with_its_walk() {
 #[test]
 fn the_shared_bvh_file_round_trips() {
     let doc = load_document(&shared("bvh/test_simple.bvh")).unwrap_or_else(|e| panic!("{e}"));
-    let text = bvh_export::to_bvh(&doc).unwrap_or_else(|e| panic!("{e}"));
+    let text = bvh::to_bvh(&doc).unwrap_or_else(|e| panic!("{e}"));
     assert!(
         text.contains("CHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation")
     );
@@ -127,7 +127,10 @@ fn a_scaled_bone_is_refused_by_name_and_the_cli_writes_bvh() {
     bones[1].scale = Vec3::splat(2.0);
     let name = bones[1].name.clone();
     doc.skeleton = ossa::model::skeleton::Skeleton::new(bones).unwrap_or_else(|e| panic!("{e}"));
-    let error = bvh_export::to_bvh(&doc).err().unwrap_or_default();
+    let error = bvh::to_bvh(&doc)
+        .err()
+        .map(|e| e.to_string())
+        .unwrap_or_default();
     assert!(error.contains(&name) && error.contains("scale"), "{error}");
 
     let dir = std::env::temp_dir().join(format!("ossa-bvh-export-{}", std::process::id()));

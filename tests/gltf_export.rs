@@ -7,7 +7,7 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 
 use glam::DQuat;
-use ossa::io::gltf_export::{ExportOptions, export};
+use ossa::io::gltf::{ExportOptions, export};
 use ossa::model::animation::{Clip, KeyMode, clip_from_imported};
 use ossa::model::document::Document;
 use ossa::model::fk::world_transforms;

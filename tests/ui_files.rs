@@ -114,7 +114,7 @@ fn save_then_reopen_gives_the_same_pose() {
 fn without_a_dialog_open_falls_back_to_a_path_field() {
     let dir = temp_dir("prompt");
     let path = dir.join("arm.ossa");
-    let arm = ossa::io::builtin_document("arm").unwrap_or_else(|| panic!("arm"));
+    let arm = ossa::io::load_document("builtin:arm").unwrap_or_else(|e| panic!("{e}"));
     ossa::io::project::save(&arm, &path).unwrap_or_else(|e| panic!("{e}"));
     let mut h = humanoid();
     h.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::O);
@@ -267,7 +267,7 @@ impl egui::DroppedFile for Dropped {
 fn dropping_a_file_on_the_window_opens_it() {
     let dir = temp_dir("drop");
     let path = dir.join("tentacle.ossa");
-    let tentacle = ossa::io::builtin_document("tentacle").unwrap_or_else(|| panic!("tentacle"));
+    let tentacle = ossa::io::load_document("builtin:tentacle").unwrap_or_else(|e| panic!("{e}"));
     ossa::io::project::save(&tentacle, &path).unwrap_or_else(|e| panic!("{e}"));
     let mut h = humanoid();
     h.input_mut()

@@ -6,6 +6,7 @@
 use std::path::PathBuf;
 
 use crate::model::edit::EditCommand;
+use crate::model::rigs::Rig;
 
 /// One request from the UI.
 #[derive(Clone, Debug, PartialEq)]
@@ -28,7 +29,7 @@ pub enum Action {
     /// Redo the last undone step.
     Redo,
     /// Replace the document by a built-in rig (asks first if there are unsaved changes).
-    NewDocument(String),
+    NewDocument(Rig),
     /// Show the open dialog (or the path field when no dialog can be shown).
     ShowOpenDialog,
     /// Open this file (`.ossa`, or any spec [`crate::io::load_document`] takes).

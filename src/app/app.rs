@@ -28,6 +28,7 @@ use crate::io;
 use crate::model::document::Document;
 use crate::model::edit::{EditCommand, Editor};
 use crate::model::fk;
+use crate::model::rigs::Rig;
 
 /// How the editor starts.
 #[derive(Clone, Debug, Default)]
@@ -319,7 +320,7 @@ impl OssaApp {
         let selection = self.session.selection;
         let doc = self.editor.document();
         let action = match command {
-            Command::New => Action::NewDocument("humanoid".into()),
+            Command::New => Action::NewDocument(Rig::Humanoid),
             Command::Open => Action::ShowOpenDialog,
             Command::Save => Action::Save,
             Command::SaveAs => Action::ShowSaveDialog,
@@ -563,9 +564,9 @@ impl OssaApp {
                     self.notify(Level::Info, "Nothing to redo");
                 }
             }
-            Action::NewDocument(rig) => match io::load_document(&format!("builtin:{rig}")).ok() {
-                Some(doc) => self.replace_document(doc, None),
-                None => self.notify(Level::Error, format!("builtin:{rig}: no such built-in rig")),
+            Action::NewDocument(rig) => match io::Source::Builtin(rig).load() {
+                Ok(doc) => self.replace_document(doc, None),
+                Err(e) => self.notify(Level::Error, e.to_string()),
             },
             Action::ShowOpenDialog => self.request_dialog(ctx, PathPurpose::Open),
             Action::Open(spec) => self.open(&spec),
@@ -655,7 +656,7 @@ impl OssaApp {
         match io::load_document(spec) {
             Ok(doc) => {
                 let file = project_path(spec);
-                if !spec.starts_with("builtin:") {
+                if matches!(io::Source::parse(spec), Ok(io::Source::File(_))) {
                     self.prefs.add_recent(spec);
                 }
                 // What the loader skipped or repaired (unsupported glTF features, meshes that
@@ -773,17 +774,20 @@ impl OssaApp {
 
 /// The document the editor starts on: the built-in humanoid.
 fn default_document() -> Document {
-    // `load_document` attaches the built-in body, so the humanoid starts skinned.
-    io::load_document("builtin:humanoid")
+    // `Source::load` attaches the built-in body, so the humanoid starts skinned.
+    io::Source::Builtin(Rig::Humanoid)
+        .load()
         .ok()
-        .unwrap_or_else(|| Document::new("humanoid", crate::model::rigs::humanoid()))
+        .unwrap_or_else(|| Document::new("humanoid", Rig::Humanoid.skeleton()))
 }
 
 /// The path to save back to for an opened `spec`: project files only (other formats are saved
 /// as a new project).
 fn project_path(spec: &str) -> Option<PathBuf> {
-    let path = PathBuf::from(spec);
-    (!spec.starts_with("builtin:") && files::is_project_file(&path)).then_some(path)
+    match io::Source::parse(spec) {
+        Ok(io::Source::File(path)) => files::is_project_file(&path).then_some(path),
+        _ => None,
+    }
 }
 
 /// The rig's extent: the largest distance of a joint from the first root (at least 0.1).

@@ -67,7 +67,7 @@ pub fn run(args: &[String], _input: &mut dyn BufRead, out: &mut dyn Write) -> Re
         }
         "bvh" => {
             crate::io::export(&doc, path).map_err(|e| CliError::Other(e.to_string()))?;
-            let (frames, _) = crate::io::bvh_export::frames(&doc);
+            let (frames, _) = crate::io::bvh::frames(&doc);
             format!("{} bones, {frames} frames", doc.skeleton.len())
         }
         "obj" => {

@@ -6,7 +6,7 @@ use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 
-use super::IoError;
+use super::{IoError, Source};
 use ossa_model::document::Document;
 use ossa_model::mesh::SkinnedMesh;
 use ossa_model::skeleton::{Bone, Skeleton};
@@ -150,13 +150,50 @@ fn parse_in(text: &str, source: &str, dir: Option<&Path>) -> Result<Document, Io
     Ok(doc)
 }
 
+/// Why a project's meshes could not be loaded from their source.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+enum MeshesError {
+    /// The source names no built-in rig, or its file cannot be read.
+    #[error("{0}")]
+    Unreadable(String),
+    /// The source is a file of a format without meshes.
+    #[error("'.{0}' files hold no meshes (expected .gltf or .glb)")]
+    NotGltf(String),
+    /// The file's skeleton has another number of bones.
+    #[error("its skeleton has {there} bones, the project's {here}")]
+    BoneCount {
+        /// Bones in the file.
+        there: usize,
+        /// Bones in the project.
+        here: usize,
+    },
+    /// The file's skeleton has another bone at some place.
+    #[error("its skeleton has bone '{there}' where the project has '{here}'")]
+    BoneName {
+        /// The file's bone.
+        there: String,
+        /// The project's bone at the same index.
+        here: String,
+    },
+}
+
+/// The meshes and the imported animations of a document.
+type MeshesAndAnimations = (
+    Vec<SkinnedMesh>,
+    Vec<ossa_model::imported_animation::ImportedAnimation>,
+);
+
 /// Loads the meshes (and imported animations) `meshes` names into `doc`, or explains in a
 /// warning why not.
 fn attach_meshes(doc: &mut Document, meshes: &MeshesFile, dir: Option<&Path>) {
-    let spec = resolve_source(&meshes.source, dir);
-    let loaded = match spec.strip_prefix("builtin:") {
-        Some(rig) => Ok((ossa_model::body::for_rig(rig, &doc.skeleton), Vec::new())),
-        None => load_meshes_from(Path::new(&spec), &doc.skeleton, &mut doc.warnings),
+    let source = resolve_source(&meshes.source, dir);
+    let spec = source
+        .as_ref()
+        .map_or_else(|_| meshes.source.clone(), Source::to_string);
+    let loaded = match source {
+        Ok(Source::Builtin(rig)) => Ok((ossa_model::body::for_rig(rig, &doc.skeleton), Vec::new())),
+        Ok(Source::File(path)) => load_meshes_from(&path, &doc.skeleton, &mut doc.warnings),
+        Err(e) => Err(MeshesError::Unreadable(e.message)),
     };
     match loaded {
         Ok((mut found, animations)) => {
@@ -179,53 +216,43 @@ fn load_meshes_from(
     path: &Path,
     skeleton: &Skeleton,
     warnings: &mut Vec<String>,
-) -> Result<
-    (
-        Vec<SkinnedMesh>,
-        Vec<ossa_model::imported_animation::ImportedAnimation>,
-    ),
-    String,
-> {
+) -> Result<MeshesAndAnimations, MeshesError> {
     let ext = super::extension_of(path);
     if ext != "gltf" && ext != "glb" {
-        return Err(format!(
-            "'.{ext}' files hold no meshes (expected .gltf or .glb)"
-        ));
+        return Err(MeshesError::NotGltf(ext));
     }
-    let source = super::gltf::load(path).map_err(|e| e.message)?;
+    let source = super::gltf::load(path).map_err(|e| MeshesError::Unreadable(e.message))?;
     let (there, here) = (source.skeleton.bones(), skeleton.bones());
     if there.len() != here.len() {
-        return Err(format!(
-            "its skeleton has {} bones, the project's {}",
-            there.len(),
-            here.len()
-        ));
+        return Err(MeshesError::BoneCount {
+            there: there.len(),
+            here: here.len(),
+        });
     }
     if let Some((a, b)) = there.iter().zip(here).find(|(a, b)| a.name != b.name) {
-        return Err(format!(
-            "its skeleton has bone '{}' where the project has '{}'",
-            a.name, b.name
-        ));
+        return Err(MeshesError::BoneName {
+            there: a.name.clone(),
+            here: b.name.clone(),
+        });
     }
     warnings.extend(source.warnings);
     Ok((source.meshes, source.animations))
 }
 
-/// `source` as a spec to load: `builtin:` names as they are, relative paths from `dir`.
-fn resolve_source(source: &str, dir: Option<&Path>) -> String {
-    let path = Path::new(source);
-    if source.starts_with("builtin:") || path.is_absolute() {
-        return source.to_string();
-    }
-    let joined = dir.map_or_else(|| path.to_path_buf(), |d| d.join(path));
-    std::path::absolute(&joined)
-        .unwrap_or(joined)
-        .display()
-        .to_string()
+/// The mesh source `source` as stored, to load: built-in rigs as they are, relative paths from
+/// `dir` (absolute).
+fn resolve_source(source: &str, dir: Option<&Path>) -> Result<Source, IoError> {
+    Ok(match Source::parse(source)? {
+        Source::File(path) if !path.is_absolute() => {
+            let joined = dir.map_or_else(|| path.clone(), |d| d.join(&path));
+            Source::File(std::path::absolute(&joined).unwrap_or(joined))
+        }
+        resolved => resolved,
+    })
 }
 
-/// `source` as the project file in the folder `dir` stores it: relative when it lies inside
-/// `dir`, so that the folder can move as a whole.
+/// `source` as the project file in the folder `dir` stores it: relative when it is a file
+/// inside `dir`, so that the folder can move as a whole.
 fn relative_source(source: &str, dir: &Path) -> String {
     // (`Path::new("x.ossa").parent()` is the empty path: the working directory.)
     let dir = if dir.as_os_str().is_empty() {
@@ -233,14 +260,13 @@ fn relative_source(source: &str, dir: &Path) -> String {
     } else {
         dir
     };
-    let Ok(dir) = std::path::absolute(dir) else {
+    let (Ok(dir), Ok(Source::File(path))) = (std::path::absolute(dir), Source::parse(source))
+    else {
         return source.to_string();
     };
-    match Path::new(source).strip_prefix(&dir) {
-        Ok(inside) if !source.starts_with("builtin:") => {
-            PathBuf::from(inside).display().to_string()
-        }
-        _ => source.to_string(),
+    match path.strip_prefix(&dir) {
+        Ok(inside) => PathBuf::from(inside).display().to_string(),
+        Err(_) => source.to_string(),
     }
 }
 

@@ -16,17 +16,18 @@ use glam::{Affine3A, Vec3};
 
 use super::fk;
 use super::mesh::{Geometry, Influences, Skin, SkinnedMesh};
+use super::rigs::Rig;
 use super::skeleton::Skeleton;
 
 /// Vertices around every capsule or tube.
 const SEGMENTS: usize = 16;
 
-/// The bodies of the built-in rig `name` (empty for rigs without one).
-pub fn for_rig(name: &str, skeleton: &Skeleton) -> Vec<SkinnedMesh> {
-    let body = match name {
-        "humanoid" => humanoid_body(skeleton),
-        "twist" => twist_body(skeleton),
-        _ => None,
+/// The bodies of the built-in rig `rig` (empty for rigs without one).
+pub fn for_rig(rig: Rig, skeleton: &Skeleton) -> Vec<SkinnedMesh> {
+    let body = match rig {
+        Rig::Humanoid => humanoid_body(skeleton),
+        Rig::Twist => twist_body(skeleton),
+        Rig::Arm | Rig::Gimbal | Rig::Tentacle => None,
     };
     body.into_iter().collect()
 }

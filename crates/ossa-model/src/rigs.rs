@@ -9,19 +9,97 @@ use super::joint::{BallLimits, Chart, Joint, Limit};
 use super::rotation::EulerOrder;
 use super::skeleton::{Bone, Skeleton};
 
-/// The names of the built-in rigs.
-pub const BUILTIN_RIGS: &[&str] = &["humanoid", "arm", "gimbal", "tentacle", "twist"];
+/// One of the built-in rigs.
+#[derive(Copy, Clone, Debug, PartialEq, Eq, Hash)]
+pub enum Rig {
+    /// [`humanoid`]: a 22-bone character in T-pose.
+    Humanoid,
+    /// [`arm`]: an industrial arm (slider carriage, turret, hinges).
+    Arm,
+    /// [`gimbal`]: one Euler ball, for showing gimbal lock.
+    Gimbal,
+    /// [`tentacle`]: a 12-segment ball-joint chain.
+    Tentacle,
+    /// [`twist`]: three bones along X with a tube body (LBS vs DQS under twist).
+    Twist,
+}
+
+impl Rig {
+    /// Every built-in rig, in menu order.
+    pub const ALL: [Rig; 5] = [
+        Rig::Humanoid,
+        Rig::Arm,
+        Rig::Gimbal,
+        Rig::Tentacle,
+        Rig::Twist,
+    ];
+
+    /// The rig's name, as `builtin:NAME` and the menus spell it.
+    pub const fn name(self) -> &'static str {
+        match self {
+            Rig::Humanoid => "humanoid",
+            Rig::Arm => "arm",
+            Rig::Gimbal => "gimbal",
+            Rig::Tentacle => "tentacle",
+            Rig::Twist => "twist",
+        }
+    }
+
+    /// The rig called `name`, if there is one.
+    pub fn from_name(name: &str) -> Option<Rig> {
+        Rig::ALL.into_iter().find(|rig| rig.name() == name)
+    }
+
+    /// The rig's skeleton, made by its builder ([`humanoid`], [`arm`], …).
+    pub fn skeleton(self) -> Skeleton {
+        match self {
+            Rig::Humanoid => humanoid(),
+            Rig::Arm => arm(),
+            Rig::Gimbal => gimbal(),
+            Rig::Tentacle => tentacle(),
+            Rig::Twist => twist(),
+        }
+    }
+}
+
+impl std::fmt::Display for Rig {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+/// A name that is not a built-in rig's.
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+#[error("no such built-in rig (known: {})", BUILTIN_RIGS.join(", "))]
+pub struct UnknownRig {
+    /// The name asked for.
+    pub name: String,
+}
+
+impl std::str::FromStr for Rig {
+    type Err = UnknownRig;
+
+    fn from_str(name: &str) -> Result<Rig, UnknownRig> {
+        Rig::from_name(name).ok_or_else(|| UnknownRig {
+            name: name.to_string(),
+        })
+    }
+}
+
+/// The names of the built-in rigs ([`Rig::ALL`]'s names).
+pub const BUILTIN_RIGS: &[&str] = &{
+    let mut names = [""; Rig::ALL.len()];
+    let mut i = 0;
+    while i < names.len() {
+        names[i] = Rig::ALL[i].name();
+        i += 1;
+    }
+    names
+};
 
 /// The built-in rig called `name`, if there is one.
 pub fn builtin(name: &str) -> Option<Skeleton> {
-    match name {
-        "humanoid" => Some(humanoid()),
-        "arm" => Some(arm()),
-        "gimbal" => Some(gimbal()),
-        "tentacle" => Some(tentacle()),
-        "twist" => Some(twist()),
-        _ => None,
-    }
+    Rig::from_name(name).map(Rig::skeleton)
 }
 
 fn deg(d: f64) -> f64 {
@@ -395,4 +473,27 @@ pub fn twist() -> Skeleton {
     r.add("twist", Some("base"), Vec3::X, Vec3::X, twist());
     r.add("end", Some("twist"), Vec3::X, Vec3::X, twist());
     r.build(&["end"])
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn rig_names_round_trip() {
+        assert_eq!(
+            BUILTIN_RIGS,
+            ["humanoid", "arm", "gimbal", "tentacle", "twist"]
+        );
+        for rig in Rig::ALL {
+            assert_eq!(rig.name().parse::<Rig>(), Ok(rig));
+            assert_eq!(rig.to_string(), rig.name());
+        }
+        let unknown = "nope".parse::<Rig>().expect_err("not a rig");
+        assert_eq!(unknown.name, "nope");
+        assert_eq!(
+            unknown.to_string(),
+            "no such built-in rig (known: humanoid, arm, gimbal, tentacle, twist)"
+        );
+    }
 }

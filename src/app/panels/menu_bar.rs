@@ -10,7 +10,7 @@ use crate::app::action::Action;
 use crate::app::shortcuts::{Command, keys_text};
 use crate::app::state::Preferences;
 use crate::model::edit::EditCommand;
-use crate::model::rigs::BUILTIN_RIGS;
+use crate::model::rigs::Rig;
 
 /// What the menus need besides the document.
 #[derive(Clone, Debug, Default)]
@@ -43,9 +43,9 @@ pub fn menu_bar(
     egui::MenuBar::new().ui(ui, |ui| {
         ui.menu_button("File", |ui| {
             ui.menu_button("New", |ui| {
-                for rig in BUILTIN_RIGS {
-                    if ui.button(*rig).clicked() {
-                        actions.push(Action::NewDocument(rig.to_string()));
+                for rig in Rig::ALL {
+                    if ui.button(rig.name()).clicked() {
+                        actions.push(Action::NewDocument(rig));
                     }
                 }
             });

@@ -8,7 +8,8 @@ use std::path::PathBuf;
 use egui::RichText;
 
 use crate::app::action::Action;
-use crate::model::rigs::BUILTIN_RIGS;
+use crate::io::Source;
+use crate::model::rigs::Rig;
 
 /// What the path is for.
 #[derive(Copy, Clone, Debug, PartialEq, Eq)]
@@ -105,9 +106,9 @@ pub fn path_prompt_window(
                 ui.separator();
                 ui.horizontal_wrapped(|ui| {
                     ui.label("Built-in rigs:");
-                    for rig in BUILTIN_RIGS {
-                        if ui.small_button(*rig).clicked() {
-                            action = Some(Action::Open(format!("builtin:{rig}")));
+                    for rig in Rig::ALL {
+                        if ui.small_button(rig.name()).clicked() {
+                            action = Some(Action::Open(Source::Builtin(rig).to_string()));
                             close = true;
                         }
                     }

@@ -407,7 +407,7 @@ mod tests {
     #[test]
     fn a_skinned_copy_at_rest_is_the_bind_pose_offset() {
         let skeleton = rigs::humanoid();
-        let meshes = body::for_rig("humanoid", &skeleton);
+        let meshes = body::for_rig(rigs::Rig::Humanoid, &skeleton);
         let mesh = meshes.first().expect("the humanoid has a body");
         let world = fk::world_transforms(&skeleton, &skeleton.rest_pose());
         let mut copy = SkinnedCopy::default();

@@ -1,6 +1,6 @@
 //! The two glTF containers: a `.gltf` JSON text, or a `.glb` binary (12-byte header, a JSON
-//! chunk, an optional BIN chunk). Parsed here by hand so that a truncated or lying header is an
-//! error message, never an arithmetic overflow.
+//! chunk, an optional BIN chunk). Split by hand on import, so that a truncated or lying header is
+//! an error message, never an arithmetic overflow; joined on export.
 
 /// The JSON text and, for `.glb`, the binary chunk.
 pub(super) struct Container<'a> {
@@ -11,8 +11,52 @@ pub(super) struct Container<'a> {
 }
 
 const GLB_MAGIC: &[u8; 4] = b"glTF";
+const GLB_VERSION: u32 = 2;
 const CHUNK_JSON: u32 = 0x4E4F_534A;
 const CHUNK_BIN: u32 = 0x004E_4942;
+
+/// Why a GLB file could not be split.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub(super) enum ContainerError {
+    /// Fewer than 12 bytes.
+    #[error("GLB header: truncated (fewer than 12 bytes)")]
+    HeaderTruncated,
+    /// Not glTF 2.0.
+    #[error("GLB header: version {0} is not supported (only glTF 2.0)")]
+    Version(u32),
+    /// The header's length is more than the file has.
+    #[error("GLB header: declares {declared} bytes but the file has {actual} (truncated)")]
+    FileTruncated {
+        /// The header's length.
+        declared: usize,
+        /// The file's length.
+        actual: usize,
+    },
+    /// A chunk header is cut off.
+    #[error("GLB chunk {chunk}: header truncated at byte {at}")]
+    ChunkHeaderTruncated {
+        /// The chunk's index.
+        chunk: usize,
+        /// Where its header starts.
+        at: usize,
+    },
+    /// A chunk is longer than what is left of the file.
+    #[error("GLB chunk {chunk}: declares {declared} bytes but only {remaining} remain (truncated)")]
+    ChunkTruncated {
+        /// The chunk's index.
+        chunk: usize,
+        /// Its declared length.
+        declared: u32,
+        /// The bytes after its header.
+        remaining: usize,
+    },
+    /// The first chunk is not JSON.
+    #[error("GLB chunk 0 has type 0x{0:08X}, expected JSON")]
+    FirstChunkNotJson(u32),
+    /// No JSON chunk at all.
+    #[error("GLB file has no JSON chunk")]
+    NoJson,
+}
 
 fn u32_at(bytes: &[u8], at: usize) -> Option<u32> {
     let b = bytes.get(at..at.checked_add(4)?)?;
@@ -20,27 +64,23 @@ fn u32_at(bytes: &[u8], at: usize) -> Option<u32> {
 }
 
 /// Splits `bytes` into JSON and binary chunk; anything not starting with `glTF` is JSON.
-pub(super) fn split(bytes: &[u8]) -> Result<Container<'_>, String> {
+pub(super) fn split(bytes: &[u8]) -> Result<Container<'_>, ContainerError> {
     if !bytes.starts_with(GLB_MAGIC) {
         return Ok(Container {
             json: bytes,
             bin: None,
         });
     }
-    let header = |what: &str| format!("GLB header: {what}");
-    let version = u32_at(bytes, 4).ok_or_else(|| header("truncated (fewer than 12 bytes)"))?;
-    if version != 2 {
-        return Err(header(&format!(
-            "version {version} is not supported (only glTF 2.0)"
-        )));
+    let version = u32_at(bytes, 4).ok_or(ContainerError::HeaderTruncated)?;
+    if version != GLB_VERSION {
+        return Err(ContainerError::Version(version));
     }
-    let length =
-        u32_at(bytes, 8).ok_or_else(|| header("truncated (fewer than 12 bytes)"))? as usize;
+    let length = u32_at(bytes, 8).ok_or(ContainerError::HeaderTruncated)? as usize;
     if length > bytes.len() {
-        return Err(header(&format!(
-            "declares {length} bytes but the file has {} (truncated)",
-            bytes.len()
-        )));
+        return Err(ContainerError::FileTruncated {
+            declared: length,
+            actual: bytes.len(),
+        });
     }
     let body = &bytes[..length];
     let mut at = 12;
@@ -49,16 +89,21 @@ pub(super) fn split(bytes: &[u8]) -> Result<Container<'_>, String> {
     let mut index = 0;
     while at < body.len() {
         let (Some(chunk_length), Some(kind)) = (u32_at(body, at), u32_at(body, at + 4)) else {
-            return Err(format!("GLB chunk {index}: header truncated at byte {at}"));
+            return Err(ContainerError::ChunkHeaderTruncated { chunk: index, at });
         };
         let start = at + 8;
-        let end = start.checked_add(chunk_length as usize).filter(|&e| e <= body.len()).ok_or_else(|| {
-            format!("GLB chunk {index}: declares {chunk_length} bytes but only {} remain (truncated)", body.len().saturating_sub(start))
-        })?;
+        let end = start
+            .checked_add(chunk_length as usize)
+            .filter(|&e| e <= body.len())
+            .ok_or(ContainerError::ChunkTruncated {
+                chunk: index,
+                declared: chunk_length,
+                remaining: body.len().saturating_sub(start),
+            })?;
         let data = &body[start..end];
         match (index, kind) {
             (0, CHUNK_JSON) => json = Some(data),
-            (0, _) => return Err(format!("GLB chunk 0 has type 0x{kind:08X}, expected JSON")),
+            (0, _) => return Err(ContainerError::FirstChunkNotJson(kind)),
             (1, CHUNK_BIN) => bin = Some(data),
             // Unknown chunk types are skipped, as the spec asks.
             _ => {}
@@ -67,41 +112,57 @@ pub(super) fn split(bytes: &[u8]) -> Result<Container<'_>, String> {
         at = end.saturating_add(3) & !3;
         index += 1;
     }
-    let json = json.ok_or_else(|| "GLB file has no JSON chunk".to_string())?;
+    let json = json.ok_or(ContainerError::NoJson)?;
     Ok(Container { json, bin })
+}
+
+/// A GLB container: header, JSON chunk (space padded), BIN chunk (zero padded) when not empty.
+pub(super) fn join_glb(mut json: Vec<u8>, mut bin: Vec<u8>) -> Vec<u8> {
+    while !json.len().is_multiple_of(4) {
+        json.push(b' ');
+    }
+    while !bin.len().is_multiple_of(4) {
+        bin.push(0);
+    }
+    let bin_chunk = if bin.is_empty() { 0 } else { 8 + bin.len() };
+    let total = 12 + 8 + json.len() + bin_chunk;
+    let mut out = Vec::with_capacity(total);
+    out.extend_from_slice(GLB_MAGIC);
+    out.extend_from_slice(&GLB_VERSION.to_le_bytes());
+    out.extend_from_slice(&(total as u32).to_le_bytes());
+    out.extend_from_slice(&(json.len() as u32).to_le_bytes());
+    out.extend_from_slice(&CHUNK_JSON.to_le_bytes());
+    out.extend_from_slice(&json);
+    if !bin.is_empty() {
+        out.extend_from_slice(&(bin.len() as u32).to_le_bytes());
+        out.extend_from_slice(&CHUNK_BIN.to_le_bytes());
+        out.extend_from_slice(&bin);
+    }
+    out
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
 
-    fn glb(json: &[u8], bin: &[u8]) -> Vec<u8> {
-        let mut out = b"glTF".to_vec();
-        out.extend(2u32.to_le_bytes());
-        out.extend(0u32.to_le_bytes());
-        out.extend((json.len() as u32).to_le_bytes());
-        out.extend(CHUNK_JSON.to_le_bytes());
-        out.extend(json);
-        out.extend((bin.len() as u32).to_le_bytes());
-        out.extend(CHUNK_BIN.to_le_bytes());
-        out.extend(bin);
-        let n = out.len() as u32;
-        out[8..12].copy_from_slice(&n.to_le_bytes());
-        out
-    }
-
     #[test]
-    fn splits_and_refuses_truncation() {
-        let file = glb(b"{}  ", &[1, 2, 3, 4]);
+    fn splits_what_it_joins_and_refuses_truncation() {
+        let file = join_glb(b"{}".to_vec(), vec![1, 2, 3, 4]);
         let c = split(&file).unwrap();
         assert_eq!(c.json, b"{}  ");
         assert_eq!(c.bin, Some(&[1u8, 2, 3, 4][..]));
-        let err = split(&file[..file.len() - 2]).err().unwrap();
+        let err = split(&file[..file.len() - 2]).err().unwrap().to_string();
         assert!(err.contains("truncated"), "{err}");
         let mut lying = file.clone();
         lying[12..16].copy_from_slice(&1000u32.to_le_bytes());
-        assert!(split(&lying).err().unwrap().contains("chunk 0"));
+        assert!(split(&lying).err().unwrap().to_string().contains("chunk 0"));
         assert!(split(b"glTF\x02\x00").is_err());
         assert_eq!(split(b"{\"asset\":{}}").unwrap().bin, None);
+    }
+
+    #[test]
+    fn chunk_tags_spell_json_and_bin() {
+        assert_eq!(&CHUNK_JSON.to_le_bytes(), b"JSON");
+        assert_eq!(&CHUNK_BIN.to_le_bytes(), b"BIN\0");
     }
 }

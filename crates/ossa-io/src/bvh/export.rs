@@ -1,19 +1,12 @@
-//! BVH export: the skeleton as HIERARCHY, the clip (or, without one, the current pose) as MOTION
-//! sampled once per frame at the clip's frame rate. Every bone gets three rotation channels
-//! holding its whole local rotation (pre-rotation · joint rotation) as Euler angles in degrees —
-//! the bone's own order when its ball is on an intrinsic Tait–Bryan chart, else `Z X Y` — chosen
-//! nearest to the previous frame so that curves do not jump by 360°. The root and every joint
-//! that translates (free, slider) also get position channels (translation − OFFSET, as the
-//! importer reads them). Leaves end in an End Site at their tail; several roots are several ROOT
-//! blocks; whitespace in names becomes `_`. BVH has no scale: a scaled bone is refused with a
-//! message naming it.
+//! BVH export: HIERARCHY from the skeleton, MOTION sampled from the clip (see the module
+//! [`super`] for the channels written).
 
 use std::fmt::Write as _;
 use std::path::Path;
 
 use glam::Vec3;
 
-use super::IoError;
+use crate::IoError;
 use ossa_model::document::Document;
 use ossa_model::joint::{Chart, Joint};
 use ossa_model::rotation::{EulerOrder, quat_to_euler_nearest};
@@ -25,12 +18,25 @@ const DEFAULT_ORDER: EulerOrder = EulerOrder::intrinsic(2, 0, 1);
 /// Writes `doc` as a `.bvh` file at `path` (atomically).
 pub fn save(doc: &Document, path: &Path) -> Result<(), IoError> {
     let source = path.display().to_string();
-    let text = to_bvh(doc).map_err(|m| IoError::new(&source, m))?;
-    super::project::write_atomic(path, text.as_bytes())
+    let text = to_bvh(doc).map_err(|e| IoError::new(&source, e.to_string()))?;
+    crate::project::write_atomic(path, text.as_bytes())
+}
+
+/// Why a document cannot be written as BVH.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum ExportError {
+    /// BVH has no scale channel, and no scaled bones.
+    #[error("bone '{bone}' is scaled by {scale}; BVH has no scale")]
+    Scaled {
+        /// The bone's name.
+        bone: String,
+        /// Its scale.
+        scale: Vec3,
+    },
 }
 
 /// The BVH text of `doc`, or why the skeleton cannot be written as BVH.
-pub fn to_bvh(doc: &Document) -> Result<String, String> {
+pub fn to_bvh(doc: &Document) -> Result<String, ExportError> {
     let skeleton = &doc.skeleton;
     let plan = Plan::of(skeleton)?;
     let mut out = String::from("HIERARCHY\n");
@@ -93,13 +99,13 @@ struct Plan {
 }
 
 impl Plan {
-    fn of(skeleton: &Skeleton) -> Result<Plan, String> {
+    fn of(skeleton: &Skeleton) -> Result<Plan, ExportError> {
         let bones = skeleton.bones();
         if let Some(b) = bones.iter().find(|b| !b.scale.abs_diff_eq(Vec3::ONE, 1e-6)) {
-            return Err(format!(
-                "bone '{}' is scaled by {}; BVH has no scale",
-                b.name, b.scale
-            ));
+            return Err(ExportError::Scaled {
+                bone: b.name.clone(),
+                scale: b.scale,
+            });
         }
         let mut children = vec![Vec::new(); bones.len()];
         for (i, b) in bones.iter().enumerate() {

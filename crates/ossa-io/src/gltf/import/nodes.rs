@@ -13,6 +13,7 @@ use std::collections::HashSet;
 use glam::{Mat4, Quat, Vec3};
 use gltf::json::Root;
 
+use super::error::ImportError;
 use ossa_model::joint::{Chart, Joint};
 use ossa_model::skeleton::{Bone, Skeleton};
 
@@ -44,8 +45,9 @@ fn node_trs(
     index: usize,
     node: &gltf::json::Node,
     warnings: &mut Vec<String>,
-) -> Result<Trs, String> {
-    let err = |m: &str| format!("node {index}: {m}");
+) -> Result<Trs, ImportError> {
+    let message = |m: &str| format!("node {index}: {m}");
+    let err = |m: &str| ImportError::broken(message(m));
     if let Some(m) = node.matrix {
         if m.iter().any(|v| !v.is_finite()) {
             return Err(err("matrix is not finite"));
@@ -59,7 +61,7 @@ fn node_trs(
                 .iter()
                 .fold(1.0f32, |a, v| a.max(v.abs()));
             if !rebuilt.abs_diff_eq(matrix, 1e-5 * size) {
-                warnings.push(err(
+                warnings.push(message(
                     "matrix has shear; imported as the nearest translation, rotation and scale",
                 ));
             }
@@ -85,7 +87,7 @@ fn node_trs(
         return Err(err("rotation is not a finite, non-zero quaternion"));
     }
     if (rotation.length() - 1.0).abs() > 1e-3 {
-        warnings.push(err("rotation is not a unit quaternion; normalized"));
+        warnings.push(message("rotation is not a unit quaternion; normalized"));
     }
     Ok(Trs {
         translation,
@@ -95,22 +97,24 @@ fn node_trs(
 }
 
 /// Parent of each node, checking that no node has two parents or is its own child.
-fn parents(root: &Root) -> Result<Vec<Option<usize>>, String> {
+fn parents(root: &Root) -> Result<Vec<Option<usize>>, ImportError> {
     let n = root.nodes.len();
     let mut parent = vec![None; n];
     for (p, node) in root.nodes.iter().enumerate() {
         for child in node.children.iter().flatten() {
             let c = child.value();
             if c >= n {
-                return Err(format!(
+                return Err(ImportError::broken(format!(
                     "node {p}: child {c} does not exist (the file has {n} nodes)"
-                ));
+                )));
             }
             if c == p {
-                return Err(format!("node {p}: is its own child"));
+                return Err(ImportError::broken(format!("node {p}: is its own child")));
             }
             if let Some(q) = parent[c] {
-                return Err(format!("node {c}: has two parents (nodes {q} and {p})"));
+                return Err(ImportError::broken(format!(
+                    "node {c}: has two parents (nodes {q} and {p})"
+                )));
             }
             parent[c] = Some(p);
         }
@@ -124,14 +128,14 @@ fn scene_roots(
     root: &Root,
     parent: &[Option<usize>],
     warnings: &mut Vec<String>,
-) -> Result<Vec<usize>, String> {
+) -> Result<Vec<usize>, ImportError> {
     let scene = match root.scene {
         Some(s) => Some(root.scenes.get(s.value()).ok_or_else(|| {
-            format!(
+            ImportError::broken(format!(
                 "scene {} does not exist (the file has {})",
                 s.value(),
                 root.scenes.len()
-            )
+            ))
         })?),
         None => root.scenes.first(),
     };
@@ -150,18 +154,20 @@ fn scene_roots(
     for node in &scene.nodes {
         let i = node.value();
         if i >= root.nodes.len() {
-            return Err(format!(
+            return Err(ImportError::broken(format!(
                 "scene: node {i} does not exist (the file has {} nodes)",
                 root.nodes.len()
-            ));
+            )));
         }
         if let Some(p) = parent[i] {
-            return Err(format!(
+            return Err(ImportError::broken(format!(
                 "scene: node {i} is listed as a root but is a child of node {p}"
-            ));
+            )));
         }
         if roots.contains(&i) {
-            return Err(format!("scene: node {i} is listed twice"));
+            return Err(ImportError::broken(format!(
+                "scene: node {i} is listed twice"
+            )));
         }
         roots.push(i);
     }
@@ -196,101 +202,47 @@ pub(super) fn build(
     animated: &[Animated],
     skin_joints: &HashSet<usize>,
     warnings: &mut Vec<String>,
-) -> Result<SceneGraph, String> {
+) -> Result<SceneGraph, ImportError> {
     if root.nodes.is_empty() {
-        return Err("the file has no nodes".into());
+        return Err(ImportError::broken("the file has no nodes"));
     }
     let parent = parents(root)?;
     let roots = scene_roots(root, &parent, warnings)?;
     if roots.is_empty() {
-        return Err("the default scene has no nodes".into());
+        return Err(ImportError::broken("the default scene has no nodes"));
     }
-    // Depth-first order from the roots; children in file order.
-    let mut order = Vec::with_capacity(root.nodes.len());
-    let mut bone_of_node = vec![None; root.nodes.len()];
-    let mut stack: Vec<usize> = roots.iter().rev().copied().collect();
-    while let Some(i) = stack.pop() {
-        if bone_of_node[i].is_some() {
-            return Err(format!(
-                "node {i}: reached twice (the node hierarchy has a cycle)"
-            ));
-        }
-        bone_of_node[i] = Some(order.len());
-        order.push(i);
-        stack.extend(
-            root.nodes[i]
-                .children
-                .iter()
-                .flatten()
-                .rev()
-                .map(|c| c.value()),
-        );
-    }
+    let (order, bone_of_node) = depth_first(root, &roots)?;
     let outside = root.nodes.len() - order.len();
     if outside > 0 {
         warnings.push(format!(
             "{outside} node(s) outside the default scene are not imported"
         ));
     }
-    let mut used = HashSet::with_capacity(order.len());
     let mut trs = Vec::with_capacity(order.len());
     for &i in &order {
         trs.push(node_trs(i, &root.nodes[i], warnings)?);
     }
+    let mut used = HashSet::with_capacity(order.len());
     let mut bones: Vec<Bone> = Vec::with_capacity(order.len());
     for (b, &i) in order.iter().enumerate() {
         let node = &root.nodes[i];
-        let t = &trs[b];
         let parent_bone = parent[i].and_then(|p| bone_of_node[p]);
-        let a = animated.get(i).copied().unwrap_or_default();
-        let r = t.rotation.as_dquat();
-        let joint = if parent_bone.is_none() || a.translation {
-            Joint::Free {
-                chart: Chart::Quaternion,
-            }
-        } else if skin_joints.contains(&i) || a.rotation || t.rotation != Quat::IDENTITY {
-            Joint::Ball {
-                chart: Chart::Quaternion,
-                limits: Default::default(),
-            }
-        } else {
-            Joint::Fixed
-        };
-        let rest = match &joint {
-            Joint::Free { .. } => vec![
-                f64::from(t.translation.x),
-                f64::from(t.translation.y),
-                f64::from(t.translation.z),
-                r.w,
-                r.x,
-                r.y,
-                r.z,
-            ],
-            Joint::Ball { .. } => vec![r.w, r.x, r.y, r.z],
-            _ => Vec::new(),
-        };
+        let is_animated = animated.get(i).copied().unwrap_or_default();
+        let joint = joint_of(&trs[b], parent_bone, is_animated, skin_joints.contains(&i));
+        let rest = rest_of(&joint, &trs[b]);
         let first_child = node
             .children
             .iter()
             .flatten()
             .next()
             .and_then(|c| bone_of_node[c.value()]);
-        let tail = match (first_child, parent_bone) {
-            (Some(c), _) => trs[c].translation,
-            // A leaf continues its parent's direction at half the length.
-            (None, Some(p))
-                if bones[p].tail != Vec3::ZERO && t.scale.min_element().abs() > 1e-12 =>
-            {
-                t.rotation.inverse() * bones[p].tail * 0.5 / t.scale
-            }
-            _ => Vec3::ZERO,
-        };
+        let tail = tail_of(&trs, b, first_child, parent_bone.map(|p| &bones[p]));
         bones.push(Bone {
             name: unique_name(i, node, &mut used),
             parent: parent_bone,
-            offset: t.translation,
+            offset: trs[b].translation,
             pre_rotation: Quat::IDENTITY,
-            scale: t.scale,
+            scale: trs[b].scale,
             joint,
             rest,
             tail,
@@ -305,10 +257,86 @@ pub(super) fn build(
         })
         .map(|(b, _)| bones[b].name.clone())
         .collect();
-    let skeleton =
-        Skeleton::with_effectors(bones, &effectors).map_err(|e| format!("skeleton: {e}"))?;
+    let skeleton = Skeleton::with_effectors(bones, &effectors)
+        .map_err(|e| ImportError::broken(format!("skeleton: {e}")))?;
     Ok(SceneGraph {
         skeleton,
         bone_of_node,
     })
+}
+
+/// The nodes reachable from `roots`, depth first (children in file order), and each node's
+/// place in that order (its bone).
+fn depth_first(
+    root: &Root,
+    roots: &[usize],
+) -> Result<(Vec<usize>, Vec<Option<usize>>), ImportError> {
+    let mut order = Vec::with_capacity(root.nodes.len());
+    let mut bone_of_node = vec![None; root.nodes.len()];
+    let mut stack: Vec<usize> = roots.iter().rev().copied().collect();
+    while let Some(i) = stack.pop() {
+        if bone_of_node[i].is_some() {
+            return Err(ImportError::broken(format!(
+                "node {i}: reached twice (the node hierarchy has a cycle)"
+            )));
+        }
+        bone_of_node[i] = Some(order.len());
+        order.push(i);
+        stack.extend(
+            root.nodes[i]
+                .children
+                .iter()
+                .flatten()
+                .rev()
+                .map(|c| c.value()),
+        );
+    }
+    Ok((order, bone_of_node))
+}
+
+/// The joint of a node by the rule in the module docs.
+fn joint_of(trs: &Trs, parent_bone: Option<usize>, animated: Animated, skin_joint: bool) -> Joint {
+    if parent_bone.is_none() || animated.translation {
+        Joint::Free {
+            chart: Chart::Quaternion,
+        }
+    } else if skin_joint || animated.rotation || trs.rotation != Quat::IDENTITY {
+        Joint::Ball {
+            chart: Chart::Quaternion,
+            limits: Default::default(),
+        }
+    } else {
+        Joint::Fixed
+    }
+}
+
+/// The rest coordinates of `joint` that reproduce the node's `trs`.
+fn rest_of(joint: &Joint, trs: &Trs) -> Vec<f64> {
+    let r = trs.rotation.as_dquat();
+    match joint {
+        Joint::Free { .. } => vec![
+            f64::from(trs.translation.x),
+            f64::from(trs.translation.y),
+            f64::from(trs.translation.z),
+            r.w,
+            r.x,
+            r.y,
+            r.z,
+        ],
+        Joint::Ball { .. } => vec![r.w, r.x, r.y, r.z],
+        _ => Vec::new(),
+    }
+}
+
+/// The tail of bone `b` (node transforms `trs` in bone order): towards its first child, else
+/// continuing its parent's direction at half the length.
+fn tail_of(trs: &[Trs], b: usize, first_child: Option<usize>, parent: Option<&Bone>) -> Vec3 {
+    let t = &trs[b];
+    match (first_child, parent) {
+        (Some(c), _) => trs[c].translation,
+        (None, Some(p)) if p.tail != Vec3::ZERO && t.scale.min_element().abs() > 1e-12 => {
+            t.rotation.inverse() * p.tail * 0.5 / t.scale
+        }
+        _ => Vec3::ZERO,
+    }
 }

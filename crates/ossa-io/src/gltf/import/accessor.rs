@@ -8,23 +8,7 @@ use gltf::json::Root;
 use gltf::json::accessor::{ComponentType, Type};
 use gltf::json::validation::Checked;
 
-/// Why an accessor could not be read.
-#[derive(Debug, Clone, PartialEq)]
-pub(super) enum ReadError {
-    /// The file is broken (out of range, truncated, wrong type): refuse it.
-    Broken(String),
-    /// The data needs a feature we do not have (e.g. compressed buffer views): skip the user.
-    Unsupported(String),
-}
-
-impl ReadError {
-    /// The message, whatever the kind.
-    pub fn message(&self) -> &str {
-        match self {
-            ReadError::Broken(m) | ReadError::Unsupported(m) => m,
-        }
-    }
-}
+use super::error::ImportError;
 
 /// Accessor values decoded to `f64` (exact for every glTF component type), `components` per
 /// element, plus what they were stored as.
@@ -117,6 +101,74 @@ fn decode(bytes: &[u8], t: ComponentType, normalized: bool) -> f64 {
     }
 }
 
+/// How an accessor's elements are stored: how many, their shape and component type.
+#[derive(Clone, Copy, Debug)]
+struct Layout {
+    /// Number of elements.
+    count: usize,
+    /// Rows of an element (components of a vector).
+    rows: usize,
+    /// Columns of an element (1 unless a matrix).
+    cols: usize,
+    /// The stored component type.
+    component_type: ComponentType,
+    /// Whether integers are normalized.
+    normalized: bool,
+}
+
+impl Layout {
+    /// The layout `accessor` declares, checked (the message does not name the accessor).
+    fn of(accessor: &gltf::json::Accessor) -> Result<Layout, ImportError> {
+        let Checked::Valid(component) = accessor.component_type else {
+            return Err(ImportError::broken("invalid componentType"));
+        };
+        let component_type = component.0;
+        let Checked::Valid(kind) = accessor.type_ else {
+            return Err(ImportError::broken("invalid type"));
+        };
+        let normalized = accessor.normalized && component_type != ComponentType::F32;
+        let count = usize::try_from(accessor.count.0)
+            .map_err(|_| ImportError::broken("count is too large"))?;
+        let (rows, cols) = dims(kind);
+        count
+            .checked_mul(rows * cols)
+            .filter(|&t| t <= MAX_VALUES)
+            .ok_or_else(|| ImportError::broken(format!("count {count} is too large")))?;
+        Ok(Layout {
+            count,
+            rows,
+            cols,
+            component_type,
+            normalized,
+        })
+    }
+
+    /// Components per element.
+    fn components(&self) -> usize {
+        self.rows * self.cols
+    }
+
+    /// Bytes of one component.
+    fn size(&self) -> usize {
+        size_of(self.component_type)
+    }
+
+    /// Bytes from one matrix column to the next: columns start on 4-byte boundaries (MAT2/MAT3
+    /// of bytes or shorts are padded).
+    fn column_stride(&self) -> usize {
+        if self.cols > 1 {
+            (self.rows * self.size()).next_multiple_of(4)
+        } else {
+            self.rows * self.size()
+        }
+    }
+
+    /// Bytes of one element, without the padding after its last column.
+    fn element_size(&self) -> usize {
+        self.column_stride() * (self.cols - 1) + self.rows * self.size()
+    }
+}
+
 impl<'a> Reader<'a> {
     /// A reader over `root`'s accessors with the loaded `buffers`.
     pub fn new(root: &'a Root, buffers: &'a [Vec<u8>]) -> Reader<'a> {
@@ -124,10 +176,10 @@ impl<'a> Reader<'a> {
     }
 
     /// The bytes of buffer view `view`, checked against its buffer; errors name the view.
-    fn view_bytes(&self, view: usize) -> Result<(&'a [u8], Option<usize>), ReadError> {
-        let broken = |m: String| ReadError::Broken(format!("bufferView {view}: {m}"));
+    fn view_bytes(&self, view: usize) -> Result<(&'a [u8], Option<usize>), ImportError> {
+        let broken = |m: String| ImportError::Broken(format!("bufferView {view}: {m}"));
         let v = self.root.buffer_views.get(view).ok_or_else(|| {
-            ReadError::Broken(format!(
+            ImportError::Broken(format!(
                 "bufferView {view} does not exist (the file has {})",
                 self.root.buffer_views.len()
             ))
@@ -136,7 +188,7 @@ impl<'a> Reader<'a> {
             .as_ref()
             .is_some_and(|e| e.others.contains_key("EXT_meshopt_compression"))
         {
-            return Err(ReadError::Unsupported(format!(
+            return Err(ImportError::Unsupported(format!(
                 "bufferView {view} is compressed with EXT_meshopt_compression (not supported)"
             )));
         }
@@ -163,108 +215,100 @@ impl<'a> Reader<'a> {
     }
 
     /// Reads accessor `index` and decodes every value. Errors name the accessor.
-    pub fn read(&self, index: usize) -> Result<Values, ReadError> {
-        let broken = |m: String| ReadError::Broken(format!("accessor {index}: {m}"));
+    pub fn read(&self, index: usize) -> Result<Values, ImportError> {
+        let broken = |m: String| ImportError::Broken(format!("accessor {index}: {m}"));
         let a = self.root.accessors.get(index).ok_or_else(|| {
-            ReadError::Broken(format!(
+            ImportError::Broken(format!(
                 "accessor {index} does not exist (the file has {})",
                 self.root.accessors.len()
             ))
         })?;
-        let Checked::Valid(component) = a.component_type else {
-            return Err(broken("invalid componentType".into()));
+        // Broken data is this accessor's fault; unsupported data is its buffer view's.
+        let in_accessor = |e: ImportError| match e {
+            ImportError::Broken(m) => broken(m),
+            u => u,
         };
-        let component_type = component.0;
-        let Checked::Valid(kind) = a.type_ else {
-            return Err(broken("invalid type".into()));
-        };
-        let normalized = a.normalized && component_type != ComponentType::F32;
-        let count = usize::try_from(a.count.0).map_err(|_| broken("count is too large".into()))?;
-        let (rows, cols) = dims(kind);
-        let components = rows * cols;
-        let total = count
-            .checked_mul(components)
-            .filter(|&t| t <= MAX_VALUES)
-            .ok_or_else(|| broken(format!("count {count} is too large")))?;
-        let size = size_of(component_type);
-        // Matrix columns start on 4-byte boundaries (MAT2/MAT3 of bytes or shorts are padded).
-        let column_stride = if cols > 1 {
-            (rows * size).next_multiple_of(4)
-        } else {
-            rows * size
-        };
-        let element_size = column_stride * (cols - 1) + rows * size;
-        let mut data = vec![0.0; total];
+        let layout = Layout::of(a).map_err(in_accessor)?;
+        let mut data = vec![0.0; layout.count * layout.components()];
         if let Some(view) = a.buffer_view {
-            let (bytes, stride) = self.view_bytes(view.value()).map_err(|e| match e {
-                ReadError::Broken(m) => broken(m),
-                u => u,
-            })?;
-            let stride = stride.unwrap_or(column_stride * cols);
-            if stride < element_size {
-                return Err(broken(format!(
-                    "byteStride {stride} is smaller than an element ({element_size} bytes)"
-                )));
-            }
             let offset = a.byte_offset.map_or(0, |o| o.0) as usize;
-            if count > 0 {
-                let needed = (count - 1)
-                    .checked_mul(stride)
-                    .and_then(|b| b.checked_add(offset + element_size));
-                if needed.is_none_or(|n| n > bytes.len()) {
-                    return Err(broken(format!(
-                        "count {count} needs {} bytes from offset {offset} but bufferView {} has {} (truncated?)",
-                        (count - 1)
-                            .saturating_mul(stride)
-                            .saturating_add(element_size),
-                        view.value(),
-                        bytes.len()
-                    )));
-                }
-            }
-            for i in 0..count {
-                let base = offset + i * stride;
-                for c in 0..cols {
-                    for r in 0..rows {
-                        let at = base + c * column_stride + r * size;
-                        data[i * components + c * rows + r] =
-                            decode(&bytes[at..at + size], component_type, normalized);
-                    }
-                }
-            }
+            self.read_view(view.value(), offset, &layout, &mut data)
+                .map_err(in_accessor)?;
         }
         if let Some(sparse) = &a.sparse {
-            self.apply_sparse(
-                index,
-                sparse,
-                count,
-                components,
-                component_type,
-                normalized,
-                &mut data,
-            )?;
+            self.apply_sparse(index, sparse, &layout, &mut data)?;
         }
         Ok(Values {
-            count,
-            components,
+            count: layout.count,
+            components: layout.components(),
             data,
-            component_type,
-            normalized,
+            component_type: layout.component_type,
+            normalized: layout.normalized,
         })
     }
 
-    #[allow(clippy::too_many_arguments)]
+    /// Decodes the elements of `layout` stored in buffer view `view` from byte `offset` into
+    /// `data`. Errors name the view, not the accessor.
+    fn read_view(
+        &self,
+        view: usize,
+        offset: usize,
+        layout: &Layout,
+        data: &mut [f64],
+    ) -> Result<(), ImportError> {
+        let (bytes, stride) = self.view_bytes(view)?;
+        let Layout {
+            count, rows, cols, ..
+        } = *layout;
+        let (size, column_stride, element_size) =
+            (layout.size(), layout.column_stride(), layout.element_size());
+        let stride = stride.unwrap_or(column_stride * cols);
+        if stride < element_size {
+            return Err(ImportError::Broken(format!(
+                "byteStride {stride} is smaller than an element ({element_size} bytes)"
+            )));
+        }
+        if count > 0 {
+            let needed = (count - 1)
+                .checked_mul(stride)
+                .and_then(|b| b.checked_add(offset + element_size));
+            if needed.is_none_or(|n| n > bytes.len()) {
+                return Err(ImportError::Broken(format!(
+                    "count {count} needs {} bytes from offset {offset} but bufferView {view} has {} (truncated?)",
+                    (count - 1)
+                        .saturating_mul(stride)
+                        .saturating_add(element_size),
+                    bytes.len()
+                )));
+            }
+        }
+        let components = layout.components();
+        for i in 0..count {
+            let base = offset + i * stride;
+            for c in 0..cols {
+                for r in 0..rows {
+                    let at = base + c * column_stride + r * size;
+                    data[i * components + c * rows + r] = decode(
+                        &bytes[at..at + size],
+                        layout.component_type,
+                        layout.normalized,
+                    );
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// Substitutes the sparse values of accessor `index` into `data` (elements of `layout`).
     fn apply_sparse(
         &self,
         index: usize,
         sparse: &gltf::json::accessor::sparse::Sparse,
-        count: usize,
-        components: usize,
-        component_type: ComponentType,
-        normalized: bool,
+        layout: &Layout,
         data: &mut [f64],
-    ) -> Result<(), ReadError> {
-        let broken = |m: String| ReadError::Broken(format!("accessor {index}: sparse: {m}"));
+    ) -> Result<(), ImportError> {
+        let broken = |m: String| ImportError::Broken(format!("accessor {index}: sparse: {m}"));
+        let (count, components) = (layout.count, layout.components());
         let n = usize::try_from(sparse.count.0).map_err(|_| broken("count is too large".into()))?;
         let Checked::Valid(index_type) = sparse.indices.component_type else {
             return Err(broken("invalid indices componentType".into()));
@@ -275,7 +319,7 @@ impl<'a> Reader<'a> {
         let (value_bytes, _) = self.view_bytes(sparse.values.buffer_view.value())?;
         let index_offset = sparse.indices.byte_offset.0 as usize;
         let value_offset = sparse.values.byte_offset.0 as usize;
-        let size = size_of(component_type);
+        let size = layout.size();
         let fits = |offset: usize, per: usize, bytes: &[u8]| {
             n.checked_mul(per)
                 .and_then(|b| b.checked_add(offset))
@@ -303,8 +347,11 @@ impl<'a> Reader<'a> {
             }
             for c in 0..components {
                 let at = value_offset + (k * components + c) * size;
-                data[target * components + c] =
-                    decode(&value_bytes[at..at + size], component_type, normalized);
+                data[target * components + c] = decode(
+                    &value_bytes[at..at + size],
+                    layout.component_type,
+                    layout.normalized,
+                );
             }
         }
         Ok(())
@@ -318,9 +365,9 @@ impl<'a> Reader<'a> {
         what: &str,
         types: &[Type],
         components: &[ComponentType],
-    ) -> Result<Values, ReadError> {
+    ) -> Result<Values, ImportError> {
         let a = self.root.accessors.get(index).ok_or_else(|| {
-            ReadError::Broken(format!(
+            ImportError::Broken(format!(
                 "{what}: accessor {index} does not exist (the file has {})",
                 self.root.accessors.len()
             ))
@@ -328,7 +375,7 @@ impl<'a> Reader<'a> {
         if let Checked::Valid(t) = a.type_
             && !types.contains(&t)
         {
-            return Err(ReadError::Broken(format!(
+            return Err(ImportError::Broken(format!(
                 "accessor {index}: {what} must be {types:?}, not {t:?}"
             )));
         }
@@ -336,7 +383,7 @@ impl<'a> Reader<'a> {
             && !components.contains(&c.0)
         {
             let allowed: Vec<&str> = components.iter().map(|&c| type_name(c)).collect();
-            return Err(ReadError::Broken(format!(
+            return Err(ImportError::Broken(format!(
                 "accessor {index}: {what} must have componentType {}, not {}",
                 allowed.join(" or "),
                 type_name(c.0)

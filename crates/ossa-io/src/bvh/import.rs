@@ -1,0 +1,222 @@
+//! BVH import: HIERARCHY ([`super::hierarchy`]) becomes the skeleton, MOTION a clip with a
+//! linear key per channel and frame.
+
+use std::path::Path;
+
+use glam::Vec3;
+
+use super::error::ParseError;
+use super::hierarchy::{self, ChannelKind, JointSpec};
+use super::tokens::Tokens;
+use crate::IoError;
+use ossa_model::animation::{Clip, Curve, Interpolation, Key};
+use ossa_model::document::Document;
+use ossa_model::skeleton::{Bone, Skeleton};
+
+/// Loads a `.bvh` file.
+pub fn load(path: &Path) -> Result<Document, IoError> {
+    let source = path.display().to_string();
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| IoError::new(&source, format!("cannot read: {e}")))?;
+    let name = path.file_stem().and_then(|s| s.to_str()).unwrap_or("bvh");
+    parse(&text, &source, name)
+}
+
+/// Parses BVH `text`; `source` names the file in errors, `name` becomes the document name.
+pub fn parse(text: &str, source: &str, name: &str) -> Result<Document, IoError> {
+    parse_document(text, name).map_err(|e| IoError::new(source, e.to_string()))
+}
+
+fn parse_document(text: &str, name: &str) -> Result<Document, ParseError> {
+    let mut tokens = Tokens::new(text);
+    tokens.expect("HIERARCHY")?;
+    let joints = hierarchy::parse_roots(&mut tokens)?;
+    let (skeleton, slots) = skeleton_of(&joints)?;
+    let channels = channel_dofs(&joints, &slots, &skeleton);
+    let motion = parse_motion(&mut tokens, &channels, skeleton.layout().len())?;
+    let mut doc = Document::new(name, skeleton);
+    if motion.frames > 0 {
+        doc.clip = Some(motion.into_clip(name, &doc.skeleton)?);
+    }
+    Ok(doc)
+}
+
+/// The skeleton of `joints` (names made unique, End Sites as effectors) and, per joint, each
+/// channel's coordinate in the joint.
+fn skeleton_of(joints: &[JointSpec]) -> Result<(Skeleton, Vec<Vec<usize>>), ParseError> {
+    let mut bones = Vec::with_capacity(joints.len());
+    let mut slots = Vec::with_capacity(joints.len());
+    let mut used = std::collections::HashSet::new();
+    for (i, j) in joints.iter().enumerate() {
+        let (joint, joint_slots) = hierarchy::joint_for(j)?;
+        let mut unique = j.name.clone();
+        let mut k = 2;
+        while !used.insert(unique.clone()) {
+            unique = format!("{}_{k}", j.name);
+            k += 1;
+        }
+        let first_child = joints.iter().skip(i + 1).find(|c| c.parent == Some(i));
+        let tail = j
+            .end_site
+            .or(first_child.map(|c| c.offset))
+            .unwrap_or(Vec3::ZERO);
+        bones.push(Bone::new(&unique, j.parent, j.offset, joint).with_tail(tail));
+        slots.push(joint_slots);
+    }
+    let effectors: Vec<String> = joints
+        .iter()
+        .zip(&bones)
+        .filter(|(j, _)| j.end_site.is_some())
+        .map(|(_, b)| b.name.clone())
+        .collect();
+    Ok((Skeleton::with_effectors(bones, &effectors)?, slots))
+}
+
+/// Where one channel's values go.
+#[derive(Copy, Clone, Debug)]
+struct ChannelDof {
+    /// The coordinate in q.
+    dof: usize,
+    /// Added to the value (the rest translation for positions, 0 for rotations).
+    base: f64,
+    /// The value is a rotation in degrees.
+    rotation: bool,
+}
+
+/// Every channel's coordinate, in file order.
+fn channel_dofs(
+    joints: &[JointSpec],
+    slots: &[Vec<usize>],
+    skeleton: &Skeleton,
+) -> Vec<ChannelDof> {
+    let layout = skeleton.layout();
+    let mut channel_dofs = Vec::new();
+    for (b, (j, joint_slots)) in joints.iter().zip(slots).enumerate() {
+        let start = layout.bone_dofs(b).start;
+        for (c, &slot) in j.channels.iter().zip(joint_slots) {
+            let rotation = matches!(c, ChannelKind::Rotation(_));
+            let base = if rotation {
+                0.0
+            } else {
+                skeleton.bones()[b].rest[slot]
+            };
+            channel_dofs.push(ChannelDof {
+                dof: start + slot,
+                base,
+                rotation,
+            });
+        }
+    }
+    channel_dofs
+}
+
+/// MOTION as read: the frame count and time, and the keys of every coordinate.
+struct Motion {
+    frames: usize,
+    frame_time: f64,
+    /// Per coordinate of q, one linear key per frame (none for coordinates without a channel).
+    keys: Vec<Vec<Key>>,
+}
+
+/// MOTION: the frame count, the frame time and the values of `channels` frame by frame, keyed
+/// into `dofs` coordinates.
+fn parse_motion(
+    tokens: &mut Tokens,
+    channels: &[ChannelDof],
+    dofs: usize,
+) -> Result<Motion, ParseError> {
+    let (frames, frame_time) = parse_motion_header(tokens)?;
+    let per_frame = channels.len();
+    let frame_rate = 1.0 / frame_time;
+    let mut keys: Vec<Vec<Key>> = vec![Vec::with_capacity(frames); dofs];
+    for f in 0..frames {
+        // The same formula as `Clip::time_of_frame`, so that sampling frame k hits key k exactly.
+        let time = f as f64 / frame_rate;
+        for (c, channel) in channels.iter().enumerate() {
+            let line = tokens.line();
+            let what = format!(
+                "frame {} of {frames}, channel {} of {per_frame}",
+                f + 1,
+                c + 1
+            );
+            let value = tokens.number(&what).map_err(|e| match e {
+                ParseError::UnexpectedEnd { .. } => ParseError::EndsInFrame {
+                    line,
+                    frame: f + 1,
+                    frames,
+                    channel: c + 1,
+                    channels: per_frame,
+                },
+                e => e,
+            })?;
+            let v = if channel.rotation {
+                value.to_radians()
+            } else {
+                channel.base + value
+            };
+            keys[channel.dof].push(Key::new(time, v).with_interpolation(Interpolation::Linear));
+        }
+    }
+    if let Some(t) = tokens.peek() {
+        return Err(ParseError::TrailingValues {
+            line: t.line,
+            frames,
+            channels: per_frame,
+        });
+    }
+    Ok(Motion {
+        frames,
+        frame_time,
+        keys,
+    })
+}
+
+/// `MOTION`, `Frames: N` and `Frame Time: T`, checked.
+fn parse_motion_header(tokens: &mut Tokens) -> Result<(usize, f64), ParseError> {
+    let motion_line = tokens.line();
+    tokens.expect("MOTION").map_err(|e| {
+        if tokens.peek().is_none() {
+            ParseError::EndsBeforeMotion(motion_line)
+        } else {
+            e
+        }
+    })?;
+    tokens.expect("Frames:")?;
+    let frames_line = tokens.line();
+    let frames = tokens.number("Frames")?;
+    if frames < 0.0 || frames.fract() != 0.0 || frames > 1e7 {
+        return Err(ParseError::FrameCount {
+            line: frames_line,
+            frames,
+        });
+    }
+    tokens.expect("Frame")?;
+    tokens.expect("Time:")?;
+    let time_line = tokens.line();
+    let frame_time = tokens.number("Frame Time")?;
+    if frame_time.is_nan() || frame_time <= 0.0 {
+        return Err(ParseError::FrameTime {
+            line: time_line,
+            frame_time,
+        });
+    }
+    Ok((frames as usize, frame_time))
+}
+
+impl Motion {
+    /// The looping clip `name` of `skeleton` playing these keys at the file's frame rate.
+    fn into_clip(self, name: &str, skeleton: &Skeleton) -> Result<Clip, ParseError> {
+        let mut clip = Clip::new(name, skeleton);
+        clip.frame_rate = 1.0 / self.frame_time;
+        clip.duration = (self.frames - 1) as f64 * self.frame_time;
+        clip.looping = true;
+        for (dof, list) in self.keys.into_iter().enumerate() {
+            if !list.is_empty()
+                && let Some(curve) = clip.curve_mut(dof)
+            {
+                *curve = Curve::from_keys(list).map_err(|e| ParseError::Motion(e.to_string()))?;
+            }
+        }
+        Ok(clip)
+    }
+}

@@ -1,0 +1,161 @@
+//! glTF 2.0 export (`.glb`, or `.gltf` with the buffer embedded as a data URI): the skeleton as a
+//! node hierarchy at rest ([`nodes`]), the document's meshes (skinned meshes with their skin,
+//! rigid meshes under their bone; [`meshes`]) and the clip as one animation ([`animation`]).
+//! Channels are written exactly where glTF can express them ([`exact`]) and baked otherwise
+//! ([`bake`]): sampled at every frame and key time as LINEAR keys, so re-importing reproduces
+//! q(t) at those times. The output passes the Khronos glTF-Validator with no errors and no
+//! warnings.
+
+mod animation;
+mod bake;
+mod exact;
+mod meshes;
+mod nodes;
+mod writer;
+
+use std::path::Path;
+
+use serde_json::{Map, Value, json};
+
+use super::{base64, container};
+use crate::IoError;
+use animation::Motion;
+use ossa_model::animation::Clip;
+use ossa_model::document::Document;
+use writer::Writer;
+
+/// What to write.
+#[derive(Copy, Clone, Debug, PartialEq)]
+pub struct ExportOptions {
+    /// Factor applied to every length (0.01 turns centimeters into meters).
+    pub scale: f32,
+    /// GLB (binary container) rather than `.gltf` JSON with an embedded buffer.
+    pub binary: bool,
+}
+
+impl Default for ExportOptions {
+    fn default() -> Self {
+        ExportOptions {
+            scale: 1.0,
+            binary: true,
+        }
+    }
+}
+
+/// Why a document could not be written as glTF.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum ExportError {
+    /// The length scale is zero, negative or not finite.
+    #[error("scale {0} is not a positive number")]
+    Scale(f32),
+    /// The clip does not fit the document's skeleton.
+    #[error("the clip was made for another skeleton")]
+    ForeignClip,
+    /// A mesh's skin refers to a bone the skeleton does not have.
+    #[error("mesh {mesh} '{name}': its skin names a bone the skeleton does not have")]
+    SkinBone {
+        /// The mesh's index in the document.
+        mesh: usize,
+        /// The mesh's name.
+        name: String,
+    },
+    /// A bug in the writer.
+    #[error("internal: {0}")]
+    Internal(String),
+}
+
+/// Writes `doc` (skeleton, meshes and `clip`) to `path`; `.glb` is binary, `.gltf` JSON.
+pub fn save(doc: &Document, clip: Option<&Clip>, path: &Path, scale: f32) -> Result<(), IoError> {
+    let source = path.display().to_string();
+    let ext = crate::extension_of(path);
+    let binary = match ext.as_str() {
+        "glb" => true,
+        "gltf" => false,
+        _ => {
+            return Err(IoError::new(
+                &source,
+                format!("not a glTF file name (.glb or .gltf): '.{ext}'"),
+            ));
+        }
+    };
+    let bytes = export(doc, clip, ExportOptions { scale, binary })
+        .map_err(|e| IoError::new(&source, e.to_string()))?;
+    crate::project::write_atomic(path, &bytes)
+}
+
+/// The bytes of a glTF file holding `doc` and `clip`.
+pub fn export(
+    doc: &Document,
+    clip: Option<&Clip>,
+    options: ExportOptions,
+) -> Result<Vec<u8>, ExportError> {
+    if !(options.scale.is_finite() && options.scale > 0.0) {
+        return Err(ExportError::Scale(options.scale));
+    }
+    if let Some(c) = clip
+        && !c.fits(&doc.skeleton)
+    {
+        return Err(ExportError::ForeignClip);
+    }
+    let mut w = Writer::new(options.scale);
+    let mut nodes = nodes::skeleton_nodes(&doc.skeleton, options.scale);
+    let mut roots: Vec<usize> = (0..doc.skeleton.len())
+        .filter(|&b| doc.skeleton.bones()[b].parent.is_none())
+        .collect();
+    let written = meshes::write_meshes(&mut w, doc, &mut nodes, &mut roots)?;
+    let mut animations = Vec::new();
+    if let Some(clip) = clip.filter(|c| c.has_keys()) {
+        let motion = Motion {
+            skeleton: &doc.skeleton,
+            base: &doc.pose,
+            clip,
+            scale: options.scale,
+        };
+        let animation = animation::write_animation(&mut w, motion)?;
+        if !animation["channels"].as_array().is_none_or(Vec::is_empty) {
+            animations.push(animation);
+        }
+    }
+    let mut root = json!({
+        "asset": {"version": "2.0", "generator": concat!("ossa ", env!("CARGO_PKG_VERSION"))},
+        "scene": 0,
+        "scenes": [{"name": doc.name, "nodes": roots}],
+        "nodes": nodes,
+    });
+    let object = root
+        .as_object_mut()
+        .ok_or_else(|| ExportError::Internal("glTF root is not an object".into()))?;
+    let mut put = |key: &str, list: Vec<Value>| {
+        if !list.is_empty() {
+            object.insert(key.to_string(), Value::Array(list));
+        }
+    };
+    put("meshes", written.meshes);
+    put("skins", written.skins);
+    put("animations", animations);
+    let binary_views = std::mem::take(&mut w.views);
+    put("accessors", std::mem::take(&mut w.accessors));
+    put("bufferViews", binary_views);
+    w.align();
+    put_buffer(object, &w.bin, options.binary);
+    let text = serde_json::to_string(&root).map_err(|e| ExportError::Internal(e.to_string()))?;
+    Ok(if options.binary {
+        container::join_glb(text.into_bytes(), w.bin)
+    } else {
+        text.into_bytes()
+    })
+}
+
+/// Declares the buffer `bin` (when not empty) in `root`: the GLB binary chunk, or a base64
+/// data URI.
+fn put_buffer(root: &mut Map<String, Value>, bin: &[u8], binary: bool) {
+    if bin.is_empty() {
+        return;
+    }
+    let buffer = if binary {
+        json!({"byteLength": bin.len()})
+    } else {
+        json!({"byteLength": bin.len(), "uri": format!("data:application/octet-stream;base64,{}", base64::encode(bin))})
+    };
+    root.insert("buffers".into(), json!([buffer]));
+}

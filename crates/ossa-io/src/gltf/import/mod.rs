@@ -1,0 +1,104 @@
+//! glTF import: the container is split, buffers loaded, accessors read with every range
+//! checked; [`nodes`] builds the skeleton, [`meshes`] the meshes, [`animations`] the animations.
+
+mod accessor;
+mod animations;
+mod buffers;
+mod error;
+mod meshes;
+mod nodes;
+mod primitive;
+mod skins;
+
+use std::collections::HashSet;
+use std::path::Path;
+
+use super::container;
+use crate::IoError;
+use error::ImportError;
+use ossa_model::document::Document;
+
+/// Extensions that are read (KHR_mesh_quantization) or change nothing this importer reads
+/// (materials, textures, lights, metadata).
+const HANDLED_EXTENSION_PREFIXES: &[&str] = &[
+    "KHR_materials_",
+    "KHR_texture_",
+    "EXT_texture_",
+    "KHR_lights_punctual",
+    "KHR_xmp",
+    "KHR_mesh_quantization",
+];
+
+/// Loads a `.gltf` or `.glb` file; side-by-side buffers resolve against its directory.
+pub fn load(path: &Path) -> Result<Document, IoError> {
+    let source = path.display().to_string();
+    let bytes =
+        std::fs::read(path).map_err(|e| IoError::new(&source, format!("cannot read: {e}")))?;
+    let name = path.file_stem().and_then(|s| s.to_str()).unwrap_or("gltf");
+    import(&bytes, path.parent(), &source, name)
+}
+
+/// Imports glTF `bytes` (JSON or GLB). `base` resolves relative buffer URIs (`None`: only
+/// embedded data); `source` names the file in errors; `name` becomes the document name.
+pub fn import(
+    bytes: &[u8],
+    base: Option<&Path>,
+    source: &str,
+    name: &str,
+) -> Result<Document, IoError> {
+    let err = |m: String| IoError::new(source, m);
+    let container = container::split(bytes).map_err(|e| err(e.to_string()))?;
+    let root: gltf::json::Root =
+        gltf::json::deserialize::from_slice(container.json).map_err(|e| {
+            err(format!(
+                "JSON line {}, column {}: {e}",
+                e.line(),
+                e.column()
+            ))
+        })?;
+    let mut warnings = unsupported_extensions(&root);
+    let mut doc = import_root(&root, container.bin, base, name, &mut warnings)
+        .map_err(|e| err(e.to_string()))?;
+    doc.warnings = warnings;
+    Ok(doc)
+}
+
+/// A warning for every extension the file uses that is not in [`HANDLED_EXTENSION_PREFIXES`].
+fn unsupported_extensions(root: &gltf::json::Root) -> Vec<String> {
+    let mut warnings = Vec::new();
+    for ext in root.extensions_used.iter().chain(&root.extensions_required) {
+        let known = HANDLED_EXTENSION_PREFIXES
+            .iter()
+            .any(|p| ext.starts_with(p));
+        let message = format!("extension {ext} is not supported; what needs it is skipped");
+        if !known && !warnings.contains(&message) {
+            warnings.push(message);
+        }
+    }
+    warnings
+}
+
+/// The document of a parsed glTF `root`: buffers, skeleton, meshes, animations.
+fn import_root(
+    root: &gltf::json::Root,
+    bin: Option<&[u8]>,
+    base: Option<&Path>,
+    name: &str,
+    warnings: &mut Vec<String>,
+) -> Result<Document, ImportError> {
+    let buffers = buffers::load(root, bin, base)?;
+    let reader = accessor::Reader::new(root, &buffers);
+    let animated = animations::animated_nodes(root);
+    let skin_joints: HashSet<usize> = root
+        .skins
+        .iter()
+        .flat_map(|s| s.joints.iter().map(|j| j.value()))
+        .collect();
+    let graph = nodes::build(root, &animated, &skin_joints, warnings)?;
+    let meshes = meshes::import(root, &reader, &graph, warnings)?;
+    let animations = animations::import(root, &reader, &graph, warnings)?;
+    let mut doc = Document::new(name, graph.skeleton);
+    doc.meshes = meshes;
+    doc.animations = animations;
+    Ok(doc)
+}
