@@ -24,6 +24,7 @@ use super::workspace::Workspace;
 use crate::io;
 use crate::model::document::Document;
 use crate::model::edit::Editor;
+use crate::model::rigs::Rig;
 
 /// How the editor starts.
 #[derive(Clone, Debug, Default)]
@@ -237,17 +238,19 @@ impl OssaApp {
 
 /// The document the editor starts on: the built-in humanoid.
 pub(super) fn default_document() -> Document {
-    // `load_document` attaches the built-in body, so the humanoid starts skinned.
-    io::load_document("builtin:humanoid")
-        .ok()
-        .unwrap_or_else(|| Document::new("humanoid", crate::model::rigs::humanoid()))
+    // `Source::load` attaches the built-in body, so the humanoid starts skinned.
+    io::Source::Builtin(Rig::Humanoid)
+        .load()
+        .unwrap_or_else(|_| Document::new("humanoid", Rig::Humanoid.skeleton()))
 }
 
 /// The path to save back to for an opened `spec`: project files only (other formats are saved
 /// as a new project).
 pub(super) fn project_path(spec: &str) -> Option<PathBuf> {
-    let path = PathBuf::from(spec);
-    (!spec.starts_with("builtin:") && files::is_project_file(&path)).then_some(path)
+    match io::Source::parse(spec) {
+        Ok(io::Source::File(path)) => files::is_project_file(&path).then_some(path),
+        _ => None,
+    }
 }
 
 impl eframe::App for OssaApp {

@@ -17,13 +17,14 @@ use super::camera::StandardView;
 use super::panels::notifications::Level;
 use super::shortcuts::{SHORTCUTS, Shortcut};
 use crate::model::edit::EditCommand;
+use crate::model::rigs::Rig;
 
 /// One request from the user (or from a panel on the user's behalf).
 #[derive(Clone, Debug, PartialEq)]
 pub enum Command {
     // ---- Files -------------------------------------------------------------------------------
     /// File → New: a new document from the built-in rig of this name (Ctrl+N: the humanoid).
-    NewDocument(&'static str),
+    NewDocument(Rig),
     /// File → Open…: the open dialog (or the path field when no dialog can be shown).
     ShowOpenDialog,
     /// Open this file (`.ossa`, or any spec [`crate::io::load_document`] takes).
@@ -162,7 +163,7 @@ impl Command {
     /// The text of the command's menu entry or button.
     pub fn label(&self) -> &'static str {
         match self {
-            Command::NewDocument(rig) => rig,
+            Command::NewDocument(rig) => rig.name(),
             Command::ShowOpenDialog => "Open…",
             Command::Open(_) => "Open",
             Command::Save | Command::SaveAndClose => "Save",

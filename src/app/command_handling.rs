@@ -110,9 +110,9 @@ impl OssaApp {
     /// Files, closing and recovery.
     fn handle_file(&mut self, ctx: &egui::Context, command: Command) {
         match command {
-            Command::NewDocument(rig) => match io::load_document(&format!("builtin:{rig}")).ok() {
-                Some(doc) => self.replace_document(doc, None),
-                None => self.notify(Level::Error, format!("builtin:{rig}: no such built-in rig")),
+            Command::NewDocument(rig) => match io::Source::Builtin(rig).load() {
+                Ok(doc) => self.replace_document(doc, None),
+                Err(e) => self.notify(Level::Error, e.to_string()),
             },
             Command::ShowOpenDialog => self.request_dialog(ctx, PathPurpose::Open),
             Command::Open(spec) => self.open(&spec),

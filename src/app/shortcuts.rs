@@ -14,6 +14,7 @@ use eframe::egui::{Key, KeyboardShortcut, Modifiers};
 
 use super::camera::StandardView;
 pub use super::command::Command;
+use crate::model::rigs::Rig;
 
 /// Where the help window lists a shortcut (and, for [`Section::Editor`], which keys a modal
 /// question blocks).
@@ -80,7 +81,7 @@ const ALT: Modifiers = Modifiers::ALT;
 /// The table: every shortcut of the editor. More specific modifier sets come first only for
 /// readability; matching is exact (Ctrl+Z never fires for Ctrl+Shift+Z).
 pub static SHORTCUTS: &[Shortcut] = &[
-    typing(editor(Command::NewDocument("humanoid"), CMD, Key::N)),
+    typing(editor(Command::NewDocument(Rig::Humanoid), CMD, Key::N)),
     typing(editor(Command::ShowOpenDialog, CMD, Key::O)),
     typing(editor(Command::Save, CMD, Key::S)),
     typing(editor(Command::ShowSaveDialog, CMD_SHIFT, Key::S)),

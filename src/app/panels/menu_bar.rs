@@ -7,7 +7,7 @@ use eframe::egui::{Button, Ui};
 
 use super::{Panel, ViewContext};
 use crate::app::command::Command;
-use crate::model::rigs::BUILTIN_RIGS;
+use crate::model::rigs::Rig;
 
 /// The menu bar (no state of its own).
 #[derive(Copy, Clone, Debug, Default)]
@@ -63,8 +63,8 @@ fn toggle(
 
 fn file_menu(ui: &mut Ui, view: &ViewContext, out: &mut Vec<Command>) {
     ui.menu_button("New", |ui| {
-        for rig in BUILTIN_RIGS {
-            if ui.button(*rig).clicked() {
+        for rig in Rig::ALL {
+            if ui.button(rig.name()).clicked() {
                 out.push(Command::NewDocument(rig));
             }
         }

@@ -9,7 +9,8 @@ use egui::RichText;
 
 use super::{Panel, ViewContext};
 use crate::app::command::Command;
-use crate::model::rigs::BUILTIN_RIGS;
+use crate::io::Source;
+use crate::model::rigs::Rig;
 
 /// What the path is for.
 #[derive(Copy, Clone, Debug, PartialEq, Eq)]
@@ -123,9 +124,9 @@ fn path_prompt_window(
                 ui.separator();
                 ui.horizontal_wrapped(|ui| {
                     ui.label("Built-in rigs:");
-                    for rig in BUILTIN_RIGS {
-                        if ui.small_button(*rig).clicked() {
-                            action = Some(Command::Open(format!("builtin:{rig}")));
+                    for rig in Rig::ALL {
+                        if ui.small_button(rig.name()).clicked() {
+                            action = Some(Command::Open(Source::Builtin(rig).to_string()));
                             close = true;
                         }
                     }

@@ -311,7 +311,7 @@ fn document_bytes_count_meshes_and_imported_animations() {
 
     let bare = Document::new("humanoid", rigs::humanoid());
     let mut full = bare.clone();
-    full.meshes = crate::body::for_rig("humanoid", &full.skeleton);
+    full.meshes = crate::body::for_rig(rigs::Rig::Humanoid, &full.skeleton);
     assert!(!full.meshes.is_empty(), "the humanoid has a body");
     let keys = 1000;
     let channel = AnimationChannel::new(
