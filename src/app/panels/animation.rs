@@ -1,7 +1,7 @@
 //! The bottom panel's animation editors: the timeline, then the curve editor or the dope sheet,
-//! all behind the one [`Panel`] contract. The curve editor and the dope sheet keep their own
-//! `show(ui, state, doc, selection) -> Vec<EditCommand>`; the adapters here turn their results
-//! into [`Command`]s.
+//! all behind the one [`Panel`] contract. The curve editor keeps its own
+//! `show(ui, state, doc, selection) -> Vec<EditCommand>`, which the adapter here turns into
+//! [`Command`]s; the dope sheet pushes commands itself.
 
 use eframe::egui::Ui;
 
@@ -48,13 +48,6 @@ impl Panel for CurveEditorState {
 
 impl Panel for DopeSheetState {
     fn ui(&mut self, ui: &mut Ui, view: &ViewContext, out: &mut Vec<Command>) {
-        let edits = super::dope_sheet::show(ui, self, view.document, view.selection);
-        out.extend(edits.into_iter().map(Command::Edit));
-        // NOTE(issue 11): the dope sheet still reports a row click in its state (`clicked_bone`,
-        // owned by the curve-editor split); it becomes a selection command here. Once
-        // `dope_sheet::show` returns the command itself, delete the field and these lines.
-        if let Some(bone) = self.clicked_bone {
-            out.push(Command::Select(Some(bone)));
-        }
+        super::dope_sheet::show(ui, self, view.document, view.selection, out);
     }
 }

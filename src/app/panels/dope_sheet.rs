@@ -1,6 +1,6 @@
 //! The dope sheet: one row per animated bone (the summary row on top) with a diamond at each key
 //! time, the current-time line, the selected bone's row highlighted. Clicking a row selects its
-//! bone (see [`DopeSheetState::clicked_bone`]) and moves the time to the click; dragging a diamond
+//! bone ([`Command::Select`]) and moves the time to the click; dragging a diamond
 //! moves every key of that bone at that time (snapped to frames) on release.
 //!
 //! Each row is laid out by a pure `TrackScale` (time ↔ x, which diamonds show, which one a
@@ -9,6 +9,7 @@
 use eframe::egui;
 use eframe::egui::{Color32, Pos2, Rect, Response, Sense, Stroke, Ui, Vec2};
 
+use crate::app::command::Command;
 use crate::model::animation::{AnimationEdit, Channel, Clip, KeyRef, bone_dofs};
 use crate::model::document::Document;
 use crate::model::edit::EditCommand;
@@ -25,8 +26,6 @@ const MIN_DIAMOND_GAP: f32 = 2.0;
 /// The dope sheet's state (owned by the app, `Default`).
 #[derive(Clone, Debug, Default)]
 pub struct DopeSheetState {
-    /// The bone whose row was clicked this frame (the app selects it).
-    pub clicked_bone: Option<usize>,
     /// The key column being dragged.
     drag: Option<ColumnDrag>,
 }
@@ -158,17 +157,16 @@ pub(crate) fn diamond(center: Pos2, half: f32, color: Color32) -> egui::Shape {
     )
 }
 
-/// Draws the dope sheet; returns the edits it asks for.
+/// Draws the dope sheet and pushes what it asks for (edits, a row's bone to select) to `out`.
 pub fn show(
     ui: &mut Ui,
     state: &mut DopeSheetState,
     doc: &Document,
     selection: Option<usize>,
-) -> Vec<EditCommand> {
-    let mut out = Vec::new();
-    state.clicked_bone = None;
+    out: &mut Vec<Command>,
+) {
     let Some(clip) = doc.clip.as_ref() else {
-        return out;
+        return;
     };
     let rows: Vec<Option<usize>> = std::iter::once(None)
         .chain(animated_bones(doc, clip).into_iter().map(Some))
@@ -186,10 +184,9 @@ pub fn show(
                     selected: bone.is_some() && bone == selection,
                     span,
                 };
-                row.show(ui, state, &mut out);
+                row.show(ui, state, out);
             }
         });
-    out
 }
 
 /// One row of the dope sheet.
@@ -218,7 +215,7 @@ struct RowView<'a> {
 
 impl Row<'_> {
     /// Lays out, draws and handles the row.
-    fn show(&self, ui: &mut Ui, state: &mut DopeSheetState, out: &mut Vec<EditCommand>) {
+    fn show(&self, ui: &mut Ui, state: &mut DopeSheetState, out: &mut Vec<Command>) {
         let (rect, response) = ui.allocate_exact_size(
             Vec2::new(ui.available_width(), ROW_HEIGHT),
             Sense::click_and_drag(),
@@ -292,7 +289,7 @@ impl Row<'_> {
         state: &mut DopeSheetState,
         response: &Response,
         view: &RowView<'_>,
-        out: &mut Vec<EditCommand>,
+        out: &mut Vec<Command>,
     ) {
         let (scale, frame_rate) = (view.scale, self.clip.frame_rate);
         if response.drag_started()
@@ -311,20 +308,26 @@ impl Row<'_> {
         {
             let dt = scale.drag_dt(drag.time, drag.start_x, p.x, frame_rate);
             if dt != 0.0 {
-                out.push(EditCommand::Animation(AnimationEdit::MoveKeys {
-                    keys: keys_at(self.doc, self.clip, drag.bone, drag.time),
-                    dt,
-                    dv: 0.0,
-                }));
+                out.push(Command::Edit(EditCommand::Animation(
+                    AnimationEdit::MoveKeys {
+                        keys: keys_at(self.doc, self.clip, drag.bone, drag.time),
+                        dt,
+                        dv: 0.0,
+                    },
+                )));
             }
         }
         if response.clicked() {
-            state.clicked_bone = self.bone;
+            if let Some(bone) = self.bone {
+                out.push(Command::Select(Some(bone)));
+            }
             if let Some(p) = response.interact_pointer_pos()
                 && p.x >= scale.left
             {
                 let time = to_frame(scale.t_of(p.x), frame_rate);
-                out.push(EditCommand::Animation(AnimationEdit::SetTime { time }));
+                out.push(Command::Edit(EditCommand::Animation(
+                    AnimationEdit::SetTime { time },
+                )));
             }
         }
     }
