@@ -9,7 +9,7 @@ mod ui_support;
 use eframe::egui;
 use egui_kittest::Harness;
 use ossa::app::Command;
-use ossa::app::curve_editor::{CurveEditorState, show as show_curves};
+use ossa::app::panels::curve_editor::{CurveEditorState, show as show_curves};
 use ossa::model::animation::{AnimationEdit, Channel, Clip, Curve, Key};
 use ossa::model::document::Document;
 use ossa::model::edit::EditCommand;

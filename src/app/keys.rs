@@ -8,7 +8,7 @@
 //!
 //! One exception keeps a panel-local meaning: **Home** over the curve editor's plot frames the
 //! curves, not the viewport. The curve editor reads that key itself (inside
-//! `src/app/curve_editor.rs`), so the reader leaves a recognised Home press in the input while the
+//! `src/app/panels/curve_editor/`), so the reader leaves a recognised Home press in the input while the
 //! panels draw and turns it into [`Command::FrameAll`] only if no panel took it
 //! ([`KeyReader::take_unclaimed`]).
 

@@ -22,7 +22,6 @@ pub mod render;
 pub mod app;
 pub mod command;
 mod command_handling;
-pub mod curve_editor;
 mod documents;
 pub mod files;
 mod frame;

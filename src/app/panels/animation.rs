@@ -9,7 +9,7 @@ use super::dope_sheet::DopeSheetState;
 use super::timeline::TimelineState;
 use super::{Panel, ViewContext};
 use crate::app::command::Command;
-use crate::app::curve_editor::CurveEditorState;
+use crate::app::panels::curve_editor::CurveEditorState;
 
 /// The animation editors' states: timeline, curve editor, dope sheet (owned by the app).
 #[derive(Clone, Debug, Default)]
@@ -41,7 +41,7 @@ impl Panel for AnimationPanels {
 
 impl Panel for CurveEditorState {
     fn ui(&mut self, ui: &mut Ui, view: &ViewContext, out: &mut Vec<Command>) {
-        let edits = crate::app::curve_editor::show(ui, self, view.document, view.selection);
+        let edits = crate::app::panels::curve_editor::show(ui, self, view.document, view.selection);
         out.extend(edits.into_iter().map(Command::Edit));
     }
 }

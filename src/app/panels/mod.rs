@@ -11,6 +11,7 @@ pub mod bone_group;
 pub mod bone_tree;
 pub mod chart_select;
 pub mod coordinates;
+pub mod curve_editor;
 pub mod dialogs;
 pub mod dof_slider;
 pub mod dope_sheet;
