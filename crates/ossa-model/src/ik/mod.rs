@@ -39,6 +39,7 @@ mod ccd;
 mod chain;
 mod dls;
 mod fabrik;
+pub mod limb;
 mod linalg;
 mod motion;
 mod restart;
@@ -52,6 +53,7 @@ use std::time::Duration;
 use glam::{Quat, Vec3};
 
 pub use chain::push_chain;
+pub use limb::{Limb, limb_chain_length, limb_of};
 pub use solver::IkSolver;
 
 /// Which algorithm solves the problem.
