@@ -512,3 +512,119 @@ fn measure_viewport_frame_times() {
         whole_frame[whole_frame.len() / 2]
     );
 }
+
+/// The coordinates of `bones` in the editor's pose.
+fn coords_of(app: &OssaApp, bones: &[&str]) -> Vec<f64> {
+    let doc = app.editor().document();
+    bones
+        .iter()
+        .flat_map(|name| {
+            let b = doc.skeleton.bone_index(name).unwrap();
+            doc.pose[doc.skeleton.layout().bone_dofs(b)].to_vec()
+        })
+        .collect()
+}
+
+#[test]
+fn dragging_a_hand_moves_its_limb_only_and_whole_chain_is_one_click_away() {
+    use egui_kittest::kittest::Queryable;
+    let mut h = started();
+    let hand = bone(h.state(), "hand_l");
+    let torso = ["hip", "spine", "chest", "neck", "head"];
+    let drag_hand = |h: &mut Harness<'static, OssaApp>| {
+        let (head, tail) = segment(h.state(), hand);
+        let grab = screen_of(h.state(), head.lerp(tail, 0.7));
+        drag(h, grab, grab + egui::vec2(-60.0, -90.0), 12);
+    };
+    let before = coords_of(h.state(), &torso);
+    let arm_before = coords_of(h.state(), &["shoulder_l", "elbow_l"]);
+    drag_hand(&mut h);
+    let readout = h.state().viewport().ik_readout().copied().expect("IK ran");
+    assert_eq!(readout.chain_joints, 4, "hand, elbow, shoulder, clavicle");
+    assert!(readout.residual < 2e-3, "{readout:?}");
+    assert_eq!(
+        coords_of(h.state(), &torso),
+        before,
+        "no spine or chest coordinate moves"
+    );
+    assert_ne!(coords_of(h.state(), &["shoulder_l", "elbow_l"]), arm_before);
+    // One click in the IK panel: the whole chain, spine and chest included.
+    h.key_press(egui::Key::T);
+    h.run();
+    h.get_by_label("Whole chain").click();
+    h.run();
+    h.key_press(egui::Key::T);
+    h.run();
+    assert_eq!(
+        h.state().viewport().options.ik.chain,
+        ossa::app::viewport::ik_drag::ChainLength::Whole
+    );
+    h.state_mut().queue(Command::Select(None));
+    h.run();
+    drag_hand(&mut h);
+    assert_ne!(
+        coords_of(h.state(), &["spine", "chest"]),
+        before[3..9].to_vec()
+    );
+}
+
+#[test]
+fn dragging_the_pole_handle_swings_the_elbow_towards_it_and_the_hand_stays() {
+    use ossa::app::viewport::pole;
+    let mut h = started();
+    let hand = bone(h.state(), "hand_l");
+    let elbow_dof = ui_support::dof(h.state(), "elbow_l.angle");
+    let mut pose = h.state().editor().document().pose.clone();
+    pose[elbow_dof] = 0.7;
+    h.state_mut().queue(Command::Edit(EditCommand::SetPose {
+        pose,
+        label: "bend".into(),
+    }));
+    h.state_mut().queue(Command::Select(Some(hand)));
+    h.run();
+    let handle = |app: &OssaApp| {
+        pole::handle(
+            &app.editor().document().skeleton,
+            app.world_from_bone(),
+            app.viewport().poles(),
+            hand,
+        )
+        .expect("the hand's limb has a pole handle")
+    };
+    let (limb, at, placed) = handle(h.state());
+    assert!(!placed, "a suggestion until dragged");
+    let world = |app: &OssaApp, b: usize| Vec3::from(app.world_from_bone()[b].translation);
+    let (elbow_before, hand_before) = (world(h.state(), limb.middle), world(h.state(), hand));
+    let from = screen_of(h.state(), at);
+    drag(&mut h, from, from + egui::vec2(0.0, 120.0), 10);
+    let app = h.state();
+    let (_, pole_at, placed) = handle(app);
+    assert!(
+        placed,
+        "the pole is placed; {:?}",
+        app.editor().undo_label()
+    );
+    assert_eq!(app.viewport().poles().get(limb), Some(pole_at));
+    assert!(pole_at.y < at.y - 0.05, "dragged down: {at} → {pole_at}");
+    let (elbow, hand_at) = (world(app, limb.middle), world(app, hand));
+    assert!(
+        elbow.distance(pole_at) < elbow_before.distance(pole_at) - 0.02,
+        "the elbow moves towards the pole: {elbow_before} → {elbow}, pole {pole_at}"
+    );
+    assert!(
+        hand_at.distance(hand_before) < 1e-4,
+        "the hand stays: {hand_before} → {hand_at}"
+    );
+    assert_eq!(
+        app.selection(),
+        Some(hand),
+        "grabbing the handle keeps the selection"
+    );
+    assert!(
+        app.editor()
+            .undo_label()
+            .is_some_and(|l| l.contains("pole")),
+        "{:?}",
+        app.editor().undo_label()
+    );
+}

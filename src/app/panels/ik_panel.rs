@@ -5,14 +5,17 @@ use eframe::egui::{self, RichText, Ui};
 
 use super::{Panel, ViewContext};
 use crate::app::command::Command;
-use crate::app::viewport::ik_drag::{IkOptions, IkReadout};
-use crate::model::ik::Solver;
+use crate::app::viewport::ik_drag::{ChainLength, IkOptions, IkReadout};
+use crate::app::viewport::pole::Poles;
+use crate::model::ik::{Solver, limb_of};
 
 /// The IK panel over the viewport's IK state (made by
 /// [`ViewportState::ik_panel`](crate::app::viewport::ViewportState::ik_panel)).
 pub struct IkPanel<'a> {
     /// The IK settings of viewport drags (persisted with the viewport's options).
     pub options: &'a mut IkOptions,
+    /// The limb poles placed in the viewport.
+    pub poles: &'a mut Poles,
     /// What the last solve did.
     pub readout: Option<&'a IkReadout>,
     /// The bone being dragged by IK, if any.
@@ -30,76 +33,165 @@ impl Panel for IkPanel<'_> {
 /// Draws the panel; a click on the pin button pushes [`Command::TogglePin`].
 fn ik_panel(ui: &mut Ui, panel: &mut IkPanel, view: &ViewContext, out: &mut Vec<Command>) {
     let options = &mut *panel.options;
-    egui::CollapsingHeader::new(RichText::new("IK").strong()).id_salt("ossa.ik_panel").default_open(true).show(ui, |ui| {
-        egui::Grid::new("ossa.ik_grid").num_columns(2).spacing([8.0, 4.0]).show(ui, |ui| {
-            ui.label("Solver");
-            let mut solver = options.solver();
-            let combo = egui::ComboBox::from_id_salt("ossa.ik_solver")
-                .selected_text(solver_label(solver))
-                .show_ui(ui, |ui| {
-                    for s in Solver::ALL {
-                        ui.selectable_value(&mut solver, s, solver_label(s));
+    egui::CollapsingHeader::new(RichText::new("IK").strong())
+        .id_salt("ossa.ik_panel")
+        .default_open(true)
+        .show(ui, |ui| {
+            egui::Grid::new("ossa.ik_grid")
+                .num_columns(2)
+                .spacing([8.0, 4.0])
+                .show(ui, |ui| {
+                    ui.label("Solver");
+                    let mut solver = options.solver();
+                    let combo = egui::ComboBox::from_id_salt("ossa.ik_solver")
+                        .selected_text(solver_label(solver))
+                        .show_ui(ui, |ui| {
+                            for s in Solver::ALL {
+                                ui.selectable_value(&mut solver, s, solver_label(s));
+                            }
+                        })
+                        .response;
+                    ui.ctx()
+                        .accesskit_node_builder(combo.id, |node| node.set_label("IK solver"));
+                    if solver != options.solver() {
+                        options.solver = solver.name().to_string();
                     }
-                })
-                .response;
-            ui.ctx().accesskit_node_builder(combo.id, |node| node.set_label("IK solver"));
-            if solver != options.solver() {
-                options.solver = solver.name().to_string();
-            }
-            ui.end_row();
+                    ui.end_row();
 
-            let tolerance_label = ui.label("Tolerance");
+                    let tolerance_label = ui.label("Tolerance");
+                    ui.horizontal(|ui| {
+                        let mut auto = options.tolerance.is_none();
+                        if ui
+                            .checkbox(&mut auto, "auto")
+                            .on_hover_text("1e-4 × the chain length")
+                            .changed()
+                        {
+                            options.tolerance = if auto { None } else { Some(1e-4) };
+                        }
+                        if let Some(t) = &mut options.tolerance {
+                            let mut mm = *t * 1e3;
+                            let r = ui
+                                .add(
+                                    egui::DragValue::new(&mut mm)
+                                        .range(0.001..=100.0)
+                                        .speed(0.01)
+                                        .suffix(" mm"),
+                                )
+                                .labelled_by(tolerance_label.id);
+                            if r.changed() {
+                                *t = mm * 1e-3;
+                            }
+                        }
+                    });
+                    ui.end_row();
+
+                    let label = ui.label("Max iterations");
+                    ui.add(egui::DragValue::new(&mut options.max_iterations).range(1..=1000))
+                        .labelled_by(label.id);
+                    ui.end_row();
+
+                    let label = ui.label("Damping");
+                    ui.add(
+                        egui::DragValue::new(&mut options.damping)
+                            .range(0.0..=1.0)
+                            .speed(0.001)
+                            .max_decimals(4),
+                    )
+                    .labelled_by(label.id)
+                    .on_hover_text("Smallest DLS damping, as a fraction of the chain length");
+                    ui.end_row();
+
+                    let label = ui.label("Chain length");
+                    chain_row(ui, &mut options.chain, label.id);
+                    ui.end_row();
+
+                    ui.label("");
+                    ui.checkbox(&mut options.lock_root, "Lock root")
+                        .on_hover_text("Keep the root's position and orientation out of the solve");
+                    ui.end_row();
+                });
             ui.horizontal(|ui| {
-                let mut auto = options.tolerance.is_none();
-                if ui.checkbox(&mut auto, "auto").on_hover_text("1e-4 × the chain length").changed() {
-                    options.tolerance = if auto { None } else { Some(1e-4) };
+                let selected = view.selection.filter(|&b| b < view.document.skeleton.len());
+                let pinned = selected.is_some_and(|b| view.document.pins.contains(&b));
+                let text = if pinned {
+                    "Unpin selected"
+                } else {
+                    "Pin selected"
+                };
+                if ui
+                    .add_enabled(selected.is_some(), egui::Button::new(text))
+                    .on_hover_text("IK holds pinned bones in place (P)")
+                    .clicked()
+                    && selected.is_some()
+                {
+                    out.push(Command::TogglePin);
                 }
-                if let Some(t) = &mut options.tolerance {
-                    let mut mm = *t * 1e3;
-                    let r = ui.add(egui::DragValue::new(&mut mm).range(0.001..=100.0).speed(0.01).suffix(" mm")).labelled_by(tolerance_label.id);
-                    if r.changed() {
-                        *t = mm * 1e-3;
-                    }
-                }
+                ui.label(RichText::new(format!("{} pinned", view.document.pins.len())).weak());
             });
-            ui.end_row();
-
-            let label = ui.label("Max iterations");
-            ui.add(egui::DragValue::new(&mut options.max_iterations).range(1..=1000)).labelled_by(label.id);
-            ui.end_row();
-
-            let label = ui.label("Damping");
-            ui.add(egui::DragValue::new(&mut options.damping).range(0.0..=1.0).speed(0.001).max_decimals(4)).labelled_by(label.id).on_hover_text("Smallest DLS damping, as a fraction of the chain length");
-            ui.end_row();
-
-            let label = ui.label("Chain length");
-            ui.horizontal(|ui| {
-                ui.add(egui::DragValue::new(&mut options.chain_length).range(0..=64)).labelled_by(label.id).on_hover_text("Joints taking part (0 = up to the root); the mouse wheel changes it while dragging");
-                if options.chain_length == 0 {
-                    ui.label(RichText::new("whole chain").weak());
-                }
-            });
-            ui.end_row();
-
-            ui.label("");
-            ui.checkbox(&mut options.lock_root, "Lock root").on_hover_text("Keep the root's position and orientation out of the solve");
-            ui.end_row();
-        });
-        ui.horizontal(|ui| {
-            let selected = view.selection.filter(|&b| b < view.document.skeleton.len());
-            let pinned = selected.is_some_and(|b| view.document.pins.contains(&b));
-            let text = if pinned { "Unpin selected" } else { "Pin selected" };
-            if ui.add_enabled(selected.is_some(), egui::Button::new(text)).on_hover_text("IK holds pinned bones in place (P)").clicked()
-                && selected.is_some()
-            {
-                out.push(Command::TogglePin);
+            pole_row(ui, panel.poles, view);
+            if ui.button("Reset IK settings").clicked() {
+                *options = IkOptions::default();
             }
-            ui.label(RichText::new(format!("{} pinned", view.document.pins.len())).weak());
+            readout_rows(ui, panel.readout, panel.dragging, panel.chain_total, view);
         });
-        if ui.button("Reset IK settings").clicked() {
-            *options = IkOptions::default();
+}
+
+/// The chain length: the limb (default), a joint count, or the whole chain up to the root.
+fn chain_row(ui: &mut Ui, chain: &mut ChainLength, label: egui::Id) {
+    ui.horizontal(|ui| {
+        ui.selectable_value(chain, ChainLength::Limb, "Limb")
+            .on_hover_text("Up to the first bone whose parent branches (clavicle, thigh, neck)");
+        if ui
+            .selectable_label(*chain == ChainLength::Whole, "Whole chain")
+            .on_hover_text("Every joint up to the root")
+            .clicked()
+        {
+            *chain = ChainLength::Whole;
         }
-        readout_rows(ui, panel.readout, panel.dragging, panel.chain_total, view);
+        let mut n = match *chain {
+            ChainLength::Joints(n) => n,
+            _ => 0,
+        };
+        let r = ui
+            .add(egui::DragValue::new(&mut n).range(0..=64).suffix(" joints"))
+            .labelled_by(label)
+            .on_hover_text(
+                "A fixed count of joints (the mouse wheel changes the chain while dragging)",
+            );
+        if r.changed() {
+            *chain = if n == 0 {
+                ChainLength::Limb
+            } else {
+                ChainLength::Joints(n)
+            };
+        }
+    });
+}
+
+/// The selected limb's pole: placed or not, and a button that removes it.
+fn pole_row(ui: &mut Ui, poles: &mut Poles, view: &ViewContext) {
+    let skeleton = &view.document.skeleton;
+    let Some(limb) = view
+        .selection
+        .filter(|&b| b < skeleton.len())
+        .and_then(|b| limb_of(skeleton, b))
+    else {
+        return;
+    };
+    ui.horizontal(|ui| {
+        let name = &skeleton.bones()[limb.middle].name;
+        if poles.get(limb).is_some() {
+            ui.label(format!("Pole: {name} turns towards it"));
+            if ui
+                .button("Clear pole")
+                .on_hover_text("IK keeps the current bend plane")
+                .clicked()
+            {
+                poles.remove(limb);
+            }
+        } else {
+            ui.label(RichText::new(format!("Drag the diamond to set {name}'s pole")).weak());
+        }
     });
 }
 

@@ -1,7 +1,10 @@
 //! IK dragging in the viewport (Blender's auto-IK): the grabbed bone's end becomes an effector
 //! whose target moves in the view plane through it, following the cursor; the solver runs every
 //! frame warm-started from the current pose, holding the document's pins; the wheel changes the
-//! chain length while dragging.
+//! chain length while dragging. The chain defaults to the dragged bone's limb (up to the first
+//! bone whose parent branches: clavicle, thigh, neck); when it is exactly a limb (shoulder →
+//! elbow → hand, thigh → knee → foot) the analytic two-bone solver drives it, turned towards the
+//! limb's pole if one was placed.
 
 use std::time::Duration;
 
@@ -11,8 +14,51 @@ use serde::{Deserialize, Serialize};
 use super::pick::is_point_bone;
 use crate::app::camera::{Camera, ViewportRect};
 use crate::model::document::Document;
-use crate::model::ik::{Effector, IkSettings, IkSolver, Solver, push_chain};
+use crate::model::fk;
+use crate::model::ik::limb::swivel_to_pole;
+use crate::model::ik::{
+    Effector, IkSettings, IkSolver, Limb, Solver, limb_chain_length, limb_of, push_chain,
+};
 use crate::model::skeleton::Skeleton;
+
+/// How many joints an IK drag moves (persisted with the IK settings).
+#[derive(Copy, Clone, Debug, PartialEq, Eq, Default, Serialize, Deserialize)]
+pub enum ChainLength {
+    /// The dragged bone's limb: up to the first bone whose parent branches (the default).
+    #[default]
+    Limb,
+    /// This many joints, nearest first.
+    Joints(usize),
+    /// Every joint up to the root.
+    Whole,
+}
+
+impl ChainLength {
+    /// The joints taking part of a chain whose limb has `limb` joints and whose whole chain has
+    /// `total` (at least one when there is any).
+    pub fn resolve(self, limb: usize, total: usize) -> usize {
+        let n = match self {
+            ChainLength::Limb => limb,
+            ChainLength::Joints(n) => n,
+            ChainLength::Whole => total,
+        };
+        n.clamp(total.min(1), total)
+    }
+
+    /// The chain `steps` joints longer (negative: shorter), at least one joint; the whole chain
+    /// and the limb keep their names when a step lands on them.
+    pub fn stepped(self, limb: usize, total: usize, steps: i64) -> ChainLength {
+        let current = self.resolve(limb, total) as i64;
+        let wanted = (current + steps).clamp(1, total.max(1) as i64) as usize;
+        if wanted >= total {
+            ChainLength::Whole
+        } else if wanted == limb {
+            ChainLength::Limb
+        } else {
+            ChainLength::Joints(wanted)
+        }
+    }
+}
 
 /// The IK settings the editor uses for drags (persisted; the IK panel edits them).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -27,8 +73,8 @@ pub struct IkOptions {
     pub max_iterations: usize,
     /// Smallest DLS damping as a fraction of the chain length.
     pub damping: f64,
-    /// Joints taking part, counted from the dragged bone up (0 = up to the root).
-    pub chain_length: usize,
+    /// Joints taking part, counted from the dragged bone up.
+    pub chain: ChainLength,
     /// Keep the root's translation and orientation out of the solve.
     pub lock_root: bool,
 }
@@ -41,7 +87,7 @@ impl Default for IkOptions {
             tolerance: d.tolerance,
             max_iterations: d.max_iterations,
             damping: d.damping,
-            chain_length: d.chain_length,
+            chain: ChainLength::default(),
             lock_root: d.lock_root,
         }
     }
@@ -53,8 +99,9 @@ impl IkOptions {
         Solver::parse(&self.solver).unwrap_or_default()
     }
 
-    /// The solver settings for an interactive drag (no restarts, so frames stay continuous).
-    pub fn settings(&self) -> IkSettings {
+    /// The solver settings for an interactive drag of `chain_joints` joints (no restarts, so
+    /// frames stay continuous).
+    pub fn settings(&self, chain_joints: usize) -> IkSettings {
         IkSettings {
             solver: self.solver(),
             tolerance: self.tolerance.filter(|t| t.is_finite() && *t > 0.0),
@@ -64,7 +111,7 @@ impl IkOptions {
             } else {
                 IkSettings::default().damping
             },
-            chain_length: self.chain_length,
+            chain_length: chain_joints,
             lock_root: self.lock_root,
             ..IkSettings::default()
         }
@@ -105,6 +152,8 @@ pub struct IkDrag {
     pub wheel: f32,
     /// Whether the target moved since the last solve.
     pub dirty: bool,
+    /// Joints of the bone's limb (what [`ChainLength::Limb`] uses).
+    pub limb_joints: usize,
 }
 
 /// The point on the plane through `plane_point` facing the camera that is under `cursor`.
@@ -149,6 +198,7 @@ impl IkDrag {
             target: effector,
             wheel: 0.0,
             dirty: false,
+            limb_joints: limb_chain_length(skeleton, bone, point, true),
         }
     }
 
@@ -163,18 +213,34 @@ impl IkDrag {
     }
 }
 
-/// `out` = the bones whose joints take part in moving `point` on `bone`, as the solver chooses
-/// them ([`push_chain`]); returns how many joints the whole chain up to the root has.
+/// `out` = the bones whose joints take part in a drag of `point` on `bone`, as the solver chooses
+/// them ([`push_chain`]) for `chain` with a limb of `limb_joints` joints; returns how many joints
+/// the whole chain up to the root has.
 pub fn chain_bones(
     skeleton: &Skeleton,
-    bone: usize,
-    point: Vec3,
-    chain_length: usize,
+    (bone, point): (usize, Vec3),
+    (chain, limb_joints): (ChainLength, usize),
     lock_root: bool,
     out: &mut Vec<usize>,
 ) -> usize {
     out.clear();
-    push_chain(skeleton, bone, point, chain_length, lock_root, out)
+    let total = push_chain(skeleton, bone, point, 0, lock_root, out);
+    out.truncate(chain.resolve(limb_joints, total));
+    total
+}
+
+/// The limb whose chain `chain` (nearest first) is exactly, for a drag of `bone`: hand, elbow,
+/// shoulder (or elbow, shoulder for a drag of the wrist or the forearm's tip).
+pub fn exact_limb(skeleton: &Skeleton, bone: usize, chain: &[usize]) -> Option<Limb> {
+    let limb = limb_of(skeleton, bone)?;
+    let exact = match chain {
+        [e, m, u] => [*e, *m, *u] == [limb.end, limb.middle, limb.upper] && bone == limb.end,
+        [m, u] => {
+            [*m, *u] == [limb.middle, limb.upper] && (bone == limb.end || bone == limb.middle)
+        }
+        _ => false,
+    };
+    exact.then_some(limb)
 }
 
 /// Buffers of the per-frame solve, reused across frames.
@@ -186,33 +252,69 @@ pub struct IkBuffers {
     pub pose: Vec<f64>,
     /// The pins handed to the solver (the document's, without the dragged bone).
     pub pins: Vec<usize>,
+    /// World transforms of `pose`.
+    pub world: Vec<Affine3A>,
 }
 
 impl IkBuffers {
-    /// Solves `drag` from the document's current pose; on success `self.pose` holds the new pose
-    /// and the read-out is returned. Errors leave the pose untouched and return `None`.
+    /// Solves `drag` from the document's current pose over the joints of `chain` (nearest first,
+    /// as [`chain_bones`] made it), turning the limb towards `pole` when given; on success
+    /// `self.pose` holds the new pose and the read-out is returned. Errors leave the pose
+    /// untouched and return `None`.
     pub fn solve(
         &mut self,
         doc: &Document,
         drag: &mut IkDrag,
         options: &IkOptions,
-        chain_joints: usize,
+        chain: &[usize],
+        pole: Option<Vec3>,
     ) -> Option<IkReadout> {
-        self.pose.clear();
-        self.pose.extend_from_slice(&doc.pose);
+        let skeleton = &doc.skeleton;
+        self.start(doc);
         self.pins.clear();
         self.pins.extend(
             doc.pins
                 .iter()
                 .copied()
-                .filter(|&p| p != drag.bone && p < doc.skeleton.len()),
+                .filter(|&p| p != drag.bone && p < skeleton.len()),
         );
-        let effector = Effector::new(drag.bone, drag.target).with_point(drag.point);
-        let settings = options.settings();
+        let mut effector = Effector::new(drag.bone, drag.target).with_point(drag.point);
+        let mut settings = options.settings(chain.len());
+        let limb = limb_of(skeleton, drag.bone);
+        match exact_limb(skeleton, drag.bone, chain) {
+            // Exactly a limb: analytic two-bone IK on the middle and upper joints, the end bone
+            // riding rigidly on the middle one (its own joint keeps its coordinates).
+            Some(limb) if settings.solver == Solver::Dls => {
+                let world_point = self.world[drag.bone].transform_point3(drag.point);
+                let point = self.world[limb.middle]
+                    .inverse()
+                    .transform_point3(world_point);
+                effector = Effector::new(limb.middle, drag.target).with_point(point);
+                effector.pole = pole;
+                settings.solver = Solver::TwoBone;
+                settings.chain_length = 2;
+            }
+            _ => {
+                if let (Some(limb), Some(pole)) = (limb, pole)
+                    && chain.contains(&limb.upper)
+                    && chain.contains(&limb.middle)
+                {
+                    swivel_to_pole(
+                        skeleton,
+                        Affine3A::IDENTITY,
+                        &mut self.pose,
+                        &mut self.world,
+                        limb,
+                        pole,
+                        false,
+                    );
+                }
+            }
+        }
         let report = self
             .solver
             .solve(
-                &doc.skeleton,
+                skeleton,
                 Affine3A::IDENTITY,
                 &mut self.pose,
                 &[effector],
@@ -228,8 +330,37 @@ impl IkBuffers {
             reached: report.reached,
             elapsed: report.elapsed,
             bone: drag.bone,
-            chain_joints,
+            chain_joints: chain.len(),
         })
+    }
+
+    /// Turns `limb` about its root-to-end line so that its middle joint faces `pole`, the end
+    /// bone keeping its world orientation (a pole handle's drag); `self.pose` holds the result.
+    /// Returns whether the pose changed.
+    pub fn swing(&mut self, doc: &Document, limb: Limb, pole: Vec3) -> bool {
+        self.start(doc);
+        swivel_to_pole(
+            &doc.skeleton,
+            Affine3A::IDENTITY,
+            &mut self.pose,
+            &mut self.world,
+            limb,
+            pole,
+            true,
+        ) && self.pose != doc.pose
+    }
+
+    /// `pose` = the document's pose, `world` = its FK (no allocation once sized).
+    fn start(&mut self, doc: &Document) {
+        self.pose.clear();
+        self.pose.extend_from_slice(&doc.pose);
+        self.world.resize(doc.skeleton.len(), Affine3A::IDENTITY);
+        fk::forward(
+            &doc.skeleton,
+            &self.pose,
+            Affine3A::IDENTITY,
+            &mut self.world,
+        );
     }
 }
 
@@ -275,17 +406,41 @@ mod tests {
         let skeleton = rigs::humanoid();
         let hand = skeleton.bone_index("hand_l").unwrap_or(0);
         let mut out = Vec::new();
-        let total = chain_bones(&skeleton, hand, Vec3::ZERO, 2, true, &mut out);
+        let total = chain_bones(
+            &skeleton,
+            (hand, Vec3::ZERO),
+            (ChainLength::Joints(2), 3),
+            true,
+            &mut out,
+        );
         let names: Vec<&str> = out
             .iter()
             .map(|&b| skeleton.bones()[b].name.as_str())
             .collect();
         assert_eq!(names, ["elbow_l", "shoulder_l"]);
         assert_eq!(total, 5, "elbow, shoulder, clavicle, chest, spine");
-        let total = chain_bones(&skeleton, hand, Vec3::X * 0.09, 0, false, &mut out);
+        let total = chain_bones(
+            &skeleton,
+            (hand, Vec3::X * 0.09),
+            (ChainLength::Whole, 4),
+            false,
+            &mut out,
+        );
         assert_eq!(total, 7);
         assert_eq!(out.len(), 7);
         assert_eq!(out.last(), Some(&0));
+    }
+
+    #[test]
+    fn chain_lengths_step_between_limb_joints_and_whole() {
+        assert_eq!(ChainLength::Limb.resolve(4, 6), 4);
+        assert_eq!(ChainLength::Limb.resolve(0, 6), 1);
+        assert_eq!(ChainLength::Whole.resolve(4, 6), 6);
+        assert_eq!(ChainLength::Joints(9).resolve(4, 6), 6);
+        assert_eq!(ChainLength::Limb.stepped(4, 6, 1), ChainLength::Joints(5));
+        assert_eq!(ChainLength::Limb.stepped(4, 6, 2), ChainLength::Whole);
+        assert_eq!(ChainLength::Whole.stepped(4, 6, -2), ChainLength::Limb);
+        assert_eq!(ChainLength::Limb.stepped(4, 6, -9), ChainLength::Joints(1));
     }
 
     #[test]
@@ -312,7 +467,17 @@ mod tests {
             ..IkOptions::default()
         };
         let mut buffers = IkBuffers::default();
-        let readout = buffers.solve(&doc, &mut drag, &options, 7).expect("solves");
+        let mut chain = Vec::new();
+        chain_bones(
+            &doc.skeleton,
+            (hand, drag.point),
+            (ChainLength::Whole, drag.limb_joints),
+            false,
+            &mut chain,
+        );
+        let readout = buffers
+            .solve(&doc, &mut drag, &options, &chain, None)
+            .expect("solves");
         let after = world_transforms(&doc.skeleton, &buffers.pose);
         let reached = after[hand].transform_point3(drag.point);
         assert!(

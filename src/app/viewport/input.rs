@@ -6,12 +6,13 @@ use glam::Vec2;
 
 use super::gizmo::{GizmoDrag, Handle};
 use super::ik_drag::IkDrag;
-use super::{Drag, ViewportState, pick};
+use super::{Drag, ViewportState, pick, pole};
 use crate::app::camera::ViewportRect;
 use crate::app::command::Command;
 use crate::app::panels::ViewContext;
 use crate::app::render;
 use crate::model::edit::EditCommand;
+use crate::model::ik::limb_of;
 
 /// Scroll distance in points that counts as one wheel notch (egui's line scroll step).
 const POINTS_PER_NOTCH: f32 = 40.0;
@@ -73,6 +74,7 @@ pub(super) fn pointer(
                 .gizmo
                 .as_ref()
                 .is_some_and(|g| g.hit(&camera, viewport, c).is_some())
+                || on_pole(state, ctx, viewport, c)
         });
         if !on_gizmo {
             let picked = cursor
@@ -95,14 +97,9 @@ fn ik_wheel(ui: &egui::Ui, state: &mut ViewportState) {
     if steps != 0.0 {
         drag.wheel -= steps;
         let ik = &mut state.options.ik;
-        let total = state.chain_total.max(1);
-        let current = if ik.chain_length == 0 {
-            total
-        } else {
-            ik.chain_length.min(total)
-        };
-        let wanted = (current as i64 + steps as i64).clamp(1, total as i64) as usize;
-        ik.chain_length = if wanted >= total { 0 } else { wanted };
+        ik.chain = ik
+            .chain
+            .stepped(drag.limb_joints, state.chain_total, steps as i64);
         drag.dirty = true;
     }
 }
@@ -142,6 +139,9 @@ fn start_drag(
 ) {
     let camera = state.options.camera;
     let doc = ctx.document;
+    if start_pole_drag(state, ctx, viewport, press, out) {
+        return;
+    }
     if let Some(g) = &state.gizmo
         && let Some((handle, point)) = g.hit(&camera, viewport, press)
     {
@@ -190,9 +190,8 @@ fn start_drag(
     );
     state.chain_total = super::ik_drag::chain_bones(
         &doc.skeleton,
-        drag.bone,
-        drag.point,
-        state.options.ik.chain_length,
+        (drag.bone, drag.point),
+        (state.options.ik.chain, drag.limb_joints),
         state.options.ik.lock_root,
         &mut state.chain,
     );
@@ -240,9 +239,10 @@ fn continue_drag(
             if settled {
                 return;
             }
+            let pole = limb_of(&doc.skeleton, drag.bone).and_then(|l| state.poles.get(l));
             if let Some(readout) = state
                 .ik
-                .solve(doc, drag, &state.options.ik, state.chain.len())
+                .solve(doc, drag, &state.options.ik, &state.chain, pole)
             {
                 state.readout = Some(readout);
                 if state.ik.pose != doc.pose {
@@ -253,6 +253,53 @@ fn continue_drag(
                 }
             }
         }
+        Some(Drag::Pole(drag)) => {
+            if drag.follow(&camera, viewport, cursor) {
+                state.poles.set(drag.limb, drag.at);
+                if state.ik.swing(doc, drag.limb, drag.at) {
+                    out.push(Command::Edit(EditCommand::SetPose {
+                        pose: state.ik.pose.clone(),
+                        label: "Pole".into(),
+                    }));
+                }
+            }
+        }
         None => {}
     }
+}
+
+/// Whether `cursor` is on the selected limb's pole handle.
+fn on_pole(state: &ViewportState, ctx: &ViewContext, viewport: ViewportRect, cursor: Vec2) -> bool {
+    ctx.selection
+        .and_then(|b| pole::handle(&ctx.document.skeleton, ctx.world_from_bone, &state.poles, b))
+        .is_some_and(|(_, at, _)| pole::hit(&state.options.camera, viewport, at, cursor))
+}
+
+/// Begins dragging the selected limb's pole handle if `press` is on it.
+fn start_pole_drag(
+    state: &mut ViewportState,
+    ctx: &ViewContext,
+    viewport: ViewportRect,
+    press: Vec2,
+    out: &mut Vec<Command>,
+) -> bool {
+    let camera = state.options.camera;
+    let skeleton = &ctx.document.skeleton;
+    let Some((limb, at, _)) = ctx
+        .selection
+        .and_then(|b| pole::handle(skeleton, ctx.world_from_bone, &state.poles, b))
+    else {
+        return false;
+    };
+    if !pole::hit(&camera, viewport, at, press) {
+        return false;
+    }
+    out.push(Command::BeginGesture(format!(
+        "Move pole of {}",
+        skeleton.bones()[limb.end].name
+    )));
+    let offset = at - super::ik_drag::view_plane_point(&camera, viewport, at, press);
+    state.drag = Some(Drag::Pole(pole::PoleDrag { limb, offset, at }));
+    state.poles.set(limb, at);
+    true
 }

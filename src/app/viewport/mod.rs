@@ -18,6 +18,7 @@ pub mod mesh_view;
 pub mod onion;
 pub mod overlays;
 pub mod pick;
+pub mod pole;
 pub mod toolbar;
 
 use std::time::Instant;
@@ -140,6 +141,8 @@ enum Drag {
     Gizmo(GizmoDrag),
     /// Dragging a bone end by IK.
     Ik(IkDrag),
+    /// Dragging a limb's pole handle.
+    Pole(pole::PoleDrag),
 }
 
 /// Everything the viewport keeps between frames (owned by the app).
@@ -160,6 +163,7 @@ pub struct ViewportState {
     chain: Vec<usize>,
     chain_total: usize,
     readout: Option<IkReadout>,
+    poles: pole::Poles,
     meshes: MeshView,
     mesh_error_reported: bool,
     framed: Option<(String, usize)>,
@@ -216,6 +220,11 @@ impl ViewportState {
         }
     }
 
+    /// The limb poles placed in the viewport.
+    pub fn poles(&self) -> &pole::Poles {
+        &self.poles
+    }
+
     /// What the last IK solve did (live during a drag).
     pub fn ik_readout(&self) -> Option<&IkReadout> {
         self.readout.as_ref()
@@ -249,6 +258,7 @@ impl ViewportState {
         };
         IkPanel {
             options: &mut self.options.ik,
+            poles: &mut self.poles,
             readout: self.readout.as_ref(),
             dragging,
             chain_total: self.chain_total,
@@ -428,6 +438,7 @@ fn frame_new_document(state: &mut ViewportState, ctx: &ViewContext, viewport: Vi
     state.framed = Some((doc.name.clone(), doc.skeleton.len()));
     state.drag = None;
     state.readout = None;
+    state.poles.clear();
     // Bones only: the mesh view may still hold the previous document's meshes.
     frame_all(&mut state.options.camera, ctx, viewport, None);
 }
@@ -504,9 +515,8 @@ fn fill(state: &mut ViewportState, ctx: &ViewContext, viewport: ViewportRect) {
         Some(Drag::Ik(d)) => {
             state.chain_total = ik_drag::chain_bones(
                 &doc.skeleton,
-                d.bone,
-                d.point,
-                state.options.ik.chain_length,
+                (d.bone, d.point),
+                (state.options.ik.chain, d.limb_joints),
                 state.options.ik.lock_root,
                 &mut state.chain,
             );
@@ -521,7 +531,7 @@ fn fill(state: &mut ViewportState, ctx: &ViewContext, viewport: ViewportRect) {
     };
     draw_bones::draw_skeleton(&mut state.scene, doc, ctx.world_from_bone, &style);
     state.gizmo = match &state.drag {
-        Some(Drag::Ik(_)) => None,
+        Some(Drag::Ik(_) | Drag::Pole(_)) => None,
         _ => ctx.selection.and_then(|b| {
             gizmo::layout(
                 &doc.skeleton,
@@ -540,6 +550,7 @@ fn fill(state: &mut ViewportState, ctx: &ViewContext, viewport: ViewportRect) {
         };
         g.draw(&mut state.scene, &camera, active);
     }
+    draw_pole(state, ctx, viewport);
     if let Some(Drag::Ik(d)) = &state.drag {
         let effector = ctx.world_from_bone[d.bone].transform_point3(d.point);
         draw_ik_target(
@@ -548,6 +559,31 @@ fn fill(state: &mut ViewportState, ctx: &ViewContext, viewport: ViewportRect) {
             viewport,
             effector,
             d.target,
+        );
+    }
+}
+
+/// The pole handle of the selected (or IK-dragged) bone's limb.
+fn draw_pole(state: &mut ViewportState, ctx: &ViewContext, viewport: ViewportRect) {
+    let (bone, active) = match &state.drag {
+        Some(Drag::Ik(d)) => (Some(d.bone), false),
+        Some(Drag::Pole(p)) => (Some(p.limb.end), true),
+        _ => (ctx.selection, false),
+    };
+    let skeleton = &ctx.document.skeleton;
+    if let Some(b) = bone
+        && let Some((limb, at, placed)) =
+            pole::handle(skeleton, ctx.world_from_bone, &state.poles, b)
+    {
+        let middle = Vec3::from(ctx.world_from_bone[limb.middle].translation);
+        let camera = state.options.camera;
+        pole::draw(
+            &mut state.scene.overlay_lines,
+            &camera,
+            viewport,
+            (middle, at),
+            placed,
+            active,
         );
     }
 }
