@@ -348,3 +348,52 @@ fn bad_input_exits_2_with_one_line_and_no_output() {
         assert_eq!(stderr.trim_end().lines().count(), 1, "{args:?}: {stderr}");
     }
 }
+
+/// `ossa ik --pole`: the hand reaches its target and the elbow ends on the pole's side of the
+/// shoulder–hand line (in front of it or behind it), with the default solver and with two-bone.
+#[test]
+fn a_pole_in_front_or_behind_puts_the_elbow_on_that_side() {
+    let rig = rigs::humanoid();
+    let bone = |n: &str| rig.bone_index(n).unwrap();
+    let target = "hand_l=0.5,1.25,0.15";
+    for solver in [None, Some("two-bone")] {
+        let mut sides = Vec::new();
+        for z in [0.5, -0.5] {
+            let pole = format!("hand_l=0.35,1.3,{z}");
+            let mut args = vec!["ik", "builtin:humanoid", "--target", target];
+            args.extend(["--pole", &pole, "--json"]);
+            if let Some(s) = solver {
+                args.extend(["--solver", s]);
+            }
+            let out = json(&args);
+            assert_eq!(out["reached"], true, "{solver:?} {z}: {out}");
+            assert_eq!(out["solver"], "two-bone", "poles on limbs default to two-bone");
+            let mut q = rig.rest_pose();
+            ossa::io::pose::apply_json(&rig, &out["pose"], &mut q).unwrap();
+            let world = fk::world_transforms(&rig, &q);
+            let at = |n: &str| glam::Vec3::from(world[bone(n)].translation);
+            let (shoulder, elbow, hand) = (at("shoulder_l"), at("elbow_l"), at("hand_l"));
+            assert!(hand.distance(glam::Vec3::new(0.5, 1.25, 0.15)) < 1e-3);
+            let line = (hand - shoulder).normalize();
+            let off = elbow - shoulder;
+            let side = off - line * line.dot(off);
+            assert!(
+                side.z * z > 0.0,
+                "{solver:?}: pole at z {z}, elbow offset {side} from the shoulder–hand line"
+            );
+            sides.push(side);
+        }
+        assert!(sides[0].z - sides[1].z > 0.1, "{sides:?}");
+    }
+    // A bone outside any limb is refused.
+    let (code, stdout, stderr) = ossa(&[
+        "ik",
+        "builtin:humanoid",
+        "--target",
+        target,
+        "--pole",
+        "head=0,2,1",
+    ]);
+    assert_eq!(code, 2, "{stderr}");
+    assert!(stdout.is_empty() && stderr.contains("head"), "{stderr}");
+}

@@ -1,6 +1,12 @@
-//! `ossa ik FILE --target BONE=X,Y,Z [--target ...] [--pin BONE ...] [--solver dls|ccd|fabrik|two-bone]
-//! [--pose START.json] [--tolerance T] [--max-iterations N] [--chain-length N] [--restarts N] [--free-root] [--json]`:
+//! `ossa ik FILE --target BONE=X,Y,Z [--target ...] [--pin BONE ...] [--pole BONE=X,Y,Z ...]
+//! [--solver dls|ccd|fabrik|two-bone] [--pose START.json] [--tolerance T] [--max-iterations N]
+//! [--chain-length N] [--restarts N] [--free-root] [--json]`:
 //! moves the origin of each targeted bone to its world-space target and prints the pose.
+//!
+//! `--pole BONE=X,Y,Z` turns the middle joint of BONE's limb (the elbow for a hand, the knee for
+//! a foot) towards that world point: the two-bone solver takes it as the effector's pole (and is
+//! the default with poles when every target ends a ball + hinge limb); the other solvers solve,
+//! swing the limb about its root-to-end line towards the pole, and solve again from there.
 //!
 //! A one-shot solve may restart from other poses when it settles short (default 4 restarts,
 //! `--restarts 0` for the plain local solve the editor uses while dragging).
@@ -13,9 +19,11 @@ use serde_json::{Map, Value, json};
 use super::CliError;
 use super::args::{Args, parse_number};
 use crate::model::document::Document;
-use crate::model::ik::{Effector, IkReport, IkSettings, IkSolver, Solver};
+use crate::model::fk;
+use crate::model::ik::limb::swivel_to_pole;
+use crate::model::ik::{Effector, IkReport, IkSettings, IkSolver, Limb, Solver, limb_of};
 
-const USAGE: &str = "usage: ossa ik FILE --target BONE=X,Y,Z [--target ...] [--pin BONE ...] [--solver dls|ccd|fabrik|two-bone] \
+const USAGE: &str = "usage: ossa ik FILE --target BONE=X,Y,Z [--target ...] [--pin BONE ...] [--pole BONE=X,Y,Z ...] [--solver dls|ccd|fabrik|two-bone] \
                      [--pose START.json] [--tolerance T] [--max-iterations N] [--chain-length N] [--restarts N] [--free-root] [--json]";
 
 /// Restarts of a one-shot solve that settles short of its targets.
@@ -27,6 +35,7 @@ pub fn run(args: &[String], _input: &mut dyn BufRead, out: &mut dyn Write) -> Re
     flags.extend([
         "--target",
         "--pin",
+        "--pole",
         "--solver",
         "--tolerance",
         "--max-iterations",
@@ -42,34 +51,51 @@ pub fn run(args: &[String], _input: &mut dyn BufRead, out: &mut dyn Write) -> Re
             "ossa ik needs at least one --target; {USAGE}"
         )));
     }
-    let settings = settings(&a)?;
+    let mut settings = settings(&a)?;
     let doc = super::load(file)?;
-    let effectors = a
+    let mut effectors = a
         .values("--target")
-        .map(|t| target(&doc, t))
+        .map(|t| target(&doc, "--target", t))
         .collect::<Result<Vec<_>, _>>()?;
+    let poles = a
+        .values("--pole")
+        .map(|t| pole(&doc, t))
+        .collect::<Result<Vec<_>, _>>()?;
+    if !poles.is_empty()
+        && a.value("--solver").is_none()
+        && effectors.iter().all(|e| ends_hinge_limb(&doc, e.bone))
+    {
+        settings.solver = Solver::TwoBone;
+    }
+    if settings.solver == Solver::TwoBone {
+        for (limb, at) in &poles {
+            for e in effectors
+                .iter_mut()
+                .filter(|e| limb_of(&doc.skeleton, e.bone) == Some(*limb))
+            {
+                e.pole = Some(*at);
+            }
+        }
+    }
     let mut pins = doc.pins.clone();
     for name in a.values("--pin") {
         pins.push(bone(&doc, "--pin", name)?);
     }
     let mut q = super::posed(&doc, &a)?;
     let mut solver = IkSolver::new(&doc.skeleton);
-    let report = solver
-        .solve(
-            &doc.skeleton,
-            Affine3A::IDENTITY,
-            &mut q,
-            &effectors,
-            &pins,
-            &settings,
-        )
+    let problem = Problem {
+        effectors: &effectors,
+        pins: &pins,
+        poles: &poles,
+    };
+    let report = solve(&doc, &mut solver, &mut q, &problem, &settings)
         .map_err(|e| CliError::Input(format!("{file}: {e}")))?;
     let solved = Solved {
         doc: &doc,
         settings: &settings,
         effectors: &effectors,
         pins: &pins,
-        report,
+        report: &report,
         q: &q,
     };
     if a.has("--json") {
@@ -77,6 +103,50 @@ pub fn run(args: &[String], _input: &mut dyn BufRead, out: &mut dyn Write) -> Re
     } else {
         write_table(out, &solved)
     }
+}
+
+/// What `ossa ik` asks for: effectors, pinned bones, limb poles.
+struct Problem<'a> {
+    effectors: &'a [Effector],
+    pins: &'a [usize],
+    poles: &'a [(Limb, Vec3)],
+}
+
+/// Solves `problem` from `q`. With poles and a solver other than two-bone (which takes them as
+/// effector poles): solve, swing each limb about its root-to-end line towards its pole, solve
+/// again from there (without restarts, so the limb stays on the pole's side).
+fn solve(
+    doc: &Document,
+    solver: &mut IkSolver,
+    q: &mut [f64],
+    problem: &Problem,
+    settings: &IkSettings,
+) -> Result<IkReport, crate::model::ik::IkError> {
+    let skeleton = &doc.skeleton;
+    let (effectors, pins) = (problem.effectors, problem.pins);
+    let report = solver.solve(skeleton, Affine3A::IDENTITY, q, effectors, pins, settings)?;
+    if settings.solver == Solver::TwoBone || problem.poles.is_empty() {
+        return Ok(report.clone());
+    }
+    let mut world = fk::world_transforms(skeleton, q);
+    for (limb, at) in problem.poles {
+        swivel_to_pole(
+            skeleton,
+            Affine3A::IDENTITY,
+            q,
+            &mut world,
+            *limb,
+            *at,
+            false,
+        );
+    }
+    let again = IkSettings {
+        restarts: 0,
+        ..*settings
+    };
+    Ok(solver
+        .solve(skeleton, Affine3A::IDENTITY, q, effectors, pins, &again)?
+        .clone())
 }
 
 /// A finished solve, as the output writers read it.
@@ -209,21 +279,44 @@ fn bone(doc: &Document, flag: &str, name: &str) -> Result<usize, CliError> {
         .ok_or_else(|| CliError::Input(format!("{flag}: no bone named '{name}' in {}", doc.name)))
 }
 
-/// Parses `BONE=X,Y,Z` into an effector on the bone's origin.
-fn target(doc: &Document, text: &str) -> Result<Effector, CliError> {
+/// Parses `BONE=X,Y,Z` (the value of `flag`) into an effector on the bone's origin.
+fn target(doc: &Document, flag: &str, text: &str) -> Result<Effector, CliError> {
     let (name, coords) = text
         .split_once('=')
-        .ok_or_else(|| CliError::Input(format!("--target: '{text}' is not BONE=X,Y,Z")))?;
-    let b = bone(doc, "--target", name)?;
+        .ok_or_else(|| CliError::Input(format!("{flag}: '{text}' is not BONE=X,Y,Z")))?;
+    let b = bone(doc, flag, name)?;
     let values = coords
         .split(',')
-        .map(|c| parse_number(&format!("--target {name}"), c))
+        .map(|c| parse_number(&format!("{flag} {name}"), c))
         .collect::<Result<Vec<_>, _>>()?;
     let [x, y, z] = values[..] else {
         return Err(CliError::Input(format!(
-            "--target {name}: expected three numbers X,Y,Z, got {}",
+            "{flag} {name}: expected three numbers X,Y,Z, got {}",
             values.len()
         )));
     };
     Ok(Effector::new(b, Vec3::new(x as f32, y as f32, z as f32)))
+}
+
+/// Whether `bone` ends a limb whose middle joint is a hinge (what two-bone IK solves).
+fn ends_hinge_limb(doc: &Document, bone: usize) -> bool {
+    limb_of(&doc.skeleton, bone).is_some_and(|l| {
+        l.end == bone
+            && matches!(
+                doc.skeleton.bones()[l.middle].joint,
+                crate::model::joint::Joint::Hinge { .. }
+            )
+    })
+}
+
+/// Parses `--pole BONE=X,Y,Z` into BONE's limb and the world point its middle joint faces.
+fn pole(doc: &Document, text: &str) -> Result<(Limb, Vec3), CliError> {
+    let e = target(doc, "--pole", text)?;
+    let limb = limb_of(&doc.skeleton, e.bone).ok_or_else(|| {
+        CliError::Input(format!(
+            "--pole: '{}' is not in a limb (shoulder, elbow, hand or thigh, knee, foot)",
+            doc.skeleton.bones()[e.bone].name
+        ))
+    })?;
+    Ok((limb, e.target))
 }
