@@ -367,7 +367,10 @@ fn a_pole_in_front_or_behind_puts_the_elbow_on_that_side() {
             }
             let out = json(&args);
             assert_eq!(out["reached"], true, "{solver:?} {z}: {out}");
-            assert_eq!(out["solver"], "two-bone", "poles on limbs default to two-bone");
+            assert_eq!(
+                out["solver"], "two-bone",
+                "poles on limbs default to two-bone"
+            );
             let mut q = rig.rest_pose();
             ossa::io::pose::apply_json(&rig, &out["pose"], &mut q).unwrap();
             let world = fk::world_transforms(&rig, &q);

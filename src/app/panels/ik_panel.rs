@@ -37,79 +37,7 @@ fn ik_panel(ui: &mut Ui, panel: &mut IkPanel, view: &ViewContext, out: &mut Vec<
         .id_salt("ossa.ik_panel")
         .default_open(true)
         .show(ui, |ui| {
-            egui::Grid::new("ossa.ik_grid")
-                .num_columns(2)
-                .spacing([8.0, 4.0])
-                .show(ui, |ui| {
-                    ui.label("Solver");
-                    let mut solver = options.solver();
-                    let combo = egui::ComboBox::from_id_salt("ossa.ik_solver")
-                        .selected_text(solver_label(solver))
-                        .show_ui(ui, |ui| {
-                            for s in Solver::ALL {
-                                ui.selectable_value(&mut solver, s, solver_label(s));
-                            }
-                        })
-                        .response;
-                    ui.ctx()
-                        .accesskit_node_builder(combo.id, |node| node.set_label("IK solver"));
-                    if solver != options.solver() {
-                        options.solver = solver.name().to_string();
-                    }
-                    ui.end_row();
-
-                    let tolerance_label = ui.label("Tolerance");
-                    ui.horizontal(|ui| {
-                        let mut auto = options.tolerance.is_none();
-                        if ui
-                            .checkbox(&mut auto, "auto")
-                            .on_hover_text("1e-4 × the chain length")
-                            .changed()
-                        {
-                            options.tolerance = if auto { None } else { Some(1e-4) };
-                        }
-                        if let Some(t) = &mut options.tolerance {
-                            let mut mm = *t * 1e3;
-                            let r = ui
-                                .add(
-                                    egui::DragValue::new(&mut mm)
-                                        .range(0.001..=100.0)
-                                        .speed(0.01)
-                                        .suffix(" mm"),
-                                )
-                                .labelled_by(tolerance_label.id);
-                            if r.changed() {
-                                *t = mm * 1e-3;
-                            }
-                        }
-                    });
-                    ui.end_row();
-
-                    let label = ui.label("Max iterations");
-                    ui.add(egui::DragValue::new(&mut options.max_iterations).range(1..=1000))
-                        .labelled_by(label.id);
-                    ui.end_row();
-
-                    let label = ui.label("Damping");
-                    ui.add(
-                        egui::DragValue::new(&mut options.damping)
-                            .range(0.0..=1.0)
-                            .speed(0.001)
-                            .max_decimals(4),
-                    )
-                    .labelled_by(label.id)
-                    .on_hover_text("Smallest DLS damping, as a fraction of the chain length");
-                    ui.end_row();
-
-                    let label = ui.label("Chain length");
-                    chain_row(ui, &mut options.chain, label.id);
-                    ui.end_row();
-
-                    ui.label("");
-                    ui.checkbox(&mut options.lock_root, "Lock root")
-                        .on_hover_text("Keep the root's position and orientation out of the solve");
-                    ui.end_row();
-                });
+            settings_grid(ui, options);
             ui.horizontal(|ui| {
                 let selected = view.selection.filter(|&b| b < view.document.skeleton.len());
                 let pinned = selected.is_some_and(|b| view.document.pins.contains(&b));
@@ -133,6 +61,83 @@ fn ik_panel(ui: &mut Ui, panel: &mut IkPanel, view: &ViewContext, out: &mut Vec<
                 *options = IkOptions::default();
             }
             readout_rows(ui, panel.readout, panel.dragging, panel.chain_total, view);
+        });
+}
+
+/// Solver, tolerance, iterations, damping, chain length and root lock.
+fn settings_grid(ui: &mut Ui, options: &mut IkOptions) {
+    egui::Grid::new("ossa.ik_grid")
+        .num_columns(2)
+        .spacing([8.0, 4.0])
+        .show(ui, |ui| {
+            ui.label("Solver");
+            let mut solver = options.solver();
+            let combo = egui::ComboBox::from_id_salt("ossa.ik_solver")
+                .selected_text(solver_label(solver))
+                .show_ui(ui, |ui| {
+                    for s in Solver::ALL {
+                        ui.selectable_value(&mut solver, s, solver_label(s));
+                    }
+                })
+                .response;
+            ui.ctx()
+                .accesskit_node_builder(combo.id, |node| node.set_label("IK solver"));
+            if solver != options.solver() {
+                options.solver = solver.name().to_string();
+            }
+            ui.end_row();
+
+            let tolerance_label = ui.label("Tolerance");
+            ui.horizontal(|ui| {
+                let mut auto = options.tolerance.is_none();
+                if ui
+                    .checkbox(&mut auto, "auto")
+                    .on_hover_text("1e-4 × the chain length")
+                    .changed()
+                {
+                    options.tolerance = if auto { None } else { Some(1e-4) };
+                }
+                if let Some(t) = &mut options.tolerance {
+                    let mut mm = *t * 1e3;
+                    let r = ui
+                        .add(
+                            egui::DragValue::new(&mut mm)
+                                .range(0.001..=100.0)
+                                .speed(0.01)
+                                .suffix(" mm"),
+                        )
+                        .labelled_by(tolerance_label.id);
+                    if r.changed() {
+                        *t = mm * 1e-3;
+                    }
+                }
+            });
+            ui.end_row();
+
+            let label = ui.label("Max iterations");
+            ui.add(egui::DragValue::new(&mut options.max_iterations).range(1..=1000))
+                .labelled_by(label.id);
+            ui.end_row();
+
+            let label = ui.label("Damping");
+            ui.add(
+                egui::DragValue::new(&mut options.damping)
+                    .range(0.0..=1.0)
+                    .speed(0.001)
+                    .max_decimals(4),
+            )
+            .labelled_by(label.id)
+            .on_hover_text("Smallest DLS damping, as a fraction of the chain length");
+            ui.end_row();
+
+            let label = ui.label("Chain length");
+            chain_row(ui, &mut options.chain, label.id);
+            ui.end_row();
+
+            ui.label("");
+            ui.checkbox(&mut options.lock_root, "Lock root")
+                .on_hover_text("Keep the root's position and orientation out of the solve");
+            ui.end_row();
         });
 }
 

@@ -254,14 +254,15 @@ fn continue_drag(
             }
         }
         Some(Drag::Pole(drag)) => {
-            if drag.follow(&camera, viewport, cursor) {
-                state.poles.set(drag.limb, drag.at);
-                if state.ik.swing(doc, drag.limb, drag.at) {
-                    out.push(Command::Edit(EditCommand::SetPose {
-                        pose: state.ik.pose.clone(),
-                        label: "Pole".into(),
-                    }));
-                }
+            if !drag.follow(&camera, viewport, cursor) {
+                return;
+            }
+            state.poles.set(drag.limb, drag.at);
+            if state.ik.swing(doc, drag.limb, drag.at) {
+                out.push(Command::Edit(EditCommand::SetPose {
+                    pose: state.ik.pose.clone(),
+                    label: "Pole".into(),
+                }));
             }
         }
         None => {}
