@@ -158,10 +158,10 @@ fn chain_row(ui: &mut Ui, chain: &mut ChainLength, label: egui::Id) {
             _ => 0,
         };
         let r = ui
-            .add(egui::DragValue::new(&mut n).range(0..=64).suffix(" joints"))
+            .add(egui::DragValue::new(&mut n).range(0..=64))
             .labelled_by(label)
             .on_hover_text(
-                "A fixed count of joints (the mouse wheel changes the chain while dragging)",
+                "A fixed count of joints, 0 = the limb (the mouse wheel changes the chain while dragging)",
             );
         if r.changed() {
             *chain = if n == 0 {
