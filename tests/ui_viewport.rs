@@ -628,3 +628,92 @@ fn dragging_the_pole_handle_swings_the_elbow_towards_it_and_the_hand_stays() {
         app.editor().undo_label()
     );
 }
+
+#[test]
+fn pole_to_fk_and_fk_to_pole_snap_without_a_jump() {
+    use egui_kittest::kittest::Queryable;
+    use ossa::app::viewport::pole;
+    use ossa::model::ik::limb::limb_points;
+    let mut h = started();
+    let hand = bone(h.state(), "hand_l");
+    let elbow_dof = ui_support::dof(h.state(), "elbow_l.angle");
+    let twist_dof = ui_support::dof(h.state(), "shoulder_l.x");
+    let set = |h: &mut Harness<'static, OssaApp>, dof: usize, delta: f64| {
+        let mut pose = h.state().editor().document().pose.clone();
+        pose[dof] += delta;
+        h.state_mut().queue(Command::Edit(EditCommand::SetPose {
+            pose,
+            label: "FK".into(),
+        }));
+        h.run();
+    };
+    let click_in_panel = |h: &mut Harness<'static, OssaApp>, label: &str| {
+        h.key_press(egui::Key::T);
+        h.run();
+        h.get_by_label(label).click();
+        h.run();
+        h.key_press(egui::Key::T);
+        h.run();
+    };
+    let world = |app: &OssaApp, b: usize| Vec3::from(app.world_from_bone()[b].translation);
+    set(&mut h, elbow_dof, 0.7);
+    h.state_mut().queue(Command::Select(Some(hand)));
+    h.run();
+    let (limb, at, _) = pole::handle(
+        &h.state().editor().document().skeleton,
+        h.state().world_from_bone(),
+        h.state().viewport().poles(),
+        hand,
+    )
+    .unwrap();
+    let from = screen_of(h.state(), at);
+    drag(&mut h, from, from + egui::vec2(0.0, 120.0), 10);
+    let pole_at = h.state().viewport().poles().get(limb).expect("placed");
+
+    // An FK twist turns the elbow away from the pole; FK to pole swings it back, the hand stays.
+    set(&mut h, twist_dof, 0.5);
+    // The angle about the shoulder–hand line between where the elbow points and the pole.
+    let off_pole = |app: &OssaApp| {
+        let [root, middle, end] = limb_points(app.world_from_bone(), limb);
+        let line = (end - root).normalize();
+        let perp = |v: Vec3| v - line * line.dot(v);
+        perp(middle - root).angle_between(perp(pole_at - root))
+    };
+    let (before, hand_fk) = (off_pole(h.state()), world(h.state(), hand));
+    click_in_panel(&mut h, "FK to pole");
+    let after = off_pole(h.state());
+    assert!(
+        before > 0.1 && after < before - 0.1,
+        "FK to pole: {before} → {after} rad off the pole"
+    );
+    assert!(world(h.state(), hand).distance(hand_fk) < 1e-4);
+
+    // Twist again: a small IK drag of the hand now jumps the elbow back to the pole (undone).
+    set(&mut h, twist_dof, 0.5);
+    let small_drag = |h: &mut Harness<'static, OssaApp>| {
+        h.state_mut().queue(Command::Select(None));
+        h.run();
+        let elbow_before = world(h.state(), limb.middle);
+        let (head, tail) = segment(h.state(), hand);
+        let grab = screen_of(h.state(), head.lerp(tail, 0.7));
+        drag(h, grab, grab + egui::vec2(3.0, 3.0), 3);
+        assert!(h.state().viewport().ik_readout().is_some(), "IK ran");
+        world(h.state(), limb.middle).distance(elbow_before)
+    };
+    let jump = small_drag(&mut h);
+    h.state_mut().queue(Command::Undo);
+    h.state_mut().queue(Command::Select(Some(hand)));
+    h.run();
+    // Pole to FK: the pose stays, the pole moves to where the elbow points, and the same drag
+    // starts where the arm is.
+    let pose = h.state().editor().document().pose.clone();
+    click_in_panel(&mut h, "Pole to FK");
+    assert_eq!(h.state().editor().document().pose, pose, "no jump");
+    let snapped = h.state().viewport().poles().get(limb).unwrap();
+    assert!(snapped.distance(pole_at) > 0.02, "the pole moved");
+    let moved = small_drag(&mut h);
+    assert!(
+        jump > 0.04 && moved < jump * 0.5,
+        "elbow moved {moved} m after Pole to FK, {jump} m without"
+    );
+}

@@ -2,11 +2,15 @@
 //! drags, a pin button for the selected bone, and the live read-out of the solve.
 
 use eframe::egui::{self, RichText, Ui};
+use glam::Affine3A;
 
 use super::{Panel, ViewContext};
 use crate::app::command::Command;
 use crate::app::viewport::ik_drag::{ChainLength, IkOptions, IkReadout};
 use crate::app::viewport::pole::Poles;
+use crate::model::edit::EditCommand;
+use crate::model::fk;
+use crate::model::ik::limb::{default_pole, swivel_to_pole};
 use crate::model::ik::{Solver, limb_of};
 
 /// The IK panel over the viewport's IK state (made by
@@ -56,7 +60,7 @@ fn ik_panel(ui: &mut Ui, panel: &mut IkPanel, view: &ViewContext, out: &mut Vec<
                 }
                 ui.label(RichText::new(format!("{} pinned", view.document.pins.len())).weak());
             });
-            pole_row(ui, panel.poles, view);
+            pole_row(ui, panel.poles, view, out);
             if ui.button("Reset IK settings").clicked() {
                 *options = IkOptions::default();
             }
@@ -173,19 +177,23 @@ fn chain_row(ui: &mut Ui, chain: &mut ChainLength, label: egui::Id) {
     });
 }
 
-/// The selected limb's pole: placed or not, and a button that removes it.
-fn pole_row(ui: &mut Ui, poles: &mut Poles, view: &ViewContext) {
+/// The selected limb's pole: placed or not, a button that removes it, and the FK/IK snaps:
+/// "Pole to FK" puts the pole where the elbow points now (the pose does not change, and the next
+/// IK drag starts without a jump); "FK to pole" swings the limb so that the elbow faces the pole,
+/// the hand staying (an undoable edit).
+fn pole_row(ui: &mut Ui, poles: &mut Poles, view: &ViewContext, out: &mut Vec<Command>) {
     let skeleton = &view.document.skeleton;
     let Some(limb) = view
         .selection
-        .filter(|&b| b < skeleton.len())
+        .filter(|&b| b < skeleton.len() && view.world_from_bone.len() == skeleton.len())
         .and_then(|b| limb_of(skeleton, b))
     else {
         return;
     };
+    let name = &skeleton.bones()[limb.middle].name;
+    let placed = poles.get(limb);
     ui.horizontal(|ui| {
-        let name = &skeleton.bones()[limb.middle].name;
-        if poles.get(limb).is_some() {
+        if placed.is_some() {
             ui.label(format!("Pole: {name} turns towards it"));
             if ui
                 .button("Clear pole")
@@ -196,6 +204,44 @@ fn pole_row(ui: &mut Ui, poles: &mut Poles, view: &ViewContext) {
             }
         } else {
             ui.label(RichText::new(format!("Drag the diamond to set {name}'s pole")).weak());
+        }
+    });
+    ui.horizontal(|ui| {
+        if ui
+            .button("Pole to FK")
+            .on_hover_text(format!(
+                "Put the pole where {name} points now (the pose does not change)"
+            ))
+            .clicked()
+            && let Some(at) = default_pole(skeleton, view.world_from_bone, limb)
+        {
+            poles.set(limb, at);
+        }
+        let swing = ui
+            .add_enabled(placed.is_some(), egui::Button::new("FK to pole"))
+            .on_hover_text(format!(
+                "Swing the limb so that {name} faces the pole; the hand stays"
+            ));
+        if swing.clicked()
+            && let Some(at) = placed
+        {
+            let mut pose = view.document.pose.clone();
+            let mut world = fk::world_transforms(skeleton, &pose);
+            let moved = swivel_to_pole(
+                skeleton,
+                Affine3A::IDENTITY,
+                &mut pose,
+                &mut world,
+                limb,
+                at,
+                true,
+            );
+            if moved && pose != view.document.pose {
+                out.push(Command::Edit(EditCommand::SetPose {
+                    pose,
+                    label: format!("FK to pole ({name})"),
+                }));
+            }
         }
     });
 }
