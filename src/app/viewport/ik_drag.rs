@@ -444,6 +444,72 @@ mod tests {
     }
 
     #[test]
+    fn an_exact_limb_is_solved_by_two_bone_ik_towards_its_pole() {
+        let skeleton = rigs::humanoid();
+        let mut doc = Document::new("h", skeleton);
+        let b = |n: &str| doc.skeleton.bone_index(n).unwrap_or(0);
+        let (hand, foot) = (b("hand_l"), b("foot_l"));
+        let elbow_dof = doc.skeleton.layout().index("elbow_l.angle").unwrap_or(0);
+        doc.pose[elbow_dof] = 0.5;
+        let world = world_transforms(&doc.skeleton, &doc.pose);
+        let camera = Camera::default();
+        let vp = ViewportRect::from_size(Vec2::new(800.0, 600.0));
+        let mut chain = Vec::new();
+        // A leg's default chain is exactly its limb (foot, knee, thigh).
+        let leg = IkDrag::new(&doc.skeleton, &world, foot, &camera, vp, Vec2::ZERO);
+        chain_bones(
+            &doc.skeleton,
+            (foot, leg.point),
+            (ChainLength::Limb, leg.limb_joints),
+            true,
+            &mut chain,
+        );
+        assert_eq!(chain, [foot, b("knee_l"), b("thigh_l")]);
+        assert!(exact_limb(&doc.skeleton, foot, &chain).is_some());
+        // An arm's is one joint longer (the clavicle); three joints make it exact.
+        let mut drag = IkDrag::new(&doc.skeleton, &world, hand, &camera, vp, Vec2::ZERO);
+        chain_bones(
+            &doc.skeleton,
+            (hand, drag.point),
+            (ChainLength::Limb, drag.limb_joints),
+            true,
+            &mut chain,
+        );
+        assert_eq!(chain.len(), 4);
+        assert!(exact_limb(&doc.skeleton, hand, &chain).is_none());
+        chain.truncate(3);
+        let limb = exact_limb(&doc.skeleton, hand, &chain).expect("hand, elbow, shoulder");
+        let shoulder = Vec3::from(world[limb.upper].translation);
+        drag.target += Vec3::new(-0.05, -0.15, 0.05);
+        let pole = shoulder + Vec3::new(0.2, -0.4, -0.3);
+        let mut buffers = IkBuffers::default();
+        let readout = buffers
+            .solve(&doc, &mut drag, &IkOptions::default(), &chain, Some(pole))
+            .expect("solves");
+        assert!(readout.residual < 1e-3, "{readout:?}");
+        let after = world_transforms(&doc.skeleton, &buffers.pose);
+        let clavicle = doc.skeleton.layout().bone_dofs(b("clavicle_l"));
+        assert_eq!(
+            buffers.pose[clavicle.clone()],
+            doc.pose[clavicle],
+            "only the limb moves"
+        );
+        let hand_dofs = doc.skeleton.layout().bone_dofs(hand);
+        assert_eq!(
+            buffers.pose[hand_dofs.clone()],
+            doc.pose[hand_dofs],
+            "the hand rides along"
+        );
+        let [root, middle, end] = crate::model::ik::limb::limb_points(&after, limb);
+        let line = (end - root).normalize();
+        let perp = |v: Vec3| v - line * line.dot(v);
+        assert!(
+            perp(middle - root).dot(perp(pole - root)) > 0.0,
+            "the elbow faces the pole"
+        );
+    }
+
+    #[test]
     fn a_solve_moves_the_hand_to_a_reachable_target_and_holds_pins() {
         let skeleton = rigs::humanoid();
         let mut doc = Document::new("h", skeleton);
