@@ -27,10 +27,15 @@ impl OssaApp {
 
     /// Opens `spec` (a file or `builtin:NAME`) and says how it went.
     pub(super) fn open(&mut self, spec: &str) {
-        match io::load_document(spec) {
+        let source = io::Source::parse(spec);
+        match source
+            .as_ref()
+            .map_err(Clone::clone)
+            .and_then(io::Source::load)
+        {
             Ok(doc) => {
                 let file = project_path(spec);
-                if !spec.starts_with("builtin:") {
+                if matches!(source, Ok(io::Source::File(_))) {
                     self.prefs.add_recent(spec);
                 }
                 // What the loader skipped or repaired (unsupported glTF features, meshes that

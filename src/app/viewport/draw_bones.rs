@@ -231,7 +231,7 @@ mod tests {
     #[test]
     fn a_cone_limited_ball_shows_its_swing_cone_around_the_twist_axis() {
         let skeleton = rigs::tentacle();
-        let b = skeleton.bone_index("seg03").unwrap_or(0);
+        let b = skeleton.bone_index("seg03").expect("the rig has seg03");
         let mut doc = Document::new("t", skeleton);
         // Bend the chain so that the cone axis is not simply +Y in the world.
         let q = crate::model::random::random_pose(

@@ -511,7 +511,9 @@ mod tests {
     #[test]
     fn a_ring_drag_turns_the_joint_about_that_ring_axis() {
         let (skeleton, q, world, camera, vp) = setup();
-        let shoulder = skeleton.bone_index("shoulder_l").unwrap_or(0);
+        let shoulder = skeleton
+            .bone_index("shoulder_l")
+            .expect("the rig has shoulder_l");
         let g =
             layout(&skeleton, &world, &q, shoulder, &camera, vp).expect("ball joint has a gizmo");
         assert_eq!((g.ring_count, g.arrow_count, g.free_rotation), (3, 0, true));
@@ -598,7 +600,7 @@ mod tests {
     #[test]
     fn a_hinge_has_one_ring_and_respects_its_range() {
         let (skeleton, q, world, camera, vp) = setup();
-        let knee = skeleton.bone_index("knee_l").unwrap_or(0);
+        let knee = skeleton.bone_index("knee_l").expect("the rig has knee_l");
         let g = layout(&skeleton, &world, &q, knee, &camera, vp).expect("hinge gizmo");
         assert_eq!((g.ring_count, g.free_rotation), (1, false));
         let axis = g.rings[0];

@@ -249,7 +249,7 @@ mod tests {
             ..Camera::default()
         };
         let vp = ViewportRect::from_size(Vec2::new(1000.0, 700.0));
-        let hand = skeleton.bone_index("hand_l").unwrap_or(0);
+        let hand = skeleton.bone_index("hand_l").expect("the rig has hand_l");
         let tail = world[hand].transform_point3(skeleton.bones()[hand].tail);
         let tail_px = camera.world_to_screen(tail, vp).unwrap_or(Vec2::ZERO);
         let press = tail_px + Vec2::new(-12.0, 4.0);
@@ -273,7 +273,7 @@ mod tests {
     #[test]
     fn chain_bones_match_the_solver_chain() {
         let skeleton = rigs::humanoid();
-        let hand = skeleton.bone_index("hand_l").unwrap_or(0);
+        let hand = skeleton.bone_index("hand_l").expect("the rig has hand_l");
         let mut out = Vec::new();
         let total = chain_bones(&skeleton, hand, Vec3::ZERO, 2, true, &mut out);
         let names: Vec<&str> = out
@@ -292,10 +292,16 @@ mod tests {
     fn a_solve_moves_the_hand_to_a_reachable_target_and_holds_pins() {
         let skeleton = rigs::humanoid();
         let mut doc = Document::new("h", skeleton);
-        let foot = doc.skeleton.bone_index("foot_l").unwrap_or(0);
+        let foot = doc
+            .skeleton
+            .bone_index("foot_l")
+            .expect("the rig has foot_l");
         doc.pins.push(foot);
         let world = world_transforms(&doc.skeleton, &doc.pose);
-        let hand = doc.skeleton.bone_index("hand_l").unwrap_or(0);
+        let hand = doc
+            .skeleton
+            .bone_index("hand_l")
+            .expect("the rig has hand_l");
         let camera = Camera::default();
         let vp = ViewportRect::from_size(Vec2::new(800.0, 600.0));
         let mut drag = IkDrag::new(

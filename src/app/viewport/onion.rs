@@ -69,8 +69,11 @@ mod tests {
     /// The humanoid keyed at 0, 1 and 2 s with the left knee at 0.2, 0.9 and 1.4 rad; at 1 s.
     fn keyed_humanoid() -> (Document, usize, usize) {
         let skeleton = rigs::humanoid();
-        let knee = skeleton.layout().index("knee_l.angle").unwrap_or(0);
-        let foot = skeleton.bone_index("foot_l").unwrap_or(0);
+        let knee = skeleton
+            .layout()
+            .index("knee_l.angle")
+            .expect("the rig has knee_l.angle");
+        let foot = skeleton.bone_index("foot_l").expect("the rig has foot_l");
         let mut doc = Document::new("h", skeleton);
         for (time, angle) in [(0.0, 0.2), (1.0, 0.9), (2.0, 1.4)] {
             // (Setting the time samples the clip into the pose: pose after it.)

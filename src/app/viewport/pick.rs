@@ -156,7 +156,7 @@ mod tests {
         let skeleton = rigs::humanoid();
         let world = world_transforms(&skeleton, &skeleton.rest_pose());
         let (camera, vp) = front_camera();
-        let thigh = skeleton.bone_index("thigh_l").unwrap_or(0);
+        let thigh = skeleton.bone_index("thigh_l").expect("the rig has thigh_l");
         let (head, tail) = bone_segment(&world[thigh], &skeleton.bones()[thigh]);
         let middle = camera
             .world_to_screen(head.lerp(tail, 0.5), vp)

@@ -118,7 +118,11 @@ fn a_gesture_is_one_undo_step() {
 #[test]
 fn chart_switch_keeps_world_transforms_and_undoes_exactly() {
     let mut e = humanoid();
-    let shoulder = e.document().skeleton.bone_index("shoulder_l").unwrap_or(0);
+    let shoulder = e
+        .document()
+        .skeleton
+        .bone_index("shoulder_l")
+        .expect("the rig has shoulder_l");
     for (name, v) in [
         ("shoulder_l.x", 0.3),
         ("shoulder_l.y", -0.5),
@@ -159,7 +163,11 @@ fn chart_switch_keeps_world_transforms_and_undoes_exactly() {
         e.undo();
     }
     assert_eq!(e.document(), &before_doc);
-    let elbow = e.document().skeleton.bone_index("elbow_l").unwrap_or(0);
+    let elbow = e
+        .document()
+        .skeleton
+        .bone_index("elbow_l")
+        .expect("the rig has elbow_l");
     assert!(matches!(
         e.apply(EditCommand::SetChart {
             bone: elbow,
