@@ -95,6 +95,16 @@ pub fn auto_weights(
     owners: &[usize],
     blend_width: impl Fn(usize) -> f32,
 ) -> Influences {
+    Influences::from_lists(&weight_lists(skeleton, positions, owners, blend_width), 4).0
+}
+
+/// The per-vertex (joint, weight) lists of [`auto_weights`], not yet normalized.
+fn weight_lists(
+    skeleton: &Skeleton,
+    positions: &[Vec3],
+    owners: &[usize],
+    blend_width: impl Fn(usize) -> f32,
+) -> Vec<Vec<(u16, f32)>> {
     let world_from_bone = fk::world_transforms(skeleton, &skeleton.rest_pose());
     let segs = segments(skeleton, &world_from_bone);
     let bones = skeleton.bones();
@@ -104,7 +114,7 @@ pub fn auto_weights(
             children[p].push(i);
         }
     }
-    let lists: Vec<Vec<(u16, f32)>> = positions
+    positions
         .iter()
         .zip(owners)
         .map(|(&p, &owner)| {
@@ -124,8 +134,7 @@ pub fn auto_weights(
                 })
                 .collect()
         })
-        .collect();
-    Influences::from_lists(&lists, 4).0
+        .collect()
 }
 
 /// Appends a closed surface of revolution about the segment `head → tail`: `profile` lists
@@ -244,8 +253,34 @@ pub fn humanoid_body(skeleton: &Skeleton) -> Option<SkinnedMesh> {
         );
         owners.resize(owners.len() + positions.len() - before, b);
     }
-    let influences = auto_weights(skeleton, &positions, &owners, |b| radius[b]);
+    let mut lists = weight_lists(skeleton, &positions, &owners, |b| radius[b]);
+    if let Some(head) = skeleton.bone_index("head") {
+        // The face is rigid on the head.
+        face(segs[head], radius[head], &mut positions, &mut indices);
+        lists.resize(positions.len(), vec![(head as u16, 1.0)]);
+    }
+    let (influences, _) = Influences::from_lists(&lists, 4);
     bind("body", skeleton, positions, indices, influences)
+}
+
+/// A nose and two eyes on the front (+Z) of the head capsule around `head` of `radius`, so that
+/// a turn of the head shows.
+fn face(head: Segment, radius: f32, positions: &mut Vec<Vec3>, indices: &mut Vec<u32>) {
+    let up = (head.tail - head.head).try_normalize().unwrap_or(Vec3::Y);
+    let center = head.head.lerp(head.tail, 0.6);
+    let front = Vec3::Z;
+    let nose_from = center + front * (radius * 0.6);
+    let nose_to = center + front * (radius + 0.035) - up * 0.012;
+    let nose = capsule_profile((nose_to - nose_from).length(), 0.022);
+    revolve(nose_from, nose_to, &nose, positions, indices);
+    let eye_radius = 0.017;
+    for side in [-1.0, 1.0] {
+        let offset = Vec3::X * (side * radius * 0.4) + up * (radius * 0.35);
+        let depth = (radius * radius - offset.length_squared()).max(0.0).sqrt();
+        let eye = center + offset + front * (depth - eye_radius * 0.3);
+        let ball = capsule_profile(0.002, eye_radius);
+        revolve(eye, eye + front * 0.002, &ball, positions, indices);
+    }
 }
 
 /// Radius of the twist rig's tube.
@@ -279,4 +314,37 @@ pub fn twist_body(skeleton: &Skeleton) -> Option<SkinnedMesh> {
         .collect();
     let influences = auto_weights(skeleton, &positions, &owners, |_| TWIST_RADIUS);
     bind("tube", skeleton, positions, indices, influences)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::rigs;
+
+    #[test]
+    fn the_humanoid_has_a_nose_that_turns_with_the_head() {
+        let skeleton = rigs::humanoid();
+        let body = humanoid_body(&skeleton).unwrap_or_else(|| panic!("a body"));
+        let head = skeleton.bone_index("head").unwrap_or(0);
+        let world = fk::world_transforms(&skeleton, &skeleton.rest_pose());
+        let head_pos = Vec3::from(world[head].translation);
+        // The frontmost vertex of the head region sticks out in front of the head capsule.
+        let near_head = |p: &Vec3| (p.y - head_pos.y).abs() < 0.2 && p.x.abs() < 0.1;
+        let nose = body
+            .positions()
+            .iter()
+            .enumerate()
+            .filter(|(_, p)| near_head(p))
+            .max_by(|a, b| a.1.z.total_cmp(&b.1.z))
+            .map(|(v, p)| (v, *p))
+            .unwrap_or_else(|| panic!("head vertices"));
+        assert!(nose.1.z > humanoid_radius("head") + 0.03, "{:?}", nose.1);
+        let on_head: f32 = body
+            .influences()
+            .of_vertex(nose.0)
+            .filter(|(j, _)| usize::from(*j) == head)
+            .map(|(_, w)| w)
+            .sum();
+        assert!(on_head > 0.99, "the nose moves with the head: {on_head}");
+    }
 }
