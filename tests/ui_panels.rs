@@ -117,7 +117,7 @@ fn docked_panels() -> Vec<Walked> {
         (
             "viewport",
             Box::<ViewportState>::default(),
-            &["View", "X-ray"],
+            &["View", "In front", "Trail"],
         ),
         (
             "animation",

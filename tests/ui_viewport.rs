@@ -381,7 +381,7 @@ fn the_gpu_viewport_renders_the_selected_bone_and_a_skinned_body() {
         !h.state().editor().document().meshes.is_empty(),
         "builtin:humanoid has a body"
     );
-    h.state_mut().viewport_mut().options.xray = true;
+    h.state_mut().viewport_mut().options.in_front = true;
     let thigh = bone(h.state(), "thigh_l");
     let (a, b) = segment(h.state(), thigh);
     let at = screen_of(h.state(), a.lerp(b, 0.5));

@@ -50,7 +50,9 @@ impl OssaApp {
             timeline: self.prefs.show_timeline,
         };
         // Last frame's hovered coordinate row (rows report it while drawn, below).
-        self.panels.animation.timeline.hovered_dof = self.session.hovered_dof.take();
+        let hovered_dof = self.session.hovered_dof.take();
+        self.panels.animation.timeline.hovered_dof = hovered_dof;
+        self.panels.viewport.hovered_dof = hovered_dof;
         let render_state = frame.and_then(eframe::Frame::wgpu_render_state);
         let coordinates_drawn = self.draw_panels(ui, render_state, &mut shown);
         self.prefs.show_bone_tree = shown.bone_tree;

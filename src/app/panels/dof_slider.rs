@@ -138,7 +138,8 @@ pub fn dof_row(
     let height = ui.spacing().interact_size.y;
     let gap = ui.spacing().item_spacing.x;
     let (row, _) = ui.allocate_exact_size(vec2(ui.available_width(), height), Sense::hover());
-    out.hovered = ui.rect_contains_pointer(row);
+    // While something is dragged only the dragged slider counts as hovered (below).
+    out.hovered = ui.rect_contains_pointer(row) && ui.ctx().dragged_id().is_none();
     let slider_width =
         (row.width() - LABEL_WIDTH - FIELD_WIDTH - BUTTON_WIDTH - 3.0 * gap).max(24.0);
     let cell =
@@ -168,6 +169,8 @@ pub fn dof_row(
             out.value = Some(v / view.scale);
         }
         out.clicked |= slider.clicked();
+        // Dragging counts as hovering (the viewport shows what the coordinate turns).
+        out.hovered |= slider.dragged();
         if !full {
             return;
         }

@@ -167,6 +167,8 @@ impl Gizmo {
         viewport: ViewportRect,
         cursor: Vec2,
     ) -> Option<(Handle, Vec3)> {
+        // The nearest handle on screen wins; within TIE_PX the front half of a ring is preferred.
+        const TIE_PX: f32 = 0.5;
         let mut best: Option<(f32, Handle, Vec3)> = None;
         let mut consider = |cost: f32, handle: Handle, point: Vec3| {
             if cost <= HANDLE_TOLERANCE_PX && best.is_none_or(|(c, _, _)| cost < c) {
@@ -181,7 +183,7 @@ impl Gizmo {
                 // Prefer the front half of a ring where rings cross.
                 let behind =
                     (p - camera.eye()).dot(camera.forward()) > center_depth + 1e-4 * self.radius;
-                consider(d + if behind { 3.0 } else { 0.0 }, Handle::Ring(i), p);
+                consider(d + if behind { TIE_PX } else { 0.0 }, Handle::Ring(i), p);
             }
         }
         if self.free_rotation

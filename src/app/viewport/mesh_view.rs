@@ -1,5 +1,6 @@
 //! The document's skinned meshes in the viewport: one persistent [`MeshGpu`] per mesh (and one
-//! for the DQS copy of the side-by-side comparison), vertices from a [`Skinner`] refreshed only
+//! for the DQS copy of the side-by-side comparison, beside it along the view's right vector),
+//! vertices from a [`Skinner`] refreshed only
 //! when the pose, the view options or the selection change, into buffers that are reused (no
 //! allocation per frame once the sizes are known).
 
@@ -57,7 +58,7 @@ pub struct MeshOptions {
     pub mode: MeshMode,
     /// Skinning method of the main copy.
     pub method: SkinningMethod,
-    /// Draw an LBS copy and a DQS copy side by side (DQS offset along +X).
+    /// Draw an LBS copy and a DQS copy side by side (DQS offset along the view's right).
     pub compare: bool,
     /// What the colors show.
     pub weights: WeightView,
@@ -103,15 +104,25 @@ pub fn influence_counts(mesh: &SkinnedMesh) -> Vec<u8> {
         .collect()
 }
 
-/// The width of the bind-pose mesh along X (the comparison copy's offset), meters.
-fn width_along_x(mesh: &SkinnedMesh) -> f32 {
-    let (lo, hi) = mesh
-        .positions()
+/// Bounds `(lo, hi)` of the bind-pose positions of `meshes` (`None` without vertices).
+fn bind_bounds(meshes: &[SkinnedMesh]) -> Option<(Vec3, Vec3)> {
+    let (lo, hi) = meshes
         .iter()
-        .fold((f32::INFINITY, f32::NEG_INFINITY), |(lo, hi), p| {
-            (lo.min(p.x), hi.max(p.x))
+        .flat_map(|m| m.positions())
+        .fold((Vec3::INFINITY, Vec3::NEG_INFINITY), |(lo, hi), p| {
+            (lo.min(*p), hi.max(*p))
         });
-    if hi > lo { hi - lo } else { 1.0 }
+    lo.cmple(hi).all().then_some((lo, hi))
+}
+
+/// Where the DQS copy of the comparison goes: beside the LBS copy along the view's `right`
+/// (unit), by the width of the bind-pose `bounds` seen along it and a small gap.
+pub fn compare_offset(bounds: Option<(Vec3, Vec3)>, right: Vec3) -> Vec3 {
+    let width = bounds.map_or(1.0, |(lo, hi)| {
+        let e = hi - lo;
+        (e.x * right.x).abs() + (e.y * right.y).abs() + (e.z * right.z).abs()
+    });
+    right * width.max(0.05) * 1.15
 }
 
 /// CPU side of one displayed mesh copy: the skinner and the vertex buffer it fills.
@@ -152,6 +163,13 @@ impl SkinnedCopy {
         );
         true
     }
+
+    /// Moves the written vertices to the last skinned positions plus `offset` (no skinning).
+    pub fn offset_to(&mut self, offset: Vec3) {
+        for (v, p) in self.vertices.iter_mut().zip(&self.skinner.positions) {
+            v.pos = (*p + offset).to_array();
+        }
+    }
 }
 
 /// Where vertex colors come from.
@@ -188,8 +206,6 @@ struct MeshEntry {
     compare: SkinnedCopy,
     /// Bones per vertex (for the influences view).
     counts: Vec<u8>,
-    /// The comparison copy's offset along +X.
-    width: f32,
 }
 
 /// Which document state the GPU meshes show.
@@ -210,13 +226,21 @@ pub struct MeshView {
     entries: Vec<MeshEntry>,
     weights: Vec<f32>,
     shown: Option<(u64, MeshOptions)>,
+    /// Bind-pose bounds of all meshes (the comparison offset's width).
+    bind: Option<(Vec3, Vec3)>,
+    /// The comparison copies' offset as last written.
+    offset: Vec3,
+    /// Bounds of the main copies as last skinned.
+    main_bounds: Option<(Vec3, Vec3)>,
     /// Why the meshes could not be shown (reported once).
     pub error: Option<String>,
 }
 
 impl MeshView {
     /// Brings the GPU meshes up to date with `meshes` at `world_from_bone` (at `revisions` of the
-    /// document); allocates only when the meshes were replaced.
+    /// document), the comparison copy beside the main one along the view's `right`; allocates
+    /// only when the meshes were replaced.
+    #[allow(clippy::too_many_arguments)] // the GPU, the meshes, their pose and how to show them
     pub fn update(
         &mut self,
         render_state: &RenderState,
@@ -225,15 +249,24 @@ impl MeshView {
         world_from_bone: &[Affine3A],
         revisions: MeshRevisions,
         options: MeshOptions,
+        right: Vec3,
     ) {
         if self.needs_upload(revisions.meshes) {
             self.rebuild(render_state, renderer, meshes);
             self.uploaded = Some(revisions.meshes);
         }
         let revision = revisions.pose;
-        if self.entries.len() != meshes.len() || self.shown == Some((revision, options)) {
+        if self.entries.len() != meshes.len() {
             return;
         }
+        let offset = compare_offset(self.bind, right);
+        if self.shown == Some((revision, options)) {
+            if options.compare && offset != self.offset {
+                self.move_compare_copies(render_state, offset);
+            }
+            return;
+        }
+        self.offset = offset;
         for (entry, mesh) in self.entries.iter_mut().zip(meshes) {
             let display = options.mode.display();
             entry.gpu.display = display;
@@ -277,7 +310,6 @@ impl MeshView {
                 }
                 if let Some(gpu) = &mut entry.compare_gpu {
                     gpu.display = display;
-                    let offset = Vec3::X * entry.width * 1.15;
                     if entry.compare.update(
                         mesh,
                         world_from_bone,
@@ -292,6 +324,31 @@ impl MeshView {
             }
         }
         self.shown = Some((revision, options));
+        self.main_bounds = vertex_bounds(self.entries.iter().map(|e| &e.main.vertices));
+    }
+
+    /// Moves the comparison copies to `offset` from the main ones (the view turned).
+    fn move_compare_copies(&mut self, render_state: &RenderState, offset: Vec3) {
+        self.offset = offset;
+        for entry in &mut self.entries {
+            entry.compare.offset_to(offset);
+            if let Some(gpu) = &entry.compare_gpu {
+                gpu.write_vertices(&render_state.queue, &entry.compare.vertices);
+            }
+        }
+    }
+
+    /// World points above the LBS and the DQS copy of the comparison, for their labels (`None`
+    /// unless comparing).
+    pub fn compare_anchors(&self) -> Option<[Vec3; 2]> {
+        let (_, options) = self.shown?;
+        if !options.compare || options.mode == MeshMode::Hidden {
+            return None;
+        }
+        let (lo, hi) = self.main_bounds?;
+        let top = Vec3::new((lo.x + hi.x) * 0.5, hi.y, (lo.z + hi.z) * 0.5)
+            + Vec3::Y * (hi - lo).max_element() * 0.06;
+        Some([top, top + self.offset])
     }
 
     /// Whether the topology must be uploaded for the meshes at revision `meshes`.
@@ -309,6 +366,7 @@ impl MeshView {
         self.entries.clear();
         self.shown = None;
         self.error = None;
+        self.bind = bind_bounds(meshes);
         for mesh in meshes {
             match MeshGpu::new(
                 &render_state.device,
@@ -322,7 +380,6 @@ impl MeshView {
                     main: SkinnedCopy::default(),
                     compare: SkinnedCopy::default(),
                     counts: influence_counts(mesh),
-                    width: width_along_x(mesh),
                 }),
                 Err(e) => {
                     self.error = Some(format!("mesh '{}' cannot be shown: {e}", mesh.name));
@@ -344,13 +401,7 @@ impl MeshView {
             let compare = options.compare.then_some(&e.compare.vertices);
             std::iter::once(&e.main.vertices).chain(compare)
         });
-        let (lo, hi) = copies
-            .flatten()
-            .map(|v| Vec3::from_array(v.pos))
-            .fold((Vec3::INFINITY, Vec3::NEG_INFINITY), |(lo, hi), p| {
-                (lo.min(p), hi.max(p))
-            });
-        (lo.cmple(hi).all() && lo.is_finite() && hi.is_finite()).then_some((lo, hi))
+        vertex_bounds(copies)
     }
 
     /// Calls `f` with the GPU meshes to draw (main copies, then comparison copies when on).
@@ -379,6 +430,17 @@ impl MeshView {
             f(&all)
         }
     }
+}
+
+/// Bounds `(lo, hi)` of the positions of `copies` (`None` when empty or not finite).
+fn vertex_bounds<'a>(copies: impl Iterator<Item = &'a Vec<SolidVertex>>) -> Option<(Vec3, Vec3)> {
+    let (lo, hi) = copies
+        .flatten()
+        .map(|v| Vec3::from_array(v.pos))
+        .fold((Vec3::INFINITY, Vec3::NEG_INFINITY), |(lo, hi), p| {
+            (lo.min(p), hi.max(p))
+        });
+    (lo.cmple(hi).all() && lo.is_finite() && hi.is_finite()).then_some((lo, hi))
 }
 
 /// Total vertices and triangles of `meshes` (for the status bar).

@@ -12,6 +12,7 @@
 pub mod draw_bones;
 pub mod frames;
 pub mod gizmo;
+pub mod hint;
 pub mod ik_drag;
 mod input;
 pub mod mesh_view;
@@ -19,6 +20,7 @@ pub mod onion;
 pub mod overlays;
 pub mod pick;
 pub mod toolbar;
+pub mod trail;
 
 use std::time::Instant;
 
@@ -28,6 +30,7 @@ use serde::{Deserialize, Serialize};
 
 use self::draw_bones::BoneStyle;
 use self::gizmo::{Gizmo, GizmoDrag, Handle};
+use self::hint::CoordinateHint;
 use self::ik_drag::{IkBuffers, IkDrag, IkOptions, IkReadout};
 use self::mesh_view::{MeshMode, MeshOptions, MeshRevisions, MeshView, WeightView};
 use super::camera::{Camera, StandardView, ViewportRect};
@@ -48,8 +51,11 @@ pub const VIEW_OPTIONS_KEY: &str = "ossa.viewport";
 pub struct ViewOptions {
     /// The camera.
     pub camera: Camera,
-    /// Draw bones on top of meshes.
-    pub xray: bool,
+    /// Draw the bones in front of the meshes (Blender's "In Front"; on by default, so that bones
+    /// inside a skinned body stay visible and clickable).
+    pub in_front: bool,
+    /// Draw the selected bone's motion trail over the clip.
+    pub trail: bool,
     /// Show the hovered bone's name next to the cursor.
     pub names_on_hover: bool,
     /// Draw the ground grid.
@@ -76,7 +82,8 @@ impl Default for ViewOptions {
     fn default() -> Self {
         ViewOptions {
             camera: Camera::default(),
-            xray: false,
+            in_front: true,
+            trail: false,
             names_on_hover: true,
             grid: true,
             mesh_mode: MeshMode::Solid,
@@ -166,6 +173,13 @@ pub struct ViewportState {
     timings: FrameTimings,
     onion: onion::OnionCache,
     pose: Vec<f64>,
+    /// The coordinate whose row the pointer is over (or whose slider is dragged), set by the
+    /// app each frame: its ring or arrow is highlighted on its bone.
+    pub hovered_dof: Option<usize>,
+    hint: Option<CoordinateHint>,
+    readout_text: String,
+    readout_at: Option<Vec3>,
+    trail: trail::TrailView,
 }
 
 impl ViewportState {
@@ -224,6 +238,31 @@ impl ViewportState {
     /// The gizmo of the selection as drawn in the last frame.
     pub fn gizmo(&self) -> Option<&Gizmo> {
         self.gizmo.as_ref()
+    }
+
+    /// The highlight of the hovered coordinate (its ring or arrow on its bone), as drawn.
+    pub fn coordinate_hint(&self) -> Option<&CoordinateHint> {
+        self.hint.as_ref()
+    }
+
+    /// The value read-out next to the gizmo ("elbow_l.angle 42.0°") while a coordinate is
+    /// hovered or its gizmo dragged.
+    pub fn readout(&self) -> Option<&str> {
+        self.readout_at
+            .is_some()
+            .then_some(self.readout_text.as_str())
+            .filter(|t| !t.is_empty())
+    }
+
+    /// The motion trail samples drawn (empty when the trail is off or nothing is selected).
+    pub fn trail(&self) -> &[crate::model::animation::TrailSample] {
+        self.trail.samples()
+    }
+
+    /// World points above the LBS and the DQS copy where their labels go (`None` unless the
+    /// comparison is shown).
+    pub fn compare_anchors(&self) -> Option<[Vec3; 2]> {
+        self.meshes.compare_anchors()
     }
 
     /// Whether a gizmo or IK drag is in progress.
@@ -359,6 +398,7 @@ fn render_scene(
             pose: view.revision,
         },
         mesh_options,
+        state.options.camera.right(),
     );
     let skinned = Instant::now();
     let camera = state.options.camera;
@@ -405,6 +445,22 @@ fn paint_overlays(
         " · pinned bones hold during IK"
     };
     overlays::view_label(&painter, response.rect, &state.options.camera, pins);
+    let camera = &state.options.camera;
+    let viewport = state.viewport;
+    let screen = |p: Vec3| {
+        let s = camera.world_to_screen(p, viewport?)?;
+        Some(egui::pos2(s.x, s.y))
+    };
+    if let Some(anchors) = state.meshes.compare_anchors() {
+        for (anchor, text) in anchors.into_iter().zip(["LBS", "DQS"]) {
+            if let Some(at) = screen(anchor) {
+                overlays::tag(&painter, at, text);
+            }
+        }
+    }
+    if let (Some(text), Some(at)) = (state.readout(), state.readout_at.and_then(screen)) {
+        overlays::tag(&painter, at, text);
+    }
     overlays::orientation_gizmo(&painter, response.rect, &state.options.camera);
     if state.options.names_on_hover
         && state.drag.is_none()
@@ -517,7 +573,7 @@ fn fill(state: &mut ViewportState, ctx: &ViewContext, viewport: ViewportRect) {
         selection: ctx.selection,
         hover: state.hover,
         chain: &state.chain,
-        xray: state.options.xray,
+        xray: state.options.in_front,
     };
     draw_bones::draw_skeleton(&mut state.scene, doc, ctx.world_from_bone, &style);
     state.gizmo = match &state.drag {
@@ -540,6 +596,7 @@ fn fill(state: &mut ViewportState, ctx: &ViewContext, viewport: ViewportRect) {
         };
         g.draw(&mut state.scene, &camera, active);
     }
+    fill_hints(state, ctx, viewport);
     if let Some(Drag::Ik(d)) = &state.drag {
         let effector = ctx.world_from_bone[d.bone].transform_point3(d.point);
         draw_ik_target(
@@ -549,6 +606,50 @@ fn fill(state: &mut ViewportState, ctx: &ViewContext, viewport: ViewportRect) {
             effector,
             d.target,
         );
+    }
+}
+
+/// The hovered coordinate's ring or arrow, the value read-out and the motion trail.
+fn fill_hints(state: &mut ViewportState, ctx: &ViewContext, viewport: ViewportRect) {
+    let doc = ctx.document;
+    let camera = state.options.camera;
+    state.hint = state.hovered_dof.and_then(|dof| {
+        hint::coordinate_hint(
+            &doc.skeleton,
+            ctx.world_from_bone,
+            &doc.pose,
+            dof,
+            (&camera, viewport),
+        )
+    });
+    if let Some(h) = &state.hint {
+        h.draw(&mut state.scene, &camera);
+    }
+    let (dof, anchor) = match &state.drag {
+        Some(Drag::Gizmo(d)) => (
+            hint::dragged_dof(doc, d),
+            state
+                .gizmo
+                .as_ref()
+                .map(|g| g.center + camera.up() * g.radius * 1.3),
+        ),
+        _ => (
+            state.hint.map(|h| h.dof),
+            state.hint.map(|h| h.label_anchor(&camera)),
+        ),
+    };
+    state.readout_at = None;
+    if let (Some(dof), Some(anchor)) = (dof, anchor) {
+        hint::coordinate_text(doc, dof, &mut state.readout_text);
+        state.readout_at = Some(anchor);
+    }
+    if state.options.trail {
+        state.trail.update(doc, ctx.revision, ctx.selection);
+        state
+            .trail
+            .draw(&mut state.scene.overlay_lines, &camera, viewport, doc.time);
+    } else {
+        state.trail.clear();
     }
 }
 

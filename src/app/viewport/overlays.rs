@@ -14,12 +14,25 @@ const ORIENTATION_RADIUS: f32 = 34.0;
 
 /// The bone's name in a small label next to the cursor.
 pub fn bone_name(painter: &Painter, cursor: Pos2, name: &str) {
-    let font = FontId::proportional(13.0);
-    let galley = painter.layout_no_wrap(name.to_owned(), font, Color32::WHITE);
-    let at = cursor + vec2(14.0, 12.0);
+    let galley =
+        painter.layout_no_wrap(name.to_owned(), FontId::proportional(13.0), Color32::WHITE);
+    boxed(painter, cursor + vec2(14.0, 12.0), galley);
+}
+
+/// `galley` with its top left at `at` on a dark rounded background.
+fn boxed(painter: &Painter, at: Pos2, galley: std::sync::Arc<eframe::egui::Galley>) {
     let rect = Rect::from_min_size(at, galley.size()).expand2(vec2(5.0, 2.0));
     painter.rect_filled(rect, 3.0, Color32::from_black_alpha(170));
     painter.galley(at, galley, Color32::WHITE);
+}
+
+/// A short label centered above `at` on a dark background (the LBS / DQS copies, the gizmo's
+/// value read-out).
+pub fn tag(painter: &Painter, at: Pos2, text: &str) {
+    let galley =
+        painter.layout_no_wrap(text.to_owned(), FontId::proportional(13.0), Color32::WHITE);
+    let min = at - vec2(galley.size().x * 0.5, galley.size().y + 4.0);
+    boxed(painter, min, galley);
 }
 
 /// The world axes as seen by `camera`, drawn in the top right corner of `rect` (back axes first).

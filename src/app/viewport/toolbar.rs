@@ -1,4 +1,4 @@
-//! The viewport's header row: the View menu (x-ray, names, grid, mesh display, skinning method,
+//! The viewport's header row: the View menu (bones in front, names, grid, mesh display, skinning method,
 //! LBS/DQS comparison, weight colors, onion skin) and the mesh counts.
 
 use eframe::egui::{self, RichText, Ui};
@@ -25,8 +25,12 @@ fn toolbar_row(ui: &mut Ui, options: &mut ViewOptions, doc: &Document) {
     ui.horizontal(|ui| {
         ui.add_space(6.0);
         ui.menu_button("View", |ui| view_menu(ui, options, !doc.meshes.is_empty()));
-        ui.toggle_value(&mut options.xray, "X-ray")
-            .on_hover_text("Draw the bones on top of the meshes");
+        ui.toggle_value(&mut options.in_front, "In front")
+            .on_hover_text("Draw the bones in front of the meshes (off: the body hides them)");
+        ui.toggle_value(&mut options.trail, "Trail").on_hover_text(
+            "Motion trail: the path of the selected bone over the clip, a tick per frame \
+             (larger at keys)",
+        );
         if !doc.meshes.is_empty() {
             ui.separator();
             ui.selectable_value(&mut options.skinning, SkinningMethod::Lbs, "LBS")
@@ -34,7 +38,7 @@ fn toolbar_row(ui: &mut Ui, options: &mut ViewOptions, doc: &Document) {
             ui.selectable_value(&mut options.skinning, SkinningMethod::Dqs, "DQS")
                 .on_hover_text("Dual-quaternion skinning");
             ui.toggle_value(&mut options.compare, "LBS | DQS")
-                .on_hover_text("Side by side: LBS here, DQS offset along +X");
+                .on_hover_text("Side by side: LBS here, DQS to its right as seen in the view");
             let (vertices, triangles) = mesh_counts(&doc.meshes);
             ui.separator();
             ui.label(RichText::new(format!("{vertices} vertices · {triangles} triangles")).weak());
@@ -44,7 +48,8 @@ fn toolbar_row(ui: &mut Ui, options: &mut ViewOptions, doc: &Document) {
 
 /// The View menu's contents.
 fn view_menu(ui: &mut Ui, options: &mut ViewOptions, has_meshes: bool) {
-    ui.checkbox(&mut options.xray, "X-ray bones");
+    ui.checkbox(&mut options.in_front, "Bones in front of meshes");
+    ui.checkbox(&mut options.trail, "Motion trail of the selected bone");
     ui.checkbox(&mut options.names_on_hover, "Bone names on hover");
     ui.checkbox(&mut options.grid, "Ground grid");
     ui.checkbox(&mut options.camera.orthographic, "Orthographic");
