@@ -381,7 +381,10 @@ fn the_gpu_viewport_renders_the_selected_bone_and_a_skinned_body() {
         !h.state().editor().document().meshes.is_empty(),
         "builtin:humanoid has a body"
     );
-    h.state_mut().viewport_mut().options.in_front = true;
+    assert!(
+        h.state().viewport().options.in_front,
+        "bones are drawn in front of the body by default"
+    );
     let thigh = bone(h.state(), "thigh_l");
     let (a, b) = segment(h.state(), thigh);
     let at = screen_of(h.state(), a.lerp(b, 0.5));
@@ -398,6 +401,15 @@ fn the_gpu_viewport_renders_the_selected_bone_and_a_skinned_body() {
     assert!(
         pixel[2] > pixel[0] + 40,
         "the selected bone is drawn light blue over the body: {pixel:?}"
+    );
+    // Turned off, the body hides the bone.
+    h.state_mut().viewport_mut().options.in_front = false;
+    h.run();
+    let hidden = h.render().expect("render");
+    let pixel = hidden.get_pixel(at.x as u32, at.y as u32).0;
+    assert!(
+        pixel[2] <= pixel[0] + 40,
+        "without in front the body covers the bone: {pixel:?}"
     );
     let timings = h.state().viewport().timings();
     assert!(timings.frames > 0 && timings.fill_ms.is_finite());
@@ -511,4 +523,81 @@ fn measure_viewport_frame_times() {
         per_frame[per_frame.len() / 2],
         whole_frame[whole_frame.len() / 2]
     );
+}
+
+#[test]
+fn the_lbs_and_dqs_copies_sit_side_by_side_in_any_view_and_are_labelled() {
+    use ossa::app::camera::StandardView;
+    let Some(mut h) = gpu_harness("builtin:humanoid") else {
+        return;
+    };
+    h.state_mut().viewport_mut().options.compare = true;
+    for view in [StandardView::Right, StandardView::Front, StandardView::Left] {
+        h.state_mut().viewport_mut().set_view(view);
+        h.run_steps(3);
+        let camera = *h.state().viewport().camera();
+        let [lbs, dqs] = h
+            .state()
+            .viewport()
+            .compare_anchors()
+            .expect("both copies are labelled");
+        let apart = dqs - lbs;
+        assert!(
+            apart.dot(camera.right()) > 0.3,
+            "{view:?}: DQS is {apart} from LBS, the view's right is {}",
+            camera.right()
+        );
+        assert!(
+            apart.dot(camera.forward()).abs() < 1e-4,
+            "{view:?}: not in depth"
+        );
+        let (a, b) = (screen_of(h.state(), lbs), screen_of(h.state(), dqs));
+        assert!(b.x - a.x > 80.0, "{view:?}: labels at {a} and {b}");
+        assert!((b.y - a.y).abs() < 1.0);
+        // The DQS copy's bounds reach past the LBS copy's along the view's right.
+        let (lo, hi) = h.state().viewport().mesh_bounds().expect("meshes drawn");
+        let span = (hi - lo).abs().dot(camera.right().abs());
+        assert!(span > 2.0 * apart.length() * 0.8, "{view:?}: span {span}");
+    }
+}
+
+#[test]
+fn dragging_a_gizmo_ring_shows_the_coordinate_and_its_angle() {
+    let mut h = started();
+    let elbow = bone(h.state(), "elbow_l");
+    let angle = ui_support::dof(h.state(), "elbow_l.angle");
+    h.state_mut().queue(Command::Select(Some(elbow)));
+    h.run();
+    h.run();
+    let gizmo = h.state().viewport().gizmo().cloned().expect("hinge gizmo");
+    let camera = *h.state().viewport().camera();
+    assert_eq!(h.state().viewport().readout(), None, "nothing while idle");
+    let axis = gizmo.rings[0];
+    let side = axis.cross(camera.forward()).normalize();
+    let grab_world = gizmo.center + gizmo.radius * side;
+    let grab = screen_of(h.state(), grab_world);
+    let tip = screen_of(
+        h.state(),
+        grab_world + axis.cross(side) * gizmo.radius * 0.05,
+    );
+    let dir = (tip - grab).normalized();
+    h.hover_at(grab);
+    h.step();
+    button(&h, grab, true);
+    h.step();
+    for i in 1..=6 {
+        h.hover_at(grab + dir * (8.0 * i as f32));
+        h.step();
+    }
+    h.step();
+    let value = h.state().editor().document().pose[angle].to_degrees();
+    assert!(value.abs() > 5.0, "the ring turned the elbow: {value}");
+    assert_eq!(
+        h.state().viewport().readout(),
+        Some(format!("elbow_l.angle {value:.1}°").as_str())
+    );
+    button(&h, grab + dir * 48.0, false);
+    h.step();
+    h.run();
+    assert_eq!(h.state().viewport().readout(), None, "gone after the drag");
 }

@@ -626,4 +626,43 @@ mod tests {
             );
         }
     }
+
+    #[test]
+    fn where_rings_overlap_the_nearest_on_screen_is_grabbed() {
+        let (skeleton, q, world, camera, vp) = setup();
+        let shoulder = skeleton.bone_index("shoulder_l").unwrap_or(0);
+        let g = layout(&skeleton, &world, &q, shoulder, &camera, vp).expect("ball gizmo");
+        let center = camera.world_to_screen(g.center, vp).unwrap_or(Vec2::ZERO);
+        let r = RING_RADIUS_PX * VIEW_RING_SCALE + HANDLE_TOLERANCE_PX;
+        let mut checked = 0;
+        for i in 0..=80 {
+            for j in 0..=80 {
+                let cursor = center + Vec2::new(i as f32, j as f32) / 40.0 * r - Vec2::splat(r);
+                let mut distances: Vec<(f32, Handle)> = (0..g.ring_count)
+                    .filter_map(|k| {
+                        let (d, _) = g.ring_distance(&camera, vp, g.rings[k], g.radius, cursor)?;
+                        Some((d, Handle::Ring(k)))
+                    })
+                    .collect();
+                if let Some((d, _)) = g.ring_distance(
+                    &camera,
+                    vp,
+                    camera.back(),
+                    g.radius * VIEW_RING_SCALE,
+                    cursor,
+                ) {
+                    distances.push((d, Handle::ViewRing));
+                }
+                distances.sort_by(|a, b| a.0.total_cmp(&b.0));
+                let (nearest, handle) = distances[0];
+                if nearest > HANDLE_TOLERANCE_PX - 0.6 || distances[1].0 - nearest < 0.6 {
+                    continue;
+                }
+                checked += 1;
+                let picked = g.hit(&camera, vp, cursor).map(|(h, _)| h);
+                assert_eq!(picked, Some(handle), "at {cursor}: distances {distances:?}");
+            }
+        }
+        assert!(checked > 300, "{checked} cursor positions near the rings");
+    }
 }
