@@ -9,7 +9,7 @@ use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable;
 use glam::{DQuat, Vec3};
 use ossa::app::viewport::gizmo::Handle;
-use ossa::app::viewport::hint::Motion;
+use ossa::app::viewport::hint::{CoordinateHint, Motion};
 use ossa::app::{Command, OssaApp};
 use ossa::model::animation::{AnimationEdit, KeyMode};
 use ossa::model::edit::EditCommand;
@@ -36,36 +36,44 @@ fn world_rotation(h: &Harness<'static, OssaApp>, q: &[f64], bone: usize) -> DQua
     r.as_dquat()
 }
 
+/// The coordinates of `bone`.
+fn dofs_of(h: &Harness<'static, OssaApp>, bone: usize) -> std::ops::Range<usize> {
+    h.state()
+        .editor()
+        .document()
+        .skeleton
+        .layout()
+        .bone_dofs(bone)
+}
+
+/// Reveals `bone`'s rows, hovers the slider `label` and returns the viewport's highlight.
+fn hover(h: &mut Harness<'static, OssaApp>, bone: &str, label: &str) -> CoordinateHint {
+    ui_support::reveal(h, bone);
+    settle(h);
+    h.get_by_label(label).hover();
+    settle(h);
+    *h.state()
+        .viewport()
+        .coordinate_hint()
+        .unwrap_or_else(|| panic!("hovering {label} highlights it"))
+}
+
 #[test]
 fn hovering_a_coordinate_highlights_the_ring_or_arrow_it_drives_and_shows_its_value() {
     let mut h = ui_support::humanoid();
     settle(&mut h);
     // A bent shoulder: its middle Euler angle no longer turns about a joint-frame axis.
     let shoulder = bone(h.state(), "shoulder_l");
-    let range = h
-        .state()
-        .editor()
-        .document()
-        .skeleton
-        .layout()
-        .bone_dofs(shoulder);
+    let range = dofs_of(&h, shoulder);
     for (k, d) in range.clone().enumerate() {
         set(&mut h, d, [0.5, -0.6, 0.4][k]);
     }
-    settle(&mut h);
-    ui_support::reveal(&mut h, "shoulder_l");
     settle(&mut h);
     for d in range.clone() {
         let name = h.state().editor().document().skeleton.layout().dofs()[d]
             .name
             .clone();
-        h.get_by_label(&name).hover();
-        settle(&mut h);
-        let hint = *h
-            .state()
-            .viewport()
-            .coordinate_hint()
-            .unwrap_or_else(|| panic!("hovering {name} highlights it"));
+        let hint = hover(&mut h, "shoulder_l", &name);
         assert_eq!((hint.dof, hint.bone), (d, shoulder), "{name}");
         let Motion::Ring(axis) = hint.motion else {
             panic!("{name} turns the bone: {:?}", hint.motion)
@@ -89,15 +97,7 @@ fn hovering_a_coordinate_highlights_the_ring_or_arrow_it_drives_and_shows_its_va
         );
     }
     // The root's height slider: the vertical arrow.
-    ui_support::reveal(&mut h, "hip");
-    settle(&mut h);
-    h.get_by_label("hip.ty").hover();
-    settle(&mut h);
-    let hint = *h
-        .state()
-        .viewport()
-        .coordinate_hint()
-        .expect("hip.ty highlighted");
+    let hint = hover(&mut h, "hip", "hip.ty");
     assert_eq!(hint.bone, bone(h.state(), "hip"));
     assert_eq!(hint.handle, Some(Handle::Arrow(1)));
     let Motion::Arrow(up) = hint.motion else {
@@ -113,15 +113,7 @@ fn hovering_a_coordinate_highlights_the_ring_or_arrow_it_drives_and_shows_its_va
         h.state().viewport().readout()
     );
     // A hinge: its one ring, the gizmo's when the bone is selected.
-    ui_support::reveal(&mut h, "elbow_l");
-    settle(&mut h);
-    h.get_by_label("elbow_l.angle").hover();
-    settle(&mut h);
-    let hint = *h
-        .state()
-        .viewport()
-        .coordinate_hint()
-        .expect("elbow highlighted");
+    let hint = hover(&mut h, "elbow_l", "elbow_l.angle");
     assert_eq!(hint.bone, bone(h.state(), "elbow_l"));
     assert_eq!(hint.handle, Some(Handle::Ring(0)));
     // Away from the rows: no highlight.
@@ -221,14 +213,7 @@ fn the_motion_trail_is_fk_of_the_clip_per_frame_and_follows_key_edits() {
     settle(&mut h);
     let hand = bone(h.state(), "hand_l");
     let shoulder = bone(h.state(), "shoulder_l");
-    let dofs: Vec<usize> = h
-        .state()
-        .editor()
-        .document()
-        .skeleton
-        .layout()
-        .bone_dofs(shoulder)
-        .collect();
+    let dofs: Vec<usize> = dofs_of(&h, shoulder).collect();
     key(&mut h, 0.0, &dofs, &[0.0, 0.0, 0.0]);
     key(&mut h, 0.5, &dofs, &[0.6, 0.2, 0.7]);
     key(&mut h, 1.0, &dofs, &[-0.3, 0.1, -0.5]);
