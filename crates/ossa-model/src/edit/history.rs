@@ -4,8 +4,11 @@
 use std::collections::VecDeque;
 use std::path::PathBuf;
 
+use super::changes::Changes;
 use super::command::{EditCommand, EditError, Scope, apply};
+use super::pins::{PinHold, PinHoldReport};
 use super::snapshot::Snapshot;
+use crate::animation::AnimationEdit;
 use crate::document::Document;
 
 /// One undo step: what its parts were before and after, and the id of the state it leads to.
@@ -61,6 +64,12 @@ pub struct Editor {
     saved_state: Option<u64>,
     revision: u64,
     bytes: usize,
+    /// Coordinates changed since their last key or the last change of time.
+    changes: Changes,
+    /// The pose before the command being applied (scratch).
+    pose_before: Vec<f64>,
+    /// Holds the pins through pose edits, when on.
+    hold: Option<Box<PinHold>>,
 }
 
 impl Editor {
@@ -71,6 +80,8 @@ impl Editor {
 
     /// An editor with explicit history bounds.
     pub fn with_limits(document: Document, file: Option<PathBuf>, limits: HistoryLimits) -> Editor {
+        let mut changes = Changes::default();
+        changes.reset(document.pose.len());
         Editor {
             document,
             file,
@@ -83,7 +94,36 @@ impl Editor {
             saved_state: Some(0),
             revision: 0,
             bytes: 0,
+            changes,
+            pose_before: Vec::new(),
+            hold: None,
         }
+    }
+
+    /// Turns holding the pins on or off: when on, every pose edit is followed by a solve that
+    /// keeps the pinned bones where they were when the step (or gesture) began, moving only
+    /// joints whose coordinates the step did not set ([`PinHold`]).
+    pub fn set_hold_pins(&mut self, on: bool) {
+        if on != self.hold.is_some() {
+            self.hold = on.then(Box::default);
+        }
+    }
+
+    /// Whether pose edits hold the pins ([`Editor::set_hold_pins`]).
+    pub fn holds_pins(&self) -> bool {
+        self.hold.is_some()
+    }
+
+    /// What holding the pins did in the last pose edit (`None` when holding is off).
+    pub fn pin_hold_report(&self) -> Option<&PinHoldReport> {
+        self.hold.as_deref().map(PinHold::report)
+    }
+
+    /// The coordinates pose edits changed since they were last keyed or the time last changed
+    /// (every coordinate an IK drag, a gizmo, a slider, a paste or a pin hold moved), ascending:
+    /// what keying must include besides the selection.
+    pub fn changed_since_key(&self) -> impl Iterator<Item = usize> + '_ {
+        self.changes.dofs()
     }
 
     /// The document (read-only: change it with [`Editor::apply`]).
@@ -106,26 +146,72 @@ impl Editor {
     pub fn apply(&mut self, command: EditCommand) -> Result<bool, EditError> {
         let scope = command.scope();
         if scope == Scope::Transient {
+            let time = self.document.time;
             let changed = apply(&mut self.document, &mut self.file, command)?;
+            if self.document.time != time {
+                self.changes.reset(self.document.pose.len());
+            }
             self.revision += u64::from(changed);
             return Ok(changed);
         }
-        if let Some(gesture) = &mut self.gesture {
-            gesture.before.capture(&self.document, &self.file, scope);
-            let changed = apply(&mut self.document, &mut self.file, command)?;
-            if changed {
-                gesture.changed = true;
-                self.revision += 1;
-            }
-            return Ok(changed);
-        }
-        let label = command.label(&self.document);
         let mut before = Snapshot::default();
-        before.capture(&self.document, &self.file, scope);
-        let changed = apply(&mut self.document, &mut self.file, command)?;
+        let label = match &mut self.gesture {
+            Some(gesture) => {
+                gesture.before.capture(&self.document, &self.file, scope);
+                None
+            }
+            None => {
+                before.capture(&self.document, &self.file, scope);
+                Some(command.label(&self.document))
+            }
+        };
+        let changed = self.apply_tracked(command, scope)?;
         if changed {
             self.revision += 1;
-            self.push_step(label, before);
+            match (&mut self.gesture, label) {
+                (Some(gesture), _) => gesture.changed = true,
+                (None, Some(label)) => self.push_step(label, before),
+                (None, None) => {}
+            }
+        }
+        Ok(changed)
+    }
+
+    /// Applies `command`, then holds the pins (pose edits, when on) and records which
+    /// coordinates changed or were keyed.
+    fn apply_tracked(&mut self, command: EditCommand, scope: Scope) -> Result<bool, EditError> {
+        let keyed = match &command {
+            EditCommand::Animation(AnimationEdit::InsertKeys { dofs, .. }) => Some(dofs.clone()),
+            _ => None,
+        };
+        if scope == Scope::Pose {
+            self.pose_before.clear();
+            self.pose_before.extend_from_slice(&self.document.pose);
+            if let Some(hold) = &mut self.hold {
+                hold.anchor(&self.document);
+            }
+        }
+        let result = apply(&mut self.document, &mut self.file, command);
+        let mut changed = false;
+        match scope {
+            Scope::Pose => {
+                if let Some(hold) = &mut self.hold {
+                    if result.is_ok() {
+                        hold.mark_set(&self.document, &self.pose_before);
+                        changed = hold.hold(&mut self.document);
+                    }
+                    if self.gesture.is_none() {
+                        hold.release();
+                    }
+                }
+                self.changes.mark(&self.pose_before, &self.document.pose);
+            }
+            Scope::Rig | Scope::Document => self.changes.reset(self.document.pose.len()),
+            Scope::Animation | Scope::Pins | Scope::Transient => {}
+        }
+        let changed = result? || changed;
+        if let Some(dofs) = keyed {
+            self.changes.keyed(&dofs);
         }
         Ok(changed)
     }
@@ -144,6 +230,9 @@ impl Editor {
 
     /// Ends the gesture in progress; if it changed anything, that is now one undo step.
     pub fn end_gesture(&mut self) {
+        if let Some(hold) = &mut self.hold {
+            hold.release();
+        }
         if let Some(gesture) = self.gesture.take()
             && gesture.changed
         {
@@ -189,7 +278,10 @@ impl Editor {
         let Some(step) = self.undo.pop_back() else {
             return false;
         };
+        self.pose_before.clear();
+        self.pose_before.extend_from_slice(&self.document.pose);
         step.before.restore(&mut self.document, &mut self.file);
+        self.changes.mark(&self.pose_before, &self.document.pose);
         self.state = step.state_before;
         self.revision += 1;
         self.redo.push(step);
@@ -202,7 +294,10 @@ impl Editor {
         let Some(step) = self.redo.pop() else {
             return false;
         };
+        self.pose_before.clear();
+        self.pose_before.extend_from_slice(&self.document.pose);
         step.after.restore(&mut self.document, &mut self.file);
+        self.changes.mark(&self.pose_before, &self.document.pose);
         self.state = step.state_after;
         self.revision += 1;
         self.undo.push_back(step);

@@ -13,14 +13,21 @@
 //! drag costs one pose copy, not one per frame. The history is bounded by a step count and by an
 //! estimate of its size in bytes.
 //!
+//! The editor also knows which coordinates the user changed since they were last keyed
+//! ([`Editor::changed_since_key`]), and can hold the document's pins through every pose edit
+//! ([`Editor::set_hold_pins`], [`PinHold`]).
+//!
 //! [`Document`]: crate::document::Document
 
 mod bytes;
+mod changes;
 mod command;
 mod history;
+mod pins;
 mod snapshot;
 #[cfg(test)]
 mod tests;
 
 pub use command::{EditCommand, EditError, Scope, chart_name};
 pub use history::{Editor, HistoryLimits};
+pub use pins::{PinHold, PinHoldReport};

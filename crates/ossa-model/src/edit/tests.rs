@@ -3,6 +3,7 @@
 use std::path::PathBuf;
 
 use super::*;
+use crate::animation::AnimationEdit;
 use crate::document::Document;
 use crate::fk::world_transforms;
 use crate::joint::Chart;
@@ -348,4 +349,132 @@ fn document_bytes_count_meshes_and_imported_animations() {
         extra < buffers + buffers / 10,
         "{extra} bytes counted for {buffers} bytes of buffers"
     );
+}
+
+fn set(e: &mut Editor, name: &str, value: f64) -> Result<bool, EditError> {
+    let dof = dof(e, name);
+    e.apply(EditCommand::SetCoordinate {
+        dof,
+        value,
+        clamp: true,
+    })
+}
+
+fn bone_origin(e: &Editor, name: &str) -> glam::Vec3 {
+    let doc = e.document();
+    let b = doc
+        .skeleton
+        .bone_index(name)
+        .unwrap_or_else(|| panic!("{name}"));
+    glam::Vec3::from(world_transforms(&doc.skeleton, &doc.pose)[b].translation)
+}
+
+fn pinned_feet() -> Editor {
+    let mut e = humanoid();
+    for foot in ["foot_l", "foot_r"] {
+        let bone = e.document().skeleton.bone_index(foot).unwrap_or(0);
+        assert_eq!(e.apply(EditCommand::TogglePin { bone }), Ok(true));
+    }
+    e.set_hold_pins(true);
+    e
+}
+
+#[test]
+fn changed_coordinates_are_remembered_until_keyed_or_the_time_changes() {
+    let mut e = humanoid();
+    assert_eq!(e.changed_since_key().count(), 0);
+    let (knee, spine) = (dof(&e, "knee_l.angle"), dof(&e, "spine.x"));
+    set(&mut e, "knee_l.angle", 0.4).ok();
+    let mut pose = e.document().pose.clone();
+    pose[spine] = 0.2;
+    e.apply(EditCommand::SetPose {
+        pose,
+        label: "IK".into(),
+    })
+    .ok();
+    assert_eq!(e.changed_since_key().collect::<Vec<_>>(), [spine, knee]);
+    let key = AnimationEdit::InsertKeys {
+        time: 0.0,
+        dofs: vec![knee],
+        mode: crate::animation::KeyMode::Nearest,
+    };
+    assert_eq!(e.apply(EditCommand::Animation(key)), Ok(true));
+    assert_eq!(e.changed_since_key().collect::<Vec<_>>(), [spine]);
+    e.apply(EditCommand::Animation(AnimationEdit::SetTime { time: 0.5 }))
+        .ok();
+    assert_eq!(e.changed_since_key().count(), 0, "a new time starts afresh");
+    set(&mut e, "knee_l.angle", 0.9).ok();
+    assert!(e.undo());
+    assert_eq!(
+        e.changed_since_key().collect::<Vec<_>>(),
+        [knee],
+        "undo changes the pose too"
+    );
+}
+
+#[test]
+fn pulling_the_hip_down_with_pinned_feet_bends_the_knees() {
+    let mut e = pinned_feet();
+    let feet = [bone_origin(&e, "foot_l"), bone_origin(&e, "foot_r")];
+    let ty = dof(&e, "hip.ty");
+    let target = e.document().pose[ty] - 0.2;
+    assert_eq!(set(&mut e, "hip.ty", target), Ok(true));
+    let doc = e.document();
+    assert_eq!(doc.pose[ty], target, "the user's value stands");
+    for (foot, before) in ["foot_l", "foot_r"].into_iter().zip(feet) {
+        let moved = bone_origin(&e, foot).distance(before);
+        assert!(moved < 1e-3, "{foot} moved {moved} m");
+    }
+    for knee in ["knee_l.angle", "knee_r.angle"] {
+        assert!(
+            doc.pose[dof(&e, knee)] > 0.3,
+            "{knee} bends: {}",
+            doc.pose[dof(&e, knee)]
+        );
+    }
+    let report = e.pin_hold_report().cloned().unwrap_or_default();
+    assert_eq!(report.pins, 2);
+    assert!(
+        report.stuck.is_empty() && report.residual < 1e-3,
+        "{report:?}"
+    );
+    assert_eq!(e.undo_label(), Some("Set hip.ty"), "one step with the hold");
+    assert!(e.undo());
+    assert_eq!(e.document().pose, e.document().skeleton.rest_pose());
+}
+
+#[test]
+fn a_slider_drag_holds_the_pins_where_they_were_when_it_began() {
+    let mut e = pinned_feet();
+    let feet = [bone_origin(&e, "foot_l"), bone_origin(&e, "foot_r")];
+    let ty = dof(&e, "hip.ty");
+    let start = e.document().pose[ty];
+    e.begin_gesture("Drag hip.ty");
+    for i in 1..=40 {
+        set(&mut e, "hip.ty", start - 0.25 * f64::from(i) / 40.0).ok();
+    }
+    e.end_gesture();
+    assert_eq!(e.undo_len(), 3, "two pins and the drag");
+    for (foot, before) in ["foot_l", "foot_r"].into_iter().zip(feet) {
+        let moved = bone_origin(&e, foot).distance(before);
+        assert!(moved < 1e-3, "{foot} crept {moved} m over the drag");
+    }
+    // Rotating the spine moves no pin: the legs stay as they are.
+    let legs = e.document().pose.clone();
+    set(&mut e, "spine.x", 0.3).ok();
+    let knee = dof(&e, "knee_l.angle");
+    assert_eq!(e.document().pose[knee], legs[knee]);
+}
+
+#[test]
+fn a_pin_below_an_edited_joint_is_reported_stuck() {
+    let mut e = pinned_feet();
+    set(&mut e, "knee_l.angle", 0.8).ok();
+    let report = e.pin_hold_report().cloned().unwrap_or_default();
+    let foot_l = e.document().skeleton.bone_index("foot_l");
+    assert_eq!(report.stuck, foot_l.into_iter().collect::<Vec<_>>());
+    assert_eq!(e.document().pose[dof(&e, "knee_l.angle")], 0.8);
+    // Without holding, nothing is solved.
+    e.set_hold_pins(false);
+    assert!(e.pin_hold_report().is_none());
 }
