@@ -257,3 +257,72 @@ fn the_coordinates_panel_keeps_its_width_from_frame_to_frame() {
         );
     }
 }
+
+#[test]
+fn pinned_feet_hold_while_the_hip_ty_slider_pulls_the_hip_down() {
+    // Tofu instead of a panic for glyphs the test fonts lack (the bone tree's pin marker).
+    let mut h = egui_kittest::Harness::builder()
+        .with_size(ui_support::SIZE)
+        .with_max_steps(16)
+        .allow_missing_glyphs()
+        .build_eframe(|cc| {
+            ossa::app::OssaApp::from_creation_context(cc, ossa::app::AppConfig::default())
+        });
+    let (foot_l, foot_r) = (bone(h.state(), "foot_l"), bone(h.state(), "foot_r"));
+    h.run();
+    for foot in [foot_l, foot_r] {
+        h.state_mut().queue(ossa::app::Command::Select(Some(foot)));
+        h.run();
+        h.key_press(egui::Key::P);
+        h.run();
+    }
+    assert_eq!(h.state().editor().document().pins, vec![foot_l, foot_r]);
+    let feet = [foot_l, foot_r].map(|f| h.state().world_from_bone()[f].translation);
+    let hip_y = h.state().world_from_bone()[0].translation.y;
+    reveal(&mut h, "hip");
+    let rect = h.get_by_label("hip.ty").rect();
+    // Press on the slider, measure its scale, then pull the hip to 20 cm below its rest height.
+    let ty = dof(h.state(), "hip.ty");
+    let value = |h: &egui_kittest::Harness<'static, ossa::app::OssaApp>| {
+        h.state().editor().document().pose[ty]
+    };
+    let start = egui::pos2(rect.left() + 0.5 * rect.width(), rect.center().y);
+    h.hover_at(start);
+    h.drag_at(start);
+    h.step();
+    let v0 = value(&h);
+    h.hover_at(start - egui::vec2(20.0, 0.0));
+    h.step();
+    let per_point = (value(&h) - v0) / -20.0;
+    assert!(per_point > 0.0, "the slider grows to the right");
+    let end = start + egui::vec2(((f64::from(hip_y) - 0.2 - v0) / per_point) as f32, 0.0);
+    for i in 1..=10 {
+        h.hover_at(start + (end - start) * (i as f32 / 10.0));
+        h.step();
+    }
+    h.drop_at(end);
+    h.run();
+
+    let app = h.state();
+    let doc = app.editor().document();
+    let ty = doc.pose[ty];
+    assert!(
+        (ty - (f64::from(hip_y) - 0.2)).abs() < 0.02,
+        "the slider pulled the hip down 20 cm: hip.ty = {ty}"
+    );
+    let world = app.world_from_bone();
+    assert!(
+        (f64::from(world[0].translation.y) - ty).abs() < 1e-5,
+        "the hip is where the user put it: {} vs {hip_y} + {ty}",
+        world[0].translation.y
+    );
+    for (f, before) in [foot_l, foot_r].into_iter().zip(feet) {
+        let moved = (world[f].translation - before).length();
+        assert!(moved < 1e-3, "pinned foot {f} moved {moved} m");
+    }
+    for knee in ["knee_l.angle", "knee_r.angle"] {
+        let angle = doc.pose[dof(app, knee)];
+        assert!(angle > 0.1, "{knee} bends into a crouch: {angle}");
+    }
+    assert_eq!(app.editor().undo_len(), 3, "two pins and one drag");
+}

@@ -512,3 +512,80 @@ fn measure_viewport_frame_times() {
         whole_frame[whole_frame.len() / 2]
     );
 }
+
+#[test]
+fn keying_after_an_ik_drag_keys_every_coordinate_the_drag_moved() {
+    let mut h = started();
+    // Key the rest pose of every bone at frame 0, then pose at frame 12.
+    h.key_press(egui::Key::I);
+    h.run();
+    let frame_rate = ossa::model::animation::DEFAULT_FRAME_RATE;
+    h.state_mut().queue(Command::SetTime(12.0 / frame_rate));
+    let hand = bone(h.state(), "hand_r");
+    h.run();
+    let (head, tail) = segment(h.state(), hand);
+    let grab = screen_of(h.state(), head.lerp(tail, 0.7));
+    drag(&mut h, grab, grab + egui::vec2(40.0, -90.0), 12);
+    assert_eq!(
+        h.state().selection(),
+        Some(hand),
+        "the drag selected the hand"
+    );
+    let posed = h.state().editor().document().pose.clone();
+    let doc = h.state().editor().document();
+    let rest = doc.skeleton.rest_pose();
+    let mut moved: Vec<usize> = (0..posed.len())
+        .filter(|&d| (posed[d] - rest[d]).abs() > 1e-6)
+        .map(|d| doc.skeleton.layout().dofs()[d].bone)
+        .filter(|&b| b != hand)
+        .collect();
+    moved.dedup();
+    assert!(
+        moved.len() >= 2,
+        "the drag moved the arm above the hand: {moved:?}"
+    );
+    h.key_press(egui::Key::I);
+    h.run();
+    let status = h.state().status().unwrap_or_default().to_string();
+    assert!(
+        status.starts_with("Keyed ") && status.ends_with("at frame 12"),
+        "{status}"
+    );
+    assert!(
+        !status.contains(" on 1 bone "),
+        "more than the hand: {status}"
+    );
+    h.key_press(egui::Key::ArrowLeft);
+    h.run();
+    let time = h.state().editor().document().time;
+    assert!(
+        (time - 11.0 / frame_rate).abs() < 1e-9,
+        "stepped back without unkeyed changes to ask about: {time}"
+    );
+    h.key_press(egui::Key::ArrowRight);
+    h.run();
+    let doc = h.state().editor().document();
+    assert!((doc.time - 12.0 / frame_rate).abs() < 1e-9);
+    for (d, (a, b)) in doc.pose.iter().zip(&posed).enumerate() {
+        assert!(
+            (a - b).abs() < 1e-6,
+            "{} lost: {a} vs {b}",
+            doc.skeleton.layout().dofs()[d].name
+        );
+    }
+}
+
+#[test]
+fn dragging_the_root_with_the_root_locked_says_why_nothing_moves() {
+    let mut h = started();
+    assert!(h.state().viewport().options.ik.lock_root);
+    let hip = bone(h.state(), "hip");
+    let (head, tail) = segment(h.state(), hip);
+    let grab = screen_of(h.state(), head.lerp(tail, 0.6));
+    drag(&mut h, grab, grab + egui::vec2(30.0, 40.0), 6);
+    let status = h.state().status().unwrap_or_default().to_string();
+    assert!(
+        status.contains("hip") && status.contains("root is locked"),
+        "{status}"
+    );
+}

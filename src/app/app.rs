@@ -195,6 +195,11 @@ impl OssaApp {
         self.session.selection
     }
 
+    /// The status line's message (what the last key or drag did, or why it could not).
+    pub fn status(&self) -> Option<&str> {
+        self.session.status.as_deref()
+    }
+
     /// The timeline, curve editor and dope sheet states.
     pub fn animation_panels(&self) -> &AnimationPanels {
         &self.panels.animation

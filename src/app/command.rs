@@ -146,6 +146,8 @@ pub enum Command {
     // ---- Messages ----------------------------------------------------------------------------
     /// Show a message to the user.
     Notify(Level, String),
+    /// Show a message in the status line (what the last key or drag did, or why it could not).
+    Status(String),
 }
 
 /// What decides whether a command can run now (see [`Command::is_enabled`]).
@@ -215,6 +217,7 @@ impl Command {
             Command::InsertKey => "Key",
             Command::DeleteKey => "Unkey",
             Command::Notify(..) => "Notify",
+            Command::Status(_) => "Status",
         }
     }
 

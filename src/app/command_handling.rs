@@ -10,8 +10,10 @@ use super::layout::view_context;
 use super::panels::children;
 use super::panels::notifications::Level;
 use super::panels::path_prompt::PathPurpose;
+use super::panels::timeline::keyed_summary;
 use crate::io;
-use crate::model::edit::EditCommand;
+use crate::model::animation::AnimationEdit;
+use crate::model::edit::{EditCommand, Scope};
 
 impl OssaApp {
     /// Handles one command (the only place where the UI changes the document).
@@ -23,7 +25,14 @@ impl OssaApp {
         match command {
             Command::Edit(edit) => self.apply(edit),
             Command::BeginGesture(label) => self.workspace.begin_gesture(&label),
-            Command::EndGesture => self.workspace.end_gesture(),
+            Command::EndGesture => {
+                let drag = self.workspace.editor().in_gesture();
+                self.workspace.end_gesture();
+                if drag {
+                    self.report_stuck_pins();
+                }
+            }
+            Command::Status(text) => self.session.status = Some(text),
             Command::Undo => {
                 if !self.workspace.undo() {
                     self.notify(Level::Info, "Nothing to undo");
@@ -156,22 +165,75 @@ impl OssaApp {
         if !self.panels.timeline_drawn {
             return;
         }
+        let changed: Vec<usize> = if *command == Command::InsertKey {
+            self.workspace.editor().changed_since_key().collect()
+        } else {
+            Vec::new()
+        };
         let edits = self.panels.animation.timeline.run(
             command,
             self.workspace.document(),
             self.session.selection,
+            &changed,
             self.now,
         );
         for edit in edits {
-            self.apply(edit);
+            let keyed = match &edit {
+                EditCommand::Animation(AnimationEdit::InsertKeys { dofs, .. })
+                    if *command == Command::InsertKey =>
+                {
+                    Some(keyed_summary(self.workspace.document(), dofs))
+                }
+                _ => None,
+            };
+            if self.try_apply(edit) {
+                self.session.status = keyed.or(self.session.status.take());
+            }
         }
     }
 
     /// Applies `edit`, saying why when it is refused.
     pub(super) fn apply(&mut self, edit: EditCommand) {
-        if let Err(e) = self.workspace.apply(edit) {
-            self.notify(Level::Warning, e.to_string());
+        self.try_apply(edit);
+    }
+
+    /// Applies `edit`, saying why when it is refused; returns whether it was accepted. After a
+    /// pose edit outside a drag, says when a pin could not hold.
+    fn try_apply(&mut self, edit: EditCommand) -> bool {
+        let pose = edit.scope() == Scope::Pose;
+        match self.workspace.apply(edit) {
+            Ok(_) => {
+                if pose && !self.workspace.editor().in_gesture() {
+                    self.report_stuck_pins();
+                }
+                true
+            }
+            Err(e) => {
+                self.notify(Level::Warning, e.to_string());
+                false
+            }
         }
+    }
+
+    /// Says in the status line which pins the last pose edit could not hold (their joints were
+    /// set directly).
+    fn report_stuck_pins(&mut self) {
+        let doc = self.workspace.document();
+        let Some(report) = self.workspace.editor().pin_hold_report() else {
+            return;
+        };
+        if report.stuck.is_empty() {
+            return;
+        }
+        let names: Vec<&str> = report
+            .stuck
+            .iter()
+            .filter_map(|&b| doc.skeleton.bones().get(b).map(|b| b.name.as_str()))
+            .collect();
+        self.session.status = Some(format!(
+            "Pin {} cannot hold: the joints above it were set directly",
+            names.join(", ")
+        ));
     }
 
     /// Selects `bone` (if the document has it) without scrolling the panels to it.

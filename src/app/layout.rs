@@ -19,7 +19,7 @@ use super::workspace::Workspace;
 pub(super) fn view_context<'a>(
     workspace: &'a Workspace,
     prefs: &'a Preferences,
-    session: &Session,
+    session: &'a Session,
     render_state: Option<&'a eframe::egui_wgpu::RenderState>,
 ) -> ViewContext<'a> {
     ViewContext {
@@ -28,6 +28,7 @@ pub(super) fn view_context<'a>(
         rig_size: workspace.rig_size(),
         frame_ms: session.frame_timer.ms(),
         scroll_to_selection: session.scroll_to_selection,
+        status: session.status.as_deref(),
         render_state,
         ..ViewContext::new(workspace.editor(), prefs, workspace.world_from_bone())
     }

@@ -94,6 +94,8 @@ pub struct Session {
     pub window_title: String,
     /// The coordinate whose row the pointer was over in the last frame.
     pub hovered_dof: Option<usize>,
+    /// The status line's message: what the last key or drag did, or why it could not.
+    pub status: Option<String>,
 }
 
 #[cfg(test)]

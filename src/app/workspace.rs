@@ -28,8 +28,11 @@ pub struct Workspace {
 impl Workspace {
     /// A workspace on `document`, saved in `file` (if any), with an empty history.
     pub fn new(document: Document, file: Option<PathBuf>) -> Workspace {
+        let mut editor = Editor::new(document, file);
+        // Pins are constraints of every pose edit (a slider, a gizmo, a paste, an IK drag).
+        editor.set_hold_pins(true);
         Workspace {
-            editor: Editor::new(document, file),
+            editor,
             world_from_bone: Vec::new(),
             fk_revision: None,
             rig_revision: 0,

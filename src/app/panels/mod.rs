@@ -64,6 +64,8 @@ pub struct ViewContext<'a> {
     pub scroll_to_selection: bool,
     /// The GPU for the viewport (`None`: headless or another backend; a fallback is drawn).
     pub render_state: Option<&'a eframe::egui_wgpu::RenderState>,
+    /// The status line's message (what the last key or drag did), if any.
+    pub status: Option<&'a str>,
 }
 
 impl<'a> ViewContext<'a> {
@@ -86,6 +88,7 @@ impl<'a> ViewContext<'a> {
             frame_ms: None,
             scroll_to_selection: false,
             render_state: None,
+            status: None,
         }
     }
 

@@ -34,6 +34,12 @@ impl Panel for StatusBar {
             if editor.is_modified() {
                 ui.label(RichText::new("modified").italics());
             }
+            if let Some(status) = view.status {
+                ui.separator();
+                let r = ui.add(egui::Label::new(status).truncate());
+                ui.ctx()
+                    .accesskit_node_builder(r.id, |node| node.set_description(status));
+            }
             ui.with_layout(egui::Layout::right_to_left(egui::Align::Center), |ui| {
                 if let Some(ms) = view.frame_ms {
                     ui.label(format!("{ms:.2} ms/frame CPU"))

@@ -1,7 +1,7 @@
 //! The timeline: transport (play/pause with Space, frame steps with ←/→, previous/next key with
 //! ↓/↑, start/end, loop, speed), the current time and frame, a scrubber with the keys of the
-//! selected bone, keying (I: the selected bone, all bones when none is selected, or the hovered
-//! coordinate only; Alt+I deletes; the record button keys every change), the clip's frame rate
+//! selected bone, keying (I: the selected bone and every coordinate changed since its last key,
+//! all bones when none is selected, or the hovered coordinate only; Alt+I deletes; the record button keys every change), the clip's frame rate
 //! and range, the Euler filter, mirroring the pose, and making a clip from an imported animation.
 //!
 //! The panel draws from the [`ViewContext`] and pushes [`Command`]s; the app hands the timeline's
@@ -82,19 +82,54 @@ pub fn key_state_label(doc: &Document, dof: usize, text: &str) -> egui::RichText
     }
 }
 
-/// The coordinates I keys: the hovered one, else the selected bone's, else every coordinate.
+/// The coordinates I keys: the hovered one, else the selected bone's and every coordinate the
+/// edits since the last key changed (`changed`: an IK drag of a hand moves the spine too), else
+/// every coordinate.
 pub fn keyed_dofs(
     doc: &Document,
     selection: Option<usize>,
     hovered_dof: Option<usize>,
+    changed: &[usize],
 ) -> Vec<usize> {
     if let Some(d) = hovered_dof.filter(|&d| d < doc.pose.len()) {
         return vec![d];
     }
     match selection.filter(|&b| b < doc.skeleton.len()) {
-        Some(b) => bone_dofs(&doc.skeleton, &[b]),
+        Some(b) => {
+            let mut dofs = bone_dofs(&doc.skeleton, &[b]);
+            dofs.extend(changed.iter().copied().filter(|&d| d < doc.pose.len()));
+            dofs.sort_unstable();
+            dofs.dedup();
+            dofs
+        }
         None => (0..doc.pose.len()).collect(),
     }
+}
+
+/// What a key of `dofs` at the document's time keyed, for the status line: `"Keyed 14
+/// coordinates on 5 bones at frame 12"`.
+pub fn keyed_summary(doc: &Document, dofs: &[usize]) -> String {
+    let info = doc.skeleton.layout().dofs();
+    let mut bones: Vec<usize> = dofs
+        .iter()
+        .filter_map(|&d| info.get(d).map(|i| i.bone))
+        .collect();
+    bones.dedup();
+    bones.sort_unstable();
+    bones.dedup();
+    let frame_rate = doc
+        .clip
+        .as_ref()
+        .map_or(crate::model::animation::DEFAULT_FRAME_RATE, |c| {
+            c.frame_rate
+        });
+    let frame = (doc.time * frame_rate).round() as i64;
+    let plural = |n: usize, word: &str| format!("{n} {word}{}", if n == 1 { "" } else { "s" });
+    format!(
+        "Keyed {} on {} at frame {frame}",
+        plural(dofs.len(), "coordinate"),
+        plural(bones.len(), "bone")
+    )
 }
 
 /// Asks for the current time to become `time` (clamped to the clip's range when there is one):
@@ -125,13 +160,15 @@ fn key_command(doc: &Document, dofs: Vec<usize>, mode: KeyMode) -> EditCommand {
 }
 
 impl TimelineState {
-    /// Runs one of the timeline's commands ([`Command::is_timeline`]) on `doc` at ui time `now`;
-    /// returns the edits it asks for.
+    /// Runs one of the timeline's commands ([`Command::is_timeline`]) on `doc` at ui time `now`
+    /// (`changed`: the coordinates changed since their last key, which I keys too); returns the
+    /// edits it asks for.
     pub fn run(
         &mut self,
         command: &Command,
         doc: &Document,
         selection: Option<usize>,
+        changed: &[usize],
         now: f64,
     ) -> Vec<EditCommand> {
         let mut out = Vec::new();
@@ -158,14 +195,14 @@ impl TimelineState {
             Command::GoToEnd => Some(clip.map_or(0.0, |c| c.duration)),
             Command::SetTime(t) => Some(*t),
             Command::InsertKey => {
-                let dofs = keyed_dofs(doc, selection, self.hovered_dof);
+                let dofs = keyed_dofs(doc, selection, self.hovered_dof, changed);
                 out.push(key_command(doc, dofs, self.key_mode));
                 None
             }
             Command::DeleteKey => {
                 out.push(EditCommand::Animation(AnimationEdit::DeleteKeysAt {
                     time: doc.time,
-                    dofs: keyed_dofs(doc, selection, self.hovered_dof),
+                    dofs: keyed_dofs(doc, selection, self.hovered_dof, &[]),
                 }));
                 None
             }
@@ -411,7 +448,7 @@ fn keying(
     let what = if state.hovered_dof.is_some() {
         "the hovered coordinate"
     } else if selection.is_some() {
-        "the selected bone"
+        "the selected bone and every coordinate changed since its last key"
     } else {
         "all bones"
     };

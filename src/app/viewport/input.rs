@@ -196,8 +196,38 @@ fn start_drag(
         state.options.ik.lock_root,
         &mut state.chain,
     );
+    if state.chain.is_empty() {
+        out.push(Command::Status(cannot_drag_reason(
+            &doc.skeleton,
+            drag.bone,
+            drag.point,
+            state.options.ik.lock_root,
+        )));
+    }
     state.drag = Some(Drag::Ik(drag));
     state.readout = None;
+}
+
+/// Why an IK drag of `bone` (at `point`) has no joint to move: the root is locked, or no joint
+/// above the bone can move that point.
+pub(super) fn cannot_drag_reason(
+    skeleton: &crate::model::skeleton::Skeleton,
+    bone: usize,
+    point: glam::Vec3,
+    lock_root: bool,
+) -> String {
+    let name = &skeleton.bones()[bone].name;
+    let mut unlocked = Vec::new();
+    let with_root = lock_root
+        && super::ik_drag::chain_bones(skeleton, bone, point, 0, false, &mut unlocked) > 0;
+    if with_root {
+        format!(
+            "Cannot drag {name}: only the root can move it and the root is locked (turn off \
+             Lock root in the IK panel, or move it with its gizmo)"
+        )
+    } else {
+        format!("Cannot drag {name}: no joint above it can move it")
+    }
 }
 
 /// Updates the drag in progress for the cursor at `cursor` and emits the new pose.
