@@ -43,6 +43,9 @@ unsafe impl GlobalAlloc for Counting {
 #[global_allocator]
 static GLOBAL: Counting = Counting;
 
+/// Tests here run one at a time: the count is process-wide.
+static SERIAL: std::sync::Mutex<()> = std::sync::Mutex::new(());
+
 /// Allocations made while running `f`.
 fn allocations(f: impl FnOnce()) -> usize {
     ALLOCATIONS.store(0, Ordering::SeqCst);
@@ -54,6 +57,9 @@ fn allocations(f: impl FnOnce()) -> usize {
 
 #[test]
 fn warm_solves_do_not_allocate() {
+    let _serial = SERIAL
+        .lock()
+        .unwrap_or_else(std::sync::PoisonError::into_inner);
     let rig = rigs::humanoid();
     let names = ["hand_l", "hand_r", "foot_r"];
     let [hand_l, hand_r, foot_r] = names.map(|n| rig.bone_index(n).unwrap());
@@ -93,4 +99,48 @@ fn warm_solves_do_not_allocate() {
         assert_eq!(count, 0, "{solver:?}: {count} allocations in a warm solve");
         assert!(ik.report().iterations > 0, "{solver:?} did some work");
     }
+}
+
+#[test]
+fn a_slider_drag_holding_pinned_feet_does_not_allocate_after_its_first_frames() {
+    let _serial = SERIAL
+        .lock()
+        .unwrap_or_else(std::sync::PoisonError::into_inner);
+    use ossa::model::document::Document;
+    use ossa::model::edit::{EditCommand, Editor};
+    let rig = rigs::humanoid();
+    let ty = rig.layout().index("hip.ty").unwrap();
+    let mut doc = Document::new("h", rig);
+    let feet = ["foot_l", "foot_r"].map(|n| doc.skeleton.bone_index(n).unwrap());
+    doc.pins.extend(feet);
+    let start = doc.pose[ty];
+    let mut editor = Editor::new(doc, None);
+    editor.set_hold_pins(true);
+    editor.begin_gesture("Drag hip.ty");
+    let mut frame = |i: usize| {
+        let value = start - 0.005 * i as f64;
+        editor
+            .apply(EditCommand::SetCoordinate {
+                dof: ty,
+                value,
+                clamp: true,
+            })
+            .unwrap();
+    };
+    for i in 1..=3 {
+        frame(i);
+    }
+    let counted = allocations(|| {
+        for i in 4..=40 {
+            frame(i);
+        }
+    });
+    assert_eq!(
+        counted, 0,
+        "37 drag frames with the pins held allocated {counted} times"
+    );
+    editor.end_gesture();
+    let report = editor.pin_hold_report().cloned().unwrap_or_default();
+    assert_eq!(report.pins, 2);
+    assert!(report.residual < 1e-3, "{report:?}");
 }

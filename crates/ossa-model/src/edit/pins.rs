@@ -21,6 +21,10 @@ use crate::ik::{Effector, IkSettings, IkSolver, Solver, push_chain};
 /// Distance (meters) under which a pin counts as held and no solve runs.
 const HELD: f64 = 1e-5;
 
+/// Distance (meters) a pin that cannot be held must be off before it is reported stuck (an IK
+/// drag that moved the pin's chain holds it itself, within its tolerance).
+const STUCK: f64 = 5e-4;
+
 /// What the last hold did.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct PinHoldReport {
@@ -151,7 +155,7 @@ impl PinHold {
         );
         for (i, &a) in self.anchors.iter().enumerate() {
             if self.lengths[i] == 0 {
-                if off(&self.world, a) > HELD {
+                if off(&self.world, a) > STUCK {
                     self.report.stuck.push(a.0);
                 }
                 continue;

@@ -478,3 +478,25 @@ fn a_pin_below_an_edited_joint_is_reported_stuck() {
     e.set_hold_pins(false);
     assert!(e.pin_hold_report().is_none());
 }
+
+#[test]
+fn a_gizmo_or_pasted_pose_of_the_hip_alone_keeps_pinned_feet() {
+    let mut e = pinned_feet();
+    let feet = [bone_origin(&e, "foot_l"), bone_origin(&e, "foot_r")];
+    let (ty, tx) = (dof(&e, "hip.ty"), dof(&e, "hip.tx"));
+    let mut pose = e.document().pose.clone();
+    pose[ty] -= 0.15;
+    pose[tx] += 0.05;
+    let wanted = pose.clone();
+    e.apply(EditCommand::SetPose {
+        pose,
+        label: "Gizmo".into(),
+    })
+    .ok();
+    let doc = e.document();
+    assert_eq!((doc.pose[ty], doc.pose[tx]), (wanted[ty], wanted[tx]));
+    for (foot, before) in ["foot_l", "foot_r"].into_iter().zip(feet) {
+        let moved = bone_origin(&e, foot).distance(before);
+        assert!(moved < 1e-3, "{foot} moved {moved} m");
+    }
+}
