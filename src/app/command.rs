@@ -263,7 +263,8 @@ impl Command {
             Command::GoToStart => "Go to the start",
             Command::GoToEnd => "Go to the end",
             Command::InsertKey => {
-                "Insert a key: the slider under the pointer, else the selected bone (all bones when none)"
+                "Insert a key: the slider under the pointer, else the selected bone and every coordinate \
+                 changed since its last key (all bones when none is selected)"
             }
             Command::DeleteKey => {
                 "Delete the key at the current time: the slider under the pointer, else the selected bone"
