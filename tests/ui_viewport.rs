@@ -589,3 +589,50 @@ fn dragging_the_root_with_the_root_locked_says_why_nothing_moves() {
         "{status}"
     );
 }
+
+#[test]
+fn pinned_feet_hold_while_the_hip_gizmo_arrow_pulls_the_hip_down() {
+    let mut h = started();
+    let (hip, foot_l, foot_r) = (
+        bone(h.state(), "hip"),
+        bone(h.state(), "foot_l"),
+        bone(h.state(), "foot_r"),
+    );
+    for foot in [foot_l, foot_r] {
+        h.state_mut()
+            .queue(Command::Edit(EditCommand::TogglePin { bone: foot }));
+    }
+    h.state_mut().queue(Command::Select(Some(hip)));
+    h.run();
+    h.run();
+    let feet = [foot_l, foot_r].map(|f| Vec3::from(h.state().world_from_bone()[f].translation));
+    let gizmo = h
+        .state()
+        .viewport()
+        .gizmo()
+        .cloned()
+        .expect("the selected root has a gizmo");
+    assert_eq!(gizmo.arrow_count, 3);
+    let up = gizmo.arrows[1];
+    assert!(up.y > 0.99, "the second arrow is world Y: {up}");
+    let grab = screen_of(h.state(), gizmo.center + up * gizmo.radius * 1.6);
+    let down = screen_of(h.state(), gizmo.center - up * 0.2) - screen_of(h.state(), gizmo.center);
+    drag(&mut h, grab, grab + down, 10);
+
+    let app = h.state();
+    let doc = app.editor().document();
+    let world = app.world_from_bone();
+    let hip_y = world[hip].translation.y;
+    assert!(
+        (hip_y - 0.75).abs() < 0.04,
+        "the arrow pulled the hip down about 20 cm: {hip_y}"
+    );
+    for (f, before) in [foot_l, foot_r].into_iter().zip(feet) {
+        let moved = Vec3::from(world[f].translation).distance(before);
+        assert!(moved < 1e-3, "pinned foot {f} moved {moved} m");
+    }
+    for knee in ["knee_l.angle", "knee_r.angle"] {
+        let angle = doc.pose[ui_support::dof(app, knee)];
+        assert!(angle > 0.3, "{knee} bends into a crouch: {angle}");
+    }
+}
