@@ -601,3 +601,127 @@ fn dragging_a_gizmo_ring_shows_the_coordinate_and_its_angle() {
     h.run();
     assert_eq!(h.state().viewport().readout(), None, "gone after the drag");
 }
+
+#[test]
+fn keying_after_an_ik_drag_keys_every_coordinate_the_drag_moved() {
+    let mut h = started();
+    // Key the rest pose of every bone at frame 0, then pose at frame 12.
+    h.key_press(egui::Key::I);
+    h.run();
+    let frame_rate = ossa::model::animation::DEFAULT_FRAME_RATE;
+    h.state_mut().queue(Command::SetTime(12.0 / frame_rate));
+    let hand = bone(h.state(), "hand_r");
+    h.run();
+    let (head, tail) = segment(h.state(), hand);
+    let grab = screen_of(h.state(), head.lerp(tail, 0.7));
+    drag(&mut h, grab, grab + egui::vec2(40.0, -90.0), 12);
+    assert_eq!(
+        h.state().selection(),
+        Some(hand),
+        "the drag selected the hand"
+    );
+    let posed = h.state().editor().document().pose.clone();
+    let doc = h.state().editor().document();
+    let rest = doc.skeleton.rest_pose();
+    let mut moved: Vec<usize> = (0..posed.len())
+        .filter(|&d| (posed[d] - rest[d]).abs() > 1e-6)
+        .map(|d| doc.skeleton.layout().dofs()[d].bone)
+        .filter(|&b| b != hand)
+        .collect();
+    moved.dedup();
+    assert!(
+        moved.len() >= 2,
+        "the drag moved the arm above the hand: {moved:?}"
+    );
+    h.key_press(egui::Key::I);
+    h.run();
+    let status = h.state().status().unwrap_or_default().to_string();
+    assert!(
+        status.starts_with("Keyed ") && status.ends_with("at frame 12"),
+        "{status}"
+    );
+    assert!(
+        !status.contains(" on 1 bone "),
+        "more than the hand: {status}"
+    );
+    h.key_press(egui::Key::ArrowLeft);
+    h.run();
+    let time = h.state().editor().document().time;
+    assert!(
+        (time - 11.0 / frame_rate).abs() < 1e-9,
+        "stepped back without unkeyed changes to ask about: {time}"
+    );
+    h.key_press(egui::Key::ArrowRight);
+    h.run();
+    let doc = h.state().editor().document();
+    assert!((doc.time - 12.0 / frame_rate).abs() < 1e-9);
+    for (d, (a, b)) in doc.pose.iter().zip(&posed).enumerate() {
+        assert!(
+            (a - b).abs() < 1e-6,
+            "{} lost: {a} vs {b}",
+            doc.skeleton.layout().dofs()[d].name
+        );
+    }
+}
+
+#[test]
+fn dragging_the_root_with_the_root_locked_says_why_nothing_moves() {
+    let mut h = started();
+    assert!(h.state().viewport().options.ik.lock_root);
+    let hip = bone(h.state(), "hip");
+    let (head, tail) = segment(h.state(), hip);
+    let grab = screen_of(h.state(), head.lerp(tail, 0.6));
+    drag(&mut h, grab, grab + egui::vec2(30.0, 40.0), 6);
+    let status = h.state().status().unwrap_or_default().to_string();
+    assert!(
+        status.contains("hip") && status.contains("root is locked"),
+        "{status}"
+    );
+}
+
+#[test]
+fn pinned_feet_hold_while_the_hip_gizmo_arrow_pulls_the_hip_down() {
+    let mut h = started();
+    let (hip, foot_l, foot_r) = (
+        bone(h.state(), "hip"),
+        bone(h.state(), "foot_l"),
+        bone(h.state(), "foot_r"),
+    );
+    for foot in [foot_l, foot_r] {
+        h.state_mut()
+            .queue(Command::Edit(EditCommand::TogglePin { bone: foot }));
+    }
+    h.state_mut().queue(Command::Select(Some(hip)));
+    h.run();
+    h.run();
+    let feet = [foot_l, foot_r].map(|f| Vec3::from(h.state().world_from_bone()[f].translation));
+    let gizmo = h
+        .state()
+        .viewport()
+        .gizmo()
+        .cloned()
+        .expect("the selected root has a gizmo");
+    assert_eq!(gizmo.arrow_count, 3);
+    let up = gizmo.arrows[1];
+    assert!(up.y > 0.99, "the second arrow is world Y: {up}");
+    let grab = screen_of(h.state(), gizmo.center + up * gizmo.radius * 1.6);
+    let down = screen_of(h.state(), gizmo.center - up * 0.2) - screen_of(h.state(), gizmo.center);
+    drag(&mut h, grab, grab + down, 10);
+
+    let app = h.state();
+    let doc = app.editor().document();
+    let world = app.world_from_bone();
+    let hip_y = world[hip].translation.y;
+    assert!(
+        (hip_y - 0.75).abs() < 0.04,
+        "the arrow pulled the hip down about 20 cm: {hip_y}"
+    );
+    for (f, before) in [foot_l, foot_r].into_iter().zip(feet) {
+        let moved = Vec3::from(world[f].translation).distance(before);
+        assert!(moved < 1e-3, "pinned foot {f} moved {moved} m");
+    }
+    for knee in ["knee_l.angle", "knee_r.angle"] {
+        let angle = doc.pose[ui_support::dof(app, knee)];
+        assert!(angle > 0.3, "{knee} bends into a crouch: {angle}");
+    }
+}

@@ -146,6 +146,8 @@ pub enum Command {
     // ---- Messages ----------------------------------------------------------------------------
     /// Show a message to the user.
     Notify(Level, String),
+    /// Show a message in the status line (what the last key or drag did, or why it could not).
+    Status(String),
 }
 
 /// What decides whether a command can run now (see [`Command::is_enabled`]).
@@ -215,6 +217,7 @@ impl Command {
             Command::InsertKey => "Key",
             Command::DeleteKey => "Unkey",
             Command::Notify(..) => "Notify",
+            Command::Status(_) => "Status",
         }
     }
 
@@ -260,7 +263,8 @@ impl Command {
             Command::GoToStart => "Go to the start",
             Command::GoToEnd => "Go to the end",
             Command::InsertKey => {
-                "Insert a key: the slider under the pointer, else the selected bone (all bones when none)"
+                "Insert a key: the slider under the pointer, else the selected bone and every coordinate \
+                 changed since its last key (all bones when none is selected)"
             }
             Command::DeleteKey => {
                 "Delete the key at the current time: the slider under the pointer, else the selected bone"
