@@ -381,7 +381,10 @@ fn the_gpu_viewport_renders_the_selected_bone_and_a_skinned_body() {
         !h.state().editor().document().meshes.is_empty(),
         "builtin:humanoid has a body"
     );
-    h.state_mut().viewport_mut().options.xray = true;
+    assert!(
+        h.state().viewport().options.in_front,
+        "bones are drawn in front of the body by default"
+    );
     let thigh = bone(h.state(), "thigh_l");
     let (a, b) = segment(h.state(), thigh);
     let at = screen_of(h.state(), a.lerp(b, 0.5));
@@ -398,6 +401,15 @@ fn the_gpu_viewport_renders_the_selected_bone_and_a_skinned_body() {
     assert!(
         pixel[2] > pixel[0] + 40,
         "the selected bone is drawn light blue over the body: {pixel:?}"
+    );
+    // Turned off, the body hides the bone.
+    h.state_mut().viewport_mut().options.in_front = false;
+    h.run();
+    let hidden = h.render().expect("render");
+    let pixel = hidden.get_pixel(at.x as u32, at.y as u32).0;
+    assert!(
+        pixel[2] <= pixel[0] + 40,
+        "without in front the body covers the bone: {pixel:?}"
     );
     let timings = h.state().viewport().timings();
     assert!(timings.frames > 0 && timings.fill_ms.is_finite());
@@ -511,6 +523,207 @@ fn measure_viewport_frame_times() {
         per_frame[per_frame.len() / 2],
         whole_frame[whole_frame.len() / 2]
     );
+}
+
+#[test]
+fn the_lbs_and_dqs_copies_sit_side_by_side_in_any_view_and_are_labelled() {
+    use ossa::app::camera::StandardView;
+    let Some(mut h) = gpu_harness("builtin:humanoid") else {
+        return;
+    };
+    h.state_mut().viewport_mut().options.compare = true;
+    for view in [StandardView::Right, StandardView::Front, StandardView::Left] {
+        h.state_mut().viewport_mut().set_view(view);
+        h.run_steps(3);
+        let camera = *h.state().viewport().camera();
+        let [lbs, dqs] = h
+            .state()
+            .viewport()
+            .compare_anchors()
+            .expect("both copies are labelled");
+        let apart = dqs - lbs;
+        assert!(
+            apart.dot(camera.right()) > 0.3,
+            "{view:?}: DQS is {apart} from LBS, the view's right is {}",
+            camera.right()
+        );
+        assert!(
+            apart.dot(camera.forward()).abs() < 1e-4,
+            "{view:?}: not in depth"
+        );
+        let (a, b) = (screen_of(h.state(), lbs), screen_of(h.state(), dqs));
+        assert!(b.x - a.x > 80.0, "{view:?}: labels at {a} and {b}");
+        assert!((b.y - a.y).abs() < 1.0);
+        // The DQS copy's bounds reach past the LBS copy's along the view's right.
+        let (lo, hi) = h.state().viewport().mesh_bounds().expect("meshes drawn");
+        let span = (hi - lo).abs().dot(camera.right().abs());
+        assert!(span > 2.0 * apart.length() * 0.8, "{view:?}: span {span}");
+    }
+}
+
+#[test]
+fn dragging_a_gizmo_ring_shows_the_coordinate_and_its_angle() {
+    let mut h = started();
+    let elbow = bone(h.state(), "elbow_l");
+    let angle = ui_support::dof(h.state(), "elbow_l.angle");
+    h.state_mut().queue(Command::Select(Some(elbow)));
+    h.run();
+    h.run();
+    let gizmo = h.state().viewport().gizmo().cloned().expect("hinge gizmo");
+    let camera = *h.state().viewport().camera();
+    assert_eq!(h.state().viewport().readout(), None, "nothing while idle");
+    let axis = gizmo.rings[0];
+    let side = axis.cross(camera.forward()).normalize();
+    let grab_world = gizmo.center + gizmo.radius * side;
+    let grab = screen_of(h.state(), grab_world);
+    let tip = screen_of(
+        h.state(),
+        grab_world + axis.cross(side) * gizmo.radius * 0.05,
+    );
+    let dir = (tip - grab).normalized();
+    h.hover_at(grab);
+    h.step();
+    button(&h, grab, true);
+    h.step();
+    for i in 1..=6 {
+        h.hover_at(grab + dir * (8.0 * i as f32));
+        h.step();
+    }
+    h.step();
+    let value = h.state().editor().document().pose[angle].to_degrees();
+    assert!(value.abs() > 5.0, "the ring turned the elbow: {value}");
+    assert_eq!(
+        h.state().viewport().readout(),
+        Some(format!("elbow_l.angle {value:.1}°").as_str())
+    );
+    button(&h, grab + dir * 48.0, false);
+    h.step();
+    h.run();
+    assert_eq!(h.state().viewport().readout(), None, "gone after the drag");
+}
+
+#[test]
+fn keying_after_an_ik_drag_keys_every_coordinate_the_drag_moved() {
+    let mut h = started();
+    // Key the rest pose of every bone at frame 0, then pose at frame 12.
+    h.key_press(egui::Key::I);
+    h.run();
+    let frame_rate = ossa::model::animation::DEFAULT_FRAME_RATE;
+    h.state_mut().queue(Command::SetTime(12.0 / frame_rate));
+    let hand = bone(h.state(), "hand_r");
+    h.run();
+    let (head, tail) = segment(h.state(), hand);
+    let grab = screen_of(h.state(), head.lerp(tail, 0.7));
+    drag(&mut h, grab, grab + egui::vec2(40.0, -90.0), 12);
+    assert_eq!(
+        h.state().selection(),
+        Some(hand),
+        "the drag selected the hand"
+    );
+    let posed = h.state().editor().document().pose.clone();
+    let doc = h.state().editor().document();
+    let rest = doc.skeleton.rest_pose();
+    let mut moved: Vec<usize> = (0..posed.len())
+        .filter(|&d| (posed[d] - rest[d]).abs() > 1e-6)
+        .map(|d| doc.skeleton.layout().dofs()[d].bone)
+        .filter(|&b| b != hand)
+        .collect();
+    moved.dedup();
+    assert!(
+        moved.len() >= 2,
+        "the drag moved the arm above the hand: {moved:?}"
+    );
+    h.key_press(egui::Key::I);
+    h.run();
+    let status = h.state().status().unwrap_or_default().to_string();
+    assert!(
+        status.starts_with("Keyed ") && status.ends_with("at frame 12"),
+        "{status}"
+    );
+    assert!(
+        !status.contains(" on 1 bone "),
+        "more than the hand: {status}"
+    );
+    h.key_press(egui::Key::ArrowLeft);
+    h.run();
+    let time = h.state().editor().document().time;
+    assert!(
+        (time - 11.0 / frame_rate).abs() < 1e-9,
+        "stepped back without unkeyed changes to ask about: {time}"
+    );
+    h.key_press(egui::Key::ArrowRight);
+    h.run();
+    let doc = h.state().editor().document();
+    assert!((doc.time - 12.0 / frame_rate).abs() < 1e-9);
+    for (d, (a, b)) in doc.pose.iter().zip(&posed).enumerate() {
+        assert!(
+            (a - b).abs() < 1e-6,
+            "{} lost: {a} vs {b}",
+            doc.skeleton.layout().dofs()[d].name
+        );
+    }
+}
+
+#[test]
+fn dragging_the_root_with_the_root_locked_says_why_nothing_moves() {
+    let mut h = started();
+    assert!(h.state().viewport().options.ik.lock_root);
+    let hip = bone(h.state(), "hip");
+    let (head, tail) = segment(h.state(), hip);
+    let grab = screen_of(h.state(), head.lerp(tail, 0.6));
+    drag(&mut h, grab, grab + egui::vec2(30.0, 40.0), 6);
+    let status = h.state().status().unwrap_or_default().to_string();
+    assert!(
+        status.contains("hip") && status.contains("root is locked"),
+        "{status}"
+    );
+}
+
+#[test]
+fn pinned_feet_hold_while_the_hip_gizmo_arrow_pulls_the_hip_down() {
+    let mut h = started();
+    let (hip, foot_l, foot_r) = (
+        bone(h.state(), "hip"),
+        bone(h.state(), "foot_l"),
+        bone(h.state(), "foot_r"),
+    );
+    for foot in [foot_l, foot_r] {
+        h.state_mut()
+            .queue(Command::Edit(EditCommand::TogglePin { bone: foot }));
+    }
+    h.state_mut().queue(Command::Select(Some(hip)));
+    h.run();
+    h.run();
+    let feet = [foot_l, foot_r].map(|f| Vec3::from(h.state().world_from_bone()[f].translation));
+    let gizmo = h
+        .state()
+        .viewport()
+        .gizmo()
+        .cloned()
+        .expect("the selected root has a gizmo");
+    assert_eq!(gizmo.arrow_count, 3);
+    let up = gizmo.arrows[1];
+    assert!(up.y > 0.99, "the second arrow is world Y: {up}");
+    let grab = screen_of(h.state(), gizmo.center + up * gizmo.radius * 1.6);
+    let down = screen_of(h.state(), gizmo.center - up * 0.2) - screen_of(h.state(), gizmo.center);
+    drag(&mut h, grab, grab + down, 10);
+
+    let app = h.state();
+    let doc = app.editor().document();
+    let world = app.world_from_bone();
+    let hip_y = world[hip].translation.y;
+    assert!(
+        (hip_y - 0.75).abs() < 0.04,
+        "the arrow pulled the hip down about 20 cm: {hip_y}"
+    );
+    for (f, before) in [foot_l, foot_r].into_iter().zip(feet) {
+        let moved = Vec3::from(world[f].translation).distance(before);
+        assert!(moved < 1e-3, "pinned foot {f} moved {moved} m");
+    }
+    for knee in ["knee_l.angle", "knee_r.angle"] {
+        let angle = doc.pose[ui_support::dof(app, knee)];
+        assert!(angle > 0.3, "{knee} bends into a crouch: {angle}");
+    }
 }
 
 /// The coordinates of `bones` in the editor's pose.

@@ -19,7 +19,7 @@ use super::workspace::Workspace;
 pub(super) fn view_context<'a>(
     workspace: &'a Workspace,
     prefs: &'a Preferences,
-    session: &Session,
+    session: &'a Session,
     render_state: Option<&'a eframe::egui_wgpu::RenderState>,
 ) -> ViewContext<'a> {
     ViewContext {
@@ -28,6 +28,7 @@ pub(super) fn view_context<'a>(
         rig_size: workspace.rig_size(),
         frame_ms: session.frame_timer.ms(),
         scroll_to_selection: session.scroll_to_selection,
+        status: session.status.as_deref(),
         render_state,
         ..ViewContext::new(workspace.editor(), prefs, workspace.world_from_bone())
     }
@@ -50,7 +51,9 @@ impl OssaApp {
             timeline: self.prefs.show_timeline,
         };
         // Last frame's hovered coordinate row (rows report it while drawn, below).
-        self.panels.animation.timeline.hovered_dof = self.session.hovered_dof.take();
+        let hovered_dof = self.session.hovered_dof.take();
+        self.panels.animation.timeline.hovered_dof = hovered_dof;
+        self.panels.viewport.hovered_dof = hovered_dof;
         let render_state = frame.and_then(eframe::Frame::wgpu_render_state);
         let coordinates_drawn = self.draw_panels(ui, render_state, &mut shown);
         self.prefs.show_bone_tree = shown.bone_tree;

@@ -167,6 +167,8 @@ impl Gizmo {
         viewport: ViewportRect,
         cursor: Vec2,
     ) -> Option<(Handle, Vec3)> {
+        // The nearest handle on screen wins; within TIE_PX the front half of a ring is preferred.
+        const TIE_PX: f32 = 0.5;
         let mut best: Option<(f32, Handle, Vec3)> = None;
         let mut consider = |cost: f32, handle: Handle, point: Vec3| {
             if cost <= HANDLE_TOLERANCE_PX && best.is_none_or(|(c, _, _)| cost < c) {
@@ -181,7 +183,7 @@ impl Gizmo {
                 // Prefer the front half of a ring where rings cross.
                 let behind =
                     (p - camera.eye()).dot(camera.forward()) > center_depth + 1e-4 * self.radius;
-                consider(d + if behind { 3.0 } else { 0.0 }, Handle::Ring(i), p);
+                consider(d + if behind { TIE_PX } else { 0.0 }, Handle::Ring(i), p);
             }
         }
         if self.free_rotation
@@ -511,7 +513,9 @@ mod tests {
     #[test]
     fn a_ring_drag_turns_the_joint_about_that_ring_axis() {
         let (skeleton, q, world, camera, vp) = setup();
-        let shoulder = skeleton.bone_index("shoulder_l").unwrap_or(0);
+        let shoulder = skeleton
+            .bone_index("shoulder_l")
+            .expect("the rig has shoulder_l");
         let g =
             layout(&skeleton, &world, &q, shoulder, &camera, vp).expect("ball joint has a gizmo");
         assert_eq!((g.ring_count, g.arrow_count, g.free_rotation), (3, 0, true));
@@ -598,7 +602,7 @@ mod tests {
     #[test]
     fn a_hinge_has_one_ring_and_respects_its_range() {
         let (skeleton, q, world, camera, vp) = setup();
-        let knee = skeleton.bone_index("knee_l").unwrap_or(0);
+        let knee = skeleton.bone_index("knee_l").expect("the rig has knee_l");
         let g = layout(&skeleton, &world, &q, knee, &camera, vp).expect("hinge gizmo");
         assert_eq!((g.ring_count, g.free_rotation), (1, false));
         let axis = g.rings[0];
@@ -623,5 +627,44 @@ mod tests {
                 "{coords:?}"
             );
         }
+    }
+
+    #[test]
+    fn where_rings_overlap_the_nearest_on_screen_is_grabbed() {
+        let (skeleton, q, world, camera, vp) = setup();
+        let shoulder = skeleton.bone_index("shoulder_l").unwrap_or(0);
+        let g = layout(&skeleton, &world, &q, shoulder, &camera, vp).expect("ball gizmo");
+        let center = camera.world_to_screen(g.center, vp).unwrap_or(Vec2::ZERO);
+        let r = RING_RADIUS_PX * VIEW_RING_SCALE + HANDLE_TOLERANCE_PX;
+        let mut checked = 0;
+        for i in 0..=80 {
+            for j in 0..=80 {
+                let cursor = center + Vec2::new(i as f32, j as f32) / 40.0 * r - Vec2::splat(r);
+                let mut distances: Vec<(f32, Handle)> = (0..g.ring_count)
+                    .filter_map(|k| {
+                        let (d, _) = g.ring_distance(&camera, vp, g.rings[k], g.radius, cursor)?;
+                        Some((d, Handle::Ring(k)))
+                    })
+                    .collect();
+                if let Some((d, _)) = g.ring_distance(
+                    &camera,
+                    vp,
+                    camera.back(),
+                    g.radius * VIEW_RING_SCALE,
+                    cursor,
+                ) {
+                    distances.push((d, Handle::ViewRing));
+                }
+                distances.sort_by(|a, b| a.0.total_cmp(&b.0));
+                let (nearest, handle) = distances[0];
+                if nearest > HANDLE_TOLERANCE_PX - 0.6 || distances[1].0 - nearest < 0.6 {
+                    continue;
+                }
+                checked += 1;
+                let picked = g.hit(&camera, vp, cursor).map(|(h, _)| h);
+                assert_eq!(picked, Some(handle), "at {cursor}: distances {distances:?}");
+            }
+        }
+        assert!(checked > 300, "{checked} cursor positions near the rings");
     }
 }
