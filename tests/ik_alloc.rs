@@ -43,8 +43,6 @@ unsafe impl GlobalAlloc for Counting {
 #[global_allocator]
 static GLOBAL: Counting = Counting;
 
-/// Tests here run one at a time: the count is process-wide.
-static SERIAL: std::sync::Mutex<()> = std::sync::Mutex::new(());
 
 /// Allocations made while running `f`.
 fn allocations(f: impl FnOnce()) -> usize {
@@ -55,11 +53,15 @@ fn allocations(f: impl FnOnce()) -> usize {
     ALLOCATIONS.load(Ordering::SeqCst)
 }
 
+/// One test runs both measurements in turn: the count is process-wide, and with two tests the
+/// harness's main thread reports the first one's result (allocating) while the second counts.
 #[test]
+fn warm_paths_do_not_allocate() {
+    warm_solves_do_not_allocate();
+    a_slider_drag_holding_pinned_feet_does_not_allocate_after_its_first_frames();
+}
+
 fn warm_solves_do_not_allocate() {
-    let _serial = SERIAL
-        .lock()
-        .unwrap_or_else(std::sync::PoisonError::into_inner);
     let rig = rigs::humanoid();
     let names = ["hand_l", "hand_r", "foot_r"];
     let [hand_l, hand_r, foot_r] = names.map(|n| rig.bone_index(n).unwrap());
@@ -101,11 +103,7 @@ fn warm_solves_do_not_allocate() {
     }
 }
 
-#[test]
 fn a_slider_drag_holding_pinned_feet_does_not_allocate_after_its_first_frames() {
-    let _serial = SERIAL
-        .lock()
-        .unwrap_or_else(std::sync::PoisonError::into_inner);
     use ossa::model::document::Document;
     use ossa::model::edit::{EditCommand, Editor};
     let rig = rigs::humanoid();
