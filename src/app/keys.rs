@@ -6,6 +6,15 @@
 //! text field has the keyboard focus only shortcuts marked `while_typing` fire; while a modal
 //! question is open the editor's own shortcuts are swallowed (F1 still works).
 //!
+//! Keys go to the focused field only. egui hands a frame its events as one batch, so a click on
+//! a numeric field and the digits typed right after it can arrive together, before the click has
+//! given the field the focus: the reader would take `3` for Numpad 3 (Right view) and the field
+//! would never see it. So keyboard events that follow a pointer button event in the same frame
+//! are postponed to the next frame, when the click's focus change has taken effect. A field that
+//! had the focus when the last frame ended still counts as typing (egui drops the focus on
+//! Escape before the frame starts), and Escape is then left to the field, which cancels its edit
+//! instead of the editor deselecting; with a menu open, Escape closes the menu only.
+//!
 //! One exception keeps a panel-local meaning: **Home** over the curve editor's plot frames the
 //! curves, not the viewport. The curve editor reads that key itself (inside
 //! `src/app/panels/curve_editor/`), so the reader leaves a recognised Home press in the input while the
@@ -22,6 +31,28 @@ use super::shortcuts::{SHORTCUTS, Section, Shortcut};
 pub struct KeyReader {
     /// Shortcuts left in the input for a hovered panel to take, from the start of the frame.
     deferred: Vec<&'static Shortcut>,
+    /// Keyboard events that came after a click last frame, replayed at the start of this one.
+    postponed: Vec<egui::Event>,
+    /// Whether a widget had the keyboard focus when the last frame ended.
+    focused_last_frame: bool,
+}
+
+/// Whether `event` is a pointer button press or release (a click that may move the focus).
+fn is_pointer_button(event: &egui::Event) -> bool {
+    matches!(event, egui::Event::PointerButton { .. })
+}
+
+/// Whether `event` is keyboard input (keys, text, IME, clipboard).
+fn is_keyboard(event: &egui::Event) -> bool {
+    matches!(
+        event,
+        egui::Event::Key { .. }
+            | egui::Event::Text(_)
+            | egui::Event::Ime(_)
+            | egui::Event::Paste(_)
+            | egui::Event::Copy
+            | egui::Event::Cut
+    )
 }
 
 /// Whether a hovered panel may take `command`'s key before the viewport gets it.
@@ -54,7 +85,9 @@ impl KeyReader {
     /// Takes this frame's shortcut key presses out of the input and returns their commands in
     /// order. With `modal_open`, the editor's own shortcuts except F1 are dropped.
     pub fn take(&mut self, ctx: &egui::Context, modal_open: bool) -> Vec<Command> {
-        let typing = ctx.egui_wants_keyboard_input();
+        self.postpone_keys_after_clicks(ctx);
+        let typing = ctx.egui_wants_keyboard_input() || self.focused_last_frame;
+        let menu_open = egui::Popup::is_any_open(ctx);
         let mut commands = Vec::new();
         self.deferred.clear();
         ctx.input_mut(|input| {
@@ -62,6 +95,10 @@ impl KeyReader {
                 let Some(shortcut) = shortcut_of(event, typing) else {
                     return true;
                 };
+                if shortcut.command == Command::Deselect && (typing || menu_open) {
+                    // The focused field cancels its edit, the open menu closes.
+                    return true;
+                }
                 if panel_may_claim(&shortcut.command) {
                     self.deferred.push(shortcut);
                     return true;
@@ -78,9 +115,37 @@ impl KeyReader {
         commands
     }
 
+    /// Replays last frame's postponed keyboard events before this frame's, and postpones this
+    /// frame's keyboard events that follow a pointer button event.
+    fn postpone_keys_after_clicks(&mut self, ctx: &egui::Context) {
+        let postponed = &mut self.postponed;
+        ctx.input_mut(|input| {
+            if !postponed.is_empty() {
+                input.events.splice(0..0, postponed.drain(..));
+            }
+            let Some(click) = input.events.iter().position(is_pointer_button) else {
+                return;
+            };
+            let mut index = 0;
+            input.events.retain(|event| {
+                index += 1;
+                if index > click + 1 && is_keyboard(event) {
+                    postponed.push(event.clone());
+                    return false;
+                }
+                true
+            });
+        });
+        if !self.postponed.is_empty() {
+            ctx.request_repaint();
+        }
+    }
+
     /// After the panels drew: the commands of deferred key presses that no panel took (and
-    /// removes those presses from the input).
+    /// removes those presses from the input). Also notes whether a widget has the keyboard
+    /// focus as the frame ends.
     pub fn take_unclaimed(&mut self, ctx: &egui::Context) -> Vec<Command> {
+        self.focused_last_frame = ctx.egui_wants_keyboard_input();
         let mut commands = Vec::new();
         if self.deferred.is_empty() {
             return commands;

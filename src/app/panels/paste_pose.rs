@@ -40,6 +40,8 @@ fn paste_pose_window(ctx: &egui::Context, text: &mut Option<String>) -> Option<C
             );
             ui.ctx()
                 .accesskit_node_builder(field.id, |node| node.set_label("pose json"));
+            // Escape in the text box cancels (the key reader leaves it to the box).
+            close |= field.lost_focus() && ui.input(|i| i.key_pressed(egui::Key::Escape));
             ui.horizontal(|ui| {
                 if ui
                     .add_enabled(!buffer.trim().is_empty(), egui::Button::new("Apply"))

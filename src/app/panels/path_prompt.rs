@@ -95,6 +95,8 @@ fn path_prompt_window(
             ui.ctx()
                 .accesskit_node_builder(field.id, |node| node.set_label("file path"));
             let entered = field.lost_focus() && ui.input(|i| i.key_pressed(egui::Key::Enter));
+            // Escape in the field cancels the prompt (the key reader leaves it to the field).
+            close |= field.lost_focus() && ui.input(|i| i.key_pressed(egui::Key::Escape));
             ui.horizontal(|ui| {
                 let valid = !p.text.trim().is_empty();
                 if ui.add_enabled(valid, egui::Button::new(verb)).clicked() || (entered && valid) {
