@@ -64,7 +64,11 @@ fn digits_typed_right_after_clicking_a_field_go_to_the_field_not_the_view() {
     filter(&mut h, "head");
     let camera = *h.state().viewport().camera();
     // The click and the digits arrive in one frame (a fast typist, a slow frame).
-    click_and_type(&mut h, "head.y value", &[(Key::Num3, "3"), (Key::Num5, "5")]);
+    click_and_type(
+        &mut h,
+        "head.y value",
+        &[(Key::Num3, "3"), (Key::Num5, "5")],
+    );
     h.key_press(Key::Enter);
     h.run();
     assert!((head_y(&h) - 35.0).abs() < 1e-6, "head.y = {}", head_y(&h));
@@ -97,11 +101,19 @@ fn escape_cancels_a_typed_value_and_keeps_the_selection() {
     h.run();
     h.key_press(Key::Escape);
     h.run();
-    assert!(head_y(&h).abs() < 1e-9, "Escape restored 0°: {}", head_y(&h));
+    assert!(
+        head_y(&h).abs() < 1e-9,
+        "Escape restored 0°: {}",
+        head_y(&h)
+    );
     assert_eq!(h.state().editor().undo_len(), 0, "nothing was applied");
     assert_eq!(h.state().selection(), Some(head), "Escape did not deselect");
     // The field gave the focus back: the next Escape deselects.
-    eprintln!("focus {:?} popup {}", h.ctx.memory(|m| m.focused()), egui::Popup::is_any_open(&h.ctx));
+    eprintln!(
+        "focus {:?} popup {}",
+        h.ctx.memory(|m| m.focused()),
+        egui::Popup::is_any_open(&h.ctx)
+    );
     h.key_press(Key::Escape);
     h.run();
     assert_eq!(h.state().selection(), None);
@@ -114,7 +126,10 @@ fn escape_closes_an_open_menu_without_deselecting() {
     let head = bone(h.state(), "head");
     h.get_by_label("File").click();
     h.run();
-    assert!(h.query_by_label("Open recent").is_some(), "the menu is open");
+    assert!(
+        h.query_by_label("Open recent").is_some(),
+        "the menu is open"
+    );
     h.key_press(Key::Escape);
     h.run();
     assert!(h.query_by_label("Open recent").is_none(), "the menu closed");

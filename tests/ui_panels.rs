@@ -174,7 +174,7 @@ fn windows() -> Vec<Walked> {
         ),
         (
             "unsaved changes",
-            Box::new(UnsavedChangesModal),
+            Box::new(UnsavedChangesModal::default()),
             &["Save", "Don't save", "Cancel"],
         ),
         (
@@ -214,7 +214,7 @@ fn clicks_become_commands() {
         ),
         (Box::new(BoneTree), "hip", Command::Select(Some(0))),
         (
-            Box::new(UnsavedChangesModal),
+            Box::new(UnsavedChangesModal::default()),
             "Don't save",
             Command::CloseWithoutSaving,
         ),

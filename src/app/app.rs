@@ -58,6 +58,9 @@ pub(super) struct Closing {
     pub(super) allowed: bool,
     /// Close once the pending Save As succeeds.
     pub(super) after_save: bool,
+    /// The question is about File → New with this rig, not about closing: the answers replace
+    /// the document instead of closing the window.
+    pub(super) new_document: Option<Rig>,
 }
 
 impl Closing {
@@ -66,6 +69,7 @@ impl Closing {
         asking: false,
         allowed: true,
         after_save: false,
+        new_document: None,
     };
 }
 
@@ -104,6 +108,8 @@ pub struct OssaApp {
     pub(super) commands: Vec<Command>,
     /// egui time of the current frame, seconds.
     pub(super) now: f64,
+    /// A new document was loaded: frame its meshes and bones once the viewport has drawn it.
+    pub(super) frame_new_document: bool,
 }
 
 impl OssaApp {
@@ -159,6 +165,7 @@ impl OssaApp {
             keys: KeyReader::default(),
             commands: Vec::new(),
             now: 0.0,
+            frame_new_document: config.open.is_some(),
         }
     }
 

@@ -110,10 +110,14 @@ impl OssaApp {
     /// Files, closing and recovery.
     fn handle_file(&mut self, ctx: &egui::Context, command: Command) {
         match command {
-            Command::NewDocument(rig) => match io::Source::Builtin(rig).load() {
-                Ok(doc) => self.replace_document(doc, None),
-                Err(e) => self.notify(Level::Error, e.to_string()),
-            },
+            Command::NewDocument(rig) => {
+                if self.editor().is_modified() {
+                    self.closing.asking = true;
+                    self.closing.new_document = Some(rig);
+                } else {
+                    self.new_document(rig);
+                }
+            }
             Command::ShowOpenDialog => self.request_dialog(ctx, PathPurpose::Open),
             Command::Open(spec) => self.open(&spec),
             Command::Save => self.save(ctx),
@@ -135,11 +139,19 @@ impl OssaApp {
                 self.commands.push(Command::Save);
             }
             Command::CloseWithoutSaving => {
+                if let Some(rig) = self.closing.new_document.take() {
+                    self.closing.asking = false;
+                    self.new_document(rig);
+                    return;
+                }
                 self.closing = Closing::ALLOWED;
                 self.autosave.clear();
                 ctx.send_viewport_cmd(ViewportCommand::Close);
             }
-            Command::CancelClose => self.closing.asking = false,
+            Command::CancelClose => {
+                self.closing.asking = false;
+                self.closing.new_document = None;
+            }
             Command::Recover => self.recover(),
             Command::DiscardRecovery => {
                 self.recovery = None;

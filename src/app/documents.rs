@@ -13,9 +13,12 @@ use super::panels::path_prompt::{PathPrompt, PathPurpose};
 use crate::io;
 use crate::model::document::Document;
 use crate::model::edit::EditCommand;
+use crate::model::rigs::Rig;
 
 impl OssaApp {
-    /// Makes `doc` the document, saved in `file` (New, Open).
+    /// Makes `doc` the document, saved in `file` (New, Open): a fresh view of it (no selection,
+    /// no coordinate filter, the coordinates scrolled to the top, the camera framing its meshes
+    /// and bones).
     pub(super) fn replace_document(&mut self, doc: Document, file: Option<PathBuf>) {
         self.apply(EditCommand::ReplaceDocument {
             document: Box::new(doc),
@@ -23,6 +26,16 @@ impl OssaApp {
         });
         self.workspace.mark_saved(file);
         self.session.selection = None;
+        self.panels.coordinates.reset_view();
+        self.frame_new_document = true;
+    }
+
+    /// File → New with `rig` (after the unsaved-changes question, if any).
+    pub(super) fn new_document(&mut self, rig: Rig) {
+        match io::Source::Builtin(rig).load() {
+            Ok(doc) => self.replace_document(doc, None),
+            Err(e) => self.notify(Level::Error, e.to_string()),
+        }
     }
 
     /// Opens `spec` (a file or `builtin:NAME`) and says how it went.
@@ -70,7 +83,10 @@ impl OssaApp {
                 self.prefs.add_recent(&path.display().to_string());
                 self.autosave.clear();
                 self.notify(Level::Info, format!("Saved {}", path.display()));
-                if self.closing.after_save {
+                if let Some(rig) = self.closing.new_document.take() {
+                    self.closing.after_save = false;
+                    self.new_document(rig);
+                } else if self.closing.after_save {
                     self.closing = Closing::ALLOWED;
                     ctx.send_viewport_cmd(ViewportCommand::Close);
                 }
@@ -153,7 +169,10 @@ impl OssaApp {
             DialogOutcome::Picked(PathPurpose::Export, path) => {
                 self.commands.push(Command::Export(path));
             }
-            DialogOutcome::Cancelled => self.closing.after_save = false,
+            DialogOutcome::Cancelled => {
+                self.closing.after_save = false;
+                self.closing.new_document = None;
+            }
             DialogOutcome::Unavailable(purpose) => {
                 let start = self.suggested_path(purpose);
                 let note = "No file dialog is available here; type the path.".to_string();
@@ -182,4 +201,33 @@ impl OssaApp {
                 .unwrap_or_else(|| in_current_dir("ossa")),
         }
     }
+}
+
+/// The box around `doc`'s bone origins and its meshes in their bind pose (rigid meshes placed by
+/// their bone in `world_from_bone`), as `(lo, hi)`; `None` for an empty document.
+pub(super) fn scene_bounds(
+    doc: &Document,
+    world_from_bone: &[glam::Affine3A],
+) -> Option<(glam::Vec3, glam::Vec3)> {
+    let bones = world_from_bone
+        .iter()
+        .map(|w| glam::Vec3::from(w.translation));
+    let meshes = doc.meshes.iter().flat_map(|m| {
+        let place = if m.is_skinned() {
+            glam::Affine3A::IDENTITY
+        } else {
+            world_from_bone
+                .get(m.node)
+                .copied()
+                .unwrap_or(glam::Affine3A::IDENTITY)
+        };
+        m.positions()
+            .iter()
+            .map(move |p| place.transform_point3(*p))
+    });
+    let (lo, hi) = bones.chain(meshes).fold(
+        (glam::Vec3::INFINITY, glam::Vec3::NEG_INFINITY),
+        |(lo, hi), p| (lo.min(p), hi.max(p)),
+    );
+    (lo.is_finite() && hi.is_finite() && lo.cmple(hi).all()).then_some((lo, hi))
 }

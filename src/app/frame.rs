@@ -8,6 +8,7 @@ use eframe::egui::{self, ViewportCommand};
 
 use super::app::{OssaApp, window_title};
 use super::command::Command;
+use super::documents;
 use super::files;
 use super::keys;
 use super::panels::notifications::Level;
@@ -21,6 +22,7 @@ impl OssaApp {
         self.collect_input(&ctx);
         self.update_fk();
         self.draw(ui, frame);
+        self.frame_loaded_document();
         let unclaimed = self.keys.take_unclaimed(&ctx);
         self.commands.extend(unclaimed);
         let commands = std::mem::take(&mut self.commands);
@@ -77,6 +79,28 @@ impl OssaApp {
         let bones = self.workspace.document().skeleton.len();
         if self.session.selection.is_some_and(|b| b >= bones) {
             self.session.selection = None;
+        }
+    }
+
+    /// Once a new document was drawn: fits the camera to its meshes (bind pose) and bones (the
+    /// viewport frames the bones only, before it has the meshes).
+    fn frame_loaded_document(&mut self) {
+        if !self.frame_new_document {
+            return;
+        }
+        let Some(viewport) = self.panels.viewport.viewport() else {
+            return;
+        };
+        let doc = self.workspace.document();
+        let world = self.workspace.world_from_bone();
+        if world.len() != doc.skeleton.len() {
+            return;
+        }
+        self.frame_new_document = false;
+        if let Some((lo, hi)) = documents::scene_bounds(doc, world) {
+            let radius = ((hi - lo).length() * 0.5).max(0.05);
+            let camera = &mut self.panels.viewport.options.camera;
+            camera.frame((lo + hi) * 0.5, radius, viewport.aspect());
         }
     }
 

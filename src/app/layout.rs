@@ -115,7 +115,10 @@ impl OssaApp {
         panels.paste_pose.ui(ui, &view, out);
         self.notifications.ui(ui, &view, out);
         if self.closing.asking {
-            UnsavedChangesModal.ui(ui, &view, out);
+            let mut modal = UnsavedChangesModal {
+                new_document: self.closing.new_document.is_some(),
+            };
+            modal.ui(ui, &view, out);
         } else if let Some(r) = &self.recovery {
             let mut modal = RecoverModal {
                 name: r.document.name.clone(),

@@ -22,6 +22,8 @@ pub struct CoordinatesPanel {
     group_heights: Vec<f32>,
     /// The rig revision the heights were measured on.
     heights_revision: Option<u64>,
+    /// Set to scroll the coordinates back to the top on the next frame (a new document).
+    scroll_to_top: bool,
 }
 
 impl Panel for CoordinatesPanel {
@@ -85,6 +87,12 @@ fn pose_buttons(ui: &mut Ui, out: &mut Vec<Command>) {
 }
 
 impl CoordinatesPanel {
+    /// A fresh view for a new document: no filter, scrolled to the top.
+    pub fn reset_view(&mut self) {
+        self.filter.clear();
+        self.scroll_to_top = true;
+    }
+
     /// The filter box and its clear button.
     fn filter_row(&mut self, ui: &mut Ui) {
         // Right to left: the clear button first, then the field takes exactly the width left (a
@@ -124,44 +132,46 @@ impl CoordinatesPanel {
         let heights = &mut self.group_heights;
         heights.resize(doc.skeleton.len(), f32::NAN);
         let typing = ui.memory(|m| m.focused().is_some());
-        egui::ScrollArea::vertical()
-            .auto_shrink([false, false])
-            .show_viewport(ui, |ui, visible| {
-                // Groups scrolled out of view are replaced by empty space of their last measured
-                // height: the panel costs what is on screen, not what the rig has. A group is
-                // always drawn the first time (to measure it), while something is being typed,
-                // and when scrolled to.
-                let origin = ui.max_rect().top();
-                let mut shown = 0;
-                for (bone, height) in heights.iter_mut().enumerate() {
-                    let range = layout.bone_dofs(bone);
-                    if range.is_empty() || (only_selected && view.selection != Some(bone)) {
-                        continue;
-                    }
-                    let name = &doc.skeleton.bones()[bone].name;
-                    let Some(rows) = rows_of(view, bone, filter) else {
-                        continue;
-                    };
-                    shown += 1;
-                    let top = ui.cursor().top() - origin;
-                    let known = *height;
-                    let on_screen =
-                        known.is_nan() || (top < visible.max.y && top + known > visible.min.y);
-                    if on_screen || typing || scroll_target == Some(bone) {
-                        let scope = egui::UiBuilder::new()
-                            .scope_id(ui.make_persistent_id(("ossa.coordinates.group", name)));
-                        let here = scroll_target == Some(bone);
-                        let group = ui
-                            .scope_builder(scope, |ui| bone_group(ui, view, bone, rows, here, out));
-                        *height = group.response.rect.height();
-                    } else {
-                        ui.allocate_space(egui::vec2(ui.available_width(), known));
-                    }
+        let mut scroll = egui::ScrollArea::vertical().auto_shrink([false, false]);
+        if std::mem::take(&mut self.scroll_to_top) {
+            scroll = scroll.vertical_scroll_offset(0.0);
+        }
+        scroll.show_viewport(ui, |ui, visible| {
+            // Groups scrolled out of view are replaced by empty space of their last measured
+            // height: the panel costs what is on screen, not what the rig has. A group is
+            // always drawn the first time (to measure it), while something is being typed,
+            // and when scrolled to.
+            let origin = ui.max_rect().top();
+            let mut shown = 0;
+            for (bone, height) in heights.iter_mut().enumerate() {
+                let range = layout.bone_dofs(bone);
+                if range.is_empty() || (only_selected && view.selection != Some(bone)) {
+                    continue;
                 }
-                if shown == 0 {
-                    ui.label(RichText::new(empty_message(view, filter)).weak());
+                let name = &doc.skeleton.bones()[bone].name;
+                let Some(rows) = rows_of(view, bone, filter) else {
+                    continue;
+                };
+                shown += 1;
+                let top = ui.cursor().top() - origin;
+                let known = *height;
+                let on_screen =
+                    known.is_nan() || (top < visible.max.y && top + known > visible.min.y);
+                if on_screen || typing || scroll_target == Some(bone) {
+                    let scope = egui::UiBuilder::new()
+                        .scope_id(ui.make_persistent_id(("ossa.coordinates.group", name)));
+                    let here = scroll_target == Some(bone);
+                    let group =
+                        ui.scope_builder(scope, |ui| bone_group(ui, view, bone, rows, here, out));
+                    *height = group.response.rect.height();
+                } else {
+                    ui.allocate_space(egui::vec2(ui.available_width(), known));
                 }
-            });
+            }
+            if shown == 0 {
+                ui.label(RichText::new(empty_message(view, filter)).weak());
+            }
+        });
     }
 }
 

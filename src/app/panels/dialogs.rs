@@ -36,16 +36,25 @@ fn question(
     answer
 }
 
-/// Asks whether to save the document's changes before closing (shown while the app asks).
+/// Asks whether to save the document's changes before closing or starting a new document
+/// (shown while the app asks).
 #[derive(Copy, Clone, Debug, Default)]
-pub struct UnsavedChangesModal;
+pub struct UnsavedChangesModal {
+    /// The question is about File → New (otherwise about closing the window).
+    pub new_document: bool,
+}
 
 impl Panel for UnsavedChangesModal {
     fn ui(&mut self, ui: &mut Ui, view: &ViewContext, out: &mut Vec<Command>) {
         let name = &view.document.name;
+        let before = if self.new_document {
+            "starting a new document"
+        } else {
+            "closing"
+        };
         let body = |ui: &mut Ui| {
             ui.heading("Unsaved changes");
-            ui.label(format!("Save the changes to \"{name}\" before closing?"));
+            ui.label(format!("Save the changes to \"{name}\" before {before}?"));
         };
         let answers = [
             Command::SaveAndClose,

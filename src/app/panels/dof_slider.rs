@@ -227,10 +227,31 @@ fn value_field(
     if field.drag_started() {
         out.began_drag = true;
     }
+    if field.lost_focus() && !first_loss_of_focus(ui, field.id) {
+        return;
+    }
     if field.changed() && field_value != shown && field_value.is_finite() {
         out.value = Some(field_value / view.scale);
     }
     out.refused = refused.into_inner();
+}
+
+/// Whether the field `id`, which lost the keyboard focus this pass, should act on it: the first
+/// pass it is reported in, unless Escape was pressed (which cancels the edit).
+///
+/// egui reports a lost focus in two passes running, and a `DragValue` parses its text in both:
+/// acting on the second would post a refused value twice, and after Escape (pressed only in the
+/// first) would commit the text that Escape cancelled. The pass of the first report is
+/// remembered and the second report is ignored.
+fn first_loss_of_focus(ui: &Ui, id: egui::Id) -> bool {
+    let pass = ui.ctx().cumulative_pass_nr();
+    let key = id.with("ossa.lost_focus_pass");
+    let earlier = ui.data(|d| d.get_temp::<u64>(key));
+    if earlier.is_some_and(|p| p + 1 == pass) {
+        return false;
+    }
+    ui.data_mut(|d| d.insert_temp(key, pass));
+    !ui.input(|i| i.key_pressed(Key::Escape))
 }
 
 /// Adds `widget` filling `rect` in a child ui that never grows its parent (a widget wider than

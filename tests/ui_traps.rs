@@ -1,0 +1,139 @@
+//! Traps of issue 12 that lose work or surprise: one toast per event in a bounded stack, File →
+//! New asks before discarding and starts a fresh view, imported files open framed.
+#![allow(clippy::unwrap_used)] // test code: unwrap is an assertion
+
+mod ui_support;
+
+use eframe::egui::{self, Key};
+use egui_kittest::kittest::Queryable;
+use ossa::app::AppConfig;
+use ossa::app::command::Command;
+use ossa::app::panels::notifications::{Level, MAX_SHOWN};
+use ossa::model::rigs::Rig;
+use ui_support::{dof, humanoid, reveal};
+
+type H = egui_kittest::Harness<'static, ossa::app::OssaApp>;
+
+/// Types `text` and Enter into coordinate `dof`'s field.
+fn type_into(h: &mut H, dof: &str, text: &str) {
+    let bone = dof.split_once('.').map_or(dof, |(b, _)| b);
+    reveal(h, bone);
+    h.get_by_label(dof).scroll_to_me();
+    h.run();
+    let label = &format!("{dof} value");
+    h.get_by_label(label).click();
+    h.run();
+    h.get_by_label(label).type_text(text);
+    h.run();
+    h.key_press(Key::Enter);
+    h.run();
+}
+
+#[test]
+fn a_refused_value_is_one_notification_and_the_stack_is_bounded() {
+    let mut h = humanoid();
+    type_into(&mut h, "knee_l.angle", "abc");
+    let refused: Vec<_> = h
+        .state()
+        .notifications()
+        .items()
+        .iter()
+        .filter(|n| n.text.contains("not a finite number"))
+        .collect();
+    assert_eq!(refused.len(), 1, "{refused:?}");
+    assert_eq!(refused[0].count, 1, "posted once: {refused:?}");
+
+    for i in 0..12 {
+        h.state_mut()
+            .queue(Command::Notify(Level::Info, format!("message {i}")));
+        h.run();
+    }
+    let items = h.state().notifications().items();
+    assert!(items.len() <= MAX_SHOWN, "{} toasts", items.len());
+    assert_eq!(items.last().map(|n| n.text.as_str()), Some("message 11"));
+    let newest = h.get_by_label("message 11").rect();
+    let screen = egui::Rect::from_min_size(egui::Pos2::ZERO, ui_support::SIZE);
+    assert!(
+        screen.contains_rect(newest),
+        "the newest toast is on screen: {newest:?}"
+    );
+}
+
+#[test]
+fn file_new_asks_before_discarding_and_starts_a_fresh_view() {
+    let mut h = humanoid();
+    type_into(&mut h, "knee_l.angle", "45");
+    let knee = dof(h.state(), "knee_l.angle");
+    assert!(h.state().editor().is_modified());
+    h.get_by_label("filter").click();
+    h.run();
+    h.get_by_label("filter").type_text("head");
+    h.run();
+    h.key_press(Key::Enter);
+    h.run();
+
+    h.state_mut().queue(Command::NewDocument(Rig::Gimbal));
+    h.run();
+    assert!(
+        h.query_by_label_contains("before starting a new document")
+            .is_some(),
+        "the unsaved-changes question is asked"
+    );
+    assert_eq!(
+        h.state().editor().document().skeleton.len(),
+        21,
+        "not replaced yet"
+    );
+    h.get_by_label("Cancel").click();
+    h.run();
+    assert!((h.state().editor().document().pose[knee] - 45f64.to_radians()).abs() < 1e-9);
+
+    h.state_mut().queue(Command::NewDocument(Rig::Gimbal));
+    h.run();
+    h.get_by_label("Don't save").click();
+    h.run();
+    let doc = h.state().editor().document();
+    assert_ne!(
+        doc.skeleton.len(),
+        21,
+        "the gimbal rig replaced the humanoid"
+    );
+    assert!(
+        h.query_by_label_contains("No bone or coordinate matches")
+            .is_none(),
+        "the filter was reset"
+    );
+    assert!(h.state().viewport().viewport().is_some());
+}
+
+#[test]
+fn an_imported_file_opens_with_its_meshes_in_view() {
+    let fox = format!("{}/../shared/data/gltf/Fox.glb", env!("CARGO_MANIFEST_DIR"));
+    let mut h = ui_support::harness(AppConfig {
+        open: Some(fox),
+        ..AppConfig::default()
+    });
+    h.run();
+    let app = h.state();
+    let doc = app.editor().document();
+    assert!(!doc.meshes.is_empty());
+    let camera = app.viewport().camera();
+    let viewport = app.viewport().viewport().unwrap();
+    let rect = egui::Rect::from_min_size(
+        egui::pos2(viewport.min.x, viewport.min.y),
+        egui::vec2(viewport.size.x, viewport.size.y),
+    )
+    .expand(1.0);
+    let mut outside = 0;
+    let mut total = 0;
+    for mesh in &doc.meshes {
+        for p in mesh.positions() {
+            total += 1;
+            match camera.world_to_screen(*p, viewport) {
+                Some(s) if rect.contains(egui::pos2(s.x, s.y)) => {}
+                _ => outside += 1,
+            }
+        }
+    }
+    assert_eq!(outside, 0, "{outside} of {total} vertices outside the view");
+}
