@@ -613,3 +613,23 @@ fn only_the_default_scene_is_imported() {
     assert_eq!(doc.skeleton.bones()[0].name, "in_scene_0");
     assert_eq!(doc.skeleton.len(), 1);
 }
+
+#[test]
+fn random_bytes_named_glb_are_not_a_gltf_file_and_the_message_names_it() {
+    let dir = std::env::temp_dir().join(format!("ossa-random-glb-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("noise.glb");
+    // Deterministic noise (no glTF magic, no JSON).
+    let bytes: Vec<u8> = (0u32..512)
+        .map(|i| (i.wrapping_mul(2_654_435_761) >> 13) as u8)
+        .collect();
+    std::fs::write(&path, &bytes).unwrap();
+    let err = ossa::io::load_document(&path.display().to_string())
+        .err()
+        .unwrap()
+        .to_string();
+    assert!(err.contains("noise.glb"), "names the file: {err}");
+    assert!(err.contains("not a glTF or GLB file"), "{err}");
+    assert!(!err.contains("JSON line"), "{err}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}

@@ -56,6 +56,29 @@ pub(super) enum ContainerError {
     /// No JSON chunk at all.
     #[error("GLB file has no JSON chunk")]
     NoJson,
+    /// Neither the GLB magic bytes nor a JSON object (random bytes, another format).
+    #[error(
+        "not a glTF or GLB file: a .glb starts with the bytes \"glTF\" and a .gltf is a JSON \
+         object, but this starts with {0}"
+    )]
+    NotGltf(String),
+}
+
+/// The first bytes of `bytes` as the error shows them (`0x89 0x50 0x4E 0x47`).
+fn first_bytes(bytes: &[u8]) -> String {
+    if bytes.is_empty() {
+        return "nothing (the file is empty)".to_string();
+    }
+    let shown: Vec<String> = bytes.iter().take(4).map(|b| format!("0x{b:02X}")).collect();
+    shown.join(" ")
+}
+
+/// Whether `bytes` starts like a JSON object: `{` after optional whitespace and a UTF-8 BOM.
+fn looks_like_json(bytes: &[u8]) -> bool {
+    let text = bytes.strip_prefix(b"\xEF\xBB\xBF").unwrap_or(bytes);
+    text.iter()
+        .find(|b| !b.is_ascii_whitespace())
+        .is_some_and(|&b| b == b'{')
 }
 
 fn u32_at(bytes: &[u8], at: usize) -> Option<u32> {
@@ -63,9 +86,13 @@ fn u32_at(bytes: &[u8], at: usize) -> Option<u32> {
     Some(u32::from_le_bytes([b[0], b[1], b[2], b[3]]))
 }
 
-/// Splits `bytes` into JSON and binary chunk; anything not starting with `glTF` is JSON.
+/// Splits `bytes` into JSON and binary chunk: a GLB starts with `glTF`, a `.gltf` is a JSON object;
+/// anything else is refused as not glTF at all.
 pub(super) fn split(bytes: &[u8]) -> Result<Container<'_>, ContainerError> {
     if !bytes.starts_with(GLB_MAGIC) {
+        if !looks_like_json(bytes) {
+            return Err(ContainerError::NotGltf(first_bytes(bytes)));
+        }
         return Ok(Container {
             json: bytes,
             bin: None,
@@ -158,6 +185,16 @@ mod tests {
         assert!(split(&lying).err().unwrap().to_string().contains("chunk 0"));
         assert!(split(b"glTF\x02\x00").is_err());
         assert_eq!(split(b"{\"asset\":{}}").unwrap().bin, None);
+    }
+
+    #[test]
+    fn random_bytes_are_not_gltf_but_json_with_a_bom_or_spaces_is() {
+        let err = split(&[0x13, 0x9A, 0x00, 0xFF, 0x42]).err().unwrap().to_string();
+        assert!(err.contains("not a glTF or GLB file"), "{err}");
+        assert!(err.contains("0x13 0x9A 0x00 0xFF"), "{err}");
+        assert!(split(b"").err().unwrap().to_string().contains("empty"));
+        assert!(split(b"\xEF\xBB\xBF \n {\"asset\":{}}").is_ok());
+        assert!(split(b"[1, 2]").is_err(), "glTF JSON is an object");
     }
 
     #[test]
