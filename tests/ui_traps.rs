@@ -137,3 +137,35 @@ fn an_imported_file_opens_with_its_meshes_in_view() {
     }
     assert_eq!(outside, 0, "{outside} of {total} vertices outside the view");
 }
+
+#[test]
+fn the_shortcuts_list_scrolls_in_a_small_window_and_documents_the_mouse() {
+    let mut h = egui_kittest::Harness::builder()
+        .with_size(egui::vec2(1000.0, 640.0))
+        .with_max_steps(16)
+        .build_eframe(|cc| ossa::app::OssaApp::from_creation_context(cc, AppConfig::default()));
+    h.key_press(Key::F1);
+    h.run();
+    for text in ["Orbit", "Pan", "Zoom towards the pointer"] {
+        assert!(h.query_by_label(text).is_some(), "{text} is listed");
+    }
+    let last = "Zoom towards the pointer";
+    h.get_by_label(last).scroll_to_me();
+    h.run();
+    let rect = h.get_by_label(last).rect();
+    assert!(
+        rect.bottom() <= 640.0 && rect.top() >= 0.0,
+        "the last line scrolls into view: {rect:?}"
+    );
+}
+
+#[test]
+fn the_first_run_hint_shows_until_dismissed() {
+    let mut h = humanoid();
+    let hint = ossa::app::panels::viewport_hint::HINT;
+    assert!(h.query_by_label(hint).is_some(), "the hint is shown");
+    h.get_by_label("dismiss the viewport hint").click();
+    h.run();
+    assert!(h.query_by_label(hint).is_none(), "dismissed");
+    assert!(!h.state().preferences().show_viewport_hint, "remembered");
+}

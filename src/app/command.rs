@@ -100,6 +100,8 @@ pub enum Command {
     ToggleTimeline,
     /// Show or hide the status bar.
     ToggleStatusBar,
+    /// Show or hide the hint line in the viewport (how to pose, select, find the keys).
+    ToggleViewportHint,
     /// Show only the selected bone's coordinates, or all.
     ToggleOnlySelected,
     /// Clamp edits to the joint limits, or not.
@@ -195,6 +197,7 @@ impl Command {
             Command::ToggleCoordinates => "Coordinates",
             Command::ToggleTimeline => "Timeline and curves",
             Command::ToggleStatusBar => "Status bar",
+            Command::ToggleViewportHint => "Viewport hint",
             Command::ToggleOnlySelected => "Coordinates of the selected bone only",
             Command::ToggleEnforceLimits => "Enforce joint limits",
             Command::FocusFilter => "Find",
@@ -241,6 +244,7 @@ impl Command {
             Command::ToggleCoordinates => "Show or hide the coordinates panel",
             Command::ToggleTimeline => "Show or hide the timeline and curves",
             Command::ToggleStatusBar => "Show or hide the status bar",
+            Command::ToggleViewportHint => "Show or hide the hint line at the foot of the viewport",
             Command::ToggleOnlySelected => "Show only the selected bone's coordinates",
             Command::ToggleEnforceLimits => {
                 "Clamp edits to the joint limits (the red part of a slider is outside them)"

@@ -73,6 +73,7 @@ impl OssaApp {
             Command::ToggleCoordinates => self.prefs.show_coordinates ^= true,
             Command::ToggleTimeline => self.prefs.show_timeline ^= true,
             Command::ToggleStatusBar => self.prefs.show_status_bar ^= true,
+            Command::ToggleViewportHint => self.prefs.show_viewport_hint ^= true,
             Command::ToggleOnlySelected => self.prefs.only_selected ^= true,
             Command::ToggleEnforceLimits => self.prefs.enforce_limits ^= true,
             Command::FocusFilter => {

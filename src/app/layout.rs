@@ -11,6 +11,7 @@ use super::panels::bone_tree::BoneTree;
 use super::panels::dialogs::{RecoverModal, UnsavedChangesModal};
 use super::panels::menu_bar::MenuBar;
 use super::panels::status_bar::StatusBar;
+use super::panels::viewport_hint::ViewportHint;
 use super::panels::{Panel, ViewContext};
 use super::state::{Preferences, Session};
 use super::workspace::Workspace;
@@ -114,6 +115,17 @@ impl OssaApp {
         panels.path_prompt.ui(ui, &view, out);
         panels.paste_pose.ui(ui, &view, out);
         self.notifications.ui(ui, &view, out);
+        if view.prefs.show_viewport_hint
+            && let Some(rect) = panels.viewport.viewport()
+        {
+            let mut hint = ViewportHint {
+                viewport: egui::Rect::from_min_size(
+                    egui::pos2(rect.min.x, rect.min.y),
+                    egui::vec2(rect.size.x, rect.size.y),
+                ),
+            };
+            hint.ui(ui, &view, out);
+        }
         if self.closing.asking {
             let mut modal = UnsavedChangesModal {
                 new_document: self.closing.new_document.is_some(),

@@ -150,6 +150,23 @@ pub static SHORTCUTS: &[Shortcut] = &[
     timeline(Command::PreviousKey, NONE, Key::ArrowDown),
 ];
 
+/// The viewport's mouse navigation, as the help window lists it: (gesture, what it does).
+/// The camera code is in `render/controls.rs` and `viewport/input.rs`.
+pub static MOUSE: &[(&str, &str)] = &[
+    ("Click", "Select a bone (click empty space: deselect)"),
+    (
+        "Drag a bone's tip",
+        "Pose with IK (the wheel while dragging: chain length)",
+    ),
+    (
+        "Drag a gizmo ring or arrow",
+        "Rotate or move the selected bone",
+    ),
+    ("Middle drag · Right drag · Alt+drag", "Orbit"),
+    ("Shift + middle / right / Alt+drag", "Pan"),
+    ("Wheel · pinch", "Zoom towards the pointer"),
+];
+
 /// The first shortcut bound to `command`.
 pub fn shortcut_for(command: Command) -> Option<&'static Shortcut> {
     SHORTCUTS.iter().find(|s| s.command == command)

@@ -20,6 +20,8 @@ pub struct Preferences {
     pub show_coordinates: bool,
     /// Whether the status bar is shown.
     pub show_status_bar: bool,
+    /// Whether the first-run hint line shows in the viewport (until dismissed).
+    pub show_viewport_hint: bool,
     /// Whether the timeline / curve editor (bottom panel) is shown.
     pub show_timeline: bool,
     /// Whether sliders and fields clamp coordinates to the joint limits.
@@ -38,6 +40,7 @@ impl Default for Preferences {
             show_bone_tree: true,
             show_coordinates: true,
             show_status_bar: true,
+            show_viewport_hint: true,
             show_timeline: true,
             enforce_limits: true,
             only_selected: false,

@@ -118,6 +118,7 @@ fn view_menu(ui: &mut Ui, view: &ViewContext, out: &mut Vec<Command>) {
     for (on, command) in [
         (prefs.show_timeline, Command::ToggleTimeline),
         (prefs.show_status_bar, Command::ToggleStatusBar),
+        (prefs.show_viewport_hint, Command::ToggleViewportHint),
         (prefs.only_selected, Command::ToggleOnlySelected),
     ] {
         toggle(ui, on, command.label(), command, out);

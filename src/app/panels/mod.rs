@@ -24,6 +24,7 @@ pub mod path_prompt;
 pub mod shortcuts_help;
 pub mod status_bar;
 pub mod timeline;
+pub mod viewport_hint;
 
 use eframe::egui;
 use glam::Affine3A;

@@ -4,7 +4,7 @@ use eframe::egui;
 
 use super::{Panel, ViewContext};
 use crate::app::command::Command;
-use crate::app::shortcuts::{SHORTCUTS, Section};
+use crate::app::shortcuts::{MOUSE, SHORTCUTS, Section};
 
 /// The keyboard shortcuts window's state.
 #[derive(Copy, Clone, Debug, Default, PartialEq, Eq)]
@@ -16,30 +16,52 @@ pub struct ShortcutsHelp {
 impl Panel for ShortcutsHelp {
     fn ui(&mut self, ui: &mut egui::Ui, _view: &ViewContext, _out: &mut Vec<Command>) {
         let ctx = ui.ctx().clone();
+        // The list is longer than a small window is high: it scrolls inside the window.
+        let max_height = (ctx.content_rect().height() - 80.0).max(160.0);
         egui::Window::new("Keyboard shortcuts")
             .open(&mut self.open)
             .resizable(false)
             .collapsible(false)
+            .max_height(max_height)
             .show(&ctx, |ui| {
-                for (section, title) in [
-                    (Section::Editor, "Editor"),
-                    (Section::Viewport, "Viewport"),
-                    (Section::Timeline, "Timeline"),
-                ] {
-                    ui.strong(title);
-                    egui::Grid::new(("ossa.shortcuts", title))
-                        .num_columns(2)
-                        .striped(true)
-                        .spacing([24.0, 4.0])
-                        .show(ui, |ui| {
-                            for s in SHORTCUTS.iter().filter(|s| s.section == section) {
-                                ui.label(egui::RichText::new(s.text(&ctx)).monospace());
-                                ui.label(s.description());
-                                ui.end_row();
-                            }
-                        });
-                    ui.add_space(8.0);
-                }
+                egui::ScrollArea::vertical()
+                    .max_height(max_height)
+                    .show(ui, |ui| shortcut_tables(ui, &ctx));
             });
     }
+}
+
+/// The key tables by section, then the mouse navigation.
+fn shortcut_tables(ui: &mut egui::Ui, ctx: &egui::Context) {
+    for (section, title) in [
+        (Section::Editor, "Editor"),
+        (Section::Viewport, "Viewport"),
+        (Section::Timeline, "Timeline"),
+    ] {
+        ui.strong(title);
+        egui::Grid::new(("ossa.shortcuts", title))
+            .num_columns(2)
+            .striped(true)
+            .spacing([24.0, 4.0])
+            .show(ui, |ui| {
+                for s in SHORTCUTS.iter().filter(|s| s.section == section) {
+                    ui.label(egui::RichText::new(s.text(ctx)).monospace());
+                    ui.label(s.description());
+                    ui.end_row();
+                }
+            });
+        ui.add_space(8.0);
+    }
+    ui.strong("Mouse (viewport)");
+    egui::Grid::new("ossa.shortcuts.mouse")
+        .num_columns(2)
+        .striped(true)
+        .spacing([24.0, 4.0])
+        .show(ui, |ui| {
+            for (gesture, what) in MOUSE {
+                ui.label(egui::RichText::new(*gesture).monospace());
+                ui.label(*what);
+                ui.end_row();
+            }
+        });
 }

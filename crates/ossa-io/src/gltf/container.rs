@@ -189,7 +189,10 @@ mod tests {
 
     #[test]
     fn random_bytes_are_not_gltf_but_json_with_a_bom_or_spaces_is() {
-        let err = split(&[0x13, 0x9A, 0x00, 0xFF, 0x42]).err().unwrap().to_string();
+        let err = split(&[0x13, 0x9A, 0x00, 0xFF, 0x42])
+            .err()
+            .unwrap()
+            .to_string();
         assert!(err.contains("not a glTF or GLB file"), "{err}");
         assert!(err.contains("0x13 0x9A 0x00 0xFF"), "{err}");
         assert!(split(b"").err().unwrap().to_string().contains("empty"));
