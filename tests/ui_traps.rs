@@ -169,3 +169,31 @@ fn the_first_run_hint_shows_until_dismissed() {
     assert!(h.query_by_label(hint).is_none(), "dismissed");
     assert!(!h.state().preferences().show_viewport_hint, "remembered");
 }
+
+#[test]
+fn the_path_field_starts_in_the_last_folder_used() {
+    let dir = format!("{}/../shared/data/gltf", env!("CARGO_MANIFEST_DIR"));
+    let mut h = humanoid();
+    h.state_mut().queue(Command::Open(format!("{dir}/Fox.glb")));
+    h.run();
+    h.state_mut().queue(Command::ShowOpenDialog);
+    h.run();
+    let start = h.get_by_label("file path").value().unwrap_or_default();
+    assert!(start.starts_with(&dir), "starts in {dir}: {start:?}");
+}
+
+#[test]
+fn the_bone_tree_scrolls_to_the_selection() {
+    let mut h = egui_kittest::Harness::builder()
+        .with_size(egui::vec2(1200.0, 600.0))
+        .with_max_steps(16)
+        .build_eframe(|cc| ossa::app::OssaApp::from_creation_context(cc, AppConfig::default()));
+    let toe = ui_support::bone(h.state(), "toe_r");
+    h.state_mut().queue(Command::Select(Some(toe)));
+    h.run();
+    let rect = h.get_by_label("toe_r").rect();
+    assert!(
+        rect.top() >= 0.0 && rect.bottom() <= 600.0,
+        "toe_r is scrolled into view: {rect:?}"
+    );
+}

@@ -45,6 +45,7 @@ impl OssaApp {
                 let file = project_path(spec);
                 if !spec.starts_with("builtin:") {
                     self.prefs.add_recent(spec);
+                    self.prefs.note_folder_of(Path::new(spec));
                 }
                 // What the loader skipped or repaired (unsupported glTF features, meshes that
                 // could not be found) goes beside the message that the file opened.
@@ -81,6 +82,7 @@ impl OssaApp {
             Ok(()) => {
                 self.workspace.mark_saved(Some(path.clone()));
                 self.prefs.add_recent(&path.display().to_string());
+                self.prefs.note_folder_of(&path);
                 self.autosave.clear();
                 self.notify(Level::Info, format!("Saved {}", path.display()));
                 if let Some(rig) = self.closing.new_document.take() {
@@ -103,6 +105,8 @@ impl OssaApp {
         let doc = self.workspace.document();
         match io::export(doc, path) {
             Ok(()) => {
+                self.prefs.note_folder_of(path);
+                let doc = self.workspace.document();
                 let what = doc.clip.as_ref().map_or_else(
                     || "the pose".to_string(),
                     |c| format!("clip '{}' ({:.2} s)", c.name, c.duration),
@@ -138,7 +142,8 @@ impl OssaApp {
             .editor()
             .file()
             .and_then(|f| f.parent())
-            .map(Path::to_path_buf);
+            .map(Path::to_path_buf)
+            .or_else(|| self.prefs.last_folder.as_ref().map(PathBuf::from));
         let extension = if purpose == PathPurpose::Export {
             "glb"
         } else {
@@ -184,15 +189,24 @@ impl OssaApp {
     /// What the path field starts with for `purpose`.
     fn suggested_path(&self, purpose: PathPurpose) -> String {
         let name = &self.workspace.document().name;
+        // The last folder used, else the working directory.
+        let folder = self
+            .prefs
+            .last_folder
+            .as_ref()
+            .map(PathBuf::from)
+            .unwrap_or_else(|| std::env::current_dir().unwrap_or_default());
         let in_current_dir = |extension: &str| {
-            std::env::current_dir()
-                .unwrap_or_default()
+            folder
                 .join(format!("{name}.{extension}"))
                 .display()
                 .to_string()
         };
         match purpose {
-            PathPurpose::Open => String::new(),
+            PathPurpose::Open => match &self.prefs.last_folder {
+                Some(_) => format!("{}{}", folder.display(), std::path::MAIN_SEPARATOR),
+                None => String::new(),
+            },
             PathPurpose::Export => in_current_dir("glb"),
             PathPurpose::SaveAs => self
                 .editor()

@@ -32,6 +32,9 @@ pub struct Preferences {
     pub autosave: bool,
     /// Recently opened or saved files, newest first.
     pub recent_files: Vec<String>,
+    /// The folder of the last file opened, saved or exported (where the path field and the
+    /// file dialogs start).
+    pub last_folder: Option<String>,
 }
 
 impl Default for Preferences {
@@ -46,11 +49,19 @@ impl Default for Preferences {
             only_selected: false,
             autosave: true,
             recent_files: Vec::new(),
+            last_folder: None,
         }
     }
 }
 
 impl Preferences {
+    /// Remembers the folder of `file` (a path) as the last folder used.
+    pub fn note_folder_of(&mut self, file: &std::path::Path) {
+        if let Some(folder) = file.parent().filter(|p| !p.as_os_str().is_empty()) {
+            self.last_folder = Some(folder.display().to_string());
+        }
+    }
+
     /// Puts `file` at the top of the recent files (once), keeping at most [`MAX_RECENT_FILES`].
     pub fn add_recent(&mut self, file: &str) {
         self.recent_files.retain(|f| f != file);
