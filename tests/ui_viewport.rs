@@ -101,7 +101,11 @@ fn clicking_a_bone_selects_it_and_clicking_empty_space_deselects() {
     click(&mut h, at);
     assert_eq!(h.state().selection(), Some(head));
     let vp = h.state().viewport().viewport().expect("drawn");
-    click(&mut h, pos2(vp.min.x + 30.0, vp.min.y + vp.size.y - 30.0));
+    // Bottom right: the bottom left holds the first-run hint line.
+    click(
+        &mut h,
+        pos2(vp.min.x + vp.size.x - 30.0, vp.min.y + vp.size.y - 30.0),
+    );
     assert_eq!(h.state().selection(), None);
 }
 

@@ -180,7 +180,7 @@ mod tests {
             n.push(Level::Info, format!("m{i}"), 0.0);
         }
         assert_eq!(n.items().len(), MAX_SHOWN);
-        assert_eq!(n.items()[0].text, "m4");
+        assert_eq!(n.items()[0].text, format!("m{}", 10 - MAX_SHOWN));
         assert_eq!(n.items().last().map(|m| m.text.as_str()), Some("m9"));
     }
 
