@@ -7,7 +7,7 @@ mod ui_support;
 use eframe::egui;
 use egui_kittest::kittest::{NodeT, Queryable};
 use ossa::model::fk::world_transforms;
-use ui_support::{bone, dof, humanoid, notices, reveal};
+use ui_support::{bone, dof, humanoid, notices, reveal, type_into};
 
 #[test]
 fn dragging_the_knee_slider_bends_the_knee_moves_the_foot_and_undo_restores_exactly() {
@@ -82,22 +82,6 @@ fn dragging_the_knee_slider_bends_the_knee_moves_the_foot_and_undo_restores_exac
         bent,
         "redo with Ctrl+Y"
     );
-}
-
-/// Types `text` and Enter into the numeric field of coordinate `dof` (its label is `DOF value`).
-/// Rows scrolled out of view show only their slider, so the slider is scrolled into view first.
-fn type_into(h: &mut egui_kittest::Harness<'static, ossa::app::OssaApp>, dof: &str, text: &str) {
-    let bone = dof.split_once('.').map_or(dof, |(b, _)| b);
-    reveal(h, bone);
-    h.get_by_label(dof).scroll_to_me();
-    h.run();
-    let label = &format!("{dof} value");
-    h.get_by_label(label).click();
-    h.run();
-    h.get_by_label(label).type_text(text);
-    h.run();
-    h.key_press(egui::Key::Enter);
-    h.run();
 }
 
 #[test]

@@ -10,24 +10,7 @@ use ossa::app::AppConfig;
 use ossa::app::command::Command;
 use ossa::app::panels::notifications::{Level, MAX_SHOWN};
 use ossa::model::rigs::Rig;
-use ui_support::{dof, humanoid, reveal};
-
-type H = egui_kittest::Harness<'static, ossa::app::OssaApp>;
-
-/// Types `text` and Enter into coordinate `dof`'s field.
-fn type_into(h: &mut H, dof: &str, text: &str) {
-    let bone = dof.split_once('.').map_or(dof, |(b, _)| b);
-    reveal(h, bone);
-    h.get_by_label(dof).scroll_to_me();
-    h.run();
-    let label = &format!("{dof} value");
-    h.get_by_label(label).click();
-    h.run();
-    h.get_by_label(label).type_text(text);
-    h.run();
-    h.key_press(Key::Enter);
-    h.run();
-}
+use ui_support::{dof, humanoid, type_into};
 
 #[test]
 fn a_refused_value_is_one_notification_and_the_stack_is_bounded() {
@@ -140,10 +123,7 @@ fn an_imported_file_opens_with_its_meshes_in_view() {
 
 #[test]
 fn the_shortcuts_list_scrolls_in_a_small_window_and_documents_the_mouse() {
-    let mut h = egui_kittest::Harness::builder()
-        .with_size(egui::vec2(1000.0, 640.0))
-        .with_max_steps(16)
-        .build_eframe(|cc| ossa::app::OssaApp::from_creation_context(cc, AppConfig::default()));
+    let mut h = ui_support::harness_sized(egui::vec2(1000.0, 640.0));
     h.key_press(Key::F1);
     h.run();
     for text in ["Orbit", "Pan", "Zoom towards the pointer"] {
@@ -184,10 +164,7 @@ fn the_path_field_starts_in_the_last_folder_used() {
 
 #[test]
 fn the_bone_tree_scrolls_to_the_selection() {
-    let mut h = egui_kittest::Harness::builder()
-        .with_size(egui::vec2(1200.0, 600.0))
-        .with_max_steps(16)
-        .build_eframe(|cc| ossa::app::OssaApp::from_creation_context(cc, AppConfig::default()));
+    let mut h = ui_support::harness_sized(egui::vec2(1200.0, 600.0));
     let toe = ui_support::bone(h.state(), "toe_r");
     h.state_mut().queue(Command::Select(Some(toe)));
     h.run();

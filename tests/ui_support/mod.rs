@@ -18,6 +18,14 @@ pub fn harness(config: AppConfig) -> Harness<'static, OssaApp> {
         .build_eframe(move |cc| OssaApp::from_creation_context(cc, config))
 }
 
+/// A harness on the built-in humanoid in a window of `size` (a small screen).
+pub fn harness_sized(size: egui::Vec2) -> Harness<'static, OssaApp> {
+    Harness::builder()
+        .with_size(size)
+        .with_max_steps(16)
+        .build_eframe(|cc| OssaApp::from_creation_context(cc, AppConfig::default()))
+}
+
 /// A harness on the built-in humanoid with default settings.
 pub fn humanoid() -> Harness<'static, OssaApp> {
     harness(AppConfig::default())
@@ -65,5 +73,22 @@ pub fn notices(app: &OssaApp) -> Vec<String> {
 pub fn reveal(h: &mut Harness<'static, OssaApp>, bone: &str) {
     use egui_kittest::kittest::Queryable;
     h.get_by_label(bone).click();
+    h.run();
+}
+
+/// Types `text` and Enter into the numeric field of coordinate `dof` (its label is `DOF value`).
+/// Rows scrolled out of view show only their slider, so the slider is scrolled into view first.
+pub fn type_into(h: &mut Harness<'static, OssaApp>, dof: &str, text: &str) {
+    use egui_kittest::kittest::Queryable;
+    let bone = dof.split_once('.').map_or(dof, |(b, _)| b);
+    reveal(h, bone);
+    h.get_by_label(dof).scroll_to_me();
+    h.run();
+    let label = &format!("{dof} value");
+    h.get_by_label(label).click();
+    h.run();
+    h.get_by_label(label).type_text(text);
+    h.run();
+    h.key_press(egui::Key::Enter);
     h.run();
 }
