@@ -11,6 +11,7 @@ use super::panels::bone_tree::BoneTree;
 use super::panels::dialogs::{RecoverModal, UnsavedChangesModal};
 use super::panels::menu_bar::MenuBar;
 use super::panels::status_bar::StatusBar;
+use super::panels::viewport_hint::ViewportHint;
 use super::panels::{Panel, ViewContext};
 use super::state::{Preferences, Session};
 use super::workspace::Workspace;
@@ -117,8 +118,22 @@ impl OssaApp {
         panels.path_prompt.ui(ui, &view, out);
         panels.paste_pose.ui(ui, &view, out);
         self.notifications.ui(ui, &view, out);
+        if view.prefs.show_viewport_hint
+            && let Some(rect) = panels.viewport.viewport()
+        {
+            let mut hint = ViewportHint {
+                viewport: egui::Rect::from_min_size(
+                    egui::pos2(rect.min.x, rect.min.y),
+                    egui::vec2(rect.size.x, rect.size.y),
+                ),
+            };
+            hint.ui(ui, &view, out);
+        }
         if self.closing.asking {
-            UnsavedChangesModal.ui(ui, &view, out);
+            let mut modal = UnsavedChangesModal {
+                new_document: self.closing.new_document.is_some(),
+            };
+            modal.ui(ui, &view, out);
         } else if let Some(r) = &self.recovery {
             let mut modal = RecoverModal {
                 name: r.document.name.clone(),
