@@ -608,3 +608,50 @@ fn scaling_a_time_range_retimes_keys() {
     assert!(clip.duration >= 5.0);
     assert_eq!(clip.sample(&pose, 5.0)[0], 3.0);
 }
+
+#[test]
+fn a_reopened_project_shows_the_clip_at_the_time_it_opens_at() {
+    // Trap: saved at frame 54, reopened at frame 0, the pose was frame 54's until a step.
+    let mut editor = Editor::new(Document::new("walk", rigs::humanoid()), None);
+    let layout = editor.document().skeleton.layout();
+    let knee = layout.index("knee_l.angle").unwrap();
+    let elbow = layout.index("elbow_r.angle").unwrap();
+    for (time, value) in [(0.0, 0.1), (54.0 / 30.0, 1.2)] {
+        editor
+            .apply(EditCommand::Animation(AnimationEdit::SetTime { time }))
+            .unwrap();
+        editor
+            .apply(EditCommand::SetCoordinate {
+                dof: knee,
+                value,
+                clamp: true,
+            })
+            .unwrap();
+        editor
+            .apply(EditCommand::Animation(AnimationEdit::InsertKeys {
+                time,
+                dofs: vec![knee],
+                mode: KeyMode::Nearest,
+            }))
+            .unwrap();
+    }
+    // An unkeyed tweak of a coordinate the clip does not animate survives the trip.
+    editor
+        .apply(EditCommand::SetCoordinate {
+            dof: elbow,
+            value: 0.7,
+            clamp: true,
+        })
+        .unwrap();
+    let saved = editor.document();
+    assert!((saved.pose[knee] - 1.2).abs() < 1e-9, "saved at frame 54");
+    let back = ossa::io::project::parse(&ossa::io::project::to_string(saved), "walk.ossa")
+        .unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(back.time, 0.0);
+    assert!(
+        (back.pose[knee] - 0.1).abs() < 1e-9,
+        "the reopened pose must be q(0) = 0.1, not frame 54's {}",
+        back.pose[knee]
+    );
+    assert!((back.pose[elbow] - 0.7).abs() < 1e-9, "unkeyed value kept");
+}

@@ -8,6 +8,7 @@ mod ui_support;
 
 use eframe::egui;
 use egui_kittest::Harness;
+use egui_kittest::kittest::Queryable;
 use ossa::app::Command;
 use ossa::app::panels::curve_editor::{CurveEditorState, show as show_curves};
 use ossa::model::animation::{AnimationEdit, Channel, Clip, Curve, Key};
@@ -309,4 +310,37 @@ fn i_over_a_slider_keys_only_that_coordinate_and_alt_i_deletes_it() {
     h.key_press_modifiers(egui::Modifiers::ALT, egui::Key::I);
     settle(&mut h);
     assert_eq!(keyed(&h), [dofs[0], dofs[2]]);
+}
+
+#[test]
+fn a_reopened_project_shows_the_pose_at_the_frame_the_timeline_shows() {
+    // Trap: saved at frame 54, reopened, the timeline said frame 0 but showed frame 54's pose.
+    let (mut h, knee) = keyed_knee();
+    let at_54 = 54.0 / 30.0;
+    h.state_mut().queue(Command::Edit(EditCommand::Animation(
+        AnimationEdit::SetTime { time: at_54 },
+    )));
+    settle(&mut h);
+    let shown_at_54 = doc_of(&h).pose[knee];
+    assert!((shown_at_54 - 1.0).abs() < 1e-9, "held after the last key");
+    let dir = ui_support::temp_dir("reopen-time");
+    let path = dir.join("walk.ossa");
+    h.state_mut().queue(Command::SaveAs(path.clone()));
+    settle(&mut h);
+    h.state_mut()
+        .queue(Command::Open(path.display().to_string()));
+    settle(&mut h);
+    let doc = doc_of(&h);
+    assert_eq!(doc.time, 0.0, "reopened at time 0");
+    assert!(
+        h.query_by_label_contains("frame 0 ").is_some(),
+        "the timeline says frame 0"
+    );
+    assert!(
+        (doc_of(&h).pose[knee] - 0.5).abs() < 1e-9,
+        "frame 0 shows q(0) = 0.5, not frame 54's {}",
+        doc_of(&h).pose[knee]
+    );
+    assert!(!h.state().editor().is_modified());
+    let _ = std::fs::remove_dir_all(dir);
 }

@@ -147,6 +147,9 @@ fn parse_in(text: &str, source: &str, dir: Option<&Path>) -> Result<Document, Io
     if let Some(meshes) = &file.meshes {
         attach_meshes(&mut doc, meshes, dir);
     }
+    // The saved pose is the one shown at the time of saving; the document opens at time 0, so
+    // the animated coordinates show q(0) (unkeyed values of the others stay as saved).
+    ossa_model::animation::show_time(&mut doc);
     Ok(doc)
 }
 

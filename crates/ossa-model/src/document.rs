@@ -27,6 +27,9 @@ pub struct Document {
     pub clip: Option<super::animation::Clip>,
     /// The current time on the clip's timeline, seconds (not saved).
     pub time: f64,
+    /// The imported animation (index into `animations`) the timeline plays as it is, instead of
+    /// `clip`; `None` shows the clip. Not saved; choosing one does not modify the document.
+    pub shown_animation: Option<usize>,
 }
 
 impl Document {
@@ -44,6 +47,7 @@ impl Document {
             warnings: Vec::new(),
             clip: None,
             time: 0.0,
+            shown_animation: None,
         }
     }
 }

@@ -219,14 +219,7 @@ impl Clip {
 
     /// Clip time for a playback time: wrapped into `[0, duration)` when looping, else clamped.
     pub fn wrap_time(&self, time: f64) -> f64 {
-        if self.duration.is_nan() || self.duration <= 0.0 {
-            return 0.0;
-        }
-        if self.looping {
-            time.rem_euclid(self.duration)
-        } else {
-            time.clamp(0.0, self.duration)
-        }
+        self.time_span().wrap_time(time)
     }
 
     /// The frame nearest to `time`.

@@ -29,6 +29,9 @@ pub enum AnimationEditError {
     /// A duration is negative or not finite.
     #[error("duration {0} is not a non-negative number")]
     Duration(f64),
+    /// The document has no imported animation with that index.
+    #[error("the document has no such imported animation")]
+    NoAnimation,
 }
 
 /// One change to a document's clip or current time.
@@ -129,12 +132,22 @@ pub enum AnimationEdit {
         /// Time, seconds.
         time: f64,
     },
+    /// Chooses what the timeline plays: an imported animation as it is (index into the
+    /// document's `animations`), or the editable clip (`None`). Not an undo step and not a
+    /// modification: the clip and the keys are untouched.
+    ShowAnimation {
+        /// The imported animation, or `None` for the clip.
+        animation: Option<usize>,
+    },
 }
 
 impl AnimationEdit {
     /// Whether the edit is left out of the undo history (changing the current time).
     pub fn is_transient(&self) -> bool {
-        matches!(self, AnimationEdit::SetTime { .. })
+        matches!(
+            self,
+            AnimationEdit::SetTime { .. } | AnimationEdit::ShowAnimation { .. }
+        )
     }
 
     /// A short description for the undo menu.
@@ -160,6 +173,7 @@ impl AnimationEdit {
             AnimationEdit::EulerFilter { .. } => "Euler filter".into(),
             AnimationEdit::SetSettings { .. } => "Clip settings".into(),
             AnimationEdit::SetTime { .. } => "Set time".into(),
+            AnimationEdit::ShowAnimation { .. } => "Show animation".into(),
         }
     }
 }
@@ -180,18 +194,18 @@ fn channel_dofs(clip: &Clip, channels: impl IntoIterator<Item = Channel>) -> Vec
     dofs
 }
 
-/// Shows the clip at the document's time on `dofs` (all coordinates when `None`).
+/// Shows the clip at the document's time on `dofs` (what the timeline shows on every animated
+/// coordinate when `None`).
 fn resample(doc: &mut Document, dofs: Option<&[usize]>) {
+    if dofs.is_none() || doc.shown_animation.is_some() {
+        super::shown::show_time(doc);
+        return;
+    }
     let Some(clip) = &doc.clip else { return };
     let sampled = clip.sample(&doc.pose, doc.time);
-    match dofs {
-        None => doc.pose = sampled,
-        Some(dofs) => {
-            for &d in dofs {
-                if let (Some(slot), Some(&v)) = (doc.pose.get_mut(d), sampled.get(d)) {
-                    *slot = v;
-                }
-            }
+    for &d in dofs.unwrap_or_default() {
+        if let (Some(slot), Some(&v)) = (doc.pose.get_mut(d), sampled.get(d)) {
+            *slot = v;
         }
     }
 }
@@ -206,6 +220,18 @@ pub fn apply(doc: &mut Document, edit: AnimationEdit) -> Result<bool, AnimationE
             doc.time = time;
             resample(doc, None);
             Ok((doc.time, &doc.pose) != (before.0, &before.1))
+        }
+        AnimationEdit::ShowAnimation { animation } => {
+            if animation.is_some_and(|i| i >= doc.animations.len()) {
+                return Err(AnimationEditError::NoAnimation);
+            }
+            if doc.shown_animation == animation {
+                return Ok(false);
+            }
+            doc.shown_animation = animation;
+            doc.time = super::shown::time_span(doc).map_or(doc.time, |s| s.wrap_time(doc.time));
+            resample(doc, None);
+            Ok(true)
         }
         edit => edit_clip(doc, edit),
     }
@@ -246,6 +272,8 @@ fn set_clip(doc: &mut Document, clip: Option<Clip>) -> Result<bool, AnimationEdi
         return Ok(false);
     }
     doc.clip = clip;
+    // Editing a clip shows it (a converted imported animation replaces playing it as is).
+    doc.shown_animation = None;
     resample(doc, None);
     Ok(true)
 }
@@ -353,6 +381,8 @@ fn change_clip(
             clip.looping = looping;
             Some(Vec::new())
         }
-        AnimationEdit::SetClip { .. } | AnimationEdit::SetTime { .. } => None,
+        AnimationEdit::SetClip { .. }
+        | AnimationEdit::SetTime { .. }
+        | AnimationEdit::ShowAnimation { .. } => None,
     }
 }

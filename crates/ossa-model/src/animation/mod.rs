@@ -25,6 +25,7 @@ mod key_times;
 mod keying;
 mod mirror;
 mod rotation_track;
+mod shown;
 
 pub use bezier::Segment;
 pub use clip::{
@@ -43,3 +44,4 @@ pub use mirror::{mirror_map, mirror_name, mirror_pose};
 pub use rotation_track::{
     RotationInterpolation, RotationKey, RotationTrack, RotationTrackError, quat_from_wxyz, wxyz,
 };
+pub use shown::{TimeSpan, show_time, shown_frame_rate, shown_imported, time_span};

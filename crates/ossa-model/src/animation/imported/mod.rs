@@ -12,7 +12,7 @@ use crate::skeleton::Skeleton;
 
 mod to_clip;
 
-pub use to_clip::clip_from_imported;
+pub use to_clip::{clip_from_imported, guess_frame_rate};
 
 /// Which part of a bone's transform a channel drives.
 #[derive(Copy, Clone, Debug, PartialEq, Eq)]

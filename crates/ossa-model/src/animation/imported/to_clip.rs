@@ -62,9 +62,9 @@ pub fn clip_from_imported(skeleton: &Skeleton, animation: &ImportedAnimation) ->
     clip
 }
 
-/// 1 / the most common key interval, rounded to a whole number of frames per second (30 when
+/// 1 / the shortest key interval, rounded to a whole number of frames per second (30 when
 /// unclear).
-fn guess_frame_rate(animation: &ImportedAnimation) -> f64 {
+pub fn guess_frame_rate(animation: &ImportedAnimation) -> f64 {
     let dt = animation
         .channels
         .iter()
