@@ -24,6 +24,7 @@ mod key_state;
 mod key_times;
 mod keying;
 mod mirror;
+mod reduce;
 mod rotation_track;
 mod shown;
 
@@ -41,6 +42,7 @@ pub use key::{Handle, HandleType, Interpolation, Key, Side};
 pub use key_state::{KeyState, OnionPose, OnionSpacing, key_state, onion_poses, unkeyed_changes};
 pub use keying::{KeyMode, bone_dofs};
 pub use mirror::{mirror_map, mirror_name, mirror_pose};
+pub use reduce::{ReduceTolerance, reduce_clip, reduce_curve, reduce_track};
 pub use rotation_track::{
     RotationInterpolation, RotationKey, RotationTrack, RotationTrackError, quat_from_wxyz, wxyz,
 };
