@@ -11,7 +11,7 @@ use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable;
 use ossa::app::Command;
 use ossa::app::panels::curve_editor::{CurveEditorState, show as show_curves};
-use ossa::model::animation::{AnimationEdit, Channel, Clip, Curve, Key};
+use ossa::model::animation::{AnimationEdit, Channel, Clip, Curve, Key, clip_from_imported};
 use ossa::model::document::Document;
 use ossa::model::edit::EditCommand;
 use ossa::model::joint::{Chart, Joint};
@@ -343,4 +343,90 @@ fn a_reopened_project_shows_the_pose_at_the_frame_the_timeline_shows() {
     );
     assert!(!h.state().editor().is_modified());
     let _ = std::fs::remove_dir_all(dir);
+}
+
+fn shared(path: &str) -> String {
+    format!("{}/../shared/data/{path}", env!("CARGO_MANIFEST_DIR"))
+}
+
+#[test]
+fn an_imported_animation_plays_as_is_and_converts_to_reduced_keys_on_request() {
+    // Trap: imported animations hid behind "Edit imported…", which keyed every frame and marked
+    // the document modified.
+    let mut h = ui_support::harness(ossa::app::AppConfig {
+        open: Some(shared("gltf/Fox.glb")),
+        ..Default::default()
+    });
+    settle(&mut h);
+    let names: Vec<String> = doc_of(&h)
+        .animations
+        .iter()
+        .map(|a| a.name.clone())
+        .collect();
+    let walk = names.iter().position(|n| n == "Walk").unwrap();
+    assert!(!h.state().editor().is_modified());
+    h.get_by_label("clip").click();
+    settle(&mut h);
+    h.get_by_label("Walk (imported)").click();
+    settle(&mut h);
+    let doc = doc_of(&h);
+    assert_eq!(doc.shown_animation, Some(walk));
+    assert!(doc.clip.is_none(), "playing does not make a clip");
+    assert!(!h.state().editor().is_modified(), "playing is not a change");
+    // Space plays the imported animation; the pose is the animation sampled at the time.
+    h.key_press(egui::Key::Space);
+    for _ in 0..20 {
+        std::thread::sleep(std::time::Duration::from_millis(10));
+        h.step();
+    }
+    h.key_press(egui::Key::Space);
+    settle(&mut h);
+    let doc = doc_of(&h);
+    assert!(doc.time > 0.0, "the time advanced");
+    let expected = doc.animations[walk].sample(&doc.skeleton, doc.time);
+    let worst = expected
+        .iter()
+        .zip(&doc.pose)
+        .map(|(a, b)| (a - b).abs())
+        .fold(0.0, f64::max);
+    assert!(
+        worst < 1e-9,
+        "pose is Walk at {} s (off by {worst})",
+        doc.time
+    );
+    assert!(!h.state().editor().is_modified(), "still not modified");
+    // Converting on request: an undoable change with reduced keys.
+    let per_frame = clip_from_imported(&doc.skeleton, &doc.animations[walk]).key_count();
+    h.get_by_label("convert animation to keys").click();
+    settle(&mut h);
+    let doc = doc_of(&h);
+    let clip = doc.clip.as_ref().expect("a clip");
+    println!(
+        "Fox Walk: {per_frame} keys as imported, {} after reduction",
+        clip.key_count()
+    );
+    assert!(clip.key_count() < per_frame, "keys were reduced");
+    assert_eq!(doc.shown_animation, None, "the clip is shown now");
+    assert!(h.state().editor().is_modified());
+    // The converted clip stays close to the imported animation at every frame.
+    let fk = |q: &[f64]| ossa::model::fk::world_transforms(&doc.skeleton, q);
+    let rest = fk(&doc.skeleton.rest_pose());
+    let extent = rest
+        .iter()
+        .map(|x| (x.translation - rest[0].translation).length())
+        .fold(0.0, f32::max);
+    let mut worst = 0.0f32;
+    for f in 0..=(doc.animations[walk].duration() * 30.0) as usize {
+        let t = f as f64 / 30.0;
+        let imported = doc.animations[walk].sample(&doc.skeleton, t);
+        let (a, b) = (fk(&imported), fk(&clip.sample(&imported, t)));
+        for (x, y) in a.iter().zip(&b) {
+            worst = worst.max((x.translation - y.translation).length());
+        }
+    }
+    println!("worst bone distance {worst} (rig extent {extent})");
+    assert!(
+        worst < 0.01 * extent,
+        "converted clip strays {worst} from Walk"
+    );
 }

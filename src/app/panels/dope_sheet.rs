@@ -22,6 +22,9 @@ const ROW_HEIGHT: f32 = 18.0;
 const GRAB_RADIUS: f32 = 6.0;
 /// Unmoved diamonds closer than this (pixels) to the last one drawn are skipped.
 const MIN_DIAMOND_GAP: f32 = 2.0;
+/// The largest key diamond's half size (pixels): key tracks leave this much room at each end,
+/// so a key at time 0 or at the clip's last frame is drawn whole.
+pub(crate) const DIAMOND_HALF: f32 = 5.0;
 
 /// The dope sheet's state (owned by the app, `Default`).
 #[derive(Clone, Debug, Default)]
@@ -73,9 +76,10 @@ fn to_frame(time: f64, frame_rate: f64) -> f64 {
     (time * frame_rate).round() / frame_rate
 }
 
-/// Where times sit along a row's key track (pure: screen x in pixels, times in seconds).
+/// Where times sit along a key track (pure: screen x in pixels, times in seconds); the
+/// timeline's scrubber uses it too.
 #[derive(Copy, Clone, Debug, PartialEq)]
-struct TrackScale {
+pub(crate) struct TrackScale {
     /// The track's left edge (time 0).
     left: f32,
     /// The track's width (time `span`).
@@ -87,21 +91,27 @@ struct TrackScale {
 impl TrackScale {
     /// The track of a row from `row_left` to `row_right` (right of the bone names).
     fn of_row(row_left: f32, row_right: f32, span: f64) -> TrackScale {
-        let left = row_left + NAME_WIDTH;
+        TrackScale::within(row_left + NAME_WIDTH, row_right, span)
+    }
+
+    /// A track drawn between `left` and `right` showing times 0 to `span`, inset by
+    /// [`DIAMOND_HALF`] at each end so the diamonds at both ends are whole.
+    pub(crate) fn within(left: f32, right: f32, span: f64) -> TrackScale {
+        let left = left + DIAMOND_HALF;
         TrackScale {
             left,
-            width: row_right - left,
+            width: (right - DIAMOND_HALF - left).max(1.0),
             span,
         }
     }
 
     /// The x of `time`.
-    fn x_of(self, time: f64) -> f32 {
+    pub(crate) fn x_of(self, time: f64) -> f32 {
         self.left + (time / self.span) as f32 * self.width
     }
 
     /// The time at `x`, clamped to the track.
-    fn t_of(self, x: f32) -> f64 {
+    pub(crate) fn t_of(self, x: f32) -> f64 {
         ((x - self.left) / self.width).clamp(0.0, 1.0) as f64 * self.span
     }
 
@@ -123,7 +133,7 @@ impl TrackScale {
     /// Calls `emit(x, moved)` for each diamond drawn: the keys at `moved_time` shifted by
     /// `offset` pixels (the drag), the others skipped when closer than [`MIN_DIAMOND_GAP`] to
     /// the last one.
-    fn diamonds(
+    pub(crate) fn diamonds(
         self,
         times: &[f64],
         moved_time: Option<f64>,
@@ -345,12 +355,31 @@ mod tests {
     #[test]
     fn times_map_to_the_track_right_of_the_names() {
         let s = scale();
-        assert_eq!((s.left, s.width), (NAME_WIDTH, 100.0));
-        assert_eq!(s.x_of(0.0), 120.0);
-        assert_eq!(s.x_of(2.0), 220.0);
+        assert_eq!(
+            (s.left, s.width),
+            (NAME_WIDTH + DIAMOND_HALF, 100.0 - 2.0 * DIAMOND_HALF)
+        );
+        assert_eq!(s.x_of(0.0), 125.0);
+        assert_eq!(s.x_of(2.0), 215.0);
         assert_eq!(s.t_of(170.0), 1.0);
         assert_eq!(s.t_of(0.0), 0.0, "clamped to the track");
         assert_eq!(s.t_of(500.0), 2.0);
+    }
+
+    #[test]
+    fn keys_at_the_first_and_last_frame_are_drawn_whole() {
+        // Trap: a key at the clip's last frame was drawn at the row's right edge, cut in half.
+        let (track_left, row_right) = (NAME_WIDTH, 220.0);
+        let s = scale();
+        assert!(s.x_of(2.0) + DIAMOND_HALF <= row_right, "last frame inside");
+        assert!(
+            s.x_of(0.0) - DIAMOND_HALF >= track_left,
+            "first frame inside"
+        );
+        let scrubber = TrackScale::within(10.0, 610.0, 3.0);
+        assert!(scrubber.x_of(3.0) + DIAMOND_HALF <= 610.0);
+        assert!(scrubber.x_of(0.0) - DIAMOND_HALF >= 10.0);
+        assert_eq!(scrubber.t_of(scrubber.x_of(3.0)), 3.0);
     }
 
     #[test]

@@ -12,11 +12,13 @@
 use eframe::egui;
 use eframe::egui::{Color32, Pos2, Sense, Stroke, Ui, Vec2};
 
+use super::dope_sheet::{TrackScale, diamond};
 use super::{Panel, ViewContext};
 use crate::app::command::Command;
 use crate::model::animation::{
-    AnimationEdit, Clip, KeyMode, KeyState, bone_dofs, clip_from_imported, key_state, mirror_pose,
-    unkeyed_changes,
+    AnimationEdit, Clip, KeyMode, KeyState, ReduceTolerance, TimeSpan, bone_dofs,
+    clip_from_imported, key_state, mirror_pose, reduce_clip, shown_frame_rate, shown_imported,
+    time_span, unkeyed_changes,
 };
 use crate::model::document::Document;
 use crate::model::edit::EditCommand;
@@ -100,20 +102,29 @@ pub fn keyed_dofs(
 /// Asks for the current time to become `time` (clamped to the clip's range when there is one):
 /// immediately, or after the user answers about unkeyed changes.
 fn request_time(state: &mut TimelineState, doc: &Document, time: f64, out: &mut Vec<EditCommand>) {
-    let time = doc
-        .clip
-        .as_ref()
-        .map_or(time.max(0.0), |c| time.clamp(0.0, c.duration.max(0.0)));
-    let unkeyed = doc
-        .clip
-        .as_ref()
-        .is_some_and(|c| !unkeyed_changes(c, &doc.pose, doc.time).is_empty());
+    let time = time_span(doc).map_or(time.max(0.0), |s| time.clamp(0.0, s.duration.max(0.0)));
+    let unkeyed = has_unkeyed_changes(doc);
     if unkeyed && !state.autokey && (time - doc.time).abs() > 1e-12 {
         state.pending_time = Some(time);
         state.playing = false;
         return;
     }
     out.push(EditCommand::Animation(AnimationEdit::SetTime { time }));
+}
+
+/// Whether the pose has changes on animated coordinates without keys (never while an imported
+/// animation plays as is: its pose is not the clip's).
+fn has_unkeyed_changes(doc: &Document) -> bool {
+    doc.shown_animation.is_none()
+        && doc
+            .clip
+            .as_ref()
+            .is_some_and(|c| !unkeyed_changes(c, &doc.pose, doc.time).is_empty())
+}
+
+/// The editable clip, unless an imported animation is shown instead.
+fn editable_clip(doc: &Document) -> Option<&Clip> {
+    doc.clip.as_ref().filter(|_| doc.shown_animation.is_none())
 }
 
 fn key_command(doc: &Document, dofs: Vec<usize>, mode: KeyMode) -> EditCommand {
@@ -135,10 +146,8 @@ impl TimelineState {
         now: f64,
     ) -> Vec<EditCommand> {
         let mut out = Vec::new();
-        let clip = doc.clip.as_ref();
-        let frame_rate = clip.map_or(crate::model::animation::DEFAULT_FRAME_RATE, |c| {
-            c.frame_rate
-        });
+        let clip = editable_clip(doc);
+        let frame_rate = shown_frame_rate(doc);
         let frame = (doc.time * frame_rate).round();
         let selected_dofs = selection.map(|b| bone_dofs(&doc.skeleton, &[b]));
         let time = match command {
@@ -155,7 +164,7 @@ impl TimelineState {
                 clip.and_then(|c| c.previous_key_time(doc.time, selected_dofs.as_deref()))
             }
             Command::GoToStart => Some(0.0),
-            Command::GoToEnd => Some(clip.map_or(0.0, |c| c.duration)),
+            Command::GoToEnd => Some(time_span(doc).map_or(0.0, |s| s.duration)),
             Command::SetTime(t) => Some(*t),
             Command::InsertKey => {
                 let dofs = keyed_dofs(doc, selection, self.hovered_dof);
@@ -179,16 +188,15 @@ impl TimelineState {
 
     /// Starts or pauses playback (asking first about unkeyed changes before it starts).
     fn play_pause(&mut self, doc: &Document, now: f64) {
-        let clip = doc.clip.as_ref();
+        let span = time_span(doc);
         if self.playing {
             self.playing = false;
-        } else if clip.is_some_and(|c| c.duration > 0.0) {
-            let unkeyed = clip.is_some_and(|c| !unkeyed_changes(c, &doc.pose, doc.time).is_empty());
-            if unkeyed && !self.autokey {
+        } else if span.is_some_and(|s| s.duration > 0.0) {
+            if has_unkeyed_changes(doc) && !self.autokey {
                 self.pending_time = Some(doc.time);
             } else {
                 self.playing = true;
-                let start = if clip.is_some_and(|c| doc.time >= c.duration - 1e-9 && !c.looping) {
+                let start = if span.is_some_and(|s| doc.time >= s.duration - 1e-9 && !s.looping) {
                     0.0
                 } else {
                     doc.time
@@ -200,27 +208,27 @@ impl TimelineState {
 }
 
 /// Advances playback: the clip time for the ui time `now`.
-fn playback(state: &mut TimelineState, clip: &Clip, now: f64, out: &mut Vec<EditCommand>) {
+fn playback(state: &mut TimelineState, span: TimeSpan, now: f64, out: &mut Vec<EditCommand>) {
     let Some((start_now, start_time)) = state.play_anchor else {
         state.playing = false;
         return;
     };
     let raw = start_time + (now - start_now) * state.speed;
-    if !clip.looping && (raw >= clip.duration || raw < 0.0) {
+    if !span.looping && (raw >= span.duration || raw < 0.0) {
         state.playing = false;
         out.push(EditCommand::Animation(AnimationEdit::SetTime {
-            time: raw.clamp(0.0, clip.duration),
+            time: raw.clamp(0.0, span.duration),
         }));
         return;
     }
     out.push(EditCommand::Animation(AnimationEdit::SetTime {
-        time: clip.wrap_time(raw),
+        time: span.wrap_time(raw),
     }));
 }
 
 /// Autokey: keys the coordinates that changed since last frame at the same time.
 fn autokey(state: &mut TimelineState, doc: &Document, out: &mut Vec<EditCommand>) {
-    if !state.autokey || state.playing {
+    if !state.autokey || state.playing || doc.shown_animation.is_some() {
         state.autokey_reference = None;
         return;
     }
@@ -275,8 +283,8 @@ impl Panel for TimelineState {
             }
             settings(ui, doc, &mut edits);
         });
-        if let Some(c) = &doc.clip {
-            scrubber(ui, self, doc, c, view.selection, out);
+        if let Some(span) = time_span(doc) {
+            scrubber(ui, self, doc, span, view.selection, out);
         } else {
             ui.label(
                 egui::RichText::new(
@@ -287,9 +295,9 @@ impl Panel for TimelineState {
         }
         warning(ui, self, doc, &mut edits);
         if self.playing
-            && let Some(c) = &doc.clip
+            && let Some(span) = time_span(doc)
         {
-            playback(self, c, now, &mut edits);
+            playback(self, span, now, &mut edits);
             ui.ctx().request_repaint();
         }
         autokey(self, doc, &mut edits);
@@ -357,13 +365,9 @@ fn transport(
         button(ui, text, label, hover, command, out);
     }
     ui.separator();
-    let clip = doc.clip.as_ref();
-    let frame_rate = clip.map_or(crate::model::animation::DEFAULT_FRAME_RATE, |c| {
-        c.frame_rate
-    });
-    let frame = (doc.time * frame_rate).round() as i64;
+    let frame = (doc.time * shown_frame_rate(doc)).round() as i64;
     ui.label(format!("frame {frame}  {:.3} s", doc.time));
-    if let Some(c) = clip {
+    if let Some(c) = editable_clip(doc) {
         let mut looping = c.looping;
         let r = ui
             .toggle_value(&mut looping, "Loop")
@@ -429,72 +433,107 @@ fn keying(
     };
 }
 
-/// Frame rate, range, Euler filter, and clips from imported animations.
+/// What the timeline plays, then the editable clip's frame rate, range, Euler filter and delete
+/// button (or, while an imported animation plays, its conversion to keys).
 fn settings(ui: &mut Ui, doc: &Document, out: &mut Vec<EditCommand>) {
-    if let Some(c) = &doc.clip {
-        let (mut fps, mut duration) = (c.frame_rate, c.duration);
-        let r = ui.add(
-            egui::DragValue::new(&mut fps)
-                .range(1.0..=240.0)
-                .speed(0.1)
-                .suffix(" fps"),
+    clip_picker(ui, doc, out);
+    if let Some(a) = shown_imported(doc) {
+        let r = ui.button("Convert to keys").on_hover_text(
+            "Make the editable clip from this animation, keeping only the keys a curve fit needs",
         );
-        labelled(ui, &r, "frame rate");
-        let r2 = ui.add(
-            egui::DragValue::new(&mut duration)
-                .range(0.0..=3600.0)
-                .speed(0.01)
-                .suffix(" s"),
-        );
-        labelled(ui, &r2, "duration");
-        if (fps != c.frame_rate || duration != c.duration) && (r.changed() || r2.changed()) {
-            out.push(EditCommand::Animation(AnimationEdit::SetSettings {
-                frame_rate: fps,
-                duration,
-                looping: c.looping,
-            }));
-        }
-        if ui
-            .button("Euler filter")
-            .on_hover_text("Unwrap angles and fix Euler flips in every curve (keeps the rotations)")
-            .clicked()
-        {
-            out.push(EditCommand::Animation(AnimationEdit::EulerFilter {
-                bones: Vec::new(),
-            }));
-        }
-        if ui.button("Delete clip").clicked() {
+        labelled(ui, &r, "convert animation to keys");
+        if r.clicked() {
+            let clip = clip_from_imported(&doc.skeleton, a);
+            let reduced = reduce_clip(&clip, &doc.skeleton, ReduceTolerance::default());
             out.push(EditCommand::Animation(AnimationEdit::SetClip {
-                clip: None,
-                label: "Delete clip".into(),
+                clip: Some(Box::new(reduced)),
+                label: format!("Convert animation {} to keys", a.name),
             }));
         }
+        ui.label(egui::RichText::new("playing as imported").weak());
+        return;
     }
-    if !doc.animations.is_empty() {
-        let combo = egui::ComboBox::from_id_salt("ossa.timeline.imported")
-            .selected_text("Edit imported…")
-            .show_ui(ui, |ui| {
-                for a in &doc.animations {
-                    if ui.selectable_label(false, &a.name).clicked() {
-                        let clip = clip_from_imported(&doc.skeleton, a);
-                        out.push(EditCommand::Animation(AnimationEdit::SetClip {
-                            clip: Some(Box::new(clip)),
-                            label: format!("Edit animation {}", a.name),
-                        }));
-                    }
-                }
-            });
-        labelled(ui, &combo.response, "edit imported animation");
+    let Some(c) = &doc.clip else { return };
+    let (mut fps, mut duration) = (c.frame_rate, c.duration);
+    let r = ui.add(
+        egui::DragValue::new(&mut fps)
+            .range(1.0..=240.0)
+            .speed(0.1)
+            .suffix(" fps"),
+    );
+    labelled(ui, &r, "frame rate");
+    let r2 = ui.add(
+        egui::DragValue::new(&mut duration)
+            .range(0.0..=3600.0)
+            .speed(0.01)
+            .suffix(" s"),
+    );
+    labelled(ui, &r2, "duration");
+    if (fps != c.frame_rate || duration != c.duration) && (r.changed() || r2.changed()) {
+        out.push(EditCommand::Animation(AnimationEdit::SetSettings {
+            frame_rate: fps,
+            duration,
+            looping: c.looping,
+        }));
+    }
+    if ui
+        .button("Euler filter")
+        .on_hover_text("Unwrap angles and fix Euler flips in every curve (keeps the rotations)")
+        .clicked()
+    {
+        out.push(EditCommand::Animation(AnimationEdit::EulerFilter {
+            bones: Vec::new(),
+        }));
+    }
+    if ui.button("Delete clip").clicked() {
+        out.push(EditCommand::Animation(AnimationEdit::SetClip {
+            clip: None,
+            label: "Delete clip".into(),
+        }));
     }
 }
 
-/// The scrubber: frame ticks, the keys of the selected bone (all keys without a selection), the
-/// current time; click or drag to move the time.
+/// The clip picker (with imported animations only): the editable clip, or an imported animation
+/// played as it is (choosing one changes neither the clip nor the file).
+fn clip_picker(ui: &mut Ui, doc: &Document, out: &mut Vec<EditCommand>) {
+    if doc.animations.is_empty() {
+        return;
+    }
+    let clip_name = doc
+        .clip
+        .as_ref()
+        .map_or("Editable clip (none)".to_string(), |c| {
+            format!("Clip {}", c.name)
+        });
+    let selected = shown_imported(doc).map_or(clip_name.as_str(), |a| a.name.as_str());
+    let mut chosen = doc.shown_animation;
+    let combo = egui::ComboBox::from_id_salt("ossa.timeline.clip")
+        .selected_text(selected)
+        .show_ui(ui, |ui| {
+            ui.selectable_value(&mut chosen, None, clip_name.as_str());
+            for (i, a) in doc.animations.iter().enumerate() {
+                ui.selectable_value(&mut chosen, Some(i), format!("{} (imported)", a.name));
+            }
+        });
+    labelled(ui, &combo.response, "clip");
+    combo.response.on_hover_text(
+        "What the timeline plays: the editable clip, or an imported animation as it is",
+    );
+    if chosen != doc.shown_animation {
+        out.push(EditCommand::Animation(AnimationEdit::ShowAnimation {
+            animation: chosen,
+        }));
+    }
+}
+
+/// The scrubber: frame ticks, the keys of the selected bone (all keys without a selection; none
+/// for an imported animation played as is), the current time; click or drag to move the time.
+/// Keys at both ends are drawn whole.
 fn scrubber(
     ui: &mut Ui,
     state: &mut TimelineState,
     doc: &Document,
-    clip: &Clip,
+    span: TimeSpan,
     selection: Option<usize>,
     out: &mut Vec<Command>,
 ) {
@@ -503,43 +542,29 @@ fn scrubber(
         Sense::click_and_drag(),
     );
     labelled(ui, &response, "scrubber");
-    let span = clip.duration.max(1.0 / clip.frame_rate);
-    let x_of = |t: f64| rect.left() + (t / span) as f32 * rect.width();
+    let length = span.duration.max(1.0 / span.frame_rate);
+    let scale = TrackScale::within(rect.left(), rect.right(), length);
     let painter = ui.painter_at(rect);
     painter.rect_filled(rect, 2.0, ui.visuals().extreme_bg_color);
-    let frames = (span * clip.frame_rate).round() as i64;
+    let frames = (length * span.frame_rate).round() as i64;
     let step = ((frames as f32 * 4.0 / rect.width()).ceil() as i64).max(1);
     for f in (0..=frames).step_by(step as usize) {
-        let x = x_of(f as f64 / clip.frame_rate);
+        let x = scale.x_of(f as f64 / span.frame_rate);
         let h = if f % (step * 10) == 0 { 10.0 } else { 4.0 };
         painter.line_segment(
             [Pos2::new(x, rect.top()), Pos2::new(x, rect.top() + h)],
             Stroke::new(1.0, Color32::from_gray(90)),
         );
     }
-    let dofs = selection.map(|b| bone_dofs(&doc.skeleton, &[b]));
-    let keys = clip.key_times(dofs.as_deref());
-    let mut last_x = f32::NEG_INFINITY;
-    for t in keys {
-        let x = x_of(t);
-        if x - last_x < 2.0 {
-            continue;
-        }
-        last_x = x;
-        let c = Pos2::new(x, rect.center().y + 4.0);
-        let d = 4.0;
-        painter.add(egui::Shape::convex_polygon(
-            vec![
-                c + Vec2::new(0.0, -d),
-                c + Vec2::new(d, 0.0),
-                c + Vec2::new(0.0, d),
-                c + Vec2::new(-d, 0.0),
-            ],
-            Color32::from_rgb(230, 200, 60),
-            Stroke::NONE,
-        ));
+    if let Some(clip) = editable_clip(doc) {
+        let dofs = selection.map(|b| bone_dofs(&doc.skeleton, &[b]));
+        let keys = clip.key_times(dofs.as_deref());
+        scale.diamonds(&keys, None, 0.0, |x, _| {
+            let c = Pos2::new(x, rect.center().y + 4.0);
+            painter.add(diamond(c, 4.0, Color32::from_rgb(230, 200, 60)));
+        });
     }
-    let x = x_of(doc.time);
+    let x = scale.x_of(doc.time);
     painter.line_segment(
         [Pos2::new(x, rect.top()), Pos2::new(x, rect.bottom())],
         Stroke::new(2.0, Color32::from_rgb(80, 160, 255)),
@@ -547,8 +572,8 @@ fn scrubber(
     if (response.clicked() || response.dragged())
         && let Some(p) = response.interact_pointer_pos()
     {
-        let t = ((p.x - rect.left()) / rect.width()).clamp(0.0, 1.0) as f64 * span;
-        let snapped = (t * clip.frame_rate).round() / clip.frame_rate;
+        let t = scale.t_of(p.x);
+        let snapped = (t * span.frame_rate).round() / span.frame_rate;
         if (snapped - doc.time).abs() > 1e-12 {
             state.playing = false;
             out.push(Command::SetTime(snapped));
