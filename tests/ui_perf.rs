@@ -1,15 +1,22 @@
 //! Frame time of the editor on the humanoid, headless: 300 frames of the real app (UI, FK,
 //! drawing into egui shapes and their tessellation) while a coordinate changes every frame.
 //! Prints the median and the 90th percentile; in optimized builds the median must be ≤ 4 ms.
+//! The curve editor over 113 curves × 30 keys (the Fox's size): ≤ 8 ms per frame, tessellation
+//! included, in optimized builds.
 //!
 //! Run: `cargo test --release --test ui_perf -- --nocapture`.
 #![allow(clippy::unwrap_used, clippy::too_many_lines)] // test code: unwrap is an assertion, a long test reads as one story
 
+#[path = "../benches/support/curves_doc.rs"]
+mod curves_doc;
 mod ui_support;
 
 use std::time::Instant;
 
+use eframe::egui;
+use egui_kittest::Harness;
 use ossa::app::Command;
+use ossa::app::panels::curve_editor::{CurveEditorState, show as show_curves};
 use ossa::model::edit::EditCommand;
 
 #[test]
@@ -58,5 +65,58 @@ fn a_frame_of_the_editor_on_the_humanoid_takes_at_most_4_ms() {
     );
     if optimized {
         assert!(median <= 4.0, "median frame {median:.3} ms > 4 ms");
+    }
+}
+
+/// Median and maximum of frame times, milliseconds.
+fn median_max(times: &[std::time::Duration]) -> (f64, f64) {
+    let mut ms: Vec<f64> = times.iter().map(|d| d.as_secs_f64() * 1e3).collect();
+    ms.sort_by(f64::total_cmp);
+    (ms[ms.len() / 2], ms[ms.len() - 1])
+}
+
+#[test]
+fn the_curve_editor_over_113_curves_of_30_keys_takes_at_most_8_ms_a_frame() {
+    let doc = curves_doc::curves_document();
+    let mut h = Harness::builder()
+        .with_size(egui::vec2(1600.0, 340.0))
+        .build_ui_state(
+            move |ui, (editor, panel): &mut (CurveEditorState, Vec<std::time::Duration>)| {
+                let started = Instant::now();
+                let _ = show_curves(ui, editor, &doc, None);
+                panel.push(started.elapsed());
+                ui.ctx().request_repaint();
+            },
+            (CurveEditorState::default(), Vec::new()),
+        );
+    h.run_steps(10);
+    h.state_mut().1.clear();
+    assert_eq!(h.state().0.lines.len(), curves_doc::CURVES);
+    let frames = 120;
+    let mut times = Vec::with_capacity(frames);
+    for i in 0..frames {
+        // The pointer moves over the plot (hover tests every key).
+        h.hover_at(egui::pos2(700.0 + (i % 40) as f32, 200.0));
+        let started = Instant::now();
+        h.step();
+        let shapes = h.output().shapes.clone();
+        let primitives = h.ctx.tessellate(shapes, 1.0);
+        times.push(started.elapsed());
+        assert!(!primitives.is_empty());
+    }
+    let (median, max) = median_max(&times);
+    let (panel, _) = median_max(&h.state().1);
+    let optimized = !cfg!(debug_assertions);
+    let editor = &h.state().0;
+    println!(
+        "curve editor, {} curves x {} keys ({}): frame median {median:.2} ms, max {max:.2} ms (panel alone {panel:.2} ms); {} samples, {} key markers",
+        curves_doc::CURVES,
+        curves_doc::KEYS,
+        if optimized { "optimized" } else { "debug" },
+        editor.samples_drawn,
+        editor.drawn_keys.len()
+    );
+    if optimized {
+        assert!(median <= 8.0, "median frame {median:.2} ms > 8 ms");
     }
 }

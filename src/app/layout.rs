@@ -75,9 +75,11 @@ impl OssaApp {
         if view.prefs.show_status_bar {
             egui::Panel::bottom("ossa.status").show(ui, |ui| StatusBar.ui(ui, &view, out));
         }
+        // A third of the window by default (the curve editor needs the room); drag to resize.
+        let third = ui.ctx().content_rect().height() / 3.0;
         panels.timeline_drawn = egui::Panel::bottom("ossa.animation")
             .resizable(true)
-            .default_size(280.0)
+            .default_size(third.max(280.0))
             .min_size(120.0)
             .show_collapsible(ui, &mut shown.timeline, |ui| {
                 panels.animation.ui(ui, &view, out);

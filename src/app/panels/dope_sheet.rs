@@ -347,7 +347,8 @@ impl Row<'_> {
 mod tests {
     use super::*;
 
-    /// A 220 px row whose track (100 px, right of the names) shows 2 s.
+    /// A 220 px row whose track (100 px right of the names, 90 px inside the diamond insets)
+    /// shows 2 s.
     fn scale() -> TrackScale {
         TrackScale::of_row(0.0, 220.0, 2.0)
     }
@@ -395,7 +396,7 @@ mod tests {
     #[test]
     fn a_column_drag_moves_by_whole_frames() {
         let s = scale();
-        // 1 px = 0.02 s; 2 px right of a key at 1 s is 0.04 s, one frame at 30 fps is 0.0333 s.
+        // 1 px ≈ 0.022 s; 2 px right of a key at 1 s is 0.044 s, one frame at 30 fps is 0.0333 s.
         assert!((s.drag_dt(1.0, 170.0, 172.0, 30.0) - 1.0 / 30.0).abs() < 1e-12);
         assert_eq!(s.drag_dt(1.0, 170.0, 170.2, 30.0), 0.0);
         assert_eq!(to_frame(0.52, 10.0), 0.5);
@@ -407,10 +408,10 @@ mod tests {
         let times = [0.0, 0.01, 0.05, 0.06];
         let mut drawn = Vec::new();
         s.diamonds(&times, None, 0.0, |x, moved| drawn.push((x, moved)));
-        assert_eq!(drawn, [(120.0, false), (122.5, false)]);
+        assert_eq!(drawn, [(s.x_of(0.0), false), (s.x_of(0.05), false)]);
         drawn.clear();
         s.diamonds(&times, Some(0.01), 10.0, |x, moved| drawn.push((x, moved)));
         // The dragged diamond moves the gap's reference: the next ones are within 2 px of it.
-        assert_eq!(drawn, [(120.0, false), (130.5, true)]);
+        assert_eq!(drawn, [(s.x_of(0.0), false), (s.x_of(0.01) + 10.0, true)]);
     }
 }

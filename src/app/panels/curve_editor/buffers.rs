@@ -5,7 +5,7 @@
 use egui_plot::PlotPoint;
 
 use super::DrawnKey;
-use super::layout::{Framing, Normalization, Plotted, TimeRange};
+use super::layout::{Framing, Normalization, Plotted, TimeRange, unit_factor};
 use super::sampling::{LineKey, LineSource, PlaceKeys, PlacedKey};
 use crate::model::animation::{Channel, Clip, KeyRef, Side};
 use crate::model::document::Document;
@@ -26,6 +26,9 @@ pub struct PlotBuffers {
     pub handle_owners: Vec<Vec<(KeyRef, Side)>>,
     /// Scratch: the keys of the line being filled.
     line_keys: Vec<LineKey>,
+    /// Scratch: the Euler angles of one rotation track over the range (its three lines share
+    /// them), and which track they are of.
+    euler: Vec<(f64, [f64; 3])>,
 }
 
 /// What filling the buffers found.
@@ -73,6 +76,7 @@ impl FillBuffers<'_> {
         drawn.clear();
         let mut filled = Filled::default();
         let mut keys = std::mem::take(&mut buffers.line_keys);
+        let mut euler_of = None;
         for (l, &(line, _)) in self.lines.iter().enumerate() {
             let source = LineSource {
                 doc: self.doc,
@@ -85,9 +89,26 @@ impl FillBuffers<'_> {
             let samples = &mut buffers.samples[l];
             samples.clear();
             let count = self.samples_per_line;
-            source.sample(self.range, count, normalization, |t, v| {
-                samples.push(PlotPoint::new(t, v));
-            });
+            if let Plotted::Euler(track, axis) = line {
+                // The track's three lines sample it once.
+                let euler = &mut buffers.euler;
+                if euler_of != Some(track) {
+                    euler.clear();
+                    let times = (0..=count).map(|i| self.range.sample_time(i, count));
+                    source.euler_at(track, times, |t, e| euler.push((t, e)));
+                    euler_of = Some(track);
+                }
+                let factor = unit_factor(self.doc, line);
+                samples.extend(
+                    euler
+                        .iter()
+                        .map(|&(t, e)| PlotPoint::new(t, normalization.shown(e[axis] * factor))),
+                );
+            } else {
+                source.sample(self.range, count, normalization, |t, v| {
+                    samples.push(PlotPoint::new(t, v));
+                });
+            }
             filled.samples += samples.len();
             let channel = line.channel();
             let mut sink = MarkerSink::clear_line(buffers, drawn, l, channel);

@@ -4,13 +4,13 @@
 
 use eframe::egui::{self, Color32, Ui};
 use egui_plot::{
-    Legend, Line, MarkerShape, Plot, PlotBounds, PlotPoint, PlotPoints, PlotUi, Points, VLine,
+    Line, MarkerShape, Plot, PlotBounds, PlotPoint, PlotPoints, PlotUi, Points, VLine,
 };
 
 use super::DrawnKey;
 use super::buffers::PlotBuffers;
 use super::hit::{Hit, hit_test};
-use super::layout::Plotted;
+use super::layout::{Plotted, ValueAxis};
 
 /// One frame of the plot (a job: fill the fields, then [`PlotFrame::show`]).
 #[derive(Debug)]
@@ -29,6 +29,8 @@ pub struct PlotFrame<'a> {
     pub panning: bool,
     /// The plot's height, pixels.
     pub height: f32,
+    /// The value axis (label, units).
+    pub axis: ValueAxis,
 }
 
 /// What the plot reports back.
@@ -55,10 +57,15 @@ impl PlotFrame<'_> {
             frame_to,
             panning,
             height,
+            axis,
         } = self;
+        let suffix = axis.suffix;
+        // The legend is drawn beside the plot (see `legend`), never over the curves.
         let plot = Plot::new("ossa.curve_editor")
-            .legend(Legend::default())
             .height(height)
+            .y_axis_label(axis.label)
+            .y_axis_min_width(48.0)
+            .y_axis_formatter(move |mark, _| tick_label(mark.value, mark.step_size, suffix))
             .allow_drag(panning)
             .allow_boxed_zoom(false)
             .allow_double_click_reset(false)
@@ -136,6 +143,36 @@ fn draw_selected<'a>(plot_ui: &mut PlotUi<'a>, selected: &'a [PlotPoint]) {
     }
 }
 
+/// A value-axis tick: `value` with as many decimals as the tick spacing `step` needs, then the
+/// unit `suffix`.
+fn tick_label(value: f64, step: f64, suffix: &str) -> String {
+    let decimals = (-step.abs().max(1e-12).log10()).ceil().clamp(0.0, 6.0) as usize;
+    let value = if value.abs() < 0.5 * 10f64.powi(-(decimals as i32)) {
+        0.0
+    } else {
+        value
+    };
+    format!("{value:.decimals$}{suffix}")
+}
+
+/// The legend beside the plot: a colour swatch and the name of each line, in a scroll area
+/// that lays out only the visible rows (the Fox shows 113 lines).
+pub fn legend(ui: &mut Ui, lines: &[(Plotted, String)]) {
+    let row = ui.text_style_height(&egui::TextStyle::Small).max(14.0);
+    egui::ScrollArea::vertical()
+        .auto_shrink([false, false])
+        .show_rows(ui, row, lines.len(), |ui, range| {
+            for l in range {
+                ui.horizontal(|ui| {
+                    let (rect, _) =
+                        ui.allocate_exact_size(egui::vec2(14.0, row * 0.5), egui::Sense::hover());
+                    ui.painter().rect_filled(rect, 1.0, line_color(l));
+                    ui.label(egui::RichText::new(&lines[l].1).small());
+                });
+            }
+        });
+}
+
 /// The colour of line `i`.
 fn line_color(i: usize) -> Color32 {
     const COLORS: [Color32; 8] = [
@@ -149,4 +186,16 @@ fn line_color(i: usize) -> Color32 {
         Color32::from_rgb(170, 170, 170),
     ];
     COLORS[i % COLORS.len()]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::tick_label;
+
+    #[test]
+    fn ticks_carry_units_and_the_decimals_their_spacing_needs() {
+        assert_eq!(tick_label(30.0, 10.0, "°"), "30°");
+        assert_eq!(tick_label(0.25, 0.05, " m"), "0.25 m");
+        assert_eq!(tick_label(-1e-17, 0.1, ""), "0.0");
+    }
 }

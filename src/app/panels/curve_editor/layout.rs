@@ -159,9 +159,71 @@ impl TimeRange {
     }
 }
 
-/// Sampling intervals per line for a plot `width_px` wide: one per pixel, 50 to 4,000.
-pub fn sample_count(width_px: f32) -> usize {
-    (width_px.max(50.0) as usize).min(4000)
+/// Curve samples per frame over all lines: with many curves shown (the Fox's 113), each gets a
+/// share of this instead of one sample per pixel.
+pub const SAMPLE_BUDGET: usize = 24_000;
+
+/// Sampling intervals per line for a plot `width_px` wide showing `lines` lines: one per pixel
+/// (50 to 4,000), or an equal share of [`SAMPLE_BUDGET`] when that is fewer (never under 50).
+pub fn sample_count(width_px: f32, lines: usize) -> usize {
+    let per_pixel = (width_px.max(50.0) as usize).min(4000);
+    per_pixel.min((SAMPLE_BUDGET / lines.max(1)).max(50))
+}
+
+/// The value axis: its label, the unit after each tick value, and the smallest half range the
+/// auto framing shows (so one key, or a flat curve, never frames a degenerate range).
+#[derive(Copy, Clone, Debug, PartialEq)]
+pub struct ValueAxis {
+    /// The axis label.
+    pub label: &'static str,
+    /// Written after each tick value (`°`, ` m`, or nothing).
+    pub suffix: &'static str,
+    /// Smallest half height of a framed view, display units.
+    pub min_half_span: f64,
+}
+
+/// The value axis of `lines` of `doc`: degrees when every line is an angle, metres when every
+/// line is a length, otherwise a mixed or plain axis; a normalized view is unitless in [−1, 1].
+pub fn value_axis(doc: &Document, lines: &[(Plotted, String)], normalize: bool) -> ValueAxis {
+    if normalize {
+        return ValueAxis {
+            label: "normalized",
+            suffix: "",
+            min_half_span: 1.0,
+        };
+    }
+    let layout = doc.skeleton.layout();
+    let (mut angles, mut lengths, mut plain) = (false, false, false);
+    for &(line, _) in lines {
+        match line {
+            Plotted::Euler(..) => angles = true,
+            Plotted::Scalar(d) if layout.dofs()[d].kind.is_angle() => angles = true,
+            Plotted::Scalar(_) => lengths = true,
+            Plotted::Component(..) => plain = true,
+        }
+    }
+    match (angles, lengths, plain) {
+        (true, false, false) => ValueAxis {
+            label: "angle (°)",
+            suffix: "°",
+            min_half_span: 5.0,
+        },
+        (false, true, false) => ValueAxis {
+            label: "length (m)",
+            suffix: " m",
+            min_half_span: 0.05,
+        },
+        (false, false, _) => ValueAxis {
+            label: "quaternion component",
+            suffix: "",
+            min_half_span: 0.1,
+        },
+        _ => ValueAxis {
+            label: "value (° for angles, m for lengths)",
+            suffix: "",
+            min_half_span: if angles { 5.0 } else { 0.1 },
+        },
+    }
 }
 
 /// Display-space normalization of a line: shown = (value − offset)·scale.
@@ -222,16 +284,18 @@ impl Framing {
     }
 
     /// The plot bounds `[min, max]` (each `[time, value]`) that frame every key with a margin,
-    /// never empty; without keys, the clip's `duration` over [−1, 1].
-    pub fn plot_bounds(self, duration: f64) -> [[f64; 2]; 2] {
+    /// at least the whole clip (`duration`) wide and `2 · min_half_span` high (one key, or a
+    /// flat curve, shows a readable range around its value); without keys, the clip over
+    /// [−1, 1] (or the minimum span if larger).
+    pub fn plot_bounds(self, duration: f64, min_half_span: f64) -> [[f64; 2]; 2] {
         let [t0, v0, t1, v1] = self.keys.unwrap_or([0.0, -1.0, duration.max(0.1), 1.0]);
+        let (t0, t1) = (t0.min(0.0), t1.max(duration));
         let margin_t = 0.05 * (t1 - t0).max(0.1);
-        let margin_v = (0.1 * (v1 - v0))
-            .max(0.05 * v0.abs().max(v1.abs()))
-            .max(1e-3);
+        let center = 0.5 * (v0 + v1);
+        let half = (0.5 * (v1 - v0) * 1.1).max(min_half_span.abs()).max(1e-6);
         [
-            [t0 - margin_t, v0 - margin_v],
-            [t1 + margin_t, v1 + margin_v],
+            [t0 - margin_t, center - half],
+            [t1 + margin_t, center + half],
         ]
     }
 }
@@ -248,7 +312,7 @@ mod tests {
             framing.include(t, v);
         }
         assert_eq!(framing.keys, Some([-0.5, -3.0, 2.0, 5.0]));
-        let [min, max] = framing.plot_bounds(1.0);
+        let [min, max] = framing.plot_bounds(1.0, 0.1);
         for (t, v) in keys {
             assert!(min[0] < t && t < max[0], "time {t} inside {min:?}..{max:?}");
             assert!(
@@ -260,20 +324,46 @@ mod tests {
 
     #[test]
     fn framing_a_single_key_is_not_degenerate() {
+        // Trap: after one key the value range was ±0.005.
         for value in [0.0, 1e-9, 42.0, -7.5] {
             let mut framing = Framing::default();
             framing.include(0.25, value);
-            let [min, max] = framing.plot_bounds(1.0);
-            assert!(max[0] - min[0] >= 0.01, "time span {min:?}..{max:?}");
-            assert!(max[1] - min[1] >= 2e-3, "value span {min:?}..{max:?}");
+            let [min, max] = framing.plot_bounds(1.0, 5.0);
+            assert!(max[0] - min[0] >= 1.0, "the whole clip: {min:?}..{max:?}");
+            assert!(max[1] - min[1] >= 10.0, "at least ±5°: {min:?}..{max:?}");
             assert!(min[0] < 0.25 && 0.25 < max[0]);
+            assert!(min[1] < value && value < max[1]);
+            // A flat curve of many keys, in metres.
+            framing.include(0.75, value);
+            let [min, max] = framing.plot_bounds(1.0, 0.05);
+            assert!(
+                max[1] - min[1] >= 0.1 - 1e-12,
+                "at least ±5 cm: {min:?}..{max:?}"
+            );
             assert!(min[1] < value && value < max[1]);
         }
     }
 
     #[test]
+    fn the_value_axis_has_units_and_a_minimum_span() {
+        let doc = Document::new("h", crate::model::rigs::humanoid());
+        let layout = doc.skeleton.layout();
+        let knee = layout.index("knee_l.angle").unwrap_or_default();
+        let hip_ty = layout.index("hip.ty").unwrap_or_default();
+        let line = |d: usize| (Plotted::Scalar(d), String::new());
+        let angles = value_axis(&doc, &[line(knee)], false);
+        assert_eq!((angles.label, angles.suffix), ("angle (°)", "°"));
+        let lengths = value_axis(&doc, &[line(hip_ty)], false);
+        assert_eq!((lengths.label, lengths.suffix), ("length (m)", " m"));
+        let mixed = value_axis(&doc, &[line(knee), line(hip_ty)], false);
+        assert!(mixed.label.contains('°') && mixed.label.contains('m'));
+        assert_eq!(value_axis(&doc, &[line(knee)], true).min_half_span, 1.0);
+        assert!(angles.min_half_span >= 1.0 && lengths.min_half_span >= 0.01);
+    }
+
+    #[test]
     fn framing_without_keys_shows_the_clip_over_minus_one_to_one() {
-        let [min, max] = Framing::default().plot_bounds(2.0);
+        let [min, max] = Framing::default().plot_bounds(2.0, 0.1);
         assert!(min[0] < 0.0 && max[0] > 2.0);
         assert!(min[1] < -1.0 && max[1] > 1.0);
     }
@@ -315,9 +405,12 @@ mod tests {
 
     #[test]
     fn one_sample_per_pixel_within_limits() {
-        assert_eq!(sample_count(600.0), 600);
-        assert_eq!(sample_count(10.0), 50);
-        assert_eq!(sample_count(1e6), 4000);
+        assert_eq!(sample_count(600.0, 1), 600);
+        assert_eq!(sample_count(10.0, 1), 50);
+        assert_eq!(sample_count(1e6, 1), 4000);
+        // The Fox's 113 curves share the budget.
+        assert_eq!(sample_count(1500.0, 113), SAMPLE_BUDGET / 113);
+        assert_eq!(sample_count(1500.0, 10_000), 50);
     }
 
     #[test]

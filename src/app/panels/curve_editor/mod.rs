@@ -1,5 +1,6 @@
 //! The curve editor (egui_plot): the curves of the selected bone's coordinates (every animated
-//! channel when no bone is selected) over time, angles in degrees, with a legend, the current-time
+//! channel when no bone is selected) over time, angles in degrees, with a legend beside the plot
+//! (Legend in the toolbar hides it), value ticks in ° or m, the current-time
 //! cursor and the keys as points. Drag keys (time snapped to frames) and Bézier handles, click or
 //! Ctrl+drag to select (Shift adds), set the interpolation or handle type of the selection, frame
 //! all (Home while hovered, or the button), normalize the view. Quaternion tracks show as Euler
@@ -57,6 +58,8 @@ pub struct CurveEditorState {
     pub snap_to_frames: bool,
     /// Frame all curves on the next frame.
     pub frame_all: bool,
+    /// Whether the legend shows beside the plot.
+    pub show_legend: bool,
     /// The lines drawn in the last frame, with their legend names.
     pub lines: Vec<(Plotted, String)>,
     /// The keys drawn in the last frame (after decimation).
@@ -80,6 +83,7 @@ impl Default for CurveEditorState {
             normalize: false,
             snap_to_frames: true,
             frame_all: true,
+            show_legend: true,
             lines: Vec::new(),
             drawn_keys: Vec::new(),
             samples_drawn: 0,
@@ -124,6 +128,14 @@ pub fn show(
         state.framed = Some((state.lines.iter().map(|l| l.0).collect(), spans));
     }
     let framing = fill_buffers(state, doc, clip);
+    let axis = layout::value_axis(doc, &state.lines, state.normalize);
+    if state.show_legend {
+        egui::Panel::left("ossa.curves.legend")
+            .resizable(true)
+            .default_size(190.0)
+            .min_size(80.0)
+            .show(ui, |ui| draw::legend(ui, &state.lines));
+    }
     let height = ui.available_height().max(120.0);
     let box_mode = ui.input(|i| i.modifiers.command);
     let plotted = draw::PlotFrame {
@@ -131,9 +143,11 @@ pub fn show(
         buffers: &state.buffers,
         drawn: &mut state.drawn_keys,
         time: doc.time,
-        frame_to: std::mem::take(&mut state.frame_all).then(|| framing.plot_bounds(clip.duration)),
+        frame_to: std::mem::take(&mut state.frame_all)
+            .then(|| framing.plot_bounds(clip.duration, axis.min_half_span)),
         panning: state.hovered.is_none() && state.drag.is_none() && !box_mode,
         height,
+        axis,
     }
     .show(ui);
     state.bounds = Some(plotted.bounds);
@@ -177,7 +191,7 @@ fn fill_buffers(state: &mut CurveEditorState, doc: &Document, clip: &Clip) -> Fr
         selected: &state.selected,
         order: state.quaternion_view.euler_order(),
         range: TimeRange::visible(shown, state.frame_all, clip.duration),
-        samples_per_line: layout::sample_count(state.width_px),
+        samples_per_line: layout::sample_count(state.width_px, state.lines.len()),
         normalize: state.normalize,
         drag_offset,
     }

@@ -54,15 +54,27 @@ impl LineSource<'_> {
                 }
             }
             Plotted::Euler(track, axis) => {
-                let tr = &clip.tracks()[track].track;
-                let mut reference = [0.0; 3];
-                for t in times {
-                    if let Some(q) = tr.sample(t) {
-                        let e = quat_to_euler_nearest(self.order, q, reference).angles;
-                        reference = e;
-                        emit(t, e[axis] * factor);
-                    }
-                }
+                self.euler_at(track, times, |t, e| emit(t, e[axis] * factor));
+            }
+        }
+    }
+
+    /// The Euler angles (radians, continuous) of rotation track `track` at each of `times`.
+    pub fn euler_at(
+        &self,
+        track: usize,
+        times: impl Iterator<Item = f64>,
+        mut emit: impl FnMut(f64, [f64; 3]),
+    ) {
+        let Some(tr) = self.clip.tracks().get(track).map(|t| &t.track) else {
+            return;
+        };
+        let mut reference = [0.0; 3];
+        for t in times {
+            if let Some(q) = tr.sample(t) {
+                let e = quat_to_euler_nearest(self.order, q, reference).angles;
+                reference = e;
+                emit(t, e);
             }
         }
     }

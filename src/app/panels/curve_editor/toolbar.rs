@@ -95,6 +95,11 @@ fn view_tools(ui: &mut Ui, state: &mut CurveEditorState) {
         state.frame_all = true;
     }
     ui.checkbox(&mut state.snap_to_frames, "Snap");
+    let r = ui
+        .toggle_value(&mut state.show_legend, "Legend")
+        .on_hover_text("Show the curves' names beside the plot");
+    ui.ctx()
+        .accesskit_node_builder(r.id, |node| node.set_label("legend"));
     let text = match state.quaternion_view {
         QuaternionView::Euler(o) => format!("Quaternions as Euler {o}"),
         QuaternionView::Components => "Quaternions as w x y z".into(),
