@@ -1,16 +1,18 @@
 //! Drawing with egui_plot: each line's samples, key markers (diamonds) and handles (circles),
-//! the selected keys on top, the current-time cursor. Hit testing happens inside `plot.show`
+//! the selected keys on top, the current-time cursor, the value axis (1-2-5 ticks with units)
+//! and the legend beside the plot. Hit testing happens inside `plot.show`
 //! (as in the egui_plot interaction example), where the plot's screen transform is known.
 
 use eframe::egui::{self, Color32, Ui};
 use egui_plot::{
-    Line, MarkerShape, Plot, PlotBounds, PlotPoint, PlotPoints, PlotUi, Points, VLine,
+    GridInput, GridMark, Line, MarkerShape, Plot, PlotBounds, PlotPoint, PlotPoints, PlotUi,
+    Points, VLine,
 };
 
 use super::DrawnKey;
 use super::buffers::PlotBuffers;
 use super::hit::{Hit, hit_test};
-use super::layout::{Plotted, ValueAxis};
+use super::layout::{Plotted, ValueAxis, tick_steps};
 
 /// One frame of the plot (a job: fill the fields, then [`PlotFrame::show`]).
 #[derive(Debug)]
@@ -65,6 +67,7 @@ impl PlotFrame<'_> {
             .height(height)
             .y_axis_label(axis.label)
             .y_axis_min_width(48.0)
+            .y_grid_spacer(value_grid)
             .y_axis_formatter(move |mark, _| tick_label(mark.value, mark.step_size, suffix))
             .allow_drag(panning)
             .allow_boxed_zoom(false)
@@ -141,6 +144,26 @@ fn draw_selected<'a>(plot_ui: &mut PlotUi<'a>, selected: &'a [PlotPoint]) {
                 .filled(true),
         );
     }
+}
+
+/// Labelled value ticks at least this far apart, pixels (egui_plot labels ticks over 20 px).
+const TICK_SPACING_PX: f64 = 32.0;
+
+/// The value grid: labelled 1-2-5 steps about [`TICK_SPACING_PX`] apart, minor lines between.
+fn value_grid(input: GridInput) -> Vec<GridMark> {
+    // `base_step_size` is the value span of the plot's minimum grid spacing (8 px).
+    let (major, minor) = tick_steps(input.base_step_size * TICK_SPACING_PX / 8.0);
+    let (lo, hi) = input.bounds;
+    let first = (lo / minor).floor() as i64;
+    let last = (hi / minor).ceil() as i64;
+    let per_major = (major / minor).round() as i64;
+    (first..=last)
+        .take(10_000)
+        .map(|i| GridMark {
+            value: i as f64 * minor,
+            step_size: if i % per_major == 0 { major } else { minor },
+        })
+        .collect()
 }
 
 /// A value-axis tick: `value` with as many decimals as the tick spacing `step` needs, then the

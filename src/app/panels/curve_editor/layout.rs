@@ -170,6 +170,25 @@ pub fn sample_count(width_px: f32, lines: usize) -> usize {
     per_pixel.min((SAMPLE_BUDGET / lines.max(1)).max(50))
 }
 
+/// Value-axis tick spacing for ticks at least `min_step` apart (display units): the smallest
+/// 1, 2 or 5 × 10ⁿ step not below it (labelled), and the minor step between (a fifth, or a
+/// quarter of a 2 step). Never a decade-only choice that leaves a single "0" label.
+pub fn tick_steps(min_step: f64) -> (f64, f64) {
+    let min_step = if min_step.is_finite() && min_step > 0.0 {
+        min_step
+    } else {
+        1.0
+    };
+    let decade = 10f64.powf(min_step.log10().floor());
+    let (lead, major) = [1.0, 2.0, 5.0, 10.0]
+        .iter()
+        .map(|&m| (m, m * decade))
+        .find(|&(_, step)| step >= min_step * (1.0 - 1e-9))
+        .unwrap_or((10.0, 10.0 * decade));
+    let minor = major / if lead == 2.0 { 4.0 } else { 5.0 };
+    (major, minor)
+}
+
 /// The value axis: its label, the unit after each tick value, and the smallest half range the
 /// auto framing shows (so one key, or a flat curve, never frames a degenerate range).
 #[derive(Copy, Clone, Debug, PartialEq)]
@@ -341,6 +360,22 @@ mod tests {
                 "at least ±5 cm: {min:?}..{max:?}"
             );
             assert!(min[1] < value && value < max[1]);
+        }
+    }
+
+    #[test]
+    fn ticks_are_one_two_five_steps_never_decades_only() {
+        // Trap: a ±80° view 140 px high labelled only "0" (decade steps of 100°).
+        assert_eq!(tick_steps(36.0), (50.0, 10.0));
+        assert_eq!(tick_steps(12.0), (20.0, 5.0));
+        assert_eq!(tick_steps(0.004), (0.005, 0.001));
+        assert_eq!(tick_steps(1.0), (1.0, 0.2));
+        let (major, _) = tick_steps(f64::NAN);
+        assert!(major > 0.0);
+        for min in [0.003, 0.7, 3.0, 42.0, 900.0] {
+            let (major, minor) = tick_steps(min);
+            assert!(major >= min * 0.999_999 && major < 2.5 * min + 1e-12, "{min}: {major}");
+            assert!(minor > 0.0 && minor < major);
         }
     }
 
