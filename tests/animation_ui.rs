@@ -430,3 +430,40 @@ fn an_imported_animation_plays_as_is_and_converts_to_reduced_keys_on_request() {
         "converted clip strays {worst} from Walk"
     );
 }
+
+#[test]
+fn the_curve_editor_has_room_units_and_a_readable_range_after_one_key() {
+    // Trap: about 80 px high, a "0" on the value axis, the legend over the curves, ±0.005 after
+    // one key.
+    let mut h = ui_support::humanoid();
+    settle(&mut h);
+    let knee_bone = ui_support::bone(h.state(), "knee_l");
+    h.state_mut().queue(Command::Select(Some(knee_bone)));
+    settle(&mut h);
+    h.key_press(egui::Key::I);
+    settle(&mut h);
+    let curves = &h.state().animation_panels().curves;
+    let plot = curves.plot_rect;
+    assert!(
+        plot.height() >= 150.0,
+        "plot {:.0} px high in a {:.0} px window",
+        plot.height(),
+        ui_support::SIZE.y
+    );
+    let [min, max] = curves.shown_bounds().unwrap();
+    assert!(
+        max[1] - min[1] >= 10.0,
+        "one key frames at least ±5°: {min:?}..{max:?}"
+    );
+    // The legend is beside the plot, not over it.
+    let legend: Vec<egui::Rect> = h
+        .query_all_by_label("knee_l.angle (°)")
+        .map(|n| n.rect())
+        .collect();
+    assert!(!legend.is_empty(), "the legend names the curve");
+    for r in legend {
+        assert!(!r.intersects(plot), "legend {r:?} over the plot {plot:?}");
+    }
+    // Value ticks carry the unit.
+    assert!(h.query_by_label_contains("angle (°)").is_some());
+}

@@ -77,14 +77,17 @@ impl OssaApp {
         }
         // A third of the window by default (the curve editor needs the room); drag to resize.
         let third = ui.ctx().content_rect().height() / 3.0;
-        panels.timeline_drawn = egui::Panel::bottom("ossa.animation")
+        let drawn = egui::Panel::bottom("ossa.animation")
             .resizable(true)
             .default_size(third.max(280.0))
             .min_size(120.0)
             .show_collapsible(ui, &mut shown.timeline, |ui| {
                 panels.animation.ui(ui, &view, out);
-            })
-            .is_some();
+                // Keep the panel's size while its content is short (no clip yet): a panel
+                // shrinks to its content, and the first key then found the plot ~80 px high.
+                ui.allocate_space(ui.available_size());
+            });
+        panels.timeline_drawn = drawn.is_some();
         egui::Panel::left("ossa.bone_tree")
             .default_size(210.0)
             .min_size(140.0)

@@ -374,7 +374,10 @@ mod tests {
         assert!(major > 0.0);
         for min in [0.003, 0.7, 3.0, 42.0, 900.0] {
             let (major, minor) = tick_steps(min);
-            assert!(major >= min * 0.999_999 && major < 2.5 * min + 1e-12, "{min}: {major}");
+            assert!(
+                major >= min * 0.999_999 && major < 2.5 * min + 1e-12,
+                "{min}: {major}"
+            );
             assert!(minor > 0.0 && minor < major);
         }
     }

@@ -66,6 +66,8 @@ pub struct CurveEditorState {
     pub drawn_keys: Vec<DrawnKey>,
     /// Curve samples drawn in the last frame.
     pub samples_drawn: usize,
+    /// The plot's rectangle in the last frame (the legend is beside it).
+    pub plot_rect: egui::Rect,
     drag: Option<interact::Drag>,
     hovered: Option<hit::Hit>,
     bounds: Option<PlotBounds>,
@@ -87,6 +89,7 @@ impl Default for CurveEditorState {
             lines: Vec::new(),
             drawn_keys: Vec::new(),
             samples_drawn: 0,
+            plot_rect: egui::Rect::NOTHING,
             drag: None,
             hovered: None,
             bounds: None,
@@ -94,6 +97,13 @@ impl Default for CurveEditorState {
             buffers: buffers::PlotBuffers::default(),
             framed: None,
         }
+    }
+}
+
+impl CurveEditorState {
+    /// The plot bounds shown in the last frame, `[min, max]` (each `[time, value]`).
+    pub fn shown_bounds(&self) -> Option<[[f64; 2]; 2]> {
+        self.bounds.map(|b| [b.min(), b.max()])
     }
 }
 
@@ -152,6 +162,7 @@ pub fn show(
     .show(ui);
     state.bounds = Some(plotted.bounds);
     state.width_px = plotted.response.rect.width();
+    state.plot_rect = plotted.response.rect;
     state.hovered = plotted.hit;
     let (shift, command) = ui.input(|i| (i.modifiers.shift, i.modifiers.command));
     let input = interact::PlotInput {
