@@ -211,6 +211,8 @@ fn groups_out_of_view_are_not_drawn_but_come_back_when_scrolled_to() {
 fn selecting_a_bone_in_the_tree_highlights_and_scrolls_to_its_coordinates() {
     let mut h = humanoid();
     let toe = bone(h.state(), "toe_r");
+    h.get_by_label("toe_r").scroll_to_me();
+    h.run();
     h.get_by_label("toe_r").click();
     h.run();
     assert_eq!(h.state().selection(), Some(toe));

@@ -64,6 +64,9 @@ pub fn notices(app: &OssaApp) -> Vec<String> {
 /// group (groups out of view are not drawn, so their sliders exist only once revealed).
 pub fn reveal(h: &mut Harness<'static, OssaApp>, bone: &str) {
     use egui_kittest::kittest::Queryable;
+    // The bone tree may be scrolled (the bottom area takes a third of the window).
+    h.get_by_label(bone).scroll_to_me();
+    h.run();
     h.get_by_label(bone).click();
     h.run();
 }
