@@ -112,6 +112,10 @@ fn clicking_a_bone_selects_it_and_clicking_empty_space_deselects() {
 #[test]
 fn picking_works_along_the_whole_bone() {
     let mut h = started();
+    // The front view: in the default three-quarter view the upper right knee lies behind the
+    // left thigh on screen, and the bone in front is (rightly) the one picked there.
+    h.key_press(egui::Key::Num1);
+    h.run();
     for name in ["thigh_l", "knee_r", "shoulder_l"] {
         let b = bone(h.state(), name);
         let (head, tail) = segment(h.state(), b);
