@@ -236,6 +236,37 @@ pub struct MeshView {
     pub error: Option<String>,
 }
 
+/// The colors `options` ask for on `mesh` (`counts`: its influence counts; `weights`: a buffer
+/// reused for the selected bone's weights).
+fn vertex_colors<'a>(
+    options: MeshOptions,
+    mesh: &SkinnedMesh,
+    counts: &'a [u8],
+    weights: &'a mut Vec<f32>,
+) -> VertexColors<'a> {
+    match (options.weights, options.selection) {
+        (WeightView::SelectedBone, Some(bone)) => {
+            weights.resize(mesh.vertex_count(), 0.0);
+            mesh.bone_weights(bone, weights);
+            VertexColors::Weights(weights)
+        }
+        (WeightView::Influences, _) => VertexColors::Counts(counts),
+        _ => VertexColors::Plain(palette::MESH_SURFACE),
+    }
+}
+
+impl VertexColors<'_> {
+    /// The wireframe color over these colors: the mesh wire over a plain surface, none over a
+    /// weight or count view.
+    fn wire_color(&self) -> Rgba {
+        if matches!(self, VertexColors::Plain(_)) {
+            palette::MESH_WIRE
+        } else {
+            [0.0; 4]
+        }
+    }
+}
+
 impl MeshView {
     /// Brings the GPU meshes up to date with `meshes` at `world_from_bone` (at `revisions` of the
     /// document), the comparison copy beside the main one along the view's `right`; allocates
@@ -270,20 +301,8 @@ impl MeshView {
         for (entry, mesh) in self.entries.iter_mut().zip(meshes) {
             let display = options.mode.display();
             entry.gpu.display = display;
-            let colors = match (options.weights, options.selection) {
-                (WeightView::SelectedBone, Some(bone)) => {
-                    self.weights.resize(mesh.vertex_count(), 0.0);
-                    mesh.bone_weights(bone, &mut self.weights);
-                    VertexColors::Weights(&self.weights)
-                }
-                (WeightView::Influences, _) => VertexColors::Counts(&entry.counts),
-                _ => VertexColors::Plain(palette::MESH_SURFACE),
-            };
-            let wire = if matches!(colors, VertexColors::Plain(_)) {
-                palette::MESH_WIRE
-            } else {
-                [0.0; 4]
-            };
+            let colors = vertex_colors(options, mesh, &entry.counts, &mut self.weights);
+            let wire = colors.wire_color();
             let method = if options.compare {
                 SkinningMethod::Lbs
             } else {

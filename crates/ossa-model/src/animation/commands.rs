@@ -301,6 +301,31 @@ fn edit_clip(doc: &mut Document, edit: AnimationEdit) -> Result<bool, AnimationE
     Ok(changed)
 }
 
+/// Applies a one-key edit (a Bézier handle, a rotation key's hemisphere); returns the
+/// coordinates of the key's channel.
+fn change_one_key(clip: &mut Clip, edit: AnimationEdit) -> Vec<usize> {
+    let key = match edit {
+        AnimationEdit::SetHandle { key, side, handle } => {
+            if let Channel::Curve(d) = key.channel
+                && let Some(c) = clip.curve_mut(d)
+            {
+                c.set_handle(key.index, side, handle);
+            }
+            key
+        }
+        AnimationEdit::FlipRotationKey { key } => {
+            if let Channel::Rotation(t) = key.channel
+                && let Some(track) = clip.track_mut(t)
+            {
+                track.flip(key.index);
+            }
+            key
+        }
+        _ => return Vec::new(),
+    };
+    channel_dofs(clip, [key.channel])
+}
+
 /// Changes `clip` (made for `skeleton`; `pose` is the document's pose) by a validated `edit`.
 /// Returns the coordinates whose pose shows the clip again afterwards (`None`: all of them).
 fn change_clip(
@@ -351,21 +376,8 @@ fn change_clip(
             clip.set_handle_type(&keys, handle_type);
             Some(dofs)
         }
-        AnimationEdit::SetHandle { key, side, handle } => {
-            if let Channel::Curve(d) = key.channel
-                && let Some(c) = clip.curve_mut(d)
-            {
-                c.set_handle(key.index, side, handle);
-            }
-            Some(channel_dofs(clip, [key.channel]))
-        }
-        AnimationEdit::FlipRotationKey { key } => {
-            if let Channel::Rotation(t) = key.channel
-                && let Some(track) = clip.track_mut(t)
-            {
-                track.flip(key.index);
-            }
-            Some(channel_dofs(clip, [key.channel]))
+        edit @ (AnimationEdit::SetHandle { .. } | AnimationEdit::FlipRotationKey { .. }) => {
+            Some(change_one_key(clip, edit))
         }
         AnimationEdit::EulerFilter { bones } => {
             clip.euler_filter(skeleton, &bones);

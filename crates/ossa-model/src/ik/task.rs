@@ -84,45 +84,56 @@ pub(crate) fn validate(
     }
     let count = skeleton.len();
     for (index, e) in effectors.iter().enumerate() {
-        if e.bone >= count {
-            return Err(IkError::NoSuchBone {
-                bone: e.bone,
-                count,
-            });
-        }
-        if !e.target.is_finite() {
-            return Err(IkError::NotFinite {
-                index,
-                what: "target",
-            });
-        }
-        if !e.point.is_finite() {
-            return Err(IkError::NotFinite {
-                index,
-                what: "point",
-            });
-        }
-        if e.pole.is_some_and(|p| !p.is_finite()) {
-            return Err(IkError::NotFinite {
-                index,
-                what: "pole",
-            });
-        }
-        if e.orientation
-            .is_some_and(|o| !o.is_finite() || o.length() < 1e-6)
-        {
-            return Err(IkError::BadOrientation { index });
-        }
-        if !(e.weight > 0.0 && e.weight.is_finite()) {
-            return Err(IkError::BadWeight {
-                index,
-                weight: e.weight,
-            });
-        }
+        validate_effector(index, e, count)?;
     }
     if let Some(&bone) = pins.iter().find(|&&p| p >= count) {
         return Err(IkError::NoSuchBone { bone, count });
     }
+    validate_settings(settings)
+}
+
+/// Refuses an effector on a missing bone or with a non-finite field or weight.
+fn validate_effector(index: usize, e: &Effector, count: usize) -> Result<(), IkError> {
+    if e.bone >= count {
+        return Err(IkError::NoSuchBone {
+            bone: e.bone,
+            count,
+        });
+    }
+    if !e.target.is_finite() {
+        return Err(IkError::NotFinite {
+            index,
+            what: "target",
+        });
+    }
+    if !e.point.is_finite() {
+        return Err(IkError::NotFinite {
+            index,
+            what: "point",
+        });
+    }
+    if e.pole.is_some_and(|p| !p.is_finite()) {
+        return Err(IkError::NotFinite {
+            index,
+            what: "pole",
+        });
+    }
+    if e.orientation
+        .is_some_and(|o| !o.is_finite() || o.length() < 1e-6)
+    {
+        return Err(IkError::BadOrientation { index });
+    }
+    if !(e.weight > 0.0 && e.weight.is_finite()) {
+        return Err(IkError::BadWeight {
+            index,
+            weight: e.weight,
+        });
+    }
+    Ok(())
+}
+
+/// Refuses settings out of their ranges.
+fn validate_settings(settings: &IkSettings) -> Result<(), IkError> {
     let positive = |v: f64| v > 0.0 && v.is_finite();
     if settings
         .tolerance
