@@ -32,12 +32,18 @@ fn main() {
     }
 }
 
-/// The editor branch: `ossa` opens the built-in humanoid, `ossa FILE` opens FILE.
+/// The editor branch: `ossa` opens the built-in humanoid, `ossa FILE` opens FILE, `ossa lab
+/// [FILE] [--lesson NAME]` opens the rotation lab (on `builtin:gimbal` unless FILE is given).
 fn run_editor(args: &[String]) {
+    if args.first().is_some_and(|a| a == "lab") {
+        run_lab(&args[1..]);
+        return;
+    }
     let open = match args {
         [] => None,
         [flag] if flag == "--help" || flag == "-h" => {
             println!("usage: ossa [FILE | builtin:NAME]    open the editor");
+            println!("       ossa lab [FILE] [--lesson NAME|FILE]    open the rotation lab");
             println!(
                 "       ossa <{}> ...    run headless (see docs/cli.md)",
                 ossa::cli::SUBCOMMANDS.join("|")
@@ -55,6 +61,42 @@ fn run_editor(args: &[String]) {
         }
     };
     if let Err(e) = ossa::app::run(open) {
+        eprintln!("ossa: cannot start the editor: {e}");
+        std::process::exit(1);
+    }
+}
+
+/// `ossa lab [FILE] [--lesson NAME|FILE]`: the editor with the rotation lab open.
+fn run_lab(args: &[String]) {
+    let mut config = ossa::app::AppConfig::for_desktop(None);
+    config.lab = true;
+    let mut rest = args.iter();
+    while let Some(arg) = rest.next() {
+        match arg.as_str() {
+            "--lesson" => match rest.next() {
+                Some(name) => config.lesson = Some(name.clone()),
+                None => {
+                    eprintln!(
+                        "ossa lab: --lesson needs a lesson name or file (built in: gimbal-lock)"
+                    );
+                    std::process::exit(2);
+                }
+            },
+            flag if flag.starts_with('-') => {
+                eprintln!("ossa lab: unknown option '{flag}' (try ossa --help)");
+                std::process::exit(2);
+            }
+            file if config.open.is_none() => config.open = Some(file.to_string()),
+            _ => {
+                eprintln!("ossa lab: opens one file at a time (try ossa --help)");
+                std::process::exit(2);
+            }
+        }
+    }
+    config
+        .open
+        .get_or_insert_with(|| "builtin:gimbal".to_string());
+    if let Err(e) = ossa::app::run_with(config) {
         eprintln!("ossa: cannot start the editor: {e}");
         std::process::exit(1);
     }

@@ -35,6 +35,10 @@ pub struct AppConfig {
     pub autosave_path: Option<PathBuf>,
     /// Whether to try native file dialogs (otherwise the path field is used).
     pub native_dialogs: bool,
+    /// Open the rotation lab (`ossa lab`; also whenever `builtin:gimbal` is opened).
+    pub lab: bool,
+    /// Start this lesson in the lab (`ossa lab --lesson NAME`).
+    pub lesson: Option<String>,
 }
 
 impl AppConfig {
@@ -45,6 +49,8 @@ impl AppConfig {
             open,
             autosave_path: files::default_autosave_path(),
             native_dialogs: files::native_dialogs_available(),
+            lab: false,
+            lesson: None,
         }
     }
 }
@@ -88,6 +94,8 @@ pub(super) struct Panels {
     pub(super) paste_pose: PastePoseWindow,
     /// The keyboard shortcuts window.
     pub(super) shortcuts: ShortcutsHelp,
+    /// The rotation lab.
+    pub(super) lab: super::lab::LabState,
     /// Whether the timeline drew this frame (its commands act only then, like its playback).
     pub(super) timeline_drawn: bool,
 }
@@ -152,6 +160,12 @@ impl OssaApp {
         if let Some(file) = &file {
             prefs.add_recent(&file.display().to_string());
         }
+        let mut panels = Panels::default();
+        panels.lab.open = config.lab || config.open.as_deref() == Some("builtin:gimbal");
+        let mut commands = Vec::new();
+        if let Some(lesson) = &config.lesson {
+            commands.push(Command::OpenLesson(lesson.clone()));
+        }
         OssaApp {
             workspace: Workspace::new(document, file),
             prefs,
@@ -161,9 +175,9 @@ impl OssaApp {
             autosave,
             recovery,
             closing: Closing::default(),
-            panels: Panels::default(),
+            panels,
             keys: KeyReader::default(),
-            commands: Vec::new(),
+            commands,
             now: 0.0,
             frame_new_document: config.open.is_some(),
         }

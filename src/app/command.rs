@@ -145,6 +145,28 @@ pub enum Command {
     /// Delete the keys at the current time (hovered coordinate, else selected bone, else all).
     DeleteKey,
 
+    // ---- Rotation lab ------------------------------------------------------------------------
+    /// View → Rotation lab: show or hide the lab workspace.
+    ToggleLab,
+    /// Start this lesson (a built-in id or a lesson file) at step 1, opening the lab.
+    OpenLesson(String),
+    /// The lesson's next step.
+    LessonNext,
+    /// The lesson's previous step.
+    LessonPrevious,
+    /// Back to the lesson's first step, nothing done, step 1 set up.
+    LessonReset,
+    /// Put the lab in the state the lesson's step starts from.
+    LessonSetUp,
+    /// "Done": the shown step asks only to look or discuss.
+    LessonDone,
+    /// Stop the lesson.
+    CloseLesson,
+    /// Projector mode: scale the whole interface by this factor (1 = normal).
+    SetUiScale(f32),
+    /// Projector mode: high-contrast colors, or the normal dark theme.
+    ToggleHighContrast,
+
     // ---- Messages ----------------------------------------------------------------------------
     /// Show a message to the user.
     Notify(Level, String),
@@ -219,6 +241,16 @@ impl Command {
             Command::SetTime(_) => "Set time",
             Command::InsertKey => "Key",
             Command::DeleteKey => "Unkey",
+            Command::ToggleLab => "Rotation lab",
+            Command::OpenLesson(_) => "Start lesson",
+            Command::LessonNext => "Next step",
+            Command::LessonPrevious => "Previous step",
+            Command::LessonReset => "Restart lesson",
+            Command::LessonSetUp => "Set up",
+            Command::LessonDone => "Done",
+            Command::CloseLesson => "Close lesson",
+            Command::SetUiScale(_) => "Interface scale",
+            Command::ToggleHighContrast => "High contrast",
             Command::Notify(..) => "Notify",
             Command::Status(_) => "Status",
         }
@@ -273,6 +305,15 @@ impl Command {
             Command::DeleteKey => {
                 "Delete the key at the current time: the slider under the pointer, else the selected bone"
             }
+            Command::ToggleLab => {
+                "Show or hide the rotation lab (gimbal rings, representations, interpolation, algebra, lessons)"
+            }
+            Command::LessonNext => "Go to the lesson's next step",
+            Command::LessonPrevious => "Go to the lesson's previous step",
+            Command::LessonReset => "Restart the lesson from step 1",
+            Command::LessonSetUp => "Set the lab up for this step",
+            Command::LessonDone => "Mark this step done",
+            Command::ToggleHighContrast => "High-contrast colors for projectors",
             other => other.label(),
         }
     }

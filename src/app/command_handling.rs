@@ -90,6 +90,16 @@ impl OssaApp {
                 self.panels.coordinates.focus_filter = true;
             }
             Command::ShowShortcuts => self.panels.shortcuts.open ^= true,
+            lab @ (Command::ToggleLab
+            | Command::OpenLesson(_)
+            | Command::LessonNext
+            | Command::LessonPrevious
+            | Command::LessonReset
+            | Command::LessonSetUp
+            | Command::LessonDone
+            | Command::CloseLesson
+            | Command::SetUiScale(_)
+            | Command::ToggleHighContrast) => self.handle_lab(ctx, lab),
             other => {
                 if let Err(other) = self.handle_viewport(other) {
                     self.handle_file(ctx, other);

@@ -19,6 +19,7 @@ impl OssaApp {
         let started = Instant::now();
         let ctx = ui.ctx().clone();
         self.now = ctx.input(|i| i.time);
+        self.apply_projector(&ctx);
         self.collect_input(&ctx);
         self.update_fk();
         self.draw(ui, frame);

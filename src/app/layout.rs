@@ -5,7 +5,8 @@
 
 use eframe::egui;
 
-use super::app::OssaApp;
+use super::app::{OssaApp, Panels};
+use super::command::Command;
 use super::files;
 use super::panels::bone_tree::BoneTree;
 use super::panels::dialogs::{RecoverModal, UnsavedChangesModal};
@@ -33,6 +34,30 @@ pub(super) fn view_context<'a>(
         render_state,
         ..ViewContext::new(workspace.editor(), prefs, workspace.world_from_bone())
     }
+}
+
+/// The coordinates panel and the viewport; returns whether the coordinates panel drew.
+fn draw_center(
+    ui: &mut egui::Ui,
+    panels: &mut Panels,
+    view: &ViewContext,
+    shown: &mut Shown,
+    out: &mut Vec<Command>,
+) -> bool {
+    let coordinates_drawn = egui::Panel::right("ossa.coordinates")
+        .default_size(380.0)
+        .min_size(280.0)
+        .show_collapsible(ui, &mut shown.coordinates, |ui| {
+            panels.coordinates.ui(ui, view, out);
+        })
+        .is_some();
+    egui::CentralPanel::no_frame().show(ui, |ui| {
+        panels.viewport.ui(ui, view, out);
+        if files::files_hovering(ui.ctx()) {
+            files::paint_drop_hint(ui);
+        }
+    });
+    coordinates_drawn
 }
 
 /// Which side panels are open (egui's panels may change this: drag to open or close).
@@ -73,12 +98,30 @@ impl OssaApp {
         render_state: Option<&eframe::egui_wgpu::RenderState>,
         shown: &mut Shown,
     ) -> bool {
-        let view = view_context(&self.workspace, &self.prefs, &self.session, render_state);
+        let view = ViewContext {
+            lab_open: self.panels.lab.open,
+            ..view_context(&self.workspace, &self.prefs, &self.session, render_state)
+        };
         let (panels, out) = (&mut self.panels, &mut self.commands);
         egui::Panel::top("ossa.menu").show(ui, |ui| MenuBar.ui(ui, &view, out));
         if view.prefs.show_status_bar {
             egui::Panel::bottom("ossa.status").show(ui, |ui| StatusBar.ui(ui, &view, out));
         }
+        if panels.lab.open {
+            // The lab workspace: the lab where the bone tree and the timeline were.
+            panels.timeline_drawn = false;
+            egui::Panel::left("ossa.lab")
+                .resizable(true)
+                .default_size(560.0)
+                .min_size(360.0)
+                .show(ui, |ui| panels.lab.ui(ui, &view, out));
+            let camera = *panels.viewport.camera();
+            panels
+                .lab
+                .fill_scene(&view, &camera, &mut panels.viewport.lab);
+            return draw_center(ui, panels, &view, shown, out);
+        }
+        panels.viewport.lab.clear();
         // A third of the window by default (the curve editor needs the room); drag to resize.
         let third = ui.ctx().content_rect().height() / 3.0;
         let drawn = egui::Panel::bottom("ossa.animation")
@@ -99,20 +142,7 @@ impl OssaApp {
                 panels.viewport.ik_panel().ui(ui, &view, out);
                 BoneTree.ui(ui, &view, out);
             });
-        let coordinates_drawn = egui::Panel::right("ossa.coordinates")
-            .default_size(380.0)
-            .min_size(280.0)
-            .show_collapsible(ui, &mut shown.coordinates, |ui| {
-                panels.coordinates.ui(ui, &view, out);
-            })
-            .is_some();
-        egui::CentralPanel::no_frame().show(ui, |ui| {
-            panels.viewport.ui(ui, &view, out);
-            if files::files_hovering(ui.ctx()) {
-                files::paint_drop_hint(ui);
-            }
-        });
-        coordinates_drawn
+        draw_center(ui, panels, &view, shown, out)
     }
 
     /// The windows (shortcuts, path field, paste pose), the notifications and the modal questions.

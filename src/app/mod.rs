@@ -26,6 +26,7 @@ mod documents;
 pub mod files;
 mod frame;
 pub mod keys;
+pub mod lab;
 mod layout;
 pub mod panels;
 pub mod shortcuts;
@@ -40,6 +41,11 @@ pub use panels::ViewContext;
 /// Opens the editor window on `open` (a file or `builtin:NAME`; the humanoid when `None`) and
 /// runs until it is closed.
 pub fn run(open: Option<String>) -> eframe::Result {
+    run_with(AppConfig::for_desktop(open))
+}
+
+/// Opens the editor window with `config` (the lab, a lesson) and runs until it is closed.
+pub fn run_with(config: AppConfig) -> eframe::Result {
     let options = eframe::NativeOptions {
         viewport: egui::ViewportBuilder::default()
             .with_title("ossa")
@@ -52,11 +58,6 @@ pub fn run(open: Option<String>) -> eframe::Result {
     eframe::run_native(
         "ossa",
         options,
-        Box::new(move |cc| {
-            Ok(Box::new(OssaApp::from_creation_context(
-                cc,
-                AppConfig::for_desktop(open),
-            )))
-        }),
+        Box::new(move |cc| Ok(Box::new(OssaApp::from_creation_context(cc, config)))),
     )
 }

@@ -100,6 +100,11 @@ pub static SHORTCUTS: &[Shortcut] = &[
     editor(Command::ToggleCoordinates, NONE, Key::N),
     typing(editor(Command::FocusFilter, CMD, Key::F)),
     typing(editor(Command::ShowShortcuts, NONE, Key::F1)),
+    editor(Command::ToggleLab, CMD, Key::L),
+    editor(Command::LessonNext, ALT, Key::ArrowRight),
+    editor(Command::LessonPrevious, ALT, Key::ArrowLeft),
+    editor(Command::LessonSetUp, ALT, Key::Enter),
+    editor(Command::LessonReset, ALT, Key::Backspace),
     numpad(
         Command::SetView(StandardView::Front),
         NONE,

@@ -35,6 +35,10 @@ pub struct Preferences {
     /// The folder of the last file opened, saved or exported (where the path field and the
     /// file dialogs start).
     pub last_folder: Option<String>,
+    /// Projector mode: the whole interface scaled by this factor (1 = normal).
+    pub ui_scale: f32,
+    /// Projector mode: high-contrast colors.
+    pub high_contrast: bool,
 }
 
 impl Default for Preferences {
@@ -50,6 +54,8 @@ impl Default for Preferences {
             autosave: true,
             recent_files: Vec::new(),
             last_folder: None,
+            ui_scale: 1.0,
+            high_contrast: false,
         }
     }
 }

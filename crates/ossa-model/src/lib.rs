@@ -9,6 +9,7 @@ pub mod fk;
 pub mod ik;
 pub mod jacobian;
 pub mod joint;
+pub mod lesson;
 pub mod mesh;
 pub mod random;
 pub mod rigs;

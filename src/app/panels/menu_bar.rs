@@ -123,6 +123,31 @@ fn view_menu(ui: &mut Ui, view: &ViewContext, out: &mut Vec<Command>) {
     ] {
         toggle(ui, on, command.label(), command, out);
     }
+    ui.separator();
+    let lab = format!(
+        "{} ({})",
+        Command::ToggleLab.label(),
+        Command::ToggleLab.keys_text(ui.ctx())
+    );
+    toggle(ui, view.lab_open, lab, Command::ToggleLab, out);
+    ui.menu_button("Projector", |ui| {
+        for scale in crate::app::lab::UI_SCALES {
+            let text = format!("Interface scale {:.0}%", scale * 100.0);
+            if ui
+                .radio((prefs.ui_scale - scale).abs() < 1e-3, text)
+                .clicked()
+            {
+                out.push(Command::SetUiScale(scale));
+            }
+        }
+        toggle(
+            ui,
+            prefs.high_contrast,
+            Command::ToggleHighContrast.label(),
+            Command::ToggleHighContrast,
+            out,
+        );
+    });
 }
 
 fn rig_menu(ui: &mut Ui, view: &ViewContext, out: &mut Vec<Command>) {

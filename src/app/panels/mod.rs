@@ -67,6 +67,8 @@ pub struct ViewContext<'a> {
     pub render_state: Option<&'a eframe::egui_wgpu::RenderState>,
     /// The status line's message (what the last key or drag did), if any.
     pub status: Option<&'a str>,
+    /// Whether the rotation lab workspace is shown.
+    pub lab_open: bool,
 }
 
 impl<'a> ViewContext<'a> {
@@ -90,6 +92,7 @@ impl<'a> ViewContext<'a> {
             scroll_to_selection: false,
             render_state: None,
             status: None,
+            lab_open: false,
         }
     }
 

@@ -79,6 +79,11 @@ impl LineList {
         self.segment_count() == 0
     }
 
+    /// Appends every segment of `other`.
+    pub fn extend(&mut self, other: &LineList) {
+        self.vertices.extend_from_slice(&other.vertices);
+    }
+
     /// A one-point-wide segment from `a` to `b`.
     pub fn line(&mut self, a: Vec3, b: Vec3, color: Rgba) {
         self.wide_line(a, b, color, 1.0);

@@ -15,6 +15,7 @@ pub mod gizmo;
 pub mod hint;
 pub mod ik_drag;
 mod input;
+pub mod lab_scene;
 pub mod mesh_view;
 pub mod onion;
 pub mod overlays;
@@ -184,6 +185,8 @@ pub struct ViewportState {
     readout_text: String,
     readout_at: Option<Vec3>,
     trail: trail::TrailView,
+    /// What the rotation lab draws this frame (filled by the lab before the viewport draws).
+    pub lab: lab_scene::LabScene,
 }
 
 impl ViewportState {
@@ -468,6 +471,11 @@ fn paint_overlays(
             }
         }
     }
+    for &(at, text) in &state.lab.tags {
+        if let Some(at) = screen(at) {
+            overlays::tag(&painter, at, text);
+        }
+    }
     if let (Some(text), Some(at)) = (state.readout(), state.readout_at.and_then(screen)) {
         overlays::tag(&painter, at, text);
     }
@@ -586,6 +594,8 @@ fn fill(state: &mut ViewportState, ctx: &ViewContext, viewport: ViewportRect) {
         xray: state.options.in_front,
     };
     draw_bones::draw_skeleton(&mut state.scene, doc, ctx.world_from_bone, &style);
+    state.scene.lines.extend(&state.lab.lines);
+    state.scene.overlay_lines.extend(&state.lab.overlay);
     state.gizmo = match &state.drag {
         Some(Drag::Ik(_) | Drag::Pole(_)) => None,
         _ => ctx.selection.and_then(|b| {
