@@ -23,6 +23,13 @@ fn arc_angle(q0: DQuat, q1: DQuat) -> f64 {
     2.0 * (q0 - q1).length().atan2((q0 + q1).length())
 }
 
+/// The angle (radians, in [0, π]) of the rotation taking unit `a` to unit `b`; `q` and `-q`
+/// count as the same rotation. Accurate for tiny and near-π angles (from `atan2`).
+pub fn rotation_angle(a: DQuat, b: DQuat) -> f64 {
+    let omega = arc_angle(a, b);
+    2.0 * omega.min(std::f64::consts::PI - omega)
+}
+
 /// Spherical linear interpolation by the sine formula
 /// `sin((1−t)Ω)/sin Ω · q0 + sin(tΩ)/sin Ω · q1`, `cos Ω = q0 · q1`; unit inputs expected.
 /// With `shortest`, `q1` is flipped when `q0 · q1 < 0`. Stable as Ω → 0; for `q1 = -q0` (no

@@ -86,6 +86,53 @@ pub fn orthonormalize_gram_schmidt(m: DMat3) -> Option<DMat3> {
     Some(DMat3::from_cols(x, y, z))
 }
 
+/// Sweep cap of the one-sided Jacobi SVD (a 3×3 converges in about 5 sweeps).
+const JACOBI_MAX_SWEEPS: usize = 30;
+
+/// The singular values of `m`, largest first, by one-sided Jacobi rotations of its columns:
+/// small singular values come out with an absolute error of about 1e-16 · σ_max (forming `mᵀm`
+/// would square them away). NaN for a non-finite `m`.
+pub fn singular_values(m: DMat3) -> [f64; 3] {
+    if !m.is_finite() {
+        return [f64::NAN; 3];
+    }
+    let mut cols = [m.x_axis, m.y_axis, m.z_axis];
+    for _ in 0..JACOBI_MAX_SWEEPS {
+        let mut rotated = false;
+        for (p, q) in [(0, 1), (0, 2), (1, 2)] {
+            let (a, b) = (cols[p], cols[q]);
+            let (alpha, beta, gamma) = (a.length_squared(), b.length_squared(), a.dot(b));
+            if gamma.abs() <= 1e-15 * (alpha * beta).sqrt() {
+                continue;
+            }
+            rotated = true;
+            // The rotation that makes columns p and q orthogonal (Golub & Van Loan, 8.6.3).
+            let zeta = (beta - alpha) / (2.0 * gamma);
+            let t = zeta.signum() / (zeta.abs() + (1.0 + zeta * zeta).sqrt());
+            let c = 1.0 / (1.0 + t * t).sqrt();
+            let s = c * t;
+            cols[p] = a * c - b * s;
+            cols[q] = a * s + b * c;
+        }
+        if !rotated {
+            break;
+        }
+    }
+    let mut values = cols.map(|c| c.length());
+    values.sort_by(|x, y| y.total_cmp(x));
+    values
+}
+
+/// How many singular values of `m` exceed `tolerance · σ_max` (0 for a zero or non-finite matrix).
+pub fn numerical_rank(m: DMat3, tolerance: f64) -> usize {
+    let values = singular_values(m);
+    let largest = values[0];
+    if largest.is_nan() || largest <= 0.0 {
+        return 0;
+    }
+    values.iter().filter(|&&v| v > tolerance * largest).count()
+}
+
 #[cfg(test)]
 mod tests {
     use super::super::naive_lerp::matrix_lerp;
@@ -142,6 +189,31 @@ mod tests {
             None
         );
         assert_eq!(rotation_defect(reflection).determinant, -1.0);
+    }
+
+    #[test]
+    fn singular_values_of_known_matrices() {
+        let r = DMat3::from_quat(DQuat::from_axis_angle(DVec3::new(1.0, 2.0, 2.0) / 3.0, 0.8));
+        let d = DMat3::from_diagonal(DVec3::new(0.5, -3.0, 2.0));
+        let values = singular_values(r * d * r.transpose());
+        for (v, expected) in values.iter().zip([3.0, 2.0, 0.5]) {
+            assert!((v - expected).abs() < 1e-14, "{values:?}");
+        }
+        // Rank-deficient: u uᵀ has one non-zero singular value; the others are ~1e-16, not 1e-8.
+        let u = DVec3::new(1.0, -2.0, 0.5).normalize();
+        let outer = DMat3::from_cols(u * u.x, u * u.y, u * u.z);
+        let values = singular_values(outer);
+        assert!(
+            (values[0] - 1.0).abs() < 1e-15 && values[1] < 1e-15,
+            "{values:?}"
+        );
+        assert_eq!(numerical_rank(outer, 1e-9), 1);
+        assert_eq!(numerical_rank(r, 1e-9), 3);
+        assert_eq!(numerical_rank(DMat3::ZERO, 1e-9), 0);
+        assert_eq!(
+            numerical_rank(DMat3::from_cols_array(&[f64::NAN; 9]), 1e-9),
+            0
+        );
     }
 
     proptest! {
