@@ -294,6 +294,15 @@ impl Check {
         }
     }
 
+    /// Whether the check asks for a "Done" press (alone or among others).
+    pub fn asks_acknowledgement(&self) -> bool {
+        match self {
+            Check::Acknowledged => true,
+            Check::All { of } => of.iter().any(Check::asks_acknowledgement),
+            _ => false,
+        }
+    }
+
     /// Whether the check holds for `facts`.
     pub fn holds(&self, facts: &Facts) -> bool {
         match self {

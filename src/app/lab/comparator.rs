@@ -29,7 +29,7 @@ pub const METHODS: [(Method, &str, Rgba); 6] = [
     (Method::Slerp, "slerp (sin formula)", [0.4, 1.0, 0.45, 1.0]),
     (
         Method::SlerpPower,
-        "slerp ((q₁q₀⁻¹)ᵗq₀)",
+        "slerp ((q₁q₀^-1)^t q₀)",
         [1.0, 1.0, 0.4, 1.0],
     ),
     (Method::Squad, "squad", [1.0, 0.45, 0.45, 1.0]),
@@ -221,7 +221,7 @@ impl ComparatorLab {
                         out.push(set_rotation(view, b, self.keys[k], "Lab: show key"));
                     }
                 }
-                if self.keys.len() > 2 && ui.small_button("✕").clicked() {
+                if self.keys.len() > 2 && ui.small_button("remove").clicked() {
                     remove = Some(k);
                 }
             });
@@ -249,7 +249,7 @@ impl ComparatorLab {
                 ];
             }
             if ui
-                .button("q₁ → −q₁")
+                .button("q₁ to −q₁")
                 .on_hover_text("Negate the last key: the same orientation, the other hemisphere")
                 .clicked()
                 && let Some(last) = self.keys.last_mut()
@@ -270,8 +270,7 @@ impl ComparatorLab {
             }
         });
         ui.horizontal(|ui| {
-            ui.label("Euler lerp in");
-            egui::ComboBox::from_id_salt("ossa.lab.cmp.order")
+            egui::ComboBox::from_label("Euler lerp order")
                 .selected_text(self.order.name())
                 .show_ui(ui, |ui| {
                     for o in EulerOrder::ALL {
@@ -284,7 +283,7 @@ impl ComparatorLab {
         if let Some(angle) = self.keys_angle() {
             let long = !self.shortest_arc && self.keys[0].dot(self.keys[1]) < 0.0;
             ui.label(format!(
-                "Keys 0→1: {:.1}° apart; the quaternion methods turn {:.1}°{}",
+                "Keys 0 and 1: {:.1}° apart; the quaternion methods turn {:.1}°{}",
                 angle.to_degrees(),
                 if long {
                     360.0 - angle.to_degrees()
@@ -390,7 +389,7 @@ impl ComparatorLab {
         if s.is_empty() {
             return;
         }
-        ui.label(RichText::new("Matrix lerp: det and ‖RᵀR − I‖ over t").small());
+        ui.label(RichText::new("Matrix lerp: det and |R^T R − I| over t").small());
         egui_plot::Plot::new("ossa.lab.matrix")
             .height(130.0)
             .allow_drag(false)
@@ -401,7 +400,7 @@ impl ComparatorLab {
                 let err: egui_plot::PlotPoints =
                     s.iter().map(|x| [x.t, x.orthogonality_error]).collect();
                 plot.line(egui_plot::Line::new("det", det));
-                plot.line(egui_plot::Line::new("‖RᵀR − I‖", err));
+                plot.line(egui_plot::Line::new("|R^T R − I|", err));
             });
         if let [a, b, ..] = self.keys.as_slice() {
             let half = (DMat3::from_quat(*a) + DMat3::from_quat(*b)) * 0.5;

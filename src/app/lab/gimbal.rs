@@ -334,8 +334,7 @@ pub fn lock_middle(order: EulerOrder) -> f64 {
 /// The 24 conventions.
 fn order_picker(ui: &mut Ui, bone: &LabBone, order: EulerOrder, out: &mut Vec<Command>) {
     ui.horizontal(|ui| {
-        ui.label("Convention:");
-        egui::ComboBox::from_id_salt("ossa.lab.order")
+        egui::ComboBox::from_label("Convention")
             .selected_text(format!(
                 "{order} ({})",
                 if order.intrinsic {

@@ -6,7 +6,7 @@ use eframe::egui::{self, Color32, RichText, Ui};
 
 use super::LabTab;
 use crate::app::command::Command;
-use crate::model::lesson::{Check, Facts, Lesson, LessonError, LessonRun};
+use crate::model::lesson::{Facts, Lesson, LessonError, LessonRun};
 
 /// The lessons that ship with ossa: (id, JSON).
 pub const BUILT_IN: [(&str, &str); 1] = [(
@@ -72,11 +72,11 @@ impl LessonLab {
             ui.add(egui::Label::new(RichText::new(&step.text).size(16.0)).wrap());
             ui.horizontal_wrapped(|ui| {
                 button(ui, Command::LessonSetUp, out);
-                if step.done_when == Check::Acknowledged && !done {
+                if step.done_when.asks_acknowledgement() && !done {
                     button(ui, Command::LessonDone, out);
                 }
                 let (text, color) = if done {
-                    ("Done ✓", Color32::from_rgb(90, 220, 120))
+                    ("Step done", Color32::from_rgb(90, 220, 120))
                 } else {
                     ("Not yet", Color32::from_rgb(240, 190, 60))
                 };
@@ -96,7 +96,7 @@ impl LessonLab {
         ui.heading("Guided lessons");
         ui.label(
             "A lesson is a JSON file (assets/lessons/): a sentence per step, a one-click set-up \
-             and a check the lab verifies. Keys: Alt+→ next, Alt+← previous, Alt+Enter set up, \
+             and a check the lab verifies. Keys: Alt+Right next, Alt+Left previous, Alt+Enter set up, \
              Alt+Backspace reset.",
         );
         for (id, text) in BUILT_IN {

@@ -118,8 +118,7 @@ impl RepresentationsLab {
     ) {
         let order = self.order.or(bone.euler_order()).unwrap_or(EulerOrder::ZYX);
         ui.horizontal(|ui| {
-            ui.strong("Euler");
-            egui::ComboBox::from_id_salt("ossa.lab.rep.order")
+            egui::ComboBox::from_label("Euler convention")
                 .selected_text(order.name())
                 .show_ui(ui, |ui| {
                     for o in EulerOrder::ALL {
@@ -241,14 +240,19 @@ impl RepresentationsLab {
             }
         }
         if ui
-            .button("q → −q")
+            .button("q to −q")
             .on_hover_text("Negate all four numbers: q and −q are the same rotation")
             .clicked()
         {
             match bone.chart {
                 Chart::Quaternion => {
                     let n = -stored;
-                    out.push(set_coords(view, bone, &[n.w, n.x, n.y, n.z], "Lab: q → −q"));
+                    out.push(set_coords(
+                        view,
+                        bone,
+                        &[n.w, n.x, n.y, n.z],
+                        "Lab: q to −q",
+                    ));
                 }
                 _ => self.negated = !self.negated,
             }
@@ -292,7 +296,7 @@ impl RepresentationsLab {
         });
         let defect = rotation::rotation_defect(m);
         ui.label(format!(
-            "det = {:.6}    ‖RᵀR − I‖ = {:.2e}",
+            "det = {:.6}    |R^T R − I| = {:.2e}",
             defect.determinant, defect.orthogonality_error
         ));
         if changed {
@@ -338,7 +342,7 @@ impl RepresentationsLab {
                     Some(f) => {
                         matrix_text(col, f);
                         col.label(format!(
-                            "moved ‖ΔM‖ = {:.3}",
+                            "moved |ΔM| = {:.3}",
                             rotation::frobenius_norm(f - typed)
                         ));
                         if col.button(format!("Use {name}")).clicked() {
@@ -465,8 +469,9 @@ mod tests {
         assert!(rotation::frobenius_norm(p - sheared) < rotation::frobenius_norm(g - sheared));
         let d = r.disagreement.expect("both exist").to_degrees();
         assert!(d > 5.0 && d < 30.0, "{d}");
-        // A singular matrix (the ½(R1 + R2) of a 180° pair) has no repair.
-        let half = (DMat3::IDENTITY + DMat3::from_rotation_z(std::f64::consts::PI)) * 0.5;
+        // A singular matrix (½(I + R_z(180°)) exactly) has no repair.
+        let half = DMat3::from_diagonal(DVec3::new(0.0, 0.0, 1.0));
         assert_eq!(repairs(half).polar, None);
+        assert_eq!(repairs(half).gram_schmidt, None);
     }
 }
