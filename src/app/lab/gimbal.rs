@@ -273,7 +273,7 @@ impl GimbalLab {
         ui.label(
             RichText::new(
                 "Euler angle rates (°/s) needed to turn at 1 rad/s about the missing axis, \
-                 along a path that passes through the lock at s = 0",
+                 along a path that passes about 1° from the lock at s = 0",
             )
             .small(),
         );
@@ -463,13 +463,17 @@ fn gauge(ui: &mut Ui, order: EulerOrder, angles: [f64; 3]) {
     crate::app::panels::gimbal::gimbal_note(ui, order, &names, state);
 }
 
+/// How far from lock (radians) the rates plot's path passes.
+pub const PATH_MISS: f64 = 0.02;
+
 /// Fills `out` with `[s, rate₁, rate₂, rate₃]` (radians per second per rad/s of turn) along the
-/// path `exp(s ω̂) R_lock` through the lock of `order` (ω̂ the missing axis), s in [−0.6, 0.6].
-/// Samples exactly at the lock, where no finite rates exist, are left out.
+/// path `exp(s ω̂) R₀`, R₀ [`PATH_MISS`] from the lock of `order` and ω̂ the missing axis there,
+/// s in [−0.6, 0.6]: the rates peak near 1/`PATH_MISS` as the path passes the lock. Samples with
+/// no finite rates (in lock) are left out.
 pub fn rates_through_lock(order: EulerOrder, angles: [f64; 3], out: &mut Vec<[f64; 4]>) {
     out.clear();
     let mut locked = angles;
-    locked[1] = lock_middle(order);
+    locked[1] = lock_middle(order) - PATH_MISS;
     let at_lock = rotation::euler_to_quat(order, locked);
     let axis = missing_axis(&rings::gimbal_rings(order, locked));
     let mut reference = locked;
@@ -481,6 +485,26 @@ pub fn rates_through_lock(order: EulerOrder, angles: [f64; 3], out: &mut Vec<[f6
         // ω̂ is a fixed-frame (parent) angular velocity of 1 rad/s.
         if let Some(r) = rotation::euler_rates_for(order, e.angles, axis) {
             out.push([s, r.x, r.y, r.z]);
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_rates_blow_up_where_the_path_passes_the_lock_for_every_order() {
+        let mut out = Vec::new();
+        for order in EulerOrder::ALL {
+            rates_through_lock(order, [0.3, 0.0, -0.2], &mut out);
+            let peak = |r: &[f64; 4]| r[1].abs().max(r[2].abs()).max(r[3].abs());
+            let middle = out.iter().map(peak).fold(0.0, f64::max);
+            let ends = peak(&out[0]).max(peak(&out[out.len() - 1]));
+            assert!(
+                middle > 10.0 && middle > 5.0 * ends,
+                "{order}: {middle} vs {ends}"
+            );
         }
     }
 }
