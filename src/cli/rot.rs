@@ -66,9 +66,9 @@ pub enum RotError {
     Degenerate,
 }
 
-/// A rotation representation named on the command line.
+/// A rotation representation named on the command line (also `interp`'s REP).
 #[derive(Copy, Clone, Debug, PartialEq)]
-enum Representation {
+pub(super) enum Representation {
     Euler(EulerOrder),
     Quat,
     AxisAngle,
@@ -78,6 +78,11 @@ enum Representation {
 
 impl Representation {
     fn parse(name: &str) -> Result<Representation, CliError> {
+        Representation::parse_for("rot", name)
+    }
+
+    /// Parses a representation name; the error message starts with `command: `.
+    pub(super) fn parse_for(command: &str, name: &str) -> Result<Representation, CliError> {
         let parsed = match name {
             "quat" => Some(Representation::Quat),
             "axis-angle" => Some(Representation::AxisAngle),
@@ -90,10 +95,25 @@ impl Representation {
         };
         parsed.ok_or_else(|| {
             CliError::Input(format!(
-                "rot: unknown representation '{name}' (expected euler-ORDER such as euler-ZYX or euler-zxz, \
+                "{command}: unknown representation '{name}' (expected euler-ORDER such as euler-ZYX or euler-zxz, \
                  quat, axis-angle, rotvec or matrix)"
             ))
         })
+    }
+
+    /// The Euler order of an `euler-ORDER` representation.
+    pub(super) fn euler_order(self) -> Option<EulerOrder> {
+        match self {
+            Representation::Euler(order) => Some(order),
+            _ => None,
+        }
+    }
+
+    /// The unit quaternion of one set of values (`tokens` of a value argument), angles in
+    /// degrees unless `radians`; the quaternion keeps the sign its values give.
+    pub(super) fn to_quat(self, radians: bool, values: &[&str]) -> Result<DQuat, RotError> {
+        let numbers = parse_values(self, values)?;
+        to_quat(self, Units { radians }, &numbers)
     }
 
     fn name(self) -> String {
@@ -188,7 +208,7 @@ pub fn run(args: &[String], input: &mut dyn BufRead, out: &mut dyn Write) -> Res
 }
 
 /// Splits a value argument or stdin line on whitespace and commas.
-fn tokens(text: &str) -> impl Iterator<Item = &str> {
+pub(super) fn tokens(text: &str) -> impl Iterator<Item = &str> {
     text.split(|c: char| c.is_whitespace() || c == ',')
         .filter(|t| !t.is_empty())
 }
