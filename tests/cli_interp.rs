@@ -185,6 +185,11 @@ fn matrix_lerp_of_a_half_turn_is_singular_halfway() {
         );
     }
     assert!((field(mid, "orthogonality_error") - 2f64.sqrt()).abs() < 1e-12);
+    // It has no polar factor (rounding noise of ~1e-16 would pick one): the previous sample's
+    // orientation, the identity, stays; the next jumps to the half turn.
+    assert_eq!(mid["quat"], s[1]["quat"]);
+    assert!(angle_between(&mid["quat"], &serde_json::json!([1.0, 0.0, 0.0, 0.0])) < 1e-12);
+    assert!(angle_between(&s[3]["quat"], &s[4]["quat"]) < 1e-12);
     // Elsewhere det = (1 − 2t)².
     assert!((field(&s[1], "det") - 0.25).abs() < 1e-12);
 }
@@ -209,9 +214,15 @@ fn the_long_way_turns_two_pi_minus_omega() {
         }
         // Halfway the long way has turned 150°, the short way 30° (the other way).
         let mid = &samples(&long)[5];
-        assert!((field(mid, "angle_from_start") - 5.0 * PI / 6.0).abs() < 1e-9, "{mid}");
+        assert!(
+            (field(mid, "angle_from_start") - 5.0 * PI / 6.0).abs() < 1e-9,
+            "{mid}"
+        );
         let mid = &samples(&short)[5];
-        assert!((field(mid, "angle_from_start") - PI / 6.0).abs() < 1e-9, "{mid}");
+        assert!(
+            (field(mid, "angle_from_start") - PI / 6.0).abs() < 1e-9,
+            "{mid}"
+        );
     }
 }
 

@@ -12,12 +12,16 @@ use super::euler::{euler_to_quat, quat_to_euler};
 use super::euler_nearest::quat_to_euler_nearest;
 use super::euler_order::EulerOrder;
 use super::interp::{nlerp, rotation_angle, slerp, slerp_power};
-use super::matrix::{determinant, orthogonality_error, orthonormalize_polar};
+use super::matrix::{determinant, numerical_rank, orthogonality_error, orthonormalize_polar};
 use super::naive_lerp::{euler_lerp, matrix_lerp};
 use super::squad::{squad, squad_control};
 
 /// How far from 1 the length of a key may be for [`InterpolationJob::validate`].
 pub const UNIT_TOLERANCE: f64 = 1e-9;
+
+/// Below this ratio σ_min/σ_max a matrix lerp counts as rank-deficient: it has no polar factor
+/// (a half-turn pair halfway is rank 1 up to rounding, ~1e-16, which would pick the factor).
+const POLAR_RANK_TOLERANCE: f64 = 1e-10;
 
 /// The step (in t) of the central difference [`InterpolationJob::sample`] uses for its speed.
 const SPEED_STEP: f64 = 1e-6;
@@ -275,7 +279,11 @@ impl InterpolationJob {
             }
             InterpMethod::Matrix => {
                 let m = matrix_lerp(DMat3::from_quat(k0), DMat3::from_quat(k1), u);
-                let polar = orthonormalize_polar(m).map(|r| DQuat::from_mat3(&r));
+                // Near rank 3 the polar factor is decided by rounding noise: none then.
+                let polar = (numerical_rank(m, POLAR_RANK_TOLERANCE) == 3)
+                    .then(|| orthonormalize_polar(m))
+                    .flatten()
+                    .map(|r| DQuat::from_mat3(&r));
                 let quat = polar.unwrap_or(previous.unwrap_or(k0));
                 let quat = if quat.dot(k0) < 0.0 { -quat } else { quat };
                 return (quat, m);
@@ -349,7 +357,6 @@ fn make_sample(
 
 #[cfg(test)]
 mod tests {
-    use super::super::matrix::numerical_rank;
     use super::super::test_support::{assert_same_rotation, rotation_distance};
     use super::*;
     use glam::DVec3;
@@ -494,10 +501,11 @@ mod tests {
             assert!((samples[1].det - 0.25).abs() < 1e-12, "{:?}", samples[1]);
             assert_same_rotation(samples[1].quat, q0, 1e-9);
             assert_same_rotation(samples[3].quat, q1, 1e-9);
+            // No polar factor (exactly singular about z; rank 1 up to rounding otherwise, where
+            // the noise would decide the factor): the previous sample's orientation.
+            assert_eq!(mid.quat, samples[1].quat, "{axis}");
             if axis == DVec3::Z {
-                // Exactly singular here: no polar factor, so the previous sample's orientation.
                 assert_eq!(mid.det, 0.0);
-                assert_eq!(mid.quat, samples[1].quat);
             }
         }
     }
