@@ -105,6 +105,7 @@ pub fn mat3_to_euler(order: EulerOrder, m: DMat3) -> EulerAngles {
 
 #[cfg(test)]
 mod tests {
+    use super::super::gimbal::lock_middle_angle;
     use super::super::test_support::{assert_same_rotation, rotation_distance, unit_quat};
     use super::*;
     use proptest::prelude::*;
@@ -130,14 +131,6 @@ mod tests {
             ma * mb * mc
         } else {
             mc * mb * ma
-        }
-    }
-
-    fn lock_middle(order: EulerOrder) -> [f64; 2] {
-        if order.is_proper() {
-            [0.0, PI]
-        } else {
-            [FRAC_PI_2, -FRAC_PI_2]
         }
     }
 
@@ -213,7 +206,7 @@ mod tests {
     #[test]
     fn gimbal_lock_is_detected_and_reproduces_the_rotation() {
         for order in EulerOrder::ALL {
-            for middle in lock_middle(order) {
+            for middle in lock_middle_angle(order) {
                 let angles = [0.4, middle, -1.3];
                 let q = euler_to_quat(order, angles);
                 let e = quat_to_euler(order, q);
@@ -296,7 +289,7 @@ mod tests {
             which in 0usize..2,
         ) {
             let order = EulerOrder::ALL[idx];
-            let angles = [first, lock_middle(order)[which] + offset, third];
+            let angles = [first, lock_middle_angle(order)[which] + offset, third];
             let q = euler_to_quat(order, angles);
             let e = quat_to_euler(order, q);
             // Outside the lock tolerance the decomposition is exact; inside it the scipy rule
