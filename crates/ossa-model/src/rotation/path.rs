@@ -218,6 +218,8 @@ impl InterpolationJob {
 
     /// The sample at `t` in [0, 1] (clamped); its `angular_speed` is a central difference with a
     /// step of 1e-6. Never panics, also for jobs that do not validate (no keys: the identity).
+    /// A `Matrix` lerp without a polar factor gets its segment's first key here (in
+    /// [`run`](Self::run), the previous sample's orientation).
     pub fn sample(&self, t: f64) -> InterpSample {
         let t = if t.is_nan() { 0.0 } else { t.clamp(0.0, 1.0) };
         let (quat, matrix) = self.evaluate(t, None);
