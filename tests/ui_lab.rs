@@ -60,6 +60,21 @@ fn type_number(h: &mut Harness<'static, OssaApp>, label: &str, text: &str) {
     h.run();
 }
 
+/// Turns the gimbal joint (on the quaternion chart) by `angle` radians about the challenge's
+/// missing axis from the challenge's start, as the gizmo's trackball would.
+fn trackball_turn(h: &mut Harness<'static, OssaApp>, angle: f64) {
+    let challenge = h.state().lab().gimbal.challenge.unwrap();
+    let turned = rotation::axis_angle_to_quat(challenge.axis, angle) * challenge.start;
+    let mut pose = h.state().editor().document().pose.clone();
+    pose[..4].copy_from_slice(&[turned.w, turned.x, turned.y, turned.z]);
+    h.state_mut().queue(Command::Edit(EditCommand::SetPose {
+        pose,
+        label: "trackball".into(),
+    }));
+    h.run();
+    h.run();
+}
+
 /// The texts of the lab's tags in the viewport.
 fn tags(h: &Harness<'static, OssaApp>) -> Vec<&'static str> {
     h.state().viewport().lab.tags.iter().map(|t| t.1).collect()
@@ -146,16 +161,7 @@ fn the_missing_axis_cannot_be_reached_with_the_sliders_but_can_on_the_quaternion
         doc.skeleton.bones()[0].joint.chart(),
         Some(Chart::Quaternion)
     );
-    // The trackball's turn about the missing axis, as the gizmo would apply it.
-    let turned = rotation::axis_angle_to_quat(challenge.axis, 25f64.to_radians()) * challenge.start;
-    let mut pose = doc.pose.clone();
-    pose[..4].copy_from_slice(&[turned.w, turned.x, turned.y, turned.z]);
-    h.state_mut().queue(Command::Edit(EditCommand::SetPose {
-        pose,
-        label: "trackball".into(),
-    }));
-    h.run();
-    h.run();
+    trackball_turn(&mut h, 25f64.to_radians());
     assert!(h.query_by_label_contains("Done: turned 25°").is_some());
     assert!(h.query_by_label("Back to Euler ZYX").is_some());
 }
@@ -384,16 +390,7 @@ fn the_gimbal_lock_lesson_runs_step_by_step_from_the_command_line_flag() {
     h.get_by_label("Switch to quaternions").click();
     h.run();
     assert!(!step_done(&h));
-    let challenge = h.state().lab().gimbal.challenge.unwrap();
-    let turned = rotation::axis_angle_to_quat(challenge.axis, 0.5) * challenge.start;
-    let mut pose = h.state().editor().document().pose.clone();
-    pose[..4].copy_from_slice(&[turned.w, turned.x, turned.y, turned.z]);
-    h.state_mut().queue(Command::Edit(EditCommand::SetPose {
-        pose,
-        label: "trackball".into(),
-    }));
-    h.run();
-    h.run();
+    trackball_turn(&mut h, 0.5);
     assert!(step_done(&h));
     // 5. Non-commutativity: discuss, then Done.
     next(&mut h);

@@ -351,11 +351,7 @@ impl ComparatorLab {
             )
             .small(),
         );
-        egui_plot::Plot::new("ossa.lab.speed")
-            .height(160.0)
-            .allow_drag(false)
-            .allow_scroll(false)
-            .legend(egui_plot::Legend::default())
+        super::lab_plot("ossa.lab.speed", 160.0)
             .x_axis_label("t")
             .show(ui, |plot| {
                 for (i, (_, name, color)) in METHODS.iter().enumerate() {
@@ -390,18 +386,13 @@ impl ComparatorLab {
             return;
         }
         ui.label(RichText::new("Matrix lerp: det and |R^T R − I| over t").small());
-        egui_plot::Plot::new("ossa.lab.matrix")
-            .height(130.0)
-            .allow_drag(false)
-            .allow_scroll(false)
-            .legend(egui_plot::Legend::default())
-            .show(ui, |plot| {
-                let det: egui_plot::PlotPoints = s.iter().map(|x| [x.t, x.det]).collect();
-                let err: egui_plot::PlotPoints =
-                    s.iter().map(|x| [x.t, x.orthogonality_error]).collect();
-                plot.line(egui_plot::Line::new("det", det));
-                plot.line(egui_plot::Line::new("|R^T R − I|", err));
-            });
+        super::lab_plot("ossa.lab.matrix", 130.0).show(ui, |plot| {
+            let det: egui_plot::PlotPoints = s.iter().map(|x| [x.t, x.det]).collect();
+            let err: egui_plot::PlotPoints =
+                s.iter().map(|x| [x.t, x.orthogonality_error]).collect();
+            plot.line(egui_plot::Line::new("det", det));
+            plot.line(egui_plot::Line::new("|R^T R − I|", err));
+        });
         if let [a, b, ..] = self.keys.as_slice() {
             let half = (DMat3::from_quat(*a) + DMat3::from_quat(*b)) * 0.5;
             let rank = rank3(half, 1e-9);

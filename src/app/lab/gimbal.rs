@@ -278,11 +278,7 @@ impl GimbalLab {
             .small(),
         );
         let rates = &self.rates;
-        egui_plot::Plot::new("ossa.lab.rates")
-            .height(170.0)
-            .allow_drag(false)
-            .allow_scroll(false)
-            .legend(egui_plot::Legend::default())
+        super::lab_plot("ossa.lab.rates", 170.0)
             .x_axis_label("s (rad along the path)")
             .show(ui, |plot| {
                 for (i, name) in ["angle 1", "angle 2", "angle 3"].into_iter().enumerate() {

@@ -252,6 +252,15 @@ pub fn set_coords(view: &ViewContext, bone: &LabBone, coords: &[f64], label: &st
     })
 }
 
+/// A lab plot: `height` points high, a legend, no panning or scrolling (the page scrolls).
+pub fn lab_plot(id: &str, height: f32) -> egui_plot::Plot<'_> {
+    egui_plot::Plot::new(id)
+        .height(height)
+        .allow_drag(false)
+        .allow_scroll(false)
+        .legend(egui_plot::Legend::default())
+}
+
 /// A numeric field labelled `name` for accessibility (and tests) showing `value`; returns whether
 /// the user committed a new finite value into it (typed and Enter, or dragged).
 pub fn number_field(
