@@ -58,6 +58,7 @@ fn allocations(f: impl FnOnce()) -> usize {
 fn warm_paths_do_not_allocate() {
     warm_solves_do_not_allocate();
     a_slider_drag_holding_pinned_feet_does_not_allocate_after_its_first_frames();
+    the_ik_layer_does_not_allocate_after_its_first_frame();
 }
 
 fn warm_solves_do_not_allocate() {
@@ -140,4 +141,43 @@ fn a_slider_drag_holding_pinned_feet_does_not_allocate_after_its_first_frames() 
     let report = editor.pin_hold_report().cloned().unwrap_or_default();
     assert_eq!(report.pins, 2);
     assert!(report.residual < 1e-3, "{report:?}");
+}
+
+/// The IK layer job over a bobbing hip with both feet pinned (one at weight 0.5, so both of its
+/// solves run): after a warm-up frame, more frames allocate nothing.
+fn the_ik_layer_does_not_allocate_after_its_first_frame() {
+    use ossa::model::ik::{HoldKind, HoldTarget, IkLayerJob, LayerScratch};
+    let s = rigs::humanoid();
+    let rest = s.rest_pose();
+    let world = fk::world_transforms(&s, &rest);
+    let ty = s.layout().index("hip.ty").unwrap();
+    let mut targets: Vec<HoldTarget> = ["foot_l", "foot_r"]
+        .iter()
+        .map(|n| {
+            let b = s.bone_index(n).unwrap();
+            HoldTarget::new(b, Vec3::from(world[b].translation), HoldKind::Pin)
+        })
+        .collect();
+    targets[1].weight = 0.5;
+    let mut scratch = LayerScratch::default();
+    let (mut animated, mut out) = (rest.clone(), rest.clone());
+    let mut frame = |k: usize, animated: &mut Vec<f64>, out: &mut Vec<f64>| {
+        animated[ty] = rest[ty] - 0.1 * (k as f64 / 10.0).sin().abs();
+        IkLayerJob {
+            skeleton: &s,
+            animated,
+            targets: &targets,
+            out,
+            scratch: &mut scratch,
+        }
+        .run()
+        .unwrap();
+    };
+    frame(3, &mut animated, &mut out);
+    let count = allocations(|| {
+        for k in 4..40 {
+            frame(k, &mut animated, &mut out);
+        }
+    });
+    assert_eq!(count, 0, "IK layer frames allocated {count} times");
 }

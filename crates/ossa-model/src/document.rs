@@ -30,6 +30,10 @@ pub struct Document {
     /// The imported animation (index into `animations`) the timeline plays as it is, instead of
     /// `clip`; `None` shows the clip. Not saved; choosing one does not modify the document.
     pub shown_animation: Option<usize>,
+    /// The IK layer: targets (pins, limb ends) that hold while the clip plays or is scrubbed.
+    pub ik_layer: super::ik::IkLayer,
+    /// The pose library: named poses saved in the project.
+    pub poses: Vec<super::animation::LibraryPose>,
 }
 
 impl Document {
@@ -48,6 +52,8 @@ impl Document {
             clip: None,
             time: 0.0,
             shown_animation: None,
+            ik_layer: super::ik::IkLayer::default(),
+            poses: Vec::new(),
         }
     }
 }

@@ -24,6 +24,8 @@ mod key_state;
 mod key_times;
 mod keying;
 mod mirror;
+mod pose_blend;
+pub mod pose_library;
 mod reduce;
 mod rotation_track;
 mod shown;
@@ -43,6 +45,8 @@ pub use key::{Handle, HandleType, Interpolation, Key, Side};
 pub use key_state::{KeyState, OnionPose, OnionSpacing, key_state, onion_poses, unkeyed_changes};
 pub use keying::{KeyMode, bone_dofs};
 pub use mirror::{mirror_map, mirror_name, mirror_pose};
+pub use pose_blend::{blend_bone, blend_joint};
+pub use pose_library::{LibraryBone, LibraryPose, PoseLibraryEdit, PoseLibraryError};
 pub use reduce::{ReduceTolerance, reduce_clip, reduce_curve, reduce_track};
 pub use rotation_track::{
     RotationInterpolation, RotationKey, RotationTrack, RotationTrackError, quat_from_wxyz, wxyz,

@@ -2,6 +2,8 @@
 
 use std::path::PathBuf;
 
+use super::layer::{LayerEdit, LayerEditError};
+use crate::animation::pose_library::{PoseLibraryEdit, PoseLibraryError};
 use crate::animation::{self, AnimationEdit, AnimationEditError};
 use crate::document::Document;
 use crate::dofs;
@@ -58,6 +60,10 @@ pub enum EditCommand {
     },
     /// Changes the animation clip or the current time ([`AnimationEdit`]).
     Animation(AnimationEdit),
+    /// Changes the IK layer's targets ([`LayerEdit`]).
+    IkLayer(LayerEdit),
+    /// Saves or deletes a library pose, or applies one to the pose ([`PoseLibraryEdit`]).
+    PoseLibrary(PoseLibraryEdit),
 }
 
 /// Why a command was refused; the document is unchanged.
@@ -91,6 +97,12 @@ pub enum EditError {
     /// An animation edit was refused.
     #[error("animation: {0}")]
     Animation(#[from] AnimationEditError),
+    /// An IK layer edit was refused.
+    #[error("IK layer: {0}")]
+    Layer(#[from] LayerEditError),
+    /// A pose library edit was refused.
+    #[error("pose library: {0}")]
+    Library(#[from] PoseLibraryError),
 }
 
 /// Which parts of the document a command may change (what undo must snapshot).
@@ -98,8 +110,10 @@ pub enum EditError {
 pub enum Scope {
     /// The pose q only.
     Pose,
-    /// The pinned bones only.
+    /// The pinned bones and the IK layer's targets.
     Pins,
+    /// The pose library.
+    Library,
     /// The skeleton and the pose (the layout of q may change).
     Rig,
     /// Everything, including the file the document belongs to.
@@ -119,7 +133,9 @@ impl EditCommand {
             | EditCommand::ResetPose
             | EditCommand::ResetBone { .. } => Scope::Pose,
             EditCommand::SetChart { .. } => Scope::Rig,
-            EditCommand::TogglePin { .. } => Scope::Pins,
+            EditCommand::TogglePin { .. } | EditCommand::IkLayer(_) => Scope::Pins,
+            EditCommand::PoseLibrary(edit) if edit.changes_pose() => Scope::Pose,
+            EditCommand::PoseLibrary(_) => Scope::Library,
             EditCommand::ReplaceDocument { .. } => Scope::Document,
             EditCommand::Animation(edit) if edit.is_transient() => Scope::Transient,
             EditCommand::Animation(_) => Scope::Animation,
@@ -154,6 +170,8 @@ impl EditCommand {
             EditCommand::TogglePin { bone } => format!("Pin {}", bone_name(*bone)),
             EditCommand::ReplaceDocument { document, .. } => format!("Open {}", document.name),
             EditCommand::Animation(edit) => edit.label(),
+            EditCommand::IkLayer(edit) => edit.label(doc),
+            EditCommand::PoseLibrary(edit) => edit.label(),
         }
     }
 }
@@ -195,6 +213,8 @@ pub(super) fn apply(
             Ok(true)
         }
         EditCommand::Animation(edit) => Ok(animation::apply(doc, edit)?),
+        EditCommand::IkLayer(edit) => Ok(super::layer::apply(doc, edit)?),
+        EditCommand::PoseLibrary(edit) => Ok(animation::pose_library::apply(doc, edit)?),
     }
 }
 
@@ -298,5 +318,7 @@ fn toggle_pin(doc: &mut Document, bone: usize) -> Result<bool, EditError> {
         }
         None => doc.pins.push(bone),
     }
+    let pinned = doc.pins.contains(&bone);
+    super::layer::sync_pin(doc, bone, pinned);
     Ok(true)
 }

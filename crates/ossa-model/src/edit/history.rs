@@ -6,10 +6,12 @@ use std::path::PathBuf;
 
 use super::changes::Changes;
 use super::command::{EditCommand, EditError, Scope, apply};
+use super::layer::LayerRun;
 use super::pins::{PinHold, PinHoldReport};
 use super::snapshot::Snapshot;
 use crate::animation::AnimationEdit;
 use crate::document::Document;
+use crate::ik::{LayerError, LayerReport};
 
 /// One undo step: what its parts were before and after, and the id of the state it leads to.
 #[derive(Clone, Debug)]
@@ -70,6 +72,8 @@ pub struct Editor {
     pose_before: Vec<f64>,
     /// Holds the pins through pose edits, when on.
     hold: Option<Box<PinHold>>,
+    /// Shows the IK layer on top of the animation after a change of time.
+    layer: Box<LayerRun>,
 }
 
 impl Editor {
@@ -97,7 +101,13 @@ impl Editor {
             changes,
             pose_before: Vec::new(),
             hold: None,
+            layer: Box::default(),
         }
+    }
+
+    /// What the IK layer did at the last change of time (`None` when it has no active target).
+    pub fn layer_report(&self) -> Option<&Result<LayerReport, LayerError>> {
+        self.layer.report()
     }
 
     /// Turns holding the pins on or off: when on, every pose edit is followed by a solve that
@@ -146,13 +156,10 @@ impl Editor {
     pub fn apply(&mut self, command: EditCommand) -> Result<bool, EditError> {
         let scope = command.scope();
         if scope == Scope::Transient {
-            let time = self.document.time;
-            let changed = apply(&mut self.document, &mut self.file, command)?;
-            if self.document.time != time {
-                self.changes.reset(self.document.pose.len());
-            }
-            self.revision += u64::from(changed);
-            return Ok(changed);
+            return self.apply_transient(command);
+        }
+        if !matches!(scope, Scope::Pins | Scope::Library) {
+            self.layer.invalidate();
         }
         let mut before = Snapshot::default();
         let label = match &mut self.gesture {
@@ -177,6 +184,23 @@ impl Editor {
         Ok(changed)
     }
 
+    /// Applies a change of time (or of what the timeline shows), then the IK layer on top of the
+    /// shown q(t).
+    fn apply_transient(&mut self, command: EditCommand) -> Result<bool, EditError> {
+        let time = self.document.time;
+        self.pose_before.clear();
+        self.pose_before.extend_from_slice(&self.document.pose);
+        self.layer.before_show(&mut self.document);
+        let result = apply(&mut self.document, &mut self.file, command);
+        self.layer.after_show(&mut self.document);
+        let changed = result? || self.document.pose != self.pose_before;
+        if self.document.time != time {
+            self.changes.reset(self.document.pose.len());
+        }
+        self.revision += u64::from(changed);
+        Ok(changed)
+    }
+
     /// Applies `command`, then holds the pins (pose edits, when on) and records which
     /// coordinates changed or were keyed.
     fn apply_tracked(&mut self, command: EditCommand, scope: Scope) -> Result<bool, EditError> {
@@ -190,6 +214,7 @@ impl Editor {
             if let Some(hold) = &mut self.hold {
                 hold.anchor(&self.document);
             }
+            self.layer.note_places(&self.document);
         }
         let result = apply(&mut self.document, &mut self.file, command);
         let mut changed = false;
@@ -204,10 +229,11 @@ impl Editor {
                         hold.release();
                     }
                 }
+                self.layer.follow_moved(&mut self.document);
                 self.changes.mark(&self.pose_before, &self.document.pose);
             }
             Scope::Rig | Scope::Document => self.changes.reset(self.document.pose.len()),
-            Scope::Animation | Scope::Pins | Scope::Transient => {}
+            Scope::Animation | Scope::Pins | Scope::Library | Scope::Transient => {}
         }
         let changed = result? || changed;
         if let Some(dofs) = keyed {
@@ -280,7 +306,10 @@ impl Editor {
         };
         self.pose_before.clear();
         self.pose_before.extend_from_slice(&self.document.pose);
+        self.layer.invalidate();
+        self.layer.note_places(&self.document);
         step.before.restore(&mut self.document, &mut self.file);
+        self.layer.follow_moved(&mut self.document);
         self.changes.mark(&self.pose_before, &self.document.pose);
         self.state = step.state_before;
         self.revision += 1;
@@ -296,7 +325,10 @@ impl Editor {
         };
         self.pose_before.clear();
         self.pose_before.extend_from_slice(&self.document.pose);
+        self.layer.invalidate();
+        self.layer.note_places(&self.document);
         step.after.restore(&mut self.document, &mut self.file);
+        self.layer.follow_moved(&mut self.document);
         self.changes.mark(&self.pose_before, &self.document.pose);
         self.state = step.state_after;
         self.revision += 1;

@@ -23,6 +23,9 @@ mod bytes;
 mod changes;
 mod command;
 mod history;
+mod layer;
+#[cfg(test)]
+mod layer_tests;
 mod pins;
 mod snapshot;
 #[cfg(test)]
@@ -30,4 +33,5 @@ mod tests;
 
 pub use command::{EditCommand, EditError, Scope, chart_name};
 pub use history::{Editor, HistoryLimits};
+pub use layer::{LayerEdit, LayerEditError};
 pub use pins::{PinHold, PinHoldReport};

@@ -5,7 +5,8 @@ use std::path::PathBuf;
 
 use super::bytes::{document_bytes, skeleton_bytes};
 use super::command::Scope;
-use crate::animation::Clip;
+use crate::animation::{Clip, LibraryPose};
+use crate::ik::IkLayer;
 use crate::document::Document;
 use crate::skeleton::Skeleton;
 
@@ -14,7 +15,8 @@ use crate::skeleton::Skeleton;
 pub(super) struct Snapshot {
     pose: Option<Vec<f64>>,
     skeleton: Option<Skeleton>,
-    pins: Option<Vec<usize>>,
+    pins: Option<(Vec<usize>, IkLayer)>,
+    poses: Option<Vec<LibraryPose>>,
     /// The clip and the current time.
     animation: Option<(Option<Clip>, f64)>,
     document: Option<Box<(Document, Option<PathBuf>)>>,
@@ -35,7 +37,12 @@ impl Snapshot {
             }
             Scope::Pins => {
                 if self.pins.is_none() {
-                    self.pins = Some(doc.pins.clone());
+                    self.pins = Some((doc.pins.clone(), doc.ik_layer.clone()));
+                }
+            }
+            Scope::Library => {
+                if self.poses.is_none() {
+                    self.poses = Some(doc.poses.clone());
                 }
             }
             Scope::Rig | Scope::Animation => {
@@ -74,7 +81,11 @@ impl Snapshot {
         Snapshot {
             pose: self.pose.as_ref().map(|_| doc.pose.clone()),
             skeleton: self.skeleton.as_ref().map(|_| doc.skeleton.clone()),
-            pins: self.pins.as_ref().map(|_| doc.pins.clone()),
+            pins: self
+                .pins
+                .as_ref()
+                .map(|_| (doc.pins.clone(), doc.ik_layer.clone())),
+            poses: self.poses.as_ref().map(|_| doc.poses.clone()),
             animation: self
                 .animation
                 .as_ref()
@@ -90,8 +101,12 @@ impl Snapshot {
         if let Some(pose) = &self.pose {
             doc.pose.clone_from(pose);
         }
-        if let Some(pins) = &self.pins {
+        if let Some((pins, layer)) = &self.pins {
             doc.pins.clone_from(pins);
+            doc.ik_layer.clone_from(layer);
+        }
+        if let Some(poses) = &self.poses {
+            doc.poses.clone_from(poses);
         }
         if let Some((clip, time)) = &self.animation {
             doc.clip.clone_from(clip);
@@ -115,7 +130,11 @@ impl Snapshot {
         let f64s = |v: &Option<Vec<f64>>| v.as_ref().map_or(0, |v| v.len() * 8);
         f64s(&self.pose)
             + self.skeleton.as_ref().map_or(0, skeleton_bytes)
-            + self.pins.as_ref().map_or(0, |p| p.len() * 8)
+            + self
+                .pins
+                .as_ref()
+                .map_or(0, |p| p.0.len() * 8 + p.1.targets.len() * 48)
+            + self.poses.as_ref().map_or(0, |p| library_bytes(p))
             + self
                 .animation
                 .as_ref()
@@ -123,4 +142,18 @@ impl Snapshot {
                 .map_or(0, Clip::heap_bytes)
             + self.document.as_ref().map_or(0, |d| document_bytes(&d.0))
     }
+}
+
+/// An estimate of the heap memory of a pose library.
+pub(super) fn library_bytes(poses: &[LibraryPose]) -> usize {
+    poses
+        .iter()
+        .map(|p| {
+            p.name.len()
+                + p.bones
+                    .iter()
+                    .map(|b| b.bone.len() + b.values.len() * 8 + 48)
+                    .sum::<usize>()
+        })
+        .sum()
 }

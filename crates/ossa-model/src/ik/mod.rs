@@ -39,6 +39,7 @@ mod ccd;
 mod chain;
 mod dls;
 mod fabrik;
+pub mod layer;
 pub mod limb;
 mod linalg;
 mod motion;
@@ -53,6 +54,7 @@ use std::time::Duration;
 use glam::{Quat, Vec3};
 
 pub use chain::push_chain;
+pub use layer::{HoldKind, HoldTarget, IkLayer, IkLayerJob, LayerError, LayerReport, LayerScratch};
 pub use limb::{Limb, limb_chain_length, limb_of};
 pub use solver::IkSolver;
 

@@ -1,0 +1,258 @@
+//! Edits of the IK layer ([`LayerEdit`]) and [`LayerRun`], with which the [`Editor`](super::Editor)
+//! shows the layer while the clip plays or is scrubbed: after a change of time the animated pose
+//! q(t) goes through the [`IkLayerJob`] and the document shows its result.
+//!
+//! The layer's input on coordinates the clip does not animate is the pose after the last edit
+//! (the base), not what the layer showed on the previous frame, so that a weight below 1 does not
+//! compound from frame to frame. A pose edit that moves a held bone (the user dragged a pinned foot)
+//! moves its target with it.
+
+use glam::{Affine3A, Vec3};
+
+use crate::document::Document;
+use crate::fk;
+use crate::ik::{
+    HoldKind, HoldTarget, IkLayerJob, LayerError, LayerReport, LayerScratch, limb_of,
+};
+
+/// A change to the document's IK layer.
+#[derive(Clone, Debug, PartialEq)]
+pub enum LayerEdit {
+    /// Holds the end of `bone`'s limb (hand, foot) where it is now, by two-bone IK with `pole`
+    /// (world); an existing limb target of that bone moves there.
+    HoldLimb {
+        /// A bone of the limb (its end, middle or upper bone).
+        bone: usize,
+        /// Where the middle joint turns, world meters.
+        pole: Option<Vec3>,
+    },
+    /// Removes target `index` (a pin's target unpins its bone).
+    Release {
+        /// Index into the layer's targets.
+        index: usize,
+    },
+    /// Removes every target and every pin.
+    Clear,
+    /// Sets target `index`'s weight (0 = pure animation, 1 = fully held).
+    SetWeight {
+        /// Index into the layer's targets.
+        index: usize,
+        /// The weight, 0–1.
+        weight: f64,
+    },
+}
+
+/// Why a layer edit was refused; the document is unchanged.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum LayerEditError {
+    /// The layer has no such target.
+    #[error("the IK layer has no target {0}")]
+    NoSuchTarget(usize),
+    /// A weight outside [0, 1].
+    #[error("IK weight {0} is not between 0 and 1")]
+    Weight(f64),
+    /// The bone belongs to no limb (shoulder, elbow, hand; thigh, knee, foot).
+    #[error("bone '{0}' is not part of a limb")]
+    NoLimb(String),
+    /// The bone index is out of range.
+    #[error("there is no bone {0}")]
+    NoSuchBone(usize),
+    /// A pole is not finite.
+    #[error("the pole is not a finite point")]
+    PoleNotFinite,
+}
+
+impl LayerEdit {
+    /// A short description for the undo menu.
+    pub fn label(&self, doc: &Document) -> String {
+        let bone = |t: usize| {
+            doc.ik_layer
+                .targets
+                .get(t)
+                .and_then(|t| doc.skeleton.bones().get(t.bone))
+                .map_or("?", |b| b.name.as_str())
+        };
+        match self {
+            LayerEdit::HoldLimb { bone, .. } => format!(
+                "Hold limb of {}",
+                doc.skeleton.bones().get(*bone).map_or("?", |b| b.name.as_str())
+            ),
+            LayerEdit::Release { index } => format!("Release {}", bone(*index)),
+            LayerEdit::Clear => "Clear IK targets".into(),
+            LayerEdit::SetWeight { index, .. } => format!("IK weight of {}", bone(*index)),
+        }
+    }
+}
+
+/// World origin of `bone` in `doc`'s pose.
+fn place(doc: &Document, bone: usize) -> Vec3 {
+    let world = fk::world_transforms(&doc.skeleton, &doc.pose);
+    world.get(bone).map_or(Vec3::ZERO, |w| Vec3::from(w.translation))
+}
+
+/// Applies `edit`. Returns whether anything changed; on error nothing changed.
+pub(super) fn apply(doc: &mut Document, edit: LayerEdit) -> Result<bool, LayerEditError> {
+    let count = doc.ik_layer.targets.len();
+    let check = |index: usize| {
+        if index < count {
+            Ok(index)
+        } else {
+            Err(LayerEditError::NoSuchTarget(index))
+        }
+    };
+    match edit {
+        LayerEdit::HoldLimb { bone, pole } => {
+            let name = doc
+                .skeleton
+                .bones()
+                .get(bone)
+                .ok_or(LayerEditError::NoSuchBone(bone))?
+                .name
+                .clone();
+            if pole.is_some_and(|p| !p.is_finite()) {
+                return Err(LayerEditError::PoleNotFinite);
+            }
+            let end = limb_of(&doc.skeleton, bone)
+                .ok_or(LayerEditError::NoLimb(name))?
+                .end;
+            let mut target = HoldTarget::new(end, place(doc, end), HoldKind::Limb);
+            target.pole = pole;
+            match doc.ik_layer.find(end, HoldKind::Limb) {
+                Some(i) if doc.ik_layer.targets[i] == target => return Ok(false),
+                Some(i) => doc.ik_layer.targets[i] = target,
+                None => doc.ik_layer.targets.push(target),
+            }
+            Ok(true)
+        }
+        LayerEdit::Release { index } => {
+            let t = doc.ik_layer.targets.remove(check(index)?);
+            if t.kind == HoldKind::Pin {
+                doc.pins.retain(|&p| p != t.bone);
+            }
+            Ok(true)
+        }
+        LayerEdit::Clear => {
+            let changed = !doc.ik_layer.targets.is_empty() || !doc.pins.is_empty();
+            doc.ik_layer.targets.clear();
+            doc.pins.clear();
+            Ok(changed)
+        }
+        LayerEdit::SetWeight { index, weight } => {
+            if !(0.0..=1.0).contains(&weight) {
+                return Err(LayerEditError::Weight(weight));
+            }
+            let t = &mut doc.ik_layer.targets[check(index)?];
+            let changed = t.weight != weight;
+            t.weight = weight;
+            Ok(changed)
+        }
+    }
+}
+
+/// Pinning `bone` (`pinned`) adds a pin target where it is now; unpinning removes it.
+pub(super) fn sync_pin(doc: &mut Document, bone: usize, pinned: bool) {
+    let existing = doc.ik_layer.find(bone, HoldKind::Pin);
+    match (pinned, existing) {
+        (true, None) => {
+            let at = place(doc, bone);
+            doc.ik_layer
+                .targets
+                .push(HoldTarget::new(bone, at, HoldKind::Pin));
+        }
+        (false, Some(i)) => {
+            doc.ik_layer.targets.remove(i);
+        }
+        _ => {}
+    }
+}
+
+/// The editor's IK layer runner: the job's buffers, the base pose, and the held bones' places
+/// before a pose edit.
+#[derive(Clone, Debug, Default)]
+pub(super) struct LayerRun {
+    scratch: LayerScratch,
+    /// The pose the last run started from (q(t) on the animated coordinates).
+    base: Vec<f64>,
+    /// Whether `base` is still the pose after the last edit (no edit since the last run).
+    base_valid: bool,
+    out: Vec<f64>,
+    world: Vec<Affine3A>,
+    /// Held bones and their world origins before the pose edit in progress.
+    before: Vec<(usize, Vec3)>,
+    report: Option<Result<LayerReport, LayerError>>,
+}
+
+impl LayerRun {
+    /// The result of the last run (`None` before the first, or when the layer has no target).
+    pub(super) fn report(&self) -> Option<&Result<LayerReport, LayerError>> {
+        self.report.as_ref()
+    }
+
+    /// An edit that may change the pose happened: the pose after it is the base of the next run.
+    pub(super) fn invalidate(&mut self) {
+        self.base_valid = false;
+    }
+
+    /// Before a change of time: puts back the base where the layer changed the pose.
+    pub(super) fn before_show(&mut self, doc: &mut Document) {
+        if self.base_valid && self.base.len() == doc.pose.len() {
+            doc.pose.copy_from_slice(&self.base);
+        }
+    }
+
+    /// After a change of time: runs the layer on the shown q(t) and shows its result.
+    pub(super) fn after_show(&mut self, doc: &mut Document) {
+        if !doc.ik_layer.is_active() {
+            self.report = None;
+            self.base_valid = false;
+            return;
+        }
+        self.base.clear();
+        self.base.extend_from_slice(&doc.pose);
+        self.base_valid = true;
+        self.out.resize(doc.pose.len(), 0.0);
+        let result = IkLayerJob {
+            skeleton: &doc.skeleton,
+            animated: &self.base,
+            targets: &doc.ik_layer.targets,
+            out: &mut self.out,
+            scratch: &mut self.scratch,
+        }
+        .run();
+        if result.is_ok() {
+            doc.pose.copy_from_slice(&self.out);
+        }
+        self.report = Some(result);
+    }
+
+    /// Before a pose edit: records where the held bones are.
+    pub(super) fn note_places(&mut self, doc: &Document) {
+        self.before.clear();
+        if doc.ik_layer.targets.is_empty() {
+            return;
+        }
+        self.world.resize(doc.skeleton.len(), Affine3A::IDENTITY);
+        fk::forward(&doc.skeleton, &doc.pose, Affine3A::IDENTITY, &mut self.world);
+        for t in &doc.ik_layer.targets {
+            let at = self.world.get(t.bone).map_or(t.at, |w| Vec3::from(w.translation));
+            self.before.push((t.bone, at));
+        }
+    }
+
+    /// After a pose edit (or an undo or redo of one): a held bone it moved takes its target along.
+    pub(super) fn follow_moved(&mut self, doc: &mut Document) {
+        if self.before.len() != doc.ik_layer.targets.len() || self.before.is_empty() {
+            return;
+        }
+        fk::forward(&doc.skeleton, &doc.pose, Affine3A::IDENTITY, &mut self.world);
+        for (t, &(bone, was)) in doc.ik_layer.targets.iter_mut().zip(&self.before) {
+            let Some(w) = self.world.get(t.bone).filter(|_| bone == t.bone) else {
+                continue;
+            };
+            let moved = Vec3::from(w.translation) - was;
+            if f64::from(moved.length()) > 1e-5 {
+                t.at += moved;
+            }
+        }
+    }
+}
