@@ -10,6 +10,7 @@
 //! become clips with the same sampled values ([`clip_from_imported`]). Poses mirror left ↔ right
 //! by bone name ([`mirror_pose`]). The editor changes a clip only through [`AnimationEdit`]s.
 
+mod bake;
 mod bezier;
 mod clip;
 mod clip_file;
@@ -31,6 +32,7 @@ mod rotation_track;
 mod shown;
 mod trail;
 
+pub use bake::{BakeError, BakeReport, bake_ik, last_frame};
 pub use bezier::Segment;
 pub use clip::{
     BoneTrack, Channel, Clip, DEFAULT_FRAME_RATE, KeyRef, rotation_lead, wraps, write_quaternion,

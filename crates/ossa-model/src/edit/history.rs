@@ -105,6 +105,15 @@ impl Editor {
         }
     }
 
+    /// The pose under the IK layer: what the document would show without it (q(t) on the
+    /// animated coordinates), or the document's pose when the layer is not showing.
+    pub fn pose_under_layer(&self) -> &[f64] {
+        self.layer
+            .base()
+            .filter(|b| b.len() == self.document.pose.len())
+            .unwrap_or(&self.document.pose)
+    }
+
     /// What the IK layer did at the last change of time (`None` when it has no active target).
     pub fn layer_report(&self) -> Option<&Result<LayerReport, LayerError>> {
         self.layer.report()

@@ -193,6 +193,11 @@ impl LayerRun {
         self.base_valid = false;
     }
 
+    /// The pose under the layer (q(t) and the last edit's values elsewhere), while valid.
+    pub(super) fn base(&self) -> Option<&[f64]> {
+        self.base_valid.then_some(self.base.as_slice())
+    }
+
     /// Before a change of time: puts back the base where the layer changed the pose.
     pub(super) fn before_show(&mut self, doc: &mut Document) {
         if self.base_valid && self.base.len() == doc.pose.len() {

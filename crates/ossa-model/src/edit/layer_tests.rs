@@ -211,3 +211,166 @@ fn dragging_a_pinned_foot_moves_its_target_and_undo_moves_it_back() {
     assert!(e.undo());
     assert!(e.document().ik_layer.targets[0].at.distance(before) < 1e-5);
 }
+
+#[test]
+fn baking_the_layer_then_removing_the_targets_keeps_the_feet_held() {
+    let mut e = bobbing_with_pinned_feet();
+    let feet = [bone(&e, "foot_l"), bone(&e, "foot_r")];
+    let pins: Vec<Vec3> = feet.iter().map(|&f| origin(e.document(), f)).collect();
+    let (clip, report) = crate::animation::bake_ik(e.document(), e.pose_under_layer(), None, None)
+        .unwrap_or_else(|err| panic!("{err}"));
+    // Both legs: knee (1 hinge angle) and thigh (3 Euler angles) per leg, 31 frames.
+    assert_eq!((report.first, report.last, report.bones), (0, 30, 4));
+    assert_eq!(report.keys, 31 * 8);
+    assert_eq!(
+        report.status(),
+        "Baked IK into 248 keys on 4 bones, frames 0–30"
+    );
+    e.apply(EditCommand::Animation(AnimationEdit::SetClip {
+        clip: Some(Box::new(clip)),
+        label: "Bake IK".into(),
+    }))
+    .unwrap_or_else(|err| panic!("{err}"));
+    e.apply(EditCommand::IkLayer(LayerEdit::Clear))
+        .unwrap_or_else(|err| panic!("{err}"));
+    assert!(e.document().pins.is_empty() && e.document().ik_layer.targets.is_empty());
+    let mut worst = 0.0_f64;
+    for frame in 0..=30 {
+        set_time(&mut e, f64::from(frame) / 30.0);
+        for (&f, &p) in feet.iter().zip(&pins) {
+            worst = worst.max(f64::from(origin(e.document(), f).distance(p)));
+        }
+    }
+    println!("baked, targets removed: worst foot drift {:.4} mm", worst * 1e3);
+    assert!(worst < 1e-3, "{worst}");
+    assert!(e.undo(), "undo the clear");
+    assert!(e.undo(), "undo the bake: one step");
+    let range = crate::animation::bake_ik(e.document(), e.pose_under_layer(), Some(10), Some(40));
+    assert!(matches!(range, Err(crate::animation::BakeError::Range { .. })));
+}
+
+fn library(edit: crate::animation::PoseLibraryEdit) -> EditCommand {
+    EditCommand::PoseLibrary(edit)
+}
+
+fn apply_pose(name: &str, bones: Vec<usize>, factor: f64, mirrored: bool) -> EditCommand {
+    library(crate::animation::PoseLibraryEdit::Apply {
+        name: name.into(),
+        bones,
+        factor,
+        mirrored,
+    })
+}
+
+/// A humanoid editor whose left arm is raised and bent (shoulder on a quaternion chart).
+fn posed_left_arm() -> Editor {
+    let mut e = Editor::new(Document::new("humanoid", rigs::humanoid()), None);
+    let shoulder = bone(&e, "shoulder_l");
+    e.apply(EditCommand::SetChart {
+        bone: shoulder,
+        chart: crate::joint::Chart::Quaternion,
+    })
+    .unwrap_or_else(|err| panic!("{err}"));
+    let q = glam::DQuat::from_euler(glam::EulerRot::XYZ, 0.3, -0.4, 0.9);
+    let first = e.document().skeleton.layout().bone_dofs(shoulder).start;
+    let mut pose = e.document().pose.clone();
+    pose[first..first + 4].copy_from_slice(&[q.w, q.x, q.y, q.z]);
+    pose[dof(&e, "elbow_l.angle")] = 1.2;
+    e.apply(EditCommand::SetPose {
+        pose,
+        label: "arm".into(),
+    })
+    .unwrap_or_else(|err| panic!("{err}"));
+    e
+}
+
+#[test]
+fn a_saved_pose_applies_back_exactly_and_in_one_undo_step() {
+    let mut e = posed_left_arm();
+    let posed = e.document().pose.clone();
+    e.apply(library(crate::animation::PoseLibraryEdit::Save {
+        name: "reach".into(),
+        bones: Vec::new(),
+    }))
+    .unwrap_or_else(|err| panic!("{err}"));
+    e.apply(EditCommand::ResetPose)
+        .unwrap_or_else(|err| panic!("{err}"));
+    let steps = e.undo_len();
+    assert_eq!(e.apply(apply_pose("reach", Vec::new(), 1.0, false)), Ok(true));
+    assert_eq!(e.document().pose, posed);
+    assert_eq!(e.undo_len(), steps + 1);
+    assert_eq!(e.undo_label(), Some("Apply pose 'reach'"));
+    assert!(e.undo());
+    assert_eq!(e.document().pose, e.document().skeleton.rest_pose());
+    // Only the selected bones change.
+    let elbow = bone(&e, "elbow_l");
+    e.apply(apply_pose("reach", vec![elbow], 1.0, false))
+        .unwrap_or_else(|err| panic!("{err}"));
+    let changed: Vec<usize> = (0..posed.len())
+        .filter(|&d| e.document().pose[d] != e.document().skeleton.rest_pose()[d])
+        .collect();
+    assert_eq!(changed, vec![dof(&e, "elbow_l.angle")]);
+    assert!(e.apply(apply_pose("nope", Vec::new(), 1.0, false)).is_err());
+    assert!(e.apply(apply_pose("reach", Vec::new(), 1.5, false)).is_err());
+}
+
+#[test]
+fn blending_half_a_pose_is_the_slerp_midpoint() {
+    let mut e = posed_left_arm();
+    let shoulder = bone(&e, "shoulder_l");
+    let first = e.document().skeleton.layout().bone_dofs(shoulder).start;
+    let p = &e.document().pose;
+    let stored = glam::DQuat::from_xyzw(p[first + 1], p[first + 2], p[first + 3], p[first]);
+    e.apply(library(crate::animation::PoseLibraryEdit::Save {
+        name: "reach".into(),
+        bones: Vec::new(),
+    }))
+    .unwrap_or_else(|err| panic!("{err}"));
+    e.apply(EditCommand::ResetPose)
+        .unwrap_or_else(|err| panic!("{err}"));
+    e.apply(apply_pose("reach", Vec::new(), 0.5, false))
+        .unwrap_or_else(|err| panic!("{err}"));
+    let p = &e.document().pose;
+    let got = glam::DQuat::from_xyzw(p[first + 1], p[first + 2], p[first + 3], p[first]);
+    let mid = glam::DQuat::IDENTITY.slerp(stored, 0.5);
+    assert!(got.dot(mid).abs() > 1.0 - 1e-12, "{got:?} vs {mid:?}");
+    assert!((p[dof(&e, "elbow_l.angle")] - 0.6).abs() < 1e-12, "lerp of the hinge");
+}
+
+#[test]
+fn a_mirrored_left_arm_pose_moves_the_right_arm() {
+    let mut e = posed_left_arm();
+    let left: Vec<usize> = ["clavicle_l", "shoulder_l", "elbow_l", "hand_l"]
+        .iter()
+        .map(|n| bone(&e, n))
+        .collect();
+    let expected = crate::animation::mirror_pose(&e.document().skeleton, &e.document().pose);
+    e.apply(library(crate::animation::PoseLibraryEdit::Save {
+        name: "left".into(),
+        bones: left,
+    }))
+    .unwrap_or_else(|err| panic!("{err}"));
+    e.apply(EditCommand::ResetPose)
+        .unwrap_or_else(|err| panic!("{err}"));
+    e.apply(apply_pose("left", Vec::new(), 1.0, true))
+        .unwrap_or_else(|err| panic!("{err}"));
+    let doc = e.document();
+    let layout = doc.skeleton.layout();
+    let rest = doc.skeleton.rest_pose();
+    let elbow_r = dof(&e, "elbow_r.angle");
+    assert!((doc.pose[elbow_r] - expected[elbow_r]).abs() < 1e-12);
+    assert!(doc.pose[elbow_r].abs() > 1.0, "the right elbow bends");
+    let shoulder_r = layout.bone_dofs(bone(&e, "shoulder_r"));
+    for d in shoulder_r {
+        assert!((doc.pose[d] - expected[d]).abs() < 1e-9, "{}", layout.dofs()[d].name);
+    }
+    for d in layout.bone_dofs(bone(&e, "shoulder_l")) {
+        assert_eq!(doc.pose[d], rest[d], "the left arm stays at rest");
+    }
+    // The right hand ends up at the mirror image of where the left hand was.
+    let hand_r = origin(doc, bone(&e, "hand_r"));
+    let mut left_posed = doc.clone();
+    left_posed.pose = crate::animation::mirror_pose(&doc.skeleton, &doc.pose);
+    let hand_l = origin(&left_posed, bone(&e, "hand_l"));
+    assert!(hand_r.distance(Vec3::new(-hand_l.x, hand_l.y, hand_l.z)) < 1e-4);
+}

@@ -276,6 +276,24 @@ impl IkLayerJob<'_> {
     }
 }
 
+/// Appends to `out` the joints that move targets of `targets` with a weight above 0 (their limbs),
+/// sorted, each once: the bones the layer changes.
+pub fn held_joints(skeleton: &Skeleton, targets: &[HoldTarget], out: &mut Vec<usize>) {
+    for t in targets.iter().filter(|t| t.weight > 0.0 && t.bone < skeleton.len()) {
+        push_limb(skeleton, t.bone, out);
+    }
+    out.sort_unstable();
+    out.dedup();
+}
+
+/// Appends the joints of `bone`'s limb that move its origin (the root locked).
+fn push_limb(skeleton: &Skeleton, bone: usize, out: &mut Vec<usize>) {
+    let length = limb_chain_length(skeleton, bone, Vec3::ZERO, true);
+    if length > 0 {
+        push_chain(skeleton, bone, Vec3::ZERO, length, true, out);
+    }
+}
+
 /// Distance of `t`'s bone from its place in `world`.
 fn off(world: &[Affine3A], t: &HoldTarget) -> f64 {
     f64::from(Vec3::from(world[t.bone].translation).distance(t.at))
@@ -388,12 +406,9 @@ fn blend(
 ) {
     s.weights.clear();
     s.weights.resize(skeleton.len(), 0.0);
-    for (t, &length) in targets.iter().zip(&s.lengths) {
-        if length == 0 {
-            continue;
-        }
+    for t in targets {
         s.chain.clear();
-        push_chain(skeleton, t.bone, Vec3::ZERO, length, true, &mut s.chain);
+        push_limb(skeleton, t.bone, &mut s.chain);
         for &b in &s.chain {
             s.weights[b] = s.weights[b].max(t.weight);
         }

@@ -54,7 +54,9 @@ use std::time::Duration;
 use glam::{Quat, Vec3};
 
 pub use chain::push_chain;
-pub use layer::{HoldKind, HoldTarget, IkLayer, IkLayerJob, LayerError, LayerReport, LayerScratch};
+pub use layer::{
+    HoldKind, HoldTarget, IkLayer, IkLayerJob, LayerError, LayerReport, LayerScratch, held_joints,
+};
 pub use limb::{Limb, limb_chain_length, limb_of};
 pub use solver::IkSolver;
 
