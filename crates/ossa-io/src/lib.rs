@@ -5,6 +5,7 @@ pub mod bvh;
 pub mod gltf;
 pub mod pose;
 pub mod project;
+pub mod project_posing;
 mod source;
 
 pub use source::{Source, builtin_document};

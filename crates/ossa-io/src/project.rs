@@ -39,6 +39,12 @@ pub struct ProjectFile {
     /// Where the meshes (and imported animations) come from, if the document has any.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub meshes: Option<MeshesFile>,
+    /// The IK layer's targets: pins' places and weights, limb targets and their poles.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub ik_targets: Vec<super::project_posing::HoldTargetFile>,
+    /// The pose library.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub poses: Vec<super::project_posing::PoseFile>,
 }
 
 /// A reference to the document's meshes: the project stores where they come from, not them.
@@ -91,6 +97,8 @@ pub fn to_file(doc: &Document) -> ProjectFile {
             source: source.clone(),
             methods: doc.meshes.iter().map(|m| m.method).collect(),
         }),
+        ik_targets: super::project_posing::targets_to_file(doc),
+        poses: super::project_posing::poses_to_file(doc),
     }
 }
 
@@ -150,6 +158,7 @@ fn parse_in(text: &str, source: &str, dir: Option<&Path>) -> Result<Document, Io
     // The saved pose is the one shown at the time of saving; the document opens at time 0, so
     // the animated coordinates show q(0) (unkeyed values of the others stay as saved).
     ossa_model::animation::show_time(&mut doc);
+    super::project_posing::read_posing(&mut doc, &file.ik_targets, &file.poses).map_err(err)?;
     Ok(doc)
 }
 
