@@ -86,6 +86,8 @@ pub(super) struct Panels {
     pub(super) path_prompt: PathPromptWindow,
     /// The paste-pose window.
     pub(super) paste_pose: PastePoseWindow,
+    /// The pose library window.
+    pub(super) pose_library: super::panels::pose_library::PoseLibraryWindow,
     /// The keyboard shortcuts window.
     pub(super) shortcuts: ShortcutsHelp,
     /// Whether the timeline drew this frame (its commands act only then, like its playback).

@@ -123,6 +123,41 @@ pub enum Command {
     /// Pin or unpin the selected bone (IK holds it).
     TogglePin,
 
+    // ---- IK layer and pose library -------------------------------------------------------------
+    /// Hold the end of the selected bone's limb where it is (two-bone IK with its pole) while
+    /// the clip plays.
+    HoldSelectedLimb,
+    /// Write the IK layer's result into keys over frames `first..=last` (`None`: the clip's ends).
+    BakeIk {
+        /// First frame (`None`: 0).
+        first: Option<i64>,
+        /// Last frame (`None`: the clip's last).
+        last: Option<i64>,
+    },
+    /// Show or hide the pose library window.
+    TogglePoseLibrary,
+    /// Save the current pose (or the selected bone's limb and below, `selected_only`) as `name`.
+    SavePose {
+        /// The library name.
+        name: String,
+        /// Save only the selected bone and the bones below it.
+        selected_only: bool,
+    },
+    /// Blend the library pose `name` in by `factor` (0–1), mirrored or not, on every bone it
+    /// holds or only on the selected bone and the bones below it.
+    ApplyPose {
+        /// The library name.
+        name: String,
+        /// Blend factor, 0–1.
+        factor: f64,
+        /// Apply left ↔ right mirrored.
+        mirrored: bool,
+        /// Only the selected bone and the bones below it.
+        selected_only: bool,
+    },
+    /// Remove the library pose `name`.
+    DeletePose(String),
+
     // ---- Timeline ----------------------------------------------------------------------------
     /// Play or pause the animation.
     PlayPause,
@@ -209,6 +244,12 @@ impl Command {
             Command::FrameSelected => "Frame selected",
             Command::FrameAll => "Frame all",
             Command::TogglePin => "Pin selected bone",
+            Command::HoldSelectedLimb => "Hold limb",
+            Command::BakeIk { .. } => "Bake IK",
+            Command::TogglePoseLibrary => "Pose library",
+            Command::SavePose { .. } => "Save pose",
+            Command::ApplyPose { .. } => "Apply",
+            Command::DeletePose(_) => "Delete",
             Command::PlayPause => "Play",
             Command::NextFrame => ">",
             Command::PreviousFrame => "<",
@@ -259,6 +300,11 @@ impl Command {
             Command::FrameSelected => "Frame the selected bone",
             Command::FrameAll => "Frame the whole rig",
             Command::TogglePin => "Pin or unpin the selected bone",
+            Command::HoldSelectedLimb => {
+                "Hold the selected limb's hand or foot where it is while the clip plays (two-bone IK, its pole)"
+            }
+            Command::BakeIk { .. } => "Write what the IK layer shows into keys, one per frame",
+            Command::TogglePoseLibrary => "Show or hide the pose library",
             Command::PlayPause => "Play / pause the animation",
             Command::NextFrame => "Next frame",
             Command::PreviousFrame => "Previous frame",
@@ -296,7 +342,9 @@ impl Command {
         match self {
             Command::Undo => ctx.can_undo,
             Command::Redo => ctx.can_redo,
-            Command::ResetSelectedBone | Command::TogglePin => ctx.has_selection,
+            Command::ResetSelectedBone | Command::TogglePin | Command::HoldSelectedLimb => {
+                ctx.has_selection
+            }
             _ => true,
         }
     }

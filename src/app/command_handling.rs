@@ -112,7 +112,7 @@ impl OssaApp {
                     self.apply(EditCommand::TogglePin { bone });
                 }
             }
-            other => return Err(other),
+            other => return self.handle_posing(other),
         }
         Ok(())
     }

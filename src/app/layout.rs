@@ -122,6 +122,7 @@ impl OssaApp {
         panels.shortcuts.ui(ui, &view, out);
         panels.path_prompt.ui(ui, &view, out);
         panels.paste_pose.ui(ui, &view, out);
+        panels.pose_library.ui(ui, &view, out);
         self.notifications.ui(ui, &view, out);
         if view.prefs.show_viewport_hint
             && let Some(rect) = panels.viewport.viewport()

@@ -28,6 +28,7 @@ mod frame;
 pub mod keys;
 mod layout;
 pub mod panels;
+mod posing;
 pub mod shortcuts;
 pub mod state;
 pub mod viewport;

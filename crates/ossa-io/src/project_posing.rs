@@ -174,7 +174,11 @@ mod tests {
         doc.ik_layer.targets = vec![pin, limb];
         doc.pose[3] = 0.4;
         doc.poses
-            .push(ossa_model::animation::pose_library::capture_pose(&doc, "lean", &[0, hand]));
+            .push(ossa_model::animation::pose_library::capture_pose(
+                &doc,
+                "lean",
+                &[0, hand],
+            ));
         let text = to_string(&doc);
         let back = parse(&text, "round.ossa").unwrap_or_else(|e| panic!("{e}"));
         assert_eq!(back.ik_layer, doc.ik_layer);
@@ -203,6 +207,9 @@ mod tests {
         assert!(back.poses.is_empty());
         let bad = text.replacen("\"pins\"", "\"ik_targets\": [{\"bone\": \"nope\", \"kind\": \"pin\", \"at\": [0, 0, 0]}], \"pins\"", 1);
         let err = parse(&bad, "bad.ossa").map(|_| ()).unwrap_err();
-        assert!(err.to_string().contains("ik_targets[0]: no bone 'nope'"), "{err}");
+        assert!(
+            err.to_string().contains("ik_targets[0]: no bone 'nope'"),
+            "{err}"
+        );
     }
 }

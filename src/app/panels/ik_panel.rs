@@ -61,6 +61,7 @@ fn ik_panel(ui: &mut Ui, panel: &mut IkPanel, view: &ViewContext, out: &mut Vec<
                 ui.label(RichText::new(format!("{} pinned", view.document.pins.len())).weak());
             });
             pole_row(ui, panel.poles, view, out);
+            super::ik_layer_rows::layer_rows(ui, view, out);
             if ui.button("Reset IK settings").clicked() {
                 *options = IkOptions::default();
             }

@@ -101,6 +101,7 @@ fn edit_menu(ui: &mut Ui, view: &ViewContext, out: &mut Vec<Command>) {
     ui.separator();
     command_item(ui, Command::CopyPose, view, out);
     command_item(ui, Command::ShowPastePose, view, out);
+    command_item(ui, Command::TogglePoseLibrary, view, out);
     ui.separator();
     command_item(ui, Command::ResetSelectedBone, view, out);
     command_item(ui, Command::ResetPose, view, out);

@@ -26,7 +26,9 @@ pub fn blend_joint(joint: &Joint, a: &[f64], b: &[f64], w: f64, out: &mut [f64])
     }
     let lead = rotation_lead(joint);
     let chart = match joint {
-        Joint::Ball { chart, .. } | Joint::Free { chart } if lead + chart.len() <= n => Some(*chart),
+        Joint::Ball { chart, .. } | Joint::Free { chart } if lead + chart.len() <= n => {
+            Some(*chart)
+        }
         _ => None,
     };
     let rotation_end = chart.map_or(lead, |c| lead + c.len());
@@ -48,7 +50,11 @@ pub fn blend_joint(joint: &Joint, a: &[f64], b: &[f64], w: f64, out: &mut [f64])
 /// `skeleton`; see [`blend_joint`]). Does nothing for a bone or pose the skeleton does not have.
 pub fn blend_bone(skeleton: &Skeleton, bone: usize, a: &[f64], b: &[f64], w: f64, out: &mut [f64]) {
     let layout = skeleton.layout();
-    if bone >= skeleton.len() || [a.len(), b.len(), out.len()].iter().any(|&l| l != layout.len()) {
+    if bone >= skeleton.len()
+        || [a.len(), b.len(), out.len()]
+            .iter()
+            .any(|&l| l != layout.len())
+    {
         return;
     }
     let range = layout.bone_dofs(bone);

@@ -242,7 +242,12 @@ impl Editor {
                 self.changes.mark(&self.pose_before, &self.document.pose);
             }
             Scope::Rig | Scope::Document => self.changes.reset(self.document.pose.len()),
-            Scope::Animation | Scope::Pins | Scope::Library | Scope::Transient => {}
+            Scope::Pins => {
+                if result.is_ok() {
+                    self.layer.reshow(&mut self.document);
+                }
+            }
+            Scope::Animation | Scope::Library | Scope::Transient => {}
         }
         let changed = result? || changed;
         if let Some(dofs) = keyed {

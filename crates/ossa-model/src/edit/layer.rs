@@ -11,9 +11,7 @@ use glam::{Affine3A, Vec3};
 
 use crate::document::Document;
 use crate::fk;
-use crate::ik::{
-    HoldKind, HoldTarget, IkLayerJob, LayerError, LayerReport, LayerScratch, limb_of,
-};
+use crate::ik::{HoldKind, HoldTarget, IkLayerJob, LayerError, LayerReport, LayerScratch, limb_of};
 
 /// A change to the document's IK layer.
 #[derive(Clone, Debug, PartialEq)]
@@ -75,7 +73,10 @@ impl LayerEdit {
         match self {
             LayerEdit::HoldLimb { bone, .. } => format!(
                 "Hold limb of {}",
-                doc.skeleton.bones().get(*bone).map_or("?", |b| b.name.as_str())
+                doc.skeleton
+                    .bones()
+                    .get(*bone)
+                    .map_or("?", |b| b.name.as_str())
             ),
             LayerEdit::Release { index } => format!("Release {}", bone(*index)),
             LayerEdit::Clear => "Clear IK targets".into(),
@@ -87,7 +88,9 @@ impl LayerEdit {
 /// World origin of `bone` in `doc`'s pose.
 fn place(doc: &Document, bone: usize) -> Vec3 {
     let world = fk::world_transforms(&doc.skeleton, &doc.pose);
-    world.get(bone).map_or(Vec3::ZERO, |w| Vec3::from(w.translation))
+    world
+        .get(bone)
+        .map_or(Vec3::ZERO, |w| Vec3::from(w.translation))
 }
 
 /// Applies `edit`. Returns whether anything changed; on error nothing changed.
@@ -230,6 +233,15 @@ impl LayerRun {
         self.report = Some(result);
     }
 
+    /// After a change of the layer's targets: shows the layer again over the same base (while
+    /// the base is valid: a time was shown and nothing edited the pose since).
+    pub(super) fn reshow(&mut self, doc: &mut Document) {
+        if self.base_valid {
+            self.before_show(doc);
+            self.after_show(doc);
+        }
+    }
+
     /// Before a pose edit: records where the held bones are.
     pub(super) fn note_places(&mut self, doc: &Document) {
         self.before.clear();
@@ -237,9 +249,17 @@ impl LayerRun {
             return;
         }
         self.world.resize(doc.skeleton.len(), Affine3A::IDENTITY);
-        fk::forward(&doc.skeleton, &doc.pose, Affine3A::IDENTITY, &mut self.world);
+        fk::forward(
+            &doc.skeleton,
+            &doc.pose,
+            Affine3A::IDENTITY,
+            &mut self.world,
+        );
         for t in &doc.ik_layer.targets {
-            let at = self.world.get(t.bone).map_or(t.at, |w| Vec3::from(w.translation));
+            let at = self
+                .world
+                .get(t.bone)
+                .map_or(t.at, |w| Vec3::from(w.translation));
             self.before.push((t.bone, at));
         }
     }
@@ -249,7 +269,12 @@ impl LayerRun {
         if self.before.len() != doc.ik_layer.targets.len() || self.before.is_empty() {
             return;
         }
-        fk::forward(&doc.skeleton, &doc.pose, Affine3A::IDENTITY, &mut self.world);
+        fk::forward(
+            &doc.skeleton,
+            &doc.pose,
+            Affine3A::IDENTITY,
+            &mut self.world,
+        );
         for (t, &(bone, was)) in doc.ik_layer.targets.iter_mut().zip(&self.before) {
             let Some(w) = self.world.get(t.bone).filter(|_| bone == t.bone) else {
                 continue;

@@ -85,7 +85,10 @@ fn pinned_feet_hold_within_a_millimetre_while_the_hip_bobs() {
     let hip = bone(&e, "hip");
     let hip_at_rest = origin(e.document(), hip).y;
     let (worst, lowest) = worst_over_frames(&mut e);
-    println!("weight 1: worst foot drift over 31 frames {:.4} mm", worst * 1e3);
+    println!(
+        "weight 1: worst foot drift over 31 frames {:.4} mm",
+        worst * 1e3
+    );
     assert!(worst < 1e-3, "feet drifted {worst} m");
     assert!(
         (hip_at_rest - lowest - 0.1).abs() < 1e-4,
@@ -103,8 +106,11 @@ fn at_weight_one_half_the_foot_sits_halfway() {
     let foot = bone(&e, "foot_l");
     let pinned = origin(e.document(), foot);
     for index in 0..2 {
-        e.apply(EditCommand::IkLayer(LayerEdit::SetWeight { index, weight: 0.5 }))
-            .unwrap_or_else(|err| panic!("{err}"));
+        e.apply(EditCommand::IkLayer(LayerEdit::SetWeight {
+            index,
+            weight: 0.5,
+        }))
+        .unwrap_or_else(|err| panic!("{err}"));
     }
     set_time(&mut e, 0.5);
     let shown = origin(e.document(), foot);
@@ -119,12 +125,18 @@ fn at_weight_one_half_the_foot_sits_halfway() {
     );
     assert!(miss < 3e-3, "foot {shown} vs halfway {halfway}");
     for index in 0..2 {
-        e.apply(EditCommand::IkLayer(LayerEdit::SetWeight { index, weight: 0.0 }))
-            .unwrap_or_else(|err| panic!("{err}"));
+        e.apply(EditCommand::IkLayer(LayerEdit::SetWeight {
+            index,
+            weight: 0.0,
+        }))
+        .unwrap_or_else(|err| panic!("{err}"));
     }
     set_time(&mut e, 0.5);
     let pure = origin(e.document(), foot);
-    assert!(pure.distance(animated) < 1e-5, "weight 0 is pure animation: {pure}");
+    assert!(
+        pure.distance(animated) < 1e-5,
+        "weight 0 is pure animation: {pure}"
+    );
 }
 
 #[test]
@@ -142,8 +154,11 @@ fn limb_targets_hold_with_two_bone_ik_and_weights_do_not_compound() {
     set_time(&mut e, 0.5);
     let d = f64::from(origin(e.document(), foot).distance(held));
     assert!(d < 1e-3, "limb target off by {d} m");
-    e.apply(EditCommand::IkLayer(LayerEdit::SetWeight { index: 0, weight: 0.5 }))
-        .unwrap_or_else(|err| panic!("{err}"));
+    e.apply(EditCommand::IkLayer(LayerEdit::SetWeight {
+        index: 0,
+        weight: 0.5,
+    }))
+    .unwrap_or_else(|err| panic!("{err}"));
     set_time(&mut e, 0.5);
     let once = origin(e.document(), foot);
     for _ in 0..5 {
@@ -168,7 +183,10 @@ fn the_layer_job_refuses_bad_input_and_leaves_its_output() {
         scratch: &mut scratch,
     }
     .run();
-    assert!(matches!(err, Err(LayerError::Weight { index: 0, .. })), "{err:?}");
+    assert!(
+        matches!(err, Err(LayerError::Weight { index: 0, .. })),
+        "{err:?}"
+    );
     target.weight = 1.0;
     target.at = Vec3::NAN;
     let err = IkLayerJob {
@@ -241,12 +259,18 @@ fn baking_the_layer_then_removing_the_targets_keeps_the_feet_held() {
             worst = worst.max(f64::from(origin(e.document(), f).distance(p)));
         }
     }
-    println!("baked, targets removed: worst foot drift {:.4} mm", worst * 1e3);
+    println!(
+        "baked, targets removed: worst foot drift {:.4} mm",
+        worst * 1e3
+    );
     assert!(worst < 1e-3, "{worst}");
     assert!(e.undo(), "undo the clear");
     assert!(e.undo(), "undo the bake: one step");
     let range = crate::animation::bake_ik(e.document(), e.pose_under_layer(), Some(10), Some(40));
-    assert!(matches!(range, Err(crate::animation::BakeError::Range { .. })));
+    assert!(matches!(
+        range,
+        Err(crate::animation::BakeError::Range { .. })
+    ));
 }
 
 fn library(edit: crate::animation::PoseLibraryEdit) -> EditCommand {
@@ -296,7 +320,10 @@ fn a_saved_pose_applies_back_exactly_and_in_one_undo_step() {
     e.apply(EditCommand::ResetPose)
         .unwrap_or_else(|err| panic!("{err}"));
     let steps = e.undo_len();
-    assert_eq!(e.apply(apply_pose("reach", Vec::new(), 1.0, false)), Ok(true));
+    assert_eq!(
+        e.apply(apply_pose("reach", Vec::new(), 1.0, false)),
+        Ok(true)
+    );
     assert_eq!(e.document().pose, posed);
     assert_eq!(e.undo_len(), steps + 1);
     assert_eq!(e.undo_label(), Some("Apply pose 'reach'"));
@@ -311,7 +338,10 @@ fn a_saved_pose_applies_back_exactly_and_in_one_undo_step() {
         .collect();
     assert_eq!(changed, vec![dof(&e, "elbow_l.angle")]);
     assert!(e.apply(apply_pose("nope", Vec::new(), 1.0, false)).is_err());
-    assert!(e.apply(apply_pose("reach", Vec::new(), 1.5, false)).is_err());
+    assert!(
+        e.apply(apply_pose("reach", Vec::new(), 1.5, false))
+            .is_err()
+    );
 }
 
 #[test]
@@ -334,7 +364,10 @@ fn blending_half_a_pose_is_the_slerp_midpoint() {
     let got = glam::DQuat::from_xyzw(p[first + 1], p[first + 2], p[first + 3], p[first]);
     let mid = glam::DQuat::IDENTITY.slerp(stored, 0.5);
     assert!(got.dot(mid).abs() > 1.0 - 1e-12, "{got:?} vs {mid:?}");
-    assert!((p[dof(&e, "elbow_l.angle")] - 0.6).abs() < 1e-12, "lerp of the hinge");
+    assert!(
+        (p[dof(&e, "elbow_l.angle")] - 0.6).abs() < 1e-12,
+        "lerp of the hinge"
+    );
 }
 
 #[test]
@@ -362,7 +395,11 @@ fn a_mirrored_left_arm_pose_moves_the_right_arm() {
     assert!(doc.pose[elbow_r].abs() > 1.0, "the right elbow bends");
     let shoulder_r = layout.bone_dofs(bone(&e, "shoulder_r"));
     for d in shoulder_r {
-        assert!((doc.pose[d] - expected[d]).abs() < 1e-9, "{}", layout.dofs()[d].name);
+        assert!(
+            (doc.pose[d] - expected[d]).abs() < 1e-9,
+            "{}",
+            layout.dofs()[d].name
+        );
     }
     for d in layout.bone_dofs(bone(&e, "shoulder_l")) {
         assert_eq!(doc.pose[d], rest[d], "the left arm stays at rest");

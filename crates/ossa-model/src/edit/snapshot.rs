@@ -6,8 +6,8 @@ use std::path::PathBuf;
 use super::bytes::{document_bytes, skeleton_bytes};
 use super::command::Scope;
 use crate::animation::{Clip, LibraryPose};
-use crate::ik::IkLayer;
 use crate::document::Document;
+use crate::ik::IkLayer;
 use crate::skeleton::Skeleton;
 
 /// The parts of an editor state one undo step needs to restore.

@@ -180,7 +180,10 @@ impl IkLayerJob<'_> {
     /// Checks the input: pose lengths, finite values, bones, places, poles and weights.
     pub fn validate(&self) -> Result<(), LayerError> {
         let expected = self.skeleton.layout().len();
-        for (what, found) in [("animated", self.animated.len()), ("output", self.out.len())] {
+        for (what, found) in [
+            ("animated", self.animated.len()),
+            ("output", self.out.len()),
+        ] {
             if found != expected {
                 return Err(LayerError::PoseLength {
                     what,
@@ -235,7 +238,10 @@ impl IkLayerJob<'_> {
         }
         s.world.resize(skeleton.len(), Affine3A::IDENTITY);
         fk::forward(skeleton, animated, Affine3A::IDENTITY, &mut s.world);
-        if targets.iter().all(|t| t.weight <= 0.0 || off(&s.world, t) <= HELD) {
+        if targets
+            .iter()
+            .all(|t| t.weight <= 0.0 || off(&s.world, t) <= HELD)
+        {
             return Ok(report);
         }
         report.solved = true;
@@ -258,8 +264,7 @@ impl IkLayerJob<'_> {
             s.aims.clear();
             s.aims.extend(targets.iter().map(|t| {
                 let animated_at = Vec3::from(s.world[t.bone].translation);
-                (t.weight > 0.0 && t.weight < 1.0)
-                    .then(|| animated_at.lerp(t.at, t.weight as f32))
+                (t.weight > 0.0 && t.weight < 1.0).then(|| animated_at.lerp(t.at, t.weight as f32))
             }));
             s.solved.copy_from_slice(out);
             solve_pins(skeleton, targets, s)?;
@@ -279,7 +284,10 @@ impl IkLayerJob<'_> {
 /// Appends to `out` the joints that move targets of `targets` with a weight above 0 (their limbs),
 /// sorted, each once: the bones the layer changes.
 pub fn held_joints(skeleton: &Skeleton, targets: &[HoldTarget], out: &mut Vec<usize>) {
-    for t in targets.iter().filter(|t| t.weight > 0.0 && t.bone < skeleton.len()) {
+    for t in targets
+        .iter()
+        .filter(|t| t.weight > 0.0 && t.bone < skeleton.len())
+    {
         push_limb(skeleton, t.bone, out);
     }
     out.sort_unstable();
