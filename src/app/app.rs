@@ -92,6 +92,8 @@ pub(super) struct Panels {
     pub(super) path_prompt: PathPromptWindow,
     /// The paste-pose window.
     pub(super) paste_pose: PastePoseWindow,
+    /// The pose library window.
+    pub(super) pose_library: super::panels::pose_library::PoseLibraryWindow,
     /// The keyboard shortcuts window.
     pub(super) shortcuts: ShortcutsHelp,
     /// The rotation lab.

@@ -29,6 +29,7 @@ pub mod keys;
 pub mod lab;
 mod layout;
 pub mod panels;
+mod posing;
 pub mod shortcuts;
 pub mod state;
 pub mod viewport;

@@ -10,6 +10,7 @@
 //! become clips with the same sampled values ([`clip_from_imported`]). Poses mirror left ↔ right
 //! by bone name ([`mirror_pose`]). The editor changes a clip only through [`AnimationEdit`]s.
 
+mod bake;
 mod bezier;
 mod clip;
 mod clip_file;
@@ -24,11 +25,14 @@ mod key_state;
 mod key_times;
 mod keying;
 mod mirror;
+mod pose_blend;
+pub mod pose_library;
 mod reduce;
 mod rotation_track;
 mod shown;
 mod trail;
 
+pub use bake::{BakeError, BakeReport, bake_ik, last_frame};
 pub use bezier::Segment;
 pub use clip::{
     BoneTrack, Channel, Clip, DEFAULT_FRAME_RATE, KeyRef, rotation_lead, wraps, write_quaternion,
@@ -43,6 +47,8 @@ pub use key::{Handle, HandleType, Interpolation, Key, Side};
 pub use key_state::{KeyState, OnionPose, OnionSpacing, key_state, onion_poses, unkeyed_changes};
 pub use keying::{KeyMode, bone_dofs};
 pub use mirror::{mirror_map, mirror_name, mirror_pose};
+pub use pose_blend::{blend_bone, blend_joint};
+pub use pose_library::{LibraryBone, LibraryPose, PoseLibraryEdit, PoseLibraryError};
 pub use reduce::{ReduceTolerance, reduce_clip, reduce_curve, reduce_track};
 pub use rotation_track::{
     RotationInterpolation, RotationKey, RotationTrack, RotationTrackError, quat_from_wxyz, wxyz,
