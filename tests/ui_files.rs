@@ -68,21 +68,15 @@ fn save_then_reopen_gives_the_same_pose() {
     let dir = temp_dir("save");
     let path = dir.join("posed.ossa");
     let mut h = humanoid();
-    for (name, v) in [
-        ("knee_l.angle", 0.9),
-        ("shoulder_r.z", -0.6),
-        ("hip.ty", 0.8),
-        ("hip.y", 0.25),
-    ] {
-        let d = dof(h.state(), name);
-        h.state_mut()
-            .queue(Command::Edit(EditCommand::SetCoordinate {
-                dof: d,
-                value: v,
-                clamp: true,
-            }));
-    }
-    h.run();
+    ui_support::set_coordinates(
+        &mut h,
+        &[
+            ("knee_l.angle", 0.9),
+            ("shoulder_r.z", -0.6),
+            ("hip.ty", 0.8),
+            ("hip.y", 0.25),
+        ],
+    );
     let saved = h.state().editor().document().clone();
     assert!(h.state().editor().is_modified());
     h.state_mut().queue(Command::SaveAs(path.clone()));

@@ -12,18 +12,7 @@ use ossa::app::Command;
 use ossa::app::render::testing::test_gpu;
 use ossa::app::{AppConfig, OssaApp};
 use ossa::model::edit::EditCommand;
-use ui_support::{SIZE, bone};
-
-/// The screen point (egui points) of a world point in the editor's viewport.
-fn screen_of(app: &OssaApp, world: Vec3) -> Pos2 {
-    let vp = app.viewport().viewport().expect("the viewport was drawn");
-    let p = app
-        .viewport()
-        .camera()
-        .world_to_screen(world, vp)
-        .expect("in front of the camera");
-    pos2(p.x, p.y)
-}
+use ui_support::{SIZE, bone, screen_of};
 
 /// The screen point relative to the viewport's top-left corner (panels may change width between
 /// frames, which moves the whole viewport).

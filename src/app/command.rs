@@ -16,6 +16,7 @@ use eframe::egui;
 use super::camera::StandardView;
 use super::panels::notifications::Level;
 use super::shortcuts::{SHORTCUTS, Shortcut};
+use super::viewport::transform_modal::{ModalKey, TransformMode};
 use crate::model::edit::EditCommand;
 use crate::model::rigs::Rig;
 
@@ -122,6 +123,14 @@ pub enum Command {
     FrameAll,
     /// Pin or unpin the selected bone (IK holds it).
     TogglePin,
+    /// R / G over the viewport: start a modal rotate or grab of the selected bones.
+    StartTransform(TransformMode),
+    /// A key of the running modal transform (axis, typed value, confirm, cancel).
+    TransformKey(ModalKey),
+    /// The cursor moved during a modal transform: apply the pose it asks for.
+    TransformFollow,
+    /// S: says that bones have no scale.
+    ScaleBones,
 
     // ---- Timeline ----------------------------------------------------------------------------
     /// Play or pause the animation.
@@ -144,6 +153,10 @@ pub enum Command {
     InsertKey,
     /// Delete the keys at the current time (hovered coordinate, else selected bone, else all).
     DeleteKey,
+    /// Ctrl+C: copy the keys selected in the dope sheet or the curve editor (whichever shows).
+    CopyKeys,
+    /// Ctrl+V: paste the copied keys at the current frame, keeping their relative timing.
+    PasteKeys,
 
     // ---- Messages ----------------------------------------------------------------------------
     /// Show a message to the user.
@@ -209,6 +222,10 @@ impl Command {
             Command::FrameSelected => "Frame selected",
             Command::FrameAll => "Frame all",
             Command::TogglePin => "Pin selected bone",
+            Command::StartTransform(TransformMode::Rotate) => "Rotate",
+            Command::StartTransform(TransformMode::Grab) => "Grab",
+            Command::TransformKey(_) | Command::TransformFollow => "Transform",
+            Command::ScaleBones => "Scale",
             Command::PlayPause => "Play",
             Command::NextFrame => ">",
             Command::PreviousFrame => "<",
@@ -219,6 +236,8 @@ impl Command {
             Command::SetTime(_) => "Set time",
             Command::InsertKey => "Key",
             Command::DeleteKey => "Unkey",
+            Command::CopyKeys => "Copy keys",
+            Command::PasteKeys => "Paste keys",
             Command::Notify(..) => "Notify",
             Command::Status(_) => "Status",
         }
@@ -259,6 +278,15 @@ impl Command {
             Command::FrameSelected => "Frame the selected bone",
             Command::FrameAll => "Frame the whole rig",
             Command::TogglePin => "Pin or unpin the selected bone",
+            Command::StartTransform(TransformMode::Rotate) => {
+                "Rotate the selected bones about their joints with the mouse (X Y Z: axis, type \
+                 degrees, Enter confirms, Esc cancels)"
+            }
+            Command::StartTransform(TransformMode::Grab) => {
+                "Move the selected root or slider bones with the mouse (X Y Z: axis, type meters, \
+                 Enter confirms, Esc cancels)"
+            }
+            Command::ScaleBones => "Scale: ossa's bones are rigid, so S only says so",
             Command::PlayPause => "Play / pause the animation",
             Command::NextFrame => "Next frame",
             Command::PreviousFrame => "Previous frame",
@@ -272,6 +300,12 @@ impl Command {
             }
             Command::DeleteKey => {
                 "Delete the key at the current time: the slider under the pointer, else the selected bone"
+            }
+            Command::CopyKeys => {
+                "Copy the keys selected in the dope sheet or curve editor (click, Shift-click, drag a box)"
+            }
+            Command::PasteKeys => {
+                "Paste the copied keys at the current frame (relative timing kept)"
             }
             other => other.label(),
         }

@@ -91,7 +91,11 @@ impl OssaApp {
             }
             Command::ShowShortcuts => self.panels.shortcuts.open ^= true,
             other => {
-                if let Err(other) = self.handle_viewport(other) {
+                if let Err(other) = self
+                    .handle_transform(ctx, other)
+                    .or_else(|other| self.handle_clipboard(ctx, other))
+                    .or_else(|other| self.handle_viewport(other))
+                {
                     self.handle_file(ctx, other);
                 }
             }
@@ -212,7 +216,7 @@ impl OssaApp {
 
     /// Applies `edit`, saying why when it is refused; returns whether it was accepted. After a
     /// pose edit outside a drag, says when a pin could not hold.
-    fn try_apply(&mut self, edit: EditCommand) -> bool {
+    pub(super) fn try_apply(&mut self, edit: EditCommand) -> bool {
         let pose = edit.scope() == Scope::Pose;
         match self.workspace.apply(edit) {
             Ok(_) => {
@@ -230,7 +234,7 @@ impl OssaApp {
 
     /// Says in the status line which pins the last pose edit could not hold (their joints were
     /// set directly).
-    fn report_stuck_pins(&mut self) {
+    pub(super) fn report_stuck_pins(&mut self) {
         let doc = self.workspace.document();
         let Some(report) = self.workspace.editor().pin_hold_report() else {
             return;

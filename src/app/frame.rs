@@ -30,7 +30,10 @@ impl OssaApp {
         for command in commands {
             self.handle(&ctx, command);
         }
-        if self.editor().in_gesture() && !ctx.input(|i| i.pointer.any_down()) {
+        if self.editor().in_gesture()
+            && !ctx.input(|i| i.pointer.any_down())
+            && !self.panels.viewport.transforming()
+        {
             self.workspace.end_gesture();
         }
         if changed {
@@ -60,9 +63,11 @@ impl OssaApp {
                 .push(Command::Open(path.display().to_string()));
         }
         let modal_open = self.closing.asking || self.recovery.is_some();
+        self.keys.transforming = self.panels.viewport.transforming();
         let pressed = self.keys.take(ctx, modal_open);
         self.commands.extend(pressed);
         self.commands.extend(keys::pasted_poses(ctx));
+        self.commands.extend(keys::clipboard_keys(ctx));
         if ctx.input(|i| i.viewport().close_requested())
             && self.editor().is_modified()
             && !self.closing.allowed

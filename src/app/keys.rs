@@ -25,6 +25,7 @@ use eframe::egui;
 
 use super::command::Command;
 use super::shortcuts::{SHORTCUTS, Section, Shortcut};
+use super::viewport::transform_modal::{Axis, ModalKey, TransformMode};
 
 /// Reads the shortcuts of each frame (owned by the app).
 #[derive(Clone, Debug, Default)]
@@ -35,6 +36,45 @@ pub struct KeyReader {
     postponed: Vec<egui::Event>,
     /// Whether a widget had the keyboard focus when the last frame ended.
     focused_last_frame: bool,
+    /// Whether a G / R modal transform runs (set by the app before [`KeyReader::take`]): its
+    /// keys become [`Command::TransformKey`]s and every other shortcut but F1 is swallowed.
+    pub transforming: bool,
+}
+
+/// The modal transform's meaning of a key press (no Ctrl, Alt or ⌘), if any.
+fn modal_key(modifiers: egui::Modifiers, key: egui::Key) -> Option<ModalKey> {
+    use egui::Key;
+    if modifiers.command || modifiers.ctrl || modifiers.alt || modifiers.mac_cmd {
+        return None;
+    }
+    const DIGITS: [Key; 10] = [
+        Key::Num0,
+        Key::Num1,
+        Key::Num2,
+        Key::Num3,
+        Key::Num4,
+        Key::Num5,
+        Key::Num6,
+        Key::Num7,
+        Key::Num8,
+        Key::Num9,
+    ];
+    if let Some(d) = DIGITS.iter().position(|&k| k == key) {
+        return u8::try_from(d).ok().map(ModalKey::Digit);
+    }
+    Some(match key {
+        Key::X => ModalKey::Axis(Axis::X),
+        Key::Y => ModalKey::Axis(Axis::Y),
+        Key::Z => ModalKey::Axis(Axis::Z),
+        Key::Minus => ModalKey::Minus,
+        Key::Period => ModalKey::Point,
+        Key::Backspace => ModalKey::Backspace,
+        Key::Enter => ModalKey::Confirm,
+        Key::Escape => ModalKey::Cancel,
+        Key::R => ModalKey::Mode(TransformMode::Rotate),
+        Key::G => ModalKey::Mode(TransformMode::Grab),
+        _ => return None,
+    })
 }
 
 /// Whether `event` is a pointer button press or release (a click that may move the focus).
@@ -90,6 +130,10 @@ impl KeyReader {
         let menu_open = egui::Popup::is_any_open(ctx);
         let mut commands = Vec::new();
         self.deferred.clear();
+        if self.transforming && !typing {
+            take_modal_keys(ctx, &mut commands);
+            return commands;
+        }
         ctx.input_mut(|input| {
             input.events.retain(|event| {
                 let Some(shortcut) = shortcut_of(event, typing) else {
@@ -169,6 +213,57 @@ impl KeyReader {
     }
 }
 
+/// While a modal transform runs: its keys become commands, every other shortcut but F1 is
+/// swallowed (no view switch on a typed digit), other keys stay for the widgets.
+fn take_modal_keys(ctx: &egui::Context, commands: &mut Vec<Command>) {
+    ctx.input_mut(|input| {
+        input.events.retain(|event| {
+            let Some((modifiers, key)) = key_press(event) else {
+                return true;
+            };
+            if let Some(k) = modal_key(modifiers, key) {
+                commands.push(Command::TransformKey(k));
+                return false;
+            }
+            match shortcut_of(event, false) {
+                Some(s) if s.command == Command::ShowShortcuts => {
+                    commands.push(Command::ShowShortcuts);
+                    false
+                }
+                Some(_) => false,
+                None => true,
+            }
+        });
+    });
+}
+
+/// The text put on the system clipboard when keys are copied: a later Ctrl+V arrives as a
+/// paste of it (egui turns Ctrl+C / Ctrl+V into clipboard events, not key presses).
+pub const COPIED_KEYS_TEXT: &str = "ossa: keys copied in the editor";
+
+/// Copy events and pastes of [`COPIED_KEYS_TEXT`] outside text fields, as the key clipboard's
+/// commands (the events are taken out of the input).
+pub fn clipboard_keys(ctx: &egui::Context) -> Vec<Command> {
+    if ctx.egui_wants_keyboard_input() {
+        return Vec::new();
+    }
+    let mut commands = Vec::new();
+    ctx.input_mut(|i| {
+        i.events.retain(|e| {
+            let command = match e {
+                egui::Event::Copy => Command::CopyKeys,
+                egui::Event::Paste(text) if text.starts_with(COPIED_KEYS_TEXT) => {
+                    Command::PasteKeys
+                }
+                _ => return true,
+            };
+            commands.push(command);
+            false
+        });
+    });
+    commands
+}
+
 /// Pose JSON texts pasted this frame outside text fields (`{"dofs": …}`), as commands.
 pub fn pasted_poses(ctx: &egui::Context) -> Vec<Command> {
     if ctx.egui_wants_keyboard_input() {
@@ -234,6 +329,57 @@ mod tests {
         assert_eq!(commands, [Command::Undo, Command::PlayPause]);
         assert!(unclaimed.is_empty());
         assert_eq!(left, 1, "Q is no shortcut: a widget may want it");
+    }
+
+    #[test]
+    fn a_running_transform_takes_its_keys_and_blocks_the_view_shortcuts() {
+        let ctx = egui::Context::default();
+        let mut reader = KeyReader {
+            transforming: true,
+            ..KeyReader::default()
+        };
+        let mut commands = Vec::new();
+        let mut left = 0;
+        let keys = [
+            Key::X,
+            Key::Num4,
+            Key::Num5,
+            Key::Period,
+            Key::Minus,
+            Key::Enter,
+        ];
+        let mut events: Vec<Event> = keys.iter().map(|&k| press(Modifiers::NONE, k)).collect();
+        events.push(press(Modifiers::NONE, Key::Num1)); // Front view outside the modal
+        events.push(press(Modifiers::NONE, Key::Home));
+        events.push(press(Modifiers::COMMAND, Key::Z));
+        events.push(press(Modifiers::NONE, Key::Q));
+        let input = RawInput {
+            events,
+            ..RawInput::default()
+        };
+        let output = ctx.run_pass(input, |ctx| {
+            commands = reader.take(ctx, false);
+            left = ctx.input(|i| i.events.len());
+        });
+        output.drop_without_applying_deltas();
+        use crate::app::viewport::transform_modal::{Axis, ModalKey};
+        assert_eq!(
+            commands,
+            [
+                ModalKey::Axis(Axis::X),
+                ModalKey::Digit(4),
+                ModalKey::Digit(5),
+                ModalKey::Point,
+                ModalKey::Minus,
+                ModalKey::Confirm,
+                ModalKey::Digit(1),
+            ]
+            .map(Command::TransformKey)
+        );
+        assert_eq!(
+            left, 1,
+            "Home and Ctrl+Z are swallowed, Q (no shortcut) stays"
+        );
     }
 
     #[test]

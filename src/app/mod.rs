@@ -20,6 +20,7 @@ pub mod render;
 
 #[allow(clippy::module_inception)]
 pub mod app;
+mod clipboard_handling;
 pub mod command;
 mod command_handling;
 mod documents;
@@ -30,6 +31,7 @@ mod layout;
 pub mod panels;
 pub mod shortcuts;
 pub mod state;
+mod transform_handling;
 pub mod viewport;
 mod workspace;
 

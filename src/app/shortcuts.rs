@@ -14,6 +14,7 @@ use eframe::egui::{Key, KeyboardShortcut, Modifiers};
 
 use super::camera::StandardView;
 pub use super::command::Command;
+use super::viewport::transform_modal::TransformMode;
 use crate::model::rigs::Rig;
 
 /// Where the help window lists a shortcut (and, for [`Section::Editor`], which keys a modal
@@ -141,8 +142,23 @@ pub static SHORTCUTS: &[Shortcut] = &[
     sc(Command::FrameSelected, NONE, Key::F, Section::Viewport),
     sc(Command::FrameAll, NONE, Key::Home, Section::Viewport),
     sc(Command::TogglePin, NONE, Key::P, Section::Viewport),
+    sc(
+        Command::StartTransform(TransformMode::Rotate),
+        NONE,
+        Key::R,
+        Section::Viewport,
+    ),
+    sc(
+        Command::StartTransform(TransformMode::Grab),
+        NONE,
+        Key::G,
+        Section::Viewport,
+    ),
+    sc(Command::ScaleBones, NONE, Key::S, Section::Viewport),
     timeline(Command::InsertKey, NONE, Key::I),
     timeline(Command::DeleteKey, ALT, Key::I),
+    timeline(Command::CopyKeys, CMD, Key::C),
+    timeline(Command::PasteKeys, CMD, Key::V),
     timeline(Command::PlayPause, NONE, Key::Space),
     timeline(Command::NextFrame, NONE, Key::ArrowRight),
     timeline(Command::PreviousFrame, NONE, Key::ArrowLeft),
@@ -165,6 +181,26 @@ pub static MOUSE: &[(&str, &str)] = &[
     ("Middle drag · Right drag · Alt+drag", "Orbit"),
     ("Shift + middle / right / Alt+drag", "Pan"),
     ("Wheel · pinch", "Zoom towards the pointer"),
+];
+
+/// The keys of a running G / R modal transform, as the help window lists them: (keys, what
+/// they do). The key reader turns them into [`Command::TransformKey`] while the modal runs.
+pub static MODAL: &[(&str, &str)] = &[
+    (
+        "Mouse",
+        "Rotate about the joint (R) or move in the view plane (G)",
+    ),
+    (
+        "X · Y · Z",
+        "Hold to that world axis; again: the bone's own axis; again: free",
+    ),
+    (
+        "0–9 · - · . · Backspace",
+        "Type the exact value (degrees, meters): R X 45 Enter",
+    ),
+    ("Enter · left click", "Confirm (one undo step)"),
+    ("Esc · right click", "Cancel (the pose as before)"),
+    ("R · G", "Switch between rotate and grab"),
 ];
 
 /// The first shortcut bound to `command`.

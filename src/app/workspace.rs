@@ -102,6 +102,11 @@ impl Workspace {
         self.editor.end_gesture();
     }
 
+    /// Cancels the gesture in progress, restoring the document (see [`Editor::cancel_gesture`]).
+    pub fn cancel_gesture(&mut self) -> bool {
+        self.editor.cancel_gesture()
+    }
+
     /// Records that the document is saved in `file` (see [`Editor::mark_saved`]).
     pub fn mark_saved(&mut self, file: Option<PathBuf>) {
         self.editor.mark_saved(file);

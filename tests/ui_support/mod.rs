@@ -95,3 +95,29 @@ pub fn type_into(h: &mut Harness<'static, OssaApp>, dof: &str, text: &str) {
     h.key_press(egui::Key::Enter);
     h.run();
 }
+
+/// The screen point (egui points) of a world point in the editor's viewport.
+pub fn screen_of(app: &OssaApp, world: glam::Vec3) -> egui::Pos2 {
+    let vp = app.viewport().viewport().expect("the viewport was drawn");
+    let p = app
+        .viewport()
+        .camera()
+        .world_to_screen(world, vp)
+        .expect("in front of the camera");
+    egui::pos2(p.x, p.y)
+}
+
+/// Queues setting each named coordinate (clamped to its limits) and runs the frames.
+pub fn set_coordinates(h: &mut Harness<'static, OssaApp>, values: &[(&str, f64)]) {
+    for &(name, value) in values {
+        let d = dof(h.state(), name);
+        h.state_mut().queue(ossa::app::Command::Edit(
+            ossa::model::edit::EditCommand::SetCoordinate {
+                dof: d,
+                value,
+                clamp: true,
+            },
+        ));
+    }
+    h.run();
+}

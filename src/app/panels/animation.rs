@@ -10,6 +10,8 @@ use super::timeline::TimelineState;
 use super::{Panel, ViewContext};
 use crate::app::command::Command;
 use crate::app::panels::curve_editor::CurveEditorState;
+use crate::model::animation::{Clip, KeyClipboard, KeyRef};
+use crate::model::document::Document;
 
 /// The animation editors' states: timeline, curve editor, dope sheet (owned by the app).
 #[derive(Clone, Debug, Default)]
@@ -22,6 +24,19 @@ pub struct AnimationPanels {
     pub dope_sheet: DopeSheetState,
     /// Whether the dope sheet is shown instead of the curve editor.
     pub show_dope_sheet: bool,
+    /// The keys Ctrl+C copied last (Ctrl+V pastes them).
+    pub key_clipboard: KeyClipboard,
+}
+
+impl AnimationPanels {
+    /// The keys selected in the editor that shows (dope sheet or curve editor).
+    pub fn selected_keys(&self, doc: &Document, clip: &Clip) -> Vec<KeyRef> {
+        if self.show_dope_sheet {
+            self.dope_sheet.selected_refs(doc, clip)
+        } else {
+            crate::app::panels::curve_editor::selected_refs(&self.curves, clip)
+        }
+    }
 }
 
 impl Panel for AnimationPanels {

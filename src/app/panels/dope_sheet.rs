@@ -3,6 +3,10 @@
 //! bone ([`Command::Select`]) and moves the time to the click; dragging a diamond
 //! moves every key of that bone at that time (snapped to frames) on release.
 //!
+//! Keys are selected by column (a row's keys at one time): click a diamond to select it,
+//! Shift-click to add or remove it, drag a box from a free spot (across rows) to select every
+//! diamond inside (Shift adds); the selection is what Ctrl+C copies.
+//!
 //! Each row is laid out by a pure `TrackScale` (time ↔ x, which diamonds show, which one a
 //! press grabs, the snapped drag), then drawn, then its pointer input becomes edits.
 
@@ -31,6 +35,82 @@ pub(crate) const DIAMOND_HALF: f32 = 5.0;
 pub struct DopeSheetState {
     /// The key column being dragged.
     drag: Option<ColumnDrag>,
+    /// The selected diamonds: (row's bone, `None` for the summary; key time).
+    pub selected: Vec<(Option<usize>, f64)>,
+    /// The box being dragged: (start, now), screen points.
+    boxing: Option<(Pos2, Pos2)>,
+    /// The box was released this frame (select what it holds once every row is laid out).
+    box_done: bool,
+    /// Each row's layout this frame: bone, vertical centre, track, key times.
+    rows: Vec<(Option<usize>, f32, TrackScale, Vec<f64>)>,
+}
+
+impl DopeSheetState {
+    /// The keys of the selected diamonds (those that still exist).
+    pub fn selected_refs(&self, doc: &Document, clip: &Clip) -> Vec<KeyRef> {
+        let mut refs: Vec<KeyRef> = self
+            .selected
+            .iter()
+            .flat_map(|&(bone, time)| keys_at(doc, clip, bone, time))
+            .collect();
+        refs.sort();
+        refs.dedup();
+        refs
+    }
+
+    /// Where the diamond of `bone`'s row (`None`: the summary) at `time` was drawn last frame.
+    pub fn diamond_position(&self, bone: Option<usize>, time: f64) -> Option<Pos2> {
+        let (_, y, scale, _) = self.rows.iter().find(|r| r.0 == bone)?;
+        Some(Pos2::new(scale.x_of(time), *y))
+    }
+
+    /// Selects the diamonds inside the released box (Shift keeps the selection).
+    fn finish_box(&mut self, shift: bool) {
+        let Some((a, b)) = self.boxing.take() else {
+            return;
+        };
+        self.box_done = false;
+        let area = Rect::from_two_pos(a, b);
+        if !shift {
+            self.selected.clear();
+        }
+        for (bone, y, scale, times) in &self.rows {
+            if !(area.top()..=area.bottom()).contains(y) {
+                continue;
+            }
+            for &t in times {
+                if (area.left()..=area.right()).contains(&scale.x_of(t))
+                    && !self.is_selected(*bone, t)
+                {
+                    self.selected.push((*bone, t));
+                }
+            }
+        }
+    }
+
+    /// Whether the diamond of `bone`'s row at `time` is selected.
+    fn is_selected(&self, bone: Option<usize>, time: f64) -> bool {
+        self.selected
+            .iter()
+            .any(|&(b, t)| b == bone && (t - time).abs() < 1e-9)
+    }
+
+    /// A click on the diamond of `bone` at `time` (`None`: off the diamonds).
+    fn click_key(&mut self, bone: Option<usize>, time: Option<f64>, shift: bool) {
+        match (time, shift) {
+            (Some(t), true) => {
+                if self.is_selected(bone, t) {
+                    self.selected
+                        .retain(|&(b, s)| !(b == bone && (s - t).abs() < 1e-9));
+                } else {
+                    self.selected.push((bone, t));
+                }
+            }
+            (Some(t), false) => self.selected = vec![(bone, t)],
+            (None, false) => self.selected.clear(),
+            (None, true) => {}
+        }
+    }
 }
 
 /// A key column being dragged.
@@ -182,6 +262,7 @@ pub fn show(
         .chain(animated_bones(doc, clip).into_iter().map(Some))
         .collect();
     let span = clip.duration.max(1.0 / clip.frame_rate);
+    state.rows.clear();
     egui::ScrollArea::vertical()
         .id_salt("ossa.dope_sheet")
         .max_height(ui.available_height())
@@ -195,6 +276,17 @@ pub fn show(
                     span,
                 };
                 row.show(ui, state, out);
+            }
+            if state.box_done {
+                state.finish_box(ui.input(|i| i.modifiers.shift));
+            }
+            if let Some((a, b)) = state.boxing {
+                ui.painter().rect_stroke(
+                    Rect::from_two_pos(a, b),
+                    0.0,
+                    Stroke::new(1.0, Color32::from_rgb(120, 170, 255)),
+                    egui::StrokeKind::Inside,
+                );
             }
         });
 }
@@ -253,7 +345,20 @@ impl Row<'_> {
             offset,
         };
         self.draw(ui, &view);
+        self.draw_selected(ui, state, &view);
         self.interact(state, &response, &view, out);
+        state.rows.push((self.bone, rect.center().y, scale, times));
+    }
+
+    /// The selected diamonds of the row, white over the others.
+    fn draw_selected(&self, ui: &Ui, state: &DopeSheetState, view: &RowView<'_>) {
+        let painter = ui.painter_at(view.rect);
+        for &(bone, t) in &state.selected {
+            if bone == self.bone && view.moved_time.is_none() {
+                let c = Pos2::new(view.scale.x_of(t), view.rect.center().y);
+                painter.add(diamond(c, 5.5, Color32::from_rgb(255, 140, 40)));
+            }
+        }
     }
 
     /// The highlight, the name, the diamonds and the current-time line.
@@ -304,13 +409,29 @@ impl Row<'_> {
         let (scale, frame_rate) = (view.scale, self.clip.frame_rate);
         if response.drag_started()
             && let Some(p) = response.interact_pointer_pos()
-            && let Some(time) = scale.grabbed(view.times, p.x)
         {
-            state.drag = Some(ColumnDrag {
-                bone: self.bone,
-                time,
-                start_x: p.x,
-            });
+            let press = response
+                .ctx
+                .input(|i| i.pointer.press_origin())
+                .unwrap_or(p);
+            match scale.grabbed(view.times, press.x) {
+                Some(time) => {
+                    state.drag = Some(ColumnDrag {
+                        bone: self.bone,
+                        time,
+                        start_x: press.x,
+                    });
+                }
+                None => state.boxing = Some((press, p)),
+            }
+        }
+        if let (Some((_, now)), Some(p)) = (&mut state.boxing, response.interact_pointer_pos())
+            && response.dragged()
+        {
+            *now = p;
+        }
+        if response.drag_stopped() && state.boxing.is_some() {
+            state.box_done = true;
         }
         if response.drag_stopped()
             && let Some(drag) = state.drag.take()
@@ -328,6 +449,11 @@ impl Row<'_> {
             }
         }
         if response.clicked() {
+            let shift = response.ctx.input(|i| i.modifiers.shift);
+            let on = response
+                .interact_pointer_pos()
+                .and_then(|p| scale.grabbed(view.times, p.x));
+            state.click_key(self.bone, on, shift);
             if let Some(bone) = self.bone {
                 out.push(Command::Select(Some(bone)));
             }

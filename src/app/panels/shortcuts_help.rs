@@ -4,7 +4,7 @@ use eframe::egui;
 
 use super::{Panel, ViewContext};
 use crate::app::command::Command;
-use crate::app::shortcuts::{MOUSE, SHORTCUTS, Section};
+use crate::app::shortcuts::{MODAL, MOUSE, SHORTCUTS, Section};
 
 /// The keyboard shortcuts window's state.
 #[derive(Copy, Clone, Debug, Default, PartialEq, Eq)]
@@ -52,14 +52,21 @@ fn shortcut_tables(ui: &mut egui::Ui, ctx: &egui::Context) {
             });
         ui.add_space(8.0);
     }
-    ui.strong("Mouse (viewport)");
-    egui::Grid::new("ossa.shortcuts.mouse")
+    pair_table(ui, "Mouse (viewport)", MOUSE);
+    ui.add_space(8.0);
+    pair_table(ui, "During R / G (modal transform)", MODAL);
+}
+
+/// A titled two-column table of (keys or gesture, what it does).
+fn pair_table(ui: &mut egui::Ui, title: &str, rows: &[(&str, &str)]) {
+    ui.strong(title);
+    egui::Grid::new(("ossa.shortcuts.pairs", title))
         .num_columns(2)
         .striped(true)
         .spacing([24.0, 4.0])
         .show(ui, |ui| {
-            for (gesture, what) in MOUSE {
-                ui.label(egui::RichText::new(*gesture).monospace());
+            for (keys, what) in rows {
+                ui.label(egui::RichText::new(*keys).monospace());
                 ui.label(*what);
                 ui.end_row();
             }

@@ -9,13 +9,14 @@
 //! composed as a quaternion and written back into the joint's chart nearest to the current
 //! coordinates, then limited with [`Joint::enforce_limits`] when limits are enforced.
 
-use glam::{Affine3A, DQuat, DVec3, Quat, Vec2, Vec3};
+use glam::{Affine3A, DVec3, Quat, Vec2, Vec3};
 
 use super::frames::{world_from_joint, world_from_parent};
 use crate::app::camera::{Camera, ViewportRect};
 use crate::app::render::vertex::Rgba;
 use crate::app::render::{SceneDraw, palette};
 use crate::model::joint::{Joint, MAX_JOINT_DOFS};
+use crate::model::posing;
 use crate::model::skeleton::Skeleton;
 
 /// Ring radius on screen, points.
@@ -439,48 +440,29 @@ impl GizmoDrag {
     ) -> bool {
         let n = coords.len().min(MAX_JOINT_DOFS);
         let start = &self.start_coords[..n];
-        let mut reference = [0.0; MAX_JOINT_DOFS];
-        reference[..n].copy_from_slice(&coords[..n]);
         if let Some((axis_world, angle)) = self.world_rotation(camera, viewport, cursor) {
             let axis_joint = (self.gizmo.joint_rotation.inverse() * axis_world)
                 .as_dvec3()
                 .normalize_or(DVec3::X);
-            let turn = DQuat::from_axis_angle(axis_joint, f64::from(angle));
-            match joint {
-                Joint::Hinge { axis, .. } => {
-                    let along = axis_joint.dot(DVec3::from(*axis));
-                    coords[0] = start[0] + f64::from(angle) * along.signum();
-                }
-                Joint::Ball { chart, .. } => {
-                    chart.from_quat_nearest(turn * chart.to_quat(start), &reference[..n], coords)
-                }
-                Joint::Free { chart } => {
-                    coords[..3].copy_from_slice(&start[..3]);
-                    chart.from_quat_nearest(
-                        turn * chart.to_quat(&start[3..]),
-                        &reference[3..n],
-                        &mut coords[3..],
-                    );
-                }
-                _ => return false,
-            }
+            posing::rotate_joint(
+                joint,
+                start,
+                (axis_joint, f64::from(angle)),
+                enforce_limits,
+                coords,
+            )
         } else if let (Some(meters), Handle::Arrow(i)) =
             (self.translation(camera, viewport, cursor), self.handle)
         {
             let amount = f64::from(meters / self.gizmo.arrow_scale[i]);
-            coords[..n].copy_from_slice(start);
-            match joint {
-                Joint::Slider { .. } => coords[0] += amount,
-                Joint::Free { .. } => coords[i] += amount,
-                _ => return false,
-            }
+            let delta = match joint {
+                Joint::Slider { axis, .. } => DVec3::from(*axis) * amount,
+                _ => DVec3::AXES[i.min(2)] * amount,
+            };
+            posing::translate_joint(joint, start, delta, enforce_limits, coords)
         } else {
-            return false;
+            false
         }
-        if enforce_limits {
-            joint.enforce_limits(coords);
-        }
-        true
     }
 }
 

@@ -6,6 +6,7 @@ use glam::Vec2;
 
 use super::gizmo::{GizmoDrag, Handle};
 use super::ik_drag::IkDrag;
+use super::transform_modal::ModalKey;
 use super::{Drag, ViewportState, pick, pole};
 use crate::app::camera::ViewportRect;
 use crate::app::command::Command;
@@ -26,6 +27,9 @@ pub(super) fn pointer(
     viewport: ViewportRect,
     out: &mut Vec<Command>,
 ) {
+    if transform_input(ui, state, out) {
+        return;
+    }
     let modifiers = ui.input(|i| i.modifiers);
     ik_wheel(ui, state);
     let camera = &mut state.options.camera;
@@ -82,6 +86,39 @@ pub(super) fn pointer(
             out.push(Command::Select(picked.map(|p| p.bone)));
         }
     }
+}
+
+/// While a modal transform runs, the pointer drives it: motion follows, a left press confirms,
+/// a right press cancels. After a click ended one, the pointer is ignored until its buttons are
+/// up (the release must not select or start a drag). Returns whether the pointer was taken.
+fn transform_input(ui: &egui::Ui, state: &mut ViewportState, out: &mut Vec<Command>) -> bool {
+    if state.swallow_click {
+        if ui.input(|i| i.pointer.any_down() || i.pointer.any_released()) {
+            return true;
+        }
+        state.swallow_click = false;
+    }
+    if !state.transforming() {
+        return false;
+    }
+    let (confirm, cancel, cursor) = ui.input(|i| {
+        (
+            i.pointer.button_pressed(PointerButton::Primary),
+            i.pointer.button_pressed(PointerButton::Secondary),
+            i.pointer.latest_pos(),
+        )
+    });
+    if let Some(c) = cursor
+        && state.transform_mouse(Vec2::new(c.x, c.y))
+    {
+        out.push(Command::TransformFollow);
+    }
+    if confirm {
+        out.push(Command::TransformKey(ModalKey::Confirm));
+    } else if cancel {
+        out.push(Command::TransformKey(ModalKey::Cancel));
+    }
+    true
 }
 
 /// While dragging by IK, the wheel sets the chain length (and does not zoom).

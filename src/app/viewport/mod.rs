@@ -22,6 +22,8 @@ pub mod pick;
 pub mod pole;
 pub mod toolbar;
 pub mod trail;
+pub mod transform;
+pub mod transform_modal;
 
 use std::time::Instant;
 
@@ -184,6 +186,9 @@ pub struct ViewportState {
     readout_text: String,
     readout_at: Option<Vec3>,
     trail: trail::TrailView,
+    transform: Option<transform::ActiveTransform>,
+    /// A click ended a modal transform: the pointer input is ignored until the buttons are up.
+    swallow_click: bool,
 }
 
 impl ViewportState {
@@ -493,6 +498,7 @@ fn frame_new_document(state: &mut ViewportState, ctx: &ViewContext, viewport: Vi
     }
     state.framed = Some((doc.name.clone(), doc.skeleton.len()));
     state.drag = None;
+    state.transform = None;
     state.readout = None;
     state.poles.clear();
     // Bones only: the mesh view may still hold the previous document's meshes.
@@ -607,6 +613,11 @@ fn fill(state: &mut ViewportState, ctx: &ViewContext, viewport: ViewportRect) {
         g.draw(&mut state.scene, &camera, active);
     }
     fill_hints(state, ctx, viewport);
+    transform::draw_axis(
+        &mut state.scene.overlay_lines,
+        state.transform.as_ref(),
+        &camera,
+    );
     draw_pole(state, ctx, viewport);
     if let Some(Drag::Ik(d)) = &state.drag {
         let effector = ctx.world_from_bone[d.bone].transform_point3(d.point);

@@ -4,6 +4,7 @@
 
 use super::clip::{Channel, Clip, KeyRef};
 use super::key::{Handle, HandleType, Interpolation, Side};
+use super::key_clipboard::KeyClipboard;
 use super::keying::KeyMode;
 use crate::document::Document;
 use crate::skeleton::Skeleton;
@@ -14,6 +15,11 @@ pub enum AnimationEditError {
     /// The clip's channels do not match the document's skeleton.
     #[error("the clip was made for another skeleton")]
     OtherSkeleton,
+    /// Pasted keys belong to a channel the clip does not have.
+    #[error(
+        "the copied keys do not fit this clip: it has no {0} (they were copied from another rig)"
+    )]
+    PasteChannel(String),
     /// The edit needs a clip and the document has none.
     #[error("the document has no animation clip")]
     NoClip,
@@ -127,6 +133,13 @@ pub enum AnimationEdit {
         /// Whether playback loops.
         looping: bool,
     },
+    /// Pastes copied keys with the earliest at `time`, keeping their relative timing.
+    PasteKeys {
+        /// The copied keys.
+        keys: KeyClipboard,
+        /// Where the earliest copied key goes, seconds.
+        time: f64,
+    },
     /// Moves the current time and shows the clip there (not an undo step).
     SetTime {
         /// Time, seconds.
@@ -172,6 +185,7 @@ impl AnimationEdit {
             AnimationEdit::FlipRotationKey { .. } => "Flip rotation key".into(),
             AnimationEdit::EulerFilter { .. } => "Euler filter".into(),
             AnimationEdit::SetSettings { .. } => "Clip settings".into(),
+            AnimationEdit::PasteKeys { keys, .. } => format!("Paste {} keys", keys.len()),
             AnimationEdit::SetTime { .. } => "Set time".into(),
             AnimationEdit::ShowAnimation { .. } => "Show animation".into(),
         }
@@ -241,7 +255,9 @@ pub fn apply(doc: &mut Document, edit: AnimationEdit) -> Result<bool, AnimationE
 fn validate(edit: &AnimationEdit) -> Result<(), AnimationEditError> {
     let positive = |x: f64| x > 0.0 && x.is_finite();
     match *edit {
-        AnimationEdit::SetTime { time } | AnimationEdit::InsertKeys { time, .. }
+        AnimationEdit::SetTime { time }
+        | AnimationEdit::InsertKeys { time, .. }
+        | AnimationEdit::PasteKeys { time, .. }
             if !time.is_finite() =>
         {
             Err(AnimationEditError::TimeNotFinite(time))
@@ -291,6 +307,11 @@ fn edit_clip(doc: &mut Document, edit: AnimationEdit) -> Result<bool, AnimationE
     };
     if !clip.fits(&doc.skeleton) {
         return Err(AnimationEditError::OtherSkeleton);
+    }
+    if let AnimationEdit::PasteKeys { keys, .. } = &edit
+        && let Some(channel) = keys.missing_channel(clip)
+    {
+        return Err(AnimationEditError::PasteChannel(channel));
     }
     let before = clip.clone();
     let touched = change_clip(clip, &doc.skeleton, &doc.pose, edit);
@@ -343,6 +364,10 @@ fn change_clip(
         AnimationEdit::DeleteKeysAt { time, dofs } => {
             clip.delete_keys_at(time, &dofs);
             Some(dofs)
+        }
+        AnimationEdit::PasteKeys { keys, time } => {
+            keys.paste_into(clip, time);
+            Some(keys.dofs())
         }
         AnimationEdit::DeleteKeys { keys } => {
             let dofs = dofs_of(clip, &keys);

@@ -240,6 +240,25 @@ impl Editor {
         }
     }
 
+    /// Cancels the gesture in progress: the document goes back to how it was when the gesture
+    /// began, and no undo step is made (Esc in a modal transform). Returns whether there was one.
+    pub fn cancel_gesture(&mut self) -> bool {
+        if let Some(hold) = &mut self.hold {
+            hold.release();
+        }
+        let Some(gesture) = self.gesture.take() else {
+            return false;
+        };
+        if gesture.changed {
+            self.pose_before.clear();
+            self.pose_before.extend_from_slice(&self.document.pose);
+            gesture.before.restore(&mut self.document, &mut self.file);
+            self.changes.mark(&self.pose_before, &self.document.pose);
+            self.revision += 1;
+        }
+        true
+    }
+
     /// Whether a gesture is in progress.
     pub fn in_gesture(&self) -> bool {
         self.gesture.is_some()

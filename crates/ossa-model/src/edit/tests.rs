@@ -508,3 +508,34 @@ fn a_gizmo_or_pasted_pose_of_the_hip_alone_keeps_pinned_feet() {
         assert!(moved < 1e-3, "{foot} moved {moved} m");
     }
 }
+
+#[test]
+fn a_cancelled_gesture_restores_the_pose_exactly_and_leaves_no_step() {
+    let mut e = humanoid();
+    let knee = dof(&e, "knee_l.angle");
+    let set = |e: &mut Editor, value| {
+        e.apply(EditCommand::SetCoordinate {
+            dof: knee,
+            value,
+            clamp: true,
+        })
+        .ok()
+    };
+    set(&mut e, 0.3);
+    let before = e.document().pose.clone();
+    let steps = e.undo_len();
+    e.begin_gesture("Rotate");
+    for v in [0.5, 0.9, 1.1] {
+        set(&mut e, v);
+    }
+    assert!(e.cancel_gesture());
+    assert_eq!(e.document().pose, before);
+    assert_eq!(e.undo_len(), steps, "no undo step for a cancelled gesture");
+    assert!(!e.in_gesture() && !e.cancel_gesture());
+    assert!(e.undo());
+    assert_eq!(
+        e.document().pose[knee],
+        0.0,
+        "the earlier step is still there"
+    );
+}
