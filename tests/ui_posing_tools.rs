@@ -560,3 +560,148 @@ fn curve_editor_keys_copy_with_their_interpolation_and_paste_through_the_clipboa
         status(h.state())
     );
 }
+
+/// World head and tip of bone `b`.
+fn segment(app: &OssaApp, b: usize) -> (Vec3, Vec3) {
+    let world = app.world_from_bone()[b];
+    let tail = app.editor().document().skeleton.bones()[b].tail;
+    (Vec3::from(world.translation), world.transform_point3(tail))
+}
+
+/// A point of bone `b` on screen (60% along it).
+fn on_bone(app: &OssaApp, b: usize) -> Pos2 {
+    let (a, t) = segment(app, b);
+    screen_of(app, a.lerp(t, 0.6))
+}
+
+fn click_bone(h: &mut Harness<'static, OssaApp>, b: usize, modifiers: Modifiers) {
+    let at = on_bone(h.state(), b);
+    click_at(h, at, modifiers);
+}
+
+fn selected(app: &OssaApp) -> Vec<usize> {
+    let mut s = app.selected_bones().to_vec();
+    s.sort_unstable();
+    s
+}
+
+#[test]
+fn shift_click_adds_and_removes_bones_and_the_last_added_is_active() {
+    let mut h = started();
+    h.state_mut()
+        .queue(Command::SetView(ossa::app::camera::StandardView::Front));
+    h.run();
+    let (l, r) = (bone(h.state(), "elbow_l"), bone(h.state(), "elbow_r"));
+    click_bone(&mut h, l, Modifiers::NONE);
+    assert_eq!(
+        (h.state().selection(), selected(h.state())),
+        (Some(l), vec![l])
+    );
+    click_bone(&mut h, r, Modifiers::SHIFT);
+    let mut both = vec![l, r];
+    both.sort_unstable();
+    assert_eq!(
+        (h.state().selection(), selected(h.state())),
+        (Some(r), both)
+    );
+    click_bone(&mut h, r, Modifiers::SHIFT);
+    assert_eq!(
+        (h.state().selection(), selected(h.state())),
+        (Some(l), vec![l])
+    );
+    // A plain click selects one again.
+    click_bone(&mut h, r, Modifiers::SHIFT);
+    click_bone(&mut h, l, Modifiers::NONE);
+    assert_eq!(selected(h.state()), [l]);
+}
+
+#[test]
+fn a_box_from_empty_space_selects_every_bone_with_head_or_tip_inside() {
+    let mut h = started();
+    h.state_mut()
+        .queue(Command::SetView(ossa::app::camera::StandardView::Front));
+    h.run();
+    let names = ["foot_l", "foot_r", "toe_l", "toe_r"];
+    let feet: Vec<usize> = names.iter().map(|n| bone(h.state(), n)).collect();
+    let mut lo = Pos2::new(f32::MAX, f32::MAX);
+    let mut hi = Pos2::new(f32::MIN, f32::MIN);
+    for &f in &feet {
+        let (a, t) = segment(h.state(), f);
+        for p in [screen_of(h.state(), a), screen_of(h.state(), t)] {
+            lo = lo.min(p);
+            hi = hi.max(p);
+        }
+    }
+    // From below right of the feet (empty floor) to above left of them.
+    let start = hi + egui::vec2(40.0, 40.0);
+    let end = lo - egui::vec2(40.0, 4.0);
+    h.hover_at(start);
+    h.run();
+    h.drag_at(start);
+    h.step();
+    for i in 1..=6 {
+        h.hover_at(start + (end - start) * (i as f32 / 6.0));
+        h.step();
+    }
+    h.drop_at(end);
+    h.run();
+    let app = h.state();
+    let got = selected(app);
+    for f in &feet {
+        assert!(got.contains(f), "{f} in {got:?}");
+    }
+    let (blo, bhi) = (start.min(end), start.max(end));
+    for &b in &got {
+        let (a, t) = segment(app, b);
+        let inside = [a, t].iter().any(|&p| {
+            let s = screen_of(app, p);
+            s.x >= blo.x && s.x <= bhi.x && s.y >= blo.y && s.y <= bhi.y
+        });
+        assert!(inside, "bone {b} has neither end in the box");
+    }
+    assert!(got.len() < 10, "only the feet region: {got:?}");
+    assert!(
+        app.selection().is_some_and(|a| got.contains(&a)),
+        "an active bone"
+    );
+    assert!(status(app).contains("bones selected"), "{}", status(app));
+}
+
+#[test]
+fn with_two_bones_selected_r_rotates_both_and_i_keys_both() {
+    let mut h = started();
+    h.state_mut().queue(Command::ToggleEnforceLimits);
+    let (l, r) = (bone(h.state(), "hand_l"), bone(h.state(), "hand_r"));
+    h.state_mut().queue(Command::Select(Some(l)));
+    h.state_mut().queue(Command::ToggleSelect(r));
+    h.run();
+    let before = [l, r].map(|b| rotation(h.state(), b));
+    let steps = h.state().editor().undo_len();
+    let at = viewport_center(h.state());
+    keys(
+        &mut h,
+        at,
+        &[Key::R, Key::X, Key::Num2, Key::Num5, Key::Enter],
+    );
+    for (b, q) in [l, r].into_iter().zip(before) {
+        let (angle, axis) = turn(q, rotation(h.state(), b));
+        assert!((angle - 25.0).abs() < 0.05, "bone {b} turned {angle}°");
+        assert!(axis.dot(Vec3::X) > 0.999, "bone {b} about X: {axis}");
+    }
+    assert_eq!(
+        h.state().editor().undo_len(),
+        steps + 1,
+        "one undo step for both"
+    );
+    h.key_press(Key::I);
+    h.run();
+    let doc = h.state().editor().document();
+    let clip = doc.clip.as_ref().expect("I made a clip");
+    for b in [l, r] {
+        for d in doc.skeleton.layout().bone_dofs(b) {
+            assert!(clip.is_animated(d), "coordinate {d} of bone {b} keyed");
+        }
+    }
+    let other = dof(h.state(), "knee_l.angle");
+    assert!(!clip.is_animated(other), "an unselected bone is not keyed");
+}

@@ -202,6 +202,11 @@ impl OssaApp {
         self.session.selection
     }
 
+    /// Every selected bone (the active one included).
+    pub fn selected_bones(&self) -> &[usize] {
+        &self.session.selected
+    }
+
     /// The status line's message (what the last key or drag did, or why it could not).
     pub fn status(&self) -> Option<&str> {
         self.session.status.as_deref()

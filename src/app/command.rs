@@ -83,6 +83,15 @@ pub enum Command {
     /// Select a bone from inside the coordinates panel: highlights it without scrolling (the
     /// user is already looking at it, maybe dragging one of its sliders).
     SelectInPlace(Option<usize>),
+    /// Shift-click: add the bone to the selection (making it active), or remove it.
+    ToggleSelect(usize),
+    /// Box select: these bones (`add`: besides those already selected).
+    SelectBones {
+        /// The bones in the box.
+        bones: Vec<usize>,
+        /// Keep the bones already selected (Shift).
+        add: bool,
+    },
     /// Select the parent of the selected bone.
     SelectParent,
     /// Select the first child of the selected bone (the first bone when none is selected).
@@ -204,6 +213,7 @@ impl Command {
             Command::Edit(_) => "Edit",
             Command::BeginGesture(_) | Command::EndGesture => "Drag",
             Command::Select(_) | Command::SelectInPlace(_) => "Select",
+            Command::ToggleSelect(_) | Command::SelectBones { .. } => "Select",
             Command::SelectParent => "Select parent",
             Command::SelectChild => "Select child",
             Command::Deselect => "Deselect",

@@ -12,7 +12,7 @@ use super::panels::notifications::Level;
 use super::panels::path_prompt::PathPurpose;
 use super::panels::timeline::keyed_summary;
 use crate::io;
-use crate::model::animation::AnimationEdit;
+use crate::model::animation::{AnimationEdit, bone_dofs};
 use crate::model::edit::{EditCommand, Scope};
 
 impl OssaApp {
@@ -65,6 +65,8 @@ impl OssaApp {
                 self.session.scroll_to_selection = self.session.selection.is_some();
             }
             Command::SelectInPlace(bone) => self.select_in_place(bone),
+            Command::ToggleSelect(bone) => self.toggle_select(bone),
+            Command::SelectBones { bones, add } => self.select_bones(bones, add),
             Command::SelectParent => {
                 let doc = self.workspace.document();
                 let parent = self
@@ -183,7 +185,10 @@ impl OssaApp {
             return;
         }
         let changed: Vec<usize> = if *command == Command::InsertKey {
-            self.workspace.editor().changed_since_key().collect()
+            let doc = self.workspace.document();
+            let mut changed: Vec<usize> = self.workspace.editor().changed_since_key().collect();
+            changed.extend(bone_dofs(&doc.skeleton, &self.session.selected));
+            changed
         } else {
             Vec::new()
         };
@@ -257,6 +262,55 @@ impl OssaApp {
     fn select_in_place(&mut self, bone: Option<usize>) {
         let bones = self.workspace.document().skeleton.len();
         self.session.selection = bone.filter(|&b| b < bones);
+        self.session.selected.clear();
+        self.session.selected.extend(self.session.selection);
+    }
+
+    /// Shift-click: adds `bone` to the selection as the active bone, or removes it (the last
+    /// one selected before becomes active).
+    fn toggle_select(&mut self, bone: usize) {
+        if bone >= self.workspace.document().skeleton.len() {
+            return;
+        }
+        let selected = &mut self.session.selected;
+        if let Some(i) = selected.iter().position(|&b| b == bone) {
+            selected.remove(i);
+            if self.session.selection == Some(bone) {
+                self.session.selection = selected.last().copied();
+            }
+        } else {
+            selected.push(bone);
+            self.session.selection = Some(bone);
+            self.session.scroll_to_selection = true;
+        }
+    }
+
+    /// Box select: `bones` become the selection (`add`: join it); the active bone stays when
+    /// still selected, else the first of the box.
+    fn select_bones(&mut self, bones: Vec<usize>, add: bool) {
+        let n = self.workspace.document().skeleton.len();
+        if !add {
+            self.session.selected.clear();
+        }
+        for b in bones.into_iter().filter(|&b| b < n) {
+            if !self.session.selected.contains(&b) {
+                self.session.selected.push(b);
+            }
+        }
+        let selected = &self.session.selected;
+        if !self
+            .session
+            .selection
+            .is_some_and(|a| selected.contains(&a))
+        {
+            self.session.selection = selected.first().copied();
+            self.session.scroll_to_selection = self.session.selection.is_some();
+        }
+        let count = selected.len();
+        self.session.status = Some(format!(
+            "{count} bone{} selected (Shift+click adds or removes one)",
+            if count == 1 { "" } else { "s" }
+        ));
     }
 
     /// Selects the first child of the selected bone, or the first bone when none is selected.

@@ -85,6 +85,7 @@ impl OssaApp {
         if self.session.selection.is_some_and(|b| b >= bones) {
             self.session.selection = None;
         }
+        self.session.selected.retain(|&b| b < bones);
     }
 
     /// Once a new document was drawn: fits the camera to its meshes (bind pose) and bones (the

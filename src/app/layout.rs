@@ -25,6 +25,7 @@ pub(super) fn view_context<'a>(
 ) -> ViewContext<'a> {
     ViewContext {
         selection: session.selection,
+        selected: &session.selected,
         rig_revision: workspace.rig_revision(),
         rig_size: workspace.rig_size(),
         frame_ms: session.frame_timer.ms(),

@@ -170,6 +170,11 @@ pub static SHORTCUTS: &[Shortcut] = &[
 /// The camera code is in `render/controls.rs` and `viewport/input.rs`.
 pub static MOUSE: &[(&str, &str)] = &[
     ("Click", "Select a bone (click empty space: deselect)"),
+    ("Shift+click", "Add a bone to the selection, or remove it"),
+    (
+        "Drag on empty space",
+        "Box select: every bone whose head or tip is inside (Shift adds)",
+    ),
     (
         "Drag a bone's tip",
         "Pose with IK (the wheel while dragging: chain length)",

@@ -97,8 +97,10 @@ impl FrameTimer {
 /// Runtime-only editor state (not persisted).
 #[derive(Debug, Default)]
 pub struct Session {
-    /// The selected bone.
+    /// The active bone (the panels show it; it is in `selected`).
     pub selection: Option<usize>,
+    /// Every selected bone (Shift-click, box select), the active one included.
+    pub selected: Vec<usize>,
     /// Set when the selection changed: the bone tree and the coordinates panel scroll to it
     /// (cleared once the coordinates panel has drawn).
     pub scroll_to_selection: bool,

@@ -55,7 +55,13 @@ impl OssaApp {
             ));
             return;
         };
-        let bones: Vec<usize> = self.session.selection.into_iter().collect();
+        // The active bone first (the pivot), then the others selected.
+        let active = self.session.selection;
+        let others = self.session.selected.iter().copied();
+        let bones: Vec<usize> = active
+            .into_iter()
+            .chain(others.filter(|&b| Some(b) != active))
+            .collect();
         let view = view_context(&self.workspace, &self.prefs, &self.session, None);
         match self
             .panels

@@ -49,8 +49,10 @@ pub struct ViewContext<'a> {
     pub document: &'a Document,
     /// World transforms of the bones for the current pose (FK, computed by the app).
     pub world_from_bone: &'a [Affine3A],
-    /// The selected bone.
+    /// The selected (active) bone.
     pub selection: Option<usize>,
+    /// Every selected bone, the active one included.
+    pub selected: &'a [usize],
     /// Grows whenever the document changes (for caches).
     pub revision: u64,
     /// Grows whenever the skeleton or the meshes may have changed (for caches of those).
@@ -82,6 +84,7 @@ impl<'a> ViewContext<'a> {
             document: editor.document(),
             world_from_bone,
             selection: None,
+            selected: &[],
             revision: editor.revision(),
             rig_revision: 0,
             rig_size: 1.0,

@@ -28,8 +28,10 @@ pub const GHOST: Rgba = [0.55, 0.75, 1.0, 0.35];
 /// What the bones are drawn with this frame.
 #[derive(Copy, Clone, Debug)]
 pub struct BoneStyle<'a> {
-    /// The selected bone.
+    /// The selected (active) bone.
     pub selection: Option<usize>,
+    /// Every selected bone.
+    pub selected: &'a [usize],
     /// The bone under the cursor.
     pub hover: Option<usize>,
     /// Bones of the IK chain being solved (highlighted).
@@ -57,6 +59,8 @@ pub fn draw_skeleton(
     for (b, (bone, world)) in bones.iter().zip(world_from_bone).enumerate() {
         let color = if style.selection == Some(b) {
             palette::BONE_ACTIVE
+        } else if style.selected.contains(&b) {
+            palette::BONE_SELECTED
         } else if style.chain.contains(&b) {
             BONE_CHAIN
         } else if style.hover == Some(b) {
@@ -71,7 +75,7 @@ pub fn draw_skeleton(
         } else {
             let matrix = Mat4::from(*world);
             solids.octahedral_bone(&matrix, Vec3::ZERO, bone.tail, color);
-            let outline = if style.selection == Some(b) {
+            let outline = if style.selection == Some(b) || style.selected.contains(&b) {
                 palette::BONE_SELECTED
             } else {
                 palette::BONE_OUTLINE

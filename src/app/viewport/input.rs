@@ -69,8 +69,13 @@ pub(super) fn pointer(
     }
     if state.drag.is_some() && (response.drag_stopped() || !ui.input(|i| i.pointer.primary_down()))
     {
-        state.drag = None;
-        out.push(Command::EndGesture);
+        match state.drag.take() {
+            Some(Drag::Box(a, b)) => out.push(Command::SelectBones {
+                bones: pick::bones_in_box(&camera, viewport, ctx.world_from_bone, bones, (a, b)),
+                add: modifiers.shift,
+            }),
+            _ => out.push(Command::EndGesture),
+        }
     }
     if response.clicked_by(PointerButton::Primary) && !modifiers.alt && consistent {
         let on_gizmo = cursor.is_some_and(|c| {
@@ -83,7 +88,11 @@ pub(super) fn pointer(
         if !on_gizmo {
             let picked = cursor
                 .and_then(|c| pick::pick_bone(&camera, viewport, ctx.world_from_bone, bones, c));
-            out.push(Command::Select(picked.map(|p| p.bone)));
+            match (picked, modifiers.shift) {
+                (Some(p), true) => out.push(Command::ToggleSelect(p.bone)),
+                (None, true) => {}
+                (picked, false) => out.push(Command::Select(picked.map(|p| p.bone))),
+            }
         }
     }
 }
@@ -208,6 +217,8 @@ fn start_drag(
         doc.skeleton.bones(),
         press,
     ) else {
+        // Empty space: a selection box.
+        state.drag = Some(Drag::Box(press, press));
         return;
     };
     if ctx.selection != Some(picked.bone) {
@@ -326,6 +337,7 @@ fn continue_drag(
                 }
             }
         }
+        Some(Drag::Box(_, now)) => *now = cursor,
         Some(Drag::Pole(drag)) => {
             if !drag.follow(&camera, viewport, cursor) {
                 return;

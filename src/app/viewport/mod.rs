@@ -28,7 +28,7 @@ pub mod transform_modal;
 use std::time::Instant;
 
 use eframe::egui;
-use glam::Vec3;
+use glam::{Vec2, Vec3};
 use serde::{Deserialize, Serialize};
 
 use self::draw_bones::BoneStyle;
@@ -152,6 +152,8 @@ enum Drag {
     Ik(IkDrag),
     /// Dragging a limb's pole handle.
     Pole(pole::PoleDrag),
+    /// A selection box from empty space: (press, cursor), screen points.
+    Box(Vec2, Vec2),
 }
 
 /// Everything the viewport keeps between frames (owned by the app).
@@ -476,6 +478,14 @@ fn paint_overlays(
     if let (Some(text), Some(at)) = (state.readout(), state.readout_at.and_then(screen)) {
         overlays::tag(&painter, at, text);
     }
+    if let Some(Drag::Box(a, b)) = &state.drag {
+        painter.rect_stroke(
+            egui::Rect::from_two_pos(egui::pos2(a.x, a.y), egui::pos2(b.x, b.y)),
+            0.0,
+            egui::Stroke::new(1.0, egui::Color32::from_rgb(120, 170, 255)),
+            egui::StrokeKind::Inside,
+        );
+    }
     overlays::orientation_gizmo(&painter, response.rect, &state.options.camera);
     if state.options.names_on_hover
         && state.drag.is_none()
@@ -587,6 +597,7 @@ fn fill(state: &mut ViewportState, ctx: &ViewContext, viewport: ViewportRect) {
     }
     let style = BoneStyle {
         selection: ctx.selection,
+        selected: ctx.selected,
         hover: state.hover,
         chain: &state.chain,
         xray: state.options.in_front,

@@ -36,6 +36,33 @@ pub fn bone_segment(world_from_bone: &Affine3A, bone: &Bone) -> (Vec3, Vec3) {
     (head, world_from_bone.transform_point3(bone.tail))
 }
 
+/// The bones whose head or tip lies on screen inside the box with corners `a` and `b`
+/// (points), in skeleton order.
+pub fn bones_in_box(
+    camera: &Camera,
+    viewport: ViewportRect,
+    world_from_bone: &[Affine3A],
+    bones: &[Bone],
+    (a, b): (Vec2, Vec2),
+) -> Vec<usize> {
+    let (lo, hi) = (a.min(b), a.max(b));
+    let inside = |p: Vec3| {
+        camera
+            .world_to_screen(p, viewport)
+            .is_some_and(|s| s.cmpge(lo).all() && s.cmple(hi).all())
+    };
+    world_from_bone
+        .iter()
+        .zip(bones)
+        .enumerate()
+        .filter(|(_, (world, bone))| {
+            let (head, tip) = bone_segment(world, bone);
+            inside(head) || inside(tip)
+        })
+        .map(|(i, _)| i)
+        .collect()
+}
+
 /// Whether `bone` has (almost) no length and is drawn as a sphere.
 pub fn is_point_bone(bone: &Bone) -> bool {
     bone.tail.length() < POINT_BONE_LENGTH
