@@ -16,6 +16,7 @@ use eframe::egui;
 use super::camera::StandardView;
 use super::panels::notifications::Level;
 use super::shortcuts::{SHORTCUTS, Shortcut};
+use super::viewport::transform_modal::{ModalKey, TransformMode};
 use crate::model::edit::EditCommand;
 use crate::model::rigs::Rig;
 
@@ -82,6 +83,15 @@ pub enum Command {
     /// Select a bone from inside the coordinates panel: highlights it without scrolling (the
     /// user is already looking at it, maybe dragging one of its sliders).
     SelectInPlace(Option<usize>),
+    /// Shift-click: add the bone to the selection (making it active), or remove it.
+    ToggleSelect(usize),
+    /// Box select: these bones (`add`: besides those already selected).
+    SelectBones {
+        /// The bones in the box.
+        bones: Vec<usize>,
+        /// Keep the bones already selected (Shift).
+        add: bool,
+    },
     /// Select the parent of the selected bone.
     SelectParent,
     /// Select the first child of the selected bone (the first bone when none is selected).
@@ -122,6 +132,14 @@ pub enum Command {
     FrameAll,
     /// Pin or unpin the selected bone (IK holds it).
     TogglePin,
+    /// R / G over the viewport: start a modal rotate or grab of the selected bones.
+    StartTransform(TransformMode),
+    /// A key of the running modal transform (axis, typed value, confirm, cancel).
+    TransformKey(ModalKey),
+    /// The cursor moved during a modal transform: apply the pose it asks for.
+    TransformFollow,
+    /// S: says that bones have no scale.
+    ScaleBones,
 
     // ---- IK layer and pose library -------------------------------------------------------------
     /// Hold the end of the selected bone's limb where it is (two-bone IK with its pole) while
@@ -179,6 +197,10 @@ pub enum Command {
     InsertKey,
     /// Delete the keys at the current time (hovered coordinate, else selected bone, else all).
     DeleteKey,
+    /// Ctrl+C: copy the keys selected in the dope sheet or the curve editor (whichever shows).
+    CopyKeys,
+    /// Ctrl+V: paste the copied keys at the current frame, keeping their relative timing.
+    PasteKeys,
 
     // ---- Rotation lab ------------------------------------------------------------------------
     /// View → Rotation lab: show or hide the lab workspace.
@@ -248,6 +270,7 @@ impl Command {
             Command::Edit(_) => "Edit",
             Command::BeginGesture(_) | Command::EndGesture => "Drag",
             Command::Select(_) | Command::SelectInPlace(_) => "Select",
+            Command::ToggleSelect(_) | Command::SelectBones { .. } => "Select",
             Command::SelectParent => "Select parent",
             Command::SelectChild => "Select child",
             Command::Deselect => "Deselect",
@@ -272,6 +295,11 @@ impl Command {
             Command::SavePose { .. } => "Save pose",
             Command::ApplyPose { .. } => "Apply",
             Command::DeletePose(_) => "Delete",
+
+            Command::StartTransform(TransformMode::Rotate) => "Rotate",
+            Command::StartTransform(TransformMode::Grab) => "Grab",
+            Command::TransformKey(_) | Command::TransformFollow => "Transform",
+            Command::ScaleBones => "Scale",
             Command::PlayPause => "Play",
             Command::NextFrame => ">",
             Command::PreviousFrame => "<",
@@ -292,6 +320,9 @@ impl Command {
             Command::CloseLesson => "Close lesson",
             Command::SetUiScale(_) => "Interface scale",
             Command::ToggleHighContrast => "High contrast",
+
+            Command::CopyKeys => "Copy keys",
+            Command::PasteKeys => "Paste keys",
             Command::Notify(..) => "Notify",
             Command::Status(_) => "Status",
         }
@@ -337,6 +368,16 @@ impl Command {
             }
             Command::BakeIk { .. } => "Write what the IK layer shows into keys, one per frame",
             Command::TogglePoseLibrary => "Show or hide the pose library",
+
+            Command::StartTransform(TransformMode::Rotate) => {
+                "Rotate the selected bones about their joints with the mouse (X Y Z: axis, type \
+                 degrees, Enter confirms, Esc cancels)"
+            }
+            Command::StartTransform(TransformMode::Grab) => {
+                "Move the selected root or slider bones with the mouse (X Y Z: axis, type meters, \
+                 Enter confirms, Esc cancels)"
+            }
+            Command::ScaleBones => "Scale: ossa's bones are rigid, so S only says so",
             Command::PlayPause => "Play / pause the animation",
             Command::NextFrame => "Next frame",
             Command::PreviousFrame => "Previous frame",
@@ -360,6 +401,13 @@ impl Command {
             Command::LessonSetUp => "Set the lab up for this step",
             Command::LessonDone => "Mark this step done",
             Command::ToggleHighContrast => "High-contrast colors for projectors",
+
+            Command::CopyKeys => {
+                "Copy the keys selected in the dope sheet or curve editor (click, Shift-click, drag a box)"
+            }
+            Command::PasteKeys => {
+                "Paste the copied keys at the current frame (relative timing kept)"
+            }
             other => other.label(),
         }
     }

@@ -20,6 +20,7 @@ pub mod render;
 
 #[allow(clippy::module_inception)]
 pub mod app;
+mod clipboard_handling;
 pub mod command;
 mod command_handling;
 mod documents;
@@ -32,6 +33,7 @@ pub mod panels;
 mod posing;
 pub mod shortcuts;
 pub mod state;
+mod transform_handling;
 pub mod viewport;
 mod workspace;
 

@@ -11,6 +11,7 @@ pub mod jacobian;
 pub mod joint;
 pub mod lesson;
 pub mod mesh;
+pub mod posing;
 pub mod random;
 pub mod rigs;
 pub mod rotation;

@@ -6,6 +6,7 @@ use glam::Vec2;
 
 use super::gizmo::{GizmoDrag, Handle};
 use super::ik_drag::IkDrag;
+use super::transform_modal::ModalKey;
 use super::{Drag, ViewportState, pick, pole};
 use crate::app::camera::ViewportRect;
 use crate::app::command::Command;
@@ -26,6 +27,9 @@ pub(super) fn pointer(
     viewport: ViewportRect,
     out: &mut Vec<Command>,
 ) {
+    if transform_input(ui, state, out) {
+        return;
+    }
     let modifiers = ui.input(|i| i.modifiers);
     ik_wheel(ui, state);
     let camera = &mut state.options.camera;
@@ -65,8 +69,13 @@ pub(super) fn pointer(
     }
     if state.drag.is_some() && (response.drag_stopped() || !ui.input(|i| i.pointer.primary_down()))
     {
-        state.drag = None;
-        out.push(Command::EndGesture);
+        match state.drag.take() {
+            Some(Drag::Box(a, b)) => out.push(Command::SelectBones {
+                bones: pick::bones_in_box(&camera, viewport, ctx.world_from_bone, bones, (a, b)),
+                add: modifiers.shift,
+            }),
+            _ => out.push(Command::EndGesture),
+        }
     }
     if response.clicked_by(PointerButton::Primary) && !modifiers.alt && consistent {
         let on_gizmo = cursor.is_some_and(|c| {
@@ -79,9 +88,46 @@ pub(super) fn pointer(
         if !on_gizmo {
             let picked = cursor
                 .and_then(|c| pick::pick_bone(&camera, viewport, ctx.world_from_bone, bones, c));
-            out.push(Command::Select(picked.map(|p| p.bone)));
+            match (picked, modifiers.shift) {
+                (Some(p), true) => out.push(Command::ToggleSelect(p.bone)),
+                (None, true) => {}
+                (picked, false) => out.push(Command::Select(picked.map(|p| p.bone))),
+            }
         }
     }
+}
+
+/// While a modal transform runs, the pointer drives it: motion follows, a left press confirms,
+/// a right press cancels. After a click ended one, the pointer is ignored until its buttons are
+/// up (the release must not select or start a drag). Returns whether the pointer was taken.
+fn transform_input(ui: &egui::Ui, state: &mut ViewportState, out: &mut Vec<Command>) -> bool {
+    if state.swallow_click {
+        if ui.input(|i| i.pointer.any_down() || i.pointer.any_released()) {
+            return true;
+        }
+        state.swallow_click = false;
+    }
+    if !state.transforming() {
+        return false;
+    }
+    let (confirm, cancel, cursor) = ui.input(|i| {
+        (
+            i.pointer.button_pressed(PointerButton::Primary),
+            i.pointer.button_pressed(PointerButton::Secondary),
+            i.pointer.latest_pos(),
+        )
+    });
+    if let Some(c) = cursor
+        && state.transform_mouse(Vec2::new(c.x, c.y))
+    {
+        out.push(Command::TransformFollow);
+    }
+    if confirm {
+        out.push(Command::TransformKey(ModalKey::Confirm));
+    } else if cancel {
+        out.push(Command::TransformKey(ModalKey::Cancel));
+    }
+    true
 }
 
 /// While dragging by IK, the wheel sets the chain length (and does not zoom).
@@ -171,6 +217,8 @@ fn start_drag(
         doc.skeleton.bones(),
         press,
     ) else {
+        // Empty space: a selection box.
+        state.drag = Some(Drag::Box(press, press));
         return;
     };
     if ctx.selection != Some(picked.bone) {
@@ -289,6 +337,7 @@ fn continue_drag(
                 }
             }
         }
+        Some(Drag::Box(_, now)) => *now = cursor,
         Some(Drag::Pole(drag)) => {
             if !drag.follow(&camera, viewport, cursor) {
                 return;

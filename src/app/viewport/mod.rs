@@ -23,11 +23,13 @@ pub mod pick;
 pub mod pole;
 pub mod toolbar;
 pub mod trail;
+pub mod transform;
+pub mod transform_modal;
 
 use std::time::Instant;
 
 use eframe::egui;
-use glam::Vec3;
+use glam::{Vec2, Vec3};
 use serde::{Deserialize, Serialize};
 
 use self::draw_bones::BoneStyle;
@@ -151,6 +153,8 @@ enum Drag {
     Ik(IkDrag),
     /// Dragging a limb's pole handle.
     Pole(pole::PoleDrag),
+    /// A selection box from empty space: (press, cursor), screen points.
+    Box(Vec2, Vec2),
 }
 
 /// Everything the viewport keeps between frames (owned by the app).
@@ -187,6 +191,10 @@ pub struct ViewportState {
     trail: trail::TrailView,
     /// What the rotation lab draws this frame (filled by the lab before the viewport draws).
     pub lab: lab_scene::LabScene,
+
+    transform: Option<transform::ActiveTransform>,
+    /// A click ended a modal transform: the pointer input is ignored until the buttons are up.
+    swallow_click: bool,
 }
 
 impl ViewportState {
@@ -479,6 +487,14 @@ fn paint_overlays(
     if let (Some(text), Some(at)) = (state.readout(), state.readout_at.and_then(screen)) {
         overlays::tag(&painter, at, text);
     }
+    if let Some(Drag::Box(a, b)) = &state.drag {
+        painter.rect_stroke(
+            egui::Rect::from_two_pos(egui::pos2(a.x, a.y), egui::pos2(b.x, b.y)),
+            0.0,
+            egui::Stroke::new(1.0, egui::Color32::from_rgb(120, 170, 255)),
+            egui::StrokeKind::Inside,
+        );
+    }
     overlays::orientation_gizmo(&painter, response.rect, &state.options.camera);
     if state.options.names_on_hover
         && state.drag.is_none()
@@ -501,6 +517,7 @@ fn frame_new_document(state: &mut ViewportState, ctx: &ViewContext, viewport: Vi
     }
     state.framed = Some((doc.name.clone(), doc.skeleton.len()));
     state.drag = None;
+    state.transform = None;
     state.readout = None;
     state.poles.clear();
     // Bones only: the mesh view may still hold the previous document's meshes.
@@ -589,6 +606,7 @@ fn fill(state: &mut ViewportState, ctx: &ViewContext, viewport: ViewportRect) {
     }
     let style = BoneStyle {
         selection: ctx.selection,
+        selected: ctx.selected,
         hover: state.hover,
         chain: &state.chain,
         xray: state.options.in_front,
@@ -617,6 +635,11 @@ fn fill(state: &mut ViewportState, ctx: &ViewContext, viewport: ViewportRect) {
         g.draw(&mut state.scene, &camera, active);
     }
     fill_hints(state, ctx, viewport);
+    transform::draw_axis(
+        &mut state.scene.overlay_lines,
+        state.transform.as_ref(),
+        &camera,
+    );
     draw_pole(state, ctx, viewport);
     if let Some(Drag::Ik(d)) = &state.drag {
         let effector = ctx.world_from_bone[d.bone].transform_point3(d.point);
