@@ -112,10 +112,7 @@ impl OssaApp {
             Ok(()) => {
                 self.prefs.note_folder_of(path);
                 let doc = self.workspace.document();
-                let what = doc.clip.as_ref().map_or_else(
-                    || "the pose".to_string(),
-                    |c| format!("clip '{}' ({:.2} s)", c.name, c.duration),
-                );
+                let what = export_summary(doc, path);
                 let message = format!("Exported the skeleton and {what} to {}", path.display());
                 self.notify(Level::Info, message);
             }
@@ -249,4 +246,19 @@ pub(super) fn scene_bounds(
         |(lo, hi), p| (lo.min(p), hi.max(p)),
     );
     (lo.is_finite() && hi.is_finite() && lo.cmple(hi).all()).then_some((lo, hi))
+}
+
+/// What an export of `doc` to `path` holds: every animation for glTF, the one clip for BVH.
+fn export_summary(doc: &Document, path: &Path) -> String {
+    let is_gltf = matches!(io::extension_of(path).as_str(), "glb" | "gltf");
+    let names = if is_gltf {
+        io::gltf::Animations::all_of(doc).names()
+    } else {
+        doc.clip.iter().map(|c| c.name.as_str()).collect()
+    };
+    match names.as_slice() {
+        [] => "the pose".to_string(),
+        [one] => format!("animation '{one}'"),
+        many => format!("{} animations ({})", many.len(), many.join(", ")),
+    }
 }

@@ -1,10 +1,11 @@
 //! `ossa convert IN OUT [--anim A] [--scale S]`: converts between formats by extension — project
-//! file (`.ossa`/`.json`, with the clip), glTF (`.glb`/`.gltf`, skeleton + meshes + the clip as an
-//! animation), BVH (skeleton + the clip sampled per frame), `.obj` (the meshes posed at
-//! `--time`/`--frame`). IN is anything `ossa` reads. The
-//! clip is the file's own (project, BVH) or, for glTF input, the imported animation `--anim` names
-//! (the first one by default), made an editable clip with the same sampled values. `--scale S`
-//! multiplies every length (0.01: centimeters to meters).
+//! file (`.ossa`/`.json`, with the clip), glTF (`.glb`/`.gltf`, skeleton + meshes + every
+//! animation: the clip and each imported animation as it came), BVH (skeleton + one clip sampled
+//! per frame), `.obj` (the meshes posed at `--time`/`--frame` of one clip). IN is anything `ossa`
+//! reads. `--anim` limits a glTF output to one animation and picks the clip of the others (the
+//! file's own clip, else its first imported animation made an editable clip with the same
+//! sampled values); one-clip outputs say on stderr which clip they got. `--scale S` multiplies
+//! every length (0.01: centimeters to meters).
 
 use std::io::{BufRead, Write};
 use std::path::Path;
@@ -43,35 +44,43 @@ pub fn run(args: &[String], _input: &mut dyn BufRead, out: &mut dyn Write) -> Re
         None => 1.0,
     };
     let mut doc = super::load(input)?;
-    let clip = chosen_clip(&doc, a.value("--anim"))?;
-    doc.clip = clip;
     if scale != 1.0 {
         doc = scaled(&doc, scale).map_err(|m| CliError::Input(format!("{input}: --scale: {m}")))?;
     }
     let path = Path::new(output);
     let ext = crate::io::extension_of(path);
+    let anim = a.value("--anim");
     let written = match ext.as_str() {
         "glb" | "gltf" => {
-            crate::io::export(&doc, path).map_err(|e| CliError::Other(e.to_string()))?;
-            let keys = doc.clip.as_ref().map_or(0, Clip::key_count);
+            let animations = gltf_animations(&doc, anim)?;
+            crate::io::gltf::save_animations(&doc, &animations, path, 1.0)
+                .map_err(|e| CliError::Other(e.to_string()))?;
+            let names = animations.names();
             format!(
-                "{} bones, {} mesh primitives, {keys} keys",
+                "{} bones, {} mesh primitives, {} animations ({})",
                 doc.skeleton.len(),
-                doc.meshes.len()
+                doc.meshes.len(),
+                names.len(),
+                names.join(", ")
             )
         }
         "ossa" | "json" => {
+            doc.clip = chosen_clip(&doc, anim)?;
             crate::io::project::save(&doc, path).map_err(|e| CliError::Other(e.to_string()))?;
             let keys = doc.clip.as_ref().map_or(0, Clip::key_count);
             format!("{} bones, {keys} keys", doc.skeleton.len())
         }
         "bvh" => {
+            doc.clip = chosen_clip(&doc, anim)?;
+            say_which_clip(&doc, output);
             crate::io::export(&doc, path).map_err(|e| CliError::Other(e.to_string()))?;
             let (frames, _) = crate::io::bvh::frames(&doc);
             format!("{} bones, {frames} frames", doc.skeleton.len())
         }
         "obj" => {
-            let pose_args = pose_only(&a);
+            doc.clip = chosen_clip(&doc, anim)?;
+            say_which_clip(&doc, output);
+            let pose_args = pose_only(&a, doc.clip.as_ref());
             let q = super::posed(&doc, &pose_args)?;
             let skinned =
                 super::skin::skin_all(&doc, &q, crate::model::skinning::SkinningMethod::Lbs)?;
@@ -90,9 +99,56 @@ pub fn run(args: &[String], _input: &mut dyn BufRead, out: &mut dyn Write) -> Re
     Ok(())
 }
 
+/// The animations a glTF output gets: with `--anim`, the one it names (an imported animation
+/// as it came, or the document's clip); otherwise all of them.
+fn gltf_animations<'a>(
+    doc: &'a Document,
+    anim: Option<&str>,
+) -> Result<crate::io::gltf::Animations<'a>, CliError> {
+    let Some(spec) = anim else {
+        return Ok(crate::io::gltf::Animations::all_of(doc));
+    };
+    if let Some(i) = find_animation(&doc.animations, spec) {
+        return Ok(crate::io::gltf::Animations {
+            clip: None,
+            imported: vec![&doc.animations[i]],
+        });
+    }
+    chosen_clip(doc, Some(spec))?;
+    Ok(crate::io::gltf::Animations {
+        clip: doc.clip.as_ref(),
+        imported: Vec::new(),
+    })
+}
+
+/// Says on stderr which clip a one-clip output (BVH, OBJ) gets, and which it leaves out.
+fn say_which_clip(doc: &Document, output: &str) {
+    let mut all: Vec<&str> = doc.animations.iter().map(|x| x.name.as_str()).collect();
+    if let Some(c) = doc
+        .clip
+        .as_ref()
+        .filter(|c| !all.contains(&c.name.as_str()))
+    {
+        all.insert(0, c.name.as_str());
+    }
+    match &doc.clip {
+        Some(c) if all.len() > 1 => eprintln!(
+            "ossa: convert: {output} holds one clip: wrote '{}' (the input has {}; --anim picks another)",
+            c.name,
+            all.join(", ")
+        ),
+        Some(c) => eprintln!("ossa: convert: {output}: wrote clip '{}'", c.name),
+        None => eprintln!("ossa: convert: {output}: the input has no animation; wrote the pose"),
+    }
+}
+
 /// The arguments `posed` reads for `.obj` output: `--time`/`--frame` on the chosen clip.
-fn pose_only(a: &Args) -> Args {
+fn pose_only(a: &Args, clip: Option<&Clip>) -> Args {
     let mut rest = Vec::new();
+    if let Some(c) = clip.filter(|_| a.value("--frame").is_none()) {
+        rest.push("--anim".to_string());
+        rest.push(c.name.clone());
+    }
     for flag in ["--time", "--frame", "--pose"] {
         if let Some(v) = a.value(flag) {
             rest.push(flag.to_string());
@@ -195,6 +251,7 @@ pub fn scaled(doc: &Document, factor: f64) -> Result<Document, ScaleError> {
         .collect();
     out.pins.clone_from(&doc.pins);
     out.warnings.clone_from(&doc.warnings);
+    out.animations = doc.animations.iter().map(|a| a.scaled_lengths(f)).collect();
     out.time = doc.time;
     out.clip = doc.clip.clone().map(|mut c| {
         c.scale_lengths(&doc.skeleton, factor);

@@ -3,6 +3,8 @@
 //! JSON alone (f64, not through the importer).
 #![allow(dead_code)]
 
+pub mod validator;
+
 use serde_json::{Value, json};
 
 /// Path of a shared test file.

@@ -39,11 +39,12 @@ pub fn extension_of(path: &std::path::Path) -> String {
         .unwrap_or_default()
 }
 
-/// Exports `doc` (skeleton, meshes, clip) to `path` by its extension: `.glb`/`.gltf` or `.bvh`.
+/// Exports `doc` to `path` by its extension: `.glb`/`.gltf` (skeleton, meshes, the clip and
+/// every imported animation, see [`gltf::Animations::all_of`]) or `.bvh` (the clip).
 /// Any other extension is refused and nothing is written.
 pub fn export(doc: &Document, path: &std::path::Path) -> Result<(), IoError> {
     match extension_of(path).as_str() {
-        "glb" | "gltf" => gltf::save(doc, doc.clip.as_ref(), path, 1.0),
+        "glb" | "gltf" => gltf::save_animations(doc, &gltf::Animations::all_of(doc), path, 1.0),
         "bvh" => bvh::save(doc, path),
         ext => Err(IoError::new(
             path.display().to_string(),

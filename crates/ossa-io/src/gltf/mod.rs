@@ -20,5 +20,7 @@ mod container;
 mod export;
 mod import;
 
-pub use export::{ExportError, ExportOptions, export, save};
+pub use export::{
+    Animations, ExportError, ExportOptions, export, export_animations, save, save_animations,
+};
 pub use import::{import, load};

@@ -13,7 +13,7 @@ use ossa_model::skeleton::Skeleton;
 pub(super) struct Sampler {
     /// The node (bone) animated.
     pub node: usize,
-    /// `"translation"` or `"rotation"`.
+    /// `"translation"`, `"rotation"` or `"scale"`.
     pub path: &'static str,
     /// `"STEP"`, `"LINEAR"` or `"CUBICSPLINE"`.
     pub interpolation: &'static str,
@@ -50,7 +50,22 @@ pub(super) struct BakedBone {
 
 /// The glTF animation of `motion.clip` (its `channels` may be empty).
 pub(super) fn write_animation(w: &mut Writer, motion: Motion) -> Result<Value, ExportError> {
-    let samplers = motion.samplers();
+    let clip = motion.clip;
+    let name = if clip.name.is_empty() {
+        "Action"
+    } else {
+        clip.name.as_str()
+    };
+    write_samplers(w, motion.samplers(), name)
+}
+
+/// The glTF animation `name` of `samplers`: one accessor per distinct key-time list, one per
+/// output, one channel per sampler.
+pub(super) fn write_samplers(
+    w: &mut Writer,
+    samplers: Vec<Sampler>,
+    name: &str,
+) -> Result<Value, ExportError> {
     let mut gltf_samplers = Vec::new();
     let mut channels = Vec::new();
     let mut inputs: Vec<(Vec<f32>, usize)> = Vec::new();
@@ -91,12 +106,6 @@ pub(super) fn write_animation(w: &mut Writer, motion: Motion) -> Result<Value, E
             json!({"sampler": gltf_samplers.len() - 1, "target": {"node": s.node, "path": s.path}}),
         );
     }
-    let clip = motion.clip;
-    let name = if clip.name.is_empty() {
-        "Action"
-    } else {
-        clip.name.as_str()
-    };
     Ok(json!({"name": name, "samplers": gltf_samplers, "channels": channels}))
 }
 

@@ -1,6 +1,7 @@
 //! glTF 2.0 export (`.glb`, or `.gltf` with the buffer embedded as a data URI): the skeleton as a
 //! node hierarchy at rest ([`nodes`]), the document's meshes (skinned meshes with their skin,
-//! rigid meshes under their bone; [`meshes`]) and the clip as one animation ([`animation`]).
+//! rigid meshes under their bone; [`meshes`]), the clip as one animation ([`animation`]) and
+//! imported animations as they came ([`imported`]).
 //! Channels are written exactly where glTF can express them ([`exact`]) and baked otherwise
 //! ([`bake`]): sampled at every frame and key time as LINEAR keys, so re-importing reproduces
 //! q(t) at those times. The output passes the Khronos glTF-Validator with no errors and no
@@ -9,6 +10,7 @@
 mod animation;
 mod bake;
 mod exact;
+mod imported;
 mod meshes;
 mod nodes;
 mod writer;
@@ -21,6 +23,7 @@ use super::{base64, container};
 use crate::IoError;
 use animation::Motion;
 use ossa_model::animation::Clip;
+use ossa_model::animation::imported::ImportedAnimation;
 use ossa_model::document::Document;
 use writer::Writer;
 
@@ -39,6 +42,37 @@ impl Default for ExportOptions {
             scale: 1.0,
             binary: true,
         }
+    }
+}
+
+/// The animations a file gets: the editable clip (written exactly or baked) and imported
+/// animations (written as they came, channel by channel), in that order.
+#[derive(Clone, Debug, Default)]
+pub struct Animations<'a> {
+    /// The editable clip, if any.
+    pub clip: Option<&'a Clip>,
+    /// Imported animations.
+    pub imported: Vec<&'a ImportedAnimation>,
+}
+
+impl<'a> Animations<'a> {
+    /// Everything `doc` holds: its clip and every imported animation, except one named like the
+    /// clip (the clip is then that animation made editable, and is written in its place).
+    pub fn all_of(doc: &'a Document) -> Animations<'a> {
+        let clip = doc.clip.as_ref().filter(|c| c.has_keys());
+        let imported = doc
+            .animations
+            .iter()
+            .filter(|a| clip.is_none_or(|c| c.name != a.name))
+            .collect();
+        Animations { clip, imported }
+    }
+
+    /// The names of the animations, in file order.
+    pub fn names(&self) -> Vec<&'a str> {
+        let mut names: Vec<&str> = self.clip.iter().map(|c| c.name.as_str()).collect();
+        names.extend(self.imported.iter().map(|a| a.name.as_str()));
+        names
     }
 }
 
@@ -66,6 +100,20 @@ pub enum ExportError {
 
 /// Writes `doc` (skeleton, meshes and `clip`) to `path`; `.glb` is binary, `.gltf` JSON.
 pub fn save(doc: &Document, clip: Option<&Clip>, path: &Path, scale: f32) -> Result<(), IoError> {
+    let animations = Animations {
+        clip,
+        imported: Vec::new(),
+    };
+    save_animations(doc, &animations, path, scale)
+}
+
+/// Writes `doc` (skeleton, meshes) and `animations` to `path`; `.glb` is binary, `.gltf` JSON.
+pub fn save_animations(
+    doc: &Document,
+    animations: &Animations,
+    path: &Path,
+    scale: f32,
+) -> Result<(), IoError> {
     let source = path.display().to_string();
     let ext = crate::extension_of(path);
     let binary = match ext.as_str() {
@@ -78,7 +126,7 @@ pub fn save(doc: &Document, clip: Option<&Clip>, path: &Path, scale: f32) -> Res
             ));
         }
     };
-    let bytes = export(doc, clip, ExportOptions { scale, binary })
+    let bytes = export_animations(doc, animations, ExportOptions { scale, binary })
         .map_err(|e| IoError::new(&source, e.to_string()))?;
     crate::project::write_atomic(path, &bytes)
 }
@@ -89,9 +137,23 @@ pub fn export(
     clip: Option<&Clip>,
     options: ExportOptions,
 ) -> Result<Vec<u8>, ExportError> {
+    let animations = Animations {
+        clip,
+        imported: Vec::new(),
+    };
+    export_animations(doc, &animations, options)
+}
+
+/// The bytes of a glTF file holding `doc` and `animations`.
+pub fn export_animations(
+    doc: &Document,
+    animations: &Animations,
+    options: ExportOptions,
+) -> Result<Vec<u8>, ExportError> {
     if !(options.scale.is_finite() && options.scale > 0.0) {
         return Err(ExportError::Scale(options.scale));
     }
+    let clip = animations.clip;
     if let Some(c) = clip
         && !c.fits(&doc.skeleton)
     {
@@ -103,7 +165,7 @@ pub fn export(
         .filter(|&b| doc.skeleton.bones()[b].parent.is_none())
         .collect();
     let written = meshes::write_meshes(&mut w, doc, &mut nodes, &mut roots)?;
-    let mut animations = Vec::new();
+    let mut written_animations = Vec::new();
     if let Some(clip) = clip.filter(|c| c.has_keys()) {
         let motion = Motion {
             skeleton: &doc.skeleton,
@@ -113,7 +175,13 @@ pub fn export(
         };
         let animation = animation::write_animation(&mut w, motion)?;
         if !animation["channels"].as_array().is_none_or(Vec::is_empty) {
-            animations.push(animation);
+            written_animations.push(animation);
+        }
+    }
+    for a in &animations.imported {
+        let animation = imported::write_imported(&mut w, a, doc.skeleton.len())?;
+        if !animation["channels"].as_array().is_none_or(Vec::is_empty) {
+            written_animations.push(animation);
         }
     }
     let mut root = json!({
@@ -132,7 +200,7 @@ pub fn export(
     };
     put("meshes", written.meshes);
     put("skins", written.skins);
-    put("animations", animations);
+    put("animations", written_animations);
     let binary_views = std::mem::take(&mut w.views);
     put("accessors", std::mem::take(&mut w.accessors));
     put("bufferViews", binary_views);

@@ -271,6 +271,22 @@ impl ImportedAnimation {
         }
     }
 
+    /// The same animation with every length multiplied by `factor`: translation values and
+    /// tangents (rotations and scales are not lengths).
+    pub fn scaled_lengths(&self, factor: f32) -> ImportedAnimation {
+        let mut out = self.clone();
+        for c in out
+            .channels
+            .iter_mut()
+            .filter(|c| c.target == ChannelTarget::Translation)
+        {
+            for v in &mut c.values {
+                *v = (v.truncate() * factor).extend(0.0);
+            }
+        }
+        out
+    }
+
     /// The pose at `time`: the skeleton's rest pose with the animated coordinates set.
     pub fn sample(&self, skeleton: &Skeleton, time: f64) -> Vec<f64> {
         let mut q = skeleton.rest_pose();
