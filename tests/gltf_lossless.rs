@@ -130,3 +130,261 @@ fn editor_export_writes_every_animation() {
     };
     assert_eq!(summary(&back), summary(&doc));
 }
+
+#[test]
+fn builtin_rigs_round_trip_through_gltf_exactly() {
+    let dir = out_dir();
+    for rig in ossa::model::rigs::Rig::ALL {
+        let spec = format!("builtin:{}", rig.name());
+        let original = inspect(&spec);
+        for ext in ["glb", "gltf"] {
+            let out = dir
+                .join(format!("rig_{}.{ext}", rig.name()))
+                .display()
+                .to_string();
+            let (code, _, stderr) = ossa(&["convert", &spec, &out]);
+            assert_eq!(code, 0, "{stderr}");
+            assert_valid(
+                &std::fs::read(&out).unwrap(),
+                &format!("rig_{}_check.{ext}", rig.name()),
+            );
+            let back = inspect(&out);
+            assert_eq!(back, original, "{spec} → .{ext} → ossa");
+        }
+    }
+    let humanoid = inspect(&format!("{}/rig_humanoid.glb", dir.display()));
+    assert_eq!(humanoid["dofs"].as_array().map(Vec::len), Some(54));
+}
+
+/// The project-file form of `doc` without the mesh reference (which names the file read).
+fn project_of(doc: &ossa::model::document::Document) -> ossa::io::project::ProjectFile {
+    let mut file = ossa::io::project::to_file(doc);
+    file.meshes = None;
+    file
+}
+
+/// The arm with pins, other effectors, a pose and a keyed clip with Bézier, step and linear keys.
+fn decorated_arm() -> ossa::model::document::Document {
+    use ossa::model::animation::{Clip, Interpolation, Key};
+    let mut doc = ossa::io::load_document("builtin:arm").unwrap();
+    let names: Vec<String> = doc
+        .skeleton
+        .bones()
+        .iter()
+        .map(|b| b.name.clone())
+        .collect();
+    doc.skeleton = ossa::model::skeleton::Skeleton::with_effectors(
+        doc.skeleton.bones().to_vec(),
+        &[names[2].clone(), names[3].clone()],
+    )
+    .unwrap();
+    doc.pins = vec![1, names.len() - 1];
+    let mut clip = Clip::new("swing", &doc.skeleton);
+    clip.frame_rate = 24.0;
+    clip.duration = 2.0;
+    for d in 0..doc.pose.len() {
+        let Some(curve) = clip.curve_mut(d) else {
+            continue;
+        };
+        let mut keys = vec![
+            Key::new(0.0, 0.1 * d as f64),
+            Key::new(0.75, -0.2),
+            Key::new(2.0, 0.3),
+        ];
+        keys[0].interpolation = Interpolation::Constant;
+        keys[1].interpolation = if d % 2 == 0 {
+            Interpolation::Linear
+        } else {
+            Interpolation::Bezier
+        };
+        curve.set_keys(keys);
+    }
+    doc.pose = doc.pose.iter().map(|v| v + 0.05).collect();
+    doc.clip = Some(clip);
+    ossa::model::animation::show_time(&mut doc);
+    doc
+}
+
+#[test]
+fn pins_effectors_pose_and_clip_survive_gltf() {
+    let doc = decorated_arm();
+    assert!(doc.clip.as_ref().is_some_and(|c| c.has_keys()));
+    for ext in ["glb", "gltf"] {
+        let out = out_dir().join(format!("arm_decorated.{ext}"));
+        ossa::io::export(&doc, &out).unwrap();
+        assert_valid(
+            &std::fs::read(&out).unwrap(),
+            &format!("arm_decorated_check.{ext}"),
+        );
+        let back = ossa::io::load_document(&out.display().to_string()).unwrap();
+        assert!(back.warnings.is_empty(), "{:?}", back.warnings);
+        assert_eq!(project_of(&back), project_of(&doc), ".{ext}");
+        // Other tools see the clip as a plain glTF animation.
+        assert_eq!(back.animations.len(), 1);
+        // Exporting again writes the clip once, not the clip and its animation.
+        let names = ossa::io::gltf::Animations::all_of(&back).names();
+        assert_eq!(names, vec!["swing"]);
+    }
+}
+
+/// The humanoid exported as `.gltf` JSON (embedded buffer), for tampering.
+fn humanoid_gltf() -> Value {
+    let doc = ossa::io::load_document("builtin:humanoid").unwrap();
+    let bytes = ossa::io::gltf::export(
+        &doc,
+        None,
+        ossa::io::gltf::ExportOptions {
+            scale: 1.0,
+            binary: false,
+        },
+    )
+    .unwrap();
+    serde_json::from_slice(&bytes).unwrap()
+}
+
+/// Imports tampered JSON; returns the document (never a panic, never an error here).
+fn import_json(json: &Value) -> ossa::model::document::Document {
+    let bytes = serde_json::to_vec(json).unwrap();
+    ossa::io::gltf::import(&bytes, None, "tampered.gltf", "tampered")
+        .unwrap_or_else(|e| panic!("{e}"))
+}
+
+#[test]
+fn malformed_or_inconsistent_ossa_extras_warn_and_read_as_plain_gltf() {
+    let clean = import_json(&humanoid_gltf());
+    assert!(clean.warnings.is_empty(), "{:?}", clean.warnings);
+    let joint = |doc: &ossa::model::document::Document, node: usize| {
+        doc.skeleton.bones()[node].joint.kind_name()
+    };
+    // Humanoid node 6 is a hinge (a knee or an elbow): find one.
+    let hinge = (0..clean.skeleton.len())
+        .find(|&b| joint(&clean, b) == "hinge")
+        .unwrap();
+    let cases: Vec<(&str, Box<dyn Fn(&mut Value)>, String)> = vec![
+        (
+            "not an object",
+            Box::new(move |j: &mut Value| j["nodes"][hinge]["extras"]["ossa"] = Value::from(5)),
+            format!("node {hinge}"),
+        ),
+        (
+            "rest disagrees with the node's rotation",
+            Box::new(move |j: &mut Value| {
+                j["nodes"][hinge]["extras"]["ossa"]["bone"]["rest"] = serde_json::json!([1.0])
+            }),
+            format!("node {hinge}"),
+        ),
+        (
+            "wrong number of rest values",
+            Box::new(move |j: &mut Value| {
+                j["nodes"][hinge]["extras"]["ossa"]["bone"]["rest"] = serde_json::json!([0.0, 0.0])
+            }),
+            format!("node {hinge}"),
+        ),
+        (
+            "unknown joint type",
+            Box::new(move |j: &mut Value| {
+                j["nodes"][hinge]["extras"]["ossa"]["bone"]["joint"] =
+                    serde_json::json!({"type": "warp"})
+            }),
+            format!("node {hinge}"),
+        ),
+    ];
+    for (what, tamper, place) in cases {
+        let mut json = humanoid_gltf();
+        tamper(&mut json);
+        let doc = import_json(&json);
+        assert!(
+            doc.warnings
+                .iter()
+                .any(|w| w.contains(&place) && w.contains("plain glTF")),
+            "{what}: {:?}",
+            doc.warnings
+        );
+        assert_ne!(joint(&doc, hinge), "hinge", "{what}");
+        // Every other bone keeps its description.
+        let others = (0..clean.skeleton.len()).filter(|&b| b != hinge);
+        for b in others {
+            assert_eq!(joint(&doc, b), joint(&clean, b), "{what}: bone {b}");
+        }
+    }
+    // A described skeleton that is invalid as a whole (a zero hinge axis): all plain, a warning.
+    let mut json = humanoid_gltf();
+    json["nodes"][hinge]["extras"]["ossa"]["bone"]["joint"]["axis"] =
+        serde_json::json!([0.0, 0.0, 0.0]);
+    let doc = import_json(&json);
+    assert!(
+        doc.warnings.iter().any(|w| w.contains("plain glTF")),
+        "{:?}",
+        doc.warnings
+    );
+    // Every joint a quaternion ball: a free root (7) and 20 balls (4 each).
+    assert_eq!(doc.skeleton.layout().len(), 7 + 20 * 4);
+    // A mesh node whose owner does not fit becomes a bone again; scene pins naming no bone.
+    let mut json = humanoid_gltf();
+    let mesh_node = json["nodes"].as_array().unwrap().len() - 1;
+    json["nodes"][mesh_node]["extras"]["ossa"]["mesh_of"] = Value::from(9999);
+    json["scenes"][0]["extras"]["ossa"]["pins"] = serde_json::json!(["nobody"]);
+    let doc = import_json(&json);
+    assert_eq!(doc.skeleton.len(), clean.skeleton.len() + 1);
+    assert!(
+        doc.warnings
+            .iter()
+            .any(|w| w.contains(&format!("node {mesh_node}"))),
+        "{:?}",
+        doc.warnings
+    );
+    assert!(
+        doc.warnings
+            .iter()
+            .any(|w| w.contains("scene") && w.contains("pins")),
+        "{:?}",
+        doc.warnings
+    );
+    // A hinge description on a node whose translation a plain animation drives.
+    for animated in [false, true] {
+        let mut b = gltf_common::Builder::new();
+        let hinge = serde_json::json!({"ossa": {"bone": {"offset": [0.0, 1.0, 0.0], "joint": {"type": "hinge", "axis": [1.0, 0.0, 0.0], "limit": null}, "rest": [0.0]}}});
+        let child = b.node(
+            serde_json::json!({"name": "knee", "translation": [0.0, 1.0, 0.0], "extras": hinge}),
+        );
+        let top = b.node(serde_json::json!({"name": "hip", "children": [child]}));
+        b.root(top);
+        if animated {
+            let times = b.floats(&[0.0, 1.0], "SCALAR");
+            let values = b.floats(&[0.0, 1.0, 0.0, 0.0, 1.5, 0.0], "VEC3");
+            b.animation(
+                serde_json::json!({"samplers": [{"input": times, "output": values}],
+                "channels": [{"sampler": 0, "target": {"node": child, "path": "translation"}}]}),
+            );
+        }
+        let doc = ossa::io::gltf::import(&b.gltf(), None, "knee.gltf", "knee").unwrap();
+        let knee = doc.skeleton.bone_index("knee").unwrap();
+        let kind = doc.skeleton.bones()[knee].joint.kind_name();
+        if animated {
+            assert_eq!(kind, "free", "{:?}", doc.warnings);
+            assert!(
+                doc.warnings
+                    .iter()
+                    .any(|w| w.contains("node 0 ('knee')") && w.contains("translation")),
+                "{:?}",
+                doc.warnings
+            );
+        } else {
+            assert_eq!(kind, "hinge", "{:?}", doc.warnings);
+        }
+    }
+    // Garbage extras of every kind: never a panic.
+    for garbage in [
+        serde_json::json!(null),
+        serde_json::json!([1, 2]),
+        serde_json::json!({"ossa": {"bone": "x", "mesh_of": -1}}),
+    ] {
+        let mut json = humanoid_gltf();
+        for node in json["nodes"].as_array_mut().unwrap() {
+            node["extras"] = garbage.clone();
+        }
+        json["scenes"][0]["extras"] = garbage.clone();
+        let doc = import_json(&json);
+        assert!(doc.skeleton.len() >= clean.skeleton.len());
+    }
+}

@@ -4,10 +4,10 @@
 use glam::{Affine3A, Mat4};
 use serde_json::{Map, Value, json};
 
-use super::ExportError;
 use super::writer::{
     ARRAY_BUFFER, ELEMENT_ARRAY_BUFFER, Integers, UNSIGNED_INT, UNSIGNED_SHORT, Writer,
 };
+use super::{ExportError, ossa_extras};
 use ossa_model::document::Document;
 use ossa_model::mesh::SkinnedMesh;
 
@@ -21,28 +21,38 @@ pub(super) struct WrittenMeshes {
 }
 
 /// Writes every non-empty mesh of `doc`, adding its node to `nodes` (skinned meshes also to
-/// `roots`, the scene's root nodes).
+/// `roots`, the scene's root nodes); `described` adds ossa's extras (the mesh node's bone, the
+/// skinning method).
 pub(super) fn write_meshes(
     w: &mut Writer,
     doc: &Document,
     nodes: &mut Vec<Value>,
     roots: &mut Vec<usize>,
+    described: bool,
 ) -> Result<WrittenMeshes, ExportError> {
     let mut out = WrittenMeshes::default();
     for (m, mesh) in doc.meshes.iter().enumerate() {
         if mesh.vertex_count() == 0 || mesh.triangle_count() == 0 {
             continue;
         }
-        out.meshes.push(write_mesh(w, mesh));
+        let mut gltf_mesh = write_mesh(w, mesh);
+        let parent = mesh.node.min(doc.skeleton.len().saturating_sub(1));
+        let mut node_json = json!({"name": mesh.name});
+        if described {
+            gltf_mesh["extras"] = ossa_extras::extras(json!({"method": mesh.method}));
+            node_json["extras"] = ossa_extras::extras(json!({"mesh_of": parent}));
+        }
+        out.meshes.push(gltf_mesh);
         let mesh_index = out.meshes.len() - 1;
+        node_json["mesh"] = json!(mesh_index);
         let node = nodes.len();
         if mesh.is_skinned() {
             out.skins.push(write_skin(w, doc, m, mesh)?);
-            nodes.push(json!({"name": mesh.name, "mesh": mesh_index, "skin": out.skins.len() - 1}));
+            node_json["skin"] = json!(out.skins.len() - 1);
+            nodes.push(node_json);
             roots.push(node);
         } else {
-            let parent = mesh.node.min(doc.skeleton.len().saturating_sub(1));
-            nodes.push(json!({"name": mesh.name, "mesh": mesh_index}));
+            nodes.push(node_json);
             let children = nodes[parent]
                 .as_object_mut()
                 .ok_or_else(|| ExportError::Internal("node is not an object".into()))?

@@ -13,6 +13,7 @@ mod exact;
 mod imported;
 mod meshes;
 mod nodes;
+mod ossa_extras;
 mod writer;
 
 use std::path::Path;
@@ -164,7 +165,12 @@ pub fn export_animations(
     let mut roots: Vec<usize> = (0..doc.skeleton.len())
         .filter(|&b| doc.skeleton.bones()[b].parent.is_none())
         .collect();
-    let written = meshes::write_meshes(&mut w, doc, &mut nodes, &mut roots)?;
+    // ossa's own description needs lengths as they are in the document.
+    let described = options.scale == 1.0;
+    if described {
+        ossa_extras::describe_bones(doc, &mut nodes);
+    }
+    let written = meshes::write_meshes(&mut w, doc, &mut nodes, &mut roots, described)?;
     let mut written_animations = Vec::new();
     if let Some(clip) = clip.filter(|c| c.has_keys()) {
         let motion = Motion {
@@ -173,7 +179,10 @@ pub fn export_animations(
             clip,
             scale: options.scale,
         };
-        let animation = animation::write_animation(&mut w, motion)?;
+        let mut animation = animation::write_animation(&mut w, motion)?;
+        if described {
+            animation["extras"] = ossa_extras::describe_clip(doc, clip);
+        }
         if !animation["channels"].as_array().is_none_or(Vec::is_empty) {
             written_animations.push(animation);
         }
@@ -190,6 +199,9 @@ pub fn export_animations(
         "scenes": [{"name": doc.name, "nodes": roots}],
         "nodes": nodes,
     });
+    if described {
+        root["scenes"][0]["extras"] = ossa_extras::describe_scene(doc);
+    }
     let object = root
         .as_object_mut()
         .ok_or_else(|| ExportError::Internal("glTF root is not an object".into()))?;

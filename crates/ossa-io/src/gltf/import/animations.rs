@@ -16,11 +16,20 @@ use ossa_model::animation::imported::{
     AnimationChannel, ChannelTarget, ImportedAnimation, Interpolation,
 };
 
-/// Which properties of each node some channel drives (read before the skeleton is built, since
-/// the joint kind depends on it). Bad references are ignored here and reported by [`import`].
-pub(super) fn animated_nodes(root: &Root) -> Vec<Animated> {
+/// Which properties of each node some channel of the animations `counts` accepts drives (read
+/// before the skeleton is built, since the joint kind depends on it). Bad references are ignored
+/// here and reported by [`import`].
+pub(super) fn animated_nodes(
+    root: &Root,
+    counts: impl Fn(&gltf::json::Animation) -> bool,
+) -> Vec<Animated> {
     let mut out = vec![Animated::default(); root.nodes.len()];
-    for channel in root.animations.iter().flat_map(|a| &a.channels) {
+    for channel in root
+        .animations
+        .iter()
+        .filter(|a| counts(a))
+        .flat_map(|a| &a.channels)
+    {
         let Some(a) = out.get_mut(channel.target.node.value()) else {
             continue;
         };

@@ -26,12 +26,13 @@ pub(super) fn import(
             continue;
         };
         let m = mesh_index.value();
-        let mesh = root.meshes.get(m).ok_or_else(|| {
+        let mesh_json = root.meshes.get(m).ok_or_else(|| {
             ImportError::broken(format!(
                 "node {n}: mesh {m} does not exist (the file has {})",
                 root.meshes.len()
             ))
         })?;
+        let mesh = mesh_json;
         let name = mesh
             .name
             .as_deref()
@@ -61,7 +62,12 @@ pub(super) fn import(
                 place: format!("mesh {m} ('{name}') primitive {p}"),
             };
             match job.run(reader, warnings) {
-                Ok(mesh) => out.push(mesh),
+                Ok(mut mesh) => {
+                    if let Some(method) = super::ossa_extras::method_of(mesh_json) {
+                        mesh.method = method;
+                    }
+                    out.push(mesh)
+                }
                 Err(ImportError::Unsupported(e)) => {
                     warnings.push(format!("{}: {e}; primitive skipped", job.place))
                 }

@@ -7,6 +7,7 @@ mod buffers;
 mod error;
 mod meshes;
 mod nodes;
+mod ossa_extras;
 mod primitive;
 mod skins;
 
@@ -88,7 +89,10 @@ fn import_root(
 ) -> Result<Document, ImportError> {
     let buffers = buffers::load(root, bin, base)?;
     let reader = accessor::Reader::new(root, &buffers);
-    let animated = animations::animated_nodes(root);
+    let animated = nodes::AnimatedNodes {
+        all: animations::animated_nodes(root, |_| true),
+        plain: animations::animated_nodes(root, |a| !ossa_extras::has_clip(a)),
+    };
     let skin_joints: HashSet<usize> = root
         .skins
         .iter()
@@ -99,6 +103,13 @@ fn import_root(
     let animations = animations::import(root, &reader, &graph, warnings)?;
     let mut doc = Document::new(name, graph.skeleton);
     doc.meshes = meshes;
+    ossa_extras::apply_scene(root, &mut doc, warnings);
+    // The clip's animation stays among the imported ones too (other tools see it so; export
+    // writes the clip in its place, see `Animations::all_of`).
+    if let Some(clip) = ossa_extras::described_clip(root, &doc, warnings) {
+        doc.clip = Some(clip);
+        ossa_model::animation::show_time(&mut doc);
+    }
     doc.animations = animations;
     Ok(doc)
 }

@@ -26,11 +26,21 @@ pub(super) struct Animated {
     pub rotation: bool,
 }
 
+/// Which properties of each node are animated: by any animation (for the plain joint rule), and
+/// by animations other than an ossa clip (what an ossa joint description must be able to take).
+pub(super) struct AnimatedNodes {
+    /// Over every animation.
+    pub all: Vec<Animated>,
+    /// Over the animations without an ossa clip in their extras.
+    pub plain: Vec<Animated>,
+}
+
 /// The skeleton and where each node went.
 pub(super) struct SceneGraph {
     /// The skeleton, one bone per node of the default scene.
     pub skeleton: Skeleton,
-    /// Bone index of each node (`None` for nodes outside the default scene).
+    /// Bone index of each node (`None` for nodes outside the default scene; a mesh node ossa
+    /// added has its owner's bone).
     pub bone_of_node: Vec<Option<usize>>,
 }
 
@@ -199,7 +209,7 @@ fn unique_name(index: usize, node: &gltf::json::Node, used: &mut HashSet<String>
 /// animated; `skin_joints` holds every node that is a joint of some skin.
 pub(super) fn build(
     root: &Root,
-    animated: &[Animated],
+    animated: &AnimatedNodes,
     skin_joints: &HashSet<usize>,
     warnings: &mut Vec<String>,
 ) -> Result<SceneGraph, ImportError> {
@@ -211,8 +221,9 @@ pub(super) fn build(
     if roots.is_empty() {
         return Err(ImportError::broken("the default scene has no nodes"));
     }
-    let (order, bone_of_node) = depth_first(root, &roots)?;
-    let outside = root.nodes.len() - order.len();
+    let owners = super::ossa_extras::mesh_owners(root, &parent, warnings);
+    let (order, mut bone_of_node, attached) = depth_first(root, &roots, &owners)?;
+    let outside = root.nodes.len() - order.len() - attached.len();
     if outside > 0 {
         warnings.push(format!(
             "{outside} node(s) outside the default scene are not imported"
@@ -224,10 +235,11 @@ pub(super) fn build(
     }
     let mut used = HashSet::with_capacity(order.len());
     let mut bones: Vec<Bone> = Vec::with_capacity(order.len());
+    let mut described: Vec<Option<Bone>> = Vec::with_capacity(order.len());
     for (b, &i) in order.iter().enumerate() {
         let node = &root.nodes[i];
         let parent_bone = parent[i].and_then(|p| bone_of_node[p]);
-        let is_animated = animated.get(i).copied().unwrap_or_default();
+        let is_animated = animated.all.get(i).copied().unwrap_or_default();
         let joint = joint_of(&trs[b], parent_bone, is_animated, skin_joints.contains(&i));
         let rest = rest_of(&joint, &trs[b]);
         let first_child = node
@@ -237,7 +249,7 @@ pub(super) fn build(
             .next()
             .and_then(|c| bone_of_node[c.value()]);
         let tail = tail_of(&trs, b, first_child, parent_bone.map(|p| &bones[p]));
-        bones.push(Bone {
+        let plain = Bone {
             name: unique_name(i, node, &mut used),
             parent: parent_bone,
             offset: trs[b].translation,
@@ -246,7 +258,19 @@ pub(super) fn build(
             joint,
             rest,
             tail,
-        });
+        };
+        let plain_animated = animated.plain.get(i).copied().unwrap_or_default();
+        described.push(super::ossa_extras::described_bone(
+            i,
+            node,
+            &plain,
+            plain_animated,
+            warnings,
+        ));
+        bones.push(plain);
+    }
+    for &i in &attached {
+        bone_of_node[i] = owners[i].and_then(|j| bone_of_node[j]);
     }
     // End effectors: the leaves of the skins (hands, feet, head of a character).
     let effectors: Vec<String> = order
@@ -257,28 +281,62 @@ pub(super) fn build(
         })
         .map(|(b, _)| bones[b].name.clone())
         .collect();
-    let skeleton = Skeleton::with_effectors(bones, &effectors)
-        .map_err(|e| ImportError::broken(format!("skeleton: {e}")))?;
+    let skeleton = with_descriptions(bones, described, &effectors, warnings)?;
     Ok(SceneGraph {
         skeleton,
         bone_of_node,
     })
 }
 
-/// The nodes reachable from `roots`, depth first (children in file order), and each node's
-/// place in that order (its bone).
+/// The skeleton of `plain` bones with each bone's ossa description (where there is one) in its
+/// place; when the described bones do not make a valid skeleton, a warning and the plain one.
+fn with_descriptions(
+    plain: Vec<Bone>,
+    described: Vec<Option<Bone>>,
+    effectors: &[String],
+    warnings: &mut Vec<String>,
+) -> Result<Skeleton, ImportError> {
+    if described.iter().any(Option::is_some) {
+        let bones: Vec<Bone> = plain
+            .iter()
+            .zip(described)
+            .map(|(p, d)| d.unwrap_or_else(|| p.clone()))
+            .collect();
+        match Skeleton::with_effectors(bones, effectors) {
+            Ok(s) => return Ok(s),
+            Err(e) => warnings.push(format!(
+                "ossa extras: {e}; the skeleton is read as plain glTF"
+            )),
+        }
+    }
+    Skeleton::with_effectors(plain, effectors)
+        .map_err(|e| ImportError::broken(format!("skeleton: {e}")))
+}
+
+/// The nodes reachable from `roots`, depth first (children in file order), each node's place in
+/// that order (its bone), and the reached nodes `owners` attaches to another node's bone (mesh
+/// nodes ossa added), which are left out of the order.
+type DepthFirst = (Vec<usize>, Vec<Option<usize>>, Vec<usize>);
+
+/// See [`DepthFirst`].
 fn depth_first(
     root: &Root,
     roots: &[usize],
-) -> Result<(Vec<usize>, Vec<Option<usize>>), ImportError> {
+    owners: &[Option<usize>],
+) -> Result<DepthFirst, ImportError> {
     let mut order = Vec::with_capacity(root.nodes.len());
     let mut bone_of_node = vec![None; root.nodes.len()];
+    let mut attached = Vec::new();
     let mut stack: Vec<usize> = roots.iter().rev().copied().collect();
     while let Some(i) = stack.pop() {
         if bone_of_node[i].is_some() {
             return Err(ImportError::broken(format!(
                 "node {i}: reached twice (the node hierarchy has a cycle)"
             )));
+        }
+        if owners.get(i).is_some_and(Option::is_some) {
+            attached.push(i);
+            continue;
         }
         bone_of_node[i] = Some(order.len());
         order.push(i);
@@ -291,7 +349,7 @@ fn depth_first(
                 .map(|c| c.value()),
         );
     }
-    Ok((order, bone_of_node))
+    Ok((order, bone_of_node, attached))
 }
 
 /// The joint of a node by the rule in the module docs.

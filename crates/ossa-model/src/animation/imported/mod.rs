@@ -243,8 +243,9 @@ impl ImportedAnimation {
 
     /// Writes the coordinates the channels animate at `time` into `q` (layout of `skeleton`):
     /// rotations into ball and free joints (in whatever chart the joint uses, nearest to the
-    /// current values), translations into free joints. Channels whose bone cannot take the
-    /// property (a scale channel, or a joint without the coordinates) are skipped.
+    /// current values) and hinges (the twist about the axis), translations into free joints and
+    /// sliders (the travel along the axis). Channels whose bone cannot take the property (a scale
+    /// channel, or a joint without the coordinates) are skipped.
     pub fn sample_into(&self, skeleton: &Skeleton, time: f64, q: &mut [f64]) {
         let layout = skeleton.layout();
         for channel in &self.channels {
@@ -265,6 +266,12 @@ impl ImportedAnimation {
                 ),
                 (ChannelTarget::Translation, Joint::Free { .. }) => {
                     coords[..3].copy_from_slice(&value.truncate().to_array())
+                }
+                (ChannelTarget::Rotation, Joint::Hinge { axis, .. }) => {
+                    coords[0] = hinge_angle(bone.pre_rotation.as_dquat(), *axis, value, coords[0])
+                }
+                (ChannelTarget::Translation, Joint::Slider { axis, .. }) => {
+                    coords[0] = slider_travel(bone.offset, *axis, value)
                 }
                 _ => {}
             }
@@ -293,6 +300,22 @@ impl ImportedAnimation {
         self.sample_into(skeleton, time, &mut q);
         q
     }
+}
+
+/// The hinge angle about `axis` (joint frame) of the rotation `value` (x, y, z, w; the bone's
+/// full rotation `R_pre · R(θ, a)`): the twist of `R_pre⁻¹ · value` about the axis, the one
+/// nearest `near` (so a curve keyed from it stays continuous).
+pub(crate) fn hinge_angle(pre_rotation: DQuat, axis: [f64; 3], value: DVec4, near: f64) -> f64 {
+    let q = pre_rotation.inverse() * quat(value);
+    let a = glam::DVec3::from(axis).normalize_or_zero();
+    let angle = 2.0 * q.xyz().dot(a).atan2(q.w);
+    let turn = std::f64::consts::TAU;
+    angle + ((near - angle) / turn).round() * turn
+}
+
+/// The slider travel along `axis` of the node translation `value` (x, y, z) from `offset`.
+pub(crate) fn slider_travel(offset: glam::Vec3, axis: [f64; 3], value: DVec4) -> f64 {
+    (value.truncate() - offset.as_dvec3()).dot(glam::DVec3::from(axis).normalize_or_zero())
 }
 
 /// Writes the rotation `value` (x, y, z, w; the bone's full rotation `R_pre · R(joint)`) as

@@ -56,10 +56,41 @@ pub fn clip_from_imported(skeleton: &Skeleton, animation: &ImportedAnimation) ->
                     ),
                 }
             }
+            (ChannelTarget::Rotation, Joint::Hinge { .. })
+            | (ChannelTarget::Translation, Joint::Slider { .. }) => {
+                key_one_coordinate(&mut clip, skeleton, channel)
+            }
             _ => {}
         }
     }
     clip
+}
+
+/// Keys a hinge's angle (from a rotation channel) or a slider's travel (from a translation
+/// channel) at the channel's key times, with the matching interpolation (CUBICSPLINE ↦ Bézier
+/// with automatic handles, an approximation).
+fn key_one_coordinate(clip: &mut Clip, skeleton: &Skeleton, channel: &AnimationChannel) {
+    let bone = &skeleton.bones()[channel.bone];
+    let dof = skeleton.layout().bone_dofs(channel.bone).start;
+    let interpolation = curve_interpolation(channel.interpolation);
+    let mut value = bone.rest.first().copied().unwrap_or(0.0);
+    let mut keys = Vec::with_capacity(channel.times().len());
+    for &t in channel.times() {
+        let v = channel.sample(f64::from(t));
+        value = match (&bone.joint, channel.target) {
+            (Joint::Hinge { axis, .. }, ChannelTarget::Rotation) => {
+                super::hinge_angle(bone.pre_rotation.as_dquat(), *axis, v, value)
+            }
+            (Joint::Slider { axis, .. }, ChannelTarget::Translation) => {
+                super::slider_travel(bone.offset, *axis, v)
+            }
+            _ => return,
+        };
+        keys.push(Key::new(f64::from(t), value).with_interpolation(interpolation));
+    }
+    if let (Some(curve), Ok(c)) = (clip.curve_mut(dof), Curve::from_keys(keys)) {
+        *curve = c;
+    }
 }
 
 /// 1 / the shortest key interval, rounded to a whole number of frames per second (30 when

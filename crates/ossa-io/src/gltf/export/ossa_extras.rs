@@ -1,0 +1,57 @@
+//! ossa's own description of the rig, written where glTF has no word for it, as `extras.ossa`
+//! objects other tools ignore: per bone node the joint (kind, axis, limits, chart, rest, joint
+//! frame, tail); on the scene the document name, end effectors, pins and pose; on the clip's
+//! animation the clip itself (keys, interpolation, handles). Mesh nodes say which bone they
+//! belong to (see `meshes`). The importer reads these back, so ossa → glTF → ossa is exact.
+
+use serde_json::{Value, json};
+
+use ossa_model::animation::{Clip, ClipFile};
+use ossa_model::document::Document;
+
+/// The key of ossa's object inside `extras`.
+pub(super) const KEY: &str = "ossa";
+
+/// `{"ossa": value}`, the `extras` of an object.
+pub(super) fn extras(value: Value) -> Value {
+    json!({ KEY: value })
+}
+
+/// Adds each bone's description to its node (`nodes[b]` is bone `b`'s node).
+pub(super) fn describe_bones(doc: &Document, nodes: &mut [Value]) {
+    for (bone, node) in doc.skeleton.bones().iter().zip(nodes.iter_mut()) {
+        let Ok(mut value) = serde_json::to_value(bone) else {
+            continue;
+        };
+        if let Some(object) = value.as_object_mut() {
+            // The node's own name and place in the tree say these.
+            object.remove("name");
+            object.remove("parent");
+        }
+        node["extras"] = extras(json!({ "bone": value }));
+    }
+}
+
+/// The scene's description: document name, end effectors, pins and the current pose.
+pub(super) fn describe_scene(doc: &Document) -> Value {
+    let s = &doc.skeleton;
+    let names = |list: &[usize]| -> Vec<String> {
+        list.iter()
+            .filter_map(|&b| s.bones().get(b).map(|b| b.name.clone()))
+            .collect()
+    };
+    let mut value = json!({
+        "name": doc.name,
+        "effectors": names(s.effectors()),
+        "pins": names(&doc.pins),
+    });
+    if doc.pose != s.rest_pose() {
+        value["pose"] = crate::pose::to_json(s.layout(), &doc.pose);
+    }
+    extras(value)
+}
+
+/// The clip's description, for the extras of the animation it was written as.
+pub(super) fn describe_clip(doc: &Document, clip: &Clip) -> Value {
+    extras(json!({ "clip": ClipFile::from_clip(clip, &doc.skeleton) }))
+}
