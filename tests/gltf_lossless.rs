@@ -148,7 +148,12 @@ fn builtin_rigs_round_trip_through_gltf_exactly() {
                 &std::fs::read(&out).unwrap(),
                 &format!("rig_{}_check.{ext}", rig.name()),
             );
-            let back = inspect(&out);
+            let mut back = inspect(&out);
+            // The glTF node index is the one thing only the glTF file has.
+            for bone in back["bones"].as_array_mut().unwrap() {
+                assert!(bone["node"].is_u64(), "{bone}");
+                bone.as_object_mut().unwrap().remove("node");
+            }
             assert_eq!(back, original, "{spec} → .{ext} → ossa");
         }
     }
@@ -386,5 +391,73 @@ fn malformed_or_inconsistent_ossa_extras_warn_and_read_as_plain_gltf() {
         json["scenes"][0]["extras"] = garbage.clone();
         let doc = import_json(&json);
         assert!(doc.skeleton.len() >= clean.skeleton.len());
+    }
+}
+
+#[test]
+fn skin_joints_keep_their_names_when_other_nodes_share_them() {
+    // SimpleSkin with Warrior's clash: the skinned mesh's node is called like a joint ("collar",
+    // and it comes first depth-first), another node like the second joint ("hood").
+    let text = std::fs::read_to_string(shared("gltf/SimpleSkin.gltf")).unwrap();
+    let mut json: Value = serde_json::from_str(&text).unwrap();
+    json["nodes"][0]["name"] = Value::from("collar");
+    json["nodes"][1]["name"] = Value::from("collar");
+    json["nodes"][2]["name"] = Value::from("hood");
+    json["nodes"]
+        .as_array_mut()
+        .unwrap()
+        .push(serde_json::json!({"name": "hood"}));
+    json["nodes"][0]["children"] = serde_json::json!([1, 3]);
+    let path = out_dir().join("clash.gltf");
+    std::fs::write(&path, json.to_string()).unwrap();
+    let file = path.display().to_string();
+    let report = inspect(&file);
+    let named: Vec<(String, u64)> = report["bones"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|b| {
+            (
+                b["name"].as_str().unwrap().to_string(),
+                b["node"].as_u64().unwrap(),
+            )
+        })
+        .collect();
+    let node_of = |name: &str| named.iter().find(|(n, _)| n == name).map(|(_, i)| *i);
+    assert_eq!(node_of("collar"), Some(1), "{named:?}");
+    assert_eq!(node_of("hood"), Some(2), "{named:?}");
+    assert_eq!(node_of("collar_0"), Some(0), "{named:?}");
+    assert_eq!(node_of("hood_3"), Some(3), "{named:?}");
+    // fk lists the skin joints under their node names, with their node index and the node's
+    // global transform (an independent computation from the JSON).
+    let (code, stdout, stderr) = ossa(&["fk", &file, "--anim", "0", "--time", "0.7", "--json"]);
+    assert_eq!(code, 0, "{stderr}");
+    let fk: Value = serde_json::from_str(&stdout).unwrap();
+    let doc = ossa::io::load_document(&file).unwrap();
+    let q = doc.animations[0].sample(&doc.skeleton, 0.7);
+    let world = ossa::model::fk::world_transforms(&doc.skeleton, &q);
+    for (name, node) in [("collar", 1), ("hood", 2)] {
+        let bone = fk["bones"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|b| b["name"] == name)
+            .unwrap_or_else(|| panic!("{name} missing from fk"));
+        assert_eq!(bone["node"], Value::from(node));
+        let b = doc.skeleton.bone_index(name).unwrap();
+        let expected = glam::Mat4::from(world[b]).to_cols_array();
+        for (x, y) in bone["world"].as_array().unwrap().iter().zip(expected) {
+            assert!((x.as_f64().unwrap() - f64::from(y)).abs() < 1e-6);
+        }
+    }
+    // At rest, the joints' world transforms are the glTF node globals.
+    let globals = gltf_common::global_matrices(&json);
+    let rest = ossa::model::fk::world_transforms(&doc.skeleton, &doc.skeleton.rest_pose());
+    for (name, node) in [("collar", 1), ("hood", 2), ("collar_0", 0)] {
+        let m = glam::Mat4::from(rest[doc.skeleton.bone_index(name).unwrap()]).to_cols_array();
+        let g = globals[node].as_ref().unwrap();
+        for k in 0..16 {
+            assert!((f64::from(m[k]) - g[k]).abs() < 1e-6, "{name}");
+        }
     }
 }

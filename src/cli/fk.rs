@@ -21,12 +21,20 @@ pub fn run(args: &[String], _input: &mut dyn BufRead, out: &mut dyn Write) -> Re
     let q = super::posed(&doc, &a)?;
     let world_from_bone = fk::world_transforms(&doc.skeleton, &q);
     if a.has("--json") {
+        let nodes = super::inspect::source_nodes(&doc);
         let bones: Vec<_> = doc
             .skeleton
             .bones()
             .iter()
             .zip(&world_from_bone)
-            .map(|(b, m)| json!({"name": b.name, "world": glam::Mat4::from(*m).to_cols_array()}))
+            .enumerate()
+            .map(|(i, (b, m))| {
+                let mut v = json!({"name": b.name, "world": glam::Mat4::from(*m).to_cols_array()});
+                if let Some(n) = nodes.map(|n| n[i]) {
+                    v["node"] = json!(n);
+                }
+                v
+            })
             .collect();
         writeln!(out, "{}", json!({ "bones": bones }))?;
     } else {

@@ -27,10 +27,18 @@ pub fn run(args: &[String], _input: &mut dyn BufRead, out: &mut dyn Write) -> Re
 /// The inspect report of `doc` as the JSON document the contract describes.
 pub fn report(doc: &Document) -> Value {
     let s = &doc.skeleton;
+    let nodes = source_nodes(doc);
     let bones: Vec<Value> = s
         .bones()
         .iter()
-        .map(|b| json!({"name": b.name, "parent": b.parent, "joint": b.joint.kind_name()}))
+        .enumerate()
+        .map(|(i, b)| {
+            let mut v = json!({"name": b.name, "parent": b.parent, "joint": b.joint.kind_name()});
+            if let Some(n) = nodes.map(|n| n[i]) {
+                v["node"] = json!(n);
+            }
+            v
+        })
         .collect();
     let dofs: Vec<Value> = s
         .layout()
@@ -62,6 +70,13 @@ pub fn report(doc: &Document) -> Value {
         .collect();
     json!({"name": doc.name, "bones": bones, "dofs": dofs, "effectors": effectors, "meshes": meshes, "animations": animations,
            "warnings": doc.warnings})
+}
+
+/// The glTF node index of each bone, when the document was read from glTF and still has one
+/// bone per node read (the `node` key of `inspect` and `fk` JSON).
+pub fn source_nodes(doc: &Document) -> Option<&[usize]> {
+    (doc.source_nodes.len() == doc.skeleton.len() && !doc.source_nodes.is_empty())
+        .then_some(doc.source_nodes.as_slice())
 }
 
 fn write_table(report: &Value, out: &mut dyn Write) -> std::io::Result<()> {

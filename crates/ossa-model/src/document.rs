@@ -30,6 +30,9 @@ pub struct Document {
     /// The imported animation (index into `animations`) the timeline plays as it is, instead of
     /// `clip`; `None` shows the clip. Not saved; choosing one does not modify the document.
     pub shown_animation: Option<usize>,
+    /// The glTF node index of each bone, for documents read from glTF (empty otherwise, and
+    /// meaningless once bones are added or removed).
+    pub source_nodes: Vec<usize>,
 }
 
 impl Document {
@@ -48,6 +51,7 @@ impl Document {
             clip: None,
             time: 0.0,
             shown_animation: None,
+            source_nodes: Vec::new(),
         }
     }
 }

@@ -102,6 +102,7 @@ fn import_root(
     let meshes = meshes::import(root, &reader, &graph, warnings)?;
     let animations = animations::import(root, &reader, &graph, warnings)?;
     let mut doc = Document::new(name, graph.skeleton);
+    doc.source_nodes = graph.node_of_bone;
     doc.meshes = meshes;
     ossa_extras::apply_scene(root, &mut doc, warnings);
     // The clip's animation stays among the imported ones too (other tools see it so; export

@@ -42,6 +42,8 @@ pub(super) struct SceneGraph {
     /// Bone index of each node (`None` for nodes outside the default scene; a mesh node ossa
     /// added has its owner's bone).
     pub bone_of_node: Vec<Option<usize>>,
+    /// The node of each bone.
+    pub node_of_bone: Vec<usize>,
 }
 
 /// A node's local transform as translation, rotation, scale.
@@ -205,6 +207,22 @@ fn unique_name(index: usize, node: &gltf::json::Node, used: &mut HashSet<String>
     name
 }
 
+/// The bone name of each node in `order`: skin joints first keep their node names (the `fk`
+/// contract lists them so), then the other nodes (meshes, cameras, groups) take theirs where
+/// still free and a `_INDEX` suffix where not.
+fn bone_names(root: &Root, order: &[usize], skin_joints: &HashSet<usize>) -> Vec<String> {
+    let mut used = HashSet::with_capacity(order.len());
+    let mut names = vec![String::new(); order.len()];
+    for joints_first in [true, false] {
+        for (b, &i) in order.iter().enumerate() {
+            if skin_joints.contains(&i) == joints_first {
+                names[b] = unique_name(i, &root.nodes[i], &mut used);
+            }
+        }
+    }
+    names
+}
+
 /// Builds the skeleton of the default scene. `animated[node]` says which properties are
 /// animated; `skin_joints` holds every node that is a joint of some skin.
 pub(super) fn build(
@@ -233,7 +251,7 @@ pub(super) fn build(
     for &i in &order {
         trs.push(node_trs(i, &root.nodes[i], warnings)?);
     }
-    let mut used = HashSet::with_capacity(order.len());
+    let names = bone_names(root, &order, skin_joints);
     let mut bones: Vec<Bone> = Vec::with_capacity(order.len());
     let mut described: Vec<Option<Bone>> = Vec::with_capacity(order.len());
     for (b, &i) in order.iter().enumerate() {
@@ -250,7 +268,7 @@ pub(super) fn build(
             .and_then(|c| bone_of_node[c.value()]);
         let tail = tail_of(&trs, b, first_child, parent_bone.map(|p| &bones[p]));
         let plain = Bone {
-            name: unique_name(i, node, &mut used),
+            name: names[b].clone(),
             parent: parent_bone,
             offset: trs[b].translation,
             pre_rotation: Quat::IDENTITY,
@@ -285,6 +303,7 @@ pub(super) fn build(
     Ok(SceneGraph {
         skeleton,
         bone_of_node,
+        node_of_bone: order,
     })
 }
 
