@@ -461,3 +461,206 @@ fn skin_joints_keep_their_names_when_other_nodes_share_them() {
         }
     }
 }
+
+/// SimpleSkin with a second animation that scales both joints (keys at 0, 1, 2 s, LINEAR), its
+/// buffer as a data URI of its own.
+fn scaled_simple_skin() -> Value {
+    let text = std::fs::read_to_string(shared("gltf/SimpleSkin.gltf")).unwrap();
+    let mut json: Value = serde_json::from_str(&text).unwrap();
+    let times = [0.0f32, 1.0, 2.0];
+    let root_scale = [1.0f32, 1.0, 1.0, 1.2, 0.8, 1.1, 1.0, 1.0, 1.0];
+    let tip_scale = [1.0f32, 1.0, 1.0, 2.0, 0.5, 1.5, 0.7, 1.3, 1.0];
+    let mut bytes: Vec<u8> = Vec::new();
+    for x in times.iter().chain(&root_scale).chain(&tip_scale) {
+        bytes.extend(x.to_le_bytes());
+    }
+    let buffer = json["buffers"].as_array().unwrap().len();
+    json["buffers"]
+        .as_array_mut()
+        .unwrap()
+        .push(serde_json::json!({
+            "byteLength": bytes.len(),
+            "uri": format!("data:application/gltf-buffer;base64,{}", gltf_common::base64(&bytes))
+        }));
+    let view = json["bufferViews"].as_array().unwrap().len();
+    json["bufferViews"]
+        .as_array_mut()
+        .unwrap()
+        .push(serde_json::json!({"buffer": buffer, "byteOffset": 0, "byteLength": bytes.len()}));
+    let first = json["accessors"].as_array().unwrap().len();
+    let accessors = json["accessors"].as_array_mut().unwrap();
+    accessors.push(serde_json::json!({"bufferView": view, "byteOffset": 0, "componentType": 5126, "count": 3, "type": "SCALAR", "min": [0.0], "max": [2.0]}));
+    accessors.push(serde_json::json!({"bufferView": view, "byteOffset": 12, "componentType": 5126, "count": 3, "type": "VEC3"}));
+    accessors.push(serde_json::json!({"bufferView": view, "byteOffset": 48, "componentType": 5126, "count": 3, "type": "VEC3"}));
+    json["animations"].as_array_mut().unwrap().push(serde_json::json!({
+        "name": "Breathe",
+        "samplers": [{"input": first, "output": first + 1}, {"input": first, "output": first + 2}],
+        "channels": [{"sampler": 0, "target": {"node": 1, "path": "scale"}},
+                     {"sampler": 1, "target": {"node": 2, "path": "scale"}}]
+    }));
+    json
+}
+
+/// Accessor `a` of `json` (embedded data URIs) as f64 rows of `width` numbers.
+fn rows(json: &Value, a: usize, width: usize) -> Vec<Vec<f64>> {
+    let acc = &json["accessors"][a];
+    let view = &json["bufferViews"][acc["bufferView"].as_u64().unwrap() as usize];
+    let buffer = &json["buffers"][view["buffer"].as_u64().unwrap() as usize];
+    let bytes =
+        gltf_common::base64_decode(buffer["uri"].as_str().unwrap().split_once(',').unwrap().1);
+    let size = if acc["componentType"] == 5126 { 4 } else { 2 };
+    let stride = view["byteStride"]
+        .as_u64()
+        .map_or(width * size, |s| s as usize);
+    let start = (view["byteOffset"].as_u64().unwrap_or(0) + acc["byteOffset"].as_u64().unwrap_or(0))
+        as usize;
+    (0..acc["count"].as_u64().unwrap() as usize)
+        .map(|i| {
+            (0..width)
+                .map(|k| {
+                    let at = start + i * stride + k * size;
+                    if size == 4 {
+                        f64::from(f32::from_le_bytes(bytes[at..at + 4].try_into().unwrap()))
+                    } else {
+                        f64::from(u16::from_le_bytes(bytes[at..at + 2].try_into().unwrap()))
+                    }
+                })
+                .collect()
+        })
+        .collect()
+}
+
+/// The skinned vertices of SimpleSkin-like `json` with node scales `scales` (node, xyz), by the
+/// glTF spec: global = Π T·R·S, joint matrix = global(joint) · inverseBind, v' = Σ wᵢ Jᵢ v.
+fn reference_vertices(json: &Value, scales: &[(usize, [f64; 3])]) -> Vec<[f64; 3]> {
+    let mut posed = json.clone();
+    for (node, s) in scales {
+        posed["nodes"][*node]["scale"] = serde_json::json!(s);
+    }
+    let globals = gltf_common::global_matrices(&posed);
+    let prim = &json["meshes"][0]["primitives"][0]["attributes"];
+    let at = |k: &str| prim[k].as_u64().unwrap() as usize;
+    let positions = rows(json, at("POSITION"), 3);
+    let joints = rows(json, at("JOINTS_0"), 4);
+    let weights = rows(json, at("WEIGHTS_0"), 4);
+    let skin = &json["skins"][0];
+    let ibms = rows(
+        json,
+        skin["inverseBindMatrices"].as_u64().unwrap() as usize,
+        16,
+    );
+    let joint_nodes: Vec<usize> = skin["joints"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|j| j.as_u64().unwrap() as usize)
+        .collect();
+    let mul = |a: &[f64], b: &[f64]| -> Vec<f64> {
+        (0..16)
+            .map(|k| (0..4).map(|i| a[i * 4 + k % 4] * b[(k / 4) * 4 + i]).sum())
+            .collect()
+    };
+    let palette: Vec<Vec<f64>> = joint_nodes
+        .iter()
+        .zip(&ibms)
+        .map(|(&n, ibm)| mul(globals[n].as_ref().unwrap(), ibm))
+        .collect();
+    positions
+        .iter()
+        .enumerate()
+        .map(|(v, p)| {
+            let mut out = [0.0; 3];
+            for slot in 0..4 {
+                let (j, w) = (joints[v][slot] as usize, weights[v][slot]);
+                let m = &palette[j];
+                for r in 0..3 {
+                    out[r] += w * (m[r] * p[0] + m[4 + r] * p[1] + m[8 + r] * p[2] + m[12 + r]);
+                }
+            }
+            out
+        })
+        .collect()
+}
+
+/// `ossa skin FILE --anim A --time T --json` positions of the first primitive.
+fn skinned(file: &str, anim: &str, time: f64, method: &str) -> Vec<[f64; 3]> {
+    let t = time.to_string();
+    let (code, stdout, stderr) = ossa(&[
+        "skin", file, "--anim", anim, "--time", &t, "--method", method, "--json",
+    ]);
+    assert_eq!(code, 0, "{stderr}");
+    let v: Value = serde_json::from_str(&stdout).unwrap();
+    v["meshes"][0]["positions"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|p| std::array::from_fn(|k| p[k].as_f64().unwrap()))
+        .collect()
+}
+
+#[test]
+fn animated_scale_drives_skinning_like_the_gltf_spec_and_survives_export() {
+    let json = scaled_simple_skin();
+    let path = out_dir().join("scaled_simple_skin.gltf");
+    std::fs::write(&path, json.to_string()).unwrap();
+    let file = path.display().to_string();
+    let lerp = |keys: &[[f64; 3]; 3], t: f64| -> [f64; 3] {
+        let (k, u) = if t >= 1.0 { (1, t - 1.0) } else { (0, t) };
+        std::array::from_fn(|i| keys[k][i] + (keys[k + 1][i] - keys[k][i]) * u)
+    };
+    let root = [[1.0, 1.0, 1.0], [1.2, 0.8, 1.1], [1.0, 1.0, 1.0]];
+    let tip = [[1.0, 1.0, 1.0], [2.0, 0.5, 1.5], [0.7, 1.3, 1.0]];
+    let exported = out_dir()
+        .join("scaled_simple_skin_out.glb")
+        .display()
+        .to_string();
+    let (code, _, stderr) = ossa(&["convert", &file, &exported]);
+    assert_eq!(code, 0, "{stderr}");
+    assert_valid(
+        &std::fs::read(&exported).unwrap(),
+        "scaled_simple_skin_out_check.glb",
+    );
+    assert_eq!(
+        inspect(&exported)["animations"],
+        inspect(&file)["animations"]
+    );
+    let mut largest = 0.0f64;
+    for t in [0.0, 0.25, 0.6, 1.0, 1.4, 2.0] {
+        let expected = reference_vertices(&json, &[(1, lerp(&root, t)), (2, lerp(&tip, t))]);
+        for source in [&file, &exported] {
+            let got = skinned(source, "Breathe", t, "lbs");
+            assert_eq!(got.len(), expected.len());
+            for (g, e) in got.iter().zip(&expected) {
+                for k in 0..3 {
+                    largest = largest.max((g[k] - e[k]).abs());
+                    assert!(
+                        (g[k] - e[k]).abs() < 1e-5,
+                        "{source} t = {t}: {g:?} vs {e:?}"
+                    );
+                }
+            }
+        }
+        // The scale really moves vertices (not a test that cannot fail).
+        if t == 1.0 {
+            let rest = reference_vertices(&json, &[]);
+            let moved = rest
+                .iter()
+                .zip(&expected)
+                .any(|(a, b)| (a[1] - b[1]).abs() > 0.1);
+            assert!(moved);
+        }
+    }
+    println!("animated scale: largest vertex error {largest:e}");
+    // DQS splits the scale off and blends it linearly: a vertex bound to one joint only is that
+    // joint's full matrix times the vertex, as in LBS.
+    let lbs = skinned(&file, "Breathe", 1.4, "lbs");
+    let dqs = skinned(&file, "Breathe", 1.4, "dqs");
+    let weights = rows(&json, 3, 4);
+    for (v, w) in weights.iter().enumerate() {
+        if w.iter().filter(|&&x| x > 0.0).count() == 1 {
+            for k in 0..3 {
+                assert!((lbs[v][k] - dqs[v][k]).abs() < 1e-5, "vertex {v}");
+            }
+        }
+    }
+}

@@ -17,8 +17,9 @@ pub fn run(args: &[String], _input: &mut dyn BufRead, out: &mut dyn Write) -> Re
                 .into(),
         ));
     };
-    let doc = super::load(file)?;
+    let mut doc = super::load(file)?;
     let q = super::posed(&doc, &a)?;
+    super::apply_animated_scale(&mut doc, &a)?;
     let world_from_bone = fk::world_transforms(&doc.skeleton, &q);
     if a.has("--json") {
         let nodes = super::inspect::source_nodes(&doc);

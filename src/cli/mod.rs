@@ -76,6 +76,28 @@ pub fn load(spec: &str) -> Result<crate::model::document::Document, CliError> {
     Ok(doc)
 }
 
+/// Sets the bone scales the imported animation `--anim` drives at `--time` into `doc`'s
+/// skeleton (scale is not a coordinate of q, so [`posed`] cannot carry it).
+pub fn apply_animated_scale(
+    doc: &mut crate::model::document::Document,
+    a: &args::Args,
+) -> Result<(), CliError> {
+    let Some(spec) = a.value("--anim") else {
+        return Ok(());
+    };
+    let Some(i) = crate::model::animation::imported::find_animation(&doc.animations, spec) else {
+        return Ok(());
+    };
+    let time = a.number("--time")?.unwrap_or(0.0);
+    if let Some(scales) = doc.animations[i].sample_scales(&doc.skeleton, time) {
+        doc.skeleton = doc
+            .skeleton
+            .with_scales(&scales)
+            .map_err(|e| CliError::Input(format!("--anim {spec} at {time} s: {e}")))?;
+    }
+    Ok(())
+}
+
 /// The pose q that `--pose` (and, where the file has animations, `--anim/--time/--frame`) select.
 pub fn posed(doc: &crate::model::document::Document, a: &args::Args) -> Result<Vec<f64>, CliError> {
     let mut q = doc.pose.clone();

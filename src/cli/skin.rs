@@ -32,8 +32,9 @@ pub fn run(args: &[String], _input: &mut dyn BufRead, out: &mut dyn Write) -> Re
             "--json and --obj exclude each other; {USAGE}"
         )));
     }
-    let doc = super::load(file)?;
+    let mut doc = super::load(file)?;
     let q = super::posed(&doc, &a)?;
+    super::apply_animated_scale(&mut doc, &a)?;
     let skinned = skin_all(&doc, &q, method)?;
     if let Some(path) = obj {
         let text = obj_text(doc.meshes.iter().zip(&skinned));

@@ -374,6 +374,22 @@ impl Skeleton {
         self.layout.dofs().iter().map(|d| d.rest).collect()
     }
 
+    /// The same skeleton with bone `b`'s scale set to `scales[b]` (an animated scale); the error
+    /// names a bone whose scale is not finite. `scales` shorter than the skeleton leaves the
+    /// remaining bones as they are.
+    pub fn with_scales(&self, scales: &[Vec3]) -> Result<Skeleton, SkeletonError> {
+        let mut bones = self.bones.clone();
+        for (bone, s) in bones.iter_mut().zip(scales) {
+            bone.scale = *s;
+        }
+        let effectors: Vec<String> = self
+            .effectors
+            .iter()
+            .map(|&e| self.bones[e].name.clone())
+            .collect();
+        Skeleton::with_effectors(bones, &effectors)
+    }
+
     /// Indices from `bone` up to its root, `bone` first.
     pub fn ancestors(&self, bone: usize) -> impl Iterator<Item = usize> + '_ {
         std::iter::successors(Some(bone), move |&b| self.bones[b].parent)

@@ -1,7 +1,8 @@
 //! glTF animations → [`ImportedAnimation`]s: one channel per (node, path), keyframe times from
 //! the sampler input, values from its output (rotations may be normalized integers). Morph-target
 //! weight channels and channels on nodes outside the scene are skipped with a warning; animated
-//! scale is kept in the data but cannot drive a joint, which the warnings say.
+//! scale is kept (it is not a joint coordinate: `ImportedAnimation::sample_scales` gives it to
+//! the skeleton), which the warnings say.
 
 use glam::Vec4;
 use gltf::json::Root;
@@ -212,7 +213,7 @@ fn warn_if_scale_moves(
         .any(|v| !v.truncate().abs_diff_eq(rest, 1e-5))
     {
         warnings.push(format!(
-            "{place}: animated scale of node {node} is not supported; the rest scale is kept"
+            "{place}: animated scale of node {node} drives `ossa fk`/`skin` and is written back on export; the editor shows the rest scale"
         ));
     }
 }

@@ -294,6 +294,24 @@ impl ImportedAnimation {
         out
     }
 
+    /// Each bone's scale at `time` (the rest scale where no channel drives it), or `None` when
+    /// the animation has no scale channel. Scale is not a generalized coordinate: it goes into
+    /// the skeleton ([`Skeleton::with_scales`]), so FK (`T·R·S` down the chain, glTF's local
+    /// matrix) and skinning (LBS with the full matrix, DQS with the scale split off) use it.
+    pub fn sample_scales(&self, skeleton: &Skeleton, time: f64) -> Option<Vec<glam::Vec3>> {
+        let mut scales: Option<Vec<glam::Vec3>> = None;
+        for c in self
+            .channels
+            .iter()
+            .filter(|c| c.target == ChannelTarget::Scale && c.bone < skeleton.len())
+        {
+            let list =
+                scales.get_or_insert_with(|| skeleton.bones().iter().map(|b| b.scale).collect());
+            list[c.bone] = c.sample(time).truncate().as_vec3();
+        }
+        scales
+    }
+
     /// The pose at `time`: the skeleton's rest pose with the animated coordinates set.
     pub fn sample(&self, skeleton: &Skeleton, time: f64) -> Vec<f64> {
         let mut q = skeleton.rest_pose();
