@@ -254,6 +254,9 @@ fn import_json(json: &Value) -> ossa::model::document::Document {
         .unwrap_or_else(|e| panic!("{e}"))
 }
 
+/// An edit of a glTF document's JSON.
+type Tamper = Box<dyn Fn(&mut Value)>;
+
 #[test]
 fn malformed_or_inconsistent_ossa_extras_warn_and_read_as_plain_gltf() {
     let clean = import_json(&humanoid_gltf());
@@ -265,7 +268,7 @@ fn malformed_or_inconsistent_ossa_extras_warn_and_read_as_plain_gltf() {
     let hinge = (0..clean.skeleton.len())
         .find(|&b| joint(&clean, b) == "hinge")
         .unwrap();
-    let cases: Vec<(&str, Box<dyn Fn(&mut Value)>, String)> = vec![
+    let cases: Vec<(&str, Tamper, String)> = vec![
         (
             "not an object",
             Box::new(move |j: &mut Value| j["nodes"][hinge]["extras"]["ossa"] = Value::from(5)),
