@@ -667,3 +667,39 @@ fn animated_scale_drives_skinning_like_the_gltf_spec_and_survives_export() {
         }
     }
 }
+
+#[test]
+fn convert_with_scale_keeps_every_animation_scaled() {
+    let fox = shared("gltf/Fox.glb");
+    let out = out_dir().join("fox_cm.glb").display().to_string();
+    let (code, stdout, stderr) = ossa(&["convert", &fox, &out, "--scale", "0.01"]);
+    assert_eq!(code, 0, "{stderr}");
+    assert!(stdout.contains("3 animations"), "{stdout}");
+    assert_valid(&std::fs::read(&out).unwrap(), "fox_cm_check.glb");
+    let fk = |file: &str| {
+        let (code, stdout, stderr) =
+            ossa(&["fk", file, "--anim", "Run", "--time", "0.4", "--json"]);
+        assert_eq!(code, 0, "{stderr}");
+        serde_json::from_str::<Value>(&stdout).unwrap()
+    };
+    let (a, b) = (fk(&fox), fk(&out));
+    for bone in a["bones"].as_array().unwrap() {
+        let other = b["bones"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|x| x["name"] == bone["name"])
+            .unwrap();
+        for k in 12..15 {
+            let (x, y) = (
+                bone["world"][k].as_f64().unwrap(),
+                other["world"][k].as_f64().unwrap(),
+            );
+            assert!(
+                (x * 0.01 - y).abs() < 1e-5 * (1.0 + x.abs()),
+                "{}: {x} vs {y}",
+                bone["name"]
+            );
+        }
+    }
+}
