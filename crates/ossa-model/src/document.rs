@@ -34,6 +34,10 @@ pub struct Document {
     pub ik_layer: super::ik::IkLayer,
     /// The pose library: named poses saved in the project.
     pub poses: Vec<super::animation::LibraryPose>,
+
+    /// The glTF node index of each bone, for documents read from glTF (empty otherwise, and
+    /// meaningless once bones are added or removed).
+    pub source_nodes: Vec<usize>,
 }
 
 impl Document {
@@ -54,6 +58,8 @@ impl Document {
             shown_animation: None,
             ik_layer: super::ik::IkLayer::default(),
             poses: Vec::new(),
+
+            source_nodes: Vec::new(),
         }
     }
 }

@@ -1,7 +1,8 @@
 //! glTF animations → [`ImportedAnimation`]s: one channel per (node, path), keyframe times from
 //! the sampler input, values from its output (rotations may be normalized integers). Morph-target
 //! weight channels and channels on nodes outside the scene are skipped with a warning; animated
-//! scale is kept in the data but cannot drive a joint, which the warnings say.
+//! scale is kept (it is not a joint coordinate: `ImportedAnimation::sample_scales` gives it to
+//! the skeleton), which the warnings say.
 
 use glam::Vec4;
 use gltf::json::Root;
@@ -16,11 +17,20 @@ use ossa_model::animation::imported::{
     AnimationChannel, ChannelTarget, ImportedAnimation, Interpolation,
 };
 
-/// Which properties of each node some channel drives (read before the skeleton is built, since
-/// the joint kind depends on it). Bad references are ignored here and reported by [`import`].
-pub(super) fn animated_nodes(root: &Root) -> Vec<Animated> {
+/// Which properties of each node some channel of the animations `counts` accepts drives (read
+/// before the skeleton is built, since the joint kind depends on it). Bad references are ignored
+/// here and reported by [`import`].
+pub(super) fn animated_nodes(
+    root: &Root,
+    counts: impl Fn(&gltf::json::Animation) -> bool,
+) -> Vec<Animated> {
     let mut out = vec![Animated::default(); root.nodes.len()];
-    for channel in root.animations.iter().flat_map(|a| &a.channels) {
+    for channel in root
+        .animations
+        .iter()
+        .filter(|a| counts(a))
+        .flat_map(|a| &a.channels)
+    {
         let Some(a) = out.get_mut(channel.target.node.value()) else {
             continue;
         };
@@ -203,7 +213,7 @@ fn warn_if_scale_moves(
         .any(|v| !v.truncate().abs_diff_eq(rest, 1e-5))
     {
         warnings.push(format!(
-            "{place}: animated scale of node {node} is not supported; the rest scale is kept"
+            "{place}: animated scale of node {node} drives `ossa fk`/`skin` and is written back on export; the editor shows the rest scale"
         ));
     }
 }
