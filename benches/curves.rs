@@ -34,18 +34,27 @@ fn bench_curves(c: &mut Criterion) {
             ..Default::default()
         }
     };
-    let run = |state: &mut CurveEditorState, input: egui::RawInput| {
+    // `revision` is the document's: the same revision reuses the samples (hovering, playing),
+    // a new one resamples every curve (a key dragged).
+    let run = |state: &mut CurveEditorState, input: egui::RawInput, revision: u64| {
         let out = ctx.run_ui(input, |ui| {
-            let _ = show_curves(ui, state, &doc, None);
+            let _ = show_curves(ui, state, &doc, None, revision);
         });
         ctx.tessellate(out.shapes, out.pixels_per_point)
     };
     for _ in 0..5 {
-        run(&mut state, input());
+        run(&mut state, input(), 0);
     }
     assert_eq!(state.lines.len(), curves_doc::CURVES);
-    c.bench_function("curve editor frame, 113 curves x 30 keys", |b| {
-        b.iter(|| black_box(run(&mut state, input())))
+    c.bench_function("curve editor frame, 113 curves x 30 keys, hovering", |b| {
+        b.iter(|| black_box(run(&mut state, input(), 0)))
+    });
+    let mut revision = 0;
+    c.bench_function("curve editor frame, 113 curves x 30 keys, editing", |b| {
+        b.iter(|| {
+            revision += 1;
+            black_box(run(&mut state, input(), revision))
+        })
     });
 }
 

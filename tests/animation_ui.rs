@@ -227,7 +227,7 @@ fn the_curve_editor_draws_20_curves_of_2000_keys_at_60_fps() {
         .build_ui_state(
             move |ui, (editor, times): &mut (CurveEditorState, Vec<std::time::Duration>)| {
                 let started = std::time::Instant::now();
-                let _ = show_curves(ui, editor, &doc, None);
+                let _ = show_curves(ui, editor, &doc, None, 0);
                 times.push(started.elapsed());
                 ui.ctx().request_repaint();
             },

@@ -75,20 +75,29 @@ fn median_max(times: &[std::time::Duration]) -> (f64, f64) {
     (ms[ms.len() / 2], ms[ms.len() - 1])
 }
 
-#[test]
-fn the_curve_editor_over_113_curves_of_30_keys_takes_at_most_8_ms_a_frame() {
+/// Frame times (median, max) and the panel's own median, ms, of the curve editor over the
+/// 113-curve document for 120 frames with the pointer moving over the plot; the document's
+/// revision at frame `i` is `revision_of(i)` (a new revision is an edit: every curve resampled).
+fn curve_editor_frames(revision_of: fn(u64) -> u64) -> (f64, f64, f64, CurveEditorState) {
     let doc = curves_doc::curves_document();
-    let mut h = Harness::builder()
-        .with_size(egui::vec2(1600.0, 340.0))
-        .build_ui_state(
-            move |ui, (editor, panel): &mut (CurveEditorState, Vec<std::time::Duration>)| {
-                let started = Instant::now();
-                let _ = show_curves(ui, editor, &doc, None);
-                panel.push(started.elapsed());
-                ui.ctx().request_repaint();
-            },
-            (CurveEditorState::default(), Vec::new()),
-        );
+    let mut h =
+        Harness::builder()
+            .with_size(egui::vec2(1600.0, 340.0))
+            .build_ui_state(
+                move |ui,
+                      (editor, panel, frame): &mut (
+                    CurveEditorState,
+                    Vec<std::time::Duration>,
+                    u64,
+                )| {
+                    let started = Instant::now();
+                    let _ = show_curves(ui, editor, &doc, None, revision_of(*frame));
+                    panel.push(started.elapsed());
+                    *frame += 1;
+                    ui.ctx().request_repaint();
+                },
+                (CurveEditorState::default(), Vec::new(), 0),
+            );
     h.run_steps(10);
     h.state_mut().1.clear();
     assert_eq!(h.state().0.lines.len(), curves_doc::CURVES);
@@ -102,14 +111,23 @@ fn the_curve_editor_over_113_curves_of_30_keys_takes_at_most_8_ms_a_frame() {
         let shapes = h.output().shapes.clone();
         let primitives = h.ctx.tessellate(shapes, 1.0);
         times.push(started.elapsed());
+        if i % 30 == 0 {}
         assert!(!primitives.is_empty());
     }
     let (median, max) = median_max(&times);
     let (panel, _) = median_max(&h.state().1);
+    (median, max, panel, h.state().0.clone())
+}
+
+#[test]
+fn the_curve_editor_over_113_curves_of_30_keys_takes_at_most_8_ms_a_frame() {
     let optimized = !cfg!(debug_assertions);
-    let editor = &h.state().0;
+    // Hovering and playing: the document does not change, the samples are reused.
+    let (median, max, panel, editor) = curve_editor_frames(|_| 0);
+    // Editing (a key dragged): a new revision every frame, every curve resampled.
+    let (edit_median, edit_max, edit_panel, _) = curve_editor_frames(|i| i);
     println!(
-        "curve editor, {} curves x {} keys ({}): frame median {median:.2} ms, max {max:.2} ms (panel alone {panel:.2} ms); {} samples, {} key markers",
+        "curve editor, {} curves x {} keys ({}): hover frame median {median:.2} ms, max {max:.2} ms (panel alone {panel:.2} ms); editing frame median {edit_median:.2} ms, max {edit_max:.2} ms (panel alone {edit_panel:.2} ms); {} samples, {} key markers",
         curves_doc::CURVES,
         curves_doc::KEYS,
         if optimized { "optimized" } else { "debug" },
@@ -118,5 +136,9 @@ fn the_curve_editor_over_113_curves_of_30_keys_takes_at_most_8_ms_a_frame() {
     );
     if optimized {
         assert!(median <= 8.0, "median frame {median:.2} ms > 8 ms");
+        assert!(
+            edit_median <= 8.0,
+            "median editing frame {edit_median:.2} ms > 8 ms"
+        );
     }
 }

@@ -41,7 +41,13 @@ impl Panel for AnimationPanels {
 
 impl Panel for CurveEditorState {
     fn ui(&mut self, ui: &mut Ui, view: &ViewContext, out: &mut Vec<Command>) {
-        let edits = crate::app::panels::curve_editor::show(ui, self, view.document, view.selection);
+        let edits = crate::app::panels::curve_editor::show(
+            ui,
+            self,
+            view.document,
+            view.selection,
+            view.revision,
+        );
         out.extend(edits.into_iter().map(Command::Edit));
     }
 }

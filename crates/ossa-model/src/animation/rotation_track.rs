@@ -197,30 +197,80 @@ impl RotationTrack {
 
     /// The rotation at `time` (unit; `None` when empty); exactly the key's rotation at a key time.
     pub fn sample(&self, time: f64) -> Option<DQuat> {
+        match self.locate(time)? {
+            Located::Key(q) => Some(q),
+            Located::Within(k, u) => Some(self.interpolate(k, u, self.squad_controls(k))),
+        }
+    }
+
+    /// The rotation at each of `times`, passed to `emit` with its time (skipped when empty).
+    /// The same values as [`RotationTrack::sample`]; for ascending times a segment's squad
+    /// controls are computed once rather than per sample (the curve editor samples thousands).
+    pub fn sample_each(&self, times: impl Iterator<Item = f64>, mut emit: impl FnMut(f64, DQuat)) {
+        let mut controls: Option<(usize, [DQuat; 2])> = None;
+        for t in times {
+            let q = match self.locate(t) {
+                None => return,
+                Some(Located::Key(q)) => q,
+                Some(Located::Within(k, u)) => {
+                    let c = match controls {
+                        Some((at, c)) if at == k => c,
+                        _ => {
+                            let c = self.squad_controls(k);
+                            controls = Some((k, c));
+                            c
+                        }
+                    };
+                    self.interpolate(k, u, c)
+                }
+            };
+            emit(t, q);
+        }
+    }
+
+    /// Where `time` falls: before the first or after the last key (that key's rotation), or in
+    /// the segment from key `k` at parameter `u` ∈ [0, 1]; `None` when empty.
+    fn locate(&self, time: f64) -> Option<Located> {
         let k = match span_of(&self.times, time) {
             Span::Empty => return None,
-            Span::First => return Some(self.keys[0].quat()),
-            Span::Last => return self.keys.last().map(RotationKey::quat),
+            Span::First => return Some(Located::Key(self.keys[0].quat())),
+            Span::Last => return self.keys.last().map(|k| Located::Key(k.quat())),
             Span::From(k) => k,
         };
-        let next = k + 1;
-        let (a, b) = (&self.keys[k], &self.keys[next]);
+        let (a, b) = (&self.keys[k], &self.keys[k + 1]);
+        Some(Located::Within(
+            k,
+            ((time - a.time) / (b.time - a.time)).clamp(0.0, 1.0),
+        ))
+    }
+
+    /// The squad inner controls of the segment from key `k` (identity when it is not squad).
+    fn squad_controls(&self, k: usize) -> [DQuat; 2] {
+        let a = &self.keys[k];
+        if a.interpolation != RotationInterpolation::Squad {
+            return [DQuat::IDENTITY; 2];
+        }
+        let b = self.keys[k + 1].quat();
+        let prev = if k > 0 {
+            self.keys[k - 1].quat()
+        } else {
+            a.quat()
+        };
+        let after = self.keys.get(k + 2).map_or(b, RotationKey::quat);
+        [
+            squad_control(prev, a.quat(), b),
+            squad_control(a.quat(), b, after),
+        ]
+    }
+
+    /// The rotation at parameter `u` of the segment from key `k`, with its squad `controls`.
+    fn interpolate(&self, k: usize, u: f64, controls: [DQuat; 2]) -> DQuat {
+        let (a, b) = (&self.keys[k], &self.keys[k + 1]);
         let dt = b.time - a.time;
-        let u = ((time - a.time) / dt).clamp(0.0, 1.0);
-        Some(match a.interpolation {
+        match a.interpolation {
             RotationInterpolation::Constant => a.quat(),
             RotationInterpolation::Linear => slerp(a.quat(), b.quat(), u, false),
-            RotationInterpolation::Squad => {
-                let prev = if k > 0 {
-                    self.keys[k - 1].quat()
-                } else {
-                    a.quat()
-                };
-                let after = self.keys.get(next + 1).map_or(b.quat(), RotationKey::quat);
-                let c0 = squad_control(prev, a.quat(), b.quat());
-                let c1 = squad_control(a.quat(), b.quat(), after);
-                squad(a.quat(), c0, c1, b.quat(), u)
-            }
+            RotationInterpolation::Squad => squad(a.quat(), controls[0], controls[1], b.quat(), u),
             RotationInterpolation::CubicSpline => {
                 let (u2, u3) = (u * u, u * u * u);
                 let (p0, p1) = (
@@ -242,7 +292,7 @@ impl RotationTrack {
                     a.quat()
                 }
             }
-        })
+        }
     }
 
     /// Inserts a key at `time` holding `rotation`, in the hemisphere of the track's rotation at
@@ -339,6 +389,15 @@ impl RotationTrack {
     }
 }
 
+/// Where a time falls on a track (see [`RotationTrack::sample`]).
+#[derive(Copy, Clone, Debug)]
+enum Located {
+    /// Outside the keys, or on an end: that key's rotation.
+    Key(DQuat),
+    /// In the segment from key `.0` at parameter `.1`.
+    Within(usize, f64),
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -349,6 +408,35 @@ mod tests {
             .xyz()
             .length()
             .atan2((a.conjugate() * b).w.abs())
+    }
+
+    #[test]
+    fn sampling_many_times_gives_what_sampling_each_time_gives() {
+        let mut t = RotationTrack::default();
+        let kinds = [
+            RotationInterpolation::Squad,
+            RotationInterpolation::Linear,
+            RotationInterpolation::Squad,
+            RotationInterpolation::Constant,
+            RotationInterpolation::Squad,
+        ];
+        for (i, kind) in kinds.iter().enumerate() {
+            let axis = DVec3::new(1.0, i as f64, 0.5).normalize();
+            let k = t.insert(i as f64 * 0.5, DQuat::from_axis_angle(axis, 0.4 * i as f64));
+            t.set_interpolation(k, *kind);
+        }
+        // Before, across and after the keys, with key times hit exactly.
+        let times: Vec<f64> = (0..=60).map(|i| -0.25 + i as f64 * 0.05).collect();
+        let mut each = Vec::new();
+        t.sample_each(times.iter().copied(), |time, q| each.push((time, q)));
+        assert_eq!(each.len(), times.len());
+        for (time, q) in each {
+            let one = t.sample(time).unwrap_or_default();
+            assert!((q - one).length() < 1e-15, "at {time}: {q} vs {one}");
+        }
+        let mut none = 0;
+        RotationTrack::default().sample_each(times.into_iter(), |_, _| none += 1);
+        assert_eq!(none, 0, "an empty track emits nothing");
     }
 
     #[test]

@@ -2,7 +2,11 @@
 //! line's samples, key markers and selected keys' handles, and the selected keys' markers,
 //! filled from the pure [`sampling`](super::sampling).
 
+use std::cell::RefCell;
+
 use egui_plot::PlotPoint;
+
+use super::lines::LineMeshCache;
 
 use super::DrawnKey;
 use super::layout::{Framing, Normalization, Plotted, TimeRange, unit_factor};
@@ -24,6 +28,10 @@ pub struct PlotBuffers {
     pub handles: Vec<Vec<PlotPoint>>,
     /// The key and side of each handle point.
     pub handle_owners: Vec<Vec<(KeyRef, Side)>>,
+    /// Grows with every refill (the cached line mesh is remade then).
+    pub generation: u64,
+    /// The tessellated lines of an earlier frame.
+    pub line_mesh: RefCell<LineMeshCache>,
     /// Scratch: the keys of the line being filled.
     line_keys: Vec<LineKey>,
     /// Scratch: the Euler angles of one rotation track over the range (its three lines share
@@ -73,6 +81,7 @@ impl FillBuffers<'_> {
         buffers.handles.resize_with(n_lines, Vec::new);
         buffers.handle_owners.resize_with(n_lines, Vec::new);
         buffers.selected.clear();
+        buffers.generation += 1;
         drawn.clear();
         let mut filled = Filled::default();
         let mut keys = std::mem::take(&mut buffers.line_keys);

@@ -5,14 +5,16 @@
 
 use eframe::egui::{self, Color32, Ui};
 use egui_plot::{
-    GridInput, GridMark, Line, MarkerShape, Plot, PlotBounds, PlotPoint, PlotPoints, PlotUi,
-    Points, VLine,
+    GridInput, GridMark, MarkerShape, Plot, PlotBounds, PlotPoint, PlotPoints, PlotUi, Points,
+    VLine,
 };
 
 use super::DrawnKey;
 use super::buffers::PlotBuffers;
 use super::hit::{Hit, hit_test};
 use super::layout::{Plotted, ValueAxis, tick_steps};
+use super::lines::CurveLines;
+use super::markers::KeyMarkers;
 
 /// One frame of the plot (a job: fill the fields, then [`PlotFrame::show`]).
 #[derive(Debug)]
@@ -104,24 +106,17 @@ impl PlotFrame<'_> {
     }
 }
 
-/// Each line: its samples, unselected key markers and handles, in the line's colour.
+/// Every line's samples as one mesh, each line's handles, then every unselected key marker as
+/// one mesh.
 fn draw_lines<'a>(plot_ui: &mut PlotUi<'a>, lines: &[(Plotted, String)], buffers: &'a PlotBuffers) {
+    plot_ui.add(CurveLines::new(
+        &buffers.samples,
+        buffers.generation,
+        line_color,
+        1.5,
+        &buffers.line_mesh,
+    ));
     for (l, (_, name)) in lines.iter().enumerate() {
-        let color = line_color(l);
-        plot_ui.line(
-            Line::new(name.clone(), PlotPoints::Borrowed(&buffers.samples[l]))
-                .color(color)
-                .width(1.5),
-        );
-        if !buffers.keys[l].is_empty() {
-            plot_ui.points(
-                Points::new(name.clone(), PlotPoints::Borrowed(&buffers.keys[l]))
-                    .color(color)
-                    .radius(3.0)
-                    .shape(MarkerShape::Diamond)
-                    .filled(true),
-            );
-        }
         if !buffers.handles[l].is_empty() {
             plot_ui.points(
                 Points::new(name.clone(), PlotPoints::Borrowed(&buffers.handles[l]))
@@ -131,6 +126,7 @@ fn draw_lines<'a>(plot_ui: &mut PlotUi<'a>, lines: &[(Plotted, String)], buffers
             );
         }
     }
+    plot_ui.add(KeyMarkers::new(&buffers.keys, line_color, 3.0));
 }
 
 /// The selected keys' markers, white and larger, over the lines.

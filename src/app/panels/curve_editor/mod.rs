@@ -18,6 +18,8 @@ mod draw;
 mod hit;
 mod interact;
 mod layout;
+mod lines;
+mod markers;
 mod sampling;
 mod toolbar;
 
@@ -75,6 +77,28 @@ pub struct CurveEditorState {
     buffers: buffers::PlotBuffers,
     /// Framed for these lines, with keys spanning a range (re-frame when either changes).
     framed: Option<(Vec<Plotted>, bool)>,
+    /// What the lines and buffers were last made from, and the framing that gave.
+    filled_from: Option<(FillKey, Framing)>,
+    /// The key selection they were made with.
+    filled_selected: Vec<(Channel, f64)>,
+}
+
+/// Everything the plotted lines and the buffers are made from besides the document's content,
+/// which `revision` stands for: the buffers are refilled only when this changes (hovering,
+/// playing and panning-free frames reuse them).
+#[derive(Clone, Debug, PartialEq)]
+struct FillKey {
+    /// The document's revision (grows with every edit, undo and redo).
+    revision: u64,
+    /// Safety net for a document replaced by one with the same revision: its clip's key count,
+    /// duration and coordinate count.
+    shape: (usize, f64, usize),
+    /// The selected bone.
+    selection: Option<usize>,
+    /// How rotation tracks are plotted.
+    view: QuaternionView,
+    /// The sampled time range, samples per line, normalization and drag offset.
+    sampling: (TimeRange, usize, bool, [f64; 2]),
 }
 
 impl Default for CurveEditorState {
@@ -96,6 +120,8 @@ impl Default for CurveEditorState {
             width_px: 600.0,
             buffers: buffers::PlotBuffers::default(),
             framed: None,
+            filled_from: None,
+            filled_selected: Vec::new(),
         }
     }
 }
@@ -116,12 +142,14 @@ pub fn selected_refs(state: &CurveEditorState, clip: &Clip) -> Vec<KeyRef> {
         .collect()
 }
 
-/// Draws the curve editor; returns the edits it asks for.
+/// Draws the curve editor of `doc` at its `revision` (the editor's: it grows with every change
+/// of the document, so unchanged curves are not resampled); returns the edits it asks for.
 pub fn show(
     ui: &mut Ui,
     state: &mut CurveEditorState,
     doc: &Document,
     selection: Option<usize>,
+    revision: u64,
 ) -> Vec<EditCommand> {
     let mut out = Vec::new();
     let Some(clip) = doc.clip.as_ref() else {
@@ -131,13 +159,7 @@ pub fn show(
         return out;
     };
     toolbar::toolbar(ui, state, clip, &mut out);
-    state.lines = plotted_lines(doc, clip, selection, state.quaternion_view);
-    let spans = clip.key_count() > 1;
-    if layout::needs_reframe(state.framed.as_ref(), &state.lines, spans) {
-        state.frame_all = true;
-        state.framed = Some((state.lines.iter().map(|l| l.0).collect(), spans));
-    }
-    let framing = fill_buffers(state, doc, clip);
+    let framing = refill(state, doc, clip, selection, revision);
     let axis = layout::value_axis(doc, &state.lines, state.normalize);
     if state.show_legend {
         egui::Panel::left("ossa.curves.legend")
@@ -185,9 +207,16 @@ pub fn show(
     out
 }
 
-/// Samples the lines over the visible time range into the plot buffers (and the drawn keys);
-/// returns the box around every key.
-fn fill_buffers(state: &mut CurveEditorState, doc: &Document, clip: &Clip) -> Framing {
+/// Picks the lines and samples them over the visible time range into the plot buffers (and
+/// the drawn keys), unless nothing they are made from changed since the last frame; returns
+/// the box around every key.
+fn refill(
+    state: &mut CurveEditorState,
+    doc: &Document,
+    clip: &Clip,
+    selection: Option<usize>,
+    revision: u64,
+) -> Framing {
     let shown = state.bounds.map(|b| TimeRange {
         start: b.min()[0],
         end: b.max()[0],
@@ -195,18 +224,43 @@ fn fill_buffers(state: &mut CurveEditorState, doc: &Document, clip: &Clip) -> Fr
     let drag_offset = state.drag.map_or([0.0, 0.0], |drag| {
         drag.key_offset(clip.frame_rate, state.snap_to_frames, state.normalize)
     });
+    let range = TimeRange::visible(shown, state.frame_all, clip.duration);
+    let key = |state: &CurveEditorState, count| FillKey {
+        revision,
+        shape: (clip.key_count(), clip.duration, doc.pose.len()),
+        selection,
+        view: state.quaternion_view,
+        sampling: (range, count, state.normalize, drag_offset),
+    };
+    let count = layout::sample_count(state.width_px, state.lines.len());
+    if let Some((filled, framing)) = &state.filled_from
+        && !state.frame_all
+        && *filled == key(state, count)
+        && state.filled_selected == state.selected
+    {
+        return *framing;
+    }
+    state.lines = plotted_lines(doc, clip, selection, state.quaternion_view);
+    let spans = clip.key_count() > 1;
+    if layout::needs_reframe(state.framed.as_ref(), &state.lines, spans) {
+        state.frame_all = true;
+        state.framed = Some((state.lines.iter().map(|l| l.0).collect(), spans));
+    }
+    let count = layout::sample_count(state.width_px, state.lines.len());
     let filled = buffers::FillBuffers {
         doc,
         clip,
         lines: &state.lines,
         selected: &state.selected,
         order: state.quaternion_view.euler_order(),
-        range: TimeRange::visible(shown, state.frame_all, clip.duration),
-        samples_per_line: layout::sample_count(state.width_px, state.lines.len()),
+        range,
+        samples_per_line: count,
         normalize: state.normalize,
         drag_offset,
     }
     .run(&mut state.buffers, &mut state.drawn_keys);
     state.samples_drawn = filled.samples;
+    state.filled_from = Some((key(state, count), filled.framing));
+    state.filled_selected.clone_from(&state.selected);
     filled.framing
 }

@@ -47,11 +47,7 @@ impl LineSource<'_> {
             }
             Plotted::Component(track, c) => {
                 let tr = &clip.tracks()[track].track;
-                for t in times {
-                    if let Some(q) = tr.sample(t) {
-                        emit(t, [q.w, q.x, q.y, q.z][c]);
-                    }
-                }
+                tr.sample_each(times, |t, q| emit(t, [q.w, q.x, q.y, q.z][c]));
             }
             Plotted::Euler(track, axis) => {
                 self.euler_at(track, times, |t, e| emit(t, e[axis] * factor));
@@ -70,13 +66,11 @@ impl LineSource<'_> {
             return;
         };
         let mut reference = [0.0; 3];
-        for t in times {
-            if let Some(q) = tr.sample(t) {
-                let e = quat_to_euler_nearest(self.order, q, reference).angles;
-                reference = e;
-                emit(t, e);
-            }
-        }
+        tr.sample_each(times, |t, q| {
+            let e = quat_to_euler_nearest(self.order, q, reference).angles;
+            reference = e;
+            emit(t, e);
+        });
     }
 
     /// The line sampled at `count + 1` evenly spaced times over `range`, shown values.
