@@ -111,7 +111,6 @@ fn curve_editor_frames(revision_of: fn(u64) -> u64) -> (f64, f64, f64, CurveEdit
         let shapes = h.output().shapes.clone();
         let primitives = h.ctx.tessellate(shapes, 1.0);
         times.push(started.elapsed());
-        if i % 30 == 0 {}
         assert!(!primitives.is_empty());
     }
     let (median, max) = median_max(&times);
