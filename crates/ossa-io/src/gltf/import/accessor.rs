@@ -34,13 +34,20 @@ impl Values {
 }
 
 /// Upper bound on values decoded from one accessor (guards zero-filled accessors with absurd
-/// counts; data in buffer views is bounded by the buffer anyway).
-const MAX_VALUES: usize = 1 << 28;
+/// counts; data in buffer views is bounded by the buffer anyway): 2^24 values, 128 MiB.
+const MAX_VALUES: usize = 1 << 24;
+
+/// Upper bound on values decoded from all accessors of one file together: many primitives or
+/// samplers naming the same big accessor must not multiply memory without bound (2^26 values,
+/// 512 MiB of `f64`, far above any real model's few million).
+const MAX_TOTAL_VALUES: usize = 1 << 26;
 
 /// Reads accessors of one document against its loaded buffers.
 pub(super) struct Reader<'a> {
     root: &'a Root,
     buffers: &'a [Vec<u8>],
+    /// Values decoded so far, against [`MAX_TOTAL_VALUES`].
+    decoded: std::cell::Cell<usize>,
 }
 
 fn size_of(t: ComponentType) -> usize {
@@ -169,10 +176,44 @@ impl Layout {
     }
 }
 
+/// The bytes of a buffer view an accessor reads, checked by [`Reader::checked_view`] to hold
+/// every element: element `i` starts at `offset + i * stride`.
+struct ViewSlice<'a> {
+    bytes: &'a [u8],
+    offset: usize,
+    stride: usize,
+}
+
+/// Decodes the elements of `layout` from `view` into `data` (bounds checked beforehand).
+fn read_view(view: &ViewSlice, layout: &Layout, data: &mut [f64]) {
+    let Layout {
+        count, rows, cols, ..
+    } = *layout;
+    let (size, column_stride, components) =
+        (layout.size(), layout.column_stride(), layout.components());
+    for i in 0..count {
+        let base = view.offset + i * view.stride;
+        for c in 0..cols {
+            for r in 0..rows {
+                let at = base + c * column_stride + r * size;
+                data[i * components + c * rows + r] = decode(
+                    &view.bytes[at..at + size],
+                    layout.component_type,
+                    layout.normalized,
+                );
+            }
+        }
+    }
+}
+
 impl<'a> Reader<'a> {
     /// A reader over `root`'s accessors with the loaded `buffers`.
     pub fn new(root: &'a Root, buffers: &'a [Vec<u8>]) -> Reader<'a> {
-        Reader { root, buffers }
+        Reader {
+            root,
+            buffers,
+            decoded: std::cell::Cell::new(0),
+        }
     }
 
     /// The bytes of buffer view `view`, checked against its buffer; errors name the view.
@@ -229,11 +270,26 @@ impl<'a> Reader<'a> {
             u => u,
         };
         let layout = Layout::of(a).map_err(in_accessor)?;
-        let mut data = vec![0.0; layout.count * layout.components()];
-        if let Some(view) = a.buffer_view {
-            let offset = a.byte_offset.map_or(0, |o| o.0) as usize;
-            self.read_view(view.value(), offset, &layout, &mut data)
-                .map_err(in_accessor)?;
+        let values = layout.count * layout.components();
+        let total = self.decoded.get().saturating_add(values);
+        if total > MAX_TOTAL_VALUES {
+            return Err(broken(format!(
+                "the file's accessors decode to more than {MAX_TOTAL_VALUES} values (refused)"
+            )));
+        }
+        self.decoded.set(total);
+        let offset = usize::try_from(a.byte_offset.map_or(0, |o| o.0))
+            .map_err(|_| broken("byteOffset is too large".into()))?;
+        let view = match a.buffer_view {
+            Some(view) => Some(
+                self.checked_view(view.value(), offset, &layout)
+                    .map_err(in_accessor)?,
+            ),
+            None => None,
+        };
+        let mut data = vec![0.0; values];
+        if let Some(view) = view {
+            read_view(&view, &layout, &mut data);
         }
         if let Some(sparse) = &a.sparse {
             self.apply_sparse(index, sparse, &layout, &mut data)?;
@@ -247,22 +303,18 @@ impl<'a> Reader<'a> {
         })
     }
 
-    /// Decodes the elements of `layout` stored in buffer view `view` from byte `offset` into
-    /// `data`. Errors name the view, not the accessor.
-    fn read_view(
+    /// The bytes of buffer view `view` from which `layout`'s elements are read at byte `offset`,
+    /// checked to hold every element (with overflow-free arithmetic). Errors name the view.
+    fn checked_view(
         &self,
         view: usize,
         offset: usize,
         layout: &Layout,
-        data: &mut [f64],
-    ) -> Result<(), ImportError> {
+    ) -> Result<ViewSlice<'a>, ImportError> {
         let (bytes, stride) = self.view_bytes(view)?;
-        let Layout {
-            count, rows, cols, ..
-        } = *layout;
-        let (size, column_stride, element_size) =
-            (layout.size(), layout.column_stride(), layout.element_size());
-        let stride = stride.unwrap_or(column_stride * cols);
+        let count = layout.count;
+        let element_size = layout.element_size();
+        let stride = stride.unwrap_or(layout.column_stride() * layout.cols);
         if stride < element_size {
             return Err(ImportError::Broken(format!(
                 "byteStride {stride} is smaller than an element ({element_size} bytes)"
@@ -271,7 +323,8 @@ impl<'a> Reader<'a> {
         if count > 0 {
             let needed = (count - 1)
                 .checked_mul(stride)
-                .and_then(|b| b.checked_add(offset + element_size));
+                .and_then(|b| b.checked_add(element_size))
+                .and_then(|b| b.checked_add(offset));
             if needed.is_none_or(|n| n > bytes.len()) {
                 return Err(ImportError::Broken(format!(
                     "count {count} needs {} bytes from offset {offset} but bufferView {view} has {} (truncated?)",
@@ -282,21 +335,11 @@ impl<'a> Reader<'a> {
                 )));
             }
         }
-        let components = layout.components();
-        for i in 0..count {
-            let base = offset + i * stride;
-            for c in 0..cols {
-                for r in 0..rows {
-                    let at = base + c * column_stride + r * size;
-                    data[i * components + c * rows + r] = decode(
-                        &bytes[at..at + size],
-                        layout.component_type,
-                        layout.normalized,
-                    );
-                }
-            }
-        }
-        Ok(())
+        Ok(ViewSlice {
+            bytes,
+            offset,
+            stride,
+        })
     }
 
     /// Substitutes the sparse values of accessor `index` into `data` (elements of `layout`).
@@ -317,8 +360,10 @@ impl<'a> Reader<'a> {
         let index_size = size_of(index_type);
         let (index_bytes, _) = self.view_bytes(sparse.indices.buffer_view.value())?;
         let (value_bytes, _) = self.view_bytes(sparse.values.buffer_view.value())?;
-        let index_offset = sparse.indices.byte_offset.0 as usize;
-        let value_offset = sparse.values.byte_offset.0 as usize;
+        let index_offset = usize::try_from(sparse.indices.byte_offset.0)
+            .map_err(|_| broken("indices byteOffset is too large".into()))?;
+        let value_offset = usize::try_from(sparse.values.byte_offset.0)
+            .map_err(|_| broken("values byteOffset is too large".into()))?;
         let size = layout.size();
         let fits = |offset: usize, per: usize, bytes: &[u8]| {
             n.checked_mul(per)
