@@ -12,6 +12,9 @@ use super::{Effector, IkError, IkReport, IkSettings, Solver, ccd, dls, fabrik, r
 use crate::skeleton::Skeleton;
 use crate::{dofs, fk};
 
+/// Most residual-history entries reserved before a solve (more are appended as they come).
+const MAX_RESERVED_HISTORY: usize = 1 << 14;
+
 /// Buffers shared by the algorithms.
 #[derive(Debug, Default)]
 pub(crate) struct Scratch {
@@ -133,7 +136,13 @@ impl IkSolver {
             .build(skeleton, &self.task.active_bones, self.task.length);
         let history = &mut self.report.residual_history;
         history.clear();
-        history.reserve((settings.max_iterations + 3) * (settings.restarts + 1));
+        // Reserved up front so that ordinary solves do not allocate, but bounded: the
+        // iteration limit comes from the user (`--max-iterations 9223372036854775807`).
+        let wanted = settings
+            .max_iterations
+            .saturating_add(3)
+            .saturating_mul(settings.restarts.saturating_add(1));
+        history.reserve(wanted.min(MAX_RESERVED_HISTORY));
         let request = Request {
             skeleton,
             world_from_root,
