@@ -35,6 +35,12 @@ pub enum ExportError {
     },
 }
 
+/// Whether `doc` can be written as BVH: the error [`to_bvh`] would give (a scaled bone), found
+/// without writing anything. The input is at fault then, not the output.
+pub fn check(doc: &Document) -> Result<(), ExportError> {
+    Plan::of(&doc.skeleton).map(|_| ())
+}
+
 /// The BVH text of `doc`, or why the skeleton cannot be written as BVH.
 pub fn to_bvh(doc: &Document) -> Result<String, ExportError> {
     let skeleton = &doc.skeleton;

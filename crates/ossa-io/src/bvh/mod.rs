@@ -24,5 +24,5 @@ mod hierarchy;
 mod import;
 mod tokens;
 
-pub use export::{ExportError, frames, save, to_bvh};
+pub use export::{ExportError, check, frames, save, to_bvh};
 pub use import::{load, parse};
