@@ -57,6 +57,12 @@ pub(super) enum ParseError {
         /// The name.
         name: String,
     },
+    /// More joints than a skeleton may have.
+    #[error(
+        "line {0}: more than {max} joints (the limit of bones a skeleton may have)",
+        max = ossa_model::skeleton::MAX_BONES
+    )]
+    TooManyJoints(usize),
     /// A word that has no place in a joint block.
     #[error("line {line}: unexpected '{word}' in joint '{joint}'")]
     UnexpectedInJoint {

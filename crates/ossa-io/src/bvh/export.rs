@@ -46,9 +46,7 @@ pub fn to_bvh(doc: &Document) -> Result<String, ExportError> {
     let skeleton = &doc.skeleton;
     let plan = Plan::of(skeleton)?;
     let mut out = String::from("HIERARCHY\n");
-    for &root in &plan.roots {
-        write_bone(&mut out, skeleton, &plan, root, 0);
-    }
+    write_hierarchy(&mut out, skeleton, &plan);
     let (frames, frame_time) = frames(doc);
     let _ = writeln!(out, "MOTION\nFrames: {frames}\nFrame Time: {frame_time:.9}");
     let mut q = doc.pose.clone();
@@ -151,10 +149,49 @@ impl Plan {
     }
 }
 
-/// Appends bone `b` and its subtree to the HIERARCHY text at nesting `depth`.
+/// Deepest nesting that is indented: a 10,000-deep chain would otherwise write 500 MB of spaces.
+const MAX_INDENT_DEPTH: usize = 16;
+
+/// Appends every root block and its subtree to the HIERARCHY text, with a stack rather than
+/// recursion (a chain may be tens of thousands of bones deep).
+fn write_hierarchy(out: &mut String, skeleton: &Skeleton, plan: &Plan) {
+    enum Step {
+        Open { bone: usize, depth: usize },
+        Close { depth: usize },
+    }
+    let mut stack: Vec<Step> = plan
+        .roots
+        .iter()
+        .rev()
+        .map(|&bone| Step::Open { bone, depth: 0 })
+        .collect();
+    while let Some(step) = stack.pop() {
+        match step {
+            Step::Open { bone, depth } => {
+                write_bone(out, skeleton, plan, bone, depth);
+                stack.push(Step::Close { depth });
+                let children = plan.children[bone].iter().rev();
+                stack.extend(children.map(|&c| Step::Open {
+                    bone: c,
+                    depth: depth + 1,
+                }));
+            }
+            Step::Close { depth } => {
+                let _ = writeln!(out, "{}}}", indent(depth));
+            }
+        }
+    }
+}
+
+/// The indentation of nesting `depth` (capped at [`MAX_INDENT_DEPTH`]).
+fn indent(depth: usize) -> String {
+    "  ".repeat(depth.min(MAX_INDENT_DEPTH))
+}
+
+/// Appends bone `b`'s block up to its children (its name, OFFSET, CHANNELS and End Site).
 fn write_bone(out: &mut String, skeleton: &Skeleton, plan: &Plan, b: usize, depth: usize) {
     let bone = &skeleton.bones()[b];
-    let indent = "  ".repeat(depth);
+    let indent = indent(depth);
     let kind = if depth == 0 { "ROOT" } else { "JOINT" };
     let _ = writeln!(
         out,
@@ -179,10 +216,6 @@ fn write_bone(out: &mut String, skeleton: &Skeleton, plan: &Plan, b: usize, dept
             vector(bone.tail)
         );
     }
-    for &c in &plan.children[b] {
-        write_bone(out, skeleton, plan, c, depth + 1);
-    }
-    let _ = writeln!(out, "{indent}}}");
 }
 
 /// `name` as one BVH word: whitespace becomes `_` (`bone<INDEX>` when empty).

@@ -7,6 +7,7 @@ use super::error::ParseError;
 use super::tokens::Tokens;
 use ossa_model::joint::{Chart, Joint};
 use ossa_model::rotation::EulerOrder;
+use ossa_model::skeleton::MAX_BONES;
 
 /// What one channel drives.
 #[derive(Copy, Clone, Debug, PartialEq)]
@@ -41,7 +42,7 @@ pub(super) fn parse_roots(tokens: &mut Tokens) -> Result<Vec<JointSpec>, ParseEr
         .is_some_and(|t| t.text.eq_ignore_ascii_case("ROOT"))
     {
         tokens.skip();
-        parse_joint(tokens, None, &mut joints)?;
+        parse_tree(tokens, &mut joints)?;
     }
     if joints.is_empty() {
         return Err(ParseError::NoRoot(tokens.line()));
@@ -49,15 +50,18 @@ pub(super) fn parse_roots(tokens: &mut Tokens) -> Result<Vec<JointSpec>, ParseEr
     Ok(joints)
 }
 
-/// One joint block (after `ROOT`/`JOINT`) and its children, appended to `joints`.
-fn parse_joint(
+/// The joint block after `ROOT`/`JOINT` up to its `{`, appended to `joints`; returns its index.
+/// Refuses more than [`MAX_BONES`] joints.
+fn open_joint(
     tokens: &mut Tokens,
     parent: Option<usize>,
     joints: &mut Vec<JointSpec>,
-) -> Result<(), ParseError> {
+) -> Result<usize, ParseError> {
+    if joints.len() >= MAX_BONES {
+        return Err(ParseError::TooManyJoints(tokens.line()));
+    }
     let name = tokens.rest_of_line("a joint name")?;
     tokens.expect("{")?;
-    let index = joints.len();
     joints.push(JointSpec {
         name,
         parent,
@@ -66,7 +70,14 @@ fn parse_joint(
         channels_line: tokens.line(),
         end_site: None,
     });
-    loop {
+    Ok(joints.len() - 1)
+}
+
+/// One root's joint block (after `ROOT`) and all its descendants, appended to `joints`. Read
+/// with a stack of open joints, not recursion: nesting depth is the file's to choose.
+fn parse_tree(tokens: &mut Tokens, joints: &mut Vec<JointSpec>) -> Result<(), ParseError> {
+    let mut open = vec![open_joint(tokens, None, joints)?];
+    while let Some(&index) = open.last() {
         let t = tokens.take("'}' closing joint")?;
         match t.text.to_ascii_uppercase().as_str() {
             "OFFSET" => joints[index].offset = read_vec3(tokens, "OFFSET")?,
@@ -74,7 +85,7 @@ fn parse_joint(
                 joints[index].channels_line = t.line;
                 joints[index].channels = parse_channels(tokens, t.line)?;
             }
-            "JOINT" => parse_joint(tokens, Some(index), joints)?,
+            "JOINT" => open.push(open_joint(tokens, Some(index), joints)?),
             "END" => {
                 tokens.expect("Site")?;
                 tokens.expect("{")?;
@@ -82,7 +93,9 @@ fn parse_joint(
                 joints[index].end_site = Some(read_vec3(tokens, "End Site OFFSET")?);
                 tokens.expect("}")?;
             }
-            "}" => return Ok(()),
+            "}" => {
+                open.pop();
+            }
             other => {
                 return Err(ParseError::UnexpectedInJoint {
                     line: t.line,
@@ -92,6 +105,7 @@ fn parse_joint(
             }
         }
     }
+    Ok(())
 }
 
 /// The count and names after `CHANNELS` (on line `line`).
