@@ -9,7 +9,7 @@ use serde::{Deserialize, Serialize};
 use super::{IoError, Source};
 use ossa_model::document::Document;
 use ossa_model::mesh::SkinnedMesh;
-use ossa_model::skeleton::{Bone, Skeleton};
+use ossa_model::skeleton::{Bone, MAX_BONES, Skeleton};
 use ossa_model::skinning::SkinningMethod;
 
 /// The format version this build writes.
@@ -54,11 +54,40 @@ pub struct MeshesFile {
 /// The skeleton as stored: bones in depth-first order and the names of the end effectors.
 #[derive(Serialize, Deserialize, Debug, Clone, PartialEq)]
 pub struct SkeletonFile {
-    /// The bones, parents before children.
+    /// The bones, parents before children (at most [`MAX_BONES`], refused while reading).
+    #[serde(deserialize_with = "bounded_bones")]
     pub bones: Vec<Bone>,
     /// Bones meant to be dragged.
     #[serde(default)]
     pub effectors: Vec<String>,
+}
+
+/// The bone list, refused as soon as it holds more than [`MAX_BONES`] bones (before the rest of
+/// a huge file is turned into bones).
+fn bounded_bones<'de, D: serde::Deserializer<'de>>(d: D) -> Result<Vec<Bone>, D::Error> {
+    struct Bones;
+    impl<'de> serde::de::Visitor<'de> for Bones {
+        type Value = Vec<Bone>;
+        fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+            write!(f, "a list of at most {MAX_BONES} bones")
+        }
+        fn visit_seq<A: serde::de::SeqAccess<'de>>(
+            self,
+            mut seq: A,
+        ) -> Result<Vec<Bone>, A::Error> {
+            let mut bones = Vec::new();
+            while let Some(bone) = seq.next_element()? {
+                if bones.len() == MAX_BONES {
+                    return Err(serde::de::Error::custom(format!(
+                        "more than {MAX_BONES} bones (the limit)"
+                    )));
+                }
+                bones.push(bone);
+            }
+            Ok(bones)
+        }
+    }
+    d.deserialize_seq(Bones)
 }
 
 /// The project file of `doc`.

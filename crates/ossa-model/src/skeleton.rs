@@ -11,6 +11,10 @@ use super::dofs::DofLayout;
 use super::fk::BoneRuntime;
 use super::joint::{Chart, Joint};
 
+/// The most bones a skeleton may have. Every loader refuses files with more (before building
+/// anything per bone), so that a hostile or broken file cannot ask for unbounded memory.
+pub const MAX_BONES: usize = 100_000;
+
 /// One bone: where its joint sits in the parent, how it may move, and its rest coordinates.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Bone {
@@ -129,6 +133,9 @@ pub enum SkeletonError {
     /// The skeleton has no bones.
     #[error("the skeleton has no bones")]
     Empty,
+    /// More bones than [`MAX_BONES`].
+    #[error("{0} bones is more than the limit of {MAX_BONES}")]
+    TooManyBones(usize),
     /// Two bones share a name.
     #[error("bone {index}: name '{name}' is used twice")]
     DuplicateName {
@@ -233,6 +240,9 @@ impl Skeleton {
         if bones.is_empty() {
             return Err(SkeletonError::Empty);
         }
+        if bones.len() > MAX_BONES {
+            return Err(SkeletonError::TooManyBones(bones.len()));
+        }
         let mut by_name = HashMap::with_capacity(bones.len());
         for (index, bone) in bones.iter_mut().enumerate() {
             validate_bone(index, bone)?;
@@ -298,7 +308,11 @@ impl Skeleton {
             stack.extend(children[i].iter().rev());
         }
         if order.len() != n {
-            let stuck = (0..n).find(|i| !order.contains(i)).unwrap_or(0);
+            let mut reached = vec![false; n];
+            for &i in &order {
+                reached[i] = true;
+            }
+            let stuck = reached.iter().position(|r| !r).unwrap_or(0);
             let parent = bones[stuck].parent.unwrap_or(stuck);
             return Err(SkeletonError::ForwardParent {
                 index: stuck,

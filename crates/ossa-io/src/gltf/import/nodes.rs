@@ -15,7 +15,7 @@ use gltf::json::Root;
 
 use super::error::ImportError;
 use ossa_model::joint::{Chart, Joint};
-use ossa_model::skeleton::{Bone, Skeleton};
+use ossa_model::skeleton::{Bone, MAX_BONES, Skeleton};
 
 /// Which properties of each node some animation drives.
 #[derive(Clone, Copy, Debug, Default)]
@@ -150,7 +150,8 @@ fn scene_roots(
             root.scenes.len()
         ));
     }
-    let mut roots = Vec::with_capacity(scene.nodes.len());
+    let mut roots = Vec::with_capacity(scene.nodes.len().min(root.nodes.len()));
+    let mut listed = vec![false; root.nodes.len()];
     for node in &scene.nodes {
         let i = node.value();
         if i >= root.nodes.len() {
@@ -164,7 +165,7 @@ fn scene_roots(
                 "scene: node {i} is listed as a root but is a child of node {p}"
             )));
         }
-        if roots.contains(&i) {
+        if std::mem::replace(&mut listed[i], true) {
             return Err(ImportError::broken(format!(
                 "scene: node {i} is listed twice"
             )));
@@ -205,6 +206,12 @@ pub(super) fn build(
 ) -> Result<SceneGraph, ImportError> {
     if root.nodes.is_empty() {
         return Err(ImportError::broken("the file has no nodes"));
+    }
+    if root.nodes.len() > MAX_BONES {
+        return Err(ImportError::broken(format!(
+            "the file has {} nodes, more than the limit of {MAX_BONES} bones",
+            root.nodes.len()
+        )));
     }
     let parent = parents(root)?;
     let roots = scene_roots(root, &parent, warnings)?;
