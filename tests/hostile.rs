@@ -4,12 +4,59 @@
 //! a child `ossa` process so that the failure is a status, not a dead test harness.
 #![allow(clippy::unwrap_used)] // test code: unwrap is an assertion
 
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::cell::Cell;
 use std::path::PathBuf;
 use std::process::Command;
 use std::time::{Duration, Instant};
 
 use ossa::io;
 use serde_json::{Value, json};
+
+/// Wraps the system allocator and remembers, per thread, the largest single request.
+struct Largest;
+
+thread_local! {
+    static LARGEST: Cell<usize> = const { Cell::new(0) };
+}
+
+fn note(size: usize) {
+    let _ = LARGEST.try_with(|l| l.set(l.get().max(size)));
+}
+
+// SAFETY: every method forwards to the system allocator with the caller's arguments unchanged,
+// so `Largest` upholds `GlobalAlloc`'s contract exactly as `System` does; it only notes sizes
+// in a const-initialized thread-local `Cell` (which never allocates).
+#[global_allocator]
+static GLOBAL: Largest = Largest;
+
+// SAFETY: see `GLOBAL`.
+unsafe impl GlobalAlloc for Largest {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        note(layout.size());
+        // SAFETY: the caller's `layout` meets `GlobalAlloc::alloc`'s contract; passed through.
+        unsafe { System.alloc(layout) }
+    }
+
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        // SAFETY: `ptr` was allocated by `System` (through `alloc`/`realloc` here) with `layout`.
+        unsafe { System.dealloc(ptr, layout) }
+    }
+
+    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
+        note(new_size);
+        // SAFETY: `ptr` came from `System` with `layout`; the caller guarantees `new_size`'s
+        // contract.
+        unsafe { System.realloc(ptr, layout, new_size) }
+    }
+}
+
+/// The largest single allocation `f` makes on this thread, and its result.
+fn largest_allocation<T>(f: impl FnOnce() -> T) -> (usize, T) {
+    LARGEST.with(|l| l.set(0));
+    let out = f();
+    (LARGEST.with(Cell::get), out)
+}
 
 /// Runs `ossa ARGS`; (status, stdout, stderr). A signal (abort, stack overflow) is status -1.
 fn ossa(args: &[&str]) -> (i32, String, String) {
@@ -110,7 +157,8 @@ fn item1_zero_filled_accessors_cannot_ask_for_gigabytes() {
     // No buffer view: zeros. 2^28 / 3 VEC3 elements were 2 GiB of f64 and more for the mesh.
     let buffers = json!([{"byteLength": 36, "uri": zeros_uri(36)}]);
     let a = json!({"componentType": 5126, "count": (1u64 << 28) / 3, "type": "VEC3"});
-    let err = import_err(&gltf_with(buffers, a));
+    let (largest, err) = largest_allocation(|| import_err(&gltf_with(buffers, a)));
+    assert!(largest < 1 << 20, "{largest} bytes allocated at once");
     assert!(
         err.contains("accessor 0") && err.contains("too large"),
         "{err}"
@@ -252,4 +300,101 @@ fn item9_buffer_uris_stay_inside_the_files_folder() {
         let err = io::gltf::load(&path).err().unwrap().message;
         assert!(err.contains("not a regular file"), "{err}");
     }
+}
+
+/// A BVH joint block header (`ROOT`/`JOINT` name, OFFSET, three rotation channels).
+fn bvh_joint(out: &mut String, kind: &str, name: &str) {
+    out.push_str(kind);
+    out.push(' ');
+    out.push_str(name);
+    out.push_str("\n{\nOFFSET 0 1 0\nCHANNELS 3 Zrotation Xrotation Yrotation\n");
+}
+
+/// A chain of `depth` joints, each nested in the previous one, and no frames.
+fn nested_bvh(depth: usize) -> String {
+    let mut text = String::from("HIERARCHY\n");
+    for i in 0..depth {
+        bvh_joint(
+            &mut text,
+            if i == 0 { "ROOT" } else { "JOINT" },
+            &format!("j{i}"),
+        );
+    }
+    text.push_str("End Site\n{\nOFFSET 0 1 0\n}\n");
+    text.push_str(&"}\n".repeat(depth));
+    text.push_str("MOTION\nFrames: 1\nFrame Time: 0.033333\n");
+    text.push_str(&"0 ".repeat(3 * depth));
+    text.push('\n');
+    text
+}
+
+#[test]
+fn item2_deep_bvh_nesting_is_read_and_written_without_recursion() {
+    let dir = temp_dir("deep");
+    let deep = dir.join("deep.bvh");
+    std::fs::write(&deep, nested_bvh(17_000)).unwrap();
+    let (code, stdout, stderr) = ossa(&["inspect", deep.to_str().unwrap()]);
+    assert_eq!(code, 0, "{stderr}");
+    assert!(stdout.starts_with("deep: 17000 bones"), "{}", &stdout[..80]);
+    // A 30,000-bone chain is written in size linear in the bones (indentation is capped).
+    let chain = dir.join("chain.bvh");
+    std::fs::write(&chain, nested_bvh(30_000)).unwrap();
+    let out = dir.join("out.bvh");
+    let (code, _, stderr) = ossa(&["convert", chain.to_str().unwrap(), out.to_str().unwrap()]);
+    assert_eq!(code, 0, "{stderr}");
+    let size = std::fs::metadata(&out).unwrap().len();
+    assert!(size < 30_000 * 250, "{size} bytes for 30,000 bones");
+    let again = io::bvh::load(&out).unwrap();
+    assert_eq!(again.skeleton.len(), 30_000);
+    assert_eq!(again.skeleton.bones()[29_999].parent, Some(29_998));
+}
+
+#[test]
+fn item6_every_loader_refuses_more_than_the_bone_limit() {
+    let n = ossa::model::skeleton::MAX_BONES + 1;
+    // BVH: n leaves under one root.
+    let mut text = String::from("HIERARCHY\n");
+    bvh_joint(&mut text, "ROOT", "root");
+    for i in 1..n {
+        bvh_joint(&mut text, "JOINT", &format!("j{i}"));
+        text.push_str("}\n");
+    }
+    text.push_str("}\nMOTION\nFrames: 0\nFrame Time: 0.03\n");
+    let err = io::bvh::parse(&text, "many.bvh", "many")
+        .err()
+        .unwrap()
+        .to_string();
+    assert!(err.contains("more than 100000 joints"), "{err}");
+    // glTF: n root nodes.
+    let nodes: Vec<Value> = (0..n).map(|i| json!({"name": format!("n{i}")})).collect();
+    let root = json!({"asset": {"version": "2.0"}, "nodes": nodes});
+    let err = import_err(root.to_string().as_bytes());
+    assert!(
+        err.contains("100001 nodes") && err.contains("100000"),
+        "{err}"
+    );
+    // Project: n bones.
+    let bone = |i: usize| {
+        json!({"name": format!("b{i}"), "parent": if i == 0 { Value::Null } else { json!(0) },
+               "offset": [0, 1, 0], "joint": {"type": "fixed"}, "rest": []})
+    };
+    let bones: Vec<Value> = (0..n).map(bone).collect();
+    let project = json!({"format": "ossa", "version": 1, "skeleton": {"bones": bones}});
+    let err = io::project::parse(&project.to_string(), "many.ossa")
+        .err()
+        .unwrap()
+        .to_string();
+    assert!(err.contains("more than 100000 bones"), "{err}");
+}
+
+#[test]
+fn item6_counts_in_headers_are_checked_against_the_data_before_allocating() {
+    // A BVH that claims ten million frames but holds none.
+    let mut text = String::from("HIERARCHY\n");
+    bvh_joint(&mut text, "ROOT", "root");
+    text.push_str("}\nMOTION\nFrames: 10000000\nFrame Time: 0.03\n0 0 0\n");
+    let (largest, result) = largest_allocation(|| io::bvh::parse(&text, "claims.bvh", "claims"));
+    let err = result.err().unwrap().to_string();
+    assert!(err.contains("frame 2 of 10000000"), "{err}");
+    assert!(largest < 1 << 20, "{largest} bytes allocated at once");
 }

@@ -28,6 +28,8 @@ pub struct DofInfo {
 pub struct DofLayout {
     dofs: Vec<DofInfo>,
     bone_ranges: Vec<Range<usize>>,
+    /// Index of each coordinate by name (a pose or clip file names thousands).
+    by_name: std::collections::HashMap<String, usize>,
 }
 
 impl DofLayout {
@@ -49,7 +51,15 @@ impl DofLayout {
             }
             bone_ranges.push(start..dofs.len());
         }
-        DofLayout { dofs, bone_ranges }
+        let mut by_name = std::collections::HashMap::with_capacity(dofs.len());
+        for (i, d) in dofs.iter().enumerate() {
+            by_name.entry(d.name.clone()).or_insert(i);
+        }
+        DofLayout {
+            dofs,
+            bone_ranges,
+            by_name,
+        }
     }
 
     /// Every coordinate, in the order of q.
@@ -74,7 +84,7 @@ impl DofLayout {
 
     /// Index in q of the coordinate called `name`.
     pub fn index(&self, name: &str) -> Option<usize> {
-        self.dofs.iter().position(|d| d.name == name)
+        self.by_name.get(name).copied()
     }
 }
 

@@ -46,19 +46,21 @@ fn parse_document(text: &str, name: &str) -> Result<Document, ParseError> {
 fn skeleton_of(joints: &[JointSpec]) -> Result<(Skeleton, Vec<Vec<usize>>), ParseError> {
     let mut bones = Vec::with_capacity(joints.len());
     let mut slots = Vec::with_capacity(joints.len());
-    let mut used = std::collections::HashSet::new();
+    let mut names = UniqueNames::default();
+    // Joints are listed parents first, so a joint's first child is the first later joint that
+    // names it as parent.
+    let mut first_child: Vec<Option<usize>> = vec![None; joints.len()];
+    for (i, j) in joints.iter().enumerate().rev() {
+        if let Some(p) = j.parent {
+            first_child[p] = Some(i);
+        }
+    }
     for (i, j) in joints.iter().enumerate() {
         let (joint, joint_slots) = hierarchy::joint_for(j)?;
-        let mut unique = j.name.clone();
-        let mut k = 2;
-        while !used.insert(unique.clone()) {
-            unique = format!("{}_{k}", j.name);
-            k += 1;
-        }
-        let first_child = joints.iter().skip(i + 1).find(|c| c.parent == Some(i));
+        let unique = names.make_unique(&j.name);
         let tail = j
             .end_site
-            .or(first_child.map(|c| c.offset))
+            .or(first_child[i].map(|c| joints[c].offset))
             .unwrap_or(Vec3::ZERO);
         bones.push(Bone::new(&unique, j.parent, j.offset, joint).with_tail(tail));
         slots.push(joint_slots);
@@ -70,6 +72,31 @@ fn skeleton_of(joints: &[JointSpec]) -> Result<(Skeleton, Vec<Vec<usize>>), Pars
         .map(|(_, b)| b.name.clone())
         .collect();
     Ok((Skeleton::with_effectors(bones, &effectors)?, slots))
+}
+
+/// Names made unique by `_2`, `_3`, … in order of appearance, in time linear in the names (the
+/// next suffix to try is kept per name, so 10^4 joints of one name do not rescan 10^4 suffixes).
+#[derive(Default)]
+struct UniqueNames {
+    used: std::collections::HashSet<String>,
+    next_suffix: std::collections::HashMap<String, usize>,
+}
+
+impl UniqueNames {
+    /// `name`, or `name_K` with the smallest K ≥ 2 not used yet (taking that name).
+    fn make_unique(&mut self, name: &str) -> String {
+        if self.used.insert(name.to_string()) {
+            return name.to_string();
+        }
+        let k = self.next_suffix.entry(name.to_string()).or_insert(2);
+        loop {
+            let candidate = format!("{name}_{k}");
+            *k += 1;
+            if self.used.insert(candidate.clone()) {
+                return candidate;
+            }
+        }
+    }
 }
 
 /// Where one channel's values go.
@@ -128,18 +155,25 @@ fn parse_motion(
     let (frames, frame_time) = parse_motion_header(tokens)?;
     let per_frame = channels.len();
     let frame_rate = 1.0 / frame_time;
-    let mut keys: Vec<Vec<Key>> = vec![Vec::with_capacity(frames); dofs];
+    // Capacity from what the file holds, not from what its header claims.
+    let holds = tokens.remaining() / per_frame.max(1);
+    let mut keys: Vec<Vec<Key>> = vec![Vec::new(); dofs];
+    for channel in channels {
+        keys[channel.dof].reserve_exact(frames.min(holds));
+    }
     for f in 0..frames {
         // The same formula as `Clip::time_of_frame`, so that sampling frame k hits key k exactly.
         let time = f as f64 / frame_rate;
         for (c, channel) in channels.iter().enumerate() {
             let line = tokens.line();
-            let what = format!(
-                "frame {} of {frames}, channel {} of {per_frame}",
-                f + 1,
-                c + 1
-            );
-            let value = tokens.number(&what).map_err(|e| match e {
+            let what = || {
+                format!(
+                    "frame {} of {frames}, channel {} of {per_frame}",
+                    f + 1,
+                    c + 1
+                )
+            };
+            let value = tokens.number_with(what).map_err(|e| match e {
                 ParseError::UnexpectedEnd { .. } => ParseError::EndsInFrame {
                     line,
                     frame: f + 1,

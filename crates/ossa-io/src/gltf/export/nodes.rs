@@ -25,6 +25,12 @@ pub(super) fn bone_trs(
 /// One node per bone, in bone order, at rest; identity parts are left out.
 pub(super) fn skeleton_nodes(skeleton: &Skeleton, scale: f32) -> Vec<Value> {
     let mut nodes = Vec::with_capacity(skeleton.len());
+    let mut children: Vec<Vec<usize>> = vec![Vec::new(); skeleton.len()];
+    for (i, b) in skeleton.bones().iter().enumerate() {
+        if let Some(p) = b.parent {
+            children[p].push(i);
+        }
+    }
     for (i, b) in skeleton.bones().iter().enumerate() {
         let (t, r, s) = bone_trs(skeleton, i, &b.rest, scale);
         let mut node = json!({"name": b.name});
@@ -37,11 +43,8 @@ pub(super) fn skeleton_nodes(skeleton: &Skeleton, scale: f32) -> Vec<Value> {
         if s != Vec3::ONE {
             node["scale"] = json!(s.to_array());
         }
-        let children: Vec<usize> = (i + 1..skeleton.len())
-            .filter(|&c| skeleton.bones()[c].parent == Some(i))
-            .collect();
-        if !children.is_empty() {
-            node["children"] = json!(children);
+        if !children[i].is_empty() {
+            node["children"] = json!(children[i]);
         }
         nodes.push(node);
     }
