@@ -398,3 +398,46 @@ fn item6_counts_in_headers_are_checked_against_the_data_before_allocating() {
     assert!(err.contains("frame 2 of 10000000"), "{err}");
     assert!(largest < 1 << 20, "{largest} bytes allocated at once");
 }
+
+#[test]
+fn item4_dls_with_200_targets_solves_the_small_system() {
+    use glam::{Affine3A, Vec3};
+    use ossa::model::ik::{Effector, IkSettings, IkSolver};
+    let rig = ossa::model::rigs::humanoid();
+    let mut known = rig.rest_pose();
+    for (i, v) in known.iter_mut().enumerate().skip(6) {
+        *v += 0.03 * ((i % 7) as f64 - 3.0);
+    }
+    // Some of these values are past their limits: the solve settles short, after many steps.
+    let mut world = vec![Affine3A::IDENTITY; rig.len()];
+    ossa::model::fk::forward(&rig, &known, Affine3A::IDENTITY, &mut world);
+    let effectors: Vec<Effector> = (0..200)
+        .map(|i| {
+            let bone = 1 + i % (rig.len() - 1);
+            let point = Vec3::new(0.005 * (i / 20) as f32, 0.002 * (i % 3) as f32, 0.0);
+            Effector::new(bone, world[bone].transform_point3(point)).with_point(point)
+        })
+        .collect();
+    let mut q = rig.rest_pose();
+    let mut solver = IkSolver::default();
+    let started = Instant::now();
+    let report = solver
+        .solve(
+            &rig,
+            Affine3A::IDENTITY,
+            &mut q,
+            &effectors,
+            &[],
+            &IkSettings::default(),
+        )
+        .unwrap();
+    let elapsed = started.elapsed();
+    eprintln!("200 targets: {elapsed:?}, {} iterations", report.iterations);
+    let bound = if cfg!(debug_assertions) { 4.0 } else { 0.5 };
+    assert!(
+        elapsed.as_secs_f64() < bound,
+        "200 targets took {elapsed:?}"
+    );
+    let history = &report.residual_history;
+    assert!(history.last().unwrap() * 5.0 < history[0], "{history:?}");
+}

@@ -10,6 +10,10 @@
 //! back is locked at what got through, its effect is taken out of the error, and the others are
 //! solved again ("clamp, lock, re-solve"), so a saturated joint hands its share to the rest.
 //!
+//! The step is the same in either form of the normal equations: `Jᵀ (J Jᵀ + λ² I)⁻¹ e` (an
+//! `m × m` system, m task rows) or `(JᵀJ + λ² I)⁻¹ Jᵀ e` (`n × n`, n unknowns); the smaller one is
+//! solved, so 200 targets on a 54-coordinate rig factor a 54 × 54 matrix, not 600 × 600.
+//!
 //! Saddles: a chain that is exactly straight (an elbow at its 0° limit, a tentacle at rest) with
 //! the target inside its reach has no first-order way to shorten; the gradient vanishes. When
 //! progress stops short of the target, steps along null-space directions of the Jacobian (which
@@ -45,8 +49,11 @@ pub(crate) struct Buffers {
     error: Vec<f64>,
     /// Error left for the free unknowns.
     rhs: Vec<f64>,
-    /// `J Jᵀ + λ² I`, then its Cholesky factor (`m × m`).
+    /// `J Jᵀ + λ² I` (`m × m`) or `JᵀJ + λ² I` (`n × n`, see [`by_unknowns`]), then its
+    /// Cholesky factor.
     normal: Vec<f64>,
+    /// `Jᵀ` times a right-hand side, per unknown (the `n × n` form).
+    projected: Vec<f64>,
     /// Step per unknown.
     delta: Vec<f64>,
     /// What the limits let through, per unknown.
@@ -67,7 +74,13 @@ impl Buffers {
         self.jacobian.resize(rows * unknowns, 0.0);
         self.error.resize(rows, 0.0);
         self.rhs.resize(rows, 0.0);
-        self.normal.resize(rows * rows, 0.0);
+        let size = if by_unknowns(rows, unknowns) {
+            unknowns
+        } else {
+            rows
+        };
+        self.normal.resize(size * size, 0.0);
+        self.projected.resize(unknowns, 0.0);
         self.delta.resize(unknowns, 0.0);
         self.achieved.resize(unknowns, 0.0);
         self.checked.resize(unknowns, 0.0);
@@ -219,6 +232,50 @@ impl DlsJob<'_> {
     }
 }
 
+#[cfg(test)]
+thread_local! {
+    /// Tests: solve in the `m × m` form even when it is the larger one.
+    static ALWAYS_BY_ROWS: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
+}
+
+/// Whether the normal equations are solved in the `n × n` form `JᵀJ + λ² I` (more task rows
+/// than unknowns) rather than the `m × m` form `J Jᵀ + λ² I`.
+fn by_unknowns(rows: usize, unknowns: usize) -> bool {
+    #[cfg(test)]
+    if ALWAYS_BY_ROWS.with(std::cell::Cell::get) {
+        return false;
+    }
+    rows > unknowns
+}
+
+/// Solves `(J_fᵀ J_f + λ² I) x = J_fᵀ r` over the free unknowns (`r` = `b.rhs`, `m` rows) into
+/// `b.projected` (0 for locked unknowns): the `n × n` form of the damped least-squares step, so
+/// that `x` equals `J_fᵀ (J_f J_fᵀ + λ² I)⁻¹ r`. False if the matrix is not positive definite.
+fn solve_by_unknowns(b: &mut Buffers, rows: usize, n: usize, lambda2: f64) -> bool {
+    b.normal.fill(0.0);
+    for u in 0..n {
+        let at = u * n;
+        if !b.free[u] {
+            b.normal[at + u] = 1.0;
+            b.projected[u] = 0.0;
+            continue;
+        }
+        let cu = &b.jacobian[u * rows..(u + 1) * rows];
+        for v in 0..u {
+            if b.free[v] {
+                b.normal[at + v] = dot(cu, &b.jacobian[v * rows..(v + 1) * rows]);
+            }
+        }
+        b.normal[at + u] = dot(cu, cu) + lambda2;
+        b.projected[u] = dot(cu, &b.rhs);
+    }
+    if !cholesky_in_place(&mut b.normal, n) {
+        return false;
+    }
+    cholesky_solve(&b.normal, n, &mut b.projected);
+    true
+}
+
 /// Factors `Σ_free c cᵀ + λ² I` into `b.normal`; false if it is not positive definite.
 fn factor_normal(b: &mut Buffers, rows: usize, lambda2: f64, only_free: bool) -> bool {
     b.normal.fill(0.0);
@@ -258,17 +315,31 @@ impl DlsJob<'_> {
         b.achieved.fill(0.0);
         b.rhs.copy_from_slice(&b.error);
         let mut coords = [0.0; MAX_JOINT_DOFS];
+        let small = by_unknowns(rows, n);
         for _pass in 0..=n {
-            if !factor_normal(b, rows, lambda2, true) {
-                return false;
-            }
-            cholesky_solve(&b.normal, rows, &mut b.rhs);
-            for v in 0..n {
-                b.delta[v] = if b.free[v] {
-                    dot(&b.jacobian[v * rows..(v + 1) * rows], &b.rhs)
-                } else {
-                    b.achieved[v]
-                };
+            if small {
+                if !solve_by_unknowns(b, rows, n, lambda2) {
+                    return false;
+                }
+                for v in 0..n {
+                    b.delta[v] = if b.free[v] {
+                        b.projected[v]
+                    } else {
+                        b.achieved[v]
+                    };
+                }
+            } else {
+                if !factor_normal(b, rows, lambda2, true) {
+                    return false;
+                }
+                cholesky_solve(&b.normal, rows, &mut b.rhs);
+                for v in 0..n {
+                    b.delta[v] = if b.free[v] {
+                        dot(&b.jacobian[v * rows..(v + 1) * rows], &b.rhs)
+                    } else {
+                        b.achieved[v]
+                    };
+                }
             }
             let mut locked_any = false;
             for g in 0..vars.groups.len() {
@@ -375,20 +446,80 @@ fn null_direction(b: &mut Buffers, rows: usize, n: usize, k: usize, damping: f64
     for v in 0..n {
         b.free[v] = v == k || !b.saturated[v];
     }
-    if !factor_normal(b, rows, damping, true) {
-        return None;
-    }
     b.rhs.copy_from_slice(&b.jacobian[k * rows..(k + 1) * rows]);
-    cholesky_solve(&b.normal, rows, &mut b.rhs);
+    let small = by_unknowns(rows, n);
+    if small {
+        if !solve_by_unknowns(b, rows, n, damping) {
+            return None;
+        }
+    } else {
+        if !factor_normal(b, rows, damping, true) {
+            return None;
+        }
+        cholesky_solve(&b.normal, rows, &mut b.rhs);
+    }
     let mut largest: f64 = 0.0;
     for v in 0..n {
         let unit = if v == k { 1.0 } else { 0.0 };
-        b.direction[v] = if b.free[v] {
-            unit - dot(&b.jacobian[v * rows..(v + 1) * rows], &b.rhs)
+        let image = if small {
+            b.projected[v]
         } else {
-            0.0
+            dot(&b.jacobian[v * rows..(v + 1) * rows], &b.rhs)
         };
+        b.direction[v] = if b.free[v] { unit - image } else { 0.0 };
         largest = largest.max(b.direction[v].abs());
     }
     if largest < 1e-6 { None } else { Some(largest) }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::ALWAYS_BY_ROWS;
+    use crate::ik::{Effector, IkSettings, IkSolver};
+    use crate::{fk, rigs};
+    use glam::{Affine3A, Vec3};
+
+    /// Solves 30 targets on the humanoid (90 rows, 54 unknowns) from rest, in the `m × m` form
+    /// when `by_rows`, else in the smaller `n × n` one.
+    fn solve(by_rows: bool, iterations: usize) -> Vec<f64> {
+        let rig = rigs::humanoid();
+        let mut known = rig.rest_pose();
+        for (i, v) in known.iter_mut().enumerate().skip(6) {
+            *v += 0.02 * ((i % 5) as f64 - 2.0);
+        }
+        let mut world = vec![Affine3A::IDENTITY; rig.len()];
+        fk::forward(&rig, &known, Affine3A::IDENTITY, &mut world);
+        let effectors: Vec<Effector> = (0..30)
+            .map(|i| {
+                let bone = 1 + i % (rig.len() - 1);
+                let point = Vec3::new(0.01 * (i / 20) as f32, 0.0, 0.0);
+                Effector::new(bone, world[bone].transform_point3(point)).with_point(point)
+            })
+            .collect();
+        let settings = IkSettings {
+            max_iterations: iterations,
+            lock_root: false,
+            ..Default::default()
+        };
+        let mut q = rig.rest_pose();
+        ALWAYS_BY_ROWS.with(|f| f.set(by_rows));
+        let mut solver = IkSolver::default();
+        let result = solver.solve(&rig, Affine3A::IDENTITY, &mut q, &effectors, &[], &settings);
+        ALWAYS_BY_ROWS.with(|f| f.set(false));
+        assert!(result.is_ok());
+        q
+    }
+
+    #[test]
+    fn both_forms_of_the_normal_equations_take_the_same_steps() {
+        for iterations in [1, 3, 100] {
+            let (a, b) = (solve(true, iterations), solve(false, iterations));
+            let worst = a
+                .iter()
+                .zip(&b)
+                .map(|(x, y)| (x - y).abs())
+                .fold(0.0, f64::max);
+            assert!(worst < 1e-9, "{iterations} iterations: {worst}");
+        }
+    }
 }
