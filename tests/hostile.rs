@@ -441,3 +441,83 @@ fn item4_dls_with_200_targets_solves_the_small_system() {
     let history = &report.residual_history;
     assert!(history.last().unwrap() * 5.0 < history[0], "{history:?}");
 }
+
+/// Every number in `v`, recursively; panics on a `null` (a number JSON could not hold).
+fn assert_no_null(v: &Value, context: &str) {
+    match v {
+        Value::Null => panic!("{context}: null in the output"),
+        Value::Array(a) => a.iter().for_each(|x| assert_no_null(x, context)),
+        Value::Object(o) => o.values().for_each(|x| assert_no_null(x, context)),
+        _ => {}
+    }
+}
+
+#[test]
+fn item7_poses_whose_fk_is_not_finite_are_refused_naming_the_coordinate() {
+    let dir = temp_dir("finite");
+    for (pose, coordinate) in [
+        (r#"{"dofs": {"hip.tx": 1e308}}"#, "hip.tx"),
+        (r#"{"dofs": {"hip.ty": 1e39}}"#, "hip.ty"),
+    ] {
+        let path = dir.join("pose.json");
+        std::fs::write(&path, pose).unwrap();
+        for command in ["fk", "skin"] {
+            let (code, stdout, stderr) = ossa(&[
+                command,
+                "builtin:humanoid",
+                "--pose",
+                path.to_str().unwrap(),
+                "--json",
+            ]);
+            assert_eq!(code, 2, "{command} {pose}: {stdout}");
+            assert!(
+                stderr.contains(coordinate) && stderr.contains("out of range"),
+                "{stderr}"
+            );
+            assert!(stdout.is_empty());
+        }
+    }
+    // A BVH whose MOTION holds a value too large for the world transforms.
+    let bvh = dir.join("huge.bvh");
+    let mut text = String::from("HIERARCHY\n");
+    bvh_joint(&mut text, "ROOT", "root");
+    text.push_str("}\nMOTION\nFrames: 2\nFrame Time: 0.5\n0 0 0\n0 0 0\n");
+    text = text.replace(
+        "CHANNELS 3 Zrotation",
+        "CHANNELS 6 Xposition Yposition Zposition Zrotation",
+    );
+    text = text.replace("0 0 0\n0 0 0\n", "0 0 0 0 0 0\n1e300 0 0 0 0 0\n");
+    std::fs::write(&bvh, &text).unwrap();
+    let (code, stdout, stderr) = ossa(&["fk", bvh.to_str().unwrap(), "--frame", "1", "--json"]);
+    assert_eq!(code, 2, "{stdout}");
+    assert!(
+        stderr.contains("root.tx") && stderr.contains("out of range"),
+        "{stderr}"
+    );
+    // Frame 0 is fine, and its JSON holds numbers only.
+    let (code, stdout, stderr) = ossa(&["fk", bvh.to_str().unwrap(), "--frame", "0", "--json"]);
+    assert_eq!(code, 0, "{stderr}");
+    assert_no_null(&serde_json::from_str(&stdout).unwrap(), "fk --frame 0");
+    // IK targets too large are out of range, not "not finite".
+    let (code, _, stderr) = ossa(&[
+        "ik",
+        "builtin:humanoid",
+        "--target",
+        "hand_l=1e300,0,0",
+        "--json",
+    ]);
+    assert_eq!(code, 2);
+    assert!(
+        stderr.contains("out of range") && !stderr.contains("not finite"),
+        "{stderr}"
+    );
+    let (code, stdout, stderr) = ossa(&[
+        "ik",
+        "builtin:humanoid",
+        "--target",
+        "hand_l=1e15,0,0",
+        "--json",
+    ]);
+    assert_eq!(code, 0, "{stderr}");
+    assert_no_null(&serde_json::from_str(&stdout).unwrap(), "ik far target");
+}

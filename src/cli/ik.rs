@@ -279,6 +279,10 @@ fn bone(doc: &Document, flag: &str, name: &str) -> Result<usize, CliError> {
         .ok_or_else(|| CliError::Input(format!("{flag}: no bone named '{name}' in {}", doc.name)))
 }
 
+/// Largest target coordinate: far beyond any rig, and small enough that squared distances and
+/// the `f32` world transforms stay finite.
+const MAX_TARGET: f64 = 1e15;
+
 /// Parses `BONE=X,Y,Z` (the value of `flag`) into an effector on the bone's origin.
 fn target(doc: &Document, flag: &str, text: &str) -> Result<Effector, CliError> {
     let (name, coords) = text
@@ -295,6 +299,11 @@ fn target(doc: &Document, flag: &str, text: &str) -> Result<Effector, CliError> 
             values.len()
         )));
     };
+    if let Some(v) = [x, y, z].into_iter().find(|v| v.abs() > MAX_TARGET) {
+        return Err(CliError::Input(format!(
+            "{flag} {name}: {v:e} is out of range (world coordinates are at most {MAX_TARGET:e})"
+        )));
+    }
     Ok(Effector::new(b, Vec3::new(x as f32, y as f32, z as f32)))
 }
 

@@ -129,5 +129,23 @@ pub fn posed(doc: &crate::model::document::Document, a: &args::Args) -> Result<V
         crate::io::pose::apply_text(&doc.skeleton, &text, &mut q)
             .map_err(|m| CliError::Input(format!("{path}: {m}")))?;
     }
+    refuse_not_finite(doc, &q)?;
     Ok(q)
+}
+
+/// An input error naming the coordinate whose value makes the pose's FK not finite (so that no
+/// output holds `null` where a number belongs).
+fn refuse_not_finite(doc: &crate::model::document::Document, q: &[f64]) -> Result<(), CliError> {
+    let Some(found) = crate::model::fk::first_not_finite(&doc.skeleton, q) else {
+        return Ok(());
+    };
+    let bone = &doc.skeleton.bones()[found.bone].name;
+    Err(CliError::Input(match found.dof {
+        Some(d) => format!(
+            "{} = {:e} is out of range: bone '{bone}' would be placed at a non-finite position",
+            doc.skeleton.layout().dofs()[d].name,
+            q[d]
+        ),
+        None => format!("bone '{bone}' is placed at a non-finite position (out of range)"),
+    }))
 }

@@ -9,7 +9,10 @@ use super::skeleton::Skeleton;
 
 #[cfg(target_arch = "x86_64")]
 mod avx2;
+mod finite;
 mod runtime;
+
+pub use finite::{NotFinite, first_not_finite};
 
 pub(crate) use runtime::BoneRuntime;
 use runtime::Kernel;
