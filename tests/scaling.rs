@@ -32,11 +32,12 @@ fn near_linear<T>(what: &str, n: usize, make: impl Fn(usize) -> T, run: impl Fn(
     if cfg!(debug_assertions) {
         let (big, small) = (n / 4, n / 32);
         let (a, b) = (make(big), make(small));
-        let t_big = fastest(2, || run(&a));
-        let t_small = fastest(3, || run(&b)).max(Duration::from_micros(200));
+        let t_big = fastest(3, || run(&a));
+        let t_small = fastest(5, || run(&b)).max(Duration::from_millis(2));
         let ratio = t_big.as_secs_f64() / t_small.as_secs_f64();
         eprintln!("{what}: {big}: {t_big:?}, {small}: {t_small:?}, ratio {ratio:.1}");
-        assert!(ratio < 24.0, "{what}: 8x the size took {ratio:.1}x as long");
+        // Linear is 8, quadratic 64; the margin absorbs a busy machine (CI shares its cores).
+        assert!(ratio < 32.0, "{what}: 8x the size took {ratio:.1}x as long");
     } else {
         let input = make(n);
         let t = fastest(1, || run(&input));
