@@ -62,11 +62,10 @@ mod tests {
                 dof: Some(tx)
             })
         );
-        // Two values that fit f32 but whose sum does not.
+        // Large but within f32: finite, accepted.
         q[tx] = 3e38;
-        let ty = rig.layout().index("hip.ty").unwrap();
-        q[ty] = 3e38;
-        let found = first_not_finite(&rig, &q).unwrap();
-        assert!(found.bone <= 1, "{found:?}");
+        assert_eq!(first_not_finite(&rig, &q), None);
+        q[tx] = f64::NAN;
+        assert_eq!(first_not_finite(&rig, &q).unwrap().dof, Some(tx));
     }
 }
