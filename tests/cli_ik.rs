@@ -3,23 +3,12 @@
 //! bad input exits with status 2, one line on stderr and nothing on stdout.
 #![allow(clippy::unwrap_used, clippy::too_many_lines)] // test code: unwrap is an assertion, a long test reads as one story
 
+mod cli_support;
+use cli_support::ossa;
 use std::path::PathBuf;
-use std::process::Command;
 
 use ossa::model::{dofs, fk, rigs};
 use serde_json::Value;
-
-fn ossa(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_ossa"))
-        .args(args)
-        .output()
-        .expect("run ossa");
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
-}
 
 fn json(args: &[&str]) -> Value {
     let (code, stdout, stderr) = ossa(args);

@@ -4,10 +4,11 @@
 //! a child `ossa` process so that the failure is a status, not a dead test harness.
 #![allow(clippy::unwrap_used)] // test code: unwrap is an assertion
 
+mod cli_support;
+use cli_support::ossa;
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
 use std::path::PathBuf;
-use std::process::Command;
 use std::time::{Duration, Instant};
 
 use ossa::io;
@@ -56,19 +57,6 @@ fn largest_allocation<T>(f: impl FnOnce() -> T) -> (usize, T) {
     LARGEST.with(|l| l.set(0));
     let out = f();
     (LARGEST.with(Cell::get), out)
-}
-
-/// Runs `ossa ARGS`; (status, stdout, stderr). A signal (abort, stack overflow) is status -1.
-fn ossa(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_ossa"))
-        .args(args)
-        .output()
-        .expect("run ossa");
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
 }
 
 /// A fresh directory for this test's files.
