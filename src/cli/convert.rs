@@ -73,7 +73,6 @@ pub fn run(args: &[String], _input: &mut dyn BufRead, out: &mut dyn Write) -> Re
         "bvh" => {
             doc.clip = chosen_clip(&doc, anim)?;
             say_which_clip(&doc, output);
-
             // A scaled bone is the input's fault (exit 2), not a failure to write.
             crate::io::bvh::check(&doc).map_err(|e| CliError::Input(format!("{input}: {e}")))?;
             crate::io::export(&doc, path).map_err(|e| CliError::Other(e.to_string()))?;

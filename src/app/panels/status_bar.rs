@@ -2,11 +2,13 @@
 //! steps and the CPU time per frame.
 
 use eframe::egui;
-
 use eframe::egui::{RichText, Ui};
 
 use super::{Panel, ViewContext};
 use crate::app::command::Command;
+
+/// The width kept for the frame time ("123.45 ms/frame CPU"), points.
+const FRAME_TIME_WIDTH: f32 = 130.0;
 
 /// The status bar (no state of its own; it asks for nothing).
 #[derive(Copy, Clone, Debug, Default)]
@@ -42,8 +44,14 @@ impl Panel for StatusBar {
             }
             ui.with_layout(egui::Layout::right_to_left(egui::Align::Center), |ui| {
                 if let Some(ms) = view.frame_ms {
-                    ui.label(format!("{ms:.2} ms/frame CPU"))
-                        .on_hover_text("Smoothed CPU time of the editor's frames");
+                    // A fixed width: the figure's digits must not move what is left of it.
+                    let size = egui::vec2(FRAME_TIME_WIDTH, ui.available_height());
+                    let layout = egui::Layout::right_to_left(egui::Align::Center);
+                    ui.allocate_ui_with_layout(size, layout, |ui| {
+                        ui.set_min_width(FRAME_TIME_WIDTH);
+                        ui.label(format!("{ms:.2} ms/frame CPU"))
+                            .on_hover_text("Smoothed CPU time of the editor's frames");
+                    });
                 }
                 ui.separator();
                 ui.label(RichText::new(format!("{} undo steps", editor.undo_len())).weak());
