@@ -30,7 +30,7 @@ impl Args {
                 Some((n, v)) if n.starts_with("--") => (n, Some(v.to_string())),
                 _ => (arg.as_str(), None),
             };
-            if with_value.contains(&name) {
+            if with_value.contains(&name) || name == BVH_POSITIONS {
                 let value = match inline {
                     Some(v) => v,
                     None => it
@@ -73,6 +73,24 @@ impl Args {
     /// The value of `flag` parsed as a finite number, if given.
     pub fn number(&self, flag: &str) -> Result<Option<f64>, CliError> {
         self.value(flag).map(|v| parse_number(flag, v)).transpose()
+    }
+}
+
+/// The flag every subcommand that reads files takes: how BVH position channels are read.
+pub const BVH_POSITIONS: &str = "--bvh-positions";
+
+impl Args {
+    /// How files are read: `--bvh-positions add|replace` (default: the rule).
+    pub fn load_options(&self) -> Result<crate::io::LoadOptions, CliError> {
+        let bvh_positions = self
+            .value(BVH_POSITIONS)
+            .map(|v| {
+                crate::model::document::PositionChannels::parse(v).ok_or_else(|| {
+                    CliError::Usage(format!("{BVH_POSITIONS}: '{v}' is not 'add' or 'replace'"))
+                })
+            })
+            .transpose()?;
+        Ok(crate::io::LoadOptions { bvh_positions })
     }
 }
 
@@ -136,6 +154,19 @@ mod tests {
             Args::parse(&strings(&["--to"]), &["--to"], &[]),
             Err(CliError::Usage(_))
         ));
+    }
+
+    #[test]
+    fn every_command_takes_bvh_positions() {
+        let a = Args::parse(&strings(&["f.bvh", "--bvh-positions", "Replace"]), &[], &[]).unwrap();
+        assert_eq!(
+            a.load_options().unwrap().bvh_positions,
+            Some(crate::model::document::PositionChannels::Replace)
+        );
+        let bad = Args::parse(&strings(&["--bvh-positions=both"]), &[], &[]).unwrap();
+        assert!(matches!(bad.load_options(), Err(CliError::Usage(_))));
+        let none = Args::parse(&strings(&["f.bvh"]), &[], &[]).unwrap();
+        assert_eq!(none.load_options().unwrap().bvh_positions, None);
     }
 
     #[test]

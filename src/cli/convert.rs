@@ -42,7 +42,7 @@ pub fn run(args: &[String], _input: &mut dyn BufRead, out: &mut dyn Write) -> Re
         }
         None => 1.0,
     };
-    let mut doc = super::load(input)?;
+    let mut doc = super::load_with(input, &a.load_options()?)?;
     let clip = chosen_clip(&doc, a.value("--anim"))?;
     doc.clip = clip;
     if scale != 1.0 {

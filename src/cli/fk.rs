@@ -17,7 +17,7 @@ pub fn run(args: &[String], _input: &mut dyn BufRead, out: &mut dyn Write) -> Re
                 .into(),
         ));
     };
-    let doc = super::load(file)?;
+    let doc = super::load_with(file, &a.load_options()?)?;
     let q = super::posed(&doc, &a)?;
     let world_from_bone = fk::world_transforms(&doc.skeleton, &q);
     if a.has("--json") {

@@ -52,7 +52,7 @@ pub fn run(args: &[String], _input: &mut dyn BufRead, out: &mut dyn Write) -> Re
         )));
     }
     let mut settings = settings(&a)?;
-    let doc = super::load(file)?;
+    let doc = super::load_with(file, &a.load_options()?)?;
     let mut effectors = a
         .values("--target")
         .map(|t| target(&doc, "--target", t))

@@ -14,7 +14,7 @@ pub fn run(args: &[String], _input: &mut dyn BufRead, out: &mut dyn Write) -> Re
     let [file] = a.positional.as_slice() else {
         return Err(CliError::Usage("usage: ossa inspect FILE [--json]".into()));
     };
-    let doc = super::load(file)?;
+    let doc = super::load_with(file, &a.load_options()?)?;
     let report = report(&doc);
     if a.has("--json") {
         writeln!(out, "{report}")?;
@@ -61,7 +61,7 @@ pub fn report(doc: &Document) -> Value {
         .map(|a| json!({"name": a.name, "duration": a.duration(), "channels": a.channels.len()}))
         .collect();
     json!({"name": doc.name, "bones": bones, "dofs": dofs, "effectors": effectors, "meshes": meshes, "animations": animations,
-           "warnings": doc.warnings})
+           "warnings": doc.warnings, "bvh_positions": doc.bvh_positions.map(|p| p.name())})
 }
 
 fn write_table(report: &Value, out: &mut dyn Write) -> std::io::Result<()> {
@@ -76,6 +76,9 @@ fn write_table(report: &Value, out: &mut dyn Write) -> std::io::Result<()> {
         bones.len(),
         dofs.len()
     )?;
+    if let Some(p) = report["bvh_positions"].as_str() {
+        writeln!(out, "BVH position channels: {p} (to the joints' OFFSETs)")?;
+    }
     writeln!(out, "{:>4}  {:<20} {:<20} joint", "#", "bone", "parent")?;
     for (i, b) in bones.iter().enumerate() {
         let parent = b["parent"]

@@ -69,7 +69,16 @@ pub const POSE_FLAGS: [&str; 4] = ["--pose", "--anim", "--time", "--frame"];
 
 /// Loads FILE (or `builtin:NAME`) as a document; failures are input errors (exit status 2).
 pub fn load(spec: &str) -> Result<crate::model::document::Document, CliError> {
-    let doc = crate::io::load_document(spec).map_err(|e| CliError::Input(e.to_string()))?;
+    load_with(spec, &crate::io::LoadOptions::default())
+}
+
+/// [`load`] as the command line's `--bvh-positions` says (see [`args::Args::load_options`]).
+pub fn load_with(
+    spec: &str,
+    options: &crate::io::LoadOptions,
+) -> Result<crate::model::document::Document, CliError> {
+    let doc =
+        crate::io::load_document_with(spec, options).map_err(|e| CliError::Input(e.to_string()))?;
     for warning in &doc.warnings {
         eprintln!("ossa: warning: {spec}: {warning}");
     }

@@ -32,7 +32,7 @@ pub fn run(args: &[String], _input: &mut dyn BufRead, out: &mut dyn Write) -> Re
             "--json and --obj exclude each other; {USAGE}"
         )));
     }
-    let doc = super::load(file)?;
+    let doc = super::load_with(file, &a.load_options()?)?;
     let q = super::posed(&doc, &a)?;
     let skinned = skin_all(&doc, &q, method)?;
     if let Some(path) = obj {

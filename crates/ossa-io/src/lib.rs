@@ -57,3 +57,16 @@ pub fn export(doc: &Document, path: &std::path::Path) -> Result<(), IoError> {
 pub fn load_document(spec: &str) -> Result<Document, IoError> {
     Source::parse(spec)?.load()
 }
+
+/// How files are read where the format leaves a choice.
+#[derive(Copy, Clone, Debug, Default, PartialEq, Eq)]
+pub struct LoadOptions {
+    /// BVH position channels: added to or replacing the OFFSETs (`None`: the rule of
+    /// [`PositionChannels::detect`](ossa_model::document::PositionChannels::detect)).
+    pub bvh_positions: Option<ossa_model::document::PositionChannels>,
+}
+
+/// [`load_document`] with `options`.
+pub fn load_document_with(spec: &str, options: &LoadOptions) -> Result<Document, IoError> {
+    Source::parse(spec)?.load_with(options)
+}

@@ -3,7 +3,7 @@
 use std::fmt;
 use std::path::{Path, PathBuf};
 
-use crate::{IoError, bvh, extension_of, gltf, project};
+use crate::{IoError, LoadOptions, bvh, extension_of, gltf, project};
 use ossa_model::document::Document;
 use ossa_model::rigs::Rig;
 
@@ -36,6 +36,11 @@ impl Source {
     /// see `ossa_model::body`); a glTF file with meshes or animations remembers its absolute
     /// path as the document's mesh source.
     pub fn load(&self) -> Result<Document, IoError> {
+        self.load_with(&LoadOptions::default())
+    }
+
+    /// [`Source::load`] with `options` (how BVH position channels are read).
+    pub fn load_with(&self, options: &LoadOptions) -> Result<Document, IoError> {
         match self {
             Source::Builtin(rig) => {
                 let mut doc = builtin_document(*rig)?;
@@ -45,7 +50,7 @@ impl Source {
                 }
                 Ok(doc)
             }
-            Source::File(path) => load_file(path),
+            Source::File(path) => load_file(path, options),
         }
     }
 }
@@ -73,7 +78,7 @@ pub fn builtin_document(rig: Rig) -> Result<Document, IoError> {
 }
 
 /// Opens the file at `path` by its extension.
-fn load_file(path: &Path) -> Result<Document, IoError> {
+fn load_file(path: &Path, options: &LoadOptions) -> Result<Document, IoError> {
     let ext = extension_of(path);
     match ext.as_str() {
         "ossa" | "json" => project::load(path),
@@ -87,7 +92,7 @@ fn load_file(path: &Path) -> Result<Document, IoError> {
             }
             doc
         }),
-        "bvh" => bvh::load(path),
+        "bvh" => bvh::load_with(path, options.bvh_positions),
         _ => Err(IoError::new(
             path.display().to_string(),
             format!(

@@ -30,6 +30,52 @@ pub struct Document {
     /// The imported animation (index into `animations`) the timeline plays as it is, instead of
     /// `clip`; `None` shows the clip. Not saved; choosing one does not modify the document.
     pub shown_animation: Option<usize>,
+    /// How the BVH file this document came from read its position channels (`None` for other
+    /// sources); the BVH export writes them the same way.
+    pub bvh_positions: Option<PositionChannels>,
+}
+
+/// How a BVH file's position channels relate to its joints' OFFSETs.
+#[derive(Copy, Clone, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum PositionChannels {
+    /// The channels are added to the OFFSET (three.js, anim_utils files).
+    Add,
+    /// The channels replace the OFFSET (Blender, bvhio, BVH.py; Bandai Namco and PyMO files).
+    Replace,
+}
+
+impl PositionChannels {
+    /// `add` or `replace`, as the CLI writes it.
+    pub fn name(self) -> &'static str {
+        match self {
+            PositionChannels::Add => "add",
+            PositionChannels::Replace => "replace",
+        }
+    }
+
+    /// Parses `add` or `replace` (any case).
+    pub fn parse(text: &str) -> Option<PositionChannels> {
+        match text.trim().to_ascii_lowercase().as_str() {
+            "add" => Some(PositionChannels::Add),
+            "replace" => Some(PositionChannels::Replace),
+            _ => None,
+        }
+    }
+
+    /// The rule for files that do not say: the channels replace the offsets when, over the
+    /// `(channel, offset)` pairs of frame 0, they lie nearer the offsets than zero
+    /// (Σ|c − o| < Σ|c|); otherwise they are added.
+    pub fn detect(pairs: impl IntoIterator<Item = (f64, f64)>) -> PositionChannels {
+        let (to_offset, to_zero) = pairs.into_iter().fold((0.0, 0.0), |(a, b), (c, o)| {
+            (a + (c - o).abs(), b + c.abs())
+        });
+        if to_offset < to_zero {
+            PositionChannels::Replace
+        } else {
+            PositionChannels::Add
+        }
+    }
 }
 
 impl Document {
@@ -48,6 +94,7 @@ impl Document {
             clip: None,
             time: 0.0,
             shown_animation: None,
+            bvh_positions: None,
         }
     }
 }

@@ -10,6 +10,7 @@ pub mod ik;
 pub mod jacobian;
 pub mod joint;
 pub mod mesh;
+pub mod mocap;
 pub mod random;
 pub mod rigs;
 pub mod rotation;

@@ -7,10 +7,10 @@ use std::path::Path;
 use glam::Vec3;
 
 use crate::IoError;
-use ossa_model::document::Document;
+use ossa_model::document::{Document, PositionChannels};
 use ossa_model::joint::{Chart, Joint};
 use ossa_model::rotation::{EulerOrder, quat_to_euler_nearest};
-use ossa_model::skeleton::Skeleton;
+use ossa_model::skeleton::{Bone, Skeleton};
 
 /// Euler order for bones whose own chart is not an intrinsic Tait–Bryan order.
 const DEFAULT_ORDER: EulerOrder = EulerOrder::ZXY;
@@ -46,6 +46,10 @@ pub fn to_bvh(doc: &Document) -> Result<String, ExportError> {
     let (frames, frame_time) = frames(doc);
     let _ = writeln!(out, "MOTION\nFrames: {frames}\nFrame Time: {frame_time:.9}");
     let mut q = doc.pose.clone();
+    if let Some(clip) = &doc.clip {
+        clip.sample_into(0.0, &mut q);
+    }
+    let mode = positions_mode(doc, &plan, &q);
     let mut previous: Vec<[f64; 3]> = vec![[0.0; 3]; skeleton.len()];
     let mut line = String::new();
     for frame in 0..frames {
@@ -58,9 +62,8 @@ pub fn to_bvh(doc: &Document) -> Result<String, ExportError> {
             let bone = &skeleton.bones()[b];
             let coords = &q[skeleton.layout().bone_dofs(b)];
             if plan.positions[b] {
-                let t = bone.joint.translation(bone.offset, coords) - bone.offset;
-                for v in [t.x, t.y, t.z] {
-                    push_number(&mut line, f64::from(v));
+                for v in position_channels(bone, coords, mode) {
+                    push_number(&mut line, v);
                 }
             }
             let rotation = bone.pre_rotation.as_dquat() * bone.joint.rotation(coords);
@@ -74,6 +77,46 @@ pub fn to_bvh(doc: &Document) -> Result<String, ExportError> {
         out.push('\n');
     }
     Ok(out)
+}
+
+/// The position channels of `bone` at `coords`: its translation, less its OFFSET when the
+/// channels add to it.
+fn position_channels(bone: &Bone, coords: &[f64], mode: PositionChannels) -> [f64; 3] {
+    let t = bone.joint.translation(bone.offset, coords).as_dvec3();
+    let t = match mode {
+        PositionChannels::Add => t - bone.offset.as_dvec3(),
+        PositionChannels::Replace => t,
+    };
+    t.to_array()
+}
+
+/// How to write the position channels: as the document's BVH file had them (added for other
+/// documents), unless the reading rule would take frame 0 (`q0`) the other way — then the other
+/// way, which the rule always reads back correctly (by the triangle inequality, at least one of
+/// the two is read as written).
+fn positions_mode(doc: &Document, plan: &Plan, q0: &[f64]) -> PositionChannels {
+    let skeleton = &doc.skeleton;
+    let read_as =
+        |mode: PositionChannels| {
+            PositionChannels::detect(plan.order.iter().filter(|&&b| plan.positions[b]).flat_map(
+                |&b| {
+                    let bone = &skeleton.bones()[b];
+                    let c = position_channels(bone, &q0[skeleton.layout().bone_dofs(b)], mode);
+                    let o = bone.offset.as_dvec3().to_array();
+                    c.into_iter().zip(o)
+                },
+            ))
+        };
+    let wanted = doc.bvh_positions.unwrap_or(PositionChannels::Add);
+    let other = match wanted {
+        PositionChannels::Add => PositionChannels::Replace,
+        PositionChannels::Replace => PositionChannels::Add,
+    };
+    if read_as(wanted) == wanted || read_as(other) != other {
+        wanted
+    } else {
+        other
+    }
 }
 
 /// The MOTION frame count and frame time of `doc`: its clip from 0 to its duration at its frame

@@ -10,31 +10,52 @@ use super::hierarchy::{self, ChannelKind, JointSpec};
 use super::tokens::Tokens;
 use crate::IoError;
 use ossa_model::animation::{Clip, Curve, Interpolation, Key};
-use ossa_model::document::Document;
+use ossa_model::document::{Document, PositionChannels};
 use ossa_model::skeleton::{Bone, Skeleton};
 
-/// Loads a `.bvh` file.
+/// Loads a `.bvh` file, reading position channels by the rule of [`PositionChannels::detect`].
 pub fn load(path: &Path) -> Result<Document, IoError> {
+    load_with(path, None)
+}
+
+/// Loads a `.bvh` file; `positions` overrides the rule for position channels.
+pub fn load_with(path: &Path, positions: Option<PositionChannels>) -> Result<Document, IoError> {
     let source = path.display().to_string();
     let text = std::fs::read_to_string(path)
         .map_err(|e| IoError::new(&source, format!("cannot read: {e}")))?;
     let name = path.file_stem().and_then(|s| s.to_str()).unwrap_or("bvh");
-    parse(&text, &source, name)
+    parse_with(&text, &source, name, positions)
 }
 
 /// Parses BVH `text`; `source` names the file in errors, `name` becomes the document name.
 pub fn parse(text: &str, source: &str, name: &str) -> Result<Document, IoError> {
-    parse_document(text, name).map_err(|e| IoError::new(source, e.to_string()))
+    parse_with(text, source, name, None)
 }
 
-fn parse_document(text: &str, name: &str) -> Result<Document, ParseError> {
+/// [`parse`], with `positions` overriding the rule for position channels (`None`: the rule).
+/// The document's `bvh_positions` says which reading was used.
+pub fn parse_with(
+    text: &str,
+    source: &str,
+    name: &str,
+    positions: Option<PositionChannels>,
+) -> Result<Document, IoError> {
+    parse_document(text, name, positions).map_err(|e| IoError::new(source, e.to_string()))
+}
+
+fn parse_document(
+    text: &str,
+    name: &str,
+    positions: Option<PositionChannels>,
+) -> Result<Document, ParseError> {
     let mut tokens = Tokens::new(text);
     tokens.expect("HIERARCHY")?;
     let joints = hierarchy::parse_roots(&mut tokens)?;
     let (skeleton, slots) = skeleton_of(&joints)?;
     let channels = channel_dofs(&joints, &slots, &skeleton);
-    let motion = parse_motion(&mut tokens, &channels, skeleton.layout().len())?;
+    let motion = parse_motion(&mut tokens, &channels, skeleton.layout().len(), positions)?;
     let mut doc = Document::new(name, skeleton);
+    doc.bvh_positions = Some(motion.positions);
     if motion.frames > 0 {
         doc.clip = Some(motion.into_clip(name, &doc.skeleton)?);
     }
@@ -77,7 +98,8 @@ fn skeleton_of(joints: &[JointSpec]) -> Result<(Skeleton, Vec<Vec<usize>>), Pars
 struct ChannelDof {
     /// The coordinate in q.
     dof: usize,
-    /// Added to the value (the rest translation for positions, 0 for rotations).
+    /// The joint's OFFSET along the channel's axis for positions (added to the value when the
+    /// channels add to the offsets), 0 for rotations.
     base: f64,
     /// The value is a rotation in degrees.
     rotation: bool,
@@ -116,30 +138,79 @@ struct Motion {
     frame_time: f64,
     /// Per coordinate of q, one linear key per frame (none for coordinates without a channel).
     keys: Vec<Vec<Key>>,
+    /// How the position channels were read.
+    positions: PositionChannels,
 }
 
 /// MOTION: the frame count, the frame time and the values of `channels` frame by frame, keyed
-/// into `dofs` coordinates.
+/// into `dofs` coordinates; position channels read as `positions` says, or by the rule on frame 0.
 fn parse_motion(
     tokens: &mut Tokens,
     channels: &[ChannelDof],
     dofs: usize,
+    positions: Option<PositionChannels>,
 ) -> Result<Motion, ParseError> {
     let (frames, frame_time) = parse_motion_header(tokens)?;
-    let per_frame = channels.len();
     let frame_rate = 1.0 / frame_time;
     let mut keys: Vec<Vec<Key>> = vec![Vec::with_capacity(frames); dofs];
+    let mut row = vec![0.0; channels.len()];
+    let mut mode = positions.unwrap_or(PositionChannels::Add);
     for f in 0..frames {
+        read_row(tokens, f, frames, &mut row)?;
+        if f == 0 && positions.is_none() {
+            mode = PositionChannels::detect(
+                channels
+                    .iter()
+                    .zip(&row)
+                    .filter(|(c, _)| !c.rotation)
+                    .map(|(c, &v)| (v, c.base)),
+            );
+        }
         // The same formula as `Clip::time_of_frame`, so that sampling frame k hits key k exactly.
         let time = f as f64 / frame_rate;
-        for (c, channel) in channels.iter().enumerate() {
-            let line = tokens.line();
-            let what = format!(
-                "frame {} of {frames}, channel {} of {per_frame}",
-                f + 1,
-                c + 1
-            );
-            let value = tokens.number(&what).map_err(|e| match e {
+        for (channel, &value) in channels.iter().zip(&row) {
+            let v = match (channel.rotation, mode) {
+                (true, _) => value.to_radians(),
+                (false, PositionChannels::Add) => channel.base + value,
+                (false, PositionChannels::Replace) => value,
+            };
+            keys[channel.dof].push(Key::new(time, v).with_interpolation(Interpolation::Linear));
+        }
+    }
+    if let Some(t) = tokens.peek() {
+        return Err(ParseError::TrailingValues {
+            line: t.line,
+            frames,
+            channels: channels.len(),
+        });
+    }
+    Ok(Motion {
+        frames,
+        frame_time,
+        keys,
+        positions: mode,
+    })
+}
+
+/// The values of frame `f` (0-based, of `frames`) into `row`, one per channel.
+fn read_row(
+    tokens: &mut Tokens,
+    f: usize,
+    frames: usize,
+    row: &mut [f64],
+) -> Result<(), ParseError> {
+    let per_frame = row.len();
+    for (c, value) in row.iter_mut().enumerate() {
+        let line = tokens.line();
+        *value = tokens
+            .number_with(|| {
+                format!(
+                    "frame {} of {frames}, channel {} of {per_frame}",
+                    f + 1,
+                    c + 1
+                )
+            })
+            .map_err(|e| match e {
                 ParseError::UnexpectedEnd { .. } => ParseError::EndsInFrame {
                     line,
                     frame: f + 1,
@@ -149,26 +220,8 @@ fn parse_motion(
                 },
                 e => e,
             })?;
-            let v = if channel.rotation {
-                value.to_radians()
-            } else {
-                channel.base + value
-            };
-            keys[channel.dof].push(Key::new(time, v).with_interpolation(Interpolation::Linear));
-        }
     }
-    if let Some(t) = tokens.peek() {
-        return Err(ParseError::TrailingValues {
-            line: t.line,
-            frames,
-            channels: per_frame,
-        });
-    }
-    Ok(Motion {
-        frames,
-        frame_time,
-        keys,
-    })
+    Ok(())
 }
 
 /// `MOTION`, `Frames: N` and `Frame Time: T`, checked.

@@ -1,7 +1,10 @@
 //! BVH (Biovision hierarchy), read ([`load`], [`parse`]) and written ([`save`], [`to_bvh`]).
 //!
 //! Import: HIERARCHY becomes the skeleton: a joint with position channels becomes a free joint
-//! (translation = OFFSET + channel values), one with three rotation channels a ball joint on the
+//! (translation = OFFSET + channel values, or the channel values alone: at frame 0, over the
+//! joints with position channels, the channels replace the OFFSETs when Σ|c − o| < Σ|c| — see
+//! [`PositionChannels::detect`](ossa_model::document::PositionChannels::detect) — unless the
+//! caller says which; the document's `bvh_positions` records it), one with three rotation channels a ball joint on the
 //! Euler chart of the file's channel order (`Zrotation Xrotation Yrotation` is intrinsic ZXY:
 //! R = Rz·Rx·Ry), one rotation channel a hinge, none a fixed joint; an End Site gives the bone
 //! its tail and makes it an end effector. MOTION becomes a clip with a linear key per channel and
@@ -13,8 +16,8 @@
 //! holding its whole local rotation (pre-rotation · joint rotation) as Euler angles in degrees —
 //! the bone's own order when its ball is on an intrinsic Tait–Bryan chart, else `Z X Y` — chosen
 //! nearest to the previous frame so that curves do not jump by 360°. The root and every joint
-//! that translates (free, slider) also get position channels (translation − OFFSET, as the
-//! importer reads them). Leaves end in an End Site at their tail; several roots are several ROOT
+//! that translates (free, slider) also get position channels (translation − OFFSET, or the
+//! translation itself when the document's BVH file had its channels replace the OFFSETs). Leaves end in an End Site at their tail; several roots are several ROOT
 //! blocks; whitespace in names becomes `_`. BVH has no scale: a scaled bone is refused with a
 //! message naming it.
 
@@ -25,4 +28,4 @@ mod import;
 mod tokens;
 
 pub use export::{ExportError, frames, save, to_bvh};
-pub use import::{load, parse};
+pub use import::{load, load_with, parse, parse_with};

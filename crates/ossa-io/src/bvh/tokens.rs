@@ -86,14 +86,25 @@ impl<'a> Tokens<'a> {
 
     /// Takes the next word as a finite number; `what` names it in errors.
     pub fn number(&mut self, what: &str) -> Result<f64, ParseError> {
-        let t = self.take(what)?;
+        self.number_with(|| what.to_string())
+    }
+
+    /// [`Tokens::number`] with the name made only on error (MOTION has many numbers).
+    pub fn number_with(&mut self, what: impl FnOnce() -> String) -> Result<f64, ParseError> {
+        let Some(t) = self.peek() else {
+            return Err(ParseError::UnexpectedEnd {
+                line: self.last_line,
+                what: what(),
+            });
+        };
+        self.next += 1;
         t.text
             .parse::<f64>()
             .ok()
             .filter(|v| v.is_finite())
             .ok_or_else(|| ParseError::NotANumber {
                 line: t.line,
-                what: what.to_string(),
+                what: what(),
                 text: t.text.to_string(),
             })
     }

@@ -41,7 +41,7 @@ mod dls;
 mod fabrik;
 pub mod limb;
 mod linalg;
-mod motion;
+pub(crate) mod motion;
 mod restart;
 mod solver;
 mod task;

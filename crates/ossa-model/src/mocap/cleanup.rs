@@ -1,0 +1,462 @@
+//! Footskate cleanup (Kovar, Schreiner & Gleicher 2002, adapted):
+//! 1. one target per plant: the joint's mean position over the plant, on its floor (a heel
+//!    target is moved along the foot so that heel and toe targets of overlapping plants lie the
+//!    foot's own length apart);
+//! 2. per frame, the travel joint (root or hips) moves as little as makes every planted ankle
+//!    reachable with its leg (projection onto the reach spheres, alternated for two legs), the
+//!    path is smoothed, then projected again;
+//! 3. analytic two-bone leg IK per frame (see `leg`), the knee kept in the motion's own plane, the
+//!    ankle turned so that heel→toe points as the plant says;
+//! 4. every correction fades into the frames around a plant over `blend` seconds with a
+//!    smoothstep weight (C¹), so nothing pops.
+//!
+//! The output is a new [`MotionFrames`]; the input is not changed.
+
+use glam::{Affine3A, DQuat, DVec3, Vec3};
+use serde::{Deserialize, Serialize};
+
+use super::feet::Foot;
+use super::leg::{Leg, LegGoal, legs_of, origin, rotation_of, solve_leg};
+use super::motion::{MotionFrames, WorldPositions, travel_joint};
+use super::plants::Plant;
+use super::{MocapError, check_setting, smoothstep};
+use crate::fk;
+use crate::skeleton::Skeleton;
+
+/// How cleanup corrects.
+#[derive(Copy, Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct CleanupSettings {
+    /// Seconds over which a plant's correction fades in before it and out after it.
+    pub blend: f64,
+    /// Largest bone stretch (fraction of the bone's length), used only when a planted foot is out
+    /// of reach and the leg's joints translate.
+    pub max_stretch: f64,
+    /// Seconds of smoothing (Gaussian σ) of the root's path correction.
+    pub root_smoothing: f64,
+}
+
+impl Default for CleanupSettings {
+    fn default() -> Self {
+        CleanupSettings {
+            blend: 0.15,
+            max_stretch: 0.02,
+            root_smoothing: 0.05,
+        }
+    }
+}
+
+impl CleanupSettings {
+    /// Refuses settings out of range (naming the setting).
+    pub fn validate(&self) -> Result<(), MocapError> {
+        check_setting("blend", self.blend, 0.0, 10.0, "0 to 10 s")?;
+        check_setting("max_stretch", self.max_stretch, 0.0, 0.5, "0 to 0.5")?;
+        check_setting(
+            "root_smoothing",
+            self.root_smoothing,
+            0.0,
+            10.0,
+            "0 to 10 s",
+        )
+    }
+}
+
+/// The share of a leg's length the root correction keeps a planted ankle within before
+/// smoothing (the margin the smoothing eats into).
+const SOFT_REACH: f64 = 0.985;
+/// The share after smoothing (the IK reaches it exactly).
+const HARD_REACH: f64 = 0.9995;
+
+/// Removes footskate: validate, then run. Inputs are named fields; the output is a
+/// [`CleanupOutput`].
+#[derive(Clone, Debug)]
+pub struct CleanupJob<'a> {
+    /// The skeleton.
+    pub skeleton: &'a Skeleton,
+    /// The motion to clean (not changed).
+    pub motion: &'a MotionFrames,
+    /// Its world positions ([`WorldPositions::of`] the motion).
+    pub positions: &'a WorldPositions,
+    /// The contact joints the plants refer to.
+    pub feet: &'a [Foot],
+    /// The plants to enforce (from [`PlantDetectionJob`](super::PlantDetectionJob) or the user).
+    pub plants: &'a [Plant],
+    /// How to correct.
+    pub settings: CleanupSettings,
+}
+
+/// What cleanup made.
+#[derive(Clone, Debug, PartialEq)]
+pub struct CleanupOutput {
+    /// The cleaned motion (same frames, frame time and layout as the input).
+    pub motion: MotionFrames,
+    /// Per plant (in input order), where its joint was held.
+    pub targets: Vec<Vec3>,
+    /// Per frame, how far the travel joint was moved (world).
+    pub root_correction: Vec<Vec3>,
+    /// The largest bone stretch applied (0: none).
+    pub stretch_max: f64,
+}
+
+/// Per contact joint and frame: the summed plant weight and the weighted sum of targets.
+struct Pull {
+    weight: Vec<f64>,
+    sum: Vec<DVec3>,
+}
+
+impl Pull {
+    /// Where the joint at `current` should go at frame `f`.
+    fn desired(&self, f: usize, current: DVec3) -> DVec3 {
+        let w = self.weight[f];
+        if w <= 0.0 {
+            current
+        } else {
+            current + (self.sum[f] - current * w) / w.max(1.0)
+        }
+    }
+}
+
+impl CleanupJob<'_> {
+    /// Refuses input the job cannot run on, saying what is wrong.
+    pub fn validate(&self) -> Result<(), MocapError> {
+        self.settings.validate()?;
+        let frames = self.motion.frames();
+        if self.motion.dofs != self.skeleton.layout().len() {
+            return Err(MocapError::Layout {
+                expected: self.skeleton.layout().len(),
+                found: self.motion.dofs,
+            });
+        }
+        if frames < 2 {
+            return Err(MocapError::TooFewFrames(frames));
+        }
+        if self.positions.frames() != frames || self.positions.bones != self.skeleton.len() {
+            return Err(MocapError::Layout {
+                expected: self.skeleton.len(),
+                found: self.positions.bones,
+            });
+        }
+        for (index, p) in self.plants.iter().enumerate() {
+            let reason = if !self.feet.iter().any(|f| f.bone == p.foot) {
+                format!("joint {} is not one of the feet", p.foot)
+            } else if p.start > p.end || p.end >= frames {
+                format!(
+                    "frames {}..={} are not within 0..={}",
+                    p.start,
+                    p.end,
+                    frames - 1
+                )
+            } else if !p.position.is_finite() {
+                "its position is not finite".into()
+            } else {
+                continue;
+            };
+            return Err(MocapError::Plant { index, reason });
+        }
+        legs_of(self.skeleton, self.feet).map(|_| ())
+    }
+
+    /// Cleans the motion.
+    pub fn run(&self) -> Result<CleanupOutput, MocapError> {
+        self.validate()?;
+        let legs = legs_of(self.skeleton, self.feet)?;
+        let targets = self.targets(&legs);
+        let pulls: Vec<Pull> = (0..self.feet.len())
+            .map(|i| self.pull(self.feet[i].bone, &targets))
+            .collect();
+        let root_correction = self.root_correction(&legs, &pulls);
+        let mut motion = self.motion.clone();
+        let stretch_max = self.solve_frames(&legs, &pulls, &root_correction, &mut motion);
+        Ok(CleanupOutput {
+            motion,
+            targets: targets.iter().map(|t| t.as_vec3()).collect(),
+            root_correction: root_correction.iter().map(|d| d.as_vec3()).collect(),
+            stretch_max,
+        })
+    }
+
+    /// One target per plant: its position (mean, on the floor), heel targets moved to lie the
+    /// foot's length from the toe target of the plant they overlap most.
+    fn targets(&self, legs: &[Leg]) -> Vec<DVec3> {
+        let mut targets: Vec<DVec3> = self.plants.iter().map(|p| p.position.as_dvec3()).collect();
+        for leg in legs {
+            let (Some(heel), Some(toe)) = (leg.heel, leg.toe) else {
+                continue;
+            };
+            let (heel, toe) = (self.feet[heel].bone, self.feet[toe].bone);
+            for (h, hp) in self
+                .plants
+                .iter()
+                .enumerate()
+                .filter(|(_, p)| p.foot == heel)
+            {
+                let overlap =
+                    |p: &Plant| (hp.end.min(p.end) + 1).saturating_sub(hp.start.max(p.start));
+                let best = self
+                    .plants
+                    .iter()
+                    .enumerate()
+                    .filter(|(_, p)| p.foot == toe && overlap(p) > 0)
+                    .max_by_key(|(_, p)| overlap(p));
+                let Some((t, _)) = best else { continue };
+                let f = hp.start.max(self.plants[t].start);
+                let length = (self.positions.at(f, toe) - self.positions.at(f, heel)).length();
+                let (tt, ht) = (targets[t], targets[h]);
+                let flat = DVec3::new(ht.x - tt.x, 0.0, ht.z - tt.z).normalize_or_zero();
+                let dy = ht.y - tt.y;
+                let reach = (f64::from(length).powi(2) - dy * dy).max(0.0).sqrt();
+                if flat != DVec3::ZERO {
+                    targets[h] = DVec3::new(tt.x, ht.y, tt.z) + flat * reach;
+                }
+            }
+        }
+        targets
+    }
+
+    /// The plant weights of joint `bone` over the frames: 1 inside a plant, a smoothstep fading
+    /// to 0 over `blend` seconds outside.
+    fn pull(&self, bone: usize, targets: &[DVec3]) -> Pull {
+        let frames = self.motion.frames();
+        let blend = self.settings.blend / self.motion.frame_time;
+        let mut pull = Pull {
+            weight: vec![0.0; frames],
+            sum: vec![DVec3::ZERO; frames],
+        };
+        for (p, target) in self
+            .plants
+            .iter()
+            .zip(targets)
+            .filter(|(p, _)| p.foot == bone)
+        {
+            let reach = blend.ceil() as usize;
+            let first = p.start.saturating_sub(reach);
+            let last = (p.end + reach).min(frames - 1);
+            for f in first..=last {
+                let d = p.distance(f) as f64;
+                let w = if d == 0.0 {
+                    1.0
+                } else if blend <= 0.0 {
+                    0.0
+                } else {
+                    smoothstep(1.0 - d / blend)
+                };
+                pull.weight[f] += w;
+                pull.sum[f] += *target * w;
+            }
+        }
+        pull
+    }
+
+    /// Where leg `leg`'s ankle should be at frame `f` (from the foot as captured, or as placed
+    /// in `world`), how the foot should turn, and whether any of its contacts is pulled.
+    fn leg_goal(&self, leg: &Leg, pulls: &[Pull], f: usize, world: &[Affine3A]) -> Option<LegGoal> {
+        let weight = |c: Option<usize>| c.map_or(0.0, |c| pulls[c].weight[f].min(1.0));
+        let (wh, wt) = (weight(leg.heel), weight(leg.toe));
+        if wh <= 0.0 && wt <= 0.0 {
+            return None;
+        }
+        let ankle = origin(world, leg.end);
+        let point = |c: Option<usize>| c.map_or(ankle, |c| origin(world, self.feet[c].bone));
+        let (heel, toe) = (point(leg.heel), point(leg.toe));
+        let desired = |c: Option<usize>, p: DVec3| c.map_or(p, |c| pulls[c].desired(f, p));
+        let (heel_to, toe_to) = (desired(leg.heel, heel), desired(leg.toe, toe));
+        let both = wh.min(wt);
+        let turn = match (
+            (toe - heel).normalize_or_zero(),
+            (toe_to - heel_to).normalize_or_zero(),
+        ) {
+            (a, b) if both > 0.0 && a != DVec3::ZERO && b != DVec3::ZERO => {
+                DQuat::IDENTITY.slerp(DQuat::from_rotation_arc(a, b), both)
+            }
+            _ => DQuat::IDENTITY,
+        };
+        let moved = |p: DVec3| ankle + turn * (p - ankle);
+        let shift = (wh * (heel_to - moved(heel)) + wt * (toe_to - moved(toe))) / (wh + wt);
+        Some(LegGoal {
+            end: ankle + shift,
+            turn,
+            pole: origin(world, leg.middle),
+        })
+    }
+
+    /// The joint that carries the travel, above the first leg.
+    fn travel(&self, legs: &[Leg]) -> Option<usize> {
+        legs.first()
+            .and_then(|l| travel_joint(self.skeleton, self.motion, l.upper))
+    }
+
+    /// Per frame, the world shift of the travel joint that keeps every pulled ankle within its
+    /// leg's reach: projected with a margin, smoothed, projected again without it.
+    fn root_correction(&self, legs: &[Leg], pulls: &[Pull]) -> Vec<DVec3> {
+        let frames = self.motion.frames();
+        let mut correction = vec![DVec3::ZERO; frames];
+        if self.travel(legs).is_none() || legs.is_empty() {
+            return correction;
+        }
+        let p = self.positions;
+        let lengths: Vec<f64> = legs
+            .iter()
+            .map(|l| {
+                let (hip, knee, ankle) = (p.at(0, l.upper), p.at(0, l.middle), p.at(0, l.end));
+                f64::from((knee - hip).length() + (ankle - knee).length())
+            })
+            .collect();
+        let mut world = vec![Affine3A::IDENTITY; self.skeleton.len()];
+        let mut spheres: Vec<Option<(DVec3, DVec3, f64)>> = vec![None; frames * legs.len()];
+        for (f, shift) in correction.iter_mut().enumerate() {
+            fk::forward(
+                self.skeleton,
+                self.motion.pose(f),
+                Affine3A::IDENTITY,
+                &mut world,
+            );
+            for (i, leg) in legs.iter().enumerate() {
+                spheres[f * legs.len() + i] = self
+                    .leg_goal(leg, pulls, f, &world)
+                    .map(|g| (origin(&world, leg.upper), g.end, lengths[i]));
+            }
+            *shift = project(
+                DVec3::ZERO,
+                &spheres[f * legs.len()..(f + 1) * legs.len()],
+                SOFT_REACH,
+            );
+        }
+        let smoothed = gaussian(
+            &correction,
+            self.settings.root_smoothing / self.motion.frame_time,
+        );
+        for (f, (shift, smooth)) in correction.iter_mut().zip(smoothed).enumerate() {
+            *shift = project(
+                smooth,
+                &spheres[f * legs.len()..(f + 1) * legs.len()],
+                HARD_REACH,
+            );
+        }
+        correction
+    }
+
+    /// Applies the root correction and the leg IK to every frame of `motion`; returns the largest
+    /// stretch applied.
+    fn solve_frames(
+        &self,
+        legs: &[Leg],
+        pulls: &[Pull],
+        root: &[DVec3],
+        motion: &mut MotionFrames,
+    ) -> f64 {
+        let skeleton = self.skeleton;
+        let travel = self.travel(legs);
+        let mut world = vec![Affine3A::IDENTITY; skeleton.len()];
+        let mut bend_axes = vec![DVec3::ZERO; legs.len()];
+        let mut stretch_max: f64 = 0.0;
+        for (f, shift) in root.iter().enumerate() {
+            let q = motion.pose_mut(f);
+            fk::forward(skeleton, q, Affine3A::IDENTITY, &mut world);
+            if let Some(t) = travel.filter(|_| *shift != DVec3::ZERO) {
+                let parent = skeleton.bones()[t]
+                    .parent
+                    .map_or(DQuat::IDENTITY, |p| rotation_of(&world[p]));
+                let local = parent.inverse() * *shift;
+                let start = skeleton.layout().bone_dofs(t).start;
+                for (c, d) in q[start..start + 3].iter_mut().zip(local.to_array()) {
+                    *c += d;
+                }
+                fk::forward(skeleton, q, Affine3A::IDENTITY, &mut world);
+            }
+            for (leg, axis) in legs.iter().zip(&mut bend_axes) {
+                if let Some(goal) = self.leg_goal(leg, pulls, f, &world) {
+                    let s = solve_leg(
+                        skeleton,
+                        leg,
+                        &goal,
+                        self.settings.max_stretch,
+                        q,
+                        &mut world,
+                        axis,
+                    );
+                    stretch_max = stretch_max.max(s - 1.0);
+                }
+            }
+        }
+        stretch_max
+    }
+}
+
+/// The smallest change of `shift` (alternating projections, a few rounds) that puts every hip
+/// `(hip, goal, length)` of `spheres` within `reach × length` of its goal.
+fn project(mut shift: DVec3, spheres: &[Option<(DVec3, DVec3, f64)>], reach: f64) -> DVec3 {
+    for _ in 0..8 {
+        let mut moved = false;
+        for &(hip, goal, length) in spheres.iter().flatten() {
+            let radius = reach * length;
+            let from_goal = hip + shift - goal;
+            let d = from_goal.length();
+            if d > radius && d > 1e-12 {
+                shift += from_goal * (radius / d - 1.0);
+                moved = true;
+            }
+        }
+        if !moved {
+            break;
+        }
+    }
+    shift
+}
+
+/// `values` smoothed by a Gaussian of `sigma` frames (truncated at 3σ, renormalized at the
+/// ends); unchanged for σ below half a frame.
+fn gaussian(values: &[DVec3], sigma: f64) -> Vec<DVec3> {
+    if sigma < 0.5 {
+        return values.to_vec();
+    }
+    let radius = (3.0 * sigma).ceil() as usize;
+    let weights: Vec<f64> = (0..=radius)
+        .map(|k| (-0.5 * (k as f64 / sigma).powi(2)).exp())
+        .collect();
+    let n = values.len();
+    (0..n)
+        .map(|i| {
+            let (first, last) = (i.saturating_sub(radius), (i + radius).min(n - 1));
+            let (mut sum, mut total) = (DVec3::ZERO, 0.0);
+            for (j, v) in values.iter().enumerate().take(last + 1).skip(first) {
+                let w = weights[i.abs_diff(j)];
+                sum += *v * w;
+                total += w;
+            }
+            sum / total
+        })
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn projection_reaches_both_spheres() {
+        let spheres = [
+            Some((DVec3::new(0.0, 1.0, 0.0), DVec3::new(-0.5, 0.0, 0.0), 0.9)),
+            Some((DVec3::new(0.0, 1.0, 0.0), DVec3::new(0.5, 0.0, 0.0), 0.9)),
+        ];
+        let shift = project(DVec3::ZERO, &spheres, 1.0);
+        for (hip, goal, length) in spheres.iter().flatten() {
+            assert!((*hip + shift - *goal).length() <= length + 1e-3);
+        }
+        assert!(shift.y < 0.0 && shift.x.abs() < 1e-9, "{shift}");
+        assert_eq!(project(DVec3::X, &[None], 1.0), DVec3::X);
+    }
+
+    #[test]
+    fn gaussian_keeps_constants_and_spreads_a_spike() {
+        let flat = vec![DVec3::ONE; 9];
+        assert!(
+            gaussian(&flat, 2.0)
+                .iter()
+                .all(|v| (*v - DVec3::ONE).length() < 1e-12)
+        );
+        let mut spike = vec![DVec3::ZERO; 21];
+        spike[10] = DVec3::X;
+        let s = gaussian(&spike, 2.0);
+        assert!(s[10].x < 1.0 && s[8].x > 0.0 && s[0].x == 0.0);
+    }
+}

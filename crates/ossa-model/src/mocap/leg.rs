@@ -1,0 +1,215 @@
+//! Legs and analytic two-bone leg IK for cleanup: per frame, the knee bends (about its own axis,
+//! so it stays in the motion's plane) until hip and ankle are as far apart as the goal, the hip
+//! aims the ankle at the goal and twists so that the knee faces the captured knee (the pole), and
+//! the ankle turns to the wanted orientation. Bones stretch only when the goal is out of reach and
+//! their joints translate (position channels), by at most `max_stretch`.
+
+use glam::{Affine3A, DQuat, DVec3};
+
+use super::MocapError;
+use super::feet::{ContactKind, Foot};
+use crate::fk;
+use crate::ik::motion::rotate_joint;
+use crate::ik::two_bone::interior_angle;
+use crate::joint::Joint;
+use crate::skeleton::Skeleton;
+
+/// A leg: hip, knee and ankle joints, and which feet (indices into the feet list) are its heel
+/// and toe.
+#[derive(Copy, Clone, Debug, PartialEq, Eq)]
+pub(crate) struct Leg {
+    /// The hip joint's bone (thigh).
+    pub upper: usize,
+    /// The knee joint's bone (shin).
+    pub middle: usize,
+    /// The ankle joint's bone (foot).
+    pub end: usize,
+    /// The heel contact, if one of the feet.
+    pub heel: Option<usize>,
+    /// The toe contact, if one of the feet.
+    pub toe: Option<usize>,
+}
+
+fn rotates(joint: &Joint) -> bool {
+    matches!(
+        joint,
+        Joint::Ball { .. } | Joint::Free { .. } | Joint::Hinge { .. }
+    )
+}
+
+/// The ankle above contact joint `foot`: the nearest bone at or above it named ankle or foot,
+/// else the toe's parent or the heel itself.
+fn ankle_of(skeleton: &Skeleton, foot: &Foot) -> Option<usize> {
+    let bones = skeleton.bones();
+    let named = skeleton.ancestors(foot.bone).find(|&b| {
+        let lower = bones[b].name.to_ascii_lowercase();
+        (lower.contains("ankle") || lower.contains("foot")) && !lower.contains("toe")
+    });
+    named.or(match foot.kind {
+        ContactKind::Toe => bones[foot.bone].parent,
+        ContactKind::Heel => Some(foot.bone),
+    })
+}
+
+/// The legs of `feet`, one per ankle; a foot without a rotating knee and hip above is refused.
+pub(crate) fn legs_of(skeleton: &Skeleton, feet: &[Foot]) -> Result<Vec<Leg>, MocapError> {
+    let bones = skeleton.bones();
+    let mut legs: Vec<Leg> = Vec::new();
+    for (i, foot) in feet.iter().enumerate() {
+        let no_leg = || MocapError::NoLeg(foot.name.clone());
+        let end = ankle_of(skeleton, foot).ok_or_else(no_leg)?;
+        let middle = bones[end].parent.ok_or_else(no_leg)?;
+        let upper = bones[middle].parent.ok_or_else(no_leg)?;
+        if !rotates(&bones[middle].joint) || !rotates(&bones[upper].joint) {
+            return Err(no_leg());
+        }
+        let leg = match legs.iter_mut().find(|l| l.end == end) {
+            Some(leg) => leg,
+            None => {
+                legs.push(Leg {
+                    upper,
+                    middle,
+                    end,
+                    heel: None,
+                    toe: None,
+                });
+                legs.last_mut().ok_or_else(no_leg)?
+            }
+        };
+        match foot.kind {
+            ContactKind::Toe if leg.toe.is_none() => leg.toe = Some(i),
+            ContactKind::Heel if leg.heel.is_none() => leg.heel = Some(i),
+            _ => {}
+        }
+    }
+    Ok(legs)
+}
+
+/// Where one leg should go at one frame (world space).
+#[derive(Copy, Clone, Debug)]
+pub(crate) struct LegGoal {
+    /// Where the ankle's origin should be.
+    pub end: DVec3,
+    /// The ankle's world rotation change from the captured one (identity: keep the foot's
+    /// captured orientation).
+    pub turn: DQuat,
+    /// The captured knee: the knee stays in the plane of hip, goal and this point.
+    pub pole: DVec3,
+}
+
+/// The rotation part of a world transform, in double precision.
+pub(crate) fn rotation_of(m: &Affine3A) -> DQuat {
+    DQuat::from_mat3(&glam::Mat3::from(m.matrix3).as_dmat3()).normalize()
+}
+
+/// Where bone `b`'s origin is.
+pub(crate) fn origin(world: &[Affine3A], b: usize) -> DVec3 {
+    glam::Vec3::from(world[b].translation).as_dvec3()
+}
+
+/// Turns bone `b` by the world rotation `turn` about its origin, in its joint's chart, and updates
+/// the world transforms of its subtree.
+pub(crate) fn turn_bone(
+    skeleton: &Skeleton,
+    b: usize,
+    turn: DQuat,
+    q: &mut [f64],
+    world: &mut [Affine3A],
+) {
+    let bone = &skeleton.bones()[b];
+    let parent = bone
+        .parent
+        .map_or(DQuat::IDENTITY, |p| rotation_of(&world[p]));
+    let frame = parent * bone.pre_rotation.as_dquat();
+    let delta = frame.inverse() * turn * frame;
+    let range = skeleton.layout().bone_dofs(b);
+    rotate_joint(&bone.joint, &mut q[range], delta);
+    fk::forward_subtree(skeleton, q, Affine3A::IDENTITY, world, b);
+}
+
+/// Scales the translation coordinates of bone `b` (a joint with position channels) by `factor`.
+fn stretch_bone(skeleton: &Skeleton, b: usize, factor: f64, q: &mut [f64]) {
+    let start = skeleton.layout().bone_dofs(b).start;
+    for c in &mut q[start..start + 3] {
+        *c *= factor;
+    }
+}
+
+/// Whether the leg's bones can stretch: its knee and ankle joints translate.
+pub(crate) fn stretchable(skeleton: &Skeleton, leg: &Leg) -> bool {
+    let free = |b: usize| matches!(skeleton.bones()[b].joint, Joint::Free { .. });
+    free(leg.middle) && free(leg.end)
+}
+
+/// Solves one leg for `goal` (`world` current for `q` on entry and exit); `bend_axis` carries the
+/// knee's bend axis from frame to frame for a straight knee. Returns the stretch applied (1: none).
+pub(crate) fn solve_leg(
+    skeleton: &Skeleton,
+    leg: &Leg,
+    goal: &LegGoal,
+    max_stretch: f64,
+    q: &mut [f64],
+    world: &mut [Affine3A],
+    bend_axis: &mut DVec3,
+) -> f64 {
+    let foot = rotation_of(&world[leg.end]);
+    let p = origin(world, leg.upper);
+    let (mut k, mut a) = (origin(world, leg.middle), origin(world, leg.end));
+    let (mut l1, mut l2) = ((k - p).length(), (a - k).length());
+    let d = (goal.end - p).length();
+    let mut stretch = 1.0;
+    if d > l1 + l2 && l1 + l2 > 1e-12 && stretchable(skeleton, leg) {
+        stretch = (d / (l1 + l2)).min(1.0 + max_stretch);
+        stretch_bone(skeleton, leg.middle, stretch, q);
+        stretch_bone(skeleton, leg.end, stretch, q);
+        fk::forward_subtree(skeleton, q, Affine3A::IDENTITY, world, leg.upper);
+        (k, a) = (origin(world, leg.middle), origin(world, leg.end));
+        (l1, l2) = ((k - p).length(), (a - k).length());
+    }
+    let (u, v) = (p - k, a - k);
+    let normal = u.cross(v);
+    if normal.length() > 1e-6 * l1 * l2 {
+        *bend_axis = normal.normalize();
+    }
+    let bend = interior_angle(l1, l2, d) - u.angle_between(v);
+    if bend_axis.length_squared() > 0.5 && bend.abs() > 1e-12 {
+        turn_bone(
+            skeleton,
+            leg.middle,
+            DQuat::from_axis_angle(*bend_axis, bend),
+            q,
+            world,
+        );
+    }
+    let to_end = (origin(world, leg.end) - p).normalize_or_zero();
+    let to_goal = (goal.end - p).normalize_or_zero();
+    if to_end != DVec3::ZERO && to_goal != DVec3::ZERO {
+        let aim = DQuat::from_rotation_arc(to_end, to_goal);
+        turn_bone(skeleton, leg.upper, aim, q, world);
+        let knee = origin(world, leg.middle) - p;
+        let toward = goal.pole - p;
+        let (knee, toward) = (
+            knee - to_goal * to_goal.dot(knee),
+            toward - to_goal * to_goal.dot(toward),
+        );
+        if knee.length() > 1e-9 && toward.length() > 1e-9 {
+            let twist = to_goal.dot(knee.cross(toward)).atan2(knee.dot(toward));
+            turn_bone(
+                skeleton,
+                leg.upper,
+                DQuat::from_axis_angle(to_goal, twist),
+                q,
+                world,
+            );
+        }
+    }
+    let now = rotation_of(&world[leg.end]);
+    turn_bone(
+        skeleton,
+        leg.end,
+        goal.turn * foot * now.inverse(),
+        q,
+        world,
+    );
+    stretch
+}
