@@ -11,19 +11,23 @@
 //! 4. [`CleanupJob`] returns new frames ([`CleanupOutput`]) that keep the planted joints at their
 //!    plant's position; [`MotionFrames::to_clip`] makes the new clip (the original is kept);
 //! 5. [`ClipMetrics::measure`] before and after.
+//!
+//! [`clean`] runs steps 3 to 5 in one call.
 
 pub mod cleanup;
 pub mod feet;
 mod leg;
 pub mod metrics;
 pub mod motion;
+pub mod pipeline;
 pub mod plants;
 
 pub use cleanup::{CleanupJob, CleanupOutput, CleanupSettings};
 pub use feet::{ContactKind, Foot, Side, feet_named, find_feet};
 pub use metrics::{ClipMetrics, SKATE_SPEED};
 pub use motion::{MotionFrames, WorldPositions, skeleton_height, travel_joint};
-pub use plants::{Plant, PlantDetectionJob, PlantSettings};
+pub use pipeline::{BeforeAfter, CleanupReport, clean, detect_plants};
+pub use plants::{FootSignals, Plant, PlantDetectionJob, PlantSettings};
 
 /// Why a mocap job cannot run: what is wrong, naming the bone, plant or setting.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
