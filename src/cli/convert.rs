@@ -104,7 +104,7 @@ fn pose_only(a: &Args) -> Args {
 
 /// The clip to write: `--anim` names an imported animation (or the document's own clip by name
 /// or `0`); by default the document's clip, else its first imported animation.
-fn chosen_clip(doc: &Document, anim: Option<&str>) -> Result<Option<Clip>, CliError> {
+pub(super) fn chosen_clip(doc: &Document, anim: Option<&str>) -> Result<Option<Clip>, CliError> {
     match anim {
         Some(spec) => {
             if let Some(i) = find_animation(&doc.animations, spec) {

@@ -6,6 +6,7 @@ pub mod convert;
 pub mod fk;
 pub mod ik;
 pub mod inspect;
+pub mod mocap;
 pub mod rot;
 pub mod skin;
 
@@ -46,7 +47,7 @@ impl From<std::io::Error> for CliError {
 pub fn run(args: &[String], input: &mut dyn BufRead, out: &mut dyn Write) -> Result<(), CliError> {
     let Some((command, rest)) = args.split_first() else {
         return Err(CliError::Usage(
-            "usage: ossa <inspect|fk|skin|ik|rot|convert> ...".into(),
+            "usage: ossa <inspect|fk|skin|ik|rot|convert|plants|cleanup> ...".into(),
         ));
     };
     match command.as_str() {
@@ -57,12 +58,16 @@ pub fn run(args: &[String], input: &mut dyn BufRead, out: &mut dyn Write) -> Res
         "rot" => rot::run(rest, input, out),
         "ik" => ik::run(rest, input, out),
         "convert" => convert::run(rest, input, out),
+        "plants" => mocap::run_plants(rest, input, out),
+        "cleanup" => mocap::run_cleanup(rest, input, out),
         _ => Err(CliError::Usage(format!("unknown subcommand '{command}'"))),
     }
 }
 
 /// The subcommands this CLI knows; anything else on the command line is a file for the editor.
-pub const SUBCOMMANDS: &[&str] = &["inspect", "fk", "skin", "ik", "rot", "convert"];
+pub const SUBCOMMANDS: &[&str] = &[
+    "inspect", "fk", "skin", "ik", "rot", "convert", "plants", "cleanup",
+];
 
 /// Flags that choose the pose a subcommand evaluates (`--pose`, `--anim`, `--time`, `--frame`).
 pub const POSE_FLAGS: [&str; 4] = ["--pose", "--anim", "--time", "--frame"];

@@ -98,21 +98,21 @@ pub struct CleanupOutput {
     pub stretch_max: f64,
 }
 
-/// Per contact joint and frame: the summed plant weight and the weighted sum of targets.
+/// Per contact joint and frame: inside a plant its target; around it the plant's correction at
+/// its nearest end (target − captured position there), faded by a smoothstep weight.
 struct Pull {
+    /// 1 inside a plant and between two close ones, the fading weight around it, else 0.
     weight: Vec<f64>,
-    sum: Vec<DVec3>,
+    /// The target inside a plant.
+    target: Vec<Option<DVec3>>,
+    /// Outside a plant, the correction (already weighted).
+    offset: Vec<DVec3>,
 }
 
 impl Pull {
     /// Where the joint at `current` should go at frame `f`.
     fn desired(&self, f: usize, current: DVec3) -> DVec3 {
-        let w = self.weight[f];
-        if w <= 0.0 {
-            current
-        } else {
-            current + (self.sum[f] - current * w) / w.max(1.0)
-        }
+        self.target[f].unwrap_or(current + self.offset[f])
     }
 }
 
@@ -161,10 +161,14 @@ impl CleanupJob<'_> {
         self.validate()?;
         let legs = legs_of(self.skeleton, self.feet)?;
         let targets = self.targets(&legs);
-        let pulls: Vec<Pull> = (0..self.feet.len())
-            .map(|i| self.pull(self.feet[i].bone, &targets))
-            .collect();
-        let root_correction = self.root_correction(&legs, &pulls);
+        let pulls_of = |root: &[DVec3]| -> Vec<Pull> {
+            self.feet
+                .iter()
+                .map(|foot| self.pull(foot.bone, &targets, root))
+                .collect()
+        };
+        let root_correction = self.root_correction(&legs, &pulls_of(&[]));
+        let pulls = pulls_of(&root_correction);
         let mut motion = self.motion.clone();
         let stretch_max = self.solve_frames(&legs, &pulls, &root_correction, &mut motion);
         Ok(CleanupOutput {
@@ -175,8 +179,10 @@ impl CleanupJob<'_> {
         })
     }
 
-    /// One target per plant: its position (mean, on the floor), heel targets moved to lie the
-    /// foot's length from the toe target of the plant they overlap most.
+    /// One target per plant: its position (mean, on the floor); a toe target is moved along the
+    /// foot to lie the foot's length from the target of the heel plant it overlaps most, and the
+    /// other heel plants it overlaps are moved to lie that far from it, so that the foot can
+    /// stand on both.
     fn targets(&self, legs: &[Leg]) -> Vec<DVec3> {
         let mut targets: Vec<DVec3> = self.plants.iter().map(|p| p.position.as_dvec3()).collect();
         for leg in legs {
@@ -184,65 +190,85 @@ impl CleanupJob<'_> {
                 continue;
             };
             let (heel, toe) = (self.feet[heel].bone, self.feet[toe].bone);
-            for (h, hp) in self
+            for (t, tp) in self
                 .plants
                 .iter()
                 .enumerate()
-                .filter(|(_, p)| p.foot == heel)
+                .filter(|(_, p)| p.foot == toe)
             {
                 let overlap =
-                    |p: &Plant| (hp.end.min(p.end) + 1).saturating_sub(hp.start.max(p.start));
-                let best = self
-                    .plants
-                    .iter()
-                    .enumerate()
-                    .filter(|(_, p)| p.foot == toe && overlap(p) > 0)
-                    .max_by_key(|(_, p)| overlap(p));
-                let Some((t, _)) = best else { continue };
-                let f = hp.start.max(self.plants[t].start);
-                let length = (self.positions.at(f, toe) - self.positions.at(f, heel)).length();
-                let (tt, ht) = (targets[t], targets[h]);
-                let flat = DVec3::new(ht.x - tt.x, 0.0, ht.z - tt.z).normalize_or_zero();
-                let dy = ht.y - tt.y;
-                let reach = (f64::from(length).powi(2) - dy * dy).max(0.0).sqrt();
-                if flat != DVec3::ZERO {
-                    targets[h] = DVec3::new(tt.x, ht.y, tt.z) + flat * reach;
+                    |p: &Plant| (tp.end.min(p.end) + 1).saturating_sub(tp.start.max(p.start));
+                let mut heels: Vec<usize> = (0..self.plants.len())
+                    .filter(|&h| self.plants[h].foot == heel && overlap(&self.plants[h]) > 0)
+                    .collect();
+                heels.sort_by_key(|&h| std::cmp::Reverse(overlap(&self.plants[h])));
+                let Some((&h, others)) = heels.split_first() else {
+                    continue;
+                };
+                let f = tp.start.max(self.plants[h].start);
+                let length =
+                    f64::from((self.positions.at(f, toe) - self.positions.at(f, heel)).length());
+                targets[t] = at_length(targets[h], targets[t], length);
+                for &o in others {
+                    targets[o] = at_length(targets[t], targets[o], length);
                 }
             }
         }
         targets
     }
 
-    /// The plant weights of joint `bone` over the frames: 1 inside a plant, a smoothstep fading
-    /// to 0 over `blend` seconds outside.
-    fn pull(&self, bone: usize, targets: &[DVec3]) -> Pull {
+    /// The pull on joint `bone`: its plants' targets inside them; outside, the correction at the
+    /// nearest plant end (target − captured position there, the capture moved by `root`, the
+    /// root correction, where it is known) fading over `blend` seconds by a smoothstep, or,
+    /// between two plants less than two windows apart, going from one's to the other's.
+    fn pull(&self, bone: usize, targets: &[DVec3], root: &[DVec3]) -> Pull {
         let frames = self.motion.frames();
-        let blend = self.settings.blend / self.motion.frame_time;
+        let blend = (self.settings.blend / self.motion.frame_time).max(1e-9);
         let mut pull = Pull {
             weight: vec![0.0; frames],
-            sum: vec![DVec3::ZERO; frames],
+            target: vec![None; frames],
+            offset: vec![DVec3::ZERO; frames],
         };
-        for (p, target) in self
+        let captured = |f: usize| {
+            self.positions.at(f, bone).as_dvec3() + root.get(f).copied().unwrap_or_default()
+        };
+        let mut mine: Vec<(&Plant, DVec3)> = self
             .plants
             .iter()
-            .zip(targets)
+            .zip(targets.iter().copied())
             .filter(|(p, _)| p.foot == bone)
-        {
-            let reach = blend.ceil() as usize;
-            let first = p.start.saturating_sub(reach);
-            let last = (p.end + reach).min(frames - 1);
-            for f in first..=last {
-                let d = p.distance(f) as f64;
-                let w = if d == 0.0 {
-                    1.0
-                } else if blend <= 0.0 {
-                    0.0
-                } else {
-                    smoothstep(1.0 - d / blend)
-                };
-                pull.weight[f] += w;
-                pull.sum[f] += *target * w;
+            .collect();
+        mine.sort_by_key(|(p, _)| p.start);
+        let mut next = 0;
+        for f in 0..frames {
+            while next < mine.len() && mine[next].0.end < f {
+                next += 1;
             }
+            if let Some((p, target)) = mine.get(next).filter(|(p, _)| p.start <= f) {
+                debug_assert!(p.frames().contains(&f));
+                pull.weight[f] = 1.0;
+                pull.target[f] = Some(*target);
+                continue;
+            }
+            let fade = |d: usize| smoothstep(1.0 - d as f64 / blend);
+            let after = next
+                .checked_sub(1)
+                .map(|i| mine[i])
+                .map(|(p, t)| (fade(f - p.end), t - captured(p.end), p.end));
+            let before = mine
+                .get(next)
+                .map(|&(p, t)| (fade(p.start - f), t - captured(p.start), p.start));
+            let (weight, offset) = match (after, before) {
+                (Some((wa, a, end)), Some((wb, b, start))) if wa > 0.0 && wb > 0.0 => {
+                    let s = smoothstep((f - end) as f64 / (start - end) as f64);
+                    (1.0, a.lerp(b, s))
+                }
+                (Some((w, a, _)), _) if w > 0.0 => (w, a * w),
+                (_, Some((w, b, _))) if w > 0.0 => (w, b * w),
+                _ => (0.0, DVec3::ZERO),
+            };
+            pull.weight[f] = weight;
+            pull.offset[f] = offset;
         }
         pull
     }
@@ -271,7 +297,24 @@ impl CleanupJob<'_> {
             _ => DQuat::IDENTITY,
         };
         let moved = |p: DVec3| ankle + turn * (p - ankle);
-        let shift = (wh * (heel_to - moved(heel)) + wt * (toe_to - moved(toe))) / (wh + wt);
+        // A fully planted point is held exactly, the other follows as far as its weight says;
+        // between, the share goes smoothly from one to the other.
+        // Planted points outrank corrected ones (around or between plants).
+        let rank = |c: Option<usize>, w: f64| match c {
+            Some(c) if pulls[c].target[f].is_some() => 1.0,
+            _ => 0.5 * w,
+        };
+        let (rh, rt) = (rank(leg.heel, wh), rank(leg.toe, wt));
+        let (h, t) = (rh * (1.0 - rt), rt * (1.0 - rh));
+        let heel_share = if h + t > 1e-12 {
+            h / (h + t)
+        } else if rh >= rt {
+            1.0
+        } else {
+            0.0
+        };
+        let shift =
+            heel_share * (heel_to - moved(heel)) + (1.0 - heel_share) * (toe_to - moved(toe));
         Some(LegGoal {
             end: ankle + shift,
             turn,
@@ -379,6 +422,19 @@ impl CleanupJob<'_> {
             }
         }
         stretch_max
+    }
+}
+
+/// `point` moved horizontally towards or away from `anchor` so that it lies `length` from it
+/// (unchanged when directly above or below it).
+fn at_length(anchor: DVec3, point: DVec3, length: f64) -> DVec3 {
+    let flat = DVec3::new(point.x - anchor.x, 0.0, point.z - anchor.z).normalize_or_zero();
+    let dy = point.y - anchor.y;
+    let reach = (length * length - dy * dy).max(0.0).sqrt();
+    if flat == DVec3::ZERO {
+        point
+    } else {
+        DVec3::new(anchor.x, point.y, anchor.z) + flat * reach
     }
 }
 
