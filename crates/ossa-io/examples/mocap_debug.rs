@@ -16,6 +16,13 @@ fn main() {
         q[start] *= 0.9;
         q[start + 2] *= 0.9;
     }
+    let mut rng = ossa_model::random::Rng::new(7);
+    for f in 0..motion.frames() {
+        let q = motion.pose_mut(f);
+        for c in &mut q[start..start + 3] {
+            *c += (rng.next_f64() * 2.0 - 1.0) * 0.0005 * h;
+        }
+    }
     let t = std::time::Instant::now();
     let r = clean(
         s,
@@ -28,6 +35,33 @@ fn main() {
     .unwrap();
     println!("height {h}, took {:?}", t.elapsed());
     let after = WorldPositions::of(s, &r.output.motion);
+    let before = WorldPositions::of(s, &motion);
+    for (name, w) in [("before", &before), ("after", &after)] {
+        let mut worst = (0.0f32, 0, 0);
+        for f in 1..w.frames() {
+            for b in 0..w.bones {
+                let d = (w.at(f, b) - w.at(f - 1, b)).length();
+                if d > worst.0 {
+                    worst = (d, f, b);
+                }
+            }
+        }
+        println!(
+            "{name}: largest jump {:.4} H at frame {} bone {}",
+            worst.0 as f64 / h,
+            worst.1,
+            s.bones()[worst.2].name
+        );
+        let f = worst.1;
+        for g in f.saturating_sub(3)..(f + 3).min(w.frames()) {
+            println!(
+                "   {g}: before {:.4} after {:.4}  root {:?}",
+                (before.at(g, worst.2) - before.at(g.max(1) - 1, worst.2)).length() as f64 / h,
+                (after.at(g, worst.2) - after.at(g.max(1) - 1, worst.2)).length() as f64 / h,
+                r.output.root_correction[g]
+            );
+        }
+    }
     for (i, p) in r.plants.iter().enumerate() {
         let target = r.output.targets[i];
         let worst = p

@@ -103,8 +103,8 @@ pub struct CleanupOutput {
 struct Pull {
     /// 1 inside a plant and between two close ones, the fading weight around it, else 0.
     weight: Vec<f64>,
-    /// The target inside a plant.
-    target: Vec<Option<DVec3>>,
+    /// Inside a plant, its target and first frame.
+    planted: Vec<Option<(DVec3, usize)>>,
     /// Outside a plant, the correction (already weighted).
     offset: Vec<DVec3>,
 }
@@ -112,7 +112,7 @@ struct Pull {
 impl Pull {
     /// Where the joint at `current` should go at frame `f`.
     fn desired(&self, f: usize, current: DVec3) -> DVec3 {
-        self.target[f].unwrap_or(current + self.offset[f])
+        self.planted[f].map_or(current + self.offset[f], |(t, _)| t)
     }
 }
 
@@ -179,39 +179,41 @@ impl CleanupJob<'_> {
         })
     }
 
-    /// One target per plant: its position (mean, on the floor); a toe target is moved along the
-    /// foot to lie the foot's length from the target of the heel plant it overlaps most, and the
-    /// other heel plants it overlaps are moved to lie that far from it, so that the foot can
-    /// stand on both.
+    /// One target per plant: its position (mean, on the floor). Where a heel plant and a toe
+    /// plant of one foot overlap, the later one's target is moved along the foot to lie the
+    /// foot's length from the earlier one's (the one it overlaps most), so that the foot can stand
+    /// on both; plants are taken in the order they start, so chains stay consistent.
     fn targets(&self, legs: &[Leg]) -> Vec<DVec3> {
         let mut targets: Vec<DVec3> = self.plants.iter().map(|p| p.position.as_dvec3()).collect();
+        let mut order: Vec<usize> = (0..self.plants.len()).collect();
+        order.sort_by_key(|&i| self.plants[i].start);
         for leg in legs {
             let (Some(heel), Some(toe)) = (leg.heel, leg.toe) else {
                 continue;
             };
             let (heel, toe) = (self.feet[heel].bone, self.feet[toe].bone);
-            for (t, tp) in self
-                .plants
-                .iter()
-                .enumerate()
-                .filter(|(_, p)| p.foot == toe)
-            {
-                let overlap =
-                    |p: &Plant| (tp.end.min(p.end) + 1).saturating_sub(tp.start.max(p.start));
-                let mut heels: Vec<usize> = (0..self.plants.len())
-                    .filter(|&h| self.plants[h].foot == heel && overlap(&self.plants[h]) > 0)
-                    .collect();
-                heels.sort_by_key(|&h| std::cmp::Reverse(overlap(&self.plants[h])));
-                let Some((&h, others)) = heels.split_first() else {
-                    continue;
+            for &i in &order {
+                let p = &self.plants[i];
+                let other = match p.foot {
+                    b if b == heel => toe,
+                    b if b == toe => heel,
+                    _ => continue,
                 };
-                let f = tp.start.max(self.plants[h].start);
+                let overlap =
+                    |q: &Plant| (p.end.min(q.end) + 1).saturating_sub(p.start.max(q.start));
+                let earlier = (0..self.plants.len())
+                    .filter(|&j| {
+                        let q = &self.plants[j];
+                        q.foot == other
+                            && overlap(q) > 0
+                            && (q.start < p.start || (q.start == p.start && q.foot == heel))
+                    })
+                    .max_by_key(|&j| overlap(&self.plants[j]));
+                let Some(j) = earlier else { continue };
+                let f = p.start.max(self.plants[j].start);
                 let length =
                     f64::from((self.positions.at(f, toe) - self.positions.at(f, heel)).length());
-                targets[t] = at_length(targets[h], targets[t], length);
-                for &o in others {
-                    targets[o] = at_length(targets[t], targets[o], length);
-                }
+                targets[i] = at_length(targets[j], targets[i], length);
             }
         }
         targets
@@ -226,7 +228,7 @@ impl CleanupJob<'_> {
         let blend = (self.settings.blend / self.motion.frame_time).max(1e-9);
         let mut pull = Pull {
             weight: vec![0.0; frames],
-            target: vec![None; frames],
+            planted: vec![None; frames],
             offset: vec![DVec3::ZERO; frames],
         };
         let captured = |f: usize| {
@@ -247,7 +249,7 @@ impl CleanupJob<'_> {
             if let Some((p, target)) = mine.get(next).filter(|(p, _)| p.start <= f) {
                 debug_assert!(p.frames().contains(&f));
                 pull.weight[f] = 1.0;
-                pull.target[f] = Some(*target);
+                pull.planted[f] = Some((*target, p.start));
                 continue;
             }
             let fade = |d: usize| smoothstep(1.0 - d as f64 / blend);
@@ -299,19 +301,16 @@ impl CleanupJob<'_> {
         let moved = |p: DVec3| ankle + turn * (p - ankle);
         // A fully planted point is held exactly, the other follows as far as its weight says;
         // between, the share goes smoothly from one to the other.
-        // Planted points outrank corrected ones (around or between plants).
-        let rank = |c: Option<usize>, w: f64| match c {
-            Some(c) if pulls[c].target[f].is_some() => 1.0,
-            _ => 0.5 * w,
-        };
+        // Planted points outrank corrected ones (around or between plants); of two planted
+        // ones, the one planted first leads (the other joined a foot already standing).
+        let since = |c: Option<usize>| c.and_then(|c| pulls[c].planted[f]).map(|(_, s)| s);
+        let rank = |c: Option<usize>, w: f64| if since(c).is_some() { 1.0 } else { 0.5 * w };
         let (rh, rt) = (rank(leg.heel, wh), rank(leg.toe, wt));
         let (h, t) = (rh * (1.0 - rt), rt * (1.0 - rh));
-        let heel_share = if h + t > 1e-12 {
-            h / (h + t)
-        } else if rh >= rt {
-            1.0
-        } else {
-            0.0
+        let heel_share = match (since(leg.heel), since(leg.toe)) {
+            (Some(a), Some(b)) => f64::from(u8::from(a <= b)),
+            _ if h + t > 1e-12 => h / (h + t),
+            _ => f64::from(u8::from(rh >= rt)),
         };
         let shift =
             heel_share * (heel_to - moved(heel)) + (1.0 - heel_share) * (toe_to - moved(toe));
@@ -354,10 +353,22 @@ impl CleanupJob<'_> {
                 &mut world,
             );
             for (i, leg) in legs.iter().enumerate() {
+                // A leg fading in or out may fall a little short; a planted one may not.
+                let weight = [leg.heel, leg.toe]
+                    .iter()
+                    .flatten()
+                    .map(|&c| pulls[c].weight[f].min(1.0))
+                    .fold(0.0, f64::max);
+                let slack = 1.0 + 0.05 * (1.0 - weight);
                 spheres[f * legs.len() + i] = self
                     .leg_goal(leg, pulls, f, &world)
-                    .map(|g| (origin(&world, leg.upper), g.end, lengths[i]));
+                    .map(|g| (origin(&world, leg.upper), g.end, lengths[i] * slack));
             }
+            // The tightest sphere last, so that alternating projections end on it.
+            spheres[f * legs.len()..(f + 1) * legs.len()].sort_by(|a, b| {
+                let r = |s: &Option<(DVec3, DVec3, f64)>| s.map_or(f64::INFINITY, |s| s.2);
+                r(b).total_cmp(&r(a))
+            });
             *shift = project(
                 DVec3::ZERO,
                 &spheres[f * legs.len()..(f + 1) * legs.len()],

@@ -6,8 +6,8 @@
 
 use glam::{Affine3A, DQuat, DVec3};
 
-use super::MocapError;
 use super::feet::{ContactKind, Foot};
+use super::{MocapError, smoothstep};
 use crate::fk;
 use crate::ik::motion::rotate_joint;
 use crate::ik::two_bone::interior_angle;
@@ -142,7 +142,7 @@ pub(crate) fn stretchable(skeleton: &Skeleton, leg: &Leg) -> bool {
 }
 
 /// Solves one leg for `goal` (`world` current for `q` on entry and exit); `bend_axis` carries the
-/// knee's bend axis from frame to frame for a straight knee. Returns the stretch applied (1: none).
+/// knee's bend axis (in the shin's frame) from frame to frame for a straight knee. Returns the stretch applied (1: none).
 pub(crate) fn solve_leg(
     skeleton: &Skeleton,
     leg: &Leg,
@@ -168,15 +168,18 @@ pub(crate) fn solve_leg(
     }
     let (u, v) = (p - k, a - k);
     let normal = u.cross(v);
-    if normal.length() > 1e-6 * l1 * l2 {
-        *bend_axis = normal.normalize();
+    // The knee's bend axis, kept in the shin's own frame: from the captured bend where the knee
+    // is bent by more than ~6°, else from the frames before (a straight knee has none).
+    let shin = rotation_of(&world[leg.middle]);
+    if normal.length() > 0.1 * l1 * l2 {
+        *bend_axis = shin.inverse() * normal.normalize();
     }
     let bend = interior_angle(l1, l2, d) - u.angle_between(v);
     if bend_axis.length_squared() > 0.5 && bend.abs() > 1e-12 {
         turn_bone(
             skeleton,
             leg.middle,
-            DQuat::from_axis_angle(*bend_axis, bend),
+            DQuat::from_axis_angle(shin * *bend_axis, bend),
             q,
             world,
         );
@@ -192,8 +195,10 @@ pub(crate) fn solve_leg(
             knee - to_goal * to_goal.dot(knee),
             toward - to_goal * to_goal.dot(toward),
         );
-        if knee.length() > 1e-9 && toward.length() > 1e-9 {
-            let twist = to_goal.dot(knee.cross(toward)).atan2(knee.dot(toward));
+        // Near a straight captured knee the plane is ill-defined: twist less, down to not at all.
+        let defined = smoothstep(toward.length() / (0.05 * l1).max(1e-12));
+        if knee.length() > 1e-9 && defined > 0.0 {
+            let twist = defined * to_goal.dot(knee.cross(toward)).atan2(knee.dot(toward));
             turn_bone(
                 skeleton,
                 leg.upper,
