@@ -27,7 +27,7 @@ pub struct ClipMetrics {
     /// `height_on`), the share where it moves faster than [`SKATE_SPEED`].
     pub skating_ratio: f64,
     /// The largest change of a bone's length (parent origin to origin) from the reference's
-    /// first frame, as a fraction of that length.
+    /// first frame, as a fraction of that length (joints that travel in the reference skipped).
     pub bone_length_change_max: f64,
     /// The largest per-frame shift of the travel joint by cleanup (0 before cleanup).
     pub root_correction_max: f64,
@@ -107,7 +107,8 @@ pub fn drift(positions: &WorldPositions, p: &Plant) -> f64 {
 }
 
 /// The largest relative change of a bone's length (parent origin to origin) from `reference`'s
-/// first frame; bones shorter than 1e-6 of the skeleton's height are skipped.
+/// first frame; bones shorter than 1e-6 of the skeleton's height, and joints whose distance to
+/// their parent the reference itself changes by more than 0.1% (travel, not a bone), are skipped.
 fn bone_length_change(
     skeleton: &Skeleton,
     positions: &WorldPositions,
@@ -120,7 +121,10 @@ fn bone_length_change(
         let length =
             |w: &WorldPositions, f: usize| f64::from((w.at(f, b) - w.at(f, parent)).length());
         let rest = length(reference, 0);
-        if rest < 1e-6 * height {
+        // Not a bone but travel: a joint whose translation the reference itself animates.
+        let travels =
+            (0..reference.frames()).any(|f| (length(reference, f) - rest).abs() > 1e-3 * rest);
+        if rest < 1e-6 * height || travels {
             continue;
         }
         for f in 0..positions.frames() {
