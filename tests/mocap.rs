@@ -655,3 +655,102 @@ fn the_walk_has_its_plants_and_feet() {
         }
     }
 }
+
+fn ossa(args: &[&str]) -> std::process::Output {
+    std::process::Command::new(env!("CARGO_BIN_EXE_ossa"))
+        .args(args)
+        .output()
+        .unwrap()
+}
+
+#[test]
+fn the_cli_finds_plants_and_cleans_files_and_folders() {
+    let walk = shared("cmu_131_01.bvh");
+    let out = ossa(&["plants", &walk, "--json"]);
+    assert!(out.status.success(), "{out:?}");
+    let json: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(json["feet"][1], "LeftToe");
+    assert!((json["frame_time"].as_f64().unwrap() - 0.0083333).abs() < 1e-9);
+    let plants = json["plants"].as_array().unwrap();
+    assert!(plants.len() >= 16);
+    assert!(plants[0]["position"].as_array().unwrap().len() == 3);
+    assert!(json["metrics"]["skating_ratio"].is_number());
+
+    let dir = std::env::temp_dir().join(format!("ossa-mocap-cli-{}", std::process::id()));
+    let (input, output) = (dir.join("in"), dir.join("out"));
+    std::fs::create_dir_all(&input).unwrap();
+    let plants_file = dir.join("plants.json");
+    std::fs::write(&plants_file, &out.stdout).unwrap();
+    let cleaned = dir.join("walk.bvh");
+    let run = ossa(&[
+        "cleanup",
+        &walk,
+        cleaned.to_str().unwrap(),
+        "--plants",
+        plants_file.to_str().unwrap(),
+        "--blend",
+        "0.1",
+        "--json",
+    ]);
+    assert!(run.status.success(), "{run:?}");
+    let report: serde_json::Value = serde_json::from_slice(&run.stdout).unwrap();
+    assert!(
+        report["after"]["drift_max"].as_f64().unwrap()
+            < report["before"]["drift_max"].as_f64().unwrap()
+    );
+    assert_eq!(report["plants"].as_array().unwrap().len(), plants.len());
+    // BVH → BVH keeps the hierarchy, the channel layout and the frame count.
+    let (a, b) = (
+        read("cmu_131_01.bvh"),
+        std::fs::read_to_string(&cleaned).unwrap(),
+    );
+    let layout = |t: &str| -> Vec<String> {
+        t.lines()
+            .map(str::trim)
+            .filter(|l| {
+                l.starts_with("CHANNELS") || l.starts_with("JOINT") || l.starts_with("ROOT")
+            })
+            .map(|l| l.split_whitespace().collect::<Vec<_>>().join(" "))
+            .collect()
+    };
+    assert_eq!(layout(&a), layout(&b));
+    assert!(b.contains("Frames: 994"));
+
+    // A folder, in parallel; a bad file fails the run with its name.
+    for name in ["a.bvh", "b.bvh"] {
+        std::fs::write(input.join(name), &a).unwrap();
+    }
+    let run = ossa(&[
+        "cleanup",
+        input.to_str().unwrap(),
+        output.to_str().unwrap(),
+        "--json",
+    ]);
+    assert!(run.status.success(), "{run:?}");
+    let report: serde_json::Value = serde_json::from_slice(&run.stdout).unwrap();
+    assert_eq!(report["files"].as_array().unwrap().len(), 2);
+    assert!(output.join("b.bvh").exists());
+    std::fs::write(input.join("c.bvh"), "HIERARCHY\nROOT x\n{\n").unwrap();
+    let run = ossa(&[
+        "cleanup",
+        input.to_str().unwrap(),
+        output.to_str().unwrap(),
+        "--json",
+    ]);
+    assert_eq!(run.status.code(), Some(2));
+    assert!(run.stdout.is_empty(), "no partial JSON");
+    assert!(String::from_utf8_lossy(&run.stderr).contains("c.bvh"));
+    let run = ossa(&[
+        "cleanup",
+        &walk,
+        cleaned.to_str().unwrap(),
+        "--max-stretch",
+        "-1",
+    ]);
+    assert_eq!(run.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&run.stderr).contains("max_stretch"));
+    let run = ossa(&["plants", &walk, "--feet", "Nose"]);
+    assert_eq!(run.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&run.stderr).contains("Nose"));
+    let _ = std::fs::remove_dir_all(&dir);
+}
