@@ -199,7 +199,6 @@ fn height_in_offset(b: &Bvh, keep: bool) -> Bvh {
     let mut v = b.clone();
     let (y, _) = Bvh::position_of(&v.joints[0].channels)
         .into_iter()
-        .map(|(i, a)| (i, a))
         .find(|&(_, a)| a == 1)
         .map(|(i, a)| (v.frames[0][0][i], a))
         .unwrap();
