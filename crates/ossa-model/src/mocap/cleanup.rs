@@ -16,7 +16,7 @@ use glam::{Affine3A, DQuat, DVec3, Vec3};
 use serde::{Deserialize, Serialize};
 
 use super::feet::Foot;
-use super::leg::{Leg, LegGoal, legs_of, origin, rotation_of, solve_leg};
+use super::leg::{Leg, LegGoal, LegState, legs_of, origin, rotation_of, solve_leg};
 use super::motion::{MotionFrames, WorldPositions, travel_joint};
 use super::plants::Plant;
 use super::{MocapError, check_setting, smoothstep};
@@ -401,7 +401,7 @@ impl CleanupJob<'_> {
         let skeleton = self.skeleton;
         let travel = self.travel(legs);
         let mut world = vec![Affine3A::IDENTITY; skeleton.len()];
-        let mut bend_axes = vec![DVec3::ZERO; legs.len()];
+        let mut states = vec![LegState::default(); legs.len()];
         let mut stretch_max: f64 = 0.0;
         for (f, shift) in root.iter().enumerate() {
             let q = motion.pose_mut(f);
@@ -417,7 +417,7 @@ impl CleanupJob<'_> {
                 }
                 fk::forward(skeleton, q, Affine3A::IDENTITY, &mut world);
             }
-            for (leg, axis) in legs.iter().zip(&mut bend_axes) {
+            for (leg, state) in legs.iter().zip(&mut states) {
                 if let Some(goal) = self.leg_goal(leg, pulls, f, &world) {
                     let s = solve_leg(
                         skeleton,
@@ -426,7 +426,7 @@ impl CleanupJob<'_> {
                         self.settings.max_stretch,
                         q,
                         &mut world,
-                        axis,
+                        state,
                     );
                     stretch_max = stretch_max.max(s - 1.0);
                 }

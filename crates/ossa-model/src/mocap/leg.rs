@@ -85,6 +85,16 @@ pub(crate) fn legs_of(skeleton: &Skeleton, feet: &[Foot]) -> Result<Vec<Leg>, Mo
     Ok(legs)
 }
 
+/// What a leg carries from frame to frame: the knee's bend axis (in the shin's frame) for a
+/// straight knee, and the last twist for an ill-defined knee plane.
+#[derive(Copy, Clone, Debug, Default)]
+pub(crate) struct LegState {
+    /// The knee's bend axis in the shin's frame (zero until a bent knee is seen).
+    pub bend_axis: DVec3,
+    /// The last twist about the hip-to-goal line, radians.
+    pub twist: f64,
+}
+
 /// Where one leg should go at one frame (world space).
 #[derive(Copy, Clone, Debug)]
 pub(crate) struct LegGoal {
@@ -141,8 +151,8 @@ pub(crate) fn stretchable(skeleton: &Skeleton, leg: &Leg) -> bool {
     free(leg.middle) && free(leg.end)
 }
 
-/// Solves one leg for `goal` (`world` current for `q` on entry and exit); `bend_axis` carries the
-/// knee's bend axis (in the shin's frame) from frame to frame for a straight knee. Returns the stretch applied (1: none).
+/// Solves one leg for `goal` (`world` current for `q` on entry and exit); `state` carries what
+/// the next frame needs. Returns the stretch applied (1: none).
 pub(crate) fn solve_leg(
     skeleton: &Skeleton,
     leg: &Leg,
@@ -150,8 +160,9 @@ pub(crate) fn solve_leg(
     max_stretch: f64,
     q: &mut [f64],
     world: &mut [Affine3A],
-    bend_axis: &mut DVec3,
+    state: &mut LegState,
 ) -> f64 {
+    let bend_axis = &mut state.bend_axis;
     let foot = rotation_of(&world[leg.end]);
     let p = origin(world, leg.upper);
     let (mut k, mut a) = (origin(world, leg.middle), origin(world, leg.end));
@@ -195,10 +206,16 @@ pub(crate) fn solve_leg(
             knee - to_goal * to_goal.dot(knee),
             toward - to_goal * to_goal.dot(toward),
         );
-        // Near a straight captured knee the plane is ill-defined: twist less, down to not at all.
+        // Near a straight captured knee the plane is ill-defined: keep the last frame's twist.
         let defined = smoothstep(toward.length() / (0.05 * l1).max(1e-12));
-        if knee.length() > 1e-9 && defined > 0.0 {
-            let twist = defined * to_goal.dot(knee.cross(toward)).atan2(knee.dot(toward));
+        if knee.length() > 1e-9 {
+            let own = if defined > 0.0 {
+                to_goal.dot(knee.cross(toward)).atan2(knee.dot(toward))
+            } else {
+                0.0
+            };
+            let twist = defined * own + (1.0 - defined) * state.twist;
+            state.twist = twist;
             turn_bone(
                 skeleton,
                 leg.upper,
