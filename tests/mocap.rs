@@ -753,3 +753,83 @@ fn the_cli_finds_plants_and_cleans_files_and_folders() {
     assert!(String::from_utf8_lossy(&run.stderr).contains("Nose"));
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// CPU time of this thread (seconds): the machine is shared, so wall time says little.
+fn thread_cpu_time() -> f64 {
+    let mut t = libc::timespec {
+        tv_sec: 0,
+        tv_nsec: 0,
+    };
+    // SAFETY: `t` is a valid timespec to write into.
+    unsafe { libc::clock_gettime(libc::CLOCK_THREAD_CPUTIME_ID, &mut t) };
+    t.tv_sec as f64 + t.tv_nsec as f64 * 1e-9
+}
+
+#[test]
+#[ignore = "a budget: run in release (cargo test --release --test mocap -- --ignored budgets)"]
+fn budgets_detection_cleanup_and_parsing_in_cpu_time() {
+    let text = read("cmu_131_01.bvh");
+    let runs = 20;
+    let start = thread_cpu_time();
+    for _ in 0..runs {
+        std::hint::black_box(bvh::parse(&text, "walk.bvh", "walk").unwrap());
+    }
+    let parse = (thread_cpu_time() - start) / f64::from(runs);
+    let doc = bvh::parse(&text, "walk.bvh", "walk").unwrap();
+    let clip = doc.clip.as_ref().unwrap();
+    let feet = find_feet(&doc.skeleton);
+    let start = thread_cpu_time();
+    for _ in 0..runs {
+        let motion = MotionFrames::from_clip(clip, &doc.pose);
+        let report = mocap::clean(
+            &doc.skeleton,
+            &motion,
+            &feet,
+            None,
+            PlantSettings::default(),
+            CleanupSettings::default(),
+        )
+        .unwrap();
+        std::hint::black_box(report.output.motion.to_clip(&doc.skeleton, clip, "cleaned"));
+    }
+    let full = (thread_cpu_time() - start) / f64::from(runs);
+    // Detection + cleanup alone: FK of the frames, plants, the cleaned frames.
+    let motion = MotionFrames::from_clip(clip, &doc.pose);
+    let start = thread_cpu_time();
+    for _ in 0..runs {
+        let positions = WorldPositions::of(&doc.skeleton, &motion);
+        let plants = mocap::PlantDetectionJob {
+            skeleton: &doc.skeleton,
+            positions: &positions,
+            frame_time: motion.frame_time,
+            feet: &feet,
+            settings: PlantSettings::default(),
+        }
+        .run()
+        .unwrap();
+        let out = mocap::CleanupJob {
+            skeleton: &doc.skeleton,
+            motion: &motion,
+            positions: &positions,
+            feet: &feet,
+            plants: &plants,
+            settings: CleanupSettings::default(),
+        }
+        .run()
+        .unwrap();
+        std::hint::black_box(out);
+    }
+    let clean = (thread_cpu_time() - start) / f64::from(runs);
+    let rate = text.len() as f64 / parse / 1e6;
+    eprintln!(
+        "parse {:.2} ms ({rate:.1} MB/s); detect + clean {:.2} ms; with sampling, metrics before \
+         and after and the new clip {:.2} ms (CPU time)",
+        parse * 1e3,
+        clean * 1e3,
+        full * 1e3
+    );
+    if !cfg!(debug_assertions) {
+        assert!(clean <= 0.020, "detect + clean {clean} s");
+        assert!(rate >= 50.0, "parsing {rate} MB/s");
+    }
+}
