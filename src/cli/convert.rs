@@ -43,7 +43,7 @@ pub fn run(args: &[String], _input: &mut dyn BufRead, out: &mut dyn Write) -> Re
         }
         None => 1.0,
     };
-    let mut doc = super::load(input)?;
+    let mut doc = super::load_with(input, &a.load_options()?)?;
     if scale != 1.0 {
         doc = scaled(&doc, scale).map_err(|m| CliError::Input(format!("{input}: --scale: {m}")))?;
     }
@@ -162,7 +162,7 @@ fn pose_only(a: &Args, clip: Option<&Clip>) -> Args {
 
 /// The clip to write: `--anim` names an imported animation (or the document's own clip by name
 /// or `0`); by default the document's clip, else its first imported animation.
-fn chosen_clip(doc: &Document, anim: Option<&str>) -> Result<Option<Clip>, CliError> {
+pub(super) fn chosen_clip(doc: &Document, anim: Option<&str>) -> Result<Option<Clip>, CliError> {
     match anim {
         Some(spec) => {
             if let Some(i) = find_animation(&doc.animations, spec) {

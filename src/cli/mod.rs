@@ -7,6 +7,7 @@ pub mod fk;
 pub mod ik;
 pub mod inspect;
 pub mod interp;
+pub mod mocap;
 pub mod rot;
 pub mod skin;
 
@@ -47,7 +48,7 @@ impl From<std::io::Error> for CliError {
 pub fn run(args: &[String], input: &mut dyn BufRead, out: &mut dyn Write) -> Result<(), CliError> {
     let Some((command, rest)) = args.split_first() else {
         return Err(CliError::Usage(
-            "usage: ossa <inspect|fk|skin|ik|rot|convert|interp> ...".into(),
+            "usage: ossa <inspect|fk|skin|ik|rot|convert|interp|plants|cleanup> ...".into(),
         ));
     };
     match command.as_str() {
@@ -59,19 +60,32 @@ pub fn run(args: &[String], input: &mut dyn BufRead, out: &mut dyn Write) -> Res
         "ik" => ik::run(rest, input, out),
         "convert" => convert::run(rest, input, out),
         "interp" => interp::run(rest, input, out),
+        "plants" => mocap::run_plants(rest, input, out),
+        "cleanup" => mocap::run_cleanup(rest, input, out),
         _ => Err(CliError::Usage(format!("unknown subcommand '{command}'"))),
     }
 }
 
 /// The subcommands this CLI knows; anything else on the command line is a file for the editor.
-pub const SUBCOMMANDS: &[&str] = &["inspect", "fk", "skin", "ik", "rot", "convert", "interp"];
+pub const SUBCOMMANDS: &[&str] = &[
+    "inspect", "fk", "skin", "ik", "rot", "convert", "interp", "plants", "cleanup",
+];
 
 /// Flags that choose the pose a subcommand evaluates (`--pose`, `--anim`, `--time`, `--frame`).
 pub const POSE_FLAGS: [&str; 4] = ["--pose", "--anim", "--time", "--frame"];
 
 /// Loads FILE (or `builtin:NAME`) as a document; failures are input errors (exit status 2).
 pub fn load(spec: &str) -> Result<crate::model::document::Document, CliError> {
-    let doc = crate::io::load_document(spec).map_err(|e| CliError::Input(e.to_string()))?;
+    load_with(spec, &crate::io::LoadOptions::default())
+}
+
+/// [`load`] as the command line's `--bvh-positions` says (see [`args::Args::load_options`]).
+pub fn load_with(
+    spec: &str,
+    options: &crate::io::LoadOptions,
+) -> Result<crate::model::document::Document, CliError> {
+    let doc =
+        crate::io::load_document_with(spec, options).map_err(|e| CliError::Input(e.to_string()))?;
     for warning in &doc.warnings {
         eprintln!("ossa: warning: {spec}: {warning}");
     }

@@ -38,6 +38,53 @@ pub struct Document {
     /// The glTF node index of each bone, for documents read from glTF (empty otherwise, and
     /// meaningless once bones are added or removed).
     pub source_nodes: Vec<usize>,
+
+    /// How the BVH file this document came from read its position channels (`None` for other
+    /// sources); the BVH export writes them the same way.
+    pub bvh_positions: Option<PositionChannels>,
+}
+
+/// How a BVH file's position channels relate to its joints' OFFSETs.
+#[derive(Copy, Clone, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum PositionChannels {
+    /// The channels are added to the OFFSET (three.js, anim_utils files).
+    Add,
+    /// The channels replace the OFFSET (Blender, bvhio, BVH.py; Bandai Namco and PyMO files).
+    Replace,
+}
+
+impl PositionChannels {
+    /// `add` or `replace`, as the CLI writes it.
+    pub fn name(self) -> &'static str {
+        match self {
+            PositionChannels::Add => "add",
+            PositionChannels::Replace => "replace",
+        }
+    }
+
+    /// Parses `add` or `replace` (any case).
+    pub fn parse(text: &str) -> Option<PositionChannels> {
+        match text.trim().to_ascii_lowercase().as_str() {
+            "add" => Some(PositionChannels::Add),
+            "replace" => Some(PositionChannels::Replace),
+            _ => None,
+        }
+    }
+
+    /// The rule for files that do not say: the channels replace the offsets when, over the
+    /// `(channel, offset)` pairs of frame 0, they lie nearer the offsets than zero
+    /// (Σ|c − o| < Σ|c|); otherwise they are added.
+    pub fn detect(pairs: impl IntoIterator<Item = (f64, f64)>) -> PositionChannels {
+        let (to_offset, to_zero) = pairs.into_iter().fold((0.0, 0.0), |(a, b), (c, o)| {
+            (a + (c - o).abs(), b + c.abs())
+        });
+        if to_offset < to_zero {
+            PositionChannels::Replace
+        } else {
+            PositionChannels::Add
+        }
+    }
 }
 
 impl Document {
@@ -60,6 +107,8 @@ impl Document {
             poses: Vec::new(),
 
             source_nodes: Vec::new(),
+
+            bvh_positions: None,
         }
     }
 }

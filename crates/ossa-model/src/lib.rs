@@ -12,6 +12,8 @@ pub mod joint;
 pub mod lesson;
 pub mod mesh;
 pub mod posing;
+
+pub mod mocap;
 pub mod random;
 pub mod rigs;
 pub mod rotation;

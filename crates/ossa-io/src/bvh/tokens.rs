@@ -89,12 +89,14 @@ impl<'a> Tokens<'a> {
         self.number_with(|| what.to_string())
     }
 
-    /// [`Tokens::number`] with the name made only for an error (MOTION has millions of values).
-    pub fn number_with(&mut self, what: impl Fn() -> String) -> Result<f64, ParseError> {
-        let t = self.peek().ok_or_else(|| ParseError::UnexpectedEnd {
-            line: self.last_line,
-            what: what(),
-        })?;
+    /// [`Tokens::number`] with the name made only on error (MOTION has many numbers).
+    pub fn number_with(&mut self, what: impl FnOnce() -> String) -> Result<f64, ParseError> {
+        let Some(t) = self.peek() else {
+            return Err(ParseError::UnexpectedEnd {
+                line: self.last_line,
+                what: what(),
+            });
+        };
         self.next += 1;
         t.text
             .parse::<f64>()

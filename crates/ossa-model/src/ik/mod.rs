@@ -42,7 +42,7 @@ mod fabrik;
 pub mod layer;
 pub mod limb;
 mod linalg;
-mod motion;
+pub(crate) mod motion;
 mod restart;
 mod solver;
 mod task;
