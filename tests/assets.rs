@@ -4,6 +4,7 @@
 
 use ossa::io::{builtin_document, project};
 use ossa::model::document::Document;
+use ossa::model::ik::{HoldKind, HoldTarget};
 use ossa::model::rigs::Rig;
 
 #[test]
@@ -41,7 +42,15 @@ fn project_round_trip_is_exact() {
             doc.skeleton.bones(),
             &mut doc.pose,
         );
-        doc.pins.push(doc.skeleton.len() - 1);
+        // A pin holds its bone where it is (the editor records that place with the pin).
+        let pinned = doc.skeleton.len() - 1;
+        doc.pins.push(pinned);
+        let world = ossa::model::fk::world_transforms(&doc.skeleton, &doc.pose);
+        doc.ik_layer.targets.push(HoldTarget::new(
+            pinned,
+            glam::Vec3::from(world[pinned].translation),
+            HoldKind::Pin,
+        ));
         let text = project::to_string(&doc);
         let again = project::parse(&text, "memory").expect("parses");
         assert_eq!(again, doc);

@@ -107,7 +107,10 @@ fn bvh_import_of_many_leaves_and_of_one_name_is_near_linear() {
 fn writers_of_many_bones_are_near_linear() {
     near_linear("glTF export", 100_000, fan, |doc| {
         let bytes = io::gltf::export(doc, None, Default::default()).unwrap();
-        assert!(bytes.len() < 200 * doc.skeleton.len());
+        // Plain glTF plus ossa's joint description in each node's extras: a bounded size per
+        // bone (no indentation or anything else that grows with the count).
+        let per_bone = bytes.len() / doc.skeleton.len();
+        assert!(per_bone < 1000, "{per_bone} bytes per bone");
     });
     near_linear("BVH export", 100_000, fan, |doc| {
         assert!(io::bvh::to_bvh(doc).is_ok());

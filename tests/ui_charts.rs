@@ -116,7 +116,9 @@ fn the_gimbal_rig_warns_at_gimbal_lock() {
         }));
     h.run();
     assert!(
-        h.query_by_label_contains("Near gimbal lock").is_some(),
+        h.query_all_by_label_contains("Near gimbal lock")
+            .next()
+            .is_some(),
         "4° from lock is near"
     );
     h.state_mut()
@@ -127,11 +129,13 @@ fn the_gimbal_rig_warns_at_gimbal_lock() {
         }));
     h.run();
     assert!(
-        h.query_by_label_contains("Gimbal lock: y").is_some(),
+        h.query_all_by_label_contains("Gimbal lock: y")
+            .next()
+            .is_some(),
         "at 90° it is locked"
     );
     assert!(
-        h.query_by_label_contains("line up").is_some(),
+        h.query_all_by_label_contains("line up").next().is_some(),
         "with the explanation"
     );
 }
