@@ -3,6 +3,7 @@
 
 pub mod bvh;
 pub mod gltf;
+pub mod plants_file;
 pub mod pose;
 pub mod project;
 mod source;

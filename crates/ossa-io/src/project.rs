@@ -39,6 +39,9 @@ pub struct ProjectFile {
     /// Where the meshes (and imported animations) come from, if the document has any.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub meshes: Option<MeshesFile>,
+    /// The foot plants and the last mocap cleanup (absent in older files: no plants).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub plants: Option<super::plants_file::PlantsFile>,
 }
 
 /// A reference to the document's meshes: the project stores where they come from, not them.
@@ -91,6 +94,7 @@ pub fn to_file(doc: &Document) -> ProjectFile {
             source: source.clone(),
             methods: doc.meshes.iter().map(|m| m.method).collect(),
         }),
+        plants: super::plants_file::to_file(doc),
     }
 }
 
@@ -143,6 +147,10 @@ fn parse_in(text: &str, source: &str, dir: Option<&Path>) -> Result<Document, Io
             clip.to_clip(&doc.skeleton)
                 .map_err(|m| err(format!("clip: {m}")))?,
         );
+    }
+    if let Some(plants) = &file.plants {
+        doc.plant_track =
+            super::plants_file::to_track(plants, &doc).map_err(|m| err(format!("plants: {m}")))?;
     }
     if let Some(meshes) = &file.meshes {
         attach_meshes(&mut doc, meshes, dir);

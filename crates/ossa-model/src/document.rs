@@ -33,6 +33,8 @@ pub struct Document {
     /// How the BVH file this document came from read its position channels (`None` for other
     /// sources); the BVH export writes them the same way.
     pub bvh_positions: Option<PositionChannels>,
+    /// The foot plants of the clip and the last cleanup's result; saved in the project file.
+    pub plant_track: super::plant_track::PlantTrack,
 }
 
 /// How a BVH file's position channels relate to its joints' OFFSETs.
@@ -95,6 +97,7 @@ impl Document {
             time: 0.0,
             shown_animation: None,
             bvh_positions: None,
+            plant_track: Default::default(),
         }
     }
 }

@@ -11,6 +11,7 @@ pub mod jacobian;
 pub mod joint;
 pub mod mesh;
 pub mod mocap;
+pub mod plant_track;
 pub mod random;
 pub mod rigs;
 pub mod rotation;

@@ -32,6 +32,7 @@ pub(super) fn document_bytes(doc: &Document) -> usize {
         + doc.pose.len() * 8
         + doc.pins.len() * 8
         + doc.clip.as_ref().map_or(0, Clip::heap_bytes)
+        + plant_track_bytes(&doc.plant_track)
         + doc
             .meshes
             .iter()
@@ -43,4 +44,15 @@ pub(super) fn document_bytes(doc: &Document) -> usize {
             .map(ImportedAnimation::heap_bytes)
             .sum::<usize>()
         + doc.warnings.iter().map(String::len).sum::<usize>()
+}
+
+/// An estimate of the heap memory a plant track holds.
+pub(super) fn plant_track_bytes(track: &crate::plant_track::PlantTrack) -> usize {
+    track.plants.len() * std::mem::size_of::<crate::mocap::Plant>()
+        + track
+            .feet
+            .iter()
+            .map(|f| std::mem::size_of_val(f) + f.name.len())
+            .sum::<usize>()
+        + track.original.as_ref().map_or(0, Clip::heap_bytes)
 }

@@ -6,6 +6,7 @@ use crate::animation::{self, AnimationEdit, AnimationEditError};
 use crate::document::Document;
 use crate::dofs;
 use crate::joint::{Chart, MAX_JOINT_DOFS};
+use crate::plant_track::{PlantEdit, PlantEditError};
 
 /// One change to a document.
 #[derive(Clone, Debug, PartialEq)]
@@ -58,6 +59,8 @@ pub enum EditCommand {
     },
     /// Changes the animation clip or the current time ([`AnimationEdit`]).
     Animation(AnimationEdit),
+    /// Changes the foot-plant track, or cleans the clip with it ([`PlantEdit`]).
+    Plants(PlantEdit),
 }
 
 /// Why a command was refused; the document is unchanged.
@@ -91,6 +94,9 @@ pub enum EditError {
     /// An animation edit was refused.
     #[error("animation: {0}")]
     Animation(#[from] AnimationEditError),
+    /// A plant edit was refused.
+    #[error("plants: {0}")]
+    Plants(#[from] PlantEditError),
 }
 
 /// Which parts of the document a command may change (what undo must snapshot).
@@ -106,6 +112,8 @@ pub enum Scope {
     Document,
     /// The animation clip, the current time and the pose.
     Animation,
+    /// The foot-plant track only.
+    Plants,
     /// Nothing the history keeps (the current time): applied without an undo step.
     Transient,
 }
@@ -123,6 +131,8 @@ impl EditCommand {
             EditCommand::ReplaceDocument { .. } => Scope::Document,
             EditCommand::Animation(edit) if edit.is_transient() => Scope::Transient,
             EditCommand::Animation(_) => Scope::Animation,
+            EditCommand::Plants(edit) if edit.changes_clip() => Scope::Document,
+            EditCommand::Plants(_) => Scope::Plants,
         }
     }
 
@@ -154,6 +164,7 @@ impl EditCommand {
             EditCommand::TogglePin { bone } => format!("Pin {}", bone_name(*bone)),
             EditCommand::ReplaceDocument { document, .. } => format!("Open {}", document.name),
             EditCommand::Animation(edit) => edit.label(),
+            EditCommand::Plants(edit) => edit.label(),
         }
     }
 }
@@ -195,6 +206,7 @@ pub(super) fn apply(
             Ok(true)
         }
         EditCommand::Animation(edit) => Ok(animation::apply(doc, edit)?),
+        EditCommand::Plants(edit) => Ok(crate::plant_track::apply(doc, edit)?),
     }
 }
 

@@ -207,7 +207,7 @@ impl Editor {
                 self.changes.mark(&self.pose_before, &self.document.pose);
             }
             Scope::Rig | Scope::Document => self.changes.reset(self.document.pose.len()),
-            Scope::Animation | Scope::Pins | Scope::Transient => {}
+            Scope::Animation | Scope::Pins | Scope::Plants | Scope::Transient => {}
         }
         let changed = result? || changed;
         if let Some(dofs) = keyed {

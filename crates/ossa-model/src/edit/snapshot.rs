@@ -3,10 +3,11 @@
 
 use std::path::PathBuf;
 
-use super::bytes::{document_bytes, skeleton_bytes};
+use super::bytes::{document_bytes, plant_track_bytes, skeleton_bytes};
 use super::command::Scope;
 use crate::animation::Clip;
 use crate::document::Document;
+use crate::plant_track::PlantTrack;
 use crate::skeleton::Skeleton;
 
 /// The parts of an editor state one undo step needs to restore.
@@ -18,6 +19,7 @@ pub(super) struct Snapshot {
     /// The clip and the current time.
     animation: Option<(Option<Clip>, f64)>,
     document: Option<Box<(Document, Option<PathBuf>)>>,
+    plants: Option<PlantTrack>,
 }
 
 impl Snapshot {
@@ -47,6 +49,11 @@ impl Snapshot {
                 }
                 if self.animation.is_none() && (scope == Scope::Animation || doc.clip.is_some()) {
                     self.animation = Some((doc.clip.clone(), doc.time));
+                }
+            }
+            Scope::Plants => {
+                if self.plants.is_none() {
+                    self.plants = Some(doc.plant_track.clone());
                 }
             }
             Scope::Transient => {}
@@ -80,6 +87,7 @@ impl Snapshot {
                 .as_ref()
                 .map(|_| (doc.clip.clone(), doc.time)),
             document: None,
+            plants: self.plants.as_ref().map(|_| doc.plant_track.clone()),
         }
     }
 
@@ -96,6 +104,9 @@ impl Snapshot {
         if let Some((clip, time)) = &self.animation {
             doc.clip.clone_from(clip);
             doc.time = *time;
+        }
+        if let Some(plants) = &self.plants {
+            doc.plant_track.clone_from(plants);
         }
     }
 
@@ -122,5 +133,6 @@ impl Snapshot {
                 .and_then(|a| a.0.as_ref())
                 .map_or(0, Clip::heap_bytes)
             + self.document.as_ref().map_or(0, |d| document_bytes(&d.0))
+            + self.plants.as_ref().map_or(0, plant_track_bytes)
     }
 }
