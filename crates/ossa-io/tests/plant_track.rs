@@ -1,5 +1,6 @@
 //! The plant track of a document: detect, add, delete and move plants, clean up, each undoable
 //! and saved in the project file, on the CMU walk.
+#![allow(clippy::unwrap_used)] // test code: unwrap is an assertion
 
 use ossa_model::edit::{EditCommand, Editor};
 use ossa_model::mocap::{CleanupSettings, PlantSettings};

@@ -22,16 +22,33 @@ pub struct AnimationPanels {
     pub dope_sheet: DopeSheetState,
     /// Whether the dope sheet is shown instead of the curve editor.
     pub show_dope_sheet: bool,
+    /// The Mocap panel (foot plants, cleanup).
+    pub mocap: super::mocap::MocapPanel,
+    /// Whether the Mocap panel is shown instead of the curve editor or dope sheet.
+    pub show_mocap: bool,
 }
 
 impl Panel for AnimationPanels {
     fn ui(&mut self, ui: &mut Ui, view: &ViewContext, out: &mut Vec<Command>) {
         self.timeline.ui(ui, view, out);
+        let mocap = view.document.clip.is_some();
+        self.show_mocap &= mocap;
         ui.horizontal(|ui| {
-            ui.selectable_value(&mut self.show_dope_sheet, false, "Curves");
-            ui.selectable_value(&mut self.show_dope_sheet, true, "Dope sheet");
+            let tabs = [
+                (false, false, "Curves"),
+                (true, false, "Dope sheet"),
+                (false, true, "Mocap"),
+            ];
+            for (dope, mocap_tab, name) in tabs.into_iter().filter(|t| mocap || !t.1) {
+                let on = self.show_dope_sheet == dope && self.show_mocap == mocap_tab;
+                if ui.selectable_label(on, name).clicked() {
+                    (self.show_dope_sheet, self.show_mocap) = (dope, mocap_tab);
+                }
+            }
         });
-        if self.show_dope_sheet {
+        if self.show_mocap {
+            self.mocap.ui(ui, view, out);
+        } else if self.show_dope_sheet {
             self.dope_sheet.ui(ui, view, out);
         } else {
             self.curves.ui(ui, view, out);

@@ -18,6 +18,7 @@ pub mod dope_sheet;
 pub mod gimbal;
 pub mod ik_panel;
 pub mod menu_bar;
+pub mod mocap;
 pub mod notifications;
 pub mod paste_pose;
 pub mod path_prompt;

@@ -1,0 +1,78 @@
+//! The Mocap panel on the CMU walk: detect plants, drag a plant's end (undo restores it), clean
+//! up (a second clip beside the original, lower drift).
+#![allow(clippy::unwrap_used)] // test code: unwrap is an assertion
+
+mod ui_support;
+
+use egui_kittest::Harness;
+use egui_kittest::kittest::Queryable;
+use ossa::app::{AppConfig, Command, OssaApp};
+use ossa::model::mocap::Side;
+use ossa::model::plant_track::PlantTrack;
+
+fn walk() -> Harness<'static, OssaApp> {
+    let mut h = ui_support::harness(AppConfig {
+        open: Some("../shared/data/bvh/cmu_131_01.bvh".into()),
+        ..AppConfig::default()
+    });
+    h.run_steps(8);
+    h.get_by_label("Mocap").click();
+    h.run_steps(4);
+    h
+}
+
+fn track<'h>(h: &'h Harness<'static, OssaApp>) -> &'h PlantTrack {
+    &h.state().editor().document().plant_track
+}
+
+#[test]
+fn detect_drag_an_end_undo_and_clean_up() {
+    let mut h = walk();
+    h.get_by_label("Detect plants").click();
+    h.run_steps(4);
+    let t = track(&h);
+    for side in [Side::Left, Side::Right] {
+        assert!(
+            t.feet
+                .iter()
+                .filter(|f| f.side == Some(side))
+                .any(|f| t.plants.iter().any(|p| p.foot == f.bone)),
+            "plants on the {side:?} foot: {t:?}"
+        );
+    }
+    // Drag the end of the second plant of the first foot to the right.
+    let foot = t.feet[0].clone();
+    let (index, before) = t.plants_of(foot.bone).nth(1).map(|(i, p)| (i, *p)).unwrap();
+    let label = format!("{} plant 2 end", foot.name);
+    let at = h.get_by_label(&label).rect().center();
+    let to = at + eframe::egui::vec2(30.0, 0.0);
+    h.hover_at(at);
+    h.drag_at(at);
+    for i in 1..=6 {
+        h.hover_at(at + (to - at) * (i as f32 / 6.0));
+    }
+    h.drop_at(to);
+    h.run_steps(4);
+    let after = track(&h).plants[index];
+    assert_eq!(after.start, before.start);
+    assert!(after.end > before.end, "{before:?} → {after:?}");
+    h.state_mut().queue(Command::Undo);
+    h.run_steps(4);
+    assert_eq!(track(&h).plants[index], before);
+
+    // Clean up: the cleaned clip is the document's, the original kept unchanged.
+    let original = h.state().editor().document().clip.clone().unwrap();
+    h.get_by_label("Clean up").click();
+    h.run_steps(6);
+    let doc = h.state().editor().document();
+    assert_ne!(doc.clip.as_ref(), Some(&original));
+    assert_eq!(doc.plant_track.original.as_ref(), Some(&original));
+    let report = doc.plant_track.report.clone().unwrap();
+    assert!(
+        report.after.drift_max < 0.1 * report.before.drift_max,
+        "{report:?}"
+    );
+    // The metrics table shows.
+    h.get_by_label("Drift (largest)");
+    h.get_by_label(&format!("{:.4}", report.after.drift_max));
+}
