@@ -72,6 +72,25 @@ fn detect_drag_an_end_undo_and_clean_up() {
         report.after.drift_max < 0.1 * report.before.drift_max,
         "{report:?}"
     );
+    // The ghost of the original is drawn: at a planted frame the cleaned feet moved away from it.
+    let ghost = h
+        .state()
+        .viewport()
+        .cleanup_ghost()
+        .world()
+        .map(<[_]>::to_vec);
+    let ghost = ghost.expect("a ghost of the original after cleanup");
+    let shown = h.state().world_from_bone();
+    assert_eq!(ghost.len(), shown.len());
+    let apart = ghost
+        .iter()
+        .zip(shown)
+        .map(|(g, s)| (g.translation - s.translation).length())
+        .fold(0.0f32, f32::max);
+    assert!(
+        apart > 1e-4,
+        "the ghost shows the original, not the cleaned pose"
+    );
     // The metrics table shows.
     h.get_by_label("Drift (largest)");
     h.get_by_label(&format!("{:.4}", report.after.drift_max));

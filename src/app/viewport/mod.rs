@@ -9,6 +9,7 @@
 //! ([`ViewportState::set_view`], [`ViewportState::frame_all`], …). All kinematics come from the
 //! model (FK from the app, IK from [`crate::model::ik`]).
 
+pub mod cleanup_ghost;
 pub mod draw_bones;
 pub mod frames;
 pub mod gizmo;
@@ -176,6 +177,7 @@ pub struct ViewportState {
     framed: Option<(String, usize)>,
     timings: FrameTimings,
     onion: onion::OnionCache,
+    cleanup_ghost: cleanup_ghost::CleanupGhost,
     pose: Vec<f64>,
     /// The coordinate whose row the pointer is over (or whose slider is dragged), set by the
     /// app each frame: its ring or arrow is highlighted on its bone.
@@ -287,6 +289,11 @@ impl ViewportState {
     /// Total vertices and triangles of the document's meshes shown (for the status bar).
     pub fn mesh_counts(doc: &crate::model::document::Document) -> (usize, usize) {
         mesh_view::mesh_counts(&doc.meshes)
+    }
+
+    /// The ghost of the original motion after a mocap cleanup.
+    pub fn cleanup_ghost(&self) -> &cleanup_ghost::CleanupGhost {
+        &self.cleanup_ghost
     }
 
     /// The IK panel (settings, pin button, live read-out) over this viewport's IK state.
@@ -567,6 +574,8 @@ fn fill(state: &mut ViewportState, ctx: &ViewContext, viewport: ViewportRect) {
         state.onion.update(doc, ctx.revision, count, spacing);
         state.onion.draw(&mut state.scene.lines, doc);
     }
+    state.cleanup_ghost.update(doc, ctx.revision);
+    state.cleanup_ghost.draw(&mut state.scene.lines, doc);
     match &state.drag {
         Some(Drag::Ik(d)) => {
             state.chain_total = ik_drag::chain_bones(
