@@ -94,4 +94,6 @@ fn detect_drag_an_end_undo_and_clean_up() {
     // The metrics table shows.
     h.get_by_label("Drift (largest)");
     h.get_by_label(&format!("{:.4}", report.after.drift_max));
+    // And the before/after plots with their foot picker.
+    h.get_by_label("Plot:");
 }

@@ -30,6 +30,8 @@ pub struct MocapPanel {
     pub selected: Option<usize>,
     /// The bar end being dragged.
     drag: Option<EndDrag>,
+    /// The before/after plots.
+    pub plots: super::mocap_plots::MocapPlots,
 }
 
 /// A bar end being dragged: the plant, which end, and the frame it is at now.
@@ -118,7 +120,10 @@ impl Panel for MocapPanel {
             self.foot_row(ui, doc, row, last, out);
         }
         if let Some(report) = &track.report {
-            metrics_table(ui, report);
+            ui.horizontal_top(|ui| {
+                ui.vertical(|ui| metrics_table(ui, report));
+                ui.vertical(|ui| self.plots.ui(ui, doc, view.revision));
+            });
         }
     }
 }

@@ -19,6 +19,7 @@ pub mod gimbal;
 pub mod ik_panel;
 pub mod menu_bar;
 pub mod mocap;
+pub mod mocap_plots;
 pub mod notifications;
 pub mod paste_pose;
 pub mod path_prompt;
