@@ -106,6 +106,11 @@ fn clean_makes_a_second_clip_keeps_the_original_and_undoes_in_one_step() {
     let cleaned = doc.clip.as_ref().unwrap();
     assert_ne!(cleaned, &original);
     assert_eq!(doc.plant_track.original.as_ref(), Some(&original));
+    let unkeyed = ossa_model::animation::unkeyed_changes(cleaned, &doc.pose, doc.time);
+    assert!(
+        unkeyed.is_empty(),
+        "the pose shows the cleaned clip: {unkeyed:?}"
+    );
     let report = doc.plant_track.report.as_ref().unwrap();
     assert!(
         report.after.drift_max < report.before.drift_max,

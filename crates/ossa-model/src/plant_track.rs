@@ -289,6 +289,8 @@ fn clean(doc: &mut Document, settings: CleanupSettings) -> Result<bool, PlantEdi
     )?;
     let name = format!("{} (cleaned)", source.name);
     doc.clip = Some(report.output.motion.to_clip(&doc.skeleton, &source, &name));
+    // The pose shows the cleaned clip at the current time (else it reads as unkeyed changes).
+    crate::animation::show_time(doc);
     let track = &mut doc.plant_track;
     track.feet = feet;
     track.plants = report.plants;
