@@ -6,8 +6,8 @@
 
 use glam::{Affine3A, DQuat, DVec3};
 
-use super::MocapError;
 use super::feet::{ContactKind, Foot};
+use super::{MocapError, smoothstep};
 use crate::fk;
 use crate::ik::motion::rotate_joint;
 use crate::ik::two_bone::interior_angle;
@@ -85,6 +85,16 @@ pub(crate) fn legs_of(skeleton: &Skeleton, feet: &[Foot]) -> Result<Vec<Leg>, Mo
     Ok(legs)
 }
 
+/// What a leg carries from frame to frame: the knee's bend axis (in the shin's frame) for a
+/// straight knee, and the last twist for an ill-defined knee plane.
+#[derive(Copy, Clone, Debug, Default)]
+pub(crate) struct LegState {
+    /// The knee's bend axis in the shin's frame (zero until a bent knee is seen).
+    pub bend_axis: DVec3,
+    /// The last twist about the hip-to-goal line, radians.
+    pub twist: f64,
+}
+
 /// Where one leg should go at one frame (world space).
 #[derive(Copy, Clone, Debug)]
 pub(crate) struct LegGoal {
@@ -141,8 +151,8 @@ pub(crate) fn stretchable(skeleton: &Skeleton, leg: &Leg) -> bool {
     free(leg.middle) && free(leg.end)
 }
 
-/// Solves one leg for `goal` (`world` current for `q` on entry and exit); `bend_axis` carries the
-/// knee's bend axis from frame to frame for a straight knee. Returns the stretch applied (1: none).
+/// Solves one leg for `goal` (`world` current for `q` on entry and exit); `state` carries what
+/// the next frame needs. Returns the stretch applied (1: none).
 pub(crate) fn solve_leg(
     skeleton: &Skeleton,
     leg: &Leg,
@@ -150,8 +160,9 @@ pub(crate) fn solve_leg(
     max_stretch: f64,
     q: &mut [f64],
     world: &mut [Affine3A],
-    bend_axis: &mut DVec3,
+    state: &mut LegState,
 ) -> f64 {
+    let bend_axis = &mut state.bend_axis;
     let foot = rotation_of(&world[leg.end]);
     let p = origin(world, leg.upper);
     let (mut k, mut a) = (origin(world, leg.middle), origin(world, leg.end));
@@ -168,15 +179,18 @@ pub(crate) fn solve_leg(
     }
     let (u, v) = (p - k, a - k);
     let normal = u.cross(v);
-    if normal.length() > 1e-6 * l1 * l2 {
-        *bend_axis = normal.normalize();
+    // The knee's bend axis, kept in the shin's own frame: from the captured bend where the knee
+    // is bent by more than ~6°, else from the frames before (a straight knee has none).
+    let shin = rotation_of(&world[leg.middle]);
+    if normal.length() > 0.1 * l1 * l2 {
+        *bend_axis = shin.inverse() * normal.normalize();
     }
     let bend = interior_angle(l1, l2, d) - u.angle_between(v);
     if bend_axis.length_squared() > 0.5 && bend.abs() > 1e-12 {
         turn_bone(
             skeleton,
             leg.middle,
-            DQuat::from_axis_angle(*bend_axis, bend),
+            DQuat::from_axis_angle(shin * *bend_axis, bend),
             q,
             world,
         );
@@ -192,8 +206,16 @@ pub(crate) fn solve_leg(
             knee - to_goal * to_goal.dot(knee),
             toward - to_goal * to_goal.dot(toward),
         );
-        if knee.length() > 1e-9 && toward.length() > 1e-9 {
-            let twist = to_goal.dot(knee.cross(toward)).atan2(knee.dot(toward));
+        // Near a straight captured knee the plane is ill-defined: keep the last frame's twist.
+        let defined = smoothstep(toward.length() / (0.05 * l1).max(1e-12));
+        if knee.length() > 1e-9 {
+            let own = if defined > 0.0 {
+                to_goal.dot(knee.cross(toward)).atan2(knee.dot(toward))
+            } else {
+                0.0
+            };
+            let twist = defined * own + (1.0 - defined) * state.twist;
+            state.twist = twist;
             turn_bone(
                 skeleton,
                 leg.upper,
