@@ -93,7 +93,11 @@ fn detect_drag_an_end_undo_and_clean_up() {
     );
     // The metrics table shows.
     h.get_by_label("Drift (largest)");
-    h.get_by_label(&format!("{:.4}", report.after.drift_max));
+    let after = format!("{:.4}", report.after.drift_max);
+    assert!(
+        h.query_all_by_label(&after).next().is_some(),
+        "{after} shown"
+    );
     // And the before/after plots with their foot picker.
     h.get_by_label("Plot:");
 }
