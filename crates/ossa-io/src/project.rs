@@ -45,6 +45,9 @@ pub struct ProjectFile {
     /// The pose library.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub poses: Vec<super::project_posing::PoseFile>,
+    /// The foot plants and the last mocap cleanup (absent in older files: no plants).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub plants: Option<super::plants_file::PlantsFile>,
 }
 
 /// A reference to the document's meshes: the project stores where they come from, not them.
@@ -128,6 +131,7 @@ pub fn to_file(doc: &Document) -> ProjectFile {
         }),
         ik_targets: super::project_posing::targets_to_file(doc),
         poses: super::project_posing::poses_to_file(doc),
+        plants: super::plants_file::to_file(doc),
     }
 }
 
@@ -180,6 +184,10 @@ fn parse_in(text: &str, source: &str, dir: Option<&Path>) -> Result<Document, Io
             clip.to_clip(&doc.skeleton)
                 .map_err(|m| err(format!("clip: {m}")))?,
         );
+    }
+    if let Some(plants) = &file.plants {
+        doc.plant_track =
+            super::plants_file::to_track(plants, &doc).map_err(|m| err(format!("plants: {m}")))?;
     }
     if let Some(meshes) = &file.meshes {
         attach_meshes(&mut doc, meshes, dir);

@@ -42,6 +42,8 @@ pub struct Document {
     /// How the BVH file this document came from read its position channels (`None` for other
     /// sources); the BVH export writes them the same way.
     pub bvh_positions: Option<PositionChannels>,
+    /// The foot plants of the clip and the last cleanup's result; saved in the project file.
+    pub plant_track: super::plant_track::PlantTrack,
 }
 
 /// How a BVH file's position channels relate to its joints' OFFSETs.
@@ -109,6 +111,7 @@ impl Document {
             source_nodes: Vec::new(),
 
             bvh_positions: None,
+            plant_track: Default::default(),
         }
     }
 }

@@ -14,6 +14,7 @@ pub mod mesh;
 pub mod posing;
 
 pub mod mocap;
+pub mod plant_track;
 pub mod random;
 pub mod rigs;
 pub mod rotation;

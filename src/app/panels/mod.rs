@@ -19,6 +19,8 @@ pub mod gimbal;
 pub mod ik_layer_rows;
 pub mod ik_panel;
 pub mod menu_bar;
+pub mod mocap;
+pub mod mocap_plots;
 pub mod notifications;
 pub mod paste_pose;
 pub mod path_prompt;

@@ -8,6 +8,7 @@ use crate::animation::{self, AnimationEdit, AnimationEditError};
 use crate::document::Document;
 use crate::dofs;
 use crate::joint::{Chart, MAX_JOINT_DOFS};
+use crate::plant_track::{PlantEdit, PlantEditError};
 
 /// One change to a document.
 #[derive(Clone, Debug, PartialEq)]
@@ -64,6 +65,8 @@ pub enum EditCommand {
     IkLayer(LayerEdit),
     /// Saves or deletes a library pose, or applies one to the pose ([`PoseLibraryEdit`]).
     PoseLibrary(PoseLibraryEdit),
+    /// Changes the foot-plant track, or cleans the clip with it ([`PlantEdit`]).
+    Plants(PlantEdit),
 }
 
 /// Why a command was refused; the document is unchanged.
@@ -103,6 +106,9 @@ pub enum EditError {
     /// A pose library edit was refused.
     #[error("pose library: {0}")]
     Library(#[from] PoseLibraryError),
+    /// A plant edit was refused.
+    #[error("plants: {0}")]
+    Plants(#[from] PlantEditError),
 }
 
 /// Which parts of the document a command may change (what undo must snapshot).
@@ -120,6 +126,8 @@ pub enum Scope {
     Document,
     /// The animation clip, the current time and the pose.
     Animation,
+    /// The foot-plant track only.
+    Plants,
     /// Nothing the history keeps (the current time): applied without an undo step.
     Transient,
 }
@@ -139,6 +147,8 @@ impl EditCommand {
             EditCommand::ReplaceDocument { .. } => Scope::Document,
             EditCommand::Animation(edit) if edit.is_transient() => Scope::Transient,
             EditCommand::Animation(_) => Scope::Animation,
+            EditCommand::Plants(edit) if edit.changes_clip() => Scope::Document,
+            EditCommand::Plants(_) => Scope::Plants,
         }
     }
 
@@ -172,6 +182,7 @@ impl EditCommand {
             EditCommand::Animation(edit) => edit.label(),
             EditCommand::IkLayer(edit) => edit.label(doc),
             EditCommand::PoseLibrary(edit) => edit.label(),
+            EditCommand::Plants(edit) => edit.label(),
         }
     }
 }
@@ -215,6 +226,7 @@ pub(super) fn apply(
         EditCommand::Animation(edit) => Ok(animation::apply(doc, edit)?),
         EditCommand::IkLayer(edit) => Ok(super::layer::apply(doc, edit)?),
         EditCommand::PoseLibrary(edit) => Ok(animation::pose_library::apply(doc, edit)?),
+        EditCommand::Plants(edit) => Ok(crate::plant_track::apply(doc, edit)?),
     }
 }
 

@@ -247,7 +247,7 @@ impl Editor {
                     self.layer.reshow(&mut self.document);
                 }
             }
-            Scope::Animation | Scope::Library | Scope::Transient => {}
+            Scope::Animation | Scope::Library | Scope::Plants | Scope::Transient => {}
         }
         let changed = result? || changed;
         if let Some(dofs) = keyed {

@@ -3,11 +3,12 @@
 
 use std::path::PathBuf;
 
-use super::bytes::{document_bytes, skeleton_bytes};
+use super::bytes::{document_bytes, plant_track_bytes, skeleton_bytes};
 use super::command::Scope;
 use crate::animation::{Clip, LibraryPose};
 use crate::document::Document;
 use crate::ik::IkLayer;
+use crate::plant_track::PlantTrack;
 use crate::skeleton::Skeleton;
 
 /// The parts of an editor state one undo step needs to restore.
@@ -20,6 +21,7 @@ pub(super) struct Snapshot {
     /// The clip and the current time.
     animation: Option<(Option<Clip>, f64)>,
     document: Option<Box<(Document, Option<PathBuf>)>>,
+    plants: Option<PlantTrack>,
 }
 
 impl Snapshot {
@@ -54,6 +56,11 @@ impl Snapshot {
                 }
                 if self.animation.is_none() && (scope == Scope::Animation || doc.clip.is_some()) {
                     self.animation = Some((doc.clip.clone(), doc.time));
+                }
+            }
+            Scope::Plants => {
+                if self.plants.is_none() {
+                    self.plants = Some(doc.plant_track.clone());
                 }
             }
             Scope::Transient => {}
@@ -91,6 +98,7 @@ impl Snapshot {
                 .as_ref()
                 .map(|_| (doc.clip.clone(), doc.time)),
             document: None,
+            plants: self.plants.as_ref().map(|_| doc.plant_track.clone()),
         }
     }
 
@@ -111,6 +119,9 @@ impl Snapshot {
         if let Some((clip, time)) = &self.animation {
             doc.clip.clone_from(clip);
             doc.time = *time;
+        }
+        if let Some(plants) = &self.plants {
+            doc.plant_track.clone_from(plants);
         }
     }
 
@@ -141,6 +152,7 @@ impl Snapshot {
                 .and_then(|a| a.0.as_ref())
                 .map_or(0, Clip::heap_bytes)
             + self.document.as_ref().map_or(0, |d| document_bytes(&d.0))
+            + self.plants.as_ref().map_or(0, plant_track_bytes)
     }
 }
 
