@@ -29,6 +29,13 @@ pub enum Command {
     ShowOpenDialog,
     /// Open this file (`.ossa`, or any spec [`crate::io::load_document`] takes).
     Open(String),
+    /// Open a file from its name and contents (the browser: picked, dropped or fetched files).
+    OpenBytes {
+        /// The file's name; its extension says the format.
+        name: String,
+        /// The file's contents.
+        bytes: std::sync::Arc<[u8]>,
+    },
     /// File → Save: to the document's project file (the save dialog when it has none).
     Save,
     /// File → Save as…: the save dialog (or the path field).
@@ -169,7 +176,7 @@ impl Command {
         match self {
             Command::NewDocument(rig) => rig.name(),
             Command::ShowOpenDialog => "Open…",
-            Command::Open(_) => "Open",
+            Command::Open(_) | Command::OpenBytes { .. } => "Open",
             Command::Save | Command::SaveAndClose => "Save",
             Command::ShowSaveDialog => "Save as…",
             Command::SaveAs(_) => "Save as",

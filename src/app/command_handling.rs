@@ -130,6 +130,7 @@ impl OssaApp {
             }
             Command::ShowOpenDialog => self.request_dialog(ctx, PathPurpose::Open),
             Command::Open(spec) => self.open(&spec),
+            Command::OpenBytes { name, bytes } => self.open_bytes(&name, &bytes),
             Command::Save => self.save(ctx),
             Command::ShowSaveDialog => self.request_dialog(ctx, PathPurpose::SaveAs),
             Command::SaveAs(path) => self.save_as(ctx, &path),

@@ -64,6 +64,22 @@ impl OssaApp {
         }
     }
 
+    /// Opens a file from its name and contents (the browser's picked, dropped or fetched files);
+    /// a project keeps its name as the file that Save writes (downloads) again.
+    pub(super) fn open_bytes(&mut self, name: &str, bytes: &[u8]) {
+        match io::load_bytes(name, bytes) {
+            Ok(doc) => {
+                for warning in &doc.warnings {
+                    self.notify(Level::Warning, format!("{name}: {warning}"));
+                }
+                let file = files::is_project_file(Path::new(name)).then(|| PathBuf::from(name));
+                self.replace_document(doc, file);
+                self.notify(Level::Info, format!("Opened {name}"));
+            }
+            Err(e) => self.notify(Level::Error, format!("Could not open the file. {e}")),
+        }
+    }
+
     /// Saves to the document's project file, or asks for a path when it has none.
     pub(super) fn save(&mut self, ctx: &egui::Context) {
         match self
@@ -83,7 +99,7 @@ impl OssaApp {
     }
 
     fn save_to(&mut self, ctx: &egui::Context, path: PathBuf) {
-        match io::project::save(self.workspace.document(), &path) {
+        match files::save_project(self.workspace.document(), &path) {
             Ok(()) => {
                 self.workspace.mark_saved(Some(path.clone()));
                 self.prefs.add_recent(&path.display().to_string());
@@ -108,7 +124,7 @@ impl OssaApp {
     /// Writes the document to `path` as glTF or BVH by its extension, and says how it went.
     pub(super) fn export_to(&mut self, path: &Path) {
         let doc = self.workspace.document();
-        match io::export(doc, path) {
+        match files::export(doc, path) {
             Ok(()) => {
                 self.prefs.note_folder_of(path);
                 let doc = self.workspace.document();
@@ -179,13 +195,19 @@ impl OssaApp {
             DialogOutcome::Picked(PathPurpose::Export, path) => {
                 self.commands.push(Command::Export(path));
             }
+            DialogOutcome::Loaded(name, bytes) => {
+                self.commands.push(Command::OpenBytes { name, bytes });
+            }
+            DialogOutcome::Failed(message) => {
+                self.notify(Level::Error, format!("Could not open the file. {message}"));
+            }
             DialogOutcome::Cancelled => {
                 self.closing.after_save = false;
                 self.closing.new_document = None;
             }
             DialogOutcome::Unavailable(purpose) => {
                 let start = self.suggested_path(purpose);
-                let note = "No file dialog is available here; type the path.".to_string();
+                let note = files::PATH_PROMPT_NOTE.to_string();
                 self.panels.path_prompt.prompt = Some(PathPrompt::new(purpose, start, Some(note)));
             }
         }

@@ -1,8 +1,8 @@
 //! One frame of the editor: read the input into commands, draw the panels (which push theirs),
 //! handle every command, then the chores (gestures, autosave, window title, frame time).
 
+use crate::model::clock::Instant;
 use std::path::PathBuf;
-use std::time::Instant;
 
 use eframe::egui::{self, ViewportCommand};
 

@@ -26,6 +26,7 @@ mod documents;
 pub mod files;
 mod frame;
 pub mod keys;
+pub mod launch;
 mod layout;
 pub mod panels;
 pub mod shortcuts;

@@ -2,11 +2,13 @@
 //! the place.
 
 pub mod bvh;
+mod bytes;
 pub mod gltf;
 pub mod pose;
 pub mod project;
 mod source;
 
+pub use bytes::{export_bytes, load_bytes};
 pub use source::{Source, builtin_document};
 
 use ossa_model::document::Document;
@@ -42,14 +44,8 @@ pub fn extension_of(path: &std::path::Path) -> String {
 /// Exports `doc` (skeleton, meshes, clip) to `path` by its extension: `.glb`/`.gltf` or `.bvh`.
 /// Any other extension is refused and nothing is written.
 pub fn export(doc: &Document, path: &std::path::Path) -> Result<(), IoError> {
-    match extension_of(path).as_str() {
-        "glb" | "gltf" => gltf::save(doc, doc.clip.as_ref(), path, 1.0),
-        "bvh" => bvh::save(doc, path),
-        ext => Err(IoError::new(
-            path.display().to_string(),
-            format!("cannot export '.{ext}': choose .glb, .gltf or .bvh (nothing was written)"),
-        )),
-    }
+    let bytes = export_bytes(doc, &path.display().to_string())?;
+    project::write_atomic(path, &bytes)
 }
 
 /// Opens `spec` (see [`Source::parse`]): `builtin:NAME`, a project file (`.ossa`, `.json`), or

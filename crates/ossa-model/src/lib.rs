@@ -2,6 +2,7 @@
 
 pub mod animation;
 pub mod body;
+pub mod clock;
 pub mod document;
 pub mod dofs;
 pub mod edit;

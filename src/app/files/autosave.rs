@@ -1,20 +1,16 @@
 //! Autosave for crash recovery: the document, when it has unsaved changes, is written to a file in
-//! the storage directory once a minute, and found again at the next start.
+//! the storage directory once a minute (in the browser: to its local storage), and found again at
+//! the next start.
 
 use std::path::{Path, PathBuf};
-use std::time::SystemTime;
 
-use crate::io::{self, IoError};
+use super::platform;
+use crate::io::IoError;
+use crate::model::clock::SystemTime;
 use crate::model::document::Document;
 
 /// Seconds between autosaves.
 pub const AUTOSAVE_INTERVAL_SECONDS: f64 = 60.0;
-
-/// The default autosave file: `autosave.ossa` in eframe's storage directory for ossa
-/// (`$XDG_DATA_HOME/ossa/` on Linux).
-pub fn default_autosave_path() -> Option<PathBuf> {
-    eframe::storage_dir("ossa").map(|dir| dir.join("autosave.ossa"))
-}
 
 /// Work found in the autosave file at start-up.
 #[derive(Clone, Debug, PartialEq)]
@@ -36,7 +32,8 @@ pub struct Autosave {
     written_revision: Option<u64>,
 }
 
-fn source_path(autosave: &Path) -> PathBuf {
+/// Where the path of the document's own file is kept beside the autosave at `autosave`.
+pub(super) fn source_path(autosave: &Path) -> PathBuf {
     let mut name = autosave
         .file_name()
         .map(|n| n.to_os_string())
@@ -95,42 +92,21 @@ impl Autosave {
         let Some(path) = &self.path else {
             return Ok(());
         };
-        if let Some(dir) = path.parent() {
-            std::fs::create_dir_all(dir).map_err(|e| {
-                IoError::new(dir.display().to_string(), format!("cannot create: {e}"))
-            })?;
-        }
         let source = file.map(|f| f.display().to_string()).unwrap_or_default();
-        io::project::write_atomic(&source_path(path), source.as_bytes())?;
-        io::project::save(doc, path)
+        platform::write_autosave(path, doc, &source)
     }
 
     /// Removes the autosave (after a save, a clean exit, or when the user discards it).
     pub fn clear(&mut self) {
         self.written_revision = None;
         if let Some(path) = &self.path {
-            let _ = std::fs::remove_file(path);
-            let _ = std::fs::remove_file(source_path(path));
+            platform::remove_autosave(path);
         }
     }
 
     /// The work left in the autosave file by a session that did not end cleanly, if any.
     pub fn find(&self) -> Option<Result<Recovery, IoError>> {
-        let path = self.path.as_ref()?;
-        if !path.exists() {
-            return None;
-        }
-        let written = std::fs::metadata(path).and_then(|m| m.modified()).ok();
-        let file = std::fs::read_to_string(source_path(path))
-            .ok()
-            .map(|s| s.trim().to_string())
-            .filter(|s| !s.is_empty())
-            .map(PathBuf::from);
-        Some(io::project::load(path).map(|document| Recovery {
-            document,
-            file,
-            written,
-        }))
+        platform::find_autosave(self.path.as_ref()?)
     }
 }
 

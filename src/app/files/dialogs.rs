@@ -7,22 +7,12 @@ use std::path::PathBuf;
 use std::sync::mpsc::{Receiver, TryRecvError, channel};
 use std::time::{Duration, Instant};
 
+use super::DialogOutcome;
 use crate::app::panels::path_prompt::PathPurpose;
 
 /// A dialog that answers "no file" faster than this most likely could not be shown at all
 /// (no portal, no zenity): a person cannot cancel a dialog that fast.
 const DIALOG_FAILED_WITHIN: Duration = Duration::from_millis(250);
-
-/// What came back from a file dialog.
-#[derive(Clone, Debug, PartialEq)]
-pub enum DialogOutcome {
-    /// The user picked this path.
-    Picked(PathPurpose, PathBuf),
-    /// The user cancelled.
-    Cancelled,
-    /// No dialog could be shown: ask for a path in the editor instead.
-    Unavailable(PathPurpose),
-}
 
 /// What the dialog thread sends back: the picked path (if any) and how long the dialog was open.
 type DialogAnswer = (Option<PathBuf>, Duration);

@@ -1,20 +1,7 @@
-//! Files dropped onto the window: their paths, and the hint painted while they hover.
+//! Files dragged over the window: the hint painted while they hover (what a drop opens is the
+//! platform's: `native::dropped_paths`, `web::dropped_paths`).
 
 use eframe::egui::{self, Color32};
-
-use std::path::PathBuf;
-
-/// The paths of files dropped onto the window this frame.
-pub fn dropped_paths(ctx: &egui::Context) -> Vec<PathBuf> {
-    ctx.input(|i| {
-        i.raw
-            .dropped_files
-            .iter()
-            .map(|f| f.path().to_path_buf())
-            .filter(|p| !p.as_os_str().is_empty())
-            .collect()
-    })
-}
 
 /// Whether files are being dragged over the window.
 pub fn files_hovering(ctx: &egui::Context) -> bool {

@@ -1,20 +1,51 @@
-//! Files for the editor, one job per file: native dialogs with the path field as fallback
-//! ([`dialogs`]), autosave for crash recovery ([`autosave`]), dropped files ([`mod@drop`]); and
-//! which paths are project files.
+//! Files for the editor, one job per file: open/save dialogs ([`dialogs`] natively, with the
+//! path field as fallback), autosave for crash recovery ([`autosave`]), dropped files
+//! ([`mod@drop`]); and which paths are project files.
+//!
+//! What differs between the desktop and the browser is in one module per platform, `native`
+//! (the file system, rfd's dialogs on a thread) and `web` (the browser's file picker, downloads
+//! and local storage), with the same functions; the rest of the editor calls them through here.
 
 pub mod autosave;
+#[cfg(not(target_arch = "wasm32"))]
 pub mod dialogs;
 pub mod drop;
+#[cfg(not(target_arch = "wasm32"))]
+mod native;
+#[cfg(target_arch = "wasm32")]
+pub mod web;
+
+#[cfg(not(target_arch = "wasm32"))]
+use native as platform;
+#[cfg(target_arch = "wasm32")]
+use web as platform;
 
 use std::path::{Path, PathBuf};
 
+use crate::app::panels::path_prompt::PathPurpose;
 use crate::io;
 
-pub use autosave::{
-    AUTOSAVE_INTERVAL_SECONDS, Autosave, Recovery, age_text, default_autosave_path,
+pub use autosave::{AUTOSAVE_INTERVAL_SECONDS, Autosave, Recovery, age_text};
+pub use drop::{files_hovering, paint_drop_hint};
+pub use platform::{
+    FileDialogs, PATH_PROMPT_NOTE, default_autosave_path, dropped_paths, export,
+    native_dialogs_available, save_project,
 };
-pub use dialogs::{DialogOutcome, FileDialogs, native_dialogs_available};
-pub use drop::{dropped_paths, files_hovering, paint_drop_hint};
+
+/// What came back from a file dialog (or, in the browser, from a file read in the background).
+#[derive(Clone, Debug, PartialEq)]
+pub enum DialogOutcome {
+    /// The user picked this path.
+    Picked(PathPurpose, PathBuf),
+    /// The user cancelled.
+    Cancelled,
+    /// No dialog could be shown: ask for a path in the editor instead.
+    Unavailable(PathPurpose),
+    /// A file's name and contents arrived (browser: picked, dropped, or fetched from the URL).
+    Loaded(String, std::sync::Arc<[u8]>),
+    /// A file could not be read (browser: the message says which and why).
+    Failed(String),
+}
 
 /// `path` with the `.ossa` extension when it has none (Save As).
 pub fn with_project_extension(path: &Path) -> PathBuf {

@@ -23,7 +23,7 @@ pub mod pole;
 pub mod toolbar;
 pub mod trail;
 
-use std::time::Instant;
+use crate::model::clock::Instant;
 
 use eframe::egui;
 use glam::Vec3;

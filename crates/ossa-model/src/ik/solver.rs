@@ -1,7 +1,7 @@
 //! [`IkSolver`]: validates a request, assembles the task, runs the chosen algorithm and reports,
 //! reusing its buffers from call to call.
 
-use std::time::Instant;
+use crate::clock::Instant;
 
 use glam::{Affine3A, DVec3};
 

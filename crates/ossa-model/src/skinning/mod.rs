@@ -10,13 +10,15 @@
 //!   each palette entry, are blended linearly first.
 //!
 //! [`Skinner`] owns the output buffers and the palettes; after the first frame it allocates
-//! nothing. Above [`PARALLEL_MIN_VERTICES`] the vertices are split into chunks run by rayon.
+//! nothing. Above [`PARALLEL_MIN_VERTICES`] the vertices are split into chunks run by rayon
+//! (feature `parallel`, on by default; off, as in the web build, every mesh is skinned serially).
 //! Inside, each method has its module (`lbs`, `dqs`: what it derives from the palette, its job
 //! and its dispatch), over vertex loops that exist three times (`kernels`): portable glam code,
 //! AVX2 + FMA intrinsics and AVX-512 intrinsics, the widest the CPU runs picked at run time
 //! ([`Kernels`]); tests hold them to the same results.
 
 use glam::{Affine3A, Mat3A, Vec3, Vec3A};
+#[cfg(feature = "parallel")]
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
@@ -33,6 +35,7 @@ use kernels::{Cpu, OutputChunk, Vertices};
 pub const PARALLEL_MIN_VERTICES: usize = 16_384;
 
 /// Vertices per parallel work item.
+#[cfg_attr(not(feature = "parallel"), allow(dead_code))]
 const CHUNK_VERTICES: usize = 4096;
 
 /// Palette entries whose scale/shear part differs from identity by less than this are rigid.
@@ -190,6 +193,7 @@ impl Skinner {
 /// Runs `kernel` over the whole output, one [`OutputChunk`] at a time: in parallel chunks for
 /// large meshes, else in one.
 fn run_chunks(positions: &mut [Vec3], normals: &mut [Vec3], kernel: impl Fn(OutputChunk) + Sync) {
+    #[cfg(feature = "parallel")]
     if positions.len() >= PARALLEL_MIN_VERTICES && rayon::current_num_threads() > 1 {
         positions
             .par_chunks_mut(CHUNK_VERTICES)
@@ -202,13 +206,13 @@ fn run_chunks(positions: &mut [Vec3], normals: &mut [Vec3], kernel: impl Fn(Outp
                     normals,
                 })
             });
-    } else {
-        kernel(OutputChunk {
-            first: 0,
-            positions,
-            normals,
-        });
+        return;
     }
+    kernel(OutputChunk {
+        first: 0,
+        positions,
+        normals,
+    });
 }
 
 #[cfg(test)]

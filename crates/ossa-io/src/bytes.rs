@@ -1,0 +1,100 @@
+//! Files as bytes, for where there is no file system (the web build: dropped files, the browser's
+//! file picker, downloads): open a document from a file's name and contents, and export one to
+//! the bytes of a file.
+
+use std::path::Path;
+
+use crate::{IoError, bvh, extension_of, gltf, project};
+use ossa_model::document::Document;
+
+/// Opens a document from the contents of a file called `file_name` (its extension says the
+/// format: `.ossa`/`.json`, `.gltf`/`.glb`, `.bvh`). A glTF file's external buffers cannot be
+/// resolved (there is no folder): embedded and GLB data only.
+pub fn load_bytes(file_name: &str, bytes: &[u8]) -> Result<Document, IoError> {
+    let path = Path::new(file_name);
+    let stem = path
+        .file_stem()
+        .and_then(|s| s.to_str())
+        .unwrap_or("untitled");
+    let text = || {
+        std::str::from_utf8(bytes).map_err(|e| IoError::new(file_name, format!("not UTF-8: {e}")))
+    };
+    match extension_of(path).as_str() {
+        "ossa" | "json" => {
+            let mut doc = project::parse(text()?, file_name)?;
+            if doc.name.is_empty() {
+                doc.name = stem.to_string();
+            }
+            Ok(doc)
+        }
+        "gltf" | "glb" => gltf::import(bytes, None, file_name, stem),
+        "bvh" => bvh::parse(text()?, file_name, stem),
+        ext => Err(IoError::new(
+            file_name,
+            format!("unsupported file type '.{ext}' (supported: .ossa, .gltf, .glb, .bvh)"),
+        )),
+    }
+}
+
+/// The bytes of `doc` (skeleton, meshes, clip) exported as `file_name` says: `.glb`/`.gltf` or
+/// `.bvh`. Any other extension is refused.
+pub fn export_bytes(doc: &Document, file_name: &str) -> Result<Vec<u8>, IoError> {
+    let err = |e: String| IoError::new(file_name, e);
+    match extension_of(Path::new(file_name)).as_str() {
+        ext @ ("glb" | "gltf") => {
+            let options = gltf::ExportOptions {
+                scale: 1.0,
+                binary: ext == "glb",
+            };
+            gltf::export(doc, doc.clip.as_ref(), options).map_err(|e| err(e.to_string()))
+        }
+        "bvh" => bvh::to_bvh(doc)
+            .map(String::into_bytes)
+            .map_err(|e| err(e.to_string())),
+        ext => Err(err(format!(
+            "cannot export '.{ext}': choose .glb, .gltf or .bvh (nothing was written)"
+        ))),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::Source;
+    use ossa_model::rigs::Rig;
+
+    #[test]
+    fn a_project_round_trips_through_bytes() {
+        let mut doc = Source::Builtin(Rig::Arm).load().unwrap();
+        doc.pose[1] = 0.5;
+        let text = project::to_string(&doc);
+        let back = load_bytes("arm.ossa", text.as_bytes()).unwrap();
+        assert_eq!(back.pose, doc.pose);
+        assert_eq!(back.skeleton.len(), doc.skeleton.len());
+    }
+
+    #[test]
+    fn exports_open_again_from_their_bytes() {
+        let doc = Source::Builtin(Rig::Humanoid).load().unwrap();
+        for name in ["h.glb", "h.gltf", "h.bvh"] {
+            let bytes = export_bytes(&doc, name).unwrap();
+            let back = load_bytes(name, &bytes).unwrap();
+            assert_eq!(back.skeleton.len(), doc.skeleton.len(), "{name}");
+            assert_eq!(back.name, "h", "{name}");
+        }
+    }
+
+    #[test]
+    fn bad_names_and_contents_are_refused_with_the_file_named() {
+        let doc = Source::Builtin(Rig::Arm).load().unwrap();
+        let e = export_bytes(&doc, "arm.obj").unwrap_err();
+        assert_eq!(e.file, "arm.obj");
+        assert!(e.message.contains(".obj"), "{e}");
+        let e = load_bytes("x.txt", b"hello").unwrap_err();
+        assert!(e.message.contains("unsupported"), "{e}");
+        let e = load_bytes("x.ossa", &[0xff, 0xfe]).unwrap_err();
+        assert!(e.message.contains("UTF-8"), "{e}");
+        assert!(load_bytes("x.glb", b"glTF\x02").is_err());
+        assert!(load_bytes("x.bvh", b"HIERARCHY").is_err());
+    }
+}
