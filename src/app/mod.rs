@@ -13,8 +13,6 @@
 //!    is an `EditCommand` through the editor; viewport and timeline commands go to their states'
 //!    methods.
 
-use eframe::egui;
-
 pub mod camera;
 pub mod render;
 
@@ -39,10 +37,11 @@ pub use command::Command;
 pub use panels::ViewContext;
 
 /// Opens the editor window on `open` (a file or `builtin:NAME`; the humanoid when `None`) and
-/// runs until it is closed.
+/// runs until it is closed (the desktop; the web version starts in `crate::web`).
+#[cfg(not(target_arch = "wasm32"))]
 pub fn run(open: Option<String>) -> eframe::Result {
     let options = eframe::NativeOptions {
-        viewport: egui::ViewportBuilder::default()
+        viewport: eframe::egui::ViewportBuilder::default()
             .with_title("ossa")
             .with_app_id("ossa")
             .with_inner_size([1440.0, 900.0])

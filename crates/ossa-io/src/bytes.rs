@@ -74,14 +74,26 @@ mod tests {
     }
 
     #[test]
-    fn exports_open_again_from_their_bytes() {
+    fn bytes_and_files_give_the_same_exports_and_documents() {
         let doc = Source::Builtin(Rig::Humanoid).load().unwrap();
+        let dir = std::env::temp_dir().join(format!("ossa-io-bytes-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
         for name in ["h.glb", "h.gltf", "h.bvh"] {
             let bytes = export_bytes(&doc, name).unwrap();
-            let back = load_bytes(name, &bytes).unwrap();
-            assert_eq!(back.skeleton.len(), doc.skeleton.len(), "{name}");
-            assert_eq!(back.name, "h", "{name}");
+            let path = dir.join(name);
+            crate::export(&doc, &path).unwrap();
+            assert_eq!(std::fs::read(&path).unwrap(), bytes, "{name}");
+            let from_bytes = load_bytes(name, &bytes).unwrap();
+            let from_file = crate::load_document(&path.display().to_string()).unwrap();
+            assert_eq!(
+                from_bytes.skeleton.len(),
+                from_file.skeleton.len(),
+                "{name}"
+            );
+            assert_eq!(from_bytes.pose, from_file.pose, "{name}");
+            assert_eq!(from_bytes.name, "h", "{name}");
         }
+        let _ = std::fs::remove_dir_all(dir);
     }
 
     #[test]

@@ -141,7 +141,8 @@ pub(super) struct DqsJob<'a> {
     /// Per skin joint, the rigid part of `world_from_mesh` as a dual quaternion.
     pub dual: &'a [DualQuat],
     /// Empty, or row `a` of `dual.len()` entries for every entry `a`: `dual` moved into `a`'s
-    /// hemisphere (saves the per-vertex dot products).
+    /// hemisphere (saves the per-vertex dot products; only the x86-64 loops read it).
+    #[cfg_attr(not(target_arch = "x86_64"), allow(dead_code))]
     pub aligned: &'a [DualQuat],
     /// Per skin joint, the scale/shear part of `world_from_mesh` (mesh space); empty when every
     /// entry is rigid.
