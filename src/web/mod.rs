@@ -96,16 +96,17 @@ struct WebApp {
 impl WebApp {
     fn new(cc: &eframe::CreationContext<'_>, launch: Launch) -> WebApp {
         let mut app = OssaApp::from_creation_context(cc, launch.config());
-        let mut last_error = launch.problem();
+        let mut problems: Vec<String> = launch.problem().into_iter().collect();
         if let Some(url) = &launch.file {
             let origin = web_sys::window()
                 .and_then(|w| w.location().origin().ok())
                 .unwrap_or_default();
             match same_server_url(url, &origin) {
                 Ok(url) => spawn_read(async move { Some(fetch(&url).await) }),
-                Err(e) => last_error = Some(e),
+                Err(e) => problems.push(e),
             }
         }
+        let last_error = (!problems.is_empty()).then(|| problems.join(" and "));
         if let Some(e) = &last_error {
             app.queue(crate::app::Command::Notify(Level::Error, e.clone()));
         }
