@@ -69,7 +69,8 @@ check(dragged.pose !== before.pose && Number(dragged.edits) > Number(before.edit
   `a drag on the canvas moves coordinates (pose ${before.pose} -> ${dragged.pose}, edits ${before.edits} -> ${dragged.edits})`);
 await page.keyboard.press('Control+z');
 await page.waitForTimeout(800);
-check((await status(page)).pose === before.pose, 'Ctrl+Z undoes the drag');
+const undone = await status(page);
+check(undone.state === 'ready' && undone.pose === before.pose, `Ctrl+Z undoes the drag (pose ${undone.pose})`);
 
 // 3. The screenshot is not blank: many colours, and the viewport is not one flat tone.
 await page.screenshot({ path: screenshotPath });
