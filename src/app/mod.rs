@@ -13,8 +13,6 @@
 //!    is an `EditCommand` through the editor; viewport and timeline commands go to their states'
 //!    methods.
 
-use eframe::egui;
-
 pub mod camera;
 pub mod render;
 
@@ -28,6 +26,7 @@ pub mod files;
 mod frame;
 pub mod keys;
 pub mod lab;
+pub mod launch;
 mod layout;
 pub mod panels;
 mod posing;
@@ -42,7 +41,8 @@ pub use command::Command;
 pub use panels::ViewContext;
 
 /// Opens the editor window on `open` (a file or `builtin:NAME`; the humanoid when `None`) and
-/// runs until it is closed.
+/// runs until it is closed (the desktop; the web version starts in `crate::web`).
+#[cfg(not(target_arch = "wasm32"))]
 pub fn run(open: Option<String>) -> eframe::Result {
     run_with(AppConfig::for_desktop(open))
 }
@@ -50,7 +50,7 @@ pub fn run(open: Option<String>) -> eframe::Result {
 /// Opens the editor window with `config` (the lab, a lesson) and runs until it is closed.
 pub fn run_with(config: AppConfig) -> eframe::Result {
     let options = eframe::NativeOptions {
-        viewport: egui::ViewportBuilder::default()
+        viewport: eframe::egui::ViewportBuilder::default()
             .with_title("ossa")
             .with_app_id("ossa")
             .with_inner_size([1440.0, 900.0])

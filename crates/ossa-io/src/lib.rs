@@ -2,6 +2,7 @@
 //! the place.
 
 pub mod bvh;
+mod bytes;
 pub mod gltf;
 pub mod plants_file;
 pub mod pose;
@@ -9,6 +10,7 @@ pub mod project;
 pub mod project_posing;
 mod source;
 
+pub use bytes::{export_bytes, load_bytes};
 pub use source::{Source, builtin_document};
 
 use ossa_model::document::Document;
@@ -45,14 +47,8 @@ pub fn extension_of(path: &std::path::Path) -> String {
 /// every imported animation, see [`gltf::Animations::all_of`]) or `.bvh` (the clip).
 /// Any other extension is refused and nothing is written.
 pub fn export(doc: &Document, path: &std::path::Path) -> Result<(), IoError> {
-    match extension_of(path).as_str() {
-        "glb" | "gltf" => gltf::save_animations(doc, &gltf::Animations::all_of(doc), path, 1.0),
-        "bvh" => bvh::save(doc, path),
-        ext => Err(IoError::new(
-            path.display().to_string(),
-            format!("cannot export '.{ext}': choose .glb, .gltf or .bvh (nothing was written)"),
-        )),
-    }
+    let bytes = export_bytes(doc, &path.display().to_string())?;
+    project::write_atomic(path, &bytes)
 }
 
 /// Opens `spec` (see [`Source::parse`]): `builtin:NAME`, a project file (`.ossa`, `.json`), or

@@ -27,7 +27,7 @@ pub mod trail;
 pub mod transform;
 pub mod transform_modal;
 
-use std::time::Instant;
+use crate::model::clock::Instant;
 
 use eframe::egui;
 use glam::{Vec2, Vec3};
