@@ -92,7 +92,8 @@ mod tests {
                 "{name}"
             );
             assert_eq!(from_bytes.pose, from_file.pose, "{name}");
-            assert_eq!(from_bytes.name, "h", "{name}");
+            // glTF keeps the document's name in ossa's extras; BVH names it after the file.
+            assert_eq!(from_bytes.name, from_file.name, "{name}");
         }
         let _ = std::fs::remove_dir_all(dir);
     }
