@@ -112,11 +112,7 @@ impl PlotItem for CurveLines<'_> {
     }
 
     fn bounds(&self) -> PlotBounds {
-        let mut bounds = PlotBounds::NOTHING;
-        for p in self.series.iter().flatten() {
-            bounds.extend_with(p);
-        }
-        bounds
+        super::markers::series_bounds(self.series)
     }
 
     fn base(&self) -> &PlotItemBase {

@@ -31,6 +31,15 @@ impl<'a> KeyMarkers<'a> {
     }
 }
 
+/// The box around every point of every line.
+pub fn series_bounds(series: &[Vec<PlotPoint>]) -> PlotBounds {
+    let mut bounds = PlotBounds::NOTHING;
+    for p in series.iter().flatten() {
+        bounds.extend_with(p);
+    }
+    bounds
+}
+
 /// Appends a filled diamond at `center` with a one-pixel feathered rim (`feather` points wide).
 fn push_diamond(mesh: &mut Mesh, center: Pos2, radius: f32, feather: f32, color: Color32) {
     // Corners right, down, left, up; the rim's corners lie √2 further out along the diagonal.
@@ -88,11 +97,7 @@ impl PlotItem for KeyMarkers<'_> {
     }
 
     fn bounds(&self) -> PlotBounds {
-        let mut bounds = PlotBounds::NOTHING;
-        for p in self.series.iter().flatten() {
-            bounds.extend_with(p);
-        }
-        bounds
+        series_bounds(self.series)
     }
 
     fn base(&self) -> &PlotItemBase {
