@@ -101,3 +101,20 @@ fn detect_drag_an_end_undo_and_clean_up() {
     // And the before/after plots with their foot picker.
     h.get_by_label("Plot:");
 }
+
+#[test]
+fn a_capture_opens_showing_its_first_frame_not_its_rest_pose() {
+    // cmu_131_01.bvh's first frame puts the hips at (5.23, 16.9, -33.9) (replace rule: the
+    // channels are absolute); the rest pose has them at 0.
+    let h = ui_support::harness(AppConfig {
+        open: Some("../shared/data/bvh/cmu_131_01.bvh".into()),
+        ..AppConfig::default()
+    });
+    let doc = h.state().editor().document();
+    let tx = doc.skeleton.layout().index("Hips.tx").unwrap();
+    assert!(
+        (doc.pose[tx] - 5.23).abs() < 1e-3,
+        "Hips.tx = {}",
+        doc.pose[tx]
+    );
+}

@@ -145,6 +145,9 @@ impl OssaApp {
             },
             None => (default_document(), None),
         };
+        let mut document = document;
+        // The shown pose is q(t) at the shown time (a BVH opens at frame 0's pose, not its rest).
+        crate::model::animation::show_time(&mut document);
         let autosave = Autosave::new(config.autosave_path.clone());
         let recovery = match autosave.find() {
             Some(Ok(r)) => Some(r),

@@ -19,7 +19,9 @@ impl OssaApp {
     /// Makes `doc` the document, saved in `file` (New, Open): a fresh view of it (no selection,
     /// no coordinate filter, the coordinates scrolled to the top, the camera framing its meshes
     /// and bones).
-    pub(super) fn replace_document(&mut self, doc: Document, file: Option<PathBuf>) {
+    pub(super) fn replace_document(&mut self, mut doc: Document, file: Option<PathBuf>) {
+        // The shown pose is q(t) at the shown time (a BVH opens at frame 0's pose, not its rest).
+        crate::model::animation::show_time(&mut doc);
         self.apply(EditCommand::ReplaceDocument {
             document: Box::new(doc),
             file: file.clone(),
