@@ -250,6 +250,26 @@ pub struct CommandContext {
 }
 
 impl Command {
+    /// The label and tooltip of a rotation-lab command (`None` for the others).
+    fn lab_texts(&self) -> Option<(&'static str, &'static str)> {
+        Some(match self {
+            Command::ToggleLab => (
+                "Rotation lab",
+                "Show or hide the rotation lab (gimbal rings, representations, interpolation, algebra, lessons)",
+            ),
+            Command::OpenLesson(_) => ("Start lesson", "Start lesson"),
+            Command::LessonNext => ("Next step", "Go to the lesson's next step"),
+            Command::LessonPrevious => ("Previous step", "Go to the lesson's previous step"),
+            Command::LessonReset => ("Restart lesson", "Restart the lesson from step 1"),
+            Command::LessonSetUp => ("Set up", "Set the lab up for this step"),
+            Command::LessonDone => ("Done", "Mark this step done"),
+            Command::CloseLesson => ("Close lesson", "Close lesson"),
+            Command::SetUiScale(_) => ("Interface scale", "Interface scale"),
+            Command::ToggleHighContrast => ("High contrast", "High-contrast colors for projectors"),
+            _ => return None,
+        })
+    }
+
     /// The text of the command's menu entry or button.
     pub fn label(&self) -> &'static str {
         match self {
@@ -317,27 +337,22 @@ impl Command {
             Command::SetTime(_) => "Set time",
             Command::InsertKey => "Key",
             Command::DeleteKey => "Unkey",
-            Command::ToggleLab => "Rotation lab",
-            Command::OpenLesson(_) => "Start lesson",
-            Command::LessonNext => "Next step",
-            Command::LessonPrevious => "Previous step",
-            Command::LessonReset => "Restart lesson",
-            Command::LessonSetUp => "Set up",
-            Command::LessonDone => "Done",
-            Command::CloseLesson => "Close lesson",
-            Command::SetUiScale(_) => "Interface scale",
-            Command::ToggleHighContrast => "High contrast",
 
             Command::CopyKeys => "Copy keys",
             Command::PasteKeys => "Paste keys",
             Command::Notify(..) => "Notify",
             Command::Status(_) => "Status",
+            // The rotation lab's commands (their texts are kept together).
+            lab => lab.lab_texts().map_or("", |(label, _)| label),
         }
     }
 
     /// One line saying what the command does (hover text; the keyboard-shortcuts window lists
     /// it beside the keys).
     pub fn tooltip(&self) -> &'static str {
+        if let Some((_, tooltip)) = self.lab_texts() {
+            return tooltip;
+        }
         match self {
             Command::NewDocument(_) => "New document from a built-in rig",
             Command::ShowOpenDialog => "Open a file",
@@ -399,15 +414,6 @@ impl Command {
             Command::DeleteKey => {
                 "Delete the key at the current time: the slider under the pointer, else the selected bone"
             }
-            Command::ToggleLab => {
-                "Show or hide the rotation lab (gimbal rings, representations, interpolation, algebra, lessons)"
-            }
-            Command::LessonNext => "Go to the lesson's next step",
-            Command::LessonPrevious => "Go to the lesson's previous step",
-            Command::LessonReset => "Restart the lesson from step 1",
-            Command::LessonSetUp => "Set the lab up for this step",
-            Command::LessonDone => "Mark this step done",
-            Command::ToggleHighContrast => "High-contrast colors for projectors",
 
             Command::CopyKeys => {
                 "Copy the keys selected in the dope sheet or curve editor (click, Shift-click, drag a box)"

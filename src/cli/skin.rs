@@ -101,9 +101,10 @@ fn write_json(
             .bones()
             .get(mesh.node)
             .map_or("", |b| b.name.as_str());
+        text.push('{');
         let _ = write!(
             text,
-            "{{\"name\":{},\"primitive\":{},\"node\":{},\"skinned\":{},\"positions\":[",
+            "\"name\":{},\"primitive\":{},\"node\":{},\"skinned\":{},\"positions\":[",
             serde_json::Value::from(mesh.name.as_str()),
             mesh.primitive,
             serde_json::Value::from(node),

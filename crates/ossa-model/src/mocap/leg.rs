@@ -151,6 +151,32 @@ pub(crate) fn stretchable(skeleton: &Skeleton, leg: &Leg) -> bool {
     free(leg.middle) && free(leg.end)
 }
 
+/// Lengthens the shin and foot bones (by at most `1 + max_stretch`, where they can stretch) so
+/// the leg reaches `d` from its hip; updates `world` below the hip. Returns the stretch (1: none).
+fn stretch_to_reach(
+    skeleton: &Skeleton,
+    leg: &Leg,
+    d: f64,
+    max_stretch: f64,
+    q: &mut [f64],
+    world: &mut [Affine3A],
+) -> f64 {
+    let (p, k, a) = (
+        origin(world, leg.upper),
+        origin(world, leg.middle),
+        origin(world, leg.end),
+    );
+    let reach = (k - p).length() + (a - k).length();
+    if d <= reach || reach <= 1e-12 || !stretchable(skeleton, leg) {
+        return 1.0;
+    }
+    let stretch = (d / reach).min(1.0 + max_stretch);
+    stretch_bone(skeleton, leg.middle, stretch, q);
+    stretch_bone(skeleton, leg.end, stretch, q);
+    fk::forward_subtree(skeleton, q, Affine3A::IDENTITY, world, leg.upper);
+    stretch
+}
+
 /// Solves one leg for `goal` (`world` current for `q` on entry and exit); `state` carries what
 /// the next frame needs. Returns the stretch applied (1: none).
 pub(crate) fn solve_leg(
@@ -165,18 +191,10 @@ pub(crate) fn solve_leg(
     let bend_axis = &mut state.bend_axis;
     let foot = rotation_of(&world[leg.end]);
     let p = origin(world, leg.upper);
-    let (mut k, mut a) = (origin(world, leg.middle), origin(world, leg.end));
-    let (mut l1, mut l2) = ((k - p).length(), (a - k).length());
     let d = (goal.end - p).length();
-    let mut stretch = 1.0;
-    if d > l1 + l2 && l1 + l2 > 1e-12 && stretchable(skeleton, leg) {
-        stretch = (d / (l1 + l2)).min(1.0 + max_stretch);
-        stretch_bone(skeleton, leg.middle, stretch, q);
-        stretch_bone(skeleton, leg.end, stretch, q);
-        fk::forward_subtree(skeleton, q, Affine3A::IDENTITY, world, leg.upper);
-        (k, a) = (origin(world, leg.middle), origin(world, leg.end));
-        (l1, l2) = ((k - p).length(), (a - k).length());
-    }
+    let stretch = stretch_to_reach(skeleton, leg, d, max_stretch, q, world);
+    let (k, a) = (origin(world, leg.middle), origin(world, leg.end));
+    let (l1, l2) = ((k - p).length(), (a - k).length());
     let (u, v) = (p - k, a - k);
     let normal = u.cross(v);
     // The knee's bend axis, kept in the shin's own frame: from the captured bend where the knee
