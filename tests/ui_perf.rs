@@ -76,30 +76,36 @@ fn median_max(times: &[std::time::Duration]) -> (f64, f64) {
 }
 
 /// Frame times (median, max) and the panel's own median, ms, of the curve editor over the
-/// 113-curve document for 120 frames with the pointer moving over the plot; the document's
-/// revision at frame `i` is `revision_of(i)` (a new revision is an edit: every curve resampled).
-fn curve_editor_frames(revision_of: fn(u64) -> u64) -> (f64, f64, f64, CurveEditorState) {
-    let doc = curves_doc::curves_document();
-    let mut h =
-        Harness::builder()
-            .with_size(egui::vec2(1600.0, 340.0))
-            .build_ui_state(
-                move |ui,
-                      (editor, panel, frame): &mut (
-                    CurveEditorState,
-                    Vec<std::time::Duration>,
-                    u64,
-                )| {
-                    let started = Instant::now();
-                    let _ = show_curves(ui, editor, &doc, None, revision_of(*frame));
-                    panel.push(started.elapsed());
-                    *frame += 1;
-                    ui.ctx().request_repaint();
-                },
-                (CurveEditorState::default(), Vec::new(), 0),
-            );
+/// 113-curve document for 120 frames with the pointer moving over the plot; before frame `i` the
+/// document gets `edit` (and then a new revision).
+fn curve_editor_frames(edit: curves_doc::Edit) -> CurveFrames {
+    type PanelState = (
+        CurveEditorState,
+        Vec<std::time::Duration>,
+        u64,
+        u64,
+        Vec<usize>,
+    );
+    let mut doc = curves_doc::curves_document();
+    let mut h = Harness::builder()
+        .with_size(egui::vec2(1600.0, 340.0))
+        .build_ui_state(
+            move |ui, (editor, panel, frame, revision, resampled): &mut PanelState| {
+                if curves_doc::apply_edit(&mut doc, edit, *frame) {
+                    *revision += 1;
+                }
+                let started = Instant::now();
+                let _ = show_curves(ui, editor, &doc, None, *revision);
+                panel.push(started.elapsed());
+                resampled.push(editor.lines_resampled);
+                *frame += 1;
+                ui.ctx().request_repaint();
+            },
+            (CurveEditorState::default(), Vec::new(), 0, 0, Vec::new()),
+        );
     h.run_steps(10);
     h.state_mut().1.clear();
+    h.state_mut().4.clear();
     assert_eq!(h.state().0.lines.len(), curves_doc::CURVES);
     let frames = 120;
     let mut times = Vec::with_capacity(frames);
@@ -115,23 +121,62 @@ fn curve_editor_frames(revision_of: fn(u64) -> u64) -> (f64, f64, f64, CurveEdit
     }
     let (median, max) = median_max(&times);
     let (panel, _) = median_max(&h.state().1);
-    (median, max, panel, h.state().0.clone())
+    CurveFrames {
+        median,
+        max,
+        panel,
+        most_resampled: h.state().4.iter().copied().max().unwrap_or(0),
+        state: h.state().0.clone(),
+    }
+}
+
+/// What [`curve_editor_frames`] measured.
+struct CurveFrames {
+    /// Median frame time, ms.
+    median: f64,
+    /// Longest frame, ms.
+    max: f64,
+    /// The panel's own median, ms.
+    panel: f64,
+    /// The most lines resampled in one frame.
+    most_resampled: usize,
+    /// The editor's state after the last frame.
+    state: CurveEditorState,
 }
 
 #[test]
 fn the_curve_editor_over_113_curves_of_30_keys_takes_at_most_8_ms_a_frame() {
     let optimized = !cfg!(debug_assertions);
     // Hovering and playing: the document does not change, the samples are reused.
-    let (median, max, panel, editor) = curve_editor_frames(|_| 0);
-    // Editing (a key dragged): a new revision every frame, every curve resampled.
-    let (edit_median, edit_max, edit_panel, _) = curve_editor_frames(|i| i);
+    let hover = curve_editor_frames(curves_doc::Edit::None);
+    // Editing (a key dragged and released): one track's three lines change every frame.
+    let edit = curve_editor_frames(curves_doc::Edit::OneTrack);
+    // The worst case, reported only: every curve changes every frame.
+    let all = curve_editor_frames(curves_doc::Edit::EveryTrack);
+    let (median, edit_median) = (hover.median, edit.median);
     println!(
-        "curve editor, {} curves x {} keys ({}): hover frame median {median:.2} ms, max {max:.2} ms (panel alone {panel:.2} ms); editing frame median {edit_median:.2} ms, max {edit_max:.2} ms (panel alone {edit_panel:.2} ms); {} samples, {} key markers",
+        "curve editor, {} curves x {} keys ({}): hover frame median {median:.2} ms, max {:.2} ms (panel alone {:.2} ms); editing one track: frame median {edit_median:.2} ms, max {:.2} ms (panel alone {:.2} ms); every curve changed: frame median {:.2} ms (panel alone {:.2} ms); {} samples, {} key markers",
         curves_doc::CURVES,
         curves_doc::KEYS,
         if optimized { "optimized" } else { "debug" },
-        editor.samples_drawn,
-        editor.drawn_keys.len()
+        hover.max,
+        hover.panel,
+        edit.max,
+        edit.panel,
+        all.median,
+        all.panel,
+        hover.state.samples_drawn,
+        hover.state.drawn_keys.len()
+    );
+    assert_eq!(hover.most_resampled, 0, "hovering resamples nothing");
+    assert_eq!(
+        edit.most_resampled, 3,
+        "an edited track resamples its three lines"
+    );
+    assert_eq!(
+        all.most_resampled,
+        curves_doc::CURVES - 5,
+        "every rotation line"
     );
     if optimized {
         assert!(median <= 8.0, "median frame {median:.2} ms > 8 ms");

@@ -4,7 +4,7 @@
 //! lines) and 2 hinges (2 angle curves).
 
 use glam::{DQuat, Vec3};
-use ossa::model::animation::{Clip, KeyMode};
+use ossa::model::animation::{Clip, KeyMode, RotationTrack};
 use ossa::model::document::Document;
 use ossa::model::joint::{Chart, Joint};
 use ossa::model::skeleton::{Bone, Skeleton};
@@ -73,4 +73,39 @@ pub fn curves_document() -> Document {
     clip.extend_to_keys();
     doc.clip = Some(clip);
     doc
+}
+
+/// What changes between two frames of the editing benchmarks.
+#[derive(Copy, Clone, Debug, PartialEq)]
+pub enum Edit {
+    /// Nothing (hovering, playing).
+    None,
+    /// One key of one rotation track turns (a key dragged and released): three lines change.
+    OneTrack,
+    /// One key of every rotation track turns (the worst case: every curve changes).
+    EveryTrack,
+}
+
+/// Applies `edit` for frame `frame`; returns whether the document changed.
+pub fn apply_edit(doc: &mut Document, edit: Edit, frame: u64) -> bool {
+    let Some(clip) = doc.clip.as_mut() else {
+        return false;
+    };
+    let tracks = clip.tracks().len();
+    let changed: Vec<usize> = match edit {
+        Edit::None => return false,
+        Edit::OneTrack => vec![frame as usize % tracks],
+        Edit::EveryTrack => (0..tracks).collect(),
+    };
+    let key = frame as usize % KEYS;
+    let turn = DQuat::from_rotation_x(if frame.is_multiple_of(2) { 0.01 } else { -0.01 });
+    for t in changed {
+        let track = clip.track_mut(t).unwrap_or_else(|| panic!("track {t}"));
+        let mut keys = track.keys().to_vec();
+        let [w, x, y, z] = keys[key].rotation;
+        let q = turn * DQuat::from_xyzw(x, y, z, w);
+        keys[key].rotation = [q.w, q.x, q.y, q.z];
+        *track = RotationTrack::from_keys(keys).unwrap_or_else(|e| panic!("{e}"));
+    }
+    true
 }

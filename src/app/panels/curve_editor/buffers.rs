@@ -1,12 +1,14 @@
 //! The plot's point buffers, reused between frames (no allocation once they have grown): each
 //! line's samples, key markers and selected keys' handles, and the selected keys' markers,
-//! filled from the pure [`sampling`](super::sampling).
+//! filled from the pure [`sampling`](super::sampling). A line is resampled only when what it is
+//! made from changed ([`SampledFrom`]); the markers are placed anew on every refill.
 
 use std::cell::RefCell;
 
 use egui_plot::PlotPoint;
 
 use super::lines::LineMeshCache;
+use super::sampled::SampledFrom;
 
 use super::DrawnKey;
 use super::layout::{Framing, Normalization, Plotted, TimeRange, unit_factor};
@@ -28,8 +30,12 @@ pub struct PlotBuffers {
     pub handles: Vec<Vec<PlotPoint>>,
     /// The key and side of each handle point.
     pub handle_owners: Vec<Vec<(KeyRef, Side)>>,
-    /// Grows with every refill (the cached line mesh is remade then).
+    /// Grows with every refill.
     pub generation: u64,
+    /// The refill that last resampled each line (its cached mesh is remade then).
+    pub line_generations: Vec<u64>,
+    /// What each line's samples were made from.
+    sampled_from: Vec<SampledFrom>,
     /// The tessellated lines of an earlier frame.
     pub line_mesh: RefCell<LineMeshCache>,
     /// Scratch: the keys of the line being filled.
@@ -46,6 +52,8 @@ pub struct Filled {
     pub framing: Framing,
     /// Curve samples in the buffers.
     pub samples: usize,
+    /// Lines resampled (the others kept their samples).
+    pub resampled: usize,
 }
 
 /// Fills [`PlotBuffers`] and the drawn keys for one frame (a job: fill the fields, then
@@ -80,6 +88,10 @@ impl FillBuffers<'_> {
         buffers.keys.resize_with(n_lines, Vec::new);
         buffers.handles.resize_with(n_lines, Vec::new);
         buffers.handle_owners.resize_with(n_lines, Vec::new);
+        buffers.line_generations.resize(n_lines, 0);
+        buffers
+            .sampled_from
+            .resize_with(n_lines, SampledFrom::default);
         buffers.selected.clear();
         buffers.generation += 1;
         drawn.clear();
@@ -95,28 +107,33 @@ impl FillBuffers<'_> {
             };
             source.keys(&mut keys);
             let normalization = Normalization::of(keys.iter().map(|k| k.value), self.normalize);
-            let samples = &mut buffers.samples[l];
-            samples.clear();
             let count = self.samples_per_line;
-            if let Plotted::Euler(track, axis) = line {
-                // The track's three lines sample it once.
-                let euler = &mut buffers.euler;
-                if euler_of != Some(track) {
-                    euler.clear();
-                    let times = (0..=count).map(|i| self.range.sample_time(i, count));
-                    source.euler_at(track, times, |t, e| euler.push((t, e)));
-                    euler_of = Some(track);
+            let stale = buffers.sampled_from[l].update(&source, self.range, count, self.normalize);
+            let samples = &mut buffers.samples[l];
+            if stale {
+                filled.resampled += 1;
+                buffers.line_generations[l] = buffers.generation;
+                samples.clear();
+                if let Plotted::Euler(track, axis) = line {
+                    // The track's three lines sample it once.
+                    let euler = &mut buffers.euler;
+                    if euler_of != Some(track) {
+                        euler.clear();
+                        let times = (0..=count).map(|i| self.range.sample_time(i, count));
+                        source.euler_at(track, times, |t, e| euler.push((t, e)));
+                        euler_of = Some(track);
+                    }
+                    let factor = unit_factor(self.doc, line);
+                    samples.extend(
+                        euler.iter().map(|&(t, e)| {
+                            PlotPoint::new(t, normalization.shown(e[axis] * factor))
+                        }),
+                    );
+                } else {
+                    source.sample(self.range, count, normalization, |t, v| {
+                        samples.push(PlotPoint::new(t, v));
+                    });
                 }
-                let factor = unit_factor(self.doc, line);
-                samples.extend(
-                    euler
-                        .iter()
-                        .map(|&(t, e)| PlotPoint::new(t, normalization.shown(e[axis] * factor))),
-                );
-            } else {
-                source.sample(self.range, count, normalization, |t, v| {
-                    samples.push(PlotPoint::new(t, v));
-                });
             }
             filled.samples += samples.len();
             let channel = line.channel();

@@ -111,7 +111,7 @@ impl PlotFrame<'_> {
 fn draw_lines<'a>(plot_ui: &mut PlotUi<'a>, lines: &[(Plotted, String)], buffers: &'a PlotBuffers) {
     plot_ui.add(CurveLines::new(
         &buffers.samples,
-        buffers.generation,
+        &buffers.line_generations,
         line_color,
         1.5,
         &buffers.line_mesh,

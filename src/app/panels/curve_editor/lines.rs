@@ -1,7 +1,7 @@
-//! The curves of every line as one anti-aliased mesh (an egui_plot item), tessellated by egui's
-//! own tessellator only when the samples or the view change and reused as it is on every other
-//! frame (hovering, playing): 113 curves of ~200 samples each cost more to tessellate every
-//! frame than the rest of the editor.
+//! The curves of every line as anti-aliased meshes (an egui_plot item), one per line, each
+//! tessellated by egui's own tessellator only when its samples or the view change and reused as
+//! it is on every other frame (hovering, playing, a key of another curve dragged): 113 curves of
+//! ~200 samples each cost more to tessellate every frame than the rest of the editor.
 
 use std::cell::RefCell;
 use std::ops::RangeInclusive;
@@ -11,17 +11,20 @@ use eframe::egui::{Color32, Mesh, Pos2, Rect, Shape, Stroke, Ui};
 use eframe::epaint::{PathShape, TessellationOptions, Tessellator};
 use egui_plot::{PlotBounds, PlotGeometry, PlotItem, PlotItemBase, PlotPoint, PlotTransform};
 
-/// What the cached mesh was made from: the samples' generation, the plot's bounds and frame,
-/// and the pixels per point.
-type MeshKey = (u64, [f64; 4], Rect, f32);
+/// The view the cached meshes were made in: the plot's bounds and frame, and the pixels per
+/// point.
+type ViewKey = ([f64; 4], Rect, f32);
 
 /// The last tessellated curves (kept in the plot buffers between frames).
 #[derive(Clone, Debug, Default)]
 pub struct LineMeshCache {
-    /// What `mesh` was made from.
-    key: Option<MeshKey>,
-    /// Every line's stroke.
-    mesh: Arc<Mesh>,
+    /// The view every mesh was made in.
+    view: Option<ViewKey>,
+    /// Each line's stroke, with the generation of the samples it was made from.
+    lines: Vec<(Option<u64>, Arc<Mesh>)>,
+    /// Every line's stroke in one mesh (one shape to paint, appended to the frame's output in
+    /// one copy).
+    all: Arc<Mesh>,
     /// Scratch: one line's screen points.
     points: Vec<Pos2>,
 }
@@ -32,8 +35,8 @@ pub struct CurveLines<'a> {
     base: PlotItemBase,
     /// Each line's samples.
     series: &'a [Vec<PlotPoint>],
-    /// Grows whenever `series` is refilled.
-    generation: u64,
+    /// The generation of each line's samples (it grows when they are refilled).
+    generations: &'a [u64],
     /// The colour of line `i`.
     color_of: fn(usize) -> Color32,
     /// Stroke width, points.
@@ -43,10 +46,10 @@ pub struct CurveLines<'a> {
 }
 
 impl<'a> CurveLines<'a> {
-    /// Strokes of `width` along `series` (line `i` in `color_of(i)`), filled at `generation`.
+    /// Strokes of `width` along `series` (line `i` in `color_of(i)`, filled at `generations[i]`).
     pub fn new(
         series: &'a [Vec<PlotPoint>],
-        generation: u64,
+        generations: &'a [u64],
         color_of: fn(usize) -> Color32,
         width: f32,
         cache: &'a RefCell<LineMeshCache>,
@@ -54,30 +57,64 @@ impl<'a> CurveLines<'a> {
         CurveLines {
             base: PlotItemBase::new("curves".to_owned()),
             series,
-            generation,
+            generations,
             color_of,
             width,
             cache,
         }
     }
 
-    /// Tessellates every line into `cache.mesh`.
-    fn rebuild(&self, ui: &Ui, transform: &PlotTransform, cache: &mut LineMeshCache) {
-        let mut tessellator = Tessellator::new(
-            ui.pixels_per_point(),
-            TessellationOptions::default(),
-            [1, 1],
-            Vec::new(),
-        );
-        let mesh = Arc::make_mut(&mut cache.mesh);
-        mesh.clear();
+    /// Tessellates the lines whose samples changed since their mesh was made (every line when
+    /// `view` is not the cached meshes' view), then joins them into one mesh if any changed.
+    fn refresh(
+        &self,
+        ui: &Ui,
+        transform: &PlotTransform,
+        view: ViewKey,
+        cache: &mut LineMeshCache,
+    ) {
+        if cache.view != Some(view) {
+            cache
+                .lines
+                .iter_mut()
+                .for_each(|(made_from, _)| *made_from = None);
+            cache.view = Some(view);
+        }
+        let mut changed = cache.lines.len() != self.series.len();
+        cache.lines.resize_with(self.series.len(), Default::default);
+        let mut tessellator = None;
         for (line, samples) in self.series.iter().enumerate() {
+            let generation = self.generations.get(line).copied();
+            let (made_from, mesh) = &mut cache.lines[line];
+            if *made_from == generation {
+                continue;
+            }
+            *made_from = generation;
+            changed = true;
+            let tessellator = tessellator.get_or_insert_with(|| {
+                Tessellator::new(
+                    ui.pixels_per_point(),
+                    TessellationOptions::default(),
+                    [1, 1],
+                    Vec::new(),
+                )
+            });
             let mut points = std::mem::take(&mut cache.points);
             points.clear();
             points.extend(samples.iter().map(|p| transform.position_from_point(p)));
             let path = PathShape::line(points, Stroke::new(self.width, (self.color_of)(line)));
+            let mesh = Arc::make_mut(mesh);
+            mesh.clear();
             tessellator.tessellate_path(&path, mesh);
             cache.points = path.points;
+        }
+        if changed {
+            let all = Arc::make_mut(&mut cache.all);
+            all.clear();
+            cache
+                .lines
+                .iter()
+                .for_each(|(_, mesh)| all.append_ref(mesh));
         }
     }
 }
@@ -85,19 +122,17 @@ impl<'a> CurveLines<'a> {
 impl PlotItem for CurveLines<'_> {
     fn shapes(&self, ui: &Ui, transform: &PlotTransform, shapes: &mut Vec<Shape>) {
         let (min, max) = (transform.bounds().min(), transform.bounds().max());
-        let key = (
-            self.generation,
+        let view = (
             [min[0], min[1], max[0], max[1]],
             *transform.frame(),
             ui.pixels_per_point(),
         );
         let mut cache = self.cache.borrow_mut();
-        if cache.key != Some(key) {
-            self.rebuild(ui, transform, &mut cache);
-            cache.key = Some(key);
-        }
-        if !cache.mesh.is_empty() {
-            shapes.push(Shape::Mesh(Arc::clone(&cache.mesh)));
+        self.refresh(ui, transform, view, &mut cache);
+        for (_, mesh) in &cache.lines {
+            if !mesh.is_empty() {
+                shapes.push(Shape::Mesh(Arc::clone(mesh)));
+            }
         }
     }
 

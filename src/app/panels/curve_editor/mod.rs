@@ -20,6 +20,7 @@ mod interact;
 mod layout;
 mod lines;
 mod markers;
+mod sampled;
 mod sampling;
 mod toolbar;
 
@@ -68,6 +69,8 @@ pub struct CurveEditorState {
     pub drawn_keys: Vec<DrawnKey>,
     /// Curve samples drawn in the last frame.
     pub samples_drawn: usize,
+    /// Lines resampled by the last refill (a refill resamples only the lines that changed).
+    pub lines_resampled: usize,
     /// The plot's rectangle in the last frame (the legend is beside it).
     pub plot_rect: egui::Rect,
     drag: Option<interact::Drag>,
@@ -113,6 +116,7 @@ impl Default for CurveEditorState {
             lines: Vec::new(),
             drawn_keys: Vec::new(),
             samples_drawn: 0,
+            lines_resampled: 0,
             plot_rect: egui::Rect::NOTHING,
             drag: None,
             hovered: None,
@@ -217,6 +221,7 @@ fn refill(
     selection: Option<usize>,
     revision: u64,
 ) -> Framing {
+    state.lines_resampled = 0;
     let shown = state.bounds.map(|b| TimeRange {
         start: b.min()[0],
         end: b.max()[0],
@@ -260,7 +265,85 @@ fn refill(
     }
     .run(&mut state.buffers, &mut state.drawn_keys);
     state.samples_drawn = filled.samples;
+    state.lines_resampled = filled.resampled;
     state.filled_from = Some((key(state, count), filled.framing));
     state.filled_selected.clone_from(&state.selected);
     filled.framing
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::animation::{Curve, Key, KeyMode};
+    use crate::model::rigs;
+
+    /// The humanoid with every coordinate keyed at 0 s and 1 s (a different pose at each).
+    fn keyed_humanoid() -> Document {
+        let mut doc = Document::new("humanoid", rigs::humanoid());
+        let mut clip = Clip::new("walk", &doc.skeleton);
+        let all: Vec<usize> = (0..doc.pose.len()).collect();
+        clip.key_pose(&doc.skeleton, &doc.pose, 0.0, &all, KeyMode::Nearest);
+        let mut pose = doc.pose.clone();
+        let hinge = doc.skeleton.layout().index("knee_l.angle");
+        pose[hinge.expect("the humanoid has a left knee")] = 1.0;
+        clip.key_pose(&doc.skeleton, &pose, 1.0, &all, KeyMode::Nearest);
+        clip.extend_to_keys();
+        doc.clip = Some(clip);
+        doc
+    }
+
+    /// The curve editor's state after four frames of `doc` at `revision` (600 × 300 points;
+    /// the first frame frames the view, the next ones sample the range it shows).
+    fn shown(ctx: &egui::Context, state: &mut CurveEditorState, doc: &Document, revision: u64) {
+        for _ in 0..4 {
+            let input = egui::RawInput {
+                screen_rect: Some(egui::Rect::from_min_size(
+                    Pos2::ZERO,
+                    egui::vec2(600.0, 300.0),
+                )),
+                ..Default::default()
+            };
+            let mut out = ctx.run_ui(input, |ui| {
+                let _ = show(ui, state, doc, None, revision);
+            });
+            out.textures_delta.clear();
+        }
+    }
+
+    #[test]
+    fn an_edit_resamples_only_the_changed_curve_and_gives_what_a_fresh_editor_shows() {
+        let mut doc = keyed_humanoid();
+        let ctx = egui::Context::default();
+        let mut state = CurveEditorState::default();
+        shown(&ctx, &mut state, &doc, 1);
+        let before = state.buffers.line_generations.clone();
+        let knee = doc.skeleton.layout().index("knee_l.angle");
+        let knee = knee.expect("a left knee");
+        let curve = Curve::from_keys(vec![Key::new(0.0, 0.2), Key::new(1.0, -0.4)]);
+        let clip = doc.clip.as_mut().expect("a clip");
+        *clip.curve_mut(knee).expect("the knee's curve") = curve.expect("finite keys");
+        shown(&ctx, &mut state, &doc, 2);
+        let knee_line = state
+            .lines
+            .iter()
+            .position(|l| l.0 == Plotted::Scalar(knee));
+        let knee_line = knee_line.expect("the knee's line is plotted");
+        let changed: Vec<usize> = (0..state.lines.len())
+            .filter(|&l| state.buffers.line_generations[l] != before[l])
+            .collect();
+        assert_eq!(changed, [knee_line], "only the edited curve is resampled");
+        let mut fresh = CurveEditorState::default();
+        shown(&egui::Context::default(), &mut fresh, &doc, 2);
+        let time_range = |s: &CurveEditorState| s.shown_bounds().map(|[min, max]| [min[0], max[0]]);
+        assert_eq!(
+            time_range(&fresh),
+            time_range(&state),
+            "the same time range is sampled"
+        );
+        assert_eq!(
+            fresh.buffers.samples, state.buffers.samples,
+            "the reused and resampled lines are what a fresh editor samples"
+        );
+        assert_eq!(fresh.buffers.keys, state.buffers.keys);
+    }
 }
