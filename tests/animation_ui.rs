@@ -467,3 +467,34 @@ fn the_curve_editor_has_room_units_and_a_readable_range_after_one_key() {
     // Value ticks carry the unit.
     assert!(h.query_by_label_contains("angle (°)").is_some());
 }
+
+#[test]
+fn the_clip_picker_opens_under_a_real_pointer_click() {
+    let mut h = ui_support::harness(ossa::app::AppConfig {
+        open: Some(shared("gltf/Fox.glb")),
+        ..Default::default()
+    });
+    settle(&mut h);
+    let rect = h.get_by_label("clip").rect();
+    let center = rect.center();
+    h.hover_at(center);
+    settle(&mut h);
+    h.event(egui::Event::PointerButton {
+        pos: center,
+        button: egui::PointerButton::Primary,
+        pressed: true,
+        modifiers: egui::Modifiers::NONE,
+    });
+    h.step();
+    h.event(egui::Event::PointerButton {
+        pos: center,
+        button: egui::PointerButton::Primary,
+        pressed: false,
+        modifiers: egui::Modifiers::NONE,
+    });
+    settle(&mut h);
+    assert!(
+        h.query_by_label("Walk (imported)").is_some(),
+        "the picker lists the Fox's animations"
+    );
+}
