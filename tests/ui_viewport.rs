@@ -796,7 +796,7 @@ fn dragging_the_pole_handle_swings_the_elbow_towards_it_and_the_hand_stays() {
         pole::handle(
             &app.editor().document().skeleton,
             app.world_from_bone(),
-            app.viewport().poles(),
+            &app.editor().document().ik_layer,
             hand,
         )
         .expect("the hand's limb has a pole handle")
@@ -814,7 +814,10 @@ fn dragging_the_pole_handle_swings_the_elbow_towards_it_and_the_hand_stays() {
         "the pole is placed; {:?}",
         app.editor().undo_label()
     );
-    assert_eq!(app.viewport().poles().get(limb), Some(pole_at));
+    assert_eq!(
+        app.editor().document().ik_layer.pole(limb.end),
+        Some(pole_at)
+    );
     assert!(pole_at.y < at.y - 0.05, "dragged down: {at} → {pole_at}");
     let (elbow, hand_at) = (world(app, limb.middle), world(app, hand));
     assert!(
@@ -872,13 +875,19 @@ fn pole_to_fk_and_fk_to_pole_snap_without_a_jump() {
     let (limb, at, _) = pole::handle(
         &h.state().editor().document().skeleton,
         h.state().world_from_bone(),
-        h.state().viewport().poles(),
+        &h.state().editor().document().ik_layer,
         hand,
     )
     .unwrap();
     let from = screen_of(h.state(), at);
     drag(&mut h, from, from + egui::vec2(0.0, 120.0), 10);
-    let pole_at = h.state().viewport().poles().get(limb).expect("placed");
+    let pole_at = h
+        .state()
+        .editor()
+        .document()
+        .ik_layer
+        .pole(limb.end)
+        .expect("placed");
 
     // An FK twist turns the elbow away from the pole; FK to pole swings it back, the hand stays.
     set(&mut h, twist_dof, 0.5);
@@ -919,7 +928,13 @@ fn pole_to_fk_and_fk_to_pole_snap_without_a_jump() {
     let pose = h.state().editor().document().pose.clone();
     click_in_panel(&mut h, "Pole to FK");
     assert_eq!(h.state().editor().document().pose, pose, "no jump");
-    let snapped = h.state().viewport().poles().get(limb).unwrap();
+    let snapped = h
+        .state()
+        .editor()
+        .document()
+        .ik_layer
+        .pole(limb.end)
+        .unwrap();
     assert!(snapped.distance(pole_at) > 0.02, "the pole moved");
     let moved = small_drag(&mut h);
     assert!(

@@ -73,8 +73,8 @@ impl OssaApp {
         let Some(bone) = self.session.selection else {
             return;
         };
-        let skeleton = &self.workspace.editor().document().skeleton;
-        let pole = limb_of(skeleton, bone).and_then(|l| self.panels.viewport.poles().get(l));
+        let doc = self.workspace.editor().document();
+        let pole = limb_of(&doc.skeleton, bone).and_then(|l| doc.ik_layer.pole(l.end));
         self.apply(EditCommand::IkLayer(LayerEdit::HoldLimb { bone, pole }));
     }
 

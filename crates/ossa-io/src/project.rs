@@ -42,6 +42,9 @@ pub struct ProjectFile {
     /// The IK layer's targets: pins' places and weights, limb targets and their poles.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub ik_targets: Vec<super::project_posing::HoldTargetFile>,
+    /// The limbs' placed poles (dragged handles), per limb end bone.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub limb_poles: Vec<super::project_posing::LimbPoleFile>,
     /// The pose library.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub poses: Vec<super::project_posing::PoseFile>,
@@ -130,6 +133,7 @@ pub fn to_file(doc: &Document) -> ProjectFile {
             methods: doc.meshes.iter().map(|m| m.method).collect(),
         }),
         ik_targets: super::project_posing::targets_to_file(doc),
+        limb_poles: super::project_posing::limb_poles_to_file(doc),
         poses: super::project_posing::poses_to_file(doc),
         plants: super::plants_file::to_file(doc),
     }
@@ -196,6 +200,7 @@ fn parse_in(text: &str, source: &str, dir: Option<&Path>) -> Result<Document, Io
     // the animated coordinates show q(0) (unkeyed values of the others stay as saved).
     ossa_model::animation::show_time(&mut doc);
     super::project_posing::read_posing(&mut doc, &file.ik_targets, &file.poses).map_err(err)?;
+    super::project_posing::read_limb_poles(&mut doc, &file.limb_poles).map_err(err)?;
     Ok(doc)
 }
 

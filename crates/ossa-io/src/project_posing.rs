@@ -27,6 +27,50 @@ pub struct HoldTargetFile {
     pub pole: Option<[f32; 3]>,
 }
 
+/// One limb's placed pole as stored.
+#[derive(Serialize, Deserialize, Debug, Clone, PartialEq)]
+pub struct LimbPoleFile {
+    /// The limb's end bone (hand, foot), by name.
+    pub bone: String,
+    /// Where its middle joint turns, world meters.
+    pub at: [f32; 3],
+}
+
+/// The limbs' placed poles of `doc` as stored.
+pub fn limb_poles_to_file(doc: &Document) -> Vec<LimbPoleFile> {
+    let bones = doc.skeleton.bones();
+    doc.ik_layer
+        .poles
+        .iter()
+        .filter(|p| p.0 < bones.len())
+        .map(|&(end, at)| LimbPoleFile {
+            bone: bones[end].name.clone(),
+            at: at.to_array(),
+        })
+        .collect()
+}
+
+/// Reads the stored limb poles into `doc`. Errors name the entry and what is wrong with it.
+pub fn read_limb_poles(doc: &mut Document, poles: &[LimbPoleFile]) -> Result<(), String> {
+    for (i, p) in poles.iter().enumerate() {
+        let bone = doc
+            .skeleton
+            .bone_index(&p.bone)
+            .ok_or_else(|| format!("limb_poles[{i}]: no bone '{}'", p.bone))?;
+        let end = ossa_model::ik::limb_of(&doc.skeleton, bone)
+            .filter(|l| l.end == bone)
+            .ok_or_else(|| format!("limb_poles[{i}]: '{}' does not end a limb", p.bone))?
+            .end;
+        let at = Vec3::from_array(p.at);
+        if !at.is_finite() {
+            return Err(format!("limb_poles[{i}]: the point is not finite"));
+        }
+        doc.ik_layer.poles.retain(|q| q.0 != end);
+        doc.ik_layer.poles.push((end, at));
+    }
+    Ok(())
+}
+
 fn one() -> f64 {
     1.0
 }
@@ -172,6 +216,7 @@ mod tests {
         let mut limb = HoldTarget::new(hand, Vec3::new(-0.5, 1.2, 0.1), HoldKind::Limb);
         limb.pole = Some(Vec3::new(-0.4, 1.1, -0.6));
         doc.ik_layer.targets = vec![pin, limb];
+        doc.ik_layer.poles = vec![(hand, Vec3::new(-0.4, 1.1, -0.6))];
         doc.pose[3] = 0.4;
         doc.poses
             .push(ossa_model::animation::pose_library::capture_pose(

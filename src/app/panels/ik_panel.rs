@@ -7,8 +7,7 @@ use glam::Affine3A;
 use super::{Panel, ViewContext};
 use crate::app::command::Command;
 use crate::app::viewport::ik_drag::{ChainLength, IkOptions, IkReadout};
-use crate::app::viewport::pole::Poles;
-use crate::model::edit::EditCommand;
+use crate::model::edit::{EditCommand, LayerEdit};
 use crate::model::fk;
 use crate::model::ik::limb::{default_pole, swivel_to_pole};
 use crate::model::ik::{Solver, limb_of};
@@ -18,8 +17,6 @@ use crate::model::ik::{Solver, limb_of};
 pub struct IkPanel<'a> {
     /// The IK settings of viewport drags (persisted with the viewport's options).
     pub options: &'a mut IkOptions,
-    /// The limb poles placed in the viewport.
-    pub poles: &'a mut Poles,
     /// What the last solve did.
     pub readout: Option<&'a IkReadout>,
     /// The bone being dragged by IK, if any.
@@ -60,7 +57,7 @@ fn ik_panel(ui: &mut Ui, panel: &mut IkPanel, view: &ViewContext, out: &mut Vec<
                 }
                 ui.label(RichText::new(format!("{} pinned", view.document.pins.len())).weak());
             });
-            pole_row(ui, panel.poles, view, out);
+            pole_row(ui, view, out);
             super::ik_layer_rows::layer_rows(ui, view, out);
             if ui.button("Reset IK settings").clicked() {
                 *options = IkOptions::default();
@@ -182,7 +179,7 @@ fn chain_row(ui: &mut Ui, chain: &mut ChainLength, label: egui::Id) {
 /// "Pole to FK" puts the pole where the elbow points now (the pose does not change, and the next
 /// IK drag starts without a jump); "FK to pole" swings the limb so that the elbow faces the pole,
 /// the hand staying (an undoable edit).
-fn pole_row(ui: &mut Ui, poles: &mut Poles, view: &ViewContext, out: &mut Vec<Command>) {
+fn pole_row(ui: &mut Ui, view: &ViewContext, out: &mut Vec<Command>) {
     let skeleton = &view.document.skeleton;
     let Some(limb) = view
         .selection
@@ -192,7 +189,13 @@ fn pole_row(ui: &mut Ui, poles: &mut Poles, view: &ViewContext, out: &mut Vec<Co
         return;
     };
     let name = &skeleton.bones()[limb.middle].name;
-    let placed = poles.get(limb);
+    let placed = view.document.ik_layer.pole(limb.end);
+    let set = |pole| {
+        Command::Edit(EditCommand::IkLayer(LayerEdit::SetPole {
+            bone: limb.end,
+            pole,
+        }))
+    };
     ui.horizontal(|ui| {
         if placed.is_some() {
             ui.label(format!("Pole: {name} turns towards it"));
@@ -201,7 +204,7 @@ fn pole_row(ui: &mut Ui, poles: &mut Poles, view: &ViewContext, out: &mut Vec<Co
                 .on_hover_text("IK keeps the current bend plane")
                 .clicked()
             {
-                poles.remove(limb);
+                out.push(set(None));
             }
         } else {
             ui.label(RichText::new(format!("Drag the diamond to set {name}'s pole")).weak());
@@ -216,7 +219,7 @@ fn pole_row(ui: &mut Ui, poles: &mut Poles, view: &ViewContext, out: &mut Vec<Co
             .clicked()
             && let Some(at) = default_pole(skeleton, view.world_from_bone, limb)
         {
-            poles.set(limb, at);
+            out.push(set(Some(at)));
         }
         let swing = ui
             .add_enabled(placed.is_some(), egui::Button::new("FK to pole"))

@@ -2,7 +2,7 @@
 //! viewport's keys arrive as commands; see [`crate::app::keys`].)
 
 use eframe::egui::{self, PointerButton};
-use glam::Vec2;
+use glam::{Vec2, Vec3};
 
 use super::gizmo::{GizmoDrag, Handle};
 use super::ik_drag::IkDrag;
@@ -323,7 +323,7 @@ fn continue_drag(
             if settled {
                 return;
             }
-            let pole = limb_of(&doc.skeleton, drag.bone).and_then(|l| state.poles.get(l));
+            let pole = limb_of(&doc.skeleton, drag.bone).and_then(|l| doc.ik_layer.pole(l.end));
             if let Some(readout) = state
                 .ik
                 .solve(doc, drag, &state.options.ik, &state.chain, pole)
@@ -342,7 +342,7 @@ fn continue_drag(
             if !drag.follow(&camera, viewport, cursor) {
                 return;
             }
-            state.poles.set(drag.limb, drag.at);
+            out.push(set_pole(drag.limb, drag.at));
             if state.ik.swing(doc, drag.limb, drag.at) {
                 out.push(Command::Edit(EditCommand::SetPose {
                     pose: state.ik.pose.clone(),
@@ -357,7 +357,10 @@ fn continue_drag(
 /// Whether `cursor` is on the selected limb's pole handle.
 fn on_pole(state: &ViewportState, ctx: &ViewContext, viewport: ViewportRect, cursor: Vec2) -> bool {
     ctx.selection
-        .and_then(|b| pole::handle(&ctx.document.skeleton, ctx.world_from_bone, &state.poles, b))
+        .and_then(|b| {
+            let doc = ctx.document;
+            pole::handle(&doc.skeleton, ctx.world_from_bone, &doc.ik_layer, b)
+        })
         .is_some_and(|(_, at, _)| pole::hit(&state.options.camera, viewport, at, cursor))
 }
 
@@ -373,7 +376,7 @@ fn start_pole_drag(
     let skeleton = &ctx.document.skeleton;
     let Some((limb, at, _)) = ctx
         .selection
-        .and_then(|b| pole::handle(skeleton, ctx.world_from_bone, &state.poles, b))
+        .and_then(|b| pole::handle(skeleton, ctx.world_from_bone, &ctx.document.ik_layer, b))
     else {
         return false;
     };
@@ -386,6 +389,16 @@ fn start_pole_drag(
     )));
     let offset = at - super::ik_drag::view_plane_point(&camera, viewport, at, press);
     state.drag = Some(Drag::Pole(pole::PoleDrag { limb, offset, at }));
-    state.poles.set(limb, at);
+    out.push(set_pole(limb, at));
     true
+}
+
+/// The edit placing `limb`'s pole at `at` (undoable, saved with the project).
+fn set_pole(limb: crate::model::ik::Limb, at: Vec3) -> Command {
+    Command::Edit(EditCommand::IkLayer(
+        crate::model::edit::LayerEdit::SetPole {
+            bone: limb.end,
+            pole: Some(at),
+        },
+    ))
 }

@@ -176,7 +176,6 @@ pub struct ViewportState {
     chain: Vec<usize>,
     chain_total: usize,
     readout: Option<IkReadout>,
-    poles: pole::Poles,
     meshes: MeshView,
     mesh_error_reported: bool,
     framed: Option<(String, usize)>,
@@ -247,11 +246,6 @@ impl ViewportState {
         }
     }
 
-    /// The limb poles placed in the viewport.
-    pub fn poles(&self) -> &pole::Poles {
-        &self.poles
-    }
-
     /// What the last IK solve did (live during a drag).
     pub fn ik_readout(&self) -> Option<&IkReadout> {
         self.readout.as_ref()
@@ -315,7 +309,6 @@ impl ViewportState {
         };
         IkPanel {
             options: &mut self.options.ik,
-            poles: &mut self.poles,
             readout: self.readout.as_ref(),
             dragging,
             chain_total: self.chain_total,
@@ -526,7 +519,6 @@ fn frame_new_document(state: &mut ViewportState, ctx: &ViewContext, viewport: Vi
     state.drag = None;
     state.transform = None;
     state.readout = None;
-    state.poles.clear();
     // Bones only: the mesh view may still hold the previous document's meshes.
     frame_all(&mut state.options.camera, ctx, viewport, None);
 }
@@ -672,7 +664,7 @@ fn draw_pole(state: &mut ViewportState, ctx: &ViewContext, viewport: ViewportRec
     let skeleton = &ctx.document.skeleton;
     if let Some(b) = bone
         && let Some((limb, at, placed)) =
-            pole::handle(skeleton, ctx.world_from_bone, &state.poles, b)
+            pole::handle(skeleton, ctx.world_from_bone, &ctx.document.ik_layer, b)
     {
         let middle = Vec3::from(ctx.world_from_bone[limb.middle].translation);
         let camera = state.options.camera;

@@ -2,14 +2,15 @@
 //! thigh → knee → foot) shows a diamond handle with a line to its middle joint. Until it is
 //! dragged the handle sits where the elbow or knee points (dim, not used by IK); dragging it
 //! places the pole (the limb swings so the middle joint faces it, the hand staying), and IK drags
-//! of that limb keep the middle joint turned towards it.
+//! of that limb keep the middle joint turned towards it. Placed poles are part of the document
+//! (`IkLayer::poles`, changed by `LayerEdit::SetPole`), so they are undone and saved.
 
 use glam::{Affine3A, Vec2, Vec3};
 
 use crate::app::camera::{Camera, ViewportRect};
 use crate::app::render::LineList;
 use crate::model::ik::limb::default_pole;
-use crate::model::ik::{Limb, limb_of};
+use crate::model::ik::{IkLayer, Limb, limb_of};
 use crate::model::skeleton::Skeleton;
 
 /// Screen distance (points) within which a press grabs a pole handle.
@@ -20,50 +21,19 @@ const PLACED: [f32; 4] = [0.35, 0.9, 1.0, 1.0];
 /// Color of a pole not placed yet.
 const SUGGESTED: [f32; 4] = [0.35, 0.9, 1.0, 0.45];
 
-/// The poles the user placed, per limb (world meters). Editor state, not part of the document.
-#[derive(Clone, Debug, Default, PartialEq)]
-pub struct Poles {
-    placed: Vec<(Limb, Vec3)>,
-}
-
-impl Poles {
-    /// The placed pole of `limb`.
-    pub fn get(&self, limb: Limb) -> Option<Vec3> {
-        self.placed.iter().find(|(l, _)| *l == limb).map(|p| p.1)
-    }
-
-    /// Places (or moves) the pole of `limb`.
-    pub fn set(&mut self, limb: Limb, at: Vec3) {
-        match self.placed.iter_mut().find(|(l, _)| *l == limb) {
-            Some(p) => p.1 = at,
-            None => self.placed.push((limb, at)),
-        }
-    }
-
-    /// Removes the pole of `limb` (IK then keeps the current bend plane).
-    pub fn remove(&mut self, limb: Limb) {
-        self.placed.retain(|(l, _)| *l != limb);
-    }
-
-    /// Removes every pole (a new document).
-    pub fn clear(&mut self) {
-        self.placed.clear();
-    }
-}
-
 /// The pole handle shown for `bone`'s limb: the limb, where the handle is, and whether the pole
 /// was placed (else the handle is a suggestion where the middle joint points).
 pub fn handle(
     skeleton: &Skeleton,
     world_from_bone: &[Affine3A],
-    poles: &Poles,
+    poles: &IkLayer,
     bone: usize,
 ) -> Option<(Limb, Vec3, bool)> {
     if world_from_bone.len() != skeleton.len() || bone >= skeleton.len() {
         return None;
     }
     let limb = limb_of(skeleton, bone)?;
-    match poles.get(limb) {
+    match poles.pole(limb.end) {
         Some(at) => Some((limb, at, true)),
         None => default_pole(skeleton, world_from_bone, limb).map(|at| (limb, at, false)),
     }

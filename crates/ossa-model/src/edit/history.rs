@@ -167,7 +167,10 @@ impl Editor {
         if scope == Scope::Transient {
             return self.apply_transient(command);
         }
-        if !matches!(scope, Scope::Pins | Scope::Library) {
+        if !matches!(
+            scope,
+            Scope::Pose | Scope::Pins | Scope::Library | Scope::Animation
+        ) {
             self.layer.invalidate();
         }
         let mut before = Snapshot::default();
@@ -225,6 +228,10 @@ impl Editor {
             }
             self.layer.note_places(&self.document);
         }
+        if scope == Scope::Animation && keyed.is_none() {
+            // A key edit resamples q(t) under the layer; it runs again after it.
+            self.layer.before_show(&mut self.document);
+        }
         let result = apply(&mut self.document, &mut self.file, command);
         let mut changed = false;
         match scope {
@@ -239,6 +246,8 @@ impl Editor {
                     }
                 }
                 self.layer.follow_moved(&mut self.document);
+                // The coordinates the edit set go into the layer's base; it shows over it again.
+                self.layer.after_edit(&mut self.document, &self.pose_before);
                 self.changes.mark(&self.pose_before, &self.document.pose);
             }
             Scope::Rig | Scope::Document => self.changes.reset(self.document.pose.len()),
@@ -247,7 +256,11 @@ impl Editor {
                     self.layer.reshow(&mut self.document);
                 }
             }
-            Scope::Animation | Scope::Library | Scope::Plants | Scope::Transient => {}
+            Scope::Animation => match &keyed {
+                Some(dofs) => self.layer.keyed(&mut self.document, dofs),
+                None => self.layer.after_show(&mut self.document),
+            },
+            Scope::Library | Scope::Plants | Scope::Transient => {}
         }
         let changed = result? || changed;
         if let Some(dofs) = keyed {
@@ -289,6 +302,7 @@ impl Editor {
         let Some(gesture) = self.gesture.take() else {
             return false;
         };
+        self.layer.invalidate();
         if gesture.changed {
             self.pose_before.clear();
             self.pose_before.extend_from_slice(&self.document.pose);

@@ -24,6 +24,14 @@ pub enum LayerEdit {
         /// Where the middle joint turns, world meters.
         pole: Option<Vec3>,
     },
+    /// Places (`Some`) or removes the pole of `bone`'s limb (its handle was dragged); a held
+    /// target of that limb takes the same pole.
+    SetPole {
+        /// A bone of the limb (its end, middle or upper bone).
+        bone: usize,
+        /// Where the middle joint turns, world meters.
+        pole: Option<Vec3>,
+    },
     /// Removes target `index` (a pin's target unpins its bone).
     Release {
         /// Index into the layer's targets.
@@ -78,6 +86,13 @@ impl LayerEdit {
                     .get(*bone)
                     .map_or("?", |b| b.name.as_str())
             ),
+            LayerEdit::SetPole { bone, .. } => format!(
+                "Move pole of {}",
+                doc.skeleton
+                    .bones()
+                    .get(*bone)
+                    .map_or("?", |b| b.name.as_str())
+            ),
             LayerEdit::Release { index } => format!("Release {}", bone(*index)),
             LayerEdit::Clear => "Clear IK targets".into(),
             LayerEdit::SetWeight { index, .. } => format!("IK weight of {}", bone(*index)),
@@ -105,19 +120,7 @@ pub(super) fn apply(doc: &mut Document, edit: LayerEdit) -> Result<bool, LayerEd
     };
     match edit {
         LayerEdit::HoldLimb { bone, pole } => {
-            let name = doc
-                .skeleton
-                .bones()
-                .get(bone)
-                .ok_or(LayerEditError::NoSuchBone(bone))?
-                .name
-                .clone();
-            if pole.is_some_and(|p| !p.is_finite()) {
-                return Err(LayerEditError::PoleNotFinite);
-            }
-            let end = limb_of(&doc.skeleton, bone)
-                .ok_or(LayerEditError::NoLimb(name))?
-                .end;
+            let end = limb_end(doc, bone, pole)?;
             let mut target = HoldTarget::new(end, place(doc, end), HoldKind::Limb);
             target.pole = pole;
             match doc.ik_layer.find(end, HoldKind::Limb) {
@@ -127,6 +130,7 @@ pub(super) fn apply(doc: &mut Document, edit: LayerEdit) -> Result<bool, LayerEd
             }
             Ok(true)
         }
+        LayerEdit::SetPole { bone, pole } => set_pole(doc, limb_end(doc, bone, pole)?, pole),
         LayerEdit::Release { index } => {
             let t = doc.ik_layer.targets.remove(check(index)?);
             if t.kind == HoldKind::Pin {
@@ -150,6 +154,47 @@ pub(super) fn apply(doc: &mut Document, edit: LayerEdit) -> Result<bool, LayerEd
             Ok(changed)
         }
     }
+}
+
+/// The end bone of `bone`'s limb, checking `pole` is finite.
+fn limb_end(doc: &Document, bone: usize, pole: Option<Vec3>) -> Result<usize, LayerEditError> {
+    let name = &doc
+        .skeleton
+        .bones()
+        .get(bone)
+        .ok_or(LayerEditError::NoSuchBone(bone))?
+        .name;
+    if pole.is_some_and(|p| !p.is_finite()) {
+        return Err(LayerEditError::PoleNotFinite);
+    }
+    limb_of(&doc.skeleton, bone)
+        .map(|l| l.end)
+        .ok_or_else(|| LayerEditError::NoLimb(name.clone()))
+}
+
+/// Places or removes the pole of the limb ending at `end`, and of its held target.
+fn set_pole(doc: &mut Document, end: usize, pole: Option<Vec3>) -> Result<bool, LayerEditError> {
+    let layer = &mut doc.ik_layer;
+    let before = (
+        layer.pole(end),
+        layer
+            .find(end, HoldKind::Limb)
+            .map(|i| layer.targets[i].pole),
+    );
+    layer.poles.retain(|p| p.0 != end);
+    if let Some(at) = pole {
+        layer.poles.push((end, at));
+    }
+    if let Some(i) = layer.find(end, HoldKind::Limb) {
+        layer.targets[i].pole = pole;
+    }
+    let after = (
+        layer.pole(end),
+        layer
+            .find(end, HoldKind::Limb)
+            .map(|i| layer.targets[i].pole),
+    );
+    Ok(before != after)
 }
 
 /// Pinning `bone` (`pinned`) adds a pin target where it is now; unpinning removes it.
@@ -233,13 +278,40 @@ impl LayerRun {
         self.report = Some(result);
     }
 
-    /// After a change of the layer's targets: shows the layer again over the same base (while
-    /// the base is valid: a time was shown and nothing edited the pose since).
+    /// After a change of the layer's targets or weights: shows the layer again over the same
+    /// base (the shown pose is the base when the layer was not showing).
     pub(super) fn reshow(&mut self, doc: &mut Document) {
-        if self.base_valid {
-            self.before_show(doc);
-            self.after_show(doc);
+        self.before_show(doc);
+        self.after_show(doc);
+    }
+
+    /// After a pose edit from `before` (the shown pose): the coordinates it changed take their
+    /// new values in the base (the others keep the base's, not what the layer showed, so a
+    /// weight below 1 does not compound), and the layer shows again over it.
+    pub(super) fn after_edit(&mut self, doc: &mut Document, before: &[f64]) {
+        let n = doc.pose.len();
+        if self.base_valid && self.base.len() == n && before.len() == n {
+            for ((b, &now), &was) in self.base.iter_mut().zip(&doc.pose).zip(before) {
+                if now != was {
+                    *b = now;
+                }
+            }
+            doc.pose.copy_from_slice(&self.base);
         }
+        self.after_show(doc);
+    }
+
+    /// After keys were inserted on `dofs` at the shown time (from the shown pose): q(t) on them
+    /// is now the keyed value, so the base takes it, and the layer shows again over it.
+    pub(super) fn keyed(&mut self, doc: &mut Document, dofs: &[usize]) {
+        if self.base_valid && self.base.len() == doc.pose.len() {
+            for &d in dofs {
+                if let (Some(b), Some(&v)) = (self.base.get_mut(d), doc.pose.get(d)) {
+                    *b = v;
+                }
+            }
+        }
+        self.reshow(doc);
     }
 
     /// Before a pose edit: records where the held bones are.

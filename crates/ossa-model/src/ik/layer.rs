@@ -70,9 +70,17 @@ impl HoldTarget {
 pub struct IkLayer {
     /// The targets, at most one per bone and kind.
     pub targets: Vec<HoldTarget>,
+    /// The poles placed for limbs (by dragging their handle), per limb end bone (hand, foot):
+    /// where the middle joint turns, world meters. A held limb's target carries its own copy.
+    pub poles: Vec<(usize, Vec3)>,
 }
 
 impl IkLayer {
+    /// The placed pole of the limb ending at bone `end`.
+    pub fn pole(&self, end: usize) -> Option<Vec3> {
+        self.poles.iter().find(|p| p.0 == end).map(|p| p.1)
+    }
+
     /// The index of `bone`'s target of `kind`.
     pub fn find(&self, bone: usize, kind: HoldKind) -> Option<usize> {
         self.targets

@@ -1,0 +1,254 @@
+//! Posing gaps found by using the editor: a dragged pole handle is a document edit (undone,
+//! saved and reloaded), the IK layer shows over q(t) after key, slider and weight edits too,
+//! pasted keys become the selection, and a key just below the curve plot's top edge is picked.
+#![allow(clippy::unwrap_used, clippy::too_many_lines)] // test code: unwrap is an assertion, a long test reads as one story
+
+mod ui_support;
+
+use eframe::egui::{self, Event, Key, Modifiers, PointerButton, Pos2};
+use egui_kittest::Harness;
+use glam::Vec3;
+use ossa::app::Command;
+use ossa::app::{AppConfig, OssaApp};
+use ossa::model::animation::{AnimationEdit, KeyMode};
+use ossa::model::edit::{EditCommand, LayerEdit};
+use ui_support::{SIZE, bone, dof, screen_of};
+
+fn started() -> Harness<'static, OssaApp> {
+    let mut h = Harness::builder()
+        .with_size(SIZE)
+        .allow_missing_glyphs()
+        .build_eframe(|cc| OssaApp::from_creation_context(cc, AppConfig::default()));
+    h.run();
+    // Side panels off: their widths follow their contents, which would move the viewport.
+    h.key_press(Key::N);
+    h.key_press(Key::T);
+    h.run();
+    h
+}
+
+fn button(h: &Harness<'_, OssaApp>, pos: Pos2, pressed: bool, modifiers: Modifiers) {
+    h.event(Event::PointerButton {
+        pos,
+        button: PointerButton::Primary,
+        pressed,
+        modifiers,
+    });
+}
+
+/// Presses at `from`, moves to `to` in `steps` frames, holds, releases.
+fn drag(h: &mut Harness<'_, OssaApp>, from: Pos2, to: Pos2, steps: usize) {
+    h.hover_at(from);
+    h.step();
+    button(h, from, true, Modifiers::NONE);
+    h.step();
+    for i in 1..=steps {
+        h.hover_at(from + (to - from) * (i as f32 / steps as f32));
+        h.step();
+    }
+    for _ in 0..5 {
+        h.hover_at(to);
+        h.step();
+    }
+    button(h, to, false, Modifiers::NONE);
+    h.step();
+    h.run();
+}
+
+fn click_at(h: &mut Harness<'static, OssaApp>, at: Pos2, modifiers: Modifiers) {
+    h.hover_at(at);
+    h.run();
+    for pressed in [true, false] {
+        button(h, at, pressed, modifiers);
+        h.run();
+    }
+}
+
+fn edit(h: &mut Harness<'static, OssaApp>, command: EditCommand) {
+    h.state_mut().queue(Command::Edit(command));
+    h.run();
+}
+
+fn world(app: &OssaApp, b: usize) -> Vec3 {
+    Vec3::from(app.world_from_bone()[b].translation)
+}
+
+#[test]
+fn a_dragged_pole_is_one_undo_step_and_is_saved_and_reloaded_with_the_project() {
+    use ossa::app::viewport::pole;
+    let mut h = started();
+    let hand = bone(h.state(), "hand_l");
+    let elbow = dof(h.state(), "elbow_l.angle");
+    let mut pose = h.state().editor().document().pose.clone();
+    pose[elbow] = 0.7;
+    edit(
+        &mut h,
+        EditCommand::SetPose {
+            pose,
+            label: "bend".into(),
+        },
+    );
+    h.state_mut().queue(Command::Select(Some(hand)));
+    h.run();
+    let (_, at, placed) = pole::handle(
+        &h.state().editor().document().skeleton,
+        h.state().world_from_bone(),
+        &h.state().editor().document().ik_layer,
+        hand,
+    )
+    .unwrap();
+    assert!(!placed);
+    let pose_before = h.state().editor().document().pose.clone();
+    let steps = h.state().editor().undo_len();
+    let from = screen_of(h.state(), at);
+    drag(&mut h, from, from + egui::vec2(0.0, 120.0), 10);
+    let doc = h.state().editor().document();
+    let placed = doc
+        .ik_layer
+        .pole(hand)
+        .expect("the document holds the dragged pole");
+    assert!(placed.y < at.y - 0.05, "dragged down: {at} → {placed}");
+    assert_eq!(h.state().editor().undo_len(), steps + 1, "one undo step");
+    let pose_after = doc.pose.clone();
+
+    h.state_mut().queue(Command::Undo);
+    h.run();
+    let doc = h.state().editor().document();
+    assert_eq!(doc.ik_layer.pole(hand), None, "undo removes the pole");
+    assert_eq!(doc.pose, pose_before, "and the swing");
+    h.state_mut().queue(Command::Redo);
+    h.run();
+    assert_eq!(
+        h.state().editor().document().ik_layer.pole(hand),
+        Some(placed)
+    );
+
+    let path = ui_support::temp_dir("pole").join("pole.ossa");
+    h.state_mut().queue(Command::SaveAs(path.clone()));
+    h.run();
+    let text = std::fs::read_to_string(&path).unwrap();
+    assert!(text.contains("limb_poles"), "{text}");
+    let mut reopened = ui_support::harness(AppConfig {
+        open: Some(path.display().to_string()),
+        ..Default::default()
+    });
+    reopened.run();
+    let doc = reopened.state().editor().document();
+    assert_eq!(doc.ik_layer.pole(hand), Some(placed), "reloaded");
+    assert_eq!(doc.pose, pose_after);
+}
+
+fn set_time(h: &mut Harness<'static, OssaApp>, time: f64) {
+    edit(h, EditCommand::Animation(AnimationEdit::SetTime { time }));
+}
+
+/// World origin of bone `b` in the document's shown pose.
+fn shown_at(app: &OssaApp, b: usize) -> Vec3 {
+    let doc = app.editor().document();
+    Vec3::from(ossa::model::fk::world_transforms(&doc.skeleton, &doc.pose)[b].translation)
+}
+
+/// The humanoid with the hip keyed at rest (0 s) and 10 cm lower (1 s), the left foot pinned
+/// at 0 s; shown at 0.5 s. Returns the harness, the hip's height coordinate, the foot and its
+/// pin's place.
+fn bobbing_hip_with_a_pinned_foot() -> (Harness<'static, OssaApp>, usize, usize, Vec3) {
+    let mut h = ui_support::humanoid();
+    h.run();
+    let hip = dof(h.state(), "hip.ty");
+    let foot = bone(h.state(), "foot_l");
+    let rest = h.state().editor().document().pose[hip];
+    for (time, dy) in [(0.0, 0.0), (1.0, -0.1)] {
+        ui_support::set_coordinates(&mut h, &[("hip.ty", rest + dy)]);
+        edit(
+            &mut h,
+            EditCommand::Animation(AnimationEdit::InsertKeys {
+                time,
+                dofs: vec![hip],
+                mode: KeyMode::Nearest,
+            }),
+        );
+    }
+    set_time(&mut h, 0.0);
+    edit(&mut h, EditCommand::TogglePin { bone: foot });
+    let pin = h.state().editor().document().ik_layer.targets[0].at;
+    set_time(&mut h, 0.5);
+    assert!(shown_at(h.state(), foot).distance(pin) < 1e-3, "held");
+    (h, hip, foot, pin)
+}
+
+#[test]
+fn the_ik_layer_shows_again_after_slider_weight_and_key_edits_at_the_current_time() {
+    let (mut h, hip, foot, pin) = bobbing_hip_with_a_pinned_foot();
+    let hip_at = h.state().editor().document().pose[hip];
+    // A slider edit of an unrelated joint, then half the weight: the foot sits halfway between
+    // where the animation puts it (5 cm lower) and its pin.
+    ui_support::set_coordinates(&mut h, &[("head.y", 0.3)]);
+    edit(
+        &mut h,
+        EditCommand::IkLayer(LayerEdit::SetWeight {
+            index: 0,
+            weight: 0.5,
+        }),
+    );
+    let half = shown_at(h.state(), foot);
+    assert!(
+        (pin.y - half.y - 0.025).abs() < 1e-3,
+        "halfway: pin {pin}, shown {half}"
+    );
+    assert_eq!(h.state().editor().document().pose[hip], hip_at);
+    // Scrubbing away and back shows the same pose (the half weight does not compound).
+    set_time(&mut h, 0.0);
+    set_time(&mut h, 0.5);
+    assert!(
+        shown_at(h.state(), foot).distance(half) < 1e-4,
+        "{half} → {}",
+        shown_at(h.state(), foot)
+    );
+    assert_eq!(
+        h.state().editor().document().pose[dof(h.state(), "head.y")],
+        0.3
+    );
+    // A key edit changes q(t): the hip goes back to rest and the layer shows over it at once.
+    edit(
+        &mut h,
+        EditCommand::IkLayer(LayerEdit::SetWeight {
+            index: 0,
+            weight: 1.0,
+        }),
+    );
+    edit(
+        &mut h,
+        EditCommand::Animation(AnimationEdit::DeleteKeysAt {
+            time: 1.0,
+            dofs: vec![hip],
+        }),
+    );
+    let doc = h.state().editor().document();
+    assert!(
+        (doc.pose[hip] - (hip_at + 0.05)).abs() < 1e-9,
+        "q(t) is the one key left"
+    );
+    assert!(
+        shown_at(h.state(), foot).distance(pin) < 1e-3,
+        "the pin holds after the key edit: {pin} vs {}",
+        shown_at(h.state(), foot)
+    );
+    // Keying the shown pose (visual keying) keeps it shown.
+    let shown = h.state().editor().document().pose.clone();
+    let all: Vec<usize> = (0..shown.len()).collect();
+    edit(
+        &mut h,
+        EditCommand::Animation(AnimationEdit::InsertKeys {
+            time: 0.5,
+            dofs: all,
+            mode: KeyMode::Nearest,
+        }),
+    );
+    let after = &h.state().editor().document().pose;
+    let worst = shown
+        .iter()
+        .zip(after)
+        .map(|(a, b)| (a - b).abs())
+        .fold(0.0, f64::max);
+    assert!(worst < 1e-6, "keying changes the shown pose by {worst}");
+}
