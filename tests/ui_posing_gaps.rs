@@ -69,10 +69,6 @@ fn edit(h: &mut Harness<'static, OssaApp>, command: EditCommand) {
     h.run();
 }
 
-fn world(app: &OssaApp, b: usize) -> Vec3 {
-    Vec3::from(app.world_from_bone()[b].translation)
-}
-
 #[test]
 fn a_dragged_pole_is_one_undo_step_and_is_saved_and_reloaded_with_the_project() {
     use ossa::app::viewport::pole;
@@ -251,4 +247,96 @@ fn the_ik_layer_shows_again_after_slider_weight_and_key_edits_at_the_current_tim
         .map(|(a, b)| (a - b).abs())
         .fold(0.0, f64::max);
     assert!(worst < 1e-6, "keying changes the shown pose by {worst}");
+}
+
+/// The humanoid with the left knee keyed at 0 s (0.5 rad) and 0.5 s (1.0 rad), the knee selected.
+fn keyed_knee() -> (Harness<'static, OssaApp>, usize, usize) {
+    let mut h = ui_support::humanoid();
+    h.run();
+    let knee_bone = bone(h.state(), "knee_l");
+    let knee = dof(h.state(), "knee_l.angle");
+    for (time, value) in [(0.0, 0.5), (0.5, 1.0)] {
+        ui_support::set_coordinates(&mut h, &[("knee_l.angle", value)]);
+        edit(
+            &mut h,
+            EditCommand::Animation(AnimationEdit::InsertKeys {
+                time,
+                dofs: vec![knee],
+                mode: KeyMode::Nearest,
+            }),
+        );
+    }
+    h.state_mut().queue(Command::Select(Some(knee_bone)));
+    h.run();
+    h.run();
+    (h, knee_bone, knee)
+}
+
+#[test]
+fn a_key_just_below_the_plots_top_edge_is_picked_by_a_click() {
+    use ossa::model::animation::Channel;
+    let (mut h, _, knee) = keyed_knee();
+    let curves = &h.state().animation_panels().curves;
+    let plot = curves.plot_rect;
+    let top = *curves
+        .drawn_keys
+        .iter()
+        .filter(|k| k.key.channel == Channel::Curve(knee))
+        .min_by(|a, b| a.screen.y.total_cmp(&b.screen.y))
+        .expect("the knee's keys are drawn");
+    println!("plot {plot:?}, top key at {:?}", top.screen);
+    assert!(
+        top.screen.y - plot.top() < 20.0,
+        "framing puts the highest key near the top edge"
+    );
+    // Cause: the bottom area grew by the item spacing every frame, so the keys moved between
+    // the press and the release (most near the top). The plot now keeps its place.
+    for _ in 0..3 {
+        h.hover_at(top.screen);
+        h.run();
+    }
+    assert_eq!(
+        h.state().animation_panels().curves.plot_rect,
+        plot,
+        "the plot stays put"
+    );
+    click_at(&mut h, top.screen, Modifiers::NONE);
+    assert_eq!(
+        h.state().animation_panels().curves.selected,
+        [(Channel::Curve(knee), top.at[0])]
+    );
+}
+
+#[test]
+fn pasted_keys_become_the_selection_of_the_dope_sheet_and_the_curve_editor() {
+    use egui_kittest::kittest::Queryable;
+    use ossa::model::animation::Channel;
+    let (mut h, knee_bone, knee) = keyed_knee();
+    h.get_by_label("Dope sheet").click();
+    h.run();
+    let first = h
+        .state()
+        .animation_panels()
+        .dope_sheet
+        .diamond_position(Some(knee_bone), 0.0)
+        .expect("the knee row is drawn");
+    click_at(&mut h, first, Modifiers::NONE);
+    h.key_press_modifiers(Modifiers::COMMAND, Key::C);
+    h.run();
+    set_time(&mut h, 1.0);
+    h.key_press_modifiers(Modifiers::COMMAND, Key::V);
+    h.run();
+    let panels = h.state().animation_panels();
+    assert_eq!(panels.dope_sheet.selected, [(Some(knee_bone), 1.0)]);
+    assert_eq!(panels.curves.selected, [(Channel::Curve(knee), 1.0)]);
+    let doc = h.state().editor().document();
+    let clip = doc.clip.as_ref().unwrap();
+    let refs = panels.selected_keys(doc, clip);
+    assert_eq!(refs.len(), 1);
+    assert_eq!(clip.curve(knee).unwrap().keys()[refs[0].index].time, 1.0);
+    // Copying again copies the pasted key (the selection is real keys, ready to move).
+    h.key_press_modifiers(Modifiers::COMMAND, Key::C);
+    h.run();
+    let status = h.state().status().unwrap_or_default().to_string();
+    assert!(status.starts_with("Copied 1 key "), "{status}");
 }

@@ -7,7 +7,7 @@ use eframe::egui;
 use super::app::OssaApp;
 use super::command::Command;
 use super::keys::COPIED_KEYS_TEXT;
-use crate::model::animation::{AnimationEdit, KeyClipboard};
+use crate::model::animation::{AnimationEdit, Channel, KeyClipboard};
 use crate::model::edit::EditCommand;
 
 impl OssaApp {
@@ -63,10 +63,14 @@ impl OssaApp {
         let time = doc.time;
         let frame = doc.clip.as_ref().map_or(0, |c| c.frame_at(time));
         let n = keys.len();
+        let pasted: Vec<(Channel, f64)> = keys.pasted_at(time).collect();
         if self.try_apply(EditCommand::Animation(AnimationEdit::PasteKeys {
             keys,
             time,
         })) {
+            // As in Blender, the pasted keys are the selection, ready to be moved.
+            let doc = self.workspace.document();
+            self.panels.animation.select_keys(doc, &pasted);
             let s = if n == 1 { "" } else { "s" };
             self.session.status = Some(format!("Pasted {n} key{s} at frame {frame}"));
         }

@@ -133,7 +133,13 @@ impl OssaApp {
                 panels.animation.ui(ui, &view, out);
                 // Keep the panel's size while its content is short (no clip yet): a panel
                 // shrinks to its content, and the first key then found the plot ~80 px high.
-                ui.allocate_space(ui.available_size());
+                // Only the room left after the item spacing: more grew the panel 3 px a frame
+                // (the curve plot fills it), so keys moved under the pointer between press and
+                // release and a click near the plot's top missed.
+                let room = ui.available_height() - ui.spacing().item_spacing.y;
+                if room > 0.0 {
+                    ui.allocate_space(egui::vec2(ui.available_width(), room));
+                }
             });
         panels.timeline_drawn = drawn.is_some();
         egui::Panel::left("ossa.bone_tree")

@@ -10,7 +10,7 @@ use super::timeline::TimelineState;
 use super::{Panel, ViewContext};
 use crate::app::command::Command;
 use crate::app::panels::curve_editor::CurveEditorState;
-use crate::model::animation::{Clip, KeyClipboard, KeyRef};
+use crate::model::animation::{Channel, Clip, KeyClipboard, KeyRef};
 use crate::model::document::Document;
 
 /// The animation editors' states: timeline, curve editor, dope sheet (owned by the app).
@@ -39,6 +39,25 @@ impl AnimationPanels {
             self.dope_sheet.selected_refs(doc, clip)
         } else {
             crate::app::panels::curve_editor::selected_refs(&self.curves, clip)
+        }
+    }
+}
+
+impl AnimationPanels {
+    /// Makes `keys` (channel, time) the key selection of the dope sheet (their bones' rows) and
+    /// of the curve editor.
+    pub fn select_keys(&mut self, doc: &Document, keys: &[(Channel, f64)]) {
+        let bone_of = |c: Channel| match c {
+            Channel::Curve(d) => doc.skeleton.layout().dofs().get(d).map(|d| d.bone),
+            Channel::Rotation(t) => doc.clip.as_ref()?.tracks().get(t).map(|t| t.bone),
+        };
+        self.curves.selected = keys.to_vec();
+        self.dope_sheet.selected.clear();
+        for &(c, t) in keys {
+            let row = (bone_of(c), t);
+            if row.0.is_some() && !self.dope_sheet.selected.contains(&row) {
+                self.dope_sheet.selected.push(row);
+            }
         }
     }
 }

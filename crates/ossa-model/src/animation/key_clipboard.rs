@@ -98,6 +98,14 @@ impl KeyClipboard {
         })
     }
 
+    /// The channels and times of the keys [`KeyClipboard::paste_into`] makes at `time`.
+    pub fn pasted_at(&self, time: f64) -> impl Iterator<Item = (Channel, f64)> + '_ {
+        self.keys.iter().map(move |k| match *k {
+            CopiedKey::Curve { dof, key } => (Channel::Curve(dof), time + key.time),
+            CopiedKey::Rotation { track, key, .. } => (Channel::Rotation(track), time + key.time),
+        })
+    }
+
     /// The coordinates the copied keys drive.
     pub fn dofs(&self) -> Vec<usize> {
         let mut dofs = Vec::new();
