@@ -123,11 +123,12 @@ impl OssaApp {
             return draw_center(ui, panels, &view, shown, out);
         }
         panels.viewport.lab.clear();
-        // A third of the window by default (the curve editor needs the room); drag to resize.
-        let third = ui.ctx().content_rect().height() / 3.0;
+        // Two fifths of the window by default (the timeline's rows, the tabs and the toolbar
+        // take about 170 px, the curve plot needs the rest); drag to resize.
+        let share = ui.ctx().content_rect().height() * 0.4;
         let drawn = egui::Panel::bottom("ossa.animation")
             .resizable(true)
-            .default_size(third.max(280.0))
+            .default_size(share.max(280.0))
             .min_size(120.0)
             .show_collapsible(ui, &mut shown.timeline, |ui| {
                 panels.animation.ui(ui, &view, out);
