@@ -123,23 +123,21 @@ impl OssaApp {
             return draw_center(ui, panels, &view, shown, out);
         }
         panels.viewport.lab.clear();
-        // Two fifths of the window by default (the timeline's rows, the tabs and the toolbar
-        // take about 170 px, the curve plot needs the rest); drag to resize.
-        let share = ui.ctx().content_rect().height() * 0.4;
+        // A third of the window by default (the curve editor needs the room); drag to resize.
+        let third = ui.ctx().content_rect().height() / 3.0;
         let drawn = egui::Panel::bottom("ossa.animation")
             .resizable(true)
-            .default_size(share.max(280.0))
+            .default_size(third.max(280.0))
             .min_size(120.0)
             .show_collapsible(ui, &mut shown.timeline, |ui| {
                 panels.animation.ui(ui, &view, out);
                 // Keep the panel's size while its content is short (no clip yet): a panel
                 // shrinks to its content, and the first key then found the plot ~80 px high.
-                // Only the room left after the item spacing: more grew the panel 3 px a frame
-                // (the curve plot fills it), so keys moved under the pointer between press and
-                // release and a click near the plot's top missed.
-                let room = ui.available_height() - ui.spacing().item_spacing.y;
-                if room > 0.0 {
-                    ui.allocate_space(egui::vec2(ui.available_width(), room));
+                // Not when the curve plot already fills it: an empty allocation still adds the
+                // item spacing, which grew the panel 3 px a frame, so keys moved under the
+                // pointer between press and release and a click near the plot's top missed.
+                if ui.available_height() > 0.0 {
+                    ui.allocate_space(ui.available_size());
                 }
             });
         panels.timeline_drawn = drawn.is_some();

@@ -288,16 +288,20 @@ impl LayerRun {
     /// After a pose edit from `before` (the shown pose): the coordinates it changed take their
     /// new values in the base (the others keep the base's, not what the layer showed, so a
     /// weight below 1 does not compound), and the layer shows again over it.
+    /// Only while the layer shows over a time (pose edits without a shown time are held by the
+    /// pin hold and the IK drag themselves).
     pub(super) fn after_edit(&mut self, doc: &mut Document, before: &[f64]) {
         let n = doc.pose.len();
-        if self.base_valid && self.base.len() == n && before.len() == n {
-            for ((b, &now), &was) in self.base.iter_mut().zip(&doc.pose).zip(before) {
-                if now != was {
-                    *b = now;
-                }
-            }
-            doc.pose.copy_from_slice(&self.base);
+        if !(self.base_valid && self.base.len() == n && before.len() == n) {
+            self.base_valid = false;
+            return;
         }
+        for ((b, &now), &was) in self.base.iter_mut().zip(&doc.pose).zip(before) {
+            if now != was {
+                *b = now;
+            }
+        }
+        doc.pose.copy_from_slice(&self.base);
         self.after_show(doc);
     }
 
