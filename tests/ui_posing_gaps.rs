@@ -12,19 +12,10 @@ use ossa::app::Command;
 use ossa::app::{AppConfig, OssaApp};
 use ossa::model::animation::{AnimationEdit, KeyMode};
 use ossa::model::edit::{EditCommand, LayerEdit};
-use ui_support::{SIZE, bone, dof, screen_of};
+use ui_support::{bone, dof, screen_of};
 
 fn started() -> Harness<'static, OssaApp> {
-    let mut h = Harness::builder()
-        .with_size(SIZE)
-        .allow_missing_glyphs()
-        .build_eframe(|cc| OssaApp::from_creation_context(cc, AppConfig::default()));
-    h.run();
-    // Side panels off: their widths follow their contents, which would move the viewport.
-    h.key_press(Key::N);
-    h.key_press(Key::T);
-    h.run();
-    h
+    ui_support::started_without_side_panels()
 }
 
 fn button(h: &Harness<'_, OssaApp>, pos: Pos2, pressed: bool, modifiers: Modifiers) {
@@ -251,21 +242,7 @@ fn the_ik_layer_shows_again_after_slider_weight_and_key_edits_at_the_current_tim
 
 /// The humanoid with the left knee keyed at 0 s (0.5 rad) and 0.5 s (1.0 rad), the knee selected.
 fn keyed_knee() -> (Harness<'static, OssaApp>, usize, usize) {
-    let mut h = ui_support::humanoid();
-    h.run();
-    let knee_bone = bone(h.state(), "knee_l");
-    let knee = dof(h.state(), "knee_l.angle");
-    for (time, value) in [(0.0, 0.5), (0.5, 1.0)] {
-        ui_support::set_coordinates(&mut h, &[("knee_l.angle", value)]);
-        edit(
-            &mut h,
-            EditCommand::Animation(AnimationEdit::InsertKeys {
-                time,
-                dofs: vec![knee],
-                mode: KeyMode::Nearest,
-            }),
-        );
-    }
+    let (mut h, knee_bone, knee) = ui_support::keyed_knee();
     h.state_mut().queue(Command::Select(Some(knee_bone)));
     h.run();
     h.run();

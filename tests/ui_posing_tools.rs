@@ -9,21 +9,12 @@ use eframe::egui::{self, Event, Key, Modifiers, PointerButton, Pos2, pos2};
 use egui_kittest::Harness;
 use glam::{Quat, Vec3};
 use ossa::app::Command;
-use ossa::app::{AppConfig, OssaApp};
+use ossa::app::OssaApp;
 use ossa::model::edit::EditCommand;
-use ui_support::{SIZE, bone, dof, screen_of};
+use ui_support::{bone, dof, screen_of};
 
 fn started() -> Harness<'static, OssaApp> {
-    let mut h = Harness::builder()
-        .with_size(SIZE)
-        .allow_missing_glyphs()
-        .build_eframe(|cc| OssaApp::from_creation_context(cc, AppConfig::default()));
-    h.run();
-    // Side panels off: their widths follow their contents, which would move the viewport.
-    h.key_press(Key::N);
-    h.key_press(Key::T);
-    h.run();
-    h
+    ui_support::started_without_side_panels()
 }
 
 /// The middle of the viewport.
@@ -365,25 +356,8 @@ fn g_on_a_ball_joint_and_s_say_why_and_change_nothing() {
     assert_eq!(h.state().editor().document().pose, before);
 }
 
-/// The humanoid (panels shown) with the left knee keyed at 0 s (0.5 rad) and 0.5 s (1.0 rad).
 fn keyed_knee() -> (Harness<'static, OssaApp>, usize, usize) {
-    use ossa::model::animation::{AnimationEdit, KeyMode};
-    let mut h = ui_support::humanoid();
-    h.run();
-    let knee_bone = bone(h.state(), "knee_l");
-    let knee = dof(h.state(), "knee_l.angle");
-    for (time, value) in [(0.0, 0.5), (0.5, 1.0)] {
-        ui_support::set_coordinates(&mut h, &[("knee_l.angle", value)]);
-        h.state_mut().queue(Command::Edit(EditCommand::Animation(
-            AnimationEdit::InsertKeys {
-                time,
-                dofs: vec![knee],
-                mode: KeyMode::Nearest,
-            },
-        )));
-        h.run();
-    }
-    (h, knee_bone, knee)
+    ui_support::keyed_knee()
 }
 
 fn set_time(h: &mut Harness<'static, OssaApp>, time: f64) {

@@ -121,3 +121,39 @@ pub fn set_coordinates(h: &mut Harness<'static, OssaApp>, values: &[(&str, f64)]
     }
     h.run();
 }
+
+/// The editor on the built-in humanoid with the side panels off (their widths follow their
+/// contents, which would move the viewport under the cursor in the middle of a check).
+pub fn started_without_side_panels() -> Harness<'static, OssaApp> {
+    let mut h = Harness::builder()
+        .with_size(SIZE)
+        .allow_missing_glyphs()
+        .build_eframe(|cc| OssaApp::from_creation_context(cc, AppConfig::default()));
+    h.run();
+    h.key_press(egui::Key::N);
+    h.key_press(egui::Key::T);
+    h.run();
+    h
+}
+
+/// The humanoid (panels shown) with the left knee keyed at 0 s (0.5 rad) and 0.5 s (1.0 rad);
+/// returns the harness, the knee bone and its coordinate.
+pub fn keyed_knee() -> (Harness<'static, OssaApp>, usize, usize) {
+    use ossa::model::animation::{AnimationEdit, KeyMode};
+    let mut h = humanoid();
+    h.run();
+    let knee_bone = bone(h.state(), "knee_l");
+    let knee = dof(h.state(), "knee_l.angle");
+    for (time, value) in [(0.0, 0.5), (0.5, 1.0)] {
+        set_coordinates(&mut h, &[("knee_l.angle", value)]);
+        h.state_mut().queue(ossa::app::Command::Edit(
+            ossa::model::edit::EditCommand::Animation(AnimationEdit::InsertKeys {
+                time,
+                dofs: vec![knee],
+                mode: KeyMode::Nearest,
+            }),
+        ));
+        h.run();
+    }
+    (h, knee_bone, knee)
+}

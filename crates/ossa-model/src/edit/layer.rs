@@ -78,21 +78,10 @@ impl LayerEdit {
                 .and_then(|t| doc.skeleton.bones().get(t.bone))
                 .map_or("?", |b| b.name.as_str())
         };
+        let name = |b: usize| doc.skeleton.bones().get(b).map_or("?", |b| b.name.as_str());
         match self {
-            LayerEdit::HoldLimb { bone, .. } => format!(
-                "Hold limb of {}",
-                doc.skeleton
-                    .bones()
-                    .get(*bone)
-                    .map_or("?", |b| b.name.as_str())
-            ),
-            LayerEdit::SetPole { bone, .. } => format!(
-                "Move pole of {}",
-                doc.skeleton
-                    .bones()
-                    .get(*bone)
-                    .map_or("?", |b| b.name.as_str())
-            ),
+            LayerEdit::HoldLimb { bone, .. } => format!("Hold limb of {}", name(*bone)),
+            LayerEdit::SetPole { bone, .. } => format!("Move pole of {}", name(*bone)),
             LayerEdit::Release { index } => format!("Release {}", bone(*index)),
             LayerEdit::Clear => "Clear IK targets".into(),
             LayerEdit::SetWeight { index, .. } => format!("IK weight of {}", bone(*index)),
