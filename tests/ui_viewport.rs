@@ -67,18 +67,7 @@ fn drag(h: &mut Harness<'_, OssaApp>, from: Pos2, to: Pos2, steps: usize) {
 }
 
 fn started() -> Harness<'static, OssaApp> {
-    // Tofu instead of a panic for glyphs the test fonts lack (the bone tree's pin marker).
-    let mut h = Harness::builder()
-        .with_size(SIZE)
-        .allow_missing_glyphs()
-        .build_eframe(|cc| OssaApp::from_creation_context(cc, AppConfig::default()));
-    h.run();
-    // Hide the side panels: their width follows their contents (e.g. wider numbers once a pose
-    // changes), which would move the viewport under the cursor in the middle of a check.
-    h.key_press(egui::Key::N);
-    h.key_press(egui::Key::T);
-    h.run();
-    h
+    ui_support::started_without_side_panels()
 }
 
 #[test]
