@@ -133,7 +133,12 @@ impl OssaApp {
                 panels.animation.ui(ui, &view, out);
                 // Keep the panel's size while its content is short (no clip yet): a panel
                 // shrinks to its content, and the first key then found the plot ~80 px high.
-                ui.allocate_space(ui.available_size());
+                // Not when the curve plot already fills it: an empty allocation still adds the
+                // item spacing, which grew the panel 3 px a frame, so keys moved under the
+                // pointer between press and release and a click near the plot's top missed.
+                if ui.available_height() > 0.0 {
+                    ui.allocate_space(ui.available_size());
+                }
             });
         panels.timeline_drawn = drawn.is_some();
         egui::Panel::left("ossa.bone_tree")
