@@ -585,21 +585,16 @@ fn check_cleanup(name: &str, doc: &Document) -> (usize, f64, f64) {
     )
 }
 
+/// Also the budget "no per-frame jump larger than in the input": the walk's right knee used to
+/// flip through a straight-leg stance (frames 552–558, 0.078 H against 0.058 H) when the knee's
+/// plane was taken from the captured knee against the hip-to-goal line; it is now the knee's own
+/// bend axis.
 #[test]
 fn cleanup_removes_added_skate_on_every_variant() {
     for v in variants() {
         let doc = load_text(&v.text, None);
-        let (plants, _, _) = check_cleanup(v.name, &doc);
+        let (plants, before, after) = check_cleanup(v.name, &doc);
         assert!(plants >= 8, "{}: {plants} plants", v.name);
-    }
-}
-
-#[test]
-#[ignore = "known failure: one frame of the walk (552) pops the right knee by 0.078 H against 0.058 H in the input"]
-fn cleanup_adds_no_per_frame_jump() {
-    for v in variants() {
-        let doc = load_text(&v.text, None);
-        let (_, before, after) = check_cleanup(v.name, &doc);
         assert!(
             after <= before,
             "{}: largest jump {before} → {after}",
@@ -608,8 +603,10 @@ fn cleanup_adds_no_per_frame_jump() {
     }
 }
 
+/// The hop's toe plant 748..797 used to drift 0.002 H at its end: with the heel lifting, the
+/// ankle's goal turned the foot towards the fading heel's goal, which followed the root's shift,
+/// so the shift made to reach the ankle moved the ankle out of reach again.
 #[test]
-#[ignore = "known failure: one toe plant of the hop (748..797) drifts 0.002 H at its end, over the 0.001 H budget"]
 fn cleanup_removes_added_skate_on_the_hop() {
     let doc = ossa::io::load_document(&shared("cmu_131_03.bvh")).unwrap();
     let (plants, before, after) = check_cleanup("hop", &doc);

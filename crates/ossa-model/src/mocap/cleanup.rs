@@ -17,7 +17,7 @@ use serde::{Deserialize, Serialize};
 
 use super::feet::Foot;
 use super::leg::{Leg, LegGoal, LegState, legs_of, origin, rotation_of, solve_leg};
-use super::motion::{MotionFrames, WorldPositions, travel_joint};
+use super::motion::{MotionFrames, WorldPositions, skeleton_height, travel_joint};
 use super::plants::Plant;
 use super::{MocapError, check_setting, smoothstep};
 use crate::fk;
@@ -67,6 +67,9 @@ const SOFT_REACH: f64 = 0.985;
 /// The share after smoothing (the IK reaches it exactly).
 const HARD_REACH: f64 = 0.9995;
 
+/// The most rounds of projecting the root's shift again with the goals it makes.
+const REPROJECTIONS: usize = 4;
+
 /// Removes footskate: validate, then run. Inputs are named fields; the output is a
 /// [`CleanupOutput`].
 #[derive(Clone, Debug)]
@@ -110,9 +113,11 @@ struct Pull {
 }
 
 impl Pull {
-    /// Where the joint at `current` should go at frame `f`.
-    fn desired(&self, f: usize, current: DVec3) -> DVec3 {
-        self.planted[f].map_or(current + self.offset[f], |(t, _)| t)
+    /// Where the joint at `current` should go at frame `f`, the travel joint moved by `root`:
+    /// as far as it is pulled, it does not follow the root's shift (so that the goal of a
+    /// fading contact does not chase the shift made to reach it).
+    fn desired(&self, f: usize, current: DVec3, root: DVec3) -> DVec3 {
+        self.planted[f].map_or(current + self.offset[f] - root * self.weight[f], |(t, _)| t)
     }
 }
 
@@ -161,14 +166,12 @@ impl CleanupJob<'_> {
         self.validate()?;
         let legs = legs_of(self.skeleton, self.feet)?;
         let targets = self.targets(&legs);
-        let pulls_of = |root: &[DVec3]| -> Vec<Pull> {
-            self.feet
-                .iter()
-                .map(|foot| self.pull(foot.bone, &targets, root))
-                .collect()
-        };
-        let root_correction = self.root_correction(&legs, &pulls_of(&[]));
-        let pulls = pulls_of(&root_correction);
+        let pulls: Vec<Pull> = self
+            .feet
+            .iter()
+            .map(|foot| self.pull(foot.bone, &targets))
+            .collect();
+        let root_correction = self.root_correction(&legs, &pulls);
         let mut motion = self.motion.clone();
         let stretch_max = self.solve_frames(&legs, &pulls, &root_correction, &mut motion);
         Ok(CleanupOutput {
@@ -220,10 +223,10 @@ impl CleanupJob<'_> {
     }
 
     /// The pull on joint `bone`: its plants' targets inside them; outside, the correction at the
-    /// nearest plant end (target − captured position there, the capture moved by `root`, the
-    /// root correction, where it is known) fading over `blend` seconds by a smoothstep, or,
-    /// between two plants less than two windows apart, going from one's to the other's.
-    fn pull(&self, bone: usize, targets: &[DVec3], root: &[DVec3]) -> Pull {
+    /// nearest plant end (target − captured position there) fading over `blend` seconds by a
+    /// smoothstep, or, between two plants less than two windows apart, going from one's to the
+    /// other's.
+    fn pull(&self, bone: usize, targets: &[DVec3]) -> Pull {
         let frames = self.motion.frames();
         let blend = (self.settings.blend / self.motion.frame_time).max(1e-9);
         let mut pull = Pull {
@@ -231,9 +234,7 @@ impl CleanupJob<'_> {
             planted: vec![None; frames],
             offset: vec![DVec3::ZERO; frames],
         };
-        let captured = |f: usize| {
-            self.positions.at(f, bone).as_dvec3() + root.get(f).copied().unwrap_or_default()
-        };
+        let captured = |f: usize| self.positions.at(f, bone).as_dvec3();
         let mut mine: Vec<(&Plant, DVec3)> = self
             .plants
             .iter()
@@ -275,9 +276,16 @@ impl CleanupJob<'_> {
         pull
     }
 
-    /// Where leg `leg`'s ankle should be at frame `f` (from the foot as captured, or as placed
-    /// in `world`), how the foot should turn, and whether any of its contacts is pulled.
-    fn leg_goal(&self, leg: &Leg, pulls: &[Pull], f: usize, world: &[Affine3A]) -> Option<LegGoal> {
+    /// Where leg `leg`'s ankle should be at frame `f` (from the foot as placed in `world`, the
+    /// travel joint moved by `root`), how the foot should turn; `None` when none of its contacts
+    /// is pulled.
+    fn leg_goal(
+        &self,
+        leg: &Leg,
+        pulls: &[Pull],
+        (f, root): (usize, DVec3),
+        world: &[Affine3A],
+    ) -> Option<LegGoal> {
         let weight = |c: Option<usize>| c.map_or(0.0, |c| pulls[c].weight[f].min(1.0));
         let (wh, wt) = (weight(leg.heel), weight(leg.toe));
         if wh <= 0.0 && wt <= 0.0 {
@@ -286,7 +294,7 @@ impl CleanupJob<'_> {
         let ankle = origin(world, leg.end);
         let point = |c: Option<usize>| c.map_or(ankle, |c| origin(world, self.feet[c].bone));
         let (heel, toe) = (point(leg.heel), point(leg.toe));
-        let desired = |c: Option<usize>, p: DVec3| c.map_or(p, |c| pulls[c].desired(f, p));
+        let desired = |c: Option<usize>, p: DVec3| c.map_or(p, |c| pulls[c].desired(f, p, root));
         let (heel_to, toe_to) = (desired(leg.heel, heel), desired(leg.toe, toe));
         let both = wh.min(wt);
         let turn = match (
@@ -328,13 +336,54 @@ impl CleanupJob<'_> {
     }
 
     /// Per frame, the world shift of the travel joint that keeps every pulled ankle within its
-    /// leg's reach: projected with a margin, smoothed, projected again without it.
+    /// leg's reach: projected with a margin, smoothed, projected again without it (until it
+    /// settles: a fading contact's goal, and with it the ankle's, depends a little on the shift).
     fn root_correction(&self, legs: &[Leg], pulls: &[Pull]) -> Vec<DVec3> {
         let frames = self.motion.frames();
         let mut correction = vec![DVec3::ZERO; frames];
         if self.travel(legs).is_none() || legs.is_empty() {
             return correction;
         }
+        let n = legs.len();
+        let spheres = self.reach_spheres(legs, pulls, &correction);
+        for (f, shift) in correction.iter_mut().enumerate() {
+            *shift = project(DVec3::ZERO, &spheres[f * n..(f + 1) * n], SOFT_REACH);
+        }
+        let smoothed = gaussian(
+            &correction,
+            self.settings.root_smoothing / self.motion.frame_time,
+        );
+        // The goals depend on the shift at the plant ends: project again with the goals of the
+        // last round until the shift settles.
+        correction.clone_from(&smoothed);
+        let settled = 1e-7 * skeleton_height(self.skeleton);
+        for _ in 0..REPROJECTIONS {
+            let spheres = self.reach_spheres(legs, pulls, &correction);
+            let mut change: f64 = 0.0;
+            for (f, (shift, smooth)) in correction.iter_mut().zip(&smoothed).enumerate() {
+                let next = project(*smooth, &spheres[f * n..(f + 1) * n], HARD_REACH);
+                change = change.max((next - *shift).length());
+                *shift = next;
+            }
+            if change <= settled {
+                break;
+            }
+        }
+        correction
+    }
+
+    /// Per frame and leg (frame-major), the reach sphere `(hip, ankle goal, leg length × slack)`
+    /// of every pulled leg, the tightest of a frame last (so that alternating projections end on
+    /// it). The goals are those of the motion with the travel joint moved by `shift` (a fading
+    /// contact's goal turns the foot towards a point that moves with it), the hips those of the
+    /// motion as captured.
+    fn reach_spheres(
+        &self,
+        legs: &[Leg],
+        pulls: &[Pull],
+        shift: &[DVec3],
+    ) -> Vec<Option<(DVec3, DVec3, f64)>> {
+        let frames = self.motion.frames();
         let p = self.positions;
         let lengths: Vec<f64> = legs
             .iter()
@@ -345,14 +394,19 @@ impl CleanupJob<'_> {
             .collect();
         let mut world = vec![Affine3A::IDENTITY; self.skeleton.len()];
         let mut spheres: Vec<Option<(DVec3, DVec3, f64)>> = vec![None; frames * legs.len()];
-        for (f, shift) in correction.iter_mut().enumerate() {
+        for (f, frame) in spheres.chunks_mut(legs.len()).enumerate() {
             fk::forward(
                 self.skeleton,
                 self.motion.pose(f),
                 Affine3A::IDENTITY,
                 &mut world,
             );
-            for (i, leg) in legs.iter().enumerate() {
+            // The legs hang below the travel joint: moving it moves them all by `shift`.
+            let by = shift[f].as_vec3();
+            for w in &mut world {
+                w.translation += glam::Vec3A::from(by);
+            }
+            for ((leg, sphere), length) in legs.iter().zip(frame.iter_mut()).zip(&lengths) {
                 // A leg fading in or out may fall a little short; a planted one may not.
                 let weight = [leg.heel, leg.toe]
                     .iter()
@@ -360,33 +414,14 @@ impl CleanupJob<'_> {
                     .map(|&c| pulls[c].weight[f].min(1.0))
                     .fold(0.0, f64::max);
                 let slack = 1.0 + 0.05 * (1.0 - weight);
-                spheres[f * legs.len() + i] = self
-                    .leg_goal(leg, pulls, f, &world)
-                    .map(|g| (origin(&world, leg.upper), g.end, lengths[i] * slack));
+                *sphere = self
+                    .leg_goal(leg, pulls, (f, shift[f]), &world)
+                    .map(|g| (origin(&world, leg.upper) - shift[f], g.end, length * slack));
             }
-            // The tightest sphere last, so that alternating projections end on it.
-            spheres[f * legs.len()..(f + 1) * legs.len()].sort_by(|a, b| {
-                let r = |s: &Option<(DVec3, DVec3, f64)>| s.map_or(f64::INFINITY, |s| s.2);
-                r(b).total_cmp(&r(a))
-            });
-            *shift = project(
-                DVec3::ZERO,
-                &spheres[f * legs.len()..(f + 1) * legs.len()],
-                SOFT_REACH,
-            );
+            let r = |s: &Option<(DVec3, DVec3, f64)>| s.map_or(f64::INFINITY, |s| s.2);
+            frame.sort_by(|a, b| r(b).total_cmp(&r(a)));
         }
-        let smoothed = gaussian(
-            &correction,
-            self.settings.root_smoothing / self.motion.frame_time,
-        );
-        for (f, (shift, smooth)) in correction.iter_mut().zip(smoothed).enumerate() {
-            *shift = project(
-                smooth,
-                &spheres[f * legs.len()..(f + 1) * legs.len()],
-                HARD_REACH,
-            );
-        }
-        correction
+        spheres
     }
 
     /// Applies the root correction and the leg IK to every frame of `motion`; returns the largest
@@ -418,7 +453,7 @@ impl CleanupJob<'_> {
                 fk::forward(skeleton, q, Affine3A::IDENTITY, &mut world);
             }
             for (leg, state) in legs.iter().zip(&mut states) {
-                if let Some(goal) = self.leg_goal(leg, pulls, f, &world) {
+                if let Some(goal) = self.leg_goal(leg, pulls, (f, *shift), &world) {
                     let s = solve_leg(
                         skeleton,
                         leg,

@@ -1,7 +1,8 @@
 //! Legs and analytic two-bone leg IK for cleanup: per frame, the knee bends (about its own axis,
 //! so it stays in the motion's plane) until hip and ankle are as far apart as the goal, the hip
-//! aims the ankle at the goal and twists so that the knee faces the captured knee (the pole), and
-//! the ankle turns to the wanted orientation. Bones stretch only when the goal is out of reach and
+//! aims the ankle at the goal and twists so that the knee's bend axis lies as captured (the
+//! captured knee, the pole, only until a bent knee was seen: through a straight leg the knee's
+//! offset from the hip-to-goal line flips side, the bend axis does not), and the ankle turns to the wanted orientation. Bones stretch only when the goal is out of reach and
 //! their joints translate (position channels), by at most `max_stretch`.
 
 use glam::{Affine3A, DQuat, DVec3};
@@ -177,6 +178,39 @@ fn stretch_to_reach(
     stretch
 }
 
+/// The twist about the hip-to-goal line `to_goal` (from `hip`) that puts the knee back in the
+/// motion's own plane, and how well that plane is defined (0 to 1). The plane is given by the
+/// knee's bend axis `bend_axis` (in the shin's frame, carried through straight-knee frames so it
+/// never flips) as captured (`captured_shin`, the shin's captured world rotation) against as now;
+/// before any bent knee was seen, by the captured knee `pole`. `None` when neither gives a plane.
+fn plane_twist(
+    to_goal: DVec3,
+    bend_axis: DVec3,
+    captured_shin: DQuat,
+    world: &[Affine3A],
+    leg: &Leg,
+    hip: DVec3,
+    pole: DVec3,
+) -> Option<(f64, f64)> {
+    let across = |v: DVec3| v - to_goal * to_goal.dot(v);
+    let (now, wanted, scale) = if bend_axis.length_squared() > 0.5 {
+        let shin = rotation_of(&world[leg.middle]);
+        (
+            across(shin * bend_axis),
+            across(captured_shin * bend_axis),
+            0.2,
+        )
+    } else {
+        let knee = origin(world, leg.middle) - hip;
+        (across(knee), across(pole - hip), 0.05 * knee.length())
+    };
+    if now.length() <= 1e-9 {
+        return None;
+    }
+    let angle = to_goal.dot(now.cross(wanted)).atan2(now.dot(wanted));
+    Some((angle, smoothstep(wanted.length() / scale.max(1e-12))))
+}
+
 /// Solves one leg for `goal` (`world` current for `q` on entry and exit); `state` carries what
 /// the next frame needs. Returns the stretch applied (1: none).
 pub(crate) fn solve_leg(
@@ -218,30 +252,18 @@ pub(crate) fn solve_leg(
     if to_end != DVec3::ZERO && to_goal != DVec3::ZERO {
         let aim = DQuat::from_rotation_arc(to_end, to_goal);
         turn_bone(skeleton, leg.upper, aim, q, world);
-        let knee = origin(world, leg.middle) - p;
-        let toward = goal.pole - p;
-        let (knee, toward) = (
-            knee - to_goal * to_goal.dot(knee),
-            toward - to_goal * to_goal.dot(toward),
+        let own = plane_twist(to_goal, *bend_axis, shin, world, leg, p, goal.pole);
+        let twist = own.map_or(state.twist, |(angle, defined)| {
+            defined * angle + (1.0 - defined) * state.twist
+        });
+        state.twist = twist;
+        turn_bone(
+            skeleton,
+            leg.upper,
+            DQuat::from_axis_angle(to_goal, twist),
+            q,
+            world,
         );
-        // Near a straight captured knee the plane is ill-defined: keep the last frame's twist.
-        let defined = smoothstep(toward.length() / (0.05 * l1).max(1e-12));
-        if knee.length() > 1e-9 {
-            let own = if defined > 0.0 {
-                to_goal.dot(knee.cross(toward)).atan2(knee.dot(toward))
-            } else {
-                0.0
-            };
-            let twist = defined * own + (1.0 - defined) * state.twist;
-            state.twist = twist;
-            turn_bone(
-                skeleton,
-                leg.upper,
-                DQuat::from_axis_angle(to_goal, twist),
-                q,
-                world,
-            );
-        }
     }
     let now = rotation_of(&world[leg.end]);
     turn_bone(
