@@ -208,6 +208,8 @@ pub enum Command {
     CopyKeys,
     /// Ctrl+V: paste the copied keys at the current frame, keeping their relative timing.
     PasteKeys,
+    /// Delete: delete the foot plant selected on the timeline, dope sheet or Mocap tab.
+    DeleteSelectedPlant,
 
     // ---- Rotation lab ------------------------------------------------------------------------
     /// View → Rotation lab: show or hide the lab workspace.
@@ -337,6 +339,7 @@ impl Command {
             Command::SetTime(_) => "Set time",
             Command::InsertKey => "Key",
             Command::DeleteKey => "Unkey",
+            Command::DeleteSelectedPlant => "Delete plant",
 
             Command::CopyKeys => "Copy keys",
             Command::PasteKeys => "Paste keys",
@@ -420,6 +423,9 @@ impl Command {
             }
             Command::PasteKeys => {
                 "Paste the copied keys at the current frame (relative timing kept)"
+            }
+            Command::DeleteSelectedPlant => {
+                "Delete the selected foot plant (timeline, dope sheet or Mocap tab)"
             }
             other => other.label(),
         }

@@ -24,6 +24,13 @@ impl OssaApp {
         }
         match command {
             Command::Edit(edit) => self.apply(edit),
+            Command::DeleteSelectedPlant => {
+                if let Some(i) = self.panels.animation.mocap.bars.selected.take() {
+                    self.apply(crate::model::edit::EditCommand::Plants(
+                        crate::model::plant_track::PlantEdit::Delete(i),
+                    ));
+                }
+            }
             Command::BeginGesture(label) => self.workspace.begin_gesture(&label),
             Command::EndGesture => {
                 let drag = self.workspace.editor().in_gesture();

@@ -164,6 +164,7 @@ pub static SHORTCUTS: &[Shortcut] = &[
     timeline(Command::DeleteKey, ALT, Key::I),
     timeline(Command::CopyKeys, CMD, Key::C),
     timeline(Command::PasteKeys, CMD, Key::V),
+    timeline(Command::DeleteSelectedPlant, NONE, Key::Delete),
     timeline(Command::PlayPause, NONE, Key::Space),
     timeline(Command::NextFrame, NONE, Key::ArrowRight),
     timeline(Command::PreviousFrame, NONE, Key::ArrowLeft),

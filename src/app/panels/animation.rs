@@ -5,13 +5,16 @@
 
 use eframe::egui::Ui;
 
-use super::dope_sheet::DopeSheetState;
+use super::dope_sheet::{DopeSheetState, TrackScale};
+use super::plant_bars::{FrameScale, RowsAt, last_frame};
 use super::timeline::TimelineState;
 use super::{Panel, ViewContext};
 use crate::app::command::Command;
 use crate::app::panels::curve_editor::CurveEditorState;
+use crate::model::animation::time_span;
 use crate::model::animation::{Clip, KeyClipboard, KeyRef};
 use crate::model::document::Document;
+use crate::model::plant_track::source_clip;
 
 /// The animation editors' states: timeline, curve editor, dope sheet (owned by the app).
 #[derive(Clone, Debug, Default)]
@@ -43,9 +46,58 @@ impl AnimationPanels {
     }
 }
 
+impl AnimationPanels {
+    /// The foot plants under the timeline's scrubber, on its time scale.
+    fn timeline_plants(&mut self, ui: &mut Ui, doc: &Document, out: &mut Vec<Command>) {
+        let Some(span) = time_span(doc) else {
+            return;
+        };
+        let length = span.duration.max(1.0 / span.frame_rate);
+        let at = RowsAt {
+            prefix: "timeline ",
+            name_width: 0.0,
+        };
+        self.plants_on(ui, doc, at, length, out);
+    }
+
+    /// The foot plants at the top of the dope sheet, on its time scale.
+    fn dope_sheet_plants(&mut self, ui: &mut Ui, doc: &Document, out: &mut Vec<Command>) {
+        let Some(clip) = doc.clip.as_ref() else {
+            return;
+        };
+        let length = clip.duration.max(1.0 / clip.frame_rate);
+        let at = RowsAt {
+            prefix: "dope sheet ",
+            name_width: super::dope_sheet::NAME_WIDTH,
+        };
+        self.plants_on(ui, doc, at, length, out);
+    }
+
+    /// The plant rows on a key track showing times 0 to `length` ([`TrackScale::within`]).
+    fn plants_on(
+        &mut self,
+        ui: &mut Ui,
+        doc: &Document,
+        at: RowsAt<'_>,
+        length: f64,
+        out: &mut Vec<Command>,
+    ) {
+        let Some(rate) = source_clip(doc).map(|c| c.frame_rate) else {
+            return;
+        };
+        let last = last_frame(doc);
+        let scale = |l: f32, r: f32| {
+            let track = TrackScale::within(l, r, length);
+            FrameScale::of_times(|t| track.x_of(t), rate, last)
+        };
+        self.mocap.bars.rows(ui, doc, at, scale, out);
+    }
+}
+
 impl Panel for AnimationPanels {
     fn ui(&mut self, ui: &mut Ui, view: &ViewContext, out: &mut Vec<Command>) {
         self.timeline.ui(ui, view, out);
+        self.timeline_plants(ui, view.document, out);
         let mocap = view.document.clip.is_some();
         self.show_mocap &= mocap;
         ui.horizontal(|ui| {
@@ -64,6 +116,7 @@ impl Panel for AnimationPanels {
         if self.show_mocap {
             self.mocap.ui(ui, view, out);
         } else if self.show_dope_sheet {
+            self.dope_sheet_plants(ui, view.document, out);
             self.dope_sheet.ui(ui, view, out);
         } else {
             self.curves.ui(ui, view, out);

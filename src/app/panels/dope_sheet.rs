@@ -19,7 +19,7 @@ use crate::model::document::Document;
 use crate::model::edit::EditCommand;
 
 /// Width of the bone names left of the key tracks, pixels.
-const NAME_WIDTH: f32 = 120.0;
+pub(crate) const NAME_WIDTH: f32 = 120.0;
 /// Height of a row, pixels.
 const ROW_HEIGHT: f32 = 18.0;
 /// How near (pixels) a press must be to a diamond to grab it.

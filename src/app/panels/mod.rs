@@ -24,6 +24,8 @@ pub mod mocap_plots;
 pub mod notifications;
 pub mod paste_pose;
 pub mod path_prompt;
+pub mod plant_bars;
+pub mod plant_settings;
 pub mod pose_library;
 pub mod shortcuts_help;
 pub mod status_bar;
