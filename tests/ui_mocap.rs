@@ -4,6 +4,7 @@
 
 mod ui_support;
 
+use eframe::egui;
 use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable;
 use ossa::app::{AppConfig, Command, OssaApp};
@@ -45,7 +46,7 @@ fn detect_drag_an_end_undo_and_clean_up() {
     let (index, before) = t.plants_of(foot.bone).nth(1).map(|(i, p)| (i, *p)).unwrap();
     let label = format!("{} plant 2 end", foot.name);
     let at = h.get_by_label(&label).rect().center();
-    let to = at + eframe::egui::vec2(30.0, 0.0);
+    let to = at + egui::vec2(30.0, 0.0);
     h.hover_at(at);
     h.drag_at(at);
     for i in 1..=6 {
@@ -116,5 +117,128 @@ fn a_capture_opens_showing_its_first_frame_not_its_rest_pose() {
         (doc.pose[tx] - 5.23).abs() < 1e-3,
         "Hips.tx = {}",
         doc.pose[tx]
+    );
+}
+
+/// The plants show on the timeline (and in the dope sheet) as bars that are edited there: a
+/// click selects one, Delete deletes it (not while a text field has the focus), undo brings it
+/// back, a dragged end moves it.
+#[test]
+fn plants_on_the_timeline_and_dope_sheet_delete_and_drag() {
+    let mut h = walk();
+    h.get_by_label("Detect plants").click();
+    h.run_steps(4);
+    let t = track(&h);
+    let count = t.plants.len();
+    let foot = t.feet[0].clone();
+    let (first, plant) = t.plants_of(foot.bone).next().map(|(i, p)| (i, *p)).unwrap();
+    h.get_by_label(&format!("timeline {} plant 1", foot.name))
+        .click();
+    h.run_steps(2);
+    assert_eq!(
+        h.state().animation_panels().mocap.bars.selected,
+        Some(first)
+    );
+    // Typing in a field: Delete edits the text, the plant stays.
+    h.get_by_label("Detection settings").click();
+    h.run_steps(2);
+    h.get_by_label("detection: shortest plant (s)").click();
+    h.run();
+    h.key_press(egui::Key::Delete);
+    h.run_steps(2);
+    assert_eq!(track(&h).plants.len(), count, "Delete while typing");
+    h.key_press(egui::Key::Escape);
+    h.run_steps(2);
+    h.get_by_label(&format!("timeline {} plant 1", foot.name))
+        .click();
+    h.run_steps(2);
+    h.key_press(egui::Key::Delete);
+    h.run_steps(3);
+    assert_eq!(track(&h).plants.len(), count - 1);
+    assert!(!track(&h).plants.contains(&plant));
+    h.state_mut().queue(Command::Undo);
+    h.run_steps(3);
+    assert_eq!(track(&h).plants.len(), count);
+    assert_eq!(track(&h).plants[first], plant);
+
+    // The timeline's bars sit on the scrubber's time scale: a plant's start is at its frame.
+    let bar = h
+        .get_by_label(&format!("timeline {} plant 1", foot.name))
+        .rect();
+    let scrub = h.get_by_label("scrubber").rect();
+    let last = 993.0;
+    let expected = scrub.left() + (scrub.width() - 8.0) * plant.start as f32 / last + 4.0;
+    assert!(
+        (bar.left() - expected).abs() < 3.0,
+        "bar at {} for frame {} (expected {expected})",
+        bar.left(),
+        plant.start
+    );
+    // Drag its end on the timeline: one undoable change.
+    let label = format!("timeline {} plant 1 end", foot.name);
+    let at = h.get_by_label(&label).rect().center();
+    let to = at + egui::vec2(20.0, 0.0);
+    h.hover_at(at);
+    h.drag_at(at);
+    for i in 1..=6 {
+        h.hover_at(at + (to - at) * (i as f32 / 6.0));
+    }
+    h.drop_at(to);
+    h.run_steps(4);
+    let moved = track(&h).plants[first];
+    assert_eq!(moved.start, plant.start);
+    assert!(moved.end > plant.end, "{plant:?} → {moved:?}");
+    h.state_mut().queue(Command::Undo);
+    h.run_steps(3);
+    assert_eq!(track(&h).plants[first], plant);
+
+    // The dope sheet shows the same bars.
+    h.get_by_label("Dope sheet").click();
+    h.run_steps(3);
+    h.get_by_label(&format!("dope sheet {} plant 1", foot.name));
+}
+
+/// Re-detect with typed settings: NaN is refused with a message and nothing changes; a longer
+/// shortest plant gives fewer plants.
+#[test]
+fn detection_settings_re_detect() {
+    let mut h = walk();
+    h.get_by_label("Detect plants").click();
+    h.run_steps(4);
+    let before = track(&h).plants.clone();
+    h.get_by_label("Detection settings").click();
+    h.run_steps(2);
+    let set = |h: &mut Harness<'static, OssaApp>, text: &str| {
+        h.get_by_label("detection: shortest plant (s)").click();
+        h.run();
+        h.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::A);
+        h.run();
+        h.get_by_label("detection: shortest plant (s)")
+            .type_text(text);
+        h.run();
+        h.get_by_label("Re-detect").click();
+        h.run_steps(3);
+    };
+    set(&mut h, "NaN");
+    assert_eq!(track(&h).plants, before);
+    assert!(
+        h.query_all_by_label_contains("not a finite number")
+            .next()
+            .is_some(),
+        "the refusal is shown"
+    );
+    set(&mut h, "0.5");
+    let after = &track(&h).plants;
+    assert!(
+        !after.is_empty() && after.len() < before.len(),
+        "{} → {}",
+        before.len(),
+        after.len()
+    );
+    let rate = 120.0;
+    assert!(
+        after
+            .iter()
+            .all(|p| (p.end - p.start + 1) as f64 >= 0.5 * rate - 1.0)
     );
 }

@@ -2,7 +2,7 @@
 //! fractions of the skeleton's height H, per second and per second²) and the shortest plant in
 //! seconds, typed as text; Re-detect parses and checks them ([`DetectionForm::settings`], pure)
 //! and detects with them, or says which value is refused and why (NaN, out of range, not a
-//! number).
+//! number). Each field's accessible label is `"detection: <name>"`.
 
 use eframe::egui::{self, Ui};
 
@@ -68,9 +68,9 @@ impl DetectionForm {
                 egui::Grid::new("ossa.mocap.detection.grid").show(ui, |ui| {
                     for ((name, _), text) in FIELDS.iter().zip(&mut self.texts) {
                         ui.label(*name);
-                        let field = egui::TextEdit::singleline(text).desired_width(70.0);
-                        ui.add(field).widget_info(|| {
-                            egui::WidgetInfo::text_edit(true, "", text.as_str(), *name)
+                        let field = ui.add(egui::TextEdit::singleline(text).desired_width(70.0));
+                        ui.ctx().accesskit_node_builder(field.id, |node| {
+                            node.set_label(format!("detection: {name}"));
                         });
                         ui.end_row();
                     }
