@@ -751,6 +751,56 @@ fn the_cli_finds_plants_and_cleans_files_and_folders() {
     let _ = std::fs::remove_dir_all(&dir);
 }
 
+/// `ossa cleanup` into a glTF and into a project file: read back, the file holds the cleaned
+/// clip (all 994 frames) and every plant of the report stands still within the budget.
+#[test]
+fn cleanup_writes_gltf_and_project_files_that_read_back_clean() {
+    let walk = shared("cmu_131_01.bvh");
+    let original = ossa::io::load_document(&walk).unwrap();
+    let (_, before) = positions_of(&original);
+    let dir = std::env::temp_dir().join(format!("ossa-mocap-out-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    for ext in ["glb", "gltf", "ossa"] {
+        let path = dir.join(format!("walk.{ext}"));
+        let run = ossa(&["cleanup", &walk, path.to_str().unwrap(), "--json"]);
+        assert!(run.status.success(), "{ext}: {run:?}");
+        let report: serde_json::Value = serde_json::from_slice(&run.stdout).unwrap();
+        let doc = ossa::io::load_document(path.to_str().unwrap())
+            .unwrap_or_else(|e| panic!("{ext}: {e}"));
+        let clip = doc.clip.as_ref().unwrap();
+        assert_eq!(
+            (clip.duration * clip.frame_rate).round() as usize + 1,
+            994,
+            "{ext}: frames"
+        );
+        let (_, after) = positions_of(&doc);
+        let height = skeleton_height(&doc.skeleton);
+        let plants = report["plants"].as_array().unwrap();
+        assert!(plants.len() >= 16, "{ext}: {} plants", plants.len());
+        let (mut worst_before, mut worst_after) = (0.0f64, 0.0f64);
+        for p in plants {
+            let name = p["foot"].as_str().unwrap();
+            let plant = |doc: &Document| mocap::Plant {
+                foot: doc.skeleton.bone_index(name).unwrap(),
+                start: p["start"].as_u64().unwrap() as usize,
+                end: p["end"].as_u64().unwrap() as usize,
+                position: Vec3::ZERO,
+                confidence: 1.0,
+            };
+            worst_before = worst_before.max(mocap::metrics::drift(&before, &plant(&original)));
+            worst_after = worst_after.max(mocap::metrics::drift(&after, &plant(&doc)));
+        }
+        eprintln!(
+            "{ext}: drift {:.5} H → {:.6} H read back",
+            worst_before / height,
+            worst_after / height
+        );
+        assert!(worst_before > 0.005 * height, "{ext}: the walk skates");
+        assert!(worst_after <= 0.001 * height, "{ext}: drift {worst_after}");
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
 /// CPU time of this thread (seconds): the machine is shared, so wall time says little.
 fn thread_cpu_time() -> f64 {
     let mut t = libc::timespec {
