@@ -184,14 +184,19 @@ impl PlantBars {
                 self.handle(ui, &scale, (i, is_end, range), grab, &label, out);
             }
         }
-        let name_at = rect.left_center() + egui::vec2(4.0, 0.0);
-        painter.text(
-            name_at,
-            egui::Align2::LEFT_CENTER,
-            &foot.name,
-            egui::FontId::proportional(12.0),
-            ui.visuals().text_color(),
+        // The name last, on its own backing: over the bars where there is no name column.
+        let color = ui.visuals().text_color();
+        let galley =
+            painter.layout_no_wrap(foot.name.clone(), egui::FontId::proportional(12.0), color);
+        let name = Rect::from_min_size(
+            rect.left_center() + egui::vec2(4.0, -0.5 * galley.size().y),
+            galley.size(),
         );
+        if at.name_width < name.width() + 4.0 {
+            let backing = ui.visuals().extreme_bg_color.gamma_multiply(0.85);
+            painter.rect_filled(name.expand(1.0), 2.0, backing);
+        }
+        painter.galley(name.min, galley, color);
     }
 
     /// One bar end: its grab handle, its drag, and the move on release.
