@@ -26,6 +26,19 @@ fn track<'h>(h: &'h Harness<'static, OssaApp>) -> &'h PlantTrack {
     &h.state().editor().document().plant_track
 }
 
+/// Drags the widget labelled `label` `dx` points to the right, in small steps, and lets go.
+fn drag_right(h: &mut Harness<'static, OssaApp>, label: &str, dx: f32) {
+    let at = h.get_by_label(label).rect().center();
+    let to = at + egui::vec2(dx, 0.0);
+    h.hover_at(at);
+    h.drag_at(at);
+    for i in 1..=6 {
+        h.hover_at(at + (to - at) * (i as f32 / 6.0));
+    }
+    h.drop_at(to);
+    h.run_steps(4);
+}
+
 #[test]
 fn detect_drag_an_end_undo_and_clean_up() {
     let mut h = walk();
@@ -44,16 +57,7 @@ fn detect_drag_an_end_undo_and_clean_up() {
     // Drag the end of the second plant of the first foot to the right.
     let foot = t.feet[0].clone();
     let (index, before) = t.plants_of(foot.bone).nth(1).map(|(i, p)| (i, *p)).unwrap();
-    let label = format!("{} plant 2 end", foot.name);
-    let at = h.get_by_label(&label).rect().center();
-    let to = at + egui::vec2(30.0, 0.0);
-    h.hover_at(at);
-    h.drag_at(at);
-    for i in 1..=6 {
-        h.hover_at(at + (to - at) * (i as f32 / 6.0));
-    }
-    h.drop_at(to);
-    h.run_steps(4);
+    drag_right(&mut h, &format!("{} plant 2 end", foot.name), 30.0);
     let after = track(&h).plants[index];
     assert_eq!(after.start, before.start);
     assert!(after.end > before.end, "{before:?} → {after:?}");
@@ -175,16 +179,7 @@ fn plants_on_the_timeline_and_dope_sheet_delete_and_drag() {
         plant.start
     );
     // Drag its end on the timeline: one undoable change.
-    let label = format!("timeline {} plant 1 end", foot.name);
-    let at = h.get_by_label(&label).rect().center();
-    let to = at + egui::vec2(20.0, 0.0);
-    h.hover_at(at);
-    h.drag_at(at);
-    for i in 1..=6 {
-        h.hover_at(at + (to - at) * (i as f32 / 6.0));
-    }
-    h.drop_at(to);
-    h.run_steps(4);
+    drag_right(&mut h, &format!("timeline {} plant 1 end", foot.name), 20.0);
     let moved = track(&h).plants[first];
     assert_eq!(moved.start, plant.start);
     assert!(moved.end > plant.end, "{plant:?} → {moved:?}");
