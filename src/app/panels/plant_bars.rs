@@ -256,7 +256,8 @@ mod tests {
         let s = FrameScale::across(100.0, 300.0, 100);
         assert_eq!(s.x_of(0), 100.0);
         assert_eq!(s.x_of(100), 300.0);
-        assert_eq!(s.frame_of(201.0), 50);
+        assert_eq!(s.frame_of(200.8), 50);
+        assert_eq!(s.frame_of(201.2), 51);
         assert_eq!(s.frame_of(-5.0), 0);
         assert_eq!(s.frame_of(900.0), 100);
         // A track in seconds: frame 30 of a 30 fps clip sits at t = 1.
