@@ -11,8 +11,11 @@ use crate::model::edit::EditCommand;
 use crate::model::mocap::PlantSettings;
 use crate::model::plant_track::PlantEdit;
 
+/// How one setting is reached in the settings.
+type Field = fn(&mut PlantSettings) -> &mut f64;
+
 /// The settings' names as shown, and how each one is read from and written to the settings.
-const FIELDS: [(&str, fn(&mut PlantSettings) -> &mut f64); 6] = [
+const FIELDS: [(&str, Field); 6] = [
     ("start below height (H)", |s| &mut s.height_on),
     ("hold below height (H)", |s| &mut s.height_off),
     ("start below speed (H/s)", |s| &mut s.speed_on),
