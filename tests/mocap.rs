@@ -585,21 +585,16 @@ fn check_cleanup(name: &str, doc: &Document) -> (usize, f64, f64) {
     )
 }
 
+/// Also the budget "no per-frame jump larger than in the input": the walk's right knee used to
+/// flip through a straight-leg stance (frames 552–558, 0.078 H against 0.058 H) when the knee's
+/// plane was taken from the captured knee against the hip-to-goal line; it is now the knee's own
+/// bend axis.
 #[test]
 fn cleanup_removes_added_skate_on_every_variant() {
     for v in variants() {
         let doc = load_text(&v.text, None);
-        let (plants, _, _) = check_cleanup(v.name, &doc);
+        let (plants, before, after) = check_cleanup(v.name, &doc);
         assert!(plants >= 8, "{}: {plants} plants", v.name);
-    }
-}
-
-#[test]
-#[ignore = "known failure: one frame of the walk (552) pops the right knee by 0.078 H against 0.058 H in the input"]
-fn cleanup_adds_no_per_frame_jump() {
-    for v in variants() {
-        let doc = load_text(&v.text, None);
-        let (_, before, after) = check_cleanup(v.name, &doc);
         assert!(
             after <= before,
             "{}: largest jump {before} → {after}",
@@ -608,8 +603,10 @@ fn cleanup_adds_no_per_frame_jump() {
     }
 }
 
+/// The hop's toe plant 748..797 used to drift 0.002 H at its end: with the heel lifting, the
+/// ankle's goal turned the foot towards the fading heel's goal, which followed the root's shift,
+/// so the shift made to reach the ankle moved the ankle out of reach again.
 #[test]
-#[ignore = "known failure: one toe plant of the hop (748..797) drifts 0.002 H at its end, over the 0.001 H budget"]
 fn cleanup_removes_added_skate_on_the_hop() {
     let doc = ossa::io::load_document(&shared("cmu_131_03.bvh")).unwrap();
     let (plants, before, after) = check_cleanup("hop", &doc);
@@ -751,6 +748,56 @@ fn the_cli_finds_plants_and_cleans_files_and_folders() {
     let run = ossa(&["plants", &walk, "--feet", "Nose"]);
     assert_eq!(run.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&run.stderr).contains("Nose"));
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// `ossa cleanup` into a glTF and into a project file: read back, the file holds the cleaned
+/// clip (all 994 frames) and every plant of the report stands still within the budget.
+#[test]
+fn cleanup_writes_gltf_and_project_files_that_read_back_clean() {
+    let walk = shared("cmu_131_01.bvh");
+    let original = ossa::io::load_document(&walk).unwrap();
+    let (_, before) = positions_of(&original);
+    let dir = std::env::temp_dir().join(format!("ossa-mocap-out-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    for ext in ["glb", "gltf", "ossa"] {
+        let path = dir.join(format!("walk.{ext}"));
+        let run = ossa(&["cleanup", &walk, path.to_str().unwrap(), "--json"]);
+        assert!(run.status.success(), "{ext}: {run:?}");
+        let report: serde_json::Value = serde_json::from_slice(&run.stdout).unwrap();
+        let doc = ossa::io::load_document(path.to_str().unwrap())
+            .unwrap_or_else(|e| panic!("{ext}: {e}"));
+        let clip = doc.clip.as_ref().unwrap();
+        assert_eq!(
+            (clip.duration * clip.frame_rate).round() as usize + 1,
+            994,
+            "{ext}: frames"
+        );
+        let (_, after) = positions_of(&doc);
+        let height = skeleton_height(&doc.skeleton);
+        let plants = report["plants"].as_array().unwrap();
+        assert!(plants.len() >= 16, "{ext}: {} plants", plants.len());
+        let (mut worst_before, mut worst_after) = (0.0f64, 0.0f64);
+        for p in plants {
+            let name = p["foot"].as_str().unwrap();
+            let plant = |doc: &Document| mocap::Plant {
+                foot: doc.skeleton.bone_index(name).unwrap(),
+                start: p["start"].as_u64().unwrap() as usize,
+                end: p["end"].as_u64().unwrap() as usize,
+                position: Vec3::ZERO,
+                confidence: 1.0,
+            };
+            worst_before = worst_before.max(mocap::metrics::drift(&before, &plant(&original)));
+            worst_after = worst_after.max(mocap::metrics::drift(&after, &plant(&doc)));
+        }
+        eprintln!(
+            "{ext}: drift {:.5} H → {:.6} H read back",
+            worst_before / height,
+            worst_after / height
+        );
+        assert!(worst_before > 0.005 * height, "{ext}: the walk skates");
+        assert!(worst_after <= 0.001 * height, "{ext}: drift {worst_after}");
+    }
     let _ = std::fs::remove_dir_all(&dir);
 }
 
