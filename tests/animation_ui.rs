@@ -8,7 +8,7 @@ mod ui_support;
 
 use eframe::egui;
 use egui_kittest::Harness;
-use egui_kittest::kittest::Queryable;
+use egui_kittest::kittest::{NodeT, Queryable};
 use ossa::app::Command;
 use ossa::app::panels::curve_editor::{CurveEditorState, show as show_curves};
 use ossa::model::animation::{AnimationEdit, Channel, Clip, Curve, Key, clip_from_imported};
@@ -466,4 +466,53 @@ fn the_curve_editor_has_room_units_and_a_readable_range_after_one_key() {
     }
     // Value ticks carry the unit.
     assert!(h.query_by_label_contains("angle (°)").is_some());
+}
+
+/// One real click on `label`: the pointer moves there (one frame, as a mouse would hover),
+/// then the press and the release arrive in the same frame, as xdotool and a quick click do.
+fn click_in_one_frame(h: &mut Harness<'static, ossa::app::OssaApp>, label: &str) {
+    let pos = h.get_by_label(label).rect().center();
+    h.input_mut().events.push(egui::Event::PointerMoved(pos));
+    settle(h);
+    for pressed in [true, false] {
+        h.input_mut().events.push(egui::Event::PointerButton {
+            pos,
+            button: egui::PointerButton::Primary,
+            pressed,
+            modifiers: egui::Modifiers::NONE,
+        });
+    }
+}
+
+#[test]
+fn a_click_in_the_animation_panel_shows_its_effect_in_the_frame_it_is_painted_in() {
+    // Trap: under a slow renderer (Xvfb + lavapipe, ~0.5 s a frame) a click on the "Dope sheet"
+    // tab or the clip picker seemed to do nothing: the frame painted after the click still drew
+    // the old tab and no popup (the widgets drew before the click changed their state, and a
+    // popup's first frame is an invisible sizing pass); only the next frame showed the change.
+    let mut h = ui_support::harness(ossa::app::AppConfig {
+        open: Some(shared("gltf/Fox.glb")),
+        ..Default::default()
+    });
+    settle(&mut h);
+    click_in_one_frame(&mut h, "Dope sheet");
+    h.step();
+    assert_eq!(
+        h.get_by_label("Dope sheet").accesskit_node().toggled(),
+        Some(egui::accesskit::Toggled::True),
+        "the frame of the click shows the dope sheet tab selected"
+    );
+    click_in_one_frame(&mut h, "clip");
+    h.step();
+    assert!(
+        h.query_by_label("Walk (imported)").is_some(),
+        "the frame of the click shows the clip picker open"
+    );
+    click_in_one_frame(&mut h, "Walk (imported)");
+    h.step();
+    assert!(doc_of(&h).shown_animation.is_some(), "one click chose Walk");
+    assert!(
+        h.query_by_label("convert animation to keys").is_some(),
+        "the frame of the click shows the chosen animation's tools"
+    );
 }

@@ -41,6 +41,12 @@ impl OssaApp {
             self.update_fk();
             ctx.request_repaint();
         }
+        if ctx.input(|i| i.pointer.any_pressed() || i.pointer.any_released()) {
+            // The widgets drew before the click changed their state (a tab, a popup whose first
+            // pass is an invisible sizing pass): run the frame again before it is painted, so
+            // a slow renderer (0.5 s a frame under lavapipe) does not show the old state.
+            ctx.request_discard("a click changes what the frame shows");
+        }
         self.autosave_tick(&ctx);
         let title = window_title(self.editor());
         if title != self.session.window_title {
