@@ -29,7 +29,7 @@ impl Panel for ViewportHint {
                         ui.label(egui::RichText::new(HINT).weak());
                         let close = ui
                             .small_button("×")
-                            .on_hover_text("Hide this hint (View → Viewport hint shows it again)");
+                            .on_hover_text("Hide this hint (View, Viewport hint shows it again)");
                         ui.ctx().accesskit_node_builder(close.id, |node| {
                             node.set_label("dismiss the viewport hint")
                         });
