@@ -2,7 +2,7 @@
 
 use std::io::{BufRead, Write};
 
-use serde_json::json;
+use serde::Serialize;
 
 use super::CliError;
 use super::args::Args;
@@ -29,15 +29,15 @@ pub fn run(args: &[String], _input: &mut dyn BufRead, out: &mut dyn Write) -> Re
             .iter()
             .zip(&world_from_bone)
             .enumerate()
-            .map(|(i, (b, m))| {
-                let mut v = json!({"name": b.name, "world": glam::Mat4::from(*m).to_cols_array()});
-                if let Some(n) = nodes.map(|n| n[i]) {
-                    v["node"] = json!(n);
-                }
-                v
+            .map(|(i, (b, m))| WorldRow {
+                name: &b.name,
+                world: glam::Mat4::from(*m).to_cols_array(),
+                node: nodes.map(|n| n[i]),
             })
             .collect();
-        writeln!(out, "{}", json!({ "bones": bones }))?;
+        serde_json::to_writer(&mut *out, &World { bones })
+            .map_err(|e| CliError::Other(format!("cannot write the transforms: {e}")))?;
+        writeln!(out)?;
     } else {
         writeln!(out, "{:<24} {:>10} {:>10} {:>10}", "bone", "x", "y", "z")?;
         for (b, m) in doc.skeleton.bones().iter().zip(&world_from_bone) {
@@ -50,4 +50,23 @@ pub fn run(args: &[String], _input: &mut dyn BufRead, out: &mut dyn Write) -> Re
         }
     }
     Ok(())
+}
+
+/// `fk --json`: every bone's world matrix, serialized straight to text.
+#[derive(Serialize)]
+struct World<'a> {
+    /// One row per bone.
+    bones: Vec<WorldRow<'a>>,
+}
+
+/// One bone's world matrix (column-major) and glTF node.
+#[derive(Serialize)]
+struct WorldRow<'a> {
+    /// The bone's name.
+    name: &'a str,
+    /// `world_from_bone`, column-major.
+    world: [f32; 16],
+    /// The glTF node, when read from glTF.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    node: Option<usize>,
 }

@@ -2,6 +2,7 @@
 
 use std::io::{BufRead, Write};
 
+use serde::Serialize;
 use serde_json::{Value, json};
 
 use super::CliError;
@@ -17,44 +18,105 @@ pub fn run(args: &[String], _input: &mut dyn BufRead, out: &mut dyn Write) -> Re
     let doc = super::load_with(file, &a.load_options()?)?;
     let report = report(&doc);
     if a.has("--json") {
-        writeln!(out, "{report}")?;
+        serde_json::to_writer(&mut *out, &report)
+            .map_err(|e| CliError::Other(format!("cannot write the report: {e}")))?;
+        writeln!(out)?;
     } else {
         write_table(&report, out)?;
     }
     Ok(())
 }
 
+/// One bone of the report.
+#[derive(Serialize)]
+pub struct BoneRow<'a> {
+    /// The bone's name.
+    pub name: &'a str,
+    /// Its parent's index.
+    pub parent: Option<usize>,
+    /// Its joint kind.
+    pub joint: &'static str,
+    /// Its glTF node, when read from glTF.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub node: Option<usize>,
+}
+
+/// One generalized coordinate of the report.
+#[derive(Serialize)]
+pub struct DofRow<'a> {
+    /// `bone.suffix`.
+    pub name: &'a str,
+    /// The bone it belongs to.
+    pub bone: usize,
+    /// What it means.
+    pub kind: crate::model::joint::DofKind,
+    /// `rad` or `m`.
+    pub unit: &'static str,
+    /// Lower limit.
+    pub min: Option<f64>,
+    /// Upper limit.
+    pub max: Option<f64>,
+    /// Value at rest.
+    pub rest: f64,
+}
+
+/// The inspect report: serialized straight to JSON (10^5 bones made a `Value` tree of
+/// gigabytes).
+#[derive(Serialize)]
+pub struct Report<'a> {
+    /// The document's name.
+    pub name: &'a str,
+    /// Every bone.
+    pub bones: Vec<BoneRow<'a>>,
+    /// Every coordinate.
+    pub dofs: Vec<DofRow<'a>>,
+    /// The end effectors' names.
+    pub effectors: Vec<&'a str>,
+    /// One object per mesh.
+    pub meshes: Vec<Value>,
+    /// One object per animation.
+    pub animations: Vec<Value>,
+    /// Load warnings.
+    pub warnings: &'a [String],
+    /// How BVH position channels were read.
+    pub bvh_positions: Option<&'static str>,
+}
+
 /// The inspect report of `doc` as the JSON document the contract describes.
-pub fn report(doc: &Document) -> Value {
+pub fn report(doc: &Document) -> Report<'_> {
     let s = &doc.skeleton;
     let nodes = source_nodes(doc);
-    let bones: Vec<Value> = s
+    let bones = s
         .bones()
         .iter()
         .enumerate()
-        .map(|(i, b)| {
-            let mut v = json!({"name": b.name, "parent": b.parent, "joint": b.joint.kind_name()});
-            if let Some(n) = nodes.map(|n| n[i]) {
-                v["node"] = json!(n);
-            }
-            v
+        .map(|(i, b)| BoneRow {
+            name: &b.name,
+            parent: b.parent,
+            joint: b.joint.kind_name(),
+            node: nodes.map(|n| n[i]),
         })
         .collect();
-    let dofs: Vec<Value> = s
+    let dofs = s
         .layout()
         .dofs()
         .iter()
-        .map(|d| {
-            json!({"name": d.name, "bone": d.bone, "kind": d.kind, "unit": d.kind.unit(),
-                   "min": d.min, "max": d.max, "rest": d.rest})
+        .map(|d| DofRow {
+            name: &d.name,
+            bone: d.bone,
+            kind: d.kind,
+            unit: d.kind.unit(),
+            min: d.min,
+            max: d.max,
+            rest: d.rest,
         })
         .collect();
-    let effectors: Vec<&str> = s
+    let effectors = s
         .effectors()
         .iter()
         .map(|&e| s.bones()[e].name.as_str())
         .collect();
-    let meshes: Vec<Value> = doc
+    let meshes = doc
         .meshes
         .iter()
         .map(|m| {
@@ -63,13 +125,21 @@ pub fn report(doc: &Document) -> Value {
                    "node": s.bones().get(m.node).map(|b| b.name.as_str()), "method": m.method.name()})
         })
         .collect();
-    let animations: Vec<Value> = doc
+    let animations = doc
         .animations
         .iter()
         .map(|a| json!({"name": a.name, "duration": a.duration(), "channels": a.channels.len()}))
         .collect();
-    json!({"name": doc.name, "bones": bones, "dofs": dofs, "effectors": effectors, "meshes": meshes, "animations": animations,
-           "warnings": doc.warnings, "bvh_positions": doc.bvh_positions.map(|p| p.name())})
+    Report {
+        name: &doc.name,
+        bones,
+        dofs,
+        effectors,
+        meshes,
+        animations,
+        warnings: &doc.warnings,
+        bvh_positions: doc.bvh_positions.map(|p| p.name()),
+    }
 }
 
 /// The glTF node index of each bone, when the document was read from glTF and still has one
@@ -79,35 +149,22 @@ pub fn source_nodes(doc: &Document) -> Option<&[usize]> {
         .then_some(doc.source_nodes.as_slice())
 }
 
-fn write_table(report: &Value, out: &mut dyn Write) -> std::io::Result<()> {
-    let empty = Vec::new();
-    let list = |k: &str| report[k].as_array().unwrap_or(&empty).clone();
-    let bones = list("bones");
-    let dofs = list("dofs");
+fn write_table(report: &Report, out: &mut dyn Write) -> std::io::Result<()> {
+    let (bones, dofs) = (&report.bones, &report.dofs);
     writeln!(
         out,
         "{}: {} bones, {} coordinates",
-        report["name"].as_str().unwrap_or(""),
+        report.name,
         bones.len(),
         dofs.len()
     )?;
-    if let Some(p) = report["bvh_positions"].as_str() {
+    if let Some(p) = report.bvh_positions {
         writeln!(out, "BVH position channels: {p} (to the joints' OFFSETs)")?;
     }
     writeln!(out, "{:>4}  {:<20} {:<20} joint", "#", "bone", "parent")?;
     for (i, b) in bones.iter().enumerate() {
-        let parent = b["parent"]
-            .as_u64()
-            .and_then(|p| bones.get(p as usize))
-            .and_then(|p| p["name"].as_str())
-            .unwrap_or("-");
-        writeln!(
-            out,
-            "{i:>4}  {:<20} {:<20} {}",
-            b["name"].as_str().unwrap_or(""),
-            parent,
-            b["joint"].as_str().unwrap_or("")
-        )?;
+        let parent = b.parent.and_then(|p| bones.get(p)).map_or("-", |p| p.name);
+        writeln!(out, "{i:>4}  {:<20} {:<20} {}", b.name, parent, b.joint)?;
     }
     writeln!(
         out,
@@ -115,22 +172,22 @@ fn write_table(report: &Value, out: &mut dyn Write) -> std::io::Result<()> {
         "#", "coordinate", "kind", "min", "max"
     )?;
     for (i, d) in dofs.iter().enumerate() {
-        let unit = d["unit"].as_str().unwrap_or("");
-        let shown = |v: &Value| match (v.as_f64(), unit) {
+        let shown = |v: Option<f64>| match (v, d.unit) {
             (Some(x), "rad") => format!("{:.1}°", x.to_degrees()),
             (Some(x), _) => format!("{x:.3}"),
             (None, _) => "-".into(),
         };
+        let kind = serde_json::to_value(d.kind).unwrap_or_default();
         writeln!(
             out,
             "{i:>4}  {:<24} {:<22} {:>10} {:>10}",
-            d["name"].as_str().unwrap_or(""),
-            d["kind"].as_str().unwrap_or(""),
-            shown(&d["min"]),
-            shown(&d["max"])
+            d.name,
+            kind.as_str().unwrap_or(""),
+            shown(d.min),
+            shown(d.max)
         )?;
     }
-    for m in list("meshes") {
+    for m in &report.meshes {
         writeln!(
             out,
             "mesh {} primitive {}: {} vertices, {} triangles{}",
@@ -145,7 +202,7 @@ fn write_table(report: &Value, out: &mut dyn Write) -> std::io::Result<()> {
             }
         )?;
     }
-    for a in list("animations") {
+    for a in &report.animations {
         writeln!(
             out,
             "animation {}: {:.4} s",

@@ -39,6 +39,51 @@ pub struct Bone {
     pub tail: Vec3,
 }
 
+/// A bone without its name and parent (what a glTF node's `extras.ossa.bone` stores: the node
+/// has the name, the tree the parent).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct BoneDescription {
+    /// See [`Bone::offset`].
+    pub offset: Vec3,
+    /// See [`Bone::pre_rotation`].
+    #[serde(with = "quat_wxyz", default = "identity_quat")]
+    pub pre_rotation: Quat,
+    /// See [`Bone::scale`].
+    #[serde(default = "unit_scale")]
+    pub scale: Vec3,
+    /// See [`Bone::joint`].
+    pub joint: Joint,
+    /// See [`Bone::rest`].
+    pub rest: Vec<f64>,
+    /// See [`Bone::tail`].
+    #[serde(default)]
+    pub tail: Vec3,
+}
+
+impl BoneDescription {
+    /// The bone `name` under `parent` this describes.
+    pub fn into_bone(self, name: String, parent: Option<usize>) -> Bone {
+        let BoneDescription {
+            offset,
+            pre_rotation,
+            scale,
+            joint,
+            rest,
+            tail,
+        } = self;
+        Bone {
+            name,
+            parent,
+            offset,
+            pre_rotation,
+            scale,
+            joint,
+            rest,
+            tail,
+        }
+    }
+}
+
 /// The f64 nearest to the shortest decimal that round-trips `x` (0.95f32 → 0.95, not 0.949999988).
 fn f32_to_decimal_f64(x: f32) -> f64 {
     x.to_string().parse().unwrap_or(x as f64)
@@ -89,6 +134,18 @@ impl Bone {
             joint,
             rest,
             tail: Vec3::ZERO,
+        }
+    }
+
+    /// Everything but the name and the parent.
+    pub fn description(&self) -> BoneDescription {
+        BoneDescription {
+            offset: self.offset,
+            pre_rotation: self.pre_rotation,
+            scale: self.scale,
+            joint: self.joint.clone(),
+            rest: self.rest.clone(),
+            tail: self.tail,
         }
     }
 

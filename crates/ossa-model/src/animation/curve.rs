@@ -329,6 +329,18 @@ mod tests {
     }
 
     #[test]
+    fn computed_handles_are_not_stored_and_come_back_exactly() {
+        let mut c = curve(&[(0.0, 1.0), (0.7, -2.5), (1.3, 0.25), (2.0, 3.0)]);
+        c.set_handle_type(2, HandleType::Vector);
+        c.set_handle(1, Side::Right, Handle { dt: 0.1, dv: 0.37 });
+        let text = serde_json::to_string(&c).unwrap();
+        // Only key 1 (now aligned: user-set) stores its handles.
+        assert_eq!(text.matches("\"left\"").count(), 1, "{text}");
+        let back: Curve = serde_json::from_str(&text).unwrap();
+        assert_eq!(back, c);
+    }
+
+    #[test]
     fn keys_are_hit_exactly_and_held_outside() {
         let c = curve(&[(0.0, 1.0), (0.7, -2.5), (1.3, 0.25), (2.0, 3.0)]);
         for k in c.keys() {

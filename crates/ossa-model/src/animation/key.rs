@@ -114,8 +114,10 @@ pub enum Side {
     Right,
 }
 
-/// One keyframe of a [`Curve`](super::curve::Curve).
-#[derive(Copy, Clone, Debug, PartialEq, Serialize, Deserialize)]
+/// One keyframe of a [`Curve`](super::curve::Curve). Stored without its handles when their type
+/// is computed (a curve recomputes them on reading, so nothing is lost; a BVH clip's file was
+/// mostly handles).
+#[derive(Copy, Clone, Debug, PartialEq, Deserialize)]
 pub struct Key {
     /// Time, seconds.
     pub time: f64,
@@ -133,6 +135,26 @@ pub struct Key {
     /// The right handle (offset, `dt ≥ 0`); recomputed for computed handle types.
     #[serde(default)]
     pub right: Handle,
+}
+
+impl Serialize for Key {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        use serde::ser::SerializeStruct;
+        let stored = !self.handle_type.is_computed();
+        let mut st = s.serialize_struct("Key", if stored { 6 } else { 4 })?;
+        st.serialize_field("time", &self.time)?;
+        st.serialize_field("value", &self.value)?;
+        st.serialize_field("interpolation", &self.interpolation)?;
+        st.serialize_field("handle_type", &self.handle_type)?;
+        if stored {
+            st.serialize_field("left", &self.left)?;
+            st.serialize_field("right", &self.right)?;
+        } else {
+            st.skip_field("left")?;
+            st.skip_field("right")?;
+        }
+        st.end()
+    }
 }
 
 impl Key {

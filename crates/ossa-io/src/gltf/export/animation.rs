@@ -1,9 +1,10 @@
 //! The clip as one glTF animation: per bone, translation and rotation channels written exactly
 //! where glTF can express them ([`super::exact`]) and baked otherwise ([`super::bake`]).
 
-use serde_json::{Value, json};
+use std::collections::HashMap;
 
 use super::ExportError;
+use super::json::{Animation, Channel, Target};
 use super::writer::Writer;
 use ossa_model::animation::Clip;
 use ossa_model::joint::Joint;
@@ -49,7 +50,7 @@ pub(super) struct BakedBone {
 }
 
 /// The glTF animation of `motion.clip` (its `channels` may be empty).
-pub(super) fn write_animation(w: &mut Writer, motion: Motion) -> Result<Value, ExportError> {
+pub(super) fn write_animation(w: &mut Writer, motion: Motion) -> Result<Animation, ExportError> {
     let clip = motion.clip;
     let name = if clip.name.is_empty() {
         "Action"
@@ -65,10 +66,11 @@ pub(super) fn write_samplers(
     w: &mut Writer,
     samplers: Vec<Sampler>,
     name: &str,
-) -> Result<Value, ExportError> {
-    let mut gltf_samplers = Vec::new();
-    let mut channels = Vec::new();
-    let mut inputs: Vec<(Vec<f32>, usize)> = Vec::new();
+) -> Result<Animation, ExportError> {
+    let mut gltf_samplers = Vec::with_capacity(samplers.len());
+    let mut channels = Vec::with_capacity(samplers.len());
+    // One accessor per distinct time list, found by its bits (a list per sampler was a scan).
+    let mut inputs: HashMap<Vec<u32>, usize> = HashMap::new();
     for s in samplers {
         let components = if s.path == "rotation" { 4 } else { 3 };
         let per_key = if s.interpolation == "CUBICSPLINE" {
@@ -85,14 +87,10 @@ pub(super) fn write_samplers(
                 s.times.len()
             )));
         }
-        let input = match inputs.iter().find(|(t, _)| *t == s.times) {
-            Some((_, a)) => *a,
-            None => {
-                let a = w.floats(&s.times, "SCALAR", 1, true, None);
-                inputs.push((s.times.clone(), a));
-                a
-            }
-        };
+        let bits: Vec<u32> = s.times.iter().map(|t| t.to_bits()).collect();
+        let input = *inputs
+            .entry(bits)
+            .or_insert_with(|| w.floats(&s.times, "SCALAR", 1, true, None));
         let output = w.floats(
             &s.values,
             if components == 4 { "VEC4" } else { "VEC3" },
@@ -100,13 +98,25 @@ pub(super) fn write_samplers(
             false,
             None,
         );
-        gltf_samplers
-            .push(json!({"input": input, "output": output, "interpolation": s.interpolation}));
-        channels.push(
-            json!({"sampler": gltf_samplers.len() - 1, "target": {"node": s.node, "path": s.path}}),
-        );
+        gltf_samplers.push(super::json::Sampler {
+            input,
+            output,
+            interpolation: s.interpolation,
+        });
+        channels.push(Channel {
+            sampler: gltf_samplers.len() - 1,
+            target: Target {
+                node: s.node,
+                path: s.path,
+            },
+        });
     }
-    Ok(json!({"name": name, "samplers": gltf_samplers, "channels": channels}))
+    Ok(Animation {
+        name: name.to_string(),
+        samplers: gltf_samplers,
+        channels,
+        extras: None,
+    })
 }
 
 impl Motion<'_> {

@@ -2,10 +2,9 @@
 //! interpolation and values (translations scaled, rotations of STEP and LINEAR channels
 //! renormalized), so nothing is resampled and scale channels go through too.
 
-use serde_json::Value;
-
 use super::ExportError;
 use super::animation::{Sampler, write_samplers};
+use super::json::Animation;
 use super::writer::Writer;
 use ossa_model::animation::imported::{ChannelTarget, ImportedAnimation, Interpolation};
 
@@ -14,7 +13,7 @@ pub(super) fn write_imported(
     w: &mut Writer,
     animation: &ImportedAnimation,
     bones: usize,
-) -> Result<Value, ExportError> {
+) -> Result<Animation, ExportError> {
     let scale = w.scale;
     let samplers = animation
         .channels

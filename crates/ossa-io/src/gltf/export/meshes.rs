@@ -4,6 +4,7 @@
 use glam::{Affine3A, Mat4};
 use serde_json::{Map, Value, json};
 
+use super::json::{Extras, Node, NodeExtras};
 use super::writer::{
     ARRAY_BUFFER, ELEMENT_ARRAY_BUFFER, Integers, UNSIGNED_INT, UNSIGNED_SHORT, Writer,
 };
@@ -26,7 +27,7 @@ pub(super) struct WrittenMeshes {
 pub(super) fn write_meshes(
     w: &mut Writer,
     doc: &Document,
-    nodes: &mut Vec<Value>,
+    nodes: &mut Vec<Node>,
     roots: &mut Vec<usize>,
     described: bool,
 ) -> Result<WrittenMeshes, ExportError> {
@@ -37,30 +38,31 @@ pub(super) fn write_meshes(
         }
         let mut gltf_mesh = write_mesh(w, mesh);
         let parent = mesh.node.min(doc.skeleton.len().saturating_sub(1));
-        let mut node_json = json!({"name": mesh.name});
+        let mut node_json = Node {
+            name: mesh.name.clone(),
+            ..Node::default()
+        };
         if described {
             gltf_mesh["extras"] = ossa_extras::extras(json!({"method": mesh.method}));
-            node_json["extras"] = ossa_extras::extras(json!({"mesh_of": parent}));
+            node_json.extras = Some(Extras {
+                ossa: NodeExtras::MeshOf(parent),
+            });
         }
         out.meshes.push(gltf_mesh);
-        let mesh_index = out.meshes.len() - 1;
-        node_json["mesh"] = json!(mesh_index);
+        node_json.mesh = Some(out.meshes.len() - 1);
         let node = nodes.len();
         if mesh.is_skinned() {
             out.skins.push(write_skin(w, doc, m, mesh)?);
-            node_json["skin"] = json!(out.skins.len() - 1);
+            node_json.skin = Some(out.skins.len() - 1);
             nodes.push(node_json);
             roots.push(node);
         } else {
             nodes.push(node_json);
-            let children = nodes[parent]
-                .as_object_mut()
-                .ok_or_else(|| ExportError::Internal("node is not an object".into()))?
-                .entry("children")
-                .or_insert_with(|| json!([]));
-            if let Some(list) = children.as_array_mut() {
-                list.push(json!(node));
-            }
+            nodes
+                .get_mut(parent)
+                .ok_or_else(|| ExportError::Internal(format!("no node {parent}")))?
+                .children
+                .push(node);
         }
     }
     Ok(out)

@@ -11,6 +11,7 @@ mod animation;
 mod bake;
 mod exact;
 mod imported;
+mod json;
 mod meshes;
 mod nodes;
 mod ossa_extras;
@@ -18,7 +19,7 @@ mod writer;
 
 use std::path::Path;
 
-use serde_json::{Map, Value, json};
+use serde_json::{Value, json};
 
 use super::{base64, container};
 use crate::IoError;
@@ -181,61 +182,53 @@ pub fn export_animations(
         };
         let mut animation = animation::write_animation(&mut w, motion)?;
         if described {
-            animation["extras"] = ossa_extras::describe_clip(doc, clip);
+            animation.extras = Some(ossa_extras::describe_clip(doc, clip));
         }
-        if !animation["channels"].as_array().is_none_or(Vec::is_empty) {
+        if !animation.channels.is_empty() {
             written_animations.push(animation);
         }
     }
     for a in &animations.imported {
         let animation = imported::write_imported(&mut w, a, doc.skeleton.len())?;
-        if !animation["channels"].as_array().is_none_or(Vec::is_empty) {
+        if !animation.channels.is_empty() {
             written_animations.push(animation);
         }
     }
-    let mut root = json!({
-        "asset": {"version": "2.0", "generator": concat!("ossa ", env!("CARGO_PKG_VERSION"))},
-        "scene": 0,
-        "scenes": [{"name": doc.name, "nodes": roots}],
-        "nodes": nodes,
-    });
+    let mut scene = json!({"name": doc.name, "nodes": roots});
     if described {
-        root["scenes"][0]["extras"] = ossa_extras::describe_scene(doc);
+        scene["extras"] = ossa_extras::describe_scene(doc);
     }
-    let object = root
-        .as_object_mut()
-        .ok_or_else(|| ExportError::Internal("glTF root is not an object".into()))?;
-    let mut put = |key: &str, list: Vec<Value>| {
-        if !list.is_empty() {
-            object.insert(key.to_string(), Value::Array(list));
-        }
-    };
-    put("meshes", written.meshes);
-    put("skins", written.skins);
-    put("animations", written_animations);
-    let binary_views = std::mem::take(&mut w.views);
-    put("accessors", std::mem::take(&mut w.accessors));
-    put("bufferViews", binary_views);
     w.align();
-    put_buffer(object, &w.bin, options.binary);
-    let text = serde_json::to_string(&root).map_err(|e| ExportError::Internal(e.to_string()))?;
+    let root = json::Root {
+        asset: json!({"version": "2.0", "generator": concat!("ossa ", env!("CARGO_PKG_VERSION"))}),
+        scene: 0,
+        scenes: json!([scene]),
+        nodes,
+        meshes: written.meshes,
+        skins: written.skins,
+        animations: written_animations,
+        accessors: std::mem::take(&mut w.accessors),
+        buffer_views: std::mem::take(&mut w.views),
+        buffers: buffer(&w.bin, options.binary),
+    };
+    let text = serde_json::to_vec(&root).map_err(|e| ExportError::Internal(e.to_string()))?;
     Ok(if options.binary {
-        container::join_glb(text.into_bytes(), w.bin)
+        container::join_glb(text, w.bin)
     } else {
-        text.into_bytes()
+        text
     })
 }
 
-/// Declares the buffer `bin` (when not empty) in `root`: the GLB binary chunk, or a base64
-/// data URI.
-fn put_buffer(root: &mut Map<String, Value>, bin: &[u8], binary: bool) {
+/// The `buffers` list declaring `bin` (none when it is empty): the GLB binary chunk, or a
+/// base64 data URI.
+fn buffer(bin: &[u8], binary: bool) -> Option<Value> {
     if bin.is_empty() {
-        return;
+        return None;
     }
     let buffer = if binary {
         json!({"byteLength": bin.len()})
     } else {
         json!({"byteLength": bin.len(), "uri": format!("data:application/octet-stream;base64,{}", base64::encode(bin))})
     };
-    root.insert("buffers".into(), json!([buffer]));
+    Some(json!([buffer]))
 }

@@ -1,7 +1,8 @@
 //! The skeleton as glTF nodes: one node per bone at its rest transform, children by index.
 
 use glam::{Quat, Vec3};
-use serde_json::{Value, json};
+
+use super::json::Node;
 
 use ossa_model::skeleton::Skeleton;
 
@@ -23,30 +24,26 @@ pub(super) fn bone_trs(
 }
 
 /// One node per bone, in bone order, at rest; identity parts are left out.
-pub(super) fn skeleton_nodes(skeleton: &Skeleton, scale: f32) -> Vec<Value> {
-    let mut nodes = Vec::with_capacity(skeleton.len());
-    let mut children: Vec<Vec<usize>> = vec![Vec::new(); skeleton.len()];
+pub(super) fn skeleton_nodes(skeleton: &Skeleton, scale: f32) -> Vec<Node> {
+    let mut nodes: Vec<Node> = skeleton
+        .bones()
+        .iter()
+        .enumerate()
+        .map(|(i, b)| {
+            let (t, r, s) = bone_trs(skeleton, i, &b.rest, scale);
+            Node {
+                name: b.name.clone(),
+                translation: (t != Vec3::ZERO).then(|| t.to_array()),
+                rotation: (r != Quat::IDENTITY).then(|| r.to_array()),
+                scale: (s != Vec3::ONE).then(|| s.to_array()),
+                ..Node::default()
+            }
+        })
+        .collect();
     for (i, b) in skeleton.bones().iter().enumerate() {
         if let Some(p) = b.parent {
-            children[p].push(i);
+            nodes[p].children.push(i);
         }
-    }
-    for (i, b) in skeleton.bones().iter().enumerate() {
-        let (t, r, s) = bone_trs(skeleton, i, &b.rest, scale);
-        let mut node = json!({"name": b.name});
-        if t != Vec3::ZERO {
-            node["translation"] = json!(t.to_array());
-        }
-        if r != Quat::IDENTITY {
-            node["rotation"] = json!(r.to_array());
-        }
-        if s != Vec3::ONE {
-            node["scale"] = json!(s.to_array());
-        }
-        if !children[i].is_empty() {
-            node["children"] = json!(children[i]);
-        }
-        nodes.push(node);
     }
     nodes
 }

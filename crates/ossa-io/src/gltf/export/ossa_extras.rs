@@ -6,6 +6,7 @@
 
 use serde_json::{Value, json};
 
+use super::json::{ClipExtras, Extras, Node, NodeExtras};
 use ossa_model::animation::{Clip, ClipFile};
 use ossa_model::document::Document;
 
@@ -18,17 +19,12 @@ pub(super) fn extras(value: Value) -> Value {
 }
 
 /// Adds each bone's description to its node (`nodes[b]` is bone `b`'s node).
-pub(super) fn describe_bones(doc: &Document, nodes: &mut [Value]) {
+pub(super) fn describe_bones(doc: &Document, nodes: &mut [Node]) {
     for (bone, node) in doc.skeleton.bones().iter().zip(nodes.iter_mut()) {
-        let Ok(mut value) = serde_json::to_value(bone) else {
-            continue;
-        };
-        if let Some(object) = value.as_object_mut() {
-            // The node's own name and place in the tree say these.
-            object.remove("name");
-            object.remove("parent");
-        }
-        node["extras"] = extras(json!({ "bone": value }));
+        // The node's own name and place in the tree say the bone's name and parent.
+        node.extras = Some(Extras {
+            ossa: NodeExtras::Bone(bone.description()),
+        });
     }
 }
 
@@ -52,6 +48,10 @@ pub(super) fn describe_scene(doc: &Document) -> Value {
 }
 
 /// The clip's description, for the extras of the animation it was written as.
-pub(super) fn describe_clip(doc: &Document, clip: &Clip) -> Value {
-    extras(json!({ "clip": ClipFile::from_clip(clip, &doc.skeleton) }))
+pub(super) fn describe_clip(doc: &Document, clip: &Clip) -> Extras<ClipExtras> {
+    Extras {
+        ossa: ClipExtras {
+            clip: ClipFile::from_clip(clip, &doc.skeleton),
+        },
+    }
 }

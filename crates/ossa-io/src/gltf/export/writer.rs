@@ -1,6 +1,6 @@
 //! The binary buffer being written and the accessors and buffer views that describe it.
 
-use serde_json::{Value, json};
+use super::json::{Accessor, View};
 
 /// `bufferView.target` of vertex attributes.
 pub(super) const ARRAY_BUFFER: u32 = 34962;
@@ -18,9 +18,9 @@ pub(super) struct Writer {
     /// The buffer's bytes.
     pub bin: Vec<u8>,
     /// `bufferViews`.
-    pub views: Vec<Value>,
+    pub views: Vec<View>,
     /// `accessors`.
-    pub accessors: Vec<Value>,
+    pub accessors: Vec<Accessor>,
     /// Factor applied to every length.
     pub scale: f32,
 }
@@ -60,12 +60,13 @@ impl Writer {
     /// Appends `bytes` as a buffer view (4-byte aligned); returns its index.
     fn view(&mut self, bytes: &[u8], target: Option<u32>) -> usize {
         self.align();
-        let mut v = json!({"buffer": 0, "byteOffset": self.bin.len(), "byteLength": bytes.len()});
-        if let Some(t) = target {
-            v["target"] = json!(t);
-        }
+        self.views.push(View {
+            buffer: 0,
+            byte_offset: self.bin.len(),
+            byte_length: bytes.len(),
+            target,
+        });
         self.bin.extend_from_slice(bytes);
-        self.views.push(v);
         self.views.len() - 1
     }
 
@@ -73,14 +74,21 @@ impl Writer {
     pub fn floats(
         &mut self,
         data: &[f32],
-        ty: &str,
+        ty: &'static str,
         components: usize,
         bounds: bool,
         target: Option<u32>,
     ) -> usize {
         let view = self.view(bytemuck::cast_slice(data), target);
         let count = data.len() / components;
-        let mut a = json!({"bufferView": view, "componentType": FLOAT, "count": count, "type": ty});
+        let mut a = Accessor {
+            buffer_view: view,
+            component_type: FLOAT,
+            count,
+            ty,
+            min: None,
+            max: None,
+        };
         if bounds {
             let mut min = vec![f32::INFINITY; components];
             let mut max = vec![f32::NEG_INFINITY; components];
@@ -90,8 +98,8 @@ impl Writer {
                     max[k] = max[k].max(x);
                 }
             }
-            a["min"] = json!(min.iter().map(|&x| f64::from(x)).collect::<Vec<_>>());
-            a["max"] = json!(max.iter().map(|&x| f64::from(x)).collect::<Vec<_>>());
+            a.min = Some(min.iter().map(|&x| f64::from(x)).collect());
+            a.max = Some(max.iter().map(|&x| f64::from(x)).collect());
         }
         self.accessors.push(a);
         self.accessors.len() - 1
@@ -100,7 +108,14 @@ impl Writer {
     /// An integer accessor; returns its index.
     pub fn integers(&mut self, data: Integers) -> usize {
         let view = self.view(data.bytes, Some(data.target));
-        self.accessors.push(json!({"bufferView": view, "componentType": data.component_type, "count": data.count, "type": data.ty}));
+        self.accessors.push(Accessor {
+            buffer_view: view,
+            component_type: data.component_type,
+            count: data.count,
+            ty: data.ty,
+            min: None,
+            max: None,
+        });
         self.accessors.len() - 1
     }
 }

@@ -8,39 +8,90 @@
 use glam::Vec3;
 use gltf::json::Root;
 use gltf::json::extras::Extras;
+use serde::Deserialize;
+use serde::de::{DeserializeOwned, IgnoredAny};
 use serde_json::Value;
 
 use super::nodes::Animated;
 use ossa_model::animation::ClipFile;
 use ossa_model::document::Document;
 use ossa_model::joint::Joint;
-use ossa_model::skeleton::{Bone, Skeleton};
+use ossa_model::skeleton::{Bone, BoneDescription, Skeleton};
 use ossa_model::skinning::SkinningMethod;
 
 /// The key of ossa's object inside `extras`.
 const KEY: &str = "ossa";
 
-/// ossa's object in `extras`: `Ok(None)` when there is none, `Err` when it is malformed.
-fn ossa_value(extras: &Extras) -> Result<Option<Value>, String> {
+/// An `extras` object, of which only ossa's key is read.
+#[derive(Deserialize)]
+struct Holder<T> {
+    /// ossa's object.
+    #[serde(default = "none")]
+    ossa: Option<T>,
+}
+
+fn none<T>() -> Option<T> {
+    None
+}
+
+/// What ossa writes on a node: a bone's description or the bone a mesh node belongs to.
+#[derive(Deserialize)]
+struct NodeOssa {
+    /// The bone's description.
+    #[serde(default)]
+    bone: Option<BoneDescription>,
+    /// The node whose bone this mesh node belongs to.
+    #[serde(default)]
+    mesh_of: Option<Value>,
+}
+
+/// What ossa writes on an animation: the clip it was written from.
+#[derive(Deserialize)]
+struct AnimationOssa<C> {
+    /// The clip.
+    #[serde(default = "none")]
+    clip: Option<C>,
+}
+
+/// ossa's object in `extras`, read straight into `T` (no `Value` tree: a 10^5-node file has
+/// 10^5 of them): `Ok(None)` when there is none (or `extras` is not an object, which is
+/// another tool's business), `Err` when it is malformed.
+fn ossa_typed<T: DeserializeOwned>(extras: &Extras) -> Result<Option<T>, String> {
     let Some(raw) = extras else {
         return Ok(None);
     };
-    let value: Value = serde_json::from_str(raw.get()).map_err(|e| e.to_string())?;
-    match value.get(KEY) {
-        None => Ok(None),
-        Some(v) if v.is_object() => Ok(Some(v.clone())),
-        Some(_) => Err(format!("extras.{KEY} is not an object")),
+    if !raw.get().trim_start().starts_with('{') {
+        return Ok(None);
+    }
+    let holder: Holder<T> = serde_json::from_str(raw.get()).map_err(|e| e.to_string())?;
+    Ok(holder.ossa)
+}
+
+/// ossa's object in `extras` (see [`ossa_typed`]), which must be an object.
+fn ossa_value(extras: &Extras) -> Result<Option<Value>, String> {
+    match ossa_typed::<Value>(extras)? {
+        Some(v) if !v.is_object() => Err(format!("extras.{KEY} is not an object")),
+        v => Ok(v),
     }
 }
 
-/// `ossa_value`, with a warning about `place` when malformed.
-fn ossa_or_warn(extras: &Extras, place: &str, warnings: &mut Vec<String>) -> Option<Value> {
-    ossa_value(extras).unwrap_or_else(|e| {
+/// `read(extras)`, with a warning about `place` when malformed.
+fn or_warn<T>(
+    read: Result<Option<T>, String>,
+    place: &str,
+    warnings: &mut Vec<String>,
+) -> Option<T> {
+    read.unwrap_or_else(|e| {
         warnings.push(format!(
             "{place}: ossa extras are malformed ({e}); read as plain glTF"
         ));
         None
     })
+}
+
+/// `ossa_value`, with a warning about `place` when malformed.
+fn ossa_or_warn(extras: &Extras, place: &str, warnings: &mut Vec<String>) -> Option<Value> {
+    or_warn(ossa_value(extras), place, warnings)
 }
 
 /// For each node, the node whose bone it belongs to when it is a mesh node ossa added
@@ -54,11 +105,16 @@ pub(super) fn mesh_owners(
     let n = root.nodes.len();
     let mut owners = vec![None; n];
     for (i, node) in root.nodes.iter().enumerate() {
-        let place = format!("node {i}");
-        let Some(v) = ossa_or_warn(&node.extras, &place, warnings) else {
+        if node.mesh.is_none() && node.extras.is_none() {
             continue;
-        };
-        let Some(owner) = v.get("mesh_of") else {
+        }
+        let place = format!("node {i}");
+        // A bone node's description is read (and warned about) by `described_bone`.
+        let Ok(Some(NodeOssa {
+            mesh_of: Some(owner),
+            ..
+        })) = ossa_typed::<NodeOssa>(&node.extras)
+        else {
             continue;
         };
         let identity = node.matrix.is_none()
@@ -97,10 +153,9 @@ pub(super) fn described_bone(
     animated: Animated,
     warnings: &mut Vec<String>,
 ) -> Option<Bone> {
+    node.extras.as_ref()?;
     let place = format!("node {index} ('{}')", plain.name);
-    let description = ossa_or_warn(&node.extras, &place, warnings)?
-        .get("bone")?
-        .clone();
+    let description = or_warn(ossa_typed::<NodeOssa>(&node.extras), &place, warnings)?.bone?;
     match bone_from(description, plain, animated) {
         Ok(bone) => Some(bone),
         Err(e) => {
@@ -111,14 +166,12 @@ pub(super) fn described_bone(
 }
 
 /// The described bone, or why it does not fit `plain`.
-fn bone_from(mut description: Value, plain: &Bone, animated: Animated) -> Result<Bone, String> {
-    let object = description
-        .as_object_mut()
-        .ok_or("'bone' is not an object")?;
-    object.insert("name".into(), Value::from(plain.name.clone()));
-    object.insert("parent".into(), serde_json::json!(plain.parent));
-    let bone: Bone =
-        serde_json::from_value(description).map_err(|e| format!("are malformed ({e})"))?;
+fn bone_from(
+    description: BoneDescription,
+    plain: &Bone,
+    animated: Animated,
+) -> Result<Bone, String> {
+    let bone = description.into_bone(plain.name.clone(), plain.parent);
     if bone.rest.len() != bone.joint.dof_count() {
         return Err(format!(
             "give {} rest values for a {} joint",
@@ -171,7 +224,14 @@ pub(super) fn apply_scene(root: &Root, doc: &mut Document, warnings: &mut Vec<St
             .map(|n| n.as_str().map(str::to_string))
             .collect()
     };
-    if let Some(effectors) = names("effectors") {
+    let current: Vec<&str> = doc
+        .skeleton
+        .effectors()
+        .iter()
+        .map(|&e| doc.skeleton.bones()[e].name.as_str())
+        .collect();
+    // Rebuilding the skeleton only to set the effectors it has is most of a large file's load.
+    if let Some(effectors) = names("effectors").filter(|e| *e != current) {
         match Skeleton::with_effectors(doc.skeleton.bones().to_vec(), &effectors) {
             Ok(s) => doc.skeleton = s,
             Err(e) => warn(format!("effectors: {e}")),
@@ -202,16 +262,15 @@ pub(super) fn described_clip(
     warnings: &mut Vec<String>,
 ) -> Option<ossa_model::animation::Clip> {
     for (a, animation) in root.animations.iter().enumerate() {
-        let place = format!("animation {a}");
-        let Some(clip) =
-            ossa_or_warn(&animation.extras, &place, warnings).and_then(|v| v.get("clip").cloned())
-        else {
+        if !has_clip(animation) {
             continue;
-        };
-        let result = serde_json::from_value::<ClipFile>(clip)
+        }
+        let place = format!("animation {a}");
+        let result = ossa_typed::<AnimationOssa<ClipFile>>(&animation.extras)
             .map_err(|e| format!("are malformed ({e})"))
-            .and_then(|f| {
-                f.to_clip(&doc.skeleton)
+            .and_then(|o| {
+                let file = o.and_then(|o| o.clip).ok_or("have no clip")?;
+                file.to_clip(&doc.skeleton)
                     .map_err(|e| format!("do not fit: {e}"))
             });
         match result {
@@ -226,10 +285,10 @@ pub(super) fn described_clip(
 
 /// Whether animation `a` carries an ossa clip (its channels then follow the clip's joints).
 pub(super) fn has_clip(animation: &gltf::json::Animation) -> bool {
-    ossa_value(&animation.extras)
+    ossa_typed::<AnimationOssa<IgnoredAny>>(&animation.extras)
         .ok()
         .flatten()
-        .is_some_and(|v| v.get("clip").is_some())
+        .is_some_and(|o| o.clip.is_some())
 }
 
 /// The skinning method a mesh's extras name.
