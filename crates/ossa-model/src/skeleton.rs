@@ -18,7 +18,10 @@ pub const MAX_BONES: usize = 100_000;
 /// One bone: where its joint sits in the parent, how it may move, and its rest coordinates.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Bone {
-    /// Unique name (`hip`, `knee_l`, or `node<INDEX>` for unnamed glTF nodes).
+    /// Unique name (`hip`, `knee_l`, or `node<INDEX>` for unnamed glTF nodes). Empty when a file
+    /// leaves it out (a glTF node's description: the node has the name), which
+    /// [`Skeleton::new`] refuses.
+    #[serde(default)]
     pub name: String,
     /// Index of the parent bone (always smaller than this bone's index), `None` for a root.
     pub parent: Option<usize>,
@@ -37,51 +40,6 @@ pub struct Bone {
     /// The bone's end point in its own frame (drawing, dragging); zero for a point-like bone.
     #[serde(default)]
     pub tail: Vec3,
-}
-
-/// A bone without its name and parent (what a glTF node's `extras.ossa.bone` stores: the node
-/// has the name, the tree the parent).
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct BoneDescription {
-    /// See [`Bone::offset`].
-    pub offset: Vec3,
-    /// See [`Bone::pre_rotation`].
-    #[serde(with = "quat_wxyz", default = "identity_quat")]
-    pub pre_rotation: Quat,
-    /// See [`Bone::scale`].
-    #[serde(default = "unit_scale")]
-    pub scale: Vec3,
-    /// See [`Bone::joint`].
-    pub joint: Joint,
-    /// See [`Bone::rest`].
-    pub rest: Vec<f64>,
-    /// See [`Bone::tail`].
-    #[serde(default)]
-    pub tail: Vec3,
-}
-
-impl BoneDescription {
-    /// The bone `name` under `parent` this describes.
-    pub fn into_bone(self, name: String, parent: Option<usize>) -> Bone {
-        let BoneDescription {
-            offset,
-            pre_rotation,
-            scale,
-            joint,
-            rest,
-            tail,
-        } = self;
-        Bone {
-            name,
-            parent,
-            offset,
-            pre_rotation,
-            scale,
-            joint,
-            rest,
-            tail,
-        }
-    }
 }
 
 /// The f64 nearest to the shortest decimal that round-trips `x` (0.95f32 → 0.95, not 0.949999988).
@@ -134,18 +92,6 @@ impl Bone {
             joint,
             rest,
             tail: Vec3::ZERO,
-        }
-    }
-
-    /// Everything but the name and the parent.
-    pub fn description(&self) -> BoneDescription {
-        BoneDescription {
-            offset: self.offset,
-            pre_rotation: self.pre_rotation,
-            scale: self.scale,
-            joint: self.joint.clone(),
-            rest: self.rest.clone(),
-            tail: self.tail,
         }
     }
 

@@ -17,9 +17,9 @@ pub(super) struct Extras<T> {
 /// ossa's description of a bone node or a mesh node.
 #[derive(Serialize)]
 pub(super) enum NodeExtras {
-    /// A bone's joint description (every field of the bone except name and parent).
+    /// A bone's joint description (the bone; its name and parent are the node's).
     #[serde(rename = "bone")]
-    Bone(ossa_model::skeleton::BoneDescription),
+    Bone(Box<ossa_model::skeleton::Bone>),
     /// A mesh node ossa added for the bone (node) `0`.
     #[serde(rename = "mesh_of")]
     MeshOf(usize),

@@ -21,9 +21,9 @@ pub(super) fn extras(value: Value) -> Value {
 /// Adds each bone's description to its node (`nodes[b]` is bone `b`'s node).
 pub(super) fn describe_bones(doc: &Document, nodes: &mut [Node]) {
     for (bone, node) in doc.skeleton.bones().iter().zip(nodes.iter_mut()) {
-        // The node's own name and place in the tree say the bone's name and parent.
+        // The node's own name and place in the tree are what the importer reads.
         node.extras = Some(Extras {
-            ossa: NodeExtras::Bone(bone.description()),
+            ossa: NodeExtras::Bone(Box::new(bone.clone())),
         });
     }
 }

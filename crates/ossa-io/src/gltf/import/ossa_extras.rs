@@ -16,7 +16,7 @@ use super::nodes::Animated;
 use ossa_model::animation::ClipFile;
 use ossa_model::document::Document;
 use ossa_model::joint::Joint;
-use ossa_model::skeleton::{Bone, BoneDescription, Skeleton};
+use ossa_model::skeleton::{Bone, Skeleton};
 use ossa_model::skinning::SkinningMethod;
 
 /// The key of ossa's object inside `extras`.
@@ -39,7 +39,7 @@ fn none<T>() -> Option<T> {
 struct NodeOssa {
     /// The bone's description.
     #[serde(default)]
-    bone: Option<BoneDescription>,
+    bone: Option<Bone>,
     /// The node whose bone this mesh node belongs to.
     #[serde(default)]
     mesh_of: Option<Value>,
@@ -166,12 +166,10 @@ pub(super) fn described_bone(
 }
 
 /// The described bone, or why it does not fit `plain`.
-fn bone_from(
-    description: BoneDescription,
-    plain: &Bone,
-    animated: Animated,
-) -> Result<Bone, String> {
-    let bone = description.into_bone(plain.name.clone(), plain.parent);
+fn bone_from(mut bone: Bone, plain: &Bone, animated: Animated) -> Result<Bone, String> {
+    // The node's name and place in the tree win over what the description says.
+    bone.name.clone_from(&plain.name);
+    bone.parent = plain.parent;
     if bone.rest.len() != bone.joint.dof_count() {
         return Err(format!(
             "give {} rest values for a {} joint",
