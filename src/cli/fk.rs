@@ -31,7 +31,7 @@ pub fn run(args: &[String], _input: &mut dyn BufRead, out: &mut dyn Write) -> Re
             .enumerate()
             .map(|(i, (b, m))| WorldRow {
                 name: &b.name,
-                world: glam::Mat4::from(*m).to_cols_array(),
+                world: glam::Mat4::from(*m).to_cols_array().map(f64::from),
                 node: nodes.map(|n| n[i]),
             })
             .collect();
@@ -64,8 +64,8 @@ struct World<'a> {
 struct WorldRow<'a> {
     /// The bone's name.
     name: &'a str,
-    /// `world_from_bone`, column-major.
-    world: [f32; 16],
+    /// `world_from_bone`, column-major (the f32 values printed as f64, as before).
+    world: [f64; 16],
     /// The glTF node, when read from glTF.
     #[serde(skip_serializing_if = "Option::is_none")]
     node: Option<usize>,
