@@ -18,7 +18,10 @@ pub const MAX_BONES: usize = 100_000;
 /// One bone: where its joint sits in the parent, how it may move, and its rest coordinates.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Bone {
-    /// Unique name (`hip`, `knee_l`, or `node<INDEX>` for unnamed glTF nodes).
+    /// Unique name (`hip`, `knee_l`, or `node<INDEX>` for unnamed glTF nodes). Empty when a file
+    /// leaves it out (a glTF node's description: the node has the name), which
+    /// [`Skeleton::new`] refuses.
+    #[serde(default)]
     pub name: String,
     /// Index of the parent bone (always smaller than this bone's index), `None` for a root.
     pub parent: Option<usize>,
