@@ -6,7 +6,7 @@ mod ui_support;
 
 use eframe::egui;
 use egui_kittest::Harness;
-use egui_kittest::kittest::Queryable;
+use egui_kittest::kittest::{NodeT, Queryable};
 use ossa::app::{AppConfig, Command, OssaApp};
 use ossa::model::mocap::Side;
 use ossa::model::plant_track::PlantTrack;
@@ -235,5 +235,47 @@ fn detection_settings_re_detect() {
         after
             .iter()
             .all(|p| (p.end - p.start + 1) as f64 >= 0.5 * rate - 1.0)
+    );
+}
+
+#[test]
+fn detect_on_selected_makes_the_selected_bones_the_contact_joints() {
+    let mut h = walk();
+    let bones = &h.state().editor().document().skeleton;
+    let toe = bones
+        .bone_index("RightToe")
+        .expect("the CMU walk has RightToe");
+    let heel = bones
+        .bone_index("RightAnkle")
+        .expect("the CMU walk has RightAnkle");
+    h.get_by_label("Detection settings").click();
+    h.run_steps(2);
+    assert!(
+        h.get_by_label("Detect on selected")
+            .accesskit_node()
+            .is_disabled(),
+        "nothing selected yet"
+    );
+    h.state_mut().queue(Command::Select(Some(toe)));
+    h.run_steps(2);
+    h.get_by_label("Detect on selected").click();
+    h.run_steps(4);
+    let feet: Vec<usize> = track(&h).feet.iter().map(|f| f.bone).collect();
+    assert_eq!(feet, [toe], "only the selected joint is a contact joint");
+    let plants = &track(&h).plants;
+    assert!(!plants.is_empty(), "the right toe stands in a walk");
+    assert!(plants.iter().all(|p| p.foot == toe));
+    assert_eq!(
+        track(&h).feet[0].side,
+        Some(Side::Right),
+        "side from the name"
+    );
+    // Re-detect goes back to the feet found by name (both sides, toes and heels).
+    h.get_by_label("Re-detect").click();
+    h.run_steps(4);
+    let feet: Vec<usize> = track(&h).feet.iter().map(|f| f.bone).collect();
+    assert!(
+        feet.len() >= 2 && feet.contains(&toe) && feet.contains(&heel),
+        "{feet:?}"
     );
 }

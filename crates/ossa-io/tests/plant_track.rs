@@ -165,3 +165,29 @@ fn project_round_trip_keeps_plants_and_cleanup_and_old_files_load() {
     let e = ossa_io::project::parse(&bad.to_string(), "bad.ossa").unwrap_err();
     assert!(e.to_string().contains("NoSuchToe"), "{e}");
 }
+
+#[test]
+fn detect_on_chosen_joints_refuses_a_bone_that_is_not_there_and_keeps_the_plants() {
+    let mut editor = detected();
+    let before = editor.document().plant_track.clone();
+    let bones = editor.document().skeleton.len();
+    let refused = editor.apply(plants(PlantEdit::DetectOn {
+        bones: vec![bones + 7],
+        settings: PlantSettings::default(),
+    }));
+    let message = refused.unwrap_err().to_string();
+    assert!(message.contains(&format!("no bone {}", bones + 7)), "{message}");
+    assert_eq!(editor.document().plant_track, before, "nothing lost");
+    let toe = editor.document().skeleton.bone_index("LeftToe").unwrap();
+    editor
+        .apply(plants(PlantEdit::DetectOn {
+            bones: vec![toe],
+            settings: PlantSettings::default(),
+        }))
+        .unwrap();
+    let track = &editor.document().plant_track;
+    assert_eq!(track.feet.len(), 1);
+    assert!(!track.plants.is_empty() && track.plants.iter().all(|p| p.foot == toe));
+    editor.undo();
+    assert_eq!(editor.document().plant_track, before, "one undo step");
+}

@@ -13,6 +13,7 @@ use crate::mocap::{
     self, BeforeAfter, CleanupSettings, Foot, MocapError, MotionFrames, Plant, PlantSettings,
     WorldPositions,
 };
+use crate::skeleton::Bone;
 
 /// The plants of a document's clip, per foot, and the result of the last cleanup.
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -59,6 +60,13 @@ impl PlantTrack {
 pub enum PlantEdit {
     /// Finds the feet by name and detects their plants in the source clip (replacing the plants).
     Detect(PlantSettings),
+    /// Detects plants of the contact joints the user chose (replacing the feet and the plants).
+    DetectOn {
+        /// The contact joints (bone indices; kind and side from their names).
+        bones: Vec<usize>,
+        /// The thresholds.
+        settings: PlantSettings,
+    },
     /// Adds a plant of contact joint `foot` over `start..=end` (confidence 1).
     Add {
         /// The contact joint (bone index); becomes one of the feet if it is not yet.
@@ -89,6 +97,7 @@ impl PlantEdit {
     pub fn label(&self) -> String {
         match self {
             PlantEdit::Detect(_) => "Detect plants".into(),
+            PlantEdit::DetectOn { bones, .. } => format!("Detect plants of {} joints", bones.len()),
             PlantEdit::Add { .. } => "Add plant".into(),
             PlantEdit::Delete(_) => "Delete plant".into(),
             PlantEdit::SetRange { .. } => "Move plant".into(),
@@ -144,17 +153,15 @@ fn source_motion(doc: &Document) -> Result<MotionFrames, PlantEditError> {
 pub fn apply(doc: &mut Document, edit: PlantEdit) -> Result<bool, PlantEditError> {
     match edit {
         PlantEdit::Detect(settings) => {
-            let motion = source_motion(doc)?;
             let feet = mocap::find_feet(&doc.skeleton);
-            if feet.is_empty() {
-                return Err(MocapError::NoFeet.into());
-            }
-            let plants = mocap::detect_plants(&doc.skeleton, &motion, &feet, settings)?;
-            let track = &mut doc.plant_track;
-            let changed = track.feet != feet || track.plants != plants;
-            track.feet = feet;
-            track.plants = plants;
-            Ok(changed)
+            detect(doc, feet, settings)
+        }
+        PlantEdit::DetectOn { bones, settings } => {
+            let feet = {
+                let names = bones_named(doc.skeleton.bones(), &bones)?;
+                mocap::feet_named(&doc.skeleton, &names)?
+            };
+            detect(doc, feet, settings)
         }
         PlantEdit::Add { foot, start, end } => add(doc, foot, start, end),
         PlantEdit::Delete(index) => {
@@ -167,6 +174,37 @@ pub fn apply(doc: &mut Document, edit: PlantEdit) -> Result<bool, PlantEditError
         PlantEdit::SetRange { index, start, end } => set_range(doc, index, start, end),
         PlantEdit::Clean(settings) => clean(doc, settings),
     }
+}
+
+/// Makes `feet` the contact joints and their plants detected in the source clip the plants.
+fn detect(
+    doc: &mut Document,
+    feet: Vec<Foot>,
+    settings: PlantSettings,
+) -> Result<bool, PlantEditError> {
+    let motion = source_motion(doc)?;
+    if feet.is_empty() {
+        return Err(MocapError::NoFeet.into());
+    }
+    let plants = mocap::detect_plants(&doc.skeleton, &motion, &feet, settings)?;
+    let track = &mut doc.plant_track;
+    let changed = track.feet != feet || track.plants != plants;
+    track.feet = feet;
+    track.plants = plants;
+    Ok(changed)
+}
+
+/// The names of bones `indices`, or the first index that is not a bone.
+fn bones_named<'a>(bones: &'a [Bone], indices: &[usize]) -> Result<Vec<&'a str>, PlantEditError> {
+    indices
+        .iter()
+        .map(|&i| {
+            bones
+                .get(i)
+                .map(|b| b.name.as_str())
+                .ok_or(PlantEditError::NoSuchBone(i))
+        })
+        .collect()
 }
 
 /// Refuses an empty range or one past the motion's last frame.

@@ -70,7 +70,7 @@ impl Panel for MocapPanel {
             }
             ui.label(format!("{} plants", track.plants.len()));
         });
-        self.detection.ui(ui, has_clip, out);
+        self.detection.ui(ui, has_clip, view.selected, out);
         let at = RowsAt {
             prefix: "",
             name_width: LABEL_WIDTH,

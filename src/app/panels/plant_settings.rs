@@ -2,7 +2,8 @@
 //! fractions of the skeleton's height H, per second and per second²) and the shortest plant in
 //! seconds, typed as text; Re-detect parses and checks them ([`DetectionForm::settings`], pure)
 //! and detects with them, or says which value is refused and why (NaN, out of range, not a
-//! number). Each field's accessible label is `"detection: <name>"`.
+//! number); "Detect on selected" detects with them on the selected bones as the contact joints
+//! instead of the feet found by name. Each field's accessible label is `"detection: <name>"`.
 
 use eframe::egui::{self, Ui};
 
@@ -63,8 +64,9 @@ impl DetectionForm {
         Ok(settings)
     }
 
-    /// The fields, Re-detect and the refusal message, if any.
-    pub fn ui(&mut self, ui: &mut Ui, has_clip: bool, out: &mut Vec<Command>) {
+    /// The fields, Re-detect, Detect on selected (the `selected` bones) and the refusal
+    /// message, if any.
+    pub fn ui(&mut self, ui: &mut Ui, has_clip: bool, selected: &[usize], out: &mut Vec<Command>) {
         egui::CollapsingHeader::new("Detection settings")
             .id_salt("ossa.mocap.detection")
             .show(ui, |ui| {
@@ -78,24 +80,46 @@ impl DetectionForm {
                         ui.end_row();
                     }
                 });
-                if ui
-                    .add_enabled(has_clip, egui::Button::new("Re-detect"))
-                    .clicked()
-                {
-                    match self.settings() {
-                        Ok(settings) => {
-                            self.error = None;
-                            out.push(Command::Edit(EditCommand::Plants(PlantEdit::Detect(
-                                settings,
-                            ))));
-                        }
-                        Err(message) => self.error = Some(message),
+                ui.horizontal(|ui| {
+                    let redetect = ui.add_enabled(has_clip, egui::Button::new("Re-detect"));
+                    let on_selected = ui
+                        .add_enabled(
+                            has_clip && !selected.is_empty(),
+                            egui::Button::new("Detect on selected"),
+                        )
+                        .on_hover_text("The selected bones are the contact joints");
+                    let bones = if on_selected.clicked() {
+                        Some(selected.to_vec())
+                    } else if redetect.clicked() {
+                        Some(Vec::new())
+                    } else {
+                        None
+                    };
+                    if let Some(bones) = bones {
+                        self.detect(bones, out);
                     }
-                }
+                });
                 if let Some(message) = &self.error {
                     ui.colored_label(ui.visuals().error_fg_color, message);
                 }
             });
+    }
+
+    /// Detects with the typed settings on `bones` (the feet found by name when empty), or notes
+    /// why the settings are refused.
+    fn detect(&mut self, bones: Vec<usize>, out: &mut Vec<Command>) {
+        match self.settings() {
+            Ok(settings) => {
+                self.error = None;
+                let edit = if bones.is_empty() {
+                    PlantEdit::Detect(settings)
+                } else {
+                    PlantEdit::DetectOn { bones, settings }
+                };
+                out.push(Command::Edit(EditCommand::Plants(edit)));
+            }
+            Err(message) => self.error = Some(message),
+        }
     }
 }
 
