@@ -1,9 +1,10 @@
-// Checks the web version in headless Chromium (run by .ci/web): node .ci/web-check.mjs BASE_URL SCREENSHOT
+// Checks the web version in headless Chromium (run by .ci/web):
+//   node .ci/web-check.mjs BASE_URL SCREENSHOT [LAB_SCREENSHOT]
 // Reads the page's status line (<div id="ossa-status">, see README "Web version"), never pixels
 // for state. Exits non-zero with the reason on the first failed check.
 import { chromium } from 'playwright-core';
 
-const [base, screenshotPath] = process.argv.slice(2);
+const [base, screenshotPath, labShotPath] = process.argv.slice(2);
 const FIRST_FRAME_BUDGET_MS = 3000;
 const failures = [];
 const check = (ok, what) => {
@@ -47,8 +48,9 @@ const status = async (page) => parseStatus(await page.$eval('#ossa-status', (e) 
 // 1. The humanoid: ready, 54 coordinates, first frame within budget.
 const [page, s, readyMs] = await open('');
 console.log(`  status: ${JSON.stringify(s)}`);
-check(s.state === 'ready' && s.document === 'humanoid' && s.coordinates === '54' && s.error === '-',
-  'the humanoid opens: ready, 54 coordinates, no error');
+check(s.state === 'ready' && s.document === 'humanoid' && s.coordinates === '54' && s.error === '-'
+  && s.lab === 'closed' && s.lesson === '-',
+  'the humanoid opens: ready, 54 coordinates, lab closed, no lesson, no error');
 const firstFrame = Number(s['first-frame-ms']);
 check(firstFrame > 0 && firstFrame <= FIRST_FRAME_BUDGET_MS,
   `first frame ${firstFrame} ms after the page started (budget ${FIRST_FRAME_BUDGET_MS} ms; status ready after ${readyMs} ms)`);
@@ -120,10 +122,23 @@ const dropped = await status(dropPage);
 check(dropped.document === 'arm' && dropped.coordinates === '6', `a dropped file opens (${dropped.document}, ${dropped.coordinates} coordinates)`);
 await dropPage.close();
 
-// 6. The URL chooses what opens.
+// 6. The URL chooses what opens: the lab at the lesson's first step; Alt+→ (the lesson's "Next
+// step" shortcut) moves to step 2, Alt+← back to step 1.
 const [gimbal, g] = await open('?rig=gimbal&lesson=gimbal-lock');
-check(g.state === 'ready' && g.document === 'gimbal' && g.lesson.startsWith('gimbal-lock'),
-  `?rig=gimbal&lesson=gimbal-lock opens the gimbal rig and names the lesson (lesson: ${g.lesson})`);
+const steps = /^gimbal-lock step 1 of (\d+)$/.exec(g.lesson)?.[1];
+check(g.state === 'ready' && g.document === 'gimbal' && g.lab === 'open' && Number(steps) > 1 && g.error === '-',
+  `?rig=gimbal&lesson=gimbal-lock opens the lab at the lesson's first step (lab: ${g.lab}, lesson: ${g.lesson})`);
+if (labShotPath) await gimbal.screenshot({ path: labShotPath });
+await gimbal.focus('#ossa-canvas');
+await gimbal.keyboard.press('Alt+ArrowRight');
+await gimbal.waitForTimeout(800);
+const next = await status(gimbal);
+check(next.lesson === `gimbal-lock step 2 of ${steps}` && next.lab === 'open',
+  `Alt+→ moves the lesson to step 2 (lesson: ${next.lesson})`);
+await gimbal.keyboard.press('Alt+ArrowLeft');
+await gimbal.waitForTimeout(800);
+const back = await status(gimbal);
+check(back.lesson === `gimbal-lock step 1 of ${steps}`, `Alt+← goes back to step 1 (lesson: ${back.lesson})`);
 await gimbal.close();
 const [filePage, f] = await open('?file=fixtures/arm.ossa');
 check(f.document === 'arm' && f.coordinates === '6' && f.error === '-', '?file= on the same server opens it');

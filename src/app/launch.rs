@@ -56,7 +56,7 @@ impl Launch {
         }
     }
 
-    /// The status's `lesson` field: `-`, or the lesson the lab opened with.
+    /// The status's `lesson` field before the editor runs: `-`, or the lesson asked for.
     pub fn lesson_status(&self) -> String {
         self.lesson.clone().unwrap_or_else(|| "-".into())
     }
@@ -99,6 +99,15 @@ pub fn file_name_of_url(url: &str) -> String {
     }
 }
 
+/// The status's `lesson` field while the editor runs: `ID step N of M` for the running lesson
+/// (`step` counts from 0, shown from 1), or `-`.
+pub fn lesson_field(step: Option<(&str, usize, usize)>) -> String {
+    step.map_or_else(
+        || "-".into(),
+        |(id, step, steps)| format!("{id} step {} of {steps}", step + 1),
+    )
+}
+
 /// What the page's status element says, one field after another.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Status<'a> {
@@ -112,7 +121,9 @@ pub struct Status<'a> {
     pub edits: u64,
     /// Milliseconds from the page's start to the editor's first frame.
     pub first_frame_ms: Option<f64>,
-    /// [`Launch::lesson_status`].
+    /// Whether the rotation lab is open.
+    pub lab: bool,
+    /// [`lesson_field`] (or [`Launch::lesson_status`] before the editor runs).
     pub lesson: &'a str,
     /// The last error the editor reported, if any.
     pub error: Option<&'a str>,
@@ -120,7 +131,7 @@ pub struct Status<'a> {
 
 impl Status<'_> {
     /// The status line: `STATE; document: NAME; coordinates: N; edits: N; pose: SUM;
-    /// first-frame-ms: N; lesson: L; error: E`, where `pose` is `Σ|qᵢ|` to 4 decimals (it moves
+    /// first-frame-ms: N; lab: open|closed; lesson: L; error: E`, where `pose` is `Σ|qᵢ|` to 4 decimals (it moves
     /// when any coordinate moves), `-` stands for none, and the error, last, runs to the end of
     /// the line (it may hold `;`).
     pub fn line(&self) -> String {
@@ -132,11 +143,12 @@ impl Status<'_> {
             .error
             .map_or_else(|| "-".into(), |e| e.replace('\n', " "));
         format!(
-            "{}; document: {}; coordinates: {}; edits: {}; pose: {pose:.4}; first-frame-ms: {first}; lesson: {}; error: {error}",
+            "{}; document: {}; coordinates: {}; edits: {}; pose: {pose:.4}; first-frame-ms: {first}; lab: {}; lesson: {}; error: {error}",
             self.state,
             self.document,
             self.pose.len(),
             self.edits,
+            if self.lab { "open" } else { "closed" },
             self.lesson,
         )
     }
@@ -157,6 +169,19 @@ mod tests {
         assert_eq!(launch.problem(), None);
         let plain = Launch::from_pairs([]);
         assert_eq!((plain.open(), plain.lesson_status()), (None, "-".into()));
+    }
+
+    #[test]
+    fn the_lesson_field_counts_steps_from_one() {
+        assert_eq!(
+            lesson_field(Some(("gimbal-lock", 0, 5))),
+            "gimbal-lock step 1 of 5"
+        );
+        assert_eq!(
+            lesson_field(Some(("gimbal-lock", 1, 5))),
+            "gimbal-lock step 2 of 5"
+        );
+        assert_eq!(lesson_field(None), "-");
     }
 
     #[test]
@@ -197,12 +222,13 @@ mod tests {
             pose: &pose,
             edits: 3,
             first_frame_ms: Some(812.4),
+            lab: false,
             lesson: "-",
             error: Some("x.glb: broken; see line\n2"),
         };
         assert_eq!(
             status.line(),
-            "ready; document: humanoid; coordinates: 3; edits: 3; pose: 0.7500; first-frame-ms: 812; lesson: -; error: x.glb: broken; see line 2"
+            "ready; document: humanoid; coordinates: 3; edits: 3; pose: 0.7500; first-frame-ms: 812; lab: closed; lesson: -; error: x.glb: broken; see line 2"
         );
     }
 }

@@ -10,7 +10,7 @@ use wasm_bindgen_futures::JsFuture;
 
 use crate::app::OssaApp;
 use crate::app::files::web::{reads_in_flight, spawn_read};
-use crate::app::launch::{Launch, Status, file_name_of_url, same_server_url};
+use crate::app::launch::{Launch, Status, file_name_of_url, lesson_field, same_server_url};
 use crate::app::panels::notifications::Level;
 
 /// The canvas the editor draws on.
@@ -28,7 +28,7 @@ thread_local! {
 pub fn start() {
     let launch = launch_from_location();
     set_status(&format!(
-        "loading; document: -; coordinates: -; edits: -; pose: -; first-frame-ms: -; lesson: {}; error: -",
+        "loading; document: -; coordinates: -; edits: -; pose: -; first-frame-ms: -; lab: -; lesson: {}; error: -",
         launch.lesson_status()
     ));
     wasm_bindgen_futures::spawn_local(run(launch));
@@ -84,11 +84,12 @@ fn launch_from_location() -> Launch {
 struct WebApp {
     app: OssaApp,
     launch: Launch,
+    /// The status's lesson field ([`lesson_field`]), as last shown.
     lesson: String,
     /// The last error the editor reported (notifications expire; the status keeps it).
     last_error: Option<String>,
-    /// What the status shows was built from: (state, revision, error count); rebuilt on change.
-    shown: Option<(bool, u64, usize)>,
+    /// What the status shows was built from; rebuilt on change.
+    shown: Option<Shown>,
     errors_seen: usize,
     first_frame_ms: Option<f64>,
 }
@@ -111,7 +112,7 @@ impl WebApp {
             app.queue(crate::app::Command::Notify(Level::Error, e.clone()));
         }
         WebApp {
-            lesson: launch.lesson_status(),
+            lesson: String::new(),
             app,
             launch,
             last_error,
@@ -119,6 +120,11 @@ impl WebApp {
             errors_seen: 0,
             first_frame_ms: None,
         }
+    }
+
+    /// The lesson id the shown lesson field names (`ID step N of M`), if any.
+    fn shown_lesson_id(&self) -> Option<&str> {
+        self.lesson.split_once(" step ").map(|(id, _)| id)
     }
 
     /// Rewrites the status element when what it shows changed.
@@ -135,11 +141,24 @@ impl WebApp {
             self.errors_seen = error_count;
         }
         let loading = self.launch.file.is_some() && reads_in_flight() > 0;
-        let key = (loading, self.app.editor().revision(), error_count);
-        if self.shown == Some(key) {
+        let lab = self.app.lab();
+        let lesson = lab.lesson.run.as_ref().map(|run| {
+            let id = run.lesson.id.as_str();
+            (id, run.step, run.lesson.steps.len())
+        });
+        let key = Shown {
+            loading,
+            revision: self.app.editor().revision(),
+            errors: error_count,
+            lab: lab.open,
+            step: lesson.map(|(_, step, steps)| (step, steps)),
+        };
+        let same_lesson = lesson.map(|(id, ..)| id) == self.shown_lesson_id();
+        if self.shown == Some(key) && same_lesson {
             return;
         }
         self.shown = Some(key);
+        self.lesson = lesson_field(lesson);
         let doc = self.app.editor().document();
         let status = Status {
             state: if loading { "loading" } else { "ready" },
@@ -147,11 +166,27 @@ impl WebApp {
             pose: &doc.pose,
             edits: self.app.editor().revision(),
             first_frame_ms: self.first_frame_ms,
+            lab: key.lab,
             lesson: &self.lesson,
             error: self.last_error.as_deref(),
         };
         set_status(&status.line());
     }
+}
+
+/// What the status line was last built from.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+struct Shown {
+    /// A `?file` is on its way.
+    loading: bool,
+    /// The editor's revision.
+    revision: u64,
+    /// How many error notifications there were.
+    errors: usize,
+    /// Whether the lab is open.
+    lab: bool,
+    /// The lesson's shown step and step count.
+    step: Option<(usize, usize)>,
 }
 
 impl eframe::App for WebApp {
