@@ -48,6 +48,7 @@ pub fn run(open: Option<String>) -> eframe::Result {
 }
 
 /// Opens the editor window with `config` (the lab, a lesson) and runs until it is closed.
+#[cfg(not(target_arch = "wasm32"))]
 pub fn run_with(config: AppConfig) -> eframe::Result {
     let options = eframe::NativeOptions {
         viewport: eframe::egui::ViewportBuilder::default()
