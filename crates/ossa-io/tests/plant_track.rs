@@ -176,7 +176,10 @@ fn detect_on_chosen_joints_refuses_a_bone_that_is_not_there_and_keeps_the_plants
         settings: PlantSettings::default(),
     }));
     let message = refused.unwrap_err().to_string();
-    assert!(message.contains(&format!("no bone {}", bones + 7)), "{message}");
+    assert!(
+        message.contains(&format!("no bone {}", bones + 7)),
+        "{message}"
+    );
     assert_eq!(editor.document().plant_track, before, "nothing lost");
     let toe = editor.document().skeleton.bone_index("LeftToe").unwrap();
     editor
