@@ -5,45 +5,17 @@
 
 mod ui_support;
 
-use eframe::egui::{self, Event, Key, Modifiers, PointerButton, Pos2};
+use eframe::egui::{self, Key, Modifiers, Pos2};
 use egui_kittest::Harness;
 use glam::Vec3;
 use ossa::app::Command;
 use ossa::app::{AppConfig, OssaApp};
 use ossa::model::animation::{AnimationEdit, KeyMode};
 use ossa::model::edit::{EditCommand, LayerEdit};
-use ui_support::{bone, dof, screen_of};
+use ui_support::{bone, dof, drag, primary_button as button, screen_of};
 
 fn started() -> Harness<'static, OssaApp> {
     ui_support::started_without_side_panels()
-}
-
-fn button(h: &Harness<'_, OssaApp>, pos: Pos2, pressed: bool, modifiers: Modifiers) {
-    h.event(Event::PointerButton {
-        pos,
-        button: PointerButton::Primary,
-        pressed,
-        modifiers,
-    });
-}
-
-/// Presses at `from`, moves to `to` in `steps` frames, holds, releases.
-fn drag(h: &mut Harness<'_, OssaApp>, from: Pos2, to: Pos2, steps: usize) {
-    h.hover_at(from);
-    h.step();
-    button(h, from, true, Modifiers::NONE);
-    h.step();
-    for i in 1..=steps {
-        h.hover_at(from + (to - from) * (i as f32 / steps as f32));
-        h.step();
-    }
-    for _ in 0..5 {
-        h.hover_at(to);
-        h.step();
-    }
-    button(h, to, false, Modifiers::NONE);
-    h.step();
-    h.run();
 }
 
 fn click_at(h: &mut Harness<'static, OssaApp>, at: Pos2, modifiers: Modifiers) {
@@ -62,7 +34,6 @@ fn edit(h: &mut Harness<'static, OssaApp>, command: EditCommand) {
 
 #[test]
 fn a_dragged_pole_is_one_undo_step_and_is_saved_and_reloaded_with_the_project() {
-    use ossa::app::viewport::pole;
     let mut h = started();
     let hand = bone(h.state(), "hand_l");
     let elbow = dof(h.state(), "elbow_l.angle");
@@ -77,13 +48,7 @@ fn a_dragged_pole_is_one_undo_step_and_is_saved_and_reloaded_with_the_project() 
     );
     h.state_mut().queue(Command::Select(Some(hand)));
     h.run();
-    let (_, at, placed) = pole::handle(
-        &h.state().editor().document().skeleton,
-        h.state().world_from_bone(),
-        &h.state().editor().document().ik_layer,
-        hand,
-    )
-    .unwrap();
+    let (_, at, placed) = ui_support::pole_handle(h.state(), hand);
     assert!(!placed);
     let pose_before = h.state().editor().document().pose.clone();
     let steps = h.state().editor().undo_len();

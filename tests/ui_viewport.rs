@@ -5,14 +5,14 @@
 
 mod ui_support;
 
-use eframe::egui::{self, Event, Modifiers, PointerButton, Pos2, pos2};
+use eframe::egui::{self, Modifiers, Pos2, pos2};
 use egui_kittest::Harness;
 use glam::Vec3;
 use ossa::app::Command;
 use ossa::app::render::testing::test_gpu;
 use ossa::app::{AppConfig, OssaApp};
 use ossa::model::edit::EditCommand;
-use ui_support::{SIZE, bone, screen_of};
+use ui_support::{SIZE, bone, drag, screen_of};
 
 /// The screen point relative to the viewport's top-left corner (panels may change width between
 /// frames, which moves the whole viewport).
@@ -29,12 +29,7 @@ fn segment(app: &OssaApp, b: usize) -> (Vec3, Vec3) {
 }
 
 fn button(h: &Harness<'_, OssaApp>, pos: Pos2, pressed: bool) {
-    h.event(Event::PointerButton {
-        pos,
-        button: PointerButton::Primary,
-        pressed,
-        modifiers: Modifiers::NONE,
-    });
+    ui_support::primary_button(h, pos, pressed, Modifiers::NONE);
 }
 
 fn click(h: &mut Harness<'_, OssaApp>, pos: Pos2) {
@@ -43,25 +38,6 @@ fn click(h: &mut Harness<'_, OssaApp>, pos: Pos2) {
     button(h, pos, true);
     h.step();
     button(h, pos, false);
-    h.step();
-    h.run();
-}
-
-/// Presses at `from`, moves to `to` in `steps` frames, holds a few frames there, releases.
-fn drag(h: &mut Harness<'_, OssaApp>, from: Pos2, to: Pos2, steps: usize) {
-    h.hover_at(from);
-    h.step();
-    button(h, from, true);
-    h.step();
-    for i in 1..=steps {
-        h.hover_at(from + (to - from) * (i as f32 / steps as f32));
-        h.step();
-    }
-    for _ in 0..5 {
-        h.hover_at(to);
-        h.step();
-    }
-    button(h, to, false);
     h.step();
     h.run();
 }
@@ -769,7 +745,6 @@ fn dragging_a_hand_moves_its_limb_only_and_whole_chain_is_one_click_away() {
 
 #[test]
 fn dragging_the_pole_handle_swings_the_elbow_towards_it_and_the_hand_stays() {
-    use ossa::app::viewport::pole;
     let mut h = started();
     let hand = bone(h.state(), "hand_l");
     let elbow_dof = ui_support::dof(h.state(), "elbow_l.angle");
@@ -781,15 +756,7 @@ fn dragging_the_pole_handle_swings_the_elbow_towards_it_and_the_hand_stays() {
     }));
     h.state_mut().queue(Command::Select(Some(hand)));
     h.run();
-    let handle = |app: &OssaApp| {
-        pole::handle(
-            &app.editor().document().skeleton,
-            app.world_from_bone(),
-            &app.editor().document().ik_layer,
-            hand,
-        )
-        .expect("the hand's limb has a pole handle")
-    };
+    let handle = |app: &OssaApp| ui_support::pole_handle(app, hand);
     let (limb, at, placed) = handle(h.state());
     assert!(!placed, "a suggestion until dragged");
     let world = |app: &OssaApp, b: usize| Vec3::from(app.world_from_bone()[b].translation);
@@ -834,7 +801,6 @@ fn dragging_the_pole_handle_swings_the_elbow_towards_it_and_the_hand_stays() {
 #[test]
 fn pole_to_fk_and_fk_to_pole_snap_without_a_jump() {
     use egui_kittest::kittest::Queryable;
-    use ossa::app::viewport::pole;
     use ossa::model::ik::limb::limb_points;
     let mut h = started();
     let hand = bone(h.state(), "hand_l");
@@ -861,13 +827,7 @@ fn pole_to_fk_and_fk_to_pole_snap_without_a_jump() {
     set(&mut h, elbow_dof, 0.7);
     h.state_mut().queue(Command::Select(Some(hand)));
     h.run();
-    let (limb, at, _) = pole::handle(
-        &h.state().editor().document().skeleton,
-        h.state().world_from_bone(),
-        &h.state().editor().document().ik_layer,
-        hand,
-    )
-    .unwrap();
+    let (limb, at, _) = ui_support::pole_handle(h.state(), hand);
     let from = screen_of(h.state(), at);
     drag(&mut h, from, from + egui::vec2(0.0, 120.0), 10);
     let pole_at = h

@@ -157,3 +157,45 @@ pub fn keyed_knee() -> (Harness<'static, OssaApp>, usize, usize) {
     }
     (h, knee_bone, knee)
 }
+
+/// The pole handle of `bone`'s limb in the editor: the limb, the handle's world point and
+/// whether the pole was placed (not a suggestion).
+pub fn pole_handle(app: &OssaApp, bone: usize) -> (ossa::model::ik::Limb, glam::Vec3, bool) {
+    let doc = app.editor().document();
+    ossa::app::viewport::pole::handle(&doc.skeleton, app.world_from_bone(), &doc.ik_layer, bone)
+        .unwrap_or_else(|| panic!("bone {bone}'s limb has a pole handle"))
+}
+
+/// A primary-button press (`pressed`) or release at `pos` with `modifiers`.
+pub fn primary_button(
+    h: &Harness<'_, OssaApp>,
+    pos: egui::Pos2,
+    pressed: bool,
+    modifiers: egui::Modifiers,
+) {
+    h.event(egui::Event::PointerButton {
+        pos,
+        button: egui::PointerButton::Primary,
+        pressed,
+        modifiers,
+    });
+}
+
+/// Presses at `from`, moves to `to` in `steps` frames, holds a few frames there, releases.
+pub fn drag(h: &mut Harness<'_, OssaApp>, from: egui::Pos2, to: egui::Pos2, steps: usize) {
+    h.hover_at(from);
+    h.step();
+    primary_button(h, from, true, egui::Modifiers::NONE);
+    h.step();
+    for i in 1..=steps {
+        h.hover_at(from + (to - from) * (i as f32 / steps as f32));
+        h.step();
+    }
+    for _ in 0..5 {
+        h.hover_at(to);
+        h.step();
+    }
+    primary_button(h, to, false, egui::Modifiers::NONE);
+    h.step();
+    h.run();
+}
