@@ -30,7 +30,7 @@ const FIELDS: [(&str, Field); 6] = [
 /// The settings as typed, and the message of the last refused Re-detect.
 #[derive(Clone, Debug)]
 pub struct DetectionForm {
-    /// The text of each of [`FIELDS`].
+    /// The text of each setting, in the order the form shows them.
     pub texts: [String; 6],
     /// Why the last Re-detect was refused.
     pub error: Option<String>,
