@@ -465,45 +465,6 @@ fn skin_joints_keep_their_names_when_other_nodes_share_them() {
     }
 }
 
-/// SimpleSkin with a second animation that scales both joints (keys at 0, 1, 2 s, LINEAR), its
-/// buffer as a data URI of its own.
-fn scaled_simple_skin() -> Value {
-    let text = std::fs::read_to_string(shared("gltf/SimpleSkin.gltf")).unwrap();
-    let mut json: Value = serde_json::from_str(&text).unwrap();
-    let times = [0.0f32, 1.0, 2.0];
-    let root_scale = [1.0f32, 1.0, 1.0, 1.2, 0.8, 1.1, 1.0, 1.0, 1.0];
-    let tip_scale = [1.0f32, 1.0, 1.0, 2.0, 0.5, 1.5, 0.7, 1.3, 1.0];
-    let mut bytes: Vec<u8> = Vec::new();
-    for x in times.iter().chain(&root_scale).chain(&tip_scale) {
-        bytes.extend(x.to_le_bytes());
-    }
-    let buffer = json["buffers"].as_array().unwrap().len();
-    json["buffers"]
-        .as_array_mut()
-        .unwrap()
-        .push(serde_json::json!({
-            "byteLength": bytes.len(),
-            "uri": format!("data:application/gltf-buffer;base64,{}", gltf_common::base64(&bytes))
-        }));
-    let view = json["bufferViews"].as_array().unwrap().len();
-    json["bufferViews"]
-        .as_array_mut()
-        .unwrap()
-        .push(serde_json::json!({"buffer": buffer, "byteOffset": 0, "byteLength": bytes.len()}));
-    let first = json["accessors"].as_array().unwrap().len();
-    let accessors = json["accessors"].as_array_mut().unwrap();
-    accessors.push(serde_json::json!({"bufferView": view, "byteOffset": 0, "componentType": 5126, "count": 3, "type": "SCALAR", "min": [0.0], "max": [2.0]}));
-    accessors.push(serde_json::json!({"bufferView": view, "byteOffset": 12, "componentType": 5126, "count": 3, "type": "VEC3"}));
-    accessors.push(serde_json::json!({"bufferView": view, "byteOffset": 48, "componentType": 5126, "count": 3, "type": "VEC3"}));
-    json["animations"].as_array_mut().unwrap().push(serde_json::json!({
-        "name": "Breathe",
-        "samplers": [{"input": first, "output": first + 1}, {"input": first, "output": first + 2}],
-        "channels": [{"sampler": 0, "target": {"node": 1, "path": "scale"}},
-                     {"sampler": 1, "target": {"node": 2, "path": "scale"}}]
-    }));
-    json
-}
-
 /// Accessor `a` of `json` (embedded data URIs) as f64 rows of `width` numbers.
 fn rows(json: &Value, a: usize, width: usize) -> Vec<Vec<f64>> {
     let acc = &json["accessors"][a];
@@ -603,7 +564,7 @@ fn skinned(file: &str, anim: &str, time: f64, method: &str) -> Vec<[f64; 3]> {
 
 #[test]
 fn animated_scale_drives_skinning_like_the_gltf_spec_and_survives_export() {
-    let json = scaled_simple_skin();
+    let json = gltf_common::scaled_simple_skin();
     let path = out_dir().join("scaled_simple_skin.gltf");
     std::fs::write(&path, json.to_string()).unwrap();
     let file = path.display().to_string();

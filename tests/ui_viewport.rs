@@ -12,7 +12,7 @@ use ossa::app::Command;
 use ossa::app::render::testing::test_gpu;
 use ossa::app::{AppConfig, OssaApp};
 use ossa::model::edit::EditCommand;
-use ui_support::{SIZE, bone, screen_of};
+use ui_support::{SIZE, bone, gpu_harness, screen_of};
 
 /// The screen point relative to the viewport's top-left corner (panels may change width between
 /// frames, which moves the whole viewport).
@@ -294,28 +294,6 @@ fn pin_key_and_frame_keys_act_on_the_viewport() {
     );
     let (head, tail) = segment(h.state(), knee);
     assert!(after.target.distance((head + tail) * 0.5) < 1e-4);
-}
-
-/// The editor on `open` rendering through wgpu (`None`, and the test skips, without an adapter).
-fn gpu_harness(open: &str) -> Option<Harness<'static, OssaApp>> {
-    let state = test_gpu()?;
-    let config = AppConfig {
-        open: Some(open.into()),
-        ..AppConfig::default()
-    };
-    let mut h: Harness<'static, OssaApp> = Harness::builder()
-        .with_size(SIZE)
-        .allow_missing_glyphs()
-        .renderer(egui_kittest::wgpu::WgpuTestRenderer::from_render_state(
-            state,
-        ))
-        .build_eframe(move |cc| {
-            let mut app = OssaApp::from_creation_context(cc, config);
-            app.viewport_mut().single_sampled = true;
-            app
-        });
-    h.run();
-    Some(h)
 }
 
 #[test]

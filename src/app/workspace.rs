@@ -5,11 +5,13 @@
 
 use std::path::PathBuf;
 
-use glam::Affine3A;
+use glam::{Affine3A, Vec3};
 
+use crate::model::animation::shown_scales_into;
 use crate::model::document::Document;
 use crate::model::edit::{EditCommand, EditError, Editor, Scope};
 use crate::model::fk;
+use crate::model::skeleton::Skeleton;
 
 /// The document, its history and what is computed from it.
 #[derive(Debug)]
@@ -23,6 +25,13 @@ pub struct Workspace {
     /// The rig revision `rig_size` was measured on.
     sized_revision: Option<u64>,
     rig_size: f64,
+    /// The scale the shown imported animation drives on each bone (empty: none).
+    scales: Vec<Vec3>,
+    /// The document's skeleton with `scales` set (what `ossa fk --anim` uses), copied when the
+    /// rig changes and updated in place every frame.
+    scaled: Option<Skeleton>,
+    /// The rig revision `scaled` was copied at.
+    scaled_revision: Option<u64>,
 }
 
 impl Workspace {
@@ -38,6 +47,9 @@ impl Workspace {
             rig_revision: 0,
             sized_revision: None,
             rig_size: 1.0,
+            scales: Vec::new(),
+            scaled: None,
+            scaled_revision: None,
         }
     }
 
@@ -126,8 +138,30 @@ impl Workspace {
         let doc = self.editor.document();
         self.world_from_bone
             .resize(doc.skeleton.len(), Affine3A::IDENTITY);
+        let skeleton = if shown_scales_into(doc, &mut self.scales) {
+            let stale = self.scaled_revision != Some(self.rig_revision)
+                || self
+                    .scaled
+                    .as_ref()
+                    .is_none_or(|s| s.layout().len() != doc.skeleton.layout().len());
+            if stale {
+                self.scaled = Some(doc.skeleton.clone());
+                self.scaled_revision = Some(self.rig_revision);
+            }
+            let scales = &self.scales;
+            let set = self
+                .scaled
+                .as_mut()
+                .is_some_and(|s| s.set_scales(scales).is_ok());
+            match &self.scaled {
+                Some(s) if set => s,
+                _ => &doc.skeleton,
+            }
+        } else {
+            &doc.skeleton
+        };
         fk::forward(
-            &doc.skeleton,
+            skeleton,
             &doc.pose,
             Affine3A::IDENTITY,
             &mut self.world_from_bone,

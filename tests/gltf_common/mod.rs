@@ -347,3 +347,39 @@ pub fn node_name(json: &Value, i: usize) -> String {
         .filter(|s| !s.is_empty())
         .map_or_else(|| format!("node{i}"), str::to_string)
 }
+
+/// SimpleSkin with a second animation that scales both joints (keys at 0, 1, 2 s, LINEAR), its
+/// buffer as a data URI of its own.
+pub fn scaled_simple_skin() -> Value {
+    let text = std::fs::read_to_string(data("SimpleSkin.gltf")).expect("SimpleSkin.gltf");
+    let mut json: Value = serde_json::from_str(&text).expect("glTF JSON");
+    let times = [0.0f32, 1.0, 2.0];
+    let root_scale = [1.0f32, 1.0, 1.0, 1.2, 0.8, 1.1, 1.0, 1.0, 1.0];
+    let tip_scale = [1.0f32, 1.0, 1.0, 2.0, 0.5, 1.5, 0.7, 1.3, 1.0];
+    let mut bytes: Vec<u8> = Vec::new();
+    for x in times.iter().chain(&root_scale).chain(&tip_scale) {
+        bytes.extend(x.to_le_bytes());
+    }
+    let buffer = json["buffers"].as_array().expect("array").len();
+    json["buffers"].as_array_mut().expect("array").push(json!({
+        "byteLength": bytes.len(),
+        "uri": format!("data:application/gltf-buffer;base64,{}", base64(&bytes))
+    }));
+    let view = json["bufferViews"].as_array().expect("array").len();
+    json["bufferViews"]
+        .as_array_mut()
+        .expect("array")
+        .push(json!({"buffer": buffer, "byteOffset": 0, "byteLength": bytes.len()}));
+    let first = json["accessors"].as_array().expect("array").len();
+    let accessors = json["accessors"].as_array_mut().expect("array");
+    accessors.push(json!({"bufferView": view, "byteOffset": 0, "componentType": 5126, "count": 3, "type": "SCALAR", "min": [0.0], "max": [2.0]}));
+    accessors.push(json!({"bufferView": view, "byteOffset": 12, "componentType": 5126, "count": 3, "type": "VEC3"}));
+    accessors.push(json!({"bufferView": view, "byteOffset": 48, "componentType": 5126, "count": 3, "type": "VEC3"}));
+    json["animations"].as_array_mut().expect("array").push(json!({
+        "name": "Breathe",
+        "samplers": [{"input": first, "output": first + 1}, {"input": first, "output": first + 2}],
+        "channels": [{"sampler": 0, "target": {"node": 1, "path": "scale"}},
+                     {"sampler": 1, "target": {"node": 2, "path": "scale"}}]
+    }));
+    json
+}

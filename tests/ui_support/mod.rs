@@ -18,6 +18,28 @@ pub fn harness(config: AppConfig) -> Harness<'static, OssaApp> {
         .build_eframe(move |cc| OssaApp::from_creation_context(cc, config))
 }
 
+/// The editor on `open` rendering through wgpu (`None`, and the test skips, without an adapter).
+pub fn gpu_harness(open: &str) -> Option<Harness<'static, OssaApp>> {
+    let state = ossa::app::render::testing::test_gpu()?;
+    let config = AppConfig {
+        open: Some(open.into()),
+        ..AppConfig::default()
+    };
+    let mut h: Harness<'static, OssaApp> = Harness::builder()
+        .with_size(SIZE)
+        .allow_missing_glyphs()
+        .renderer(egui_kittest::wgpu::WgpuTestRenderer::from_render_state(
+            state,
+        ))
+        .build_eframe(move |cc| {
+            let mut app = OssaApp::from_creation_context(cc, config);
+            app.viewport_mut().single_sampled = true;
+            app
+        });
+    h.run();
+    Some(h)
+}
+
 /// A harness on the built-in humanoid in a window of `size` (a small screen).
 pub fn harness_sized(size: egui::Vec2) -> Harness<'static, OssaApp> {
     Harness::builder()

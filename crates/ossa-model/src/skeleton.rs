@@ -395,16 +395,28 @@ impl Skeleton {
     /// names a bone whose scale is not finite. `scales` shorter than the skeleton leaves the
     /// remaining bones as they are.
     pub fn with_scales(&self, scales: &[Vec3]) -> Result<Skeleton, SkeletonError> {
-        let mut bones = self.bones.clone();
-        for (bone, s) in bones.iter_mut().zip(scales) {
-            bone.scale = *s;
+        let mut out = self.clone();
+        out.set_scales(scales)?;
+        Ok(out)
+    }
+
+    /// [`Skeleton::with_scales`] in place, without allocation (the editor shows an animated
+    /// scale this way every frame). On error nothing changed.
+    pub fn set_scales(&mut self, scales: &[Vec3]) -> Result<(), SkeletonError> {
+        if let Some((bone, _)) = self.bones.iter().zip(scales).find(|(_, s)| !s.is_finite()) {
+            return Err(SkeletonError::NotFinite {
+                name: bone.name.clone(),
+                field: "scale",
+            });
         }
-        let effectors: Vec<String> = self
-            .effectors
-            .iter()
-            .map(|&e| self.bones[e].name.clone())
-            .collect();
-        Skeleton::with_effectors(bones, &effectors)
+        for (i, s) in scales.iter().enumerate().take(self.bones.len()) {
+            if self.bones[i].scale != *s {
+                self.bones[i].scale = *s;
+                self.runtime[i] = BoneRuntime::new(&self.bones[i], self.layout.bone_dofs(i));
+            }
+        }
+        self.unscaled = self.bones.iter().all(|b| b.scale == Vec3::ONE);
+        Ok(())
     }
 
     /// Indices from `bone` up to its root, `bone` first.

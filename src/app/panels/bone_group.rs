@@ -11,6 +11,7 @@ use super::dof_slider::{RowOutput, dof_row, dof_view};
 use super::gimbal::{gimbal_note, gimbal_state};
 use super::notifications::Level;
 use crate::app::command::Command;
+use crate::model::animation::shown_scale;
 use crate::model::edit::EditCommand;
 use crate::model::joint::{BallLimits, Chart, DofKind, Joint};
 
@@ -103,6 +104,7 @@ pub fn bone_group(
 
 fn group_body(ui: &mut Ui, view: &ViewContext, bone: usize, rows: Rows, out: &mut Vec<Command>) {
     group_notes(ui, view, bone);
+    animated_scale_row(ui, view, bone);
     let doc = view.document;
     let layout = doc.skeleton.layout();
     for dof in layout.bone_dofs(bone) {
@@ -128,6 +130,26 @@ fn group_body(ui: &mut Ui, view: &ViewContext, bone: usize, rows: Rows, out: &mu
         );
         row_commands(view, bone, dof, row, out);
     }
+}
+
+/// The scale the shown imported animation drives on `bone` now, read-only (scale is not a
+/// generalized coordinate: no slider, no key).
+fn animated_scale_row(ui: &mut Ui, view: &ViewContext, bone: usize) {
+    let Some(s) = shown_scale(view.document, bone) else {
+        return;
+    };
+    let text = format!("scale {:.2}, {:.2}, {:.2}", s.x, s.y, s.z);
+    let row = ui
+        .label(RichText::new(&text).monospace())
+        .on_hover_text("Animated scale (read-only): the imported animation drives it");
+    let name = &view.document.skeleton.bones()[bone].name;
+    // A read-only row named after the bone (a plain label's name would be its text).
+    ui.ctx().accesskit_node_builder(row.id, |node| {
+        node.set_role(egui::accesskit::Role::Row);
+        node.set_label(format!("{name} scale"));
+        node.set_value(text);
+        node.set_read_only();
+    });
 }
 
 /// The gimbal-lock note of an Euler chart and the cone limits of a ball joint.

@@ -55,5 +55,8 @@ pub use reduce::{ReduceTolerance, reduce_clip, reduce_curve, reduce_track};
 pub use rotation_track::{
     RotationInterpolation, RotationKey, RotationTrack, RotationTrackError, quat_from_wxyz, wxyz,
 };
-pub use shown::{TimeSpan, show_time, shown_frame_rate, shown_imported, time_span};
+pub use shown::{
+    TimeSpan, show_time, shown_frame_rate, shown_imported, shown_scale, shown_scales_into,
+    time_span,
+};
 pub use trail::{MAX_TRAIL_SAMPLES, MotionTrail, TrailSample};

@@ -36,6 +36,25 @@ pub fn shown_imported(doc: &Document) -> Option<&ImportedAnimation> {
     doc.shown_animation.and_then(|i| doc.animations.get(i))
 }
 
+/// Each bone's scale as the shown imported animation drives it at `doc.time`, into `out`
+/// (see [`ImportedAnimation::sample_scales_into`]; no allocation once `out` has room). Returns
+/// false, leaving `out` empty, when no animation is shown or it has no scale channel.
+pub fn shown_scales_into(doc: &Document, out: &mut Vec<glam::Vec3>) -> bool {
+    match shown_imported(doc) {
+        Some(a) => a.sample_scales_into(&doc.skeleton, doc.time, out),
+        None => {
+            out.clear();
+            false
+        }
+    }
+}
+
+/// Bone `bone`'s scale at `doc.time`, when the shown imported animation drives it (scale is not
+/// a generalized coordinate: the coordinates panel shows it read-only).
+pub fn shown_scale(doc: &Document, bone: usize) -> Option<glam::Vec3> {
+    shown_imported(doc).and_then(|a| a.scale_at(bone, doc.time))
+}
+
 /// The time span of what the timeline shows: the shown imported animation (looping, its key
 /// rate), else the clip, else `None`.
 pub fn time_span(doc: &Document) -> Option<TimeSpan> {

@@ -299,17 +299,40 @@ impl ImportedAnimation {
     /// the skeleton ([`Skeleton::with_scales`]), so FK (`T·R·S` down the chain, glTF's local
     /// matrix) and skinning (LBS with the full matrix, DQS with the scale split off) use it.
     pub fn sample_scales(&self, skeleton: &Skeleton, time: f64) -> Option<Vec<glam::Vec3>> {
-        let mut scales: Option<Vec<glam::Vec3>> = None;
+        let mut scales = Vec::new();
+        self.sample_scales_into(skeleton, time, &mut scales)
+            .then_some(scales)
+    }
+
+    /// [`ImportedAnimation::sample_scales`] into `out` (cleared first; no allocation once it has
+    /// room for every bone). Returns whether the animation has a scale channel (`out` is left
+    /// empty when not).
+    pub fn sample_scales_into(
+        &self,
+        skeleton: &Skeleton,
+        time: f64,
+        out: &mut Vec<glam::Vec3>,
+    ) -> bool {
+        out.clear();
         for c in self
             .channels
             .iter()
             .filter(|c| c.target == ChannelTarget::Scale && c.bone < skeleton.len())
         {
-            let list =
-                scales.get_or_insert_with(|| skeleton.bones().iter().map(|b| b.scale).collect());
-            list[c.bone] = c.sample(time).truncate().as_vec3();
+            if out.is_empty() {
+                out.extend(skeleton.bones().iter().map(|b| b.scale));
+            }
+            out[c.bone] = c.sample(time).truncate().as_vec3();
         }
-        scales
+        !out.is_empty()
+    }
+
+    /// Bone `bone`'s scale at `time`, if a scale channel of this animation drives it.
+    pub fn scale_at(&self, bone: usize, time: f64) -> Option<glam::Vec3> {
+        self.channels
+            .iter()
+            .find(|c| c.target == ChannelTarget::Scale && c.bone == bone)
+            .map(|c| c.sample(time).truncate().as_vec3())
     }
 
     /// The pose at `time`: the skeleton's rest pose with the animated coordinates set.
