@@ -150,7 +150,7 @@ fn a_shown_animation_that_drives_scale_scales_the_bones_and_the_skinned_mesh_lik
 }
 
 #[test]
-fn the_coordinates_panel_shows_each_animated_bones_scale_read_only() {
+fn the_coordinates_panel_and_the_curve_editor_show_each_animated_bones_scale_read_only() {
     let mut h = ui_support::harness(AppConfig {
         open: Some(breathe_file("animated-scale-panel")),
         ..Default::default()
@@ -170,4 +170,28 @@ fn the_coordinates_panel_shows_each_animated_bones_scale_read_only() {
         let row = h.get_by_label(&label);
         assert_eq!(row.value().as_deref(), Some(text), "{name}");
     }
+    // The curve editor shows the selected bone's scale channels, read-only.
+    settle(&mut h);
+    let tip = names.last().unwrap();
+    let lines = &h.state().animation_panels().curves.scale_curves.lines;
+    let legend: Vec<&str> = lines.iter().map(|l| l.0.as_str()).collect();
+    assert_eq!(
+        legend,
+        [
+            format!("{tip}.sx"),
+            format!("{tip}.sy"),
+            format!("{tip}.sz")
+        ]
+    );
+    let at = |line: usize| {
+        let points = &lines[line].1;
+        let i = points
+            .iter()
+            .position(|p| (p.x - TIME).abs() < 1e-9)
+            .unwrap();
+        points[i].y
+    };
+    assert!((at(0) - 1.5).abs() < 1e-6 && (at(1) - 0.75).abs() < 1e-6);
+    assert!((at(2) - 1.25).abs() < 1e-6);
+    h.get_by_label_contains("Animated scale (read-only)");
 }

@@ -22,6 +22,7 @@ mod lines;
 mod markers;
 mod sampled;
 mod sampling;
+mod scale_curves;
 mod toolbar;
 
 use eframe::egui::{self, Pos2, Ui};
@@ -84,6 +85,8 @@ pub struct CurveEditorState {
     filled_from: Option<(FillKey, Framing)>,
     /// The key selection they were made with.
     filled_selected: Vec<(Channel, f64)>,
+    /// The shown imported animation's scale channels (read-only curves).
+    pub scale_curves: scale_curves::ScaleCurves,
 }
 
 /// Everything the plotted lines and the buffers are made from besides the document's content,
@@ -126,6 +129,7 @@ impl Default for CurveEditorState {
             framed: None,
             filled_from: None,
             filled_selected: Vec::new(),
+            scale_curves: scale_curves::ScaleCurves::default(),
         }
     }
 }
@@ -156,6 +160,11 @@ pub fn show(
     revision: u64,
 ) -> Vec<EditCommand> {
     let mut out = Vec::new();
+    // An imported animation shown as is: its scale channels, read-only (it has no keys).
+    if state.scale_curves.fill(doc, selection) {
+        state.scale_curves.show(ui, doc.time);
+        return out;
+    }
     let Some(clip) = doc.clip.as_ref() else {
         state.lines.clear();
         state.drawn_keys.clear();
