@@ -59,6 +59,7 @@ fn warm_paths_do_not_allocate() {
     warm_solves_do_not_allocate();
     a_slider_drag_holding_pinned_feet_does_not_allocate_after_its_first_frames();
     the_ik_layer_does_not_allocate_after_its_first_frame();
+    an_animated_scale_shown_does_not_allocate_after_its_first_frame();
 }
 
 fn warm_solves_do_not_allocate() {
@@ -180,4 +181,63 @@ fn the_ik_layer_does_not_allocate_after_its_first_frame() {
         }
     });
     assert_eq!(count, 0, "IK layer frames allocated {count} times");
+}
+
+/// What the editor does per frame while an imported animation that drives scale plays (the
+/// workspace's update): sample q and the scales at the time, set the scales into its copy of the
+/// skeleton in place, FK. After a warm-up frame, more frames allocate nothing.
+fn an_animated_scale_shown_does_not_allocate_after_its_first_frame() {
+    use glam::Vec4;
+    use ossa::model::animation::imported::{
+        AnimationChannel, ChannelTarget, ImportedAnimation, Interpolation,
+    };
+    use ossa::model::animation::{show_time, shown_scales_into};
+    use ossa::model::document::Document;
+    let mut doc = Document::new("humanoid", rigs::humanoid());
+    let grow = |bone| {
+        let (a, b) = (Vec4::new(1.0, 1.0, 1.0, 0.0), Vec4::new(1.3, 0.9, 1.1, 0.0));
+        AnimationChannel::new(
+            bone,
+            ChannelTarget::Scale,
+            Interpolation::Linear,
+            vec![0.0, 1.0],
+            vec![a, b],
+        )
+        .unwrap()
+    };
+    doc.animations.push(ImportedAnimation {
+        name: "grow".into(),
+        channels: vec![grow(1), grow(5)],
+    });
+    doc.shown_animation = Some(0);
+    let mut scaled = doc.skeleton.clone();
+    let mut scales = Vec::new();
+    let mut world = vec![Affine3A::IDENTITY; doc.skeleton.len()];
+    let mut frame = |doc: &mut Document, time: f64| {
+        doc.time = time;
+        show_time(doc);
+        assert!(shown_scales_into(doc, &mut scales));
+        scaled.set_scales(&scales).unwrap();
+        fk::forward(&scaled, &doc.pose, Affine3A::IDENTITY, &mut world);
+    };
+    frame(&mut doc, 0.0);
+    let count = allocations(|| {
+        for i in 1..=30 {
+            frame(&mut doc, f64::from(i) / 30.0);
+        }
+    });
+    assert_eq!(
+        count, 0,
+        "{count} allocations over 30 frames of animated scale"
+    );
+    let det = world[1].matrix3.determinant()
+        / doc.skeleton.bones()[0]
+            .scale
+            .to_array()
+            .iter()
+            .product::<f32>();
+    assert!(
+        (det - 1.3 * 0.9 * 1.1).abs() < 1e-4,
+        "the last frame is scaled: det {det}"
+    );
 }

@@ -676,6 +676,34 @@ mod tests {
     }
 
     #[test]
+    fn scales_set_in_place_give_the_skeleton_built_with_them_and_a_bad_one_changes_nothing() {
+        let bones = vec![hinge("a", None), hinge("b", Some(0)), hinge("c", Some(1))];
+        let original = Skeleton::new(bones.clone()).unwrap();
+        let scales = [Vec3::ONE, Vec3::new(1.5, 0.5, 2.0), Vec3::splat(0.8)];
+        let mut scaled_bones = bones;
+        for (b, s) in scaled_bones.iter_mut().zip(scales) {
+            b.scale = s;
+        }
+        let built = Skeleton::new(scaled_bones).unwrap();
+        let mut s = original.clone();
+        s.set_scales(&scales).unwrap();
+        assert_eq!(s, built, "bones, FK records and the unscaled flag");
+        assert!(!s.is_unscaled());
+        assert_eq!(original.with_scales(&scales).unwrap(), built);
+        let bad = [Vec3::ONE, Vec3::new(f32::NAN, 1.0, 1.0)];
+        assert_eq!(
+            s.set_scales(&bad),
+            Err(SkeletonError::NotFinite {
+                name: "b".into(),
+                field: "scale"
+            })
+        );
+        assert_eq!(s, built, "nothing changed");
+        s.set_scales(&[Vec3::ONE; 3]).unwrap();
+        assert_eq!(s, original);
+    }
+
+    #[test]
     fn validation_names_the_problem() {
         let dup = Skeleton::new(vec![hinge("a", None), hinge("a", Some(0))]);
         assert_eq!(
