@@ -191,7 +191,8 @@ fn read_keys(
     Ok((times, values))
 }
 
-/// Warns when a scale channel moves away from the bone's rest scale (which is what is kept).
+/// Warns when a scale channel moves away from the bone's rest scale: it plays, but a clip made
+/// from the animation (Convert to keys) cannot hold it.
 fn warn_if_scale_moves(
     channel: &AnimationChannel,
     graph: &SceneGraph,
@@ -213,7 +214,7 @@ fn warn_if_scale_moves(
         .any(|v| !v.truncate().abs_diff_eq(rest, 1e-5))
     {
         warnings.push(format!(
-            "{place}: animated scale of node {node} drives `ossa fk`/`skin` and is written back on export; the editor shows the rest scale"
+            "{place}: animated scale of node {node} plays in the editor, drives `ossa fk`/`skin` and is written back on export; converting the animation to keys drops it (scale is not a coordinate)"
         ));
     }
 }
