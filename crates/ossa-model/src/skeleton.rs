@@ -395,16 +395,28 @@ impl Skeleton {
     /// names a bone whose scale is not finite. `scales` shorter than the skeleton leaves the
     /// remaining bones as they are.
     pub fn with_scales(&self, scales: &[Vec3]) -> Result<Skeleton, SkeletonError> {
-        let mut bones = self.bones.clone();
-        for (bone, s) in bones.iter_mut().zip(scales) {
-            bone.scale = *s;
+        let mut out = self.clone();
+        out.set_scales(scales)?;
+        Ok(out)
+    }
+
+    /// [`Skeleton::with_scales`] in place, without allocation (the editor shows an animated
+    /// scale this way every frame). On error nothing changed.
+    pub fn set_scales(&mut self, scales: &[Vec3]) -> Result<(), SkeletonError> {
+        if let Some((bone, _)) = self.bones.iter().zip(scales).find(|(_, s)| !s.is_finite()) {
+            return Err(SkeletonError::NotFinite {
+                name: bone.name.clone(),
+                field: "scale",
+            });
         }
-        let effectors: Vec<String> = self
-            .effectors
-            .iter()
-            .map(|&e| self.bones[e].name.clone())
-            .collect();
-        Skeleton::with_effectors(bones, &effectors)
+        for (i, s) in scales.iter().enumerate().take(self.bones.len()) {
+            if self.bones[i].scale != *s {
+                self.bones[i].scale = *s;
+                self.runtime[i] = BoneRuntime::new(&self.bones[i], self.layout.bone_dofs(i));
+            }
+        }
+        self.unscaled = self.bones.iter().all(|b| b.scale == Vec3::ONE);
+        Ok(())
     }
 
     /// Indices from `bone` up to its root, `bone` first.
@@ -661,6 +673,34 @@ mod tests {
         assert_eq!(s.subtree(1), 1..3);
         assert_eq!(s.subtree(3), 3..4);
         assert_eq!(s.ancestors(2).collect::<Vec<_>>(), vec![2, 1, 0]);
+    }
+
+    #[test]
+    fn scales_set_in_place_give_the_skeleton_built_with_them_and_a_bad_one_changes_nothing() {
+        let bones = vec![hinge("a", None), hinge("b", Some(0)), hinge("c", Some(1))];
+        let original = Skeleton::new(bones.clone()).unwrap();
+        let scales = [Vec3::ONE, Vec3::new(1.5, 0.5, 2.0), Vec3::splat(0.8)];
+        let mut scaled_bones = bones;
+        for (b, s) in scaled_bones.iter_mut().zip(scales) {
+            b.scale = s;
+        }
+        let built = Skeleton::new(scaled_bones).unwrap();
+        let mut s = original.clone();
+        s.set_scales(&scales).unwrap();
+        assert_eq!(s, built, "bones, FK records and the unscaled flag");
+        assert!(!s.is_unscaled());
+        assert_eq!(original.with_scales(&scales).unwrap(), built);
+        let bad = [Vec3::ONE, Vec3::new(f32::NAN, 1.0, 1.0)];
+        assert_eq!(
+            s.set_scales(&bad),
+            Err(SkeletonError::NotFinite {
+                name: "b".into(),
+                field: "scale"
+            })
+        );
+        assert_eq!(s, built, "nothing changed");
+        s.set_scales(&[Vec3::ONE; 3]).unwrap();
+        assert_eq!(s, original);
     }
 
     #[test]
