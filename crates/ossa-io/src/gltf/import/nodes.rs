@@ -232,15 +232,7 @@ pub(super) fn build(
     skin_joints: &HashSet<usize>,
     warnings: &mut Vec<String>,
 ) -> Result<SceneGraph, ImportError> {
-    if root.nodes.is_empty() {
-        return Err(ImportError::broken("the file has no nodes"));
-    }
-    if root.nodes.len() > MAX_BONES {
-        return Err(ImportError::broken(format!(
-            "the file has {} nodes, more than the limit of {MAX_BONES} bones",
-            root.nodes.len()
-        )));
-    }
+    check_node_count(root)?;
     let parent = parents(root)?;
     let roots = scene_roots(root, &parent, warnings)?;
     if roots.is_empty() {
@@ -297,21 +289,45 @@ pub(super) fn build(
     for &i in &attached {
         bone_of_node[i] = owners[i].and_then(|j| bone_of_node[j]);
     }
-    // End effectors: the leaves of the skins (hands, feet, head of a character).
-    let effectors: Vec<String> = order
-        .iter()
-        .enumerate()
-        .filter(|(_, i)| {
-            skin_joints.contains(i) && root.nodes[**i].children.as_ref().is_none_or(Vec::is_empty)
-        })
-        .map(|(b, _)| bones[b].name.clone())
-        .collect();
+    let effectors = skin_leaves(root, &order, skin_joints, &bones);
     let skeleton = with_descriptions(bones, described, &effectors, warnings)?;
     Ok(SceneGraph {
         skeleton,
         bone_of_node,
         node_of_bone: order,
     })
+}
+
+/// Refuses a file without nodes or with more than [`MAX_BONES`].
+fn check_node_count(root: &Root) -> Result<(), ImportError> {
+    if root.nodes.is_empty() {
+        return Err(ImportError::broken("the file has no nodes"));
+    }
+    if root.nodes.len() > MAX_BONES {
+        return Err(ImportError::broken(format!(
+            "the file has {} nodes, more than the limit of {MAX_BONES} bones",
+            root.nodes.len()
+        )));
+    }
+    Ok(())
+}
+
+/// The end effectors: the names of the skins' leaf joints (hands, feet, head of a character);
+/// bone `b` is node `order[b]`.
+fn skin_leaves(
+    root: &Root,
+    order: &[usize],
+    skin_joints: &HashSet<usize>,
+    bones: &[Bone],
+) -> Vec<String> {
+    order
+        .iter()
+        .enumerate()
+        .filter(|(_, i)| {
+            skin_joints.contains(i) && root.nodes[**i].children.as_ref().is_none_or(Vec::is_empty)
+        })
+        .map(|(b, _)| bones[b].name.clone())
+        .collect()
 }
 
 /// The skeleton of `plain` bones with each bone's ossa description (where there is one) in its

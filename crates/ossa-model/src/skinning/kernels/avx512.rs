@@ -115,10 +115,6 @@ fn lbs_kernel<const COFACTOR: bool, const K: usize>(k: usize, job: &LbsJob, out:
     assert!(joints_below <= palette.len());
     assert!(!COFACTOR || joints_below <= normal_palette.len());
     assert!(joints.len() == len * k && weights.len() == len * k);
-    // [p.x ×4 | p.y ×4 | p.z ×4 | 1 ×4] and [n.x ×4 | n.y ×4 | n.z ×4 | 0 ×4]: lanes 16 of the
-    // index pick from the second source (ones, or zeros), so lane w of p and n is never read.
-    let spread = _mm512_setr_epi32(0, 0, 0, 0, 1, 1, 1, 1, 2, 2, 2, 2, 16, 16, 16, 16);
-    let (ones, zeros) = (_mm512_set1_ps(1.0), _mm512_setzero_ps());
     // Vertex `i`. `wide`: read and write 16 bytes (lane w is the next vertex's x, which is read
     // as it is and written afterwards); else exactly 12, as the chunk's last vertex must.
     // (A closure, which LLVM inlines at both calls for the counts `with_k!` names: the split keeps
@@ -147,19 +143,7 @@ fn lbs_kernel<const COFACTOR: bool, const K: usize>(k: usize, job: &LbsJob, out:
                 (load3(&*p), load3(&*n))
             }
         };
-        let p = _mm512_permutex2var_ps(_mm512_castps128_ps512(p), spread, ones);
-        let n = _mm512_permutex2var_ps(_mm512_castps128_ps512(n), spread, zeros);
-        // Column products; summing each product's four lanes gives x·p.x + y·p.y + z·p.z + t
-        // (and the same for n): pair the lanes of both, add, then swap neighbours and add.
-        let (pp, nn) = (_mm512_mul_ps(m, p), _mm512_mul_ps(cm, n));
-        let low = _mm512_shuffle_f32x4::<0b01_00_01_00>(pp, nn);
-        let high = _mm512_shuffle_f32x4::<0b11_10_11_10>(pp, nn);
-        let pairs = _mm512_add_ps(low, high);
-        let sums = _mm512_add_ps(pairs, _mm512_shuffle_f32x4::<0b10_11_00_01>(pairs, pairs));
-        let (p, n) = (
-            _mm512_castps512_ps128(sums),
-            _mm512_extractf32x4_ps::<2>(sums),
-        );
+        let (p, n) = transform_point_and_normal(m, cm, p, n);
         // SAFETY: as for the loads.
         unsafe {
             let (op, on) = (out_p.as_mut_ptr().add(i), out_n.as_mut_ptr().add(i));
@@ -186,6 +170,29 @@ fn lbs_kernel<const COFACTOR: bool, const K: usize>(k: usize, job: &LbsJob, out:
         avx2::normalize_block(&mut out_n[block_start..block_end]);
         block_start = block_end;
     }
+}
+
+/// `m · (p, 1)` and `cm · (n, 0)` for the blended matrices `m` and `cm` (columns in the four
+/// 128-bit lanes) and a point `p` and normal `n` in lanes x, y, z (lane w is not read).
+#[inline]
+#[target_feature(enable = "avx512f,avx512vl,avx2,fma")]
+fn transform_point_and_normal(m: __m512, cm: __m512, p: __m128, n: __m128) -> (__m128, __m128) {
+    // [p.x ×4 | p.y ×4 | p.z ×4 | 1 ×4] and [n.x ×4 | n.y ×4 | n.z ×4 | 0 ×4]: lanes 16 of the
+    // index pick from the second source (ones, or zeros), so lane w of p and n is never read.
+    let spread = _mm512_setr_epi32(0, 0, 0, 0, 1, 1, 1, 1, 2, 2, 2, 2, 16, 16, 16, 16);
+    let p = _mm512_permutex2var_ps(_mm512_castps128_ps512(p), spread, _mm512_set1_ps(1.0));
+    let n = _mm512_permutex2var_ps(_mm512_castps128_ps512(n), spread, _mm512_setzero_ps());
+    // Column products; summing each product's four lanes gives x·p.x + y·p.y + z·p.z + t
+    // (and the same for n): pair the lanes of both, add, then swap neighbours and add.
+    let (pp, nn) = (_mm512_mul_ps(m, p), _mm512_mul_ps(cm, n));
+    let low = _mm512_shuffle_f32x4::<0b01_00_01_00>(pp, nn);
+    let high = _mm512_shuffle_f32x4::<0b11_10_11_10>(pp, nn);
+    let pairs = _mm512_add_ps(low, high);
+    let sums = _mm512_add_ps(pairs, _mm512_shuffle_f32x4::<0b10_11_00_01>(pairs, pairs));
+    (
+        _mm512_castps512_ps128(sums),
+        _mm512_extractf32x4_ps::<2>(sums),
+    )
 }
 
 /// `a × b` in lanes x, y, z of each 128-bit lane, given `a_yzx` (`a` shuffled by [`YZX`]).
