@@ -34,13 +34,7 @@ impl CleanupGhost {
         };
         self.pose.clone_from(&doc.pose);
         original.sample_into(doc.time, &mut self.pose);
-        self.world.resize(doc.skeleton.len(), Affine3A::IDENTITY);
-        fk::forward(
-            &doc.skeleton,
-            &self.pose,
-            Affine3A::IDENTITY,
-            &mut self.world,
-        );
+        fk::forward_into(&doc.skeleton, &self.pose, &mut self.world);
         self.shown = true;
     }
 

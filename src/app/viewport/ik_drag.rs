@@ -354,13 +354,7 @@ impl IkBuffers {
     fn start(&mut self, doc: &Document) {
         self.pose.clear();
         self.pose.extend_from_slice(&doc.pose);
-        self.world.resize(doc.skeleton.len(), Affine3A::IDENTITY);
-        fk::forward(
-            &doc.skeleton,
-            &self.pose,
-            Affine3A::IDENTITY,
-            &mut self.world,
-        );
+        fk::forward_into(&doc.skeleton, &self.pose, &mut self.world);
     }
 }
 

@@ -313,13 +313,7 @@ impl LayerRun {
         if doc.ik_layer.targets.is_empty() {
             return;
         }
-        self.world.resize(doc.skeleton.len(), Affine3A::IDENTITY);
-        fk::forward(
-            &doc.skeleton,
-            &doc.pose,
-            Affine3A::IDENTITY,
-            &mut self.world,
-        );
+        fk::forward_into(&doc.skeleton, &doc.pose, &mut self.world);
         for t in &doc.ik_layer.targets {
             let at = self
                 .world

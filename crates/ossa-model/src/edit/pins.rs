@@ -87,13 +87,7 @@ impl PinHold {
         if doc.pins.is_empty() {
             return;
         }
-        self.world.resize(doc.skeleton.len(), Affine3A::IDENTITY);
-        fk::forward(
-            &doc.skeleton,
-            &doc.pose,
-            Affine3A::IDENTITY,
-            &mut self.world,
-        );
+        fk::forward_into(&doc.skeleton, &doc.pose, &mut self.world);
         for &p in doc.pins.iter().filter(|&&p| p < self.world.len()) {
             self.anchors
                 .push((p, Vec3::from(self.world[p].translation)));

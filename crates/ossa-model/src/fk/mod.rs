@@ -37,6 +37,13 @@ pub fn forward(
     );
 }
 
+/// [`forward`] with the roots at the origin into `world_from_bone`, first sized to the bone
+/// count (no allocation once it has grown).
+pub fn forward_into(skeleton: &Skeleton, q: &[f64], world_from_bone: &mut Vec<Affine3A>) {
+    world_from_bone.resize(skeleton.len(), Affine3A::IDENTITY);
+    forward(skeleton, q, Affine3A::IDENTITY, world_from_bone);
+}
+
 /// Recomputes `world_from_bone` for the subtree of `bone` only (its ancestors' transforms must
 /// already be current in `world_from_bone`).
 pub fn forward_subtree(

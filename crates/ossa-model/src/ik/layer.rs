@@ -20,7 +20,9 @@
 use glam::{Affine3A, Vec3};
 
 use super::limb::{limb_of, swivel_to_pole};
-use super::{Effector, IkError, IkSettings, IkSolver, Solver, limb_chain_length, push_chain};
+use super::{
+    Effector, IkError, IkReport, IkSettings, IkSolver, Solver, limb_chain_length, push_chain,
+};
 use crate::animation::blend_bone;
 use crate::fk;
 use crate::skeleton::Skeleton;
@@ -163,6 +165,26 @@ pub struct LayerScratch {
     weights: Vec<f64>,
 }
 
+impl LayerScratch {
+    /// Solves `self.effectors` from `self.solved` with `solver`, moving `chain_length` joints
+    /// per effector.
+    fn solve(
+        &mut self,
+        skeleton: &Skeleton,
+        solver: Solver,
+        chain_length: usize,
+    ) -> Result<&IkReport, IkError> {
+        self.solver.solve(
+            skeleton,
+            Affine3A::IDENTITY,
+            &mut self.solved,
+            &self.effectors,
+            &[],
+            &settings(solver, chain_length),
+        )
+    }
+}
+
 impl Clone for LayerScratch {
     /// Fresh buffers (they are scratch).
     fn clone(&self) -> Self {
@@ -244,8 +266,7 @@ impl IkLayerJob<'_> {
         if report.targets == 0 {
             return Ok(report);
         }
-        s.world.resize(skeleton.len(), Affine3A::IDENTITY);
-        fk::forward(skeleton, animated, Affine3A::IDENTITY, &mut s.world);
+        fk::forward_into(skeleton, animated, &mut s.world);
         if targets
             .iter()
             .all(|t| t.weight <= 0.0 || off(&s.world, t) <= HELD)
@@ -347,14 +368,7 @@ fn solve_pins(
         if s.effectors.is_empty() {
             continue;
         }
-        s.solver.solve(
-            skeleton,
-            Affine3A::IDENTITY,
-            &mut s.solved,
-            &s.effectors,
-            &[],
-            &settings(Solver::Dls, length),
-        )?;
+        s.solve(skeleton, Solver::Dls, length)?;
     }
     Ok(())
 }
@@ -366,7 +380,8 @@ fn solve_limbs(
     targets: &[HoldTarget],
     s: &mut LayerScratch,
 ) -> Result<(), LayerError> {
-    for ((t, &length), &aim) in targets.iter().zip(&s.lengths).zip(&s.aims) {
+    for (i, t) in targets.iter().enumerate() {
+        let (length, aim) = (s.lengths[i], s.aims[i]);
         let Some(aim) = aim.filter(|_| t.kind == HoldKind::Limb) else {
             continue;
         };
@@ -374,28 +389,14 @@ fn solve_limbs(
         let mut effector = Effector::new(t.bone, aim);
         effector.pole = t.pole;
         s.effectors.push(effector);
-        let two_bone = s.solver.solve(
-            skeleton,
-            Affine3A::IDENTITY,
-            &mut s.solved,
-            &s.effectors,
-            &[],
-            &settings(Solver::TwoBone, 2),
-        );
+        let two_bone = s.solve(skeleton, Solver::TwoBone, 2);
         match two_bone {
             Ok(_) => continue,
             Err(IkError::NotTwoBone { .. }) if length > 0 => {}
             Err(IkError::NotTwoBone { .. }) => continue,
             Err(e) => return Err(e.into()),
         }
-        s.solver.solve(
-            skeleton,
-            Affine3A::IDENTITY,
-            &mut s.solved,
-            &s.effectors,
-            &[],
-            &settings(Solver::Dls, length),
-        )?;
+        s.solve(skeleton, Solver::Dls, length)?;
         if let (Some(pole), Some(limb)) = (t.pole, limb_of(skeleton, t.bone)) {
             fk::forward(skeleton, &s.solved, Affine3A::IDENTITY, &mut s.world);
             swivel_to_pole(
