@@ -136,8 +136,6 @@ impl Workspace {
             return;
         }
         let doc = self.editor.document();
-        self.world_from_bone
-            .resize(doc.skeleton.len(), Affine3A::IDENTITY);
         let skeleton = if shown_scales_into(doc, &mut self.scales) {
             let stale = self.scaled_revision != Some(self.rig_revision)
                 || self
@@ -160,12 +158,7 @@ impl Workspace {
         } else {
             &doc.skeleton
         };
-        fk::forward(
-            skeleton,
-            &doc.pose,
-            Affine3A::IDENTITY,
-            &mut self.world_from_bone,
-        );
+        fk::forward_into(skeleton, &doc.pose, &mut self.world_from_bone);
         self.fk_revision = Some(self.editor.revision());
         if self.sized_revision != Some(self.rig_revision) {
             self.sized_revision = Some(self.rig_revision);
