@@ -232,6 +232,101 @@ fn pins_effectors_pose_and_clip_survive_gltf() {
     }
 }
 
+/// A rig whose descriptions need more than the node says: a free root whose offset is not its
+/// rest translation, a slider (its node translation is offset + travel), a pre-rotated hinge
+/// and a scaled ball joint.
+fn described_rig() -> ossa::model::document::Document {
+    use glam::{Quat, Vec3};
+    use ossa::model::joint::{Chart, Joint};
+    use ossa::model::skeleton::{Bone, Skeleton};
+    let mut root = Bone::new(
+        "root",
+        None,
+        Vec3::new(0.5, 0.0, 0.0),
+        Joint::Free {
+            chart: Chart::Quaternion,
+        },
+    );
+    root.rest[..3].copy_from_slice(&[0.0, 1.0, 2.0]);
+    let mut slider = Bone::new(
+        "rail",
+        Some(0),
+        Vec3::new(0.0, 0.3, 0.0),
+        Joint::Slider {
+            axis: [1.0, 0.0, 0.0],
+            limit: None,
+        },
+    );
+    slider.rest = vec![0.25];
+    let mut hinge = Bone::new(
+        "elbow",
+        Some(1),
+        Vec3::new(0.0, 0.4, 0.0),
+        Joint::Hinge {
+            axis: [0.0, 0.0, 1.0],
+            limit: None,
+        },
+    );
+    hinge.pre_rotation = Quat::from_rotation_y(0.7);
+    hinge.rest = vec![0.3];
+    let mut ball = Bone::new(
+        "wrist",
+        Some(2),
+        Vec3::Y,
+        Joint::Ball {
+            chart: Chart::Euler {
+                order: ossa::model::rotation::EulerOrder::XYZ,
+            },
+            limits: Default::default(),
+        },
+    )
+    .with_tail(Vec3::new(0.0, 0.2, 0.0));
+    ball.scale = Vec3::new(1.5, 0.5, 2.0);
+    let skeleton = Skeleton::new(vec![root, slider, hinge, ball]).unwrap();
+    ossa::model::document::Document::new("described", skeleton)
+}
+
+#[test]
+fn bone_descriptions_leave_out_what_the_node_says_and_older_whole_bone_ones_still_read() {
+    let doc = described_rig();
+    let bytes = ossa::io::gltf::export(
+        &doc,
+        None,
+        ossa::io::gltf::ExportOptions {
+            scale: 1.0,
+            binary: false,
+        },
+    )
+    .unwrap();
+    let mut json: Value = serde_json::from_slice(&bytes).unwrap();
+    let descriptions: Vec<Value> = (0..4)
+        .map(|n| json["nodes"][n]["extras"]["ossa"]["bone"].clone())
+        .collect();
+    for (n, d) in descriptions.iter().enumerate() {
+        // Name, parent and scale are the node's; a default pre-rotation or limit is left out.
+        for key in ["name", "parent", "scale"] {
+            assert!(d.get(key).is_none(), "node {n}: {key} in {d}");
+        }
+        assert_eq!(d.get("pre_rotation").is_some(), n == 2, "node {n}: {d}");
+        // The offset is there only where the node's translation is not it.
+        assert_eq!(d.get("offset").is_some(), n < 2, "node {n}: {d}");
+    }
+    let back = import_json(&json);
+    assert!(back.warnings.is_empty(), "{:?}", back.warnings);
+    assert_eq!(back.skeleton.bones(), doc.skeleton.bones());
+    // An older file: each node carried the whole bone, defaults and all.
+    for (n, bone) in doc.skeleton.bones().iter().enumerate() {
+        let mut whole = serde_json::to_value(bone).unwrap();
+        let q = bone.pre_rotation;
+        whole["pre_rotation"] = serde_json::json!([q.w, q.x, q.y, q.z]);
+        whole["scale"] = serde_json::json!(bone.scale.to_array());
+        json["nodes"][n]["extras"]["ossa"]["bone"] = whole;
+    }
+    let old = import_json(&json);
+    assert!(old.warnings.is_empty(), "{:?}", old.warnings);
+    assert_eq!(old.skeleton.bones(), doc.skeleton.bones());
+}
+
 /// The humanoid exported as `.gltf` JSON (embedded buffer), for tampering.
 fn humanoid_gltf() -> Value {
     let doc = ossa::io::load_document("builtin:humanoid").unwrap();

@@ -104,7 +104,8 @@ pub fn to_track(file: &PlantsFile, doc: &Document) -> Result<PlantTrack, String>
         .collect::<Result<Vec<_>, String>>()?;
     let original = match &file.original_clip {
         Some(c) => Some(
-            c.to_clip(&doc.skeleton)
+            c.clone()
+                .into_clip(&doc.skeleton)
                 .map_err(|e| format!("original_clip: {e}"))?,
         ),
         None => None,

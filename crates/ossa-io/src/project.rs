@@ -183,9 +183,9 @@ fn parse_in(text: &str, source: &str, dir: Option<&Path>) -> Result<Document, Io
             .ok_or_else(|| err(format!("pins: no bone '{name}'")))?;
         doc.pins.push(bone);
     }
-    if let Some(clip) = &file.clip {
+    if let Some(clip) = file.clip {
         doc.clip = Some(
-            clip.to_clip(&doc.skeleton)
+            clip.into_clip(&doc.skeleton)
                 .map_err(|m| err(format!("clip: {m}")))?,
         );
     }

@@ -1,6 +1,7 @@
 //! Generalized coordinates: the layout of q (one entry per coordinate, grouped by bone, in bone
 //! order) and the rules for setting a coordinate.
 
+use std::collections::HashMap;
 use std::ops::Range;
 
 use super::joint::{DofKind, Joint};
@@ -28,20 +29,26 @@ pub struct DofInfo {
 pub struct DofLayout {
     dofs: Vec<DofInfo>,
     bone_ranges: Vec<Range<usize>>,
-    /// Index of each coordinate by name (a pose or clip file names thousands).
-    by_name: std::collections::HashMap<String, usize>,
+    /// Index of each bone by name; a coordinate is found among its bone's (a pose or clip file
+    /// names thousands, and one map entry per coordinate was most of a large rig's load).
+    bone_by_name: HashMap<String, usize>,
 }
 
 impl DofLayout {
-    /// The layout of `bones` (bone order, each joint's coordinates in its own order).
-    pub fn new(bones: &[Bone]) -> DofLayout {
-        let mut dofs = Vec::new();
+    /// The layout of `bones` (bone order, each joint's coordinates in its own order), whose
+    /// names `bone_by_name` indexes (the skeleton has checked that they are unique).
+    pub(crate) fn new(bones: &[Bone], bone_by_name: HashMap<String, usize>) -> DofLayout {
+        let mut dofs = Vec::with_capacity(bones.iter().map(|b| b.rest.len()).sum());
         let mut bone_ranges = Vec::with_capacity(bones.len());
         for (index, bone) in bones.iter().enumerate() {
             let start = dofs.len();
-            for (i, (kind, suffix, limit)) in bone.joint.describe_dofs().into_iter().enumerate() {
+            for (i, (kind, suffix, limit)) in bone.joint.describe_dofs().enumerate() {
+                let mut name = String::with_capacity(bone.name.len() + 1 + suffix.len());
+                name.push_str(&bone.name);
+                name.push('.');
+                name.push_str(suffix);
                 dofs.push(DofInfo {
-                    name: format!("{}.{}", bone.name, suffix),
+                    name,
                     bone: index,
                     kind,
                     min: limit.map(|l| l.min),
@@ -51,15 +58,16 @@ impl DofLayout {
             }
             bone_ranges.push(start..dofs.len());
         }
-        let mut by_name = std::collections::HashMap::with_capacity(dofs.len());
-        for (i, d) in dofs.iter().enumerate() {
-            by_name.entry(d.name.clone()).or_insert(i);
-        }
         DofLayout {
             dofs,
             bone_ranges,
-            by_name,
+            bone_by_name,
         }
+    }
+
+    /// Index of the bone called `name`.
+    pub(crate) fn bone_index(&self, name: &str) -> Option<usize> {
+        self.bone_by_name.get(name).copied()
     }
 
     /// Every coordinate, in the order of q.
@@ -84,7 +92,10 @@ impl DofLayout {
 
     /// Index in q of the coordinate called `name`.
     pub fn index(&self, name: &str) -> Option<usize> {
-        self.by_name.get(name).copied()
+        // Suffixes have no dot, so the bone's name is everything before the last one.
+        let (bone, _) = name.rsplit_once('.')?;
+        let range = self.bone_ranges.get(self.bone_index(bone)?)?.clone();
+        range.into_iter().find(|&d| self.dofs[d].name == name)
     }
 }
 

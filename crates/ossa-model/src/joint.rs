@@ -121,29 +121,20 @@ impl Chart {
 
     /// Suffixes of the coordinate names (`x`, `y`, `z` for Euler by axis letter; `qw`..`qz`;
     /// `rx`..`rz`). Proper Euler orders repeat an axis, so their outer angles get `1` and `2`.
-    pub fn coordinate_names(self) -> [String; 4] {
+    pub fn coordinate_names(self) -> [&'static str; 4] {
+        /// Each axis letter alone, as the first and as the last angle of a proper order.
+        const NAMES: [[&str; 3]; 3] = [["x", "x1", "x2"], ["y", "y1", "y2"], ["z", "z1", "z2"]];
         match self {
             Chart::Euler { order } => {
-                let letters = ['x', 'y', 'z'];
-                let l = order.axes.map(|a| letters[a]);
+                let [a, b, c] = order.axes;
                 if order.is_proper() {
-                    [
-                        format!("{}1", l[0]),
-                        l[1].to_string(),
-                        format!("{}2", l[2]),
-                        String::new(),
-                    ]
+                    [NAMES[a][1], NAMES[b][0], NAMES[c][2], ""]
                 } else {
-                    [
-                        l[0].to_string(),
-                        l[1].to_string(),
-                        l[2].to_string(),
-                        String::new(),
-                    ]
+                    [NAMES[a][0], NAMES[b][0], NAMES[c][0], ""]
                 }
             }
-            Chart::Quaternion => ["qw", "qx", "qy", "qz"].map(String::from),
-            Chart::RotationVector => ["rx", "ry", "rz", ""].map(String::from),
+            Chart::Quaternion => ["qw", "qx", "qy", "qz"],
+            Chart::RotationVector => ["rx", "ry", "rz", ""],
         }
     }
 
@@ -278,6 +269,13 @@ pub enum BallLimits {
     },
 }
 
+impl BallLimits {
+    /// Whether any orientation is allowed.
+    pub fn is_none(&self) -> bool {
+        matches!(self, BallLimits::None)
+    }
+}
+
 /// The kind of a joint, with its parameters.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "type", rename_all = "snake_case")]
@@ -302,8 +300,8 @@ pub enum Joint {
     Ball {
         /// How the orientation is written as coordinates.
         chart: Chart,
-        /// Orientation limits.
-        #[serde(default)]
+        /// Orientation limits (left out of files when there are none).
+        #[serde(default, skip_serializing_if = "BallLimits::is_none")]
         limits: BallLimits,
     },
     /// Free root: translation (three coordinates replacing `c`) then orientation in `chart`.
@@ -386,39 +384,41 @@ impl Joint {
         }
     }
 
-    /// Kind, name suffix and limit of each coordinate, in order.
-    pub fn describe_dofs(&self) -> Vec<(DofKind, String, Option<Limit>)> {
-        let chart_dofs = |chart: Chart, ranges: [Option<Limit>; 3]| {
+    /// Kind, name suffix and limit of each coordinate, in order (no allocation: a large rig's
+    /// layout asks this of every bone).
+    pub fn describe_dofs(&self) -> impl Iterator<Item = (DofKind, &'static str, Option<Limit>)> {
+        let mut out = [None; 7];
+        let mut put = |i: usize, kind, suffix, limit| out[i] = Some((kind, suffix, limit));
+        let mut chart_dofs = |start: usize, chart: Chart, ranges: [Option<Limit>; 3]| {
             let names = chart.coordinate_names();
             let kind = match chart {
                 Chart::Euler { .. } => DofKind::Angle,
                 Chart::Quaternion => DofKind::QuaternionComponent,
                 Chart::RotationVector => DofKind::RotationVectorComponent,
             };
-            (0..chart.len())
-                .map(move |i| (kind, names[i].clone(), ranges.get(i).copied().flatten()))
-                .collect::<Vec<_>>()
+            for (i, name) in names.into_iter().enumerate().take(chart.len()) {
+                put(start + i, kind, name, ranges.get(i).copied().flatten());
+            }
         };
         match self {
-            Joint::Fixed => Vec::new(),
-            Joint::Slider { limit, .. } => vec![(DofKind::Translation, "slide".into(), *limit)],
-            Joint::Hinge { limit, .. } => vec![(DofKind::Angle, "angle".into(), *limit)],
+            Joint::Fixed => {}
+            Joint::Slider { limit, .. } => out[0] = Some((DofKind::Translation, "slide", *limit)),
+            Joint::Hinge { limit, .. } => out[0] = Some((DofKind::Angle, "angle", *limit)),
             Joint::Ball { chart, limits } => {
                 let ranges = match (limits, chart) {
                     (BallLimits::Euler { ranges }, Chart::Euler { .. }) => *ranges,
                     _ => [None; 3],
                 };
-                chart_dofs(*chart, ranges)
+                chart_dofs(0, *chart, ranges);
             }
             Joint::Free { chart } => {
-                let mut v: Vec<_> = ["tx", "ty", "tz"]
-                    .iter()
-                    .map(|n| (DofKind::Translation, n.to_string(), None))
-                    .collect();
-                v.extend(chart_dofs(*chart, [None; 3]));
-                v
+                chart_dofs(3, *chart, [None; 3]);
+                for (i, n) in ["tx", "ty", "tz"].into_iter().enumerate() {
+                    out[i] = Some((DofKind::Translation, n, None));
+                }
             }
         }
+        out.into_iter().flatten()
     }
 
     /// The translation part of `parent_from_bone` given the bone's rest offset `c`.

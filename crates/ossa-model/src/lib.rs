@@ -15,6 +15,7 @@ pub mod mesh;
 pub mod posing;
 
 pub mod mocap;
+pub mod parallel;
 pub mod plant_track;
 pub mod random;
 pub mod rigs;

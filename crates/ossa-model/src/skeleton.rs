@@ -28,10 +28,14 @@ pub struct Bone {
     /// Joint center `c` in parent coordinates (free joints replace it by their coordinates).
     pub offset: Vec3,
     /// Orientation of the joint frame in the parent frame (`R_pre`), identity for most rigs.
-    #[serde(with = "quat_wxyz", default = "identity_quat")]
+    #[serde(
+        with = "quat_wxyz",
+        default = "identity_quat",
+        skip_serializing_if = "is_identity"
+    )]
     pub pre_rotation: Quat,
     /// Scale applied after the joint rotation (glTF node scale); 1 for most rigs.
-    #[serde(default = "unit_scale")]
+    #[serde(default = "unit_scale", skip_serializing_if = "is_unit")]
     pub scale: Vec3,
     /// How the bone moves relative to its parent.
     pub joint: Joint,
@@ -53,6 +57,15 @@ fn identity_quat() -> Quat {
 
 fn unit_scale() -> Vec3 {
     Vec3::ONE
+}
+
+// Defaults are left out of files (a large rig's file was mostly them).
+fn is_identity(q: &Quat) -> bool {
+    *q == Quat::IDENTITY
+}
+
+fn is_unit(s: &Vec3) -> bool {
+    *s == Vec3::ONE
 }
 
 /// Serializes a quaternion as `[w, x, y, z]` (the project's convention, not glam's).
@@ -224,8 +237,18 @@ pub struct Skeleton {
     unscaled: bool,
     layout: DofLayout,
     subtree_end: Vec<usize>,
-    by_name: HashMap<String, usize>,
     effectors: Vec<usize>,
+}
+
+/// The bone index of each named effector; the error names one that is not a bone.
+fn effector_indices(
+    bone_index: impl Fn(&str) -> Option<usize>,
+    effectors: &[String],
+) -> Result<Vec<usize>, SkeletonError> {
+    effectors
+        .iter()
+        .map(|e| bone_index(e).ok_or_else(|| SkeletonError::UnknownEffector(e.clone())))
+        .collect()
 }
 
 impl Skeleton {
@@ -257,16 +280,8 @@ impl Skeleton {
             }
         }
         let subtree_end = subtree_ends(&bones)?;
-        let effectors = effectors
-            .iter()
-            .map(|e| {
-                by_name
-                    .get(e)
-                    .copied()
-                    .ok_or_else(|| SkeletonError::UnknownEffector(e.clone()))
-            })
-            .collect::<Result<Vec<_>, _>>()?;
-        let layout = DofLayout::new(&bones);
+        let effectors = effector_indices(|n| by_name.get(n).copied(), effectors)?;
+        let layout = DofLayout::new(&bones, by_name);
         let runtime = bones
             .iter()
             .enumerate()
@@ -279,7 +294,6 @@ impl Skeleton {
             unscaled,
             layout,
             subtree_end,
-            by_name,
             effectors,
         })
     }
@@ -373,7 +387,7 @@ impl Skeleton {
 
     /// Index of the bone called `name`.
     pub fn bone_index(&self, name: &str) -> Option<usize> {
-        self.by_name.get(name).copied()
+        self.layout.bone_index(name)
     }
 
     /// Bone indices of `bone`'s subtree (itself first), a contiguous range.
@@ -384,6 +398,13 @@ impl Skeleton {
     /// The named end effectors (bones meant to be dragged), by index.
     pub fn effectors(&self) -> &[usize] {
         &self.effectors
+    }
+
+    /// Names the end effectors anew, leaving everything else as it is (no rebuild: a large rig's
+    /// file names them after its bones). On error nothing changed.
+    pub fn set_effectors(&mut self, effectors: &[String]) -> Result<(), SkeletonError> {
+        self.effectors = effector_indices(|n| self.layout.bone_index(n), effectors)?;
+        Ok(())
     }
 
     /// The rest pose: every joint at its rest coordinates.
@@ -490,8 +511,7 @@ impl Skeleton {
 }
 
 fn validate_bone(index: usize, bone: &mut Bone) -> Result<(), SkeletonError> {
-    let name = bone.name.clone();
-    if name.is_empty() {
+    if bone.name.is_empty() {
         return Err(SkeletonError::EmptyName { index });
     }
     if let Some(parent) = bone.parent
@@ -499,7 +519,7 @@ fn validate_bone(index: usize, bone: &mut Bone) -> Result<(), SkeletonError> {
     {
         return Err(SkeletonError::ForwardParent {
             index,
-            name,
+            name: bone.name.clone(),
             parent,
         });
     }
@@ -507,7 +527,7 @@ fn validate_bone(index: usize, bone: &mut Bone) -> Result<(), SkeletonError> {
     let expected = bone.joint.dof_count();
     if bone.rest.len() != expected {
         return Err(SkeletonError::RestLength {
-            name,
+            name: bone.name.clone(),
             expected,
             found: bone.rest.len(),
         });
@@ -543,9 +563,10 @@ fn validate_numbers(bone: &mut Bone) -> Result<(), SkeletonError> {
 
 /// Checks the joint's axis (normalized) and its limits.
 fn validate_joint(bone: &mut Bone) -> Result<(), SkeletonError> {
-    let name = bone.name.clone();
+    // Borrowed, not cloned: only an error needs its own copy.
+    let name: &str = &bone.name;
     let not_finite = |field| SkeletonError::NotFinite {
-        name: name.clone(),
+        name: name.to_string(),
         field,
     };
     let kind = bone.joint.kind_name();
@@ -556,7 +577,10 @@ fn validate_joint(bone: &mut Bone) -> Result<(), SkeletonError> {
                 return Err(not_finite("axis"));
             }
             if a.length() < 1e-9 {
-                return Err(SkeletonError::ZeroAxis { name, joint: kind });
+                return Err(SkeletonError::ZeroAxis {
+                    name: name.to_string(),
+                    joint: kind,
+                });
             }
             *axis = a.normalize().to_array();
         }
@@ -569,7 +593,7 @@ fn validate_joint(bone: &mut Bone) -> Result<(), SkeletonError> {
             }
             if l.min > l.max {
                 return Err(SkeletonError::BadLimit {
-                    name,
+                    name: name.to_string(),
                     min: l.min,
                     max: l.max,
                 });
@@ -595,7 +619,7 @@ fn validate_joint(bone: &mut Bone) -> Result<(), SkeletonError> {
         }
         if glam::DVec3::from(*twist_axis).length() < 1e-9 {
             return Err(SkeletonError::ZeroAxis {
-                name,
+                name: name.to_string(),
                 joint: "cone twist",
             });
         }

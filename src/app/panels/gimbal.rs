@@ -52,7 +52,7 @@ fn lock_value(order: EulerOrder) -> &'static str {
 }
 
 /// Shows the gimbal state of a joint and, near or in lock, what it means.
-pub fn gimbal_note(ui: &mut Ui, order: EulerOrder, names: &[String; 4], state: GimbalState) {
+pub fn gimbal_note(ui: &mut Ui, order: EulerOrder, names: &[&str; 4], state: GimbalState) {
     let (first, middle, last) = (&names[0], &names[1], &names[2]);
     let explain = format!(
         "With {middle} at {}, the {first} and {last} rotation axes line up: turning {first} or {last} \

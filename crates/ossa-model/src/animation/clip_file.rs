@@ -92,7 +92,7 @@ impl ClipFile {
     }
 
     /// The clip for `skeleton`; errors name the coordinate or bone that does not fit.
-    pub fn to_clip(&self, skeleton: &Skeleton) -> Result<Clip, ClipFileError> {
+    pub fn into_clip(self, skeleton: &Skeleton) -> Result<Clip, ClipFileError> {
         if !(self.frame_rate > 0.0 && self.frame_rate.is_finite()) {
             return Err(ClipFileError::FrameRate(self.frame_rate));
         }
@@ -103,27 +103,27 @@ impl ClipFile {
         clip.frame_rate = self.frame_rate;
         clip.duration = self.duration;
         clip.looping = self.looping;
-        for (name, curve) in &self.curves {
+        for (name, curve) in self.curves {
             let d = skeleton
                 .layout()
-                .index(name)
+                .index(&name)
                 .ok_or_else(|| ClipFileError::NoSuchCoordinate(name.clone()))?;
             if clip.track_of_dof(d).is_some() {
-                return Err(ClipFileError::QuaternionComponent(name.clone()));
+                return Err(ClipFileError::QuaternionComponent(name));
             }
             if let Some(c) = clip.curve_mut(d) {
-                *c = curve.clone();
+                *c = curve;
             }
         }
-        for (name, track) in &self.rotations {
+        for (name, track) in self.rotations {
             let bone = skeleton
-                .bone_index(name)
+                .bone_index(&name)
                 .ok_or_else(|| ClipFileError::NoSuchBone(name.clone()))?;
             let t = clip
                 .track_of_bone(bone)
                 .ok_or_else(|| ClipFileError::NotQuaternion(name.clone()))?;
             if let Some(slot) = clip.track_mut(t) {
-                *slot = track.clone();
+                *slot = track;
             }
         }
         Ok(clip)

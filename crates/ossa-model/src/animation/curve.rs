@@ -341,6 +341,23 @@ mod tests {
     }
 
     #[test]
+    fn default_interpolation_and_handle_type_are_left_out_and_read_back() {
+        let mut c = curve(&[(0.0, 1.0), (0.5, 2.0)]);
+        c.set_interpolation(1, Interpolation::Linear);
+        let text = serde_json::to_string(&c).unwrap();
+        assert_eq!(
+            text,
+            r#"[{"time":0.0,"value":1.0},{"time":0.5,"value":2.0,"interpolation":"linear"}]"#
+        );
+        // Files that spell the defaults out (older ones) read the same.
+        let spelled = r#"[{"time":0.0,"value":1.0,"interpolation":"bezier","handle_type":"auto_clamped"},
+            {"time":0.5,"value":2.0,"interpolation":"linear","handle_type":"auto_clamped"}]"#;
+        let back: Curve = serde_json::from_str(spelled).unwrap();
+        assert_eq!(back, c);
+        assert_eq!(serde_json::from_str::<Curve>(&text).unwrap(), c);
+    }
+
+    #[test]
     fn keys_are_hit_exactly_and_held_outside() {
         let c = curve(&[(0.0, 1.0), (0.7, -2.5), (1.3, 0.25), (2.0, 3.0)]);
         for k in c.keys() {

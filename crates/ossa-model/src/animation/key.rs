@@ -141,11 +141,24 @@ impl Serialize for Key {
     fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
         use serde::ser::SerializeStruct;
         let stored = !self.handle_type.is_computed();
-        let mut st = s.serialize_struct("Key", if stored { 6 } else { 4 })?;
+        // Defaults (Bézier, auto clamped) are left out: most keys of a clip have them.
+        let interpolation = self.interpolation != Interpolation::default();
+        let handle_type = self.handle_type != HandleType::default();
+        let fields =
+            2 + usize::from(interpolation) + usize::from(handle_type) + 2 * usize::from(stored);
+        let mut st = s.serialize_struct("Key", fields)?;
         st.serialize_field("time", &self.time)?;
         st.serialize_field("value", &self.value)?;
-        st.serialize_field("interpolation", &self.interpolation)?;
-        st.serialize_field("handle_type", &self.handle_type)?;
+        if interpolation {
+            st.serialize_field("interpolation", &self.interpolation)?;
+        } else {
+            st.skip_field("interpolation")?;
+        }
+        if handle_type {
+            st.serialize_field("handle_type", &self.handle_type)?;
+        } else {
+            st.skip_field("handle_type")?;
+        }
         if stored {
             st.serialize_field("left", &self.left)?;
             st.serialize_field("right", &self.right)?;

@@ -6,6 +6,7 @@ use serde::Serialize;
 use serde_json::Value;
 
 use ossa_model::animation::ClipFile;
+use ossa_model::joint::Joint;
 
 /// `{"ossa": value}`: the `extras` of an object.
 #[derive(Serialize)]
@@ -17,12 +18,31 @@ pub(super) struct Extras<T> {
 /// ossa's description of a bone node or a mesh node.
 #[derive(Serialize)]
 pub(super) enum NodeExtras {
-    /// A bone's joint description (the bone; its name and parent are the node's).
+    /// A bone's joint description.
     #[serde(rename = "bone")]
-    Bone(Box<ossa_model::skeleton::Bone>),
+    Bone(Box<BoneDescription>),
     /// A mesh node ossa added for the bone (node) `0`.
     #[serde(rename = "mesh_of")]
     MeshOf(usize),
+}
+
+/// What a bone node's own fields cannot say: the joint, its rest coordinates and the tail, and
+/// the offset and pre-rotation where they differ from the node's (the name, parent and scale
+/// are always the node's).
+#[derive(Serialize)]
+pub(super) struct BoneDescription {
+    /// Joint center in the parent, when not the node's translation (a slider's or free joint's).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub offset: Option<[f32; 3]>,
+    /// The joint frame's orientation (w, x, y, z), when not the identity.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub pre_rotation: Option<[f32; 4]>,
+    /// The joint.
+    pub joint: Joint,
+    /// Its rest coordinates.
+    pub rest: Vec<f64>,
+    /// The bone's end point in its own frame.
+    pub tail: [f32; 3],
 }
 
 /// A node.

@@ -6,7 +6,9 @@
 
 use serde_json::{Value, json};
 
-use super::json::{ClipExtras, Extras, Node, NodeExtras};
+use glam::Quat;
+
+use super::json::{BoneDescription, ClipExtras, Extras, Node, NodeExtras};
 use ossa_model::animation::{Clip, ClipFile};
 use ossa_model::document::Document;
 
@@ -21,9 +23,23 @@ pub(super) fn extras(value: Value) -> Value {
 /// Adds each bone's description to its node (`nodes[b]` is bone `b`'s node).
 pub(super) fn describe_bones(doc: &Document, nodes: &mut [Node]) {
     for (bone, node) in doc.skeleton.bones().iter().zip(nodes.iter_mut()) {
-        // The node's own name and place in the tree are what the importer reads.
+        // The node's own name, place in the tree and scale are what the importer reads.
+        let offset = bone.offset.to_array();
+        let (w, x, y, z) = (
+            bone.pre_rotation.w,
+            bone.pre_rotation.x,
+            bone.pre_rotation.y,
+            bone.pre_rotation.z,
+        );
+        let description = BoneDescription {
+            offset: (offset != node.translation.unwrap_or_default()).then_some(offset),
+            pre_rotation: (bone.pre_rotation != Quat::IDENTITY).then_some([w, x, y, z]),
+            joint: bone.joint.clone(),
+            rest: bone.rest.clone(),
+            tail: bone.tail.to_array(),
+        };
         node.extras = Some(Extras {
-            ossa: NodeExtras::Bone(Box::new(bone.clone())),
+            ossa: NodeExtras::Bone(Box::new(description)),
         });
     }
 }

@@ -58,8 +58,9 @@ pub fn import(
             ))
         })?;
     let mut warnings = unsupported_extensions(&root);
-    let mut doc = import_root(&root, container.bin, base, name, &mut warnings)
-        .map_err(|e| err(e.to_string()))?;
+    let doc = import_root(&root, container.bin, base, name, &mut warnings);
+    ossa_model::parallel::drop_in_background(root);
+    let mut doc = doc.map_err(|e| err(e.to_string()))?;
     doc.warnings = warnings;
     Ok(doc)
 }
@@ -88,7 +89,6 @@ fn import_root(
     warnings: &mut Vec<String>,
 ) -> Result<Document, ImportError> {
     let buffers = buffers::load(root, bin, base)?;
-    let reader = accessor::Reader::new(root, &buffers);
     let animated = nodes::AnimatedNodes {
         all: animations::animated_nodes(root, |_| true),
         plain: animations::animated_nodes(root, |a| !ossa_extras::has_clip(a)),
@@ -98,16 +98,25 @@ fn import_root(
         .iter()
         .flat_map(|s| s.joints.iter().map(|j| j.value()))
         .collect();
-    let graph = nodes::build(root, &animated, &skin_joints, warnings)?;
-    let meshes = meshes::import(root, &reader, &graph, warnings)?;
-    let animations = animations::import(root, &reader, &graph, warnings)?;
+    // The clip's text (a third of a large file) is parsed while the skeleton is built.
+    let (clip_files, built) = ossa_model::parallel::join(
+        || ossa_extras::clip_files(root),
+        || -> Result<_, ImportError> {
+            let reader = accessor::Reader::new(root, &buffers);
+            let graph = nodes::build(root, &animated, &skin_joints, warnings)?;
+            let meshes = meshes::import(root, &reader, &graph, warnings)?;
+            let animations = animations::import(root, &reader, &graph, warnings)?;
+            Ok((graph, meshes, animations))
+        },
+    );
+    let (graph, meshes, animations) = built?;
     let mut doc = Document::new(name, graph.skeleton);
     doc.source_nodes = graph.node_of_bone;
     doc.meshes = meshes;
     ossa_extras::apply_scene(root, &mut doc, warnings);
     // The clip's animation stays among the imported ones too (other tools see it so; export
     // writes the clip in its place, see `Animations::all_of`).
-    if let Some(clip) = ossa_extras::described_clip(root, &doc, warnings) {
+    if let Some(clip) = ossa_extras::described_clip(clip_files, &doc, warnings) {
         doc.clip = Some(clip);
         ossa_model::animation::show_time(&mut doc);
     }

@@ -5,7 +5,7 @@
 //! that is malformed or disagrees gets a warning naming its node (scene, animation) and plain
 //! glTF reading is used for it instead. Files without these extras read as before.
 
-use glam::Vec3;
+use glam::{Quat, Vec3};
 use gltf::json::Root;
 use gltf::json::extras::Extras;
 use serde::Deserialize;
@@ -16,7 +16,7 @@ use super::nodes::Animated;
 use ossa_model::animation::ClipFile;
 use ossa_model::document::Document;
 use ossa_model::joint::Joint;
-use ossa_model::skeleton::{Bone, Skeleton};
+use ossa_model::skeleton::Bone;
 use ossa_model::skinning::SkinningMethod;
 
 /// The key of ossa's object inside `extras`.
@@ -34,12 +34,58 @@ fn none<T>() -> Option<T> {
     None
 }
 
-/// What ossa writes on a node: a bone's description or the bone a mesh node belongs to.
+/// What ossa writes on a bone node: the bone's description.
 #[derive(Deserialize)]
-struct NodeOssa {
+struct BoneOssa {
     /// The bone's description.
     #[serde(default)]
-    bone: Option<Bone>,
+    bone: Option<BoneDescription>,
+}
+
+/// A bone's description (`export::json::BoneDescription`; older files wrote the whole bone,
+/// whose name and parent are ignored here as the node's win). What is left out is the node's.
+#[derive(Deserialize)]
+struct BoneDescription {
+    /// Joint center in the parent, when not the node's translation.
+    #[serde(default)]
+    offset: Option<Vec3>,
+    /// The joint frame's orientation (w, x, y, z), when not the identity.
+    #[serde(default)]
+    pre_rotation: Option<[f32; 4]>,
+    /// Scale, when not the node's.
+    #[serde(default)]
+    scale: Option<Vec3>,
+    /// The joint.
+    joint: Joint,
+    /// Its rest coordinates.
+    rest: Vec<f64>,
+    /// The bone's end point in its own frame, when not the one the node tree gives.
+    #[serde(default)]
+    tail: Option<Vec3>,
+}
+
+impl BoneDescription {
+    /// The bone it describes, named and placed in the tree like `plain`.
+    fn into_bone(self, plain: &Bone) -> Bone {
+        Bone {
+            name: plain.name.clone(),
+            parent: plain.parent,
+            offset: self.offset.unwrap_or(plain.offset),
+            pre_rotation: self
+                .pre_rotation
+                .map_or(Quat::IDENTITY, |[w, x, y, z]| Quat::from_xyzw(x, y, z, w)),
+            scale: self.scale.unwrap_or(plain.scale),
+            joint: self.joint,
+            rest: self.rest,
+            tail: self.tail.unwrap_or(plain.tail),
+        }
+    }
+}
+
+/// What ossa writes on a mesh node it added: the node whose bone the mesh belongs to (the
+/// bone description other nodes carry is skipped, not built).
+#[derive(Deserialize)]
+struct MeshOssa {
     /// The node whose bone this mesh node belongs to.
     #[serde(default)]
     mesh_of: Option<Value>,
@@ -75,23 +121,19 @@ fn ossa_value(extras: &Extras) -> Result<Option<Value>, String> {
     }
 }
 
-/// `read(extras)`, with a warning about `place` when malformed.
+/// `read(extras)`, with a warning about `place` (made only then) when malformed.
 fn or_warn<T>(
     read: Result<Option<T>, String>,
-    place: &str,
+    place: impl FnOnce() -> String,
     warnings: &mut Vec<String>,
 ) -> Option<T> {
     read.unwrap_or_else(|e| {
         warnings.push(format!(
-            "{place}: ossa extras are malformed ({e}); read as plain glTF"
+            "{}: ossa extras are malformed ({e}); read as plain glTF",
+            place()
         ));
         None
     })
-}
-
-/// `ossa_value`, with a warning about `place` when malformed.
-fn ossa_or_warn(extras: &Extras, place: &str, warnings: &mut Vec<String>) -> Option<Value> {
-    or_warn(ossa_value(extras), place, warnings)
 }
 
 /// For each node, the node whose bone it belongs to when it is a mesh node ossa added
@@ -105,15 +147,15 @@ pub(super) fn mesh_owners(
     let n = root.nodes.len();
     let mut owners = vec![None; n];
     for (i, node) in root.nodes.iter().enumerate() {
-        if node.mesh.is_none() && node.extras.is_none() {
+        // Only a node with a mesh can be one (a bone node's description is not even scanned).
+        if node.mesh.is_none() || node.extras.is_none() {
             continue;
         }
         let place = format!("node {i}");
         // A bone node's description is read (and warned about) by `described_bone`.
-        let Ok(Some(NodeOssa {
+        let Ok(Some(MeshOssa {
             mesh_of: Some(owner),
-            ..
-        })) = ossa_typed::<NodeOssa>(&node.extras)
+        })) = ossa_typed::<MeshOssa>(&node.extras)
         else {
             continue;
         };
@@ -154,22 +196,25 @@ pub(super) fn described_bone(
     warnings: &mut Vec<String>,
 ) -> Option<Bone> {
     node.extras.as_ref()?;
-    let place = format!("node {index} ('{}')", plain.name);
-    let description = or_warn(ossa_typed::<NodeOssa>(&node.extras), &place, warnings)?.bone?;
+    // Only a warning needs the place spelled out (10^5 nodes are read without one).
+    let place = || format!("node {index} ('{}')", plain.name);
+    let description = or_warn(ossa_typed::<BoneOssa>(&node.extras), place, warnings)?.bone?;
     match bone_from(description, plain, animated) {
         Ok(bone) => Some(bone),
         Err(e) => {
-            warnings.push(format!("{place}: ossa extras {e}; read as plain glTF"));
+            warnings.push(format!("{}: ossa extras {e}; read as plain glTF", place()));
             None
         }
     }
 }
 
 /// The described bone, or why it does not fit `plain`.
-fn bone_from(mut bone: Bone, plain: &Bone, animated: Animated) -> Result<Bone, String> {
-    // The node's name and place in the tree win over what the description says.
-    bone.name.clone_from(&plain.name);
-    bone.parent = plain.parent;
+fn bone_from(
+    description: BoneDescription,
+    plain: &Bone,
+    animated: Animated,
+) -> Result<Bone, String> {
+    let bone = description.into_bone(plain);
     if bone.rest.len() != bone.joint.dof_count() {
         return Err(format!(
             "give {} rest values for a {} joint",
@@ -202,40 +247,49 @@ fn bone_from(mut bone: Bone, plain: &Bone, animated: Animated) -> Result<Bone, S
     Ok(bone)
 }
 
+/// What ossa writes on the scene: the document's name, effectors, pins and pose.
+#[derive(Deserialize)]
+struct SceneOssa {
+    /// The document's name.
+    #[serde(default)]
+    name: Option<String>,
+    /// The end effectors' bone names.
+    #[serde(default)]
+    effectors: Option<Vec<String>>,
+    /// The pinned bones' names.
+    #[serde(default)]
+    pins: Option<Vec<String>>,
+    /// The pose, as a pose file's object.
+    #[serde(default)]
+    pose: Option<Value>,
+}
+
 /// Applies the scene's description (name, effectors, pins, pose) to `doc`.
 pub(super) fn apply_scene(root: &Root, doc: &mut Document, warnings: &mut Vec<String>) {
     let scene = root
         .scene
         .and_then(|s| root.scenes.get(s.value()))
         .or(root.scenes.first());
-    let Some(v) = scene.and_then(|s| ossa_or_warn(&s.extras, "scene", warnings)) else {
+    let Some(scene) = scene else {
+        return;
+    };
+    let Some(v) = or_warn(
+        ossa_typed::<SceneOssa>(&scene.extras),
+        || "scene".into(),
+        warnings,
+    ) else {
         return;
     };
     let mut warn = |m: String| warnings.push(format!("scene: ossa extras: {m}; ignored"));
-    if let Some(name) = v.get("name").and_then(Value::as_str) {
-        doc.name = name.to_string();
+    if let Some(name) = v.name {
+        doc.name = name;
     }
-    let names = |key: &str| -> Option<Vec<String>> {
-        v.get(key)?
-            .as_array()?
-            .iter()
-            .map(|n| n.as_str().map(str::to_string))
-            .collect()
-    };
-    let current: Vec<&str> = doc
-        .skeleton
-        .effectors()
-        .iter()
-        .map(|&e| doc.skeleton.bones()[e].name.as_str())
-        .collect();
-    // Rebuilding the skeleton only to set the effectors it has is most of a large file's load.
-    if let Some(effectors) = names("effectors").filter(|e| *e != current) {
-        match Skeleton::with_effectors(doc.skeleton.bones().to_vec(), &effectors) {
-            Ok(s) => doc.skeleton = s,
-            Err(e) => warn(format!("effectors: {e}")),
-        }
+    if let Some(effectors) = v.effectors
+        && let Err(e) = doc.skeleton.set_effectors(&effectors)
+    {
+        warn(format!("effectors: {e}"));
     }
-    if let Some(pins) = names("pins") {
+    if let Some(pins) = v.pins {
         let found: Option<Vec<usize>> = pins.iter().map(|p| doc.skeleton.bone_index(p)).collect();
         match found {
             Some(p) => doc.pins = p,
@@ -244,37 +298,48 @@ pub(super) fn apply_scene(root: &Root, doc: &mut Document, warnings: &mut Vec<St
             )),
         }
     }
-    if let Some(pose) = v.get("pose") {
+    if let Some(pose) = v.pose {
         let mut q = doc.skeleton.rest_pose();
-        match crate::pose::apply_json(&doc.skeleton, pose, &mut q) {
+        match crate::pose::apply_json(&doc.skeleton, &pose, &mut q) {
             Ok(()) => doc.pose = q,
             Err(e) => warn(format!("pose: {e}")),
         }
     }
 }
 
-/// The first clip an animation describes that fits `doc`'s skeleton.
+/// The clip each animation's extras hold, parsed (by animation index; an error says how they
+/// are malformed). Needs no skeleton, so it runs while the skeleton is built.
+pub(super) fn clip_files(root: &Root) -> Vec<(usize, Result<ClipFile, String>)> {
+    root.animations
+        .iter()
+        .enumerate()
+        .filter_map(|(a, animation)| {
+            match ossa_typed::<AnimationOssa<ClipFile>>(&animation.extras) {
+                Ok(o) => o.and_then(|o| o.clip).map(|file| (a, Ok(file))),
+                Err(e) => Some((a, Err(e))),
+            }
+        })
+        .collect()
+}
+
+/// The first of the parsed `clip_files` that fits `doc`'s skeleton; a warning for each one
+/// before it that is malformed or does not fit.
 pub(super) fn described_clip(
-    root: &Root,
+    clip_files: Vec<(usize, Result<ClipFile, String>)>,
     doc: &Document,
     warnings: &mut Vec<String>,
 ) -> Option<ossa_model::animation::Clip> {
-    for (a, animation) in root.animations.iter().enumerate() {
-        if !has_clip(animation) {
-            continue;
-        }
-        let place = format!("animation {a}");
-        let result = ossa_typed::<AnimationOssa<ClipFile>>(&animation.extras)
-            .map_err(|e| format!("are malformed ({e})"))
-            .and_then(|o| {
-                let file = o.and_then(|o| o.clip).ok_or("have no clip")?;
-                file.to_clip(&doc.skeleton)
-                    .map_err(|e| format!("do not fit: {e}"))
-            });
+    for (a, file) in clip_files {
+        let result = match file {
+            Ok(file) => file
+                .into_clip(&doc.skeleton)
+                .map_err(|e| format!("do not fit: {e}")),
+            Err(e) => Err(format!("are malformed ({e})")),
+        };
         match result {
             Ok(clip) => return Some(clip),
             Err(e) => warnings.push(format!(
-                "{place}: ossa clip extras {e}; read as a plain glTF animation"
+                "animation {a}: ossa clip extras {e}; read as a plain glTF animation"
             )),
         }
     }
