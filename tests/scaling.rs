@@ -82,6 +82,27 @@ fn fan(n: usize) -> Document {
     Document::new("fan", Skeleton::new(bones).unwrap())
 }
 
+/// A fan of `n - 1` quaternion ball joints (as glTF rigs import) with a clip keying every
+/// rotation track once.
+fn quaternion_fan_with_clip(n: usize) -> Document {
+    use ossa::model::animation::Clip;
+    use ossa::model::joint::Chart;
+    let ball = Joint::Ball {
+        chart: Chart::Quaternion,
+        limits: Default::default(),
+    };
+    let mut bones = vec![Bone::new("root", None, Vec3::ZERO, Joint::Fixed)];
+    bones.extend((1..n).map(|i| Bone::new(&format!("q{i}"), Some(0), Vec3::Y, ball.clone())));
+    let mut doc = Document::new("qfan", Skeleton::new(bones).unwrap());
+    let mut clip = Clip::new("turn", &doc.skeleton);
+    for t in 0..clip.tracks().len() {
+        let turn = glam::DQuat::from_rotation_z(1e-5 * t as f64);
+        clip.track_mut(t).unwrap().insert(0.0, turn);
+    }
+    doc.clip = Some(clip);
+    doc
+}
+
 #[test]
 fn bvh_import_of_many_leaves_and_of_one_name_is_near_linear() {
     near_linear(
@@ -129,6 +150,13 @@ fn loaders_of_many_bones_are_near_linear() {
     let project = |n: usize| io::project::to_string(&fan(n));
     near_linear("project load", 100_000, project, |text| {
         assert!(io::project::parse(text, "fan.ossa").is_ok());
+    });
+    // Rotation tracks were found by a scan over the tracks, once per track.
+    let tracks = |n: usize| io::project::to_string(&quaternion_fan_with_clip(n));
+    near_linear("project load, rotation tracks", 100_000, tracks, |text| {
+        let doc = io::project::parse(text, "qfan.ossa").unwrap();
+        let clip = doc.clip.unwrap();
+        assert!(clip.tracks().iter().all(|t| t.track.len() == 1));
     });
     // A scene listing 10^5 root nodes (its duplicate check was a scan per root).
     let roots = |n: usize| {

@@ -137,7 +137,8 @@ impl Clip {
 
     /// The rotation track of `bone`, if its joint is on a quaternion chart.
     pub fn track_of_bone(&self, bone: usize) -> Option<usize> {
-        self.tracks.iter().position(|t| t.bone == bone)
+        // Tracks are made in bone order (a scan per bone made loading 10^5 tracks quadratic).
+        self.tracks.binary_search_by_key(&bone, |t| t.bone).ok()
     }
 
     /// The channel that animates coordinate `dof`.
