@@ -24,7 +24,7 @@ fn bench_mocap(c: &mut Criterion) {
     let feet = find_feet(&doc.skeleton);
     c.bench_function("detect + clean cmu_131_01 (clip to cleaned clip)", |b| {
         b.iter(|| {
-            let motion = MotionFrames::from_clip(clip, &doc.pose);
+            let motion = MotionFrames::from_clip(clip, &doc.pose).unwrap();
             let report = mocap::clean(
                 &doc.skeleton,
                 &motion,

@@ -18,7 +18,7 @@ fn shared(path: &str) -> String {
 /// The largest distance between the bone origins and between the tips of their unit axes of
 /// `a` and `b` at every exported frame, relative to `size`.
 fn worst_frame_difference(a: &Document, b: &Document, size: f32) -> f32 {
-    let (frames, frame_time) = bvh::frames(a);
+    let (frames, frame_time) = bvh::frames(a).unwrap();
     assert_eq!(b.skeleton.len(), a.skeleton.len());
     let mut worst = 0.0f32;
     for frame in 0..frames {
@@ -71,7 +71,7 @@ fn an_animated_humanoid_round_trips_frame_by_frame() {
     }
     doc.clip = Some(clip);
     let back = round_trip(&doc);
-    assert_eq!(bvh::frames(&back).0, 31, "1 s at 30 fps");
+    assert_eq!(bvh::frames(&back).unwrap().0, 31, "1 s at 30 fps");
     let names: Vec<&str> = back
         .skeleton
         .bones()

@@ -633,3 +633,26 @@ fn random_bytes_named_glb_are_not_a_gltf_file_and_the_message_names_it() {
     assert!(!err.contains("JSON line"), "{err}");
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn an_animation_of_absurd_length_becomes_keys_on_a_coarser_frame_grid() {
+    use ossa::model::animation::{MAX_FRAMES, clip_from_imported};
+    let mut b = Builder::new();
+    skinned_file(&mut b, [0.0, 0.0, 0.0], json!({}));
+    let far = 3.0e38_f32;
+    let times = b.floats(&[0.0, far], "SCALAR");
+    let h = std::f32::consts::FRAC_1_SQRT_2;
+    let turns = b.floats(&[0.0, 0.0, 0.0, 1.0, 0.0, 0.0, h, h], "VEC4");
+    b.animation(
+        json!({"name": "forever", "samplers": [{"input": times, "output": turns}],
+        "channels": [{"sampler": 0, "target": {"node": 2, "path": "rotation"}}]}),
+    );
+    let doc = import(&b.gltf()).expect("imports");
+    // At the guessed 30 fps the keys would span 9·10^39 frames, which nothing could bake.
+    let clip = clip_from_imported(&doc.skeleton, &doc.animations[0]);
+    let frames = clip.frame_count().expect("within the frame limit");
+    assert!(frames <= MAX_FRAMES, "{frames}");
+    let key_times = clip.key_times(None);
+    assert_eq!(key_times, [0.0, f64::from(far)]);
+    assert_eq!(clip.duration, f64::from(far));
+}

@@ -509,3 +509,66 @@ fn item7_poses_whose_fk_is_not_finite_are_refused_naming_the_coordinate() {
     assert_eq!(code, 0, "{stderr}");
     assert_no_null(&serde_json::from_str(&stdout).unwrap(), "ik far target");
 }
+
+/// The arm's project JSON with a clip keying its first hinge from 0 to `duration` s at
+/// `frame_rate`.
+fn arm_project_with_clip(frame_rate: f64, duration: f64) -> String {
+    let doc = io::load_document("builtin:arm").unwrap();
+    let mut project: Value = serde_json::from_str(&io::project::to_string(&doc)).unwrap();
+    project["clip"] = json!({
+        "name": "long", "frame_rate": frame_rate, "duration": duration,
+        "curves": {"turret.angle": [{"time": 0.0, "value": 0.0}, {"time": duration, "value": 1.0}]},
+    });
+    project.to_string()
+}
+
+#[test]
+fn item6_clips_spanning_more_frames_than_the_limit_are_refused_not_baked() {
+    let dir = temp_dir("frames");
+    // 10^18 frames, 3·10^10, 10^300 and 1.2·10^8: each was a hang, an abort or a panic.
+    for (k, (frame_rate, duration)) in [(1e6, 1e12), (30.0, 1e9), (1e300, 1.0), (30.0, 4e6)]
+        .into_iter()
+        .enumerate()
+    {
+        let input = dir.join(format!("long{k}.ossa"));
+        std::fs::write(&input, arm_project_with_clip(frame_rate, duration)).unwrap();
+        for ext in ["bvh", "glb", "ossa"] {
+            let output = dir.join(format!("out{k}.{ext}"));
+            let started = Instant::now();
+            let (code, _, stderr) =
+                ossa(&["convert", input.to_str().unwrap(), output.to_str().unwrap()]);
+            assert_eq!(
+                code, 2,
+                "{frame_rate} fps × {duration} s → .{ext}: {stderr}"
+            );
+            assert!(
+                stderr.contains("clip") && stderr.contains("more than the limit of 1000000"),
+                "{stderr}"
+            );
+            assert!(!output.exists());
+            assert!(started.elapsed() < Duration::from_secs(20));
+        }
+    }
+    // Just under the limit is a clip like any other.
+    let input = dir.join("under.ossa");
+    std::fs::write(&input, arm_project_with_clip(30.0, 33_000.0)).unwrap();
+    let doc = io::load_document(input.to_str().unwrap()).unwrap();
+    assert_eq!(doc.clip.unwrap().frame_count(), Ok(990_001));
+}
+
+#[test]
+fn item6_clip_settings_past_the_frame_limit_are_refused_and_change_nothing() {
+    use ossa::model::animation::{AnimationEdit, AnimationEditError, Clip, apply};
+    let mut doc = io::load_document("builtin:arm").unwrap();
+    doc.clip = Some(Clip::new("c", &doc.skeleton));
+    let before = doc.clip.clone();
+    let edit = AnimationEdit::SetSettings {
+        frame_rate: 120.0,
+        duration: 1e5,
+        looping: false,
+    };
+    let err = apply(&mut doc, edit).unwrap_err();
+    assert!(matches!(err, AnimationEditError::TooManyFrames(_)), "{err}");
+    assert!(err.to_string().contains("1.200e7 frames"), "{err}");
+    assert_eq!(doc.clip, before);
+}

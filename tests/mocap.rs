@@ -315,7 +315,7 @@ fn load_text(text: &str, positions: Option<PositionChannels>) -> Document {
 
 fn positions_of(doc: &Document) -> (MotionFrames, WorldPositions) {
     let clip = doc.clip.as_ref().unwrap();
-    let motion = MotionFrames::from_clip(clip, &doc.pose);
+    let motion = MotionFrames::from_clip(clip, &doc.pose).unwrap();
     let world = WorldPositions::of(&doc.skeleton, &motion);
     (motion, world)
 }
@@ -827,7 +827,7 @@ fn budgets_detection_cleanup_and_parsing_in_cpu_time() {
     let feet = find_feet(&doc.skeleton);
     let start = thread_cpu_time();
     for _ in 0..runs {
-        let motion = MotionFrames::from_clip(clip, &doc.pose);
+        let motion = MotionFrames::from_clip(clip, &doc.pose).unwrap();
         let report = mocap::clean(
             &doc.skeleton,
             &motion,
@@ -841,7 +841,7 @@ fn budgets_detection_cleanup_and_parsing_in_cpu_time() {
     }
     let full = (thread_cpu_time() - start) / f64::from(runs);
     // Detection + cleanup alone: FK of the frames, plants, the cleaned frames.
-    let motion = MotionFrames::from_clip(clip, &doc.pose);
+    let motion = MotionFrames::from_clip(clip, &doc.pose).unwrap();
     let start = thread_cpu_time();
     for _ in 0..runs {
         let positions = WorldPositions::of(&doc.skeleton, &motion);

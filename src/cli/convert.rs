@@ -76,7 +76,8 @@ pub fn run(args: &[String], _input: &mut dyn BufRead, out: &mut dyn Write) -> Re
             // A scaled bone is the input's fault (exit 2), not a failure to write.
             crate::io::bvh::check(&doc).map_err(|e| CliError::Input(format!("{input}: {e}")))?;
             crate::io::export(&doc, path).map_err(|e| CliError::Other(e.to_string()))?;
-            let (frames, _) = crate::io::bvh::frames(&doc);
+            let (frames, _) = crate::io::bvh::frames(&doc)
+                .map_err(|e| CliError::Input(format!("{input}: {e}")))?;
             format!("{} bones, {frames} frames", doc.skeleton.len())
         }
         "obj" => {

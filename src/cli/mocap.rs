@@ -110,7 +110,7 @@ pub fn run_cleanup(
 fn motion_of(doc: &Document, file: &str, anim: Option<&str>) -> Result<MotionFrames, CliError> {
     let clip = super::convert::chosen_clip(doc, anim)?
         .ok_or_else(|| CliError::Input(format!("{file}: has no motion (no clip, no animation)")))?;
-    Ok(MotionFrames::from_clip(&clip, &doc.pose))
+    MotionFrames::from_clip(&clip, &doc.pose).map_err(|e| CliError::Input(format!("{file}: {e}")))
 }
 
 /// `--feet A,B` by name, else the feet found by name.

@@ -146,7 +146,7 @@ pub fn source_clip(doc: &Document) -> Option<&Clip> {
 /// The source clip as frames on top of the current pose.
 fn source_motion(doc: &Document) -> Result<MotionFrames, PlantEditError> {
     let clip = source_clip(doc).ok_or(PlantEditError::NoClip)?;
-    Ok(MotionFrames::from_clip(clip, &doc.pose))
+    MotionFrames::from_clip(clip, &doc.pose).map_err(|e| PlantEditError::Mocap(e.into()))
 }
 
 /// Applies `edit` to `doc`; returns whether anything changed. On error nothing changed.
@@ -306,7 +306,7 @@ fn set_range(
 /// [`PlantEdit::Clean`].
 fn clean(doc: &mut Document, settings: CleanupSettings) -> Result<bool, PlantEditError> {
     let source = source_clip(doc).ok_or(PlantEditError::NoClip)?.clone();
-    let motion = MotionFrames::from_clip(&source, &doc.pose);
+    let motion = MotionFrames::from_clip(&source, &doc.pose).map_err(MocapError::from)?;
     let track = &doc.plant_track;
     let feet = if track.feet.is_empty() {
         mocap::find_feet(&doc.skeleton)

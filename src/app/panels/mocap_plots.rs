@@ -61,8 +61,15 @@ impl MocapPlots {
         let (Some(original), Some(cleaned)) = (&doc.plant_track.original, &doc.clip) else {
             return;
         };
-        let before = signals(doc, &MotionFrames::from_clip(original, &doc.pose));
-        let after = signals(doc, &MotionFrames::from_clip(cleaned, &doc.pose));
+        // A clip too long to sample (refused when cleaned) has no plot.
+        let (Ok(original), Ok(cleaned)) = (
+            MotionFrames::from_clip(original, &doc.pose),
+            MotionFrames::from_clip(cleaned, &doc.pose),
+        ) else {
+            return;
+        };
+        let before = signals(doc, &original);
+        let after = signals(doc, &cleaned);
         for ((foot, b), a) in doc.plant_track.feet.iter().zip(&before).zip(&after) {
             self.feet.push(FootSeries {
                 name: foot.name.clone(),

@@ -33,12 +33,31 @@ pub enum ExportError {
         /// Its scale.
         scale: Vec3,
     },
+    /// The clip spans more frames than ossa handles.
+    #[error("{0}")]
+    TooManyFrames(#[from] ossa_model::animation::TooManyFrames),
+    /// The MOTION section would hold more numbers than a file ossa writes may.
+    #[error(
+        "the clip's {frames} frames of {channels} channels are {values} numbers, more than the limit of {MAX_MOTION_VALUES}; shorten the clip or lower its frame rate"
+    )]
+    TooManyValues {
+        /// Frames.
+        frames: usize,
+        /// Numbers per frame.
+        channels: usize,
+        /// Their product.
+        values: usize,
+    },
 }
+
+/// The most numbers a written MOTION section holds (2^26, about 600 MB of text).
+pub const MAX_MOTION_VALUES: usize = 1 << 26;
 
 /// Whether `doc` can be written as BVH: the error [`to_bvh`] would give (a scaled bone), found
 /// without writing anything. The input is at fault then, not the output.
 pub fn check(doc: &Document) -> Result<(), ExportError> {
-    Plan::of(&doc.skeleton).map(|_| ())
+    Plan::of(&doc.skeleton)?;
+    frames(doc).map(|_| ())
 }
 
 /// The BVH text of `doc`, or why the skeleton cannot be written as BVH.
@@ -47,7 +66,7 @@ pub fn to_bvh(doc: &Document) -> Result<String, ExportError> {
     let plan = Plan::of(skeleton)?;
     let mut out = String::from("HIERARCHY\n");
     write_hierarchy(&mut out, skeleton, &plan);
-    let (frames, frame_time) = frames(doc);
+    let (frames, frame_time) = frames(doc)?;
     let _ = writeln!(out, "MOTION\nFrames: {frames}\nFrame Time: {frame_time:.9}");
     let mut q = doc.pose.clone();
     if let Some(clip) = &doc.clip {
@@ -124,15 +143,25 @@ fn positions_mode(doc: &Document, plan: &Plan, q0: &[f64]) -> PositionChannels {
 }
 
 /// The MOTION frame count and frame time of `doc`: its clip from 0 to its duration at its frame
-/// rate, or one frame of the current pose.
-pub fn frames(doc: &Document) -> (usize, f64) {
-    match &doc.clip {
-        Some(clip) if clip.duration > 0.0 && clip.frame_rate > 0.0 => (
-            (clip.duration * clip.frame_rate).round() as usize + 1,
-            1.0 / clip.frame_rate,
-        ),
+/// rate, or one frame of the current pose; refused past the limits of frames and numbers.
+pub fn frames(doc: &Document) -> Result<(usize, f64), ExportError> {
+    let (frames, frame_time) = match &doc.clip {
+        Some(clip) if clip.duration > 0.0 && clip.frame_rate > 0.0 => {
+            (clip.frame_count()?, 1.0 / clip.frame_rate)
+        }
         _ => (1, 1.0 / ossa_model::animation::DEFAULT_FRAME_RATE),
+    };
+    // At most 6 channels per joint (positions and rotations).
+    let channels = 6 * doc.skeleton.len();
+    let values = frames.saturating_mul(channels);
+    if values > MAX_MOTION_VALUES {
+        return Err(ExportError::TooManyValues {
+            frames,
+            channels,
+            values,
+        });
     }
+    Ok((frames, frame_time))
 }
 
 /// What the writer decided per bone: the roots, the channel order of the bones (depth first, as

@@ -53,6 +53,9 @@ pub enum BakeError {
     /// The layer refused its input.
     #[error("{0}")]
     Layer(#[from] LayerError),
+    /// The clip is too long to bake frame by frame.
+    #[error("Bake IK: {0}")]
+    TooManyFrames(#[from] super::clip::TooManyFrames),
 }
 
 /// The clip's last frame.
@@ -77,6 +80,7 @@ pub fn bake_ik(
     if !doc.ik_layer.is_active() {
         return Err(BakeError::NoTargets);
     }
+    clip.frame_count()?;
     let end = last_frame(clip);
     let (first, last) = (first.unwrap_or(0), last.unwrap_or(end));
     if first < 0 || last > end || first > last {

@@ -60,6 +60,39 @@ pub struct Clip {
 /// Default frame rate of new clips.
 pub const DEFAULT_FRAME_RATE: f64 = 30.0;
 
+/// The most frames a clip may span (duration × frame rate, over 2 hours at 120 fps). Loaders
+/// refuse longer clips and every job that runs per frame (baking, export, cleanup) checks, so
+/// a broken or hostile file cannot ask for unbounded time or memory.
+pub const MAX_FRAMES: usize = 1_000_000;
+
+/// A clip spans more frames than [`MAX_FRAMES`] (or a number of frames that is not finite).
+#[derive(Clone, Copy, Debug, PartialEq, thiserror::Error)]
+#[error(
+    "the clip spans {frames:.3e} frames ({duration} s at {frame_rate} fps), more than the limit of {MAX_FRAMES}"
+)]
+pub struct TooManyFrames {
+    /// Duration × frame rate.
+    pub frames: f64,
+    /// The clip's duration, seconds.
+    pub duration: f64,
+    /// Its frame rate.
+    pub frame_rate: f64,
+}
+
+/// [`Clip::frame_count`] of a clip `duration` seconds long at `frame_rate`.
+pub fn frame_count(duration: f64, frame_rate: f64) -> Result<usize, TooManyFrames> {
+    let frames = (duration.max(0.0) * frame_rate).round();
+    if (0.0..MAX_FRAMES as f64).contains(&frames) {
+        Ok(frames as usize + 1)
+    } else {
+        Err(TooManyFrames {
+            frames,
+            duration,
+            frame_rate,
+        })
+    }
+}
+
 impl Clip {
     /// An empty clip for `skeleton` (no keys), 30 fps, one second long.
     pub fn new(name: &str, skeleton: &Skeleton) -> Clip {
@@ -221,6 +254,12 @@ impl Clip {
     /// Clip time for a playback time: wrapped into `[0, duration)` when looping, else clamped.
     pub fn wrap_time(&self, time: f64) -> f64 {
         self.time_span().wrap_time(time)
+    }
+
+    /// The number of frames from 0 to the duration at the frame rate, both ends included (1 for
+    /// an empty clip); refused past [`MAX_FRAMES`].
+    pub fn frame_count(&self) -> Result<usize, TooManyFrames> {
+        frame_count(self.duration, self.frame_rate)
     }
 
     /// The frame nearest to `time`.

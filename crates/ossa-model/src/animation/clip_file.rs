@@ -5,7 +5,7 @@ use std::collections::BTreeMap;
 
 use serde::{Deserialize, Serialize};
 
-use super::clip::Clip;
+use super::clip::{Clip, TooManyFrames};
 use super::curve::Curve;
 use super::rotation_track::RotationTrack;
 use crate::skeleton::Skeleton;
@@ -31,6 +31,9 @@ pub enum ClipFileError {
     /// A rotation track names a bone whose joint is not on a quaternion chart.
     #[error("rotations.{0}: the joint is not on a quaternion chart")]
     NotQuaternion(String),
+    /// The clip spans more frames than ossa handles.
+    #[error("{0}")]
+    TooManyFrames(#[from] TooManyFrames),
 }
 
 /// The stored form of a [`Clip`].
@@ -103,6 +106,7 @@ impl ClipFile {
         clip.frame_rate = self.frame_rate;
         clip.duration = self.duration;
         clip.looping = self.looping;
+        clip.frame_count()?;
         for (name, curve) in self.curves {
             let d = skeleton
                 .layout()

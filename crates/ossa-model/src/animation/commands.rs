@@ -2,7 +2,7 @@
 //! document. Every edit but [`AnimationEdit::SetTime`] is undoable; after an edit, the pose shows
 //! the clip at the current time again on the channels it touched.
 
-use super::clip::{Channel, Clip, KeyRef};
+use super::clip::{Channel, Clip, KeyRef, TooManyFrames, frame_count};
 use super::key::{Handle, HandleType, Interpolation, Side};
 use super::key_clipboard::KeyClipboard;
 use super::keying::KeyMode;
@@ -35,6 +35,9 @@ pub enum AnimationEditError {
     /// A duration is negative or not finite.
     #[error("duration {0} is not a non-negative number")]
     Duration(f64),
+    /// The settings would make the clip span more frames than ossa handles.
+    #[error("{0}")]
+    TooManyFrames(#[from] TooManyFrames),
     /// The document has no imported animation with that index.
     #[error("the document has no such imported animation")]
     NoAnimation,
@@ -272,6 +275,14 @@ fn validate(edit: &AnimationEdit) -> Result<(), AnimationEditError> {
             if !(duration >= 0.0 && duration.is_finite()) =>
         {
             Err(AnimationEditError::Duration(duration))
+        }
+        AnimationEdit::SetSettings {
+            frame_rate,
+            duration,
+            ..
+        } => {
+            frame_count(duration, frame_rate)?;
+            Ok(())
         }
         _ => Ok(()),
     }

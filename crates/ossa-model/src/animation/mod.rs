@@ -36,7 +36,8 @@ mod trail;
 pub use bake::{BakeError, BakeReport, bake_ik, last_frame};
 pub use bezier::Segment;
 pub use clip::{
-    BoneTrack, Channel, Clip, DEFAULT_FRAME_RATE, KeyRef, rotation_lead, wraps, write_quaternion,
+    BoneTrack, Channel, Clip, DEFAULT_FRAME_RATE, KeyRef, MAX_FRAMES, TooManyFrames, frame_count,
+    rotation_lead, wraps, write_quaternion,
 };
 pub use clip_file::{ClipFile, ClipFileError};
 pub use commands::{AnimationEdit, AnimationEditError, apply};

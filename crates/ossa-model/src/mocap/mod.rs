@@ -25,13 +25,18 @@ pub mod plants;
 pub use cleanup::{CleanupJob, CleanupOutput, CleanupSettings};
 pub use feet::{ContactKind, Foot, Side, feet_named, find_feet};
 pub use metrics::{ClipMetrics, SKATE_SPEED};
-pub use motion::{MotionFrames, WorldPositions, skeleton_height, travel_joint};
+pub use motion::{
+    MAX_MOTION_VALUES, MotionFrames, MotionTooLarge, WorldPositions, skeleton_height, travel_joint,
+};
 pub use pipeline::{BeforeAfter, CleanupReport, clean, detect_plants};
 pub use plants::{FootSignals, Plant, PlantDetectionJob, PlantSettings};
 
 /// Why a mocap job cannot run: what is wrong, naming the bone, plant or setting.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum MocapError {
+    /// The clip is too long to sample frame by frame.
+    #[error("{0}")]
+    TooLarge(#[from] MotionTooLarge),
     /// The motion has fewer than two frames.
     #[error("the motion has {0} frames; plants need at least 2")]
     TooFewFrames(usize),

@@ -21,12 +21,39 @@ pub struct MotionFrames {
     pub poses: Vec<f64>,
 }
 
+/// The most coordinates a clip sampled frame by frame may hold (2^26 of them, 512 MiB).
+pub const MAX_MOTION_VALUES: usize = 1 << 26;
+
+/// Why a clip cannot be sampled frame by frame.
+#[derive(Clone, Copy, Debug, PartialEq, thiserror::Error)]
+pub enum MotionTooLarge {
+    /// Too many frames.
+    #[error("{0}")]
+    Frames(#[from] crate::animation::TooManyFrames),
+    /// Too many coordinates over all frames.
+    #[error(
+        "{frames} frames of the skeleton are {values} coordinates, more than the limit of {MAX_MOTION_VALUES}"
+    )]
+    Values {
+        /// Frames.
+        frames: usize,
+        /// Coordinates over all of them.
+        values: usize,
+    },
+}
+
 impl MotionFrames {
     /// `clip` sampled at every frame from 0 to its duration at its frame rate (as BVH export
     /// does), on top of `base` (the coordinates the clip does not animate).
-    pub fn from_clip(clip: &Clip, base: &[f64]) -> MotionFrames {
+    /// Refused when the frames are more than [`MAX_FRAMES`](crate::animation::MAX_FRAMES) or
+    /// would hold more than [`MAX_MOTION_VALUES`] coordinates.
+    pub fn from_clip(clip: &Clip, base: &[f64]) -> Result<MotionFrames, MotionTooLarge> {
         let frame_time = 1.0 / clip.frame_rate.max(1e-9);
-        let frames = (clip.duration.max(0.0) * clip.frame_rate).round() as usize + 1;
+        let frames = clip.frame_count()?;
+        let values = frames.saturating_mul(base.len());
+        if values > MAX_MOTION_VALUES {
+            return Err(MotionTooLarge::Values { frames, values });
+        }
         let mut poses = Vec::with_capacity(frames * base.len());
         let mut q = base.to_vec();
         for f in 0..frames {
@@ -34,11 +61,11 @@ impl MotionFrames {
             clip.sample_into(clip.time_of_frame(f as i64), &mut q);
             poses.extend_from_slice(&q);
         }
-        MotionFrames {
+        Ok(MotionFrames {
             frame_time,
             dofs: base.len(),
             poses,
-        }
+        })
     }
 
     /// The number of frames.

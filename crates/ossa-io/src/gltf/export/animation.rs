@@ -57,7 +57,7 @@ pub(super) fn write_animation(w: &mut Writer, motion: Motion) -> Result<Animatio
     } else {
         clip.name.as_str()
     };
-    write_samplers(w, motion.samplers(), name)
+    write_samplers(w, motion.samplers()?, name)
 }
 
 /// The glTF animation `name` of `samplers`: one accessor per distinct key-time list, one per
@@ -121,7 +121,7 @@ pub(super) fn write_samplers(
 
 impl Motion<'_> {
     /// Every animated channel as a sampler: exact ones bone by bone, then the baked ones.
-    fn samplers(&self) -> Vec<Sampler> {
+    fn samplers(&self) -> Result<Vec<Sampler>, ExportError> {
         let (skeleton, clip) = (self.skeleton, self.clip);
         let layout = skeleton.layout();
         let mut samplers: Vec<Sampler> = Vec::new();
@@ -160,8 +160,8 @@ impl Motion<'_> {
             }
         }
         if !baked_bones.is_empty() {
-            samplers.extend(self.bake(&baked_bones));
+            samplers.extend(self.bake(&baked_bones)?);
         }
-        samplers
+        Ok(samplers)
     }
 }

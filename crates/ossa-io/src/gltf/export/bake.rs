@@ -4,14 +4,29 @@
 
 use glam::Quat;
 
+use super::ExportError;
 use super::animation::{BakedBone, Motion, Sampler};
 use super::nodes::bone_trs;
+use crate::gltf::import::MAX_TOTAL_VALUES;
 
 impl Motion<'_> {
     /// Samplers for the baked channels of `bones` (quaternions kept in consecutive hemispheres).
-    pub(super) fn bake(&self, bones: &[BakedBone]) -> Vec<Sampler> {
+    pub(super) fn bake(&self, bones: &[BakedBone]) -> Result<Vec<Sampler>, ExportError> {
         let (skeleton, clip) = (self.skeleton, self.clip);
-        let (times_f32, kept) = self.bake_times();
+        let frames = clip.frame_count()?;
+        let per_frame: usize = bones
+            .iter()
+            .map(|b| 3 * usize::from(b.translation) + 4 * usize::from(b.rotation))
+            .sum();
+        let values = frames.saturating_mul(per_frame + 1);
+        if values > MAX_TOTAL_VALUES {
+            return Err(ExportError::TooManyValues {
+                values,
+                frames,
+                limit: MAX_TOTAL_VALUES,
+            });
+        }
+        let (times_f32, kept) = self.bake_times(frames);
         let layout = skeleton.layout();
         let mut translations = vec![Vec::with_capacity(kept.len() * 3); bones.len()];
         let mut rotations = vec![Vec::with_capacity(kept.len() * 4); bones.len()];
@@ -51,15 +66,14 @@ impl Motion<'_> {
                 samplers.push(sampler("rotation", std::mem::take(&mut rotations[i])));
             }
         }
-        samplers
+        Ok(samplers)
     }
 
-    /// The times to sample: every frame of the clip's range and every key time from 0 on, in
+    /// The times to sample: every one of the `frames` frames of the clip's range and every key time from 0 on, in
     /// order, as f32 (strictly increasing) and as the f64 times they came from.
-    fn bake_times(&self) -> (Vec<f32>, Vec<f64>) {
+    fn bake_times(&self, frames: usize) -> (Vec<f32>, Vec<f64>) {
         let clip = self.clip;
-        let frames = (clip.duration * clip.frame_rate).round().max(0.0) as i64;
-        let mut times: Vec<f64> = (0..=frames).map(|f| clip.time_of_frame(f)).collect();
+        let mut times: Vec<f64> = (0..frames as i64).map(|f| clip.time_of_frame(f)).collect();
         times.extend(clip.key_times(None).into_iter().filter(|&t| t >= 0.0));
         times.sort_by(f64::total_cmp);
         let mut times_f32: Vec<f32> = Vec::with_capacity(times.len());

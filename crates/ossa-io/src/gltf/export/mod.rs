@@ -95,6 +95,21 @@ pub enum ExportError {
         /// The mesh's name.
         name: String,
     },
+    /// The clip spans more frames than ossa handles.
+    #[error("{0}")]
+    TooManyFrames(#[from] ossa_model::animation::TooManyFrames),
+    /// Baking the clip would write more values than a glTF file ossa reads may hold.
+    #[error(
+        "baking the clip writes {values} values ({frames} frames), more than the limit of {limit}; shorten the clip or lower its frame rate"
+    )]
+    TooManyValues {
+        /// Values the baked channels would hold.
+        values: usize,
+        /// Frames sampled.
+        frames: usize,
+        /// The most a file may hold (what the importer reads).
+        limit: usize,
+    },
     /// A bug in the writer.
     #[error("internal: {0}")]
     Internal(String),

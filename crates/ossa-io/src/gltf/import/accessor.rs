@@ -40,7 +40,7 @@ const MAX_VALUES: usize = 1 << 24;
 /// Upper bound on values decoded from all accessors of one file together: many primitives or
 /// samplers naming the same big accessor must not multiply memory without bound (2^26 values,
 /// 512 MiB of `f64`, far above any real model's few million).
-const MAX_TOTAL_VALUES: usize = 1 << 26;
+pub(in crate::gltf) const MAX_TOTAL_VALUES: usize = 1 << 26;
 
 /// Reads accessors of one document against its loaded buffers.
 pub(super) struct Reader<'a> {

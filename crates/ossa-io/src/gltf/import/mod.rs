@@ -2,6 +2,7 @@
 //! checked; [`nodes`] builds the skeleton, [`meshes`] the meshes, [`animations`] the animations.
 
 mod accessor;
+pub(in crate::gltf) use accessor::MAX_TOTAL_VALUES;
 mod animations;
 mod buffers;
 mod error;

@@ -10,7 +10,7 @@ use glam::{DQuat, DVec4};
 use super::{
     AnimationChannel, ChannelTarget, ImportedAnimation, Interpolation as GltfInterpolation,
 };
-use crate::animation::clip::{Clip, DEFAULT_FRAME_RATE, rotation_lead};
+use crate::animation::clip::{Clip, DEFAULT_FRAME_RATE, MAX_FRAMES, rotation_lead};
 use crate::animation::curve::Curve;
 use crate::animation::key::{Handle, HandleType, Interpolation, Key};
 use crate::animation::rotation_track::{RotationInterpolation, RotationKey, RotationTrack};
@@ -23,6 +23,10 @@ pub fn clip_from_imported(skeleton: &Skeleton, animation: &ImportedAnimation) ->
     let mut clip = Clip::new(&animation.name, skeleton);
     clip.duration = animation.duration();
     clip.frame_rate = guess_frame_rate(animation);
+    if clip.frame_count().is_err() && clip.duration > 0.0 {
+        // Keys stay where they are; only the frame grid of an absurdly long animation coarsens.
+        clip.frame_rate = clip.frame_rate.min((MAX_FRAMES - 1) as f64 / clip.duration);
+    }
     let layout = skeleton.layout();
     for channel in &animation.channels {
         let Some(bone) = skeleton.bones().get(channel.bone) else {
