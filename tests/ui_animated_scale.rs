@@ -41,6 +41,15 @@ fn breathe_file(name: &str) -> String {
     path.display().to_string()
 }
 
+/// [`breathe_file`] with the fixed "nib" node under the tip, which Breathe scales too.
+fn breathe_with_nib_file(name: &str) -> String {
+    let dir = ui_support::temp_dir(name);
+    let path = dir.join("breathe_nib.gltf");
+    let json = gltf_common::scaled_simple_skin_with_fixed_nib();
+    std::fs::write(&path, serde_json::to_vec(&json).unwrap()).unwrap();
+    path.display().to_string()
+}
+
 /// Chooses Breathe in the clip picker and shows it at [`TIME`]; returns Breathe's index.
 fn show_breathe_at_time(h: &mut Harness<'static, OssaApp>) -> usize {
     settle(h);
@@ -194,4 +203,43 @@ fn the_coordinates_panel_and_the_curve_editor_show_each_animated_bones_scale_rea
     assert!((at(0) - 1.5).abs() < 1e-6 && (at(1) - 0.75).abs() < 1e-6);
     assert!((at(2) - 1.25).abs() < 1e-6);
     h.get_by_label_contains("Animated scale (read-only)");
+}
+
+#[test]
+fn a_scaled_bone_without_coordinates_has_its_read_only_scale_row() {
+    let mut h = ui_support::harness(AppConfig {
+        open: Some(breathe_with_nib_file("animated-scale-fixed")),
+        ..Default::default()
+    });
+    show_breathe_at_time(&mut h);
+    let doc = doc_of(&h);
+    let nib = doc.skeleton.bone_index("nib").expect("nib imported");
+    assert_eq!(doc.skeleton.bones()[nib].joint.kind_name(), "fixed");
+    assert!(doc.skeleton.layout().bone_dofs(nib).is_empty());
+    ui_support::reveal(&mut h, "nib");
+    let row = h.get_by_label("nib scale");
+    assert_eq!(row.value().as_deref(), Some("scale 1.50, 0.75, 1.25"));
+}
+
+#[test]
+fn the_view_gives_ik_drags_the_scaled_skeleton_the_bones_are_drawn_with() {
+    let mut h = ui_support::harness(AppConfig {
+        open: Some(breathe_file("animated-scale-drag")),
+        ..Default::default()
+    });
+    show_breathe_at_time(&mut h);
+    let app = h.state();
+    let doc = doc_of(&h);
+    let tip = doc.animations[0]
+        .channels
+        .iter()
+        .map(|c| c.bone)
+        .max()
+        .unwrap();
+    let shown = app.shown_skeleton();
+    assert_eq!(shown.bones()[tip].scale, Vec3::new(1.5, 0.75, 1.25));
+    assert_ne!(doc.skeleton.bones()[tip].scale, shown.bones()[tip].scale);
+    // What is drawn is FK on that skeleton (IK drags solve on it: see `ik_drag`'s tests).
+    let drawn = fk::world_transforms(shown, &doc.pose);
+    assert!(worst_difference(&drawn, app.world_from_bone()) < 1e-6);
 }

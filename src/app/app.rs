@@ -246,6 +246,12 @@ impl OssaApp {
         self.workspace.world_from_bone()
     }
 
+    /// The skeleton those transforms were computed on: the document's, with the scales a shown
+    /// imported animation drives (see [`Workspace::shown_skeleton`]).
+    pub fn shown_skeleton(&self) -> &crate::model::skeleton::Skeleton {
+        self.workspace.shown_skeleton()
+    }
+
     /// The 3D viewport's state (camera, last viewport rectangle, drags).
     pub fn viewport(&self) -> &ViewportState {
         &self.panels.viewport

@@ -33,6 +33,7 @@ pub(super) fn view_context<'a>(
         scroll_to_selection: session.scroll_to_selection,
         status: session.status.as_deref(),
         render_state,
+        shown_skeleton: workspace.shown_skeleton(),
         ..ViewContext::new(workspace.editor(), prefs, workspace.world_from_bone())
     }
 }

@@ -32,6 +32,8 @@ pub struct Workspace {
     scaled: Option<Skeleton>,
     /// The rig revision `scaled` was copied at.
     scaled_revision: Option<u64>,
+    /// Whether `scaled` is what the last update posed (a scale animation is shown).
+    scaled_shown: bool,
 }
 
 impl Workspace {
@@ -50,6 +52,7 @@ impl Workspace {
             scales: Vec::new(),
             scaled: None,
             scaled_revision: None,
+            scaled_shown: false,
         }
     }
 
@@ -61,6 +64,15 @@ impl Workspace {
     /// The document.
     pub fn document(&self) -> &Document {
         self.editor.document()
+    }
+
+    /// The skeleton the world transforms were computed on: the document's, or its copy with the
+    /// scales the shown imported animation drives (as of the last [`Workspace::update`]).
+    pub fn shown_skeleton(&self) -> &Skeleton {
+        match &self.scaled {
+            Some(s) if self.scaled_shown => s,
+            _ => &self.editor.document().skeleton,
+        }
     }
 
     /// World transforms of the bones for the current pose (as of the last [`Workspace::update`]).
@@ -151,11 +163,13 @@ impl Workspace {
                 .scaled
                 .as_mut()
                 .is_some_and(|s| s.set_scales(scales).is_ok());
+            self.scaled_shown = set;
             match &self.scaled {
                 Some(s) if set => s,
                 _ => &doc.skeleton,
             }
         } else {
+            self.scaled_shown = false;
             &doc.skeleton
         };
         fk::forward_into(skeleton, &doc.pose, &mut self.world_from_bone);

@@ -383,3 +383,29 @@ pub fn scaled_simple_skin() -> Value {
     }));
     json
 }
+
+/// [`scaled_simple_skin`] with a plain child node "nib" under the tip joint (not a skin joint,
+/// not rotated: a fixed joint, no coordinates) whose scale Breathe drives like the tip's.
+pub fn scaled_simple_skin_with_fixed_nib() -> Value {
+    let mut json = scaled_simple_skin();
+    let nodes = json["nodes"].as_array_mut().expect("array");
+    let nib = nodes.len();
+    nodes.push(json!({"name": "nib", "translation": [0.0, 0.5, 0.0]}));
+    let tip = &mut nodes[2];
+    let children = tip["children"].as_array().cloned().unwrap_or_default();
+    let mut children: Vec<Value> = children;
+    children.push(json!(nib));
+    tip["children"] = json!(children);
+    let animation = json["animations"]
+        .as_array_mut()
+        .expect("array")
+        .last_mut()
+        .expect("Breathe");
+    animation["channels"]
+        .as_array_mut()
+        .expect("array")
+        .push(json!(
+            {"sampler": 1, "target": {"node": nib, "path": "scale"}}
+        ));
+    json
+}

@@ -9,6 +9,7 @@ use super::bone_group::{Rows, bone_group};
 use super::contains_ignore_case;
 use super::{Panel, ViewContext};
 use crate::app::command::Command;
+use crate::model::animation::shown_scaled_bones_into;
 
 /// The coordinates panel's state (owned by the app, `Default`).
 #[derive(Clone, Debug, Default)]
@@ -24,6 +25,11 @@ pub struct CoordinatesPanel {
     heights_revision: Option<u64>,
     /// Set to scroll the coordinates back to the top on the next frame (a new document).
     scroll_to_top: bool,
+    /// Whether the shown imported animation scales each bone: a bone without coordinates (a
+    /// fixed joint) gets a group for its read-only scale row.
+    scaled_bones: Vec<bool>,
+    /// The document revision `scaled_bones` was found at.
+    scaled_revision: Option<u64>,
 }
 
 impl Panel for CoordinatesPanel {
@@ -53,6 +59,10 @@ impl Panel for CoordinatesPanel {
         if self.heights_revision != Some(view.rig_revision) {
             self.heights_revision = Some(view.rig_revision);
             self.group_heights.clear();
+        }
+        if self.scaled_revision != Some(view.revision) {
+            self.scaled_revision = Some(view.revision);
+            shown_scaled_bones_into(view.document, &mut self.scaled_bones);
         }
         self.groups(ui, view, out);
     }
@@ -131,6 +141,7 @@ impl CoordinatesPanel {
         let only_selected = view.prefs.only_selected;
         let heights = &mut self.group_heights;
         heights.resize(doc.skeleton.len(), f32::NAN);
+        let scaled = &self.scaled_bones;
         let typing = ui.memory(|m| m.focused().is_some());
         let mut scroll = egui::ScrollArea::vertical().auto_shrink([false, false]);
         if std::mem::take(&mut self.scroll_to_top) {
@@ -145,7 +156,8 @@ impl CoordinatesPanel {
             let mut shown = 0;
             for (bone, height) in heights.iter_mut().enumerate() {
                 let range = layout.bone_dofs(bone);
-                if range.is_empty() || (only_selected && view.selection != Some(bone)) {
+                let has_rows = !range.is_empty() || scaled.get(bone).copied().unwrap_or(false);
+                if !has_rows || (only_selected && view.selection != Some(bone)) {
                     continue;
                 }
                 let name = &doc.skeleton.bones()[bone].name;

@@ -39,6 +39,7 @@ use super::command::{Command, CommandContext};
 use super::state::Preferences;
 use crate::model::document::Document;
 use crate::model::edit::Editor;
+use crate::model::skeleton::Skeleton;
 
 /// The one contract of the editor's panels.
 pub trait Panel {
@@ -55,6 +56,9 @@ pub struct ViewContext<'a> {
     pub document: &'a Document,
     /// World transforms of the bones for the current pose (FK, computed by the app).
     pub world_from_bone: &'a [Affine3A],
+    /// The skeleton `world_from_bone` was computed on: the document's, with the scales the shown
+    /// imported animation drives (IK drags solve on it, so they follow what is drawn).
+    pub shown_skeleton: &'a Skeleton,
     /// The selected (active) bone.
     pub selection: Option<usize>,
     /// Every selected bone, the active one included.
@@ -91,6 +95,7 @@ impl<'a> ViewContext<'a> {
             editor,
             document: editor.document(),
             world_from_bone,
+            shown_skeleton: &editor.document().skeleton,
             selection: None,
             selected: &[],
             revision: editor.revision(),

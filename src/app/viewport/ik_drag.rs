@@ -264,13 +264,13 @@ impl IkBuffers {
     pub fn solve(
         &mut self,
         doc: &Document,
+        skeleton: &Skeleton,
         drag: &mut IkDrag,
         options: &IkOptions,
         chain: &[usize],
         pole: Option<Vec3>,
     ) -> Option<IkReadout> {
-        let skeleton = &doc.skeleton;
-        self.start(doc);
+        self.start(doc, skeleton);
         self.pins.clear();
         self.pins.extend(
             doc.pins
@@ -337,10 +337,10 @@ impl IkBuffers {
     /// Turns `limb` about its root-to-end line so that its middle joint faces `pole`, the end
     /// bone keeping its world orientation (a pole handle's drag); `self.pose` holds the result.
     /// Returns whether the pose changed.
-    pub fn swing(&mut self, doc: &Document, limb: Limb, pole: Vec3) -> bool {
-        self.start(doc);
+    pub fn swing(&mut self, doc: &Document, skeleton: &Skeleton, limb: Limb, pole: Vec3) -> bool {
+        self.start(doc, skeleton);
         swivel_to_pole(
-            &doc.skeleton,
+            skeleton,
             Affine3A::IDENTITY,
             &mut self.pose,
             &mut self.world,
@@ -350,11 +350,11 @@ impl IkBuffers {
         ) && self.pose != doc.pose
     }
 
-    /// `pose` = the document's pose, `world` = its FK (no allocation once sized).
-    fn start(&mut self, doc: &Document) {
+    /// `pose` = the document's pose, `world` = its FK on `skeleton` (no allocation once sized).
+    fn start(&mut self, doc: &Document, skeleton: &Skeleton) {
         self.pose.clear();
         self.pose.extend_from_slice(&doc.pose);
-        fk::forward_into(&doc.skeleton, &self.pose, &mut self.world);
+        fk::forward_into(skeleton, &self.pose, &mut self.world);
     }
 }
 
@@ -438,6 +438,51 @@ mod tests {
     }
 
     #[test]
+    fn a_drag_on_the_shown_scaled_skeleton_reaches_its_target_where_it_is_drawn() {
+        let mut doc = Document::new("h", rigs::humanoid());
+        let elbow_dof = doc.skeleton.layout().index("elbow_l.angle").unwrap_or(0);
+        doc.pose[elbow_dof] = 0.5;
+        let b = |n: &str| doc.skeleton.bone_index(n).unwrap_or(0);
+        let hand = b("hand_l");
+        // What a scale animation shows: the upper arm and forearm stretched.
+        let mut scales: Vec<Vec3> = doc.skeleton.bones().iter().map(|b| b.scale).collect();
+        scales[b("shoulder_l")] = Vec3::new(1.4, 1.4, 1.4);
+        scales[b("elbow_l")] = Vec3::new(1.0, 1.6, 1.0);
+        let shown = doc.skeleton.with_scales(&scales).expect("finite scales");
+        let world = world_transforms(&shown, &doc.pose);
+        let camera = Camera::default();
+        let vp = ViewportRect::from_size(Vec2::new(800.0, 600.0));
+        let mut drag = IkDrag::new(&shown, &world, hand, &camera, vp, Vec2::ZERO);
+        let mut chain = Vec::new();
+        chain_bones(
+            &shown,
+            (hand, drag.point),
+            (ChainLength::Limb, drag.limb_joints),
+            true,
+            &mut chain,
+        );
+        drag.target += Vec3::new(-0.05, -0.15, 0.05);
+        let mut buffers = IkBuffers::default();
+        let options = IkOptions::default();
+        let readout = buffers
+            .solve(&doc, &shown, &mut drag, &options, &chain, None)
+            .expect("solves");
+        assert!(readout.residual < 1e-3, "{readout:?}");
+        let (point, target) = (drag.point, drag.target);
+        let grabbed = |skeleton: &Skeleton, pose: &[f64]| {
+            world_transforms(skeleton, pose)[hand].transform_point3(point)
+        };
+        // Where it is drawn (the scaled bones) the grabbed point is on the target ...
+        let drawn = grabbed(&shown, &buffers.pose);
+        assert!(drawn.distance(target) < 2e-3, "{drawn} vs {target}");
+        // ... which the document's unscaled bones would have missed by centimetres.
+        let mut unscaled = IkBuffers::default();
+        unscaled.solve(&doc, &doc.skeleton, &mut drag, &options, &chain, None);
+        let missed = grabbed(&shown, &unscaled.pose).distance(target);
+        assert!(missed > 0.02, "{missed}");
+    }
+
+    #[test]
     fn an_exact_limb_is_solved_by_two_bone_ik_towards_its_pole() {
         let skeleton = rigs::humanoid();
         let mut doc = Document::new("h", skeleton);
@@ -478,7 +523,14 @@ mod tests {
         let pole = shoulder + Vec3::new(0.2, -0.4, -0.3);
         let mut buffers = IkBuffers::default();
         let readout = buffers
-            .solve(&doc, &mut drag, &IkOptions::default(), &chain, Some(pole))
+            .solve(
+                &doc,
+                &doc.skeleton,
+                &mut drag,
+                &IkOptions::default(),
+                &chain,
+                Some(pole),
+            )
             .expect("solves");
         assert!(readout.residual < 1e-3, "{readout:?}");
         let after = world_transforms(&doc.skeleton, &buffers.pose);
@@ -542,7 +594,7 @@ mod tests {
             &mut chain,
         );
         let readout = buffers
-            .solve(&doc, &mut drag, &options, &chain, None)
+            .solve(&doc, &doc.skeleton, &mut drag, &options, &chain, None)
             .expect("solves");
         let after = world_transforms(&doc.skeleton, &buffers.pose);
         let reached = after[hand].transform_point3(drag.point);

@@ -229,7 +229,7 @@ fn start_drag(
         doc.skeleton.bones()[picked.bone].name
     )));
     let drag = IkDrag::new(
-        &doc.skeleton,
+        ctx.shown_skeleton,
         ctx.world_from_bone,
         picked.bone,
         &camera,
@@ -324,10 +324,14 @@ fn continue_drag(
                 return;
             }
             let pole = limb_of(&doc.skeleton, drag.bone).and_then(|l| doc.ik_layer.pole(l.end));
-            if let Some(readout) = state
-                .ik
-                .solve(doc, drag, &state.options.ik, &state.chain, pole)
-            {
+            if let Some(readout) = state.ik.solve(
+                doc,
+                ctx.shown_skeleton,
+                drag,
+                &state.options.ik,
+                &state.chain,
+                pole,
+            ) {
                 state.readout = Some(readout);
                 if state.ik.pose != doc.pose {
                     out.push(Command::Edit(EditCommand::SetPose {
@@ -343,7 +347,7 @@ fn continue_drag(
                 return;
             }
             out.push(set_pole(drag.limb, drag.at));
-            if state.ik.swing(doc, drag.limb, drag.at) {
+            if state.ik.swing(doc, ctx.shown_skeleton, drag.limb, drag.at) {
                 out.push(Command::Edit(EditCommand::SetPose {
                     pose: state.ik.pose.clone(),
                     label: "Pole".into(),

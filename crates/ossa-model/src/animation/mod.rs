@@ -57,7 +57,7 @@ pub use rotation_track::{
     RotationInterpolation, RotationKey, RotationTrack, RotationTrackError, quat_from_wxyz, wxyz,
 };
 pub use shown::{
-    TimeSpan, show_time, shown_frame_rate, shown_imported, shown_scale, shown_scales_into,
-    time_span,
+    TimeSpan, show_time, shown_frame_rate, shown_imported, shown_scale, shown_scaled_bones_into,
+    shown_scales_into, time_span,
 };
 pub use trail::{MAX_TRAIL_SAMPLES, MotionTrail, TrailSample};

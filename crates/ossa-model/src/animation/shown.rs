@@ -5,7 +5,7 @@
 use crate::document::Document;
 
 use super::clip::{Clip, DEFAULT_FRAME_RATE};
-use super::imported::{ImportedAnimation, guess_frame_rate};
+use super::imported::{ChannelTarget, ImportedAnimation, guess_frame_rate};
 
 /// The time line of what is shown: its length, frame rate and whether playback loops.
 #[derive(Copy, Clone, Debug, PartialEq)]
@@ -53,6 +53,21 @@ pub fn shown_scales_into(doc: &Document, out: &mut Vec<glam::Vec3>) -> bool {
 /// a generalized coordinate: the coordinates panel shows it read-only).
 pub fn shown_scale(doc: &Document, bone: usize) -> Option<glam::Vec3> {
     shown_imported(doc).and_then(|a| a.scale_at(bone, doc.time))
+}
+
+/// Whether the shown imported animation drives each bone's scale, into `out` (one entry per
+/// bone; all false when none is shown): one pass over its channels, for a panel that lists the
+/// scaled bones every frame.
+pub fn shown_scaled_bones_into(doc: &Document, out: &mut Vec<bool>) {
+    out.clear();
+    out.resize(doc.skeleton.len(), false);
+    for channel in shown_imported(doc).into_iter().flat_map(|a| &a.channels) {
+        if channel.target == ChannelTarget::Scale
+            && let Some(scaled) = out.get_mut(channel.bone)
+        {
+            *scaled = true;
+        }
+    }
 }
 
 /// The time span of what the timeline shows: the shown imported animation (looping, its key
