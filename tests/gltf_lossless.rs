@@ -289,16 +289,7 @@ fn described_rig() -> ossa::model::document::Document {
 #[test]
 fn bone_descriptions_leave_out_what_the_node_says_and_older_whole_bone_ones_still_read() {
     let doc = described_rig();
-    let bytes = ossa::io::gltf::export(
-        &doc,
-        None,
-        ossa::io::gltf::ExportOptions {
-            scale: 1.0,
-            binary: false,
-        },
-    )
-    .unwrap();
-    let mut json: Value = serde_json::from_slice(&bytes).unwrap();
+    let mut json = gltf_json_of(&doc);
     let descriptions: Vec<Value> = (0..4)
         .map(|n| json["nodes"][n]["extras"]["ossa"]["bone"].clone())
         .collect();
@@ -327,11 +318,10 @@ fn bone_descriptions_leave_out_what_the_node_says_and_older_whole_bone_ones_stil
     assert_eq!(old.skeleton.bones(), doc.skeleton.bones());
 }
 
-/// The humanoid exported as `.gltf` JSON (embedded buffer), for tampering.
-fn humanoid_gltf() -> Value {
-    let doc = ossa::io::load_document("builtin:humanoid").unwrap();
+/// `doc` exported as `.gltf` JSON (embedded buffer), for reading and tampering.
+fn gltf_json_of(doc: &ossa::model::document::Document) -> Value {
     let bytes = ossa::io::gltf::export(
-        &doc,
+        doc,
         None,
         ossa::io::gltf::ExportOptions {
             scale: 1.0,
@@ -340,6 +330,11 @@ fn humanoid_gltf() -> Value {
     )
     .unwrap();
     serde_json::from_slice(&bytes).unwrap()
+}
+
+/// The humanoid exported as `.gltf` JSON.
+fn humanoid_gltf() -> Value {
+    gltf_json_of(&ossa::io::load_document("builtin:humanoid").unwrap())
 }
 
 /// Imports tampered JSON; returns the document (never a panic, never an error here).

@@ -71,6 +71,16 @@ fn show_breathe_at_time(h: &mut Harness<'static, OssaApp>) -> usize {
     breathe
 }
 
+/// The editor (no GPU) on `file`, showing Breathe at [`TIME`]; and Breathe's index.
+fn showing_breathe(file: String) -> (Harness<'static, OssaApp>, usize) {
+    let mut h = ui_support::harness(AppConfig {
+        open: Some(file),
+        ..Default::default()
+    });
+    let breathe = show_breathe_at_time(&mut h);
+    (h, breathe)
+}
+
 /// What `ossa fk FILE --anim Breathe --time T` computes: the skeleton with the sampled scales
 /// (`apply_animated_scale`), FK of the sampled pose.
 fn cli_world(doc: &Document, animation: usize) -> Vec<Affine3A> {
@@ -160,11 +170,7 @@ fn a_shown_animation_that_drives_scale_scales_the_bones_and_the_skinned_mesh_lik
 
 #[test]
 fn the_coordinates_panel_and_the_curve_editor_show_each_animated_bones_scale_read_only() {
-    let mut h = ui_support::harness(AppConfig {
-        open: Some(breathe_file("animated-scale-panel")),
-        ..Default::default()
-    });
-    let breathe = show_breathe_at_time(&mut h);
+    let (mut h, breathe) = showing_breathe(breathe_file("animated-scale-panel"));
     let names: Vec<String> = doc_of(&h).animations[breathe]
         .channels
         .iter()
@@ -207,11 +213,7 @@ fn the_coordinates_panel_and_the_curve_editor_show_each_animated_bones_scale_rea
 
 #[test]
 fn a_scaled_bone_without_coordinates_has_its_read_only_scale_row() {
-    let mut h = ui_support::harness(AppConfig {
-        open: Some(breathe_with_nib_file("animated-scale-fixed")),
-        ..Default::default()
-    });
-    show_breathe_at_time(&mut h);
+    let (mut h, _) = showing_breathe(breathe_with_nib_file("animated-scale-fixed"));
     let doc = doc_of(&h);
     let nib = doc.skeleton.bone_index("nib").expect("nib imported");
     assert_eq!(doc.skeleton.bones()[nib].joint.kind_name(), "fixed");
@@ -223,11 +225,7 @@ fn a_scaled_bone_without_coordinates_has_its_read_only_scale_row() {
 
 #[test]
 fn the_view_gives_ik_drags_the_scaled_skeleton_the_bones_are_drawn_with() {
-    let mut h = ui_support::harness(AppConfig {
-        open: Some(breathe_file("animated-scale-drag")),
-        ..Default::default()
-    });
-    show_breathe_at_time(&mut h);
+    let (h, _) = showing_breathe(breathe_file("animated-scale-drag"));
     let app = h.state();
     let doc = doc_of(&h);
     let tip = doc.animations[0]
