@@ -52,30 +52,50 @@ pub fn plotted_lines(
     clip: &Clip,
     selection: Option<usize>,
     view: QuaternionView,
-) -> Vec<(Plotted, String)> {
+) -> PlottedLines {
     let layout = doc.skeleton.layout();
     let dofs: Vec<usize> = match selection.filter(|&b| b < doc.skeleton.len()) {
         Some(b) => bone_dofs(&doc.skeleton, &[b]),
         None => (0..layout.len()).filter(|&d| clip.is_animated(d)).collect(),
     };
-    let mut out = Vec::new();
-    let mut tracks_done = Vec::new();
-    for d in dofs {
+    let mut out = PlottedLines::default();
+    let mut last_track = None;
+    for (i, &d) in dofs.iter().enumerate() {
+        if out.lines.len() >= MAX_PLOTTED_LINES {
+            out.coordinates_left_out = dofs.len() - i;
+            break;
+        }
         let info = &layout.dofs()[d];
         match clip.track_of_dof(d) {
             None => {
                 let unit = if info.kind.is_angle() { " (°)" } else { "" };
-                out.push((Plotted::Scalar(d), format!("{}{unit}", info.name)));
+                out.lines
+                    .push((Plotted::Scalar(d), format!("{}{unit}", info.name)));
             }
-            Some(t) if !tracks_done.contains(&t) => {
-                tracks_done.push(t);
+            // A track's coordinates are consecutive: its lines are pushed at the first.
+            Some(t) if last_track != Some(t) => {
+                last_track = Some(t);
                 let bone = &doc.skeleton.bones()[clip.tracks()[t].bone].name;
-                push_track_lines(&mut out, t, bone, view);
+                push_track_lines(&mut out.lines, t, bone, view);
             }
             Some(_) => {}
         }
     }
     out
+}
+
+/// The most lines the editor plots when no bone is selected (a real rig's clip has a few
+/// hundred at most; a 10^5-joint one would make a mesh no GPU buffer holds).
+pub const MAX_PLOTTED_LINES: usize = 256;
+
+/// The lines to plot, and how many animated coordinates were left out past
+/// [`MAX_PLOTTED_LINES`].
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct PlottedLines {
+    /// The lines with their legend names.
+    pub lines: Vec<(Plotted, String)>,
+    /// Animated coordinates not plotted (select a bone to see its own).
+    pub coordinates_left_out: usize,
 }
 
 /// The lines of rotation track `track` (of bone `bone`) as `view` shows them.

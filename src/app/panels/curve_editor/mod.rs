@@ -72,6 +72,8 @@ pub struct CurveEditorState {
     pub samples_drawn: usize,
     /// Lines resampled by the last refill (a refill resamples only the lines that changed).
     pub lines_resampled: usize,
+    /// Animated coordinates left out of the plot (past [`layout::MAX_PLOTTED_LINES`]).
+    pub coordinates_left_out: usize,
     /// The plot's rectangle in the last frame (the legend is beside it).
     pub plot_rect: egui::Rect,
     drag: Option<interact::Drag>,
@@ -120,6 +122,7 @@ impl Default for CurveEditorState {
             drawn_keys: Vec::new(),
             samples_drawn: 0,
             lines_resampled: 0,
+            coordinates_left_out: 0,
             plot_rect: egui::Rect::NOTHING,
             drag: None,
             hovered: None,
@@ -173,6 +176,16 @@ pub fn show(
     };
     toolbar::toolbar(ui, state, clip, &mut out);
     let framing = refill(state, doc, clip, selection, revision);
+    if state.coordinates_left_out > 0 {
+        ui.label(
+            egui::RichText::new(format!(
+                "Showing the first {} curves; {} more animated coordinates: select a bone to see its own",
+                state.lines.len(),
+                state.coordinates_left_out
+            ))
+            .weak(),
+        );
+    }
     let axis = layout::value_axis(doc, &state.lines, state.normalize);
     if state.show_legend {
         egui::Panel::left("ossa.curves.legend")
@@ -254,7 +267,9 @@ fn refill(
     {
         return *framing;
     }
-    state.lines = plotted_lines(doc, clip, selection, state.quaternion_view);
+    let plotted = plotted_lines(doc, clip, selection, state.quaternion_view);
+    state.lines = plotted.lines;
+    state.coordinates_left_out = plotted.coordinates_left_out;
     let spans = clip.key_count() > 1;
     if layout::needs_reframe(state.framed.as_ref(), &state.lines, spans) {
         state.frame_all = true;
