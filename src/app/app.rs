@@ -247,7 +247,7 @@ impl OssaApp {
     }
 
     /// The skeleton those transforms were computed on: the document's, with the scales a shown
-    /// imported animation drives (see [`Workspace::shown_skeleton`]).
+    /// imported animation drives (the workspace keeps it).
     pub fn shown_skeleton(&self) -> &crate::model::skeleton::Skeleton {
         self.workspace.shown_skeleton()
     }

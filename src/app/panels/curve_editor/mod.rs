@@ -72,7 +72,7 @@ pub struct CurveEditorState {
     pub samples_drawn: usize,
     /// Lines resampled by the last refill (a refill resamples only the lines that changed).
     pub lines_resampled: usize,
-    /// Animated coordinates left out of the plot (past [`layout::MAX_PLOTTED_LINES`]).
+    /// Animated coordinates left out of the plot (past `MAX_PLOTTED_LINES`).
     pub coordinates_left_out: usize,
     /// The plot's rectangle in the last frame (the legend is beside it).
     pub plot_rect: egui::Rect,
