@@ -545,6 +545,8 @@ fn item6_clips_spanning_more_frames_than_the_limit_are_refused_not_baked() {
                 stderr.contains("clip") && stderr.contains("more than the limit of 1000000"),
                 "{stderr}"
             );
+            // Numbers stay short: "1.000e12 s at 1.000e6 fps", never 300 digits.
+            assert!(stderr.len() < 200, "{stderr}");
             assert!(!output.exists());
             assert!(started.elapsed() < Duration::from_secs(20));
         }

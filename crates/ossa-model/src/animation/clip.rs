@@ -68,7 +68,9 @@ pub const MAX_FRAMES: usize = 1_000_000;
 /// A clip spans more frames than [`MAX_FRAMES`] (or a number of frames that is not finite).
 #[derive(Clone, Copy, Debug, PartialEq, thiserror::Error)]
 #[error(
-    "the clip spans {frames:.3e} frames ({duration} s at {frame_rate} fps), more than the limit of {MAX_FRAMES}"
+    "the clip spans {frames:.3e} frames ({} s at {} fps), more than the limit of {MAX_FRAMES}",
+    readable(*duration),
+    readable(*frame_rate)
 )]
 pub struct TooManyFrames {
     /// Duration × frame rate.
@@ -77,6 +79,16 @@ pub struct TooManyFrames {
     pub duration: f64,
     /// Its frame rate.
     pub frame_rate: f64,
+}
+
+/// `x` as plain digits when that is short (30, 0.5, 3600), else in scientific notation
+/// (1.000e300), for messages.
+fn readable(x: f64) -> String {
+    if x == 0.0 || (1e-3..1e7).contains(&x.abs()) {
+        format!("{x}")
+    } else {
+        format!("{x:.3e}")
+    }
 }
 
 /// [`Clip::frame_count`] of a clip `duration` seconds long at `frame_rate`.
