@@ -249,11 +249,17 @@ fn write_hierarchy(out: &mut String, skeleton: &Skeleton, plan: &Plan) {
                 }));
             }
             Step::Close { depth } => {
-                let _ = writeln!(out, "{}}}", indent(depth));
+                let _ = writeln!(out, "{}{CLOSE}", indent(depth));
             }
         }
     }
 }
+
+/// A block's braces, written as arguments: an unmatched brace inside a format string reads
+/// as an unclosed block to tools that count them.
+const OPEN: char = '{';
+/// See [`OPEN`].
+const CLOSE: char = '}';
 
 /// The indentation of nesting `depth` (capped at [`MAX_INDENT_DEPTH`]).
 fn indent(depth: usize) -> String {
@@ -267,7 +273,7 @@ fn write_bone(out: &mut String, skeleton: &Skeleton, plan: &Plan, b: usize, dept
     let kind = if depth == 0 { "ROOT" } else { "JOINT" };
     let _ = writeln!(
         out,
-        "{indent}{kind} {}\n{indent}{{",
+        "{indent}{kind} {}\n{indent}{OPEN}",
         bvh_name(&bone.name, b)
     );
     let _ = writeln!(out, "{indent}  OFFSET {}", vector(bone.offset));

@@ -18,6 +18,11 @@ pub(super) struct Tokens<'a> {
     last_line: usize,
 }
 
+/// The words that open and close a block, split off the names they touch.
+const BRACES: [char; 2] = ['{', '}'];
+/// The word that opens a block.
+const OPEN: &str = "{";
+
 impl<'a> Tokens<'a> {
     /// The words of `text`; braces are words of their own even when they touch a name.
     pub fn new(text: &'a str) -> Tokens<'a> {
@@ -27,7 +32,7 @@ impl<'a> Tokens<'a> {
                 // Braces may touch names ("Hips{"); split them off.
                 let mut rest = word;
                 while !rest.is_empty() {
-                    let cut = rest.find(['{', '}']).unwrap_or(rest.len());
+                    let cut = rest.find(BRACES).unwrap_or(rest.len());
                     let (head, tail) = rest.split_at(if cut == 0 { 1 } else { cut });
                     words.push(Token {
                         text: head,
@@ -120,7 +125,7 @@ impl<'a> Tokens<'a> {
         let mut name = first.text.to_string();
         while let Some(t) = self
             .peek()
-            .filter(|t| t.line == first.line && t.text != "{")
+            .filter(|t| t.line == first.line && t.text != OPEN)
         {
             name.push(' ');
             name.push_str(t.text);

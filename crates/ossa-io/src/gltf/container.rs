@@ -73,12 +73,15 @@ fn first_bytes(bytes: &[u8]) -> String {
     shown.join(" ")
 }
 
+/// The byte a JSON object starts with.
+const OBJECT_START: u8 = b'{';
+
 /// Whether `bytes` starts like a JSON object: `{` after optional whitespace and a UTF-8 BOM.
-fn looks_like_json(bytes: &[u8]) -> bool {
+pub(super) fn looks_like_json(bytes: &[u8]) -> bool {
     let text = bytes.strip_prefix(b"\xEF\xBB\xBF").unwrap_or(bytes);
     text.iter()
         .find(|b| !b.is_ascii_whitespace())
-        .is_some_and(|&b| b == b'{')
+        .is_some_and(|&b| b == OBJECT_START)
 }
 
 fn u32_at(bytes: &[u8], at: usize) -> Option<u32> {

@@ -106,7 +106,7 @@ fn ossa_typed<T: DeserializeOwned>(extras: &Extras) -> Result<Option<T>, String>
     let Some(raw) = extras else {
         return Ok(None);
     };
-    if !raw.get().trim_start().starts_with('{') {
+    if !crate::gltf::container::looks_like_json(raw.get().as_bytes()) {
         return Ok(None);
     }
     let holder: Holder<T> = serde_json::from_str(raw.get()).map_err(|e| e.to_string())?;
