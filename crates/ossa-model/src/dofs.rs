@@ -94,8 +94,8 @@ impl DofLayout {
     pub fn index(&self, name: &str) -> Option<usize> {
         // Suffixes have no dot, so the bone's name is everything before the last one.
         let (bone, _) = name.rsplit_once('.')?;
-        let range = self.bone_ranges.get(self.bone_index(bone)?)?.clone();
-        range.into_iter().find(|&d| self.dofs[d].name == name)
+        let mut range = self.bone_ranges.get(self.bone_index(bone)?)?.clone();
+        range.find(|&d| self.dofs[d].name == name)
     }
 }
 

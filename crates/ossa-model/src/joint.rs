@@ -276,6 +276,22 @@ impl BallLimits {
     }
 }
 
+/// Kind, name suffix and limit of one coordinate (see [`Joint::describe_dofs`]).
+pub type DofDescription = (DofKind, &'static str, Option<Limit>);
+
+/// The coordinates of a rotation written in `chart`, with Euler `ranges` (unused slots `None`).
+fn chart_dofs(chart: Chart, ranges: [Option<Limit>; 3]) -> [Option<DofDescription>; 4] {
+    let kind = match chart {
+        Chart::Euler { .. } => DofKind::Angle,
+        Chart::Quaternion => DofKind::QuaternionComponent,
+        Chart::RotationVector => DofKind::RotationVectorComponent,
+    };
+    let names = chart.coordinate_names();
+    std::array::from_fn(|i| {
+        (i < chart.len()).then(|| (kind, names[i], ranges.get(i).copied().flatten()))
+    })
+}
+
 /// The kind of a joint, with its parameters.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "type", rename_all = "snake_case")]
@@ -386,39 +402,27 @@ impl Joint {
 
     /// Kind, name suffix and limit of each coordinate, in order (no allocation: a large rig's
     /// layout asks this of every bone).
-    pub fn describe_dofs(&self) -> impl Iterator<Item = (DofKind, &'static str, Option<Limit>)> {
-        let mut out = [None; 7];
-        let mut put = |i: usize, kind, suffix, limit| out[i] = Some((kind, suffix, limit));
-        let mut chart_dofs = |start: usize, chart: Chart, ranges: [Option<Limit>; 3]| {
-            let names = chart.coordinate_names();
-            let kind = match chart {
-                Chart::Euler { .. } => DofKind::Angle,
-                Chart::Quaternion => DofKind::QuaternionComponent,
-                Chart::RotationVector => DofKind::RotationVectorComponent,
-            };
-            for (i, name) in names.into_iter().enumerate().take(chart.len()) {
-                put(start + i, kind, name, ranges.get(i).copied().flatten());
+    pub fn describe_dofs(&self) -> impl Iterator<Item = DofDescription> {
+        let one = |d: DofDescription| [Some(d), None, None];
+        let (lead, rotation) = match self {
+            Joint::Fixed => ([None; 3], [None; 4]),
+            Joint::Slider { limit, .. } => {
+                (one((DofKind::Translation, "slide", *limit)), [None; 4])
             }
-        };
-        match self {
-            Joint::Fixed => {}
-            Joint::Slider { limit, .. } => out[0] = Some((DofKind::Translation, "slide", *limit)),
-            Joint::Hinge { limit, .. } => out[0] = Some((DofKind::Angle, "angle", *limit)),
+            Joint::Hinge { limit, .. } => (one((DofKind::Angle, "angle", *limit)), [None; 4]),
             Joint::Ball { chart, limits } => {
                 let ranges = match (limits, chart) {
                     (BallLimits::Euler { ranges }, Chart::Euler { .. }) => *ranges,
                     _ => [None; 3],
                 };
-                chart_dofs(0, *chart, ranges);
+                ([None; 3], chart_dofs(*chart, ranges))
             }
-            Joint::Free { chart } => {
-                chart_dofs(3, *chart, [None; 3]);
-                for (i, n) in ["tx", "ty", "tz"].into_iter().enumerate() {
-                    out[i] = Some((DofKind::Translation, n, None));
-                }
-            }
-        }
-        out.into_iter().flatten()
+            Joint::Free { chart } => (
+                ["tx", "ty", "tz"].map(|n| Some((DofKind::Translation, n, None))),
+                chart_dofs(*chart, [None; 3]),
+            ),
+        };
+        lead.into_iter().chain(rotation).flatten()
     }
 
     /// The translation part of `parent_from_bone` given the bone's rest offset `c`.
