@@ -46,27 +46,6 @@ fn near_linear<T>(what: &str, n: usize, make: impl Fn(usize) -> T, run: impl Fn(
     }
 }
 
-/// A root with `n - 1` leaf joints, all named `name` (numbered when `name` is empty).
-fn flat_bvh(n: usize, name: &str) -> String {
-    let mut text = String::from(
-        "HIERARCHY\nROOT root\n{\nOFFSET 0 0 0\nCHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation\n",
-    );
-    for i in 1..n {
-        let joint = if name.is_empty() {
-            format!("j{i}")
-        } else {
-            name.to_string()
-        };
-        text.push_str(&format!(
-            "JOINT {joint}\n{{\nOFFSET 0 1 0\nCHANNELS 3 Zrotation Xrotation Yrotation\nEnd Site\n{{\nOFFSET 0 1 0\n}}\n}}\n"
-        ));
-    }
-    text.push_str("}\nMOTION\nFrames: 1\nFrame Time: 0.033333\n");
-    text.push_str(&"0 ".repeat(6 + 3 * (n - 1)));
-    text.push('\n');
-    text
-}
-
 /// A skeleton of one root and `n - 1` hinged children in a fan (10^5 bones, depth 2).
 fn fan(n: usize) -> Document {
     let hinge = Joint::Hinge {
@@ -108,7 +87,7 @@ fn bvh_import_of_many_leaves_and_of_one_name_is_near_linear() {
     near_linear(
         "BVH import, leaves",
         100_000,
-        |n| flat_bvh(n, ""),
+        |n| io::bvh::fan(n, None),
         |t| {
             assert!(io::bvh::parse(t, "flat.bvh", "flat").is_ok());
         },
@@ -116,7 +95,7 @@ fn bvh_import_of_many_leaves_and_of_one_name_is_near_linear() {
     near_linear(
         "BVH import, one name",
         100_000,
-        |n| flat_bvh(n, "same"),
+        |n| io::bvh::fan(n, Some("same")),
         |t| {
             let doc = io::bvh::parse(t, "same.bvh", "same").unwrap();
             assert_eq!(doc.skeleton.bones()[2].name, "same_2");

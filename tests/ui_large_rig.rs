@@ -9,27 +9,11 @@ use eframe::egui::epaint::Primitive;
 use egui_kittest::kittest::Queryable;
 use ossa::app::AppConfig;
 
-/// A BVH fan: a root with `n - 1` leaf joints, one frame keying all 3n + 3 coordinates.
-fn fan_bvh(n: usize) -> String {
-    let mut text = String::from(
-        "HIERARCHY\nROOT root\n{\nOFFSET 0 0 0\nCHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation\n",
-    );
-    for i in 1..n {
-        text.push_str(&format!(
-            "JOINT j{i}\n{{\nOFFSET 0 1 0\nCHANNELS 3 Zrotation Xrotation Yrotation\nEnd Site\n{{\nOFFSET 0 1 0\n}}\n}}\n"
-        ));
-    }
-    text.push_str("}\nMOTION\nFrames: 1\nFrame Time: 0.033333\n");
-    text.push_str(&"1 ".repeat(6 + 3 * (n - 1)));
-    text.push('\n');
-    text
-}
-
 #[test]
 fn a_rig_of_ten_thousand_keyed_joints_draws_a_frame_any_gpu_buffer_holds() {
     let n = 10_000;
     let path = ui_support::temp_dir("large-rig").join("fan.bvh");
-    std::fs::write(&path, fan_bvh(n)).unwrap();
+    std::fs::write(&path, ossa::io::bvh::fan(n, None)).unwrap();
     let mut h = ui_support::harness(AppConfig {
         open: Some(path.display().to_string()),
         ..Default::default()

@@ -16,24 +16,6 @@ use ossa_model::fk;
 /// Joints in every case.
 const JOINTS: usize = 100_000;
 
-/// A root with `n - 1` leaf joints, each with an end site, and one frame of motion.
-fn fan_bvh(n: usize) -> String {
-    let mut text = String::from(
-        "HIERARCHY\nROOT root\n{\nOFFSET 0 0 0\nCHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation\n",
-    );
-    for i in 1..n {
-        text.push_str(&format!(
-            "JOINT j{i}\n{{\nOFFSET 0 1 0\nCHANNELS 3 Zrotation Xrotation Yrotation\nEnd Site\n{{\nOFFSET 0 1 0\n}}\n}}\n"
-        ));
-    }
-    text.push_str("}\nMOTION\nFrames: 1\nFrame Time: 0.033333\n");
-    for k in 0..6 + 3 * (n - 1) {
-        text.push_str(&format!("{} ", k % 7));
-    }
-    text.push('\n');
-    text
-}
-
 /// A glTF scene listing `n` named root nodes.
 fn roots_gltf(n: usize) -> String {
     let nodes: Vec<String> = (0..n).map(|i| format!("{{\"name\":\"n{i}\"}}")).collect();
@@ -51,7 +33,7 @@ fn world(doc: &Document, out: &mut [Affine3A]) {
 }
 
 fn scaling(c: &mut Criterion) {
-    let text = fan_bvh(JOINTS);
+    let text = bvh::fan(JOINTS, None);
     let doc = bvh::parse(&text, "fan.bvh", "fan").unwrap();
     let glb = gltf::export_animations(
         &doc,

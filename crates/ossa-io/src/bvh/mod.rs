@@ -25,7 +25,9 @@ mod error;
 mod export;
 mod hierarchy;
 mod import;
+mod synthetic;
 mod tokens;
 
 pub use export::{ExportError, check, frames, save, to_bvh};
 pub use import::{load, load_with, parse, parse_with};
+pub use synthetic::fan;
