@@ -9,6 +9,7 @@ use std::fmt::Write as _;
 use eframe::egui::{self, Ui};
 use egui_plot::{Legend, Line, Plot, PlotPoint, PlotPoints, VLine};
 
+use super::layout::MAX_PLOTTED_LINES;
 use crate::model::animation::imported::{ChannelTarget, ImportedAnimation};
 use crate::model::animation::shown_imported;
 use crate::model::document::Document;
@@ -26,6 +27,8 @@ pub struct ScaleCurves {
     filled_for: Option<FilledFor>,
     /// The lines: legend name and samples (time, value).
     pub lines: Vec<(String, Vec<PlotPoint>)>,
+    /// Scale channels left out past [`MAX_PLOTTED_LINES`] (nothing selected on a large rig).
+    pub channels_left_out: usize,
 }
 
 impl ScaleCurves {
@@ -53,17 +56,24 @@ impl ScaleCurves {
     fn clear(&mut self) {
         self.filled_for = None;
         self.lines.clear();
+        self.channels_left_out = 0;
     }
 
     fn sample(&mut self, doc: &Document, animation: &ImportedAnimation, selection: Option<usize>) {
         let bones = doc.skeleton.bones();
         let duration = animation.duration().max(0.0);
         let mut n = 0;
+        self.channels_left_out = 0;
         for c in animation.channels.iter().filter(|c| {
             c.target == ChannelTarget::Scale
                 && c.bone < bones.len()
                 && selection.is_none_or(|s| s == c.bone)
         }) {
+            // The curve editor's cap: a mesh of every line of a 10^5-bone rig fits no GPU buffer.
+            if n + 3 > MAX_PLOTTED_LINES {
+                self.channels_left_out += 1;
+                continue;
+            }
             for (axis, suffix) in ["sx", "sy", "sz"].into_iter().enumerate() {
                 if n == self.lines.len() {
                     self.lines
@@ -91,6 +101,14 @@ impl ScaleCurves {
             )
             .weak(),
         );
+        if self.channels_left_out > 0 {
+            let note = format!(
+                "Showing {} lines; {} more scale channels: select a bone to see its own",
+                self.lines.len(),
+                self.channels_left_out
+            );
+            ui.label(egui::RichText::new(note).weak());
+        }
         Plot::new("ossa.scale_curves")
             .legend(Legend::default())
             .allow_boxed_zoom(false)
@@ -157,5 +175,32 @@ mod tests {
         assert_eq!(curves.lines[0].1.as_ptr(), address, "buffers reused");
         assert!(!curves.fill(&doc, Some(2)), "bone 2 has no scale channel");
         assert!(curves.fill(&doc, Some(1)));
+    }
+
+    #[test]
+    fn with_nothing_selected_at_most_the_curve_editors_cap_of_lines_is_sampled() {
+        let mut doc = scaled_doc();
+        let channel = doc.animations[0].channels[0].clone();
+        // 400 channels, 3 lines each, spread over the bones (a large rig's worth of lines).
+        let bones = doc.skeleton.len();
+        let channels = 400;
+        doc.animations[0].channels = (0..channels)
+            .map(|i| {
+                let mut c = channel.clone();
+                c.bone = i % bones;
+                c
+            })
+            .collect();
+        doc.shown_animation = Some(0);
+        let mut curves = ScaleCurves::default();
+        assert!(curves.fill(&doc, None));
+        let shown = MAX_PLOTTED_LINES / 3;
+        assert_eq!(curves.lines.len(), 3 * shown);
+        assert_eq!(curves.channels_left_out, channels - shown);
+        // A selected bone's channels are all shown.
+        assert!(curves.fill(&doc, Some(1)));
+        let of_bone_1 = (0..channels).filter(|i| i % bones == 1).count();
+        assert_eq!(curves.lines.len(), 3 * of_bone_1);
+        assert_eq!(curves.channels_left_out, 0);
     }
 }
