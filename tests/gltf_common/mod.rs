@@ -3,6 +3,7 @@
 //! JSON alone (f64, not through the importer).
 #![allow(dead_code)]
 
+pub mod node;
 pub mod validator;
 
 use serde_json::{Value, json};

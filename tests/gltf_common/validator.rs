@@ -3,7 +3,6 @@
 //! folder.
 
 use std::path::{Path, PathBuf};
-use std::process::Command;
 
 /// A fresh folder for this test process's output files.
 pub fn out_dir() -> PathBuf {
@@ -12,32 +11,14 @@ pub fn out_dir() -> PathBuf {
     dir
 }
 
-/// The Khronos validator's report of `file`, or `None` (with a message) when it cannot run.
+/// The Khronos validator's report of `file`, or `None` (with a message) when it cannot run and
+/// `OSSA_REQUIRE_GLTF_VALIDATOR` is not `1`.
 pub fn validate(file: &Path) -> Option<serde_json::Value> {
-    let node_path = std::env::var("NODE_PATH").ok().or_else(|| {
-        let out = Command::new("npm").args(["root", "-g"]).output().ok()?;
-        Some(String::from_utf8_lossy(&out.stdout).trim().to_string())
-    });
-    let script = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/support/validate.mjs");
-    let mut command = Command::new("node");
-    command.arg(script).arg(file);
-    if let Some(p) = node_path {
-        command.env("NODE_PATH", p);
-    }
-    match command.output() {
-        Ok(out) if out.status.success() => serde_json::from_slice(&out.stdout).ok(),
-        Ok(out) => {
-            println!(
-                "skipping the glTF-Validator check: {}",
-                String::from_utf8_lossy(&out.stdout).trim()
-            );
-            None
-        }
-        Err(e) => {
-            println!("skipping the glTF-Validator check: node is not available ({e})");
-            None
-        }
-    }
+    super::node::run_script(
+        "validate.mjs",
+        &[file.as_os_str()],
+        "OSSA_REQUIRE_GLTF_VALIDATOR",
+    )
 }
 
 /// Writes `bytes` to `name` and asserts the validator finds no errors and no warnings.
