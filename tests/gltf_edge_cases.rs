@@ -516,7 +516,7 @@ fn step_cubic_and_scale_channels() {
     assert!(
         doc.warnings
             .iter()
-            .any(|w| w.contains("channel 2") && w.contains("scale")),
+            .any(|w| w.starts_with("animation 0 ('move'): animated scale of node 2")),
         "{:?}",
         doc.warnings
     );

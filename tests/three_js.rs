@@ -201,16 +201,28 @@ fn a_rig_with_animated_non_uniform_scale_agrees_with_three_js_in_every_interpola
     std::fs::write(&file, stretchy_rig().glb()).unwrap();
     let doc = ossa::cli::load(file.to_str().unwrap()).unwrap();
     // Skin joints keep their node names; the mesh nodes that share them get a suffix.
-    let names: Vec<&str> = doc
-        .skeleton
-        .bones()
-        .iter()
-        .map(|b| b.name.as_str())
-        .collect();
     for (node, name) in [(4, "collar"), (5, "hood")] {
         let bone = doc.source_nodes.iter().position(|&n| n == node).unwrap();
-        assert_eq!(names[bone], name);
+        assert_eq!(doc.skeleton.bones()[bone].name, name);
     }
+    // One warning per animation about its scale, naming the nodes it scales.
+    let scale: Vec<&String> = doc
+        .warnings
+        .iter()
+        .filter(|w| w.contains("animated scale"))
+        .collect();
+    assert_eq!(scale.len(), 3, "{scale:?}");
+    assert!(
+        scale[0]
+            .starts_with("animation 0 ('jump_lick'): animated scale of 4 nodes (3, 4, 6, 7) plays"),
+        "{}",
+        scale[0]
+    );
+    assert!(
+        scale[1].starts_with("animation 1 ('steps'): animated scale of node 4 plays"),
+        "{}",
+        scale[1]
+    );
     assert_agrees(&file);
 }
 
@@ -220,28 +232,24 @@ fn quat(axis: [f32; 3], degrees: f32) -> [f32; 4] {
     q.to_array()
 }
 
-/// Adds a sampler and channel driving `path` of `node` to `animation`'s JSON.
-fn channel(
-    b: &mut Builder,
-    animation: &mut Value,
-    node: usize,
-    path: &str,
-    times: &[f32],
-    values: &[f32],
-    interpolation: &str,
-) {
-    let ty = if path == "rotation" { "VEC4" } else { "VEC3" };
-    let input = b.floats(times, "SCALAR");
-    b.json["accessors"][input]["min"] = json!([times[0]]);
-    b.json["accessors"][input]["max"] = json!([times[times.len() - 1]]);
-    let output = b.floats(values, ty);
-    let samplers = animation["samplers"].as_array_mut().unwrap();
-    samplers.push(json!({"input": input, "output": output, "interpolation": interpolation}));
-    let sampler = samplers.len() - 1;
-    animation["channels"]
-        .as_array_mut()
-        .unwrap()
-        .push(json!({"sampler": sampler, "target": {"node": node, "path": path}}));
+/// One channel of a test animation: the node, its path, key times and values (x, y, z or
+/// x, y, z, w per key; three per key for CUBICSPLINE).
+type Keys<'a> = (usize, &'a str, &'a [f32], &'a [f32]);
+
+/// An animation named `name` whose samplers all use `interpolation`, one per channel.
+fn animation(b: &mut Builder, name: &str, interpolation: &str, channels: &[Keys]) -> Value {
+    let mut samplers = Vec::new();
+    let mut targets = Vec::new();
+    for &(node, path, times, values) in channels {
+        let ty = if path == "rotation" { "VEC4" } else { "VEC3" };
+        let input = b.floats(times, "SCALAR");
+        b.json["accessors"][input]["min"] = json!([times[0]]);
+        b.json["accessors"][input]["max"] = json!([times[times.len() - 1]]);
+        let output = b.floats(values, ty);
+        samplers.push(json!({"input": input, "output": output, "interpolation": interpolation}));
+        targets.push(json!({"sampler": targets.len(), "target": {"node": node, "path": path}}));
+    }
+    json!({"name": name, "samplers": samplers, "channels": targets})
 }
 
 /// Skin weights of a tube vertex at height `y` (x > 0 side also follows the arm): up to four
@@ -329,123 +337,58 @@ fn stretchy_rig() -> Builder {
 
 /// LINEAR channels with keys at different times: hips translation, spine rotation and
 /// non-uniform scale, collar scale, a 170° hood turn, a shrinking arm and the rigid cap's scale.
+#[rustfmt::skip]
 fn jump_lick(b: &mut Builder) -> Value {
-    let mut a = json!({"name": "jump_lick", "samplers": [], "channels": []});
     let (x, z) = ([1.0, 0.3, 0.0], [0.0, 0.0, 1.0]);
-    let t = [0.0, 0.37, 0.8, 1.2];
-    channel(
-        b,
-        &mut a,
-        2,
-        "translation",
-        &t,
-        &[0.0, 0.0, 0.0, 0.0, 0.6, 0.2, 0.1, 0.3, 0.0, 0.0, 0.0, 0.0],
-        "LINEAR",
-    );
     let spin = [quat(x, 0.0), quat(x, 40.0), quat(x, -20.0)].concat();
-    channel(b, &mut a, 3, "rotation", &[0.0, 0.5, 1.2], &spin, "LINEAR");
-    channel(
-        b,
-        &mut a,
-        3,
-        "scale",
-        &[0.1, 0.6, 1.0],
-        &[1.0, 1.0, 1.0, 1.3, 0.7, 1.1, 0.8, 1.2, 1.0],
-        "LINEAR",
-    );
-    channel(
-        b,
-        &mut a,
-        4,
-        "scale",
-        &[0.0, 0.37, 1.2],
-        &[1.0, 1.0, 1.0, 2.0, 0.5, 1.5, 1.0, 1.0, 1.0],
-        "LINEAR",
-    );
     let turn = [quat(z, 0.0), quat(z, 170.0)].concat();
-    channel(b, &mut a, 5, "rotation", &[0.0, 1.2], &turn, "LINEAR");
-    channel(
-        b,
-        &mut a,
-        6,
-        "scale",
-        &[0.0, 0.6, 1.2],
-        &[1.0, 1.0, 1.0, 0.2, 0.2, 0.2, 1.0, 1.0, 1.0],
-        "LINEAR",
-    );
-    channel(
-        b,
-        &mut a,
-        7,
-        "scale",
-        &[0.2, 0.9],
-        &[1.0, 2.0, 1.0, 3.0, 0.5, 1.0],
-        "LINEAR",
-    );
-    a
+    animation(b, "jump_lick", "LINEAR", &[
+        (2, "translation", &[0.0, 0.37, 0.8, 1.2],
+         &[0.0, 0.0, 0.0, 0.0, 0.6, 0.2, 0.1, 0.3, 0.0, 0.0, 0.0, 0.0]),
+        (3, "rotation", &[0.0, 0.5, 1.2], &spin),
+        (3, "scale", &[0.1, 0.6, 1.0], &[1.0, 1.0, 1.0, 1.3, 0.7, 1.1, 0.8, 1.2, 1.0]),
+        (4, "scale", &[0.0, 0.37, 1.2], &[1.0, 1.0, 1.0, 2.0, 0.5, 1.5, 1.0, 1.0, 1.0]),
+        (5, "rotation", &[0.0, 1.2], &turn),
+        (6, "scale", &[0.0, 0.6, 1.2], &[1.0, 1.0, 1.0, 0.2, 0.2, 0.2, 1.0, 1.0, 1.0]),
+        (7, "scale", &[0.2, 0.9], &[1.0, 2.0, 1.0, 3.0, 0.5, 1.0]),
+    ])
 }
 
 /// STEP channels: the value of the last key until the next.
+#[rustfmt::skip]
 fn steps(b: &mut Builder) -> Value {
-    let mut a = json!({"name": "steps", "samplers": [], "channels": []});
     let t = [0.0, 0.25, 0.5, 0.75];
     let y = [0.0, 1.0, 0.0];
-    channel(
-        b,
-        &mut a,
-        2,
-        "translation",
-        &t,
-        &[0.0, 0.0, 0.0, 0.2, 0.0, 0.0, 0.0, 0.4, 0.0, 0.0, 0.0, 0.3],
-        "STEP",
-    );
     let turn = [quat(y, 0.0), quat(y, 60.0), quat(y, 120.0), quat(y, 30.0)].concat();
-    channel(b, &mut a, 3, "rotation", &t, &turn, "STEP");
-    channel(
-        b,
-        &mut a,
-        4,
-        "scale",
-        &t,
-        &[1.0, 1.0, 1.0, 1.5, 1.0, 0.7, 0.6, 1.4, 1.0, 1.0, 2.0, 1.0],
-        "STEP",
-    );
-    a
+    animation(b, "steps", "STEP", &[
+        (2, "translation", &t, &[0.0, 0.0, 0.0, 0.2, 0.0, 0.0, 0.0, 0.4, 0.0, 0.0, 0.0, 0.3]),
+        (3, "rotation", &t, &turn),
+        (4, "scale", &t, &[1.0, 1.0, 1.0, 1.5, 1.0, 0.7, 0.6, 1.4, 1.0, 1.0, 2.0, 1.0]),
+    ])
 }
 
 /// CUBICSPLINE channels with non-zero tangents (in-tangent, value, out-tangent per key).
+#[rustfmt::skip]
 fn smooth(b: &mut Builder) -> Value {
-    let mut a = json!({"name": "smooth", "samplers": [], "channels": []});
     let t = [0.0, 0.4, 1.0];
     let x = [1.0, 0.0, 0.0];
-    #[rustfmt::skip]
     let translation = [
         0.0, 0.0, 0.0,  0.0, 0.0, 0.0,  0.5, 0.2, 0.0,
         -0.3, 0.1, 0.0,  0.2, 0.5, 0.1,  0.4, -0.2, 0.0,
         0.0, 0.3, 0.0,  0.0, 0.0, 0.0,  0.0, 0.0, 0.0,
     ];
-    channel(b, &mut a, 2, "translation", &t, &translation, "CUBICSPLINE");
     let (q0, q1, q2) = (quat(x, 0.0), quat(x, 50.0), quat(x, -30.0));
     let tangent = [0.3, 0.1, 0.0, 0.0];
-    let rotation = [
-        [0.0; 4],
-        q0,
-        tangent,
-        tangent,
-        q1,
-        [-0.2, 0.0, 0.1, 0.0],
-        tangent,
-        q2,
-        [0.0; 4],
-    ]
-    .concat();
-    channel(b, &mut a, 3, "rotation", &t, &rotation, "CUBICSPLINE");
-    #[rustfmt::skip]
+    let rotation =
+        [[0.0; 4], q0, tangent, tangent, q1, [-0.2, 0.0, 0.1, 0.0], tangent, q2, [0.0; 4]].concat();
     let scale = [
         0.0, 0.0, 0.0,  1.0, 1.0, 1.0,  1.0, -0.5, 0.5,
         0.5, 0.5, -1.0,  1.6, 0.6, 1.2,  -0.8, 0.3, 0.0,
         0.0, 0.0, 0.0,  0.9, 1.1, 1.0,  0.0, 0.0, 0.0,
     ];
-    channel(b, &mut a, 4, "scale", &t, &scale, "CUBICSPLINE");
-    a
+    animation(b, "smooth", "CUBICSPLINE", &[
+        (2, "translation", &t, &translation),
+        (3, "rotation", &t, &rotation),
+        (4, "scale", &t, &scale),
+    ])
 }

@@ -58,6 +58,7 @@ pub(super) fn import(
             .filter(|s| !s.is_empty())
             .map_or_else(|| format!("animation{a}"), str::to_string);
         let mut channels = Vec::with_capacity(animation.channels.len());
+        let mut scaled_nodes = Vec::new();
         for (c, channel) in animation.channels.iter().enumerate() {
             let place = format!("animation {a} ('{name}') channel {c}");
             let broken = |m: String| ImportError::Broken(format!("{place}: {m}"));
@@ -95,10 +96,13 @@ pub(super) fn import(
                         sampler.output.value()
                     ))
                 })?;
-            if target == ChannelTarget::Scale {
-                warn_if_scale_moves(&channel, graph, node, &place, warnings);
+            if target == ChannelTarget::Scale && scale_moves(&channel, graph) {
+                scaled_nodes.push(node);
             }
             channels.push(channel);
+        }
+        if !scaled_nodes.is_empty() {
+            warnings.push(scale_warning(a, &name, &scaled_nodes));
         }
         out.push(ImportedAnimation { name, channels });
     }
@@ -191,30 +195,61 @@ fn read_keys(
     Ok((times, values))
 }
 
-/// Warns when a scale channel moves away from the bone's rest scale: it plays, but a clip made
+/// Whether a scale channel moves away from the bone's rest scale: it plays, but a clip made
 /// from the animation (Convert to keys) cannot hold it.
-fn warn_if_scale_moves(
-    channel: &AnimationChannel,
-    graph: &SceneGraph,
-    node: usize,
-    place: &str,
-    warnings: &mut Vec<String>,
-) {
+fn scale_moves(channel: &AnimationChannel, graph: &SceneGraph) -> bool {
     let rest = graph.skeleton.bones()[channel.bone].scale;
     let (skip, step) = if channel.interpolation == Interpolation::CubicSpline {
         (1, 3)
     } else {
         (0, 1)
     };
-    if channel
+    channel
         .values()
         .iter()
         .skip(skip)
         .step_by(step)
         .any(|v| !v.truncate().abs_diff_eq(rest, 1e-5))
-    {
-        warnings.push(format!(
-            "{place}: animated scale of node {node} plays in the editor, drives `ossa fk`/`skin` and is written back on export; converting the animation to keys drops it (scale is not a coordinate)"
-        ));
+}
+
+/// Nodes listed by name in the one scale warning of an animation; the rest are counted.
+const LISTED_NODES: usize = 8;
+
+/// One warning for every node whose scale animation `a` moves (a rig that scales each of its
+/// joints gets one line, not one per joint).
+fn scale_warning(a: usize, name: &str, nodes: &[usize]) -> String {
+    let mut list: Vec<String> = nodes
+        .iter()
+        .take(LISTED_NODES)
+        .map(usize::to_string)
+        .collect();
+    if nodes.len() > LISTED_NODES {
+        list.push(format!("and {} more", nodes.len() - LISTED_NODES));
+    }
+    let which = match nodes.len() {
+        1 => format!("node {}", list[0]),
+        n => format!("{n} nodes ({})", list.join(", ")),
+    };
+    format!(
+        "animation {a} ('{name}'): animated scale of {which} plays in the editor, drives `ossa fk`/`skin` and is written back on export; converting the animation to keys drops it (scale is not a coordinate)"
+    )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::scale_warning;
+
+    #[test]
+    fn one_scale_warning_names_the_nodes_and_counts_the_rest() {
+        let one = scale_warning(0, "Walk", &[3]);
+        assert!(one.starts_with("animation 0 ('Walk'): animated scale of node 3 plays"));
+        let many: Vec<usize> = (10..20).collect();
+        let text = scale_warning(2, "jump", &many);
+        assert!(
+            text.starts_with(
+                "animation 2 ('jump'): animated scale of 10 nodes (10, 11, 12, 13, 14, 15, 16, 17, and 2 more) plays"
+            ),
+            "{text}"
+        );
     }
 }
