@@ -1,10 +1,10 @@
 //! Issue 15, real-file fidelity: every mesh vertex ossa skins agrees with three.js (r187:
-//! GLTFLoader, AnimationMixer, SkinnedMesh) to 1e-4 of the model's size, for every animation of
-//! every shared glTF file, at every keyframe time, halfway between keyframes and at every frame
-//! of a 30 fps playback. A rig built here stands in for Warrior and BrainStem (not in
-//! ../shared/data): non-uniform animated scale down a chain under a scaled, rotated armature
-//! node, joint and mesh nodes that share names, a rigid mesh on a joint, and LINEAR, STEP and
-//! CUBICSPLINE channels.
+//! GLTFLoader, AnimationMixer, SkinnedMesh) to 1e-4 of the model's size, for every animation
+//! of every glTF file in ../shared/data (files added later too), at every keyframe time,
+//! halfway between keyframes and at every frame of a 30 fps playback. A rig built here stands
+//! in for Warrior and BrainStem (not in ../shared/data): non-uniform animated scale down a
+//! chain under a scaled, rotated armature node, joint and mesh nodes that share names, a rigid
+//! mesh on a joint, and LINEAR, STEP and CUBICSPLINE channels.
 //!
 //! three.js runs in Node (`tests/support/three_skin.mjs`; `npm install -g three@0.187.0`). The
 //! comparison skips without it, unless `OSSA_REQUIRE_THREE=1` (CI sets it).
@@ -32,9 +32,12 @@ fn out_file(name: &str) -> PathBuf {
 }
 
 /// (animation, time) at every keyframe time of each animation, halfway between keyframes and
-/// at every frame of a 30 fps playback.
-fn key_times(doc: &Document) -> Vec<(usize, f64)> {
+/// at every frame of a 30 fps playback; the rest pose (no animation) for a file without any.
+fn key_times(doc: &Document) -> Vec<(Option<usize>, f64)> {
     let mut samples = Vec::new();
+    if doc.animations.is_empty() {
+        samples.push((None, 0.0));
+    }
     for (a, animation) in doc.animations.iter().enumerate() {
         let mut times: Vec<f64> = animation
             .channels
@@ -52,21 +55,26 @@ fn key_times(doc: &Document) -> Vec<(usize, f64)> {
                 .chain(&halfway)
                 .copied()
                 .chain(playback)
-                .map(|t| (a, t)),
+                .map(|t| (Some(a), t)),
         );
     }
     samples
 }
 
-/// World positions of every mesh primitive ossa skins (LBS) at `time` of `animation`, keyed
-/// by (glTF node, primitive).
-fn ossa_positions(doc: &Document, animation: usize, time: f64) -> BTreeMap<(u64, u64), Vec<Vec3>> {
-    let clip = &doc.animations[animation];
+/// World positions of every mesh primitive ossa skins (LBS) at `time` of `animation` (the
+/// rest pose for none), keyed by (glTF node, primitive).
+fn ossa_positions(
+    doc: &Document,
+    animation: Option<usize>,
+    time: f64,
+) -> BTreeMap<(u64, u64), Vec<Vec3>> {
     let mut q = doc.pose.clone();
-    clip.sample_into(&doc.skeleton, time, &mut q);
     let mut posed = doc.clone();
-    if let Some(scales) = clip.sample_scales(&doc.skeleton, time) {
-        posed.skeleton = doc.skeleton.with_scales(&scales).unwrap();
+    if let Some(clip) = animation.map(|a| &doc.animations[a]) {
+        clip.sample_into(&doc.skeleton, time, &mut q);
+        if let Some(scales) = clip.sample_scales(&doc.skeleton, time) {
+            posed.skeleton = doc.skeleton.with_scales(&scales).unwrap();
+        }
     }
     let skinned = ossa::cli::skin::skin_all(&posed, &q, SkinningMethod::Lbs).unwrap();
     doc.meshes
@@ -112,7 +120,6 @@ struct Agreement {
 fn compare_with_three(file: &Path) -> Option<Agreement> {
     let doc = ossa::cli::load(file.to_str().unwrap()).unwrap();
     let samples = key_times(&doc);
-    assert!(!samples.is_empty(), "{}: no animation", file.display());
     let list = out_file(&format!("{}.samples.json", file.file_name()?.to_str()?));
     std::fs::write(&list, json!(samples).to_string()).unwrap();
     let args = [file.as_os_str(), list.as_os_str()];
@@ -145,7 +152,7 @@ fn compare_with_three(file: &Path) -> Option<Agreement> {
                     .sqrt();
                 if d / size > found.worst {
                     found.worst = d / size;
-                    let name = &doc.animations[animation].name;
+                    let name = animation.map_or("rest pose", |a| doc.animations[a].name.as_str());
                     found.worst_at = format!("'{name}' at {time} s, node {} vertex {v}", key.0);
                 }
             }
@@ -177,19 +184,36 @@ fn assert_agrees(file: &Path) {
     );
 }
 
-#[test]
-fn fox_agrees_with_three_js_in_every_animation_at_every_key_time() {
-    assert_agrees(Path::new(&data("Fox.glb")));
+/// Every glTF file in ../shared/data/gltf, by name.
+fn shared_gltf_files() -> Vec<PathBuf> {
+    let folder = Path::new(&data("")).to_path_buf();
+    let mut files: Vec<PathBuf> = std::fs::read_dir(&folder)
+        .unwrap()
+        .map(|entry| entry.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == "glb" || e == "gltf"))
+        .collect();
+    files.sort();
+    files
 }
 
 #[test]
-fn rigged_simple_agrees_with_three_js_at_every_key_time() {
-    assert_agrees(Path::new(&data("RiggedSimple.glb")));
+fn every_shared_gltf_agrees_with_three_js_in_every_animation_at_every_key_time() {
+    let files = shared_gltf_files();
+    let names: Vec<&str> = files
+        .iter()
+        .filter_map(|f| f.file_name()?.to_str())
+        .collect();
+    for known in ["Fox.glb", "RiggedSimple.glb", "SimpleSkin.gltf"] {
+        assert!(names.contains(&known), "{known} missing from {names:?}");
+    }
+    // A file added to ../shared/data later (Warrior, BrainStem) is checked the same way.
+    for file in &files {
+        assert_agrees(file);
+    }
 }
 
 #[test]
-fn simple_skin_and_its_breathing_scale_agree_with_three_js_at_every_key_time() {
-    assert_agrees(Path::new(&data("SimpleSkin.gltf")));
+fn simple_skin_with_a_breathing_scale_agrees_with_three_js_at_every_key_time() {
     let file = out_file("SimpleSkinBreathe.gltf");
     std::fs::write(&file, gltf_common::scaled_simple_skin().to_string()).unwrap();
     assert_agrees(&file);
@@ -223,6 +247,12 @@ fn a_rig_with_animated_non_uniform_scale_agrees_with_three_js_in_every_interpola
         "{}",
         scale[1]
     );
+    assert_agrees(&file);
+    // Without animations the rest pose is compared.
+    let mut still = stretchy_rig();
+    still.json["animations"] = json!([]);
+    let file = out_file("still.glb");
+    std::fs::write(&file, still.glb()).unwrap();
     assert_agrees(&file);
 }
 

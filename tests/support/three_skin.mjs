@@ -2,7 +2,8 @@
 // mesh primitive's world-space vertex positions at the requested animation times, as JSON:
 // {"samples": [{"animation": A, "time": T, "meshes": [{"node": N, "primitive": P, "positions": [x, y, z, ...]}]}]}
 // Usage: NODE_PATH="$(npm root -g)" node tests/support/three_skin.mjs FILE SAMPLES.json
-// where SAMPLES.json is [[animation index, time], ...]. Exit status 3 when three is not installed.
+// where SAMPLES.json is [[animation index (null for the rest pose), time], ...].
+// Exit status 3 when three is not installed.
 // Images and textures are left out before loading (Node has no image decoder; they do not move
 // vertices). Meshes are listed by glTF node index, then primitive index.
 import { readFileSync } from 'node:fs';
@@ -48,7 +49,7 @@ const actions = gltf.animations.map((clip) => {
 const out = [];
 for (const [animation, time] of samples) {
   mixer.stopAllAction();
-  actions[animation].reset().play();
+  if (animation !== null) actions[animation].reset().play();
   mixer.setTime(time);
   // glTF rotations are unit quaternions; three.js keeps a key's quaternion as stored (SimpleSkin's
   // keys have norm 0.99985, which would shrink its matrices by 3e-4), so normalize as the spec says.
