@@ -150,6 +150,10 @@ fn compare_with_three(file: &Path) -> Option<Agreement> {
                     .map(|k| (f64::from(ours[k]) - p[3 * v + k].as_f64().unwrap()).powi(2))
                     .sum::<f64>()
                     .sqrt();
+                assert!(
+                    d.is_finite(),
+                    "vertex {v} of {key:?} at {time} s: {ours} vs three.js"
+                );
                 if d / size > found.worst {
                     found.worst = d / size;
                     let name = animation.map_or("rest pose", |a| doc.animations[a].name.as_str());
