@@ -29,7 +29,7 @@ impl<'a> Tokens<'a> {
         let mut words = Vec::new();
         for (i, line) in text.lines().enumerate() {
             for word in line.split_whitespace() {
-                // Braces may touch names ("Hips{"); split them off.
+                // A brace may touch a name (Hips and its opening brace); split it off.
                 let mut rest = word;
                 while !rest.is_empty() {
                     let cut = rest.find(BRACES).unwrap_or(rest.len());
