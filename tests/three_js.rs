@@ -24,11 +24,9 @@ use serde_json::{Value, json};
 /// Largest vertex distance from three.js allowed, as a fraction of the model's size.
 const TOLERANCE: f64 = 1e-4;
 
-/// A fresh path for this test process's files.
+/// A path in this test process's output folder.
 fn out_file(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("ossa-three-js-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    dir.join(name)
+    gltf_common::validator::out_dir().join(name)
 }
 
 /// (animation, time) at every keyframe time of each animation, halfway between keyframes and

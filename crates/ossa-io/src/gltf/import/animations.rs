@@ -212,7 +212,7 @@ fn scale_moves(channel: &AnimationChannel, graph: &SceneGraph) -> bool {
         .any(|v| !v.truncate().abs_diff_eq(rest, 1e-5))
 }
 
-/// Nodes listed by name in the one scale warning of an animation; the rest are counted.
+/// Nodes listed by index in the one scale warning of an animation; the rest are counted.
 const LISTED_NODES: usize = 8;
 
 /// One warning for every node whose scale animation `a` moves (a rig that scales each of its
