@@ -1,16 +1,17 @@
-//! `ossa`: with a subcommand it runs headless (see `ossa::cli`); otherwise it opens the editor.
+//! `ossa`: with a subcommand it runs headless (crate `ossa-cli`); otherwise it opens the editor
+//! (crate `ossa-editor`, behind the default feature `editor`).
 
 fn main() {
     let args: Vec<String> = std::env::args().skip(1).collect();
     if args
         .first()
-        .is_some_and(|a| ossa::cli::SUBCOMMANDS.contains(&a.as_str()))
+        .is_some_and(|a| ossa_cli::SUBCOMMANDS.contains(&a.as_str()))
     {
         let stdin = std::io::stdin();
         let mut input = stdin.lock();
         // Output is collected first so that a failure never leaves a partial JSON document.
         let mut out = Vec::new();
-        let result = ossa::cli::run(&args, &mut input, &mut out);
+        let result = ossa_cli::run(&args, &mut input, &mut out);
         use std::io::Write;
         let flushed = result
             .is_ok()
@@ -32,8 +33,19 @@ fn main() {
     }
 }
 
+/// Without the editor (built with `--no-default-features`), only the subcommands run.
+#[cfg(not(feature = "editor"))]
+fn run_editor(_args: &[String]) {
+    eprintln!(
+        "ossa: this build has no editor; run a subcommand ({})",
+        ossa_cli::SUBCOMMANDS.join(", ")
+    );
+    std::process::exit(2);
+}
+
 /// The editor branch: `ossa` opens the built-in humanoid, `ossa FILE` opens FILE, `ossa lab
 /// [FILE] [--lesson NAME]` opens the rotation lab (on `builtin:gimbal` unless FILE is given).
+#[cfg(feature = "editor")]
 fn run_editor(args: &[String]) {
     if args.first().is_some_and(|a| a == "lab") {
         run_lab(&args[1..]);
@@ -46,7 +58,7 @@ fn run_editor(args: &[String]) {
             println!("       ossa lab [FILE] [--lesson NAME|FILE]    open the rotation lab");
             println!(
                 "       ossa <{}> ...    run headless (see docs/cli.md)",
-                ossa::cli::SUBCOMMANDS.join("|")
+                ossa_cli::SUBCOMMANDS.join("|")
             );
             return;
         }
@@ -60,15 +72,16 @@ fn run_editor(args: &[String]) {
             std::process::exit(2);
         }
     };
-    if let Err(e) = ossa::app::run(open) {
+    if let Err(e) = ossa_editor::run(open) {
         eprintln!("ossa: cannot start the editor: {e}");
         std::process::exit(1);
     }
 }
 
 /// `ossa lab [FILE] [--lesson NAME|FILE]`: the editor with the rotation lab open.
+#[cfg(feature = "editor")]
 fn run_lab(args: &[String]) {
-    let mut config = ossa::app::AppConfig::for_desktop(None);
+    let mut config = ossa_editor::AppConfig::for_desktop(None);
     config.lab = true;
     let mut rest = args.iter();
     while let Some(arg) = rest.next() {
@@ -96,7 +109,7 @@ fn run_lab(args: &[String]) {
     config
         .open
         .get_or_insert_with(|| "builtin:gimbal".to_string());
-    if let Err(e) = ossa::app::run_with(config) {
+    if let Err(e) = ossa_editor::run_with(config) {
         eprintln!("ossa: cannot start the editor: {e}");
         std::process::exit(1);
     }
