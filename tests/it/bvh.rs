@@ -21,15 +21,15 @@ fn test_simple_imports_two_joints_and_two_frames() {
     let s = &doc.skeleton;
     let names: Vec<&str> = s.bones().iter().map(|b| b.name.as_str()).collect();
     assert_eq!(names, ["Base", "End"]);
-    let zxy = ossa_model::rotation::EulerOrder::ZXY;
+    let order_zxy = ossa_model::rotation::EulerOrder::ZXY;
     assert_eq!(
         s.bones()[0].joint,
         Joint::Free {
-            chart: Chart::Euler { order: zxy }
+            chart: Chart::Euler { order: order_zxy }
         }
     );
     assert!(
-        matches!(s.bones()[1].joint, Joint::Ball { chart: Chart::Euler { order }, .. } if order == zxy)
+        matches!(s.bones()[1].joint, Joint::Ball { chart: Chart::Euler { order }, .. } if order == order_zxy)
     );
     assert_eq!(s.bones()[1].parent, Some(0));
     assert_eq!(s.bones()[1].offset, Vec3::new(0.0, 0.0, 15.0));

@@ -276,13 +276,11 @@ fn other_orders(b: &Bvh) -> Bvh {
             .enumerate()
             .filter_map(|(i, c)| c.strip_suffix("rotation").map(|a| (i, axis(a))))
             .collect();
-        let from = EulerOrder {
-            axes: [rotations[0].1, rotations[1].1, rotations[2].1],
-            intrinsic: true,
-        };
+        let from =
+            EulerOrder::from_axes([rotations[0].1, rotations[1].1, rotations[2].1], true).unwrap();
         let to = orders[j % orders.len()];
         for (k, &(i, _)) in rotations.iter().enumerate() {
-            joint.channels[i] = format!("{}rotation", ["X", "Y", "Z"][to.axes[k]]);
+            joint.channels[i] = format!("{}rotation", ["X", "Y", "Z"][to.axes()[k]]);
         }
         let mut previous = [0.0; 3];
         for frame in &mut v.frames {
@@ -765,8 +763,8 @@ fn cleanup_writes_gltf_and_project_files_that_read_back_clean() {
         let run = ossa(&["cleanup", &walk, path.to_str().unwrap(), "--json"]);
         assert!(run.status.success(), "{ext}: {run:?}");
         let report: serde_json::Value = serde_json::from_slice(&run.stdout).unwrap();
-        let doc = ossa_io::load_document(path.to_str().unwrap())
-            .unwrap_or_else(|e| panic!("{ext}: {e}"));
+        let doc =
+            ossa_io::load_document(path.to_str().unwrap()).unwrap_or_else(|e| panic!("{ext}: {e}"));
         let clip = doc.clip.as_ref().unwrap();
         assert_eq!(
             (clip.duration * clip.frame_rate).round() as usize + 1,
@@ -803,13 +801,7 @@ fn cleanup_writes_gltf_and_project_files_that_read_back_clean() {
 
 /// CPU time of this thread (seconds): the machine is shared, so wall time says little.
 fn thread_cpu_time() -> f64 {
-    let mut t = libc::timespec {
-        tv_sec: 0,
-        tv_nsec: 0,
-    };
-    // SAFETY: `t` is a valid timespec to write into.
-    unsafe { libc::clock_gettime(libc::CLOCK_THREAD_CPUTIME_ID, &mut t) };
-    t.tv_sec as f64 + t.tv_nsec as f64 * 1e-9
+    ossa_test_support::thread_cpu_ns() as f64 * 1e-9
 }
 
 #[test]

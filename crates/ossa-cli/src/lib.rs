@@ -2,6 +2,8 @@
 //! `ossa-model` and `ossa-io` code as the editor and prints JSON with `--json`. This crate has no
 //! UI dependency, so scripts and graders can use ossa without a window or a GPU.
 
+#![forbid(unsafe_code)]
+
 pub mod args;
 pub mod convert;
 pub mod fk;

@@ -6,6 +6,9 @@
 //! opens, and [`OssaApp`] is the eframe app (for `egui_kittest` harnesses and the web runner);
 //! everything else is the crate's own.
 
+// No unsafe code of its own; on wasm32 the `wasm_bindgen` entry points expand to unsafe glue.
+#![cfg_attr(not(target_arch = "wasm32"), forbid(unsafe_code))]
+
 pub mod app;
 #[cfg(target_arch = "wasm32")]
 pub mod web;

@@ -1,6 +1,8 @@
 //! File formats: ossa project files, pose files, glTF and BVH. Every error names the file and
 //! the place.
 
+#![forbid(unsafe_code)]
+
 pub mod bvh;
 mod bytes;
 pub mod gltf;

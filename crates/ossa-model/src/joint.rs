@@ -126,7 +126,7 @@ impl Chart {
         const NAMES: [[&str; 3]; 3] = [["x", "x1", "x2"], ["y", "y1", "y2"], ["z", "z1", "z2"]];
         match self {
             Chart::Euler { order } => {
-                let [a, b, c] = order.axes;
+                let [a, b, c] = order.axes();
                 if order.is_proper() {
                     [NAMES[a][1], NAMES[b][0], NAMES[c][2], ""]
                 } else {
@@ -143,9 +143,9 @@ impl Chart {
     pub fn velocity_axes(self, coords: &[f64], out: &mut [DVec3]) {
         match self {
             Chart::Euler { order } => {
-                let unit = |i: usize| DVec3::AXES[order.axes[i]];
+                let unit = |i: usize| DVec3::AXES[order.axes()[i]];
                 let turn = |i: usize| DQuat::from_axis_angle(unit(i), coords[i]);
-                if order.intrinsic {
+                if order.is_intrinsic() {
                     // R = R_a(α) R_b(β) R_c(γ)
                     let r0 = turn(0);
                     out[0] = unit(0);
@@ -212,10 +212,10 @@ pub(crate) fn hinge_quat_f32(axis: Vec3, theta: f64) -> Quat {
 pub(crate) fn euler_quat_f32(order: EulerOrder, coords: &[f64]) -> Quat {
     let factor = |slot: usize| {
         let mut axis = Vec3::ZERO;
-        axis[order.axes[slot] % 3] = 1.0;
+        axis[order.axes()[slot]] = 1.0;
         hinge_quat_f32(axis, coords[slot])
     };
-    if order.intrinsic {
+    if order.is_intrinsic() {
         factor(0) * factor(1) * factor(2)
     } else {
         factor(2) * factor(1) * factor(0)

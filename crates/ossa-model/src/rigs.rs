@@ -130,7 +130,7 @@ fn mirror(joint: &Joint) -> Joint {
             limits: BallLimits::Euler { ranges },
         } => {
             let mut mirrored = *ranges;
-            for (i, axis) in order.axes.iter().enumerate() {
+            for (i, axis) in order.axes().iter().enumerate() {
                 if *axis != 0 {
                     mirrored[i] = flip(ranges[i]);
                 }

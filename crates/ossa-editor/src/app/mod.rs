@@ -26,6 +26,8 @@ pub(crate) mod files;
 mod frame;
 pub(crate) mod keys;
 pub(crate) mod lab;
+// The web page's launch rules: used by the web entry (`src/web`), tested natively.
+#[cfg_attr(not(target_arch = "wasm32"), allow(dead_code))]
 pub(crate) mod launch;
 mod layout;
 pub mod panels;
@@ -37,8 +39,6 @@ pub(crate) mod viewport;
 mod workspace;
 
 pub use app::{AppConfig, OssaApp};
-pub(crate) use command::Command;
-pub(crate) use panels::ViewContext;
 
 /// Opens the editor window on `open` (a file or `builtin:NAME`; the humanoid when `None`) and
 /// runs until it is closed (the desktop; the web version starts in `crate::web`).

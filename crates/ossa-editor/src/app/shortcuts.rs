@@ -240,7 +240,8 @@ impl Shortcut {
     }
 }
 
-/// Whether two shortcuts would fire on the same key press.
+/// Whether two shortcuts would fire on the same key press (the clash test's rule).
+#[cfg(test)]
 pub fn clash(a: &Shortcut, b: &Shortcut) -> bool {
     a.keys.logical_key == b.keys.logical_key && a.keys.modifiers.matches_exact(b.keys.modifiers)
 }

@@ -6,11 +6,11 @@
 
 use super::ui_support;
 
+use crate::app::command::Command;
+use crate::app::panels::curve_editor::{CurveEditorState, show as show_curves};
 use eframe::egui;
 use egui_kittest::Harness;
 use egui_kittest::kittest::{NodeT, Queryable};
-use crate::app::Command;
-use crate::app::panels::curve_editor::{CurveEditorState, show as show_curves};
 use ossa_model::animation::{AnimationEdit, Channel, Clip, Curve, Key, clip_from_imported};
 use ossa_model::document::Document;
 use ossa_model::edit::EditCommand;
@@ -19,10 +19,6 @@ use ossa_model::rotation::EulerOrder;
 use ossa_model::skeleton::{Bone, Skeleton};
 
 /// Runs frames until the editor is idle (a fixed number: the app may keep repainting briefly).
-fn settle(h: &mut Harness<'static, crate::app::OssaApp>) {
-    h.run_steps(8);
-}
-
 fn doc_of<'h>(h: &'h Harness<'static, crate::app::OssaApp>) -> &'h Document {
     h.state().editor().document()
 }
@@ -30,7 +26,7 @@ fn doc_of<'h>(h: &'h Harness<'static, crate::app::OssaApp>) -> &'h Document {
 /// The humanoid with `knee_l` selected, keyed at 0 s (0.5 rad) and 1 s (1.0 rad) by pressing I.
 fn keyed_knee() -> (Harness<'static, crate::app::OssaApp>, usize) {
     let mut h = ui_support::humanoid();
-    settle(&mut h);
+    ui_support::settle(&mut h);
     let knee_bone = ui_support::bone(h.state(), "knee_l");
     let knee = ui_support::dof(h.state(), "knee_l.angle");
     h.state_mut().queue(Command::Select(Some(knee_bone)));
@@ -40,9 +36,9 @@ fn keyed_knee() -> (Harness<'static, crate::app::OssaApp>, usize) {
             value: 0.5,
             clamp: true,
         }));
-    settle(&mut h);
+    ui_support::settle(&mut h);
     h.key_press(egui::Key::I);
-    settle(&mut h);
+    ui_support::settle(&mut h);
     h.state_mut().queue(Command::Edit(EditCommand::Animation(
         AnimationEdit::SetTime { time: 1.0 },
     )));
@@ -52,16 +48,16 @@ fn keyed_knee() -> (Harness<'static, crate::app::OssaApp>, usize) {
             value: 1.0,
             clamp: true,
         }));
-    settle(&mut h);
+    ui_support::settle(&mut h);
     h.key_press(egui::Key::I);
-    settle(&mut h);
+    ui_support::settle(&mut h);
     (h, knee)
 }
 
 #[test]
 fn pressing_i_keys_the_selected_bone_and_the_key_shows_in_the_plot() {
     let mut h = ui_support::humanoid();
-    settle(&mut h);
+    ui_support::settle(&mut h);
     let knee_bone = ui_support::bone(h.state(), "knee_l");
     let knee = ui_support::dof(h.state(), "knee_l.angle");
     h.state_mut().queue(Command::Select(Some(knee_bone)));
@@ -71,11 +67,11 @@ fn pressing_i_keys_the_selected_bone_and_the_key_shows_in_the_plot() {
             value: 0.5,
             clamp: true,
         }));
-    settle(&mut h);
+    ui_support::settle(&mut h);
     assert!(doc_of(&h).clip.is_none());
     assert!(h.state().animation_panels().curves.drawn_keys.is_empty());
     h.key_press(egui::Key::I);
-    settle(&mut h);
+    ui_support::settle(&mut h);
     let clip = doc_of(&h)
         .clip
         .as_ref()
@@ -95,7 +91,7 @@ fn pressing_i_keys_the_selected_bone_and_the_key_shows_in_the_plot() {
     );
     // Alt+I deletes it again.
     h.key_press_modifiers(egui::Modifiers::ALT, egui::Key::I);
-    settle(&mut h);
+    ui_support::settle(&mut h);
     assert_eq!(doc_of(&h).clip.as_ref().map(Clip::key_count), Some(0));
 }
 
@@ -105,7 +101,7 @@ fn dragging_a_key_in_the_plot_changes_the_pose_at_that_time() {
     h.state_mut().queue(Command::Edit(EditCommand::Animation(
         AnimationEdit::SetTime { time: 0.0 },
     )));
-    settle(&mut h);
+    ui_support::settle(&mut h);
     assert_eq!(doc_of(&h).pose[knee], 0.5);
     let key = *h
         .state()
@@ -117,7 +113,7 @@ fn dragging_a_key_in_the_plot_changes_the_pose_at_that_time() {
         .unwrap_or_else(|| panic!("the key at 0 s is drawn"));
     let start = key.screen;
     h.hover_at(start);
-    settle(&mut h);
+    ui_support::settle(&mut h);
     h.drag_at(start);
     h.step();
     for i in 1..=6 {
@@ -125,7 +121,7 @@ fn dragging_a_key_in_the_plot_changes_the_pose_at_that_time() {
         h.step();
     }
     h.drop_at(start + egui::vec2(0.0, -48.0));
-    settle(&mut h);
+    ui_support::settle(&mut h);
     let doc = doc_of(&h);
     let value = doc.pose[knee];
     assert!(
@@ -142,7 +138,7 @@ fn dragging_a_key_in_the_plot_changes_the_pose_at_that_time() {
     // One undo step puts it back.
     let before_undo = h.state().editor().undo_len();
     h.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::Z);
-    settle(&mut h);
+    ui_support::settle(&mut h);
     assert_eq!(h.state().editor().undo_len(), before_undo - 1);
     assert_eq!(doc_of(&h).pose[knee], 0.5);
 }
@@ -153,7 +149,7 @@ fn space_plays_and_the_time_advances() {
     h.state_mut().queue(Command::Edit(EditCommand::Animation(
         AnimationEdit::SetTime { time: 0.0 },
     )));
-    settle(&mut h);
+    ui_support::settle(&mut h);
     h.key_press(egui::Key::Space);
     h.step();
     assert!(h.state().animation_panels().timeline.playing);
@@ -215,8 +211,9 @@ fn big_document() -> Document {
     doc
 }
 
-#[test]
-fn the_curve_editor_draws_20_curves_of_2000_keys_at_60_fps() {
+/// The curve editor over 20 curves of 2000 keys: 120 frames with the pointer moving over the
+/// plot; asserts every line and key marker is there and returns the median frame, ms.
+fn big_curve_editor_median_ms() -> f64 {
     let doc = big_document();
     let state = (
         CurveEditorState::default(),
@@ -263,6 +260,18 @@ fn the_curve_editor_draws_20_curves_of_2000_keys_at_60_fps() {
         editor.samples_drawn,
         editor.drawn_keys.len()
     );
+    median
+}
+
+#[test]
+fn the_curve_editor_draws_20_curves_of_2000_keys() {
+    big_curve_editor_median_ms();
+}
+
+#[cfg(not(debug_assertions))]
+#[test]
+fn the_curve_editor_draws_20_curves_of_2000_keys_at_60_fps() {
+    let median = big_curve_editor_median_ms();
     assert!(median <= 16.0, "median frame {median} ms");
 }
 
@@ -270,19 +279,19 @@ fn the_curve_editor_draws_20_curves_of_2000_keys_at_60_fps() {
 fn i_over_a_slider_keys_only_that_coordinate_and_alt_i_deletes_it() {
     use egui_kittest::kittest::Queryable;
     let mut h = ui_support::humanoid();
-    settle(&mut h);
+    ui_support::settle(&mut h);
     // thigh_l is selected (a ball: three coordinates), but I over one slider keys only that one.
     ui_support::reveal(&mut h, "thigh_l");
-    settle(&mut h);
+    ui_support::settle(&mut h);
     let thigh = ui_support::bone(h.state(), "thigh_l");
     let dofs = ossa_model::animation::bone_dofs(&doc_of(&h).skeleton, &[thigh]);
     assert_eq!(dofs.len(), 3);
     let name = doc_of(&h).skeleton.layout().dofs()[dofs[1]].name.clone();
     let slider = h.get_by_label(&name).rect().center();
     h.hover_at(slider);
-    settle(&mut h);
+    ui_support::settle(&mut h);
     h.key_press(egui::Key::I);
-    settle(&mut h);
+    ui_support::settle(&mut h);
     let keyed = |h: &Harness<'static, crate::app::OssaApp>| -> Vec<usize> {
         let doc = doc_of(h);
         (0..doc.pose.len())
@@ -300,15 +309,15 @@ fn i_over_a_slider_keys_only_that_coordinate_and_alt_i_deletes_it() {
     );
     // Away from the sliders, I keys the whole selected bone.
     h.hover_at(egui::pos2(5.0, 5.0));
-    settle(&mut h);
+    ui_support::settle(&mut h);
     h.key_press(egui::Key::I);
-    settle(&mut h);
+    ui_support::settle(&mut h);
     assert_eq!(keyed(&h), dofs, "the selected bone's coordinates");
     // Over the slider again, Alt+I deletes only that coordinate's key.
     h.hover_at(slider);
-    settle(&mut h);
+    ui_support::settle(&mut h);
     h.key_press_modifiers(egui::Modifiers::ALT, egui::Key::I);
-    settle(&mut h);
+    ui_support::settle(&mut h);
     assert_eq!(keyed(&h), [dofs[0], dofs[2]]);
 }
 
@@ -320,16 +329,16 @@ fn a_reopened_project_shows_the_pose_at_the_frame_the_timeline_shows() {
     h.state_mut().queue(Command::Edit(EditCommand::Animation(
         AnimationEdit::SetTime { time: at_54 },
     )));
-    settle(&mut h);
+    ui_support::settle(&mut h);
     let shown_at_54 = doc_of(&h).pose[knee];
     assert!((shown_at_54 - 1.0).abs() < 1e-9, "held after the last key");
     let dir = ui_support::temp_dir("reopen-time");
     let path = dir.join("walk.ossa");
     h.state_mut().queue(Command::SaveAs(path.clone()));
-    settle(&mut h);
+    ui_support::settle(&mut h);
     h.state_mut()
         .queue(Command::Open(path.display().to_string()));
-    settle(&mut h);
+    ui_support::settle(&mut h);
     let doc = doc_of(&h);
     assert_eq!(doc.time, 0.0, "reopened at time 0");
     assert!(
@@ -357,7 +366,7 @@ fn an_imported_animation_plays_as_is_and_converts_to_reduced_keys_on_request() {
         open: Some(shared("gltf/Fox.glb")),
         ..Default::default()
     });
-    settle(&mut h);
+    ui_support::settle(&mut h);
     let names: Vec<String> = doc_of(&h)
         .animations
         .iter()
@@ -366,21 +375,21 @@ fn an_imported_animation_plays_as_is_and_converts_to_reduced_keys_on_request() {
     let walk = names.iter().position(|n| n == "Walk").unwrap();
     assert!(!h.state().editor().is_modified());
     h.get_by_label("clip").click();
-    settle(&mut h);
+    ui_support::settle(&mut h);
     h.get_by_label("Walk (imported)").click();
-    settle(&mut h);
+    ui_support::settle(&mut h);
     let doc = doc_of(&h);
     assert_eq!(doc.shown_animation, Some(walk));
     assert!(doc.clip.is_none(), "playing does not make a clip");
     assert!(!h.state().editor().is_modified(), "playing is not a change");
     // Space plays the imported animation; the pose is the animation sampled at the time.
     h.key_press(egui::Key::Space);
-    for _ in 0..20 {
-        std::thread::sleep(std::time::Duration::from_millis(10));
+    // Each step advances egui's input time by the harness's step (no wall-clock wait).
+    for _ in 0..3 {
         h.step();
     }
     h.key_press(egui::Key::Space);
-    settle(&mut h);
+    ui_support::settle(&mut h);
     let doc = doc_of(&h);
     assert!(doc.time > 0.0, "the time advanced");
     let expected = doc.animations[walk].sample(&doc.skeleton, doc.time);
@@ -398,7 +407,7 @@ fn an_imported_animation_plays_as_is_and_converts_to_reduced_keys_on_request() {
     // Converting on request: an undoable change with reduced keys.
     let per_frame = clip_from_imported(&doc.skeleton, &doc.animations[walk]).key_count();
     h.get_by_label("convert animation to keys").click();
-    settle(&mut h);
+    ui_support::settle(&mut h);
     let doc = doc_of(&h);
     let clip = doc.clip.as_ref().expect("a clip");
     println!(
@@ -436,12 +445,12 @@ fn the_curve_editor_has_room_units_and_a_readable_range_after_one_key() {
     // Trap: about 80 px high, a "0" on the value axis, the legend over the curves, ±0.005 after
     // one key.
     let mut h = ui_support::humanoid();
-    settle(&mut h);
+    ui_support::settle(&mut h);
     let knee_bone = ui_support::bone(h.state(), "knee_l");
     h.state_mut().queue(Command::Select(Some(knee_bone)));
-    settle(&mut h);
+    ui_support::settle(&mut h);
     h.key_press(egui::Key::I);
-    settle(&mut h);
+    ui_support::settle(&mut h);
     let curves = &h.state().animation_panels().curves;
     let plot = curves.plot_rect;
     assert!(
@@ -473,7 +482,7 @@ fn the_curve_editor_has_room_units_and_a_readable_range_after_one_key() {
 fn click_in_one_frame(h: &mut Harness<'static, crate::app::OssaApp>, label: &str) {
     let pos = h.get_by_label(label).rect().center();
     h.input_mut().events.push(egui::Event::PointerMoved(pos));
-    settle(h);
+    ui_support::settle(h);
     for pressed in [true, false] {
         h.input_mut().events.push(egui::Event::PointerButton {
             pos,
@@ -494,7 +503,7 @@ fn a_click_in_the_animation_panel_shows_its_effect_in_the_frame_it_is_painted_in
         open: Some(shared("gltf/Fox.glb")),
         ..Default::default()
     });
-    settle(&mut h);
+    ui_support::settle(&mut h);
     click_in_one_frame(&mut h, "Dope sheet");
     h.step();
     assert_eq!(

@@ -3,7 +3,6 @@
 //! GPU tests skip with "skipped: no wgpu adapter" when there is none, unless `OSSA_REQUIRE_GPU=1`.
 #![allow(clippy::unwrap_used, clippy::too_many_lines)] // test code: unwrap is an assertion, a long test reads as one story
 
-use glam::{Mat4, Vec2, Vec3};
 use crate::app::camera::{Camera, StandardView, ViewportRect};
 use crate::app::render::testing::{
     expected_background_rgba, expected_solid_rgba, read_texture_rgba8, test_gpu,
@@ -12,6 +11,7 @@ use crate::app::render::uniforms::{FLAG_ENCODE_SRGB, FrameUniforms};
 use crate::app::render::{
     MeshDisplay, MeshGpu, RenderFrame, SceneDraw, SolidVertex, TargetFormats, ViewportRenderer,
 };
+use glam::{Mat4, Vec2, Vec3};
 
 const WIDTH: u32 = 240;
 const HEIGHT: u32 = 180;

@@ -3,14 +3,14 @@
 //! as `ossa fk --anim`), and the coordinates panel shows each animated bone's scale read-only.
 #![allow(clippy::unwrap_used)] // test code: unwrap is an assertion
 
-use ossa_test_support::gltf as gltf_common;
 use super::ui_support;
+use ossa_test_support::gltf as gltf_common;
 
+use crate::app::command::Command;
+use crate::app::{AppConfig, OssaApp};
 use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable;
 use glam::{Affine3A, Vec3};
-use crate::app::Command;
-use crate::app::{AppConfig, OssaApp};
 use ossa_model::animation::AnimationEdit;
 use ossa_model::document::Document;
 use ossa_model::edit::EditCommand;
@@ -19,10 +19,6 @@ use ossa_model::skinning::{Skinner, SkinningMethod};
 
 /// The time the tests look at: halfway between the keys at 0 s and 1 s.
 const TIME: f64 = 0.5;
-
-fn settle(h: &mut Harness<'static, OssaApp>) {
-    h.run_steps(8);
-}
 
 fn doc_of<'h>(h: &'h Harness<'static, OssaApp>) -> &'h Document {
     h.state().editor().document()
@@ -52,21 +48,21 @@ fn breathe_with_nib_file(name: &str) -> String {
 
 /// Chooses Breathe in the clip picker and shows it at [`TIME`]; returns Breathe's index.
 fn show_breathe_at_time(h: &mut Harness<'static, OssaApp>) -> usize {
-    settle(h);
+    ui_support::settle(h);
     let breathe = doc_of(h)
         .animations
         .iter()
         .position(|a| a.name == "Breathe")
         .expect("Breathe imported");
     h.get_by_label("clip").click();
-    settle(h);
+    ui_support::settle(h);
     h.get_by_label("Breathe (imported)").click();
-    settle(h);
+    ui_support::settle(h);
     assert_eq!(doc_of(h).shown_animation, Some(breathe));
     h.state_mut().queue(Command::Edit(EditCommand::Animation(
         AnimationEdit::SetTime { time: TIME },
     )));
-    settle(h);
+    ui_support::settle(h);
     assert!((doc_of(h).time - TIME).abs() < 1e-12);
     breathe
 }
@@ -186,7 +182,7 @@ fn the_coordinates_panel_and_the_curve_editor_show_each_animated_bones_scale_rea
         assert_eq!(row.value().as_deref(), Some(text), "{name}");
     }
     // The curve editor shows the selected bone's scale channels, read-only.
-    settle(&mut h);
+    ui_support::settle(&mut h);
     let tip = names.last().unwrap();
     let lines = &h.state().animation_panels().curves.scale_curves.lines;
     let legend: Vec<&str> = lines.iter().map(|l| l.0.as_str()).collect();

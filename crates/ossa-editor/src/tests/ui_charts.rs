@@ -3,9 +3,9 @@
 
 use super::ui_support;
 
+use crate::app::command::Command;
 use eframe::egui;
 use egui_kittest::kittest::Queryable;
-use crate::app::Command;
 use ossa_model::edit::EditCommand;
 use ossa_model::fk::world_transforms;
 use ossa_model::joint::Chart;

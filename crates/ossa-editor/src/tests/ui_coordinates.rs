@@ -257,7 +257,8 @@ fn pinned_feet_hold_while_the_hip_ty_slider_pulls_the_hip_down() {
     let (foot_l, foot_r) = (bone(h.state(), "foot_l"), bone(h.state(), "foot_r"));
     h.run();
     for foot in [foot_l, foot_r] {
-        h.state_mut().queue(crate::app::Command::Select(Some(foot)));
+        h.state_mut()
+            .queue(crate::app::command::Command::Select(Some(foot)));
         h.run();
         h.key_press(egui::Key::P);
         h.run();

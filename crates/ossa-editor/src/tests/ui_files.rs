@@ -4,10 +4,10 @@
 
 use super::ui_support;
 
+use crate::app::AppConfig;
+use crate::app::command::Command;
 use eframe::egui;
 use egui_kittest::kittest::Queryable;
-use crate::app::AppConfig;
-use crate::app::Command;
 use ossa_model::edit::EditCommand;
 use ui_support::{dof, harness, humanoid, notices, temp_dir};
 

@@ -4,9 +4,9 @@
 
 use super::ui_support;
 
+use crate::app::camera::StandardView;
 use eframe::egui::{self, Event, Key};
 use egui_kittest::kittest::Queryable;
-use crate::app::camera::StandardView;
 use ui_support::{bone, dof, humanoid, reveal};
 
 type H = egui_kittest::Harness<'static, crate::app::OssaApp>;

@@ -6,12 +6,13 @@
 
 use super::ui_support;
 
+use crate::app::command::Command;
+use crate::app::lab::LabTab;
+use crate::app::{AppConfig, OssaApp};
 use eframe::egui;
 use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable;
 use glam::DQuat;
-use crate::app::lab::LabTab;
-use crate::app::{AppConfig, Command, OssaApp};
 use ossa_model::edit::EditCommand;
 use ossa_model::fk::world_transforms;
 use ossa_model::joint::Chart;

@@ -5,9 +5,9 @@
 
 use super::ui_support;
 
+use crate::app::AppConfig;
 use eframe::egui::epaint::Primitive;
 use egui_kittest::kittest::Queryable;
-use crate::app::AppConfig;
 
 #[test]
 fn a_rig_of_ten_thousand_keyed_joints_draws_a_frame_any_gpu_buffer_holds() {

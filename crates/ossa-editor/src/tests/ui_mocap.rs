@@ -4,10 +4,11 @@
 
 use super::ui_support;
 
+use crate::app::command::Command;
+use crate::app::{AppConfig, OssaApp};
 use eframe::egui;
 use egui_kittest::Harness;
 use egui_kittest::kittest::{NodeT, Queryable};
-use crate::app::{AppConfig, Command, OssaApp};
 use ossa_model::mocap::Side;
 use ossa_model::plant_track::PlantTrack;
 

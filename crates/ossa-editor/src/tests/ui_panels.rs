@@ -5,11 +5,7 @@
 
 use super::ui_support;
 
-use eframe::egui;
-use egui_kittest::Harness;
-use egui_kittest::kittest::Queryable;
-use glam::Affine3A;
-use crate::app::Command;
+use crate::app::command::Command;
 use crate::app::panels::animation::AnimationPanels;
 use crate::app::panels::bone_tree::BoneTree;
 use crate::app::panels::coordinates::CoordinatesPanel;
@@ -25,6 +21,10 @@ use crate::app::panels::timeline::TimelineState;
 use crate::app::panels::{Panel, ViewContext};
 use crate::app::state::Preferences;
 use crate::app::viewport::ViewportState;
+use eframe::egui;
+use egui_kittest::Harness;
+use egui_kittest::kittest::Queryable;
+use glam::Affine3A;
 use ossa_model::animation::{AnimationEdit, KeyMode};
 use ossa_model::edit::{EditCommand, Editor};
 use ossa_model::fk;

@@ -1,26 +1,29 @@
 //! Frame time of the editor on the humanoid, headless: 300 frames of the real app (UI, FK,
 //! drawing into egui shapes and their tessellation) while a coordinate changes every frame.
-//! Prints the median and the 90th percentile; in optimized builds the median must be ≤ 4 ms.
-//! The curve editor over 113 curves × 30 keys (the Fox's size): ≤ 8 ms per frame, tessellation
-//! included, in optimized builds.
+//! Prints the median and the 90th percentile. The curve editor over 113 curves × 30 keys (the
+//! Fox's size). What holds in every build (bounded history, what is resampled) is asserted
+//! always; the budgets (≤ 4 ms per editor frame, ≤ 8 ms per curve-editor frame, tessellation
+//! included) are release-only tests, and `cargo bench -p ossa-editor --bench curves` measures
+//! the curve editor's.
 //!
-//! Run: `cargo test --release --test ui_perf -- --nocapture`.
+//! Run: `cargo test --release -p ossa-editor ui_perf -- --nocapture`.
 #![allow(clippy::unwrap_used, clippy::too_many_lines)] // test code: unwrap is an assertion, a long test reads as one story
 
-#[path = "../benches/support/curves_doc.rs"]
+#[path = "../../benches/support/curves_doc.rs"]
 mod curves_doc;
 use super::ui_support;
 
 use std::time::Instant;
 
+use crate::app::command::Command;
+use crate::app::panels::curve_editor::{CurveEditorState, show as show_curves};
 use eframe::egui;
 use egui_kittest::Harness;
-use crate::app::Command;
-use crate::app::panels::curve_editor::{CurveEditorState, show as show_curves};
 use ossa_model::edit::EditCommand;
 
-#[test]
-fn a_frame_of_the_editor_on_the_humanoid_takes_at_most_4_ms() {
+/// Median editor frame, ms, over 300 frames of the humanoid while two coordinates change every
+/// frame (after 30 warm-up frames); asserts the undo history stays bounded meanwhile.
+fn editor_frame_median_ms() -> f64 {
     let mut h = ui_support::humanoid();
     let knee = ui_support::dof(h.state(), "knee_l.angle");
     let shoulder = ui_support::dof(h.state(), "shoulder_r.z");
@@ -63,9 +66,19 @@ fn a_frame_of_the_editor_on_the_humanoid_takes_at_most_4_ms() {
         256,
         "history stays bounded while editing every frame"
     );
-    if optimized {
-        assert!(median <= 4.0, "median frame {median:.3} ms > 4 ms");
-    }
+    median
+}
+
+#[test]
+fn editing_every_frame_keeps_the_history_bounded() {
+    editor_frame_median_ms();
+}
+
+#[cfg(not(debug_assertions))]
+#[test]
+fn a_frame_of_the_editor_on_the_humanoid_takes_at_most_4_ms() {
+    let median = editor_frame_median_ms();
+    assert!(median <= 4.0, "median frame {median:.3} ms > 4 ms");
 }
 
 /// Median and maximum of frame times, milliseconds.
@@ -144,8 +157,10 @@ struct CurveFrames {
     state: CurveEditorState,
 }
 
-#[test]
-fn the_curve_editor_over_113_curves_of_30_keys_takes_at_most_8_ms_a_frame() {
+/// The curve editor over 113 curves × 30 keys, hovering, editing one track and with every curve
+/// changed: prints the frame times, asserts what is resampled, returns the hover and editing
+/// medians (ms).
+fn curve_editor_medians() -> (f64, f64) {
     let optimized = !cfg!(debug_assertions);
     // Hovering and playing: the document does not change, the samples are reused.
     let hover = curve_editor_frames(curves_doc::Edit::None);
@@ -178,11 +193,21 @@ fn the_curve_editor_over_113_curves_of_30_keys_takes_at_most_8_ms_a_frame() {
         curves_doc::CURVES - 5,
         "every rotation line"
     );
-    if optimized {
-        assert!(median <= 8.0, "median frame {median:.2} ms > 8 ms");
-        assert!(
-            edit_median <= 8.0,
-            "median editing frame {edit_median:.2} ms > 8 ms"
-        );
-    }
+    (median, edit_median)
+}
+
+#[test]
+fn the_curve_editor_resamples_only_the_curves_that_changed() {
+    curve_editor_medians();
+}
+
+#[cfg(not(debug_assertions))]
+#[test]
+fn the_curve_editor_over_113_curves_of_30_keys_takes_at_most_8_ms_a_frame() {
+    let (median, edit_median) = curve_editor_medians();
+    assert!(median <= 8.0, "median frame {median:.2} ms > 8 ms");
+    assert!(
+        edit_median <= 8.0,
+        "median editing frame {edit_median:.2} ms > 8 ms"
+    );
 }

@@ -4,10 +4,11 @@
 
 use super::ui_support;
 
+use crate::app::OssaApp;
+use crate::app::command::Command;
 use eframe::egui;
 use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable;
-use crate::app::{Command, OssaApp};
 use ossa_model::animation::{AnimationEdit, KeyMode};
 use ossa_model::edit::EditCommand;
 use ui_support::{bone, dof};

@@ -5,11 +5,11 @@
 
 use super::ui_support;
 
+use crate::app::command::Command;
+use crate::app::{AppConfig, OssaApp};
 use eframe::egui::{self, Key, Modifiers, Pos2};
 use egui_kittest::Harness;
 use glam::Vec3;
-use crate::app::Command;
-use crate::app::{AppConfig, OssaApp};
 use ossa_model::animation::{AnimationEdit, KeyMode};
 use ossa_model::edit::{EditCommand, LayerEdit};
 use ui_support::{bone, dof, drag, primary_button as button, screen_of};

@@ -5,11 +5,11 @@
 
 use super::ui_support;
 
+use crate::app::OssaApp;
+use crate::app::command::Command;
 use eframe::egui::{self, Event, Key, Modifiers, PointerButton, Pos2, pos2};
 use egui_kittest::Harness;
 use glam::{Quat, Vec3};
-use crate::app::Command;
-use crate::app::OssaApp;
 use ossa_model::edit::EditCommand;
 use ui_support::{bone, dof, screen_of};
 

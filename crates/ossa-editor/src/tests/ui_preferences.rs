@@ -5,11 +5,11 @@ use super::ui_support;
 
 use std::collections::HashMap;
 
+use crate::app::{AppConfig, OssaApp};
 use eframe::App as _;
 use eframe::egui;
 use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable;
-use crate::app::{AppConfig, OssaApp};
 
 /// eframe storage in memory.
 #[derive(Default)]

@@ -3,9 +3,9 @@
 
 use super::ui_support;
 
+use crate::app::shortcuts::{Command, SHORTCUTS, clash, shortcut_for};
 use eframe::egui;
 use egui_kittest::kittest::Queryable;
-use crate::app::shortcuts::{Command, SHORTCUTS, clash, shortcut_for};
 
 #[test]
 fn no_two_shortcuts_clash() {

@@ -5,11 +5,11 @@
 
 use super::ui_support;
 
+use crate::app::render::testing::test_gpu;
+use crate::app::{AppConfig, OssaApp};
 use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable;
 use egui_kittest::wgpu::WgpuTestRenderer;
-use crate::app::render::testing::test_gpu;
-use crate::app::{AppConfig, OssaApp};
 
 #[test]
 fn default_window() {

@@ -3,9 +3,9 @@
 
 use std::path::PathBuf;
 
+use crate::app::{AppConfig, OssaApp};
 use eframe::egui;
 use egui_kittest::Harness;
-use crate::app::{AppConfig, OssaApp};
 
 /// The window size the UI tests use (big enough for every panel to show its contents).
 pub const SIZE: egui::Vec2 = egui::vec2(1600.0, 1000.0);
@@ -48,18 +48,20 @@ pub fn harness_sized(size: egui::Vec2) -> Harness<'static, OssaApp> {
         .build_eframe(|cc| OssaApp::from_creation_context(cc, AppConfig::default()))
 }
 
+/// Lets the app settle: runs 8 frames, enough for queued commands, the layout's sizing pass
+/// and a repaint request to take effect.
+pub fn settle(h: &mut Harness<'_, OssaApp>) {
+    h.run_steps(8);
+}
+
 /// A harness on the built-in humanoid with default settings.
 pub fn humanoid() -> Harness<'static, OssaApp> {
     harness(AppConfig::default())
 }
 
-/// A fresh temporary directory for one test.
+/// A fresh temporary directory for one test (the tests' one helper, with a `ui-` prefix).
 pub fn temp_dir(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("ossa-ui-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir)
-        .unwrap_or_else(|e| panic!("cannot create {}: {e}", dir.display()));
-    dir
+    ossa_test_support::temp_dir(&format!("ui-{name}"))
 }
 
 /// Index of coordinate `name` in the editor's document.
@@ -133,7 +135,7 @@ pub fn screen_of(app: &OssaApp, world: glam::Vec3) -> egui::Pos2 {
 pub fn set_coordinates(h: &mut Harness<'static, OssaApp>, values: &[(&str, f64)]) {
     for &(name, value) in values {
         let d = dof(h.state(), name);
-        h.state_mut().queue(crate::app::Command::Edit(
+        h.state_mut().queue(crate::app::command::Command::Edit(
             ossa_model::edit::EditCommand::SetCoordinate {
                 dof: d,
                 value,
@@ -168,7 +170,7 @@ pub fn keyed_knee() -> (Harness<'static, OssaApp>, usize, usize) {
     let knee = dof(h.state(), "knee_l.angle");
     for (time, value) in [(0.0, 0.5), (0.5, 1.0)] {
         set_coordinates(&mut h, &[("knee_l.angle", value)]);
-        h.state_mut().queue(crate::app::Command::Edit(
+        h.state_mut().queue(crate::app::command::Command::Edit(
             ossa_model::edit::EditCommand::Animation(AnimationEdit::InsertKeys {
                 time,
                 dofs: vec![knee],

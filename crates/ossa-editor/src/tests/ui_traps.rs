@@ -4,11 +4,11 @@
 
 use super::ui_support;
 
-use eframe::egui::{self, Key};
-use egui_kittest::kittest::Queryable;
 use crate::app::AppConfig;
 use crate::app::command::Command;
 use crate::app::panels::notifications::{Level, MAX_SHOWN};
+use eframe::egui::{self, Key};
+use egui_kittest::kittest::Queryable;
 use ossa_model::rigs::Rig;
 use ui_support::{dof, humanoid, type_into};
 

@@ -5,20 +5,17 @@
 
 use super::ui_support;
 
+use crate::app::OssaApp;
+use crate::app::command::Command;
+use crate::app::viewport::gizmo::Handle;
+use crate::app::viewport::hint::{CoordinateHint, Motion};
 use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable;
 use glam::{DQuat, Vec3};
-use crate::app::viewport::gizmo::Handle;
-use crate::app::viewport::hint::{CoordinateHint, Motion};
-use crate::app::{Command, OssaApp};
 use ossa_model::animation::{AnimationEdit, KeyMode};
 use ossa_model::edit::EditCommand;
 use ossa_model::fk;
 use ui_support::{bone, dof};
-
-fn settle(h: &mut Harness<'static, OssaApp>) {
-    h.run_steps(6);
-}
 
 fn set(h: &mut Harness<'static, OssaApp>, dof: usize, value: f64) {
     h.state_mut()
@@ -49,9 +46,9 @@ fn dofs_of(h: &Harness<'static, OssaApp>, bone: usize) -> std::ops::Range<usize>
 /// Reveals `bone`'s rows, hovers the slider `label` and returns the viewport's highlight.
 fn hover(h: &mut Harness<'static, OssaApp>, bone: &str, label: &str) -> CoordinateHint {
     ui_support::reveal(h, bone);
-    settle(h);
+    ui_support::settle(h);
     h.get_by_label(label).hover();
-    settle(h);
+    ui_support::settle(h);
     *h.state()
         .viewport()
         .coordinate_hint()
@@ -61,14 +58,14 @@ fn hover(h: &mut Harness<'static, OssaApp>, bone: &str, label: &str) -> Coordina
 #[test]
 fn hovering_a_coordinate_highlights_the_ring_or_arrow_it_drives_and_shows_its_value() {
     let mut h = ui_support::humanoid();
-    settle(&mut h);
+    ui_support::settle(&mut h);
     // A bent shoulder: its middle Euler angle no longer turns about a joint-frame axis.
     let shoulder = bone(h.state(), "shoulder_l");
     let range = dofs_of(&h, shoulder);
     for (k, d) in range.clone().enumerate() {
         set(&mut h, d, [0.5, -0.6, 0.4][k]);
     }
-    settle(&mut h);
+    ui_support::settle(&mut h);
     for d in range.clone() {
         let name = h.state().editor().document().skeleton.layout().dofs()[d]
             .name
@@ -118,7 +115,7 @@ fn hovering_a_coordinate_highlights_the_ring_or_arrow_it_drives_and_shows_its_va
     assert_eq!(hint.handle, Some(Handle::Ring(0)));
     // Away from the rows: no highlight.
     h.hover_at(eframe::egui::pos2(800.0, 500.0));
-    settle(&mut h);
+    ui_support::settle(&mut h);
     assert!(h.state().viewport().coordinate_hint().is_none());
     assert!(h.state().viewport().readout().is_none());
 }
@@ -126,9 +123,9 @@ fn hovering_a_coordinate_highlights_the_ring_or_arrow_it_drives_and_shows_its_va
 #[test]
 fn dragging_a_slider_keeps_its_ring_highlighted_when_the_pointer_leaves_the_row() {
     let mut h = ui_support::humanoid();
-    settle(&mut h);
+    ui_support::settle(&mut h);
     ui_support::reveal(&mut h, "elbow_l");
-    settle(&mut h);
+    ui_support::settle(&mut h);
     let rect = h.get_by_label("elbow_l.angle").rect();
     let start = rect.center();
     h.hover_at(start);
@@ -164,7 +161,7 @@ fn dragging_a_slider_keeps_its_ring_highlighted_when_the_pointer_leaves_the_row(
         pressed: false,
         modifiers: eframe::egui::Modifiers::NONE,
     });
-    settle(&mut h);
+    ui_support::settle(&mut h);
 }
 
 /// Keys `dofs` at `time` with the values `values` (through the editor's commands).
@@ -172,11 +169,11 @@ fn key(h: &mut Harness<'static, OssaApp>, time: f64, dofs: &[usize], values: &[f
     h.state_mut().queue(Command::Edit(EditCommand::Animation(
         AnimationEdit::SetTime { time },
     )));
-    settle(h);
+    ui_support::settle(h);
     for (&d, &v) in dofs.iter().zip(values) {
         set(h, d, v);
     }
-    settle(h);
+    ui_support::settle(h);
     h.state_mut().queue(Command::Edit(EditCommand::Animation(
         AnimationEdit::InsertKeys {
             time,
@@ -184,7 +181,7 @@ fn key(h: &mut Harness<'static, OssaApp>, time: f64, dofs: &[usize], values: &[f
             mode: KeyMode::Exact,
         },
     )));
-    settle(h);
+    ui_support::settle(h);
 }
 
 /// Checks the trail against FK of the clip sampled at every frame.
@@ -210,7 +207,7 @@ fn assert_trail_is_fk(h: &Harness<'static, OssaApp>, hand: usize) {
 #[test]
 fn the_motion_trail_is_fk_of_the_clip_per_frame_and_follows_key_edits() {
     let mut h = ui_support::humanoid();
-    settle(&mut h);
+    ui_support::settle(&mut h);
     let hand = bone(h.state(), "hand_l");
     let shoulder = bone(h.state(), "shoulder_l");
     let dofs: Vec<usize> = dofs_of(&h, shoulder).collect();
@@ -218,10 +215,10 @@ fn the_motion_trail_is_fk_of_the_clip_per_frame_and_follows_key_edits() {
     key(&mut h, 0.5, &dofs, &[0.6, 0.2, 0.7]);
     key(&mut h, 1.0, &dofs, &[-0.3, 0.1, -0.5]);
     h.state_mut().queue(Command::Select(Some(hand)));
-    settle(&mut h);
+    ui_support::settle(&mut h);
     assert!(h.state().viewport().trail().is_empty(), "off by default");
     h.get_by_label("Trail").click();
-    settle(&mut h);
+    ui_support::settle(&mut h);
     assert!(h.state().viewport().options.trail);
     assert_trail_is_fk(&h, hand);
     let keyed: Vec<i64> = h
@@ -242,10 +239,10 @@ fn the_motion_trail_is_fk_of_the_clip_per_frame_and_follows_key_edits() {
     // Another bone, another trail; the toggle turns it off.
     let foot = bone(h.state(), "foot_l");
     h.state_mut().queue(Command::Select(Some(foot)));
-    settle(&mut h);
+    ui_support::settle(&mut h);
     let trail = h.state().viewport().trail();
     assert!(trail.iter().all(|s| !s.key), "the foot has no keys");
     h.get_by_label("Trail").click();
-    settle(&mut h);
+    ui_support::settle(&mut h);
     assert!(h.state().viewport().trail().is_empty());
 }

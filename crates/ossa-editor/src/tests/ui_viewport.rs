@@ -5,12 +5,12 @@
 
 use super::ui_support;
 
+use crate::app::command::Command;
+use crate::app::render::testing::test_gpu;
+use crate::app::{AppConfig, OssaApp};
 use eframe::egui::{self, Modifiers, Pos2, pos2};
 use egui_kittest::Harness;
 use glam::Vec3;
-use crate::app::Command;
-use crate::app::render::testing::test_gpu;
-use crate::app::{AppConfig, OssaApp};
 use ossa_model::edit::EditCommand;
 use ui_support::{SIZE, bone, drag, gpu_harness, screen_of};
 

@@ -207,7 +207,7 @@ impl Plan {
         let orders = bones
             .iter()
             .map(|b| match b.joint.chart() {
-                Some(Chart::Euler { order }) if order.intrinsic && !order.is_proper() => order,
+                Some(Chart::Euler { order }) if order.is_intrinsic() && !order.is_proper() => order,
                 _ => DEFAULT_ORDER,
             })
             .collect();
@@ -277,7 +277,7 @@ fn write_bone(out: &mut String, skeleton: &Skeleton, plan: &Plan, b: usize, dept
         bvh_name(&bone.name, b)
     );
     let _ = writeln!(out, "{indent}  OFFSET {}", vector(bone.offset));
-    let axes = plan.orders[b].axes.map(|a| ["X", "Y", "Z"][a]);
+    let axes = plan.orders[b].axes().map(|a| ["X", "Y", "Z"][a]);
     let rotations = axes.map(|a| format!("{a}rotation")).join(" ");
     if plan.positions[b] {
         let _ = writeln!(

@@ -182,16 +182,16 @@ pub(super) fn joint_for(spec: &JointSpec) -> Result<(Joint, Vec<usize>), ParseEr
             axes.push(a);
         }
     }
-    let order = EulerOrder {
-        axes: [axes[0], axes[1], axes[2]],
-        intrinsic: true,
+    let order = match axes.as_slice() {
+        [a, b, c] => EulerOrder::from_axes([*a, *b, *c], true),
+        _ => None,
     };
-    if axes.len() != 3 || !order.is_valid() {
+    let Some(order) = order else {
         return Err(ParseError::NotAnEulerOrder {
             line,
             axes: rotations,
         });
-    }
+    };
     let chart = Chart::Euler { order };
     let joint = match (has_position, rotations.is_empty()) {
         (true, _) => Joint::Free { chart },

@@ -329,7 +329,7 @@ fn chart_switch_keeps_world_transforms() {
 #[test]
 fn model_has_no_ui_dependency() {
     let root = ossa_test_support::repo_path("crates/ossa-model/src");
-    let mut stack = vec![std::path::PathBuf::from(root)];
+    let mut stack = vec![root];
     let mut checked = 0;
     while let Some(dir) = stack.pop() {
         for entry in std::fs::read_dir(&dir).unwrap() {
@@ -445,8 +445,7 @@ fn vectorized_fk_matches_the_portable_loop() {
         .map(|name| rigs::builtin(name).unwrap())
         .collect();
     skeletons.push(every_kernel());
-    let fox = ossa_io::load_document(&ossa_test_support::shared_data("gltf/Fox.glb"))
-    .unwrap();
+    let fox = ossa_io::load_document(&ossa_test_support::shared_data("gltf/Fox.glb")).unwrap();
     skeletons.push(fox.skeleton);
     let roots = [
         Affine3A::IDENTITY,

@@ -5,7 +5,7 @@
 
 use std::path::{Path, PathBuf};
 
-use ossa_io::{self, project};
+use ossa_io::{self as io, project};
 use ossa_model::document::Document;
 use ossa_model::fk;
 use ossa_model::skinning::{Skinner, SkinningMethod};

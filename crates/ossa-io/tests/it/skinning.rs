@@ -5,7 +5,6 @@
 //! equals the serial one, and no allocation per frame.
 #![allow(clippy::unwrap_used, clippy::too_many_lines)] // test code: unwrap is an assertion, a long test reads as one story
 
-
 use glam::{Affine3A, Quat, Vec3};
 use ossa_io::load_document;
 use ossa_model::document::Document;
@@ -15,7 +14,6 @@ use ossa_model::mesh::{Geometry, Influences, Skin, SkinnedMesh};
 use ossa_model::random::Rng;
 use ossa_model::skeleton::{Bone, Skeleton};
 use ossa_model::skinning::{PARALLEL_MIN_VERTICES, Skinner, SkinningMethod};
-
 
 fn builtin(name: &str) -> Document {
     load_document(&format!("builtin:{name}")).expect("built-in rig")

@@ -55,8 +55,8 @@ fn mul_axis(q: DQuat, axis: usize, angle: f64) -> DQuat {
 /// The unit quaternion of Euler `angles` (radians, letter order) in `order`: intrinsic
 /// `q_a q_b q_c`, extrinsic `q_c q_b q_a`.
 pub fn euler_to_quat(order: EulerOrder, angles: [f64; 3]) -> DQuat {
-    let [a, b, c] = order.axes;
-    if order.intrinsic {
+    let [a, b, c] = order.axes();
+    if order.is_intrinsic() {
         mul_axis(
             mul_axis(axis_quat(a, angles[0]), b, angles[1]),
             c,
@@ -121,13 +121,13 @@ mod tests {
 
     /// The convention written out with glam's own single-axis matrices.
     fn reference_matrix(order: EulerOrder, angles: [f64; 3]) -> DMat3 {
-        let [a, b, c] = order.axes;
+        let [a, b, c] = order.axes();
         let (ma, mb, mc) = (
             single_axis_mat(a, angles[0]),
             single_axis_mat(b, angles[1]),
             single_axis_mat(c, angles[2]),
         );
-        if order.intrinsic {
+        if order.is_intrinsic() {
             ma * mb * mc
         } else {
             mc * mb * ma
@@ -227,10 +227,16 @@ mod tests {
     #[test]
     fn gimbal_lock_zyx_matches_hand_computation() {
         // Rz(a) Ry(90°) Rx(c) = Rz(a - c) Ry(90°), and Rz(a) Ry(-90°) Rx(c) = Rz(a + c) Ry(-90°).
-        let zyx = EulerOrder::ZYX;
+        let tait_bryan = EulerOrder::ZYX;
         let deg = |d: f64| d.to_radians();
-        let up = quat_to_euler(zyx, euler_to_quat(zyx, [deg(10.0), deg(90.0), deg(30.0)]));
-        let down = quat_to_euler(zyx, euler_to_quat(zyx, [deg(10.0), deg(-90.0), deg(30.0)]));
+        let up = quat_to_euler(
+            tait_bryan,
+            euler_to_quat(tait_bryan, [deg(10.0), deg(90.0), deg(30.0)]),
+        );
+        let down = quat_to_euler(
+            tait_bryan,
+            euler_to_quat(tait_bryan, [deg(10.0), deg(-90.0), deg(30.0)]),
+        );
         for (got, want) in up.angles.iter().zip([deg(-20.0), deg(90.0), 0.0]) {
             assert!((got - want).abs() < 1e-12, "{up:?}");
         }

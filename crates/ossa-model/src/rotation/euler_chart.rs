@@ -71,8 +71,8 @@ fn component(q: DQuat, axis: usize) -> f64 {
 impl Chart {
     /// The chart of `order`; axis indices are taken modulo 3 so that no input can panic.
     pub fn new(order: EulerOrder) -> Chart {
-        let [a, b, c] = order.axes.map(|x| x % 3);
-        let (i, j, last) = if order.intrinsic {
+        let [a, b, c] = order.axes();
+        let (i, j, last) = if order.is_intrinsic() {
             (c, b, a)
         } else {
             (a, b, c)
@@ -86,7 +86,7 @@ impl Chart {
             k,
             sign,
             proper,
-            intrinsic: order.intrinsic,
+            intrinsic: order.is_intrinsic(),
         }
     }
 
@@ -215,12 +215,13 @@ mod tests {
     }
 
     #[test]
-    fn invalid_axes_do_not_panic() {
-        let chart = Chart::new(EulerOrder {
-            axes: [7, 7, 9],
-            intrinsic: true,
-        });
-        let d = chart.decompose(DQuat::IDENTITY);
-        assert!(d.beta.is_finite());
+    fn invalid_axes_are_no_order() {
+        // A closed enum: an order with out-of-range or repeated neighbouring axes cannot exist.
+        assert_eq!(EulerOrder::from_axes([7, 7, 9], true), None);
+        assert_eq!(EulerOrder::from_axes([0, 0, 1], false), None);
+        assert_eq!(
+            EulerOrder::from_axes([2, 1, 0], true),
+            Some(EulerOrder::ZYX)
+        );
     }
 }

@@ -145,10 +145,10 @@ mod tests {
 
     #[test]
     fn lock_family_projection_hits_the_reference_when_it_is_on_the_family() {
-        let zyx = EulerOrder::ZYX;
+        let tait_bryan = EulerOrder::ZYX;
         // Rz(a) Ry(90°) Rx(c) only depends on a - c: any (a + s, 90°, c + s) is the same rotation.
-        let q = euler_to_quat(zyx, [0.7, FRAC_PI_2, 0.2]);
-        let e = quat_to_euler_nearest(zyx, q, [1.7, FRAC_PI_2, 1.2]);
+        let q = euler_to_quat(tait_bryan, [0.7, FRAC_PI_2, 0.2]);
+        let e = quat_to_euler_nearest(tait_bryan, q, [1.7, FRAC_PI_2, 1.2]);
         assert!(e.gimbal_lock);
         assert!(
             max_step(e.angles, [1.7, FRAC_PI_2, 1.2]) < 1e-12,

@@ -2,84 +2,68 @@
 
 use std::fmt;
 
-/// An Euler axis order, named like scipy: upper case `"ZYX"` is intrinsic (rotating axes),
-/// lower case `"zyx"` is extrinsic (fixed axes). Angles are always listed in letter order.
+/// An Euler axis order, named like scipy (and closed like glam's `EulerRot`): upper case `ZYX` is
+/// intrinsic (rotating axes), lower case `zyx` is extrinsic (fixed axes). Angles are always
+/// listed in letter order. The 24 values are the 6 Tait–Bryan and 6 proper-Euler sequences, each
+/// intrinsic and extrinsic.
 ///
-/// Intrinsic `"ZYX"` with angles (a, b, c) is `R = Rz(a) · Ry(b) · Rx(c)`; extrinsic `"zyx"`
+/// Intrinsic `ZYX` with angles (a, b, c) is `R = Rz(a) · Ry(b) · Rx(c)`; extrinsic `zyx`
 /// rotates about fixed z by a, then fixed y by b, then fixed x by c: `R = Rx(c) · Ry(b) · Rz(a)`.
 #[derive(Copy, Clone, Debug, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
 #[serde(try_from = "String", into = "String")]
-pub struct EulerOrder {
-    /// The three axes in letter order (0 = x, 1 = y, 2 = z); neighbours differ, and the first may
-    /// equal the last (proper Euler angles).
-    pub axes: [usize; 3],
-    /// True for rotating (intrinsic) axes, false for fixed (extrinsic) axes.
-    pub intrinsic: bool,
+#[allow(non_camel_case_types)] // the extrinsic orders are lower case, as scipy spells them
+pub enum EulerOrder {
+    /// Intrinsic `XYZ` (rotating axes): `R = Rx(a) · Ry(b) · Rz(c)`.
+    XYZ,
+    /// Intrinsic `XZY` (rotating axes): `R = Rx(a) · Rz(b) · Ry(c)`.
+    XZY,
+    /// Intrinsic `YXZ` (rotating axes): `R = Ry(a) · Rx(b) · Rz(c)`.
+    YXZ,
+    /// Intrinsic `YZX` (rotating axes): `R = Ry(a) · Rz(b) · Rx(c)`.
+    YZX,
+    /// Intrinsic `ZXY` (rotating axes): `R = Rz(a) · Rx(b) · Ry(c)`.
+    ZXY,
+    /// Intrinsic `ZYX` (rotating axes): `R = Rz(a) · Ry(b) · Rx(c)`.
+    ZYX,
+    /// Intrinsic `XYX` (rotating axes): `R = Rx(a) · Ry(b) · Rx(c)`.
+    XYX,
+    /// Intrinsic `XZX` (rotating axes): `R = Rx(a) · Rz(b) · Rx(c)`.
+    XZX,
+    /// Intrinsic `YXY` (rotating axes): `R = Ry(a) · Rx(b) · Ry(c)`.
+    YXY,
+    /// Intrinsic `YZY` (rotating axes): `R = Ry(a) · Rz(b) · Ry(c)`.
+    YZY,
+    /// Intrinsic `ZXZ` (rotating axes): `R = Rz(a) · Rx(b) · Rz(c)`.
+    ZXZ,
+    /// Intrinsic `ZYZ` (rotating axes): `R = Rz(a) · Ry(b) · Rz(c)`.
+    ZYZ,
+    /// Extrinsic `xyz` (fixed axes): `R = Rz(c) · Ry(b) · Rx(a)`.
+    xyz,
+    /// Extrinsic `xzy` (fixed axes): `R = Ry(c) · Rz(b) · Rx(a)`.
+    xzy,
+    /// Extrinsic `yxz` (fixed axes): `R = Rz(c) · Rx(b) · Ry(a)`.
+    yxz,
+    /// Extrinsic `yzx` (fixed axes): `R = Rx(c) · Rz(b) · Ry(a)`.
+    yzx,
+    /// Extrinsic `zxy` (fixed axes): `R = Ry(c) · Rx(b) · Rz(a)`.
+    zxy,
+    /// Extrinsic `zyx` (fixed axes): `R = Rx(c) · Ry(b) · Rz(a)`.
+    zyx,
+    /// Extrinsic `xyx` (fixed axes): `R = Rx(c) · Ry(b) · Rx(a)`.
+    xyx,
+    /// Extrinsic `xzx` (fixed axes): `R = Rx(c) · Rz(b) · Rx(a)`.
+    xzx,
+    /// Extrinsic `yxy` (fixed axes): `R = Ry(c) · Rx(b) · Ry(a)`.
+    yxy,
+    /// Extrinsic `yzy` (fixed axes): `R = Ry(c) · Rz(b) · Ry(a)`.
+    yzy,
+    /// Extrinsic `zxz` (fixed axes): `R = Rz(c) · Rx(b) · Rz(a)`.
+    zxz,
+    /// Extrinsic `zyz` (fixed axes): `R = Rz(c) · Ry(b) · Rz(a)`.
+    zyz,
 }
 
 const LETTERS: [char; 3] = ['x', 'y', 'z'];
-
-const fn order(axes: [usize; 3], intrinsic: bool) -> EulerOrder {
-    EulerOrder { axes, intrinsic }
-}
-
-/// The intrinsic orders, named as [`EulerOrder::name`] spells them (upper case).
-impl EulerOrder {
-    /// Intrinsic `XYZ` (rotating axes): `R = Rx(a) · Ry(b) · Rz(c)`.
-    pub const XYZ: EulerOrder = order([0, 1, 2], true);
-    /// Intrinsic `XZY` (rotating axes): `R = Rx(a) · Rz(b) · Ry(c)`.
-    pub const XZY: EulerOrder = order([0, 2, 1], true);
-    /// Intrinsic `YXZ` (rotating axes): `R = Ry(a) · Rx(b) · Rz(c)`.
-    pub const YXZ: EulerOrder = order([1, 0, 2], true);
-    /// Intrinsic `YZX` (rotating axes): `R = Ry(a) · Rz(b) · Rx(c)`.
-    pub const YZX: EulerOrder = order([1, 2, 0], true);
-    /// Intrinsic `ZXY` (rotating axes): `R = Rz(a) · Rx(b) · Ry(c)`.
-    pub const ZXY: EulerOrder = order([2, 0, 1], true);
-    /// Intrinsic `ZYX` (rotating axes): `R = Rz(a) · Ry(b) · Rx(c)`.
-    pub const ZYX: EulerOrder = order([2, 1, 0], true);
-    /// Intrinsic `XYX` (rotating axes): `R = Rx(a) · Ry(b) · Rx(c)`.
-    pub const XYX: EulerOrder = order([0, 1, 0], true);
-    /// Intrinsic `XZX` (rotating axes): `R = Rx(a) · Rz(b) · Rx(c)`.
-    pub const XZX: EulerOrder = order([0, 2, 0], true);
-    /// Intrinsic `YXY` (rotating axes): `R = Ry(a) · Rx(b) · Ry(c)`.
-    pub const YXY: EulerOrder = order([1, 0, 1], true);
-    /// Intrinsic `YZY` (rotating axes): `R = Ry(a) · Rz(b) · Ry(c)`.
-    pub const YZY: EulerOrder = order([1, 2, 1], true);
-    /// Intrinsic `ZXZ` (rotating axes): `R = Rz(a) · Rx(b) · Rz(c)`.
-    pub const ZXZ: EulerOrder = order([2, 0, 2], true);
-    /// Intrinsic `ZYZ` (rotating axes): `R = Rz(a) · Ry(b) · Rz(c)`.
-    pub const ZYZ: EulerOrder = order([2, 1, 2], true);
-}
-
-/// The extrinsic orders, named as [`EulerOrder::name`] spells them: lower case, like scipy, so
-/// `EulerOrder::zyx` is `"zyx"`.
-#[allow(non_upper_case_globals)]
-impl EulerOrder {
-    /// Extrinsic `xyz` (fixed axes): `R = Rz(c) · Ry(b) · Rx(a)`.
-    pub const xyz: EulerOrder = order([0, 1, 2], false);
-    /// Extrinsic `xzy` (fixed axes): `R = Ry(c) · Rz(b) · Rx(a)`.
-    pub const xzy: EulerOrder = order([0, 2, 1], false);
-    /// Extrinsic `yxz` (fixed axes): `R = Rz(c) · Rx(b) · Ry(a)`.
-    pub const yxz: EulerOrder = order([1, 0, 2], false);
-    /// Extrinsic `yzx` (fixed axes): `R = Rx(c) · Rz(b) · Ry(a)`.
-    pub const yzx: EulerOrder = order([1, 2, 0], false);
-    /// Extrinsic `zxy` (fixed axes): `R = Ry(c) · Rx(b) · Rz(a)`.
-    pub const zxy: EulerOrder = order([2, 0, 1], false);
-    /// Extrinsic `zyx` (fixed axes): `R = Rx(c) · Ry(b) · Rz(a)`.
-    pub const zyx: EulerOrder = order([2, 1, 0], false);
-    /// Extrinsic `xyx` (fixed axes): `R = Rx(c) · Ry(b) · Rx(a)`.
-    pub const xyx: EulerOrder = order([0, 1, 0], false);
-    /// Extrinsic `xzx` (fixed axes): `R = Rx(c) · Rz(b) · Rx(a)`.
-    pub const xzx: EulerOrder = order([0, 2, 0], false);
-    /// Extrinsic `yxy` (fixed axes): `R = Ry(c) · Rx(b) · Ry(a)`.
-    pub const yxy: EulerOrder = order([1, 0, 1], false);
-    /// Extrinsic `yzy` (fixed axes): `R = Ry(c) · Rz(b) · Ry(a)`.
-    pub const yzy: EulerOrder = order([1, 2, 1], false);
-    /// Extrinsic `zxz` (fixed axes): `R = Rz(c) · Rx(b) · Rz(a)`.
-    pub const zxz: EulerOrder = order([2, 0, 2], false);
-    /// Extrinsic `zyz` (fixed axes): `R = Rz(c) · Ry(b) · Rz(a)`.
-    pub const zyz: EulerOrder = order([2, 1, 2], false);
-}
 
 impl EulerOrder {
     /// All 24 orders: the 6 Tait–Bryan and 6 proper-Euler sequences, intrinsic then extrinsic.
@@ -110,7 +94,57 @@ impl EulerOrder {
         EulerOrder::zyz,
     ];
 
+    /// The three axes in letter order (0 = x, 1 = y, 2 = z); neighbours differ, and the first
+    /// may equal the last (proper Euler angles).
+    #[must_use]
+    pub const fn axes(self) -> [usize; 3] {
+        match self {
+            EulerOrder::XYZ | EulerOrder::xyz => [0, 1, 2],
+            EulerOrder::XZY | EulerOrder::xzy => [0, 2, 1],
+            EulerOrder::YXZ | EulerOrder::yxz => [1, 0, 2],
+            EulerOrder::YZX | EulerOrder::yzx => [1, 2, 0],
+            EulerOrder::ZXY | EulerOrder::zxy => [2, 0, 1],
+            EulerOrder::ZYX | EulerOrder::zyx => [2, 1, 0],
+            EulerOrder::XYX | EulerOrder::xyx => [0, 1, 0],
+            EulerOrder::XZX | EulerOrder::xzx => [0, 2, 0],
+            EulerOrder::YXY | EulerOrder::yxy => [1, 0, 1],
+            EulerOrder::YZY | EulerOrder::yzy => [1, 2, 1],
+            EulerOrder::ZXZ | EulerOrder::zxz => [2, 0, 2],
+            EulerOrder::ZYZ | EulerOrder::zyz => [2, 1, 2],
+        }
+    }
+
+    /// True for rotating (intrinsic) axes, false for fixed (extrinsic) axes.
+    #[must_use]
+    pub const fn is_intrinsic(self) -> bool {
+        matches!(
+            self,
+            EulerOrder::XYZ
+                | EulerOrder::XZY
+                | EulerOrder::YXZ
+                | EulerOrder::YZX
+                | EulerOrder::ZXY
+                | EulerOrder::ZYX
+                | EulerOrder::XYX
+                | EulerOrder::XZX
+                | EulerOrder::YXY
+                | EulerOrder::YZY
+                | EulerOrder::ZXZ
+                | EulerOrder::ZYZ
+        )
+    }
+
+    /// The order with these `axes` (0 = x, 1 = y, 2 = z) about rotating (`intrinsic`) or fixed
+    /// axes; `None` when an axis is out of range or two neighbours are equal.
+    #[must_use]
+    pub fn from_axes(axes: [usize; 3], intrinsic: bool) -> Option<EulerOrder> {
+        EulerOrder::ALL
+            .into_iter()
+            .find(|o| o.axes() == axes && o.is_intrinsic() == intrinsic)
+    }
+
     /// Parses `"XYZ"`, `"zxz"`, ...: three letters of one case from `xyz`, neighbours different.
+    #[must_use]
     pub fn parse(s: &str) -> Option<EulerOrder> {
         let chars: Vec<char> = s.chars().collect();
         if chars.len() != 3 {
@@ -125,28 +159,24 @@ impl EulerOrder {
         for (slot, c) in axes.iter_mut().zip(&chars) {
             *slot = LETTERS.iter().position(|l| *l == c.to_ascii_lowercase())?;
         }
-        let parsed = order(axes, upper);
-        parsed.is_valid().then_some(parsed)
-    }
-
-    /// Whether the axes are in range and neighbouring axes differ.
-    pub fn is_valid(self) -> bool {
-        let [a, b, c] = self.axes;
-        a < 3 && b < 3 && c < 3 && a != b && b != c
+        EulerOrder::from_axes(axes, upper)
     }
 
     /// Whether the first axis equals the last (proper Euler angles such as ZXZ).
+    #[must_use]
     pub fn is_proper(self) -> bool {
-        self.axes[0] == self.axes[2]
+        let [a, _, c] = self.axes();
+        a == c
     }
 
     /// The name, `"ZYX"` for intrinsic and `"zyx"` for extrinsic orders.
+    #[must_use]
     pub fn name(self) -> String {
-        self.axes
+        self.axes()
             .iter()
             .map(|&a| {
-                let letter = LETTERS[a % 3];
-                if self.intrinsic {
+                let letter = LETTERS[a];
+                if self.is_intrinsic() {
                     letter.to_ascii_uppercase()
                 } else {
                     letter
@@ -157,9 +187,11 @@ impl EulerOrder {
 
     /// The same rotation sequence about the other kind of axes with reversed letters: intrinsic
     /// `"XYZ"` (a, b, c) equals extrinsic `"zyx"` (c, b, a).
+    #[must_use]
     pub fn reversed(self) -> EulerOrder {
-        let [a, b, c] = self.axes;
-        order([c, b, a], !self.intrinsic)
+        let [a, b, c] = self.axes();
+        EulerOrder::from_axes([c, b, a], !self.is_intrinsic())
+            .expect("a valid order reversed is a valid order")
     }
 }
 
@@ -206,7 +238,8 @@ mod tests {
         let names: HashSet<String> = EulerOrder::ALL.iter().map(|o| o.name()).collect();
         assert_eq!(names.len(), 24);
         for o in EulerOrder::ALL {
-            assert!(o.is_valid());
+            let [a, b, c] = o.axes();
+            assert!(a < 3 && b < 3 && c < 3 && a != b && b != c, "{o}");
             assert_eq!(EulerOrder::parse(&o.name()), Some(o));
             assert_eq!(o.to_string(), o.name());
         }
@@ -229,7 +262,7 @@ mod tests {
         // ALL lists the sequences XYZ XZY YXZ YZX ZXY ZYX XYX XZX YXY YZY ZXZ ZYZ, intrinsic
         // then extrinsic.
         for (i, o) in EulerOrder::ALL.iter().enumerate() {
-            assert_eq!(o.intrinsic, i < 12);
+            assert_eq!(o.is_intrinsic(), i < 12);
             assert_eq!(
                 o.name().to_ascii_uppercase(),
                 EulerOrder::ALL[i % 12].name()

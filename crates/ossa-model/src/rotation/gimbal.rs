@@ -29,8 +29,8 @@ fn axis_vector(axis: usize) -> DVec3 {
 /// `e_A`, `R_A e_B`, `R_A R_B e_C`. Extrinsic `abc`, `R = R_C(c) R_B(b) R_A(a)`: columns
 /// `R_C R_B e_A`, `R_C e_B`, `e_C`.
 pub fn euler_rate_jacobian(order: EulerOrder, angles: [f64; 3]) -> DMat3 {
-    let [a, b, c] = order.axes;
-    if order.intrinsic {
+    let [a, b, c] = order.axes();
+    if order.is_intrinsic() {
         let qa = axis_quat(a, angles[0]);
         let qab = qa * axis_quat(b, angles[1]);
         DMat3::from_cols(axis_vector(a), qa * axis_vector(b), qab * axis_vector(c))
@@ -82,6 +82,42 @@ pub fn euler_rates_for(order: EulerOrder, angles: [f64; 3], omega: DVec3) -> Opt
         return None;
     }
     Some(jacobian.inverse() * omega).filter(|r| r.is_finite())
+}
+
+/// Within this many degrees of the lock value a joint counts as *near* gimbal lock.
+pub const NEAR_LOCK_DEGREES: f64 = 8.0;
+
+/// Where a joint on an Euler chart stands with respect to gimbal lock.
+#[derive(Copy, Clone, Debug, PartialEq)]
+pub enum GimbalState {
+    /// Far from lock.
+    Free,
+    /// The middle angle is within [`NEAR_LOCK_DEGREES`] of its lock value (degrees away).
+    Near(f64),
+    /// In lock (as `quat_to_euler` reports it).
+    Locked,
+}
+
+/// The gimbal state of the rotation given by Euler `angles` (radians) in `order`.
+#[must_use]
+pub fn gimbal_state(order: EulerOrder, angles: [f64; 3]) -> GimbalState {
+    let q = super::euler::euler_to_quat(order, angles);
+    let principal = super::euler::quat_to_euler(order, q);
+    if principal.gimbal_lock {
+        return GimbalState::Locked;
+    }
+    let middle = principal.angles[1];
+    let margin = if order.is_proper() {
+        middle.min(std::f64::consts::PI - middle)
+    } else {
+        std::f64::consts::FRAC_PI_2 - middle.abs()
+    };
+    let margin_deg = margin.to_degrees();
+    if margin_deg <= NEAR_LOCK_DEGREES {
+        GimbalState::Near(margin_deg)
+    } else {
+        GimbalState::Free
+    }
 }
 
 #[cfg(test)]
@@ -203,5 +239,38 @@ mod tests {
                 assert!((turned - missing).length() < 1e-6 * size, "{order}");
             }
         }
+    }
+
+    #[test]
+    fn tait_bryan_locks_at_ninety_degrees() {
+        let tait_bryan = EulerOrder::ZYX;
+        assert_eq!(
+            gimbal_state(tait_bryan, [0.3, 0.2, -0.4]),
+            GimbalState::Free
+        );
+        assert_eq!(
+            gimbal_state(tait_bryan, [0.3, std::f64::consts::FRAC_PI_2, -0.4]),
+            GimbalState::Locked
+        );
+        match gimbal_state(tait_bryan, [0.3, 85f64.to_radians(), -0.4]) {
+            GimbalState::Near(d) => assert!((d - 5.0).abs() < 1e-6, "{d}"),
+            other => panic!("{other:?}"),
+        }
+        // The middle angle beyond 90° is the same rotation as one below it: still near.
+        assert!(matches!(
+            gimbal_state(tait_bryan, [0.0, 95f64.to_radians(), 0.0]),
+            GimbalState::Near(_)
+        ));
+    }
+
+    #[test]
+    fn proper_euler_locks_at_zero() {
+        let proper = EulerOrder::zxz;
+        assert_eq!(gimbal_state(proper, [0.3, 0.0, 0.2]), GimbalState::Locked);
+        assert!(matches!(
+            gimbal_state(proper, [0.3, 3f64.to_radians(), 0.2]),
+            GimbalState::Near(_)
+        ));
+        assert_eq!(gimbal_state(proper, [0.3, 1.0, 0.2]), GimbalState::Free);
     }
 }

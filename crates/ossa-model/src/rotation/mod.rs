@@ -39,7 +39,8 @@ pub use euler_chart::GIMBAL_LOCK_TOLERANCE;
 pub use euler_nearest::quat_to_euler_nearest;
 pub use euler_order::{EulerOrder, ParseEulerOrderError};
 pub use gimbal::{
-    euler_rate_jacobian, euler_rates_for, lock_closeness, lock_middle_angle, reachable_directions,
+    GimbalState, NEAR_LOCK_DEGREES, euler_rate_jacobian, euler_rates_for, gimbal_state,
+    lock_closeness, lock_middle_angle, reachable_directions,
 };
 pub use interp::{nlerp, rotation_angle, slerp, slerp_power};
 pub use matrix::{

@@ -2,7 +2,6 @@
 //! system one, and every solver runs one warm-up solve, then a counted one with the same sizes.
 #![allow(clippy::unwrap_used, clippy::too_many_lines)] // test code: unwrap is an assertion, a long test reads as one story
 
-
 use glam::{Affine3A, Vec3};
 use ossa_model::fk;
 use ossa_model::ik::{Effector, IkSettings, IkSolver, Solver};

@@ -21,13 +21,24 @@ pub struct Builder {
     pub bin: Vec<u8>,
 }
 
-/// glTF component type codes.
+/// glTF component type code: signed byte.
 pub const BYTE: u32 = 5120;
+/// glTF component type code: unsigned byte.
 pub const UNSIGNED_BYTE: u32 = 5121;
+/// glTF component type code: signed short.
 pub const SHORT: u32 = 5122;
+/// glTF component type code: unsigned short.
 pub const UNSIGNED_SHORT: u32 = 5123;
+/// glTF component type code: unsigned int.
 pub const UNSIGNED_INT: u32 = 5125;
+/// glTF component type code: float.
 pub const FLOAT: u32 = 5126;
+
+impl Default for Builder {
+    fn default() -> Builder {
+        Builder::new()
+    }
+}
 
 impl Builder {
     /// An empty glTF 2.0 document with one scene.

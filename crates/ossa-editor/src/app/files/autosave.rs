@@ -52,11 +52,6 @@ impl Autosave {
         }
     }
 
-    /// The autosave file.
-    pub fn path(&self) -> Option<&Path> {
-        self.path.as_deref()
-    }
-
     /// Called every frame with egui time `now`: once per interval, writes the document when it
     /// has unsaved changes not yet autosaved, and removes the autosave when there are none.
     pub fn tick(

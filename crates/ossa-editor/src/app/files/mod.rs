@@ -42,8 +42,10 @@ pub enum DialogOutcome {
     /// No dialog could be shown: ask for a path in the editor instead.
     Unavailable(PathPurpose),
     /// A file's name and contents arrived (browser: picked, dropped, or fetched from the URL).
+    #[cfg_attr(not(target_arch = "wasm32"), allow(dead_code))] // made by the browser's dialogs
     Loaded(String, std::sync::Arc<[u8]>),
     /// A file could not be read (browser: the message says which and why).
+    #[cfg_attr(not(target_arch = "wasm32"), allow(dead_code))] // made by the browser's dialogs
     Failed(String),
 }
 

@@ -333,7 +333,7 @@ fn order_picker(ui: &mut Ui, bone: &LabBone, order: EulerOrder, out: &mut Vec<Co
         egui::ComboBox::from_label("Convention")
             .selected_text(format!(
                 "{order} ({})",
-                if order.intrinsic {
+                if order.is_intrinsic() {
                     "intrinsic"
                 } else {
                     "extrinsic"
@@ -371,7 +371,7 @@ fn legend(ui: &mut Ui, order: EulerOrder) {
             .color(axis_color32(axis)),
         );
     }
-    if !order.intrinsic {
+    if !order.is_intrinsic() {
         ui.label(
             RichText::new(format!(
                 "Extrinsic (fixed axes): the last rotation is the outer ring — {order} is the \

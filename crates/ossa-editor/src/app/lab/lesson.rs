@@ -11,7 +11,7 @@ use crate::model::lesson::{Facts, Lesson, LessonError, LessonRun};
 /// The lessons that ship with ossa: (id, JSON).
 pub const BUILT_IN: [(&str, &str); 1] = [(
     "gimbal-lock",
-    include_str!("../../../assets/lessons/gimbal-lock.json"),
+    include_str!("../../../../../assets/lessons/gimbal-lock.json"),
 )];
 
 /// The lesson named `name`: a built-in id, else a file path.

@@ -40,8 +40,8 @@ fn unit(axis: usize) -> DVec3 {
 
 /// The `(axis, angle index)` of the outer, middle and inner ring of `order`.
 pub fn nesting(order: EulerOrder) -> [(usize, usize); 3] {
-    let [a, b, c] = order.axes;
-    if order.intrinsic {
+    let [a, b, c] = order.axes();
+    if order.is_intrinsic() {
         [(a, 0), (b, 1), (c, 2)]
     } else {
         [(c, 2), (b, 1), (a, 0)]
@@ -77,6 +77,7 @@ pub fn gimbal_rings(order: EulerOrder, angles: [f64; 3]) -> [Ring; 3] {
 
 /// How nearly the outer and middle rings lie in one plane: `|n₁ · n₂|`, 0 when they are
 /// perpendicular (far from lock) and 1 in lock (`|sin β|` Tait–Bryan, `|cos β|` proper).
+#[cfg(test)]
 pub fn coplanarity(rings: &[Ring; 3]) -> f64 {
     rings[0].normal.dot(rings[1].normal).abs().min(1.0)
 }

@@ -28,7 +28,7 @@ pub fn chart_title(chart: Chart) -> String {
             format!(
                 "{} ({})",
                 chart_name(chart),
-                if order.intrinsic {
+                if order.is_intrinsic() {
                     "intrinsic, rotating axes"
                 } else {
                     "extrinsic, fixed axes"
@@ -51,7 +51,7 @@ pub fn chart_combo(ui: &mut Ui, bone_name: &str, current: Chart) -> Option<Chart
             let mut last_group = 0;
             for chart in all_charts() {
                 let group = match chart {
-                    Chart::Euler { order } if order.intrinsic => 1,
+                    Chart::Euler { order } if order.is_intrinsic() => 1,
                     Chart::Euler { .. } => 2,
                     _ => 0,
                 };

@@ -22,8 +22,6 @@ pub const PIN: Rgba = [1.0, 0.45, 0.15, 1.0];
 pub const JOINT_AXIS: Rgba = [1.0, 0.85, 0.3, 1.0];
 /// A hinge's allowed range.
 pub const JOINT_RANGE: Rgba = [1.0, 0.8, 0.2, 0.9];
-/// A light ghost (onion skin).
-pub const GHOST: Rgba = [0.55, 0.75, 1.0, 0.35];
 
 /// What the bones are drawn with this frame.
 #[derive(Copy, Clone, Debug)]

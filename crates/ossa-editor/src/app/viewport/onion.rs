@@ -36,16 +36,6 @@ impl OnionCache {
         }
     }
 
-    /// Number of ghosts.
-    pub fn len(&self) -> usize {
-        self.ghosts.len()
-    }
-
-    /// Whether there are no ghosts.
-    pub fn is_empty(&self) -> bool {
-        self.ghosts.is_empty()
-    }
-
     /// Appends the ghosts as outlines: earlier poses warm, later ones cool, fainter further out.
     pub fn draw(&self, lines: &mut LineList, doc: &Document) {
         for (offset, world) in &self.ghosts {
@@ -103,7 +93,7 @@ mod tests {
         let (doc, knee, foot) = keyed_humanoid();
         let mut cache = OnionCache::default();
         cache.update(&doc, 1, 1, OnionSpacing::Keys);
-        assert_eq!(cache.len(), 2);
+        assert_eq!(cache.ghosts.len(), 2);
         let offsets: Vec<i32> = cache.ghosts.iter().map(|(o, _)| *o).collect();
         assert_eq!(offsets, [-1, 1]);
         for ((_, world), angle) in cache.ghosts.iter().zip([0.2, 1.4]) {
@@ -118,7 +108,7 @@ mod tests {
         );
         // Two per side: only one key lies on each side.
         cache.update(&doc, 1, 2, OnionSpacing::Keys);
-        assert_eq!(cache.len(), 2);
+        assert_eq!(cache.ghosts.len(), 2);
     }
 
     #[test]
@@ -126,7 +116,7 @@ mod tests {
         let (mut doc, knee, foot) = keyed_humanoid();
         let mut cache = OnionCache::default();
         cache.update(&doc, 1, 2, OnionSpacing::Frames);
-        assert_eq!(cache.len(), 4);
+        assert_eq!(cache.ghosts.len(), 4);
         let clip = doc.clip.clone().unwrap_or_else(|| panic!("a clip"));
         let one_frame_later = 1.0 + 1.0 / clip.frame_rate;
         let mut q = doc.pose.clone();
@@ -137,8 +127,8 @@ mod tests {
         // Same revision: kept as is; a new revision recomputes.
         doc.clip = None;
         cache.update(&doc, 1, 2, OnionSpacing::Frames);
-        assert_eq!(cache.len(), 4);
+        assert_eq!(cache.ghosts.len(), 4);
         cache.update(&doc, 2, 2, OnionSpacing::Frames);
-        assert!(cache.is_empty(), "no clip, no ghosts");
+        assert!(cache.ghosts.is_empty(), "no clip, no ghosts");
     }
 }

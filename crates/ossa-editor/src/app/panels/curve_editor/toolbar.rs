@@ -112,7 +112,7 @@ fn view_tools(ui: &mut Ui, state: &mut CurveEditorState) {
                 QuaternionView::Components,
                 "components w x y z",
             );
-            for o in EulerOrder::ALL.iter().filter(|o| o.intrinsic) {
+            for o in EulerOrder::ALL.iter().filter(|o| o.is_intrinsic()) {
                 ui.selectable_value(
                     &mut state.quaternion_view,
                     QuaternionView::Euler(*o),
