@@ -3,11 +3,11 @@
 //! [`OssaApp`] owns the document (through [`Editor`](crate::model::edit::Editor): the document
 //! and its undo history) and the panels. Every user intent — menu item, shortcut, toolbar
 //! button, panel click, timeline or viewport action, preference toggle, dialog answer, document
-//! edit — is one value of one enum, [`command::Command`]. Each frame:
+//! edit — is one value of one enum, `command::Command`. Each frame:
 //!
-//! 1. [`keys::KeyReader`] (the only code that reads key presses) turns the frame's shortcuts
-//!    into commands, from one table, [`shortcuts::SHORTCUTS`];
-//! 2. every panel draws from a read-only [`ViewContext`] through the one [`panels::Panel`]
+//! 1. `keys::KeyReader` (the only code that reads key presses) turns the frame's shortcuts
+//!    into commands, from one table, `shortcuts::SHORTCUTS`;
+//! 2. every panel draws from a read-only [`panels::ViewContext`] through the one [`panels::Panel`]
 //!    contract and pushes its commands into the same queue (`layout.rs`);
 //! 3. [`OssaApp::handle`] (`command_handling.rs`) acts on each command: every document change
 //!    is an `EditCommand` through the editor; viewport and timeline commands go to their states'

@@ -1,10 +1,10 @@
 //! The editor's panels, one per file, all with one contract: [`Panel::ui`] draws from a read-only
-//! [`ViewContext`] and pushes [`Command`]s into one sink; a panel's own state (scroll positions,
+//! [`ViewContext`] and pushes `Command`s into one sink; a panel's own state (scroll positions,
 //! filters, open windows) lives in its struct. None of them changes the document: the app handles
 //! the commands after every panel has drawn.
 //!
-//! The viewport ([`crate::app::viewport::ViewportState`]) and the animation editors
-//! ([`animation::AnimationPanels`]: timeline, curve editor, dope sheet) follow the same contract.
+//! The viewport (`viewport::ViewportState`) and the animation editors
+//! (`animation::AnimationPanels`: timeline, curve editor, dope sheet) follow the same contract.
 
 pub(crate) mod animation;
 pub(crate) mod bone_group;
