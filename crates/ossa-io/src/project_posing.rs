@@ -1,8 +1,14 @@
 //! The posing parts of a project file: the IK layer's targets (pins' places and weights, limb
 //! targets with their poles) and the pose library. Files without them (older versions) still
 //! load: their pins then hold where the opened pose puts them.
+//!
+//! A pin holds its bone's whole transform unless its target says `"position_only": true`; its
+//! held orientation is stored as `"orientation": [x, y, z, w]` (world). A pin target without an
+//! orientation (files written before pins held orientation) reads as a whole-transform pin
+//! holding the orientation the opened pose gives the bone, as its place does for a pin without
+//! a target.
 
-use glam::Vec3;
+use glam::{Quat, Vec3};
 use serde::{Deserialize, Serialize};
 
 use ossa_model::animation::{LibraryBone, LibraryPose};
@@ -25,6 +31,12 @@ pub struct HoldTargetFile {
     /// Limb targets: where the middle joint turns.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub pole: Option<[f32; 3]>,
+    /// Pins: the held world orientation, quaternion `[x, y, z, w]` (absent: the opened pose's).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub orientation: Option<[f32; 4]>,
+    /// Pins: hold only the origin (absent: false, the whole transform).
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub position_only: bool,
 }
 
 /// One limb's placed pole as stored.
@@ -110,6 +122,11 @@ pub fn targets_to_file(doc: &Document) -> Vec<HoldTargetFile> {
             at: t.at.to_array(),
             weight: t.weight,
             pole: t.pole.map(|p| p.to_array()),
+            orientation: t
+                .orientation
+                .filter(|_| t.kind == HoldKind::Pin)
+                .map(|o| o.to_array()),
+            position_only: t.position_only(),
         })
         .collect()
 }
@@ -139,6 +156,7 @@ pub fn read_posing(
     targets: &[HoldTargetFile],
     poses: &[PoseFile],
 ) -> Result<(), String> {
+    let world = fk::world_transforms(&doc.skeleton, &doc.pose);
     for (i, t) in targets.iter().enumerate() {
         let bone = doc
             .skeleton
@@ -164,18 +182,29 @@ pub fn read_posing(
                 t.weight
             ));
         }
-        let mut target = HoldTarget::new(bone, at, kind);
+        let orientation = t.orientation.map(Quat::from_array);
+        if orientation.is_some_and(|o| !o.is_finite() || o.length() < 1e-6) {
+            return Err(format!(
+                "ik_targets[{i}]: the orientation is not a finite, non-zero quaternion"
+            ));
+        }
+        let mut target = match kind {
+            HoldKind::Pin => HoldTarget::pin(bone, world[bone], t.position_only),
+            HoldKind::Limb => HoldTarget::new(bone, at, kind),
+        };
+        target.at = at;
+        if !t.position_only && kind == HoldKind::Pin {
+            target.orientation = orientation.map(Quat::normalize).or(target.orientation);
+        }
         target.weight = t.weight;
         target.pole = pole;
         doc.ik_layer.targets.push(target);
     }
-    let world = fk::world_transforms(&doc.skeleton, &doc.pose);
     for &p in &doc.pins {
         if doc.ik_layer.find(p, HoldKind::Pin).is_none() {
-            let at = Vec3::from(world[p].translation);
             doc.ik_layer
                 .targets
-                .push(HoldTarget::new(p, at, HoldKind::Pin));
+                .push(HoldTarget::pin(p, world[p], false));
         }
     }
     doc.poses = poses
@@ -243,11 +272,7 @@ mod tests {
         let world = fk::world_transforms(&back.skeleton, &back.pose);
         assert_eq!(
             back.ik_layer.targets,
-            vec![HoldTarget::new(
-                foot,
-                Vec3::from(world[foot].translation),
-                HoldKind::Pin
-            )]
+            vec![HoldTarget::pin(foot, world[foot], false)]
         );
         assert!(back.poses.is_empty());
         let bad = text.replacen("\"pins\"", "\"ik_targets\": [{\"bone\": \"nope\", \"kind\": \"pin\", \"at\": [0, 0, 0]}], \"pins\"", 1);

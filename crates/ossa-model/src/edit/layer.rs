@@ -7,10 +7,11 @@
 //! compound from frame to frame. A pose edit that moves a held bone (the user dragged a pinned foot)
 //! moves its target with it.
 
-use glam::{Affine3A, Vec3};
+use glam::{Affine3A, Quat, Vec3};
 
 use crate::document::Document;
 use crate::fk;
+use crate::ik::layer::turn_angle;
 use crate::ik::{HoldKind, HoldTarget, IkLayerJob, LayerError, LayerReport, LayerScratch, limb_of};
 
 /// A change to the document's IK layer.
@@ -46,6 +47,14 @@ pub enum LayerEdit {
         /// The weight, 0–1.
         weight: f64,
     },
+    /// Makes pin target `index` hold only its bone's origin (`true`), or its whole transform
+    /// (`false`: the orientation the bone has now).
+    SetPositionOnly {
+        /// Index into the layer's targets (a pin's).
+        index: usize,
+        /// Hold the origin alone.
+        position_only: bool,
+    },
 }
 
 /// Why a layer edit was refused; the document is unchanged.
@@ -66,6 +75,9 @@ pub enum LayerEditError {
     /// A pole is not finite.
     #[error("the pole is not a finite point")]
     PoleNotFinite,
+    /// The target is a limb target, which holds no orientation.
+    #[error("IK target {0} is not a pin")]
+    NotAPin(usize),
 }
 
 impl LayerEdit {
@@ -85,16 +97,26 @@ impl LayerEdit {
             LayerEdit::Release { index } => format!("Release {}", bone(*index)),
             LayerEdit::Clear => "Clear IK targets".into(),
             LayerEdit::SetWeight { index, .. } => format!("IK weight of {}", bone(*index)),
+            LayerEdit::SetPositionOnly {
+                index,
+                position_only: true,
+            } => format!("Pin {} by position only", bone(*index)),
+            LayerEdit::SetPositionOnly { index, .. } => {
+                format!("Pin {} by its whole transform", bone(*index))
+            }
         }
     }
 }
 
 /// World origin of `bone` in `doc`'s pose.
 fn place(doc: &Document, bone: usize) -> Vec3 {
+    Vec3::from(world_from(doc, bone).translation)
+}
+
+/// `world_from_bone` of `bone` in `doc`'s pose (identity for a missing bone).
+fn world_from(doc: &Document, bone: usize) -> Affine3A {
     let world = fk::world_transforms(&doc.skeleton, &doc.pose);
-    world
-        .get(bone)
-        .map_or(Vec3::ZERO, |w| Vec3::from(w.translation))
+    world.get(bone).copied().unwrap_or(Affine3A::IDENTITY)
 }
 
 /// Applies `edit`. Returns whether anything changed; on error nothing changed.
@@ -141,6 +163,23 @@ pub(super) fn apply(doc: &mut Document, edit: LayerEdit) -> Result<bool, LayerEd
             let changed = t.weight != weight;
             t.weight = weight;
             Ok(changed)
+        }
+        LayerEdit::SetPositionOnly {
+            index,
+            position_only,
+        } => {
+            let t = doc.ik_layer.targets[check(index)?];
+            if t.kind != HoldKind::Pin {
+                return Err(LayerEditError::NotAPin(index));
+            }
+            if t.position_only() == position_only {
+                return Ok(false);
+            }
+            let mut pin = HoldTarget::pin(t.bone, world_from(doc, t.bone), position_only);
+            pin.at = t.at;
+            pin.weight = t.weight;
+            doc.ik_layer.targets[index] = pin;
+            Ok(true)
         }
     }
 }
@@ -191,10 +230,8 @@ pub(super) fn sync_pin(doc: &mut Document, bone: usize, pinned: bool) {
     let existing = doc.ik_layer.find(bone, HoldKind::Pin);
     match (pinned, existing) {
         (true, None) => {
-            let at = place(doc, bone);
-            doc.ik_layer
-                .targets
-                .push(HoldTarget::new(bone, at, HoldKind::Pin));
+            let pin = HoldTarget::pin(bone, world_from(doc, bone), false);
+            doc.ik_layer.targets.push(pin);
         }
         (false, Some(i)) => {
             doc.ik_layer.targets.remove(i);
@@ -214,8 +251,8 @@ pub(super) struct LayerRun {
     base_valid: bool,
     out: Vec<f64>,
     world: Vec<Affine3A>,
-    /// Held bones and their world origins before the pose edit in progress.
-    before: Vec<(usize, Vec3)>,
+    /// Held bones and their world origins and rotations before the pose edit in progress.
+    before: Vec<(usize, Vec3, Quat)>,
     report: Option<Result<LayerReport, LayerError>>,
 }
 
@@ -315,15 +352,19 @@ impl LayerRun {
         }
         fk::forward_into(&doc.skeleton, &doc.pose, &mut self.world);
         for t in &doc.ik_layer.targets {
-            let at = self
-                .world
-                .get(t.bone)
-                .map_or(t.at, |w| Vec3::from(w.translation));
-            self.before.push((t.bone, at));
+            let (at, rotation) = self.world.get(t.bone).map_or(
+                (t.at, t.orientation.unwrap_or(Quat::IDENTITY)),
+                |w| {
+                    let (_, rotation, at) = w.to_scale_rotation_translation();
+                    (at, rotation)
+                },
+            );
+            self.before.push((t.bone, at, rotation));
         }
     }
 
-    /// After a pose edit (or an undo or redo of one): a held bone it moved takes its target along.
+    /// After a pose edit (or an undo or redo of one): a held bone it moved or turned takes its
+    /// target along.
     pub(super) fn follow_moved(&mut self, doc: &mut Document) {
         if self.before.len() != doc.ik_layer.targets.len() || self.before.is_empty() {
             return;
@@ -334,13 +375,19 @@ impl LayerRun {
             Affine3A::IDENTITY,
             &mut self.world,
         );
-        for (t, &(bone, was)) in doc.ik_layer.targets.iter_mut().zip(&self.before) {
+        for (t, &(bone, was, was_rotation)) in doc.ik_layer.targets.iter_mut().zip(&self.before) {
             let Some(w) = self.world.get(t.bone).filter(|_| bone == t.bone) else {
                 continue;
             };
-            let moved = Vec3::from(w.translation) - was;
+            let (_, rotation, at) = w.to_scale_rotation_translation();
+            let moved = at - was;
             if f64::from(moved.length()) > 1e-5 {
                 t.at += moved;
+            }
+            if let Some(o) = t.orientation.filter(|_| t.kind == HoldKind::Pin)
+                && turn_angle(rotation, was_rotation) > 1e-5
+            {
+                t.orientation = Some((rotation * was_rotation.conjugate() * o).normalize());
             }
         }
     }

@@ -237,12 +237,13 @@ fn baking_the_layer_then_removing_the_targets_keeps_the_feet_held() {
     let pins: Vec<Vec3> = feet.iter().map(|&f| origin(e.document(), f)).collect();
     let (clip, report) = crate::animation::bake_ik(e.document(), e.pose_under_layer(), None, None)
         .unwrap_or_else(|err| panic!("{err}"));
-    // Both legs: knee (1 hinge angle) and thigh (3 Euler angles) per leg, 31 frames.
-    assert_eq!((report.first, report.last, report.bones), (0, 30, 4));
-    assert_eq!(report.keys, 31 * 8);
+    // Both legs: knee (1 hinge angle), thigh and foot (3 Euler angles each: the pins hold the
+    // feet's orientation too) per leg, 31 frames.
+    assert_eq!((report.first, report.last, report.bones), (0, 30, 6));
+    assert_eq!(report.keys, 31 * 14);
     assert_eq!(
         report.status(),
-        "Baked IK into 248 keys on 4 bones, frames 0–30"
+        "Baked IK into 434 keys on 6 bones, frames 0–30"
     );
     e.apply(EditCommand::Animation(AnimationEdit::SetClip {
         clip: Some(Box::new(clip)),

@@ -2,6 +2,10 @@
 //! solve puts each pinned bone back where it was when the step (or the gesture) began, moving
 //! only joints the user did not set directly.
 //!
+//! A pin holds its bone's whole transform (origin and orientation: the bone's own joint turns
+//! back too) unless its IK layer target is position-only ([`HoldTarget::position_only`]); the
+//! orientation is not held in a step that set the bone's own joint directly.
+//!
 //! Which joints move for a pin: the joints above it that can move its origin
 //! ([`push_chain`], the root locked), nearest first, up to (not including) the first bone
 //! whose coordinates the step set directly. The root never moves to hold a pin; when the user
@@ -12,13 +16,18 @@
 //! Everything is preallocated: keep one [`PinHold`] (the [`Editor`](super::Editor) does), and a
 //! drag that calls it every frame does not allocate after its first frame.
 
-use glam::{Affine3A, Vec3};
+use glam::{Affine3A, Quat, Vec3};
 
 use crate::document::Document;
 use crate::fk;
-use crate::ik::{Effector, IkSettings, IkSolver, Solver, push_chain};
+use crate::ik::layer::turn_angle;
+use crate::ik::{Effector, HoldKind, IkSettings, IkSolver, Solver, push_chain};
 
-/// Distance (meters) under which a pin counts as held and no solve runs.
+#[cfg(doc)]
+use crate::ik::HoldTarget;
+
+/// Distance (meters) under which a pin counts as held and no solve runs (and the angle, radians,
+/// of a pin holding its orientation).
 const HELD: f64 = 1e-5;
 
 /// Distance (meters) a pin that cannot be held must be off before it is reported stuck (an IK
@@ -32,6 +41,8 @@ pub struct PinHoldReport {
     pub pins: usize,
     /// Largest distance of a pin from its place after the solve, meters.
     pub residual: f64,
+    /// Largest angle (radians) a pin holding its orientation is turned from it after the solve.
+    pub angle_residual: f64,
     /// Pins that could not be held: no joint between them and the bones the user set.
     pub stuck: Vec<usize>,
 }
@@ -40,8 +51,8 @@ pub struct PinHoldReport {
 #[derive(Debug, Default)]
 pub struct PinHold {
     solver: IkSolver,
-    /// Pinned bone and where its origin belongs (world), captured when the step began.
-    anchors: Vec<(usize, Vec3)>,
+    /// Pinned bones and where they belong (world), captured when the step began.
+    anchors: Vec<Anchor>,
     /// Whether anchors are captured for the step in progress.
     anchored: bool,
     /// Per bone: the step set its coordinates directly (its joint does not move for pins).
@@ -55,6 +66,32 @@ pub struct PinHold {
     /// Per bone: its joint is in the group being solved.
     moved: Vec<bool>,
     report: PinHoldReport,
+}
+
+/// Where a pinned bone belongs for the step in progress.
+#[derive(Copy, Clone, Debug)]
+struct Anchor {
+    /// The pinned bone.
+    bone: usize,
+    /// Where its origin belongs, world.
+    at: Vec3,
+    /// Its world orientation (`None`: a position-only pin).
+    orientation: Option<Quat>,
+}
+
+impl Anchor {
+    /// Distance of the bone's origin from its place in `world`.
+    fn off(&self, world: &[Affine3A]) -> f64 {
+        f64::from(Vec3::from(world[self.bone].translation).distance(self.at))
+    }
+
+    /// Angle (radians) the bone is turned from its orientation in `world` (0 position-only).
+    fn turned(&self, world: &[Affine3A]) -> f64 {
+        self.orientation.map_or(0.0, |o| {
+            let (_, rotation, _) = world[self.bone].to_scale_rotation_translation();
+            turn_angle(rotation, o)
+        })
+    }
 }
 
 impl Clone for PinHold {
@@ -89,8 +126,16 @@ impl PinHold {
         }
         fk::forward_into(&doc.skeleton, &doc.pose, &mut self.world);
         for &p in doc.pins.iter().filter(|&&p| p < self.world.len()) {
-            self.anchors
-                .push((p, Vec3::from(self.world[p].translation)));
+            let position_only = doc
+                .ik_layer
+                .find(p, HoldKind::Pin)
+                .is_some_and(|i| doc.ik_layer.targets[i].position_only());
+            let (_, rotation, at) = self.world[p].to_scale_rotation_translation();
+            self.anchors.push(Anchor {
+                bone: p,
+                at,
+                orientation: (!position_only).then_some(rotation),
+            });
         }
     }
 
@@ -113,6 +158,7 @@ impl PinHold {
     pub(super) fn hold(&mut self, doc: &mut Document) -> bool {
         self.report.pins = 0;
         self.report.residual = 0.0;
+        self.report.angle_residual = 0.0;
         self.report.stuck.clear();
         if self.anchors.is_empty() || self.set_directly.len() != doc.skeleton.len() {
             return false;
@@ -123,10 +169,15 @@ impl PinHold {
             Affine3A::IDENTITY,
             &mut self.world,
         );
-        let off = |world: &[Affine3A], (bone, at): (usize, Vec3)| {
-            f64::from(Vec3::from(world[bone].translation).distance(at))
+        let set = &self.set_directly;
+        let turned = |world: &[Affine3A], a: &Anchor| {
+            if set[a.bone] { 0.0 } else { a.turned(world) }
         };
-        if self.anchors.iter().all(|&a| off(&self.world, a) <= HELD) {
+        if self
+            .anchors
+            .iter()
+            .all(|a| a.off(&self.world) <= HELD && turned(&self.world, a) <= HELD)
+        {
             return false;
         }
         self.measure_chains(doc);
@@ -147,15 +198,20 @@ impl PinHold {
             Affine3A::IDENTITY,
             &mut self.world,
         );
-        for (i, &a) in self.anchors.iter().enumerate() {
+        let set = &self.set_directly;
+        for (i, a) in self.anchors.iter().enumerate() {
             if self.lengths[i] == 0 {
-                if off(&self.world, a) > STUCK {
-                    self.report.stuck.push(a.0);
+                if a.off(&self.world) > STUCK {
+                    self.report.stuck.push(a.bone);
                 }
                 continue;
             }
             self.report.pins += 1;
-            self.report.residual = self.report.residual.max(off(&self.world, a));
+            self.report.residual = self.report.residual.max(a.off(&self.world));
+            if !set[a.bone] {
+                let angle = a.turned(&self.world);
+                self.report.angle_residual = self.report.angle_residual.max(angle);
+            }
         }
         changed
     }
@@ -164,9 +220,9 @@ impl PinHold {
     /// bone set directly.
     fn measure_chains(&mut self, doc: &Document) {
         self.lengths.clear();
-        for &(bone, _) in &self.anchors {
+        for a in &self.anchors {
             self.chain.clear();
-            push_chain(&doc.skeleton, bone, Vec3::ZERO, 0, true, &mut self.chain);
+            push_chain(&doc.skeleton, a.bone, Vec3::ZERO, 0, true, &mut self.chain);
             let free = self
                 .chain
                 .iter()
@@ -182,13 +238,21 @@ impl PinHold {
         self.effectors.clear();
         self.moved.clear();
         self.moved.resize(doc.skeleton.len(), false);
-        for (&(bone, at), _) in self
+        for (a, _) in self
             .anchors
             .iter()
             .zip(&self.lengths)
             .filter(|&(_, &l)| l == length)
         {
-            self.effectors.push(Effector::new(bone, at));
+            let bone = a.bone;
+            let effector = Effector::new(bone, a.at);
+            match a.orientation.filter(|_| !self.set_directly[bone]) {
+                Some(o) => {
+                    self.effectors.push(effector.with_orientation(o));
+                    self.moved[bone] = true;
+                }
+                None => self.effectors.push(effector),
+            }
             self.chain.clear();
             push_chain(
                 &doc.skeleton,
@@ -212,12 +276,10 @@ impl PinHold {
         };
         self.pose.clear();
         self.pose.extend_from_slice(&doc.pose);
-        let solved = self.solver.solve(
+        let solved = self.solver.solve_position_first(
             &doc.skeleton,
-            Affine3A::IDENTITY,
             &mut self.pose,
-            &self.effectors,
-            &[],
+            &mut self.effectors,
             &settings,
         );
         if solved.is_err() {

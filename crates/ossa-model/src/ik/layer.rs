@@ -17,7 +17,7 @@
 //! Keep one [`LayerScratch`]: after the first run with the same skeleton and number of targets a
 //! run does not allocate.
 
-use glam::{Affine3A, Vec3};
+use glam::{Affine3A, Quat, Vec3};
 
 use super::limb::{limb_of, swivel_to_pole};
 use super::{
@@ -39,13 +39,17 @@ pub enum HoldKind {
     Limb,
 }
 
-/// One target of the IK layer: a bone whose origin stays at a world place.
+/// One target of the IK layer: a bone whose origin (and, for a pin, orientation) stays at a
+/// world place.
 #[derive(Copy, Clone, Debug, PartialEq)]
 pub struct HoldTarget {
     /// The held bone.
     pub bone: usize,
     /// Where its origin belongs, world meters.
     pub at: Vec3,
+    /// Pins: the world orientation the bone is held at; `None` is a position-only pin (its
+    /// origin holds, the bone turns freely). Limb targets ignore it.
+    pub orientation: Option<Quat>,
     /// How much of the solve is shown: 0 = pure animation, 1 = the target fully reached.
     pub weight: f64,
     /// Pin or limb target.
@@ -55,15 +59,36 @@ pub struct HoldTarget {
 }
 
 impl HoldTarget {
-    /// A target of weight 1 holding `bone` at `at`, without a pole.
+    /// A target of weight 1 holding `bone`'s origin at `at`, without a pole or orientation.
     pub fn new(bone: usize, at: Vec3, kind: HoldKind) -> HoldTarget {
         HoldTarget {
             bone,
             at,
+            orientation: None,
             weight: 1.0,
             kind,
             pole: None,
         }
+    }
+
+    /// A pin of weight 1 holding `bone`'s whole transform where `world_from_bone` puts it
+    /// (`position_only`: only its origin).
+    pub fn pin(bone: usize, world_from_bone: Affine3A, position_only: bool) -> HoldTarget {
+        let (_, rotation, at) = world_from_bone.to_scale_rotation_translation();
+        HoldTarget {
+            orientation: (!position_only).then_some(rotation),
+            ..HoldTarget::new(bone, at, HoldKind::Pin)
+        }
+    }
+
+    /// Whether this is a pin holding only its bone's origin.
+    pub fn position_only(&self) -> bool {
+        self.kind == HoldKind::Pin && self.orientation.is_none()
+    }
+
+    /// The orientation this target holds: a pin's, `None` for position-only pins and limbs.
+    fn held_orientation(&self) -> Option<Quat> {
+        self.orientation.filter(|_| self.kind == HoldKind::Pin)
     }
 }
 
@@ -122,8 +147,8 @@ pub enum LayerError {
         /// Bones of the skeleton.
         count: usize,
     },
-    /// A target's place or pole is not finite.
-    #[error("IK layer: target {0}'s place or pole is not finite")]
+    /// A target's place, pole or orientation is not finite (or the orientation is zero).
+    #[error("IK layer: target {0}'s place, pole or orientation is not finite")]
     NotFinite(usize),
     /// A weight is outside [0, 1].
     #[error("IK layer: target {index}'s weight {weight} is not between 0 and 1")]
@@ -159,8 +184,9 @@ pub struct LayerScratch {
     chain: Vec<usize>,
     /// Per target: joints of its limb that move it.
     lengths: Vec<usize>,
-    /// Per target: where the solve in progress puts it (`None`: not in this solve).
-    aims: Vec<Option<Vec3>>,
+    /// Per target: where the solve in progress puts it, and the orientation it holds (`None`:
+    /// not in this solve).
+    aims: Vec<Option<(Vec3, Option<Quat>)>>,
     /// Per bone: the weight its joint is blended with.
     weights: Vec<f64>,
 }
@@ -234,7 +260,11 @@ impl IkLayerJob<'_> {
                     count,
                 });
             }
-            if !t.at.is_finite() || t.pole.is_some_and(|p| !p.is_finite()) {
+            if !t.at.is_finite()
+                || t.pole.is_some_and(|p| !p.is_finite())
+                || t.orientation
+                    .is_some_and(|o| !o.is_finite() || o.length() < 1e-6)
+            {
                 return Err(LayerError::NotFinite(index));
             }
             if !(0.0..=1.0).contains(&t.weight) {
@@ -267,10 +297,7 @@ impl IkLayerJob<'_> {
             return Ok(report);
         }
         fk::forward_into(skeleton, animated, &mut s.world);
-        if targets
-            .iter()
-            .all(|t| t.weight <= 0.0 || off(&s.world, t) <= HELD)
-        {
+        if targets.iter().all(|t| t.weight <= 0.0 || held(&s.world, t)) {
             return Ok(report);
         }
         report.solved = true;
@@ -283,8 +310,11 @@ impl IkLayerJob<'_> {
                 .map(|t| limb_chain_length(skeleton, t.bone, Vec3::ZERO, true)),
         );
         s.aims.clear();
-        s.aims
-            .extend(targets.iter().map(|t| (t.weight > 0.0).then_some(t.at)));
+        s.aims.extend(
+            targets
+                .iter()
+                .map(|t| (t.weight > 0.0).then_some((t.at, t.held_orientation()))),
+        );
         solve_pins(skeleton, targets, s)?;
         solve_limbs(skeleton, targets, s)?;
         blend(skeleton, animated, targets, out, s);
@@ -292,8 +322,11 @@ impl IkLayerJob<'_> {
             // The aims of partial weights, from the animated places still in `s.world`.
             s.aims.clear();
             s.aims.extend(targets.iter().map(|t| {
-                let animated_at = Vec3::from(s.world[t.bone].translation);
-                (t.weight > 0.0 && t.weight < 1.0).then(|| animated_at.lerp(t.at, t.weight as f32))
+                let (_, animated_rotation, animated_at) =
+                    s.world[t.bone].to_scale_rotation_translation();
+                let w = t.weight as f32;
+                let orientation = t.held_orientation().map(|o| animated_rotation.slerp(o, w));
+                (t.weight > 0.0 && t.weight < 1.0).then(|| (animated_at.lerp(t.at, w), orientation))
             }));
             s.solved.copy_from_slice(out);
             solve_pins(skeleton, targets, s)?;
@@ -317,23 +350,43 @@ pub fn held_joints(skeleton: &Skeleton, targets: &[HoldTarget], out: &mut Vec<us
         .iter()
         .filter(|t| t.weight > 0.0 && t.bone < skeleton.len())
     {
-        push_limb(skeleton, t.bone, out);
+        push_limb(skeleton, t, out);
     }
     out.sort_unstable();
     out.dedup();
 }
 
-/// Appends the joints of `bone`'s limb that move its origin (the root locked).
-fn push_limb(skeleton: &Skeleton, bone: usize, out: &mut Vec<usize>) {
-    let length = limb_chain_length(skeleton, bone, Vec3::ZERO, true);
+/// Appends the joints that move target `t`: its limb's joints that move its origin (the root
+/// locked), and the bone's own joint when it is a pin holding its orientation.
+fn push_limb(skeleton: &Skeleton, t: &HoldTarget, out: &mut Vec<usize>) {
+    let length = limb_chain_length(skeleton, t.bone, Vec3::ZERO, true);
     if length > 0 {
-        push_chain(skeleton, bone, Vec3::ZERO, length, true, out);
+        push_chain(skeleton, t.bone, Vec3::ZERO, length, true, out);
+        if t.held_orientation().is_some() && skeleton.layout().bone_dofs(t.bone).len() > 0 {
+            out.push(t.bone);
+        }
     }
 }
 
 /// Distance of `t`'s bone from its place in `world`.
 fn off(world: &[Affine3A], t: &HoldTarget) -> f64 {
     f64::from(Vec3::from(world[t.bone].translation).distance(t.at))
+}
+
+/// Whether `t` holds in `world`: its origin within [`HELD`] of its place, and a pin holding its
+/// orientation turned less than [`HELD`] radians.
+fn held(world: &[Affine3A], t: &HoldTarget) -> bool {
+    off(world, t) <= HELD
+        && t.held_orientation().is_none_or(|o| {
+            let (_, rotation, _) = world[t.bone].to_scale_rotation_translation();
+            turn_angle(rotation, o) <= HELD
+        })
+}
+
+/// The angle (radians) between two rotations, accurate for small angles.
+pub fn turn_angle(a: Quat, b: Quat) -> f64 {
+    let d = a.normalize().conjugate() * b.normalize();
+    2.0 * f64::from(d.xyz().length()).min(1.0).asin()
 }
 
 /// The settings of a layer solve moving `chain_length` joints per target.
@@ -358,17 +411,24 @@ fn solve_pins(
     for length in 1..=longest {
         s.effectors.clear();
         for ((t, &l), aim) in targets.iter().zip(&s.lengths).zip(&s.aims) {
-            if let Some(aim) = aim
+            if let Some((at, orientation)) = *aim
                 && l == length
                 && t.kind == HoldKind::Pin
             {
-                s.effectors.push(Effector::new(t.bone, *aim));
+                let effector = Effector::new(t.bone, at);
+                s.effectors
+                    .push(orientation.map_or(effector, |o| effector.with_orientation(o)));
             }
         }
         if s.effectors.is_empty() {
             continue;
         }
-        s.solve(skeleton, Solver::Dls, length)?;
+        s.solver.solve_position_first(
+            skeleton,
+            &mut s.solved,
+            &mut s.effectors,
+            &settings(Solver::Dls, length),
+        )?;
     }
     Ok(())
 }
@@ -382,7 +442,7 @@ fn solve_limbs(
 ) -> Result<(), LayerError> {
     for (i, t) in targets.iter().enumerate() {
         let (length, aim) = (s.lengths[i], s.aims[i]);
-        let Some(aim) = aim.filter(|_| t.kind == HoldKind::Limb) else {
+        let Some((aim, _)) = aim.filter(|_| t.kind == HoldKind::Limb) else {
             continue;
         };
         s.effectors.clear();
@@ -425,7 +485,7 @@ fn blend(
     s.weights.resize(skeleton.len(), 0.0);
     for t in targets {
         s.chain.clear();
-        push_limb(skeleton, t.bone, &mut s.chain);
+        push_limb(skeleton, t, &mut s.chain);
         for &b in &s.chain {
             s.weights[b] = s.weights[b].max(t.weight);
         }

@@ -17,7 +17,8 @@
 //! an effector point is in its bone's own frame (zero = the bone's origin).
 //!
 //! What moves: for each effector (and each pinned bone) the `chain_length` nearest joints above
-//! its point that can move it (0 = all up to the root; two-bone always uses its two); `free`
+//! its point that can move it (an orientation target, and a pin holding its bone's orientation,
+//! also the bone's own joint) (0 = all up to the root; two-bone always uses its two); `free`
 //! joints only with `lock_root` off. Every other coordinate of q is left exactly as it was (once
 //! the start pose has been moved into its limits).
 //!
@@ -201,6 +202,35 @@ impl Effector {
     }
 }
 
+/// A pinned bone of a solve: held where it is when the solve starts. By default a pin holds
+/// the bone's whole world transform (its origin and its orientation, as an animator's planted
+/// foot); `position_only` holds its origin alone and lets it turn.
+#[derive(Copy, Clone, Debug, PartialEq, Eq)]
+pub struct Pin {
+    /// The pinned bone.
+    pub bone: usize,
+    /// Holds only the bone's origin (its orientation is free).
+    pub position_only: bool,
+}
+
+impl Pin {
+    /// A pin holding `bone`'s whole transform.
+    pub fn new(bone: usize) -> Pin {
+        Pin {
+            bone,
+            position_only: false,
+        }
+    }
+
+    /// A pin holding only `bone`'s origin.
+    pub fn position(bone: usize) -> Pin {
+        Pin {
+            bone,
+            position_only: true,
+        }
+    }
+}
+
 /// What a solve did.
 #[derive(Clone, Debug, PartialEq, Default)]
 pub struct IkReport {
@@ -215,6 +245,9 @@ pub struct IkReport {
     pub orientation_residuals: Vec<f64>,
     /// Per pinned bone: world distance from where it was when the solve started.
     pub pin_residuals: Vec<f64>,
+    /// Per pinned bone: largest angle (radians) between a bone axis and where it was when the
+    /// solve started (0 for a position-only pin).
+    pub pin_orientation_residuals: Vec<f64>,
     /// Whether every effector, orientation and pin is within tolerance.
     pub reached: bool,
     /// The tolerance used (world units; orientations use tolerance / chain length radians).

@@ -8,7 +8,9 @@ use glam::{Affine3A, DVec3};
 use super::motion::Pair;
 use super::task::{Task, validate};
 use super::vars::Vars;
-use super::{Effector, IkError, IkReport, IkSettings, Solver, ccd, dls, fabrik, restart, two_bone};
+use super::{
+    Effector, IkError, IkReport, IkSettings, Pin, Solver, ccd, dls, fabrik, restart, two_bone,
+};
 use crate::skeleton::Skeleton;
 use crate::{dofs, fk};
 
@@ -77,6 +79,8 @@ pub struct IkSolver {
     vars: Vars,
     dls: dls::Buffers,
     report: IkReport,
+    /// The pins of [`IkSolver::solve`] (bone indices) as whole-transform pins.
+    pins: Vec<Pin>,
 }
 
 impl IkSolver {
@@ -93,8 +97,9 @@ impl IkSolver {
     }
 
     /// Moves each effector point towards its target by changing `q` (warm start in, result
-    /// out), holding `pins` (bones whose world origins at the start become targets of weight
-    /// `settings.pin_weight`) and keeping every joint within its limits. `world_from_root`
+    /// out), holding `pins` (bones whose world transforms at the start, origin and orientation,
+    /// become targets of weight `settings.pin_weight`; see [`IkSolver::solve_pins`] for
+    /// position-only pins) and keeping every joint within its limits. `world_from_root`
     /// places the skeleton's roots in the world (identity for most uses).
     ///
     /// Pins are re-read at every solve, so over a many-frame drag they may creep by up to the
@@ -111,6 +116,56 @@ impl IkSolver {
         q: &mut [f64],
         effectors: &[Effector],
         pins: &[usize],
+        settings: &IkSettings,
+    ) -> Result<&IkReport, IkError> {
+        let mut held = std::mem::take(&mut self.pins);
+        held.clear();
+        held.extend(pins.iter().map(|&b| Pin::new(b)));
+        let result = self
+            .solve_pins(skeleton, world_from_root, q, effectors, &held, settings)
+            .map(|_| ());
+        self.pins = held;
+        result.map(|()| &self.report)
+    }
+
+    /// [`IkSolver::solve`] for holds where the position comes first: when an effector with an
+    /// orientation ends more than ten tolerances from its target (the orientation cannot be
+    /// had within the joints' limits, and the least-squares compromise pulled the point off),
+    /// solves again from that result without the orientations that fight, so every point is
+    /// held and the orientation is kept as far as the first solve could. `effectors` comes
+    /// back with those orientations removed.
+    pub fn solve_position_first(
+        &mut self,
+        skeleton: &Skeleton,
+        q: &mut [f64],
+        effectors: &mut [Effector],
+        settings: &IkSettings,
+    ) -> Result<&IkReport, IkError> {
+        let identity = Affine3A::IDENTITY;
+        self.solve(skeleton, identity, q, effectors, &[], settings)?;
+        let limit = 10.0 * self.report.tolerance;
+        let mut again = false;
+        for (e, &r) in effectors.iter_mut().zip(&self.report.residuals) {
+            if r > limit && e.orientation.is_some() {
+                e.orientation = None;
+                again = true;
+            }
+        }
+        if again {
+            self.solve(skeleton, identity, q, effectors, &[], settings)?;
+        }
+        Ok(&self.report)
+    }
+
+    /// [`IkSolver::solve`] with [`Pin`]s: each holds its bone's whole transform, or only its
+    /// origin when `position_only`.
+    pub fn solve_pins(
+        &mut self,
+        skeleton: &Skeleton,
+        world_from_root: Affine3A,
+        q: &mut [f64],
+        effectors: &[Effector],
+        pins: &[Pin],
         settings: &IkSettings,
     ) -> Result<&IkReport, IkError> {
         let started = Instant::now();

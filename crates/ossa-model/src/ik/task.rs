@@ -4,8 +4,8 @@
 
 use glam::{Affine3A, DVec3, Vec3};
 
-use super::chain::{chain_world_length, push_chain};
-use super::{Effector, IkError, IkReport, IkSettings};
+use super::chain::{chain_world_length, moves_point, push_chain};
+use super::{Effector, IkError, IkReport, IkSettings, Pin};
 use crate::skeleton::Skeleton;
 
 /// What a target point stands for.
@@ -17,6 +17,8 @@ pub(crate) enum Source {
     Orientation(usize),
     /// Pinned bone `i` (index into the pin list).
     Pin(usize),
+    /// One of the two axis points holding pinned bone `i`'s orientation.
+    PinOrientation(usize),
 }
 
 /// One weighted world-space target for a point of a bone.
@@ -65,7 +67,7 @@ pub(crate) fn validate(
     world_from_root: Affine3A,
     q: &[f64],
     effectors: &[Effector],
-    pins: &[usize],
+    pins: &[Pin],
     settings: &IkSettings,
 ) -> Result<(), IkError> {
     let expected = skeleton.layout().len();
@@ -86,7 +88,7 @@ pub(crate) fn validate(
     for (index, e) in effectors.iter().enumerate() {
         validate_effector(index, e, count)?;
     }
-    if let Some(&bone) = pins.iter().find(|&&p| p >= count) {
+    if let Some(bone) = pins.iter().map(|p| p.bone).find(|&b| b >= count) {
         return Err(IkError::NoSuchBone { bone, count });
     }
     validate_settings(settings)
@@ -182,7 +184,7 @@ impl Task {
         skeleton: &Skeleton,
         world_from_bone: &[Affine3A],
         effectors: &[Effector],
-        pins: &[usize],
+        pins: &[Pin],
         settings: &IkSettings,
     ) {
         self.points.clear();
@@ -214,15 +216,18 @@ impl Task {
         }
         self.length = if length > 1e-9 { length } else { 1.0 };
         self.push_orientations(skeleton, world_from_bone, effectors, settings);
-        for (i, &bone) in pins.iter().enumerate() {
+        for (i, pin) in pins.iter().enumerate() {
             let point = PointTarget {
-                bone,
+                bone: pin.bone,
                 local: Vec3::ZERO,
-                target: world_from_bone[bone].translation.as_dvec3(),
+                target: world_from_bone[pin.bone].translation.as_dvec3(),
                 weight: settings.pin_weight,
                 source: Source::Pin(i),
             };
             self.push(skeleton, settings, point);
+            if !pin.position_only {
+                self.push_axes(skeleton, world_from_bone, point, None, settings);
+            }
         }
         self.active.clear();
         self.active.resize(skeleton.len(), false);
@@ -250,19 +255,55 @@ impl Task {
             let Some(orientation) = e.orientation else {
                 continue;
             };
-            let orientation = orientation.normalize().as_dquat();
-            let linear = world_from_bone[e.bone].matrix3;
-            for axis in [Vec3::X, Vec3::Y] {
-                let stretch = linear.mul_vec3(axis).length().max(1e-12) as f64;
-                let point = PointTarget {
-                    bone: e.bone,
-                    local: e.point + axis * (self.length / stretch) as f32,
-                    target: e.target.as_dvec3() + orientation * axis.as_dvec3() * self.length,
-                    weight: e.weight,
-                    source: Source::Orientation(i),
-                };
-                self.push(skeleton, settings, point);
+            let point = PointTarget {
+                bone: e.bone,
+                local: e.point,
+                target: e.target.as_dvec3(),
+                weight: e.weight,
+                source: Source::Orientation(i),
+            };
+            let wanted = orientation.normalize().as_dquat();
+            self.push_axes(skeleton, world_from_bone, point, Some(wanted), settings);
+        }
+    }
+
+    /// Adds the two axis points holding `point`'s bone at the world orientation `wanted` (`None`:
+    /// where it is now): its x and y axes, one chain length out from `point.local`, aimed at
+    /// `point.target` plus the wanted axes. Their chain is `point`'s plus the bone's own joint.
+    fn push_axes(
+        &mut self,
+        skeleton: &Skeleton,
+        world_from_bone: &[Affine3A],
+        point: PointTarget,
+        wanted: Option<glam::DQuat>,
+        settings: &IkSettings,
+    ) {
+        let source = match point.source {
+            Source::Pin(i) => Source::PinOrientation(i),
+            other => other,
+        };
+        let linear = world_from_bone[point.bone].matrix3;
+        for axis in [Vec3::X, Vec3::Y] {
+            let stretch = linear.mul_vec3(axis).length().max(1e-12) as f64;
+            let direction = match wanted {
+                Some(o) => o * axis.as_dvec3(),
+                None => linear.mul_vec3(axis).as_dvec3() / stretch,
+            };
+            let local = point.local + axis * (self.length / stretch) as f32;
+            let mut own = *settings;
+            if own.chain_length > 0
+                && moves_point(skeleton, point.bone, point.bone, local, own.lock_root)
+                && !moves_point(skeleton, point.bone, point.bone, point.local, own.lock_root)
+            {
+                own.chain_length += 1;
             }
+            let axis_point = PointTarget {
+                local,
+                target: point.target + direction * self.length,
+                source,
+                ..point
+            };
+            self.push(skeleton, &own, axis_point);
         }
     }
 
@@ -346,6 +387,7 @@ impl Task {
         report.residuals.clear();
         report.orientation_residuals.clear();
         report.pin_residuals.clear();
+        report.pin_orientation_residuals.clear();
         for e in effectors {
             let p = world_from_bone[e.bone].transform_point3(e.point).as_dvec3();
             report.residuals.push((p - e.target.as_dvec3()).length());
@@ -355,10 +397,20 @@ impl Task {
             report.orientation_residuals.push(angle);
         }
         for (i, p) in self.points.iter().enumerate() {
-            if let Source::Pin(_) = p.source {
-                report
-                    .pin_residuals
-                    .push((p.target - self.point_world(i, world_from_bone)).length());
+            let off = (p.target - self.point_world(i, world_from_bone)).length();
+            match p.source {
+                Source::Pin(_) => {
+                    report.pin_residuals.push(off);
+                    report.pin_orientation_residuals.push(0.0);
+                }
+                Source::PinOrientation(_) => {
+                    // The axis points lie one chain length out: distance / length ≈ the angle.
+                    if let Some(last) = report.pin_orientation_residuals.last_mut() {
+                        let angle = 2.0 * (0.5 * off / self.length).min(1.0).asin();
+                        *last = last.max(angle);
+                    }
+                }
+                _ => {}
             }
         }
         report.reached = self.reached(world_from_bone);
