@@ -25,8 +25,13 @@ pub fn save(doc: &Document, path: &Path) -> Result<(), IoError> {
 /// Why a document cannot be written as BVH.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum ExportError {
-    /// BVH has no scale channel, and no scaled bones.
-    #[error("bone '{bone}' is scaled by {scale}; BVH has no scale")]
+    /// BVH has no scale channel, and no scaled bones (scale within [`SCALE_TOLERANCE`] of 1
+    /// is float noise, written as 1).
+    #[error(
+        "bone '{bone}' is scaled by {scale} ({:.3}% off 1, more than the {:.2}% of float noise ossa writes as 1); BVH has no scale",
+        100.0 * scale_off(*scale),
+        100.0 * SCALE_TOLERANCE
+    )]
     Scaled {
         /// The bone's name.
         bone: String,
@@ -48,6 +53,15 @@ pub enum ExportError {
         /// Their product.
         values: usize,
     },
+}
+
+/// How far (relative) a bone's scale may be from 1 and still be written as 1: exported files
+/// carry float noise such as `[1, 0.99999994, 0.99999833]`.
+pub const SCALE_TOLERANCE: f32 = 1e-4;
+
+/// The largest relative distance of a scale's components from 1.
+pub fn scale_off(scale: Vec3) -> f32 {
+    (scale - Vec3::ONE).abs().max_element()
 }
 
 /// The most numbers a written MOTION section holds (2^26, about 600 MB of text).
@@ -177,7 +191,8 @@ struct Plan {
 impl Plan {
     fn of(skeleton: &Skeleton) -> Result<Plan, ExportError> {
         let bones = skeleton.bones();
-        if let Some(b) = bones.iter().find(|b| !b.scale.abs_diff_eq(Vec3::ONE, 1e-6)) {
+        let scaled = |b: &&ossa_model::skeleton::Bone| !(scale_off(b.scale) <= SCALE_TOLERANCE);
+        if let Some(b) = bones.iter().find(scaled) {
             return Err(ExportError::Scaled {
                 bone: b.name.clone(),
                 scale: b.scale,

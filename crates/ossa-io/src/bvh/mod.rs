@@ -28,6 +28,6 @@ mod import;
 mod synthetic;
 mod tokens;
 
-pub use export::{ExportError, check, frames, save, to_bvh};
+pub use export::{ExportError, SCALE_TOLERANCE, check, frames, save, scale_off, to_bvh};
 pub use import::{load, load_with, parse, parse_with};
 pub use synthetic::fan;

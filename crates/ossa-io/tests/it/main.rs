@@ -1,0 +1,5 @@
+#![allow(clippy::unwrap_used, clippy::too_many_lines)]
+//! Integration tests of the file-format crate (one binary, one module per topic).
+
+mod bvh_scale;
+mod pins;
