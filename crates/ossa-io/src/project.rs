@@ -245,7 +245,10 @@ fn attach_meshes(doc: &mut Document, meshes: &MeshesFile, dir: Option<&Path>) {
         .as_ref()
         .map_or_else(|_| meshes.source.clone(), Source::to_string);
     let loaded = match source {
-        Ok(Source::Builtin(rig)) => Ok((ossa_model::body::for_rig(rig, &doc.skeleton), Vec::new())),
+        Ok(Source::Builtin(rig)) => Ok((
+            ossa_model::body::for_rig_noting(rig, &doc.skeleton, &mut doc.warnings),
+            Vec::new(),
+        )),
         Ok(Source::File(path)) => load_meshes_from(&path, &doc.skeleton, &mut doc.warnings),
         Err(e) => Err(MeshesError::Unreadable(e.message)),
     };

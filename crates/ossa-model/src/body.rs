@@ -8,6 +8,13 @@
 //! surface made it and blends with that bone's parent and children with a smooth falloff in the
 //! distance to their bone segments; at most four influences, normalized.
 //!
+//! Generated geometry is bounded whatever the skeleton (a project may give a bone a tail of
+//! 1e9, or 100,000 bones): a capsule has at most [`MAX_CAPSULE_STEPS`] rings along its bone
+//! (its resolution follows its vertex count, not its length), and a body at most
+//! [`MAX_BODY_VERTICES`] vertices; bones past the limit get no capsule and
+//! [`for_rig_noting`] says so. The cost is linear in the bones (each vertex blends with its
+//! bone, its parent and at most [`MAX_CHILD_CANDIDATES`] children).
+//!
 //! The bodies are regenerated when a built-in rig is loaded rather than stored in `assets/`:
 //! they are a pure function of the rig (deterministic, a few milliseconds), so storing them
 //! would only add megabytes of numbers to the project files that could go stale.
@@ -22,15 +29,48 @@ use super::skeleton::Skeleton;
 /// Vertices around every capsule or tube.
 const SEGMENTS: usize = 16;
 
+/// Most vertices of one generated body (the humanoid's has about 5,000).
+pub const MAX_BODY_VERTICES: usize = 250_000;
+
+/// Most rings along one capsule's bone (a ring every 3 cm up to this many).
+pub const MAX_CAPSULE_STEPS: usize = 64;
+
+/// Most rings along the twist tube.
+const MAX_TUBE_STEPS: usize = 4096;
+
+/// Most children of a bone whose segments a vertex of the bone blends with (the nearest ones).
+pub const MAX_CHILD_CANDIDATES: usize = 8;
+
 /// The bodies of the built-in rig `rig` (empty for rigs without one).
 pub fn for_rig(rig: Rig, skeleton: &Skeleton) -> Vec<SkinnedMesh> {
+    for_rig_noting(rig, skeleton, &mut Vec::new())
+}
+
+/// [`for_rig`], appending to `warnings` what was left out to stay within the limits (a body
+/// stopped at [`MAX_BODY_VERTICES`]).
+pub fn for_rig_noting(
+    rig: Rig,
+    skeleton: &Skeleton,
+    warnings: &mut Vec<String>,
+) -> Vec<SkinnedMesh> {
     let body = match rig {
-        Rig::Humanoid => humanoid_body(skeleton),
+        Rig::Humanoid => humanoid_body_noting(skeleton, warnings),
+        Rig::Twist if skeleton.len() > MAX_TUBE_BONES => {
+            warnings.push(format!(
+                "body mesh: the twist tube is made for at most {MAX_TUBE_BONES} bones, this skeleton has {}; no tube",
+                skeleton.len()
+            ));
+            None
+        }
         Rig::Twist => twist_body(skeleton),
         Rig::Arm | Rig::Gimbal | Rig::Tentacle => None,
     };
     body.into_iter().collect()
 }
+
+/// Most bones of a skeleton the twist tube is made for (each tube vertex looks for its nearest
+/// bone).
+pub const MAX_TUBE_BONES: usize = 256;
 
 /// Capsule radius of each humanoid bone, meters.
 fn humanoid_radius(bone: &str) -> f32 {
@@ -107,21 +147,12 @@ fn weight_lists(
 ) -> Vec<Vec<(u16, f32)>> {
     let world_from_bone = fk::world_transforms(skeleton, &skeleton.rest_pose());
     let segs = segments(skeleton, &world_from_bone);
-    let bones = skeleton.bones();
-    let mut children = vec![Vec::new(); bones.len()];
-    for (i, b) in bones.iter().enumerate() {
-        if let Some(p) = b.parent {
-            children[p].push(i);
-        }
-    }
+    let candidates_of = candidates(skeleton, &segs);
     positions
         .iter()
         .zip(owners)
         .map(|(&p, &owner)| {
-            let candidates: Vec<usize> = std::iter::once(owner)
-                .chain(bones[owner].parent)
-                .chain(children[owner].iter().copied())
-                .collect();
+            let candidates = &candidates_of[owner];
             let d: Vec<f32> = candidates.iter().map(|&c| segs[c].distance(p)).collect();
             let d_min = d.iter().copied().fold(f32::INFINITY, f32::min);
             candidates
@@ -132,6 +163,38 @@ fn weight_lists(
                     let s = ((dc - d_min) / width).clamp(0.0, 1.0);
                     (c as u16, 1.0 - s * s * (3.0 - 2.0 * s))
                 })
+                .collect()
+        })
+        .collect()
+}
+
+/// Per bone, the bones its vertices blend with: itself, its parent and its
+/// [`MAX_CHILD_CANDIDATES`] children nearest its tail; only bones a joint slot (u16) can name.
+fn candidates(skeleton: &Skeleton, segs: &[Segment]) -> Vec<Vec<usize>> {
+    let bones = skeleton.bones();
+    let slot = |b: &usize| u16::try_from(*b).is_ok();
+    let mut children = vec![Vec::new(); bones.len()];
+    for (i, b) in bones.iter().enumerate() {
+        if let Some(p) = b.parent {
+            children[p].push(i);
+        }
+    }
+    children
+        .into_iter()
+        .enumerate()
+        .map(|(owner, mut kids)| {
+            let tail = segs[owner].tail;
+            if kids.len() > MAX_CHILD_CANDIDATES {
+                let near = |c: &usize| segs[*c].head.distance_squared(tail);
+                kids.select_nth_unstable_by(MAX_CHILD_CANDIDATES, |a, b| {
+                    near(a).total_cmp(&near(b))
+                });
+                kids.truncate(MAX_CHILD_CANDIDATES);
+            }
+            std::iter::once(owner)
+                .chain(bones[owner].parent)
+                .chain(kids)
+                .filter(slot)
                 .collect()
         })
         .collect()
@@ -187,7 +250,8 @@ fn capsule_profile(length: f32, radius: f32) -> Vec<(f32, f32)> {
         let a = std::f32::consts::FRAC_PI_2 * i as f32 / CAP_RINGS as f32;
         p.push((-radius * a.cos(), radius * a.sin()));
     }
-    let steps = ((length / 0.03).ceil() as usize).max(1);
+    // Bounded by the vertex count, not the length (a tail of 1e9 is still 64 rings).
+    let steps = ((length / 0.03).ceil().min(MAX_CAPSULE_STEPS as f32) as usize).max(1);
     for i in 1..steps {
         p.push((length * i as f32 / steps as f32, radius));
     }
@@ -207,9 +271,14 @@ fn bind(
     influences: Influences,
 ) -> Option<SkinnedMesh> {
     let world_from_bone = fk::world_transforms(skeleton, &skeleton.rest_pose());
+    // Joint slot = bone index, so the skin lists the bones a u16 slot can name.
+    let joints = skeleton.len().min(usize::from(u16::MAX) + 1);
     let skin = Skin {
-        bones: (0..skeleton.len()).collect(),
-        bone_from_mesh: world_from_bone.iter().map(Affine3A::inverse).collect(),
+        bones: (0..joints).collect(),
+        bone_from_mesh: world_from_bone[..joints]
+            .iter()
+            .map(Affine3A::inverse)
+            .collect(),
     };
     SkinnedMesh::skinned(
         name,
@@ -226,8 +295,22 @@ fn bind(
     .ok()
 }
 
+/// Vertices [`revolve`] makes of a profile of `points` entries.
+fn revolved_vertices(points: usize) -> usize {
+    2 + SEGMENTS * points.saturating_sub(2)
+}
+
 /// The humanoid's body: a capsule around every bone with a tail (see the module notes).
 pub fn humanoid_body(skeleton: &Skeleton) -> Option<SkinnedMesh> {
+    humanoid_body_noting(skeleton, &mut Vec::new())
+}
+
+/// [`humanoid_body`], appending a warning to `warnings` when bones were left without a capsule
+/// to stay within [`MAX_BODY_VERTICES`] (or because a joint slot cannot name them).
+pub fn humanoid_body_noting(
+    skeleton: &Skeleton,
+    warnings: &mut Vec<String>,
+) -> Option<SkinnedMesh> {
     let world_from_bone = fk::world_transforms(skeleton, &skeleton.rest_pose());
     let segs = segments(skeleton, &world_from_bone);
     let radius: Vec<f32> = skeleton
@@ -238,20 +321,29 @@ pub fn humanoid_body(skeleton: &Skeleton) -> Option<SkinnedMesh> {
     let mut positions = Vec::new();
     let mut indices = Vec::new();
     let mut owners = Vec::new();
+    let mut left_out = 0usize;
+    // The face's vertices are kept free within the budget.
+    let budget = MAX_BODY_VERTICES - 3 * revolved_vertices(MAX_CAPSULE_STEPS + 9);
     for (b, seg) in segs.iter().enumerate() {
         let length = (seg.tail - seg.head).length();
-        if length < 1e-6 {
+        if !(length >= 1e-6 && length.is_finite()) {
+            continue;
+        }
+        let profile = capsule_profile(length, radius[b]);
+        if positions.len() + revolved_vertices(profile.len()) > budget || u16::try_from(b).is_err()
+        {
+            left_out += 1;
             continue;
         }
         let before = positions.len();
-        revolve(
-            seg.head,
-            seg.tail,
-            &capsule_profile(length, radius[b]),
-            &mut positions,
-            &mut indices,
-        );
+        revolve(seg.head, seg.tail, &profile, &mut positions, &mut indices);
         owners.resize(owners.len() + positions.len() - before, b);
+    }
+    if left_out > 0 {
+        warnings.push(format!(
+            "body mesh: {left_out} of {} bones have no capsule, to keep the generated body within {MAX_BODY_VERTICES} vertices",
+            skeleton.len()
+        ));
     }
     let mut lists = weight_lists(skeleton, &positions, &owners, |b| radius[b]);
     if let Some(head) = skeleton.bone_index("head") {
@@ -296,7 +388,9 @@ pub fn twist_body(skeleton: &Skeleton) -> Option<SkinnedMesh> {
     let segs = segments(skeleton, &world_from_bone);
     let (start, end) = (segs.first()?.head, segs.last()?.tail);
     let length = (end - start).length();
-    let steps = (length * TWIST_RINGS_PER_UNIT).round().max(1.0) as usize;
+    let steps = (length * TWIST_RINGS_PER_UNIT)
+        .round()
+        .clamp(1.0, MAX_TUBE_STEPS as f32) as usize;
     let mut profile = vec![(0.0, 0.0)];
     profile.extend((0..=steps).map(|i| (length * i as f32 / steps as f32, TWIST_RADIUS)));
     profile.push((length, 0.0));

@@ -1,4 +1,5 @@
 #![allow(clippy::unwrap_used, clippy::too_many_lines)]
 //! Integration tests of the model crate (one binary, one module per topic).
 
+mod body_limits;
 mod pins_orientation;
