@@ -357,8 +357,20 @@ pub fn write_atomic(path: &Path, contents: &[u8]) -> Result<(), IoError> {
     Ok(())
 }
 
-/// Saves `doc` to `path` atomically.
+/// Saves `doc` to `path` atomically. A clip longer than the loaders accept
+/// ([`MAX_FRAMES`](ossa_model::animation::MAX_FRAMES)) is refused and nothing is written: ossa
+/// never writes a project it would refuse to open.
 pub fn save(doc: &Document, path: &Path) -> Result<(), IoError> {
+    if let Some(Err(e)) = doc
+        .clip
+        .as_ref()
+        .map(ossa_model::animation::Clip::frame_count)
+    {
+        return Err(IoError::new(
+            path.display().to_string(),
+            format!("clip: {e}"),
+        ));
+    }
     let mut file = to_file(doc);
     if let (Some(meshes), Some(dir)) = (&mut file.meshes, path.parent()) {
         meshes.source = relative_source(&meshes.source, dir);

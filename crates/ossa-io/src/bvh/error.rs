@@ -4,7 +4,7 @@ use ossa_model::skeleton::SkeletonError;
 
 /// Why a BVH file could not be read.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
-pub(super) enum ParseError {
+pub enum ParseError {
     /// The file stops early.
     #[error("line {line}: the file ends where {what} was expected")]
     UnexpectedEnd {
@@ -97,6 +97,16 @@ pub(super) enum ParseError {
         line: usize,
         /// The value given.
         frames: f64,
+    },
+    /// More frames than ossa loads ([`MAX_FRAMES`](ossa_model::animation::MAX_FRAMES)).
+    #[error("line {line}: {frames} frames: {source}")]
+    TooManyFrames {
+        /// Where `Frames:` is.
+        line: usize,
+        /// The frames declared.
+        frames: usize,
+        /// The limit it breaks.
+        source: ossa_model::animation::TooManyFrames,
     },
     /// `Frame Time:` is not positive.
     #[error("line {line}: Frame Time {frame_time} is not positive")]

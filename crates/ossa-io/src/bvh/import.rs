@@ -9,7 +9,7 @@ use super::error::ParseError;
 use super::hierarchy::{self, ChannelKind, JointSpec};
 use super::tokens::Tokens;
 use crate::IoError;
-use ossa_model::animation::{Clip, Curve, Interpolation, Key};
+use ossa_model::animation::{Clip, Curve, Interpolation, Key, MAX_FRAMES, TooManyFrames};
 use ossa_model::document::{Document, PositionChannels};
 use ossa_model::skeleton::{Bone, Skeleton};
 
@@ -43,7 +43,9 @@ pub fn parse_with(
     parse_document(text, name, positions).map_err(|e| IoError::new(source, e.to_string()))
 }
 
-fn parse_document(
+/// Reads BVH `text` as a document named `name`, with the typed reason when it is refused
+/// ([`parse_with`] puts it into an [`IoError`] with the file's name).
+pub fn parse_document(
     text: &str,
     name: &str,
     positions: Option<PositionChannels>,
@@ -285,7 +287,21 @@ fn parse_motion_header(tokens: &mut Tokens) -> Result<(usize, f64), ParseError> 
             frame_time,
         });
     }
-    Ok((frames as usize, frame_time))
+    let frames = frames as usize;
+    // The one frame limit of every loaded clip: refused here, not later by whoever reads it.
+    if frames > MAX_FRAMES {
+        let intervals = (frames - 1) as f64;
+        return Err(ParseError::TooManyFrames {
+            line: frames_line,
+            frames,
+            source: TooManyFrames {
+                frames: intervals,
+                duration: intervals * frame_time,
+                frame_rate: 1.0 / frame_time,
+            },
+        });
+    }
+    Ok((frames, frame_time))
 }
 
 impl Motion {

@@ -28,6 +28,7 @@ mod import;
 mod synthetic;
 mod tokens;
 
+pub use error::ParseError;
 pub use export::{ExportError, SCALE_TOLERANCE, check, frames, save, scale_off, to_bvh};
-pub use import::{load, load_with, parse, parse_with};
+pub use import::{load, load_with, parse, parse_document, parse_with};
 pub use synthetic::fan;

@@ -2,4 +2,5 @@
 //! Integration tests of the file-format crate (one binary, one module per topic).
 
 mod bvh_scale;
+mod frame_limit;
 mod pins;
