@@ -8,7 +8,9 @@ pub mod plants_file;
 pub mod pose;
 pub mod project;
 pub mod project_posing;
+pub mod scale;
 mod source;
+pub mod summary;
 
 pub use bytes::{export_bytes, load_bytes};
 pub use source::{Source, builtin_document};

@@ -4,3 +4,4 @@
 mod bvh_scale;
 mod frame_limit;
 mod pins;
+mod summary_scale;
