@@ -24,7 +24,7 @@ pub enum PoseError {
     /// A key that is no coordinate of the skeleton.
     #[error("dofs.{0}: no such coordinate")]
     UnknownCoordinate(String),
-    /// A value that is not a finite number.
+    /// A value that is a number, but NaN or infinite (written as a string: `"NaN"`, `"inf"`).
     #[error("dofs.{name}: {value} is not a finite number")]
     NotFinite {
         /// The coordinate.
@@ -32,6 +32,25 @@ pub enum PoseError {
         /// The value given.
         value: Value,
     },
+    /// A value that is not a number at all (`"abc"`, `true`, `null`, an object).
+    #[error("dofs.{name}: {value} is not a number")]
+    NotANumber {
+        /// The coordinate.
+        name: String,
+        /// The value given.
+        value: Value,
+    },
+}
+
+/// The number `v` holds: a JSON number, or a string that reads as one (`"0.5"`, `"NaN"`);
+/// `Err(true)` when it is a number but not finite, `Err(false)` when it is no number.
+fn number_of(v: &Value) -> Result<f64, bool> {
+    let x = match v {
+        Value::Number(n) => n.as_f64().ok_or(false)?,
+        Value::String(s) => s.trim().parse::<f64>().map_err(|_| false)?,
+        _ => return Err(false),
+    };
+    if x.is_finite() { Ok(x) } else { Err(true) }
 }
 
 /// The pose `q` as `{"dofs": {...}}` in layout order (radians, file length units).
@@ -58,13 +77,14 @@ pub fn apply_json(skeleton: &Skeleton, value: &Value, q: &mut [f64]) -> Result<(
         let index = layout
             .index(name)
             .ok_or_else(|| PoseError::UnknownCoordinate(name.clone()))?;
-        let x = v
-            .as_f64()
-            .filter(|x| x.is_finite())
-            .ok_or_else(|| PoseError::NotFinite {
-                name: name.clone(),
-                value: v.clone(),
-            })?;
+        let (name, value) = (name.clone(), v.clone());
+        let x = number_of(v).map_err(|not_finite| {
+            if not_finite {
+                PoseError::NotFinite { name, value }
+            } else {
+                PoseError::NotANumber { name, value }
+            }
+        })?;
         updated[index] = x;
     }
     // Quaternions given component by component are normalized as a whole, then limits applied.

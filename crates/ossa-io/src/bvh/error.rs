@@ -23,9 +23,19 @@ pub enum ParseError {
         /// What is there instead.
         found: String,
     },
-    /// A word that should be a finite number is not.
+    /// A word that should be a finite number is no number at all (`abc`).
     #[error("line {line}: {what}: '{text}' is not a number")]
     NotANumber {
+        /// Where.
+        line: usize,
+        /// What the number is.
+        what: String,
+        /// The word.
+        text: String,
+    },
+    /// A word that should be a finite number is NaN or infinite (`nan`, `inf`).
+    #[error("line {line}: {what}: '{text}' is not a finite number")]
+    NotFinite {
         /// Where.
         line: usize,
         /// What the number is.

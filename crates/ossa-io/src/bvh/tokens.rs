@@ -103,15 +103,19 @@ impl<'a> Tokens<'a> {
             });
         };
         self.next += 1;
-        t.text
-            .parse::<f64>()
-            .ok()
-            .filter(|v| v.is_finite())
-            .ok_or_else(|| ParseError::NotANumber {
+        match t.text.parse::<f64>() {
+            Ok(v) if v.is_finite() => Ok(v),
+            Ok(_) => Err(ParseError::NotFinite {
                 line: t.line,
                 what: what(),
                 text: t.text.to_string(),
-            })
+            }),
+            Err(_) => Err(ParseError::NotANumber {
+                line: t.line,
+                what: what(),
+                text: t.text.to_string(),
+            }),
+        }
     }
 
     /// How many words are left.

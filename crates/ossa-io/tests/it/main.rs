@@ -3,5 +3,6 @@
 
 mod bvh_scale;
 mod frame_limit;
+mod numbers;
 mod pins;
 mod summary_scale;
