@@ -6,3 +6,4 @@ mod frame_limit;
 mod numbers;
 mod pins;
 mod summary_scale;
+mod toe_tips;

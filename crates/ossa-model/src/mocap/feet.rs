@@ -1,6 +1,11 @@
 //! The joints that touch the floor, found by name: per side a toe (`LeftToe`, `Toes_L`, `toe_l`,
 //! `LeftToeBase`, `mixamorig:LeftToeBase`) and a heel (a `heel` joint, else the ankle or foot:
 //! `LeftAnkle`, `LeftFoot`, `foot_l`), each planted on its own.
+//!
+//! And by structure, where the names leave a side without a toe or a heel (a capture whose feet
+//! end in `L_toe_tip_jnt`: tips, ends and nubs are no toes by name): the leg chains end in the
+//! lowest leaf joint of each side in the rest pose (below a joint the names found); that leaf is
+//! the toe and the joint two above it (tip → ball → ankle) the heel. [`Foot::found_by`] says which way each was found.
 
 use serde::{Deserialize, Serialize};
 
@@ -38,6 +43,40 @@ pub struct Foot {
     pub side: Option<Side>,
     /// Toe or heel.
     pub kind: ContactKind,
+    /// Whether its name or the skeleton's structure chose it.
+    #[serde(default)]
+    pub found_by: FoundBy,
+}
+
+/// How a contact joint was chosen.
+#[derive(Copy, Clone, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum FoundBy {
+    /// Its name says toe, heel, ankle or foot (or the user named it).
+    #[default]
+    Name,
+    /// It ends a leg chain (the lowest leaf of its side), or sits two joints above that end.
+    Structure,
+}
+
+impl Foot {
+    /// `L_toe_tip_jnt (left toe, by structure)`, for reports.
+    pub fn describe(&self) -> String {
+        let side = match self.side {
+            Some(Side::Left) => "left ",
+            Some(Side::Right) => "right ",
+            None => "",
+        };
+        let kind = match self.kind {
+            ContactKind::Toe => "toe",
+            ContactKind::Heel => "heel",
+        };
+        let by = match self.found_by {
+            FoundBy::Name => "name",
+            FoundBy::Structure => "structure",
+        };
+        format!("{} ({side}{kind}, by {by})", self.name)
+    }
 }
 
 /// The name without a namespace (`mixamorig:LeftFoot` → `LeftFoot`).
@@ -106,6 +145,7 @@ pub fn find_feet(skeleton: &Skeleton) -> Vec<Foot> {
             name: b.name.clone(),
             side,
             kind,
+            found_by: FoundBy::Name,
         };
         match best
             .iter_mut()
@@ -117,8 +157,76 @@ pub fn find_feet(skeleton: &Skeleton) -> Vec<Foot> {
         }
     }
     let mut feet: Vec<Foot> = best.into_iter().map(|(f, _)| f).collect();
+    add_leg_ends(skeleton, &mut feet);
     feet.sort_by_key(|f| f.bone);
     feet
+}
+
+/// The side of `bone`: what its name or an ancestor's says, else where it lies (`x` beyond the
+/// root's: +X is the left of a character facing +Z).
+fn side_by_structure(skeleton: &Skeleton, bone: usize, world_x: &[f32]) -> Side {
+    skeleton
+        .ancestors(bone)
+        .find_map(|b| side_of(&skeleton.bones()[b].name))
+        .unwrap_or_else(|| {
+            let root = skeleton.ancestors(bone).last().unwrap_or(bone);
+            if world_x[bone] >= world_x[root] {
+                Side::Left
+            } else {
+                Side::Right
+            }
+        })
+}
+
+/// Fills in, per side, a toe and a heel the names did not give: the lowest leaf of the side in
+/// the rest pose (the end of its leg chain) and the joint two above it, for a side whose names
+/// gave a contact joint above that leaf (so arms and tails are never taken for legs).
+fn add_leg_ends(skeleton: &Skeleton, feet: &mut Vec<Foot>) {
+    let bones = skeleton.bones();
+    let mut has_child = vec![false; bones.len()];
+    for b in bones {
+        if let Some(p) = b.parent {
+            has_child[p] = true;
+        }
+    }
+    let world = crate::fk::world_transforms(skeleton, &skeleton.rest_pose());
+    let x: Vec<f32> = world.iter().map(|m| m.translation.x).collect();
+    for side in [Side::Left, Side::Right] {
+        let lowest = (0..bones.len())
+            .filter(|&b| !has_child[b] && bones[b].parent.is_some())
+            .filter(|&b| side_by_structure(skeleton, b, &x) == side)
+            .min_by(|&a, &b| world[a].translation.y.total_cmp(&world[b].translation.y));
+        let Some(leaf) = lowest else {
+            continue;
+        };
+        // Only a leg: the names found a contact joint of this side above the leaf.
+        let named_above = feet
+            .iter()
+            .any(|f| f.side == Some(side) && skeleton.ancestors(leaf).any(|a| a == f.bone));
+        if !named_above {
+            continue;
+        }
+        let has = |feet: &[Foot], kind| feet.iter().any(|f| f.side == Some(side) && f.kind == kind);
+        let wanted = [
+            (!has(feet, ContactKind::Toe)).then_some((leaf, ContactKind::Toe)),
+            skeleton
+                .ancestors(leaf)
+                .nth(2)
+                .filter(|_| !has(feet, ContactKind::Heel))
+                .map(|heel| (heel, ContactKind::Heel)),
+        ];
+        for (bone, kind) in wanted.into_iter().flatten() {
+            if !feet.iter().any(|f| f.bone == bone) {
+                feet.push(Foot {
+                    bone,
+                    name: bones[bone].name.clone(),
+                    side: Some(side),
+                    kind,
+                    found_by: FoundBy::Structure,
+                });
+            }
+        }
+    }
 }
 
 /// The contact joints named `names` (kind and side from the name; a name that says neither toe
@@ -136,6 +244,7 @@ pub fn feet_named(skeleton: &Skeleton, names: &[&str]) -> Result<Vec<Foot>, Moca
                 name: skeleton.bones()[bone].name.clone(),
                 side: side_of(name),
                 kind,
+                found_by: FoundBy::Name,
             })
         })
         .collect()

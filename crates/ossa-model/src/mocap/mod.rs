@@ -23,7 +23,7 @@ pub mod pipeline;
 pub mod plants;
 
 pub use cleanup::{CleanupJob, CleanupOutput, CleanupSettings};
-pub use feet::{ContactKind, Foot, Side, feet_named, find_feet};
+pub use feet::{ContactKind, Foot, FoundBy, Side, feet_named, find_feet};
 pub use metrics::{ClipMetrics, SKATE_SPEED};
 pub use motion::{
     MAX_MOTION_VALUES, MotionFrames, MotionTooLarge, WorldPositions, skeleton_height, travel_joint,
