@@ -1,6 +1,7 @@
 #![allow(clippy::unwrap_used, clippy::too_many_lines)]
 //! Integration tests of the file-format crate (one binary, one module per topic).
 
+mod bake_smooth;
 mod bvh_scale;
 mod frame_limit;
 mod numbers;

@@ -1,6 +1,12 @@
 //! Bake IK: the IK layer's result written into keys, one key per frame on every joint the layer
 //! moves (the held targets' limbs), over a range of frames. After baking, the clip alone
 //! reproduces what the layer showed, so the targets can go.
+//!
+//! Each frame's solve continues from the previous frame's solution
+//! ([`LayerScratch::warm_start`]), and the baked channels are filtered
+//! ([`Clip::euler_filter`]: one quaternion hemisphere, Euler triples nearest the frame before), so
+//! the curves are as continuous as the motion. The frames are the clip's own, its last one at the
+//! clip's end: baking never changes the clip's length.
 
 use crate::document::Document;
 use crate::ik::{IkLayerJob, LayerError, LayerScratch, held_joints};
@@ -95,7 +101,9 @@ pub fn bake_ik(
     let mut shown = base.to_vec();
     let mut keys = 0;
     for frame in first..=last {
-        let time = clip.time_of_frame(frame);
+        // The clip's own range: a last frame rounded up past the end is baked at the end, so the
+        // clip keeps its length (1.1583 s stayed 1.1583 s, not 1.1667).
+        let time = clip.time_of_frame(frame).min(clip.duration);
         clip.sample_into(time, &mut animated);
         IkLayerJob {
             skeleton: &doc.skeleton,
@@ -105,8 +113,13 @@ pub fn bake_ik(
             scratch: &mut scratch,
         }
         .run()?;
+        // The next frame's solve continues from this one (no settling anew, no branch jumps).
+        scratch.warm_start(Some(&shown));
         keys += baked.key_pose(&doc.skeleton, &shown, time, &dofs, KeyMode::Nearest);
     }
+    // One hemisphere per quaternion track, each Euler triple nearest the one before: the baked
+    // curves are continuous (the solver's q and −q, and Euler branches, are the same rotation).
+    baked.euler_filter(&doc.skeleton, &bones);
     let report = BakeReport {
         keys,
         bones: bones.len(),

@@ -38,6 +38,9 @@ const MAX_TRIALS: usize = 8;
 /// An iteration that lowers the error by less than this fraction counts as no progress.
 const STALL: f64 = 1e-7;
 
+/// Least relative lowering of the objective an escape step must bring to be taken.
+const ESCAPE_GAIN: f64 = 1e-2;
+
 /// DLS buffers (Jacobian, normal matrix, steps), reused between solves.
 #[derive(Debug, Default)]
 pub(crate) struct Buffers {
@@ -382,7 +385,10 @@ impl DlsJob<'_> {
         self.mark_saturated();
         let projection_damping = bias2 + (1e-3 * task.length).powi(2);
         let angle = (2.0 * task.rms(f) / task.length).sqrt().clamp(0.02, 0.5);
-        let mut best = f * (1.0 - 1e-9);
+        // A kick must pay: along a true null direction (a ball joint's twist about an
+        // out-of-reach target) float noise lowers f by ~1e-9 and the pose jumped half a radian
+        // from frame to frame (issue 23: the Fox's baked neck zig-zagged).
+        let mut best = f * (1.0 - ESCAPE_GAIN);
         let mut found = false;
         for k in 0..n {
             let Some(largest) = null_direction(self.buffers, rows, n, k, projection_damping) else {

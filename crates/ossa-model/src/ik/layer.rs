@@ -189,9 +189,21 @@ pub struct LayerScratch {
     aims: Vec<Option<(Vec3, Option<Quat>)>>,
     /// Per bone: the weight its joint is blended with.
     weights: Vec<f64>,
+    /// The pose the next run's solve starts from on the held joints (empty: the animated pose).
+    start: Vec<f64>,
 }
 
 impl LayerScratch {
+    /// Makes the next runs' solves start from `pose` on the joints the layer moves (a bake
+    /// passes the previous frame's result, so that each frame continues the last instead of
+    /// settling anew from the animated pose); `None` starts from the animated pose again.
+    pub fn warm_start(&mut self, pose: Option<&[f64]>) {
+        self.start.clear();
+        if let Some(p) = pose {
+            self.start.extend_from_slice(p);
+        }
+    }
+
     /// Solves `self.effectors` from `self.solved` with `solver`, moving `chain_length` joints
     /// per effector.
     fn solve(
@@ -297,12 +309,24 @@ impl IkLayerJob<'_> {
             return Ok(report);
         }
         fk::forward_into(skeleton, animated, &mut s.world);
-        if targets.iter().all(|t| t.weight <= 0.0 || held(&s.world, t)) {
+        // Held already: nothing to solve — unless the solve continues a previous one (a bake),
+        // whose pose may be far from the animated one on the held joints.
+        let warm = s.start.len() == animated.len();
+        if !warm && targets.iter().all(|t| t.weight <= 0.0 || held(&s.world, t)) {
             return Ok(report);
         }
         report.solved = true;
         s.solved.clear();
         s.solved.extend_from_slice(animated);
+        if warm {
+            s.chain.clear();
+            held_joints(skeleton, targets, &mut s.chain);
+            let layout = skeleton.layout();
+            for &b in &s.chain {
+                let range = layout.bone_dofs(b);
+                s.solved[range.clone()].copy_from_slice(&s.start[range]);
+            }
+        }
         s.lengths.clear();
         s.lengths.extend(
             targets
