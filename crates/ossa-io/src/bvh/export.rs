@@ -191,7 +191,11 @@ struct Plan {
 impl Plan {
     fn of(skeleton: &Skeleton) -> Result<Plan, ExportError> {
         let bones = skeleton.bones();
-        let scaled = |b: &&ossa_model::skeleton::Bone| !(scale_off(b.scale) <= SCALE_TOLERANCE);
+        // NaN scale counts as scaled.
+        let scaled = |b: &&ossa_model::skeleton::Bone| {
+            let off = scale_off(b.scale);
+            off.is_nan() || off > SCALE_TOLERANCE
+        };
         if let Some(b) = bones.iter().find(scaled) {
             return Err(ExportError::Scaled {
                 bone: b.name.clone(),

@@ -386,7 +386,7 @@ fn push_limb(skeleton: &Skeleton, t: &HoldTarget, out: &mut Vec<usize>) {
     let length = limb_chain_length(skeleton, t.bone, Vec3::ZERO, true);
     if length > 0 {
         push_chain(skeleton, t.bone, Vec3::ZERO, length, true, out);
-        if t.held_orientation().is_some() && skeleton.layout().bone_dofs(t.bone).len() > 0 {
+        if t.held_orientation().is_some() && !skeleton.layout().bone_dofs(t.bone).is_empty() {
             out.push(t.bone);
         }
     }
