@@ -9,11 +9,18 @@ static GLOBAL: ossa_test_support::alloc::Tracking = ossa_test_support::alloc::Tr
 
 mod animation;
 mod assets;
+mod bake_smooth;
+mod bvh_scale;
+mod frame_limit;
 mod gltf_edge_cases;
 mod kinematics;
 mod limb_ik;
 mod mutation;
+mod numbers;
+mod pins;
 mod plant_track;
 mod project_meshes;
 mod scaling;
 mod skinning;
+mod summary_scale;
+mod toe_tips;

@@ -6,6 +6,9 @@
 #[global_allocator]
 static GLOBAL: ossa_test_support::alloc::Tracking = ossa_test_support::alloc::Tracking;
 
+mod body_limits;
+mod contact_joints;
 mod ik;
 mod ik_alloc;
+mod pins_orientation;
 mod skinning_kernels;
