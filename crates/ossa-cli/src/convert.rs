@@ -7,54 +7,72 @@
 //! sampled values); one-clip outputs say on stderr which clip they got. `--scale S` multiplies
 //! every length (0.01: centimeters to meters).
 
-use std::io::{BufRead, Write};
-use std::path::Path;
+use std::io::Write;
+use std::path::PathBuf;
 
 use super::CliError;
-use super::args::{Args, parse_number};
+use crate::error::InputError;
 use crate::model::animation::imported::find_animation;
 use crate::model::animation::{Clip, clip_from_imported};
 use crate::model::document::Document;
 use crate::model::joint::Joint;
 use crate::model::mesh::{Geometry, SkinnedMesh};
 use crate::model::skeleton::{Bone, Skeleton};
+use crate::options::{LoadFlags, NumberError, PoseArgs, finite};
 
-const USAGE: &str = "usage: ossa convert IN OUT [--anim A] [--scale S] [--time T | --frame K]";
+/// `ossa convert IN OUT [--anim A] [--scale S] [--time T | --frame K] [--pose POSE.json]`.
+#[derive(clap::Args, Debug)]
+pub struct ConvertArgs {
+    /// The file to read: a project file, .gltf/.glb, .bvh, .fbx, .obj, or builtin:NAME
+    #[arg(value_name = "IN")]
+    pub input: String,
+    /// The file to write, its format by extension: .ossa/.json (project), .glb/.gltf, .bvh, .obj
+    #[arg(value_name = "OUT")]
+    pub output: PathBuf,
+    /// How IN is read.
+    #[command(flatten)]
+    pub load: LoadFlags,
+    /// `--anim` picks the one animation of a glTF OUT and the clip of BVH/OBJ output; the time,
+    /// frame and pose file pose an .obj OUT.
+    #[command(flatten)]
+    pub pose: PoseArgs,
+    /// Multiply every length by S (0.01: centimetres to metres)
+    #[arg(long, value_name = "S", value_parser = positive)]
+    pub scale: Option<f64>,
+    /// Accepted for scripts that pass it; convert prints one line either way
+    #[arg(long, hide = true)]
+    pub json: bool,
+}
+
+/// `--scale S`: a positive finite number.
+fn positive(text: &str) -> Result<f64, NumberError> {
+    let v = finite(text)?;
+    if v <= 0.0 {
+        return Err(NumberError::OutOfRange {
+            value: v,
+            min: f64::MIN_POSITIVE,
+            max: f64::MAX,
+        });
+    }
+    Ok(v)
+}
 
 /// Runs `ossa convert`.
-pub fn run(args: &[String], _input: &mut dyn BufRead, out: &mut dyn Write) -> Result<(), CliError> {
-    let a = Args::parse(
-        args,
-        &["--anim", "--scale", "--time", "--frame", "--pose"],
-        &["--json"],
-    )?;
-    let [input, output] = a.positional.as_slice() else {
-        return Err(CliError::Usage(USAGE.into()));
-    };
-    let scale = match a.value("--scale") {
-        Some(s) => {
-            let v = parse_number("--scale", s)?;
-            if !(v > 0.0 && v.is_finite()) {
-                return Err(CliError::Usage(format!(
-                    "--scale: {s} is not a positive number"
-                )));
-            }
-            v
-        }
-        None => 1.0,
-    };
-    let mut doc = super::load_with(input, &a.load_options()?)?;
-    if scale != 1.0 {
-        doc = scaled(&doc, scale).map_err(|m| CliError::Input(format!("{input}: --scale: {m}")))?;
+pub fn run(a: &ConvertArgs, out: &mut dyn Write) -> Result<(), CliError> {
+    let input = a.input.as_str();
+    let in_file = |e: InputError| CliError::input(input, e);
+    let mut doc = super::load_with(input, &a.load.options())?;
+    if let Some(scale) = a.scale.filter(|&s| s != 1.0) {
+        doc = scaled(&doc, scale).map_err(|e| in_file(InputError::Scale(e)))?;
     }
-    let path = Path::new(output);
-    let ext = crate::io::extension_of(path);
-    let anim = a.value("--anim");
-    let written = match ext.as_str() {
+    let path = a.output.as_path();
+    let output = path.display().to_string();
+    let anim = a.pose.anim.as_deref();
+    let written = match crate::io::extension_of(path).as_str() {
         "glb" | "gltf" => {
-            let animations = gltf_animations(&doc, anim)?;
+            let animations = gltf_animations(&doc, input, anim)?;
             crate::io::gltf::save_animations(&doc, &animations, path, 1.0)
-                .map_err(|e| CliError::Other(e.to_string()))?;
+                .map_err(CliError::Write)?;
             let names = animations.names();
             format!(
                 "{} bones, {} mesh primitives, {} animations ({})",
@@ -65,37 +83,37 @@ pub fn run(args: &[String], _input: &mut dyn BufRead, out: &mut dyn Write) -> Re
             )
         }
         "ossa" | "json" => {
-            doc.clip = chosen_clip(&doc, anim)?;
-            crate::io::project::save(&doc, path).map_err(|e| CliError::Other(e.to_string()))?;
+            doc.clip = chosen_clip(&doc, input, anim)?;
+            crate::io::project::save(&doc, path).map_err(CliError::Write)?;
             let keys = doc.clip.as_ref().map_or(0, Clip::key_count);
             format!("{} bones, {keys} keys", doc.skeleton.len())
         }
         "bvh" => {
-            doc.clip = chosen_clip(&doc, anim)?;
-            say_which_clip(&doc, output);
+            doc.clip = chosen_clip(&doc, input, anim)?;
+            say_which_clip(&doc, &output);
             // A scaled bone is the input's fault (exit 2), not a failure to write.
-            crate::io::bvh::check(&doc).map_err(|e| CliError::Input(format!("{input}: {e}")))?;
-            crate::io::export(&doc, path).map_err(|e| CliError::Other(e.to_string()))?;
-            let (frames, _) = crate::io::bvh::frames(&doc)
-                .map_err(|e| CliError::Input(format!("{input}: {e}")))?;
+            crate::io::bvh::check(&doc).map_err(|e| in_file(InputError::Bvh(e)))?;
+            crate::io::export(&doc, path).map_err(CliError::Write)?;
+            let (frames, _) = crate::io::bvh::frames(&doc).map_err(|e| in_file(e.into()))?;
             format!("{} bones, {frames} frames", doc.skeleton.len())
         }
         "obj" => {
-            doc.clip = chosen_clip(&doc, anim)?;
-            say_which_clip(&doc, output);
-            let pose_args = pose_only(&a, doc.clip.as_ref());
-            let q = super::posed(&doc, &pose_args)?;
+            doc.clip = chosen_clip(&doc, input, anim)?;
+            say_which_clip(&doc, &output);
+            let q = super::posed(&doc, input, &pose_only(&a.pose, doc.clip.as_ref()))?;
             let skinned =
-                super::skin::skin_all(&doc, &q, crate::model::skinning::SkinningMethod::Lbs)?;
+                super::skin::skin_all(&doc, &q, crate::model::skinning::SkinningMethod::Lbs)
+                    .map_err(in_file)?;
             let text = super::skin::obj_text(doc.meshes.iter().zip(&skinned));
-            crate::io::project::write_atomic(path, text.as_bytes())
-                .map_err(|e| CliError::Other(e.to_string()))?;
+            crate::io::project::write_atomic(path, text.as_bytes()).map_err(CliError::Write)?;
             format!("{} mesh primitives", doc.meshes.len())
         }
-        _ => {
-            return Err(CliError::Usage(format!(
-                "{output}: unsupported output type '.{ext}' (supported: .ossa, .json, .glb, .gltf, .bvh, .obj)"
-            )));
+        extension => {
+            let extension = extension.to_string();
+            return Err(CliError::input(
+                &output,
+                InputError::UnsupportedOutput { extension },
+            ));
         }
     };
     writeln!(out, "wrote {output}: {written}")?;
@@ -106,6 +124,7 @@ pub fn run(args: &[String], _input: &mut dyn BufRead, out: &mut dyn Write) -> Re
 /// as it came, or the document's clip); otherwise all of them.
 fn gltf_animations<'a>(
     doc: &'a Document,
+    file: &str,
     anim: Option<&str>,
 ) -> Result<crate::io::gltf::Animations<'a>, CliError> {
     let Some(spec) = anim else {
@@ -117,7 +136,7 @@ fn gltf_animations<'a>(
             imported: vec![&doc.animations[i]],
         });
     }
-    chosen_clip(doc, Some(spec))?;
+    chosen_clip(doc, file, Some(spec))?;
     Ok(crate::io::gltf::Animations {
         clip: doc.clip.as_ref(),
         imported: Vec::new(),
@@ -145,53 +164,46 @@ fn say_which_clip(doc: &Document, output: &str) {
     }
 }
 
-/// The arguments `posed` reads for `.obj` output: `--time`/`--frame` on the chosen clip.
-fn pose_only(a: &Args, clip: Option<&Clip>) -> Args {
-    let mut rest = Vec::new();
-    if let Some(c) = clip.filter(|_| a.value("--frame").is_none()) {
-        rest.push("--anim".to_string());
-        rest.push(c.name.clone());
+/// The pose selection for `.obj` output: `--time`/`--frame` on the chosen clip, and `--pose`.
+fn pose_only(a: &PoseArgs, clip: Option<&Clip>) -> PoseArgs {
+    PoseArgs {
+        anim: clip
+            .filter(|_| a.frame.is_none())
+            .map(|c| c.name.clone()),
+        ..a.clone()
     }
-    for flag in ["--time", "--frame", "--pose"] {
-        if let Some(v) = a.value(flag) {
-            rest.push(flag.to_string());
-            rest.push(v.to_string());
-        }
-    }
-    Args::parse(&rest, &super::POSE_FLAGS, &[]).unwrap_or_else(|_| Args::default())
 }
 
 /// The clip to write: `--anim` names an imported animation (or the document's own clip by name
-/// or `0`); by default the document's clip, else its first imported animation.
-pub(super) fn chosen_clip(doc: &Document, anim: Option<&str>) -> Result<Option<Clip>, CliError> {
-    match anim {
-        Some(spec) => {
-            if let Some(i) = find_animation(&doc.animations, spec) {
-                return Ok(Some(clip_from_imported(&doc.skeleton, &doc.animations[i])));
-            }
-            if let Some(c) = doc
-                .clip
-                .as_ref()
-                .filter(|c| c.name == spec || spec.trim() == "0")
-            {
-                return Ok(Some(c.clone()));
-            }
-            let mut names: Vec<&str> = doc.animations.iter().map(|x| x.name.as_str()).collect();
-            names.extend(doc.clip.as_ref().map(|c| c.name.as_str()));
-            Err(CliError::Input(match names.is_empty() {
-                true => "--anim: this file has no animations".to_string(),
-                false => format!(
-                    "--anim: no animation '{spec}' (the file has: {})",
-                    names.join(", ")
-                ),
-            }))
-        }
-        None => Ok(doc.clip.clone().or_else(|| {
+/// or `0`); by default the document's clip, else its first imported animation. `file` names
+/// the document in errors.
+pub(super) fn chosen_clip(
+    doc: &Document,
+    file: &str,
+    anim: Option<&str>,
+) -> Result<Option<Clip>, CliError> {
+    let Some(spec) = anim else {
+        return Ok(doc.clip.clone().or_else(|| {
             doc.animations
                 .first()
                 .map(|a| clip_from_imported(&doc.skeleton, a))
-        })),
+        }));
+    };
+    if let Some(i) = find_animation(&doc.animations, spec) {
+        return Ok(Some(clip_from_imported(&doc.skeleton, &doc.animations[i])));
     }
+    if let Some(c) = doc
+        .clip
+        .as_ref()
+        .filter(|c| c.name == spec || spec.trim() == "0")
+    {
+        return Ok(Some(c.clone()));
+    }
+    let error = InputError::NoAnimation {
+        spec: spec.to_string(),
+        available: super::pose::animation_names(doc),
+    };
+    Err(CliError::input(file, error))
 }
 
 /// Why a document could not be scaled.

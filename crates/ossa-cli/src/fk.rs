@@ -1,27 +1,35 @@
 //! `ossa fk FILE [--pose POSE.json] [--json]`: every bone's world transform.
 
-use std::io::{BufRead, Write};
+use std::io::Write;
 
 use serde::Serialize;
 
 use super::CliError;
-use super::args::Args;
 use crate::model::fk;
+use crate::options::{Input, JsonFlag, PoseArgs};
+
+/// `ossa fk FILE [--anim A --time T | --frame K] [--pose POSE.json] [--json]`.
+#[derive(clap::Args, Debug)]
+pub struct FkArgs {
+    /// The file.
+    #[command(flatten)]
+    pub input: Input,
+    /// The pose.
+    #[command(flatten)]
+    pub pose: PoseArgs,
+    /// `--json`.
+    #[command(flatten)]
+    pub json: JsonFlag,
+}
 
 /// Runs `ossa fk`.
-pub fn run(args: &[String], _input: &mut dyn BufRead, out: &mut dyn Write) -> Result<(), CliError> {
-    let a = Args::parse(args, &super::POSE_FLAGS, &["--json"])?;
-    let [file] = a.positional.as_slice() else {
-        return Err(CliError::Usage(
-            "usage: ossa fk FILE [--anim A --time T | --frame K] [--pose POSE.json] [--json]"
-                .into(),
-        ));
-    };
-    let mut doc = super::load_with(file, &a.load_options()?)?;
-    let q = super::posed(&doc, &a)?;
-    super::apply_animated_scale(&mut doc, &a)?;
+pub fn run(a: &FkArgs, out: &mut dyn Write) -> Result<(), CliError> {
+    let file = &a.input.file;
+    let mut doc = super::load_with(file, &a.input.load.options())?;
+    let q = super::posed(&doc, file, &a.pose)?;
+    super::apply_animated_scale(&mut doc, file, &a.pose)?;
     let world_from_bone = fk::world_transforms(&doc.skeleton, &q);
-    if a.has("--json") {
+    if a.json.json {
         let nodes = super::inspect::source_nodes(&doc);
         let bones: Vec<_> = doc
             .skeleton
@@ -35,8 +43,7 @@ pub fn run(args: &[String], _input: &mut dyn BufRead, out: &mut dyn Write) -> Re
                 node: nodes.map(|n| n[i]),
             })
             .collect();
-        serde_json::to_writer(&mut *out, &World { bones })
-            .map_err(|e| CliError::Other(format!("cannot write the transforms: {e}")))?;
+        serde_json::to_writer(&mut *out, &World { bones })?;
         writeln!(out)?;
     } else {
         writeln!(out, "{:<24} {:>10} {:>10} {:>10}", "bone", "x", "y", "z")?;

@@ -11,58 +11,113 @@
 //! A one-shot solve may restart from other poses when it settles short (default 4 restarts,
 //! `--restarts 0` for the plain local solve the editor uses while dragging).
 
-use std::io::{BufRead, Write};
+use std::io::Write;
 
 use glam::{Affine3A, Vec3};
 use serde_json::{Map, Value, json};
 
 use super::CliError;
-use super::args::{Args, parse_number};
+use crate::error::InputError;
 use crate::model::document::Document;
 use crate::model::fk;
 use crate::model::ik::limb::swivel_to_pole;
 use crate::model::ik::{Effector, IkReport, IkSettings, IkSolver, Limb, Solver, limb_of};
-
-const USAGE: &str = "usage: ossa ik FILE --target BONE=X,Y,Z [--target ...] [--pin BONE ...] [--pole BONE=X,Y,Z ...] [--solver dls|ccd|fabrik|two-bone] \
-                     [--pose START.json] [--tolerance T] [--max-iterations N] [--chain-length N] [--restarts N] [--free-root] [--json]";
+use crate::options::{Input, JsonFlag, PoseArgs, count, finite, non_negative};
 
 /// Restarts of a one-shot solve that settles short of its targets.
 const DEFAULT_RESTARTS: usize = 4;
 
-/// Runs `ossa ik`.
-pub fn run(args: &[String], _input: &mut dyn BufRead, out: &mut dyn Write) -> Result<(), CliError> {
-    let mut flags = super::POSE_FLAGS.to_vec();
-    flags.extend([
-        "--target",
-        "--pin",
-        "--pole",
-        "--solver",
-        "--tolerance",
-        "--max-iterations",
-        "--chain-length",
-        "--restarts",
-    ]);
-    let a = Args::parse(args, &flags, &["--json", "--free-root"])?;
-    let [file] = a.positional.as_slice() else {
-        return Err(CliError::Usage(USAGE.into()));
-    };
-    if a.values("--target").next().is_none() {
-        return Err(CliError::Usage(format!(
-            "ossa ik needs at least one --target; {USAGE}"
-        )));
+/// The IK algorithm of `--solver`.
+#[derive(Copy, Clone, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum SolverName {
+    /// Damped least squares on the Jacobian (the default).
+    Dls,
+    /// Cyclic coordinate descent.
+    Ccd,
+    /// Forward and backward reaching.
+    Fabrik,
+    /// The analytic two-bone solver (shoulder, elbow, hand; thigh, knee, foot).
+    #[value(name = "two-bone")]
+    TwoBone,
+}
+
+impl From<SolverName> for Solver {
+    fn from(s: SolverName) -> Solver {
+        match s {
+            SolverName::Dls => Solver::Dls,
+            SolverName::Ccd => Solver::Ccd,
+            SolverName::Fabrik => Solver::Fabrik,
+            SolverName::TwoBone => Solver::TwoBone,
+        }
     }
-    let mut settings = settings(&a)?;
-    let doc = super::load_with(file, &a.load_options()?)?;
+}
+
+/// `ossa ik FILE --target BONE=X,Y,Z [--target ...] [--pin BONE ...] [--pole BONE=X,Y,Z ...]
+/// [--solver dls|ccd|fabrik|two-bone] [--pose START.json] [--tolerance T] [--max-iterations N]
+/// [--chain-length N] [--restarts N] [--free-root] [--json]`.
+#[derive(clap::Args, Debug)]
+pub struct IkArgs {
+    /// The file.
+    #[command(flatten)]
+    pub input: Input,
+    /// Move BONE's origin to (X, Y, Z) in world space, in the file's units (repeatable)
+    #[arg(long, value_name = "BONE=X,Y,Z", required = true)]
+    pub target: Vec<String>,
+    /// Keep BONE where it is (repeatable)
+    #[arg(long, value_name = "BONE")]
+    pub pin: Vec<String>,
+    /// Turn the middle joint of BONE's limb (elbow, knee) towards the world point (X, Y, Z), in
+    /// the file's units (repeatable)
+    #[arg(long, value_name = "BONE=X,Y,Z")]
+    pub pole: Vec<String>,
+    /// The solver (default dls; two-bone when every target ends a limb with a pole)
+    #[arg(long, value_enum)]
+    pub solver: Option<SolverName>,
+    /// The starting pose (and the pose selection of the file's animations)
+    #[command(flatten)]
+    pub pose: PoseArgs,
+    /// The largest accepted distance from each target, in the file's units (default 1e-4 × the
+    /// longest effector chain)
+    #[arg(long, value_name = "T", value_parser = non_negative)]
+    pub tolerance: Option<f64>,
+    /// The most iterations (default 100 for dls, 500 for the others)
+    #[arg(long, value_name = "N", value_parser = count)]
+    pub max_iterations: Option<usize>,
+    /// How many joints above each target take part (default: the whole chain)
+    #[arg(long, value_name = "N", value_parser = count)]
+    pub chain_length: Option<usize>,
+    /// Restarts from other poses when a solve settles short (default 4; 0 for the plain local
+    /// solve the editor uses while dragging)
+    #[arg(long, value_name = "N", value_parser = count)]
+    pub restarts: Option<usize>,
+    /// Let the root move and turn (default: the root stays locked)
+    #[arg(long)]
+    pub free_root: bool,
+    /// `--json`.
+    #[command(flatten)]
+    pub json: JsonFlag,
+}
+
+/// Runs `ossa ik`.
+pub fn run(a: &IkArgs, out: &mut dyn Write) -> Result<(), CliError> {
+    let file = &a.input.file;
+    let mut settings = settings(a);
+    let doc = super::load_with(file, &a.input.load.options())?;
+    let in_file = |e: InputError| CliError::input(file, e);
     let mut effectors = a
-        .values("--target")
+        .target
+        .iter()
         .map(|t| target(&doc, "--target", t))
-        .collect::<Result<Vec<_>, _>>()?;
+        .collect::<Result<Vec<_>, _>>()
+        .map_err(in_file)?;
     let poles = a
-        .values("--pole")
+        .pole
+        .iter()
         .map(|t| pole(&doc, t))
-        .collect::<Result<Vec<_>, _>>()?;
+        .collect::<Result<Vec<_>, _>>()
+        .map_err(in_file)?;
     if !poles.is_empty()
-        && a.value("--solver").is_none()
+        && a.solver.is_none()
         && effectors.iter().all(|e| ends_hinge_limb(&doc, e.bone))
     {
         settings.solver = Solver::TwoBone;
@@ -78,10 +133,10 @@ pub fn run(args: &[String], _input: &mut dyn BufRead, out: &mut dyn Write) -> Re
         }
     }
     let mut pins = doc.pins.clone();
-    for name in a.values("--pin") {
-        pins.push(bone(&doc, "--pin", name)?);
+    for name in &a.pin {
+        pins.push(bone(&doc, "--pin", name).map_err(in_file)?);
     }
-    let mut q = super::posed(&doc, &a)?;
+    let mut q = super::posed(&doc, file, &a.pose)?;
     let mut solver = IkSolver::new(&doc.skeleton);
     let problem = Problem {
         effectors: &effectors,
@@ -89,7 +144,7 @@ pub fn run(args: &[String], _input: &mut dyn BufRead, out: &mut dyn Write) -> Re
         poles: &poles,
     };
     let report = solve(&doc, &mut solver, &mut q, &problem, &settings)
-        .map_err(|e| CliError::Input(format!("{file}: {e}")))?;
+        .map_err(|e| in_file(InputError::Ik(e)))?;
     let solved = Solved {
         doc: &doc,
         settings: &settings,
@@ -98,7 +153,7 @@ pub fn run(args: &[String], _input: &mut dyn BufRead, out: &mut dyn Write) -> Re
         report: &report,
         q: &q,
     };
-    if a.has("--json") {
+    if a.json.json {
         write_json(out, &solved)
     } else {
         write_table(out, &solved)
@@ -233,50 +288,40 @@ fn write_table(out: &mut dyn Write, s: &Solved) -> Result<(), CliError> {
 }
 
 /// The solver settings the flags ask for.
-fn settings(a: &Args) -> Result<IkSettings, CliError> {
+fn settings(a: &IkArgs) -> IkSettings {
     let mut settings = IkSettings {
         restarts: DEFAULT_RESTARTS,
         ..IkSettings::default()
     };
-    if let Some(name) = a.value("--solver") {
-        settings.solver = Solver::parse(name).ok_or_else(|| {
-            CliError::Usage(format!(
-                "--solver: '{name}' is not dls, ccd, fabrik or two-bone"
-            ))
-        })?;
+    if let Some(name) = a.solver {
+        settings.solver = Solver::from(name);
     }
     if settings.solver != Solver::Dls {
         settings.max_iterations = 500;
     }
-    if let Some(t) = a.number("--tolerance")? {
-        if t < 0.0 {
-            return Err(CliError::Input(format!("--tolerance: {t} is negative")));
-        }
+    if let Some(t) = a.tolerance {
         settings.tolerance = Some(t);
     }
-    if let Some(n) = a.value("--max-iterations") {
-        settings.max_iterations = count("--max-iterations", n)?;
+    if let Some(n) = a.max_iterations {
+        settings.max_iterations = n;
     }
-    if let Some(n) = a.value("--chain-length") {
-        settings.chain_length = count("--chain-length", n)?;
+    if let Some(n) = a.chain_length {
+        settings.chain_length = n;
     }
-    if let Some(n) = a.value("--restarts") {
-        settings.restarts = count("--restarts", n)?;
+    if let Some(n) = a.restarts {
+        settings.restarts = n;
     }
-    settings.lock_root = !a.has("--free-root");
-    Ok(settings)
+    settings.lock_root = !a.free_root;
+    settings
 }
 
-fn count(flag: &str, text: &str) -> Result<usize, CliError> {
-    text.trim()
-        .parse::<usize>()
-        .map_err(|_| CliError::Input(format!("{flag}: '{text}' is not a whole number")))
-}
-
-fn bone(doc: &Document, flag: &str, name: &str) -> Result<usize, CliError> {
+fn bone(doc: &Document, flag: &'static str, name: &str) -> Result<usize, InputError> {
     doc.skeleton
         .bone_index(name)
-        .ok_or_else(|| CliError::Input(format!("{flag}: no bone named '{name}' in {}", doc.name)))
+        .ok_or_else(|| InputError::NoBone {
+            flag,
+            name: name.to_string(),
+        })
 }
 
 /// Largest target coordinate: far beyond any rig, and small enough that squared distances and
@@ -284,25 +329,35 @@ fn bone(doc: &Document, flag: &str, name: &str) -> Result<usize, CliError> {
 const MAX_TARGET: f64 = 1e15;
 
 /// Parses `BONE=X,Y,Z` (the value of `flag`) into an effector on the bone's origin.
-fn target(doc: &Document, flag: &str, text: &str) -> Result<Effector, CliError> {
-    let (name, coords) = text
-        .split_once('=')
-        .ok_or_else(|| CliError::Input(format!("{flag}: '{text}' is not BONE=X,Y,Z")))?;
+fn target(doc: &Document, flag: &'static str, text: &str) -> Result<Effector, InputError> {
+    let (name, coords) = text.split_once('=').ok_or_else(|| InputError::NotATarget {
+        flag,
+        text: text.to_string(),
+    })?;
     let b = bone(doc, flag, name)?;
     let values = coords
         .split(',')
-        .map(|c| parse_number(&format!("{flag} {name}"), c))
-        .collect::<Result<Vec<_>, _>>()?;
+        .map(finite)
+        .collect::<Result<Vec<_>, _>>()
+        .map_err(|source| InputError::TargetNumber {
+            flag,
+            bone: name.to_string(),
+            source,
+        })?;
     let [x, y, z] = values[..] else {
-        return Err(CliError::Input(format!(
-            "{flag} {name}: expected three numbers X,Y,Z, got {}",
-            values.len()
-        )));
+        return Err(InputError::TargetCount {
+            flag,
+            bone: name.to_string(),
+            got: values.len(),
+        });
     };
-    if let Some(v) = [x, y, z].into_iter().find(|v| v.abs() > MAX_TARGET) {
-        return Err(CliError::Input(format!(
-            "{flag} {name}: {v:e} is out of range (world coordinates are at most {MAX_TARGET:e})"
-        )));
+    if let Some(value) = [x, y, z].into_iter().find(|v| v.abs() > MAX_TARGET) {
+        return Err(InputError::TargetOutOfRange {
+            flag,
+            bone: name.to_string(),
+            value,
+            max: MAX_TARGET,
+        });
     }
     Ok(Effector::new(b, Vec3::new(x as f32, y as f32, z as f32)))
 }
@@ -319,13 +374,10 @@ fn ends_hinge_limb(doc: &Document, bone: usize) -> bool {
 }
 
 /// Parses `--pole BONE=X,Y,Z` into BONE's limb and the world point its middle joint faces.
-fn pole(doc: &Document, text: &str) -> Result<(Limb, Vec3), CliError> {
+fn pole(doc: &Document, text: &str) -> Result<(Limb, Vec3), InputError> {
     let e = target(doc, "--pole", text)?;
-    let limb = limb_of(&doc.skeleton, e.bone).ok_or_else(|| {
-        CliError::Input(format!(
-            "--pole: '{}' is not in a limb (shoulder, elbow, hand or thigh, knee, foot)",
-            doc.skeleton.bones()[e.bone].name
-        ))
+    let limb = limb_of(&doc.skeleton, e.bone).ok_or_else(|| InputError::NotInLimb {
+        bone: doc.skeleton.bones()[e.bone].name.clone(),
     })?;
     Ok((limb, e.target))
 }

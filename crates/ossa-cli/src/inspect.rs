@@ -1,25 +1,31 @@
 //! `ossa inspect FILE [--json]`: bones, generalized coordinates, meshes and animations.
 
-use std::io::{BufRead, Write};
+use std::io::Write;
 
 use serde::Serialize;
 use serde_json::{Value, json};
 
 use super::CliError;
-use super::args::Args;
 use crate::model::document::Document;
+use crate::options::{Input, JsonFlag};
+
+/// `ossa inspect FILE [--json]`.
+#[derive(clap::Args, Debug)]
+pub struct InspectArgs {
+    /// The file.
+    #[command(flatten)]
+    pub input: Input,
+    /// `--json`.
+    #[command(flatten)]
+    pub json: JsonFlag,
+}
 
 /// Runs `ossa inspect`.
-pub fn run(args: &[String], _input: &mut dyn BufRead, out: &mut dyn Write) -> Result<(), CliError> {
-    let a = Args::parse(args, &[], &["--json"])?;
-    let [file] = a.positional.as_slice() else {
-        return Err(CliError::Usage("usage: ossa inspect FILE [--json]".into()));
-    };
-    let doc = super::load_with(file, &a.load_options()?)?;
+pub fn run(a: &InspectArgs, out: &mut dyn Write) -> Result<(), CliError> {
+    let doc = super::load_with(&a.input.file, &a.input.load.options())?;
     let report = report(&doc);
-    if a.has("--json") {
-        serde_json::to_writer(&mut *out, &report)
-            .map_err(|e| CliError::Other(format!("cannot write the report: {e}")))?;
+    if a.json.json {
+        serde_json::to_writer(&mut *out, &report)?;
         writeln!(out)?;
     } else {
         write_table(&report, out)?;

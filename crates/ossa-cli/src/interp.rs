@@ -4,26 +4,91 @@
 //! the produced matrix, its determinant and orthogonality error, the angle from the start and the
 //! angular speed.
 
-use std::io::{BufRead, Write};
+use std::io::Write;
 
 use glam::{DMat3, DQuat};
 use serde::Serialize;
 
 use super::CliError;
-use super::args::Args;
 use super::rot::{Representation, tokens};
-use crate::model::rotation::{EulerOrder, InterpMethod, InterpSample, InterpolationJob};
+use crate::error::{InterpInputError, Key};
+use crate::model::rotation::{
+    EulerOrder, InterpMethod, InterpSample, InterpolationJob, ParseInterpMethodError,
+};
+use crate::options::{JsonFlag, NumberError, count};
 
 /// The most steps `--steps` accepts (each is one sample in memory and one line of output).
 pub const MAX_STEPS: usize = 100_000;
 
-/// `--steps` when not given.
-const DEFAULT_STEPS: usize = 10;
+/// `ossa interp REP --from V,V,V --to V,V,V [--via V,V,V ...] [--method M] [--order XYZ]
+/// [--steps N] [--long-way] [--radians] [--json]`.
+#[derive(clap::Args, Debug)]
+pub struct InterpArgs {
+    /// The representation of the keys: euler-ORDER, quat, axis-angle, rotvec or matrix
+    #[arg(value_name = "REP")]
+    pub rep: Representation,
+    /// The first key: REP's values, comma-separated (angles in degrees unless --radians)
+    #[arg(long, value_name = "V,V,V")]
+    pub from: String,
+    /// The last key, as --from
+    #[arg(long, value_name = "V,V,V")]
+    pub to: String,
+    /// A key between, as --from (repeatable, in order; squad goes through them)
+    #[arg(long, value_name = "V,V,V")]
+    pub via: Vec<String>,
+    /// The method: euler (lerp of the angles), euler-ORDER, matrix (element-wise lerp), nlerp,
+    /// slerp, slerp-power or squad
+    #[arg(long, value_name = "M", default_value = "slerp")]
+    pub method: MethodArg,
+    /// The Euler order of --method euler (default REP's order, else XYZ)
+    #[arg(long, value_name = "XYZ")]
+    pub order: Option<EulerOrder>,
+    /// N+1 samples at t = k/N, N from 1 to 100000
+    #[arg(long, value_name = "N", default_value = "10", value_parser = steps)]
+    pub steps: usize,
+    /// Turn off the hemisphere fix (q vs -q): take the long way round
+    #[arg(long)]
+    pub long_way: bool,
+    /// Key angles in radians, not degrees (the table's too)
+    #[arg(long)]
+    pub radians: bool,
+    /// `--json` (angles in radians, angular speed in radians per unit t).
+    #[command(flatten)]
+    pub json: JsonFlag,
+}
 
-const USAGE: &str = "usage: ossa interp REP --from V,V,V --to V,V,V [--via V,V,V ...] \
-                     [--method euler|matrix|nlerp|slerp|squad] [--order XYZ] [--steps N] \
-                     [--long-way] [--radians] [--json] \
-                     (REP: euler-ORDER, quat, axis-angle, rotvec, matrix)";
+/// `--method`: the method, and whether it was plain `euler` (which takes `--order`).
+#[derive(Copy, Clone, Debug, PartialEq)]
+pub struct MethodArg {
+    /// The method as named.
+    pub method: InterpMethod,
+    /// Plain `euler`, whose order is `--order`'s or REP's.
+    pub plain_euler: bool,
+}
+
+impl std::str::FromStr for MethodArg {
+    type Err = ParseInterpMethodError;
+    fn from_str(text: &str) -> Result<MethodArg, ParseInterpMethodError> {
+        let text = text.trim();
+        Ok(MethodArg {
+            method: text.parse()?,
+            plain_euler: text == "euler",
+        })
+    }
+}
+
+/// `--steps N`: a whole number from 1 to [`MAX_STEPS`].
+fn steps(text: &str) -> Result<usize, NumberError> {
+    let n = count(text)?;
+    if !(1..=MAX_STEPS).contains(&n) {
+        return Err(NumberError::OutOfRange {
+            value: n as f64,
+            min: 1.0,
+            max: MAX_STEPS as f64,
+        });
+    }
+    Ok(n)
+}
 
 /// One sample as printed with `--json`.
 #[derive(Debug, Serialize)]
@@ -47,110 +112,48 @@ struct InterpJson {
     samples: Vec<SampleJson>,
 }
 
-/// Runs `ossa interp` with `args` (after the subcommand name).
-pub fn run(args: &[String], _input: &mut dyn BufRead, out: &mut dyn Write) -> Result<(), CliError> {
-    let parsed = Args::parse(
-        args,
-        &["--from", "--to", "--via", "--method", "--order", "--steps"],
-        &["--long-way", "--radians", "--json"],
-    )?;
-    let rep = match parsed.positional.as_slice() {
-        [rep] => Representation::parse_for("interp", rep)?,
-        [] => return Err(CliError::Usage(format!("interp: missing REP; {USAGE}"))),
-        [_, extra, ..] => {
-            return Err(CliError::Usage(format!(
-                "interp: unexpected argument '{extra}' (key values go after --from, --via, --to); {USAGE}"
-            )));
-        }
+/// Runs `ossa interp`.
+pub fn run(a: &InterpArgs, out: &mut dyn Write) -> Result<(), CliError> {
+    let method = match a.method.method {
+        // `euler-ORDER` names its own order; plain `euler` takes --order or REP's.
+        InterpMethod::Euler(_) if a.method.plain_euler => InterpMethod::Euler(
+            a.order
+                .or(a.rep.euler_order())
+                .unwrap_or(EulerOrder::XYZ),
+        ),
+        other => other,
     };
-    let radians = parsed.has("--radians");
-    let method = method(&parsed, rep)?;
-    let steps = steps(&parsed)?;
-    let keys = keys(&parsed, rep, radians)?;
     let job = InterpolationJob {
-        keys,
+        keys: keys(a)?,
         method,
-        shortest_arc: !parsed.has("--long-way"),
+        shortest_arc: !a.long_way,
     };
-    job.validate().map_err(|e| {
-        let hint = if job.keys.len() < method.min_keys() {
-            " (give more keys with --via)"
-        } else {
-            ""
-        };
-        CliError::Input(format!("interp: --method {}: {e}{hint}", method.name()))
-    })?;
+    job.validate()
+        .map_err(|source| InterpInputError::Method {
+            method: method.name(),
+            source,
+            needs_more_keys: job.keys.len() < method.min_keys(),
+        })?;
     let mut samples = Vec::new();
-    job.run(steps, &mut samples);
-    if parsed.has("--json") {
+    job.run(a.steps, &mut samples);
+    if a.json.json {
         write_json(out, &job, &samples)
     } else {
-        write_table(out, &job, &samples, radians)
+        write_table(out, &job, &samples, a.radians)
     }
 }
 
-/// The method of `--method` (default slerp); Euler lerp takes `--order`, else REP's order, else
-/// XYZ.
-fn method(parsed: &Args, rep: Representation) -> Result<InterpMethod, CliError> {
-    let name = parsed.value("--method").unwrap_or("slerp");
-    let method: InterpMethod = name
-        .parse()
-        .map_err(|e| CliError::Input(format!("interp: --method: {e}")))?;
-    let order = match parsed.value("--order") {
-        Some(text) => Some(
-            text.parse::<EulerOrder>()
-                .map_err(|e| CliError::Input(format!("interp: --order: {e}")))?,
-        ),
-        None => None,
-    };
-    Ok(match method {
-        // `euler-ORDER` names its own order; plain `euler` takes --order or REP's.
-        InterpMethod::Euler(_) if name == "euler" => {
-            InterpMethod::Euler(order.or(rep.euler_order()).unwrap_or(EulerOrder::XYZ))
-        }
-        other => other,
-    })
-}
-
-/// `--steps N`: a whole number from 1 to [`MAX_STEPS`] (default 10).
-fn steps(parsed: &Args) -> Result<usize, CliError> {
-    let Some(text) = parsed.value("--steps") else {
-        return Ok(DEFAULT_STEPS);
-    };
-    text.trim()
-        .parse::<usize>()
-        .ok()
-        .filter(|n| (1..=MAX_STEPS).contains(n))
-        .ok_or_else(|| {
-            CliError::Input(format!(
-                "interp: --steps: '{text}' is not a whole number from 1 to {MAX_STEPS}"
-            ))
-        })
-}
-
 /// The keys `--from`, every `--via` in order, `--to`, each parsed as REP.
-fn keys(parsed: &Args, rep: Representation, radians: bool) -> Result<Vec<DQuat>, CliError> {
-    let from = parsed
-        .value("--from")
-        .ok_or_else(|| CliError::Usage(format!("interp: missing --from V,V,V; {USAGE}")))?;
-    let to = parsed
-        .value("--to")
-        .ok_or_else(|| CliError::Usage(format!("interp: missing --to V,V,V; {USAGE}")))?;
-    let named = std::iter::once(("--from", from))
-        .chain(parsed.values("--via").map(|v| ("--via", v)))
-        .chain(std::iter::once(("--to", to)));
+fn keys(a: &InterpArgs) -> Result<Vec<DQuat>, InterpInputError> {
+    let named = std::iter::once((Key::From, &a.from))
+        .chain(a.via.iter().enumerate().map(|(n, v)| (Key::Via(n + 1), v)))
+        .chain(std::iter::once((Key::To, &a.to)));
     named
-        .enumerate()
-        .map(|(n, (flag, text))| {
+        .map(|(key, text)| {
             let values: Vec<&str> = tokens(text).collect();
-            rep.to_quat(radians, &values).map_err(|e| {
-                let which = if flag == "--via" {
-                    format!("--via (key {n})")
-                } else {
-                    flag.to_string()
-                };
-                CliError::Input(format!("interp: {which}: {e}"))
-            })
+            a.rep
+                .to_quat(a.radians, &values)
+                .map_err(|source| InterpInputError::Key { key, source })
         })
         .collect()
 }
@@ -194,7 +197,7 @@ fn write_json(
             })
             .collect(),
     };
-    let text = serde_json::to_string(&doc).map_err(|e| CliError::Other(format!("interp: {e}")))?;
+    let text = serde_json::to_string(&doc)?;
     writeln!(out, "{text}")?;
     Ok(())
 }

@@ -1,195 +1,201 @@
 //! The headless command line (the contract is `docs/cli.md`): every subcommand runs on the same
 //! `ossa-model` and `ossa-io` code as the editor and prints JSON with `--json`. This crate has no
 //! UI dependency, so scripts and graders can use ossa without a window or a GPU.
+//!
+//! The arguments are read by clap ([`Cli`], one typed struct per subcommand); [`run`] parses and
+//! runs, [`parse`] only parses (the `ossa` binary opens the editor for [`Command::Lab`]).
 
-pub mod args;
 pub mod convert;
+pub mod error;
 pub mod fk;
 pub mod ik;
 pub mod inspect;
 pub mod interp;
+pub mod lab;
 pub mod mocap;
+pub mod options;
+pub mod pose;
 pub mod rot;
 pub mod skin;
 
 use std::io::{BufRead, Write};
+
+use clap::{CommandFactory, Parser, Subcommand};
+
+pub use error::{CliError, InputError, UsageError};
+pub use pose::{apply_animated_scale, posed};
 
 /// The file formats (crate `ossa-io`), under the name the subcommands use.
 pub(crate) use ossa_io as io;
 /// The UI-free kinematics (crate `ossa-model`), under the name the subcommands use.
 pub(crate) use ossa_model as model;
 
-/// A command-line failure: usage and input errors exit with status 2, everything else with 1.
-#[derive(Debug, thiserror::Error)]
-pub enum CliError {
-    /// The arguments are malformed (unknown flag, missing value).
-    #[error("{0}")]
-    Usage(String),
-    /// The input (a file, a value) is bad; the message names the file and the place.
-    #[error("{0}")]
-    Input(String),
-    /// Anything else (an I/O failure writing output).
-    #[error("{0}")]
-    Other(String),
+/// The usage lines of `ossa` as a whole: the editor, the lab and the headless subcommands.
+const USAGE: &str = "ossa [FILE | builtin:NAME]            open the editor (on the built-in humanoid without FILE)
+       ossa lab [FILE] [--lesson NAME|FILE]  open the editor's rotation lab
+       ossa <COMMAND> [OPTIONS]              run headless (no window, no GPU)";
+
+/// Units and conventions, under every help text.
+const AFTER_HELP: &str = "Angles on the command line are degrees unless --radians; angles in JSON are radians.
+Lengths are in the file's own units (glTF: metres). Times are seconds.
+The contract of every subcommand, its flags and JSON: docs/cli.md.";
+
+/// `ossa`'s command line.
+#[derive(Parser, Debug)]
+#[command(
+    name = "ossa",
+    version,
+    about = "ossa: a skeletal rig editor (FK, IK, skinning); its subcommands run headless",
+    override_usage = USAGE,
+    after_help = AFTER_HELP,
+    subcommand_required = true,
+    disable_help_subcommand = true
+)]
+pub struct Cli {
+    /// The subcommand.
+    #[command(subcommand)]
+    pub command: Command,
 }
 
-impl CliError {
-    /// The process exit status for this error.
-    pub fn exit_code(&self) -> i32 {
+/// Every subcommand of `ossa`.
+#[derive(Subcommand, Debug)]
+pub enum Command {
+    /// Bones, generalized coordinates (the editor's sliders), meshes and animations of FILE
+    Inspect(inspect::InspectArgs),
+    /// Forward kinematics: every bone's world transform at a pose
+    Fk(fk::FkArgs),
+    /// Every mesh primitive skinned into world space at a pose (LBS or DQS)
+    Skin(skin::SkinArgs),
+    /// Inverse kinematics: move bones' origins to world-space targets
+    Ik(ik::IkArgs),
+    /// Convert a rotation between Euler angles, quaternion, axis-angle, rotation vector, matrix
+    Rot(rot::RotArgs),
+    /// Convert a file between formats by extension (project, glTF, BVH, OBJ)
+    Convert(convert::ConvertArgs),
+    /// Interpolate between orientations (Euler lerp, matrix lerp, nlerp, slerp, squad)
+    Interp(interp::InterpArgs),
+    /// Find foot plants in a motion
+    Plants(mocap::PlantsArgs),
+    /// Remove footskate from a motion (or from every motion file of a folder)
+    Cleanup(mocap::CleanupArgs),
+    /// Open the editor with the rotation lab (needs the editor; not headless)
+    Lab(lab::LabArgs),
+}
+
+impl Command {
+    /// Runs the subcommand: output to `out`, batch input (for `rot`) from `input`.
+    pub fn run(self, input: &mut dyn BufRead, out: &mut dyn Write) -> Result<(), CliError> {
         match self {
-            CliError::Usage(_) | CliError::Input(_) => 2,
-            CliError::Other(_) => 1,
+            // Subcommands register here, one arm each.
+            Command::Inspect(a) => inspect::run(&a, out),
+            Command::Fk(a) => fk::run(&a, out),
+            Command::Skin(a) => skin::run(&a, out),
+            Command::Ik(a) => ik::run(&a, out),
+            Command::Rot(a) => rot::run(&a, input, out),
+            Command::Convert(a) => convert::run(&a, out),
+            Command::Interp(a) => interp::run(&a, out),
+            Command::Plants(a) => mocap::run_plants(&a, out),
+            Command::Cleanup(a) => mocap::run_cleanup(&a, out),
+            Command::Lab(_) => Err(CliError::NeedsEditor),
         }
     }
 }
 
-impl From<std::io::Error> for CliError {
-    fn from(e: std::io::Error) -> Self {
-        CliError::Other(format!("i/o error: {e}"))
-    }
-}
-
-/// Runs the subcommand named by `args[0]` (`args` excludes the program name).
-/// Output goes to `out`; batch input (for `rot`) comes from `input`.
-pub fn run(args: &[String], input: &mut dyn BufRead, out: &mut dyn Write) -> Result<(), CliError> {
-    let Some((command, rest)) = args.split_first() else {
-        return Err(CliError::Usage(
-            "usage: ossa <inspect|fk|skin|ik|rot|convert|interp|plants|cleanup> ...".into(),
-        ));
-    };
-    match command.as_str() {
-        // Subcommands register here, one arm each.
-        "inspect" => inspect::run(rest, input, out),
-        "fk" => fk::run(rest, input, out),
-        "skin" => skin::run(rest, input, out),
-        "rot" => rot::run(rest, input, out),
-        "ik" => ik::run(rest, input, out),
-        "convert" => convert::run(rest, input, out),
-        "interp" => interp::run(rest, input, out),
-        "plants" => mocap::run_plants(rest, input, out),
-        "cleanup" => mocap::run_cleanup(rest, input, out),
-        _ => Err(CliError::Usage(format!("unknown subcommand '{command}'"))),
-    }
-}
-
-/// The subcommands this CLI knows; anything else on the command line is a file for the editor.
+/// The subcommands of [`Command`], by name; anything else on the command line is a file for
+/// the editor.
 pub const SUBCOMMANDS: &[&str] = &[
-    "inspect", "fk", "skin", "ik", "rot", "convert", "interp", "plants", "cleanup",
+    "inspect", "fk", "skin", "ik", "rot", "convert", "interp", "plants", "cleanup", "lab",
 ];
 
-/// Flags that choose the pose a subcommand evaluates (`--pose`, `--anim`, `--time`, `--frame`).
-pub const POSE_FLAGS: [&str; 4] = ["--pose", "--anim", "--time", "--frame"];
+/// The flags that print help or the version (`ossa --help`, `ossa -V`).
+pub const INFO_FLAGS: &[&str] = &["--help", "-h", "--version", "-V"];
+
+/// What the command line asks for.
+#[derive(Debug)]
+pub enum Parsed {
+    /// Run this.
+    Run(Cli),
+    /// Print this text on stdout and exit 0 (`--help`, `--version`).
+    Print(String),
+}
+
+/// Parses `args` (without the program name).
+pub fn parse(args: &[String]) -> Result<Parsed, CliError> {
+    let argv = std::iter::once("ossa".to_string()).chain(options::protect_negative_values(args));
+    match Cli::try_parse_from(argv) {
+        Ok(cli) => Ok(Parsed::Run(cli)),
+        Err(e) if e.kind().is_help_or_version() => Ok(Parsed::Print(e.render().to_string())),
+        Err(error) => Err(CliError::Usage(UsageError {
+            error,
+            usage: usage_of(args.first().map(String::as_str)),
+        })),
+    }
+}
+
+/// Whether a clap error is help or the version, which go to stdout with exit status 0.
+trait HelpOrVersion {
+    fn is_help_or_version(&self) -> bool;
+}
+
+impl HelpOrVersion for clap::error::ErrorKind {
+    fn is_help_or_version(&self) -> bool {
+        matches!(
+            self,
+            clap::error::ErrorKind::DisplayHelp | clap::error::ErrorKind::DisplayVersion
+        )
+    }
+}
+
+/// The usage line of `subcommand` (or of `ossa`), one line.
+fn usage_of(subcommand: Option<&str>) -> String {
+    let mut cli = Cli::command();
+    cli.build();
+    let usage = match subcommand.and_then(|name| cli.find_subcommand_mut(name)) {
+        Some(sub) => sub.render_usage().to_string(),
+        None => cli.render_usage().to_string(),
+    };
+    let usage = usage.strip_prefix("Usage: ").unwrap_or(&usage);
+    let lines: Vec<&str> = usage.lines().map(str::trim).collect();
+    format!("{} (see --help)", lines.join(" | "))
+}
+
+/// Runs the subcommand `args` names (`args` excludes the program name). Output goes to `out`
+/// (help and the version too); batch input (for `rot`) comes from `input`.
+pub fn run(args: &[String], input: &mut dyn BufRead, out: &mut dyn Write) -> Result<(), CliError> {
+    match parse(args)? {
+        Parsed::Run(cli) => cli.command.run(input, out),
+        Parsed::Print(text) => Ok(out.write_all(text.as_bytes())?),
+    }
+}
 
 /// Loads FILE (or `builtin:NAME`) as a document; failures are input errors (exit status 2).
 pub fn load(spec: &str) -> Result<crate::model::document::Document, CliError> {
     load_with(spec, &crate::io::LoadOptions::default())
 }
 
-/// [`load`] as the command line's `--bvh-positions` says (see [`args::Args::load_options`]).
+/// [`load`] as the command line's `--bvh-positions` says (see [`options::LoadFlags`]).
 pub fn load_with(
     spec: &str,
     options: &crate::io::LoadOptions,
 ) -> Result<crate::model::document::Document, CliError> {
-    let doc =
-        crate::io::load_document_with(spec, options).map_err(|e| CliError::Input(e.to_string()))?;
+    let doc = crate::io::load_document_with(spec, options)?;
     for warning in &doc.warnings {
         eprintln!("ossa: warning: {spec}: {warning}");
     }
     Ok(doc)
 }
 
-/// Sets the bone scales the imported animation `--anim` drives at `--time` into `doc`'s
-/// skeleton (scale is not a coordinate of q, so [`posed`] cannot carry it).
-pub fn apply_animated_scale(
-    doc: &mut crate::model::document::Document,
-    a: &args::Args,
-) -> Result<(), CliError> {
-    let Some(spec) = a.value("--anim") else {
-        return Ok(());
-    };
-    let Some(i) = crate::model::animation::imported::find_animation(&doc.animations, spec) else {
-        return Ok(());
-    };
-    let time = a.number("--time")?.unwrap_or(0.0);
-    if let Some(scales) = doc.animations[i].sample_scales(&doc.skeleton, time) {
-        doc.skeleton = doc
-            .skeleton
-            .with_scales(&scales)
-            .map_err(|e| CliError::Input(format!("--anim {spec} at {time} s: {e}")))?;
-    }
-    Ok(())
-}
+#[cfg(test)]
+mod tests {
+    use super::*;
 
-/// The pose q that `--pose` (and, where the file has animations, `--anim/--time/--frame`) select.
-pub fn posed(doc: &crate::model::document::Document, a: &args::Args) -> Result<Vec<f64>, CliError> {
-    let mut q = doc.pose.clone();
-    let own_clip = a.value("--anim").and_then(|spec| {
-        let imported = crate::model::animation::imported::find_animation(&doc.animations, spec);
-        doc.clip
-            .as_ref()
-            .filter(|c| imported.is_none() && (c.name == spec || spec.trim() == "0"))
-    });
-    if let Some(clip) = own_clip {
-        let time = a.number("--time")?.unwrap_or(0.0);
-        clip.sample_into(time, &mut q);
-    } else if let Some(spec) = a.value("--anim") {
-        let found = crate::model::animation::imported::find_animation(&doc.animations, spec)
-            .ok_or_else(|| {
-                let names: Vec<&str> = doc.animations.iter().map(|x| x.name.as_str()).collect();
-                CliError::Input(match names.is_empty() {
-                    true => "this file has no animations".to_string(),
-                    false => format!(
-                        "--anim: no animation '{spec}' (the file has: {})",
-                        names.join(", ")
-                    ),
-                })
-            })?;
-        let time = a.number("--time")?.unwrap_or(0.0);
-        doc.animations[found].sample_into(&doc.skeleton, time, &mut q);
+    #[test]
+    fn the_subcommand_list_is_the_command_enum() {
+        let names: Vec<String> = Cli::command()
+            .get_subcommands()
+            .map(|c| c.get_name().to_string())
+            .collect();
+        assert_eq!(names, SUBCOMMANDS);
+        Cli::command().debug_assert();
     }
-    if let Some(text) = a.value("--frame") {
-        let Some(clip) = &doc.clip else {
-            return Err(CliError::Input(
-                "this file has no frames (--frame is for BVH files)".into(),
-            ));
-        };
-        let frames = (clip.duration * clip.frame_rate).round() as i64 + 1;
-        let frame = text
-            .trim()
-            .parse::<i64>()
-            .ok()
-            .filter(|k| (0..frames).contains(k));
-        let frame = frame.ok_or_else(|| {
-            CliError::Input(format!(
-                "--frame: '{text}' is not a frame index from 0 to {}",
-                frames - 1
-            ))
-        })?;
-        clip.sample_into(clip.time_of_frame(frame), &mut q);
-    }
-    if let Some(path) = a.value("--pose") {
-        let text = std::fs::read_to_string(path)
-            .map_err(|e| CliError::Input(format!("{path}: cannot read: {e}")))?;
-        crate::io::pose::apply_text(&doc.skeleton, &text, &mut q)
-            .map_err(|m| CliError::Input(format!("{path}: {m}")))?;
-    }
-    refuse_not_finite(doc, &q)?;
-    Ok(q)
-}
-
-/// An input error naming the coordinate whose value makes the pose's FK not finite (so that no
-/// output holds `null` where a number belongs).
-fn refuse_not_finite(doc: &crate::model::document::Document, q: &[f64]) -> Result<(), CliError> {
-    let Some(found) = crate::model::fk::first_not_finite(&doc.skeleton, q) else {
-        return Ok(());
-    };
-    let bone = &doc.skeleton.bones()[found.bone].name;
-    Err(CliError::Input(match found.dof {
-        Some(d) => format!(
-            "{} = {:e} is out of range: bone '{bone}' would be placed at a non-finite position",
-            doc.skeleton.layout().dofs()[d].name,
-            q[d]
-        ),
-        None => format!("bone '{bone}' is placed at a non-finite position (out of range)"),
-    }))
 }

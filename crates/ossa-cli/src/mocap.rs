@@ -3,37 +3,76 @@
 //! footskate cleanup (`model::mocap`) of a BVH file, a glTF animation or a project clip, or of every
 //! such file in a folder (in parallel, with a progress bar on stderr when it is a terminal).
 
-use std::io::{BufRead, IsTerminal, Write};
+use std::io::{IsTerminal, Write};
 use std::path::{Path, PathBuf};
-use std::sync::atomic::{AtomicUsize, Ordering};
 
 use rayon::prelude::*;
 use serde_json::{Value, json};
 
 use super::CliError;
-use super::args::Args;
+use crate::error::{InputError, PlantProblem};
 use crate::model::document::Document;
 use crate::model::mocap::{
     self, CleanupSettings, ClipMetrics, Foot, MotionFrames, Plant, PlantSettings, WorldPositions,
 };
+use crate::options::{Input, JsonFlag, LoadFlags, finite};
 
-const PLANTS_USAGE: &str = "usage: ossa plants FILE [--feet BONE,BONE] [--anim A] [--json]";
-const CLEANUP_USAGE: &str = "usage: ossa cleanup IN OUT [--feet BONE,BONE] [--plants PLANTS.json] \
-                             [--blend SECONDS] [--max-stretch F] [--anim A] [--json]";
+/// `ossa plants FILE [--feet BONE,BONE] [--anim A] [--json]`.
+#[derive(clap::Args, Debug)]
+pub struct PlantsArgs {
+    /// The file with the motion (BVH, glTF animation, project clip).
+    #[command(flatten)]
+    pub input: Input,
+    /// The contact joints, comma-separated bone names (default: the feet found by name)
+    #[arg(long, value_name = "BONE,BONE")]
+    pub feet: Option<String>,
+    /// The animation, by name or index (default: the file's clip, else its first animation)
+    #[arg(long, value_name = "A")]
+    pub anim: Option<String>,
+    /// `--json` (frames 0-based and inclusive, positions in the file's units).
+    #[command(flatten)]
+    pub json: JsonFlag,
+}
+
+/// `ossa cleanup IN OUT [--feet BONE,BONE] [--plants PLANTS.json] [--blend SECONDS]
+/// [--max-stretch F] [--anim A] [--json]`.
+#[derive(clap::Args, Debug)]
+pub struct CleanupArgs {
+    /// The motion file, or a folder of them (.bvh, .glb, .gltf, .ossa)
+    #[arg(value_name = "IN")]
+    pub input: String,
+    /// The file to write (format by extension), or the folder (created) for a folder IN
+    #[arg(value_name = "OUT")]
+    pub output: PathBuf,
+    /// How IN is read.
+    #[command(flatten)]
+    pub load: LoadFlags,
+    /// The contact joints, comma-separated bone names (default: the feet found by name)
+    #[arg(long, value_name = "BONE,BONE")]
+    pub feet: Option<String>,
+    /// The plants to keep, as `ossa plants --json` prints them (default: found as `ossa plants`)
+    #[arg(long, value_name = "PLANTS.json")]
+    pub plants: Option<PathBuf>,
+    /// The blend in and out of each plant, in seconds (0 to 10)
+    #[arg(long, value_name = "SECONDS", value_parser = finite)]
+    pub blend: Option<f64>,
+    /// The most a leg may stretch to reach a plant, as a fraction of its length (0 to 0.5)
+    #[arg(long, value_name = "F", value_parser = finite)]
+    pub max_stretch: Option<f64>,
+    /// The animation, by name or index (default: the file's clip, else its first animation)
+    #[arg(long, value_name = "A")]
+    pub anim: Option<String>,
+    /// `--json`: `{"before": METRICS, "after": METRICS, "plants": [...]}`.
+    #[command(flatten)]
+    pub json: JsonFlag,
+}
 
 /// Runs `ossa plants`.
-pub fn run_plants(
-    args: &[String],
-    _input: &mut dyn BufRead,
-    out: &mut dyn Write,
-) -> Result<(), CliError> {
-    let a = Args::parse(args, &["--feet", "--anim"], &["--json"])?;
-    let [file] = a.positional.as_slice() else {
-        return Err(CliError::Usage(PLANTS_USAGE.into()));
-    };
-    let doc = super::load_with(file, &a.load_options()?)?;
-    let motion = motion_of(&doc, file, a.value("--anim"))?;
-    let feet = feet_of(&doc, a.value("--feet"), file)?;
+pub fn run_plants(a: &PlantsArgs, out: &mut dyn Write) -> Result<(), CliError> {
+    let file = a.input.file.as_str();
+    let doc = super::load_with(file, &a.input.load.options())?;
+    let motion = motion_of(&doc, file, a.anim.as_deref())?;
+    let feet = feet_of(&doc, a.feet.as_deref(), file)?;
     let positions = WorldPositions::of(&doc.skeleton, &motion);
     let plants = mocap::PlantDetectionJob {
         skeleton: &doc.skeleton,
@@ -43,7 +82,7 @@ pub fn run_plants(
         settings: PlantSettings::default(),
     }
     .run()
-    .map_err(|e| CliError::Input(format!("{file}: {e}")))?;
+    .map_err(|e| CliError::input(file, InputError::Mocap(e)))?;
     let metrics = ClipMetrics::measure(
         &doc.skeleton,
         &positions,
@@ -60,7 +99,7 @@ pub fn run_plants(
         "plants": plants_json(&doc, &plants),
         "metrics": metrics,
     });
-    if a.has("--json") {
+    if a.json.json {
         writeln!(out, "{report}")?;
     } else {
         write_plants_table(&report, out)?;
@@ -69,36 +108,22 @@ pub fn run_plants(
 }
 
 /// Runs `ossa cleanup`.
-pub fn run_cleanup(
-    args: &[String],
-    _input: &mut dyn BufRead,
-    out: &mut dyn Write,
-) -> Result<(), CliError> {
-    let a = Args::parse(
-        args,
-        &["--feet", "--plants", "--blend", "--max-stretch", "--anim"],
-        &["--json"],
-    )?;
-    let [input, output] = a.positional.as_slice() else {
-        return Err(CliError::Usage(CLEANUP_USAGE.into()));
-    };
+pub fn run_cleanup(a: &CleanupArgs, out: &mut dyn Write) -> Result<(), CliError> {
     let mut settings = CleanupSettings::default();
-    if let Some(b) = a.number("--blend")? {
+    if let Some(b) = a.blend {
         settings.blend = b;
     }
-    if let Some(s) = a.number("--max-stretch")? {
+    if let Some(s) = a.max_stretch {
         settings.max_stretch = s;
     }
-    settings
-        .validate()
-        .map_err(|e| CliError::Usage(e.to_string()))?;
-    let job = FileJob { args: &a, settings };
-    let report = if Path::new(input).is_dir() {
-        job.folder(Path::new(input), Path::new(output))?
+    settings.validate().map_err(CliError::Settings)?;
+    let job = FileJob { args: a, settings };
+    let report = if Path::new(&a.input).is_dir() {
+        job.folder(Path::new(&a.input), &a.output)?
     } else {
-        job.file(input, Path::new(output))?
+        job.file(&a.input, &a.output)?
     };
-    if a.has("--json") {
+    if a.json.json {
         writeln!(out, "{report}")?;
     } else {
         write_cleanup_table(&report, out)?;
@@ -108,9 +133,9 @@ pub fn run_cleanup(
 
 /// The clip of `doc` (`--anim`, else its own, else its first imported animation) as frames.
 fn motion_of(doc: &Document, file: &str, anim: Option<&str>) -> Result<MotionFrames, CliError> {
-    let clip = super::convert::chosen_clip(doc, anim)?
-        .ok_or_else(|| CliError::Input(format!("{file}: has no motion (no clip, no animation)")))?;
-    MotionFrames::from_clip(&clip, &doc.pose).map_err(|e| CliError::Input(format!("{file}: {e}")))
+    let clip = super::convert::chosen_clip(doc, file, anim)?
+        .ok_or_else(|| CliError::input(file, InputError::NoMotion))?;
+    MotionFrames::from_clip(&clip, &doc.pose).map_err(|e| CliError::input(file, e.into()))
 }
 
 /// `--feet A,B` by name, else the feet found by name.
@@ -119,15 +144,15 @@ fn feet_of(doc: &Document, names: Option<&str>, file: &str) -> Result<Vec<Foot>,
         Some(list) => {
             let names: Vec<&str> = list.split(',').filter(|n| !n.trim().is_empty()).collect();
             mocap::feet_named(&doc.skeleton, &names)
-                .map_err(|e| CliError::Input(format!("--feet: {e}")))?
+                .map_err(|e| CliError::input(file, InputError::Feet(e)))?
         }
         None => mocap::find_feet(&doc.skeleton),
     };
     if feet.is_empty() {
-        return Err(CliError::Input(format!(
-            "{file}: {}",
-            mocap::MocapError::NoFeet
-        )));
+        return Err(CliError::input(
+            file,
+            InputError::Mocap(mocap::MocapError::NoFeet),
+        ));
     }
     Ok(feet)
 }
@@ -145,13 +170,13 @@ fn plants_json(doc: &Document, plants: &[Plant]) -> Vec<Value> {
 
 /// The plants of a PLANTS.json (the shape `ossa plants --json` prints), feet named by bone, and
 /// the feet it lists (its `feet`, else its plants' joints).
-fn read_plants(doc: &Document, path: &str) -> Result<(Vec<Plant>, Vec<String>), CliError> {
-    let bad = |m: String| CliError::Input(format!("{path}: {m}"));
-    let text = std::fs::read_to_string(path).map_err(|e| bad(format!("cannot read: {e}")))?;
-    let value: Value = serde_json::from_str(&text).map_err(|e| bad(format!("not JSON: {e}")))?;
+fn read_plants(doc: &Document, path: &Path) -> Result<(Vec<Plant>, Vec<String>), CliError> {
+    let bad = |e: InputError| CliError::input(path.display(), e);
+    let text = std::fs::read_to_string(path).map_err(|e| bad(InputError::Unreadable(e)))?;
+    let value: Value = serde_json::from_str(&text).map_err(|e| bad(InputError::NotJson(e)))?;
     let list = value["plants"]
         .as_array()
-        .ok_or_else(|| bad("no \"plants\" list".into()))?;
+        .ok_or_else(|| bad(InputError::NoPlantsList))?;
     let mut names: Vec<String> = value["feet"]
         .as_array()
         .map(|f| {
@@ -161,49 +186,56 @@ fn read_plants(doc: &Document, path: &str) -> Result<(Vec<Plant>, Vec<String>), 
         })
         .unwrap_or_default();
     let mut plants = Vec::with_capacity(list.len());
-    for (i, p) in list.iter().enumerate() {
-        let at = |m: &str| bad(format!("plant {i}: {m}"));
-        let foot = p["foot"]
-            .as_str()
-            .ok_or_else(|| at("\"foot\" is not a bone name"))?;
-        let bone = doc
-            .skeleton
-            .bone_index(foot)
-            .ok_or_else(|| at(&format!("no bone named '{foot}'")))?;
-        let frame = |k: &str| {
-            p[k].as_u64()
-                .map(|v| v as usize)
-                .ok_or_else(|| at(&format!("\"{k}\" is not a frame index")))
-        };
-        let xyz: Vec<f32> = p["position"]
-            .as_array()
-            .map(|v| {
-                v.iter()
-                    .filter_map(|x| x.as_f64())
-                    .map(|x| x as f32)
-                    .collect()
-            })
-            .unwrap_or_default();
-        let [x, y, z] = xyz[..] else {
-            return Err(at("\"position\" is not three numbers"));
-        };
-        plants.push(Plant {
-            foot: bone,
-            start: frame("start")?,
-            end: frame("end")?,
-            position: glam::Vec3::new(x, y, z),
-            confidence: p["confidence"].as_f64().unwrap_or(1.0) as f32,
-        });
+    for (index, p) in list.iter().enumerate() {
+        let at = |problem: PlantProblem| bad(InputError::Plant { index, problem });
+        let plant = plant_of(doc, p).map_err(at)?;
+        let foot = &doc.skeleton.bones()[plant.foot].name;
         if !names.iter().any(|n| n == foot) {
-            names.push(foot.to_string());
+            names.push(foot.clone());
         }
+        plants.push(plant);
     }
     Ok((plants, names))
 }
 
+/// One plant of a PLANTS.json.
+fn plant_of(doc: &Document, p: &Value) -> Result<Plant, PlantProblem> {
+    let foot = p["foot"].as_str().ok_or(PlantProblem::FootNotAName)?;
+    let bone = doc
+        .skeleton
+        .bone_index(foot)
+        .ok_or_else(|| PlantProblem::NoBone {
+            name: foot.to_string(),
+        })?;
+    let frame = |k: &'static str| {
+        p[k].as_u64()
+            .map(|v| v as usize)
+            .ok_or(PlantProblem::NotAFrame(k))
+    };
+    let xyz: Vec<f32> = p["position"]
+        .as_array()
+        .map(|v| {
+            v.iter()
+                .filter_map(|x| x.as_f64())
+                .map(|x| x as f32)
+                .collect()
+        })
+        .unwrap_or_default();
+    let [x, y, z] = xyz[..] else {
+        return Err(PlantProblem::NotAPosition);
+    };
+    Ok(Plant {
+        foot: bone,
+        start: frame("start")?,
+        end: frame("end")?,
+        position: glam::Vec3::new(x, y, z),
+        confidence: p["confidence"].as_f64().unwrap_or(1.0) as f32,
+    })
+}
+
 /// One cleanup run's options, for one file or a folder of them.
 struct FileJob<'a> {
-    args: &'a Args,
+    args: &'a CleanupArgs,
     settings: CleanupSettings,
 }
 
@@ -211,18 +243,15 @@ impl FileJob<'_> {
     /// Cleans `input` into `output`; the report of the contract.
     fn file(&self, input: &str, output: &Path) -> Result<Value, CliError> {
         let a = self.args;
-        let mut doc = super::load_with(input, &a.load_options()?)?;
-        let motion = motion_of(&doc, input, a.value("--anim"))?;
-        let (plants, feet) = match a.value("--plants") {
+        let mut doc = super::load_with(input, &a.load.options())?;
+        let motion = motion_of(&doc, input, a.anim.as_deref())?;
+        let (plants, feet) = match &a.plants {
             Some(path) => {
                 let (plants, names) = read_plants(&doc, path)?;
-                let listed = a
-                    .value("--feet")
-                    .map(String::from)
-                    .unwrap_or(names.join(","));
+                let listed = a.feet.clone().unwrap_or(names.join(","));
                 (Some(plants), feet_of(&doc, Some(&listed), input)?)
             }
-            None => (None, feet_of(&doc, a.value("--feet"), input)?),
+            None => (None, feet_of(&doc, a.feet.as_deref(), input)?),
         };
         let report = mocap::clean(
             &doc.skeleton,
@@ -232,9 +261,9 @@ impl FileJob<'_> {
             PlantSettings::default(),
             self.settings,
         )
-        .map_err(|e| CliError::Input(format!("{input}: {e}")))?;
-        let like = super::convert::chosen_clip(&doc, a.value("--anim"))?;
-        let like = like.ok_or_else(|| CliError::Input(format!("{input}: has no motion")))?;
+        .map_err(|e| CliError::input(input, InputError::Mocap(e)))?;
+        let like = super::convert::chosen_clip(&doc, input, a.anim.as_deref())?;
+        let like = like.ok_or_else(|| CliError::input(input, InputError::NoMotion))?;
         let name = format!("{} (cleaned)", like.name);
         doc.clip = Some(report.output.motion.to_clip(&doc.skeleton, &like, &name));
         write_document(&doc, output)?;
@@ -244,45 +273,49 @@ impl FileJob<'_> {
                   "stretch_max": report.output.stretch_max}))
     }
 
-    /// Cleans every motion file in `input` into `output` (created), in parallel.
+    /// Cleans every motion file in `input` into `output` (created), in parallel, with a
+    /// progress bar on stderr when it is a terminal.
     fn folder(&self, input: &Path, output: &Path) -> Result<Value, CliError> {
         let files = motion_files(input)?;
         std::fs::create_dir_all(output)
-            .map_err(|e| CliError::Input(format!("{}: cannot create: {e}", output.display())))?;
-        let done = AtomicUsize::new(0);
-        let bar = std::io::stderr().is_terminal();
+            .map_err(|e| CliError::input(output.display(), InputError::Uncreatable(e)))?;
+        let bar = progress_bar(files.len());
         let results: Vec<Result<Value, CliError>> = files
             .par_iter()
             .map(|f| {
                 let name = f.file_name().map(PathBuf::from).unwrap_or_default();
                 let result = self.file(&f.display().to_string(), &output.join(name));
-                let n = done.fetch_add(1, Ordering::Relaxed) + 1;
-                if bar {
-                    progress(n, files.len());
-                }
+                bar.inc(1);
                 result
             })
             .collect();
-        if bar {
-            eprintln!();
-        }
+        bar.finish();
         let (good, bad): (Vec<_>, Vec<_>) = results.into_iter().partition(Result::is_ok);
         if !bad.is_empty() {
-            let messages: Vec<String> = bad
-                .into_iter()
-                .filter_map(Result::err)
-                .map(|e| e.to_string())
-                .collect();
-            return Err(CliError::Input(messages.join("; ")));
+            return Err(CliError::Batch(
+                bad.into_iter().filter_map(Result::err).collect(),
+            ));
         }
         Ok(json!({"files": good.into_iter().filter_map(Result::ok).collect::<Vec<_>>()}))
     }
 }
 
+/// A progress bar over `total` files, drawn on stderr only when stderr is a terminal.
+fn progress_bar(total: usize) -> indicatif::ProgressBar {
+    if !std::io::stderr().is_terminal() {
+        return indicatif::ProgressBar::hidden();
+    }
+    let bar = indicatif::ProgressBar::new(total as u64);
+    if let Ok(style) = indicatif::ProgressStyle::with_template("[{bar:30}] {pos}/{len} files") {
+        bar.set_style(style.progress_chars("#>-"));
+    }
+    bar
+}
+
 /// The files in `dir` that hold motion (`.bvh`, `.glb`, `.gltf`, `.ossa`), sorted.
 fn motion_files(dir: &Path) -> Result<Vec<PathBuf>, CliError> {
     let entries = std::fs::read_dir(dir)
-        .map_err(|e| CliError::Input(format!("{}: cannot read: {e}", dir.display())))?;
+        .map_err(|e| CliError::input(dir.display(), InputError::Unreadable(e)))?;
     let mut files: Vec<PathBuf> = entries
         .filter_map(Result::ok)
         .map(|e| e.path())
@@ -296,23 +329,9 @@ fn motion_files(dir: &Path) -> Result<Vec<PathBuf>, CliError> {
         .collect();
     files.sort();
     if files.is_empty() {
-        return Err(CliError::Input(format!(
-            "{}: no motion files (.bvh, .glb, .gltf, .ossa)",
-            dir.display()
-        )));
+        return Err(CliError::input(dir.display(), InputError::NoMotionFiles));
     }
     Ok(files)
-}
-
-/// A one-line progress bar on stderr.
-fn progress(done: usize, total: usize) {
-    const WIDTH: usize = 30;
-    let filled = done * WIDTH / total.max(1);
-    eprint!(
-        "\r[{}{}] {done}/{total}",
-        "#".repeat(filled),
-        " ".repeat(WIDTH - filled)
-    );
 }
 
 /// Writes `doc` (its clip the cleaned one) by `path`'s extension: BVH, glTF or a project file.
@@ -321,7 +340,7 @@ fn write_document(doc: &Document, path: &Path) -> Result<(), CliError> {
         "ossa" | "json" => crate::io::project::save(doc, path),
         _ => crate::io::export(doc, path),
     };
-    written.map_err(|e| CliError::Input(e.to_string()))
+    written.map_err(CliError::Export)
 }
 
 fn write_plants_table(report: &Value, out: &mut dyn Write) -> std::io::Result<()> {

@@ -8,7 +8,7 @@ use glam::{DMat3, DQuat, DVec3};
 use serde::Serialize;
 
 use super::CliError;
-use super::args::{Args, parse_number};
+use crate::options::{JsonFlag, NumberError, finite};
 use crate::model::rotation::{
     EulerOrder, axis_angle_to_quat, euler_to_quat, orthonormalize_polar, quat_to_axis_angle,
     quat_to_euler, quat_to_rotvec, rotation_defect, rotvec_to_quat,
@@ -18,8 +18,38 @@ use crate::model::rotation::{
 /// decomposition (values typed with 4 decimals are off by ~1e-4).
 pub const MATRIX_TOLERANCE: f64 = 1e-3;
 
-const USAGE: &str = "usage: ossa rot FROM VALUES... --to TO [--json] [--radians] \
-                     (FROM/TO: euler-ORDER, quat, axis-angle, rotvec, matrix)";
+/// `ossa rot FROM [VALUES...] --to TO [--json] [--radians]`.
+#[derive(clap::Args, Debug)]
+pub struct RotArgs {
+    /// The representation of VALUES: euler-ORDER (euler-XYZ intrinsic, euler-xyz extrinsic, all
+    /// 12 orders each), quat, axis-angle, rotvec or matrix
+    #[arg(value_name = "FROM")]
+    pub from: Representation,
+    /// The values (separated by spaces or commas): euler 3 angles, quat w x y z, axis-angle
+    /// x y z angle, rotvec x y z (radians always), matrix 9 numbers row by row; angles in degrees
+    /// unless --radians. Without VALUES, one set per stdin line (JSON Lines out)
+    #[arg(value_name = "VALUES")]
+    pub values: Vec<String>,
+    /// The representation to convert to (same names as FROM)
+    #[arg(long, value_name = "TO")]
+    pub to: Representation,
+    /// Angles in and out are radians, not degrees
+    #[arg(long)]
+    pub radians: bool,
+    /// `--json`.
+    #[command(flatten)]
+    pub json: JsonFlag,
+}
+
+/// A representation name that is none of `rot`'s.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error(
+    "unknown representation '{name}' (expected euler-ORDER such as euler-ZYX or euler-zxz, quat, axis-angle, rotvec or matrix)"
+)]
+pub struct UnknownRepresentation {
+    /// The name given.
+    pub name: String,
+}
 
 /// Why one set of values could not be converted (printed after `rot: `).
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -34,9 +64,16 @@ pub enum RotError {
         /// How many were given.
         got: usize,
     },
-    /// A value is not a finite number (the message names which).
-    #[error("{0}")]
-    Number(String),
+    /// A value is not a finite number.
+    #[error("{representation} value {index}: {source}")]
+    Number {
+        /// The representation's name.
+        representation: String,
+        /// Which value, from 1.
+        index: usize,
+        /// Why.
+        source: NumberError,
+    },
     /// A quaternion of length zero (or not finite) cannot be normalized.
     #[error("quat has zero length; cannot normalize")]
     ZeroQuaternion,
@@ -68,21 +105,23 @@ pub enum RotError {
 
 /// A rotation representation named on the command line (also `interp`'s REP).
 #[derive(Copy, Clone, Debug, PartialEq)]
-pub(super) enum Representation {
+pub enum Representation {
+    /// `euler-ORDER`: three angles.
     Euler(EulerOrder),
+    /// `quat`: w x y z.
     Quat,
+    /// `axis-angle`: x y z angle.
     AxisAngle,
+    /// `rotvec`: x y z, radians.
     Rotvec,
+    /// `matrix`: nine numbers, row-major.
     Matrix,
 }
 
-impl Representation {
-    fn parse(name: &str) -> Result<Representation, CliError> {
-        Representation::parse_for("rot", name)
-    }
-
-    /// Parses a representation name; the error message starts with `command: `.
-    pub(super) fn parse_for(command: &str, name: &str) -> Result<Representation, CliError> {
+impl std::str::FromStr for Representation {
+    type Err = UnknownRepresentation;
+    fn from_str(name: &str) -> Result<Representation, UnknownRepresentation> {
+        let name = name.trim();
         let parsed = match name {
             "quat" => Some(Representation::Quat),
             "axis-angle" => Some(Representation::AxisAngle),
@@ -93,14 +132,13 @@ impl Representation {
                 .and_then(EulerOrder::parse)
                 .map(Representation::Euler),
         };
-        parsed.ok_or_else(|| {
-            CliError::Input(format!(
-                "{command}: unknown representation '{name}' (expected euler-ORDER such as euler-ZYX or euler-zxz, \
-                 quat, axis-angle, rotvec or matrix)"
-            ))
+        parsed.ok_or_else(|| UnknownRepresentation {
+            name: name.to_string(),
         })
     }
+}
 
+impl Representation {
     /// The Euler order of an `euler-ORDER` representation.
     pub(super) fn euler_order(self) -> Option<EulerOrder> {
         match self {
@@ -179,31 +217,21 @@ struct Conversion {
     gimbal_lock: bool,
 }
 
-/// Runs `ossa rot` with `args` (after the subcommand name).
-pub fn run(args: &[String], input: &mut dyn BufRead, out: &mut dyn Write) -> Result<(), CliError> {
-    let parsed = Args::parse(args, &["--to"], &["--json", "--radians"])?;
-    let Some((from_name, values)) = parsed.positional.split_first() else {
-        return Err(CliError::Usage(format!("rot: missing FROM; {USAGE}")));
-    };
-    let to_name = parsed
-        .value("--to")
-        .ok_or_else(|| CliError::Usage(format!("rot: missing --to TO; {USAGE}")))?;
-    let from = Representation::parse(from_name)?;
-    let to = Representation::parse(to_name)?;
+/// Runs `ossa rot`.
+pub fn run(a: &RotArgs, input: &mut dyn BufRead, out: &mut dyn Write) -> Result<(), CliError> {
     let units = Units {
-        radians: parsed.has("--radians"),
+        radians: a.radians,
     };
-
-    if values.is_empty() {
-        return run_batch(from, to, units, input, out);
+    if a.values.is_empty() {
+        return run_batch(a.from, a.to, units, input, out);
     }
-    let tokens: Vec<&str> = values.iter().flat_map(|v| tokens(v)).collect();
-    let conversion =
-        convert(from, to, units, &tokens).map_err(|m| CliError::Input(format!("rot: {m}")))?;
-    if parsed.has("--json") {
+    let tokens: Vec<&str> = a.values.iter().flat_map(|v| tokens(v)).collect();
+    let conversion = convert(a.from, a.to, units, &tokens)
+        .map_err(|source| CliError::Rot { line: None, source })?;
+    if a.json.json {
         write_json_line(out, &conversion)
     } else {
-        write_table(out, to, units, &conversion)
+        write_table(out, a.to, units, &conversion)
     }
 }
 
@@ -227,8 +255,10 @@ fn run_batch(
             continue;
         }
         let values: Vec<&str> = tokens(text).collect();
-        let conversion = convert(from, to, units, &values)
-            .map_err(|m| CliError::Input(format!("rot: stdin line {}: {m}", index + 1)))?;
+        let conversion = convert(from, to, units, &values).map_err(|source| CliError::Rot {
+            line: Some(index + 1),
+            source,
+        })?;
         write_json_line(out, &conversion)?;
     }
     Ok(())
@@ -268,8 +298,11 @@ fn parse_values(from: Representation, values: &[&str]) -> Result<Vec<f64>, RotEr
         .iter()
         .enumerate()
         .map(|(n, text)| {
-            parse_number(&format!("{name} value {}", n + 1), text)
-                .map_err(|e| RotError::Number(e.to_string()))
+            finite(text).map_err(|source| RotError::Number {
+                representation: name.clone(),
+                index: n + 1,
+                source,
+            })
         })
         .collect()
 }
@@ -348,8 +381,7 @@ fn from_quat(to: Representation, units: Units, q: DQuat, m: DMat3) -> (Vec<f64>,
 }
 
 fn write_json_line(out: &mut dyn Write, conversion: &Conversion) -> Result<(), CliError> {
-    let text =
-        serde_json::to_string(conversion).map_err(|e| CliError::Other(format!("rot: {e}")))?;
+    let text = serde_json::to_string(conversion)?;
     writeln!(out, "{text}")?;
     Ok(())
 }
@@ -400,9 +432,12 @@ mod tests {
     use super::*;
 
     fn run_strs(args: &[&str], stdin: &str) -> Result<String, CliError> {
-        let args: Vec<String> = args.iter().map(|s| s.to_string()).collect();
+        let args: Vec<String> = std::iter::once("rot")
+            .chain(args.iter().copied())
+            .map(String::from)
+            .collect();
         let mut out = Vec::new();
-        run(&args, &mut stdin.as_bytes(), &mut out)?;
+        crate::run(&args, &mut stdin.as_bytes(), &mut out)?;
         Ok(String::from_utf8_lossy(&out).into_owned())
     }
 
@@ -497,7 +532,8 @@ mod tests {
             "",
         );
         assert!(
-            matches!(skew, Err(CliError::Input(ref m)) if m.contains("not a rotation") && m.contains("= 7.500e-1")),
+            matches!(skew, Err(CliError::Rot { line: None, source: RotError::NotOrthogonal { orthogonality_error, .. } })
+                if (orthogonality_error - 0.75).abs() < 1e-12),
             "{skew:?}"
         );
         let mirror = run_strs(
@@ -507,7 +543,8 @@ mod tests {
             "",
         );
         assert!(
-            matches!(mirror, Err(CliError::Input(ref m)) if m.contains("determinant")),
+            matches!(mirror, Err(CliError::Rot { source: RotError::NotProper { determinant }, .. })
+                if determinant == -1.0),
             "{mirror:?}"
         );
     }
@@ -516,38 +553,58 @@ mod tests {
     fn errors_name_what_is_wrong() {
         let count = run_strs(&["euler-ZYX", "10", "20", "--to", "quat"], "");
         assert!(
-            matches!(count, Err(CliError::Input(ref m)) if m == "rot: euler-ZYX needs 3 values, got 2"),
+            matches!(count, Err(CliError::Rot { line: None, source: RotError::ValueCount { needed: 3, got: 2, .. } })),
             "{count:?}"
         );
-        assert!(matches!(
-            run_strs(&["euler-ZYX", "1", "NaN", "3", "--to", "quat"], ""),
-            Err(CliError::Input(_))
-        ));
-        assert!(matches!(
-            run_strs(&["euler-ZZX", "1", "2", "3", "--to", "quat"], ""),
-            Err(CliError::Input(_))
-        ));
+        assert_eq!(
+            count.unwrap_err().to_string(),
+            "rot: euler-ZYX needs 3 values, got 2"
+        );
+        let nan = run_strs(&["euler-ZYX", "1", "NaN", "3", "--to", "quat"], "");
+        assert!(
+            matches!(nan, Err(CliError::Rot { source: RotError::Number { index: 2, source: NumberError::NotFinite { .. }, .. }, .. })),
+            "{nan:?}"
+        );
         assert!(matches!(
             run_strs(&["quat", "0", "0", "0", "0", "--to", "matrix"], ""),
-            Err(CliError::Input(_))
+            Err(CliError::Rot {
+                source: RotError::ZeroQuaternion,
+                ..
+            })
         ));
-        assert!(matches!(
-            run_strs(&["quat", "1", "0", "0", "0"], ""),
-            Err(CliError::Usage(_))
-        ));
-        assert!(matches!(
-            run_strs(
-                &["quat", "1", "0", "0", "0", "--to", "rotvec", "--bogus"],
-                ""
-            ),
-            Err(CliError::Usage(_))
-        ));
-        assert!(matches!(run_strs(&[], ""), Err(CliError::Usage(_))));
+        let usage = |args: &[&str], kind: clap::error::ErrorKind| {
+            let result = run_strs(args, "");
+            assert!(
+                matches!(&result, Err(CliError::Usage(u)) if u.error.kind() == kind),
+                "{args:?}: {result:?}"
+            );
+        };
+        use clap::error::ErrorKind;
+        usage(
+            &["euler-ZZX", "1", "2", "3", "--to", "quat"],
+            ErrorKind::ValueValidation,
+        );
+        usage(&["quat", "1", "0", "0", "0"], ErrorKind::MissingRequiredArgument);
+        usage(
+            &["quat", "1", "0", "0", "0", "--to", "rotvec", "--bogus"],
+            ErrorKind::UnknownArgument,
+        );
+        usage(&[], ErrorKind::MissingRequiredArgument);
         let line = run_strs(&["rotvec", "--to", "quat"], "0 0 1\n\n1 2\n");
         assert!(
-            matches!(line, Err(CliError::Input(ref m)) if m.starts_with("rot: stdin line 3:")),
+            matches!(line, Err(CliError::Rot { line: Some(3), source: RotError::ValueCount { got: 2, .. } })),
             "{line:?}"
         );
+    }
+
+    #[test]
+    fn negative_values_are_values() {
+        let minus = json(&["euler-ZYX", "-10", "-.5", "-1e-1", "--to", "euler-ZYX", "--json"]);
+        let glued = json(&["euler-ZYX", "-10,-0.5,-0.1", "--to", "euler-ZYX", "--json"]);
+        let angles = numbers(&minus["to"]);
+        assert!((angles[0] + 10.0).abs() < 1e-9 && (angles[1] + 0.5).abs() < 1e-9, "{angles:?}");
+        assert!((angles[2] + 0.1).abs() < 1e-9, "{angles:?}");
+        assert_eq!(minus, glued);
     }
 
     #[test]

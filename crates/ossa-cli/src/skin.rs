@@ -2,52 +2,76 @@
 //! [--json | --obj OUT.obj]`: every mesh primitive skinned into world space.
 
 use std::fmt::Write as _;
-use std::io::{BufRead, Write};
+use std::io::Write;
+use std::path::PathBuf;
 
 use super::CliError;
-use super::args::Args;
+use crate::error::InputError;
 use crate::model::document::Document;
 use crate::model::fk;
 use crate::model::mesh::SkinnedMesh;
 use crate::model::skinning::{Skinner, SkinningMethod};
+use crate::options::{Input, JsonFlag, PoseArgs};
 
-const USAGE: &str = "usage: ossa skin FILE [--anim A --time T | --frame K] [--pose POSE.json] [--method lbs|dqs] [--json | --obj OUT.obj]";
+/// The skinning method of `--method`.
+#[derive(Copy, Clone, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum Method {
+    /// Linear blend skinning: the weighted sum of the bones' transforms.
+    Lbs,
+    /// Dual-quaternion skinning: no candy-wrapper collapse on twists.
+    Dqs,
+}
+
+impl From<Method> for SkinningMethod {
+    fn from(m: Method) -> SkinningMethod {
+        match m {
+            Method::Lbs => SkinningMethod::Lbs,
+            Method::Dqs => SkinningMethod::Dqs,
+        }
+    }
+}
+
+/// `ossa skin FILE [--anim A --time T | --frame K] [--pose POSE.json] [--method lbs|dqs]
+/// [--json | --obj OUT.obj]`.
+#[derive(clap::Args, Debug)]
+pub struct SkinArgs {
+    /// The file.
+    #[command(flatten)]
+    pub input: Input,
+    /// The pose.
+    #[command(flatten)]
+    pub pose: PoseArgs,
+    /// The skinning method
+    #[arg(long, value_enum, ignore_case = true, default_value = "lbs")]
+    pub method: Method,
+    /// `--json` (positions in world space, in the file's units).
+    #[command(flatten)]
+    pub json: JsonFlag,
+    /// Write the skinned meshes as Wavefront OBJ to this file instead (not with --json)
+    #[arg(long, value_name = "OUT.obj", conflicts_with = "json")]
+    pub obj: Option<PathBuf>,
+}
 
 /// Runs `ossa skin`.
-pub fn run(args: &[String], _input: &mut dyn BufRead, out: &mut dyn Write) -> Result<(), CliError> {
-    let mut flags = super::POSE_FLAGS.to_vec();
-    flags.extend(["--method", "--obj"]);
-    let a = Args::parse(args, &flags, &["--json"])?;
-    let [file] = a.positional.as_slice() else {
-        return Err(CliError::Usage(USAGE.into()));
-    };
-    let method = match a.value("--method") {
-        None => SkinningMethod::Lbs,
-        Some(m) => SkinningMethod::parse(m)
-            .ok_or_else(|| CliError::Usage(format!("--method: '{m}' is not lbs or dqs")))?,
-    };
-    let obj = a.value("--obj");
-    if obj.is_some() && a.has("--json") {
-        return Err(CliError::Usage(format!(
-            "--json and --obj exclude each other; {USAGE}"
-        )));
-    }
-    let mut doc = super::load_with(file, &a.load_options()?)?;
-    let q = super::posed(&doc, &a)?;
-    super::apply_animated_scale(&mut doc, &a)?;
-    let skinned = skin_all(&doc, &q, method)?;
-    if let Some(path) = obj {
+pub fn run(a: &SkinArgs, out: &mut dyn Write) -> Result<(), CliError> {
+    let method = SkinningMethod::from(a.method);
+    let file = &a.input.file;
+    let mut doc = super::load_with(file, &a.input.load.options())?;
+    let q = super::posed(&doc, file, &a.pose)?;
+    super::apply_animated_scale(&mut doc, file, &a.pose)?;
+    let skinned = skin_all(&doc, &q, method).map_err(|e| CliError::input(file, e))?;
+    if let Some(path) = &a.obj {
         let text = obj_text(doc.meshes.iter().zip(&skinned));
-        crate::io::project::write_atomic(std::path::Path::new(path), text.as_bytes())
-            .map_err(|e| CliError::Other(e.to_string()))?;
+        crate::io::project::write_atomic(path, text.as_bytes()).map_err(CliError::Write)?;
         let vertices: usize = doc.meshes.iter().map(SkinnedMesh::vertex_count).sum();
         writeln!(
             out,
-            "wrote {path}: {} mesh primitives, {vertices} vertices ({})",
+            "wrote {}: {} mesh primitives, {vertices} vertices ({})",
+            path.display(),
             doc.meshes.len(),
             method.name()
         )?;
-    } else if a.has("--json") {
+    } else if a.json.json {
         write_json(&doc, &skinned, method, out)?;
     } else {
         write_table(&doc, &skinned, method, out)?;
@@ -60,15 +84,14 @@ pub fn skin_all(
     doc: &Document,
     q: &[f64],
     method: SkinningMethod,
-) -> Result<Vec<Skinner>, CliError> {
+) -> Result<Vec<Skinner>, InputError> {
     let world_from_bone = fk::world_transforms(&doc.skeleton, q);
     doc.meshes
         .iter()
         .map(|mesh| {
             let mut skinner = Skinner::new();
             skinner
-                .update(mesh, &world_from_bone, method)
-                .map_err(|e| CliError::Input(e.to_string()))?;
+                .update(mesh, &world_from_bone, method)?;
             Ok(skinner)
         })
         .collect()
