@@ -8,7 +8,7 @@ use crate::{IoError, bvh, extension_of, gltf, project};
 use ossa_model::document::Document;
 
 /// Opens a document from the contents of a file called `file_name` (its extension says the
-/// format: `.ossa`/`.json`, `.gltf`/`.glb`, `.bvh`). A glTF file's external buffers cannot be
+/// format: `.ossa`/`.json`, `.gltf`/`.glb`, `.bvh`, `.fbx` natively). A glTF file's external buffers cannot be
 /// resolved (there is no folder): embedded and GLB data only.
 pub fn load_bytes(file_name: &str, bytes: &[u8]) -> Result<Document, IoError> {
     let path = Path::new(file_name);
@@ -29,19 +29,30 @@ pub fn load_bytes(file_name: &str, bytes: &[u8]) -> Result<Document, IoError> {
         }
         "gltf" | "glb" => gltf::import(bytes, None, file_name, stem),
         "bvh" => bvh::parse(text()?, file_name, stem),
+        #[cfg(not(target_arch = "wasm32"))]
+        "fbx" => crate::fbx::import(bytes, file_name, stem),
         ext => Err(IoError::new(
             file_name,
-            format!("unsupported file type '.{ext}' (supported: .ossa, .gltf, .glb, .bvh)"),
+            format!(
+                "unsupported file type '.{ext}' (supported: {})",
+                crate::source::SUPPORTED
+            ),
         )),
     }
 }
 
 /// The bytes of `doc` (skeleton, meshes, clip) exported as `file_name` says: `.glb`/`.gltf` or
-/// `.bvh`. Any other extension is refused.
+/// `.bvh`. Any other extension is refused. A document in another space than glTF's
+/// ([`Document::space`], FBX files) is converted to +Y up metres for glTF (see
+/// [`ossa_model::space::to_gltf_space`]).
 pub fn export_bytes(doc: &Document, file_name: &str) -> Result<Vec<u8>, IoError> {
     let err = |e: String| IoError::new(file_name, e);
     match extension_of(Path::new(file_name)).as_str() {
         ext @ ("glb" | "gltf") => {
+            // glTF is +Y up in metres: a document in a file's own space (FBX) is converted.
+            let converted =
+                ossa_model::space::to_gltf_space(doc).map_err(|e| err(e.to_string()))?;
+            let doc = converted.as_ref().unwrap_or(doc);
             let options = gltf::ExportOptions {
                 scale: 1.0,
                 binary: ext == "glb",

@@ -1,8 +1,10 @@
-//! File formats: ossa project files, pose files, glTF and BVH. Every error names the file and
+//! File formats: ossa project files, pose files, glTF, BVH and (native only) FBX. Every error names the file and
 //! the place.
 
 pub mod bvh;
 mod bytes;
+#[cfg(not(target_arch = "wasm32"))]
+pub mod fbx;
 pub mod gltf;
 pub mod plants_file;
 pub mod pose;

@@ -77,6 +77,22 @@ pub fn builtin_document(rig: Rig) -> Result<Document, IoError> {
     project::parse(text, &Source::Builtin(rig).to_string())
 }
 
+/// The file extensions that open, as error messages list them.
+#[cfg(not(target_arch = "wasm32"))]
+pub(crate) const SUPPORTED: &str = ".ossa, .gltf, .glb, .bvh, .fbx";
+/// The file extensions that open, as error messages list them (no FBX on the web).
+#[cfg(target_arch = "wasm32")]
+pub(crate) const SUPPORTED: &str = ".ossa, .gltf, .glb, .bvh";
+
+/// `path` made absolute, so that a project saved anywhere finds the file again.
+fn absolute(path: &Path) -> String {
+    std::fs::canonicalize(path)
+        .or_else(|_| std::path::absolute(path))
+        .unwrap_or_else(|_| path.to_path_buf())
+        .display()
+        .to_string()
+}
+
 /// Opens the file at `path` by its extension.
 fn load_file(path: &Path, options: &LoadOptions) -> Result<Document, IoError> {
     let ext = extension_of(path);
@@ -84,20 +100,19 @@ fn load_file(path: &Path, options: &LoadOptions) -> Result<Document, IoError> {
         "ossa" | "json" => project::load(path),
         "gltf" | "glb" => gltf::load(path).map(|mut doc| {
             if !doc.meshes.is_empty() || !doc.animations.is_empty() {
-                // Absolute, so that a project saved anywhere finds the file again.
-                let absolute = std::fs::canonicalize(path)
-                    .or_else(|_| std::path::absolute(path))
-                    .unwrap_or_else(|_| path.to_path_buf());
-                doc.mesh_source = Some(absolute.display().to_string());
+                doc.mesh_source = Some(absolute(path));
             }
             doc
         }),
         "bvh" => bvh::load_with(path, options.bvh_positions),
+        #[cfg(not(target_arch = "wasm32"))]
+        "fbx" => crate::fbx::load(path).map(|mut doc| {
+            doc.mesh_source = Some(absolute(path));
+            doc
+        }),
         _ => Err(IoError::new(
             path.display().to_string(),
-            format!(
-                "unsupported file type '.{ext}' (supported: .ossa, .gltf, .glb, .bvh, builtin:NAME)"
-            ),
+            format!("unsupported file type '.{ext}' (supported: {SUPPORTED}, builtin:NAME)"),
         )),
     }
 }

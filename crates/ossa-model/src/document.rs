@@ -44,6 +44,11 @@ pub struct Document {
     pub bvh_positions: Option<PositionChannels>,
     /// The foot plants of the clip and the last cleanup's result; saved in the project file.
     pub plant_track: super::plant_track::PlantTrack,
+    /// The axes and unit the document's numbers are in, when a file said they differ from
+    /// ossa's (+Y up, metres; FBX files record theirs). `None`: ossa's own. Positions stay in
+    /// the file's space; the editor turns the view upright and the glTF export converts
+    /// (`ossa_model::space::to_gltf_space`).
+    pub space: Option<super::space::FileSpace>,
 }
 
 /// How a BVH file's position channels relate to its joints' OFFSETs.
@@ -112,6 +117,7 @@ impl Document {
 
             bvh_positions: None,
             plant_track: Default::default(),
+            space: None,
         }
     }
 }

@@ -22,3 +22,4 @@ pub mod rigs;
 pub mod rotation;
 pub mod skeleton;
 pub mod skinning;
+pub mod space;
