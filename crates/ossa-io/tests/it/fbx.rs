@@ -215,3 +215,197 @@ fn every_shared_fbx_skins_like_its_authoring_tool_at_every_exported_frame() {
     }
     assert!(checked >= 5, "{checked} frames");
 }
+
+fn load(name: &str) -> Document {
+    ossa_io::load_document(shared_fbx().join(name).to_str().unwrap()).unwrap()
+}
+
+#[test]
+fn the_shared_files_facts_come_through() {
+    use ossa_model::joint::{Chart, Joint};
+    use ossa_model::rotation::EulerOrder;
+    use ossa_model::space::{AxisDirection, FileSpace};
+    let xyz = Chart::Euler {
+        order: EulerOrder {
+            axes: [0, 1, 2],
+            intrinsic: false,
+        },
+    };
+    let maya = load("maya_game_sausage_7500_binary_wiggle.fbx");
+    let y_up = |unit_meters| FileSpace {
+        right: AxisDirection::PositiveX,
+        up: AxisDirection::PositiveY,
+        front: AxisDirection::PositiveZ,
+        unit_meters,
+    };
+    assert_eq!(maya.space, Some(y_up(0.01)), "Maya works in centimetres");
+    assert_eq!(maya.animations.len(), 1);
+    assert_eq!(maya.animations[0].name, "wiggle");
+    let bones = maya.skeleton.bones();
+    let joint1 = &bones[maya.skeleton.bone_index("joint1").unwrap()];
+    assert_eq!(joint1.joint, Joint::Free { chart: xyz }, "the root is free");
+    // Maya's joint orient (FBX PreRotation) of joint1 is 90° about z; its own angles stay zero.
+    let orient = glam::Quat::from_rotation_z(std::f32::consts::FRAC_PI_2);
+    assert!(joint1.pre_rotation.dot(orient).abs() > 1.0 - 1e-6, "{}", joint1.pre_rotation);
+    for name in ["joint2", "joint3", "joint4"] {
+        let b = &bones[maya.skeleton.bone_index(name).unwrap()];
+        assert!(
+            matches!(b.joint, Joint::Ball { chart, .. } if chart == xyz),
+            "{name}: rotation-only animation makes a ball in the node's Euler order: {:?}",
+            b.joint
+        );
+        assert!(b.rest.iter().all(|a| a.abs() < 1e-9), "{name}: {:?}", b.rest);
+    }
+    assert!(maya.meshes.iter().all(|m| m.is_skinned()));
+
+    let blender = load("blender_279_sausage_7400_binary.fbx");
+    assert_eq!(blender.space, Some(y_up(1.0)));
+    let names: Vec<&str> = blender.animations.iter().map(|a| a.name.as_str()).collect();
+    assert_eq!(names, ["Skeleton|Base", "Skeleton|Spin", "Skeleton|Wiggle"]);
+    let mesh = &blender.meshes[0];
+    assert_eq!(mesh.skin().bones.len(), 3, "three clusters");
+    assert!(mesh.influences().per_vertex() >= 2);
+    assert!(blender.warnings.is_empty(), "{:?}", blender.warnings);
+}
+
+/// Loads `bytes` as `name` and checks the outcome: a document, or a one-line error naming the
+/// file (a panic fails the test).
+fn load_or_one_line_error(bytes: &[u8], name: &str) -> bool {
+    match ossa_io::load_bytes(name, bytes) {
+        Ok(_) => true,
+        Err(e) => {
+            let text = e.to_string();
+            assert!(text.starts_with(name), "{text}");
+            assert!(!text.contains('\n'), "{text}");
+            false
+        }
+    }
+}
+
+#[test]
+fn truncated_and_flipped_fbx_files_are_errors_or_documents_never_panics() {
+    for (fbx, _) in pairs() {
+        let bytes = std::fs::read(&fbx).unwrap();
+        let name = fbx.file_name().unwrap().to_str().unwrap();
+        let mut refused = 0;
+        for k in 0..64 {
+            let len = bytes.len() * k / 64;
+            refused += usize::from(!load_or_one_line_error(&bytes[..len], name));
+        }
+        assert!(refused >= 60, "{name}: only {refused} of 64 truncations refused");
+        let mut state = 0x9e37_79b9_7f4a_7c15u64;
+        for _ in 0..200 {
+            let mut flipped = bytes.clone();
+            for _ in 0..4 {
+                state ^= state << 13;
+                state ^= state >> 7;
+                state ^= state << 17;
+                let at = (state % bytes.len() as u64) as usize;
+                flipped[at] ^= 1 << (state >> 60 & 7);
+            }
+            load_or_one_line_error(&flipped, name);
+        }
+    }
+    let missing = ossa_io::load_document("no/such/file.fbx").unwrap_err();
+    assert!(missing.to_string().starts_with("no/such/file.fbx: cannot read"), "{missing}");
+    let text = ossa_io::load_bytes("empty.fbx", b"").unwrap_err().to_string();
+    assert_eq!(text, "empty.fbx: cannot read FBX: empty file");
+    let text = ossa_io::load_bytes("x.fbx", b"Kaydara FBX Binary  \0\x1a\0").unwrap_err().to_string();
+    assert!(text.starts_with("x.fbx: cannot read FBX: truncated file"), "{text}");
+}
+
+/// The Khronos validator's error and warning counts for `bytes`, when Node and
+/// `gltf-validator` are installed (`None` otherwise, unless `OSSA_REQUIRE_GLTF_VALIDATOR=1`).
+fn validator_counts(bytes: &[u8], name: &str) -> Option<(i64, i64, String)> {
+    const SCRIPT: &str = r#"
+        import { readFileSync } from 'node:fs';
+        import { createRequire } from 'node:module';
+        const require = createRequire(process.cwd() + '/');
+        let v;
+        try { v = require('gltf-validator'); } catch (e) { console.log('unavailable'); process.exit(3); }
+        const report = await v.validateBytes(new Uint8Array(readFileSync(process.argv[1])));
+        console.log(JSON.stringify([report.issues.numErrors, report.issues.numWarnings,
+            report.issues.messages.filter((m) => m.severity <= 1)]));
+    "#;
+    let dir = std::env::temp_dir().join(format!("ossa-io-fbx-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join(name);
+    std::fs::write(&path, bytes).unwrap();
+    let root = std::process::Command::new("npm").args(["root", "-g"]).output().ok();
+    let mut command = std::process::Command::new("node");
+    command.args(["--input-type=module", "-e", SCRIPT]).arg(&path);
+    if let Some(out) = root {
+        command.env("NODE_PATH", String::from_utf8_lossy(&out.stdout).trim());
+    }
+    let required = std::env::var("OSSA_REQUIRE_GLTF_VALIDATOR").as_deref() == Ok("1");
+    match command.output() {
+        Ok(out) if out.status.success() => {
+            let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+            Some((v[0].as_i64().unwrap(), v[1].as_i64().unwrap(), v[2].to_string()))
+        }
+        other => {
+            assert!(!required, "the glTF validator cannot run: {other:?}");
+            println!("skipping the glTF validator: {other:?}");
+            None
+        }
+    }
+}
+
+/// `doc` exported to GLB and read back, and the change of coordinates `C` the export applied.
+fn through_gltf(doc: &Document, name: &str) -> (Document, glam::Affine3A) {
+    let space = doc.space.unwrap();
+    let c = glam::Affine3A::from_scale_rotation_translation(
+        Vec3::splat(space.unit_meters as f32),
+        space.rotation_to_gltf().unwrap().as_quat(),
+        Vec3::ZERO,
+    );
+    let bytes = ossa_io::export_bytes(doc, name).unwrap();
+    if let Some((errors, warnings, messages)) = validator_counts(&bytes, name) {
+        assert_eq!((errors, warnings), (0, 0), "{name}: {messages}");
+    }
+    let back = ossa_io::load_bytes(name, &bytes).unwrap();
+    assert_eq!(back.space, None, "glTF is in glTF's space");
+    (back, c)
+}
+
+#[test]
+fn fbx_converts_to_gltf_in_y_up_metres_and_poses_the_same() {
+    use ossa_model::space::{AxisDirection, FileSpace};
+    let maya = load("maya_game_sausage_7500_binary_wiggle.fbx");
+    let mut z_up = load("blender_279_sausage_7400_binary.fbx");
+    // The Blender file is Y-up in metres; read as Z-up centimetres it exercises the rotation.
+    z_up.space = Some(FileSpace {
+        right: AxisDirection::PositiveX,
+        up: AxisDirection::PositiveZ,
+        front: AxisDirection::NegativeY,
+        unit_meters: 0.01,
+    });
+    for (doc, name) in [(&maya, "maya.glb"), (&z_up, "z_up.gltf")] {
+        let (back, c) = through_gltf(doc, name);
+        assert_eq!(back.animations.len(), doc.animations.len());
+        for (a, animation) in doc.animations.iter().enumerate() {
+            let b = find_animation(&back.animations, &animation.name).unwrap();
+            for k in 0..=8 {
+                let time = animation.duration() * f64::from(k) / 8.0;
+                let expected: Vec<Vec3> = skinned_at(doc, a, time)
+                    .iter()
+                    .map(|&p| c.transform_point3(p))
+                    .collect();
+                let got = skinned_at(&back, b, time);
+                let size = diagonal(&expected);
+                assert_eq!(got.len(), expected.len());
+                let worst = got
+                    .iter()
+                    .zip(&expected)
+                    .map(|(g, e)| g.distance(*e))
+                    .fold(0.0, f32::max);
+                assert!(worst <= 1e-4 * size, "{name} '{}' at {time}: {worst} (size {size})", animation.name);
+            }
+        }
+    }
+    // Y-up metres: the Maya character (centimetres) is a hundredth of its FBX size in glTF.
+    let (back, _) = through_gltf(&maya, "maya_size.glb");
+    let fbx_size = diagonal(&skinned_at(&maya, 0, 0.5));
+    let gltf_size = diagonal(&skinned_at(&back, 0, 0.5));
+    assert!((gltf_size / fbx_size - 0.01).abs() < 1e-5, "{gltf_size} / {fbx_size}");
+}
