@@ -1,5 +1,6 @@
 //! Meshes of the scene's nodes → [`SkinnedMesh`]es, in bone order. A face corner's position and
-//! normal make a vertex (corners sharing both share the vertex, so hard edges stay hard);
+//! normal value make a vertex (corners sharing both share the vertex, so hard edges stay hard;
+//! without normals in the file ossa computes smooth ones over the shared positions);
 //! polygons are triangulated by ufbx. A mesh with a skin deformer is skinned by its clusters:
 //! each cluster's bone and `geometry_to_bone` (the inverse bind matrix), every weight kept (more
 //! than four influences); the deformer's skinning method becomes the mesh's. A mesh without
@@ -82,7 +83,8 @@ fn geometry_of(mesh: &ufbx::Mesh) -> Result<(Geometry, Vec<u32>), String> {
         ));
     }
     let normal = &mesh.vertex_normal;
-    let mut vertex_of_key: HashMap<(u32, u32), u32> = HashMap::with_capacity(mesh.num_vertices);
+    let mut vertex_of_key: HashMap<(u32, [u32; 3]), u32> =
+        HashMap::with_capacity(mesh.num_vertices);
     let mut source_vertex = Vec::with_capacity(mesh.num_vertices);
     let mut positions = Vec::with_capacity(mesh.num_vertices);
     let mut normals = Vec::with_capacity(mesh.num_vertices);
@@ -92,12 +94,18 @@ fn geometry_of(mesh: &ufbx::Mesh) -> Result<(Geometry, Vec<u32>), String> {
             .vertex_indices
             .get(corner)
             .ok_or("a face corner has no vertex")?;
-        let n = if normal.exists {
-            normal.indices.get(corner).copied()
-        } else {
-            None
-        };
-        let key = (v, n.unwrap_or(u32::MAX));
+        let n = normal
+            .exists
+            .then(|| {
+                normal
+                    .indices
+                    .get(corner)
+                    .and_then(|&n| normal.values.get(n as usize))
+            })
+            .flatten()
+            .map_or(Vec3::ZERO, |n| vec3(*n));
+        // Corners with the same position and the same normal value share a vertex.
+        let key = (v, n.to_array().map(f32::to_bits));
         *slot = *vertex_of_key.entry(key).or_insert_with(|| {
             source_vertex.push(v);
             positions.push(
@@ -105,10 +113,7 @@ fn geometry_of(mesh: &ufbx::Mesh) -> Result<(Geometry, Vec<u32>), String> {
                     .get(v as usize)
                     .map_or(Vec3::NAN, |p| vec3(*p)),
             );
-            normals.push(
-                n.and_then(|n| normal.values.get(n as usize))
-                    .map_or(Vec3::ZERO, |p| vec3(*p)),
-            );
+            normals.push(n);
             (positions.len() - 1) as u32
         });
     }

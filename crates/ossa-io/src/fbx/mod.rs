@@ -23,6 +23,9 @@ mod meshes;
 mod scene;
 mod skeleton;
 mod space;
+mod synthetic;
+
+pub use synthetic::character;
 
 use std::path::Path;
 

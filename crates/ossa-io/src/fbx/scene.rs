@@ -35,7 +35,6 @@ pub(super) fn load(bytes: &[u8]) -> Result<ufbx::SceneRoot, String> {
         node_depth_limit: NODE_DEPTH_LIMIT,
         load_external_files: false,
         ignore_embedded: true,
-        generate_missing_normals: true,
         pivot_handling: ufbx::PivotHandling::AdjustToPivot,
         geometry_transform_handling: ufbx::GeometryTransformHandling::ModifyGeometry,
         inherit_mode_handling: ufbx::InheritModeHandling::Compensate,

@@ -246,7 +246,11 @@ fn the_shared_files_facts_come_through() {
     assert_eq!(joint1.joint, Joint::Free { chart: xyz }, "the root is free");
     // Maya's joint orient (FBX PreRotation) of joint1 is 90° about z; its own angles stay zero.
     let orient = glam::Quat::from_rotation_z(std::f32::consts::FRAC_PI_2);
-    assert!(joint1.pre_rotation.dot(orient).abs() > 1.0 - 1e-6, "{}", joint1.pre_rotation);
+    assert!(
+        joint1.pre_rotation.dot(orient).abs() > 1.0 - 1e-6,
+        "{}",
+        joint1.pre_rotation
+    );
     for name in ["joint2", "joint3", "joint4"] {
         let b = &bones[maya.skeleton.bone_index(name).unwrap()];
         assert!(
@@ -254,7 +258,11 @@ fn the_shared_files_facts_come_through() {
             "{name}: rotation-only animation makes a ball in the node's Euler order: {:?}",
             b.joint
         );
-        assert!(b.rest.iter().all(|a| a.abs() < 1e-9), "{name}: {:?}", b.rest);
+        assert!(
+            b.rest.iter().all(|a| a.abs() < 1e-9),
+            "{name}: {:?}",
+            b.rest
+        );
     }
     assert!(maya.meshes.iter().all(|m| m.is_skinned()));
 
@@ -292,7 +300,10 @@ fn truncated_and_flipped_fbx_files_are_errors_or_documents_never_panics() {
             let len = bytes.len() * k / 64;
             refused += usize::from(!load_or_one_line_error(&bytes[..len], name));
         }
-        assert!(refused >= 60, "{name}: only {refused} of 64 truncations refused");
+        assert!(
+            refused >= 60,
+            "{name}: only {refused} of 64 truncations refused"
+        );
         let mut state = 0x9e37_79b9_7f4a_7c15u64;
         for _ in 0..200 {
             let mut flipped = bytes.clone();
@@ -307,11 +318,23 @@ fn truncated_and_flipped_fbx_files_are_errors_or_documents_never_panics() {
         }
     }
     let missing = ossa_io::load_document("no/such/file.fbx").unwrap_err();
-    assert!(missing.to_string().starts_with("no/such/file.fbx: cannot read"), "{missing}");
-    let text = ossa_io::load_bytes("empty.fbx", b"").unwrap_err().to_string();
+    assert!(
+        missing
+            .to_string()
+            .starts_with("no/such/file.fbx: cannot read"),
+        "{missing}"
+    );
+    let text = ossa_io::load_bytes("empty.fbx", b"")
+        .unwrap_err()
+        .to_string();
     assert_eq!(text, "empty.fbx: cannot read FBX: empty file");
-    let text = ossa_io::load_bytes("x.fbx", b"Kaydara FBX Binary  \0\x1a\0").unwrap_err().to_string();
-    assert!(text.starts_with("x.fbx: cannot read FBX: truncated file"), "{text}");
+    let text = ossa_io::load_bytes("x.fbx", b"Kaydara FBX Binary  \0\x1a\0")
+        .unwrap_err()
+        .to_string();
+    assert!(
+        text.starts_with("x.fbx: cannot read FBX: truncated file"),
+        "{text}"
+    );
 }
 
 /// The Khronos validator's error and warning counts for `bytes`, when Node and
@@ -331,9 +354,14 @@ fn validator_counts(bytes: &[u8], name: &str) -> Option<(i64, i64, String)> {
     std::fs::create_dir_all(&dir).unwrap();
     let path = dir.join(name);
     std::fs::write(&path, bytes).unwrap();
-    let root = std::process::Command::new("npm").args(["root", "-g"]).output().ok();
+    let root = std::process::Command::new("npm")
+        .args(["root", "-g"])
+        .output()
+        .ok();
     let mut command = std::process::Command::new("node");
-    command.args(["--input-type=module", "-e", SCRIPT]).arg(&path);
+    command
+        .args(["--input-type=module", "-e", SCRIPT])
+        .arg(&path);
     if let Some(out) = root {
         command.env("NODE_PATH", String::from_utf8_lossy(&out.stdout).trim());
     }
@@ -341,7 +369,11 @@ fn validator_counts(bytes: &[u8], name: &str) -> Option<(i64, i64, String)> {
     match command.output() {
         Ok(out) if out.status.success() => {
             let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
-            Some((v[0].as_i64().unwrap(), v[1].as_i64().unwrap(), v[2].to_string()))
+            Some((
+                v[0].as_i64().unwrap(),
+                v[1].as_i64().unwrap(),
+                v[2].to_string(),
+            ))
         }
         other => {
             assert!(!required, "the glTF validator cannot run: {other:?}");
@@ -399,7 +431,11 @@ fn fbx_converts_to_gltf_in_y_up_metres_and_poses_the_same() {
                     .zip(&expected)
                     .map(|(g, e)| g.distance(*e))
                     .fold(0.0, f32::max);
-                assert!(worst <= 1e-4 * size, "{name} '{}' at {time}: {worst} (size {size})", animation.name);
+                assert!(
+                    worst <= 1e-4 * size,
+                    "{name} '{}' at {time}: {worst} (size {size})",
+                    animation.name
+                );
             }
         }
     }
@@ -407,5 +443,76 @@ fn fbx_converts_to_gltf_in_y_up_metres_and_poses_the_same() {
     let (back, _) = through_gltf(&maya, "maya_size.glb");
     let fbx_size = diagonal(&skinned_at(&maya, 0, 0.5));
     let gltf_size = diagonal(&skinned_at(&back, 0, 0.5));
-    assert!((gltf_size / fbx_size - 0.01).abs() < 1e-5, "{gltf_size} / {fbx_size}");
+    assert!(
+        (gltf_size / fbx_size - 0.01).abs() < 1e-5,
+        "{gltf_size} / {fbx_size}"
+    );
+}
+
+/// The synthetic character as a file (ufbx reads it from disk like any other).
+fn synthetic_file(joints: usize, columns: usize, rows: usize) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("ossa-io-fbx-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join(format!("synthetic_{joints}_{columns}x{rows}.fbx"));
+    std::fs::write(&path, ossa_io::fbx::character(joints, columns, rows)).unwrap();
+    path
+}
+
+#[test]
+fn the_synthetic_character_binds_at_rest_and_turns_as_its_curves_say() {
+    let doc = ossa_io::load_document(synthetic_file(65, 40, 10).to_str().unwrap()).unwrap();
+    assert_eq!(doc.skeleton.len(), 66, "the mesh node and 65 joints");
+    assert_eq!(doc.meshes.len(), 1);
+    let mesh = &doc.meshes[0];
+    assert_eq!(mesh.vertex_count(), 400);
+    assert_eq!(mesh.influences().per_vertex(), 4);
+    assert_eq!(doc.animations.len(), 1);
+    assert_eq!(doc.animations[0].name, "Take 001");
+    // At time 0 every joint is at rest, where the clusters were bound: skinning is the identity.
+    let rest = skinned_at(&doc, 0, 0.0);
+    let worst = rest
+        .iter()
+        .zip(mesh.positions())
+        .map(|(a, b)| a.distance(*b))
+        .fold(0.0, f32::max);
+    assert!(worst < 1e-5, "{worst}");
+    // Linear curves from 0° to 10° over a second: at 0.5 s joint k has turned (k + 1) · 5° in
+    // the world, about Z.
+    let q = doc.animations[0].sample(&doc.skeleton, 0.5);
+    let world = ossa_model::fk::world_transforms(&doc.skeleton, &q);
+    for k in [0usize, 1, 30, 64] {
+        let b = doc.skeleton.bone_index(&format!("joint{k}")).unwrap();
+        let (_, r, _) = world[b].to_scale_rotation_translation();
+        let expected = glam::Quat::from_rotation_z(((k + 1) as f32 * 5.0).to_radians());
+        assert!(
+            r.dot(expected).abs() > 1.0 - 1e-6,
+            "joint{k}: {r} vs {expected}"
+        );
+    }
+}
+
+/// Issue 27's budget: a 50,000-vertex, 65-joint character opens in under a second.
+#[cfg(not(debug_assertions))]
+#[test]
+fn a_50000_vertex_65_joint_fbx_loads_in_under_a_second() {
+    let path = synthetic_file(65, 250, 200);
+    let bytes = std::fs::metadata(&path).unwrap().len();
+    let mut times = Vec::new();
+    let mut vertices = 0;
+    for _ in 0..3 {
+        let start = std::time::Instant::now();
+        let doc = ossa_io::load_document(path.to_str().unwrap()).unwrap();
+        times.push(start.elapsed().as_secs_f64());
+        vertices = doc.meshes.iter().map(|m| m.vertex_count()).sum::<usize>();
+        assert_eq!(doc.skeleton.len(), 66);
+    }
+    times.sort_by(f64::total_cmp);
+    println!(
+        "synthetic FBX: {vertices} vertices, 65 joints, {:.1} MB ASCII: load {:.1} ms (best {:.1} ms)",
+        bytes as f64 / 1e6,
+        times[1] * 1e3,
+        times[0] * 1e3
+    );
+    assert_eq!(vertices, 50_000);
+    assert!(times[1] < 1.0, "{times:?}");
 }
