@@ -6,7 +6,7 @@ here=$(cd "$(dirname "$0")" && pwd)
 root=$(dirname "$here")
 data="$root/../shared/data"
 corpus="$here/corpus"
-mkdir -p "$corpus/gltf_import" "$corpus/gltf_export" "$corpus/bvh_import" "$corpus/project_parse" "$corpus/pose_parse"
+mkdir -p "$corpus/gltf_import" "$corpus/gltf_export" "$corpus/fbx_import" "$corpus/bvh_import" "$corpus/project_parse" "$corpus/pose_parse"
 for f in "$data"/gltf/*.gltf "$data"/gltf/*.glb "$root"/tests/fuzz_regressions/*.gltf "$root"/tests/fuzz_regressions/*.glb; do
   [ -f "$f" ] || continue
   cp "$f" "$corpus/gltf_import/"
@@ -14,6 +14,9 @@ for f in "$data"/gltf/*.gltf "$data"/gltf/*.glb "$root"/tests/fuzz_regressions/*
 done
 for f in "$data"/bvh/*.bvh "$root"/tests/fuzz_regressions/*.bvh; do
   [ -f "$f" ] && cp "$f" "$corpus/bvh_import/"
+done
+for f in "$data"/fbx/*.fbx "$root"/tests/fuzz_regressions/*.fbx; do
+  [ -f "$f" ] && cp "$f" "$corpus/fbx_import/"
 done
 for f in "$root"/assets/*.ossa "$root"/tests/fuzz_regressions/*.ossa; do
   [ -f "$f" ] && cp "$f" "$corpus/project_parse/"

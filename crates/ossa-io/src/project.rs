@@ -211,7 +211,7 @@ enum MeshesError {
     #[error("{0}")]
     Unreadable(String),
     /// The source is a file of a format without meshes.
-    #[error("'.{0}' files hold no meshes (expected .gltf or .glb)")]
+    #[error("'.{0}' files hold no meshes (expected .gltf, .glb or .fbx)")]
     NotGltf(String),
     /// The file's skeleton has another number of bones.
     #[error("its skeleton has {there} bones, the project's {here}")]
@@ -231,10 +231,11 @@ enum MeshesError {
     },
 }
 
-/// The meshes and the imported animations of a document.
+/// The meshes, the imported animations and the axes and unit of a document's source.
 type MeshesAndAnimations = (
     Vec<SkinnedMesh>,
     Vec<ossa_model::animation::imported::ImportedAnimation>,
+    Option<ossa_model::space::FileSpace>,
 );
 
 /// Loads the meshes (and imported animations) `meshes` names into `doc`, or explains in a
@@ -245,17 +246,22 @@ fn attach_meshes(doc: &mut Document, meshes: &MeshesFile, dir: Option<&Path>) {
         .as_ref()
         .map_or_else(|_| meshes.source.clone(), Source::to_string);
     let loaded = match source {
-        Ok(Source::Builtin(rig)) => Ok((ossa_model::body::for_rig(rig, &doc.skeleton), Vec::new())),
+        Ok(Source::Builtin(rig)) => Ok((
+            ossa_model::body::for_rig(rig, &doc.skeleton),
+            Vec::new(),
+            None,
+        )),
         Ok(Source::File(path)) => load_meshes_from(&path, &doc.skeleton, &mut doc.warnings),
         Err(e) => Err(MeshesError::Unreadable(e.message)),
     };
     match loaded {
-        Ok((mut found, animations)) => {
+        Ok((mut found, animations, space)) => {
             for (mesh, &method) in found.iter_mut().zip(&meshes.methods) {
                 mesh.method = method;
             }
             doc.meshes = found;
             doc.animations = animations;
+            doc.space = space;
         }
         Err(why) => doc.warnings.push(format!(
             "meshes not loaded from '{spec}': {why}; the project opened without them"
@@ -264,7 +270,7 @@ fn attach_meshes(doc: &mut Document, meshes: &MeshesFile, dir: Option<&Path>) {
     doc.mesh_source = Some(spec);
 }
 
-/// The meshes and animations of the glTF file at `path`, if its skeleton is `skeleton` (the same
+/// The meshes and animations of the glTF or FBX file at `path`, if its skeleton is `skeleton` (the same
 /// bones, by name, in the same order: mesh joints refer to bones by index).
 fn load_meshes_from(
     path: &Path,
@@ -272,10 +278,13 @@ fn load_meshes_from(
     warnings: &mut Vec<String>,
 ) -> Result<MeshesAndAnimations, MeshesError> {
     let ext = super::extension_of(path);
-    if ext != "gltf" && ext != "glb" {
-        return Err(MeshesError::NotGltf(ext));
-    }
-    let source = super::gltf::load(path).map_err(|e| MeshesError::Unreadable(e.message))?;
+    let source = match ext.as_str() {
+        "gltf" | "glb" => super::gltf::load(path),
+        #[cfg(not(target_arch = "wasm32"))]
+        "fbx" => super::fbx::load(path),
+        _ => return Err(MeshesError::NotGltf(ext)),
+    };
+    let source = source.map_err(|e| MeshesError::Unreadable(e.message))?;
     let (there, here) = (source.skeleton.bones(), skeleton.bones());
     if there.len() != here.len() {
         return Err(MeshesError::BoneCount {
@@ -290,7 +299,7 @@ fn load_meshes_from(
         });
     }
     warnings.extend(source.warnings);
-    Ok((source.meshes, source.animations))
+    Ok((source.meshes, source.animations, source.space))
 }
 
 /// The mesh source `source` as stored, to load: built-in rigs as they are, relative paths from

@@ -18,7 +18,7 @@ pub struct Document {
     pub meshes: Vec<super::mesh::SkinnedMesh>,
     /// Animations imported with the file (glTF), sampled by `--anim`/`--time`.
     pub animations: Vec<super::animation::imported::ImportedAnimation>,
-    /// Where `meshes` and `animations` come from (`builtin:NAME` or a glTF file's path): the
+    /// Where `meshes` and `animations` come from (`builtin:NAME` or a glTF or FBX file's path): the
     /// project file stores this reference, not the geometry, and loads them from it again.
     pub mesh_source: Option<String>,
     /// What the importer skipped or repaired (unsupported features), one line each.

@@ -516,3 +516,17 @@ fn a_50000_vertex_65_joint_fbx_loads_in_under_a_second() {
     assert_eq!(vertices, 50_000);
     assert!(times[1] < 1.0, "{times:?}");
 }
+
+#[test]
+fn a_project_made_from_an_fbx_reopens_its_meshes_animations_and_space() {
+    let doc = load("maya_game_sausage_7500_binary_wiggle.fbx");
+    let source = doc.mesh_source.clone().unwrap();
+    assert!(Path::new(&source).is_absolute(), "{source}");
+    let text = ossa_io::project::to_string(&doc);
+    let back = ossa_io::project::parse(&text, "sausage.ossa").unwrap();
+    assert!(back.warnings.is_empty(), "{:?}", back.warnings);
+    assert_eq!(back.meshes, doc.meshes);
+    assert_eq!(back.animations, doc.animations);
+    assert_eq!(back.space, doc.space);
+    assert_eq!(back.skeleton, doc.skeleton);
+}
