@@ -59,6 +59,15 @@ pub(super) fn chart_of(order: ufbx::RotationOrder) -> Chart {
     }
 }
 
+/// A node's Euler angles (x, y, z about their axes, as FBX stores them) as the coordinates of
+/// `chart`, which lists the angles in the order's axis order (`xzy`: x, z, y).
+pub(super) fn euler_coords(chart: Chart, xyz: [f64; 3]) -> [f64; 3] {
+    match chart {
+        Chart::Euler { order } => order.axes.map(|a| xyz[a]),
+        _ => xyz,
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -66,7 +75,7 @@ mod tests {
     #[test]
     fn fbx_rotation_orders_are_ossa_extrinsic_orders() {
         use ufbx::RotationOrder as O;
-        let angles = [0.3, -1.1, 2.2];
+        let angles: [f64; 3] = [0.3, -1.1, 2.2];
         for order in [O::Xyz, O::Xzy, O::Yzx, O::Yxz, O::Zxy, O::Zyx] {
             let degrees = ufbx::Vec3 {
                 x: angles[0].to_degrees(),
@@ -74,7 +83,8 @@ mod tests {
                 z: angles[2].to_degrees(),
             };
             let theirs = dquat(ufbx::euler_to_quat(degrees, order));
-            let ours = chart_of(order).to_quat(&angles);
+            let chart = chart_of(order);
+            let ours = chart.to_quat(&euler_coords(chart, angles));
             assert!(
                 theirs.dot(ours).abs() > 1.0 - 1e-12,
                 "{order:?}: {theirs} vs {ours}"

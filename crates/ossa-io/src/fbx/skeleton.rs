@@ -18,7 +18,7 @@ use ossa_model::joint::{Chart, Joint};
 use ossa_model::skeleton::{Bone, MAX_BONES, Skeleton};
 
 use super::animations::Animated;
-use super::convert::{chart_of, dquat, dvec3, vec3};
+use super::convert::{chart_of, dquat, dvec3, euler_coords, vec3};
 
 /// The skeleton and where each node went.
 pub(super) struct Rig {
@@ -100,7 +100,7 @@ fn split_rotation(node: &ufbx::Node, chart: Chart, rotation: DQuat) -> (DQuat, V
     if let Chart::Euler { .. } = chart {
         let angles = dvec3(node.euler_rotation) * std::f64::consts::PI / 180.0;
         if angles.is_finite() {
-            let euler = angles.to_array();
+            let euler = euler_coords(chart, angles.to_array());
             let pre = rotation * chart.to_quat(&euler).inverse();
             coords.copy_from_slice(&euler);
             return (pre.normalize(), coords);
@@ -217,14 +217,14 @@ fn set_tails(bones: &mut [Bone]) {
         };
         let linear = bones[b].parent_from_bone(&bones[b].rest).matrix3;
         if linear.determinant().abs() > 1e-12 {
-            bones[b].tail = Vec3::from(linear.inverse() * bones[p].tail * 0.5);
+            bones[b].tail = linear.inverse() * bones[p].tail * 0.5;
         }
     }
 }
 
 /// The names of the leaf skin joints (leaf nodes when nothing is skinned): the end effectors.
 fn leaves(bones: &[Bone], order: &[usize], skin_joints: &HashSet<usize>) -> Vec<String> {
-    let leaf = |b: usize| !bones.get(b + 1).is_some_and(|c| c.parent == Some(b));
+    let leaf = |b: usize| bones.get(b + 1).is_none_or(|c| c.parent != Some(b));
     let joint = |b: usize| skin_joints.is_empty() || skin_joints.contains(&order[b]);
     (0..bones.len())
         .filter(|&b| leaf(b) && joint(b) && bones[b].parent.is_some())

@@ -530,3 +530,133 @@ fn a_project_made_from_an_fbx_reopens_its_meshes_animations_and_space() {
     assert_eq!(back.space, doc.space);
     assert_eq!(back.skeleton, doc.skeleton);
 }
+
+/// A two-node ASCII FBX using FBX's transform rules that glTF lacks: node `a` (a limb) with a
+/// YXZ rotation order, pre- and post-rotation, equal rotation and scaling pivots, a rotation
+/// offset and scale; its child `b` (a mesh) with a ZXY order, a pre-rotation, a pivot and a
+/// geometric translation; a triangle on `b`.
+const TRANSFORM_RULES: &str = r#"; FBX 7.4.0 project file
+FBXHeaderExtension:  {
+	FBXHeaderVersion: 1003
+	FBXVersion: 7400
+}
+Objects:  {
+	NodeAttribute: 10, "NodeAttribute::", "LimbNode" {
+		TypeFlags: "Skeleton"
+	}
+	Model: 11, "Model::a", "LimbNode" {
+		Version: 232
+		Properties70:  {
+			P: "RotationOrder", "enum", "", "",3
+			P: "RotationActive", "bool", "", "",1
+			P: "PreRotation", "Vector3D", "Vector", "",10,20,30
+			P: "PostRotation", "Vector3D", "Vector", "",5,-15,25
+			P: "RotationPivot", "Vector3D", "Vector", "",1,2,3
+			P: "ScalingPivot", "Vector3D", "Vector", "",1,2,3
+			P: "RotationOffset", "Vector3D", "Vector", "",0.5,0,0
+			P: "Lcl Translation", "Lcl Translation", "", "A",4,5,6
+			P: "Lcl Rotation", "Lcl Rotation", "", "A",30,40,50
+			P: "Lcl Scaling", "Lcl Scaling", "", "A",2,2,2
+		}
+	}
+	Model: 12, "Model::b", "Mesh" {
+		Version: 232
+		Properties70:  {
+			P: "RotationOrder", "enum", "", "",4
+			P: "RotationActive", "bool", "", "",1
+			P: "PreRotation", "Vector3D", "Vector", "",-20,0,45
+			P: "RotationPivot", "Vector3D", "Vector", "",0.5,0,0
+			P: "ScalingPivot", "Vector3D", "Vector", "",0.5,0,0
+			P: "Lcl Translation", "Lcl Translation", "", "A",1,0,0
+			P: "Lcl Rotation", "Lcl Rotation", "", "A",-60,15,80
+			P: "GeometricTranslation", "Vector3D", "Vector", "",0,1,0
+		}
+	}
+	Geometry: 13, "Geometry::tri", "Mesh" {
+		Vertices: *9 {
+			a: 0,0,0,1,0,0,0,1,0
+		}
+		PolygonVertexIndex: *3 {
+			a: 0,1,-3
+		}
+		GeometryVersion: 124
+	}
+}
+Connections:  {
+	C: "OO",11,0
+	C: "OO",10,11
+	C: "OO",12,11
+	C: "OO",13,12
+}
+"#;
+
+#[test]
+fn fbx_pivots_pre_and_post_rotation_orders_and_geometric_transforms_place_the_mesh() {
+    use glam::{DAffine3, DQuat, DVec3, EulerRot};
+    let doc = ossa_io::load_bytes("rules.fbx", TRANSFORM_RULES.as_bytes()).unwrap();
+    let euler_xyz = |x: f64, y: f64, z: f64| {
+        DQuat::from_euler(
+            EulerRot::ZYX,
+            z.to_radians(),
+            y.to_radians(),
+            x.to_radians(),
+        )
+    };
+    let t = |x, y, z| DAffine3::from_translation(DVec3::new(x, y, z));
+    let r = DAffine3::from_quat;
+    // FBX's node transform, written out: T · Roff · Rp · Rpre · R · Rpost⁻¹ · Rp⁻¹ · Soff · Sp · S · Sp⁻¹.
+    let rotation_yxz = |x: f64, y: f64, z: f64| {
+        // Order YXZ applies Y first: R = Rz · Rx · Ry.
+        DQuat::from_rotation_z(z.to_radians())
+            * DQuat::from_rotation_x(x.to_radians())
+            * DQuat::from_rotation_y(y.to_radians())
+    };
+    let rotation_zxy = |x: f64, y: f64, z: f64| {
+        DQuat::from_rotation_y(y.to_radians())
+            * DQuat::from_rotation_x(x.to_radians())
+            * DQuat::from_rotation_z(z.to_radians())
+    };
+    let a = t(4.0, 5.0, 6.0)
+        * t(0.5, 0.0, 0.0)
+        * t(1.0, 2.0, 3.0)
+        * r(euler_xyz(10.0, 20.0, 30.0)
+            * rotation_yxz(30.0, 40.0, 50.0)
+            * euler_xyz(5.0, -15.0, 25.0).inverse())
+        * t(-1.0, -2.0, -3.0)
+        * t(1.0, 2.0, 3.0)
+        * DAffine3::from_scale(DVec3::splat(2.0))
+        * t(-1.0, -2.0, -3.0);
+    let b = t(1.0, 0.0, 0.0)
+        * t(0.5, 0.0, 0.0)
+        * r(euler_xyz(-20.0, 0.0, 45.0) * rotation_zxy(-60.0, 15.0, 80.0))
+        * t(-0.5, 0.0, 0.0);
+    let geometric = t(0.0, 1.0, 0.0);
+    let world = a * b * geometric;
+    let expected: Vec<DVec3> = [DVec3::ZERO, DVec3::X, DVec3::Y]
+        .iter()
+        .map(|&v| world.transform_point3(v))
+        .collect();
+    let q = doc.skeleton.rest_pose();
+    let bones = ossa_model::fk::world_transforms(&doc.skeleton, &q);
+    let mesh = &doc.meshes[0];
+    let mut skinner = Skinner::new();
+    skinner.update_mesh(mesh, &bones).unwrap();
+    for e in &expected {
+        let nearest = skinner
+            .positions
+            .iter()
+            .map(|p| p.as_dvec3().distance(*e))
+            .fold(f64::INFINITY, f64::min);
+        assert!(
+            nearest < 1e-5,
+            "{e}: nearest ossa vertex {nearest} away ({:?})",
+            skinner.positions
+        );
+    }
+    // The joints keep the file's own Euler angles in the node's order (a: YXZ, b: fixed mesh).
+    let a_bone = &doc.skeleton.bones()[doc.skeleton.bone_index("a").unwrap()];
+    let coords: Vec<f64> = a_bone.rest[3..].iter().map(|v| v.to_degrees()).collect();
+    for (got, want) in coords.iter().zip([40.0, 30.0, 50.0]) {
+        assert!((got - want).abs() < 1e-9, "a: {coords:?}");
+    }
+}
