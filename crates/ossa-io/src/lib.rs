@@ -1,10 +1,12 @@
-//! File formats: ossa project files, pose files, glTF and BVH. Every error names the file and
+//! File formats: ossa project files, pose files, glTF, BVH and (native only) FBX. Every error names the file and
 //! the place.
 
 #![forbid(unsafe_code)]
 
 pub mod bvh;
 mod bytes;
+#[cfg(not(target_arch = "wasm32"))]
+pub mod fbx;
 pub mod gltf;
 pub mod plants_file;
 pub mod pose;

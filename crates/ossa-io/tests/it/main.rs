@@ -11,6 +11,7 @@ mod animation;
 mod assets;
 mod bake_smooth;
 mod bvh_scale;
+mod fbx;
 mod frame_limit;
 mod gltf_edge_cases;
 mod kinematics;
