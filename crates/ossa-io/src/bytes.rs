@@ -4,11 +4,11 @@
 
 use std::path::Path;
 
-use crate::{IoError, bvh, extension_of, gltf, project};
+use crate::{IoError, bvh, extension_of, gltf, obj, project};
 use ossa_model::document::Document;
 
 /// Opens a document from the contents of a file called `file_name` (its extension says the
-/// format: `.ossa`/`.json`, `.gltf`/`.glb`, `.bvh`). A glTF file's external buffers cannot be
+/// format: `.ossa`/`.json`, `.gltf`/`.glb`, `.bvh`, `.obj`). A glTF file's external buffers cannot be
 /// resolved (there is no folder): embedded and GLB data only.
 pub fn load_bytes(file_name: &str, bytes: &[u8]) -> Result<Document, IoError> {
     let path = Path::new(file_name);
@@ -29,9 +29,10 @@ pub fn load_bytes(file_name: &str, bytes: &[u8]) -> Result<Document, IoError> {
         }
         "gltf" | "glb" => gltf::import(bytes, None, file_name, stem),
         "bvh" => bvh::parse(text()?, file_name, stem),
+        "obj" => obj::parse(text()?, file_name, stem),
         ext => Err(IoError::new(
             file_name,
-            format!("unsupported file type '.{ext}' (supported: .ossa, .gltf, .glb, .bvh)"),
+            format!("unsupported file type '.{ext}' (supported: .ossa, .gltf, .glb, .bvh, .obj)"),
         )),
     }
 }

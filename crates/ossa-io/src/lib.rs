@@ -1,9 +1,10 @@
-//! File formats: ossa project files, pose files, glTF and BVH. Every error names the file and
+//! File formats: ossa project files, pose files, glTF, BVH and OBJ (import). Every error names the file and
 //! the place.
 
 pub mod bvh;
 mod bytes;
 pub mod gltf;
+pub mod obj;
 pub mod plants_file;
 pub mod pose;
 pub mod project;

@@ -3,14 +3,14 @@
 use std::fmt;
 use std::path::{Path, PathBuf};
 
-use crate::{IoError, LoadOptions, bvh, extension_of, gltf, project};
+use crate::{IoError, LoadOptions, bvh, extension_of, gltf, obj, project};
 use ossa_model::document::Document;
 use ossa_model::rigs::Rig;
 
 /// How a built-in rig is written where a file name could be.
 const BUILTIN_PREFIX: &str = "builtin:";
 
-/// What to open: a built-in rig, or a file (`.ossa`/`.json`, `.gltf`/`.glb`, `.bvh`).
+/// What to open: a built-in rig, or a file (`.ossa`/`.json`, `.gltf`/`.glb`, `.bvh`, `.obj`).
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub enum Source {
     /// A built-in rig, with its body when it has one (`builtin:NAME`).
@@ -93,10 +93,11 @@ fn load_file(path: &Path, options: &LoadOptions) -> Result<Document, IoError> {
             doc
         }),
         "bvh" => bvh::load_with(path, options.bvh_positions),
+        "obj" => obj::load(path),
         _ => Err(IoError::new(
             path.display().to_string(),
             format!(
-                "unsupported file type '.{ext}' (supported: .ossa, .gltf, .glb, .bvh, builtin:NAME)"
+                "unsupported file type '.{ext}' (supported: .ossa, .gltf, .glb, .bvh, .obj, builtin:NAME)"
             ),
         )),
     }

@@ -1,6 +1,7 @@
 #![doc = include_str!("../README.md")]
 
 pub mod animation;
+pub mod bind;
 pub mod body;
 pub mod clock;
 pub mod document;
