@@ -100,7 +100,11 @@ impl Reader {
             "o" | "g" => {
                 let name = line[keyword.len()..].trim();
                 self.groups.push(Group {
-                    name: if name.is_empty() { "group".into() } else { name.into() },
+                    name: if name.is_empty() {
+                        "group".into()
+                    } else {
+                        name.into()
+                    },
                     corners: Vec::new(),
                 });
                 Ok(())
@@ -117,11 +121,16 @@ impl Reader {
             .map(|w| self.corner(w))
             .collect::<Result<Vec<_>, String>>()?;
         if corners.len() < 3 {
-            return Err(format!("a face needs at least 3 corners, this one has {}", corners.len()));
+            return Err(format!(
+                "a face needs at least 3 corners, this one has {}",
+                corners.len()
+            ));
         }
         self.corner_count += 3 * (corners.len() - 2);
         if self.corner_count > MAX_OBJ_VALUES {
-            return Err(format!("more than {MAX_OBJ_VALUES} triangle corners (refused)"));
+            return Err(format!(
+                "more than {MAX_OBJ_VALUES} triangle corners (refused)"
+            ));
         }
         let group = self.groups.last_mut().ok_or("no group")?;
         for k in 1..corners.len() - 1 {
@@ -252,12 +261,24 @@ mod tests {
     fn bad_lines_are_named() {
         let cases = [
             ("v 0 0\n", "line 1: 'v' needs 3 numbers, found 2"),
-            ("v 0 0 0\nv 1 0 0\nf 1 2 3\n", "line 3: position index 3 is out of range"),
-            ("v 0 0 0\nf 1 1\n", "line 2: a face needs at least 3 corners"),
+            (
+                "v 0 0 0\nv 1 0 0\nf 1 2 3\n",
+                "line 3: position index 3 is out of range",
+            ),
+            (
+                "v 0 0 0\nf 1 1\n",
+                "line 2: a face needs at least 3 corners",
+            ),
             ("v 0 nan 0\n", "line 1: 'nan' is not a finite number"),
-            ("v 0 0 0\n\nf 0 1 1\n", "line 3: position index 0 is out of range"),
+            (
+                "v 0 0 0\n\nf 0 1 1\n",
+                "line 3: position index 0 is out of range",
+            ),
             ("bogus 1\n", "line 1: unknown statement 'bogus'"),
-            ("v 0 0 0\nf 1/1/x 1 1\n", "line 2: 'x' is not a normal index"),
+            (
+                "v 0 0 0\nf 1/1/x 1 1\n",
+                "line 2: 'x' is not a normal index",
+            ),
         ];
         for (text, expected) in cases {
             let e = parse(text, "bad.obj", "bad").unwrap_err();

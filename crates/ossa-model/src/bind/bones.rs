@@ -94,7 +94,10 @@ mod tests {
         assert_eq!(s.distance(DVec3::new(3.0, 1.0, 0.0)), 3.0);
         assert_eq!(s.distance(DVec3::new(0.0, 5.0, 4.0)), 5.0);
         assert_eq!(s.distance(DVec3::new(0.0, -3.0, 0.0)), 3.0);
-        let point = BoneSegment { tail: DVec3::ZERO, ..s };
+        let point = BoneSegment {
+            tail: DVec3::ZERO,
+            ..s
+        };
         assert_eq!(point.distance(DVec3::new(3.0, 4.0, 0.0)), 5.0);
         let (d, ties) = nearest(&[2.0, 1.0, 1.0, 3.0]);
         assert_eq!(d, 1.0);

@@ -6,7 +6,7 @@ use glam::DVec3;
 
 use super::bones::{self, BoneSegment};
 use super::weld::{bounding_diagonal, weld};
-use super::{BindError, BindJob, BindMethod, BindOutput, envelope};
+use super::{BindError, BindJob, BindMethod, BindOptions, BindOutput, envelope};
 use crate::mesh::Influences;
 
 /// Heat weights at or below this are no influence (the solve's rounding).
@@ -18,7 +18,13 @@ pub(super) fn run(job: &BindJob) -> Result<BindOutput, BindError> {
     let welded = weld(job.positions, job.indices);
     let size = bounding_diagonal(job.positions).max(f64::MIN_POSITIVE);
     let (mut lists, mut unreached) = match job.options.method {
-        BindMethod::Heat => heat_lists(&welded.positions, &welded.triangles, job.segments, size, k)?,
+        BindMethod::Heat => heat_lists(
+            &welded.positions,
+            &welded.triangles,
+            job.segments,
+            size,
+            job.options,
+        )?,
         BindMethod::Envelope => {
             let mut lists = envelope::envelope_weights(&welded.positions, job.segments, size);
             for list in &mut lists {
@@ -68,10 +74,11 @@ fn heat_lists(
     triangles: &[[usize; 3]],
     segments: &[BoneSegment],
     size: f64,
-    k: usize,
+    options: BindOptions,
 ) -> Result<(Vec<Vec<(usize, f64)>>, Vec<usize>), BindError> {
     use super::heat::{BONES_PER_SOLVE, HeatSystem};
-    let system = HeatSystem::new(positions, triangles, segments, size)?;
+    let k = options.max_influences;
+    let system = HeatSystem::new(positions, triangles, segments, size, options.heat_constant)?;
     let mut lists: Vec<Vec<(usize, f64)>> = vec![Vec::with_capacity(k + 1); positions.len()];
     let mut start = 0;
     while start < segments.len() {
@@ -98,7 +105,7 @@ fn heat_lists(
     _: &[[usize; 3]],
     _: &[BoneSegment],
     _: f64,
-    _: usize,
+    _: BindOptions,
 ) -> Result<(Vec<Vec<(usize, f64)>>, Vec<usize>), BindError> {
     Err(BindError::HeatUnavailable)
 }

@@ -1,7 +1,7 @@
 //! Bone heat (Baran and Popović 2007, "Automatic Rigging and Animation of 3D Characters", §4):
 //! the weight of bone j is the equilibrium of heat diffusing over the surface from the bone,
 //! `(L + M H) w_j = M H p_j`, with `L` the (robust) cotan Laplacian, `M` the lumped mass,
-//! `H_ii = c / d(i)²` for `d(i)` the distance from vertex i to its nearest bone, and `p_j,i` = 1
+//! `H_ii = c / d(i)²` (c = [`DEFAULT_HEAT_CONSTANT`](super::DEFAULT_HEAT_CONSTANT) by default) for `d(i)` the distance from vertex i to its nearest bone, and `p_j,i` = 1
 //! where bone j is the nearest (shared among ties). No visibility test: every vertex is heated by
 //! its nearest bone, so the system is positive definite on every piece of the mesh and the
 //! weights of all bones sum to 1 at every vertex (Σ_j p_j = 1). The matrix is factored once
@@ -15,9 +15,6 @@ use glam::DVec3;
 use super::BindError;
 use super::bones::{self, BoneSegment};
 use super::laplacian::Laplacian;
-
-/// The heat constant `c` of `H_ii = c / d(i)²` (Baran and Popović use 1).
-pub const HEAT_CONSTANT: f64 = 1.0;
 
 /// Distances to bones are at least this fraction of the mesh size (a vertex on a bone would get
 /// infinite heat).
@@ -39,12 +36,14 @@ pub struct HeatSystem {
 
 impl HeatSystem {
     /// Builds and factors `L + M H` for the mesh `triangles` over `positions` and the bone
-    /// `segments` (at least one); `size` is the mesh's size (bounding-box diagonal).
+    /// `segments` (at least one); `size` is the mesh's size (bounding-box diagonal), `heat_constant`
+    /// the `c` of `H` (positive).
     pub fn new(
         positions: &[DVec3],
         triangles: &[[usize; 3]],
         segments: &[BoneSegment],
         size: f64,
+        heat_constant: f64,
     ) -> Result<HeatSystem, BindError> {
         let laplacian = Laplacian::robust(positions, triangles);
         let n = positions.len();
@@ -60,7 +59,7 @@ impl HeatSystem {
             nearest.push(ties.into_iter().map(|j| (j, share)).collect());
             let mass = laplacian.mass[i];
             if mass > 0.0 {
-                heat.push(mass * HEAT_CONSTANT / d_min.max(MIN_DISTANCE * size).powi(2));
+                heat.push(mass * heat_constant / d_min.max(MIN_DISTANCE * size).powi(2));
             } else {
                 isolated.push(i);
                 heat.push(1.0);

@@ -109,10 +109,20 @@ impl IntrinsicMesh {
         if a == b {
             return None;
         }
-        let (p, q, r, s) = (self.tail(h), self.head(h), self.tail(prev(h)), self.tail(prev(g)));
+        let (p, q, r, s) = (
+            self.tail(h),
+            self.head(h),
+            self.tail(prev(h)),
+            self.tail(prev(g)),
+        );
         let length = self.flipped_length(h)?;
         // The outer half-edges and where they go: (old, new).
-        let moves = [(prev(g), 3 * a), (next(h), 3 * a + 1), (prev(h), 3 * b), (next(g), 3 * b + 1)];
+        let moves = [
+            (prev(g), 3 * a),
+            (next(h), 3 * a + 1),
+            (prev(h), 3 * b),
+            (next(g), 3 * b + 1),
+        ];
         let old_twin = moves.map(|(o, _)| self.twin[o]);
         let old_length = moves.map(|(o, _)| self.lengths[o]);
         self.vertices[a] = [s, q, r];

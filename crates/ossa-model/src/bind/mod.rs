@@ -11,10 +11,12 @@
 //! and [`BindJob::run`] returns [`Influences`] (joint k = segment k; at most `max_influences`
 //! per vertex, non-negative, summing to 1) and the vertices no bone reached. Those still get
 //! weights — their nearest bone — never none. [`rebind`] does this for a whole
-//! [`SkinnedMesh`](crate::mesh::SkinnedMesh) and returns it skinned to the new joints.
+//! [`SkinnedMesh`](crate::mesh::SkinnedMesh) and returns it skinned to the new joints;
+//! [`bind_document`] does it for every mesh of a document (`ossa bind`).
 
 pub mod bones;
 mod collect;
+mod document;
 pub mod envelope;
 #[cfg(not(target_arch = "wasm32"))]
 pub mod heat;
@@ -25,6 +27,7 @@ pub mod tufted;
 pub mod weld;
 
 pub use bones::BoneSegment;
+pub use document::{BindReport, bind_document};
 pub use rebind::{BindTarget, Rebound, deform_bones, rebind};
 
 use glam::Vec3;
@@ -64,19 +67,29 @@ impl BindMethod {
 }
 
 /// The choices of a bind.
-#[derive(Copy, Clone, Debug, PartialEq, Eq)]
+#[derive(Copy, Clone, Debug, PartialEq)]
 pub struct BindOptions {
     /// The weighting method.
     pub method: BindMethod,
     /// At most this many bones per vertex (1 to [`MAX_INFLUENCES`]; glTF's JOINTS_0 holds 4).
     pub max_influences: usize,
+    /// Bone heat's `c` in `H_ii = c / d(i)²` (positive, finite; default [`DEFAULT_HEAT_CONSTANT`]).
+    pub heat_constant: f64,
 }
+
+/// The default heat constant `c` of `H_ii = c / d(i)²`. Baran and Popović use 1; 2 binds the
+/// shared models closer to their artists' weights (mean / 95th-percentile vertex error over
+/// their animations, relative to the model size: Fox 0.756% / 2.53% at c = 1, 0.656% / 2.44%
+/// at c = 2; RiggedSimple 0.683% / 1.51% and 0.130% / 0.42%), a stiffer pull towards the
+/// nearest bone that sharpens joints. [`BindOptions::heat_constant`] sets it.
+pub const DEFAULT_HEAT_CONSTANT: f64 = 2.0;
 
 impl Default for BindOptions {
     fn default() -> BindOptions {
         BindOptions {
             method: BindMethod::Heat,
             max_influences: 4,
+            heat_constant: DEFAULT_HEAT_CONSTANT,
         }
     }
 }
@@ -93,6 +106,9 @@ pub enum BindError {
     /// `max_influences` outside 1..=MAX_INFLUENCES.
     #[error("--max-influences {0} is out of range (1 to {MAX_INFLUENCES})")]
     MaxInfluences(usize),
+    /// The heat constant is not a positive finite number.
+    #[error("the heat constant {0} is not a positive number")]
+    HeatConstant(f64),
     /// A position or bone point is NaN or infinite.
     #[error("{0} is not finite")]
     NotFinite(String),
@@ -144,7 +160,7 @@ pub struct BindOutput {
 
 impl BindJob<'_> {
     /// Checks the job: at least one and at most 65536 bones, 1 ≤ `max_influences` ≤
-    /// [`MAX_INFLUENCES`], finite numbers, whole triangles of existing vertices.
+    /// [`MAX_INFLUENCES`], a positive heat constant, finite numbers, whole triangles of existing vertices.
     pub fn validate(&self) -> Result<&Self, BindError> {
         let bones = self.segments.len();
         if bones == 0 {
@@ -157,14 +173,25 @@ impl BindJob<'_> {
         if !(1..=MAX_INFLUENCES).contains(&k) {
             return Err(BindError::MaxInfluences(k));
         }
+        let c = self.options.heat_constant;
+        if !(c.is_finite() && c > 0.0) {
+            return Err(BindError::HeatConstant(c));
+        }
         if let Some(v) = self.positions.iter().position(|p| !p.is_finite()) {
             return Err(BindError::NotFinite(format!("the position of vertex {v}")));
         }
-        if let Some(s) = self.segments.iter().find(|s| !(s.head.is_finite() && s.tail.is_finite())) {
+        if let Some(s) = self
+            .segments
+            .iter()
+            .find(|s| !(s.head.is_finite() && s.tail.is_finite()))
+        {
             return Err(BindError::NotFinite(format!("bone {}", s.bone)));
         }
         if !self.indices.len().is_multiple_of(3) {
-            return Err(BindError::Triangles(format!("{} indices", self.indices.len())));
+            return Err(BindError::Triangles(format!(
+                "{} indices",
+                self.indices.len()
+            )));
         }
         let n = self.positions.len();
         if let Some(i) = self.indices.iter().position(|&i| i as usize >= n) {

@@ -91,7 +91,11 @@ pub fn rebind(
         normals: (!mesh.computed_normals()).then(|| std::mem::take(&mut skinner.normals)),
         indices: mesh.indices().to_vec(),
     };
-    let node = if mesh.node < target.skeleton.len() { mesh.node } else { 0 };
+    let node = if mesh.node < target.skeleton.len() {
+        mesh.node
+    } else {
+        0
+    };
     let mut bound = SkinnedMesh::skinned(
         &mesh.name,
         mesh.primitive,

@@ -39,7 +39,8 @@ pub fn tufted_cover(positions: &[DVec3], triangles: &[[usize; 3]]) -> IntrinsicM
 
 /// The faces on each undirected edge `(u, v)`, `u < v`.
 fn faces_around_edges(triangles: &[[usize; 3]]) -> HashMap<(usize, usize), Vec<usize>> {
-    let mut edges: HashMap<(usize, usize), Vec<usize>> = HashMap::with_capacity(3 * triangles.len());
+    let mut edges: HashMap<(usize, usize), Vec<usize>> =
+        HashMap::with_capacity(3 * triangles.len());
     for (f, t) in triangles.iter().enumerate() {
         for k in 0..3 {
             let (a, b) = (t[k], t[(k + 1) % 3]);
@@ -61,7 +62,10 @@ fn glue_edge(
 ) {
     let axis = (positions[v] - positions[u]).normalize_or_zero();
     let perpendicular = |f: usize| {
-        let apex = triangles[f].into_iter().find(|&x| x != u && x != v).unwrap_or(u);
+        let apex = triangles[f]
+            .into_iter()
+            .find(|&x| x != u && x != v)
+            .unwrap_or(u);
         let d = positions[apex] - positions[u];
         d - axis * d.dot(axis)
     };
