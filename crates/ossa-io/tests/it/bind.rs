@@ -344,3 +344,104 @@ fn an_obj_mesh_opens_without_a_skin_and_binds_to_a_rig() {
     assert_eq!(doc.meshes[0].triangle_count(), 12);
     let _ = std::fs::remove_dir_all(dir);
 }
+
+/// The Khronos validator's error and warning counts for `path`, or `None` (with a message) when
+/// Node or `gltf-validator` is missing (unless `OSSA_REQUIRE_GLTF_VALIDATOR=1`).
+fn validator_issues(path: &std::path::Path) -> Option<(i64, i64, String)> {
+    let script = concat!(env!("CARGO_MANIFEST_DIR"), "/../../tests/support/validate.mjs");
+    let node_path = std::env::var("NODE_PATH").ok().or_else(|| {
+        let out = std::process::Command::new("npm").args(["root", "-g"]).output().ok()?;
+        Some(String::from_utf8_lossy(&out.stdout).trim().to_string())
+    });
+    let mut command = std::process::Command::new("node");
+    command.arg(script).arg(path);
+    if let Some(p) = node_path {
+        command.env("NODE_PATH", p);
+    }
+    let required = std::env::var("OSSA_REQUIRE_GLTF_VALIDATOR").as_deref() == Ok("1");
+    match command.output() {
+        Ok(out) if out.status.success() => {
+            let report: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+            let issues = &report["issues"];
+            Some((
+                issues["numErrors"].as_i64().unwrap(),
+                issues["numWarnings"].as_i64().unwrap(),
+                issues["messages"].to_string(),
+            ))
+        }
+        other => {
+            assert!(!required, "the glTF validator cannot run: {other:?}");
+            eprintln!("SKIPPED the glTF validator: {other:?}");
+            None
+        }
+    }
+}
+
+/// Exports `doc` to a GLB in a folder of this test's own, validates it and reads it back.
+fn export_and_reload(doc: &Document, name: &str) -> Document {
+    let dir = std::env::temp_dir().join(format!("ossa-bind-export-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join(name);
+    ossa_io::export(doc, &path).unwrap();
+    if let Some((errors, warnings, messages)) = validator_issues(&path) {
+        assert_eq!((errors, warnings), (0, 0), "{name}: {messages}");
+    }
+    let back = ossa_io::load_document(&path.display().to_string()).unwrap();
+    let _ = std::fs::remove_file(&path);
+    back
+}
+
+/// The weight of skeleton bone `bone` at every vertex of `mesh`.
+fn bone_weights(mesh: &SkinnedMesh, bone: usize) -> Vec<f32> {
+    let mut w = vec![0.0; mesh.vertex_count()];
+    mesh.bone_weights(bone, &mut w);
+    w
+}
+
+#[test]
+fn an_unskinned_obj_bound_to_a_rig_exports_a_valid_skin() {
+    // A column of boxes from the arm rig's shoulder down, as an OBJ with two groups.
+    let rig = ossa_io::load_document("builtin:arm").unwrap();
+    let mut text = String::new();
+    for (g, x0) in [("upper", 0.0f32), ("lower", 0.3)] {
+        text.push_str(&format!("g {g}\n"));
+        let base = text.matches("\nv ").count() + usize::from(text.starts_with("v "));
+        for (x, y, z) in [(0., -0.05, -0.05), (0.3, -0.05, -0.05), (0.3, 0.05, -0.05), (0., 0.05, -0.05), (0., -0.05, 0.05), (0.3, -0.05, 0.05), (0.3, 0.05, 0.05), (0., 0.05, 0.05)] {
+            text.push_str(&format!("v {} {y} {z}\n", x + x0));
+        }
+        for f in [[1, 2, 3, 4], [5, 8, 7, 6], [1, 5, 6, 2], [2, 6, 7, 3], [3, 7, 8, 4], [4, 8, 5, 1]] {
+            let f = f.map(|i| i + base);
+            text.push_str(&format!("f {} {} {} {}\n", f[0], f[1], f[2], f[3]));
+        }
+    }
+    let doc = ossa_io::load_bytes("column.obj", text.as_bytes()).unwrap();
+    assert_eq!(doc.meshes.len(), 2);
+    assert!(doc.meshes.iter().all(|m| !m.is_skinned()));
+    let (bound, report) = bind::bind_document(&doc, Some(&rig), BindOptions::default()).unwrap();
+    assert_eq!(report.vertices, 16);
+    assert_eq!(report.unbound_vertices(), 0);
+    assert_eq!(bound.skeleton.len(), rig.skeleton.len());
+    let back = export_and_reload(&bound, "column.glb");
+    assert_eq!(back.meshes.len(), 2);
+    for (a, b) in bound.meshes.iter().zip(&back.meshes) {
+        assert!(b.is_skinned());
+        check_weights(b, 4);
+        for bone in 0..bound.skeleton.len() {
+            for (x, y) in bone_weights(a, bone).iter().zip(bone_weights(b, bone)) {
+                assert!((x - y).abs() < 2e-3, "bone {bone}: {x} vs {y}");
+            }
+        }
+    }
+}
+
+#[test]
+fn a_rebound_fox_exports_a_valid_skin_that_poses_like_ours() {
+    let doc = load("Fox.glb");
+    let (bound, report) = bind::bind_document(&doc, None, BindOptions::default()).unwrap();
+    assert_eq!(report.unbound_vertices(), 0);
+    assert_eq!(report.vertices, doc.meshes[0].vertex_count());
+    let back = export_and_reload(&bound, "fox_rebound.glb");
+    let (mean, p95) = errors(&doc, &back.meshes);
+    let (ours_mean, ours_p95) = errors(&doc, &bound.meshes);
+    assert!((mean - ours_mean).abs() < 1e-4 && (p95 - ours_p95).abs() < 1e-4, "{mean} {ours_mean}");
+}
