@@ -1,4 +1,4 @@
-//! File formats: ossa project files, pose files, glTF, BVH and (native only) FBX. Every error names the file and
+//! File formats: ossa project files, pose files, glTF, BVH, OBJ (import) and (native only) FBX. Every error names the file and
 //! the place.
 
 #![forbid(unsafe_code)]
@@ -8,6 +8,7 @@ mod bytes;
 #[cfg(not(target_arch = "wasm32"))]
 pub mod fbx;
 pub mod gltf;
+pub mod obj;
 pub mod plants_file;
 pub mod pose;
 pub mod project;

@@ -10,6 +10,7 @@ static GLOBAL: ossa_test_support::alloc::Tracking = ossa_test_support::alloc::Tr
 mod animation;
 mod assets;
 mod bake_smooth;
+mod bind;
 mod bvh_scale;
 mod fbx;
 mod frame_limit;

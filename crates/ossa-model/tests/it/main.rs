@@ -6,6 +6,7 @@
 #[global_allocator]
 static GLOBAL: ossa_test_support::alloc::Tracking = ossa_test_support::alloc::Tracking;
 
+mod bind;
 mod body_limits;
 mod contact_joints;
 mod ik;
