@@ -13,6 +13,7 @@ pub mod joint;
 pub mod lesson;
 pub mod mesh;
 pub mod posing;
+pub mod retarget;
 
 pub mod mocap;
 pub mod parallel;

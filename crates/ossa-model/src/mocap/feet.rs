@@ -8,7 +8,7 @@ use super::MocapError;
 use crate::skeleton::Skeleton;
 
 /// Which side of the body a joint is on.
-#[derive(Copy, Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Copy, Clone, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Side {
     /// The left side.

@@ -16,7 +16,7 @@
 
 pub mod cleanup;
 pub mod feet;
-mod leg;
+pub(crate) mod leg;
 pub mod metrics;
 pub mod motion;
 pub mod pipeline;
