@@ -10,6 +10,7 @@ use crate::mocap::{
     CleanupJob, CleanupSettings, Foot, FootSignals, MotionFrames, Plant, PlantSettings,
     WorldPositions, detect_plants, find_feet, skeleton_height,
 };
+use crate::dofs::enforce_limits;
 use crate::skeleton::Skeleton;
 
 /// The source's plants on the target: its feet, its plants (frames of the source, positions of
@@ -25,7 +26,7 @@ pub struct Contacts {
 }
 
 /// Detects the plants of `source_motion`, maps them onto `target` by `map` and cleans
-/// `target_motion` so that they hold. Feet the map leaves out are dropped; without any mapped
+/// `target_motion` so that they hold (then the target's joint limits are enforced again). Feet the map leaves out are dropped; without any mapped
 /// plant the motion comes back as it is.
 pub fn keep_plants(
     source: &Skeleton,
@@ -98,9 +99,14 @@ pub fn keep_plants(
         settings: cleanup,
     }
     .run()?;
+    let mut motion = output.motion;
+    // The cleanup's leg IK knows no joint limits; the target's hold.
+    for f in 0..motion.frames() {
+        enforce_limits(target.layout(), target.bones(), motion.pose_mut(f));
+    }
     Ok(Contacts {
         feet,
         plants,
-        motion: output.motion,
+        motion,
     })
 }

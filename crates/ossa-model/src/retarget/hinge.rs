@@ -1,16 +1,17 @@
 //! A captured limb onto a ball + hinge limb (shoulder + elbow, thigh + knee): a two-bone problem
-//! in directions. The upper bone already points along the captured upper direction; it twists
-//! about that direction until the hinge's axis is perpendicular to the captured lower direction
-//! (the bend then lies in the hinge's plane, on the side the hinge's limits allow), and the hinge
-//! turns the lower bone onto it. The twist fades out as the captured limb straightens (a straight
-//! limb has no bend plane, the source's own twist is kept there).
+//! in directions. The upper bone points along the captured upper direction and twists about it
+//! until the hinge's axis is perpendicular to the captured lower direction (the bend then lies in
+//! the hinge's plane, on the side the hinge's limits allow); the hinge turns the lower bone onto
+//! it. The twist fades out as the captured limb straightens (a straight limb has no bend plane:
+//! the source's own twist is kept there). Where the upper joint's limits clip, the twist is
+//! searched for the limb that points nearest the capture.
 
 use glam::{Affine3A, DQuat, DVec3};
 
-use super::solve::{position, turn_within_limits};
+use super::limits::{Turned, best_twist};
+use super::solve::joint_frame;
 use crate::fk;
-use crate::joint::Joint;
-use crate::mocap::leg::rotation_of;
+use crate::joint::{Joint, Limit};
 use crate::mocap::smoothstep;
 use crate::skeleton::Skeleton;
 
@@ -24,63 +25,73 @@ fn angle_about(axis: DVec3, from: DVec3, to: DVec3) -> f64 {
 }
 
 /// How far `theta` lies outside `limit` (0 inside or without one).
-fn violation(joint: &Joint, theta: f64) -> f64 {
-    match joint {
-        Joint::Hinge { limit: Some(l), .. } => (l.min - theta).max(theta - l.max).max(0.0),
-        _ => 0.0,
-    }
+fn violation(limit: Option<Limit>, theta: f64) -> f64 {
+    limit.map_or(0.0, |l| (l.min - theta).max(theta - l.max).max(0.0))
 }
 
-/// The hinge's axis and the lower bone's direction at angle 0, in world space.
-fn hinge_frame(skeleton: &Skeleton, middle: usize, lower_local: DVec3, world: &[Affine3A]) -> (DVec3, DVec3) {
-    let bone = &skeleton.bones()[middle];
-    let Joint::Hinge { axis, .. } = bone.joint else {
-        return (DVec3::ZERO, DVec3::ZERO);
-    };
-    let parent = bone.parent.map_or(DQuat::IDENTITY, |p| rotation_of(&world[p]));
-    let frame = parent * bone.pre_rotation.as_dquat();
-    (frame * DVec3::from(axis), frame * lower_local)
+/// The captured limb: the upper bone's wanted world rotation and the directions to reach.
+#[derive(Copy, Clone, Debug)]
+pub(crate) struct CapturedLimb {
+    /// The upper bone's wanted world rotation (pointing along `upper`).
+    pub wanted: DQuat,
+    /// The upper bone's direction to the middle joint, in its own frame.
+    pub upper_local: DVec3,
+    /// The middle bone's direction to the limb's end, in its own frame.
+    pub lower_local: DVec3,
+    /// The captured lower direction (world, unit).
+    pub lower: DVec3,
 }
 
-/// Solves the limb `[upper, middle]` (ball, hinge) for the captured lower direction `lower`
-/// (world, unit); `lower_local` is the middle bone's direction to the limb's end in its own
-/// frame. `world` must be the FK of `q` and is kept so.
+/// Solves the limb `[upper, middle]` (ball, hinge) for `limb`. `world` must be the FK of `q`
+/// and is kept so.
 pub(crate) fn solve_hinge_limb(
     skeleton: &Skeleton,
     [upper, middle]: [usize; 2],
-    lower_local: DVec3,
-    lower: DVec3,
+    limb: CapturedLimb,
     q: &mut [f64],
     world: &mut [Affine3A],
 ) {
-    let joint = &skeleton.bones()[middle].joint;
-    let Some(upper_dir) = (position(world, middle) - position(world, upper)).try_normalize() else {
+    let bones = skeleton.bones();
+    let Joint::Hinge { axis, limit } = bones[middle].joint else {
         return;
     };
-    let normal = upper_dir.cross(lower);
+    let pre = bones[middle].pre_rotation.as_dquat();
+    let hinge_at = |r: DQuat| (r * pre * DVec3::from(axis), r * pre * limb.lower_local);
+    let theta_of = |r: DQuat| {
+        let (a, zero) = hinge_at(r);
+        let theta = angle_about(a, zero, limb.lower);
+        let limited = limit.map_or(theta, |l| l.clamp(theta));
+        (limited, DQuat::from_axis_angle(a, limited) * zero)
+    };
+    let upper_dir = limb.wanted * limb.upper_local;
+    let normal = upper_dir.cross(limb.lower);
     let bent = normal.length();
-    let (axis, _) = hinge_frame(skeleton, middle, lower_local, world);
-    if bent > 1e-9 && axis != DVec3::ZERO {
+    let mut base = limb.wanted;
+    if bent > 1e-9 {
         // Of the two twists that put the axis along ±normal, the one whose hinge angle the
         // limits allow (the smaller twist on a tie).
+        let (axis_now, _) = hinge_at(limb.wanted);
         let twist = [1.0, -1.0]
             .map(|sign: f64| {
-                let phi = angle_about(upper_dir, axis, normal * sign);
-                let turn = DQuat::from_axis_angle(upper_dir, phi);
-                let (_, zero) = hinge_frame(skeleton, middle, lower_local, world);
-                let theta = angle_about(turn * axis, turn * zero, lower);
-                (violation(joint, theta), phi.abs(), phi)
+                let phi = angle_about(upper_dir, axis_now, normal * sign);
+                let (a, zero) = hinge_at(DQuat::from_axis_angle(upper_dir, phi) * limb.wanted);
+                (violation(limit, angle_about(a, zero, limb.lower)), phi.abs(), phi)
             })
             .into_iter()
             .min_by(|a, b| a.0.total_cmp(&b.0).then(a.1.total_cmp(&b.1)))
             .map_or(0.0, |(_, _, phi)| phi);
         let weight = smoothstep(bent / PLANE_DEFINED);
-        let turn = DQuat::from_axis_angle(upper_dir, weight * twist);
-        turn_within_limits(skeleton, upper, turn, q, world);
+        base = DQuat::from_axis_angle(upper_dir, weight * twist) * limb.wanted;
     }
-    let (axis, zero) = hinge_frame(skeleton, middle, lower_local, world);
-    let range = skeleton.layout().bone_dofs(middle);
-    q[range.start] = angle_about(axis, zero, lower);
-    joint.enforce_limits(&mut q[range]);
-    fk::forward_subtree(skeleton, q, Affine3A::IDENTITY, world, middle);
+    let range = skeleton.layout().bone_dofs(upper);
+    let error = |t: &Turned| {
+        (t.rotation * limb.upper_local).angle_between(upper_dir)
+            + theta_of(t.rotation).1.angle_between(limb.lower)
+    };
+    let frame = joint_frame(skeleton, world, upper);
+    let result = best_twist(&bones[upper], &q[range.clone()], frame, base, upper_dir, error);
+    q[range].copy_from_slice(&result.coords[..result.len]);
+    let hinge = skeleton.layout().bone_dofs(middle).start;
+    q[hinge] = theta_of(result.rotation).0;
+    fk::forward_subtree(skeleton, q, Affine3A::IDENTITY, world, upper);
 }

@@ -20,6 +20,7 @@ mod fit;
 mod guess;
 mod hinge;
 mod job;
+mod limits;
 mod measure;
 mod plan;
 mod roles;

@@ -37,7 +37,9 @@ pub struct BonePlan {
     pub target: usize,
     /// Its source bone.
     pub source: usize,
-    /// Its aims, the primary (the chain with the most mapped bones) first.
+    /// Its aims, the primary (the chain with the most mapped bones, the direction the bone
+    /// points along) first, the others setting its twist; empty when the source's bone has no
+    /// length along the primary chain.
     pub aims: Vec<Aim>,
     /// `K` with `world_rotation(target) = world_rotation(source) · K` before the aims correct it:
     /// `source_rest⁻¹ · alignment · target_rest`, so the target turns with the source relative
@@ -97,64 +99,120 @@ fn children(skeleton: &Skeleton, bone: usize) -> impl Iterator<Item = usize> + '
         .filter(move |&c| bones[c].parent == Some(bone))
 }
 
+/// The two rest poses and the map, as the planning reads them.
+struct Rests<'a> {
+    source: &'a Skeleton,
+    target: &'a Skeleton,
+    map: &'a ResolvedMap,
+    source_world: Vec<Affine3A>,
+    target_world: Vec<Affine3A>,
+    source_eps: f64,
+    target_eps: f64,
+}
+
+impl Rests<'_> {
+    /// How many mapped bones lie in `bone`'s subtree (target).
+    fn mapped_below(&self, bone: usize) -> usize {
+        self.target
+            .subtree(bone)
+            .filter(|&c| self.map.source_of_target[c].is_some())
+            .count()
+    }
+
+    /// The aims of target bone `t` (paired with `s`), the chain with the most mapped bones
+    /// first; a bone whose main chain starts at its own place on the source side (a zero-length
+    /// source bone) has no direction, and no aims.
+    fn aims(&self, t: usize, s: usize) -> (Vec<Aim>, Vec<Aim>) {
+        let (sw, tw) = (&self.source_world, &self.target_world);
+        let rest_t = rotation_of(&tw[t]);
+        let mut next = next_mapped(self.target, self.map, tw, t, self.target_eps);
+        next.sort_by_key(|&k| (std::cmp::Reverse(self.mapped_below(k)), k));
+        let candidates: Vec<(Aim, bool)> = next
+            .into_iter()
+            .filter_map(|k| {
+                let sk = self.map.source_of_target[k]?;
+                let inside = self.source.subtree(s).contains(&sk) && sk != s;
+                let long = (position(sw, sk) - position(sw, s)).length() > self.source_eps;
+                let aim = Aim {
+                    from: t,
+                    to: k,
+                    source_from: s,
+                    source_to: sk,
+                    local: rest_t.inverse() * (position(tw, k) - position(tw, t)).normalize(),
+                };
+                inside.then_some((aim, long))
+            })
+            .collect();
+        let hints: Vec<Aim> = candidates.iter().filter(|c| c.1).map(|c| c.0).collect();
+        let aimed = candidates.first().is_some_and(|c| c.1);
+        (if aimed { hints.clone() } else { Vec::new() }, hints)
+    }
+
+    /// The rest directions of `aims`: the target's (turned by `inherited`) and the source's.
+    fn rest_pairs(&self, aims: &[Aim], inherited: DQuat) -> Vec<DirectionPair> {
+        let (sw, tw) = (&self.source_world, &self.target_world);
+        aims.iter()
+            .map(|a| DirectionPair {
+                now: inherited * rotation_of(&tw[a.from]) * a.local,
+                wanted: (position(sw, a.source_to) - position(sw, a.source_from)).normalize(),
+                weight: 1.0,
+            })
+            .collect()
+    }
+}
+
+/// The turn about +Y that best puts the horizontal parts of the pairs' `now` onto their
+/// `wanted`: the root only turns to face the source's way (both stand upright).
+fn facing(pairs: &[DirectionPair]) -> DQuat {
+    let flat = |v: DVec3| DVec3::new(v.x, 0.0, v.z);
+    let (mut sin, mut cos) = (0.0, 0.0);
+    for p in pairs {
+        let (a, b) = (flat(p.now), flat(p.wanted));
+        sin += p.weight * a.cross(b).y;
+        cos += p.weight * a.dot(b);
+    }
+    if sin.abs() + cos.abs() <= 1e-12 {
+        DQuat::IDENTITY
+    } else {
+        DQuat::from_rotation_y(sin.atan2(cos))
+    }
+}
+
 impl RetargetPlan {
     /// Plans the retarget of `source` onto `target` under `map`, from both rest poses.
     pub fn new(source: &Skeleton, target: &Skeleton, map: &ResolvedMap) -> RetargetPlan {
-        let (sw, tw) = (rest_world(source), rest_world(target));
-        let (se, te) = (
-            1e-4 * skeleton_height(source),
-            1e-4 * skeleton_height(target),
-        );
-        let mapped_below = |b: usize| {
-            target
-                .subtree(b)
-                .filter(|&c| map.source_of_target[c].is_some())
-                .count()
+        let rests = Rests {
+            source,
+            target,
+            map,
+            source_world: rest_world(source),
+            target_world: rest_world(target),
+            source_eps: 1e-4 * skeleton_height(source),
+            target_eps: 1e-4 * skeleton_height(target),
         };
         let mut alignment = vec![DQuat::IDENTITY; target.len()];
         let mut bones = Vec::new();
         let mut solved_by_limb = vec![false; target.len()];
         for pair in &map.pairs {
             let (t, s) = (pair.target, pair.source);
-            let rest_t = rotation_of(&tw[t]);
-            let mut aims: Vec<Aim> = next_mapped(target, map, &tw, t, te)
-                .into_iter()
-                .filter_map(|k| {
-                    let sk = map.source_of_target[k]?;
-                    let inside = source.subtree(s).contains(&sk) && sk != s;
-                    let source_dir = position(&sw, sk) - position(&sw, s);
-                    (inside && source_dir.length() > se).then(|| Aim {
-                        from: t,
-                        to: k,
-                        source_from: s,
-                        source_to: sk,
-                        local: rest_t.inverse() * (position(&tw, k) - position(&tw, t)).normalize(),
-                    })
-                })
-                .collect();
-            aims.sort_by_key(|a| std::cmp::Reverse(mapped_below(a.to)));
-            let inherited = target
+            let (aims, hints) = rests.aims(t, s);
+            let parent = target
                 .ancestors(t)
                 .skip(1)
-                .find(|&a| map.source_of_target[a].is_some())
-                .map_or(DQuat::IDENTITY, |a| alignment[a]);
-            let pairs: Vec<DirectionPair> = aims
-                .iter()
-                .map(|a| DirectionPair {
-                    now: inherited * rest_t * a.local,
-                    wanted: (position(&sw, a.source_to) - position(&sw, a.source_from)).normalize(),
-                    weight: 1.0,
-                })
-                .collect();
-            alignment[t] = fit_directions(&pairs) * inherited;
+                .find(|&a| map.source_of_target[a].is_some());
+            alignment[t] = match parent {
+                Some(p) => fit_directions(&rests.rest_pairs(&aims, alignment[p])) * alignment[p],
+                None => facing(&rests.rest_pairs(&hints, DQuat::IDENTITY)),
+            };
             let hinge_limb = hinge_limb_of(target, map, t, &aims);
             if let Some((m, _)) = hinge_limb {
                 solved_by_limb[m] = true;
             }
+            let rest_t = rotation_of(&rests.target_world[t]);
             bones.push(BonePlan {
                 target: t,
                 source: s,
-                offset: rotation_of(&sw[s]).inverse() * alignment[t] * rest_t,
+                offset: rotation_of(&rests.source_world[s]).inverse() * alignment[t] * rest_t,
                 aims,
                 hinge_limb,
             });
@@ -165,9 +223,9 @@ impl RetargetPlan {
         }
     }
 
-    /// Every aim of the plan.
-    pub fn aims(&self) -> impl Iterator<Item = &Aim> {
-        self.bones.iter().flat_map(|b| b.aims.iter())
+    /// The aim each bone points along (its first), over the bones that have one.
+    pub fn primary_aims(&self) -> impl Iterator<Item = &Aim> {
+        self.bones.iter().filter_map(|b| b.aims.first())
     }
 
     /// The plan of target bone `bone`, if it is mapped.
