@@ -8,6 +8,7 @@ pub mod plants_file;
 pub mod pose;
 pub mod project;
 pub mod project_posing;
+pub mod retarget;
 mod source;
 
 pub use bytes::{export_bytes, load_bytes};

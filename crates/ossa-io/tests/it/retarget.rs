@@ -3,7 +3,6 @@
 //! target the map cannot fill.
 
 use std::f64::consts::PI;
-use std::path::Path;
 
 use glam::DVec3;
 use ossa_model::animation::Clip;
@@ -13,8 +12,7 @@ use ossa_model::joint::Joint;
 use ossa_model::mocap::{ClipMetrics, ContactKind, MotionFrames, WorldPositions, skeleton_height};
 use ossa_model::retarget::{
     BoneMap, ResolvedMap, RetargetError, RetargetJob, RetargetOutput, RetargetPlan,
-    RetargetSettings,
-    direction_errors, guess_map,
+    RetargetSettings, direction_errors, guess_map,
 };
 use ossa_model::skeleton::{Bone, Skeleton};
 
@@ -59,7 +57,11 @@ fn scaled(skeleton: &Skeleton, factor: f32) -> Skeleton {
 /// (the capture's rest frames are all the identity, so offsets are in world axes).
 fn arms_down(skeleton: &Skeleton, degrees: f64) -> Skeleton {
     let world = fk::world_transforms(skeleton, &skeleton.rest_pose());
-    assert!(world.iter().all(|w| w.matrix3.abs_diff_eq(glam::Mat3A::IDENTITY, 1e-6)));
+    assert!(
+        world
+            .iter()
+            .all(|w| w.matrix3.abs_diff_eq(glam::Mat3A::IDENTITY, 1e-6))
+    );
     let mut bones = skeleton.bones().to_vec();
     for (name, sign) in [("LeftShoulder", -1.0), ("RightShoulder", 1.0)] {
         let arm = skeleton.bone_index(name).unwrap();
@@ -163,7 +165,11 @@ fn onto_its_own_hierarchy_scaled_every_joint_is_scaled() {
     let (doc, motion) = walk();
     let target = scaled(&doc.skeleton, 1.25);
     let map = guess_map(&doc.skeleton, &target).unwrap();
-    assert_eq!(map.pairs.len(), doc.skeleton.len(), "every joint pairs with itself");
+    assert_eq!(
+        map.pairs.len(),
+        doc.skeleton.len(),
+        "every joint pairs with itself"
+    );
     assert!(map.pairs.iter().all(|p| p.source == p.target));
     let out = run(&doc.skeleton, &motion, &target, &map, false);
     assert!((out.scale - 1.25).abs() < 1e-6, "{}", out.scale);
@@ -178,7 +184,10 @@ fn onto_its_own_hierarchy_scaled_every_joint_is_scaled() {
         .zip(&t.positions)
         .map(|(a, b)| f64::from((*a * 1.25 - *b).length()))
         .fold(0.0, f64::max);
-    println!("scaled: worst joint error {:.2e} of the height", worst / height);
+    println!(
+        "scaled: worst joint error {:.2e} of the height",
+        worst / height
+    );
     assert!(worst <= 1e-3 * height, "{worst} vs height {height}");
 }
 
@@ -188,7 +197,11 @@ fn onto_an_a_pose_rest_every_bone_points_where_the_source_points() {
     let target = arms_down(&scaled(&doc.skeleton, 1.25), 40.0);
     let turned = rest_direction(&target, "LeftShoulder", "LeftElbow")
         .angle_between(rest_direction(&doc.skeleton, "LeftShoulder", "LeftElbow"));
-    assert!((turned.to_degrees() - 40.0).abs() < 1e-3, "{}", turned.to_degrees());
+    assert!(
+        (turned.to_degrees() - 40.0).abs() < 1e-3,
+        "{}",
+        turned.to_degrees()
+    );
     let map = guess_map(&doc.skeleton, &target).unwrap();
     let out = run(&doc.skeleton, &motion, &target, &map, false);
     let errors = direction_errors(&doc.skeleton, &motion, &target, &out.motion, &map);
@@ -215,17 +228,21 @@ fn a_mixamo_renamed_skeleton_pairs_by_the_guess() {
         .iter()
         .enumerate()
         .filter(|(i, b)| {
-            map.target_of_source[*i]
-                .is_some_and(|t| target.bones()[t].name == mixamo_name(&b.name))
+            map.target_of_source[*i].is_some_and(|t| target.bones()[t].name == mixamo_name(&b.name))
         })
         .count();
     let share = correct as f64 / doc.skeleton.len() as f64;
-    println!("Mixamo names: {correct} of {} paired correctly", doc.skeleton.len());
+    println!(
+        "Mixamo names: {correct} of {} paired correctly",
+        doc.skeleton.len()
+    );
     assert!(share >= 0.9, "{share}");
     let json = BoneMap::of_pairs(&doc.skeleton, &target, &map.pairs).to_json();
     let back = BoneMap::from_json(&json).unwrap();
     assert_eq!(
-        back.resolve(&doc.skeleton, &target, 1.0).unwrap().source_of_target,
+        back.resolve(&doc.skeleton, &target, 1.0)
+            .unwrap()
+            .source_of_target,
         map.source_of_target,
         "the map round-trips through JSON"
     );
@@ -289,11 +306,18 @@ fn plants_kept_the_toes_do_not_drift() {
             .unwrap();
     let before = toe_drift(&doc.skeleton, &motion, &feet, &source_plants);
     let after = toe_drift(&target, &out.motion, &out.feet, &out.plants);
-    println!("toe drift: source {:.3}%, target {:.3}%", before * 100.0, after * 100.0);
+    println!(
+        "toe drift: source {:.3}%, target {:.3}%",
+        before * 100.0,
+        after * 100.0
+    );
     assert!(after <= 0.003, "{after}");
     let without = run(&doc.skeleton, &motion, &target, &map, false);
     let loose = toe_drift(&target, &without.motion, &out.feet, &out.plants);
-    assert!(loose > after, "without plants the toes drift as the source's: {loose}");
+    assert!(
+        loose > after,
+        "without plants the toes drift as the source's: {loose}"
+    );
 }
 
 /// Mean, 95th percentile and worst direction error (degrees) of the retarget of the walk onto
@@ -334,7 +358,10 @@ fn assert_follows(source: &Document, motion: &MotionFrames, target: &Skeleton, w
         );
         // The directions are the retarget's; holding the plants then bends the legs on purpose.
         if !plants {
-            assert!(mean <= 3.0 && p95 <= 8.0, "{what}: mean {mean}°, p95 {p95}°");
+            assert!(
+                mean <= 3.0 && p95 <= 8.0,
+                "{what}: mean {mean}°, p95 {p95}°"
+            );
         }
     }
 }
@@ -362,7 +389,12 @@ fn onto_the_humanoid_with_hinge_knees_and_elbows() {
     let (doc, motion) = walk();
     let humanoid = ossa_model::rigs::humanoid();
     // Its hinges without limits: the two-bone solve follows every captured limb exactly.
-    assert_follows(&doc, &motion, &unlimited(&humanoid), "humanoid without limits");
+    assert_follows(
+        &doc,
+        &motion,
+        &unlimited(&humanoid),
+        "humanoid without limits",
+    );
     // With its limits: legs, spine and head as the measure asks; the arms are bound by the
     // shoulders' range (the capture's collars rise 25°, its arms hang below the shoulder's
     // −85°), reported, not hidden.
@@ -372,7 +404,10 @@ fn onto_the_humanoid_with_hinge_knees_and_elbows() {
         println!(
             "humanoid legs, spine, head (plants {plants}): mean {mean:.3}°, p95 {p95:.3}°, worst {worst:.3}°"
         );
-        assert!(plants || (mean <= 3.0 && p95 <= 8.0), "mean {mean}°, p95 {p95}°");
+        assert!(
+            plants || (mean <= 3.0 && p95 <= 8.0),
+            "mean {mean}°, p95 {p95}°"
+        );
         let (mean, p95, worst) = follow(&doc, &motion, &humanoid, plants, |_| true);
         println!(
             "humanoid all bones (plants {plants}): mean {mean:.3}°, p95 {p95:.3}°, worst {worst:.3}°"
@@ -396,7 +431,10 @@ fn onto_the_humanoid_with_hinge_knees_and_elbows() {
         ("Head", "head"),
         ("Chest2", "chest"),
     ] {
-        assert!(pairs.contains(&(s.into(), t.into())), "{s} → {t}: {pairs:?}");
+        assert!(
+            pairs.contains(&(s.into(), t.into())),
+            "{s} → {t}: {pairs:?}"
+        );
     }
 }
 
@@ -414,7 +452,10 @@ fn a_target_without_legs_is_refused_clearly() {
     let err = guess_map(&doc.skeleton, &rigged.skeleton).unwrap_err();
     let text = err.to_string();
     assert!(matches!(err, RetargetError::CannotFill(_)), "{text}");
-    assert!(text.contains("left thigh") && text.contains("hips"), "{text}");
+    assert!(
+        text.contains("left thigh") && text.contains("hips"),
+        "{text}"
+    );
 }
 
 #[test]
@@ -433,3 +474,145 @@ fn unmapped_target_bones_keep_their_rest() {
     }
 }
 
+#[test]
+fn cmu_onto_the_humanoid_exports_a_glb_that_reloads_with_the_walk() {
+    let (doc, _) = walk();
+    let clip = doc.clip.clone().unwrap();
+    let humanoid = ossa_io::load_document("builtin:humanoid").unwrap();
+    let (out, report) = ossa_io::retarget::retarget_document(
+        &doc,
+        &clip,
+        humanoid.clone(),
+        None,
+        RetargetSettings::default(),
+    )
+    .unwrap();
+    assert_eq!(report.frames, 994);
+    assert_eq!(
+        report.pairs.get("LeftHip").map(String::as_str),
+        Some("thigh_l")
+    );
+    assert!(
+        report.unmapped_target.is_empty(),
+        "{:?}",
+        report.unmapped_target
+    );
+    assert!(report.unmapped_source.contains(&"LHipJoint".to_string()));
+    assert!(report.plants > 4, "{}", report.plants);
+    assert!(
+        report.scale > 0.02 && report.scale < 0.1,
+        "inches to meters-ish: {}",
+        report.scale
+    );
+    let json = serde_json::to_value(&report).unwrap();
+    for key in [
+        "pairs",
+        "unmapped_source",
+        "unmapped_target",
+        "scale",
+        "frames",
+        "plants",
+        "seconds",
+    ] {
+        assert!(json.get(key).is_some(), "{key}");
+    }
+    let dir = std::env::temp_dir().join(format!("ossa-retarget-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    for file in ["walk.glb", "walk.bvh", "walk.ossa"] {
+        let path = dir.join(file);
+        ossa_io::retarget::save_any(&out, &path).unwrap();
+        let back = ossa_io::load_document(path.to_str().unwrap()).unwrap();
+        assert_eq!(back.skeleton.len(), humanoid.skeleton.len(), "{file}");
+        let clip = back
+            .clip
+            .clone()
+            .or_else(|| {
+                back.animations
+                    .first()
+                    .map(|a| ossa_model::animation::clip_from_imported(&back.skeleton, a))
+            })
+            .unwrap();
+        assert!(
+            (clip.duration - 993.0 / 120.0).abs() < 0.02,
+            "{file}: {}",
+            clip.duration
+        );
+        // The hips travel as the source's, scaled.
+        let hip = back.skeleton.bone_index("hip").unwrap();
+        let at = |t: f64| {
+            let q = clip.sample(&back.skeleton.rest_pose(), t);
+            fk::world_transforms(&back.skeleton, &q)[hip].translation
+        };
+        let travel = (at(clip.duration) - at(0.0)).length();
+        assert!(travel > 1.0, "{file}: the hips travel {travel} m");
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// The largest per-frame move of any joint (fraction of the height) and turn of any bone
+/// (degrees), with the bone and frame of the turn.
+fn largest_steps(
+    skeleton: &Skeleton,
+    motion: &MotionFrames,
+    counts: impl Fn(&str) -> bool,
+) -> (f64, f64, (usize, usize)) {
+    let world = |f: usize| fk::world_transforms(skeleton, motion.pose(f));
+    let height = skeleton_height(skeleton);
+    let (mut jump, mut turn, mut at) = (0.0f64, 0.0f64, (0, 0));
+    let mut before = world(0);
+    for f in 1..motion.frames() {
+        let now = world(f);
+        for (b, (x, y)) in before.iter().zip(&now).enumerate() {
+            if !counts(&skeleton.bones()[b].name) {
+                continue;
+            }
+            jump = jump.max(f64::from((x.translation - y.translation).length()) / height);
+            let (_, rx, _) = x.to_scale_rotation_translation();
+            let (_, ry, _) = y.to_scale_rotation_translation();
+            let angle = f64::from(rx.angle_between(ry)).to_degrees();
+            if angle > turn {
+                (turn, at) = (angle, (f, b));
+            }
+        }
+        before = now;
+    }
+    (jump, turn, at)
+}
+
+#[test]
+fn the_humanoid_clip_is_continuous() {
+    let (doc, motion) = walk();
+    let (source_jump, source_turn, _) = largest_steps(&doc.skeleton, &motion, |_| true);
+    println!(
+        "source: largest per-frame joint move {:.3}% of the height, turn {source_turn:.2}°",
+        source_jump * 100.0
+    );
+    let humanoid = ossa_model::rigs::humanoid();
+    let map = guess_map(&doc.skeleton, &humanoid).unwrap();
+    // The arms where the shoulders' limits clip still jump (issue 25's known defect).
+    let not_arm = |n: &str| {
+        !["shoulder", "elbow", "hand"]
+            .iter()
+            .any(|a| n.starts_with(a))
+    };
+    for plants in [false, true] {
+        let out = run(&doc.skeleton, &motion, &humanoid, &map, plants);
+        let (all, _, _) = largest_steps(&humanoid, &out.motion, |_| true);
+        let (jump, turn, at) = largest_steps(&humanoid, &out.motion, not_arm);
+        println!(
+            "plants {plants}: largest per-frame joint move {:.3}% of the height ({:.3}% with the arms), turn {turn:.2}° ({} at frame {})",
+            jump * 100.0,
+            all * 100.0,
+            humanoid.bones()[at.1].name,
+            at.0
+        );
+        assert!(
+            jump <= 1.2 * source_jump,
+            "{jump} vs the source's {source_jump}"
+        );
+        assert!(
+            turn < 45.0,
+            "{turn}° at {at:?} (the source turns {source_turn}°)"
+        );
+    }
+}

@@ -6,11 +6,11 @@ use glam::{DVec3, Vec3};
 
 use super::RetargetError;
 use super::bone_map::ResolvedMap;
+use crate::dofs::enforce_limits;
 use crate::mocap::{
     CleanupJob, CleanupSettings, Foot, FootSignals, MotionFrames, Plant, PlantSettings,
     WorldPositions, detect_plants, find_feet, skeleton_height,
 };
-use crate::dofs::enforce_limits;
 use crate::skeleton::Skeleton;
 
 /// The source's plants on the target: its feet, its plants (frames of the source, positions of

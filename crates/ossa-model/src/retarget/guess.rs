@@ -150,8 +150,7 @@ pub fn guess_map(source: &Skeleton, target: &Skeleton) -> Result<ResolvedMap, Re
     let mut pairs = Vec::new();
     let (mut source_used, mut target_used) = (vec![false; source.len()], vec![false; target.len()]);
     let same_name = |s: usize, t: usize| {
-        base_name(&source.bones()[s].name)
-            .eq_ignore_ascii_case(base_name(&target.bones()[t].name))
+        base_name(&source.bones()[s].name).eq_ignore_ascii_case(base_name(&target.bones()[t].name))
     };
     for (role, s_chain) in &source_chains {
         let Some(t_chain) = target_chains.get(role) else {

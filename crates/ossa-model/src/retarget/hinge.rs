@@ -42,18 +42,21 @@ pub(crate) struct CapturedLimb {
     pub lower: DVec3,
 }
 
-/// Solves the limb `[upper, middle]` (ball, hinge) for `limb`. `world` must be the FK of `q`
-/// and is kept so.
+/// Solves the limb `[upper, middle]` (ball, hinge) for `limb`; `previous` is the twist the
+/// upper joint's limits made it take at the frame before (`None` at the first), the one taken
+/// now is returned. `world`
+/// must be the FK of `q` and is kept so.
 pub(crate) fn solve_hinge_limb(
     skeleton: &Skeleton,
     [upper, middle]: [usize; 2],
     limb: CapturedLimb,
+    previous: Option<f64>,
     q: &mut [f64],
     world: &mut [Affine3A],
-) {
+) -> f64 {
     let bones = skeleton.bones();
     let Joint::Hinge { axis, limit } = bones[middle].joint else {
-        return;
+        return 0.0;
     };
     let pre = bones[middle].pre_rotation.as_dquat();
     let hinge_at = |r: DQuat| (r * pre * DVec3::from(axis), r * pre * limb.lower_local);
@@ -75,7 +78,11 @@ pub(crate) fn solve_hinge_limb(
             .map(|sign: f64| {
                 let phi = angle_about(upper_dir, axis_now, normal * sign);
                 let (a, zero) = hinge_at(DQuat::from_axis_angle(upper_dir, phi) * limb.wanted);
-                (violation(limit, angle_about(a, zero, limb.lower)), phi.abs(), phi)
+                (
+                    violation(limit, angle_about(a, zero, limb.lower)),
+                    phi.abs(),
+                    phi,
+                )
             })
             .into_iter()
             .min_by(|a, b| a.0.total_cmp(&b.0).then(a.1.total_cmp(&b.1)))
@@ -89,9 +96,19 @@ pub(crate) fn solve_hinge_limb(
             + theta_of(t.rotation).1.angle_between(limb.lower)
     };
     let frame = joint_frame(skeleton, world, upper);
-    let result = best_twist(&bones[upper], &q[range.clone()], frame, base, upper_dir, error);
+    let coords = &q[range.clone()];
+    let (result, twist) = best_twist(
+        &bones[upper],
+        coords,
+        frame,
+        base,
+        upper_dir,
+        previous,
+        error,
+    );
     q[range].copy_from_slice(&result.coords[..result.len]);
     let hinge = skeleton.layout().bone_dofs(middle).start;
     q[hinge] = theta_of(result.rotation).0;
     fk::forward_subtree(skeleton, q, Affine3A::IDENTITY, world, upper);
+    twist
 }

@@ -105,6 +105,7 @@ impl RetargetJob<'_> {
             root,
             source_world: vec![Affine3A::IDENTITY; self.source.len()],
             world: vec![Affine3A::IDENTITY; self.target.len()],
+            twists: vec![None; self.target.len()],
         };
         let dofs = self.target.layout().len();
         let frames = self.motion.frames();
@@ -166,7 +167,9 @@ pub fn retarget_clip(
         settings,
     }
     .run()?;
-    let mut result = output.motion.to_clip(target, &Clip::new(name, target), name);
+    let mut result = output
+        .motion
+        .to_clip(target, &Clip::new(name, target), name);
     result.looping = clip.looping;
     Ok((result, output))
 }

@@ -23,6 +23,7 @@ mod job;
 mod limits;
 mod measure;
 mod plan;
+mod report;
 mod roles;
 mod root;
 mod solve;
@@ -34,6 +35,7 @@ pub use guess::{BoneRole, guess_map, skeleton_roles};
 pub use job::{RetargetJob, RetargetOutput, RetargetSettings, retarget_clip};
 pub use measure::direction_errors;
 pub use plan::{Aim, BonePlan, RetargetPlan};
+pub use report::RetargetReport;
 pub use roles::{BodyPart, Role, base_name, part_word, role_of};
 pub use root::RootPlan;
 

@@ -246,7 +246,8 @@ fn hinge_limb_of(
     let bones = target.bones();
     let hinge = matches!(bones[limb.middle].joint, Joint::Hinge { .. });
     let ball = matches!(bones[upper].joint, Joint::Ball { .. } | Joint::Free { .. });
-    let mapped = map.source_of_target[limb.middle].is_some() && map.source_of_target[limb.end].is_some();
+    let mapped =
+        map.source_of_target[limb.middle].is_some() && map.source_of_target[limb.end].is_some();
     let aimed = aims.first().is_some_and(|a| a.to == limb.middle);
     (hinge && ball && mapped && aimed).then_some((limb.middle, limb.end))
 }

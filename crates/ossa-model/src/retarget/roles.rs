@@ -178,9 +178,16 @@ fn middle_part(word: &str) -> Option<BodyPart> {
     let stem = word.trim_end_matches(|c: char| c.is_ascii_digit());
     if matches!(stem, "hips" | "hip" | "pelvis") {
         Some(BodyPart::Hips)
-    } else if ["spine", "chest", "lowerback", "upperback", "torso", "abdomen"]
-        .iter()
-        .any(|w| word.contains(w))
+    } else if [
+        "spine",
+        "chest",
+        "lowerback",
+        "upperback",
+        "torso",
+        "abdomen",
+    ]
+    .iter()
+    .any(|w| word.contains(w))
     {
         Some(BodyPart::Spine)
     } else if word.contains("neck") {
@@ -196,7 +203,9 @@ fn middle_part(word: &str) -> Option<BodyPart> {
 /// other than thumb and index, and CMU's zero-length `LHipJoint` have none.
 pub fn role_of(name: &str) -> Option<Role> {
     let word = part_word(name);
-    let skipped = ["end", "nub", "tip", "site", "hipjoint", "middle", "ring", "pinky"];
+    let skipped = [
+        "end", "nub", "tip", "site", "hipjoint", "middle", "ring", "pinky",
+    ];
     if word.is_empty() || skipped.iter().any(|w| word.contains(w)) {
         return None;
     }
@@ -254,7 +263,10 @@ mod tests {
         assert_eq!(role_of("mixamorig:LeftLeg"), role(BodyPart::LowerLeg, l));
         assert_eq!(role_of("LeftKnee"), role(BodyPart::LowerLeg, l));
         assert_eq!(role_of("leftLowerLeg"), role(BodyPart::LowerLeg, l));
-        assert_eq!(role_of("mixamorig:LeftForeArm"), role(BodyPart::LowerArm, l));
+        assert_eq!(
+            role_of("mixamorig:LeftForeArm"),
+            role(BodyPart::LowerArm, l)
+        );
         assert_eq!(role_of("upperarm_l"), role(BodyPart::UpperArm, l));
         assert_eq!(role_of("mixamorig:LeftArm"), role(BodyPart::UpperArm, l));
         assert_eq!(role_of("LeftCollar"), role(BodyPart::Clavicle, l));
@@ -271,6 +283,9 @@ mod tests {
         assert_eq!(role_of("LHipJoint"), None);
         assert_eq!(role_of("mixamorig:LeftToe_End"), None);
         assert_eq!(role_of("Cylinder"), None);
-        assert_eq!(role_of("thumb_01_r"), role(BodyPart::Thumb, Some(Side::Right)));
+        assert_eq!(
+            role_of("thumb_01_r"),
+            role(BodyPart::Thumb, Some(Side::Right))
+        );
     }
 }

@@ -99,7 +99,10 @@ impl RootPlan {
         let parent = target.bones()[mover]
             .parent
             .map_or(Affine3A::IDENTITY, |p| world[p]);
-        let local = parent.inverse().transform_vector3(delta.as_vec3()).as_dvec3();
+        let local = parent
+            .inverse()
+            .transform_vector3(delta.as_vec3())
+            .as_dvec3();
         let start = target.layout().bone_dofs(mover).start;
         for (c, d) in q[start..start + 3].iter_mut().zip(local.to_array()) {
             *c += d;

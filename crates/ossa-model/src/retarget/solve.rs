@@ -23,6 +23,9 @@ pub(crate) struct FrameSolver<'a> {
     pub root: Option<RootPlan>,
     pub source_world: Vec<Affine3A>,
     pub world: Vec<Affine3A>,
+    /// Per target bone, the twist the limits made it take at the frame before (`None` before
+    /// the first frame).
+    pub twists: Vec<Option<f64>>,
 }
 
 /// Where bone `b` is.
@@ -49,7 +52,12 @@ impl FrameSolver<'_> {
     /// Solves one frame: `source_pose` in, `q` (the previous frame's on entry) out.
     pub fn solve(&mut self, source_pose: &[f64], q: &mut [f64]) {
         let (source, target) = (self.source, self.target);
-        fk::forward(source, source_pose, Affine3A::IDENTITY, &mut self.source_world);
+        fk::forward(
+            source,
+            source_pose,
+            Affine3A::IDENTITY,
+            &mut self.source_world,
+        );
         fk::forward(target, q, Affine3A::IDENTITY, &mut self.world);
         if let Some(root) = &self.root {
             root.apply(&self.source_world, target, q, &mut self.world);
@@ -62,7 +70,15 @@ impl FrameSolver<'_> {
             match (self.captured_limb(bone, wanted), bone.hinge_limb) {
                 (Some(limb), Some((middle, _))) => {
                     let bones = [bone.target, middle];
-                    solve_hinge_limb(target, bones, limb, q, &mut self.world);
+                    let previous = self.twists[bone.target];
+                    self.twists[bone.target] = Some(solve_hinge_limb(
+                        target,
+                        bones,
+                        limb,
+                        previous,
+                        q,
+                        &mut self.world,
+                    ));
                 }
                 _ => self.point(bone, wanted, q),
             }
@@ -80,8 +96,7 @@ impl FrameSolver<'_> {
         }; 8];
         let mut n = 0;
         for a in bone.aims.iter().take(pairs.len()) {
-            if let Some(wanted) = source_direction(&self.source_world, a.source_from, a.source_to)
-            {
+            if let Some(wanted) = source_direction(&self.source_world, a.source_from, a.source_to) {
                 pairs[n] = DirectionPair {
                     now: base * a.local,
                     wanted,
@@ -97,7 +112,12 @@ impl FrameSolver<'_> {
     fn captured_limb(&self, bone: &BonePlan, wanted: DQuat) -> Option<CapturedLimb> {
         let (middle, end) = bone.hinge_limb?;
         let upper = bone.aims.first()?;
-        let aim = self.plan.of_target(middle)?.aims.iter().find(|a| a.to == end)?;
+        let aim = self
+            .plan
+            .of_target(middle)?
+            .aims
+            .iter()
+            .find(|a| a.to == end)?;
         let lower = source_direction(&self.source_world, aim.source_from, aim.source_to)?;
         Some(CapturedLimb {
             wanted,
@@ -117,9 +137,12 @@ impl FrameSolver<'_> {
         let result = match bone.aims.first() {
             Some(aim) => {
                 let axis = wanted * aim.local;
-                best_twist(b, coords, frame, wanted, axis, |r| {
+                let previous = self.twists[t];
+                let (result, twist) = best_twist(b, coords, frame, wanted, axis, previous, |r| {
                     (r.rotation * aim.local).angle_between(axis)
-                })
+                });
+                self.twists[t] = Some(twist);
+                result
             }
             None => turned(b, coords, frame, wanted),
         };
