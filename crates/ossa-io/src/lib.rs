@@ -13,6 +13,7 @@ pub mod plants_file;
 pub mod pose;
 pub mod project;
 pub mod project_posing;
+pub mod retarget;
 pub mod scale;
 mod source;
 pub mod summary;

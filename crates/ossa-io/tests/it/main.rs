@@ -22,6 +22,7 @@ mod numbers;
 mod pins;
 mod plant_track;
 mod project_meshes;
+mod retarget;
 mod scaling;
 mod skinning;
 mod summary_scale;
