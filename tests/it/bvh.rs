@@ -107,11 +107,17 @@ fn the_cli_samples_frames() {
         [world[12].as_f64(), world[13].as_f64(), world[14].as_f64()],
         [Some(1.0), Some(1.0), Some(1.0)]
     );
-    let err = run_cli(&["fk", &p, "--frame", "2"])
-        .err()
-        .map(|e| e.to_string())
-        .unwrap_or_default();
-    assert!(err.contains("--frame") && err.contains("0 to 1"), "{err}");
+    let err = run_cli(&["fk", &p, "--frame", "2"]);
+    assert!(
+        matches!(
+            err,
+            Err(ossa_cli::CliError::Input {
+                error: ossa_cli::InputError::FrameOutOfRange { frame: 2, last: 1 },
+                ..
+            })
+        ),
+        "{err:?}"
+    );
 }
 
 fn error_of(text: &str) -> String {

@@ -7,6 +7,8 @@ use std::process::{Command, Output};
 
 use serde_json::Value;
 
+use super::cli_support;
+
 fn ossa(args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_ossa"))
         .arg("interp")
@@ -251,50 +253,161 @@ fn squad_passes_through_its_via_keys() {
     let expected = [0.5f64.cos(), 0.5f64.sin(), 0.0, 0.0];
     let dot: f64 = q.iter().zip(expected).map(|(a, b)| a * b).sum();
     assert!((dot.abs() - 1.0).abs() < 1e-12, "{q:?}");
-    let error = refused(&[
+    refused(&[
         "rotvec", "--from", "0,0,0", "--to", "0,0,1", "--method", "squad",
     ]);
+    let error = cli_support::run(&[
+        "interp", "rotvec", "--from", "0,0,0", "--to", "0,0,1", "--method", "squad",
+    ]);
     assert!(
-        error.contains("--method squad") && error.contains("at least 3 keys"),
-        "{error}"
+        matches!(
+            error,
+            Err(ossa_cli::CliError::Interp(
+                ossa_cli::error::InterpInputError::Method {
+                    method: "squad",
+                    source: ossa_model::rotation::InterpError::TooFewKeys {
+                        needed: 3,
+                        got: 2,
+                        ..
+                    },
+                    needs_more_keys: true,
+                }
+            ))
+        ),
+        "{error:?}"
     );
-    assert!(error.contains("--via"), "{error}");
 }
 
 #[test]
 fn bad_input_names_the_flag() {
+    use ossa_cli::error::{InterpInputError, Key};
+    use ossa_cli::options::NumberError;
+    use ossa_cli::rot::RotError;
+    use ossa_cli::{CliError, UsageKind};
+    let interp = |args: &[&str]| {
+        let mut all = vec!["interp"];
+        all.extend_from_slice(args);
+        cli_support::run(&all)
+    };
     let base = ["euler-XYZ", "--from", "0,0,0", "--to", "10,20,30"];
-    let with = |extra: &[&'static str]| {
+    let with = |extra: &[&str]| {
         let mut args = base.to_vec();
         args.extend_from_slice(extra);
-        refused(&args)
+        interp(&args)
     };
-    assert!(with(&["--steps", "0"]).contains("--steps: '0'"));
-    assert!(with(&["--steps", "many"]).contains("--steps"));
-    assert!(with(&["--steps", "100000000"]).contains("--steps"));
-    assert!(with(&["--method", "lerp"]).contains("--method: unknown interpolation method 'lerp'"));
-    assert!(with(&["--method", "euler", "--order", "XXY"]).contains("--order"));
-    assert!(with(&["--via", "1,2"]).contains("--via (key 1): euler-XYZ needs 3 values, got 2"));
-    let nan = refused(&["euler-XYZ", "--from", "1,NaN,3", "--to", "0,0,0"]);
+    let zero_steps = with(&["--steps", "0"]);
     assert!(
-        nan.contains("interp: --from:") && nan.contains("NaN"),
-        "{nan}"
+        matches!(
+            cli_support::refused_value::<NumberError>(&zero_steps),
+            Some(NumberError::OutOfRange { value, min, max }) if *value == 0.0 && *min == 1.0 && *max == 100_000.0
+        ),
+        "{zero_steps:?}"
     );
-    let count = refused(&["quat", "--from", "1,0,0,0", "--to", "1,0,0"]);
+    assert!(matches!(
+        cli_support::refused_value::<NumberError>(&with(&["--steps", "many"])),
+        Some(NumberError::NotWhole { text }) if text == "many"
+    ));
+    assert!(matches!(
+        cli_support::refused_value::<NumberError>(&with(&["--steps", "100000000"])),
+        Some(NumberError::OutOfRange { .. })
+    ));
+    assert!(matches!(
+        cli_support::refused_value::<ossa_model::rotation::ParseInterpMethodError>(&with(&[
+            "--method", "lerp"
+        ])),
+        Some(e) if e.0 == "lerp"
+    ));
+    assert!(matches!(
+        cli_support::refused_value::<ossa_model::rotation::ParseEulerOrderError>(&with(&[
+            "--method", "euler", "--order", "XXY"
+        ])),
+        Some(e) if e.0 == "XXY"
+    ));
+    let via = with(&["--via", "1,2"]);
     assert!(
-        count.contains("--to: quat needs 4 values, got 3"),
-        "{count}"
+        matches!(
+            via,
+            Err(CliError::Interp(InterpInputError::Key {
+                key: Key::Via(1),
+                source: RotError::ValueCount {
+                    needed: 3,
+                    got: 2,
+                    ..
+                }
+            }))
+        ),
+        "{via:?}"
     );
-    let zero = refused(&["quat", "--from", "0,0,0,0", "--to", "1,0,0,0"]);
+    let nan = interp(&["euler-XYZ", "--from", "1,NaN,3", "--to", "0,0,0"]);
     assert!(
-        zero.contains("--from") && zero.contains("zero length"),
-        "{zero}"
+        matches!(
+            nan,
+            Err(CliError::Interp(InterpInputError::Key {
+                key: Key::From,
+                source: RotError::Number {
+                    index: 2,
+                    source: NumberError::NotFinite { .. },
+                    ..
+                }
+            }))
+        ),
+        "{nan:?}"
     );
-    assert!(refused(&["euler-XYZ", "--from", "0,0,0"]).contains("missing --to"));
-    assert!(refused(&["euler-XYZ", "--to", "0,0,0"]).contains("missing --from"));
-    assert!(refused(&["--from", "0,0,0", "--to", "0,0,0"]).contains("missing REP"));
-    assert!(refused(&["euler-XXZ", "--from", "0,0,0", "--to", "0,0,0"]).contains("representation"));
-    assert!(with(&["--bogus"]).contains("--bogus"));
+    let count = interp(&["quat", "--from", "1,0,0,0", "--to", "1,0,0"]);
+    assert!(matches!(
+        count,
+        Err(CliError::Interp(InterpInputError::Key {
+            key: Key::To,
+            source: RotError::ValueCount {
+                needed: 4,
+                got: 3,
+                ..
+            }
+        }))
+    ));
+    let zero = interp(&["quat", "--from", "0,0,0,0", "--to", "1,0,0,0"]);
+    assert!(matches!(
+        zero,
+        Err(CliError::Interp(InterpInputError::Key {
+            key: Key::From,
+            source: RotError::ZeroQuaternion
+        }))
+    ));
+    for missing in [
+        &["euler-XYZ", "--from", "0,0,0"][..],
+        &["euler-XYZ", "--to", "0,0,0"],
+        &["--from", "0,0,0", "--to", "0,0,0"],
+    ] {
+        let result = interp(missing);
+        assert!(
+            cli_support::is_usage(&result, UsageKind::MissingRequiredArgument),
+            "{missing:?}: {result:?}"
+        );
+    }
+    assert!(matches!(
+        cli_support::refused_value::<ossa_cli::rot::UnknownRepresentation>(&interp(&[
+            "euler-XXZ", "--from", "0,0,0", "--to", "0,0,0"
+        ])),
+        Some(e) if e.name == "euler-XXZ"
+    ));
+    assert!(cli_support::is_usage(
+        &with(&["--bogus"]),
+        UsageKind::UnknownArgument
+    ));
+    // Spawned, a refusal is one line on stderr, nothing on stdout, exit status 2.
+    let line = refused(&[
+        "euler-XYZ",
+        "--from",
+        "0,0,0",
+        "--to",
+        "0,0,0",
+        "--steps",
+        "0",
+    ]);
+    assert!(
+        line.starts_with("ossa: ") && line.contains("--steps"),
+        "{line}"
+    );
 }
 
 #[test]

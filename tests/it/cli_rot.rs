@@ -148,7 +148,7 @@ fn bad_input_exits_2_with_one_line_and_no_stdout() {
                 "--degrees",
             ],
             "",
-            "unknown option",
+            "'--degrees'",
         ),
     ] {
         let output = ossa(&args, stdin);

@@ -115,11 +115,16 @@ fn fk_samples_animations_and_lists_joints_by_name() {
     );
     let err = run(&["fk", &fox, "--anim", "Dance"]).expect_err("unknown animation");
     assert!(
-        err.to_string().contains("Survey, Walk, Run") && err.exit_code() == 2,
+        matches!(&err, ossa_cli::CliError::Input { file, error: ossa_cli::InputError::NoAnimation { spec, available } }
+            if *file == fox && spec == "Dance" && *available == ["Survey", "Walk", "Run"]),
         "{err}"
     );
+    assert_eq!(err.exit_code(), 2);
     let err = run(&["fk", "builtin:arm", "--anim", "0"]).expect_err("no animations");
-    assert!(err.to_string().contains("no animations"));
+    assert!(
+        matches!(&err, ossa_cli::CliError::Input { error: ossa_cli::InputError::NoAnimation { available, .. }, .. } if available.is_empty()),
+        "{err}"
+    );
 }
 
 #[test]

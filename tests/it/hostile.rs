@@ -171,7 +171,11 @@ fn item8_bvh_of_a_bone_scaled_by_zero_or_minus_one_is_bad_input() {
 }
 
 /// A .gltf in `dir` with one buffer of `byte_length` bytes at `uri`.
-fn gltf_with_buffer_uri(dir: &std::path::Path, uri: &str, byte_length: usize) -> PathBuf {
+fn gltf_with_buffer_uri(
+    dir: &std::path::Path,
+    uri: &str,
+    byte_length: usize,
+) -> std::path::PathBuf {
     let path = dir.join("model.gltf");
     let root = json!({
         "asset": {"version": "2.0"},
@@ -405,11 +409,21 @@ fn item7_poses_whose_fk_is_not_finite_are_refused_naming_the_coordinate() {
                 "--json",
             ]);
             assert_eq!(code, 2, "{command} {pose}: {stdout}");
-            assert!(
-                stderr.contains(coordinate) && stderr.contains("out of range"),
-                "{stderr}"
-            );
+            assert_eq!(stderr.lines().count(), 1, "{stderr}");
+            assert!(stderr.starts_with("ossa: builtin:humanoid: "), "{stderr}");
             assert!(stdout.is_empty());
+            let err = cli_support::run(&[
+                command,
+                "builtin:humanoid",
+                "--pose",
+                path.to_str().unwrap(),
+            ]);
+            assert!(
+                matches!(&err, Err(ossa_cli::CliError::Input {
+                    error: ossa_cli::InputError::NotFiniteCoordinate { coordinate: c, .. }, ..
+                }) if c == coordinate),
+                "{err:?}"
+            );
         }
     }
     // A BVH whose MOTION holds a value too large for the world transforms.
@@ -423,11 +437,14 @@ fn item7_poses_whose_fk_is_not_finite_are_refused_naming_the_coordinate() {
     );
     text = text.replace("0 0 0\n0 0 0\n", "0 0 0 0 0 0\n1e300 0 0 0 0 0\n");
     std::fs::write(&bvh, &text).unwrap();
-    let (code, stdout, stderr) = ossa(&["fk", bvh.to_str().unwrap(), "--frame", "1", "--json"]);
+    let (code, stdout, _) = ossa(&["fk", bvh.to_str().unwrap(), "--frame", "1", "--json"]);
     assert_eq!(code, 2, "{stdout}");
+    let err = cli_support::run(&["fk", bvh.to_str().unwrap(), "--frame", "1"]);
     assert!(
-        stderr.contains("root.tx") && stderr.contains("out of range"),
-        "{stderr}"
+        matches!(&err, Err(ossa_cli::CliError::Input {
+            error: ossa_cli::InputError::NotFiniteCoordinate { coordinate, value, .. }, ..
+        }) if coordinate == "root.tx" && *value == 1e300),
+        "{err:?}"
     );
     // Frame 0 is fine, and its JSON holds numbers only.
     let (code, stdout, stderr) = ossa(&["fk", bvh.to_str().unwrap(), "--frame", "0", "--json"]);
@@ -442,9 +459,13 @@ fn item7_poses_whose_fk_is_not_finite_are_refused_naming_the_coordinate() {
         "--json",
     ]);
     assert_eq!(code, 2);
+    assert_eq!(stderr.lines().count(), 1, "{stderr}");
+    let err = cli_support::run(&["ik", "builtin:humanoid", "--target", "hand_l=1e300,0,0"]);
     assert!(
-        stderr.contains("out of range") && !stderr.contains("not finite"),
-        "{stderr}"
+        matches!(&err, Err(ossa_cli::CliError::Input {
+            error: ossa_cli::InputError::TargetOutOfRange { flag: "--target", value, .. }, ..
+        }) if *value == 1e300),
+        "{err:?}"
     );
     let (code, stdout, stderr) = ossa(&[
         "ik",

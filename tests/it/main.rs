@@ -9,6 +9,7 @@ static GLOBAL: ossa_test_support::alloc::Tracking = ossa_test_support::alloc::Tr
 
 mod bvh;
 mod bvh_export;
+mod cli_contract;
 mod cli_ik;
 mod cli_interp;
 mod cli_rot;

@@ -744,10 +744,30 @@ fn the_cli_finds_plants_and_cleans_files_and_folders() {
         "-1",
     ]);
     assert_eq!(run.status.code(), Some(2));
-    assert!(String::from_utf8_lossy(&run.stderr).contains("max_stretch"));
+    let err = super::cli_support::run(&[
+        "cleanup",
+        &walk,
+        cleaned.to_str().unwrap(),
+        "--max-stretch",
+        "-1",
+    ]);
+    assert!(
+        matches!(
+            err,
+            Err(ossa_cli::CliError::Settings(mocap::MocapError::Setting {
+                name: "max_stretch",
+                ..
+            }))
+        ),
+        "{err:?}"
+    );
     let run = ossa(&["plants", &walk, "--feet", "Nose"]);
     assert_eq!(run.status.code(), Some(2));
-    assert!(String::from_utf8_lossy(&run.stderr).contains("Nose"));
+    let err = super::cli_support::run(&["plants", &walk, "--feet", "Nose"]);
+    assert!(
+        matches!(&err, Err(ossa_cli::CliError::Input { file, error: ossa_cli::InputError::Feet(_) }) if *file == walk),
+        "{err:?}"
+    );
     let _ = std::fs::remove_dir_all(&dir);
 }
 
@@ -765,8 +785,8 @@ fn cleanup_writes_gltf_and_project_files_that_read_back_clean() {
         let run = ossa(&["cleanup", &walk, path.to_str().unwrap(), "--json"]);
         assert!(run.status.success(), "{ext}: {run:?}");
         let report: serde_json::Value = serde_json::from_slice(&run.stdout).unwrap();
-        let doc = ossa_io::load_document(path.to_str().unwrap())
-            .unwrap_or_else(|e| panic!("{ext}: {e}"));
+        let doc =
+            ossa_io::load_document(path.to_str().unwrap()).unwrap_or_else(|e| panic!("{ext}: {e}"));
         let clip = doc.clip.as_ref().unwrap();
         assert_eq!(
             (clip.duration * clip.frame_rate).round() as usize + 1,
@@ -803,13 +823,7 @@ fn cleanup_writes_gltf_and_project_files_that_read_back_clean() {
 
 /// CPU time of this thread (seconds): the machine is shared, so wall time says little.
 fn thread_cpu_time() -> f64 {
-    let mut t = libc::timespec {
-        tv_sec: 0,
-        tv_nsec: 0,
-    };
-    // SAFETY: `t` is a valid timespec to write into.
-    unsafe { libc::clock_gettime(libc::CLOCK_THREAD_CPUTIME_ID, &mut t) };
-    t.tv_sec as f64 + t.tv_nsec as f64 * 1e-9
+    ossa_test_support::thread_cpu_ns() as f64 * 1e-9
 }
 
 #[test]

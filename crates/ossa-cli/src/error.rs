@@ -1,6 +1,9 @@
 //! The command line's errors: one enum at the boundary, with typed sources, so tests match the
 //! variant and the messages stay one line naming the file and the place.
 
+/// What kind of usage error clap found (`UnknownArgument`, `ValueValidation`, ...).
+pub use clap::error::ErrorKind as UsageKind;
+
 use crate::io::IoError;
 use crate::options::NumberError;
 use crate::rot::RotError;
@@ -97,6 +100,20 @@ impl std::fmt::Display for UsageError {
     }
 }
 
+impl UsageError {
+    /// What kind of usage error this is.
+    #[must_use]
+    pub fn kind(&self) -> UsageKind {
+        self.error.kind()
+    }
+
+    /// The typed error of a refused value (`--steps 0` → its [`NumberError`]), if any.
+    #[must_use]
+    pub fn value_error<E: std::error::Error + 'static>(&self) -> Option<&E> {
+        std::error::Error::source(&self.error)?.downcast_ref::<E>()
+    }
+}
+
 impl std::error::Error for UsageError {
     fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
         Some(&self.error)
@@ -138,7 +155,9 @@ pub enum InputError {
     #[error("{0}")]
     Pose(#[from] crate::io::pose::PoseError),
     /// A coordinate's value puts a bone at a non-finite position.
-    #[error("{coordinate} = {value:e} is out of range: bone '{bone}' would be placed at a non-finite position")]
+    #[error(
+        "{coordinate} = {value:e} is out of range: bone '{bone}' would be placed at a non-finite position"
+    )]
     NotFiniteCoordinate {
         /// The coordinate.
         coordinate: String,
@@ -230,7 +249,9 @@ pub enum InputError {
     #[error("{0}")]
     Bvh(#[from] crate::io::bvh::ExportError),
     /// OUT's extension names no format `ossa` writes.
-    #[error("unsupported output type '.{extension}' (supported: .ossa, .json, .glb, .gltf, .bvh, .obj)")]
+    #[error(
+        "unsupported output type '.{extension}' (supported: .ossa, .json, .glb, .gltf, .bvh, .obj)"
+    )]
     UnsupportedOutput {
         /// The extension.
         extension: String,
