@@ -58,9 +58,14 @@ fn run_lab(_lab: &ossa_cli::lab::LabArgs) {
 /// Says that this build has no editor, and exits with status 2.
 #[cfg(not(feature = "editor"))]
 fn no_editor() -> ! {
+    let headless: Vec<&str> = ossa_cli::SUBCOMMANDS
+        .iter()
+        .copied()
+        .filter(|&s| s != "lab")
+        .collect();
     eprintln!(
         "ossa: this build has no editor; run a subcommand ({}; see ossa --help)",
-        ossa_cli::SUBCOMMANDS.join(", ")
+        headless.join(", ")
     );
     std::process::exit(2);
 }

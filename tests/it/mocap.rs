@@ -736,6 +736,14 @@ fn the_cli_finds_plants_and_cleans_files_and_folders() {
     assert_eq!(run.status.code(), Some(2));
     assert!(run.stdout.is_empty(), "no partial JSON");
     assert!(String::from_utf8_lossy(&run.stderr).contains("c.bvh"));
+    let err =
+        super::cli_support::run(&["cleanup", input.to_str().unwrap(), output.to_str().unwrap()]);
+    let broken = input.join("c.bvh").display().to_string();
+    assert!(
+        matches!(&err, Err(ossa_cli::CliError::Batch(errors))
+            if matches!(&errors[..], [ossa_cli::CliError::Read(e)] if e.file == broken)),
+        "{err:?}"
+    );
     let run = ossa(&[
         "cleanup",
         &walk,
