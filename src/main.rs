@@ -7,7 +7,9 @@ use std::io::Write;
 fn main() {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let first = args.first().map(String::as_str);
-    if first.is_some_and(|a| ossa_cli::SUBCOMMANDS.contains(&a) || ossa_cli::INFO_FLAGS.contains(&a)) {
+    if first
+        .is_some_and(|a| ossa_cli::SUBCOMMANDS.contains(&a) || ossa_cli::INFO_FLAGS.contains(&a))
+    {
         command_line(&args);
     } else {
         run_editor(&args);
@@ -56,9 +58,14 @@ fn run_lab(_lab: &ossa_cli::lab::LabArgs) {
 /// Says that this build has no editor, and exits with status 2.
 #[cfg(not(feature = "editor"))]
 fn no_editor() -> ! {
+    let headless: Vec<&str> = ossa_cli::SUBCOMMANDS
+        .iter()
+        .copied()
+        .filter(|&s| s != "lab")
+        .collect();
     eprintln!(
         "ossa: this build has no editor; run a subcommand ({}; see ossa --help)",
-        ossa_cli::SUBCOMMANDS.join(", ")
+        headless.join(", ")
     );
     std::process::exit(2);
 }

@@ -734,6 +734,14 @@ fn the_cli_finds_plants_and_cleans_files_and_folders() {
     assert_eq!(run.status.code(), Some(2));
     assert!(run.stdout.is_empty(), "no partial JSON");
     assert!(String::from_utf8_lossy(&run.stderr).contains("c.bvh"));
+    let err =
+        super::cli_support::run(&["cleanup", input.to_str().unwrap(), output.to_str().unwrap()]);
+    let broken = input.join("c.bvh").display().to_string();
+    assert!(
+        matches!(&err, Err(ossa_cli::CliError::Batch(errors))
+            if matches!(&errors[..], [ossa_cli::CliError::Read(e)] if e.file == broken)),
+        "{err:?}"
+    );
     let run = ossa(&[
         "cleanup",
         &walk,
@@ -742,10 +750,30 @@ fn the_cli_finds_plants_and_cleans_files_and_folders() {
         "-1",
     ]);
     assert_eq!(run.status.code(), Some(2));
-    assert!(String::from_utf8_lossy(&run.stderr).contains("max_stretch"));
+    let err = super::cli_support::run(&[
+        "cleanup",
+        &walk,
+        cleaned.to_str().unwrap(),
+        "--max-stretch",
+        "-1",
+    ]);
+    assert!(
+        matches!(
+            err,
+            Err(ossa_cli::CliError::Settings(mocap::MocapError::Setting {
+                name: "max_stretch",
+                ..
+            }))
+        ),
+        "{err:?}"
+    );
     let run = ossa(&["plants", &walk, "--feet", "Nose"]);
     assert_eq!(run.status.code(), Some(2));
-    assert!(String::from_utf8_lossy(&run.stderr).contains("Nose"));
+    let err = super::cli_support::run(&["plants", &walk, "--feet", "Nose"]);
+    assert!(
+        matches!(&err, Err(ossa_cli::CliError::Input { file, error: ossa_cli::InputError::Feet(_) }) if *file == walk),
+        "{err:?}"
+    );
     let _ = std::fs::remove_dir_all(&dir);
 }
 
