@@ -31,4 +31,4 @@ mod tokens;
 pub use error::ParseError;
 pub use export::{ExportError, SCALE_TOLERANCE, check, frames, save, scale_off, to_bvh};
 pub use import::{load, load_with, parse, parse_document, parse_with};
-pub use synthetic::fan;
+pub use synthetic::{Shape, fan, shaped};

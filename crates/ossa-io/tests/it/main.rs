@@ -8,3 +8,4 @@ mod numbers;
 mod pins;
 mod summary_scale;
 mod toe_tips;
+mod joints_1e5;
