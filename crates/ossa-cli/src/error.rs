@@ -138,7 +138,9 @@ pub enum InputError {
     #[error("{0}")]
     Pose(#[from] crate::io::pose::PoseError),
     /// A coordinate's value puts a bone at a non-finite position.
-    #[error("{coordinate} = {value:e} is out of range: bone '{bone}' would be placed at a non-finite position")]
+    #[error(
+        "{coordinate} = {value:e} is out of range: bone '{bone}' would be placed at a non-finite position"
+    )]
     NotFiniteCoordinate {
         /// The coordinate.
         coordinate: String,
@@ -230,7 +232,9 @@ pub enum InputError {
     #[error("{0}")]
     Bvh(#[from] crate::io::bvh::ExportError),
     /// OUT's extension names no format `ossa` writes.
-    #[error("unsupported output type '.{extension}' (supported: .ossa, .json, .glb, .gltf, .bvh, .obj)")]
+    #[error(
+        "unsupported output type '.{extension}' (supported: .ossa, .json, .glb, .gltf, .bvh, .obj)"
+    )]
     UnsupportedOutput {
         /// The extension.
         extension: String,

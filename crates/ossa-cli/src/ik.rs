@@ -1,4 +1,4 @@
-//! `ossa ik FILE --target BONE=X,Y,Z [--target ...] [--pin BONE ...] [--pole BONE=X,Y,Z ...]
+//! `ossa ik FILE --target BONE=X,Y,Z [--target ...] [--pin BONE ...] [--pin-position BONE ...] [--pole BONE=X,Y,Z ...]
 //! [--solver dls|ccd|fabrik|two-bone] [--pose START.json] [--tolerance T] [--max-iterations N]
 //! [--chain-length N] [--restarts N] [--free-root] [--json]`:
 //! moves the origin of each targeted bone to its world-space target and prints the pose.
@@ -21,7 +21,9 @@ use crate::error::InputError;
 use crate::model::document::Document;
 use crate::model::fk;
 use crate::model::ik::limb::swivel_to_pole;
-use crate::model::ik::{Effector, IkReport, IkSettings, IkSolver, Limb, Solver, limb_of};
+use crate::model::ik::{
+    Effector, HoldKind, IkReport, IkSettings, IkSolver, Limb, Pin, Solver, limb_of,
+};
 use crate::options::{Input, JsonFlag, PoseArgs, count, finite, non_negative};
 
 /// Restarts of a one-shot solve that settles short of its targets.
@@ -63,9 +65,12 @@ pub struct IkArgs {
     /// Move BONE's origin to (X, Y, Z) in world space, in the file's units (repeatable)
     #[arg(long, value_name = "BONE=X,Y,Z", required = true)]
     pub target: Vec<String>,
-    /// Keep BONE where it is (repeatable)
+    /// Keep BONE where it is: its origin and its orientation (repeatable)
     #[arg(long, value_name = "BONE")]
     pub pin: Vec<String>,
+    /// Keep only BONE's origin where it is, letting it turn (repeatable)
+    #[arg(long, value_name = "BONE")]
+    pub pin_position: Vec<String>,
     /// Turn the middle joint of BONE's limb (elbow, knee) towards the world point (X, Y, Z), in
     /// the file's units (repeatable)
     #[arg(long, value_name = "BONE=X,Y,Z")]
@@ -132,9 +137,23 @@ pub fn run(a: &IkArgs, out: &mut dyn Write) -> Result<(), CliError> {
             }
         }
     }
-    let mut pins = doc.pins.clone();
+    // The document's pins (position-only where its IK layer says so), then the flags'.
+    let layer = &doc.ik_layer;
+    let mut pins: Vec<Pin> = doc
+        .pins
+        .iter()
+        .map(|&b| match layer.find(b, HoldKind::Pin) {
+            Some(i) if layer.targets[i].position_only() => Pin::position(b),
+            _ => Pin::new(b),
+        })
+        .collect();
     for name in &a.pin {
-        pins.push(bone(&doc, "--pin", name).map_err(in_file)?);
+        pins.push(Pin::new(bone(&doc, "--pin", name).map_err(in_file)?));
+    }
+    for name in &a.pin_position {
+        pins.push(Pin::position(
+            bone(&doc, "--pin-position", name).map_err(in_file)?,
+        ));
     }
     let mut q = super::posed(&doc, file, &a.pose)?;
     let mut solver = IkSolver::new(&doc.skeleton);
@@ -163,7 +182,7 @@ pub fn run(a: &IkArgs, out: &mut dyn Write) -> Result<(), CliError> {
 /// What `ossa ik` asks for: effectors, pinned bones, limb poles.
 struct Problem<'a> {
     effectors: &'a [Effector],
-    pins: &'a [usize],
+    pins: &'a [Pin],
     poles: &'a [(Limb, Vec3)],
 }
 
@@ -179,7 +198,7 @@ fn solve(
 ) -> Result<IkReport, crate::model::ik::IkError> {
     let skeleton = &doc.skeleton;
     let (effectors, pins) = (problem.effectors, problem.pins);
-    let report = solver.solve(skeleton, Affine3A::IDENTITY, q, effectors, pins, settings)?;
+    let report = solver.solve_pins(skeleton, Affine3A::IDENTITY, q, effectors, pins, settings)?;
     if settings.solver == Solver::TwoBone || problem.poles.is_empty() {
         return Ok(report.clone());
     }
@@ -200,7 +219,7 @@ fn solve(
         ..*settings
     };
     Ok(solver
-        .solve(skeleton, Affine3A::IDENTITY, q, effectors, pins, &again)?
+        .solve_pins(skeleton, Affine3A::IDENTITY, q, effectors, pins, &again)?
         .clone())
 }
 
@@ -209,7 +228,7 @@ struct Solved<'a> {
     doc: &'a Document,
     settings: &'a IkSettings,
     effectors: &'a [Effector],
-    pins: &'a [usize],
+    pins: &'a [Pin],
     report: &'a IkReport,
     q: &'a [f64],
 }
@@ -234,8 +253,15 @@ fn write_json(out: &mut dyn Write, s: &Solved) -> Result<(), CliError> {
         &mut s
             .pins
             .iter()
-            .copied()
+            .map(|p| p.bone)
             .zip(s.report.pin_residuals.iter().copied()),
+    );
+    let pin_turns = named(
+        &mut s
+            .pins
+            .iter()
+            .map(|p| p.bone)
+            .zip(s.report.pin_orientation_residuals.iter().copied()),
     );
     let document = json!({
         "reached": s.report.reached,
@@ -245,6 +271,7 @@ fn write_json(out: &mut dyn Write, s: &Solved) -> Result<(), CliError> {
         "solver": s.settings.solver.name(),
         "tolerance": s.report.tolerance,
         "pins": pin_residuals,
+        "pin_angles": pin_turns,
         "elapsed_us": s.report.elapsed.as_secs_f64() * 1e6,
     });
     writeln!(out, "{document}")?;
@@ -271,11 +298,21 @@ fn write_table(out: &mut dyn Write, s: &Solved) -> Result<(), CliError> {
     for (e, r) in s.effectors.iter().zip(&s.report.residuals) {
         writeln!(out, "{:<24} {:>12.3e}", bones[e.bone].name, r)?;
     }
-    for (&p, r) in s.pins.iter().zip(&s.report.pin_residuals) {
+    for ((p, r), angle) in s
+        .pins
+        .iter()
+        .zip(&s.report.pin_residuals)
+        .zip(&s.report.pin_orientation_residuals)
+    {
+        let (kind, turn) = if p.position_only {
+            ("pin, position only", String::new())
+        } else {
+            ("pin", format!(" {:>9.4}°", angle.to_degrees()))
+        };
         writeln!(
             out,
-            "{:<24} {:>12.3e}",
-            format!("{} (pin)", bones[p].name),
+            "{:<24} {:>12.3e}{turn}",
+            format!("{} ({kind})", bones[p.bone].name),
             r
         )?;
     }

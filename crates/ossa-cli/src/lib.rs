@@ -33,12 +33,14 @@ pub(crate) use ossa_io as io;
 pub(crate) use ossa_model as model;
 
 /// The usage lines of `ossa` as a whole: the editor, the lab and the headless subcommands.
-const USAGE: &str = "ossa [FILE | builtin:NAME]            open the editor (on the built-in humanoid without FILE)
+const USAGE: &str =
+    "ossa [FILE | builtin:NAME]            open the editor (on the built-in humanoid without FILE)
        ossa lab [FILE] [--lesson NAME|FILE]  open the editor's rotation lab
        ossa <COMMAND> [OPTIONS]              run headless (no window, no GPU)";
 
 /// Units and conventions, under every help text.
-const AFTER_HELP: &str = "Angles on the command line are degrees unless --radians; angles in JSON are radians.
+const AFTER_HELP: &str =
+    "Angles on the command line are degrees unless --radians; angles in JSON are radians.
 Lengths are in the file's own units (glTF: metres). Times are seconds.
 The contract of every subcommand, its flags and JSON: docs/cli.md.";
 
