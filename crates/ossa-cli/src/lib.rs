@@ -117,8 +117,8 @@ pub const INFO_FLAGS: &[&str] = &["--help", "-h", "--version", "-V"];
 /// What the command line asks for.
 #[derive(Debug)]
 pub enum Parsed {
-    /// Run this.
-    Run(Cli),
+    /// Run this (boxed: the parsed arguments of the largest subcommand are large).
+    Run(Box<Cli>),
     /// Print this text on stdout and exit 0 (`--help`, `--version`).
     Print(String),
 }
@@ -127,7 +127,7 @@ pub enum Parsed {
 pub fn parse(args: &[String]) -> Result<Parsed, CliError> {
     let argv = std::iter::once("ossa".to_string()).chain(options::protect_negative_values(args));
     match Cli::try_parse_from(argv) {
-        Ok(cli) => Ok(Parsed::Run(cli)),
+        Ok(cli) => Ok(Parsed::Run(Box::new(cli))),
         Err(e) if e.kind().is_help_or_version() => Ok(Parsed::Print(e.render().to_string())),
         Err(error) => Err(CliError::Usage(UsageError {
             error,

@@ -29,16 +29,16 @@ pub enum PoseError {
     NotFinite {
         /// The coordinate.
         name: String,
-        /// The value given.
-        value: Value,
+        /// The value given (boxed: a JSON value is large, and errors are passed around).
+        value: Box<Value>,
     },
     /// A value that is not a number at all (`"abc"`, `true`, `null`, an object).
     #[error("dofs.{name}: {value} is not a number")]
     NotANumber {
         /// The coordinate.
         name: String,
-        /// The value given.
-        value: Value,
+        /// The value given (boxed: a JSON value is large, and errors are passed around).
+        value: Box<Value>,
     },
 }
 
@@ -77,7 +77,7 @@ pub fn apply_json(skeleton: &Skeleton, value: &Value, q: &mut [f64]) -> Result<(
         let index = layout
             .index(name)
             .ok_or_else(|| PoseError::UnknownCoordinate(name.clone()))?;
-        let (name, value) = (name.clone(), v.clone());
+        let (name, value) = (name.clone(), Box::new(v.clone()));
         let x = number_of(v).map_err(|not_finite| {
             if not_finite {
                 PoseError::NotFinite { name, value }

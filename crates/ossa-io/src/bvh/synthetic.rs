@@ -63,9 +63,14 @@ pub fn shaped(shape: Shape, joints: usize) -> String {
         }
         if j == 0 {
             text.push_str("ROOT j0\n{\nOFFSET 0 0 0\n");
-            text.push_str("CHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation\n");
+            text.push_str(
+                "CHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation\n",
+            );
         } else {
-            let _ = writeln!(text, "JOINT j{j}\n{{\nOFFSET 0 1 0\nCHANNELS 3 Zrotation Xrotation Yrotation");
+            let _ = writeln!(
+                text,
+                "JOINT j{j}\n{{\nOFFSET 0 1 0\nCHANNELS 3 Zrotation Xrotation Yrotation"
+            );
         }
         if children[j].is_empty() {
             text.push_str("End Site\n{\nOFFSET 0 1 0\n}\n");

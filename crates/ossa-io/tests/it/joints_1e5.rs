@@ -34,7 +34,11 @@ fn generated_rigs_of_10e5_joints_round_trip_through_glb() {
             glb.len() / 1_000_000
         );
         #[cfg(not(debug_assertions))]
-        for (what, seconds) in [("bvh load", bvh_load), ("glb save", glb_save), ("glb load", glb_load)] {
+        for (what, seconds) in [
+            ("bvh load", bvh_load),
+            ("glb save", glb_save),
+            ("glb load", glb_load),
+        ] {
             assert!(seconds < 1.0, "{shape:?} {what}: {seconds:.3} s");
         }
     }
