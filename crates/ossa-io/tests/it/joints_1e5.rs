@@ -10,6 +10,7 @@ use ossa_io::gltf;
 const JOINTS: usize = 100_000;
 
 #[test]
+#[cfg_attr(debug_assertions, ignore = "a timing test: run with --release")]
 fn generated_rigs_of_10e5_joints_round_trip_through_glb() {
     for shape in [Shape::Chain, Shape::Fan, Shape::BinaryTree] {
         let text = shaped(shape, JOINTS);
