@@ -117,7 +117,7 @@ pub const INFO_FLAGS: &[&str] = &["--help", "-h", "--version", "-V"];
 /// What the command line asks for.
 #[derive(Debug)]
 pub enum Parsed {
-    /// Run this.
+    /// Run this (boxed: the parsed arguments of the largest subcommand are large).
     Run(Box<Cli>),
     /// Print this text on stdout and exit 0 (`--help`, `--version`).
     Print(String),

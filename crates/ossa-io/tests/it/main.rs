@@ -15,6 +15,7 @@ mod bvh_scale;
 mod fbx;
 mod frame_limit;
 mod gltf_edge_cases;
+mod joints_1e5;
 mod kinematics;
 mod limb_ik;
 mod mutation;
