@@ -616,3 +616,40 @@ fn the_humanoid_clip_is_continuous() {
         );
     }
 }
+
+/// The time this thread has spent on a CPU (Linux `schedstat`), to time on a shared machine.
+#[cfg(not(debug_assertions))]
+fn on_cpu() -> Option<std::time::Duration> {
+    let text = std::fs::read_to_string("/proc/thread-self/schedstat").ok()?;
+    let ns: u64 = text.split_whitespace().next()?.parse().ok()?;
+    Some(std::time::Duration::from_nanos(ns))
+}
+
+/// Issue 25's budget: 1,000 frames of the 31-joint walk onto the humanoid, plants included,
+/// under 50 ms (release builds only; on-CPU time where Linux says it, so a loaded machine's
+/// waiting does not count).
+#[cfg(not(debug_assertions))]
+#[test]
+fn a_thousand_frames_onto_the_humanoid_in_under_50_ms() {
+    let (doc, mut motion) = walk();
+    let n = motion.frames();
+    motion.poses = (0..1000)
+        .flat_map(|f| {
+            let k = f % (2 * n - 2);
+            let k = if k < n { k } else { 2 * n - 2 - k };
+            motion.pose(k).to_vec()
+        })
+        .collect();
+    let humanoid = ossa_model::rigs::humanoid();
+    let runs = 10;
+    let (wall, cpu) = (std::time::Instant::now(), on_cpu());
+    for _ in 0..runs {
+        let map = guess_map(&doc.skeleton, &humanoid).unwrap();
+        let out = run(&doc.skeleton, &motion, &humanoid, &map, true);
+        assert_eq!(out.motion.frames(), 1000);
+    }
+    let wall = wall.elapsed() / runs;
+    let cpu = cpu.zip(on_cpu()).map(|(a, b)| (b - a) / runs);
+    println!("1,000 frames onto the humanoid with plants: {wall:?} wall, {cpu:?} on the CPU");
+    assert!(cpu.unwrap_or(wall) < std::time::Duration::from_millis(50));
+}
