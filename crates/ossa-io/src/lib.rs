@@ -1,6 +1,8 @@
 //! File formats: ossa project files, pose files, glTF and BVH. Every error names the file and
 //! the place.
 
+#![forbid(unsafe_code)]
+
 pub mod bvh;
 mod bytes;
 pub mod gltf;
@@ -9,7 +11,9 @@ pub mod pose;
 pub mod project;
 pub mod project_posing;
 pub mod retarget;
+pub mod scale;
 mod source;
+pub mod summary;
 
 pub use bytes::{export_bytes, load_bytes};
 pub use source::{Source, builtin_document};
