@@ -38,7 +38,10 @@ fn bench_rotation(c: &mut Criterion) {
     let triples = random_triples(&mut rng);
     let order_zyx = EulerOrder::ZYX;
     let order_zxz = EulerOrder::zxz;
-    let quats: Vec<DQuat> = triples.iter().map(|&a| euler_to_quat(order_zyx, a)).collect();
+    let quats: Vec<DQuat> = triples
+        .iter()
+        .map(|&a| euler_to_quat(order_zyx, a))
+        .collect();
     let others: Vec<DQuat> = random_triples(&mut rng)
         .iter()
         .map(|&a| euler_to_quat(order_zyx, a))
@@ -49,7 +52,10 @@ fn bench_rotation(c: &mut Criterion) {
 
     let mut group = c.benchmark_group("rotation");
     group.throughput(Throughput::Elements(BATCH as u64));
-    for (name, order) in [("euler_to_quat_ZYX", order_zyx), ("euler_to_quat_zxz", order_zxz)] {
+    for (name, order) in [
+        ("euler_to_quat_ZYX", order_zyx),
+        ("euler_to_quat_zxz", order_zxz),
+    ] {
         group.bench_function(name, |b| {
             b.iter(|| {
                 for (out, angles) in quat_out.iter_mut().zip(&triples) {
@@ -70,7 +76,10 @@ fn bench_rotation(c: &mut Criterion) {
             black_box(&quat_out);
         })
     });
-    for (name, order) in [("quat_to_euler_ZYX", order_zyx), ("quat_to_euler_zxz", order_zxz)] {
+    for (name, order) in [
+        ("quat_to_euler_ZYX", order_zyx),
+        ("quat_to_euler_zxz", order_zxz),
+    ] {
         group.bench_function(name, |b| {
             b.iter(|| {
                 for (out, q) in angle_out.iter_mut().zip(&quats) {
