@@ -1,6 +1,6 @@
 //! FBX (binary and ASCII, 6100–7700), read with ufbx: the node hierarchy becomes the skeleton
-//! ([`skeleton`]), meshes with their skin clusters become [`SkinnedMesh`]es ([`meshes`]), every
-//! animation stack an [`ImportedAnimation`] ([`animations`]).
+//! (module `skeleton`), meshes with their skin clusters become [`SkinnedMesh`]es (`meshes`),
+//! every animation stack an [`ImportedAnimation`] (`animations`).
 //!
 //! ufbx normalises FBX's transform rules into plain `T · R · S` nodes where that is exact:
 //! pivots are moved to the node origin (`pivot_handling`), geometric transforms baked into the
