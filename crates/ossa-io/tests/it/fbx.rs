@@ -660,3 +660,55 @@ fn fbx_pivots_pre_and_post_rotation_orders_and_geometric_transforms_place_the_me
         assert!((got - want).abs() < 1e-9, "a: {coords:?}");
     }
 }
+
+#[test]
+fn a_keyed_clip_converts_to_gltf_space_with_its_root_translation_turned() {
+    use ossa_model::space::{AxisDirection, FileSpace};
+    let mut doc = load("blender_279_sausage_7400_binary.fbx");
+    doc.space = Some(FileSpace {
+        right: AxisDirection::PositiveX,
+        up: AxisDirection::PositiveZ,
+        front: AxisDirection::NegativeY,
+        unit_meters: 0.01,
+    });
+    let spin = find_animation(&doc.animations, "Skeleton|Spin").unwrap();
+    let mut clip =
+        ossa_model::animation::imported::clip_from_imported(&doc.skeleton, &doc.animations[spin]);
+    let root = doc.skeleton.bone_index("Skeleton").unwrap();
+    let tx = doc.skeleton.layout().bone_dofs(root).start;
+    for (k, (t, v)) in [
+        (0usize, (0.0, 1.0)),
+        (0, (0.5, 3.0)),
+        (1, (0.2, -2.0)),
+        (2, (0.4, 0.7)),
+    ] {
+        clip.curve_mut(tx + k).unwrap().insert(t, v);
+    }
+    doc.clip = Some(clip);
+    let space = doc.space.unwrap();
+    let converted = ossa_model::space::to_gltf_space(&doc).unwrap().unwrap();
+    let c = glam::Affine3A::from_scale_rotation_translation(
+        Vec3::splat(0.01),
+        space.rotation_to_gltf().unwrap().as_quat(),
+        Vec3::ZERO,
+    );
+    for k in 0..=10 {
+        let time = 0.08 * f64::from(k);
+        let before = doc.clip.as_ref().unwrap().sample(&doc.pose, time);
+        let after = converted
+            .clip
+            .as_ref()
+            .unwrap()
+            .sample(&converted.pose, time);
+        let w0 = ossa_model::fk::world_transforms(&doc.skeleton, &before);
+        let w1 = ossa_model::fk::world_transforms(&converted.skeleton, &after);
+        for (b, (a, z)) in w0.iter().zip(&w1).enumerate() {
+            let expected = c.transform_point3(Vec3::from(a.translation));
+            let got = Vec3::from(z.translation);
+            assert!(
+                got.distance(expected) < 1e-6,
+                "bone {b} at {time}: {got} vs {expected}"
+            );
+        }
+    }
+}

@@ -9,7 +9,8 @@
 //! vertices become `C · p` with `bone_from_mesh' = S(u) · bone_from_mesh · C⁻¹`, so
 //! `W' · bone_from_mesh' · p' = C · (W · bone_from_mesh · p)`; a rigid mesh's vertices (in its
 //! bone's frame) are multiplied by `u`. Imported animations follow: translations × u, a root's
-//! rotation and translation turned by `R`.
+//! rotation and translation turned by `R`; so does the keyed clip (translation curves × u, a
+//! root's free translation curves moved between axes, since `R` is a signed permutation).
 
 use glam::{Affine3A, DQuat, DVec3, Quat, Vec3, Vec4};
 
@@ -29,9 +30,6 @@ pub enum SpaceError {
     /// The unit is zero, negative or not finite.
     #[error("the file's unit ({0} m) is not a positive length")]
     BadUnit(f64),
-    /// The document has an authored clip, whose keys this conversion does not rewrite.
-    #[error("the document has a keyframed clip; convert it to glTF space before keying")]
-    HasClip,
     /// The converted parts do not make a valid skeleton or mesh again.
     #[error("{0}")]
     Rebuild(String),
@@ -69,14 +67,14 @@ pub fn to_gltf_space(doc: &Document) -> Result<Option<Document>, SpaceError> {
     let Some(space) = doc.space.filter(|s| !s.is_gltf()) else {
         return Ok(None);
     };
-    if doc.clip.is_some() {
-        return Err(SpaceError::HasClip);
-    }
     let change = change_of(&space)?;
     let mut out = doc.clone();
     out.space = None;
     out.skeleton = convert_skeleton(&doc.skeleton, change)?;
     out.pose = convert_pose(&doc.skeleton, &doc.pose, change);
+    if let Some(clip) = &mut out.clip {
+        convert_clip(clip, &doc.skeleton, change);
+    }
     out.meshes = doc
         .meshes
         .iter()
@@ -151,6 +149,32 @@ fn convert_pose(skeleton: &Skeleton, pose: &[f64], change: Change) -> Vec<f64> {
         }
     }
     out
+}
+
+/// The clip's keys after the change: every translation curve × u; a root's free translation
+/// turned by `R`, which for a change between signed axes moves (and may negate) whole curves.
+fn convert_clip(clip: &mut crate::animation::Clip, skeleton: &Skeleton, change: Change) {
+    clip.scale_lengths(skeleton, change.unit);
+    let turn = glam::DMat3::from_quat(change.rotation);
+    for (b, bone) in skeleton.bones().iter().enumerate() {
+        if bone.parent.is_some() || !matches!(bone.joint, Joint::Free { .. }) {
+            continue;
+        }
+        let first = skeleton.layout().bone_dofs(b).start;
+        let old: Vec<Option<crate::animation::Curve>> =
+            (0..3).map(|k| clip.curve(first + k).cloned()).collect();
+        for i in 0..3 {
+            // Row i of a signed permutation has one ±1: new axis i is ± old axis j.
+            let row = turn.row(i);
+            let Some(j) = (0..3).find(|&j| row[j].abs() > 0.5) else {
+                continue;
+            };
+            if let (Some(curve), Some(Some(source))) = (clip.curve_mut(first + i), old.get(j)) {
+                *curve = source.clone();
+                curve.scale_values(row[j].signum());
+            }
+        }
+    }
 }
 
 fn convert_mesh(mesh: &SkinnedMesh, change: Change) -> Result<SkinnedMesh, SpaceError> {
