@@ -1,16 +1,22 @@
-//! File formats: ossa project files, pose files, glTF, BVH and (native only) FBX. Every error names the file and
+//! File formats: ossa project files, pose files, glTF, BVH, OBJ (import) and (native only) FBX. Every error names the file and
 //! the place.
+
+#![forbid(unsafe_code)]
 
 pub mod bvh;
 mod bytes;
 #[cfg(not(target_arch = "wasm32"))]
 pub mod fbx;
 pub mod gltf;
+pub mod obj;
 pub mod plants_file;
 pub mod pose;
 pub mod project;
 pub mod project_posing;
+pub mod retarget;
+pub mod scale;
 mod source;
+pub mod summary;
 
 pub use bytes::{export_bytes, load_bytes};
 pub use source::{Source, builtin_document};

@@ -3,14 +3,14 @@
 use std::fmt;
 use std::path::{Path, PathBuf};
 
-use crate::{IoError, LoadOptions, bvh, extension_of, gltf, project};
+use crate::{IoError, LoadOptions, bvh, extension_of, gltf, obj, project};
 use ossa_model::document::Document;
 use ossa_model::rigs::Rig;
 
 /// How a built-in rig is written where a file name could be.
 const BUILTIN_PREFIX: &str = "builtin:";
 
-/// What to open: a built-in rig, or a file (`.ossa`/`.json`, `.gltf`/`.glb`, `.bvh`).
+/// What to open: a built-in rig, or a file (`.ossa`/`.json`, `.gltf`/`.glb`, `.bvh`, `.obj`).
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub enum Source {
     /// A built-in rig, with its body when it has one (`builtin:NAME`).
@@ -79,10 +79,10 @@ pub fn builtin_document(rig: Rig) -> Result<Document, IoError> {
 
 /// The file extensions that open, as error messages list them.
 #[cfg(not(target_arch = "wasm32"))]
-pub(crate) const SUPPORTED: &str = ".ossa, .gltf, .glb, .bvh, .fbx";
+pub(crate) const SUPPORTED: &str = ".ossa, .gltf, .glb, .bvh, .obj, .fbx";
 /// The file extensions that open, as error messages list them (no FBX on the web).
 #[cfg(target_arch = "wasm32")]
-pub(crate) const SUPPORTED: &str = ".ossa, .gltf, .glb, .bvh";
+pub(crate) const SUPPORTED: &str = ".ossa, .gltf, .glb, .bvh, .obj";
 
 /// `path` made absolute, so that a project saved anywhere finds the file again.
 fn absolute(path: &Path) -> String {
@@ -105,6 +105,7 @@ fn load_file(path: &Path, options: &LoadOptions) -> Result<Document, IoError> {
             doc
         }),
         "bvh" => bvh::load_with(path, options.bvh_positions),
+        "obj" => obj::load(path),
         #[cfg(not(target_arch = "wasm32"))]
         "fbx" => crate::fbx::load(path).map(|mut doc| {
             doc.mesh_source = Some(absolute(path));

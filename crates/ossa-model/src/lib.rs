@@ -1,6 +1,7 @@
 #![doc = include_str!("../README.md")]
 
 pub mod animation;
+pub mod bind;
 pub mod body;
 pub mod clock;
 pub mod document;
@@ -13,6 +14,7 @@ pub mod joint;
 pub mod lesson;
 pub mod mesh;
 pub mod posing;
+pub mod retarget;
 
 pub mod mocap;
 pub mod parallel;
