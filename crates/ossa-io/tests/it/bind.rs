@@ -348,9 +348,15 @@ fn an_obj_mesh_opens_without_a_skin_and_binds_to_a_rig() {
 /// The Khronos validator's error and warning counts for `path`, or `None` (with a message) when
 /// Node or `gltf-validator` is missing (unless `OSSA_REQUIRE_GLTF_VALIDATOR=1`).
 fn validator_issues(path: &std::path::Path) -> Option<(i64, i64, String)> {
-    let script = concat!(env!("CARGO_MANIFEST_DIR"), "/../../tests/support/validate.mjs");
+    let script = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../tests/support/validate.mjs"
+    );
     let node_path = std::env::var("NODE_PATH").ok().or_else(|| {
-        let out = std::process::Command::new("npm").args(["root", "-g"]).output().ok()?;
+        let out = std::process::Command::new("npm")
+            .args(["root", "-g"])
+            .output()
+            .ok()?;
         Some(String::from_utf8_lossy(&out.stdout).trim().to_string())
     });
     let mut command = std::process::Command::new("node");
@@ -406,10 +412,26 @@ fn an_unskinned_obj_bound_to_a_rig_exports_a_valid_skin() {
     for (g, x0) in [("upper", 0.0f32), ("lower", 0.3)] {
         text.push_str(&format!("g {g}\n"));
         let base = text.matches("\nv ").count() + usize::from(text.starts_with("v "));
-        for (x, y, z) in [(0., -0.05, -0.05), (0.3, -0.05, -0.05), (0.3, 0.05, -0.05), (0., 0.05, -0.05), (0., -0.05, 0.05), (0.3, -0.05, 0.05), (0.3, 0.05, 0.05), (0., 0.05, 0.05)] {
+        for (x, y, z) in [
+            (0., -0.05, -0.05),
+            (0.3, -0.05, -0.05),
+            (0.3, 0.05, -0.05),
+            (0., 0.05, -0.05),
+            (0., -0.05, 0.05),
+            (0.3, -0.05, 0.05),
+            (0.3, 0.05, 0.05),
+            (0., 0.05, 0.05),
+        ] {
             text.push_str(&format!("v {} {y} {z}\n", x + x0));
         }
-        for f in [[1, 2, 3, 4], [5, 8, 7, 6], [1, 5, 6, 2], [2, 6, 7, 3], [3, 7, 8, 4], [4, 8, 5, 1]] {
+        for f in [
+            [1, 2, 3, 4],
+            [5, 8, 7, 6],
+            [1, 5, 6, 2],
+            [2, 6, 7, 3],
+            [3, 7, 8, 4],
+            [4, 8, 5, 1],
+        ] {
             let f = f.map(|i| i + base);
             text.push_str(&format!("f {} {} {} {}\n", f[0], f[1], f[2], f[3]));
         }
@@ -443,5 +465,8 @@ fn a_rebound_fox_exports_a_valid_skin_that_poses_like_ours() {
     let back = export_and_reload(&bound, "fox_rebound.glb");
     let (mean, p95) = errors(&doc, &back.meshes);
     let (ours_mean, ours_p95) = errors(&doc, &bound.meshes);
-    assert!((mean - ours_mean).abs() < 1e-4 && (p95 - ours_p95).abs() < 1e-4, "{mean} {ours_mean}");
+    assert!(
+        (mean - ours_mean).abs() < 1e-4 && (p95 - ours_p95).abs() < 1e-4,
+        "{mean} {ours_mean}"
+    );
 }

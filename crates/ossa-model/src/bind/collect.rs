@@ -9,6 +9,9 @@ use super::weld::{bounding_diagonal, weld};
 use super::{BindError, BindJob, BindMethod, BindOptions, BindOutput, envelope};
 use crate::mesh::Influences;
 
+/// Per vertex, `(segment, weight)` pairs.
+type WeightLists = Vec<Vec<(usize, f64)>>;
+
 /// Heat weights at or below this are no influence (the solve's rounding).
 const NEGLIGIBLE: f64 = 1e-9;
 
@@ -75,7 +78,7 @@ fn heat_lists(
     segments: &[BoneSegment],
     size: f64,
     options: BindOptions,
-) -> Result<(Vec<Vec<(usize, f64)>>, Vec<usize>), BindError> {
+) -> Result<(WeightLists, Vec<usize>), BindError> {
     use super::heat::{BONES_PER_SOLVE, HeatSystem};
     let k = options.max_influences;
     let system = HeatSystem::new(positions, triangles, segments, size, options.heat_constant)?;
@@ -106,7 +109,7 @@ fn heat_lists(
     _: &[BoneSegment],
     _: f64,
     _: BindOptions,
-) -> Result<(Vec<Vec<(usize, f64)>>, Vec<usize>), BindError> {
+) -> Result<(WeightLists, Vec<usize>), BindError> {
     Err(BindError::HeatUnavailable)
 }
 

@@ -5,8 +5,6 @@
 //! outward copies together and the inward ones together; an edge with k triangles glues each
 //! triangle's side to the side of its neighbour around the edge.
 
-use std::collections::HashMap;
-
 use glam::DVec3;
 
 use super::intrinsic::IntrinsicMesh;
@@ -27,8 +25,12 @@ pub fn tufted_cover(positions: &[DVec3], triangles: &[[usize; 3]]) -> IntrinsicM
         })
         .collect();
     let mut twin = vec![usize::MAX; 6 * triangles.len()];
-    for ((u, v), faces) in faces_around_edges(triangles) {
-        glue_edge(positions, triangles, &vertices, (u, v), &faces, &mut twin);
+    let edges = faces_around_edges(triangles);
+    for group in edges.chunk_by(|a, b| a.0 == b.0) {
+        let faces: Vec<usize> = group.iter().map(|e| e.1).collect();
+        glue_edge(
+            positions, triangles, &vertices, group[0].0, &faces, &mut twin,
+        );
     }
     IntrinsicMesh {
         vertices,
@@ -37,16 +39,17 @@ pub fn tufted_cover(positions: &[DVec3], triangles: &[[usize; 3]]) -> IntrinsicM
     }
 }
 
-/// The faces on each undirected edge `(u, v)`, `u < v`.
-fn faces_around_edges(triangles: &[[usize; 3]]) -> HashMap<(usize, usize), Vec<usize>> {
-    let mut edges: HashMap<(usize, usize), Vec<usize>> =
-        HashMap::with_capacity(3 * triangles.len());
+/// `((u, v), face)` for every edge side of every face (`u < v`), sorted, so the faces of one
+/// edge are adjacent.
+fn faces_around_edges(triangles: &[[usize; 3]]) -> Vec<((usize, usize), usize)> {
+    let mut edges: Vec<((usize, usize), usize)> = Vec::with_capacity(3 * triangles.len());
     for (f, t) in triangles.iter().enumerate() {
         for k in 0..3 {
             let (a, b) = (t[k], t[(k + 1) % 3]);
-            edges.entry((a.min(b), a.max(b))).or_default().push(f);
+            edges.push(((a.min(b), a.max(b)), f));
         }
     }
+    edges.sort_unstable();
     edges
 }
 

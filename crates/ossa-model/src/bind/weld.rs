@@ -36,28 +36,40 @@ pub fn bounding_diagonal(positions: &[Vec3]) -> f64 {
     }
 }
 
-/// Welds vertices closer than `WELD_TOLERANCE` × the bounding-box diagonal (a grid of cells that
-/// size; each vertex joins the first earlier vertex within the tolerance in its 27 neighbouring
-/// cells). `indices` are triangle corners (whole triangles, in range: the caller's mesh is
-/// validated).
+/// Grid cells are this many tolerances wide, so that most vertices' tolerance balls lie in one cell.
+const CELL_TOLERANCES: f64 = 16.0;
+
+/// Welds vertices closer than `WELD_TOLERANCE` × the bounding-box diagonal: each vertex joins the
+/// first earlier vertex within the tolerance (found in the grid cells its tolerance ball touches).
+/// `indices` are triangle corners (whole triangles, in range: the caller's mesh is validated).
 pub fn weld(positions: &[Vec3], indices: &[u32]) -> Welded {
     let tolerance = (WELD_TOLERANCE * bounding_diagonal(positions)).max(f64::MIN_POSITIVE);
-    let cell_of = |p: DVec3| (p / tolerance).floor().as_i64vec3().to_array();
+    let cell = CELL_TOLERANCES * tolerance;
+    let cell_of = |p: DVec3| (p / cell).floor().as_i64vec3();
     let mut grid: HashMap<[i64; 3], Vec<usize>> = HashMap::with_capacity(positions.len());
     let mut welded_positions: Vec<DVec3> = Vec::new();
     let mut welded_of = Vec::with_capacity(positions.len());
     for p in positions.iter().map(|p| p.as_dvec3()) {
-        let cell = cell_of(p);
-        let found = neighbours(cell).find_map(|c| {
-            grid.get(&c)?
-                .iter()
-                .copied()
-                .find(|&w| welded_positions[w].distance(p) <= tolerance)
-        });
+        let (lo, hi) = (cell_of(p - tolerance), cell_of(p + tolerance));
+        let mut found = None;
+        'cells: for x in lo.x..=hi.x {
+            for y in lo.y..=hi.y {
+                for z in lo.z..=hi.z {
+                    let near = grid.get(&[x, y, z]).into_iter().flatten();
+                    if let Some(&w) = near
+                        .into_iter()
+                        .find(|&&w| welded_positions[w].distance(p) <= tolerance)
+                    {
+                        found = Some(w);
+                        break 'cells;
+                    }
+                }
+            }
+        }
         let w = found.unwrap_or_else(|| {
             welded_positions.push(p);
             let w = welded_positions.len() - 1;
-            grid.entry(cell).or_default().push(w);
+            grid.entry(cell_of(p).to_array()).or_default().push(w);
             w
         });
         welded_of.push(w);
@@ -72,17 +84,6 @@ pub fn weld(positions: &[Vec3], indices: &[u32]) -> Welded {
         triangles,
         welded_of,
     }
-}
-
-/// The 27 grid cells around and including `cell`.
-fn neighbours(cell: [i64; 3]) -> impl Iterator<Item = [i64; 3]> {
-    (0..27).map(move |k: i64| {
-        [
-            cell[0] + k % 3 - 1,
-            cell[1] + (k / 3) % 3 - 1,
-            cell[2] + k / 9 - 1,
-        ]
-    })
 }
 
 #[cfg(test)]
