@@ -14,6 +14,7 @@ pub mod joint;
 pub mod lesson;
 pub mod mesh;
 pub mod posing;
+pub mod retarget;
 
 pub mod mocap;
 pub mod parallel;
@@ -23,3 +24,4 @@ pub mod rigs;
 pub mod rotation;
 pub mod skeleton;
 pub mod skinning;
+pub mod space;
