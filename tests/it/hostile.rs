@@ -13,7 +13,6 @@ use serde_json::{Value, json};
 
 use ossa_test_support::alloc::largest_allocation;
 use ossa_test_support::temp_dir;
-use std::path::PathBuf;
 
 /// A minimal glTF JSON: one node, `buffers`, one buffer view over all of buffer 0 and the
 /// given `accessors`, used by a mesh on the node as POSITION.

@@ -42,28 +42,24 @@ pub(super) fn affine(m: &ufbx::Matrix) -> Affine3A {
 /// axes (`R = Rz · Ry · Rx`), which is ossa's extrinsic `xyz` with the angles in the same
 /// x, y, z slots. `Spheric` (quaternion interpolation) becomes the quaternion chart.
 pub(super) fn chart_of(order: ufbx::RotationOrder) -> Chart {
-    let axes = match order {
-        ufbx::RotationOrder::Xyz => [0, 1, 2],
-        ufbx::RotationOrder::Xzy => [0, 2, 1],
-        ufbx::RotationOrder::Yzx => [1, 2, 0],
-        ufbx::RotationOrder::Yxz => [1, 0, 2],
-        ufbx::RotationOrder::Zxy => [2, 0, 1],
-        ufbx::RotationOrder::Zyx => [2, 1, 0],
+    // FBX applies the first letter first about fixed axes: ossa's extrinsic orders.
+    let order = match order {
+        ufbx::RotationOrder::Xyz => EulerOrder::xyz,
+        ufbx::RotationOrder::Xzy => EulerOrder::xzy,
+        ufbx::RotationOrder::Yzx => EulerOrder::yzx,
+        ufbx::RotationOrder::Yxz => EulerOrder::yxz,
+        ufbx::RotationOrder::Zxy => EulerOrder::zxy,
+        ufbx::RotationOrder::Zyx => EulerOrder::zyx,
         ufbx::RotationOrder::Spheric => return Chart::Quaternion,
     };
-    Chart::Euler {
-        order: EulerOrder {
-            axes,
-            intrinsic: false,
-        },
-    }
+    Chart::Euler { order }
 }
 
 /// A node's Euler angles (x, y, z about their axes, as FBX stores them) as the coordinates of
 /// `chart`, which lists the angles in the order's axis order (`xzy`: x, z, y).
 pub(super) fn euler_coords(chart: Chart, xyz: [f64; 3]) -> [f64; 3] {
     match chart {
-        Chart::Euler { order } => order.axes.map(|a| xyz[a]),
+        Chart::Euler { order } => order.axes().map(|a| xyz[a]),
         _ => xyz,
     }
 }

@@ -226,10 +226,7 @@ fn the_shared_files_facts_come_through() {
     use ossa_model::rotation::EulerOrder;
     use ossa_model::space::{AxisDirection, FileSpace};
     let xyz = Chart::Euler {
-        order: EulerOrder {
-            axes: [0, 1, 2],
-            intrinsic: false,
-        },
+        order: EulerOrder::xyz,
     };
     let maya = load("maya_game_sausage_7500_binary_wiggle.fbx");
     let y_up = |unit_meters| FileSpace {
