@@ -7,7 +7,9 @@ use std::io::Write;
 fn main() {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let first = args.first().map(String::as_str);
-    if first.is_some_and(|a| ossa_cli::SUBCOMMANDS.contains(&a) || ossa_cli::INFO_FLAGS.contains(&a)) {
+    if first
+        .is_some_and(|a| ossa_cli::SUBCOMMANDS.contains(&a) || ossa_cli::INFO_FLAGS.contains(&a))
+    {
         command_line(&args);
     } else {
         run_editor(&args);

@@ -167,9 +167,7 @@ fn say_which_clip(doc: &Document, output: &str) {
 /// The pose selection for `.obj` output: `--time`/`--frame` on the chosen clip, and `--pose`.
 fn pose_only(a: &PoseArgs, clip: Option<&Clip>) -> PoseArgs {
     PoseArgs {
-        anim: clip
-            .filter(|_| a.frame.is_none())
-            .map(|c| c.name.clone()),
+        anim: clip.filter(|_| a.frame.is_none()).map(|c| c.name.clone()),
         ..a.clone()
     }
 }

@@ -138,7 +138,9 @@ pub enum InputError {
     #[error("{0}")]
     Pose(#[from] crate::io::pose::PoseError),
     /// A coordinate's value puts a bone at a non-finite position.
-    #[error("{coordinate} = {value:e} is out of range: bone '{bone}' would be placed at a non-finite position")]
+    #[error(
+        "{coordinate} = {value:e} is out of range: bone '{bone}' would be placed at a non-finite position"
+    )]
     NotFiniteCoordinate {
         /// The coordinate.
         coordinate: String,
@@ -230,7 +232,9 @@ pub enum InputError {
     #[error("{0}")]
     Bvh(#[from] crate::io::bvh::ExportError),
     /// OUT's extension names no format `ossa` writes.
-    #[error("unsupported output type '.{extension}' (supported: .ossa, .json, .glb, .gltf, .bvh, .obj)")]
+    #[error(
+        "unsupported output type '.{extension}' (supported: .ossa, .json, .glb, .gltf, .bvh, .obj)"
+    )]
     UnsupportedOutput {
         /// The extension.
         extension: String,
@@ -247,6 +251,9 @@ pub enum InputError {
     /// A mocap job (plant detection, cleanup) refused the motion.
     #[error("{0}")]
     Mocap(#[from] crate::model::mocap::MocapError),
+    /// A retarget refused (the map, the target, the motion): says what and names the bone.
+    #[error("{0}")]
+    Retarget(#[from] crate::model::retarget::RetargetError),
     /// A PLANTS.json is not JSON.
     #[error("not JSON: {0}")]
     NotJson(#[from] serde_json::Error),

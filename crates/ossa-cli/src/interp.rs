@@ -116,11 +116,9 @@ struct InterpJson {
 pub fn run(a: &InterpArgs, out: &mut dyn Write) -> Result<(), CliError> {
     let method = match a.method.method {
         // `euler-ORDER` names its own order; plain `euler` takes --order or REP's.
-        InterpMethod::Euler(_) if a.method.plain_euler => InterpMethod::Euler(
-            a.order
-                .or(a.rep.euler_order())
-                .unwrap_or(EulerOrder::XYZ),
-        ),
+        InterpMethod::Euler(_) if a.method.plain_euler => {
+            InterpMethod::Euler(a.order.or(a.rep.euler_order()).unwrap_or(EulerOrder::XYZ))
+        }
         other => other,
     };
     let job = InterpolationJob {
@@ -128,12 +126,11 @@ pub fn run(a: &InterpArgs, out: &mut dyn Write) -> Result<(), CliError> {
         method,
         shortest_arc: !a.long_way,
     };
-    job.validate()
-        .map_err(|source| InterpInputError::Method {
-            method: method.name(),
-            source,
-            needs_more_keys: job.keys.len() < method.min_keys(),
-        })?;
+    job.validate().map_err(|source| InterpInputError::Method {
+        method: method.name(),
+        source,
+        needs_more_keys: job.keys.len() < method.min_keys(),
+    })?;
     let mut samples = Vec::new();
     job.run(a.steps, &mut samples);
     if a.json.json {

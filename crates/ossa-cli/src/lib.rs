@@ -17,6 +17,7 @@ pub mod lab;
 pub mod mocap;
 pub mod options;
 pub mod pose;
+pub mod retarget;
 pub mod rot;
 pub mod skin;
 
@@ -33,12 +34,14 @@ pub(crate) use ossa_io as io;
 pub(crate) use ossa_model as model;
 
 /// The usage lines of `ossa` as a whole: the editor, the lab and the headless subcommands.
-const USAGE: &str = "ossa [FILE | builtin:NAME]            open the editor (on the built-in humanoid without FILE)
+const USAGE: &str =
+    "ossa [FILE | builtin:NAME]            open the editor (on the built-in humanoid without FILE)
        ossa lab [FILE] [--lesson NAME|FILE]  open the editor's rotation lab
        ossa <COMMAND> [OPTIONS]              run headless (no window, no GPU)";
 
 /// Units and conventions, under every help text.
-const AFTER_HELP: &str = "Angles on the command line are degrees unless --radians; angles in JSON are radians.
+const AFTER_HELP: &str =
+    "Angles on the command line are degrees unless --radians; angles in JSON are radians.
 Lengths are in the file's own units (glTF: metres). Times are seconds.
 The contract of every subcommand, its flags and JSON: docs/cli.md.";
 
@@ -80,6 +83,8 @@ pub enum Command {
     Plants(mocap::PlantsArgs),
     /// Remove footskate from a motion (or from every motion file of a folder)
     Cleanup(mocap::CleanupArgs),
+    /// Put a motion onto another skeleton, the feet still planted (or every motion of a folder)
+    Retarget(retarget::RetargetArgs),
     /// Open the editor with the rotation lab (needs the editor; not headless)
     Lab(lab::LabArgs),
 }
@@ -98,6 +103,7 @@ impl Command {
             Command::Interp(a) => interp::run(&a, out),
             Command::Plants(a) => mocap::run_plants(&a, out),
             Command::Cleanup(a) => mocap::run_cleanup(&a, out),
+            Command::Retarget(a) => retarget::run(&a, out),
             Command::Lab(_) => Err(CliError::NeedsEditor),
         }
     }
@@ -106,7 +112,8 @@ impl Command {
 /// The subcommands of [`Command`], by name; anything else on the command line is a file for
 /// the editor.
 pub const SUBCOMMANDS: &[&str] = &[
-    "inspect", "fk", "skin", "ik", "rot", "convert", "interp", "plants", "cleanup", "lab",
+    "inspect", "fk", "skin", "ik", "rot", "convert", "interp", "plants", "cleanup", "retarget",
+    "lab",
 ];
 
 /// The flags that print help or the version (`ossa --help`, `ossa -V`).

@@ -301,7 +301,7 @@ impl FileJob<'_> {
 }
 
 /// A progress bar over `total` files, drawn on stderr only when stderr is a terminal.
-fn progress_bar(total: usize) -> indicatif::ProgressBar {
+pub(crate) fn progress_bar(total: usize) -> indicatif::ProgressBar {
     if !std::io::stderr().is_terminal() {
         return indicatif::ProgressBar::hidden();
     }
@@ -313,7 +313,7 @@ fn progress_bar(total: usize) -> indicatif::ProgressBar {
 }
 
 /// The files in `dir` that hold motion (`.bvh`, `.glb`, `.gltf`, `.ossa`), sorted.
-fn motion_files(dir: &Path) -> Result<Vec<PathBuf>, CliError> {
+pub(crate) fn motion_files(dir: &Path) -> Result<Vec<PathBuf>, CliError> {
     let entries = std::fs::read_dir(dir)
         .map_err(|e| CliError::input(dir.display(), InputError::Unreadable(e)))?;
     let mut files: Vec<PathBuf> = entries

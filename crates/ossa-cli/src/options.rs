@@ -208,7 +208,15 @@ mod tests {
         let protected = protect_negative_values(&args);
         assert_eq!(
             protected,
-            [" -10", " -10,20,30", " -.5", " -1e-3", "--json", "-h", "-1.glb"]
+            [
+                " -10",
+                " -10,20,30",
+                " -.5",
+                " -1e-3",
+                "--json",
+                "-h",
+                "-1.glb"
+            ]
         );
     }
 }

@@ -8,11 +8,7 @@ use crate::options::PoseArgs;
 /// Sets the bone scales the imported animation `--anim` drives at `--time` into `doc`'s
 /// skeleton (scale is not a coordinate of q, so [`posed`] cannot carry it). `file` names the
 /// document in errors.
-pub fn apply_animated_scale(
-    doc: &mut Document,
-    file: &str,
-    a: &PoseArgs,
-) -> Result<(), CliError> {
+pub fn apply_animated_scale(doc: &mut Document, file: &str, a: &PoseArgs) -> Result<(), CliError> {
     let Some(spec) = a.anim.as_deref() else {
         return Ok(());
     };

@@ -8,11 +8,11 @@ use glam::{DMat3, DQuat, DVec3};
 use serde::Serialize;
 
 use super::CliError;
-use crate::options::{JsonFlag, NumberError, finite};
 use crate::model::rotation::{
     EulerOrder, axis_angle_to_quat, euler_to_quat, orthonormalize_polar, quat_to_axis_angle,
     quat_to_euler, quat_to_rotvec, rotation_defect, rotvec_to_quat,
 };
+use crate::options::{JsonFlag, NumberError, finite};
 
 /// The largest `‖RᵀR − I‖_F` a `matrix` input may have; smaller errors are repaired by polar
 /// decomposition (values typed with 4 decimals are off by ~1e-4).
@@ -219,9 +219,7 @@ struct Conversion {
 
 /// Runs `ossa rot`.
 pub fn run(a: &RotArgs, input: &mut dyn BufRead, out: &mut dyn Write) -> Result<(), CliError> {
-    let units = Units {
-        radians: a.radians,
-    };
+    let units = Units { radians: a.radians };
     if a.values.is_empty() {
         return run_batch(a.from, a.to, units, input, out);
     }
@@ -553,7 +551,17 @@ mod tests {
     fn errors_name_what_is_wrong() {
         let count = run_strs(&["euler-ZYX", "10", "20", "--to", "quat"], "");
         assert!(
-            matches!(count, Err(CliError::Rot { line: None, source: RotError::ValueCount { needed: 3, got: 2, .. } })),
+            matches!(
+                count,
+                Err(CliError::Rot {
+                    line: None,
+                    source: RotError::ValueCount {
+                        needed: 3,
+                        got: 2,
+                        ..
+                    }
+                })
+            ),
             "{count:?}"
         );
         assert_eq!(
@@ -562,7 +570,17 @@ mod tests {
         );
         let nan = run_strs(&["euler-ZYX", "1", "NaN", "3", "--to", "quat"], "");
         assert!(
-            matches!(nan, Err(CliError::Rot { source: RotError::Number { index: 2, source: NumberError::NotFinite { .. }, .. }, .. })),
+            matches!(
+                nan,
+                Err(CliError::Rot {
+                    source: RotError::Number {
+                        index: 2,
+                        source: NumberError::NotFinite { .. },
+                        ..
+                    },
+                    ..
+                })
+            ),
             "{nan:?}"
         );
         assert!(matches!(
@@ -584,7 +602,10 @@ mod tests {
             &["euler-ZZX", "1", "2", "3", "--to", "quat"],
             ErrorKind::ValueValidation,
         );
-        usage(&["quat", "1", "0", "0", "0"], ErrorKind::MissingRequiredArgument);
+        usage(
+            &["quat", "1", "0", "0", "0"],
+            ErrorKind::MissingRequiredArgument,
+        );
         usage(
             &["quat", "1", "0", "0", "0", "--to", "rotvec", "--bogus"],
             ErrorKind::UnknownArgument,
@@ -592,17 +613,34 @@ mod tests {
         usage(&[], ErrorKind::MissingRequiredArgument);
         let line = run_strs(&["rotvec", "--to", "quat"], "0 0 1\n\n1 2\n");
         assert!(
-            matches!(line, Err(CliError::Rot { line: Some(3), source: RotError::ValueCount { got: 2, .. } })),
+            matches!(
+                line,
+                Err(CliError::Rot {
+                    line: Some(3),
+                    source: RotError::ValueCount { got: 2, .. }
+                })
+            ),
             "{line:?}"
         );
     }
 
     #[test]
     fn negative_values_are_values() {
-        let minus = json(&["euler-ZYX", "-10", "-.5", "-1e-1", "--to", "euler-ZYX", "--json"]);
+        let minus = json(&[
+            "euler-ZYX",
+            "-10",
+            "-.5",
+            "-1e-1",
+            "--to",
+            "euler-ZYX",
+            "--json",
+        ]);
         let glued = json(&["euler-ZYX", "-10,-0.5,-0.1", "--to", "euler-ZYX", "--json"]);
         let angles = numbers(&minus["to"]);
-        assert!((angles[0] + 10.0).abs() < 1e-9 && (angles[1] + 0.5).abs() < 1e-9, "{angles:?}");
+        assert!(
+            (angles[0] + 10.0).abs() < 1e-9 && (angles[1] + 0.5).abs() < 1e-9,
+            "{angles:?}"
+        );
         assert!((angles[2] + 0.1).abs() < 1e-9, "{angles:?}");
         assert_eq!(minus, glued);
     }

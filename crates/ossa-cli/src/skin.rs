@@ -90,8 +90,7 @@ pub fn skin_all(
         .iter()
         .map(|mesh| {
             let mut skinner = Skinner::new();
-            skinner
-                .update(mesh, &world_from_bone, method)?;
+            skinner.update(mesh, &world_from_bone, method)?;
             Ok(skinner)
         })
         .collect()

@@ -1,0 +1,4 @@
+//! The integration tests of `ossa-cli`, one binary: a module per topic.
+#![allow(clippy::unwrap_used, clippy::too_many_lines)] // test code: unwrap is an assertion
+
+mod retarget;
