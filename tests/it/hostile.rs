@@ -328,13 +328,17 @@ fn item6_every_loader_refuses_more_than_the_bone_limit() {
 
 #[test]
 fn item6_counts_in_headers_are_checked_against_the_data_before_allocating() {
-    // A BVH that claims ten million frames but holds none.
+    // A BVH that claims ten million frames but holds none: refused at its `Frames:` line (the
+    // 10^6-frame limit is checked once, on loading), before any frame is allocated.
     let mut text = String::from("HIERARCHY\n");
     bvh_joint(&mut text, "ROOT", "root");
     text.push_str("}\nMOTION\nFrames: 10000000\nFrame Time: 0.03\n0 0 0\n");
     let (largest, result) = largest_allocation(|| io::bvh::parse(&text, "claims.bvh", "claims"));
     let err = result.err().unwrap().to_string();
-    assert!(err.contains("frame 2 of 10000000"), "{err}");
+    assert!(
+        err.contains("line 8") && err.contains("more than the limit of 1000000"),
+        "{err}"
+    );
     assert!(largest < 1 << 20, "{largest} bytes allocated at once");
 }
 

@@ -268,6 +268,9 @@ pub enum InputError {
     /// A mocap job (plant detection, cleanup) refused the motion.
     #[error("{0}")]
     Mocap(#[from] crate::model::mocap::MocapError),
+    /// A retarget refused (the map, the target, the motion): says what and names the bone.
+    #[error("{0}")]
+    Retarget(#[from] crate::model::retarget::RetargetError),
     /// A PLANTS.json is not JSON.
     #[error("not JSON: {0}")]
     NotJson(#[from] serde_json::Error),

@@ -17,6 +17,7 @@ pub mod lab;
 pub mod mocap;
 pub mod options;
 pub mod pose;
+pub mod retarget;
 pub mod rot;
 pub mod skin;
 
@@ -82,6 +83,8 @@ pub enum Command {
     Plants(mocap::PlantsArgs),
     /// Remove footskate from a motion (or from every motion file of a folder)
     Cleanup(mocap::CleanupArgs),
+    /// Put a motion onto another skeleton, the feet still planted (or every motion of a folder)
+    Retarget(retarget::RetargetArgs),
     /// Open the editor with the rotation lab (needs the editor; not headless)
     Lab(lab::LabArgs),
 }
@@ -100,6 +103,7 @@ impl Command {
             Command::Interp(a) => interp::run(&a, out),
             Command::Plants(a) => mocap::run_plants(&a, out),
             Command::Cleanup(a) => mocap::run_cleanup(&a, out),
+            Command::Retarget(a) => retarget::run(&a, out),
             Command::Lab(_) => Err(CliError::NeedsEditor),
         }
     }
@@ -108,7 +112,8 @@ impl Command {
 /// The subcommands of [`Command`], by name; anything else on the command line is a file for
 /// the editor.
 pub const SUBCOMMANDS: &[&str] = &[
-    "inspect", "fk", "skin", "ik", "rot", "convert", "interp", "plants", "cleanup", "lab",
+    "inspect", "fk", "skin", "ik", "rot", "convert", "interp", "plants", "cleanup", "retarget",
+    "lab",
 ];
 
 /// The flags that print help or the version (`ossa --help`, `ossa -V`).

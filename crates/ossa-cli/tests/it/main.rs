@@ -1,4 +1,5 @@
-#![allow(clippy::unwrap_used, clippy::too_many_lines)]
-//! Integration tests of the command line crate (one binary, one module per topic).
+//! The integration tests of `ossa-cli` (subcommands run in-process), one binary: a module per topic.
+#![allow(clippy::unwrap_used, clippy::too_many_lines)] // test code: unwrap is an assertion
 
 mod ik_pins;
+mod retarget;

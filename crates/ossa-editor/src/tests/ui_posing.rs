@@ -161,7 +161,8 @@ fn bake_ik_writes_keys_that_hold_the_feet_without_the_targets() {
     h.run();
     assert_eq!(
         h.state().status(),
-        Some("Baked IK into 248 keys on 4 bones, frames 0–30")
+        // Pins hold the feet's orientation too, so the ankles are baked with the legs.
+        Some("Baked IK into 434 keys on 6 bones, frames 0–30")
     );
     assert_eq!(h.state().editor().undo_label(), Some("Bake IK"));
     h.get_by_label("Clear IK targets").click();
