@@ -65,9 +65,23 @@ pub fn run(a: &ConvertArgs, out: &mut dyn Write) -> Result<(), CliError> {
     if let Some(scale) = a.scale.filter(|&s| s != 1.0) {
         doc = scaled(&doc, scale).map_err(|e| in_file(InputError::Scale(e)))?;
     }
-    let path = a.output.as_path();
+    let written = write_document(doc, input, &a.output, &a.pose)?;
+    writeln!(out, "wrote {}: {written}", a.output.display())?;
+    Ok(())
+}
+
+/// Writes `doc` (read from `input`) to `path` by its extension, as `ossa convert` does (`pose`'s
+/// `--anim`, `--time`, `--frame` and `--pose` choose the clips and the pose of an .obj); returns
+/// the summary after "wrote OUT: ". `ossa bind` writes its result through this too.
+pub fn write_document(
+    mut doc: Document,
+    input: &str,
+    path: &std::path::Path,
+    pose: &PoseArgs,
+) -> Result<String, CliError> {
+    let in_file = |e: InputError| CliError::input(input, e);
     let output = path.display().to_string();
-    let anim = a.pose.anim.as_deref();
+    let anim = pose.anim.as_deref();
     let written = match crate::io::extension_of(path).as_str() {
         "glb" | "gltf" => {
             let animations = gltf_animations(&doc, input, anim)?;
@@ -100,7 +114,7 @@ pub fn run(a: &ConvertArgs, out: &mut dyn Write) -> Result<(), CliError> {
         "obj" => {
             doc.clip = chosen_clip(&doc, input, anim)?;
             say_which_clip(&doc, &output);
-            let q = super::posed(&doc, input, &pose_only(&a.pose, doc.clip.as_ref()))?;
+            let q = super::posed(&doc, input, &pose_only(pose, doc.clip.as_ref()))?;
             let skinned =
                 super::skin::skin_all(&doc, &q, crate::model::skinning::SkinningMethod::Lbs)
                     .map_err(in_file)?;
@@ -116,8 +130,7 @@ pub fn run(a: &ConvertArgs, out: &mut dyn Write) -> Result<(), CliError> {
             ));
         }
     };
-    writeln!(out, "wrote {output}: {written}")?;
-    Ok(())
+    Ok(written)
 }
 
 /// The animations a glTF output gets: with `--anim`, the one it names (an imported animation

@@ -185,6 +185,12 @@ pub enum InputError {
     /// A mesh cannot be skinned.
     #[error("{0}")]
     Skinning(#[from] crate::model::skinning::SkinningError),
+    /// `ossa bind`: the meshes cannot be bound.
+    #[error("{0}")]
+    Bind(#[from] crate::model::bind::BindError),
+    /// `ossa bind` on a file without meshes.
+    #[error("has no meshes to bind")]
+    NoMeshes,
     /// A flag names a bone the file does not have.
     #[error("{flag}: no bone named '{name}'")]
     NoBone {

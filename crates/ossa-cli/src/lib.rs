@@ -7,6 +7,7 @@
 
 #![forbid(unsafe_code)]
 
+pub mod bind;
 pub mod convert;
 pub mod error;
 pub mod fk;
@@ -76,6 +77,8 @@ pub enum Command {
     Rot(rot::RotArgs),
     /// Convert a file between formats by extension (project, glTF, BVH, OBJ)
     Convert(convert::ConvertArgs),
+    /// Compute skinning weights from geometry (bone heat or envelopes) and write the bound file
+    Bind(bind::BindArgs),
     /// Interpolate between orientations (Euler lerp, matrix lerp, nlerp, slerp, squad)
     Interp(interp::InterpArgs),
     /// Find foot plants in a motion
@@ -97,6 +100,7 @@ impl Command {
             Command::Ik(a) => ik::run(&a, out),
             Command::Rot(a) => rot::run(&a, input, out),
             Command::Convert(a) => convert::run(&a, out),
+            Command::Bind(a) => bind::run(&a, out),
             Command::Interp(a) => interp::run(&a, out),
             Command::Plants(a) => mocap::run_plants(&a, out),
             Command::Cleanup(a) => mocap::run_cleanup(&a, out),
@@ -108,7 +112,7 @@ impl Command {
 /// The subcommands of [`Command`], by name; anything else on the command line is a file for
 /// the editor.
 pub const SUBCOMMANDS: &[&str] = &[
-    "inspect", "fk", "skin", "ik", "rot", "convert", "interp", "plants", "cleanup", "lab",
+    "inspect", "fk", "skin", "ik", "rot", "convert", "bind", "interp", "plants", "cleanup", "lab",
 ];
 
 /// The flags that print help or the version (`ossa --help`, `ossa -V`).
