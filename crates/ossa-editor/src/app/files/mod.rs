@@ -36,8 +36,10 @@ pub use platform::{
 #[derive(Clone, Debug, PartialEq)]
 pub enum DialogOutcome {
     /// The user picked this path.
+    #[cfg_attr(target_arch = "wasm32", allow(dead_code))] // made by the native dialogs
     Picked(PathPurpose, PathBuf),
     /// The user cancelled.
+    #[cfg_attr(target_arch = "wasm32", allow(dead_code))] // made by the native dialogs
     Cancelled,
     /// No dialog could be shown: ask for a path in the editor instead.
     Unavailable(PathPurpose),
