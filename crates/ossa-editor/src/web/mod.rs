@@ -109,7 +109,10 @@ impl WebApp {
         }
         let last_error = (!problems.is_empty()).then(|| problems.join(" and "));
         if let Some(e) = &last_error {
-            app.queue(crate::app::command::Command::Notify(Level::Error, e.clone()));
+            app.queue(crate::app::command::Command::Notify(
+                Level::Error,
+                e.clone(),
+            ));
         }
         WebApp {
             lesson: String::new(),
