@@ -36,6 +36,18 @@ fn rest_floor(skeleton: &Skeleton, world: &[Affine3A]) -> f64 {
         .into()
 }
 
+/// Where a skeleton's ground is: its rest floor when the rest pose stands on the world floor
+/// (feet within a quarter of the hip height of y = 0, as the humanoid and glTF characters
+/// do), else y = 0 — a BVH capture's rest puts the root at the origin and its root channel
+/// carries the absolute height above the world floor.
+fn ground(rest_floor: f64, hip_height: f64) -> f64 {
+    if rest_floor.abs() <= 0.25 * hip_height.abs() {
+        rest_floor
+    } else {
+        0.0
+    }
+}
+
 fn position(world: &[Affine3A], b: usize) -> DVec3 {
     glam::Vec3::from(world[b].translation).as_dvec3()
 }
@@ -59,6 +71,7 @@ impl RootPlan {
         } else {
             crate::mocap::skeleton_height(target) / crate::mocap::skeleton_height(source)
         };
+        let (source_floor, target_floor) = (ground(source_floor, hs), ground(target_floor, ht));
         let mover = target
             .ancestors(pair.target)
             .find(|&b| matches!(target.bones()[b].joint, Joint::Free { .. }));
