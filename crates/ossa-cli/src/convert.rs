@@ -12,12 +12,10 @@ use std::path::PathBuf;
 
 use super::CliError;
 use crate::error::InputError;
+use crate::io::scale::scaled;
 use crate::model::animation::imported::find_animation;
 use crate::model::animation::{Clip, clip_from_imported};
 use crate::model::document::Document;
-use crate::model::joint::Joint;
-use crate::model::mesh::{Geometry, SkinnedMesh};
-use crate::model::skeleton::{Bone, Skeleton};
 use crate::options::{LoadFlags, NumberError, PoseArgs, finite};
 
 /// `ossa convert IN OUT [--anim A] [--scale S] [--time T | --frame K] [--pose POSE.json]`.
@@ -215,102 +213,4 @@ pub(super) fn chosen_clip(
         available: super::pose::animation_names(doc),
     };
     Err(CliError::input(file, error))
-}
-
-/// Why a document could not be scaled.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-pub enum ScaleError {
-    /// The scaled skeleton is invalid.
-    #[error("{0}")]
-    Skeleton(#[from] crate::model::skeleton::SkeletonError),
-    /// A scaled mesh is invalid.
-    #[error("mesh '{name}': {source}")]
-    Mesh {
-        /// The mesh's name.
-        name: String,
-        /// What is wrong with it.
-        source: crate::model::mesh::MeshError,
-    },
-}
-
-/// `doc` with every length multiplied by `factor`: joint centers, tails, translation coordinates
-/// (rest, pose, curves), slider limits, mesh positions and bind matrices.
-pub fn scaled(doc: &Document, factor: f64) -> Result<Document, ScaleError> {
-    let f = factor as f32;
-    let layout = doc.skeleton.layout();
-    let is_length = |d: usize| layout.dofs()[d].kind == crate::model::joint::DofKind::Translation;
-    let bones: Vec<Bone> = doc
-        .skeleton
-        .bones()
-        .iter()
-        .enumerate()
-        .map(|(b, bone)| {
-            let mut bone = bone.clone();
-            bone.offset *= f;
-            bone.tail *= f;
-            let start = layout.bone_dofs(b).start;
-            for (i, r) in bone.rest.iter_mut().enumerate() {
-                if is_length(start + i) {
-                    *r *= factor;
-                }
-            }
-            if let Joint::Slider { limit: Some(l), .. } = &mut bone.joint {
-                l.min *= factor;
-                l.max *= factor;
-            }
-            bone
-        })
-        .collect();
-    let effectors: Vec<String> = doc
-        .skeleton
-        .effectors()
-        .iter()
-        .map(|&e| doc.skeleton.bones()[e].name.clone())
-        .collect();
-    let skeleton = Skeleton::with_effectors(bones, &effectors)?;
-    let mut out = Document::new(&doc.name, skeleton);
-    out.pose = doc
-        .pose
-        .iter()
-        .enumerate()
-        .map(|(d, &v)| if is_length(d) { v * factor } else { v })
-        .collect();
-    out.pins.clone_from(&doc.pins);
-    out.warnings.clone_from(&doc.warnings);
-    out.animations = doc.animations.iter().map(|a| a.scaled_lengths(f)).collect();
-    out.time = doc.time;
-    out.clip = doc.clip.clone().map(|mut c| {
-        c.scale_lengths(&doc.skeleton, factor);
-        c
-    });
-    for mesh in &doc.meshes {
-        let geometry = Geometry {
-            positions: mesh.positions().iter().map(|p| *p * f).collect(),
-            normals: (!mesh.computed_normals()).then(|| mesh.normals().to_vec()),
-            indices: mesh.indices().to_vec(),
-        };
-        let mut m = if mesh.is_skinned() {
-            let mut skin = mesh.skin().clone();
-            for ibm in &mut skin.bone_from_mesh {
-                ibm.translation *= f;
-            }
-            SkinnedMesh::skinned(
-                &mesh.name,
-                mesh.primitive,
-                mesh.node,
-                geometry,
-                skin,
-                mesh.influences().clone(),
-            )
-        } else {
-            SkinnedMesh::rigid(&mesh.name, mesh.primitive, mesh.node, geometry)
-        }
-        .map_err(|source| ScaleError::Mesh {
-            name: mesh.name.clone(),
-            source,
-        })?;
-        m.method = mesh.method;
-        out.meshes.push(m);
-    }
-    Ok(out)
 }

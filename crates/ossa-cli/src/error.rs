@@ -250,7 +250,7 @@ pub enum InputError {
     Ik(#[from] crate::model::ik::IkError),
     /// `--scale` makes an invalid document.
     #[error("--scale: {0}")]
-    Scale(#[from] crate::convert::ScaleError),
+    Scale(#[from] crate::io::scale::ScaleError),
     /// The document cannot be written as BVH.
     #[error("{0}")]
     Bvh(#[from] crate::io::bvh::ExportError),

@@ -25,6 +25,46 @@ pub struct Contacts {
     pub motion: MotionFrames,
 }
 
+/// The source's plants moved onto the mapped target feet: each at the mean of the target foot's
+/// positions over the plant, on that foot's own floor (plants of unmapped feet are dropped).
+fn plants_on_target(
+    found: &[Plant],
+    map: &ResolvedMap,
+    positions: &WorldPositions,
+    target: &Skeleton,
+    target_motion: &MotionFrames,
+    detection: PlantSettings,
+) -> Vec<Plant> {
+    let height = skeleton_height(target);
+    let window = detection.window_frames(target_motion.frame_time);
+    found
+        .iter()
+        .filter_map(|p| {
+            let bone = map.target_of_source[p.foot]?;
+            let floor = FootSignals::of(
+                positions,
+                bone,
+                target_motion.frame_time,
+                height,
+                window,
+                detection.floor,
+            )
+            .floor;
+            let count = (p.end - p.start + 1) as f64;
+            let mean = p
+                .frames()
+                .map(|f| positions.at(f, bone).as_dvec3())
+                .sum::<DVec3>()
+                / count;
+            Some(Plant {
+                foot: bone,
+                position: Vec3::new(mean.x as f32, floor as f32, mean.z as f32),
+                ..*p
+            })
+        })
+        .collect()
+}
+
 /// Detects the plants of `source_motion`, maps them onto `target` by `map` and cleans
 /// `target_motion` so that they hold (then the target's joint limits are enforced again). Feet the map leaves out are dropped; without any mapped
 /// plant the motion comes back as it is.
@@ -55,34 +95,7 @@ pub fn keep_plants(
         })
         .collect();
     let positions = WorldPositions::of(target, target_motion);
-    let height = skeleton_height(target);
-    let window = detection.window_frames(target_motion.frame_time);
-    let plants: Vec<Plant> = found
-        .iter()
-        .filter_map(|p| {
-            let bone = map.target_of_source[p.foot]?;
-            let floor = FootSignals::of(
-                &positions,
-                bone,
-                target_motion.frame_time,
-                height,
-                window,
-                detection.floor,
-            )
-            .floor;
-            let count = (p.end - p.start + 1) as f64;
-            let mean = p
-                .frames()
-                .map(|f| positions.at(f, bone).as_dvec3())
-                .sum::<DVec3>()
-                / count;
-            Some(Plant {
-                foot: bone,
-                position: Vec3::new(mean.x as f32, floor as f32, mean.z as f32),
-                ..*p
-            })
-        })
-        .collect();
+    let plants = plants_on_target(&found, map, &positions, target, target_motion, detection);
     if plants.is_empty() {
         return Ok(Contacts {
             feet,
